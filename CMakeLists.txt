@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(Animate3D VERSION 0.1.0 LANGUAGES C CXX)
+
+option(ANIMATE3D_GUI "Build the OpenGL application (off: libraries, CLI-free tests only)" ON)
+option(ANIMATE3D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ANIMATE3D_WERROR "Treat compiler warnings in our code as errors" OFF)
+set(ANIMATE3D_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared meshes, bad inputs and references the tests and benchmarks read")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+if(ANIMATE3D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings apply to our targets only; third-party headers come in as SYSTEM includes.
+add_library(a3d_warnings INTERFACE)
+# GCC 12 at -O2 reports maybe-uninitialized inside OpenMesh's property vectors (a known false
+# positive after inlining libstdc++); it would otherwise fail every Release build.
+target_compile_options(a3d_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized
+                                              $<$<BOOL:${ANIMATE3D_WERROR}>:-Werror>)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+set_target_properties(OpenMeshCore PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "/usr/include")
+
+# Assets travel beside the executable (bin/../share/animate3d) in the build tree and when
+# installed, so the app finds its sample wherever it is run from.
+set(ANIMATE3D_ASSETS_OUT "${CMAKE_BINARY_DIR}/share/animate3d/assets")
+file(COPY "${CMAKE_SOURCE_DIR}/assets/" DESTINATION "${ANIMATE3D_ASSETS_OUT}")
+
+add_subdirectory(engine)
+add_subdirectory(skeleton)
+add_subdirectory(animation)
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY assets/ DESTINATION share/animate3d/assets)

@@ -1,0 +1,32 @@
+# The two commands a new user needs; everything else is CMake.
+#   make run    install what is missing, build Release, open the sample character
+#   make test   install, build, run every test (and the unit tests again under ASan/UBSan)
+JOBS ?= $(shell nproc)
+WERROR ?= OFF
+
+.PHONY: run test deps build build-sanitize bench clean
+
+deps:
+	@./.ci/install-deps
+
+build: deps
+	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DANIMATE3D_WERROR=$(WERROR) > /dev/null
+	cmake --build build -j $(JOBS)
+
+build-sanitize: deps
+	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DANIMATE3D_GUI=OFF \
+	  -DANIMATE3D_SANITIZE=ON -DANIMATE3D_WERROR=$(WERROR) > /dev/null
+	cmake --build build-sanitize -j $(JOBS)
+
+run: build
+	./build/bin/animate3d
+
+test: build build-sanitize
+	ctest --test-dir build --output-on-failure -j $(JOBS)
+	ctest --test-dir build-sanitize --output-on-failure -L unit -j $(JOBS)
+
+bench: build
+	./build/bin/bench_mesh_io
+
+clean:
+	rm -rf build build-sanitize

@@ -1,0 +1,1 @@
+# animation/: key frames, clips and skinning math (no OpenGL, no UI).

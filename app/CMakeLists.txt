@@ -1,0 +1,24 @@
+# The parts of the application that need no window: the command line, settings, the log.
+add_library(a3d_app_core
+  cli.cpp
+  app_log.cpp
+  settings.cpp
+  file_listing.cpp
+  rig_report.cpp
+)
+target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_skeleton nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
+target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
+
+if(ANIMATE3D_GUI)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  add_executable(animate3d
+    main.cpp
+    gui/application.cpp
+    gui/panels.cpp
+    gui/file_browser.cpp
+  )
+  target_link_libraries(animate3d PRIVATE a3d_app_core a3d_render PkgConfig::IMGUI PkgConfig::GLFW
+                                          Threads::Threads ${CMAKE_DL_LIBS} a3d_warnings)
+  install(TARGETS animate3d RUNTIME DESTINATION bin)
+endif()

@@ -1,0 +1,274 @@
+#include "app/cli.h"
+
+#include "app/rig_report.h"
+#include "engine/file_io.h"
+#include "engine/mesh_io.h"
+#include "engine/mesh_report.h"
+#include "skeleton/rig.h"
+#include "skeleton/skeleton_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+namespace a3d {
+namespace {
+
+constexpr const char* kUsage = R"(Animate3D: automatic skeletons, skin weights and key-frame animation for character meshes.
+
+Usage:
+  animate3d [options]              open the bundled sample character in the window
+  animate3d open FILE [options]    open a mesh (.off or .obj) in the window
+      --screenshot OUT.png         render, save a PNG of the whole window, and exit
+      --frames N                   frames to render before the screenshot (default 3)
+      --size WxH                   window size in pixels (default 1600x960)
+      --rig                        extract the skeleton when the mesh opens
+  animate3d info MESH [--json]     report what the mesh is made of
+  animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
+      --out DIR                    where to write (default: the current directory)
+      --resolution N               voxels along the longest side (default 128)
+      --threshold T                joint threshold, 0.4-0.6 typical (default 0.5)
+      --spur-length S              spurs shorter than S x radius are pruned (default 1.5)
+      --no-radius-cue              no knee/elbow joints at narrowings of straight limbs
+      --json                       print counts, joints and timings as JSON
+  animate3d --help                 this text
+  animate3d --version              the version
+
+Exit codes: 0 success, 1 bad command line, 2 unreadable input, 3 output not written.
+)";
+
+// Thrown for a malformed command line; what() is shown above the usage hint.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+double parse_number(const std::string& text, const std::string& option) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+    throw UsageError(option + " takes a number, not '" + text + "'");
+  }
+  return value;
+}
+
+int parse_positive_int(const std::string& text, const std::string& option) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value <= 0) {
+    throw UsageError(option + " takes a positive whole number, not '" + text + "'");
+  }
+  return value;
+}
+
+// Options of the form --name VALUE, walked in order.
+class ArgumentCursor {
+ public:
+  ArgumentCursor(const std::vector<std::string>& args, std::size_t first) : args_(args), next_(first) {}
+  bool done() const { return next_ >= args_.size(); }
+  const std::string& take() { return args_[next_++]; }
+  const std::string& value_of(const std::string& option) {
+    if (done()) throw UsageError(option + " needs a value");
+    return take();
+  }
+
+ private:
+  const std::vector<std::string>& args_;
+  std::size_t next_;
+};
+
+// `open` options from args[first] on; with no command the file may be left out (the sample).
+GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, bool needs_file) {
+  GuiRequest request;
+  ArgumentCursor cursor(args, first);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--screenshot") {
+      request.screenshot = cursor.value_of(arg);
+    } else if (arg == "--rig") {
+      request.rig = true;
+    } else if (arg == "--frames") {
+      request.frames = parse_positive_int(cursor.value_of(arg), arg);
+    } else if (arg == "--size") {
+      const std::string& size = cursor.value_of(arg);
+      const auto x = size.find('x');
+      if (x == std::string::npos) throw UsageError("--size takes WxH, such as 1280x720, not '" + size + "'");
+      request.width = parse_positive_int(size.substr(0, x), "--size width");
+      request.height = parse_positive_int(size.substr(x + 1), "--size height");
+    } else if (arg.starts_with("--")) {
+      throw UsageError("open: unknown option " + arg);
+    } else if (request.file) {
+      throw UsageError("open takes one file; got '" + request.file->string() + "' and '" + arg + "'");
+    } else {
+      request.file = arg;
+    }
+  }
+  if (needs_file && !request.file) throw UsageError("open needs a FILE");
+  return request;
+}
+
+nlohmann::json to_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+
+void print_report_text(const std::filesystem::path& file, const MeshReport& report, std::ostream& out) {
+  auto row = [&](const char* name, auto value) {
+    out << "  " << std::left << std::setw(24) << name << value << '\n';
+  };
+  out << file.string() << '\n';
+  row("vertices", report.vertices);
+  row("faces", report.faces);
+  row("components", report.components);
+  row("boundary loops", report.boundary_loops);
+  row("non-manifold edges", report.non_manifold_edges);
+  row("non-manifold vertices", report.non_manifold_vertices);
+  row("degenerate faces", report.degenerate_faces);
+  row("unreferenced vertices", report.unreferenced_vertices);
+  row("Euler characteristic", report.euler_characteristic);
+  const auto& box = report.bbox;
+  out << "  " << std::left << std::setw(24) << "bounding box" << "(" << box.min.x << ", " << box.min.y
+      << ", " << box.min.z << ") to (" << box.max.x << ", " << box.max.y << ", " << box.max.z << ")\n";
+}
+
+int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<std::filesystem::path> file;
+  bool json = false;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--json") {
+      json = true;
+    } else if (args[i].starts_with("--")) {
+      throw UsageError("info: unknown option " + args[i]);
+    } else if (file) {
+      throw UsageError("info takes one MESH");
+    } else {
+      file = args[i];
+    }
+  }
+  if (!file) throw UsageError("info needs a MESH");
+
+  MeshWarnings warnings;
+  RawMesh mesh;
+  try {
+    mesh = read_raw_mesh(*file, warnings);
+  } catch (const MeshReadError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  const MeshReport report = compute_mesh_report(mesh);
+  if (json) {
+    const nlohmann::ordered_json doc = {
+        {"file", file->string()},
+        {"vertices", report.vertices},
+        {"faces", report.faces},
+        {"components", report.components},
+        {"boundary_loops", report.boundary_loops},
+        {"non_manifold_edges", report.non_manifold_edges},
+        {"non_manifold_vertices", report.non_manifold_vertices},
+        {"degenerate_faces", report.degenerate_faces},
+        {"unreferenced_vertices", report.unreferenced_vertices},
+        {"euler_characteristic", report.euler_characteristic},
+        {"bbox_min", to_json(report.bbox.min)},
+        {"bbox_max", to_json(report.bbox.max)},
+        {"warnings", warnings},
+    };
+    out << doc.dump(2) << '\n';
+  } else {
+    print_report_text(*file, report, out);
+    for (const auto& warning : warnings) err << "warning: " << warning << '\n';
+  }
+  return kExitOk;
+}
+
+int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<std::filesystem::path> file;
+  std::filesystem::path out_dir = ".";
+  bool json = false;
+  RigParams params;
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--json") {
+      json = true;
+    } else if (arg == "--out") {
+      out_dir = cursor.value_of(arg);
+    } else if (arg == "--resolution") {
+      params.resolution = parse_positive_int(cursor.value_of(arg), arg);
+    } else if (arg == "--threshold") {
+      params.threshold = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--spur-length") {
+      params.spur_length = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--no-radius-cue") {
+      params.radius_cue = false;
+    } else if (arg.starts_with("--")) {
+      throw UsageError("rig: unknown option " + arg);
+    } else if (file) {
+      throw UsageError("rig takes one MESH");
+    } else {
+      file = arg;
+    }
+  }
+  if (!file) throw UsageError("rig needs a MESH");
+
+  MeshWarnings warnings;
+  RawMesh mesh;
+  try {
+    mesh = read_raw_mesh(*file, warnings);
+  } catch (const MeshReadError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  for (const auto& warning : warnings) err << "warning: " << warning << '\n';
+  const RigJob job{&mesh, params};
+  if (const std::string problem = job.Validate(); !problem.empty()) throw UsageError("rig: " + problem);
+  const RigResult result = job.Run();
+
+  const std::filesystem::path skeleton_file = out_dir / (file->stem().string() + ".skel");
+  try {
+    std::filesystem::create_directories(out_dir);
+    write_skeleton(skeleton_file, result.skeleton);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  if (json) {
+    out << rig_report_json(mesh, params, result).dump(2) << '\n';
+  } else {
+    out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "
+        << result.skeleton.bone_count() << " bones (" << count_end_joints(result.skeleton) << " ends, "
+        << count_junction_joints(result.skeleton) << " junctions) from " << result.thinned.points.size()
+        << " skeleton points, " << result.pruned.points.size() << " after pruning, in "
+        << int(result.total_ms + 0.5) << " ms\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::string version_string() { return std::string("animate3d ") + ANIMATE3D_VERSION; }
+
+CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::ostream& out,
+                                    std::ostream& err) {
+  try {
+    if (args.empty()) return GuiRequest{};
+    const std::string& command = args[0];
+    if (command == "--help" || command == "-h" || command == "help") {
+      out << kUsage;
+      return kExitOk;
+    }
+    if (command == "--version") {
+      out << version_string() << '\n';
+      return kExitOk;
+    }
+    if (command == "open") return parse_open(args, 1, true);
+    if (command == "--screenshot" || command == "--frames" || command == "--size") {
+      return parse_open(args, 0, false);
+    }
+    if (command == "info") return run_info(args, out, err);
+    if (command == "rig") return run_rig(args, out, err);
+    throw UsageError("unknown command '" + command + "'");
+  } catch (const UsageError& error) {
+    err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";
+    return kExitUsage;
+  }
+}
+
+}  // namespace a3d

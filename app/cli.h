@@ -1,0 +1,41 @@
+// The command line: `animate3d [COMMAND] [ARGS]`.
+//
+// Commands that work without a window (info, --help, --version) run here to completion and
+// give an exit code; `open` and no command at all give back the window the user asked for.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace a3d {
+
+// Exit codes every command shares.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 1,        // the command line itself is wrong
+  kExitBadInput = 2,     // an input file cannot be read
+  kExitCannotWrite = 3,  // an output cannot be written
+};
+
+struct GuiRequest {
+  std::optional<std::filesystem::path> file;  // none: the bundled sample
+  std::optional<std::filesystem::path> screenshot;  // render, save this PNG, exit
+  bool rig = false;  // run the skeleton pipeline as soon as the mesh is open
+  int frames = 3;  // frames rendered before the screenshot
+  int width = 1600;
+  int height = 960;
+};
+
+using CommandLineOutcome = std::variant<int, GuiRequest>;
+
+// `args` excludes the program name.
+CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::ostream& out,
+                                    std::ostream& err);
+
+std::string version_string();
+
+}  // namespace a3d

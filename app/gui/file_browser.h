@@ -1,0 +1,32 @@
+// The in-app file browser (Debian ships no native dialog library): a window listing one
+// directory, folders first, filtered by extension. Double-click a folder to enter it, a file
+// to choose it.
+#pragma once
+
+#include "app/file_listing.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+struct FileBrowser {
+  bool open = false;
+  std::string title = "Open Mesh";
+  std::vector<std::string> extensions = {".off", ".obj"};
+  std::filesystem::path directory;
+  std::string directory_text;  // the editable path field
+  std::string file_name;       // the selected or typed name
+  DirectoryListing listing;
+  bool listing_stale = true;
+};
+
+// Shows the browser at `directory` (the current one if empty).
+void open_file_browser(FileBrowser& browser, const std::filesystem::path& directory);
+
+// Draws the browser while it is open; returns the chosen file once, when the user picks one.
+std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser);
+
+}  // namespace a3d

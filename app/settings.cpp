@@ -1,0 +1,64 @@
+#include "app/settings.h"
+
+#include "engine/file_io.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+namespace a3d {
+namespace {
+constexpr int kSettingsVersion = 1;
+}
+
+std::filesystem::path config_directory() {
+  if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg) {
+    return std::filesystem::path(xdg) / "animate3d";
+  }
+  if (const char* home = std::getenv("HOME"); home && *home) {
+    return std::filesystem::path(home) / ".config" / "animate3d";
+  }
+  return std::filesystem::current_path() / ".animate3d";
+}
+
+void RecentFiles::add(const std::filesystem::path& file) {
+  std::error_code ignored;
+  const std::filesystem::path absolute = std::filesystem::weakly_canonical(file, ignored);
+  const std::filesystem::path entry = absolute.empty() ? file : absolute;
+  remove(entry);
+  files_.insert(files_.begin(), entry);
+  if (files_.size() > capacity_) files_.resize(capacity_);
+}
+
+void RecentFiles::remove(const std::filesystem::path& file) {
+  files_.erase(std::remove(files_.begin(), files_.end(), file), files_.end());
+}
+
+RecentFiles RecentFiles::load(const std::filesystem::path& settings_file, std::string* problem) {
+  RecentFiles recent;
+  std::error_code exists_error;
+  if (!std::filesystem::exists(settings_file, exists_error)) return recent;
+  try {
+    const auto doc = nlohmann::json::parse(read_file(settings_file));
+    const int version = doc.at("version").get<int>();
+    if (version > kSettingsVersion) {
+      throw std::runtime_error("written by a newer Animate3D (version " + std::to_string(version) + ")");
+    }
+    const auto& files = doc.at("recent_files");
+    for (auto it = files.rbegin(); it != files.rend(); ++it) recent.add(it->get<std::string>());
+  } catch (const std::exception& error) {
+    if (problem) *problem = settings_file.string() + ": ignored: " + error.what();
+    return RecentFiles{};
+  }
+  return recent;
+}
+
+void RecentFiles::save(const std::filesystem::path& settings_file) const {
+  nlohmann::json files = nlohmann::json::array();
+  for (const auto& file : files_) files.push_back(file.string());
+  const nlohmann::ordered_json doc = {{"version", kSettingsVersion}, {"recent_files", files}};
+  std::filesystem::create_directories(settings_file.parent_path());
+  write_file_atomically(settings_file, doc.dump(2) + "\n");
+}
+
+}  // namespace a3d

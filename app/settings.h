@@ -1,0 +1,33 @@
+// What the application remembers between runs, kept in the user's config directory
+// ($XDG_CONFIG_HOME/animate3d, else ~/.config/animate3d) as versioned JSON.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+std::filesystem::path config_directory();
+
+// Most recent first, no duplicates, at most `capacity` entries.
+class RecentFiles {
+ public:
+  explicit RecentFiles(std::size_t capacity = 10) : capacity_(capacity) {}
+
+  void add(const std::filesystem::path& file);
+  void remove(const std::filesystem::path& file);
+  const std::vector<std::filesystem::path>& files() const { return files_; }
+
+  // A missing file is an empty list; a damaged one is an empty list and a problem to report
+  // (the user's settings must never stop the app from starting).
+  static RecentFiles load(const std::filesystem::path& settings_file, std::string* problem);
+  // Atomic; throws FileError.
+  void save(const std::filesystem::path& settings_file) const;
+
+ private:
+  std::size_t capacity_;
+  std::vector<std::filesystem::path> files_;
+};
+
+}  // namespace a3d

@@ -1,0 +1,67 @@
+#include "engine/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace a3d {
+namespace {
+constexpr float kPi = 3.14159265358979f;
+constexpr float kMaxPitch = 0.5f * kPi - 0.01f;  // stay off the pole so "up" stays defined
+}  // namespace
+
+void OrbitCamera::orbit(float dx_pixels, float dy_pixels, float viewport_height) {
+  const float radians_per_pixel = kPi / std::max(viewport_height, 1.0f);
+  yaw_ -= dx_pixels * radians_per_pixel;
+  pitch_ = std::clamp(pitch_ - dy_pixels * radians_per_pixel, -kMaxPitch, kMaxPitch);
+}
+
+void OrbitCamera::pan(float dx_pixels, float dy_pixels, float viewport_height) {
+  // World units per pixel at the target's depth, so the grabbed point stays under the cursor.
+  const float units_per_pixel =
+      2.0f * distance_ * std::tan(0.5f * fov_y_) / std::max(viewport_height, 1.0f);
+  const glm::mat4 view = view_matrix();
+  const glm::vec3 right(view[0][0], view[1][0], view[2][0]);
+  const glm::vec3 up(view[0][1], view[1][1], view[2][1]);
+  target_ += (-dx_pixels * right + dy_pixels * up) * units_per_pixel;
+}
+
+void OrbitCamera::zoom(float steps) {
+  distance_ *= std::pow(0.85f, steps);
+  distance_ = std::clamp(distance_, 1e-4f * scene_radius_, 1e3f * scene_radius_);
+}
+
+void OrbitCamera::frame(const BoundingBox& box, float aspect) {
+  const float radius = std::max(0.5f * box.diagonal(), 1e-6f);
+  const float half_fov = 0.5f * std::min(fov_y_, 2.0f * std::atan(std::tan(0.5f * fov_y_) * aspect));
+  scene_radius_ = radius;
+  target_ = box.center();
+  distance_ = 1.1f * radius / std::sin(half_fov);
+}
+
+void OrbitCamera::set_view(View view) {
+  switch (view) {
+    case View::kFront: yaw_ = 0.0f; pitch_ = 0.0f; break;
+    case View::kRight: yaw_ = 0.5f * kPi; pitch_ = 0.0f; break;
+    case View::kTop: yaw_ = 0.0f; pitch_ = -kMaxPitch; break;
+  }
+}
+
+glm::vec3 OrbitCamera::eye() const {
+  // yaw 0, pitch 0 puts the eye on +Z looking along -Z (OpenGL's default front).
+  const glm::vec3 offset(std::sin(yaw_) * std::cos(pitch_), -std::sin(pitch_),
+                         std::cos(yaw_) * std::cos(pitch_));
+  return target_ + distance_ * offset;
+}
+
+glm::mat4 OrbitCamera::view_matrix() const {
+  return glm::lookAt(eye(), target_, glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+glm::mat4 OrbitCamera::projection_matrix(float aspect) const {
+  const float near_plane = std::max(distance_ - 2.0f * scene_radius_, distance_ * 0.01f);
+  const float far_plane = distance_ + 4.0f * scene_radius_;
+  return glm::perspective(fov_y_, std::max(aspect, 1e-3f), near_plane, far_plane);
+}
+
+}  // namespace a3d

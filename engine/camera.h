@@ -1,0 +1,44 @@
+// The viewport's orbit camera: a target point, a distance and two angles, Y up.
+//
+// Plain math, no OpenGL: the viewport feeds it mouse deltas (Blender's middle-drag orbit,
+// shift-middle pan, wheel zoom) and reads back view and projection matrices.
+#pragma once
+
+#include "engine/mesh.h"
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace a3d {
+
+class OrbitCamera {
+ public:
+  // Orbits by pixel deltas; a full viewport width turns the view about half a turn.
+  void orbit(float dx_pixels, float dy_pixels, float viewport_height);
+  // Moves the target so the point under the cursor follows it.
+  void pan(float dx_pixels, float dy_pixels, float viewport_height);
+  // Positive steps move closer; each step scales the distance by a fixed factor.
+  void zoom(float steps);
+  // Looks at the box from the current direction, fitting it in view with a margin.
+  void frame(const BoundingBox& box, float aspect);
+  // Axis views (Blender's numpad 1, 3, 7): front looks along -Z, right along -X, top down Y.
+  enum class View { kFront, kRight, kTop };
+  void set_view(View view);
+
+  glm::vec3 eye() const;
+  glm::vec3 target() const { return target_; }
+  float distance() const { return distance_; }
+  glm::mat4 view_matrix() const;
+  glm::mat4 projection_matrix(float aspect) const;
+  float vertical_fov_radians() const { return fov_y_; }
+
+ private:
+  glm::vec3 target_{0.0f};
+  float distance_ = 3.0f;
+  float yaw_ = 0.6f;     // about +Y, 0 looks along -Z
+  float pitch_ = -0.35f; // negative looks down
+  float fov_y_ = 0.7f;   // about 40 degrees
+  float scene_radius_ = 1.0f;
+};
+
+}  // namespace a3d

@@ -1,0 +1,30 @@
+// Whole-file reads and crash-safe writes.
+//
+// write_file_atomically never leaves a half-written file under the final name: it writes a
+// temporary file beside it, flushes it to disk, renames it over the target and syncs the
+// directory, so after a crash the target holds either the old or the new contents.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace a3d {
+
+// An I/O failure; what() names the file and the system's reason.
+class FileError : public std::runtime_error {
+ public:
+  FileError(const std::filesystem::path& file, const std::string& problem);
+  const std::filesystem::path& file() const { return file_; }
+  const std::string& problem() const { return problem_; }  // what() without the file name
+
+ private:
+  std::filesystem::path file_;
+  std::string problem_;
+};
+
+std::string read_file(const std::filesystem::path& file);
+void write_file_atomically(const std::filesystem::path& file, std::string_view contents);
+
+}  // namespace a3d

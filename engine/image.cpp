@@ -1,0 +1,45 @@
+#include "engine/image.h"
+
+#include "engine/file_io.h"
+
+#include <cstring>
+#include <stb_image.h>
+#include <stb_image_write.h>
+#include <string>
+
+namespace a3d {
+
+Image image_from_bottom_up_rows(int width, int height, const std::uint8_t* rgba) {
+  Image image{width, height, std::vector<std::uint8_t>(std::size_t(width) * height * 4)};
+  const std::size_t row_bytes = std::size_t(width) * 4;
+  for (int y = 0; y < height; ++y) {
+    std::memcpy(image.rgba.data() + y * row_bytes, rgba + (height - 1 - y) * row_bytes, row_bytes);
+  }
+  return image;
+}
+
+void write_png(const std::filesystem::path& file, const Image& image) {
+  std::string encoded;
+  auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+  };
+  if (!stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(),
+                              image.width * 4)) {
+    throw FileError(file, "could not encode a " + std::to_string(image.width) + "x" +
+                              std::to_string(image.height) + " PNG");
+  }
+  write_file_atomically(file, encoded);
+}
+
+Image read_image(const std::filesystem::path& file) {
+  const std::string bytes = read_file(file);
+  int width = 0, height = 0, channels = 0;
+  stbi_uc* pixels = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
+                                          int(bytes.size()), &width, &height, &channels, 4);
+  if (!pixels) throw FileError(file, std::string("not a readable image: ") + stbi_failure_reason());
+  Image image{width, height, std::vector<std::uint8_t>(pixels, pixels + std::size_t(width) * height * 4)};
+  stbi_image_free(pixels);
+  return image;
+}
+
+}  // namespace a3d

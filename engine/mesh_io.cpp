@@ -1,0 +1,1025 @@
+#include "engine/mesh_io.h"
+
+#include "engine/file_io.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <limits>
+#include <span>
+#include <string>
+#include <system_error>
+
+namespace a3d {
+
+namespace {
+
+// The file being read, for messages.
+class Context {
+ public:
+  Context(const std::filesystem::path& file, MeshWarnings& warnings)
+      : file_(file), warnings_(warnings) {}
+  [[noreturn]] void fail(int line, const std::string& problem) const {
+    throw MeshReadError(file_, line, problem);
+  }
+  void warn(int line, const std::string& message) const {
+    warnings_.push_back(located_message(file_, line, message));
+  }
+
+ private:
+  const std::filesystem::path& file_;
+  MeshWarnings& warnings_;
+};
+
+// Counts one kind of dropped or ignored thing, so a file with thousands of them yields one
+// warning that points at the first.
+struct Tally {
+  int count = 0;
+  int first_line = 0;
+  void add(int line) {
+    if (count++ == 0) first_line = line;
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// Text: encodings, lines, tokens, numbers
+
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\v' || c == '\f';
+}
+
+bool is_blank_text(std::string_view text) {
+  return std::all_of(text.begin(), text.end(),
+                     [](char c) { return is_blank(c) || c == '\n' || c == '\r'; });
+}
+
+// Mesh files are ASCII; a UTF-16 file (some Windows exporters write one) is narrowed to it,
+// anything outside ASCII (it can only sit in comments and names) becoming '?'. A UTF-8
+// byte-order mark is skipped.
+std::string_view decode_text(std::string_view text, std::string& storage) {
+  if (text.starts_with("\xEF\xBB\xBF")) return text.substr(3);
+  const bool big_endian = text.starts_with("\xFE\xFF");
+  const bool little_endian = text.starts_with("\xFF\xFE");
+  if (!big_endian && !little_endian) return text;
+  storage.clear();
+  storage.reserve(text.size() / 2);
+  // A dangling odd byte (a truncated file) cannot form a character and is dropped.
+  for (std::size_t i = 2; i + 1 < text.size(); i += 2) {
+    const auto high = static_cast<unsigned char>(text[big_endian ? i : i + 1]);
+    const auto low = static_cast<unsigned char>(text[big_endian ? i + 1 : i]);
+    const unsigned unit = (high << 8) | low;
+    storage.push_back(unit < 0x80 ? static_cast<char>(unit) : '?');
+  }
+  return storage;
+}
+
+// Physical lines. "\n", "\r\n" and a lone "\r" (classic Mac OS) all end a line, so line
+// numbers in messages match what an editor shows. '#' starts a comment in both formats.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+
+  bool next(std::string_view& line, int& number) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = pos_;
+    while (end < text_.size() && text_[end] != '\n' && text_[end] != '\r') ++end;
+    line = text_.substr(pos_, end - pos_);
+    number = ++line_;
+    pos_ = end;
+    if (pos_ < text_.size()) {
+      const bool crlf = text_[pos_] == '\r' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '\n';
+      pos_ += crlf ? 2 : 1;
+    }
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) {
+      line = line.substr(0, hash);
+    }
+    return true;
+  }
+
+  // The next line that holds more than blanks and comments.
+  bool next_content(std::string_view& line, int& number) {
+    while (next(line, number)) {
+      if (!std::all_of(line.begin(), line.end(), is_blank)) return true;
+    }
+    return false;
+  }
+
+  // The last line read; at the end of the file, the file's last line.
+  int last_line() const { return line_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int line_ = 0;
+};
+
+class Tokens {
+ public:
+  explicit Tokens(std::string_view line) : rest_(line) {}
+
+  bool next(std::string_view& token) {
+    std::size_t begin = 0;
+    while (begin < rest_.size() && is_blank(rest_[begin])) ++begin;
+    if (begin == rest_.size()) {
+      rest_ = {};
+      return false;
+    }
+    std::size_t end = begin;
+    while (end < rest_.size() && !is_blank(rest_[end])) ++end;
+    token = rest_.substr(begin, end - begin);
+    rest_.remove_prefix(end);
+    return true;
+  }
+
+ private:
+  std::string_view rest_;
+};
+
+// A token as messages show it: bounded, with control and non-ASCII bytes as '?'.
+std::string shown(std::string_view token) {
+  constexpr std::size_t kShown = 32;
+  std::string text = "'";
+  for (std::size_t i = 0; i < token.size() && i < kShown; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    text += (c >= 0x20 && c < 0x7F) ? static_cast<char>(c) : '?';
+  }
+  if (token.size() > kShown) text += "...";
+  return text + "'";
+}
+
+// from_chars takes no leading '+', which files do write ("+1.5"); a sign after it ("+-1")
+// stays an error.
+std::string_view without_plus(std::string_view token) {
+  if (token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+') {
+    return token.substr(1);
+  }
+  return token;
+}
+
+// For a well-formed number that from_chars found out of float's range: whether it is too
+// small rather than too large. from_chars leaves the value unset either way, so the text
+// decides: a negative exponent, or without one a mantissa below 1 ("0.000...1").
+bool is_underflow(std::string_view number) {
+  const std::size_t exponent = number.find_first_of("eE");
+  if (exponent != std::string_view::npos) {
+    return exponent + 1 < number.size() && number[exponent + 1] == '-';
+  }
+  if (number.starts_with('-')) number.remove_prefix(1);
+  return number.starts_with("0.") || number.starts_with('.');
+}
+
+float parse_coordinate(std::string_view token, int line, const Context& ctx) {
+  const std::string_view digits = without_plus(token);
+  const char* last = digits.data() + digits.size();
+  float value = 0.0f;
+  const auto [ptr, error] = std::from_chars(digits.data(), last, value);
+  if (error == std::errc::invalid_argument || ptr != last) {
+    ctx.fail(line, shown(token) + " is not a number");
+  }
+  if (error == std::errc::result_out_of_range) {
+    // Below float's range a value is as good as zero; above it, it is no coordinate.
+    if (is_underflow(digits)) return digits.starts_with('-') ? -0.0f : 0.0f;
+    ctx.fail(line, shown(token) + " is too large for a coordinate");
+  }
+  // from_chars reads "nan" and "inf"; no mesh position can be either.
+  if (!std::isfinite(value)) ctx.fail(line, shown(token) + " is not a finite number");
+  return value;
+}
+
+bool parse_integer(std::string_view token, long long& value) {
+  const std::string_view digits = without_plus(token);
+  const char* last = digits.data() + digits.size();
+  const auto [ptr, error] = std::from_chars(digits.data(), last, value);
+  return error == std::errc() && ptr == last;
+}
+
+// "1 vertex", "3 vertices", "2 faces".
+std::string plural(long long count, const std::string& noun) {
+  if (count == 1) return "1 " + noun;
+  return std::to_string(count) + " " + (noun == "vertex" ? std::string("vertices") : noun + "s");
+}
+
+// ---------------------------------------------------------------------------------------
+// Polygons
+
+// Faces as read, before splitting: corner indices (0-based, maybe not yet checked against
+// the vertex count) and the line each face came from.
+struct FaceList {
+  std::vector<int> corners;
+  std::vector<std::uint32_t> starts{0};
+  std::vector<int> lines;
+
+  std::size_t size() const { return lines.size(); }
+  std::span<const int> face(std::size_t f) const {
+    return {corners.data() + starts[f], starts[f + 1] - starts[f]};
+  }
+  void end_face(int line) {
+    starts.push_back(static_cast<std::uint32_t>(corners.size()));
+    lines.push_back(line);
+  }
+};
+
+double cross_2d(const glm::dvec2& a, const glm::dvec2& b) {
+  return a.x * b.y - a.y * b.x;
+}
+double orientation(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return cross_2d(b - a, c - a);
+}
+
+// Splits polygons into triangles by ear clipping in the polygon's best-fit plane, keeping
+// its scratch buffers from one polygon to the next.
+class PolygonSplitter {
+ public:
+  enum class Outcome { ear_clipped, fan_after_failed_clipping, fan_because_flat, fan_because_huge };
+
+  // Ear clipping takes quadratic time; beyond this many corners (far more than any
+  // modelled face has) a fan keeps a hostile file from stalling the reader.
+  static constexpr std::size_t kMaxEarClippingCorners = 5000;
+
+  Outcome split(std::span<const int> corners, const std::vector<glm::vec3>& positions,
+                std::vector<std::array<int, 3>>& triangles) {
+    const int n = static_cast<int>(corners.size());
+    if (corners.size() > kMaxEarClippingCorners) {
+      fan(corners, triangles);
+      return Outcome::fan_because_huge;
+    }
+    if (!project_to_plane(corners, positions)) {
+      fan(corners, triangles);
+      return Outcome::fan_because_flat;
+    }
+    prev_.resize(n);
+    next_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      prev_[i] = (i + n - 1) % n;
+      next_[i] = (i + 1) % n;
+    }
+    int remaining = n;
+    int ear = 0;
+    int tried = 0;
+    while (remaining > 3) {
+      if (is_ear(ear, remaining)) {
+        triangles.push_back({corners[prev_[ear]], corners[ear], corners[next_[ear]]});
+        next_[prev_[ear]] = next_[ear];
+        prev_[next_[ear]] = prev_[ear];
+        ear = next_[ear];
+        --remaining;
+        tried = 0;
+      } else if (++tried > remaining) {
+        // No ear left: the outline crosses itself. What remains still needs covering.
+        fan_remaining(corners, ear, remaining, triangles);
+        return Outcome::fan_after_failed_clipping;
+      } else {
+        ear = next_[ear];
+      }
+    }
+    triangles.push_back({corners[prev_[ear]], corners[ear], corners[next_[ear]]});
+    return Outcome::ear_clipped;
+  }
+
+ private:
+  static void fan(std::span<const int> corners, std::vector<std::array<int, 3>>& triangles) {
+    for (std::size_t i = 1; i + 1 < corners.size(); ++i) {
+      triangles.push_back({corners[0], corners[i], corners[i + 1]});
+    }
+  }
+
+  // Projects the corners onto the plane of the polygon's Newell normal, oriented so that
+  // the polygon winds counter-clockwise. False when the polygon has no area to orient by.
+  bool project_to_plane(std::span<const int> corners, const std::vector<glm::vec3>& positions) {
+    const glm::dvec3 origin(positions[corners[0]]);
+    glm::dvec3 normal(0.0);
+    double extent = 0.0;
+    const std::size_t n = corners.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const glm::dvec3 p = glm::dvec3(positions[corners[i]]) - origin;
+      const glm::dvec3 q = glm::dvec3(positions[corners[(i + 1) % n]]) - origin;
+      normal += glm::dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x),
+                           (p.x - q.x) * (p.y + q.y));
+      extent = std::max(extent, glm::dot(p, p));
+    }
+    const double length = glm::length(normal);  // twice the projected area
+    if (!(length > 1e-12 * extent)) return false;
+    normal /= length;
+    // Any direction in the plane will do for u; crossing with the axis least parallel to the
+    // normal keeps it well conditioned.
+    const glm::dvec3 a =
+        std::abs(normal.x) <= std::abs(normal.y) && std::abs(normal.x) <= std::abs(normal.z)
+            ? glm::dvec3(1, 0, 0)
+            : (std::abs(normal.y) <= std::abs(normal.z) ? glm::dvec3(0, 1, 0)
+                                                        : glm::dvec3(0, 0, 1));
+    const glm::dvec3 u = glm::normalize(glm::cross(normal, a));
+    const glm::dvec3 v = glm::cross(normal, u);
+    points_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const glm::dvec3 p = glm::dvec3(positions[corners[i]]) - origin;
+      points_[i] = glm::dvec2(glm::dot(p, u), glm::dot(p, v));
+    }
+    return true;
+  }
+
+  // An ear: a convex corner whose triangle holds no other corner of what remains. Corners
+  // at the same place as one of the triangle's (a polygon whose outline touches itself,
+  // like a ring cut open along a bridge) do not block it.
+  bool is_ear(int b, int remaining) const {
+    const int a = prev_[b];
+    const int c = next_[b];
+    const glm::dvec2& pa = points_[a];
+    const glm::dvec2& pb = points_[b];
+    const glm::dvec2& pc = points_[c];
+    if (!(orientation(pa, pb, pc) > 0.0)) return false;
+    int p = next_[c];
+    for (int k = 0; k < remaining - 3; ++k, p = next_[p]) {
+      const glm::dvec2& pp = points_[p];
+      if (pp == pa || pp == pb || pp == pc) continue;
+      if (orientation(pa, pb, pp) >= 0.0 && orientation(pb, pc, pp) >= 0.0 &&
+          orientation(pc, pa, pp) >= 0.0) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void fan_remaining(std::span<const int> corners, int first, int remaining,
+                     std::vector<std::array<int, 3>>& triangles) const {
+    int b = next_[first];
+    for (int k = 0; k < remaining - 2; ++k, b = next_[b]) {
+      triangles.push_back({corners[first], corners[b], corners[next_[b]]});
+    }
+  }
+
+  std::vector<glm::dvec2> points_;
+  std::vector<int> prev_;
+  std::vector<int> next_;
+};
+
+// A corner repeated right after itself adds nothing to the outline.
+void remove_repeated_neighbours(std::span<const int> face, std::vector<int>& corners) {
+  corners.clear();
+  for (int index : face) {
+    if (corners.empty() || corners.back() != index) corners.push_back(index);
+  }
+  while (corners.size() > 1 && corners.back() == corners.front()) corners.pop_back();
+}
+
+// Turns every face into triangles. Triangles stay as written, even with a repeated corner,
+// so that the mesh report can count them; larger polygons are cleaned and split.
+void split_faces(const FaceList& faces, const std::vector<glm::vec3>& positions, const Context& ctx,
+                 std::vector<std::array<int, 3>>& triangles) {
+  triangles.reserve(triangles.size() + faces.corners.size() - 2 * faces.size());
+  PolygonSplitter splitter;
+  std::vector<int> corners;
+  Tally flat;
+  Tally crossing;
+  Tally collapsed;
+  Tally huge;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const std::span<const int> face = faces.face(f);
+    if (face.size() == 3) {
+      triangles.push_back({face[0], face[1], face[2]});
+      continue;
+    }
+    remove_repeated_neighbours(face, corners);
+    if (corners.size() < 3) {
+      collapsed.add(faces.lines[f]);
+    } else if (corners.size() == 3) {
+      triangles.push_back({corners[0], corners[1], corners[2]});
+    } else {
+      switch (splitter.split(corners, positions, triangles)) {
+        case PolygonSplitter::Outcome::ear_clipped:
+          break;
+        case PolygonSplitter::Outcome::fan_after_failed_clipping:
+          crossing.add(faces.lines[f]);
+          break;
+        case PolygonSplitter::Outcome::fan_because_flat:
+          flat.add(faces.lines[f]);
+          break;
+        case PolygonSplitter::Outcome::fan_because_huge:
+          huge.add(faces.lines[f]);
+          break;
+      }
+    }
+  }
+  if (collapsed.count > 0) {
+    ctx.warn(collapsed.first_line,
+             plural(collapsed.count, "polygon") +
+                 " with fewer than 3 distinct corners dropped (the first here)");
+  }
+  if (crossing.count > 0) {
+    ctx.warn(crossing.first_line,
+             plural(crossing.count, "polygon") +
+                 " with a self-crossing outline (the first here): ear clipping failed, split "
+                 "as fans that may overlap");
+  }
+  if (huge.count > 0) {
+    ctx.warn(huge.first_line, plural(huge.count, "polygon") + " with more than " +
+                                  std::to_string(PolygonSplitter::kMaxEarClippingCorners) +
+                                  " corners (the first here) split as fans, which may overlap");
+  }
+  if (flat.count > 0) {
+    ctx.warn(flat.first_line,
+             plural(flat.count, "polygon") + " without area (the first here) split as fans");
+  }
+}
+
+// Colours come as 0-1 floats or 0-255 integers and files do not say which. A component
+// above 1 anywhere (alpha included: "0 0 0 255" is black) means the file uses 0-255.
+void normalise_colours(std::vector<glm::vec3>& colors, float largest_component) {
+  const float scale = largest_component > 1.0f ? 1.0f / 255.0f : 1.0f;
+  for (glm::vec3& c : colors) c = glm::clamp(c * scale, glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+std::string no_faces_problem(std::size_t vertices, int points, int lines) {
+  std::string only;
+  if (lines > 0) only = plural(lines, "line");
+  // A file of bare vertices is a point cloud.
+  const long long shown_points =
+      points > 0 ? points : (lines == 0 ? static_cast<long long>(vertices) : 0);
+  if (shown_points > 0) only = (only.empty() ? "" : only + " and ") + plural(shown_points, "point");
+  if (only.empty()) return "no faces and no vertices; Animate3D needs a surface";
+  return "no faces: " + only + " only; Animate3D needs a surface";
+}
+
+// ---------------------------------------------------------------------------------------
+// OFF
+
+struct OffHeader {
+  bool texture_coords = false;  // ST
+  bool colors = false;          // C
+  bool normals = false;         // N
+  long long vertices = 0;
+  long long faces = 0;
+};
+
+// The keyword is [ST][C][N][4][n]OFF (Geomview's spelling order).
+OffHeader parse_off_keyword(std::string_view keyword, int line, const Context& ctx) {
+  OffHeader header;
+  if (!keyword.ends_with("OFF")) {
+    ctx.fail(line, "not an OFF file: it starts with " + shown(keyword) + " instead of 'OFF'");
+  }
+  std::string_view prefix = keyword.substr(0, keyword.size() - 3);
+  auto take = [&](std::string_view flag) {
+    if (!prefix.starts_with(flag)) return false;
+    prefix.remove_prefix(flag.size());
+    return true;
+  };
+  header.texture_coords = take("ST");
+  header.colors = take("C");
+  header.normals = take("N");
+  if (take("4")) {
+    ctx.fail(line, "4-dimensional OFF (" + std::string(keyword) +
+                       ") is not supported; Animate3D reads 3D meshes");
+  }
+  if (take("n")) {
+    ctx.fail(line, "n-dimensional OFF (" + std::string(keyword) +
+                       ") is not supported; Animate3D reads 3D meshes");
+  }
+  if (!prefix.empty()) ctx.fail(line, "unknown OFF variant " + shown(keyword));
+  return header;
+}
+
+long long parse_count(std::string_view token, const std::string& what, int line,
+                      const Context& ctx) {
+  long long value = 0;
+  if (!parse_integer(token, value) || value < 0 || value > std::numeric_limits<int>::max()) {
+    ctx.fail(line, "the " + what + " count " + shown(token) + " is not a whole number from 0 to " +
+                       std::to_string(std::numeric_limits<int>::max()));
+  }
+  return value;
+}
+
+// Reads the keyword and the vertex and face counts, which may follow it on the same line
+// or come on the next (the edge count after them is never used and not checked).
+OffHeader read_off_header(LineReader& lines, const Context& ctx) {
+  std::string_view line;
+  int number = 0;
+  if (!lines.next_content(line, number)) ctx.fail(0, "no OFF header: the file holds only comments");
+  Tokens tokens(line);
+  std::string_view keyword;
+  tokens.next(keyword);
+  OffHeader header = parse_off_keyword(keyword, number, ctx);
+
+  std::array<std::string_view, 2> counts;
+  std::size_t found = 0;
+  std::string_view token;
+  if (tokens.next(token)) {
+    if (token == "BINARY") {
+      ctx.fail(number, "binary OFF is not supported; save the mesh as text OFF or as OBJ");
+    }
+    counts[found++] = token;
+  }
+  while (found < counts.size()) {
+    if (!tokens.next(token)) {
+      if (!lines.next_content(line, number)) {
+        ctx.fail(lines.last_line(), "file ends before the vertex and face counts");
+      }
+      tokens = Tokens(line);
+      continue;
+    }
+    counts[found++] = token;
+  }
+  header.vertices = parse_count(counts[0], "vertex", number, ctx);
+  header.faces = parse_count(counts[1], "face", number, ctx);
+  return header;
+}
+
+// A vertex line: x y z, then normals, colours and texture coordinates as the header says.
+void read_off_vertex(std::string_view line, int number, const OffHeader& header, RawMesh& raw,
+                     float& largest_color, const Context& ctx) {
+  Tokens tokens(line);
+  std::array<std::string_view, 3> xyz;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!tokens.next(xyz[i])) {
+      ctx.fail(number, "vertex " + std::to_string(raw.positions.size()) + " has " +
+                           std::to_string(i) + " of 3 coordinates");
+    }
+  }
+  raw.positions.emplace_back(parse_coordinate(xyz[0], number, ctx),
+                             parse_coordinate(xyz[1], number, ctx),
+                             parse_coordinate(xyz[2], number, ctx));
+  if (header.normals) {
+    for (int i = 0; i < 3; ++i) {
+      std::string_view ignored;
+      tokens.next(ignored);
+    }
+  }
+  if (!header.colors) return;
+  std::array<float, 4> rgba{0.0f, 0.0f, 0.0f, 0.0f};
+  std::size_t channels = 0;
+  for (std::string_view token; channels < 4 && tokens.next(token); ++channels) {
+    rgba[channels] = parse_coordinate(token, number, ctx);
+  }
+  if (channels < 3) {
+    ctx.fail(number, "vertex " + std::to_string(raw.positions.size() - 1) +
+                         " has no RGB colour, which the COFF header promises");
+  }
+  largest_color = std::max({largest_color, rgba[0], rgba[1], rgba[2], rgba[3]});
+  raw.colors.emplace_back(rgba[0], rgba[1], rgba[2]);
+}
+
+std::string off_index_range(long long vertices) {
+  if (vertices == 0) return "the file has no vertices";
+  return "the file has " + plural(vertices, "vertex") + ": 0.." + std::to_string(vertices - 1);
+}
+
+// A face line: the corner count, the corner indices, then colour values that are ignored.
+void read_off_face(std::string_view line, int number, long long vertices, FaceList& faces,
+                   const Context& ctx) {
+  Tokens tokens(line);
+  std::string_view token;
+  tokens.next(token);
+  long long corners = 0;
+  if (!parse_integer(token, corners)) {
+    // Most often the header undercounts the vertices and this line is one more of them.
+    ctx.fail(number, "expected a face (a corner count) after the " + plural(vertices, "vertex") +
+                         " the header announces, found " + shown(token));
+  }
+  if (corners < 3) {
+    ctx.fail(number, "a face needs at least 3 corners, this one has " + std::to_string(corners));
+  }
+  for (long long i = 0; i < corners; ++i) {
+    if (!tokens.next(token)) {
+      ctx.fail(number, "the face lists " + std::to_string(i) + " of its " +
+                           std::to_string(corners) + " corner indices");
+    }
+    long long index = 0;
+    if (!parse_integer(token, index)) ctx.fail(number, shown(token) + " is not a vertex index");
+    if (index < 0 || index >= vertices) {
+      ctx.fail(number, "vertex index " + std::to_string(index) + " is out of range (" +
+                           off_index_range(vertices) + ")");
+    }
+    faces.corners.push_back(static_cast<int>(index));
+  }
+  faces.end_face(number);
+}
+
+// ---------------------------------------------------------------------------------------
+// OBJ
+
+bool ends_with_backslash(std::string_view line) {
+  while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
+  return line.ends_with('\\');
+}
+
+std::string_view before_backslash(std::string_view line) {
+  while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
+  line.remove_suffix(1);
+  return line;
+}
+
+class ObjParser {
+ public:
+  explicit ObjParser(const Context& ctx) : ctx_(ctx) {}
+
+  RawMesh parse(std::string_view text) {
+    LineReader lines(text);
+    std::string_view line;
+    int number = 0;
+    while (next_statement(lines, line, number)) {
+      Tokens tokens(line);
+      std::string_view keyword;
+      if (!tokens.next(keyword)) continue;
+      read_statement(keyword, tokens, number);
+    }
+    return finish();
+  }
+
+ private:
+  // A statement: one line, or several joined by a '\' at the end of each but the last.
+  // It is numbered by its first line.
+  bool next_statement(LineReader& lines, std::string_view& statement, int& number) {
+    if (!lines.next(statement, number)) return false;
+    if (!ends_with_backslash(statement)) return true;
+    joined_.assign(before_backslash(statement));
+    std::string_view more;
+    int ignored = 0;
+    while (lines.next(more, ignored)) {
+      const bool continues = ends_with_backslash(more);
+      joined_ += ' ';
+      joined_ += continues ? before_backslash(more) : more;
+      if (!continues) break;
+    }
+    statement = joined_;
+    return true;
+  }
+
+  void read_statement(std::string_view keyword, Tokens& tokens, int number) {
+    if (keyword == "v") {
+      read_vertex(tokens, number);
+    } else if (keyword == "f" || keyword == "fo") {
+      read_face(tokens, number);
+    } else if (keyword == "vt" || keyword == "vn" || keyword == "g" || keyword == "o" ||
+               keyword == "s") {
+      // Texture coordinates and normals are recomputed or unused; groups and smoothing
+      // groups do not change the surface.
+    } else if (keyword == "l") {
+      lines_.add(number);
+    } else if (keyword == "p") {
+      points_.add(number);
+    } else if (keyword == "mtllib" || keyword == "usemtl") {
+      materials_.add(number);
+    } else {
+      if (unsupported_.count == 0) first_unsupported_ = std::string(keyword);
+      unsupported_.add(number);
+    }
+  }
+
+  // v x y z [w] or v x y z r g b: the colour form is a widespread extension.
+  void read_vertex(Tokens& tokens, int number) {
+    std::array<std::string_view, 6> values;
+    std::size_t count = 0;
+    while (count < values.size() && tokens.next(values[count])) ++count;
+    if (count < 3) {
+      ctx_.fail(number, "vertex " + std::to_string(raw_.positions.size() + 1) + " has " +
+                            std::to_string(count) + " of 3 coordinates");
+    }
+    raw_.positions.emplace_back(parse_coordinate(values[0], number, ctx_),
+                                parse_coordinate(values[1], number, ctx_),
+                                parse_coordinate(values[2], number, ctx_));
+    if (count == 6) {
+      const glm::vec3 rgb(parse_coordinate(values[3], number, ctx_),
+                          parse_coordinate(values[4], number, ctx_),
+                          parse_coordinate(values[5], number, ctx_));
+      largest_color_ = std::max({largest_color_, rgb.r, rgb.g, rgb.b});
+      colors_.push_back(rgb);
+      ++colored_vertices_;
+    } else {
+      colors_.emplace_back(1.0f);
+    }
+  }
+
+  // Corners are v, v/t, v//n or v/t/n. Only v is used, but t and n must still be indices.
+  int read_corner(std::string_view token, int number) {
+    const std::size_t slash = token.find('/');
+    const std::string_view vertex = token.substr(0, slash);
+    long long index = 0;
+    if (!parse_integer(vertex, index)) {
+      ctx_.fail(number, shown(token) + " is not a face corner (v, v/t, v//n or v/t/n)");
+    }
+    if (slash != std::string_view::npos)
+      check_corner_attributes(token, token.substr(slash + 1), number);
+    if (index == 0) ctx_.fail(number, "vertex index 0 is invalid: OBJ counts vertices from 1");
+    const auto defined = static_cast<long long>(raw_.positions.size());
+    if (index < 0) {
+      // Relative: -1 is the latest vertex defined before this line.
+      if (-index > defined) {
+        ctx_.fail(number, "vertex index " + std::to_string(index) + " is out of range (" +
+                              plural(defined, "vertex") + " defined before this line)");
+      }
+      return static_cast<int>(defined + index);
+    }
+    // Absolute indices may point at vertices defined further down; they are checked once
+    // the whole file is read.
+    if (index > std::numeric_limits<int>::max()) {
+      ctx_.fail(number, "vertex index " + std::to_string(index) + " is out of range");
+    }
+    if (index > largest_index_) {
+      largest_index_ = index;
+      largest_index_line_ = number;
+    }
+    return static_cast<int>(index - 1);
+  }
+
+  void check_corner_attributes(std::string_view token, std::string_view attributes, int number) {
+    const std::size_t slash = attributes.find('/');
+    const std::string_view texture = attributes.substr(0, slash);
+    const std::string_view normal =
+        slash == std::string_view::npos ? std::string_view() : attributes.substr(slash + 1);
+    long long ignored = 0;
+    const bool texture_ok =
+        texture.empty() ? slash != std::string_view::npos : parse_integer(texture, ignored);
+    const bool normal_ok =
+        normal.empty() ? slash == std::string_view::npos : parse_integer(normal, ignored);
+    if (!texture_ok || !normal_ok) {
+      ctx_.fail(number, shown(token) + " is not a face corner (v, v/t, v//n or v/t/n)");
+    }
+  }
+
+  void read_face(Tokens& tokens, int number) {
+    std::size_t corners = 0;
+    for (std::string_view token; tokens.next(token); ++corners) {
+      faces_.corners.push_back(read_corner(token, number));
+    }
+    if (corners < 3) {
+      ctx_.fail(number, "a face needs at least 3 corners, this one has " + std::to_string(corners));
+    }
+    faces_.end_face(number);
+  }
+
+  RawMesh finish() {
+    if (largest_index_ > static_cast<long long>(raw_.positions.size()))
+      fail_at_first_forward_index();
+    if (faces_.size() == 0) {
+      ctx_.fail(0, no_faces_problem(raw_.positions.size(), points_.count, lines_.count));
+    }
+    warn_about_ignored();
+    finish_colours();
+    split_faces(faces_, raw_.positions, ctx_, raw_.triangles);
+    return std::move(raw_);
+  }
+
+  // The first face, in file order, whose absolute index points past the last vertex.
+  [[noreturn]] void fail_at_first_forward_index() const {
+    const auto vertices = static_cast<long long>(raw_.positions.size());
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      for (int index : faces_.face(f)) {
+        if (index >= vertices) {
+          const std::string range = vertices == 0 ? "the file has no vertices"
+                                                  : "the file has " + plural(vertices, "vertex") +
+                                                        ": 1.." + std::to_string(vertices);
+          ctx_.fail(faces_.lines[f], "vertex index " + std::to_string(index + 1) +
+                                         " is out of range (" + range + ")");
+        }
+      }
+    }
+    ctx_.fail(largest_index_line_,
+              "vertex index " + std::to_string(largest_index_) + " is out of range");
+  }
+
+  void finish_colours() {
+    if (colored_vertices_ == raw_.positions.size()) {
+      raw_.colors = std::move(colors_);
+      normalise_colours(raw_.colors, largest_color_);
+    } else if (colored_vertices_ > 0) {
+      ctx_.warn(0, std::to_string(colored_vertices_) + " of " +
+                       plural(static_cast<long long>(raw_.positions.size()), "vertex") +
+                       " have a colour; colours ignored");
+    }
+  }
+
+  void warn_about_ignored() {
+    if (points_.count > 0) {
+      ctx_.warn(points_.first_line,
+                plural(points_.count, "point element") + " (p) ignored (the first here)");
+    }
+    if (lines_.count > 0) {
+      ctx_.warn(lines_.first_line,
+                plural(lines_.count, "line element") + " (l) ignored (the first here)");
+    }
+    if (materials_.count > 0) {
+      ctx_.warn(materials_.first_line, "materials (mtllib, usemtl) are ignored");
+    }
+    if (unsupported_.count > 0) {
+      ctx_.warn(unsupported_.first_line, plural(unsupported_.count, "unsupported statement") +
+                                             " ignored (the first, " + shown(first_unsupported_) +
+                                             ", here)");
+    }
+  }
+
+  const Context& ctx_;
+  RawMesh raw_;
+  std::vector<glm::vec3> colors_;  // one per vertex, white where a vertex has none
+  std::size_t colored_vertices_ = 0;
+  float largest_color_ = 0.0f;
+  FaceList faces_;
+  long long largest_index_ = 0;
+  int largest_index_line_ = 0;
+  Tally points_;
+  Tally lines_;
+  Tally materials_;
+  Tally unsupported_;
+  std::string first_unsupported_;
+  std::string joined_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Files
+
+std::string lowercase_extension(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+void append_triple(std::string& out, const glm::vec3& v) {
+  append_number(out, v.x);
+  out += ' ';
+  append_number(out, v.y);
+  out += ' ';
+  append_number(out, v.z);
+}
+
+// The writer refuses what the readers would refuse, so every saved file reads back.
+void check_writable(const std::filesystem::path& file, const RawMesh& mesh) {
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    const glm::vec3& p = mesh.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      throw FileError(file, "cannot save: vertex " + std::to_string(i) +
+                                " has a coordinate that is not a finite number");
+    }
+  }
+  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) {
+    throw FileError(file, "cannot save: " + std::to_string(mesh.colors.size()) + " colours for " +
+                              std::to_string(mesh.positions.size()) + " vertices");
+  }
+  const auto count = static_cast<long long>(mesh.positions.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    for (int index : mesh.triangles[f]) {
+      if (index < 0 || index >= count) {
+        throw FileError(file, "cannot save: triangle " + std::to_string(f) + " uses vertex " +
+                                  std::to_string(index) + " of " + std::to_string(count));
+      }
+    }
+  }
+}
+
+std::string format_off(const RawMesh& mesh) {
+  const bool colored = !mesh.colors.empty();
+  std::string out = colored ? "COFF\n" : "OFF\n";
+  out.reserve(mesh.positions.size() * (colored ? 72 : 40) + mesh.triangles.size() * 24 + 64);
+  out += "# written by Animate3D\n";
+  out +=
+      std::to_string(mesh.positions.size()) + " " + std::to_string(mesh.triangles.size()) + " 0\n";
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    append_triple(out, mesh.positions[i]);
+    if (colored) {
+      out += ' ';
+      append_triple(out, mesh.colors[i]);
+      out += " 1";  // Geomview's COFF colours are RGBA
+    }
+    out += '\n';
+  }
+  for (const std::array<int, 3>& t : mesh.triangles) {
+    out += "3 ";
+    append_number(out, t[0]);
+    out += ' ';
+    append_number(out, t[1]);
+    out += ' ';
+    append_number(out, t[2]);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string format_obj(const RawMesh& mesh) {
+  const bool colored = !mesh.colors.empty();
+  std::string out = "# written by Animate3D\n";
+  out.reserve(mesh.positions.size() * (colored ? 72 : 40) + mesh.triangles.size() * 24 + 64);
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    out += "v ";
+    append_triple(out, mesh.positions[i]);
+    if (colored) {
+      out += ' ';
+      append_triple(out, mesh.colors[i]);
+    }
+    out += '\n';
+  }
+  for (const std::array<int, 3>& t : mesh.triangles) {
+    out += "f ";
+    append_number(out, t[0] + 1);
+    out += ' ';
+    append_number(out, t[1] + 1);
+    out += ' ';
+    append_number(out, t[2] + 1);
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace
+
+RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
+                  MeshWarnings& warnings) {
+  const Context ctx(file, warnings);
+  std::string decoded;
+  text = decode_text(text, decoded);
+  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  LineReader lines(text);
+  const OffHeader header = read_off_header(lines, ctx);
+
+  RawMesh raw;
+  // The counts are only trusted as far as the file could hold them: a damaged count must
+  // not reserve gigabytes.
+  const auto plausible = static_cast<long long>(text.size() / 4);
+  raw.positions.reserve(static_cast<std::size_t>(std::min(header.vertices, plausible)));
+  if (header.colors) raw.colors.reserve(raw.positions.capacity());
+  float largest_color = 0.0f;
+  std::string_view line;
+  int number = 0;
+  for (long long v = 0; v < header.vertices; ++v) {
+    if (!lines.next_content(line, number)) {
+      ctx.fail(lines.last_line(),
+               "file ends after " + std::to_string(v) + " of " + plural(header.vertices, "vertex"));
+    }
+    read_off_vertex(line, number, header, raw, largest_color, ctx);
+  }
+  if (header.faces == 0) ctx.fail(0, no_faces_problem(raw.positions.size(), 0, 0));
+
+  FaceList faces;
+  faces.corners.reserve(static_cast<std::size_t>(std::min(3 * header.faces, plausible)));
+  faces.lines.reserve(static_cast<std::size_t>(std::min(header.faces, plausible)));
+  for (long long f = 0; f < header.faces; ++f) {
+    if (!lines.next_content(line, number)) {
+      ctx.fail(lines.last_line(),
+               "file ends after " + std::to_string(f) + " of " + plural(header.faces, "face"));
+    }
+    read_off_face(line, number, header.vertices, faces, ctx);
+  }
+  if (lines.next_content(line, number)) {
+    ctx.warn(number, "text after the last of the " + plural(header.faces, "face") +
+                         " the header announced ignored");
+  }
+  if (header.colors) normalise_colours(raw.colors, largest_color);
+  split_faces(faces, raw.positions, ctx, raw.triangles);
+  return raw;
+}
+
+RawMesh parse_obj(std::string_view text, const std::filesystem::path& file,
+                  MeshWarnings& warnings) {
+  const Context ctx(file, warnings);
+  std::string decoded;
+  text = decode_text(text, decoded);
+  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  return ObjParser(ctx).parse(text);
+}
+
+RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings) {
+  const std::string extension = lowercase_extension(file);
+  if (extension != ".off" && extension != ".obj") {
+    throw MeshReadError(
+        file, 0,
+        (extension.empty() ? "no file extension" : "unsupported file type '" + extension + "'") +
+            " (Animate3D reads .off and .obj)");
+  }
+  std::string text;
+  try {
+    text = read_file(file);
+  } catch (const FileError& error) {
+    throw MeshReadError(file, 0, error.problem());
+  }
+  return extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings);
+}
+
+LoadedMesh load_mesh(const std::filesystem::path& file) {
+  LoadedMesh loaded;
+  loaded.file = file;
+  loaded.raw = read_raw_mesh(file, loaded.warnings);
+  int split = 0;
+  loaded.mesh = build_trimesh(loaded.raw, &split);
+  if (split > 0) {
+    loaded.warnings.push_back(located_message(
+        file, 0,
+        plural(split, "triangle") +
+            " would make an edge or vertex non-manifold; each got its own copies of its corners"));
+  }
+  return loaded;
+}
+
+void write_mesh(const std::filesystem::path& file, const RawMesh& mesh) {
+  const std::string extension = lowercase_extension(file);
+  if (extension != ".off" && extension != ".obj") {
+    throw FileError(file, (extension.empty() ? "no file extension"
+                                             : "unsupported file type '" + extension + "'") +
+                              " (Animate3D writes .off and .obj)");
+  }
+  check_writable(file, mesh);
+  write_file_atomically(file, extension == ".off" ? format_off(mesh) : format_obj(mesh));
+}
+
+}  // namespace a3d

@@ -1,0 +1,57 @@
+// Reading and writing OFF and OBJ meshes.
+//
+// OFF: `#` comments, the OFF/COFF/NOFF/CNOFF/STOFF header family (counts on the header line
+// or the next), per-vertex colours (0-1 floats or 0-255 integers), n-gon faces.
+// OBJ: v (with optional colours), vt, vn, f with v, v/t, v//n and v/t/n corners, negative
+// (relative) indices, n-gons, `\` line continuation, groups and objects; materials, lines
+// and points are ignored with a warning. UTF-16 files (with a byte-order mark) are decoded.
+// Polygons are split into triangles by ear clipping in their own plane, so concave faces
+// stay inside their outline.
+//
+// A file that cannot be read as a surface raises MeshReadError naming the file, the line
+// and the problem; anything dropped on the way (a degenerate polygon, an unsupported
+// element) is reported in the warnings.
+#pragma once
+
+#include "engine/mesh.h"
+#include "engine/text_file.h"
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace a3d {
+
+// line is 1-based; 0 when the problem is not tied to a line (an unreadable file).
+class MeshReadError : public TextFileError {
+ public:
+  using TextFileError::TextFileError;
+};
+
+// Messages about what was read but not kept, each as "file:line: message".
+using MeshWarnings = std::vector<std::string>;
+
+// Parses file contents already in memory; `file` only names the source in messages.
+RawMesh parse_off(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
+RawMesh parse_obj(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
+
+// Reads an .off or .obj file (chosen by extension, case-insensitive).
+RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings);
+
+struct LoadedMesh {
+  std::filesystem::path file;
+  RawMesh raw;
+  TriMesh mesh;
+  MeshWarnings warnings;
+};
+
+// read_raw_mesh followed by build_trimesh; split triangles are reported as a warning.
+LoadedMesh load_mesh(const std::filesystem::path& file);
+
+// Writes OFF or OBJ (by extension) atomically, with every coordinate written so that it
+// reads back bit for bit. Throws FileError.
+void write_mesh(const std::filesystem::path& file, const RawMesh& mesh);
+
+}  // namespace a3d

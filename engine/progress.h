@@ -1,0 +1,37 @@
+// How long-running work reports how far it is and learns that it should stop.
+//
+// A stage calls update() with the fraction of its own work done and check() often enough
+// (every few milliseconds) that a cancelled run stops within 100 ms. Both are cheap when no
+// callback or flag is attached.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <stdexcept>
+
+namespace a3d {
+
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+struct Progress {
+  std::function<void(float fraction)> on_update;  // may be empty
+  const std::atomic<bool>* cancel_requested = nullptr;  // may be null
+
+  void update(float fraction) const {
+    if (on_update) on_update(fraction);
+  }
+  // Throws Cancelled once cancel_requested is set.
+  void check() const {
+    if (cancel_requested && cancel_requested->load(std::memory_order_relaxed)) throw Cancelled();
+  }
+  // Both at once, for loops that report as they go.
+  void step(float fraction) const {
+    check();
+    update(fraction);
+  }
+};
+
+}  // namespace a3d

@@ -1,0 +1,270 @@
+#include "engine/render/scene_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <vector>
+
+namespace a3d {
+namespace {
+
+const char* kBackgroundVertex = R"(#version 330 core
+out vec2 uv;
+void main() {
+  uv = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  gl_Position = vec4(uv * 2.0 - 1.0, 0.0, 1.0);
+})";
+const char* kBackgroundFragment = R"(#version 330 core
+in vec2 uv;
+out vec4 color;
+void main() {
+  vec3 bottom = vec3(0.165, 0.170, 0.180), top = vec3(0.300, 0.315, 0.340);
+  color = vec4(mix(bottom, top, uv.y), 1.0);
+})";
+
+const char* kMeshVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 vertex_color;
+uniform mat4 view, projection;
+uniform mat3 normal_matrix;
+out vec3 view_position, view_normal, base_color;
+uniform int use_vertex_color;
+uniform vec3 mesh_color;
+void main() {
+  vec4 p = view * vec4(position, 1.0);
+  view_position = p.xyz;
+  view_normal = normal_matrix * normal;
+  base_color = use_vertex_color != 0 ? vertex_color : mesh_color;
+  gl_Position = projection * p;
+})";
+// A studio rig in camera space (key, fill, rim) over a sky/ground ambient, so the shape reads
+// from any orbit angle. Faces seen from behind are lit as front faces: real meshes have
+// flipped triangles.
+const char* kMeshFragment = R"(#version 330 core
+in vec3 view_position, view_normal, base_color;
+uniform vec4 wire_color;
+uniform int wire_pass;
+out vec4 color;
+void main() {
+  if (wire_pass != 0) { color = wire_color; return; }
+  vec3 n = normalize(view_normal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 v = normalize(-view_position);
+  vec3 key = normalize(vec3(-0.5, 0.7, 0.6)), fill = normalize(vec3(0.7, 0.1, 0.5)),
+       rim = normalize(vec3(0.0, 0.4, -1.0));
+  float ambient_mix = 0.5 + 0.5 * n.y;
+  vec3 light = mix(vec3(0.16, 0.15, 0.14), vec3(0.30, 0.32, 0.36), ambient_mix);
+  light += vec3(0.78, 0.76, 0.72) * max(dot(n, key), 0.0);
+  light += vec3(0.22, 0.25, 0.30) * max(dot(n, fill), 0.0);
+  light += vec3(0.25) * pow(1.0 - max(dot(n, v), 0.0), 3.0) * max(dot(n, rim) + 0.5, 0.0);
+  vec3 h = normalize(key + v);
+  float specular = 0.25 * pow(max(dot(n, h), 0.0), 32.0);
+  vec3 linear = base_color * light + vec3(specular);
+  color = vec4(pow(linear, vec3(1.0 / 1.15)), 1.0);
+})";
+
+const char* kLineVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec4 line_color;
+uniform mat4 view, projection;
+out vec4 color_in;
+out vec3 world;
+void main() {
+  color_in = line_color;
+  world = position;
+  gl_Position = projection * view * vec4(position, 1.0);
+})";
+const char* kLineFragment = R"(#version 330 core
+in vec4 color_in;
+in vec3 world;
+uniform vec3 fade_center;
+uniform float fade_radius;
+out vec4 color;
+void main() {
+  float fade = 1.0 - smoothstep(0.4 * fade_radius, fade_radius, distance(world.xz, fade_center.xz));
+  color = vec4(color_in.rgb, color_in.a * fade);
+})";
+
+struct MeshVertex {
+  float position[3];
+  float normal[3];
+  float color[3];
+};
+
+struct LineVertex {
+  float position[3];
+  float color[4];
+};
+
+// 1, 2 or 5 times a power of ten: grid spacings a user can read off.
+float round_spacing(float raw) {
+  const float power = std::pow(10.0f, std::floor(std::log10(raw)));
+  const float mantissa = raw / power;
+  return power * (mantissa < 1.5f ? 1.0f : mantissa < 3.5f ? 2.0f : mantissa < 7.5f ? 5.0f : 10.0f);
+}
+
+}  // namespace
+
+SceneRenderer::SceneRenderer()
+    : background_program_(std::make_unique<GlProgram>("background", kBackgroundVertex, kBackgroundFragment)),
+      mesh_program_(std::make_unique<GlProgram>("mesh", kMeshVertex, kMeshFragment)),
+      line_program_(std::make_unique<GlProgram>("lines", kLineVertex, kLineFragment)) {
+  glGenVertexArrays(1, &empty_vao_);
+}
+
+SceneRenderer::~SceneRenderer() {
+  clear_mesh();
+  glDeleteVertexArrays(1, &empty_vao_);
+}
+
+void SceneRenderer::clear_mesh() {
+  glDeleteVertexArrays(1, &mesh_vao_);
+  glDeleteBuffers(1, &mesh_vbo_);
+  glDeleteBuffers(1, &mesh_ebo_);
+  glDeleteVertexArrays(1, &grid_vao_);
+  glDeleteBuffers(1, &grid_vbo_);
+  mesh_vao_ = mesh_vbo_ = mesh_ebo_ = grid_vao_ = grid_vbo_ = 0;
+  mesh_index_count_ = grid_vertex_count_ = 0;
+}
+
+void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
+  clear_mesh();
+  std::vector<MeshVertex> vertices(mesh.n_vertices());
+  std::vector<glm::vec3> positions(mesh.n_vertices());
+  mesh_has_colors_ = file_has_colors && mesh.has_vertex_colors();
+  for (const auto vertex : mesh.vertices()) {
+    const auto& p = mesh.point(vertex);
+    const auto& n = mesh.normal(vertex);
+    MeshVertex& out = vertices[vertex.idx()];
+    for (int axis = 0; axis < 3; ++axis) {
+      out.position[axis] = p[axis];
+      out.normal[axis] = n[axis];
+      out.color[axis] = mesh_has_colors_ ? mesh.color(vertex)[axis] / 255.0f : 0.0f;
+    }
+    positions[vertex.idx()] = {p[0], p[1], p[2]};
+  }
+  std::vector<GLuint> indices;
+  indices.reserve(mesh.n_faces() * 3);
+  for (const auto face : mesh.faces()) {
+    for (const auto vertex : mesh.fv_range(face)) indices.push_back(GLuint(vertex.idx()));
+  }
+  mesh_index_count_ = GLsizei(indices.size());
+
+  glGenVertexArrays(1, &mesh_vao_);
+  glBindVertexArray(mesh_vao_);
+  glGenBuffers(1, &mesh_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(MeshVertex)), vertices.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &mesh_ebo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(GLuint)), indices.data(), GL_STATIC_DRAW);
+  for (GLuint attribute = 0; attribute < 3; ++attribute) {
+    glEnableVertexAttribArray(attribute);
+    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
+                          reinterpret_cast<const void*>(attribute * 3 * sizeof(float)));
+  }
+  glBindVertexArray(0);
+  upload_grid(compute_bounding_box(positions));
+}
+
+void SceneRenderer::upload_grid(const BoundingBox& box) {
+  const glm::vec3 size = box.size();
+  const float span = std::max({size.x, size.z, 1e-6f});
+  const float spacing = round_spacing(span / 6.0f);
+  const int half_lines = int(std::ceil(1.5f * span / spacing));
+  grid_extent_ = float(half_lines) * spacing;
+  grid_center_ = {std::round(box.center().x / spacing) * spacing, box.min.y,
+                  std::round(box.center().z / spacing) * spacing};
+
+  std::vector<LineVertex> lines;
+  const float y = grid_center_.y;
+  auto add_line = [&](glm::vec3 a, glm::vec3 b, glm::vec4 c) {
+    lines.push_back({{a.x, a.y, a.z}, {c.r, c.g, c.b, c.a}});
+    lines.push_back({{b.x, b.y, b.z}, {c.r, c.g, c.b, c.a}});
+  };
+  const glm::vec4 minor(0.55f, 0.55f, 0.58f, 0.35f);
+  const glm::vec4 x_axis(0.85f, 0.30f, 0.32f, 0.9f), z_axis(0.35f, 0.55f, 0.90f, 0.9f);
+  for (int i = -half_lines; i <= half_lines; ++i) {
+    const float x = grid_center_.x + float(i) * spacing;
+    const float z = grid_center_.z + float(i) * spacing;
+    const bool x_is_zero = std::abs(x) < 0.5f * spacing;
+    const bool z_is_zero = std::abs(z) < 0.5f * spacing;
+    add_line({x, y, grid_center_.z - grid_extent_}, {x, y, grid_center_.z + grid_extent_},
+             x_is_zero ? z_axis : minor);
+    add_line({grid_center_.x - grid_extent_, y, z}, {grid_center_.x + grid_extent_, y, z},
+             z_is_zero ? x_axis : minor);
+  }
+  grid_vertex_count_ = GLsizei(lines.size());
+  glGenVertexArrays(1, &grid_vao_);
+  glBindVertexArray(grid_vao_);
+  glGenBuffers(1, &grid_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, grid_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * sizeof(LineVertex)), lines.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex),
+                        reinterpret_cast<const void*>(3 * sizeof(float)));
+  glBindVertexArray(0);
+}
+
+void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
+                         const ViewportStyle& style) const {
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  background_program_->use();
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  const glm::mat4 view = camera.view_matrix();
+  const glm::mat4 projection = camera.projection_matrix(float(width) / float(std::max(height, 1)));
+
+  if (mesh_index_count_ > 0) {
+    mesh_program_->use();
+    mesh_program_->set("view", view);
+    mesh_program_->set("projection", projection);
+    const glm::mat3 normal_matrix = glm::inverseTranspose(glm::mat3(view));
+    mesh_program_->set("normal_matrix", normal_matrix);
+    mesh_program_->set("use_vertex_color", (style.vertex_colors && mesh_has_colors_) ? 1 : 0);
+    mesh_program_->set("mesh_color", glm::vec3(0.72f, 0.70f, 0.66f));
+    mesh_program_->set("wire_pass", 0);
+    glBindVertexArray(mesh_vao_);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);  // lets the wireframe win the depth test against its own faces
+    glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    if (style.wireframe) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+      glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+      mesh_program_->set("wire_pass", 1);
+      mesh_program_->set("wire_color", glm::vec4(0.08f, 0.09f, 0.11f, 0.55f));
+      glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
+      glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+    }
+  }
+
+  if (style.grid && grid_vertex_count_ > 0) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    line_program_->use();
+    line_program_->set("view", view);
+    line_program_->set("projection", projection);
+    line_program_->set("fade_center", grid_center_);
+    line_program_->set("fade_radius", grid_extent_);
+    glBindVertexArray(grid_vao_);
+    glDrawArrays(GL_LINES, 0, grid_vertex_count_);
+    glDisable(GL_BLEND);
+  }
+  glBindVertexArray(0);
+}
+
+}  // namespace a3d

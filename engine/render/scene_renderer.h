@@ -1,0 +1,47 @@
+// Draws the viewport's scene into the bound framebuffer: a background gradient, the ground
+// grid, and the mesh lit and smooth-shaded, with an optional wireframe overlay.
+// Needs a current OpenGL 3.3 core context for its whole life.
+#pragma once
+
+#include "engine/camera.h"
+#include "engine/mesh.h"
+#include "engine/render/gl_program.h"
+
+#include <memory>
+
+namespace a3d {
+
+struct ViewportStyle {
+  bool wireframe = false;
+  bool grid = true;
+  bool vertex_colors = true;  // use the file's colours where it has them
+};
+
+class SceneRenderer {
+ public:
+  SceneRenderer();
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // Uploads the mesh and sizes the grid to it; replaces any previous mesh. The vertex colours
+  // are drawn only where the file had its own (`file_has_colors`).
+  void set_mesh(const TriMesh& mesh, bool file_has_colors);
+  void clear_mesh();
+  void draw(const OrbitCamera& camera, int width, int height, const ViewportStyle& style) const;
+
+ private:
+  void upload_grid(const BoundingBox& box);
+
+  std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
+  GLuint empty_vao_ = 0;
+  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ebo_ = 0;
+  GLsizei mesh_index_count_ = 0;
+  bool mesh_has_colors_ = false;
+  GLuint grid_vao_ = 0, grid_vbo_ = 0;
+  GLsizei grid_vertex_count_ = 0;
+  float grid_extent_ = 1.0f;
+  glm::vec3 grid_center_{0.0f};
+};
+
+}  // namespace a3d

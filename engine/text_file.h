@@ -1,0 +1,71 @@
+// Shared ground for Animate3D's line-based text formats (.skel, .weights, .a3d): strict
+// reading with errors that name the file and line, and number formatting that reads back
+// bit for bit.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace a3d {
+
+// "file:line: message", or "file: message" when line is 0: how every message about a place
+// in a file reads.
+std::string located_message(const std::filesystem::path& file, int line, const std::string& message);
+
+// A file that cannot be read as its format; what() is "file:line: problem" ("file: problem"
+// when line is 0).
+class TextFileError : public std::runtime_error {
+ public:
+  TextFileError(const std::filesystem::path& file, int line, const std::string& problem);
+  const std::filesystem::path& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::filesystem::path file_;
+  int line_;
+  std::string problem_;
+};
+
+// Walks the lines that carry content (blank lines and `#` comments skipped), split on
+// whitespace. Every accessor that finds something wrong throws TextFileError at that line.
+class TextLineReader {
+ public:
+  TextLineReader(std::string text, std::filesystem::path file);
+  // Reads the file; an unreadable one is a TextFileError at line 0.
+  static TextLineReader from_file(const std::filesystem::path& file);
+
+  bool next();  // to the next line with content; false at the end
+  int line() const { return line_number_; }
+  const std::filesystem::path& file() const { return file_; }
+  std::size_t size() const { return tokens_.size(); }
+  const std::string& token(std::size_t i) const;
+
+  [[noreturn]] void fail(const std::string& problem) const;
+  // Throws unless the line has exactly `count` fields; `what` names the record.
+  void expect_fields(std::size_t count, const char* what) const;
+  void expect_keyword(std::size_t i, const char* keyword) const;
+  double number(std::size_t i, const char* what) const;  // finite
+  long integer(std::size_t i, const char* what) const;
+  // Moves to the next line and checks it starts with `keyword`; throws at the end of file.
+  void next_record(const char* keyword);
+
+ private:
+  std::string text_;
+  std::filesystem::path file_;
+  std::size_t cursor_ = 0;
+  int line_number_ = 0;
+  int next_line_number_ = 1;
+  std::vector<std::string> tokens_;
+};
+
+// Shortest text that reads back to the same value.
+void append_number(std::string& out, double value);
+void append_number(std::string& out, float value);
+void append_number(std::string& out, long value);
+inline void append_number(std::string& out, int value) { append_number(out, long(value)); }
+
+}  // namespace a3d

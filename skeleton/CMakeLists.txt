@@ -1,0 +1,15 @@
+# skeleton/: the thesis pipeline from mesh to control skeleton (no OpenGL, no UI).
+add_library(a3d_skeleton
+  shape_frame.cpp
+  voxel_grid.cpp
+  voxelize.cpp
+  distance_transform.cpp
+  thinning.cpp
+  curve_graph.cpp
+  prune.cpp
+  joints.cpp
+  skeleton.cpp
+  skeleton_io.cpp
+  rig.cpp
+)
+target_link_libraries(a3d_skeleton PUBLIC a3d_engine PRIVATE Threads::Threads a3d_warnings)

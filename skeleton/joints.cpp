@@ -1,0 +1,182 @@
+#include "skeleton/joints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace a3d {
+namespace {
+
+double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double length_squared = glm::dot(ab, ab);
+  if (length_squared <= 0.0) return glm::distance(p, a);
+  const double t = std::clamp(glm::dot(p - a, ab) / length_squared, 0.0, 1.0);
+  return glm::distance(p, a + t * ab);
+}
+
+std::vector<double> cumulative_length(const std::vector<glm::dvec3>& points) {
+  std::vector<double> s(points.size(), 0.0);
+  for (std::size_t i = 1; i < points.size(); ++i) s[i] = s[i - 1] + glm::distance(points[i - 1], points[i]);
+  return s;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+// Indices whose value is the largest within `half_window` on both sides and at least
+// `minimum`, at least `margin` points from either end, strongest first, then thinned so no
+// two are closer than `half_window`.
+std::vector<int> peaks(const std::vector<double>& value, int half_window, int margin, double minimum) {
+  const int n = int(value.size());
+  std::vector<int> candidates;
+  for (int k = margin; k < n - margin; ++k) {
+    if (value[k] < minimum) continue;
+    bool is_peak = true;
+    for (int j = std::max(0, k - half_window); j <= std::min(n - 1, k + half_window) && is_peak; ++j) {
+      // Plateaus: the first point of equal value wins, so a flat top yields one joint.
+      is_peak = value[j] < value[k] || (value[j] == value[k] && j >= k);
+    }
+    if (is_peak) candidates.push_back(k);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), [&](int a, int b) { return value[a] > value[b]; });
+  std::vector<int> chosen;
+  for (const int k : candidates) {
+    if (std::all_of(chosen.begin(), chosen.end(), [&](int c) { return std::abs(c - k) > half_window; })) {
+      chosen.push_back(k);
+    }
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
+// How far below the larger radius on each side (within `half_window`) point k sits, as a
+// fraction of its own radius; 0 unless k is the narrowest point of that window.
+std::vector<double> narrowing_depth(const std::vector<double>& radius, int half_window) {
+  const int n = int(radius.size());
+  std::vector<double> depth(radius.size(), 0.0);
+  for (int k = 1; k + 1 < n; ++k) {
+    double left = 0.0, right = 0.0;
+    bool narrowest = true;
+    for (int j = std::max(0, k - half_window); j < k; ++j) {
+      left = std::max(left, radius[j]);
+      narrowest &= radius[j] >= radius[k];
+    }
+    for (int j = k + 1; j <= std::min(n - 1, k + half_window); ++j) {
+      right = std::max(right, radius[j]);
+      narrowest &= radius[j] > radius[k] || (radius[j] == radius[k] && j > k + 1);
+    }
+    if (narrowest && radius[k] > 0.0) depth[k] = (std::min(left, right) - radius[k]) / radius[k];
+  }
+  return depth;
+}
+
+// The thesis's moving average (eq. 3.15) for points and for radii alike.
+template <class T>
+std::vector<T> moving_average(const std::vector<T>& values, int window) {
+  const int n = int(values.size());
+  std::vector<T> smoothed(values);
+  for (int i = 1; i + 1 < n; ++i) {
+    const int reach = std::min({window / 2, i, n - 1 - i});
+    T sum(0.0);
+    for (int j = i - reach; j <= i + reach; ++j) sum += values[j];
+    smoothed[i] = sum / double(2 * reach + 1);
+  }
+  return smoothed;
+}
+
+JointKind node_joint_kind(SkeletonNode::Kind kind) {
+  switch (kind) {
+    case SkeletonNode::Kind::kEnd: return JointKind::kEnd;
+    case SkeletonNode::Kind::kJunction: return JointKind::kJunction;
+    case SkeletonNode::Kind::kLoop: return JointKind::kLoop;
+    case SkeletonNode::Kind::kIsolated: return JointKind::kIsolated;
+  }
+  return JointKind::kEnd;
+}
+
+}  // namespace
+
+std::vector<glm::dvec3> smooth_polyline(const std::vector<glm::dvec3>& points, int window) {
+  return moving_average(points, window);
+}
+
+std::vector<double> chord_to_point_distance_accumulation(const std::vector<glm::dvec3>& points,
+                                                         int chord_length) {
+  const int n = int(points.size());
+  const int L = std::min(chord_length, n - 1);
+  std::vector<double> result(points.size(), 0.0);
+  if (L < 2) return result;
+  const std::vector<double> s = cumulative_length(points);
+  for (int k = 1; k + 1 < n; ++k) {
+    double accumulated = 0.0, largest = 0.0;
+    for (int i = std::max(0, k - L); i <= k && i + L < n; ++i) {
+      if (i == k || i + L == k) continue;  // the point is the chord's end: distance 0
+      accumulated += distance_to_segment(points[k], points[i], points[i + L]);
+      largest += std::min(s[k] - s[i], s[i + L] - s[k]);
+    }
+    result[k] = largest > 0.0 ? std::min(1.0, accumulated / largest) : 0.0;
+  }
+  return result;
+}
+
+JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph, const JointParams& params) {
+  JointGraph joints;
+  std::vector<int> joint_of_node(graph.nodes.size());
+  for (std::size_t node = 0; node < graph.nodes.size(); ++node) {
+    joint_of_node[node] = int(joints.positions.size());
+    joints.positions.push_back(graph.nodes[node].position);
+    joints.radii.push_back(graph.nodes[node].radius);
+    joints.kinds.push_back(node_joint_kind(graph.nodes[node].kind));
+  }
+
+  for (const SkeletonBranch& branch : graph.branches) {
+    const std::vector<glm::dvec3> smoothed = smooth_polyline(branch_polyline(skeleton, graph, branch));
+    const std::vector<double> radius = moving_average(branch_radii(skeleton, graph, branch), 5);
+    const int n = int(smoothed.size());
+    const double step = n > 1 ? cumulative_length(smoothed).back() / double(n - 1) : 1.0;
+    const double typical_radius = median(radius);
+    const int chord = std::clamp(int(std::lround(params.chord_radius_ratio * typical_radius / std::max(step, 1e-12))), 10, 40);
+    const int half = std::max(1, chord / 2);
+
+    std::vector<std::pair<int, JointKind>> interior;
+    for (const int k : peaks(chord_to_point_distance_accumulation(smoothed, chord), half, half, params.threshold)) {
+      interior.emplace_back(k, JointKind::kBend);
+    }
+    if (params.use_radius_cue) {
+      // A narrowing needs room on both sides to be seen: a full chord from either end.
+      for (const int k : peaks(narrowing_depth(radius, chord), half, chord, params.radius_dip)) {
+        const bool near_bend = std::any_of(interior.begin(), interior.end(),
+                                           [&](const auto& j) { return std::abs(j.first - k) <= half; });
+        if (!near_bend) interior.emplace_back(k, JointKind::kNarrowing);
+      }
+    }
+    // A loop needs three joints to stay a loop of bones.
+    if (branch.from == branch.to && interior.size() < 2 && n >= 4) {
+      interior.clear();
+      interior.emplace_back(n / 3, JointKind::kBend);
+      interior.emplace_back((2 * n) / 3, JointKind::kBend);
+    }
+    std::sort(interior.begin(), interior.end());
+
+    int previous = joint_of_node[branch.from];
+    for (const auto& [k, kind] : interior) {
+      const int id = int(joints.positions.size());
+      joints.positions.push_back(smoothed[k]);
+      joints.radii.push_back(radius[k]);
+      joints.kinds.push_back(kind);
+      joints.bones.emplace_back(previous, id);
+      previous = id;
+    }
+    if (previous != joint_of_node[branch.to] || !interior.empty()) {
+      joints.bones.emplace_back(previous, joint_of_node[branch.to]);
+    }
+    joints.smoothed_branches.push_back(smoothed);
+  }
+  return joints;
+}
+
+}  // namespace a3d

@@ -1,0 +1,110 @@
+#include "skeleton/rig.h"
+
+#include "skeleton/shape_frame.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace a3d {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed_ms(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+const char* rig_stage_name(RigStage stage) {
+  switch (stage) {
+    case RigStage::kVoxelize: return "voxelize";
+    case RigStage::kDistance: return "distance_transform";
+    case RigStage::kThin: return "thinning";
+    case RigStage::kPrune: return "pruning";
+    case RigStage::kJoints: return "joints";
+    case RigStage::kHierarchy: return "hierarchy";
+  }
+  return "";
+}
+
+std::string RigJob::Validate() const {
+  if (!mesh) return "no mesh to rig";
+  if (mesh->triangles.empty()) return "the mesh has no faces to rig";
+  if (params.resolution < 16 || params.resolution > 512) {
+    return "resolution " + std::to_string(params.resolution) + " is out of range (16 to 512)";
+  }
+  if (!(params.threshold > 0.0 && params.threshold < 1.0)) return "threshold must lie between 0 and 1";
+  if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length))) return "spur length must be 0 or more";
+  if (!(params.loop_length >= 0.0 && std::isfinite(params.loop_length))) return "loop length must be 0 or more";
+  if (!(params.radius_dip > 0.0 && params.radius_dip < 1.0)) return "radius dip must lie between 0 and 1";
+  return {};
+}
+
+RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
+                      const std::atomic<bool>* cancel) const {
+  const std::string problem = Validate();
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  RigResult result;
+  const auto start = Clock::now();
+  auto stage_progress = [&](RigStage stage) {
+    Progress progress;
+    progress.cancel_requested = cancel;
+    if (on_progress) progress.on_update = [&on_progress, stage](float f) { on_progress(stage, f); };
+    progress.step(0.0f);
+    return progress;
+  };
+  auto finish = [&](RigStage stage, Clock::time_point stage_start) {
+    result.stage_ms[int(stage)] = elapsed_ms(stage_start);
+    if (on_progress) on_progress(stage, 1.0f);
+  };
+
+  auto t = Clock::now();
+  Progress progress = stage_progress(RigStage::kVoxelize);
+  const ShapeFrame frame = compute_shape_frame(*mesh);
+  result.grid = make_voxel_grid(*mesh, frame, params.resolution);
+  const SolidVoxels solid = voxelize_solid(*mesh, result.grid, progress);
+  result.solid_voxels = solid.inside_count;
+  result.cavity_voxels_filled = solid.cavity_voxels_filled;
+  finish(RigStage::kVoxelize, t);
+
+  t = Clock::now();
+  progress = stage_progress(RigStage::kDistance);
+  const std::vector<std::uint32_t> distance = squared_distance_transform(solid, progress);
+  finish(RigStage::kDistance, t);
+
+  t = Clock::now();
+  progress = stage_progress(RigStage::kThin);
+  result.thinned = thin_to_curve_skeleton(solid, distance, progress);
+  finish(RigStage::kThin, t);
+
+  t = Clock::now();
+  progress = stage_progress(RigStage::kPrune);
+  CurveSkeleton pruned = prune_branched_regions(result.thinned, &result.branched_regions);
+  progress.step(0.3f);
+  pruned = remove_small_loops(pruned, params.loop_length, &result.loops_closed);
+  progress.step(0.5f);
+  pruned = remove_spurs(pruned, params.spur_length, &result.spurs_removed);
+  result.pruned = std::move(pruned);
+  finish(RigStage::kPrune, t);
+
+  t = Clock::now();
+  progress = stage_progress(RigStage::kJoints);
+  result.branches = trace_branches(result.pruned, voxel_adjacency(result.pruned.points));
+  JointParams joint_params;
+  joint_params.threshold = params.threshold;
+  joint_params.use_radius_cue = params.radius_cue;
+  joint_params.radius_dip = params.radius_dip;
+  result.joint_graph = place_joints(result.pruned, result.branches, joint_params);
+  finish(RigStage::kJoints, t);
+
+  t = Clock::now();
+  progress = stage_progress(RigStage::kHierarchy);
+  result.skeleton = build_joint_hierarchy(result.joint_graph);
+  finish(RigStage::kHierarchy, t);
+
+  result.total_ms = elapsed_ms(start);
+  return result;
+}
+
+}  // namespace a3d

@@ -1,0 +1,68 @@
+// The whole skeleton pipeline as one job: a mesh in, a control skeleton out, and every
+// stage's output kept for the viewport and for tests.
+//
+//   1 voxelize     solid voxels in the shape's own frame      (voxel_skeleton.h)
+//   2 distance     exact Euclidean distance transform
+//   3 thin         one-voxel-thick curve skeleton
+//   4 prune        thesis pruning, small loops, spurs          (prune.h)
+//   5 joints       smoothing, chord-to-point distance, radius  (joints.h)
+//   6 hierarchy    root, parents, names, loops cut             (skeleton.h)
+//
+// RigJob::Validate says what is wrong with the inputs; Run reports progress per stage and
+// throws Cancelled within 100 ms of `cancel` being set.
+#pragma once
+
+#include "engine/mesh.h"
+#include "skeleton/curve_graph.h"
+#include "skeleton/joints.h"
+#include "skeleton/prune.h"
+#include "skeleton/skeleton.h"
+#include "skeleton/voxel_skeleton.h"
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <string>
+
+namespace a3d {
+
+struct RigParams {
+  int resolution = 128;        // voxels along the shape's longest extent
+  double threshold = 0.5;      // joint threshold on normalised chord-to-point distance (0.4-0.6)
+  double spur_length = 1.5;    // spurs shorter than this times the junction radius go
+  double loop_length = 4.0;    // loops shorter than this times their radius are tunnels, closed
+  bool radius_cue = true;      // knees and elbows at narrowings of straight limbs
+  double radius_dip = 0.15;    // how much narrower, as a fraction
+};
+
+enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy };
+constexpr int kRigStageCount = 6;
+const char* rig_stage_name(RigStage stage);  // "voxelize", "distance_transform", ...
+
+struct RigResult {
+  VoxelGrid grid;
+  std::size_t solid_voxels = 0;
+  std::size_t cavity_voxels_filled = 0;
+  CurveSkeleton thinned;
+  CurveSkeleton pruned;
+  BranchedRegionStats branched_regions;
+  int spurs_removed = 0;
+  int loops_closed = 0;
+  BranchGraph branches;   // of the pruned skeleton
+  JointGraph joint_graph;
+  Skeleton skeleton;
+  std::array<double, kRigStageCount> stage_ms{};
+  double total_ms = 0.0;
+};
+
+struct RigJob {
+  const RawMesh* mesh = nullptr;
+  RigParams params;
+
+  // Empty when the job can run, else what is wrong, in words for the user.
+  std::string Validate() const;
+  RigResult Run(const std::function<void(RigStage, float)>& on_progress = {},
+                const std::atomic<bool>* cancel = nullptr) const;
+};
+
+}  // namespace a3d

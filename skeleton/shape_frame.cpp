@@ -1,0 +1,338 @@
+#include "skeleton/shape_frame.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+namespace a3d {
+
+glm::dvec3 ShapeFrame::to_local(const glm::dvec3& world) const {
+  return glm::transpose(axes) * (world - origin);
+}
+
+glm::dvec3 ShapeFrame::to_world(const glm::dvec3& local) const { return origin + axes * local; }
+
+std::vector<int> distinct_triangles(const RawMesh& mesh) {
+  const int vertex_count = int(mesh.positions.size());
+  auto usable_position = [&](int i) {
+    if (i < 0 || i >= vertex_count) return false;
+    const glm::vec3& p = mesh.positions[std::size_t(i)];
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  };
+  // +0.0f for -0.0f, so that the key compares positions, not bit patterns.
+  auto key_of = [](const glm::vec3& p) {
+    return std::array<float, 3>{p.x + 0.0f, p.y + 0.0f, p.z + 0.0f};
+  };
+  using Key = std::array<std::array<float, 3>, 3>;
+
+  std::vector<Key> keys(mesh.triangles.size());
+  std::vector<int> candidates;
+  candidates.reserve(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    if (!usable_position(tri[0]) || !usable_position(tri[1]) || !usable_position(tri[2])) continue;
+    Key key{key_of(mesh.positions[std::size_t(tri[0])]), key_of(mesh.positions[std::size_t(tri[1])]),
+            key_of(mesh.positions[std::size_t(tri[2])])};
+    std::sort(key.begin(), key.end());
+    // Two corners at one position: no area, and no side to be inside of.
+    if (key[0] == key[1] || key[1] == key[2]) continue;
+    keys[t] = key;
+    candidates.push_back(int(t));
+  }
+  // Sorting by (corner positions, index) puts copies side by side, the first one first.
+  std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
+    if (keys[std::size_t(a)] != keys[std::size_t(b)]) return keys[std::size_t(a)] < keys[std::size_t(b)];
+    return a < b;
+  });
+  std::vector<int> kept;
+  kept.reserve(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (i > 0 && keys[std::size_t(candidates[i])] == keys[std::size_t(candidates[i - 1])]) continue;
+    kept.push_back(candidates[i]);
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+namespace {
+
+// Relative tolerance under which two variances count as equal and a third moment as zero.
+constexpr double kTieTolerance = 1e-3;
+
+using Tensor3 = std::array<double, 27>;  // symmetric, element (i, j, k) at 9i + 3j + k
+
+double cubic_form(const Tensor3& t, const glm::dvec3& u) {
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) sum += t[std::size_t(9 * i + 3 * j + k)] * u[i] * u[j] * u[k];
+  return sum;
+}
+
+struct SurfaceMoments {
+  double area = 0.0;
+  glm::dvec3 centroid{0.0};
+  glm::dmat3 covariance{0.0};  // about the centroid, per unit area
+  Tensor3 third{};             // about the centroid, per unit area
+};
+
+// Exact area integrals of 1, x, x x^T and x (x) x (x) x over the triangles (linear
+// functions integrated against barycentric monomials), so the frame depends on the surface
+// and not on how it is sampled by vertices.
+SurfaceMoments surface_moments(const RawMesh& mesh, const std::vector<int>& triangles) {
+  SurfaceMoments m;
+  auto corners = [&](int t) {
+    const auto& tri = mesh.triangles[std::size_t(t)];
+    return std::array<glm::dvec3, 3>{glm::dvec3(mesh.positions[std::size_t(tri[0])]),
+                                     glm::dvec3(mesh.positions[std::size_t(tri[1])]),
+                                     glm::dvec3(mesh.positions[std::size_t(tri[2])])};
+  };
+  // A first guess of the centre keeps the later sums small (no cancellation far from 0).
+  glm::dvec3 guess{0.0};
+  for (int t : triangles) {
+    const auto c = corners(t);
+    guess += (c[0] + c[1] + c[2]) / 3.0;
+  }
+  if (!triangles.empty()) guess /= double(triangles.size());
+
+  glm::dvec3 first{0.0};
+  for (int t : triangles) {
+    auto c = corners(t);
+    for (auto& p : c) p -= guess;
+    const double a = 0.5 * glm::length(glm::cross(c[1] - c[0], c[2] - c[0]));
+    m.area += a;
+    first += a * (c[0] + c[1] + c[2]) / 3.0;
+  }
+  if (!(m.area > 0.0)) {
+    m.area = 0.0;
+    m.centroid = guess;
+    return m;
+  }
+  m.centroid = guess + first / m.area;
+
+  glm::dmat3 second{0.0};
+  Tensor3 third{};
+  for (int t : triangles) {
+    auto c = corners(t);
+    for (auto& p : c) p -= m.centroid;
+    const double a = 0.5 * glm::length(glm::cross(c[1] - c[0], c[2] - c[0]));
+    if (a == 0.0) continue;
+    const glm::dvec3 s = c[0] + c[1] + c[2];
+    // Integral of x_i x_j over the triangle: a/12 (sum_v v_i v_j + s_i s_j).
+    glm::dmat3 q{0.0};
+    for (const auto& v : c) q += glm::outerProduct(v, v);
+    second += (a / 12.0) * (q + glm::outerProduct(s, s));
+    // Integral of x_i x_j x_k: a/60 (s_i s_j s_k + Q_ij s_k + Q_jk s_i + Q_ik s_j
+    //                                 + 2 sum_v v_i v_j v_k).
+    for (int i = 0; i < 3; ++i)
+      for (int j = i; j < 3; ++j)
+        for (int k = j; k < 3; ++k) {
+          double cube = 0.0;
+          for (const auto& v : c) cube += v[i] * v[j] * v[k];
+          const double value = s[i] * s[j] * s[k] + q[j][i] * s[k] + q[k][j] * s[i] +
+                               q[k][i] * s[j] + 2.0 * cube;
+          third[std::size_t(9 * i + 3 * j + k)] += (a / 60.0) * value;
+        }
+  }
+  m.covariance = second / m.area;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j)
+      for (int k = j; k < 3; ++k) {
+        const double v = third[std::size_t(9 * i + 3 * j + k)] / m.area;
+        const int perms[6][3] = {{i, j, k}, {i, k, j}, {j, i, k}, {j, k, i}, {k, i, j}, {k, j, i}};
+        for (const auto& p : perms) m.third[std::size_t(9 * p[0] + 3 * p[1] + p[2])] = v;
+      }
+  return m;
+}
+
+struct Eigen3 {
+  std::array<double, 3> values{};
+  std::array<glm::dvec3, 3> vectors{};  // orthonormal, values descending
+};
+
+// Cyclic Jacobi rotations: slow for big matrices, exact to rounding for 3x3, deterministic.
+Eigen3 symmetric_eigen(const glm::dmat3& matrix) {
+  double a[3][3];
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i][j] = matrix[j][i];
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+    if (off <= 1e-32 * diag || off == 0.0) break;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0.0) continue;
+        const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0);
+        const double s = t * c;
+        for (int k = 0; k < 3; ++k) {  // a <- a J (columns p, q)
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; ++k) {  // a <- J^T a (rows p, q)
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq;
+          v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  std::array<int, 3> order{0, 1, 2};
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return a[x][x] > a[y][y]; });
+  Eigen3 e;
+  for (int i = 0; i < 3; ++i) {
+    const int c = order[std::size_t(i)];
+    e.values[std::size_t(i)] = a[c][c];
+    e.vectors[std::size_t(i)] = glm::normalize(glm::dvec3(v[0][c], v[1][c], v[2][c]));
+  }
+  return e;
+}
+
+bool nearly_equal(double a, double b) {
+  return std::abs(a - b) <= kTieTolerance * std::max(std::abs(a), std::abs(b));
+}
+
+// The world axis (x before y before z on a tie) whose projection onto the plane or space
+// spanned by `basis` is longest, projected and normalised: the fallback when the shape
+// itself does not single out a direction.
+glm::dvec3 world_axis_in_span(const std::vector<glm::dvec3>& basis) {
+  glm::dvec3 best{0.0};
+  double best_length = -1.0;
+  for (int w = 0; w < 3; ++w) {
+    glm::dvec3 axis{0.0};
+    axis[w] = 1.0;
+    glm::dvec3 projection{0.0};
+    for (const auto& b : basis) projection += glm::dot(axis, b) * b;
+    const double length = glm::length(projection);
+    if (length > best_length + 1e-9) {
+      best_length = length;
+      best = projection / length;
+    }
+  }
+  return best;
+}
+
+// Largest component positive (the first of near-equal ones): the sign rule for an axis whose
+// third moment is ~0.
+glm::dvec3 sign_by_components(const glm::dvec3& u) {
+  int best = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(u[i]) > std::abs(u[best]) + 1e-9) best = i;
+  return u[best] < 0.0 ? -u : u;
+}
+
+double third_moment_tolerance(double variance) {
+  return kTieTolerance * std::pow(std::max(variance, 0.0), 1.5);
+}
+
+// Signs an axis by its third moment (positive side = the heavier tail).
+glm::dvec3 sign_by_skewness(const glm::dvec3& u, const SurfaceMoments& m) {
+  const double variance = glm::dot(u, m.covariance * u);
+  const double skew = cubic_form(m.third, u);
+  if (std::abs(skew) <= third_moment_tolerance(variance)) return sign_by_components(u);
+  return skew < 0.0 ? -u : u;
+}
+
+// In the plane of orthonormal p, q (where the variance is the same in every direction), the
+// direction with the largest third moment, if there is a single clear one; otherwise the
+// world-axis fallback. The third moment in the plane is a binary cubic form
+// g(t) = A c^3 + 3B c^2 s + 3C c s^2 + D s^3 with c = cos t, s = sin t; it rotates with the
+// shape, so its maximum does too.
+glm::dvec3 skewest_direction_in_plane(const glm::dvec3& p, const glm::dvec3& q,
+                                      const SurfaceMoments& m) {
+  auto direction = [&](double t) { return std::cos(t) * p + std::sin(t) * q; };
+  auto g = [&](double t) { return cubic_form(m.third, direction(t)); };
+  constexpr int kSamples = 720;
+  constexpr double kTwoPi = 6.283185307179586;
+  std::array<double, kSamples> values{};
+  for (int i = 0; i < kSamples; ++i) values[std::size_t(i)] = g(kTwoPi * i / kSamples);
+  // Local maxima of the samples, best first.
+  std::vector<int> peaks;
+  for (int i = 0; i < kSamples; ++i) {
+    const double here = values[std::size_t(i)];
+    if (here > values[std::size_t((i + kSamples - 1) % kSamples)] &&
+        here >= values[std::size_t((i + 1) % kSamples)])
+      peaks.push_back(i);
+  }
+  std::sort(peaks.begin(), peaks.end(),
+            [&](int a, int b) { return values[std::size_t(a)] > values[std::size_t(b)]; });
+  const double variance = glm::dot(p, m.covariance * p);
+  const double tolerance = third_moment_tolerance(variance);
+  if (peaks.empty() || values[std::size_t(peaks[0])] <= tolerance ||
+      (peaks.size() > 1 &&
+       values[std::size_t(peaks[1])] >= values[std::size_t(peaks[0])] - tolerance))
+    return world_axis_in_span({p, q});
+  // Golden-section refinement between the neighbouring samples.
+  double lo = kTwoPi * (peaks[0] - 1) / kSamples;
+  double hi = kTwoPi * (peaks[0] + 1) / kSamples;
+  constexpr double kInvPhi = 0.6180339887498949;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  double g1 = g(x1), g2 = g(x2);
+  for (int i = 0; i < 80; ++i) {
+    if (g1 < g2) {
+      lo = x1;
+      x1 = x2;
+      g1 = g2;
+      x2 = lo + kInvPhi * (hi - lo);
+      g2 = g(x2);
+    } else {
+      hi = x2;
+      x2 = x1;
+      g2 = g1;
+      x1 = hi - kInvPhi * (hi - lo);
+      g1 = g(x1);
+    }
+  }
+  return glm::normalize(direction(0.5 * (lo + hi)));
+}
+
+}  // namespace
+
+ShapeFrame compute_shape_frame(const RawMesh& mesh) {
+  const std::vector<int> triangles = distinct_triangles(mesh);
+  const SurfaceMoments m = surface_moments(mesh, triangles);
+  ShapeFrame frame;
+  frame.origin = m.centroid;
+  if (m.area == 0.0) return frame;  // nothing to measure: world axes at the centre
+
+  const Eigen3 e = symmetric_eigen(m.covariance);
+  const bool tie01 = nearly_equal(e.values[0], e.values[1]);
+  const bool tie12 = nearly_equal(e.values[1], e.values[2]);
+  glm::dvec3 a0, a1;
+  if (tie01 && tie12) {
+    // No preferred direction at all (sphere, cube): world axes, then third-moment signs.
+    a0 = world_axis_in_span({e.vectors[0], e.vectors[1], e.vectors[2]});
+    const glm::dvec3 rest_p = glm::normalize(glm::cross(a0, std::abs(a0.x) < 0.9
+                                                                ? glm::dvec3(1, 0, 0)
+                                                                : glm::dvec3(0, 1, 0)));
+    const glm::dvec3 rest_q = glm::cross(a0, rest_p);
+    a1 = world_axis_in_span({rest_p, rest_q});
+    a0 = sign_by_skewness(a0, m);
+  } else if (tie01) {
+    a0 = skewest_direction_in_plane(e.vectors[0], e.vectors[1], m);
+    a0 = sign_by_skewness(a0, m);
+    a1 = glm::normalize(glm::cross(e.vectors[2], a0));
+  } else if (tie12) {
+    a0 = sign_by_skewness(e.vectors[0], m);
+    a1 = skewest_direction_in_plane(e.vectors[1], e.vectors[2], m);
+  } else {
+    a0 = sign_by_skewness(e.vectors[0], m);
+    a1 = e.vectors[1];
+  }
+  a1 = sign_by_skewness(a1, m);
+  const glm::dvec3 a2 = glm::normalize(glm::cross(a0, a1));
+  frame.axes = glm::dmat3(a0, a1, a2);
+  frame.spread = glm::dvec3(glm::dot(a0, m.covariance * a0), glm::dot(a1, m.covariance * a1),
+                            glm::dot(a2, m.covariance * a2));
+  return frame;
+}
+
+}  // namespace a3d

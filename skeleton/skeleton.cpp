@@ -1,0 +1,227 @@
+#include "skeleton/skeleton.h"
+
+#include <algorithm>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <numeric>
+#include <queue>
+
+namespace a3d {
+namespace {
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  bool unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent[std::max(a, b)] = std::min(a, b);
+    return true;
+  }
+};
+
+struct Edge {
+  int to;
+  double length;
+};
+
+// Longest shortest-path distance from `source` to any joint of its component.
+double eccentricity(const std::vector<std::vector<Edge>>& tree, int source) {
+  std::vector<double> distance(tree.size(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  distance[source] = 0.0;
+  queue.push({0.0, source});
+  double farthest = 0.0;
+  while (!queue.empty()) {
+    const auto [d, j] = queue.top();
+    queue.pop();
+    if (d > distance[j]) continue;
+    farthest = std::max(farthest, d);
+    for (const Edge& e : tree[j]) {
+      if (d + e.length < distance[e.to]) {
+        distance[e.to] = d + e.length;
+        queue.push({distance[e.to], e.to});
+      }
+    }
+  }
+  return farthest;
+}
+
+}  // namespace
+
+int Skeleton::bone_count() const {
+  return int(std::count_if(joints.begin(), joints.end(), [](const Joint& j) { return j.parent >= 0; }));
+}
+
+double Skeleton::bone_length(int joint) const {
+  const Joint& j = joints[joint];
+  return j.parent < 0 ? 0.0 : glm::distance(j.position, joints[j.parent].position);
+}
+
+std::vector<int> Skeleton::child_counts() const {
+  std::vector<int> counts(joints.size(), 0);
+  for (const Joint& j : joints) {
+    if (j.parent >= 0) ++counts[j.parent];
+  }
+  return counts;
+}
+
+int Skeleton::find(const std::string& name) const {
+  for (int i = 0; i < int(joints.size()); ++i) {
+    if (joints[i].name == name) return i;
+  }
+  return -1;
+}
+
+namespace {
+// Bones meeting at each joint in the skeleton graph: the tree's and the cut loop bones.
+std::vector<int> graph_degrees(const Skeleton& skeleton) {
+  std::vector<int> degree(skeleton.joints.size(), 0);
+  for (std::size_t i = 0; i < skeleton.joints.size(); ++i) {
+    if (skeleton.joints[i].parent < 0) continue;
+    ++degree[i];
+    ++degree[std::size_t(skeleton.joints[i].parent)];
+  }
+  for (const auto& [a, b] : skeleton.cut_bones) {
+    ++degree[std::size_t(a)];
+    ++degree[std::size_t(b)];
+  }
+  return degree;
+}
+}  // namespace
+
+int count_end_joints(const Skeleton& skeleton) {
+  const std::vector<int> degree = graph_degrees(skeleton);
+  return int(std::count(degree.begin(), degree.end(), 1));
+}
+
+int count_junction_joints(const Skeleton& skeleton) {
+  const std::vector<int> degree = graph_degrees(skeleton);
+  return int(std::count_if(degree.begin(), degree.end(), [](int d) { return d >= 3; }));
+}
+
+Skeleton build_joint_hierarchy(const JointGraph& graph) {
+  const int count = int(graph.positions.size());
+  Skeleton skeleton;
+  if (count == 0) return skeleton;
+
+  // Spanning forest keeping the thickest bones: each loop loses its thinnest bone.
+  std::vector<int> order(graph.bones.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto thickness = [&](int b) {
+    return std::min(graph.radii[graph.bones[b].first], graph.radii[graph.bones[b].second]);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return thickness(a) > thickness(b); });
+  UnionFind components(count);
+  std::vector<std::vector<Edge>> tree(static_cast<std::size_t>(count));
+  std::vector<std::pair<int, int>> cut;
+  for (const int b : order) {
+    const auto [u, v] = graph.bones[b];
+    if (u == v) continue;
+    if (components.unite(u, v)) {
+      const double length = glm::distance(graph.positions[u], graph.positions[v]);
+      tree[u].push_back({v, length});
+      tree[v].push_back({u, length});
+    } else {
+      cut.emplace_back(u, v);
+    }
+  }
+  for (auto& edges : tree) {
+    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.to < b.to; });
+  }
+
+  // Components, largest (by bone length) first; ties by lowest joint id.
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(count));
+  for (int j = 0; j < count; ++j) members[components.find(j)].push_back(j);
+  std::vector<int> roots_of_components;
+  for (int j = 0; j < count; ++j) {
+    if (components.find(j) == j) roots_of_components.push_back(j);
+  }
+  auto total_length = [&](int component) {
+    double sum = 0.0;
+    for (const int j : members[component]) {
+      for (const Edge& e : tree[j]) sum += e.length;
+    }
+    return sum;
+  };
+  std::stable_sort(roots_of_components.begin(), roots_of_components.end(),
+                   [&](int a, int b) { return total_length(a) > total_length(b); });
+
+  std::vector<int> new_index(static_cast<std::size_t>(count), -1);
+  int component_number = 0;
+  for (const int component : roots_of_components) {
+    // The root: least eccentric junction, else the thicker end.
+    int root = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (const int j : members[component]) {
+      if (tree[j].size() < 3) continue;
+      const double e = eccentricity(tree, j);
+      if (e < best - 1e-12) {
+        best = e;
+        root = j;
+      }
+    }
+    if (root < 0) {
+      for (const int j : members[component]) {
+        if (tree[j].size() <= 1 && (root < 0 || graph.radii[j] > graph.radii[root] + 1e-12)) root = j;
+      }
+    }
+    if (root < 0) root = members[component].front();
+
+    // Depth-first, parents first, children in joint-id order.
+    std::vector<std::pair<int, int>> stack{{root, -1}};  // joint, parent's new index
+    std::vector<char> seen(static_cast<std::size_t>(count), 0);
+    seen[root] = 1;
+    while (!stack.empty()) {
+      const auto [joint_id, parent] = stack.back();
+      stack.pop_back();
+      new_index[joint_id] = int(skeleton.joints.size());
+      Joint joint;
+      joint.name = parent < 0 ? (component_number == 0 ? "root" : "root" + std::to_string(component_number + 1)) : "";
+      joint.parent = parent;
+      joint.position = graph.positions[joint_id];
+      joint.radius = graph.radii[joint_id];
+      skeleton.joints.push_back(joint);
+      for (auto it = tree[joint_id].rbegin(); it != tree[joint_id].rend(); ++it) {
+        if (seen[it->to]) continue;
+        seen[it->to] = 1;
+        stack.emplace_back(it->to, new_index[joint_id]);
+      }
+    }
+    ++component_number;
+  }
+
+  // Chains: a child of a root or of a joint with several children starts a new one.
+  const std::vector<int> children = skeleton.child_counts();
+  std::vector<int> chain_of(skeleton.joints.size(), -1), place_in_chain(skeleton.joints.size(), 0);
+  std::vector<int> chain_end;
+  for (int i = 0; i < int(skeleton.joints.size()); ++i) {
+    const int parent = skeleton.joints[i].parent;
+    if (parent < 0) continue;
+    if (skeleton.joints[parent].parent < 0 || children[parent] > 1) {
+      chain_of[i] = int(chain_end.size());
+      chain_end.push_back(i);
+      place_in_chain[i] = 1;
+    } else {
+      chain_of[i] = chain_of[parent];
+      place_in_chain[i] = place_in_chain[parent] + 1;
+      chain_end[chain_of[i]] = i;
+    }
+  }
+  for (int i = 0; i < int(skeleton.joints.size()); ++i) {
+    if (chain_of[i] < 0) continue;
+    const bool ends_at_tip = children[chain_end[chain_of[i]]] == 0;
+    skeleton.joints[i].name = std::string(ends_at_tip ? "limb" : "spine") + std::to_string(chain_of[i] + 1) + "_" +
+                              std::to_string(place_in_chain[i]);
+  }
+  for (const auto& [u, v] : cut) skeleton.cut_bones.emplace_back(new_index[u], new_index[v]);
+  return skeleton;
+}
+
+}  // namespace a3d

@@ -1,0 +1,54 @@
+// A regular voxel grid laid in a ShapeFrame.
+//
+// Voxel (x, y, z) has its centre at local coordinates
+//   local_min + (x + 0.5, y + 0.5, z + 0.5) * voxel_size
+// and is stored at index (z * size.y + y) * size.x + x.
+#pragma once
+
+#include "engine/mesh.h"
+#include "skeleton/shape_frame.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace a3d {
+
+struct VoxelGrid {
+  ShapeFrame frame;
+  glm::dvec3 local_min{0.0};
+  double voxel_size = 1.0;  // edge length in mesh units
+  glm::ivec3 size{0};
+
+  std::size_t count() const { return std::size_t(size.x) * size.y * size.z; }
+  std::size_t index(const glm::ivec3& v) const {
+    return (std::size_t(v.z) * size.y + v.y) * size.x + v.x;
+  }
+  glm::ivec3 coordinates(std::size_t index) const;
+  bool contains(const glm::ivec3& v) const;
+  glm::dvec3 center_local(const glm::ivec3& v) const;
+  glm::dvec3 center_world(const glm::ivec3& v) const;
+};
+
+// A grid around the mesh in `frame` with `resolution` voxels along the frame's longest
+// extent (so the voxel size scales with the shape), and `padding` empty voxels on every side.
+// The extent is that of the corners of distinct_triangles() (all finite vertices when there
+// are none), in frame coordinates; the shape is centred in the grid, so a rotated, moved or
+// scaled copy of the mesh gets the same grid in its own frame. Throws std::invalid_argument
+// for a resolution below 1 or a negative padding.
+VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int resolution,
+                          int padding = 2);
+
+// One byte a voxel: 1 inside the solid, 0 outside.
+struct SolidVoxels {
+  VoxelGrid grid;
+  std::vector<std::uint8_t> inside;
+  std::size_t inside_count = 0;
+  std::size_t cavity_voxels_filled = 0;  // enclosed background voxels made solid
+  // Voxels of inside components in which no voxel had two or more even rays all saying
+  // inside: specks that only rays through holes of an open mesh voted in; made outside.
+  std::size_t stray_voxels_dropped = 0;
+};
+
+}  // namespace a3d

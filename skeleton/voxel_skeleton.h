@@ -1,0 +1,73 @@
+// From a triangle mesh to a one-voxel-thick curve skeleton (pipeline stages 1-3).
+//
+//   voxelize_solid                 inside/outside for every voxel, robust to holes, several
+//                                  components, flipped and duplicated faces
+//   squared_distance_transform     exact Euclidean distance to the outside (Blum's radius)
+//   thin_to_curve_skeleton         topology-preserving, distance-ordered thinning
+//
+// Each takes plain data and a Progress (reports 0-1 for its own work, throws Cancelled).
+#pragma once
+
+#include "engine/mesh.h"
+#include "engine/progress.h"
+#include "skeleton/voxel_grid.h"
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace a3d {
+
+// Inside = the majority vote of parity along the three grid axes, counting in each voxel
+// column only the axes whose ray crossed the surface an even number of times (a ray through
+// a hole is not trusted). Enclosed background (cavities left by self-intersections) is filled.
+SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress);
+
+// Squared distance, in voxel units, from each inside voxel's centre to the nearest outside
+// voxel's centre; 0 outside. Exact (Felzenszwalb-Huttenlocher, separable, linear time).
+// Voxels beyond the grid count as outside, so a solid touching the border is still finite.
+std::vector<std::uint32_t> squared_distance_transform(const SolidVoxels& solid,
+                                                      const Progress& progress);
+
+struct CurveSkeleton {
+  VoxelGrid grid;
+  std::vector<glm::ivec3> points;  // sorted by grid index
+  std::vector<float> radius;       // per point: the maximal-ball radius in mesh units
+};
+
+// Removes simple points (26-connected object, 6-connected background) in order of increasing
+// distance, never removing a curve end point, until only a one-voxel-thick curve remains. The
+// result is centred and keeps the solid's topology: components, loops (a torus keeps one).
+// `squared_distance` is squared_distance_transform(solid). Uses the default ThinningOptions.
+CurveSkeleton thin_to_curve_skeleton(const SolidVoxels& solid,
+                                     const std::vector<std::uint32_t>& squared_distance,
+                                     const Progress& progress);
+
+// The order in which equal-distance voxels are removed (thinning.cpp explains and measures).
+enum class ThinningSchedule {
+  one_at_a_time,       // each queued voxel judged and removed on its own: Pudney's plain order
+  directional_passes,  // per distance level, passes of six directional sub-passes
+};
+
+// Which end points become permanent.
+enum class EndPointRule {
+  every_end_point,   // any voxel with one neighbour left (spurs wherever the front dawdles)
+  medial_end_point,  // only end points whose maximal ball no 26-neighbour's ball contains
+};
+
+struct ThinningOptions {
+  ThinningSchedule schedule = ThinningSchedule::directional_passes;
+  EndPointRule end_points = EndPointRule::medial_end_point;
+};
+
+// Both rules give a one-voxel-thick result with the same topology: every remaining point is
+// a kept end point or not simple. They differ in how many spurs survive.
+CurveSkeleton thin_to_curve_skeleton(const SolidVoxels& solid,
+                                     const std::vector<std::uint32_t>& squared_distance,
+                                     const Progress& progress, const ThinningOptions& options);
+
+// The (26, 6) simple-point test thinning uses. `neighbourhood` has bit (dz+1)*9 + (dy+1)*3 +
+// (dx+1) set for every object voxel at offset (dx, dy, dz); the centre bit is ignored.
+bool is_simple_voxel(std::uint32_t neighbourhood);
+
+}  // namespace a3d

@@ -1,0 +1,23 @@
+find_package(doctest REQUIRED)
+
+# One doctest main shared by every test executable.
+add_library(a3d_test_main OBJECT test_main.cpp test_support.cpp)
+target_link_libraries(a3d_test_main PUBLIC doctest::doctest a3d_engine PRIVATE a3d_warnings)
+target_compile_definitions(a3d_test_main PUBLIC
+  ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"
+  ANIMATE3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# a3d_add_unit_test(NAME SOURCES... LIBS ...): a doctest executable registered with ctest
+# under the label "unit" (the set the sanitizer build runs).
+function(a3d_add_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE a3d_test_main ${ARG_LIBS} a3d_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+
+add_subdirectory(engine)
+add_subdirectory(skeleton)
+add_subdirectory(app)
+add_subdirectory(bench)

@@ -1,0 +1,41 @@
+find_package(nlohmann_json REQUIRED)
+a3d_add_unit_test(app_core_test
+  SOURCES cli_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
+  LIBS a3d_app_core nlohmann_json::nlohmann_json)
+
+if(ANIMATE3D_GUI)
+  # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
+  # viewport. Used by the GUI tests and handy by hand.
+  add_executable(image_check image_check.cpp)
+  target_link_libraries(image_check PRIVATE a3d_engine a3d_warnings)
+
+  set(screenshot_dir "${CMAKE_BINARY_DIR}/test-output")
+  set(run_gui "${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh")
+  add_test(NAME gui_screenshot_shows_the_lit_sample
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            open "${ANIMATE3D_SHARED_DIR}/meshes/elephant.off"
+            --screenshot "${screenshot_dir}/elephant.png" --frames 4 --size 1280x800)
+  add_test(NAME gui_screenshot_is_not_blank
+    COMMAND image_check "${screenshot_dir}/elephant.png" --size 1280x800)
+  set_tests_properties(gui_screenshot_is_not_blank PROPERTIES DEPENDS gui_screenshot_shows_the_lit_sample)
+  add_test(NAME gui_opens_the_bundled_sample_with_no_arguments
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            --screenshot "${screenshot_dir}/sample.png" --frames 2)
+  set_tests_properties(gui_opens_the_bundled_sample_with_no_arguments PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot .*sample.png")
+  add_test(NAME gui_screenshot_of_an_unreadable_mesh_exits_2
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            open "${ANIMATE3D_SHARED_DIR}/badinput/invalid.off" --screenshot "${screenshot_dir}/bad.png")
+  set_tests_properties(gui_screenshot_of_an_unreadable_mesh_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "invalid.off:6:.*exit code 2")
+  set_tests_properties(gui_screenshot_shows_the_lit_sample gui_opens_the_bundled_sample_with_no_arguments
+                       gui_screenshot_of_an_unreadable_mesh_exits_2 PROPERTIES TIMEOUT 120 LABELS gui)
+
+  add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)
+  set_tests_properties(cli_version_prints_the_version PROPERTIES
+    PASS_REGULAR_EXPRESSION "^animate3d ${PROJECT_VERSION}")
+  add_test(NAME cli_info_of_an_unreadable_file_exits_2
+    COMMAND sh -c "$<TARGET_FILE:animate3d> info '${ANIMATE3D_SHARED_DIR}/badinput/point_cloud.obj'; echo \"exit code $?\"")
+  set_tests_properties(cli_info_of_an_unreadable_file_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "point_cloud.obj.*exit code 2")
+endif()

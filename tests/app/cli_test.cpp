@@ -1,0 +1,109 @@
+#include "app/cli.h"
+
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace a3d {
+namespace {
+
+struct Run {
+  CommandLineOutcome outcome;
+  std::string out, err;
+  int exit_code() const { return std::get<int>(outcome); }
+};
+
+Run run(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  CommandLineOutcome outcome = run_command_line(args, out, err);
+  return {outcome, out.str(), err.str()};
+}
+
+}  // namespace
+
+TEST_CASE("info --json gives the elephant's counts under the documented keys") {
+  const Run result = run({"info", test::shared_mesh("elephant.off").string(), "--json"});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("vertices") == 2775);
+  CHECK(doc.at("faces") == 5558);
+  CHECK(doc.at("components") == 1);
+  CHECK(doc.at("boundary_loops") == 0);
+  CHECK(doc.at("non_manifold_edges") == 0);
+  CHECK(doc.at("degenerate_faces") == 0);
+  for (int axis = 0; axis < 3; ++axis) {
+    CHECK(doc.at("bbox_min").at(axis).get<double>() < doc.at("bbox_max").at(axis).get<double>());
+  }
+}
+
+TEST_CASE("info --json counts the holes of elephant-with-holes") {
+  const Run result = run({"info", "--json", test::shared_mesh("elephant-with-holes.off").string()});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("vertices") == 2798);
+  CHECK(doc.at("faces") == 4463);
+  CHECK(doc.at("boundary_loops").get<int>() > 0);
+}
+
+TEST_CASE("info as text names every figure") {
+  const Run result = run({"info", test::shared_mesh("man.off").string()});
+  REQUIRE(result.exit_code() == kExitOk);
+  CHECK(result.out.find("17495") != std::string::npos);
+  CHECK(result.out.find("34986") != std::string::npos);
+  CHECK(result.out.find("boundary loops") != std::string::npos);
+}
+
+TEST_CASE("info on an unreadable file exits 2 and names the file and line on stderr") {
+  const Run bad = run({"info", (test::shared_dir() / "badinput" / "invalid.off").string()});
+  CHECK(bad.exit_code() == kExitBadInput);
+  CHECK(bad.err.find("invalid.off:6:") != std::string::npos);
+  CHECK(bad.out.empty());
+
+  const Run missing = run({"info", "/nonexistent/nothing.off"});
+  CHECK(missing.exit_code() == kExitBadInput);
+  CHECK(missing.err.find("nothing.off") != std::string::npos);
+}
+
+TEST_CASE("a malformed command line is a usage error with a hint") {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"frobnicate"}, {"info"}, {"info", "a.off", "--bogus"}, {"open"},
+           {"open", "a.off", "--size", "12x"}, {"open", "a.off", "--frames", "-3"},
+           {"open", "a.off", "b.off"}, {"open", "a.off", "--screenshot"}}) {
+    CAPTURE(args.front());
+    const Run result = run(args);
+    CHECK(result.exit_code() == kExitUsage);
+    CHECK(result.err.find("animate3d --help") != std::string::npos);
+  }
+}
+
+TEST_CASE("--help lists every command and --version prints the version") {
+  const Run help = run({"--help"});
+  CHECK(help.exit_code() == kExitOk);
+  for (const char* word : {"open", "info", "--screenshot", "--frames", "--size", "--json"}) {
+    CHECK(help.out.find(word) != std::string::npos);
+  }
+  const Run version = run({"--version"});
+  CHECK(version.exit_code() == kExitOk);
+  CHECK(version.out.rfind("animate3d ", 0) == 0);
+}
+
+TEST_CASE("open asks for the window with the file, screenshot, frames and size given") {
+  const Run result = run({"open", "model.obj", "--screenshot", "out.png", "--frames", "7", "--size", "640x480"});
+  const auto& request = std::get<GuiRequest>(result.outcome);
+  CHECK(request.file == std::filesystem::path("model.obj"));
+  CHECK(request.screenshot == std::filesystem::path("out.png"));
+  CHECK(request.frames == 7);
+  CHECK(request.width == 640);
+  CHECK(request.height == 480);
+}
+
+TEST_CASE("no command opens the bundled sample, with or without screenshot options") {
+  CHECK_FALSE(std::get<GuiRequest>(run({}).outcome).file.has_value());
+  const auto request = std::get<GuiRequest>(run({"--screenshot", "s.png"}).outcome);
+  CHECK_FALSE(request.file.has_value());
+  CHECK(request.screenshot == std::filesystem::path("s.png"));
+}
+
+}  // namespace a3d

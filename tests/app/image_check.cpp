@@ -1,0 +1,63 @@
+// image_check IMAGE [--size WxH]: exits 0 when the image is a plausible screenshot of the
+// window with a model in it, else prints why and exits 1.
+//   - the size asked for;
+//   - not blank: hundreds of distinct colours, as panels, text and shading give;
+//   - a lit model: the middle of the image (the viewport) holds a spread of brightness, as a
+//     shaded surface does, not one flat colour.
+#include "engine/file_io.h"
+#include "engine/image.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <unordered_set>
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: image_check IMAGE [--size WxH]\n");
+    return 2;
+  }
+  a3d::Image image;
+  try {
+    image = a3d::read_image(argv[1]);
+  } catch (const a3d::FileError& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return 1;
+  }
+  if (argc >= 4 && std::string(argv[2]) == "--size") {
+    int width = 0, height = 0;
+    if (std::sscanf(argv[3], "%dx%d", &width, &height) != 2 || width != image.width || height != image.height) {
+      std::fprintf(stderr, "%s is %dx%d, not %s\n", argv[1], image.width, image.height, argv[3]);
+      return 1;
+    }
+  }
+  std::unordered_set<std::uint32_t> colours;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    colours.insert(std::uint32_t(image.rgba[i]) << 16 | std::uint32_t(image.rgba[i + 1]) << 8 | image.rgba[i + 2]);
+  }
+  if (colours.size() < 200) {
+    std::fprintf(stderr, "%s looks blank: only %zu distinct colours\n", argv[1], colours.size());
+    return 1;
+  }
+  // Brightness spread over the central region (the viewport sits in the middle).
+  double sum = 0.0, sum_squares = 0.0;
+  int count = 0;
+  for (int y = image.height * 3 / 10; y < image.height * 6 / 10; ++y) {
+    for (int x = image.width * 3 / 10; x < image.width * 7 / 10; ++x) {
+      const std::uint8_t* p = &image.rgba[(std::size_t(y) * image.width + x) * 4];
+      const double luminance = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+      sum += luminance;
+      sum_squares += luminance * luminance;
+      ++count;
+    }
+  }
+  const double mean = sum / count;
+  const double deviation = std::sqrt(std::max(0.0, sum_squares / count - mean * mean));
+  if (deviation < 12.0) {
+    std::fprintf(stderr, "%s: the viewport looks empty (brightness deviation %.1f)\n", argv[1], deviation);
+    return 1;
+  }
+  std::printf("%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f\n", argv[1],
+              image.width, image.height, colours.size(), mean, deviation);
+  return 0;
+}

@@ -1,0 +1,9 @@
+# Engine unit tests: mesh reading and writing, the mesh report, crash-safe file writes.
+a3d_add_unit_test(engine_mesh_io_test SOURCES mesh_io_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_mesh_corruption_test SOURCES mesh_corruption_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_mesh_test SOURCES mesh_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_mesh_report_test SOURCES mesh_report_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_file_io_test SOURCES file_io_test.cpp LIBS a3d_engine)
+# camera_test.cpp belongs to the render work; the camera is plain math in a3d_engine.
+a3d_add_unit_test(engine_camera_test SOURCES camera_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_mesh_queries_test SOURCES mesh_queries_test.cpp LIBS a3d_engine)

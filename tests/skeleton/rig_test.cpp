@@ -1,0 +1,178 @@
+// The whole pipeline on made-up shapes with known answers and on the shared real meshes.
+#include "skeleton/rig.h"
+
+#include "engine/mesh_io.h"
+#include "engine/mesh_queries.h"
+#include "skeleton/skeleton_io.h"
+#include "tests/skeleton/synthetic_meshes.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <random>
+
+namespace a3d {
+namespace {
+
+RigResult rig(const RawMesh& mesh, RigParams params = {}) { return RigJob{&mesh, params}.Run(); }
+
+RawMesh shared(const std::string& name) {
+  MeshWarnings warnings;
+  return read_raw_mesh(test::shared_mesh(name), warnings);
+}
+
+double diagonal(const RawMesh& mesh) { return compute_bounding_box(mesh.positions).diagonal(); }
+
+// Largest distance from a joint of `a` to the nearest joint of `b`, both ways.
+double joint_hausdorff(const Skeleton& a, const Skeleton& b) {
+  auto one_way = [](const Skeleton& from, const Skeleton& to) {
+    double worst = 0.0;
+    for (const Joint& j : from.joints) {
+      double best = 1e300;
+      for (const Joint& k : to.joints) best = std::min(best, glm::distance(j.position, k.position));
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  return std::max(one_way(a, b), one_way(b, a));
+}
+
+}  // namespace
+
+TEST_CASE("a straight cylinder rigs to one chain: two ends, no junction, on the axis") {
+  const RawMesh cylinder = test::make_cylinder({0, 0, 0}, {0, 10, 0}, 1.0f);
+  const Skeleton skeleton = rig(cylinder).skeleton;
+  CHECK(count_end_joints(skeleton) == 2);
+  CHECK(count_junction_joints(skeleton) == 0);
+  CHECK(skeleton.cut_bones.empty());
+  CHECK(skeleton.bone_count() == int(skeleton.joints.size()) - 1);
+  for (const Joint& joint : skeleton.joints) CHECK(std::hypot(joint.position.x, joint.position.z) < 0.15);
+}
+
+TEST_CASE("a three-armed star rigs to one junction and three ends") {
+  const Skeleton skeleton = rig(test::make_three_armed_star(6.0f, 0.6f)).skeleton;
+  CHECK(count_junction_joints(skeleton) == 1);
+  CHECK(count_end_joints(skeleton) == 3);
+  CHECK(glm::length(skeleton.joints[0].position) < 0.6);  // the root is the junction at the centre
+}
+
+TEST_CASE("a torus rigs to one loop, cut once to make the hierarchy a tree") {
+  const Skeleton skeleton = rig(test::make_torus(4.0f, 1.0f)).skeleton;
+  CHECK(skeleton.cut_bones.size() == 1);
+  CHECK(count_end_joints(skeleton) == 0);
+  for (const Joint& joint : skeleton.joints) {
+    CHECK(std::hypot(joint.position.x, joint.position.y) == doctest::Approx(4.0).epsilon(0.08));
+  }
+}
+
+TEST_CASE("an L-bent tube gets a joint at the bend") {
+  const RawMesh tube = test::make_bent_tube(8.0f, 0.8f);
+  const Skeleton skeleton = rig(tube).skeleton;
+  CHECK(count_end_joints(skeleton) == 2);
+  double nearest_to_corner = 1e9;
+  for (const Joint& joint : skeleton.joints) nearest_to_corner = std::min(nearest_to_corner, glm::length(joint.position));
+  CHECK(nearest_to_corner < 1.2);
+}
+
+TEST_CASE("every shared mesh rigs with every joint inside the mesh and bones through the body") {
+  for (const char* name : {"elephant.off", "cow.off", "dino.off", "homer.off", "man.off", "armadillo.off",
+                           "hand.off", "femur.off", "knot.off", "eight.off", "elephant-with-holes.off"}) {
+    CAPTURE(name);
+    const RawMesh mesh = shared(name);
+    const Skeleton skeleton = rig(mesh).skeleton;
+    CHECK(skeleton.joints.size() >= 2);
+    CHECK(skeleton.joints.size() <= 60);
+    for (const Joint& joint : skeleton.joints) {
+      CAPTURE(joint.name);
+      CHECK(is_inside(mesh, joint.position));
+    }
+    // Bones: points along them stay inside, away from the skin.
+    int samples = 0, inside = 0;
+    for (int j = 0; j < int(skeleton.joints.size()); ++j) {
+      if (skeleton.joints[j].parent < 0) continue;
+      const glm::dvec3 a = skeleton.joints[j].position, b = skeleton.joints[skeleton.joints[j].parent].position;
+      for (const double t : {0.25, 0.5, 0.75}) {
+        ++samples;
+        inside += is_inside(mesh, a + t * (b - a)) ? 1 : 0;
+      }
+    }
+    CHECK(inside >= 0.95 * samples);
+  }
+}
+
+TEST_CASE("characters get one end joint per limb tip and 15 to 45 joints") {
+  SUBCASE("elephant: four feet, trunk and tail") {
+    const RawMesh mesh = shared("elephant.off");
+    const Skeleton skeleton = rig(mesh).skeleton;
+    CHECK(skeleton.joints.size() >= 15);
+    CHECK(skeleton.joints.size() <= 45);
+    CHECK(count_end_joints(skeleton) >= 6);
+    CHECK(count_end_joints(skeleton) <= 8);
+  }
+  SUBCASE("man: head, hands and feet") {
+    const RawMesh mesh = shared("man.off");
+    const Skeleton skeleton = rig(mesh).skeleton;
+    CHECK(skeleton.joints.size() >= 15);
+    CHECK(skeleton.joints.size() <= 45);
+    CHECK(count_end_joints(skeleton) == 5);
+  }
+}
+
+TEST_CASE("rigging a rotated, moved and scaled mesh gives the same skeleton, moved with it") {
+  std::mt19937 random(20121212);
+  std::uniform_real_distribution<float> angle(-3.14159f, 3.14159f);
+  for (const char* name : {"elephant.off", "man.off", "dino.off"}) {
+    CAPTURE(name);
+    const RawMesh mesh = shared(name);
+    const Skeleton original = rig(mesh).skeleton;
+    for (int trial = 0; trial < 2; ++trial) {
+      glm::mat4 motion = glm::translate(glm::mat4(1.0f), glm::vec3(3.0f, -1.5f, 7.0f));
+      motion = glm::rotate(motion, angle(random), glm::normalize(glm::vec3(angle(random), angle(random), angle(random))));
+      motion = glm::scale(motion, glm::vec3(trial == 0 ? 3.7f : 0.21f));
+      const Skeleton moved = rig(test::transformed(mesh, motion)).skeleton;
+      CHECK(moved.joints.size() == original.joints.size());
+      Skeleton mapped_back = moved;
+      const glm::dmat4 inverse = glm::inverse(glm::dmat4(motion));
+      for (Joint& joint : mapped_back.joints) joint.position = glm::dvec3(inverse * glm::dvec4(joint.position, 1.0));
+      CHECK(joint_hausdorff(mapped_back, original) <= 0.02 * diagonal(mesh));
+    }
+  }
+}
+
+TEST_CASE("the same mesh gives the same skeleton, byte for byte") {
+  const RawMesh mesh = shared("dino.off");
+  CHECK(format_skeleton(rig(mesh).skeleton) == format_skeleton(rig(mesh).skeleton));
+}
+
+TEST_CASE("a cancelled rig stops in the stage it was asked to stop in") {
+  const RawMesh mesh = shared("armadillo.off");
+  for (int stop_in = 0; stop_in < kRigStageCount; ++stop_in) {
+    CAPTURE(stop_in);
+    std::atomic<bool> cancel{false};
+    int last_stage = -1;
+    auto on_progress = [&](RigStage stage, float) {
+      last_stage = std::max(last_stage, int(stage));
+      if (int(stage) == stop_in) cancel = true;
+    };
+    CHECK_THROWS_AS(RigJob({&mesh, {}}).Run(on_progress, &cancel), Cancelled);
+    CHECK(last_stage == stop_in);
+  }
+}
+
+TEST_CASE("Validate names what is wrong with the inputs") {
+  const RawMesh mesh = test::make_box({0, 0, 0}, {1, 2, 3});
+  CHECK(RigJob{&mesh, {}}.Validate().empty());
+  CHECK(RigJob{nullptr, {}}.Validate().find("no mesh") != std::string::npos);
+  RigParams params;
+  params.resolution = 4;
+  CHECK(RigJob{&mesh, params}.Validate().find("resolution") != std::string::npos);
+  params = {};
+  params.threshold = 1.5;
+  CHECK(RigJob{&mesh, params}.Validate().find("threshold") != std::string::npos);
+  const RawMesh empty;
+  CHECK(RigJob{&empty, {}}.Validate().find("no faces") != std::string::npos);
+  CHECK_THROWS_AS(RigJob({&empty, {}}).Run(), std::invalid_argument);
+}
+
+}  // namespace a3d

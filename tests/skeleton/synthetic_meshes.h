@@ -1,0 +1,42 @@
+// Closed triangle meshes with known volume and topology, built in code for the skeleton tests.
+//
+// Every mesh is outward-oriented (counter-clockwise seen from outside) and watertight unless
+// its description says otherwise. Shapes made of several parts simply put the parts' triangles
+// side by side (overlapping, not merged): the voxelizer must handle that.
+#pragma once
+
+#include "engine/mesh.h"
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace a3d::test {
+
+// An axis-aligned box.
+RawMesh make_box(const glm::vec3& min, const glm::vec3& max);
+
+// A closed cylinder from `a` to `b` with flat caps, `segments` around.
+RawMesh make_cylinder(const glm::vec3& a, const glm::vec3& b, float radius, int segments = 48);
+
+// A torus around the z axis through the origin: tube centre circle of radius `major`, tube
+// radius `minor`.
+RawMesh make_torus(float major, float minor, int major_segments = 64, int minor_segments = 24);
+
+// Three boxes of `length` x 2`half_width` x 2`half_width` from the origin outwards in the xy
+// plane, 120 degrees apart, overlapping at the centre.
+RawMesh make_three_armed_star(float length, float half_width);
+
+// Two cylinders of `radius` meeting at the origin: one along +x, one along +y, each `length`
+// long and overlapping the other at the corner.
+RawMesh make_bent_tube(float length, float radius);
+
+// `a` followed by `b` (b's indices shifted), no welding.
+RawMesh append(RawMesh a, const RawMesh& b);
+
+// Every position mapped by the affine transform.
+RawMesh transformed(RawMesh mesh, const glm::mat4& transform);
+
+// Every triangle's orientation reversed (an inverted shell).
+RawMesh inverted(RawMesh mesh);
+
+}  // namespace a3d::test
