@@ -25,12 +25,16 @@ Usage:
       --frames N                   frames to render before the screenshot (default 3)
       --size WxH                   window size in pixels (default 1600x960)
       --rig                        extract the skeleton when the mesh opens
+      --overlay LIST               show from the start, comma-separated: thinned, pruned,
+                                   control, wireframe, xray (see-through surface)
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
       --resolution N               voxels along the longest side (default 128)
       --threshold T                joint threshold, 0.4-0.6 typical (default 0.5)
       --spur-length S              spurs shorter than S x radius are pruned (default 1.5)
+      --min-limb-volume F          limbs under this fraction of the body's volume are pruned
+                                   (default 0.0025; 0 keeps fingers and ear tips)
       --no-radius-cue              no knee/elbow joints at narrowings of straight limbs
       --json                       print counts, joints and timings as JSON
   animate3d --help                 this text
@@ -88,6 +92,17 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.screenshot = cursor.value_of(arg);
     } else if (arg == "--rig") {
       request.rig = true;
+    } else if (arg == "--overlay") {
+      std::string list = cursor.value_of(arg);
+      for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        const std::string name = list.substr(start, comma - start);
+        if (name != "thinned" && name != "pruned" && name != "control" && name != "wireframe" && name != "xray") {
+          throw UsageError("--overlay takes thinned, pruned, control, wireframe or xray, not '" + name + "'");
+        }
+        request.overlays.push_back(name);
+        start = comma + 1;
+      }
     } else if (arg == "--frames") {
       request.frames = parse_positive_int(cursor.value_of(arg), arg);
     } else if (arg == "--size") {
@@ -196,6 +211,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       params.threshold = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--spur-length") {
       params.spur_length = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--min-limb-volume") {
+      params.min_limb_volume = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--no-radius-cue") {
       params.radius_cue = false;
     } else if (arg.starts_with("--")) {

@@ -4,6 +4,7 @@ add_library(a3d_engine
   mesh_io.cpp
   mesh_report.cpp
   mesh_queries.cpp
+  mesh_repair.cpp
   camera.cpp
   image.cpp
   text_file.cpp

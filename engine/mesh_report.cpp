@@ -143,14 +143,15 @@ class BoundaryLoops {
   // a hole "is" depends on the geometry around the vertex, which topology does not see.
   // Where the turn is undefined (a non-manifold edge on the way) the walk takes any unused
   // boundary edge at the vertex.
-  std::size_t count() const {
+  // Each loop as the vertices met along it, in walking order.
+  std::vector<std::vector<int>> loops() const {
     std::vector<char> used(boundary_of_edge_.size(), 0);
-    std::size_t loops = 0;
+    std::vector<std::vector<int>> loops;
     for (std::size_t start = 0; start < boundary_of_edge_.size(); ++start) {
       if (used[start]) continue;
-      ++loops;
       used[start] = 1;
       const auto [start_vertex, first_vertex] = endpoints(start);
+      std::vector<int> loop{start_vertex};
       std::size_t current = start;
       int vertex = first_vertex;
       while (true) {
@@ -166,10 +167,12 @@ class BoundaryLoops {
         }
         if (!next) break;  // an open chain (only around non-manifold edges)
         used[*next] = 1;
+        loop.push_back(vertex);
         const auto [a, b] = endpoints(*next);
         vertex = a == vertex ? b : a;
         current = *next;
       }
+      loops.push_back(std::move(loop));
     }
     return loops;
   }
@@ -270,7 +273,22 @@ std::size_t count_components(const RawMesh& mesh, const std::vector<std::uint32_
       std::count_if(faces.begin(), faces.end(), [&](std::uint32_t f) { return sets.is_root(f); }));
 }
 
+std::vector<std::uint32_t> faces_with_three_corners(const RawMesh& mesh) {
+  std::vector<std::uint32_t> faces;
+  faces.reserve(mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    if (has_three_corners(mesh.triangles[f])) faces.push_back(static_cast<std::uint32_t>(f));
+  }
+  return faces;
+}
+
 }  // namespace
+
+std::vector<std::vector<int>> find_boundary_loops(const RawMesh& mesh) {
+  check_indices(mesh);
+  const EdgeTable edges(mesh, faces_with_three_corners(mesh));
+  return BoundaryLoops(mesh, edges).loops();
+}
 
 MeshReport compute_mesh_report(const RawMesh& mesh) {
   check_indices(mesh);
@@ -306,7 +324,7 @@ MeshReport compute_mesh_report(const RawMesh& mesh) {
     if (edges.face_count(e) >= 3) ++report.non_manifold_edges;
   }
   report.components = count_components(mesh, faces, edges);
-  report.boundary_loops = BoundaryLoops(mesh, edges).count();
+  report.boundary_loops = BoundaryLoops(mesh, edges).loops().size();
   report.non_manifold_vertices = count_non_manifold_vertices(mesh, faces, edges);
   const auto surface_vertices =
       static_cast<long>(std::count(on_surface.begin(), on_surface.end(), 1));

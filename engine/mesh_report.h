@@ -4,6 +4,7 @@
 #include "engine/mesh.h"
 
 #include <cstddef>
+#include <vector>
 
 namespace a3d {
 
@@ -21,5 +22,8 @@ struct MeshReport {
 };
 
 MeshReport compute_mesh_report(const RawMesh& mesh);
+
+// The surface's holes: each boundary loop as the vertices met walking along it.
+std::vector<std::vector<int>> find_boundary_loops(const RawMesh& mesh);
 
 }  // namespace a3d

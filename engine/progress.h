@@ -27,10 +27,11 @@ struct Progress {
   void check() const {
     if (cancel_requested && cancel_requested->load(std::memory_order_relaxed)) throw Cancelled();
   }
-  // Both at once, for loops that report as they go.
+  // Both at once, for loops that report as they go; a cancel the report itself triggered is
+  // honoured straight away.
   void step(float fraction) const {
-    check();
     update(fraction);
+    check();
   }
 };
 

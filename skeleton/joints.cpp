@@ -88,6 +88,35 @@ std::vector<T> moving_average(const std::vector<T>& values, int window) {
   return smoothed;
 }
 
+// Splits every span between consecutive joints whose straight bone strays from the curve by
+// more than `deviation` local radii, at the farthest point, until none does. A loop (both ends
+// at the same node) always splits, so it keeps at least three bones.
+void add_curve_joints(const std::vector<glm::dvec3>& curve, const std::vector<double>& radius, double deviation,
+                      std::vector<std::pair<int, JointKind>>& joints) {
+  std::vector<int> stops{0};
+  for (const auto& joint : joints) stops.push_back(joint.first);
+  stops.push_back(int(curve.size()) - 1);
+  for (std::size_t s = 0; s + 1 < stops.size();) {
+    const int a = stops[s], b = stops[s + 1];
+    int farthest = -1;
+    double worst = 0.0;
+    for (int k = a + 1; k < b; ++k) {
+      const double strayed = distance_to_segment(curve[k], curve[a], curve[b]) / std::max(radius[k], 1e-12);
+      if (strayed > worst) {
+        worst = strayed;
+        farthest = k;
+      }
+    }
+    if (farthest >= 0 && worst > deviation) {
+      stops.insert(stops.begin() + std::ptrdiff_t(s) + 1, farthest);
+      joints.emplace_back(farthest, JointKind::kCurve);
+    } else {
+      ++s;
+    }
+  }
+  std::sort(joints.begin(), joints.end());
+}
+
 JointKind node_joint_kind(SkeletonNode::Kind kind) {
   switch (kind) {
     case SkeletonNode::Kind::kEnd: return JointKind::kEnd;
@@ -154,13 +183,8 @@ JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph,
         if (!near_bend) interior.emplace_back(k, JointKind::kNarrowing);
       }
     }
-    // A loop needs three joints to stay a loop of bones.
-    if (branch.from == branch.to && interior.size() < 2 && n >= 4) {
-      interior.clear();
-      interior.emplace_back(n / 3, JointKind::kBend);
-      interior.emplace_back((2 * n) / 3, JointKind::kBend);
-    }
     std::sort(interior.begin(), interior.end());
+    add_curve_joints(smoothed, radius, params.max_bone_deviation, interior);
 
     int previous = joint_of_node[branch.from];
     for (const auto& [k, kind] : interior) {

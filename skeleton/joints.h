@@ -6,7 +6,10 @@
 // the normalised value is a local maximum above the threshold. End and junction points are
 // always joints. Straight limbs have no bend, so a second cue marks knees and elbows: local
 // minima of the maximal-ball radius (a limb narrows at its joints) that dip clearly below the
-// radius on both sides.
+// radius on both sides. Last, every bone must stay in the body: where the straight bone
+// strays from the skeleton curve by more than a fraction of the local radius, the farthest
+// point becomes a joint too (Douglas-Peucker against the radius), so a gently curving tail
+// or a knot gets as many bones as its curve needs.
 #pragma once
 
 #include "skeleton/curve_graph.h"
@@ -33,12 +36,13 @@ struct JointParams {
   double threshold = 0.5;       // normalised CPDA a bend needs to become a joint
   bool use_radius_cue = true;   // also place joints at clear narrowings
   double radius_dip = 0.15;     // how clear: the narrowing is this fraction below both sides
+  double max_bone_deviation = 0.7;  // how far a bone may stray from the curve, in local radii
   // Chord length in multiples of the branch's median radius, at least 10 points: shorter
   // chords see only part of a bend the 5-point smoothing has rounded.
   double chord_radius_ratio = 3.0;
 };
 
-enum class JointKind { kEnd, kJunction, kLoop, kBend, kNarrowing, kIsolated };
+enum class JointKind { kEnd, kJunction, kLoop, kBend, kNarrowing, kCurve, kIsolated };
 
 // Joints and the bones between them; may contain loops (the shape's handles).
 struct JointGraph {

@@ -1,9 +1,11 @@
 #include "skeleton/prune.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <optional>
 #include <queue>
 
 namespace a3d {
@@ -173,16 +175,27 @@ CurveSkeleton prune_branched_regions(const CurveSkeleton& skeleton, BranchedRegi
   return select_points(skeleton, keep);
 }
 
-CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, int* removed_spurs) {
+double swept_volume(const std::vector<glm::dvec3>& polyline, const std::vector<double>& radii) {
+  double volume = 0.0;
+  for (std::size_t i = 1; i < polyline.size(); ++i) {
+    const double r = 0.5 * (radii[i - 1] + radii[i]);
+    volume += 3.14159265358979323846 * r * r * glm::distance(polyline[i - 1], polyline[i]);
+  }
+  return volume;
+}
+
+CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, double min_volume,
+                           int* removed_spurs, const Progress& progress) {
   CurveSkeleton current = skeleton;
   int removed = 0;
   for (;;) {
+    progress.check();
     const VoxelAdjacency adjacency = voxel_adjacency(current.points);
     const BranchGraph graph = trace_branches(current, adjacency);
     // The shortest spur relative to its junction's radius goes first; the rest wait for the
     // graph to be traced again, since removing one can merge the branches around it.
     int best_branch = -1;
-    double best_ratio = spur_length;
+    double best_score = std::numeric_limits<double>::infinity();
     for (int b = 0; b < int(graph.branches.size()); ++b) {
       const SkeletonBranch& branch = graph.branches[b];
       const SkeletonNode& a = graph.nodes[branch.from];
@@ -192,8 +205,11 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, in
       const SkeletonNode& junction = a_end ? c : a;
       if (junction.kind != SkeletonNode::Kind::kJunction) continue;
       const double ratio = branch.length / std::max(junction.radius, 1e-12);
-      if (ratio < best_ratio) {
-        best_ratio = ratio;
+      const double volume = swept_volume(branch_polyline(current, graph, branch), branch_radii(current, graph, branch));
+      // Short spurs first (by how short), then small limbs (by how small).
+      const double score = ratio < spur_length ? ratio / spur_length - 1.0 : volume < min_volume ? volume / min_volume : 2.0;
+      if (score < 1.0 && score < best_score) {
+        best_score = score;
         best_branch = b;
       }
     }
@@ -210,45 +226,122 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, in
   return current;
 }
 
-CurveSkeleton remove_small_loops(const CurveSkeleton& skeleton, double loop_length, int* removed_loops) {
-  CurveSkeleton current = skeleton;
-  int removed = 0;
-  for (;;) {
-    const VoxelAdjacency adjacency = voxel_adjacency(current.points);
-    const BranchGraph graph = trace_branches(current, adjacency);
-    int victim = -1;
-    double victim_score = std::numeric_limits<double>::max();
-    auto consider = [&](int branch_id, double loop, double radius) {
-      if (loop < loop_length * radius && loop < victim_score) {
-        victim_score = loop;
-        victim = branch_id;
-      }
-    };
-    for (int b = 0; b < int(graph.branches.size()); ++b) {
+int count_loops(const BranchGraph& graph) {
+  std::vector<int> component(graph.nodes.size());
+  for (std::size_t i = 0; i < component.size(); ++i) component[i] = int(i);
+  std::function<int(int)> find = [&](int x) { return component[x] == x ? x : component[x] = find(component[x]); };
+  int components = int(graph.nodes.size());
+  for (const SkeletonBranch& branch : graph.branches) {
+    const int a = find(branch.from), b = find(branch.to);
+    if (a != b) {
+      component[std::max(a, b)] = std::min(a, b);
+      --components;
+    }
+  }
+  return int(graph.branches.size()) - int(graph.nodes.size()) + components;
+}
+
+namespace {
+
+struct Cycle {
+  double length = 0.0;
+  double radius = 0.0;            // largest node radius on it
+  std::vector<int> branches;      // branch ids around it
+};
+
+// The shortest cycle through `through`: the branch plus the shortest path back between its
+// ends that does not use it.
+std::optional<Cycle> shortest_cycle_through(const BranchGraph& graph, int through) {
+  const SkeletonBranch& closing = graph.branches[through];
+  Cycle cycle;
+  if (closing.from == closing.to) {
+    cycle.length = closing.length;
+    cycle.radius = graph.nodes[closing.from].radius;
+    cycle.branches = {through};
+    return cycle;
+  }
+  std::vector<double> distance(graph.nodes.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> via(graph.nodes.size(), -1);
+  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>> queue;
+  distance[closing.from] = 0.0;
+  queue.push({0.0, closing.from});
+  while (!queue.empty()) {
+    const QueueEntry entry = queue.top();
+    queue.pop();
+    if (entry.distance > distance[entry.point]) continue;
+    if (entry.point == closing.to) break;
+    for (const int b : graph.nodes[entry.point].branches) {
+      if (b == through) continue;
       const SkeletonBranch& branch = graph.branches[b];
-      const double radius = std::max(graph.nodes[branch.from].radius, graph.nodes[branch.to].radius);
-      if (branch.from == branch.to) {
-        if (graph.nodes[branch.from].kind != SkeletonNode::Kind::kLoop) consider(b, branch.length, radius);
-        continue;
-      }
-      // Two branches joining the same pair of nodes close a loop; the longer one goes.
-      for (int other = b + 1; other < int(graph.branches.size()); ++other) {
-        const SkeletonBranch& twin = graph.branches[other];
-        const bool same_ends = (twin.from == branch.from && twin.to == branch.to) ||
-                               (twin.from == branch.to && twin.to == branch.from);
-        if (!same_ends) continue;
-        consider(branch.length >= twin.length ? b : other, branch.length + twin.length, radius);
+      const int next = branch.from == entry.point ? branch.to : branch.from;
+      const double d = entry.distance + branch.length;
+      if (d < distance[next]) {
+        distance[next] = d;
+        via[next] = b;
+        queue.push({d, next});
       }
     }
-    if (victim < 0) break;
-    const SkeletonBranch& branch = graph.branches[victim];
-    std::vector<char> keep(current.points.size(), 1);
-    for (const int p : branch.points) keep[p] = 0;
-    if (branch.points.empty()) break;  // two nodes touching directly: nothing to remove
-    current = remove_redundant_points(select_points(current, keep));
-    ++removed;
   }
-  if (removed_loops) *removed_loops = removed;
+  if (!std::isfinite(distance[closing.to])) return std::nullopt;
+  cycle.length = closing.length + distance[closing.to];
+  cycle.branches = {through};
+  cycle.radius = std::max(graph.nodes[closing.from].radius, graph.nodes[closing.to].radius);
+  for (int node = closing.to; node != closing.from;) {
+    const SkeletonBranch& branch = graph.branches[via[node]];
+    cycle.branches.push_back(via[node]);
+    node = branch.from == node ? branch.to : branch.from;
+    cycle.radius = std::max(cycle.radius, graph.nodes[node].radius);
+  }
+  return cycle;
+}
+
+double mean_radius(const CurveSkeleton& skeleton, const SkeletonBranch& branch) {
+  if (branch.points.empty()) return std::numeric_limits<double>::infinity();  // nothing to remove
+  double sum = 0.0;
+  for (const int p : branch.points) sum += skeleton.radius[p];
+  return sum / double(branch.points.size());
+}
+
+}  // namespace
+
+CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep, double loop_length,
+                                   int* closed_loops, const Progress& progress) {
+  CurveSkeleton current = skeleton;
+  int closed = 0;
+  for (;;) {
+    progress.check();
+    const BranchGraph graph = trace_branches(current, voxel_adjacency(current.points));
+    const bool too_many = loops_to_keep >= 0 && count_loops(graph) > loops_to_keep;
+    // The smallest loop, relative to its thickness, is the likeliest tunnel.
+    std::optional<Cycle> smallest;
+    double smallest_ratio = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < int(graph.branches.size()); ++b) {
+      const std::optional<Cycle> cycle = shortest_cycle_through(graph, b);
+      if (!cycle) continue;
+      const double ratio = cycle->length / std::max(cycle->radius, 1e-12);
+      if (ratio < smallest_ratio) {
+        smallest_ratio = ratio;
+        smallest = cycle;
+      }
+    }
+    if (!smallest || !(too_many || (loops_to_keep < 0 && smallest_ratio < loop_length))) break;
+    // Open it at its thinnest branch.
+    int thinnest = -1;
+    double thinnest_radius = std::numeric_limits<double>::infinity();
+    for (const int b : smallest->branches) {
+      const double r = mean_radius(current, graph.branches[b]);
+      if (r < thinnest_radius) {
+        thinnest_radius = r;
+        thinnest = b;
+      }
+    }
+    if (thinnest < 0 || !std::isfinite(thinnest_radius)) break;  // only touching nodes: nothing to open
+    std::vector<char> keep(current.points.size(), 1);
+    for (const int p : graph.branches[thinnest].points) keep[p] = 0;
+    current = remove_redundant_points(select_points(current, keep));
+    ++closed;
+  }
+  if (closed_loops) *closed_loops = closed;
   return current;
 }
 

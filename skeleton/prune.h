@@ -7,13 +7,23 @@
 // where branches meet without cutting any branch.
 //
 // remove_spurs is the standard addition the thesis's figure 2.9 asks for: surface bumps leave
-// short side branches; a branch that ends in an end point and is shorter than
-// `spur_length` times the radius at its junction is removed, repeatedly, shortest first,
-// never the last branch of a component. remove_small_loops drops the shorter of two branches
-// that close a loop much smaller than the local radius (tunnels that self-intersections and
-// near-contacts open), keeping real handles.
+// short side branches. A branch that ends in an end point goes when it is shorter than
+// `spur_length` times the radius at its junction, or when the body it stands for (the balls
+// swept along it, sum of pi r^2 ds) is under `min_volume`: thin plates such as ears thin into
+// brooms of long, thin bristles that no length rule relative to the radius can tell from
+// limbs, and fingers are limbs an animator does not want at this level of detail. Removal goes
+// smallest first and the graph is traced again after each, so branches that merge are judged
+// whole; the last branch of a component is never removed.
+//
+// close_spurious_loops opens the loops that are not the shape's own handles. Voxelizing a
+// self-intersecting or nearly touching surface opens tunnels that thinning faithfully keeps
+// as small loops; the surface's genus says how many loops are real. Loops beyond that number
+// are opened smallest first (length against the largest radius on the loop), each at its
+// thinnest branch. When the genus is unknown (open or non-manifold meshes), a loop counts as
+// a tunnel when it is shorter than `loop_length` times that radius.
 #pragma once
 
+#include "engine/progress.h"
 #include "skeleton/curve_graph.h"
 #include "skeleton/voxel_skeleton.h"
 
@@ -26,14 +36,23 @@ struct BranchedRegionStats {
 
 CurveSkeleton prune_branched_regions(const CurveSkeleton& skeleton, BranchedRegionStats* stats = nullptr);
 
-CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, int* removed_spurs = nullptr);
+// Both loop until nothing changes; they check `progress` for a cancel on every round.
+CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, double min_volume,
+                           int* removed_spurs = nullptr, const Progress& progress = {});
+
+// The volume of the balls swept along a branch's polyline, in mesh units cubed.
+double swept_volume(const std::vector<glm::dvec3>& polyline, const std::vector<double>& radii);
 
 // Removes points whose neighbours stay 26-connected without them (degree 2 or more, so never
 // an end): the corners and knots that removing spurs and loops leaves at junctions. Thinner
 // points go first, so what stays is the most central.
 CurveSkeleton remove_redundant_points(const CurveSkeleton& skeleton);
 
-// A loop is small when its length is under `loop_length` times the largest radius on it.
-CurveSkeleton remove_small_loops(const CurveSkeleton& skeleton, double loop_length, int* removed_loops = nullptr);
+// Independent loops of the branch graph (its cycle rank, E - V + components).
+int count_loops(const BranchGraph& graph);
+
+// `loops_to_keep` < 0: the genus is unknown.
+CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep, double loop_length,
+                                   int* closed_loops = nullptr, const Progress& progress = {});
 
 }  // namespace a3d

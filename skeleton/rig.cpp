@@ -1,5 +1,7 @@
 #include "skeleton/rig.h"
 
+#include "engine/mesh_repair.h"
+#include "engine/mesh_report.h"
 #include "skeleton/shape_frame.h"
 
 #include <chrono>
@@ -12,6 +14,14 @@ using Clock = std::chrono::steady_clock;
 
 double elapsed_ms(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The number of handles of a closed manifold surface, summed over its components; -1 when
+// the surface is open or non-manifold and the genus says nothing.
+int surface_genus(const MeshReport& report) {
+  if (report.boundary_loops > 0 || report.non_manifold_edges > 0 || report.non_manifold_vertices > 0) return -1;
+  const long twice_genus = 2 * long(report.components) - report.euler_characteristic;
+  return twice_genus >= 0 && twice_genus % 2 == 0 ? int(twice_genus / 2) : -1;
 }
 
 }  // namespace
@@ -36,6 +46,7 @@ std::string RigJob::Validate() const {
   }
   if (!(params.threshold > 0.0 && params.threshold < 1.0)) return "threshold must lie between 0 and 1";
   if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length))) return "spur length must be 0 or more";
+  if (!(params.min_limb_volume >= 0.0 && params.min_limb_volume < 0.5)) return "minimum limb volume must lie between 0 and 0.5";
   if (!(params.loop_length >= 0.0 && std::isfinite(params.loop_length))) return "loop length must be 0 or more";
   if (!(params.radius_dip > 0.0 && params.radius_dip < 1.0)) return "radius dip must lie between 0 and 1";
   return {};
@@ -61,9 +72,14 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
 
   auto t = Clock::now();
   Progress progress = stage_progress(RigStage::kVoxelize);
-  const ShapeFrame frame = compute_shape_frame(*mesh);
-  result.grid = make_voxel_grid(*mesh, frame, params.resolution);
-  const SolidVoxels solid = voxelize_solid(*mesh, result.grid, progress);
+  // Holes are capped on a copy first: parity along rays through a hole is meaningless.
+  MeshReport report = compute_mesh_report(*mesh);
+  const RawMesh capped = report.boundary_loops > 0 ? cap_boundary_loops(*mesh, &result.holes_capped) : RawMesh{};
+  const RawMesh& solid_mesh = report.boundary_loops > 0 ? capped : *mesh;
+  if (report.boundary_loops > 0) report = compute_mesh_report(solid_mesh);
+  const ShapeFrame frame = compute_shape_frame(solid_mesh);
+  result.grid = make_voxel_grid(solid_mesh, frame, params.resolution);
+  const SolidVoxels solid = voxelize_solid(solid_mesh, result.grid, progress);
   result.solid_voxels = solid.inside_count;
   result.cavity_voxels_filled = solid.cavity_voxels_filled;
   finish(RigStage::kVoxelize, t);
@@ -82,9 +98,16 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   progress = stage_progress(RigStage::kPrune);
   CurveSkeleton pruned = prune_branched_regions(result.thinned, &result.branched_regions);
   progress.step(0.3f);
-  pruned = remove_small_loops(pruned, params.loop_length, &result.loops_closed);
+  const int genus = surface_genus(report);
+  pruned = close_spurious_loops(pruned, genus, params.loop_length, &result.loops_closed, progress);
   progress.step(0.5f);
-  pruned = remove_spurs(pruned, params.spur_length, &result.spurs_removed);
+  const double body_volume = double(result.solid_voxels) * std::pow(result.grid.voxel_size, 3.0);
+  pruned = remove_spurs(pruned, params.spur_length, params.min_limb_volume * body_volume, &result.spurs_removed,
+                        progress);
+  // Spurs can hide a small loop behind them (fingers touching at the tips): look once more.
+  int closed_after_spurs = 0;
+  pruned = close_spurious_loops(pruned, genus, params.loop_length, &closed_after_spurs, progress);
+  result.loops_closed += closed_after_spurs;
   result.pruned = std::move(pruned);
   finish(RigStage::kPrune, t);
 

@@ -1,10 +1,10 @@
 // The whole skeleton pipeline as one job: a mesh in, a control skeleton out, and every
 // stage's output kept for the viewport and for tests.
 //
-//   1 voxelize     solid voxels in the shape's own frame      (voxel_skeleton.h)
+//   1 voxelize     holes capped, solid voxels in the shape's own frame (voxel_skeleton.h)
 //   2 distance     exact Euclidean distance transform
 //   3 thin         one-voxel-thick curve skeleton
-//   4 prune        thesis pruning, small loops, spurs          (prune.h)
+//   4 prune        thesis pruning, tunnels, spurs              (prune.h)
 //   5 joints       smoothing, chord-to-point distance, radius  (joints.h)
 //   6 hierarchy    root, parents, names, loops cut             (skeleton.h)
 //
@@ -30,7 +30,8 @@ struct RigParams {
   int resolution = 128;        // voxels along the shape's longest extent
   double threshold = 0.5;      // joint threshold on normalised chord-to-point distance (0.4-0.6)
   double spur_length = 1.5;    // spurs shorter than this times the junction radius go
-  double loop_length = 4.0;    // loops shorter than this times their radius are tunnels, closed
+  double min_limb_volume = 0.0025;  // end branches standing for less of the body's volume go
+  double loop_length = 8.0;    // without a known genus: loops shorter than this times their radius are tunnels
   bool radius_cue = true;      // knees and elbows at narrowings of straight limbs
   double radius_dip = 0.15;    // how much narrower, as a fraction
 };
@@ -43,6 +44,7 @@ struct RigResult {
   VoxelGrid grid;
   std::size_t solid_voxels = 0;
   std::size_t cavity_voxels_filled = 0;
+  int holes_capped = 0;  // boundary loops closed before voxelizing
   CurveSkeleton thinned;
   CurveSkeleton pruned;
   BranchedRegionStats branched_regions;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <numeric>
 
@@ -20,38 +22,53 @@ std::vector<int> distinct_triangles(const RawMesh& mesh) {
     const glm::vec3& p = mesh.positions[std::size_t(i)];
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
   };
-  // +0.0f for -0.0f, so that the key compares positions, not bit patterns.
-  auto key_of = [](const glm::vec3& p) {
-    return std::array<float, 3>{p.x + 0.0f, p.y + 0.0f, p.z + 0.0f};
+  // The corner positions in lexicographic order, +0.0f for -0.0f so that keys compare
+  // positions, not bit patterns.
+  using Corner = std::array<float, 3>;
+  using Key = std::array<Corner, 3>;
+  auto key_of = [&](std::size_t t) {
+    const auto& tri = mesh.triangles[t];
+    Key key;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec3& p = mesh.positions[std::size_t(tri[std::size_t(k)])];
+      key[std::size_t(k)] = {p.x + 0.0f, p.y + 0.0f, p.z + 0.0f};
+    }
+    if (key[1] < key[0]) std::swap(key[0], key[1]);
+    if (key[2] < key[1]) std::swap(key[1], key[2]);
+    if (key[1] < key[0]) std::swap(key[0], key[1]);
+    return key;
   };
-  using Key = std::array<std::array<float, 3>, 3>;
-
-  std::vector<Key> keys(mesh.triangles.size());
-  std::vector<int> candidates;
-  candidates.reserve(mesh.triangles.size());
+  auto hash_of = [](const Key& key) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (const Corner& c : key)
+      for (float f : c) {
+        h ^= std::bit_cast<std::uint32_t>(f);
+        h *= 0xff51afd7ed558ccdull;
+        h ^= h >> 32;
+      }
+    return h;
+  };
+  // Open addressing, first come first kept: a later copy finds the earlier one.
+  std::size_t capacity = 16;
+  while (capacity < 2 * mesh.triangles.size()) capacity *= 2;
+  std::vector<int> table(capacity, -1);
+  std::vector<int> kept;
+  kept.reserve(mesh.triangles.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     if (!usable_position(tri[0]) || !usable_position(tri[1]) || !usable_position(tri[2])) continue;
-    Key key{key_of(mesh.positions[std::size_t(tri[0])]), key_of(mesh.positions[std::size_t(tri[1])]),
-            key_of(mesh.positions[std::size_t(tri[2])])};
-    std::sort(key.begin(), key.end());
+    const Key key = key_of(t);
     // Two corners at one position: no area, and no side to be inside of.
     if (key[0] == key[1] || key[1] == key[2]) continue;
-    keys[t] = key;
-    candidates.push_back(int(t));
+    for (std::size_t slot = hash_of(key) & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
+      if (table[slot] < 0) {
+        table[slot] = int(t);
+        kept.push_back(int(t));
+        break;
+      }
+      if (key_of(std::size_t(table[slot])) == key) break;  // a copy
+    }
   }
-  // Sorting by (corner positions, index) puts copies side by side, the first one first.
-  std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
-    if (keys[std::size_t(a)] != keys[std::size_t(b)]) return keys[std::size_t(a)] < keys[std::size_t(b)];
-    return a < b;
-  });
-  std::vector<int> kept;
-  kept.reserve(candidates.size());
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (i > 0 && keys[std::size_t(candidates[i])] == keys[std::size_t(candidates[i - 1])]) continue;
-    kept.push_back(candidates[i]);
-  }
-  std::sort(kept.begin(), kept.end());
   return kept;
 }
 

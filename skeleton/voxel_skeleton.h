@@ -51,13 +51,20 @@ enum class ThinningSchedule {
 
 // Which end points become permanent.
 enum class EndPointRule {
-  every_end_point,   // any voxel with one neighbour left (spurs wherever the front dawdles)
-  medial_end_point,  // only end points whose maximal ball no 26-neighbour's ball contains
+  every_end_point,       // any voxel with one neighbour left (spurs wherever the front dawdles)
+  medial_end_point,      // only end points whose maximal ball no 26-neighbour's ball contains
+  persistent_end_point,  // only tips of branches that survived eroding from the tip (below)
 };
 
 struct ThinningOptions {
   ThinningSchedule schedule = ThinningSchedule::directional_passes;
-  EndPointRule end_points = EndPointRule::medial_end_point;
+  EndPointRule end_points = EndPointRule::persistent_end_point;
+  // persistent_end_point: a branch is kept once it has been eroded from its tip by
+  // spur_radius_factor * (the distance at its first tip) + spur_length_fraction * (the
+  // grid's longest side) voxels, and then gets its eroded tips back; shorter branches go
+  // entirely. Both terms scale with the shape, not with the voxel size.
+  double spur_radius_factor = 1.0;
+  double spur_length_fraction = 0.02;
 };
 
 // Both rules give a one-voxel-thick result with the same topology: every remaining point is

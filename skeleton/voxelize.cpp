@@ -414,7 +414,12 @@ std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vecto
     const glm::vec3& p = mesh.positions[std::size_t(i)];
     return std::array<float, 3>{p.x + 0.0f, p.y + 0.0f, p.z + 0.0f};
   };
-  std::vector<int> order = by_position;
+  std::vector<int> order;  // finite positions only: NaN would break the ordering
+  order.reserve(by_position.size());
+  for (int i : by_position) {
+    const glm::vec3& p = mesh.positions[std::size_t(i)];
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) order.push_back(i);
+  }
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     const auto ka = key(a), kb = key(b);
     return ka != kb ? ka < kb : a < b;

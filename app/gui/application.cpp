@@ -12,6 +12,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -236,6 +237,14 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     if (!opened && request.screenshot) {
       std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first.string()) << '\n';
       exit_code = kExitBadInput;
+    }
+    if (!request.overlays.empty()) {
+      auto shown = [&](const char* name) {
+        return std::find(request.overlays.begin(), request.overlays.end(), name) != request.overlays.end();
+      };
+      state.skeleton_style = {shown("thinned"), shown("pruned"), shown("control")};
+      state.viewport_style.wireframe = shown("wireframe");
+      state.viewport_style.xray = shown("xray");
     }
     if (opened && request.rig) start_rig(state);
 

@@ -76,6 +76,7 @@ void draw_menu_bar(AppState& state) {
     ImGui::MenuItem("Wireframe overlay", "Shift+W", &state.viewport_style.wireframe);
     ImGui::MenuItem("Ground grid", nullptr, &state.viewport_style.grid);
     ImGui::MenuItem("Vertex colours", nullptr, &state.viewport_style.vertex_colors);
+    ImGui::MenuItem("X-ray surface", "Alt+Z", &state.viewport_style.xray);
     ImGui::Separator();
     ImGui::MenuItem("Control skeleton", nullptr, &state.skeleton_style.control);
     ImGui::MenuItem("Pruned skeleton points", nullptr, &state.skeleton_style.pruned);
@@ -100,6 +101,7 @@ void handle_shortcuts(AppState& state) {
   if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
   if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) state.quit_requested = true;
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_controls_help = !state.show_controls_help;
+  if (io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) state.viewport_style.xray = !state.viewport_style.xray;
   if (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_W, false)) {
     state.viewport_style.wireframe = !state.viewport_style.wireframe;
   }
@@ -283,6 +285,14 @@ void draw_outliner(AppState& state, const Rect& rect) {
   ImGui::End();
 }
 
+// Names left, values right, the split fixed so tables never squeeze their names.
+bool begin_two_column_table(const char* id) {
+  if (!ImGui::BeginTable(id, 2, ImGuiTableFlags_RowBg)) return false;
+  ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthStretch, 0.58f);
+  ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 0.42f);
+  return true;
+}
+
 void report_row(const char* name, std::size_t value, bool flag_nonzero = false) {
   ImGui::TableNextRow();
   ImGui::TableNextColumn();
@@ -319,6 +329,11 @@ void draw_rig_controls(AppState& state) {
   if (ImGui::SliderFloat("Spur length", &spur, 0.0f, 4.0f, "%.1f x radius")) params.spur_length = spur;
   tooltip("Side branches shorter than this many times the body's radius where they leave are pruned: "
           "they come from bumps on the surface, not limbs.");
+  float limb_volume = float(params.min_limb_volume * 100.0);
+  ImGui::SetNextItemWidth(-110);
+  if (ImGui::SliderFloat("Min limb", &limb_volume, 0.0f, 2.0f, "%.2f%% of body")) params.min_limb_volume = limb_volume / 100.0;
+  tooltip("Limbs standing for less of the body's volume are pruned: fingers, ear tips, the bristles thin "
+          "plates leave. 0 keeps every one.");
   ImGui::Checkbox("Knees and elbows at narrowings", &params.radius_cue);
   tooltip("Straight limbs have no bend to find; this also places joints where a limb clearly narrows.");
   ImGui::EndDisabled();
@@ -342,7 +357,7 @@ void draw_rig_controls(AppState& state) {
   if (state.document && state.document->rig) {
     const RigResult& rig = *state.document->rig;
     ImGui::Spacing();
-    if (ImGui::BeginTable("rig", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+    if (begin_two_column_table("rig")) {
       auto row = [](const char* name, const std::string& value) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
@@ -375,7 +390,7 @@ void draw_pipeline_panel(AppState& state, const Rect& rect) {
       const MeshReport& report = state.document->report;
       ImGui::SetNextItemOpen(true, ImGuiCond_Once);
       if (ImGui::CollapsingHeader("Mesh")) {
-        if (ImGui::BeginTable("report", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+        if (begin_two_column_table("report")) {
           report_row("Vertices", report.vertices);
           report_row("Faces", report.faces);
           report_row("Components", report.components);
@@ -497,6 +512,7 @@ void draw_controls_help(AppState& state) {
         {"Home", "Frame all"},
         {"Numpad 1 / 3 / 7", "Front / right / top view"},
         {"Shift+W", "Wireframe overlay"},
+        {"Alt+Z", "X-ray: see through the surface"},
         {"Ctrl+O", "Open a mesh"},
         {"Drop a file on the window", "Open it"},
         {"Ctrl+Q", "Quit"},

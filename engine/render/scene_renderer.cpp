@@ -45,6 +45,7 @@ const char* kMeshFragment = R"(#version 330 core
 in vec3 view_position, view_normal, base_color;
 uniform vec4 wire_color;
 uniform int wire_pass;
+uniform float surface_alpha;
 out vec4 color;
 void main() {
   if (wire_pass != 0) { color = wire_color; return; }
@@ -61,7 +62,7 @@ void main() {
   vec3 h = normalize(key + v);
   float specular = 0.25 * pow(max(dot(n, h), 0.0), 32.0);
   vec3 linear = base_color * light + vec3(specular);
-  color = vec4(pow(linear, vec3(1.0 / 1.15)), 1.0);
+  color = vec4(pow(linear, vec3(1.0 / 1.15)), surface_alpha);
 })";
 
 const char* kLineVertex = R"(#version 330 core
@@ -233,11 +234,20 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     mesh_program_->set("use_vertex_color", (style.vertex_colors && mesh_has_colors_) ? 1 : 0);
     mesh_program_->set("mesh_color", glm::vec3(0.72f, 0.70f, 0.66f));
     mesh_program_->set("wire_pass", 0);
+    mesh_program_->set("surface_alpha", style.xray ? 0.3f : 1.0f);
+    if (style.xray) {
+      // Unsorted see-through faces: without depth writes every layer blends evenly.
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+    }
     glBindVertexArray(mesh_vao_);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);  // lets the wireframe win the depth test against its own faces
     glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
     glDisable(GL_POLYGON_OFFSET_FILL);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
     if (style.wireframe) {
       glEnable(GL_BLEND);
       glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);

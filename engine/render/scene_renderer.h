@@ -15,6 +15,7 @@ struct ViewportStyle {
   bool wireframe = false;
   bool grid = true;
   bool vertex_colors = true;  // use the file's colours where it has them
+  bool xray = false;          // a see-through surface, so what is inside shows
 };
 
 class SceneRenderer {

@@ -18,6 +18,13 @@ if(ANIMATE3D_GUI)
   add_test(NAME gui_screenshot_is_not_blank
     COMMAND image_check "${screenshot_dir}/elephant.png" --size 1280x800)
   set_tests_properties(gui_screenshot_is_not_blank PROPERTIES DEPENDS gui_screenshot_shows_the_lit_sample)
+  add_test(NAME gui_rig_screenshot_shows_the_skeleton
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            open "${ANIMATE3D_SHARED_DIR}/meshes/man.off" --rig --overlay control,xray
+            --screenshot "${screenshot_dir}/man-rig.png" --frames 2 --size 1280x800)
+  set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png")
+  add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
+  set_tests_properties(gui_rig_screenshot_draws_bones PROPERTIES DEPENDS gui_rig_screenshot_shows_the_skeleton)
   add_test(NAME gui_opens_the_bundled_sample_with_no_arguments
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             --screenshot "${screenshot_dir}/sample.png" --frames 2)
@@ -29,7 +36,8 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_screenshot_of_an_unreadable_mesh_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "invalid.off:6:.*exit code 2")
   set_tests_properties(gui_screenshot_shows_the_lit_sample gui_opens_the_bundled_sample_with_no_arguments
-                       gui_screenshot_of_an_unreadable_mesh_exits_2 PROPERTIES TIMEOUT 120 LABELS gui)
+                       gui_screenshot_of_an_unreadable_mesh_exits_2 gui_rig_screenshot_shows_the_skeleton
+                       PROPERTIES TIMEOUT 120 LABELS gui)
 
   add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)
   set_tests_properties(cli_version_prints_the_version PROPERTIES

@@ -1,5 +1,7 @@
 #include "app/cli.h"
 
+#include "skeleton/skeleton_io.h"
+
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -104,6 +106,52 @@ TEST_CASE("no command opens the bundled sample, with or without screenshot optio
   const auto request = std::get<GuiRequest>(run({"--screenshot", "s.png"}).outcome);
   CHECK_FALSE(request.file.has_value());
   CHECK(request.screenshot == std::filesystem::path("s.png"));
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("rig --json writes DIR/<name>.skel and reports counts, joints and timings under the documented keys") {
+  test::ScratchDir dir;
+  const Run result = run({"rig", test::shared_mesh("elephant.off").string(), "--out", (dir / "out").string(), "--json"});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("mesh").at("vertices") == 2775);
+  CHECK(doc.at("mesh").at("faces") == 5558);
+  CHECK(doc.at("params").at("resolution") == 128);
+  const auto& counts = doc.at("counts");
+  for (const char* key : {"skeleton_points", "pruned_points", "joints", "bones", "end_joints", "junction_joints"}) {
+    CAPTURE(key);
+    CHECK(counts.at(key).get<int>() > 0);
+  }
+  CHECK(counts.at("pruned_points").get<int>() <= counts.at("skeleton_points").get<int>());
+  const auto& joints = doc.at("joints");
+  REQUIRE(joints.size() == counts.at("joints").get<std::size_t>());
+  CHECK(joints.at(0).at("name") == "root");
+  CHECK(joints.at(0).at("parent") == -1);
+  CHECK(joints.at(1).at("position").size() == 3);
+  for (const char* stage : {"voxelize", "distance_transform", "thinning", "pruning", "joints", "hierarchy", "total"}) {
+    CAPTURE(stage);
+    CHECK(doc.at("timings_ms").at(stage).get<double>() >= 0.0);
+  }
+  const Skeleton written = read_skeleton(dir / "out" / "elephant.skel");
+  CHECK(written.joints.size() == joints.size());
+}
+
+TEST_CASE("rig takes its parameters and refuses impossible ones") {
+  test::ScratchDir dir;
+  const Run coarse = run({"rig", test::shared_mesh("femur.off").string(), "--out", dir.path().string(), "--resolution",
+                          "64", "--threshold", "0.45", "--json"});
+  REQUIRE(coarse.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(coarse.out);
+  CHECK(doc.at("params").at("resolution") == 64);
+  CHECK(doc.at("params").at("threshold") == doctest::Approx(0.45));
+  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--threshold", "3"}).exit_code() == kExitUsage);
+  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--resolution", "abc"}).exit_code() == kExitUsage);
+  CHECK(run({"rig", (test::shared_dir() / "badinput" / "invalid.off").string()}).exit_code() == kExitBadInput);
+  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--out", "/proc/no-such-place"}).exit_code() ==
+        kExitCannotWrite);
 }
 
 }  // namespace a3d

@@ -1,9 +1,12 @@
-// image_check IMAGE [--size WxH]: exits 0 when the image is a plausible screenshot of the
-// window with a model in it, else prints why and exits 1.
+// image_check IMAGE [--size WxH] [--skeleton]: exits 0 when the image is a plausible
+// screenshot of the window with a model in it, else prints why and exits 1.
 //   - the size asked for;
 //   - not blank: hundreds of distinct colours, as panels, text and shading give;
 //   - a lit model: the middle of the image (the viewport) holds a spread of brightness, as a
-//     shaded surface does, not one flat colour.
+//     shaded surface does, not one flat colour;
+//   - with --skeleton: bones drawn, i.e. hundreds of pixels of the bones' steel blue (a hue no
+//     other part of the window has: the surface is warm grey, the panels and background
+//     neutral, the grid's blue axis far more saturated).
 #include "engine/file_io.h"
 #include "engine/image.h"
 
@@ -24,11 +27,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.what());
     return 1;
   }
-  if (argc >= 4 && std::string(argv[2]) == "--size") {
-    int width = 0, height = 0;
-    if (std::sscanf(argv[3], "%dx%d", &width, &height) != 2 || width != image.width || height != image.height) {
-      std::fprintf(stderr, "%s is %dx%d, not %s\n", argv[1], image.width, image.height, argv[3]);
-      return 1;
+  bool want_skeleton = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string option = argv[i];
+    if (option == "--skeleton") {
+      want_skeleton = true;
+    } else if (option == "--size" && i + 1 < argc) {
+      int width = 0, height = 0;
+      ++i;
+      if (std::sscanf(argv[i], "%dx%d", &width, &height) != 2 || width != image.width || height != image.height) {
+        std::fprintf(stderr, "%s is %dx%d, not %s\n", argv[1], image.width, image.height, argv[i]);
+        return 1;
+      }
+    } else {
+      std::fprintf(stderr, "image_check: unknown option %s\n", option.c_str());
+      return 2;
     }
   }
   std::unordered_set<std::uint32_t> colours;
@@ -57,7 +70,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: the viewport looks empty (brightness deviation %.1f)\n", argv[1], deviation);
     return 1;
   }
-  std::printf("%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f\n", argv[1],
-              image.width, image.height, colours.size(), mean, deviation);
+  // Only inside the viewport: the panels' buttons share the bones' hue.
+  int bone_pixels = 0;
+  for (int y = image.height / 10; y < image.height * 7 / 10; ++y) {
+    for (int x = image.width / 4; x < image.width * 3 / 4; ++x) {
+      const std::uint8_t* p = &image.rgba[(std::size_t(y) * image.width + x) * 4];
+      const double r = p[0], g = p[1], b = p[2];
+      if (r > 50 && b / r > 1.2 && b / r < 1.45 && g / r > 1.05 && g / r < 1.22) ++bone_pixels;
+    }
+  }
+  if (want_skeleton && bone_pixels < 300) {
+    std::fprintf(stderr, "%s: no skeleton drawn (%d bone-coloured pixels)\n", argv[1], bone_pixels);
+    return 1;
+  }
+  std::printf("%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels\n", argv[1],
+              image.width, image.height, colours.size(), mean, deviation, bone_pixels);
   return 0;
 }

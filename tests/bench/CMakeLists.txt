@@ -3,3 +3,37 @@
 add_executable(bench_mesh_io bench_mesh_io.cpp)
 target_link_libraries(bench_mesh_io PRIVATE a3d_engine OpenMeshCore a3d_warnings)
 target_compile_definitions(bench_mesh_io PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+
+# bench_rig: the skeleton pipeline against CGAL's mean-curvature-flow skeleton. CGAL and
+# Eigen are a benchmark-only dependency (apt-get install libcgal-dev libeigen3-dev), never
+# linked into the application or the tests; without them the benchmark builds anyway and
+# prints only our figures.
+add_executable(bench_rig bench_rig.cpp)
+target_link_libraries(bench_rig PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_rig PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"
+                                             ANIMATE3D_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# CGAL 5 otherwise warns at the end of configuring about the build type of every target.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL QUIET)
+find_package(Eigen3 3.1 QUIET NO_MODULE)
+if(CGAL_FOUND AND TARGET Eigen3::Eigen)
+  # Its own library, so CGAL's heavy headers are parsed once, by cgal_peer.cpp alone. CGAL's
+  # and Eigen's imported targets bring their include directories as SYSTEM, which keeps
+  # their warnings out of -Wall -Wextra -Wpedantic.
+  add_library(a3d_bench_cgal_peer STATIC cgal_peer.cpp)
+  target_include_directories(a3d_bench_cgal_peer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(a3d_bench_cgal_peer PRIVATE CGAL::CGAL Eigen3::Eigen a3d_warnings
+                                            PUBLIC a3d_engine)
+  # The MCF skeleton solves its Laplacian with Eigen only when CGAL knows Eigen is there.
+  target_compile_definitions(a3d_bench_cgal_peer PRIVATE CGAL_EIGEN3_ENABLED)
+  # An unoptimised CGAL would make any ratio meaningless; Release's own -O3 is kept, other
+  # configurations (the Debug and sanitizer trees) still get an optimised peer.
+  target_compile_options(a3d_bench_cgal_peer PRIVATE
+                         $<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>)
+  target_link_libraries(bench_rig PRIVATE a3d_bench_cgal_peer)
+  target_compile_definitions(bench_rig PRIVATE ANIMATE3D_BENCH_WITH_CGAL
+                                               ANIMATE3D_BENCH_CGAL_VERSION="${CGAL_VERSION}")
+  message(STATUS "bench_rig: CGAL ${CGAL_VERSION} found, the peer is compiled in")
+else()
+  message(STATUS "bench_rig: CGAL or Eigen3 not found, bench_rig times only our pipeline")
+endif()

@@ -106,7 +106,7 @@ TEST_CASE("a spur shorter than the radius at its junction is removed, a limb is 
   test::add_line(limb, {10, 40, 40}, {70, 40, 40}, 6.0f);
   test::add_line(limb, {40, 41, 40}, {40, 44, 40}, 6.0f);  // a 4-voxel bump off the middle
   int removed = 0;
-  const CurveSkeleton cleaned = remove_spurs(limb, 1.5, &removed);
+  const CurveSkeleton cleaned = remove_spurs(limb, 1.5, 0.0, &removed);
   CHECK(removed == 1);
   const BranchGraph graph = graph_of(cleaned);
   CHECK(graph.branches.size() == 1);
@@ -114,10 +114,10 @@ TEST_CASE("a spur shorter than the radius at its junction is removed, a limb is 
 
   // With a thin body the same bump is long relative to the radius: a real branch.
   for (auto& r : limb.radius) r = 1.0f;
-  CHECK(graph_of(remove_spurs(limb, 1.5)).branches.size() == 3);
+  CHECK(graph_of(remove_spurs(limb, 1.5, 0.0)).branches.size() == 3);
 }
 
-TEST_CASE("a loop much smaller than its radius is closed, a large one stays") {
+TEST_CASE("loops beyond the surface's genus are opened, smallest first; without a genus, small ones") {
   auto limb_with_loop = [](float radius) {
     CurveSkeleton skeleton = test::empty_skeleton();
     test::add_line(skeleton, {10, 40, 40}, {38, 40, 40}, radius);
@@ -132,14 +132,19 @@ TEST_CASE("a loop much smaller than its radius is closed, a large one stays") {
   };
   const CurveSkeleton thick = limb_with_loop(6.0f);
   REQUIRE(graph_of(thick).branches.size() == 4);
-  int closed = 0;
-  const BranchGraph cleaned = graph_of(remove_small_loops(thick, 4.0, &closed));
-  CHECK(closed == 1);
-  CHECK(cleaned.branches.size() == 1);
-  CHECK(count_nodes(cleaned, SkeletonNode::Kind::kEnd) == 2);
-
-  // The same loop around a thin part is a real handle.
-  CHECK(graph_of(remove_small_loops(limb_with_loop(1.0f), 4.0)).branches.size() == 4);
+  CHECK(count_loops(graph_of(thick)) == 1);
+  for (const int genus : {0, -1}) {
+    CAPTURE(genus);
+    int closed = 0;
+    const BranchGraph cleaned = graph_of(close_spurious_loops(thick, genus, 4.0, &closed));
+    CHECK(closed == 1);
+    CHECK(cleaned.branches.size() == 1);
+    CHECK(count_loops(cleaned) == 0);
+    CHECK(count_nodes(cleaned, SkeletonNode::Kind::kEnd) == 2);
+  }
+  // A genus-1 surface keeps its loop, and so does a loop around a thin part when the genus is unknown.
+  CHECK(count_loops(graph_of(close_spurious_loops(thick, 1, 4.0))) == 1);
+  CHECK(count_loops(graph_of(close_spurious_loops(limb_with_loop(1.0f), -1, 4.0))) == 1);
 }
 
 TEST_CASE("smoothing keeps the ends and leaves a straight line straight") {
