@@ -16,7 +16,8 @@
 namespace a3d {
 namespace {
 
-constexpr const char* kUsage = R"(Animate3D: automatic skeletons, skin weights and key-frame animation for character meshes.
+constexpr const char* kUsage =
+    R"(Animate3D: automatic skeletons, skin weights and key-frame animation for character meshes.
 
 Usage:
   animate3d [options]              open the bundled sample character in the window
@@ -25,6 +26,7 @@ Usage:
       --frames N                   frames to render before the screenshot (default 3)
       --size WxH                   window size in pixels (default 1600x960)
       --rig                        extract the skeleton when the mesh opens
+      --view front|right|top       start from an axis view (numpad 1, 3, 7)
       --overlay LIST               show from the start, comma-separated: thinned, pruned,
                                    control, wireframe, xray (see-through surface)
   animate3d info MESH [--json]     report what the mesh is made of
@@ -69,7 +71,8 @@ int parse_positive_int(const std::string& text, const std::string& option) {
 // Options of the form --name VALUE, walked in order.
 class ArgumentCursor {
  public:
-  ArgumentCursor(const std::vector<std::string>& args, std::size_t first) : args_(args), next_(first) {}
+  ArgumentCursor(const std::vector<std::string>& args, std::size_t first)
+      : args_(args), next_(first) {}
   bool done() const { return next_ >= args_.size(); }
   const std::string& take() { return args_[next_++]; }
   const std::string& value_of(const std::string& option) {
@@ -92,13 +95,20 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.screenshot = cursor.value_of(arg);
     } else if (arg == "--rig") {
       request.rig = true;
+    } else if (arg == "--view") {
+      request.view = cursor.value_of(arg);
+      if (request.view != "front" && request.view != "right" && request.view != "top") {
+        throw UsageError("--view takes front, right or top, not '" + request.view + "'");
+      }
     } else if (arg == "--overlay") {
       std::string list = cursor.value_of(arg);
       for (std::size_t start = 0; start <= list.size();) {
         const std::size_t comma = std::min(list.find(',', start), list.size());
         const std::string name = list.substr(start, comma - start);
-        if (name != "thinned" && name != "pruned" && name != "control" && name != "wireframe" && name != "xray") {
-          throw UsageError("--overlay takes thinned, pruned, control, wireframe or xray, not '" + name + "'");
+        if (name != "thinned" && name != "pruned" && name != "control" && name != "wireframe" &&
+            name != "xray") {
+          throw UsageError("--overlay takes thinned, pruned, control, wireframe or xray, not '" +
+                           name + "'");
         }
         request.overlays.push_back(name);
         start = comma + 1;
@@ -108,13 +118,15 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
     } else if (arg == "--size") {
       const std::string& size = cursor.value_of(arg);
       const auto x = size.find('x');
-      if (x == std::string::npos) throw UsageError("--size takes WxH, such as 1280x720, not '" + size + "'");
+      if (x == std::string::npos)
+        throw UsageError("--size takes WxH, such as 1280x720, not '" + size + "'");
       request.width = parse_positive_int(size.substr(0, x), "--size width");
       request.height = parse_positive_int(size.substr(x + 1), "--size height");
     } else if (arg.starts_with("--")) {
       throw UsageError("open: unknown option " + arg);
     } else if (request.file) {
-      throw UsageError("open takes one file; got '" + request.file->string() + "' and '" + arg + "'");
+      throw UsageError("open takes one file; got '" + request.file->string() + "' and '" + arg +
+                       "'");
     } else {
       request.file = arg;
     }
@@ -123,9 +135,23 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
   return request;
 }
 
-nlohmann::json to_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+nlohmann::json to_json(const glm::vec3& v) {
+  return {v.x, v.y, v.z};
+}
 
-void print_report_text(const std::filesystem::path& file, const MeshReport& report, std::ostream& out) {
+// The mesh a command works on; an unreadable one is reported on `err` (file, line, problem).
+std::optional<RawMesh> read_input_mesh(const std::filesystem::path& file, MeshWarnings& warnings,
+                                       std::ostream& err) {
+  try {
+    return read_raw_mesh(file, warnings);
+  } catch (const MeshReadError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return std::nullopt;
+  }
+}
+
+void print_report_text(const std::filesystem::path& file, const MeshReport& report,
+                       std::ostream& out) {
   auto row = [&](const char* name, auto value) {
     out << "  " << std::left << std::setw(24) << name << value << '\n';
   };
@@ -140,8 +166,9 @@ void print_report_text(const std::filesystem::path& file, const MeshReport& repo
   row("unreferenced vertices", report.unreferenced_vertices);
   row("Euler characteristic", report.euler_characteristic);
   const auto& box = report.bbox;
-  out << "  " << std::left << std::setw(24) << "bounding box" << "(" << box.min.x << ", " << box.min.y
-      << ", " << box.min.z << ") to (" << box.max.x << ", " << box.max.y << ", " << box.max.z << ")\n";
+  out << "  " << std::left << std::setw(24) << "bounding box"
+      << "(" << box.min.x << ", " << box.min.y << ", " << box.min.z << ") to (" << box.max.x << ", "
+      << box.max.y << ", " << box.max.z << ")\n";
 }
 
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -161,14 +188,9 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (!file) throw UsageError("info needs a MESH");
 
   MeshWarnings warnings;
-  RawMesh mesh;
-  try {
-    mesh = read_raw_mesh(*file, warnings);
-  } catch (const MeshReadError& error) {
-    err << "animate3d: " << error.what() << '\n';
-    return kExitBadInput;
-  }
-  const MeshReport report = compute_mesh_report(mesh);
+  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  if (!mesh) return kExitBadInput;
+  const MeshReport report = compute_mesh_report(*mesh);
   if (json) {
     const nlohmann::ordered_json doc = {
         {"file", file->string()},
@@ -226,16 +248,12 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   if (!file) throw UsageError("rig needs a MESH");
 
   MeshWarnings warnings;
-  RawMesh mesh;
-  try {
-    mesh = read_raw_mesh(*file, warnings);
-  } catch (const MeshReadError& error) {
-    err << "animate3d: " << error.what() << '\n';
-    return kExitBadInput;
-  }
+  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  if (!mesh) return kExitBadInput;
   for (const auto& warning : warnings) err << "warning: " << warning << '\n';
-  const RigJob job{&mesh, params};
-  if (const std::string problem = job.Validate(); !problem.empty()) throw UsageError("rig: " + problem);
+  const RigJob job{&*mesh, params};
+  if (const std::string problem = job.Validate(); !problem.empty())
+    throw UsageError("rig: " + problem);
   const RigResult result = job.Run();
 
   const std::filesystem::path skeleton_file = out_dir / (file->stem().string() + ".skel");
@@ -247,20 +265,22 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return kExitCannotWrite;
   }
   if (json) {
-    out << rig_report_json(mesh, params, result).dump(2) << '\n';
+    out << rig_report_json(*mesh, params, result).dump(2) << '\n';
   } else {
     out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "
-        << result.skeleton.bone_count() << " bones (" << count_end_joints(result.skeleton) << " ends, "
-        << count_junction_joints(result.skeleton) << " junctions) from " << result.thinned.points.size()
-        << " skeleton points, " << result.pruned.points.size() << " after pruning, in "
-        << int(result.total_ms + 0.5) << " ms\n";
+        << result.skeleton.bone_count() << " bones (" << count_end_joints(result.skeleton)
+        << " ends, " << count_junction_joints(result.skeleton) << " junctions) from "
+        << result.thinned.points.size() << " skeleton points, " << result.pruned.points.size()
+        << " after pruning, in " << int(result.total_ms + 0.5) << " ms\n";
   }
   return kExitOk;
 }
 
 }  // namespace
 
-std::string version_string() { return std::string("animate3d ") + ANIMATE3D_VERSION; }
+std::string version_string() {
+  return std::string("animate3d ") + ANIMATE3D_VERSION;
+}
 
 CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::ostream& out,
                                     std::ostream& err) {

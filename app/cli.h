@@ -22,13 +22,14 @@ enum ExitCode : int {
 };
 
 struct GuiRequest {
-  std::optional<std::filesystem::path> file;  // none: the bundled sample
+  std::optional<std::filesystem::path> file;        // none: the bundled sample
   std::optional<std::filesystem::path> screenshot;  // render, save this PNG, exit
   bool rig = false;  // run the skeleton pipeline as soon as the mesh is open
   // Viewport overlays to show from the start: "thinned", "pruned", "control", "wireframe",
   // "xray" (a see-through surface); empty keeps the defaults.
   std::vector<std::string> overlays;
-  int frames = 3;  // frames rendered before the screenshot
+  std::string view;  // "front", "right" or "top" to start from an axis view; empty: the default
+  int frames = 3;    // frames rendered before the screenshot
   int width = 1600;
   int height = 960;
 };

@@ -18,7 +18,8 @@ DirectoryListing list_directory(const std::filesystem::path& directory,
                                 const std::vector<std::string>& extensions) {
   DirectoryListing listing{directory, {}, {}};
   std::error_code error;
-  std::filesystem::directory_iterator it(directory, std::filesystem::directory_options::skip_permission_denied, error);
+  std::filesystem::directory_iterator it(
+      directory, std::filesystem::directory_options::skip_permission_denied, error);
   if (error) {
     listing.problem = directory.string() + ": " + error.message();
     return listing;
@@ -30,8 +31,8 @@ DirectoryListing list_directory(const std::filesystem::path& directory,
     std::error_code status_error;
     if (it->is_directory(status_error)) {
       listing.entries.push_back({name, true, 0});
-    } else if (std::find(extensions.begin(), extensions.end(), lower(it->path().extension().string())) !=
-               extensions.end()) {
+    } else if (std::find(extensions.begin(), extensions.end(),
+                         lower(it->path().extension().string())) != extensions.end()) {
       listing.entries.push_back({name, false, it->file_size(status_error)});
     }
   }

@@ -12,7 +12,8 @@ namespace {
 std::filesystem::path bundled_sample_mesh() {
   std::error_code error;
   const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  const std::filesystem::path bin = error ? std::filesystem::current_path() : executable.parent_path();
+  const std::filesystem::path bin =
+      error ? std::filesystem::current_path() : executable.parent_path();
   return bin.parent_path() / "share" / "animate3d" / "assets" / "elephant.off";
 }
 

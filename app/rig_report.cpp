@@ -2,7 +2,8 @@
 
 namespace a3d {
 
-nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& params, const RigResult& result) {
+nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& params,
+                                       const RigResult& result) {
   nlohmann::ordered_json joints = nlohmann::ordered_json::array();
   for (const Joint& joint : result.skeleton.joints) {
     joints.push_back({{"name", joint.name},

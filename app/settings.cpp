@@ -42,7 +42,8 @@ RecentFiles RecentFiles::load(const std::filesystem::path& settings_file, std::s
     const auto doc = nlohmann::json::parse(read_file(settings_file));
     const int version = doc.at("version").get<int>();
     if (version > kSettingsVersion) {
-      throw std::runtime_error("written by a newer Animate3D (version " + std::to_string(version) + ")");
+      throw std::runtime_error("written by a newer Animate3D (version " + std::to_string(version) +
+                               ")");
     }
     const auto& files = doc.at("recent_files");
     for (auto it = files.rbegin(); it != files.rend(); ++it) recent.add(it->get<std::string>());

@@ -33,7 +33,8 @@ void OrbitCamera::zoom(float steps) {
 
 void OrbitCamera::frame(const BoundingBox& box, float aspect) {
   const float radius = std::max(0.5f * box.diagonal(), 1e-6f);
-  const float half_fov = 0.5f * std::min(fov_y_, 2.0f * std::atan(std::tan(0.5f * fov_y_) * aspect));
+  const float half_fov =
+      0.5f * std::min(fov_y_, 2.0f * std::atan(std::tan(0.5f * fov_y_) * aspect));
   scene_radius_ = radius;
   target_ = box.center();
   distance_ = 1.1f * radius / std::sin(half_fov);
@@ -41,9 +42,18 @@ void OrbitCamera::frame(const BoundingBox& box, float aspect) {
 
 void OrbitCamera::set_view(View view) {
   switch (view) {
-    case View::kFront: yaw_ = 0.0f; pitch_ = 0.0f; break;
-    case View::kRight: yaw_ = 0.5f * kPi; pitch_ = 0.0f; break;
-    case View::kTop: yaw_ = 0.0f; pitch_ = -kMaxPitch; break;
+    case View::kFront:
+      yaw_ = 0.0f;
+      pitch_ = 0.0f;
+      break;
+    case View::kRight:
+      yaw_ = 0.5f * kPi;
+      pitch_ = 0.0f;
+      break;
+    case View::kTop:
+      yaw_ = 0.0f;
+      pitch_ = -kMaxPitch;
+      break;
   }
 }
 

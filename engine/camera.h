@@ -35,9 +35,9 @@ class OrbitCamera {
  private:
   glm::vec3 target_{0.0f};
   float distance_ = 3.0f;
-  float yaw_ = 0.6f;     // about +Y, 0 looks along -Z
-  float pitch_ = -0.35f; // negative looks down
-  float fov_y_ = 0.7f;   // about 40 degrees
+  float yaw_ = 0.6f;      // about +Y, 0 looks along -Z
+  float pitch_ = -0.35f;  // negative looks down
+  float fov_y_ = 0.7f;    // about 40 degrees
   float scene_radius_ = 1.0f;
 };
 

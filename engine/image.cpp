@@ -2,9 +2,9 @@
 
 #include "engine/file_io.h"
 
-#include <cstring>
 #include <stb_image.h>
 #include <stb_image_write.h>
+#include <cstring>
 #include <string>
 
 namespace a3d {
@@ -37,7 +37,8 @@ Image read_image(const std::filesystem::path& file) {
   stbi_uc* pixels = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
                                           int(bytes.size()), &width, &height, &channels, 4);
   if (!pixels) throw FileError(file, std::string("not a readable image: ") + stbi_failure_reason());
-  Image image{width, height, std::vector<std::uint8_t>(pixels, pixels + std::size_t(width) * height * 4)};
+  Image image{width, height,
+              std::vector<std::uint8_t>(pixels, pixels + std::size_t(width) * height * 4)};
   stbi_image_free(pixels);
   return image;
 }

@@ -25,7 +25,8 @@ glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, c
   const double vb = d5 * d2 - d1 * d6;
   if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
   const double denominator = 1.0 / (va + vb + vc);
   return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
@@ -41,19 +42,23 @@ double winding_number(const RawMesh& mesh, const glm::dvec3& point) {
     const glm::dvec3 c = glm::dvec3(mesh.positions[t[2]]) - point;
     const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
     const double numerator = glm::dot(a, glm::cross(b, c));
-    const double denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
+    const double denominator =
+        la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
     total += 2.0 * std::atan2(numerator, denominator);
   }
   return total / (4.0 * 3.14159265358979323846);
 }
 
-bool is_inside(const RawMesh& mesh, const glm::dvec3& point) { return std::abs(winding_number(mesh, point)) >= 0.5; }
+bool is_inside(const RawMesh& mesh, const glm::dvec3& point) {
+  return std::abs(winding_number(mesh, point)) >= 0.5;
+}
 
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& t : mesh.triangles) {
     const glm::dvec3 q = closest_point_on_triangle(point, glm::dvec3(mesh.positions[t[0]]),
-                                                   glm::dvec3(mesh.positions[t[1]]), glm::dvec3(mesh.positions[t[2]]));
+                                                   glm::dvec3(mesh.positions[t[1]]),
+                                                   glm::dvec3(mesh.positions[t[2]]));
     best = std::min(best, glm::distance(point, q));
   }
   return best;

@@ -17,7 +17,7 @@ class Cancelled : public std::runtime_error {
 };
 
 struct Progress {
-  std::function<void(float fraction)> on_update;  // may be empty
+  std::function<void(float fraction)> on_update;        // may be empty
   const std::atomic<bool>* cancel_requested = nullptr;  // may be null
 
   void update(float fraction) const {

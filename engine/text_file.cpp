@@ -8,7 +8,8 @@
 
 namespace a3d {
 
-std::string located_message(const std::filesystem::path& file, int line, const std::string& problem) {
+std::string located_message(const std::filesystem::path& file, int line,
+                            const std::string& problem) {
   std::string message = file.string();
   if (line > 0) {
     message += ':';
@@ -19,7 +20,8 @@ std::string located_message(const std::filesystem::path& file, int line, const s
   return message;
 }
 
-TextFileError::TextFileError(const std::filesystem::path& file, int line, const std::string& problem)
+TextFileError::TextFileError(const std::filesystem::path& file, int line,
+                             const std::string& problem)
     : std::runtime_error(located_message(file, line, problem)),
       file_(file),
       line_(line),
@@ -43,8 +45,10 @@ bool TextLineReader::next() {
     std::string_view line(text_.data() + cursor_, end - cursor_);
     line_number_ = next_line_number_++;
     // "\r\n" is one line end.
-    cursor_ = end + ((end + 1 < text_.size() && text_[end] == '\r' && text_[end + 1] == '\n') ? 2 : 1);
-    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    cursor_ =
+        end + ((end + 1 < text_.size() && text_[end] == '\r' && text_[end + 1] == '\n') ? 2 : 1);
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     tokens_.clear();
     std::size_t i = 0;
     while (i < line.size()) {
@@ -60,20 +64,26 @@ bool TextLineReader::next() {
 }
 
 const std::string& TextLineReader::token(std::size_t i) const {
-  if (i >= tokens_.size()) fail("expected at least " + std::to_string(i + 1) + " fields, found " + std::to_string(tokens_.size()));
+  if (i >= tokens_.size())
+    fail("expected at least " + std::to_string(i + 1) + " fields, found " +
+         std::to_string(tokens_.size()));
   return tokens_[i];
 }
 
-void TextLineReader::fail(const std::string& problem) const { throw TextFileError(file_, line_number_, problem); }
+void TextLineReader::fail(const std::string& problem) const {
+  throw TextFileError(file_, line_number_, problem);
+}
 
 void TextLineReader::expect_fields(std::size_t count, const char* what) const {
   if (tokens_.size() != count) {
-    fail(std::string(what) + " needs " + std::to_string(count) + " fields, found " + std::to_string(tokens_.size()));
+    fail(std::string(what) + " needs " + std::to_string(count) + " fields, found " +
+         std::to_string(tokens_.size()));
   }
 }
 
 void TextLineReader::expect_keyword(std::size_t i, const char* keyword) const {
-  if (token(i) != keyword) fail("expected '" + std::string(keyword) + "', found '" + token(i) + "'");
+  if (token(i) != keyword)
+    fail("expected '" + std::string(keyword) + "', found '" + token(i) + "'");
 }
 
 double TextLineReader::number(std::size_t i, const char* what) const {
@@ -98,7 +108,9 @@ long TextLineReader::integer(std::size_t i, const char* what) const {
 }
 
 void TextLineReader::next_record(const char* keyword) {
-  if (!next()) throw TextFileError(file_, line_number_, std::string("file ends where '") + keyword + "' was expected");
+  if (!next())
+    throw TextFileError(file_, line_number_,
+                        std::string("file ends where '") + keyword + "' was expected");
   expect_keyword(0, keyword);
 }
 
@@ -111,8 +123,14 @@ void append_with_to_chars(std::string& out, T value) {
 }
 }  // namespace
 
-void append_number(std::string& out, double value) { append_with_to_chars(out, value); }
-void append_number(std::string& out, float value) { append_with_to_chars(out, value); }
-void append_number(std::string& out, long value) { append_with_to_chars(out, value); }
+void append_number(std::string& out, double value) {
+  append_with_to_chars(out, value);
+}
+void append_number(std::string& out, float value) {
+  append_with_to_chars(out, value);
+}
+void append_number(std::string& out, long value) {
+  append_with_to_chars(out, value);
+}
 
 }  // namespace a3d

@@ -13,7 +13,8 @@ namespace a3d {
 
 // "file:line: message", or "file: message" when line is 0: how every message about a place
 // in a file reads.
-std::string located_message(const std::filesystem::path& file, int line, const std::string& message);
+std::string located_message(const std::filesystem::path& file, int line,
+                            const std::string& message);
 
 // A file that cannot be read as its format; what() is "file:line: problem" ("file: problem"
 // when line is 0).
@@ -66,6 +67,8 @@ class TextLineReader {
 void append_number(std::string& out, double value);
 void append_number(std::string& out, float value);
 void append_number(std::string& out, long value);
-inline void append_number(std::string& out, int value) { append_number(out, long(value)); }
+inline void append_number(std::string& out, int value) {
+  append_number(out, long(value));
+}
 
 }  // namespace a3d

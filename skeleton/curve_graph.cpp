@@ -16,7 +16,9 @@ std::uint64_t voxel_key(const glm::ivec3& v) {
          std::uint64_t(std::uint32_t(v.z));
 }
 
-bool is_node_point(const VoxelAdjacency& adjacency, int point) { return adjacency.degree(point) != 2; }
+bool is_node_point(const VoxelAdjacency& adjacency, int point) {
+  return adjacency.degree(point) != 2;
+}
 
 }  // namespace
 
@@ -35,7 +37,8 @@ VoxelAdjacency voxel_adjacency(const std::vector<glm::ivec3>& points) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
           const glm::ivec3 q = p + glm::ivec3(dx, dy, dz);
           if (q.x < 0 || q.y < 0 || q.z < 0) continue;
-          if (auto it = id_of.find(voxel_key(q)); it != id_of.end()) adjacency.ids.push_back(it->second);
+          if (auto it = id_of.find(voxel_key(q)); it != id_of.end())
+            adjacency.ids.push_back(it->second);
         }
       }
     }
@@ -80,8 +83,9 @@ BranchGraph trace_branches(const CurveSkeleton& skeleton, const VoxelAdjacency& 
     const int node_id = int(graph.nodes.size());
     SkeletonNode node;
     const int degree = adjacency.degree(seed);
-    node.kind = degree == 0 ? SkeletonNode::Kind::kIsolated
-                : degree == 1 ? SkeletonNode::Kind::kEnd : SkeletonNode::Kind::kJunction;
+    node.kind = degree == 0   ? SkeletonNode::Kind::kIsolated
+                : degree == 1 ? SkeletonNode::Kind::kEnd
+                              : SkeletonNode::Kind::kJunction;
     std::vector<int> stack{seed};
     node_of[seed] = node_id;
     while (!stack.empty()) {
@@ -107,8 +111,10 @@ BranchGraph trace_branches(const CurveSkeleton& skeleton, const VoxelAdjacency& 
     SkeletonBranch branch{from, to, std::move(interior), 0.0};
     const int id = int(graph.branches.size());
     graph.nodes[from].branches.push_back(id);
-    if (to != from) graph.nodes[to].branches.push_back(id);
-    else graph.nodes[from].branches.push_back(id);  // a self-loop meets its node twice
+    if (to != from)
+      graph.nodes[to].branches.push_back(id);
+    else
+      graph.nodes[from].branches.push_back(id);  // a self-loop meets its node twice
     graph.branches.push_back(std::move(branch));
   };
 
@@ -179,7 +185,8 @@ BranchGraph trace_branches(const CurveSkeleton& skeleton, const VoxelAdjacency& 
   }
   for (SkeletonBranch& branch : graph.branches) {
     const auto polyline = branch_polyline(skeleton, graph, branch);
-    for (std::size_t i = 1; i < polyline.size(); ++i) branch.length += glm::distance(polyline[i - 1], polyline[i]);
+    for (std::size_t i = 1; i < polyline.size(); ++i)
+      branch.length += glm::distance(polyline[i - 1], polyline[i]);
   }
   return graph;
 }
@@ -189,7 +196,8 @@ std::vector<glm::dvec3> branch_polyline(const CurveSkeleton& skeleton, const Bra
   std::vector<glm::dvec3> polyline;
   polyline.reserve(branch.points.size() + 2);
   polyline.push_back(graph.nodes[branch.from].position);
-  for (const int p : branch.points) polyline.push_back(skeleton.grid.center_world(skeleton.points[p]));
+  for (const int p : branch.points)
+    polyline.push_back(skeleton.grid.center_world(skeleton.points[p]));
   polyline.push_back(graph.nodes[branch.to].position);
   return polyline;
 }

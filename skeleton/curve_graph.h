@@ -23,11 +23,11 @@ VoxelAdjacency voxel_adjacency(const std::vector<glm::ivec3>& points);
 
 // Thesis definition 4, from the 26-neighbour degree.
 enum class PointKind {
-  kIsolated,             // degree 0
-  kEnd,                  // degree 1
-  kMiddle,               // degree 2
-  kConnection,           // degree >= 3, every neighbour an end or middle point
-  kBranchedConnection,   // degree >= 3, some neighbour neither
+  kIsolated,            // degree 0
+  kEnd,                 // degree 1
+  kMiddle,              // degree 2
+  kConnection,          // degree >= 3, every neighbour an end or middle point
+  kBranchedConnection,  // degree >= 3, some neighbour neither
 };
 
 std::vector<PointKind> classify_skeleton_points(const VoxelAdjacency& adjacency);
@@ -41,9 +41,9 @@ double voxel_step_length(const glm::ivec3& a, const glm::ivec3& b);
 // becomes a branch from that node to itself.
 struct SkeletonNode {
   enum class Kind { kEnd, kJunction, kLoop, kIsolated } kind;
-  std::vector<int> points;  // the skeleton points merged into this node
-  glm::dvec3 position{0.0};  // world: the member point nearest the members' mean
-  double radius = 0.0;       // largest member radius
+  std::vector<int> points;    // the skeleton points merged into this node
+  glm::dvec3 position{0.0};   // world: the member point nearest the members' mean
+  double radius = 0.0;        // largest member radius
   std::vector<int> branches;  // ids of branches that start or end here
 };
 

@@ -17,7 +17,8 @@ double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::
 
 std::vector<double> cumulative_length(const std::vector<glm::dvec3>& points) {
   std::vector<double> s(points.size(), 0.0);
-  for (std::size_t i = 1; i < points.size(); ++i) s[i] = s[i - 1] + glm::distance(points[i - 1], points[i]);
+  for (std::size_t i = 1; i < points.size(); ++i)
+    s[i] = s[i - 1] + glm::distance(points[i - 1], points[i]);
   return s;
 }
 
@@ -30,22 +31,26 @@ double median(std::vector<double> values) {
 // Indices whose value is the largest within `half_window` on both sides and at least
 // `minimum`, at least `margin` points from either end, strongest first, then thinned so no
 // two are closer than `half_window`.
-std::vector<int> peaks(const std::vector<double>& value, int half_window, int margin, double minimum) {
+std::vector<int> peaks(const std::vector<double>& value, int half_window, int margin,
+                       double minimum) {
   const int n = int(value.size());
   std::vector<int> candidates;
   for (int k = margin; k < n - margin; ++k) {
     if (value[k] < minimum) continue;
     bool is_peak = true;
-    for (int j = std::max(0, k - half_window); j <= std::min(n - 1, k + half_window) && is_peak; ++j) {
+    for (int j = std::max(0, k - half_window); j <= std::min(n - 1, k + half_window) && is_peak;
+         ++j) {
       // Plateaus: the first point of equal value wins, so a flat top yields one joint.
       is_peak = value[j] < value[k] || (value[j] == value[k] && j >= k);
     }
     if (is_peak) candidates.push_back(k);
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [&](int a, int b) { return value[a] > value[b]; });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [&](int a, int b) { return value[a] > value[b]; });
   std::vector<int> chosen;
   for (const int k : candidates) {
-    if (std::all_of(chosen.begin(), chosen.end(), [&](int c) { return std::abs(c - k) > half_window; })) {
+    if (std::all_of(chosen.begin(), chosen.end(),
+                    [&](int c) { return std::abs(c - k) > half_window; })) {
       chosen.push_back(k);
     }
   }
@@ -91,8 +96,8 @@ std::vector<T> moving_average(const std::vector<T>& values, int window) {
 // Splits every span between consecutive joints whose straight bone strays from the curve by
 // more than `deviation` local radii, at the farthest point, until none does. A loop (both ends
 // at the same node) always splits, so it keeps at least three bones.
-void add_curve_joints(const std::vector<glm::dvec3>& curve, const std::vector<double>& radius, double deviation,
-                      std::vector<std::pair<int, JointKind>>& joints) {
+void add_curve_joints(const std::vector<glm::dvec3>& curve, const std::vector<double>& radius,
+                      double deviation, std::vector<std::pair<int, JointKind>>& joints) {
   std::vector<int> stops{0};
   for (const auto& joint : joints) stops.push_back(joint.first);
   stops.push_back(int(curve.size()) - 1);
@@ -101,7 +106,8 @@ void add_curve_joints(const std::vector<glm::dvec3>& curve, const std::vector<do
     int farthest = -1;
     double worst = 0.0;
     for (int k = a + 1; k < b; ++k) {
-      const double strayed = distance_to_segment(curve[k], curve[a], curve[b]) / std::max(radius[k], 1e-12);
+      const double strayed =
+          distance_to_segment(curve[k], curve[a], curve[b]) / std::max(radius[k], 1e-12);
       if (strayed > worst) {
         worst = strayed;
         farthest = k;
@@ -119,10 +125,14 @@ void add_curve_joints(const std::vector<glm::dvec3>& curve, const std::vector<do
 
 JointKind node_joint_kind(SkeletonNode::Kind kind) {
   switch (kind) {
-    case SkeletonNode::Kind::kEnd: return JointKind::kEnd;
-    case SkeletonNode::Kind::kJunction: return JointKind::kJunction;
-    case SkeletonNode::Kind::kLoop: return JointKind::kLoop;
-    case SkeletonNode::Kind::kIsolated: return JointKind::kIsolated;
+    case SkeletonNode::Kind::kEnd:
+      return JointKind::kEnd;
+    case SkeletonNode::Kind::kJunction:
+      return JointKind::kJunction;
+    case SkeletonNode::Kind::kLoop:
+      return JointKind::kLoop;
+    case SkeletonNode::Kind::kIsolated:
+      return JointKind::kIsolated;
   }
   return JointKind::kEnd;
 }
@@ -152,7 +162,8 @@ std::vector<double> chord_to_point_distance_accumulation(const std::vector<glm::
   return result;
 }
 
-JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph, const JointParams& params) {
+JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph,
+                        const JointParams& params) {
   JointGraph joints;
   std::vector<int> joint_of_node(graph.nodes.size());
   for (std::size_t node = 0; node < graph.nodes.size(); ++node) {
@@ -163,23 +174,28 @@ JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph,
   }
 
   for (const SkeletonBranch& branch : graph.branches) {
-    const std::vector<glm::dvec3> smoothed = smooth_polyline(branch_polyline(skeleton, graph, branch));
+    const std::vector<glm::dvec3> smoothed =
+        smooth_polyline(branch_polyline(skeleton, graph, branch));
     const std::vector<double> radius = moving_average(branch_radii(skeleton, graph, branch), 5);
     const int n = int(smoothed.size());
     const double step = n > 1 ? cumulative_length(smoothed).back() / double(n - 1) : 1.0;
     const double typical_radius = median(radius);
-    const int chord = std::clamp(int(std::lround(params.chord_radius_ratio * typical_radius / std::max(step, 1e-12))), 10, 40);
+    const int chord = std::clamp(
+        int(std::lround(params.chord_radius_ratio * typical_radius / std::max(step, 1e-12))), 10,
+        40);
     const int half = std::max(1, chord / 2);
 
     std::vector<std::pair<int, JointKind>> interior;
-    for (const int k : peaks(chord_to_point_distance_accumulation(smoothed, chord), half, half, params.threshold)) {
+    for (const int k : peaks(chord_to_point_distance_accumulation(smoothed, chord), half, half,
+                             params.threshold)) {
       interior.emplace_back(k, JointKind::kBend);
     }
     if (params.use_radius_cue) {
       // A narrowing needs room on both sides to be seen: a full chord from either end.
       for (const int k : peaks(narrowing_depth(radius, chord), half, chord, params.radius_dip)) {
-        const bool near_bend = std::any_of(interior.begin(), interior.end(),
-                                           [&](const auto& j) { return std::abs(j.first - k) <= half; });
+        const bool near_bend = std::any_of(interior.begin(), interior.end(), [&](const auto& j) {
+          return std::abs(j.first - k) <= half;
+        });
         if (!near_bend) interior.emplace_back(k, JointKind::kNarrowing);
       }
     }

@@ -33,9 +33,9 @@ std::vector<double> chord_to_point_distance_accumulation(const std::vector<glm::
                                                          int chord_length);
 
 struct JointParams {
-  double threshold = 0.5;       // normalised CPDA a bend needs to become a joint
-  bool use_radius_cue = true;   // also place joints at clear narrowings
-  double radius_dip = 0.15;     // how clear: the narrowing is this fraction below both sides
+  double threshold = 0.5;           // normalised CPDA a bend needs to become a joint
+  bool use_radius_cue = true;       // also place joints at clear narrowings
+  double radius_dip = 0.15;         // how clear: the narrowing is this fraction below both sides
   double max_bone_deviation = 0.7;  // how far a bone may stray from the curve, in local radii
   // Chord length in multiples of the branch's median radius, at least 10 points: shorter
   // chords see only part of a bend the 5-point smoothing has rounded.
@@ -53,6 +53,7 @@ struct JointGraph {
   std::vector<std::vector<glm::dvec3>> smoothed_branches;  // for the viewport and tests
 };
 
-JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph, const JointParams& params);
+JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph,
+                        const JointParams& params);
 
 }  // namespace a3d

@@ -38,8 +38,9 @@ int region_centroid(const CurveSkeleton& skeleton, const std::vector<int>& regio
 }
 
 // Whether the neighbours of `point` form one 26-connected group among themselves.
-bool neighbours_stay_connected(const std::vector<glm::ivec3>& points, const VoxelAdjacency& adjacency,
-                               const std::vector<char>& alive, int point) {
+bool neighbours_stay_connected(const std::vector<glm::ivec3>& points,
+                               const VoxelAdjacency& adjacency, const std::vector<char>& alive,
+                               int point) {
   std::vector<int> neighbours;
   for (const int* n = adjacency.begin(point); n != adjacency.end(point); ++n) {
     if (alive[*n]) neighbours.push_back(*n);
@@ -71,7 +72,8 @@ CurveSkeleton remove_redundant_points(const CurveSkeleton& skeleton) {
   const VoxelAdjacency adjacency = voxel_adjacency(skeleton.points);
   std::vector<int> order(skeleton.points.size());
   for (int i = 0; i < int(order.size()); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return skeleton.radius[a] < skeleton.radius[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return skeleton.radius[a] < skeleton.radius[b]; });
   std::vector<char> alive(skeleton.points.size(), 1);
   for (bool changed = true; changed;) {
     changed = false;
@@ -94,7 +96,8 @@ CurveSkeleton prune_branched_regions(const CurveSkeleton& skeleton, BranchedRegi
   BranchedRegionStats result;
 
   // Scratch for Dijkstra, reset only where touched.
-  std::vector<double> distance(static_cast<std::size_t>(count), std::numeric_limits<double>::infinity());
+  std::vector<double> distance(static_cast<std::size_t>(count),
+                               std::numeric_limits<double>::infinity());
   std::vector<int> previous(static_cast<std::size_t>(count), -1);
   std::vector<char> on_path(static_cast<std::size_t>(count), 0);
 
@@ -143,7 +146,8 @@ CurveSkeleton prune_branched_regions(const CurveSkeleton& skeleton, BranchedRegi
       if (region_of[entry.point] != region_of[seed]) continue;
       for (const int* n = adjacency.begin(entry.point); n != adjacency.end(entry.point); ++n) {
         if (!allowed(*n)) continue;
-        const double d = entry.distance + voxel_step_length(skeleton.points[entry.point], skeleton.points[*n]);
+        const double d =
+            entry.distance + voxel_step_length(skeleton.points[entry.point], skeleton.points[*n]);
         if (d < distance[*n]) {
           if (std::isinf(distance[*n])) touched.push_back(*n);
           distance[*n] = d;
@@ -200,14 +204,18 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
       const SkeletonBranch& branch = graph.branches[b];
       const SkeletonNode& a = graph.nodes[branch.from];
       const SkeletonNode& c = graph.nodes[branch.to];
-      const bool a_end = a.kind == SkeletonNode::Kind::kEnd, c_end = c.kind == SkeletonNode::Kind::kEnd;
+      const bool a_end = a.kind == SkeletonNode::Kind::kEnd,
+                 c_end = c.kind == SkeletonNode::Kind::kEnd;
       if (a_end == c_end) continue;  // a spur runs from an end to a junction
       const SkeletonNode& junction = a_end ? c : a;
       if (junction.kind != SkeletonNode::Kind::kJunction) continue;
       const double ratio = branch.length / std::max(junction.radius, 1e-12);
-      const double volume = swept_volume(branch_polyline(current, graph, branch), branch_radii(current, graph, branch));
+      const double volume = swept_volume(branch_polyline(current, graph, branch),
+                                         branch_radii(current, graph, branch));
       // Short spurs first (by how short), then small limbs (by how small).
-      const double score = ratio < spur_length ? ratio / spur_length - 1.0 : volume < min_volume ? volume / min_volume : 2.0;
+      const double score = ratio < spur_length   ? ratio / spur_length - 1.0
+                           : volume < min_volume ? volume / min_volume
+                                                 : 2.0;
       if (score < 1.0 && score < best_score) {
         best_score = score;
         best_branch = b;
@@ -217,7 +225,8 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
     const SkeletonBranch& spur = graph.branches[best_branch];
     std::vector<char> keep(current.points.size(), 1);
     for (const int p : spur.points) keep[p] = 0;
-    const SkeletonNode& end = graph.nodes[graph.nodes[spur.from].kind == SkeletonNode::Kind::kEnd ? spur.from : spur.to];
+    const SkeletonNode& end =
+        graph.nodes[graph.nodes[spur.from].kind == SkeletonNode::Kind::kEnd ? spur.from : spur.to];
     for (const int p : end.points) keep[p] = 0;
     current = remove_redundant_points(select_points(current, keep));
     ++removed;
@@ -229,7 +238,9 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
 int count_loops(const BranchGraph& graph) {
   std::vector<int> component(graph.nodes.size());
   for (std::size_t i = 0; i < component.size(); ++i) component[i] = int(i);
-  std::function<int(int)> find = [&](int x) { return component[x] == x ? x : component[x] = find(component[x]); };
+  std::function<int(int)> find = [&](int x) {
+    return component[x] == x ? x : component[x] = find(component[x]);
+  };
   int components = int(graph.nodes.size());
   for (const SkeletonBranch& branch : graph.branches) {
     const int a = find(branch.from), b = find(branch.to);
@@ -245,8 +256,8 @@ namespace {
 
 struct Cycle {
   double length = 0.0;
-  double radius = 0.0;            // largest node radius on it
-  std::vector<int> branches;      // branch ids around it
+  double radius = 0.0;        // largest node radius on it
+  std::vector<int> branches;  // branch ids around it
 };
 
 // The shortest cycle through `through`: the branch plus the shortest path back between its
@@ -304,8 +315,9 @@ double mean_radius(const CurveSkeleton& skeleton, const SkeletonBranch& branch) 
 
 }  // namespace
 
-CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep, double loop_length,
-                                   int* closed_loops, const Progress& progress) {
+CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep,
+                                   double loop_length, int* closed_loops,
+                                   const Progress& progress) {
   CurveSkeleton current = skeleton;
   int closed = 0;
   for (;;) {
@@ -335,7 +347,8 @@ CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_k
         thinnest = b;
       }
     }
-    if (thinnest < 0 || !std::isfinite(thinnest_radius)) break;  // only touching nodes: nothing to open
+    if (thinnest < 0 || !std::isfinite(thinnest_radius))
+      break;  // only touching nodes: nothing to open
     std::vector<char> keep(current.points.size(), 1);
     for (const int p : graph.branches[thinnest].points) keep[p] = 0;
     current = remove_redundant_points(select_points(current, keep));

@@ -34,7 +34,8 @@ struct BranchedRegionStats {
   int removed_points = 0;
 };
 
-CurveSkeleton prune_branched_regions(const CurveSkeleton& skeleton, BranchedRegionStats* stats = nullptr);
+CurveSkeleton prune_branched_regions(const CurveSkeleton& skeleton,
+                                     BranchedRegionStats* stats = nullptr);
 
 // Both loop until nothing changes; they check `progress` for a cancel on every round.
 CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, double min_volume,
@@ -52,7 +53,8 @@ CurveSkeleton remove_redundant_points(const CurveSkeleton& skeleton);
 int count_loops(const BranchGraph& graph);
 
 // `loops_to_keep` < 0: the genus is unknown.
-CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep, double loop_length,
-                                   int* closed_loops = nullptr, const Progress& progress = {});
+CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep,
+                                   double loop_length, int* closed_loops = nullptr,
+                                   const Progress& progress = {});
 
 }  // namespace a3d

@@ -19,7 +19,9 @@ double elapsed_ms(Clock::time_point start) {
 // The number of handles of a closed manifold surface, summed over its components; -1 when
 // the surface is open or non-manifold and the genus says nothing.
 int surface_genus(const MeshReport& report) {
-  if (report.boundary_loops > 0 || report.non_manifold_edges > 0 || report.non_manifold_vertices > 0) return -1;
+  if (report.boundary_loops > 0 || report.non_manifold_edges > 0 ||
+      report.non_manifold_vertices > 0)
+    return -1;
   const long twice_genus = 2 * long(report.components) - report.euler_characteristic;
   return twice_genus >= 0 && twice_genus % 2 == 0 ? int(twice_genus / 2) : -1;
 }
@@ -28,12 +30,18 @@ int surface_genus(const MeshReport& report) {
 
 const char* rig_stage_name(RigStage stage) {
   switch (stage) {
-    case RigStage::kVoxelize: return "voxelize";
-    case RigStage::kDistance: return "distance_transform";
-    case RigStage::kThin: return "thinning";
-    case RigStage::kPrune: return "pruning";
-    case RigStage::kJoints: return "joints";
-    case RigStage::kHierarchy: return "hierarchy";
+    case RigStage::kVoxelize:
+      return "voxelize";
+    case RigStage::kDistance:
+      return "distance_transform";
+    case RigStage::kThin:
+      return "thinning";
+    case RigStage::kPrune:
+      return "pruning";
+    case RigStage::kJoints:
+      return "joints";
+    case RigStage::kHierarchy:
+      return "hierarchy";
   }
   return "";
 }
@@ -44,11 +52,16 @@ std::string RigJob::Validate() const {
   if (params.resolution < 16 || params.resolution > 512) {
     return "resolution " + std::to_string(params.resolution) + " is out of range (16 to 512)";
   }
-  if (!(params.threshold > 0.0 && params.threshold < 1.0)) return "threshold must lie between 0 and 1";
-  if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length))) return "spur length must be 0 or more";
-  if (!(params.min_limb_volume >= 0.0 && params.min_limb_volume < 0.5)) return "minimum limb volume must lie between 0 and 0.5";
-  if (!(params.loop_length >= 0.0 && std::isfinite(params.loop_length))) return "loop length must be 0 or more";
-  if (!(params.radius_dip > 0.0 && params.radius_dip < 1.0)) return "radius dip must lie between 0 and 1";
+  if (!(params.threshold > 0.0 && params.threshold < 1.0))
+    return "threshold must lie between 0 and 1";
+  if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length)))
+    return "spur length must be 0 or more";
+  if (!(params.min_limb_volume >= 0.0 && params.min_limb_volume < 0.5))
+    return "minimum limb volume must lie between 0 and 0.5";
+  if (!(params.loop_length >= 0.0 && std::isfinite(params.loop_length)))
+    return "loop length must be 0 or more";
+  if (!(params.radius_dip > 0.0 && params.radius_dip < 1.0))
+    return "radius dip must lie between 0 and 1";
   return {};
 }
 
@@ -74,7 +87,8 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   Progress progress = stage_progress(RigStage::kVoxelize);
   // Holes are capped on a copy first: parity along rays through a hole is meaningless.
   MeshReport report = compute_mesh_report(*mesh);
-  const RawMesh capped = report.boundary_loops > 0 ? cap_boundary_loops(*mesh, &result.holes_capped) : RawMesh{};
+  const RawMesh capped =
+      report.boundary_loops > 0 ? cap_boundary_loops(*mesh, &result.holes_capped) : RawMesh{};
   const RawMesh& solid_mesh = report.boundary_loops > 0 ? capped : *mesh;
   if (report.boundary_loops > 0) report = compute_mesh_report(solid_mesh);
   const ShapeFrame frame = compute_shape_frame(solid_mesh);
@@ -102,8 +116,8 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   pruned = close_spurious_loops(pruned, genus, params.loop_length, &result.loops_closed, progress);
   progress.step(0.5f);
   const double body_volume = double(result.solid_voxels) * std::pow(result.grid.voxel_size, 3.0);
-  pruned = remove_spurs(pruned, params.spur_length, params.min_limb_volume * body_volume, &result.spurs_removed,
-                        progress);
+  pruned = remove_spurs(pruned, params.spur_length, params.min_limb_volume * body_volume,
+                        &result.spurs_removed, progress);
   // Spurs can hide a small loop behind them (fingers touching at the tips): look once more.
   int closed_after_spurs = 0;
   pruned = close_spurious_loops(pruned, genus, params.loop_length, &closed_after_spurs, progress);

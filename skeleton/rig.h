@@ -27,13 +27,14 @@
 namespace a3d {
 
 struct RigParams {
-  int resolution = 128;        // voxels along the shape's longest extent
-  double threshold = 0.5;      // joint threshold on normalised chord-to-point distance (0.4-0.6)
-  double spur_length = 1.5;    // spurs shorter than this times the junction radius go
+  int resolution = 128;      // voxels along the shape's longest extent
+  double threshold = 0.5;    // joint threshold on normalised chord-to-point distance (0.4-0.6)
+  double spur_length = 1.5;  // spurs shorter than this times the junction radius go
   double min_limb_volume = 0.0025;  // end branches standing for less of the body's volume go
-  double loop_length = 8.0;    // without a known genus: loops shorter than this times their radius are tunnels
-  bool radius_cue = true;      // knees and elbows at narrowings of straight limbs
-  double radius_dip = 0.15;    // how much narrower, as a fraction
+  double loop_length =
+      8.0;  // without a known genus: loops shorter than this times their radius are tunnels
+  bool radius_cue = true;    // knees and elbows at narrowings of straight limbs
+  double radius_dip = 0.15;  // how much narrower, as a fraction
 };
 
 enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy };
@@ -50,7 +51,7 @@ struct RigResult {
   BranchedRegionStats branched_regions;
   int spurs_removed = 0;
   int loops_closed = 0;
-  BranchGraph branches;   // of the pruned skeleton
+  BranchGraph branches;  // of the pruned skeleton
   JointGraph joint_graph;
   Skeleton skeleton;
   std::array<double, kRigStageCount> stage_ms{};

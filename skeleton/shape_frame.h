@@ -35,7 +35,7 @@ namespace a3d {
 
 struct ShapeFrame {
   glm::dvec3 origin{0.0};
-  glm::dmat3 axes{1.0};  // columns: the principal axes in world coordinates, orthonormal
+  glm::dmat3 axes{1.0};    // columns: the principal axes in world coordinates, orthonormal
   glm::dvec3 spread{0.0};  // area-weighted variance along each axis, descending
 
   glm::dvec3 to_local(const glm::dvec3& world) const;

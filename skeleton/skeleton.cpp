@@ -11,7 +11,9 @@ namespace {
 
 struct UnionFind {
   std::vector<int> parent;
-  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) { std::iota(parent.begin(), parent.end(), 0); }
+  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
+    std::iota(parent.begin(), parent.end(), 0);
+  }
   int find(int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
@@ -56,7 +58,8 @@ double eccentricity(const std::vector<std::vector<Edge>>& tree, int source) {
 }  // namespace
 
 int Skeleton::bone_count() const {
-  return int(std::count_if(joints.begin(), joints.end(), [](const Joint& j) { return j.parent >= 0; }));
+  return int(
+      std::count_if(joints.begin(), joints.end(), [](const Joint& j) { return j.parent >= 0; }));
 }
 
 double Skeleton::bone_length(int joint) const {
@@ -117,7 +120,8 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
   auto thickness = [&](int b) {
     return std::min(graph.radii[graph.bones[b].first], graph.radii[graph.bones[b].second]);
   };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return thickness(a) > thickness(b); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return thickness(a) > thickness(b); });
   UnionFind components(count);
   std::vector<std::vector<Edge>> tree(static_cast<std::size_t>(count));
   std::vector<std::pair<int, int>> cut;
@@ -169,7 +173,8 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
     }
     if (root < 0) {
       for (const int j : members[component]) {
-        if (tree[j].size() <= 1 && (root < 0 || graph.radii[j] > graph.radii[root] + 1e-12)) root = j;
+        if (tree[j].size() <= 1 && (root < 0 || graph.radii[j] > graph.radii[root] + 1e-12))
+          root = j;
       }
     }
     if (root < 0) root = members[component].front();
@@ -183,7 +188,10 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
       stack.pop_back();
       new_index[joint_id] = int(skeleton.joints.size());
       Joint joint;
-      joint.name = parent < 0 ? (component_number == 0 ? "root" : "root" + std::to_string(component_number + 1)) : "";
+      joint.name =
+          parent < 0
+              ? (component_number == 0 ? "root" : "root" + std::to_string(component_number + 1))
+              : "";
       joint.parent = parent;
       joint.position = graph.positions[joint_id];
       joint.radius = graph.radii[joint_id];
@@ -217,7 +225,8 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
   for (int i = 0; i < int(skeleton.joints.size()); ++i) {
     if (chain_of[i] < 0) continue;
     const bool ends_at_tip = children[chain_end[chain_of[i]]] == 0;
-    skeleton.joints[i].name = std::string(ends_at_tip ? "limb" : "spine") + std::to_string(chain_of[i] + 1) + "_" +
+    skeleton.joints[i].name = std::string(ends_at_tip ? "limb" : "spine") +
+                              std::to_string(chain_of[i] + 1) + "_" +
                               std::to_string(place_in_chain[i]);
   }
   for (const auto& [u, v] : cut) skeleton.cut_bones.emplace_back(new_index[u], new_index[v]);

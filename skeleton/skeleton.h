@@ -25,16 +25,16 @@ namespace a3d {
 
 struct Joint {
   std::string name;
-  int parent = -1;  // index of the parent joint, -1 for a root
+  int parent = -1;           // index of the parent joint, -1 for a root
   glm::dvec3 position{0.0};  // rest position in the mesh's own coordinates
-  double radius = 0.0;  // maximal-ball radius at the joint
+  double radius = 0.0;       // maximal-ball radius at the joint
 };
 
 struct Skeleton {
-  std::vector<Joint> joints;  // parents before children
+  std::vector<Joint> joints;                   // parents before children
   std::vector<std::pair<int, int>> cut_bones;  // graph bones left out of the tree, one per loop
 
-  int bone_count() const;  // joints with a parent
+  int bone_count() const;               // joints with a parent
   double bone_length(int joint) const;  // from the joint to its parent; 0 for a root
   std::vector<int> child_counts() const;
   int find(const std::string& name) const;  // -1 when absent

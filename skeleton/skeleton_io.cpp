@@ -10,8 +10,8 @@ namespace {
 bool valid_name(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
   for (const char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '.' || c == '-';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '-';
     if (!ok) return false;
   }
   return true;
@@ -20,7 +20,8 @@ bool valid_name(const std::string& name) {
 }  // namespace
 
 std::string format_skeleton(const Skeleton& skeleton) {
-  std::string out = "# Animate3D skeleton: joints with parents before children, positions in mesh units\n";
+  std::string out =
+      "# Animate3D skeleton: joints with parents before children, positions in mesh units\n";
   out += "animate3d_skeleton " + std::to_string(kSkeletonFormatVersion) + "\n";
   out += "joints " + std::to_string(skeleton.joints.size()) + "\n";
   out += "# index name parent x y z radius\n";
@@ -36,7 +37,8 @@ std::string format_skeleton(const Skeleton& skeleton) {
     out += '\n';
   }
   out += "cut_bones " + std::to_string(skeleton.cut_bones.size()) + "\n";
-  for (const auto& [a, b] : skeleton.cut_bones) out += "cut " + std::to_string(a) + " " + std::to_string(b) + "\n";
+  for (const auto& [a, b] : skeleton.cut_bones)
+    out += "cut " + std::to_string(a) + " " + std::to_string(b) + "\n";
   out += "end\n";
   return out;
 }
@@ -50,29 +52,38 @@ Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
   reader.expect_fields(2, "the version line");
   const long version = reader.integer(1, "version");
   if (version < 1 || version > kSkeletonFormatVersion) {
-    reader.fail("skeleton format version " + std::to_string(version) + " is not supported (this build reads 1 to " +
+    reader.fail("skeleton format version " + std::to_string(version) +
+                " is not supported (this build reads 1 to " +
                 std::to_string(kSkeletonFormatVersion) + ")");
   }
 
   reader.next_record("joints");
   reader.expect_fields(2, "'joints'");
   const long joint_count = reader.integer(1, "joint count");
-  if (joint_count < 0 || joint_count > 100000) reader.fail("joint count " + std::to_string(joint_count) + " is out of range");
+  if (joint_count < 0 || joint_count > 100000)
+    reader.fail("joint count " + std::to_string(joint_count) + " is out of range");
 
   Skeleton skeleton;
   std::unordered_set<std::string> names;
   for (long i = 0; i < joint_count; ++i) {
     reader.next_record("joint");
     reader.expect_fields(8, "a joint");
-    if (reader.integer(1, "joint index") != i) reader.fail("joint " + reader.token(1) + " is out of order (expected " + std::to_string(i) + ")");
+    if (reader.integer(1, "joint index") != i)
+      reader.fail("joint " + reader.token(1) + " is out of order (expected " + std::to_string(i) +
+                  ")");
     Joint joint;
     joint.name = reader.token(2);
-    if (!valid_name(joint.name)) reader.fail("joint name '" + joint.name + "' must be 1-64 letters, digits, '_', '.' or '-'");
-    if (!names.insert(joint.name).second) reader.fail("joint name '" + joint.name + "' is used twice");
+    if (!valid_name(joint.name))
+      reader.fail("joint name '" + joint.name + "' must be 1-64 letters, digits, '_', '.' or '-'");
+    if (!names.insert(joint.name).second)
+      reader.fail("joint name '" + joint.name + "' is used twice");
     const long parent = reader.integer(3, "parent");
-    if (parent < -1 || parent >= i) reader.fail("parent " + std::to_string(parent) + " of joint " + std::to_string(i) + " must be -1 or an earlier joint");
+    if (parent < -1 || parent >= i)
+      reader.fail("parent " + std::to_string(parent) + " of joint " + std::to_string(i) +
+                  " must be -1 or an earlier joint");
     joint.parent = int(parent);
-    for (int axis = 0; axis < 3; ++axis) joint.position[axis] = reader.number(4 + std::size_t(axis), "position");
+    for (int axis = 0; axis < 3; ++axis)
+      joint.position[axis] = reader.number(4 + std::size_t(axis), "position");
     joint.radius = reader.number(7, "radius");
     if (joint.radius < 0.0) reader.fail("radius must not be negative");
     skeleton.joints.push_back(joint);
@@ -87,7 +98,8 @@ Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
     reader.expect_fields(3, "a cut bone");
     const long a = reader.integer(1, "joint"), b = reader.integer(2, "joint");
     if (a < 0 || b < 0 || a >= joint_count || b >= joint_count || a == b) {
-      reader.fail("cut bone " + std::to_string(a) + "-" + std::to_string(b) + " must join two different joints");
+      reader.fail("cut bone " + std::to_string(a) + "-" + std::to_string(b) +
+                  " must join two different joints");
     }
     skeleton.cut_bones.emplace_back(int(a), int(b));
   }

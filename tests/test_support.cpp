@@ -1,16 +1,22 @@
 #include "tests/test_support.h"
 
+#include <unistd.h>
 #include <atomic>
 #include <fstream>
 #include <random>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace a3d::test {
 
-std::filesystem::path shared_dir() { return ANIMATE3D_SHARED_DIR; }
-std::filesystem::path shared_mesh(const std::string& name) { return shared_dir() / "meshes" / name; }
-std::filesystem::path source_dir() { return ANIMATE3D_SOURCE_DIR; }
+std::filesystem::path shared_dir() {
+  return ANIMATE3D_SHARED_DIR;
+}
+std::filesystem::path shared_mesh(const std::string& name) {
+  return shared_dir() / "meshes" / name;
+}
+std::filesystem::path source_dir() {
+  return ANIMATE3D_SOURCE_DIR;
+}
 
 ScratchDir::ScratchDir() {
   static std::atomic<int> counter{0};

@@ -57,8 +57,10 @@ void apply_style() {
 void load_fonts() {
   ImGuiIO& io = ImGui::GetIO();
   std::error_code error;
-  if (std::filesystem::exists(kUiFont, error)) io.Fonts->AddFontFromFileTTF(kUiFont, 15.0f);
-  else io.Fonts->AddFontDefault();
+  if (std::filesystem::exists(kUiFont, error))
+    io.Fonts->AddFontFromFileTTF(kUiFont, 15.0f);
+  else
+    io.Fonts->AddFontDefault();
 }
 
 bool write_screenshot(GLFWwindow* window, const std::filesystem::path& file, AppState& state) {
@@ -92,7 +94,9 @@ void remember_recent_file(AppState& state, const std::filesystem::path& file) {
   }
 }
 
-bool rig_running(const AppState& state) { return state.rig_task.worker.running(); }
+bool rig_running(const AppState& state) {
+  return state.rig_task.worker.running();
+}
 
 void start_rig(AppState& state) {
   if (!state.document || rig_running(state)) return;
@@ -111,9 +115,11 @@ void start_rig(AppState& state) {
                      params = state.rig_params](const std::atomic<bool>& cancel) {
     try {
       const RigJob job{&mesh, params};
-      shared->result = job.Run([&shared](RigStage stage, float fraction) {
-        shared->progress[std::size_t(stage)].store(fraction, std::memory_order_relaxed);
-      }, &cancel);
+      shared->result = job.Run(
+          [&shared](RigStage stage, float fraction) {
+            shared->progress[std::size_t(stage)].store(fraction, std::memory_order_relaxed);
+          },
+          &cancel);
     } catch (const Cancelled&) {
       shared->cancelled = true;
     } catch (const std::exception& error) {
@@ -198,7 +204,8 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* window = glfwCreateWindow(request.width, request.height, "Animate3D", nullptr, nullptr);
+  GLFWwindow* window =
+      glfwCreateWindow(request.width, request.height, "Animate3D", nullptr, nullptr);
   if (!window) {
     std::cerr << "animate3d: cannot create an OpenGL 3.3 window: " << last_glfw_error << '\n';
     glfwTerminate();
@@ -235,26 +242,33 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     const std::filesystem::path first = request.file.value_or(sample_mesh);
     const bool opened = open_mesh(state, first);
     if (!opened && request.screenshot) {
-      std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first.string()) << '\n';
+      std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first.string())
+                << '\n';
       exit_code = kExitBadInput;
     }
     if (!request.overlays.empty()) {
       auto shown = [&](const char* name) {
-        return std::find(request.overlays.begin(), request.overlays.end(), name) != request.overlays.end();
+        return std::find(request.overlays.begin(), request.overlays.end(), name) !=
+               request.overlays.end();
       };
       state.skeleton_style = {shown("thinned"), shown("pruned"), shown("control")};
       state.viewport_style.wireframe = shown("wireframe");
       state.viewport_style.xray = shown("xray");
     }
+    if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
+    if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
+    if (request.view == "top") state.camera.set_view(OrbitCamera::View::kTop);
     if (opened && request.rig) start_rig(state);
 
     int frame = 0;
-    auto last_frame = std::chrono::steady_clock::now();
-    float frame_ms = 0.0f;
+    float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
     while (exit_code == kExitOk && !glfwWindowShouldClose(window) && !state.quit_requested) {
       // Redraw on input and idle otherwise; while a rig runs, keep drawing its progress.
-      if (request.screenshot || rig_running(state)) glfwPollEvents();
-      else glfwWaitEventsTimeout(0.25);
+      if (request.screenshot || rig_running(state))
+        glfwPollEvents();
+      else
+        glfwWaitEventsTimeout(0.25);
+      const auto frame_start = std::chrono::steady_clock::now();
 
       for (const auto& file : std::exchange(state.pending_opens, {})) open_mesh(state, file);
       collect_finished_rig(state);
@@ -280,9 +294,9 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         break;
       }
       glfwSwapBuffers(window);
-      const auto now = std::chrono::steady_clock::now();
-      frame_ms = std::chrono::duration<float, std::milli>(now - last_frame).count();
-      last_frame = now;
+      frame_ms =
+          std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
+              .count();
     }
     glfwSetWindowUserPointer(window, nullptr);
   }

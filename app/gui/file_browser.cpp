@@ -33,14 +33,16 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
   std::optional<std::filesystem::path> chosen;
   const ImGuiViewport* screen = ImGui::GetMainViewport();
   ImGui::SetNextWindowSize(ImVec2(640, 460), ImGuiCond_Appearing);
-  ImGui::SetNextWindowPos(ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-                          ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowPos(
+      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowFocus();
   if (ImGui::Begin(browser.title.c_str(), &browser.open, ImGuiWindowFlags_NoCollapse)) {
     if (ImGui::Button("Up")) change_directory(browser, browser.directory.parent_path());
     ImGui::SameLine();
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::InputText("##directory", &browser.directory_text, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    if (ImGui::InputText("##directory", &browser.directory_text,
+                         ImGuiInputTextFlags_EnterReturnsTrue)) {
       change_directory(browser, browser.directory_text);
     }
 
@@ -51,14 +53,19 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
     }
     std::optional<std::filesystem::path> enter;
     for (const auto& entry : browser.listing.entries) {
-      const std::string label = entry.is_directory ? "[dir]  " + entry.name + "/" : "       " + entry.name;
+      const std::string label =
+          entry.is_directory ? "[dir]  " + entry.name + "/" : "       " + entry.name;
       const bool selected = !entry.is_directory && entry.name == browser.file_name;
-      if (ImGui::Selectable(label.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick | ImGuiSelectableFlags_SpanAllColumns)) {
+      if (ImGui::Selectable(
+              label.c_str(), selected,
+              ImGuiSelectableFlags_AllowDoubleClick | ImGuiSelectableFlags_SpanAllColumns)) {
         if (entry.is_directory) {
-          if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) enter = browser.directory / entry.name;
+          if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
+            enter = browser.directory / entry.name;
         } else {
           browser.file_name = entry.name;
-          if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) chosen = browser.directory / entry.name;
+          if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
+            chosen = browser.directory / entry.name;
         }
       }
       if (!entry.is_directory) {
@@ -73,7 +80,8 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
     if (enter) change_directory(browser, *enter);
 
     ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 170.0f);
-    const bool typed_enter = ImGui::InputText("##file", &browser.file_name, ImGuiInputTextFlags_EnterReturnsTrue);
+    const bool typed_enter =
+        ImGui::InputText("##file", &browser.file_name, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     ImGui::BeginDisabled(browser.file_name.empty());
     if (ImGui::Button("Open", ImVec2(80, 0)) || (typed_enter && !browser.file_name.empty())) {
@@ -81,7 +89,11 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
     }
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (ImGui::Button("Cancel", ImVec2(80, 0))) browser.open = false;
+    if (ImGui::Button("Cancel", ImVec2(80, 0)) ||
+        (ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows) &&
+         ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))) {
+      browser.open = false;
+    }
   }
   ImGui::End();
   if (chosen) browser.open = false;

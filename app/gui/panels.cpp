@@ -12,9 +12,9 @@
 namespace a3d {
 namespace {
 
-constexpr ImGuiWindowFlags kPanelFlags =
-    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-    ImGuiWindowFlags_NoBringToFrontOnFocus;
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                         ImGuiWindowFlags_NoCollapse |
+                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
 
 const ImVec4 kWarningColor(1.0f, 0.78f, 0.35f, 1.0f);
 const ImVec4 kErrorColor(1.0f, 0.45f, 0.40f, 1.0f);
@@ -54,7 +54,8 @@ bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra = 0)
 
 void open_browser_near_document(AppState& state) {
   std::filesystem::path directory;
-  if (state.document) directory = std::filesystem::absolute(state.document->mesh.file).parent_path();
+  if (state.document)
+    directory = std::filesystem::absolute(state.document->mesh.file).parent_path();
   open_file_browser(state.file_browser, directory);
 }
 
@@ -101,7 +102,8 @@ void handle_shortcuts(AppState& state) {
   if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
   if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) state.quit_requested = true;
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_controls_help = !state.show_controls_help;
-  if (io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) state.viewport_style.xray = !state.viewport_style.xray;
+  if (io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false))
+    state.viewport_style.xray = !state.viewport_style.xray;
   if (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_W, false)) {
     state.viewport_style.wireframe = !state.viewport_style.wireframe;
   }
@@ -160,16 +162,18 @@ void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
 
 void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rect) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  if (begin_panel("Viewport", rect, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
+  if (begin_panel("Viewport", rect,
+                  ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 size = ImGui::GetContentRegionAvail();
     const int width = std::max(int(size.x), 1), height = std::max(int(size.y), 1);
 
     if (viewport.uploaded_revision != state.document_revision) {
       if (state.document) {
-        viewport.renderer.set_mesh(state.document->mesh.mesh, !state.document->mesh.raw.colors.empty());
-      }
-      else viewport.renderer.clear_mesh();
+        viewport.renderer.set_mesh(state.document->mesh.mesh,
+                                   !state.document->mesh.raw.colors.empty());
+      } else
+        viewport.renderer.clear_mesh();
       viewport.uploaded_revision = state.document_revision;
     }
     if (state.frame_all_requested && state.document) {
@@ -194,8 +198,9 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
     if (ImGui::IsWindowFocused() || ImGui::IsItemHovered()) handle_viewport_keys(state);
 
     ImDrawList* draw = ImGui::GetWindowDrawList();
-    draw->AddImage(reinterpret_cast<ImTextureID>(std::intptr_t(viewport.framebuffer.texture())), origin,
-                   ImVec2(origin.x + size.x, origin.y + size.y), ImVec2(0, 1), ImVec2(1, 0));
+    draw->AddImage(reinterpret_cast<ImTextureID>(std::intptr_t(viewport.framebuffer.texture())),
+                   origin, ImVec2(origin.x + size.x, origin.y + size.y), ImVec2(0, 1),
+                   ImVec2(1, 0));
     const ImU32 label = ImGui::GetColorU32(ImVec4(0.85f, 0.87f, 0.9f, 0.9f));
     if (state.document) {
       const std::string caption = state.document->mesh.file.filename().string() + "   " +
@@ -213,7 +218,8 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
   ImGui::PopStyleVar();
 }
 
-void draw_joint_tree(AppState& state, const Skeleton& skeleton, const std::vector<std::vector<int>>& children, int joint) {
+void draw_joint_tree(AppState& state, const Skeleton& skeleton,
+                     const std::vector<std::vector<int>>& children, int joint) {
   const bool leaf = children[joint].empty();
   ImGuiTreeNodeFlags flags = ImGuiTreeNodeFlags_OpenOnArrow | ImGuiTreeNodeFlags_DefaultOpen |
                              ImGuiTreeNodeFlags_SpanAvailWidth;
@@ -277,8 +283,9 @@ void draw_outliner(AppState& state, const Rect& rect) {
     }
     if (!state.document || !state.document->rig) {
       ImGui::PushStyleColor(ImGuiCol_Text, kMutedColor);
-      ImGui::TextWrapped("Skeleton: none yet. Press Rig in the Pipeline panel; the joints are listed "
-                         "here as a tree, from the root to every limb tip.");
+      ImGui::TextWrapped(
+          "Skeleton: none yet. Press Rig in the Pipeline panel; the joints are listed "
+          "here as a tree, from the root to every limb tip.");
       ImGui::PopStyleColor();
     }
   }
@@ -298,8 +305,10 @@ void report_row(const char* name, std::size_t value, bool flag_nonzero = false) 
   ImGui::TableNextColumn();
   ImGui::TextUnformatted(name);
   ImGui::TableNextColumn();
-  if (flag_nonzero && value > 0) ImGui::TextColored(kWarningColor, "%zu", value);
-  else ImGui::Text("%zu", value);
+  if (flag_nonzero && value > 0)
+    ImGui::TextColored(kWarningColor, "%zu", value);
+  else
+    ImGui::Text("%zu", value);
 }
 
 void tooltip(const char* text) {
@@ -318,24 +327,34 @@ void draw_rig_controls(AppState& state) {
   ImGui::BeginDisabled(running);
   ImGui::SetNextItemWidth(-110);
   ImGui::SliderInt("Resolution", &params.resolution, 32, 384);
-  tooltip("Voxels along the model's longest side. Higher finds thinner parts and costs time and memory.");
+  tooltip(
+      "Voxels along the model's longest side. Higher finds thinner parts and costs time and "
+      "memory.");
   float threshold = float(params.threshold);
   ImGui::SetNextItemWidth(-110);
   if (ImGui::SliderFloat("Threshold", &threshold, 0.3f, 0.7f, "%.2f")) params.threshold = threshold;
-  tooltip("How sharp a bend must be to become a joint (normalised chord-to-point distance; 0.5 is about "
-          "a 45-degree turn). The thesis used 0.45 and 0.55.");
+  tooltip(
+      "How sharp a bend must be to become a joint (normalised chord-to-point distance; 0.5 is "
+      "about "
+      "a 45-degree turn). The thesis used 0.45 and 0.55.");
   float spur = float(params.spur_length);
   ImGui::SetNextItemWidth(-110);
-  if (ImGui::SliderFloat("Spur length", &spur, 0.0f, 4.0f, "%.1f x radius")) params.spur_length = spur;
-  tooltip("Side branches shorter than this many times the body's radius where they leave are pruned: "
-          "they come from bumps on the surface, not limbs.");
+  if (ImGui::SliderFloat("Spur length", &spur, 0.0f, 4.0f, "%.1f x radius"))
+    params.spur_length = spur;
+  tooltip(
+      "Side branches shorter than this many times the body's radius where they leave are pruned: "
+      "they come from bumps on the surface, not limbs.");
   float limb_volume = float(params.min_limb_volume * 100.0);
   ImGui::SetNextItemWidth(-110);
-  if (ImGui::SliderFloat("Min limb", &limb_volume, 0.0f, 2.0f, "%.2f%% of body")) params.min_limb_volume = limb_volume / 100.0;
-  tooltip("Limbs standing for less of the body's volume are pruned: fingers, ear tips, the bristles thin "
-          "plates leave. 0 keeps every one.");
+  if (ImGui::SliderFloat("Min limb", &limb_volume, 0.0f, 2.0f, "%.2f%% of body"))
+    params.min_limb_volume = limb_volume / 100.0;
+  tooltip(
+      "Limbs standing for less of the body's volume are pruned: fingers, ear tips, the bristles "
+      "thin "
+      "plates leave. 0 keeps every one.");
   ImGui::Checkbox("Knees and elbows at narrowings", &params.radius_cue);
-  tooltip("Straight limbs have no bend to find; this also places joints where a limb clearly narrows.");
+  tooltip(
+      "Straight limbs have no bend to find; this also places joints where a limb clearly narrows.");
   ImGui::EndDisabled();
 
   if (!running) {
@@ -343,11 +362,13 @@ void draw_rig_controls(AppState& state) {
     if (ImGui::Button("Rig", ImVec2(-1, 0))) start_rig(state);
     ImGui::EndDisabled();
   } else {
-    if (ImGui::Button(state.rig_task.worker.cancel_requested() ? "Cancelling..." : "Cancel", ImVec2(-1, 0))) {
+    if (ImGui::Button(state.rig_task.worker.cancel_requested() ? "Cancelling..." : "Cancel",
+                      ImVec2(-1, 0))) {
       cancel_rig(state);
     }
     for (int stage = 0; stage < kRigStageCount; ++stage) {
-      const float fraction = state.rig_task.shared->progress[std::size_t(stage)].load(std::memory_order_relaxed);
+      const float fraction =
+          state.rig_task.shared->progress[std::size_t(stage)].load(std::memory_order_relaxed);
       ImGui::ProgressBar(fraction, ImVec2(-110, 0), "");
       ImGui::SameLine();
       ImGui::TextUnformatted(rig_stage_name(RigStage(stage)));
@@ -423,8 +444,9 @@ void draw_pipeline_panel(AppState& state, const Rect& rect) {
 void draw_timeline(const Rect& rect) {
   if (begin_panel("Timeline", rect)) {
     ImGui::PushStyleColor(ImGuiCol_Text, kMutedColor);
-    ImGui::TextWrapped("No animation. Key-frame animation will be edited here: the frame ruler and "
-                       "current frame, the keys of the selected joints, and playback.");
+    ImGui::TextWrapped(
+        "No animation. Key-frame animation will be edited here: the frame ruler and "
+        "current frame, the keys of the selected joints, and playback.");
     ImGui::PopStyleColor();
   }
   ImGui::End();
@@ -432,9 +454,12 @@ void draw_timeline(const Rect& rect) {
 
 ImVec4 level_color(LogLevel level) {
   switch (level) {
-    case LogLevel::kWarning: return kWarningColor;
-    case LogLevel::kError: return kErrorColor;
-    case LogLevel::kInfo: break;
+    case LogLevel::kWarning:
+      return kWarningColor;
+    case LogLevel::kError:
+      return kErrorColor;
+    case LogLevel::kInfo:
+      break;
   }
   return ImGui::GetStyleColorVec4(ImGuiCol_Text);
 }
@@ -484,8 +509,9 @@ void draw_error_popup(AppState& state) {
   if (!state.error_popup) return;
   ImGui::OpenPopup("Cannot open file");
   const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-                          ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowPos(
+      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0), ImVec2(720, 400));
   if (ImGui::BeginPopupModal("Cannot open file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::PushTextWrapPos(680.0f);
@@ -539,7 +565,8 @@ void draw_main_window(AppState& state, ViewportResources& viewport, float frame_
   draw_menu_bar(state);
   const ImGuiViewport* screen = ImGui::GetMainViewport();
   const float menu_height = ImGui::GetFrameHeight();
-  const Layout layout = compute_layout(screen->Pos, screen->Size, menu_height, ImGui::GetFrameHeight() + 4.0f);
+  const Layout layout =
+      compute_layout(screen->Pos, screen->Size, menu_height, ImGui::GetFrameHeight() + 4.0f);
 
   draw_outliner(state, layout.outliner);
   draw_viewport(state, viewport, layout.viewport);

@@ -5,7 +5,9 @@
 
 namespace a3d {
 
-Framebuffer::~Framebuffer() { release(); }
+Framebuffer::~Framebuffer() {
+  release();
+}
 
 void Framebuffer::release() {
   glDeleteFramebuffers(1, &multisampled_fbo_);

@@ -53,7 +53,9 @@ GlProgram::GlProgram(const char* name, const char* vertex_source, const char* fr
   }
 }
 
-GlProgram::~GlProgram() { glDeleteProgram(id_); }
+GlProgram::~GlProgram() {
+  glDeleteProgram(id_);
+}
 
 void GlProgram::set(const char* uniform, const glm::mat3& value) const {
   glUniformMatrix3fv(glGetUniformLocation(id_, uniform), 1, GL_FALSE, glm::value_ptr(value));

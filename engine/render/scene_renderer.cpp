@@ -108,7 +108,8 @@ float round_spacing(float raw) {
 }  // namespace
 
 SceneRenderer::SceneRenderer()
-    : background_program_(std::make_unique<GlProgram>("background", kBackgroundVertex, kBackgroundFragment)),
+    : background_program_(
+          std::make_unique<GlProgram>("background", kBackgroundVertex, kBackgroundFragment)),
       mesh_program_(std::make_unique<GlProgram>("mesh", kMeshVertex, kMeshFragment)),
       line_program_(std::make_unique<GlProgram>("lines", kLineVertex, kLineFragment)) {
   glGenVertexArrays(1, &empty_vao_);
@@ -156,10 +157,12 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
   glBindVertexArray(mesh_vao_);
   glGenBuffers(1, &mesh_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(MeshVertex)), vertices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(MeshVertex)), vertices.data(),
+               GL_STATIC_DRAW);
   glGenBuffers(1, &mesh_ebo_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(GLuint)), indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(GLuint)), indices.data(),
+               GL_STATIC_DRAW);
   for (GLuint attribute = 0; attribute < 3; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
@@ -201,7 +204,8 @@ void SceneRenderer::upload_grid(const BoundingBox& box) {
   glBindVertexArray(grid_vao_);
   glGenBuffers(1, &grid_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, grid_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * sizeof(LineVertex)), lines.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * sizeof(LineVertex)), lines.data(),
+               GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), nullptr);
   glEnableVertexAttribArray(1);

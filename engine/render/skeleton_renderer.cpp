@@ -64,7 +64,8 @@ glm::vec3 perpendicular(glm::vec3 d) {
 }
 
 // Blender's octahedral bone: a ring a tenth of the way along, a tenth of the length wide.
-void add_bone(std::vector<float>& out, glm::vec3 head, glm::vec3 tail, float width_limit, glm::vec3 color) {
+void add_bone(std::vector<float>& out, glm::vec3 head, glm::vec3 tail, float width_limit,
+              glm::vec3 color) {
   const glm::vec3 axis = tail - head;
   const float length = glm::length(axis);
   if (length <= 0.0f) return;
@@ -82,12 +83,15 @@ void add_bone(std::vector<float>& out, glm::vec3 head, glm::vec3 tail, float wid
 void add_sphere(std::vector<float>& out, glm::vec3 centre, float radius, glm::vec3 color) {
   constexpr int kRings = 6, kSegments = 10;
   auto point = [&](int ring, int segment) {
-    const float theta = 3.14159265f * float(ring) / kRings, phi = 6.2831853f * float(segment) / kSegments;
-    return centre + radius * glm::vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+    const float theta = 3.14159265f * float(ring) / kRings,
+                phi = 6.2831853f * float(segment) / kSegments;
+    return centre + radius * glm::vec3(std::sin(theta) * std::cos(phi), std::cos(theta),
+                                       std::sin(theta) * std::sin(phi));
   };
   for (int r = 0; r < kRings; ++r) {
     for (int s = 0; s < kSegments; ++s) {
-      const glm::vec3 a = point(r, s), b = point(r + 1, s), c = point(r + 1, s + 1), d = point(r, s + 1);
+      const glm::vec3 a = point(r, s), b = point(r + 1, s), c = point(r + 1, s + 1),
+                      d = point(r, s + 1);
       // Flat normals from the faces read as a faceted ball; smooth ones need no extra data.
       auto smooth = [&](glm::vec3 p) { return glm::normalize(p - centre); };
       for (const glm::vec3& p : {a, b, c, a, c, d}) {
@@ -102,9 +106,12 @@ void add_sphere(std::vector<float>& out, glm::vec3 centre, float radius, glm::ve
 
 SkeletonRenderer::SkeletonRenderer()
     : solid_program_(std::make_unique<GlProgram>("skeleton", kSolidVertex, kSolidFragment)),
-      point_program_(std::make_unique<GlProgram>("skeleton points", kPointVertex, kPointFragment)) {}
+      point_program_(std::make_unique<GlProgram>("skeleton points", kPointVertex, kPointFragment)) {
+}
 
-SkeletonRenderer::~SkeletonRenderer() { clear(); }
+SkeletonRenderer::~SkeletonRenderer() {
+  clear();
+}
 
 void SkeletonRenderer::release(Buffer& buffer) {
   glDeleteVertexArrays(1, &buffer.vao);
@@ -112,7 +119,8 @@ void SkeletonRenderer::release(Buffer& buffer) {
   buffer = {};
 }
 
-void SkeletonRenderer::upload(Buffer& buffer, const std::vector<float>& data, int floats_per_vertex) {
+void SkeletonRenderer::upload(Buffer& buffer, const std::vector<float>& data,
+                              int floats_per_vertex) {
   release(buffer);
   buffer.count = GLsizei(data.size() / std::size_t(floats_per_vertex));
   if (buffer.count == 0) return;
@@ -120,12 +128,14 @@ void SkeletonRenderer::upload(Buffer& buffer, const std::vector<float>& data, in
   glBindVertexArray(buffer.vao);
   glGenBuffers(1, &buffer.vbo);
   glBindBuffer(GL_ARRAY_BUFFER, buffer.vbo);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(),
+               GL_STATIC_DRAW);
   const GLsizei stride = GLsizei(floats_per_vertex * sizeof(float));
   for (int attribute = 0; attribute * 3 < floats_per_vertex; ++attribute) {
     glEnableVertexAttribArray(GLuint(attribute));
-    glVertexAttribPointer(GLuint(attribute), 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<const void*>(std::size_t(attribute) * 3 * sizeof(float)));
+    glVertexAttribPointer(
+        GLuint(attribute), 3, GL_FLOAT, GL_FALSE, stride,
+        reinterpret_cast<const void*>(std::size_t(attribute) * 3 * sizeof(float)));
   }
   glBindVertexArray(0);
 }
@@ -145,12 +155,13 @@ void SkeletonRenderer::set_skeleton(const SkeletonDrawing& drawing) {
                selected ? kSelectedColor : kJointColor);
     const int parent = drawing.parents[j];
     if (parent >= 0) {
-      add_bone(data, drawing.joints[std::size_t(parent)], drawing.joints[j], 2.0f * drawing.joint_radius,
-               selected ? kSelectedColor : kBoneColor);
+      add_bone(data, drawing.joints[std::size_t(parent)], drawing.joints[j],
+               2.0f * drawing.joint_radius, selected ? kSelectedColor : kBoneColor);
     }
   }
   for (const auto& [a, b] : drawing.cut_links) {
-    add_bone(data, drawing.joints[std::size_t(a)], drawing.joints[std::size_t(b)], 0.5f * drawing.joint_radius, kCutColor);
+    add_bone(data, drawing.joints[std::size_t(a)], drawing.joints[std::size_t(b)],
+             0.5f * drawing.joint_radius, kCutColor);
   }
   upload(skeleton_triangles_, data, 9);
 }

@@ -15,11 +15,11 @@
 namespace a3d {
 
 struct SkeletonDrawing {
-  std::vector<glm::vec3> joints;  // world positions
-  std::vector<int> parents;       // per joint, -1 for a root
+  std::vector<glm::vec3> joints;               // world positions
+  std::vector<int> parents;                    // per joint, -1 for a root
   std::vector<std::pair<int, int>> cut_links;  // loop bones left out of the tree, drawn thin
-  float joint_radius = 0.01f;     // world units
-  int selected = -1;              // joint drawn in the selection colour, with its bone
+  float joint_radius = 0.01f;                  // world units
+  int selected = -1;                           // joint drawn in the selection colour, with its bone
 };
 
 enum class PointLayer { kThinned = 0, kPruned = 1 };
@@ -40,7 +40,8 @@ class SkeletonRenderer {
   void set_points(PointLayer layer, const std::vector<glm::vec3>& points);
   void set_skeleton(const SkeletonDrawing& drawing);
   void clear();
-  void draw(const OrbitCamera& camera, int width, int height, const SkeletonOverlayStyle& style) const;
+  void draw(const OrbitCamera& camera, int width, int height,
+            const SkeletonOverlayStyle& style) const;
 
  private:
   struct Buffer {

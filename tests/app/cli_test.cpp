@@ -69,10 +69,15 @@ TEST_CASE("info on an unreadable file exits 2 and names the file and line on std
 }
 
 TEST_CASE("a malformed command line is a usage error with a hint") {
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"frobnicate"}, {"info"}, {"info", "a.off", "--bogus"}, {"open"},
-           {"open", "a.off", "--size", "12x"}, {"open", "a.off", "--frames", "-3"},
-           {"open", "a.off", "b.off"}, {"open", "a.off", "--screenshot"}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"frobnicate"},
+                                             {"info"},
+                                             {"info", "a.off", "--bogus"},
+                                             {"open"},
+                                             {"open", "a.off", "--size", "12x"},
+                                             {"open", "a.off", "--frames", "-3"},
+                                             {"open", "a.off", "b.off"},
+                                             {"open", "a.off", "--screenshot"}}) {
     CAPTURE(args.front());
     const Run result = run(args);
     CHECK(result.exit_code() == kExitUsage);
@@ -92,7 +97,8 @@ TEST_CASE("--help lists every command and --version prints the version") {
 }
 
 TEST_CASE("open asks for the window with the file, screenshot, frames and size given") {
-  const Run result = run({"open", "model.obj", "--screenshot", "out.png", "--frames", "7", "--size", "640x480"});
+  const Run result =
+      run({"open", "model.obj", "--screenshot", "out.png", "--frames", "7", "--size", "640x480"});
   const auto& request = std::get<GuiRequest>(result.outcome);
   CHECK(request.file == std::filesystem::path("model.obj"));
   CHECK(request.screenshot == std::filesystem::path("out.png"));
@@ -112,16 +118,20 @@ TEST_CASE("no command opens the bundled sample, with or without screenshot optio
 
 namespace a3d {
 
-TEST_CASE("rig --json writes DIR/<name>.skel and reports counts, joints and timings under the documented keys") {
+TEST_CASE(
+    "rig --json writes DIR/<name>.skel and reports counts, joints and timings under the documented "
+    "keys") {
   test::ScratchDir dir;
-  const Run result = run({"rig", test::shared_mesh("elephant.off").string(), "--out", (dir / "out").string(), "--json"});
+  const Run result = run({"rig", test::shared_mesh("elephant.off").string(), "--out",
+                          (dir / "out").string(), "--json"});
   REQUIRE(result.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(result.out);
   CHECK(doc.at("mesh").at("vertices") == 2775);
   CHECK(doc.at("mesh").at("faces") == 5558);
   CHECK(doc.at("params").at("resolution") == 128);
   const auto& counts = doc.at("counts");
-  for (const char* key : {"skeleton_points", "pruned_points", "joints", "bones", "end_joints", "junction_joints"}) {
+  for (const char* key :
+       {"skeleton_points", "pruned_points", "joints", "bones", "end_joints", "junction_joints"}) {
     CAPTURE(key);
     CHECK(counts.at(key).get<int>() > 0);
   }
@@ -131,7 +141,8 @@ TEST_CASE("rig --json writes DIR/<name>.skel and reports counts, joints and timi
   CHECK(joints.at(0).at("name") == "root");
   CHECK(joints.at(0).at("parent") == -1);
   CHECK(joints.at(1).at("position").size() == 3);
-  for (const char* stage : {"voxelize", "distance_transform", "thinning", "pruning", "joints", "hierarchy", "total"}) {
+  for (const char* stage :
+       {"voxelize", "distance_transform", "thinning", "pruning", "joints", "hierarchy", "total"}) {
     CAPTURE(stage);
     CHECK(doc.at("timings_ms").at(stage).get<double>() >= 0.0);
   }
@@ -141,17 +152,21 @@ TEST_CASE("rig --json writes DIR/<name>.skel and reports counts, joints and timi
 
 TEST_CASE("rig takes its parameters and refuses impossible ones") {
   test::ScratchDir dir;
-  const Run coarse = run({"rig", test::shared_mesh("femur.off").string(), "--out", dir.path().string(), "--resolution",
-                          "64", "--threshold", "0.45", "--json"});
+  const Run coarse =
+      run({"rig", test::shared_mesh("femur.off").string(), "--out", dir.path().string(),
+           "--resolution", "64", "--threshold", "0.45", "--json"});
   REQUIRE(coarse.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(coarse.out);
   CHECK(doc.at("params").at("resolution") == 64);
   CHECK(doc.at("params").at("threshold") == doctest::Approx(0.45));
-  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--threshold", "3"}).exit_code() == kExitUsage);
-  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--resolution", "abc"}).exit_code() == kExitUsage);
-  CHECK(run({"rig", (test::shared_dir() / "badinput" / "invalid.off").string()}).exit_code() == kExitBadInput);
-  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--out", "/proc/no-such-place"}).exit_code() ==
-        kExitCannotWrite);
+  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--threshold", "3"}).exit_code() ==
+        kExitUsage);
+  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--resolution", "abc"}).exit_code() ==
+        kExitUsage);
+  CHECK(run({"rig", (test::shared_dir() / "badinput" / "invalid.off").string()}).exit_code() ==
+        kExitBadInput);
+  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--out", "/proc/no-such-place"})
+            .exit_code() == kExitCannotWrite);
 }
 
 }  // namespace a3d

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     } else if (option == "--size" && i + 1 < argc) {
       int width = 0, height = 0;
       ++i;
-      if (std::sscanf(argv[i], "%dx%d", &width, &height) != 2 || width != image.width || height != image.height) {
+      if (std::sscanf(argv[i], "%dx%d", &width, &height) != 2 || width != image.width ||
+          height != image.height) {
         std::fprintf(stderr, "%s is %dx%d, not %s\n", argv[1], image.width, image.height, argv[i]);
         return 1;
       }
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
   }
   std::unordered_set<std::uint32_t> colours;
   for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-    colours.insert(std::uint32_t(image.rgba[i]) << 16 | std::uint32_t(image.rgba[i + 1]) << 8 | image.rgba[i + 2]);
+    colours.insert(std::uint32_t(image.rgba[i]) << 16 | std::uint32_t(image.rgba[i + 1]) << 8 |
+                   image.rgba[i + 2]);
   }
   if (colours.size() < 200) {
     std::fprintf(stderr, "%s looks blank: only %zu distinct colours\n", argv[1], colours.size());
@@ -67,7 +69,8 @@ int main(int argc, char** argv) {
   const double mean = sum / count;
   const double deviation = std::sqrt(std::max(0.0, sum_squares / count - mean * mean));
   if (deviation < 12.0) {
-    std::fprintf(stderr, "%s: the viewport looks empty (brightness deviation %.1f)\n", argv[1], deviation);
+    std::fprintf(stderr, "%s: the viewport looks empty (brightness deviation %.1f)\n", argv[1],
+                 deviation);
     return 1;
   }
   // Only inside the viewport: the panels' buttons share the bones' hue.
@@ -83,7 +86,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no skeleton drawn (%d bone-coloured pixels)\n", argv[1], bone_pixels);
     return 1;
   }
-  std::printf("%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels\n", argv[1],
-              image.width, image.height, colours.size(), mean, deviation, bone_pixels);
+  std::printf(
+      "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels\n",
+      argv[1], image.width, image.height, colours.size(), mean, deviation, bone_pixels);
   return 0;
 }

@@ -2,8 +2,8 @@
 
 #include "tests/test_support.h"
 
-#include <cstdlib>
 #include <doctest/doctest.h>
+#include <cstdlib>
 
 namespace a3d {
 
@@ -42,8 +42,9 @@ TEST_CASE("a missing settings file is an empty list and no problem") {
 
 TEST_CASE("a damaged settings file is an empty list and a problem naming it, not a crash") {
   test::ScratchDir dir;
-  for (const char* contents : {"{not json", "{\"version\": 1}", "{\"version\": 99, \"recent_files\": []}",
-                               "{\"version\": 1, \"recent_files\": [3]}", ""}) {
+  for (const char* contents :
+       {"{not json", "{\"version\": 1}", "{\"version\": 99, \"recent_files\": []}",
+        "{\"version\": 1, \"recent_files\": [3]}", ""}) {
     test::write_text(dir / "settings.json", contents);
     std::string problem;
     CHECK(RecentFiles::load(dir / "settings.json", &problem).files().empty());
@@ -56,8 +57,10 @@ TEST_CASE("the config directory follows XDG_CONFIG_HOME") {
   const std::string saved = previous ? previous : "";
   ::setenv("XDG_CONFIG_HOME", "/tmp/xdg-test", 1);
   CHECK(config_directory() == std::filesystem::path("/tmp/xdg-test/animate3d"));
-  if (previous) ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
-  else ::unsetenv("XDG_CONFIG_HOME");
+  if (previous)
+    ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
+  else
+    ::unsetenv("XDG_CONFIG_HOME");
 }
 
 }  // namespace a3d

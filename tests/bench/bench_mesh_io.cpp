@@ -6,6 +6,7 @@
 // TriMesh type without normals, so the ratio (OpenMesh / ours with halfedge) is, if
 // anything, unfair to us.
 #include "engine/mesh_io.h"
+#include "tests/bench/bench_support.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
@@ -36,23 +37,6 @@ std::string two_decimals(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", value);
   return text;
-}
-
-std::filesystem::path meshes_dir(int argc, char** argv) {
-  const std::filesystem::path given = argc > 1 ? argv[1] : ANIMATE3D_SHARED_DIR;
-  return std::filesystem::is_directory(given / "meshes") ? given / "meshes" : given;
-}
-
-std::vector<std::filesystem::path> mesh_files(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string extension = entry.path().extension().string();
-    if (entry.is_regular_file() && (extension == ".off" || extension == ".obj")) {
-      files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 // One table row: our two readers and OpenMesh's on `file`, shown as `label`.
@@ -100,8 +84,8 @@ void print_obj_row(const std::vector<std::filesystem::path>& files) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path dir = meshes_dir(argc, argv);
-  const std::vector<std::filesystem::path> files = mesh_files(dir);
+  const std::filesystem::path dir = a3d::bench::meshes_dir(argc > 1 ? argv[1] : "");
+  const std::vector<std::filesystem::path> files = a3d::bench::mesh_files(dir);
   if (files.empty()) {
     std::fprintf(stderr, "bench_mesh_io: no .off or .obj files in %s\n", dir.c_str());
     return 1;

@@ -17,6 +17,7 @@
 #include "engine/mesh_io.h"
 #include "engine/progress.h"
 #include "skeleton/rig.h"
+#include "tests/bench/bench_support.h"
 #ifdef ANIMATE3D_BENCH_WITH_CGAL
 #include "cgal_peer.h"
 #endif
@@ -266,23 +267,6 @@ double number(const Lines& lines, const std::string& key, std::size_t index) {
   return std::atof(field(lines, key, index, "0").c_str());
 }
 
-std::filesystem::path meshes_dir(const std::string& given) {
-  const std::filesystem::path dir = given.empty() ? ANIMATE3D_SHARED_DIR : given;
-  return std::filesystem::is_directory(dir / "meshes") ? dir / "meshes" : dir;
-}
-
-std::vector<std::filesystem::path> mesh_files(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string extension = entry.path().extension().string();
-    if (entry.is_regular_file() && (extension == ".off" || extension == ".obj")) {
-      files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 struct Row {
   std::string mesh;
   Lines ours;
@@ -296,8 +280,8 @@ struct Row {
 };
 
 int driver(const std::string& command_line, const std::string& dir_argument) {
-  const std::filesystem::path dir = meshes_dir(dir_argument);
-  const std::vector<std::filesystem::path> files = mesh_files(dir);
+  const std::filesystem::path dir = bench::meshes_dir(dir_argument);
+  const std::vector<std::filesystem::path> files = bench::mesh_files(dir);
   if (files.empty()) {
     std::fprintf(stderr, "bench_rig: no .off or .obj files in %s\n", dir.c_str());
     return 1;

@@ -1,7 +1,7 @@
 #include "engine/camera.h"
 
-#include <cmath>
 #include <doctest/doctest.h>
+#include <cmath>
 #include <glm/glm.hpp>
 
 namespace a3d {
@@ -9,7 +9,8 @@ namespace {
 
 // Where a world point lands in normalised device coordinates.
 glm::vec3 project(const OrbitCamera& camera, float aspect, glm::vec3 point) {
-  const glm::vec4 clip = camera.projection_matrix(aspect) * camera.view_matrix() * glm::vec4(point, 1.0f);
+  const glm::vec4 clip =
+      camera.projection_matrix(aspect) * camera.view_matrix() * glm::vec4(point, 1.0f);
   return glm::vec3(clip) / clip.w;
 }
 

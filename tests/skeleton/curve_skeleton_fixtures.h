@@ -23,13 +23,17 @@ inline void add_line(CurveSkeleton& skeleton, glm::ivec3 a, glm::ivec3 b, float 
   const int steps = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
   for (int i = 0; i <= steps; ++i) {
     const double t = steps == 0 ? 0.0 : double(i) / steps;
-    const glm::ivec3 p(int(std::lround(a.x + d.x * t)), int(std::lround(a.y + d.y * t)), int(std::lround(a.z + d.z * t)));
-    if (std::find(skeleton.points.begin(), skeleton.points.end(), p) != skeleton.points.end()) continue;
+    const glm::ivec3 p(int(std::lround(a.x + d.x * t)), int(std::lround(a.y + d.y * t)),
+                       int(std::lround(a.z + d.z * t)));
+    if (std::find(skeleton.points.begin(), skeleton.points.end(), p) != skeleton.points.end())
+      continue;
     skeleton.points.push_back(p);
     skeleton.radius.push_back(radius);
   }
 }
 
-inline CurveSkeleton empty_skeleton() { return CurveSkeleton{unit_grid(), {}, {}}; }
+inline CurveSkeleton empty_skeleton() {
+  return CurveSkeleton{unit_grid(), {}, {}};
+}
 
 }  // namespace a3d::test

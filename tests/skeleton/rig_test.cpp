@@ -15,14 +15,18 @@
 namespace a3d {
 namespace {
 
-RigResult rig(const RawMesh& mesh, RigParams params = {}) { return RigJob{&mesh, params}.Run(); }
+RigResult rig(const RawMesh& mesh, RigParams params = {}) {
+  return RigJob{&mesh, params}.Run();
+}
 
 RawMesh shared(const std::string& name) {
   MeshWarnings warnings;
   return read_raw_mesh(test::shared_mesh(name), warnings);
 }
 
-double diagonal(const RawMesh& mesh) { return compute_bounding_box(mesh.positions).diagonal(); }
+double diagonal(const RawMesh& mesh) {
+  return compute_bounding_box(mesh.positions).diagonal();
+}
 
 // Largest distance from a joint of `a` to the nearest joint of `b`, both ways.
 double joint_hausdorff(const Skeleton& a, const Skeleton& b) {
@@ -47,7 +51,8 @@ TEST_CASE("a straight cylinder rigs to one chain: two ends, no junction, on the 
   CHECK(count_junction_joints(skeleton) == 0);
   CHECK(skeleton.cut_bones.empty());
   CHECK(skeleton.bone_count() == int(skeleton.joints.size()) - 1);
-  for (const Joint& joint : skeleton.joints) CHECK(std::hypot(joint.position.x, joint.position.z) < 0.15);
+  for (const Joint& joint : skeleton.joints)
+    CHECK(std::hypot(joint.position.x, joint.position.z) < 0.15);
 }
 
 TEST_CASE("a three-armed star rigs to one junction and three ends") {
@@ -71,13 +76,15 @@ TEST_CASE("an L-bent tube gets a joint at the bend") {
   const Skeleton skeleton = rig(tube).skeleton;
   CHECK(count_end_joints(skeleton) == 2);
   double nearest_to_corner = 1e9;
-  for (const Joint& joint : skeleton.joints) nearest_to_corner = std::min(nearest_to_corner, glm::length(joint.position));
+  for (const Joint& joint : skeleton.joints)
+    nearest_to_corner = std::min(nearest_to_corner, glm::length(joint.position));
   CHECK(nearest_to_corner < 1.2);
 }
 
 TEST_CASE("every shared mesh rigs with every joint inside the mesh and bones through the body") {
-  for (const std::string name : {"elephant.off", "cow.off", "dino.off", "homer.off", "man.off", "armadillo.off",
-                           "hand.off", "femur.off", "knot.off", "eight.off", "elephant-with-holes.off"}) {
+  for (const std::string name :
+       {"elephant.off", "cow.off", "dino.off", "homer.off", "man.off", "armadillo.off", "hand.off",
+        "femur.off", "knot.off", "eight.off", "elephant-with-holes.off"}) {
     CAPTURE(name);
     const RawMesh mesh = shared(name);
     const Skeleton skeleton = rig(mesh).skeleton;
@@ -91,7 +98,8 @@ TEST_CASE("every shared mesh rigs with every joint inside the mesh and bones thr
     int samples = 0, inside = 0;
     for (int j = 0; j < int(skeleton.joints.size()); ++j) {
       if (skeleton.joints[j].parent < 0) continue;
-      const glm::dvec3 a = skeleton.joints[j].position, b = skeleton.joints[skeleton.joints[j].parent].position;
+      const glm::dvec3 a = skeleton.joints[j].position,
+                       b = skeleton.joints[skeleton.joints[j].parent].position;
       for (const double t : {0.25, 0.5, 0.75}) {
         ++samples;
         inside += is_inside(mesh, a + t * (b - a)) ? 1 : 0;
@@ -136,13 +144,15 @@ TEST_CASE("rigging a rotated, moved and scaled mesh gives the same skeleton, mov
     const Skeleton original = rig(mesh).skeleton;
     for (int trial = 0; trial < 2; ++trial) {
       glm::mat4 motion = glm::translate(glm::mat4(1.0f), glm::vec3(3.0f, -1.5f, 7.0f));
-      motion = glm::rotate(motion, angle(random), glm::normalize(glm::vec3(angle(random), angle(random), angle(random))));
+      motion = glm::rotate(motion, angle(random),
+                           glm::normalize(glm::vec3(angle(random), angle(random), angle(random))));
       motion = glm::scale(motion, glm::vec3(trial == 0 ? 3.7f : 0.21f));
       const Skeleton moved = rig(test::transformed(mesh, motion)).skeleton;
       CHECK(moved.joints.size() == original.joints.size());
       Skeleton mapped_back = moved;
       const glm::dmat4 inverse = glm::inverse(glm::dmat4(motion));
-      for (Joint& joint : mapped_back.joints) joint.position = glm::dvec3(inverse * glm::dvec4(joint.position, 1.0));
+      for (Joint& joint : mapped_back.joints)
+        joint.position = glm::dvec3(inverse * glm::dvec4(joint.position, 1.0));
       CHECK(joint_hausdorff(mapped_back, original) <= 0.02 * diagonal(mesh));
     }
   }

@@ -5,16 +5,17 @@
 #include "skeleton/skeleton.h"
 #include "tests/skeleton/curve_skeleton_fixtures.h"
 
-#include <cmath>
-#include <set>
 #include <doctest/doctest.h>
+#include <cmath>
 #include <glm/geometric.hpp>
+#include <set>
 
 namespace a3d {
 namespace {
 
 int count_nodes(const BranchGraph& graph, SkeletonNode::Kind kind) {
-  return int(std::count_if(graph.nodes.begin(), graph.nodes.end(), [&](const SkeletonNode& n) { return n.kind == kind; }));
+  return int(std::count_if(graph.nodes.begin(), graph.nodes.end(),
+                           [&](const SkeletonNode& n) { return n.kind == kind; }));
 }
 
 BranchGraph graph_of(const CurveSkeleton& skeleton) {
@@ -58,7 +59,8 @@ TEST_CASE("a three-armed star has one junction and three end branches") {
 
 TEST_CASE("a closed ring of voxels becomes one loop branch") {
   CurveSkeleton ring = test::empty_skeleton();
-  test::add_line(ring, {11, 10, 10}, {29, 10, 10});  // corners cut diagonally, as thinning leaves them
+  test::add_line(ring, {11, 10, 10},
+                 {29, 10, 10});  // corners cut diagonally, as thinning leaves them
   test::add_line(ring, {30, 11, 10}, {30, 29, 10});
   test::add_line(ring, {29, 30, 10}, {11, 30, 10});
   test::add_line(ring, {10, 29, 10}, {10, 11, 10});
@@ -117,14 +119,16 @@ TEST_CASE("a spur shorter than the radius at its junction is removed, a limb is 
   CHECK(graph_of(remove_spurs(limb, 1.5, 0.0)).branches.size() == 3);
 }
 
-TEST_CASE("loops beyond the surface's genus are opened, smallest first; without a genus, small ones") {
+TEST_CASE(
+    "loops beyond the surface's genus are opened, smallest first; without a genus, small ones") {
   auto limb_with_loop = [](float radius) {
     CurveSkeleton skeleton = test::empty_skeleton();
     test::add_line(skeleton, {10, 40, 40}, {38, 40, 40}, radius);
-    for (const glm::ivec3 p : {glm::ivec3(39, 41, 40), glm::ivec3(40, 42, 40), glm::ivec3(41, 42, 40),
-                               glm::ivec3(42, 42, 40), glm::ivec3(43, 41, 40), glm::ivec3(39, 39, 40),
-                               glm::ivec3(40, 38, 40), glm::ivec3(41, 38, 40), glm::ivec3(42, 38, 40),
-                               glm::ivec3(43, 39, 40)}) {
+    for (const glm::ivec3 p :
+         {glm::ivec3(39, 41, 40), glm::ivec3(40, 42, 40), glm::ivec3(41, 42, 40),
+          glm::ivec3(42, 42, 40), glm::ivec3(43, 41, 40), glm::ivec3(39, 39, 40),
+          glm::ivec3(40, 38, 40), glm::ivec3(41, 38, 40), glm::ivec3(42, 38, 40),
+          glm::ivec3(43, 39, 40)}) {
       test::add_line(skeleton, p, p, radius);
     }
     test::add_line(skeleton, {44, 40, 40}, {75, 40, 40}, radius);
@@ -142,7 +146,8 @@ TEST_CASE("loops beyond the surface's genus are opened, smallest first; without 
     CHECK(count_loops(cleaned) == 0);
     CHECK(count_nodes(cleaned, SkeletonNode::Kind::kEnd) == 2);
   }
-  // A genus-1 surface keeps its loop, and so does a loop around a thin part when the genus is unknown.
+  // A genus-1 surface keeps its loop, and so does a loop around a thin part when the genus is
+  // unknown.
   CHECK(count_loops(graph_of(close_spurious_loops(thick, 1, 4.0))) == 1);
   CHECK(count_loops(graph_of(close_spurious_loops(limb_with_loop(1.0f), -1, 4.0))) == 1);
 }
@@ -158,13 +163,15 @@ TEST_CASE("smoothing keeps the ends and leaves a straight line straight") {
   const auto flattened = smooth_polyline(zigzag);
   CHECK(flattened.front() == zigzag.front());
   CHECK(flattened.back() == zigzag.back());
-  for (std::size_t i = 2; i + 2 < zigzag.size(); ++i) CHECK(std::abs(flattened[i].y - 0.5) <= 0.1 + 1e-12);
+  for (std::size_t i = 2; i + 2 < zigzag.size(); ++i)
+    CHECK(std::abs(flattened[i].y - 0.5) <= 0.1 + 1e-12);
 }
 
 TEST_CASE("chord-to-point distance is zero on a straight line and peaks at a corner") {
   std::vector<glm::dvec3> straight;
   for (int i = 0; i < 30; ++i) straight.emplace_back(i, 0.0, 0.0);
-  for (const double h : chord_to_point_distance_accumulation(straight, 8)) CHECK(h == doctest::Approx(0.0));
+  for (const double h : chord_to_point_distance_accumulation(straight, 8))
+    CHECK(h == doctest::Approx(0.0));
 
   std::vector<glm::dvec3> corner;
   for (int i = 0; i <= 15; ++i) corner.emplace_back(i, 0.0, 0.0);
@@ -195,7 +202,8 @@ TEST_CASE("the radius cue puts a knee at the narrowing of a straight limb, and o
   test::add_line(leg, {10, 40, 40}, {70, 40, 40});
   for (std::size_t i = 0; i < leg.points.size(); ++i) {
     const double x = leg.points[i].x;
-    leg.radius[i] = float(3.0 - 1.2 * std::exp(-(x - 40.0) * (x - 40.0) / 18.0));  // narrowest at x = 40
+    leg.radius[i] =
+        float(3.0 - 1.2 * std::exp(-(x - 40.0) * (x - 40.0) / 18.0));  // narrowest at x = 40
   }
   JointParams with_cue;
   const JointGraph joints = place_joints(leg, graph_of(leg), with_cue);
@@ -210,7 +218,8 @@ TEST_CASE("the radius cue puts a knee at the narrowing of a straight limb, and o
 
 TEST_CASE("a star's hierarchy is rooted at its junction with one limb chain per arm") {
   const CurveSkeleton star = three_armed_star();
-  const Skeleton skeleton = build_joint_hierarchy(place_joints(star, graph_of(star), JointParams{}));
+  const Skeleton skeleton =
+      build_joint_hierarchy(place_joints(star, graph_of(star), JointParams{}));
   REQUIRE(skeleton.joints.size() == 4);
   CHECK(skeleton.joints[0].name == "root");
   CHECK(skeleton.joints[0].parent == -1);
@@ -233,16 +242,20 @@ TEST_CASE("a loop is cut once at its thinnest bone so the hierarchy is a tree") 
   const Skeleton skeleton = build_joint_hierarchy(joints);
   CHECK(skeleton.cut_bones.size() == 1);
   CHECK(skeleton.bone_count() == int(skeleton.joints.size()) - 1);
-  auto thickness = [&](int a, int b) { return std::min(skeleton.joints[a].radius, skeleton.joints[b].radius); };
+  auto thickness = [&](int a, int b) {
+    return std::min(skeleton.joints[a].radius, skeleton.joints[b].radius);
+  };
   const auto [a, b] = skeleton.cut_bones.front();
   for (int j = 0; j < int(skeleton.joints.size()); ++j) {
-    if (skeleton.joints[j].parent >= 0) CHECK(thickness(a, b) <= thickness(j, skeleton.joints[j].parent));
+    if (skeleton.joints[j].parent >= 0)
+      CHECK(thickness(a, b) <= thickness(j, skeleton.joints[j].parent));
   }
 }
 
 TEST_CASE("parents always come before their children and names are unique") {
   const CurveSkeleton star = three_armed_star(30);
-  const Skeleton skeleton = build_joint_hierarchy(place_joints(star, graph_of(star), JointParams{}));
+  const Skeleton skeleton =
+      build_joint_hierarchy(place_joints(star, graph_of(star), JointParams{}));
   std::set<std::string> names;
   for (int i = 0; i < int(skeleton.joints.size()); ++i) {
     CHECK(skeleton.joints[i].parent < i);

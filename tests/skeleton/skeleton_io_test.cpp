@@ -56,14 +56,18 @@ TEST_CASE("every malformed skeleton is rejected with its line and what is wrong"
   check_rejected("animate3d_skeleton 1\n", 1, "file ends");
   check_rejected("animate3d_skeleton 1\njoints two\n", 2, "not a whole number");
   check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 root -1 0 0\n", 3, "needs 8 fields");
-  check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 root -1 0 nan 0 1\n", 3, "not a finite number");
+  check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 root -1 0 nan 0 1\n", 3,
+                 "not a finite number");
   check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 root 0 0 0 0 1\n", 3, "parent 0");
-  check_rejected("animate3d_skeleton 1\njoints 2\njoint 0 a -1 0 0 0 1\njoint 1 a 0 0 0 0 1\n", 4, "used twice");
+  check_rejected("animate3d_skeleton 1\njoints 2\njoint 0 a -1 0 0 0 1\njoint 1 a 0 0 0 0 1\n", 4,
+                 "used twice");
   check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 a/b -1 0 0 0 1\n", 3, "joint name");
   check_rejected("animate3d_skeleton 1\njoints 1\njoint 3 a -1 0 0 0 1\n", 3, "out of order");
   check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 a -1 0 0 0 -1\n", 3, "negative");
-  check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 a -1 0 0 0 1\ncut_bones 1\ncut 0 5\n", 5, "two different joints");
-  check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 a -1 0 0 0 1\ncut_bones 0\nend\nextra\n", 6, "after 'end'");
+  check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 a -1 0 0 0 1\ncut_bones 1\ncut 0 5\n", 5,
+                 "two different joints");
+  check_rejected("animate3d_skeleton 1\njoints 1\njoint 0 a -1 0 0 0 1\ncut_bones 0\nend\nextra\n",
+                 6, "after 'end'");
   check_rejected("animate3d_skeleton 1\njoints 2\njoint 0 a -1 0 0 0 1\n", 3, "file ends");
 
   // Every truncation of a good file is rejected, never half-read.
@@ -74,7 +78,8 @@ TEST_CASE("every malformed skeleton is rejected with its line and what is wrong"
 }
 
 TEST_CASE("reading a skeleton that is not there names the file") {
-  CHECK_THROWS_WITH_AS(read_skeleton("/nonexistent/x.skel"), doctest::Contains("/nonexistent/x.skel"), TextFileError);
+  CHECK_THROWS_WITH_AS(read_skeleton("/nonexistent/x.skel"),
+                       doctest::Contains("/nonexistent/x.skel"), TextFileError);
 }
 
 }  // namespace a3d

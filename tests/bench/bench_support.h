@@ -1,0 +1,30 @@
+// What every benchmark needs: where the shared meshes are and which files to run on.
+#pragma once
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace a3d::bench {
+
+// The meshes folder: `given` (the shared folder or the meshes folder itself), else the
+// shared folder the build was configured with.
+inline std::filesystem::path meshes_dir(const std::string& given) {
+  const std::filesystem::path dir = given.empty() ? ANIMATE3D_SHARED_DIR : given;
+  return std::filesystem::is_directory(dir / "meshes") ? dir / "meshes" : dir;
+}
+
+// Every .off and .obj file in `dir`, sorted by name so tables keep their order.
+inline std::vector<std::filesystem::path> mesh_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string extension = entry.path().extension().string();
+    if (entry.is_regular_file() && (extension == ".off" || extension == ".obj"))
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace a3d::bench
