@@ -25,8 +25,11 @@ test: build build-sanitize
 	ctest --test-dir build --output-on-failure -j $(JOBS)
 	ctest --test-dir build-sanitize --output-on-failure -L unit -j $(JOBS)
 
+# Benchmarks (Release): reading meshes, and the skeleton pipeline against CGAL when
+# libcgal-dev and libeigen3-dev are installed (see docs/benchmarks.md).
 bench: build
 	./build/bin/bench_mesh_io
+	./build/bin/bench_rig
 
 clean:
 	rm -rf build build-sanitize

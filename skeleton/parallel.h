@@ -87,7 +87,8 @@ class ThreadTeam {
   // Convenience: fn(begin, end) over [0, count) in chunks of at least `grain` items.
   template <class Fn>
   void for_range(std::size_t count, std::size_t grain, Fn&& fn) {
-    run(plan(count, grain), [&](std::size_t, std::size_t begin, std::size_t end) { fn(begin, end); });
+    run(plan(count, grain),
+        [&](std::size_t, std::size_t begin, std::size_t end) { fn(begin, end); });
   }
 
  private:

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 namespace a3d {
@@ -13,7 +13,9 @@ glm::dvec3 ShapeFrame::to_local(const glm::dvec3& world) const {
   return glm::transpose(axes) * (world - origin);
 }
 
-glm::dvec3 ShapeFrame::to_world(const glm::dvec3& local) const { return origin + axes * local; }
+glm::dvec3 ShapeFrame::to_world(const glm::dvec3& local) const {
+  return origin + axes * local;
+}
 
 std::vector<int> distinct_triangles(const RawMesh& mesh) {
   const int vertex_count = int(mesh.positions.size());
@@ -147,8 +149,8 @@ SurfaceMoments surface_moments(const RawMesh& mesh, const std::vector<int>& tria
         for (int k = j; k < 3; ++k) {
           double cube = 0.0;
           for (const auto& v : c) cube += v[i] * v[j] * v[k];
-          const double value = s[i] * s[j] * s[k] + q[j][i] * s[k] + q[k][j] * s[i] +
-                               q[k][i] * s[j] + 2.0 * cube;
+          const double value =
+              s[i] * s[j] * s[k] + q[j][i] * s[k] + q[k][j] * s[i] + q[k][i] * s[j] + 2.0 * cube;
           third[std::size_t(9 * i + 3 * j + k)] += (a / 60.0) * value;
         }
   }
@@ -182,7 +184,8 @@ Eigen3 symmetric_eigen(const glm::dmat3& matrix) {
       for (int q = p + 1; q < 3; ++q) {
         if (a[p][q] == 0.0) continue;
         const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double t =
+            (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
         const double c = 1.0 / std::sqrt(t * t + 1.0);
         const double s = t * c;
         for (int k = 0; k < 3; ++k) {  // a <- a J (columns p, q)
@@ -327,9 +330,8 @@ ShapeFrame compute_shape_frame(const RawMesh& mesh) {
   if (tie01 && tie12) {
     // No preferred direction at all (sphere, cube): world axes, then third-moment signs.
     a0 = world_axis_in_span({e.vectors[0], e.vectors[1], e.vectors[2]});
-    const glm::dvec3 rest_p = glm::normalize(glm::cross(a0, std::abs(a0.x) < 0.9
-                                                                ? glm::dvec3(1, 0, 0)
-                                                                : glm::dvec3(0, 1, 0)));
+    const glm::dvec3 rest_p = glm::normalize(
+        glm::cross(a0, std::abs(a0.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
     const glm::dvec3 rest_q = glm::cross(a0, rest_p);
     a1 = world_axis_in_span({rest_p, rest_q});
     a0 = sign_by_skewness(a0, m);

@@ -2,30 +2,42 @@
 //
 // Border voxels are taken in increasing squared distance (a bucket queue, one bucket per
 // value); a voxel goes if it is simple for (26, 6) topology and is not a curve end point that
-// deserves keeping. Topology is exact because every removal is re-checked against the
-// current neighbourhood.
+// deserves keeping. The end point test comes first. Topology is exact because every removal
+// is re-checked against the current neighbourhood.
 //
 // Spurs. Removing voxels of equal distance one after another in a fixed order erodes
 // plateaus (thin plates such as the elephant's ears, the flat middles of limbs) from one
 // side; the points left behind are end points for a moment, get protected, and grow into
-// brooms. Two changes, measured on elephant.off (end points at resolution 128 / 192 / 256;
-// see tests/bench/bench_voxel_stages.cpp):
-//   one at a time, every end point kept (the naive schedule)          : see ThinningOptions
-//   directional passes, every end point kept                          :
-//   directional passes, only end points that centre a maximal ball    : the default
+// brooms; voxel-sized bumps of the surface add short spurs everywhere. End points on
+// elephant.off at resolution 128 / 192 / 256 (tests/bench/bench_voxel_stages.cpp):
+//   one at a time, every end point kept (Pudney's plain rule)   33 / 63 / 100
+//   directional passes, every end point kept                    28 / 56 / 92
+//   directional passes, only centres of maximal balls kept      28 / 56 / 92 (no change)
+//   one at a time, persistent end points                        10 / 15 / 22
+//   directional passes, persistent end points (the default)     12 / 18 / 22
+// (The elephant has four legs, a tail, a trunk and two ears; the rest are spurs, most of
+// them in the ears, which are plates and have no curve skeleton.) Keeping only end points
+// that centre a maximal ball changes nothing: distance-ordered thinning only ever leaves
+// such voxels as tips. What the default does:
 // 1. Directional passes: a distance level is thinned in passes of six sub-passes (+x, -x,
-//    +y, -y, +z, -z). A sub-pass considers the level's queued voxels whose neighbour in that
-//    direction is background, decides from the neighbourhoods as they are when the sub-pass
-//    starts which of them are deletable (simple and not an end point), then removes those
-//    that are still simple and have not become end points. Like parallel thinning, a plateau
-//    then loses one layer per sub-pass from all sides at once and shrinks to its middle
-//    instead of being swept from its lowest index. End points are detected only at the
-//    start of a sub-pass: one created during it waits for the next pass.
-// 2. Medial end points: an end point is kept only if its maximal ball is not inside the ball
-//    of one of its 26 neighbours (a centre of a maximal ball, tested on the distance map).
-//    Otherwise it is removed like any simple point, so a curve that the thinning front has
-//    left dangling inside the ball of a deeper voxel (bumps, the rounded ends of limbs)
-//    retracts until its tip is medial. Thin limbs survive: their tips are medial.
+//    +y, -y, +z, -z). A sub-pass considers the pass's voxels whose neighbour in that
+//    direction was background when the pass began, decides from the neighbourhoods as they
+//    are when the sub-pass starts which of them are deletable, then removes those that are
+//    still simple and have not become end points. Like parallel thinning, a plateau loses one layer
+//    per sub-pass from all sides at once and shrinks to its middle: the skeleton of a flat bar runs
+//    along its centre line (one at a time, it runs along an edge, 8-15 voxels off). End
+//    points are detected only at the start of a sub-pass: one created during it waits for
+//    the next pass. Persistence alone cuts the spurs as well; the passes are for centring,
+//    and cost about 1.5x the time.
+// 2. Persistent end points: a tip is not kept when it appears. It is removed like any simple
+//    point and hands its branch's account (length eroded so far, radius where the branch's
+//    first tip was) to the new tip; a branch is kept once it has been eroded by
+//    spur_radius_factor * that radius + spur_length_fraction * the grid's longest side, and
+//    then gets its eroded tips back, so kept branches keep their full length. Branches
+//    shorter than that vanish, whatever the resolution. Where a limb's curve forms from its
+//    end inwards, level by level, the tip runs into the part that is not a curve yet and is
+//    removed as an ordinary simple point; the account then goes on to its deepest neighbour
+//    (the way the tip will retreat), so the limb keeps its history.
 #include "skeleton/parallel.h"
 #include "skeleton/voxel_skeleton.h"
 
@@ -36,6 +48,7 @@
 #include <limits>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
 
 namespace a3d {
 namespace {
@@ -55,9 +68,8 @@ constexpr std::uint32_t kXLow = mask_where([](int dx, int, int) { return dx == -
 constexpr std::uint32_t kXHigh = mask_where([](int dx, int, int) { return dx == 1; });
 constexpr std::uint32_t kYLow = mask_where([](int, int dy, int) { return dy == -1; });
 constexpr std::uint32_t kYHigh = mask_where([](int, int dy, int) { return dy == 1; });
-constexpr std::uint32_t kFaces = mask_where([](int dx, int dy, int dz) {
-  return std::abs(dx) + std::abs(dy) + std::abs(dz) == 1;
-});
+constexpr std::uint32_t kFaces = mask_where(
+    [](int dx, int dy, int dz) { return std::abs(dx) + std::abs(dy) + std::abs(dz) == 1; });
 constexpr std::uint32_t kN18 = mask_where([](int dx, int dy, int dz) {
   const int l1 = std::abs(dx) + std::abs(dy) + std::abs(dz);
   return l1 == 1 || l1 == 2;
@@ -106,11 +118,11 @@ constexpr bool is_simple(std::uint32_t neighbourhood) {
   return (faces & ~component<dilate6>(faces & (~faces + 1), background)) == 0;
 }
 
-static_assert(!is_simple(kCentre));                               // isolated point
-static_assert(is_simple(kCentre | 1u << 14));                     // end of a segment
-static_assert(!is_simple(kCentre | 1u << 12 | 1u << 14));         // middle of a segment
-static_assert(is_simple(mask_where([](int, int, int dz) { return dz <= 0; })));  // flat face
-static_assert(!is_simple(kFull));                                 // interior
+static_assert(!is_simple(kCentre));                        // isolated point
+static_assert(is_simple(kCentre | 1u << 14));              // end of a segment
+static_assert(!is_simple(kCentre | 1u << 12 | 1u << 14));  // middle of a segment
+static_assert(is_simple(mask_where([](int, int, int dz) { return dz <= 0; })));   // flat face
+static_assert(!is_simple(kFull));                                                 // interior
 static_assert(!is_simple(mask_where([](int, int, int dz) { return dz == 0; })));  // in a sheet
 static_assert(!is_simple(kCentre | 1u << 16 | 1u << 18 | 1u << 19 | 1u << 24 | 1u << 26));
 
@@ -122,9 +134,10 @@ static_assert(!is_simple(kCentre | 1u << 16 | 1u << 18 | 1u << 19 | 1u << 24 | 1
 // it is border (has a background face neighbour), whether it is protected (a kept end
 // point), whether it holds a branch account, and whether it is idle (object, border, neither
 // queued nor protected: the neighbours a removal must queue). The squared distance, read
-// only when a voxel is queued, judged as an end point or output, is one word per voxel beside
-// them. (One word holding distance and flags together was measured 1.5-2x slower: every
-// neighbour visit then missed the cache.)
+// only when a pass takes a voxel (in ascending order), when an end point is judged and for
+// the output, is 16 bits per voxel beside them. (The first version, one 32-bit word per
+// voxel holding distance and flags, took about 1.4x as long on armadillo.off at 256: most
+// neighbour visits missed the cache.)
 
 class Bitmap {
  public:
@@ -172,12 +185,16 @@ class Thinner {
  public:
   Thinner(const SolidVoxels& solid, const std::vector<std::uint32_t>& squared_distance,
           const Progress& progress, const ThinningOptions& options)
-      : solid_(solid), progress_(progress), options_(options) {
+      : solid_(solid),
+        progress_(progress),
+        options_(options),
+        squared_distance_(&squared_distance) {
     if (squared_distance.size() != solid.grid.count())
       throw std::invalid_argument("thin_to_curve_skeleton: distance map does not fit the grid");
     // One voxel of background around the grid, so neighbourhoods never leave the array.
     padded_ = solid.grid.size + 2;
-    const std::size_t count = std::size_t(padded_.x) * std::size_t(padded_.y) * std::size_t(padded_.z);
+    const std::size_t count =
+        std::size_t(padded_.x) * std::size_t(padded_.y) * std::size_t(padded_.z);
     if (count >= (std::size_t(1) << 32))
       throw std::invalid_argument("thin_to_curve_skeleton: voxel grid too large");
     row_ = padded_.x;
@@ -216,42 +233,56 @@ class Thinner {
     const glm::ivec3 n = solid_.grid.size;
     const std::size_t nx = std::size_t(n.x), ny = std::size_t(n.y);
     const ChunkPlan plan = team_.plan(std::size_t(n.z), 1);
-    std::vector<std::vector<std::uint32_t>> inside(plan.chunks), border(plan.chunks);
+    std::vector<std::vector<std::uint32_t>> border(plan.chunks), shared_words(plan.chunks);
     std::vector<std::uint32_t> deepest(plan.chunks, 0);
+    std::vector<std::size_t> inside(plan.chunks, 0);
     team_.run(plan, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+      // Bitmap words wholly inside this chunk's slab are its own; bits in the two words it
+      // may share with a neighbouring slab are set afterwards, in order.
+      const std::size_t own_from = (std::size_t(padded_index(0, 0, int(begin))) + 63) / 64;
+      const std::size_t own_to = std::size_t(padded_index(0, 0, int(end))) / 64;
+      auto set_object = [&](std::uint32_t w) {
+        if (w / 64 >= own_from && w / 64 < own_to)
+          object_.set(w);
+        else
+          shared_words[chunk].push_back(w);
+      };
       for (std::size_t z = begin; z < end; ++z) {
         progress_.check();
         for (std::size_t y = 0; y < ny; ++y) {
-          const std::uint8_t* row = solid_.inside.data() + (z * ny + y) * nx;
+          const std::size_t g0 = (z * ny + y) * nx;
+          const std::uint8_t* row = solid_.inside.data() + g0;
+          const std::uint32_t w0 = padded_index(0, int(y), int(z));
+          for (std::size_t x = 0; x < nx; ++x)
+            distance_[w0 + x] =
+                std::uint16_t(std::min<std::uint32_t>(squared_distance[g0 + x], kFar));
           for (std::size_t x = 0; x < nx; ++x) {
             if (!row[x]) continue;
-            const std::size_t g = (z * ny + y) * nx + x;
-            const std::uint32_t d = squared_distance[g];
+            const std::size_t g = g0 + x;
             // Border from the solid itself (read-only), so that chunks never read what
             // others write.
-            const bool is_border = x == 0 || !row[x - 1] || x + 1 == nx || !row[x + 1] ||
-                                   y == 0 || !solid_.inside[g - nx] || y + 1 == ny ||
+            const bool is_border = x == 0 || !row[x - 1] || x + 1 == nx || !row[x + 1] || y == 0 ||
+                                   !solid_.inside[g - nx] || y + 1 == ny ||
                                    !solid_.inside[g + nx] || z == 0 ||
                                    !solid_.inside[g - nx * ny] || z + 1 == std::size_t(n.z) ||
                                    !solid_.inside[g + nx * ny];
-            const std::uint32_t w = padded_index(int(x), int(y), int(z));
-            distance_[w] = d;
-            inside[chunk].push_back(w);
+            const std::uint32_t w = w0 + std::uint32_t(x);
+            set_object(w);
             if (is_border) border[chunk].push_back(w);
-            deepest[chunk] = std::max(deepest[chunk], d);
+            deepest[chunk] = std::max(deepest[chunk], squared_distance[g]);
+            ++inside[chunk];
           }
         }
       }
     });
-    // Bitmaps and buckets in order, single-threaded: neighbouring chunks share bitmap words.
     const std::uint32_t max_level = *std::max_element(deepest.begin(), deepest.end());
     buckets_.resize(std::size_t(max_level) + 1);
     for (std::size_t c = 0; c < plan.chunks; ++c) {
-      total_ += inside[c].size();
-      for (std::uint32_t w : inside[c]) object_.set(w);
+      total_ += inside[c];
+      for (std::uint32_t w : shared_words[c]) object_.set(w);
       for (std::uint32_t w : border[c]) {
         border_.set(w);
-        buckets_[distance_[w]].push_back(w);
+        buckets_[distance(w)].push_back(w);
       }
     }
   }
@@ -262,7 +293,17 @@ class Thinner {
                          std::size_t(x + 1));
   }
 
-  std::uint32_t distance(std::uint32_t v) const { return distance_[v]; }
+  // Squared distances up to kFar - 1 (grids up to ~290 voxels a side) are held in 16 bits,
+  // half the memory traffic; larger ones are looked up in the input.
+  std::uint32_t distance(std::uint32_t v) const {
+    const std::uint16_t d = distance_[v];
+    if (d < kFar) return d;
+    const std::size_t x = v % std::size_t(padded_.x) - 1, rest = v / std::size_t(padded_.x);
+    const std::size_t y = rest % std::size_t(padded_.y) - 1, z = rest / std::size_t(padded_.y) - 1;
+    return (*squared_distance_)[(z * std::size_t(solid_.grid.size.y) + y) *
+                                    std::size_t(solid_.grid.size.x) +
+                                x];
+  }
   std::uint32_t at(std::uint32_t v, int i) const {
     return std::uint32_t(std::ptrdiff_t(v) + offset_[std::size_t(i)]);
   }
@@ -303,6 +344,32 @@ class Thinner {
     return a.eroded >= options_.spur_radius_factor * a.first_radius + spur_length_;
   }
 
+  // Ascending, for locality and so that the order never depends on how a list was built
+  // (a radix sort: the lists are long).
+  void sort_voxels(std::vector<std::uint32_t>& voxels) {
+    if (std::is_sorted(voxels.begin(), voxels.end())) return;  // buckets filled in order
+    if (voxels.size() < 2048) {
+      std::sort(voxels.begin(), voxels.end());
+      return;
+    }
+    sort_scratch_.resize(voxels.size());
+    std::uint32_t* from = voxels.data();
+    std::uint32_t* to = sort_scratch_.data();
+    // Only as many 11-bit digits as the largest index has (two for grids under 4M voxels).
+    const int bits = std::bit_width(std::uint32_t(distance_.size()));
+    const int passes = (bits + 10) / 11;
+    for (int pass = 0, shift = 0; pass < passes; ++pass, shift += 11) {
+      std::array<std::size_t, 2048> start{};
+      for (std::size_t i = 0; i < voxels.size(); ++i) ++start[(from[i] >> shift) & 2047u];
+      std::size_t sum = 0;
+      for (auto& c : start) sum += std::exchange(c, sum);
+      for (std::size_t i = 0; i < voxels.size(); ++i)
+        to[start[(from[i] >> shift) & 2047u]++] = from[i];
+      std::swap(from, to);
+    }
+    if (passes % 2 == 1) voxels.swap(sort_scratch_);  // the result is in the scratch buffer
+  }
+
   // Takes v off the queue: from now on a change next to it queues it again (if it can go).
   void dequeue(std::uint32_t v) {
     if (object_.test(v) && border_.test(v) && !protected_.test(v)) idle_.set(v);
@@ -310,19 +377,33 @@ class Thinner {
 
   bool live(std::uint32_t v) const { return object_.test(v) && !protected_.test(v); }
 
-  // Queues the idle neighbours of v, whose neighbourhood just changed: into the current
-  // level's next pass when their distance is not above `level`, else their bucket.
-  void queue_neighbours(std::uint32_t v, std::uint32_t level, std::vector<std::uint32_t>& next) {
+  // Queues the idle neighbours of v, whose neighbourhood just changed, for the current
+  // level's next pass; take_pass() sends those that are deeper on to their own bucket.
+  // (Reading their distances here, scattered over the shape, cost a cache miss each.)
+  void queue_neighbours(std::uint32_t v, std::vector<std::uint32_t>& next) {
     for (int i = 0; i < 27; ++i) {
       const std::uint32_t u = at(v, i);
       if (!idle_.test(u)) continue;
       idle_.clear(u);
-      const std::uint32_t d = distance_[u];
-      if (d <= level)
-        next.push_back(u);
-      else
-        buckets_[d].push_back(u);
+      next.push_back(u);
     }
+  }
+
+  // The voxels of the next pass of `level`, ascending and taken off the queue; queued voxels
+  // that belong to a deeper level move to its bucket (still queued).
+  void take_pass(std::uint32_t level, std::vector<std::uint32_t>& pending) {
+    sort_voxels(pending);
+    std::size_t alive = 0;
+    for (std::uint32_t v : pending) {
+      const std::uint32_t d = distance(v);
+      if (d > level) {
+        buckets_[d].push_back(v);
+        continue;
+      }
+      dequeue(v);
+      if (live(v)) pending[alive++] = v;
+    }
+    pending.resize(alive);
   }
 
   // Merges a branch account into u's (the branch eroded furthest wins).
@@ -337,8 +418,7 @@ class Thinner {
   }
 
   // Clears v (see the persistent end points in the file comment for the accounts).
-  void remove(std::uint32_t v, std::uint32_t level, std::vector<std::uint32_t>& next,
-              bool young_tip = false) {
+  void remove(std::uint32_t v, std::vector<std::uint32_t>& next, bool young_tip = false) {
     Account account;
     const bool held = account_.test(v);
     if (held) {
@@ -372,20 +452,26 @@ class Thinner {
           credit(u, handed);
         }
       } else if (held) {
-        const std::uint32_t d = distance(v);
+        // Up the distance map, the way the tip will retreat: to the deepest neighbour.
+        std::uint32_t deepest = 0, best = 0;
         for (int i = 0; i < 27; ++i) {
           const std::uint32_t u = at(v, i);
-          if (object_.test(u) && distance(u) > d) credit(u, account);
+          if (i == 13 || !object_.test(u) || distance(u) < best) continue;
+          if (distance(u) > best || deepest == 0) {
+            best = distance(u);
+            deepest = u;
+          }
         }
+        if (deepest != 0) credit(deepest, account);
       }
     }
-    queue_neighbours(v, level, next);
+    queue_neighbours(v, next);
   }
 
   // Keeps end point v for good and, for a persistent branch, puts back the tips eroded from
   // it while it proved itself, as long as each attaches as a new end point of the branch
   // (an end point is simple, so topology is unchanged), so kept branches keep their length.
-  void protect(std::uint32_t v, std::uint32_t level, std::vector<std::uint32_t>& next) {
+  void protect(std::uint32_t v, std::vector<std::uint32_t>& next) {
     protected_.set(v);
     idle_.clear(v);
     if (!account_.test(v)) return;
@@ -401,7 +487,7 @@ class Thinner {
       object_.set(w);
       protected_.set(w);
       border_.set(w);
-      queue_neighbours(w, level, next);
+      queue_neighbours(w, next);
       tip = w;
     }
   }
@@ -410,21 +496,20 @@ class Thinner {
   void thin_level_one_at_a_time(std::uint32_t level, std::vector<std::uint32_t>& pending) {
     std::vector<std::uint32_t> next;
     while (!pending.empty()) {
-      std::sort(pending.begin(), pending.end());
+      take_pass(level, pending);
       next.clear();
       for (std::size_t i = 0; i < pending.size(); ++i) {
         if (i % 4096 == 0) progress_.check();
         const std::uint32_t v = pending[i];
-        dequeue(v);
         if (!live(v)) continue;
         const std::uint32_t m = neighbourhood(v);
         if (is_end_point(m)) {
           if (keeps_end_point(v))
-            protect(v, level, next);
+            protect(v, next);
           else
-            remove(v, level, next, true);
+            remove(v, next, true);
         } else if (is_simple(m)) {
-          remove(v, level, next);
+          remove(v, next);
         }
       }
       pending.swap(next);
@@ -435,54 +520,72 @@ class Thinner {
 
   void thin_level_in_directional_passes(std::uint32_t level, std::vector<std::uint32_t>& pending) {
     std::vector<std::uint32_t> next;
-    std::vector<std::uint8_t> decision;
-    std::vector<std::uint32_t> judged;  // the neighbourhood each decision was made on
-    std::vector<std::uint8_t> kept;     // entries protected during this pass
+    std::vector<std::uint8_t> facing;  // per entry: directions whose neighbour is background
+    std::array<std::vector<std::uint32_t>, 6> candidates;  // entries, per direction
+    std::vector<std::uint8_t> alive;     // entry neither removed nor protected in this pass
+    std::vector<std::uint8_t> stuck;     // entry last judged not simple (on judged[i])
+    std::vector<std::uint32_t> judged;   // the neighbourhood an entry was last judged on
+    std::vector<std::uint8_t> decision;  // per candidate of the current sub-pass
     std::vector<std::uint32_t> deletable;
     while (!pending.empty()) {
-      std::sort(pending.begin(), pending.end());
-      std::size_t alive = 0;
-      for (std::uint32_t v : pending) {
-        dequeue(v);
-        if (live(v)) pending[alive++] = v;
+      take_pass(level, pending);
+      const std::size_t n = pending.size();
+      facing.resize(n);
+      team_.for_range(n, 4096, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          std::uint8_t bits = 0;
+          for (int d = 0; d < 6; ++d)
+            bits |= std::uint8_t(
+                !object_.test(std::size_t(std::ptrdiff_t(pending[i]) + face_[std::size_t(d)]))
+                << d);
+          facing[i] = bits;
+        }
+      });
+      for (int d = 0; d < 6; ++d) {
+        candidates[std::size_t(d)].clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (facing[i] >> d & 1u) candidates[std::size_t(d)].push_back(std::uint32_t(i));
       }
-      pending.resize(alive);
-      kept.assign(pending.size(), 0);
-      judged.resize(pending.size());
+      alive.assign(n, 1);
+      stuck.assign(n, 0);
+      judged.resize(n);
       next.clear();
-      for (std::ptrdiff_t direction : face_) {
+      for (const auto& sub_pass : candidates) {
         progress_.check();
         // Judged on the neighbourhoods as they are now: read-only, so in parallel.
-        decision.assign(pending.size(), kKeep);
-        team_.for_range(pending.size(), 2048, [&](std::size_t begin, std::size_t end) {
-          for (std::size_t i = begin; i < end; ++i) {
-            if ((i - begin) % 4096 == 0) progress_.check();
+        decision.assign(sub_pass.size(), kKeep);
+        team_.for_range(sub_pass.size(), 2048, [&](std::size_t begin, std::size_t end) {
+          for (std::size_t c = begin; c < end; ++c) {
+            if ((c - begin) % 4096 == 0) progress_.check();
+            const std::uint32_t i = sub_pass[c];
+            if (!alive[i]) continue;
             const std::uint32_t v = pending[i];
-            if (kept[i] || !object_.test(v) ||
-                object_.test(std::size_t(std::ptrdiff_t(v) + direction)))
-              continue;
             const std::uint32_t m = neighbourhood(v);
+            if (stuck[i] && m == judged[i]) continue;  // unchanged since found not simple
             judged[i] = m;
+            stuck[i] = 0;
             if (is_end_point(m))
-              decision[i] = keeps_end_point(v) ? kProtect : kDeleteEndPoint;
+              decision[c] = keeps_end_point(v) ? kProtect : kDeleteEndPoint;
             else if (is_simple(m))
-              decision[i] = kDelete;
+              decision[c] = kDelete;
+            else
+              stuck[i] = 1;
           }
         });
         deletable.clear();
-        for (std::size_t i = 0; i < pending.size(); ++i) {
-          if (decision[i] == kProtect) {
-            kept[i] = 1;
-            protect(pending[i], level, next);
-          } else if (decision[i] != kKeep) {
-            deletable.push_back(std::uint32_t(i));
+        for (std::size_t c = 0; c < sub_pass.size(); ++c) {
+          if (decision[c] == kProtect) {
+            alive[sub_pass[c]] = 0;
+            protect(pending[sub_pass[c]], next);
+          } else if (decision[c] != kKeep) {
+            deletable.push_back(std::uint32_t(c));
           }
         }
         for (std::size_t j = 0; j < deletable.size(); ++j) {
           if (j % 4096 == 0) progress_.check();
-          const std::uint32_t i = deletable[j];
+          const std::uint32_t c = deletable[j], i = sub_pass[c];
           const std::uint32_t v = pending[i];
-          const bool was_end_point = decision[i] == kDeleteEndPoint;
+          const bool was_end_point = decision[c] == kDeleteEndPoint;
           const std::uint32_t m = neighbourhood(v);
           if (m != judged[i]) {
             // Changed since it was judged: judge again, but a voxel that has only now become
@@ -491,7 +594,8 @@ class Thinner {
             if (end_point != was_end_point) continue;
             if (!end_point && !is_simple(m)) continue;
           }
-          remove(v, level, next, was_end_point);
+          alive[i] = 0;
+          remove(v, next, was_end_point);
         }
       }
       pending.swap(next);
@@ -525,18 +629,23 @@ class Thinner {
   std::array<double, 27> length_{};
   std::array<std::ptrdiff_t, 6> face_{};
   double spur_length_ = 0.0;
-  std::vector<std::uint32_t> distance_;  // squared distance, padded grid
+  static constexpr std::uint16_t kFar = 0xffff;
+  const std::vector<std::uint32_t>* squared_distance_ = nullptr;
+  std::vector<std::uint16_t> distance_;  // squared distance (up to kFar), padded grid
   Bitmap object_, border_, idle_, protected_, account_;
   std::vector<std::vector<std::uint32_t>> buckets_;
   std::unordered_map<std::uint32_t, Account> accounts_;
   std::vector<Link> trail_;
+  std::vector<std::uint32_t> sort_scratch_;
   std::size_t removed_ = 0;
   std::size_t total_ = 0;
 };
 
 }  // namespace
 
-bool is_simple_voxel(std::uint32_t neighbourhood) { return is_simple(neighbourhood | kCentre); }
+bool is_simple_voxel(std::uint32_t neighbourhood) {
+  return is_simple(neighbourhood | kCentre);
+}
 
 CurveSkeleton thin_to_curve_skeleton(const SolidVoxels& solid,
                                      const std::vector<std::uint32_t>& squared_distance,

@@ -46,8 +46,9 @@ struct SolidVoxels {
   std::vector<std::uint8_t> inside;
   std::size_t inside_count = 0;
   std::size_t cavity_voxels_filled = 0;  // enclosed background voxels made solid
-  // Voxels of inside components in which no voxel had two or more even rays all saying
-  // inside: specks that only rays through holes of an open mesh voted in; made outside.
+  // Voxels of inside components in which no voxel had all three rays even and saying
+  // inside: specks that only rays through holes of an open mesh (or the winding number near
+  // them) voted in; made outside.
   std::size_t stray_voxels_dropped = 0;
 };
 

@@ -18,9 +18,17 @@
 
 namespace a3d {
 
-// Inside = the majority vote of parity along the three grid axes, counting in each voxel
-// column only the axes whose ray crossed the surface an even number of times (a ray through
-// a hole is not trusted). Enclosed background (cavities left by self-intersections) is filled.
+// Inside = the majority vote of the three grid axes, counting in each voxel column only the
+// axes whose ray crossed the surface an even number of times (a ray through a hole is not
+// trusted). Where fewer than two such axes agree (only near the holes of an open mesh), the
+// generalized winding number of the mesh at the voxel centre decides instead. Along a ray, each
+// connected part of the mesh (triangles joined through corners at the same position) is filled on
+// its own and the parts are united, so overlapping parts make their union; a part is filled where
+// its winding number is not 0 (a part that passes through itself stays solid), or by parity where
+// flipped faces make its crossings not cancel. Uses distinct_triangles() only. Then enclosed
+// background (cavities; 6-connected, not reached from the grid border) is filled, and inside
+// components without one voxel that two even rays agreed on are dropped (specks voted in through
+// holes). Works on open meshes and triangle soups; welds nothing.
 SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress);
 
 // Squared distance, in voxel units, from each inside voxel's centre to the nearest outside
@@ -36,9 +44,11 @@ struct CurveSkeleton {
 };
 
 // Removes simple points (26-connected object, 6-connected background) in order of increasing
-// distance, never removing a curve end point, until only a one-voxel-thick curve remains. The
-// result is centred and keeps the solid's topology: components, loops (a torus keeps one).
-// `squared_distance` is squared_distance_transform(solid). Uses the default ThinningOptions.
+// distance, never removing a curve end point it keeps, until only a one-voxel-thick curve
+// remains: every point is then a kept end point or not simple, and no 2x2x2 block is left.
+// The result is centred and keeps the solid's topology: components, loops (a torus keeps
+// one). `squared_distance` is squared_distance_transform(solid); radius = its square root
+// times the voxel size. Uses the default ThinningOptions.
 CurveSkeleton thin_to_curve_skeleton(const SolidVoxels& solid,
                                      const std::vector<std::uint32_t>& squared_distance,
                                      const Progress& progress);
@@ -49,7 +59,7 @@ enum class ThinningSchedule {
   directional_passes,  // per distance level, passes of six directional sub-passes
 };
 
-// Which end points become permanent.
+// Which end points become permanent (thinning.cpp measures them).
 enum class EndPointRule {
   every_end_point,       // any voxel with one neighbour left (spurs wherever the front dawdles)
   medial_end_point,      // only end points whose maximal ball no 26-neighbour's ball contains
@@ -67,8 +77,8 @@ struct ThinningOptions {
   double spur_length_fraction = 0.02;
 };
 
-// Both rules give a one-voxel-thick result with the same topology: every remaining point is
-// a kept end point or not simple. They differ in how many spurs survive.
+// Every schedule and rule gives a one-voxel-thick result with the same topology: every
+// remaining point is a kept end point or not simple. They differ in spurs and centring.
 CurveSkeleton thin_to_curve_skeleton(const SolidVoxels& solid,
                                      const std::vector<std::uint32_t>& squared_distance,
                                      const Progress& progress, const ThinningOptions& options);

@@ -1,12 +1,15 @@
-// Stage 1: solid voxelization by ray parity along the three grid axes.
+// Stage 1: solid voxelization from ray crossings along the three grid axes.
 //
 // For each axis, every triangle is rasterized into the voxel-centre columns its projection
-// covers; the crossing depths of a column, sorted, give its parity fill. A voxel then takes
-// the majority over the axes whose column crossed the surface an even number of times (an odd
-// count means the ray went through a hole). Last, background that the grid border cannot
-// reach through 6-connected outside voxels (cavities left by self-intersections or inverted
-// inner shells, and the overlap of overlapping parts, where parity is even) becomes inside,
-// and inside specks with no voxel that two even rays agree on are dropped.
+// covers; each column's crossings, sorted by connected part and depth, fill the column part
+// by part (winding number, or parity where a part's crossings do not cancel), and the parts
+// add up to their union. A voxel then takes the majority over the axes whose column crossed
+// the surface an even number of times (an odd count means the ray went through a hole).
+// Where that leaves doubt on an open mesh (fewer than two such axes agree: rays through two
+// holes are even but wrong), the generalized winding number decides; three axes alone left
+// elephant-with-holes.off with dozens of spurious tunnels, more at every resolution. Last,
+// background the grid border cannot reach through 6-connected background (cavities) becomes
+// inside, and inside specks without one voxel that all three rays vouch for are dropped.
 #include "skeleton/parallel.h"
 #include "skeleton/voxel_skeleton.h"
 
@@ -20,8 +23,12 @@ namespace {
 
 // The vote code of a voxel while voxelizing: per axis, "parity says inside" and "this column
 // crossed the surface an odd number of times".
-constexpr std::uint8_t inside_bit(int axis) { return std::uint8_t(1u << (2 * axis)); }
-constexpr std::uint8_t odd_bit(int axis) { return std::uint8_t(2u << (2 * axis)); }
+constexpr std::uint8_t inside_bit(int axis) {
+  return std::uint8_t(1u << (2 * axis));
+}
+constexpr std::uint8_t odd_bit(int axis) {
+  return std::uint8_t(2u << (2 * axis));
+}
 
 // Rays run through voxel centres moved by these fixed, irrational fractions of a voxel (per
 // grid coordinate), so vertices and edges of meshes built on round numbers (boxes,
@@ -89,10 +96,14 @@ void rasterize_triangle(const std::array<glm::dvec3, 3>& corner, std::uint32_t p
   }
   const double da = kRayOffset[std::size_t(ray.a)], db = kRayOffset[std::size_t(ray.b)];
   const int na = size[ray.a], nb = size[ray.b];
-  const double min_u = std::min({q[0].u, q[1].u, q[2].u}), max_u = std::max({q[0].u, q[1].u, q[2].u});
-  const double min_v = std::min({q[0].v, q[1].v, q[2].v}), max_v = std::max({q[0].v, q[1].v, q[2].v});
-  const int a0 = clamp_to_int(std::ceil(min_u - da), 0, na), a1 = clamp_to_int(std::floor(max_u - da), -1, na - 1);
-  const int b0 = clamp_to_int(std::ceil(min_v - db), 0, nb), b1 = clamp_to_int(std::floor(max_v - db), -1, nb - 1);
+  const double min_u = std::min({q[0].u, q[1].u, q[2].u}),
+               max_u = std::max({q[0].u, q[1].u, q[2].u});
+  const double min_v = std::min({q[0].v, q[1].v, q[2].v}),
+               max_v = std::max({q[0].v, q[1].v, q[2].v});
+  const int a0 = clamp_to_int(std::ceil(min_u - da), 0, na),
+            a1 = clamp_to_int(std::floor(max_u - da), -1, na - 1);
+  const int b0 = clamp_to_int(std::ceil(min_v - db), 0, nb),
+            b1 = clamp_to_int(std::floor(max_v - db), -1, nb - 1);
   for (int ib = b0; ib <= b1; ++ib) {
     for (int ia = a0; ia <= a1; ++ia) {
       const Point2 s{ia + da, ib + db};
@@ -137,9 +148,10 @@ ColumnCrossings crossings_along_axis(const std::vector<glm::dvec3>& corners_in_g
     for (std::size_t i = begin; i < end; ++i) {
       if ((i - begin) % 512 == 0) progress.check();
       const auto& tri = mesh.triangles[std::size_t(triangles[i])];
-      rasterize_triangle({corners_in_grid[std::size_t(tri[0])], corners_in_grid[std::size_t(tri[1])],
-                          corners_in_grid[std::size_t(tri[2])]},
-                         part[i], ray, size, out);
+      rasterize_triangle(
+          {corners_in_grid[std::size_t(tri[0])], corners_in_grid[std::size_t(tri[1])],
+           corners_in_grid[std::size_t(tri[2])]},
+          part[i], ray, size, out);
     }
   });
   // Counting sort by column; each column is then sorted by (part, depth, tag), so the result
@@ -168,6 +180,20 @@ ColumnCrossings crossings_along_axis(const std::vector<glm::dvec3>& corners_in_g
                 });
   });
   return cc;
+}
+
+// Whether some column of one part crossed the surface an odd number of times: the mesh has
+// holes (or is not closed some other way).
+bool has_odd_column(const ColumnCrossings& cc) {
+  for (std::size_t c = 0; c + 1 < cc.offsets.size(); ++c)
+    for (std::size_t first = cc.offsets[c], last; first < cc.offsets[c + 1]; first = last) {
+      for (last = first;
+           last < cc.offsets[c + 1] && cc.entries[last].tag >> 1 == cc.entries[first].tag >> 1;
+           ++last) {
+      }
+      if ((last - first) % 2 == 1) return true;
+    }
+  return false;
 }
 
 // ORs the axis's inside and odd-column bits into `code`, one part at a time, so that parts
@@ -199,8 +225,8 @@ void fill_column_votes(const ColumnCrossings& cc, const RayAxis& ray, const glm:
       const auto* entry = cc.entries.data();
       for (std::size_t first = cc.offsets[c], last; first < cc.offsets[c + 1]; first = last) {
         int winding_total = 0;
-        for (last = first; last < cc.offsets[c + 1] && entry[last].tag >> 1 == entry[first].tag >> 1;
-             ++last)
+        for (last = first;
+             last < cc.offsets[c + 1] && entry[last].tag >> 1 == entry[first].tag >> 1; ++last)
           winding_total += entry[last].tag & 1 ? 1 : -1;
         const std::size_t count = last - first;
         if (count % 2 == 1) {
@@ -216,17 +242,136 @@ void fill_column_votes(const ColumnCrossings& cc, const RayAxis& ray, const glm:
             if (winding == 0) fill(entered, entry[j].depth);
           }
         } else {
-          for (std::size_t j = first; j + 1 < last; j += 2) fill(entry[j].depth, entry[j + 1].depth);
+          for (std::size_t j = first; j + 1 < last; j += 2)
+            fill(entry[j].depth, entry[j + 1].depth);
         }
       }
     }
   });
 }
 
+// Generalized winding numbers (Jacobson et al. 2013) of the mesh at arbitrary points, fast
+// with a bounding-volume hierarchy and, for clusters seen from far away, their dipole
+// approximation (Barill et al. 2018): the winding number of a cluster of total vector area
+// A at centre c, seen from q, is about A . (c - q) / (4 pi |c - q|^3). Used only for the
+// voxels whose ray votes disagree near the holes of an open mesh: there the winding number is
+// close to 1 inside, close to 0 outside and passes 1/2 across a hole.
+class WindingNumber {
+ public:
+  WindingNumber(const std::vector<glm::dvec3>& corners, const RawMesh& mesh,
+                const std::vector<int>& triangles) {
+    triangles_.reserve(triangles.size());
+    for (int t : triangles) {
+      const auto& tri = mesh.triangles[std::size_t(t)];
+      triangles_.push_back({corners[std::size_t(tri[0])], corners[std::size_t(tri[1])],
+                            corners[std::size_t(tri[2])]});
+    }
+    if (triangles_.empty()) return;
+    nodes_.resize(1);
+    build(0, 0, triangles_.size());
+  }
+
+  double at(const glm::dvec3& q) const {
+    if (nodes_.empty()) return 0.0;
+    double sum = 0.0;
+    std::array<std::uint32_t, 128> stack;
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
+      const glm::dvec3 to_centre = node.centre - q;
+      const double distance = glm::length(to_centre);
+      if (distance > kFarFactor * node.radius) {
+        sum += glm::dot(node.area, to_centre) / (distance * distance * distance);
+      } else if (node.left == 0) {
+        for (std::uint32_t t = node.first; t < node.first + node.count; ++t)
+          sum += solid_angle(triangles_[t], q);
+      } else if (top + 2 <= stack.size()) {
+        stack[top++] = node.left;
+        stack[top++] = node.left + 1;
+      } else {  // deeper than any balanced tree over 2^64 triangles: never, but stay safe
+        for (std::uint32_t t = node.first; t < node.first + node.count; ++t)
+          sum += solid_angle(triangles_[t], q);
+      }
+    }
+    return sum / (4.0 * 3.14159265358979323846);
+  }
+
+ private:
+  using Triangle = std::array<glm::dvec3, 3>;
+  struct Node {
+    glm::dvec3 centre{0.0};  // area-weighted
+    glm::dvec3 area{0.0};    // sum of the triangles' vector areas
+    double radius = 0.0;     // of a ball around centre holding every corner
+    std::uint32_t first = 0, count = 0;
+    std::uint32_t left = 0;  // children at left and left + 1; 0 for a leaf
+  };
+  static constexpr double kFarFactor = 2.0;
+  static constexpr std::size_t kLeafSize = 4;
+
+  // Signed solid angle of the triangle seen from q (Van Oosterom and Strackee 1983).
+  static double solid_angle(const Triangle& t, const glm::dvec3& q) {
+    const glm::dvec3 a = t[0] - q, b = t[1] - q, c = t[2] - q;
+    const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+    const double numerator = glm::dot(a, glm::cross(b, c));
+    const double denominator =
+        la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
+    return 2.0 * std::atan2(numerator, denominator);
+  }
+
+  // Fills nodes_[index] for triangles_[first, first + count) and builds its subtree.
+  void build(std::uint32_t index, std::size_t first, std::size_t count) {
+    Node node;
+    node.first = std::uint32_t(first);
+    node.count = std::uint32_t(count);
+    double area_sum = 0.0;
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (std::size_t t = first; t < first + count; ++t) {
+      const Triangle& tri = triangles_[t];
+      const glm::dvec3 vector_area = 0.5 * glm::cross(tri[1] - tri[0], tri[2] - tri[0]);
+      const double a = glm::length(vector_area);
+      node.area += vector_area;
+      node.centre += a * (tri[0] + tri[1] + tri[2]) / 3.0;
+      area_sum += a;
+      for (const auto& p : tri) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+    }
+    node.centre = area_sum > 0.0 ? node.centre / area_sum : 0.5 * (lo + hi);
+    for (std::size_t t = first; t < first + count; ++t)
+      for (const auto& p : triangles_[t])
+        node.radius = std::max(node.radius, glm::length(p - node.centre));
+    if (count > kLeafSize) {
+      // Median split of the centroids along the box's longest side.
+      const glm::dvec3 extent = hi - lo;
+      const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                       : extent.y >= extent.z                       ? 1
+                                                                    : 2;
+      auto key = [axis](const Triangle& t) { return t[0][axis] + t[1][axis] + t[2][axis]; };
+      const auto begin = triangles_.begin() + std::ptrdiff_t(first);
+      std::nth_element(begin, begin + std::ptrdiff_t(count / 2), begin + std::ptrdiff_t(count),
+                       [&](const Triangle& a, const Triangle& b) { return key(a) < key(b); });
+      node.left = std::uint32_t(nodes_.size());
+      nodes_.resize(nodes_.size() + 2);  // the children are adjacent
+    }
+    nodes_[index] = node;
+    if (node.left != 0) {
+      build(node.left, first, count / 2);
+      build(node.left + 1, first + count / 2, count - count / 2);
+    }
+  }
+
+  std::vector<Triangle> triangles_;
+  std::vector<Node> nodes_;
+};
+
 // The verdict for every vote code: majority over the axes with an even column; all three
-// axes when none is even or the even ones split 1:1 (near a hole that caps it, which keeps the
-// outside flood from running in). kCertain: at least two even axes, all saying inside.
+// axes when none is even or the even ones split 1:1. Where fewer than two even axes agree,
+// the verdict is kDoubtful and the winding number replaces it. kCertain: all three axes even
+// and saying inside, the voxels that vouch for their component (see resolve_inside).
 constexpr std::uint8_t kOutside = 0, kInside = 1, kCertain = 2;
+constexpr std::uint8_t kDoubtful = 4;
 
 std::array<std::uint8_t, 64> verdict_table() {
   std::array<std::uint8_t, 64> table{};
@@ -242,7 +387,12 @@ std::array<std::uint8_t, 64> verdict_table() {
     }
     const bool decided = voters > 0 && 2 * votes != voters;
     const bool inside = decided ? 2 * votes > voters : 2 * all_votes > 3;
-    table[code] = !inside ? kOutside : (voters >= 2 && votes == voters) ? kCertain : kInside;
+    const bool agreed = voters >= 2 && (votes == 0 || votes == voters);
+    const bool certain = voters == 3 && votes == 3;
+    table[code] = std::uint8_t((!inside   ? kOutside
+                                : certain ? kCertain
+                                          : kInside) |
+                               (agreed ? 0 : kDoubtful));
   }
   return table;
 }
@@ -342,21 +492,44 @@ std::vector<std::uint8_t> reach_runs(const RowRuns& rr, std::vector<std::size_t>
 
 // Turns vote codes into inside bytes, fills every background voxel that the grid border
 // cannot reach through 6-connected background, and drops inside components without a single
-// certain voxel: those are made only of votes through holes (a closed part always has voxels
-// all of whose rays agree), stray specks beside an open mesh.
-void resolve_inside(SolidVoxels& solid, ThreadTeam& team, const Progress& progress) {
+// certain voxel: those are made only of votes through holes or winding numbers near them (a
+// closed part always has voxels all three of whose rays agree), stray specks beside an open
+// mesh.
+void resolve_inside(SolidVoxels& solid, bool open_surface, const std::vector<glm::dvec3>& corners,
+                    const RawMesh& mesh, const std::vector<int>& triangles, ThreadTeam& team,
+                    const Progress& progress) {
   const glm::ivec3 size = solid.grid.size;
   const std::size_t nx = std::size_t(size.x), ny = std::size_t(size.y), nz = std::size_t(size.z);
   const std::size_t rows = ny * nz;
   std::vector<std::uint8_t>& voxel = solid.inside;
 
   const auto table = verdict_table();
-  team.for_range(voxel.size(), std::size_t(1) << 16, [&](std::size_t begin, std::size_t end) {
+  const ChunkPlan plan = team.plan(voxel.size(), std::size_t(1) << 16);
+  std::vector<std::vector<std::size_t>> doubtful(plan.chunks);
+  team.run(plan, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       if ((i - begin) % (std::size_t(1) << 16) == 0) progress.check();
-      voxel[i] = table[voxel[i] & 63u];
+      const std::uint8_t verdict = table[voxel[i] & 63u];
+      if ((verdict & kDoubtful) && open_surface) doubtful[chunk].push_back(i);
+      voxel[i] = verdict & ~kDoubtful;
     }
   });
+  std::vector<std::size_t> doubts;
+  for (auto& d : doubtful) doubts.insert(doubts.end(), d.begin(), d.end());
+  if (!doubts.empty()) {
+    // Only a mesh with holes (some column crossed it an odd number of times) pays for this: on
+    // a closed one, the rare split vote (a voxel centre within rounding of the surface) is
+    // settled by the majority.
+    const WindingNumber winding(corners, mesh, triangles);
+    team.for_range(doubts.size(), 256, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        if ((k - begin) % 256 == 0) progress.check();
+        const std::size_t i = doubts[k];
+        const glm::ivec3 v = solid.grid.coordinates(i);
+        voxel[i] = winding.at(glm::dvec3(v)) > 0.5 ? kInside : kOutside;
+      }
+    });
+  }
   progress.update(0.8f);
 
   {
@@ -425,7 +598,8 @@ std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vecto
     return ka != kb ? ka < kb : a < b;
   });
   for (std::size_t i = 1; i < order.size(); ++i)
-    if (key(order[i]) == key(order[i - 1])) by_position[std::size_t(order[i])] = by_position[std::size_t(order[i - 1])];
+    if (key(order[i]) == key(order[i - 1]))
+      by_position[std::size_t(order[i])] = by_position[std::size_t(order[i - 1])];
 
   std::vector<int> parent(mesh.positions.size());
   for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
@@ -472,15 +646,16 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
   std::vector<glm::dvec3> corners(mesh.positions.size());
   team.for_range(corners.size(), 4096, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
-      corners[i] = (grid.frame.to_local(glm::dvec3(mesh.positions[i])) - grid.local_min) /
-                       grid.voxel_size -
-                   0.5;
+      corners[i] =
+          (grid.frame.to_local(glm::dvec3(mesh.positions[i])) - grid.local_min) / grid.voxel_size -
+          0.5;
   });
 
   const std::vector<std::uint32_t> part = connected_parts(mesh, triangles);
 
   SolidVoxels solid;
   solid.grid = grid;
+  bool open_surface = false;
   solid.inside.assign(grid.count(), 0);
   for (int axis = 0; axis < 3; ++axis) {
     const RayAxis ray = ray_axis(axis);
@@ -488,9 +663,10 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
         crossings_along_axis(corners, mesh, triangles, part, ray, grid.size, team, progress);
     progress.update(0.25f * float(axis) + 0.15f);
     fill_column_votes(cc, ray, grid.size, solid.inside, team, progress);
+    open_surface = open_surface || has_odd_column(cc);
     progress.update(0.25f * float(axis + 1));
   }
-  resolve_inside(solid, team, progress);
+  resolve_inside(solid, open_surface, corners, mesh, triangles, team, progress);
   progress.update(1.0f);
   return solid;
 }

@@ -37,3 +37,9 @@ if(CGAL_FOUND AND TARGET Eigen3::Eigen)
 else()
   message(STATUS "bench_rig: CGAL or Eigen3 not found, bench_rig times only our pipeline")
 endif()
+
+# bench_voxel_stages: shape frame, voxelization, distance transform and thinning, per mesh
+# and resolution, with the end-point counts of each thinning rule on elephant.off.
+add_executable(bench_voxel_stages bench_voxel_stages.cpp)
+target_link_libraries(bench_voxel_stages PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_voxel_stages PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")

@@ -39,8 +39,8 @@ struct Stages {
 Stages run_stages(const RawMesh& mesh, int resolution, const ThinningOptions& options = {}) {
   const Progress progress;
   Stages s;
-  s.solid = voxelize_solid(mesh, make_voxel_grid(mesh, compute_shape_frame(mesh), resolution),
-                           progress);
+  s.solid =
+      voxelize_solid(mesh, make_voxel_grid(mesh, compute_shape_frame(mesh), resolution), progress);
   s.distance = squared_distance_transform(s.solid, progress);
   s.skeleton = thin_to_curve_skeleton(s.solid, s.distance, progress, options);
   return s;
@@ -62,7 +62,8 @@ bool occupied_at(const glm::ivec3& size, const std::vector<std::uint8_t>& occupi
                  const glm::ivec3& v) {
   if (v.x < 0 || v.y < 0 || v.z < 0 || v.x >= size.x || v.y >= size.y || v.z >= size.z)
     return false;
-  return occupied[(std::size_t(v.z) * std::size_t(size.y) + std::size_t(v.y)) * std::size_t(size.x) +
+  return occupied[(std::size_t(v.z) * std::size_t(size.y) + std::size_t(v.y)) *
+                      std::size_t(size.x) +
                   std::size_t(v.x)] != 0;
 }
 
@@ -73,7 +74,9 @@ struct PaddedSet {
   std::ptrdiff_t sy, sz;
   std::vector<std::uint8_t> in;
   PaddedSet(const glm::ivec3& inner, const std::vector<std::uint8_t>& occupied)
-      : size(inner + 2), sy(size.x), sz(std::ptrdiff_t(size.x) * size.y),
+      : size(inner + 2),
+        sy(size.x),
+        sz(std::ptrdiff_t(size.x) * size.y),
         in(std::size_t(size.x) * std::size_t(size.y) * std::size_t(size.z), 0) {
     std::size_t i = 0;
     for (int z = 0; z < inner.z; ++z)
@@ -211,7 +214,8 @@ TEST_CASE("shape frame moves with a rotated, translated and scaled mesh") {
     CHECK(glm::length(moved.origin - expected_origin) < 1e-6 * double(scale));
     for (int a = 0; a < 3; ++a) {
       CHECK(glm::length(moved.axes[a] - rotation * frame.axes[a]) < 1e-6);
-      CHECK(moved.spread[a] == doctest::Approx(double(scale) * scale * frame.spread[a]).epsilon(1e-6));
+      CHECK(moved.spread[a] ==
+            doctest::Approx(double(scale) * scale * frame.spread[a]).epsilon(1e-6));
     }
     // The same grid in the moved frame.
     const VoxelGrid grid = make_voxel_grid(mesh, frame, 96);
@@ -223,13 +227,14 @@ TEST_CASE("shape frame moves with a rotated, translated and scaled mesh") {
 
 TEST_CASE("voxels of a rotated mesh are the same voxels") {
   const RawMesh mesh = shared("elephant.off");
-  const glm::mat4 transform =
-      glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(3, -2, 5)), 2.1f,
-                  glm::normalize(glm::vec3(0.3f, -0.8f, 0.5f)));
+  const glm::mat4 transform = glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(3, -2, 5)),
+                                          2.1f, glm::normalize(glm::vec3(0.3f, -0.8f, 0.5f)));
   const Progress progress;
   const RawMesh moved = test::transformed(mesh, transform);
-  const SolidVoxels a = voxelize_solid(mesh, make_voxel_grid(mesh, compute_shape_frame(mesh), 96), progress);
-  const SolidVoxels b = voxelize_solid(moved, make_voxel_grid(moved, compute_shape_frame(moved), 96), progress);
+  const SolidVoxels a =
+      voxelize_solid(mesh, make_voxel_grid(mesh, compute_shape_frame(mesh), 96), progress);
+  const SolidVoxels b =
+      voxelize_solid(moved, make_voxel_grid(moved, compute_shape_frame(moved), 96), progress);
   REQUIRE(a.grid.size == b.grid.size);
   std::size_t differ = 0;
   for (std::size_t i = 0; i < a.inside.size(); ++i) differ += a.inside[i] != b.inside[i];
@@ -277,7 +282,8 @@ TEST_CASE("shape frame ignores duplicated triangles, duplicated vertices and deg
   noisy.triangles.push_back(mesh.triangles[0]);
   const auto t1 = mesh.triangles[1];
   const int base = int(noisy.positions.size());
-  for (int k = 0; k < 3; ++k) noisy.positions.push_back(mesh.positions[std::size_t(t1[std::size_t(k)])]);
+  for (int k = 0; k < 3; ++k)
+    noisy.positions.push_back(mesh.positions[std::size_t(t1[std::size_t(k)])]);
   noisy.triangles.push_back({base, base + 2, base + 1});
   noisy.triangles.push_back({t1[0], t1[0], t1[1]});
   CHECK(distinct_triangles(noisy).size() == distinct_triangles(mesh).size());
@@ -314,10 +320,11 @@ TEST_CASE("a cube with a flipped and a duplicated face voxelizes like the clean 
   const RawMesh cube = test::make_box({0, 0, 0}, {1, 1, 1});
   RawMesh broken = cube;
   std::swap(broken.triangles[2][1], broken.triangles[2][2]);  // flipped
-  broken.triangles.push_back(broken.triangles[5]);             // duplicated, shared vertices
-  const auto t = cube.triangles[7];                            // duplicated, own vertices
+  broken.triangles.push_back(broken.triangles[5]);            // duplicated, shared vertices
+  const auto t = cube.triangles[7];                           // duplicated, own vertices
   const int base = int(broken.positions.size());
-  for (int k = 0; k < 3; ++k) broken.positions.push_back(cube.positions[std::size_t(t[std::size_t(k)])]);
+  for (int k = 0; k < 3; ++k)
+    broken.positions.push_back(cube.positions[std::size_t(t[std::size_t(k)])]);
   broken.triangles.push_back({base + 1, base, base + 2});
   const SolidVoxels clean =
       voxelize_solid(cube, make_voxel_grid(cube, compute_shape_frame(cube), 32), Progress{});
@@ -332,11 +339,15 @@ TEST_CASE("elephant with holes voxelizes to nearly the elephant's volume") {
   const Progress progress;
   const RawMesh whole = shared("elephant.off");
   const RawMesh holed = shared("elephant-with-holes.off");
-  const SolidVoxels a = voxelize_solid(whole, make_voxel_grid(whole, compute_shape_frame(whole), 128), progress);
-  const SolidVoxels b = voxelize_solid(holed, make_voxel_grid(holed, compute_shape_frame(holed), 128), progress);
+  const SolidVoxels a =
+      voxelize_solid(whole, make_voxel_grid(whole, compute_shape_frame(whole), 128), progress);
+  const SolidVoxels b =
+      voxelize_solid(holed, make_voxel_grid(holed, compute_shape_frame(holed), 128), progress);
   CHECK(voxel_volume(b) == doctest::Approx(voxel_volume(a)).epsilon(0.05));
-  // And it is one solid, without stray pieces from rays through the holes.
+  // And it is one solid, without stray pieces or tunnels from rays through the holes (the
+  // elephant's own loops: trunk and tusks, tail and leg).
   CHECK(components26(b.grid.size, b.inside) == 1);
+  CHECK(loops(b.grid.size, b.inside) <= loops(a.grid.size, a.inside) + 2);
 }
 
 TEST_CASE("an inverted box inside a box is filled") {
@@ -393,7 +404,8 @@ TEST_CASE("distance transform equals brute force on a random solid") {
   SolidVoxels solid;
   solid.grid.size = {13, 9, 11};
   solid.inside.resize(solid.grid.count());
-  for (auto& v : solid.inside) v = std::uint8_t(random() % 100 < 85);  // mostly inside, so far apart
+  for (auto& v : solid.inside)
+    v = std::uint8_t(random() % 100 < 85);  // mostly inside, so far apart
   const auto d = squared_distance_transform(solid, Progress{});
   const glm::ivec3 n = solid.grid.size;
   std::vector<glm::ivec3> outside;
@@ -475,7 +487,8 @@ TEST_CASE("thinning a bent tube and a three-armed star keeps one branch per arm"
 TEST_CASE("eight keeps two loops and knot keeps one") {
   const Stages eight = run_stages(shared("eight.off"), 96);
   check_thin_and_homotopic(eight);
-  CHECK(loops(eight.skeleton.grid.size, occupancy(eight.skeleton.grid, eight.skeleton.points)) == 2);
+  CHECK(loops(eight.skeleton.grid.size, occupancy(eight.skeleton.grid, eight.skeleton.points)) ==
+        2);
   const Stages knot = run_stages(shared("knot.off"), 128);
   check_thin_and_homotopic(knot);
   CHECK(loops(knot.skeleton.grid.size, occupancy(knot.skeleton.grid, knot.skeleton.points)) == 1);
@@ -493,22 +506,48 @@ TEST_CASE("every shared mesh thins to a thin curve per solid component, keeping 
   }
 }
 
-TEST_CASE("both end-point rules and both schedules keep topology and thinness") {
+TEST_CASE("every end-point rule and schedule keeps topology and thinness") {
   const RawMesh mesh = shared("elephant.off");
   for (auto schedule : {ThinningSchedule::one_at_a_time, ThinningSchedule::directional_passes})
-    for (auto rule : {EndPointRule::every_end_point, EndPointRule::medial_end_point}) {
+    for (auto rule : {EndPointRule::every_end_point, EndPointRule::medial_end_point,
+                      EndPointRule::persistent_end_point}) {
       CAPTURE(int(schedule));
       CAPTURE(int(rule));
       check_thin_and_homotopic(run_stages(mesh, 64, {schedule, rule}));
     }
 }
 
-TEST_CASE("medial end points and directional passes leave fewer spurs than the naive rule") {
+TEST_CASE("persistent end points leave far fewer spurs than keeping every end point") {
   const RawMesh mesh = shared("elephant.off");
-  const int naive = count_end_points(
-      run_stages(mesh, 96, {ThinningSchedule::one_at_a_time, EndPointRule::every_end_point}).skeleton);
-  const int chosen = count_end_points(run_stages(mesh, 96).skeleton);
-  CHECK(chosen < naive);
+  ThinningOptions naive;
+  naive.schedule = ThinningSchedule::one_at_a_time;
+  naive.end_points = EndPointRule::every_end_point;
+  const int naive_ends = count_end_points(run_stages(mesh, 128, naive).skeleton);
+  const int ends = count_end_points(run_stages(mesh, 128).skeleton);
+  CHECK(2 * ends < naive_ends);
+  // Four legs, tail and trunk are not spurs: they stay.
+  CHECK(ends >= 6);
+}
+
+TEST_CASE("directional passes keep the skeleton of a flat bar on its centre line") {
+  // A plate-like bar: its medial surface is a sheet, which the curve skeleton must cross in
+  // the middle, not along an edge.
+  const float width = 1.5f, thickness = 0.3f;
+  const RawMesh bar = test::make_box({0, 0, 0}, {4, width, thickness});
+  auto mean_offset = [&](ThinningSchedule schedule) {
+    ThinningOptions options;
+    options.schedule = schedule;
+    const Stages s = run_stages(bar, 96, options);
+    double sum = 0.0;
+    for (const auto& p : s.skeleton.points) {
+      const glm::dvec3 c = s.skeleton.grid.center_world(p);
+      sum += std::hypot(c.y - width / 2, c.z - thickness / 2);
+    }
+    return sum / double(s.skeleton.points.size()) / s.skeleton.grid.voxel_size;
+  };
+  const double centred = mean_offset(ThinningSchedule::directional_passes);
+  CHECK(centred < 1.5);
+  CHECK(mean_offset(ThinningSchedule::one_at_a_time) > 3 * centred);
 }
 
 TEST_CASE("two runs give identical skeletons") {
@@ -577,15 +616,21 @@ TEST_CASE("the simple-point test knows the textbook cases") {
     for (const auto& o : offsets) m |= 1u << ((o.z + 1) * 9 + (o.y + 1) * 3 + (o.x + 1));
     return m;
   };
-  CHECK_FALSE(is_simple_voxel(mask({})));                                   // isolated
-  CHECK(is_simple_voxel(mask({{1, 0, 0}})));                                // end of a line
-  CHECK_FALSE(is_simple_voxel(mask({{1, 0, 0}, {-1, 0, 0}})));              // middle of a line
-  CHECK_FALSE(is_simple_voxel(mask({{1, 1, 1}, {-1, -1, -1}})));            // diagonal line
-  CHECK(is_simple_voxel(mask({{1, 0, 0}, {1, 1, 0}})));                     // corner of an L
-  CHECK(is_simple_voxel(mask({{1, 0, 0}, {0, 1, 0}, {1, 1, 0}})));          // corner of a square
+  CHECK_FALSE(is_simple_voxel(mask({})));                           // isolated
+  CHECK(is_simple_voxel(mask({{1, 0, 0}})));                        // end of a line
+  CHECK_FALSE(is_simple_voxel(mask({{1, 0, 0}, {-1, 0, 0}})));      // middle of a line
+  CHECK_FALSE(is_simple_voxel(mask({{1, 1, 1}, {-1, -1, -1}})));    // diagonal line
+  CHECK(is_simple_voxel(mask({{1, 0, 0}, {1, 1, 0}})));             // corner of an L
+  CHECK(is_simple_voxel(mask({{1, 0, 0}, {0, 1, 0}, {1, 1, 0}})));  // corner of a square
   // A ring around the centre in the z = 0 plane: removing the centre would make a tunnel.
-  CHECK_FALSE(is_simple_voxel(mask({{1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 1, 0}, {-1, 0, 0},
-                                    {-1, -1, 0}, {0, -1, 0}, {1, -1, 0}})));
+  CHECK_FALSE(is_simple_voxel(mask({{1, 0, 0},
+                                    {1, 1, 0},
+                                    {0, 1, 0},
+                                    {-1, 1, 0},
+                                    {-1, 0, 0},
+                                    {-1, -1, 0},
+                                    {0, -1, 0},
+                                    {1, -1, 0}})));
 }
 
 // ---- Cancellation ----

@@ -74,10 +74,9 @@ RawMesh make_three_armed_star(float length, float half_width) {
   for (int arm = 0; arm < 3; ++arm) {
     const glm::mat4 turn =
         glm::rotate(glm::mat4(1.0f), 2.0f * kPi * float(arm) / 3.0f, glm::vec3(0, 0, 1));
-    star = append(std::move(star),
-                  transformed(make_box({-half_width, -half_width, -half_width},
-                                       {length, half_width, half_width}),
-                              turn));
+    star = append(std::move(star), transformed(make_box({-half_width, -half_width, -half_width},
+                                                        {length, half_width, half_width}),
+                                               turn));
   }
   return star;
 }
