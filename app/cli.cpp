@@ -254,7 +254,13 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   const RigJob job{&*mesh, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw UsageError("rig: " + problem);
-  const RigResult result = job.Run();
+  RigResult result;
+  try {
+    result = job.Run();
+  } catch (const RigError& error) {
+    err << "animate3d: " << file->string() << ": " << error.what() << '\n';
+    return kExitBadInput;
+  }
 
   const std::filesystem::path skeleton_file = out_dir / (file->stem().string() + ".skel");
   try {

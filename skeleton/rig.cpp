@@ -95,6 +95,11 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   result.grid = make_voxel_grid(solid_mesh, frame, params.resolution);
   const SolidVoxels solid = voxelize_solid(solid_mesh, result.grid, progress);
   result.solid_voxels = solid.inside_count;
+  if (solid.inside_count == 0) {
+    throw RigError("the mesh encloses no volume at resolution " +
+                   std::to_string(params.resolution) +
+                   " (it is flat, or too thin for this resolution): there is nothing to rig");
+  }
   result.cavity_voxels_filled = solid.cavity_voxels_filled;
   finish(RigStage::kVoxelize, t);
 

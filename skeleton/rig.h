@@ -22,6 +22,7 @@
 #include <array>
 #include <atomic>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace a3d {
@@ -58,12 +59,20 @@ struct RigResult {
   double total_ms = 0.0;
 };
 
+// The input cannot be rigged (it encloses no volume at this resolution, say).
+class RigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct RigJob {
   const RawMesh* mesh = nullptr;
   RigParams params;
 
   // Empty when the job can run, else what is wrong, in words for the user.
   std::string Validate() const;
+  // Throws std::invalid_argument when Validate() fails, RigError when the mesh turns out to
+  // hold nothing to rig, and Cancelled.
   RigResult Run(const std::function<void(RigStage, float)>& on_progress = {},
                 const std::atomic<bool>* cancel = nullptr) const;
 };

@@ -178,6 +178,14 @@ TEST_CASE("a cancelled rig stops in the stage it was asked to stop in") {
   }
 }
 
+TEST_CASE("a flat mesh is refused with a reason instead of giving an empty skeleton") {
+  RawMesh flat;
+  flat.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  flat.triangles = {{0, 1, 2}};
+  CHECK_THROWS_WITH_AS(RigJob({&flat, {}}).Run(), doctest::Contains("encloses no volume"),
+                       RigError);
+}
+
 TEST_CASE("Validate names what is wrong with the inputs") {
   const RawMesh mesh = test::make_box({0, 0, 0}, {1, 2, 3});
   CHECK(RigJob{&mesh, {}}.Validate().empty());
