@@ -32,12 +32,23 @@ void OrbitCamera::zoom(float steps) {
 }
 
 void OrbitCamera::frame(const BoundingBox& box, float aspect) {
-  const float radius = std::max(0.5f * box.diagonal(), 1e-6f);
-  const float half_fov =
-      0.5f * std::min(fov_y_, 2.0f * std::atan(std::tan(0.5f * fov_y_) * aspect));
-  scene_radius_ = radius;
+  scene_radius_ = std::max(0.5f * box.diagonal(), 1e-6f);
   target_ = box.center();
-  distance_ = 1.1f * radius / std::sin(half_fov);
+  // The closest distance at which every corner of the box is inside the view from the
+  // current direction (a bounding sphere would leave the model small on screen).
+  const float tan_y = std::tan(0.5f * fov_y_), tan_x = tan_y * std::max(aspect, 1e-3f);
+  const glm::mat4 view = glm::lookAt(
+      glm::vec3(0.0f), eye() - target_ == glm::vec3(0.0f) ? glm::vec3(0, 0, -1) : target_ - eye(),
+      glm::vec3(0.0f, 1.0f, 0.0f));
+  float needed = 0.0f;
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::vec3 p((corner & 1) ? box.max.x : box.min.x, (corner & 2) ? box.max.y : box.min.y,
+                      (corner & 4) ? box.max.z : box.min.z);
+    const glm::vec3 c =
+        glm::vec3(view * glm::vec4(p - target_, 0.0f));  // x right, y up, z towards the eye
+    needed = std::max({needed, c.z + std::abs(c.x) / tan_x, c.z + std::abs(c.y) / tan_y});
+  }
+  distance_ = std::max(1.08f * needed, 1e-5f);
 }
 
 void OrbitCamera::set_view(View view) {

@@ -155,7 +155,7 @@ void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
     drawing.parents.push_back(joint.parent);
   }
   drawing.cut_links = rig.skeleton.cut_bones;
-  drawing.joint_radius = 0.008f * state.document->report.bbox.diagonal();
+  drawing.joint_radius = 0.006f * state.document->report.bbox.diagonal();
   drawing.selected = state.selected_joint;
   renderer.set_skeleton(drawing);
 }
