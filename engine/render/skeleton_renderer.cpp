@@ -92,10 +92,9 @@ void add_sphere(std::vector<float>& out, glm::vec3 centre, float radius, glm::ve
     for (int s = 0; s < kSegments; ++s) {
       const glm::vec3 a = point(r, s), b = point(r + 1, s), c = point(r + 1, s + 1),
                       d = point(r, s + 1);
-      // Flat normals from the faces read as a faceted ball; smooth ones need no extra data.
-      auto smooth = [&](glm::vec3 p) { return glm::normalize(p - centre); };
+      // A sphere's normal is the direction from its centre: the ball shades round.
       for (const glm::vec3& p : {a, b, c, a, c, d}) {
-        const glm::vec3 n = smooth(p);
+        const glm::vec3 n = glm::normalize(p - centre);
         out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, color.r, color.g, color.b});
       }
     }
