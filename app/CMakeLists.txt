@@ -12,13 +12,15 @@ target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VER
 if(ANIMATE3D_GUI)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
-  add_executable(animate3d
-    main.cpp
+  # The window, as a library so its commands (open, rig) can be tested without one.
+  add_library(a3d_gui STATIC
     gui/application.cpp
     gui/panels.cpp
     gui/file_browser.cpp
   )
-  target_link_libraries(animate3d PRIVATE a3d_app_core a3d_render PkgConfig::IMGUI PkgConfig::GLFW
-                                          Threads::Threads ${CMAKE_DL_LIBS} a3d_warnings)
+  target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_render PkgConfig::IMGUI PkgConfig::GLFW
+                                       Threads::Threads ${CMAKE_DL_LIBS} PRIVATE a3d_warnings)
+  add_executable(animate3d main.cpp)
+  target_link_libraries(animate3d PRIVATE a3d_gui a3d_warnings)
   install(TARGETS animate3d RUNTIME DESTINATION bin)
 endif()

@@ -4,6 +4,7 @@ a3d_add_unit_test(app_core_test
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
 if(ANIMATE3D_GUI)
+  a3d_add_unit_test(app_gui_commands_test SOURCES gui_commands_test.cpp LIBS a3d_gui)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
   add_executable(image_check image_check.cpp)
