@@ -45,6 +45,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <unordered_map>
@@ -90,12 +91,15 @@ constexpr std::uint32_t dilate6(std::uint32_t m) {
          kFull;
 }
 
-// The connected part of `within` that contains `seed` (one bit of it).
+// Whether the connected part of `within` that contains `seed` (one bit of it) covers all of
+// `targets`. The flood stops as soon as it has reached them, often steps before it would
+// stop growing.
 template <std::uint32_t (*Dilate)(std::uint32_t)>
-constexpr std::uint32_t component(std::uint32_t seed, std::uint32_t within) {
+constexpr bool reaches_all(std::uint32_t seed, std::uint32_t within, std::uint32_t targets) {
   for (;;) {
+    if ((targets & ~seed) == 0) return true;
     const std::uint32_t grown = Dilate(seed) & within;
-    if (grown == seed) return seed;
+    if (grown == seed) return false;
     seed = grown;
   }
 }
@@ -108,14 +112,16 @@ constexpr bool is_end_point(std::uint32_t neighbourhood) {
 // Simple for (26, 6): the object voxels of the 26-neighbourhood form exactly one
 // 26-component, and the background voxels of the 18-neighbourhood that are 6-adjacent to the
 // centre lie in exactly one 6-component of the 18-neighbourhood's background.
+// (The cheap tests come first; a single background face, the common case on a flat surface,
+// is reached before any flooding.)
 constexpr bool is_simple(std::uint32_t neighbourhood) {
   const std::uint32_t object = neighbourhood & kFull & ~kCentre;
   if (object == 0) return false;
-  if (component<dilate26>(object & (~object + 1), object) != object) return false;
   const std::uint32_t background = ~neighbourhood & kN18;
   const std::uint32_t faces = background & kFaces;
   if (faces == 0) return false;
-  return (faces & ~component<dilate6>(faces & (~faces + 1), background)) == 0;
+  if (!reaches_all<dilate26>(object & (~object + 1), object, object)) return false;
+  return reaches_all<dilate6>(faces & (~faces + 1), background, faces);
 }
 
 static_assert(!is_simple(kCentre));                        // isolated point
@@ -146,11 +152,22 @@ class Bitmap {
   void set(std::size_t i) { words_[i >> 6] |= std::uint64_t(1) << (i & 63); }
   void clear(std::size_t i) { words_[i >> 6] &= ~(std::uint64_t(1) << (i & 63)); }
   // Bits i - 1, i, i + 1 as the low three bits (i >= 1).
+  // On a little-endian machine bit k of the words is bit k % 8 of byte k / 8, so the three
+  // bits lie in the two bytes from (i - 1) / 8: one unaligned 16-bit read, no branch on
+  // whether they straddle a word (the extra word at the end keeps the read inside).
   std::uint32_t three(std::size_t i) const {
-    const std::size_t first = i - 1, word = first >> 6, shift = first & 63;
-    std::uint64_t bits = words_[word] >> shift;
-    if (shift > 61) bits |= words_[word + 1] << (64 - shift);
-    return std::uint32_t(bits & 7u);
+    const std::size_t first = i - 1;
+    if constexpr (std::endian::native == std::endian::little) {
+      std::uint16_t pair;
+      std::memcpy(&pair, reinterpret_cast<const unsigned char*>(words_.data()) + (first >> 3),
+                  sizeof pair);
+      return std::uint32_t(pair >> (first & 7)) & 7u;
+    } else {
+      const std::size_t word = first >> 6, shift = first & 63;
+      std::uint64_t bits = words_[word] >> shift;
+      if (shift > 61) bits |= words_[word + 1] << (64 - shift);
+      return std::uint32_t(bits & 7u);
+    }
   }
 
  private:
@@ -204,6 +221,7 @@ class Thinner {
       offset_[std::size_t(i)] = dz * slice_ + dy * row_ + dx;
       length_[std::size_t(i)] = std::sqrt(double(dx * dx + dy * dy + dz * dz));
     }
+    for (int k = 0; k < 9; ++k) rows_[std::size_t(k)] = (k / 3 - 1) * slice_ + (k % 3 - 1) * row_;
     face_ = {1, -1, row_, -row_, slice_, -slice_};  // sub-pass directions +x, -x, +y, -y, +z, -z
     const int longest = std::max({solid.grid.size.x, solid.grid.size.y, solid.grid.size.z});
     spur_length_ = options.spur_length_fraction * longest;
@@ -308,14 +326,15 @@ class Thinner {
     return std::uint32_t(std::ptrdiff_t(v) + offset_[std::size_t(i)]);
   }
 
-  std::uint32_t neighbourhood(std::uint32_t v) const {
+  // The 3x3x3 block of `bits` around v as a 27-bit mask (bit i is neighbour at(v, i)).
+  std::uint32_t block(const Bitmap& bits, std::uint32_t v) const {
     std::uint32_t m = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        m |= object_.three(std::size_t(std::ptrdiff_t(v) + dz * slice_ + dy * row_))
-             << ((dz + 1) * 9 + (dy + 1) * 3);
-    return m | kCentre;
+    for (int k = 0; k < 9; ++k)
+      m |= bits.three(std::size_t(std::ptrdiff_t(v) + rows_[std::size_t(k)])) << (3 * k);
+    return m;
   }
+
+  std::uint32_t neighbourhood(std::uint32_t v) const { return block(object_, v) | kCentre; }
 
   // Whether v's maximal ball is not inside a neighbour's: its farthest lattice point plus the
   // step to the neighbour must reach past the neighbour's radius (a sufficient test for
@@ -379,11 +398,12 @@ class Thinner {
 
   // Queues the idle neighbours of v, whose neighbourhood just changed, for the current
   // level's next pass; take_pass() sends those that are deeper on to their own bucket.
-  // (Reading their distances here, scattered over the shape, cost a cache miss each.)
+  // (Reading their distances here, scattered over the shape, cost a cache miss each.) The
+  // idle bits come as one 27-bit block, nine reads instead of 27 bit tests, and only the set
+  // bits are visited, in ascending neighbour order.
   void queue_neighbours(std::uint32_t v, std::vector<std::uint32_t>& next) {
-    for (int i = 0; i < 27; ++i) {
-      const std::uint32_t u = at(v, i);
-      if (!idle_.test(u)) continue;
+    for (std::uint32_t m = block(idle_, v); m != 0; m &= m - 1) {
+      const std::uint32_t u = at(v, std::countr_zero(m));
       idle_.clear(u);
       next.push_back(u);
     }
@@ -444,19 +464,18 @@ class Thinner {
         // The new tip is v's one neighbour; the removed tip joins the branch's trail.
         trail_.push_back({v, account.last});
         account.last = std::uint32_t(trail_.size() - 1);
-        for (int i = 0; i < 27; ++i) {
-          const std::uint32_t u = at(v, i);
-          if (!object_.test(u)) continue;
+        for (std::uint32_t m = block(object_, v); m != 0; m &= m - 1) {
+          const int i = std::countr_zero(m);
           Account handed = account;
           handed.eroded += float(length_[std::size_t(i)]);
-          credit(u, handed);
+          credit(at(v, i), handed);
         }
       } else if (held) {
         // Up the distance map, the way the tip will retreat: to the deepest neighbour.
         std::uint32_t deepest = 0, best = 0;
-        for (int i = 0; i < 27; ++i) {
-          const std::uint32_t u = at(v, i);
-          if (i == 13 || !object_.test(u) || distance(u) < best) continue;
+        for (std::uint32_t m = block(object_, v); m != 0; m &= m - 1) {
+          const std::uint32_t u = at(v, std::countr_zero(m));  // never v: it is cleared
+          if (distance(u) < best) continue;
           if (distance(u) > best || deepest == 0) {
             best = distance(u);
             deepest = u;
@@ -518,7 +537,9 @@ class Thinner {
 
   enum Decision : std::uint8_t { kKeep, kDelete, kDeleteEndPoint, kProtect };
 
-  void thin_level_in_directional_passes(std::uint32_t level, std::vector<std::uint32_t>& pending) {
+  // Scratch of the directional passes, kept from level to level so that its buffers are
+  // allocated once rather than for every level (each use starts by clearing or assigning).
+  struct PassScratch {
     std::vector<std::uint32_t> next;
     std::vector<std::uint8_t> facing;  // per entry: directions whose neighbour is background
     std::array<std::vector<std::uint32_t>, 6> candidates;  // entries, per direction
@@ -527,6 +548,18 @@ class Thinner {
     std::vector<std::uint32_t> judged;   // the neighbourhood an entry was last judged on
     std::vector<std::uint8_t> decision;  // per candidate of the current sub-pass
     std::vector<std::uint32_t> deletable;
+  };
+
+  void thin_level_in_directional_passes(std::uint32_t level, std::vector<std::uint32_t>& pending) {
+    // (Plain references, not a structured binding: the lambdas below capture them.)
+    auto& next = scratch_.next;
+    auto& facing = scratch_.facing;
+    auto& candidates = scratch_.candidates;
+    auto& alive = scratch_.alive;
+    auto& stuck = scratch_.stuck;
+    auto& judged = scratch_.judged;
+    auto& decision = scratch_.decision;
+    auto& deletable = scratch_.deletable;
     while (!pending.empty()) {
       take_pass(level, pending);
       const std::size_t n = pending.size();
@@ -541,11 +574,16 @@ class Thinner {
           facing[i] = bits;
         }
       });
-      for (int d = 0; d < 6; ++d) {
-        candidates[std::size_t(d)].clear();
-        for (std::size_t i = 0; i < n; ++i)
-          if (facing[i] >> d & 1u) candidates[std::size_t(d)].push_back(std::uint32_t(i));
-      }
+      // One pass, without branches: each entry is written to every list and kept (the list's
+      // end advanced) only where its bit is set; whether a bit is set is unpredictable.
+      std::array<std::size_t, 6> kept{};
+      for (auto& list : candidates) list.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t d = 0; d < 6; ++d) {
+          candidates[d][kept[d]] = std::uint32_t(i);
+          kept[d] += facing[i] >> d & 1u;
+        }
+      for (std::size_t d = 0; d < 6; ++d) candidates[d].resize(kept[d]);
       alive.assign(n, 1);
       stuck.assign(n, 0);
       judged.resize(n);
@@ -627,6 +665,7 @@ class Thinner {
   std::ptrdiff_t row_ = 0, slice_ = 0;
   std::array<std::ptrdiff_t, 27> offset_{};
   std::array<double, 27> length_{};
+  std::array<std::ptrdiff_t, 9> rows_{};  // centres of the nine rows of a 3x3x3 block
   std::array<std::ptrdiff_t, 6> face_{};
   double spur_length_ = 0.0;
   static constexpr std::uint16_t kFar = 0xffff;
@@ -637,6 +676,7 @@ class Thinner {
   std::unordered_map<std::uint32_t, Account> accounts_;
   std::vector<Link> trail_;
   std::vector<std::uint32_t> sort_scratch_;
+  PassScratch scratch_;
   std::size_t removed_ = 0;
   std::size_t total_ = 0;
 };

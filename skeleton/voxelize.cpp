@@ -420,13 +420,11 @@ RowRuns runs_of(const std::vector<std::uint8_t>& voxel, std::size_t nx, std::siz
     for (std::size_t r = begin; r < end; ++r) {
       if ((r - begin) % 256 == 0) progress.check();
       const std::uint8_t* row = voxel.data() + r * nx;
-      std::size_t count = 0;
-      bool previous = false;
-      for (std::size_t x = 0; x < nx; ++x) {
-        const bool here = (row[x] != kOutside) == inside;
-        count += here && !previous;
-        previous = here;
-      }
+      // A run starts where a voxel is in and the one before it is not; written without a
+      // carried `previous` so that the loop vectorises.
+      std::size_t count = nx > 0 && (row[0] != kOutside) == inside;
+      for (std::size_t x = 1; x < nx; ++x)
+        count += ((row[x] != kOutside) == inside) & ((row[x - 1] != kOutside) != inside);
       rr.offsets[r + 1] = count;
     }
   });
