@@ -22,14 +22,19 @@ void wait_for_rig(AppState& state) {
   collect_finished_rig(state);
 }
 
-}  // namespace
-
-TEST_CASE(
-    "opening a file that cannot be read keeps the open model and says why, in the log and a "
-    "popup") {
+// A fresh application state whose settings go to a scratch folder.
+struct FreshApp {
   test::ScratchDir dir;
   AppState state;
-  state.settings_file = dir / "settings.json";
+  FreshApp() { state.settings_file = dir / "settings.json"; }
+};
+
+}  // namespace
+
+TEST_CASE_FIXTURE(
+    FreshApp,
+    "opening a file that cannot be read keeps the open model and says why, in the log and a "
+    "popup") {
   REQUIRE(open_mesh(state, test::shared_mesh("elephant.off")));
   const int revision = state.document_revision;
   CHECK_FALSE(open_mesh(state, test::shared_dir() / "badinput" / "invalid.off"));
@@ -42,9 +47,8 @@ TEST_CASE(
   CHECK(log_contains(state, "invalid.off:6:"));
 }
 
-TEST_CASE("an opened file goes to the top of the recent files, saved in the settings file") {
-  test::ScratchDir dir;
-  AppState state;
+TEST_CASE_FIXTURE(
+    FreshApp, "an opened file goes to the top of the recent files, saved in the settings file") {
   state.settings_file = dir / "config" / "settings.json";
   REQUIRE(open_mesh(state, test::shared_mesh("eight.off")));
   REQUIRE(open_mesh(state, test::shared_mesh("knot.off")));
@@ -55,10 +59,8 @@ TEST_CASE("an opened file goes to the top of the recent files, saved in the sett
   CHECK(saved.files()[0].filename() == "knot.off");
 }
 
-TEST_CASE("a rig runs in the background and is installed with the parameters it used") {
-  test::ScratchDir dir;
-  AppState state;
-  state.settings_file = dir / "settings.json";
+TEST_CASE_FIXTURE(FreshApp,
+                  "a rig runs in the background and is installed with the parameters it used") {
   REQUIRE(open_mesh(state, test::shared_mesh("femur.off")));
   state.rig_params.resolution = 64;
   start_rig(state);
@@ -70,11 +72,9 @@ TEST_CASE("a rig runs in the background and is installed with the parameters it 
   CHECK(log_contains(state, "joints"));
 }
 
-TEST_CASE(
+TEST_CASE_FIXTURE(
+    FreshApp,
     "a rig that finishes after another model was opened is dropped, not put on the wrong mesh") {
-  test::ScratchDir dir;
-  AppState state;
-  state.settings_file = dir / "settings.json";
   REQUIRE(open_mesh(state, test::shared_mesh("armadillo.off")));
   start_rig(state);
   REQUIRE(open_mesh(state, test::shared_mesh("eight.off")));
@@ -83,10 +83,7 @@ TEST_CASE(
   CHECK(log_contains(state, "no longer open"));
 }
 
-TEST_CASE("a cancelled rig leaves the previous skeleton in place") {
-  test::ScratchDir dir;
-  AppState state;
-  state.settings_file = dir / "settings.json";
+TEST_CASE_FIXTURE(FreshApp, "a cancelled rig leaves the previous skeleton in place") {
   REQUIRE(open_mesh(state, test::shared_mesh("hand.off")));
   state.rig_params.resolution = 48;
   start_rig(state);
