@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iterator>
 
 namespace a3d {
 namespace {
@@ -29,21 +30,11 @@ int surface_genus(const MeshReport& report) {
 }  // namespace
 
 const char* rig_stage_name(RigStage stage) {
-  switch (stage) {
-    case RigStage::kVoxelize:
-      return "voxelize";
-    case RigStage::kDistance:
-      return "distance_transform";
-    case RigStage::kThin:
-      return "thinning";
-    case RigStage::kPrune:
-      return "pruning";
-    case RigStage::kJoints:
-      return "joints";
-    case RigStage::kHierarchy:
-      return "hierarchy";
-  }
-  return "";
+  // The names are the JSON keys of `animate3d rig --json`'s timings_ms: users' scripts read them.
+  static constexpr const char* kNames[] = {"voxelize", "distance_transform", "thinning", "pruning",
+                                           "joints",   "hierarchy"};
+  static_assert(std::size(kNames) == kRigStageCount);
+  return kNames[int(stage)];
 }
 
 std::string RigJob::Validate() const {

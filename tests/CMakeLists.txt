@@ -1,7 +1,7 @@
 find_package(doctest REQUIRED)
 
 # One doctest main shared by every test executable.
-add_library(a3d_test_main OBJECT test_main.cpp test_support.cpp)
+add_library(a3d_test_main OBJECT test_main.cpp test_support.cpp synthetic_meshes.cpp)
 target_link_libraries(a3d_test_main PUBLIC doctest::doctest a3d_engine PRIVATE a3d_warnings)
 target_compile_definitions(a3d_test_main PUBLIC
   ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"

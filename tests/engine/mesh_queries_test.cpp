@@ -1,6 +1,7 @@
 #include "engine/mesh_queries.h"
 
 #include "engine/mesh_io.h"
+#include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -9,11 +10,13 @@ namespace a3d {
 namespace {
 
 RawMesh unit_cube() {
-  RawMesh cube;
-  cube.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                    {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  cube.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                    {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {0, 4, 7}, {0, 7, 3}};
+  return test::make_box(glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+// The unit cube without its x = 0 side (make_box's fifth quad).
+RawMesh open_cube() {
+  RawMesh cube = unit_cube();
+  cube.triangles.erase(cube.triangles.begin() + 8, cube.triangles.begin() + 10);
   return cube;
 }
 
@@ -29,8 +32,7 @@ TEST_CASE("the winding number is one inside a closed surface and zero outside") 
 }
 
 TEST_CASE("an open surface still tells inside from outside away from its hole") {
-  RawMesh open = unit_cube();
-  open.triangles.resize(10);  // the x = 0 side is gone
+  const RawMesh open = open_cube();
   CHECK(is_inside(open, {0.8, 0.5, 0.5}));
   CHECK_FALSE(is_inside(open, {2.0, 0.5, 0.5}));
 }

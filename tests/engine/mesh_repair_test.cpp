@@ -2,6 +2,7 @@
 
 #include "engine/mesh_io.h"
 #include "engine/mesh_report.h"
+#include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -10,12 +11,10 @@
 namespace a3d {
 namespace {
 
+// The unit cube without its x = 0 side (make_box's fifth quad).
 RawMesh open_cube() {
-  RawMesh cube;
-  cube.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                    {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  cube.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                    {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}};  // the x = 0 side is missing
+  RawMesh cube = test::make_box(glm::vec3(0.0f), glm::vec3(1.0f));
+  cube.triangles.erase(cube.triangles.begin() + 8, cube.triangles.begin() + 10);
   return cube;
 }
 
@@ -26,7 +25,7 @@ TEST_CASE("a boundary loop is found as the vertices around the hole") {
   REQUIRE(loops.size() == 1);
   std::vector<int> sorted = loops.front();
   std::sort(sorted.begin(), sorted.end());
-  CHECK(sorted == std::vector<int>{0, 3, 4, 7});
+  CHECK(sorted == std::vector<int>{0, 2, 4, 6});  // the corners with x = 0
 }
 
 TEST_CASE("capping closes an open cube into a closed, manifold sphere-like surface") {

@@ -1,6 +1,7 @@
 #include "engine/mesh_report.h"
 
 #include "engine/mesh_io.h"
+#include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -9,26 +10,11 @@ namespace a3d {
 namespace {
 
 RawMesh cube(glm::vec3 offset = glm::vec3(0.0f)) {
-  RawMesh mesh;
-  for (int i = 0; i < 8; ++i) {
-    mesh.positions.push_back(
-        offset + glm::vec3((i & 1) ? 1.0f : 0.0f, (i & 2) ? 1.0f : 0.0f, (i & 4) ? 1.0f : 0.0f));
-  }
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
+  return test::make_box(offset, offset + glm::vec3(1.0f));
 }
 
-// Appends `other` with its indices shifted past this mesh's vertices.
 void append(RawMesh& mesh, const RawMesh& other) {
-  const int shift = static_cast<int>(mesh.positions.size());
-  mesh.positions.insert(mesh.positions.end(), other.positions.begin(), other.positions.end());
-  for (const auto& t : other.triangles)
-    mesh.triangles.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
+  mesh = test::append(std::move(mesh), other);
 }
 
 RawMesh tetrahedron(glm::vec3 apex_offset, float direction) {

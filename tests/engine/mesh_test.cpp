@@ -1,5 +1,7 @@
 #include "engine/mesh.h"
 
+#include "tests/synthetic_meshes.h"
+
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
 #include <stdexcept>
@@ -9,18 +11,7 @@ namespace {
 
 // A unit cube around the origin, outward-facing triangles.
 RawMesh cube() {
-  RawMesh mesh;
-  for (int i = 0; i < 8; ++i) {
-    mesh.positions.emplace_back((i & 1) ? 0.5f : -0.5f, (i & 2) ? 0.5f : -0.5f,
-                                (i & 4) ? 0.5f : -0.5f);
-  }
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
+  return test::make_box(glm::vec3(-0.5f), glm::vec3(0.5f));
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 # Skeleton unit tests: shape frame, voxelization, distance transform, thinning.
 a3d_add_unit_test(skeleton_voxel_test
-  SOURCES skeleton_voxel_test.cpp synthetic_meshes.cpp
+  SOURCES skeleton_voxel_test.cpp
   LIBS a3d_skeleton)
 # Pruning, branches, joints, hierarchy and the .skel format, on hand-made skeletons.
 a3d_add_unit_test(skeleton_graph_test SOURCES skeleton_graph_test.cpp skeleton_io_test.cpp LIBS a3d_skeleton)
 # The whole pipeline on made-up shapes with known answers and on every shared mesh.
-a3d_add_unit_test(skeleton_rig_test SOURCES rig_test.cpp synthetic_meshes.cpp LIBS a3d_skeleton)
+a3d_add_unit_test(skeleton_rig_test SOURCES rig_test.cpp LIBS a3d_skeleton)

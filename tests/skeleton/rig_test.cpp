@@ -4,7 +4,7 @@
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "skeleton/skeleton_io.h"
-#include "tests/skeleton/synthetic_meshes.h"
+#include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>

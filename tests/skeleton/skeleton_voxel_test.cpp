@@ -3,7 +3,7 @@
 #include "skeleton/shape_frame.h"
 #include "skeleton/voxel_grid.h"
 #include "skeleton/voxel_skeleton.h"
-#include "tests/skeleton/synthetic_meshes.h"
+#include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>

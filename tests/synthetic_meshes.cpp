@@ -1,4 +1,4 @@
-#include "tests/skeleton/synthetic_meshes.h"
+#include "tests/synthetic_meshes.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
