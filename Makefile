@@ -4,7 +4,7 @@
 JOBS ?= $(shell nproc)
 WERROR ?= OFF
 
-.PHONY: run test deps build build-sanitize bench clean
+.PHONY: run test deps build build-sanitize bench results clean
 
 deps:
 	@./.ci/install-deps
@@ -30,6 +30,11 @@ test: build build-sanitize
 bench: build
 	./build/bin/bench_mesh_io
 	./build/bin/bench_rig
+
+# docs/results.md and docs/images/results/: the MRG baseline, ours and CGAL on every shared
+# mesh, with pictures rendered by the app under xvfb-run (see docs/results.md).
+results: build
+	./tests/bench/make_results.sh
 
 clean:
 	rm -rf build build-sanitize

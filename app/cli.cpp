@@ -2,8 +2,11 @@
 
 #include "app/rig_report.h"
 #include "engine/file_io.h"
+#include "engine/line_graph.h"
 #include "engine/mesh_io.h"
+#include "engine/mesh_queries.h"
 #include "engine/mesh_report.h"
+#include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
 
@@ -28,7 +31,10 @@ Usage:
       --rig                        extract the skeleton when the mesh opens
       --view front|right|top       start from an axis view (numpad 1, 3, 7)
       --overlay LIST               show from the start, comma-separated: thinned, pruned,
-                                   control, wireframe, xray (see-through surface)
+                                   control, graph, wireframe, xray (see-through surface)
+      --graph FILE.obj             also draw this line graph (OBJ v and l records, such as
+                                   `mrg --graph-out` writes); may be repeated
+      --viewport-only              the screenshot shows the 3D view alone
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
@@ -39,6 +45,12 @@ Usage:
                                    (default 0.0025; 0 keeps fingers and ear tips)
       --no-radius-cue              no knee/elbow joints at narrowings of straight limbs
       --json                       print counts, joints and timings as JSON
+  animate3d mrg MESH [options]     the multiresolution Reeb graph (Hilaga et al. 2001), the
+                                   baseline the thesis compares against
+      --levels K                   finest level has 2^K intervals (default 6)
+      --base-points N              geodesic base points (default 128)
+      --graph-out FILE.obj         write the finest level's nodes and edges as OBJ lines
+      --json                       print nodes, edges, levels, nodes_inside and timings
   animate3d --help                 this text
   animate3d --version              the version
 
@@ -95,6 +107,10 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.screenshot = cursor.value_of(arg);
     } else if (arg == "--rig") {
       request.rig = true;
+    } else if (arg == "--viewport-only") {
+      request.viewport_only = true;
+    } else if (arg == "--graph") {
+      request.graphs.emplace_back(cursor.value_of(arg));
     } else if (arg == "--view") {
       request.view = cursor.value_of(arg);
       if (request.view != "front" && request.view != "right" && request.view != "top") {
@@ -105,10 +121,11 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       for (std::size_t start = 0; start <= list.size();) {
         const std::size_t comma = std::min(list.find(',', start), list.size());
         const std::string name = list.substr(start, comma - start);
-        if (name != "thinned" && name != "pruned" && name != "control" && name != "wireframe" &&
-            name != "xray") {
-          throw UsageError("--overlay takes thinned, pruned, control, wireframe or xray, not '" +
-                           name + "'");
+        if (name != "thinned" && name != "pruned" && name != "control" && name != "graph" &&
+            name != "wireframe" && name != "xray") {
+          throw UsageError(
+              "--overlay takes thinned, pruned, control, graph, wireframe or xray, not '" + name +
+              "'");
         }
         request.overlays.push_back(name);
         start = comma + 1;
@@ -282,6 +299,101 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   return kExitOk;
 }
 
+int run_mrg(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<std::filesystem::path> file, graph_out;
+  bool json = false;
+  MrgParams params;
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--json") {
+      json = true;
+    } else if (arg == "--levels") {
+      const std::string& value = cursor.value_of(arg);
+      params.levels = value == "0" ? 0 : parse_positive_int(value, arg);
+    } else if (arg == "--base-points") {
+      params.base_points = parse_positive_int(cursor.value_of(arg), arg);
+    } else if (arg == "--graph-out") {
+      graph_out = cursor.value_of(arg);
+    } else if (arg.starts_with("--")) {
+      throw UsageError("mrg: unknown option " + arg);
+    } else if (file) {
+      throw UsageError("mrg takes one MESH");
+    } else {
+      file = arg;
+    }
+  }
+  if (!file) throw UsageError("mrg needs a MESH");
+
+  MeshWarnings warnings;
+  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  if (!mesh) return kExitBadInput;
+  for (const auto& warning : warnings) err << "warning: " << warning << '\n';
+  MrgJob job;
+  job.mesh = &*mesh;
+  job.params = params;
+  if (const std::string problem = job.Validate(); !problem.empty())
+    throw UsageError("mrg: " + problem);
+  const MultiresolutionReebGraph mrg = job.Run();
+  const ReebLevel& finest = mrg.finest();
+  std::size_t inside = 0;
+  std::vector<bool> node_inside;
+  for (const ReebNode& node : finest.nodes) {
+    node_inside.push_back(is_inside(*mesh, node.position));
+    inside += node_inside.back();
+  }
+  if (graph_out) {
+    LineGraph graph;
+    for (const ReebNode& node : finest.nodes) graph.points.push_back(node.position);
+    graph.edges = finest.edges;
+    try {
+      write_line_graph(*graph_out, graph,
+                       "Multiresolution Reeb graph of " + file->filename().string() + ", " +
+                           std::to_string(finest.intervals) + " intervals (" + version_string() +
+                           ")");
+    } catch (const std::exception& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitCannotWrite;
+    }
+  }
+  if (json) {
+    nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+    for (std::size_t n = 0; n < finest.nodes.size(); ++n) {
+      const ReebNode& node = finest.nodes[n];
+      nodes.push_back({{"position", {node.position.x, node.position.y, node.position.z}},
+                       {"interval", node.interval},
+                       {"area", node.area},
+                       {"inside", bool(node_inside[n])}});
+    }
+    nlohmann::ordered_json edges = nlohmann::ordered_json::array();
+    for (const auto& [a, b] : finest.edges) edges.push_back({a, b});
+    nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < mrg.levels.size(); ++k)
+      levels.push_back({{"level", k},
+                        {"intervals", mrg.levels[k].intervals},
+                        {"nodes", mrg.levels[k].nodes.size()},
+                        {"edges", mrg.levels[k].edges.size()},
+                        {"loops", count_reeb_loops(mrg.levels[k])}});
+    const nlohmann::ordered_json doc = {
+        {"mesh", {{"vertices", mesh->positions.size()}, {"faces", mesh->triangles.size()}}},
+        {"params", {{"levels", params.levels}, {"base_points", params.base_points}}},
+        {"nodes", nodes},
+        {"edges", edges},
+        {"levels", levels},
+        {"nodes_inside", inside},
+        {"timings_ms",
+         {{"geodesic", mrg.geodesic_ms}, {"regions", mrg.regions_ms}, {"total", mrg.total_ms}}},
+    };
+    out << doc.dump(2) << '\n';
+  } else {
+    out << file->string() << ": " << finest.nodes.size() << " nodes, " << finest.edges.size()
+        << " edges at the finest level (" << finest.intervals << " intervals), "
+        << count_reeb_loops(finest) << " loops; " << inside << " of " << finest.nodes.size()
+        << " nodes inside the mesh; " << int(mrg.total_ms + 0.5) << " ms\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 std::string version_string() {
@@ -307,6 +419,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     }
     if (command == "info") return run_info(args, out, err);
     if (command == "rig") return run_rig(args, out, err);
+    if (command == "mrg") return run_mrg(args, out, err);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& error) {
     err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";

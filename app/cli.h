@@ -24,9 +24,11 @@ enum ExitCode : int {
 struct GuiRequest {
   std::optional<std::filesystem::path> file;        // none: the bundled sample
   std::optional<std::filesystem::path> screenshot;  // render, save this PNG, exit
-  bool rig = false;  // run the skeleton pipeline as soon as the mesh is open
-  // Viewport overlays to show from the start: "thinned", "pruned", "control", "wireframe",
-  // "xray" (a see-through surface); empty keeps the defaults.
+  bool rig = false;            // run the skeleton pipeline as soon as the mesh is open
+  bool viewport_only = false;  // the screenshot shows the 3D view alone, not the panels
+  std::vector<std::filesystem::path> graphs;  // line graphs (OBJ) drawn beside the model
+  // Viewport overlays to show from the start: "thinned", "pruned", "control", "graph",
+  // "wireframe", "xray" (a see-through surface); empty keeps the defaults.
   std::vector<std::string> overlays;
   std::string view;  // "front", "right" or "top" to start from an axis view; empty: the default
   int frames = 3;    // frames rendered before the screenshot

@@ -5,6 +5,7 @@ add_library(a3d_engine
   mesh_report.cpp
   mesh_queries.cpp
   mesh_repair.cpp
+  line_graph.cpp
   camera.cpp
   image.cpp
   text_file.cpp

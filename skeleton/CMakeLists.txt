@@ -11,5 +11,6 @@ add_library(a3d_skeleton
   skeleton.cpp
   skeleton_io.cpp
   rig.cpp
+  reeb_graph.cpp
 )
 target_link_libraries(a3d_skeleton PUBLIC a3d_engine PRIVATE Threads::Threads a3d_warnings)

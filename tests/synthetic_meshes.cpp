@@ -1,8 +1,10 @@
 #include "tests/synthetic_meshes.h"
 
+#include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <map>
 
 namespace a3d::test {
 
@@ -79,6 +81,92 @@ RawMesh make_three_armed_star(float length, float half_width) {
                                                turn));
   }
   return star;
+}
+
+namespace {
+
+// Appends the interpolated grid of a planar quad c0 c1 c2 c3 (nu cells from c0 to c1, nv from
+// c0 to c3) or, with `triangle`, of the triangle c0 c1 c2 (nu cells along each side),
+// unwelded.
+void add_patch(RawMesh& mesh, const glm::vec3& c0, const glm::vec3& c1, const glm::vec3& c2,
+               const glm::vec3& c3, bool triangle, int nu, int nv = 0) {
+  if (triangle || nv == 0) nv = nu;
+  auto at = [&](int i, int j) {
+    const float u = float(i) / float(nu), v = float(j) / float(nv);
+    if (triangle) return c0 + u * (c1 - c0) + v * (c2 - c0);
+    return (1 - u) * (1 - v) * c0 + u * (1 - v) * c1 + u * v * c2 + (1 - u) * v * c3;
+  };
+  auto add = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    const int base = int(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(), {a, b, c});
+    mesh.triangles.push_back({base, base + 1, base + 2});
+  };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      if (triangle && i + j >= nu) continue;
+      add(at(i, j), at(i + 1, j), at(i, j + 1));
+      if (!triangle || i + j + 1 < nu) add(at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+}
+
+// Merges vertices at the same position (to 1e-4) and turns every triangle's normal away from
+// the origin: outward for shapes whose face planes all have the origin behind them.
+RawMesh welded_outward(const RawMesh& soup) {
+  RawMesh mesh;
+  std::map<std::array<long, 3>, int> index;
+  std::vector<int> remap(soup.positions.size());
+  for (std::size_t i = 0; i < soup.positions.size(); ++i) {
+    const glm::vec3& p = soup.positions[i];
+    const std::array<long, 3> key = {std::lround(p.x * 1e4f), std::lround(p.y * 1e4f),
+                                     std::lround(p.z * 1e4f)};
+    const auto [it, added] = index.emplace(key, int(mesh.positions.size()));
+    if (added) mesh.positions.push_back(p);
+    remap[i] = it->second;
+  }
+  for (auto t : soup.triangles) {
+    std::array<int, 3> w = {remap[std::size_t(t[0])], remap[std::size_t(t[1])],
+                            remap[std::size_t(t[2])]};
+    const glm::vec3 a = mesh.positions[std::size_t(w[0])], b = mesh.positions[std::size_t(w[1])],
+                    c = mesh.positions[std::size_t(w[2])];
+    if (glm::dot(glm::cross(b - a, c - a), a + b + c) < 0.0f) std::swap(w[1], w[2]);
+    mesh.triangles.push_back(w);
+  }
+  return mesh;
+}
+
+}  // namespace
+
+RawMesh make_tripod(float length, float half_width, int subdivisions) {
+  const float side = 2.0f * half_width;
+  const float corner_radius = side / std::sqrt(3.0f);
+  std::array<glm::vec3, 3> top, bottom;
+  for (int k = 0; k < 3; ++k) {
+    const float angle = kPi / 2.0f + 2.0f * kPi * float(k) / 3.0f;
+    const glm::vec2 p = corner_radius * glm::vec2(std::cos(angle), std::sin(angle));
+    top[std::size_t(k)] = {p.x, p.y, half_width};
+    bottom[std::size_t(k)] = {p.x, p.y, -half_width};
+  }
+  RawMesh soup;
+  const int n = subdivisions;
+  add_patch(soup, top[0], top[1], top[2], top[2], true, n);
+  add_patch(soup, bottom[0], bottom[2], bottom[1], bottom[1], true, n);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::size_t l = (k + 1) % 3;
+    const glm::vec3 mid = 0.5f * (top[k] + top[l]);
+    const glm::vec3 out = length * glm::normalize(glm::vec3(mid.x, mid.y, 0.0f));
+    const int m = n * std::max(1, int(std::lround(length / side)));
+    add_patch(soup, top[k], top[k] + out, top[l] + out, top[l], false, m, n);
+    add_patch(soup, bottom[k], bottom[k] + out, bottom[l] + out, bottom[l], false, m, n);
+    add_patch(soup, bottom[k], bottom[k] + out, top[k] + out, top[k], false, m, n);
+    add_patch(soup, bottom[l], bottom[l] + out, top[l] + out, top[l], false, m, n);
+    // A pointed tip, so each arm has one farthest point rather than four corners.
+    const glm::vec3 tip = 0.5f * (bottom[k] + top[l]) + out + half_width * glm::normalize(out);
+    add_patch(soup, bottom[k] + out, bottom[l] + out, tip, tip, true, n);
+    add_patch(soup, bottom[l] + out, top[l] + out, tip, tip, true, n);
+    add_patch(soup, top[l] + out, top[k] + out, tip, tip, true, n);
+    add_patch(soup, top[k] + out, bottom[k] + out, tip, tip, true, n);
+  }
+  return welded_outward(soup);
 }
 
 RawMesh make_bent_tube(float length, float radius) {

@@ -26,6 +26,11 @@ RawMesh make_torus(float major, float minor, int major_segments = 64, int minor_
 // plane, 120 degrees apart, overlapping at the centre.
 RawMesh make_three_armed_star(float length, float half_width);
 
+// Three arms of one closed, welded surface (genus 0), unlike make_three_armed_star's
+// overlapping boxes: a triangular hub of side 2 `half_width` and thickness 2 `half_width` in
+// the xy plane, an arm of `length` on each side face, ending in a pyramid. Faces are cut into a
+// fine grid, so paths along mesh edges approximate geodesics.
+RawMesh make_tripod(float length, float half_width, int subdivisions = 8);
 // Two cylinders of `radius` meeting at the origin: one along +x, one along +y, each `length`
 // long and overlapping the other at the corner.
 RawMesh make_bent_tube(float length, float radius);

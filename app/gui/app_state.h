@@ -7,6 +7,7 @@
 #include "app/gui/file_browser.h"
 #include "app/settings.h"
 #include "engine/camera.h"
+#include "engine/line_graph.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_report.h"
 #include "engine/render/scene_renderer.h"
@@ -33,6 +34,12 @@ struct Document {
   double load_ms = 0.0;
   std::optional<RigResult> rig;  // the last completed rig of this mesh
   RigParams rig_params;          // what it was made with
+  // Graphs shown beside the skeleton for comparison (a Reeb graph, another tool's skeleton).
+  struct OverlayGraph {
+    std::filesystem::path file;
+    LineGraph graph;
+  };
+  std::vector<OverlayGraph> graphs;
 };
 
 // A rig running on its worker thread. The worker writes only `shared`; the UI reads the

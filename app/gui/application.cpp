@@ -63,15 +63,23 @@ void load_fonts() {
     io.Fonts->AddFontDefault();
 }
 
-bool write_screenshot(GLFWwindow* window, const std::filesystem::path& file, AppState& state) {
-  int width = 0, height = 0;
-  glfwGetFramebufferSize(window, &width, &height);
-  std::vector<std::uint8_t> pixels(std::size_t(width) * height * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_BACK);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-  Image image = image_from_bottom_up_rows(width, height, pixels.data());
-  for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+// The whole window, or with `viewport` only the 3D view (its off-screen picture).
+bool write_screenshot(GLFWwindow* window, const Framebuffer* viewport,
+                      const std::filesystem::path& file, AppState& state) {
+  Image image;
+  if (viewport) {
+    image = viewport->read_image();
+  } else {
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window, &width, &height);
+    std::vector<std::uint8_t> pixels(std::size_t(width) * height * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    image = image_from_bottom_up_rows(width, height, pixels.data());
+    for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  }
+  const int width = image.width, height = image.height;
   try {
     write_png(file, image);
   } catch (const FileError& error) {
@@ -156,6 +164,23 @@ void collect_finished_rig(AppState& state) {
     state.document->rig_params = task.params;
     state.selected_joint = -1;
     ++state.rig_revision;
+  }
+}
+
+bool add_overlay_graph(AppState& state, const std::filesystem::path& file) {
+  if (!state.document) return false;
+  try {
+    Document::OverlayGraph overlay{file, read_line_graph(file)};
+    state.log.info(file.filename().string() + ": " + std::to_string(overlay.graph.points.size()) +
+                   " points, " + std::to_string(overlay.graph.edges.size()) +
+                   " edges shown beside the model");
+    state.document->graphs.push_back(std::move(overlay));
+    ++state.rig_revision;
+    return true;
+  } catch (const TextFileError& error) {
+    state.log.error(error.what());
+    state.error_popup = error.what();
+    return false;
   }
 }
 
@@ -251,13 +276,18 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         return std::find(request.overlays.begin(), request.overlays.end(), name) !=
                request.overlays.end();
       };
-      state.skeleton_style = {shown("thinned"), shown("pruned"), shown("control")};
+      state.skeleton_style = {shown("thinned"), shown("pruned"), shown("control"), shown("graph")};
       state.viewport_style.wireframe = shown("wireframe");
       state.viewport_style.xray = shown("xray");
     }
     if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
     if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
     if (request.view == "top") state.camera.set_view(OrbitCamera::View::kTop);
+    for (const auto& graph : request.graphs)
+      if (opened && !add_overlay_graph(state, graph) && request.screenshot) {
+        std::cerr << "animate3d: " << state.error_popup.value_or(graph.string()) << '\n';
+        exit_code = kExitBadInput;
+      }
     if (opened && request.rig) start_rig(state);
 
     int frame = 0;
@@ -290,7 +320,9 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       // A screenshot waits for a rig it asked for, so the picture shows the skeleton.
       if (request.screenshot && frame >= request.frames && !rig_running(state)) {
         glFinish();
-        if (!write_screenshot(window, *request.screenshot, state)) exit_code = kExitCannotWrite;
+        if (!write_screenshot(window, request.viewport_only ? &framebuffer : nullptr,
+                              *request.screenshot, state))
+          exit_code = kExitCannotWrite;
         break;
       }
       glfwSwapBuffers(window);

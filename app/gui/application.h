@@ -16,6 +16,9 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
 // Loads a mesh and makes it the document; on failure logs the error, shows it in a popup
 // and keeps the previous document. Returns whether the file was opened.
 bool open_mesh(AppState& state, const std::filesystem::path& file);
+// Adds a line graph (OBJ `v`/`l` records) to the document's overlays; a bad file is logged
+// and shown like a bad mesh. Returns whether it was added.
+bool add_overlay_graph(AppState& state, const std::filesystem::path& file);
 void remember_recent_file(AppState& state, const std::filesystem::path& file);
 
 // Starts the pipeline on the document's mesh in the background with state.rig_params.

@@ -82,6 +82,7 @@ void draw_menu_bar(AppState& state) {
     ImGui::MenuItem("Control skeleton", nullptr, &state.skeleton_style.control);
     ImGui::MenuItem("Pruned skeleton points", nullptr, &state.skeleton_style.pruned);
     ImGui::MenuItem("Thinned skeleton points", nullptr, &state.skeleton_style.thinned);
+    ImGui::MenuItem("Comparison graphs", nullptr, &state.skeleton_style.graphs);
     ImGui::Separator();
     if (ImGui::MenuItem("Frame all", "Home")) state.frame_all_requested = true;
     if (ImGui::MenuItem("Front", "Numpad 1")) state.camera.set_view(OrbitCamera::View::kFront);
@@ -143,9 +144,27 @@ std::vector<glm::vec3> world_points(const CurveSkeleton& skeleton) {
   return points;
 }
 
+// Comparison graphs in orange, green, then purple: as many as a reader tells apart.
+void upload_graphs(const Document& document, SkeletonRenderer& renderer) {
+  static constexpr glm::vec3 kColors[] = {
+      {1.0f, 0.55f, 0.15f}, {0.25f, 0.85f, 0.45f}, {0.75f, 0.45f, 0.95f}};
+  std::vector<GraphDrawing> drawings;
+  for (std::size_t g = 0; g < document.graphs.size(); ++g) {
+    GraphDrawing drawing;
+    for (const glm::dvec3& p : document.graphs[g].graph.points) drawing.points.emplace_back(p);
+    drawing.edges = document.graphs[g].graph.edges;
+    drawing.color = kColors[g % std::size(kColors)];
+    drawing.radius = 0.004f * document.report.bbox.diagonal();
+    drawings.push_back(std::move(drawing));
+  }
+  renderer.set_graphs(drawings);
+}
+
 void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
   renderer.clear();
-  if (!state.document || !state.document->rig) return;
+  if (!state.document) return;
+  upload_graphs(*state.document, renderer);
+  if (!state.document->rig) return;
   const RigResult& rig = *state.document->rig;
   renderer.set_points(PointLayer::kThinned, world_points(rig.thinned));
   renderer.set_points(PointLayer::kPruned, world_points(rig.pruned));

@@ -64,4 +64,15 @@ void Framebuffer::end() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+Image Framebuffer::read_image() const {
+  std::vector<std::uint8_t> pixels(std::size_t(width_) * std::size_t(height_) * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolved_fbo_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  Image image = image_from_bottom_up_rows(width_, height_, pixels.data());
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  return image;
+}
+
 }  // namespace a3d

@@ -2,6 +2,7 @@
 // GUI shows (the viewport panel) or reads back (screenshots, video export).
 #pragma once
 
+#include "engine/image.h"
 #include "engine/render/gl.h"
 
 namespace a3d {
@@ -19,6 +20,8 @@ class Framebuffer {
   void end();
 
   GLuint texture() const { return resolved_color_; }
+  // The last resolved picture, opaque, rows top to bottom.
+  Image read_image() const;
   int width() const { return width_; }
   int height() const { return height_; }
 

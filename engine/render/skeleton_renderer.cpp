@@ -80,6 +80,20 @@ void add_bone(std::vector<float>& out, glm::vec3 head, glm::vec3 tail, float wid
   }
 }
 
+// A four-sided stick of half-width `radius` from a to b.
+void add_stick(std::vector<float>& out, glm::vec3 a, glm::vec3 b, float radius, glm::vec3 color) {
+  const glm::vec3 axis = b - a;
+  if (glm::length(axis) <= 0.0f) return;
+  const glm::vec3 d = glm::normalize(axis);
+  const glm::vec3 u = perpendicular(d) * radius, v = glm::cross(d, perpendicular(d)) * radius;
+  const glm::vec3 corner[4] = {u, v, -u, -v};
+  for (int i = 0; i < 4; ++i) {
+    const glm::vec3 p = corner[i], q = corner[(i + 1) % 4];
+    add_triangle(out, a + p, b + p, b + q, color);
+    add_triangle(out, a + p, b + q, a + q, color);
+  }
+}
+
 void add_sphere(std::vector<float>& out, glm::vec3 centre, float radius, glm::vec3 color) {
   constexpr int kRings = 6, kSegments = 10;
   auto point = [&](int ring, int segment) {
@@ -165,9 +179,21 @@ void SkeletonRenderer::set_skeleton(const SkeletonDrawing& drawing) {
   upload(skeleton_triangles_, data, 9);
 }
 
+void SkeletonRenderer::set_graphs(const std::vector<GraphDrawing>& graphs) {
+  std::vector<float> data;
+  for (const GraphDrawing& graph : graphs) {
+    for (const glm::vec3& p : graph.points) add_sphere(data, p, graph.radius, graph.color);
+    for (const auto& [a, b] : graph.edges)
+      add_stick(data, graph.points[std::size_t(a)], graph.points[std::size_t(b)],
+                0.45f * graph.radius, 0.8f * graph.color);
+  }
+  upload(graph_triangles_, data, 9);
+}
+
 void SkeletonRenderer::clear() {
   for (Buffer& layer : point_layers_) release(layer);
   release(skeleton_triangles_);
+  release(graph_triangles_);
 }
 
 void SkeletonRenderer::draw(const OrbitCamera& camera, int width, int height,
@@ -198,11 +224,19 @@ void SkeletonRenderer::draw(const OrbitCamera& camera, int width, int height,
   glDisable(GL_BLEND);
   glDisable(GL_PROGRAM_POINT_SIZE);
 
-  if (style.control && skeleton_triangles_.count > 0) {
+  const bool graphs = style.graphs && graph_triangles_.count > 0;
+  const bool control = style.control && skeleton_triangles_.count > 0;
+  if (graphs || control) {
     glClear(GL_DEPTH_BUFFER_BIT);
     solid_program_->use();
     solid_program_->set("view", view);
     solid_program_->set("projection", projection);
+  }
+  if (graphs) {
+    glBindVertexArray(graph_triangles_.vao);
+    glDrawArrays(GL_TRIANGLES, 0, graph_triangles_.count);
+  }
+  if (control) {
     glBindVertexArray(skeleton_triangles_.vao);
     glDrawArrays(GL_TRIANGLES, 0, skeleton_triangles_.count);
   }

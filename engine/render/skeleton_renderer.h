@@ -1,6 +1,7 @@
 // Skeleton overlays, drawn over the scene and seen through the surface (as Blender's
-// "In Front"): the thinned and pruned voxel skeletons as points, and the control skeleton
-// as octahedral bones (wide at the parent, pointed at the child) with a sphere per joint.
+// "In Front"): the thinned and pruned voxel skeletons as points, the control skeleton as
+// octahedral bones (wide at the parent, pointed at the child) with a sphere per joint, and
+// other graphs (for comparison) as sticks and balls.
 // Takes plain arrays, so engine/ stays ignorant of the skeleton module.
 #pragma once
 
@@ -22,12 +23,21 @@ struct SkeletonDrawing {
   int selected = -1;                           // joint drawn in the selection colour, with its bone
 };
 
+// A graph from elsewhere (a Reeb graph, another tool's skeleton) drawn as sticks and balls.
+struct GraphDrawing {
+  std::vector<glm::vec3> points;
+  std::vector<std::pair<int, int>> edges;
+  glm::vec3 color{1.0f, 0.55f, 0.2f};
+  float radius = 0.005f;  // of a node ball; sticks are half as thick
+};
+
 enum class PointLayer { kThinned = 0, kPruned = 1 };
 
 struct SkeletonOverlayStyle {
   bool thinned = false;
   bool pruned = false;
   bool control = true;
+  bool graphs = true;
 };
 
 class SkeletonRenderer {
@@ -39,6 +49,7 @@ class SkeletonRenderer {
 
   void set_points(PointLayer layer, const std::vector<glm::vec3>& points);
   void set_skeleton(const SkeletonDrawing& drawing);
+  void set_graphs(const std::vector<GraphDrawing>& graphs);
   void clear();
   void draw(const OrbitCamera& camera, int width, int height,
             const SkeletonOverlayStyle& style) const;
@@ -54,6 +65,7 @@ class SkeletonRenderer {
   std::unique_ptr<GlProgram> solid_program_, point_program_;
   std::array<Buffer, 2> point_layers_;
   Buffer skeleton_triangles_;
+  Buffer graph_triangles_;
 };
 
 }  // namespace a3d

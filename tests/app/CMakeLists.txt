@@ -26,6 +26,13 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png")
   add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
   set_tests_properties(gui_rig_screenshot_draws_bones PROPERTIES DEPENDS gui_rig_screenshot_shows_the_skeleton)
+  # The Reeb-graph baseline drawn beside the model, in a picture of the 3D view alone.
+  add_test(NAME gui_graph_overlay_shows_the_reeb_graph
+    COMMAND sh -c "$<TARGET_FILE:animate3d> mrg '${ANIMATE3D_SHARED_DIR}/meshes/eight.off' --graph-out '${screenshot_dir}/eight-mrg.obj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/eight.off' --graph '${screenshot_dir}/eight-mrg.obj' --overlay graph,xray --viewport-only --screenshot '${screenshot_dir}/eight-mrg.png' --frames 2 --size 1280x800")
+  set_tests_properties(gui_graph_overlay_shows_the_reeb_graph PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png")
+  add_test(NAME gui_graph_overlay_draws_the_graph COMMAND image_check "${screenshot_dir}/eight-mrg.png" --graph)
+  set_tests_properties(gui_graph_overlay_draws_the_graph PROPERTIES DEPENDS gui_graph_overlay_shows_the_reeb_graph)
   add_test(NAME gui_opens_the_bundled_sample_with_no_arguments
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             --screenshot "${screenshot_dir}/sample.png" --frames 2)
@@ -38,6 +45,7 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "invalid.off:6:.*exit code 2")
   set_tests_properties(gui_screenshot_shows_the_lit_sample gui_opens_the_bundled_sample_with_no_arguments
                        gui_screenshot_of_an_unreadable_mesh_exits_2 gui_rig_screenshot_shows_the_skeleton
+                       gui_graph_overlay_shows_the_reeb_graph
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
   add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)

@@ -1,10 +1,12 @@
 #include "app/cli.h"
 
+#include "engine/line_graph.h"
 #include "skeleton/skeleton_io.h"
 
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -167,6 +169,59 @@ TEST_CASE("rig takes its parameters and refuses impossible ones") {
         kExitBadInput);
   CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--out", "/proc/no-such-place"})
             .exit_code() == kExitCannotWrite);
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("mrg --json gives the Reeb graph under the documented keys") {
+  test::ScratchDir dir;
+  const Run result = run({"mrg", test::shared_mesh("knot.off").string(), "--json", "--graph-out",
+                          (dir / "knot.obj").string()});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("mesh").at("faces") == 4160);
+  CHECK(doc.at("params").at("levels") == 6);
+  const auto& nodes = doc.at("nodes");
+  REQUIRE(nodes.size() > 30);
+  CHECK(nodes.at(0).at("position").size() == 3);
+  CHECK(doc.at("edges").size() > 0);
+  REQUIRE(doc.at("levels").size() == 7);
+  CHECK(doc.at("levels").at(6).at("nodes") == nodes.size());
+  CHECK(doc.at("levels").at(6).at("loops") == 1);  // the knot's one handle
+  std::size_t inside = 0;
+  for (const auto& node : nodes) inside += node.at("inside").get<bool>();
+  CHECK(doc.at("nodes_inside") == inside);
+  CHECK(inside < nodes.size());  // the thesis's point: MRG nodes leave a curved body
+  CHECK(doc.at("timings_ms").at("total").get<double>() > 0.0);
+  // The graph file holds the same nodes and edges.
+  const LineGraph graph = read_line_graph(dir / "knot.obj");
+  CHECK(graph.points.size() == nodes.size());
+  CHECK(graph.edges.size() == doc.at("edges").size());
+}
+
+TEST_CASE("mrg refuses what it cannot do, with the right exit code") {
+  CHECK(run({"mrg"}).exit_code() == kExitUsage);
+  CHECK(run({"mrg", test::shared_mesh("knot.off").string(), "--levels", "40"}).exit_code() ==
+        kExitUsage);
+  const Run bad = run({"mrg", (test::shared_dir() / "badinput" / "invalid.off").string()});
+  CHECK(bad.exit_code() == kExitBadInput);
+  CHECK(bad.err.find("invalid.off:6:") != std::string::npos);
+  const Run text = run({"mrg", test::shared_mesh("eight.off").string()});
+  CHECK(text.exit_code() == kExitOk);
+  CHECK(text.out.find("2 loops") != std::string::npos);
+}
+
+TEST_CASE("open takes comparison graphs and a viewport-only screenshot") {
+  const auto outcome =
+      run_command_line({"open", "m.off", "--graph", "a.obj", "--graph", "b.obj", "--viewport-only",
+                        "--overlay", "graph,control", "--screenshot", "x.png"},
+                       std::cout, std::cerr);
+  const auto& request = std::get<GuiRequest>(outcome);
+  CHECK(request.graphs == std::vector<std::filesystem::path>{"a.obj", "b.obj"});
+  CHECK(request.viewport_only);
+  CHECK(request.overlays == std::vector<std::string>{"graph", "control"});
 }
 
 }  // namespace a3d

@@ -1,4 +1,4 @@
-// image_check IMAGE [--size WxH] [--skeleton]: exits 0 when the image is a plausible
+// image_check IMAGE [--size WxH] [--skeleton] [--graph]: exits 0 when the image is a plausible
 // screenshot of the window with a model in it, else prints why and exits 1.
 //   - the size asked for;
 //   - not blank: hundreds of distinct colours, as panels, text and shading give;
@@ -6,7 +6,8 @@
 //     shaded surface does, not one flat colour;
 //   - with --skeleton: bones drawn, i.e. hundreds of pixels of the bones' steel blue (a hue no
 //     other part of the window has: the surface is warm grey, the panels and background
-//     neutral, the grid's blue axis far more saturated).
+//     neutral, the grid's blue axis far more saturated);
+//   - with --graph: a comparison graph drawn, i.e. hundreds of pixels of its orange.
 #include "engine/file_io.h"
 #include "engine/image.h"
 
@@ -27,11 +28,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.what());
     return 1;
   }
-  bool want_skeleton = false;
+  bool want_skeleton = false, want_graph = false;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
     if (option == "--skeleton") {
       want_skeleton = true;
+    } else if (option == "--graph") {
+      want_graph = true;
     } else if (option == "--size" && i + 1 < argc) {
       int width = 0, height = 0;
       ++i;
@@ -86,8 +89,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no skeleton drawn (%d bone-coloured pixels)\n", argv[1], bone_pixels);
     return 1;
   }
+  int graph_pixels = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
+    if (r > 90 && g / r > 0.4 && g / r < 0.7 && b / r < 0.3) ++graph_pixels;
+  }
+  if (want_graph && graph_pixels < 300) {
+    std::fprintf(stderr, "%s: no graph drawn (%d orange pixels)\n", argv[1], graph_pixels);
+    return 1;
+  }
   std::printf(
-      "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels\n",
-      argv[1], image.width, image.height, colours.size(), mean, deviation, bone_pixels);
+      "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels, %d "
+      "graph pixels\n",
+      argv[1], image.width, image.height, colours.size(), mean, deviation, bone_pixels,
+      graph_pixels);
   return 0;
 }

@@ -12,6 +12,11 @@ add_executable(bench_rig bench_rig.cpp)
 target_link_libraries(bench_rig PRIVATE a3d_skeleton a3d_warnings)
 target_compile_definitions(bench_rig PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"
                                              ANIMATE3D_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# bench_results: docs/results.md (the MRG baseline, ours and CGAL side by side); run it
+# through tests/bench/make_results.sh, which also renders the pictures (`make results`).
+add_executable(bench_results bench_results.cpp)
+target_link_libraries(bench_results PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_results PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
 # CGAL 5 otherwise warns at the end of configuring about the build type of every target.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL QUIET)
@@ -30,9 +35,11 @@ if(CGAL_FOUND AND TARGET Eigen3::Eigen)
   # configurations (the Debug and sanitizer trees) still get an optimised peer.
   target_compile_options(a3d_bench_cgal_peer PRIVATE
                          $<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>)
-  target_link_libraries(bench_rig PRIVATE a3d_bench_cgal_peer)
-  target_compile_definitions(bench_rig PRIVATE ANIMATE3D_BENCH_WITH_CGAL
-                                               ANIMATE3D_BENCH_CGAL_VERSION="${CGAL_VERSION}")
+  foreach(peer_user bench_rig bench_results)
+    target_link_libraries(${peer_user} PRIVATE a3d_bench_cgal_peer)
+    target_compile_definitions(${peer_user} PRIVATE ANIMATE3D_BENCH_WITH_CGAL
+                                                    ANIMATE3D_BENCH_CGAL_VERSION="${CGAL_VERSION}")
+  endforeach()
   message(STATUS "bench_rig: CGAL ${CGAL_VERSION} found, the peer is compiled in")
 else()
   message(STATUS "bench_rig: CGAL or Eigen3 not found, bench_rig times only our pipeline")

@@ -52,12 +52,7 @@ constexpr const char* kCancelMesh = "armadillo.off";
 // Fixed, so a re-run cancels at the same moments and figures stay comparable.
 constexpr unsigned kCancelSeed = 20240611;
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t mid = values.size() / 2;
-  return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
-}
+using bench::median;
 
 double ms_between(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();

@@ -8,6 +8,13 @@
 
 namespace a3d::bench {
 
+inline double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t mid = values.size() / 2;
+  return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
 // The meshes folder: `given` (the shared folder or the meshes folder itself), else the
 // shared folder the build was configured with.
 inline std::filesystem::path meshes_dir(const std::string& given) {

@@ -70,6 +70,14 @@ CgalPeerRun run_cgal_peer(const RawMesh& mesh, int max_runs, double single_run_o
       result.run_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
       result.skeleton_vertices = num_vertices(skeleton);
       result.skeleton_edges = num_edges(skeleton);
+      result.points.clear();
+      result.edges.clear();
+      for (const auto v : CGAL::make_range(vertices(skeleton))) {
+        const Point& p = skeleton[v].point;
+        result.points.push_back({p.x(), p.y(), p.z()});
+      }
+      for (const auto e : CGAL::make_range(edges(skeleton)))
+        result.edges.push_back({int(source(e, skeleton)), int(target(e, skeleton))});
       if (result.run_ms.front() > single_run_over_ms) break;
     }
   } catch (const std::exception& error) {

@@ -6,7 +6,9 @@
 #include "engine/mesh.h"
 
 #include <cstddef>
+#include <glm/vec3.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace a3d {
@@ -16,6 +18,9 @@ struct CgalPeerRun {
   std::vector<double> run_ms;  // one entry per timed run
   std::size_t skeleton_vertices = 0;
   std::size_t skeleton_edges = 0;
+  // The last run's skeleton curve: its vertices and edges.
+  std::vector<glm::dvec3> points;
+  std::vector<std::pair<int, int>> edges;
 };
 
 // Builds a CGAL Surface_mesh from `mesh` and checks what extract_mean_curvature_flow_skeleton

@@ -6,3 +6,5 @@ a3d_add_unit_test(skeleton_voxel_test
 a3d_add_unit_test(skeleton_graph_test SOURCES skeleton_graph_test.cpp skeleton_io_test.cpp LIBS a3d_skeleton)
 # The whole pipeline on made-up shapes with known answers and on every shared mesh.
 a3d_add_unit_test(skeleton_rig_test SOURCES rig_test.cpp LIBS a3d_skeleton)
+# The multiresolution Reeb graph baseline.
+a3d_add_unit_test(skeleton_reeb_graph_test SOURCES reeb_graph_test.cpp LIBS a3d_skeleton)
