@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <glm/geometric.hpp>
 #include <limits>
-#include <unordered_map>
+#include <vector>
 
 namespace a3d {
 namespace {
@@ -23,9 +23,30 @@ bool is_node_point(const VoxelAdjacency& adjacency, int point) {
 }  // namespace
 
 VoxelAdjacency voxel_adjacency(const std::vector<glm::ivec3>& points) {
-  std::unordered_map<std::uint64_t, int> id_of;
-  id_of.reserve(points.size() * 2);
-  for (int i = 0; i < int(points.size()); ++i) id_of.emplace(voxel_key(points[i]), i);
+  // A flat hash table (linear probing, at most half full): the 26 look-ups per point are
+  // most of the work, and pruning builds the adjacency again on every round.
+  int bits = 4;
+  while ((std::size_t(1) << bits) < 2 * points.size()) ++bits;
+  const std::size_t mask = (std::size_t(1) << bits) - 1;
+  auto slot_of = [bits](std::uint64_t key) {
+    return std::size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+  };
+  std::vector<std::uint64_t> keys(mask + 1);
+  std::vector<int> id_of(mask + 1, -1);  // -1: empty slot
+  for (int i = 0; i < int(points.size()); ++i) {
+    const std::uint64_t key = voxel_key(points[std::size_t(i)]);
+    std::size_t slot = slot_of(key);
+    while (id_of[slot] >= 0 && keys[slot] != key) slot = (slot + 1) & mask;
+    if (id_of[slot] >= 0) continue;  // a repeated point: the first one keeps the key
+    keys[slot] = key;
+    id_of[slot] = i;
+  }
+  auto find = [&](std::uint64_t key) {
+    for (std::size_t slot = slot_of(key);; slot = (slot + 1) & mask) {
+      if (id_of[slot] < 0) return -1;
+      if (keys[slot] == key) return id_of[slot];
+    }
+  };
 
   VoxelAdjacency adjacency;
   adjacency.offsets.reserve(points.size() + 1);
@@ -37,8 +58,7 @@ VoxelAdjacency voxel_adjacency(const std::vector<glm::ivec3>& points) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
           const glm::ivec3 q = p + glm::ivec3(dx, dy, dz);
           if (q.x < 0 || q.y < 0 || q.z < 0) continue;
-          if (auto it = id_of.find(voxel_key(q)); it != id_of.end())
-            adjacency.ids.push_back(it->second);
+          if (const int id = find(voxel_key(q)); id >= 0) adjacency.ids.push_back(id);
         }
       }
     }

@@ -151,6 +151,8 @@ class Bitmap {
   bool test(std::size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1u; }
   void set(std::size_t i) { words_[i >> 6] |= std::uint64_t(1) << (i & 63); }
   void clear(std::size_t i) { words_[i >> 6] &= ~(std::uint64_t(1) << (i & 63)); }
+  std::uint64_t& word(std::size_t w) { return words_[w]; }
+  std::uint64_t word(std::size_t w) const { return words_[w]; }
   // Bits i - 1, i, i + 1 as the low three bits (i >= 1).
   // On a little-endian machine bit k of the words is bit k % 8 of byte k / 8, so the three
   // bits lie in the two bytes from (i - 1) / 8: one unaligned 16-bit read, no branch on
@@ -205,6 +207,7 @@ class Thinner {
       : solid_(solid),
         progress_(progress),
         options_(options),
+        team_(solid.inside_count >= kParallelFrom ? 0 : 1),
         squared_distance_(&squared_distance) {
     if (squared_distance.size() != solid.grid.count())
       throw std::invalid_argument("thin_to_curve_skeleton: distance map does not fit the grid");
@@ -226,7 +229,8 @@ class Thinner {
     const int longest = std::max({solid.grid.size.x, solid.grid.size.y, solid.grid.size.z});
     spur_length_ = options.spur_length_fraction * longest;
     distance_.assign(count, 0);
-    for (Bitmap* b : {&object_, &border_, &idle_, &protected_, &account_}) b->assign(count);
+    for (Bitmap* b : {&object_, &border_, &idle_, &protected_, &account_, &sort_marks_})
+      b->assign(count);
     initialise(squared_distance);
   }
 
@@ -367,7 +371,8 @@ class Thinner {
   // (a radix sort: the lists are long).
   void sort_voxels(std::vector<std::uint32_t>& voxels) {
     if (std::is_sorted(voxels.begin(), voxels.end())) return;  // buckets filled in order
-    if (voxels.size() < 2048) {
+    if (sort_by_marks(voxels)) return;
+    if (voxels.size() < kRadixSortFrom) {
       std::sort(voxels.begin(), voxels.end());
       return;
     }
@@ -387,6 +392,31 @@ class Thinner {
       std::swap(from, to);
     }
     if (passes % 2 == 1) voxels.swap(sort_scratch_);  // the result is in the scratch buffer
+  }
+
+  // Where a list is dense in the range of indices it spans (the voxels queued by one pass of
+  // a level lie on one layer of the surface), marking it in a bitmap and reading the marks
+  // back in order costs a fraction of sorting it: a few cycles per word of the range.
+  // False, with the list unchanged, where it is sparse or holds a voxel twice (which the
+  // queue never does, but the marks would drop the copy).
+  bool sort_by_marks(std::vector<std::uint32_t>& voxels) {
+    const auto [low, high] = std::minmax_element(voxels.begin(), voxels.end());
+    const std::size_t first = *low / 64, last = *high / 64;
+    // (Against the comparison sort of short lists the marks win up to ~8 words a voxel,
+    // against the radix sort of long ones up to ~2.)
+    const std::size_t words_per_voxel = voxels.size() < kRadixSortFrom ? 8 : 2;
+    if (last - first >= words_per_voxel * voxels.size()) return false;
+    for (std::uint32_t v : voxels) sort_marks_.set(v);
+    sort_scratch_.resize(voxels.size());
+    std::size_t k = 0;
+    for (std::size_t w = first; w <= last; ++w) {
+      std::uint64_t bits = std::exchange(sort_marks_.word(w), 0);
+      for (; bits != 0; bits &= bits - 1)
+        sort_scratch_[k++] = std::uint32_t(w * 64 + std::size_t(std::countr_zero(bits)));
+    }
+    if (k != voxels.size()) return false;
+    voxels.swap(sort_scratch_);
+    return true;
   }
 
   // Takes v off the queue: from now on a change next to it queues it again (if it can go).
@@ -643,16 +673,18 @@ class Thinner {
   CurveSkeleton collect() const {
     CurveSkeleton skeleton;
     skeleton.grid = solid_.grid;
-    const glm::ivec3 n = solid_.grid.size;
-    for (int z = 0; z < n.z; ++z) {
-      progress_.check();
-      for (int y = 0; y < n.y; ++y)
-        for (int x = 0; x < n.x; ++x) {
-          const std::uint32_t w = padded_index(x, y, z);
-          if (!object_.test(w)) continue;
-          skeleton.points.emplace_back(x, y, z);
-          skeleton.radius.push_back(float(std::sqrt(double(distance(w))) * solid_.grid.voxel_size));
-        }
+    // Word by word: the skeleton is a few hundred voxels of a grid of hundreds of thousands,
+    // so nearly every word is empty; set bits come out in index order, the grid's order.
+    const std::size_t px = std::size_t(padded_.x), py = std::size_t(padded_.y);
+    const std::size_t words = (distance_.size() + 63) / 64;
+    for (std::size_t w = 0; w < words; ++w) {
+      if (w % 16384 == 0) progress_.check();
+      for (std::uint64_t bits = object_.word(w); bits != 0; bits &= bits - 1) {
+        const std::uint32_t v = std::uint32_t(w * 64 + std::size_t(std::countr_zero(bits)));
+        const std::size_t x = v % px, rest = v / px;
+        skeleton.points.emplace_back(int(x) - 1, int(rest % py) - 1, int(rest / py) - 1);
+        skeleton.radius.push_back(float(std::sqrt(double(distance(v))) * solid_.grid.voxel_size));
+      }
     }
     return skeleton;
   }
@@ -660,6 +692,11 @@ class Thinner {
   const SolidVoxels& solid_;
   const Progress& progress_;
   ThinningOptions options_;
+  // Below this many solid voxels the thinning runs on the calling thread alone: its parallel
+  // loops are short (a sub-pass of a few thousand voxels), and handing them to a second
+  // thread cost more than it saved (cow.off at 128, 86k voxels: 12 ms alone, 13-17 ms on
+  // two cores; hand.off, 444k: 58 ms against 66-80 ms).
+  static constexpr std::size_t kParallelFrom = std::size_t(1) << 20;
   ThreadTeam team_;
   glm::ivec3 padded_{0};
   std::ptrdiff_t row_ = 0, slice_ = 0;
@@ -676,6 +713,8 @@ class Thinner {
   std::unordered_map<std::uint32_t, Account> accounts_;
   std::vector<Link> trail_;
   std::vector<std::uint32_t> sort_scratch_;
+  Bitmap sort_marks_;  // all clear between sorts
+  static constexpr std::size_t kRadixSortFrom = 2048;
   PassScratch scratch_;
   std::size_t removed_ = 0;
   std::size_t total_ = 0;
