@@ -407,9 +407,8 @@ struct Run {
 struct RowRuns {
   std::vector<std::size_t> offsets;
   std::vector<Run> runs;
-  std::size_t row_of(std::size_t run) const {
-    return std::size_t(std::upper_bound(offsets.begin(), offsets.end(), run) - offsets.begin()) - 1;
-  }
+  std::vector<std::uint32_t> row;  // per run (a binary search over offsets was a hot spot)
+  std::size_t row_of(std::size_t run) const { return row[run]; }
 };
 
 RowRuns runs_of(const std::vector<std::uint8_t>& voxel, std::size_t nx, std::size_t rows,
@@ -430,10 +429,13 @@ RowRuns runs_of(const std::vector<std::uint8_t>& voxel, std::size_t nx, std::siz
   });
   for (std::size_t r = 0; r < rows; ++r) rr.offsets[r + 1] += rr.offsets[r];
   rr.runs.resize(rr.offsets[rows]);
+  rr.row.resize(rr.offsets[rows]);
   team.for_range(rows, 256, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       const std::uint8_t* row = voxel.data() + r * nx;
       std::size_t out = rr.offsets[r];
+      std::fill(rr.row.begin() + std::ptrdiff_t(out),
+                rr.row.begin() + std::ptrdiff_t(rr.offsets[r + 1]), std::uint32_t(r));
       for (std::size_t x = 0; x < nx;) {
         if ((row[x] != kOutside) != inside) {
           ++x;
