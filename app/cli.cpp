@@ -9,6 +9,7 @@
 #include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
 
 #include <charconv>
 #include <cmath>
@@ -280,9 +281,12 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
 
   const std::filesystem::path skeleton_file = out_dir / (file->stem().string() + ".skel");
+  const std::filesystem::path weights_file = out_dir / (file->stem().string() + ".weights");
   try {
     std::filesystem::create_directories(out_dir);
     write_skeleton(skeleton_file, result.skeleton);
+    if (!result.weights.vertices.empty())
+      write_skin_weights(weights_file, result.weights, result.skeleton);
   } catch (const std::exception& error) {
     err << "animate3d: " << error.what() << '\n';
     return kExitCannotWrite;
@@ -295,6 +299,15 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         << " ends, " << count_junction_joints(result.skeleton) << " junctions) from "
         << result.thinned.points.size() << " skeleton points, " << result.pruned.points.size()
         << " after pruning, in " << int(result.total_ms + 0.5) << " ms\n";
+    if (!result.weights.vertices.empty()) {
+      out << weights_file.string() << ": " << result.weights.vertices.size()
+          << " vertices bound to " << result.weights_report.influences << " joints ("
+          << result.weights_report.avg_influences << " influences a vertex on average)\n";
+    }
+    if (result.weights_report.unbound_vertices > 0)
+      err << "warning: " << result.weights_report.unbound_vertices
+          << " vertices have no path through the inside to any bone (a loose part with no bone "
+             "in it, or too thin for the voxels); each is bound to the nearest bone\n";
   }
   return kExitOk;
 }

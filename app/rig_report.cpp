@@ -16,6 +16,13 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
     timings[rig_stage_name(RigStage(stage))] = result.stage_ms[stage];
   }
   timings["total"] = result.total_ms;
+  const SkinWeightsReport& w = result.weights_report;
+  const nlohmann::ordered_json weights = {
+      {"max_influences", w.max_influences},           {"avg_influences", w.avg_influences},
+      {"smoothness_energy", w.smoothness_energy},     {"bleed_fraction", w.bleed_fraction},
+      {"influence_histogram", w.influence_histogram}, {"influences", w.influences},
+      {"unbound_vertices", w.unbound_vertices},
+  };
   return {
       {"mesh", {{"vertices", mesh.positions.size()}, {"faces", mesh.triangles.size()}}},
       {"params",
@@ -25,7 +32,9 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
         {"min_limb_volume", params.min_limb_volume},
         {"loop_length", params.loop_length},
         {"radius_cue", params.radius_cue},
-        {"radius_dip", params.radius_dip}}},
+        {"radius_dip", params.radius_dip},
+        {"weight_falloff", params.weights.falloff},
+        {"weight_smoothing", params.weights.smoothing}}},
       {"counts",
        {{"holes_capped", result.holes_capped},
         {"solid_voxels", result.solid_voxels},
@@ -41,6 +50,7 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
         {"loops_cut", result.skeleton.cut_bones.size()}}},
       {"voxel_size", result.grid.voxel_size},
       {"joints", joints},
+      {"weights", weights},
       {"timings_ms", timings},
   };
 }

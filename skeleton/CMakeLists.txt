@@ -12,5 +12,7 @@ add_library(a3d_skeleton
   skeleton_io.cpp
   rig.cpp
   reeb_graph.cpp
+  skin_weights.cpp
+  weights_io.cpp
 )
 target_link_libraries(a3d_skeleton PUBLIC a3d_engine PRIVATE Threads::Threads a3d_warnings)

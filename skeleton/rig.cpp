@@ -32,7 +32,7 @@ int surface_genus(const MeshReport& report) {
 const char* rig_stage_name(RigStage stage) {
   // The names are the JSON keys of `animate3d rig --json`'s timings_ms: users' scripts read them.
   static constexpr const char* kNames[] = {"voxelize", "distance_transform", "thinning", "pruning",
-                                           "joints",   "hierarchy"};
+                                           "joints",   "hierarchy",          "weights"};
   static_assert(std::size(kNames) == kRigStageCount);
   return kNames[int(stage)];
 }
@@ -53,6 +53,12 @@ std::string RigJob::Validate() const {
     return "loop length must be 0 or more";
   if (!(params.radius_dip > 0.0 && params.radius_dip < 1.0))
     return "radius dip must lie between 0 and 1";
+  if (!(params.weights.falloff > 0.0 && params.weights.falloff <= 32.0))
+    return "weight falloff must lie between 0 and 32";
+  if (!(params.weights.cutoff_factor >= 1.0 && params.weights.cutoff_factor <= 100.0))
+    return "weight cutoff factor must lie between 1 and 100";
+  if (params.weights.smoothing < 0 || params.weights.smoothing > 100)
+    return "weight smoothing must be 0 to 100 rounds";
   return {};
 }
 
@@ -84,7 +90,8 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   if (report.boundary_loops > 0) report = compute_mesh_report(solid_mesh);
   const ShapeFrame frame = compute_shape_frame(solid_mesh);
   result.grid = make_voxel_grid(solid_mesh, frame, params.resolution);
-  const SolidVoxels solid = voxelize_solid(solid_mesh, result.grid, progress);
+  result.solid = voxelize_solid(solid_mesh, result.grid, progress);
+  const SolidVoxels& solid = result.solid;
   result.solid_voxels = solid.inside_count;
   if (solid.inside_count == 0) {
     throw RigError("the mesh encloses no volume at resolution " +
@@ -135,6 +142,16 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   progress = stage_progress(RigStage::kHierarchy);
   result.skeleton = build_joint_hierarchy(result.joint_graph);
   finish(RigStage::kHierarchy, t);
+
+  t = Clock::now();
+  progress = stage_progress(RigStage::kWeights);
+  if (params.skin_weights && result.skeleton.bone_count() > 0) {
+    // The original mesh's vertices are bound (capped holes added none of them), through the
+    // solid of the capped one.
+    result.weights = compute_skin_weights(*mesh, result.skeleton, result.grid, solid.inside,
+                                          params.weights, progress, &result.weights_report);
+  }
+  finish(RigStage::kWeights, t);
 
   result.total_ms = elapsed_ms(start);
   return result;

@@ -7,6 +7,7 @@
 //   4 prune        thesis pruning, tunnels, spurs              (prune.h)
 //   5 joints       smoothing, chord-to-point distance, radius  (joints.h)
 //   6 hierarchy    root, parents, names, loops cut             (skeleton.h)
+//   7 weights      skin weights through the solid's interior   (skin_weights.h)
 //
 // RigJob::Validate says what is wrong with the inputs; Run reports progress per stage and
 // throws Cancelled within 100 ms of `cancel` being set.
@@ -17,6 +18,7 @@
 #include "skeleton/joints.h"
 #include "skeleton/prune.h"
 #include "skeleton/skeleton.h"
+#include "skeleton/skin_weights.h"
 #include "skeleton/voxel_skeleton.h"
 
 #include <array>
@@ -36,10 +38,12 @@ struct RigParams {
       8.0;  // without a known genus: loops shorter than this times their radius are tunnels
   bool radius_cue = true;    // knees and elbows at narrowings of straight limbs
   double radius_dip = 0.15;  // how much narrower, as a fraction
+  bool skin_weights = true;  // stage 7; off leaves RigResult::weights empty
+  SkinWeightsParams weights;
 };
 
-enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy };
-constexpr int kRigStageCount = 6;
+enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
+constexpr int kRigStageCount = 7;
 const char* rig_stage_name(RigStage stage);  // "voxelize", "distance_transform", ...
 
 struct RigResult {
@@ -55,6 +59,9 @@ struct RigResult {
   BranchGraph branches;  // of the pruned skeleton
   JointGraph joint_graph;
   Skeleton skeleton;
+  SolidVoxels solid;  // the inside voxels, which the weights' paths run through
+  SkinWeights weights;
+  SkinWeightsReport weights_report;
   std::array<double, kRigStageCount> stage_ms{};
   double total_ms = 0.0;
 };

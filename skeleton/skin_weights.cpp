@@ -1,0 +1,469 @@
+#include "skeleton/skin_weights.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+namespace a3d {
+namespace {
+
+constexpr float kFar = std::numeric_limits<float>::infinity();
+constexpr int kCandidates = 6;  // nearest influences kept per voxel: four, one to fade, a spare
+
+struct Bone {
+  glm::dvec3 head, tail;  // in voxel coordinates
+  int influence;
+};
+
+struct Candidate {
+  float distance = kFar;
+  int influence = -1;
+};
+
+// A voxel's nearest influences, ascending by distance.
+using CandidateList = std::array<Candidate, kCandidates>;
+
+void insert_candidate(CandidateList& list, int influence, float distance) {
+  for (Candidate& c : list)
+    if (c.influence == influence) {
+      if (distance >= c.distance) return;
+      c.distance = kFar;  // re-inserted below at its new place
+      c.influence = -1;
+      break;
+    }
+  std::sort(list.begin(), list.end(),
+            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+  if (distance >= list.back().distance) return;
+  list.back() = {distance, influence};
+  std::sort(list.begin(), list.end(),
+            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+}
+
+double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double length2 = glm::dot(ab, ab);
+  const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
+}
+
+// The inside voxels as a graph: compact numbering, and the 26 neighbour steps. The grid's
+// padding keeps inside voxels off its border, so neighbours never wrap.
+struct InsideVoxels {
+  std::vector<int> compact;             // per grid voxel: its number, or -1 outside
+  std::vector<std::size_t> grid_index;  // per number
+  std::array<std::ptrdiff_t, 26> step{};
+  std::array<float, 26> length{};
+};
+
+InsideVoxels number_inside_voxels(const VoxelGrid& grid, const std::vector<std::uint8_t>& inside) {
+  InsideVoxels voxels;
+  voxels.compact.assign(grid.count(), -1);
+  for (std::size_t i = 0; i < inside.size(); ++i) {
+    if (!inside[i]) continue;
+    const glm::ivec3 c = grid.coordinates(i);
+    if (c.x == 0 || c.y == 0 || c.z == 0 || c.x + 1 == grid.size.x || c.y + 1 == grid.size.y ||
+        c.z + 1 == grid.size.z)
+      continue;  // never with make_voxel_grid's padding; kept out so neighbours stay in range
+    voxels.compact[i] = int(voxels.grid_index.size());
+    voxels.grid_index.push_back(i);
+  }
+  int k = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        voxels.step[std::size_t(k)] =
+            (std::ptrdiff_t(dz) * grid.size.y + dy) * std::ptrdiff_t(grid.size.x) + dx;
+        voxels.length[std::size_t(k)] = std::sqrt(float(dx * dx + dy * dy + dz * dz));
+        ++k;
+      }
+  return voxels;
+}
+
+struct Seed {
+  int voxel;
+  float distance;
+};
+
+// Voxels along a bone (samples a quarter voxel apart), each at its distance from the bone;
+// a bone that misses every inside voxel is seeded at the inside voxel nearest its middle.
+std::vector<Seed> bone_seeds(const Bone& bone, const VoxelGrid& grid, const InsideVoxels& voxels) {
+  std::vector<Seed> seeds;
+  auto voxel_at = [&](const glm::ivec3& c) {
+    return grid.contains(c) ? voxels.compact[grid.index(c)] : -1;
+  };
+  const double length = glm::length(bone.tail - bone.head);
+  const int samples = std::max(1, int(std::ceil(length * 4.0)));
+  for (int s = 0; s <= samples; ++s) {
+    const glm::dvec3 p = bone.head + (bone.tail - bone.head) * (double(s) / samples);
+    const glm::ivec3 c(glm::round(p));
+    const int v = voxel_at(c);
+    if (v >= 0)
+      seeds.push_back({v, float(distance_to_segment(glm::dvec3(c), bone.head, bone.tail))});
+  }
+  if (!seeds.empty()) return seeds;
+  const glm::dvec3 middle = 0.5 * (bone.head + bone.tail);
+  const glm::ivec3 centre(glm::round(middle));
+  for (int radius = 1; radius <= 4 && seeds.empty(); ++radius) {
+    double best = INFINITY;
+    for (int dz = -radius; dz <= radius; ++dz)
+      for (int dy = -radius; dy <= radius; ++dy)
+        for (int dx = -radius; dx <= radius; ++dx) {
+          const glm::ivec3 c = centre + glm::ivec3(dx, dy, dz);
+          const int v = voxel_at(c);
+          const double d = glm::length(glm::dvec3(c) - middle);
+          if (v >= 0 && d < best) {
+            best = d;
+            seeds.assign(1, {v, float(distance_to_segment(glm::dvec3(c), bone.head, bone.tail))});
+          }
+        }
+  }
+  return seeds;
+}
+
+using QueueEntry = std::pair<float, int>;
+using MinQueue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>>;
+
+// Dijkstra from `seeds` over the inside voxels. With `cutoff`, a voxel is entered only at a
+// distance within its cutoff; every voxel reached is reported to `settle` once, at its final
+// distance. `best` is scratch (all kFar on entry and on return).
+template <class Settle>
+void voxel_dijkstra(const InsideVoxels& voxels, const std::vector<Seed>& seeds,
+                    const std::vector<float>* cutoff, std::vector<float>& best,
+                    std::vector<int>& touched, const Progress& progress, Settle&& settle) {
+  MinQueue queue;
+  touched.clear();
+  auto relax = [&](int v, float d) {
+    if (!(d < best[std::size_t(v)])) return;
+    if (cutoff && d > (*cutoff)[std::size_t(v)]) return;
+    if (best[std::size_t(v)] == kFar) touched.push_back(v);
+    best[std::size_t(v)] = d;
+    queue.push({d, v});
+  };
+  for (const Seed& seed : seeds) relax(seed.voxel, seed.distance);
+  std::size_t pops = 0;
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (++pops % 16384 == 0) progress.check();
+    if (d > best[std::size_t(v)]) continue;
+    settle(v, d);
+    const std::size_t g = voxels.grid_index[std::size_t(v)];
+    for (std::size_t k = 0; k < 26; ++k) {
+      const int n = voxels.compact[std::size_t(std::ptrdiff_t(g) + voxels.step[k])];
+      if (n >= 0) relax(n, d + voxels.length[k]);
+    }
+  }
+  for (int v : touched) best[std::size_t(v)] = kFar;
+}
+
+// Unique mesh edges (a < b).
+std::vector<std::pair<int, int>> mesh_edges(const RawMesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      if (a != b) edges.push_back({std::min(a, b), std::max(a, b)});
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+// A vertex's candidate influences with their distances (voxel units), nearest first.
+struct VertexCandidates {
+  std::array<int, kCandidates> influence{};
+  std::array<double, kCandidates> distance{};
+  int count = 0;
+};
+
+}  // namespace
+
+int VertexInfluences::count() const {
+  int n = 0;
+  while (n < kMaxInfluences && joint[std::size_t(n)] >= 0) ++n;
+  return n;
+}
+
+SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
+                                 const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
+                                 const SkinWeightsParams& params, const Progress& progress,
+                                 SkinWeightsReport* report) {
+  if (inside.size() != grid.count())
+    throw std::invalid_argument("skin weights: the solid does not match its grid");
+  // Influences: joints with children, numbered in joint order.
+  std::vector<int> influence_of(skeleton.joints.size(), -1), joint_of;
+  for (const Joint& joint : skeleton.joints)
+    if (joint.parent >= 0 && influence_of[std::size_t(joint.parent)] < 0) {
+      influence_of[std::size_t(joint.parent)] = 0;  // marked; numbered below
+    }
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+    if (influence_of[j] == 0) {
+      influence_of[j] = int(joint_of.size());
+      joint_of.push_back(int(j));
+    }
+  if (joint_of.empty()) throw std::invalid_argument("skin weights: the skeleton has no bone");
+
+  auto to_voxel = [&grid](const glm::dvec3& world) {
+    return (grid.frame.to_local(world) - grid.local_min) / grid.voxel_size - 0.5;
+  };
+  std::vector<Bone> bones;
+  for (const Joint& joint : skeleton.joints)
+    if (joint.parent >= 0)
+      bones.push_back({to_voxel(skeleton.joints[std::size_t(joint.parent)].position),
+                       to_voxel(joint.position), influence_of[std::size_t(joint.parent)]});
+
+  const InsideVoxels voxels = number_inside_voxels(grid, inside);
+  const std::size_t n = voxels.grid_index.size();
+  std::vector<float> best(n, kFar);
+  std::vector<int> touched;
+
+  // 1: the nearest bone's distance everywhere, which bounds every influence's reach.
+  std::vector<std::vector<Seed>> seeds_of(joint_of.size());
+  for (const Bone& bone : bones) {
+    const auto seeds = bone_seeds(bone, grid, voxels);
+    auto& list = seeds_of[std::size_t(bone.influence)];
+    list.insert(list.end(), seeds.begin(), seeds.end());
+  }
+  std::vector<Seed> all_seeds;
+  for (const auto& list : seeds_of) all_seeds.insert(all_seeds.end(), list.begin(), list.end());
+  std::vector<float> cutoff(n, -1.0f);  // unreached voxels admit nothing
+  voxel_dijkstra(voxels, all_seeds, nullptr, best, touched, progress, [&](int v, float d) {
+    cutoff[std::size_t(v)] = float(params.cutoff_factor) * d + 2.0f;
+  });
+  progress.update(0.1f);
+
+  // 2: each influence within its reach.
+  std::vector<CandidateList> nearest(n);
+  for (std::size_t i = 0; i < joint_of.size(); ++i) {
+    voxel_dijkstra(voxels, seeds_of[i], &cutoff, best, touched, progress,
+                   [&](int v, float d) { insert_candidate(nearest[std::size_t(v)], int(i), d); });
+    progress.step(0.1f + 0.7f * float(i + 1) / float(joint_of.size()));
+  }
+
+  // 3: per vertex, the candidates of the inside voxels around it.
+  const std::size_t vertex_count = mesh.positions.size();
+  std::vector<VertexCandidates> candidates(vertex_count);
+  std::vector<char> unbound(vertex_count, 0);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    if (v % 4096 == 0) progress.check();
+    const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
+    const glm::ivec3 base(glm::floor(p));
+    std::vector<std::pair<double, int>> found;
+    for (int reach = 1; reach <= 2 && found.empty(); ++reach) {
+      for (int dz = 1 - reach; dz <= reach; ++dz)
+        for (int dy = 1 - reach; dy <= reach; ++dy)
+          for (int dx = 1 - reach; dx <= reach; ++dx) {
+            const glm::ivec3 c = base + glm::ivec3(dx, dy, dz);
+            if (!grid.contains(c)) continue;
+            const int voxel = voxels.compact[grid.index(c)];
+            if (voxel < 0) continue;
+            const double step = glm::length(glm::dvec3(c) - p);
+            for (const Candidate& cand : nearest[std::size_t(voxel)])
+              if (cand.influence >= 0) found.push_back({cand.distance + step, cand.influence});
+          }
+    }
+    std::sort(found.begin(), found.end());
+    VertexCandidates& vc = candidates[v];
+    for (const auto& [d, influence] : found) {
+      bool seen = false;
+      for (int k = 0; k < vc.count; ++k) seen |= vc.influence[std::size_t(k)] == influence;
+      if (seen) continue;
+      vc.influence[std::size_t(vc.count)] = influence;
+      vc.distance[std::size_t(vc.count)] = d;
+      if (++vc.count == kCandidates) break;
+    }
+    if (vc.count == 0) {
+      // No voxel path: the nearest bone in a straight line.
+      double nearest_distance = INFINITY;
+      for (const Bone& bone : bones) {
+        const double d = distance_to_segment(p, bone.head, bone.tail);
+        if (d < nearest_distance) {
+          nearest_distance = d;
+          vc.influence[0] = bone.influence;
+          vc.distance[0] = d;
+        }
+      }
+      vc.count = 1;
+      unbound[v] = 1;
+    }
+  }
+  progress.update(0.85f);
+
+  // 4: weights from distances, smoothed among each vertex's own candidates.
+  std::vector<std::array<double, kCandidates>> raw(vertex_count);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const VertexCandidates& vc = candidates[v];
+    const double d1 = std::max(vc.distance[0], 0.5);
+    double sum = 0.0;
+    for (int k = 0; k < vc.count; ++k) {
+      raw[v][std::size_t(k)] =
+          std::pow(d1 / std::max(vc.distance[std::size_t(k)], 0.5), params.falloff);
+      sum += raw[v][std::size_t(k)];
+    }
+    for (int k = 0; k < vc.count; ++k) raw[v][std::size_t(k)] /= sum;
+  }
+  const auto edges = mesh_edges(mesh);
+  std::vector<std::vector<int>> neighbours(vertex_count);
+  for (const auto& [a, b] : edges) {
+    neighbours[std::size_t(a)].push_back(b);
+    neighbours[std::size_t(b)].push_back(a);
+  }
+  auto weight_of = [&](std::size_t v, int influence) {
+    const VertexCandidates& vc = candidates[v];
+    for (int k = 0; k < vc.count; ++k)
+      if (vc.influence[std::size_t(k)] == influence) return raw[v][std::size_t(k)];
+    return 0.0;
+  };
+  for (int round = 0; round < params.smoothing; ++round) {
+    progress.check();
+    std::vector<std::array<double, kCandidates>> next = raw;
+    for (std::size_t v = 0; v < vertex_count; ++v) {
+      if (neighbours[v].empty() || unbound[v]) continue;
+      const VertexCandidates& vc = candidates[v];
+      double sum = 0.0;
+      for (int k = 0; k < vc.count; ++k) {
+        double mean = 0.0;
+        for (int u : neighbours[v]) mean += weight_of(std::size_t(u), vc.influence[std::size_t(k)]);
+        mean /= double(neighbours[v].size());
+        next[v][std::size_t(k)] = 0.5 * raw[v][std::size_t(k)] + 0.5 * mean;
+        sum += next[v][std::size_t(k)];
+      }
+      if (sum > 0.0)
+        for (int k = 0; k < vc.count; ++k) next[v][std::size_t(k)] /= sum;
+    }
+    raw.swap(next);
+  }
+
+  SkinWeights weights;
+  weights.vertices.resize(vertex_count);
+  double bleed = 0.0;
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const VertexCandidates& vc = candidates[v];
+    std::array<std::pair<double, int>, kCandidates> order;
+    for (int k = 0; k < vc.count; ++k) order[std::size_t(k)] = {raw[v][std::size_t(k)], k};
+    // Largest first; an insertion sort (at most six entries).
+    for (int i = 1; i < vc.count; ++i)
+      for (int j = i; j > 0 && order[std::size_t(j)].first > order[std::size_t(j - 1)].first; --j)
+        std::swap(order[std::size_t(j)], order[std::size_t(j - 1)]);
+    const int kept = std::min(vc.count, kMaxInfluences);
+    const double fade = vc.count > kMaxInfluences ? order[std::size_t(kMaxInfluences)].first : 0.0;
+    double sum = 0.0;
+    for (int k = 0; k < kept; ++k) sum += order[std::size_t(k)].first - fade;
+    VertexInfluences& out = weights.vertices[v];
+    int slot = 0;
+    for (int k = 0; k < kept; ++k) {
+      const double w =
+          sum > 0.0 ? (order[std::size_t(k)].first - fade) / sum : (k == 0 ? 1.0 : 0.0);
+      if (w <= 0.0) continue;
+      const int c = order[std::size_t(k)].second;
+      out.joint[std::size_t(slot)] = joint_of[std::size_t(vc.influence[std::size_t(c)])];
+      out.weight[std::size_t(slot)] = float(w);
+      ++slot;
+    }
+    // Normalised again in float, so the stored weights themselves sum to 1.
+    float total = 0.0f;
+    for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
+    for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
+
+    if (!unbound[v]) {
+      const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
+      for (int k = 0; k < slot; ++k) {
+        const int influence = influence_of[std::size_t(out.joint[std::size_t(k)])];
+        double straight = INFINITY;
+        for (const Bone& bone : bones)
+          if (bone.influence == influence)
+            straight = std::min(straight, distance_to_segment(p, bone.head, bone.tail));
+        double path = INFINITY;
+        for (int c = 0; c < vc.count; ++c)
+          if (vc.influence[std::size_t(c)] == influence) path = vc.distance[std::size_t(c)];
+        if (path > 2.0 * straight + 2.0) bleed += out.weight[std::size_t(k)];
+      }
+    }
+  }
+
+  if (report) {
+    *report = {};
+    report->influences = int(joint_of.size());
+    for (char u : unbound) report->unbound_vertices += u;
+    report->bleed_fraction = vertex_count ? bleed / double(vertex_count) : 0.0;
+    report->smoothness_energy = skin_weight_smoothness(mesh, weights);
+    double total = 0.0;
+    for (const VertexInfluences& vi : weights.vertices) {
+      const int c = vi.count();
+      if (c > 0) ++report->influence_histogram[std::size_t(c - 1)];
+      report->max_influences = std::max(report->max_influences, c);
+      total += c;
+    }
+    report->avg_influences = vertex_count ? total / double(vertex_count) : 0.0;
+  }
+  progress.update(1.0f);
+  return weights;
+}
+
+double skin_weight_smoothness(const RawMesh& mesh, const SkinWeights& weights) {
+  const auto edges = mesh_edges(mesh);
+  if (edges.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& [a, b] : edges) {
+    const VertexInfluences& x = weights.vertices[std::size_t(a)];
+    const VertexInfluences& y = weights.vertices[std::size_t(b)];
+    double energy = 0.0;
+    for (int i = 0; i < x.count(); ++i) {
+      double other = 0.0;
+      for (int j = 0; j < y.count(); ++j)
+        if (y.joint[std::size_t(j)] == x.joint[std::size_t(i)]) other = y.weight[std::size_t(j)];
+      energy += std::pow(double(x.weight[std::size_t(i)]) - other, 2.0);
+    }
+    for (int j = 0; j < y.count(); ++j) {
+      bool shared = false;
+      for (int i = 0; i < x.count(); ++i)
+        shared |= x.joint[std::size_t(i)] == y.joint[std::size_t(j)];
+      if (!shared) energy += std::pow(double(y.weight[std::size_t(j)]), 2.0);
+    }
+    sum += energy;
+  }
+  return sum / double(edges.size());
+}
+
+std::string check_skin_weights(const SkinWeights& weights, const Skeleton& skeleton,
+                               std::size_t vertex_count) {
+  if (weights.vertices.size() != vertex_count)
+    return "weights for " + std::to_string(weights.vertices.size()) + " vertices, the mesh has " +
+           std::to_string(vertex_count);
+  const std::vector<int> children = skeleton.child_counts();
+  for (std::size_t v = 0; v < weights.vertices.size(); ++v) {
+    const VertexInfluences& vi = weights.vertices[v];
+    const int count = vi.count();
+    const std::string where = "vertex " + std::to_string(v) + ": ";
+    if (count == 0) return where + "no influence";
+    double sum = 0.0;
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      const int joint = vi.joint[std::size_t(k)];
+      if (k >= count) {
+        if (joint != -1) return where + "influences must fill the first slots";
+        continue;
+      }
+      if (joint < 0 || std::size_t(joint) >= skeleton.joints.size())
+        return where + "joint " + std::to_string(joint) + " does not exist";
+      if (children[std::size_t(joint)] == 0)
+        return where + "joint " + skeleton.joints[std::size_t(joint)].name +
+               " has no bone to move (no children)";
+      for (int other = 0; other < k; ++other)
+        if (vi.joint[std::size_t(other)] == joint) return where + "a joint is listed twice";
+      const float w = vi.weight[std::size_t(k)];
+      if (!(w >= 0.0f && w <= 1.0f)) return where + "a weight outside [0, 1]";
+      sum += w;
+    }
+    if (std::abs(sum - 1.0) > 1e-5)
+      return where + "weights sum to " + std::to_string(sum) + ", not 1";
+  }
+  return {};
+}
+
+}  // namespace a3d

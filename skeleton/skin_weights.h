@@ -1,0 +1,77 @@
+// Skin weights: how strongly each joint moves each vertex (pipeline stage 7).
+//
+// A joint moves the bones from it to its children, so the joints with children are the
+// influences. compute_skin_weights measures, for every vertex, the geodesic distance through
+// the solid's interior (26-connected voxel paths of 1, sqrt 2 and sqrt 3 voxels) from the
+// vertex to each influence's bones:
+//   1 one Dijkstra from all bones at once gives every voxel its nearest distance d1;
+//   2 one Dijkstra per influence, stopped where its distance passes
+//     cutoff = cutoff_factor * d1 + 2 voxels (beyond it the weight would be under a percent),
+//     keeps each voxel's nearest few influences;
+//   3 a vertex takes the inside voxels around it (distance + the step to the voxel), so a
+//     bone it can only reach by leaving the body (the other leg) has no path at all;
+//   4 weight ~ (d1 / d)^falloff, the four largest kept with the fifth's subtracted (so an
+//     influence fades out instead of dropping), then `smoothing` rounds of averaging with
+//     the neighbouring vertices over the vertex's own candidates, and normalised to sum to 1.
+// A vertex with no inside voxel near it (a loose part with no volume or no bone) is bound to
+// the nearest bone in straight-line distance and counted in `unbound_vertices`.
+#pragma once
+
+#include "engine/mesh.h"
+#include "engine/progress.h"
+#include "skeleton/skeleton.h"
+#include "skeleton/voxel_grid.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+constexpr int kMaxInfluences = 4;
+
+struct VertexInfluences {
+  std::array<int, kMaxInfluences> joint{-1, -1, -1, -1};  // -1: slot unused; used slots first
+  std::array<float, kMaxInfluences> weight{0, 0, 0, 0};   // descending, sum 1
+  int count() const;
+};
+
+struct SkinWeights {
+  std::vector<VertexInfluences> vertices;  // one per mesh vertex
+};
+
+struct SkinWeightsParams {
+  double falloff = 4.0;        // weight ~ (nearest distance / distance)^falloff
+  double cutoff_factor = 3.0;  // an influence reaches this many times the nearest distance
+  int smoothing = 3;           // rounds of neighbour averaging
+};
+
+struct SkinWeightsReport {
+  int influences = 0;        // joints with children
+  int unbound_vertices = 0;  // bound by straight-line distance (no voxel path)
+  // Share of all weight (a mean over vertices) on influences that are not geodesically local:
+  // whose path through the inside is longer than twice the straight line to their bones plus
+  // two voxels, i.e. the straight way there leaves the body.
+  double bleed_fraction = 0.0;
+  double smoothness_energy = 0.0;
+  std::array<int, kMaxInfluences> influence_histogram{};  // vertices with 1, 2, 3, 4
+  double avg_influences = 0.0;
+  int max_influences = 0;
+};
+
+// `inside` is the solid the skeleton came from (RigResult::solid); its grid must match.
+// Throws std::invalid_argument for a skeleton with no bone, and Cancelled.
+SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
+                                 const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
+                                 const SkinWeightsParams& params, const Progress& progress = {},
+                                 SkinWeightsReport* report = nullptr);
+
+// Mean over the mesh's edges of the squared difference of the two ends' weight vectors.
+double skin_weight_smoothness(const RawMesh& mesh, const SkinWeights& weights);
+
+// Empty when every vertex has 1-4 influences on joints of `skeleton` with children, weights
+// in [0, 1] summing to 1 within 1e-5, else what is wrong (for readers and tests).
+std::string check_skin_weights(const SkinWeights& weights, const Skeleton& skeleton,
+                               std::size_t vertex_count);
+
+}  // namespace a3d
