@@ -1,1 +1,6 @@
-# animation/: key frames, clips and skinning math (no OpenGL, no UI).
+# animation/: poses, skinning, key frames and clips (no OpenGL, no UI).
+add_library(a3d_animation
+  pose.cpp
+  skinning.cpp
+)
+target_link_libraries(a3d_animation PUBLIC a3d_skeleton PRIVATE a3d_warnings)

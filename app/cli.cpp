@@ -1,5 +1,7 @@
 #include "app/cli.h"
 
+#include "animation/pose.h"
+#include "animation/skinning.h"
 #include "app/rig_report.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
@@ -27,7 +29,7 @@ Usage:
   animate3d [options]              open the bundled sample character in the window
   animate3d open FILE [options]    open a mesh (.off or .obj) in the window
       --screenshot OUT.png         render, save a PNG of the whole window, and exit
-      --frames N                   frames to render before the screenshot (default 3)
+      --frames N                   frames to render before the screenshot (default 6)
       --size WxH                   window size in pixels (default 1600x960)
       --rig                        extract the skeleton when the mesh opens
       --view front|right|top       start from an axis view (numpad 1, 3, 7)
@@ -45,7 +47,17 @@ Usage:
       --min-limb-volume F          limbs under this fraction of the body's volume are pruned
                                    (default 0.0025; 0 keeps fingers and ear tips)
       --no-radius-cue              no knee/elbow joints at narrowings of straight limbs
-      --json                       print counts, joints and timings as JSON
+      --weight-falloff F           weight ~ (nearest distance / distance)^F (default 4)
+      --weight-smoothing N         rounds of averaging weights over the surface (default 6)
+      --no-weights                 skip the skin weights (DIR/<name>.weights)
+      --json                       print counts, joints, weights and timings as JSON
+  animate3d pose MESH --skel S --weights W [edits] -o OUT.obj
+                                   bend the mesh into a pose and save it (.obj or .off)
+      --rotate JOINT:X,Y,Z         rotate the joint by Euler angles in degrees (X, then Y,
+                                   then Z, about the mesh's axes as its parents turned them)
+      --translate JOINT:X,Y,Z      move the joint (mesh units)
+      --scale JOINT:S|JOINT:X,Y,Z  scale about the joint
+      --method lbs|dqs             linear blend (default) or dual-quaternion skinning
   animate3d mrg MESH [options]     the multiresolution Reeb graph (Hilaga et al. 2001), the
                                    baseline the thesis compares against
       --levels K                   finest level has 2^K intervals (default 6)
@@ -255,6 +267,13 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       params.min_limb_volume = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--no-radius-cue") {
       params.radius_cue = false;
+    } else if (arg == "--no-weights") {
+      params.skin_weights = false;
+    } else if (arg == "--weight-falloff") {
+      params.weights.falloff = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--weight-smoothing") {
+      const std::string& value = cursor.value_of(arg);
+      params.weights.smoothing = value == "0" ? 0 : parse_positive_int(value, arg);
     } else if (arg.starts_with("--")) {
       throw UsageError("rig: unknown option " + arg);
     } else if (file) {
@@ -309,6 +328,117 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           << " vertices have no path through the inside to any bone (a loose part with no bone "
              "in it, or too thin for the voxels); each is bound to the nearest bone\n";
   }
+  return kExitOk;
+}
+
+// JOINT:X,Y,Z (or JOINT:S where `single` allows one number for all three).
+std::pair<std::string, glm::dvec3> parse_joint_vector(const std::string& text,
+                                                      const std::string& option, bool single) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0)
+    throw UsageError(option + " takes JOINT:X,Y,Z, not '" + text + "'");
+  const std::string joint = text.substr(0, colon), values = text.substr(colon + 1);
+  std::vector<double> numbers;
+  for (std::size_t start = 0; start <= values.size();) {
+    const std::size_t comma = std::min(values.find(',', start), values.size());
+    numbers.push_back(parse_number(values.substr(start, comma - start), option));
+    start = comma + 1;
+  }
+  if (single && numbers.size() == 1) return {joint, glm::dvec3(numbers[0])};
+  if (numbers.size() != 3)
+    throw UsageError(option + " takes three numbers after the joint name, not '" + values + "'");
+  return {joint, glm::dvec3(numbers[0], numbers[1], numbers[2])};
+}
+
+int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<std::filesystem::path> file, skel, weights_file, output;
+  SkinningMethod method = SkinningMethod::kLinear;
+  struct Edit {
+    char kind;  // 'r', 't' or 's'
+    std::string joint;
+    glm::dvec3 value;
+  };
+  std::vector<Edit> edits;
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--skel") {
+      skel = cursor.value_of(arg);
+    } else if (arg == "--weights") {
+      weights_file = cursor.value_of(arg);
+    } else if (arg == "-o" || arg == "--out") {
+      output = cursor.value_of(arg);
+    } else if (arg == "--rotate" || arg == "--translate" || arg == "--scale") {
+      const auto [joint, value] = parse_joint_vector(cursor.value_of(arg), arg, arg == "--scale");
+      edits.push_back({arg[2], joint, value});
+    } else if (arg == "--method") {
+      const std::string& name = cursor.value_of(arg);
+      if (name == "lbs")
+        method = SkinningMethod::kLinear;
+      else if (name == "dqs")
+        method = SkinningMethod::kDualQuaternion;
+      else
+        throw UsageError("--method takes lbs or dqs, not '" + name + "'");
+    } else if (arg.starts_with("-")) {
+      throw UsageError("pose: unknown option " + arg);
+    } else if (file) {
+      throw UsageError("pose takes one MESH");
+    } else {
+      file = arg;
+    }
+  }
+  if (!file) throw UsageError("pose needs a MESH");
+  if (!skel) throw UsageError("pose needs --skel S (from animate3d rig)");
+  if (!weights_file) throw UsageError("pose needs --weights W (from animate3d rig)");
+  if (!output) throw UsageError("pose needs -o OUT.obj or OUT.off");
+  const std::string extension = output->extension().string();
+  if (extension != ".obj" && extension != ".off" && extension != ".OBJ" && extension != ".OFF")
+    throw UsageError("-o must name an .obj or .off file, not '" + output->string() + "'");
+  std::error_code same_error;
+  if (std::filesystem::equivalent(*file, *output, same_error))
+    throw UsageError("-o would overwrite the input mesh; choose another name");
+
+  MeshWarnings warnings;
+  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  if (!mesh) return kExitBadInput;
+  Skeleton skeleton;
+  SkinWeights weights;
+  try {
+    skeleton = read_skeleton(*skel);
+    weights = read_skin_weights(*weights_file, skeleton);
+  } catch (const TextFileError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  if (const std::string problem = check_skin_weights(weights, skeleton, mesh->positions.size());
+      !problem.empty()) {
+    err << "animate3d: " << weights_file->string() << " does not fit " << file->string() << ": "
+        << problem << '\n';
+    return kExitBadInput;
+  }
+  Pose pose = Pose::rest(skeleton);
+  for (const Edit& edit : edits) {
+    const int joint = skeleton.find(edit.joint);
+    if (joint < 0) {
+      err << "animate3d: " << skel->string() << " has no joint '" << edit.joint << "'\n";
+      return kExitBadInput;
+    }
+    JointTransform& local = pose.local[std::size_t(joint)];
+    if (edit.kind == 'r') local.rotation = rotation_from_euler_degrees(edit.value) * local.rotation;
+    if (edit.kind == 't') local.translation += edit.value;
+    if (edit.kind == 's') local.scale *= edit.value;
+  }
+  RawMesh posed = *mesh;
+  posed.positions =
+      skin_positions(mesh->positions, weights, compute_skinning_transforms(skeleton, pose), method);
+  try {
+    write_mesh(*output, posed);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  out << output->string() << ": " << posed.positions.size() << " vertices posed with "
+      << skinning_method_name(method) << " (" << edits.size() << " joint edits)\n";
   return kExitOk;
 }
 
@@ -433,6 +563,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "info") return run_info(args, out, err);
     if (command == "rig") return run_rig(args, out, err);
     if (command == "mrg") return run_mrg(args, out, err);
+    if (command == "pose") return run_pose(args, out, err);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& error) {
     err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";

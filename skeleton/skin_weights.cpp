@@ -238,11 +238,17 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   });
   progress.update(0.1f);
 
-  // 2: each influence within its reach.
+  // 2: each influence within its reach, in influence order. A voxel that already holds
+  // kCandidates nearer influences admits no farther one, which keeps each search to the region
+  // where its influence still counts.
   std::vector<CandidateList> nearest(n);
   for (std::size_t i = 0; i < joint_of.size(); ++i) {
-    voxel_dijkstra(voxels, seeds_of[i], &cutoff, best, touched, progress,
-                   [&](int v, float d) { insert_candidate(nearest[std::size_t(v)], int(i), d); });
+    voxel_dijkstra(voxels, seeds_of[i], &cutoff, best, touched, progress, [&](int v, float d) {
+      CandidateList& list = nearest[std::size_t(v)];
+      insert_candidate(list, int(i), d);
+      if (list.back().influence >= 0)
+        cutoff[std::size_t(v)] = std::min(cutoff[std::size_t(v)], list.back().distance);
+    });
     progress.step(0.1f + 0.7f * float(i + 1) / float(joint_of.size()));
   }
 
@@ -255,7 +261,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
     const glm::ivec3 base(glm::floor(p));
     std::vector<std::pair<double, int>> found;
-    for (int reach = 1; reach <= 2 && found.empty(); ++reach) {
+    for (int reach = 1; reach <= 4 && found.empty(); ++reach) {
       for (int dz = 1 - reach; dz <= reach; ++dz)
         for (int dy = 1 - reach; dy <= reach; ++dy)
           for (int dx = 1 - reach; dx <= reach; ++dx) {

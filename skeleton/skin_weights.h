@@ -43,7 +43,7 @@ struct SkinWeights {
 struct SkinWeightsParams {
   double falloff = 4.0;        // weight ~ (nearest distance / distance)^falloff
   double cutoff_factor = 3.0;  // an influence reaches this many times the nearest distance
-  int smoothing = 3;           // rounds of neighbour averaging
+  int smoothing = 6;           // rounds of neighbour averaging
 };
 
 struct SkinWeightsReport {

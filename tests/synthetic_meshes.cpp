@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <map>
+#include <vector>
 
 namespace a3d::test {
 
@@ -167,6 +168,46 @@ RawMesh make_tripod(float length, float half_width, int subdivisions) {
     add_patch(soup, top[k] + out, bottom[k] + out, tip, tip, true, n);
   }
   return welded_outward(soup);
+}
+
+RawMesh make_capsule(float radius, float length, int segments, float spacing) {
+  // The profile from the left pole to the right: (x, distance from the axis).
+  std::vector<glm::vec2> profile;
+  const int cap_rings = 8;
+  for (int i = 1; i <= cap_rings; ++i) {
+    const float a = 0.5f * kPi * float(i) / float(cap_rings);
+    profile.push_back({-0.5f * length - radius * std::cos(a), radius * std::sin(a)});
+  }
+  const int straight = std::max(1, int(std::lround(length / spacing)));
+  for (int i = 1; i < straight; ++i)
+    profile.push_back({-0.5f * length + length * float(i) / float(straight), radius});
+  for (int i = cap_rings; i >= 1; --i) {
+    const float a = 0.5f * kPi * float(i) / float(cap_rings);
+    profile.push_back({0.5f * length + radius * std::cos(a), radius * std::sin(a)});
+  }
+  RawMesh mesh;
+  mesh.positions.push_back({-0.5f * length - radius, 0, 0});
+  for (const glm::vec2& p : profile)
+    for (int s = 0; s < segments; ++s) {
+      const float a = 2.0f * kPi * float(s) / float(segments);
+      mesh.positions.push_back({p.x, p.y * std::cos(a), p.y * std::sin(a)});
+    }
+  mesh.positions.push_back({0.5f * length + radius, 0, 0});
+  const int rings = int(profile.size());
+  const int last = int(mesh.positions.size()) - 1;
+  auto at = [&](int ring, int s) { return 1 + ring * segments + (s % segments); };
+  // Outward: with the angle turning from +y to +z, a ring's order is counter-clockwise seen
+  // from -x, so the left pole fan runs backwards.
+  for (int s = 0; s < segments; ++s) {
+    mesh.triangles.push_back({0, at(0, s + 1), at(0, s)});
+    mesh.triangles.push_back({last, at(rings - 1, s), at(rings - 1, s + 1)});
+  }
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      mesh.triangles.push_back({at(r, s), at(r, s + 1), at(r + 1, s + 1)});
+      mesh.triangles.push_back({at(r, s), at(r + 1, s + 1), at(r + 1, s)});
+    }
+  return mesh;
 }
 
 RawMesh make_bent_tube(float length, float radius) {

@@ -31,6 +31,10 @@ RawMesh make_three_armed_star(float length, float half_width);
 // the xy plane, an arm of `length` on each side face, ending in a pyramid. Faces are cut into a
 // fine grid, so paths along mesh edges approximate geodesics.
 RawMesh make_tripod(float length, float half_width, int subdivisions = 8);
+// A welded capsule along x: the segment from (-length/2, 0, 0) to (length/2, 0, 0) swept by a
+// ball of `radius`, with rings every `spacing` (or so) along the straight part, so skinning
+// has vertices to move wherever a joint sits.
+RawMesh make_capsule(float radius, float length, int segments = 32, float spacing = 0.05f);
 // Two cylinders of `radius` meeting at the origin: one along +x, one along +y, each `length`
 // long and overlapping the other at the corner.
 RawMesh make_bent_tube(float length, float radius);

@@ -1,6 +1,7 @@
 #include "app/cli.h"
 
 #include "engine/line_graph.h"
+#include "engine/mesh_io.h"
 #include "skeleton/skeleton_io.h"
 
 #include "tests/test_support.h"
@@ -222,6 +223,82 @@ TEST_CASE("open takes comparison graphs and a viewport-only screenshot") {
   CHECK(request.graphs == std::vector<std::filesystem::path>{"a.obj", "b.obj"});
   CHECK(request.viewport_only);
   CHECK(request.overlays == std::vector<std::string>{"graph", "control"});
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("rig writes the weights beside the skeleton, and pose bends the mesh with them") {
+  test::ScratchDir dir;
+  const std::string mesh = test::shared_mesh("man.off").string();
+  const Run rig = run({"rig", mesh, "--out", dir.path().string(), "--json"});
+  REQUIRE(rig.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(rig.out);
+  const auto& weights = doc.at("weights");
+  CHECK(weights.at("max_influences") == 4);
+  CHECK(weights.at("avg_influences").get<double>() > 1.0);
+  CHECK(weights.at("smoothness_energy").get<double>() > 0.0);
+  CHECK(weights.at("bleed_fraction").get<double>() < 1e-3);
+  CHECK(doc.at("timings_ms").contains("weights"));
+  REQUIRE(std::filesystem::exists(dir / "man.weights"));
+
+  // The first joint of a leg chain: the child of the root lowest along z.
+  std::string knee;
+  double lowest = 1e9;
+  for (const auto& joint : doc.at("joints"))
+    if (joint.at("parent") == 0 && joint.at("position").at(2).get<double>() < lowest) {
+      lowest = joint.at("position").at(2).get<double>();
+      knee = joint.at("name");
+    }
+  for (const char* method : {"lbs", "dqs"}) {
+    CAPTURE(std::string(method));
+    const std::string out = (dir / (std::string("bent-") + method + ".obj")).string();
+    const Run pose = run({"pose", mesh, "--skel", (dir / "man.skel").string(), "--weights",
+                          (dir / "man.weights").string(), "--rotate", knee + ":45,0,0", "--method",
+                          method, "-o", out});
+    REQUIRE(pose.exit_code() == kExitOk);
+    MeshWarnings warnings;
+    const RawMesh rest = read_raw_mesh(mesh, warnings);
+    const RawMesh bent = read_raw_mesh(out, warnings);
+    REQUIRE(bent.positions.size() == rest.positions.size());
+    std::size_t moved = 0;
+    for (std::size_t v = 0; v < rest.positions.size(); ++v)
+      moved += bent.positions[v] != rest.positions[v];
+    CHECK(moved > 500);                        // the leg
+    CHECK(moved < rest.positions.size() / 2);  // not the body
+  }
+}
+
+TEST_CASE("pose refuses what it cannot do, naming the problem") {
+  test::ScratchDir dir;
+  const std::string mesh = test::shared_mesh("eight.off").string();
+  REQUIRE(run({"rig", mesh, "--out", dir.path().string()}).exit_code() == kExitOk);
+  const std::string skel = (dir / "eight.skel").string(),
+                    weights = (dir / "eight.weights").string();
+  CHECK(run({"pose", mesh, "--weights", weights, "-o", (dir / "x.obj").string()}).exit_code() ==
+        kExitUsage);
+  CHECK(run({"pose", mesh, "--skel", skel, "--weights", weights, "-o", mesh}).exit_code() ==
+        kExitUsage);  // never over the input
+  CHECK(run({"pose", mesh, "--skel", skel, "--weights", weights, "--rotate", "root:1,2", "-o",
+             (dir / "x.obj").string()})
+            .exit_code() == kExitUsage);
+  const Run unknown = run({"pose", mesh, "--skel", skel, "--weights", weights, "--rotate",
+                           "nosuch:10,0,0", "-o", (dir / "x.obj").string()});
+  CHECK(unknown.exit_code() == kExitBadInput);
+  CHECK(unknown.err.find("no joint 'nosuch'") != std::string::npos);
+  test::write_text(dir / "bad.weights", "animate3d_weights 1\nvertices 1\njoints 1\njoint 0 zz\n");
+  const Run bad = run({"pose", mesh, "--skel", skel, "--weights", (dir / "bad.weights").string(),
+                       "-o", (dir / "x.obj").string()});
+  CHECK(bad.exit_code() == kExitBadInput);
+  CHECK(bad.err.find("bad.weights:4:") != std::string::npos);
+  // Weights of another mesh do not fit.
+  REQUIRE(run({"rig", test::shared_mesh("knot.off").string(), "--out", dir.path().string()})
+              .exit_code() == kExitOk);
+  const Run other = run({"pose", mesh, "--skel", (dir / "knot.skel").string(), "--weights",
+                         (dir / "knot.weights").string(), "-o", (dir / "x.obj").string()});
+  CHECK(other.exit_code() == kExitBadInput);
+  CHECK(other.err.find("does not fit") != std::string::npos);
 }
 
 }  // namespace a3d

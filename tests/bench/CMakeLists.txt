@@ -50,3 +50,8 @@ endif()
 add_executable(bench_voxel_stages bench_voxel_stages.cpp)
 target_link_libraries(bench_voxel_stages PRIVATE a3d_skeleton a3d_warnings)
 target_compile_definitions(bench_voxel_stages PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+
+# bench_skinning: skeleton plus skin weights per shared mesh, and skinning throughput.
+add_executable(bench_skinning bench_skinning.cpp)
+target_link_libraries(bench_skinning PRIVATE a3d_animation a3d_warnings)
+target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")

@@ -1,0 +1,145 @@
+// Skin weights: normalised, local, present for every vertex, and their file format.
+#include "skeleton/skin_weights.h"
+#include "engine/mesh_io.h"
+#include "engine/text_file.h"
+#include "skeleton/rig.h"
+#include "skeleton/weights_io.h"
+#include "tests/synthetic_meshes.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace a3d {
+namespace {
+
+void check_normalised(const SkinWeights& weights, const Skeleton& skeleton, std::size_t vertices) {
+  CHECK(check_skin_weights(weights, skeleton, vertices) == "");
+  for (const VertexInfluences& v : weights.vertices) {
+    REQUIRE(v.count() >= 1);
+    REQUIRE(v.count() <= kMaxInfluences);
+    double sum = 0.0;
+    for (int k = 0; k < v.count(); ++k) sum += v.weight[std::size_t(k)];
+    REQUIRE(std::abs(sum - 1.0) < 1e-6);
+  }
+}
+
+TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
+  for (const char* name :
+       {"armadillo.off", "cow.off", "dino.off", "eight.off", "elephant-with-holes.off",
+        "elephant.off", "femur.off", "hand.off", "homer.off", "knot.off", "man.off"}) {
+    CAPTURE(std::string(name));
+    MeshWarnings warnings;
+    const RawMesh mesh = read_raw_mesh(test::shared_mesh(name), warnings);
+    const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
+    check_normalised(rig.weights, rig.skeleton, mesh.positions.size());
+    const SkinWeightsReport& report = rig.weights_report;
+    CHECK(report.max_influences <= kMaxInfluences);
+    CHECK(report.unbound_vertices == 0);
+    CHECK(report.bleed_fraction < 1e-3);
+    // Per edge, so the coarsest mesh (eight.off, 315 vertices) changes most from edge to edge.
+    CHECK(report.smoothness_energy < 0.06);
+    CHECK(report.smoothness_energy == doctest::Approx(skin_weight_smoothness(mesh, rig.weights)));
+  }
+}
+
+TEST_CASE("a part with no bone in it is bound to the nearest bone and reported") {
+  const RawMesh tube = test::make_capsule(0.2f, 2.0f, 24, 0.05f);
+  const RawMesh pebble = test::transformed(test::make_capsule(0.1f, 0.2f, 12, 0.05f),
+                                           glm::translate(glm::mat4(1.0f), {0, 0.8f, 0}));
+  const RawMesh both = test::append(tube, pebble);
+  Skeleton skeleton;
+  skeleton.joints = {
+      {"root", -1, {-1, 0, 0}, 0.2}, {"mid", 0, {0, 0, 0}, 0.2}, {"tip", 1, {1, 0, 0}, 0.2}};
+  const VoxelGrid grid = make_voxel_grid(both, compute_shape_frame(both), 96);
+  const SolidVoxels solid = voxelize_solid(both, grid, {});
+  SkinWeightsReport report;
+  const SkinWeights weights =
+      compute_skin_weights(both, skeleton, grid, solid.inside, SkinWeightsParams{}, {}, &report);
+  check_normalised(weights, skeleton, both.positions.size());
+  CHECK(report.unbound_vertices == int(pebble.positions.size()));
+  // The pebble sits over the middle of the tube: the bone that owns that stretch takes it.
+  for (std::size_t v = tube.positions.size(); v < both.positions.size(); ++v)
+    CHECK(weights.vertices[v].count() == 1);
+}
+
+TEST_CASE("the tube's two halves follow their own bones, blended only near the joint") {
+  const RawMesh tube = test::make_capsule(0.2f, 2.0f, 24, 0.05f);
+  Skeleton skeleton;
+  skeleton.joints = {
+      {"root", -1, {-1, 0, 0}, 0.2}, {"mid", 0, {0, 0, 0}, 0.2}, {"tip", 1, {1, 0, 0}, 0.2}};
+  const VoxelGrid grid = make_voxel_grid(tube, compute_shape_frame(tube), 96);
+  const SolidVoxels solid = voxelize_solid(tube, grid, {});
+  const SkinWeights weights =
+      compute_skin_weights(tube, skeleton, grid, solid.inside, SkinWeightsParams{});
+  auto weight_of = [&](std::size_t v, int joint) {
+    const VertexInfluences& vi = weights.vertices[v];
+    for (int k = 0; k < vi.count(); ++k)
+      if (vi.joint[std::size_t(k)] == joint) return double(vi.weight[std::size_t(k)]);
+    return 0.0;
+  };
+  for (std::size_t v = 0; v < tube.positions.size(); ++v) {
+    const float x = tube.positions[v].x;
+    if (x < -0.6f) CHECK(weight_of(v, 0) > 0.99);
+    if (x > 0.6f) CHECK(weight_of(v, 1) > 0.99);
+    if (std::abs(x) < 0.02f) CHECK(std::abs(weight_of(v, 0) - 0.5) < 0.15);  // blended evenly
+  }
+}
+
+TEST_CASE("a cancelled weights stage stops") {
+  const RawMesh tube = test::make_capsule(0.2f, 2.0f, 24, 0.05f);
+  Skeleton skeleton;
+  skeleton.joints = {{"root", -1, {-1, 0, 0}, 0.2}, {"tip", 0, {1, 0, 0}, 0.2}};
+  const VoxelGrid grid = make_voxel_grid(tube, compute_shape_frame(tube), 64);
+  const SolidVoxels solid = voxelize_solid(tube, grid, {});
+  std::atomic<bool> cancel{true};
+  Progress progress;
+  progress.cancel_requested = &cancel;
+  CHECK_THROWS_AS(
+      compute_skin_weights(tube, skeleton, grid, solid.inside, SkinWeightsParams{}, progress),
+      Cancelled);
+}
+
+TEST_CASE("weights files round-trip exactly and bad ones name their line") {
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(test::shared_mesh("elephant.off"), warnings);
+  const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
+  test::ScratchDir dir;
+  write_skin_weights(dir / "e.weights", rig.weights, rig.skeleton);
+  const SkinWeights back = read_skin_weights(dir / "e.weights", rig.skeleton);
+  REQUIRE(back.vertices.size() == rig.weights.vertices.size());
+  for (std::size_t v = 0; v < back.vertices.size(); ++v) {
+    REQUIRE(back.vertices[v].joint == rig.weights.vertices[v].joint);
+    REQUIRE(back.vertices[v].weight == rig.weights.vertices[v].weight);
+  }
+
+  Skeleton small;
+  small.joints = {{"root", -1, {0, 0, 0}, 1}, {"arm", 0, {1, 0, 0}, 1}, {"hand", 1, {2, 0, 0}, 1}};
+  auto error_of = [&](const std::string& text) {
+    try {
+      parse_skin_weights(text, "w.weights", small);
+    } catch (const TextFileError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = "animate3d_weights 1\nvertices 2\njoints 2\njoint 0 root\njoint 1 arm\n";
+  CHECK(error_of(head + "w 0 1 0 1\nw 1 2 0 0.5 1 0.5\nend\n") == "no error");
+  CHECK(error_of(head + "w 0 1 0 0.9\nw 1 1 1 1\nend\n").find("w.weights:6: the weights sum to") !=
+        std::string::npos);
+  CHECK(error_of("animate3d_weights 1\nvertices 1\njoints 1\njoint 0 leg\nw 0 1 0 1\nend\n")
+            .find("w.weights:4: joint 'leg' is not in the skeleton") != std::string::npos);
+  CHECK(error_of("animate3d_weights 1\nvertices 1\njoints 1\njoint 0 hand\nw 0 1 0 1\nend\n")
+            .find("no bone to move") != std::string::npos);
+  CHECK(error_of(head + "w 0 5 0 1\n").find("1 to 4 influences") != std::string::npos);
+  CHECK(error_of(head + "w 0 1 0 1\n").find("w.weights") != std::string::npos);  // truncated
+  CHECK(error_of("animate3d_weights 2\n").find("version 2 is not supported") != std::string::npos);
+  CHECK(error_of(head + "w 0 2 0 0.5 0 0.5\nw 1 1 1 1\nend\n").find("listed twice") !=
+        std::string::npos);
+}
+
+}  // namespace
+}  // namespace a3d
