@@ -31,8 +31,11 @@ Usage:
       --size WxH                   window size in pixels (default 1600x960)
       --rig                        extract the skeleton when the mesh opens
       --view front|right|top       start from an axis view (numpad 1, 3, 7)
+      --select JOINT               select this joint once the rig is done (with --rig),
+                                   e.g. to show its weights
       --overlay LIST               show from the start, comma-separated: thinned, pruned,
-                                   control, graph, wireframe, xray (see-through surface)
+                                   control, graph, wireframe, xray (see-through surface),
+                                   weights (the selected joint's weights as a heat map)
       --graph FILE.obj             also draw this line graph (OBJ v and l records, such as
                                    `mrg --graph-out` writes); may be repeated
       --viewport-only              the screenshot shows the 3D view alone
@@ -108,6 +111,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.screenshot = cursor.value_of(arg);
     } else if (arg == "--rig") {
       request.rig = true;
+    } else if (arg == "--select") {
+      request.select = cursor.value_of(arg);
     } else if (arg == "--viewport-only") {
       request.viewport_only = true;
     } else if (arg == "--graph") {
@@ -123,10 +128,10 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
         const std::size_t comma = std::min(list.find(',', start), list.size());
         const std::string name = list.substr(start, comma - start);
         if (name != "thinned" && name != "pruned" && name != "control" && name != "graph" &&
-            name != "wireframe" && name != "xray") {
+            name != "wireframe" && name != "xray" && name != "weights") {
           throw UsageError(
-              "--overlay takes thinned, pruned, control, graph, wireframe or xray, not '" + name +
-              "'");
+              "--overlay takes thinned, pruned, control, graph, wireframe, xray or weights, not '" +
+              name + "'");
         }
         request.overlays.push_back(name);
         start = comma + 1;
@@ -150,6 +155,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
     }
   }
   if (needs_file && !request.file) throw UsageError("open needs a FILE");
+  if (!request.select.empty() && !request.rig)
+    throw UsageError("--select needs --rig: only a rigged model has joints to select");
   return request;
 }
 

@@ -28,10 +28,12 @@ struct GuiRequest {
   bool viewport_only = false;  // the screenshot shows the 3D view alone, not the panels
   std::vector<std::filesystem::path> graphs;  // line graphs (OBJ) drawn beside the model
   // Viewport overlays to show from the start: "thinned", "pruned", "control", "graph",
-  // "wireframe", "xray" (a see-through surface); empty keeps the defaults.
+  // "wireframe", "xray" (a see-through surface), "weights" (the selected joint's heat map);
+  // empty keeps the defaults.
   std::vector<std::string> overlays;
-  std::string view;  // "front", "right" or "top" to start from an axis view; empty: the default
-  int frames = 3;    // frames rendered before the screenshot
+  std::string select;  // the joint to select once the rig is done (needs `rig`); empty: none
+  std::string view;    // "front", "right" or "top" to start from an axis view; empty: the default
+  int frames = 3;      // frames rendered before the screenshot
   int width = 1600;
   int height = 960;
 };

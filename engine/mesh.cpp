@@ -103,7 +103,7 @@ bool has_repeated_corner(const std::array<int, 3>& t) {
 
 }  // namespace
 
-TriMesh build_trimesh(const RawMesh& raw, int* split_triangles) {
+TriMesh build_trimesh(const RawMesh& raw, int* split_triangles, std::vector<int>* raw_vertex_of) {
   check_indices(raw);
   TriMesh mesh;
   mesh.reserve(raw.positions.size(), 3 * raw.triangles.size(), raw.triangles.size());
@@ -111,6 +111,7 @@ TriMesh build_trimesh(const RawMesh& raw, int* split_triangles) {
     add_vertex_copy(mesh, raw, static_cast<int>(i));
   }
 
+  std::vector<int> copied_from;  // the raw vertex of each corner copy, in the order added
   int split = 0;
   for (const std::array<int, 3>& t : raw.triangles) {
     // A triangle with a repeated corner has no halfedge structure; the report counts it.
@@ -119,13 +120,21 @@ TriMesh build_trimesh(const RawMesh& raw, int* split_triangles) {
     if (can_attach(mesh, corners) && mesh.add_face(corners[0], corners[1], corners[2]).is_valid()) {
       continue;
     }
-    for (int i = 0; i < 3; ++i) corners[i] = add_vertex_copy(mesh, raw, t[i]);
+    for (int i = 0; i < 3; ++i) {
+      corners[i] = add_vertex_copy(mesh, raw, t[i]);
+      copied_from.push_back(t[i]);
+    }
     mesh.add_face(corners[0], corners[1], corners[2]);
     ++split;
   }
 
   mesh.update_normals();
   if (split_triangles != nullptr) *split_triangles = split;
+  if (raw_vertex_of != nullptr) {
+    raw_vertex_of->resize(raw.positions.size());
+    for (std::size_t i = 0; i < raw.positions.size(); ++i) (*raw_vertex_of)[i] = int(i);
+    raw_vertex_of->insert(raw_vertex_of->end(), copied_from.begin(), copied_from.end());
+  }
   return mesh;
 }
 

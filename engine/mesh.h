@@ -41,6 +41,10 @@ BoundingBox compute_bounding_box(const std::vector<glm::vec3>& positions);
 // of `raw`. A triangle OpenMesh cannot attach (it would make an edge or vertex
 // non-manifold) gets its own copies of its corners, appended after the raw vertices, so no
 // face is lost; the count of such triangles is returned through `split_triangles`.
-TriMesh build_trimesh(const RawMesh& raw, int* split_triangles = nullptr);
+// `raw_vertex_of` receives, for every vertex of the result, the raw vertex it stands for (i
+// for i < raw.positions.size(), the copied corner after), so per-raw-vertex data such as skin
+// weights can be laid on the halfedge mesh.
+TriMesh build_trimesh(const RawMesh& raw, int* split_triangles = nullptr,
+                      std::vector<int>* raw_vertex_of = nullptr);
 
 }  // namespace a3d

@@ -1001,7 +1001,7 @@ LoadedMesh load_mesh(const std::filesystem::path& file) {
   loaded.file = file;
   loaded.raw = read_raw_mesh(file, loaded.warnings);
   int split = 0;
-  loaded.mesh = build_trimesh(loaded.raw, &split);
+  loaded.mesh = build_trimesh(loaded.raw, &split, &loaded.raw_vertex_of);
   if (split > 0) {
     loaded.warnings.push_back(located_message(
         file, 0,

@@ -44,6 +44,7 @@ struct LoadedMesh {
   std::filesystem::path file;
   RawMesh raw;
   TriMesh mesh;
+  std::vector<int> raw_vertex_of;  // per vertex of `mesh`, the vertex of `raw` it stands for
   MeshWarnings warnings;
 };
 

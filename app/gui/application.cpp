@@ -190,6 +190,38 @@ void select_joint(AppState& state, int joint) {
   ++state.rig_revision;
 }
 
+bool select_joint_by_name(AppState& state, const std::string& name) {
+  if (!state.document || !state.document->rig) {
+    state.log.error("Cannot select joint '" + name + "': there is no skeleton");
+    return false;
+  }
+  const int joint = state.document->rig->skeleton.find(name);
+  if (joint < 0) {
+    state.log.error("Cannot select joint '" + name + "': the skeleton has no joint of that name");
+    return false;
+  }
+  select_joint(state, joint);
+  return true;
+}
+
+std::vector<float> joint_weight_scalars(const Document& document, int joint) {
+  if (!document.rig || joint < 0 || joint >= int(document.rig->skeleton.joints.size())) return {};
+  const std::vector<VertexInfluences>& influences = document.rig->weights.vertices;
+  if (influences.empty()) return {};
+  std::vector<float> scalars;
+  scalars.reserve(document.mesh.raw_vertex_of.size());
+  for (const int raw : document.mesh.raw_vertex_of) {
+    float weight = 0.0f;
+    if (raw >= 0 && std::size_t(raw) < influences.size()) {
+      const VertexInfluences& vertex = influences[std::size_t(raw)];
+      for (int slot = 0; slot < kMaxInfluences; ++slot)
+        if (vertex.joint[std::size_t(slot)] == joint) weight += vertex.weight[std::size_t(slot)];
+    }
+    scalars.push_back(weight);
+  }
+  return scalars;
+}
+
 bool open_mesh(AppState& state, const std::filesystem::path& file) {
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -279,6 +311,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       state.skeleton_style = {shown("thinned"), shown("pruned"), shown("control"), shown("graph")};
       state.viewport_style.wireframe = shown("wireframe");
       state.viewport_style.xray = shown("xray");
+      state.viewport_style.weights = shown("weights");
     }
     if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
     if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
@@ -289,6 +322,8 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         exit_code = kExitBadInput;
       }
     if (opened && request.rig) start_rig(state);
+    // A joint named on the command line can only be found once its rig is installed.
+    bool selection_pending = opened && !request.select.empty();
 
     int frame = 0;
     float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
@@ -302,6 +337,19 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
 
       for (const auto& file : std::exchange(state.pending_opens, {})) open_mesh(state, file);
       collect_finished_rig(state);
+      // `shared` stays until the rig is collected: the worker may finish after the collect.
+      const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
+      if (selection_pending && !rig_outstanding) {
+        selection_pending = false;
+        if (!select_joint_by_name(state, request.select) && request.screenshot) {
+          std::cerr << "animate3d: --select: no joint named '" << request.select << "' in "
+                    << (state.document && state.document->rig ? "the skeleton of "
+                                                              : "(no skeleton was made of) ")
+                    << first.filename().string() << '\n';
+          exit_code = kExitBadInput;
+          break;
+        }
+      }
 
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
@@ -318,7 +366,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
 
       ++frame;
       // A screenshot waits for a rig it asked for, so the picture shows the skeleton.
-      if (request.screenshot && frame >= request.frames && !rig_running(state)) {
+      if (request.screenshot && frame >= request.frames && !rig_outstanding) {
         glFinish();
         if (!write_screenshot(window, request.viewport_only ? &framebuffer : nullptr,
                               *request.screenshot, state))

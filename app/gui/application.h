@@ -5,6 +5,8 @@
 #include "app/gui/app_state.h"
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace a3d {
 
@@ -28,5 +30,13 @@ void cancel_rig(AppState& state);
 void collect_finished_rig(AppState& state);
 bool rig_running(const AppState& state);
 void select_joint(AppState& state, int joint);
+// Selects the rig's joint of that name; without a rig or such a joint, logs an error naming
+// it and keeps the selection. Returns whether it was selected.
+bool select_joint_by_name(AppState& state, const std::string& name);
+
+// The heat map's data: `joint`'s skin weight at every vertex of the document's halfedge mesh
+// (corner copies take their raw vertex's weight). Empty without a rig with weights or for a
+// joint outside the skeleton; all zeros for a joint with no children, which moves nothing.
+std::vector<float> joint_weight_scalars(const Document& document, int joint);
 
 }  // namespace a3d

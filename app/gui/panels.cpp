@@ -78,6 +78,7 @@ void draw_menu_bar(AppState& state) {
     ImGui::MenuItem("Ground grid", nullptr, &state.viewport_style.grid);
     ImGui::MenuItem("Vertex colours", nullptr, &state.viewport_style.vertex_colors);
     ImGui::MenuItem("X-ray surface", "Alt+Z", &state.viewport_style.xray);
+    ImGui::MenuItem("Weight heat map", nullptr, &state.viewport_style.weights);
     ImGui::Separator();
     ImGui::MenuItem("Control skeleton", nullptr, &state.skeleton_style.control);
     ImGui::MenuItem("Pruned skeleton points", nullptr, &state.skeleton_style.pruned);
@@ -160,6 +161,17 @@ void upload_graphs(const Document& document, SkeletonRenderer& renderer) {
   renderer.set_graphs(drawings);
 }
 
+// The selected joint's weights as the surface's heat map; without a selection or weights the
+// surface keeps its own colours.
+void upload_weights(const AppState& state, SceneRenderer& renderer) {
+  std::vector<float> scalars;
+  if (state.document) scalars = joint_weight_scalars(*state.document, state.selected_joint);
+  if (scalars.empty())
+    renderer.clear_vertex_scalars();
+  else
+    renderer.set_vertex_scalars(scalars);
+}
+
 void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
   renderer.clear();
   if (!state.document) return;
@@ -194,6 +206,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       } else
         viewport.renderer.clear_mesh();
       viewport.uploaded_revision = state.document_revision;
+      viewport.uploaded_rig_revision = -1;  // a new mesh drops its heat map; lay it again
     }
     if (state.frame_all_requested && state.document) {
       state.camera.frame(state.document->report.bbox, float(width) / float(height));
@@ -202,6 +215,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
 
     if (viewport.uploaded_rig_revision != state.rig_revision) {
       upload_rig(state, viewport.skeleton_renderer);
+      upload_weights(state, viewport.renderer);
       viewport.uploaded_rig_revision = state.rig_revision;
     }
 
@@ -269,6 +283,9 @@ void draw_joint_properties(const Skeleton& skeleton, int joint) {
   ImGui::TextDisabled("Radius");
   ImGui::SameLine(90);
   ImGui::Text("%.4g", j.radius);
+  // Weights belong to the bones a joint starts, so an end joint has none to show.
+  if (skeleton.child_counts()[std::size_t(joint)] == 0)
+    ImGui::TextColored(kMutedColor, "no bone: moves nothing");
 }
 
 void draw_outliner(AppState& state, const Rect& rect) {
@@ -343,28 +360,31 @@ void tooltip(const char* text) {
 void draw_rig_controls(AppState& state) {
   RigParams& params = state.rig_params;
   const bool running = rig_running(state);
+  // Every slider leaves room for the longest label, so none is clipped.
+  const float slider_width =
+      -(ImGui::CalcTextSize("Weight smoothing").x + ImGui::GetStyle().ItemInnerSpacing.x + 6.0f);
   ImGui::BeginDisabled(running);
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(slider_width);
   ImGui::SliderInt("Resolution", &params.resolution, 32, 384);
   tooltip(
       "Voxels along the model's longest side. Higher finds thinner parts and costs time and "
       "memory.");
   float threshold = float(params.threshold);
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(slider_width);
   if (ImGui::SliderFloat("Threshold", &threshold, 0.3f, 0.7f, "%.2f")) params.threshold = threshold;
   tooltip(
       "How sharp a bend must be to become a joint (normalised chord-to-point distance; 0.5 is "
       "about "
       "a 45-degree turn). The thesis used 0.45 and 0.55.");
   float spur = float(params.spur_length);
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(slider_width);
   if (ImGui::SliderFloat("Spur length", &spur, 0.0f, 4.0f, "%.1f x radius"))
     params.spur_length = spur;
   tooltip(
       "Side branches shorter than this many times the body's radius where they leave are pruned: "
       "they come from bumps on the surface, not limbs.");
   float limb_volume = float(params.min_limb_volume * 100.0);
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(slider_width);
   if (ImGui::SliderFloat("Min limb", &limb_volume, 0.0f, 2.0f, "%.2f%% of body"))
     params.min_limb_volume = limb_volume / 100.0;
   tooltip(
@@ -374,6 +394,19 @@ void draw_rig_controls(AppState& state) {
   ImGui::Checkbox("Knees and elbows at narrowings", &params.radius_cue);
   tooltip(
       "Straight limbs have no bend to find; this also places joints where a limb clearly narrows.");
+  float falloff = float(params.weights.falloff);
+  ImGui::SetNextItemWidth(slider_width);
+  if (ImGui::SliderFloat("Weight falloff", &falloff, 1.0f, 12.0f, "%.1f"))
+    params.weights.falloff = falloff;
+  tooltip(
+      "How fast a bone's hold on the skin fades with distance through the body: a vertex's "
+      "weight goes as (nearest distance / distance) to this power. Higher gives sharper bends "
+      "at the joints, lower softer ones.");
+  ImGui::SetNextItemWidth(slider_width);
+  ImGui::SliderInt("Weight smoothing", &params.weights.smoothing, 0, 20);
+  tooltip(
+      "Rounds of averaging each vertex's weights with its neighbours'. More rounds smooth the "
+      "seams between bones; 0 keeps the raw distances.");
   ImGui::EndDisabled();
 
   if (!running) {
@@ -411,6 +444,19 @@ void draw_rig_controls(AppState& state) {
       row("Ends / junctions", std::to_string(count_end_joints(rig.skeleton)) + " / " +
                                   std::to_string(count_junction_joints(rig.skeleton)));
       row("Loops cut", std::to_string(rig.skeleton.cut_bones.size()));
+      if (!rig.weights.vertices.empty()) {
+        const SkinWeightsReport& weights = rig.weights_report;
+        char text[32];
+        row("Influences", std::to_string(weights.influences));
+        std::snprintf(text, sizeof text, "%.2f (max %d)", weights.avg_influences,
+                      weights.max_influences);
+        row("Influences per vertex", text);
+        std::snprintf(text, sizeof text, "%.3g", weights.smoothness_energy);
+        row("Smoothness energy", text);
+        std::snprintf(text, sizeof text, "%.1f%%", 100.0 * weights.bleed_fraction);
+        row("Bleed fraction", text);
+        report_row("Unbound vertices", std::size_t(weights.unbound_vertices), true);
+      }
       for (int stage = 0; stage < kRigStageCount; ++stage) {
         char ms[32];
         std::snprintf(ms, sizeof ms, "%.1f ms", rig.stage_ms[std::size_t(stage)]);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_inverse.hpp>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace a3d {
@@ -26,9 +28,11 @@ const char* kMeshVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec3 vertex_color;
+layout(location = 3) in float vertex_scalar;
 uniform mat4 view, projection;
 uniform mat3 normal_matrix;
 out vec3 view_position, view_normal, base_color;
+out float scalar;
 uniform int use_vertex_color;
 uniform vec3 mesh_color;
 void main() {
@@ -36,19 +40,33 @@ void main() {
   view_position = p.xyz;
   view_normal = normal_matrix * normal;
   base_color = use_vertex_color != 0 ? vertex_color : mesh_color;
+  scalar = vertex_scalar;
   gl_Position = projection * p;
 })";
 // A studio rig in camera space (key, fill, rim) over a sky/ground ambient, so the shape reads
 // from any orbit angle. Faces seen from behind are lit as front faces: real meshes have
-// flipped triangles.
+// flipped triangles. The heat map's ramp is applied per fragment to the interpolated scalar,
+// so a triangle between 0 and 1 passes through every hue instead of blending blue into red.
 const char* kMeshFragment = R"(#version 330 core
 in vec3 view_position, view_normal, base_color;
+in float scalar;
 uniform vec4 wire_color;
 uniform int wire_pass;
+uniform int use_scalar;
 uniform float surface_alpha;
 out vec4 color;
+vec3 weight_ramp(float w) {
+  w = clamp(w, 0.0, 1.0);
+  vec3 blue = vec3(0.0, 0.0, 1.0), cyan = vec3(0.0, 1.0, 1.0), green = vec3(0.0, 1.0, 0.0),
+       yellow = vec3(1.0, 1.0, 0.0), red = vec3(1.0, 0.0, 0.0);
+  if (w < 0.25) return mix(blue, cyan, w / 0.25);
+  if (w < 0.5) return mix(cyan, green, (w - 0.25) / 0.25);
+  if (w < 0.75) return mix(green, yellow, (w - 0.5) / 0.25);
+  return mix(yellow, red, (w - 0.75) / 0.25);
+}
 void main() {
   if (wire_pass != 0) { color = wire_color; return; }
+  vec3 albedo = use_scalar != 0 ? weight_ramp(scalar) : base_color;
   vec3 n = normalize(view_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(-view_position);
@@ -61,7 +79,7 @@ void main() {
   light += vec3(0.25) * pow(1.0 - max(dot(n, v), 0.0), 3.0) * max(dot(n, rim) + 0.5, 0.0);
   vec3 h = normalize(key + v);
   float specular = 0.25 * pow(max(dot(n, h), 0.0), 32.0);
-  vec3 linear = base_color * light + vec3(specular);
+  vec3 linear = albedo * light + vec3(specular);
   color = vec4(pow(linear, vec3(1.0 / 1.15)), surface_alpha);
 })";
 
@@ -124,10 +142,29 @@ void SceneRenderer::clear_mesh() {
   glDeleteVertexArrays(1, &mesh_vao_);
   glDeleteBuffers(1, &mesh_vbo_);
   glDeleteBuffers(1, &mesh_ebo_);
+  glDeleteBuffers(1, &scalar_vbo_);
   glDeleteVertexArrays(1, &grid_vao_);
   glDeleteBuffers(1, &grid_vbo_);
-  mesh_vao_ = mesh_vbo_ = mesh_ebo_ = grid_vao_ = grid_vbo_ = 0;
+  mesh_vao_ = mesh_vbo_ = mesh_ebo_ = scalar_vbo_ = grid_vao_ = grid_vbo_ = 0;
   mesh_index_count_ = grid_vertex_count_ = 0;
+  mesh_vertex_count_ = 0;
+  mesh_has_scalars_ = false;
+}
+
+void SceneRenderer::set_vertex_scalars(const std::vector<float>& scalars) {
+  if (scalars.size() != mesh_vertex_count_) {
+    throw std::invalid_argument("set_vertex_scalars: " + std::to_string(scalars.size()) +
+                                " values for " + std::to_string(mesh_vertex_count_) + " vertices");
+  }
+  if (mesh_vertex_count_ == 0) return;
+  glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(scalars.size() * sizeof(float)), scalars.data());
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  mesh_has_scalars_ = true;
+}
+
+void SceneRenderer::clear_vertex_scalars() {
+  mesh_has_scalars_ = false;
 }
 
 void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
@@ -168,7 +205,17 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
     glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
                           reinterpret_cast<const void*>(attribute * 3 * sizeof(float)));
   }
+  // The scalars have a buffer of their own: a new joint's weights replace only them.
+  const std::vector<float> zeros(vertices.size(), 0.0f);
+  glGenBuffers(1, &scalar_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(zeros.size() * sizeof(float)), zeros.data(),
+               GL_DYNAMIC_DRAW);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
   glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  mesh_vertex_count_ = vertices.size();
   upload_grid(compute_bounding_box(positions));
 }
 
@@ -237,8 +284,11 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     mesh_program_->set("normal_matrix", normal_matrix);
     mesh_program_->set("use_vertex_color", (style.vertex_colors && mesh_has_colors_) ? 1 : 0);
     mesh_program_->set("mesh_color", glm::vec3(0.72f, 0.70f, 0.66f));
+    const bool heat_map = style.weights && mesh_has_scalars_;
+    mesh_program_->set("use_scalar", heat_map ? 1 : 0);
     mesh_program_->set("wire_pass", 0);
-    mesh_program_->set("surface_alpha", style.xray ? 0.3f : 1.0f);
+    // The heat map's hues need more opacity than the grey surface to read through x-ray.
+    mesh_program_->set("surface_alpha", style.xray ? (heat_map ? 0.45f : 0.3f) : 1.0f);
     if (style.xray) {
       // Unsorted see-through faces: without depth writes every layer blends evenly.
       glEnable(GL_BLEND);

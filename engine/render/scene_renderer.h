@@ -1,5 +1,7 @@
 // Draws the viewport's scene into the bound framebuffer: a background gradient, the ground
-// grid, and the mesh lit and smooth-shaded, with an optional wireframe overlay.
+// grid, and the mesh lit and smooth-shaded, with an optional wireframe overlay and an
+// optional heat map of one scalar per vertex (a joint's skin weights, say; the renderer only
+// sees numbers in [0, 1]).
 // Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
 
@@ -8,6 +10,7 @@
 #include "engine/render/gl_program.h"
 
 #include <memory>
+#include <vector>
 
 namespace a3d {
 
@@ -16,6 +19,7 @@ struct ViewportStyle {
   bool grid = true;
   bool vertex_colors = true;  // use the file's colours where it has them
   bool xray = false;          // a see-through surface, so what is inside shows
+  bool weights = true;        // colour by the vertex scalars, where some are set
 };
 
 class SceneRenderer {
@@ -29,6 +33,12 @@ class SceneRenderer {
   // are drawn only where the file had its own (`file_has_colors`).
   void set_mesh(const TriMesh& mesh, bool file_has_colors);
   void clear_mesh();
+  // One value in [0, 1] per vertex of the mesh last set (TriMesh order, corner copies
+  // included), drawn with Blender's weight-paint ramp: blue 0, cyan, green, yellow, red 1.
+  // Throws std::invalid_argument when the count does not match the mesh. set_mesh clears them.
+  void set_vertex_scalars(const std::vector<float>& scalars);
+  void clear_vertex_scalars();
+  bool has_vertex_scalars() const { return mesh_has_scalars_; }
   void draw(const OrbitCamera& camera, int width, int height, const ViewportStyle& style) const;
 
  private:
@@ -36,9 +46,11 @@ class SceneRenderer {
 
   std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
   GLuint empty_vao_ = 0;
-  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ebo_ = 0;
+  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ebo_ = 0, scalar_vbo_ = 0;
   GLsizei mesh_index_count_ = 0;
+  std::size_t mesh_vertex_count_ = 0;
   bool mesh_has_colors_ = false;
+  bool mesh_has_scalars_ = false;
   GLuint grid_vao_ = 0, grid_vbo_ = 0;
   GLsizei grid_vertex_count_ = 0;
   float grid_extent_ = 1.0f;

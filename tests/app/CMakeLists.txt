@@ -33,6 +33,21 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png")
   add_test(NAME gui_graph_overlay_draws_the_graph COMMAND image_check "${screenshot_dir}/eight-mrg.png" --graph)
   set_tests_properties(gui_graph_overlay_draws_the_graph PROPERTIES DEPENDS gui_graph_overlay_shows_the_reeb_graph)
+  # The knee joint limb6_1 starts the shin's bone: red on the shin, blue on the rest of the body.
+  add_test(NAME gui_weight_heat_map_of_the_selected_joint
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            open "${ANIMATE3D_SHARED_DIR}/meshes/man.off" --rig --select limb6_1 --overlay weights
+            --viewport-only --screenshot "${screenshot_dir}/man-weights.png" --frames 2 --size 1280x800)
+  set_tests_properties(gui_weight_heat_map_of_the_selected_joint PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot .*man-weights.png")
+  add_test(NAME gui_weight_heat_map_is_warm_and_cold COMMAND image_check "${screenshot_dir}/man-weights.png" --heat)
+  set_tests_properties(gui_weight_heat_map_is_warm_and_cold PROPERTIES DEPENDS gui_weight_heat_map_of_the_selected_joint)
+  add_test(NAME gui_select_of_an_unknown_joint_exits_2
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            open "${ANIMATE3D_SHARED_DIR}/meshes/man.off" --rig --select no_such_joint
+            --viewport-only --screenshot "${screenshot_dir}/man-no-joint.png" --frames 2)
+  set_tests_properties(gui_select_of_an_unknown_joint_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "no joint named 'no_such_joint'.*exit code 2")
   add_test(NAME gui_opens_the_bundled_sample_with_no_arguments
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             --screenshot "${screenshot_dir}/sample.png" --frames 2)
@@ -45,7 +60,8 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "invalid.off:6:.*exit code 2")
   set_tests_properties(gui_screenshot_shows_the_lit_sample gui_opens_the_bundled_sample_with_no_arguments
                        gui_screenshot_of_an_unreadable_mesh_exits_2 gui_rig_screenshot_shows_the_skeleton
-                       gui_graph_overlay_shows_the_reeb_graph
+                       gui_graph_overlay_shows_the_reeb_graph gui_weight_heat_map_of_the_selected_joint
+                       gui_select_of_an_unknown_joint_exits_2
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
   add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)

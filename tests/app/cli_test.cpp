@@ -79,7 +79,10 @@ TEST_CASE("a malformed command line is a usage error with a hint") {
                                              {"open", "a.off", "--size", "12x"},
                                              {"open", "a.off", "--frames", "-3"},
                                              {"open", "a.off", "b.off"},
-                                             {"open", "a.off", "--screenshot"}}) {
+                                             {"open", "a.off", "--screenshot"},
+                                             {"open", "a.off", "--select"},
+                                             {"open", "a.off", "--select", "knee_l"},
+                                             {"open", "a.off", "--overlay", "heat"}}) {
     CAPTURE(args.front());
     const Run result = run(args);
     CHECK(result.exit_code() == kExitUsage);
@@ -222,6 +225,21 @@ TEST_CASE("open takes comparison graphs and a viewport-only screenshot") {
   CHECK(request.graphs == std::vector<std::filesystem::path>{"a.obj", "b.obj"});
   CHECK(request.viewport_only);
   CHECK(request.overlays == std::vector<std::string>{"graph", "control"});
+}
+
+TEST_CASE("open --rig --select names the joint to select and --overlay takes weights") {
+  const auto outcome = run_command_line(
+      {"open", "m.off", "--rig", "--select", "knee_l", "--overlay", "weights,xray"}, std::cout,
+      std::cerr);
+  const auto& request = std::get<GuiRequest>(outcome);
+  CHECK(request.rig);
+  CHECK(request.select == "knee_l");
+  CHECK(request.overlays == std::vector<std::string>{"weights", "xray"});
+  CHECK(std::get<GuiRequest>(run_command_line({"open", "m.off"}, std::cout, std::cerr))
+            .select.empty());
+  const Run help = run({"--help"});
+  CHECK(help.out.find("--select JOINT") != std::string::npos);
+  CHECK(help.out.find("weights (the selected joint") != std::string::npos);
 }
 
 }  // namespace a3d

@@ -83,6 +83,56 @@ TEST_CASE_FIXTURE(
   CHECK(log_contains(state, "no longer open"));
 }
 
+TEST_CASE_FIXTURE(FreshApp,
+                  "a joint is selected by name once there is a rig; an unknown name is logged") {
+  REQUIRE(open_mesh(state, test::shared_mesh("hand.off")));
+  CHECK_FALSE(select_joint_by_name(state, "root"));
+  CHECK(log_contains(state, "there is no skeleton"));
+  state.rig_params.resolution = 48;
+  start_rig(state);
+  wait_for_rig(state);
+  REQUIRE(state.document->rig.has_value());
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  REQUIRE(skeleton.joints.size() >= 2);
+  const std::string name = skeleton.joints[1].name;
+  const int revision = state.rig_revision;
+  CHECK(select_joint_by_name(state, name));
+  CHECK(state.selected_joint == 1);
+  CHECK(state.rig_revision > revision);
+  CHECK_FALSE(select_joint_by_name(state, "no_such_joint"));
+  CHECK(state.selected_joint == 1);
+  CHECK(log_contains(state, "'no_such_joint'"));
+}
+
+TEST_CASE("the heat map gives each vertex its weight for the joint, corner copies included") {
+  // A triangle on an edge that already has two faces is split off with copies of its corners
+  // 0, 1 and 4, appended as halfedge vertices 5, 6 and 7.
+  Document document;
+  document.mesh.raw.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  document.mesh.raw.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  document.mesh.mesh = build_trimesh(document.mesh.raw, nullptr, &document.mesh.raw_vertex_of);
+  REQUIRE(document.mesh.mesh.n_vertices() == 8);
+  CHECK(joint_weight_scalars(document, 0).empty());  // no rig yet
+
+  RigResult rig;
+  rig.skeleton.joints = {{"root", -1, {}, 0.1}, {"elbow", 0, {}, 0.1}, {"hand", 1, {}, 0.1}};
+  for (int v = 0; v < 5; ++v) {
+    VertexInfluences influences;
+    const float to_root = float(v) / 4.0f;
+    influences.joint = {0, 1, -1, -1};
+    influences.weight = {to_root, 1.0f - to_root, 0.0f, 0.0f};
+    rig.weights.vertices.push_back(influences);
+  }
+  document.rig = rig;
+  CHECK(joint_weight_scalars(document, 0) ==
+        std::vector<float>{0.0f, 0.25f, 0.5f, 0.75f, 1.0f, 0.0f, 0.25f, 1.0f});
+  CHECK(joint_weight_scalars(document, 1) ==
+        std::vector<float>{1.0f, 0.75f, 0.5f, 0.25f, 0.0f, 1.0f, 0.75f, 0.0f});
+  CHECK(joint_weight_scalars(document, 2) == std::vector<float>(8, 0.0f));  // moves nothing
+  CHECK(joint_weight_scalars(document, -1).empty());
+  CHECK(joint_weight_scalars(document, 3).empty());
+}
+
 TEST_CASE_FIXTURE(FreshApp, "a cancelled rig leaves the previous skeleton in place") {
   REQUIRE(open_mesh(state, test::shared_mesh("hand.off")));
   state.rig_params.resolution = 48;

@@ -1,5 +1,5 @@
-// image_check IMAGE [--size WxH] [--skeleton] [--graph]: exits 0 when the image is a plausible
-// screenshot of the window with a model in it, else prints why and exits 1.
+// image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat]: exits 0 when the image is a
+// plausible screenshot of the window with a model in it, else prints why and exits 1.
 //   - the size asked for;
 //   - not blank: hundreds of distinct colours, as panels, text and shading give;
 //   - a lit model: the middle of the image (the viewport) holds a spread of brightness, as a
@@ -7,7 +7,10 @@
 //   - with --skeleton: bones drawn, i.e. hundreds of pixels of the bones' steel blue (a hue no
 //     other part of the window has: the surface is warm grey, the panels and background
 //     neutral, the grid's blue axis far more saturated);
-//   - with --graph: a comparison graph drawn, i.e. hundreds of pixels of its orange.
+//   - with --graph: a comparison graph drawn, i.e. hundreds of pixels of its orange;
+//   - with --heat: a weight heat map, i.e. hundreds of warm pixels (red to yellow, almost no
+//     blue: the grid's red axis has too much) and hundreds of cold ones (deep blue, little
+//     red or green: the grid's blue axis has too much green).
 #include "engine/file_io.h"
 #include "engine/image.h"
 
@@ -28,13 +31,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.what());
     return 1;
   }
-  bool want_skeleton = false, want_graph = false;
+  bool want_skeleton = false, want_graph = false, want_heat = false;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
     if (option == "--skeleton") {
       want_skeleton = true;
     } else if (option == "--graph") {
       want_graph = true;
+    } else if (option == "--heat") {
+      want_heat = true;
     } else if (option == "--size" && i + 1 < argc) {
       int width = 0, height = 0;
       ++i;
@@ -98,10 +103,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no graph drawn (%d orange pixels)\n", argv[1], graph_pixels);
     return 1;
   }
+  int warm_pixels = 0, cold_pixels = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
+    if (r > 120 && b < 0.25 * r && g < 1.1 * r) ++warm_pixels;
+    if (b > 120 && r < 0.35 * b && g < 0.5 * b) ++cold_pixels;
+  }
+  if (want_heat && (warm_pixels < 300 || cold_pixels < 300)) {
+    std::fprintf(stderr, "%s: no weight heat map (%d warm and %d cold pixels)\n", argv[1],
+                 warm_pixels, cold_pixels);
+    return 1;
+  }
   std::printf(
       "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels, %d "
-      "graph pixels\n",
+      "graph pixels, %d warm and %d cold heat-map pixels\n",
       argv[1], image.width, image.height, colours.size(), mean, deviation, bone_pixels,
-      graph_pixels);
+      graph_pixels, warm_pixels, cold_pixels);
   return 0;
 }

@@ -73,6 +73,16 @@ TEST_CASE("a triangle on an edge that already has two faces gets its own corners
   CHECK(mesh.color(TriMesh::VertexHandle(6)) == TriMesh::Color(255, 255, 255));
 }
 
+TEST_CASE("build_trimesh says which raw vertex each corner copy stands for") {
+  RawMesh raw;
+  raw.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  raw.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  std::vector<int> raw_vertex_of;
+  const TriMesh mesh = build_trimesh(raw, nullptr, &raw_vertex_of);
+  REQUIRE(raw_vertex_of.size() == mesh.n_vertices());
+  CHECK(raw_vertex_of == std::vector<int>{0, 1, 2, 3, 4, 0, 1, 4});
+}
+
 TEST_CASE("two fans meeting at one vertex both attach without copies when OpenMesh can link them") {
   // Two triangles sharing only vertex 0: a bow tie, which OpenMesh can represent.
   RawMesh raw;
