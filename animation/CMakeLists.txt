@@ -2,5 +2,8 @@
 add_library(a3d_animation
   pose.cpp
   skinning.cpp
+  clip.cpp
+  clip_edit.cpp
+  clip_io.cpp
 )
 target_link_libraries(a3d_animation PUBLIC a3d_skeleton PRIVATE a3d_warnings)

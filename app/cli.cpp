@@ -1,5 +1,7 @@
 #include "app/cli.h"
 
+#include "animation/clip.h"
+#include "animation/clip_io.h"
 #include "animation/pose.h"
 #include "animation/skinning.h"
 #include "app/rig_report.h"
@@ -61,6 +63,16 @@ Usage:
       --translate JOINT:X,Y,Z      move the joint (mesh units)
       --scale JOINT:S|JOINT:X,Y,Z  scale about the joint
       --method lbs|dqs             linear blend (default) or dual-quaternion skinning
+      --anim CLIP.a3d --frame F    start from the clip's pose at frame F (fractions allowed);
+                                   edits then apply on top
+  animate3d anim info FILE.a3d [--skel S] [--json]
+                                   frame rate, range, joints and keys of an Animate3D2 clip;
+                                   with --skel, the joints that skeleton lacks
+  animate3d anim bake IN.a3d -o OUT.a3d
+                                   a pose for every frame (the frame-based kind)
+  animate3d anim reduce IN.a3d --tolerance T -o OUT.a3d
+                                   the fewest smooth keys that stay within T (translation and
+                                   scale in mesh units, rotation as quaternion distance)
   animate3d mrg MESH [options]     the multiresolution Reeb graph (Hilaga et al. 2001), the
                                    baseline the thesis compares against
       --levels K                   finest level has 2^K intervals (default 6)
@@ -338,6 +350,16 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   return kExitOk;
 }
 
+std::optional<Clip> read_input_clip(const std::filesystem::path& file, std::ostream& err,
+                                    ClipFileKind* kind = nullptr) {
+  try {
+    return read_clip(file, kind);
+  } catch (const TextFileError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return std::nullopt;
+  }
+}
+
 // JOINT:X,Y,Z (or JOINT:S where `single` allows one number for all three).
 std::pair<std::string, glm::dvec3> parse_joint_vector(const std::string& text,
                                                       const std::string& option, bool single) {
@@ -366,10 +388,16 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
     glm::dvec3 value;
   };
   std::vector<Edit> edits;
+  std::optional<std::filesystem::path> anim;
+  std::optional<double> frame;
   ArgumentCursor cursor(args, 1);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
-    if (arg == "--skel") {
+    if (arg == "--anim") {
+      anim = cursor.value_of(arg);
+    } else if (arg == "--frame") {
+      frame = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--skel") {
       skel = cursor.value_of(arg);
     } else if (arg == "--weights") {
       weights_file = cursor.value_of(arg);
@@ -398,6 +426,7 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (!skel) throw UsageError("pose needs --skel S (from animate3d rig)");
   if (!weights_file) throw UsageError("pose needs --weights W (from animate3d rig)");
   if (!output) throw UsageError("pose needs -o OUT.obj or OUT.off");
+  if (anim.has_value() != frame.has_value()) throw UsageError("--anim and --frame go together");
   const std::string extension = output->extension().string();
   if (extension != ".obj" && extension != ".off" && extension != ".OBJ" && extension != ".OFF")
     throw UsageError("-o must name an .obj or .off file, not '" + output->string() + "'");
@@ -424,6 +453,15 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kExitBadInput;
   }
   Pose pose = Pose::rest(skeleton);
+  if (anim) {
+    const std::optional<Clip> clip = read_input_clip(*anim, err);
+    if (!clip) return kExitBadInput;
+    std::vector<std::string> unknown;
+    evaluate_pose(bind_clip(*clip, skeleton, &unknown), *frame, pose);
+    for (const auto& name : unknown)
+      err << "warning: " << skel->string() << " has no joint '" << name << "' of " << anim->string()
+          << '\n';
+  }
   for (const Edit& edit : edits) {
     const int joint = skeleton.find(edit.joint);
     if (joint < 0) {
@@ -446,6 +484,113 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
   }
   out << output->string() << ": " << posed.positions.size() << " vertices posed with "
       << skinning_method_name(method) << " (" << edits.size() << " joint edits)\n";
+  return kExitOk;
+}
+
+int write_output_clip(const std::filesystem::path& file, const Clip& clip, ClipFileKind kind,
+                      std::ostream& out, std::ostream& err) {
+  try {
+    write_clip(file, clip, kind);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  out << file.string() << ": " << clip_file_kind_name(kind) << ", " << clip.tracks.size()
+      << " joints, " << clip.key_count() << " keys, frames " << clip.first_frame << " to "
+      << clip.last_frame << " at " << clip.frame_rate << " fps\n";
+  return kExitOk;
+}
+
+int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() < 2) throw UsageError("anim needs info, bake or reduce");
+  const std::string& action = args[1];
+  if (action != "info" && action != "bake" && action != "reduce")
+    throw UsageError("anim takes info, bake or reduce, not '" + action + "'");
+  std::optional<std::filesystem::path> file, output, skel;
+  std::optional<double> tolerance;
+  bool json = false;
+  ArgumentCursor cursor(args, 2);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "-o" || arg == "--out") {
+      output = cursor.value_of(arg);
+    } else if (arg == "--tolerance" && action == "reduce") {
+      tolerance = parse_number(cursor.value_of(arg), arg);
+      if (!(*tolerance > 0.0)) throw UsageError("--tolerance must be more than 0");
+    } else if (arg == "--skel" && action == "info") {
+      skel = cursor.value_of(arg);
+    } else if (arg == "--json" && action == "info") {
+      json = true;
+    } else if (arg.starts_with("-")) {
+      throw UsageError("anim " + action + ": unknown option " + arg);
+    } else if (file) {
+      throw UsageError("anim " + action + " takes one FILE.a3d");
+    } else {
+      file = arg;
+    }
+  }
+  if (!file) throw UsageError("anim " + action + " needs a FILE.a3d");
+  if (action != "info") {
+    if (!output) throw UsageError("anim " + action + " needs -o OUT.a3d");
+    std::error_code same_error;
+    if (std::filesystem::equivalent(*file, *output, same_error))
+      throw UsageError("-o would overwrite the input; choose another name");
+  }
+  if (action == "reduce" && !tolerance) throw UsageError("anim reduce needs --tolerance T");
+  ClipFileKind kind = ClipFileKind::kKeyFrames;
+  const std::optional<Clip> clip = read_input_clip(*file, err, &kind);
+  if (!clip) return kExitBadInput;
+  if (const std::string problem = clip->validate(); !problem.empty()) {
+    err << "animate3d: " << file->string() << ": " << problem << '\n';
+    return kExitBadInput;
+  }
+  if (action == "bake")
+    return write_output_clip(*output, bake_clip(*clip), ClipFileKind::kFrames, out, err);
+  if (action == "reduce")
+    return write_output_clip(*output, reduce_clip(*clip, *tolerance), ClipFileKind::kKeyFrames, out,
+                             err);
+
+  std::vector<std::string> unknown;
+  if (skel) {
+    try {
+      bind_clip(*clip, read_skeleton(*skel), &unknown);
+    } catch (const TextFileError& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitBadInput;
+    }
+  }
+  if (json) {
+    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+    for (const Track& track : clip->tracks)
+      joints.push_back({{"name", track.joint}, {"keys", track.keys.size()}});
+    nlohmann::ordered_json doc = {
+        {"file", file->string()},
+        {"kind", clip_file_kind_name(kind)},
+        {"frame_rate", clip->frame_rate},
+        {"first_frame", clip->first_frame},
+        {"last_frame", clip->last_frame},
+        {"frames", clip->frame_count()},
+        {"duration_s", clip->frame_count() / clip->frame_rate},
+        {"extrapolation", extrapolation_name(clip->extrapolation)},
+        {"keys", clip->key_count()},
+        {"joints", joints},
+    };
+    if (skel) doc["unknown_joints"] = unknown;
+    out << doc.dump(2) << '\n';
+  } else {
+    out << file->string() << ": " << clip_file_kind_name(kind) << ", frames " << clip->first_frame
+        << " to " << clip->last_frame << " at " << clip->frame_rate << " fps ("
+        << clip->frame_count() / clip->frame_rate << " s), "
+        << extrapolation_name(clip->extrapolation) << ", " << clip->tracks.size() << " joints, "
+        << clip->key_count() << " keys\n";
+    for (const Track& track : clip->tracks)
+      out << "  " << track.joint << ": " << track.keys.size() << " keys\n";
+    if (!unknown.empty()) {
+      err << "warning: " << skel->string() << " has no joint";
+      for (const auto& name : unknown) err << " '" << name << "'";
+      err << "; those tracks will not move anything\n";
+    }
+  }
   return kExitOk;
 }
 
@@ -571,6 +716,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "rig") return run_rig(args, out, err);
     if (command == "mrg") return run_mrg(args, out, err);
     if (command == "pose") return run_pose(args, out, err);
+    if (command == "anim") return run_anim(args, out, err);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& error) {
     err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";

@@ -26,3 +26,8 @@ add_subdirectory(app)
 if(NOT ANIMATE3D_SANITIZE)
   add_subdirectory(bench)
 endif()
+
+# The bundled sample's rig and loop are made by this program (see assets/SOURCES.md);
+# tests/animation check the shipped files are what it makes.
+add_executable(make_sample_animation tools/make_sample_animation.cpp)
+target_link_libraries(make_sample_animation PRIVATE a3d_animation a3d_warnings)

@@ -277,7 +277,7 @@ void draw_joint_properties(const Skeleton& skeleton, int joint) {
   ImGui::TextDisabled("Position");
   ImGui::SameLine(90);
   ImGui::Text("%.4g, %.4g, %.4g", j.position.x, j.position.y, j.position.z);
-  ImGui::TextDisabled("Bone length");
+  ImGui::TextDisabled("From parent");
   ImGui::SameLine(90);
   ImGui::Text("%.4g", skeleton.bone_length(joint));
   ImGui::TextDisabled("Radius");

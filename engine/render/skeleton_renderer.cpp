@@ -168,8 +168,11 @@ void SkeletonRenderer::set_skeleton(const SkeletonDrawing& drawing) {
                selected ? kSelectedColor : kJointColor);
     const int parent = drawing.parents[j];
     if (parent >= 0) {
+      // A joint's bones are those to its children (they are what it moves, as in Blender):
+      // the selected joint lights up the bones it drives.
+      const bool driven = parent == drawing.selected;
       add_bone(data, drawing.joints[std::size_t(parent)], drawing.joints[j],
-               2.0f * drawing.joint_radius, selected ? kSelectedColor : kBoneColor);
+               2.0f * drawing.joint_radius, driven ? kSelectedColor : kBoneColor);
     }
   }
   for (const auto& [a, b] : drawing.cut_links) {

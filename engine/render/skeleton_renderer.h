@@ -20,7 +20,7 @@ struct SkeletonDrawing {
   std::vector<int> parents;                    // per joint, -1 for a root
   std::vector<std::pair<int, int>> cut_links;  // loop bones left out of the tree, drawn thin
   float joint_radius = 0.01f;                  // world units
-  int selected = -1;                           // joint drawn in the selection colour, with its bone
+  int selected = -1;  // joint drawn in the selection colour, with the bones to its children
 };
 
 // A graph from elsewhere (a Reeb graph, another tool's skeleton) drawn as sticks and balls.

@@ -1,0 +1,324 @@
+// Key-frame clips: interpolation, extrapolation, edits with undo, bake and reduce, .a3d files.
+#include "animation/clip.h"
+#include "animation/clip_edit.h"
+#include "animation/clip_io.h"
+#include "engine/text_file.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
+#include <sstream>
+
+namespace a3d {
+namespace {
+
+JointTransform moved_x(double x) {
+  JointTransform t;
+  t.translation.x = x;
+  return t;
+}
+
+Clip one_track(std::vector<std::pair<int, double>> keys, Interpolation mode) {
+  Clip clip;
+  clip.first_frame = 1;
+  clip.last_frame = 40;
+  Track track{"arm", {}};
+  for (const auto& [frame, x] : keys) track.keys.push_back({frame, moved_x(x), mode});
+  clip.tracks.push_back(track);
+  return clip;
+}
+
+double x_at(const Clip& clip, double frame) {
+  return sample_track(clip.tracks[0], clip, frame).translation.x;
+}
+
+TEST_CASE("each interpolation mode at, between and outside its keys") {
+  for (Interpolation mode :
+       {Interpolation::kConstant, Interpolation::kLinear, Interpolation::kSmooth}) {
+    CAPTURE(interpolation_name(mode));
+    const Clip clip = one_track({{10, 0.0}, {20, 10.0}, {30, 4.0}}, mode);
+    // At the keys: exactly their values.
+    CHECK(x_at(clip, 10) == 0.0);
+    CHECK(x_at(clip, 20) == 10.0);
+    CHECK(x_at(clip, 30) == 4.0);
+    // Outside: held.
+    CHECK(x_at(clip, 1) == 0.0);
+    CHECK(x_at(clip, 35.5) == 4.0);
+    // Between.
+    const double mid = x_at(clip, 15);
+    if (mode == Interpolation::kConstant) CHECK(mid == 0.0);
+    if (mode == Interpolation::kLinear) CHECK(mid == doctest::Approx(5.0));
+    if (mode == Interpolation::kSmooth) {
+      CHECK(mid > 0.0);
+      CHECK(mid < 10.0);
+      CHECK(x_at(clip, 12) < x_at(clip, 14));  // rising, eased out of the first key
+    }
+    CHECK(x_at(clip, 25.25) <= 10.0);
+  }
+}
+
+TEST_CASE("fractional frames and jumping around give the same values as playing forward") {
+  const Clip clip = one_track({{1, 0.0}, {7, 3.0}, {19, -2.0}, {33, 5.0}}, Interpolation::kSmooth);
+  std::vector<double> forward;
+  for (int i = 0; i <= 400; ++i) forward.push_back(x_at(clip, 1.0 + i * 0.1));
+  for (int i = 400; i >= 0; i -= 7) CHECK(x_at(clip, 1.0 + i * 0.1) == forward[std::size_t(i)]);
+}
+
+TEST_CASE("linear rotation takes the short way round") {
+  Clip clip;
+  Track track{"head", {}};
+  JointTransform a, b;
+  b.rotation = glm::angleAxis(glm::radians(350.0), glm::dvec3(0, 0, 1));  // = -10 degrees
+  track.keys = {{1, a, Interpolation::kLinear}, {11, b, Interpolation::kLinear}};
+  clip.tracks.push_back(track);
+  const glm::dquat half = sample_track(clip.tracks[0], clip, 6).rotation;
+  const double angle = glm::degrees(2.0 * std::acos(std::min(1.0, std::abs(half.w))));
+  CHECK(angle == doctest::Approx(5.0).epsilon(1e-6));
+  clip.tracks[0].keys[0].interpolation = Interpolation::kSmooth;
+  const glm::dquat smooth = sample_track(clip.tracks[0], clip, 6).rotation;
+  CHECK(glm::degrees(2.0 * std::acos(std::min(1.0, std::abs(smooth.w)))) < 10.0);
+}
+
+TEST_CASE("the smooth mode never overshoots between two keys") {
+  const Clip clip = one_track({{1, 0.0}, {10, 10.0}, {12, 10.0}, {20, 0.0}, {21, 5.0}, {40, 4.9}},
+                              Interpolation::kSmooth);
+  const auto& keys = clip.tracks[0].keys;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    const double lo = std::min(keys[k].value.translation.x, keys[k + 1].value.translation.x);
+    const double hi = std::max(keys[k].value.translation.x, keys[k + 1].value.translation.x);
+    for (double f = keys[k].frame; f <= keys[k + 1].frame; f += 0.05) {
+      const double x = x_at(clip, f);
+      REQUIRE(x >= lo - 1e-12);
+      REQUIRE(x <= hi + 1e-12);
+    }
+  }
+}
+
+TEST_CASE("cycle repeats the range, the last key blending into the first") {
+  Clip clip = one_track({{1, 0.0}, {13, 10.0}}, Interpolation::kLinear);
+  clip.last_frame = 24;
+  clip.extrapolation = Extrapolation::kCycle;
+  CHECK(x_at(clip, 25) == doctest::Approx(0.0));  // one period on: the first key again
+  CHECK(x_at(clip, 13 + 24) == doctest::Approx(10.0));
+  CHECK(x_at(clip, 19) == doctest::Approx(5.0));    // halfway from 13 back to 25
+  CHECK(x_at(clip, -11) == doctest::Approx(10.0));  // and backwards: -11 is 13 a period on
+  CHECK(x_at(clip, 7 - 240) == doctest::Approx(x_at(clip, 7)));
+}
+
+TEST_CASE("edits shift keys as the timeline promises, and undo and redo restore them") {
+  Clip clip = one_track({{5, 1.0}, {10, 2.0}, {20, 3.0}}, Interpolation::kLinear);
+  clip.tracks.push_back({"leg", {{10, moved_x(7.0), Interpolation::kSmooth}}});
+  const Clip original = clip;
+  EditHistory history;
+
+  CHECK(history.execute(std::make_unique<InsertFrames>(10, 3), clip) == "");
+  CHECK(clip.tracks[0].keys[0].frame == 5);
+  CHECK(clip.tracks[0].keys[1].frame == 13);
+  CHECK(clip.tracks[0].keys[2].frame == 23);
+  CHECK(clip.tracks[1].keys[0].frame == 13);
+  CHECK(clip.last_frame == 43);
+
+  CHECK(history.execute(std::make_unique<RemoveFrames>(4, 2), clip) == "");  // frames 4 and 5
+  CHECK(clip.tracks[0].keys.size() == 2);  // the key at 5 went with its frame
+  CHECK(clip.tracks[0].keys[0].frame == 11);
+  CHECK(clip.tracks[0].keys[1].frame == 21);
+  CHECK(clip.last_frame == 41);
+
+  JointTransform pose = moved_x(9.0);
+  CHECK(history.execute(std::make_unique<InsertKeys>(
+                            30, std::vector<InsertKeys::Entry>{{"arm", pose}, {"neck", pose}}),
+                        clip) == "");
+  CHECK(clip.find_track("neck") != nullptr);
+  CHECK(clip.find_track("arm")->key_at(30) != nullptr);
+  CHECK(history.execute(std::make_unique<MoveKeys>(30, -5, std::vector<std::string>{"arm"}),
+                        clip) == "");
+  CHECK(clip.find_track("arm")->key_at(25) != nullptr);
+  CHECK(clip.find_track("neck")->key_at(30) != nullptr);
+  CHECK(history.execute(std::make_unique<DeleteKeys>(11, std::vector<std::string>{"arm"}), clip) ==
+        "");
+  CHECK(clip.find_track("arm")->key_at(11) == nullptr);
+  CHECK(clip.find_track("leg")->key_at(11) != nullptr);  // only the arm had a key at 11
+  CHECK(history.execute(std::make_unique<DeleteKeys>(99), clip) == "no key at frame 99");
+  CHECK(history.execute(std::make_unique<SetTiming>(1, 60, 30.0), clip) == "");
+  CHECK(clip.frame_rate == 30.0);
+
+  while (history.undo(clip)) {
+  }
+  CHECK(format_clip(clip, ClipFileKind::kKeyFrames) ==
+        format_clip(original, ClipFileKind::kKeyFrames));
+  CHECK(history.redo(clip));
+  CHECK(clip.last_frame == 43);
+  CHECK(history.undo_name() == "Insert frames");
+}
+
+Clip walk_clip() {
+  Clip clip;
+  clip.first_frame = 1;
+  clip.last_frame = 48;
+  clip.extrapolation = Extrapolation::kCycle;
+  const char* joints[] = {"hip", "knee", "ankle"};
+  for (int j = 0; j < 3; ++j) {
+    Track track{joints[j], {}};
+    for (int f = 1; f <= 48; f += 12) {
+      JointTransform t;
+      t.rotation = glm::angleAxis(glm::radians(20.0 * std::sin(f * 0.3 + j)), glm::dvec3(1, 0, 0));
+      t.translation = {0.01 * j, 0.02 * std::cos(f * 0.2), 0.0};
+      track.keys.push_back({f, t, f == 25 ? Interpolation::kLinear : Interpolation::kSmooth});
+    }
+    clip.tracks.push_back(track);
+  }
+  return clip;
+}
+
+TEST_CASE("bake, then reduce, gives back the motion within the tolerance") {
+  const Clip clip = walk_clip();
+  const Clip baked = bake_clip(clip);
+  CHECK(baked.key_count() == 3u * 48u);
+  for (int f = 1; f <= 48; ++f)
+    for (std::size_t t = 0; t < 3; ++t)
+      REQUIRE(transform_difference(sample_track(baked.tracks[t], baked, f),
+                                   sample_track(clip.tracks[t], clip, f)) < 1e-12);
+  for (double tolerance : {1e-2, 1e-3, 1e-4}) {
+    CAPTURE(tolerance);
+    const Clip reduced = reduce_clip(baked, tolerance);
+    for (int f = 1; f <= 48; ++f)
+      for (std::size_t t = 0; t < 3; ++t)
+        REQUIRE(transform_difference(sample_track(reduced.tracks[t], reduced, f),
+                                     sample_track(clip.tracks[t], clip, f)) <= tolerance);
+    CHECK(reduced.key_count() < (tolerance > 1e-4 ? baked.key_count() / 2 : baked.key_count()));
+  }
+  CHECK(reduce_clip(baked, 1e-2).key_count() <= clip.key_count() + 6);
+}
+
+TEST_CASE("a clip saved and loaded is identical, in both kinds") {
+  test::ScratchDir dir;
+  const Clip clip = walk_clip();
+  write_clip(dir / "walk.a3d", clip, ClipFileKind::kKeyFrames);
+  ClipFileKind kind = ClipFileKind::kFrames;
+  const Clip back = read_clip(dir / "walk.a3d", &kind);
+  CHECK(kind == ClipFileKind::kKeyFrames);
+  CHECK(format_clip(back, ClipFileKind::kKeyFrames) == format_clip(clip, ClipFileKind::kKeyFrames));
+  for (std::size_t t = 0; t < 3; ++t)
+    for (std::size_t k = 0; k < clip.tracks[t].keys.size(); ++k) {
+      CHECK(back.tracks[t].keys[k].value.rotation == clip.tracks[t].keys[k].value.rotation);
+      CHECK(back.tracks[t].keys[k].interpolation == clip.tracks[t].keys[k].interpolation);
+    }
+  write_clip(dir / "walk-frames.a3d", clip, ClipFileKind::kFrames);
+  const Clip frames = read_clip(dir / "walk-frames.a3d", &kind);
+  CHECK(kind == ClipFileKind::kFrames);
+  CHECK(frames.key_count() == 3u * 48u);
+  CHECK(format_clip(frames, ClipFileKind::kFrames) ==
+        format_clip(bake_clip(clip), ClipFileKind::kFrames));
+}
+
+// Every malformed variant of a valid file that changes one line: removed, or with one field
+// spoiled. Each must be refused naming that line or a later one (where the damage shows),
+// never accepted quietly.
+void check_every_variant_is_refused(const std::string& text, ClipFileKind kind) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  auto join = [&](const std::vector<std::string>& parts) {
+    std::string s;
+    for (const auto& p : parts) s += p + "\n";
+    return s;
+  };
+  int variants = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty() || lines[i][0] == '#') continue;
+    const bool key_record = kind == ClipFileKind::kKeyFrames && std::isdigit(lines[i][0]);
+    if (!key_record) {  // a key less is still a valid clip; any other line less is not
+      std::vector<std::string> removed = lines;
+      removed.erase(removed.begin() + std::ptrdiff_t(i));
+      CAPTURE(i);
+      CHECK_THROWS_AS(parse_clip(join(removed), "bad.a3d"), TextFileError);
+      ++variants;
+    }
+    std::istringstream fields(lines[i]);
+    std::vector<std::string> tokens;
+    for (std::string t; fields >> t;) tokens.push_back(t);
+    for (std::size_t f = 0; f < tokens.size(); ++f) {
+      for (const char* spoil : {"x", "nan", "1e999", "-7"}) {
+        std::vector<std::string> changed = tokens;
+        if (changed[f] == spoil) continue;
+        changed[f] = spoil;
+        std::vector<std::string> variant = lines;
+        std::string line;
+        for (const auto& t : changed) line += (line.empty() ? "" : " ") + t;
+        variant[i] = line;
+        std::string error = "accepted";
+        try {
+          const Clip c = parse_clip(join(variant), "bad.a3d");
+          // Another joint name is still a name, and "-7" is a fine translation or scale: such
+          // variants must still give a sound clip.
+          const bool name_field = tokens[0] == "joint" && f == 2;
+          if (c.validate().empty() && (name_field || std::string(spoil) == "-7")) error = "fine";
+        } catch (const TextFileError& e) {
+          error = e.what();
+        }
+        CAPTURE(line);
+        if (error == "fine") continue;
+        // Named at this line, or where the damage shows (a range that no longer matches the
+        // frame records is found at the first record).
+        REQUIRE(error.rfind("bad.a3d:", 0) == 0);
+        CHECK(std::stoul(error.substr(8)) >= i + 1);
+        ++variants;
+      }
+    }
+  }
+  CHECK(variants > 100);
+}
+
+TEST_CASE("every malformed .a3d variant is rejected with its line") {
+  Clip clip = walk_clip();
+  clip.last_frame = 4;  // a short frame-based file, so every line of it can be spoiled
+  for (auto& track : clip.tracks)
+    for (auto& key : track.keys) key.frame = 1 + (key.frame - 1) / 12;
+  check_every_variant_is_refused(format_clip(clip, ClipFileKind::kKeyFrames),
+                                 ClipFileKind::kKeyFrames);
+  check_every_variant_is_refused(format_clip(clip, ClipFileKind::kFrames), ClipFileKind::kFrames);
+  // And the things a careless editor does.
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_clip(text, "e.a3d");
+    } catch (const TextFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string head =
+      "Animate3D2 1 keyframes\nframe_rate 24\nrange 1 10\nextrapolation hold\njoints 1\njoint 0 "
+      "arm\n";
+  CHECK(error_of(head + "1 0 0 0 0 1 0 0 0 1 1 1 smooth\nend\n") == "accepted");
+  CHECK(error_of(head + "1 0 0 0 0 2 0 0 0 1 1 1 smooth\nend\n")
+            .find("e.a3d:7: the rotation is not a unit") != std::string::npos);
+  CHECK(error_of(head + "5 0 0 0 0 1 0 0 0 1 1 1 smooth\n2 0 0 0 0 1 0 0 0 1 1 1 smooth\nend\n")
+            .find("e.a3d:8: keys must come in frame order") != std::string::npos);
+  CHECK(error_of(head + "1 0 0 0 0 1 0 0 0 1 1 1 bouncy\nend\n").find("interpolation 'bouncy'") !=
+        std::string::npos);
+  CHECK(error_of(head + "1 0 0 0 0 1 0 0 0 1 1 1 smooth\n").find("without 'end'") !=
+        std::string::npos);
+  CHECK(error_of("Animate3D2 9 keyframes\n").find("version 9 is not supported") !=
+        std::string::npos);
+}
+
+TEST_CASE("a clip binds to any skeleton with its joints and reports the others") {
+  Skeleton skeleton;
+  skeleton.joints = {
+      {"root", -1, {0, 0, 0}, 1}, {"hip", 0, {0, -1, 0}, 1}, {"knee", 1, {0, -2, 0}, 1}};
+  const Clip clip = walk_clip();
+  std::vector<std::string> unknown;
+  const BoundClip bound = bind_clip(clip, skeleton, &unknown);
+  CHECK(unknown == std::vector<std::string>{"ankle"});
+  Pose pose;
+  evaluate_pose(bound, 5.5, pose);
+  REQUIRE(pose.local.size() == 3);
+  CHECK(pose.local[0].rotation == glm::dquat(1, 0, 0, 0));  // untracked: at rest
+  CHECK(pose.local[1].rotation == sample_track(clip.tracks[0], clip, 5.5).rotation);
+}
+
+}  // namespace
+}  // namespace a3d
