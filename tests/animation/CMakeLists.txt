@@ -2,3 +2,6 @@
 a3d_add_unit_test(animation_skinning_test SOURCES skinning_test.cpp LIBS a3d_animation)
 # Key-frame clips, their edits and the .a3d files.
 a3d_add_unit_test(animation_clip_test SOURCES clip_test.cpp LIBS a3d_animation)
+add_dependencies(animation_clip_test make_sample_animation)
+target_compile_definitions(animation_clip_test PRIVATE
+  ANIMATE3D_MAKE_SAMPLE="$<TARGET_FILE:make_sample_animation>")

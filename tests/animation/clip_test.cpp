@@ -2,7 +2,9 @@
 #include "animation/clip.h"
 #include "animation/clip_edit.h"
 #include "animation/clip_io.h"
+#include "engine/file_io.h"
 #include "engine/text_file.h"
+#include "skeleton/skeleton_io.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -10,6 +12,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace a3d {
@@ -321,4 +324,29 @@ TEST_CASE("a clip binds to any skeleton with its joints and reports the others")
 }
 
 }  // namespace
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("the shipped sample rig and loop are exactly what make_sample_animation makes") {
+  test::ScratchDir dir;
+  const auto assets = test::source_dir() / "assets";
+  std::filesystem::copy_file(assets / "elephant.off", dir / "elephant.off");
+  const std::string command =
+      std::string(ANIMATE3D_MAKE_SAMPLE) + " '" + dir.path().string() + "' > /dev/null";
+  REQUIRE(std::system(command.c_str()) == 0);
+  for (const char* name : {"elephant.skel", "elephant.weights", "elephant.a3d"}) {
+    CAPTURE(std::string(name));
+    CHECK(read_file(dir / name) == read_file(assets / name));
+  }
+  // And the loop animates joints the sample's skeleton has, seamlessly.
+  const Clip clip = read_clip(assets / "elephant.a3d");
+  std::vector<std::string> unknown;
+  bind_clip(clip, read_skeleton(assets / "elephant.skel"), &unknown);
+  CHECK(unknown.empty());
+  for (const Track& track : clip.tracks)
+    CHECK(transform_difference(sample_track(track, clip, clip.first_frame),
+                               sample_track(track, clip, clip.last_frame + 1)) < 1e-12);
+}
+
 }  // namespace a3d

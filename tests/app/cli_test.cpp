@@ -320,3 +320,68 @@ TEST_CASE("pose refuses what it cannot do, naming the problem") {
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("anim info, bake and reduce work on the shipped sample clip") {
+  test::ScratchDir dir;
+  const std::string clip = (test::source_dir() / "assets" / "elephant.a3d").string();
+  const std::string skel = (test::source_dir() / "assets" / "elephant.skel").string();
+  const Run info = run({"anim", "info", clip, "--skel", skel, "--json"});
+  REQUIRE(info.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(info.out);
+  CHECK(doc.at("kind") == "keyframes");
+  CHECK(doc.at("frame_rate") == 24.0);
+  CHECK(doc.at("frames") == 48);
+  CHECK(doc.at("extrapolation") == "cycle");
+  CHECK(doc.at("unknown_joints").empty());
+  CHECK(doc.at("keys").get<int>() > 10);
+
+  const std::string baked = (dir / "baked.a3d").string(), reduced = (dir / "reduced.a3d").string();
+  REQUIRE(run({"anim", "bake", clip, "-o", baked}).exit_code() == kExitOk);
+  const auto baked_doc = nlohmann::json::parse(run({"anim", "info", baked, "--json"}).out);
+  CHECK(baked_doc.at("kind") == "frames");
+  CHECK(baked_doc.at("keys") == 48 * baked_doc.at("joints").size());
+  REQUIRE(run({"anim", "reduce", baked, "--tolerance", "0.001", "-o", reduced}).exit_code() ==
+          kExitOk);
+  const auto reduced_doc = nlohmann::json::parse(run({"anim", "info", reduced, "--json"}).out);
+  CHECK(reduced_doc.at("kind") == "keyframes");
+  CHECK(reduced_doc.at("keys").get<int>() < baked_doc.at("keys").get<int>() / 2);
+}
+
+TEST_CASE("anim refuses bad files and bad command lines") {
+  test::ScratchDir dir;
+  test::write_text(dir / "bad.a3d", "Animate3D2 1 keyframes\nframe_rate 0\n");
+  const Run bad = run({"anim", "info", (dir / "bad.a3d").string()});
+  CHECK(bad.exit_code() == kExitBadInput);
+  CHECK(bad.err.find("bad.a3d:2: the frame rate") != std::string::npos);
+  CHECK(run({"anim"}).exit_code() == kExitUsage);
+  CHECK(run({"anim", "play", "x.a3d"}).exit_code() == kExitUsage);
+  const std::string clip = (test::source_dir() / "assets" / "elephant.a3d").string();
+  CHECK(run({"anim", "reduce", clip, "-o", (dir / "r.a3d").string()}).exit_code() == kExitUsage);
+  CHECK(run({"anim", "bake", clip, "-o", clip}).exit_code() == kExitUsage);  // never over the input
+  // A skeleton without the clip's joints is reported, not silently ignored.
+  REQUIRE(run({"rig", test::shared_mesh("eight.off").string(), "--out", dir.path().string()})
+              .exit_code() == kExitOk);
+  const Run other = run({"anim", "info", clip, "--skel", (dir / "eight.skel").string()});
+  CHECK(other.exit_code() == kExitOk);
+  CHECK(other.err.find("has no joint") != std::string::npos);
+}
+
+TEST_CASE("pose takes a clip's frame") {
+  test::ScratchDir dir;
+  const auto assets = test::source_dir() / "assets";
+  const std::string out1 = (dir / "f1.obj").string(), out13 = (dir / "f13.obj").string();
+  for (const auto& [frame, out] : {std::pair<std::string, std::string>{"1", out1}, {"13", out13}}) {
+    REQUIRE(run({"pose", (assets / "elephant.off").string(), "--skel",
+                 (assets / "elephant.skel").string(), "--weights",
+                 (assets / "elephant.weights").string(), "--anim",
+                 (assets / "elephant.a3d").string(), "--frame", frame, "-o", out})
+                .exit_code() == kExitOk);
+  }
+  MeshWarnings warnings;
+  const RawMesh a = read_raw_mesh(out1, warnings), b = read_raw_mesh(out13, warnings);
+  CHECK(a.positions != b.positions);  // the trunk has swung
+}
+
+}  // namespace a3d

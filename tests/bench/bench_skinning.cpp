@@ -1,11 +1,14 @@
 // Skeleton plus skin weights (RigJob with stage 7) on every shared mesh, and skinning
-// throughput (linear blend and dual quaternions) on the result. Prints Markdown.
+// throughput (linear blend and dual quaternions) on the result; then, for man.off, what a
+// player spends per frame: evaluating a key-frame clip of every joint at a random frame
+// (a scrubbing user), the skinning transforms, and skinning. Prints Markdown.
 //
 //   bench_skinning [meshes dir] [--runs N]
 //
 // Pinocchio (Baran and Popovic 2007), the peer the weights issue names, is not packaged for
 // Debian; its figures on this machine come from the issue (elephant.off 3.4 s, armadillo.off
 // 6.1 s, man.off fails) and the table shows our time against them.
+#include "animation/clip.h"
 #include "animation/pose.h"
 #include "animation/skinning.h"
 #include "engine/mesh_io.h"
@@ -86,6 +89,58 @@ int run(const std::string& meshes, int runs) {
   return 0;
 }
 
+// A clip keying every joint every 6 frames over 240 frames, sampled at random frames.
+int player(const std::string& meshes) {
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(bench::meshes_dir(meshes) / "man.off", warnings);
+  const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
+  Clip clip;
+  clip.first_frame = 1;
+  clip.last_frame = 240;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);
+  for (const Joint& joint : rig.skeleton.joints) {
+    Track track{joint.name, {}};
+    for (int f = 1; f <= 240; f += 6)
+      track.keys.push_back(
+          {f,
+           {{0, 0, 0},
+            rotation_from_euler_degrees({angle(random), angle(random), angle(random)}),
+            {1, 1, 1}},
+           Interpolation::kSmooth});
+    clip.tracks.push_back(track);
+  }
+  const BoundClip bound = bind_clip(clip, rig.skeleton);
+  std::uniform_real_distribution<double> when(1.0, 240.0);
+  Pose pose;
+  std::printf(
+      "\n| man.off, per frame | evaluate pose ms | transforms ms | LBS ms | DQS ms | frames/s "
+      "(LBS) | frames/s (DQS) |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<double> evaluate, transforms_ms, lbs, dqs;
+  for (int r = 0; r < 200; ++r) {
+    auto t0 = Clock::now();
+    evaluate_pose(bound, when(random), pose);
+    evaluate.push_back(ms_since(t0));
+    t0 = Clock::now();
+    const auto transforms = compute_skinning_transforms(rig.skeleton, pose);
+    transforms_ms.push_back(ms_since(t0));
+    t0 = Clock::now();
+    auto posed = skin_positions(mesh.positions, rig.weights, transforms, SkinningMethod::kLinear);
+    lbs.push_back(ms_since(t0));
+    t0 = Clock::now();
+    posed =
+        skin_positions(mesh.positions, rig.weights, transforms, SkinningMethod::kDualQuaternion);
+    dqs.push_back(ms_since(t0));
+  }
+  const double e = bench::median(evaluate), t = bench::median(transforms_ms),
+               l = bench::median(lbs), d = bench::median(dqs);
+  std::printf("| %zu vertices, %zu joints, %zu keys | %.3f | %.3f | %.3f | %.3f | %.0f | %.0f |\n",
+              mesh.positions.size(), rig.skeleton.joints.size(), clip.key_count(), e, t, l, d,
+              1000.0 / (e + t + l), 1000.0 / (e + t + d));
+  return 0;
+}
+
 }  // namespace
 }  // namespace a3d
 
@@ -99,5 +154,6 @@ int main(int argc, char** argv) {
     else
       meshes = arg;
   }
-  return a3d::run(meshes, runs);
+  const int status = a3d::run(meshes, runs);
+  return status != 0 ? status : a3d::player(meshes);
 }
