@@ -4,6 +4,7 @@
 #include "animation/clip_io.h"
 #include "animation/pose.h"
 #include "animation/skinning.h"
+#include "app/project.h"
 #include "app/rig_report.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
@@ -73,6 +74,10 @@ Usage:
   animate3d anim reduce IN.a3d --tolerance T -o OUT.a3d
                                    the fewest smooth keys that stay within T (translation and
                                    scale in mesh units, rotation as quaternion distance)
+  animate3d project new MESH -o NAME.a3dproj [--rig | --skel S --weights W] [--anim CLIP.a3d]
+                                   a project package: the mesh copied in, its rig and clips
+  animate3d project info NAME.a3dproj [--json]
+                                   what a package holds, and what is missing or damaged
   animate3d mrg MESH [options]     the multiresolution Reeb graph (Hilaga et al. 2001), the
                                    baseline the thesis compares against
       --levels K                   finest level has 2^K intervals (default 6)
@@ -594,6 +599,122 @@ int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostre
   return kExitOk;
 }
 
+int run_project(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() < 2) throw UsageError("project needs new or info");
+  const std::string& action = args[1];
+  if (action != "new" && action != "info")
+    throw UsageError("project takes new or info, not '" + action + "'");
+  std::optional<std::filesystem::path> input, output, skel, weights_file, anim;
+  bool rig = false, json = false;
+  ArgumentCursor cursor(args, 2);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (action == "new" && (arg == "-o" || arg == "--out")) {
+      output = cursor.value_of(arg);
+    } else if (action == "new" && arg == "--rig") {
+      rig = true;
+    } else if (action == "new" && arg == "--skel") {
+      skel = cursor.value_of(arg);
+    } else if (action == "new" && arg == "--weights") {
+      weights_file = cursor.value_of(arg);
+    } else if (action == "new" && arg == "--anim") {
+      anim = cursor.value_of(arg);
+    } else if (action == "info" && arg == "--json") {
+      json = true;
+    } else if (arg.starts_with("-")) {
+      throw UsageError("project " + action + ": unknown option " + arg);
+    } else if (input) {
+      throw UsageError("project " + action + " takes one input");
+    } else {
+      input = arg;
+    }
+  }
+  if (!input) throw UsageError(action == "new" ? "project new needs a MESH" : "project info needs NAME.a3dproj");
+  if (action == "info") {
+    LoadedProject loaded;
+    try {
+      loaded = load_project(*input);
+    } catch (const ProjectError& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitBadInput;
+    }
+    const Project& p = loaded.project;
+    if (json) {
+      nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+      for (const ProjectClip& c : p.clips)
+        clips.push_back({{"name", c.name}, {"frames", c.clip.frame_count()}, {"keys", c.clip.key_count()}});
+      const nlohmann::ordered_json doc = {
+          {"project", input->string()},
+          {"mesh", {{"name", p.mesh_name}, {"vertices", loaded.mesh.positions.size()}, {"faces", loaded.mesh.triangles.size()}}},
+          {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
+          {"weights", p.weights.has_value()},
+          {"clips", clips},
+          {"render", {{"width", p.render.video.width}, {"height", p.render.video.height},
+                      {"frame_rate", p.render.video.frame_rate}, {"codec", p.render.video.codec},
+                      {"first_frame", p.render.first_frame}, {"last_frame", p.render.last_frame}}},
+          {"problems", loaded.problems},
+      };
+      out << doc.dump(2) << '\n';
+    } else {
+      out << input->string() << ": " << p.mesh_name << " (" << loaded.mesh.positions.size() << " vertices), "
+          << (p.skeleton ? std::to_string(p.skeleton->joints.size()) + " joints" : "no skeleton") << ", "
+          << (p.weights ? "weights" : "no weights") << ", " << p.clips.size() << " clips\n";
+      for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
+    }
+    return kExitOk;
+  }
+
+  if (!output) throw UsageError("project new needs -o NAME.a3dproj");
+  if (!is_project_path(*output)) throw UsageError("-o must name a folder ending in .a3dproj");
+  if (rig && skel) throw UsageError("--rig and --skel both give a skeleton: choose one");
+  if (skel.has_value() != weights_file.has_value()) throw UsageError("--skel and --weights go together");
+  Project project;
+  MeshWarnings warnings;
+  std::optional<RawMesh> mesh;
+  try {
+    project = project_from_mesh(*input);
+    mesh = read_raw_mesh(*input, warnings);
+  } catch (const MeshReadError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  try {
+    if (rig) {
+      const RigResult result = RigJob{&*mesh, RigParams{}}.Run();
+      project.skeleton = result.skeleton;
+      project.weights = result.weights;
+    } else if (skel) {
+      project.skeleton = read_skeleton(*skel);
+      project.weights = read_skin_weights(*weights_file, *project.skeleton);
+      if (const std::string problem = check_skin_weights(*project.weights, *project.skeleton, mesh->positions.size());
+          !problem.empty())
+        throw TextFileError(*weights_file, 0, "does not fit " + input->string() + ": " + problem);
+    }
+    if (anim) project.clips.push_back({anim->stem().string(), read_clip(*anim)});
+  } catch (const TextFileError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  } catch (const RigError& error) {
+    err << "animate3d: " << input->string() << ": " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  if (!project.clips.empty()) {
+    project.render.first_frame = project.clips[0].clip.first_frame;
+    project.render.last_frame = project.clips[0].clip.last_frame;
+    project.render.video.frame_rate = project.clips[0].clip.frame_rate;
+  }
+  try {
+    save_project(*output, project);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  out << output->string() << ": " << project.mesh_name << ", "
+      << (project.skeleton ? std::to_string(project.skeleton->joints.size()) + " joints" : "no skeleton")
+      << ", " << project.clips.size() << " clips\n";
+  return kExitOk;
+}
+
 int run_mrg(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::optional<std::filesystem::path> file, graph_out;
   bool json = false;
@@ -717,6 +838,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "mrg") return run_mrg(args, out, err);
     if (command == "pose") return run_pose(args, out, err);
     if (command == "anim") return run_anim(args, out, err);
+    if (command == "project") return run_project(args, out, err);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& error) {
     err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";

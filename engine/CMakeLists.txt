@@ -6,6 +6,7 @@ add_library(a3d_engine
   mesh_queries.cpp
   mesh_repair.cpp
   line_graph.cpp
+  video_encoder.cpp
   camera.cpp
   image.cpp
   text_file.cpp
@@ -13,7 +14,8 @@ add_library(a3d_engine
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE PkgConfig::STB a3d_warnings)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE PkgConfig::STB PkgConfig::FFMPEG a3d_warnings)
 
 if(ANIMATE3D_GUI)
   add_subdirectory(render)

@@ -10,6 +10,14 @@ constexpr float kPi = 3.14159265358979f;
 constexpr float kMaxPitch = 0.5f * kPi - 0.01f;  // stay off the pole so "up" stays defined
 }  // namespace
 
+void OrbitCamera::set_pose(const CameraPose& pose) {
+  target_ = pose.target;
+  distance_ = std::max(pose.distance, 1e-6f);
+  scene_radius_ = std::max(scene_radius_, distance_ * 1e-3f);
+  yaw_ = pose.yaw;
+  pitch_ = std::clamp(pose.pitch, -kMaxPitch, kMaxPitch);
+}
+
 void OrbitCamera::orbit(float dx_pixels, float dy_pixels, float viewport_height) {
   const float radians_per_pixel = kPi / std::max(viewport_height, 1.0f);
   yaw_ -= dx_pixels * radians_per_pixel;

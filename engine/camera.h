@@ -11,8 +11,18 @@
 
 namespace a3d {
 
+// Where an orbit camera is, as a project file stores it.
+struct CameraPose {
+  glm::vec3 target{0.0f};
+  float distance = 3.0f;
+  float yaw = 0.6f;
+  float pitch = -0.35f;
+};
+
 class OrbitCamera {
  public:
+  CameraPose pose() const { return {target_, distance_, yaw_, pitch_}; }
+  void set_pose(const CameraPose& pose);
   // Orbits by pixel deltas; a full viewport width turns the view about half a turn.
   void orbit(float dx_pixels, float dy_pixels, float viewport_height);
   // Moves the target so the point under the cursor follows it.

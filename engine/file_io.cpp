@@ -143,4 +143,26 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view c
   }
 }
 
+std::filesystem::path reserve_temporary_beside(const std::filesystem::path& file) {
+  const std::filesystem::path target = resolve_link(file);
+  std::filesystem::path temporary;
+  FileDescriptor fd(create_temporary(target, temporary));
+  if (!fd.valid())
+    throw FileError(file, "cannot create a temporary file beside it: " + system_reason(errno));
+  copy_permissions(target, fd.get());
+  return temporary;
+}
+
+void commit_temporary(const std::filesystem::path& temporary, const std::filesystem::path& file) {
+  const std::filesystem::path target = resolve_link(file);
+  FileDescriptor fd(::open(temporary.c_str(), O_RDWR | O_CLOEXEC));
+  if (!fd.valid()) throw FileError(file, "cannot reopen what was written: " + system_reason(errno));
+  if (::fsync(fd.get()) != 0) throw FileError(file, "cannot flush to disk: " + system_reason(errno));
+  if (const int error = fd.close()) throw FileError(file, "cannot write: " + system_reason(error));
+  if (::rename(temporary.c_str(), target.c_str()) != 0)
+    throw FileError(file, "cannot replace: " + system_reason(errno));
+  if (const int error = sync_directory(target.parent_path()))
+    throw FileError(file, "saved, but cannot sync its directory: " + system_reason(error));
+}
+
 }  // namespace a3d

@@ -27,4 +27,11 @@ class FileError : public std::runtime_error {
 std::string read_file(const std::filesystem::path& file);
 void write_file_atomically(const std::filesystem::path& file, std::string_view contents);
 
+// The same guarantee for files that other code streams out (a video): reserve a fresh
+// temporary file beside `file` (created empty, a name no other save uses), let the writer
+// fill it, then commit it: flushed to disk, renamed over `file`, directory synced. Both throw
+// FileError; a writer that gives up removes the temporary file itself.
+std::filesystem::path reserve_temporary_beside(const std::filesystem::path& file);
+void commit_temporary(const std::filesystem::path& temporary, const std::filesystem::path& file);
+
 }  // namespace a3d

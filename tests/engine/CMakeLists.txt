@@ -10,3 +10,5 @@ a3d_add_unit_test(engine_mesh_queries_test SOURCES mesh_queries_test.cpp LIBS a3
 a3d_add_unit_test(engine_mesh_repair_test SOURCES mesh_repair_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_worker_test SOURCES worker_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_text_file_test SOURCES text_file_test.cpp line_graph_test.cpp LIBS a3d_engine)
+# AVI export, checked with ffprobe (Debian package ffmpeg, a test dependency only).
+a3d_add_unit_test(engine_video_encoder_test SOURCES video_encoder_test.cpp LIBS a3d_engine nlohmann_json::nlohmann_json)

@@ -1,0 +1,292 @@
+#include "app/project.h"
+
+#include "animation/clip_io.h"
+#include "engine/file_io.h"
+#include "engine/mesh_io.h"
+#include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <set>
+
+namespace a3d {
+namespace {
+
+constexpr const char* kManifest = "manifest.json";
+
+std::string lowercase(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A name for the mesh's bytes: the same mesh keeps its file from save to save.
+std::string content_name(const std::string& bytes, const std::string& original_name) {
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  for (const char c : bytes) {
+    hash ^= std::uint8_t(c);
+    hash *= 1099511628211ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  const std::string extension = lowercase(std::filesystem::path(original_name).extension().string());
+  return std::string("mesh-") + text + (extension == ".obj" ? ".obj" : ".off");
+}
+
+RawMesh parse_mesh_bytes(const std::string& bytes, const std::filesystem::path& file) {
+  MeshWarnings warnings;
+  return lowercase(file.extension().string()) == ".obj" ? parse_obj(bytes, file, warnings)
+                                                        : parse_off(bytes, file, warnings);
+}
+
+nlohmann::ordered_json render_json(const RenderSettings& r) {
+  return {{"width", r.video.width},         {"height", r.video.height},
+          {"frame_rate", r.video.frame_rate}, {"codec", r.video.codec},
+          {"quality", r.video.quality},      {"first_frame", r.first_frame},
+          {"last_frame", r.last_frame},      {"skeleton", r.draw_skeleton},
+          {"method", r.dual_quaternion ? "dqs" : "lbs"}};
+}
+
+RenderSettings render_from_json(const nlohmann::json& j) {
+  RenderSettings r;
+  r.video.width = j.at("width").get<int>();
+  r.video.height = j.at("height").get<int>();
+  r.video.frame_rate = j.at("frame_rate").get<double>();
+  r.video.codec = j.at("codec").get<std::string>();
+  r.video.quality = j.at("quality").get<int>();
+  r.first_frame = j.at("first_frame").get<int>();
+  r.last_frame = j.at("last_frame").get<int>();
+  r.draw_skeleton = j.at("skeleton").get<bool>();
+  r.dual_quaternion = j.at("method").get<std::string>() == "dqs";
+  return r;
+}
+
+// Which file holds what: read from the manifest, or guessed from the folder.
+struct Layout {
+  int generation = 0;
+  std::string mesh_file, mesh_name;
+  std::string skeleton_file, weights_file;
+  std::vector<std::pair<std::string, std::string>> clips;  // name, file
+  std::optional<RenderSettings> render;
+  std::optional<CameraPose> camera;
+};
+
+Layout layout_from_manifest(const std::filesystem::path& package) {
+  const nlohmann::json m = nlohmann::json::parse(read_file(package / kManifest));
+  if (m.at("format") != "animate3d_project") throw ProjectError("not an Animate3D project manifest");
+  const int version = m.at("version").get<int>();
+  if (version < 1 || version > kProjectFormatVersion)
+    throw ProjectError("project format version " + std::to_string(version) +
+                       " is not supported (this build reads 1 to " +
+                       std::to_string(kProjectFormatVersion) + ")");
+  Layout layout;
+  layout.generation = m.at("generation").get<int>();
+  layout.mesh_file = m.at("mesh").at("file").get<std::string>();
+  layout.mesh_name = m.at("mesh").at("name").get<std::string>();
+  if (m.contains("skeleton")) layout.skeleton_file = m.at("skeleton").get<std::string>();
+  if (m.contains("weights")) layout.weights_file = m.at("weights").get<std::string>();
+  for (const auto& clip : m.value("clips", nlohmann::json::array()))
+    layout.clips.push_back({clip.at("name").get<std::string>(), clip.at("file").get<std::string>()});
+  if (m.contains("render")) layout.render = render_from_json(m.at("render"));
+  if (m.contains("camera")) {
+    const auto& c = m.at("camera");
+    CameraPose pose;
+    pose.target = {c.at("target").at(0).get<float>(), c.at("target").at(1).get<float>(),
+                   c.at("target").at(2).get<float>()};
+    pose.distance = c.at("distance").get<float>();
+    pose.yaw = c.at("yaw").get<float>();
+    pose.pitch = c.at("pitch").get<float>();
+    layout.camera = pose;
+  }
+  // Names are plain file names inside the package: a manifest cannot point elsewhere.
+  auto plain = [](const std::string& name) {
+    return name.empty() || (name.find('/') == std::string::npos && name != "." && name != "..");
+  };
+  bool ok = plain(layout.mesh_file) && plain(layout.skeleton_file) && plain(layout.weights_file);
+  for (const auto& [name, file] : layout.clips) ok = ok && plain(file) && !file.empty();
+  if (!ok || layout.mesh_file.empty()) throw ProjectError("the manifest names a file outside the package");
+  return layout;
+}
+
+// The generation number in "kind-<g>..." file names, or -1.
+int generation_of(const std::string& name, const std::string& kind) {
+  if (name.rfind(kind + "-", 0) != 0) return -1;
+  try {
+    return std::stoi(name.substr(kind.size() + 1));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+// Without a usable manifest: the newest generation that has a skeleton, its weights and clips.
+Layout layout_from_folder(const std::filesystem::path& package) {
+  Layout layout;
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(package, error))
+    if (entry.is_regular_file()) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  for (const std::string& name : names)
+    if (name.rfind("mesh-", 0) == 0 && name.find(".tmp-") == std::string::npos) {
+      layout.mesh_file = name;
+      layout.mesh_name = name;
+    }
+  int newest = -1;
+  for (const std::string& name : names)
+    if (name.size() > 5 && name.find(".tmp-") == std::string::npos &&
+        name.substr(name.size() - 5) == ".skel")
+      newest = std::max(newest, generation_of(name, "skeleton"));
+  layout.generation = newest;
+  if (newest >= 0) {
+    const std::string g = std::to_string(newest);
+    layout.skeleton_file = "skeleton-" + g + ".skel";
+    if (std::filesystem::exists(package / ("weights-" + g + ".weights")))
+      layout.weights_file = "weights-" + g + ".weights";
+    for (const std::string& name : names)
+      if (name.rfind("clip-" + g + "-", 0) == 0 && name.find(".tmp-") == std::string::npos)
+        layout.clips.push_back({std::filesystem::path(name).stem().string(), name});
+  }
+  return layout;
+}
+
+}  // namespace
+
+bool is_project_path(const std::filesystem::path& path) {
+  std::string text = path.string();
+  while (!text.empty() && text.back() == '/') text.pop_back();
+  return lowercase(std::filesystem::path(text).extension().string()) == kProjectExtension;
+}
+
+Project project_from_mesh(const std::filesystem::path& mesh_file) {
+  Project project;
+  try {
+    project.mesh_bytes = read_file(mesh_file);
+  } catch (const FileError& error) {
+    throw MeshReadError(mesh_file, 0, error.problem());
+  }
+  project.mesh_name = mesh_file.filename().string();
+  parse_mesh_bytes(project.mesh_bytes, mesh_file);  // refuses what cannot be opened later
+  return project;
+}
+
+void save_project(const std::filesystem::path& package, const Project& project) {
+  std::error_code error;
+  std::filesystem::create_directories(package, error);
+  if (error) throw FileError(package, "cannot create the project folder: " + error.message());
+  int generation = 0;
+  try {
+    generation = layout_from_manifest(package).generation;
+  } catch (const std::exception&) {
+    generation = std::max(0, layout_from_folder(package).generation);
+  }
+  ++generation;
+  const std::string g = std::to_string(generation);
+
+  nlohmann::ordered_json manifest = {{"format", "animate3d_project"},
+                                     {"version", kProjectFormatVersion},
+                                     {"generation", generation}};
+  std::set<std::string> keep = {kManifest};
+  const std::string mesh_file = content_name(project.mesh_bytes, project.mesh_name);
+  if (!std::filesystem::exists(package / mesh_file))
+    write_file_atomically(package / mesh_file, project.mesh_bytes);
+  manifest["mesh"] = {{"file", mesh_file}, {"name", project.mesh_name}};
+  keep.insert(mesh_file);
+  if (project.skeleton) {
+    const std::string file = "skeleton-" + g + ".skel";
+    write_skeleton(package / file, *project.skeleton);
+    manifest["skeleton"] = file;
+    keep.insert(file);
+    if (project.weights) {
+      const std::string weights = "weights-" + g + ".weights";
+      write_skin_weights(package / weights, *project.weights, *project.skeleton);
+      manifest["weights"] = weights;
+      keep.insert(weights);
+    }
+  }
+  nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < project.clips.size(); ++i) {
+    const std::string file = "clip-" + g + "-" + std::to_string(i) + ".a3d";
+    write_clip(package / file, project.clips[i].clip, ClipFileKind::kKeyFrames);
+    clips.push_back({{"name", project.clips[i].name}, {"file", file}});
+    keep.insert(file);
+  }
+  manifest["clips"] = clips;
+  manifest["render"] = render_json(project.render);
+  if (project.camera) {
+    const CameraPose& c = *project.camera;
+    manifest["camera"] = {{"target", {c.target.x, c.target.y, c.target.z}},
+                          {"distance", c.distance},
+                          {"yaw", c.yaw},
+                          {"pitch", c.pitch}};
+  }
+  // The switch: before this rename the previous save is the package, after it this one.
+  write_file_atomically(package / kManifest, manifest.dump(2) + "\n");
+
+  for (const auto& entry : std::filesystem::directory_iterator(package, error)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.rfind("mesh-", 0) == 0 || name.rfind("skeleton-", 0) == 0 ||
+                      name.rfind("weights-", 0) == 0 || name.rfind("clip-", 0) == 0 ||
+                      name.rfind(std::string(kManifest) + ".tmp-", 0) == 0;
+    if (ours && !keep.count(name)) std::filesystem::remove(entry.path(), error);
+  }
+}
+
+LoadedProject load_project(const std::filesystem::path& package) {
+  LoadedProject loaded;
+  if (!std::filesystem::is_directory(package))
+    throw ProjectError(package.string() + ": not a project folder");
+  Layout layout;
+  try {
+    layout = layout_from_manifest(package);
+  } catch (const std::exception& error) {
+    loaded.problems.push_back((package / kManifest).string() + ": " + error.what() +
+                              "; opened the newest files found in the folder instead");
+    layout = layout_from_folder(package);
+  }
+  if (layout.mesh_file.empty()) throw ProjectError(package.string() + ": the package holds no mesh");
+  Project& project = loaded.project;
+  project.mesh_name = layout.mesh_name;
+  try {
+    project.mesh_bytes = read_file(package / layout.mesh_file);
+    loaded.mesh = parse_mesh_bytes(project.mesh_bytes, package / layout.mesh_file);
+  } catch (const std::exception& error) {
+    throw ProjectError(std::string("cannot open the project's mesh: ") + error.what());
+  }
+  if (!layout.skeleton_file.empty()) {
+    try {
+      project.skeleton = read_skeleton(package / layout.skeleton_file);
+    } catch (const std::exception& error) {
+      loaded.problems.push_back(std::string(error.what()) + "; the project opens without its skeleton");
+    }
+  }
+  if (!layout.weights_file.empty()) {
+    if (!project.skeleton) {
+      loaded.problems.push_back((package / layout.weights_file).string() +
+                                ": left out, the skeleton it belongs to is missing");
+    } else {
+      try {
+        SkinWeights weights = read_skin_weights(package / layout.weights_file, *project.skeleton);
+        const std::string problem = check_skin_weights(weights, *project.skeleton, loaded.mesh.positions.size());
+        if (!problem.empty()) throw ProjectError((package / layout.weights_file).string() + ": " + problem);
+        project.weights = std::move(weights);
+      } catch (const std::exception& error) {
+        loaded.problems.push_back(std::string(error.what()) + "; the project opens without weights");
+      }
+    }
+  }
+  for (const auto& [name, file] : layout.clips) {
+    try {
+      project.clips.push_back({name, read_clip(package / file)});
+    } catch (const std::exception& error) {
+      loaded.problems.push_back(std::string(error.what()) + "; clip '" + name + "' is left out");
+    }
+  }
+  if (layout.render) project.render = *layout.render;
+  project.camera = layout.camera;
+  return loaded;
+}
+
+}  // namespace a3d

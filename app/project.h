@@ -1,0 +1,82 @@
+// Project packages: a NAME.a3dproj folder with everything a piece of work needs (thesis 5.1:
+// "a full package of animation, skeleton, mesh, weights linked to a project file").
+//
+//   manifest.json        what the package holds and which file holds it (docs/formats.md)
+//   mesh-<hash>.<ext>    the user's mesh, copied in byte for byte (their file is never written)
+//   skeleton-<g>.skel, weights-<g>.weights, clip-<g>-<i>.a3d   generation g of the save
+//
+// A save never changes a file the current manifest names: it writes the new generation's
+// files under new names (each atomically), then replaces manifest.json (atomically: that is
+// the moment the package switches), then removes the files no manifest names. A crash at any
+// point leaves the previous save or the new one, never a mix. The mesh keeps its name while
+// its bytes do not change.
+//
+// Loading opens what it can: a missing or damaged part is listed in `problems` and left out;
+// with a damaged manifest the newest complete generation of files in the folder is used.
+// Only a package without a readable mesh cannot be opened.
+#pragma once
+
+#include "animation/clip.h"
+#include "engine/camera.h"
+#include "engine/mesh.h"
+#include "engine/video_encoder.h"
+#include "skeleton/skeleton.h"
+#include "skeleton/skin_weights.h"
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+constexpr int kProjectFormatVersion = 1;
+constexpr const char* kProjectExtension = ".a3dproj";
+
+struct ProjectClip {
+  std::string name;
+  Clip clip;
+};
+
+struct RenderSettings {
+  VideoSettings video;
+  int first_frame = 1;  // inclusive
+  int last_frame = 48;
+  bool draw_skeleton = false;
+  bool dual_quaternion = false;  // skinning method
+};
+
+struct Project {
+  std::string mesh_name;   // the file name it came from, e.g. "elephant.off"
+  std::string mesh_bytes;  // that file's contents, unchanged
+  std::optional<Skeleton> skeleton;
+  std::optional<SkinWeights> weights;
+  std::vector<ProjectClip> clips;
+  RenderSettings render;
+  std::optional<CameraPose> camera;
+};
+
+class ProjectError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A project from a mesh file (read, checked, copied into memory). Throws MeshReadError.
+Project project_from_mesh(const std::filesystem::path& mesh_file);
+
+// Throws FileError (nothing changed on disk that the current manifest names).
+void save_project(const std::filesystem::path& package, const Project& project);
+
+struct LoadedProject {
+  Project project;
+  RawMesh mesh;                       // parsed from mesh_bytes
+  std::vector<std::string> problems;  // what was missing or damaged, one sentence each
+};
+
+// Throws ProjectError when not even the mesh can be read.
+LoadedProject load_project(const std::filesystem::path& package);
+
+bool is_project_path(const std::filesystem::path& path);  // ends in .a3dproj
+
+}  // namespace a3d

@@ -1,0 +1,190 @@
+// Project packages: a save survives being killed at any moment, a damaged package opens what
+// it can, and the user's own mesh is never written.
+#include "animation/clip_io.h"
+#include "app/project.h"
+#include "engine/file_io.h"
+#include "engine/mesh_io.h"
+#include "skeleton/rig.h"
+#include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+
+#include <csignal>
+#include <random>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace a3d {
+namespace {
+
+// A project whose every part says which save `n` it belongs to.
+Project project_number(const Project& base, const RigResult& rig, int n) {
+  Project p = base;
+  p.skeleton = rig.skeleton;
+  p.skeleton->joints[0].position.x = 0.001 * n;
+  p.weights = rig.weights;
+  Clip clip;
+  clip.frame_rate = 24.0 + n;
+  clip.tracks.push_back({rig.skeleton.joints[0].name, {{1, {}, Interpolation::kSmooth}}});
+  clip.tracks[0].keys[0].value.translation.y = 0.01 * n;
+  p.clips = {{"take " + std::to_string(n), clip}};
+  p.render.last_frame = 10 + n;
+  p.camera = CameraPose{{0, float(n), 0}, 2.0f, 0.1f, -0.2f};
+  return p;
+}
+
+// Which save a loaded project is, checking that every part agrees (-1 when they do not).
+int number_of(const LoadedProject& loaded) {
+  const Project& p = loaded.project;
+  if (!p.skeleton || !p.weights || p.clips.size() != 1 || !p.camera) return -1;
+  const int n = int(std::lround(p.clips[0].clip.frame_rate - 24.0));
+  const bool agree = p.skeleton->joints[0].position.x == 0.001 * n &&
+                     p.clips[0].clip.tracks[0].keys[0].value.translation.y == 0.01 * n &&
+                     p.clips[0].name == "take " + std::to_string(n) && p.render.last_frame == 10 + n &&
+                     p.camera->target.y == float(n);
+  return agree ? n : -1;
+}
+
+struct Fixture {
+  test::ScratchDir dir;
+  std::filesystem::path mesh_file = dir / "eight.off";
+  Project base;
+  RigResult rig;
+  Fixture() {
+    std::filesystem::copy_file(test::shared_mesh("eight.off"), mesh_file);
+    base = project_from_mesh(mesh_file);
+    MeshWarnings warnings;
+    const RawMesh mesh = read_raw_mesh(mesh_file, warnings);
+    rig = RigJob{&mesh, RigParams{}}.Run();
+  }
+};
+
+TEST_CASE("a project saved and opened again is the same, and the user's mesh is untouched") {
+  Fixture f;
+  const std::string original = read_file(f.mesh_file);
+  const auto package = f.dir / "eight.a3dproj";
+  save_project(package, project_number(f.base, f.rig, 3));
+  LoadedProject loaded = load_project(package);
+  CHECK(loaded.problems.empty());
+  CHECK(number_of(loaded) == 3);
+  CHECK(loaded.project.mesh_bytes == original);
+  CHECK(loaded.project.mesh_name == "eight.off");
+  CHECK(loaded.mesh.positions.size() == 315);
+  CHECK(format_skin_weights(*loaded.project.weights, *loaded.project.skeleton) ==
+        format_skin_weights(f.rig.weights, f.rig.skeleton));
+
+  // Saving again: the mesh file stays, the old generation goes, nothing else is left.
+  save_project(package, project_number(f.base, f.rig, 4));
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(package))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  REQUIRE(names.size() == 5);
+  CHECK(names[0] == "clip-2-0.a3d");
+  CHECK(names[1] == "manifest.json");
+  CHECK(names[2].rfind("mesh-", 0) == 0);
+  CHECK(names[3] == "skeleton-2.skel");
+  CHECK(names[4] == "weights-2.weights");
+  CHECK(number_of(load_project(package)) == 4);
+  CHECK(read_file(f.mesh_file) == original);
+}
+
+TEST_CASE("a save killed at any moment leaves the previous save or the new one, never a mix") {
+  Fixture f;
+  const auto package = f.dir / "killed.a3dproj";
+  save_project(package, project_number(f.base, f.rig, 0));
+  std::mt19937 random(20261212);
+  std::uniform_int_distribution<int> wait_us(200, 40000);
+  int highest_seen = 0;
+  for (int trial = 0; trial < 25; ++trial) {
+    int confirmed[2];
+    REQUIRE(pipe(confirmed) == 0);
+    const int first = highest_seen + 1;
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {  // saves over and over until it is killed
+      close(confirmed[0]);
+      for (int n = first;; ++n) {
+        save_project(package, project_number(f.base, f.rig, n));
+        if (write(confirmed[1], &n, sizeof n) != sizeof n) _exit(1);
+      }
+    }
+    close(confirmed[1]);
+    usleep(useconds_t(wait_us(random)));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    int last_confirmed = first - 1;
+    for (int n; read(confirmed[0], &n, sizeof n) == sizeof n;) last_confirmed = n;
+    close(confirmed[0]);
+
+    const LoadedProject loaded = load_project(package);
+    CAPTURE(trial);
+    CHECK(loaded.problems.empty());
+    const int n = number_of(loaded);
+    // Every confirmed save is there, and at most the one being written when it died.
+    CHECK(n >= last_confirmed);
+    CHECK(n <= last_confirmed + 1);
+    highest_seen = std::max(highest_seen, n);
+  }
+  CHECK(highest_seen > 25);  // the saves really ran
+}
+
+TEST_CASE("a damaged package opens what it can and says what is missing") {
+  Fixture f;
+  const auto package = f.dir / "damaged.a3dproj";
+  save_project(package, project_number(f.base, f.rig, 7));
+
+  SUBCASE("missing weights") {
+    std::filesystem::remove(package / "weights-1.weights");
+    const LoadedProject loaded = load_project(package);
+    REQUIRE(loaded.problems.size() == 1);
+    CHECK(loaded.problems[0].find("weights-1.weights") != std::string::npos);
+    CHECK(loaded.project.skeleton.has_value());
+    CHECK(!loaded.project.weights.has_value());
+    CHECK(loaded.project.clips.size() == 1);
+  }
+  SUBCASE("truncated weights") {
+    const std::string text = read_file(package / "weights-1.weights");
+    write_file_atomically(package / "weights-1.weights", text.substr(0, text.size() / 2));
+    const LoadedProject loaded = load_project(package);
+    REQUIRE(loaded.problems.size() == 1);
+    CHECK(loaded.problems[0].find("weights-1.weights:") != std::string::npos);
+    CHECK(!loaded.project.weights.has_value());
+  }
+  SUBCASE("a bad manifest") {
+    write_file_atomically(package / "manifest.json", "{ \"format\": \"animate3d_proj");
+    const LoadedProject loaded = load_project(package);
+    REQUIRE(loaded.problems.size() == 1);
+    CHECK(loaded.problems[0].find("manifest.json") != std::string::npos);
+    CHECK(loaded.project.skeleton.has_value());  // found in the folder
+    CHECK(loaded.project.weights.has_value());
+    CHECK(loaded.project.clips.size() == 1);
+  }
+  SUBCASE("a broken clip") {
+    write_file_atomically(package / "clip-1-0.a3d", "Animate3D2 1 keyframes\nframe_rate x\n");
+    const LoadedProject loaded = load_project(package);
+    REQUIRE(loaded.problems.size() == 1);
+    CHECK(loaded.problems[0].find("clip-1-0.a3d:2:") != std::string::npos);
+    CHECK(loaded.project.clips.empty());
+  }
+  SUBCASE("no mesh") {
+    for (const auto& entry : std::filesystem::directory_iterator(package))
+      if (entry.path().filename().string().rfind("mesh-", 0) == 0) std::filesystem::remove(entry.path());
+    CHECK_THROWS_AS(load_project(package), ProjectError);
+  }
+  SUBCASE("a manifest pointing outside the package") {
+    write_file_atomically(package / "manifest.json",
+                          R"({"format": "animate3d_project", "version": 1, "generation": 1,
+                              "mesh": {"file": "../../etc/passwd", "name": "x.off"}})");
+    const LoadedProject loaded = load_project(package);  // falls back to the folder
+    CHECK(loaded.problems.size() == 1);
+    CHECK(loaded.mesh.positions.size() == 315);
+  }
+  CHECK_THROWS_AS(load_project(f.dir / "nothing.a3dproj"), ProjectError);
+}
+
+}  // namespace
+}  // namespace a3d
