@@ -43,6 +43,13 @@ Usage:
       --graph FILE.obj             also draw this line graph (OBJ v and l records, such as
                                    `mrg --graph-out` writes); may be repeated
       --viewport-only              the screenshot shows the 3D view alone
+      --skel S --weights W         use this skeleton and these skin weights (from
+                                   `animate3d rig`) instead of rigging
+      --anim CLIP.a3d              play this Animate3D2 clip on the rig (--skel and
+                                   --weights, or --rig: it starts once the rig is done)
+      --frame F                    start at frame F (fractions allowed); a screenshot shows
+                                   that frame
+      --pause                      start paused
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
@@ -160,6 +167,16 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
         request.overlays.push_back(name);
         start = comma + 1;
       }
+    } else if (arg == "--skel") {
+      request.skel = cursor.value_of(arg);
+    } else if (arg == "--weights") {
+      request.weights = cursor.value_of(arg);
+    } else if (arg == "--anim") {
+      request.anim = cursor.value_of(arg);
+    } else if (arg == "--frame") {
+      request.frame = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--pause") {
+      request.pause = true;
     } else if (arg == "--frames") {
       request.frames = parse_positive_int(cursor.value_of(arg), arg);
     } else if (arg == "--size") {
@@ -181,6 +198,16 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
   if (needs_file && !request.file) throw UsageError("open needs a FILE");
   if (!request.select.empty() && !request.rig)
     throw UsageError("--select needs --rig: only a rigged model has joints to select");
+  if (request.skel.has_value() != request.weights.has_value())
+    throw UsageError("--skel and --weights go together");
+  if (request.skel && request.rig) throw UsageError("--rig and --skel both make a rig; choose one");
+  // The bundled sample (no file) brings its own rig and clip.
+  const bool has_rig = request.skel || request.rig || !request.file;
+  if (request.anim && !has_rig)
+    throw UsageError("--anim needs a rig: --skel S --weights W, or --rig");
+  if ((request.frame || request.pause) && !request.anim && request.file)
+    throw UsageError(std::string(request.frame ? "--frame" : "--pause") +
+                     " needs an animation (--anim CLIP.a3d)");
   return request;
 }
 
@@ -709,9 +736,8 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
       return kExitOk;
     }
     if (command == "open") return parse_open(args, 1, true);
-    if (command == "--screenshot" || command == "--frames" || command == "--size") {
-      return parse_open(args, 0, false);
-    }
+    // Options alone are `open`'s options for the bundled sample.
+    if (command.starts_with("--")) return parse_open(args, 0, false);
     if (command == "info") return run_info(args, out, err);
     if (command == "rig") return run_rig(args, out, err);
     if (command == "mrg") return run_mrg(args, out, err);

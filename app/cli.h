@@ -33,7 +33,13 @@ struct GuiRequest {
   std::vector<std::string> overlays;
   std::string select;  // the joint to select once the rig is done (needs `rig`); empty: none
   std::string view;    // "front", "right" or "top" to start from an axis view; empty: the default
-  int frames = 3;      // frames rendered before the screenshot
+  // A rig read from files instead of the pipeline; both or neither. The bundled sample brings
+  // its own when none is named.
+  std::optional<std::filesystem::path> skel, weights;
+  std::optional<std::filesystem::path> anim;  // a clip to play (needs a rig: files or --rig)
+  std::optional<double> frame;                // start at this frame; a screenshot shows it
+  bool pause = false;                         // start paused
+  int frames = 3;                             // frames rendered before the screenshot
   int width = 1600;
   int height = 960;
 };

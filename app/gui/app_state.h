@@ -3,6 +3,9 @@
 // their own beyond what Dear ImGui holds for widgets.
 #pragma once
 
+#include "animation/clip.h"
+#include "animation/pose.h"
+#include "animation/skinning.h"
 #include "app/app_log.h"
 #include "app/gui/file_browser.h"
 #include "app/settings.h"
@@ -27,13 +30,32 @@
 
 namespace a3d {
 
+// A key-frame clip playing on the document's rig. The clip lives behind a pointer because
+// `bound` points at it and the document moves.
+struct Animation {
+  std::filesystem::path file;
+  std::shared_ptr<const Clip> clip;
+  BoundClip bound;     // the clip's tracks matched to the rig's joints
+  double frame = 1.0;  // the current frame; fractional between frames while playing
+  bool playing = true;
+  bool loop = true;  // wrap at the end of the range, else stop there
+  SkinningMethod method = SkinningMethod::kLinear;
+  Pose pose;                               // at `frame`
+  std::vector<glm::vec3> posed_positions;  // per raw vertex; empty when the weights do not fit
+  std::vector<glm::dvec3> posed_joints;    // per joint of the rig's skeleton
+  double skinning_ms = 0.0;                // the last pose's cost, shown beside the frame time
+  int pose_revision = 0;                   // bumped whenever the posed positions change
+};
+
 // The model being worked on.
 struct Document {
   LoadedMesh mesh;
   MeshReport report;
   double load_ms = 0.0;
-  std::optional<RigResult> rig;  // the last completed rig of this mesh
-  RigParams rig_params;          // what it was made with
+  std::optional<RigResult> rig;    // the last completed rig of this mesh
+  RigParams rig_params;            // what it was made with
+  std::filesystem::path rig_file;  // the .skel it was read from; empty when the pipeline made it
+  std::optional<Animation> animation;
   // Graphs shown beside the skeleton for comparison (a Reeb graph, another tool's skeleton).
   struct OverlayGraph {
     std::filesystem::path file;

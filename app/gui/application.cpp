@@ -1,10 +1,13 @@
 #include "app/gui/application.h"
 
+#include "animation/clip_io.h"
 #include "app/gui/panels.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
 #include "engine/render/gl.h"
+#include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -14,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -91,6 +95,66 @@ bool write_screenshot(GLFWwindow* window, const Framebuffer* viewport,
   return true;
 }
 
+// Logged and shown as a modal, like a mesh that cannot be read; returns false for the caller.
+bool report_failure(AppState& state, const std::string& message) {
+  state.log.error(message);
+  state.error_popup = message;
+  return false;
+}
+
+// Evaluates the clip at the current frame and skins the mesh with it. Weights that do not fit
+// the mesh (a rig made for another one) leave the surface at rest; the skeleton still moves.
+void pose_document(Document& document) {
+  if (!document.animation || !document.rig) return;
+  Animation& animation = *document.animation;
+  const Skeleton& skeleton = document.rig->skeleton;
+  const auto start = std::chrono::steady_clock::now();
+  evaluate_pose(animation.bound, animation.frame, animation.pose);
+  const std::vector<glm::dmat4> transforms = compute_skinning_transforms(skeleton, animation.pose);
+  animation.posed_joints = posed_joint_positions(skeleton, animation.pose);
+  const SkinWeights& weights = document.rig->weights;
+  const std::vector<glm::vec3>& rest = document.mesh.raw.positions;
+  if (!weights.vertices.empty() && weights.vertices.size() == rest.size())
+    animation.posed_positions = skin_positions(rest, weights, transforms, animation.method);
+  else
+    animation.posed_positions.clear();
+  animation.skinning_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ++animation.pose_revision;
+}
+
+// Matches the animation's tracks to the rig's (new) skeleton by name and poses it again.
+void rebind_animation(AppState& state) {
+  Document& document = *state.document;
+  if (!document.animation || !document.rig) return;
+  Animation& animation = *document.animation;
+  std::vector<std::string> unknown;
+  animation.bound = bind_clip(*animation.clip, document.rig->skeleton, &unknown);
+  for (const std::string& name : unknown)
+    state.log.warning(animation.file.filename().string() + ": the skeleton has no joint '" + name +
+                      "'; its track is left out");
+  pose_document(document);
+}
+
+// What the pipeline panel shows for weights read from a file: the counts, not the voxel-path
+// measures (no solid to measure them in).
+SkinWeightsReport describe_loaded_weights(const RawMesh& mesh, const Skeleton& skeleton,
+                                          const SkinWeights& weights) {
+  SkinWeightsReport report;
+  for (const int children : skeleton.child_counts())
+    if (children > 0) ++report.influences;
+  long total = 0;
+  for (const VertexInfluences& vertex : weights.vertices) {
+    const int count = vertex.count();
+    if (count >= 1) ++report.influence_histogram[std::size_t(count - 1)];
+    total += count;
+    report.max_influences = std::max(report.max_influences, count);
+  }
+  if (!weights.vertices.empty()) report.avg_influences = double(total) / weights.vertices.size();
+  report.smoothness_energy = skin_weight_smoothness(mesh, weights);
+  return report;
+}
+
 }  // namespace
 
 void remember_recent_file(AppState& state, const std::filesystem::path& file) {
@@ -162,9 +226,166 @@ void collect_finished_rig(AppState& state) {
                    std::to_string(int(rig.total_ms + 0.5)) + " ms");
     state.document->rig = std::move(shared->result);
     state.document->rig_params = task.params;
+    state.document->rig_file.clear();
     state.selected_joint = -1;
     ++state.rig_revision;
+    rebind_animation(state);
   }
+}
+
+bool load_rig_files(AppState& state, const std::filesystem::path& skel,
+                    const std::filesystem::path& weights_file) {
+  if (!state.document)
+    return report_failure(state, "Cannot load " + skel.string() + ": no model is open");
+  Document& document = *state.document;
+  try {
+    RigResult rig;
+    rig.skeleton = read_skeleton(skel);
+    rig.weights = read_skin_weights(weights_file, rig.skeleton);
+    if (const std::string problem =
+            check_skin_weights(rig.weights, rig.skeleton, document.mesh.raw.positions.size());
+        !problem.empty()) {
+      return report_failure(state, weights_file.string() + " does not fit " +
+                                       document.mesh.file.string() + ": " + problem +
+                                       "\n\nThe rig that was there stays.");
+    }
+    rig.weights_report = describe_loaded_weights(document.mesh.raw, rig.skeleton, rig.weights);
+    state.log.info(skel.filename().string() + ": " + std::to_string(rig.skeleton.joints.size()) +
+                   " joints, " + std::to_string(rig.skeleton.bone_count()) + " bones; " +
+                   weights_file.filename().string() + ": " +
+                   std::to_string(rig.weights.vertices.size()) + " vertices weighted");
+    document.rig = std::move(rig);
+    document.rig_file = skel;
+    state.selected_joint = -1;
+    ++state.rig_revision;
+    rebind_animation(state);
+    return true;
+  } catch (const TextFileError& error) {
+    return report_failure(state, error.what());
+  }
+}
+
+bool load_animation(AppState& state, const std::filesystem::path& file) {
+  if (!state.document || !state.document->rig) {
+    return report_failure(state, "Cannot play " + file.string() +
+                                     ": there is no skeleton to move (rig the model, or open it "
+                                     "with --skel and --weights)");
+  }
+  Document& document = *state.document;
+  try {
+    auto clip = std::make_shared<const Clip>(read_clip(file));
+    Animation animation;
+    if (document.animation) {
+      animation.method = document.animation->method;
+      // Counting on from the last clip, so the viewport sees the new one's pose as new.
+      animation.pose_revision = document.animation->pose_revision + 1;
+    }
+    animation.file = file;
+    animation.clip = clip;
+    animation.frame = clip->first_frame;
+    document.animation = std::move(animation);
+    rebind_animation(state);
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", clip->frame_rate);
+    state.log.info(file.filename().string() + ": " + std::to_string(clip->tracks.size()) +
+                   " tracks, " + std::to_string(clip->key_count()) + " keys, frames " +
+                   std::to_string(clip->first_frame) + "-" + std::to_string(clip->last_frame) +
+                   " at " + rate + " fps");
+    return true;
+  } catch (const TextFileError& error) {
+    return report_failure(state, error.what());
+  }
+}
+
+void advance_playback(AppState& state, double seconds) {
+  if (!state.document || !state.document->animation) return;
+  Animation& animation = *state.document->animation;
+  if (!animation.playing || !(seconds > 0.0)) return;
+  const Clip& clip = *animation.clip;
+  double frame = animation.frame + seconds * clip.frame_rate;
+  if (animation.loop) {
+    // One period is the whole range plus the span from the last frame back to the first, so
+    // a cycling clip loops without a repeated or a skipped frame.
+    const double period = clip.frame_count();
+    frame = clip.first_frame + std::fmod(frame - clip.first_frame, period);
+    if (frame < clip.first_frame) frame += period;
+  } else if (frame >= clip.last_frame) {
+    frame = clip.last_frame;
+    animation.playing = false;
+  }
+  animation.frame = frame;
+  pose_document(*state.document);
+}
+
+void set_playing(AppState& state, bool playing) {
+  if (!state.document || !state.document->animation) return;
+  Animation& animation = *state.document->animation;
+  // Play at the end of a clip that does not loop starts it over, as a media player does.
+  if (playing && !animation.playing && !animation.loop &&
+      animation.frame >= animation.clip->last_frame)
+    set_playback_frame(state, animation.clip->first_frame);
+  animation.playing = playing;
+}
+
+void set_playback_frame(AppState& state, double frame) {
+  if (!state.document || !state.document->animation || !std::isfinite(frame)) return;
+  Animation& animation = *state.document->animation;
+  frame =
+      std::clamp(frame, double(animation.clip->first_frame), double(animation.clip->last_frame));
+  if (frame == animation.frame) return;
+  animation.frame = frame;
+  pose_document(*state.document);
+}
+
+void step_playback_frame(AppState& state, int delta) {
+  if (!state.document || !state.document->animation || delta == 0) return;
+  set_playing(state, false);
+  const double frame = state.document->animation->frame;
+  // From between two frames, one step lands on the nearer whole frame in that direction.
+  const double whole = delta > 0 ? std::floor(frame + 1e-9) : std::ceil(frame - 1e-9);
+  set_playback_frame(state, whole + delta);
+}
+
+bool jump_to_key(AppState& state, int direction) {
+  if (!state.document || !state.document->animation || direction == 0) return false;
+  const double frame = state.document->animation->frame;
+  const std::vector<int> keys = animation_key_frames(*state.document, state.selected_joint);
+  std::optional<int> target;
+  if (direction > 0) {
+    const auto next =
+        std::find_if(keys.begin(), keys.end(), [&](int key) { return key > frame + 1e-9; });
+    if (next != keys.end()) target = *next;
+  } else {
+    const auto previous =
+        std::find_if(keys.rbegin(), keys.rend(), [&](int key) { return key < frame - 1e-9; });
+    if (previous != keys.rend()) target = *previous;
+  }
+  if (!target) return false;
+  set_playing(state, false);
+  set_playback_frame(state, *target);
+  return true;
+}
+
+void set_skinning_method(AppState& state, SkinningMethod method) {
+  if (!state.document || !state.document->animation) return;
+  if (state.document->animation->method == method) return;
+  state.document->animation->method = method;
+  pose_document(*state.document);
+}
+
+std::vector<int> animation_key_frames(const Document& document, int joint) {
+  std::vector<int> frames;
+  if (!document.animation) return frames;
+  const Animation& animation = *document.animation;
+  for (std::size_t t = 0; t < animation.clip->tracks.size(); ++t) {
+    const int track_joint =
+        t < animation.bound.joint_of_track.size() ? animation.bound.joint_of_track[t] : -1;
+    if (joint >= 0 && track_joint != joint) continue;
+    for (const Key& key : animation.clip->tracks[t].keys) frames.push_back(key.frame);
+  }
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return frames;
 }
 
 bool add_overlay_graph(AppState& state, const std::filesystem::path& file) {
@@ -321,24 +542,75 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         std::cerr << "animate3d: " << state.error_popup.value_or(graph.string()) << '\n';
         exit_code = kExitBadInput;
       }
+    // A bad rig or clip named on the command line fails a screenshot run like a bad mesh.
+    auto loaded = [&](bool ok) {
+      if (!ok && request.screenshot) {
+        std::cerr << "animate3d: " << state.error_popup.value_or("cannot load the animation")
+                  << '\n';
+        exit_code = kExitBadInput;
+      }
+      return ok;
+    };
+    // The bundled sample brings its rig and its loop beside it.
+    std::optional<std::filesystem::path> skel = request.skel, weights = request.weights,
+                                         anim = request.anim;
+    if (!request.file && !skel && !request.rig) {
+      const std::filesystem::path folder = sample_mesh.parent_path();
+      std::error_code error;
+      if (std::filesystem::exists(folder / "elephant.skel", error) &&
+          std::filesystem::exists(folder / "elephant.weights", error)) {
+        skel = folder / "elephant.skel";
+        weights = folder / "elephant.weights";
+        if (!anim && std::filesystem::exists(folder / "elephant.a3d", error))
+          anim = folder / "elephant.a3d";
+      }
+    }
+    bool rig_loaded = false;
+    if (opened && skel && weights) rig_loaded = loaded(load_rig_files(state, *skel, *weights));
     if (opened && request.rig) start_rig(state);
+    // A clip on a rig the pipeline makes is bound once that rig is installed.
+    bool animation_pending = opened && anim && request.rig;
+    auto start_animation = [&] {
+      if (!loaded(load_animation(state, *anim))) return;
+      if (request.frame) set_playback_frame(state, *request.frame);
+      if (request.pause) set_playing(state, false);
+    };
+    if (rig_loaded && anim && exit_code == kExitOk) start_animation();
+    // Played in real time; a screenshot of a chosen frame shows that frame, not a later one.
+    const bool advance_time = !(request.screenshot && request.frame);
+    auto last_tick = std::chrono::steady_clock::now();
     // A joint named on the command line can only be found once its rig is installed.
     bool selection_pending = opened && !request.select.empty();
 
     int frame = 0;
     float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
     while (exit_code == kExitOk && !glfwWindowShouldClose(window) && !state.quit_requested) {
-      // Redraw on input and idle otherwise; while a rig runs, keep drawing its progress.
-      if (request.screenshot || rig_running(state))
+      // Redraw on input and idle otherwise; while a rig runs or a clip plays, keep drawing.
+      const bool playing =
+          state.document && state.document->animation && state.document->animation->playing;
+      if (request.screenshot || rig_running(state) || playing)
         glfwPollEvents();
       else
         glfwWaitEventsTimeout(0.25);
       const auto frame_start = std::chrono::steady_clock::now();
+      const double elapsed = std::chrono::duration<double>(frame_start - last_tick).count();
+      last_tick = frame_start;
 
-      for (const auto& file : std::exchange(state.pending_opens, {})) open_mesh(state, file);
+      for (const auto& file : std::exchange(state.pending_opens, {})) {
+        if (file.extension() == ".a3d")
+          load_animation(state, file);
+        else
+          open_mesh(state, file);
+      }
       collect_finished_rig(state);
       // `shared` stays until the rig is collected: the worker may finish after the collect.
       const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
+      if (animation_pending && !rig_outstanding) {
+        animation_pending = false;
+        start_animation();
+        if (exit_code != kExitOk) break;
+      }
+      if (advance_time) advance_playback(state, elapsed);
       if (selection_pending && !rig_outstanding) {
         selection_pending = false;
         if (!select_joint_by_name(state, request.select) && request.screenshot) {

@@ -34,6 +34,31 @@ void select_joint(AppState& state, int joint);
 // it and keeps the selection. Returns whether it was selected.
 bool select_joint_by_name(AppState& state, const std::string& name);
 
+// Reads a .skel and its .weights and makes them the document's rig (the pipeline's
+// intermediate results left empty). Weights that do not fit the mesh, or unreadable files,
+// are logged and shown like a bad mesh, and the previous rig stays. Returns whether it loaded.
+bool load_rig_files(AppState& state, const std::filesystem::path& skel,
+                    const std::filesystem::path& weights);
+// Reads an .a3d clip, binds it to the rig's skeleton (joints it lacks are logged as warnings)
+// and plays it from its first frame. Needs a rig; failures are logged and shown like a bad mesh.
+bool load_animation(AppState& state, const std::filesystem::path& clip);
+
+// Playback. All of them re-pose the mesh when the frame or the method changes.
+// Moves the current frame on by `seconds` of wall time at the clip's frame rate while playing:
+// past the end of the range it wraps (loop) or stops at the last frame.
+void advance_playback(AppState& state, double seconds);
+void set_playing(AppState& state, bool playing);
+// Jumps to `frame`, clamped to the clip's range; playback goes on or stays paused.
+void set_playback_frame(AppState& state, double frame);
+// Pauses and moves to the whole frame `delta` frames away (clamped to the range).
+void step_playback_frame(AppState& state, int delta);
+// Pauses and moves to the next (direction > 0) or previous key of the selected joint, or of
+// any track without a selection. Returns whether there was one to go to.
+bool jump_to_key(AppState& state, int direction);
+void set_skinning_method(AppState& state, SkinningMethod method);
+// The frames holding keys of `joint`'s track, or of every track for -1; ascending, unique.
+std::vector<int> animation_key_frames(const Document& document, int joint);
+
 // The heat map's data: `joint`'s skin weight at every vertex of the document's halfedge mesh
 // (corner copies take their raw vertex's weight). Empty without a rig with weights or for a
 // joint outside the skeleton; all zeros for a joint with no children, which moves nothing.

@@ -7,7 +7,9 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 namespace a3d {
 namespace {
@@ -109,6 +111,27 @@ void handle_shortcuts(AppState& state) {
   if (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_W, false)) {
     state.viewport_style.wireframe = !state.viewport_style.wireframe;
   }
+  // Playback keys as in Blender's timeline; held arrows repeat.
+  if (state.document && state.document->animation) {
+    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false))
+      set_playing(state, !state.document->animation->playing);
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) step_playback_frame(state, 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) step_playback_frame(state, -1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_UP)) jump_to_key(state, 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_DOWN)) jump_to_key(state, -1);
+  }
+}
+
+// A frame as the user reads it: whole while playing (tenths would flicker), else as set.
+std::string frame_label(const Animation& animation) {
+  char text[32];
+  const double frame = animation.frame;
+  if (animation.playing || std::abs(frame - std::round(frame)) < 0.005)
+    std::snprintf(text, sizeof text, "%d",
+                  int(animation.playing ? std::floor(frame + 1e-9) : std::round(frame)));
+  else
+    std::snprintf(text, sizeof text, "%.2f", frame);
+  return text;
 }
 
 // Viewport navigation while the pointer is over it (Blender's middle mouse, Maya's Alt).
@@ -172,6 +195,25 @@ void upload_weights(const AppState& state, SceneRenderer& renderer) {
     renderer.set_vertex_scalars(scalars);
 }
 
+// The control skeleton where the animation has put it, or at rest.
+void upload_skeleton(const AppState& state, SkeletonRenderer& renderer) {
+  if (!state.document || !state.document->rig) return;
+  const RigResult& rig = *state.document->rig;
+  const Animation* animation = state.document->animation ? &*state.document->animation : nullptr;
+  const bool posed = animation && animation->posed_joints.size() == rig.skeleton.joints.size();
+  SkeletonDrawing drawing;
+  for (std::size_t j = 0; j < rig.skeleton.joints.size(); ++j) {
+    drawing.joints.emplace_back(posed ? animation->posed_joints[j]
+                                      : rig.skeleton.joints[j].position);
+    drawing.parents.push_back(rig.skeleton.joints[j].parent);
+  }
+  drawing.cut_links = rig.skeleton.cut_bones;
+  drawing.joint_radius = 0.006f * state.document->report.bbox.diagonal();
+  drawing.selected = state.selected_joint;
+  renderer.set_skeleton(drawing);
+}
+
+// A rig read from files has no voxel skeletons; their layers are then simply empty.
 void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
   renderer.clear();
   if (!state.document) return;
@@ -180,15 +222,21 @@ void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
   const RigResult& rig = *state.document->rig;
   renderer.set_points(PointLayer::kThinned, world_points(rig.thinned));
   renderer.set_points(PointLayer::kPruned, world_points(rig.pruned));
-  SkeletonDrawing drawing;
-  for (const Joint& joint : rig.skeleton.joints) {
-    drawing.joints.emplace_back(joint.position);
-    drawing.parents.push_back(joint.parent);
-  }
-  drawing.cut_links = rig.skeleton.cut_bones;
-  drawing.joint_radius = 0.006f * state.document->report.bbox.diagonal();
-  drawing.selected = state.selected_joint;
-  renderer.set_skeleton(drawing);
+  upload_skeleton(state, renderer);
+}
+
+// The skinned surface in the renderer's vertex order (corner copies follow their raw vertex);
+// the rest surface when the weights could not move it.
+void upload_posed_mesh(const Document& document, SceneRenderer& renderer) {
+  const LoadedMesh& mesh = document.mesh;
+  const std::vector<glm::vec3>& raw =
+      document.animation && !document.animation->posed_positions.empty()
+          ? document.animation->posed_positions
+          : mesh.raw.positions;
+  std::vector<glm::vec3> positions;
+  positions.reserve(mesh.raw_vertex_of.size());
+  for (const int v : mesh.raw_vertex_of) positions.push_back(raw[std::size_t(v)]);
+  renderer.update_positions(positions);
 }
 
 void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rect) {
@@ -207,6 +255,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
         viewport.renderer.clear_mesh();
       viewport.uploaded_revision = state.document_revision;
       viewport.uploaded_rig_revision = -1;  // a new mesh drops its heat map; lay it again
+      viewport.uploaded_pose_revision = -1;
     }
     if (state.frame_all_requested && state.document) {
       state.camera.frame(state.document->report.bbox, float(width) / float(height));
@@ -217,6 +266,14 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       upload_rig(state, viewport.skeleton_renderer);
       upload_weights(state, viewport.renderer);
       viewport.uploaded_rig_revision = state.rig_revision;
+      viewport.uploaded_pose_revision = -1;
+    }
+    const int pose_revision =
+        state.document && state.document->animation ? state.document->animation->pose_revision : -1;
+    if (viewport.uploaded_pose_revision != pose_revision) {
+      upload_posed_mesh(*state.document, viewport.renderer);
+      upload_skeleton(state, viewport.skeleton_renderer);
+      viewport.uploaded_pose_revision = pose_revision;
     }
 
     viewport.framebuffer.begin(width, height);
@@ -438,8 +495,13 @@ void draw_rig_controls(AppState& state) {
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(value.c_str());
       };
-      row("Thinned points", std::to_string(rig.thinned.points.size()));
-      row("Pruned points", std::to_string(rig.pruned.points.size()));
+      const bool from_file = !state.document->rig_file.empty();
+      if (from_file) {
+        row("Read from", state.document->rig_file.filename().string());
+      } else {
+        row("Thinned points", std::to_string(rig.thinned.points.size()));
+        row("Pruned points", std::to_string(rig.pruned.points.size()));
+      }
       row("Joints", std::to_string(rig.skeleton.joints.size()));
       row("Ends / junctions", std::to_string(count_end_joints(rig.skeleton)) + " / " +
                                   std::to_string(count_junction_joints(rig.skeleton)));
@@ -453,18 +515,23 @@ void draw_rig_controls(AppState& state) {
         row("Influences per vertex", text);
         std::snprintf(text, sizeof text, "%.3g", weights.smoothness_energy);
         row("Smoothness energy", text);
-        std::snprintf(text, sizeof text, "%.1f%%", 100.0 * weights.bleed_fraction);
-        row("Bleed fraction", text);
-        report_row("Unbound vertices", std::size_t(weights.unbound_vertices), true);
+        // Bleed and binding are measured through the voxel solid, which a file does not keep.
+        if (!from_file) {
+          std::snprintf(text, sizeof text, "%.1f%%", 100.0 * weights.bleed_fraction);
+          row("Bleed fraction", text);
+          report_row("Unbound vertices", std::size_t(weights.unbound_vertices), true);
+        }
       }
-      for (int stage = 0; stage < kRigStageCount; ++stage) {
-        char ms[32];
-        std::snprintf(ms, sizeof ms, "%.1f ms", rig.stage_ms[std::size_t(stage)]);
-        row(rig_stage_name(RigStage(stage)), ms);
+      if (!from_file) {
+        for (int stage = 0; stage < kRigStageCount; ++stage) {
+          char ms[32];
+          std::snprintf(ms, sizeof ms, "%.1f ms", rig.stage_ms[std::size_t(stage)]);
+          row(rig_stage_name(RigStage(stage)), ms);
+        }
+        char total[32];
+        std::snprintf(total, sizeof total, "%.1f ms", rig.total_ms);
+        row("total", total);
       }
-      char total[32];
-      std::snprintf(total, sizeof total, "%.1f ms", rig.total_ms);
-      row("total", total);
       ImGui::EndTable();
     }
   }
@@ -506,13 +573,159 @@ void draw_pipeline_panel(AppState& state, const Rect& rect) {
   ImGui::End();
 }
 
-void draw_timeline(const Rect& rect) {
-  if (begin_panel("Timeline", rect)) {
-    ImGui::PushStyleColor(ImGuiCol_Text, kMutedColor);
-    ImGui::TextWrapped(
-        "No animation. Key-frame animation will be edited here: the frame ruler and "
-        "current frame, the keys of the selected joints, and playback.");
-    ImGui::PopStyleColor();
+// Whole-frame tick spacing of 1, 2 or 5 times a power of ten, wide enough for its labels.
+int ruler_step(float pixels_per_frame, float label_width) {
+  for (int power = 1;; power *= 10) {
+    for (const int mantissa : {1, 2, 5}) {
+      if (float(mantissa * power) * pixels_per_frame >= label_width) return mantissa * power;
+    }
+    if (power > 1000000) return power;
+  }
+}
+
+void draw_key_diamond(ImDrawList* draw, ImVec2 center, float radius, ImU32 fill, ImU32 outline) {
+  const ImVec2 points[4] = {{center.x, center.y - radius},
+                            {center.x + radius, center.y},
+                            {center.x, center.y + radius},
+                            {center.x - radius, center.y}};
+  draw->AddConvexPolyFilled(points, 4, fill);
+  draw->AddPolyline(points, 4, outline, ImDrawFlags_Closed, 1.0f);
+}
+
+// The frame ruler: ticks and labels from the first to the last frame, the keys below them,
+// the current frame as a line. Clicking or dragging on it scrubs (and pauses).
+void draw_frame_ruler(AppState& state, const Animation& animation) {
+  const Clip& clip = *animation.clip;
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const ImVec2 size(std::max(avail.x, 50.0f), std::max(avail.y - 2.0f, 44.0f));
+  ImGui::InvisibleButton("ruler", size);
+  const float pad = 14.0f;  // room for the first and last labels
+  const float left = origin.x + pad, right = origin.x + size.x - pad;
+  const double span = std::max(clip.last_frame - clip.first_frame, 1);
+  auto x_of = [&](double frame) {
+    return left + float((frame - clip.first_frame) / span) * (right - left);
+  };
+  if (ImGui::IsItemActive()) {
+    const double frame =
+        clip.first_frame + double((ImGui::GetIO().MousePos.x - left) / (right - left)) * span;
+    set_playing(state, false);
+    set_playback_frame(state, std::round(frame));  // whole frames, as Blender scrubs
+  }
+
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const float label_band = ImGui::GetTextLineHeight() + 4.0f;
+  const ImVec2 end(origin.x + size.x, origin.y + size.y);
+  draw->AddRectFilled(origin, end, ImGui::GetColorU32(ImVec4(0.12f, 0.125f, 0.135f, 1.0f)), 3.0f);
+  draw->AddRectFilled(origin, ImVec2(end.x, origin.y + label_band),
+                      ImGui::GetColorU32(ImVec4(0.10f, 0.105f, 0.115f, 1.0f)), 3.0f);
+  const float pixels_per_frame = (right - left) / float(span);
+  const int step = ruler_step(pixels_per_frame, ImGui::CalcTextSize("0000").x + 10.0f);
+  const ImU32 major = ImGui::GetColorU32(ImVec4(0.45f, 0.46f, 0.50f, 1.0f));
+  const ImU32 minor = ImGui::GetColorU32(ImVec4(0.25f, 0.26f, 0.28f, 1.0f));
+  const ImU32 label = ImGui::GetColorU32(kMutedColor);
+  if (pixels_per_frame >= 5.0f) {
+    for (int f = clip.first_frame; f <= clip.last_frame; ++f)
+      draw->AddLine(ImVec2(x_of(f), origin.y + label_band), ImVec2(x_of(f), end.y), minor);
+  }
+  // Labels at multiples of the step, plus the range's own ends.
+  std::vector<int> labelled;
+  for (int f = (clip.first_frame / step) * step; f <= clip.last_frame; f += step)
+    if (f >= clip.first_frame) labelled.push_back(f);
+  if (labelled.empty() || labelled.front() != clip.first_frame)
+    labelled.insert(labelled.begin(), clip.first_frame);
+  if (labelled.back() != clip.last_frame) labelled.push_back(clip.last_frame);
+  // The playhead's number covers the labels it would overlap.
+  const float head_x =
+      x_of(std::clamp(animation.frame, double(clip.first_frame), double(clip.last_frame)));
+  const float head_half = ImGui::CalcTextSize(frame_label(animation).c_str()).x * 0.5f + 5.0f;
+  float last_label_end = -1e9f;
+  for (std::size_t i = 0; i < labelled.size(); ++i) {
+    const int f = labelled[i];
+    const std::string text = std::to_string(f);
+    const float width = ImGui::CalcTextSize(text.c_str()).x;
+    const float x = x_of(f);
+    draw->AddLine(ImVec2(x, origin.y + label_band - 4.0f), ImVec2(x, end.y), major);
+    // A range end crowding a regular label wins the place; the regular one is left out.
+    const bool crowds_next = i + 1 < labelled.size() && labelled[i + 1] == clip.last_frame &&
+                             x_of(clip.last_frame) - x < width + 8.0f;
+    if (x - width * 0.5f < last_label_end + 6.0f || (crowds_next && f != clip.first_frame) ||
+        std::abs(x - head_x) < head_half + width * 0.5f + 2.0f)
+      continue;
+    draw->AddText(ImVec2(x - width * 0.5f, origin.y + 2.0f), label, text.c_str());
+    last_label_end = x + width * 0.5f;
+  }
+
+  // Keys: the selected joint's as diamonds, or every track's as small marks.
+  const float key_y = origin.y + label_band + (size.y - label_band) * 0.5f;
+  const std::vector<int> keys = animation_key_frames(*state.document, state.selected_joint);
+  if (state.selected_joint >= 0) {
+    const float radius = std::clamp((size.y - label_band) * 0.22f, 4.0f, 7.0f);
+    for (const int key : keys)
+      draw_key_diamond(draw, ImVec2(x_of(key), key_y), radius,
+                       ImGui::GetColorU32(ImVec4(0.95f, 0.78f, 0.30f, 1.0f)),
+                       ImGui::GetColorU32(ImVec4(0.05f, 0.05f, 0.05f, 1.0f)));
+  } else {
+    const ImU32 mark = ImGui::GetColorU32(ImVec4(0.80f, 0.80f, 0.82f, 0.9f));
+    for (const int key : keys)
+      draw->AddRectFilled(ImVec2(x_of(key) - 1.5f, key_y - 5.0f),
+                          ImVec2(x_of(key) + 1.5f, key_y + 5.0f), mark);
+  }
+
+  // The current frame: a blue line with its number on top, as Blender draws the playhead.
+  const float x = head_x;
+  const ImU32 head = ImGui::GetColorU32(ImVec4(0.28f, 0.52f, 0.92f, 1.0f));
+  draw->AddLine(ImVec2(x, origin.y), ImVec2(x, end.y), head, 2.0f);
+  const std::string current = frame_label(animation);
+  const ImVec2 text_size = ImGui::CalcTextSize(current.c_str());
+  const ImVec2 box_min(x - text_size.x * 0.5f - 5.0f, origin.y);
+  draw->AddRectFilled(box_min, ImVec2(box_min.x + text_size.x + 10.0f, origin.y + label_band), head,
+                      3.0f);
+  draw->AddText(ImVec2(box_min.x + 5.0f, origin.y + 2.0f), IM_COL32(255, 255, 255, 255),
+                current.c_str());
+}
+
+void draw_timeline(AppState& state, const Rect& rect) {
+  if (begin_panel("Timeline", rect, ImGuiWindowFlags_NoScrollbar)) {
+    if (!state.document || !state.document->animation) {
+      ImGui::PushStyleColor(ImGuiCol_Text, kMutedColor);
+      ImGui::TextWrapped(
+          "No animation. Open a model with --skel, --weights and --anim (or --rig --anim), or "
+          "drop an .a3d clip on a rigged model: its frames, keys and playback are shown here.");
+      ImGui::PopStyleColor();
+    } else {
+      Animation& animation = *state.document->animation;
+      const Clip& clip = *animation.clip;
+      if (ImGui::Button(animation.playing ? "Pause" : "Play", ImVec2(70, 0)))
+        set_playing(state, !animation.playing);
+      tooltip("Space plays and pauses. Left/Right: one frame; Up/Down: next/previous key.");
+      ImGui::SameLine();
+      ImGui::Checkbox("Loop", &animation.loop);
+      ImGui::SameLine();
+      int method = animation.method == SkinningMethod::kDualQuaternion ? 1 : 0;
+      const char* methods[] = {"Linear blend", "Dual quaternion"};
+      ImGui::SetNextItemWidth(ImGui::CalcTextSize("Dual quaternion").x + 40.0f);
+      if (ImGui::Combo("Skinning", &method, methods, 2))
+        set_skinning_method(
+            state, method == 1 ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinear);
+      tooltip(
+          "Linear blend is fast but thins twisting joints; dual quaternions keep their volume.");
+      ImGui::SameLine();
+      ImGui::Text("frame %s / %d", frame_label(animation).c_str(), clip.last_frame);
+      ImGui::SameLine();
+      ImGui::TextDisabled("range %d-%d, %g fps, %s", clip.first_frame, clip.last_frame,
+                          clip.frame_rate, animation.file.filename().string().c_str());
+      const RigResult& rig = *state.document->rig;
+      if (state.selected_joint >= 0 && state.selected_joint < int(rig.skeleton.joints.size())) {
+        ImGui::SameLine();
+        const std::string& name = rig.skeleton.joints[std::size_t(state.selected_joint)].name;
+        if (animation_key_frames(*state.document, state.selected_joint).empty())
+          ImGui::TextColored(kMutedColor, "  %s: no keys", name.c_str());
+        else
+          ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.30f, 1.0f), "  keys of %s", name.c_str());
+      }
+      draw_frame_ruler(state, animation);
+    }
   }
   ImGui::End();
 }
@@ -560,8 +773,15 @@ void draw_status_bar(const AppState& state, const Rect& rect, float frame_ms) {
       ImGui::PopStyleColor();
     }
     if (frame_ms > 0.0f) {
-      char timing[32];
-      std::snprintf(timing, sizeof timing, "%.1f ms/frame", frame_ms);
+      char timing[96];
+      if (state.document && state.document->animation) {
+        const Animation& animation = *state.document->animation;
+        std::snprintf(timing, sizeof timing, "frame %s / %d    skinning %.2f ms    %.1f ms/frame",
+                      frame_label(animation).c_str(), animation.clip->last_frame,
+                      animation.skinning_ms, frame_ms);
+      } else {
+        std::snprintf(timing, sizeof timing, "%.1f ms/frame", frame_ms);
+      }
       ImGui::SameLine(rect.size.x - ImGui::CalcTextSize(timing).x - 12.0f);
       ImGui::TextDisabled("%s", timing);
     }
@@ -604,6 +824,10 @@ void draw_controls_help(AppState& state) {
         {"Numpad 1 / 3 / 7", "Front / right / top view"},
         {"Shift+W", "Wireframe overlay"},
         {"Alt+Z", "X-ray: see through the surface"},
+        {"Space", "Play / pause the animation"},
+        {"Left / Right", "One frame back / on"},
+        {"Up / Down", "Next / previous key (of the selected joint)"},
+        {"Click or drag the frame ruler", "Go to that frame"},
         {"Ctrl+O", "Open a mesh"},
         {"Drop a file on the window", "Open it"},
         {"Ctrl+Q", "Quit"},
@@ -636,7 +860,7 @@ void draw_main_window(AppState& state, ViewportResources& viewport, float frame_
   draw_outliner(state, layout.outliner);
   draw_viewport(state, viewport, layout.viewport);
   draw_pipeline_panel(state, layout.pipeline);
-  draw_timeline(layout.timeline);
+  draw_timeline(state, layout.timeline);
   draw_log(state, layout.log);
   draw_status_bar(state, layout.status, frame_ms);
 

@@ -23,8 +23,9 @@ struct ViewportResources {
   SceneRenderer& renderer;
   SkeletonRenderer& skeleton_renderer;
   Framebuffer& framebuffer;
-  int uploaded_revision;      // the document revision the renderer holds
-  int uploaded_rig_revision;  // the rig revision the skeleton renderer holds
+  int uploaded_revision;            // the document revision the renderer holds
+  int uploaded_rig_revision;        // the rig revision the skeleton renderer holds
+  int uploaded_pose_revision = -1;  // the animation's pose the renderers hold; -1: the rest pose
 };
 
 void draw_main_window(AppState& state, ViewportResources& viewport, float frame_ms);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <stdexcept>
 #include <string>
@@ -105,10 +106,11 @@ void main() {
   color = vec4(color_in.rgb, color_in.a * fade);
 })";
 
+// Positions and normals change as a mesh is animated; colours never do, so they have a
+// buffer of their own.
 struct MeshVertex {
   float position[3];
   float normal[3];
-  float color[3];
 };
 
 struct LineVertex {
@@ -141,11 +143,13 @@ SceneRenderer::~SceneRenderer() {
 void SceneRenderer::clear_mesh() {
   glDeleteVertexArrays(1, &mesh_vao_);
   glDeleteBuffers(1, &mesh_vbo_);
+  glDeleteBuffers(1, &color_vbo_);
   glDeleteBuffers(1, &mesh_ebo_);
   glDeleteBuffers(1, &scalar_vbo_);
   glDeleteVertexArrays(1, &grid_vao_);
   glDeleteBuffers(1, &grid_vbo_);
-  mesh_vao_ = mesh_vbo_ = mesh_ebo_ = scalar_vbo_ = grid_vao_ = grid_vbo_ = 0;
+  mesh_vao_ = mesh_vbo_ = color_vbo_ = mesh_ebo_ = scalar_vbo_ = grid_vao_ = grid_vbo_ = 0;
+  indices_.clear();
   mesh_index_count_ = grid_vertex_count_ = 0;
   mesh_vertex_count_ = 0;
   mesh_has_scalars_ = false;
@@ -170,6 +174,7 @@ void SceneRenderer::clear_vertex_scalars() {
 void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
   clear_mesh();
   std::vector<MeshVertex> vertices(mesh.n_vertices());
+  std::vector<float> colors(mesh.n_vertices() * 3, 0.0f);
   std::vector<glm::vec3> positions(mesh.n_vertices());
   mesh_has_colors_ = file_has_colors && mesh.has_vertex_colors();
   for (const auto vertex : mesh.vertices()) {
@@ -179,32 +184,38 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
     for (int axis = 0; axis < 3; ++axis) {
       out.position[axis] = p[axis];
       out.normal[axis] = n[axis];
-      out.color[axis] = mesh_has_colors_ ? mesh.color(vertex)[axis] / 255.0f : 0.0f;
+      if (mesh_has_colors_)
+        colors[std::size_t(vertex.idx()) * 3 + axis] = mesh.color(vertex)[axis] / 255.0f;
     }
     positions[vertex.idx()] = {p[0], p[1], p[2]};
   }
-  std::vector<GLuint> indices;
-  indices.reserve(mesh.n_faces() * 3);
+  indices_.reserve(mesh.n_faces() * 3);
   for (const auto face : mesh.faces()) {
-    for (const auto vertex : mesh.fv_range(face)) indices.push_back(GLuint(vertex.idx()));
+    for (const auto vertex : mesh.fv_range(face)) indices_.push_back(GLuint(vertex.idx()));
   }
-  mesh_index_count_ = GLsizei(indices.size());
+  mesh_index_count_ = GLsizei(indices_.size());
 
   glGenVertexArrays(1, &mesh_vao_);
   glBindVertexArray(mesh_vao_);
   glGenBuffers(1, &mesh_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(MeshVertex)), vertices.data(),
-               GL_STATIC_DRAW);
+               GL_DYNAMIC_DRAW);
   glGenBuffers(1, &mesh_ebo_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(GLuint)), indices.data(),
-               GL_STATIC_DRAW);
-  for (GLuint attribute = 0; attribute < 3; ++attribute) {
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices_.size() * sizeof(GLuint)),
+               indices_.data(), GL_STATIC_DRAW);
+  for (GLuint attribute = 0; attribute < 2; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
                           reinterpret_cast<const void*>(attribute * 3 * sizeof(float)));
   }
+  glGenBuffers(1, &color_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, color_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(colors.size() * sizeof(float)), colors.data(),
+               GL_STATIC_DRAW);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   // The scalars have a buffer of their own: a new joint's weights replace only them.
   const std::vector<float> zeros(vertices.size(), 0.0f);
   glGenBuffers(1, &scalar_vbo_);
@@ -217,6 +228,39 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   mesh_vertex_count_ = vertices.size();
   upload_grid(compute_bounding_box(positions));
+}
+
+void SceneRenderer::update_positions(const std::vector<glm::vec3>& positions) {
+  if (positions.size() != mesh_vertex_count_) {
+    throw std::invalid_argument("update_positions: " + std::to_string(positions.size()) +
+                                " positions for " + std::to_string(mesh_vertex_count_) +
+                                " vertices");
+  }
+  if (mesh_vertex_count_ == 0) return;
+  // Unnormalised cross products weight each face by its area, as OpenMesh's normals do.
+  std::vector<glm::vec3> normals(positions.size(), glm::vec3(0.0f));
+  for (std::size_t i = 0; i + 2 < indices_.size(); i += 3) {
+    const GLuint a = indices_[i], b = indices_[i + 1], c = indices_[i + 2];
+    const glm::vec3 face = glm::cross(positions[b] - positions[a], positions[c] - positions[a]);
+    normals[a] += face;
+    normals[b] += face;
+    normals[c] += face;
+  }
+  moved_.resize(positions.size() * 6);
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    const float length = glm::length(normals[v]);
+    const glm::vec3 n = length > 0.0f ? normals[v] / length : glm::vec3(0.0f, 1.0f, 0.0f);
+    float* out = &moved_[v * 6];
+    out[0] = positions[v].x;
+    out[1] = positions[v].y;
+    out[2] = positions[v].z;
+    out[3] = n.x;
+    out[4] = n.y;
+    out[5] = n.z;
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(moved_.size() * sizeof(float)), moved_.data());
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
 void SceneRenderer::upload_grid(const BoundingBox& box) {

@@ -33,6 +33,12 @@ class SceneRenderer {
   // are drawn only where the file had its own (`file_has_colors`).
   void set_mesh(const TriMesh& mesh, bool file_has_colors);
   void clear_mesh();
+  // New positions for the vertices of the mesh last set (TriMesh order, corner copies
+  // included), as an animation moves them: the topology, colours and scalars stay, the
+  // normals are recomputed (area-weighted face normals) and only positions and normals are
+  // uploaded. The grid keeps the rest mesh's size. Throws std::invalid_argument when the
+  // count does not match the mesh.
+  void update_positions(const std::vector<glm::vec3>& positions);
   // One value in [0, 1] per vertex of the mesh last set (TriMesh order, corner copies
   // included), drawn with Blender's weight-paint ramp: blue 0, cyan, green, yellow, red 1.
   // Throws std::invalid_argument when the count does not match the mesh. set_mesh clears them.
@@ -46,7 +52,9 @@ class SceneRenderer {
 
   std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
   GLuint empty_vao_ = 0;
-  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ebo_ = 0, scalar_vbo_ = 0;
+  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, color_vbo_ = 0, mesh_ebo_ = 0, scalar_vbo_ = 0;
+  std::vector<GLuint> indices_;  // kept to recompute normals for moved positions
+  std::vector<float> moved_;     // positions and normals interleaved, reused between updates
   GLsizei mesh_index_count_ = 0;
   std::size_t mesh_vertex_count_ = 0;
   bool mesh_has_colors_ = false;

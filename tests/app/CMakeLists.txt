@@ -58,6 +58,23 @@ if(ANIMATE3D_GUI)
             open "${ANIMATE3D_SHARED_DIR}/badinput/invalid.off" --screenshot "${screenshot_dir}/bad.png")
   set_tests_properties(gui_screenshot_of_an_unreadable_mesh_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "invalid.off:6:.*exit code 2")
+  # The bundled sample plays its loop: two frames of it, a bend apart, are two pictures.
+  foreach(frame 1 13)
+    add_test(NAME gui_sample_shows_frame_${frame}
+      COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+              --frame ${frame} --viewport-only --screenshot "${screenshot_dir}/sample-frame-${frame}.png"
+              --frames 2 --size 1280x800)
+    set_tests_properties(gui_sample_shows_frame_${frame} PROPERTIES
+      PASS_REGULAR_EXPRESSION "screenshot .*sample-frame-${frame}.png" TIMEOUT 120 LABELS gui)
+  endforeach()
+  add_test(NAME gui_sample_frames_differ
+    COMMAND image_check "${screenshot_dir}/sample-frame-13.png" --differs "${screenshot_dir}/sample-frame-1.png")
+  set_tests_properties(gui_sample_frames_differ PROPERTIES DEPENDS "gui_sample_shows_frame_1;gui_sample_shows_frame_13")
+  # A clip that cannot be read: file and line on stderr, exit code 2.
+  add_test(NAME gui_screenshot_with_an_unreadable_animation_exits_2
+    COMMAND sh -c "printf 'Animate3D2 1 keyframes\\nframe_rate 24\\nrange 1 10\\nextrapolation sideways\\n' > '${screenshot_dir}/bad.a3d' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${CMAKE_SOURCE_DIR}/assets/elephant.off' --skel '${CMAKE_SOURCE_DIR}/assets/elephant.skel' --weights '${CMAKE_SOURCE_DIR}/assets/elephant.weights' --anim '${screenshot_dir}/bad.a3d' --screenshot '${screenshot_dir}/bad-anim.png'")
+  set_tests_properties(gui_screenshot_with_an_unreadable_animation_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "bad.a3d:4:.*exit code 2" TIMEOUT 120 LABELS gui)
   set_tests_properties(gui_screenshot_shows_the_lit_sample gui_opens_the_bundled_sample_with_no_arguments
                        gui_screenshot_of_an_unreadable_mesh_exits_2 gui_rig_screenshot_shows_the_skeleton
                        gui_graph_overlay_shows_the_reeb_graph gui_weight_heat_map_of_the_selected_joint

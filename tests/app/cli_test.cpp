@@ -118,6 +118,33 @@ TEST_CASE("no command opens the bundled sample, with or without screenshot optio
   const auto request = std::get<GuiRequest>(run({"--screenshot", "s.png"}).outcome);
   CHECK_FALSE(request.file.has_value());
   CHECK(request.screenshot == std::filesystem::path("s.png"));
+  const auto paused = std::get<GuiRequest>(run({"--frame", "12.5", "--pause"}).outcome);
+  CHECK_FALSE(paused.file.has_value());
+  CHECK(paused.frame == 12.5);
+  CHECK(paused.pause);
+}
+
+TEST_CASE("open plays a clip on a rig read from files, or on the rig it makes") {
+  const auto request =
+      std::get<GuiRequest>(run({"open", "m.off", "--skel", "m.skel", "--weights", "m.weights",
+                                "--anim", "walk.a3d", "--frame", "7", "--pause"})
+                               .outcome);
+  CHECK(request.skel == std::filesystem::path("m.skel"));
+  CHECK(request.weights == std::filesystem::path("m.weights"));
+  CHECK(request.anim == std::filesystem::path("walk.a3d"));
+  CHECK(request.frame == 7.0);
+  CHECK(request.pause);
+  CHECK(std::get<GuiRequest>(run({"open", "m.off", "--rig", "--anim", "walk.a3d"}).outcome).anim ==
+        std::filesystem::path("walk.a3d"));
+  CHECK(run({"open", "m.off", "--skel", "m.skel"}).exit_code() == kExitUsage);
+  CHECK(run({"open", "m.off", "--anim", "walk.a3d"}).exit_code() == kExitUsage);
+  CHECK(run({"open", "m.off", "--rig", "--skel", "s", "--weights", "w"}).exit_code() == kExitUsage);
+  const Run frame_alone = run({"open", "m.off", "--frame", "3"});
+  CHECK(frame_alone.exit_code() == kExitUsage);
+  CHECK(frame_alone.err.find("--frame needs an animation") != std::string::npos);
+  CHECK(run({"open", "m.off", "--anim", "a.a3d", "--rig", "--frame", "x"}).exit_code() ==
+        kExitUsage);
+  CHECK(run({"--help"}).out.find("--anim CLIP.a3d") != std::string::npos);
 }
 
 }  // namespace a3d

@@ -29,7 +29,165 @@ struct FreshApp {
   FreshApp() { state.settings_file = dir / "settings.json"; }
 };
 
+std::filesystem::path sample_asset(const std::string& name) {
+  return test::source_dir() / "assets" / name;
+}
+
+// The bundled elephant with its rig and loop, as the window opens it.
+struct SampleApp : FreshApp {
+  SampleApp() {
+    REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+    REQUIRE(load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+    REQUIRE(load_animation(state, sample_asset("elephant.a3d")));
+  }
+  Animation& animation() { return *state.document->animation; }
+};
+
 }  // namespace
+
+TEST_CASE_FIXTURE(FreshApp,
+                  "a rig read from files becomes the document's rig, with no voxel skeletons") {
+  REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+  const int revision = state.rig_revision;
+  REQUIRE(load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+  REQUIRE(state.document->rig.has_value());
+  const RigResult& rig = *state.document->rig;
+  CHECK(rig.skeleton.joints.size() == 36);
+  CHECK(rig.weights.vertices.size() == state.document->mesh.raw.positions.size());
+  CHECK(rig.thinned.points.empty());
+  CHECK(rig.pruned.points.empty());
+  CHECK(rig.weights_report.influences == 22);
+  CHECK(state.document->rig_file.filename() == "elephant.skel");
+  CHECK(state.rig_revision > revision);
+  CHECK_FALSE(state.error_popup.has_value());
+  CHECK(joint_weight_scalars(*state.document, 0).size() == state.document->mesh.mesh.n_vertices());
+}
+
+TEST_CASE_FIXTURE(FreshApp,
+                  "weights made for another mesh are refused, and the rig that was there stays") {
+  REQUIRE(open_mesh(state, test::shared_mesh("eight.off")));
+  CHECK_FALSE(
+      load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+  CHECK_FALSE(state.document->rig.has_value());
+  REQUIRE(state.error_popup.has_value());
+  CHECK(state.error_popup->find("elephant.weights does not fit") != std::string::npos);
+  CHECK(state.error_popup->find("eight.off") != std::string::npos);
+  CHECK(log_contains(state, "does not fit"));
+}
+
+TEST_CASE_FIXTURE(FreshApp, "an animation needs a rig to play on") {
+  REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+  CHECK_FALSE(load_animation(state, sample_asset("elephant.a3d")));
+  CHECK_FALSE(state.document->animation.has_value());
+  REQUIRE(state.error_popup.has_value());
+  CHECK(state.error_popup->find("no skeleton") != std::string::npos);
+}
+
+TEST_CASE_FIXTURE(SampleApp, "a loaded clip plays from its first frame and poses the mesh") {
+  CHECK(animation().playing);
+  CHECK(animation().loop);
+  CHECK(animation().frame == 1.0);
+  CHECK(animation().method == SkinningMethod::kLinear);
+  const std::vector<glm::vec3>& rest = state.document->mesh.raw.positions;
+  REQUIRE(animation().posed_positions.size() == rest.size());
+  CHECK(animation().posed_joints.size() == state.document->rig->skeleton.joints.size());
+  CHECK(animation().posed_positions != rest);  // frame 1 is already a bend
+  CHECK(log_contains(state, "6 tracks"));
+  const int revision = animation().pose_revision;
+  set_skinning_method(state, SkinningMethod::kDualQuaternion);
+  CHECK(animation().pose_revision > revision);
+  CHECK(animation().method == SkinningMethod::kDualQuaternion);
+}
+
+TEST_CASE_FIXTURE(SampleApp, "a clip with joints the skeleton lacks plays the rest and warns") {
+  const std::string text =
+      "Animate3D2 1 keyframes\nframe_rate 24\nrange 1 10\nextrapolation hold\njoints 2\n"
+      "joint 0 root\njoint 1 tail_tip\n"
+      "1 0 0 0 0 1 0 0 0 1 1 1 linear\n1 1 0 0 0 1 0 0 0 1 1 1 linear\nend\n";
+  test::write_text(dir / "tail.a3d", text);
+  REQUIRE(load_animation(state, dir / "tail.a3d"));
+  CHECK(log_contains(state, "no joint 'tail_tip'"));
+  CHECK(animation().method == SkinningMethod::kLinear);
+}
+
+TEST_CASE_FIXTURE(SampleApp,
+                  "a clip that cannot be read names its line and keeps the one playing") {
+  test::write_text(dir / "bad.a3d",
+                   "Animate3D2 1 keyframes\nframe_rate 24\nrange 1 10\nextrapolation sideways\n");
+  CHECK_FALSE(load_animation(state, dir / "bad.a3d"));
+  REQUIRE(state.error_popup.has_value());
+  CHECK(state.error_popup->find("bad.a3d:4:") != std::string::npos);
+  CHECK(log_contains(state, "bad.a3d:4:"));
+  CHECK(animation().file.filename() == "elephant.a3d");
+}
+
+TEST_CASE_FIXTURE(SampleApp,
+                  "playing moves by wall time at the frame rate and wraps when looping") {
+  advance_playback(state, 0.5);  // 12 frames at 24 fps
+  CHECK(animation().frame == doctest::Approx(13.0));
+  const std::vector<glm::vec3> at_13 = animation().posed_positions;
+  // Frames 1-48 cycle with a period of 48: 2 s later is the same frame again.
+  advance_playback(state, 2.0);
+  CHECK(animation().frame == doctest::Approx(13.0));
+  CHECK(animation().playing);
+  advance_playback(state, 1.5);  // 13 + 36 = 49, one past the end: the first frame
+  CHECK(animation().frame == doctest::Approx(1.0));
+  set_playing(state, false);
+  advance_playback(state, 1.0);
+  CHECK(animation().frame == doctest::Approx(1.0));
+  set_playback_frame(state, 13.0);
+  CHECK(animation().posed_positions == at_13);
+}
+
+TEST_CASE_FIXTURE(SampleApp, "without looping, playing stops at the last frame; play starts over") {
+  animation().loop = false;
+  advance_playback(state, 1.9);
+  CHECK(animation().frame == doctest::Approx(1.0 + 1.9 * 24.0));
+  advance_playback(state, 1.0);
+  CHECK(animation().frame == 48.0);
+  CHECK_FALSE(animation().playing);
+  set_playing(state, true);
+  CHECK(animation().frame == 1.0);
+  CHECK(animation().playing);
+}
+
+TEST_CASE_FIXTURE(SampleApp, "frames step by one and jump between the selected joint's keys") {
+  set_playback_frame(state, 12.4);
+  step_playback_frame(state, 1);
+  CHECK_FALSE(animation().playing);
+  CHECK(animation().frame == 13.0);
+  step_playback_frame(state, -1);
+  CHECK(animation().frame == 12.0);
+  set_playback_frame(state, 1.0);
+  step_playback_frame(state, -1);
+  CHECK(animation().frame == 1.0);  // clamped to the range
+  set_playback_frame(state, 200.0);
+  CHECK(animation().frame == 48.0);
+
+  // Every track's keys without a selection; the root's only with it selected.
+  CHECK(animation_key_frames(*state.document, -1) ==
+        std::vector<int>{1, 7, 13, 19, 25, 31, 37, 43});
+  REQUIRE(select_joint_by_name(state, "root"));
+  const std::vector<int> root_keys = animation_key_frames(*state.document, state.selected_joint);
+  REQUIRE(root_keys.size() >= 2);
+  set_playback_frame(state, 1.0);
+  CHECK(jump_to_key(state, 1));
+  CHECK(animation().frame == double(root_keys[1]));
+  CHECK(jump_to_key(state, -1));
+  CHECK(animation().frame == double(root_keys[0]));
+  CHECK_FALSE(jump_to_key(state, -1));
+}
+
+TEST_CASE_FIXTURE(SampleApp, "a rig made by the pipeline takes over the playing clip") {
+  state.rig_params.resolution = 48;
+  start_rig(state);
+  wait_for_rig(state);
+  REQUIRE(state.document->rig.has_value());
+  CHECK(state.document->rig_file.empty());
+  REQUIRE(state.document->animation.has_value());
+  CHECK(animation().bound.joint_count == state.document->rig->skeleton.joints.size());
+  CHECK(animation().posed_joints.size() == state.document->rig->skeleton.joints.size());
+}
 
 TEST_CASE_FIXTURE(
     FreshApp,

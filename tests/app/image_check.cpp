@@ -1,5 +1,6 @@
-// image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat]: exits 0 when the image is a
-// plausible screenshot of the window with a model in it, else prints why and exits 1.
+// image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat] [--differs OTHER.png]: exits 0
+// when the image is a plausible screenshot of the window with a model in it, else prints why and
+// exits 1.
 //   - the size asked for;
 //   - not blank: hundreds of distinct colours, as panels, text and shading give;
 //   - a lit model: the middle of the image (the viewport) holds a spread of brightness, as a
@@ -10,12 +11,17 @@
 //   - with --graph: a comparison graph drawn, i.e. hundreds of pixels of its orange;
 //   - with --heat: a weight heat map, i.e. hundreds of warm pixels (red to yellow, almost no
 //     blue: the grid's red axis has too much) and hundreds of cold ones (deep blue, little
-//     red or green: the grid's blue axis has too much green).
+//     red or green: the grid's blue axis has too much green);
+//   - with --differs OTHER.png: the same size as OTHER and visibly different from it, i.e.
+//     hundreds of pixels changed by more than a rendering's noise (two frames of an
+//     animation, say).
 #include "engine/file_io.h"
 #include "engine/image.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <unordered_set>
 
@@ -32,6 +38,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   bool want_skeleton = false, want_graph = false, want_heat = false;
+  const char* other_file = nullptr;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
     if (option == "--skeleton") {
@@ -40,6 +47,8 @@ int main(int argc, char** argv) {
       want_graph = true;
     } else if (option == "--heat") {
       want_heat = true;
+    } else if (option == "--differs" && i + 1 < argc) {
+      other_file = argv[++i];
     } else if (option == "--size" && i + 1 < argc) {
       int width = 0, height = 0;
       ++i;
@@ -114,6 +123,35 @@ int main(int argc, char** argv) {
                  warm_pixels, cold_pixels);
     return 1;
   }
+  int changed_pixels = -1;
+  if (other_file) {
+    a3d::Image other;
+    try {
+      other = a3d::read_image(other_file);
+    } catch (const a3d::FileError& error) {
+      std::fprintf(stderr, "%s\n", error.what());
+      return 1;
+    }
+    if (other.width != image.width || other.height != image.height) {
+      std::fprintf(stderr, "%s is %dx%d but %s is %dx%d\n", argv[1], image.width, image.height,
+                   other_file, other.width, other.height);
+      return 1;
+    }
+    changed_pixels = 0;
+    for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+      int largest = 0;
+      for (std::size_t c = 0; c < 3; ++c)
+        largest = std::max(largest, std::abs(int(image.rgba[i + c]) - int(other.rgba[i + c])));
+      if (largest > 24) ++changed_pixels;
+    }
+    if (changed_pixels < 500) {
+      std::fprintf(stderr, "%s hardly differs from %s (%d pixels changed)\n", argv[1], other_file,
+                   changed_pixels);
+      return 1;
+    }
+  }
+  if (changed_pixels >= 0)
+    std::printf("%s: %d pixels differ from %s\n", argv[1], changed_pixels, other_file);
   std::printf(
       "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels, %d "
       "graph pixels, %d warm and %d cold heat-map pixels\n",
