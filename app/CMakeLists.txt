@@ -18,6 +18,8 @@ if(ANIMATE3D_GUI)
     gui/application.cpp
     gui/panels.cpp
     gui/file_browser.cpp
+    gui/video_export.cpp
+    gui/render_command.cpp
   )
   target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_render PkgConfig::IMGUI PkgConfig::GLFW
                                        Threads::Threads ${CMAKE_DL_LIBS} PRIVATE a3d_warnings)

@@ -16,6 +16,7 @@
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <iomanip>
@@ -81,6 +82,20 @@ Usage:
   animate3d anim reduce IN.a3d --tolerance T -o OUT.a3d
                                    the fewest smooth keys that stay within T (translation and
                                    scale in mesh units, rotation as quaternion distance)
+  animate3d render PROJECT_OR_MESH -o OUT.avi [options]
+                                   record an AVI off screen (under xvfb-run without a
+                                   display); a bare mesh turns once around over the frames
+      --size WxH                   even sizes (default: the project's, else 1280x720)
+      --fps N                      frame rate (default: the clip's, else 24)
+      --frames A:B                 frames A to B inclusive (default: the clip's range, 1:120
+                                   for a turntable)
+      --codec NAME                 one of --list-codecs (default mpeg4)
+      --quality Q                  1 (smallest) to 100 (best, default 80)
+      --skel S --weights W --anim CLIP.a3d   a bare mesh's rig and animation
+      --skeleton                   draw the control skeleton over the surface
+      --method lbs|dqs             skinning (default: the project's, else lbs)
+      --view front|right|top       an axis view instead of the three-quarter one
+  animate3d render --list-codecs   the encoders this FFmpeg has that an AVI can hold
   animate3d project new MESH -o NAME.a3dproj [--rig | --skel S --weights W] [--anim CLIP.a3d]
                                    a project package: the mesh copied in, its rig and clips
   animate3d project info NAME.a3dproj [--json]
@@ -626,6 +641,93 @@ int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostre
   return kExitOk;
 }
 
+// Prints the codecs; runs without a window.
+int list_codecs(std::ostream& out) {
+  for (const VideoCodecInfo& codec : list_avi_codecs())
+    out << codec.name << (codec.name == kDefaultVideoCodec ? " (default)" : "")
+        << (codec.lossless ? " lossless" : "") << ": " << codec.description << '\n';
+  return kExitOk;
+}
+
+CommandLineOutcome parse_render(const std::vector<std::string>& args, std::ostream& out) {
+  RenderRequest request;
+  bool has_input = false;
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--list-codecs") {
+      return list_codecs(out);
+    } else if (arg == "-o" || arg == "--out") {
+      request.output = cursor.value_of(arg);
+    } else if (arg == "--size") {
+      const std::string& size = cursor.value_of(arg);
+      const auto x = size.find('x');
+      if (x == std::string::npos)
+        throw UsageError("--size takes WxH, such as 1280x720, not '" + size + "'");
+      request.width = parse_positive_int(size.substr(0, x), "--size width");
+      request.height = parse_positive_int(size.substr(x + 1), "--size height");
+      if (*request.width % 2 || *request.height % 2)
+        throw UsageError("--size " + size +
+                         " must be even on both sides (video codecs halve the colour resolution)");
+    } else if (arg == "--fps") {
+      request.frame_rate = parse_number(cursor.value_of(arg), arg);
+      if (!(*request.frame_rate >= 1.0 && *request.frame_rate <= 240.0))
+        throw UsageError("--fps must lie in 1 to 240");
+    } else if (arg == "--frames") {
+      const std::string& range = cursor.value_of(arg);
+      const auto colon = range.find(':');
+      if (colon == std::string::npos)
+        throw UsageError("--frames takes A:B, such as 1:48, not '" + range + "'");
+      request.first_frame = int(parse_number(range.substr(0, colon), arg));
+      request.last_frame = int(parse_number(range.substr(colon + 1), arg));
+      if (*request.last_frame < *request.first_frame)
+        throw UsageError("--frames " + range + " ends before it starts");
+    } else if (arg == "--codec") {
+      request.codec = cursor.value_of(arg);
+      bool known = false;
+      for (const VideoCodecInfo& codec : list_avi_codecs()) known |= codec.name == *request.codec;
+      if (!known) throw UsageError("--codec " + *request.codec + " is not one of --list-codecs");
+    } else if (arg == "--quality") {
+      request.quality = parse_positive_int(cursor.value_of(arg), arg);
+      if (*request.quality > 100) throw UsageError("--quality lies in 1 to 100");
+    } else if (arg == "--skel") {
+      request.skel = cursor.value_of(arg);
+    } else if (arg == "--weights") {
+      request.weights = cursor.value_of(arg);
+    } else if (arg == "--anim") {
+      request.anim = cursor.value_of(arg);
+    } else if (arg == "--skeleton") {
+      request.skeleton = true;
+    } else if (arg == "--method") {
+      const std::string& name = cursor.value_of(arg);
+      if (name != "lbs" && name != "dqs")
+        throw UsageError("--method takes lbs or dqs, not '" + name + "'");
+      request.dual_quaternion = name == "dqs";
+    } else if (arg == "--view") {
+      request.view = cursor.value_of(arg);
+      if (request.view != "front" && request.view != "right" && request.view != "top")
+        throw UsageError("--view takes front, right or top, not '" + request.view + "'");
+    } else if (arg.starts_with("-")) {
+      throw UsageError("render: unknown option " + arg);
+    } else if (has_input) {
+      throw UsageError("render takes one PROJECT_OR_MESH");
+    } else {
+      request.input = arg;
+      has_input = true;
+    }
+  }
+  if (!has_input) throw UsageError("render needs a PROJECT_OR_MESH");
+  if (request.output.empty()) throw UsageError("render needs -o OUT.avi");
+  std::string extension = request.output.extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".avi")
+    throw UsageError("-o must name an .avi file, not '" + request.output.string() + "'");
+  if (request.skel.has_value() != request.weights.has_value())
+    throw UsageError("--skel and --weights go together");
+  if (request.anim && !request.skel) throw UsageError("--anim needs --skel and --weights");
+  return request;
+}
+
 int run_project(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.size() < 2) throw UsageError("project needs new or info");
   const std::string& action = args[1];
@@ -656,7 +758,9 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       input = arg;
     }
   }
-  if (!input) throw UsageError(action == "new" ? "project new needs a MESH" : "project info needs NAME.a3dproj");
+  if (!input)
+    throw UsageError(action == "new" ? "project new needs a MESH"
+                                     : "project info needs NAME.a3dproj");
   if (action == "info") {
     LoadedProject loaded;
     try {
@@ -669,23 +773,32 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     if (json) {
       nlohmann::ordered_json clips = nlohmann::ordered_json::array();
       for (const ProjectClip& c : p.clips)
-        clips.push_back({{"name", c.name}, {"frames", c.clip.frame_count()}, {"keys", c.clip.key_count()}});
+        clips.push_back(
+            {{"name", c.name}, {"frames", c.clip.frame_count()}, {"keys", c.clip.key_count()}});
       const nlohmann::ordered_json doc = {
           {"project", input->string()},
-          {"mesh", {{"name", p.mesh_name}, {"vertices", loaded.mesh.positions.size()}, {"faces", loaded.mesh.triangles.size()}}},
+          {"mesh",
+           {{"name", p.mesh_name},
+            {"vertices", loaded.mesh.positions.size()},
+            {"faces", loaded.mesh.triangles.size()}}},
           {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
           {"weights", p.weights.has_value()},
           {"clips", clips},
-          {"render", {{"width", p.render.video.width}, {"height", p.render.video.height},
-                      {"frame_rate", p.render.video.frame_rate}, {"codec", p.render.video.codec},
-                      {"first_frame", p.render.first_frame}, {"last_frame", p.render.last_frame}}},
+          {"render",
+           {{"width", p.render.video.width},
+            {"height", p.render.video.height},
+            {"frame_rate", p.render.video.frame_rate},
+            {"codec", p.render.video.codec},
+            {"first_frame", p.render.first_frame},
+            {"last_frame", p.render.last_frame}}},
           {"problems", loaded.problems},
       };
       out << doc.dump(2) << '\n';
     } else {
-      out << input->string() << ": " << p.mesh_name << " (" << loaded.mesh.positions.size() << " vertices), "
-          << (p.skeleton ? std::to_string(p.skeleton->joints.size()) + " joints" : "no skeleton") << ", "
-          << (p.weights ? "weights" : "no weights") << ", " << p.clips.size() << " clips\n";
+      out << input->string() << ": " << p.mesh_name << " (" << loaded.mesh.positions.size()
+          << " vertices), "
+          << (p.skeleton ? std::to_string(p.skeleton->joints.size()) + " joints" : "no skeleton")
+          << ", " << (p.weights ? "weights" : "no weights") << ", " << p.clips.size() << " clips\n";
       for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
     }
     return kExitOk;
@@ -694,7 +807,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   if (!output) throw UsageError("project new needs -o NAME.a3dproj");
   if (!is_project_path(*output)) throw UsageError("-o must name a folder ending in .a3dproj");
   if (rig && skel) throw UsageError("--rig and --skel both give a skeleton: choose one");
-  if (skel.has_value() != weights_file.has_value()) throw UsageError("--skel and --weights go together");
+  if (skel.has_value() != weights_file.has_value())
+    throw UsageError("--skel and --weights go together");
   Project project;
   MeshWarnings warnings;
   std::optional<RawMesh> mesh;
@@ -713,7 +827,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     } else if (skel) {
       project.skeleton = read_skeleton(*skel);
       project.weights = read_skin_weights(*weights_file, *project.skeleton);
-      if (const std::string problem = check_skin_weights(*project.weights, *project.skeleton, mesh->positions.size());
+      if (const std::string problem =
+              check_skin_weights(*project.weights, *project.skeleton, mesh->positions.size());
           !problem.empty())
         throw TextFileError(*weights_file, 0, "does not fit " + input->string() + ": " + problem);
     }
@@ -737,7 +852,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     return kExitCannotWrite;
   }
   out << output->string() << ": " << project.mesh_name << ", "
-      << (project.skeleton ? std::to_string(project.skeleton->joints.size()) + " joints" : "no skeleton")
+      << (project.skeleton ? std::to_string(project.skeleton->joints.size()) + " joints"
+                           : "no skeleton")
       << ", " << project.clips.size() << " clips\n";
   return kExitOk;
 }
@@ -865,6 +981,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "pose") return run_pose(args, out, err);
     if (command == "anim") return run_anim(args, out, err);
     if (command == "project") return run_project(args, out, err);
+    if (command == "render") return parse_render(args, out);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& error) {
     err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";

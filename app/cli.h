@@ -44,7 +44,22 @@ struct GuiRequest {
   int height = 960;
 };
 
-using CommandLineOutcome = std::variant<int, GuiRequest>;
+// `animate3d render`: a video recorded off screen (needs an OpenGL context, so main runs it).
+struct RenderRequest {
+  std::filesystem::path input;  // a mesh or a project package (.a3dproj)
+  std::filesystem::path output;
+  std::optional<int> width, height;            // default: the project's, else 1280x720
+  std::optional<double> frame_rate;            // default: the clip's or project's, else 24
+  std::optional<int> first_frame, last_frame;  // --frames A:B, inclusive
+  std::optional<std::string> codec;
+  std::optional<int> quality;
+  std::optional<std::filesystem::path> skel, weights, anim;  // a bare mesh's rig and clip
+  bool skeleton = false;                                     // draw the control skeleton
+  bool dual_quaternion = false;                              // skinning method
+  std::string view;  // "front", "right", "top"; empty: the default three-quarter
+};
+
+using CommandLineOutcome = std::variant<int, GuiRequest, RenderRequest>;
 
 // `args` excludes the program name.
 CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::ostream& out,

@@ -32,7 +32,8 @@ std::string content_name(const std::string& bytes, const std::string& original_n
   }
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  const std::string extension = lowercase(std::filesystem::path(original_name).extension().string());
+  const std::string extension =
+      lowercase(std::filesystem::path(original_name).extension().string());
   return std::string("mesh-") + text + (extension == ".obj" ? ".obj" : ".off");
 }
 
@@ -43,10 +44,14 @@ RawMesh parse_mesh_bytes(const std::string& bytes, const std::filesystem::path& 
 }
 
 nlohmann::ordered_json render_json(const RenderSettings& r) {
-  return {{"width", r.video.width},         {"height", r.video.height},
-          {"frame_rate", r.video.frame_rate}, {"codec", r.video.codec},
-          {"quality", r.video.quality},      {"first_frame", r.first_frame},
-          {"last_frame", r.last_frame},      {"skeleton", r.draw_skeleton},
+  return {{"width", r.video.width},
+          {"height", r.video.height},
+          {"frame_rate", r.video.frame_rate},
+          {"codec", r.video.codec},
+          {"quality", r.video.quality},
+          {"first_frame", r.first_frame},
+          {"last_frame", r.last_frame},
+          {"skeleton", r.draw_skeleton},
           {"method", r.dual_quaternion ? "dqs" : "lbs"}};
 }
 
@@ -76,7 +81,8 @@ struct Layout {
 
 Layout layout_from_manifest(const std::filesystem::path& package) {
   const nlohmann::json m = nlohmann::json::parse(read_file(package / kManifest));
-  if (m.at("format") != "animate3d_project") throw ProjectError("not an Animate3D project manifest");
+  if (m.at("format") != "animate3d_project")
+    throw ProjectError("not an Animate3D project manifest");
   const int version = m.at("version").get<int>();
   if (version < 1 || version > kProjectFormatVersion)
     throw ProjectError("project format version " + std::to_string(version) +
@@ -89,7 +95,8 @@ Layout layout_from_manifest(const std::filesystem::path& package) {
   if (m.contains("skeleton")) layout.skeleton_file = m.at("skeleton").get<std::string>();
   if (m.contains("weights")) layout.weights_file = m.at("weights").get<std::string>();
   for (const auto& clip : m.value("clips", nlohmann::json::array()))
-    layout.clips.push_back({clip.at("name").get<std::string>(), clip.at("file").get<std::string>()});
+    layout.clips.push_back(
+        {clip.at("name").get<std::string>(), clip.at("file").get<std::string>()});
   if (m.contains("render")) layout.render = render_from_json(m.at("render"));
   if (m.contains("camera")) {
     const auto& c = m.at("camera");
@@ -107,7 +114,8 @@ Layout layout_from_manifest(const std::filesystem::path& package) {
   };
   bool ok = plain(layout.mesh_file) && plain(layout.skeleton_file) && plain(layout.weights_file);
   for (const auto& [name, file] : layout.clips) ok = ok && plain(file) && !file.empty();
-  if (!ok || layout.mesh_file.empty()) throw ProjectError("the manifest names a file outside the package");
+  if (!ok || layout.mesh_file.empty())
+    throw ProjectError("the manifest names a file outside the package");
   return layout;
 }
 
@@ -246,7 +254,8 @@ LoadedProject load_project(const std::filesystem::path& package) {
                               "; opened the newest files found in the folder instead");
     layout = layout_from_folder(package);
   }
-  if (layout.mesh_file.empty()) throw ProjectError(package.string() + ": the package holds no mesh");
+  if (layout.mesh_file.empty())
+    throw ProjectError(package.string() + ": the package holds no mesh");
   Project& project = loaded.project;
   project.mesh_name = layout.mesh_name;
   try {
@@ -259,7 +268,8 @@ LoadedProject load_project(const std::filesystem::path& package) {
     try {
       project.skeleton = read_skeleton(package / layout.skeleton_file);
     } catch (const std::exception& error) {
-      loaded.problems.push_back(std::string(error.what()) + "; the project opens without its skeleton");
+      loaded.problems.push_back(std::string(error.what()) +
+                                "; the project opens without its skeleton");
     }
   }
   if (!layout.weights_file.empty()) {
@@ -269,11 +279,14 @@ LoadedProject load_project(const std::filesystem::path& package) {
     } else {
       try {
         SkinWeights weights = read_skin_weights(package / layout.weights_file, *project.skeleton);
-        const std::string problem = check_skin_weights(weights, *project.skeleton, loaded.mesh.positions.size());
-        if (!problem.empty()) throw ProjectError((package / layout.weights_file).string() + ": " + problem);
+        const std::string problem =
+            check_skin_weights(weights, *project.skeleton, loaded.mesh.positions.size());
+        if (!problem.empty())
+          throw ProjectError((package / layout.weights_file).string() + ": " + problem);
         project.weights = std::move(weights);
       } catch (const std::exception& error) {
-        loaded.problems.push_back(std::string(error.what()) + "; the project opens without weights");
+        loaded.problems.push_back(std::string(error.what()) +
+                                  "; the project opens without weights");
       }
     }
   }

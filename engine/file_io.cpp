@@ -157,7 +157,8 @@ void commit_temporary(const std::filesystem::path& temporary, const std::filesys
   const std::filesystem::path target = resolve_link(file);
   FileDescriptor fd(::open(temporary.c_str(), O_RDWR | O_CLOEXEC));
   if (!fd.valid()) throw FileError(file, "cannot reopen what was written: " + system_reason(errno));
-  if (::fsync(fd.get()) != 0) throw FileError(file, "cannot flush to disk: " + system_reason(errno));
+  if (::fsync(fd.get()) != 0)
+    throw FileError(file, "cannot flush to disk: " + system_reason(errno));
   if (const int error = fd.close()) throw FileError(file, "cannot write: " + system_reason(error));
   if (::rename(temporary.c_str(), target.c_str()) != 0)
     throw FileError(file, "cannot replace: " + system_reason(errno));

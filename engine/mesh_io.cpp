@@ -997,9 +997,17 @@ RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings)
 }
 
 LoadedMesh load_mesh(const std::filesystem::path& file) {
+  MeshWarnings warnings;
+  RawMesh raw = read_raw_mesh(file, warnings);
+  LoadedMesh loaded = loaded_mesh_from(std::move(raw), file);
+  loaded.warnings.insert(loaded.warnings.begin(), warnings.begin(), warnings.end());
+  return loaded;
+}
+
+LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file) {
   LoadedMesh loaded;
   loaded.file = file;
-  loaded.raw = read_raw_mesh(file, loaded.warnings);
+  loaded.raw = std::move(raw);
   int split = 0;
   loaded.mesh = build_trimesh(loaded.raw, &split, &loaded.raw_vertex_of);
   if (split > 0) {

@@ -50,6 +50,8 @@ struct LoadedMesh {
 
 // read_raw_mesh followed by build_trimesh; split triangles are reported as a warning.
 LoadedMesh load_mesh(const std::filesystem::path& file);
+// The same for a mesh already read (from a project package, say); `file` names it.
+LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file);
 
 // Writes OFF or OBJ (by extension) atomically, with every coordinate written so that it
 // reads back bit for bit. Throws FileError.

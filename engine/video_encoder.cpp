@@ -35,8 +35,8 @@ struct Candidate {
   bool lossless;
 };
 constexpr Candidate kCandidates[] = {
-    {"mpeg4", false},  {"msmpeg4v2", false}, {"mjpeg", false},    {"libx264", false},
-    {"ffv1", true},    {"huffyuv", true},    {"utvideo", true},   {"rawvideo", true},
+    {"mpeg4", false}, {"msmpeg4v2", false}, {"mjpeg", false},  {"libx264", false},
+    {"ffv1", true},   {"huffyuv", true},    {"utvideo", true}, {"rawvideo", true},
 };
 
 bool lossless(const std::string& name) {
@@ -62,8 +62,8 @@ AVPixelFormat pixel_format_for(const AVCodec* codec, bool keep_rgb) {
       if (*p == f) return true;
     return false;
   };
-  const AVPixelFormat rgb[] = {AV_PIX_FMT_BGR0, AV_PIX_FMT_BGRA, AV_PIX_FMT_RGB24,
-                               AV_PIX_FMT_BGR24, AV_PIX_FMT_GBRP};
+  const AVPixelFormat rgb[] = {AV_PIX_FMT_BGR0, AV_PIX_FMT_BGRA, AV_PIX_FMT_RGB24, AV_PIX_FMT_BGR24,
+                               AV_PIX_FMT_GBRP};
   if (keep_rgb)
     for (AVPixelFormat f : rgb)
       if (offered(f)) return f;
@@ -184,12 +184,14 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
   s.codec->gop_size = std::max(1, int(std::lround(settings.frame_rate)));
   if (!lossless(settings.codec)) {
     if (settings.codec == "libx264") {
-      av_opt_set_int(s.codec->priv_data, "crf", std::lround(51.0 * (100 - settings.quality) / 99.0), 0);
+      av_opt_set_int(s.codec->priv_data, "crf", std::lround(51.0 * (100 - settings.quality) / 99.0),
+                     0);
       av_opt_set(s.codec->priv_data, "preset", "fast", 0);
     } else {
       // MPEG-4, MS MPEG-4 and MJPEG: a fixed quantiser from 2 (best) to 31 (smallest).
       s.codec->flags |= AV_CODEC_FLAG_QSCALE;
-      s.codec->global_quality = FF_QP2LAMBDA * int(std::lround(2.0 + 29.0 * (100 - settings.quality) / 99.0));
+      s.codec->global_quality =
+          FF_QP2LAMBDA * int(std::lround(2.0 + 29.0 * (100 - settings.quality) / 99.0));
     }
   }
   if (s.format->oformat->flags & AVFMT_GLOBALHEADER) s.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
@@ -205,8 +207,9 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
   s.frame->height = settings.height;
   result = av_frame_get_buffer(s.frame, 0);
   if (result < 0) s.fail("out of memory", result);
-  s.scaler = sws_getContext(settings.width, settings.height, AV_PIX_FMT_RGBA, settings.width,
-                            settings.height, s.codec->pix_fmt, SWS_BILINEAR, nullptr, nullptr, nullptr);
+  s.scaler =
+      sws_getContext(settings.width, settings.height, AV_PIX_FMT_RGBA, settings.width,
+                     settings.height, s.codec->pix_fmt, SWS_BILINEAR, nullptr, nullptr, nullptr);
   if (!s.scaler) s.fail("cannot convert RGBA frames", AVERROR(EINVAL));
 
   result = avio_open(&s.format->pb, s.temporary.c_str(), AVIO_FLAG_WRITE);

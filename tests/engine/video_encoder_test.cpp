@@ -1,7 +1,7 @@
 // AVI export: what ffprobe finds in the file is what was asked for; a stopped export leaves
 // nothing behind.
-#include "engine/file_io.h"
 #include "engine/video_encoder.h"
+#include "engine/file_io.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -21,7 +21,8 @@ std::string output_of(const std::string& command) {
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   REQUIRE(pipe);
   std::array<char, 4096> buffer;
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe.get())) out.append(buffer.data(), n);
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe.get()))
+    out.append(buffer.data(), n);
   return out;
 }
 
@@ -82,7 +83,9 @@ TEST_CASE("MPEG-4 Part 2 is offered first, and every offered codec writes a vali
     const auto info = probe(file);
     CHECK(info.at("format").at("format_name") == "avi");
     const auto& stream = info.at("streams").at(0);
-    CHECK(stream.at("codec_name") == (codec.name == "libx264" ? "h264" : codec.name == "msmpeg4v2" ? "msmpeg4v2" : codec.name));
+    CHECK(stream.at("codec_name") == (codec.name == "libx264"     ? "h264"
+                                      : codec.name == "msmpeg4v2" ? "msmpeg4v2"
+                                                                  : codec.name));
     CHECK(stream.at("width") == 160);
     CHECK(stream.at("height") == 96);
     CHECK(stream.at("avg_frame_rate") == "25/1");
@@ -104,7 +107,8 @@ TEST_CASE("quality and frame rate are what was asked") {
     for (int i = 0; i < 12; ++i) encoder.add_frame(test_frame(320, 240, i).data());
     encoder.finish();
   }
-  CHECK(std::filesystem::file_size(dir / "small.avi") < std::filesystem::file_size(dir / "large.avi"));
+  CHECK(std::filesystem::file_size(dir / "small.avi") <
+        std::filesystem::file_size(dir / "large.avi"));
   CHECK(probe(dir / "small.avi").at("streams").at(0).at("avg_frame_rate") == "2997/100");
 }
 

@@ -1,0 +1,177 @@
+#include "app/gui/render_command.h"
+
+#include "animation/clip_io.h"
+#include "app/gui/video_export.h"
+#include "app/project.h"
+#include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <unistd.h>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace a3d {
+namespace {
+
+// What a render works from, whether it came from a project or from files.
+struct Scene {
+  LoadedMesh mesh;
+  std::optional<Skeleton> skeleton;
+  std::optional<SkinWeights> weights;
+  std::optional<Clip> clip;
+  RenderSettings render;
+  std::optional<CameraPose> camera;
+};
+
+// Throws std::runtime_error with the file and the problem.
+Scene load_scene(const RenderRequest& request) {
+  Scene scene;
+  if (is_project_path(request.input)) {
+    LoadedProject loaded = load_project(request.input);
+    for (const auto& problem : loaded.problems) std::cerr << "warning: " << problem << '\n';
+    scene.mesh = loaded_mesh_from(std::move(loaded.mesh), request.input / loaded.project.mesh_name);
+    scene.skeleton = loaded.project.skeleton;
+    scene.weights = loaded.project.weights;
+    if (!loaded.project.clips.empty()) scene.clip = loaded.project.clips.front().clip;
+    scene.render = loaded.project.render;
+    scene.camera = loaded.project.camera;
+    if (scene.clip && !scene.weights) {
+      std::cerr << "warning: " << request.input.string()
+                << ": the clip cannot move the mesh without weights; recording a turntable\n";
+      scene.clip.reset();
+    }
+    return scene;
+  }
+  scene.mesh = load_mesh(request.input);
+  for (const auto& warning : scene.mesh.warnings) std::cerr << "warning: " << warning << '\n';
+  if (request.skel) {
+    scene.skeleton = read_skeleton(*request.skel);
+    scene.weights = read_skin_weights(*request.weights, *scene.skeleton);
+    if (const std::string problem =
+            check_skin_weights(*scene.weights, *scene.skeleton, scene.mesh.raw.positions.size());
+        !problem.empty())
+      throw std::runtime_error(request.weights->string() + " does not fit " +
+                               request.input.string() + ": " + problem);
+  }
+  if (request.anim) {
+    scene.clip = read_clip(*request.anim);
+    std::vector<std::string> unknown;
+    bind_clip(*scene.clip, *scene.skeleton, &unknown);
+    for (const auto& name : unknown)
+      std::cerr << "warning: " << request.skel->string() << " has no joint '" << name << "'\n";
+  }
+  if (scene.clip) {
+    scene.render.first_frame = scene.clip->first_frame;
+    scene.render.last_frame = scene.clip->last_frame;
+    scene.render.video.frame_rate = scene.clip->frame_rate;
+  } else {
+    scene.render.first_frame = 1;
+    scene.render.last_frame = 120;
+  }
+  return scene;
+}
+
+}  // namespace
+
+int run_render(const RenderRequest& request) {
+  Scene scene;
+  try {
+    scene = load_scene(request);
+  } catch (const std::exception& error) {
+    std::cerr << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+
+  VideoExportJob job;
+  job.mesh = &scene.mesh;
+  if (scene.skeleton) job.skeleton = &*scene.skeleton;
+  if (scene.weights) job.weights = &*scene.weights;
+  if (scene.clip) job.clip = &*scene.clip;
+  job.method = request.dual_quaternion || scene.render.dual_quaternion
+                   ? SkinningMethod::kDualQuaternion
+                   : SkinningMethod::kLinear;
+  job.draw_skeleton = request.skeleton || scene.render.draw_skeleton;
+  job.file = request.output;
+  job.video = scene.render.video;
+  if (request.width) job.video.width = *request.width;
+  if (request.height) job.video.height = *request.height;
+  if (request.frame_rate) job.video.frame_rate = *request.frame_rate;
+  if (request.codec) job.video.codec = *request.codec;
+  if (request.quality) job.video.quality = *request.quality;
+  job.first_frame = request.first_frame.value_or(scene.render.first_frame);
+  job.last_frame = request.last_frame.value_or(scene.render.last_frame);
+  OrbitCamera camera;
+  if (scene.camera && request.view.empty()) {
+    camera.set_pose(*scene.camera);
+  } else {
+    if (request.view == "front") camera.set_view(OrbitCamera::View::kFront);
+    if (request.view == "right") camera.set_view(OrbitCamera::View::kRight);
+    if (request.view == "top") camera.set_view(OrbitCamera::View::kTop);
+    camera.frame(compute_bounding_box(scene.mesh.raw.positions),
+                 float(job.video.width) / float(job.video.height));
+  }
+  job.camera = camera.pose();
+  if (const std::string problem = job.Validate(); !problem.empty()) {
+    std::cerr << "animate3d: render: " << problem << '\n';
+    return kExitUsage;
+  }
+
+  if (!glfwInit()) {
+    std::cerr << "animate3d: cannot start OpenGL (no display? run under xvfb-run)\n";
+    return kExitCannotWrite;
+  }
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(64, 64, "Animate3D render", nullptr, nullptr);
+  if (!window) {
+    std::cerr << "animate3d: cannot create an OpenGL 3.3 context\n";
+    glfwTerminate();
+    return kExitCannotWrite;
+  }
+  glfwMakeContextCurrent(window);
+
+  int exit_code = kExitOk;
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    VideoExport video(job);
+    // Progress on a terminal only: a log file gets the result line alone.
+    const bool terminal = isatty(STDERR_FILENO);
+    int reported = -1;
+    while (video.step()) {
+      const int percent = 100 * video.frames_done() / video.frame_count();
+      if (terminal && percent != reported) {
+        std::cerr << "recording " << percent << "%\r" << std::flush;
+        reported = percent;
+      }
+    }
+    if (terminal) std::cerr << "                \r";
+    video.finish();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const VideoExportTimings t = video.timings();
+    const int frames = video.frame_count();
+    std::cout << job.file.string() << ": " << frames << " frames, " << job.video.width << "x"
+              << job.video.height << " at " << job.video.frame_rate << " fps ("
+              << frames / job.video.frame_rate << " s), " << job.video.codec << ", "
+              << std::filesystem::file_size(job.file) << " bytes; recorded in " << seconds << " s ("
+              << frames / seconds << " frames/s: pose " << t.pose_ms / frames << " ms, render "
+              << t.render_ms / frames << " ms, read-back " << t.readback_ms / frames
+              << " ms, conversion " << t.conversion_ms / frames << " ms, encoding "
+              << t.encoding_ms / frames << " ms a frame)\n";
+  } catch (const std::exception& error) {
+    std::cerr << "animate3d: " << error.what() << '\n';
+    exit_code = kExitCannotWrite;
+  }
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return exit_code;
+}
+
+}  // namespace a3d
