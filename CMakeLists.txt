@@ -42,6 +42,7 @@ file(COPY "${CMAKE_SOURCE_DIR}/assets/" DESTINATION "${ANIMATE3D_ASSETS_OUT}")
 
 add_subdirectory(engine)
 add_subdirectory(skeleton)
+add_subdirectory(store)
 add_subdirectory(animation)
 add_subdirectory(app)
 

@@ -13,9 +13,13 @@
 #include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
+#include "skeleton/skeleton_library.h"
 #include "skeleton/weights_io.h"
+#include "store/skeleton_library_store.h"
 
+#include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -79,6 +83,21 @@ Usage:
       --base-points N              geodesic base points (default 128)
       --graph-out FILE.obj         write the finest level's nodes and edges as OBJ lines
       --json                       print nodes, edges, levels, nodes_inside and timings
+  animate3d library COMMAND        the skeleton library: rig once, reuse for similar models
+                                   (default file: $XDG_DATA_HOME/animate3d/library.sqlite)
+      add MESH [--skel S] [--name N]
+                                   store the model with its skeleton (S, in the mesh's
+                                   coordinates; without it the pipeline rigs the mesh)
+      match MESH [--json]          the stored models ranked by similarity, and what would be
+                                   done: reuse (1), average (>= 0.8) or compute
+      rig MESH --out DIR [--add]   skeleton by the library's decision and skin weights:
+                                   DIR/<name>.skel and DIR/<name>.weights; --add stores a
+                                   newly computed skeleton
+      list [--json]                the stored models
+      remove ID|NAME               forget a model
+      --library FILE               the library to use
+      --reuse-threshold T          similarity that counts as the same model (default 1)
+      --average-threshold T        similarity from which skeletons are averaged (default 0.8)
   animate3d --help                 this text
   animate3d --version              the version
 
@@ -689,6 +708,256 @@ int run_mrg(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   return kExitOk;
 }
 
+// The library file: --library, else the user's data directory (created on first use).
+SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& given) {
+  std::filesystem::path file = given ? *given : default_library_path();
+  if (!given && !file.empty()) {
+    std::error_code ignored;
+    std::filesystem::create_directories(file.parent_path(), ignored);
+  }
+  return SkeletonLibraryStore(file);
+}
+
+nlohmann::ordered_json matches_json(const LibraryPlan& plan,
+                                    const std::vector<LibraryEntry>& entries, std::size_t top) {
+  nlohmann::ordered_json matches = nlohmann::ordered_json::array();
+  for (std::size_t r = 0; r < plan.ranked.size() && r < top; ++r) {
+    const LibraryEntry& entry = entries[plan.ranked[r].entry];
+    const bool used = std::find(plan.used.begin(), plan.used.end(), r) != plan.used.end();
+    matches.push_back({{"id", entry.id},
+                       {"name", entry.name},
+                       {"similarity", plan.ranked[r].similarity},
+                       {"used", used}});
+  }
+  return matches;
+}
+
+void print_matches(const LibraryPlan& plan, const std::vector<LibraryEntry>& entries,
+                   std::size_t top, std::ostream& out) {
+  for (std::size_t r = 0; r < plan.ranked.size() && r < top; ++r) {
+    const LibraryEntry& entry = entries[plan.ranked[r].entry];
+    const bool used = std::find(plan.used.begin(), plan.used.end(), r) != plan.used.end();
+    out << "  #" << std::left << std::setw(6) << entry.id << std::setw(28) << entry.name
+        << std::fixed << std::setprecision(6) << plan.ranked[r].similarity << std::defaultfloat
+        << (used ? "  used" : "") << '\n';
+  }
+}
+
+int run_library(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() < 2) throw UsageError("library needs add, match, rig, list or remove");
+  const std::string& action = args[1];
+  if (action != "add" && action != "match" && action != "rig" && action != "list" &&
+      action != "remove")
+    throw UsageError("library takes add, match, rig, list or remove, not '" + action + "'");
+  std::optional<std::filesystem::path> library_file, skel, out_dir;
+  std::optional<std::string> operand, name;
+  bool json = false, add_computed = false;
+  std::size_t top = 10;
+  LibraryParams params;
+  ArgumentCursor cursor(args, 2);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--library") {
+      library_file = cursor.value_of(arg);
+    } else if (arg == "--json" && (action == "match" || action == "list" || action == "rig")) {
+      json = true;
+    } else if (arg == "--skel" && action == "add") {
+      skel = cursor.value_of(arg);
+    } else if (arg == "--name" && action == "add") {
+      name = cursor.value_of(arg);
+    } else if (arg == "--out" && action == "rig") {
+      out_dir = cursor.value_of(arg);
+    } else if (arg == "--add" && action == "rig") {
+      add_computed = true;
+    } else if (arg == "--top" && action == "match") {
+      top = std::size_t(parse_positive_int(cursor.value_of(arg), arg));
+    } else if (arg == "--reuse-threshold" && (action == "match" || action == "rig")) {
+      params.reuse_threshold = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--average-threshold" && (action == "match" || action == "rig")) {
+      params.average_threshold = parse_number(cursor.value_of(arg), arg);
+    } else if (arg.starts_with("--")) {
+      throw UsageError("library " + action + ": unknown option " + arg);
+    } else if (operand || action == "list") {
+      throw UsageError("library " + action +
+                       (action == "list"     ? " takes no operand"
+                        : action == "remove" ? " takes one ID or NAME"
+                                             : " takes one MESH"));
+    } else {
+      operand = arg;
+    }
+  }
+  if (action != "list" && !operand)
+    throw UsageError("library " + action +
+                     (action == "remove" ? " needs an ID or NAME" : " needs a MESH"));
+  if (action == "rig" && !out_dir) throw UsageError("library rig needs --out DIR");
+  if (const std::string problem = params.Validate(); !problem.empty())
+    throw UsageError("library: " + problem);
+
+  // The mesh first: a bad input is reported before the library is touched.
+  std::optional<RawMesh> mesh;
+  if (action == "add" || action == "match" || action == "rig") {
+    MeshWarnings warnings;
+    mesh = read_input_mesh(*operand, warnings, err);
+    if (!mesh) return kExitBadInput;
+    for (const auto& warning : warnings) err << "warning: " << warning << '\n';
+  }
+  SkeletonLibraryStore store = open_library(library_file);
+  std::vector<LibraryEntry> entries;
+  if (action == "match" || action == "rig") entries = store.load_entries();
+
+  if (action == "list") {
+    const std::vector<LibraryRecord> records = store.list();
+    if (json) {
+      nlohmann::ordered_json models = nlohmann::ordered_json::array();
+      for (const auto& r : records)
+        models.push_back({{"id", r.id},
+                          {"name", r.name},
+                          {"source", r.source},
+                          {"added", r.added},
+                          {"joints", r.joints},
+                          {"vertices", r.vertices},
+                          {"triangles", r.triangles}});
+      out << nlohmann::ordered_json{{"library", store.file().string()}, {"models", models}}.dump(2)
+          << '\n';
+    } else {
+      out << store.file().string() << ": " << records.size() << " model"
+          << (records.size() == 1 ? "" : "s") << '\n';
+      for (const auto& r : records)
+        out << "  #" << std::left << std::setw(6) << r.id << std::setw(28) << r.name << r.joints
+            << " joints, from " << r.source << " (" << r.added << ")\n";
+    }
+    return kExitOk;
+  }
+  if (action == "remove") {
+    const std::optional<LibraryRecord> record = store.find(*operand);
+    if (!record) {
+      err << "animate3d: " << store.file().string() << ": no model with id or name '" << *operand
+          << "'\n";
+      return kExitBadInput;
+    }
+    store.remove(record->id);
+    out << "removed #" << record->id << " '" << record->name << "' from " << store.file().string()
+        << '\n';
+    return kExitOk;
+  }
+  const std::filesystem::path mesh_file = *operand;
+  if (action == "add") {
+    Skeleton skeleton;
+    if (skel) {
+      try {
+        skeleton = read_skeleton(*skel);
+      } catch (const TextFileError& error) {
+        err << "animate3d: " << error.what() << '\n';
+        return kExitBadInput;
+      }
+    } else {
+      RigParams params_no_weights;
+      params_no_weights.skin_weights = false;
+      try {
+        skeleton = RigJob{&*mesh, params_no_weights}.Run().skeleton;
+      } catch (const RigError& error) {
+        err << "animate3d: " << mesh_file.string() << ": " << error.what() << '\n';
+        return kExitBadInput;
+      }
+    }
+    const ShapeDescriptor descriptor = compute_shape_descriptor(*mesh);
+    const std::string model_name = name ? *name : mesh_file.stem().string();
+    const std::int64_t id = store.add(model_name, mesh_file.string(), descriptor,
+                                      normalize_skeleton(skeleton, descriptor),
+                                      int(mesh->positions.size()), int(mesh->triangles.size()));
+    out << "added #" << id << " '" << model_name << "' (" << skeleton.joints.size() << " joints"
+        << (skel ? ", from " + skel->string() : std::string(", rigged by the pipeline")) << ") to "
+        << store.file().string() << '\n';
+    return kExitOk;
+  }
+  if (action == "match") {
+    const auto start = std::chrono::steady_clock::now();
+    const LibraryPlan plan =
+        plan_from_library(compute_shape_descriptor(*mesh), entries, params, &*mesh);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (json) {
+      nlohmann::ordered_json doc = {
+          {"file", mesh_file.string()},
+          {"library", store.file().string()},
+          {"models", entries.size()},
+          {"action", library_action_name(plan.action)},
+          {"reason", plan.reason},
+          {"outside_joints", plan.outside_joints},
+          {"reuse_threshold", params.reuse_threshold},
+          {"average_threshold", params.average_threshold},
+          {"matches", matches_json(plan, entries, top)},
+          {"match_ms", ms},
+      };
+      out << doc.dump(2) << '\n';
+    } else {
+      out << mesh_file.string() << " against " << entries.size() << " models in "
+          << store.file().string() << " (" << int(ms + 0.5) << " ms):\n";
+      print_matches(plan, entries, top, out);
+      out << library_action_name(plan.action) << ": " << plan.reason << '\n';
+    }
+    return kExitOk;
+  }
+
+  // rig
+  LibraryRigJob job{&*mesh, &entries, params, RigParams{}};
+  if (const std::string problem = job.Validate(); !problem.empty()) {
+    err << "animate3d: " << mesh_file.string() << ": " << problem << '\n';
+    return kExitBadInput;
+  }
+  LibraryRigResult result;
+  try {
+    result = job.Run();
+  } catch (const RigError& error) {
+    err << "animate3d: " << mesh_file.string() << ": " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  const std::filesystem::path skeleton_file = *out_dir / (mesh_file.stem().string() + ".skel");
+  const std::filesystem::path weights_file = *out_dir / (mesh_file.stem().string() + ".weights");
+  try {
+    std::filesystem::create_directories(*out_dir);
+    write_skeleton(skeleton_file, result.skeleton);
+    if (!result.weights.vertices.empty())
+      write_skin_weights(weights_file, result.weights, result.skeleton);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  std::optional<std::int64_t> added;
+  if (add_computed && result.computed)
+    added = store.add(mesh_file.stem().string(), mesh_file.string(), result.descriptor,
+                      normalize_skeleton(result.skeleton, result.descriptor),
+                      int(mesh->positions.size()), int(mesh->triangles.size()));
+  if (json) {
+    nlohmann::ordered_json doc = {
+        {"file", mesh_file.string()},
+        {"library", store.file().string()},
+        {"action", library_action_name(result.plan.action)},
+        {"reason", result.plan.reason},
+        {"outside_joints", result.plan.outside_joints},
+        {"matches", matches_json(result.plan, entries, top)},
+        {"skeleton", skeleton_file.string()},
+        {"weights", result.weights.vertices.empty() ? "" : weights_file.string()},
+        {"joints", result.skeleton.joints.size()},
+        {"match_ms", result.match_ms},
+        {"total_ms", result.total_ms},
+    };
+    if (added) doc["added_id"] = *added;
+    out << doc.dump(2) << '\n';
+  } else {
+    out << library_action_name(result.plan.action) << ": " << result.plan.reason << '\n';
+    out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "
+        << result.skeleton.bone_count() << " bones, in " << int(result.total_ms + 0.5) << " ms\n";
+    if (!result.weights.vertices.empty())
+      out << weights_file.string() << ": " << result.weights.vertices.size()
+          << " vertices bound to " << result.weights_report.influences << " joints\n";
+    if (added)
+      out << "added #" << *added << " '" << mesh_file.stem().string() << "' to "
+          << store.file().string() << '\n';
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 std::string version_string() {
@@ -717,6 +986,14 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "mrg") return run_mrg(args, out, err);
     if (command == "pose") return run_pose(args, out, err);
     if (command == "anim") return run_anim(args, out, err);
+    if (command == "library") {
+      try {
+        return run_library(args, out, err);
+      } catch (const LibraryStoreError& error) {
+        err << "animate3d: " << error.what() << '\n';
+        return kExitBadInput;
+      }
+    }
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& error) {
     err << "animate3d: " << error.what() << "\nRun 'animate3d --help' for usage.\n";

@@ -14,5 +14,7 @@ add_library(a3d_skeleton
   reeb_graph.cpp
   skin_weights.cpp
   weights_io.cpp
+  shape_descriptor.cpp
+  skeleton_library.cpp
 )
 target_link_libraries(a3d_skeleton PUBLIC a3d_engine PRIVATE Threads::Threads a3d_warnings)

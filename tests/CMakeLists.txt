@@ -19,6 +19,7 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(skeleton)
+add_subdirectory(store)
 add_subdirectory(animation)
 add_subdirectory(app)
 # Benchmarks build with the ordinary tree so they keep compiling; a sanitized tree has no use

@@ -1,0 +1,113 @@
+// Knowledge-based skeletons (the ICIS 2009 paper, dissertation section 7): rig a model once,
+// reuse its skeleton for models that look the same.
+//
+// A library entry keeps a model's shape descriptor (shape_descriptor.h) and its control
+// skeleton in the model's unit box (normalize_skeleton), so the skeleton can be laid into any
+// model whose descriptor matches (place_skeleton). plan_from_library ranks the entries by
+// similarity and decides, with LibraryParams' thresholds:
+//   reuse    the best match reaches reuse_threshold (1, to rounding): its skeleton, placed
+//            in the new model's box with the sign flip that matched;
+//   average  otherwise, the matches reaching average_threshold (0.8) that share the best
+//            one's joint tree (the same names with the same parents), each placed in the new
+//            model's box and averaged joint by joint, weighted by similarity;
+//   compute  no match close enough: the pipeline (RigJob) computes a new skeleton.
+// A placed skeleton is checked like a computed one: every joint must lie inside the new mesh
+// (is_inside, the generalized winding number); if one does not, the plan says which and falls
+// back to computing.
+//
+// This is pure math on plain data: the entries come from wherever they are stored
+// (store/skeleton_library_store.h keeps them in SQLite).
+#pragma once
+
+#include "engine/mesh.h"
+#include "engine/progress.h"
+#include "skeleton/rig.h"
+#include "skeleton/shape_descriptor.h"
+#include "skeleton/skeleton.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+struct LibraryEntry {
+  std::int64_t id = 0;
+  std::string name;
+  ShapeDescriptor descriptor;  // frame not kept: only the box and the octree matter
+  Skeleton skeleton;           // in unit-box coordinates; radii as fractions of the diagonal
+};
+
+struct LibraryParams {
+  // A similarity at or above this counts as the same model. 1 less rounding: a rotated,
+  // moved or scaled copy matches at 1 within 1e-9.
+  double reuse_threshold = 1.0 - 1e-9;
+  double average_threshold = 0.8;
+  bool check_inside = true;  // refuse a placed skeleton with a joint outside the mesh
+
+  std::string Validate() const;  // empty when usable
+};
+
+enum class LibraryAction { kReuse, kAverage, kCompute };
+const char* library_action_name(LibraryAction action);  // "reuse", "average", "compute"
+
+struct LibraryMatch {
+  std::size_t entry = 0;  // index into the entries given
+  double similarity = 0.0;
+  int flip = 0;  // see DescriptorMatch
+};
+
+struct LibraryPlan {
+  LibraryAction action = LibraryAction::kCompute;
+  std::vector<LibraryMatch> ranked;  // every entry, most similar first
+  std::vector<std::size_t> used;     // indices into `ranked` the skeleton came from
+  Skeleton skeleton;                 // for reuse and average, in the new mesh's coordinates
+  // Why the plan computes although a match was close enough: the joints that fell outside.
+  std::vector<std::string> outside_joints;
+  std::string reason;  // one sentence for the user
+};
+
+// The skeleton in the descriptor's unit box, and back (radii scale with the box diagonal).
+Skeleton normalize_skeleton(const Skeleton& skeleton, const ShapeDescriptor& descriptor);
+Skeleton place_skeleton(const Skeleton& unit_skeleton, const ShapeDescriptor& descriptor, int flip);
+
+// "name<parent" per joint, in order: two skeletons with the same key have the same tree.
+std::string skeleton_structure(const Skeleton& skeleton);
+
+// The names of the joints that are not inside `mesh`.
+std::vector<std::string> joints_outside(const RawMesh& mesh, const Skeleton& skeleton);
+
+// Ranks `entries` against `query` and decides; with a mesh, a placed skeleton is checked
+// inside it (params.check_inside).
+LibraryPlan plan_from_library(const ShapeDescriptor& query,
+                              const std::vector<LibraryEntry>& entries, const LibraryParams& params,
+                              const RawMesh* mesh = nullptr, const Progress& progress = {});
+
+struct LibraryRigResult {
+  ShapeDescriptor descriptor;
+  LibraryPlan plan;
+  Skeleton skeleton;  // the one to use: placed from the library or computed
+  SkinWeights weights;
+  SkinWeightsReport weights_report;
+  bool computed = false;  // the pipeline ran (plan.action is kCompute)
+  double match_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+// The library's decision turned into a rig: a skeleton placed from the library or computed
+// by RigJob, then skin weights through the voxel solid (as RigJob's stage 7 does).
+struct LibraryRigJob {
+  const RawMesh* mesh = nullptr;
+  const std::vector<LibraryEntry>* entries = nullptr;
+  LibraryParams library;
+  RigParams rig;
+
+  std::string Validate() const;
+  // Throws std::invalid_argument when Validate() fails, RigError and Cancelled.
+  LibraryRigResult Run(const std::function<void(float)>& on_progress = {},
+                       const std::atomic<bool>* cancel = nullptr) const;
+};
+
+}  // namespace a3d

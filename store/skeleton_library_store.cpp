@@ -1,0 +1,290 @@
+#include "store/skeleton_library_store.h"
+
+#include "engine/text_file.h"
+#include "skeleton/skeleton_io.h"
+
+#include <sqlite3.h>
+#include <cstdlib>
+
+namespace a3d {
+namespace {
+
+constexpr const char* kSchema = R"(
+CREATE TABLE schema_version (version INTEGER NOT NULL);
+CREATE TABLE models (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL UNIQUE,
+  source TEXT NOT NULL,
+  added TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+  vertices INTEGER NOT NULL,
+  triangles INTEGER NOT NULL,
+  joints INTEGER NOT NULL,
+  structure TEXT NOT NULL,
+  descriptor BLOB NOT NULL,
+  skeleton TEXT NOT NULL
+);
+)";
+
+// One prepared statement, finalized however the scope is left.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::filesystem::path& file, const char* sql)
+      : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail();
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  void bind(int i, const std::string& text) {
+    sqlite3_bind_text(stmt_, i, text.c_str(), int(text.size()), SQLITE_TRANSIENT);
+  }
+  void bind(int i, std::int64_t value) { sqlite3_bind_int64(stmt_, i, value); }
+  void bind_blob(int i, const std::vector<std::uint8_t>& bytes) {
+    sqlite3_bind_blob(stmt_, i, bytes.data(), int(bytes.size()), SQLITE_TRANSIENT);
+  }
+  // True while there is a row.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) fail();
+    return false;
+  }
+  std::int64_t integer(int column) const { return sqlite3_column_int64(stmt_, column); }
+  std::string text(int column) const {
+    const auto* p = sqlite3_column_text(stmt_, column);
+    return p ? std::string(reinterpret_cast<const char*>(p),
+                           std::size_t(sqlite3_column_bytes(stmt_, column)))
+             : std::string();
+  }
+  std::vector<std::uint8_t> blob(int column) const {
+    const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_, column));
+    return p ? std::vector<std::uint8_t>(p, p + sqlite3_column_bytes(stmt_, column))
+             : std::vector<std::uint8_t>();
+  }
+
+  [[noreturn]] void fail() const {
+    if (sqlite3_errcode(db_) == SQLITE_NOTADB)
+      throw LibraryStoreError(
+          file_.string() +
+          ": not an Animate3D skeleton library (the file is not an SQLite database)");
+    throw LibraryStoreError(file_.string() + ": " + sqlite3_errmsg(db_));
+  }
+
+ private:
+  sqlite3* db_;
+  const std::filesystem::path& file_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+void execute(sqlite3* db, const std::filesystem::path& file, const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    std::string text = message ? message : sqlite3_errmsg(db);
+    sqlite3_free(message);
+    if (sqlite3_errcode(db) == SQLITE_NOTADB)
+      text = "not an Animate3D skeleton library (the file is not an SQLite database)";
+    throw LibraryStoreError(file.string() + ": " + text);
+  }
+}
+
+// Rolls back unless committed: a throw half way leaves the file as it was.
+class Transaction {
+ public:
+  Transaction(sqlite3* db, const std::filesystem::path& file) : db_(db), file_(file) {
+    execute(db, file, "BEGIN IMMEDIATE");
+  }
+  ~Transaction() {
+    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit() {
+    execute(db_, file_, "COMMIT");
+    done_ = true;
+  }
+
+ private:
+  sqlite3* db_;
+  const std::filesystem::path& file_;
+  bool done_ = false;
+};
+
+LibraryRecord record_from(const Statement& row) {
+  LibraryRecord r;
+  r.id = row.integer(0);
+  r.name = row.text(1);
+  r.source = row.text(2);
+  r.added = row.text(3);
+  r.joints = int(row.integer(4));
+  r.vertices = int(row.integer(5));
+  r.triangles = int(row.integer(6));
+  return r;
+}
+
+constexpr const char* kRecordColumns = "id, name, source, added, joints, vertices, triangles";
+
+}  // namespace
+
+std::filesystem::path default_library_path() {
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "animate3d" / "library.sqlite";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".local" / "share" / "animate3d" / "library.sqlite";
+  return {};
+}
+
+SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, int busy_timeout_ms)
+    : file_(file) {
+  if (file.empty()) throw LibraryStoreError("no library file (set HOME or give --library FILE)");
+  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw LibraryStoreError(file.string() + ": cannot open the library: " + message);
+  }
+  try {
+    sqlite3_busy_timeout(db_, busy_timeout_ms);
+    // Looking before changing anything: a foreign file must come out as it went in.
+    bool has_tables = false, has_version = false, has_models = false;
+    {
+      Transaction look(db_, file_);
+      Statement tables(db_, file_, "SELECT name FROM sqlite_master WHERE type = 'table'");
+      while (tables.step()) {
+        has_tables = true;
+        const std::string name = tables.text(0);
+        has_version = has_version || name == "schema_version";
+        has_models = has_models || name == "models";
+      }
+      if (!has_tables) {
+        execute(db_, file_, kSchema);
+        Statement insert(db_, file_, "INSERT INTO schema_version (version) VALUES (?)");
+        insert.bind(1, std::int64_t(kLibrarySchemaVersion));
+        insert.step();
+        has_version = has_models = true;
+      }
+      look.commit();
+    }
+    if (!has_version || !has_models)
+      throw LibraryStoreError(file.string() +
+                              ": an SQLite database, but not an Animate3D skeleton library");
+    {
+      Statement version(db_, file_, "SELECT version FROM schema_version");
+      if (!version.step())
+        throw LibraryStoreError(file.string() + ": the library has no schema version");
+      const std::int64_t v = version.integer(0);
+      if (v != kLibrarySchemaVersion)
+        throw LibraryStoreError(file.string() + ": library schema version " + std::to_string(v) +
+                                (v > kLibrarySchemaVersion ? " is newer than" : " differs from") +
+                                " the version this build reads (" +
+                                std::to_string(kLibrarySchemaVersion) + ")");
+    }
+    // WAL lets a reader and a writer (another app instance) proceed at once.
+    execute(db_, file_, "PRAGMA journal_mode = WAL");
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+SkeletonLibraryStore::~SkeletonLibraryStore() {
+  sqlite3_close(db_);
+}
+
+std::int64_t SkeletonLibraryStore::add(const std::string& name, const std::string& source,
+                                       const ShapeDescriptor& descriptor,
+                                       const Skeleton& unit_skeleton, int vertices, int triangles) {
+  if (name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
+  Transaction transaction(db_, file_);
+  {
+    Statement taken(db_, file_, "SELECT id FROM models WHERE name = ?");
+    taken.bind(1, name);
+    if (taken.step())
+      throw LibraryStoreError(file_.string() + ": the library already holds a model named '" +
+                              name + "' (#" + std::to_string(taken.integer(0)) +
+                              "); remove it first or choose another name");
+  }
+  Statement insert(db_, file_,
+                   "INSERT INTO models (name, source, vertices, triangles, joints, structure, "
+                   "descriptor, skeleton) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  insert.bind(1, name);
+  insert.bind(2, source);
+  insert.bind(3, std::int64_t(vertices));
+  insert.bind(4, std::int64_t(triangles));
+  insert.bind(5, std::int64_t(unit_skeleton.joints.size()));
+  insert.bind(6, skeleton_structure(unit_skeleton));
+  insert.bind_blob(7, encode_descriptor(descriptor));
+  insert.bind(8, format_skeleton(unit_skeleton));
+  insert.step();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  transaction.commit();
+  return id;
+}
+
+std::vector<LibraryRecord> SkeletonLibraryStore::list() const {
+  Statement rows(db_, file_,
+                 (std::string("SELECT ") + kRecordColumns + " FROM models ORDER BY id").c_str());
+  std::vector<LibraryRecord> out;
+  while (rows.step()) out.push_back(record_from(rows));
+  return out;
+}
+
+std::vector<LibraryEntry> SkeletonLibraryStore::load_entries() const {
+  Statement rows(db_, file_, "SELECT id, name, descriptor, skeleton FROM models ORDER BY id");
+  std::vector<LibraryEntry> out;
+  while (rows.step()) {
+    LibraryEntry entry;
+    entry.id = rows.integer(0);
+    entry.name = rows.text(1);
+    const std::string where =
+        file_.string() + ": model #" + std::to_string(entry.id) + " '" + entry.name + "'";
+    try {
+      entry.descriptor = decode_descriptor(rows.blob(2));
+      entry.skeleton = parse_skeleton(rows.text(3), where);
+    } catch (const TextFileError& error) {
+      throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
+    } catch (const std::runtime_error& error) {
+      throw LibraryStoreError(where + ": " + error.what());
+    }
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+std::optional<LibraryRecord> SkeletonLibraryStore::find(const std::string& id_or_name) const {
+  // A name wins over an id that happens to be spelled the same.
+  {
+    Statement by_name(
+        db_, file_,
+        (std::string("SELECT ") + kRecordColumns + " FROM models WHERE name = ?").c_str());
+    by_name.bind(1, id_or_name);
+    if (by_name.step()) return record_from(by_name);
+  }
+  std::int64_t id = 0;
+  std::size_t used = 0;
+  try {
+    id = std::stoll(id_or_name, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != id_or_name.size()) return std::nullopt;
+  Statement by_id(db_, file_,
+                  (std::string("SELECT ") + kRecordColumns + " FROM models WHERE id = ?").c_str());
+  by_id.bind(1, id);
+  if (by_id.step()) return record_from(by_id);
+  return std::nullopt;
+}
+
+bool SkeletonLibraryStore::remove(std::int64_t id) {
+  Transaction transaction(db_, file_);
+  Statement erase(db_, file_, "DELETE FROM models WHERE id = ?");
+  erase.bind(1, id);
+  erase.step();
+  const bool removed = sqlite3_changes(db_) > 0;
+  transaction.commit();
+  return removed;
+}
+
+}  // namespace a3d

@@ -1,0 +1,94 @@
+// `animate3d library`: add, match, rig, list and remove against a scratch library file.
+#include "app/cli.h"
+
+#include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace a3d {
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result library(std::vector<std::string> args, const std::filesystem::path& file) {
+  args.insert(args.begin(), "library");
+  args.push_back("--library");
+  args.push_back(file.string());
+  std::ostringstream out, err;
+  const CommandLineOutcome outcome = run_command_line(args, out, err);
+  return {std::get<int>(outcome), out.str(), err.str()};
+}
+
+std::string mesh(const std::string& name) {
+  return test::shared_mesh(name).string();
+}
+
+}  // namespace
+
+TEST_CASE("library add, match, rig, list and remove work end to end") {
+  test::ScratchDir dir;
+  const auto db = dir / "lib.sqlite";
+  CHECK(library({"add", mesh("cow.off")}, db).code == kExitOk);
+  // A skeleton given by file is stored as it is.
+  write_skeleton(dir / "man.skel", [] {
+    Skeleton s;
+    s.joints.push_back({"root", -1, glm::dvec3(0.0, 0.9, 0.0), 0.1});
+    s.joints.push_back({"head", 0, glm::dvec3(0.0, 1.6, 0.0), 0.05});
+    return s;
+  }());
+  const Result added = library({"add", mesh("man.off"), "--skel", (dir / "man.skel").string()}, db);
+  CHECK(added.code == kExitOk);
+  CHECK(added.out.find("2 joints") != std::string::npos);
+  CHECK(library({"add", mesh("cow.off")}, db).code == kExitBadInput);  // the name is taken
+
+  const Result match = library({"match", mesh("cow.off"), "--json"}, db);
+  REQUIRE(match.code == kExitOk);
+  const auto doc = nlohmann::json::parse(match.out);
+  CHECK(doc["action"] == "reuse");
+  CHECK(doc["matches"][0]["name"] == "cow");
+  CHECK(doc["matches"][0]["similarity"].get<double>() == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(doc["matches"][1]["similarity"].get<double>() < 0.8);
+
+  const Result rig = library({"rig", mesh("cow.off"), "--out", (dir / "out").string()}, db);
+  REQUIRE(rig.code == kExitOk);
+  CHECK(rig.out.rfind("reuse:", 0) == 0);
+  const Skeleton skeleton = read_skeleton(dir / "out" / "cow.skel");
+  CHECK(skeleton.joints.size() > 10);
+  CHECK(read_skin_weights(dir / "out" / "cow.weights", skeleton).vertices.size() > 1000);
+
+  const Result elephant =
+      library({"rig", mesh("elephant.off"), "--out", (dir / "out").string(), "--add"}, db);
+  CHECK(elephant.code == kExitOk);
+  CHECK(elephant.out.rfind("compute:", 0) == 0);
+  CHECK(elephant.out.find("added #") != std::string::npos);
+
+  const Result list = library({"list", "--json"}, db);
+  CHECK(nlohmann::json::parse(list.out)["models"].size() == 3);
+  CHECK(library({"remove", "man"}, db).code == kExitOk);
+  CHECK(library({"remove", "man"}, db).code == kExitBadInput);
+  CHECK(library({"list"}, db).out.find("2 models") != std::string::npos);
+}
+
+TEST_CASE("library refuses bad command lines and foreign files with the right exit code") {
+  test::ScratchDir dir;
+  CHECK(library({"frobnicate"}, dir / "l.sqlite").code == kExitUsage);
+  CHECK(library({"rig", mesh("cow.off")}, dir / "l.sqlite").code == kExitUsage);  // no --out
+  CHECK(library({"match", mesh("cow.off"), "--average-threshold", "2"}, dir / "l.sqlite").code ==
+        kExitUsage);
+  const Result missing = library({"match", (dir / "nothing.off").string()}, dir / "l.sqlite");
+  CHECK(missing.code == kExitBadInput);
+  CHECK(missing.err.find("nothing.off") != std::string::npos);
+  test::write_text(dir / "text.sqlite", "plain text\n");
+  const Result foreign = library({"list"}, dir / "text.sqlite");
+  CHECK(foreign.code == kExitBadInput);
+  CHECK(foreign.err.find("text.sqlite: not an Animate3D skeleton library") != std::string::npos);
+}
+
+}  // namespace a3d
