@@ -55,3 +55,8 @@ target_compile_definitions(bench_voxel_stages PRIVATE ANIMATE3D_SHARED_DIR="${AN
 add_executable(bench_skinning bench_skinning.cpp)
 target_link_libraries(bench_skinning PRIVATE a3d_animation a3d_warnings)
 target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+
+# bench_library: matching against a 1000-model skeleton library next to the full pipeline.
+add_executable(bench_library bench_library.cpp)
+target_link_libraries(bench_library PRIVATE a3d_store a3d_warnings)
+target_compile_definitions(bench_library PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
