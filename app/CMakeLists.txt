@@ -1,3 +1,9 @@
+# The skeleton library's SQLite database: its own small library so that skeleton/ stays free of
+# SQL (engine/, below skeleton/, cannot hold skeleton types).
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+add_library(a3d_store skeleton_library_store.cpp)
+target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 a3d_warnings)
+
 # The parts of the application that need no window: the command line, settings, the log.
 add_library(a3d_app_core
   cli.cpp
@@ -7,7 +13,7 @@ add_library(a3d_app_core
   rig_report.cpp
   project.cpp
 )
-target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_skeleton a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
+target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
 target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
 
 if(ANIMATE3D_GUI)

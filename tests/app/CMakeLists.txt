@@ -1,7 +1,11 @@
 find_package(nlohmann_json REQUIRED)
 a3d_add_unit_test(app_core_test
-  SOURCES cli_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp project_test.cpp
+  SOURCES cli_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
+          project_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
+
+# The skeleton library's SQLite file, concurrency and refusal of foreign files included.
+a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp LIBS a3d_store)
 
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test SOURCES gui_commands_test.cpp LIBS a3d_gui)
