@@ -60,3 +60,12 @@ target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_SHARED_DIR="${ANIMAT
 add_executable(bench_library bench_library.cpp)
 target_link_libraries(bench_library PRIVATE a3d_store a3d_warnings)
 target_compile_definitions(bench_library PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+
+# bench_export: AVI export of a 300-frame man.off animation, phase by phase, beside FFmpeg's
+# own encoder on the same frames. Needs the window library (an OpenGL context): run it under
+# xvfb-run on a machine without a display.
+if(ANIMATE3D_GUI)
+  add_executable(bench_export bench_export.cpp)
+  target_link_libraries(bench_export PRIVATE a3d_gui a3d_warnings)
+  target_compile_definitions(bench_export PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+endif()

@@ -1,0 +1,169 @@
+// AVI export speed: a 1280x720, 300-frame animation of man.off (rigged at the defaults, every
+// joint keyed every 10 frames), recorded with the application's VideoExport, split into pose,
+// render, read-back, conversion and encoding; beside it FFmpeg's own encoder on the very same
+// frames (written raw, then `ffmpeg -f rawvideo ... -c:v CODEC` timed), the limit the
+// encoding is measured against. Needs an OpenGL context: run under xvfb-run.
+//
+//   xvfb-run -a build/bin/bench_export [meshes dir] [--frames N] [--codec NAME]
+#include "animation/clip.h"
+#include "app/gui/video_export.h"
+#include "engine/mesh_io.h"
+#include "skeleton/rig.h"
+#include "tests/bench/bench_support.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <string>
+
+namespace a3d {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Clip man_clip(const Skeleton& skeleton, int frames) {
+  Clip clip;
+  clip.first_frame = 1;
+  clip.last_frame = frames;
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> angle(-25.0, 25.0);
+  for (const Joint& joint : skeleton.joints) {
+    Track track{joint.name, {}};
+    for (int f = 1; f <= frames; f += 10)
+      track.keys.push_back(
+          {f,
+           {{0, 0, 0},
+            rotation_from_euler_degrees({angle(random), angle(random), angle(random)}),
+            {1, 1, 1}},
+           Interpolation::kSmooth});
+    clip.tracks.push_back(track);
+  }
+  return clip;
+}
+
+int run(const std::string& meshes, int frames, const std::string& codec) {
+  MeshWarnings warnings;
+  const std::filesystem::path file = bench::meshes_dir(meshes) / "man.off";
+  LoadedMesh mesh = load_mesh(file);
+  const RigResult rig = RigJob{&mesh.raw, RigParams{}}.Run();
+  const Clip clip = man_clip(rig.skeleton, frames);
+
+  if (!glfwInit()) {
+    std::fprintf(stderr, "bench_export: no OpenGL (run under xvfb-run)\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(64, 64, "bench", nullptr, nullptr);
+  if (!window) return 1;
+  glfwMakeContextCurrent(window);
+
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "animate3d-bench-export";
+  std::filesystem::create_directories(dir);
+  VideoExportJob job;
+  job.mesh = &mesh;
+  job.skeleton = &rig.skeleton;
+  job.weights = &rig.weights;
+  job.clip = &clip;
+  job.file = dir / "ours.avi";
+  job.video.width = 1280;
+  job.video.height = 720;
+  job.video.codec = codec;
+  job.first_frame = 1;
+  job.last_frame = frames;
+  OrbitCamera camera;
+  camera.frame(compute_bounding_box(mesh.raw.positions), 1280.0f / 720.0f);
+  job.camera = camera.pose();
+
+  auto start = Clock::now();
+  VideoExport video(job);
+  video.finish();
+  const double ours_s = seconds_since(start);
+  const VideoExportTimings t = video.timings();
+
+  // The same frames for FFmpeg's encoder alone: rendered again into an uncompressed AVI and
+  // decoded to raw RGBA, so FFmpeg reads exactly what ours encoded (from the page cache).
+  {
+    VideoExportJob lossless = job;
+    lossless.file = dir / "frames.avi";
+    lossless.video.codec = "rawvideo";
+    VideoExport again(lossless);
+    again.finish();
+  }
+  const std::string decode = "ffmpeg -v error -y -i '" + (dir / "frames.avi").string() +
+                             "' -f rawvideo -pix_fmt rgba '" + (dir / "frames.rgba").string() + "'";
+  if (std::system(decode.c_str()) != 0) return 1;
+  const int qscale = 2 + 29 * (100 - job.video.quality) / 99;
+  const std::string encode =
+      "ffmpeg -v error -y -f rawvideo -pix_fmt rgba -s 1280x720 -r 24 -i '" +
+      (dir / "frames.rgba").string() + "' -c:v " + codec +
+      (codec == "mpeg4" || codec == "mjpeg" ? " -q:v " + std::to_string(qscale) : "") +
+      " -threads 1 '" + (dir / "ffmpeg.avi").string() + "'";
+  start = Clock::now();
+  if (std::system(encode.c_str()) != 0) return 1;
+  const double ffmpeg_s = seconds_since(start);
+  const std::string encode_all =
+      "ffmpeg -v error -y -f rawvideo -pix_fmt rgba -s 1280x720 -r 24 -i '" +
+      (dir / "frames.rgba").string() + "' -c:v " + codec +
+      (codec == "mpeg4" || codec == "mjpeg" ? " -q:v " + std::to_string(qscale) : "") + " '" +
+      (dir / "ffmpeg.avi").string() + "'";
+  start = Clock::now();
+  if (std::system(encode_all.c_str()) != 0) return 1;
+  const double ffmpeg_threads_s = seconds_since(start);
+
+  const double n = frames;
+  std::printf("| %s, %d frames 1280x720 | ms a frame |\n|---|---:|\n", codec.c_str(), frames);
+  std::printf("| pose and skinning | %.2f |\n", t.pose_ms / n);
+  std::printf("| render (llvmpipe) | %.2f |\n", t.render_ms / n);
+  std::printf("| read-back | %.2f |\n", t.readback_ms / n);
+  std::printf("| conversion (worker thread) | %.2f |\n", t.conversion_ms / n);
+  std::printf("| encoding (worker thread) | %.2f |\n", t.encoding_ms / n);
+  std::printf("\n| whole export | frames/s |\n|---|---:|\n");
+  std::printf("| ours, end to end | %.1f |\n", n / ours_s);
+  std::printf("| ours, conversion + encoding only | %.1f |\n",
+              1000.0 * n / (t.conversion_ms + t.encoding_ms));
+  std::printf("| FFmpeg command line, same frames, one thread | %.1f |\n", n / ffmpeg_s);
+  std::printf("| FFmpeg command line, same frames, its default threads | %.1f |\n",
+              n / ffmpeg_threads_s);
+  std::printf("\nsizes: ours %ju bytes, FFmpeg %ju bytes\n",
+              std::uintmax_t(std::filesystem::file_size(job.file)),
+              std::uintmax_t(std::filesystem::file_size(dir / "ffmpeg.avi")));
+  std::filesystem::remove_all(dir);
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return 0;
+}
+
+}  // namespace
+}  // namespace a3d
+
+int main(int argc, char** argv) {
+  std::string meshes, codec = "mpeg4";
+  int frames = 300;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--frames" && i + 1 < argc)
+      frames = std::max(2, std::atoi(argv[++i]));
+    else if (arg == "--codec" && i + 1 < argc)
+      codec = argv[++i];
+    else
+      meshes = arg;
+  }
+  try {
+    return a3d::run(meshes, frames, codec);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "bench_export: %s\n", error.what());
+    return 1;
+  }
+}
