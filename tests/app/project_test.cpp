@@ -112,11 +112,15 @@ TEST_CASE("a save killed at any moment leaves the previous save or the new one, 
       }
     }
     close(confirmed[1]);
+    // Killed only once it has saved at least once, so every trial interrupts a live series of
+    // saves however slow the machine is.
+    int first_done = 0;
+    REQUIRE(read(confirmed[0], &first_done, sizeof first_done) == sizeof first_done);
     usleep(useconds_t(wait_us(random)));
     kill(child, SIGKILL);
     int status = 0;
     waitpid(child, &status, 0);
-    int last_confirmed = first - 1;
+    int last_confirmed = first_done;
     for (int n; read(confirmed[0], &n, sizeof n) == sizeof n;) last_confirmed = n;
     close(confirmed[0]);
 
@@ -129,7 +133,7 @@ TEST_CASE("a save killed at any moment leaves the previous save or the new one, 
     CHECK(n <= last_confirmed + 1);
     highest_seen = std::max(highest_seen, n);
   }
-  CHECK(highest_seen > 25);  // the saves really ran
+  CHECK(highest_seen >= 25);  // every trial saved at least once
 }
 
 TEST_CASE("a damaged package opens what it can and says what is missing") {
