@@ -11,15 +11,6 @@
 namespace a3d {
 namespace {
 
-bool valid_name(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  for (const char c : name)
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-          c == '.' || c == '-'))
-      return false;
-  return true;
-}
-
 void append_transform(std::string& out, const JointTransform& t) {
   const double values[10] = {t.translation.x, t.translation.y, t.translation.z, t.rotation.w,
                              t.rotation.x,    t.rotation.y,    t.rotation.z,    t.scale.x,
@@ -175,7 +166,7 @@ Clip parse_clip(std::string text, const std::filesystem::path& file, ClipFileKin
       reader.fail("joint " + reader.token(1) + " is out of order (expected " + std::to_string(j) +
                   ")");
     const std::string& name = reader.token(2);
-    if (!valid_name(name))
+    if (!is_valid_joint_name(name))
       reader.fail("joint name '" + name + "' must be 1-64 letters, digits, '_', '.' or '-'");
     if (!names.insert(name).second) reader.fail("joint '" + name + "' is listed twice");
     clip.tracks.push_back({name, {}});

@@ -6,6 +6,7 @@
 #include "animation/skinning.h"
 #include "app/project.h"
 #include "app/rig_report.h"
+#include "app/skeleton_library_store.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
@@ -16,7 +17,6 @@
 #include "skeleton/skeleton_io.h"
 #include "skeleton/skeleton_library.h"
 #include "skeleton/weights_io.h"
-#include "app/skeleton_library_store.h"
 
 #include <algorithm>
 #include <cctype>
@@ -171,6 +171,13 @@ class ArgumentCursor {
   std::size_t next_;
 };
 
+// The one operand a command takes; a second one is a usage error naming the command.
+void take_operand(std::optional<std::filesystem::path>& operand, const std::string& arg,
+                  const std::string& usage) {
+  if (operand) throw UsageError(usage);
+  operand = arg;
+}
+
 // `open` options from args[first] on; with no command the file may be left out (the sample).
 GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, bool needs_file) {
   GuiRequest request;
@@ -294,10 +301,8 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       json = true;
     } else if (args[i].starts_with("--")) {
       throw UsageError("info: unknown option " + args[i]);
-    } else if (file) {
-      throw UsageError("info takes one MESH");
     } else {
-      file = args[i];
+      take_operand(file, args[i], "info takes one MESH");
     }
   }
   if (!file) throw UsageError("info needs a MESH");
@@ -361,10 +366,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       params.weights.smoothing = value == "0" ? 0 : parse_positive_int(value, arg);
     } else if (arg.starts_with("--")) {
       throw UsageError("rig: unknown option " + arg);
-    } else if (file) {
-      throw UsageError("rig takes one MESH");
     } else {
-      file = arg;
+      take_operand(file, arg, "rig takes one MESH");
     }
   }
   if (!file) throw UsageError("rig needs a MESH");
@@ -482,10 +485,8 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
         throw UsageError("--method takes lbs or dqs, not '" + name + "'");
     } else if (arg.starts_with("-")) {
       throw UsageError("pose: unknown option " + arg);
-    } else if (file) {
-      throw UsageError("pose takes one MESH");
     } else {
-      file = arg;
+      take_operand(file, arg, "pose takes one MESH");
     }
   }
   if (!file) throw UsageError("pose needs a MESH");
@@ -589,10 +590,8 @@ int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostre
       json = true;
     } else if (arg.starts_with("-")) {
       throw UsageError("anim " + action + ": unknown option " + arg);
-    } else if (file) {
-      throw UsageError("anim " + action + " takes one FILE.a3d");
     } else {
-      file = arg;
+      take_operand(file, arg, "anim " + action + " takes one FILE.a3d");
     }
   }
   if (!file) throw UsageError("anim " + action + " needs a FILE.a3d");
@@ -771,10 +770,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       json = true;
     } else if (arg.starts_with("-")) {
       throw UsageError("project " + action + ": unknown option " + arg);
-    } else if (input) {
-      throw UsageError("project " + action + " takes one input");
     } else {
-      input = arg;
+      take_operand(input, arg, "project " + action + " takes one input");
     }
   }
   if (!input)
@@ -895,10 +892,8 @@ int run_mrg(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       graph_out = cursor.value_of(arg);
     } else if (arg.starts_with("--")) {
       throw UsageError("mrg: unknown option " + arg);
-    } else if (file) {
-      throw UsageError("mrg takes one MESH");
     } else {
-      file = arg;
+      take_operand(file, arg, "mrg takes one MESH");
     }
   }
   if (!file) throw UsageError("mrg needs a MESH");

@@ -233,4 +233,14 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
   return skeleton;
 }
 
+bool is_valid_joint_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 }  // namespace a3d

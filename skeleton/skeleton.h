@@ -42,6 +42,9 @@ struct Skeleton {
 
 Skeleton build_joint_hierarchy(const JointGraph& graph);
 
+// What every file format and the rename command accept: 1-64 of A-Z a-z 0-9 _ . -
+bool is_valid_joint_name(const std::string& name);
+
 // Counted in the skeleton graph (the tree's bones plus the cut loop bones): an end joint
 // meets one bone (a limb tip), a junction joint three or more.
 int count_end_joints(const Skeleton& skeleton);

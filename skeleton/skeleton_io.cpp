@@ -5,19 +5,7 @@
 #include <unordered_set>
 
 namespace a3d {
-namespace {
-
-bool valid_name(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  for (const char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '.' || c == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string format_skeleton(const Skeleton& skeleton) {
   std::string out =
@@ -73,7 +61,7 @@ Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
                   ")");
     Joint joint;
     joint.name = reader.token(2);
-    if (!valid_name(joint.name))
+    if (!is_valid_joint_name(joint.name))
       reader.fail("joint name '" + joint.name + "' must be 1-64 letters, digits, '_', '.' or '-'");
     if (!names.insert(joint.name).second)
       reader.fail("joint name '" + joint.name + "' is used twice");
