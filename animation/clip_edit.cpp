@@ -147,6 +147,26 @@ void SetTiming::apply(Clip& clip) {
   clip.frame_rate = rate_;
 }
 
+bool rename_track(Clip& clip, const std::string& from, const std::string& to) {
+  Track* track = clip.find_track(from);
+  if (!track) return false;
+  if (from == to) return true;
+  track->joint = to;
+  // A stale track of the new name would now be a second track for the joint.
+  clip.tracks.erase(std::remove_if(clip.tracks.begin(), clip.tracks.end(),
+                                   [&](const Track& t) { return t.joint == to && &t != track; }),
+                    clip.tracks.end());
+  return true;
+}
+
+bool remove_track(Clip& clip, const std::string& joint) {
+  const auto before = clip.tracks.size();
+  clip.tracks.erase(std::remove_if(clip.tracks.begin(), clip.tracks.end(),
+                                   [&](const Track& t) { return t.joint == joint; }),
+                    clip.tracks.end());
+  return clip.tracks.size() != before;
+}
+
 std::string EditHistory::execute(std::unique_ptr<ClipCommand> command, Clip& clip) {
   std::string problem = command->check(clip);
   if (!problem.empty()) return problem;

@@ -115,6 +115,12 @@ class SetTiming : public ClipCommand {
   double rate_;
 };
 
+// Keep a clip's tracks in step with edits of its skeleton's joints: the track of `from` is
+// renamed `to` (replacing a track already called `to`); remove_track drops a joint's track.
+// Both return whether the clip had such a track.
+bool rename_track(Clip& clip, const std::string& from, const std::string& to);
+bool remove_track(Clip& clip, const std::string& joint);
+
 class EditHistory {
  public:
   // Runs the command if it can run; returns check()'s answer.

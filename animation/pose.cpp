@@ -1,5 +1,7 @@
 #include "animation/pose.h"
 
+#include <algorithm>
+#include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <stdexcept>
 
@@ -11,6 +13,22 @@ glm::dquat rotation_from_euler_degrees(const glm::dvec3& degrees) {
   const glm::dquat y = glm::angleAxis(r.y, glm::dvec3(0, 1, 0));
   const glm::dquat z = glm::angleAxis(r.z, glm::dvec3(0, 0, 1));
   return z * y * x;
+}
+
+glm::dvec3 euler_degrees_from_rotation(const glm::dquat& rotation) {
+  // R = Rz * Ry * Rx; glm matrices are indexed [column][row].
+  const glm::dmat3 m = glm::mat3_cast(glm::normalize(rotation));
+  const double sin_y = std::clamp(-m[0][2], -1.0, 1.0);
+  glm::dvec3 radians;
+  radians.y = std::asin(sin_y);
+  if (std::abs(sin_y) < 1.0 - 1e-9) {
+    radians.x = std::atan2(m[1][2], m[2][2]);
+    radians.z = std::atan2(m[0][1], m[0][0]);
+  } else {
+    radians.x = 0.0;
+    radians.z = std::atan2(-m[1][0], m[1][1]);
+  }
+  return glm::degrees(radians);
 }
 
 std::vector<glm::dmat4> compute_skinning_transforms(const Skeleton& skeleton, const Pose& pose) {

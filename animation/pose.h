@@ -34,6 +34,10 @@ struct Pose {
 // Rotation from Euler angles in degrees, applied X first, then Y, then Z (Blender's XYZ).
 glm::dquat rotation_from_euler_degrees(const glm::dvec3& degrees);
 
+// The Euler angles in degrees (X, then Y, then Z) that give `rotation`: X and Z in
+// [-180, 180], Y in [-90, 90]; at Y = +-90 (gimbal lock) X is 0 and Z takes the whole turn.
+glm::dvec3 euler_degrees_from_rotation(const glm::dquat& rotation);
+
 // Per joint, the transform from rest to posed mesh coordinates:
 //   S_j = S_parent * T(p_j) * T(t_j) * R_j * Scale_j * T(-p_j),   S_(root's parent) = I.
 // Throws std::invalid_argument when the pose has the wrong number of joints.

@@ -16,6 +16,10 @@ if(ANIMATE3D_GUI)
   # The window, as a library so its commands (open, rig) can be tested without one.
   add_library(a3d_gui STATIC
     gui/application.cpp
+    gui/edit_commands.cpp
+    gui/document_history.cpp
+    gui/script.cpp
+    gui/viewport_tools.cpp
     gui/panels.cpp
     gui/file_browser.cpp
   )

@@ -51,6 +51,9 @@ Usage:
       --frame F                    start at frame F (fractions allowed); a screenshot shows
                                    that frame
       --pause                      start paused
+      --script FILE                run the user actions in FILE, one a line (rig, select,
+                                   rotate, key, frame, screenshot, expect, quit, ...; see
+                                   docs/user-guide.md), then exit; a bad line exits 2
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
@@ -182,6 +185,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.frame = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--pause") {
       request.pause = true;
+    } else if (arg == "--script") {
+      request.script = cursor.value_of(arg);
     } else if (arg == "--frames") {
       request.frames = parse_positive_int(cursor.value_of(arg), arg);
     } else if (arg == "--size") {
@@ -201,6 +206,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
     }
   }
   if (needs_file && !request.file) throw UsageError("open needs a FILE");
+  if (request.script && request.screenshot)
+    throw UsageError("--script and --screenshot: a script takes its own (screenshot FILE)");
   if (!request.select.empty() && !request.rig)
     throw UsageError("--select needs --rig: only a rigged model has joints to select");
   if (request.skel.has_value() != request.weights.has_value())
@@ -656,7 +663,9 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       input = arg;
     }
   }
-  if (!input) throw UsageError(action == "new" ? "project new needs a MESH" : "project info needs NAME.a3dproj");
+  if (!input)
+    throw UsageError(action == "new" ? "project new needs a MESH"
+                                     : "project info needs NAME.a3dproj");
   if (action == "info") {
     LoadedProject loaded;
     try {
@@ -669,23 +678,32 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     if (json) {
       nlohmann::ordered_json clips = nlohmann::ordered_json::array();
       for (const ProjectClip& c : p.clips)
-        clips.push_back({{"name", c.name}, {"frames", c.clip.frame_count()}, {"keys", c.clip.key_count()}});
+        clips.push_back(
+            {{"name", c.name}, {"frames", c.clip.frame_count()}, {"keys", c.clip.key_count()}});
       const nlohmann::ordered_json doc = {
           {"project", input->string()},
-          {"mesh", {{"name", p.mesh_name}, {"vertices", loaded.mesh.positions.size()}, {"faces", loaded.mesh.triangles.size()}}},
+          {"mesh",
+           {{"name", p.mesh_name},
+            {"vertices", loaded.mesh.positions.size()},
+            {"faces", loaded.mesh.triangles.size()}}},
           {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
           {"weights", p.weights.has_value()},
           {"clips", clips},
-          {"render", {{"width", p.render.video.width}, {"height", p.render.video.height},
-                      {"frame_rate", p.render.video.frame_rate}, {"codec", p.render.video.codec},
-                      {"first_frame", p.render.first_frame}, {"last_frame", p.render.last_frame}}},
+          {"render",
+           {{"width", p.render.video.width},
+            {"height", p.render.video.height},
+            {"frame_rate", p.render.video.frame_rate},
+            {"codec", p.render.video.codec},
+            {"first_frame", p.render.first_frame},
+            {"last_frame", p.render.last_frame}}},
           {"problems", loaded.problems},
       };
       out << doc.dump(2) << '\n';
     } else {
-      out << input->string() << ": " << p.mesh_name << " (" << loaded.mesh.positions.size() << " vertices), "
-          << (p.skeleton ? std::to_string(p.skeleton->joints.size()) + " joints" : "no skeleton") << ", "
-          << (p.weights ? "weights" : "no weights") << ", " << p.clips.size() << " clips\n";
+      out << input->string() << ": " << p.mesh_name << " (" << loaded.mesh.positions.size()
+          << " vertices), "
+          << (p.skeleton ? std::to_string(p.skeleton->joints.size()) + " joints" : "no skeleton")
+          << ", " << (p.weights ? "weights" : "no weights") << ", " << p.clips.size() << " clips\n";
       for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
     }
     return kExitOk;
@@ -694,7 +712,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   if (!output) throw UsageError("project new needs -o NAME.a3dproj");
   if (!is_project_path(*output)) throw UsageError("-o must name a folder ending in .a3dproj");
   if (rig && skel) throw UsageError("--rig and --skel both give a skeleton: choose one");
-  if (skel.has_value() != weights_file.has_value()) throw UsageError("--skel and --weights go together");
+  if (skel.has_value() != weights_file.has_value())
+    throw UsageError("--skel and --weights go together");
   Project project;
   MeshWarnings warnings;
   std::optional<RawMesh> mesh;
@@ -713,7 +732,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     } else if (skel) {
       project.skeleton = read_skeleton(*skel);
       project.weights = read_skin_weights(*weights_file, *project.skeleton);
-      if (const std::string problem = check_skin_weights(*project.weights, *project.skeleton, mesh->positions.size());
+      if (const std::string problem =
+              check_skin_weights(*project.weights, *project.skeleton, mesh->positions.size());
           !problem.empty())
         throw TextFileError(*weights_file, 0, "does not fit " + input->string() + ": " + problem);
     }
@@ -737,7 +757,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     return kExitCannotWrite;
   }
   out << output->string() << ": " << project.mesh_name << ", "
-      << (project.skeleton ? std::to_string(project.skeleton->joints.size()) + " joints" : "no skeleton")
+      << (project.skeleton ? std::to_string(project.skeleton->joints.size()) + " joints"
+                           : "no skeleton")
       << ", " << project.clips.size() << " clips\n";
   return kExitOk;
 }

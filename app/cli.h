@@ -39,7 +39,9 @@ struct GuiRequest {
   std::optional<std::filesystem::path> anim;  // a clip to play (needs a rig: files or --rig)
   std::optional<double> frame;                // start at this frame; a screenshot shows it
   bool pause = false;                         // start paused
-  int frames = 3;                             // frames rendered before the screenshot
+  // User actions to run, one a line (app/gui/script.h); the window exits after the last.
+  std::optional<std::filesystem::path> script;
+  int frames = 3;  // frames rendered before the screenshot
   int width = 1600;
   int height = 960;
 };

@@ -27,7 +27,29 @@ int surface_genus(const MeshReport& report) {
   return twice_genus >= 0 && twice_genus % 2 == 0 ? int(twice_genus / 2) : -1;
 }
 
+// Holes are capped on a copy first: parity along rays through a hole is meaningless. The
+// report is of the surface voxelized, which the genus is read from.
+SolidVoxels voxelize_capped(const RawMesh& mesh, int resolution, const Progress& progress,
+                            int* holes_capped, MeshReport& report) {
+  report = compute_mesh_report(mesh);
+  int capped_count = 0;
+  const RawMesh capped =
+      report.boundary_loops > 0 ? cap_boundary_loops(mesh, &capped_count) : RawMesh{};
+  const RawMesh& solid_mesh = report.boundary_loops > 0 ? capped : mesh;
+  if (report.boundary_loops > 0) report = compute_mesh_report(solid_mesh);
+  if (holes_capped) *holes_capped = capped_count;
+  const ShapeFrame frame = compute_shape_frame(solid_mesh);
+  const VoxelGrid grid = make_voxel_grid(solid_mesh, frame, resolution);
+  return voxelize_solid(solid_mesh, grid, progress);
+}
+
 }  // namespace
+
+SolidVoxels voxelize_for_rig(const RawMesh& mesh, int resolution, const Progress& progress,
+                             int* holes_capped) {
+  MeshReport report;
+  return voxelize_capped(mesh, resolution, progress, holes_capped, report);
+}
 
 const char* rig_stage_name(RigStage stage) {
   // The names are the JSON keys of `animate3d rig --json`'s timings_ms: users' scripts read them.
@@ -82,15 +104,9 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
 
   auto t = Clock::now();
   Progress progress = stage_progress(RigStage::kVoxelize);
-  // Holes are capped on a copy first: parity along rays through a hole is meaningless.
-  MeshReport report = compute_mesh_report(*mesh);
-  const RawMesh capped =
-      report.boundary_loops > 0 ? cap_boundary_loops(*mesh, &result.holes_capped) : RawMesh{};
-  const RawMesh& solid_mesh = report.boundary_loops > 0 ? capped : *mesh;
-  if (report.boundary_loops > 0) report = compute_mesh_report(solid_mesh);
-  const ShapeFrame frame = compute_shape_frame(solid_mesh);
-  result.grid = make_voxel_grid(solid_mesh, frame, params.resolution);
-  result.solid = voxelize_solid(solid_mesh, result.grid, progress);
+  MeshReport report;
+  result.solid = voxelize_capped(*mesh, params.resolution, progress, &result.holes_capped, report);
+  result.grid = result.solid.grid;
   const SolidVoxels& solid = result.solid;
   result.solid_voxels = solid.inside_count;
   if (solid.inside_count == 0) {

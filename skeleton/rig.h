@@ -72,6 +72,12 @@ class RigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Stage 1 alone, as the pipeline does it: holes capped on a copy, the grid laid in the shape's
+// own frame at `resolution`, the inside voxels found (their grid is SolidVoxels::grid). What
+// the weights need to be computed again for a rig read from files, which keeps no solid.
+SolidVoxels voxelize_for_rig(const RawMesh& mesh, int resolution, const Progress& progress = {},
+                             int* holes_capped = nullptr);
+
 struct RigJob {
   const RawMesh* mesh = nullptr;
   RigParams params;

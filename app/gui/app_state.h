@@ -7,6 +7,7 @@
 #include "animation/pose.h"
 #include "animation/skinning.h"
 #include "app/app_log.h"
+#include "app/gui/document_history.h"
 #include "app/gui/file_browser.h"
 #include "app/settings.h"
 #include "engine/camera.h"
@@ -21,6 +22,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <glm/gtc/quaternion.hpp>
 #include <memory>
 
 #include <filesystem>
@@ -34,9 +36,9 @@ namespace a3d {
 // `bound` points at it and the document moves.
 struct Animation {
   std::filesystem::path file;
-  std::shared_ptr<const Clip> clip;
-  BoundClip bound;     // the clip's tracks matched to the rig's joints
-  double frame = 1.0;  // the current frame; fractional between frames while playing
+  std::shared_ptr<Clip> clip;  // edited in place through the document's history
+  BoundClip bound;             // the clip's tracks matched to the rig's joints
+  double frame = 1.0;          // the current frame; fractional between frames while playing
   bool playing = true;
   bool loop = true;  // wrap at the end of the range, else stop there
   SkinningMethod method = SkinningMethod::kLinear;
@@ -45,6 +47,7 @@ struct Animation {
   std::vector<glm::dvec3> posed_joints;    // per joint of the rig's skeleton
   double skinning_ms = 0.0;                // the last pose's cost, shown beside the frame time
   int pose_revision = 0;                   // bumped whenever the posed positions change
+  PoseEdits pose_edits;  // at `frame`, over the clip; dropped when the frame changes
 };
 
 // The model being worked on.
@@ -62,6 +65,10 @@ struct Document {
     LineGraph graph;
   };
   std::vector<OverlayGraph> graphs;
+  DocumentHistory history;  // every edit of the rig, the pose and the clip, for undo
+  int skeleton_serial = 0;  // the skeleton's version; a weights job is for one version
+  int last_skeleton_serial = 0;
+  bool weights_exact = true;  // false while the weights are a stand-in after a rig edit
 };
 
 // A rig running on its worker thread. The worker writes only `shared`; the UI reads the
@@ -78,6 +85,41 @@ struct RigTask {
   int document_revision = -1;  // the document it rigs; a result for another one is dropped
   RigParams params;
   std::chrono::steady_clock::time_point started;
+};
+
+// Skin weights computed again after a rig edit, on their own worker thread (voxelizing the
+// mesh first when the rig came from files and has no solid).
+struct WeightsTask {
+  struct Shared {
+    std::atomic<float> voxelize_progress{0.0f}, weights_progress{0.0f};
+    std::optional<SolidVoxels> solid;  // set when the job had to voxelize
+    SkinWeights weights;
+    SkinWeightsReport report;
+    std::string error;
+    bool cancelled = false;
+  };
+  Worker worker;
+  std::shared_ptr<Shared> shared;
+  int document_revision = -1;
+  int serial = -1;               // the skeleton version it computes for
+  bool restart_pending = false;  // the skeleton changed again while it ran
+  std::chrono::steady_clock::time_point started;
+};
+
+// A drag in the viewport that edits: a gizmo ring turning the selected joint (pose), or the
+// selected joint moving in the view plane (rest pose). What it started from, so the drag is
+// previewed live and recorded as one edit when the button goes up.
+struct ViewportDrag {
+  enum class Kind { kNone, kRotate, kMove } kind = Kind::kNone;
+  int joint = -1;
+  int axis = 0;             // the ring, 0 X, 1 Y, 2 Z
+  float last_angle = 0.0f;  // of the pointer about the joint's picture, radians
+  double turned = 0.0;      // radians about the ring's axis since the drag began
+  glm::dquat start_rotation{1.0, 0.0, 0.0, 0.0};
+  glm::dvec3 start_position{0.0};
+  glm::vec2 start_mouse{0.0f};
+  glm::vec3 axis_world{1.0f, 0.0f, 0.0f};
+  PoseEdits start_pose_edits;
 };
 
 struct AppState {
@@ -97,11 +139,20 @@ struct AppState {
   OrbitCamera camera;
   ViewportStyle viewport_style;
   bool frame_all_requested = false;
+  bool frame_selected_requested = false;
+  bool edit_rest_pose = false;  // Tab: fix the rig at rest (move joints) instead of posing it
+  ViewportDrag viewport_drag;
+  WeightsTask weights_task;
+  int renaming_joint = -1;  // the outliner row whose name is being typed
+  std::string rename_buffer;
+  int dragged_key = -1;  // the timeline key (its frame) being dragged in time
 
   FileBrowser file_browser;
   std::optional<std::string> error_popup;  // shown as a modal until dismissed
   bool show_controls_help = false;
   bool quit_requested = false;
+
+  std::optional<std::vector<float>> frame_times;  // each frame's ms while a script records
 
   std::vector<std::filesystem::path> pending_opens;  // from drops and menus, opened next frame
 };

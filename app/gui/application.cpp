@@ -2,6 +2,7 @@
 
 #include "animation/clip_io.h"
 #include "app/gui/panels.h"
+#include "app/gui/script.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
@@ -102,6 +103,27 @@ bool report_failure(AppState& state, const std::string& message) {
   return false;
 }
 
+// What the pipeline panel shows for weights read from a file: the counts, not the voxel-path
+// measures (no solid to measure them in).
+SkinWeightsReport describe_loaded_weights(const RawMesh& mesh, const Skeleton& skeleton,
+                                          const SkinWeights& weights) {
+  SkinWeightsReport report;
+  for (const int children : skeleton.child_counts())
+    if (children > 0) ++report.influences;
+  long total = 0;
+  for (const VertexInfluences& vertex : weights.vertices) {
+    const int count = vertex.count();
+    if (count >= 1) ++report.influence_histogram[std::size_t(count - 1)];
+    total += count;
+    report.max_influences = std::max(report.max_influences, count);
+  }
+  if (!weights.vertices.empty()) report.avg_influences = double(total) / weights.vertices.size();
+  report.smoothness_energy = skin_weight_smoothness(mesh, weights);
+  return report;
+}
+
+}  // namespace
+
 // Evaluates the clip at the current frame and skins the mesh with it. Weights that do not fit
 // the mesh (a rig made for another one) leave the surface at rest; the skeleton still moves.
 void pose_document(Document& document) {
@@ -110,6 +132,9 @@ void pose_document(Document& document) {
   const Skeleton& skeleton = document.rig->skeleton;
   const auto start = std::chrono::steady_clock::now();
   evaluate_pose(animation.bound, animation.frame, animation.pose);
+  for (const auto& [joint, transform] : animation.pose_edits)
+    if (joint >= 0 && std::size_t(joint) < animation.pose.local.size())
+      animation.pose.local[std::size_t(joint)] = transform;
   const std::vector<glm::dmat4> transforms = compute_skinning_transforms(skeleton, animation.pose);
   animation.posed_joints = posed_joint_positions(skeleton, animation.pose);
   const SkinWeights& weights = document.rig->weights;
@@ -135,27 +160,6 @@ void rebind_animation(AppState& state) {
                       "'; its track is left out");
   pose_document(document);
 }
-
-// What the pipeline panel shows for weights read from a file: the counts, not the voxel-path
-// measures (no solid to measure them in).
-SkinWeightsReport describe_loaded_weights(const RawMesh& mesh, const Skeleton& skeleton,
-                                          const SkinWeights& weights) {
-  SkinWeightsReport report;
-  for (const int children : skeleton.child_counts())
-    if (children > 0) ++report.influences;
-  long total = 0;
-  for (const VertexInfluences& vertex : weights.vertices) {
-    const int count = vertex.count();
-    if (count >= 1) ++report.influence_histogram[std::size_t(count - 1)];
-    total += count;
-    report.max_influences = std::max(report.max_influences, count);
-  }
-  if (!weights.vertices.empty()) report.avg_influences = double(total) / weights.vertices.size();
-  report.smoothness_energy = skin_weight_smoothness(mesh, weights);
-  return report;
-}
-
-}  // namespace
 
 void remember_recent_file(AppState& state, const std::filesystem::path& file) {
   state.recent_files.add(file);
@@ -227,6 +231,10 @@ void collect_finished_rig(AppState& state) {
     state.document->rig = std::move(shared->result);
     state.document->rig_params = task.params;
     state.document->rig_file.clear();
+    state.document->history.clear();  // its rig edits were of the skeleton this one replaces
+    state.document->skeleton_serial = ++state.document->last_skeleton_serial;
+    state.document->weights_exact = true;
+    if (state.document->animation) state.document->animation->pose_edits.clear();
     state.selected_joint = -1;
     ++state.rig_revision;
     rebind_animation(state);
@@ -256,6 +264,10 @@ bool load_rig_files(AppState& state, const std::filesystem::path& skel,
                    std::to_string(rig.weights.vertices.size()) + " vertices weighted");
     document.rig = std::move(rig);
     document.rig_file = skel;
+    document.history.clear();
+    document.skeleton_serial = ++document.last_skeleton_serial;
+    document.weights_exact = true;
+    if (document.animation) document.animation->pose_edits.clear();
     state.selected_joint = -1;
     ++state.rig_revision;
     rebind_animation(state);
@@ -273,7 +285,7 @@ bool load_animation(AppState& state, const std::filesystem::path& file) {
   }
   Document& document = *state.document;
   try {
-    auto clip = std::make_shared<const Clip>(read_clip(file));
+    auto clip = std::make_shared<Clip>(read_clip(file));
     Animation animation;
     if (document.animation) {
       animation.method = document.animation->method;
@@ -284,6 +296,7 @@ bool load_animation(AppState& state, const std::filesystem::path& file) {
     animation.clip = clip;
     animation.frame = clip->first_frame;
     document.animation = std::move(animation);
+    document.history.clear();  // its key edits were of the clip this one replaces
     rebind_animation(state);
     char rate[32];
     std::snprintf(rate, sizeof rate, "%g", clip->frame_rate);
@@ -313,6 +326,7 @@ void advance_playback(AppState& state, double seconds) {
     frame = clip.last_frame;
     animation.playing = false;
   }
+  if (frame != animation.frame) animation.pose_edits.clear();
   animation.frame = frame;
   pose_document(*state.document);
 }
@@ -334,6 +348,7 @@ void set_playback_frame(AppState& state, double frame) {
       std::clamp(frame, double(animation.clip->first_frame), double(animation.clip->last_frame));
   if (frame == animation.frame) return;
   animation.frame = frame;
+  animation.pose_edits.clear();  // unkeyed pose edits belong to the frame they were made at
   pose_document(*state.document);
 }
 
@@ -406,6 +421,7 @@ bool add_overlay_graph(AppState& state, const std::filesystem::path& file) {
 }
 
 void select_joint(AppState& state, int joint) {
+  state.renaming_joint = -1;
   if (state.selected_joint == joint) return;
   state.selected_joint = joint;
   ++state.rig_revision;
@@ -472,6 +488,17 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
 }
 
 int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh) {
+  // A script is checked whole before the window opens: a bad line never gets as far as a hang.
+  std::optional<ScriptRunner> script;
+  if (request.script) {
+    try {
+      script.emplace(read_script(*request.script));
+    } catch (const ScriptError& error) {
+      std::cerr << "animate3d: " << error.what() << '\n';
+      return kExitBadInput;
+    }
+  }
+  const bool unattended = request.screenshot || script;
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) {
     std::cerr << "animate3d: cannot open a window: " << last_glfw_error
@@ -490,7 +517,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     return kExitCannotWrite;
   }
   glfwMakeContextCurrent(window);
-  glfwSwapInterval(request.screenshot ? 0 : 1);
+  glfwSwapInterval(unattended ? 0 : 1);
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -519,7 +546,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
                    " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
     const std::filesystem::path first = request.file.value_or(sample_mesh);
     const bool opened = open_mesh(state, first);
-    if (!opened && request.screenshot) {
+    if (!opened && unattended) {
       std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first.string())
                 << '\n';
       exit_code = kExitBadInput;
@@ -583,16 +610,24 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     bool selection_pending = opened && !request.select.empty();
 
     int frame = 0;
-    float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
+    float frame_ms = 0.0f;                    // the last frame's work, not the idle wait before it
+    std::optional<ScriptAction> script_shot;  // a screenshot the script asked for
+    int script_shot_frames = 0;
+    auto previous_frame_start = std::chrono::steady_clock::now();
     while (exit_code == kExitOk && !glfwWindowShouldClose(window) && !state.quit_requested) {
       // Redraw on input and idle otherwise; while a rig runs or a clip plays, keep drawing.
       const bool playing =
           state.document && state.document->animation && state.document->animation->playing;
-      if (request.screenshot || rig_running(state) || playing)
+      if (unattended || rig_running(state) || weights_running(state) || playing)
         glfwPollEvents();
       else
         glfwWaitEventsTimeout(0.25);
       const auto frame_start = std::chrono::steady_clock::now();
+      // The whole interval between frames (events, work, drawing, swap) is what a user feels.
+      if (state.frame_times)
+        state.frame_times->push_back(
+            std::chrono::duration<float, std::milli>(frame_start - previous_frame_start).count());
+      previous_frame_start = frame_start;
       const double elapsed = std::chrono::duration<double>(frame_start - last_tick).count();
       last_tick = frame_start;
 
@@ -603,6 +638,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
           open_mesh(state, file);
       }
       collect_finished_rig(state);
+      collect_finished_weights(state);
       // `shared` stays until the rig is collected: the worker may finish after the collect.
       const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
       if (animation_pending && !rig_outstanding) {
@@ -623,6 +659,20 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         }
       }
 
+      if (script && !script_shot && !animation_pending && !selection_pending) {
+        const ScriptAction action = script->step(state);
+        if (action.kind == ScriptAction::Kind::kFailed) {
+          std::cerr << "animate3d: " << action.message << '\n';
+          exit_code = kExitBadInput;
+          break;
+        }
+        if (action.kind == ScriptAction::Kind::kQuit) break;
+        if (action.kind == ScriptAction::Kind::kScreenshot) {
+          script_shot = action;
+          script_shot_frames = 0;
+        }
+      }
+
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -637,6 +687,16 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
       ++frame;
+      // Two frames after the script asked: the first lays out windows that just appeared.
+      if (script_shot && ++script_shot_frames >= 2) {
+        glFinish();
+        if (!write_screenshot(window, script_shot->viewport_only ? &framebuffer : nullptr,
+                              script_shot->file, state)) {
+          exit_code = kExitCannotWrite;
+          break;
+        }
+        script_shot.reset();
+      }
       // A screenshot waits for a rig it asked for, so the picture shows the skeleton.
       if (request.screenshot && frame >= request.frames && !rig_outstanding) {
         glFinish();

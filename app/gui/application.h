@@ -4,6 +4,8 @@
 #include "app/cli.h"
 #include "app/gui/app_state.h"
 
+#include <glm/gtc/quaternion.hpp>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,6 +60,66 @@ bool jump_to_key(AppState& state, int direction);
 void set_skinning_method(AppState& state, SkinningMethod method);
 // The frames holding keys of `joint`'s track, or of every track for -1; ascending, unique.
 std::vector<int> animation_key_frames(const Document& document, int joint);
+
+// Evaluates the clip at the current frame with the pose edits over it and skins the mesh.
+void pose_document(Document& document);
+// Matches the clip's tracks to the rig's joints by name (after either changed) and poses it.
+void rebind_animation(AppState& state);
+
+// Editing. Every edit below goes through the document's history, so Undo takes it back
+// exactly; a refused edit changes nothing, logs why (naming the joint or frame) and returns
+// false. Joints are skeleton indices; -1 means "every joint" where that is said.
+bool undo(AppState& state);  // false when there is nothing to undo
+bool redo(AppState& state);
+// "Undo Insert key" and the like for the Edit menu; "Undo" alone when there is none.
+std::string undo_label(const AppState& state);
+std::string redo_label(const AppState& state);
+// The joint of that name, or -1 (logging `what` failed because of it).
+int find_joint(AppState& state, const std::string& name, const std::string& what);
+
+// The animation posing and keys go into. A rig without a clip gets a new, empty one, as the
+// first key in Blender makes an action: 24 fps, frames 1-48, holding its ends. Needs a rig.
+Animation& ensure_animation(AppState& state);
+
+// Posing at the current frame. A joint's local rotation is the clip's value with the pose
+// edits over it (identity without a clip).
+glm::dquat joint_local_rotation(const AppState& state, int joint);
+glm::dvec3 joint_rotation_degrees(const AppState& state, int joint);  // Euler XYZ
+// A pose edit: the joint turned to `rotation` at the current (whole) frame, shown at once and
+// kept until the frame changes or it is keyed. Starts a clip when the rig has none.
+// `edits_before`: the pose edits to record as the state before (a drag's start, which its
+// preview has since changed); null for the current ones.
+bool set_joint_rotation(AppState& state, int joint, const glm::dquat& rotation,
+                        const PoseEdits* edits_before = nullptr);
+bool set_joint_rotation_degrees(AppState& state, int joint, const glm::dvec3& degrees);
+// The same shown live while the gizmo drags, without a history entry: the drag's end records
+// one edit with set_joint_rotation from the rotation it started at.
+void preview_joint_rotation(AppState& state, int joint, const glm::dquat& rotation);
+// Keys at the current whole frame from the pose shown (clip and pose edits): of `joint`, or of
+// every joint for -1. The first key on a rig without a clip makes one (24 fps, 1-48, hold).
+bool insert_key(AppState& state, int joint);
+bool delete_key(AppState& state, int joint);  // at the current frame; -1: every track's
+// The keys at `from` (of `joint`, or all for -1) moved to `to`.
+bool move_key(AppState& state, int from, int to, int joint);
+bool insert_frames(AppState& state, int at, int count);
+bool remove_frames(AppState& state, int at, int count);
+
+// Fixing the rig at rest. Names are 1-64 of A-Z a-z 0-9 _ . - and unique; the clip's track
+// follows a renamed joint and goes with a deleted one. Edits that change bones (all but
+// rename) carry the weights over at once and compute them again on the weights worker.
+bool rename_joint(AppState& state, int joint, const std::string& name);
+// `from`: where the joint was before a drag that previewed the move; null for where it is.
+bool move_joint(AppState& state, int joint, const glm::dvec3& position,
+                const glm::dvec3* from = nullptr);
+void preview_joint_position(AppState& state, int joint, const glm::dvec3& position);
+bool delete_joint(AppState& state, int joint);                // children reattach to its parent
+bool split_bone(AppState& state, int joint);                  // the bone from its parent to it
+bool reparent_joint(AppState& state, int joint, int parent);  // -1: a root; cycles refused
+
+// The weights worker: started by rig edits; collected every frame like the rig.
+void start_weights(AppState& state);
+void collect_finished_weights(AppState& state);
+bool weights_running(const AppState& state);
 
 // The heat map's data: `joint`'s skin weight at every vertex of the document's halfedge mesh
 // (corner copies take their raw vertex's weight). Empty without a rig with weights or for a

@@ -1,15 +1,20 @@
 #include "app/gui/panels.h"
 
 #include "app/gui/application.h"
+#include "app/gui/viewport_tools.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+
+#include <glm/gtc/quaternion.hpp>
 
 namespace a3d {
 namespace {
@@ -61,6 +66,12 @@ void open_browser_near_document(AppState& state) {
   open_file_browser(state.file_browser, directory);
 }
 
+void begin_rename(AppState& state, int joint) {
+  if (!state.document || !state.document->rig || joint < 0) return;
+  state.renaming_joint = joint;
+  state.rename_buffer = state.document->rig->skeleton.joints[std::size_t(joint)].name;
+}
+
 void draw_menu_bar(AppState& state) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
@@ -73,6 +84,67 @@ void draw_menu_bar(AppState& state) {
     }
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) state.quit_requested = true;
+    ImGui::EndMenu();
+  }
+  const bool rigged = state.document && state.document->rig;
+  const bool joint_selected = rigged && state.selected_joint >= 0;
+  const bool has_clip = state.document && state.document->animation;
+  if (ImGui::BeginMenu("Edit")) {
+    const bool can_undo = state.document && state.document->history.can_undo();
+    const bool can_redo = state.document && state.document->history.can_redo();
+    if (ImGui::MenuItem(undo_label(state).c_str(), "Ctrl+Z", false, can_undo)) undo(state);
+    if (ImGui::MenuItem(redo_label(state).c_str(), "Ctrl+Shift+Z / Ctrl+Y", false, can_redo))
+      redo(state);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Rename joint", "F2 / double-click", false, joint_selected))
+      begin_rename(state, state.selected_joint);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Pose")) {
+    if (ImGui::MenuItem("Insert key (selected joint)", "I", false, joint_selected))
+      insert_key(state, state.selected_joint);
+    if (ImGui::MenuItem("Insert key (all joints)", "Shift+I", false, rigged)) insert_key(state, -1);
+    if (ImGui::MenuItem("Delete key", "Alt+I", false, has_clip))
+      delete_key(state, state.selected_joint);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Clear rotation", "Alt+R", false, joint_selected))
+      set_joint_rotation(state, state.selected_joint, glm::dquat(1.0, 0.0, 0.0, 0.0));
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Rig")) {
+    ImGui::MenuItem("Edit rest pose", "Tab", &state.edit_rest_pose, rigged);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Split bone (add a joint on it)", nullptr, false, joint_selected))
+      split_bone(state, state.selected_joint);
+    if (ImGui::MenuItem("Delete joint", "X (rest pose)", false, joint_selected))
+      delete_joint(state, state.selected_joint);
+    if (ImGui::BeginMenu("Parent to", joint_selected)) {
+      const Skeleton& skeleton = state.document->rig->skeleton;
+      if (ImGui::MenuItem("(none: make it a root)"))
+        reparent_joint(state, state.selected_joint, -1);
+      for (int j = 0; j < int(skeleton.joints.size()); ++j)
+        if (j != state.selected_joint &&
+            ImGui::MenuItem(skeleton.joints[std::size_t(j)].name.c_str()))
+          reparent_joint(state, state.selected_joint, j);
+      ImGui::EndMenu();
+    }
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Timeline")) {
+    if (ImGui::MenuItem(has_clip && state.document->animation->playing ? "Pause" : "Play", "Space",
+                        false, has_clip))
+      set_playing(state, !state.document->animation->playing);
+    if (ImGui::MenuItem("Next key", "Up", false, has_clip)) jump_to_key(state, 1);
+    if (ImGui::MenuItem("Previous key", "Down", false, has_clip)) jump_to_key(state, -1);
+    ImGui::Separator();
+    const int at = has_clip ? int(std::lround(state.document->animation->frame)) : 1;
+    if (ImGui::MenuItem("Insert frame before the current one", "Ctrl+Shift+=", false, rigged))
+      insert_frames(state, at, 1);
+    if (ImGui::MenuItem("Remove the current frame", "Ctrl+Shift+-", false, has_clip))
+      remove_frames(state, at, 1);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Delete key", "Delete (over the timeline)", false, has_clip))
+      delete_key(state, state.selected_joint);
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
@@ -88,6 +160,8 @@ void draw_menu_bar(AppState& state) {
     ImGui::MenuItem("Comparison graphs", nullptr, &state.skeleton_style.graphs);
     ImGui::Separator();
     if (ImGui::MenuItem("Frame all", "Home")) state.frame_all_requested = true;
+    if (ImGui::MenuItem("Frame selected", "F / Numpad .", false, joint_selected))
+      state.frame_selected_requested = true;
     if (ImGui::MenuItem("Front", "Numpad 1")) state.camera.set_view(OrbitCamera::View::kFront);
     if (ImGui::MenuItem("Right", "Numpad 3")) state.camera.set_view(OrbitCamera::View::kRight);
     if (ImGui::MenuItem("Top", "Numpad 7")) state.camera.set_view(OrbitCamera::View::kTop);
@@ -106,8 +180,49 @@ void handle_shortcuts(AppState& state) {
   if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
   if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) state.quit_requested = true;
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_controls_help = !state.show_controls_help;
-  if (io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false))
+  const bool shift = io.KeyShift;
+  if (io.KeyCtrl && !io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) {
+    if (shift)
+      redo(state);
+    else
+      undo(state);
+  }
+  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) redo(state);
+  if (io.KeyAlt && !io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false))
     state.viewport_style.xray = !state.viewport_style.xray;
+  const bool rigged = state.document && state.document->rig;
+  const bool joint_selected = rigged && state.selected_joint >= 0;
+  if (rigged && !io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_I, false)) {
+    if (io.KeyAlt)
+      delete_key(state, state.selected_joint);
+    else if (shift)
+      insert_key(state, -1);
+    else if (joint_selected)
+      insert_key(state, state.selected_joint);
+    else
+      state.log.warning("Select a joint to key it (Shift+I keys every joint)");
+  }
+  if (joint_selected && io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_R, false))
+    set_joint_rotation(state, state.selected_joint, glm::dquat(1.0, 0.0, 0.0, 0.0));
+  if (rigged && !io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_TAB, false)) {
+    state.edit_rest_pose = !state.edit_rest_pose;
+    ++state.rig_revision;
+  }
+  if (joint_selected && ImGui::IsKeyPressed(GLFW_KEY_F2, false))
+    begin_rename(state, state.selected_joint);
+  if (joint_selected && (ImGui::IsKeyPressed(GLFW_KEY_KP_DECIMAL, false) ||
+                         (!io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_F, false))))
+    state.frame_selected_requested = true;
+  if (joint_selected && state.edit_rest_pose && !io.KeyCtrl &&
+      ImGui::IsKeyPressed(GLFW_KEY_X, false))
+    delete_joint(state, state.selected_joint);
+  if (rigged && io.KeyCtrl && shift && ImGui::IsKeyPressed(GLFW_KEY_EQUAL, false))
+    insert_frames(
+        state, state.document->animation ? int(std::lround(state.document->animation->frame)) : 1,
+        1);
+  if (rigged && io.KeyCtrl && shift && state.document->animation &&
+      ImGui::IsKeyPressed(GLFW_KEY_MINUS, false))
+    remove_frames(state, int(std::lround(state.document->animation->frame)), 1);
   if (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_W, false)) {
     state.viewport_style.wireframe = !state.viewport_style.wireframe;
   }
@@ -200,7 +315,8 @@ void upload_skeleton(const AppState& state, SkeletonRenderer& renderer) {
   if (!state.document || !state.document->rig) return;
   const RigResult& rig = *state.document->rig;
   const Animation* animation = state.document->animation ? &*state.document->animation : nullptr;
-  const bool posed = animation && animation->posed_joints.size() == rig.skeleton.joints.size();
+  const bool posed = !state.edit_rest_pose && animation &&
+                     animation->posed_joints.size() == rig.skeleton.joints.size();
   SkeletonDrawing drawing;
   for (std::size_t j = 0; j < rig.skeleton.joints.size(); ++j) {
     drawing.joints.emplace_back(posed ? animation->posed_joints[j]
@@ -227,16 +343,186 @@ void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
 
 // The skinned surface in the renderer's vertex order (corner copies follow their raw vertex);
 // the rest surface when the weights could not move it.
-void upload_posed_mesh(const Document& document, SceneRenderer& renderer) {
+void upload_posed_mesh(const Document& document, SceneRenderer& renderer, bool rest) {
   const LoadedMesh& mesh = document.mesh;
   const std::vector<glm::vec3>& raw =
-      document.animation && !document.animation->posed_positions.empty()
+      !rest && document.animation && !document.animation->posed_positions.empty()
           ? document.animation->posed_positions
           : mesh.raw.positions;
   std::vector<glm::vec3> positions;
   positions.reserve(mesh.raw_vertex_of.size());
   for (const int v : mesh.raw_vertex_of) positions.push_back(raw[std::size_t(v)]);
   renderer.update_positions(positions);
+}
+
+// Joints where the viewport draws them: posed, or at rest while the rest pose is edited.
+std::vector<glm::vec3> shown_joints(const AppState& state) {
+  std::vector<glm::vec3> joints;
+  if (!state.document || !state.document->rig) return joints;
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  const Animation* animation = state.document->animation ? &*state.document->animation : nullptr;
+  const bool posed = !state.edit_rest_pose && animation &&
+                     animation->posed_joints.size() == skeleton.joints.size();
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+    joints.emplace_back(posed ? animation->posed_joints[j] : skeleton.joints[j].position);
+  return joints;
+}
+
+// Frames the selected joint and the bones around it, with room to see what they move.
+void frame_selected_joint(AppState& state, float aspect) {
+  if (!state.document || !state.document->rig || state.selected_joint < 0) return;
+  const std::vector<glm::vec3> joints = shown_joints(state);
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  const glm::vec3 centre = joints[std::size_t(state.selected_joint)];
+  float reach = 0.08f * state.document->report.bbox.diagonal();
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    if (int(j) == state.selected_joint || skeleton.joints[j].parent == state.selected_joint ||
+        skeleton.joints[std::size_t(state.selected_joint)].parent == int(j))
+      reach = std::max(reach, glm::length(joints[j] - centre));
+  BoundingBox box{centre - glm::vec3(reach), centre + glm::vec3(reach)};
+  state.camera.frame(box, aspect);
+}
+
+// The parent's posed frame: the axes the selected joint's rotation turns about.
+std::array<glm::vec3, 3> rotation_axes(const AppState& state, int joint) {
+  std::array<glm::vec3, 3> axes{glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)};
+  const Document& document = *state.document;
+  const int parent = document.rig->skeleton.joints[std::size_t(joint)].parent;
+  if (parent < 0 || !document.animation || state.edit_rest_pose) return axes;
+  const Pose& pose = document.animation->pose;
+  if (pose.local.size() != document.rig->skeleton.joints.size()) return axes;
+  const glm::dmat3 frame(
+      compute_skinning_transforms(document.rig->skeleton, pose)[std::size_t(parent)]);
+  for (int i = 0; i < 3; ++i) axes[std::size_t(i)] = glm::normalize(glm::vec3(frame[i]));
+  return axes;
+}
+
+void draw_label(ImDrawList* draw, ImVec2 at, const char* text, ImU32 color) {
+  const ImVec2 text_size = ImGui::CalcTextSize(text);
+  draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2),
+                      ImVec2(at.x + text_size.x + 4, at.y + text_size.y + 2),
+                      IM_COL32(20, 22, 26, 200), 3.0f);
+  draw->AddText(at, color, text);
+}
+
+// Clicking joints and bones, their labels, the rotation gizmo (pose) and moving joints in the
+// view plane (rest pose). Drags are previewed and become one edit when the button goes up.
+void handle_joint_tools(AppState& state, ImDrawList* draw, ImVec2 origin, ImVec2 size,
+                        bool hovered) {
+  if (!state.document || !state.document->rig || !state.skeleton_style.control) return;
+  const ImGuiIO& io = ImGui::GetIO();
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  const float aspect = size.x / std::max(size.y, 1.0f);
+  const glm::mat4 view = state.camera.view_matrix();
+  ScreenProjector projector{state.camera.projection_matrix(aspect) * view, {size.x, size.y}};
+  const glm::vec2 pointer(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+  const std::vector<glm::vec3> joints = shown_joints(state);
+  std::vector<int> parents;
+  for (const Joint& joint : skeleton.joints) parents.push_back(joint.parent);
+  auto screen = [&](glm::vec2 p) { return ImVec2(origin.x + p.x, origin.y + p.y); };
+
+  ViewportDrag& drag = state.viewport_drag;
+  const int selected = state.selected_joint;
+  const bool posing = !state.edit_rest_pose && selected >= 0 && selected < int(joints.size());
+  GizmoRings rings;
+  int hovered_ring = -1;
+  if (posing) {
+    rings.centre = joints[std::size_t(selected)];
+    rings.radius = world_size_of_pixels(view, state.camera.vertical_fov_radians(), size.y,
+                                        rings.centre, 70.0f);
+    const auto axes = rotation_axes(state, selected);
+    for (int i = 0; i < 3; ++i) rings.axes[i] = axes[std::size_t(i)];
+    if (hovered && drag.kind == ViewportDrag::Kind::kNone)
+      hovered_ring = rings.hit(projector, pointer);
+  }
+
+  const bool navigating = io.KeyAlt || ImGui::IsMouseDown(ImGuiMouseButton_Middle);
+  if (hovered && !navigating && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    if (hovered_ring >= 0) {
+      Animation& animation = ensure_animation(state);
+      set_playing(state, false);
+      set_playback_frame(state, std::round(animation.frame));
+      drag = {};
+      drag.kind = ViewportDrag::Kind::kRotate;
+      drag.joint = selected;
+      drag.axis = hovered_ring;
+      drag.axis_world = rings.axes[hovered_ring];
+      drag.last_angle = pointer_angle(projector, rings.centre, pointer);
+      drag.start_rotation = joint_local_rotation(state, selected);
+      drag.start_pose_edits = animation.pose_edits;
+    } else {
+      const int picked = pick_joint(projector, joints, parents, pointer);
+      select_joint(state, picked);
+      if (picked >= 0 && state.edit_rest_pose) {
+        drag = {};
+        drag.kind = ViewportDrag::Kind::kMove;
+        drag.joint = picked;
+        drag.start_position = skeleton.joints[std::size_t(picked)].position;
+        drag.start_mouse = pointer;
+      }
+    }
+  }
+  if (drag.kind == ViewportDrag::Kind::kRotate) {
+    const float angle = pointer_angle(projector, rings.centre, pointer);
+    drag.turned += ring_drag_turn(view, drag.axis_world, drag.last_angle, angle);
+    drag.last_angle = angle;
+    glm::dvec3 axis(0.0);
+    axis[drag.axis] = 1.0;
+    const glm::dquat rotation = glm::angleAxis(drag.turned, axis) * drag.start_rotation;
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      preview_joint_rotation(state, drag.joint, rotation);
+    } else {
+      if (std::abs(drag.turned) > 1e-6)
+        set_joint_rotation(state, drag.joint, rotation, &drag.start_pose_edits);
+      drag = {};
+    }
+  } else if (drag.kind == ViewportDrag::Kind::kMove) {
+    const glm::vec3 anchor(drag.start_position);
+    const glm::dvec3 position =
+        drag.start_position + glm::dvec3(projector.unproject_on_plane(pointer, anchor) -
+                                         projector.unproject_on_plane(drag.start_mouse, anchor));
+    const bool moved = glm::length(pointer - drag.start_mouse) > 2.0f;
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      if (moved) preview_joint_position(state, drag.joint, position);
+    } else {
+      if (moved) move_joint(state, drag.joint, position, &drag.start_position);
+      drag = {};
+    }
+  }
+
+  // Blender's axis colours; the ring under the pointer or in hand brighter and thicker.
+  if (posing) {
+    static const ImU32 kRingColors[3] = {IM_COL32(230, 70, 80, 255), IM_COL32(120, 200, 60, 255),
+                                         IM_COL32(60, 130, 240, 255)};
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::vector<glm::vec2> outline = rings.outline(projector, axis);
+      std::vector<ImVec2> points;
+      for (const glm::vec2& p : outline) points.push_back(screen(p));
+      const bool active =
+          (drag.kind == ViewportDrag::Kind::kRotate && drag.axis == axis) || hovered_ring == axis;
+      ImU32 color = kRingColors[axis];
+      if (active) color = (color & 0x00FFFFFF) | 0xFF000000;
+      draw->AddPolyline(points.data(), int(points.size()),
+                        active ? color : (color & 0x00FFFFFF) | 0xC0000000, ImDrawFlags_None,
+                        active ? 4.0f : 2.0f);
+    }
+  }
+  const ImU32 label_color = IM_COL32(255, 170, 70, 255);
+  if (selected >= 0 && selected < int(joints.size())) {
+    if (auto p = projector.project(joints[std::size_t(selected)]))
+      draw_label(draw, ImVec2(screen(*p).x + 12, screen(*p).y - 22),
+                 skeleton.joints[std::size_t(selected)].name.c_str(), label_color);
+  }
+  if (hovered && drag.kind == ViewportDrag::Kind::kNone && hovered_ring < 0) {
+    const int under = pick_joint(projector, joints, parents, pointer);
+    if (under >= 0 && under != selected)
+      if (auto p = projector.project(joints[std::size_t(under)]))
+        draw_label(draw, ImVec2(screen(*p).x + 12, screen(*p).y - 22),
+                   skeleton.joints[std::size_t(under)].name.c_str(), IM_COL32(210, 214, 220, 255));
+  }
+  if (state.edit_rest_pose)
+    draw_label(draw, ImVec2(origin.x + size.x - 250, origin.y + 8),
+               "Rest pose: drag a joint to move it (Tab: pose)", IM_COL32(255, 200, 120, 255));
 }
 
 void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rect) {
@@ -261,6 +547,10 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       state.camera.frame(state.document->report.bbox, float(width) / float(height));
       state.frame_all_requested = false;
     }
+    if (state.frame_selected_requested) {
+      state.frame_selected_requested = false;
+      frame_selected_joint(state, float(width) / float(height));
+    }
 
     if (viewport.uploaded_rig_revision != state.rig_revision) {
       upload_rig(state, viewport.skeleton_renderer);
@@ -268,10 +558,13 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       viewport.uploaded_rig_revision = state.rig_revision;
       viewport.uploaded_pose_revision = -1;
     }
-    const int pose_revision =
-        state.document && state.document->animation ? state.document->animation->pose_revision : -1;
-    if (viewport.uploaded_pose_revision != pose_revision) {
-      upload_posed_mesh(*state.document, viewport.renderer);
+    // The rest pose shows as its own revision, so toggling it uploads once.
+    const int pose_revision = state.edit_rest_pose ? -2
+                              : state.document && state.document->animation
+                                  ? state.document->animation->pose_revision
+                                  : -1;
+    if (viewport.uploaded_pose_revision != pose_revision && state.document) {
+      upload_posed_mesh(*state.document, viewport.renderer, state.edit_rest_pose);
       upload_skeleton(state, viewport.skeleton_renderer);
       viewport.uploaded_pose_revision = pose_revision;
     }
@@ -284,13 +577,17 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
     ImGui::InvisibleButton("scene", size,
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
-    if (ImGui::IsItemActive() || ImGui::IsItemHovered()) handle_viewport_input(state, size.y);
-    if (ImGui::IsWindowFocused() || ImGui::IsItemHovered()) handle_viewport_keys(state);
+    const bool hovered = ImGui::IsItemHovered();
+    if (ImGui::IsItemActive() || hovered) handle_viewport_input(state, size.y);
+    if (ImGui::IsWindowFocused() || hovered) handle_viewport_keys(state);
 
     ImDrawList* draw = ImGui::GetWindowDrawList();
     draw->AddImage(reinterpret_cast<ImTextureID>(std::intptr_t(viewport.framebuffer.texture())),
                    origin, ImVec2(origin.x + size.x, origin.y + size.y), ImVec2(0, 1),
                    ImVec2(1, 0));
+    draw->PushClipRect(origin, ImVec2(origin.x + size.x, origin.y + size.y), true);
+    handle_joint_tools(state, draw, origin, size, hovered);
+    draw->PopClipRect();
     const ImU32 label = ImGui::GetColorU32(ImVec4(0.85f, 0.87f, 0.9f, 0.9f));
     if (state.document) {
       const std::string caption = state.document->mesh.file.filename().string() + "   " +
@@ -302,10 +599,32 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
                     "No model. File > Open, or drop an .off or .obj file here.");
     }
     draw->AddText(ImVec2(origin.x + 10, origin.y + size.y - 22), ImGui::GetColorU32(kMutedColor),
-                  "Middle-drag orbit   Shift+middle pan   Wheel zoom   Home frame all   F1 help");
+                  "Click a joint to select   Drag a ring to rotate   I key   Middle-drag orbit   "
+                  "Shift+middle pan   Wheel zoom   F frame   F1 help");
   }
   ImGui::End();
   ImGui::PopStyleVar();
+}
+
+// An inline field in place of the row's name while it is renamed (F2 or double-click);
+// Enter renames, Escape or clicking away keeps the old name.
+void draw_rename_field(AppState& state, int joint) {
+  char buffer[65] = {};
+  std::strncpy(buffer, state.rename_buffer.c_str(), sizeof buffer - 1);
+  ImGui::SetKeyboardFocusHere();
+  ImGui::SetNextItemWidth(-1);
+  const bool entered =
+      ImGui::InputText("##rename", buffer, sizeof buffer,
+                       ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+  state.rename_buffer = buffer;
+  if (entered) {
+    state.renaming_joint = -1;
+    rename_joint(state, joint, state.rename_buffer);
+  } else if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE) ||
+             (!ImGui::IsItemActive() && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
+              !ImGui::IsItemHovered())) {
+    state.renaming_joint = -1;
+  }
 }
 
 void draw_joint_tree(AppState& state, const Skeleton& skeleton,
@@ -315,34 +634,109 @@ void draw_joint_tree(AppState& state, const Skeleton& skeleton,
                              ImGuiTreeNodeFlags_SpanAvailWidth;
   if (leaf) flags |= ImGuiTreeNodeFlags_Leaf | ImGuiTreeNodeFlags_NoTreePushOnOpen;
   if (joint == state.selected_joint) flags |= ImGuiTreeNodeFlags_Selected;
+  const bool renaming = state.renaming_joint == joint;
   const bool open = ImGui::TreeNodeEx(reinterpret_cast<void*>(std::intptr_t(joint)), flags, "%s",
-                                      skeleton.joints[joint].name.c_str());
+                                      renaming ? "" : skeleton.joints[joint].name.c_str());
   if (ImGui::IsItemClicked()) select_joint(state, joint);
+  if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
+    begin_rename(state, joint);
+  // Drag a joint onto another to parent it there.
+  if (ImGui::BeginDragDropSource()) {
+    ImGui::SetDragDropPayload("A3D_JOINT", &joint, sizeof joint);
+    ImGui::Text("Parent %s to ...", skeleton.joints[joint].name.c_str());
+    ImGui::EndDragDropSource();
+  }
+  if (ImGui::BeginDragDropTarget()) {
+    if (const ImGuiPayload* payload = ImGui::AcceptDragDropPayload("A3D_JOINT")) {
+      int dragged = -1;
+      std::memcpy(&dragged, payload->Data, sizeof dragged);
+      ImGui::EndDragDropTarget();
+      reparent_joint(state, dragged, joint);
+      if (open && !leaf) ImGui::TreePop();
+      return;  // the tree changed under us; it is drawn afresh next frame
+    }
+    ImGui::EndDragDropTarget();
+  }
+  if (renaming) {
+    ImGui::SameLine();
+    draw_rename_field(state, joint);
+  }
   if (open && !leaf) {
-    for (const int child : children[joint]) draw_joint_tree(state, skeleton, children, child);
+    for (const int child : children[joint]) {
+      if (int(state.document->rig->skeleton.joints.size()) != int(children.size())) break;
+      draw_joint_tree(state, skeleton, children, child);
+    }
     ImGui::TreePop();
   }
 }
 
-void draw_joint_properties(const Skeleton& skeleton, int joint) {
-  const Joint& j = skeleton.joints[joint];
+void property_label(const char* name) {
+  ImGui::TextDisabled("%s", name);
+  ImGui::SameLine(90);
+}
+
+void draw_joint_properties(AppState& state, int joint) {
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  const Joint& j = skeleton.joints[std::size_t(joint)];
   ImGui::Separator();
   ImGui::Text("%s", j.name.c_str());
-  ImGui::TextDisabled("Parent");
-  ImGui::SameLine(90);
-  ImGui::Text("%s", j.parent >= 0 ? skeleton.joints[j.parent].name.c_str() : "(none: root)");
-  ImGui::TextDisabled("Position");
-  ImGui::SameLine(90);
-  ImGui::Text("%.4g, %.4g, %.4g", j.position.x, j.position.y, j.position.z);
-  ImGui::TextDisabled("From parent");
-  ImGui::SameLine(90);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Rename")) begin_rename(state, joint);
+  property_label("Parent");
+  const std::string parent_name =
+      j.parent >= 0 ? skeleton.joints[std::size_t(j.parent)].name : "(none: root)";
+  ImGui::SetNextItemWidth(-1);
+  int new_parent = -2;
+  if (ImGui::BeginCombo("##parent", parent_name.c_str())) {
+    if (ImGui::Selectable("(none: root)", j.parent < 0)) new_parent = -1;
+    for (int k = 0; k < int(skeleton.joints.size()); ++k)
+      if (k != joint &&
+          ImGui::Selectable(skeleton.joints[std::size_t(k)].name.c_str(), k == j.parent))
+        new_parent = k;
+    ImGui::EndCombo();
+  }
+  if (new_parent != -2 && new_parent != j.parent) {
+    reparent_joint(state, joint, new_parent);
+    return;  // renumbered: drawn afresh next frame
+  }
+  property_label("Position");
+  double position[3] = {j.position.x, j.position.y, j.position.z};
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::InputScalarN("##position", ImGuiDataType_Double, position, 3, nullptr, nullptr, "%.4g",
+                          ImGuiInputTextFlags_EnterReturnsTrue))
+    move_joint(state, joint, {position[0], position[1], position[2]});
+  property_label("From parent");
   ImGui::Text("%.4g", skeleton.bone_length(joint));
-  ImGui::TextDisabled("Radius");
-  ImGui::SameLine(90);
-  ImGui::Text("%.4g", j.radius);
+  property_label("Radius");
+  ImGui::Text("%.4g", skeleton.joints[std::size_t(joint)].radius);
+  // The local rotation at the current frame, typed in as Blender's XYZ Euler angles.
+  property_label("Rotation");
+  const glm::dvec3 degrees = joint_rotation_degrees(state, joint);
+  double angles[3] = {degrees.x, degrees.y, degrees.z};
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::InputScalarN("##rotation", ImGuiDataType_Double, angles, 3, nullptr, nullptr, "%.1f",
+                          ImGuiInputTextFlags_EnterReturnsTrue))
+    set_joint_rotation_degrees(state, joint, {angles[0], angles[1], angles[2]});
+  ImGui::TextDisabled(
+      "X Y Z degrees at frame %s",
+      state.document->animation
+          ? std::to_string(int(std::lround(state.document->animation->frame))).c_str()
+          : "1");
+  const auto keys = animation_key_frames(*state.document, joint);
+  ImGui::TextDisabled(
+      "%zu key(s)%s", keys.size(),
+      state.document->animation && state.document->animation->pose_edits.count(joint)
+          ? "; posed, not keyed (I keys it)"
+          : "");
   // Weights belong to the bones a joint starts, so an end joint has none to show.
   if (skeleton.child_counts()[std::size_t(joint)] == 0)
     ImGui::TextColored(kMutedColor, "no bone: moves nothing");
+  if (ImGui::Button("Key (I)")) insert_key(state, joint);
+  ImGui::SameLine();
+  if (ImGui::Button("Split bone"))
+    split_bone(state, joint);
+  else if ((ImGui::SameLine(), ImGui::Button("Delete")))
+    delete_joint(state, joint);
 }
 
 void draw_outliner(AppState& state, const Rect& rect) {
@@ -362,6 +756,7 @@ void draw_outliner(AppState& state, const Rect& rect) {
           ImGui::SetNextItemOpen(true, ImGuiCond_Once);
           if (ImGui::TreeNode("skeleton", "Skeleton  (%zu joints)", skeleton.joints.size())) {
             for (int j = 0; j < int(skeleton.joints.size()); ++j) {
+              if (skeleton.joints.size() != children.size()) break;  // edited meanwhile
               if (skeleton.joints[j].parent < 0) draw_joint_tree(state, skeleton, children, j);
             }
             ImGui::TreePop();
@@ -371,7 +766,7 @@ void draw_outliner(AppState& state, const Rect& rect) {
       }
       if (state.document->rig && state.selected_joint >= 0 &&
           state.selected_joint < int(state.document->rig->skeleton.joints.size())) {
-        draw_joint_properties(state.document->rig->skeleton, state.selected_joint);
+        draw_joint_properties(state, state.selected_joint);
       }
     }
     if (!state.document || !state.document->rig) {
@@ -484,6 +879,16 @@ void draw_rig_controls(AppState& state) {
     }
   }
 
+  if (state.weights_task.shared) {
+    const WeightsTask::Shared& shared = *state.weights_task.shared;
+    ImGui::TextUnformatted("Weights for the edited skeleton:");
+    ImGui::ProgressBar(shared.voxelize_progress.load(), ImVec2(-110, 0), "");
+    ImGui::SameLine();
+    ImGui::TextUnformatted("voxelize");
+    ImGui::ProgressBar(shared.weights_progress.load(), ImVec2(-110, 0), "");
+    ImGui::SameLine();
+    ImGui::TextUnformatted("weights");
+  }
   if (state.document && state.document->rig) {
     const RigResult& rig = *state.document->rig;
     ImGui::Spacing();
@@ -606,12 +1011,32 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
   auto x_of = [&](double frame) {
     return left + float((frame - clip.first_frame) / span) * (right - left);
   };
-  if (ImGui::IsItemActive()) {
-    const double frame =
-        clip.first_frame + double((ImGui::GetIO().MousePos.x - left) / (right - left)) * span;
-    set_playing(state, false);
-    set_playback_frame(state, std::round(frame));  // whole frames, as Blender scrubs
+  const bool ruler_hovered = ImGui::IsItemHovered();
+  const double pointer_frame = std::round(
+      clip.first_frame + double((ImGui::GetIO().MousePos.x - left) / (right - left)) * span);
+  const std::vector<int> keys = animation_key_frames(*state.document, state.selected_joint);
+  // Pressing on a key drags it in time (the selected joint's, or every track's there);
+  // pressing elsewhere scrubs.
+  if (ImGui::IsItemActivated()) {
+    state.dragged_key = -1;
+    for (const int key : keys)
+      if (std::abs(ImGui::GetIO().MousePos.x - x_of(key)) <= 6.0f &&
+          ImGui::GetIO().MousePos.y > origin.y + ImGui::GetTextLineHeight() + 4.0f)
+        state.dragged_key = key;
   }
+  const int drag_target =
+      int(std::clamp(pointer_frame, double(clip.first_frame), double(clip.last_frame)));
+  if (ImGui::IsItemActive() && state.dragged_key < 0) {
+    set_playing(state, false);
+    set_playback_frame(state, pointer_frame);  // whole frames, as Blender scrubs
+  }
+  if (ImGui::IsItemDeactivated() && state.dragged_key >= 0) {
+    if (drag_target != state.dragged_key)
+      move_key(state, state.dragged_key, drag_target, state.selected_joint);
+    state.dragged_key = -1;
+  }
+  if (ruler_hovered && ImGui::IsKeyPressed(GLFW_KEY_DELETE, false))
+    delete_key(state, state.selected_joint);
 
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const float label_band = ImGui::GetTextLineHeight() + 4.0f;
@@ -658,7 +1083,10 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
 
   // Keys: the selected joint's as diamonds, or every track's as small marks.
   const float key_y = origin.y + label_band + (size.y - label_band) * 0.5f;
-  const std::vector<int> keys = animation_key_frames(*state.document, state.selected_joint);
+  if (state.dragged_key >= 0 && ImGui::IsItemActive())
+    draw_key_diamond(draw, ImVec2(x_of(drag_target), key_y), 7.0f,
+                     ImGui::GetColorU32(ImVec4(1.0f, 0.9f, 0.5f, 0.6f)),
+                     ImGui::GetColorU32(ImVec4(1.0f, 1.0f, 1.0f, 0.9f)));
   if (state.selected_joint >= 0) {
     const float radius = std::clamp((size.y - label_band) * 0.22f, 4.0f, 7.0f);
     for (const int key : keys)
@@ -689,9 +1117,16 @@ void draw_timeline(AppState& state, const Rect& rect) {
   if (begin_panel("Timeline", rect, ImGuiWindowFlags_NoScrollbar)) {
     if (!state.document || !state.document->animation) {
       ImGui::PushStyleColor(ImGuiCol_Text, kMutedColor);
-      ImGui::TextWrapped(
-          "No animation. Open a model with --skel, --weights and --anim (or --rig --anim), or "
-          "drop an .a3d clip on a rigged model: its frames, keys and playback are shown here.");
+      if (state.document && state.document->rig)
+        ImGui::TextWrapped(
+            "No clip yet. Select a joint, turn it with the gizmo's rings (or type its angles in "
+            "the Outliner) and press I: the first key starts a clip of 48 frames at 24 fps. Or "
+            "drop an .a3d clip here.");
+      else
+        ImGui::TextWrapped(
+            "No animation. Rig the model (Pipeline panel), or open it with --skel, --weights "
+            "and --anim, or drop an .a3d clip on a rigged model: its frames, keys and playback "
+            "are shown here.");
       ImGui::PopStyleColor();
     } else {
       Animation& animation = *state.document->animation;
@@ -713,8 +1148,9 @@ void draw_timeline(AppState& state, const Rect& rect) {
       ImGui::SameLine();
       ImGui::Text("frame %s / %d", frame_label(animation).c_str(), clip.last_frame);
       ImGui::SameLine();
-      ImGui::TextDisabled("range %d-%d, %g fps, %s", clip.first_frame, clip.last_frame,
-                          clip.frame_rate, animation.file.filename().string().c_str());
+      ImGui::TextDisabled(
+          "range %d-%d, %g fps, %s", clip.first_frame, clip.last_frame, clip.frame_rate,
+          animation.file.empty() ? "new clip" : animation.file.filename().string().c_str());
       const RigResult& rig = *state.document->rig;
       if (state.selected_joint >= 0 && state.selected_joint < int(rig.skeleton.joints.size())) {
         ImGui::SameLine();
@@ -814,13 +1250,27 @@ void draw_error_popup(AppState& state) {
 
 void draw_controls_help(AppState& state) {
   if (!state.show_controls_help) return;
-  ImGui::SetNextWindowSize(ImVec2(440, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
   if (ImGui::Begin("Controls", &state.show_controls_help, ImGuiWindowFlags_NoCollapse)) {
     const char* rows[][2] = {
         {"Middle-drag / Alt+left-drag", "Orbit"},
         {"Shift+middle-drag / Alt+middle-drag", "Pan"},
         {"Wheel / Ctrl+middle-drag / Alt+right-drag", "Zoom"},
         {"Home", "Frame all"},
+        {"F / Numpad .", "Frame the selected joint"},
+        {"Click a joint or bone", "Select it (click empty space: none)"},
+        {"Drag a gizmo ring", "Rotate the selected joint (X red, Y green, Z blue)"},
+        {"Alt+R", "Clear the selected joint's rotation"},
+        {"I / Shift+I", "Insert a key: selected joint / all joints"},
+        {"Alt+I / Delete over the timeline", "Delete the key at the current frame"},
+        {"Drag a key on the frame ruler", "Move it in time"},
+        {"Ctrl+Shift+= / Ctrl+Shift+-", "Insert a frame / remove the current frame"},
+        {"Tab", "Edit the rest pose (drag joints to move them) / pose"},
+        {"X (rest pose)", "Delete the selected joint"},
+        {"F2 / double-click in the Outliner", "Rename the joint"},
+        {"Drag a joint onto another (Outliner)", "Parent it there"},
+        {"Ctrl+Z", "Undo"},
+        {"Ctrl+Shift+Z / Ctrl+Y", "Redo"},
         {"Numpad 1 / 3 / 7", "Front / right / top view"},
         {"Shift+W", "Wireframe overlay"},
         {"Alt+Z", "X-ray: see through the surface"},

@@ -1,0 +1,156 @@
+#include "app/gui/document_history.h"
+
+#include "app/gui/app_state.h"
+
+namespace a3d {
+namespace {
+
+PoseEdits* pose_edits_of(Document& document) {
+  return document.animation ? &document.animation->pose_edits : nullptr;
+}
+
+class ClipChange : public DocumentCommand {
+ public:
+  ClipChange(std::unique_ptr<ClipCommand> command, PoseEdits before, PoseEdits after)
+      : command_(std::move(command)), before_(std::move(before)), after_(std::move(after)) {}
+  std::string name() const override { return command_->name(); }
+  void redo(Document& document, int&) override {
+    if (!document.animation) return;
+    command_->apply(*document.animation->clip);
+    document.animation->pose_edits = after_;
+  }
+  void undo(Document& document, int&) override {
+    if (!document.animation) return;
+    command_->undo(*document.animation->clip);
+    document.animation->pose_edits = before_;
+  }
+
+ private:
+  std::unique_ptr<ClipCommand> command_;
+  PoseEdits before_, after_;
+};
+
+class PoseChange : public DocumentCommand {
+ public:
+  PoseChange(std::string name, double frame, PoseEdits before, PoseEdits after)
+      : name_(std::move(name)),
+        frame_(frame),
+        before_(std::move(before)),
+        after_(std::move(after)) {}
+  std::string name() const override { return name_; }
+  void redo(Document& document, int&) override { restore(document, after_); }
+  void undo(Document& document, int&) override { restore(document, before_); }
+
+ private:
+  // Pose edits live at one frame: going back to them goes back to it.
+  void restore(Document& document, const PoseEdits& edits) const {
+    if (PoseEdits* current = pose_edits_of(document)) {
+      document.animation->frame = frame_;
+      document.animation->playing = false;
+      *current = edits;
+    }
+  }
+  std::string name_;
+  double frame_;
+  PoseEdits before_, after_;
+};
+
+class RigChange : public DocumentCommand {
+ public:
+  RigChange(std::string name, RigSnapshot before, RigSnapshot after, int selected_before,
+            int selected_after)
+      : name_(std::move(name)),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        selected_before_(selected_before),
+        selected_after_(selected_after) {}
+  std::string name() const override { return name_; }
+  void redo(Document& document, int& selected) override {
+    restore(document, after_);
+    selected = selected_after_;
+  }
+  void undo(Document& document, int& selected) override {
+    restore(document, before_);
+    selected = selected_before_;
+  }
+  void weights_ready(int serial, const SkinWeights& weights,
+                     const SkinWeightsReport& report) override {
+    for (RigSnapshot* snapshot : {&before_, &after_})
+      if (snapshot->serial == serial && !snapshot->weights_exact) {
+        snapshot->weights = weights;
+        snapshot->weights_report = report;
+        snapshot->weights_exact = true;
+      }
+  }
+
+ private:
+  static void restore(Document& document, const RigSnapshot& snapshot) {
+    if (!document.rig) return;
+    document.rig->skeleton = snapshot.skeleton;
+    document.rig->weights = snapshot.weights;
+    document.rig->weights_report = snapshot.weights_report;
+    document.skeleton_serial = snapshot.serial;
+    document.weights_exact = snapshot.weights_exact;
+    if (document.animation) {
+      if (snapshot.clip) *document.animation->clip = *snapshot.clip;
+      document.animation->pose_edits.clear();  // indexed by joint, which the edit renumbered
+    }
+  }
+  std::string name_;
+  RigSnapshot before_, after_;
+  int selected_before_, selected_after_;
+};
+
+}  // namespace
+
+std::unique_ptr<DocumentCommand> make_clip_change(std::unique_ptr<ClipCommand> command,
+                                                  PoseEdits pose_before, PoseEdits pose_after) {
+  return std::make_unique<ClipChange>(std::move(command), std::move(pose_before),
+                                      std::move(pose_after));
+}
+
+std::unique_ptr<DocumentCommand> make_pose_change(std::string name, double frame, PoseEdits before,
+                                                  PoseEdits after) {
+  return std::make_unique<PoseChange>(std::move(name), frame, std::move(before), std::move(after));
+}
+
+std::unique_ptr<DocumentCommand> make_rig_change(std::string name, RigSnapshot before,
+                                                 RigSnapshot after, int selected_before,
+                                                 int selected_after) {
+  return std::make_unique<RigChange>(std::move(name), std::move(before), std::move(after),
+                                     selected_before, selected_after);
+}
+
+void DocumentHistory::push(std::unique_ptr<DocumentCommand> command) {
+  done_.push_back(std::move(command));
+  undone_.clear();
+}
+
+bool DocumentHistory::undo(Document& document, int& selected) {
+  if (done_.empty()) return false;
+  done_.back()->undo(document, selected);
+  undone_.push_back(std::move(done_.back()));
+  done_.pop_back();
+  return true;
+}
+
+bool DocumentHistory::redo(Document& document, int& selected) {
+  if (undone_.empty()) return false;
+  undone_.back()->redo(document, selected);
+  done_.push_back(std::move(undone_.back()));
+  undone_.pop_back();
+  return true;
+}
+
+void DocumentHistory::weights_ready(int serial, const SkinWeights& weights,
+                                    const SkinWeightsReport& report) {
+  for (auto* side : {&done_, &undone_})
+    for (auto& command : *side) command->weights_ready(serial, weights, report);
+}
+
+void DocumentHistory::clear() {
+  done_.clear();
+  undone_.clear();
+}
+
+}  // namespace a3d

@@ -1,0 +1,437 @@
+#include "app/gui/script.h"
+
+#include "animation/clip_io.h"
+#include "app/gui/application.h"
+#include "engine/file_io.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace a3d {
+namespace {
+
+// Per command: how many words follow it, and what each must be: w a word, i a whole number,
+// d a number. Past the types string, further words are words.
+struct Syntax {
+  int min_args, max_args;
+  const char* types;
+};
+
+const std::map<std::string, Syntax>& commands() {
+  static const std::map<std::string, Syntax> kCommands = {
+      {"rig", {0, 0, ""}},
+      {"wait", {0, 0, ""}},
+      {"select", {1, 1, "w"}},
+      {"rotate", {4, 4, "wddd"}},
+      {"frame", {1, 1, "d"}},
+      {"key", {0, 1, "w"}},
+      {"delete-key", {0, 1, "w"}},
+      {"move-key", {2, 2, "ii"}},
+      {"insert-frames", {2, 2, "ii"}},
+      {"remove-frames", {2, 2, "ii"}},
+      {"rename", {2, 2, "ww"}},
+      {"move-joint", {4, 4, "wddd"}},
+      {"delete-joint", {1, 1, "w"}},
+      {"split-bone", {1, 1, "w"}},
+      {"reparent", {2, 2, "ww"}},
+      {"undo", {0, 0, ""}},
+      {"redo", {0, 0, ""}},
+      {"play", {0, 0, ""}},
+      {"pause", {0, 0, ""}},
+      {"view", {1, 1, "w"}},
+      {"overlay", {2, 2, "ww"}},
+      {"rest", {1, 1, "w"}},
+      {"screenshot", {1, 2, "ww"}},
+      {"save-anim", {1, 1, "w"}},
+      {"quit", {0, 0, ""}},
+      {"expect", {1, 99, "w"}},
+      {"frame-times", {1, 2, "ww"}},
+  };
+  return kCommands;
+}
+
+const std::map<std::string, Syntax>& expectations() {
+  static const std::map<std::string, Syntax> kExpectations = {
+      {"joints", {1, 1, "i"}},      {"keys", {2, 2, "wi"}},   {"frame", {1, 1, "d"}},
+      {"selected", {1, 1, "w"}},    {"parent", {2, 2, "ww"}}, {"rotation", {4, 4, "wddd"}},
+      {"position", {4, 4, "wddd"}}, {"undo", {1, 99, "w"}},
+  };
+  return kExpectations;
+}
+
+bool is_number(const std::string& word, bool whole) {
+  if (whole) {
+    int value = 0;
+    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+    return error == std::errc() && end == word.data() + word.size();
+  }
+  char* end = nullptr;
+  const double value = std::strtod(word.c_str(), &end);
+  return !word.empty() && end == word.c_str() + word.size() && std::isfinite(value);
+}
+
+std::string check_syntax(const std::string& what, const Syntax& syntax,
+                         const std::vector<std::string>& args) {
+  const int count = int(args.size());
+  if (count < syntax.min_args || count > syntax.max_args) {
+    const std::string wanted =
+        syntax.min_args == syntax.max_args
+            ? std::to_string(syntax.min_args)
+            : std::to_string(syntax.min_args) + " to " + std::to_string(syntax.max_args);
+    return "'" + what + "' takes " + wanted + " argument(s), got " + std::to_string(count);
+  }
+  const std::string types = syntax.types;
+  for (std::size_t i = 0; i < args.size() && i < types.size(); ++i) {
+    if (types[i] == 'i' && !is_number(args[i], true))
+      return "'" + what + "': '" + args[i] + "' is not a whole number";
+    if (types[i] == 'd' && !is_number(args[i], false))
+      return "'" + what + "': '" + args[i] + "' is not a number";
+  }
+  return {};
+}
+
+double number(const std::string& word) {
+  return std::strtod(word.c_str(), nullptr);
+}
+
+int whole(const std::string& word) {
+  return std::stoi(word);
+}
+
+std::string format_value(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+std::string format_vector(const glm::dvec3& v) {
+  return format_value(v.x) + " " + format_value(v.y) + " " + format_value(v.z);
+}
+
+// The last error the app logged: what a refused command says.
+std::string last_error(const AppState& state, const std::string& fallback) {
+  const auto entries = state.log.entries();
+  for (auto it = entries.rbegin(); it != entries.rend(); ++it)
+    if (it->level == LogLevel::kError) return it->text;
+  return fallback;
+}
+
+}  // namespace
+
+Script parse_script(const std::string& text, const std::filesystem::path& file) {
+  Script script;
+  script.file = file;
+  std::istringstream lines(text);
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream words(line);
+    ScriptLine parsed{number, {}};
+    for (std::string word; words >> word;) parsed.words.push_back(word);
+    if (parsed.words.empty()) continue;
+    const std::string& command = parsed.words.front();
+    const auto found = commands().find(command);
+    auto fail = [&](const std::string& problem) {
+      throw ScriptError(file.string() + ":" + std::to_string(number) + ": " + problem);
+    };
+    if (found == commands().end()) fail("unknown command '" + command + "'");
+    std::vector<std::string> args(parsed.words.begin() + 1, parsed.words.end());
+    if (std::string problem = check_syntax(command, found->second, args); !problem.empty())
+      fail(problem);
+    if (command == "expect") {
+      const auto what = expectations().find(args.front());
+      if (what == expectations().end()) fail("cannot expect '" + args.front() + "'");
+      const std::vector<std::string> rest(args.begin() + 1, args.end());
+      if (std::string problem = check_syntax("expect " + args.front(), what->second, rest);
+          !problem.empty())
+        fail(problem);
+    }
+    if (command == "screenshot" && args.size() == 2 && args[1] != "viewport")
+      fail("'screenshot FILE' takes 'viewport' or nothing after the file, not '" + args[1] + "'");
+    if (command == "view" && args[0] != "front" && args[0] != "right" && args[0] != "top" &&
+        args[0] != "all")
+      fail("'view' takes front, right, top or all, not '" + args[0] + "'");
+    if (command == "frame-times" && !(args.size() == 1 && args[0] == "start") &&
+        !(args.size() == 2 && args[0] == "save"))
+      fail("'frame-times' takes 'start' or 'save FILE'");
+    if ((command == "rest") && args[0] != "on" && args[0] != "off")
+      fail("'rest' takes on or off, not '" + args[0] + "'");
+    if (command == "overlay" && args[1] != "on" && args[1] != "off")
+      fail("'overlay NAME' takes on or off, not '" + args[1] + "'");
+    script.lines.push_back(std::move(parsed));
+  }
+  return script;
+}
+
+Script read_script(const std::filesystem::path& file) {
+  try {
+    return parse_script(read_file(file), file);
+  } catch (const FileError& error) {
+    throw ScriptError(std::string("cannot read the script: ") + error.what());
+  }
+}
+
+ScriptAction ScriptRunner::step(AppState& state) {
+  ScriptAction action;
+  while (next_ < script_.lines.size()) {
+    const ScriptLine& line = script_.lines[next_];
+    bool waiting = false;
+    const std::string problem = run(state, line, action, waiting);
+    if (waiting) return action;
+    if (!problem.empty()) {
+      action.kind = ScriptAction::Kind::kFailed;
+      action.message = script_.file.string() + ":" + std::to_string(line.number) + ": " + problem;
+      return action;
+    }
+    ++next_;
+    // A rig or a weights job started by this line is waited for only where the script says.
+    if (action.kind != ScriptAction::Kind::kNone) return action;
+  }
+  action.kind = ScriptAction::Kind::kQuit;
+  return action;
+}
+
+std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAction& action,
+                              bool& waiting) {
+  const std::string& command = line.words[0];
+  const std::vector<std::string> args(line.words.begin() + 1, line.words.end());
+  const std::string refused = "'" + command + "' was refused";
+  auto joint_of = [&](const std::string& name, int& joint) {
+    joint = find_joint(state, name, command + " " + name);
+    return joint >= 0;
+  };
+  auto ok = [&](bool done) { return done ? std::string() : last_error(state, refused); };
+  int joint = -1;
+  if (command == "rig") {
+    if (!state.document) return "no model is open";
+    start_rig(state);
+    return rig_running(state) ? "" : last_error(state, "the rig did not start");
+  }
+  if (command == "wait") {
+    const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
+    waiting = rig_outstanding || weights_running(state);
+    return {};
+  }
+  if (command == "select") {
+    if (args[0] == "none") {
+      select_joint(state, -1);
+      return {};
+    }
+    return ok(select_joint_by_name(state, args[0]));
+  }
+  if (command == "rotate") {
+    if (!joint_of(args[0], joint)) return last_error(state, refused);
+    return ok(set_joint_rotation_degrees(state, joint,
+                                         {number(args[1]), number(args[2]), number(args[3])}));
+  }
+  if (command == "frame") {
+    if (!state.document || !state.document->rig) return "there is no skeleton to animate";
+    ensure_animation(state);
+    set_playback_frame(state, number(args[0]));
+    return {};
+  }
+  if (command == "key" || command == "delete-key") {
+    if (args.empty() || args[0] != "all") {
+      if (!args.empty()) {
+        if (!joint_of(args[0], joint)) return last_error(state, refused);
+      } else {
+        joint = state.selected_joint;
+        if (joint < 0) return "'" + command + "' without a joint needs a selected joint";
+      }
+    }
+    return ok(command == "key" ? insert_key(state, joint) : delete_key(state, joint));
+  }
+  if (command == "move-key") return ok(move_key(state, whole(args[0]), whole(args[1]), -1));
+  if (command == "insert-frames") return ok(insert_frames(state, whole(args[0]), whole(args[1])));
+  if (command == "remove-frames") return ok(remove_frames(state, whole(args[0]), whole(args[1])));
+  if (command == "rename") {
+    if (!joint_of(args[0], joint)) return last_error(state, refused);
+    return ok(rename_joint(state, joint, args[1]));
+  }
+  if (command == "move-joint") {
+    if (!joint_of(args[0], joint)) return last_error(state, refused);
+    return ok(move_joint(state, joint, {number(args[1]), number(args[2]), number(args[3])}));
+  }
+  if (command == "delete-joint" || command == "split-bone") {
+    if (!joint_of(args[0], joint)) return last_error(state, refused);
+    return ok(command == "delete-joint" ? delete_joint(state, joint) : split_bone(state, joint));
+  }
+  if (command == "reparent") {
+    int parent = -1;
+    if (!joint_of(args[0], joint)) return last_error(state, refused);
+    if (args[1] != "none" && !joint_of(args[1], parent)) return last_error(state, refused);
+    return ok(reparent_joint(state, joint, parent));
+  }
+  if (command == "undo") return ok(undo(state));
+  if (command == "redo") return ok(redo(state));
+  if (command == "play" || command == "pause") {
+    if (!state.document || !state.document->animation) return "there is no clip to play";
+    set_playing(state, command == "play");
+    return {};
+  }
+  if (command == "view") {
+    if (args[0] == "front") state.camera.set_view(OrbitCamera::View::kFront);
+    if (args[0] == "right") state.camera.set_view(OrbitCamera::View::kRight);
+    if (args[0] == "top") state.camera.set_view(OrbitCamera::View::kTop);
+    state.frame_all_requested = true;
+    return {};
+  }
+  if (command == "overlay") {
+    const bool on = args[1] == "on";
+    const std::string& name = args[0];
+    if (name == "control")
+      state.skeleton_style.control = on;
+    else if (name == "thinned")
+      state.skeleton_style.thinned = on;
+    else if (name == "pruned")
+      state.skeleton_style.pruned = on;
+    else if (name == "graph")
+      state.skeleton_style.graphs = on;
+    else if (name == "wireframe")
+      state.viewport_style.wireframe = on;
+    else if (name == "xray")
+      state.viewport_style.xray = on;
+    else if (name == "weights")
+      state.viewport_style.weights = on;
+    else if (name == "help")
+      state.show_controls_help = on;
+    else
+      return "no overlay called '" + name + "'";
+    return {};
+  }
+  if (command == "rest") {
+    state.edit_rest_pose = args[0] == "on";
+    ++state.rig_revision;
+    return {};
+  }
+  if (command == "screenshot") {
+    action.kind = ScriptAction::Kind::kScreenshot;
+    action.file = args[0];
+    action.viewport_only = args.size() == 2;
+    return {};
+  }
+  if (command == "save-anim") {
+    if (!state.document || !state.document->animation) return "there is no clip to save";
+    try {
+      write_clip(args[0], *state.document->animation->clip, ClipFileKind::kKeyFrames);
+    } catch (const std::exception& error) {
+      return error.what();
+    }
+    state.log.info("Saved " + args[0]);
+    return {};
+  }
+  if (command == "frame-times") {
+    if (args[0] == "start") {
+      state.frame_times.emplace();
+      return {};
+    }
+    if (!state.frame_times) return "'frame-times save' needs 'frame-times start' before it";
+    std::vector<float> times = std::move(*state.frame_times);
+    state.frame_times.reset();
+    std::string text;
+    for (const float ms : times) text += format_value(ms) + "\n";
+    try {
+      write_file_atomically(args[1], text);
+    } catch (const std::exception& error) {
+      return error.what();
+    }
+    if (!times.empty()) {
+      std::vector<float> sorted = times;
+      std::sort(sorted.begin(), sorted.end());
+      std::printf(
+          "frame times: %zu frames, median %.1f ms, max %.1f ms, over 50 ms: %ld\n", sorted.size(),
+          sorted[sorted.size() / 2], sorted.back(),
+          long(std::count_if(sorted.begin(), sorted.end(), [](float t) { return t > 50.0f; })));
+      std::fflush(stdout);
+    }
+    return {};
+  }
+  if (command == "quit") {
+    action.kind = ScriptAction::Kind::kQuit;
+    return {};
+  }
+  // expect
+  const std::string& what = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  const Skeleton* skeleton =
+      state.document && state.document->rig ? &state.document->rig->skeleton : nullptr;
+  auto joint_named = [&](const std::string& name, int& index) -> std::string {
+    if (!skeleton) return "expected a skeleton; there is none";
+    index = skeleton->find(name);
+    return index < 0 ? "expected a joint '" + name + "'; the skeleton has none" : "";
+  };
+  if (what == "joints") {
+    const int count = skeleton ? int(skeleton->joints.size()) : 0;
+    if (count != whole(rest[0]))
+      return "expected " + rest[0] + " joints, there are " + std::to_string(count);
+    return {};
+  }
+  if (what == "keys") {
+    int count = 0;
+    if (state.document && state.document->animation)
+      if (const Track* track = state.document->animation->clip->find_track(rest[0]))
+        count = int(track->keys.size());
+    if (count != whole(rest[1]))
+      return "expected " + rest[1] + " keys of '" + rest[0] + "', there are " +
+             std::to_string(count);
+    return {};
+  }
+  if (what == "frame") {
+    const double frame =
+        state.document && state.document->animation ? state.document->animation->frame : 0.0;
+    if (std::abs(frame - number(rest[0])) > 1e-6)
+      return "expected frame " + rest[0] + ", at frame " + format_value(frame);
+    return {};
+  }
+  if (what == "selected") {
+    const std::string name = skeleton && state.selected_joint >= 0
+                                 ? skeleton->joints[std::size_t(state.selected_joint)].name
+                                 : "none";
+    if (name != rest[0]) return "expected " + rest[0] + " selected, " + name + " is";
+    return {};
+  }
+  if (what == "parent") {
+    if (std::string problem = joint_named(rest[0], joint); !problem.empty()) return problem;
+    const int parent = skeleton->joints[std::size_t(joint)].parent;
+    const std::string name = parent >= 0 ? skeleton->joints[std::size_t(parent)].name : "none";
+    if (name != rest[1])
+      return "expected '" + rest[0] + "' to hang from " + rest[1] + ", it hangs from " + name;
+    return {};
+  }
+  if (what == "rotation") {
+    if (std::string problem = joint_named(rest[0], joint); !problem.empty()) return problem;
+    const glm::dquat expected =
+        rotation_from_euler_degrees({number(rest[1]), number(rest[2]), number(rest[3])});
+    const glm::dquat actual = joint_local_rotation(state, joint);
+    // Within a tenth of a degree, either sign of the quaternion.
+    const double angle = 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(expected, actual))));
+    if (glm::degrees(angle) > 0.1)
+      return "expected '" + rest[0] + "' rotated " + rest[1] + " " + rest[2] + " " + rest[3] +
+             ", it is " + format_vector(euler_degrees_from_rotation(actual));
+    return {};
+  }
+  if (what == "position") {
+    if (std::string problem = joint_named(rest[0], joint); !problem.empty()) return problem;
+    const glm::dvec3 expected(number(rest[1]), number(rest[2]), number(rest[3]));
+    const glm::dvec3 actual = skeleton->joints[std::size_t(joint)].position;
+    if (glm::length(actual - expected) > 1e-4 * std::max(1.0, glm::length(expected)))
+      return "expected '" + rest[0] + "' at " + format_vector(expected) + ", it is at " +
+             format_vector(actual);
+    return {};
+  }
+  // undo NAME...: what the Edit menu offers to undo.
+  std::string name;
+  for (const std::string& word : rest) name += (name.empty() ? "" : " ") + word;
+  const std::string offered = state.document ? state.document->history.undo_name() : "";
+  if (offered != name)
+    return "expected 'Undo " + name + "' next, " +
+           (offered.empty() ? std::string("there is nothing to undo")
+                            : "it is 'Undo " + offered + "'");
+  return {};
+}
+
+}  // namespace a3d

@@ -1,0 +1,77 @@
+// Scripts of user actions: `animate3d open MESH --script FILE` runs them in the real window,
+// one command a line, so tests (and the user guide's pictures) drive the GUI as a user would.
+//
+//   # a comment; blank lines are skipped
+//   rig                      run the pipeline (as the Rig button)
+//   wait                     until the rig and any weights being computed are done
+//   select JOINT             | rotate JOINT X Y Z (degrees, current frame) | frame N
+//   key [JOINT|all]          | delete-key [JOINT|all] | move-key FROM TO
+//   insert-frames AT COUNT   | remove-frames AT COUNT
+//   rename OLD NEW           | move-joint JOINT X Y Z | delete-joint JOINT
+//   split-bone JOINT         | reparent JOINT PARENT|none
+//   undo | redo | play | pause | view front|right|top|all | overlay NAME on|off | rest on|off
+//   screenshot FILE [viewport]  save a PNG of the window (or the 3D view alone)
+//   save-anim FILE.a3d       | quit
+//   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
+//          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
+//
+// Every line is checked before the first runs: an unknown command or a wrong number of
+// arguments is an error naming the file and line. At run time a command the app refuses, or
+// an expect that does not hold, stops the script with the same kind of message. Commands call
+// the functions the panels call (application.h).
+#pragma once
+
+#include "app/gui/app_state.h"
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+class ScriptError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ScriptLine {
+  int number = 0;  // 1-based, in the file
+  std::vector<std::string> words;
+};
+
+struct Script {
+  std::filesystem::path file;
+  std::vector<ScriptLine> lines;
+};
+
+// Throws ScriptError ("FILE:LINE: ...") for a bad line.
+Script parse_script(const std::string& text, const std::filesystem::path& file);
+Script read_script(const std::filesystem::path& file);  // also for an unreadable file
+
+// What the window must do for the script next.
+struct ScriptAction {
+  enum class Kind { kNone, kScreenshot, kQuit, kFailed } kind = Kind::kNone;
+  std::filesystem::path file;  // the screenshot's
+  bool viewport_only = false;
+  std::string message;  // why it failed: "FILE:LINE: ..."
+};
+
+class ScriptRunner {
+ public:
+  explicit ScriptRunner(Script script) : script_(std::move(script)) {}
+  // Runs lines until one needs the window (a screenshot), must wait for the workers, or the
+  // script ends (kQuit). Call once a frame.
+  ScriptAction step(AppState& state);
+  bool finished() const { return next_ >= script_.lines.size(); }
+
+ private:
+  // Empty when the line ran; else what went wrong. Sets `action` for screenshots and quit,
+  // `waiting` when it must be tried again next frame.
+  std::string run(AppState& state, const ScriptLine& line, ScriptAction& action, bool& waiting);
+
+  Script script_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace a3d
