@@ -5,6 +5,7 @@
 #include "skeleton/skeleton_edit.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <functional>
 
@@ -82,7 +83,11 @@ RigSnapshot snapshot_rig(const Document& document) {
 bool apply_skeleton_edit(AppState& state, const std::string& name, const std::string& problem,
                          const SkeletonEdit& edit, bool bones_changed,
                          const std::function<void(Clip&)>& fix_clip = {}) {
-  if (!problem.empty()) return refuse(state, "Cannot " + name + ": " + problem);
+  if (!problem.empty()) {
+    std::string verb = name;
+    verb[0] = char(std::tolower(static_cast<unsigned char>(verb[0])));
+    return refuse(state, "Cannot " + verb + ": " + problem);
+  }
   Document& document = *state.document;
   RigSnapshot before = snapshot_rig(document);
   const int selected_before = state.selected_joint;
@@ -266,6 +271,7 @@ bool rename_joint(AppState& state, int joint, const std::string& name) {
   SkeletonEdit edit;
   const std::string problem = rename_joint(state.document->rig->skeleton, joint, name, edit);
   if (problem.empty() && old == name) return true;
+  edit.focus = state.selected_joint;  // a rename leaves the selection alone
   return apply_skeleton_edit(state, "Rename " + old + " to " + name, problem, edit, false,
                              [&](Clip& clip) { rename_track(clip, old, name); });
 }

@@ -2,6 +2,7 @@
 #include "animation/clip.h"
 #include "animation/clip_edit.h"
 #include "animation/clip_io.h"
+#include "animation/pose.h"
 #include "engine/file_io.h"
 #include "engine/text_file.h"
 #include "skeleton/skeleton_io.h"
@@ -347,6 +348,39 @@ TEST_CASE("the shipped sample rig and loop are exactly what make_sample_animatio
   for (const Track& track : clip.tracks)
     CHECK(transform_difference(sample_track(track, clip, clip.first_frame),
                                sample_track(track, clip, clip.last_frame + 1)) < 1e-12);
+}
+
+TEST_CASE("a renamed joint's track follows it; a deleted joint's track goes") {
+  Clip clip;
+  clip.tracks = {{"knee", {{1, {}, Interpolation::kLinear}}}, {"hip", {}}};
+  CHECK(rename_track(clip, "knee", "knee.L"));
+  CHECK(clip.find_track("knee") == nullptr);
+  REQUIRE(clip.find_track("knee.L") != nullptr);
+  CHECK(clip.find_track("knee.L")->keys.size() == 1);
+  CHECK_FALSE(rename_track(clip, "elbow", "elbow.L"));
+  CHECK(rename_track(clip, "knee.L", "hip"));  // replaces the stale track of that name
+  CHECK(clip.tracks.size() == 1);
+  CHECK(clip.validate().empty());
+  CHECK(remove_track(clip, "hip"));
+  CHECK(clip.tracks.empty());
+  CHECK_FALSE(remove_track(clip, "hip"));
+}
+
+TEST_CASE("Euler angles read back from a rotation give that rotation") {
+  for (const glm::dvec3 degrees :
+       {glm::dvec3(0, 0, 0), glm::dvec3(60, 0, 0), glm::dvec3(10, -35, 170),
+        glm::dvec3(-120, 45, -80), glm::dvec3(30, 90, 10), glm::dvec3(0, -90, 45)}) {
+    CAPTURE(degrees);
+    const glm::dquat q = rotation_from_euler_degrees(degrees);
+    const glm::dvec3 back = euler_degrees_from_rotation(q);
+    const glm::dquat again = rotation_from_euler_degrees(back);
+    CHECK(std::abs(glm::dot(q, again)) == doctest::Approx(1.0).epsilon(1e-9));
+    if (std::abs(degrees.y) < 89.0) {
+      CHECK(back.x == doctest::Approx(degrees.x));
+      CHECK(back.y == doctest::Approx(degrees.y));
+      CHECK(back.z == doctest::Approx(degrees.z));
+    }
+  }
 }
 
 }  // namespace a3d

@@ -81,6 +81,44 @@ if(ANIMATE3D_GUI)
                        gui_select_of_an_unknown_joint_exits_2
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
+  # Scripts of user actions drive the real window: rig, select, pose, key, fix the rig, undo.
+  set(scripts "${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+  add_test(NAME gui_script_poses_and_keys
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${scripts}/pose_and_key.txt' --size 1400x900")
+  set_tests_properties(gui_script_poses_and_keys PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-selected.png.*exit code 0")
+  add_test(NAME gui_script_screenshot_shows_the_posed_skeleton
+    COMMAND image_check "${screenshot_dir}/script-posed.png" --size 1400x900 --skeleton)
+  add_test(NAME gui_script_screenshot_shows_the_selection
+    COMMAND image_check "${screenshot_dir}/script-selected.png" --skeleton --selected)
+  set_tests_properties(gui_script_screenshot_shows_the_posed_skeleton
+                       gui_script_screenshot_shows_the_selection PROPERTIES
+    DEPENDS gui_script_poses_and_keys)
+  add_test(NAME gui_script_saves_the_keyed_clip
+    COMMAND animate3d anim info "${screenshot_dir}/script-knee.a3d")
+  set_tests_properties(gui_script_saves_the_keyed_clip PROPERTIES
+    DEPENDS gui_script_poses_and_keys PASS_REGULAR_EXPRESSION "limb6_1")
+  add_test(NAME gui_script_fixes_the_rig
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
+  set_tests_properties(gui_script_fixes_the_rig PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-rest.png.*exit code 0")
+  add_test(NAME gui_script_with_a_bad_line_exits_2
+    COMMAND sh -c "printf 'rig\\nfly away\\n' > '${screenshot_dir}/bad-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${screenshot_dir}/bad-script.txt'")
+  set_tests_properties(gui_script_with_a_bad_line_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "bad-script.txt:2: unknown command 'fly'.*exit code 2")
+  add_test(NAME gui_script_with_a_failed_expect_exits_2
+    COMMAND sh -c "printf 'rig\\nwait\\nexpect joints 99\\nquit\\n' > '${screenshot_dir}/expect-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${screenshot_dir}/expect-script.txt'")
+  set_tests_properties(gui_script_with_a_failed_expect_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "expect-script.txt:3: expected 99 joints, there are 20.*exit code 2")
+  add_test(NAME gui_script_refusing_a_cycle_exits_2
+    COMMAND sh -c "printf 'rig\\nwait\\nreparent root limb6_1\\n' > '${screenshot_dir}/cycle-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${screenshot_dir}/cycle-script.txt'")
+  set_tests_properties(gui_script_refusing_a_cycle_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "cycle-script.txt:3: Cannot parent root to limb6_1: .*cycle.*exit code 2")
+  set_tests_properties(gui_script_poses_and_keys gui_script_fixes_the_rig
+                       gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
+                       gui_script_refusing_a_cycle_exits_2
+                       PROPERTIES TIMEOUT 120 LABELS gui)
+
   add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)
   set_tests_properties(cli_version_prints_the_version PROPERTIES
     PASS_REGULAR_EXPRESSION "^animate3d ${PROJECT_VERSION}")

@@ -1,5 +1,8 @@
 // The window's commands on AppState, without a window: what the panels and menus call.
 #include "app/gui/application.h"
+#include "app/gui/script.h"
+#include "app/gui/viewport_tools.h"
+#include "skeleton/skin_weights.h"
 
 #include "tests/test_support.h"
 
@@ -20,6 +23,13 @@ bool log_contains(const AppState& state, const std::string& words) {
 void wait_for_rig(AppState& state) {
   while (rig_running(state)) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   collect_finished_rig(state);
+}
+
+void wait_for_weights(AppState& state) {
+  while (weights_running(state)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    collect_finished_weights(state);
+  }
 }
 
 // A fresh application state whose settings go to a scratch folder.
@@ -305,6 +315,238 @@ TEST_CASE_FIXTURE(FreshApp, "a cancelled rig leaves the previous skeleton in pla
   CHECK(state.document->rig->skeleton.joints.size() == joints);
   CHECK(state.document->rig_params.resolution == 48);
   CHECK(log_contains(state, "cancelled"));
+}
+
+// --- Editing: keys, poses, rig fixes and the one history -------------------------------------
+
+namespace {
+
+// The elephant rigged from its files with no clip: what a user has after rigging, posing next.
+struct RiggedApp : FreshApp {
+  RiggedApp() {
+    REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+    REQUIRE(load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+  }
+  const Skeleton& skeleton() const { return state.document->rig->skeleton; }
+  int joint(const std::string& name) const { return skeleton().find(name); }
+};
+
+}  // namespace
+
+TEST_CASE_FIXTURE(RiggedApp,
+                  "the first key on a rig without a clip makes one; keys follow the pose") {
+  const int knee = joint("limb19_2");
+  REQUIRE(knee >= 0);
+  CHECK_FALSE(state.document->animation.has_value());
+  REQUIRE(set_joint_rotation_degrees(state, knee, {0, 0, 45}));
+  REQUIRE(state.document->animation.has_value());
+  const Clip& clip = *state.document->animation->clip;
+  CHECK(clip.frame_rate == 24.0);
+  CHECK(clip.first_frame == 1);
+  CHECK(clip.last_frame == 48);
+  CHECK(clip.extrapolation == Extrapolation::kHold);
+  CHECK(clip.key_count() == 0);  // posed, not keyed
+  CHECK(joint_rotation_degrees(state, knee).z == doctest::Approx(45.0));
+  const std::vector<glm::vec3> bent = state.document->animation->posed_positions;
+  CHECK(bent != state.document->mesh.raw.positions);
+
+  REQUIRE(insert_key(state, knee));
+  CHECK(clip.find_track("limb19_2")->keys.size() == 1);
+  CHECK(state.document->animation->pose_edits.empty());  // the clip gives the pose now
+  CHECK(state.document->animation->posed_positions == bent);
+  set_playback_frame(state, 24);
+  REQUIRE(set_joint_rotation_degrees(state, knee, {0, 0, -30}));
+  REQUIRE(insert_key(state, knee));
+  CHECK(animation_key_frames(*state.document, knee) == std::vector<int>{1, 24});
+  set_playback_frame(state, 12);
+  const double between = joint_rotation_degrees(state, knee).z;
+  CHECK(between < 45.0);
+  CHECK(between > -30.0);
+  CHECK(undo_label(state) == "Undo Insert key");
+}
+
+TEST_CASE_FIXTURE(RiggedApp,
+                  "a pose edit not keyed is dropped when the frame changes; undo brings it") {
+  const int knee = joint("limb19_2");
+  REQUIRE(set_joint_rotation_degrees(state, knee, {30, 0, 0}));
+  set_playback_frame(state, 5);
+  CHECK(joint_rotation_degrees(state, knee).x == doctest::Approx(0.0));
+  REQUIRE(undo(state));  // the rotation's undo goes back to it, at its frame
+  REQUIRE(redo(state));
+  CHECK(state.document->animation->frame == 1.0);
+  CHECK(joint_rotation_degrees(state, knee).x == doctest::Approx(30.0));
+  REQUIRE(undo(state));
+  CHECK(joint_rotation_degrees(state, knee).x == doctest::Approx(0.0));
+}
+
+TEST_CASE_FIXTURE(RiggedApp,
+                  "keys are deleted, moved, and frames inserted and removed, all undoable") {
+  const int knee = joint("limb19_2");
+  REQUIRE(insert_key(state, -1));  // every joint at frame 1
+  CHECK(state.document->animation->clip->tracks.size() == skeleton().joints.size());
+  set_playback_frame(state, 10);
+  REQUIRE(set_joint_rotation_degrees(state, knee, {0, 20, 0}));
+  REQUIRE(insert_key(state, knee));
+  const Clip before = *state.document->animation->clip;
+  REQUIRE(move_key(state, 10, 20, knee));
+  CHECK(animation_key_frames(*state.document, knee) == std::vector<int>{1, 20});
+  REQUIRE(insert_frames(state, 5, 3));
+  CHECK(animation_key_frames(*state.document, knee) == std::vector<int>{1, 23});
+  CHECK(state.document->animation->clip->last_frame == 51);
+  REQUIRE(remove_frames(state, 2, 2));
+  CHECK(animation_key_frames(*state.document, knee) == std::vector<int>{1, 21});
+  set_playback_frame(state, 21);
+  REQUIRE(delete_key(state, knee));
+  CHECK(animation_key_frames(*state.document, knee) == std::vector<int>{1});
+  CHECK_FALSE(delete_key(state, knee));  // none left there: refused, logged
+  CHECK(log_contains(state, "no key at frame 21"));
+  for (int i = 0; i < 4; ++i) REQUIRE(undo(state));
+  const Clip& after = *state.document->animation->clip;
+  CHECK(after.last_frame == before.last_frame);
+  CHECK(after.key_count() == before.key_count());
+  CHECK(animation_key_frames(*state.document, knee) == std::vector<int>{1, 10});
+}
+
+TEST_CASE_FIXTURE(SampleApp,
+                  "renaming a joint renames the clip's track, so the animation follows") {
+  const int tail = state.document->rig->skeleton.find("limb19_2");
+  REQUIRE(tail >= 0);
+  set_playing(state, false);
+  const std::vector<glm::vec3> posed = animation().posed_positions;
+  REQUIRE(rename_joint(state, tail, "tail_tip"));
+  CHECK(state.document->rig->skeleton.joints[std::size_t(tail)].name == "tail_tip");
+  CHECK(animation().clip->find_track("limb19_2") == nullptr);
+  CHECK(animation().clip->find_track("tail_tip") != nullptr);
+  CHECK(animation().posed_positions == posed);  // still bound: the same pose
+  CHECK(undo_label(state) == "Undo Rename limb19_2 to tail_tip");
+  CHECK_FALSE(rename_joint(state, tail, "root"));
+  CHECK(log_contains(state, "already a joint named 'root'"));
+  CHECK_FALSE(rename_joint(state, tail, "tail tip"));
+  REQUIRE(undo(state));
+  CHECK(state.document->rig->skeleton.joints[std::size_t(tail)].name == "limb19_2");
+  CHECK(animation().clip->find_track("limb19_2") != nullptr);
+}
+
+TEST_CASE_FIXTURE(RiggedApp,
+                  "deleting a joint reattaches its children; undo restores the rig exactly") {
+  const Skeleton original = skeleton();
+  const SkinWeights weights = state.document->rig->weights;
+  const int spine = joint("spine7_1");
+  const int parent = original.joints[std::size_t(spine)].parent;
+  std::vector<std::string> children;
+  for (const Joint& j : original.joints)
+    if (j.parent == spine) children.push_back(j.name);
+  REQUIRE(children.size() >= 2);
+  select_joint(state, spine);
+  REQUIRE(delete_joint(state, spine));
+  CHECK(skeleton().joints.size() == original.joints.size() - 1);
+  CHECK(joint("spine7_1") == -1);
+  for (const std::string& child : children)
+    CHECK(skeleton().joints[std::size_t(joint(child))].parent ==
+          skeleton().find(original.joints[std::size_t(parent)].name));
+  // Weights fit at once (carried over), and are computed again in the background.
+  CHECK(check_skin_weights(state.document->rig->weights, skeleton(),
+                           state.document->mesh.raw.positions.size())
+            .empty());
+  CHECK_FALSE(state.document->weights_exact);
+  CHECK(weights_running(state));
+  REQUIRE(undo(state));
+  CHECK(skeleton().joints.size() == original.joints.size());
+  for (std::size_t j = 0; j < original.joints.size(); ++j) {
+    CHECK(skeleton().joints[j].name == original.joints[j].name);
+    CHECK(skeleton().joints[j].parent == original.joints[j].parent);
+    CHECK(skeleton().joints[j].position == original.joints[j].position);
+  }
+  CHECK(skeleton().cut_bones == original.cut_bones);
+  CHECK(state.document->rig->weights.vertices.size() == weights.vertices.size());
+  CHECK(state.document->weights_exact);
+  CHECK(state.selected_joint == spine);
+  wait_for_weights(state);
+  // The weights computed for the deleted version stay with the redo, not the restored rig.
+  for (std::size_t v = 0; v < weights.vertices.size(); v += 97)
+    CHECK(state.document->rig->weights.vertices[v].joint == weights.vertices[v].joint);
+}
+
+TEST_CASE_FIXTURE(RiggedApp, "reparenting refuses a cycle and keeps the skeleton as it was") {
+  const int spine = joint("spine6_1");
+  const int below = joint("limb11_2");  // under spine6_1
+  CHECK_FALSE(reparent_joint(state, spine, below));
+  CHECK(log_contains(state, "cycle"));
+  CHECK_FALSE(state.document->history.can_undo());
+  REQUIRE(reparent_joint(state, joint("limb11_2"), joint("root")));
+  CHECK(skeleton().joints[std::size_t(joint("limb11_2"))].parent == joint("root"));
+  for (int j = 0; j < int(skeleton().joints.size()); ++j)
+    CHECK(skeleton().joints[std::size_t(j)].parent < j);
+}
+
+TEST_CASE_FIXTURE(RiggedApp,
+                  "a rig from files gets a solid and weights computed for a split bone") {
+  const int knee = joint("limb19_2");
+  REQUIRE(split_bone(state, knee));
+  CHECK(skeleton().find("limb19_2.mid") == state.selected_joint);
+  wait_for_weights(state);
+  CHECK(state.document->weights_exact);
+  CHECK_FALSE(state.document->rig->solid.inside.empty());
+  CHECK(check_skin_weights(state.document->rig->weights, skeleton(),
+                           state.document->mesh.raw.positions.size())
+            .empty());
+  // The new joint starts a bone of its own, and the weights give it some of the skin.
+  CHECK_FALSE(joint_weight_scalars(*state.document, state.selected_joint).empty());
+  float most = 0.0f;
+  for (const float w : joint_weight_scalars(*state.document, state.selected_joint))
+    most = std::max(most, w);
+  CHECK(most > 0.25f);
+  REQUIRE(move_joint(state, state.selected_joint, {0, 0, 0}));
+  CHECK(undo_label(state) == "Undo Move limb19_2.mid");
+  REQUIRE(undo(state));
+  REQUIRE(undo(state));
+  CHECK(skeleton().find("limb19_2.mid") == -1);
+}
+
+TEST_CASE("a joint is picked where it shows on screen, a bone selects the joint driving it") {
+  ScreenProjector projector;  // identity: x, y in [-1, 1] map onto a 200 x 100 viewport
+  projector.size = {200.0f, 100.0f};
+  const std::vector<glm::vec3> joints = {{0, 0, 0}, {0.5f, 0, 0}, {0.5f, 0.5f, 0}};
+  const std::vector<int> parents = {-1, 0, 1};
+  CHECK(pick_joint(projector, joints, parents, {100, 50}) == 0);
+  CHECK(pick_joint(projector, joints, parents, {152, 49}) == 1);
+  CHECK(pick_joint(projector, joints, parents, {125, 51}) == 0);  // on the bone root - joint 1
+  CHECK(pick_joint(projector, joints, parents, {150, 37}) == 1);  // on the bone 1 - 2
+  CHECK(pick_joint(projector, joints, parents, {10, 10}) == -1);
+  GizmoRings rings;
+  rings.radius = 0.5f;
+  // The Z ring lies in the screen's plane: a circle of 50 px across x.
+  CHECK(rings.hit(projector, {150, 50}) != -1);
+  CHECK(rings.hit(projector, {60, 20}) == -1);
+}
+
+TEST_CASE_FIXTURE(RiggedApp, "a script runs user actions through the commands and checks them") {
+  test::write_text(dir / "ok.txt",
+                   "# comment\nselect limb19_2\nrotate limb19_2 0 0 30\nkey\nframe 12\n"
+                   "rotate limb19_2 0 0 -20\nkey limb19_2\nexpect keys limb19_2 2\n"
+                   "expect frame 12\nexpect selected limb19_2\nrename limb19_2 tail\n"
+                   "expect keys tail 2\nundo\nexpect keys limb19_2 2\nexpect undo Insert key\n");
+  ScriptRunner runner(read_script(dir / "ok.txt"));
+  const ScriptAction action = runner.step(state);
+  CHECK(action.message == "");
+  CHECK(action.kind == ScriptAction::Kind::kQuit);
+
+  test::write_text(dir / "fails.txt", "select limb19_2\nexpect keys limb19_2 3\n");
+  ScriptRunner failing(read_script(dir / "fails.txt"));
+  const ScriptAction failed = failing.step(state);
+  CHECK(failed.kind == ScriptAction::Kind::kFailed);
+  CHECK(failed.message.find("fails.txt:2: expected 3 keys of 'limb19_2', there are 2") !=
+        std::string::npos);
+
+  test::write_text(dir / "bad.txt", "select root\n\nfly away\n");
+  try {
+    read_script(dir / "bad.txt");
+    FAIL("a bad line was accepted");
+  } catch (const ScriptError& error) {
+    CHECK(std::string(error.what()).find("bad.txt:3: unknown command 'fly'") != std::string::npos);
+  }
+  CHECK_THROWS_AS(parse_script("rotate root 1 2\n", "s.txt"), ScriptError);
+  CHECK_THROWS_AS(parse_script("frame twelve\n", "s.txt"), ScriptError);
 }
 
 }  // namespace a3d

@@ -12,6 +12,9 @@
 //   - with --heat: a weight heat map, i.e. hundreds of warm pixels (red to yellow, almost no
 //     blue: the grid's red axis has too much) and hundreds of cold ones (deep blue, little
 //     red or green: the grid's blue axis has too much green);
+//   - with --selected: a selected joint drawn, i.e. a hundred pixels of its orange (the
+//     skeleton renderer's kSelectedColor, lit: green a little over half the red, blue under a
+//     quarter; the heat map's oranges have almost no blue, the label's text is too few);
 //   - with --differs OTHER.png: the same size as OTHER and visibly different from it, i.e.
 //     hundreds of pixels changed by more than a rendering's noise (two frames of an
 //     animation, say).
@@ -37,12 +40,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.what());
     return 1;
   }
-  bool want_skeleton = false, want_graph = false, want_heat = false;
+  bool want_skeleton = false, want_graph = false, want_heat = false, want_selected = false;
   const char* other_file = nullptr;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
     if (option == "--skeleton") {
       want_skeleton = true;
+    } else if (option == "--selected") {
+      want_selected = true;
     } else if (option == "--graph") {
       want_graph = true;
     } else if (option == "--heat") {
@@ -112,6 +117,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no graph drawn (%d orange pixels)\n", argv[1], graph_pixels);
     return 1;
   }
+  int selected_pixels = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
+    if (r > 100 && g / r > 0.55 && g / r < 0.70 && b / r > 0.12 && b / r < 0.24) ++selected_pixels;
+  }
+  if (want_selected && selected_pixels < 100) {
+    std::fprintf(stderr, "%s: no selected joint drawn (%d selection-orange pixels)\n", argv[1],
+                 selected_pixels);
+    return 1;
+  }
   int warm_pixels = 0, cold_pixels = 0;
   for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
     const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
@@ -154,8 +169,8 @@ int main(int argc, char** argv) {
     std::printf("%s: %d pixels differ from %s\n", argv[1], changed_pixels, other_file);
   std::printf(
       "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels, %d "
-      "graph pixels, %d warm and %d cold heat-map pixels\n",
+      "graph pixels, %d warm and %d cold heat-map pixels, %d selection pixels\n",
       argv[1], image.width, image.height, colours.size(), mean, deviation, bone_pixels,
-      graph_pixels, warm_pixels, cold_pixels);
+      graph_pixels, warm_pixels, cold_pixels, selected_pixels);
   return 0;
 }

@@ -1,7 +1,7 @@
 // Project packages: a save survives being killed at any moment, a damaged package opens what
 // it can, and the user's own mesh is never written.
-#include "animation/clip_io.h"
 #include "app/project.h"
+#include "animation/clip_io.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
 #include "skeleton/rig.h"
@@ -11,10 +11,10 @@
 
 #include <doctest/doctest.h>
 
-#include <csignal>
-#include <random>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
+#include <random>
 
 namespace a3d {
 namespace {
@@ -42,8 +42,8 @@ int number_of(const LoadedProject& loaded) {
   const int n = int(std::lround(p.clips[0].clip.frame_rate - 24.0));
   const bool agree = p.skeleton->joints[0].position.x == 0.001 * n &&
                      p.clips[0].clip.tracks[0].keys[0].value.translation.y == 0.01 * n &&
-                     p.clips[0].name == "take " + std::to_string(n) && p.render.last_frame == 10 + n &&
-                     p.camera->target.y == float(n);
+                     p.clips[0].name == "take " + std::to_string(n) &&
+                     p.render.last_frame == 10 + n && p.camera->target.y == float(n);
   return agree ? n : -1;
 }
 
@@ -172,7 +172,8 @@ TEST_CASE("a damaged package opens what it can and says what is missing") {
   }
   SUBCASE("no mesh") {
     for (const auto& entry : std::filesystem::directory_iterator(package))
-      if (entry.path().filename().string().rfind("mesh-", 0) == 0) std::filesystem::remove(entry.path());
+      if (entry.path().filename().string().rfind("mesh-", 0) == 0)
+        std::filesystem::remove(entry.path());
     CHECK_THROWS_AS(load_project(package), ProjectError);
   }
   SUBCASE("a manifest pointing outside the package") {

@@ -10,3 +10,5 @@ a3d_add_unit_test(skeleton_rig_test SOURCES rig_test.cpp LIBS a3d_skeleton)
 a3d_add_unit_test(skeleton_reeb_graph_test SOURCES reeb_graph_test.cpp LIBS a3d_skeleton)
 # Skin weights and the .weights format.
 a3d_add_unit_test(skeleton_skin_weights_test SOURCES skin_weights_test.cpp LIBS a3d_skeleton)
+# Rest-pose edits: rename, move, delete, split, reparent, and the weights that follow them.
+a3d_add_unit_test(skeleton_edit_test SOURCES skeleton_edit_test.cpp LIBS a3d_skeleton)
