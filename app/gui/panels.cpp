@@ -520,9 +520,11 @@ void handle_joint_tools(AppState& state, ImDrawList* draw, ImVec2 origin, ImVec2
         draw_label(draw, ImVec2(screen(*p).x + 12, screen(*p).y - 22),
                    skeleton.joints[std::size_t(under)].name.c_str(), IM_COL32(210, 214, 220, 255));
   }
-  if (state.edit_rest_pose)
-    draw_label(draw, ImVec2(origin.x + size.x - 250, origin.y + 8),
-               "Rest pose: drag a joint to move it (Tab: pose)", IM_COL32(255, 200, 120, 255));
+  if (state.edit_rest_pose) {
+    const char* banner = "Rest pose: drag a joint to move it (Tab: pose)";
+    draw_label(draw, ImVec2(origin.x + size.x - ImGui::CalcTextSize(banner).x - 14, origin.y + 8),
+               banner, IM_COL32(255, 200, 120, 255));
+  }
 }
 
 void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rect) {
@@ -1250,7 +1252,7 @@ void draw_error_popup(AppState& state) {
 
 void draw_controls_help(AppState& state) {
   if (!state.show_controls_help) return;
-  ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(660, 0), ImGuiCond_Appearing);
   if (ImGui::Begin("Controls", &state.show_controls_help, ImGuiWindowFlags_NoCollapse)) {
     const char* rows[][2] = {
         {"Middle-drag / Alt+left-drag", "Orbit"},

@@ -49,7 +49,7 @@ const std::map<std::string, Syntax>& commands() {
       {"save-anim", {1, 1, "w"}},
       {"quit", {0, 0, ""}},
       {"expect", {1, 99, "w"}},
-      {"frame-times", {1, 2, "ww"}},
+      {"frame-times", {1, 2, "ww"}}, {"idle", {1, 1, "i"}},
   };
   return kCommands;
 }
@@ -210,6 +210,13 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     if (!state.document) return "no model is open";
     start_rig(state);
     return rig_running(state) ? "" : last_error(state, "the rig did not start");
+  }
+  if (command == "idle") {
+    // The window draws N frames before the next line (a baseline for frame times, say).
+    if (idle_frames_ < 0) idle_frames_ = whole(args[0]);
+    waiting = idle_frames_-- > 0;
+    if (!waiting) idle_frames_ = -1;
+    return {};
   }
   if (command == "wait") {
     const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;

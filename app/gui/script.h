@@ -72,6 +72,7 @@ class ScriptRunner {
 
   Script script_;
   std::size_t next_ = 0;
+  int idle_frames_ = -1;  // frames still to draw for an `idle` line; -1 outside one
 };
 
 }  // namespace a3d
