@@ -49,7 +49,8 @@ const std::map<std::string, Syntax>& commands() {
       {"save-anim", {1, 1, "w"}},
       {"quit", {0, 0, ""}},
       {"expect", {1, 99, "w"}},
-      {"frame-times", {1, 2, "ww"}}, {"idle", {1, 1, "i"}},
+      {"frame-times", {1, 2, "ww"}},
+      {"idle", {1, 1, "i"}},
   };
   return kCommands;
 }
