@@ -11,6 +11,8 @@
 //   split-bone JOINT         | reparent JOINT PARENT|none
 //   undo | redo | play | pause | view front|right|top|all | overlay NAME on|off | rest on|off
 //   screenshot FILE [viewport]  save a PNG of the window (or the 3D view alone)
+//   idle N                   let the window draw N frames
+//   frame-times start | frame-times save FILE   record each frame's time (ms), for benchmarks
 //   save-anim FILE.a3d       | quit
 //   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
 //          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
