@@ -56,6 +56,9 @@ Usage:
       --frame F                    start at frame F (fractions allowed); a screenshot shows
                                    that frame
       --pause                      start paused
+      --script FILE                run the user actions in FILE, one a line (rig, select,
+                                   rotate, key, frame, screenshot, expect, quit, ...; see
+                                   docs/user-guide.md), then exit; a bad line exits 2
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
@@ -223,6 +226,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.frame = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--pause") {
       request.pause = true;
+    } else if (arg == "--script") {
+      request.script = cursor.value_of(arg);
     } else if (arg == "--frames") {
       request.frames = parse_positive_int(cursor.value_of(arg), arg);
     } else if (arg == "--size") {
@@ -242,6 +247,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
     }
   }
   if (needs_file && !request.file) throw UsageError("open needs a FILE");
+  if (request.script && request.screenshot)
+    throw UsageError("--script and --screenshot: a script takes its own (screenshot FILE)");
   if (!request.select.empty() && !request.rig)
     throw UsageError("--select needs --rig: only a rigged model has joints to select");
   if (request.skel.has_value() != request.weights.has_value())
