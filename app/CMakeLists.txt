@@ -26,6 +26,9 @@ if(ANIMATE3D_GUI)
     gui/file_browser.cpp
     gui/video_export.cpp
     gui/render_command.cpp
+    gui/project_commands.cpp
+    gui/project_dialogs.cpp
+    gui/record_dialog.cpp
   )
   target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_render PkgConfig::IMGUI PkgConfig::GLFW
                                        Threads::Threads ${CMAKE_DL_LIBS} PRIVATE a3d_warnings)

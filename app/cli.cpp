@@ -35,7 +35,7 @@ constexpr const char* kUsage =
 
 Usage:
   animate3d [options]              open the bundled sample character in the window
-  animate3d open FILE [options]    open a mesh (.off or .obj) in the window
+  animate3d open FILE [options]    open a mesh (.off or .obj) or a project (NAME.a3dproj)
       --screenshot OUT.png         render, save a PNG of the whole window, and exit
       --frames N                   frames to render before the screenshot (default 6)
       --size WxH                   window size in pixels (default 1600x960)
@@ -56,6 +56,9 @@ Usage:
       --frame F                    start at frame F (fractions allowed); a screenshot shows
                                    that frame
       --pause                      start paused
+      --autosave-seconds N         autosave unsaved changes every N seconds (default: the
+                                   settings' autosave_minutes, 3; 0 turns it off)
+      --dialog record|save-as      open that dialog at start (for screenshots)
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
@@ -225,6 +228,14 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
         throw UsageError("--size takes WxH, such as 1280x720, not '" + size + "'");
       request.width = parse_positive_int(size.substr(0, x), "--size width");
       request.height = parse_positive_int(size.substr(x + 1), "--size height");
+    } else if (arg == "--autosave-seconds") {
+      request.autosave_seconds = parse_number(cursor.value_of(arg), arg);
+      if (!(*request.autosave_seconds >= 0.0))
+        throw UsageError("--autosave-seconds takes 0 (off) or more");
+    } else if (arg == "--dialog") {
+      request.dialog = cursor.value_of(arg);
+      if (request.dialog != "record" && request.dialog != "save-as")
+        throw UsageError("--dialog takes record or save-as, not '" + request.dialog + "'");
     } else if (arg.starts_with("--")) {
       throw UsageError("open: unknown option " + arg);
     } else if (request.file) {

@@ -40,6 +40,8 @@ struct GuiRequest {
   std::optional<double> frame;                // start at this frame; a screenshot shows it
   bool pause = false;                         // start paused
   int frames = 3;                             // frames rendered before the screenshot
+  std::optional<double> autosave_seconds;     // overrides settings.json (tests; 0: off)
+  std::string dialog;  // "record" or "save-as": open that dialog at start (for screenshots)
   int width = 1600;
   int height = 960;
 };

@@ -29,11 +29,12 @@ DirectoryListing list_directory(const std::filesystem::path& directory,
     const std::string name = it->path().filename().string();
     if (name.empty() || name[0] == '.') continue;
     std::error_code status_error;
+    const bool accepted = std::find(extensions.begin(), extensions.end(),
+                                    lower(it->path().extension().string())) != extensions.end();
     if (it->is_directory(status_error)) {
-      listing.entries.push_back({name, true, 0});
-    } else if (std::find(extensions.begin(), extensions.end(),
-                         lower(it->path().extension().string())) != extensions.end()) {
-      listing.entries.push_back({name, false, it->file_size(status_error)});
+      listing.entries.push_back({name, !accepted, 0, accepted});
+    } else if (accepted) {
+      listing.entries.push_back({name, false, it->file_size(status_error), false});
     }
   }
   if (error) listing.problem = directory.string() + ": " + error.message();

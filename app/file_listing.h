@@ -1,5 +1,6 @@
 // One directory's entries as the in-app file browser lists them: folders first, then the
-// files whose extension the browser accepts, each group sorted by name, hidden entries left
+// files whose extension the browser accepts (folder packages such as NAME.a3dproj among them,
+// as files: they open as one thing), each group sorted by name, hidden entries left
 // out. Unreadable directories give a message instead of throwing.
 #pragma once
 
@@ -14,6 +15,7 @@ struct DirectoryEntry {
   std::string name;
   bool is_directory = false;
   std::uintmax_t size = 0;  // bytes, files only
+  bool is_package = false;  // a folder with an accepted extension, listed as a file
 };
 
 struct DirectoryListing {

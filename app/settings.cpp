@@ -57,9 +57,32 @@ RecentFiles RecentFiles::load(const std::filesystem::path& settings_file, std::s
 void RecentFiles::save(const std::filesystem::path& settings_file) const {
   nlohmann::json files = nlohmann::json::array();
   for (const auto& file : files_) files.push_back(file.string());
-  const nlohmann::ordered_json doc = {{"version", kSettingsVersion}, {"recent_files", files}};
+  nlohmann::ordered_json doc = {{"version", kSettingsVersion}, {"recent_files", files}};
+  // Settings this class does not own (autosave_minutes, ...) survive its saves.
+  try {
+    std::error_code missing;
+    if (std::filesystem::exists(settings_file, missing)) {
+      const auto old = nlohmann::ordered_json::parse(read_file(settings_file));
+      for (const auto& [key, value] : old.items())
+        if (!doc.contains(key)) doc[key] = value;
+    }
+  } catch (const std::exception&) {
+    // A damaged file was already reported when it was loaded; it is replaced.
+  }
   std::filesystem::create_directories(settings_file.parent_path());
   write_file_atomically(settings_file, doc.dump(2) + "\n");
+}
+
+double read_autosave_minutes(const std::filesystem::path& settings_file) {
+  try {
+    std::error_code missing;
+    if (!std::filesystem::exists(settings_file, missing)) return kDefaultAutosaveMinutes;
+    const auto doc = nlohmann::json::parse(read_file(settings_file));
+    const double minutes = doc.value("autosave_minutes", kDefaultAutosaveMinutes);
+    return minutes >= 0.0 ? minutes : kDefaultAutosaveMinutes;
+  } catch (const std::exception&) {
+    return kDefaultAutosaveMinutes;
+  }
 }
 
 }  // namespace a3d

@@ -22,12 +22,17 @@ class RecentFiles {
   // A missing file is an empty list; a damaged one is an empty list and a problem to report
   // (the user's settings must never stop the app from starting).
   static RecentFiles load(const std::filesystem::path& settings_file, std::string* problem);
-  // Atomic; throws FileError.
+  // Atomic; throws FileError. Other settings in the file are kept.
   void save(const std::filesystem::path& settings_file) const;
 
  private:
   std::size_t capacity_;
   std::vector<std::filesystem::path> files_;
 };
+
+// "autosave_minutes" from the settings file: minutes between autosaves of unsaved work, 0 for
+// none; 3 when the file or the entry is missing or unreadable.
+constexpr double kDefaultAutosaveMinutes = 3.0;
+double read_autosave_minutes(const std::filesystem::path& settings_file);
 
 }  // namespace a3d

@@ -8,6 +8,7 @@
 #include "animation/skinning.h"
 #include "app/app_log.h"
 #include "app/gui/file_browser.h"
+#include "app/gui/project_state.h"
 #include "app/settings.h"
 #include "engine/camera.h"
 #include "engine/line_graph.h"
@@ -62,6 +63,7 @@ struct Document {
     LineGraph graph;
   };
   std::vector<OverlayGraph> graphs;
+  DocumentFile file;  // its project package, saved state and render settings
 };
 
 // A rig running on its worker thread. The worker writes only `shared`; the UI reads the
@@ -104,6 +106,9 @@ struct AppState {
   bool quit_requested = false;
 
   std::vector<std::filesystem::path> pending_opens;  // from drops and menus, opened next frame
+
+  ProjectSession project;  // saving, unsaved changes, autosave and recovery
+  RecordSession record;    // the Record AVI dialog and its export
 };
 
 }  // namespace a3d

@@ -2,6 +2,8 @@
 
 #include "animation/clip_io.h"
 #include "app/gui/panels.h"
+#include "app/gui/project_commands.h"
+#include "app/gui/record_dialog.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
@@ -233,65 +235,82 @@ void collect_finished_rig(AppState& state) {
   }
 }
 
+bool install_rig(AppState& state, Skeleton skeleton, SkinWeights weights,
+                 const std::filesystem::path& source) {
+  if (!state.document)
+    return report_failure(state, "Cannot use " + source.string() + ": no model is open");
+  Document& document = *state.document;
+  if (const std::string problem =
+          check_skin_weights(weights, skeleton, document.mesh.raw.positions.size());
+      !problem.empty()) {
+    return report_failure(state, source.string() + " does not fit " + document.mesh.file.string() +
+                                     ": " + problem + "\n\nThe rig that was there stays.");
+  }
+  RigResult rig;
+  rig.skeleton = std::move(skeleton);
+  rig.weights = std::move(weights);
+  rig.weights_report = describe_loaded_weights(document.mesh.raw, rig.skeleton, rig.weights);
+  document.rig = std::move(rig);
+  document.rig_file = source;
+  state.selected_joint = -1;
+  ++state.rig_revision;
+  rebind_animation(state);
+  return true;
+}
+
 bool load_rig_files(AppState& state, const std::filesystem::path& skel,
                     const std::filesystem::path& weights_file) {
   if (!state.document)
     return report_failure(state, "Cannot load " + skel.string() + ": no model is open");
-  Document& document = *state.document;
   try {
-    RigResult rig;
-    rig.skeleton = read_skeleton(skel);
-    rig.weights = read_skin_weights(weights_file, rig.skeleton);
-    if (const std::string problem =
-            check_skin_weights(rig.weights, rig.skeleton, document.mesh.raw.positions.size());
-        !problem.empty()) {
-      return report_failure(state, weights_file.string() + " does not fit " +
-                                       document.mesh.file.string() + ": " + problem +
-                                       "\n\nThe rig that was there stays.");
-    }
-    rig.weights_report = describe_loaded_weights(document.mesh.raw, rig.skeleton, rig.weights);
-    state.log.info(skel.filename().string() + ": " + std::to_string(rig.skeleton.joints.size()) +
-                   " joints, " + std::to_string(rig.skeleton.bone_count()) + " bones; " +
-                   weights_file.filename().string() + ": " +
-                   std::to_string(rig.weights.vertices.size()) + " vertices weighted");
-    document.rig = std::move(rig);
-    document.rig_file = skel;
-    state.selected_joint = -1;
-    ++state.rig_revision;
-    rebind_animation(state);
+    Skeleton skeleton = read_skeleton(skel);
+    SkinWeights weights = read_skin_weights(weights_file, skeleton);
+    const std::string counts = skel.filename().string() + ": " +
+                               std::to_string(skeleton.joints.size()) + " joints, " +
+                               std::to_string(skeleton.bone_count()) + " bones; " +
+                               weights_file.filename().string() + ": " +
+                               std::to_string(weights.vertices.size()) + " vertices weighted";
+    if (!install_rig(state, std::move(skeleton), std::move(weights), weights_file)) return false;
+    state.document->rig_file = skel;
+    state.log.info(counts);
     return true;
   } catch (const TextFileError& error) {
     return report_failure(state, error.what());
   }
 }
 
-bool load_animation(AppState& state, const std::filesystem::path& file) {
+bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name) {
   if (!state.document || !state.document->rig) {
-    return report_failure(state, "Cannot play " + file.string() +
+    return report_failure(state, "Cannot play " + name.string() +
                                      ": there is no skeleton to move (rig the model, or open it "
                                      "with --skel and --weights)");
   }
   Document& document = *state.document;
+  auto shared = std::make_shared<const Clip>(std::move(clip));
+  Animation animation;
+  if (document.animation) {
+    animation.method = document.animation->method;
+    // Counting on from the last clip, so the viewport sees the new one's pose as new.
+    animation.pose_revision = document.animation->pose_revision + 1;
+  }
+  animation.file = name;
+  animation.clip = shared;
+  animation.frame = shared->first_frame;
+  document.animation = std::move(animation);
+  rebind_animation(state);
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", shared->frame_rate);
+  state.log.info(name.filename().string() + ": " + std::to_string(shared->tracks.size()) +
+                 " tracks, " + std::to_string(shared->key_count()) + " keys, frames " +
+                 std::to_string(shared->first_frame) + "-" + std::to_string(shared->last_frame) +
+                 " at " + rate + " fps");
+  return true;
+}
+
+bool load_animation(AppState& state, const std::filesystem::path& file) {
+  if (!state.document || !state.document->rig) return install_clip(state, Clip{}, file);
   try {
-    auto clip = std::make_shared<const Clip>(read_clip(file));
-    Animation animation;
-    if (document.animation) {
-      animation.method = document.animation->method;
-      // Counting on from the last clip, so the viewport sees the new one's pose as new.
-      animation.pose_revision = document.animation->pose_revision + 1;
-    }
-    animation.file = file;
-    animation.clip = clip;
-    animation.frame = clip->first_frame;
-    document.animation = std::move(animation);
-    rebind_animation(state);
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g", clip->frame_rate);
-    state.log.info(file.filename().string() + ": " + std::to_string(clip->tracks.size()) +
-                   " tracks, " + std::to_string(clip->key_count()) + " keys, frames " +
-                   std::to_string(clip->first_frame) + "-" + std::to_string(clip->last_frame) +
-                   " at " + rate + " fps");
-    return true;
+    return install_clip(state, read_clip(file), file);
   } catch (const TextFileError& error) {
     return report_failure(state, error.what());
   }
@@ -448,6 +467,8 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
   try {
     Document document;
     document.mesh = load_mesh(file);
+    // Kept so that Save As can copy the mesh into a package byte for byte.
+    document.file.mesh_bytes = read_file(file);
     document.report = compute_mesh_report(document.mesh.raw);
     document.load_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -463,7 +484,7 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
     state.frame_all_requested = true;
     remember_recent_file(state, file);
     return true;
-  } catch (const MeshReadError& error) {
+  } catch (const std::runtime_error& error) {  // MeshReadError, or FileError re-reading it
     state.log.error(error.what());
     state.error_popup = std::string(error.what()) +
                         (state.document ? "\n\nThe model that was open stays open." : "");
@@ -509,6 +530,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     if (!settings_problem.empty()) state.log.warning(settings_problem);
     glfwSetWindowUserPointer(window, &state);
     glfwSetDropCallback(window, on_drop);
+    start_project_session(state, request);
 
     SceneRenderer renderer;
     SkeletonRenderer skeleton_renderer;
@@ -518,7 +540,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     state.log.info(std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
                    " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
     const std::filesystem::path first = request.file.value_or(sample_mesh);
-    const bool opened = open_mesh(state, first);
+    const bool opened = open_document_file(state, first);
     if (!opened && request.screenshot) {
       std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first.string())
                 << '\n';
@@ -576,6 +598,9 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       if (request.pause) set_playing(state, false);
     };
     if (rig_loaded && anim && exit_code == kExitOk) start_animation();
+    mark_document_saved(state);  // what the command line opened is the unchanged document
+    if (request.dialog == "record") open_record_dialog(state);
+    if (request.dialog == "save-as") open_save_as_dialog(state);
     // Played in real time; a screenshot of a chosen frame shows that frame, not a later one.
     const bool advance_time = !(request.screenshot && request.frame);
     auto last_tick = std::chrono::steady_clock::now();
@@ -584,25 +609,32 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
 
     int frame = 0;
     float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
-    while (exit_code == kExitOk && !glfwWindowShouldClose(window) && !state.quit_requested) {
+    while (exit_code == kExitOk && !state.quit_requested) {
       // Redraw on input and idle otherwise; while a rig runs or a clip plays, keep drawing.
       const bool playing =
           state.document && state.document->animation && state.document->animation->playing;
-      if (request.screenshot || rig_running(state) || playing)
+      if (request.screenshot || rig_running(state) || playing || record_running(state))
         glfwPollEvents();
       else
         glfwWaitEventsTimeout(0.25);
+      // The close button asks about unsaved changes first, as Quit does.
+      if (glfwWindowShouldClose(window)) {
+        glfwSetWindowShouldClose(window, GLFW_FALSE);
+        request_quit(state);
+        if (state.quit_requested) break;
+      }
       const auto frame_start = std::chrono::steady_clock::now();
       const double elapsed = std::chrono::duration<double>(frame_start - last_tick).count();
       last_tick = frame_start;
 
-      for (const auto& file : std::exchange(state.pending_opens, {})) {
-        if (file.extension() == ".a3d")
-          load_animation(state, file);
-        else
-          open_mesh(state, file);
-      }
+      for (const auto& file : std::exchange(state.pending_opens, {})) open_any(state, file);
       collect_finished_rig(state);
+      tick_project(state, frame_start);
+      step_record(state, 12.0);  // a UI frame's worth of recording; the window keeps drawing
+      if (const std::string title = window_title(state); title != state.project.window_title) {
+        glfwSetWindowTitle(window, title.c_str());
+        state.project.window_title = title;
+      }
       // `shared` stays until the rig is collected: the worker may finish after the collect.
       const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
       if (animation_pending && !rig_outstanding) {
@@ -650,6 +682,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
           std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
               .count();
     }
+    end_project_session(state, exit_code == kExitOk);
     glfwSetWindowUserPointer(window, nullptr);
   }
 

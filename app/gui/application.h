@@ -39,6 +39,14 @@ bool select_joint_by_name(AppState& state, const std::string& name);
 // are logged and shown like a bad mesh, and the previous rig stays. Returns whether it loaded.
 bool load_rig_files(AppState& state, const std::filesystem::path& skel,
                     const std::filesystem::path& weights);
+// Makes a skeleton and its weights the document's rig (from files, a project or the library);
+// `source` names where they came from in messages. Weights that do not fit the mesh are
+// logged and shown, and the previous rig stays. Returns whether it was installed.
+bool install_rig(AppState& state, Skeleton skeleton, SkinWeights weights,
+                 const std::filesystem::path& source);
+// Binds a clip to the rig and plays it from its first frame; `name` is its file (or a name
+// inside a project). Needs a rig. Returns whether it was installed.
+bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name);
 // Reads an .a3d clip, binds it to the rig's skeleton (joints it lacks are logged as warnings)
 // and plays it from its first frame. Needs a rig; failures are logged and shown like a bad mesh.
 bool load_animation(AppState& state, const std::filesystem::path& clip);

@@ -70,11 +70,12 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
       }
       if (!entry.is_directory) {
         ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - 90.0f);
-        ImGui::TextDisabled("%s", format_file_size(entry.size).c_str());
+        ImGui::TextDisabled("%s",
+                            entry.is_package ? "project" : format_file_size(entry.size).c_str());
       }
     }
     if (browser.listing.entries.empty() && browser.listing.problem.empty()) {
-      ImGui::TextDisabled("No folders or .off/.obj files here.");
+      ImGui::TextDisabled("No folders, .off/.obj files or .a3dproj projects here.");
     }
     ImGui::EndChild();
     if (enter) change_directory(browser, *enter);

@@ -14,8 +14,8 @@ namespace a3d {
 
 struct FileBrowser {
   bool open = false;
-  std::string title = "Open Mesh";
-  std::vector<std::string> extensions = {".off", ".obj"};
+  std::string title = "Open Mesh or Project";
+  std::vector<std::string> extensions = {".off", ".obj", ".a3dproj"};
   std::filesystem::path directory;
   std::string directory_text;  // the editable path field
   std::string file_name;       // the selected or typed name

@@ -1,6 +1,7 @@
 #include "app/gui/panels.h"
 
 #include "app/gui/application.h"
+#include "app/gui/project_dialogs.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -54,27 +55,9 @@ bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra = 0)
   return ImGui::Begin(name, nullptr, kPanelFlags | extra);
 }
 
-void open_browser_near_document(AppState& state) {
-  std::filesystem::path directory;
-  if (state.document)
-    directory = std::filesystem::absolute(state.document->mesh.file).parent_path();
-  open_file_browser(state.file_browser, directory);
-}
-
 void draw_menu_bar(AppState& state) {
   if (!ImGui::BeginMainMenuBar()) return;
-  if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open...", "Ctrl+O")) open_browser_near_document(state);
-    if (ImGui::BeginMenu("Open Recent", !state.recent_files.files().empty())) {
-      for (const auto& file : state.recent_files.files()) {
-        if (ImGui::MenuItem(file.string().c_str())) state.pending_opens.push_back(file);
-      }
-      ImGui::EndMenu();
-    }
-    ImGui::Separator();
-    if (ImGui::MenuItem("Quit", "Ctrl+Q")) state.quit_requested = true;
-    ImGui::EndMenu();
-  }
+  draw_file_menu(state);
   if (ImGui::BeginMenu("View")) {
     ImGui::MenuItem("Wireframe overlay", "Shift+W", &state.viewport_style.wireframe);
     ImGui::MenuItem("Ground grid", nullptr, &state.viewport_style.grid);
@@ -103,8 +86,7 @@ void draw_menu_bar(AppState& state) {
 void handle_shortcuts(AppState& state) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;
-  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
-  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) state.quit_requested = true;
+  handle_file_shortcuts(state);
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_controls_help = !state.show_controls_help;
   if (io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false))
     state.viewport_style.xray = !state.viewport_style.xray;
@@ -828,7 +810,9 @@ void draw_controls_help(AppState& state) {
         {"Left / Right", "One frame back / on"},
         {"Up / Down", "Next / previous key (of the selected joint)"},
         {"Click or drag the frame ruler", "Go to that frame"},
-        {"Ctrl+O", "Open a mesh"},
+        {"Ctrl+O", "Open a mesh or project"},
+        {"Ctrl+S / Ctrl+Shift+S", "Save / Save the project as"},
+        {"Ctrl+Shift+R", "Record an AVI preview"},
         {"Drop a file on the window", "Open it"},
         {"Ctrl+Q", "Quit"},
         {"F1", "This help"},
@@ -866,6 +850,7 @@ void draw_main_window(AppState& state, ViewportResources& viewport, float frame_
 
   if (auto chosen = draw_file_browser(state.file_browser)) state.pending_opens.push_back(*chosen);
   draw_controls_help(state);
+  draw_project_dialogs(state);
   draw_error_popup(state);
 }
 

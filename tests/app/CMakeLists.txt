@@ -8,7 +8,7 @@ a3d_add_unit_test(app_core_test
 a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp LIBS a3d_store)
 
 if(ANIMATE3D_GUI)
-  a3d_add_unit_test(app_gui_commands_test SOURCES gui_commands_test.cpp LIBS a3d_gui)
+  a3d_add_unit_test(app_gui_commands_test SOURCES gui_commands_test.cpp project_commands_test.cpp LIBS a3d_gui)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
   add_executable(image_check image_check.cpp)
@@ -84,6 +84,54 @@ if(ANIMATE3D_GUI)
                        gui_graph_overlay_shows_the_reeb_graph gui_weight_heat_map_of_the_selected_joint
                        gui_select_of_an_unknown_joint_exits_2
                        PROPERTIES TIMEOUT 120 LABELS gui)
+
+  # The Record dialog's commands, step by step, in a hidden window's OpenGL context.
+  add_executable(app_record_command_test record_command_test.cpp)
+  target_link_libraries(app_record_command_test PRIVATE a3d_test_main a3d_gui a3d_warnings)
+  add_test(NAME app_record_command_test
+    COMMAND ${run_gui} "${screenshot_dir}/record-test" $<TARGET_FILE:app_record_command_test>)
+  set_tests_properties(app_record_command_test PROPERTIES
+    PASS_REGULAR_EXPRESSION "Status: SUCCESS.*exit code 0" TIMEOUT 120 LABELS gui)
+
+  # `animate3d render`: a project of the sample (its loop: 48 frames at 24 fps) and a bare
+  # mesh's turntable, read back with ffprobe and ffmpeg by check_avi.sh.
+  set(check_avi "${CMAKE_CURRENT_SOURCE_DIR}/check_avi.sh")
+  set(assets "${CMAKE_SOURCE_DIR}/assets")
+  add_test(NAME render_records_a_project
+    COMMAND sh -c "rm -rf '${screenshot_dir}/render-sample.a3dproj' && $<TARGET_FILE:animate3d> project new '${assets}/elephant.off' --skel '${assets}/elephant.skel' --weights '${assets}/elephant.weights' --anim '${assets}/elephant.a3d' -o '${screenshot_dir}/render-sample.a3dproj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> render '${screenshot_dir}/render-sample.a3dproj' -o '${screenshot_dir}/render-sample.avi' --size 320x240")
+  set_tests_properties(render_records_a_project PROPERTIES
+    PASS_REGULAR_EXPRESSION "render-sample.avi: 48 frames.*exit code 0" TIMEOUT 180 LABELS gui)
+  add_test(NAME render_project_avi_is_what_was_asked
+    COMMAND ${check_avi} "${screenshot_dir}/render-sample.avi" mpeg4 48 24/1 320 240)
+  set_tests_properties(render_project_avi_is_what_was_asked PROPERTIES DEPENDS render_records_a_project)
+  add_test(NAME render_records_a_turntable_of_a_bare_mesh
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> render
+            "${ANIMATE3D_SHARED_DIR}/meshes/eight.off" -o "${screenshot_dir}/turntable.avi"
+            --size 160x120 --frames 1:24)
+  set_tests_properties(render_records_a_turntable_of_a_bare_mesh PROPERTIES
+    PASS_REGULAR_EXPRESSION "turntable.avi: 24 frames.*exit code 0" TIMEOUT 180 LABELS gui)
+  add_test(NAME render_turntable_frames_differ
+    COMMAND ${check_avi} "${screenshot_dir}/turntable.avi" mpeg4 24 24/1 160 120)
+  set_tests_properties(render_turntable_frames_differ PROPERTIES DEPENDS render_records_a_turntable_of_a_bare_mesh)
+
+  # The Record dialog and the recovery offer, as the user sees them.
+  add_test(NAME gui_record_dialog_screenshot
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> --dialog record --pause
+            --screenshot "${screenshot_dir}/record-dialog.png" --frames 3 --size 1400x900)
+  set_tests_properties(gui_record_dialog_screenshot PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot .*record-dialog.png" TIMEOUT 120 LABELS gui)
+  add_test(NAME gui_record_dialog_is_not_blank
+    COMMAND image_check "${screenshot_dir}/record-dialog.png" --size 1400x900)
+  set_tests_properties(gui_record_dialog_is_not_blank PROPERTIES DEPENDS gui_record_dialog_screenshot)
+  # A recovery package left by a run that did not exit cleanly (made here by hand).
+  set(recovery "${screenshot_dir}/recovery-run/data/animate3d/recovery")
+  add_test(NAME gui_recovery_offer_screenshot
+    COMMAND sh -c "rm -rf '${screenshot_dir}/recovery-run' && mkdir -p '${recovery}' && $<TARGET_FILE:animate3d> project new '${assets}/elephant.off' -o '${recovery}/elephant.a3dproj' && printf '{\"format\":\"animate3d_recovery\",\"version\":1,\"name\":\"elephant.a3dproj\",\"original\":\"\",\"mesh_file\":\"\",\"time\":\"2024-05-01 10:42\",\"unix_time\":1714560000}' > '${recovery}/elephant.json' && ${run_gui} '${screenshot_dir}/recovery-run' $<TARGET_FILE:animate3d> --pause --screenshot '${screenshot_dir}/recovery-offer.png' --frames 3 --size 1400x900 && test -d '${recovery}/elephant.a3dproj' && echo 'offer kept'")
+  set_tests_properties(gui_recovery_offer_screenshot PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot .*recovery-offer.png.*exit code 0.*offer kept" TIMEOUT 120 LABELS gui)
+  add_test(NAME gui_recovery_offer_is_not_blank
+    COMMAND image_check "${screenshot_dir}/recovery-offer.png" --size 1400x900)
+  set_tests_properties(gui_recovery_offer_is_not_blank PROPERTIES DEPENDS gui_recovery_offer_screenshot)
 
   add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)
   set_tests_properties(cli_version_prints_the_version PROPERTIES

@@ -1,0 +1,207 @@
+#include "app/gui/project_dialogs.h"
+
+#include "app/gui/project_commands.h"
+#include "app/gui/record_dialog.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+namespace a3d {
+namespace {
+
+const ImVec4 kErrorColor(1.0f, 0.45f, 0.40f, 1.0f);
+
+void center_next_window() {
+  const ImGuiViewport* screen = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(
+      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+}
+
+bool escape_pressed() {
+  return ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));
+}
+
+void save(AppState& state) {
+  if (!state.document) return;
+  if (state.document->file.project.empty())
+    open_save_as_dialog(state);
+  else
+    save_document(state);
+}
+
+void draw_save_as(AppState& state) {
+  ProjectSession& session = state.project;
+  if (!session.save_as_open) return;
+  ImGui::OpenPopup("Save Project As");
+  center_next_window();
+  ImGui::SetNextWindowSize(ImVec2(620, 0), ImGuiCond_Appearing);
+  if (!ImGui::BeginPopupModal("Save Project As", nullptr, ImGuiWindowFlags_NoResize)) return;
+  ImGui::TextUnformatted("A project is a folder package: the mesh is copied in, with its rig,");
+  ImGui::TextUnformatted("clip, camera and render settings. The original mesh is never written.");
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  const bool entered =
+      ImGui::InputText("##path", &session.save_as_path, ImGuiInputTextFlags_EnterReturnsTrue);
+  if (!session.save_as_error.empty())
+    ImGui::TextColored(kErrorColor, "%s", session.save_as_error.c_str());
+  bool close = false;
+  if (ImGui::Button("Save", ImVec2(100, 0)) || entered) {
+    const std::filesystem::path path = session.save_as_path;
+    if (!is_project_path(path)) {
+      session.save_as_error = "The name must end in .a3dproj";
+    } else if (save_document_as(state, path)) {
+      close = true;
+      if (auto then = std::exchange(session.after_save_as, std::nullopt)) {
+        request_action(state, *then);
+      }
+    } else {
+      // The popup would hide behind this modal: show the reason here instead.
+      session.save_as_error = state.error_popup.value_or("Cannot save");
+      state.error_popup.reset();
+    }
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel", ImVec2(100, 0)) || escape_pressed()) {
+    session.after_save_as.reset();
+    close = true;
+  }
+  if (close) {
+    session.save_as_open = false;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndPopup();
+}
+
+void draw_unsaved_prompt(AppState& state) {
+  if (!state.project.unsaved_prompt) return;
+  ImGui::OpenPopup("Unsaved changes");
+  center_next_window();
+  if (!ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+    return;
+  const std::string name = state.document ? window_title(state).substr(12) : "the document";
+  ImGui::Text("Save the changes to %s?", name.c_str());
+  ImGui::TextDisabled("Without saving, they are lost.");
+  ImGui::Spacing();
+  int answer = -1;
+  if (ImGui::Button("Save", ImVec2(110, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER)) answer = 0;
+  ImGui::SameLine();
+  if (ImGui::Button("Don't Save", ImVec2(110, 0))) answer = 1;
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel", ImVec2(110, 0)) || escape_pressed()) answer = 2;
+  if (answer >= 0) {
+    ImGui::CloseCurrentPopup();
+    answer_unsaved_prompt(state, answer);
+  }
+  ImGui::EndPopup();
+}
+
+void draw_problems_popup(AppState& state) {
+  if (!state.project.problems_popup) return;
+  ImGui::OpenPopup("Opened with problems");
+  center_next_window();
+  ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0), ImVec2(760, 480));
+  if (ImGui::BeginPopupModal("Opened with problems", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::PushTextWrapPos(720.0f);
+    ImGui::TextUnformatted(state.project.problems_popup->c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::Spacing();
+    if (ImGui::Button("OK", ImVec2(100, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER) ||
+        escape_pressed()) {
+      state.project.problems_popup.reset();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+}
+
+void draw_recovery_offer(AppState& state) {
+  if (!state.project.recovery_offer) return;
+  ImGui::OpenPopup("Recover unsaved work");
+  center_next_window();
+  if (!ImGui::BeginPopupModal("Recover unsaved work", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+    return;
+  const RecoveryOffer& offer = *state.project.recovery_offer;
+  ImGui::Text("Recover unsaved work from %s (%s)?", offer.name.c_str(), offer.time.c_str());
+  ImGui::TextDisabled("Animate3D did not close cleanly; this was autosaved before it stopped.");
+  if (!offer.original.empty())
+    ImGui::TextDisabled("Saving it writes %s.", offer.original.string().c_str());
+  ImGui::Spacing();
+  if (ImGui::Button("Recover", ImVec2(110, 0))) {
+    ImGui::CloseCurrentPopup();
+    request_action(state, {PendingAction::Kind::kRecover, {}});
+  } else {
+    ImGui::SameLine();
+    if (ImGui::Button("Discard", ImVec2(110, 0))) {
+      ImGui::CloseCurrentPopup();
+      discard_offered_recovery(state);
+    }
+  }
+  ImGui::EndPopup();
+}
+
+}  // namespace
+
+void open_browser_near_document(AppState& state) {
+  std::filesystem::path directory;
+  if (state.document) {
+    directory = state.document->file.project.empty()
+                    ? std::filesystem::absolute(state.document->mesh.file).parent_path()
+                    : state.document->file.project.parent_path();
+  }
+  state.file_browser.title = "Open Mesh or Project";
+  open_file_browser(state.file_browser, directory);
+}
+
+void draw_file_menu(AppState& state) {
+  if (!ImGui::BeginMenu("File")) return;
+  const bool has_document = state.document.has_value();
+  if (ImGui::MenuItem("New Project", "Ctrl+N"))
+    request_action(state, {PendingAction::Kind::kNew, {}});
+  if (ImGui::MenuItem("Open...", "Ctrl+O")) open_browser_near_document(state);
+  if (ImGui::BeginMenu("Open Recent", !state.recent_files.files().empty())) {
+    for (const auto& file : state.recent_files.files()) {
+      if (ImGui::MenuItem(file.string().c_str())) state.pending_opens.push_back(file);
+    }
+    ImGui::EndMenu();
+  }
+  ImGui::Separator();
+  if (ImGui::MenuItem("Save", "Ctrl+S", false, has_document)) save(state);
+  if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S", false, has_document))
+    open_save_as_dialog(state);
+  ImGui::Separator();
+  if (ImGui::MenuItem("Record AVI...", "Ctrl+Shift+R", false, has_document))
+    open_record_dialog(state);
+  ImGui::Separator();
+  if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit(state);
+  ImGui::EndMenu();
+}
+
+void handle_file_shortcuts(AppState& state) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput || !io.KeyCtrl) return;
+  if (ImGui::IsKeyPressed(GLFW_KEY_N, false))
+    request_action(state, {PendingAction::Kind::kNew, {}});
+  if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
+  if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
+    if (io.KeyShift)
+      open_save_as_dialog(state);
+    else
+      save(state);
+  }
+  if (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_R, false) && state.document)
+    open_record_dialog(state);
+  if (ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request_quit(state);
+}
+
+void draw_project_dialogs(AppState& state) {
+  draw_record_dialog(state);
+  draw_save_as(state);
+  draw_unsaved_prompt(state);
+  draw_problems_popup(state);
+  draw_recovery_offer(state);
+}
+
+}  // namespace a3d

@@ -1,0 +1,16 @@
+// The File menu and its modals (Save As, the unsaved-changes question, problems found on
+// opening, the recovery offer, Record AVI), drawn from AppState; the logic is in
+// project_commands.h and record_dialog.h.
+#pragma once
+
+#include "app/gui/app_state.h"
+
+namespace a3d {
+
+void draw_file_menu(AppState& state);         // inside the main menu bar
+void handle_file_shortcuts(AppState& state);  // Ctrl+N, O, S, Shift+S, Shift+R, Q
+void draw_project_dialogs(AppState& state);
+// Shows the file browser for meshes and projects, in the document's folder.
+void open_browser_near_document(AppState& state);
+
+}  // namespace a3d

@@ -1,0 +1,94 @@
+// The state behind the File menu: where the document is saved, whether it has changed since,
+// autosave and recovery, and the Record AVI dialog. Kept apart from app_state.h so that the
+// project and recording work stays in its own files (see project_commands.h, record_dialog.h).
+#pragma once
+
+#include "app/gui/video_export.h"
+#include "app/project.h"
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+// What a document knows about the file it lives in.
+struct DocumentFile {
+  std::filesystem::path project;  // the .a3dproj it was opened from or saved to; empty: none yet
+  std::string mesh_bytes;         // the mesh file's contents, copied into a package on save
+  RenderSettings render;          // the Record dialog's last settings, saved with the project
+  // The fingerprint (see document_fingerprint) of the last open or save; none: take the first
+  // one computed as the baseline (a document made by open_mesh and the command line).
+  std::optional<std::string> saved_fingerprint;
+  std::string fingerprint;  // the latest one computed
+  std::chrono::steady_clock::time_point fingerprinted{};
+};
+
+// Something that would drop unsaved changes, waiting for the user's Save / Don't Save / Cancel.
+struct PendingAction {
+  enum class Kind { kNew, kOpen, kQuit, kRecover };
+  Kind kind = Kind::kQuit;
+  std::filesystem::path file;  // kOpen
+};
+
+struct RecoveryOffer {
+  std::filesystem::path package;    // the recovery .a3dproj
+  std::filesystem::path note;       // its JSON note
+  std::filesystem::path original;   // the project it was autosaved from; empty: never saved
+  std::filesystem::path mesh_file;  // the mesh the document was opened from
+  std::string name;                 // the document's name, as the offer shows it
+  std::string time;                 // when it was written, local time
+};
+
+struct ProjectSession {
+  // Screenshots and scripts never wait for an answer: unsaved changes are then dropped.
+  bool never_ask = false;
+  std::optional<PendingAction> unsaved_prompt;  // the modal is shown while set
+  std::optional<PendingAction> after_save_as;   // runs once Save As (from the prompt) succeeds
+  bool save_as_open = false;                    // the Save As modal
+  std::string save_as_path;
+  std::string save_as_error;
+  std::optional<std::string> problems_popup;    // "opened with problems: ..."
+  std::optional<RecoveryOffer> recovery_offer;  // the modal shown at start
+  std::filesystem::path recovery_directory;     // empty: autosave has nowhere to go
+  double autosave_seconds = 180.0;              // 0: off
+  std::chrono::steady_clock::time_point last_autosave = std::chrono::steady_clock::now();
+  std::filesystem::path last_recovery;  // the package autosave wrote, removed when saved
+  std::string window_title;             // what the window shows now
+};
+
+// A copy of what is being recorded: the export points into it, and the user may open another
+// file while it runs.
+struct RecordScene {
+  LoadedMesh mesh;
+  std::optional<Skeleton> skeleton;
+  std::optional<SkinWeights> weights;
+  std::optional<Clip> clip;
+};
+
+struct RecordSession {
+  bool dialog_open = false;
+  // The form.
+  std::string path;
+  int width = 1280, height = 720;
+  double frame_rate = 24.0;
+  int first_frame = 1, last_frame = 48;
+  std::string codec = kDefaultVideoCodec;
+  int quality = 80;
+  bool draw_skeleton = false;
+  bool dual_quaternion = false;
+  std::vector<VideoCodecInfo> codecs;  // what this FFmpeg can put in an AVI, asked once
+  std::string note;                    // e.g. "width rounded up to 642 (even sizes only)"
+  std::string error;                   // why it cannot record, or why it failed
+  std::string result;                  // the finished file: path, size, duration
+  // The run.
+  std::unique_ptr<RecordScene> scene;
+  std::unique_ptr<VideoExport> video;
+  std::filesystem::path file;  // what the run writes
+  std::chrono::steady_clock::time_point started{};
+};
+
+}  // namespace a3d

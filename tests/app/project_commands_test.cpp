@@ -1,0 +1,300 @@
+// The File menu's commands without a window: projects opened and saved, unsaved changes,
+// the question before dropping them, autosave and recovery.
+#include "app/gui/project_commands.h"
+#include "app/gui/application.h"
+
+#include "engine/file_io.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+#include <chrono>
+#include <thread>
+
+namespace a3d {
+namespace {
+
+std::filesystem::path sample_asset(const std::string& name) {
+  return test::source_dir() / "assets" / name;
+}
+
+bool log_contains(const AppState& state, const std::string& words) {
+  for (const LogEntry& entry : state.log.entries())
+    if (entry.text.find(words) != std::string::npos) return true;
+  return false;
+}
+
+// An application state whose settings and recovery packages go to a scratch folder, with
+// the bundled elephant, its rig and its loop open and unchanged.
+struct ProjectApp {
+  test::ScratchDir dir;
+  AppState state;
+  ProjectApp() {
+    state.settings_file = dir / "settings.json";
+    state.project.recovery_directory = dir / "recovery";
+    state.project.never_ask = false;
+    REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+    REQUIRE(load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+    REQUIRE(load_animation(state, sample_asset("elephant.a3d")));
+    mark_document_saved(state);
+  }
+  // A second window's state on the same settings and recovery folder.
+  void share_folders(AppState& other) const {
+    other.settings_file = state.settings_file;
+    other.project.recovery_directory = state.project.recovery_directory;
+  }
+  void edit() {
+    state.document->file.render.video.width = 640;  // the Record dialog's size, say
+    update_fingerprint(state, std::chrono::steady_clock::now(), true);
+  }
+};
+
+}  // namespace
+
+TEST_CASE_FIXTURE(ProjectApp,
+                  "a saved project opens again with its rig, clip, camera and settings") {
+  const std::filesystem::path package = dir / "elephant.a3dproj";
+  state.document->file.render.video.width = 320;
+  state.document->file.render.draw_skeleton = true;
+  CameraPose pose = state.camera.pose();
+  pose.yaw = 1.25f;
+  state.camera.set_pose(pose);
+  REQUIRE(save_document_as(state, package));
+  CHECK(state.document->file.project == std::filesystem::absolute(package));
+  CHECK_FALSE(has_unsaved_changes(state));
+  CHECK(state.recent_files.files().front().filename() == "elephant.a3dproj");
+
+  AppState other;
+  share_folders(other);
+  REQUIRE(open_project(other, package));
+  const Document& reopened = *other.document;
+  CHECK(reopened.file.project.filename() == "elephant.a3dproj");
+  CHECK(reopened.mesh.raw.positions.size() == state.document->mesh.raw.positions.size());
+  CHECK(reopened.file.mesh_bytes == read_file(sample_asset("elephant.off")));
+  REQUIRE(reopened.rig.has_value());
+  CHECK(reopened.rig->skeleton.joints.size() == 36);
+  CHECK(reopened.rig->weights.vertices.size() == reopened.mesh.raw.positions.size());
+  REQUIRE(reopened.animation.has_value());
+  CHECK(reopened.animation->clip->key_count() == state.document->animation->clip->key_count());
+  CHECK(reopened.animation->file.stem() == "elephant");
+  CHECK(reopened.file.render.video.width == 320);
+  CHECK(reopened.file.render.draw_skeleton);
+  CHECK(other.camera.pose().yaw == doctest::Approx(1.25f));
+  CHECK_FALSE(other.frame_all_requested);
+  CHECK_FALSE(other.project.problems_popup.has_value());
+  CHECK_FALSE(other.error_popup.has_value());
+  CHECK_FALSE(has_unsaved_changes(other));
+  CHECK(window_title(other) == "Animate3D - elephant.a3dproj");
+  CHECK(document_fingerprint(reopened) == document_fingerprint(*state.document));
+  // The user's mesh is never written; the package holds its own copy.
+  CHECK(read_file(sample_asset("elephant.off")) == reopened.file.mesh_bytes);
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "a damaged package opens what it can and lists what is missing") {
+  const std::filesystem::path package = dir / "damaged.a3dproj";
+  REQUIRE(save_document_as(state, package));
+  for (const auto& entry : std::filesystem::directory_iterator(package))
+    if (entry.path().extension() == ".weights") std::filesystem::remove(entry.path());
+
+  AppState other;
+  share_folders(other);
+  REQUIRE(open_project(other, package));
+  CHECK(other.document.has_value());
+  CHECK_FALSE(other.document->rig.has_value());
+  REQUIRE(other.project.problems_popup.has_value());
+  CHECK(other.project.problems_popup->find("damaged.a3dproj opened with problems") !=
+        std::string::npos);
+  CHECK(other.project.problems_popup->find("weights") != std::string::npos);
+  CHECK(log_contains(other, "weights"));
+  CHECK_FALSE(other.error_popup.has_value());
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "a package with no mesh is refused and the open model stays") {
+  const std::filesystem::path package = dir / "empty.a3dproj";
+  std::filesystem::create_directories(package);
+  CHECK_FALSE(open_project(state, package));
+  REQUIRE(state.error_popup.has_value());
+  CHECK(state.error_popup->find("empty.a3dproj") != std::string::npos);
+  CHECK(state.document->mesh.file.filename() == "elephant.off");
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "an edit marks the document unsaved and saving clears it") {
+  CHECK_FALSE(has_unsaved_changes(state));
+  CHECK(window_title(state) == "Animate3D - elephant.off");
+  edit();
+  CHECK(has_unsaved_changes(state));
+  CHECK(window_title(state) == "Animate3D - elephant.off *");
+  // The camera is not part of the document's changes.
+  CameraPose pose = state.camera.pose();
+  pose.distance *= 2.0f;
+  state.camera.set_pose(pose);
+  REQUIRE(save_document_as(state, dir / "edited.a3dproj"));
+  CHECK_FALSE(has_unsaved_changes(state));
+  CHECK(window_title(state) == "Animate3D - edited.a3dproj");
+  // A new clip is a change too.
+  REQUIRE(load_animation(state, sample_asset("elephant.a3d")));
+  update_fingerprint(state, std::chrono::steady_clock::now(), true);
+  CHECK_FALSE(has_unsaved_changes(state));  // the same clip again: nothing to save
+  state.camera.set_pose(pose);
+  REQUIRE(save_document(state));
+  CHECK(log_contains(state, "Saved "));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "the fingerprint is recomputed at most once a second") {
+  const auto start = std::chrono::steady_clock::now();
+  update_fingerprint(state, start, true);
+  state.document->file.render.video.height = 480;
+  update_fingerprint(state, start + std::chrono::milliseconds(500));
+  CHECK_FALSE(has_unsaved_changes(state));  // not looked at again yet
+  update_fingerprint(state, start + std::chrono::milliseconds(1500));
+  CHECK(has_unsaved_changes(state));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "dropping unsaved changes asks first: cancel keeps them") {
+  edit();
+  request_action(state, {PendingAction::Kind::kNew, {}});
+  REQUIRE(state.project.unsaved_prompt.has_value());
+  CHECK(state.document.has_value());
+  answer_unsaved_prompt(state, 2);  // Cancel
+  CHECK_FALSE(state.project.unsaved_prompt.has_value());
+  CHECK(state.document.has_value());
+
+  request_quit(state);
+  REQUIRE(state.project.unsaved_prompt.has_value());
+  CHECK_FALSE(state.quit_requested);
+  answer_unsaved_prompt(state, 0);  // Save: no project yet, so Save As comes first
+  CHECK(state.project.save_as_open);
+  CHECK(state.project.save_as_path.ends_with("elephant.a3dproj"));
+  CHECK(state.project.after_save_as.has_value());
+  CHECK_FALSE(state.quit_requested);
+
+  state.project.save_as_open = false;
+  request_action(state, {PendingAction::Kind::kOpen, test::shared_mesh("eight.off")});
+  answer_unsaved_prompt(state, 1);  // Don't Save
+  CHECK(state.document->mesh.file.filename() == "eight.off");
+  CHECK_FALSE(has_unsaved_changes(state));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "saved work and scripts are not asked about") {
+  request_action(state, {PendingAction::Kind::kNew, {}});
+  CHECK_FALSE(state.project.unsaved_prompt.has_value());
+  CHECK_FALSE(state.document.has_value());
+  CHECK(window_title(state) == "Animate3D");
+
+  REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+  REQUIRE(load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+  // The rig came after the mesh: the document has changed since it was opened.
+  update_fingerprint(state, std::chrono::steady_clock::now(), true);
+  state.project.never_ask = true;  // a screenshot run
+  edit();
+  request_quit(state);
+  CHECK(state.quit_requested);
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "an autosave writes a recovery package that a clean exit removes") {
+  edit();
+  const auto now = std::chrono::steady_clock::now();
+  state.project.autosave_seconds = 60.0;
+  state.project.last_autosave = now;
+  tick_project(state, now + std::chrono::seconds(30));
+  CHECK(state.project.last_recovery.empty());  // not yet due
+  tick_project(state, now + std::chrono::seconds(61));
+  const std::filesystem::path package = dir / "recovery" / "elephant.a3dproj";
+  CHECK(state.project.last_recovery == package);
+  CHECK(std::filesystem::exists(package / "manifest.json"));
+  CHECK(std::filesystem::exists(dir / "recovery" / "elephant.json"));
+  CHECK(log_contains(state, "Autosaved to"));
+
+  end_project_session(state, true);
+  CHECK_FALSE(std::filesystem::exists(package));
+  CHECK_FALSE(std::filesystem::exists(dir / "recovery" / "elephant.json"));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "nothing unsaved, no autosave; a save removes the recovery package") {
+  const auto now = std::chrono::steady_clock::now();
+  state.project.autosave_seconds = 1.0;
+  tick_project(state, now + std::chrono::seconds(5));
+  CHECK(state.project.last_recovery.empty());
+
+  edit();
+  REQUIRE(autosave_now(state));
+  REQUIRE(std::filesystem::exists(state.project.last_recovery));
+  REQUIRE(save_document_as(state, dir / "saved.a3dproj"));
+  CHECK_FALSE(std::filesystem::exists(dir / "recovery" / "elephant.a3dproj"));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "a recovery package found at start is offered and recovers unsaved") {
+  REQUIRE(save_document_as(state, dir / "work.a3dproj"));
+  edit();
+  REQUIRE(autosave_now(state));  // and then the app is killed: no clean exit
+
+  AppState next;
+  share_folders(next);
+  find_recovery(next);
+  REQUIRE(next.project.recovery_offer.has_value());
+  const RecoveryOffer& offer = *next.project.recovery_offer;
+  CHECK(offer.name == "work.a3dproj");
+  CHECK(offer.original == std::filesystem::absolute(dir / "work.a3dproj"));
+  CHECK_FALSE(offer.time.empty());
+
+  REQUIRE(recover_offered(next));
+  CHECK_FALSE(next.project.recovery_offer.has_value());
+  REQUIRE(next.document.has_value());
+  CHECK(next.document->file.project == std::filesystem::absolute(dir / "work.a3dproj"));
+  CHECK(next.document->file.render.video.width == 640);
+  CHECK(has_unsaved_changes(next));
+  CHECK(window_title(next) == "Animate3D - work.a3dproj *");
+  // The recovery package is not a recent file; the project it came from is.
+  for (const auto& file : next.recent_files.files()) CHECK(file.parent_path() != dir / "recovery");
+
+  // Saving writes the original project and removes the recovery.
+  REQUIRE(save_document(next));
+  CHECK_FALSE(std::filesystem::exists(dir / "recovery" / "work.a3dproj"));
+  AppState third;
+  share_folders(third);
+  find_recovery(third);
+  CHECK_FALSE(third.project.recovery_offer.has_value());
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "a discarded recovery is gone") {
+  edit();
+  REQUIRE(autosave_now(state));
+  AppState next;
+  share_folders(next);
+  find_recovery(next);
+  REQUIRE(next.project.recovery_offer.has_value());
+  CHECK(next.project.recovery_offer->name == "elephant.off");
+  discard_offered_recovery(next);
+  CHECK_FALSE(std::filesystem::exists(dir / "recovery" / "elephant.a3dproj"));
+  CHECK_FALSE(std::filesystem::exists(dir / "recovery" / "elephant.json"));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "Save As refuses a name that is not a project's") {
+  CHECK_FALSE(save_document_as(state, dir / "elephant.zip"));
+  REQUIRE(state.error_popup.has_value());
+  CHECK(state.error_popup->find(".a3dproj") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "elephant.zip"));
+  CHECK(default_project_path(*state.document) ==
+        std::filesystem::absolute(sample_asset("elephant.a3dproj")));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig takes well under a frame's budget") {
+  REQUIRE(open_mesh(state, test::shared_mesh("man.off")));
+  state.rig_params.resolution = 64;
+  start_rig(state);
+  while (rig_running(state)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  collect_finished_rig(state);
+  REQUIRE(state.document->rig.has_value());
+  const auto start = std::chrono::steady_clock::now();
+  REQUIRE(save_document_as(state, dir / "man.a3dproj"));
+  const double save_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const auto fingerprint_start = std::chrono::steady_clock::now();
+  document_fingerprint(*state.document);
+  const double fingerprint_ms = std::chrono::duration<double, std::milli>(
+                                    std::chrono::steady_clock::now() - fingerprint_start)
+                                    .count();
+  MESSAGE("man.off: save " << save_ms << " ms, fingerprint " << fingerprint_ms << " ms");
+  CHECK(save_ms < 500.0);  // generous: CI machines are slow; measured numbers are in the docs
+}
+
+}  // namespace a3d
