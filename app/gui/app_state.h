@@ -109,6 +109,7 @@ struct AppState {
 
   ProjectSession project;  // saving, unsaved changes, autosave and recovery
   RecordSession record;    // the Record AVI dialog and its export
+  LibrarySession library;  // "Find similar" in the skeleton library
 };
 
 }  // namespace a3d

@@ -1,6 +1,7 @@
 #include "app/gui/panels.h"
 
 #include "app/gui/application.h"
+#include "app/gui/library_panel.h"
 #include "app/gui/project_dialogs.h"
 
 #define GLFW_INCLUDE_NONE
@@ -551,6 +552,7 @@ void draw_pipeline_panel(AppState& state, const Rect& rect) {
     }
     ImGui::SetNextItemOpen(true, ImGuiCond_Once);
     if (ImGui::CollapsingHeader("Skeleton extraction")) draw_rig_controls(state);
+    if (ImGui::CollapsingHeader("Skeleton library")) draw_library_section(state);
   }
   ImGui::End();
 }

@@ -5,6 +5,8 @@
 
 #include "app/gui/video_export.h"
 #include "app/project.h"
+#include "engine/worker.h"
+#include "skeleton/skeleton_library.h"
 
 #include <chrono>
 #include <filesystem>
@@ -89,6 +91,30 @@ struct RecordSession {
   std::unique_ptr<VideoExport> video;
   std::filesystem::path file;  // what the run writes
   std::chrono::steady_clock::time_point started{};
+};
+
+// The Pipeline panel's "Find similar": the open mesh matched against the skeleton library, and
+// a match used as its rig. Both run on a worker thread, which writes only `shared`.
+struct LibrarySession {
+  struct Shared {
+    std::vector<LibraryEntry> entries;  // what the match ran against
+    std::optional<LibraryPlan> plan;
+    std::optional<LibraryRigResult> rig;
+    std::string error;
+    std::atomic<float> progress{0.0f};
+    bool cancelled = false;
+  };
+  enum class Kind { kMatch, kUse };
+  Worker worker;
+  std::shared_ptr<Shared> shared;  // the running task's
+  Kind kind = Kind::kMatch;
+  int document_revision = -1;     // the document it works for
+  std::filesystem::path library;  // empty: the default library file
+  // The last finished match, for the mesh of `matched_revision`.
+  std::vector<LibraryEntry> entries;
+  std::optional<LibraryPlan> plan;
+  int matched_revision = -1;
+  std::string message;  // what happened last, for the panel
 };
 
 }  // namespace a3d

@@ -298,3 +298,42 @@ TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig takes well under a fr
 }
 
 }  // namespace a3d
+
+#include "app/gui/library_panel.h"
+#include "app/skeleton_library_store.h"
+#include "skeleton/shape_descriptor.h"
+
+namespace a3d {
+
+TEST_CASE_FIXTURE(ProjectApp, "Find similar ranks the library and Use rigs the mesh from a match") {
+  state.library.library = dir / "library.sqlite";
+  {
+    SkeletonLibraryStore store(state.library.library);
+    const RawMesh& mesh = state.document->mesh.raw;
+    const ShapeDescriptor descriptor = compute_shape_descriptor(mesh);
+    store.add("elephant", "elephant.off", descriptor,
+              normalize_skeleton(state.document->rig->skeleton, descriptor),
+              int(mesh.positions.size()), int(mesh.triangles.size()));
+  }
+  state.document->rig.reset();
+  auto wait = [&] {
+    while (state.library.worker.running())
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    collect_library_task(state);
+  };
+  REQUIRE(start_library_match(state));
+  wait();
+  REQUIRE(state.library.plan.has_value());
+  REQUIRE(state.library.plan->ranked.size() == 1);
+  CHECK(state.library.plan->ranked[0].similarity > 0.99);
+  CHECK(state.library.plan->action == LibraryAction::kReuse);
+
+  REQUIRE(use_library_match(state, 0));
+  wait();
+  REQUIRE(state.document->rig.has_value());
+  CHECK(state.document->rig->skeleton.joints.size() == 36);
+  CHECK(state.document->rig->weights.vertices.size() == state.document->mesh.raw.positions.size());
+  CHECK(log_contains(state, "Placed from the library"));
+}
+
+}  // namespace a3d
