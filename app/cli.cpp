@@ -255,7 +255,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
   const bool has_rig = request.skel || request.rig || !request.file;
   if (request.anim && !has_rig)
     throw UsageError("--anim needs a rig: --skel S --weights W, or --rig");
-  if ((request.frame || request.pause) && !request.anim && request.file)
+  const bool project = request.file && request.file->extension() == ".a3dproj";
+  if ((request.frame || request.pause) && !request.anim && request.file && !project)
     throw UsageError(std::string(request.frame ? "--frame" : "--pause") +
                      " needs an animation (--anim CLIP.a3d)");
   return request;

@@ -265,11 +265,10 @@ bool load_rig_files(AppState& state, const std::filesystem::path& skel,
   try {
     Skeleton skeleton = read_skeleton(skel);
     SkinWeights weights = read_skin_weights(weights_file, skeleton);
-    const std::string counts = skel.filename().string() + ": " +
-                               std::to_string(skeleton.joints.size()) + " joints, " +
-                               std::to_string(skeleton.bone_count()) + " bones; " +
-                               weights_file.filename().string() + ": " +
-                               std::to_string(weights.vertices.size()) + " vertices weighted";
+    const std::string counts =
+        skel.filename().string() + ": " + std::to_string(skeleton.joints.size()) + " joints, " +
+        std::to_string(skeleton.bone_count()) + " bones; " + weights_file.filename().string() +
+        ": " + std::to_string(weights.vertices.size()) + " vertices weighted";
     if (!install_rig(state, std::move(skeleton), std::move(weights), weights_file)) return false;
     state.document->rig_file = skel;
     state.log.info(counts);
@@ -598,6 +597,10 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       if (request.pause) set_playing(state, false);
     };
     if (rig_loaded && anim && exit_code == kExitOk) start_animation();
+    if (opened && !anim && is_project_path(first)) {  // a project brings its own clip
+      if (request.frame) set_playback_frame(state, *request.frame);
+      if (request.pause) set_playing(state, false);
+    }
     mark_document_saved(state);  // what the command line opened is the unchanged document
     if (request.dialog == "record") open_record_dialog(state);
     if (request.dialog == "save-as") open_save_as_dialog(state);

@@ -98,6 +98,8 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
                      package / "weights")) {
       problems.push_back(state.error_popup.value_or("the weights do not fit the mesh"));
       state.error_popup.reset();
+    } else {
+      state.document->rig_file = package;  // the panel's "Read from" names the project
     }
   }
   if (!project.clips.empty()) {
