@@ -35,7 +35,7 @@ constexpr const char* kUsage =
 
 Usage:
   animate3d [options]              open the bundled sample character in the window
-  animate3d open FILE [options]    open a mesh (.off or .obj) in the window
+  animate3d open FILE [options]    open a mesh (.off or .obj) or a project (NAME.a3dproj)
       --screenshot OUT.png         render, save a PNG of the whole window, and exit
       --frames N                   frames to render before the screenshot (default 6)
       --size WxH                   window size in pixels (default 1600x960)
@@ -59,6 +59,9 @@ Usage:
       --script FILE                run the user actions in FILE, one a line (rig, select,
                                    rotate, key, frame, screenshot, expect, quit, ...; see
                                    docs/user-guide.md), then exit; a bad line exits 2
+      --autosave-seconds N         autosave unsaved changes every N seconds (default: the
+                                   settings' autosave_minutes, 3; 0 turns it off)
+      --dialog record|save-as      open that dialog at start (for screenshots)
   animate3d info MESH [--json]     report what the mesh is made of
   animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
       --out DIR                    where to write (default: the current directory)
@@ -237,6 +240,14 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
         throw UsageError("--size takes WxH, such as 1280x720, not '" + size + "'");
       request.width = parse_positive_int(size.substr(0, x), "--size width");
       request.height = parse_positive_int(size.substr(x + 1), "--size height");
+    } else if (arg == "--autosave-seconds") {
+      request.autosave_seconds = parse_number(cursor.value_of(arg), arg);
+      if (!(*request.autosave_seconds >= 0.0))
+        throw UsageError("--autosave-seconds takes 0 (off) or more");
+    } else if (arg == "--dialog") {
+      request.dialog = cursor.value_of(arg);
+      if (request.dialog != "record" && request.dialog != "save-as")
+        throw UsageError("--dialog takes record or save-as, not '" + request.dialog + "'");
     } else if (arg.starts_with("--")) {
       throw UsageError("open: unknown option " + arg);
     } else if (request.file) {
@@ -258,7 +269,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
   const bool has_rig = request.skel || request.rig || !request.file;
   if (request.anim && !has_rig)
     throw UsageError("--anim needs a rig: --skel S --weights W, or --rig");
-  if ((request.frame || request.pause) && !request.anim && request.file)
+  const bool project = request.file && request.file->extension() == ".a3dproj";
+  if ((request.frame || request.pause) && !request.anim && request.file && !project)
     throw UsageError(std::string(request.frame ? "--frame" : "--pause") +
                      " needs an animation (--anim CLIP.a3d)");
   return request;

@@ -41,7 +41,9 @@ struct GuiRequest {
   bool pause = false;                         // start paused
   // User actions to run, one a line (app/gui/script.h); the window exits after the last.
   std::optional<std::filesystem::path> script;
-  int frames = 3;  // frames rendered before the screenshot
+  int frames = 3;                          // frames rendered before the screenshot
+  std::optional<double> autosave_seconds;  // overrides settings.json (tests; 0: off)
+  std::string dialog;  // "record" or "save-as": open that dialog at start (for screenshots)
   int width = 1600;
   int height = 960;
 };

@@ -9,6 +9,7 @@
 #include "app/app_log.h"
 #include "app/gui/document_history.h"
 #include "app/gui/file_browser.h"
+#include "app/gui/project_state.h"
 #include "app/settings.h"
 #include "engine/camera.h"
 #include "engine/line_graph.h"
@@ -69,6 +70,7 @@ struct Document {
   int skeleton_serial = 0;  // the skeleton's version; a weights job is for one version
   int last_skeleton_serial = 0;
   bool weights_exact = true;  // false while the weights are a stand-in after a rig edit
+  DocumentFile file;  // its project package, saved state and render settings
 };
 
 // A rig running on its worker thread. The worker writes only `shared`; the UI reads the
@@ -155,6 +157,10 @@ struct AppState {
   std::optional<std::vector<float>> frame_times;  // each frame's ms while a script records
 
   std::vector<std::filesystem::path> pending_opens;  // from drops and menus, opened next frame
+
+  ProjectSession project;  // saving, unsaved changes, autosave and recovery
+  RecordSession record;    // the Record AVI dialog and its export
+  LibrarySession library;  // "Find similar" in the skeleton library
 };
 
 }  // namespace a3d

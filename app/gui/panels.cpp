@@ -2,6 +2,8 @@
 
 #include "app/gui/application.h"
 #include "app/gui/viewport_tools.h"
+#include "app/gui/library_panel.h"
+#include "app/gui/project_dialogs.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -59,13 +61,6 @@ bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra = 0)
   return ImGui::Begin(name, nullptr, kPanelFlags | extra);
 }
 
-void open_browser_near_document(AppState& state) {
-  std::filesystem::path directory;
-  if (state.document)
-    directory = std::filesystem::absolute(state.document->mesh.file).parent_path();
-  open_file_browser(state.file_browser, directory);
-}
-
 void begin_rename(AppState& state, int joint) {
   if (!state.document || !state.document->rig || joint < 0) return;
   state.renaming_joint = joint;
@@ -74,18 +69,7 @@ void begin_rename(AppState& state, int joint) {
 
 void draw_menu_bar(AppState& state) {
   if (!ImGui::BeginMainMenuBar()) return;
-  if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open...", "Ctrl+O")) open_browser_near_document(state);
-    if (ImGui::BeginMenu("Open Recent", !state.recent_files.files().empty())) {
-      for (const auto& file : state.recent_files.files()) {
-        if (ImGui::MenuItem(file.string().c_str())) state.pending_opens.push_back(file);
-      }
-      ImGui::EndMenu();
-    }
-    ImGui::Separator();
-    if (ImGui::MenuItem("Quit", "Ctrl+Q")) state.quit_requested = true;
-    ImGui::EndMenu();
-  }
+  draw_file_menu(state);
   const bool rigged = state.document && state.document->rig;
   const bool joint_selected = rigged && state.selected_joint >= 0;
   const bool has_clip = state.document && state.document->animation;
@@ -177,8 +161,7 @@ void draw_menu_bar(AppState& state) {
 void handle_shortcuts(AppState& state) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;
-  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
-  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) state.quit_requested = true;
+  handle_file_shortcuts(state);
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_controls_help = !state.show_controls_help;
   const bool shift = io.KeyShift;
   if (io.KeyCtrl && !io.KeyAlt && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) {
@@ -976,6 +959,7 @@ void draw_pipeline_panel(AppState& state, const Rect& rect) {
     }
     ImGui::SetNextItemOpen(true, ImGuiCond_Once);
     if (ImGui::CollapsingHeader("Skeleton extraction")) draw_rig_controls(state);
+    if (ImGui::CollapsingHeader("Skeleton library")) draw_library_section(state);
   }
   ImGui::End();
 }
@@ -1280,7 +1264,9 @@ void draw_controls_help(AppState& state) {
         {"Left / Right", "One frame back / on"},
         {"Up / Down", "Next / previous key (of the selected joint)"},
         {"Click or drag the frame ruler", "Go to that frame"},
-        {"Ctrl+O", "Open a mesh"},
+        {"Ctrl+O", "Open a mesh or project"},
+        {"Ctrl+S / Ctrl+Shift+S", "Save / Save the project as"},
+        {"Ctrl+Shift+R", "Record an AVI preview"},
         {"Drop a file on the window", "Open it"},
         {"Ctrl+Q", "Quit"},
         {"F1", "This help"},
@@ -1318,6 +1304,7 @@ void draw_main_window(AppState& state, ViewportResources& viewport, float frame_
 
   if (auto chosen = draw_file_browser(state.file_browser)) state.pending_opens.push_back(*chosen);
   draw_controls_help(state);
+  draw_project_dialogs(state);
   draw_error_popup(state);
 }
 
