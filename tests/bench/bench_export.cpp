@@ -7,7 +7,9 @@
 //   xvfb-run -a build/bin/bench_export [meshes dir] [--frames N] [--codec NAME]
 #include "animation/clip.h"
 #include "app/gui/video_export.h"
+#include "engine/file_io.h"
 #include "engine/mesh_io.h"
+#include "engine/video_encoder.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_support.h"
 
@@ -104,6 +106,18 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
   const std::string decode = "ffmpeg -v error -y -i '" + (dir / "frames.avi").string() +
                              "' -f rawvideo -pix_fmt rgba '" + (dir / "frames.rgba").string() + "'";
   if (std::system(decode.c_str()) != 0) return 1;
+  // Our encoder alone on those frames, nothing else running: what to set beside FFmpeg's.
+  double encoder_alone_s = 0.0;
+  {
+    const std::string frames_data = read_file(dir / "frames.rgba");
+    const std::size_t frame_bytes = 1280u * 720u * 4u;
+    start = Clock::now();
+    VideoEncoder encoder(dir / "alone.avi", job.video);
+    for (std::size_t offset = 0; offset + frame_bytes <= frames_data.size(); offset += frame_bytes)
+      encoder.add_frame(reinterpret_cast<const std::uint8_t*>(frames_data.data() + offset));
+    encoder.finish();
+    encoder_alone_s = seconds_since(start);
+  }
   const int qscale = 2 + 29 * (100 - job.video.quality) / 99;
   const std::string encode =
       "ffmpeg -v error -y -f rawvideo -pix_fmt rgba -s 1280x720 -r 24 -i '" +
@@ -131,8 +145,10 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
   std::printf("| encoding (worker thread) | %.2f |\n", t.encoding_ms / n);
   std::printf("\n| whole export | frames/s |\n|---|---:|\n");
   std::printf("| ours, end to end | %.1f |\n", n / ours_s);
-  std::printf("| ours, conversion + encoding only | %.1f |\n",
+  std::printf("| ours, conversion + encoding during the export (beside the renderer) | %.1f |\n",
               1000.0 * n / (t.conversion_ms + t.encoding_ms));
+  std::printf("| ours, the encoder alone on the same frames (one thread) | %.1f |\n",
+              n / encoder_alone_s);
   std::printf("| FFmpeg command line, same frames, one thread | %.1f |\n", n / ffmpeg_s);
   std::printf("| FFmpeg command line, same frames, its default threads | %.1f |\n",
               n / ffmpeg_threads_s);

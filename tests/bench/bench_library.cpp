@@ -7,11 +7,11 @@
 // exact copy. Per query mesh it times: the descriptor, loading every entry from SQLite, the
 // ranking and decision (plan_from_library, the inside check included), and RigJob with skin
 // weights at the default resolution. Usage: bench_library [MESHES_DIR] [ENTRIES]
+#include "app/skeleton_library_store.h"
 #include "bench_support.h"
 #include "engine/mesh_io.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_library.h"
-#include "app/skeleton_library_store.h"
 
 #include <unistd.h>
 #include <chrono>

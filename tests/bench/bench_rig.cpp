@@ -119,10 +119,15 @@ RawMesh read_mesh_file(const std::filesystem::path& file) {
 
 // ---- child modes: each prints "@" lines for the driver ----
 
+// The skeleton stages, the work CGAL's skeleton does too; the skin weights (stage 7) are timed
+// by bench_skinning.
+constexpr int kSkeletonStages = int(RigStage::kHierarchy) + 1;
+
 int only_ours(const std::filesystem::path& file, int resolution, int runs) {
   const RawMesh mesh = read_mesh_file(file);
   RigJob job{&mesh, RigParams{}};
   job.params.resolution = resolution;
+  job.params.skin_weights = false;
   std::array<std::vector<double>, kRigStageCount> stage_ms;
   std::vector<double> total_ms;
   RigResult last;
@@ -347,7 +352,7 @@ int driver(const std::string& command_line, const std::string& dir_argument) {
       std::printf(" failed | | | | | | | | | | | |\n");
       continue;
     }
-    for (int s = 0; s < kRigStageCount; ++s) {
+    for (int s = 0; s < kSkeletonStages; ++s) {
       std::printf(" %s |", fixed(number(row.ours, "stage_ms", std::size_t(s)), 1).c_str());
     }
     const double ours_ms = number(row.ours, "total_ms", 0);
@@ -408,7 +413,7 @@ int driver(const std::string& command_line, const std::string& dir_argument) {
       std::printf(" failed | | | | | | | | | | |\n");
       continue;
     }
-    for (int s = 0; s < kRigStageCount; ++s) {
+    for (int s = 0; s < kSkeletonStages; ++s) {
       std::printf(" %s |", fixed(number(row.high, "stage_ms", std::size_t(s)), 1).c_str());
     }
     const long peak_kb = std::atol(field(row.high, "peak_kb", 0).c_str());
