@@ -1,6 +1,6 @@
 # The skeleton library's SQLite database: its own small library so that skeleton/ stays free of
 # SQL (engine/, below skeleton/, cannot hold skeleton types).
-pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
 add_library(a3d_store skeleton_library_store.cpp)
 target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 a3d_warnings)
 

@@ -12,6 +12,7 @@
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "engine/mesh_report.h"
+#include "engine/thumbnail.h"
 #include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
@@ -128,6 +129,7 @@ Usage:
                                    newly computed skeleton
       list [--json]                the stored models
       remove ID|NAME               forget a model
+      thumbnail ID|NAME -o OUT.png the picture stored with a model
       --library FILE               the library to use
       --reuse-threshold T          similarity that counts as the same model (default 1)
       --average-threshold T        similarity from which skeletons are averaged (default 0.8)
@@ -1022,11 +1024,13 @@ void print_matches(const LibraryPlan& plan, const std::vector<LibraryEntry>& ent
 }
 
 int run_library(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.size() < 2) throw UsageError("library needs add, match, rig, list or remove");
+  if (args.size() < 2) throw UsageError("library needs add, match, rig, list, remove or thumbnail");
   const std::string& action = args[1];
   if (action != "add" && action != "match" && action != "rig" && action != "list" &&
-      action != "remove")
-    throw UsageError("library takes add, match, rig, list or remove, not '" + action + "'");
+      action != "remove" && action != "thumbnail")
+    throw UsageError("library takes add, match, rig, list, remove or thumbnail, not '" + action +
+                     "'");
+  std::optional<std::filesystem::path> picture;
   std::optional<std::filesystem::path> library_file, skel, out_dir;
   std::optional<std::string> operand, name;
   bool json = false, add_computed = false;
@@ -1047,6 +1051,8 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
       out_dir = cursor.value_of(arg);
     } else if (arg == "--add" && action == "rig") {
       add_computed = true;
+    } else if (arg == "-o" && action == "thumbnail") {
+      picture = cursor.value_of(arg);
     } else if (arg == "--top" && action == "match") {
       top = std::size_t(parse_positive_int(cursor.value_of(arg), arg));
     } else if (arg == "--reuse-threshold" && (action == "match" || action == "rig")) {
@@ -1057,16 +1063,18 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
       throw UsageError("library " + action + ": unknown option " + arg);
     } else if (operand || action == "list") {
       throw UsageError("library " + action +
-                       (action == "list"     ? " takes no operand"
-                        : action == "remove" ? " takes one ID or NAME"
-                                             : " takes one MESH"));
+                       (action == "list"                              ? " takes no operand"
+                        : action == "remove" || action == "thumbnail" ? " takes one ID or NAME"
+                                                                      : " takes one MESH"));
     } else {
       operand = arg;
     }
   }
   if (action != "list" && !operand)
-    throw UsageError("library " + action +
-                     (action == "remove" ? " needs an ID or NAME" : " needs a MESH"));
+    throw UsageError(
+        "library " + action +
+        (action == "remove" || action == "thumbnail" ? " needs an ID or NAME" : " needs a MESH"));
+  if (action == "thumbnail" && !picture) throw UsageError("library thumbnail needs -o OUT.png");
   if (action == "rig" && !out_dir) throw UsageError("library rig needs --out DIR");
   if (const std::string problem = params.Validate(); !problem.empty())
     throw UsageError("library: " + problem);
@@ -1094,7 +1102,8 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
                           {"added", r.added},
                           {"joints", r.joints},
                           {"vertices", r.vertices},
-                          {"triangles", r.triangles}});
+                          {"triangles", r.triangles},
+                          {"thumbnail", store.thumbnail(r.id).has_value()}});
       out << nlohmann::ordered_json{{"library", store.file().string()}, {"models", models}}.dump(2)
           << '\n';
     } else {
@@ -1104,6 +1113,26 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
         out << "  #" << std::left << std::setw(6) << r.id << std::setw(28) << r.name << r.joints
             << " joints, from " << r.source << " (" << r.added << ")\n";
     }
+    return kExitOk;
+  }
+  if (action == "thumbnail") {
+    const std::optional<LibraryRecord> record = store.find(*operand);
+    const auto png = record ? store.thumbnail(record->id) : std::nullopt;
+    if (!png) {
+      err << "animate3d: " << store.file().string() << ": "
+          << (record ? "model '" + record->name + "' has no picture (added by an older version)"
+                     : "no model with id or name '" + *operand + "'")
+          << '\n';
+      return kExitBadInput;
+    }
+    try {
+      write_file_atomically(
+          *picture, std::string_view(reinterpret_cast<const char*>(png->data()), png->size()));
+    } catch (const FileError& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitCannotWrite;
+    }
+    out << picture->string() << ": the picture of #" << record->id << " '" << record->name << "'\n";
     return kExitOk;
   }
   if (action == "remove") {
@@ -1143,6 +1172,7 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
     const std::int64_t id = store.add(model_name, mesh_file.string(), descriptor,
                                       normalize_skeleton(skeleton, descriptor),
                                       int(mesh->positions.size()), int(mesh->triangles.size()));
+    store.set_thumbnail(id, encode_png(render_thumbnail(*mesh)));
     out << "added #" << id << " '" << model_name << "' (" << skeleton.joints.size() << " joints"
         << (skel ? ", from " + skel->string() : std::string(", rigged by the pipeline")) << ") to "
         << store.file().string() << '\n';
@@ -1202,10 +1232,12 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
     return kExitCannotWrite;
   }
   std::optional<std::int64_t> added;
-  if (add_computed && result.computed)
+  if (add_computed && result.computed) {
     added = store.add(mesh_file.stem().string(), mesh_file.string(), result.descriptor,
                       normalize_skeleton(result.skeleton, result.descriptor),
                       int(mesh->positions.size()), int(mesh->triangles.size()));
+    store.set_thumbnail(*added, encode_png(render_thumbnail(*mesh)));
+  }
   if (json) {
     nlohmann::ordered_json doc = {
         {"file", mesh_file.string()},

@@ -23,7 +23,12 @@ CREATE TABLE models (
   descriptor BLOB NOT NULL,
   skeleton TEXT NOT NULL
 );
+CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 )";
+
+// Version 1 had no thumbnails; opening such a file adds the table (nothing else changes).
+constexpr const char* kThumbnailsTable =
+    "CREATE TABLE IF NOT EXISTS thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL)";
 
 // One prepared statement, finalized however the scope is left.
 class Statement {
@@ -170,10 +175,17 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
       throw LibraryStoreError(file.string() +
                               ": an SQLite database, but not an Animate3D skeleton library");
     {
+      Transaction upgrade(db_, file_);  // IMMEDIATE: two instances never upgrade at once
       Statement version(db_, file_, "SELECT version FROM schema_version");
       if (!version.step())
         throw LibraryStoreError(file.string() + ": the library has no schema version");
-      const std::int64_t v = version.integer(0);
+      std::int64_t v = version.integer(0);
+      if (v == 1) {
+        execute(db_, file_, kThumbnailsTable);
+        execute(db_, file_, "UPDATE schema_version SET version = 2");
+        v = 2;
+      }
+      upgrade.commit();
       if (v != kLibrarySchemaVersion)
         throw LibraryStoreError(file.string() + ": library schema version " + std::to_string(v) +
                                 (v > kLibrarySchemaVersion ? " is newer than" : " differs from") +
@@ -283,8 +295,27 @@ bool SkeletonLibraryStore::remove(std::int64_t id) {
   erase.bind(1, id);
   erase.step();
   const bool removed = sqlite3_changes(db_) > 0;
+  Statement picture(db_, file_, "DELETE FROM thumbnails WHERE model = ?");
+  picture.bind(1, id);
+  picture.step();
   transaction.commit();
   return removed;
+}
+
+void SkeletonLibraryStore::set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png) {
+  Transaction transaction(db_, file_);
+  Statement put(db_, file_, "INSERT OR REPLACE INTO thumbnails (model, png) VALUES (?, ?)");
+  put.bind(1, id);
+  put.bind_blob(2, png);
+  put.step();
+  transaction.commit();
+}
+
+std::optional<std::vector<std::uint8_t>> SkeletonLibraryStore::thumbnail(std::int64_t id) const {
+  Statement get(db_, file_, "SELECT png FROM thumbnails WHERE model = ?");
+  get.bind(1, id);
+  if (!get.step()) return std::nullopt;
+  return get.blob(0);
 }
 
 }  // namespace a3d

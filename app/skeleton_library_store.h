@@ -20,7 +20,8 @@ struct sqlite3;
 
 namespace a3d {
 
-constexpr int kLibrarySchemaVersion = 1;
+// 2 added thumbnails; a version 1 file is upgraded in place when opened.
+constexpr int kLibrarySchemaVersion = 2;
 
 class LibraryStoreError : public std::runtime_error {
  public:
@@ -59,7 +60,10 @@ class SkeletonLibraryStore {
   std::vector<LibraryRecord> list() const;
   std::vector<LibraryEntry> load_entries() const;  // everything match needs, in id order
   std::optional<LibraryRecord> find(const std::string& id_or_name) const;
-  bool remove(std::int64_t id);
+  bool remove(std::int64_t id);  // with its thumbnail
+  // A small PNG picture of the model, for the window's list of matches.
+  void set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png);
+  std::optional<std::vector<std::uint8_t>> thumbnail(std::int64_t id) const;
 
  private:
   std::filesystem::path file_;

@@ -7,6 +7,7 @@ add_library(a3d_engine
   mesh_repair.cpp
   line_graph.cpp
   video_encoder.cpp
+  thumbnail.cpp
   camera.cpp
   image.cpp
   text_file.cpp

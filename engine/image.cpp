@@ -18,29 +18,45 @@ Image image_from_bottom_up_rows(int width, int height, const std::uint8_t* rgba)
   return image;
 }
 
-void write_png(const std::filesystem::path& file, const Image& image) {
-  std::string encoded;
+std::vector<std::uint8_t> encode_png(const Image& image) {
+  std::vector<std::uint8_t> encoded;
   auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+    auto* out = static_cast<std::vector<std::uint8_t>*>(context);
+    out->insert(out->end(), static_cast<const std::uint8_t*>(data),
+                static_cast<const std::uint8_t*>(data) + size);
   };
-  if (!stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(),
-                              image.width * 4)) {
-    throw FileError(file, "could not encode a " + std::to_string(image.width) + "x" +
-                              std::to_string(image.height) + " PNG");
-  }
-  write_file_atomically(file, encoded);
+  if (image.width <= 0 || image.height <= 0 ||
+      !stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(),
+                              image.width * 4))
+    return {};
+  return encoded;
 }
 
-Image read_image(const std::filesystem::path& file) {
-  const std::string bytes = read_file(file);
+std::optional<Image> decode_image(const std::uint8_t* bytes, std::size_t size) {
   int width = 0, height = 0, channels = 0;
-  stbi_uc* pixels = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
-                                          int(bytes.size()), &width, &height, &channels, 4);
-  if (!pixels) throw FileError(file, std::string("not a readable image: ") + stbi_failure_reason());
+  stbi_uc* pixels = stbi_load_from_memory(bytes, int(size), &width, &height, &channels, 4);
+  if (!pixels) return std::nullopt;
   Image image{width, height,
               std::vector<std::uint8_t>(pixels, pixels + std::size_t(width) * height * 4)};
   stbi_image_free(pixels);
   return image;
+}
+
+void write_png(const std::filesystem::path& file, const Image& image) {
+  const std::vector<std::uint8_t> encoded = encode_png(image);
+  if (encoded.empty())
+    throw FileError(file, "could not encode a " + std::to_string(image.width) + "x" +
+                              std::to_string(image.height) + " PNG");
+  write_file_atomically(
+      file, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+}
+
+Image read_image(const std::filesystem::path& file) {
+  const std::string bytes = read_file(file);
+  std::optional<Image> image =
+      decode_image(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  if (!image) throw FileError(file, std::string("not a readable image: ") + stbi_failure_reason());
+  return std::move(*image);
 }
 
 }  // namespace a3d

@@ -2,6 +2,7 @@
 
 #include "app/gui/application.h"
 #include "app/skeleton_library_store.h"
+#include "engine/thumbnail.h"
 #include "skeleton/shape_descriptor.h"
 
 #include <imgui.h>
@@ -43,6 +44,10 @@ bool start_library_match(AppState& state) {
       std::filesystem::create_directories(file.parent_path(), ignored);
       SkeletonLibraryStore store(file);
       shared->entries = store.load_entries();
+      for (const LibraryEntry& entry : shared->entries)
+        if (const auto png = store.thumbnail(entry.id))
+          if (auto image = decode_image(png->data(), png->size()))
+            shared->thumbnails.emplace(entry.id, std::move(*image));
       shared->plan = plan_from_library(compute_shape_descriptor(mesh), shared->entries,
                                        LibraryParams{}, &mesh);
     } catch (const std::exception& error) {
@@ -109,6 +114,8 @@ void collect_library_task(AppState& state) {
   if (library.kind == LibrarySession::Kind::kMatch) {
     library.entries = std::move(shared->entries);
     library.plan = std::move(shared->plan);
+    library.thumbnails = std::move(shared->thumbnails);
+    library.textures.clear();
     library.matched_revision = library.document_revision;
     library.message =
         library.plan->ranked.empty()
@@ -136,6 +143,9 @@ void draw_library_section(AppState& state) {
   ImGui::BeginDisabled(!state.document || busy);
   if (ImGui::Button("Find similar", ImVec2(-1, 0))) start_library_match(state);
   ImGui::EndDisabled();
+  ImGui::BeginDisabled(!state.document || !state.document->rig || busy);
+  if (ImGui::Button("Add this rig to the library", ImVec2(-1, 0))) add_to_library(state);
+  ImGui::EndDisabled();
   if (library_busy(state) && library.kind == LibrarySession::Kind::kUse)
     ImGui::ProgressBar(library_progress(state), ImVec2(-1, 0));
   if (!library.message.empty()) {
@@ -145,11 +155,21 @@ void draw_library_section(AppState& state) {
   }
   if (!library.plan || library.matched_revision != state.document_revision) return;
   const LibraryPlan& plan = *library.plan;
-  if (ImGui::BeginTable("matches", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+  if (ImGui::BeginTable("matches", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
     for (std::size_t r = 0; r < plan.ranked.size() && r < 6; ++r) {
       const LibraryEntry& entry = library.entries[plan.ranked[r].entry];
       ImGui::PushID(int(r));
       ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      // The model's picture, where the library has one (added from this version on).
+      if (const auto picture = library.thumbnails.find(entry.id);
+          picture != library.thumbnails.end()) {
+        auto& texture = library.textures[entry.id];
+        if (!texture) texture = std::make_unique<Texture>(picture->second);
+        ImGui::Image(reinterpret_cast<ImTextureID>(std::intptr_t(texture->id())), ImVec2(48, 48));
+      } else {
+        ImGui::Dummy(ImVec2(48, 48));
+      }
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(entry.name.c_str());
       ImGui::TableNextColumn();
@@ -168,6 +188,33 @@ void draw_library_section(AppState& state) {
   ImGui::BeginDisabled(busy);
   if (ImGui::Button("Rig from scratch", ImVec2(-1, 0))) start_rig(state);
   ImGui::EndDisabled();
+}
+
+bool add_to_library(AppState& state) {
+  if (!state.document || !state.document->rig) return false;
+  const Document& document = *state.document;
+  const std::filesystem::path file = library_file(state);
+  try {
+    if (file.empty()) throw LibraryStoreError("no library file (HOME is not set)");
+    std::error_code ignored;
+    std::filesystem::create_directories(file.parent_path(), ignored);
+    SkeletonLibraryStore store(file);
+    const ShapeDescriptor descriptor = compute_shape_descriptor(document.mesh.raw);
+    const std::string name = document.mesh.file.stem().string();
+    const std::int64_t id =
+        store.add(name, document.mesh.file.string(), descriptor,
+                  normalize_skeleton(document.rig->skeleton, descriptor),
+                  int(document.mesh.raw.positions.size()), int(document.mesh.raw.triangles.size()));
+    store.set_thumbnail(id, encode_png(render_thumbnail(document.mesh.raw)));
+    state.library.message = "Added #" + std::to_string(id) + " '" + name + "' to " + file.string();
+    state.log.info(state.library.message);
+    state.library.plan.reset();  // a new match will see it
+    return true;
+  } catch (const std::exception& error) {
+    state.library.message = error.what();
+    state.log.error(std::string("Cannot add to the library: ") + error.what());
+    return false;
+  }
 }
 
 }  // namespace a3d

@@ -18,6 +18,10 @@ bool start_library_match(AppState& state);
 bool use_library_match(AppState& state, std::size_t rank);
 bool library_busy(const AppState& state);
 float library_progress(const AppState& state);
+// Stores the document's rig (its skeleton in the mesh's own frame, the descriptor and a
+// thumbnail) in the library under the mesh's name. Returns whether it was added; the reason it
+// was not is in the library message and the log.
+bool add_to_library(AppState& state);
 // Called every frame: takes a finished match or rig (if its document is still open).
 void collect_library_task(AppState& state);
 

@@ -5,11 +5,14 @@
 
 #include "app/gui/video_export.h"
 #include "app/project.h"
+#include "engine/image.h"
+#include "engine/render/texture.h"
 #include "engine/worker.h"
 #include "skeleton/skeleton_library.h"
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -97,7 +100,8 @@ struct RecordSession {
 // a match used as its rig. Both run on a worker thread, which writes only `shared`.
 struct LibrarySession {
   struct Shared {
-    std::vector<LibraryEntry> entries;  // what the match ran against
+    std::vector<LibraryEntry> entries;         // what the match ran against
+    std::map<std::int64_t, Image> thumbnails;  // by entry id, for those that have one
     std::optional<LibraryPlan> plan;
     std::optional<LibraryRigResult> rig;
     std::string error;
@@ -113,6 +117,8 @@ struct LibrarySession {
   // The last finished match, for the mesh of `matched_revision`.
   std::vector<LibraryEntry> entries;
   std::optional<LibraryPlan> plan;
+  std::map<std::int64_t, Image> thumbnails;
+  std::map<std::int64_t, std::unique_ptr<Texture>> textures;  // uploaded when first drawn
   int matched_revision = -1;
   std::string message;  // what happened last, for the panel
 };

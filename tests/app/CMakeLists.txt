@@ -5,7 +5,8 @@ a3d_add_unit_test(app_core_test
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
 # The skeleton library's SQLite file, concurrency and refusal of foreign files included.
-a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp LIBS a3d_store)
+a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp
+  LIBS a3d_store PkgConfig::SQLITE3)
 
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test SOURCES gui_commands_test.cpp project_commands_test.cpp LIBS a3d_gui)

@@ -1,6 +1,10 @@
 // The skeleton library's SQLite file: what goes in comes out, two processes at once lose
 // nothing, and a file that is not a library is refused in words.
 #include "app/skeleton_library_store.h"
+#include "engine/image.h"
+#include "engine/mesh_io.h"
+#include "engine/thumbnail.h"
+#include "skeleton/shape_descriptor.h"
 
 #include "engine/mesh_io.h"
 #include "skeleton/rig.h"
@@ -8,6 +12,7 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <fstream>
@@ -132,6 +137,57 @@ TEST_CASE("the data directory follows XDG_DATA_HOME") {
     setenv("XDG_DATA_HOME", saved.c_str(), 1);
   else
     unsetenv("XDG_DATA_HOME");
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("a model's picture is kept with it and goes with it") {
+  test::ScratchDir dir;
+  SkeletonLibraryStore store(dir / "lib.sqlite");
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(test::shared_mesh("eight.off"), warnings);
+  Skeleton skeleton;
+  skeleton.joints = {{"root", -1, {0.5, 0.5, 0.5}, 0.1}, {"tip", 0, {0.9, 0.5, 0.5}, 0.1}};
+  const ShapeDescriptor descriptor = compute_shape_descriptor(mesh);
+  const std::int64_t id = store.add("eight", "eight.off", descriptor, skeleton, 315, 634);
+  CHECK_FALSE(store.thumbnail(id).has_value());
+  const Image picture = render_thumbnail(mesh);
+  CHECK(picture.width == 96);
+  // The model is drawn: many pixels differ from the background's first row.
+  int model_pixels = 0;
+  for (std::size_t i = 0; i < picture.rgba.size(); i += 4) model_pixels += picture.rgba[i] > 100;
+  CHECK(model_pixels > 500);
+  store.set_thumbnail(id, encode_png(picture));
+  const auto png = store.thumbnail(id);
+  REQUIRE(png.has_value());
+  const auto back = decode_image(png->data(), png->size());
+  REQUIRE(back.has_value());
+  CHECK(back->rgba == picture.rgba);
+  CHECK(store.remove(id));
+  CHECK_FALSE(store.thumbnail(id).has_value());
+}
+
+TEST_CASE("a library from before pictures is upgraded in place; a newer one is refused") {
+  test::ScratchDir dir;
+  const auto file = dir / "old.sqlite";
+  { SkeletonLibraryStore store(file); }
+  auto run_sql = [&](const char* sql) {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open(file.c_str(), &db) == SQLITE_OK);
+    REQUIRE(sqlite3_exec(db, sql, nullptr, nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(db);
+  };
+  run_sql("DROP TABLE thumbnails; UPDATE schema_version SET version = 1;");
+  {
+    SkeletonLibraryStore store(file);  // upgraded to 2
+    CHECK(store.list().empty());
+    CHECK_FALSE(store.thumbnail(1).has_value());
+  }
+  run_sql("UPDATE schema_version SET version = 3;");
+  CHECK_THROWS_WITH_AS(SkeletonLibraryStore{file}, doctest::Contains("version 3 is newer"),
+                       LibraryStoreError);
 }
 
 }  // namespace a3d

@@ -96,7 +96,10 @@ struct MethodRun {
 
 MethodRun run_ours(const RawMesh& mesh, int runs, RigResult* keep = nullptr) {
   MethodRun run;
-  const RigJob job{&mesh, RigParams{}};
+  // The skeleton alone, the work the other two do; skin weights are benchmarked elsewhere.
+  RigParams params;
+  params.skin_weights = false;
+  const RigJob job{&mesh, params};
   RigResult result;
   for (int r = 0; r < runs; ++r) {
     try {
