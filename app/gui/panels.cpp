@@ -985,47 +985,93 @@ void draw_key_diamond(ImDrawList* draw, ImVec2 center, float radius, ImU32 fill,
 
 // The frame ruler: ticks and labels from the first to the last frame, the keys below them,
 // the current frame as a line. Clicking or dragging on it scrubs (and pauses).
+// The dope sheet's rows below the frame numbers: a summary of every track, then one row per
+// animated joint (Blender's dope sheet), the selected joint's highlighted.
+struct DopeSheetRow {
+  std::string label;
+  int joint;  // -1: the summary
+  std::vector<int> keys;
+};
+
+std::vector<DopeSheetRow> dope_sheet_rows(const Document& document, const Animation& animation) {
+  std::vector<DopeSheetRow> rows{{"Summary", -1, animation_key_frames(document, -1)}};
+  for (std::size_t t = 0; t < animation.clip->tracks.size(); ++t) {
+    const int joint = t < animation.bound.joint_of_track.size() ? animation.bound.joint_of_track[t] : -1;
+    if (joint < 0) continue;  // a track for a joint this skeleton lacks moves nothing
+    rows.push_back({animation.clip->tracks[t].joint, joint, animation_key_frames(document, joint)});
+  }
+  return rows;
+}
+
 void draw_frame_ruler(AppState& state, const Animation& animation) {
   const Clip& clip = *animation.clip;
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const ImVec2 size(std::max(avail.x, 50.0f), std::max(avail.y - 2.0f, 44.0f));
   ImGui::InvisibleButton("ruler", size);
+  const float label_band = ImGui::GetTextLineHeight() + 4.0f;
+  const float names = std::min(120.0f, size.x * 0.2f);  // the rows' joint names
   const float pad = 14.0f;  // room for the first and last labels
-  const float left = origin.x + pad, right = origin.x + size.x - pad;
+  const float left = origin.x + names + pad, right = origin.x + size.x - pad;
   const double span = std::max(clip.last_frame - clip.first_frame, 1);
   auto x_of = [&](double frame) {
     return left + float((frame - clip.first_frame) / span) * (right - left);
   };
   const bool ruler_hovered = ImGui::IsItemHovered();
-  const double pointer_frame = std::round(
-      clip.first_frame + double((ImGui::GetIO().MousePos.x - left) / (right - left)) * span);
-  const std::vector<int> keys = animation_key_frames(*state.document, state.selected_joint);
-  // Pressing on a key drags it in time (the selected joint's, or every track's there);
-  // pressing elsewhere scrubs.
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  const double pointer_frame =
+      std::round(clip.first_frame + double((mouse.x - left) / (right - left)) * span);
+
+  const std::vector<DopeSheetRow> rows = dope_sheet_rows(*state.document, animation);
+  const float row_height = ImGui::GetTextLineHeight() + 3.0f;
+  const int visible_rows = std::max(1, int((size.y - label_band) / row_height));
+  const int most_first = std::max(0, int(rows.size()) - visible_rows);
+  if (ruler_hovered && ImGui::GetIO().MouseWheel != 0.0f)
+    state.timeline_first_row -= int(ImGui::GetIO().MouseWheel);
+  // The selected joint's row is kept in view.
+  for (int r = 0; r < int(rows.size()); ++r)
+    if (rows[std::size_t(r)].joint >= 0 && rows[std::size_t(r)].joint == state.selected_joint &&
+        ImGui::IsItemHovered() == false) {
+      if (r < state.timeline_first_row + 1) state.timeline_first_row = std::max(0, r - 1);
+      if (r >= state.timeline_first_row + visible_rows) state.timeline_first_row = r - visible_rows + 1;
+    }
+  state.timeline_first_row = std::clamp(state.timeline_first_row, 0, most_first);
+  auto row_y = [&](int r) {
+    return origin.y + label_band + float(r - state.timeline_first_row) * row_height;
+  };
+  const int pointer_row = state.timeline_first_row + int(std::floor((mouse.y - origin.y - label_band) / row_height));
+  const bool on_row = mouse.y > origin.y + label_band && pointer_row >= 0 && pointer_row < int(rows.size());
+
+  // Pressing on a key drags it in time (that row's joint, or every track's for the summary);
+  // pressing a row's name selects its joint; pressing elsewhere scrubs.
   if (ImGui::IsItemActivated()) {
     state.dragged_key = -1;
-    for (const int key : keys)
-      if (std::abs(ImGui::GetIO().MousePos.x - x_of(key)) <= 6.0f &&
-          ImGui::GetIO().MousePos.y > origin.y + ImGui::GetTextLineHeight() + 4.0f)
-        state.dragged_key = key;
+    if (on_row && mouse.x < origin.x + names) {
+      if (rows[std::size_t(pointer_row)].joint >= 0) select_joint(state, rows[std::size_t(pointer_row)].joint);
+    } else if (on_row) {
+      for (const int key : rows[std::size_t(pointer_row)].keys)
+        if (std::abs(mouse.x - x_of(key)) <= 6.0f) {
+          state.dragged_key = key;
+          state.dragged_key_joint = rows[std::size_t(pointer_row)].joint;
+        }
+    }
   }
   const int drag_target =
       int(std::clamp(pointer_frame, double(clip.first_frame), double(clip.last_frame)));
-  if (ImGui::IsItemActive() && state.dragged_key < 0) {
+  const bool pressed_names = ImGui::IsItemActive() && ImGui::GetIO().MouseClickedPos[0].x < origin.x + names;
+  if (ImGui::IsItemActive() && state.dragged_key < 0 && !pressed_names) {
     set_playing(state, false);
     set_playback_frame(state, pointer_frame);  // whole frames, as Blender scrubs
   }
   if (ImGui::IsItemDeactivated() && state.dragged_key >= 0) {
     if (drag_target != state.dragged_key)
-      move_key(state, state.dragged_key, drag_target, state.selected_joint);
+      move_key(state, state.dragged_key, drag_target, state.dragged_key_joint);
     state.dragged_key = -1;
   }
   if (ruler_hovered && ImGui::IsKeyPressed(GLFW_KEY_DELETE, false))
     delete_key(state, state.selected_joint);
 
   ImDrawList* draw = ImGui::GetWindowDrawList();
-  const float label_band = ImGui::GetTextLineHeight() + 4.0f;
   const ImVec2 end(origin.x + size.x, origin.y + size.y);
   draw->AddRectFilled(origin, end, ImGui::GetColorU32(ImVec4(0.12f, 0.125f, 0.135f, 1.0f)), 3.0f);
   draw->AddRectFilled(origin, ImVec2(end.x, origin.y + label_band),
@@ -1067,23 +1113,46 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
     last_label_end = x + width * 0.5f;
   }
 
-  // Keys: the selected joint's as diamonds, or every track's as small marks.
-  const float key_y = origin.y + label_band + (size.y - label_band) * 0.5f;
-  if (state.dragged_key >= 0 && ImGui::IsItemActive())
-    draw_key_diamond(draw, ImVec2(x_of(drag_target), key_y), 7.0f,
-                     ImGui::GetColorU32(ImVec4(1.0f, 0.9f, 0.5f, 0.6f)),
-                     ImGui::GetColorU32(ImVec4(1.0f, 1.0f, 1.0f, 0.9f)));
-  if (state.selected_joint >= 0) {
-    const float radius = std::clamp((size.y - label_band) * 0.22f, 4.0f, 7.0f);
-    for (const int key : keys)
-      draw_key_diamond(draw, ImVec2(x_of(key), key_y), radius,
-                       ImGui::GetColorU32(ImVec4(0.95f, 0.78f, 0.30f, 1.0f)),
+  // The rows: names at the left, keys as diamonds (the selected joint's row highlighted, the
+  // summary's keys paler), the key being dragged shown where it would land.
+  const ImU32 name_color = ImGui::GetColorU32(kMutedColor);
+  draw->PushClipRect(ImVec2(origin.x, origin.y + label_band), end, true);
+  for (int r = state.timeline_first_row; r < int(rows.size()) && r < state.timeline_first_row + visible_rows + 1; ++r) {
+    const DopeSheetRow& row = rows[std::size_t(r)];
+    const float y = row_y(r);
+    const bool selected = row.joint >= 0 && row.joint == state.selected_joint;
+    if (selected)
+      draw->AddRectFilled(ImVec2(origin.x, y), ImVec2(end.x, y + row_height),
+                          ImGui::GetColorU32(ImVec4(0.24f, 0.33f, 0.46f, 0.45f)));
+    else if (r % 2 == 1)
+      draw->AddRectFilled(ImVec2(origin.x, y), ImVec2(end.x, y + row_height),
+                          ImGui::GetColorU32(ImVec4(1.0f, 1.0f, 1.0f, 0.025f)));
+    draw->PushClipRect(ImVec2(origin.x, y), ImVec2(origin.x + names - 4.0f, y + row_height), true);
+    draw->AddText(ImVec2(origin.x + 6.0f, y + 1.0f), selected ? IM_COL32(255, 255, 255, 255) : name_color,
+                  row.label.c_str());
+    draw->PopClipRect();
+    const float radius = std::clamp(row_height * 0.32f, 3.5f, 6.0f);
+    const ImU32 fill = row.joint < 0 ? ImGui::GetColorU32(ImVec4(0.80f, 0.80f, 0.82f, 0.9f))
+                       : selected   ? ImGui::GetColorU32(ImVec4(0.95f, 0.78f, 0.30f, 1.0f))
+                                    : ImGui::GetColorU32(ImVec4(0.72f, 0.74f, 0.78f, 1.0f));
+    for (const int key : row.keys) {
+      if (state.dragged_key == key && state.dragged_key_joint == row.joint && ImGui::IsItemActive())
+        continue;
+      draw_key_diamond(draw, ImVec2(x_of(key), y + row_height * 0.5f), radius, fill,
                        ImGui::GetColorU32(ImVec4(0.05f, 0.05f, 0.05f, 1.0f)));
-  } else {
-    const ImU32 mark = ImGui::GetColorU32(ImVec4(0.80f, 0.80f, 0.82f, 0.9f));
-    for (const int key : keys)
-      draw->AddRectFilled(ImVec2(x_of(key) - 1.5f, key_y - 5.0f),
-                          ImVec2(x_of(key) + 1.5f, key_y + 5.0f), mark);
+    }
+    if (state.dragged_key >= 0 && state.dragged_key_joint == row.joint && ImGui::IsItemActive())
+      draw_key_diamond(draw, ImVec2(x_of(drag_target), y + row_height * 0.5f), radius + 1.0f,
+                       ImGui::GetColorU32(ImVec4(1.0f, 0.9f, 0.5f, 0.8f)),
+                       ImGui::GetColorU32(ImVec4(1.0f, 1.0f, 1.0f, 0.9f)));
+  }
+  draw->PopClipRect();
+  draw->AddLine(ImVec2(origin.x + names, origin.y), ImVec2(origin.x + names, end.y), minor);
+  if (most_first > 0) {  // more rows than fit: say where the view is
+    char where[48];
+    std::snprintf(where, sizeof where, "%d-%d of %zu", state.timeline_first_row + 1,
+                  std::min(state.timeline_first_row + visible_rows, int(rows.size())), rows.size());
+    draw->AddText(ImVec2(origin.x + 6.0f, origin.y + 2.0f), name_color, where);
   }
 
   // The current frame: a blue line with its number on top, as Blender draws the playhead.
