@@ -293,6 +293,14 @@ std::optional<RawMesh> read_input_mesh(const std::filesystem::path& file, MeshWa
   }
 }
 
+// The mesh a command works on, its warnings printed to `err`.
+std::optional<RawMesh> read_command_mesh(const std::filesystem::path& file, std::ostream& err) {
+  MeshWarnings warnings;
+  std::optional<RawMesh> mesh = read_input_mesh(file, warnings, err);
+  for (const auto& warning : warnings) err << "warning: " << warning << '\n';
+  return mesh;
+}
+
 void print_report_text(const std::filesystem::path& file, const MeshReport& report,
                        std::ostream& out) {
   auto row = [&](const char* name, auto value) {
@@ -393,10 +401,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (!file) throw UsageError("rig needs a MESH");
 
-  MeshWarnings warnings;
-  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  const std::optional<RawMesh> mesh = read_command_mesh(*file, err);
   if (!mesh) return kExitBadInput;
-  for (const auto& warning : warnings) err << "warning: " << warning << '\n';
   const RigJob job{&*mesh, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw UsageError("rig: " + problem);
@@ -919,10 +925,8 @@ int run_mrg(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (!file) throw UsageError("mrg needs a MESH");
 
-  MeshWarnings warnings;
-  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  const std::optional<RawMesh> mesh = read_command_mesh(*file, err);
   if (!mesh) return kExitBadInput;
-  for (const auto& warning : warnings) err << "warning: " << warning << '\n';
   MrgJob job;
   job.mesh = &*mesh;
   job.params = params;

@@ -70,7 +70,7 @@ struct Document {
   int skeleton_serial = 0;  // the skeleton's version; a weights job is for one version
   int last_skeleton_serial = 0;
   bool weights_exact = true;  // false while the weights are a stand-in after a rig edit
-  DocumentFile file;  // its project package, saved state and render settings
+  DocumentFile file;          // its project package, saved state and render settings
 };
 
 // A rig running on its worker thread. The worker writes only `shared`; the UI reads the
@@ -147,7 +147,7 @@ struct AppState {
   WeightsTask weights_task;
   int renaming_joint = -1;  // the outliner row whose name is being typed
   std::string rename_buffer;
-  int dragged_key = -1;  // the timeline key (its frame) being dragged in time
+  int dragged_key = -1;        // the timeline key (its frame) being dragged in time
   int dragged_key_joint = -1;  // whose key: a joint, or -1 for the summary row (every track)
   int timeline_first_row = 0;  // the dope sheet's scroll position, in rows
 

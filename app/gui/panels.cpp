@@ -1,9 +1,9 @@
 #include "app/gui/panels.h"
 
 #include "app/gui/application.h"
-#include "app/gui/viewport_tools.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/project_dialogs.h"
+#include "app/gui/viewport_tools.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -996,7 +996,8 @@ struct DopeSheetRow {
 std::vector<DopeSheetRow> dope_sheet_rows(const Document& document, const Animation& animation) {
   std::vector<DopeSheetRow> rows{{"Summary", -1, animation_key_frames(document, -1)}};
   for (std::size_t t = 0; t < animation.clip->tracks.size(); ++t) {
-    const int joint = t < animation.bound.joint_of_track.size() ? animation.bound.joint_of_track[t] : -1;
+    const int joint =
+        t < animation.bound.joint_of_track.size() ? animation.bound.joint_of_track[t] : -1;
     if (joint < 0) continue;  // a track for a joint this skeleton lacks moves nothing
     rows.push_back({animation.clip->tracks[t].joint, joint, animation_key_frames(document, joint)});
   }
@@ -1011,7 +1012,7 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
   ImGui::InvisibleButton("ruler", size);
   const float label_band = ImGui::GetTextLineHeight() + 4.0f;
   const float names = std::min(120.0f, size.x * 0.2f);  // the rows' joint names
-  const float pad = 14.0f;  // room for the first and last labels
+  const float pad = 14.0f;                              // room for the first and last labels
   const float left = origin.x + names + pad, right = origin.x + size.x - pad;
   const double span = std::max(clip.last_frame - clip.first_frame, 1);
   auto x_of = [&](double frame) {
@@ -1033,21 +1034,25 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
     if (rows[std::size_t(r)].joint >= 0 && rows[std::size_t(r)].joint == state.selected_joint &&
         ImGui::IsItemHovered() == false) {
       if (r < state.timeline_first_row + 1) state.timeline_first_row = std::max(0, r - 1);
-      if (r >= state.timeline_first_row + visible_rows) state.timeline_first_row = r - visible_rows + 1;
+      if (r >= state.timeline_first_row + visible_rows)
+        state.timeline_first_row = r - visible_rows + 1;
     }
   state.timeline_first_row = std::clamp(state.timeline_first_row, 0, most_first);
   auto row_y = [&](int r) {
     return origin.y + label_band + float(r - state.timeline_first_row) * row_height;
   };
-  const int pointer_row = state.timeline_first_row + int(std::floor((mouse.y - origin.y - label_band) / row_height));
-  const bool on_row = mouse.y > origin.y + label_band && pointer_row >= 0 && pointer_row < int(rows.size());
+  const int pointer_row =
+      state.timeline_first_row + int(std::floor((mouse.y - origin.y - label_band) / row_height));
+  const bool on_row =
+      mouse.y > origin.y + label_band && pointer_row >= 0 && pointer_row < int(rows.size());
 
   // Pressing on a key drags it in time (that row's joint, or every track's for the summary);
   // pressing a row's name selects its joint; pressing elsewhere scrubs.
   if (ImGui::IsItemActivated()) {
     state.dragged_key = -1;
     if (on_row && mouse.x < origin.x + names) {
-      if (rows[std::size_t(pointer_row)].joint >= 0) select_joint(state, rows[std::size_t(pointer_row)].joint);
+      if (rows[std::size_t(pointer_row)].joint >= 0)
+        select_joint(state, rows[std::size_t(pointer_row)].joint);
     } else if (on_row) {
       for (const int key : rows[std::size_t(pointer_row)].keys)
         if (std::abs(mouse.x - x_of(key)) <= 6.0f) {
@@ -1058,7 +1063,8 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
   }
   const int drag_target =
       int(std::clamp(pointer_frame, double(clip.first_frame), double(clip.last_frame)));
-  const bool pressed_names = ImGui::IsItemActive() && ImGui::GetIO().MouseClickedPos[0].x < origin.x + names;
+  const bool pressed_names =
+      ImGui::IsItemActive() && ImGui::GetIO().MouseClickedPos[0].x < origin.x + names;
   if (ImGui::IsItemActive() && state.dragged_key < 0 && !pressed_names) {
     set_playing(state, false);
     set_playback_frame(state, pointer_frame);  // whole frames, as Blender scrubs
@@ -1117,7 +1123,8 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
   // summary's keys paler), the key being dragged shown where it would land.
   const ImU32 name_color = ImGui::GetColorU32(kMutedColor);
   draw->PushClipRect(ImVec2(origin.x, origin.y + label_band), end, true);
-  for (int r = state.timeline_first_row; r < int(rows.size()) && r < state.timeline_first_row + visible_rows + 1; ++r) {
+  for (int r = state.timeline_first_row;
+       r < int(rows.size()) && r < state.timeline_first_row + visible_rows + 1; ++r) {
     const DopeSheetRow& row = rows[std::size_t(r)];
     const float y = row_y(r);
     const bool selected = row.joint >= 0 && row.joint == state.selected_joint;
@@ -1128,13 +1135,13 @@ void draw_frame_ruler(AppState& state, const Animation& animation) {
       draw->AddRectFilled(ImVec2(origin.x, y), ImVec2(end.x, y + row_height),
                           ImGui::GetColorU32(ImVec4(1.0f, 1.0f, 1.0f, 0.025f)));
     draw->PushClipRect(ImVec2(origin.x, y), ImVec2(origin.x + names - 4.0f, y + row_height), true);
-    draw->AddText(ImVec2(origin.x + 6.0f, y + 1.0f), selected ? IM_COL32(255, 255, 255, 255) : name_color,
-                  row.label.c_str());
+    draw->AddText(ImVec2(origin.x + 6.0f, y + 1.0f),
+                  selected ? IM_COL32(255, 255, 255, 255) : name_color, row.label.c_str());
     draw->PopClipRect();
     const float radius = std::clamp(row_height * 0.32f, 3.5f, 6.0f);
     const ImU32 fill = row.joint < 0 ? ImGui::GetColorU32(ImVec4(0.80f, 0.80f, 0.82f, 0.9f))
-                       : selected   ? ImGui::GetColorU32(ImVec4(0.95f, 0.78f, 0.30f, 1.0f))
-                                    : ImGui::GetColorU32(ImVec4(0.72f, 0.74f, 0.78f, 1.0f));
+                       : selected    ? ImGui::GetColorU32(ImVec4(0.95f, 0.78f, 0.30f, 1.0f))
+                                     : ImGui::GetColorU32(ImVec4(0.72f, 0.74f, 0.78f, 1.0f));
     for (const int key : row.keys) {
       if (state.dragged_key == key && state.dragged_key_joint == row.joint && ImGui::IsItemActive())
         continue;

@@ -11,6 +11,7 @@
 #include "engine/mesh_io.h"
 #include "engine/video_encoder.h"
 #include "skeleton/rig.h"
+#include "tests/bench/bench_clips.h"
 #include "tests/bench/bench_support.h"
 
 #define GLFW_INCLUDE_NONE
@@ -30,32 +31,12 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-Clip man_clip(const Skeleton& skeleton, int frames) {
-  Clip clip;
-  clip.first_frame = 1;
-  clip.last_frame = frames;
-  std::mt19937 random(3);
-  std::uniform_real_distribution<double> angle(-25.0, 25.0);
-  for (const Joint& joint : skeleton.joints) {
-    Track track{joint.name, {}};
-    for (int f = 1; f <= frames; f += 10)
-      track.keys.push_back(
-          {f,
-           {{0, 0, 0},
-            rotation_from_euler_degrees({angle(random), angle(random), angle(random)}),
-            {1, 1, 1}},
-           Interpolation::kSmooth});
-    clip.tracks.push_back(track);
-  }
-  return clip;
-}
-
 int run(const std::string& meshes, int frames, const std::string& codec) {
   MeshWarnings warnings;
   const std::filesystem::path file = bench::meshes_dir(meshes) / "man.off";
   LoadedMesh mesh = load_mesh(file);
   const RigResult rig = RigJob{&mesh.raw, RigParams{}}.Run();
-  const Clip clip = man_clip(rig.skeleton, frames);
+  const Clip clip = bench::random_clip(rig.skeleton, frames, 10, 25.0, 3);
 
   if (!glfwInit()) {
     std::fprintf(stderr, "bench_export: no OpenGL (run under xvfb-run)\n");

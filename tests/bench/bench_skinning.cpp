@@ -13,6 +13,7 @@
 #include "animation/skinning.h"
 #include "engine/mesh_io.h"
 #include "skeleton/rig.h"
+#include "tests/bench/bench_clips.h"
 #include "tests/bench/bench_support.h"
 
 #include <chrono>
@@ -94,22 +95,8 @@ int player(const std::string& meshes) {
   MeshWarnings warnings;
   const RawMesh mesh = read_raw_mesh(bench::meshes_dir(meshes) / "man.off", warnings);
   const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
-  Clip clip;
-  clip.first_frame = 1;
-  clip.last_frame = 240;
-  std::mt19937 random(11);
-  std::uniform_real_distribution<double> angle(-40.0, 40.0);
-  for (const Joint& joint : rig.skeleton.joints) {
-    Track track{joint.name, {}};
-    for (int f = 1; f <= 240; f += 6)
-      track.keys.push_back(
-          {f,
-           {{0, 0, 0},
-            rotation_from_euler_degrees({angle(random), angle(random), angle(random)}),
-            {1, 1, 1}},
-           Interpolation::kSmooth});
-    clip.tracks.push_back(track);
-  }
+  const Clip clip = bench::random_clip(rig.skeleton, 240, 6, 40.0, 11);
+  std::mt19937 random(12);
   const BoundClip bound = bind_clip(clip, rig.skeleton);
   std::uniform_real_distribution<double> when(1.0, 240.0);
   Pose pose;
