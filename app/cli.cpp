@@ -64,7 +64,8 @@ Usage:
                                    settings' autosave_minutes, 3; 0 turns it off)
       --dialog record|save-as      open that dialog at start (for screenshots)
   animate3d info MESH [--json]     report what the mesh is made of
-  animate3d rig MESH [options]     extract the control skeleton, write DIR/<name>.skel
+  animate3d rig MESH [options]     extract the control skeleton and skin weights: DIR/<name>.skel
+                                   and DIR/<name>.weights
       --out DIR                    where to write (default: the current directory)
       --resolution N               voxels along the longest side (default 128)
       --threshold T                joint threshold, 0.4-0.6 typical (default 0.5)
