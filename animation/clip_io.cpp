@@ -115,15 +115,8 @@ std::string format_clip(const Clip& source, ClipFileKind kind) {
 
 Clip parse_clip(std::string text, const std::filesystem::path& file, ClipFileKind* kind_out) {
   TextLineReader reader(std::move(text), file);
-  if (!reader.next()) throw TextFileError(file, 0, "empty file: not an Animate3D2 animation");
-  if (reader.token(0) != "Animate3D2")
-    reader.fail("not an Animate3D2 animation (the first line must be 'Animate3D2 VERSION KIND')");
-  reader.expect_fields(3, "the version line");
-  const long version = reader.integer(1, "version");
-  if (version < 1 || version > kClipFormatVersion)
-    reader.fail("Animate3D2 version " + std::to_string(version) +
-                " is not supported (this build reads 1 to " + std::to_string(kClipFormatVersion) +
-                ")");
+  reader.read_header({"Animate3D2", "an Animate3D2 animation", "Animate3D2 VERSION KIND",
+                      "Animate3D2 version", kClipFormatVersion, 3});
   ClipFileKind kind;
   if (reader.token(2) == "keyframes")
     kind = ClipFileKind::kKeyFrames;
@@ -220,13 +213,7 @@ void write_clip(const std::filesystem::path& file, const Clip& clip, ClipFileKin
 }
 
 Clip read_clip(const std::filesystem::path& file, ClipFileKind* kind) {
-  std::string text;
-  try {
-    text = read_file(file);
-  } catch (const FileError& error) {
-    throw TextFileError(file, 0, error.what());
-  }
-  return parse_clip(std::move(text), file, kind);
+  return parse_clip(read_text_file(file), file, kind);
 }
 
 }  // namespace a3d

@@ -30,12 +30,29 @@ TextFileError::TextFileError(const std::filesystem::path& file, int line,
 TextLineReader::TextLineReader(std::string text, std::filesystem::path file)
     : text_(std::move(text)), file_(std::move(file)) {}
 
-TextLineReader TextLineReader::from_file(const std::filesystem::path& file) {
+std::string read_text_file(const std::filesystem::path& file) {
   try {
-    return TextLineReader(read_file(file), file);
+    return read_file(file);
   } catch (const FileError& error) {
     throw TextFileError(file, 0, error.what());
   }
+}
+
+TextLineReader TextLineReader::from_file(const std::filesystem::path& file) {
+  return TextLineReader(read_text_file(file), file);
+}
+
+long TextLineReader::read_header(const TextFormatHeader& header) {
+  if (!next()) throw TextFileError(file_, 0, std::string("empty file: not ") + header.format);
+  if (token(0) != header.magic)
+    fail(std::string("not ") + header.format + " (the first line must be '" + header.first_line +
+         "')");
+  expect_fields(header.fields, "the version line");
+  const long version = integer(1, "version");
+  if (version < 1 || version > header.newest_version)
+    fail(std::string(header.version_name) + " " + std::to_string(version) +
+         " is not supported (this build reads 1 to " + std::to_string(header.newest_version) + ")");
+  return version;
 }
 
 bool TextLineReader::next() {

@@ -31,6 +31,19 @@ class TextFileError : public std::runtime_error {
   std::string problem_;
 };
 
+// A text file's contents; an unreadable file is a TextFileError at line 0.
+std::string read_text_file(const std::filesystem::path& file);
+
+// The first line every versioned Animate3D format starts with: MAGIC VERSION [more fields].
+struct TextFormatHeader {
+  const char* magic;         // "animate3d_skeleton"
+  const char* format;        // "an Animate3D skeleton", for messages
+  const char* first_line;    // "animate3d_skeleton VERSION", as the message shows it
+  const char* version_name;  // "skeleton format version"
+  long newest_version;
+  std::size_t fields = 2;
+};
+
 // Walks the lines that carry content (blank lines and `#` comments skipped), split on
 // whitespace. Every accessor that finds something wrong throws TextFileError at that line.
 class TextLineReader {
@@ -53,6 +66,9 @@ class TextLineReader {
   long integer(std::size_t i, const char* what) const;
   // Moves to the next line and checks it starts with `keyword`; throws at the end of file.
   void next_record(const char* keyword);
+  // Reads the first line as `header` describes it and returns its version (1 to newest);
+  // an empty file, another magic word, a wrong field count or an unknown version throws.
+  long read_header(const TextFormatHeader& header);
 
  private:
   std::string text_;

@@ -33,17 +33,8 @@ std::string format_skeleton(const Skeleton& skeleton) {
 
 Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
   TextLineReader reader(std::move(text), file);
-  if (!reader.next()) throw TextFileError(file, 0, "empty file: not an Animate3D skeleton");
-  if (reader.token(0) != "animate3d_skeleton") {
-    reader.fail("not an Animate3D skeleton (the first line must be 'animate3d_skeleton VERSION')");
-  }
-  reader.expect_fields(2, "the version line");
-  const long version = reader.integer(1, "version");
-  if (version < 1 || version > kSkeletonFormatVersion) {
-    reader.fail("skeleton format version " + std::to_string(version) +
-                " is not supported (this build reads 1 to " +
-                std::to_string(kSkeletonFormatVersion) + ")");
-  }
+  reader.read_header({"animate3d_skeleton", "an Animate3D skeleton", "animate3d_skeleton VERSION",
+                      "skeleton format version", kSkeletonFormatVersion});
 
   reader.next_record("joints");
   reader.expect_fields(2, "'joints'");
@@ -102,11 +93,7 @@ void write_skeleton(const std::filesystem::path& file, const Skeleton& skeleton)
 }
 
 Skeleton read_skeleton(const std::filesystem::path& file) {
-  try {
-    return parse_skeleton(read_file(file), file);
-  } catch (const FileError& error) {
-    throw TextFileError(file, 0, error.what());
-  }
+  return parse_skeleton(read_text_file(file), file);
 }
 
 }  // namespace a3d

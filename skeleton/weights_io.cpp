@@ -44,15 +44,8 @@ std::string format_skin_weights(const SkinWeights& weights, const Skeleton& skel
 SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& file,
                                const Skeleton& skeleton) {
   TextLineReader reader(std::move(text), file);
-  if (!reader.next()) throw TextFileError(file, 0, "empty file: not Animate3D skin weights");
-  if (reader.token(0) != "animate3d_weights")
-    reader.fail("not Animate3D skin weights (the first line must be 'animate3d_weights VERSION')");
-  reader.expect_fields(2, "the version line");
-  const long version = reader.integer(1, "version");
-  if (version < 1 || version > kWeightsFormatVersion)
-    reader.fail("weights format version " + std::to_string(version) +
-                " is not supported (this build reads 1 to " +
-                std::to_string(kWeightsFormatVersion) + ")");
+  reader.read_header({"animate3d_weights", "Animate3D skin weights", "animate3d_weights VERSION",
+                      "weights format version", kWeightsFormatVersion});
 
   reader.next_record("vertices");
   reader.expect_fields(2, "'vertices'");
@@ -129,13 +122,7 @@ void write_skin_weights(const std::filesystem::path& file, const SkinWeights& we
 }
 
 SkinWeights read_skin_weights(const std::filesystem::path& file, const Skeleton& skeleton) {
-  std::string text;
-  try {
-    text = read_file(file);
-  } catch (const FileError& error) {
-    throw TextFileError(file, 0, error.what());
-  }
-  return parse_skin_weights(std::move(text), file, skeleton);
+  return parse_skin_weights(read_text_file(file), file, skeleton);
 }
 
 }  // namespace a3d
