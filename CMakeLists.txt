@@ -4,8 +4,6 @@ project(Animate3D VERSION 0.1.0 LANGUAGES C CXX)
 option(ANIMATE3D_GUI "Build the OpenGL application (off: libraries, CLI-free tests only)" ON)
 option(ANIMATE3D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ANIMATE3D_WERROR "Treat compiler warnings in our code as errors" OFF)
-set(ANIMATE3D_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
-    "The shared meshes, bad inputs and references the tests and benchmarks read")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,10 +1,12 @@
 find_package(doctest REQUIRED)
+include(test_data.cmake)
 
 # One doctest main shared by every test executable.
 add_library(a3d_test_main OBJECT test_main.cpp test_support.cpp synthetic_meshes.cpp)
 target_link_libraries(a3d_test_main PUBLIC doctest::doctest a3d_engine PRIVATE a3d_warnings)
 target_compile_definitions(a3d_test_main PUBLIC
-  ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"
+  ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}"
+  ANIMATE3D_ASSIMP_MODELS="${ANIMATE3D_ASSIMP_MODELS}"
   ANIMATE3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # a3d_add_unit_test(NAME SOURCES... LIBS ...): a doctest executable registered with ctest

@@ -8,11 +8,14 @@
 
 namespace a3d::test {
 
-std::filesystem::path shared_dir() {
-  return ANIMATE3D_SHARED_DIR;
+std::filesystem::path test_data_dir() {
+  return ANIMATE3D_TEST_DATA_DIR;
 }
-std::filesystem::path shared_mesh(const std::string& name) {
-  return shared_dir() / "meshes" / name;
+std::filesystem::path test_mesh(const std::string& name) {
+  return test_data_dir() / "meshes" / name;
+}
+std::filesystem::path assimp_model(const std::string& relative) {
+  return std::filesystem::path(ANIMATE3D_ASSIMP_MODELS) / relative;
 }
 std::filesystem::path source_dir() {
   return ANIMATE3D_SOURCE_DIR;

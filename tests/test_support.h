@@ -6,9 +6,12 @@
 
 namespace a3d::test {
 
-// ../shared beside the checkout: real meshes, bad inputs, references.
-std::filesystem::path shared_dir();
-std::filesystem::path shared_mesh(const std::string& name);  // shared_dir()/meshes/name
+// Real meshes, bad inputs and a capture, gathered from Debian packages when the build is
+// configured (tests/test_data.cmake): meshes/ (CGAL's data set), badinput/, motion/.
+std::filesystem::path test_data_dir();
+std::filesystem::path test_mesh(const std::string& name);  // test_data_dir()/meshes/name
+// A file of assimp's test models (game characters with rigs), e.g. "X/BCN_Epileptic.X".
+std::filesystem::path assimp_model(const std::string& relative);
 std::filesystem::path source_dir();
 
 // A fresh empty directory for one test, removed when the object goes away.

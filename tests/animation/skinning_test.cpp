@@ -39,7 +39,7 @@ struct CapsuleRig {
 
 TEST_CASE("the rest pose gives back the mesh exactly, with both methods") {
   MeshWarnings warnings;
-  const RawMesh man = read_raw_mesh(test::shared_mesh("man.off"), warnings);
+  const RawMesh man = read_raw_mesh(test::test_mesh("man.off"), warnings);
   const RigResult rig = RigJob{&man, RigParams{}}.Run();
   const auto transforms = compute_skinning_transforms(rig.skeleton, Pose::rest(rig.skeleton));
   for (const glm::dmat4& t : transforms) CHECK(t == glm::dmat4(1.0));
@@ -82,7 +82,7 @@ std::vector<int> lowest_tips(const Skeleton& skeleton, int up) {
 void check_bending_one_leg_leaves_the_others(const char* name, int up, int legs) {
   CAPTURE(std::string(name));
   MeshWarnings warnings;
-  const RawMesh mesh = read_raw_mesh(test::shared_mesh(name), warnings);
+  const RawMesh mesh = read_raw_mesh(test::test_mesh(name), warnings);
   const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
   const Skeleton& skeleton = rig.skeleton;
   const std::vector<int> feet = lowest_tips(skeleton, up);

@@ -19,21 +19,21 @@ if(ANIMATE3D_GUI)
   set(run_gui "${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh")
   add_test(NAME gui_screenshot_shows_the_lit_sample
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
-            open "${ANIMATE3D_SHARED_DIR}/meshes/elephant.off"
+            open "${ANIMATE3D_TEST_DATA_DIR}/meshes/elephant.off"
             --screenshot "${screenshot_dir}/elephant.png" --frames 4 --size 1280x800)
   add_test(NAME gui_screenshot_is_not_blank
     COMMAND image_check "${screenshot_dir}/elephant.png" --size 1280x800)
   set_tests_properties(gui_screenshot_is_not_blank PROPERTIES DEPENDS gui_screenshot_shows_the_lit_sample)
   add_test(NAME gui_rig_screenshot_shows_the_skeleton
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
-            open "${ANIMATE3D_SHARED_DIR}/meshes/man.off" --rig --overlay control,xray
+            open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --overlay control,xray
             --screenshot "${screenshot_dir}/man-rig.png" --frames 2 --size 1280x800)
   set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png")
   add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
   set_tests_properties(gui_rig_screenshot_draws_bones PROPERTIES DEPENDS gui_rig_screenshot_shows_the_skeleton)
   # The Reeb-graph baseline drawn beside the model, in a picture of the 3D view alone.
   add_test(NAME gui_graph_overlay_shows_the_reeb_graph
-    COMMAND sh -c "$<TARGET_FILE:animate3d> mrg '${ANIMATE3D_SHARED_DIR}/meshes/eight.off' --graph-out '${screenshot_dir}/eight-mrg.obj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/eight.off' --graph '${screenshot_dir}/eight-mrg.obj' --overlay graph,xray --viewport-only --screenshot '${screenshot_dir}/eight-mrg.png' --frames 2 --size 1280x800")
+    COMMAND sh -c "$<TARGET_FILE:animate3d> mrg '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' --graph-out '${screenshot_dir}/eight-mrg.obj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' --graph '${screenshot_dir}/eight-mrg.obj' --overlay graph,xray --viewport-only --screenshot '${screenshot_dir}/eight-mrg.png' --frames 2 --size 1280x800")
   set_tests_properties(gui_graph_overlay_shows_the_reeb_graph PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png")
   add_test(NAME gui_graph_overlay_draws_the_graph COMMAND image_check "${screenshot_dir}/eight-mrg.png" --graph)
@@ -41,7 +41,7 @@ if(ANIMATE3D_GUI)
   # The knee joint limb6_1 starts the shin's bone: red on the shin, blue on the rest of the body.
   add_test(NAME gui_weight_heat_map_of_the_selected_joint
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
-            open "${ANIMATE3D_SHARED_DIR}/meshes/man.off" --rig --select limb6_1 --overlay weights
+            open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --select limb6_1 --overlay weights
             --viewport-only --screenshot "${screenshot_dir}/man-weights.png" --frames 2 --size 1280x800)
   set_tests_properties(gui_weight_heat_map_of_the_selected_joint PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*man-weights.png")
@@ -49,7 +49,7 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_weight_heat_map_is_warm_and_cold PROPERTIES DEPENDS gui_weight_heat_map_of_the_selected_joint)
   add_test(NAME gui_select_of_an_unknown_joint_exits_2
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
-            open "${ANIMATE3D_SHARED_DIR}/meshes/man.off" --rig --select no_such_joint
+            open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --select no_such_joint
             --viewport-only --screenshot "${screenshot_dir}/man-no-joint.png" --frames 2)
   set_tests_properties(gui_select_of_an_unknown_joint_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "no joint named 'no_such_joint'.*exit code 2")
@@ -60,7 +60,7 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "screenshot .*sample.png")
   add_test(NAME gui_screenshot_of_an_unreadable_mesh_exits_2
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
-            open "${ANIMATE3D_SHARED_DIR}/badinput/invalid.off" --screenshot "${screenshot_dir}/bad.png")
+            open "${ANIMATE3D_TEST_DATA_DIR}/badinput/invalid.off" --screenshot "${screenshot_dir}/bad.png")
   set_tests_properties(gui_screenshot_of_an_unreadable_mesh_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "invalid.off:6:.*exit code 2")
   # The bundled sample plays its loop: two frames of it, a bend apart, are two pictures.
@@ -89,7 +89,7 @@ if(ANIMATE3D_GUI)
   # Scripts of user actions drive the real window: rig, select, pose, key, fix the rig, undo.
   set(scripts "${CMAKE_CURRENT_SOURCE_DIR}/scripts")
   add_test(NAME gui_script_poses_and_keys
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${scripts}/pose_and_key.txt' --size 1400x900")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/pose_and_key.txt' --size 1400x900")
   set_tests_properties(gui_script_poses_and_keys PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-selected.png.*exit code 0")
   add_test(NAME gui_script_screenshot_shows_the_posed_skeleton
@@ -104,19 +104,19 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_saves_the_keyed_clip PROPERTIES
     DEPENDS gui_script_poses_and_keys PASS_REGULAR_EXPRESSION "limb6_1")
   add_test(NAME gui_script_fixes_the_rig
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-rest.png.*exit code 0")
   add_test(NAME gui_script_with_a_bad_line_exits_2
-    COMMAND sh -c "printf 'rig\\nfly away\\n' > '${screenshot_dir}/bad-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${screenshot_dir}/bad-script.txt'")
+    COMMAND sh -c "printf 'rig\\nfly away\\n' > '${screenshot_dir}/bad-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/bad-script.txt'")
   set_tests_properties(gui_script_with_a_bad_line_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "bad-script.txt:2: unknown command 'fly'.*exit code 2")
   add_test(NAME gui_script_with_a_failed_expect_exits_2
-    COMMAND sh -c "printf 'rig\\nwait\\nexpect joints 99\\nquit\\n' > '${screenshot_dir}/expect-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${screenshot_dir}/expect-script.txt'")
+    COMMAND sh -c "printf 'rig\\nwait\\nexpect joints 99\\nquit\\n' > '${screenshot_dir}/expect-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/expect-script.txt'")
   set_tests_properties(gui_script_with_a_failed_expect_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "expect-script.txt:3: expected 99 joints, there are 20.*exit code 2")
   add_test(NAME gui_script_refusing_a_cycle_exits_2
-    COMMAND sh -c "printf 'rig\\nwait\\nreparent root limb6_1\\n' > '${screenshot_dir}/cycle-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/man.off' --script '${screenshot_dir}/cycle-script.txt'")
+    COMMAND sh -c "printf 'rig\\nwait\\nreparent root limb6_1\\n' > '${screenshot_dir}/cycle-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/cycle-script.txt'")
   set_tests_properties(gui_script_refusing_a_cycle_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "cycle-script.txt:3: Cannot parent root to limb6_1: .*cycle.*exit code 2")
   set_tests_properties(gui_script_poses_and_keys gui_script_fixes_the_rig
@@ -145,7 +145,7 @@ if(ANIMATE3D_GUI)
   set_tests_properties(render_project_avi_is_what_was_asked PROPERTIES DEPENDS render_records_a_project)
   add_test(NAME render_records_a_turntable_of_a_bare_mesh
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> render
-            "${ANIMATE3D_SHARED_DIR}/meshes/eight.off" -o "${screenshot_dir}/turntable.avi"
+            "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off" -o "${screenshot_dir}/turntable.avi"
             --size 160x120 --frames 1:24)
   set_tests_properties(render_records_a_turntable_of_a_bare_mesh PROPERTIES
     PASS_REGULAR_EXPRESSION "turntable.avi: 24 frames.*exit code 0" TIMEOUT 180 LABELS gui)
@@ -176,7 +176,7 @@ if(ANIMATE3D_GUI)
   set_tests_properties(cli_version_prints_the_version PROPERTIES
     PASS_REGULAR_EXPRESSION "^animate3d ${PROJECT_VERSION}")
   add_test(NAME cli_info_of_an_unreadable_file_exits_2
-    COMMAND sh -c "$<TARGET_FILE:animate3d> info '${ANIMATE3D_SHARED_DIR}/badinput/point_cloud.obj'; echo \"exit code $?\"")
+    COMMAND sh -c "$<TARGET_FILE:animate3d> info '${ANIMATE3D_TEST_DATA_DIR}/badinput/point_cloud.obj'; echo \"exit code $?\"")
   set_tests_properties(cli_info_of_an_unreadable_file_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "point_cloud.obj.*exit code 2")
 endif()

@@ -27,7 +27,7 @@ Result library(std::vector<std::string> args, const std::filesystem::path& file)
 }
 
 std::string mesh(const std::string& name) {
-  return test::shared_mesh(name).string();
+  return test::test_mesh(name).string();
 }
 
 }  // namespace

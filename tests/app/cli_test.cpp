@@ -29,7 +29,7 @@ Run run(std::vector<std::string> args) {
 }  // namespace
 
 TEST_CASE("info --json gives the elephant's counts under the documented keys") {
-  const Run result = run({"info", test::shared_mesh("elephant.off").string(), "--json"});
+  const Run result = run({"info", test::test_mesh("elephant.off").string(), "--json"});
   REQUIRE(result.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(result.out);
   CHECK(doc.at("vertices") == 2775);
@@ -44,7 +44,7 @@ TEST_CASE("info --json gives the elephant's counts under the documented keys") {
 }
 
 TEST_CASE("info --json counts the holes of elephant-with-holes") {
-  const Run result = run({"info", "--json", test::shared_mesh("elephant-with-holes.off").string()});
+  const Run result = run({"info", "--json", test::test_mesh("elephant-with-holes.off").string()});
   REQUIRE(result.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(result.out);
   CHECK(doc.at("vertices") == 2798);
@@ -53,7 +53,7 @@ TEST_CASE("info --json counts the holes of elephant-with-holes") {
 }
 
 TEST_CASE("info as text names every figure") {
-  const Run result = run({"info", test::shared_mesh("man.off").string()});
+  const Run result = run({"info", test::test_mesh("man.off").string()});
   REQUIRE(result.exit_code() == kExitOk);
   CHECK(result.out.find("17495") != std::string::npos);
   CHECK(result.out.find("34986") != std::string::npos);
@@ -61,7 +61,7 @@ TEST_CASE("info as text names every figure") {
 }
 
 TEST_CASE("info on an unreadable file exits 2 and names the file and line on stderr") {
-  const Run bad = run({"info", (test::shared_dir() / "badinput" / "invalid.off").string()});
+  const Run bad = run({"info", (test::test_data_dir() / "badinput" / "invalid.off").string()});
   CHECK(bad.exit_code() == kExitBadInput);
   CHECK(bad.err.find("invalid.off:6:") != std::string::npos);
   CHECK(bad.out.empty());
@@ -155,7 +155,7 @@ TEST_CASE(
     "rig --json writes DIR/<name>.skel and reports counts, joints and timings under the documented "
     "keys") {
   test::ScratchDir dir;
-  const Run result = run({"rig", test::shared_mesh("elephant.off").string(), "--out",
+  const Run result = run({"rig", test::test_mesh("elephant.off").string(), "--out",
                           (dir / "out").string(), "--json"});
   REQUIRE(result.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(result.out);
@@ -186,19 +186,19 @@ TEST_CASE(
 TEST_CASE("rig takes its parameters and refuses impossible ones") {
   test::ScratchDir dir;
   const Run coarse =
-      run({"rig", test::shared_mesh("femur.off").string(), "--out", dir.path().string(),
+      run({"rig", test::test_mesh("femur.off").string(), "--out", dir.path().string(),
            "--resolution", "64", "--threshold", "0.45", "--json"});
   REQUIRE(coarse.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(coarse.out);
   CHECK(doc.at("params").at("resolution") == 64);
   CHECK(doc.at("params").at("threshold") == doctest::Approx(0.45));
-  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--threshold", "3"}).exit_code() ==
+  CHECK(run({"rig", test::test_mesh("femur.off").string(), "--threshold", "3"}).exit_code() ==
         kExitUsage);
-  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--resolution", "abc"}).exit_code() ==
+  CHECK(run({"rig", test::test_mesh("femur.off").string(), "--resolution", "abc"}).exit_code() ==
         kExitUsage);
-  CHECK(run({"rig", (test::shared_dir() / "badinput" / "invalid.off").string()}).exit_code() ==
+  CHECK(run({"rig", (test::test_data_dir() / "badinput" / "invalid.off").string()}).exit_code() ==
         kExitBadInput);
-  CHECK(run({"rig", test::shared_mesh("femur.off").string(), "--out", "/proc/no-such-place"})
+  CHECK(run({"rig", test::test_mesh("femur.off").string(), "--out", "/proc/no-such-place"})
             .exit_code() == kExitCannotWrite);
 }
 
@@ -208,7 +208,7 @@ namespace a3d {
 
 TEST_CASE("mrg --json gives the Reeb graph under the documented keys") {
   test::ScratchDir dir;
-  const Run result = run({"mrg", test::shared_mesh("knot.off").string(), "--json", "--graph-out",
+  const Run result = run({"mrg", test::test_mesh("knot.off").string(), "--json", "--graph-out",
                           (dir / "knot.obj").string()});
   REQUIRE(result.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(result.out);
@@ -234,12 +234,12 @@ TEST_CASE("mrg --json gives the Reeb graph under the documented keys") {
 
 TEST_CASE("mrg refuses what it cannot do, with the right exit code") {
   CHECK(run({"mrg"}).exit_code() == kExitUsage);
-  CHECK(run({"mrg", test::shared_mesh("knot.off").string(), "--levels", "40"}).exit_code() ==
+  CHECK(run({"mrg", test::test_mesh("knot.off").string(), "--levels", "40"}).exit_code() ==
         kExitUsage);
-  const Run bad = run({"mrg", (test::shared_dir() / "badinput" / "invalid.off").string()});
+  const Run bad = run({"mrg", (test::test_data_dir() / "badinput" / "invalid.off").string()});
   CHECK(bad.exit_code() == kExitBadInput);
   CHECK(bad.err.find("invalid.off:6:") != std::string::npos);
-  const Run text = run({"mrg", test::shared_mesh("eight.off").string()});
+  const Run text = run({"mrg", test::test_mesh("eight.off").string()});
   CHECK(text.exit_code() == kExitOk);
   CHECK(text.out.find("2 loops") != std::string::npos);
 }
@@ -276,7 +276,7 @@ namespace a3d {
 
 TEST_CASE("rig writes the weights beside the skeleton, and pose bends the mesh with them") {
   test::ScratchDir dir;
-  const std::string mesh = test::shared_mesh("man.off").string();
+  const std::string mesh = test::test_mesh("man.off").string();
   const Run rig = run({"rig", mesh, "--out", dir.path().string(), "--json"});
   REQUIRE(rig.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(rig.out);
@@ -317,7 +317,7 @@ TEST_CASE("rig writes the weights beside the skeleton, and pose bends the mesh w
 
 TEST_CASE("pose refuses what it cannot do, naming the problem") {
   test::ScratchDir dir;
-  const std::string mesh = test::shared_mesh("eight.off").string();
+  const std::string mesh = test::test_mesh("eight.off").string();
   REQUIRE(run({"rig", mesh, "--out", dir.path().string()}).exit_code() == kExitOk);
   const std::string skel = (dir / "eight.skel").string(),
                     weights = (dir / "eight.weights").string();
@@ -338,7 +338,7 @@ TEST_CASE("pose refuses what it cannot do, naming the problem") {
   CHECK(bad.exit_code() == kExitBadInput);
   CHECK(bad.err.find("bad.weights:4:") != std::string::npos);
   // Weights of another mesh do not fit.
-  REQUIRE(run({"rig", test::shared_mesh("knot.off").string(), "--out", dir.path().string()})
+  REQUIRE(run({"rig", test::test_mesh("knot.off").string(), "--out", dir.path().string()})
               .exit_code() == kExitOk);
   const Run other = run({"pose", mesh, "--skel", (dir / "knot.skel").string(), "--weights",
                          (dir / "knot.weights").string(), "-o", (dir / "x.obj").string()});
@@ -388,7 +388,7 @@ TEST_CASE("anim refuses bad files and bad command lines") {
   CHECK(run({"anim", "reduce", clip, "-o", (dir / "r.a3d").string()}).exit_code() == kExitUsage);
   CHECK(run({"anim", "bake", clip, "-o", clip}).exit_code() == kExitUsage);  // never over the input
   // A skeleton without the clip's joints is reported, not silently ignored.
-  REQUIRE(run({"rig", test::shared_mesh("eight.off").string(), "--out", dir.path().string()})
+  REQUIRE(run({"rig", test::test_mesh("eight.off").string(), "--out", dir.path().string()})
               .exit_code() == kExitOk);
   const Run other = run({"anim", "info", clip, "--skel", (dir / "eight.skel").string()});
   CHECK(other.exit_code() == kExitOk);

@@ -75,7 +75,7 @@ TEST_CASE_FIXTURE(FreshApp,
 
 TEST_CASE_FIXTURE(FreshApp,
                   "weights made for another mesh are refused, and the rig that was there stays") {
-  REQUIRE(open_mesh(state, test::shared_mesh("eight.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("eight.off")));
   CHECK_FALSE(
       load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
   CHECK_FALSE(state.document->rig.has_value());
@@ -203,9 +203,9 @@ TEST_CASE_FIXTURE(
     FreshApp,
     "opening a file that cannot be read keeps the open model and says why, in the log and a "
     "popup") {
-  REQUIRE(open_mesh(state, test::shared_mesh("elephant.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("elephant.off")));
   const int revision = state.document_revision;
-  CHECK_FALSE(open_mesh(state, test::shared_dir() / "badinput" / "invalid.off"));
+  CHECK_FALSE(open_mesh(state, test::test_data_dir() / "badinput" / "invalid.off"));
   REQUIRE(state.document.has_value());
   CHECK(state.document->mesh.file.filename() == "elephant.off");
   CHECK(state.document_revision == revision);
@@ -218,8 +218,8 @@ TEST_CASE_FIXTURE(
 TEST_CASE_FIXTURE(
     FreshApp, "an opened file goes to the top of the recent files, saved in the settings file") {
   state.settings_file = dir / "config" / "settings.json";
-  REQUIRE(open_mesh(state, test::shared_mesh("eight.off")));
-  REQUIRE(open_mesh(state, test::shared_mesh("knot.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("eight.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("knot.off")));
   std::string problem;
   const RecentFiles saved = RecentFiles::load(state.settings_file, &problem);
   CHECK(problem.empty());
@@ -229,7 +229,7 @@ TEST_CASE_FIXTURE(
 
 TEST_CASE_FIXTURE(FreshApp,
                   "a rig runs in the background and is installed with the parameters it used") {
-  REQUIRE(open_mesh(state, test::shared_mesh("femur.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("femur.off")));
   state.rig_params.resolution = 64;
   start_rig(state);
   state.rig_params.resolution = 96;  // edited while it runs: the result keeps what it used
@@ -243,9 +243,9 @@ TEST_CASE_FIXTURE(FreshApp,
 TEST_CASE_FIXTURE(
     FreshApp,
     "a rig that finishes after another model was opened is dropped, not put on the wrong mesh") {
-  REQUIRE(open_mesh(state, test::shared_mesh("armadillo.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("armadillo.off")));
   start_rig(state);
-  REQUIRE(open_mesh(state, test::shared_mesh("eight.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("eight.off")));
   wait_for_rig(state);
   CHECK_FALSE(state.document->rig.has_value());
   CHECK(log_contains(state, "no longer open"));
@@ -253,7 +253,7 @@ TEST_CASE_FIXTURE(
 
 TEST_CASE_FIXTURE(FreshApp,
                   "a joint is selected by name once there is a rig; an unknown name is logged") {
-  REQUIRE(open_mesh(state, test::shared_mesh("hand.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("hand.off")));
   CHECK_FALSE(select_joint_by_name(state, "root"));
   CHECK(log_contains(state, "there is no skeleton"));
   state.rig_params.resolution = 48;
@@ -302,7 +302,7 @@ TEST_CASE("the heat map gives each vertex its weight for the joint, corner copie
 }
 
 TEST_CASE_FIXTURE(FreshApp, "a cancelled rig leaves the previous skeleton in place") {
-  REQUIRE(open_mesh(state, test::shared_mesh("hand.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("hand.off")));
   state.rig_params.resolution = 48;
   start_rig(state);
   wait_for_rig(state);

@@ -168,7 +168,7 @@ TEST_CASE_FIXTURE(ProjectApp, "dropping unsaved changes asks first: cancel keeps
   CHECK_FALSE(state.quit_requested);
 
   state.project.save_as_open = false;
-  request_action(state, {PendingAction::Kind::kOpen, test::shared_mesh("eight.off")});
+  request_action(state, {PendingAction::Kind::kOpen, test::test_mesh("eight.off")});
   answer_unsaved_prompt(state, 1);  // Don't Save
   CHECK(state.document->mesh.file.filename() == "eight.off");
   CHECK_FALSE(has_unsaved_changes(state));
@@ -278,7 +278,7 @@ TEST_CASE_FIXTURE(ProjectApp, "Save As refuses a name that is not a project's") 
 }
 
 TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig takes well under a frame's budget") {
-  REQUIRE(open_mesh(state, test::shared_mesh("man.off")));
+  REQUIRE(open_mesh(state, test::test_mesh("man.off")));
   state.rig_params.resolution = 64;
   start_rig(state);
   while (rig_running(state)) std::this_thread::sleep_for(std::chrono::milliseconds(5));

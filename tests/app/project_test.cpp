@@ -53,7 +53,7 @@ struct Fixture {
   Project base;
   RigResult rig;
   Fixture() {
-    std::filesystem::copy_file(test::shared_mesh("eight.off"), mesh_file);
+    std::filesystem::copy_file(test::test_mesh("eight.off"), mesh_file);
     base = project_from_mesh(mesh_file);
     MeshWarnings warnings;
     const RawMesh mesh = read_raw_mesh(mesh_file, warnings);

@@ -147,7 +147,7 @@ TEST_CASE("a model's picture is kept with it and goes with it") {
   test::ScratchDir dir;
   SkeletonLibraryStore store(dir / "lib.sqlite");
   MeshWarnings warnings;
-  const RawMesh mesh = read_raw_mesh(test::shared_mesh("eight.off"), warnings);
+  const RawMesh mesh = read_raw_mesh(test::test_mesh("eight.off"), warnings);
   Skeleton skeleton;
   skeleton.joints = {{"root", -1, {0.5, 0.5, 0.5}, 0.1}, {"tip", 0, {0.9, 0.5, 0.5}, 0.1}};
   const ShapeDescriptor descriptor = compute_shape_descriptor(mesh);

@@ -2,7 +2,7 @@
 # run them by hand on a Release build, e.g. build-bench/bin/bench_mesh_io.
 add_executable(bench_mesh_io bench_mesh_io.cpp)
 target_link_libraries(bench_mesh_io PRIVATE a3d_engine OpenMeshCore a3d_warnings)
-target_compile_definitions(bench_mesh_io PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+target_compile_definitions(bench_mesh_io PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
 # bench_rig: the skeleton pipeline against CGAL's mean-curvature-flow skeleton. CGAL and
 # Eigen are a benchmark-only dependency (apt-get install libcgal-dev libeigen3-dev), never
@@ -10,13 +10,13 @@ target_compile_definitions(bench_mesh_io PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE
 # prints only our figures.
 add_executable(bench_rig bench_rig.cpp)
 target_link_libraries(bench_rig PRIVATE a3d_skeleton a3d_warnings)
-target_compile_definitions(bench_rig PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"
+target_compile_definitions(bench_rig PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}"
                                              ANIMATE3D_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # bench_results: docs/results.md (the MRG baseline, ours and CGAL side by side); run it
 # through tests/bench/make_results.sh, which also renders the pictures (`make results`).
 add_executable(bench_results bench_results.cpp)
 target_link_libraries(bench_results PRIVATE a3d_skeleton a3d_warnings)
-target_compile_definitions(bench_results PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+target_compile_definitions(bench_results PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 # CGAL 5 otherwise warns at the end of configuring about the build type of every target.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL QUIET)
@@ -49,17 +49,17 @@ endif()
 # and resolution, with the end-point counts of each thinning rule on elephant.off.
 add_executable(bench_voxel_stages bench_voxel_stages.cpp)
 target_link_libraries(bench_voxel_stages PRIVATE a3d_skeleton a3d_warnings)
-target_compile_definitions(bench_voxel_stages PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+target_compile_definitions(bench_voxel_stages PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
 # bench_skinning: skeleton plus skin weights per shared mesh, and skinning throughput.
 add_executable(bench_skinning bench_skinning.cpp)
 target_link_libraries(bench_skinning PRIVATE a3d_animation a3d_warnings)
-target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
 # bench_library: matching against a 1000-model skeleton library next to the full pipeline.
 add_executable(bench_library bench_library.cpp)
 target_link_libraries(bench_library PRIVATE a3d_store a3d_warnings)
-target_compile_definitions(bench_library PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+target_compile_definitions(bench_library PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
 # bench_export: AVI export of a 300-frame man.off animation, phase by phase, beside FFmpeg's
 # own encoder on the same frames. Needs the window library (an OpenGL context): run it under
@@ -67,5 +67,5 @@ target_compile_definitions(bench_library PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE
 if(ANIMATE3D_GUI)
   add_executable(bench_export bench_export.cpp)
   target_link_libraries(bench_export PRIVATE a3d_gui a3d_warnings)
-  target_compile_definitions(bench_export PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
+  target_compile_definitions(bench_export PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 endif()

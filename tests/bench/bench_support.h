@@ -1,4 +1,4 @@
-// What every benchmark needs: where the shared meshes are and which files to run on.
+// What every benchmark needs: where the test meshes are and which files to run on.
 #pragma once
 
 #include <algorithm>
@@ -15,10 +15,10 @@ inline double median(std::vector<double> values) {
   return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
 }
 
-// The meshes folder: `given` (the shared folder or the meshes folder itself), else the
-// shared folder the build was configured with.
+// The meshes folder: `given` (a test-data folder or the meshes folder itself), else the
+// test data the build gathered (tests/test_data.cmake).
 inline std::filesystem::path meshes_dir(const std::string& given) {
-  const std::filesystem::path dir = given.empty() ? ANIMATE3D_SHARED_DIR : given;
+  const std::filesystem::path dir = given.empty() ? ANIMATE3D_TEST_DATA_DIR : given;
   return std::filesystem::is_directory(dir / "meshes") ? dir / "meshes" : dir;
 }
 

@@ -7,7 +7,7 @@ set -eu
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${BUILD_DIR:-$root/build}
-meshes=${MESHES_DIR:-$root/../shared/meshes}
+meshes=${MESHES_DIR:-$build/test-data/meshes}
 work=$build/results
 images=$root/docs/images/results
 rm -rf "$work"

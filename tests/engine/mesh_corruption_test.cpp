@@ -17,8 +17,8 @@ namespace a3d {
 namespace {
 
 using test::ScratchDir;
-using test::shared_dir;
-using test::shared_mesh;
+using test::test_data_dir;
+using test::test_mesh;
 using test::write_text;
 
 // Small inputs, so that hundreds of variants of each stay fast under the sanitizers, but
@@ -38,12 +38,12 @@ std::vector<std::pair<std::string, std::string>> samples() {
   std::vector<std::pair<std::string, std::string>> files{
       {"coloured.off", kColouredOff},
       {"features.obj", kFeatureObj},
-      {"eight.off", read_file(shared_mesh("eight.off"))},
+      {"eight.off", read_file(test_mesh("eight.off"))},
   };
   for (const char* name :
        {"box_UTF16BE.obj", "box_without_lineending.obj", "concave_polygon.obj", "invalid.off",
         "number_formats.obj", "point_cloud.obj", "testline.obj"}) {
-    files.emplace_back(name, read_file(shared_dir() / "badinput" / name));
+    files.emplace_back(name, read_file(test_data_dir() / "badinput" / name));
   }
   return files;
 }

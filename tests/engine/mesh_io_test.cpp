@@ -19,12 +19,12 @@ namespace a3d {
 namespace {
 
 using test::ScratchDir;
-using test::shared_dir;
-using test::shared_mesh;
+using test::test_data_dir;
+using test::test_mesh;
 using test::write_text;
 
 std::filesystem::path bad_input(const std::string& name) {
-  return shared_dir() / "badinput" / name;
+  return test_data_dir() / "badinput" / name;
 }
 
 RawMesh obj(const std::string& text, MeshWarnings* warnings = nullptr) {
@@ -128,7 +128,7 @@ constexpr ListedMesh kSharedMeshes[] = {
 TEST_CASE("every shared mesh loads with the vertex and face counts its source lists") {
   for (const ListedMesh& listed : kSharedMeshes) {
     CAPTURE(listed.name);
-    const LoadedMesh loaded = load_mesh(shared_mesh(listed.name));
+    const LoadedMesh loaded = load_mesh(test_mesh(listed.name));
     CHECK(loaded.raw.positions.size() == listed.vertices);
     CHECK(loaded.raw.triangles.size() == listed.faces);
     CHECK(all_indices_valid(loaded.raw));
@@ -141,14 +141,14 @@ TEST_CASE("every shared mesh loads with the vertex and face counts its source li
 
 TEST_CASE("dino.off is COFF and every vertex gets its colour in 0-1") {
   MeshWarnings warnings;
-  const RawMesh dino = read_raw_mesh(shared_mesh("dino.off"), warnings);
+  const RawMesh dino = read_raw_mesh(test_mesh("dino.off"), warnings);
   REQUIRE(dino.colors.size() == dino.positions.size());
   CHECK(dino.colors.front().r == doctest::Approx(192.0 / 255.0));
   for (const glm::vec3& c : dino.colors) {
     CHECK(glm::all(glm::greaterThanEqual(c, glm::vec3(0.0f))));
     CHECK(glm::all(glm::lessThanEqual(c, glm::vec3(1.0f))));
   }
-  const RawMesh elephant = read_raw_mesh(shared_mesh("elephant.off"), warnings);
+  const RawMesh elephant = read_raw_mesh(test_mesh("elephant.off"), warnings);
   CHECK(elephant.colors.empty());
 }
 
@@ -517,7 +517,7 @@ TEST_CASE("OFF comments and blank lines may come anywhere") {
 }
 
 TEST_CASE("a truncated OFF says how far it got, on the file's last line") {
-  const std::string elephant = read_file(shared_mesh("elephant.off"));
+  const std::string elephant = read_file(test_mesh("elephant.off"));
   // "OFF", the counts and a blank line come before the first vertex on line 4.
   std::size_t cut = 0;
   for (int line = 0; line < 3 + 120; ++line) cut = elephant.find('\n', cut) + 1;

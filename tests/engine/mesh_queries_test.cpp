@@ -46,7 +46,7 @@ TEST_CASE("distance to the surface is the distance to the nearest face") {
 }
 
 TEST_CASE("just under the elephant's skin is inside it and just above is outside") {
-  const LoadedMesh elephant = load_mesh(test::shared_mesh("elephant.off"));
+  const LoadedMesh elephant = load_mesh(test::test_mesh("elephant.off"));
   const double step = 0.003 * compute_bounding_box(elephant.raw.positions).diagonal();
   int checked = 0;
   for (const auto vertex : elephant.mesh.vertices()) {

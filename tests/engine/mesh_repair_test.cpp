@@ -42,7 +42,7 @@ TEST_CASE("capping closes an open cube into a closed, manifold sphere-like surfa
 
 TEST_CASE("capping elephant-with-holes closes all 106 holes and gives the elephant's genus") {
   MeshWarnings warnings;
-  const RawMesh open = read_raw_mesh(test::shared_mesh("elephant-with-holes.off"), warnings);
+  const RawMesh open = read_raw_mesh(test::test_mesh("elephant-with-holes.off"), warnings);
   int capped = 0;
   const RawMesh closed = cap_boundary_loops(open, &capped);
   CHECK(capped == 106);
@@ -53,7 +53,7 @@ TEST_CASE("capping elephant-with-holes closes all 106 holes and gives the elepha
 
 TEST_CASE("a closed mesh comes back unchanged") {
   MeshWarnings warnings;
-  const RawMesh elephant = read_raw_mesh(test::shared_mesh("elephant.off"), warnings);
+  const RawMesh elephant = read_raw_mesh(test::test_mesh("elephant.off"), warnings);
   int capped = -1;
   const RawMesh same = cap_boundary_loops(elephant, &capped);
   CHECK(capped == 0);

@@ -45,7 +45,7 @@ RawMesh grid(int n, const std::vector<std::pair<int, int>>& holes) {
 
 MeshReport report_of(const std::string& shared_name) {
   MeshWarnings warnings;
-  return compute_mesh_report(read_raw_mesh(test::shared_mesh(shared_name), warnings));
+  return compute_mesh_report(read_raw_mesh(test::test_mesh(shared_name), warnings));
 }
 
 }  // namespace

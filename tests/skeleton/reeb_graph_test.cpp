@@ -164,12 +164,12 @@ TEST_CASE("real meshes: the handles show as loops, and many nodes fall outside t
   for (const Case c : {Case{"knot.off", 1}, Case{"eight.off", 2}}) {
     CAPTURE(std::string(c.mesh));
     MeshWarnings warnings;
-    const RawMesh mesh = read_raw_mesh(test::shared_mesh(c.mesh), warnings);
+    const RawMesh mesh = read_raw_mesh(test::test_mesh(c.mesh), warnings);
     const MultiresolutionReebGraph mrg = mrg_of(mesh);
     CHECK(count_reeb_loops(mrg.finest()) == c.genus);
   }
   MeshWarnings warnings;
-  const RawMesh dino = read_raw_mesh(test::shared_mesh("dino.off"), warnings);
+  const RawMesh dino = read_raw_mesh(test::test_mesh("dino.off"), warnings);
   const MultiresolutionReebGraph mrg = mrg_of(dino);
   std::size_t inside = 0;
   for (const ReebNode& node : mrg.finest().nodes) inside += is_inside(dino, node.position);

@@ -21,7 +21,7 @@ RigResult rig(const RawMesh& mesh, RigParams params = {}) {
 
 RawMesh shared(const std::string& name) {
   MeshWarnings warnings;
-  return read_raw_mesh(test::shared_mesh(name), warnings);
+  return read_raw_mesh(test::test_mesh(name), warnings);
 }
 
 double diagonal(const RawMesh& mesh) {

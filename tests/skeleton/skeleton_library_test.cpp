@@ -17,7 +17,7 @@ namespace {
 
 RawMesh shared(const std::string& name) {
   MeshWarnings warnings;
-  return read_raw_mesh(test::shared_mesh(name), warnings);
+  return read_raw_mesh(test::test_mesh(name), warnings);
 }
 
 // A random rotation, a translation of up to ten times the model's size and a uniform scale

@@ -27,7 +27,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 RawMesh shared(const std::string& name) {
   MeshWarnings warnings;
-  return read_raw_mesh(test::shared_mesh(name), warnings);
+  return read_raw_mesh(test::test_mesh(name), warnings);
 }
 
 struct Stages {
@@ -496,7 +496,7 @@ TEST_CASE("eight keeps two loops and knot keeps one") {
 }
 
 TEST_CASE("every shared mesh thins to a thin curve per solid component, keeping its topology") {
-  for (const auto& entry : std::filesystem::directory_iterator(test::shared_dir() / "meshes")) {
+  for (const auto& entry : std::filesystem::directory_iterator(test::test_data_dir() / "meshes")) {
     if (entry.path().extension() != ".off") continue;
     CAPTURE(entry.path().filename().string());
     const Stages s = run_stages(shared(entry.path().filename().string()), 64);

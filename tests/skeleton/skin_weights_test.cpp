@@ -33,7 +33,7 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
         "elephant.off", "femur.off", "hand.off", "homer.off", "knot.off", "man.off"}) {
     CAPTURE(std::string(name));
     MeshWarnings warnings;
-    const RawMesh mesh = read_raw_mesh(test::shared_mesh(name), warnings);
+    const RawMesh mesh = read_raw_mesh(test::test_mesh(name), warnings);
     const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
     check_normalised(rig.weights, rig.skeleton, mesh.positions.size());
     const SkinWeightsReport& report = rig.weights_report;
@@ -105,7 +105,7 @@ TEST_CASE("a cancelled weights stage stops") {
 
 TEST_CASE("weights files round-trip exactly and bad ones name their line") {
   MeshWarnings warnings;
-  const RawMesh mesh = read_raw_mesh(test::shared_mesh("elephant.off"), warnings);
+  const RawMesh mesh = read_raw_mesh(test::test_mesh("elephant.off"), warnings);
   const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
   test::ScratchDir dir;
   write_skin_weights(dir / "e.weights", rig.weights, rig.skeleton);
