@@ -2,6 +2,40 @@
 
 namespace a3d {
 
+nlohmann::ordered_json cleanup_json(const MeshCleanupReport& report) {
+  return {{"weld_tolerance", report.weld_tolerance},
+          {"vertices_merged", report.vertices_merged},
+          {"degenerate_faces_removed", report.degenerate_faces_removed},
+          {"duplicate_faces_removed", report.duplicate_faces_removed},
+          {"unreferenced_vertices", report.unreferenced_vertices}};
+}
+
+nlohmann::ordered_json parts_json(const MeshParts& parts, const std::vector<PartShape>& shapes,
+                                  const PartRoles& roles, const std::vector<int>* part_joints,
+                                  const Skeleton* skeleton) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (std::size_t p = 0; p < parts.parts.size(); ++p) {
+    const MeshPart& part = parts.parts[p];
+    nlohmann::ordered_json entry = {
+        {"index", p},
+        {"role", part_role_name(roles.roles[p])},
+        {"faces", part.triangles.size()},
+        {"vertices", part.vertices},
+        {"closed", part.closed()},
+        {"shape", part_shape_name(shapes[p].kind)},
+        {"volume", shapes[p].volume},
+        {"reason", roles.reasons[p]},
+    };
+    if (part_joints && skeleton) {
+      const int joint = p < part_joints->size() ? (*part_joints)[p] : -1;
+      entry["bone"] = joint >= 0 ? nlohmann::ordered_json(skeleton->joints[std::size_t(joint)].name)
+                                 : nlohmann::ordered_json(nullptr);
+    }
+    list.push_back(std::move(entry));
+  }
+  return list;
+}
+
 nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& params,
                                        const RigResult& result) {
   nlohmann::ordered_json joints = nlohmann::ordered_json::array();
@@ -21,8 +55,17 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
       {"max_influences", w.max_influences},           {"avg_influences", w.avg_influences},
       {"smoothness_energy", w.smoothness_energy},     {"bleed_fraction", w.bleed_fraction},
       {"influence_histogram", w.influence_histogram}, {"influences", w.influences},
-      {"unbound_vertices", w.unbound_vertices},
+      {"unbound_vertices", w.unbound_vertices},       {"rigid_vertices", w.rigid_vertices},
   };
+  const BodySolid& body = result.body;
+  int accessories = 0, props = 0;
+  for (PartRole role : body.roles.roles) {
+    accessories += role == PartRole::kAccessory;
+    props += role == PartRole::kProp;
+  }
+  nlohmann::ordered_json body_parts = nlohmann::ordered_json::array();
+  for (std::size_t p = 0; p < body.roles.roles.size(); ++p)
+    if (body.roles.roles[p] == PartRole::kBody) body_parts.push_back(p);
   return {
       {"mesh", {{"vertices", mesh.positions.size()}, {"faces", mesh.triangles.size()}}},
       {"params",
@@ -34,10 +77,13 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
         {"radius_cue", params.radius_cue},
         {"radius_dip", params.radius_dip},
         {"weight_falloff", params.weights.falloff},
-        {"weight_smoothing", params.weights.smoothing}}},
+        {"weight_smoothing", params.weights.smoothing},
+        {"accessory_volume", params.accessory_volume},
+        {"body", body_parts}}},
+      {"cleanup", cleanup_json(body.clean.report)},
       {"counts",
-       {{"holes_capped", result.holes_capped},
-        {"solid_voxels", result.solid_voxels},
+       {{"holes_capped", body.holes_capped},
+        {"solid_voxels", body.solid.inside_count},
         {"skeleton_points", result.thinned.points.size()},
         {"pruned_points", result.pruned.points.size()},
         {"branched_regions", result.branched_regions.branched_regions},
@@ -47,8 +93,17 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
         {"bones", result.skeleton.bone_count()},
         {"end_joints", count_end_joints(result.skeleton)},
         {"junction_joints", count_junction_joints(result.skeleton)},
-        {"loops_cut", result.skeleton.cut_bones.size()}}},
+        {"loops_cut", result.skeleton.cut_bones.size()},
+        {"roots", count_roots(result.skeleton)},
+        {"parts", body.parts.parts.size()},
+        {"body_parts", body.roles.body_parts()},
+        {"accessories", accessories},
+        {"props", props},
+        {"pieces_bridged", body.connect.bridges},
+        {"speck_voxels_dropped", body.connect.speck_voxels}}},
       {"voxel_size", result.grid.voxel_size},
+      {"parts",
+       parts_json(body.parts, body.shapes, body.roles, &result.part_joints, &result.skeleton)},
       {"joints", joints},
       {"weights", weights},
       {"timings_ms", timings},

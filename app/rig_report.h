@@ -2,16 +2,30 @@
 #pragma once
 
 #include "engine/mesh.h"
+#include "engine/mesh_cleanup.h"
+#include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
 
 #include <nlohmann/json.hpp>
 
 namespace a3d {
 
-// Keys: mesh {vertices, faces}, params {...}, counts {skeleton_points, pruned_points, joints,
-// bones, end_joints, junction_joints, ...}, joints [{name, parent, position}], timings_ms
-// {one per stage, total}.
+// Keys: mesh {vertices, faces}, params {...}, cleanup {...}, parts [...], counts
+// {skeleton_points, pruned_points, joints, bones, end_joints, junction_joints, roots, ...},
+// joints [{name, parent, position, radius}], weights {...}, timings_ms {one per stage, total}.
 nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& params,
                                        const RigResult& result);
+
+// What clean-up did: weld_tolerance, vertices_merged, degenerate_faces_removed,
+// duplicate_faces_removed, unreferenced_vertices (`info --json` and `rig --json`).
+nlohmann::ordered_json cleanup_json(const MeshCleanupReport& report);
+
+// One entry per part: index, faces, vertices, closed, shape, volume, role, reason, and with
+// `part_joints` and `skeleton` the bone (joint name) that moves an accessory or prop, null for
+// the body (skinned smoothly).
+nlohmann::ordered_json parts_json(const MeshParts& parts, const std::vector<PartShape>& shapes,
+                                  const PartRoles& roles,
+                                  const std::vector<int>* part_joints = nullptr,
+                                  const Skeleton* skeleton = nullptr);
 
 }  // namespace a3d

@@ -5,6 +5,8 @@ add_library(a3d_engine
   mesh_report.cpp
   mesh_queries.cpp
   mesh_repair.cpp
+  mesh_cleanup.cpp
+  mesh_parts.cpp
   line_graph.cpp
   video_encoder.cpp
   thumbnail.cpp

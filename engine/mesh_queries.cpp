@@ -1,6 +1,7 @@
 #include "engine/mesh_queries.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
@@ -30,6 +31,19 @@ glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, c
   const double denominator = 1.0 / (va + vb + vc);
   return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
+
+// Signed solid angle of the triangle seen from q (Van Oosterom and Strackee 1983).
+double triangle_solid_angle(const std::array<glm::dvec3, 3>& t, const glm::dvec3& q) {
+  const glm::dvec3 a = t[0] - q, b = t[1] - q, c = t[2] - q;
+  const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+  const double numerator = glm::dot(a, glm::cross(b, c));
+  const double denominator =
+      la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
+  return 2.0 * std::atan2(numerator, denominator);
+}
+
+constexpr double kFarFactor = 2.0;
+constexpr std::size_t kLeafSize = 4;
 
 }  // namespace
 
@@ -62,6 +76,106 @@ double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point) {
     best = std::min(best, glm::distance(point, q));
   }
   return best;
+}
+
+WindingNumberTree::WindingNumberTree(const std::vector<glm::dvec3>& corners, const RawMesh& mesh,
+                                     const std::vector<int>& triangles) {
+  triangles_.reserve(triangles.size());
+  for (int t : triangles) {
+    const auto& tri = mesh.triangles[std::size_t(t)];
+    triangles_.push_back(
+        {corners[std::size_t(tri[0])], corners[std::size_t(tri[1])], corners[std::size_t(tri[2])]});
+  }
+  if (triangles_.empty()) return;
+  nodes_.resize(1);
+  build(0, 0, triangles_.size());
+}
+
+WindingNumberTree::WindingNumberTree(const RawMesh& mesh)
+    : WindingNumberTree(
+          [&] {
+            std::vector<glm::dvec3> corners(mesh.positions.size());
+            for (std::size_t i = 0; i < corners.size(); ++i)
+              corners[i] = glm::dvec3(mesh.positions[i]);
+            return corners;
+          }(),
+          mesh,
+          [&] {
+            std::vector<int> all(mesh.triangles.size());
+            for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+            return all;
+          }()) {}
+
+double WindingNumberTree::at(const glm::dvec3& q) const {
+  if (nodes_.empty()) return 0.0;
+  double sum = 0.0;
+  std::array<std::uint32_t, 128> stack;
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    const glm::dvec3 to_centre = node.centre - q;
+    const double distance = glm::length(to_centre);
+    if (distance > kFarFactor * node.radius) {
+      sum += glm::dot(node.area, to_centre) / (distance * distance * distance);
+    } else if (node.left == 0) {
+      for (std::uint32_t t = node.first; t < node.first + node.count; ++t)
+        sum += triangle_solid_angle(triangles_[t], q);
+    } else if (top + 2 <= stack.size()) {
+      stack[top++] = node.left;
+      stack[top++] = node.left + 1;
+    } else {  // deeper than any balanced tree over 2^64 triangles: never, but stay safe
+      for (std::uint32_t t = node.first; t < node.first + node.count; ++t)
+        sum += triangle_solid_angle(triangles_[t], q);
+    }
+  }
+  return sum / (4.0 * 3.14159265358979323846);
+}
+
+bool WindingNumberTree::inside(const glm::dvec3& point) const {
+  return std::abs(at(point)) >= 0.5;
+}
+
+void WindingNumberTree::build(std::uint32_t index, std::size_t first, std::size_t count) {
+  Node node;
+  node.first = std::uint32_t(first);
+  node.count = std::uint32_t(count);
+  double area_sum = 0.0;
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (std::size_t t = first; t < first + count; ++t) {
+    const Triangle& tri = triangles_[t];
+    const glm::dvec3 vector_area = 0.5 * glm::cross(tri[1] - tri[0], tri[2] - tri[0]);
+    const double a = glm::length(vector_area);
+    node.area += vector_area;
+    node.centre += a * (tri[0] + tri[1] + tri[2]) / 3.0;
+    area_sum += a;
+    for (const auto& p : tri) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  }
+  node.centre = area_sum > 0.0 ? node.centre / area_sum : 0.5 * (lo + hi);
+  for (std::size_t t = first; t < first + count; ++t)
+    for (const auto& p : triangles_[t])
+      node.radius = std::max(node.radius, glm::length(p - node.centre));
+  if (count > kLeafSize) {
+    // Median split of the centroids along the box's longest side.
+    const glm::dvec3 extent = hi - lo;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                     : extent.y >= extent.z                       ? 1
+                                                                  : 2;
+    auto key = [axis](const Triangle& t) { return t[0][axis] + t[1][axis] + t[2][axis]; };
+    const auto begin = triangles_.begin() + std::ptrdiff_t(first);
+    std::nth_element(begin, begin + std::ptrdiff_t(count / 2), begin + std::ptrdiff_t(count),
+                     [&](const Triangle& a, const Triangle& b) { return key(a) < key(b); });
+    node.left = std::uint32_t(nodes_.size());
+    nodes_.resize(nodes_.size() + 2);  // the children are adjacent
+  }
+  nodes_[index] = node;
+  if (node.left != 0) {
+    build(node.left, first, count / 2);
+    build(node.left + 1, first + count / 2, count - count / 2);
+  }
 }
 
 }  // namespace a3d

@@ -5,7 +5,10 @@
 
 #include "engine/mesh.h"
 
+#include <array>
+#include <cstdint>
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace a3d {
 
@@ -19,5 +22,37 @@ bool is_inside(const RawMesh& mesh, const glm::dvec3& point);
 
 // Distance from `point` to the nearest point of any triangle.
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point);
+
+// The generalized winding number at many points, fast: a bounding-volume hierarchy over the
+// triangles, and for clusters seen from farther than twice their size their dipole
+// approximation (Barill et al. 2018: a cluster of total vector area A at centre c, seen from q,
+// adds about A . (c - q) / (4 pi |c - q|^3)). Near the surface it is the exact sum, so it
+// answers inside / outside like winding_number, at a logarithmic cost per point.
+class WindingNumberTree {
+ public:
+  // The triangles `triangles` of `mesh`, with their corners taken from `corners` (the mesh's
+  // positions in any frame, e.g. voxel units).
+  WindingNumberTree(const std::vector<glm::dvec3>& corners, const RawMesh& mesh,
+                    const std::vector<int>& triangles);
+  // Every triangle of `mesh` at its own positions.
+  explicit WindingNumberTree(const RawMesh& mesh);
+
+  double at(const glm::dvec3& point) const;
+  bool inside(const glm::dvec3& point) const;  // |winding number| >= 1/2
+
+ private:
+  using Triangle = std::array<glm::dvec3, 3>;
+  struct Node {
+    glm::dvec3 centre{0.0};  // area-weighted
+    glm::dvec3 area{0.0};    // sum of the triangles' vector areas
+    double radius = 0.0;     // of a ball around centre holding every corner
+    std::uint32_t first = 0, count = 0;
+    std::uint32_t left = 0;  // children at left and left + 1; 0 for a leaf
+  };
+  void build(std::uint32_t index, std::size_t first, std::size_t count);
+
+  std::vector<Triangle> triangles_;
+  std::vector<Node> nodes_;
+};
 
 }  // namespace a3d

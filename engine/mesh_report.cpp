@@ -1,5 +1,7 @@
 #include "engine/mesh_report.h"
 
+#include "engine/union_find.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <glm/geometric.hpp>
@@ -38,29 +40,6 @@ void check_indices(const RawMesh& mesh) {
     }
   }
 }
-
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t size) : parent_(size) {
-    std::iota(parent_.begin(), parent_.end(), std::uint32_t{0});
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];  // path halving keeps the trees flat
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-  bool is_root(std::uint32_t x) const { return parent_[x] == x; }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
 
 std::uint64_t edge_key(int a, int b) {
   const auto lo = static_cast<std::uint64_t>(std::min(a, b));

@@ -33,6 +33,14 @@ struct Progress {
     update(fraction);
     check();
   }
+  // The Progress of a piece of this work: its 0 to 1 is `from` to `to` here; the same cancel.
+  Progress sub(float from, float to) const {
+    Progress piece;
+    piece.cancel_requested = cancel_requested;
+    if (on_update)
+      piece.on_update = [report = on_update, from, to](float f) { report(from + (to - from) * f); };
+    return piece;
+  }
 };
 
 }  // namespace a3d

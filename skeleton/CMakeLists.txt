@@ -11,6 +11,8 @@ add_library(a3d_skeleton
   skeleton.cpp
   skeleton_edit.cpp
   skeleton_io.cpp
+  part_roles.cpp
+  body_solid.cpp
   rig.cpp
   reeb_graph.cpp
   skin_weights.cpp

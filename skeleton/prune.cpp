@@ -1,5 +1,7 @@
 #include "skeleton/prune.h"
 
+#include "engine/union_find.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -200,20 +202,40 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
     // graph to be traced again, since removing one can merge the branches around it.
     int best_branch = -1;
     double best_score = std::numeric_limits<double>::infinity();
+    // Per branch: its end node, or -1 when it does not run from a junction to an end.
+    std::vector<int> tip_of(graph.branches.size(), -1);
     for (int b = 0; b < int(graph.branches.size()); ++b) {
       const SkeletonBranch& branch = graph.branches[b];
-      const SkeletonNode& a = graph.nodes[branch.from];
-      const SkeletonNode& c = graph.nodes[branch.to];
-      const bool a_end = a.kind == SkeletonNode::Kind::kEnd,
-                 c_end = c.kind == SkeletonNode::Kind::kEnd;
-      if (a_end == c_end) continue;  // a spur runs from an end to a junction
-      const SkeletonNode& junction = a_end ? c : a;
-      if (junction.kind != SkeletonNode::Kind::kJunction) continue;
+      const bool a_end = graph.nodes[branch.from].kind == SkeletonNode::Kind::kEnd;
+      const bool c_end = graph.nodes[branch.to].kind == SkeletonNode::Kind::kEnd;
+      const int junction = a_end ? branch.to : branch.from;
+      if (a_end != c_end && graph.nodes[junction].kind == SkeletonNode::Kind::kJunction)
+        tip_of[b] = a_end ? branch.from : branch.to;
+    }
+    for (int b = 0; b < int(graph.branches.size()); ++b) {
+      if (tip_of[b] < 0) continue;
+      const SkeletonBranch& branch = graph.branches[b];
+      const SkeletonNode& junction =
+          graph.nodes[tip_of[b] == branch.from ? branch.to : branch.from];
       const double ratio = branch.length / std::max(junction.radius, 1e-12);
       const double volume = swept_volume(branch_polyline(current, graph, branch),
                                          branch_radii(current, graph, branch));
-      // Short spurs first (by how short), then small limbs (by how small).
+      // A limb that forks at its tip (a head thinned into two crowns) is one limb: of two tips
+      // from one junction closer to each other than the junction's radius, the shorter goes.
+      bool twin = false;
+      for (int other : junction.branches) {
+        if (other == b || tip_of[other] < 0) continue;
+        const SkeletonBranch& o = graph.branches[other];
+        if ((o.from == branch.from || o.from == branch.to) &&
+            (o.to == branch.from || o.to == branch.to))
+          continue;  // the same two nodes: a loop, not a fork
+        twin |= glm::distance(graph.nodes[tip_of[other]].position,
+                              graph.nodes[tip_of[b]].position) < junction.radius &&
+                (o.length > branch.length || (o.length == branch.length && other < b));
+      }
+      // Short spurs first (by how short), then twins, then small limbs (by how small).
       const double score = ratio < spur_length   ? ratio / spur_length - 1.0
+                           : twin                ? 0.0
                            : volume < min_volume ? volume / min_volume
                                                  : 2.0;
       if (score < 1.0 && score < best_score) {
@@ -236,20 +258,12 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
 }
 
 int count_loops(const BranchGraph& graph) {
-  std::vector<int> component(graph.nodes.size());
-  for (std::size_t i = 0; i < component.size(); ++i) component[i] = int(i);
-  std::function<int(int)> find = [&](int x) {
-    return component[x] == x ? x : component[x] = find(component[x]);
-  };
-  int components = int(graph.nodes.size());
-  for (const SkeletonBranch& branch : graph.branches) {
-    const int a = find(branch.from), b = find(branch.to);
-    if (a != b) {
-      component[std::max(a, b)] = std::min(a, b);
-      --components;
-    }
-  }
-  return int(graph.branches.size()) - int(graph.nodes.size()) + components;
+  UnionFind components(graph.nodes.size());
+  int merged = 0;
+  for (const SkeletonBranch& branch : graph.branches)
+    merged += components.unite(std::uint32_t(branch.from), std::uint32_t(branch.to));
+  const int component_count = int(graph.nodes.size()) - merged;
+  return int(graph.branches.size()) - int(graph.nodes.size()) + component_count;
 }
 
 namespace {

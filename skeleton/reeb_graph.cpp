@@ -1,5 +1,6 @@
 #include "skeleton/reeb_graph.h"
 
+#include "engine/union_find.h"
 #include "skeleton/parallel.h"
 
 #include <algorithm>
@@ -21,28 +22,8 @@ double elapsed_ms(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t count) : parent_(count) {
-    std::iota(parent_.begin(), parent_.end(), std::size_t(0));
-  }
-  std::size_t find(std::size_t x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  // The smaller index stays the representative, so numbering by first member is stable.
-  void unite(std::size_t a, std::size_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<std::size_t> parent_;
-};
-
 // Numbers the sets 0, 1, ... in order of their smallest member; returns the count.
-std::size_t number_sets(DisjointSets& sets, std::size_t count, std::vector<int>& label) {
+std::size_t number_sets(UnionFind& sets, std::size_t count, std::vector<int>& label) {
   label.assign(count, -1);
   std::size_t next = 0;
   for (std::size_t i = 0; i < count; ++i) {
@@ -269,7 +250,7 @@ ReebLevel finest_level(const RawMesh& mesh, const std::vector<double>& mu, int i
   // Regions: pieces of one interval joined across the mesh edges they share. Adjacency
   // between intervals: neighbouring pieces of one triangle, and pieces of neighbouring
   // intervals meeting along an edge that lies on the iso-line between them.
-  DisjointSets regions(piece_count);
+  UnionFind regions(piece_count);
   std::vector<std::pair<std::size_t, std::size_t>> touching;  // piece pairs, intervals j, j + 1
   for (std::size_t t = 0; t < triangle_count; ++t)
     for (int k = 0; k + 1 < interval_count[t]; ++k)
@@ -330,7 +311,7 @@ ReebLevel finest_level(const RawMesh& mesh, const std::vector<double>& mu, int i
 
 // One level coarser: nodes of interval pairs (2i, 2i + 1) that touch become one.
 ReebLevel coarser_level(ReebLevel& fine) {
-  DisjointSets merged(fine.nodes.size());
+  UnionFind merged(fine.nodes.size());
   for (const auto& [a, b] : fine.edges)
     if (fine.nodes[std::size_t(a)].interval / 2 == fine.nodes[std::size_t(b)].interval / 2)
       merged.unite(std::size_t(a), std::size_t(b));
@@ -375,7 +356,7 @@ std::vector<double> compute_geodesic_mapping_function(const RawMesh& mesh, int b
   const EdgeGraph graph = edge_graph(mesh, incidence);
 
   // Components, vertex areas (a third of each triangle's), and each component's share.
-  DisjointSets sets(n);
+  UnionFind sets(n);
   std::vector<double> vertex_area(n, 0.0);
   std::vector<char> used(n, 0);
   for (const auto& tri : mesh.triangles) {
@@ -488,7 +469,7 @@ std::vector<ReebLevel> compute_reeb_levels(const RawMesh& mesh, const std::vecto
 }
 
 int count_reeb_loops(const ReebLevel& level) {
-  DisjointSets sets(level.nodes.size());
+  UnionFind sets(level.nodes.size());
   for (const auto& [a, b] : level.edges) sets.unite(std::size_t(a), std::size_t(b));
   std::vector<int> label;
   const std::size_t parts = number_sets(sets, level.nodes.size(), label);

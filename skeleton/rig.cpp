@@ -1,12 +1,11 @@
 #include "skeleton/rig.h"
 
-#include "engine/mesh_repair.h"
-#include "engine/mesh_report.h"
-#include "skeleton/shape_frame.h"
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iterator>
+
+#include <glm/geometric.hpp>
 
 namespace a3d {
 namespace {
@@ -17,38 +16,77 @@ double elapsed_ms(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The number of handles of a closed manifold surface, summed over its components; -1 when
-// the surface is open or non-manifold and the genus says nothing.
-int surface_genus(const MeshReport& report) {
-  if (report.boundary_loops > 0 || report.non_manifold_edges > 0 ||
-      report.non_manifold_vertices > 0)
-    return -1;
-  const long twice_genus = 2 * long(report.components) - report.euler_characteristic;
-  return twice_genus >= 0 && twice_genus % 2 == 0 ? int(twice_genus / 2) : -1;
+BodySolidParams body_solid_params(const RigParams& params) {
+  BodySolidParams out;
+  out.resolution = params.resolution;
+  out.weld_tolerance = params.weld_tolerance;
+  out.roles.accessory_volume = params.accessory_volume;
+  out.roles.body = params.body_parts;
+  return out;
 }
 
-// Holes are capped on a copy first: parity along rays through a hole is meaningless. The
-// report is of the surface voxelized, which the genus is read from.
-SolidVoxels voxelize_capped(const RawMesh& mesh, int resolution, const Progress& progress,
-                            int* holes_capped, MeshReport& report) {
-  report = compute_mesh_report(mesh);
-  int capped_count = 0;
-  const RawMesh capped =
-      report.boundary_loops > 0 ? cap_boundary_loops(mesh, &capped_count) : RawMesh{};
-  const RawMesh& solid_mesh = report.boundary_loops > 0 ? capped : mesh;
-  if (report.boundary_loops > 0) report = compute_mesh_report(solid_mesh);
-  if (holes_capped) *holes_capped = capped_count;
-  const ShapeFrame frame = compute_shape_frame(solid_mesh);
-  const VoxelGrid grid = make_voxel_grid(solid_mesh, frame, resolution);
-  return voxelize_solid(solid_mesh, grid, progress);
+double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double length2 = glm::dot(ab, ab);
+  const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
 }
 
 }  // namespace
 
-SolidVoxels voxelize_for_rig(const RawMesh& mesh, int resolution, const Progress& progress,
-                             int* holes_capped) {
-  MeshReport report;
-  return voxelize_capped(mesh, resolution, progress, holes_capped, report);
+BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params, const Progress& progress) {
+  return prepare_body_solid(mesh, body_solid_params(params), progress);
+}
+
+SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const Skeleton& skeleton,
+                      const SkinWeightsParams& params, const Progress& progress,
+                      SkinWeightsReport* report, std::vector<int>* part_joints) {
+  const RawMesh& clean_mesh = body.clean.mesh;
+  RigidGroups rigid;
+  std::vector<int> group_of_part(body.parts.parts.size(), -1);
+  std::vector<int> seen(clean_mesh.positions.size(), -1);
+  for (std::size_t p = 0; p < body.parts.parts.size(); ++p) {
+    if (body.roles.roles[p] == PartRole::kBody) continue;
+    group_of_part[p] = int(rigid.vertices.size());
+    std::vector<int>& group = rigid.vertices.emplace_back();
+    for (int f : body.parts.parts[p].triangles)
+      for (int v : clean_mesh.triangles[std::size_t(f)])
+        if (seen[std::size_t(v)] != int(p)) {
+          seen[std::size_t(v)] = int(p);
+          group.push_back(v);
+        }
+  }
+  const SkinWeights clean = compute_skin_weights(
+      clean_mesh, skeleton, body.solid.grid, body.solid.inside, params, progress, report, &rigid);
+  if (part_joints) {
+    part_joints->assign(body.parts.parts.size(), -1);
+    for (std::size_t p = 0; p < group_of_part.size(); ++p)
+      if (group_of_part[p] >= 0) (*part_joints)[p] = rigid.joints[std::size_t(group_of_part[p])];
+  }
+  SkinWeights weights;
+  weights.vertices.resize(mesh.positions.size());
+  for (std::size_t v = 0; v < weights.vertices.size(); ++v) {
+    const int at = v < body.clean.vertex_of.size() ? body.clean.vertex_of[v] : -1;
+    if (at >= 0) {
+      weights.vertices[v] = clean.vertices[std::size_t(at)];
+      continue;
+    }
+    // No face uses it, so nothing shows it; it still needs a joint to follow: the nearest bone's.
+    const glm::dvec3 p(mesh.positions[v]);
+    double best = INFINITY;
+    VertexInfluences& out = weights.vertices[v];
+    for (const Joint& joint : skeleton.joints) {
+      if (joint.parent < 0) continue;
+      const double d = distance_to_segment(p, skeleton.joints[std::size_t(joint.parent)].position,
+                                           joint.position);
+      if (!(d >= best)) {
+        best = d;
+        out.joint[0] = joint.parent;
+        out.weight[0] = 1.0f;
+      }
+    }
+  }
+  return weights;
 }
 
 const char* rig_stage_name(RigStage stage) {
@@ -81,6 +119,12 @@ std::string RigJob::Validate() const {
     return "weight cutoff factor must lie between 1 and 100";
   if (params.weights.smoothing < 0 || params.weights.smoothing > 100)
     return "weight smoothing must be 0 to 100 rounds";
+  if (!(params.weld_tolerance >= 0.0 && params.weld_tolerance < 1e-2))
+    return "weld tolerance must lie between 0 and 0.01 of the diagonal";
+  if (!(params.accessory_volume >= 0.0 && params.accessory_volume < 0.5))
+    return "accessory volume must lie between 0 and 0.5";
+  for (int part : params.body_parts)
+    if (part < 0) return "part numbers start at 0, not " + std::to_string(part);
   return {};
 }
 
@@ -104,17 +148,14 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
 
   auto t = Clock::now();
   Progress progress = stage_progress(RigStage::kVoxelize);
-  MeshReport report;
-  result.solid = voxelize_capped(*mesh, params.resolution, progress, &result.holes_capped, report);
-  result.grid = result.solid.grid;
-  const SolidVoxels& solid = result.solid;
-  result.solid_voxels = solid.inside_count;
+  result.body = voxelize_for_rig(*mesh, params, progress);
+  const SolidVoxels& solid = result.body.solid;
+  result.grid = solid.grid;
   if (solid.inside_count == 0) {
     throw RigError("the mesh encloses no volume at resolution " +
                    std::to_string(params.resolution) +
                    " (it is flat, or too thin for this resolution): there is nothing to rig");
   }
-  result.cavity_voxels_filled = solid.cavity_voxels_filled;
   finish(RigStage::kVoxelize, t);
 
   t = Clock::now();
@@ -131,10 +172,10 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   progress = stage_progress(RigStage::kPrune);
   CurveSkeleton pruned = prune_branched_regions(result.thinned, &result.branched_regions);
   progress.step(0.3f);
-  const int genus = surface_genus(report);
+  const int genus = result.body.genus;
   pruned = close_spurious_loops(pruned, genus, params.loop_length, &result.loops_closed, progress);
   progress.step(0.5f);
-  const double body_volume = double(result.solid_voxels) * std::pow(result.grid.voxel_size, 3.0);
+  const double body_volume = double(solid.inside_count) * std::pow(result.grid.voxel_size, 3.0);
   pruned = remove_spurs(pruned, params.spur_length, params.min_limb_volume * body_volume,
                         &result.spurs_removed, progress);
   // Spurs can hide a small loop behind them (fingers touching at the tips): look once more.
@@ -157,16 +198,15 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   t = Clock::now();
   progress = stage_progress(RigStage::kHierarchy);
   result.skeleton = build_joint_hierarchy(result.joint_graph);
+  result.joints_moved_inside =
+      move_joints_inside(result.skeleton, WindingNumberTree(result.body.body));
   finish(RigStage::kHierarchy, t);
 
   t = Clock::now();
   progress = stage_progress(RigStage::kWeights);
-  if (params.skin_weights && result.skeleton.bone_count() > 0) {
-    // The original mesh's vertices are bound (capped holes added none of them), through the
-    // solid of the capped one.
-    result.weights = compute_skin_weights(*mesh, result.skeleton, result.grid, solid.inside,
-                                          params.weights, progress, &result.weights_report);
-  }
+  if (params.skin_weights && result.skeleton.bone_count() > 0)
+    result.weights = bind_skin(*mesh, result.body, result.skeleton, params.weights, progress,
+                               &result.weights_report, &result.part_joints);
   finish(RigStage::kWeights, t);
 
   result.total_ms = elapsed_ms(start);

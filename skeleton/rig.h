@@ -1,19 +1,22 @@
 // The whole skeleton pipeline as one job: a mesh in, a control skeleton out, and every
 // stage's output kept for the viewport and for tests.
 //
-//   1 voxelize     holes capped, solid voxels in the shape's own frame (voxel_skeleton.h)
+//   1 voxelize     clean-up, parts, body / accessories / props, the body's solid in its own
+//                  frame, holes capped, one piece (body_solid.h, part_roles.h)
 //   2 distance     exact Euclidean distance transform
 //   3 thin         one-voxel-thick curve skeleton
 //   4 prune        thesis pruning, tunnels, spurs              (prune.h)
 //   5 joints       smoothing, chord-to-point distance, radius  (joints.h)
 //   6 hierarchy    root, parents, names, loops cut             (skeleton.h)
-//   7 weights      skin weights through the solid's interior   (skin_weights.h)
+//   7 weights      skin weights through the solid's interior, accessories and props rigid
+//                  (skin_weights.h), handed back per file vertex
 //
 // RigJob::Validate says what is wrong with the inputs; Run reports progress per stage and
 // throws Cancelled within 100 ms of `cancel` being set.
 #pragma once
 
 #include "engine/mesh.h"
+#include "skeleton/body_solid.h"
 #include "skeleton/curve_graph.h"
 #include "skeleton/joints.h"
 #include "skeleton/prune.h"
@@ -40,6 +43,9 @@ struct RigParams {
   double radius_dip = 0.15;  // how much narrower, as a fraction
   bool skin_weights = true;  // stage 7; off leaves RigResult::weights empty
   SkinWeightsParams weights;
+  double weld_tolerance = kDefaultWeldTolerance;  // of the diagonal (engine/mesh_cleanup.h)
+  double accessory_volume = 0.005;  // body parts under this share of the body are accessories
+  std::vector<int> body_parts;      // the user's body parts (`rig --body`); empty: automatic
 };
 
 enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
@@ -47,10 +53,8 @@ constexpr int kRigStageCount = 7;
 const char* rig_stage_name(RigStage stage);  // "voxelize", "distance_transform", ...
 
 struct RigResult {
-  VoxelGrid grid;
-  std::size_t solid_voxels = 0;
-  std::size_t cavity_voxels_filled = 0;
-  int holes_capped = 0;  // boundary loops closed before voxelizing
+  BodySolid body;  // the clean mesh, its parts and their roles, the body's solid
+  VoxelGrid grid;  // body.solid.grid
   CurveSkeleton thinned;
   CurveSkeleton pruned;
   BranchedRegionStats branched_regions;
@@ -59,9 +63,10 @@ struct RigResult {
   BranchGraph branches;  // of the pruned skeleton
   JointGraph joint_graph;
   Skeleton skeleton;
-  SolidVoxels solid;  // the inside voxels, which the weights' paths run through
-  SkinWeights weights;
+  int joints_moved_inside = 0;  // joints the surface did not enclose, moved along their bone
+  SkinWeights weights;          // per vertex of the input mesh
   SkinWeightsReport weights_report;
+  std::vector<int> part_joints;  // per part: the joint moving an accessory or prop, -1 for body
   std::array<double, kRigStageCount> stage_ms{};
   double total_ms = 0.0;
 };
@@ -72,11 +77,19 @@ class RigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Stage 1 alone, as the pipeline does it: holes capped on a copy, the grid laid in the shape's
-// own frame at `resolution`, the inside voxels found (their grid is SolidVoxels::grid). What
-// the weights need to be computed again for a rig read from files, which keeps no solid.
-SolidVoxels voxelize_for_rig(const RawMesh& mesh, int resolution, const Progress& progress = {},
-                             int* holes_capped = nullptr);
+// Stage 1 alone, as the pipeline does it (the parameters it reads: resolution, weld tolerance,
+// accessory volume, body parts). What the weights need to be computed again for a rig read
+// from files, which keeps no solid.
+BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params,
+                           const Progress& progress = {});
+
+// Stage 7 alone: smooth weights for the body's vertices through its solid, every accessory and
+// prop moved by one joint (per part in `part_joints`, -1 for body parts), handed back per
+// vertex of the input mesh (a vertex the file splits in two gets one set of weights; one no
+// face uses follows the nearest bone). `body` must come from that mesh.
+SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const Skeleton& skeleton,
+                      const SkinWeightsParams& params, const Progress& progress = {},
+                      SkinWeightsReport* report = nullptr, std::vector<int>* part_joints = nullptr);
 
 struct RigJob {
   const RawMesh* mesh = nullptr;

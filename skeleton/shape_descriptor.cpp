@@ -1,5 +1,7 @@
 #include "skeleton/shape_descriptor.h"
 
+#include "skeleton/voxel_grid.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -23,30 +25,6 @@ void set_bit(std::vector<std::uint64_t>& bits, std::size_t i) {
 
 bool get_bit(const std::vector<std::uint64_t>& bits, std::size_t i) {
   return (bits[i >> 6] >> (i & 63)) & 1;
-}
-
-// Separating-axis test of a triangle against the axis-aligned cube of half-size h centred at
-// the origin (Akenine-Moeller 2001): the three box normals, the triangle's normal and the
-// nine edge cross products.
-bool triangle_meets_cube(const std::array<glm::dvec3, 3>& v, double h) {
-  for (int axis = 0; axis < 3; ++axis) {
-    const double lo = std::min({v[0][axis], v[1][axis], v[2][axis]});
-    const double hi = std::max({v[0][axis], v[1][axis], v[2][axis]});
-    if (lo > h || hi < -h) return false;
-  }
-  const std::array<glm::dvec3, 3> e{v[1] - v[0], v[2] - v[1], v[0] - v[2]};
-  auto separated = [&](const glm::dvec3& axis) {
-    const double p0 = glm::dot(axis, v[0]), p1 = glm::dot(axis, v[1]), p2 = glm::dot(axis, v[2]);
-    const double r = h * (std::abs(axis.x) + std::abs(axis.y) + std::abs(axis.z));
-    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
-  };
-  for (const auto& edge : e)
-    for (int axis = 0; axis < 3; ++axis) {
-      glm::dvec3 unit{0.0};
-      unit[axis] = 1.0;
-      if (separated(glm::cross(unit, edge))) return false;
-    }
-  return !separated(glm::cross(e[0], e[1]));
 }
 
 // Every level from the finest by OR-ing children, which keeps reach a superset of core and a

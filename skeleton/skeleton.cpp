@@ -1,5 +1,7 @@
 #include "skeleton/skeleton.h"
 
+#include "engine/union_find.h"
+
 #include <algorithm>
 #include <glm/geometric.hpp>
 #include <limits>
@@ -8,24 +10,6 @@
 
 namespace a3d {
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
-    std::iota(parent.begin(), parent.end(), 0);
-  }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  bool unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    parent[std::max(a, b)] = std::min(a, b);
-    return true;
-  }
-};
 
 struct Edge {
   int to;
@@ -122,13 +106,13 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return thickness(a) > thickness(b); });
-  UnionFind components(count);
+  UnionFind components{std::size_t(count)};
   std::vector<std::vector<Edge>> tree(static_cast<std::size_t>(count));
   std::vector<std::pair<int, int>> cut;
   for (const int b : order) {
     const auto [u, v] = graph.bones[b];
     if (u == v) continue;
-    if (components.unite(u, v)) {
+    if (components.unite(std::uint32_t(u), std::uint32_t(v))) {
       const double length = glm::distance(graph.positions[u], graph.positions[v]);
       tree[u].push_back({v, length});
       tree[v].push_back({u, length});
@@ -142,10 +126,10 @@ Skeleton build_joint_hierarchy(const JointGraph& graph) {
 
   // Components, largest (by bone length) first; ties by lowest joint id.
   std::vector<std::vector<int>> members(static_cast<std::size_t>(count));
-  for (int j = 0; j < count; ++j) members[components.find(j)].push_back(j);
+  for (int j = 0; j < count; ++j) members[components.find(std::uint32_t(j))].push_back(j);
   std::vector<int> roots_of_components;
   for (int j = 0; j < count; ++j) {
-    if (components.find(j) == j) roots_of_components.push_back(j);
+    if (components.is_root(std::uint32_t(j))) roots_of_components.push_back(j);
   }
   auto total_length = [&](int component) {
     double sum = 0.0;
@@ -241,6 +225,36 @@ bool is_valid_joint_name(const std::string& name) {
     if (!ok) return false;
   }
   return true;
+}
+
+int count_roots(const Skeleton& skeleton) {
+  return int(std::count_if(skeleton.joints.begin(), skeleton.joints.end(),
+                           [](const Joint& joint) { return joint.parent < 0; }));
+}
+
+int move_joints_inside(Skeleton& skeleton, const WindingNumberTree& body) {
+  std::vector<int> first_child(skeleton.joints.size(), -1);
+  for (std::size_t j = skeleton.joints.size(); j-- > 0;)
+    if (skeleton.joints[j].parent >= 0)
+      first_child[std::size_t(skeleton.joints[j].parent)] = int(j);
+  int moved = 0;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    Joint& joint = skeleton.joints[j];
+    if (body.inside(joint.position)) continue;
+    const int toward = joint.parent >= 0 ? joint.parent : first_child[j];
+    if (toward < 0) continue;
+    const glm::dvec3 from = joint.position, to = skeleton.joints[std::size_t(toward)].position;
+    constexpr int kSteps = 20;
+    for (int step = 1; step < kSteps; ++step) {
+      const glm::dvec3 p = from + (to - from) * (double(step) / kSteps);
+      if (body.inside(p)) {
+        joint.position = p;
+        ++moved;
+        break;
+      }
+    }
+  }
+  return moved;
 }
 
 }  // namespace a3d

@@ -14,6 +14,7 @@
 //   at another junction, K counting from 1 along the chain.
 #pragma once
 
+#include "engine/mesh_queries.h"
 #include "skeleton/joints.h"
 
 #include <glm/vec3.hpp>
@@ -49,5 +50,13 @@ bool is_valid_joint_name(const std::string& name);
 // meets one bone (a limb tip), a junction joint three or more.
 int count_end_joints(const Skeleton& skeleton);
 int count_junction_joints(const Skeleton& skeleton);
+// Joints without a parent: one per tree.
+int count_roots(const Skeleton& skeleton);
+
+// Moves every joint that `body` does not enclose (a tip the voxels left a hair outside a thin
+// finger, where the voxel's centre was inside but the skin runs between it and the joint) along
+// its bone toward its parent (a root toward its first child) to the first of twenty steps that
+// is inside. Returns how many joints moved; one with no inside point on its bone stays.
+int move_joints_inside(Skeleton& skeleton, const WindingNumberTree& body);
 
 }  // namespace a3d

@@ -212,21 +212,13 @@ LibraryRigResult LibraryRigJob::Run(const std::function<void(float)>& on_progres
   } else {
     result.skeleton = result.plan.skeleton;
     if (rig.skin_weights && result.skeleton.bone_count() > 0) {
-      // The same solid RigJob would bind through: holes capped, a grid in the capped shape's
-      // frame.
-      const MeshReport report = compute_mesh_report(*mesh);
-      int holes = 0;
-      const RawMesh capped =
-          report.boundary_loops > 0 ? cap_boundary_loops(*mesh, &holes) : RawMesh{};
-      const RawMesh& solid_mesh = report.boundary_loops > 0 ? capped : *mesh;
-      const VoxelGrid grid =
-          make_voxel_grid(solid_mesh, compute_shape_frame(solid_mesh), rig.resolution);
-      const SolidVoxels solid = voxelize_solid(solid_mesh, grid, part(0.1f, 0.4f));
-      if (solid.inside_count == 0)
+      // The same solid RigJob binds through.
+      const BodySolid body = voxelize_for_rig(*mesh, rig, part(0.1f, 0.4f));
+      if (body.solid.inside_count == 0)
         throw RigError("the mesh encloses no volume at resolution " +
                        std::to_string(rig.resolution) + ": there is nothing to bind the skin to");
-      result.weights = compute_skin_weights(*mesh, result.skeleton, grid, solid.inside, rig.weights,
-                                            part(0.4f, 1.0f), &result.weights_report);
+      result.weights = bind_skin(*mesh, body, result.skeleton, rig.weights, part(0.4f, 1.0f),
+                                 &result.weights_report);
     }
   }
   if (on_progress) on_progress(1.0f);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -190,41 +191,38 @@ int VertexInfluences::count() const {
   return n;
 }
 
-SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
-                                 const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
-                                 const SkinWeightsParams& params, const Progress& progress,
-                                 SkinWeightsReport* report) {
-  if (inside.size() != grid.count())
-    throw std::invalid_argument("skin weights: the solid does not match its grid");
-  // Influences: joints with children, numbered in joint order.
-  std::vector<int> influence_of(skeleton.joints.size(), -1), joint_of;
+namespace {
+
+// Joints with children, numbered in joint order, and back.
+struct Influences {
+  std::vector<int> influence_of;  // per joint, -1 for a joint with no child
+  std::vector<int> joint_of;      // per influence
+};
+
+Influences find_influences(const Skeleton& skeleton) {
+  Influences out;
+  out.influence_of.assign(skeleton.joints.size(), -1);
   for (const Joint& joint : skeleton.joints)
-    if (joint.parent >= 0 && influence_of[std::size_t(joint.parent)] < 0) {
-      influence_of[std::size_t(joint.parent)] = 0;  // marked; numbered below
-    }
+    if (joint.parent >= 0) out.influence_of[std::size_t(joint.parent)] = 0;  // numbered below
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
-    if (influence_of[j] == 0) {
-      influence_of[j] = int(joint_of.size());
-      joint_of.push_back(int(j));
+    if (out.influence_of[j] == 0) {
+      out.influence_of[j] = int(out.joint_of.size());
+      out.joint_of.push_back(int(j));
     }
-  if (joint_of.empty()) throw std::invalid_argument("skin weights: the skeleton has no bone");
+  return out;
+}
 
-  auto to_voxel = [&grid](const glm::dvec3& world) {
-    return (grid.frame.to_local(world) - grid.local_min) / grid.voxel_size - 0.5;
-  };
-  std::vector<Bone> bones;
-  for (const Joint& joint : skeleton.joints)
-    if (joint.parent >= 0)
-      bones.push_back({to_voxel(skeleton.joints[std::size_t(joint.parent)].position),
-                       to_voxel(joint.position), influence_of[std::size_t(joint.parent)]});
-
-  const InsideVoxels voxels = number_inside_voxels(grid, inside);
+// Phases 1 and 2: every inside voxel's nearest influences through the inside.
+std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
+                                              std::size_t influences, const VoxelGrid& grid,
+                                              const InsideVoxels& voxels,
+                                              const SkinWeightsParams& params,
+                                              const Progress& progress) {
   const std::size_t n = voxels.grid_index.size();
   std::vector<float> best(n, kFar);
   std::vector<int> touched;
-
   // 1: the nearest bone's distance everywhere, which bounds every influence's reach.
-  std::vector<std::vector<Seed>> seeds_of(joint_of.size());
+  std::vector<std::vector<Seed>> seeds_of(influences);
   for (const Bone& bone : bones) {
     const auto seeds = bone_seeds(bone, grid, voxels);
     auto& list = seeds_of[std::size_t(bone.influence)];
@@ -242,65 +240,184 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   // kCandidates nearer influences admits no farther one, which keeps each search to the region
   // where its influence still counts.
   std::vector<CandidateList> nearest(n);
-  for (std::size_t i = 0; i < joint_of.size(); ++i) {
+  for (std::size_t i = 0; i < influences; ++i) {
     voxel_dijkstra(voxels, seeds_of[i], &cutoff, best, touched, progress, [&](int v, float d) {
       CandidateList& list = nearest[std::size_t(v)];
       insert_candidate(list, int(i), d);
       if (list.back().influence >= 0)
         cutoff[std::size_t(v)] = std::min(cutoff[std::size_t(v)], list.back().distance);
     });
-    progress.step(0.1f + 0.7f * float(i + 1) / float(joint_of.size()));
+    progress.step(0.1f + 0.7f * float(i + 1) / float(influences));
+  }
+  return nearest;
+}
+
+// Phase 3 for one point (voxel coordinates): the candidates of the inside voxels around it,
+// each with the straight step to the voxel added, from the nearest shell of voxels (up to
+// `max_reach` away) that has any.
+VertexCandidates point_candidates(const glm::dvec3& p, int max_reach, const VoxelGrid& grid,
+                                  const InsideVoxels& voxels,
+                                  const std::vector<CandidateList>& nearest) {
+  const glm::ivec3 base(glm::floor(p));
+  std::vector<std::pair<double, int>> found;
+  for (int reach = 1; reach <= max_reach && found.empty(); ++reach) {
+    for (int dz = 1 - reach; dz <= reach; ++dz)
+      for (int dy = 1 - reach; dy <= reach; ++dy)
+        for (int dx = 1 - reach; dx <= reach; ++dx) {
+          const glm::ivec3 c = base + glm::ivec3(dx, dy, dz);
+          if (!grid.contains(c)) continue;
+          const int voxel = voxels.compact[grid.index(c)];
+          if (voxel < 0) continue;
+          const double step = glm::length(glm::dvec3(c) - p);
+          for (const Candidate& cand : nearest[std::size_t(voxel)])
+            if (cand.influence >= 0) found.push_back({cand.distance + step, cand.influence});
+        }
+  }
+  std::sort(found.begin(), found.end());
+  VertexCandidates vc;
+  for (const auto& [d, influence] : found) {
+    bool seen = false;
+    for (int k = 0; k < vc.count; ++k) seen |= vc.influence[std::size_t(k)] == influence;
+    if (seen) continue;
+    vc.influence[std::size_t(vc.count)] = influence;
+    vc.distance[std::size_t(vc.count)] = d;
+    if (++vc.count == kCandidates) break;
+  }
+  return vc;
+}
+
+// The bone nearest to `p` in a straight line, as the one candidate.
+VertexCandidates nearest_bone(const glm::dvec3& p, const std::vector<Bone>& bones) {
+  VertexCandidates vc;
+  double nearest_distance = INFINITY;
+  for (const Bone& bone : bones) {
+    const double d = distance_to_segment(p, bone.head, bone.tail);
+    if (d < nearest_distance) {
+      nearest_distance = d;
+      vc.influence[0] = bone.influence;
+      vc.distance[0] = d;
+    }
+  }
+  vc.count = 1;
+  return vc;
+}
+
+// The joint a rigid group follows (see the header): votes of its touching vertices for their
+// nearest influence.
+int rigid_group_joint(const std::vector<int>& group, const RawMesh& mesh, const Skeleton& skeleton,
+                      const Influences& influences, const std::vector<Bone>& bones,
+                      const std::function<glm::dvec3(const glm::vec3&)>& to_voxel,
+                      const VoxelGrid& grid, const InsideVoxels& voxels,
+                      const std::vector<CandidateList>& nearest) {
+  std::vector<int> votes(influences.joint_of.size(), 0);
+  int voters = 0;
+  for (int v : group) {
+    const VertexCandidates vc =
+        point_candidates(to_voxel(mesh.positions[std::size_t(v)]), 2, grid, voxels, nearest);
+    if (vc.count == 0) continue;
+    ++votes[std::size_t(vc.influence[0])];
+    ++voters;
+  }
+  if (voters == 0) {
+    double best = INFINITY;
+    int influence = 0;
+    for (int v : group) {
+      const VertexCandidates vc = nearest_bone(to_voxel(mesh.positions[std::size_t(v)]), bones);
+      if (vc.distance[0] < best) {
+        best = vc.distance[0];
+        influence = vc.influence[0];
+      }
+    }
+    return influences.joint_of[std::size_t(influence)];
+  }
+  const auto top = std::max_element(votes.begin(), votes.end());
+  if (2 * *top >= voters) return influences.joint_of[std::size_t(top - votes.begin())];
+  // No majority: the lowest joint above every joint with a fifth of the votes.
+  std::vector<int> chosen;
+  for (std::size_t i = 0; i < votes.size(); ++i)
+    if (5 * votes[i] >= voters) chosen.push_back(influences.joint_of[i]);
+  auto ancestors = [&](int joint) {
+    std::vector<int> chain;
+    for (int j = joint; j >= 0; j = skeleton.joints[std::size_t(j)].parent) chain.push_back(j);
+    return chain;
+  };
+  std::vector<int> common = ancestors(chosen.front());
+  for (std::size_t k = 1; k < chosen.size(); ++k) {
+    const std::vector<int> other = ancestors(chosen[k]);
+    std::erase_if(common,
+                  [&](int j) { return std::find(other.begin(), other.end(), j) == other.end(); });
+  }
+  // `common` runs from the deepest shared ancestor up; one joint of a tree is always shared.
+  return common.empty() ? chosen.front() : common.front();
+}
+
+}  // namespace
+
+SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
+                                 const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
+                                 const SkinWeightsParams& params, const Progress& progress,
+                                 SkinWeightsReport* report, RigidGroups* rigid) {
+  if (inside.size() != grid.count())
+    throw std::invalid_argument("skin weights: the solid does not match its grid");
+  const Influences influences = find_influences(skeleton);
+  if (influences.joint_of.empty())
+    throw std::invalid_argument("skin weights: the skeleton has no bone");
+  const std::vector<int>& influence_of = influences.influence_of;
+  const std::vector<int>& joint_of = influences.joint_of;
+
+  auto to_voxel = [&grid](const glm::dvec3& world) {
+    return (grid.frame.to_local(world) - grid.local_min) / grid.voxel_size - 0.5;
+  };
+  std::vector<Bone> bones;
+  for (const Joint& joint : skeleton.joints)
+    if (joint.parent >= 0)
+      bones.push_back({to_voxel(skeleton.joints[std::size_t(joint.parent)].position),
+                       to_voxel(joint.position), influence_of[std::size_t(joint.parent)]});
+
+  const InsideVoxels voxels = number_inside_voxels(grid, inside);
+  const std::vector<CandidateList> nearest =
+      nearest_influences(bones, joint_of.size(), grid, voxels, params, progress);
+
+  // Rigid groups first: their vertices take no part in the smooth weights.
+  const std::size_t vertex_count = mesh.positions.size();
+  std::vector<int> rigid_joint(vertex_count, -1);
+  if (rigid) {
+    rigid->joints.assign(rigid->vertices.size(), -1);
+    const std::function<glm::dvec3(const glm::vec3&)> vertex_to_voxel = [&](const glm::vec3& p) {
+      return to_voxel(glm::dvec3(p));
+    };
+    for (std::size_t g = 0; g < rigid->vertices.size(); ++g) {
+      if (rigid->vertices[g].empty()) continue;
+      progress.check();
+      const int joint = rigid_group_joint(rigid->vertices[g], mesh, skeleton, influences, bones,
+                                          vertex_to_voxel, grid, voxels, nearest);
+      rigid->joints[g] = joint;
+      for (int v : rigid->vertices[g]) rigid_joint[std::size_t(v)] = joint;
+    }
   }
 
   // 3: per vertex, the candidates of the inside voxels around it.
-  const std::size_t vertex_count = mesh.positions.size();
+  // Rigid and unbound vertices keep their one influence: no smoothing, no bleed.
   std::vector<VertexCandidates> candidates(vertex_count);
-  std::vector<char> unbound(vertex_count, 0);
+  std::vector<char> unbound(vertex_count, 0), fixed(vertex_count, 0);
   for (std::size_t v = 0; v < vertex_count; ++v) {
     if (v % 4096 == 0) progress.check();
+    if (rigid_joint[v] >= 0) {
+      candidates[v].influence[0] = influence_of[std::size_t(rigid_joint[v])];
+      candidates[v].distance[0] = 0.0;
+      candidates[v].count = 1;
+      fixed[v] = 1;
+      continue;
+    }
     const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
-    const glm::ivec3 base(glm::floor(p));
-    std::vector<std::pair<double, int>> found;
-    for (int reach = 1; reach <= 4 && found.empty(); ++reach) {
-      for (int dz = 1 - reach; dz <= reach; ++dz)
-        for (int dy = 1 - reach; dy <= reach; ++dy)
-          for (int dx = 1 - reach; dx <= reach; ++dx) {
-            const glm::ivec3 c = base + glm::ivec3(dx, dy, dz);
-            if (!grid.contains(c)) continue;
-            const int voxel = voxels.compact[grid.index(c)];
-            if (voxel < 0) continue;
-            const double step = glm::length(glm::dvec3(c) - p);
-            for (const Candidate& cand : nearest[std::size_t(voxel)])
-              if (cand.influence >= 0) found.push_back({cand.distance + step, cand.influence});
-          }
-    }
-    std::sort(found.begin(), found.end());
-    VertexCandidates& vc = candidates[v];
-    for (const auto& [d, influence] : found) {
-      bool seen = false;
-      for (int k = 0; k < vc.count; ++k) seen |= vc.influence[std::size_t(k)] == influence;
-      if (seen) continue;
-      vc.influence[std::size_t(vc.count)] = influence;
-      vc.distance[std::size_t(vc.count)] = d;
-      if (++vc.count == kCandidates) break;
-    }
-    if (vc.count == 0) {
+    candidates[v] = point_candidates(p, 4, grid, voxels, nearest);
+    if (candidates[v].count == 0) {
       // No voxel path: the nearest bone in a straight line.
-      double nearest_distance = INFINITY;
-      for (const Bone& bone : bones) {
-        const double d = distance_to_segment(p, bone.head, bone.tail);
-        if (d < nearest_distance) {
-          nearest_distance = d;
-          vc.influence[0] = bone.influence;
-          vc.distance[0] = d;
-        }
-      }
-      vc.count = 1;
-      unbound[v] = 1;
+      candidates[v] = nearest_bone(p, bones);
+      unbound[v] = fixed[v] = 1;
     }
   }
   progress.update(0.85f);
-
   // 4: weights from distances, smoothed among each vertex's own candidates.
   std::vector<std::array<double, kCandidates>> raw(vertex_count);
   for (std::size_t v = 0; v < vertex_count; ++v) {
@@ -330,7 +447,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     progress.check();
     std::vector<std::array<double, kCandidates>> next = raw;
     for (std::size_t v = 0; v < vertex_count; ++v) {
-      if (neighbours[v].empty() || unbound[v]) continue;
+      if (neighbours[v].empty() || fixed[v]) continue;
       const VertexCandidates& vc = candidates[v];
       double sum = 0.0;
       for (int k = 0; k < vc.count; ++k) {
@@ -377,7 +494,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
     for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
 
-    if (!unbound[v]) {
+    if (!fixed[v]) {
       const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
       for (int k = 0; k < slot; ++k) {
         const int influence = influence_of[std::size_t(out.joint[std::size_t(k)])];
@@ -397,6 +514,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     *report = {};
     report->influences = int(joint_of.size());
     for (char u : unbound) report->unbound_vertices += u;
+    for (int j : rigid_joint) report->rigid_vertices += j >= 0;
     report->bleed_fraction = vertex_count ? bleed / double(vertex_count) : 0.0;
     report->smoothness_energy = skin_weight_smoothness(mesh, weights);
     double total = 0.0;

@@ -15,6 +15,12 @@
 //     the neighbouring vertices over the vertex's own candidates, and normalised to sum to 1.
 // A vertex with no inside voxel near it (a loose part with no volume or no bone) is bound to
 // the nearest bone in straight-line distance and counted in `unbound_vertices`.
+//
+// Rigid groups (accessories and props: eyes, buttons, a spear) move as one with a single
+// joint: the one nearest through the inside to most of the group's vertices that touch the
+// solid (within two voxels), or, where no joint takes half of them, the lowest common ancestor
+// of those taking a fifth or more (a base under four feet follows the root); a group that
+// touches nothing follows the bone nearest to it.
 #pragma once
 
 #include "engine/mesh.h"
@@ -49,6 +55,7 @@ struct SkinWeightsParams {
 struct SkinWeightsReport {
   int influences = 0;        // joints with children
   int unbound_vertices = 0;  // bound by straight-line distance (no voxel path)
+  int rigid_vertices = 0;    // in rigid groups
   // Share of all weight (a mean over vertices) on influences that are not geodesically local:
   // whose path through the inside is longer than twice the straight line to their bones plus
   // two voxels, i.e. the straight way there leaves the body.
@@ -59,12 +66,18 @@ struct SkinWeightsReport {
   int max_influences = 0;
 };
 
-// `inside` is the solid the skeleton came from (RigResult::solid); its grid must match.
-// Throws std::invalid_argument for a skeleton with no bone, and Cancelled.
+struct RigidGroups {
+  std::vector<std::vector<int>> vertices;  // in: the vertices of each group
+  std::vector<int> joints;                 // out: per group, the joint that moves it
+};
+
+// `inside` is the solid the skeleton came from; its grid must match. `rigid`, when given,
+// names the vertices bound rigidly and receives their joints. Throws std::invalid_argument for
+// a skeleton with no bone, and Cancelled.
 SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
                                  const SkinWeightsParams& params, const Progress& progress = {},
-                                 SkinWeightsReport* report = nullptr);
+                                 SkinWeightsReport* report = nullptr, RigidGroups* rigid = nullptr);
 
 // Mean over the mesh's edges of the squared difference of the two ends' weight vectors.
 double skin_weight_smoothness(const RawMesh& mesh, const SkinWeights& weights);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,36 @@ glm::dvec3 VoxelGrid::center_local(const glm::ivec3& v) const {
 
 glm::dvec3 VoxelGrid::center_world(const glm::ivec3& v) const {
   return frame.to_world(center_local(v));
+}
+
+// The separating-axis test (Akenine-Moeller 2001): the three box normals, the triangle's
+// normal and the nine edge cross products.
+bool triangle_meets_cube(const std::array<glm::dvec3, 3>& v, double h) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo = std::min({v[0][axis], v[1][axis], v[2][axis]});
+    const double hi = std::max({v[0][axis], v[1][axis], v[2][axis]});
+    if (lo > h || hi < -h) return false;
+  }
+  const std::array<glm::dvec3, 3> e{v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+  auto separated = [&](const glm::dvec3& axis) {
+    const double p0 = glm::dot(axis, v[0]), p1 = glm::dot(axis, v[1]), p2 = glm::dot(axis, v[2]);
+    const double r = h * (std::abs(axis.x) + std::abs(axis.y) + std::abs(axis.z));
+    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
+  };
+  for (const auto& edge : e)
+    for (int axis = 0; axis < 3; ++axis) {
+      glm::dvec3 unit{0.0};
+      unit[axis] = 1.0;
+      if (separated(glm::cross(unit, edge))) return false;
+    }
+  return !separated(glm::cross(e[0], e[1]));
+}
+
+VoxelGrid sub_grid(const VoxelGrid& grid, const glm::ivec3& first, const glm::ivec3& size) {
+  VoxelGrid sub = grid;
+  sub.local_min = grid.local_min + glm::dvec3(first) * grid.voxel_size;
+  sub.size = size;
+  return sub;
 }
 
 VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int resolution,

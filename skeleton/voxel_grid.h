@@ -8,6 +8,7 @@
 #include "engine/mesh.h"
 #include "skeleton/shape_frame.h"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <glm/vec3.hpp>
@@ -30,6 +31,14 @@ struct VoxelGrid {
   glm::dvec3 center_local(const glm::ivec3& v) const;
   glm::dvec3 center_world(const glm::ivec3& v) const;
 };
+
+// Whether a triangle meets the axis-aligned cube of half-size `half_size` centred at the
+// origin; `corners` are the triangle's corners relative to the cube's centre. Exact.
+bool triangle_meets_cube(const std::array<glm::dvec3, 3>& corners, double half_size);
+
+// The part of `grid` from voxel `first` on, `size` voxels a side (it may reach past the grid):
+// the same frame and voxel size, so voxel v of the sub-grid is voxel first + v of the grid.
+VoxelGrid sub_grid(const VoxelGrid& grid, const glm::ivec3& first, const glm::ivec3& size);
 
 // A grid around the mesh in `frame` with `resolution` voxels along the frame's longest
 // extent (so the voxel size scales with the shape), and `padding` empty voxels on every side.

@@ -18,6 +18,8 @@
 
 namespace a3d {
 
+class ThreadTeam;
+
 // Inside = the majority vote of the three grid axes, counting in each voxel column only the
 // axes whose ray crossed the surface an even number of times (a ray through a hole is not
 // trusted). Where fewer than two such axes agree (only near the holes of an open mesh), the
@@ -29,7 +31,10 @@ namespace a3d {
 // background (cavities; 6-connected, not reached from the grid border) is filled, and inside
 // components without one voxel that two even rays agreed on are dropped (specks voted in through
 // holes). Works on open meshes and triangle soups; welds nothing.
-SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress);
+// `team` runs the data-parallel loops (a new team for the machine's threads when null; a
+// one-thread team when parts are voxelized side by side).
+SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress,
+                           ThreadTeam* team = nullptr);
 
 // Squared distance, in voxel units, from each inside voxel's centre to the nearest outside
 // voxel's centre; 0 outside. Exact (Felzenszwalb-Huttenlocher, separable, linear time).

@@ -10,12 +10,15 @@
 // elephant-with-holes.off with dozens of spurious tunnels, more at every resolution. Last,
 // background the grid border cannot reach through 6-connected background (cavities) becomes
 // inside, and inside specks without one voxel that all three rays vouch for are dropped.
+#include "engine/mesh_queries.h"
+#include "engine/union_find.h"
 #include "skeleton/parallel.h"
 #include "skeleton/voxel_skeleton.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace a3d {
@@ -250,122 +253,6 @@ void fill_column_votes(const ColumnCrossings& cc, const RayAxis& ray, const glm:
   });
 }
 
-// Generalized winding numbers (Jacobson et al. 2013) of the mesh at arbitrary points, fast
-// with a bounding-volume hierarchy and, for clusters seen from far away, their dipole
-// approximation (Barill et al. 2018): the winding number of a cluster of total vector area
-// A at centre c, seen from q, is about A . (c - q) / (4 pi |c - q|^3). Used only for the
-// voxels whose ray votes disagree near the holes of an open mesh: there the winding number is
-// close to 1 inside, close to 0 outside and passes 1/2 across a hole.
-class WindingNumber {
- public:
-  WindingNumber(const std::vector<glm::dvec3>& corners, const RawMesh& mesh,
-                const std::vector<int>& triangles) {
-    triangles_.reserve(triangles.size());
-    for (int t : triangles) {
-      const auto& tri = mesh.triangles[std::size_t(t)];
-      triangles_.push_back({corners[std::size_t(tri[0])], corners[std::size_t(tri[1])],
-                            corners[std::size_t(tri[2])]});
-    }
-    if (triangles_.empty()) return;
-    nodes_.resize(1);
-    build(0, 0, triangles_.size());
-  }
-
-  double at(const glm::dvec3& q) const {
-    if (nodes_.empty()) return 0.0;
-    double sum = 0.0;
-    std::array<std::uint32_t, 128> stack;
-    std::size_t top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
-      const glm::dvec3 to_centre = node.centre - q;
-      const double distance = glm::length(to_centre);
-      if (distance > kFarFactor * node.radius) {
-        sum += glm::dot(node.area, to_centre) / (distance * distance * distance);
-      } else if (node.left == 0) {
-        for (std::uint32_t t = node.first; t < node.first + node.count; ++t)
-          sum += solid_angle(triangles_[t], q);
-      } else if (top + 2 <= stack.size()) {
-        stack[top++] = node.left;
-        stack[top++] = node.left + 1;
-      } else {  // deeper than any balanced tree over 2^64 triangles: never, but stay safe
-        for (std::uint32_t t = node.first; t < node.first + node.count; ++t)
-          sum += solid_angle(triangles_[t], q);
-      }
-    }
-    return sum / (4.0 * 3.14159265358979323846);
-  }
-
- private:
-  using Triangle = std::array<glm::dvec3, 3>;
-  struct Node {
-    glm::dvec3 centre{0.0};  // area-weighted
-    glm::dvec3 area{0.0};    // sum of the triangles' vector areas
-    double radius = 0.0;     // of a ball around centre holding every corner
-    std::uint32_t first = 0, count = 0;
-    std::uint32_t left = 0;  // children at left and left + 1; 0 for a leaf
-  };
-  static constexpr double kFarFactor = 2.0;
-  static constexpr std::size_t kLeafSize = 4;
-
-  // Signed solid angle of the triangle seen from q (Van Oosterom and Strackee 1983).
-  static double solid_angle(const Triangle& t, const glm::dvec3& q) {
-    const glm::dvec3 a = t[0] - q, b = t[1] - q, c = t[2] - q;
-    const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
-    const double numerator = glm::dot(a, glm::cross(b, c));
-    const double denominator =
-        la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
-    return 2.0 * std::atan2(numerator, denominator);
-  }
-
-  // Fills nodes_[index] for triangles_[first, first + count) and builds its subtree.
-  void build(std::uint32_t index, std::size_t first, std::size_t count) {
-    Node node;
-    node.first = std::uint32_t(first);
-    node.count = std::uint32_t(count);
-    double area_sum = 0.0;
-    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-    for (std::size_t t = first; t < first + count; ++t) {
-      const Triangle& tri = triangles_[t];
-      const glm::dvec3 vector_area = 0.5 * glm::cross(tri[1] - tri[0], tri[2] - tri[0]);
-      const double a = glm::length(vector_area);
-      node.area += vector_area;
-      node.centre += a * (tri[0] + tri[1] + tri[2]) / 3.0;
-      area_sum += a;
-      for (const auto& p : tri) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-      }
-    }
-    node.centre = area_sum > 0.0 ? node.centre / area_sum : 0.5 * (lo + hi);
-    for (std::size_t t = first; t < first + count; ++t)
-      for (const auto& p : triangles_[t])
-        node.radius = std::max(node.radius, glm::length(p - node.centre));
-    if (count > kLeafSize) {
-      // Median split of the centroids along the box's longest side.
-      const glm::dvec3 extent = hi - lo;
-      const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
-                       : extent.y >= extent.z                       ? 1
-                                                                    : 2;
-      auto key = [axis](const Triangle& t) { return t[0][axis] + t[1][axis] + t[2][axis]; };
-      const auto begin = triangles_.begin() + std::ptrdiff_t(first);
-      std::nth_element(begin, begin + std::ptrdiff_t(count / 2), begin + std::ptrdiff_t(count),
-                       [&](const Triangle& a, const Triangle& b) { return key(a) < key(b); });
-      node.left = std::uint32_t(nodes_.size());
-      nodes_.resize(nodes_.size() + 2);  // the children are adjacent
-    }
-    nodes_[index] = node;
-    if (node.left != 0) {
-      build(node.left, first, count / 2);
-      build(node.left + 1, first + count / 2, count - count / 2);
-    }
-  }
-
-  std::vector<Triangle> triangles_;
-  std::vector<Node> nodes_;
-};
-
 // The verdict for every vote code: majority over the axes with an even column; all three
 // axes when none is even or the even ones split 1:1. Where fewer than two even axes agree,
 // the verdict is kDoubtful and the winding number replaces it. kCertain: all three axes even
@@ -520,7 +407,7 @@ void resolve_inside(SolidVoxels& solid, bool open_surface, const std::vector<glm
     // Only a mesh with holes (some column crossed it an odd number of times) pays for this: on
     // a closed one, the rare split vote (a voxel centre within rounding of the surface) is
     // settled by the majority.
-    const WindingNumber winding(corners, mesh, triangles);
+    const WindingNumberTree winding(corners, mesh, triangles);
     team.for_range(doubts.size(), 256, [&](std::size_t begin, std::size_t end) {
       for (std::size_t k = begin; k < end; ++k) {
         if ((k - begin) % 256 == 0) progress.check();
@@ -601,37 +488,29 @@ std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vecto
     if (key(order[i]) == key(order[i - 1]))
       by_position[std::size_t(order[i])] = by_position[std::size_t(order[i - 1])];
 
-  std::vector<int> parent(mesh.positions.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
-  auto find = [&](int v) {
-    while (parent[std::size_t(v)] != v) {
-      parent[std::size_t(v)] = parent[std::size_t(parent[std::size_t(v)])];
-      v = parent[std::size_t(v)];
-    }
-    return v;
-  };
+  UnionFind sets(mesh.positions.size());
   for (int t : triangles) {
     const auto& tri = mesh.triangles[std::size_t(t)];
-    const int root = find(by_position[std::size_t(tri[0])]);
-    for (int k = 1; k < 3; ++k) {
-      const int other = find(by_position[std::size_t(tri[std::size_t(k)])]);
-      if (other != root) parent[std::size_t(std::max(root, other))] = std::min(root, other);
-    }
+    for (int k = 1; k < 3; ++k)
+      sets.unite(std::uint32_t(by_position[std::size_t(tri[0])]),
+                 std::uint32_t(by_position[std::size_t(tri[std::size_t(k)])]));
   }
   std::vector<std::uint32_t> number(mesh.positions.size(), ~0u);
   std::vector<std::uint32_t> part(triangles.size());
   std::uint32_t parts = 0;
   for (std::size_t i = 0; i < triangles.size(); ++i) {
-    const int root = find(by_position[std::size_t(mesh.triangles[std::size_t(triangles[i])][0])]);
-    if (number[std::size_t(root)] == ~0u) number[std::size_t(root)] = parts++;
-    part[i] = number[std::size_t(root)];
+    const std::uint32_t root = sets.find(
+        std::uint32_t(by_position[std::size_t(mesh.triangles[std::size_t(triangles[i])][0])]));
+    if (number[root] == ~0u) number[root] = parts++;
+    part[i] = number[root];
   }
   return part;
 }
 
 }  // namespace
 
-SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress) {
+SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress,
+                           ThreadTeam* shared_team) {
   progress.check();
   if (grid.size.x < 1 || grid.size.y < 1 || grid.size.z < 1 || !(grid.voxel_size > 0.0))
     throw std::invalid_argument("voxelize_solid: empty voxel grid");
@@ -639,7 +518,8 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
     if (std::size_t(grid.size[(a + 1) % 3]) * std::size_t(grid.size[(a + 2) % 3]) >= (1ull << 32))
       throw std::invalid_argument("voxelize_solid: voxel grid too large");
 
-  ThreadTeam team;
+  std::optional<ThreadTeam> own_team;
+  ThreadTeam& team = shared_team ? *shared_team : own_team.emplace();
   const std::vector<int> triangles = distinct_triangles(mesh);
   // Corners in grid units (voxel centres at integers), computed once so that every triangle
   // sharing a vertex sees bit-identical coordinates.

@@ -215,6 +215,62 @@ RawMesh make_bent_tube(float length, float radius) {
                 make_cylinder({0, -radius, 0}, {0, length, 0}, radius));
 }
 
+RawMesh make_sphere(const glm::vec3& centre, float radius, int segments, int rings) {
+  RawMesh m;
+  m.positions.push_back(centre + glm::vec3(0, 0, radius));
+  for (int r = 1; r < rings; ++r) {
+    const float polar = kPi * float(r) / float(rings);
+    for (int s = 0; s < segments; ++s) {
+      const float azimuth = 2.0f * kPi * float(s) / float(segments);
+      m.positions.push_back(centre + radius * glm::vec3(std::sin(polar) * std::cos(azimuth),
+                                                        std::sin(polar) * std::sin(azimuth),
+                                                        std::cos(polar)));
+    }
+  }
+  const int south = int(m.positions.size());
+  m.positions.push_back(centre - glm::vec3(0, 0, radius));
+  auto at = [&](int ring, int s) { return 1 + (ring - 1) * segments + (s % segments); };
+  for (int s = 0; s < segments; ++s) {
+    m.triangles.push_back({0, at(1, s), at(1, s + 1)});
+    m.triangles.push_back({south, at(rings - 1, s + 1), at(rings - 1, s)});
+  }
+  for (int r = 1; r + 1 < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      m.triangles.push_back({at(r, s), at(r + 1, s), at(r + 1, s + 1)});
+      m.triangles.push_back({at(r, s), at(r + 1, s + 1), at(r, s + 1)});
+    }
+  return m;
+}
+
+RawMesh make_open_cylinder(const glm::vec3& a, const glm::vec3& b, float radius, int segments) {
+  RawMesh m = make_cylinder(a, b, radius, segments);
+  // make_cylinder's caps are its last two triangles of every four, around its last two points.
+  RawMesh open;
+  open.positions.assign(m.positions.begin(), m.positions.end() - 2);
+  for (std::size_t t = 0; t < m.triangles.size(); t += 4) {
+    open.triangles.push_back(m.triangles[t]);
+    open.triangles.push_back(m.triangles[t + 1]);
+  }
+  return open;
+}
+
+RawMesh make_card(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v) {
+  RawMesh m;
+  m.positions = {corner, corner + u, corner + u + v, corner + v};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+RawMesh split_every_face(const RawMesh& mesh) {
+  RawMesh split;
+  for (const auto& t : mesh.triangles) {
+    const int base = int(split.positions.size());
+    for (int corner : t) split.positions.push_back(mesh.positions[std::size_t(corner)]);
+    split.triangles.push_back({base, base + 1, base + 2});
+  }
+  return split;
+}
+
 RawMesh append(RawMesh a, const RawMesh& b) {
   const int shift = int(a.positions.size());
   a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());

@@ -39,6 +39,20 @@ RawMesh make_capsule(float radius, float length, int segments = 32, float spacin
 // long and overlapping the other at the corner.
 RawMesh make_bent_tube(float length, float radius);
 
+// A UV sphere, welded, `rings` bands from pole to pole.
+RawMesh make_sphere(const glm::vec3& centre, float radius, int segments = 24, int rings = 12);
+
+// A cylinder from `a` to `b` without caps (a sleeve, a tube open at both ends): one ring at
+// each end, so it has two boundary loops and encloses nothing until they are capped.
+RawMesh make_open_cylinder(const glm::vec3& a, const glm::vec3& b, float radius, int segments = 32);
+
+// A single-sided rectangle (two triangles) with corner `corner` and sides `u` and `v`: a card.
+RawMesh make_card(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v);
+
+// Every triangle with three vertices of its own, as exporters that split every vertex per face
+// write them: the same surface, no vertex shared.
+RawMesh split_every_face(const RawMesh& mesh);
+
 // `a` followed by `b` (b's indices shifted), no welding.
 RawMesh append(RawMesh a, const RawMesh& b);
 

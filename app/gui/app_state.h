@@ -94,7 +94,7 @@ struct RigTask {
 struct WeightsTask {
   struct Shared {
     std::atomic<float> voxelize_progress{0.0f}, weights_progress{0.0f};
-    std::optional<SolidVoxels> solid;  // set when the job had to voxelize
+    std::optional<BodySolid> body;  // set when the job had to voxelize
     SkinWeights weights;
     SkinWeightsReport report;
     std::string error;

@@ -345,25 +345,24 @@ void start_weights(AppState& state) {
   task.serial = document.skeleton_serial;
   task.restart_pending = false;
   task.started = std::chrono::steady_clock::now();
-  std::optional<SolidVoxels> solid;
-  if (!document.rig->solid.inside.empty()) solid = document.rig->solid;
+  std::optional<BodySolid> body;
+  if (!document.rig->body.solid.inside.empty()) body = document.rig->body;
   task.worker.start([shared = task.shared, mesh = document.mesh.raw,
-                     skeleton = document.rig->skeleton, solid = std::move(solid),
+                     skeleton = document.rig->skeleton, body = std::move(body),
                      params = document.rig_params](const std::atomic<bool>& cancel) mutable {
     try {
       Progress voxel_progress;
       voxel_progress.cancel_requested = &cancel;
       voxel_progress.on_update = [&shared](float f) { shared->voxelize_progress.store(f); };
-      if (!solid) {
-        shared->solid = voxelize_for_rig(mesh, params.resolution, voxel_progress);
-        solid = shared->solid;
+      if (!body) {
+        shared->body = voxelize_for_rig(mesh, params, voxel_progress);
+        body = shared->body;
       }
       shared->voxelize_progress.store(1.0f);
       Progress progress;
       progress.cancel_requested = &cancel;
       progress.on_update = [&shared](float f) { shared->weights_progress.store(f); };
-      shared->weights = compute_skin_weights(mesh, skeleton, solid->grid, solid->inside,
-                                             params.weights, progress, &shared->report);
+      shared->weights = bind_skin(mesh, *body, skeleton, params.weights, progress, &shared->report);
       shared->weights_progress.store(1.0f);
     } catch (const Cancelled&) {
       shared->cancelled = true;
@@ -382,10 +381,10 @@ void collect_finished_weights(AppState& state) {
   const bool same_document = state.document && task.document_revision == state.document_revision;
   if (!same_document) return;
   Document& document = *state.document;
-  if (shared->solid && document.rig && document.rig->solid.inside.empty()) {
+  if (shared->body && document.rig && document.rig->body.solid.inside.empty()) {
     // Kept, so the next edit does not voxelize again.
-    document.rig->solid = std::move(*shared->solid);
-    document.rig->grid = document.rig->solid.grid;
+    document.rig->body = std::move(*shared->body);
+    document.rig->grid = document.rig->body.solid.grid;
   }
   if (task.restart_pending) {
     start_weights(state);

@@ -486,7 +486,7 @@ TEST_CASE_FIXTURE(RiggedApp,
   CHECK(skeleton().find("limb19_2.mid") == state.selected_joint);
   wait_for_weights(state);
   CHECK(state.document->weights_exact);
-  CHECK_FALSE(state.document->rig->solid.inside.empty());
+  CHECK_FALSE(state.document->rig->body.solid.inside.empty());
   CHECK(check_skin_weights(state.document->rig->weights, skeleton(),
                            state.document->mesh.raw.positions.size())
             .empty());

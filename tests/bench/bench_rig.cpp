@@ -141,7 +141,7 @@ int only_ours(const std::filesystem::path& file, int resolution, int runs) {
   std::printf("@stage_ms");
   for (const auto& times : stage_ms) std::printf(" %.3f", median(times));
   std::printf("\n@total_ms %.3f\n", median(total_ms));
-  std::printf("@counts %zu %zu %zu %zu\n", last.solid_voxels, last.thinned.points.size(),
+  std::printf("@counts %zu %zu %zu %zu\n", last.body.solid.inside_count, last.thinned.points.size(),
               last.pruned.points.size(), last.skeleton.joints.size());
   std::printf("@peak_kb %ld\n", peak_rss_kb());
   return 0;

@@ -14,3 +14,6 @@ a3d_add_unit_test(skeleton_skin_weights_test SOURCES skin_weights_test.cpp LIBS 
 a3d_add_unit_test(skeleton_library_test SOURCES skeleton_library_test.cpp LIBS a3d_skeleton)
 # Rest-pose edits: rename, move, delete, split, reparent, and the weights that follow them.
 a3d_add_unit_test(skeleton_edit_test SOURCES skeleton_edit_test.cpp LIBS a3d_skeleton)
+# Production characters: split vertices, parts, accessories, props, gaps (made-up parts on a
+# real scan, and the game models of assimp's test set).
+a3d_add_unit_test(skeleton_production_test SOURCES production_assets_test.cpp LIBS a3d_skeleton)

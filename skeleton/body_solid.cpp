@@ -1,0 +1,194 @@
+#include "skeleton/body_solid.h"
+
+#include "engine/mesh_repair.h"
+#include "engine/mesh_report.h"
+#include "engine/union_find.h"
+#include "skeleton/shape_frame.h"
+#include "skeleton/voxel_skeleton.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace a3d {
+namespace {
+
+std::array<std::ptrdiff_t, 26> neighbour_steps(const glm::ivec3& size) {
+  std::array<std::ptrdiff_t, 26> step{};
+  int k = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz)
+          step[std::size_t(k++)] = (std::ptrdiff_t(dz) * size.y + dy) * size.x + dx;
+  return step;
+}
+
+bool on_border(const VoxelGrid& grid, std::size_t i) {
+  const glm::ivec3 c = grid.coordinates(i);
+  return c.x == 0 || c.y == 0 || c.z == 0 || c.x + 1 == grid.size.x || c.y + 1 == grid.size.y ||
+         c.z + 1 == grid.size.z;
+}
+
+// Sets every voxel within `radius` of the segment between the two voxel centres.
+std::size_t fill_tube(SolidVoxels& solid, const glm::ivec3& a, const glm::ivec3& b, double radius) {
+  const VoxelGrid& grid = solid.grid;
+  const glm::dvec3 pa(a), pb(b), ab = pb - pa;
+  const double length2 = glm::dot(ab, ab);
+  const int reach = int(std::ceil(radius));
+  const glm::ivec3 lo = glm::max(glm::min(a, b) - reach, glm::ivec3(1));
+  const glm::ivec3 hi = glm::min(glm::max(a, b) + reach, grid.size - 2);
+  std::size_t added = 0;
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) {
+        const glm::dvec3 p(x, y, z);
+        const double t = length2 > 0.0 ? std::clamp(glm::dot(p - pa, ab) / length2, 0.0, 1.0) : 0.0;
+        if (glm::length(p - (pa + t * ab)) > radius) continue;
+        std::uint8_t& v = solid.inside[grid.index({x, y, z})];
+        if (!v) {
+          v = 1;
+          ++added;
+        }
+      }
+  solid.inside_count += added;
+  return added;
+}
+
+}  // namespace
+
+void connect_solid(SolidVoxels& solid, double bridge_radius, double speck_share,
+                   ConnectReport* report) {
+  ConnectReport local;
+  ConnectReport& out = report ? *report : local;
+  out = {};
+  const VoxelGrid& grid = solid.grid;
+  const auto step = neighbour_steps(grid.size);
+  // Pieces: flood fill over inside voxels, 26-connected.
+  std::vector<int> piece(grid.count(), -1);
+  std::vector<std::size_t> piece_size;
+  std::vector<std::size_t> stack;
+  for (std::size_t i = 0; i < grid.count(); ++i) {
+    if (!solid.inside[i] || piece[i] >= 0) continue;
+    const int id = int(piece_size.size());
+    piece_size.push_back(0);
+    piece[i] = id;
+    stack.push_back(i);
+    while (!stack.empty()) {
+      const std::size_t u = stack.back();
+      stack.pop_back();
+      ++piece_size.back();
+      if (on_border(grid, u)) continue;  // never with the grid's padding; stay in range
+      for (std::ptrdiff_t s : step) {
+        const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
+        if (solid.inside[w] && piece[w] < 0) {
+          piece[w] = id;
+          stack.push_back(w);
+        }
+      }
+    }
+  }
+  out.pieces = int(piece_size.size());
+  if (piece_size.size() < 2) return;
+
+  std::size_t largest = 0;
+  for (std::size_t p = 1; p < piece_size.size(); ++p)
+    if (piece_size[p] > piece_size[largest]) largest = p;
+  const double speck = std::min(64.0, speck_share * double(solid.inside_count));
+  std::vector<char> dropped(piece_size.size(), 0);
+  for (std::size_t p = 0; p < piece_size.size(); ++p)
+    if (p != largest && double(piece_size[p]) < speck) dropped[p] = 1;
+  for (std::size_t i = 0; i < grid.count(); ++i)
+    if (piece[i] >= 0 && dropped[std::size_t(piece[i])]) {
+      solid.inside[i] = 0;
+      piece[i] = -1;
+      --solid.inside_count;
+      ++out.speck_voxels;
+    }
+
+  // Every kept piece grows through the empty voxels at once, a layer a step; where two fronts
+  // of pieces not yet joined meet, the two voxels they started from are bridged. Fronts meet in
+  // order of the gap, so the bridges are (up to a voxel) the shortest that join everything.
+  UnionFind joined(piece_size.size());
+  std::size_t groups = 0;
+  for (std::size_t p = 0; p < piece_size.size(); ++p) groups += !dropped[p];
+  std::vector<std::uint32_t> origin(grid.count(), ~0u);
+  std::vector<std::size_t> frontier;
+  for (std::size_t i = 0; i < grid.count(); ++i)
+    if (piece[i] >= 0) {
+      origin[i] = std::uint32_t(i);
+      frontier.push_back(i);
+    }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bridges;
+  while (groups > 1 && !frontier.empty()) {
+    std::vector<std::size_t> next;
+    for (std::size_t u : frontier) {
+      if (on_border(grid, u)) continue;
+      for (std::ptrdiff_t s : step) {
+        const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
+        if (piece[w] < 0) {
+          piece[w] = piece[u];
+          origin[w] = origin[u];
+          next.push_back(w);
+        } else if (piece[w] != piece[u] &&
+                   joined.unite(std::uint32_t(piece[u]), std::uint32_t(piece[w]))) {
+          bridges.push_back({origin[u], origin[w]});
+          --groups;
+        }
+      }
+    }
+    frontier.swap(next);
+  }
+  for (const auto& [a, b] : bridges)
+    fill_tube(solid, grid.coordinates(a), grid.coordinates(b), bridge_radius);
+  out.bridges = int(bridges.size());
+}
+
+BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
+                             const Progress& progress) {
+  BodySolid body;
+  body.clean = clean_mesh(mesh, params.weld_tolerance);
+  const RawMesh& clean = body.clean.mesh;
+  ModelParts model =
+      find_model_parts(clean, params.roles, params.contact_resolution, progress.sub(0.0f, 0.3f));
+  body.parts = std::move(model.parts);
+  body.shapes = std::move(model.shapes);
+  body.roles = std::move(model.roles);
+
+  body.body.positions = clean.positions;
+  bool open = false;
+  int heaviest = -1;
+  for (std::size_t p = 0; p < body.parts.parts.size(); ++p) {
+    if (body.roles.roles[p] != PartRole::kBody) continue;
+    open |= !body.parts.parts[p].closed();
+    if (heaviest < 0 || body.shapes[p].volume > body.shapes[std::size_t(heaviest)].volume)
+      heaviest = int(p);
+    for (int f : body.parts.parts[p].triangles)
+      body.body.triangles.push_back(clean.triangles[std::size_t(f)]);
+  }
+  // The handles of the heaviest part are the body's: clothes, belts and bracelets fused to it
+  // add none an animator wants as loops (a torus belt has one, which the waist fills), and where
+  // parts of a robot meet, their contacts close no real handle either.
+  if (heaviest >= 0 && body.parts.parts[std::size_t(heaviest)].closed()) {
+    RawMesh skin;
+    skin.positions = clean.positions;
+    for (int f : body.parts.parts[std::size_t(heaviest)].triangles)
+      skin.triangles.push_back(clean.triangles[std::size_t(f)]);
+    const MeshReport report = compute_mesh_report(skin);
+    if (report.non_manifold_edges == 0 && report.non_manifold_vertices == 0) {
+      const long twice_genus = 2 * long(report.components) - report.euler_characteristic;
+      if (twice_genus >= 0 && twice_genus % 2 == 0) body.genus = int(twice_genus / 2);
+    }
+  }
+  // Holes are capped first: parity along rays through a hole is meaningless.
+  if (open) body.body = cap_boundary_loops(body.body, &body.holes_capped);
+  const ShapeFrame frame = compute_shape_frame(body.body);
+  const VoxelGrid grid = make_voxel_grid(body.body, frame, params.resolution);
+  body.solid = voxelize_solid(body.body, grid, progress.sub(0.3f, 0.95f));
+  connect_solid(body.solid, 1.5, 1e-3, &body.connect);
+  progress.step(1.0f);
+  return body;
+}
+
+}  // namespace a3d
