@@ -6,6 +6,8 @@ option(ANIMATE3D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(ANIMATE3D_WERROR "Treat compiler warnings in our code as errors" OFF)
 set(ANIMATE3D_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared meshes, bad inputs and references the tests and benchmarks read")
+set(ANIMATE3D_ASSIMP_MODELS_DIR "/usr/share/assimp/models" CACHE PATH
+    "Debian's assimp-testmodels: the rigged characters the scene import tests and the artist benchmark read")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

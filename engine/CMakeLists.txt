@@ -2,6 +2,7 @@ add_library(a3d_engine
   mesh.cpp
   file_io.cpp
   mesh_io.cpp
+  scene_import.cpp
   mesh_report.cpp
   mesh_queries.cpp
   mesh_repair.cpp
@@ -16,7 +17,10 @@ add_library(a3d_engine
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
-target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE PkgConfig::STB PkgConfig::FFMPEG a3d_warnings)
+# Scene formats (glTF, FBX, COLLADA, ...) for scene_import.cpp; private, so assimp's headers
+# stay out of every other target.
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE PkgConfig::STB PkgConfig::FFMPEG PkgConfig::ASSIMP a3d_warnings)
 
 if(ANIMATE3D_GUI)
   add_subdirectory(render)

@@ -1,6 +1,7 @@
 #include "engine/mesh_io.h"
 
 #include "engine/file_io.h"
+#include "engine/scene_import.h"
 
 #include <algorithm>
 #include <array>
@@ -979,14 +980,36 @@ RawMesh parse_obj(std::string_view text, const std::filesystem::path& file,
   return ObjParser(ctx).parse(text);
 }
 
+const std::vector<std::string>& mesh_file_extensions() {
+  static const std::vector<std::string> kExtensions = [] {
+    std::vector<std::string> extensions = {".off", ".obj"};
+    const std::vector<std::string>& scenes = scene_file_extensions();
+    extensions.insert(extensions.end(), scenes.begin(), scenes.end());
+    return extensions;
+  }();
+  return kExtensions;
+}
+
+namespace {
+
+// What to say when nothing reads the file, listing what would.
+[[noreturn]] void refuse_extension(const std::filesystem::path& file,
+                                   const std::string& extension) {
+  std::string known;
+  for (const std::string& candidate : mesh_file_extensions())
+    known += (known.empty() ? "" : " ") + candidate;
+  throw MeshReadError(
+      file, 0,
+      (extension.empty() ? "no file extension" : "unsupported file type '" + extension + "'") +
+          " (Animate3D reads " + known + ")");
+}
+
+}  // namespace
+
 RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings) {
   const std::string extension = lowercase_extension(file);
-  if (extension != ".off" && extension != ".obj") {
-    throw MeshReadError(
-        file, 0,
-        (extension.empty() ? "no file extension" : "unsupported file type '" + extension + "'") +
-            " (Animate3D reads .off and .obj)");
-  }
+  if (is_scene_file(file)) return read_scene(file, warnings).mesh;
+  if (extension != ".off" && extension != ".obj") refuse_extension(file, extension);
   std::string text;
   try {
     text = read_file(file);
@@ -994,6 +1017,15 @@ RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings)
     throw MeshReadError(file, 0, error.problem());
   }
   return extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings);
+}
+
+RawMesh parse_mesh(std::string_view bytes, const std::filesystem::path& file,
+                   MeshWarnings& warnings) {
+  const std::string extension = lowercase_extension(file);
+  if (is_scene_file(file)) return parse_scene(bytes, file, warnings).mesh;
+  if (extension == ".off") return parse_off(bytes, file, warnings);
+  if (extension == ".obj") return parse_obj(bytes, file, warnings);
+  refuse_extension(file, extension);
 }
 
 LoadedMesh load_mesh(const std::filesystem::path& file) {

@@ -1,4 +1,5 @@
-// Reading and writing OFF and OBJ meshes.
+// Reading and writing OFF and OBJ meshes; reading the scene formats of scene_import.h
+// (glTF, FBX, COLLADA, DirectX, SMD, MilkShape 3D, PLY, STL) through the same calls.
 //
 // OFF: `#` comments, the OFF/COFF/NOFF/CNOFF/STOFF header family (counts on the header line
 // or the next), per-vertex colours (0-1 floats or 0-255 integers), n-gon faces.
@@ -37,8 +38,17 @@ using MeshWarnings = std::vector<std::string>;
 RawMesh parse_off(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
 RawMesh parse_obj(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
 
-// Reads an .off or .obj file (chosen by extension, case-insensitive).
+// Every extension read_raw_mesh takes, lower case with the dot: ".off", ".obj", then
+// scene_file_extensions().
+const std::vector<std::string>& mesh_file_extensions();
+
+// Reads a mesh file, the reader chosen by extension (case-insensitive): OFF and OBJ here,
+// the scene formats through read_scene (the mesh at the file's rest pose; its skeleton, if
+// any, is left out: read_scene gives it).
 RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings);
+// The same for a file's bytes already in memory; `file`'s extension picks the reader.
+RawMesh parse_mesh(std::string_view bytes, const std::filesystem::path& file,
+                   MeshWarnings& warnings);
 
 struct LoadedMesh {
   std::filesystem::path file;

@@ -5,7 +5,8 @@ add_library(a3d_test_main OBJECT test_main.cpp test_support.cpp synthetic_meshes
 target_link_libraries(a3d_test_main PUBLIC doctest::doctest a3d_engine PRIVATE a3d_warnings)
 target_compile_definitions(a3d_test_main PUBLIC
   ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}"
-  ANIMATE3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  ANIMATE3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ANIMATE3D_ASSIMP_MODELS_DIR="${ANIMATE3D_ASSIMP_MODELS_DIR}")
 
 # a3d_add_unit_test(NAME SOURCES... LIBS ...): a doctest executable registered with ctest
 # under the label "unit" (the set the sanitizer build runs).

@@ -17,6 +17,9 @@ std::filesystem::path shared_mesh(const std::string& name) {
 std::filesystem::path source_dir() {
   return ANIMATE3D_SOURCE_DIR;
 }
+std::filesystem::path assimp_model(const std::string& relative) {
+  return std::filesystem::path(ANIMATE3D_ASSIMP_MODELS_DIR) / relative;
+}
 
 ScratchDir::ScratchDir() {
   static std::atomic<int> counter{0};

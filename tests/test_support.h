@@ -10,6 +10,9 @@ namespace a3d::test {
 std::filesystem::path shared_dir();
 std::filesystem::path shared_mesh(const std::string& name);  // shared_dir()/meshes/name
 std::filesystem::path source_dir();
+// A model of Debian's assimp-testmodels (/usr/share/assimp/models/relative): real game
+// characters in the scene formats, installed by .ci/install-deps.
+std::filesystem::path assimp_model(const std::string& relative);
 
 // A fresh empty directory for one test, removed when the object goes away.
 class ScratchDir {

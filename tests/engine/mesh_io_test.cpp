@@ -592,7 +592,8 @@ TEST_CASE("the file type is chosen by extension, in any case, and others are ref
   write_text(dir / "cube.xyz", "v 0 0 0\n");
   const MeshReadError error = read_error(dir / "cube.xyz");
   CHECK(error.line() == 0);
-  CHECK(contains(error.what(), "unsupported file type '.xyz' (Animate3D reads .off and .obj)"));
+  CHECK(contains(error.what(), "unsupported file type '.xyz' (Animate3D reads .off .obj .glb"));
+  CHECK(contains(error.what(), ".fbx"));
   CHECK_THROWS_AS(write_mesh(dir / "cube.stl", RawMesh{}), FileError);
 }
 

@@ -1,0 +1,649 @@
+#include "engine/scene_import.h"
+
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <functional>
+#include <glm/common.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+#include <map>
+#include <set>
+#include <system_error>
+#include <unordered_map>
+
+namespace a3d {
+
+namespace {
+
+std::string lowercase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+std::string extension_of(const std::filesystem::path& file) {
+  return lowercase(file.extension().string());
+}
+
+// For messages: what the user would call the format.
+std::string format_name(const std::string& extension) {
+  static const std::map<std::string, std::string> kNames = {
+      {".glb", "binary glTF"}, {".gltf", "glTF"},           {".fbx", "FBX"},
+      {".dae", "COLLADA"},     {".zae", "COLLADA archive"}, {".x", "DirectX"},
+      {".smd", "Source SMD"},  {".ms3d", "MilkShape 3D"},   {".ply", "PLY"},
+      {".stl", "STL"}};
+  const auto found = kNames.find(extension);
+  return found == kNames.end() ? extension : found->second;
+}
+
+std::string plural(std::size_t count, const std::string& noun) {
+  if (count == 1) return "1 " + noun;
+  const std::string word = noun == "vertex"       ? "vertices"
+                           : noun.ends_with("sh") ? noun + "es"
+                                                  : noun + "s";
+  return std::to_string(count) + " " + word;
+}
+
+glm::dmat4 to_glm(const aiMatrix4x4& m) {
+  // aiMatrix4x4 is row-major (a1..a4 the first row); glm indexes [column][row].
+  glm::dmat4 result;
+  const ai_real* rows[4] = {&m.a1, &m.b1, &m.c1, &m.d1};
+  for (int row = 0; row < 4; ++row)
+    for (int column = 0; column < 4; ++column) result[column][row] = rows[row][column];
+  return result;
+}
+
+glm::dvec3 transform_point(const glm::dmat4& m, const aiVector3D& v) {
+  return glm::dvec3(m * glm::dvec4(v.x, v.y, v.z, 1.0));
+}
+
+bool finite(const glm::dvec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+class SceneConverter {
+ public:
+  SceneConverter(const aiScene& scene, const std::filesystem::path& file, MeshWarnings& warnings)
+      : scene_(scene), file_(file), warnings_(warnings) {}
+
+  ImportedScene convert() {
+    if (scene_.mRootNode == nullptr) fail("the file holds no scene");
+    collect_nodes(scene_.mRootNode, nullptr, glm::dmat4(1.0));
+    std::vector<bool> emitted(scene_.mNumMeshes, false);
+    for (const aiNode* node : nodes_) {
+      for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+        const unsigned index = node->mMeshes[k];
+        if (index >= scene_.mNumMeshes)
+          fail("a node names mesh " + std::to_string(index) + " of " +
+               std::to_string(scene_.mNumMeshes));
+        const aiMesh& mesh = *scene_.mMeshes[index];
+        // A skinned mesh's place is set by its bones, so a second node showing it would only
+        // add a copy in the same place.
+        if (mesh.mNumBones > 0 && emitted[index]) continue;
+        add_mesh(mesh, index, global_.at(node));
+        emitted[index] = true;
+      }
+    }
+    // A mesh no node shows is still the file's geometry (some loaders leave it so).
+    for (unsigned index = 0; index < scene_.mNumMeshes; ++index) {
+      if (!emitted[index]) add_mesh(*scene_.mMeshes[index], index, glm::dmat4(1.0));
+    }
+    finish_mesh();
+    ImportedScene result;
+    result.mesh = std::move(mesh_);
+    result.skeleton = build_skeleton();
+    return result;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw MeshReadError(file_, 0, problem);
+  }
+  void warn(const std::string& message) { warnings_.push_back(located_message(file_, 0, message)); }
+
+  void collect_nodes(const aiNode* node, const aiNode* parent, const glm::dmat4& parent_global) {
+    // A corrupt file could link a node twice; walking it again would never end.
+    if (global_.count(node))
+      fail("the node hierarchy has a cycle at '" + std::string(node->mName.C_Str()) + "'");
+    const glm::dmat4 global = parent_global * to_glm(node->mTransformation);
+    global_.emplace(node, global);
+    parent_.emplace(node, parent);
+    nodes_.push_back(node);
+    for (unsigned c = 0; c < node->mNumChildren; ++c) {
+      if (node->mChildren[c] == nullptr) fail("a node has a missing child");
+      collect_nodes(node->mChildren[c], node, global);
+    }
+  }
+
+  // The first node of that name, as assimp's own lookup does; nullptr when none.
+  const aiNode* node_named(const aiString& name) const {
+    const aiNode* node = scene_.mRootNode->FindNode(name);
+    return node && global_.count(node) ? node : nullptr;
+  }
+
+  void add_mesh(const aiMesh& mesh, unsigned index, const glm::dmat4& node_global) {
+    const std::string label =
+        "mesh " + std::to_string(index) +
+        (mesh.mName.length ? " '" + std::string(mesh.mName.C_Str()) + "'" : "");
+    if (mesh.mVertices == nullptr && mesh.mNumVertices > 0)
+      fail(label + " has no vertex positions");
+    const std::size_t base = positions_.size();
+    const unsigned count = mesh.mNumVertices;
+
+    std::vector<glm::dvec3> placed(count);
+    if (mesh.mNumBones == 0) {
+      for (unsigned v = 0; v < count; ++v)
+        placed[v] = transform_point(node_global, mesh.mVertices[v]);
+    } else {
+      skin(mesh, label, node_global, placed);
+    }
+    for (unsigned v = 0; v < count; ++v) {
+      if (!finite(placed[v]))
+        fail(label + ": vertex " + std::to_string(v) +
+             " has a coordinate that is not a finite number");
+      positions_.push_back(glm::vec3(placed[v]));
+    }
+
+    const aiColor4D* colors = mesh.mColors[0];
+    meshes_with_colours_ += colors != nullptr ? 1 : 0;
+    ++meshes_;
+    for (unsigned v = 0; v < count; ++v) {
+      const aiColor4D c = colors ? colors[v] : aiColor4D(1.0f, 1.0f, 1.0f, 1.0f);
+      colours_.push_back(glm::clamp(glm::vec3(c.r, c.g, c.b), 0.0f, 1.0f));
+    }
+
+    if (mesh.mFaces == nullptr && mesh.mNumFaces > 0) fail(label + " has no face list");
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices > 0 && face.mIndices == nullptr)
+        fail(label + ": face " + std::to_string(f) + " has no corners");
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= count)
+          fail(label + ": face " + std::to_string(f) + " uses vertex " +
+               std::to_string(face.mIndices[k]) + " of " + std::to_string(count));
+      }
+      if (face.mNumIndices == 3) {
+        mesh_.triangles.push_back({int(base + face.mIndices[0]), int(base + face.mIndices[1]),
+                                   int(base + face.mIndices[2])});
+      } else if (face.mNumIndices < 3) {
+        ++lines_and_points_;
+      } else {
+        ++polygons_left_;  // triangulation gave up on it
+      }
+    }
+  }
+
+  // Linear blend skinning at the node pose: the same transforms the bones are drawn with.
+  void skin(const aiMesh& mesh, const std::string& label, const glm::dmat4& node_global,
+            std::vector<glm::dvec3>& placed) {
+    const unsigned count = mesh.mNumVertices;
+    std::vector<glm::dmat4> blend(count, glm::dmat4(0.0));
+    std::vector<double> total(count, 0.0);
+    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+      const aiBone* bone = mesh.mBones[b];
+      if (bone == nullptr) fail(label + ": bone " + std::to_string(b) + " is missing");
+      bone_names_.insert(bone->mName.C_Str());
+      const aiNode* node = node_named(bone->mName);
+      if (node == nullptr) {
+        warn(label + ": bone '" + std::string(bone->mName.C_Str()) +
+             "' names no node of the scene; its weights are ignored");
+        continue;
+      }
+      if (bone->mNumWeights > 0 && bone->mWeights == nullptr)
+        fail(label + ": bone '" + std::string(bone->mName.C_Str()) + "' has no weight list");
+      const glm::dmat4 transform = global_.at(node) * to_glm(bone->mOffsetMatrix);
+      for (unsigned w = 0; w < bone->mNumWeights; ++w) {
+        const aiVertexWeight& weight = bone->mWeights[w];
+        if (weight.mVertexId >= count)
+          fail(label + ": bone '" + std::string(bone->mName.C_Str()) + "' weighs vertex " +
+               std::to_string(weight.mVertexId) + " of " + std::to_string(count));
+        if (!std::isfinite(weight.mWeight) || weight.mWeight <= 0.0f) continue;
+        blend[weight.mVertexId] += double(weight.mWeight) * transform;
+        total[weight.mVertexId] += weight.mWeight;
+      }
+    }
+    std::size_t unweighted = 0;
+    for (unsigned v = 0; v < count; ++v) {
+      if (total[v] > 0.0) {
+        placed[v] = transform_point(blend[v] / total[v], mesh.mVertices[v]);
+      } else {
+        placed[v] = transform_point(node_global, mesh.mVertices[v]);
+        ++unweighted;
+      }
+    }
+    if (unweighted > 0)
+      warn(label + ": " + plural(unweighted, "vertex") +
+           " carry no bone weight and were placed by the mesh's node instead");
+  }
+
+  void finish_mesh() {
+    mesh_.positions = std::move(positions_);
+    // Colours only mean something when every part has them; white fill-ins would lie.
+    if (meshes_ > 0 && meshes_with_colours_ == meshes_) {
+      mesh_.colors = std::move(colours_);
+    } else if (meshes_with_colours_ > 0) {
+      warn("vertex colours left out: " + plural(meshes_with_colours_, "mesh") + " of " +
+           std::to_string(meshes_) + " have them");
+    }
+    if (lines_and_points_ > 0)
+      warn(plural(lines_and_points_, "line or point") + " ignored: only triangles make a surface");
+    if (polygons_left_ > 0)
+      warn(plural(polygons_left_, "polygon") + " that could not be split into triangles ignored");
+    if (mesh_.triangles.empty()) {
+      fail("no triangles: the file has " + plural(scene_.mNumMeshes, "mesh") + " with " +
+           plural(mesh_.positions.size(), "vertex") + " and no triangles" +
+           (lines_and_points_ > 0 ? " (only lines or points)" : "") +
+           "; Animate3D needs a surface mesh");
+    }
+  }
+
+  FileSkeleton build_skeleton() const {
+    std::set<const aiNode*> bones;
+    for (const std::string& name : bone_names_) {
+      if (const aiNode* node = node_named(aiString(name))) bones.insert(node);
+    }
+    if (bones.empty()) return {};
+
+    auto path_from_root = [&](const aiNode* node) {
+      std::vector<const aiNode*> path;
+      for (; node != nullptr; node = parent_.at(node)) path.push_back(node);
+      std::reverse(path.begin(), path.end());
+      return path;
+    };
+    std::vector<const aiNode*> common = path_from_root(*bones.begin());
+    for (const aiNode* bone : bones) {
+      const std::vector<const aiNode*> path = path_from_root(bone);
+      std::size_t shared = 0;
+      while (shared < common.size() && shared < path.size() && common[shared] == path[shared])
+        ++shared;
+      common.resize(shared);
+    }
+    const aiNode* top = common.back();  // every path starts at the root, so one is shared
+
+    std::set<const aiNode*> kept;
+    for (const aiNode* bone : bones) {
+      for (const aiNode* node = bone; node != top; node = parent_.at(node)) kept.insert(node);
+    }
+    kept.insert(top);
+    // Bone tails: mesh-free nodes below a bone mark where its limb ends.
+    std::vector<const aiNode*> stack(bones.begin(), bones.end());
+    while (!stack.empty()) {
+      const aiNode* node = stack.back();
+      stack.pop_back();
+      for (unsigned c = 0; c < node->mNumChildren; ++c) {
+        const aiNode* child = node->mChildren[c];
+        if (child->mNumMeshes > 0) continue;
+        kept.insert(child);
+        stack.push_back(child);
+      }
+    }
+
+    FileSkeleton skeleton;
+    std::unordered_map<const aiNode*, int> index_of;
+    // nodes_ is in depth-first order from the root, so parents come before children.
+    for (const aiNode* node : nodes_) {
+      if (!kept.count(node)) continue;
+      const int index = int(skeleton.names.size());
+      index_of.emplace(node, index);
+      skeleton.names.push_back(node->mName.C_Str());
+      skeleton.parents.push_back(node == top ? -1 : index_of.at(parent_.at(node)));
+      skeleton.positions.push_back(glm::dvec3(global_.at(node)[3]));
+    }
+    return skeleton;
+  }
+
+  const aiScene& scene_;
+  const std::filesystem::path& file_;
+  MeshWarnings& warnings_;
+  std::vector<const aiNode*> nodes_;  // depth-first, parents first
+  std::unordered_map<const aiNode*, glm::dmat4> global_;
+  std::unordered_map<const aiNode*, const aiNode*> parent_;
+  std::set<std::string> bone_names_;
+  RawMesh mesh_;
+  std::vector<glm::vec3> positions_;
+  std::vector<glm::vec3> colours_;
+  std::size_t meshes_ = 0;
+  std::size_t meshes_with_colours_ = 0;
+  std::size_t lines_and_points_ = 0;
+  std::size_t polygons_left_ = 0;
+};
+
+void configure(Assimp::Importer& importer) {
+  // Positions stay in the file's own coordinates: no up-axis rotation on the root, no pivot
+  // helper nodes (which would show up as joints), no stand-in geometry drawn from a bare
+  // skeleton.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+}
+
+// Triangulated and checked (indices in range, no dangling pointers), nothing joined or
+// removed.
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+
+ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
+                              const std::filesystem::path& file, MeshWarnings& warnings) {
+  if (scene == nullptr) {
+    std::string reason = importer.GetErrorString();
+    while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
+    throw MeshReadError(file, 0,
+                        "cannot be read as " + format_name(extension_of(file)) +
+                            (reason.empty() ? std::string() : ": " + reason));
+  }
+  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
+    throw MeshReadError(file, 0, "the file is incomplete: it holds no meshes");
+  return SceneConverter(*scene, file, warnings).convert();
+}
+
+void check_known(const std::filesystem::path& file) {
+  if (!is_scene_file(file))
+    throw MeshReadError(file, 0, "unsupported file type '" + extension_of(file) + "'");
+}
+
+ImportedScene import_file_here(const std::filesystem::path& file, MeshWarnings& warnings) {
+  Assimp::Importer importer;
+  configure(importer);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(file.string(), kImportFlags);
+  } catch (const std::exception& failure) {
+    // Assimp catches its own errors; what escapes is the system's (a corrupt size asking
+    // for more memory than there is).
+    throw MeshReadError(
+        file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
+  }
+  return convert_or_fail(scene, importer, file, warnings);
+}
+
+ImportedScene import_bytes_here(std::string_view bytes, const std::filesystem::path& file,
+                                MeshWarnings& warnings) {
+  Assimp::Importer importer;
+  configure(importer);
+  const std::string hint = extension_of(file).substr(1);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
+  } catch (const std::exception& failure) {
+    throw MeshReadError(
+        file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
+  }
+  return convert_or_fail(scene, importer, file, warnings);
+}
+
+// ---------------------------------------------------------------------------------------
+// Isolation. Assimp 5.2 crashes on some damaged files (a flipped byte in a .glb's JSON
+// dereferences a null string) and its loaders have no time limit, so the import runs in a
+// forked child that sends its result back through a pipe. A crash or a hang then costs the
+// child, never the application, and becomes a MeshReadError like any other.
+
+constexpr int kImportSeconds = 120;  // far above any real file (man-sized FBX: ~0.1 s)
+
+class Writer {
+ public:
+  template <typename T>
+  void put(const T& value) {
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof value);
+  }
+  void put_string(const std::string& text) {
+    put(std::uint64_t(text.size()));
+    bytes_ += text;
+  }
+  template <typename T>
+  void put_vector(const std::vector<T>& values) {
+    put(std::uint64_t(values.size()));
+    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// Reads what Writer wrote; false on anything short or inconsistent (a child that died
+// half-way through writing).
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
+  template <typename T>
+  bool get(T& value) {
+    if (bytes_.size() - at_ < sizeof value) return false;
+    std::memcpy(&value, bytes_.data() + at_, sizeof value);
+    at_ += sizeof value;
+    return true;
+  }
+  bool get_string(std::string& text) {
+    std::uint64_t size = 0;
+    if (!get(size) || bytes_.size() - at_ < size) return false;
+    text.assign(bytes_.data() + at_, size);
+    at_ += size;
+    return true;
+  }
+  template <typename T>
+  bool get_vector(std::vector<T>& values) {
+    std::uint64_t size = 0;
+    if (!get(size) || (bytes_.size() - at_) / sizeof(T) < size) return false;
+    values.resize(size);
+    std::memcpy(values.data(), bytes_.data() + at_, size * sizeof(T));
+    at_ += size * sizeof(T);
+    return true;
+  }
+  bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  std::string_view bytes_;
+  std::size_t at_ = 0;
+};
+
+enum class Outcome : std::uint8_t { kScene = 1, kError = 2 };
+
+std::string encode_scene(const ImportedScene& scene, const MeshWarnings& warnings) {
+  Writer out;
+  out.put(Outcome::kScene);
+  out.put(std::uint64_t(warnings.size()));
+  for (const std::string& warning : warnings) out.put_string(warning);
+  out.put_vector(scene.mesh.positions);
+  out.put_vector(scene.mesh.colors);
+  out.put_vector(scene.mesh.triangles);
+  out.put(std::uint64_t(scene.skeleton.size()));
+  for (const std::string& name : scene.skeleton.names) out.put_string(name);
+  out.put_vector(scene.skeleton.parents);
+  out.put_vector(scene.skeleton.positions);
+  return out.bytes();
+}
+
+std::string encode_error(const MeshReadError& error) {
+  Writer out;
+  out.put(Outcome::kError);
+  out.put(std::int32_t(error.line()));
+  out.put_string(error.problem());
+  return out.bytes();
+}
+
+// The child's answer, rebuilt; a MeshReadError when it reported one.
+ImportedScene decode(std::string_view bytes, const std::filesystem::path& file,
+                     MeshWarnings& warnings, const std::string& incomplete) {
+  Reader in(bytes);
+  Outcome outcome{};
+  if (!in.get(outcome)) throw MeshReadError(file, 0, incomplete);
+  if (outcome == Outcome::kError) {
+    std::int32_t line = 0;
+    std::string problem;
+    if (!in.get(line) || !in.get_string(problem)) throw MeshReadError(file, 0, incomplete);
+    throw MeshReadError(file, line, problem);
+  }
+  ImportedScene scene;
+  std::uint64_t count = 0;
+  MeshWarnings received;
+  bool ok = outcome == Outcome::kScene && in.get(count);
+  for (std::uint64_t i = 0; ok && i < count; ++i) {
+    std::string warning;
+    ok = in.get_string(warning);
+    received.push_back(std::move(warning));
+  }
+  ok = ok && in.get_vector(scene.mesh.positions) && in.get_vector(scene.mesh.colors) &&
+       in.get_vector(scene.mesh.triangles) && in.get(count);
+  for (std::uint64_t i = 0; ok && i < count; ++i) {
+    std::string name;
+    ok = in.get_string(name);
+    scene.skeleton.names.push_back(std::move(name));
+  }
+  ok = ok && in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions) &&
+       in.done() && scene.skeleton.parents.size() == scene.skeleton.names.size() &&
+       scene.skeleton.positions.size() == scene.skeleton.names.size();
+  if (!ok) throw MeshReadError(file, 0, incomplete);
+  warnings.insert(warnings.end(), received.begin(), received.end());
+  return scene;
+}
+
+void write_all(int fd, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t written = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) return;  // the parent gave up; nothing left to tell
+    done += std::size_t(written);
+  }
+}
+
+std::string signal_name(int signal) {
+  switch (signal) {
+    case SIGSEGV:
+      return "a segmentation fault";
+    case SIGBUS:
+      return "a bus error";
+    case SIGABRT:
+      return "an abort";
+    case SIGFPE:
+      return "an arithmetic fault";
+    case SIGILL:
+      return "an illegal instruction";
+    case SIGKILL:
+      return "being killed (out of memory?)";
+    default:
+      return "signal " + std::to_string(signal);
+  }
+}
+
+ImportedScene import_isolated(const std::filesystem::path& file, MeshWarnings& warnings,
+                              const std::function<ImportedScene(MeshWarnings&)>& import) {
+  int fds[2];
+  if (::pipe(fds) != 0) return import(warnings);  // no isolation to be had: read it here
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return import(warnings);
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    // A crash here is the damaged file's, not the application's: no crash report from the
+    // parent's handlers (a test runner's, say), and no core dump left behind.
+    for (const int signal : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL})
+      std::signal(signal, SIG_DFL);
+    const struct rlimit no_core = {0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
+    std::string answer;
+    try {
+      MeshWarnings child_warnings;
+      const ImportedScene scene = import(child_warnings);
+      answer = encode_scene(scene, child_warnings);
+    } catch (const MeshReadError& error) {
+      answer = encode_error(error);
+    } catch (const std::exception& error) {
+      answer = encode_error(MeshReadError(file, 0, error.what()));
+    }
+    write_all(fds[1], answer);
+    // No destructors, no atexit handlers: they belong to the parent's process.
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+
+  std::string received;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kImportSeconds);
+  bool timed_out = false;
+  char buffer[1 << 16];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd wait_for{fds[0], POLLIN, 0};
+    const int ready = ::poll(&wait_for, 1, int(std::min<long long>(left.count(), 1000)));
+    if (ready < 0 && errno != EINTR) break;
+    if (ready <= 0) continue;
+    const ssize_t got = ::read(fds[0], buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;  // end of file: the child is done (or dead)
+    received.append(buffer, std::size_t(got));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+
+  const std::string reader = "the " + format_name(extension_of(file)) + " reader";
+  if (timed_out)
+    throw MeshReadError(file, 0,
+                        reader + " did not finish in " + std::to_string(kImportSeconds) +
+                            " s; the file is probably damaged");
+  if (WIFSIGNALED(status))
+    throw MeshReadError(file, 0,
+                        reader + " stopped with " + signal_name(WTERMSIG(status)) +
+                            " on this file; it is probably damaged");
+  return decode(received, file, warnings, reader + " stopped without a result");
+}
+
+}  // namespace
+
+const std::vector<std::string>& scene_file_extensions() {
+  static const std::vector<std::string> kExtensions = {".glb", ".gltf", ".fbx",  ".dae", ".zae",
+                                                       ".x",   ".smd",  ".ms3d", ".ply", ".stl"};
+  return kExtensions;
+}
+
+bool is_scene_file(const std::filesystem::path& file) {
+  const std::vector<std::string>& known = scene_file_extensions();
+  return std::find(known.begin(), known.end(), extension_of(file)) != known.end();
+}
+
+ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnings) {
+  check_known(file);
+  // Assimp only says "unable to open file"; the system's reason is more use.
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  if (error) throw MeshReadError(file, 0, "cannot open: " + error.message());
+  if (!std::ifstream(file, std::ios::binary))
+    throw MeshReadError(file, 0, "cannot open: permission denied or not a file");
+  if (size == 0) throw MeshReadError(file, 0, "the file is empty");
+  return import_isolated(file, warnings,
+                         [&](MeshWarnings& w) { return import_file_here(file, w); });
+}
+
+ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& file,
+                          MeshWarnings& warnings) {
+  check_known(file);
+  if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  return import_isolated(file, warnings,
+                         [&](MeshWarnings& w) { return import_bytes_here(bytes, file, w); });
+}
+
+}  // namespace a3d
