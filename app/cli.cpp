@@ -12,6 +12,7 @@
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "engine/mesh_report.h"
+#include "engine/scene_import.h"
 #include "engine/thumbnail.h"
 #include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
@@ -36,7 +37,9 @@ constexpr const char* kUsage =
 
 Usage:
   animate3d [options]              open the bundled sample character in the window
-  animate3d open FILE [options]    open a mesh (.off or .obj) or a project (NAME.a3dproj)
+  animate3d open FILE [options]    open a mesh or a project (NAME.a3dproj); meshes: .off .obj,
+                                   and .glb .gltf .fbx .dae .zae .x .smd .ms3d .ply .stl
+                                   (at the file's rest pose)
       --screenshot OUT.png         render, save a PNG of the whole window, and exit
       --frames N                   frames to render before the screenshot (default 6)
       --size WxH                   window size in pixels (default 1600x960)
@@ -63,7 +66,8 @@ Usage:
       --autosave-seconds N         autosave unsaved changes every N seconds (default: the
                                    settings' autosave_minutes, 3; 0 turns it off)
       --dialog record|save-as      open that dialog at start (for screenshots)
-  animate3d info MESH [--json]     report what the mesh is made of
+  animate3d info MESH [--json]     report what the mesh is made of, and the file's own
+                                   skeleton when it has one (file_skeleton in the JSON)
   animate3d rig MESH [options]     extract the control skeleton and skin weights: DIR/<name>.skel
                                    and DIR/<name>.weights
       --out DIR                    where to write (default: the current directory)
@@ -338,11 +342,25 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (!file) throw UsageError("info needs a MESH");
 
   MeshWarnings warnings;
-  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  // Scene files may carry the artist's skeleton, which info shows beside the surface.
+  std::optional<RawMesh> mesh;
+  FileSkeleton file_skeleton;
+  if (is_scene_file(*file)) {
+    try {
+      ImportedScene scene = read_scene(*file, warnings);
+      mesh = std::move(scene.mesh);
+      file_skeleton = std::move(scene.skeleton);
+    } catch (const MeshReadError& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitBadInput;
+    }
+  } else {
+    mesh = read_input_mesh(*file, warnings, err);
+  }
   if (!mesh) return kExitBadInput;
   const MeshReport report = compute_mesh_report(*mesh);
   if (json) {
-    const nlohmann::ordered_json doc = {
+    nlohmann::ordered_json doc = {
         {"file", file->string()},
         {"vertices", report.vertices},
         {"faces", report.faces},
@@ -357,9 +375,23 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
         {"bbox_max", to_json(report.bbox.max)},
         {"warnings", warnings},
     };
+    if (!file_skeleton.empty()) {
+      nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+      for (std::size_t j = 0; j < file_skeleton.size(); ++j) {
+        const glm::dvec3& p = file_skeleton.positions[j];
+        joints.push_back({{"name", file_skeleton.names[j]},
+                          {"parent", file_skeleton.parents[j]},
+                          {"position", {p.x, p.y, p.z}}});
+      }
+      doc["file_skeleton"] = {{"joints", joints}};
+    }
     out << doc.dump(2) << '\n';
   } else {
     print_report_text(*file, report, out);
+    if (!file_skeleton.empty()) {
+      out << "  " << std::left << std::setw(24) << "file skeleton" << file_skeleton.size()
+          << " joints, root " << file_skeleton.names.front() << '\n';
+    }
     for (const auto& warning : warnings) err << "warning: " << warning << '\n';
   }
   return kExitOk;

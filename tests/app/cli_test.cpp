@@ -1,5 +1,6 @@
 #include "app/cli.h"
 
+#include "engine/file_io.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
 #include "skeleton/skeleton_io.h"
@@ -69,6 +70,53 @@ TEST_CASE("info on an unreadable file exits 2 and names the file and line on std
   const Run missing = run({"info", "/nonexistent/nothing.off"});
   CHECK(missing.exit_code() == kExitBadInput);
   CHECK(missing.err.find("nothing.off") != std::string::npos);
+}
+
+TEST_CASE("info --json adds the file's own skeleton for a rigged scene file") {
+  const Run result = run({"info", "--json", test::assimp_model("X/BCN_Epileptic.X").string()});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("vertices") == 15378);
+  CHECK(doc.at("faces") == 5126);
+  const auto& joints = doc.at("file_skeleton").at("joints");
+  REQUIRE(joints.size() == 54);
+  CHECK(joints[0].at("name") == "B_Root_Pelvis_L");
+  CHECK(joints[0].at("parent") == -1);
+  for (std::size_t j = 1; j < joints.size(); ++j) {
+    CHECK(joints[j].at("parent").get<int>() >= 0);
+    CHECK(joints[j].at("parent").get<int>() < int(j));
+    CHECK(joints[j].at("position").size() == 3);
+  }
+  // Text: one line for it.
+  const Run text = run({"info", test::assimp_model("X/BCN_Epileptic.X").string()});
+  CHECK(text.out.find("file skeleton           54 joints, root B_Root_Pelvis_L") !=
+        std::string::npos);
+  // Files without bones, and OFF files, have no such key.
+  for (const std::string& file : {test::assimp_model("Collada/human.zae").string(),
+                                  test::shared_mesh("elephant.off").string()}) {
+    const Run other = run({"info", "--json", file});
+    REQUIRE(other.exit_code() == kExitOk);
+    CHECK_FALSE(nlohmann::json::parse(other.out).contains("file_skeleton"));
+  }
+}
+
+TEST_CASE("info, rig and pose on a damaged scene file exit 2 and name the file") {
+  test::ScratchDir dir;
+  test::write_text(dir / "empty.fbx", "");
+  const std::string glb =
+      read_file(test::assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+  test::write_text(dir / "truncated.glb", glb.substr(0, glb.size() / 2));
+  for (const char* name : {"empty.fbx", "truncated.glb"}) {
+    CAPTURE(name);
+    const std::string file = (dir / name).string();
+    const Run info = run({"info", file});
+    CHECK(info.exit_code() == kExitBadInput);
+    CHECK(info.err.find(file + ": ") != std::string::npos);
+    CHECK(info.out.empty());
+    const Run rig = run({"rig", file, "--out", dir.path().string()});
+    CHECK(rig.exit_code() == kExitBadInput);
+    CHECK(rig.err.find(file + ": ") != std::string::npos);
+  }
 }
 
 TEST_CASE("a malformed command line is a usage error with a hint") {
