@@ -34,13 +34,18 @@ std::string content_name(const std::string& bytes, const std::string& original_n
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   const std::string extension =
       lowercase(std::filesystem::path(original_name).extension().string());
-  return std::string("mesh-") + text + (extension == ".obj" ? ".obj" : ".off");
+  // The copy keeps its format's extension: that is how it is read back.
+  const std::vector<std::string>& known = mesh_file_extensions();
+  const bool readable = std::find(known.begin(), known.end(), extension) != known.end();
+  return std::string("mesh-") + text + (readable ? extension : ".off");
 }
 
 RawMesh parse_mesh_bytes(const std::string& bytes, const std::filesystem::path& file) {
   MeshWarnings warnings;
-  return lowercase(file.extension().string()) == ".obj" ? parse_obj(bytes, file, warnings)
-                                                        : parse_off(bytes, file, warnings);
+  const std::vector<std::string>& known = mesh_file_extensions();
+  if (std::find(known.begin(), known.end(), lowercase(file.extension().string())) == known.end())
+    return parse_off(bytes, file, warnings);
+  return parse_mesh(bytes, file, warnings);
 }
 
 nlohmann::ordered_json render_json(const RenderSettings& r) {

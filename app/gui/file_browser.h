@@ -4,6 +4,7 @@
 #pragma once
 
 #include "app/file_listing.h"
+#include "engine/mesh_io.h"
 
 #include <filesystem>
 #include <optional>
@@ -15,7 +16,12 @@ namespace a3d {
 struct FileBrowser {
   bool open = false;
   std::string title = "Open Mesh or Project";
-  std::vector<std::string> extensions = {".off", ".obj", ".a3dproj"};
+  // Every mesh format the readers take, and projects.
+  std::vector<std::string> extensions = [] {
+    std::vector<std::string> all = mesh_file_extensions();
+    all.push_back(".a3dproj");
+    return all;
+  }();
   std::filesystem::path directory;
   std::string directory_text;  // the editable path field
   std::string file_name;       // the selected or typed name

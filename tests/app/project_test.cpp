@@ -192,4 +192,25 @@ TEST_CASE("a damaged package opens what it can and says what is missing") {
 }
 
 }  // namespace
+TEST_CASE("a scene file's project keeps its format, and reads back from the package") {
+  test::ScratchDir dir;
+  const std::filesystem::path model = dir / "Wuson.ms3d";
+  std::filesystem::copy_file(test::assimp_model("MS3D/Wuson.ms3d"), model);
+  const Project project = project_from_mesh(model);
+  save_project(dir / "wuson.a3dproj", project);
+  bool kept_format = false;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "wuson.a3dproj"))
+    kept_format |= entry.path().extension() == ".ms3d";
+  CHECK(kept_format);
+  const LoadedProject loaded = load_project(dir / "wuson.a3dproj");
+  CHECK(loaded.problems.empty());
+  CHECK(loaded.project.mesh_name == "Wuson.ms3d");
+  CHECK(loaded.mesh.positions.size() == 11196);
+  CHECK(loaded.mesh.triangles.size() == 3732);
+
+  // A .gltf needs its buffers beside it, which a package cannot hold: refused up front.
+  const std::filesystem::path gltf = test::assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf");
+  CHECK_THROWS_AS(project_from_mesh(gltf), MeshReadError);
+}
+
 }  // namespace a3d
