@@ -11,6 +11,7 @@ add_library(a3d_skeleton
   skeleton.cpp
   skeleton_edit.cpp
   skeleton_io.cpp
+  skeleton_metrics.cpp
   rig.cpp
   reeb_graph.cpp
   skin_weights.cpp

@@ -14,3 +14,5 @@ a3d_add_unit_test(skeleton_skin_weights_test SOURCES skin_weights_test.cpp LIBS 
 a3d_add_unit_test(skeleton_library_test SOURCES skeleton_library_test.cpp LIBS a3d_skeleton)
 # Rest-pose edits: rename, move, delete, split, reparent, and the weights that follow them.
 a3d_add_unit_test(skeleton_edit_test SOURCES skeleton_edit_test.cpp LIBS a3d_skeleton)
+# CD-J2J, limb-tip recall and the skeleton counts the artist benchmark reports.
+a3d_add_unit_test(skeleton_metrics_test SOURCES skeleton_metrics_test.cpp LIBS a3d_skeleton)
