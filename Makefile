@@ -4,7 +4,7 @@
 JOBS ?= $(shell nproc)
 WERROR ?= OFF
 
-.PHONY: run test deps build build-sanitize bench results clean
+.PHONY: run test deps build build-sanitize bench results artist clean
 
 deps:
 	@./.ci/install-deps
@@ -35,6 +35,13 @@ bench: build
 # mesh, with pictures rendered by the app under xvfb-run (see docs/results.md).
 results: build
 	./tests/bench/make_results.sh
+
+# The artist comparison (docs/benchmarks.md, "Against the artist's skeleton"): our rigs beside
+# the skeletons built into Debian's assimp-testmodels characters, the tables printed and the
+# pictures rendered into docs/images/artist/ under xvfb-run.
+artist: build
+	./tests/bench/make_artist_pictures.sh
+	@cat build/artist/tables.md
 
 clean:
 	rm -rf build build-sanitize

@@ -69,3 +69,9 @@ if(ANIMATE3D_GUI)
   target_link_libraries(bench_export PRIVATE a3d_gui a3d_warnings)
   target_compile_definitions(bench_export PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
 endif()
+
+# bench_artist: our rigs against the artists' skeletons in Debian's assimp-testmodels (CD-J2J,
+# limb-tip recall, joint counts); run through tests/bench/make_artist_pictures.sh for the
+# pictures (`make artist`).
+add_executable(bench_artist bench_artist.cpp)
+target_link_libraries(bench_artist PRIVATE a3d_skeleton a3d_warnings)
