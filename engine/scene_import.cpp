@@ -407,7 +407,8 @@ class Writer {
   template <typename T>
   void put_vector(const std::vector<T>& values) {
     put(std::uint64_t(values.size()));
-    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+    if (!values.empty())
+      bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
   }
   const std::string& bytes() const { return bytes_; }
 
@@ -439,7 +440,7 @@ class Reader {
     std::uint64_t size = 0;
     if (!get(size) || (bytes_.size() - at_) / sizeof(T) < size) return false;
     values.resize(size);
-    std::memcpy(values.data(), bytes_.data() + at_, size * sizeof(T));
+    if (size > 0) std::memcpy(values.data(), bytes_.data() + at_, size * sizeof(T));
     at_ += size * sizeof(T);
     return true;
   }
