@@ -217,6 +217,7 @@ struct Comparison {
   std::string failure;
   int joints = 0, roots = 0, end_joints = 0;
   double cd_major = NAN, cd_all = NAN, recall = NAN, inside = NAN, rig_ms = 0.0;
+  std::vector<std::string> missed_tips;  // no end joint of ours within the radius
   Skeleton skeleton;
   SkinWeights weights;
 };
@@ -246,48 +247,54 @@ Comparison compare(const RawMesh& mesh, const std::optional<Artist>& artist, con
     result.cd_major =
         chamfer_joint_distance(ours, positions_named(*artist, c.major, c.model), diagonal);
     result.cd_all = chamfer_joint_distance(ours, artist->skeleton.positions, diagonal);
-    result.recall =
-        limb_tip_recall(positions_named(*artist, c.tips, c.model), ends, kTipRadius * diagonal);
+    const std::vector<glm::dvec3> tips = positions_named(*artist, c.tips, c.model);
+    result.recall = limb_tip_recall(tips, ends, kTipRadius * diagonal);
+    for (std::size_t t = 0; t < tips.size(); ++t)
+      if (limb_tip_recall({tips[t]}, ends, kTipRadius * diagonal) == 0.0)
+        result.missed_tips.push_back(c.tips[t]);
   }
   return result;
 }
 
 std::string row(const ModelCase& c, const RawMesh& mesh, const std::optional<Artist>& artist,
                 const Comparison& r) {
+  auto cells = [](const std::vector<std::string>& values) {
+    std::string line = "|";
+    for (const std::string& value : values) line += " " + value + " |";
+    return line + "\n";
+  };
   const std::string name = std::filesystem::path(c.model).filename().string();
-  char text[1024];
-  if (!r.rigged) {
-    std::snprintf(text, sizeof text, "| %s | %zu | %s | rig failed: %s | | | | | | | | |\n",
-                  name.c_str(), mesh.positions.size(),
-                  artist ? std::to_string(c.major.size()).c_str() : "-", r.failure.c_str());
-    return text;
-  }
-  if (!artist) {
-    std::snprintf(text, sizeof text, "| %s | %zu | - | %d | - | %d | %d | - | - | - | %s | - |\n",
-                  name.c_str(), mesh.positions.size(), r.joints, r.roots, r.end_joints,
-                  percent(r.inside).c_str());
-    return text;
-  }
+  const std::string artist_joints =
+      artist ? std::to_string(c.major.size()) + " (" + std::to_string(artist->skeleton.size()) + ")"
+             : "-";
+  const std::string vertices = std::to_string(mesh.positions.size());
+  if (!r.rigged)
+    return cells({name, vertices, artist_joints, "rig failed: " + r.failure, "", "", "", "", "", "",
+                  "", "", ""});
+  const std::string ours = std::to_string(r.joints), roots = std::to_string(r.roots),
+                    ends = std::to_string(r.end_joints);
+  if (!artist)
+    return cells(
+        {name, vertices, "-", ours, "-", roots, ends, "-", "-", "-", "-", percent(r.inside), "-"});
   const double ratio = double(r.joints) / double(c.major.size());
   const bool cd_met = r.cd_major <= kCdJ2JTarget;
   const bool recall_met = r.recall >= kTipRecallTarget;
   const bool count_met = ratio >= kJointRatioLow && ratio <= kJointRatioHigh;
-  std::snprintf(
-      text, sizeof text,
-      "| %s | %zu | %zu (%zu) | %d | %.2fx %s | %d | %d | %s %s | %s | %s %s | %s | %s |\n",
-      name.c_str(), mesh.positions.size(), c.major.size(), artist->skeleton.size(), r.joints, ratio,
-      mark(count_met).c_str(), r.roots, r.end_joints, percent(r.cd_major).c_str(),
-      mark(cd_met).c_str(), percent(r.cd_all).c_str(), percent(r.recall).c_str(),
-      mark(recall_met).c_str(), percent(r.inside).c_str(),
-      (cd_met && recall_met && count_met) ? "all three" : "not all");
-  return text;
+  char ratio_text[32];
+  std::snprintf(ratio_text, sizeof ratio_text, "%.2fx", ratio);
+  std::string missed;
+  for (const std::string& tip : r.missed_tips) missed += (missed.empty() ? "" : ", ") + tip;
+  return cells({name, vertices, artist_joints, ours, ratio_text + (" " + mark(count_met)), roots,
+                ends, percent(r.cd_major) + " " + mark(cd_met), percent(r.cd_all),
+                percent(r.recall) + " " + mark(recall_met), missed.empty() ? "-" : missed,
+                percent(r.inside), (cd_met && recall_met && count_met) ? "all three" : "not all"});
 }
 
 const char* kHeader =
     "| model | vertices | artist major (all) joints | our joints | ours / major (0.5-1.5x) | "
     "our roots | our end joints | CD-J2J major (<= 4%) | CD-J2J all | tip recall (>= 90%) | "
-    "our joints inside | targets |\n"
-    "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    "tips missed | our joints inside | targets |\n"
+    "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---|\n";
 
 LineGraph graph_of(const FileSkeleton& skeleton) {
   LineGraph graph;
