@@ -92,6 +92,7 @@ class SceneConverter {
         if (index >= scene_.mNumMeshes)
           fail("a node names mesh " + std::to_string(index) + " of " +
                std::to_string(scene_.mNumMeshes));
+        if (scene_.mMeshes[index] == nullptr) fail("mesh " + std::to_string(index) + " is missing");
         const aiMesh& mesh = *scene_.mMeshes[index];
         // A skinned mesh's place is set by its bones, so a second node showing it would only
         // add a copy in the same place.
@@ -102,7 +103,8 @@ class SceneConverter {
     }
     // A mesh no node shows is still the file's geometry (some loaders leave it so).
     for (unsigned index = 0; index < scene_.mNumMeshes; ++index) {
-      if (!emitted[index]) add_mesh(*scene_.mMeshes[index], index, glm::dmat4(1.0));
+      if (!emitted[index] && scene_.mMeshes[index] != nullptr)
+        add_mesh(*scene_.mMeshes[index], index, glm::dmat4(1.0));
     }
     finish_mesh();
     ImportedScene result;
@@ -347,7 +349,9 @@ ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
                             (reason.empty() ? std::string() : ": " + reason));
   }
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
-    throw MeshReadError(file, 0, "the file is incomplete: it holds no meshes");
+    throw MeshReadError(file, 0,
+                        "no meshes: the file has no surface to read (only cameras, lights or "
+                        "animation)");
   return SceneConverter(*scene, file, warnings).convert();
 }
 
