@@ -31,6 +31,14 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png")
   add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
   set_tests_properties(gui_rig_screenshot_draws_bones PROPERTIES DEPENDS gui_rig_screenshot_shows_the_skeleton)
+  # A game file (MilkShape 3D, through assimp) opens and rigs in the window like an OFF file.
+  add_test(NAME gui_scene_file_opens_and_rigs
+    COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
+            open "${ANIMATE3D_ASSIMP_MODELS_DIR}/MS3D/Wuson.ms3d" --rig --overlay control,xray
+            --screenshot "${screenshot_dir}/wuson-rig.png" --frames 2 --size 1280x800)
+  set_tests_properties(gui_scene_file_opens_and_rigs PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*wuson-rig.png")
+  add_test(NAME gui_scene_file_rig_draws_bones COMMAND image_check "${screenshot_dir}/wuson-rig.png" --size 1280x800 --skeleton)
+  set_tests_properties(gui_scene_file_rig_draws_bones PROPERTIES DEPENDS gui_scene_file_opens_and_rigs)
   # The Reeb-graph baseline drawn beside the model, in a picture of the 3D view alone.
   add_test(NAME gui_graph_overlay_shows_the_reeb_graph
     COMMAND sh -c "$<TARGET_FILE:animate3d> mrg '${ANIMATE3D_SHARED_DIR}/meshes/eight.off' --graph-out '${screenshot_dir}/eight-mrg.obj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_SHARED_DIR}/meshes/eight.off' --graph '${screenshot_dir}/eight-mrg.obj' --overlay graph,xray --viewport-only --screenshot '${screenshot_dir}/eight-mrg.png' --frames 2 --size 1280x800")
