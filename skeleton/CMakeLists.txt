@@ -13,6 +13,7 @@ add_library(a3d_skeleton
   skeleton_io.cpp
   part_roles.cpp
   body_solid.cpp
+  skeleton_metrics.cpp
   rig.cpp
   reeb_graph.cpp
   skin_weights.cpp

@@ -17,3 +17,5 @@ a3d_add_unit_test(skeleton_edit_test SOURCES skeleton_edit_test.cpp LIBS a3d_ske
 # Production characters: split vertices, parts, accessories, props, gaps (made-up parts on a
 # real scan, and the game models of assimp's test set).
 a3d_add_unit_test(skeleton_production_test SOURCES production_assets_test.cpp LIBS a3d_skeleton)
+# CD-J2J, limb-tip recall and the skeleton counts the artist benchmark reports.
+a3d_add_unit_test(skeleton_metrics_test SOURCES skeleton_metrics_test.cpp LIBS a3d_skeleton)
