@@ -9,6 +9,7 @@
 #include "app/skeleton_library_store.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
+#include "engine/mesh_cleanup.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "engine/mesh_report.h"
@@ -80,6 +81,10 @@ Usage:
       --weight-falloff F           weight ~ (nearest distance / distance)^F (default 4)
       --weight-smoothing N         rounds of averaging weights over the surface (default 6)
       --no-weights                 skip the skin weights (DIR/<name>.weights)
+      --body PART[,PART...]        these parts (numbered as info lists them) are the body;
+                                   the rest follow it rigidly (default: found automatically)
+      --accessory-volume F         body parts under this fraction of the body's volume are
+                                   accessories (default 0.005)
       --json                       print counts, joints, weights and timings as JSON
   animate3d pose MESH --skel S --weights W [edits] -o OUT.obj
                                    bend the mesh into a pose and save it (.obj or .off)
@@ -165,6 +170,25 @@ int parse_positive_int(const std::string& text, const std::string& option) {
     throw UsageError(option + " takes a positive whole number, not '" + text + "'");
   }
   return value;
+}
+
+// PART[,PART...]: part numbers as `info --json` lists them.
+std::vector<int> parse_part_list(const std::string& text, const std::string& option) {
+  std::vector<int> parts;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    int value = -1;
+    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (error != std::errc() || end != item.data() + item.size() || value < 0)
+      throw UsageError(option +
+                       " takes part numbers separated by commas (as info --json lists "
+                       "them), not '" +
+                       text + "'");
+    parts.push_back(value);
+    start = comma + 1;
+  }
+  return parts;
 }
 
 // Options of the form --name VALUE, walked in order.
@@ -359,6 +383,9 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
   }
   if (!mesh) return kExitBadInput;
   const MeshReport report = compute_mesh_report(*mesh);
+  // The parts as the rig sees them: after clean-up, numbered as `rig --body` takes them.
+  const CleanMesh clean = clean_mesh(*mesh);
+  const ModelParts model = find_model_parts(clean.mesh, {});
   if (json) {
     nlohmann::ordered_json doc = {
         {"file", file->string()},
@@ -374,6 +401,8 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
         {"bbox_min", to_json(report.bbox.min)},
         {"bbox_max", to_json(report.bbox.max)},
         {"warnings", warnings},
+        {"cleanup", cleanup_json(clean.report)},
+        {"parts", parts_json(model.parts, model.shapes, model.roles)},
     };
     if (!file_skeleton.empty()) {
       nlohmann::ordered_json joints = nlohmann::ordered_json::array();
@@ -388,6 +417,26 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << doc.dump(2) << '\n';
   } else {
     print_report_text(*file, report, out);
+    const MeshCleanupReport& c = clean.report;
+    out << "  " << std::left << std::setw(24) << "clean-up" << c.vertices_merged
+        << " vertices welded, " << c.degenerate_faces_removed << " degenerate and "
+        << c.duplicate_faces_removed << " duplicate faces dropped\n";
+    out << "  " << std::left << std::setw(24) << "parts" << model.parts.parts.size() << " ("
+        << model.roles.body_parts() << " body";
+    for (PartRole role : {PartRole::kAccessory, PartRole::kProp}) {
+      const auto n = std::count(model.roles.roles.begin(), model.roles.roles.end(), role);
+      if (n > 0)
+        out << ", " << n << ' '
+            << (n == 1                    ? part_role_name(role)
+                : role == PartRole::kProp ? "props"
+                                          : "accessories");
+    }
+    out << ")\n";
+    if (model.parts.parts.size() > 1)
+      for (std::size_t p = 0; p < model.parts.parts.size(); ++p)
+        out << "    " << std::setw(4) << std::right << p << std::left << "  " << std::setw(10)
+            << part_role_name(model.roles.roles[p]) << std::setw(8)
+            << model.parts.parts[p].triangles.size() << model.roles.reasons[p] << '\n';
     if (!file_skeleton.empty()) {
       out << "  " << std::left << std::setw(24) << "file skeleton" << file_skeleton.size()
           << " joints, root " << file_skeleton.names.front() << '\n';
@@ -421,6 +470,10 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       params.radius_cue = false;
     } else if (arg == "--no-weights") {
       params.skin_weights = false;
+    } else if (arg == "--body") {
+      params.body_parts = parse_part_list(cursor.value_of(arg), arg);
+    } else if (arg == "--accessory-volume") {
+      params.accessory_volume = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--weight-falloff") {
       params.weights.falloff = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--weight-smoothing") {
@@ -445,6 +498,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   } catch (const RigError& error) {
     err << "animate3d: " << file->string() << ": " << error.what() << '\n';
     return kExitBadInput;
+  } catch (const std::invalid_argument& error) {  // --body naming a part the model lacks
+    throw UsageError("rig: " + std::string(error.what()));
   }
 
   const std::filesystem::path skeleton_file = out_dir / (file->stem().string() + ".skel");
