@@ -72,7 +72,10 @@ Usage:
   animate3d rig MESH [options]     extract the control skeleton and skin weights: DIR/<name>.skel
                                    and DIR/<name>.weights
       --out DIR                    where to write (default: the current directory)
-      --resolution N               voxels along the longest side (default 128)
+      --resolution N               voxels along the body's longest side (default: from its
+                                   thickness, 64-128)
+      --voxels-per-radius K        the default grid puts K voxels across the body's typical
+                                   limb radius (default 7)
       --threshold T                joint threshold, 0.4-0.6 typical (default 0.5)
       --spur-length S              spurs shorter than S x radius are pruned (default 1.5)
       --min-limb-volume F          limbs under this fraction of the body's volume are pruned
@@ -460,6 +463,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       out_dir = cursor.value_of(arg);
     } else if (arg == "--resolution") {
       params.resolution = parse_positive_int(cursor.value_of(arg), arg);
+    } else if (arg == "--voxels-per-radius") {
+      params.voxels_per_radius = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--threshold") {
       params.threshold = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--spur-length") {

@@ -69,7 +69,9 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
   return {
       {"mesh", {{"vertices", mesh.positions.size()}, {"faces", mesh.triangles.size()}}},
       {"params",
-       {{"resolution", params.resolution},
+       {{"resolution", result.body.resolution},
+        {"resolution_rule", params.resolution == 0 ? "automatic" : "given"},
+        {"voxels_per_radius", params.voxels_per_radius},
         {"threshold", params.threshold},
         {"spur_length", params.spur_length},
         {"min_limb_volume", params.min_limb_volume},

@@ -182,14 +182,23 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
     if (referenced[v] && representative[v] != int(v))
       clean.vertex_of[v] = clean.vertex_of[std::size_t(representative[v])];
 
-  // Faces: collapsed or arealess ones go; of faces with the same corners, the first stays.
+  // Faces: collapsed or arealess ones go; of faces with the same corners, the first stays (an
+  // open-addressing table of the sorted corner triples, in file order).
   const double smallest_area = 1e-12 * diagonal * diagonal;
-  struct Candidate {
-    std::array<int, 3> sorted;
-    std::uint32_t face;
+  std::size_t capacity = 16;
+  while (capacity < 2 * mesh.triangles.size()) capacity *= 2;
+  std::vector<int> table(capacity, -1);  // kept face numbers in clean.mesh
+  auto hash_of = [](const std::array<int, 3>& t) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int v : t) {
+      h ^= std::uint64_t(std::uint32_t(v));
+      h *= 0xff51afd7ed558ccdull;
+      h ^= h >> 32;
+    }
+    return std::size_t(h);
   };
-  std::vector<Candidate> candidates;
-  candidates.reserve(mesh.triangles.size());
+  std::vector<std::array<int, 3>> sorted_corners;
+  sorted_corners.reserve(mesh.triangles.size());
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     std::array<int, 3> t;
     for (int k = 0; k < 3; ++k) t[k] = clean.vertex_of[std::size_t(mesh.triangles[f][k])];
@@ -205,26 +214,25 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
       ++clean.report.degenerate_faces_removed;
       continue;
     }
-    std::array<int, 3> sorted = t;
-    std::sort(sorted.begin(), sorted.end());
-    candidates.push_back({sorted, std::uint32_t(f)});
-  }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-    return x.sorted != y.sorted ? x.sorted < y.sorted : x.face < y.face;
-  });
-  std::vector<char> keep(mesh.triangles.size(), 0);
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (i > 0 && candidates[i].sorted == candidates[i - 1].sorted) {
+    std::array<int, 3> key = t;
+    std::sort(key.begin(), key.end());
+    bool repeated = false;
+    for (std::size_t slot = hash_of(key) & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
+      if (table[slot] < 0) {
+        table[slot] = int(clean.mesh.triangles.size());
+        break;
+      }
+      if (sorted_corners[std::size_t(table[slot])] == key) {
+        repeated = true;
+        break;
+      }
+    }
+    if (repeated) {
       ++clean.report.duplicate_faces_removed;
       continue;
     }
-    keep[candidates[i].face] = 1;
-  }
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    if (!keep[f]) continue;
-    std::array<int, 3> t;
-    for (int k = 0; k < 3; ++k) t[k] = clean.vertex_of[std::size_t(mesh.triangles[f][k])];
     clean.mesh.triangles.push_back(t);
+    sorted_corners.push_back(key);
     clean.triangle_of.push_back(int(f));
   }
   return clean;

@@ -10,6 +10,12 @@
 
 namespace a3d {
 
+int MeshPart::genus() const {
+  if (!closed() || non_manifold_edges > 0) return -1;
+  const long twice = 2 - euler_characteristic();
+  return twice >= 0 && twice % 2 == 0 ? int(twice / 2) : -1;
+}
+
 MeshParts find_mesh_parts(const RawMesh& mesh) {
   const std::size_t vertex_count = mesh.positions.size();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
@@ -72,10 +78,11 @@ MeshParts find_mesh_parts(const RawMesh& mesh) {
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) {
-      const std::uint32_t v = std::uint32_t(edges[i] & 0xFFFFFFFFu);
-      ++result.parts[std::size_t(part_of_root[sets.find(v)])].boundary_edges;
-    }
+    MeshPart& part =
+        result.parts[std::size_t(part_of_root[sets.find(std::uint32_t(edges[i] & 0xFFFFFFFFu))])];
+    ++part.edges;
+    if (j - i == 1) ++part.boundary_edges;
+    if (j - i >= 3) ++part.non_manifold_edges;
     i = j;
   }
   return result;

@@ -15,7 +15,9 @@ namespace a3d {
 struct MeshPart {
   std::vector<int> triangles;  // ascending
   std::size_t vertices = 0;
-  std::size_t boundary_edges = 0;  // edges one triangle of the part uses: 0 for a closed part
+  std::size_t edges = 0;               // distinct edges
+  std::size_t boundary_edges = 0;      // edges one triangle of the part uses: 0 for a closed part
+  std::size_t non_manifold_edges = 0;  // edges three or more triangles use
   double area = 0.0;
   // Signed volume by the divergence theorem: the enclosed volume of a closed, outward part,
   // negative for an inverted one, and for an open part the volume of the cone from the origin
@@ -23,6 +25,12 @@ struct MeshPart {
   double signed_volume = 0.0;
   BoundingBox bbox;
   bool closed() const { return boundary_edges == 0; }
+  long euler_characteristic() const {
+    return long(vertices) - long(edges) + long(triangles.size());
+  }
+  // The number of handles of a closed part without non-manifold edges ((2 - chi) / 2), -1 when
+  // that says nothing (open or non-manifold). A vertex where two cones meet counts once.
+  int genus() const;
 };
 
 struct MeshParts {

@@ -67,6 +67,34 @@ bool is_inside(const RawMesh& mesh, const glm::dvec3& point) {
   return std::abs(winding_number(mesh, point)) >= 0.5;
 }
 
+int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point) {
+  // Irrational components keep the ray off the edges and vertices of meshes built on round
+  // numbers; a hit exactly on an edge is then as unlikely as a random one.
+  const glm::dvec3 direction =
+      glm::normalize(glm::dvec3(0.8506508083520399, 0.3090169943749474, 0.4253254041760200));
+  int winding = 0;
+  for (const auto& t : mesh.triangles) {
+    // Moeller-Trumbore: the ray meets the triangle at a positive distance.
+    const glm::dvec3 a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
+    const glm::dvec3 ab = b - a, ac = c - a;
+    const glm::dvec3 p = glm::cross(direction, ac);
+    const double det = glm::dot(ab, p);
+    if (det == 0.0) continue;
+    const double inverse = 1.0 / det;
+    const glm::dvec3 s = point - a;
+    const double u = glm::dot(s, p) * inverse;
+    if (u < 0.0 || u > 1.0) continue;
+    const glm::dvec3 q = glm::cross(s, ab);
+    const double v = glm::dot(direction, q) * inverse;
+    if (v < 0.0 || u + v > 1.0) continue;
+    if (glm::dot(ac, q) * inverse <= 0.0) continue;
+    // det = -(direction . normal): leaving through an outward face (its normal along the ray)
+    // counts +1, as the point was inside it.
+    winding += det < 0.0 ? 1 : -1;
+  }
+  return winding;
+}
+
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& t : mesh.triangles) {

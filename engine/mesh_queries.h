@@ -20,6 +20,12 @@ double winding_number(const RawMesh& mesh, const glm::dvec3& point);
 // Inside when the winding number's magnitude reaches one half (either orientation).
 bool is_inside(const RawMesh& mesh, const glm::dvec3& point);
 
+// The winding number of a closed surface (every part closed, as capping makes them) counted
+// along a ray: the signed crossings of a fixed, generic direction from `point`. The same
+// integer as winding_number there, for a ray-triangle test per triangle instead of a solid
+// angle: several times faster. Meaningless for an open surface.
+int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point);
+
 // Distance from `point` to the nearest point of any triangle.
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point);
 

@@ -1,7 +1,6 @@
 #include "skeleton/body_solid.h"
 
 #include "engine/mesh_repair.h"
-#include "engine/mesh_report.h"
 #include "engine/union_find.h"
 #include "skeleton/shape_frame.h"
 #include "skeleton/voxel_skeleton.h"
@@ -10,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <limits>
 
 namespace a3d {
 namespace {
@@ -58,6 +58,14 @@ std::size_t fill_tube(SolidVoxels& solid, const glm::ivec3& a, const glm::ivec3&
 
 }  // namespace
 
+int automatic_resolution(double longest_extent, double volume, double area,
+                         double voxels_per_radius) {
+  const double radius = area > 0.0 ? 2.0 * volume / area : 0.0;
+  if (!(radius > 0.0) || !(longest_extent > 0.0)) return kMaxResolution;
+  const double voxels = voxels_per_radius * longest_extent / radius;
+  return int(std::lround(std::clamp(voxels, double(kMinResolution), double(kMaxResolution))));
+}
+
 void connect_solid(SolidVoxels& solid, double bridge_radius, double speck_share,
                    ConnectReport* report) {
   ConnectReport local;
@@ -65,32 +73,63 @@ void connect_solid(SolidVoxels& solid, double bridge_radius, double speck_share,
   out = {};
   const VoxelGrid& grid = solid.grid;
   const auto step = neighbour_steps(grid.size);
-  // Pieces: flood fill over inside voxels, 26-connected.
-  std::vector<int> piece(grid.count(), -1);
-  std::vector<std::size_t> piece_size;
-  std::vector<std::size_t> stack;
-  for (std::size_t i = 0; i < grid.count(); ++i) {
-    if (!solid.inside[i] || piece[i] >= 0) continue;
-    const int id = int(piece_size.size());
-    piece_size.push_back(0);
-    piece[i] = id;
-    stack.push_back(i);
-    while (!stack.empty()) {
-      const std::size_t u = stack.back();
-      stack.pop_back();
-      ++piece_size.back();
-      if (on_border(grid, u)) continue;  // never with the grid's padding; stay in range
-      for (std::ptrdiff_t s : step) {
-        const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
-        if (solid.inside[w] && piece[w] < 0) {
-          piece[w] = id;
-          stack.push_back(w);
+  // Pieces: runs of inside voxels along x, joined where runs of neighbouring rows touch
+  // (26-connected: overlapping or meeting at a corner). Four earlier rows of the eight around
+  // a row cover every pair once.
+  const int nx = grid.size.x, ny = grid.size.y, nz = grid.size.z;
+  struct Run {
+    int x0, x1;
+  };
+  std::vector<Run> runs;
+  std::vector<std::size_t> row_start(std::size_t(ny) * std::size_t(nz) + 1, 0);
+  for (std::size_t row = 0; row + 1 < row_start.size(); ++row) {
+    row_start[row] = runs.size();
+    const std::uint8_t* voxel = solid.inside.data() + row * std::size_t(nx);
+    for (int x = 0; x < nx;) {
+      if (!voxel[x]) {
+        ++x;
+        continue;
+      }
+      const int x0 = x;
+      while (x < nx && voxel[x]) ++x;
+      runs.push_back({x0, x});
+    }
+  }
+  row_start.back() = runs.size();
+  UnionFind sets(runs.size());
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t row = std::size_t(z) * std::size_t(ny) + std::size_t(y);
+      for (const auto& [dy, dz] : {std::pair{-1, 0}, {-1, -1}, {0, -1}, {1, -1}}) {
+        if (y + dy < 0 || y + dy >= ny || z + dz < 0) continue;
+        const std::size_t other = std::size_t(z + dz) * std::size_t(ny) + std::size_t(y + dy);
+        std::size_t j = row_start[other];
+        for (std::size_t i = row_start[row]; i < row_start[row + 1]; ++i) {
+          while (j < row_start[other + 1] && runs[j].x1 < runs[i].x0) ++j;  // ends before i - 1
+          for (std::size_t k = j; k < row_start[other + 1] && runs[k].x0 <= runs[i].x1; ++k)
+            sets.unite(std::uint32_t(i), std::uint32_t(k));
         }
       }
     }
+  std::vector<int> piece_of_run(runs.size(), -1);
+  std::vector<std::size_t> piece_size;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::uint32_t root = sets.find(std::uint32_t(i));
+    if (piece_of_run[root] < 0) {
+      piece_of_run[root] = int(piece_size.size());
+      piece_size.push_back(0);
+    }
+    piece_of_run[i] = piece_of_run[root];
+    piece_size[std::size_t(piece_of_run[i])] += std::size_t(runs[i].x1 - runs[i].x0);
   }
   out.pieces = int(piece_size.size());
   if (piece_size.size() < 2) return;
+  std::vector<int> piece(grid.count(), -1);
+  for (std::size_t row = 0; row + 1 < row_start.size(); ++row)
+    for (std::size_t i = row_start[row]; i < row_start[row + 1]; ++i)
+      std::fill(piece.begin() + std::ptrdiff_t(row * std::size_t(nx) + std::size_t(runs[i].x0)),
+                piece.begin() + std::ptrdiff_t(row * std::size_t(nx) + std::size_t(runs[i].x1)),
+                piece_of_run[i]);
 
   std::size_t largest = 0;
   for (std::size_t p = 1; p < piece_size.size(); ++p)
@@ -170,21 +209,33 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   // The handles of the heaviest part are the body's: clothes, belts and bracelets fused to it
   // add none an animator wants as loops (a torus belt has one, which the waist fills), and where
   // parts of a robot meet, their contacts close no real handle either.
-  if (heaviest >= 0 && body.parts.parts[std::size_t(heaviest)].closed()) {
-    RawMesh skin;
-    skin.positions = clean.positions;
-    for (int f : body.parts.parts[std::size_t(heaviest)].triangles)
-      skin.triangles.push_back(clean.triangles[std::size_t(f)]);
-    const MeshReport report = compute_mesh_report(skin);
-    if (report.non_manifold_edges == 0 && report.non_manifold_vertices == 0) {
-      const long twice_genus = 2 * long(report.components) - report.euler_characteristic;
-      if (twice_genus >= 0 && twice_genus % 2 == 0) body.genus = int(twice_genus / 2);
-    }
-  }
+  if (heaviest >= 0) body.genus = body.parts.parts[std::size_t(heaviest)].genus();
   // Holes are capped first: parity along rays through a hole is meaningless.
   if (open) body.body = cap_boundary_loops(body.body, &body.holes_capped);
-  const ShapeFrame frame = compute_shape_frame(body.body);
-  const VoxelGrid grid = make_voxel_grid(body.body, frame, params.resolution);
+  // One closed part is its own body: its frame is already known (the same triangles).
+  const ShapeFrame frame = body.roles.body_parts() == 1 && !open && heaviest >= 0
+                               ? body.shapes[std::size_t(heaviest)].frame
+                               : compute_shape_frame(body.body);
+  body.resolution = params.resolution;
+  if (body.resolution <= 0) {
+    double volume = 0.0, area = 0.0;
+    for (std::size_t p = 0; p < body.parts.parts.size(); ++p)
+      if (body.roles.roles[p] == PartRole::kBody) {
+        volume += body.shapes[p].volume;
+        area += body.shapes[p].area + body.shapes[p].cap_area;
+      }
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (const auto& t : body.body.triangles)
+      for (int v : t) {
+        const glm::dvec3 local = frame.to_local(glm::dvec3(body.body.positions[std::size_t(v)]));
+        lo = glm::min(lo, local);
+        hi = glm::max(hi, local);
+      }
+    const glm::dvec3 extent = hi - lo;
+    body.resolution = automatic_resolution(std::max({extent.x, extent.y, extent.z}), volume, area,
+                                           params.voxels_per_radius);
+  }
+  const VoxelGrid grid = make_voxel_grid(body.body, frame, body.resolution);
   body.solid = voxelize_solid(body.body, grid, progress.sub(0.3f, 0.95f));
   connect_solid(body.solid, 1.5, 1e-3, &body.connect);
   progress.step(1.0f);

@@ -38,8 +38,20 @@ struct ConnectReport {
 void connect_solid(SolidVoxels& solid, double bridge_radius = 1.5, double speck_share = 1e-3,
                    ConnectReport* report = nullptr);
 
+// The grid the body is voxelized at when the user names none: `voxels_per_radius` voxels across
+// the body's typical limb radius, 2 volume / area (a cylinder's radius; the mean over the
+// surface), so a voxel is a fixed fraction of how thick the body is rather than of how long
+// (docs/algorithm.md, "The grid"). Returned as voxels along `longest_extent`, within
+// [kMinResolution, kMaxResolution].
+constexpr int kMinResolution = 64;
+constexpr int kMaxResolution = 128;
+constexpr double kVoxelsPerRadius = 7.0;
+int automatic_resolution(double longest_extent, double volume, double area,
+                         double voxels_per_radius = kVoxelsPerRadius);
+
 struct BodySolidParams {
-  int resolution = 128;                           // voxels along the body's longest extent
+  int resolution = 0;  // voxels along the body's longest extent; 0: automatic_resolution
+  double voxels_per_radius = kVoxelsPerRadius;    // for automatic_resolution
   double weld_tolerance = kDefaultWeldTolerance;  // of the diagonal
   int contact_resolution = kContactResolution;    // the grid the parts' contacts are found on
   PartRoleParams roles;
@@ -58,6 +70,7 @@ struct BodySolid {
   // Handles of the body's heaviest part when it is closed and manifold (the loops the body
   // keeps); -1 when unknown (open or non-manifold).
   int genus = -1;
+  int resolution = 0;  // the one used
   SolidVoxels solid;
   ConnectReport connect;
 };

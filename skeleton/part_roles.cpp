@@ -130,8 +130,8 @@ std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts&
       shape.cap_area = mesh_area(capped) - part.area;
       shape.volume = std::abs(mesh_signed_volume(capped));
     }
-    const ShapeFrame frame = compute_shape_frame(own);
-    shape.centre = frame.origin;
+    shape.frame = compute_shape_frame(own);
+    const ShapeFrame& frame = shape.frame;
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const glm::vec3& p3 : own.positions) {
       const glm::dvec3 local = frame.to_local(glm::dvec3(p3));

@@ -29,6 +29,7 @@
 #include "engine/mesh.h"
 #include "engine/mesh_parts.h"
 #include "engine/progress.h"
+#include "skeleton/shape_frame.h"
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
@@ -46,7 +47,8 @@ struct PartShape {
   double volume = 0.0;     // enclosed by the part with its holes capped; 0 for a card
   double cap_area = 0.0;   // what capping its holes adds
   double radius = 0.0;     // 2 volume / area: a cylinder's radius, a box's inscribed ball's
-  glm::dvec3 centre{0.0};  // area-weighted
+  ShapeFrame frame;        // the part's own (shape_frame.h)
+  glm::dvec3 centre{0.0};  // the middle of its box along the axes
   glm::dmat3 axes{1.0};    // principal axes, columns, largest extent first
   glm::dvec3 extent{0.0};  // along the axes, descending
   PartShapeKind kind = PartShapeKind::kBlob;

@@ -223,15 +223,14 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
       // A limb that forks at its tip (a head thinned into two crowns) is one limb: of two tips
       // from one junction closer to each other than the junction's radius, the shorter goes.
       bool twin = false;
-      for (int other : junction.branches) {
+      for (int other = 0; other < int(graph.branches.size()); ++other) {
         if (other == b || tip_of[other] < 0) continue;
         const SkeletonBranch& o = graph.branches[other];
-        if ((o.from == branch.from || o.from == branch.to) &&
-            (o.to == branch.from || o.to == branch.to))
-          continue;  // the same two nodes: a loop, not a fork
-        twin |= glm::distance(graph.nodes[tip_of[other]].position,
-                              graph.nodes[tip_of[b]].position) < junction.radius &&
-                (o.length > branch.length || (o.length == branch.length && other < b));
+        const SkeletonNode& other_junction = graph.nodes[tip_of[other] == o.from ? o.to : o.from];
+        twin |=
+            glm::distance(graph.nodes[tip_of[other]].position, graph.nodes[tip_of[b]].position) <
+                std::max(junction.radius, other_junction.radius) &&
+            (o.length > branch.length || (o.length == branch.length && other < b));
       }
       // Short spurs first (by how short), then twins, then small limbs (by how small).
       const double score = ratio < spur_length   ? ratio / spur_length - 1.0
@@ -245,6 +244,7 @@ CurveSkeleton remove_spurs(const CurveSkeleton& skeleton, double spur_length, do
     }
     if (best_branch < 0) break;
     const SkeletonBranch& spur = graph.branches[best_branch];
+
     std::vector<char> keep(current.points.size(), 1);
     for (const int p : spur.points) keep[p] = 0;
     const SkeletonNode& end =

@@ -19,6 +19,7 @@ double elapsed_ms(Clock::time_point start) {
 BodySolidParams body_solid_params(const RigParams& params) {
   BodySolidParams out;
   out.resolution = params.resolution;
+  out.voxels_per_radius = params.voxels_per_radius;
   out.weld_tolerance = params.weld_tolerance;
   out.roles.accessory_volume = params.accessory_volume;
   out.roles.body = params.body_parts;
@@ -100,9 +101,12 @@ const char* rig_stage_name(RigStage stage) {
 std::string RigJob::Validate() const {
   if (!mesh) return "no mesh to rig";
   if (mesh->triangles.empty()) return "the mesh has no faces to rig";
-  if (params.resolution < 16 || params.resolution > 512) {
-    return "resolution " + std::to_string(params.resolution) + " is out of range (16 to 512)";
+  if (params.resolution != 0 && (params.resolution < 16 || params.resolution > 512)) {
+    return "resolution " + std::to_string(params.resolution) +
+           " is out of range (16 to 512, or 0 for automatic)";
   }
+  if (!(params.voxels_per_radius >= 1.0 && params.voxels_per_radius <= 64.0))
+    return "voxels per radius must lie between 1 and 64";
   if (!(params.threshold > 0.0 && params.threshold < 1.0))
     return "threshold must lie between 0 and 1";
   if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length)))
@@ -153,7 +157,7 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   result.grid = solid.grid;
   if (solid.inside_count == 0) {
     throw RigError("the mesh encloses no volume at resolution " +
-                   std::to_string(params.resolution) +
+                   std::to_string(result.body.resolution) +
                    " (it is flat, or too thin for this resolution): there is nothing to rig");
   }
   finish(RigStage::kVoxelize, t);
@@ -198,8 +202,20 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   t = Clock::now();
   progress = stage_progress(RigStage::kHierarchy);
   result.skeleton = build_joint_hierarchy(result.joint_graph);
+  // A joint whose voxel is inside with inside neighbours all round is deeper than the voxel
+  // grid can be wrong about; only the others are checked against the surface itself.
+  const VoxelGrid& grid = result.grid;
   result.joints_moved_inside =
-      move_joints_inside(result.skeleton, WindingNumberTree(result.body.body));
+      move_joints_inside(result.skeleton, result.body.body, [&](const glm::dvec3& p) {
+        const glm::ivec3 v(glm::floor((grid.frame.to_local(p) - grid.local_min) / grid.voxel_size));
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const glm::ivec3 n = v + glm::ivec3(dx, dy, dz);
+              if (!grid.contains(n) || !solid.inside[grid.index(n)]) return true;
+            }
+        return false;
+      });
   finish(RigStage::kHierarchy, t);
 
   t = Clock::now();

@@ -33,7 +33,8 @@
 namespace a3d {
 
 struct RigParams {
-  int resolution = 128;      // voxels along the shape's longest extent
+  int resolution = 0;  // voxels along the body's longest extent; 0: from its thickness
+  double voxels_per_radius = kVoxelsPerRadius;  // the automatic grid: voxels per limb radius
   double threshold = 0.5;    // joint threshold on normalised chord-to-point distance (0.4-0.6)
   double spur_length = 1.5;  // spurs shorter than this times the junction radius go
   double min_limb_volume = 0.0025;  // end branches standing for less of the body's volume go

@@ -1,5 +1,7 @@
 #include "skeleton/shape_frame.h"
 
+#include "skeleton/parallel.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -130,29 +132,46 @@ SurfaceMoments surface_moments(const RawMesh& mesh, const std::vector<int>& tria
   }
   m.centroid = guess + first / m.area;
 
+  // The second and third moments, the costly part, in a fixed number of pieces summed in
+  // order: the same bits on any number of threads.
+  constexpr std::size_t kPieces = 16;
+  std::array<glm::dmat3, kPieces> second_of{};
+  std::array<Tensor3, kPieces> third_of{};
+  ThreadTeam team;
+  team.run(plan_chunks(triangles.size(), 1024, kPieces),
+           [&](std::size_t piece, std::size_t begin, std::size_t end) {
+             glm::dmat3 second{0.0};
+             Tensor3 third{};
+             for (std::size_t n = begin; n < end; ++n) {
+               auto c = corners(triangles[n]);
+               for (auto& p : c) p -= m.centroid;
+               const double a = 0.5 * glm::length(glm::cross(c[1] - c[0], c[2] - c[0]));
+               if (a == 0.0) continue;
+               const glm::dvec3 s = c[0] + c[1] + c[2];
+               // Integral of x_i x_j over the triangle: a/12 (sum_v v_i v_j + s_i s_j).
+               glm::dmat3 q{0.0};
+               for (const auto& v : c) q += glm::outerProduct(v, v);
+               second += (a / 12.0) * (q + glm::outerProduct(s, s));
+               // Integral of x_i x_j x_k: a/60 (s_i s_j s_k + Q_ij s_k + Q_jk s_i + Q_ik s_j
+               //                                 + 2 sum_v v_i v_j v_k).
+               for (int i = 0; i < 3; ++i)
+                 for (int j = i; j < 3; ++j)
+                   for (int k = j; k < 3; ++k) {
+                     double cube = 0.0;
+                     for (const auto& v : c) cube += v[i] * v[j] * v[k];
+                     const double value = s[i] * s[j] * s[k] + q[j][i] * s[k] + q[k][j] * s[i] +
+                                          q[k][i] * s[j] + 2.0 * cube;
+                     third[std::size_t(9 * i + 3 * j + k)] += (a / 60.0) * value;
+                   }
+             }
+             second_of[piece] = second;
+             third_of[piece] = third;
+           });
   glm::dmat3 second{0.0};
   Tensor3 third{};
-  for (int t : triangles) {
-    auto c = corners(t);
-    for (auto& p : c) p -= m.centroid;
-    const double a = 0.5 * glm::length(glm::cross(c[1] - c[0], c[2] - c[0]));
-    if (a == 0.0) continue;
-    const glm::dvec3 s = c[0] + c[1] + c[2];
-    // Integral of x_i x_j over the triangle: a/12 (sum_v v_i v_j + s_i s_j).
-    glm::dmat3 q{0.0};
-    for (const auto& v : c) q += glm::outerProduct(v, v);
-    second += (a / 12.0) * (q + glm::outerProduct(s, s));
-    // Integral of x_i x_j x_k: a/60 (s_i s_j s_k + Q_ij s_k + Q_jk s_i + Q_ik s_j
-    //                                 + 2 sum_v v_i v_j v_k).
-    for (int i = 0; i < 3; ++i)
-      for (int j = i; j < 3; ++j)
-        for (int k = j; k < 3; ++k) {
-          double cube = 0.0;
-          for (const auto& v : c) cube += v[i] * v[j] * v[k];
-          const double value =
-              s[i] * s[j] * s[k] + q[j][i] * s[k] + q[k][j] * s[i] + q[k][i] * s[j] + 2.0 * cube;
-          third[std::size_t(9 * i + 3 * j + k)] += (a / 60.0) * value;
-        }
+  for (std::size_t piece = 0; piece < kPieces; ++piece) {
+    second += second_of[piece];
+    for (std::size_t i = 0; i < third.size(); ++i) third[i] += third_of[piece][i];
   }
   m.covariance = second / m.area;
   for (int i = 0; i < 3; ++i)

@@ -1,5 +1,6 @@
 #include "skeleton/skeleton.h"
 
+#include "engine/mesh_queries.h"
 #include "engine/union_find.h"
 
 #include <algorithm>
@@ -232,7 +233,8 @@ int count_roots(const Skeleton& skeleton) {
                            [](const Joint& joint) { return joint.parent < 0; }));
 }
 
-int move_joints_inside(Skeleton& skeleton, const WindingNumberTree& body) {
+int move_joints_inside(Skeleton& skeleton, const RawMesh& body,
+                       const std::function<bool(const glm::dvec3&)>& near_surface) {
   std::vector<int> first_child(skeleton.joints.size(), -1);
   for (std::size_t j = skeleton.joints.size(); j-- > 0;)
     if (skeleton.joints[j].parent >= 0)
@@ -240,14 +242,14 @@ int move_joints_inside(Skeleton& skeleton, const WindingNumberTree& body) {
   int moved = 0;
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
     Joint& joint = skeleton.joints[j];
-    if (body.inside(joint.position)) continue;
+    if (!near_surface(joint.position) || closed_winding_number(body, joint.position) != 0) continue;
     const int toward = joint.parent >= 0 ? joint.parent : first_child[j];
     if (toward < 0) continue;
     const glm::dvec3 from = joint.position, to = skeleton.joints[std::size_t(toward)].position;
     constexpr int kSteps = 20;
     for (int step = 1; step < kSteps; ++step) {
       const glm::dvec3 p = from + (to - from) * (double(step) / kSteps);
-      if (body.inside(p)) {
+      if (closed_winding_number(body, p) != 0) {
         joint.position = p;
         ++moved;
         break;

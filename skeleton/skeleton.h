@@ -14,9 +14,9 @@
 //   at another junction, K counting from 1 along the chain.
 #pragma once
 
-#include "engine/mesh_queries.h"
 #include "skeleton/joints.h"
 
+#include <functional>
 #include <glm/vec3.hpp>
 #include <string>
 #include <utility>
@@ -53,10 +53,13 @@ int count_junction_joints(const Skeleton& skeleton);
 // Joints without a parent: one per tree.
 int count_roots(const Skeleton& skeleton);
 
-// Moves every joint that `body` does not enclose (a tip the voxels left a hair outside a thin
-// finger, where the voxel's centre was inside but the skin runs between it and the joint) along
-// its bone toward its parent (a root toward its first child) to the first of twenty steps that
-// is inside. Returns how many joints moved; one with no inside point on its bone stays.
-int move_joints_inside(Skeleton& skeleton, const WindingNumberTree& body);
+// Moves every joint that `body` (a closed surface) does not enclose (a tip the voxels left a hair
+// outside a thin finger, where the voxel's centre was inside but the skin runs between it and the
+// joint) along its bone toward its parent (a root toward its first child) to the first of twenty
+// steps that is inside. Only joints for which `near_surface` says true are tested (the exact
+// winding number costs a pass over the triangles). Returns how many joints moved; one with no
+// inside point on its bone stays.
+int move_joints_inside(Skeleton& skeleton, const RawMesh& body,
+                       const std::function<bool(const glm::dvec3&)>& near_surface);
 
 }  // namespace a3d

@@ -1,6 +1,9 @@
 #include "skeleton/skin_weights.h"
 
+#include "skeleton/parallel.h"
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -126,30 +129,74 @@ std::vector<Seed> bone_seeds(const Bone& bone, const VoxelGrid& grid, const Insi
   return seeds;
 }
 
-using QueueEntry = std::pair<float, int>;
-using MinQueue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>>;
+// Dial's bucket queue for a search whose keys never fall behind the last popped one and whose
+// pushes reach at most `span` past it: keys are binned in buckets of `width` in a ring, and a
+// pop takes any entry of the lowest non-empty bucket, in constant time (a binary heap spent
+// most of the weights' time). Inside a bucket the order is arbitrary, so a voxel can be
+// settled up to `width` too far before a nearer path arrives; it is then settled again, and
+// every settle callback keeps the smaller distance. A sixty-fourth of a voxel changes no weight
+// that matters ((d1 / d)^4 moves by under a percent at 25 voxels, the least d1 can be here).
+class BucketQueue {
+ public:
+  BucketQueue(double width, double span)
+      : inverse_width_(1.0 / width), buckets_(std::size_t(std::ceil(span * inverse_width_)) + 2) {}
+  bool empty() const { return size_ == 0; }
+  void push(float key, int value) {
+    const std::size_t bucket = std::size_t(double(key) * inverse_width_);
+    if (size_ == 0 || bucket < current_) current_ = bucket;
+    buckets_[bucket % buckets_.size()].push_back({key, value});
+    ++size_;
+  }
+  std::pair<float, int> pop() {
+    for (;;) {
+      auto& bucket = buckets_[current_ % buckets_.size()];
+      if (!bucket.empty()) {
+        const auto entry = bucket.back();
+        bucket.pop_back();
+        --size_;
+        return entry;
+      }
+      ++current_;
+    }
+  }
+
+ private:
+  double inverse_width_;
+  std::vector<std::vector<std::pair<float, int>>> buckets_;
+  std::size_t current_ = 0, size_ = 0;
+};
+
+constexpr double kBucketWidth = 1.0 / 64.0;
+// Influences are searched in this many groups, side by side (see nearest_influences).
+constexpr std::size_t kInfluenceGroups = 4;
 
 // Dijkstra from `seeds` over the inside voxels. With `cutoff`, a voxel is entered only at a
-// distance within its cutoff; every voxel reached is reported to `settle` once, at its final
-// distance. `best` is scratch (all kFar on entry and on return).
+// distance within its cutoff; every voxel reached is reported to `settle` at its final
+// distance (and possibly before, at one up to kBucketWidth longer). `best` is scratch (all
+// kFar on entry and on return).
 template <class Settle>
 void voxel_dijkstra(const InsideVoxels& voxels, const std::vector<Seed>& seeds,
                     const std::vector<float>* cutoff, std::vector<float>& best,
                     std::vector<int>& touched, const Progress& progress, Settle&& settle) {
-  MinQueue queue;
+  // Seeds lie within a few voxels of their bone; every step adds at most sqrt 3.
+  float lowest_seed = kFar, highest_seed = 0.0f;
+  for (const Seed& seed : seeds) {
+    lowest_seed = std::min(lowest_seed, seed.distance);
+    highest_seed = std::max(highest_seed, seed.distance);
+  }
+  BucketQueue queue(kBucketWidth, double(highest_seed - std::min(lowest_seed, highest_seed)) + 2.0);
   touched.clear();
   auto relax = [&](int v, float d) {
     if (!(d < best[std::size_t(v)])) return;
     if (cutoff && d > (*cutoff)[std::size_t(v)]) return;
     if (best[std::size_t(v)] == kFar) touched.push_back(v);
     best[std::size_t(v)] = d;
-    queue.push({d, v});
+    queue.push(d, v);
   };
   for (const Seed& seed : seeds) relax(seed.voxel, seed.distance);
   std::size_t pops = 0;
   while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
+    const auto [d, v] = queue.pop();
     if (++pops % 16384 == 0) progress.check();
     if (d > best[std::size_t(v)]) continue;
     settle(v, d);
@@ -236,19 +283,41 @@ std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
   });
   progress.update(0.1f);
 
-  // 2: each influence within its reach, in influence order. A voxel that already holds
-  // kCandidates nearer influences admits no farther one, which keeps each search to the region
-  // where its influence still counts.
-  std::vector<CandidateList> nearest(n);
-  for (std::size_t i = 0; i < influences; ++i) {
-    voxel_dijkstra(voxels, seeds_of[i], &cutoff, best, touched, progress, [&](int v, float d) {
-      CandidateList& list = nearest[std::size_t(v)];
-      insert_candidate(list, int(i), d);
-      if (list.back().influence >= 0)
-        cutoff[std::size_t(v)] = std::min(cutoff[std::size_t(v)], list.back().distance);
-    });
-    progress.step(0.1f + 0.7f * float(i + 1) / float(influences));
-  }
+  // 2: each influence within its reach. A voxel that already holds kCandidates nearer
+  // influences admits no farther one, which keeps each search to the region where its influence
+  // still counts. The influences are dealt into a fixed number of groups searched side by side,
+  // each with its own candidates and cutoffs, merged in group order: the same result on any
+  // number of threads.
+  std::vector<std::vector<CandidateList>> group_nearest(kInfluenceGroups);
+  std::atomic<std::size_t> searched{0};
+  ThreadTeam team;
+  team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups), [&](std::size_t, std::size_t first,
+                                                                   std::size_t last) {
+    std::vector<float> own_best(n, kFar);
+    std::vector<int> own_touched;
+    for (std::size_t g = first; g < last; ++g) {
+      std::vector<float> own_cutoff = cutoff;
+      std::vector<CandidateList>& nearest = group_nearest[g];
+      nearest.assign(n, CandidateList{});
+      for (std::size_t i = g; i < influences; i += kInfluenceGroups) {
+        voxel_dijkstra(voxels, seeds_of[i], &own_cutoff, own_best, own_touched, progress,
+                       [&](int v, float d) {
+                         CandidateList& list = nearest[std::size_t(v)];
+                         insert_candidate(list, int(i), d);
+                         if (list.back().influence >= 0)
+                           own_cutoff[std::size_t(v)] =
+                               std::min(own_cutoff[std::size_t(v)], list.back().distance);
+                       });
+        progress.update(0.1f + 0.7f * float(searched.fetch_add(1) + 1) / float(influences));
+      }
+    }
+  });
+  std::vector<CandidateList> nearest = std::move(group_nearest[0]);
+  for (std::size_t g = 1; g < kInfluenceGroups; ++g)
+    for (std::size_t v = 0; v < n; ++v)
+      for (const Candidate& c : group_nearest[g][v])
+        if (c.influence >= 0) insert_candidate(nearest[v], c.influence, c.distance);
+  progress.step(0.8f);
   return nearest;
 }
 

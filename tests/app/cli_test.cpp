@@ -44,6 +44,78 @@ TEST_CASE("info --json gives the elephant's counts under the documented keys") {
   }
 }
 
+// A figure on a display base, with a loose card beside it, split per face as some exporters
+// write: three parts after clean-up, numbered by their first face.
+std::filesystem::path figure_on_a_base(const test::ScratchDir& dir) {
+  std::string obj;
+  auto box = [&obj](float x0, float y0, float z0, float x1, float y1, float z1) {
+    // Every face with vertices of its own.
+    const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x0, y1, z0}, {x1, y1, z0},
+                           {x0, y0, z1}, {x1, y0, z1}, {x0, y1, z1}, {x1, y1, z1}};
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& q : quads) {
+      for (int corner : {q[0], q[1], q[2], q[0], q[2], q[3]})
+        obj += "v " + std::to_string(c[corner][0]) + " " + std::to_string(c[corner][1]) + " " +
+               std::to_string(c[corner][2]) + "\n";
+      obj += "f -6 -5 -4\nf -3 -2 -1\n";
+    }
+  };
+  box(-0.2f, 0.0f, -0.2f, 0.2f, 2.0f, 0.2f);               // a standing figure
+  box(-1.5f, -0.1f, -1.5f, 1.5f, 0.0f, 1.5f);              // the base it stands on, much heavier
+  obj += "v 3 0 0\nv 3.5 0 0\nv 3.5 0.5 0\nf -3 -2 -1\n";  // a card
+  const std::filesystem::path file = dir / "figure.obj";
+  test::write_text(file, obj);
+  return file;
+}
+
+TEST_CASE("info --json lists the clean-up and the parts with their roles") {
+  test::ScratchDir dir;
+  const Run result = run({"info", figure_on_a_base(dir).string(), "--json"});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("vertices") == 36 * 2 + 3);
+  CHECK(doc.at("cleanup").at("vertices_merged") == 2 * (36 - 8));
+  const auto& parts = doc.at("parts");
+  REQUIRE(parts.size() == 3);
+  CHECK(parts.at(0).at("role") == "body");
+  CHECK(parts.at(1).at("role") == "prop");  // the base, though it is the heaviest
+  CHECK(parts.at(1).at("shape") == "plate");
+  CHECK(parts.at(2).at("role") == "accessory");
+  CHECK(parts.at(2).at("shape") == "card");
+  for (const auto& part : parts) {
+    CHECK(part.at("faces").get<int>() > 0);
+    CHECK_FALSE(part.at("reason").get<std::string>().empty());
+  }
+}
+
+TEST_CASE("rig --body makes the named parts the body; a part the model lacks is a usage error") {
+  test::ScratchDir dir;
+  const std::filesystem::path file = figure_on_a_base(dir);
+  Run result = run({"rig", file.string(), "--out", (dir / "out").string(), "--json"});
+  REQUIRE(result.exit_code() == kExitOk);
+  auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("counts").at("roots") == 1);
+  CHECK(doc.at("params").at("body") == nlohmann::json::array({0}));
+  // The base and the card follow the figure's joints rigidly.
+  CHECK(doc.at("parts").at(1).at("bone").is_string());
+  CHECK(doc.at("parts").at(2).at("bone").is_string());
+
+  result = run({"rig", file.string(), "--out", (dir / "out").string(), "--json", "--body", "1"});
+  REQUIRE(result.exit_code() == kExitOk);
+  doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("parts").at(0).at("role") != "body");
+  CHECK(doc.at("parts").at(1).at("role") == "body");
+  for (const auto& joint : doc.at("joints"))
+    CHECK(joint.at("position").at(1).get<double>() < 0.01);  // in the base now
+
+  result = run({"rig", file.string(), "--out", (dir / "out").string(), "--body", "0,7"});
+  CHECK(result.exit_code() == kExitUsage);
+  CHECK(result.err.find("no part 7") != std::string::npos);
+  result = run({"rig", file.string(), "--out", (dir / "out").string(), "--body", "zero"});
+  CHECK(result.exit_code() == kExitUsage);
+}
+
 TEST_CASE("info --json counts the holes of elephant-with-holes") {
   const Run result = run({"info", "--json", test::test_mesh("elephant-with-holes.off").string()});
   REQUIRE(result.exit_code() == kExitOk);
@@ -203,14 +275,29 @@ TEST_CASE(
     "rig --json writes DIR/<name>.skel and reports counts, joints and timings under the documented "
     "keys") {
   test::ScratchDir dir;
-  const Run result = run({"rig", test::test_mesh("elephant.off").string(), "--out",
-                          (dir / "out").string(), "--json"});
+  const Run result = run(
+      {"rig", test::test_mesh("elephant.off").string(), "--out", (dir / "out").string(), "--json"});
   REQUIRE(result.exit_code() == kExitOk);
   const auto doc = nlohmann::json::parse(result.out);
   CHECK(doc.at("mesh").at("vertices") == 2775);
   CHECK(doc.at("mesh").at("faces") == 5558);
-  CHECK(doc.at("params").at("resolution") == 128);
+  // The grid comes from the body's thickness unless --resolution names one.
+  CHECK(doc.at("params").at("resolution_rule") == "automatic");
+  CHECK(doc.at("params").at("resolution").get<int>() >= 64);
+  CHECK(doc.at("params").at("resolution").get<int>() <= 128);
   const auto& counts = doc.at("counts");
+  CHECK(counts.at("roots") == 1);
+  CHECK(counts.at("parts") == 1);
+  CHECK(counts.at("body_parts") == 1);
+  for (const char* key : {"weld_tolerance", "vertices_merged", "degenerate_faces_removed",
+                          "duplicate_faces_removed", "unreferenced_vertices"}) {
+    CAPTURE(key);
+    CHECK(doc.at("cleanup").contains(key));
+  }
+  REQUIRE(doc.at("parts").size() == 1);
+  CHECK(doc.at("parts").at(0).at("role") == "body");
+  CHECK(doc.at("parts").at(0).at("faces") == 5558);
+  CHECK(doc.at("parts").at(0).at("bone").is_null());
   for (const char* key :
        {"skeleton_points", "pruned_points", "joints", "bones", "end_joints", "junction_joints"}) {
     CAPTURE(key);

@@ -4,6 +4,7 @@
 #include "app/gui/application.h"
 
 #include "engine/file_io.h"
+#include "skeleton/skeleton_io.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -71,7 +72,7 @@ TEST_CASE_FIXTURE(ProjectApp,
   CHECK(reopened.mesh.raw.positions.size() == state.document->mesh.raw.positions.size());
   CHECK(reopened.file.mesh_bytes == read_file(sample_asset("elephant.off")));
   REQUIRE(reopened.rig.has_value());
-  CHECK(reopened.rig->skeleton.joints.size() == 36);
+  CHECK(reopened.rig->skeleton.joints.size() == state.document->rig->skeleton.joints.size());
   CHECK(reopened.rig->weights.vertices.size() == reopened.mesh.raw.positions.size());
   REQUIRE(reopened.animation.has_value());
   CHECK(reopened.animation->clip->key_count() == state.document->animation->clip->key_count());
@@ -331,7 +332,9 @@ TEST_CASE_FIXTURE(ProjectApp, "Find similar ranks the library and Use rigs the m
   REQUIRE(use_library_match(state, 0));
   wait();
   REQUIRE(state.document->rig.has_value());
-  CHECK(state.document->rig->skeleton.joints.size() == 36);
+  // The stored model is the sample itself: its skeleton comes back joint for joint.
+  CHECK(state.document->rig->skeleton.joints.size() ==
+        read_skeleton(sample_asset("elephant.skel")).joints.size());
   CHECK(state.document->rig->weights.vertices.size() == state.document->mesh.raw.positions.size());
   CHECK(log_contains(state, "Placed from the library"));
 }

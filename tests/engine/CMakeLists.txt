@@ -7,7 +7,7 @@ a3d_add_unit_test(engine_file_io_test SOURCES file_io_test.cpp LIBS a3d_engine)
 # camera_test.cpp belongs to the render work; the camera is plain math in a3d_engine.
 a3d_add_unit_test(engine_camera_test SOURCES camera_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_mesh_queries_test SOURCES mesh_queries_test.cpp LIBS a3d_engine)
-a3d_add_unit_test(engine_mesh_repair_test SOURCES mesh_repair_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_mesh_repair_test SOURCES mesh_repair_test.cpp mesh_cleanup_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_worker_test SOURCES worker_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_text_file_test SOURCES text_file_test.cpp line_graph_test.cpp LIBS a3d_engine)
 # AVI export, checked with ffprobe (Debian package ffmpeg, a test dependency only).

@@ -5,6 +5,7 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <cmath>
 
 namespace a3d {
 namespace {
@@ -60,6 +61,32 @@ TEST_CASE("just under the elephant's skin is inside it and just above is outside
     ++checked;
   }
   CHECK(checked > 50);
+}
+
+TEST_CASE("the ray count and the tree give the winding number the solid angles give") {
+  const LoadedMesh elephant = load_mesh(test::test_mesh("elephant.off"));
+  const WindingNumberTree tree(elephant.raw);
+  const BoundingBox box = compute_bounding_box(elephant.raw.positions);
+  const RawMesh two_cubes =
+      test::append(unit_cube(), test::make_box({0.5f, 0.0f, 0.0f}, {1.5f, 1.0f, 1.0f}));
+  // Overlapping cubes: 2 where both hold the point, which the ray count says as well.
+  CHECK(closed_winding_number(two_cubes, {0.75, 0.5, 0.5}) == 2);
+  CHECK(closed_winding_number(two_cubes, {1.25, 0.5, 0.5}) == 1);
+  CHECK(closed_winding_number(test::inverted(unit_cube()), {0.5, 0.5, 0.5}) == -1);
+  int inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    // A fixed lattice of points through the box, inside and outside.
+    const glm::dvec3 t((i % 7) / 6.0, (i / 7 % 8) / 7.0, (i / 56) / 7.0);
+    const glm::dvec3 p = glm::dvec3(box.min) + t * glm::dvec3(box.size());
+    const double exact = winding_number(elephant.raw, p);
+    CHECK(closed_winding_number(elephant.raw, p) == int(std::lround(exact)));
+    // The far field is a dipole approximation: a few percent off, never near the 1/2 that
+    // separates inside from outside.
+    CHECK(std::abs(tree.at(p) - exact) < 0.1);
+    CHECK(tree.inside(p) == is_inside(elephant.raw, p));
+    inside += is_inside(elephant.raw, p);
+  }
+  CHECK(inside > 20);  // the lattice reaches into the body, not only around it
 }
 
 }  // namespace a3d
