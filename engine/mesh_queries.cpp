@@ -47,6 +47,79 @@ constexpr std::size_t kLeafSize = 4;
 
 }  // namespace
 
+ClosedWindingCounter::ClosedWindingCounter(const RawMesh& mesh) : mesh_(&mesh) {
+  if (mesh.triangles.empty()) return;
+  glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const auto& t : mesh.triangles)
+    for (int v : t) {
+      const glm::dvec2 q(mesh.positions[std::size_t(v)].y, mesh.positions[std::size_t(v)].z);
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+  // About four triangles a bin when they spread evenly.
+  cells_ = std::clamp(int(std::sqrt(double(mesh.triangles.size()) / 4.0)), 1, 512);
+  low_ = lo;
+  cell_ = glm::max((hi - lo) / double(cells_), glm::dvec2(1e-300));
+  nudge_ = 1.2345678901234e-7 * std::max(hi.x - lo.x, hi.y - lo.y);
+  auto range = [&](const std::array<int, 3>& t, int axis) {
+    double a = 1e300, b = -1e300;
+    for (int v : t) {
+      const double c =
+          axis == 0 ? mesh.positions[std::size_t(v)].y : mesh.positions[std::size_t(v)].z;
+      a = std::min(a, c);
+      b = std::max(b, c);
+    }
+    return std::pair<int, int>{
+        std::clamp(int(std::floor((a - low_[axis]) / cell_[axis])), 0, cells_ - 1),
+        std::clamp(int(std::floor((b - low_[axis]) / cell_[axis])), 0, cells_ - 1)};
+  };
+  std::vector<std::uint32_t> count(std::size_t(cells_) * std::size_t(cells_) + 1, 0);
+  for (const auto& t : mesh.triangles) {
+    const auto [y0, y1] = range(t, 0);
+    const auto [z0, z1] = range(t, 1);
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y)
+        ++count[std::size_t(z) * std::size_t(cells_) + std::size_t(y) + 1];
+  }
+  for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+  start_ = count;
+  triangles_.resize(count.back());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const auto [y0, y1] = range(mesh.triangles[f], 0);
+    const auto [z0, z1] = range(mesh.triangles[f], 1);
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y)
+        triangles_[count[std::size_t(z) * std::size_t(cells_) + std::size_t(y)]++] =
+            std::uint32_t(f);
+  }
+}
+
+int ClosedWindingCounter::at(const glm::dvec3& point) const {
+  if (start_.empty()) return 0;
+  const double y = point.y + nudge_, z = point.z + 0.61803398875 * nudge_;
+  const int cy = int(std::floor((y - low_.x) / cell_.x)),
+            cz = int(std::floor((z - low_.y) / cell_.y));
+  if (cy < 0 || cz < 0 || cy >= cells_ || cz >= cells_) return 0;
+  const std::size_t bin = std::size_t(cz) * std::size_t(cells_) + std::size_t(cy);
+  int winding = 0;
+  for (std::uint32_t k = start_[bin]; k < start_[bin + 1]; ++k) {
+    const auto& t = mesh_->triangles[triangles_[k]];
+    const glm::dvec3 a(mesh_->positions[std::size_t(t[0])]), b(mesh_->positions[std::size_t(t[1])]),
+        c(mesh_->positions[std::size_t(t[2])]);
+    // Where the line (y, z) meets the triangle's projection: barycentric in the (y, z) plane.
+    const double d = (b.y - a.y) * (c.z - a.z) - (c.y - a.y) * (b.z - a.z);
+    if (d == 0.0) continue;
+    const double u = ((y - a.y) * (c.z - a.z) - (c.y - a.y) * (z - a.z)) / d;
+    const double v = ((b.y - a.y) * (z - a.z) - (y - a.y) * (b.z - a.z)) / d;
+    if (u < 0.0 || v < 0.0 || u + v > 1.0) continue;
+    if (a.x + u * (b.x - a.x) + v * (c.x - a.x) <= point.x) continue;
+    // d is the x component of the face's normal: leaving through a face turned toward +x
+    // counts +1.
+    winding += d > 0.0 ? 1 : -1;
+  }
+  return winding;
+}
+
 double winding_number(const RawMesh& mesh, const glm::dvec3& point) {
   double total = 0.0;
   for (const auto& t : mesh.triangles) {

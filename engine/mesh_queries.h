@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
 
@@ -28,6 +29,23 @@ int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point);
 
 // Distance from `point` to the nearest point of any triangle.
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point);
+
+// closed_winding_number at many points, fast: the triangles are binned by where they cross the
+// (y, z) plane, so a query counts the crossings of a ray along +x (moved off round numbers by a
+// fixed sliver) with the triangles of its own bin only.
+class ClosedWindingCounter {
+ public:
+  explicit ClosedWindingCounter(const RawMesh& mesh);
+  int at(const glm::dvec3& point) const;
+
+ private:
+  const RawMesh* mesh_;
+  glm::dvec2 low_{0.0}, cell_{1.0};
+  int cells_ = 1;
+  double nudge_ = 0.0;
+  std::vector<std::uint32_t> start_;  // per bin, its triangles in `triangles_`
+  std::vector<std::uint32_t> triangles_;
+};
 
 // The generalized winding number at many points, fast: a bounding-volume hierarchy over the
 // triangles, and for clusters seen from farther than twice their size their dipole

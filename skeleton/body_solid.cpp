@@ -184,6 +184,32 @@ void connect_solid(SolidVoxels& solid, double bridge_radius, double speck_share,
   out.bridges = int(bridges.size());
 }
 
+int body_resolution(const BodySolid& body, double voxels_per_radius) {
+  double volume = 0.0, area = 0.0;
+  for (std::size_t p = 0; p < body.parts.parts.size(); ++p)
+    if (body.roles.roles[p] == PartRole::kBody) {
+      volume += body.shapes[p].volume;
+      area += body.shapes[p].area + body.shapes[p].cap_area;
+    }
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const auto& t : body.body.triangles)
+    for (int v : t) {
+      const glm::dvec3 local = body.frame.to_local(glm::dvec3(body.body.positions[std::size_t(v)]));
+      lo = glm::min(lo, local);
+      hi = glm::max(hi, local);
+    }
+  const glm::dvec3 extent = body.body.triangles.empty() ? glm::dvec3(0.0) : hi - lo;
+  return automatic_resolution(std::max({extent.x, extent.y, extent.z}), volume, area,
+                              voxels_per_radius);
+}
+
+SolidVoxels voxelize_body(const BodySolid& body, int resolution, const Progress& progress) {
+  SolidVoxels solid =
+      voxelize_solid(body.body, make_voxel_grid(body.body, body.frame, resolution), progress);
+  connect_solid(solid);
+  return solid;
+}
+
 BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
                              const Progress& progress) {
   BodySolid body;
@@ -213,29 +239,12 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   // Holes are capped first: parity along rays through a hole is meaningless.
   if (open) body.body = cap_boundary_loops(body.body, &body.holes_capped);
   // One closed part is its own body: its frame is already known (the same triangles).
-  const ShapeFrame frame = body.roles.body_parts() == 1 && !open && heaviest >= 0
-                               ? body.shapes[std::size_t(heaviest)].frame
-                               : compute_shape_frame(body.body);
-  body.resolution = params.resolution;
-  if (body.resolution <= 0) {
-    double volume = 0.0, area = 0.0;
-    for (std::size_t p = 0; p < body.parts.parts.size(); ++p)
-      if (body.roles.roles[p] == PartRole::kBody) {
-        volume += body.shapes[p].volume;
-        area += body.shapes[p].area + body.shapes[p].cap_area;
-      }
-    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-    for (const auto& t : body.body.triangles)
-      for (int v : t) {
-        const glm::dvec3 local = frame.to_local(glm::dvec3(body.body.positions[std::size_t(v)]));
-        lo = glm::min(lo, local);
-        hi = glm::max(hi, local);
-      }
-    const glm::dvec3 extent = hi - lo;
-    body.resolution = automatic_resolution(std::max({extent.x, extent.y, extent.z}), volume, area,
-                                           params.voxels_per_radius);
-  }
-  const VoxelGrid grid = make_voxel_grid(body.body, frame, body.resolution);
+  body.frame = body.roles.body_parts() == 1 && !open && heaviest >= 0
+                   ? body.shapes[std::size_t(heaviest)].frame
+                   : compute_shape_frame(body.body);
+  body.resolution =
+      params.resolution > 0 ? params.resolution : body_resolution(body, params.voxels_per_radius);
+  const VoxelGrid grid = make_voxel_grid(body.body, body.frame, body.resolution);
   body.solid = voxelize_solid(body.body, grid, progress.sub(0.3f, 0.95f));
   connect_solid(body.solid, 1.5, 1e-3, &body.connect);
   progress.step(1.0f);

@@ -46,6 +46,7 @@ void connect_solid(SolidVoxels& solid, double bridge_radius = 1.5, double speck_
 constexpr int kMinResolution = 64;
 constexpr int kMaxResolution = 128;
 constexpr double kVoxelsPerRadius = 7.0;
+constexpr double kWeightsVoxelsPerRadius = 9.0;
 int automatic_resolution(double longest_extent, double volume, double area,
                          double voxels_per_radius = kVoxelsPerRadius);
 
@@ -71,6 +72,7 @@ struct BodySolid {
   // keeps); -1 when unknown (open or non-manifold).
   int genus = -1;
   int resolution = 0;  // the one used
+  ShapeFrame frame;    // of the body's surface, the grid's
   SolidVoxels solid;
   ConnectReport connect;
 };
@@ -78,5 +80,12 @@ struct BodySolid {
 // Throws std::invalid_argument for a `params.roles.body` naming no part, and Cancelled.
 BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
                              const Progress& progress = {});
+
+// The automatic resolution for this body at `voxels_per_radius`.
+int body_resolution(const BodySolid& body, double voxels_per_radius);
+
+// The same body voxelized at another resolution, in the same frame, made one piece: the skin
+// weights' solid, which must keep apart limbs a coarser skeleton grid may fuse.
+SolidVoxels voxelize_body(const BodySolid& body, int resolution, const Progress& progress = {});
 
 }  // namespace a3d

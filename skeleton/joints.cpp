@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <limits>
 
 namespace a3d {
 namespace {
@@ -217,6 +218,157 @@ JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph,
     joints.smoothed_branches.push_back(smoothed);
   }
   return joints;
+}
+
+int limit_joint_count(JointGraph& graph, int min_joints, int max_joints) {
+  auto bones_at = [&](int joint) {
+    std::vector<int> at;
+    for (int b = 0; b < int(graph.bones.size()); ++b)
+      if (graph.bones[std::size_t(b)].first == joint || graph.bones[std::size_t(b)].second == joint)
+        at.push_back(b);
+    return at;
+  };
+  auto other_end = [&](int bone, int joint) {
+    const auto [a, b] = graph.bones[std::size_t(bone)];
+    return a == joint ? b : a;
+  };
+  auto remove_joint = [&](int joint) {
+    // Joint `joint` is on exactly two bones: they become one, and the last joint takes its slot.
+    const std::vector<int> at = bones_at(joint);
+    const int u = other_end(at[0], joint), v = other_end(at[1], joint);
+    graph.bones[std::size_t(at[0])] = {u, v};
+    graph.bones.erase(graph.bones.begin() + at[1]);
+    const int last = int(graph.positions.size()) - 1;
+    if (joint != last) {
+      graph.positions[std::size_t(joint)] = graph.positions[std::size_t(last)];
+      graph.radii[std::size_t(joint)] = graph.radii[std::size_t(last)];
+      graph.kinds[std::size_t(joint)] = graph.kinds[std::size_t(last)];
+      for (auto& [a, b] : graph.bones) {
+        if (a == last) a = joint;
+        if (b == last) b = joint;
+      }
+    }
+    graph.positions.pop_back();
+    graph.radii.pop_back();
+    graph.kinds.pop_back();
+  };
+  int change = 0;
+  while (int(graph.positions.size()) > max_joints) {
+    int best = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < int(graph.positions.size()); ++j) {
+      const JointKind kind = graph.kinds[std::size_t(j)];
+      if (kind != JointKind::kBend && kind != JointKind::kNarrowing && kind != JointKind::kCurve)
+        continue;
+      const std::vector<int> at = bones_at(j);
+      if (at.size() != 2) continue;
+      const glm::dvec3 a = graph.positions[std::size_t(other_end(at[0], j))];
+      const glm::dvec3 b = graph.positions[std::size_t(other_end(at[1], j))];
+      const glm::dvec3 p = graph.positions[std::size_t(j)];
+      const glm::dvec3 ab = b - a;
+      const double t =
+          std::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-300), 0.0, 1.0);
+      const double cost =
+          glm::length(p - (a + t * ab)) / std::max(graph.radii[std::size_t(j)], 1e-12);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = j;
+      }
+    }
+    if (best < 0) break;
+    remove_joint(best);
+    ++change;
+  }
+  int ends = 0;
+  for (int j = 0; j < int(graph.positions.size()); ++j) ends += bones_at(j).size() == 1;
+  while (ends >= 4 && int(graph.positions.size()) < min_joints) {
+    int longest = -1;
+    double longest_ratio = 0.0;
+    for (int b = 0; b < int(graph.bones.size()); ++b) {
+      const auto [u, v] = graph.bones[std::size_t(b)];
+      if (u == v) continue;
+      const double radius =
+          std::max(0.5 * (graph.radii[std::size_t(u)] + graph.radii[std::size_t(v)]), 1e-12);
+      const double ratio =
+          glm::distance(graph.positions[std::size_t(u)], graph.positions[std::size_t(v)]) / radius;
+      if (ratio > longest_ratio) {
+        longest_ratio = ratio;
+        longest = b;
+      }
+    }
+    // A bone no longer than four radii has no room for a joint in its middle.
+    if (longest < 0 || longest_ratio < 4.0) break;
+    const auto [u, v] = graph.bones[std::size_t(longest)];
+    const int middle = int(graph.positions.size());
+    graph.positions.push_back(0.5 *
+                              (graph.positions[std::size_t(u)] + graph.positions[std::size_t(v)]));
+    graph.radii.push_back(0.5 * (graph.radii[std::size_t(u)] + graph.radii[std::size_t(v)]));
+    graph.kinds.push_back(JointKind::kCurve);
+    graph.bones[std::size_t(longest)] = {u, middle};
+    graph.bones.push_back({middle, v});
+    --change;
+  }
+  return change;
+}
+
+int split_long_bones(JointGraph& graph, double max_length) {
+  if (!(max_length > 0.0)) return 0;
+  int added = 0;
+  const std::size_t bones = graph.bones.size();
+  for (std::size_t b = 0; b < bones; ++b) {
+    const auto [u, v] = graph.bones[b];
+    const glm::dvec3 a = graph.positions[std::size_t(u)], c = graph.positions[std::size_t(v)];
+    const int pieces = int(std::ceil(glm::distance(a, c) / max_length));
+    if (pieces < 2) continue;
+    int previous = u;
+    for (int k = 1; k < pieces; ++k) {
+      const double t = double(k) / double(pieces);
+      const int joint = int(graph.positions.size());
+      graph.positions.push_back(a + t * (c - a));
+      graph.radii.push_back((1.0 - t) * graph.radii[std::size_t(u)] +
+                            t * graph.radii[std::size_t(v)]);
+      graph.kinds.push_back(JointKind::kCurve);
+      if (previous == u)
+        graph.bones[b] = {u, joint};
+      else
+        graph.bones.push_back({previous, joint});
+      previous = joint;
+      ++added;
+    }
+    graph.bones.push_back({previous, v});
+  }
+  return added;
+}
+
+int add_fold_tips(JointGraph& graph) {
+  const std::size_t joints = graph.positions.size();
+  std::vector<std::vector<int>> neighbours(joints);
+  for (const auto& [a, b] : graph.bones) {
+    if (a == b) continue;
+    neighbours[std::size_t(a)].push_back(b);
+    neighbours[std::size_t(b)].push_back(a);
+  }
+  int added = 0;
+  for (std::size_t j = 0; j < joints; ++j) {
+    if (neighbours[j].size() != 2) continue;
+    const glm::dvec3 p = graph.positions[j];
+    const int a = neighbours[j][0], b = neighbours[j][1];
+    const glm::dvec3 da = graph.positions[std::size_t(a)] - p,
+                     db = graph.positions[std::size_t(b)] - p;
+    if (glm::length(da) <= 0.0 || glm::length(db) <= 0.0) continue;
+    const glm::dvec3 ua = glm::normalize(da), ub = glm::normalize(db);
+    if (glm::dot(ua, ub) < 0.2) continue;  // an angle over 78 degrees: no fold
+    const double r = graph.radii[j];
+    if (!(std::min(graph.radii[std::size_t(a)], graph.radii[std::size_t(b)]) < 0.5 * r)) continue;
+    const glm::dvec3 outward = -(ua + ub);
+    if (glm::length(outward) <= 0.0) continue;
+    graph.positions.push_back(p + 0.75 * r * glm::normalize(outward));
+    graph.radii.push_back(0.5 * r);
+    graph.kinds.push_back(JointKind::kEnd);
+    graph.bones.push_back({int(j), int(graph.positions.size()) - 1});
+    ++added;
+  }
+  return added;
 }
 
 }  // namespace a3d

@@ -56,4 +56,25 @@ struct JointGraph {
 JointGraph place_joints(const CurveSkeleton& skeleton, const BranchGraph& graph,
                         const JointParams& params);
 
+// Keeps an animator-sized joint count. Above `max_joints`, the in-between joints (bends,
+// narrowings, curve points: a joint on two bones) whose removal straightens the body least go,
+// one at a time (the distance from the joint to the bone that would replace its two, over its
+// radius), so a many-legged body keeps every leg and loses its least visible bends. Below
+// `min_joints`, a figure (four limb tips or more) gets a joint at the middle of its longest bone
+// (length over radius), one at a time, so straight limbs get knees and elbows. Ends and
+// junctions never move. Returns joints removed minus joints added.
+int limit_joint_count(JointGraph& graph, int min_joints, int max_joints);
+
+// Where a chain folds back on itself (its two bones meet at under 78 degrees) at a joint, and
+// leaves it through a part less than half as thick (a ponytail hanging from the back of a
+// head), the joint is the extremity of the thick part, which thinning gave no tip of its own:
+// it gets an end joint, three quarters of its radius out along the fold's outer bisector.
+// Returns how many it added.
+int add_fold_tips(JointGraph& graph);
+
+// Splits every bone longer than `max_length` into equal bones no longer than it (the new
+// joints on the straight bone, kind kCurve), as animators give spines and tails several bones
+// to bend smoothly. Returns how many joints it added.
+int split_long_bones(JointGraph& graph, double max_length);
+
 }  // namespace a3d

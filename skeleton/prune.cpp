@@ -3,12 +3,14 @@
 #include "engine/union_find.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <optional>
 #include <queue>
+#include <unordered_map>
 
 namespace a3d {
 namespace {
@@ -370,6 +372,173 @@ CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_k
   }
   if (closed_loops) *closed_loops = closed;
   return current;
+}
+
+CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxels& solid,
+                                  const std::vector<std::uint32_t>& squared_distance,
+                                  std::size_t min_voxels, int* restored, const Progress& progress) {
+  if (restored) *restored = 0;
+  const VoxelGrid& grid = solid.grid;
+  if (skeleton.points.empty() || solid.inside_count == 0) return skeleton;
+  std::array<std::ptrdiff_t, 26> step{};
+  {
+    int k = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz)
+            step[std::size_t(k++)] = (std::ptrdiff_t(dz) * grid.size.y + dy) * grid.size.x + dx;
+  }
+  auto interior = [&](std::size_t i) {
+    const glm::ivec3 c = grid.coordinates(i);
+    return c.x > 0 && c.y > 0 && c.z > 0 && c.x + 1 < grid.size.x && c.y + 1 < grid.size.y &&
+           c.z + 1 < grid.size.z;
+  };
+  // 0 outside, 1 covered by a ball, 2 uncovered, 3 a skeleton point.
+  std::vector<std::uint8_t> state(grid.count(), 0);
+  for (std::size_t i = 0; i < grid.count(); ++i) state[i] = solid.inside[i] ? 2 : 0;
+  // Each ball is stamped a row at a time: the row's span of the sphere, clipped to the grid.
+  for (const glm::ivec3& p : skeleton.points) {
+    const double r = std::sqrt(double(squared_distance[grid.index(p)])) + 1.0;
+    const int reach = int(std::floor(r));
+    for (int dz = -reach; dz <= reach; ++dz) {
+      const int z = p.z + dz;
+      if (z < 0 || z >= grid.size.z) continue;
+      for (int dy = -reach; dy <= reach; ++dy) {
+        const int y = p.y + dy;
+        const double left = r * r - double(dy * dy + dz * dz);
+        if (y < 0 || y >= grid.size.y || left < 0.0) continue;
+        const int half = int(std::floor(std::sqrt(left)));
+        const int x0 = std::max(0, p.x - half), x1 = std::min(grid.size.x - 1, p.x + half);
+        std::uint8_t* row = state.data() + grid.index({0, y, z});
+        for (int x = x0; x <= x1; ++x) row[x] = row[x] == 2 ? 1 : row[x];
+      }
+    }
+  }
+  progress.check();
+  for (const glm::ivec3& p : skeleton.points) state[grid.index(p)] = 3;
+
+  CurveSkeleton result = skeleton;
+  std::vector<std::size_t> members;
+  // Per piece (small next to the grid): voxel -> its index in `members`, and the paths out.
+  std::unordered_map<std::size_t, std::uint32_t> local;
+  std::unordered_map<std::size_t, std::size_t> from;
+  // 4 marks an uncovered voxel already given to a piece.
+  for (std::size_t start = 0; start < grid.count(); ++start) {
+    if (state[start] != 2) continue;
+    // The piece, and where it meets the covered solid.
+    members.assign(1, start);
+    state[start] = 4;
+    std::vector<std::size_t> border;
+    for (std::size_t head = 0; head < members.size(); ++head) {
+      const std::size_t u = members[head];
+      if (!interior(u)) continue;
+      bool touches = false;
+      for (std::ptrdiff_t s : step) {
+        const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
+        if (state[w] == 1 || state[w] == 3) touches = true;
+        if (state[w] == 2) {
+          state[w] = 4;
+          members.push_back(w);
+        }
+      }
+      if (touches) border.push_back(u);
+    }
+    progress.check();
+    if (members.size() < min_voxels || border.empty()) continue;
+    // Paths through the piece from where it meets the rest; its tip is the farthest deep voxel.
+    std::vector<int> hops(members.size(), -1);
+    std::vector<std::size_t> order;
+    local.clear();
+    for (std::size_t k = 0; k < members.size(); ++k) local[members[k]] = std::uint32_t(k);
+    for (std::size_t b : border) {
+      hops[local[b]] = 0;
+      order.push_back(b);
+    }
+    for (std::size_t head = 0; head < order.size(); ++head) {
+      const std::size_t u = order[head];
+      if (!interior(u)) continue;
+      for (std::ptrdiff_t s : step) {
+        const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
+        const auto it = local.find(w);
+        if (it == local.end() || hops[it->second] >= 0) continue;
+        hops[it->second] = hops[local[u]] + 1;
+        order.push_back(w);
+      }
+    }
+    std::uint32_t deepest = 0;
+    for (std::size_t v : members) deepest = std::max(deepest, squared_distance[v]);
+    std::size_t tip = members.front();
+    int farthest = -1;
+    for (std::size_t k = 0; k < members.size(); ++k)
+      if (4 * std::uint64_t(squared_distance[members[k]]) >= std::uint64_t(deepest) &&
+          hops[k] > farthest) {
+        farthest = hops[k];
+        tip = members[k];
+      }
+    // The shortest path through the solid from the tip to the skeleton, deep voxels preferred
+    // on a tie (breadth first, the deeper neighbour taken first).
+    from.clear();
+    std::vector<std::size_t> queue{tip};
+    from[tip] = tip;
+    std::size_t reached = grid.count();
+    for (std::size_t head = 0; head < queue.size() && reached == grid.count(); ++head) {
+      const std::size_t u = queue[head];
+      if (!interior(u)) continue;
+      std::array<std::size_t, 26> next{};
+      int count = 0;
+      for (std::ptrdiff_t s : step) {
+        const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
+        if (state[w] == 0 || from.count(w)) continue;
+        next[std::size_t(count++)] = w;
+      }
+      std::sort(next.begin(), next.begin() + count, [&](std::size_t a, std::size_t b) {
+        return squared_distance[a] != squared_distance[b]
+                   ? squared_distance[a] > squared_distance[b]
+                   : a < b;
+      });
+      for (int k = 0; k < count; ++k) {
+        from[next[std::size_t(k)]] = u;
+        if (state[next[std::size_t(k)]] == 3) {
+          reached = next[std::size_t(k)];
+          break;
+        }
+        queue.push_back(next[std::size_t(k)]);
+      }
+    }
+    if (reached == grid.count()) continue;
+    // A piece beyond a branch's tip extends that branch to the extremity (the tip of a neck
+    // into the head it ends in) and needs only some depth; one beside a branch's middle makes
+    // a new limb, and must be a limb's worth: large, and deeper than it is thick.
+    int skeleton_neighbours = 0;
+    if (interior(reached))
+      for (std::ptrdiff_t s : step)
+        skeleton_neighbours += state[std::size_t(std::ptrdiff_t(reached) + s)] == 3;
+    const bool extends_tip = skeleton_neighbours <= 1;
+    const bool deep = double(farthest) >= std::sqrt(double(deepest));
+    if (farthest < 2 || (!extends_tip && (members.size() < 3 * min_voxels || !deep))) continue;
+    for (std::size_t v = from[reached];; v = from[v]) {
+      if (state[v] != 3) {
+        state[v] = 3;
+        result.points.push_back(grid.coordinates(v));
+        result.radius.push_back(float(std::sqrt(double(squared_distance[v])) * grid.voxel_size));
+      }
+      if (from[v] == v) break;
+    }
+    if (restored) ++*restored;
+  }
+  // Points stay sorted by grid index, as every stage expects.
+  std::vector<std::size_t> sort_order(result.points.size());
+  for (std::size_t i = 0; i < sort_order.size(); ++i) sort_order[i] = i;
+  std::sort(sort_order.begin(), sort_order.end(), [&](std::size_t a, std::size_t b) {
+    return grid.index(result.points[a]) < grid.index(result.points[b]);
+  });
+  CurveSkeleton sorted{grid, {}, {}};
+  for (std::size_t i : sort_order) {
+    sorted.points.push_back(result.points[i]);
+    sorted.radius.push_back(result.radius[i]);
+  }
+  return remove_redundant_points(sorted);
 }
 
 }  // namespace a3d

@@ -27,6 +27,10 @@
 #include "skeleton/curve_graph.h"
 #include "skeleton/voxel_skeleton.h"
 
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
 namespace a3d {
 
 struct BranchedRegionStats {
@@ -51,6 +55,20 @@ CurveSkeleton remove_redundant_points(const CurveSkeleton& skeleton);
 
 // Independent loops of the branch graph (its cycle rank, E - V + components).
 int count_loops(const BranchGraph& graph);
+
+// Thinning keeps a tip only once its branch is longer than its radius, so a blunt extremity (a
+// head on a short neck, a snout, a rounded body end) can lose its branch altogether, and then the
+// skeleton stops short of it. This puts such limbs back. The solid that no skeleton point's
+// maximal ball (grown by one voxel) covers falls into pieces; every piece holding at least
+// `min_voxels` voxels is a limb the skeleton misses. Its tip is the piece's voxel farthest, along
+// paths through the piece, from where the piece meets the covered solid, among the voxels at
+// least half as deep as the piece's deepest (a snout, not a horn beside it); the shortest path
+// through the solid from the tip to the nearest skeleton point becomes a branch. Returns the
+// skeleton with the branches added (their points' radii from `squared_distance`).
+CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxels& solid,
+                                  const std::vector<std::uint32_t>& squared_distance,
+                                  std::size_t min_voxels, int* restored = nullptr,
+                                  const Progress& progress = {});
 
 // `loops_to_keep` < 0: the genus is unknown.
 CurveSkeleton close_spurious_loops(const CurveSkeleton& skeleton, int loops_to_keep,

@@ -36,12 +36,15 @@ double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::
 }  // namespace
 
 BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params, const Progress& progress) {
-  return prepare_body_solid(mesh, body_solid_params(params), progress);
+  BodySolidParams weights = body_solid_params(params);
+  weights.voxels_per_radius = params.weights_voxels_per_radius;
+  return prepare_body_solid(mesh, weights, progress);
 }
 
-SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const Skeleton& skeleton,
-                      const SkinWeightsParams& params, const Progress& progress,
-                      SkinWeightsReport* report, std::vector<int>* part_joints) {
+SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVoxels& solid,
+                      const Skeleton& skeleton, const SkinWeightsParams& params,
+                      const Progress& progress, SkinWeightsReport* report,
+                      std::vector<int>* part_joints) {
   const RawMesh& clean_mesh = body.clean.mesh;
   RigidGroups rigid;
   std::vector<int> group_of_part(body.parts.parts.size(), -1);
@@ -57,8 +60,8 @@ SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const Skeleton
           group.push_back(v);
         }
   }
-  const SkinWeights clean = compute_skin_weights(
-      clean_mesh, skeleton, body.solid.grid, body.solid.inside, params, progress, report, &rigid);
+  const SkinWeights clean = compute_skin_weights(clean_mesh, skeleton, solid.grid, solid.inside,
+                                                 params, progress, report, &rigid);
   if (part_joints) {
     part_joints->assign(body.parts.parts.size(), -1);
     for (std::size_t p = 0; p < group_of_part.size(); ++p)
@@ -105,7 +108,8 @@ std::string RigJob::Validate() const {
     return "resolution " + std::to_string(params.resolution) +
            " is out of range (16 to 512, or 0 for automatic)";
   }
-  if (!(params.voxels_per_radius >= 1.0 && params.voxels_per_radius <= 64.0))
+  if (!(params.voxels_per_radius >= 1.0 && params.voxels_per_radius <= 64.0) ||
+      !(params.weights_voxels_per_radius >= 1.0 && params.weights_voxels_per_radius <= 64.0))
     return "voxels per radius must lie between 1 and 64";
   if (!(params.threshold > 0.0 && params.threshold < 1.0))
     return "threshold must lie between 0 and 1";
@@ -127,6 +131,8 @@ std::string RigJob::Validate() const {
     return "weld tolerance must lie between 0 and 0.01 of the diagonal";
   if (!(params.accessory_volume >= 0.0 && params.accessory_volume < 0.5))
     return "accessory volume must lie between 0 and 0.5";
+  if (params.min_joints < 2 || params.max_joints < params.min_joints || params.max_joints > 1000)
+    return "joint counts must satisfy 2 <= min <= max <= 1000";
   for (int part : params.body_parts)
     if (part < 0) return "part numbers start at 0, not " + std::to_string(part);
   return {};
@@ -152,7 +158,7 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
 
   auto t = Clock::now();
   Progress progress = stage_progress(RigStage::kVoxelize);
-  result.body = voxelize_for_rig(*mesh, params, progress);
+  result.body = prepare_body_solid(*mesh, body_solid_params(params), progress);
   const SolidVoxels& solid = result.body.solid;
   result.grid = solid.grid;
   if (solid.inside_count == 0) {
@@ -182,6 +188,10 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   const double body_volume = double(solid.inside_count) * std::pow(result.grid.voxel_size, 3.0);
   pruned = remove_spurs(pruned, params.spur_length, params.min_limb_volume * body_volume,
                         &result.spurs_removed, progress);
+  // Blunt extremities the thinning gave no branch (a head, a snout): big enough to be limbs.
+  pruned = restore_blunt_limbs(pruned, solid, distance,
+                               std::size_t(params.blunt_limb_volume * double(solid.inside_count)),
+                               &result.limbs_restored, progress);
   // Spurs can hide a small loop behind them (fingers touching at the tips): look once more.
   int closed_after_spurs = 0;
   pruned = close_spurious_loops(pruned, genus, params.loop_length, &closed_after_spurs, progress);
@@ -197,6 +207,10 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
   joint_params.use_radius_cue = params.radius_cue;
   joint_params.radius_dip = params.radius_dip;
   result.joint_graph = place_joints(result.pruned, result.branches, joint_params);
+  add_fold_tips(result.joint_graph);
+  split_long_bones(result.joint_graph, params.max_bone_length * result.grid.voxel_size *
+                                           double(result.body.resolution));
+  limit_joint_count(result.joint_graph, params.min_joints, params.max_joints);
   finish(RigStage::kJoints, t);
 
   t = Clock::now();
@@ -220,9 +234,17 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
 
   t = Clock::now();
   progress = stage_progress(RigStage::kWeights);
-  if (params.skin_weights && result.skeleton.bone_count() > 0)
-    result.weights = bind_skin(*mesh, result.body, result.skeleton, params.weights, progress,
-                               &result.weights_report, &result.part_joints);
+  if (params.skin_weights && result.skeleton.bone_count() > 0) {
+    const int weights_resolution =
+        params.resolution > 0 ? params.resolution
+                              : body_resolution(result.body, params.weights_voxels_per_radius);
+    if (weights_resolution != result.body.resolution)
+      result.weights_solid =
+          voxelize_body(result.body, weights_resolution, progress.sub(0.0f, 0.2f));
+    result.weights =
+        bind_skin(*mesh, result.body, result.binding_solid(), result.skeleton, params.weights,
+                  progress.sub(0.2f, 1.0f), &result.weights_report, &result.part_joints);
+  }
   finish(RigStage::kWeights, t);
 
   result.total_ms = elapsed_ms(start);

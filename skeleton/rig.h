@@ -35,9 +35,13 @@ namespace a3d {
 struct RigParams {
   int resolution = 0;  // voxels along the body's longest extent; 0: from its thickness
   double voxels_per_radius = kVoxelsPerRadius;  // the automatic grid: voxels per limb radius
+  // The skin weights' automatic grid: finer, so limbs that touch (an elephant's front legs)
+  // stay apart for the paths through the inside.
+  double weights_voxels_per_radius = kWeightsVoxelsPerRadius;
   double threshold = 0.5;    // joint threshold on normalised chord-to-point distance (0.4-0.6)
   double spur_length = 1.5;  // spurs shorter than this times the junction radius go
   double min_limb_volume = 0.0025;  // end branches standing for less of the body's volume go
+  double blunt_limb_volume = 0.01;  // solid no branch's balls reach, restored as a limb above this
   double loop_length =
       8.0;  // without a known genus: loops shorter than this times their radius are tunnels
   bool radius_cue = true;    // knees and elbows at narrowings of straight limbs
@@ -46,7 +50,10 @@ struct RigParams {
   SkinWeightsParams weights;
   double weld_tolerance = kDefaultWeldTolerance;  // of the diagonal (engine/mesh_cleanup.h)
   double accessory_volume = 0.005;  // body parts under this share of the body are accessories
-  std::vector<int> body_parts;      // the user's body parts (`rig --body`); empty: automatic
+  double max_bone_length = 0.19;    // of the body's longest extent: longer bones are split
+  int min_joints = 12;          // a figure (four limb tips or more) gets at least this many joints
+  int max_joints = 60;          // and no skeleton more (limit_joint_count)
+  std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic
 };
 
 enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
@@ -54,12 +61,14 @@ constexpr int kRigStageCount = 7;
 const char* rig_stage_name(RigStage stage);  // "voxelize", "distance_transform", ...
 
 struct RigResult {
-  BodySolid body;  // the clean mesh, its parts and their roles, the body's solid
-  VoxelGrid grid;  // body.solid.grid
+  BodySolid body;             // the clean mesh, its parts and their roles, the body's solid
+  SolidVoxels weights_solid;  // the weights' own solid; empty when they used body.solid
+  VoxelGrid grid;             // body.solid.grid
   CurveSkeleton thinned;
   CurveSkeleton pruned;
   BranchedRegionStats branched_regions;
   int spurs_removed = 0;
+  int limbs_restored = 0;
   int loops_closed = 0;
   BranchGraph branches;  // of the pruned skeleton
   JointGraph joint_graph;
@@ -69,6 +78,10 @@ struct RigResult {
   SkinWeightsReport weights_report;
   std::vector<int> part_joints;  // per part: the joint moving an accessory or prop, -1 for body
   std::array<double, kRigStageCount> stage_ms{};
+  // What the weights were bound through (and are computed again through after an edit).
+  const SolidVoxels& binding_solid() const {
+    return weights_solid.inside.empty() ? body.solid : weights_solid;
+  }
   double total_ms = 0.0;
 };
 
@@ -78,9 +91,9 @@ class RigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Stage 1 alone, as the pipeline does it (the parameters it reads: resolution, weld tolerance,
-// accessory volume, body parts). What the weights need to be computed again for a rig read
-// from files, which keeps no solid.
+// Stage 1 as the skin weights see it: the body, at the weights' grid (the parameters it reads:
+// resolution, weights_voxels_per_radius, weld tolerance, accessory volume, body parts). What
+// the weights need to be computed again for a rig read from files, which keeps no solid.
 BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params,
                            const Progress& progress = {});
 
@@ -88,9 +101,11 @@ BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params,
 // prop moved by one joint (per part in `part_joints`, -1 for body parts), handed back per
 // vertex of the input mesh (a vertex the file splits in two gets one set of weights; one no
 // face uses follows the nearest bone). `body` must come from that mesh.
-SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const Skeleton& skeleton,
-                      const SkinWeightsParams& params, const Progress& progress = {},
-                      SkinWeightsReport* report = nullptr, std::vector<int>* part_joints = nullptr);
+// `solid` is what the weights' paths run through: body.solid, or the body voxelized again.
+SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVoxels& solid,
+                      const Skeleton& skeleton, const SkinWeightsParams& params,
+                      const Progress& progress = {}, SkinWeightsReport* report = nullptr,
+                      std::vector<int>* part_joints = nullptr);
 
 struct RigJob {
   const RawMesh* mesh = nullptr;

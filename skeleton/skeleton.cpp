@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <queue>
 
 namespace a3d {
@@ -240,16 +241,19 @@ int move_joints_inside(Skeleton& skeleton, const RawMesh& body,
     if (skeleton.joints[j].parent >= 0)
       first_child[std::size_t(skeleton.joints[j].parent)] = int(j);
   int moved = 0;
+  std::optional<ClosedWindingCounter> counter;  // built for the first joint that needs it
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
     Joint& joint = skeleton.joints[j];
-    if (!near_surface(joint.position) || closed_winding_number(body, joint.position) != 0) continue;
+    if (!near_surface(joint.position)) continue;
+    if (!counter) counter.emplace(body);
+    if (counter->at(joint.position) != 0) continue;
     const int toward = joint.parent >= 0 ? joint.parent : first_child[j];
     if (toward < 0) continue;
     const glm::dvec3 from = joint.position, to = skeleton.joints[std::size_t(toward)].position;
     constexpr int kSteps = 20;
     for (int step = 1; step < kSteps; ++step) {
       const glm::dvec3 p = from + (to - from) * (double(step) / kSteps);
-      if (closed_winding_number(body, p) != 0) {
+      if (counter->at(p) != 0) {
         joint.position = p;
         ++moved;
         break;

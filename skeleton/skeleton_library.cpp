@@ -217,8 +217,8 @@ LibraryRigResult LibraryRigJob::Run(const std::function<void(float)>& on_progres
       if (body.solid.inside_count == 0)
         throw RigError("the mesh encloses no volume at resolution " +
                        std::to_string(rig.resolution) + ": there is nothing to bind the skin to");
-      result.weights = bind_skin(*mesh, body, result.skeleton, rig.weights, part(0.4f, 1.0f),
-                                 &result.weights_report);
+      result.weights = bind_skin(*mesh, body, body.solid, result.skeleton, rig.weights,
+                                 part(0.4f, 1.0f), &result.weights_report);
     }
   }
   if (on_progress) on_progress(1.0f);

@@ -104,8 +104,25 @@ std::vector<Seed> bone_seeds(const Bone& bone, const VoxelGrid& grid, const Insi
   const int samples = std::max(1, int(std::ceil(length * 4.0)));
   for (int s = 0; s <= samples; ++s) {
     const glm::dvec3 p = bone.head + (bone.tail - bone.head) * (double(s) / samples);
-    const glm::ivec3 c(glm::round(p));
-    const int v = voxel_at(c);
+    glm::ivec3 c(glm::round(p));
+    int v = voxel_at(c);
+    // A bone placed in another grid (the skeleton's, coarser) can run a hair outside a thin
+    // limb of this one: the nearest inside neighbour still holds the bone there.
+    if (v < 0) {
+      double nearest = INFINITY;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const glm::ivec3 n = c + glm::ivec3(dx, dy, dz);
+            const int w = voxel_at(n);
+            const double d = glm::length(glm::dvec3(n) - p);
+            if (w >= 0 && d < nearest) {
+              nearest = d;
+              v = w;
+              c = n;
+            }
+          }
+    }
     if (v >= 0)
       seeds.push_back({v, float(distance_to_segment(glm::dvec3(c), bone.head, bone.tail))});
   }

@@ -345,8 +345,12 @@ void start_weights(AppState& state) {
   task.serial = document.skeleton_serial;
   task.restart_pending = false;
   task.started = std::chrono::steady_clock::now();
+  // The rig's own solid for the weights, unless they had a finer one of their own.
   std::optional<BodySolid> body;
-  if (!document.rig->body.solid.inside.empty()) body = document.rig->body;
+  if (!document.rig->body.solid.inside.empty()) {
+    body = document.rig->body;
+    body->solid = document.rig->binding_solid();
+  }
   task.worker.start([shared = task.shared, mesh = document.mesh.raw,
                      skeleton = document.rig->skeleton, body = std::move(body),
                      params = document.rig_params](const std::atomic<bool>& cancel) mutable {
@@ -362,7 +366,8 @@ void start_weights(AppState& state) {
       Progress progress;
       progress.cancel_requested = &cancel;
       progress.on_update = [&shared](float f) { shared->weights_progress.store(f); };
-      shared->weights = bind_skin(mesh, *body, skeleton, params.weights, progress, &shared->report);
+      shared->weights =
+          bind_skin(mesh, *body, body->solid, skeleton, params.weights, progress, &shared->report);
       shared->weights_progress.store(1.0f);
     } catch (const Cancelled&) {
       shared->cancelled = true;

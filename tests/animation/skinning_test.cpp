@@ -83,7 +83,12 @@ void check_bending_one_leg_leaves_the_others(const char* name, int up, int legs)
   CAPTURE(std::string(name));
   MeshWarnings warnings;
   const RawMesh mesh = read_raw_mesh(test::test_mesh(name), warnings);
-  const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
+  // At 128 voxels along their length both bodies keep their legs apart in the grid, which is
+  // what the weights' paths need (the elephant's automatic grid, 105, lets its front feet touch
+  // and share about a percent of their weight: docs/algorithm.md, "The grid").
+  RigParams params;
+  params.resolution = 128;
+  const RigResult rig = RigJob{&mesh, params}.Run();
   const Skeleton& skeleton = rig.skeleton;
   const std::vector<int> feet = lowest_tips(skeleton, up);
   REQUIRE(int(feet.size()) >= legs);
@@ -113,11 +118,18 @@ void check_bending_one_leg_leaves_the_others(const char* name, int up, int legs)
   };
   double moved_bent = 0.0;
   int checked_others = 0;
+  // A wide foot can end in two tips (heel and toes): the other feet are the low tips away from
+  // the bent one.
+  auto other_foot = [&](int tip) {
+    return !below_knee(tip) &&
+           glm::distance(skeleton.joints[std::size_t(tip)].position,
+                         skeleton.joints[std::size_t(bent_foot)].position) > 0.15 * diagonal;
+  };
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const double moved = glm::length(glm::dvec3(posed[v]) - glm::dvec3(mesh.positions[v]));
     if (near(v, bent_foot)) moved_bent = std::max(moved_bent, moved);
     for (int leg = 1; leg < legs; ++leg)
-      if (!below_knee(feet[std::size_t(leg)]) && near(v, feet[std::size_t(leg)])) {
+      if (other_foot(feet[std::size_t(leg)]) && near(v, feet[std::size_t(leg)])) {
         ++checked_others;
         CHECK(moved == 0.0);
       }

@@ -46,7 +46,8 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png")
   add_test(NAME gui_graph_overlay_draws_the_graph COMMAND image_check "${screenshot_dir}/eight-mrg.png" --graph)
   set_tests_properties(gui_graph_overlay_draws_the_graph PROPERTIES DEPENDS gui_graph_overlay_shows_the_reeb_graph)
-  # The knee joint limb6_1 starts the shin's bone: red on the shin, blue on the rest of the body.
+  # The hip joint limb6_1 (the name the pipeline gives man.off's right hip) starts the thigh's
+  # bone: red on the thigh, blue on the rest of the body.
   add_test(NAME gui_weight_heat_map_of_the_selected_joint
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --select limb6_1 --overlay weights
@@ -110,7 +111,7 @@ if(ANIMATE3D_GUI)
   add_test(NAME gui_script_saves_the_keyed_clip
     COMMAND animate3d anim info "${screenshot_dir}/script-knee.a3d")
   set_tests_properties(gui_script_saves_the_keyed_clip PROPERTIES
-    DEPENDS gui_script_poses_and_keys PASS_REGULAR_EXPRESSION "limb6_1")
+    DEPENDS gui_script_poses_and_keys PASS_REGULAR_EXPRESSION "limb6_2")
   add_test(NAME gui_script_fixes_the_rig
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
@@ -122,7 +123,7 @@ if(ANIMATE3D_GUI)
   add_test(NAME gui_script_with_a_failed_expect_exits_2
     COMMAND sh -c "printf 'rig\\nwait\\nexpect joints 99\\nquit\\n' > '${screenshot_dir}/expect-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/expect-script.txt'")
   set_tests_properties(gui_script_with_a_failed_expect_exits_2 PROPERTIES
-    PASS_REGULAR_EXPRESSION "expect-script.txt:3: expected 99 joints, there are 20.*exit code 2")
+    PASS_REGULAR_EXPRESSION "expect-script.txt:3: expected 99 joints, there are 25.*exit code 2")
   add_test(NAME gui_script_refusing_a_cycle_exits_2
     COMMAND sh -c "printf 'rig\\nwait\\nreparent root limb6_1\\n' > '${screenshot_dir}/cycle-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/cycle-script.txt'")
   set_tests_properties(gui_script_refusing_a_cycle_exits_2 PROPERTIES

@@ -66,11 +66,14 @@ TEST_CASE("just under the elephant's skin is inside it and just above is outside
 TEST_CASE("the ray count and the tree give the winding number the solid angles give") {
   const LoadedMesh elephant = load_mesh(test::test_mesh("elephant.off"));
   const WindingNumberTree tree(elephant.raw);
+  const ClosedWindingCounter counter(elephant.raw);
   const BoundingBox box = compute_bounding_box(elephant.raw.positions);
   const RawMesh two_cubes =
       test::append(unit_cube(), test::make_box({0.5f, 0.0f, 0.0f}, {1.5f, 1.0f, 1.0f}));
   // Overlapping cubes: 2 where both hold the point, which the ray count says as well.
   CHECK(closed_winding_number(two_cubes, {0.75, 0.5, 0.5}) == 2);
+  CHECK(ClosedWindingCounter(two_cubes).at({0.75, 0.5, 0.5}) == 2);
+  CHECK(ClosedWindingCounter(unit_cube()).at({1.5, 0.5, 0.5}) == 0);
   CHECK(closed_winding_number(two_cubes, {1.25, 0.5, 0.5}) == 1);
   CHECK(closed_winding_number(test::inverted(unit_cube()), {0.5, 0.5, 0.5}) == -1);
   int inside = 0;
@@ -80,6 +83,7 @@ TEST_CASE("the ray count and the tree give the winding number the solid angles g
     const glm::dvec3 p = glm::dvec3(box.min) + t * glm::dvec3(box.size());
     const double exact = winding_number(elephant.raw, p);
     CHECK(closed_winding_number(elephant.raw, p) == int(std::lround(exact)));
+    CHECK(counter.at(p) == int(std::lround(exact)));
     // The far field is a dipole approximation: a few percent off, never near the 1/2 that
     // separates inside from outside.
     CHECK(std::abs(tree.at(p) - exact) < 0.1);
