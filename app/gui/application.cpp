@@ -2,9 +2,9 @@
 
 #include "animation/clip_io.h"
 #include "app/gui/panels.h"
-#include "app/gui/script.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
+#include "app/gui/script.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
@@ -225,11 +225,16 @@ void collect_finished_rig(AppState& state) {
     state.log.info("A rig finished for a model that is no longer open; it was dropped.");
   } else {
     const RigResult& rig = *shared->result;
+    // What the user waited, beside what the pipeline took: the window's own share shows.
+    const double waited_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - task.started)
+            .count();
     state.log.info(state.document->mesh.file.filename().string() + ": " +
                    std::to_string(rig.skeleton.joints.size()) + " joints, " +
                    std::to_string(rig.skeleton.bone_count()) + " bones from " +
                    std::to_string(rig.thinned.points.size()) + " skeleton points in " +
-                   std::to_string(int(rig.total_ms + 0.5)) + " ms");
+                   std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
+                   std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
     state.document->rig = std::move(shared->result);
     state.document->rig_params = task.params;
     state.document->rig_file.clear();

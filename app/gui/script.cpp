@@ -51,6 +51,7 @@ const std::map<std::string, Syntax>& commands() {
       {"expect", {1, 99, "w"}},
       {"frame-times", {1, 2, "ww"}},
       {"idle", {1, 1, "i"}},
+      {"print-log", {0, 0, ""}},
   };
   return kCommands;
 }
@@ -356,6 +357,15 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
           long(std::count_if(sorted.begin(), sorted.end(), [](float t) { return t > 50.0f; })));
       std::fflush(stdout);
     }
+    return {};
+  }
+  if (command == "print-log") {
+    // What the log panel shows, on stdout: benchmarks read the times the app reports there.
+    const std::vector<LogEntry> entries = state.log.entries();
+    for (std::size_t i = std::min(printed_log_lines_, entries.size()); i < entries.size(); ++i)
+      std::printf("log %s: %s\n", log_level_name(entries[i].level), entries[i].text.c_str());
+    std::fflush(stdout);
+    printed_log_lines_ = entries.size();
     return {};
   }
   if (command == "quit") {

@@ -13,6 +13,7 @@
 //   screenshot FILE [viewport]  save a PNG of the window (or the 3D view alone)
 //   idle N                   let the window draw N frames
 //   frame-times start | frame-times save FILE   record each frame's time (ms), for benchmarks
+//   print-log                the log's lines since the last print-log, on stdout
 //   save-anim FILE.a3d       | quit
 //   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
 //          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
@@ -75,6 +76,7 @@ class ScriptRunner {
   Script script_;
   std::size_t next_ = 0;
   int idle_frames_ = -1;  // frames still to draw for an `idle` line; -1 outside one
+  std::size_t printed_log_lines_ = 0;
 };
 
 }  // namespace a3d
