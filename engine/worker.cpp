@@ -25,6 +25,7 @@ void Worker::start(std::function<void(const std::atomic<bool>& cancel_requested)
 #endif
     work(cancel_requested_);
     finished_.store(true, std::memory_order_release);
+    if (on_finished_) on_finished_();
   });
 }
 

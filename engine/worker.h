@@ -19,6 +19,10 @@ class Worker {
   // Starts `work` on a new thread; waits for any previous work first. The work gets the
   // flag it should watch.
   void start(std::function<void(const std::atomic<bool>& cancel_requested)> work);
+  // Called on the work's thread each time a work has finished, once finished() is true: a
+  // window that sleeps until something happens uses it to wake up and collect the result.
+  // Set it while no work runs.
+  void set_on_finished(std::function<void()> on_finished) { on_finished_ = std::move(on_finished); }
   void request_cancel() { cancel_requested_ = true; }
   bool cancel_requested() const { return cancel_requested_; }
   bool running() const { return thread_.joinable() && !finished_; }
@@ -30,6 +34,7 @@ class Worker {
   std::thread thread_;
   std::atomic<bool> cancel_requested_{false};
   std::atomic<bool> finished_{false};
+  std::function<void()> on_finished_;
 };
 
 }  // namespace a3d

@@ -29,6 +29,24 @@ TEST_CASE("a worker runs its work on another thread and says when it has finishe
   CHECK_FALSE(worker.running());
 }
 
+TEST_CASE("the finish callback runs after the work, when finished() already says so") {
+  // A window waiting for events is woken by it and must then find the work collectable.
+  Worker worker;
+  std::atomic<int> calls{0};
+  std::atomic<bool> finished_when_called{false};
+  worker.set_on_finished([&] {
+    finished_when_called = worker.finished();
+    ++calls;
+  });
+  worker.start([](const std::atomic<bool>&) {});
+  worker.join();
+  CHECK(calls == 1);
+  CHECK(finished_when_called);
+  worker.start([](const std::atomic<bool>&) {});  // and again for the next work
+  worker.join();
+  CHECK(calls == 2);
+}
+
 TEST_CASE("a cancel request reaches the work through Progress and stops it") {
   Worker worker;
   bool cancelled = false;
