@@ -567,7 +567,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     SceneRenderer renderer;
     SkeletonRenderer skeleton_renderer;
     Framebuffer framebuffer;
-    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1};
+    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1, -1, std::nullopt};
 
     state.log.info(std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
                    " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));

@@ -510,6 +510,23 @@ void handle_joint_tools(AppState& state, ImDrawList* draw, ImVec2 origin, ImVec2
   }
 }
 
+}  // namespace
+
+bool same_picture(const ViewportPicture& a, const ViewportPicture& b) {
+  // A style field added later must be compared here too.
+  static_assert(sizeof(ViewportStyle) == 5 * sizeof(bool));
+  static_assert(sizeof(SkeletonOverlayStyle) == 4 * sizeof(bool));
+  const ViewportStyle &s = a.style, &t = b.style;
+  const SkeletonOverlayStyle &o = a.overlays, &p = b.overlays;
+  return a.width == b.width && a.height == b.height && a.view == b.view &&
+         a.projection == b.projection && s.wireframe == t.wireframe && s.grid == t.grid &&
+         s.vertex_colors == t.vertex_colors && s.xray == t.xray && s.weights == t.weights &&
+         o.thinned == p.thinned && o.pruned == p.pruned && o.control == p.control &&
+         o.graphs == p.graphs;
+}
+
+namespace {
+
 void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rect) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   if (begin_panel("Viewport", rect,
@@ -518,7 +535,10 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
     const ImVec2 size = ImGui::GetContentRegionAvail();
     const int width = std::max(int(size.x), 1), height = std::max(int(size.y), 1);
 
+    // The renderers change only here; any upload means a new picture.
+    bool uploaded = false;
     if (viewport.uploaded_revision != state.document_revision) {
+      uploaded = true;
       if (state.document) {
         viewport.renderer.set_mesh(state.document->mesh.mesh,
                                    !state.document->mesh.raw.colors.empty());
@@ -538,6 +558,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
     }
 
     if (viewport.uploaded_rig_revision != state.rig_revision) {
+      uploaded = true;
       upload_rig(state, viewport.skeleton_renderer);
       upload_weights(state, viewport.renderer);
       viewport.uploaded_rig_revision = state.rig_revision;
@@ -549,15 +570,25 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
                                   ? state.document->animation->pose_revision
                                   : -1;
     if (viewport.uploaded_pose_revision != pose_revision && state.document) {
+      uploaded = true;
       upload_posed_mesh(*state.document, viewport.renderer, state.edit_rest_pose);
       upload_skeleton(state, viewport.skeleton_renderer);
       viewport.uploaded_pose_revision = pose_revision;
     }
 
-    viewport.framebuffer.begin(width, height);
-    viewport.renderer.draw(state.camera, width, height, state.viewport_style);
-    viewport.skeleton_renderer.draw(state.camera, width, height, state.skeleton_style);
-    viewport.framebuffer.end();
+    const ViewportPicture picture{width,
+                                  height,
+                                  state.camera.view_matrix(),
+                                  state.camera.projection_matrix(float(width) / float(height)),
+                                  state.viewport_style,
+                                  state.skeleton_style};
+    if (uploaded || !viewport.drawn || !same_picture(*viewport.drawn, picture)) {
+      viewport.framebuffer.begin(width, height);
+      viewport.renderer.draw(state.camera, width, height, state.viewport_style);
+      viewport.skeleton_renderer.draw(state.camera, width, height, state.skeleton_style);
+      viewport.framebuffer.end();
+      viewport.drawn = picture;
+    }
 
     ImGui::InvisibleButton("scene", size,
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |

@@ -17,7 +17,20 @@
 #include "engine/render/scene_renderer.h"
 #include "engine/render/skeleton_renderer.h"
 
+#include <glm/mat4x4.hpp>
+
+#include <optional>
+
 namespace a3d {
+
+// What the 3D view's picture depends on besides what the renderers hold.
+struct ViewportPicture {
+  int width = 0, height = 0;
+  glm::mat4 view{1.0f}, projection{1.0f};
+  ViewportStyle style;
+  SkeletonOverlayStyle overlays;
+};
+bool same_picture(const ViewportPicture& a, const ViewportPicture& b);
 
 struct ViewportResources {
   SceneRenderer& renderer;
@@ -26,6 +39,10 @@ struct ViewportResources {
   int uploaded_revision;            // the document revision the renderer holds
   int uploaded_rig_revision;        // the rig revision the skeleton renderer holds
   int uploaded_pose_revision = -1;  // the animation's pose the renderers hold; -1: the rest pose
+  // What the framebuffer shows. The same picture is not drawn again: on a software renderer it
+  // is most of a frame's cost, and frames that only update a progress bar or a hover need not
+  // pay it.
+  std::optional<ViewportPicture> drawn;
 };
 
 void draw_main_window(AppState& state, ViewportResources& viewport, float frame_ms);
