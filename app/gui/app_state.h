@@ -9,6 +9,7 @@
 #include "app/app_log.h"
 #include "app/gui/document_history.h"
 #include "app/gui/file_browser.h"
+#include "app/gui/frame_pacing.h"
 #include "app/gui/project_state.h"
 #include "app/settings.h"
 #include "engine/camera.h"
@@ -157,6 +158,11 @@ struct AppState {
   bool quit_requested = false;
 
   std::optional<std::vector<float>> frame_times;  // each frame's ms while a script records
+
+  FramePacer frame_pacer;  // what the window drew and when; it draws only when needed
+  // A script's `pacing interactive`: from then on it draws as the window does for a user,
+  // to measure what a user meets; scripts otherwise draw on every pass.
+  bool script_paced = false;
 
   std::vector<std::filesystem::path> pending_opens;  // from drops and menus, opened next frame
 

@@ -1,6 +1,7 @@
 #include "app/gui/application.h"
 
 #include "animation/clip_io.h"
+#include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
@@ -35,9 +36,36 @@ void on_glfw_error(int code, const char* description) {
   last_glfw_error = std::string(description) + " (GLFW error " + std::to_string(code) + ")";
 }
 
+// Any input may change what the window shows, so the frames after it are drawn.
+void note_input(GLFWwindow* window) {
+  if (auto* state = static_cast<AppState*>(glfwGetWindowUserPointer(window)))
+    note_change(state->frame_pacer);
+}
+
 void on_drop(GLFWwindow* window, int count, const char** paths) {
   auto* state = static_cast<AppState*>(glfwGetWindowUserPointer(window));
+  if (!state) return;
   for (int i = 0; i < count; ++i) state->pending_opens.emplace_back(paths[i]);
+  note_change(state->frame_pacer);
+}
+
+// Installed before Dear ImGui's backend, which keeps these and calls them after its own (it
+// reads the cursor position itself and installs no callback for it, nor for the window's
+// size or exposure: a window uncovered or resized must be drawn again).
+void install_input_callbacks(GLFWwindow* window) {
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double, double) { note_input(w); });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int, int, int) { note_input(w); });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double, double) { note_input(w); });
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int, int, int, int) { note_input(w); });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned int) { note_input(w); });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { note_input(w); });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { note_input(w); });
+  glfwSetWindowIconifyCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetWindowMaximizeCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  // The close button may open the unsaved-changes question, which must then be drawn.
+  glfwSetWindowCloseCallback(window, [](GLFWwindow* w) { note_input(w); });
 }
 
 void apply_style() {
@@ -174,6 +202,20 @@ void remember_recent_file(AppState& state, const std::filesystem::path& file) {
 
 bool rig_running(const AppState& state) {
   return state.rig_task.worker.running();
+}
+
+FrameDemand frame_demand(const AppState& state, bool unattended) {
+  FrameDemand demand;
+  demand.continuous = unattended && !state.script_paced;
+  demand.animating =
+      (state.document && state.document->animation && state.document->animation->playing) ||
+      record_running(state);
+  // `shared` stays until the rig is collected: a finished rig still wants its frame.
+  demand.working = rig_running(state) || state.rig_task.shared != nullptr ||
+                   weights_running(state) || library_busy(state);
+  demand.log_lines = state.log.size();
+  demand.deadline = project_deadline(state);
+  return demand;
 }
 
 void start_rig(AppState& state) {
@@ -548,8 +590,11 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+  // A blinking text cursor would need a frame twice a second while nothing else changes.
+  if (!unattended) ImGui::GetIO().ConfigInputTextCursorBlink = false;
   apply_style();
   load_fonts();
+  install_input_callbacks(window);
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
@@ -562,6 +607,12 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     if (!settings_problem.empty()) state.log.warning(settings_problem);
     glfwSetWindowUserPointer(window, &state);
     glfwSetDropCallback(window, on_drop);
+    // A job's end wakes the loop at once, so its result is installed and shown without waiting
+    // for the next progress frame. glfwPostEmptyEvent may be called from any thread, and the
+    // workers are joined (with `state`) before GLFW ends.
+    for (Worker* worker :
+         {&state.rig_task.worker, &state.weights_task.worker, &state.library.worker})
+      worker->set_on_finished([] { glfwPostEmptyEvent(); });
     start_project_session(state, request);
 
     SceneRenderer renderer;
@@ -649,33 +700,34 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     int script_shot_frames = 0;
     auto previous_frame_start = std::chrono::steady_clock::now();
     while (exit_code == kExitOk && !state.quit_requested) {
-      // Redraw on input and idle otherwise; while a rig runs or a clip plays, keep drawing.
-      const bool playing =
-          state.document && state.document->animation && state.document->animation->playing;
-      if (unattended || rig_running(state) || weights_running(state) || playing ||
-          record_running(state))
-        glfwPollEvents();
+      // Drawn only when something changed (see frame_pacing.h); in between, the loop sleeps
+      // until input, a job's end, its next progress frame or the next timer.
+      FramePacer& pacer = state.frame_pacer;
+      const FrameDemand demand = frame_demand(state, unattended);
+      take_demand(pacer, demand);
+      if (const std::optional<double> wait =
+              wait_seconds(pacer, demand, std::chrono::steady_clock::now());
+          !wait)
+        glfwWaitEvents();
+      else if (*wait > 0.0)
+        glfwWaitEventsTimeout(*wait);
       else
-        glfwWaitEventsTimeout(0.25);
+        glfwPollEvents();
       // The close button asks about unsaved changes first, as Quit does.
       if (glfwWindowShouldClose(window)) {
         glfwSetWindowShouldClose(window, GLFW_FALSE);
         request_quit(state);
         if (state.quit_requested) break;
       }
-      const auto frame_start = std::chrono::steady_clock::now();
-      // The whole interval between frames (events, work, drawing, swap) is what a user feels.
-      if (state.frame_times)
-        state.frame_times->push_back(
-            std::chrono::duration<float, std::milli>(frame_start - previous_frame_start).count());
-      previous_frame_start = frame_start;
-      const double elapsed = std::chrono::duration<double>(frame_start - last_tick).count();
-      last_tick = frame_start;
+      const auto now = std::chrono::steady_clock::now();
+      const double elapsed = std::chrono::duration<double>(now - last_tick).count();
+      last_tick = now;
 
       for (const auto& file : std::exchange(state.pending_opens, {})) open_any(state, file);
       collect_finished_rig(state);
       collect_finished_weights(state);
-      tick_project(state, frame_start);
+      collect_library_task(state);
+      tick_project(state, now);
       step_record(state, 12.0);  // a UI frame's worth of recording; the window keeps drawing
       if (const std::string title = window_title(state); title != state.project.window_title) {
         glfwSetWindowTitle(window, title.c_str());
@@ -713,7 +765,18 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
           script_shot = action;
           script_shot_frames = 0;
         }
+        // A paced script acts as a user would: what a line did is drawn, and waiting for a
+        // job shows its progress a few times a second.
+        if (!action.waiting_for_jobs) note_change(pacer);
       }
+      if (!needs_frame(pacer, demand, now)) continue;
+
+      const auto frame_start = std::chrono::steady_clock::now();
+      // The whole interval between frames (events, work, drawing, swap) is what a user feels.
+      if (state.frame_times)
+        state.frame_times->push_back(
+            std::chrono::duration<float, std::milli>(frame_start - previous_frame_start).count());
+      previous_frame_start = frame_start;
 
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
@@ -751,6 +814,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       frame_ms =
           std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
               .count();
+      note_frame(pacer, frame_start, frame_ms / 1000.0);
     }
     end_project_session(state, exit_code == kExitOk);
     glfwSetWindowUserPointer(window, nullptr);

@@ -31,6 +31,9 @@ void cancel_rig(AppState& state);
 // Called every frame: installs a finished rig (if its document is still open) and logs it.
 void collect_finished_rig(AppState& state);
 bool rig_running(const AppState& state);
+// What the window's drawing has to keep up with now (see frame_pacing.h). `unattended` runs
+// (--screenshot, --script) draw on every pass unless a script asked for `pacing interactive`.
+FrameDemand frame_demand(const AppState& state, bool unattended);
 void select_joint(AppState& state, int joint);
 // Selects the rig's joint of that name; without a rig or such a joint, logs an error naming
 // it and keeps the selection. Returns whether it was selected.

@@ -137,7 +137,6 @@ void collect_library_task(AppState& state) {
 }
 
 void draw_library_section(AppState& state) {
-  collect_library_task(state);
   LibrarySession& library = state.library;
   const bool busy = library_busy(state) || rig_running(state);
   ImGui::BeginDisabled(!state.document || busy);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -277,10 +278,13 @@ std::string document_fingerprint(const Document& document) {
 void update_fingerprint(AppState& state, Clock::time_point now, bool force) {
   if (!state.document) return;
   DocumentFile& file = state.document->file;
-  if (!force && !file.fingerprint.empty() && now - file.fingerprinted < std::chrono::seconds(1))
+  if (!force && !file.fingerprint.empty() && now - file.fingerprinted < std::chrono::seconds(1)) {
+    file.fingerprint_stale = true;
     return;
+  }
   file.fingerprint = document_fingerprint(*state.document);
   file.fingerprinted = now;
+  file.fingerprint_stale = false;
   if (!file.saved_fingerprint) file.saved_fingerprint = file.fingerprint;
 }
 
@@ -361,6 +365,21 @@ void tick_project(AppState& state, Clock::time_point now) {
     session.last_autosave = now;
     autosave_now(state);
   }
+}
+
+std::optional<Clock::time_point> project_deadline(const AppState& state) {
+  if (!state.document) return std::nullopt;
+  std::optional<Clock::time_point> deadline;
+  const DocumentFile& file = state.document->file;
+  if (file.fingerprint_stale) deadline = file.fingerprinted + std::chrono::seconds(1);
+  const ProjectSession& session = state.project;
+  if (session.autosave_seconds > 0.0 && has_unsaved_changes(state)) {
+    const Clock::time_point autosave =
+        session.last_autosave + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(session.autosave_seconds));
+    deadline = deadline ? std::min(*deadline, autosave) : autosave;
+  }
+  return deadline;
 }
 
 bool autosave_now(AppState& state) {

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace a3d {
@@ -70,6 +71,9 @@ void end_project_session(AppState& state, bool clean_exit);
 std::filesystem::path default_recovery_directory();
 // Called every frame: the fingerprint, then an autosave when one is due.
 void tick_project(AppState& state, std::chrono::steady_clock::time_point now);
+// When tick_project next has work with no input at all: the unsaved-changes check of an edit
+// made within its once-a-second limit, or the autosave of unsaved changes. None: nothing due.
+std::optional<std::chrono::steady_clock::time_point> project_deadline(const AppState& state);
 // Writes the recovery package and its note now. Returns whether it was written.
 bool autosave_now(AppState& state);
 // Removes the recovery package (a clean exit, a save, or Discard).

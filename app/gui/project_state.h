@@ -30,6 +30,9 @@ struct DocumentFile {
   std::optional<std::string> saved_fingerprint;
   std::string fingerprint;  // the latest one computed
   std::chrono::steady_clock::time_point fingerprinted{};
+  // A check was skipped by the once-a-second limit, so the fingerprint may be behind the
+  // document: the window must wake for it even if nothing else happens.
+  bool fingerprint_stale = false;
 };
 
 // Something that would drop unsaved changes, waiting for the user's Save / Don't Save / Cancel.

@@ -52,6 +52,7 @@ const std::map<std::string, Syntax>& commands() {
       {"frame-times", {1, 2, "ww"}},
       {"idle", {1, 1, "i"}},
       {"print-log", {0, 0, ""}},
+      {"pacing", {1, 1, "w"}},
   };
   return kCommands;
 }
@@ -160,6 +161,8 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     if (command == "frame-times" && !(args.size() == 1 && args[0] == "start") &&
         !(args.size() == 2 && args[0] == "save"))
       fail("'frame-times' takes 'start' or 'save FILE'");
+    if (command == "pacing" && args[0] != "interactive" && args[0] != "continuous")
+      fail("'pacing' takes interactive or continuous, not '" + args[0] + "'");
     if ((command == "rest") && args[0] != "on" && args[0] != "off")
       fail("'rest' takes on or off, not '" + args[0] + "'");
     if (command == "overlay" && args[1] != "on" && args[1] != "off")
@@ -223,6 +226,7 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
   if (command == "wait") {
     const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
     waiting = rig_outstanding || weights_running(state);
+    action.waiting_for_jobs = waiting;
     return {};
   }
   if (command == "select") {
@@ -357,6 +361,10 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
           long(std::count_if(sorted.begin(), sorted.end(), [](float t) { return t > 50.0f; })));
       std::fflush(stdout);
     }
+    return {};
+  }
+  if (command == "pacing") {
+    state.script_paced = args[0] == "interactive";
     return {};
   }
   if (command == "print-log") {

@@ -14,6 +14,8 @@
 //   idle N                   let the window draw N frames
 //   frame-times start | frame-times save FILE   record each frame's time (ms), for benchmarks
 //   print-log                the log's lines since the last print-log, on stdout
+//   pacing interactive|continuous  draw as the window does for a user (only what changed, a
+//                            job's progress a few times a second), or on every pass (the default)
 //   save-anim FILE.a3d       | quit
 //   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
 //          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
@@ -57,7 +59,8 @@ struct ScriptAction {
   enum class Kind { kNone, kScreenshot, kQuit, kFailed } kind = Kind::kNone;
   std::filesystem::path file;  // the screenshot's
   bool viewport_only = false;
-  std::string message;  // why it failed: "FILE:LINE: ..."
+  std::string message;            // why it failed: "FILE:LINE: ..."
+  bool waiting_for_jobs = false;  // a `wait` for the rig or weights: nothing new to draw
 };
 
 class ScriptRunner {
