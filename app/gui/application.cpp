@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <memory>
 
@@ -49,6 +51,15 @@ void on_drop(GLFWwindow* window, int count, const char** paths) {
   note_change(state->frame_pacer);
 }
 
+// The window's pixels were lost (uncovered, restored): the next frame is rendered whatever it
+// shows.
+void note_exposed(GLFWwindow* window) {
+  if (auto* state = static_cast<AppState*>(glfwGetWindowUserPointer(window))) {
+    note_change(state->frame_pacer);
+    state->frame_pacer.present_owed = true;
+  }
+}
+
 // Installed before Dear ImGui's backend, which keeps these and calls them after its own (it
 // reads the cursor position itself and installs no callback for it, nor for the window's
 // size or exposure: a window uncovered or resized must be drawn again).
@@ -61,11 +72,52 @@ void install_input_callbacks(GLFWwindow* window) {
   glfwSetCursorEnterCallback(window, [](GLFWwindow* w, int) { note_input(w); });
   glfwSetWindowFocusCallback(window, [](GLFWwindow* w, int) { note_input(w); });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { note_input(w); });
-  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { note_input(w); });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { note_exposed(w); });
   glfwSetWindowIconifyCallback(window, [](GLFWwindow* w, int) { note_input(w); });
   glfwSetWindowMaximizeCallback(window, [](GLFWwindow* w, int) { note_input(w); });
   // The close button may open the unsaved-changes question, which must then be drawn.
   glfwSetWindowCloseCallback(window, [](GLFWwindow* w) { note_input(w); });
+}
+
+// A hash of what a frame shows: Dear ImGui's draw lists (every vertex, index, clip rectangle and
+// texture), the viewport's picture and the window's size. Equal hashes: nothing to render.
+std::uint64_t picture_hash(const ImDrawData& draw, int width, int height, int viewport_picture) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  auto mix = [&hash](std::uint64_t value) {
+    hash = (hash ^ value) * 0x100000001b3ull;
+    hash ^= hash >> 29;
+  };
+  auto mix_bytes = [&mix](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= size; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, bytes + i, 8);
+      mix(word);
+    }
+    std::uint64_t tail = 0;
+    if (i < size) std::memcpy(&tail, bytes + i, size - i);
+    mix(tail ^ size);
+  };
+  mix(std::uint64_t(width) << 32 | std::uint32_t(height));
+  mix(std::uint64_t(std::uint32_t(viewport_picture)));
+  mix_bytes(&draw.DisplayPos, sizeof draw.DisplayPos);
+  mix_bytes(&draw.DisplaySize, sizeof draw.DisplaySize);
+  mix_bytes(&draw.FramebufferScale, sizeof draw.FramebufferScale);
+  for (int l = 0; l < draw.CmdListsCount; ++l) {
+    const ImDrawList& list = *draw.CmdLists[l];
+    mix_bytes(list.VtxBuffer.Data, std::size_t(list.VtxBuffer.Size) * sizeof(ImDrawVert));
+    mix_bytes(list.IdxBuffer.Data, std::size_t(list.IdxBuffer.Size) * sizeof(ImDrawIdx));
+    for (const ImDrawCmd& command : list.CmdBuffer) {
+      mix_bytes(&command.ClipRect, sizeof command.ClipRect);
+      mix(reinterpret_cast<std::uintptr_t>(command.TextureId));
+      mix(std::uint64_t(command.VtxOffset) << 32 | command.IdxOffset);
+      mix(command.ElemCount);
+      mix(command.UserCallback != nullptr);
+      mix(reinterpret_cast<std::uintptr_t>(command.UserCallbackData));
+    }
+  }
+  return hash;
 }
 
 void apply_style() {
@@ -618,7 +670,8 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     SceneRenderer renderer;
     SkeletonRenderer skeleton_renderer;
     Framebuffer framebuffer;
-    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1, -1, std::nullopt};
+    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1, -1, std::nullopt,
+                               0};
 
     state.log.info(std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
                    " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
@@ -695,7 +748,11 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     bool selection_pending = opened && !request.select.empty();
 
     int frame = 0;
-    float frame_ms = 0.0f;                    // the last frame's work, not the idle wait before it
+    float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
+    // What the status bar shows. Where frames are rendered only when their picture changes, it
+    // is held for a second: a number new on every frame would make every frame a new picture.
+    float shown_frame_ms = 0.0f;
+    auto shown_at = std::chrono::steady_clock::time_point{};
     std::optional<ScriptAction> script_shot;  // a screenshot the script asked for
     int script_shot_frames = 0;
     auto previous_frame_start = std::chrono::steady_clock::now();
@@ -781,17 +838,27 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      draw_main_window(state, viewport, frame_ms);
+      draw_main_window(state, viewport, demand.continuous ? frame_ms : shown_frame_ms);
       ImGui::Render();
 
       int width = 0, height = 0;
       glfwGetFramebufferSize(window, &width, &height);
+      ++frame;
+      const std::uint64_t picture =
+          picture_hash(*ImGui::GetDrawData(), width, height, viewport.pictures);
+      // A screenshot reads the frame back, so its frames are rendered whatever they show.
+      if (!script_shot && !request.screenshot && !needs_render(pacer, demand, picture)) {
+        frame_ms =
+            std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
+                .count();
+        note_frame(pacer, frame_start, frame_ms / 1000.0);
+        continue;
+      }
       glViewport(0, 0, width, height);
       glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
-      ++frame;
       // Two frames after the script asked: the first lays out windows that just appeared.
       if (script_shot && ++script_shot_frames >= 2) {
         glFinish();
@@ -811,10 +878,15 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         break;
       }
       glfwSwapBuffers(window);
+      note_render(pacer, picture);
       frame_ms =
           std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
               .count();
       note_frame(pacer, frame_start, frame_ms / 1000.0);
+      if (frame_start - shown_at >= std::chrono::seconds(1)) {
+        shown_frame_ms = frame_ms;
+        shown_at = frame_start;
+      }
     }
     end_project_session(state, exit_code == kExitOk);
     glfwSetWindowUserPointer(window, nullptr);

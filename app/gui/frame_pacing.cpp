@@ -46,4 +46,13 @@ std::optional<double> wait_seconds(const FramePacer& pacer, const FrameDemand& d
   return std::max(0.0, std::chrono::duration<double>(*wake - now).count());
 }
 
+bool needs_render(const FramePacer& pacer, const FrameDemand& demand, std::uint64_t picture) {
+  return demand.continuous || pacer.present_owed || picture != pacer.presented;
+}
+
+void note_render(FramePacer& pacer, std::uint64_t picture) {
+  pacer.presented = picture;
+  pacer.present_owed = false;
+}
+
 }  // namespace a3d

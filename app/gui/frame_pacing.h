@@ -8,7 +8,10 @@
 //   - a few frames a second while a rig, weights or library job runs, for its progress bar,
 //     so that the second core stays the job's;
 //   - every frame in unattended runs (--screenshot, --script), which must not wait for input.
-// Timers (autosave, the unsaved-changes check) wake the loop without drawing.
+// Timers (autosave, the unsaved-changes check) wake the loop without drawing. A frame whose
+// picture (Dear ImGui's draw lists, the viewport's picture, the window's size) is the one on
+// screen already is laid out but not rendered: most frames that settle a change show nothing
+// new, and rendering is what costs.
 //
 // The decision is a pure function of the pacer (what was drawn, when) and the demand (what the
 // app is doing), so it is tested without a window.
@@ -16,6 +19,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 
 namespace a3d {
@@ -53,6 +57,8 @@ struct FramePacer {
   double last_frame_seconds = 0.0;      // what drawing it cost
   int frames_owed = kSettleFrames;      // still to draw at once; the first frames are drawn
   FrameDemand seen;                     // the last pass's demand
+  std::uint64_t presented = 0;          // a hash of the picture on screen
+  bool present_owed = true;             // the window's pixels were lost (exposed): render anyway
 };
 
 // Something the user sees has changed (or may have): the next `frames` frames are drawn at once
@@ -73,5 +79,11 @@ bool needs_frame(const FramePacer& pacer, const FrameDemand& demand, FrameClock:
 // input alone.
 std::optional<double> wait_seconds(const FramePacer& pacer, const FrameDemand& demand,
                                    FrameClock::time_point now);
+
+// Whether a frame laid out with this picture (a hash) must be rendered and swapped: it differs
+// from the one on screen, the screen was lost, or the run is unattended (which renders every
+// frame, as screenshots read the frame back).
+bool needs_render(const FramePacer& pacer, const FrameDemand& demand, std::uint64_t picture);
+void note_render(FramePacer& pacer, std::uint64_t picture);
 
 }  // namespace a3d

@@ -588,6 +588,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       viewport.skeleton_renderer.draw(state.camera, width, height, state.skeleton_style);
       viewport.framebuffer.end();
       viewport.drawn = picture;
+      ++viewport.pictures;
     }
 
     ImGui::InvisibleButton("scene", size,

@@ -43,6 +43,7 @@ struct ViewportResources {
   // is most of a frame's cost, and frames that only update a progress bar or a hover need not
   // pay it.
   std::optional<ViewportPicture> drawn;
+  int pictures = 0;  // how many times it was rendered: a new one is a new frame to show
 };
 
 void draw_main_window(AppState& state, ViewportResources& viewport, float frame_ms);

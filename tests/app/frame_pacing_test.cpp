@@ -167,6 +167,21 @@ TEST_CASE("a timer wakes the loop at its deadline but draws nothing by itself") 
   CHECK(*wait_seconds(pacer, timer, now) < 1.0);
 }
 
+TEST_CASE("a frame that shows what is on screen already is laid out but not rendered") {
+  FramePacer pacer;
+  const FrameDemand idle;
+  CHECK(needs_render(pacer, idle, 42));  // nothing is on screen yet
+  note_render(pacer, 42);
+  CHECK_FALSE(needs_render(pacer, idle, 42));  // a frame that settles a change, showing nothing new
+  CHECK(needs_render(pacer, idle, 43));
+  pacer.present_owed = true;  // the window was uncovered: its pixels are gone
+  CHECK(needs_render(pacer, idle, 42));
+  note_render(pacer, 42);
+  FrameDemand unattended;  // screenshots and scripts render every frame, as they always did
+  unattended.continuous = true;
+  CHECK(needs_render(pacer, unattended, 42));
+}
+
 TEST_CASE("the app's demand: a rig running, a clip playing, a script, the project's timers") {
   test::ScratchDir dir;
   AppState state;
