@@ -1,6 +1,6 @@
-// When the window draws a frame. A frame costs 65-80 ms on a software renderer, and the machines
-// the app runs on often have two cores that the pipeline wants too, so the window draws when
-// something changed, not continuously, as desktop tools do:
+// When the window draws a frame. A frame costs 20-90 ms on a software renderer (the 3D view most
+// of it), and the machines the app runs on often have two cores that the pipeline wants too, so
+// the window draws when something changed, not continuously, as desktop tools do:
 //   - after a change (input, a dropped file, a new log line, a job starting or finishing), a few
 //     frames at once, so that Dear ImGui's layout settles (a window that appears is sized in
 //     its second frame);
@@ -33,10 +33,11 @@ inline constexpr int kSettleFrames = 3;
 // After a change seen once a frame has already shown it (a job that started in that frame, a
 // log line it wrote): the two that settle it.
 inline constexpr int kFramesAfterChange = 2;
-// While a job runs and nothing else changes: its progress five times a second...
-inline constexpr double kProgressIntervalSeconds = 0.2;
+// While a job runs and nothing else changes: its progress four times a second (a progress bar
+// needs no more, and each frame is taken from the job on two cores)...
+inline constexpr double kProgressIntervalSeconds = 0.25;
 // ...or less often where frames are dear, so that drawing takes at most this share of the time.
-inline constexpr double kProgressDrawShare = 0.2;
+inline constexpr double kProgressDrawShare = 0.1;
 
 // A frame due at the clock's epoch is due at once: every pass is later.
 inline constexpr FrameClock::time_point kAtOnce{};

@@ -89,22 +89,22 @@ TEST_CASE("playback and recording draw every frame") {
   CHECK(draw_due_frames(pacer, playing, kStart, 50) == 50);
 }
 
-TEST_CASE("a running job's progress is drawn five times a second, not continuously") {
+TEST_CASE("a running job's progress is drawn four times a second, not continuously") {
   FrameDemand working;
   working.working = true;
   FramePacer pacer = settled_pacer(working);
   const auto last = pacer.last_frame;
-  CHECK_FALSE(needs_frame(pacer, working, last + milliseconds(150)));
-  CHECK(*wait_seconds(pacer, working, last + milliseconds(150)) == doctest::Approx(0.05));
-  CHECK(needs_frame(pacer, working, last + milliseconds(200)));
-  // Over ten seconds of the job: fifty frames.
+  CHECK_FALSE(needs_frame(pacer, working, last + milliseconds(200)));
+  CHECK(*wait_seconds(pacer, working, last + milliseconds(200)) == doctest::Approx(0.05));
+  CHECK(needs_frame(pacer, working, last + milliseconds(250)));
+  // Over ten seconds of the job: forty frames.
   int drawn = 0;
   for (auto now = last; now < last + std::chrono::seconds(10); now += milliseconds(10))
     if (needs_frame(pacer, working, now)) {
       note_frame(pacer, now, 0.02);
       ++drawn;
     }
-  CHECK(drawn == doctest::Approx(50).epsilon(0.05));
+  CHECK(drawn == doctest::Approx(40).epsilon(0.05));
 }
 
 TEST_CASE("where frames are dear, progress is drawn less often so the job keeps the machine") {
