@@ -4,6 +4,11 @@ add_executable(bench_mesh_io bench_mesh_io.cpp)
 target_link_libraries(bench_mesh_io PRIVATE a3d_engine OpenMeshCore a3d_warnings)
 target_compile_definitions(bench_mesh_io PRIVATE ANIMATE3D_SHARED_DIR="${ANIMATE3D_SHARED_DIR}")
 
+# bench_subdivide: a shared mesh cut finer, for a production-sized mesh in the window's
+# benchmarks (tests/bench/window_rig.sh, docs/benchmarks.md).
+add_executable(bench_subdivide bench_subdivide.cpp)
+target_link_libraries(bench_subdivide PRIVATE a3d_engine a3d_warnings)
+
 # bench_rig: the skeleton pipeline against CGAL's mean-curvature-flow skeleton. CGAL and
 # Eigen are a benchmark-only dependency (apt-get install libcgal-dev libeigen3-dev), never
 # linked into the application or the tests; without them the benchmark builds anyway and
