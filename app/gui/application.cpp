@@ -1,10 +1,11 @@
 #include "app/gui/application.h"
 
 #include "animation/clip_io.h"
+#include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
-#include "app/gui/script.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
+#include "app/gui/script.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
@@ -21,6 +22,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <memory>
 
@@ -35,9 +38,86 @@ void on_glfw_error(int code, const char* description) {
   last_glfw_error = std::string(description) + " (GLFW error " + std::to_string(code) + ")";
 }
 
+// Any input may change what the window shows, so the frames after it are drawn.
+void note_input(GLFWwindow* window) {
+  if (auto* state = static_cast<AppState*>(glfwGetWindowUserPointer(window)))
+    note_change(state->frame_pacer);
+}
+
 void on_drop(GLFWwindow* window, int count, const char** paths) {
   auto* state = static_cast<AppState*>(glfwGetWindowUserPointer(window));
+  if (!state) return;
   for (int i = 0; i < count; ++i) state->pending_opens.emplace_back(paths[i]);
+  note_change(state->frame_pacer);
+}
+
+// The window's pixels were lost (uncovered, restored): the next frame is rendered whatever it
+// shows.
+void note_exposed(GLFWwindow* window) {
+  if (auto* state = static_cast<AppState*>(glfwGetWindowUserPointer(window))) {
+    note_change(state->frame_pacer);
+    state->frame_pacer.present_owed = true;
+  }
+}
+
+// Installed before Dear ImGui's backend, which keeps these and calls them after its own (it
+// reads the cursor position itself and installs no callback for it, nor for the window's
+// size or exposure: a window uncovered or resized must be drawn again).
+void install_input_callbacks(GLFWwindow* window) {
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double, double) { note_input(w); });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int, int, int) { note_input(w); });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double, double) { note_input(w); });
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int, int, int, int) { note_input(w); });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned int) { note_input(w); });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { note_input(w); });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { note_exposed(w); });
+  glfwSetWindowIconifyCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetWindowMaximizeCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  // The close button may open the unsaved-changes question, which must then be drawn.
+  glfwSetWindowCloseCallback(window, [](GLFWwindow* w) { note_input(w); });
+}
+
+// A hash of what a frame shows: Dear ImGui's draw lists (every vertex, index, clip rectangle and
+// texture), the viewport's picture and the window's size. Equal hashes: nothing to render.
+std::uint64_t picture_hash(const ImDrawData& draw, int width, int height, int viewport_picture) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  auto mix = [&hash](std::uint64_t value) {
+    hash = (hash ^ value) * 0x100000001b3ull;
+    hash ^= hash >> 29;
+  };
+  auto mix_bytes = [&mix](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= size; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, bytes + i, 8);
+      mix(word);
+    }
+    std::uint64_t tail = 0;
+    if (i < size) std::memcpy(&tail, bytes + i, size - i);
+    mix(tail ^ size);
+  };
+  mix(std::uint64_t(width) << 32 | std::uint32_t(height));
+  mix(std::uint64_t(std::uint32_t(viewport_picture)));
+  mix_bytes(&draw.DisplayPos, sizeof draw.DisplayPos);
+  mix_bytes(&draw.DisplaySize, sizeof draw.DisplaySize);
+  mix_bytes(&draw.FramebufferScale, sizeof draw.FramebufferScale);
+  for (int l = 0; l < draw.CmdListsCount; ++l) {
+    const ImDrawList& list = *draw.CmdLists[l];
+    mix_bytes(list.VtxBuffer.Data, std::size_t(list.VtxBuffer.Size) * sizeof(ImDrawVert));
+    mix_bytes(list.IdxBuffer.Data, std::size_t(list.IdxBuffer.Size) * sizeof(ImDrawIdx));
+    for (const ImDrawCmd& command : list.CmdBuffer) {
+      mix_bytes(&command.ClipRect, sizeof command.ClipRect);
+      mix(reinterpret_cast<std::uintptr_t>(command.TextureId));
+      mix(std::uint64_t(command.VtxOffset) << 32 | command.IdxOffset);
+      mix(command.ElemCount);
+      mix(command.UserCallback != nullptr);
+      mix(reinterpret_cast<std::uintptr_t>(command.UserCallbackData));
+    }
+  }
+  return hash;
 }
 
 void apply_style() {
@@ -176,6 +256,20 @@ bool rig_running(const AppState& state) {
   return state.rig_task.worker.running();
 }
 
+FrameDemand frame_demand(const AppState& state, bool unattended) {
+  FrameDemand demand;
+  demand.continuous = unattended && !state.script_paced;
+  demand.animating =
+      (state.document && state.document->animation && state.document->animation->playing) ||
+      record_running(state);
+  // `shared` stays until the rig is collected: a finished rig still wants its frame.
+  demand.working = rig_running(state) || state.rig_task.shared != nullptr ||
+                   weights_running(state) || library_busy(state);
+  demand.log_lines = state.log.size();
+  demand.deadline = project_deadline(state);
+  return demand;
+}
+
 void start_rig(AppState& state) {
   if (!state.document || rig_running(state)) return;
   const RigJob check{&state.document->mesh.raw, state.rig_params};
@@ -225,11 +319,16 @@ void collect_finished_rig(AppState& state) {
     state.log.info("A rig finished for a model that is no longer open; it was dropped.");
   } else {
     const RigResult& rig = *shared->result;
+    // What the user waited, beside what the pipeline took: the window's own share shows.
+    const double waited_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - task.started)
+            .count();
     state.log.info(state.document->mesh.file.filename().string() + ": " +
                    std::to_string(rig.skeleton.joints.size()) + " joints, " +
                    std::to_string(rig.skeleton.bone_count()) + " bones from " +
                    std::to_string(rig.thinned.points.size()) + " skeleton points in " +
-                   std::to_string(int(rig.total_ms + 0.5)) + " ms");
+                   std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
+                   std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
     state.document->rig = std::move(shared->result);
     state.document->rig_params = task.params;
     state.document->rig_file.clear();
@@ -543,8 +642,11 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+  // A blinking text cursor would need a frame twice a second while nothing else changes.
+  if (!unattended) ImGui::GetIO().ConfigInputTextCursorBlink = false;
   apply_style();
   load_fonts();
+  install_input_callbacks(window);
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
@@ -557,12 +659,19 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     if (!settings_problem.empty()) state.log.warning(settings_problem);
     glfwSetWindowUserPointer(window, &state);
     glfwSetDropCallback(window, on_drop);
+    // A job's end wakes the loop at once, so its result is installed and shown without waiting
+    // for the next progress frame. glfwPostEmptyEvent may be called from any thread, and the
+    // workers are joined (with `state`) before GLFW ends.
+    for (Worker* worker :
+         {&state.rig_task.worker, &state.weights_task.worker, &state.library.worker})
+      worker->set_on_finished([] { glfwPostEmptyEvent(); });
     start_project_session(state, request);
 
     SceneRenderer renderer;
     SkeletonRenderer skeleton_renderer;
     Framebuffer framebuffer;
-    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1};
+    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1, -1, std::nullopt,
+                               0};
 
     state.log.info(std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
                    " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
@@ -639,38 +748,43 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     bool selection_pending = opened && !request.select.empty();
 
     int frame = 0;
-    float frame_ms = 0.0f;                    // the last frame's work, not the idle wait before it
+    float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
+    // What the status bar shows. Where frames are rendered only when their picture changes, it
+    // is held for a second: a number new on every frame would make every frame a new picture.
+    float shown_frame_ms = 0.0f;
+    auto shown_at = std::chrono::steady_clock::time_point{};
     std::optional<ScriptAction> script_shot;  // a screenshot the script asked for
     int script_shot_frames = 0;
     auto previous_frame_start = std::chrono::steady_clock::now();
     while (exit_code == kExitOk && !state.quit_requested) {
-      // Redraw on input and idle otherwise; while a rig runs or a clip plays, keep drawing.
-      const bool playing =
-          state.document && state.document->animation && state.document->animation->playing;
-      if (unattended || rig_running(state) || weights_running(state) || playing ||
-          record_running(state))
-        glfwPollEvents();
+      // Drawn only when something changed (see frame_pacing.h); in between, the loop sleeps
+      // until input, a job's end, its next progress frame or the next timer.
+      FramePacer& pacer = state.frame_pacer;
+      const FrameDemand demand = frame_demand(state, unattended);
+      take_demand(pacer, demand);
+      if (const std::optional<double> wait =
+              wait_seconds(pacer, demand, std::chrono::steady_clock::now());
+          !wait)
+        glfwWaitEvents();
+      else if (*wait > 0.0)
+        glfwWaitEventsTimeout(*wait);
       else
-        glfwWaitEventsTimeout(0.25);
+        glfwPollEvents();
       // The close button asks about unsaved changes first, as Quit does.
       if (glfwWindowShouldClose(window)) {
         glfwSetWindowShouldClose(window, GLFW_FALSE);
         request_quit(state);
         if (state.quit_requested) break;
       }
-      const auto frame_start = std::chrono::steady_clock::now();
-      // The whole interval between frames (events, work, drawing, swap) is what a user feels.
-      if (state.frame_times)
-        state.frame_times->push_back(
-            std::chrono::duration<float, std::milli>(frame_start - previous_frame_start).count());
-      previous_frame_start = frame_start;
-      const double elapsed = std::chrono::duration<double>(frame_start - last_tick).count();
-      last_tick = frame_start;
+      const auto now = std::chrono::steady_clock::now();
+      const double elapsed = std::chrono::duration<double>(now - last_tick).count();
+      last_tick = now;
 
       for (const auto& file : std::exchange(state.pending_opens, {})) open_any(state, file);
       collect_finished_rig(state);
       collect_finished_weights(state);
-      tick_project(state, frame_start);
+      collect_library_task(state);
+      tick_project(state, now);
       step_record(state, 12.0);  // a UI frame's worth of recording; the window keeps drawing
       if (const std::string title = window_title(state); title != state.project.window_title) {
         glfwSetWindowTitle(window, title.c_str());
@@ -708,22 +822,43 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
           script_shot = action;
           script_shot_frames = 0;
         }
+        // A paced script acts as a user would: what a line did is drawn, and waiting for a
+        // job shows its progress a few times a second.
+        if (!action.waiting_for_jobs) note_change(pacer);
       }
+      if (!needs_frame(pacer, demand, now)) continue;
+
+      const auto frame_start = std::chrono::steady_clock::now();
+      // The whole interval between frames (events, work, drawing, swap) is what a user feels.
+      if (state.frame_times)
+        state.frame_times->push_back(
+            std::chrono::duration<float, std::milli>(frame_start - previous_frame_start).count());
+      previous_frame_start = frame_start;
 
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      draw_main_window(state, viewport, frame_ms);
+      draw_main_window(state, viewport, demand.continuous ? frame_ms : shown_frame_ms);
       ImGui::Render();
 
       int width = 0, height = 0;
       glfwGetFramebufferSize(window, &width, &height);
+      ++frame;
+      const std::uint64_t picture =
+          picture_hash(*ImGui::GetDrawData(), width, height, viewport.pictures);
+      // A screenshot reads the frame back, so its frames are rendered whatever they show.
+      if (!script_shot && !request.screenshot && !needs_render(pacer, demand, picture)) {
+        frame_ms =
+            std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
+                .count();
+        note_frame(pacer, frame_start, frame_ms / 1000.0);
+        continue;
+      }
       glViewport(0, 0, width, height);
       glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
-      ++frame;
       // Two frames after the script asked: the first lays out windows that just appeared.
       if (script_shot && ++script_shot_frames >= 2) {
         glFinish();
@@ -743,9 +878,15 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
         break;
       }
       glfwSwapBuffers(window);
+      note_render(pacer, picture);
       frame_ms =
           std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
               .count();
+      note_frame(pacer, frame_start, frame_ms / 1000.0);
+      if (frame_start - shown_at >= std::chrono::seconds(1)) {
+        shown_frame_ms = frame_ms;
+        shown_at = frame_start;
+      }
     }
     end_project_session(state, exit_code == kExitOk);
     glfwSetWindowUserPointer(window, nullptr);

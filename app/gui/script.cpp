@@ -51,6 +51,8 @@ const std::map<std::string, Syntax>& commands() {
       {"expect", {1, 99, "w"}},
       {"frame-times", {1, 2, "ww"}},
       {"idle", {1, 1, "i"}},
+      {"print-log", {0, 0, ""}},
+      {"pacing", {1, 1, "w"}},
   };
   return kCommands;
 }
@@ -159,6 +161,8 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     if (command == "frame-times" && !(args.size() == 1 && args[0] == "start") &&
         !(args.size() == 2 && args[0] == "save"))
       fail("'frame-times' takes 'start' or 'save FILE'");
+    if (command == "pacing" && args[0] != "interactive" && args[0] != "continuous")
+      fail("'pacing' takes interactive or continuous, not '" + args[0] + "'");
     if ((command == "rest") && args[0] != "on" && args[0] != "off")
       fail("'rest' takes on or off, not '" + args[0] + "'");
     if (command == "overlay" && args[1] != "on" && args[1] != "off")
@@ -222,6 +226,7 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
   if (command == "wait") {
     const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
     waiting = rig_outstanding || weights_running(state);
+    action.waiting_for_jobs = waiting;
     return {};
   }
   if (command == "select") {
@@ -356,6 +361,19 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
           long(std::count_if(sorted.begin(), sorted.end(), [](float t) { return t > 50.0f; })));
       std::fflush(stdout);
     }
+    return {};
+  }
+  if (command == "pacing") {
+    state.script_paced = args[0] == "interactive";
+    return {};
+  }
+  if (command == "print-log") {
+    // What the log panel shows, on stdout: benchmarks read the times the app reports there.
+    const std::vector<LogEntry> entries = state.log.entries();
+    for (std::size_t i = std::min(printed_log_lines_, entries.size()); i < entries.size(); ++i)
+      std::printf("log %s: %s\n", log_level_name(entries[i].level), entries[i].text.c_str());
+    std::fflush(stdout);
+    printed_log_lines_ = entries.size();
     return {};
   }
   if (command == "quit") {

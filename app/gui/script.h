@@ -13,6 +13,9 @@
 //   screenshot FILE [viewport]  save a PNG of the window (or the 3D view alone)
 //   idle N                   let the window draw N frames
 //   frame-times start | frame-times save FILE   record each frame's time (ms), for benchmarks
+//   print-log                the log's lines since the last print-log, on stdout
+//   pacing interactive|continuous  draw as the window does for a user (only what changed, a
+//                            job's progress a few times a second), or on every pass (the default)
 //   save-anim FILE.a3d       | quit
 //   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
 //          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
@@ -56,7 +59,8 @@ struct ScriptAction {
   enum class Kind { kNone, kScreenshot, kQuit, kFailed } kind = Kind::kNone;
   std::filesystem::path file;  // the screenshot's
   bool viewport_only = false;
-  std::string message;  // why it failed: "FILE:LINE: ..."
+  std::string message;            // why it failed: "FILE:LINE: ..."
+  bool waiting_for_jobs = false;  // a `wait` for the rig or weights: nothing new to draw
 };
 
 class ScriptRunner {
@@ -75,6 +79,7 @@ class ScriptRunner {
   Script script_;
   std::size_t next_ = 0;
   int idle_frames_ = -1;  // frames still to draw for an `idle` line; -1 outside one
+  std::size_t printed_log_lines_ = 0;
 };
 
 }  // namespace a3d
