@@ -168,6 +168,13 @@ int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point) {
   return winding;
 }
 
+double distance_to_segment(const glm::dvec3& point, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double length2 = glm::dot(ab, ab);
+  const double t = length2 > 0.0 ? std::clamp(glm::dot(point - a, ab) / length2, 0.0, 1.0) : 0.0;
+  return glm::length(point - (a + t * ab));
+}
+
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& t : mesh.triangles) {

@@ -27,6 +27,10 @@ bool is_inside(const RawMesh& mesh, const glm::dvec3& point);
 // angle: several times faster. Meaningless for an open surface.
 int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point);
 
+// Distance from `point` to the segment from `a` to `b` (to `a` when they coincide): how far a
+// vertex or a part is from a bone.
+double distance_to_segment(const glm::dvec3& point, const glm::dvec3& a, const glm::dvec3& b);
+
 // Distance from `point` to the nearest point of any triangle.
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point);
 

@@ -1,5 +1,7 @@
 #include "skeleton/joints.h"
 
+#include "engine/mesh_queries.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -7,14 +9,6 @@
 
 namespace a3d {
 namespace {
-
-double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 ab = b - a;
-  const double length_squared = glm::dot(ab, ab);
-  if (length_squared <= 0.0) return glm::distance(p, a);
-  const double t = std::clamp(glm::dot(p - a, ab) / length_squared, 0.0, 1.0);
-  return glm::distance(p, a + t * ab);
-}
 
 std::vector<double> cumulative_length(const std::vector<glm::dvec3>& points) {
   std::vector<double> s(points.size(), 0.0);

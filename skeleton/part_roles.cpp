@@ -202,6 +202,10 @@ PartContacts find_part_contacts(const RawMesh& mesh, const MeshParts& parts,
         }
         lo = glm::min(lo, first);
         hi = glm::max(hi, last);
+        if (first == last) {  // most triangles of a detailed model: within one voxel
+          out.push_back(std::uint32_t(grid.index(first)));
+          continue;
+        }
         for (int z = first.z; z <= last.z; ++z)
           for (int y = first.y; y <= last.y; ++y)
             for (int x = first.x; x <= last.x; ++x) {

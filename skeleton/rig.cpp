@@ -1,5 +1,7 @@
 #include "skeleton/rig.h"
 
+#include "engine/mesh_queries.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,13 +26,6 @@ BodySolidParams body_solid_params(const RigParams& params) {
   out.roles.accessory_volume = params.accessory_volume;
   out.roles.body = params.body_parts;
   return out;
-}
-
-double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 ab = b - a;
-  const double length2 = glm::dot(ab, ab);
-  const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
-  return glm::length(p - (a + t * ab));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "skeleton/skin_weights.h"
 
+#include "engine/mesh_queries.h"
+
 #include "skeleton/parallel.h"
 
 #include <algorithm>
@@ -32,26 +34,18 @@ struct Candidate {
 using CandidateList = std::array<Candidate, kCandidates>;
 
 void insert_candidate(CandidateList& list, int influence, float distance) {
-  for (Candidate& c : list)
-    if (c.influence == influence) {
-      if (distance >= c.distance) return;
-      c.distance = kFar;  // re-inserted below at its new place
-      c.influence = -1;
+  for (std::size_t k = 0; k < list.size(); ++k)
+    if (list[k].influence == influence) {
+      if (distance >= list[k].distance) return;
+      // Re-inserted below at its new place, which can only be nearer the front.
+      for (std::size_t j = k; j + 1 < list.size(); ++j) list[j] = list[j + 1];
+      list.back() = Candidate{};
       break;
     }
-  std::sort(list.begin(), list.end(),
-            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
   if (distance >= list.back().distance) return;
-  list.back() = {distance, influence};
-  std::sort(list.begin(), list.end(),
-            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
-}
-
-double distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 ab = b - a;
-  const double length2 = glm::dot(ab, ab);
-  const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
-  return glm::length(p - (a + t * ab));
+  std::size_t k = list.size() - 1;
+  for (; k > 0 && list[k - 1].distance > distance; --k) list[k] = list[k - 1];
+  list[k] = {distance, influence};
 }
 
 // The inside voxels as a graph: compact numbering, and the 26 neighbour steps. The grid's
@@ -240,6 +234,55 @@ std::vector<std::pair<int, int>> mesh_edges(const RawMesh& mesh) {
   return edges;
 }
 
+// Each vertex's neighbours along the edges: those of vertex v are
+// vertices[offsets[v] .. offsets[v + 1]).
+struct VertexNeighbours {
+  std::vector<std::size_t> offsets;
+  std::vector<int> vertices;
+};
+
+VertexNeighbours vertex_neighbours(const std::vector<std::pair<int, int>>& edges,
+                                   std::size_t vertex_count) {
+  VertexNeighbours out;
+  out.offsets.assign(vertex_count + 1, 0);
+  for (const auto& [a, b] : edges) {
+    ++out.offsets[std::size_t(a) + 1];
+    ++out.offsets[std::size_t(b) + 1];
+  }
+  for (std::size_t v = 0; v < vertex_count; ++v) out.offsets[v + 1] += out.offsets[v];
+  out.vertices.resize(out.offsets.back());
+  std::vector<std::size_t> fill(out.offsets.begin(), out.offsets.end() - 1);
+  for (const auto& [a, b] : edges) {
+    out.vertices[fill[std::size_t(a)]++] = b;
+    out.vertices[fill[std::size_t(b)]++] = a;
+  }
+  return out;
+}
+
+double edge_smoothness(const std::vector<std::pair<int, int>>& edges, const SkinWeights& weights) {
+  if (edges.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& [a, b] : edges) {
+    const VertexInfluences& x = weights.vertices[std::size_t(a)];
+    const VertexInfluences& y = weights.vertices[std::size_t(b)];
+    double energy = 0.0;
+    for (int i = 0; i < x.count(); ++i) {
+      double other = 0.0;
+      for (int j = 0; j < y.count(); ++j)
+        if (y.joint[std::size_t(j)] == x.joint[std::size_t(i)]) other = y.weight[std::size_t(j)];
+      energy += std::pow(double(x.weight[std::size_t(i)]) - other, 2.0);
+    }
+    for (int j = 0; j < y.count(); ++j) {
+      bool shared = false;
+      for (int i = 0; i < x.count(); ++i)
+        shared |= x.joint[std::size_t(i)] == y.joint[std::size_t(j)];
+      if (!shared) energy += std::pow(double(y.weight[std::size_t(j)]), 2.0);
+    }
+    sum += energy;
+  }
+  return sum / double(edges.size());
+}
+
 // A vertex's candidate influences with their distances (voxel units), nearest first.
 struct VertexCandidates {
   std::array<int, kCandidates> influence{};
@@ -280,7 +323,7 @@ Influences find_influences(const Skeleton& skeleton) {
 std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
                                               std::size_t influences, const VoxelGrid& grid,
                                               const InsideVoxels& voxels,
-                                              const SkinWeightsParams& params,
+                                              const SkinWeightsParams& params, ThreadTeam& team,
                                               const Progress& progress) {
   const std::size_t n = voxels.grid_index.size();
   std::vector<float> best(n, kFar);
@@ -307,7 +350,6 @@ std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
   // number of threads.
   std::vector<std::vector<CandidateList>> group_nearest(kInfluenceGroups);
   std::atomic<std::size_t> searched{0};
-  ThreadTeam team;
   team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups), [&](std::size_t, std::size_t first,
                                                                    std::size_t last) {
     std::vector<float> own_best(n, kFar);
@@ -343,9 +385,10 @@ std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
 // `max_reach` away) that has any.
 VertexCandidates point_candidates(const glm::dvec3& p, int max_reach, const VoxelGrid& grid,
                                   const InsideVoxels& voxels,
-                                  const std::vector<CandidateList>& nearest) {
+                                  const std::vector<CandidateList>& nearest,
+                                  std::vector<std::pair<double, int>>& found) {
   const glm::ivec3 base(glm::floor(p));
-  std::vector<std::pair<double, int>> found;
+  found.clear();
   for (int reach = 1; reach <= max_reach && found.empty(); ++reach) {
     for (int dz = 1 - reach; dz <= reach; ++dz)
       for (int dy = 1 - reach; dy <= reach; ++dy)
@@ -397,9 +440,10 @@ int rigid_group_joint(const std::vector<int>& group, const RawMesh& mesh, const 
                       const std::vector<CandidateList>& nearest) {
   std::vector<int> votes(influences.joint_of.size(), 0);
   int voters = 0;
+  std::vector<std::pair<double, int>> found;
   for (int v : group) {
     const VertexCandidates vc =
-        point_candidates(to_voxel(mesh.positions[std::size_t(v)]), 2, grid, voxels, nearest);
+        point_candidates(to_voxel(mesh.positions[std::size_t(v)]), 2, grid, voxels, nearest, found);
     if (vc.count == 0) continue;
     ++votes[std::size_t(vc.influence[0])];
     ++voters;
@@ -461,8 +505,11 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                        to_voxel(joint.position), influence_of[std::size_t(joint.parent)]});
 
   const InsideVoxels voxels = number_inside_voxels(grid, inside);
+  // Phases 3 and 4 and the report are per vertex; every chunk writes only its own vertices.
+  ThreadTeam team;
+  constexpr std::size_t kVertexGrain = 1024;
   const std::vector<CandidateList> nearest =
-      nearest_influences(bones, joint_of.size(), grid, voxels, params, progress);
+      nearest_influences(bones, joint_of.size(), grid, voxels, params, team, progress);
 
   // Rigid groups first: their vertices take no part in the smooth weights.
   const std::size_t vertex_count = mesh.positions.size();
@@ -486,115 +533,126 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   // Rigid and unbound vertices keep their one influence: no smoothing, no bleed.
   std::vector<VertexCandidates> candidates(vertex_count);
   std::vector<char> unbound(vertex_count, 0), fixed(vertex_count, 0);
-  for (std::size_t v = 0; v < vertex_count; ++v) {
-    if (v % 4096 == 0) progress.check();
-    if (rigid_joint[v] >= 0) {
-      candidates[v].influence[0] = influence_of[std::size_t(rigid_joint[v])];
-      candidates[v].distance[0] = 0.0;
-      candidates[v].count = 1;
-      fixed[v] = 1;
-      continue;
+  team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::pair<double, int>> found;
+    for (std::size_t v = begin; v < end; ++v) {
+      if ((v - begin) % 4096 == 0) progress.check();
+      if (rigid_joint[v] >= 0) {
+        candidates[v].influence[0] = influence_of[std::size_t(rigid_joint[v])];
+        candidates[v].distance[0] = 0.0;
+        candidates[v].count = 1;
+        fixed[v] = 1;
+        continue;
+      }
+      const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
+      candidates[v] = point_candidates(p, 4, grid, voxels, nearest, found);
+      if (candidates[v].count == 0) {
+        // No voxel path: the nearest bone in a straight line.
+        candidates[v] = nearest_bone(p, bones);
+        unbound[v] = fixed[v] = 1;
+      }
     }
-    const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
-    candidates[v] = point_candidates(p, 4, grid, voxels, nearest);
-    if (candidates[v].count == 0) {
-      // No voxel path: the nearest bone in a straight line.
-      candidates[v] = nearest_bone(p, bones);
-      unbound[v] = fixed[v] = 1;
-    }
-  }
+  });
   progress.update(0.85f);
   // 4: weights from distances, smoothed among each vertex's own candidates.
   std::vector<std::array<double, kCandidates>> raw(vertex_count);
-  for (std::size_t v = 0; v < vertex_count; ++v) {
-    const VertexCandidates& vc = candidates[v];
-    const double d1 = std::max(vc.distance[0], 0.5);
-    double sum = 0.0;
-    for (int k = 0; k < vc.count; ++k) {
-      raw[v][std::size_t(k)] =
-          std::pow(d1 / std::max(vc.distance[std::size_t(k)], 0.5), params.falloff);
-      sum += raw[v][std::size_t(k)];
+  team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      const VertexCandidates& vc = candidates[v];
+      const double d1 = std::max(vc.distance[0], 0.5);
+      double sum = 0.0;
+      for (int k = 0; k < vc.count; ++k) {
+        raw[v][std::size_t(k)] =
+            std::pow(d1 / std::max(vc.distance[std::size_t(k)], 0.5), params.falloff);
+        sum += raw[v][std::size_t(k)];
+      }
+      for (int k = 0; k < vc.count; ++k) raw[v][std::size_t(k)] /= sum;
     }
-    for (int k = 0; k < vc.count; ++k) raw[v][std::size_t(k)] /= sum;
-  }
+  });
   const auto edges = mesh_edges(mesh);
-  std::vector<std::vector<int>> neighbours(vertex_count);
-  for (const auto& [a, b] : edges) {
-    neighbours[std::size_t(a)].push_back(b);
-    neighbours[std::size_t(b)].push_back(a);
-  }
+  const VertexNeighbours neighbours = vertex_neighbours(edges, vertex_count);
   auto weight_of = [&](std::size_t v, int influence) {
     const VertexCandidates& vc = candidates[v];
     for (int k = 0; k < vc.count; ++k)
       if (vc.influence[std::size_t(k)] == influence) return raw[v][std::size_t(k)];
     return 0.0;
   };
+  std::vector<std::array<double, kCandidates>> next(vertex_count);
   for (int round = 0; round < params.smoothing; ++round) {
     progress.check();
-    std::vector<std::array<double, kCandidates>> next = raw;
-    for (std::size_t v = 0; v < vertex_count; ++v) {
-      if (neighbours[v].empty() || fixed[v]) continue;
-      const VertexCandidates& vc = candidates[v];
-      double sum = 0.0;
-      for (int k = 0; k < vc.count; ++k) {
-        double mean = 0.0;
-        for (int u : neighbours[v]) mean += weight_of(std::size_t(u), vc.influence[std::size_t(k)]);
-        mean /= double(neighbours[v].size());
-        next[v][std::size_t(k)] = 0.5 * raw[v][std::size_t(k)] + 0.5 * mean;
-        sum += next[v][std::size_t(k)];
+    team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        next[v] = raw[v];
+        const std::size_t first = neighbours.offsets[v], last = neighbours.offsets[v + 1];
+        if (first == last || fixed[v]) continue;
+        const VertexCandidates& vc = candidates[v];
+        double sum = 0.0;
+        for (int k = 0; k < vc.count; ++k) {
+          double mean = 0.0;
+          for (std::size_t i = first; i < last; ++i)
+            mean += weight_of(std::size_t(neighbours.vertices[i]), vc.influence[std::size_t(k)]);
+          mean /= double(last - first);
+          next[v][std::size_t(k)] = 0.5 * raw[v][std::size_t(k)] + 0.5 * mean;
+          sum += next[v][std::size_t(k)];
+        }
+        if (sum > 0.0)
+          for (int k = 0; k < vc.count; ++k) next[v][std::size_t(k)] /= sum;
       }
-      if (sum > 0.0)
-        for (int k = 0; k < vc.count; ++k) next[v][std::size_t(k)] /= sum;
-    }
+    });
     raw.swap(next);
   }
 
   SkinWeights weights;
   weights.vertices.resize(vertex_count);
-  double bleed = 0.0;
-  for (std::size_t v = 0; v < vertex_count; ++v) {
-    const VertexCandidates& vc = candidates[v];
-    std::array<std::pair<double, int>, kCandidates> order;
-    for (int k = 0; k < vc.count; ++k) order[std::size_t(k)] = {raw[v][std::size_t(k)], k};
-    // Largest first; an insertion sort (at most six entries).
-    for (int i = 1; i < vc.count; ++i)
-      for (int j = i; j > 0 && order[std::size_t(j)].first > order[std::size_t(j - 1)].first; --j)
-        std::swap(order[std::size_t(j)], order[std::size_t(j - 1)]);
-    const int kept = std::min(vc.count, kMaxInfluences);
-    const double fade = vc.count > kMaxInfluences ? order[std::size_t(kMaxInfluences)].first : 0.0;
-    double sum = 0.0;
-    for (int k = 0; k < kept; ++k) sum += order[std::size_t(k)].first - fade;
-    VertexInfluences& out = weights.vertices[v];
-    int slot = 0;
-    for (int k = 0; k < kept; ++k) {
-      const double w =
-          sum > 0.0 ? (order[std::size_t(k)].first - fade) / sum : (k == 0 ? 1.0 : 0.0);
-      if (w <= 0.0) continue;
-      const int c = order[std::size_t(k)].second;
-      out.joint[std::size_t(slot)] = joint_of[std::size_t(vc.influence[std::size_t(c)])];
-      out.weight[std::size_t(slot)] = float(w);
-      ++slot;
-    }
-    // Normalised again in float, so the stored weights themselves sum to 1.
-    float total = 0.0f;
-    for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
-    for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
+  std::vector<double> bleed_of(vertex_count, 0.0);
+  team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      const VertexCandidates& vc = candidates[v];
+      std::array<std::pair<double, int>, kCandidates> order;
+      for (int k = 0; k < vc.count; ++k) order[std::size_t(k)] = {raw[v][std::size_t(k)], k};
+      // Largest first; an insertion sort (at most six entries).
+      for (int i = 1; i < vc.count; ++i)
+        for (int j = i; j > 0 && order[std::size_t(j)].first > order[std::size_t(j - 1)].first; --j)
+          std::swap(order[std::size_t(j)], order[std::size_t(j - 1)]);
+      const int kept = std::min(vc.count, kMaxInfluences);
+      const double fade =
+          vc.count > kMaxInfluences ? order[std::size_t(kMaxInfluences)].first : 0.0;
+      double sum = 0.0;
+      for (int k = 0; k < kept; ++k) sum += order[std::size_t(k)].first - fade;
+      VertexInfluences& out = weights.vertices[v];
+      int slot = 0;
+      for (int k = 0; k < kept; ++k) {
+        const double w =
+            sum > 0.0 ? (order[std::size_t(k)].first - fade) / sum : (k == 0 ? 1.0 : 0.0);
+        if (w <= 0.0) continue;
+        const int c = order[std::size_t(k)].second;
+        out.joint[std::size_t(slot)] = joint_of[std::size_t(vc.influence[std::size_t(c)])];
+        out.weight[std::size_t(slot)] = float(w);
+        ++slot;
+      }
+      // Normalised again in float, so the stored weights themselves sum to 1.
+      float total = 0.0f;
+      for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
+      for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
 
-    if (!fixed[v]) {
-      const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
-      for (int k = 0; k < slot; ++k) {
-        const int influence = influence_of[std::size_t(out.joint[std::size_t(k)])];
-        double straight = INFINITY;
-        for (const Bone& bone : bones)
-          if (bone.influence == influence)
-            straight = std::min(straight, distance_to_segment(p, bone.head, bone.tail));
-        double path = INFINITY;
-        for (int c = 0; c < vc.count; ++c)
-          if (vc.influence[std::size_t(c)] == influence) path = vc.distance[std::size_t(c)];
-        if (path > 2.0 * straight + 2.0) bleed += out.weight[std::size_t(k)];
+      if (!fixed[v]) {
+        const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
+        for (int k = 0; k < slot; ++k) {
+          const int influence = influence_of[std::size_t(out.joint[std::size_t(k)])];
+          double straight = INFINITY;
+          for (const Bone& bone : bones)
+            if (bone.influence == influence)
+              straight = std::min(straight, distance_to_segment(p, bone.head, bone.tail));
+          double path = INFINITY;
+          for (int c = 0; c < vc.count; ++c)
+            if (vc.influence[std::size_t(c)] == influence) path = vc.distance[std::size_t(c)];
+          if (path > 2.0 * straight + 2.0) bleed_of[v] += out.weight[std::size_t(k)];
+        }
       }
     }
-  }
+  });
+  double bleed = 0.0;  // summed in vertex order: the same on any number of threads
+  for (double b : bleed_of) bleed += b;
 
   if (report) {
     *report = {};
@@ -602,7 +660,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     for (char u : unbound) report->unbound_vertices += u;
     for (int j : rigid_joint) report->rigid_vertices += j >= 0;
     report->bleed_fraction = vertex_count ? bleed / double(vertex_count) : 0.0;
-    report->smoothness_energy = skin_weight_smoothness(mesh, weights);
+    report->smoothness_energy = edge_smoothness(edges, weights);
     double total = 0.0;
     for (const VertexInfluences& vi : weights.vertices) {
       const int c = vi.count();
@@ -617,28 +675,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
 }
 
 double skin_weight_smoothness(const RawMesh& mesh, const SkinWeights& weights) {
-  const auto edges = mesh_edges(mesh);
-  if (edges.empty()) return 0.0;
-  double sum = 0.0;
-  for (const auto& [a, b] : edges) {
-    const VertexInfluences& x = weights.vertices[std::size_t(a)];
-    const VertexInfluences& y = weights.vertices[std::size_t(b)];
-    double energy = 0.0;
-    for (int i = 0; i < x.count(); ++i) {
-      double other = 0.0;
-      for (int j = 0; j < y.count(); ++j)
-        if (y.joint[std::size_t(j)] == x.joint[std::size_t(i)]) other = y.weight[std::size_t(j)];
-      energy += std::pow(double(x.weight[std::size_t(i)]) - other, 2.0);
-    }
-    for (int j = 0; j < y.count(); ++j) {
-      bool shared = false;
-      for (int i = 0; i < x.count(); ++i)
-        shared |= x.joint[std::size_t(i)] == y.joint[std::size_t(j)];
-      if (!shared) energy += std::pow(double(y.weight[std::size_t(j)]), 2.0);
-    }
-    sum += energy;
-  }
-  return sum / double(edges.size());
+  return edge_smoothness(mesh_edges(mesh), weights);
 }
 
 std::string check_skin_weights(const SkinWeights& weights, const Skeleton& skeleton,

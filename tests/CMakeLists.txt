@@ -9,6 +9,10 @@ target_compile_definitions(a3d_test_main PUBLIC
   ANIMATE3D_ASSIMP_MODELS="${ANIMATE3D_ASSIMP_MODELS}"
   ANIMATE3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The artist-rigged characters of assimp-testmodels, for a test and a benchmark.
+add_library(a3d_artist_models STATIC artist_models.cpp)
+target_link_libraries(a3d_artist_models PUBLIC a3d_engine PRIVATE a3d_warnings)
+
 # a3d_add_unit_test(NAME SOURCES... LIBS ...): a doctest executable registered with ctest
 # under the label "unit" (the set the sanitizer build runs).
 function(a3d_add_unit_test name)

@@ -79,7 +79,7 @@ endif()
 # limb-tip recall, joint counts); run through tests/bench/make_artist_pictures.sh for the
 # pictures (`make artist`).
 add_executable(bench_artist bench_artist.cpp)
-target_link_libraries(bench_artist PRIVATE a3d_skeleton a3d_warnings)
+target_link_libraries(bench_artist PRIVATE a3d_artist_models a3d_skeleton a3d_warnings)
 
 # bench_grid: skeleton quality and speed against the automatic grid's voxels per limb radius.
 add_executable(bench_grid bench_grid.cpp)

@@ -19,3 +19,6 @@ a3d_add_unit_test(skeleton_edit_test SOURCES skeleton_edit_test.cpp LIBS a3d_ske
 a3d_add_unit_test(skeleton_production_test SOURCES production_assets_test.cpp LIBS a3d_skeleton)
 # CD-J2J, limb-tip recall and the skeleton counts the artist benchmark reports.
 a3d_add_unit_test(skeleton_metrics_test SOURCES skeleton_metrics_test.cpp LIBS a3d_skeleton)
+# The artist-rigged game characters of assimp-testmodels, at the defaults.
+a3d_add_unit_test(skeleton_artist_models_test SOURCES artist_models_test.cpp
+  LIBS a3d_artist_models a3d_skeleton)
