@@ -75,7 +75,7 @@ Usage:
       --resolution N               voxels along the body's longest side (default: from its
                                    thickness, 64-128)
       --voxels-per-radius K        the default grid puts K voxels across the body's typical
-                                   limb radius (default 9)
+                                   limb radius (default 7)
       --threshold T                joint threshold, 0.4-0.6 typical (default 0.5)
       --spur-length S              spurs shorter than S x radius are pruned (default 1.5)
       --min-limb-volume F          limbs under this fraction of the body's volume are pruned

@@ -398,8 +398,27 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
   std::vector<std::uint8_t> state(grid.count(), 0);
   for (std::size_t i = 0; i < grid.count(); ++i) state[i] = solid.inside[i] ? 2 : 0;
   // Each ball is stamped a row at a time: the row's span of the sphere, clipped to the grid.
-  for (const glm::ivec3& p : skeleton.points) {
-    const double r = std::sqrt(double(squared_distance[grid.index(p)])) + 1.0;
+  // Largest first, and a ball inside one already stamped is skipped: along a limb each ball
+  // lies almost wholly in its neighbour's, and stamping them all was most of this stage.
+  std::vector<std::pair<double, std::size_t>> balls;  // (radius, point), largest first
+  balls.reserve(skeleton.points.size());
+  for (std::size_t i = 0; i < skeleton.points.size(); ++i)
+    balls.push_back({std::sqrt(double(squared_distance[grid.index(skeleton.points[i])])) + 1.0, i});
+  std::sort(balls.begin(), balls.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  std::vector<std::pair<double, glm::dvec3>> stamped;
+  for (const auto& [r, i] : balls) {
+    const glm::ivec3& p = skeleton.points[i];
+    const glm::dvec3 centre(p);
+    bool inside_another = false;
+    for (const auto& [big, at] : stamped)
+      if (glm::distance(centre, at) + r <= big) {
+        inside_another = true;
+        break;
+      }
+    if (inside_another) continue;
+    stamped.push_back({r, centre});
     const int reach = int(std::floor(r));
     for (int dz = -reach; dz <= reach; ++dz) {
       const int z = p.z + dz;
@@ -420,9 +439,16 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
 
   CurveSkeleton result = skeleton;
   std::vector<std::size_t> members;
-  // Per piece (small next to the grid): voxel -> its index in `members`, and the paths out.
-  std::unordered_map<std::size_t, std::uint32_t> local;
-  std::unordered_map<std::size_t, std::size_t> from;
+  // Per piece: voxel -> its index in `members` (none elsewhere), and the paths out (`from`,
+  // kNone where not reached); both reset after use through `members` and `reached_voxels`.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::uint32_t> local(grid.count(), std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::size_t> from(grid.count(), kNone);
+  std::vector<std::size_t> queue, reached_voxels;
+  auto reach_from = [&](std::size_t voxel, std::size_t previous) {
+    from[voxel] = previous;
+    reached_voxels.push_back(voxel);
+  };
   // 4 marks an uncovered voxel already given to a piece.
   for (std::size_t start = 0; start < grid.count(); ++start) {
     if (state[start] != 2) continue;
@@ -449,7 +475,6 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
     // Paths through the piece from where it meets the rest; its tip is the farthest deep voxel.
     std::vector<int> hops(members.size(), -1);
     std::vector<std::size_t> order;
-    local.clear();
     for (std::size_t k = 0; k < members.size(); ++k) local[members[k]] = std::uint32_t(k);
     for (std::size_t b : border) {
       hops[local[b]] = 0;
@@ -460,9 +485,9 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
       if (!interior(u)) continue;
       for (std::ptrdiff_t s : step) {
         const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
-        const auto it = local.find(w);
-        if (it == local.end() || hops[it->second] >= 0) continue;
-        hops[it->second] = hops[local[u]] + 1;
+        const std::uint32_t k = local[w];
+        if (k == std::numeric_limits<std::uint32_t>::max() || hops[k] >= 0) continue;
+        hops[k] = hops[local[u]] + 1;
         order.push_back(w);
       }
     }
@@ -478,9 +503,11 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
       }
     // The shortest path through the solid from the tip to the skeleton, deep voxels preferred
     // on a tie (breadth first, the deeper neighbour taken first).
-    from.clear();
-    std::vector<std::size_t> queue{tip};
-    from[tip] = tip;
+    for (std::size_t v : members) local[v] = std::numeric_limits<std::uint32_t>::max();
+    for (std::size_t v : reached_voxels) from[v] = kNone;
+    reached_voxels.clear();
+    queue.assign(1, tip);
+    reach_from(tip, tip);
     std::size_t reached = grid.count();
     for (std::size_t head = 0; head < queue.size() && reached == grid.count(); ++head) {
       const std::size_t u = queue[head];
@@ -489,7 +516,7 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
       int count = 0;
       for (std::ptrdiff_t s : step) {
         const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
-        if (state[w] == 0 || from.count(w)) continue;
+        if (state[w] == 0 || from[w] != kNone) continue;
         next[std::size_t(count++)] = w;
       }
       std::sort(next.begin(), next.begin() + count, [&](std::size_t a, std::size_t b) {
@@ -498,7 +525,7 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
                    : a < b;
       });
       for (int k = 0; k < count; ++k) {
-        from[next[std::size_t(k)]] = u;
+        reach_from(next[std::size_t(k)], u);
         if (state[next[std::size_t(k)]] == 3) {
           reached = next[std::size_t(k)];
           break;
