@@ -37,6 +37,8 @@ done
 SHOOT
 if [ -n "${DISPLAY:-}" ]; then sh "$work/shoot.sh"; else xvfb-run -a -s "-screen 0 1600x1000x24" sh "$work/shoot.sh"; fi
 
+BUILD_DIR="$build" "$root/tests/bench/make_artist_pictures.sh" > /dev/null
+
 machine="$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(nproc) hardware threads, $(. /etc/os-release && echo "$PRETTY_NAME"), $(date -u +%Y-%m-%d)"
 {
   sed -n '1,/@TABLES@/p' "$root/tests/bench/results_template.md" | sed '$d' | sed "s|@MACHINE@|$machine|"
@@ -47,6 +49,13 @@ machine="$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(nproc) hardw
     name=$(basename "$mesh"); stem=${name%.*}
     printf '### %s\n\n![%s: ours, MRG, CGAL](images/results/%s.png)\n\n' "$name" "$name" "$stem"
   done
-  sed -n '/@PICTURES@/,$p' "$root/tests/bench/results_template.md" | sed '1d'
+  sed -n '/@PICTURES@/,/@ARTIST@/p' "$root/tests/bench/results_template.md" | sed '1d;$d'
+  sed -n '/^### As imported/,/^### With/p' "$build/artist/tables.md" | sed '1,2d;$d'
+  sed -n '/@ARTIST@/,/@ARTIST_PICTURES@/p' "$root/tests/bench/results_template.md" | sed '1d;$d'
+  for picture in "$root"/docs/images/artist/*.png; do
+    stem=$(basename "$picture" .png)
+    printf '![%s: ours (left), the artist'"'"'s (right)](images/artist/%s.png)\n\n' "$stem" "$stem"
+  done
+  sed -n '/@ARTIST_PICTURES@/,$p' "$root/tests/bench/results_template.md" | sed '1d'
 } > "$root/docs/results.md"
 echo "wrote $root/docs/results.md and $images/"
