@@ -13,9 +13,11 @@ build: deps
 	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DANIMATE3D_WERROR=$(WERROR) > /dev/null
 	cmake --build build -j $(JOBS)
 
+# The sanitizers at -O1, as their manuals advise: the unit tests rig real meshes, which at -O0
+# would take most of CI's time.
 build-sanitize: deps
-	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DANIMATE3D_GUI=OFF \
-	  -DANIMATE3D_SANITIZE=ON -DANIMATE3D_WERROR=$(WERROR) > /dev/null
+	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+	  -DANIMATE3D_GUI=OFF -DANIMATE3D_SANITIZE=ON -DANIMATE3D_WERROR=$(WERROR) > /dev/null
 	cmake --build build-sanitize -j $(JOBS)
 
 run: build
