@@ -35,6 +35,7 @@ if(ANIMATE3D_GUI)
     gui/project_dialogs.cpp
     gui/record_dialog.cpp
     gui/library_panel.cpp
+    gui/parts_panel.cpp
   )
   target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_store a3d_render PkgConfig::IMGUI PkgConfig::GLFW
                                        Threads::Threads ${CMAKE_DL_LIBS} PRIVATE a3d_warnings)

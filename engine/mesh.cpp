@@ -138,4 +138,13 @@ TriMesh build_trimesh(const RawMesh& raw, int* split_triangles, std::vector<int>
   return mesh;
 }
 
+std::vector<int> trimesh_face_of(const RawMesh& raw) {
+  std::vector<int> faces;
+  faces.reserve(raw.triangles.size());
+  int next = 0;
+  for (const std::array<int, 3>& t : raw.triangles)
+    faces.push_back(has_repeated_corner(t) ? -1 : next++);
+  return faces;
+}
+
 }  // namespace a3d

@@ -47,4 +47,8 @@ BoundingBox compute_bounding_box(const std::vector<glm::vec3>& positions);
 TriMesh build_trimesh(const RawMesh& raw, int* split_triangles = nullptr,
                       std::vector<int>* raw_vertex_of = nullptr);
 
+// Per triangle of `raw`, the face build_trimesh makes of it (faces follow the triangles in
+// order), or -1 for a triangle with a repeated corner, which gets none.
+std::vector<int> trimesh_face_of(const RawMesh& raw);
+
 }  // namespace a3d

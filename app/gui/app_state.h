@@ -19,6 +19,7 @@
 #include "engine/render/scene_renderer.h"
 #include "engine/render/skeleton_renderer.h"
 #include "engine/worker.h"
+#include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
 
 #include <array>
@@ -52,6 +53,16 @@ struct Animation {
   PoseEdits pose_edits;  // at `frame`, over the clip; dropped when the frame changes
 };
 
+// The open mesh's parts as the rig sees them (after clean-up, numbered as `animate3d info
+// --json` lists them), their roles under the rule they were found with, and where they lie in
+// the file's triangles and the viewport's faces.
+struct DocumentParts {
+  PartRoleParams params;                // the rule: the user's body list (empty: automatic)
+  ModelParts model;                     // of the clean mesh
+  std::vector<int> part_of_triangle;    // per triangle of the file; -1 where no part holds it
+  std::vector<std::vector<int>> faces;  // per part, its faces in the viewport's mesh (TriMesh)
+};
+
 // The model being worked on.
 struct Document {
   LoadedMesh mesh;
@@ -70,8 +81,31 @@ struct Document {
   DocumentHistory history;  // every edit of the rig, the pose and the clip, for undo
   int skeleton_serial = 0;  // the skeleton's version; a weights job is for one version
   int last_skeleton_serial = 0;
-  bool weights_exact = true;  // false while the weights are a stand-in after a rig edit
-  DocumentFile file;          // its project package, saved state and render settings
+  bool weights_exact = true;           // false while the weights are a stand-in after a rig edit
+  DocumentFile file;                   // its project package, saved state and render settings
+  std::optional<DocumentParts> parts;  // found on the parts worker after the mesh is opened
+  int part_joints_serial = -1;         // the skeleton version rig->part_joints names joints of
+};
+
+// Finding the document's parts on a worker thread: when a mesh is opened, and again when the
+// body list changes (the roles follow it). The worker writes only `shared`.
+struct PartsSession {
+  struct Shared {
+    std::optional<DocumentParts> parts;
+    std::string error;
+    bool cancelled = false;
+  };
+  Worker worker;
+  std::shared_ptr<Shared> shared;  // the running job's
+  int document_revision = -1;      // the document the running or last job was for
+  PartRoleParams params;           // and the rule it was asked for
+  std::string error;               // why the last job failed; it is not run again for the same rule
+  int seen_revision = -1;  // the document the body list was chosen for: another starts automatic
+  // The part under the pointer, highlighted in the viewport: a row of the Parts list, the
+  // surface in the viewport, or a script's `hover-part` (-1 for none of them).
+  int list_hovered = -1;
+  int viewport_hovered = -1;
+  int script_hovered = -1;
 };
 
 // A rig running on its worker thread. The worker writes only `shared`; the UI reads the
@@ -169,6 +203,7 @@ struct AppState {
   ProjectSession project;  // saving, unsaved changes, autosave and recovery
   RecordSession record;    // the Record AVI dialog and its export
   LibrarySession library;  // "Find similar" in the skeleton library
+  PartsSession parts;      // the open mesh's parts for the Parts list
 };
 
 }  // namespace a3d

@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
+#include "app/gui/parts_panel.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
 #include "app/gui/script.h"
@@ -264,7 +265,7 @@ FrameDemand frame_demand(const AppState& state, bool unattended) {
       record_running(state);
   // `shared` stays until the rig is collected: a finished rig still wants its frame.
   demand.working = rig_running(state) || state.rig_task.shared != nullptr ||
-                   weights_running(state) || library_busy(state);
+                   weights_running(state) || library_busy(state) || parts_busy(state);
   demand.log_lines = state.log.size();
   demand.deadline = project_deadline(state);
   return demand;
@@ -298,8 +299,14 @@ void start_rig(AppState& state) {
       shared->error = error.what();
     }
   });
-  state.log.info("Rigging " + state.document->mesh.file.filename().string() + " at resolution " +
-                 std::to_string(state.rig_params.resolution) + "...");
+  std::string body;  // the parts the user chose, as `rig --body` takes them
+  for (const int part : state.rig_params.body_parts)
+    body += (body.empty() ? ", body parts " : ",") + std::to_string(part);
+  state.log.info("Rigging " + state.document->mesh.file.filename().string() + " at " +
+                 (state.rig_params.resolution == 0
+                      ? std::string("automatic resolution")
+                      : "resolution " + std::to_string(state.rig_params.resolution)) +
+                 body + "...");
 }
 
 void cancel_rig(AppState& state) {
@@ -334,6 +341,7 @@ void collect_finished_rig(AppState& state) {
     state.document->rig_file.clear();
     state.document->history.clear();  // its rig edits were of the skeleton this one replaces
     state.document->skeleton_serial = ++state.document->last_skeleton_serial;
+    state.document->part_joints_serial = state.document->skeleton_serial;
     state.document->weights_exact = true;
     if (state.document->animation) state.document->animation->pose_edits.clear();
     state.selected_joint = -1;
@@ -662,8 +670,8 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     // A job's end wakes the loop at once, so its result is installed and shown without waiting
     // for the next progress frame. glfwPostEmptyEvent may be called from any thread, and the
     // workers are joined (with `state`) before GLFW ends.
-    for (Worker* worker :
-         {&state.rig_task.worker, &state.weights_task.worker, &state.library.worker})
+    for (Worker* worker : {&state.rig_task.worker, &state.weights_task.worker,
+                           &state.library.worker, &state.parts.worker})
       worker->set_on_finished([] { glfwPostEmptyEvent(); });
     start_project_session(state, request);
 
@@ -783,6 +791,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       for (const auto& file : std::exchange(state.pending_opens, {})) open_any(state, file);
       collect_finished_rig(state);
       collect_finished_weights(state);
+      update_document_parts(state);
       collect_library_task(state);
       tick_project(state, now);
       step_record(state, 12.0);  // a UI frame's worth of recording; the window keeps drawing

@@ -2,6 +2,7 @@
 
 #include "app/gui/application.h"
 #include "app/gui/library_panel.h"
+#include "app/gui/parts_panel.h"
 #include "app/gui/project_dialogs.h"
 #include "app/gui/viewport_tools.h"
 
@@ -39,7 +40,8 @@ struct Layout {
 
 Layout compute_layout(ImVec2 origin, ImVec2 size, float menu_height, float status_height) {
   const float side_left = std::clamp(size.x * 0.17f, 200.0f, 300.0f);
-  const float side_right = std::clamp(size.x * 0.20f, 240.0f, 340.0f);
+  // The Pipeline panel is the wider side: its Parts list has six columns.
+  const float side_right = std::clamp(size.x * 0.22f, 250.0f, 380.0f);
   const float bottom = std::clamp(size.y * 0.22f, 140.0f, 260.0f);
   const float top = origin.y + menu_height;
   const float middle_height = size.y - menu_height - bottom - status_height;
@@ -547,6 +549,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       viewport.uploaded_revision = state.document_revision;
       viewport.uploaded_rig_revision = -1;  // a new mesh drops its heat map; lay it again
       viewport.uploaded_pose_revision = -1;
+      viewport.uploaded_highlight = -1;
     }
     if (state.frame_all_requested && state.document) {
       state.camera.frame(state.document->report.bbox, float(width) / float(height));
@@ -574,6 +577,15 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       upload_posed_mesh(*state.document, viewport.renderer, state.edit_rest_pose);
       upload_skeleton(state, viewport.skeleton_renderer);
       viewport.uploaded_pose_revision = pose_revision;
+    }
+
+    if (const int part = highlighted_part(state); viewport.uploaded_highlight != part) {
+      uploaded = true;
+      if (part >= 0)
+        viewport.renderer.set_highlighted_faces(state.document->parts->faces[std::size_t(part)]);
+      else
+        viewport.renderer.clear_highlight();
+      viewport.uploaded_highlight = part;
     }
 
     const ViewportPicture picture{width,
@@ -605,6 +617,15 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
     draw->PushClipRect(origin, ImVec2(origin.x + size.x, origin.y + size.y), true);
     handle_joint_tools(state, draw, origin, size, hovered);
     draw->PopClipRect();
+    // The part under the pointer, highlighted and named, while the pointer rests over the view.
+    const ImGuiIO& io = ImGui::GetIO();
+    const bool resting = hovered && !io.KeyAlt && !ImGui::IsAnyMouseDown() &&
+                         state.viewport_drag.kind == ViewportDrag::Kind::kNone;
+    hover_viewport_part(
+        state,
+        {state.camera.projection_matrix(float(width) / float(height)) * state.camera.view_matrix(),
+         {size.x, size.y}},
+        {io.MousePos.x - origin.x, io.MousePos.y - origin.y}, resting);
     const ImU32 label = ImGui::GetColorU32(ImVec4(0.85f, 0.87f, 0.9f, 0.9f));
     if (state.document) {
       const std::string caption = state.document->mesh.file.filename().string() + "   " +
@@ -817,7 +838,7 @@ void report_row(const char* name, std::size_t value, bool flag_nonzero = false) 
 }
 
 void tooltip(const char* text) {
-  if (ImGui::IsItemHovered()) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
     ImGui::BeginTooltip();
     ImGui::PushTextWrapPos(320.0f);
     ImGui::TextUnformatted(text);
@@ -833,11 +854,26 @@ void draw_rig_controls(AppState& state) {
   const float slider_width =
       -(ImGui::CalcTextSize("Weight smoothing").x + ImGui::GetStyle().ItemInnerSpacing.x + 6.0f);
   ImGui::BeginDisabled(running);
-  ImGui::SetNextItemWidth(slider_width);
-  ImGui::SliderInt("Resolution", &params.resolution, 32, 384);
+  // 0 is the automatic grid; unticking starts from the grid the last rig used.
+  bool automatic = params.resolution == 0;
+  if (ImGui::Checkbox("Automatic resolution", &automatic)) {
+    const int last =
+        state.document && state.document->rig ? state.document->rig->body.resolution : 0;
+    params.resolution = automatic ? 0 : std::clamp(last > 0 ? last : 128, 32, 384);
+  }
   tooltip(
-      "Voxels along the model's longest side. Higher finds thinner parts and costs time and "
-      "memory.");
+      "The grid follows the body's thickness: about seven voxels across its typical limb, "
+      "64 to 128 voxels along its longest side. Untick to set the grid yourself.");
+  ImGui::BeginDisabled(automatic);
+  ImGui::SetNextItemWidth(slider_width);
+  int resolution = automatic ? 0 : params.resolution;
+  if (ImGui::SliderInt("Resolution", &resolution, 32, 384, automatic ? "Automatic" : "%d voxels") &&
+      !automatic)
+    params.resolution = resolution;
+  ImGui::EndDisabled();
+  tooltip(
+      "Voxels along the body's longest side. Higher finds thinner limbs and costs time and "
+      "memory; Automatic picks it from how thick the body is.");
   float threshold = float(params.threshold);
   ImGui::SetNextItemWidth(slider_width);
   if (ImGui::SliderFloat("Threshold", &threshold, 0.3f, 0.7f, "%.2f")) params.threshold = threshold;
@@ -989,6 +1025,7 @@ void draw_pipeline_panel(AppState& state, const Rect& rect) {
         ImGui::TextDisabled("Read in %.1f ms", state.document->load_ms);
       }
     }
+    draw_parts_section(state);
     ImGui::SetNextItemOpen(true, ImGuiCond_Once);
     if (ImGui::CollapsingHeader("Skeleton extraction")) draw_rig_controls(state);
     if (ImGui::CollapsingHeader("Skeleton library")) draw_library_section(state);

@@ -43,7 +43,8 @@ struct ViewportResources {
   // is most of a frame's cost, and frames that only update a progress bar or a hover need not
   // pay it.
   std::optional<ViewportPicture> drawn;
-  int pictures = 0;  // how many times it was rendered: a new one is a new frame to show
+  int pictures = 0;             // how many times it was rendered: a new one is a new frame to show
+  int uploaded_highlight = -1;  // the part whose faces the renderer highlights; -1: none
 };
 
 void draw_main_window(AppState& state, ViewportResources& viewport, float frame_ms);

@@ -2,6 +2,7 @@
 
 #include "animation/clip_io.h"
 #include "app/gui/application.h"
+#include "app/gui/parts_panel.h"
 #include "engine/file_io.h"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace a3d {
@@ -53,15 +55,18 @@ const std::map<std::string, Syntax>& commands() {
       {"idle", {1, 1, "i"}},
       {"print-log", {0, 0, ""}},
       {"pacing", {1, 1, "w"}},
+      {"body-parts", {1, 1, "w"}},
+      {"hover-part", {1, 1, "w"}},
   };
   return kCommands;
 }
 
 const std::map<std::string, Syntax>& expectations() {
   static const std::map<std::string, Syntax> kExpectations = {
-      {"joints", {1, 1, "i"}},      {"keys", {2, 2, "wi"}},   {"frame", {1, 1, "d"}},
-      {"selected", {1, 1, "w"}},    {"parent", {2, 2, "ww"}}, {"rotation", {4, 4, "wddd"}},
-      {"position", {4, 4, "wddd"}}, {"undo", {1, 99, "w"}},
+      {"joints", {1, 1, "i"}},      {"keys", {2, 2, "wi"}},      {"frame", {1, 1, "d"}},
+      {"selected", {1, 1, "w"}},    {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
+      {"position", {4, 4, "wddd"}}, {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
+      {"part-role", {2, 2, "iw"}},  {"part-bone", {2, 2, "iw"}},
   };
   return kExpectations;
 }
@@ -103,6 +108,19 @@ double number(const std::string& word) {
 
 int whole(const std::string& word) {
   return std::stoi(word);
+}
+
+// PART[,PART...] as `animate3d rig --body` takes them; nullopt for anything else.
+std::optional<std::vector<int>> parse_part_list(const std::string& text) {
+  std::vector<int> parts;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    if (!is_number(item, true) || item[0] == '-' || item[0] == '+') return std::nullopt;
+    parts.push_back(std::stoi(item));
+    start = comma + 1;
+  }
+  return parts;
 }
 
 std::string format_value(double value) {
@@ -165,6 +183,14 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
       fail("'pacing' takes interactive or continuous, not '" + args[0] + "'");
     if ((command == "rest") && args[0] != "on" && args[0] != "off")
       fail("'rest' takes on or off, not '" + args[0] + "'");
+    if (command == "body-parts" && args[0] != "auto" && !parse_part_list(args[0]))
+      fail("'body-parts' takes part numbers separated by commas, or auto, not '" + args[0] + "'");
+    if (command == "hover-part" && args[0] != "none" &&
+        !(is_number(args[0], true) && args[0][0] != '-'))
+      fail("'hover-part' takes a part number or none, not '" + args[0] + "'");
+    if (command == "expect" && args[0] == "part-role" && args[2] != "body" &&
+        args[2] != "accessory" && args[2] != "prop")
+      fail("'expect part-role PART' takes body, accessory or prop, not '" + args[2] + "'");
     if (command == "overlay" && args[1] != "on" && args[1] != "off")
       fail("'overlay NAME' takes on or off, not '" + args[1] + "'");
     script.lines.push_back(std::move(parsed));
@@ -225,8 +251,36 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
   }
   if (command == "wait") {
     const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
-    waiting = rig_outstanding || weights_running(state);
+    waiting = rig_outstanding || weights_running(state) || parts_busy(state);
     action.waiting_for_jobs = waiting;
+    return {};
+  }
+  // Lines about the parts wait until they are found for the body list the next rig uses.
+  const bool about_parts = command == "body-parts" || command == "hover-part" ||
+                           (command == "expect" && args[0].starts_with("part"));
+  if (about_parts) {
+    if (!state.document) return "no model is open";
+    if (!state.parts.error.empty()) return "cannot find the parts: " + state.parts.error;
+    if (!parts_current(state)) {
+      waiting = true;
+      action.waiting_for_jobs = true;
+      return {};
+    }
+  }
+  const int part_count = about_parts ? int(state.document->parts->model.parts.parts.size()) : 0;
+  auto no_part = [&](int part) {
+    return "there is no part " + std::to_string(part) + " (the model has " +
+           std::to_string(part_count) + (part_count == 1 ? " part" : " parts") +
+           ", numbered from 0)";
+  };
+  if (command == "body-parts") {
+    return ok(
+        set_body_parts(state, args[0] == "auto" ? std::vector<int>{} : *parse_part_list(args[0])));
+  }
+  if (command == "hover-part") {
+    const int part = args[0] == "none" ? -1 : whole(args[0]);
+    if (part >= part_count) return no_part(part);
+    state.parts.script_hovered = part;
     return {};
   }
   if (command == "select") {
@@ -447,6 +501,28 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     if (glm::length(actual - expected) > 1e-4 * std::max(1.0, glm::length(expected)))
       return "expected '" + rest[0] + "' at " + format_vector(expected) + ", it is at " +
              format_vector(actual);
+    return {};
+  }
+  if (what == "parts") {
+    if (part_count != whole(rest[0]))
+      return "expected " + rest[0] + " parts, there are " + std::to_string(part_count);
+    return {};
+  }
+  if (what == "part-role" || what == "part-bone") {
+    const int part = whole(rest[0]);
+    if (part < 0 || part >= part_count) return no_part(part);
+    if (what == "part-role") {
+      const std::string role =
+          part_role_name(state.document->parts->model.roles.roles[std::size_t(part)]);
+      if (role != rest[1])
+        return "expected part " + rest[0] + " to be " + rest[1] + ", it is " + role + " (" +
+               state.document->parts->model.roles.reasons[std::size_t(part)] + ")";
+      return {};
+    }
+    std::string bone = part_bone(*state.document, part);
+    if (bone.empty()) bone = "none";
+    if (bone != rest[1])
+      return "expected part " + rest[0] + " to follow " + rest[1] + ", it follows " + bone;
     return {};
   }
   // undo NAME...: what the Edit menu offers to undo.

@@ -3,7 +3,10 @@
 //
 //   # a comment; blank lines are skipped
 //   rig                      run the pipeline (as the Rig button)
-//   wait                     until the rig and any weights being computed are done
+//   wait                     until the rig, any weights and the parts being found are done
+//   body-parts P[,P...]|auto the body the next rig uses (the Parts list's checkboxes), or the
+//                            automatic rule (its Automatic button)
+//   hover-part P|none        highlight part P in the viewport, as hovering its row does
 //   select JOINT             | rotate JOINT X Y Z (degrees, current frame) | frame N
 //   key [JOINT|all]          | delete-key [JOINT|all] | move-key FROM TO
 //   insert-frames AT COUNT   | remove-frames AT COUNT
@@ -19,6 +22,8 @@
 //   save-anim FILE.a3d       | quit
 //   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
 //          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
+//          | parts N | part-role P body|accessory|prop | part-bone P JOINT|none
+//   (lines about parts wait until the parts are found for the body list the next rig uses)
 //
 // Every line is checked before the first runs: an unknown command or a wrong number of
 // arguments is an error naming the file and line. At run time a command the app refuses, or

@@ -79,6 +79,46 @@ int pick_joint(const ScreenProjector& projector, const std::vector<glm::vec3>& j
   return best;
 }
 
+int pick_triangle(const ScreenProjector& projector, const std::vector<glm::vec3>& positions,
+                  const std::vector<std::array<int, 3>>& triangles, glm::vec2 pointer) {
+  // The ray between the pointer's points on the near and far planes, in world coordinates.
+  const glm::mat4 inverse = glm::inverse(projector.view_projection);
+  const glm::vec2 ndc(pointer.x / projector.size.x * 2.0f - 1.0f,
+                      1.0f - pointer.y / projector.size.y * 2.0f);
+  const glm::vec4 near_point = inverse * glm::vec4(ndc, -1.0f, 1.0f);
+  const glm::vec4 far_point = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+  if (std::abs(near_point.w) < 1e-12f || std::abs(far_point.w) < 1e-12f) return -1;
+  const glm::vec3 origin = glm::vec3(near_point) / near_point.w;
+  const glm::vec3 direction = glm::vec3(far_point) / far_point.w - origin;
+  // Moller-Trumbore; t in [0, 1] runs from the near plane to the far one.
+  int best = -1;
+  float best_t = 1.0f;
+  const int count = int(positions.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const std::array<int, 3>& t = triangles[f];
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= count || t[1] >= count || t[2] >= count)
+      continue;
+    const glm::vec3& a = positions[std::size_t(t[0])];
+    const glm::vec3 ab = positions[std::size_t(t[1])] - a, ac = positions[std::size_t(t[2])] - a;
+    const glm::vec3 p = glm::cross(direction, ac);
+    const float determinant = glm::dot(ab, p);
+    if (std::abs(determinant) < 1e-20f) continue;  // the ray runs along the triangle
+    const float inverse_determinant = 1.0f / determinant;
+    const glm::vec3 s = origin - a;
+    const float u = glm::dot(s, p) * inverse_determinant;
+    if (u < 0.0f || u > 1.0f) continue;
+    const glm::vec3 q = glm::cross(s, ab);
+    const float v = glm::dot(direction, q) * inverse_determinant;
+    if (v < 0.0f || u + v > 1.0f) continue;
+    const float along = glm::dot(ac, q) * inverse_determinant;
+    if (along >= 0.0f && along < best_t) {
+      best_t = along;
+      best = int(f);
+    }
+  }
+  return best;
+}
+
 std::vector<glm::vec2> GizmoRings::outline(const ScreenProjector& projector, int axis) const {
   const glm::vec3 n = glm::normalize(axes[axis]);
   const glm::vec3 u = perpendicular(n), v = glm::cross(n, u);

@@ -5,6 +5,7 @@
 // gives them.
 #pragma once
 
+#include <array>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -29,6 +30,12 @@ struct ScreenProjector {
 int pick_joint(const ScreenProjector& projector, const std::vector<glm::vec3>& joints,
                const std::vector<int>& parents, glm::vec2 pointer, float joint_radius = 10.0f,
                float bone_radius = 6.0f);
+
+// The triangle under the pointer: the nearest of `triangles` (corners in `positions`) that the
+// ray from the camera through `pointer` crosses in front of the camera, either side facing
+// it; -1 when the ray misses them all. Visits every triangle (a hover is a ray a frame).
+int pick_triangle(const ScreenProjector& projector, const std::vector<glm::vec3>& positions,
+                  const std::vector<std::array<int, 3>>& triangles, glm::vec2 pointer);
 
 // The gizmo: one ring per axis about `centre`, a circle of `radius` (world units) in the
 // plane perpendicular to axes[i].

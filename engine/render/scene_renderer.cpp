@@ -55,6 +55,7 @@ uniform vec4 wire_color;
 uniform int wire_pass;
 uniform int use_scalar;
 uniform float surface_alpha;
+uniform vec4 tint;  // rgb mixed over the surface's colour by a
 out vec4 color;
 vec3 weight_ramp(float w) {
   w = clamp(w, 0.0, 1.0);
@@ -68,6 +69,7 @@ vec3 weight_ramp(float w) {
 void main() {
   if (wire_pass != 0) { color = wire_color; return; }
   vec3 albedo = use_scalar != 0 ? weight_ramp(scalar) : base_color;
+  albedo = mix(albedo, tint.rgb, tint.a);
   vec3 n = normalize(view_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(-view_position);
@@ -105,6 +107,10 @@ void main() {
   float fade = 1.0 - smoothstep(0.4 * fade_radius, fade_radius, distance(world.xz, fade_center.xz));
   color = vec4(color_in.rgb, color_in.a * fade);
 })";
+
+// The highlighted faces' colour, mixed over the surface's by its alpha: a sky blue no other
+// layer of the view uses (tests/app/image_check.cpp --highlight looks for it).
+const glm::vec4 kHighlightTint(0.15f, 0.75f, 0.95f, 0.8f);
 
 // Positions and normals change as a mesh is animated; colours never do, so they have a
 // buffer of their own.
@@ -146,11 +152,14 @@ void SceneRenderer::clear_mesh() {
   glDeleteBuffers(1, &color_vbo_);
   glDeleteBuffers(1, &mesh_ebo_);
   glDeleteBuffers(1, &scalar_vbo_);
+  glDeleteVertexArrays(1, &highlight_vao_);
+  glDeleteBuffers(1, &highlight_ebo_);
   glDeleteVertexArrays(1, &grid_vao_);
   glDeleteBuffers(1, &grid_vbo_);
   mesh_vao_ = mesh_vbo_ = color_vbo_ = mesh_ebo_ = scalar_vbo_ = grid_vao_ = grid_vbo_ = 0;
+  highlight_vao_ = highlight_ebo_ = 0;
   indices_.clear();
-  mesh_index_count_ = grid_vertex_count_ = 0;
+  mesh_index_count_ = grid_vertex_count_ = highlight_index_count_ = 0;
   mesh_vertex_count_ = 0;
   mesh_has_scalars_ = false;
 }
@@ -195,39 +204,67 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
   }
   mesh_index_count_ = GLsizei(indices_.size());
 
-  glGenVertexArrays(1, &mesh_vao_);
-  glBindVertexArray(mesh_vao_);
   glGenBuffers(1, &mesh_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(MeshVertex)), vertices.data(),
                GL_DYNAMIC_DRAW);
-  glGenBuffers(1, &mesh_ebo_);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices_.size() * sizeof(GLuint)),
-               indices_.data(), GL_STATIC_DRAW);
-  for (GLuint attribute = 0; attribute < 2; ++attribute) {
-    glEnableVertexAttribArray(attribute);
-    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
-                          reinterpret_cast<const void*>(attribute * 3 * sizeof(float)));
-  }
   glGenBuffers(1, &color_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, color_vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(colors.size() * sizeof(float)), colors.data(),
                GL_STATIC_DRAW);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   // The scalars have a buffer of their own: a new joint's weights replace only them.
   const std::vector<float> zeros(vertices.size(), 0.0f);
   glGenBuffers(1, &scalar_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(zeros.size() * sizeof(float)), zeros.data(),
                GL_DYNAMIC_DRAW);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+  glGenBuffers(1, &mesh_ebo_);
+  glGenBuffers(1, &highlight_ebo_);
+  // Two vertex arrays over the same vertices: every face, and the highlighted ones.
+  auto make_vertex_array = [&](GLuint& vao, GLuint ebo) {
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo);
+    glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+    for (GLuint attribute = 0; attribute < 2; ++attribute) {
+      glEnableVertexAttribArray(attribute);
+      glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
+                            reinterpret_cast<const void*>(attribute * 3 * sizeof(float)));
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, color_vbo_);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+  };
+  make_vertex_array(mesh_vao_, mesh_ebo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices_.size() * sizeof(GLuint)),
+               indices_.data(), GL_STATIC_DRAW);
+  make_vertex_array(highlight_vao_, highlight_ebo_);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   mesh_vertex_count_ = vertices.size();
   upload_grid(compute_bounding_box(positions));
+}
+
+void SceneRenderer::set_highlighted_faces(const std::vector<int>& faces) {
+  const int face_count = int(indices_.size() / 3);
+  std::vector<GLuint> indices;
+  indices.reserve(faces.size() * 3);
+  for (const int face : faces) {
+    if (face < 0 || face >= face_count)
+      throw std::invalid_argument("set_highlighted_faces: face " + std::to_string(face) + " of " +
+                                  std::to_string(face_count));
+    for (int corner = 0; corner < 3; ++corner)
+      indices.push_back(indices_[std::size_t(face) * 3 + std::size_t(corner)]);
+  }
+  highlight_index_count_ = GLsizei(indices.size());
+  if (indices.empty()) return;
+  glBindVertexArray(highlight_vao_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(GLuint)), indices.data(),
+               GL_DYNAMIC_DRAW);
+  glBindVertexArray(0);
 }
 
 void SceneRenderer::update_positions(const std::vector<glm::vec3>& positions) {
@@ -331,6 +368,7 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     const bool heat_map = style.weights && mesh_has_scalars_;
     mesh_program_->set("use_scalar", heat_map ? 1 : 0);
     mesh_program_->set("wire_pass", 0);
+    mesh_program_->set("tint", glm::vec4(0.0f));
     // The heat map's hues need more opacity than the grey surface to read through x-ray.
     mesh_program_->set("surface_alpha", style.xray ? (heat_map ? 0.45f : 0.3f) : 1.0f);
     if (style.xray) {
@@ -343,9 +381,29 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);  // lets the wireframe win the depth test against its own faces
     glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
-    glDisable(GL_POLYGON_OFFSET_FILL);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+    if (highlight_index_count_ > 0) {
+      // The highlighted faces again at the same depth (the same offset): faintly where the
+      // surface hides them, then fully where they are in front.
+      glBindVertexArray(highlight_vao_);
+      mesh_program_->set("tint", kHighlightTint);
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+      glDepthFunc(GL_GREATER);
+      mesh_program_->set("surface_alpha", 0.3f);
+      glDrawElements(GL_TRIANGLES, highlight_index_count_, GL_UNSIGNED_INT, nullptr);
+      glDepthFunc(GL_LEQUAL);
+      mesh_program_->set("surface_alpha", style.xray ? 0.6f : 1.0f);
+      glDrawElements(GL_TRIANGLES, highlight_index_count_, GL_UNSIGNED_INT, nullptr);
+      glDepthFunc(GL_LESS);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+      mesh_program_->set("tint", glm::vec4(0.0f));
+      glBindVertexArray(mesh_vao_);
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
     if (style.wireframe) {
       glEnable(GL_BLEND);
       glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);

@@ -1,7 +1,7 @@
 // Draws the viewport's scene into the bound framebuffer: a background gradient, the ground
 // grid, and the mesh lit and smooth-shaded, with an optional wireframe overlay and an
 // optional heat map of one scalar per vertex (a joint's skin weights, say; the renderer only
-// sees numbers in [0, 1]).
+// sees numbers in [0, 1]), and a set of faces drawn highlighted (the part under the pointer).
 // Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
 
@@ -45,6 +45,12 @@ class SceneRenderer {
   void set_vertex_scalars(const std::vector<float>& scalars);
   void clear_vertex_scalars();
   bool has_vertex_scalars() const { return mesh_has_scalars_; }
+  // Faces of the mesh last set (TriMesh order) drawn once more over the surface, tinted with
+  // a light sky blue, and faintly where other faces hide them, so a part inside another (an eye,
+  // teeth) shows too. An empty list highlights nothing; set_mesh clears it. Throws
+  // std::invalid_argument for a face the mesh does not have.
+  void set_highlighted_faces(const std::vector<int>& faces);
+  void clear_highlight() { highlight_index_count_ = 0; }
   void draw(const OrbitCamera& camera, int width, int height, const ViewportStyle& style) const;
 
  private:
@@ -53,6 +59,8 @@ class SceneRenderer {
   std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
   GLuint empty_vao_ = 0;
   GLuint mesh_vao_ = 0, mesh_vbo_ = 0, color_vbo_ = 0, mesh_ebo_ = 0, scalar_vbo_ = 0;
+  GLuint highlight_vao_ = 0, highlight_ebo_ = 0;  // the same vertices, the highlighted faces
+  GLsizei highlight_index_count_ = 0;
   std::vector<GLuint> indices_;  // kept to recompute normals for moved positions
   std::vector<float> moved_;     // positions and normals interleaved, reused between updates
   GLsizei mesh_index_count_ = 0;

@@ -10,7 +10,8 @@ a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store
 
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test
-    SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp LIBS a3d_gui)
+    SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
+    LIBS a3d_gui)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
   add_executable(image_check image_check.cpp)
@@ -125,6 +126,20 @@ if(ANIMATE3D_GUI)
     COMMAND image_check "${screenshot_dir}/script-paced.png" --skeleton)
   set_tests_properties(gui_script_paced_screenshot_shows_the_skeleton PROPERTIES
     DEPENDS gui_script_paced_as_for_a_user)
+  # The Parts list on a model of 18 parts (assimp's spider): the body chosen by hand, rigged,
+  # the roles and bones checked, and a part highlighted in the viewport.
+  add_test(NAME gui_script_chooses_the_body_parts
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/FBX/spider.fbx' --script '${scripts}/parts.txt' --size 1400x900")
+  set_tests_properties(gui_script_chooses_the_body_parts PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-parts-hover.png.*screenshot script-parts.png.*exit code 0")
+  add_test(NAME gui_script_highlights_the_hovered_part
+    COMMAND image_check "${screenshot_dir}/script-parts-hover.png" --highlight
+            --differs "${screenshot_dir}/script-parts-plain.png")
+  add_test(NAME gui_script_parts_screenshot_shows_the_skeleton
+    COMMAND image_check "${screenshot_dir}/script-parts.png" --size 1400x900 --skeleton)
+  set_tests_properties(gui_script_highlights_the_hovered_part
+                       gui_script_parts_screenshot_shows_the_skeleton PROPERTIES
+    DEPENDS gui_script_chooses_the_body_parts)
   add_test(NAME gui_script_with_a_bad_line_exits_2
     COMMAND sh -c "printf 'rig\\nfly away\\n' > '${screenshot_dir}/bad-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/bad-script.txt'")
   set_tests_properties(gui_script_with_a_bad_line_exits_2 PROPERTIES
@@ -138,7 +153,7 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_refusing_a_cycle_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "cycle-script.txt:3: Cannot parent root to limb6_1: .*cycle.*exit code 2")
   set_tests_properties(gui_script_poses_and_keys gui_script_fixes_the_rig
-                       gui_script_paced_as_for_a_user
+                       gui_script_paced_as_for_a_user gui_script_chooses_the_body_parts
                        gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
                        gui_script_refusing_a_cycle_exits_2
                        PROPERTIES TIMEOUT 120 LABELS gui)

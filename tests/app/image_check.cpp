@@ -1,4 +1,5 @@
-// image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat] [--differs OTHER.png]: exits 0
+// image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat] [--selected] [--highlight]
+//             [--differs OTHER.png]: exits 0
 // when the image is a plausible screenshot of the window with a model in it, else prints why and
 // exits 1.
 //   - the size asked for;
@@ -15,6 +16,10 @@
 //   - with --selected: a selected joint drawn, i.e. a hundred pixels of its orange (the
 //     skeleton renderer's kSelectedColor, lit: green a little over half the red, blue under a
 //     quarter; the heat map's oranges have almost no blue, the label's text is too few);
+//   - with --highlight: a part highlighted in the viewport, i.e. hundreds of pixels of the
+//     highlight's sky blue (the renderer's kHighlightTint over the lit surface: red under 0.6 of
+//     the green, blue about the green; the bones' steel blue has red near the green, the
+//     grid's blue axis blue far over it);
 //   - with --differs OTHER.png: the same size as OTHER and visibly different from it, i.e.
 //     hundreds of pixels changed by more than a rendering's noise (two frames of an
 //     animation, say).
@@ -40,7 +45,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.what());
     return 1;
   }
-  bool want_skeleton = false, want_graph = false, want_heat = false, want_selected = false;
+  bool want_skeleton = false, want_graph = false, want_heat = false, want_selected = false,
+       want_highlight = false;
   const char* other_file = nullptr;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
@@ -48,6 +54,8 @@ int main(int argc, char** argv) {
       want_skeleton = true;
     } else if (option == "--selected") {
       want_selected = true;
+    } else if (option == "--highlight") {
+      want_highlight = true;
     } else if (option == "--graph") {
       want_graph = true;
     } else if (option == "--heat") {
@@ -127,6 +135,16 @@ int main(int argc, char** argv) {
                  selected_pixels);
     return 1;
   }
+  int highlight_pixels = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
+    if (g > 80 && r < 0.6 * g && b > 0.95 * g && b < 1.45 * g) ++highlight_pixels;
+  }
+  if (want_highlight && highlight_pixels < 300) {
+    std::fprintf(stderr, "%s: no part highlighted (%d highlight-blue pixels)\n", argv[1],
+                 highlight_pixels);
+    return 1;
+  }
   int warm_pixels = 0, cold_pixels = 0;
   for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
     const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
@@ -169,8 +187,9 @@ int main(int argc, char** argv) {
     std::printf("%s: %d pixels differ from %s\n", argv[1], changed_pixels, other_file);
   std::printf(
       "%s: %dx%d, %zu colours, viewport brightness mean %.0f deviation %.1f, %d bone pixels, %d "
-      "graph pixels, %d warm and %d cold heat-map pixels, %d selection pixels\n",
+      "graph pixels, %d warm and %d cold heat-map pixels, %d selection pixels, %d highlight "
+      "pixels\n",
       argv[1], image.width, image.height, colours.size(), mean, deviation, bone_pixels,
-      graph_pixels, warm_pixels, cold_pixels, selected_pixels);
+      graph_pixels, warm_pixels, cold_pixels, selected_pixels, highlight_pixels);
   return 0;
 }
