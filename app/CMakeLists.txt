@@ -12,6 +12,7 @@ add_library(a3d_app_core
   file_listing.cpp
   rig_report.cpp
   project.cpp
+  gltf_export.cpp
 )
 target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
 target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
@@ -34,6 +35,7 @@ if(ANIMATE3D_GUI)
     gui/project_commands.cpp
     gui/project_dialogs.cpp
     gui/record_dialog.cpp
+    gui/gltf_dialog.cpp
     gui/library_panel.cpp
   )
   target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_store a3d_render PkgConfig::IMGUI PkgConfig::GLFW

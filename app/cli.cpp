@@ -4,6 +4,7 @@
 #include "animation/clip_io.h"
 #include "animation/pose.h"
 #include "animation/skinning.h"
+#include "app/gltf_export.h"
 #include "app/project.h"
 #include "app/rig_report.h"
 #include "app/skeleton_library_store.h"
@@ -106,6 +107,15 @@ Usage:
   animate3d anim reduce IN.a3d --tolerance T -o OUT.a3d
                                    the fewest smooth keys that stay within T (translation and
                                    scale in mesh units, rotation as quaternion distance)
+  animate3d export PROJECT_OR_MESH -o OUT.glb|OUT.gltf [options]
+                                   write glTF 2.0 for Blender and game engines: the mesh with
+                                   normals, its skin (one node per joint under "Armature") and
+                                   every clip as an animation named after its file
+      --skel S --weights W         a bare mesh's rig (a project brings its own)
+      --anim CLIP.a3d              a clip to include; may be repeated (a project's clip is
+                                   always included)
+      --up y|z                     the mesh's up axis (default y: coordinates kept); z turns
+                                   a Z-up mesh into glTF's Y-up
   animate3d render PROJECT_OR_MESH -o OUT.avi [options]
                                    record an AVI off screen (under xvfb-run without a
                                    display); a bare mesh turns once around over the frames
@@ -994,6 +1004,124 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   return kExitOk;
 }
 
+int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<std::filesystem::path> input, output, skel, weights_file;
+  std::vector<std::filesystem::path> anims;
+  bool z_up = false;
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "-o" || arg == "--out") {
+      output = cursor.value_of(arg);
+    } else if (arg == "--skel") {
+      skel = cursor.value_of(arg);
+    } else if (arg == "--weights") {
+      weights_file = cursor.value_of(arg);
+    } else if (arg == "--anim") {
+      anims.push_back(cursor.value_of(arg));
+    } else if (arg == "--up") {
+      const std::string& axis = cursor.value_of(arg);
+      if (axis != "y" && axis != "z") throw UsageError("--up takes y or z, not '" + axis + "'");
+      z_up = axis == "z";
+    } else if (arg.starts_with("-")) {
+      throw UsageError("export: unknown option " + arg);
+    } else {
+      take_operand(input, arg, "export takes one PROJECT_OR_MESH");
+    }
+  }
+  if (!input) throw UsageError("export needs a project (NAME.a3dproj) or a MESH");
+  if (!output) throw UsageError("export needs -o OUT.glb or OUT.gltf");
+  std::string extension = output->extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  if (extension != ".glb" && extension != ".gltf")
+    throw UsageError("-o must name a .glb or .gltf file, not '" + output->string() + "'");
+  if (skel.has_value() != weights_file.has_value())
+    throw UsageError("--skel and --weights go together");
+  const bool project_input = is_project_path(*input);
+  if (project_input && skel)
+    throw UsageError("a project brings its own rig; --skel and --weights are for a bare mesh");
+  if (!anims.empty() && !project_input && !skel)
+    throw UsageError("--anim needs a rig: --skel and --weights, or a project");
+
+  RawMesh mesh;
+  std::string mesh_name;
+  std::optional<Skeleton> skeleton;
+  std::optional<SkinWeights> weights;
+  std::vector<ProjectClip> clips;
+  if (project_input) {
+    LoadedProject loaded;
+    try {
+      loaded = load_project(*input);
+    } catch (const ProjectError& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitBadInput;
+    }
+    for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
+    mesh = std::move(loaded.mesh);
+    mesh_name = std::filesystem::path(loaded.project.mesh_name).stem().string();
+    if (loaded.project.skeleton && loaded.project.weights) {
+      skeleton = std::move(loaded.project.skeleton);
+      weights = std::move(loaded.project.weights);
+      clips = std::move(loaded.project.clips);
+    } else if (loaded.project.skeleton || !anims.empty()) {
+      err << "animate3d: " << input->string()
+          << ": the project has no complete rig (skeleton and weights) to export\n";
+      return kExitBadInput;
+    }
+  } else {
+    std::optional<RawMesh> read = read_command_mesh(*input, err);
+    if (!read) return kExitBadInput;
+    mesh = std::move(*read);
+    mesh_name = input->stem().string();
+  }
+  try {
+    if (skel) {
+      skeleton = read_skeleton(*skel);
+      weights = read_skin_weights(*weights_file, *skeleton);
+    }
+    for (const auto& anim : anims) clips.push_back({anim.stem().string(), read_clip(anim)});
+  } catch (const TextFileError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  if (skeleton) {
+    if (const std::string problem = check_skin_weights(*weights, *skeleton, mesh.positions.size());
+        !problem.empty()) {
+      err << "animate3d: " << (weights_file ? weights_file->string() : input->string())
+          << " does not fit the mesh " << input->string() << ": " << problem << '\n';
+      return kExitBadInput;
+    }
+  }
+
+  GltfExportInput request;
+  request.mesh = &mesh;
+  request.mesh_name = mesh_name;
+  request.skeleton = skeleton ? &*skeleton : nullptr;
+  request.weights = weights ? &*weights : nullptr;
+  for (const ProjectClip& clip : clips) request.clips.push_back({clip.name, &clip.clip});
+  request.z_up = z_up;
+  const auto start = std::chrono::steady_clock::now();
+  GltfExportReport report;
+  try {
+    report = export_gltf(*output, request);
+  } catch (const FileError& error) {
+    err << "animate3d: cannot write " << output->string() << ": " << error.problem() << '\n';
+    return kExitCannotWrite;
+  } catch (const std::invalid_argument& error) {
+    err << "animate3d: " << input->string() << ": " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& warning : report.warnings) err << "warning: " << warning << '\n';
+  out << output->string() << ": " << report.vertices << " vertices, " << report.triangles
+      << " triangles, " << report.joints << " joints, " << report.animations << " animations ("
+      << report.channels << " channels), written in " << std::fixed << std::setprecision(1) << ms
+      << " ms\n";
+  return kExitOk;
+}
+
 int run_mrg(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::optional<std::filesystem::path> file, graph_out;
   bool json = false;
@@ -1394,6 +1522,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "anim") return run_anim(args, out, err);
     if (command == "project") return run_project(args, out, err);
     if (command == "render") return parse_render(args, out);
+    if (command == "export") return run_export(args, out, err);
     if (command == "library") {
       try {
         return run_library(args, out, err);

@@ -15,6 +15,7 @@ add_library(a3d_engine
   image.cpp
   text_file.cpp
   worker.cpp
+  gltf_writer.cpp
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
@@ -22,7 +23,7 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswsc
 # Scene formats (glTF, FBX, COLLADA, ...) for scene_import.cpp; private, so assimp's headers
 # stay out of every other target.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
-target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE PkgConfig::STB PkgConfig::FFMPEG PkgConfig::ASSIMP a3d_warnings)
+target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::FFMPEG PkgConfig::ASSIMP a3d_warnings)
 
 if(ANIMATE3D_GUI)
   add_subdirectory(render)

@@ -37,3 +37,7 @@ endif()
 # tests/animation check the shipped files are what it makes.
 add_executable(make_sample_animation tools/make_sample_animation.cpp)
 target_link_libraries(make_sample_animation PRIVATE a3d_animation a3d_warnings)
+
+# A clip that exercises every kind of key on any skeleton (the export tests, the benchmark).
+add_executable(make_test_clip tools/make_test_clip.cpp)
+target_link_libraries(make_test_clip PRIVATE a3d_animation a3d_warnings)

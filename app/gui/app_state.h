@@ -166,9 +166,10 @@ struct AppState {
 
   std::vector<std::filesystem::path> pending_opens;  // from drops and menus, opened next frame
 
-  ProjectSession project;  // saving, unsaved changes, autosave and recovery
-  RecordSession record;    // the Record AVI dialog and its export
-  LibrarySession library;  // "Find similar" in the skeleton library
+  ProjectSession project;         // saving, unsaved changes, autosave and recovery
+  RecordSession record;           // the Record AVI dialog and its export
+  GltfExportSession gltf_export;  // the Export glTF dialog
+  LibrarySession library;         // "Find similar" in the skeleton library
 };
 
 }  // namespace a3d

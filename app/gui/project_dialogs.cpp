@@ -1,5 +1,6 @@
 #include "app/gui/project_dialogs.h"
 
+#include "app/gui/gltf_dialog.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
 
@@ -174,6 +175,7 @@ void draw_file_menu(AppState& state) {
   ImGui::Separator();
   if (ImGui::MenuItem("Record AVI...", "Ctrl+Shift+R", false, has_document))
     open_record_dialog(state);
+  if (ImGui::MenuItem("Export glTF...", nullptr, false, has_document)) open_gltf_dialog(state);
   ImGui::Separator();
   if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit(state);
   ImGui::EndMenu();
@@ -198,6 +200,7 @@ void handle_file_shortcuts(AppState& state) {
 
 void draw_project_dialogs(AppState& state) {
   draw_record_dialog(state);
+  draw_gltf_dialog(state);
   draw_save_as(state);
   draw_unsaved_prompt(state);
   draw_problems_popup(state);

@@ -99,6 +99,16 @@ struct RecordSession {
   std::chrono::steady_clock::time_point started{};
 };
 
+// File > Export glTF...: the form and the last export's outcome.
+struct GltfExportSession {
+  bool dialog_open = false;
+  std::string path;
+  bool include_clip = true;
+  bool z_up = false;
+  std::string error;   // why the last export failed
+  std::string result;  // the last file written: path, counts, time
+};
+
 // The Pipeline panel's "Find similar": the open mesh matched against the skeleton library, and
 // a match used as its rig. Both run on a worker thread, which writes only `shared`.
 struct LibrarySession {

@@ -2,6 +2,7 @@
 
 #include "animation/clip_io.h"
 #include "app/gui/application.h"
+#include "app/gui/gltf_dialog.h"
 #include "engine/file_io.h"
 
 #include <algorithm>
@@ -47,6 +48,7 @@ const std::map<std::string, Syntax>& commands() {
       {"rest", {1, 1, "w"}},
       {"screenshot", {1, 2, "ww"}},
       {"save-anim", {1, 1, "w"}},
+      {"export-gltf", {1, 3, "www"}},
       {"quit", {0, 0, ""}},
       {"expect", {1, 99, "w"}},
       {"frame-times", {1, 2, "ww"}},
@@ -335,6 +337,20 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
       return error.what();
     }
     state.log.info("Saved " + args[0]);
+    return {};
+  }
+  if (command == "export-gltf") {
+    // export-gltf OUT.glb|OUT.gltf [no-clip] [up-z]
+    bool include_clip = true, z_up = false;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "no-clip")
+        include_clip = false;
+      else if (args[i] == "up-z")
+        z_up = true;
+      else
+        return "export-gltf takes no-clip or up-z after the file, not '" + args[i] + "'";
+    }
+    if (!export_document_gltf(state, args[0], include_clip, z_up)) return state.gltf_export.error;
     return {};
   }
   if (command == "frame-times") {

@@ -199,3 +199,51 @@ if(ANIMATE3D_GUI)
   set_tests_properties(cli_info_of_an_unreadable_file_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "point_cloud.obj.*exit code 2")
 endif()
+
+# glTF export: the joint rests and clip conversion against our own skinning, and the round
+# trip through the assimp importer (weights read with assimp itself).
+pkg_check_modules(ASSIMP_FOR_TESTS REQUIRED IMPORTED_TARGET assimp)
+a3d_add_unit_test(app_gltf_export_test SOURCES gltf_export_test.cpp
+  LIBS a3d_app_core nlohmann_json::nlohmann_json PkgConfig::ASSIMP_FOR_TESTS)
+
+if(ANIMATE3D_GUI)
+  # The export checked by real clients (docs/formats.md, "glTF 2.0 export"): the Khronos
+  # glTF-Validator on every shared mesh with its rig and a clip, and Blender's importer and
+  # armature deform against `animate3d pose`. node, the validator and blender come from
+  # .ci/install-deps; when one is missing the test fails rather than passing unseen.
+  set(ANIMATE3D_GLTF_VALIDATOR "/opt/animate3d-tools/node_modules/gltf-validator" CACHE PATH
+      "The npm package gltf-validator (installed by .ci/install-deps)")
+  set(gltf_check "${CMAKE_CURRENT_SOURCE_DIR}/gltf_export_check.sh")
+  set(gltf_out "${CMAKE_BINARY_DIR}/test-output/gltf")
+  file(GLOB shared_meshes "${ANIMATE3D_TEST_DATA_DIR}/meshes/*.off")
+  foreach(mesh_file ${shared_meshes})
+    get_filename_component(mesh "${mesh_file}" NAME_WE)
+    add_test(NAME gltf_validator_accepts_${mesh}
+      COMMAND ${gltf_check} validate "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+              "${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js" "${mesh_file}")
+    set_tests_properties(gltf_validator_accepts_${mesh} PROPERTIES
+      ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}" TIMEOUT 120 LABELS gltf)
+  endforeach()
+  add_test(NAME gltf_blender_deforms_man_as_we_do
+    COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  add_test(NAME gltf_blender_deforms_the_elephant_sample_as_we_do
+    COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${CMAKE_SOURCE_DIR}/assets/elephant.off"
+            "${CMAKE_SOURCE_DIR}/assets/elephant.skel" "${CMAKE_SOURCE_DIR}/assets/elephant.weights"
+            "${CMAKE_SOURCE_DIR}/assets/elephant.a3d")
+  set_tests_properties(gltf_blender_deforms_man_as_we_do gltf_blender_deforms_the_elephant_sample_as_we_do
+    PROPERTIES TIMEOUT 180 LABELS gltf)
+endif()
+
+if(ANIMATE3D_GUI)
+  # File > Export glTF from a script in the real window; the Khronos validator then accepts both
+  # files (node and the validator as for the export tests above).
+  add_test(NAME gui_script_exports_gltf
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-sample.glb script-sample-no-clip.gltf && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> --script '${scripts}/export_gltf.txt' --size 1280x800 && node '${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js' script-sample.glb && node '${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js' script-sample-no-clip.gltf")
+  set_tests_properties(gui_script_exports_gltf PROPERTIES
+    ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}"
+    PASS_REGULAR_EXPRESSION "Exported .*script-sample.glb: 2775 vertices, 43 joints, 1 animations.*script-sample-no-clip.gltf: 0 errors, 0 warnings"
+    FAIL_REGULAR_EXPRESSION "exit code [1-9]|[1-9][0-9]* (errors|warnings)"
+    TIMEOUT 120 LABELS gui)
+endif()

@@ -1,0 +1,138 @@
+#include "app/gui/gltf_dialog.h"
+
+#include "app/gltf_export.h"
+#include "engine/file_io.h"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace a3d {
+
+void open_gltf_dialog(AppState& state) {
+  GltfExportSession& session = state.gltf_export;
+  session.dialog_open = true;
+  session.error.clear();
+  session.result.clear();
+  if (!state.document) return;
+  const Document& document = *state.document;
+  std::filesystem::path beside = document.file.project.empty()
+                                     ? std::filesystem::absolute(document.mesh.file)
+                                     : document.file.project;
+  session.path = beside.replace_extension(".glb").string();
+  session.include_clip = document.animation.has_value();
+}
+
+bool export_document_gltf(AppState& state, const std::filesystem::path& file, bool include_clip,
+                          bool z_up) {
+  GltfExportSession& session = state.gltf_export;
+  session.error.clear();
+  session.result.clear();
+  if (!state.document) {
+    session.error = "No model to export: open one first.";
+    state.log.error(session.error);
+    return false;
+  }
+  const Document& document = *state.document;
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".glb" && extension != ".gltf") {
+    session.error = file.string() + ": a glTF file ends in .glb or .gltf";
+    state.log.error(session.error);
+    return false;
+  }
+  GltfExportInput input;
+  input.mesh = &document.mesh.raw;
+  input.mesh_name = document.mesh.file.stem().string();
+  input.z_up = z_up;
+  const bool rigged =
+      document.rig && document.rig->weights.vertices.size() == document.mesh.raw.positions.size();
+  if (rigged) {
+    input.skeleton = &document.rig->skeleton;
+    input.weights = &document.rig->weights;
+    if (include_clip && document.animation) {
+      const std::string name = document.animation->file.empty()
+                                   ? std::string("clip")
+                                   : document.animation->file.stem().string();
+      input.clips.push_back({name, document.animation->clip.get()});
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const GltfExportReport report = export_gltf(file, input);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    for (const auto& warning : report.warnings) state.log.warning(warning);
+    char text[512];
+    std::snprintf(text, sizeof text, "%s: %zu vertices, %zu joints, %zu animations, in %.1f ms",
+                  file.string().c_str(), report.vertices, report.joints, report.animations, ms);
+    session.result = text;
+    state.log.info("Exported " + session.result);
+    return true;
+  } catch (const FileError& error) {
+    session.error = "Cannot write " + file.string() + ": " + error.problem();
+  } catch (const std::exception& error) {
+    session.error = "Export failed: " + std::string(error.what());
+  }
+  state.log.error(session.error);
+  return false;
+}
+
+void draw_gltf_dialog(AppState& state) {
+  GltfExportSession& session = state.gltf_export;
+  if (!session.dialog_open) return;
+  ImGui::OpenPopup("Export glTF");
+  const ImGuiViewport* screen = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(
+      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
+  if (!ImGui::BeginPopupModal("Export glTF", nullptr, ImGuiWindowFlags_NoResize)) return;
+  const bool rigged = state.document && state.document->rig;
+  const bool has_clip = rigged && state.document->animation;
+  ImGui::SetNextItemWidth(420.0f);
+  ImGui::InputText("File (.glb or .gltf)", &session.path);
+  ImGui::TextDisabled(rigged ? "The mesh with normals, its skin (one node per joint) and:"
+                             : "The mesh with normals (no rig to export yet).");
+  ImGui::BeginDisabled(!has_clip);
+  std::string clip_label = "Clip";
+  if (has_clip) {
+    const Animation& animation = *state.document->animation;
+    clip_label = (animation.file.empty() ? std::string("clip") : animation.file.stem().string()) +
+                 " (frames " + std::to_string(animation.clip->first_frame) + "-" +
+                 std::to_string(animation.clip->last_frame) + ")";
+  }
+  bool include = has_clip && session.include_clip;
+  if (ImGui::Checkbox(clip_label.c_str(), &include)) session.include_clip = include;
+  ImGui::EndDisabled();
+  int up = session.z_up ? 1 : 0;
+  ImGui::TextUnformatted("The mesh's up axis:");
+  ImGui::SameLine();
+  ImGui::RadioButton("Y (kept)", &up, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("Z (turned to glTF's Y-up)", &up, 1);
+  session.z_up = up == 1;
+  if (!session.error.empty()) {
+    ImGui::PushTextWrapPos(540.0f);
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.40f, 1.0f), "%s", session.error.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  if (!session.result.empty()) {
+    ImGui::PushTextWrapPos(540.0f);
+    ImGui::TextColored(ImVec4(0.55f, 0.85f, 0.55f, 1.0f), "Exported %s", session.result.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  ImGui::Separator();
+  if (ImGui::Button("Export", ImVec2(120, 0)))
+    export_document_gltf(state, session.path, session.include_clip, session.z_up);
+  ImGui::SameLine();
+  if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGuiKey_Escape)) {
+    session.dialog_open = false;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndPopup();
+}
+
+}  // namespace a3d

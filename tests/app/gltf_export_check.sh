@@ -1,0 +1,54 @@
+#!/bin/sh
+# gltf_export_check.sh validate|blender OUT_DIR ANIMATE3D MAKE_TEST_CLIP CHECKER MESH [SKEL WEIGHTS CLIP]
+#
+# Exports MESH with its rig and a clip and checks the file with a real client:
+#   validate  the Khronos glTF-Validator (CHECKER: tests/app/gltf_validate.js, run with node):
+#             no errors, no warnings, for the .glb and the .gltf;
+#   blender   Blender's importer and armature deform (CHECKER: tests/app/blender_gltf_check.py)
+#             against `animate3d pose` at three frames.
+# Without SKEL WEIGHTS CLIP the mesh is rigged with `animate3d rig` and given a 24-frame clip
+# by make_test_clip. A missing node or blender fails the test: CI installs both.
+set -eu
+mode="$1"; out="$2"; animate3d="$3"; make_clip="$4"; checker="$5"; mesh="$6"
+name=$(basename "$mesh"); name="${name%.*}"
+dir="$out/$name-$mode"
+rm -rf "$dir"; mkdir -p "$dir"
+if [ $# -ge 9 ]; then
+  skel="$7"; weights="$8"; clip="$9"
+else
+  "$animate3d" rig "$mesh" --out "$dir" > /dev/null
+  skel="$dir/$name.skel"; weights="$dir/$name.weights"; clip="$dir/$name-clip.a3d"
+  "$make_clip" "$skel" "$clip" --frames 24
+fi
+"$animate3d" export "$mesh" --skel "$skel" --weights "$weights" --anim "$clip" -o "$dir/$name.glb"
+case "$mode" in
+  validate)
+    command -v node > /dev/null || { echo "node (Debian package nodejs) is missing: run .ci/install-deps"; exit 1; }
+    node "$checker" "$dir/$name.glb"
+    "$animate3d" export "$mesh" --skel "$skel" --weights "$weights" --anim "$clip" -o "$dir/$name.gltf"
+    node "$checker" "$dir/$name.gltf"
+    "$animate3d" export "$mesh" -o "$dir/$name-mesh-only.glb"
+    node "$checker" "$dir/$name-mesh-only.glb"
+    ;;
+  blender)
+    command -v blender > /dev/null || { echo "blender (Debian package blender) is missing: run .ci/install-deps"; exit 1; }
+    fps=$(awk '$1 == "frame_rate" { print $2; exit }' "$clip")
+    first=$(awk '$1 == "range" { print $2; exit }' "$clip")
+    last=$(awk '$1 == "range" { print $3; exit }' "$clip")
+    "$animate3d" pose "$mesh" --skel "$skel" --weights "$weights" -o "$dir/rest.obj" > /dev/null
+    frames=""
+    for frame in "$first" $(( (first + last) / 2 + 1 )) $(( last - 2 )); do
+      "$animate3d" pose "$mesh" --skel "$skel" --weights "$weights" --anim "$clip" --frame "$frame" \
+        -o "$dir/frame-$frame.obj" > /dev/null
+      frames="$frames $frame $dir/frame-$frame.obj"
+    done
+    status=0
+    # shellcheck disable=SC2086
+    blender -b --factory-startup --python-exit-code 1 --python "$checker" -- \
+      "$dir/$name.glb" "$skel" "$weights" "$dir/rest.obj" "$first" "$last" "$fps" $frames \
+      > "$dir/blender.log" 2>&1 || status=$?
+    grep -v "^Read prefs\|^Blender quit\|^$" "$dir/blender.log" || true
+    exit "$status"
+    ;;
+  *) echo "gltf_export_check.sh: mode validate or blender, not $mode"; exit 1 ;;
+esac

@@ -1,0 +1,379 @@
+#include "app/gltf_export.h"
+
+#include "animation/clip_io.h"
+#include "animation/pose.h"
+#include "app/cli.h"
+#include "engine/file_io.h"
+#include "engine/mesh_io.h"
+#include "engine/scene_import.h"
+#include "skeleton/skeleton_io.h"
+#include "skeleton/weights_io.h"
+
+#include "tests/test_support.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <doctest/doctest.h>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace a3d {
+namespace {
+
+// A small tree: a root with a long spine (two joints) and a short arm, and a leaf.
+Skeleton small_skeleton() {
+  Skeleton s;
+  s.joints = {{"root", -1, {0.0, 0.0, 0.0}, 0.1},  {"spine1", 0, {0.0, 0.0, 1.0}, 0.1},
+              {"spine2", 1, {0.3, 0.0, 2.0}, 0.1}, {"head", 2, {0.3, 0.5, 2.5}, 0.1},
+              {"arm", 0, {1.0, 0.0, 0.0}, 0.1},    {"hand", 4, {1.0, -1.0, 0.0}, 0.1}};
+  return s;
+}
+
+glm::dmat4 trs(const glm::dvec3& t, const glm::dquat& r, const glm::dvec3& s) {
+  return glm::scale(glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(r), s);
+}
+
+double max_difference(const glm::dmat4& a, const glm::dmat4& b) {
+  double d = 0.0;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) d = std::max(d, std::abs(a[c][r] - b[c][r]));
+  return d;
+}
+
+// The glTF nodes' global transforms at sample `index` of every channel (rest where a joint
+// has none).
+std::vector<glm::dmat4> node_globals(const GltfScene& scene, const GltfAnimation* animation,
+                                     std::size_t index) {
+  std::vector<glm::dvec3> t, s;
+  std::vector<glm::dquat> r;
+  for (const GltfJoint& joint : scene.joints) {
+    t.push_back(joint.translation);
+    r.push_back(joint.rotation);
+    s.push_back(glm::dvec3(1.0));
+  }
+  if (animation)
+    for (const GltfChannel& channel : animation->channels) {
+      const glm::dvec4& v = channel.values.at(index);
+      const std::size_t j = std::size_t(channel.joint);
+      if (channel.path == GltfPath::kTranslation) t[j] = glm::dvec3(v);
+      if (channel.path == GltfPath::kScale) s[j] = glm::dvec3(v);
+      if (channel.path == GltfPath::kRotation) r[j] = glm::dquat(v.w, v.x, v.y, v.z);
+    }
+  std::vector<glm::dmat4> globals;
+  for (std::size_t j = 0; j < scene.joints.size(); ++j) {
+    const glm::dmat4 local = trs(t[j], r[j], s[j]);
+    const int parent = scene.joints[j].parent;
+    globals.push_back(parent >= 0 ? globals[std::size_t(parent)] * local : local);
+  }
+  return globals;
+}
+
+RawMesh one_triangle_per_joint(const Skeleton& skeleton, SkinWeights& weights) {
+  RawMesh mesh;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const glm::vec3 p(skeleton.joints[j].position);
+    const int first = int(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(),
+                          {p + glm::vec3(0.1f, 0, 0), p + glm::vec3(0, 0.1f, 0), p});
+    mesh.triangles.push_back({first, first + 1, first + 2});
+    for (int k = 0; k < 3; ++k) {
+      VertexInfluences v;
+      const int parent = skeleton.joints[j].parent;
+      v.joint = {parent >= 0 ? parent : int(j), -1, -1, -1};
+      v.weight = {1.0f, 0, 0, 0};
+      if (k == 2 && parent >= 0) {
+        v.joint = {parent, 0, -1, -1};
+        v.weight = {0.7f, 0.3f, 0, 0};
+      }
+      weights.vertices.push_back(v);
+    }
+  }
+  return mesh;
+}
+
+}  // namespace
+
+TEST_CASE("main children are the largest subtrees, then the farthest") {
+  const std::vector<int> main = main_children(small_skeleton());
+  CHECK(main == std::vector<int>{1, 2, 3, -1, 5, -1});
+  Skeleton tie;
+  tie.joints = {{"root", -1, {0, 0, 0}, 1}, {"near", 0, {0, 1, 0}, 1}, {"far", 0, {0, 0, 3}, 1}};
+  CHECK(main_children(tie) == std::vector<int>{2, -1, -1});
+}
+
+TEST_CASE("each joint's rest +Y points along its bone to its main child; ends keep the parent's") {
+  const Skeleton skeleton = small_skeleton();
+  const std::vector<glm::dquat> rests = joint_rest_rotations(skeleton);
+  const std::vector<int> main = main_children(skeleton);
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    CHECK(std::abs(glm::length(rests[j]) - 1.0) < 1e-12);
+    if (main[j] < 0) {
+      const int parent = skeleton.joints[j].parent;
+      CHECK(max_difference(glm::mat4_cast(rests[j]), glm::mat4_cast(rests[std::size_t(parent)])) <
+            1e-12);
+      continue;
+    }
+    const glm::dvec3 bone = glm::normalize(skeleton.joints[std::size_t(main[j])].position -
+                                           skeleton.joints[j].position);
+    CHECK(glm::length(rests[j] * glm::dvec3(0, 1, 0) - bone) < 1e-12);
+  }
+  // A bone pointing straight down (opposite +Y) still gets a proper rotation.
+  Skeleton down;
+  down.joints = {{"root", -1, {0, 0, 0}, 1}, {"tip", 0, {0, -2, 0}, 1}};
+  const glm::dquat q = joint_rest_rotations(down)[0];
+  CHECK(glm::length(q * glm::dvec3(0, 1, 0) - glm::dvec3(0, -1, 0)) < 1e-9);
+}
+
+TEST_CASE("the glTF nodes skin exactly as our poses do, at rest and at every frame") {
+  const Skeleton skeleton = small_skeleton();
+  SkinWeights weights;
+  const RawMesh mesh = one_triangle_per_joint(skeleton, weights);
+  Clip clip;
+  clip.first_frame = 3;
+  clip.last_frame = 11;
+  clip.frame_rate = 12.0;
+  const char* names[] = {"root", "spine1", "spine2", "arm", "hand"};
+  int n = 0;
+  for (const char* name : names) {
+    Track track{name, {}};
+    for (int k = 0; k < 3; ++k) {
+      Key key;
+      key.frame = 3 + 4 * k;
+      key.interpolation = Interpolation::kSmooth;  // baked: a sample at every frame
+      key.value.rotation =
+          glm::angleAxis(0.4 * std::sin(k + n), glm::normalize(glm::dvec3(1, n, 2)));
+      key.value.translation = glm::dvec3(0.1 * k, -0.05 * n, 0.02);
+      key.value.scale = glm::dvec3(1.0 + 0.1 * k);
+      track.keys.push_back(key);
+    }
+    clip.tracks.push_back(track);
+    ++n;
+  }
+  for (bool z_up : {false, true}) {
+    CAPTURE(z_up);
+    GltfExportInput input;
+    input.mesh = &mesh;
+    input.skeleton = &skeleton;
+    input.weights = &weights;
+    input.clips = {{"wave", &clip}};
+    input.z_up = z_up;
+    GltfExportReport report;
+    const GltfScene scene = build_gltf_scene(input, &report);
+    REQUIRE(scene.joints.size() == skeleton.joints.size());
+    REQUIRE(scene.animations.size() == 1);
+    CHECK(report.channels == scene.animations[0].channels.size());
+    // The turn --up z applies: (x, y, z) -> (x, z, -y).
+    glm::dmat4 turn(1.0);
+    if (z_up) turn = glm::rotate(glm::dmat4(1.0), -glm::half_pi<double>(), glm::dvec3(1, 0, 0));
+    CHECK(glm::length(glm::dvec3(turn * glm::dvec4(1, 2, 3, 1)) -
+                      (z_up ? glm::dvec3(1, 3, -2) : glm::dvec3(1, 2, 3))) < 1e-12);
+
+    // Rest: N_j * IBM_j is the identity.
+    const std::vector<glm::dmat4> rest = node_globals(scene, nullptr, 0);
+    for (std::size_t j = 0; j < rest.size(); ++j)
+      CHECK(max_difference(rest[j] * scene.inverse_bind[j], glm::dmat4(1.0)) < 1e-12);
+
+    const BoundClip bound = bind_clip(clip, skeleton);
+    for (const GltfChannel& channel : scene.animations[0].channels) {
+      REQUIRE(channel.times.size() == 9);  // smooth keys: baked at frames 3..11
+      CHECK(channel.interpolation == GltfInterpolation::kLinear);
+      CHECK(channel.times.front() == 0.0f);
+      CHECK(channel.times.back() == doctest::Approx(8.0 / 12.0));
+    }
+    for (int frame = 3; frame <= 11; ++frame) {
+      CAPTURE(frame);
+      Pose pose = Pose::rest(skeleton);
+      evaluate_pose(bound, frame, pose);
+      const std::vector<glm::dmat4> ours = compute_skinning_transforms(skeleton, pose);
+      const std::vector<glm::dmat4> nodes =
+          node_globals(scene, &scene.animations[0], std::size_t(frame - 3));
+      for (std::size_t j = 0; j < ours.size(); ++j) {
+        CAPTURE(j);
+        const glm::dmat4 expected = turn * ours[j] * glm::inverse(turn);
+        CHECK(max_difference(nodes[j] * scene.inverse_bind[j], expected) < 1e-9);
+      }
+    }
+  }
+}
+
+TEST_CASE("linear and constant tracks keep their keys as LINEAR and STEP channels") {
+  const Skeleton skeleton = small_skeleton();
+  SkinWeights weights;
+  const RawMesh mesh = one_triangle_per_joint(skeleton, weights);
+  Clip clip;
+  clip.first_frame = 1;
+  clip.last_frame = 24;
+  Track linear{"spine1", {}}, constant{"arm", {}};
+  for (int frame : {5, 12, 20}) {
+    Key key;
+    key.frame = frame;
+    key.value.rotation = glm::angleAxis(0.02 * frame, glm::dvec3(0, 0, 1));
+    key.interpolation = Interpolation::kLinear;
+    linear.keys.push_back(key);
+    key.interpolation = Interpolation::kConstant;
+    constant.keys.push_back(key);
+  }
+  clip.tracks = {linear, constant, Track{"no_such_joint", {Key{}}}};
+  GltfExportInput input;
+  input.mesh = &mesh;
+  input.skeleton = &skeleton;
+  input.weights = &weights;
+  input.clips = {{"steps", &clip}};
+  GltfExportReport report;
+  const GltfScene scene = build_gltf_scene(input, &report);
+  REQUIRE(scene.animations.size() == 1);
+  REQUIRE(scene.animations[0].channels.size() == 2);  // rotations only: nothing moves
+  const GltfChannel& a = scene.animations[0].channels[0];
+  const GltfChannel& b = scene.animations[0].channels[1];
+  CHECK(a.interpolation == GltfInterpolation::kLinear);
+  CHECK(b.interpolation == GltfInterpolation::kStep);
+  // The range's ends, then the keys inside it: frames 1, 5, 12, 20, 24.
+  const std::vector<float> times{0.0f, 4.0f / 24, 11.0f / 24, 19.0f / 24, 23.0f / 24};
+  REQUIRE(a.times.size() == times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) CHECK(a.times[i] == doctest::Approx(times[i]));
+  CHECK(b.times == a.times);
+  REQUIRE(report.warnings.size() == 1);
+  CHECK(report.warnings[0].find("no_such_joint") != std::string::npos);
+}
+
+TEST_CASE("weights are normalised so that they sum to 1 as the validator sums them") {
+  std::array<int, 4> joints{3, 1, 2, -1};
+  std::array<float, 4> weights{0.5f, 0.3f, 0.2000001f, 0.0f};
+  normalize_gltf_weights(joints, weights);
+  CHECK(std::abs(double(weights[0]) + weights[1] + weights[2] + weights[3] - 1.0) < 1e-7);
+  CHECK(joints[3] == 0);
+  CHECK(weights[3] == 0.0f);
+  std::array<int, 4> none{-1, -1, -1, -1};
+  std::array<float, 4> zero{0, 0, 0, 0};
+  normalize_gltf_weights(none, zero);
+  CHECK(none == std::array<int, 4>{0, 0, 0, 0});
+  CHECK(zero[0] == 1.0f);
+}
+
+TEST_CASE("area-weighted normals are unit vectors, +Y where no triangle has area") {
+  const std::vector<glm::vec3> positions{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}};
+  const auto normals = area_weighted_normals(positions, {{0, 1, 2}});
+  CHECK(normals[0] == glm::vec3(0, 0, 1));
+  CHECK(normals[3] == glm::vec3(0, 1, 0));
+}
+
+TEST_CASE("the elephant's export reads back through our importer: vertices, joints, weights") {
+  const test::ScratchDir dir;
+  const auto assets = test::source_dir() / "assets";
+  const Skeleton skeleton = read_skeleton(assets / "elephant.skel");
+  const SkinWeights weights = read_skin_weights(assets / "elephant.weights", skeleton);
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(assets / "elephant.off", warnings);
+  const Clip clip = read_clip(assets / "elephant.a3d");
+  for (const char* name : {"elephant.glb", "elephant.gltf"}) {
+    CAPTURE(name);
+    const auto file = dir / name;
+    GltfExportInput input;
+    input.mesh = &mesh;
+    input.mesh_name = "elephant";
+    input.skeleton = &skeleton;
+    input.weights = &weights;
+    input.clips = {{"elephant", &clip}};
+    const GltfExportReport report = export_gltf(file, input);
+    CHECK(report.joints == skeleton.joints.size());
+    CHECK(report.animations == 1);
+
+    MeshWarnings read_warnings;
+    const ImportedScene scene = read_scene(file, read_warnings);
+    REQUIRE(scene.mesh.positions.size() == mesh.positions.size());
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+      REQUIRE(glm::length(scene.mesh.positions[v] - mesh.positions[v]) < 1e-5f);
+    CHECK(scene.mesh.triangles == mesh.triangles);
+    REQUIRE(scene.skeleton.size() == skeleton.joints.size());
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+      CAPTURE(j);
+      CHECK(scene.skeleton.names[j] == skeleton.joints[j].name);
+      CHECK(scene.skeleton.parents[j] == skeleton.joints[j].parent);
+      CHECK(glm::length(scene.skeleton.positions[j] - skeleton.joints[j].position) < 1e-5);
+    }
+
+    // The weights, straight from assimp: per vertex and joint name, within 1/255.
+    Assimp::Importer importer;
+    const aiScene* ai = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+    REQUIRE(ai != nullptr);
+    REQUIRE(ai->mNumMeshes == 1);
+    const aiMesh* m = ai->mMeshes[0];
+    REQUIRE(m->mNumVertices == mesh.positions.size());
+    std::vector<std::map<std::string, float>> read(mesh.positions.size());
+    for (unsigned b = 0; b < m->mNumBones; ++b)
+      for (unsigned w = 0; w < m->mBones[b]->mNumWeights; ++w) {
+        const aiVertexWeight& vw = m->mBones[b]->mWeights[w];
+        read[vw.mVertexId][m->mBones[b]->mName.C_Str()] += vw.mWeight;
+      }
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const VertexInfluences& ours = weights.vertices[v];
+      int count = 0;
+      for (const auto& [joint, weight] : read[v])
+        if (weight > 0.0f) ++count;
+      CHECK(count <= 4);
+      for (int k = 0; k < ours.count(); ++k) {
+        const std::string& joint_name =
+            skeleton.joints[std::size_t(ours.joint[std::size_t(k)])].name;
+        const float got = read[v].count(joint_name) ? read[v][joint_name] : 0.0f;
+        if (std::abs(got - ours.weight[std::size_t(k)]) > 1.0f / 255) {
+          FAIL_CHECK("vertex " << v << " joint " << joint_name << ": " << got << " vs "
+                               << ours.weight[std::size_t(k)]);
+          break;
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("animate3d export: a mesh alone, a rig, a project, and its errors") {
+  const test::ScratchDir dir;
+  const auto assets = test::source_dir() / "assets";
+  auto run = [](std::vector<std::string> args, std::string* err_text = nullptr) {
+    std::ostringstream out, err;
+    const int code = std::get<int>(run_command_line(args, out, err));
+    if (err_text) *err_text = err.str();
+    return code;
+  };
+  const std::string mesh = (assets / "elephant.off").string();
+  const std::string skel = (assets / "elephant.skel").string();
+  const std::string w = (assets / "elephant.weights").string();
+  const std::string anim = (assets / "elephant.a3d").string();
+  CHECK(run({"export", mesh, "-o", (dir / "bare.glb").string()}) == kExitOk);
+  MeshWarnings warnings;
+  CHECK(read_scene(dir / "bare.glb", warnings).skeleton.empty());
+  CHECK(run({"export", mesh, "--skel", skel, "--weights", w, "--anim", anim, "--up", "z", "-o",
+             (dir / "rigged.gltf").string()}) == kExitOk);
+  const auto doc = nlohmann::json::parse(read_file(dir / "rigged.gltf"));
+  CHECK(doc.at("animations").at(0).at("name") == "elephant");
+  CHECK(doc.at("nodes").at(0).at("name") == "Armature");
+  CHECK(doc.at("buffers").at(0).at("uri").get<std::string>().starts_with("data:"));
+
+  const std::string project = (dir / "walk.a3dproj").string();
+  REQUIRE(run({"project", "new", mesh, "--skel", skel, "--weights", w, "--anim", anim, "-o",
+               project}) == kExitOk);
+  CHECK(run({"export", project, "-o", (dir / "walk.glb").string()}) == kExitOk);
+  CHECK(read_scene(dir / "walk.glb", warnings).skeleton.size() == 43);
+
+  std::string err;
+  CHECK(run({"export", mesh, "-o", (dir / "x.fbx").string()}) == kExitUsage);
+  CHECK(run({"export", mesh, "--anim", anim, "-o", (dir / "x.glb").string()}) == kExitUsage);
+  CHECK(run({"export", (dir / "missing.off").string(), "-o", (dir / "x.glb").string()}, &err) ==
+        kExitBadInput);
+  CHECK(err.find("missing.off") != std::string::npos);
+  test::write_text(dir / "bad.a3d",
+                   "Animate3D2 1 keyframes\nframe_rate 24\nrange 1 10\nextrapolation sideways\n");
+  CHECK(run({"export", mesh, "--skel", skel, "--weights", w, "--anim", (dir / "bad.a3d").string(),
+             "-o", (dir / "x.glb").string()},
+            &err) == kExitBadInput);
+  CHECK(err.find("bad.a3d:4") != std::string::npos);
+  const std::string unwritable = (dir / "no" / "such" / "dir" / "x.glb").string();
+  CHECK(run({"export", mesh, "-o", unwritable}, &err) == kExitCannotWrite);
+  CHECK(err.find(unwritable) != std::string::npos);
+  CHECK(!std::filesystem::exists(dir / "x.glb"));
+}
+
+}  // namespace a3d
