@@ -232,7 +232,13 @@ if(ANIMATE3D_GUI)
             "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${CMAKE_SOURCE_DIR}/assets/elephant.off"
             "${CMAKE_SOURCE_DIR}/assets/elephant.skel" "${CMAKE_SOURCE_DIR}/assets/elephant.weights"
             "${CMAKE_SOURCE_DIR}/assets/elephant.a3d")
+  # man.off is Z-up (he lies on his back in a Y-up viewer): --up z stands him up in Blender.
+  add_test(NAME gltf_blender_deforms_man_turned_z_up_as_we_do
+    COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  set_tests_properties(gltf_blender_deforms_man_turned_z_up_as_we_do PROPERTIES ENVIRONMENT "A3D_EXPORT_UP=z")
   set_tests_properties(gltf_blender_deforms_man_as_we_do gltf_blender_deforms_the_elephant_sample_as_we_do
+                       gltf_blender_deforms_man_turned_z_up_as_we_do
     PROPERTIES TIMEOUT 180 LABELS gltf)
 endif()
 

@@ -5,11 +5,14 @@
 #       EXPORT.glb SKEL WEIGHTS REST.obj FIRST LAST FPS FRAME POSED.obj [FRAME POSED.obj ...]
 #
 # SKEL and WEIGHTS are the rig's files; REST.obj is the mesh at rest and each POSED.obj the
-# mesh at that clip frame, both written by `animate3d pose` (in the export's coordinates).
+# mesh at that clip frame, both written by `animate3d pose` (in the mesh's coordinates). With
+# A3D_EXPORT_UP=z in the environment the export was made with --up z: (x, y, z) became glTF's
+# (x, z, -y), which Blender's Y-up to Z-up conversion turns back into (x, y, z).
 # Checks: one bone per joint with our names; one vertex group per joint the weights use; at
 # most 4 influences per vertex; the action spans the clip's frames; at each FRAME, every
 # vertex of Blender's deformed mesh within 0.1% of the bounding-box diagonal of ours. Any
 # failure raises, and --python-exit-code 1 makes Blender exit 1.
+import os
 import sys
 
 import bpy
@@ -63,6 +66,8 @@ def read_used_joints(weights):
 
 
 def to_blender(p):  # glTF Y-up (x, y, z) -> Blender Z-up (x, -z, y), as the importer converts
+    if os.environ.get("A3D_EXPORT_UP") == "z":
+        return mathutils.Vector(p)
     return mathutils.Vector((p[0], -p[2], p[1]))
 
 

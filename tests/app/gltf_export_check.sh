@@ -11,7 +11,7 @@
 set -eu
 mode="$1"; out="$2"; animate3d="$3"; make_clip="$4"; checker="$5"; mesh="$6"
 name=$(basename "$mesh"); name="${name%.*}"
-dir="$out/$name-$mode"
+dir="$out/$name-$mode-up-${A3D_EXPORT_UP:-y}"
 rm -rf "$dir"; mkdir -p "$dir"
 if [ $# -ge 9 ]; then
   skel="$7"; weights="$8"; clip="$9"
@@ -20,7 +20,9 @@ else
   skel="$dir/$name.skel"; weights="$dir/$name.weights"; clip="$dir/$name-clip.a3d"
   "$make_clip" "$skel" "$clip" --frames 24
 fi
-"$animate3d" export "$mesh" --skel "$skel" --weights "$weights" --anim "$clip" -o "$dir/$name.glb"
+# A3D_EXPORT_UP=z exports with --up z (the Blender check then expects a Z-up mesh).
+"$animate3d" export "$mesh" --skel "$skel" --weights "$weights" --anim "$clip" \
+  --up "${A3D_EXPORT_UP:-y}" -o "$dir/$name.glb"
 case "$mode" in
   validate)
     command -v node > /dev/null || { echo "node (Debian package nodejs) is missing: run .ci/install-deps"; exit 1; }

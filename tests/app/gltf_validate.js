@@ -53,7 +53,7 @@ validator
                     message.message);
       if (report.info)
         console.log(`  ${report.info.totalVertexCount} vertices, ${report.info.animationCount} ` +
-                    `animations, ${report.info.skinCount} skins, ${report.info.nodeCount} nodes`);
+                    'animations');
       process.exit(issues.numErrors === 0 && issues.numWarnings === 0 ? 0 : 1);
     })
     .catch((error) => {
