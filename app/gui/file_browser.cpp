@@ -75,7 +75,7 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
       }
     }
     if (browser.listing.entries.empty() && browser.listing.problem.empty()) {
-      ImGui::TextDisabled("No folders, .off/.obj files or .a3dproj projects here.");
+      ImGui::TextDisabled("No folders, meshes or .a3dproj projects here.");
     }
     ImGui::EndChild();
     if (enter) change_directory(browser, *enter);

@@ -226,7 +226,12 @@ if(ANIMATE3D_GUI)
   # glTF-Validator on every shared mesh with its rig and a clip, and Blender's importer and
   # armature deform against `animate3d pose`. node, the validator and blender come from
   # .ci/install-deps; when one is missing the test fails rather than passing unseen.
-  set(ANIMATE3D_GLTF_VALIDATOR "/opt/animate3d-tools/node_modules/gltf-validator" CACHE PATH
+  # Where .ci/install-deps puts it: /opt/animate3d-tools, or under $HOME when /opt is closed.
+  set(validator_default "/opt/animate3d-tools/node_modules/gltf-validator")
+  if(NOT EXISTS "${validator_default}" AND EXISTS "$ENV{HOME}/.cache/animate3d/tools/node_modules/gltf-validator")
+    set(validator_default "$ENV{HOME}/.cache/animate3d/tools/node_modules/gltf-validator")
+  endif()
+  set(ANIMATE3D_GLTF_VALIDATOR "${validator_default}" CACHE PATH
       "The npm package gltf-validator (installed by .ci/install-deps)")
   set(gltf_check "${CMAKE_CURRENT_SOURCE_DIR}/gltf_export_check.sh")
   set(gltf_out "${CMAKE_BINARY_DIR}/test-output/gltf")
