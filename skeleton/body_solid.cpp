@@ -14,17 +14,6 @@
 namespace a3d {
 namespace {
 
-std::array<std::ptrdiff_t, 26> neighbour_steps(const glm::ivec3& size) {
-  std::array<std::ptrdiff_t, 26> step{};
-  int k = 0;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (dx || dy || dz)
-          step[std::size_t(k++)] = (std::ptrdiff_t(dz) * size.y + dy) * size.x + dx;
-  return step;
-}
-
 bool on_border(const VoxelGrid& grid, std::size_t i) {
   const glm::ivec3 c = grid.coordinates(i);
   return c.x == 0 || c.y == 0 || c.z == 0 || c.x + 1 == grid.size.x || c.y + 1 == grid.size.y ||

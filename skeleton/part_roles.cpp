@@ -260,15 +260,7 @@ PartContacts find_part_contacts(const RawMesh& mesh, const MeshParts& parts,
     }
   // Breadth first from every part at once through empty voxels: fronts of two parts that meet
   // within the allowed gap are a contact across it.
-  std::array<std::ptrdiff_t, 26> step;
-  {
-    int k = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (dx || dy || dz)
-            step[std::size_t(k++)] = (std::ptrdiff_t(dz) * grid.size.y + dy) * grid.size.x + dx;
-  }
+  const std::array<std::ptrdiff_t, 26> step = neighbour_steps(grid.size);
   for (int layer = 0; !frontier.empty(); ++layer) {
     progress.check();
     std::vector<std::uint32_t> next;

@@ -380,15 +380,7 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
   if (restored) *restored = 0;
   const VoxelGrid& grid = solid.grid;
   if (skeleton.points.empty() || solid.inside_count == 0) return skeleton;
-  std::array<std::ptrdiff_t, 26> step{};
-  {
-    int k = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (dx || dy || dz)
-            step[std::size_t(k++)] = (std::ptrdiff_t(dz) * grid.size.y + dy) * grid.size.x + dx;
-  }
+  const std::array<std::ptrdiff_t, 26> step = neighbour_steps(grid.size);
   auto interior = [&](std::size_t i) {
     const glm::ivec3 c = grid.coordinates(i);
     return c.x > 0 && c.y > 0 && c.z > 0 && c.x + 1 < grid.size.x && c.y + 1 < grid.size.y &&

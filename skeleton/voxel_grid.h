@@ -49,6 +49,19 @@ VoxelGrid sub_grid(const VoxelGrid& grid, const glm::ivec3& first, const glm::iv
 VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int resolution,
                           int padding = 2);
 
+// The index offsets of a voxel's 26 neighbours in a grid of `size` (x fastest), z, y, x from
+// -1 to 1: valid for any voxel off the grid's border.
+inline std::array<std::ptrdiff_t, 26> neighbour_steps(const glm::ivec3& size) {
+  std::array<std::ptrdiff_t, 26> step{};
+  int k = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz)
+          step[std::size_t(k++)] = (std::ptrdiff_t(dz) * size.y + dy) * size.x + dx;
+  return step;
+}
+
 // One byte a voxel: 1 inside the solid, 0 outside.
 struct SolidVoxels {
   VoxelGrid grid;
