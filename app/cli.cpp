@@ -47,11 +47,14 @@ Usage:
       --size WxH                   window size in pixels (default 1600x960)
       --rig                        extract the skeleton when the mesh opens
       --view front|right|top       start from an axis view (numpad 1, 3, 7)
+      --up y|z                     the mesh's up axis (default: the project's, what the file
+                                   says, else guessed from the shape; View > Up Axis)
       --select JOINT               select this joint once the rig is done (with --rig),
                                    e.g. to show its weights
       --overlay LIST               show from the start, comma-separated: thinned, pruned,
                                    control, graph, wireframe, xray (see-through surface),
-                                   weights (the selected joint's weights as a heat map)
+                                   weights (the selected joint's weights as a heat map),
+                                   artist (the file's own skeleton, beside ours)
       --graph FILE.obj             also draw this line graph (OBJ v and l records, such as
                                    `mrg --graph-out` writes); may be repeated
       --viewport-only              the screenshot shows the 3D view alone
@@ -68,7 +71,9 @@ Usage:
       --autosave-seconds N         autosave unsaved changes every N seconds (default: the
                                    settings' autosave_minutes, 3; 0 turns it off)
       --dialog record|save-as      open that dialog at start (for screenshots)
-  animate3d info MESH [--json]     report what the mesh is made of, and the file's own
+  animate3d info MESH [--json] [--up y|z]
+                                   report what the mesh is made of, which way is up (what the
+                                   file says, else guessed from the shape), and the file's own
                                    skeleton when it has one (file_skeleton in the JSON)
   animate3d rig MESH [options]     extract the control skeleton and skin weights: DIR/<name>.skel
                                    and DIR/<name>.weights
@@ -89,6 +94,8 @@ Usage:
                                    the rest follow it rigidly (default: found automatically)
       --accessory-volume F         body parts under this fraction of the body's volume are
                                    accessories (default 0.005)
+      --up y|z                     the mesh's up axis, reported as up_axis in the JSON (the
+                                   skeleton does not depend on it)
       --json                       print counts, joints, weights and timings as JSON
   animate3d pose MESH --skel S --weights W [edits] -o OUT.obj
                                    bend the mesh into a pose and save it (.obj or .off)
@@ -129,9 +136,12 @@ Usage:
       --skeleton                   draw the control skeleton over the surface
       --method lbs|dqs             skinning (default: the project's, else lbs)
       --view front|right|top       an axis view instead of the three-quarter one
+      --up y|z                     the mesh's up axis (default: the project's, the file's, or
+                                   guessed from the shape)
   animate3d render --list-codecs   the encoders this FFmpeg has that an AVI can hold
   animate3d project new MESH -o NAME.a3dproj [--rig | --skel S --weights W] [--anim CLIP.a3d]
-                                   a project package: the mesh copied in, its rig and clips
+                   [--up y|z]      a project package: the mesh copied in, its rig and clips,
+                                   and the up axis if given (else the file's or the guess)
   animate3d project info NAME.a3dproj [--json]
                                    what a package holds, and what is missing or damaged
   animate3d mrg MESH [options]     the multiresolution Reeb graph (Hilaga et al. 2001), the
@@ -228,6 +238,14 @@ void take_operand(std::optional<std::filesystem::path>& operand, const std::stri
   operand = arg;
 }
 
+// --up's value: y or z.
+UpAxis take_up_axis(ArgumentCursor& cursor) {
+  const std::string& value = cursor.value_of("--up");
+  const std::optional<UpAxis> axis = parse_up_axis(value);
+  if (!axis) throw UsageError("--up takes y or z, not '" + value + "'");
+  return *axis;
+}
+
 // `open` options from args[first] on; with no command the file may be left out (the sample).
 GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, bool needs_file) {
   GuiRequest request;
@@ -236,6 +254,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
     const std::string& arg = cursor.take();
     if (arg == "--screenshot") {
       request.screenshot = cursor.value_of(arg);
+    } else if (arg == "--up") {
+      request.up = take_up_axis(cursor);
     } else if (arg == "--rig") {
       request.rig = true;
     } else if (arg == "--select") {
@@ -255,9 +275,10 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
         const std::size_t comma = std::min(list.find(',', start), list.size());
         const std::string name = list.substr(start, comma - start);
         if (name != "thinned" && name != "pruned" && name != "control" && name != "graph" &&
-            name != "wireframe" && name != "xray" && name != "weights") {
+            name != "wireframe" && name != "xray" && name != "weights" && name != "artist") {
           throw UsageError(
-              "--overlay takes thinned, pruned, control, graph, wireframe, xray or weights, not '" +
+              "--overlay takes thinned, pruned, control, graph, wireframe, xray, weights or "
+              "artist, not '" +
               name + "'");
         }
         request.overlays.push_back(name);
@@ -324,23 +345,32 @@ nlohmann::json to_json(const glm::vec3& v) {
   return {v.x, v.y, v.z};
 }
 
-// The mesh a command works on; an unreadable one is reported on `err` (file, line, problem).
-std::optional<RawMesh> read_input_mesh(const std::filesystem::path& file, MeshWarnings& warnings,
-                                       std::ostream& err) {
+// The mesh file a command works on; an unreadable one is reported on `err` (file, line,
+// problem).
+std::optional<ImportedScene> read_input_scene(const std::filesystem::path& file,
+                                              MeshWarnings& warnings, std::ostream& err) {
   try {
-    return read_raw_mesh(file, warnings);
+    return read_mesh_file(file, warnings);
   } catch (const MeshReadError& error) {
     err << "animate3d: " << error.what() << '\n';
     return std::nullopt;
   }
 }
 
-// The mesh a command works on, its warnings printed to `err`.
-std::optional<RawMesh> read_command_mesh(const std::filesystem::path& file, std::ostream& err) {
+// The same, its warnings printed to `err`.
+std::optional<ImportedScene> read_command_scene(const std::filesystem::path& file,
+                                                std::ostream& err) {
   MeshWarnings warnings;
-  std::optional<RawMesh> mesh = read_input_mesh(file, warnings, err);
+  std::optional<ImportedScene> scene = read_input_scene(file, warnings, err);
   for (const auto& warning : warnings) err << "warning: " << warning << '\n';
-  return mesh;
+  return scene;
+}
+
+// The surface alone.
+std::optional<RawMesh> read_command_mesh(const std::filesystem::path& file, std::ostream& err) {
+  std::optional<ImportedScene> scene = read_command_scene(file, err);
+  if (!scene) return std::nullopt;
+  return std::move(scene->mesh);
 }
 
 void print_report_text(const std::filesystem::path& file, const MeshReport& report,
@@ -366,14 +396,19 @@ void print_report_text(const std::filesystem::path& file, const MeshReport& repo
 
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::optional<std::filesystem::path> file;
+  std::optional<UpAxis> up;
   bool json = false;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--json") {
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--json") {
       json = true;
-    } else if (args[i].starts_with("--")) {
-      throw UsageError("info: unknown option " + args[i]);
+    } else if (arg == "--up") {
+      up = take_up_axis(cursor);
+    } else if (arg.starts_with("--")) {
+      throw UsageError("info: unknown option " + arg);
     } else {
-      take_operand(file, args[i], "info takes one MESH");
+      take_operand(file, arg, "info takes one MESH");
     }
   }
   if (!file) throw UsageError("info needs a MESH");
@@ -382,19 +417,16 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
   // Scene files may carry the artist's skeleton, which info shows beside the surface.
   std::optional<RawMesh> mesh;
   FileSkeleton file_skeleton;
-  if (is_scene_file(*file)) {
-    try {
-      ImportedScene scene = read_scene(*file, warnings);
-      mesh = std::move(scene.mesh);
-      file_skeleton = std::move(scene.skeleton);
-    } catch (const MeshReadError& error) {
-      err << "animate3d: " << error.what() << '\n';
-      return kExitBadInput;
-    }
-  } else {
-    mesh = read_input_mesh(*file, warnings, err);
+  UpAxisChoice up_axis;
+  try {
+    ImportedScene scene = read_mesh_file(*file, warnings);
+    up_axis = choose_up_axis(scene, up);
+    mesh = std::move(scene.mesh);
+    file_skeleton = std::move(scene.skeleton);
+  } catch (const MeshReadError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
   }
-  if (!mesh) return kExitBadInput;
   const MeshReport report = compute_mesh_report(*mesh);
   // The parts as the rig sees them: after clean-up, numbered as `rig --body` takes them.
   const CleanMesh clean = clean_mesh(*mesh);
@@ -413,6 +445,7 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
         {"euler_characteristic", report.euler_characteristic},
         {"bbox_min", to_json(report.bbox.min)},
         {"bbox_max", to_json(report.bbox.max)},
+        {"up_axis", up_axis_json(up_axis)},
         {"warnings", warnings},
         {"cleanup", cleanup_json(clean.report)},
         {"parts", parts_json(model.parts, model.shapes, model.roles)},
@@ -430,6 +463,8 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << doc.dump(2) << '\n';
   } else {
     print_report_text(*file, report, out);
+    out << "  " << std::left << std::setw(24) << "up axis" << (up_axis.axis == UpAxis::kZ ? 'Z' : 'Y')
+        << " (" << up_axis.source << ": " << up_axis.evidence << ")\n";
     const MeshCleanupReport& c = clean.report;
     out << "  " << std::left << std::setw(24) << "clean-up" << c.vertices_merged
         << " vertices welded, " << c.degenerate_faces_removed << " degenerate and "
@@ -464,11 +499,14 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   std::filesystem::path out_dir = ".";
   bool json = false;
   RigParams params;
+  std::optional<UpAxis> up;
   ArgumentCursor cursor(args, 1);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
     if (arg == "--json") {
       json = true;
+    } else if (arg == "--up") {
+      up = take_up_axis(cursor);
     } else if (arg == "--out") {
       out_dir = cursor.value_of(arg);
     } else if (arg == "--resolution") {
@@ -502,9 +540,10 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (!file) throw UsageError("rig needs a MESH");
 
-  const std::optional<RawMesh> mesh = read_command_mesh(*file, err);
-  if (!mesh) return kExitBadInput;
-  const RigJob job{&*mesh, params};
+  const std::optional<ImportedScene> scene = read_command_scene(*file, err);
+  if (!scene) return kExitBadInput;
+  const RawMesh* mesh = &scene->mesh;
+  const RigJob job{mesh, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw UsageError("rig: " + problem);
   RigResult result;
@@ -529,7 +568,9 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return kExitCannotWrite;
   }
   if (json) {
-    out << rig_report_json(*mesh, params, result).dump(2) << '\n';
+    nlohmann::ordered_json report = rig_report_json(*mesh, params, result);
+    report["up_axis"] = up_axis_json(choose_up_axis(*scene, up));
+    out << report.dump(2) << '\n';
   } else {
     out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "
         << result.skeleton.bone_count() << " bones (" << count_end_joints(result.skeleton)
@@ -632,7 +673,9 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
     throw UsageError("-o would overwrite the input mesh; choose another name");
 
   MeshWarnings warnings;
-  const std::optional<RawMesh> mesh = read_input_mesh(*file, warnings, err);
+  std::optional<RawMesh> mesh;
+  if (std::optional<ImportedScene> scene = read_input_scene(*file, warnings, err))
+    mesh = std::move(scene->mesh);
   if (!mesh) return kExitBadInput;
   Skeleton skeleton;
   SkinWeights weights;
@@ -855,6 +898,8 @@ CommandLineOutcome parse_render(const std::vector<std::string>& args, std::ostre
       request.view = cursor.value_of(arg);
       if (request.view != "front" && request.view != "right" && request.view != "top")
         throw UsageError("--view takes front, right or top, not '" + request.view + "'");
+    } else if (arg == "--up") {
+      request.up = take_up_axis(cursor);
     } else if (arg.starts_with("-")) {
       throw UsageError("render: unknown option " + arg);
     } else if (has_input) {
@@ -882,11 +927,14 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   if (action != "new" && action != "info")
     throw UsageError("project takes new or info, not '" + action + "'");
   std::optional<std::filesystem::path> input, output, skel, weights_file, anim;
+  std::optional<UpAxis> up;
   bool rig = false, json = false;
   ArgumentCursor cursor(args, 2);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
-    if (action == "new" && (arg == "-o" || arg == "--out")) {
+    if (action == "new" && arg == "--up") {
+      up = take_up_axis(cursor);
+    } else if (action == "new" && (arg == "-o" || arg == "--out")) {
       output = cursor.value_of(arg);
     } else if (action == "new" && arg == "--rig") {
       rig = true;
@@ -927,6 +975,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
            {{"name", p.mesh_name},
             {"vertices", loaded.mesh.positions.size()},
             {"faces", loaded.mesh.triangles.size()}}},
+          {"up_axis", up_axis_json(p.up_axis ? UpAxisChoice{*p.up_axis, "project", "saved with the project"}
+                                             : choose_up_axis({loaded.mesh, loaded.file_skeleton, loaded.file_up_axis}, std::nullopt))},
           {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
           {"weights", p.weights.has_value()},
           {"clips", clips},
@@ -960,6 +1010,7 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   std::optional<RawMesh> mesh;
   try {
     project = project_from_mesh(*input);
+    project.up_axis = up;
     mesh = read_raw_mesh(*input, warnings);
   } catch (const MeshReadError& error) {
     err << "animate3d: " << error.what() << '\n';
@@ -1020,9 +1071,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     } else if (arg == "--anim") {
       anims.push_back(cursor.value_of(arg));
     } else if (arg == "--up") {
-      const std::string& axis = cursor.value_of(arg);
-      if (axis != "y" && axis != "z") throw UsageError("--up takes y or z, not '" + axis + "'");
-      z_up = axis == "z";
+      z_up = take_up_axis(cursor) == UpAxis::kZ;
     } else if (arg.starts_with("-")) {
       throw UsageError("export: unknown option " + arg);
     } else {
@@ -1306,9 +1355,13 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
 
   // The mesh first: a bad input is reported before the library is touched.
   std::optional<RawMesh> mesh;
+  UpAxis up = UpAxis::kY;  // how its thumbnail stands
   if (action == "add" || action == "match" || action == "rig") {
     MeshWarnings warnings;
-    mesh = read_input_mesh(*operand, warnings, err);
+    if (std::optional<ImportedScene> scene = read_input_scene(*operand, warnings, err)) {
+      up = choose_up_axis(*scene, std::nullopt).axis;
+      mesh = std::move(scene->mesh);
+    }
     if (!mesh) return kExitBadInput;
     for (const auto& warning : warnings) err << "warning: " << warning << '\n';
   }
@@ -1397,7 +1450,7 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
     const std::int64_t id = store.add(model_name, mesh_file.string(), descriptor,
                                       normalize_skeleton(skeleton, descriptor),
                                       int(mesh->positions.size()), int(mesh->triangles.size()));
-    store.set_thumbnail(id, encode_png(render_thumbnail(*mesh)));
+    store.set_thumbnail(id, encode_png(render_thumbnail(*mesh, up)));
     out << "added #" << id << " '" << model_name << "' (" << skeleton.joints.size() << " joints"
         << (skel ? ", from " + skel->string() : std::string(", rigged by the pipeline")) << ") to "
         << store.file().string() << '\n';
@@ -1461,7 +1514,7 @@ int run_library(const std::vector<std::string>& args, std::ostream& out, std::os
     added = store.add(mesh_file.stem().string(), mesh_file.string(), result.descriptor,
                       normalize_skeleton(result.skeleton, result.descriptor),
                       int(mesh->positions.size()), int(mesh->triangles.size()));
-    store.set_thumbnail(*added, encode_png(render_thumbnail(*mesh)));
+    store.set_thumbnail(*added, encode_png(render_thumbnail(*mesh, up)));
   }
   if (json) {
     nlohmann::ordered_json doc = {

@@ -4,6 +4,8 @@
 // give an exit code; `open` and no command at all give back the window the user asked for.
 #pragma once
 
+#include "engine/up_axis.h"
+
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
@@ -28,11 +30,13 @@ struct GuiRequest {
   bool viewport_only = false;  // the screenshot shows the 3D view alone, not the panels
   std::vector<std::filesystem::path> graphs;  // line graphs (OBJ) drawn beside the model
   // Viewport overlays to show from the start: "thinned", "pruned", "control", "graph",
-  // "wireframe", "xray" (a see-through surface), "weights" (the selected joint's heat map);
+  // "wireframe", "xray" (a see-through surface), "weights" (the selected joint's heat map),
+  // "artist" (the file's own skeleton);
   // empty keeps the defaults.
   std::vector<std::string> overlays;
   std::string select;  // the joint to select once the rig is done (needs `rig`); empty: none
   std::string view;    // "front", "right" or "top" to start from an axis view; empty: the default
+  std::optional<UpAxis> up;  // the mesh's up axis; none: the project's, the file's or the guess
   // A rig read from files instead of the pipeline; both or neither. The bundled sample brings
   // its own when none is named.
   std::optional<std::filesystem::path> skel, weights;
@@ -61,6 +65,7 @@ struct RenderRequest {
   bool skeleton = false;                                     // draw the control skeleton
   bool dual_quaternion = false;                              // skinning method
   std::string view;  // "front", "right", "top"; empty: the default three-quarter
+  std::optional<UpAxis> up;  // none: the project's, the file's or the shape's guess
 };
 
 using CommandLineOutcome = std::variant<int, GuiRequest, RenderRequest>;

@@ -40,12 +40,12 @@ std::string content_name(const std::string& bytes, const std::string& original_n
   return std::string("mesh-") + text + (readable ? extension : ".off");
 }
 
-RawMesh parse_mesh_bytes(const std::string& bytes, const std::filesystem::path& file) {
+ImportedScene parse_mesh_bytes(const std::string& bytes, const std::filesystem::path& file) {
   MeshWarnings warnings;
   const std::vector<std::string>& known = mesh_file_extensions();
   if (std::find(known.begin(), known.end(), lowercase(file.extension().string())) == known.end())
-    return parse_off(bytes, file, warnings);
-  return parse_mesh(bytes, file, warnings);
+    return {parse_off(bytes, file, warnings), {}, std::nullopt};
+  return parse_mesh_file(bytes, file, warnings);
 }
 
 nlohmann::ordered_json render_json(const RenderSettings& r) {
@@ -82,6 +82,7 @@ struct Layout {
   std::vector<std::pair<std::string, std::string>> clips;  // name, file
   std::optional<RenderSettings> render;
   std::optional<CameraPose> camera;
+  std::optional<UpAxis> up_axis;
 };
 
 Layout layout_from_manifest(const std::filesystem::path& package) {
@@ -112,6 +113,10 @@ Layout layout_from_manifest(const std::filesystem::path& package) {
     pose.yaw = c.at("yaw").get<float>();
     pose.pitch = c.at("pitch").get<float>();
     layout.camera = pose;
+  }
+  if (m.contains("up_axis")) {
+    layout.up_axis = parse_up_axis(m.at("up_axis").get<std::string>());
+    if (!layout.up_axis) throw ProjectError("up_axis must be \"y\" or \"z\"");
   }
   // Names are plain file names inside the package: a manifest cannot point elsewhere.
   auto plain = [](const std::string& name) {
@@ -235,6 +240,7 @@ void save_project(const std::filesystem::path& package, const Project& project) 
                           {"yaw", c.yaw},
                           {"pitch", c.pitch}};
   }
+  if (project.up_axis) manifest["up_axis"] = up_axis_name(*project.up_axis);
   // The switch: before this rename the previous save is the package, after it this one.
   write_file_atomically(package / kManifest, manifest.dump(2) + "\n");
 
@@ -265,7 +271,10 @@ LoadedProject load_project(const std::filesystem::path& package) {
   project.mesh_name = layout.mesh_name;
   try {
     project.mesh_bytes = read_file(package / layout.mesh_file);
-    loaded.mesh = parse_mesh_bytes(project.mesh_bytes, package / layout.mesh_file);
+    ImportedScene scene = parse_mesh_bytes(project.mesh_bytes, package / layout.mesh_file);
+    loaded.mesh = std::move(scene.mesh);
+    loaded.file_skeleton = std::move(scene.skeleton);
+    loaded.file_up_axis = std::move(scene.file_up_axis);
   } catch (const std::exception& error) {
     throw ProjectError(std::string("cannot open the project's mesh: ") + error.what());
   }
@@ -304,6 +313,7 @@ LoadedProject load_project(const std::filesystem::path& package) {
   }
   if (layout.render) project.render = *layout.render;
   project.camera = layout.camera;
+  project.up_axis = layout.up_axis;
   return loaded;
 }
 

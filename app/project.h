@@ -19,6 +19,8 @@
 #include "animation/clip.h"
 #include "engine/camera.h"
 #include "engine/mesh.h"
+#include "engine/mesh_io.h"
+#include "engine/up_axis.h"
 #include "engine/video_encoder.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
@@ -54,7 +56,9 @@ struct Project {
   std::optional<SkinWeights> weights;
   std::vector<ProjectClip> clips;
   RenderSettings render;
-  std::optional<CameraPose> camera;
+  std::optional<CameraPose> camera;  // in the view's Y-up frame (after the up axis's turn)
+  // The up axis the user chose (View > Up Axis, --up); none: the file's, or the shape's guess.
+  std::optional<UpAxis> up_axis;
 };
 
 class ProjectError : public std::runtime_error {
@@ -71,6 +75,8 @@ void save_project(const std::filesystem::path& package, const Project& project);
 struct LoadedProject {
   Project project;
   RawMesh mesh;                       // parsed from mesh_bytes
+  FileSkeleton file_skeleton;         // the artist's skeleton in mesh_bytes, if any
+  std::optional<UpAxisChoice> file_up_axis;  // what mesh_bytes' format says, if anything
   std::vector<std::string> problems;  // what was missing or damaged, one sentence each
 };
 

@@ -2,6 +2,12 @@
 
 namespace a3d {
 
+nlohmann::ordered_json up_axis_json(const UpAxisChoice& choice) {
+  return {{"axis", up_axis_name(choice.axis)},
+          {"source", choice.source},
+          {"evidence", choice.evidence}};
+}
+
 nlohmann::ordered_json cleanup_json(const MeshCleanupReport& report) {
   return {{"weld_tolerance", report.weld_tolerance},
           {"vertices_merged", report.vertices_merged},

@@ -3,6 +3,7 @@
 
 #include "engine/mesh.h"
 #include "engine/mesh_cleanup.h"
+#include "engine/up_axis.h"
 #include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
 
@@ -15,6 +16,10 @@ namespace a3d {
 // joints [{name, parent, position, radius}], weights {...}, timings_ms {one per stage, total}.
 nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& params,
                                        const RigResult& result);
+
+// Which way the mesh stands: axis ("y" or "z"), source ("file", "shape", "user", "project")
+// and evidence (what the file says, or why the shape suggests it).
+nlohmann::ordered_json up_axis_json(const UpAxisChoice& choice);
 
 // What clean-up did: weld_tolerance, vertices_merged, degenerate_faces_removed,
 // duplicate_faces_removed, unreferenced_vertices (`info --json` and `rig --json`).

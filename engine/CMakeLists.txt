@@ -2,6 +2,7 @@ add_library(a3d_engine
   mesh.cpp
   file_io.cpp
   mesh_io.cpp
+  up_axis.cpp
   scene_import.cpp
   mesh_report.cpp
   mesh_queries.cpp

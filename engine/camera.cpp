@@ -28,7 +28,7 @@ void OrbitCamera::pan(float dx_pixels, float dy_pixels, float viewport_height) {
   // World units per pixel at the target's depth, so the grabbed point stays under the cursor.
   const float units_per_pixel =
       2.0f * distance_ * std::tan(0.5f * fov_y_) / std::max(viewport_height, 1.0f);
-  const glm::mat4 view = view_matrix();
+  const glm::mat4 view = display_view_matrix();
   const glm::vec3 right(view[0][0], view[1][0], view[2][0]);
   const glm::vec3 up(view[0][1], view[1][1], view[2][1]);
   target_ += (-dx_pixels * right + dy_pixels * up) * units_per_pixel;
@@ -39,7 +39,10 @@ void OrbitCamera::zoom(float steps) {
   distance_ = std::clamp(distance_, 1e-4f * scene_radius_, 1e3f * scene_radius_);
 }
 
-void OrbitCamera::frame(const BoundingBox& box, float aspect) {
+void OrbitCamera::frame(const BoundingBox& mesh_box, float aspect) {
+  // The box in the view's frame: the turn permutes axes (and flips one), so a box stays a box.
+  const glm::vec3 a = y_up_from(up_, mesh_box.min), b = y_up_from(up_, mesh_box.max);
+  const BoundingBox box{glm::min(a, b), glm::max(a, b)};
   scene_radius_ = std::max(0.5f * box.diagonal(), 1e-6f);
   target_ = box.center();
   // The closest distance at which every corner of the box is inside the view from the
@@ -83,9 +86,11 @@ glm::vec3 OrbitCamera::eye() const {
   return target_ + distance_ * offset;
 }
 
-glm::mat4 OrbitCamera::view_matrix() const {
+glm::mat4 OrbitCamera::display_view_matrix() const {
   return glm::lookAt(eye(), target_, glm::vec3(0.0f, 1.0f, 0.0f));
 }
+
+glm::mat4 OrbitCamera::view_matrix() const { return display_view_matrix() * y_up_from(up_); }
 
 glm::mat4 OrbitCamera::projection_matrix(float aspect) const {
   const float near_plane = std::max(distance_ - 2.0f * scene_radius_, distance_ * 0.01f);

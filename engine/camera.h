@@ -2,9 +2,14 @@
 //
 // Plain math, no OpenGL: the viewport feeds it mouse deltas (Blender's middle-drag orbit,
 // shift-middle pan, wheel zoom) and reads back view and projection matrices.
+//
+// The camera lives in the view's Y-up frame; a Z-up mesh is turned into it (up_axis.h's
+// y_up_from) by view_matrix, so the mesh, its skeleton and picking stay in the mesh's own
+// coordinates while the figure stands upright. The pose (target, angles) is in that frame.
 #pragma once
 
 #include "engine/mesh.h"
+#include "engine/up_axis.h"
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
@@ -34,11 +39,18 @@ class OrbitCamera {
   // Axis views (Blender's numpad 1, 3, 7): front looks along -Z, right along -X, top down Y.
   enum class View { kFront, kRight, kTop };
   void set_view(View view);
+  // Which mesh axis is drawn up; call frame() after a change to look at the model again.
+  void set_up_axis(UpAxis axis) { up_ = axis; }
+  UpAxis up_axis() const { return up_; }
 
-  glm::vec3 eye() const;
+  glm::vec3 eye() const;  // eye and target in the view's Y-up frame
   glm::vec3 target() const { return target_; }
   float distance() const { return distance_; }
+  // Mesh coordinates to eye coordinates (the up axis's turn, then the orbit's view).
   glm::mat4 view_matrix() const;
+  // The view's Y-up frame to eye coordinates: for what is drawn upright whatever the mesh's
+  // axes (the ground grid).
+  glm::mat4 display_view_matrix() const;
   glm::mat4 projection_matrix(float aspect) const;
   float vertical_fov_radians() const { return fov_y_; }
 
@@ -49,6 +61,7 @@ class OrbitCamera {
   float pitch_ = -0.35f;  // negative looks down
   float fov_y_ = 0.7f;    // about 40 degrees
   float scene_radius_ = 1.0f;
+  UpAxis up_ = UpAxis::kY;
 };
 
 }  // namespace a3d

@@ -1006,9 +1006,9 @@ namespace {
 
 }  // namespace
 
-RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings) {
+ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings) {
   const std::string extension = lowercase_extension(file);
-  if (is_scene_file(file)) return read_scene(file, warnings).mesh;
+  if (is_scene_file(file)) return read_scene(file, warnings);
   if (extension != ".off" && extension != ".obj") refuse_extension(file, extension);
   std::string text;
   try {
@@ -1016,23 +1016,45 @@ RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings)
   } catch (const FileError& error) {
     throw MeshReadError(file, 0, error.problem());
   }
-  return extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings);
+  return {extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings),
+          {}, std::nullopt};
+}
+
+ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::path& file,
+                              MeshWarnings& warnings) {
+  const std::string extension = lowercase_extension(file);
+  if (is_scene_file(file)) return parse_scene(bytes, file, warnings);
+  if (extension == ".off") return {parse_off(bytes, file, warnings), {}, std::nullopt};
+  if (extension == ".obj") return {parse_obj(bytes, file, warnings), {}, std::nullopt};
+  refuse_extension(file, extension);
+}
+
+RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings) {
+  return read_mesh_file(file, warnings).mesh;
 }
 
 RawMesh parse_mesh(std::string_view bytes, const std::filesystem::path& file,
                    MeshWarnings& warnings) {
-  const std::string extension = lowercase_extension(file);
-  if (is_scene_file(file)) return parse_scene(bytes, file, warnings).mesh;
-  if (extension == ".off") return parse_off(bytes, file, warnings);
-  if (extension == ".obj") return parse_obj(bytes, file, warnings);
-  refuse_extension(file, extension);
+  return parse_mesh_file(bytes, file, warnings).mesh;
+}
+
+UpAxisChoice choose_up_axis(const ImportedScene& scene, std::optional<UpAxis> user) {
+  if (user) return {*user, "user", "--up " + std::string(up_axis_name(*user))};
+  if (scene.file_up_axis) return *scene.file_up_axis;
+  return guess_up_axis(scene.mesh);
 }
 
 LoadedMesh load_mesh(const std::filesystem::path& file) {
   MeshWarnings warnings;
-  RawMesh raw = read_raw_mesh(file, warnings);
-  LoadedMesh loaded = loaded_mesh_from(std::move(raw), file);
+  LoadedMesh loaded = loaded_mesh_from(read_mesh_file(file, warnings), file);
   loaded.warnings.insert(loaded.warnings.begin(), warnings.begin(), warnings.end());
+  return loaded;
+}
+
+LoadedMesh loaded_mesh_from(ImportedScene scene, const std::filesystem::path& file) {
+  LoadedMesh loaded = loaded_mesh_from(std::move(scene.mesh), file);
+  loaded.file_skeleton = std::move(scene.skeleton);
+  if (scene.file_up_axis) loaded.up_axis = *scene.file_up_axis;
   return loaded;
 }
 
@@ -1048,6 +1070,7 @@ LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file) {
         plural(split, "triangle") +
             " would make an edge or vertex non-manifold; each got its own copies of its corners"));
   }
+  loaded.up_axis = guess_up_axis(loaded.raw);
   return loaded;
 }
 

@@ -16,6 +16,10 @@
 
 #include "engine/mesh.h"
 #include "engine/text_file.h"
+#include "engine/up_axis.h"
+
+#include <glm/vec3.hpp>
+#include <optional>
 
 #include <filesystem>
 #include <stdexcept>
@@ -50,18 +54,48 @@ RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings)
 RawMesh parse_mesh(std::string_view bytes, const std::filesystem::path& file,
                    MeshWarnings& warnings);
 
+// The file's own skeleton, when it has bones (scene formats only; see scene_import.h).
+struct FileSkeleton {
+  std::vector<std::string> names;     // the nodes' names as the file spells them
+  std::vector<int> parents;           // -1 for the root; parents come before their children
+  std::vector<glm::dvec3> positions;  // each node's global translation at the rest pose
+
+  std::size_t size() const { return names.size(); }
+  bool empty() const { return names.empty(); }
+};
+
+// Everything a mesh file gives: the surface, the artist's skeleton if any, and the up axis
+// when the file states one (glTF, FBX, COLLADA, the formats with a fixed convention).
+struct ImportedScene {
+  RawMesh mesh;
+  FileSkeleton skeleton;                     // empty when the file has no bones
+  std::optional<UpAxisChoice> file_up_axis;  // source "file"; nullopt: the file does not say
+};
+
+// Any mesh file, the reader chosen by extension: read_raw_mesh's surface with the scene
+// formats' skeleton and stated up axis (OFF and OBJ state neither).
+ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings);
+ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::path& file,
+                              MeshWarnings& warnings);
+
+// The up axis for a mesh: the user's when given, else the file's, else guess_up_axis's.
+UpAxisChoice choose_up_axis(const ImportedScene& scene, std::optional<UpAxis> user);
+
 struct LoadedMesh {
   std::filesystem::path file;
   RawMesh raw;
   TriMesh mesh;
   std::vector<int> raw_vertex_of;  // per vertex of `mesh`, the vertex of `raw` it stands for
   MeshWarnings warnings;
+  FileSkeleton file_skeleton;  // the artist's skeleton, when the file has bones
+  UpAxisChoice up_axis;        // the file's, or guessed from the shape
 };
 
 // read_raw_mesh followed by build_trimesh; split triangles are reported as a warning.
 LoadedMesh load_mesh(const std::filesystem::path& file);
 // The same for a mesh already read (from a project package, say); `file` names it.
 LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file);
+LoadedMesh loaded_mesh_from(ImportedScene scene, const std::filesystem::path& file);
 
 // Writes OFF or OBJ (by extension) atomically, with every coordinate written so that it
 // reads back bit for bit. Throws FileError.

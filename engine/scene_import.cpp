@@ -339,8 +339,43 @@ void configure(Assimp::Importer& importer) {
 // removed.
 constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
 
+constexpr std::size_t kHeadBytes = 1 << 16;  // where a COLLADA file's <asset> block sits
+
+// The up axis the file states, by its format's specification or its own setting.
+std::optional<UpAxisChoice> stated_up_axis(const aiScene& scene, const std::string& extension,
+                                           std::string_view head) {
+  auto said = [](UpAxis axis, std::string evidence) {
+    return std::optional<UpAxisChoice>(UpAxisChoice{axis, "file", std::move(evidence)});
+  };
+  if (extension == ".glb" || extension == ".gltf")
+    return said(UpAxis::kY, "glTF 2.0 is Y-up by its specification");
+  if (extension == ".fbx") {
+    std::int32_t axis = -1, sign = 1;
+    if (scene.mMetaData == nullptr || !scene.mMetaData->Get("UpAxis", axis)) return std::nullopt;
+    scene.mMetaData->Get("UpAxisSign", sign);
+    if ((axis != 1 && axis != 2) || sign < 0) return std::nullopt;  // X or down: not ours to show
+    return said(axis == 1 ? UpAxis::kY : UpAxis::kZ,
+                std::string("the FBX GlobalSettings say UpAxis ") + std::to_string(axis) +
+                    (axis == 1 ? " (Y)" : " (Z)"));
+  }
+  if (extension == ".dae") {
+    const std::size_t tag = head.find("<up_axis>");
+    if (tag == std::string_view::npos)
+      return said(UpAxis::kY, "COLLADA without <up_axis> is Y-up by its specification");
+    const std::string_view value = head.substr(tag + 9, 6);
+    if (value.starts_with("Y_UP")) return said(UpAxis::kY, "the COLLADA <up_axis> is Y_UP");
+    if (value.starts_with("Z_UP")) return said(UpAxis::kZ, "the COLLADA <up_axis> is Z_UP");
+    return std::nullopt;
+  }
+  if (extension == ".x") return said(UpAxis::kY, "DirectX files are Y-up by convention");
+  if (extension == ".smd") return said(UpAxis::kZ, "Source SMD files are Z-up by convention");
+  if (extension == ".ms3d") return said(UpAxis::kY, "MilkShape 3D files are Y-up by convention");
+  return std::nullopt;  // PLY, STL and COLLADA archives do not say
+}
+
 ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
-                              const std::filesystem::path& file, MeshWarnings& warnings) {
+                              const std::filesystem::path& file, std::string_view head,
+                              MeshWarnings& warnings) {
   if (scene == nullptr) {
     std::string reason = importer.GetErrorString();
     while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
@@ -352,7 +387,9 @@ ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
     throw MeshReadError(file, 0,
                         "no meshes: the file has no surface to read (only cameras, lights or "
                         "animation)");
-  return SceneConverter(*scene, file, warnings).convert();
+  ImportedScene result = SceneConverter(*scene, file, warnings).convert();
+  result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
+  return result;
 }
 
 void check_known(const std::filesystem::path& file) {
@@ -372,7 +409,11 @@ ImportedScene import_file_here(const std::filesystem::path& file, MeshWarnings& 
     throw MeshReadError(
         file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
   }
-  return convert_or_fail(scene, importer, file, warnings);
+  std::string head(kHeadBytes, '\0');
+  std::ifstream stream(file, std::ios::binary);
+  stream.read(head.data(), std::streamsize(head.size()));
+  head.resize(std::size_t(std::max<std::streamsize>(stream.gcount(), 0)));
+  return convert_or_fail(scene, importer, file, head, warnings);
 }
 
 ImportedScene import_bytes_here(std::string_view bytes, const std::filesystem::path& file,
@@ -387,7 +428,7 @@ ImportedScene import_bytes_here(std::string_view bytes, const std::filesystem::p
     throw MeshReadError(
         file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
   }
-  return convert_or_fail(scene, importer, file, warnings);
+  return convert_or_fail(scene, importer, file, bytes.substr(0, kHeadBytes), warnings);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -469,6 +510,8 @@ std::string encode_scene(const ImportedScene& scene, const MeshWarnings& warning
   for (const std::string& name : scene.skeleton.names) out.put_string(name);
   out.put_vector(scene.skeleton.parents);
   out.put_vector(scene.skeleton.positions);
+  out.put(std::uint8_t(scene.file_up_axis ? 1 + int(scene.file_up_axis->axis) : 0));
+  if (scene.file_up_axis) out.put_string(scene.file_up_axis->evidence);
   return out.bytes();
 }
 
@@ -508,8 +551,14 @@ ImportedScene decode(std::string_view bytes, const std::filesystem::path& file,
     ok = in.get_string(name);
     scene.skeleton.names.push_back(std::move(name));
   }
-  ok = ok && in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions) &&
-       in.done() && scene.skeleton.parents.size() == scene.skeleton.names.size() &&
+  ok = ok && in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions);
+  std::uint8_t stated = 0;
+  ok = ok && in.get(stated) && stated <= 2;
+  if (ok && stated > 0) {
+    scene.file_up_axis = UpAxisChoice{stated == 1 ? UpAxis::kY : UpAxis::kZ, "file", ""};
+    ok = in.get_string(scene.file_up_axis->evidence);
+  }
+  ok = ok && in.done() && scene.skeleton.parents.size() == scene.skeleton.names.size() &&
        scene.skeleton.positions.size() == scene.skeleton.names.size();
   if (!ok) throw MeshReadError(file, 0, incomplete);
   warnings.insert(warnings.end(), received.begin(), received.end());

@@ -30,26 +30,11 @@
 #include "engine/mesh_io.h"
 
 #include <filesystem>
-#include <glm/vec3.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace a3d {
-
-struct FileSkeleton {
-  std::vector<std::string> names;     // the nodes' names as the file spells them
-  std::vector<int> parents;           // -1 for the root; parents come before their children
-  std::vector<glm::dvec3> positions;  // each node's global translation at the rest pose
-
-  std::size_t size() const { return names.size(); }
-  bool empty() const { return names.empty(); }
-};
-
-struct ImportedScene {
-  RawMesh mesh;
-  FileSkeleton skeleton;  // empty when the file has no bones
-};
 
 // The extensions read_scene takes, lower case with the dot: ".glb", ".gltf", ".fbx", ...
 const std::vector<std::string>& scene_file_extensions();

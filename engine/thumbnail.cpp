@@ -9,7 +9,7 @@
 
 namespace a3d {
 
-Image render_thumbnail(const RawMesh& mesh, int size) {
+Image render_thumbnail(const RawMesh& mesh, UpAxis up, int size) {
   Image image{size, size, std::vector<std::uint8_t>(std::size_t(size) * std::size_t(size) * 4)};
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {  // the viewport's gradient, darker at the bottom
@@ -24,6 +24,7 @@ Image render_thumbnail(const RawMesh& mesh, int size) {
 
   const BoundingBox box = compute_bounding_box(mesh.positions);
   OrbitCamera camera;
+  camera.set_up_axis(up);
   camera.frame(box, 1.0f);
   const glm::mat4 transform = camera.projection_matrix(1.0f) * camera.view_matrix();
   const glm::vec3 light = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f));

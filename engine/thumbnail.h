@@ -1,13 +1,15 @@
 // A small picture of a mesh drawn without OpenGL (the command line has no context): the
-// surface from the viewport's default three-quarter view, shaded by its normals, over the
-// viewport's background. For lists where a name alone does not say which model it is.
+// surface from the viewport's default three-quarter view, standing on its up axis, shaded by
+// its normals, over the viewport's background. For lists where a name alone does not say
+// which model it is.
 #pragma once
 
 #include "engine/image.h"
 #include "engine/mesh.h"
+#include "engine/up_axis.h"
 
 namespace a3d {
 
-Image render_thumbnail(const RawMesh& mesh, int size = 96);
+Image render_thumbnail(const RawMesh& mesh, UpAxis up, int size = 96);
 
 }  // namespace a3d

@@ -67,6 +67,9 @@ struct DocumentParts {
 struct Document {
   LoadedMesh mesh;
   MeshReport report;
+  // Which mesh axis the view stands up (View > Up Axis): the file's or the shape's guess at
+  // first, the project's or the user's after; saved with the project.
+  UpAxisChoice up_axis;
   double load_ms = 0.0;
   std::optional<RigResult> rig;    // the last completed rig of this mesh
   RigParams rig_params;            // what it was made with

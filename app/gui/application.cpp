@@ -585,6 +585,17 @@ std::vector<float> joint_weight_scalars(const Document& document, int joint) {
   return scalars;
 }
 
+void set_up_axis(AppState& state, UpAxis axis) {
+  if (!state.document) return;
+  Document& document = *state.document;
+  if (document.up_axis.axis != axis || document.up_axis.source != "user")
+    document.up_axis = {axis, "user", "chosen in View > Up Axis"};
+  if (state.camera.up_axis() == axis) return;
+  state.camera.set_up_axis(axis);
+  state.frame_all_requested = true;  // the old view's angles look at the model from elsewhere
+  state.document->file.fingerprint_stale = true;
+}
+
 bool open_mesh(AppState& state, const std::filesystem::path& file) {
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -593,6 +604,8 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
     // Kept so that Save As can copy the mesh into a package byte for byte.
     document.file.mesh_bytes = read_file(file);
     document.report = compute_mesh_report(document.mesh.raw);
+    document.up_axis = document.mesh.up_axis;
+    state.camera.set_up_axis(document.up_axis.axis);
     document.load_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     for (const auto& warning : document.mesh.warnings) state.log.warning(warning);
@@ -700,6 +713,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       state.viewport_style.xray = shown("xray");
       state.viewport_style.weights = shown("weights");
     }
+    if (request.up && opened) set_up_axis(state, *request.up);
     if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
     if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
     if (request.view == "top") state.camera.set_view(OrbitCamera::View::kTop);

@@ -20,6 +20,9 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
 // Loads a mesh and makes it the document; on failure logs the error, shows it in a popup
 // and keeps the previous document. Returns whether the file was opened.
 bool open_mesh(AppState& state, const std::filesystem::path& file);
+// Stands the view on this mesh axis (View > Up Axis; saved with the project) and frames the
+// model again. The mesh's coordinates do not change.
+void set_up_axis(AppState& state, UpAxis axis);
 // Adds a line graph (OBJ `v`/`l` records) to the document's overlays; a bad file is logged
 // and shown like a bad mesh. Returns whether it was added.
 bool add_overlay_graph(AppState& state, const std::filesystem::path& file);

@@ -23,6 +23,8 @@ void open_gltf_dialog(AppState& state) {
                                      : document.file.project;
   session.path = beside.replace_extension(".glb").string();
   session.include_clip = document.animation.has_value();
+  // As the view stands it: a Z-up figure is turned so it stands in glTF's Y-up too.
+  session.z_up = document.up_axis.axis == UpAxis::kZ;
 }
 
 bool export_document_gltf(AppState& state, const std::filesystem::path& file, bool include_clip,

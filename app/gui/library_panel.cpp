@@ -204,7 +204,7 @@ bool add_to_library(AppState& state) {
         store.add(name, document.mesh.file.string(), descriptor,
                   normalize_skeleton(document.rig->skeleton, descriptor),
                   int(document.mesh.raw.positions.size()), int(document.mesh.raw.triangles.size()));
-    store.set_thumbnail(id, encode_png(render_thumbnail(document.mesh.raw)));
+    store.set_thumbnail(id, encode_png(render_thumbnail(document.mesh.raw, document.up_axis.axis)));
     state.library.message = "Added #" + std::to_string(id) + " '" + name + "' to " + file.string();
     state.log.info(state.library.message);
     state.library.plan.reset();  // a new match will see it

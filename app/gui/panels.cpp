@@ -144,6 +144,19 @@ void draw_menu_bar(AppState& state) {
     ImGui::MenuItem("Pruned skeleton points", nullptr, &state.skeleton_style.pruned);
     ImGui::MenuItem("Thinned skeleton points", nullptr, &state.skeleton_style.thinned);
     ImGui::MenuItem("Comparison graphs", nullptr, &state.skeleton_style.graphs);
+    const bool has_artist = state.document && !state.document->mesh.file_skeleton.empty();
+    ImGui::MenuItem("Artist skeleton (the file's own)", nullptr, &state.skeleton_style.artist,
+                    has_artist);
+    ImGui::Separator();
+    if (ImGui::BeginMenu("Up Axis", state.document.has_value())) {
+      const UpAxisChoice& up = state.document->up_axis;
+      for (const UpAxis axis : {UpAxis::kY, UpAxis::kZ})
+        if (ImGui::MenuItem(axis == UpAxis::kY ? "Y up" : "Z up", nullptr, up.axis == axis))
+          set_up_axis(state, axis);
+      ImGui::Separator();
+      ImGui::TextDisabled("From %s: %s", up.source.c_str(), up.evidence.c_str());
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
     if (ImGui::MenuItem("Frame all", "Home")) state.frame_all_requested = true;
     if (ImGui::MenuItem("Frame selected", "F / Numpad .", false, joint_selected))
@@ -284,6 +297,19 @@ void upload_graphs(const Document& document, SkeletonRenderer& renderer) {
   renderer.set_graphs(drawings);
 }
 
+// The skeleton the file brought (an artist's rig), in a pink no other layer uses, so it can be
+// compared with ours; the balls a little larger than a comparison graph's.
+void upload_artist_skeleton(const Document& document, SkeletonRenderer& renderer) {
+  const FileSkeleton& skeleton = document.mesh.file_skeleton;
+  GraphDrawing drawing;
+  for (const glm::dvec3& p : skeleton.positions) drawing.points.emplace_back(p);
+  for (std::size_t j = 0; j < skeleton.size(); ++j)
+    if (skeleton.parents[j] >= 0) drawing.edges.emplace_back(skeleton.parents[j], int(j));
+  drawing.color = kArtistSkeletonColor;
+  drawing.radius = 0.005f * document.report.bbox.diagonal();
+  renderer.set_artist_skeleton(drawing);
+}
+
 // The selected joint's weights as the surface's heat map; without a selection or weights the
 // surface keeps its own colours.
 void upload_weights(const AppState& state, SceneRenderer& renderer) {
@@ -319,6 +345,7 @@ void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
   renderer.clear();
   if (!state.document) return;
   upload_graphs(*state.document, renderer);
+  upload_artist_skeleton(*state.document, renderer);
   if (!state.document->rig) return;
   const RigResult& rig = *state.document->rig;
   renderer.set_points(PointLayer::kThinned, world_points(rig.thinned));
@@ -517,14 +544,14 @@ void handle_joint_tools(AppState& state, ImDrawList* draw, ImVec2 origin, ImVec2
 bool same_picture(const ViewportPicture& a, const ViewportPicture& b) {
   // A style field added later must be compared here too.
   static_assert(sizeof(ViewportStyle) == 5 * sizeof(bool));
-  static_assert(sizeof(SkeletonOverlayStyle) == 4 * sizeof(bool));
+  static_assert(sizeof(SkeletonOverlayStyle) == 5 * sizeof(bool));
   const ViewportStyle &s = a.style, &t = b.style;
   const SkeletonOverlayStyle &o = a.overlays, &p = b.overlays;
   return a.width == b.width && a.height == b.height && a.view == b.view &&
          a.projection == b.projection && s.wireframe == t.wireframe && s.grid == t.grid &&
          s.vertex_colors == t.vertex_colors && s.xray == t.xray && s.weights == t.weights &&
          o.thinned == p.thinned && o.pruned == p.pruned && o.control == p.control &&
-         o.graphs == p.graphs;
+         o.graphs == p.graphs && o.artist == p.artist;
 }
 
 namespace {
@@ -551,6 +578,7 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
       viewport.uploaded_pose_revision = -1;
       viewport.uploaded_highlight = -1;
     }
+    viewport.renderer.set_up_axis(state.camera.up_axis());  // the grid under the figure
     if (state.frame_all_requested && state.document) {
       state.camera.frame(state.document->report.bbox, float(width) / float(height));
       state.frame_all_requested = false;
@@ -785,6 +813,25 @@ void draw_outliner(AppState& state, const Rect& rect) {
       if (ImGui::TreeNode("scene", "%s", name.c_str())) {
         ImGui::TreeNodeEx("mesh", ImGuiTreeNodeFlags_Leaf | ImGuiTreeNodeFlags_NoTreePushOnOpen,
                           "Mesh  (%zu vertices)", state.document->report.vertices);
+        if (const FileSkeleton& artist = state.document->mesh.file_skeleton; !artist.empty()) {
+          // The file's own rig, for comparison with ours: pink, as the viewport draws it.
+          ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(kArtistSkeletonColor.r, kArtistSkeletonColor.g,
+                                                      kArtistSkeletonColor.b, 1.0f));
+          const bool open = ImGui::TreeNode("artist", "Artist skeleton  (%zu joints, the file's)",
+                                            artist.size());
+          ImGui::PopStyleColor();
+          if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("The skeleton %s brings, drawn in pink (View > Artist skeleton)",
+                              name.c_str());
+          if (open) {
+            std::vector<int> depth(artist.size(), 0);
+            for (std::size_t j = 0; j < artist.size(); ++j) {
+              if (artist.parents[j] >= 0) depth[j] = depth[std::size_t(artist.parents[j])] + 1;
+              ImGui::Text("%*s%s", 2 * std::min(depth[j], 12), "", artist.names[j].c_str());
+            }
+            ImGui::TreePop();
+          }
+        }
         if (state.document->rig) {
           const Skeleton& skeleton = state.document->rig->skeleton;
           std::vector<std::vector<int>> children(skeleton.joints.size());
@@ -1410,6 +1457,7 @@ void draw_controls_help(AppState& state) {
         {"Up / Down", "Next / previous key (of the selected joint)"},
         {"Click or drag the frame ruler", "Go to that frame"},
         {"Ctrl+O", "Open a mesh or project"},
+        {"Ctrl+I", "Import a character (glTF, FBX, COLLADA, ...)"},
         {"Ctrl+S / Ctrl+Shift+S", "Save / Save the project as"},
         {"Ctrl+Shift+R", "Record an AVI preview"},
         {"Drop a file on the window", "Open it"},

@@ -23,6 +23,10 @@
 
 namespace a3d {
 
+// The file's own skeleton (View > Artist skeleton): a pink no other layer of the view uses
+// (tests/app/image_check.cpp --artist looks for it).
+inline constexpr glm::vec3 kArtistSkeletonColor{0.95f, 0.35f, 0.70f};
+
 // What the 3D view's picture depends on besides what the renderers hold.
 struct ViewportPicture {
   int width = 0, height = 0;

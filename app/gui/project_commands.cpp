@@ -73,8 +73,14 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
   }
   Project& project = loaded.project;
   Document document;
-  document.mesh = loaded_mesh_from(std::move(loaded.mesh), package / project.mesh_name);
+  document.mesh = loaded_mesh_from(
+      ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis},
+      package / project.mesh_name);
   document.report = compute_mesh_report(document.mesh.raw);
+  document.up_axis = project.up_axis
+                         ? UpAxisChoice{*project.up_axis, "project", "saved with the project"}
+                         : document.mesh.up_axis;
+  state.camera.set_up_axis(document.up_axis.axis);
   document.file.project = std::filesystem::absolute(package).lexically_normal();
   if (document.file.project.filename().empty())  // "x.a3dproj/" names the folder too
     document.file.project = document.file.project.parent_path();
@@ -209,6 +215,7 @@ Project project_of_document(const AppState& state) {
     project.clips.push_back({document.animation->file.stem().string(), *document.animation->clip});
   project.render = document.file.render;
   project.camera = state.camera.pose();
+  project.up_axis = document.up_axis.axis;
   return project;
 }
 
@@ -272,6 +279,7 @@ std::string document_fingerprint(const Document& document) {
                 r.video.height, r.video.frame_rate, r.video.codec.c_str(), r.video.quality,
                 r.first_frame, r.last_frame, int(r.draw_skeleton), int(r.dual_quaternion));
   print.add(render);
+  print.add(std::string("up ") + std::string(up_axis_name(document.up_axis.axis)));
   return print.hex();
 }
 

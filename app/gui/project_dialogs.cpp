@@ -3,6 +3,7 @@
 #include "app/gui/gltf_dialog.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
+#include "engine/scene_import.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -145,15 +146,25 @@ void draw_recovery_offer(AppState& state) {
 
 }  // namespace
 
-void open_browser_near_document(AppState& state) {
+void open_browser_near_document(AppState& state, BrowseFor what) {
   std::filesystem::path directory;
   if (state.document) {
     directory = state.document->file.project.empty()
                     ? std::filesystem::absolute(state.document->mesh.file).parent_path()
                     : state.document->file.project.parent_path();
   }
-  state.file_browser.title = "Open Mesh or Project";
-  open_file_browser(state.file_browser, directory);
+  FileBrowser& browser = state.file_browser;
+  if (what == BrowseFor::kImport) {
+    // The game and interchange formats, the ones an animator brings from elsewhere.
+    browser.title = "Import Character (glTF, FBX, COLLADA, DirectX, SMD, MilkShape, PLY, STL)";
+    browser.extensions = scene_file_extensions();
+  } else {
+    browser.title = "Open Mesh or Project";
+    browser.extensions = mesh_file_extensions();
+    browser.extensions.push_back(kProjectExtension);
+  }
+  browser.listing_stale = true;
+  open_file_browser(browser, directory);
 }
 
 void draw_file_menu(AppState& state) {
@@ -161,7 +172,12 @@ void draw_file_menu(AppState& state) {
   const bool has_document = state.document.has_value();
   if (ImGui::MenuItem("New Project", "Ctrl+N"))
     request_action(state, {PendingAction::Kind::kNew, {}});
-  if (ImGui::MenuItem("Open...", "Ctrl+O")) open_browser_near_document(state);
+  if (ImGui::MenuItem("Open...", "Ctrl+O")) open_browser_near_document(state, BrowseFor::kOpen);
+  if (ImGui::MenuItem("Import...", "Ctrl+I"))
+    open_browser_near_document(state, BrowseFor::kImport);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("A character from another tool: .glb .gltf .fbx .dae .zae .x .smd .ms3d "
+                      ".ply .stl, at its rest pose, with its own skeleton shown beside ours");
   if (ImGui::BeginMenu("Open Recent", !state.recent_files.files().empty())) {
     for (const auto& file : state.recent_files.files()) {
       if (ImGui::MenuItem(file.string().c_str())) state.pending_opens.push_back(file);
@@ -186,7 +202,8 @@ void handle_file_shortcuts(AppState& state) {
   if (io.WantTextInput || !io.KeyCtrl) return;
   if (ImGui::IsKeyPressed(GLFW_KEY_N, false))
     request_action(state, {PendingAction::Kind::kNew, {}});
-  if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state);
+  if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state, BrowseFor::kOpen);
+  if (ImGui::IsKeyPressed(GLFW_KEY_I, false)) open_browser_near_document(state, BrowseFor::kImport);
   if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
     if (io.KeyShift)
       open_save_as_dialog(state);

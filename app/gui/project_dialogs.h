@@ -8,9 +8,11 @@
 namespace a3d {
 
 void draw_file_menu(AppState& state);         // inside the main menu bar
-void handle_file_shortcuts(AppState& state);  // Ctrl+N, O, S, Shift+S, Shift+R, Q
+void handle_file_shortcuts(AppState& state);  // Ctrl+N, O, I, S, Shift+S, Shift+R, Q
 void draw_project_dialogs(AppState& state);
-// Shows the file browser for meshes and projects, in the document's folder.
-void open_browser_near_document(AppState& state);
+// Shows the file browser in the document's folder: for every mesh format and projects
+// (File > Open), or for the scene formats other tools write (File > Import).
+enum class BrowseFor { kOpen, kImport };
+void open_browser_near_document(AppState& state, BrowseFor what);
 
 }  // namespace a3d

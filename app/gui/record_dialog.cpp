@@ -149,6 +149,7 @@ bool start_record(AppState& state) {
   if (scene->clip) job.clip = &*scene->clip;
   job.method = record.dual_quaternion ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinear;
   job.camera = state.camera.pose();
+  job.up_axis = state.camera.up_axis();
   job.style = state.viewport_style;
   job.style.weights = false;  // the heat map belongs to the viewport's selection, not a preview
   job.draw_skeleton = record.draw_skeleton;

@@ -25,6 +25,7 @@ struct Scene {
   std::optional<Clip> clip;
   RenderSettings render;
   std::optional<CameraPose> camera;
+  UpAxis up_axis = UpAxis::kY;
 };
 
 // Throws std::runtime_error with the file and the problem.
@@ -33,7 +34,10 @@ Scene load_scene(const RenderRequest& request) {
   if (is_project_path(request.input)) {
     LoadedProject loaded = load_project(request.input);
     for (const auto& problem : loaded.problems) std::cerr << "warning: " << problem << '\n';
-    scene.mesh = loaded_mesh_from(std::move(loaded.mesh), request.input / loaded.project.mesh_name);
+    scene.mesh = loaded_mesh_from(
+        ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis},
+        request.input / loaded.project.mesh_name);
+    scene.up_axis = request.up.value_or(loaded.project.up_axis.value_or(scene.mesh.up_axis.axis));
     scene.skeleton = loaded.project.skeleton;
     scene.weights = loaded.project.weights;
     if (!loaded.project.clips.empty()) scene.clip = loaded.project.clips.front().clip;
@@ -47,6 +51,7 @@ Scene load_scene(const RenderRequest& request) {
     return scene;
   }
   scene.mesh = load_mesh(request.input);
+  scene.up_axis = request.up.value_or(scene.mesh.up_axis.axis);
   for (const auto& warning : scene.mesh.warnings) std::cerr << "warning: " << warning << '\n';
   if (request.skel) {
     scene.skeleton = read_skeleton(*request.skel);
@@ -105,7 +110,9 @@ int run_render(const RenderRequest& request) {
   job.first_frame = request.first_frame.value_or(scene.render.first_frame);
   job.last_frame = request.last_frame.value_or(scene.render.last_frame);
   OrbitCamera camera;
-  if (scene.camera && request.view.empty()) {
+  camera.set_up_axis(scene.up_axis);
+  job.up_axis = scene.up_axis;
+  if (scene.camera && request.view.empty() && !request.up) {  // --up: the saved view may not fit
     camera.set_pose(*scene.camera);
   } else {
     if (request.view == "front") camera.set_view(OrbitCamera::View::kFront);

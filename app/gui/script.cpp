@@ -59,6 +59,7 @@ const std::map<std::string, Syntax>& commands() {
       {"pacing", {1, 1, "w"}},
       {"body-parts", {1, 1, "w"}},
       {"hover-part", {1, 1, "w"}},
+      {"up-axis", {1, 1, "w"}},
   };
   return kCommands;
 }
@@ -68,7 +69,8 @@ const std::map<std::string, Syntax>& expectations() {
       {"joints", {1, 1, "i"}},      {"keys", {2, 2, "wi"}},      {"frame", {1, 1, "d"}},
       {"selected", {1, 1, "w"}},    {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
       {"position", {4, 4, "wddd"}}, {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
-      {"part-role", {2, 2, "iw"}},  {"part-bone", {2, 2, "iw"}},
+      {"part-role", {2, 2, "iw"}},  {"part-bone", {2, 2, "iw"}},  {"up-axis", {1, 2, "ww"}},
+      {"artist-joints", {1, 1, "i"}},
   };
   return kExpectations;
 }
@@ -349,6 +351,13 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     state.frame_all_requested = true;
     return {};
   }
+  if (command == "up-axis") {
+    const std::optional<UpAxis> axis = parse_up_axis(args[0]);
+    if (!axis) return "'up-axis' takes y or z, not '" + args[0] + "'";
+    if (!state.document) return "there is no model to stand up";
+    set_up_axis(state, *axis);
+    return {};
+  }
   if (command == "overlay") {
     const bool on = args[1] == "on";
     const std::string& name = args[0];
@@ -360,6 +369,8 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
       state.skeleton_style.pruned = on;
     else if (name == "graph")
       state.skeleton_style.graphs = on;
+    else if (name == "artist")
+      state.skeleton_style.artist = on;
     else if (name == "wireframe")
       state.viewport_style.wireframe = on;
     else if (name == "xray")
@@ -517,6 +528,23 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     if (glm::length(actual - expected) > 1e-4 * std::max(1.0, glm::length(expected)))
       return "expected '" + rest[0] + "' at " + format_vector(expected) + ", it is at " +
              format_vector(actual);
+    return {};
+  }
+  if (what == "up-axis") {  // up-axis AXIS [SOURCE]
+    if (!state.document) return "expected a model; none is open";
+    const UpAxisChoice& up = state.document->up_axis;
+    const std::string axis(up_axis_name(up.axis));
+    if (axis != rest[0] || (rest.size() > 1 && up.source != rest[1]))
+      return "expected up axis " + rest[0] + (rest.size() > 1 ? " from " + rest[1] : "") +
+             ", it is " + axis + " from " + up.source + " (" + up.evidence + ")";
+    if (state.camera.up_axis() != up.axis) return "the view does not stand on the document's axis";
+    return {};
+  }
+  if (what == "artist-joints") {
+    const int count = state.document ? int(state.document->mesh.file_skeleton.size()) : 0;
+    if (count != whole(rest[0]))
+      return "expected " + rest[0] + " joints in the file's own skeleton, it has " +
+             std::to_string(count);
     return {};
   }
   if (what == "parts") {

@@ -97,9 +97,11 @@ VideoExport::VideoExport(const VideoExportJob& job) : state_(std::make_unique<St
     throw std::invalid_argument(problem);
   State& s = *state_;
   s.job = job;
+  s.camera.set_up_axis(job.up_axis);
   s.camera.set_pose(job.camera);
   if (job.clip) s.bound = bind_clip(*job.clip, *job.skeleton);
   s.scene.set_mesh(job.mesh->mesh, !job.mesh->raw.colors.empty());
+  s.scene.set_up_axis(job.up_axis);
   s.encoder = std::make_unique<VideoEncoder>(job.file, job.video);
   s.worker = std::thread([&s] { s.encode_queued(); });
 }

@@ -245,7 +245,14 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   mesh_vertex_count_ = vertices.size();
-  upload_grid(compute_bounding_box(positions));
+  rest_box_ = compute_bounding_box(positions);
+  upload_grid();
+}
+
+void SceneRenderer::set_up_axis(UpAxis axis) {
+  if (axis == grid_up_) return;
+  grid_up_ = axis;
+  if (grid_vao_ != 0) upload_grid();
 }
 
 void SceneRenderer::set_highlighted_faces(const std::vector<int>& faces) {
@@ -300,7 +307,15 @@ void SceneRenderer::update_positions(const std::vector<glm::vec3>& positions) {
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-void SceneRenderer::upload_grid(const BoundingBox& box) {
+void SceneRenderer::upload_grid() {
+  if (grid_vao_ != 0) {
+    glDeleteVertexArrays(1, &grid_vao_);
+    glDeleteBuffers(1, &grid_vbo_);
+    grid_vao_ = grid_vbo_ = 0;
+  }
+  // The grid lies under the figure in the view's Y-up frame, whichever mesh axis is up.
+  const glm::vec3 a = y_up_from(grid_up_, rest_box_.min), b = y_up_from(grid_up_, rest_box_.max);
+  const BoundingBox box{glm::min(a, b), glm::max(a, b)};
   const glm::vec3 size = box.size();
   const float span = std::max({size.x, size.z, 1e-6f});
   const float spacing = round_spacing(span / 6.0f);
@@ -316,7 +331,11 @@ void SceneRenderer::upload_grid(const BoundingBox& box) {
     lines.push_back({{b.x, b.y, b.z}, {c.r, c.g, c.b, c.a}});
   };
   const glm::vec4 minor(0.55f, 0.55f, 0.58f, 0.35f);
-  const glm::vec4 x_axis(0.85f, 0.30f, 0.32f, 0.9f), z_axis(0.35f, 0.55f, 0.90f, 0.9f);
+  // Blender's axis colours: X red; the ground's other axis is the mesh's Z (blue) for a Y-up
+  // mesh, its Y (green) for a Z-up one.
+  const glm::vec4 x_axis(0.85f, 0.30f, 0.32f, 0.9f);
+  const glm::vec4 z_axis = grid_up_ == UpAxis::kZ ? glm::vec4(0.45f, 0.75f, 0.30f, 0.9f)
+                                                  : glm::vec4(0.35f, 0.55f, 0.90f, 0.9f);
   for (int i = -half_lines; i <= half_lines; ++i) {
     const float x = grid_center_.x + float(i) * spacing;
     const float z = grid_center_.z + float(i) * spacing;
@@ -422,7 +441,7 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     line_program_->use();
-    line_program_->set("view", view);
+    line_program_->set("view", camera.display_view_matrix());
     line_program_->set("projection", projection);
     line_program_->set("fade_center", grid_center_);
     line_program_->set("fade_radius", grid_extent_);

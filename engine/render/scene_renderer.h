@@ -51,10 +51,13 @@ class SceneRenderer {
   // std::invalid_argument for a face the mesh does not have.
   void set_highlighted_faces(const std::vector<int>& faces);
   void clear_highlight() { highlight_index_count_ = 0; }
+  // The mesh axis the ground grid lies across (it sits under the figure in the camera's
+  // Y-up frame); keep it the camera's.
+  void set_up_axis(UpAxis axis);
   void draw(const OrbitCamera& camera, int width, int height, const ViewportStyle& style) const;
 
  private:
-  void upload_grid(const BoundingBox& box);
+  void upload_grid();
 
   std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
   GLuint empty_vao_ = 0;
@@ -70,6 +73,8 @@ class SceneRenderer {
   GLuint grid_vao_ = 0, grid_vbo_ = 0;
   GLsizei grid_vertex_count_ = 0;
   float grid_extent_ = 1.0f;
+  BoundingBox rest_box_;
+  UpAxis grid_up_ = UpAxis::kY;
   glm::vec3 grid_center_{0.0f};
 };
 

@@ -182,21 +182,32 @@ void SkeletonRenderer::set_skeleton(const SkeletonDrawing& drawing) {
   upload(skeleton_triangles_, data, 9);
 }
 
+namespace {
+void add_graph(std::vector<float>& data, const GraphDrawing& graph) {
+  for (const glm::vec3& p : graph.points) add_sphere(data, p, graph.radius, graph.color);
+  for (const auto& [a, b] : graph.edges)
+    add_stick(data, graph.points[std::size_t(a)], graph.points[std::size_t(b)],
+              0.45f * graph.radius, 0.8f * graph.color);
+}
+}  // namespace
+
 void SkeletonRenderer::set_graphs(const std::vector<GraphDrawing>& graphs) {
   std::vector<float> data;
-  for (const GraphDrawing& graph : graphs) {
-    for (const glm::vec3& p : graph.points) add_sphere(data, p, graph.radius, graph.color);
-    for (const auto& [a, b] : graph.edges)
-      add_stick(data, graph.points[std::size_t(a)], graph.points[std::size_t(b)],
-                0.45f * graph.radius, 0.8f * graph.color);
-  }
+  for (const GraphDrawing& graph : graphs) add_graph(data, graph);
   upload(graph_triangles_, data, 9);
+}
+
+void SkeletonRenderer::set_artist_skeleton(const GraphDrawing& skeleton) {
+  std::vector<float> data;
+  add_graph(data, skeleton);
+  upload(artist_triangles_, data, 9);
 }
 
 void SkeletonRenderer::clear() {
   for (Buffer& layer : point_layers_) release(layer);
   release(skeleton_triangles_);
   release(graph_triangles_);
+  release(artist_triangles_);
 }
 
 void SkeletonRenderer::draw(const OrbitCamera& camera, int width, int height,
@@ -229,7 +240,8 @@ void SkeletonRenderer::draw(const OrbitCamera& camera, int width, int height,
 
   const bool graphs = style.graphs && graph_triangles_.count > 0;
   const bool control = style.control && skeleton_triangles_.count > 0;
-  if (graphs || control) {
+  const bool artist = style.artist && artist_triangles_.count > 0;
+  if (graphs || control || artist) {
     glClear(GL_DEPTH_BUFFER_BIT);
     solid_program_->use();
     solid_program_->set("view", view);
@@ -238,6 +250,10 @@ void SkeletonRenderer::draw(const OrbitCamera& camera, int width, int height,
   if (graphs) {
     glBindVertexArray(graph_triangles_.vao);
     glDrawArrays(GL_TRIANGLES, 0, graph_triangles_.count);
+  }
+  if (artist) {
+    glBindVertexArray(artist_triangles_.vao);
+    glDrawArrays(GL_TRIANGLES, 0, artist_triangles_.count);
   }
   if (control) {
     glBindVertexArray(skeleton_triangles_.vao);

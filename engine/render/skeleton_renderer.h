@@ -1,7 +1,8 @@
 // Skeleton overlays, drawn over the scene and seen through the surface (as Blender's
 // "In Front"): the thinned and pruned voxel skeletons as points, the control skeleton as
 // octahedral bones (wide at the parent, pointed at the child) with a sphere per joint, and
-// other graphs (for comparison) as sticks and balls.
+// other graphs (for comparison) as sticks and balls, and the file's own skeleton (the artist's
+// rig a scene file brings) as sticks and balls of its own colour.
 // Takes plain arrays, so engine/ stays ignorant of the skeleton module.
 #pragma once
 
@@ -38,6 +39,7 @@ struct SkeletonOverlayStyle {
   bool pruned = false;
   bool control = true;
   bool graphs = true;
+  bool artist = true;  // the file's own skeleton, where it has one
 };
 
 class SkeletonRenderer {
@@ -50,6 +52,7 @@ class SkeletonRenderer {
   void set_points(PointLayer layer, const std::vector<glm::vec3>& points);
   void set_skeleton(const SkeletonDrawing& drawing);
   void set_graphs(const std::vector<GraphDrawing>& graphs);
+  void set_artist_skeleton(const GraphDrawing& skeleton);
   void clear();
   void draw(const OrbitCamera& camera, int width, int height,
             const SkeletonOverlayStyle& style) const;
@@ -66,6 +69,7 @@ class SkeletonRenderer {
   std::array<Buffer, 2> point_layers_;
   Buffer skeleton_triangles_;
   Buffer graph_triangles_;
+  Buffer artist_triangles_;
 };
 
 }  // namespace a3d

@@ -28,7 +28,7 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_screenshot_is_not_blank PROPERTIES DEPENDS gui_screenshot_shows_the_lit_sample)
   add_test(NAME gui_rig_screenshot_shows_the_skeleton
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
-            open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --overlay control,xray
+            open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --overlay control
             --screenshot "${screenshot_dir}/man-rig.png" --frames 2 --size 1280x800)
   set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png")
   add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
@@ -140,6 +140,33 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_highlights_the_hovered_part
                        gui_script_parts_screenshot_shows_the_skeleton PROPERTIES
     DEPENDS gui_script_chooses_the_body_parts)
+  # View > Up Axis: man.off stands on Z as found from its feet; choosing Y lays it on its back.
+  add_test(NAME gui_script_stands_the_model_on_its_up_axis
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/up_axis.txt' --size 1400x900")
+  set_tests_properties(gui_script_stands_the_model_on_its_up_axis PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-up-y.png.*exit code 0")
+  add_test(NAME gui_script_up_axis_screenshot_stands_upright
+    COMMAND image_check "${screenshot_dir}/script-up-z.png" --upright
+            --differs "${screenshot_dir}/script-up-y.png")
+  add_test(NAME gui_script_y_up_screenshot_lies_down
+    COMMAND image_check "${screenshot_dir}/script-up-y.png" --upright)
+  set_tests_properties(gui_script_y_up_screenshot_lies_down PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(gui_script_up_axis_screenshot_stands_upright
+                       gui_script_y_up_screenshot_lies_down PROPERTIES
+    DEPENDS gui_script_stands_the_model_on_its_up_axis)
+  # A rigged game character: the file's own skeleton drawn beside ours.
+  add_test(NAME gui_script_shows_the_artist_skeleton
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X' --script '${scripts}/artist_skeleton.txt' --size 1400x900")
+  set_tests_properties(gui_script_shows_the_artist_skeleton PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-no-artist.png.*exit code 0")
+  add_test(NAME gui_script_artist_screenshot_shows_both_skeletons
+    COMMAND image_check "${screenshot_dir}/script-artist.png" --artist --skeleton)
+  add_test(NAME gui_script_artist_overlay_turns_off
+    COMMAND image_check "${screenshot_dir}/script-no-artist.png" --artist)
+  set_tests_properties(gui_script_artist_overlay_turns_off PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(gui_script_artist_screenshot_shows_both_skeletons
+                       gui_script_artist_overlay_turns_off PROPERTIES
+    DEPENDS gui_script_shows_the_artist_skeleton)
   add_test(NAME gui_script_with_a_bad_line_exits_2
     COMMAND sh -c "printf 'rig\\nfly away\\n' > '${screenshot_dir}/bad-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/bad-script.txt'")
   set_tests_properties(gui_script_with_a_bad_line_exits_2 PROPERTIES
@@ -155,7 +182,8 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_poses_and_keys gui_script_fixes_the_rig
                        gui_script_paced_as_for_a_user gui_script_chooses_the_body_parts
                        gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
-                       gui_script_refusing_a_cycle_exits_2
+                       gui_script_refusing_a_cycle_exits_2 gui_script_stands_the_model_on_its_up_axis
+                       gui_script_shows_the_artist_skeleton
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
   # The Record dialog's commands, step by step, in a hidden window's OpenGL context.

@@ -547,3 +547,75 @@ TEST_CASE("pose takes a clip's frame") {
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("info reports which way is up: guessed for OFF, stated by the file, or the user's") {
+  const auto up_of = [](std::vector<std::string> args) {
+    const Run result = run(std::move(args));
+    REQUIRE(result.exit_code() == kExitOk);
+    return nlohmann::json::parse(result.out).at("up_axis");
+  };
+  const auto man = up_of({"info", test::test_mesh("man.off").string(), "--json"});
+  CHECK(man.at("axis") == "z");
+  CHECK(man.at("source") == "shape");
+  CHECK(man.at("evidence").get<std::string>().find("contacts") != std::string::npos);
+  const auto elephant = up_of({"info", test::test_mesh("elephant.off").string(), "--json"});
+  CHECK(elephant.at("axis") == "y");
+  const auto fbx = up_of(
+      {"info", test::assimp_model("FBX/animation_with_skeleton.fbx").string(), "--json"});
+  CHECK(fbx.at("axis") == "y");
+  CHECK(fbx.at("source") == "file");
+  const auto smd = up_of({"info", test::assimp_model("SMD/WusonSMD.smd").string(), "--json"});
+  CHECK(smd.at("axis") == "z");
+  CHECK(smd.at("source") == "file");
+  const auto user =
+      up_of({"info", test::test_mesh("man.off").string(), "--json", "--up", "y"});
+  CHECK(user.at("axis") == "y");
+  CHECK(user.at("source") == "user");
+  // As text too.
+  const Run text = run({"info", test::test_mesh("man.off").string()});
+  CHECK(text.out.find("up axis                 Z (shape:") != std::string::npos);
+}
+
+TEST_CASE("--up takes y or z on every command that reads a mesh") {
+  for (const char* command : {"info", "rig", "open", "render", "export"}) {
+    CAPTURE(std::string(command));
+    const Run result = run({command, "man.off", "--up", "x", "-o", "out.glb"});
+    CHECK(result.exit_code() == kExitUsage);
+    CHECK(result.err.find("--up takes y or z, not 'x'") != std::string::npos);
+  }
+  const Run open = run({"open", "man.off", "--up", "z"});
+  CHECK(std::get<GuiRequest>(open.outcome).up == UpAxis::kZ);
+  CHECK_FALSE(std::get<GuiRequest>(run({"open", "man.off"}).outcome).up.has_value());
+}
+
+TEST_CASE("rig --json says which way the mesh stands; project new keeps the user's axis") {
+  test::ScratchDir dir;
+  const Run rig = run({"rig", test::test_mesh("elephant.off").string(), "--json", "--no-weights",
+                       "--out", dir.path().string(), "--up", "z"});
+  REQUIRE(rig.exit_code() == kExitOk);
+  const auto report = nlohmann::json::parse(rig.out);
+  CHECK(report.at("up_axis").at("axis") == "z");
+  CHECK(report.at("up_axis").at("source") == "user");
+
+  const std::string package = (dir / "man.a3dproj").string();
+  REQUIRE(run({"project", "new", test::test_mesh("elephant.off").string(), "--up", "z", "-o",
+               package})
+              .exit_code() == kExitOk);
+  const Run info = run({"project", "info", package, "--json"});
+  REQUIRE(info.exit_code() == kExitOk);
+  const auto saved = nlohmann::json::parse(info.out).at("up_axis");
+  CHECK(saved.at("axis") == "z");
+  CHECK(saved.at("source") == "project");
+  // Without --up the package says nothing, and the shape decides when it opens.
+  const std::string plain = (dir / "plain.a3dproj").string();
+  REQUIRE(run({"project", "new", test::test_mesh("man.off").string(), "-o", plain}).exit_code() ==
+          kExitOk);
+  const auto guessed =
+      nlohmann::json::parse(run({"project", "info", plain, "--json"}).out).at("up_axis");
+  CHECK(guessed.at("axis") == "z");
+  CHECK(guessed.at("source") == "shape");
+}
+
+}  // namespace a3d

@@ -1,5 +1,5 @@
 // image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat] [--selected] [--highlight]
-//             [--differs OTHER.png]: exits 0
+//             [--artist] [--upright] [--differs OTHER.png]: exits 0
 // when the image is a plausible screenshot of the window with a model in it, else prints why and
 // exits 1.
 //   - the size asked for;
@@ -20,6 +20,12 @@
 //     highlight's sky blue (the renderer's kHighlightTint over the lit surface: red under 0.6 of
 //     the green, blue about the green; the bones' steel blue has red near the green, the
 //     grid's blue axis blue far over it);
+//   - with --artist: a file's own skeleton drawn, i.e. hundreds of pixels of its pink
+//     (kArtistSkeletonColor, lit: green a third to a half of the red, blue 0.6 to 0.9 of it; no
+//     other layer has blue over green with this much red);
+//   - with --upright: a standing figure, i.e. the lit grey surface's bounding box (pixels
+//     brighter than any background, of nearly equal red, green and blue) at least one and a half
+//     times as tall as it is wide (a person lying on its back is wider than tall);
 //   - with --differs OTHER.png: the same size as OTHER and visibly different from it, i.e.
 //     hundreds of pixels changed by more than a rendering's noise (two frames of an
 //     animation, say).
@@ -46,7 +52,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   bool want_skeleton = false, want_graph = false, want_heat = false, want_selected = false,
-       want_highlight = false;
+       want_highlight = false, want_artist = false, want_upright = false;
   const char* other_file = nullptr;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
@@ -58,6 +64,10 @@ int main(int argc, char** argv) {
       want_highlight = true;
     } else if (option == "--graph") {
       want_graph = true;
+    } else if (option == "--upright") {
+      want_upright = true;
+    } else if (option == "--artist") {
+      want_artist = true;
     } else if (option == "--heat") {
       want_heat = true;
     } else if (option == "--differs" && i + 1 < argc) {
@@ -143,6 +153,33 @@ int main(int argc, char** argv) {
   if (want_highlight && highlight_pixels < 300) {
     std::fprintf(stderr, "%s: no part highlighted (%d highlight-blue pixels)\n", argv[1],
                  highlight_pixels);
+    return 1;
+  }
+  int artist_pixels = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
+    if (r > 90 && g / r > 0.28 && g / r < 0.5 && b / r > 0.6 && b / r < 0.9) ++artist_pixels;
+  }
+  if (want_artist && artist_pixels < 300) {
+    std::fprintf(stderr, "%s: no artist skeleton drawn (%d pink pixels)\n", argv[1],
+                 artist_pixels);
+    return 1;
+  }
+  int surface_pixels = 0, top = image.height, bottom = -1, left = image.width, right = -1;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = &image.rgba[(std::size_t(y) * image.width + x) * 4];
+      const int r = p[0], g = p[1], b = p[2];
+      if (r < 110 || std::abs(r - g) > 25 || std::abs(g - b) > 30) continue;
+      ++surface_pixels;
+      top = std::min(top, y);
+      bottom = std::max(bottom, y);
+      left = std::min(left, x);
+      right = std::max(right, x);
+    }
+  if (want_upright && (surface_pixels < 2000 || 2 * (bottom - top) < 3 * (right - left))) {
+    std::fprintf(stderr, "%s: no upright figure (%d surface pixels in %d wide by %d tall)\n",
+                 argv[1], surface_pixels, right - left + 1, bottom - top + 1);
     return 1;
   }
   int warm_pixels = 0, cold_pixels = 0;

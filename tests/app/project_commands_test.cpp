@@ -118,6 +118,45 @@ TEST_CASE_FIXTURE(ProjectApp, "a package with no mesh is refused and the open mo
   CHECK(state.document->mesh.file.filename() == "elephant.off");
 }
 
+TEST_CASE_FIXTURE(ProjectApp, "View > Up Axis is a change saved with the project") {
+  CHECK(state.document->up_axis.axis == UpAxis::kY);  // the elephant stands on its feet on Y
+  CHECK(state.document->up_axis.source == "shape");
+  CHECK(state.camera.up_axis() == UpAxis::kY);
+  set_up_axis(state, UpAxis::kZ);
+  CHECK(state.camera.up_axis() == UpAxis::kZ);
+  CHECK(state.document->up_axis.source == "user");
+  CHECK(state.frame_all_requested);
+  update_fingerprint(state, std::chrono::steady_clock::now(), true);
+  CHECK(has_unsaved_changes(state));
+  const std::filesystem::path package = dir / "turned.a3dproj";
+  REQUIRE(save_document_as(state, package));
+  CHECK_FALSE(has_unsaved_changes(state));
+  const std::string mesh_before = read_file(sample_asset("elephant.off"));
+
+  AppState other;
+  share_folders(other);
+  REQUIRE(open_project(other, package));
+  CHECK(other.document->up_axis.axis == UpAxis::kZ);
+  CHECK(other.document->up_axis.source == "project");
+  CHECK(other.camera.up_axis() == UpAxis::kZ);
+  CHECK_FALSE(has_unsaved_changes(other));
+  // Only the view turned: the mesh's coordinates, in the package and on disk, are the file's.
+  CHECK(other.document->mesh.raw.positions == state.document->mesh.raw.positions);
+  CHECK(read_file(sample_asset("elephant.off")) == mesh_before);
+  CHECK(other.document->file.mesh_bytes == mesh_before);
+}
+
+TEST_CASE("a scene file's own skeleton comes with the document, and its stated axis") {
+  AppState state;
+  REQUIRE(open_mesh(state, test::assimp_model("X/BCN_Epileptic.X")));
+  CHECK(state.document->mesh.file_skeleton.size() > 20);
+  CHECK(state.document->up_axis.source == "file");
+  REQUIRE(open_mesh(state, test::test_mesh("man.off")));
+  CHECK(state.document->mesh.file_skeleton.empty());
+  CHECK(state.document->up_axis.axis == UpAxis::kZ);
+  CHECK(state.camera.up_axis() == UpAxis::kZ);
+}
+
 TEST_CASE_FIXTURE(ProjectApp, "an edit marks the document unsaved and saving clears it") {
   CHECK_FALSE(has_unsaved_changes(state));
   CHECK(window_title(state) == "Animate3D - elephant.off");

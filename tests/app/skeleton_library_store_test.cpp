@@ -153,7 +153,7 @@ TEST_CASE("a model's picture is kept with it and goes with it") {
   const ShapeDescriptor descriptor = compute_shape_descriptor(mesh);
   const std::int64_t id = store.add("eight", "eight.off", descriptor, skeleton, 315, 634);
   CHECK_FALSE(store.thumbnail(id).has_value());
-  const Image picture = render_thumbnail(mesh);
+  const Image picture = render_thumbnail(mesh, UpAxis::kY);
   CHECK(picture.width == 96);
   // The model is drawn: many pixels differ from the background's first row.
   int model_pixels = 0;

@@ -88,3 +88,48 @@ TEST_CASE("the axis views look along the axes Blender's numpad uses") {
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("a Z-up mesh stands upright: its +Z is the screen's up, its -Y faces a front view") {
+  // A figure 2 tall along Z, as Blender keeps it.
+  const BoundingBox box{{-0.3f, -0.2f, 0.0f}, {0.3f, 0.2f, 2.0f}};
+  OrbitCamera camera;
+  camera.set_up_axis(UpAxis::kZ);
+  camera.set_view(OrbitCamera::View::kFront);
+  camera.frame(box, 1.0f);
+  const glm::vec3 feet = project(camera, 1.0f, {0.0f, 0.0f, 0.0f});
+  const glm::vec3 head = project(camera, 1.0f, {0.0f, 0.0f, 2.0f});
+  CHECK(head.y - feet.y > 1.0f);  // tall on screen, head above the feet
+  CHECK(std::abs(head.x - feet.x) < 1e-4f);
+  // Blender's front view (numpad 1) looks along +Y: a point at -Y is nearer the eye.
+  CHECK(project(camera, 1.0f, {0.0f, -0.2f, 1.0f}).z < project(camera, 1.0f, {0.0f, 0.2f, 1.0f}).z);
+  // +X is to the right, as in a Y-up front view.
+  CHECK(project(camera, 1.0f, {0.3f, 0.0f, 1.0f}).x > 0.0f);
+  // Every corner of the turned box is in view.
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::vec3 p((corner & 1) ? box.max.x : box.min.x, (corner & 2) ? box.max.y : box.min.y,
+                      (corner & 4) ? box.max.z : box.min.z);
+    const glm::vec3 ndc = project(camera, 1.0f, p);
+    CHECK(std::abs(ndc.x) < 1.0f);
+    CHECK(std::abs(ndc.y) < 1.0f);
+  }
+  // The same view with Y up lays the figure on its back: it is short on screen.
+  OrbitCamera lying;
+  lying.set_view(OrbitCamera::View::kFront);
+  lying.frame(box, 1.0f);
+  CHECK(std::abs(project(lying, 1.0f, {0, 0, 2}).y - project(lying, 1.0f, {0, 0, 0}).y) < 0.6f);
+}
+
+TEST_CASE("the display frame is the mesh frame turned: grid and mesh agree") {
+  OrbitCamera camera;
+  camera.set_up_axis(UpAxis::kZ);
+  camera.orbit(80.0f, 30.0f, 600.0f);
+  const glm::vec3 mesh_point(0.4f, -0.7f, 1.3f);
+  const glm::vec4 a = camera.view_matrix() * glm::vec4(mesh_point, 1.0f);
+  const glm::vec4 b =
+      camera.display_view_matrix() * glm::vec4(y_up_from(UpAxis::kZ, mesh_point), 1.0f);
+  CHECK(glm::length(glm::vec3(a - b)) < 1e-5f);
+}
+
+}  // namespace a3d
