@@ -36,6 +36,7 @@
 #include "animation/clip.h"
 #include "engine/gltf_writer.h"
 #include "engine/mesh.h"
+#include "engine/up_axis.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
 
@@ -70,7 +71,8 @@ std::vector<int> main_children(const Skeleton& skeleton);
 // Per joint, its rest rotation Q_j in the mesh's frame (see above).
 std::vector<glm::dquat> joint_rest_rotations(const Skeleton& skeleton);
 
-// (x, y, z) -> (x, z, -y) and the same turn on transforms: what --up z applies.
+// (x, y, z) -> (x, z, -y) (up_axis.h's y_up_from) and the same turn on transforms: what
+// --up z applies.
 glm::dvec3 z_up_to_y_up(const glm::dvec3& v);
 JointTransform z_up_to_y_up(const JointTransform& transform);
 

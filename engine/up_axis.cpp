@@ -136,4 +136,8 @@ glm::vec3 y_up_from(UpAxis axis, const glm::vec3& v) {
   return axis == UpAxis::kZ ? glm::vec3(v.x, v.z, -v.y) : v;
 }
 
+glm::dvec3 y_up_from(UpAxis axis, const glm::dvec3& v) {
+  return axis == UpAxis::kZ ? glm::dvec3(v.x, v.z, -v.y) : v;
+}
+
 }  // namespace a3d

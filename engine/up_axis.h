@@ -46,5 +46,6 @@ UpAxisChoice guess_up_axis(const RawMesh& mesh);
 // about X, (x, y, z) -> (x, z, -y). What the viewport shows and what glTF export's --up z writes.
 glm::mat4 y_up_from(UpAxis axis);
 glm::vec3 y_up_from(UpAxis axis, const glm::vec3& v);
+glm::dvec3 y_up_from(UpAxis axis, const glm::dvec3& v);
 
 }  // namespace a3d
