@@ -300,4 +300,12 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "Exported .*script-sample.glb: 2775 vertices, 43 joints, 1 animations.*script-sample-no-clip.gltf: 0 errors, 0 warnings"
     FAIL_REGULAR_EXPRESSION "exit code [1-9]|[1-9][0-9]* (errors|warnings)"
     TIMEOUT 120 LABELS gui)
+  # That .glb imported again in the window: its skeleton shows beside the one rigged now.
+  add_test(NAME gui_script_reimports_the_gltf_with_its_skeleton
+    COMMAND sh -c "cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open script-sample.glb --script '${scripts}/reimport_gltf.txt' --size 1400x900 && $<TARGET_FILE:image_check> script-glb-artist.png --artist --skeleton")
+  set_tests_properties(gui_script_reimports_the_gltf_with_its_skeleton PROPERTIES
+    DEPENDS gui_script_exports_gltf
+    PASS_REGULAR_EXPRESSION "screenshot script-glb-artist.png.*exit code 0"
+    FAIL_REGULAR_EXPRESSION "exit code [1-9]|no artist skeleton|no skeleton"
+    TIMEOUT 120 LABELS gui)
 endif()
