@@ -16,6 +16,7 @@
 #include "engine/mesh_report.h"
 #include "engine/scene_import.h"
 #include "engine/thumbnail.h"
+#include "skeleton/joint_labels.h"
 #include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
@@ -500,6 +501,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   bool json = false;
   RigParams params;
   std::optional<UpAxis> up;
+  std::string names = "generic";
+  bool flip_sides = false;
   ArgumentCursor cursor(args, 1);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
@@ -507,6 +510,13 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       json = true;
     } else if (arg == "--up") {
       up = take_up_axis(cursor);
+    } else if (arg == "--names") {
+      names = cursor.value_of(arg);
+      const auto& presets = joint_name_presets();
+      if (std::find(presets.begin(), presets.end(), names) == presets.end())
+        throw UsageError("--names takes generic, labels or mixamo, not '" + names + "'");
+    } else if (arg == "--flip-sides") {
+      flip_sides = true;
     } else if (arg == "--out") {
       out_dir = cursor.value_of(arg);
     } else if (arg == "--resolution") {
@@ -556,6 +566,15 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     throw UsageError("rig: " + std::string(error.what()));
   }
 
+  // What each joint is, from the shape standing on its up axis; the names the preset gives.
+  const UpAxisChoice up_axis = choose_up_axis(*scene, up);
+  const JointLabels labels =
+      label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
+  const std::vector<std::string> joint_names =
+      preset_joint_names(result.skeleton, labels, names);
+  for (std::size_t j = 0; j < joint_names.size(); ++j)
+    result.skeleton.joints[j].name = joint_names[j];
+
   const std::filesystem::path skeleton_file = out_dir / (file->stem().string() + ".skel");
   const std::filesystem::path weights_file = out_dir / (file->stem().string() + ".weights");
   try {
@@ -569,7 +588,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (json) {
     nlohmann::ordered_json report = rig_report_json(*mesh, params, result);
-    report["up_axis"] = up_axis_json(choose_up_axis(*scene, up));
+    report["up_axis"] = up_axis_json(up_axis);
+    add_labels_json(report, labels, names);
     out << report.dump(2) << '\n';
   } else {
     out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "

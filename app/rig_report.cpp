@@ -8,6 +8,21 @@ nlohmann::ordered_json up_axis_json(const UpAxisChoice& choice) {
           {"evidence", choice.evidence}};
 }
 
+void add_labels_json(nlohmann::ordered_json& report, const JointLabels& labels,
+                     const std::string& names) {
+  nlohmann::ordered_json& joints = report["joints"];
+  for (std::size_t j = 0; j < joints.size() && j < labels.labels.size(); ++j) {
+    joints[j]["label"] = joint_label_name(labels.labels[j]);
+    joints[j]["side"] = body_side_name(labels.sides[j]);
+  }
+  report["labels"] = {{"plan", body_plan_name(labels.plan)},
+                      {"forward", {labels.forward.x, labels.forward.y, labels.forward.z}},
+                      {"left", {labels.left.x, labels.left.y, labels.left.z}},
+                      {"facing_from", labels.facing_from},
+                      {"reason", labels.reason},
+                      {"names", names}};
+}
+
 nlohmann::ordered_json cleanup_json(const MeshCleanupReport& report) {
   return {{"weld_tolerance", report.weld_tolerance},
           {"vertices_merged", report.vertices_merged},

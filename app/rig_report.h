@@ -4,6 +4,7 @@
 #include "engine/mesh.h"
 #include "engine/mesh_cleanup.h"
 #include "engine/up_axis.h"
+#include "skeleton/joint_labels.h"
 #include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
 
@@ -20,6 +21,11 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
 // Which way the mesh stands: axis ("y" or "z"), source ("file", "shape", "user", "project")
 // and evidence (what the file says, or why the shape suggests it).
 nlohmann::ordered_json up_axis_json(const UpAxisChoice& choice);
+
+// Adds `label` and `side` to each of report["joints"], and report["labels"]: plan (biped,
+// quadruped, other), forward, left, facing_from, reason, names (the preset).
+void add_labels_json(nlohmann::ordered_json& report, const JointLabels& labels,
+                     const std::string& names);
 
 // What clean-up did: weld_tolerance, vertices_merged, degenerate_faces_removed,
 // duplicate_faces_removed, unreferenced_vertices (`info --json` and `rig --json`).

@@ -132,6 +132,10 @@ glm::mat4 y_up_from(UpAxis axis) {
                    glm::vec4(0, 0, 0, 1));
 }
 
+glm::dvec3 up_vector(UpAxis axis) {
+  return axis == UpAxis::kZ ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(0.0, 1.0, 0.0);
+}
+
 glm::vec3 y_up_from(UpAxis axis, const glm::vec3& v) {
   return axis == UpAxis::kZ ? glm::vec3(v.x, v.z, -v.y) : v;
 }

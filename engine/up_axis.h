@@ -45,6 +45,8 @@ UpAxisChoice guess_up_axis(const RawMesh& mesh);
 // The turn that stands a mesh with this up axis on +Y: identity for Y; for Z, -90 degrees
 // about X, (x, y, z) -> (x, z, -y). What the viewport shows and what glTF export's --up z writes.
 glm::mat4 y_up_from(UpAxis axis);
+// The axis as a unit vector of the mesh's coordinates: (0, 1, 0) or (0, 0, 1).
+glm::dvec3 up_vector(UpAxis axis);
 glm::vec3 y_up_from(UpAxis axis, const glm::vec3& v);
 glm::dvec3 y_up_from(UpAxis axis, const glm::dvec3& v);
 

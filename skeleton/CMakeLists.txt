@@ -8,6 +8,7 @@ add_library(a3d_skeleton
   curve_graph.cpp
   prune.cpp
   joints.cpp
+  joint_labels.cpp
   skeleton.cpp
   skeleton_edit.cpp
   skeleton_io.cpp

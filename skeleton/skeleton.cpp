@@ -223,7 +223,7 @@ bool is_valid_joint_name(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
   for (const char c : name) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '.' || c == '-';
+                    c == '_' || c == '.' || c == '-' || c == ':';
     if (!ok) return false;
   }
   return true;

@@ -43,7 +43,8 @@ struct Skeleton {
 
 Skeleton build_joint_hierarchy(const JointGraph& graph);
 
-// What every file format and the rename command accept: 1-64 of A-Z a-z 0-9 _ . -
+// What every file format and the rename command accept: 1-64 of A-Z a-z 0-9 _ . - :
+// (the colon for namespaced names such as Mixamo's `mixamorig:Hips`)
 bool is_valid_joint_name(const std::string& name);
 
 // Counted in the skeleton graph (the tree's bones plus the cut loop bones): an end joint

@@ -39,6 +39,19 @@
 #include <string>
 #include <unordered_set>
 
+namespace {
+
+// How many pixels of the image have a colour the predicate accepts (r, g, b in 0-255).
+template <typename Accept>
+int count_pixels(const a3d::Image& image, Accept accept) {
+  int count = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4)
+    count += accept(double(image.rgba[i]), double(image.rgba[i + 1]), double(image.rgba[i + 2]));
+  return count;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: image_check IMAGE [--size WxH]\n");
@@ -126,40 +139,32 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no skeleton drawn (%d bone-coloured pixels)\n", argv[1], bone_pixels);
     return 1;
   }
-  int graph_pixels = 0;
-  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
-    if (r > 90 && g / r > 0.4 && g / r < 0.7 && b / r < 0.3) ++graph_pixels;
-  }
+  const int graph_pixels = count_pixels(image, [](double r, double g, double b) {
+    return r > 90 && g / r > 0.4 && g / r < 0.7 && b / r < 0.3;
+  });
   if (want_graph && graph_pixels < 300) {
     std::fprintf(stderr, "%s: no graph drawn (%d orange pixels)\n", argv[1], graph_pixels);
     return 1;
   }
-  int selected_pixels = 0;
-  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
-    if (r > 100 && g / r > 0.55 && g / r < 0.70 && b / r > 0.12 && b / r < 0.24) ++selected_pixels;
-  }
+  const int selected_pixels = count_pixels(image, [](double r, double g, double b) {
+    return r > 100 && g / r > 0.55 && g / r < 0.70 && b / r > 0.12 && b / r < 0.24;
+  });
   if (want_selected && selected_pixels < 100) {
     std::fprintf(stderr, "%s: no selected joint drawn (%d selection-orange pixels)\n", argv[1],
                  selected_pixels);
     return 1;
   }
-  int highlight_pixels = 0;
-  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
-    if (g > 80 && r < 0.6 * g && b > 0.95 * g && b < 1.45 * g) ++highlight_pixels;
-  }
+  const int highlight_pixels = count_pixels(image, [](double r, double g, double b) {
+    return g > 80 && r < 0.6 * g && b > 0.95 * g && b < 1.45 * g;
+  });
   if (want_highlight && highlight_pixels < 300) {
     std::fprintf(stderr, "%s: no part highlighted (%d highlight-blue pixels)\n", argv[1],
                  highlight_pixels);
     return 1;
   }
-  int artist_pixels = 0;
-  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-    const double r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
-    if (r > 90 && g / r > 0.28 && g / r < 0.5 && b / r > 0.6 && b / r < 0.9) ++artist_pixels;
-  }
+  const int artist_pixels = count_pixels(image, [](double r, double g, double b) {
+    return r > 90 && g / r > 0.28 && g / r < 0.5 && b / r > 0.6 && b / r < 0.9;
+  });
   if (want_artist && artist_pixels < 300) {
     std::fprintf(stderr, "%s: no artist skeleton drawn (%d pink pixels)\n", argv[1],
                  artist_pixels);

@@ -22,3 +22,5 @@ a3d_add_unit_test(skeleton_metrics_test SOURCES skeleton_metrics_test.cpp LIBS a
 # The artist-rigged game characters of assimp-testmodels, at the defaults.
 a3d_add_unit_test(skeleton_artist_models_test SOURCES artist_models_test.cpp
   LIBS a3d_artist_models a3d_skeleton)
+# Joint labels (pelvis, arms, legs, head, tail, sides) and naming presets on real characters.
+a3d_add_unit_test(skeleton_joint_labels_test SOURCES joint_labels_test.cpp LIBS a3d_skeleton)
