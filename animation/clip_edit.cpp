@@ -159,6 +159,15 @@ bool rename_track(Clip& clip, const std::string& from, const std::string& to) {
   return true;
 }
 
+void rename_tracks(Clip& clip, const std::vector<std::pair<std::string, std::string>>& names) {
+  for (Track& track : clip.tracks)
+    for (const auto& [from, to] : names)
+      if (track.joint == from) {
+        track.joint = to;
+        break;
+      }
+}
+
 bool remove_track(Clip& clip, const std::string& joint) {
   const auto before = clip.tracks.size();
   clip.tracks.erase(std::remove_if(clip.tracks.begin(), clip.tracks.end(),

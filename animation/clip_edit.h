@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace a3d {
@@ -120,6 +121,9 @@ class SetTiming : public ClipCommand {
 // Both return whether the clip had such a track.
 bool rename_track(Clip& clip, const std::string& from, const std::string& to);
 bool remove_track(Clip& clip, const std::string& joint);
+// Every track named in `names` (old name -> new) renamed at once, so that names may trade
+// places (a -> b while b -> c); tracks not named keep theirs.
+void rename_tracks(Clip& clip, const std::vector<std::pair<std::string, std::string>>& names);
 
 class EditHistory {
  public:

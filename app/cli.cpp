@@ -1,6 +1,7 @@
 #include "app/cli.h"
 
 #include "animation/clip.h"
+#include "animation/clip_edit.h"
 #include "animation/clip_io.h"
 #include "animation/pose.h"
 #include "animation/skinning.h"
@@ -96,7 +97,11 @@ Usage:
       --accessory-volume F         body parts under this fraction of the body's volume are
                                    accessories (default 0.005)
       --up y|z                     the mesh's up axis, reported as up_axis in the JSON (the
-                                   skeleton does not depend on it)
+                                   skeleton does not depend on it; the joint labels do)
+      --names generic|labels|mixamo
+                                   joint names: ours (root, limb6_2), from the labels
+                                   (left_shin) or Mixamo's humanoid names (mixamorig:LeftLeg)
+      --flip-sides                 swap left and right where the facing came out backwards
       --json                       print counts, joints, weights and timings as JSON
   animate3d pose MESH --skel S --weights W [edits] -o OUT.obj
                                    bend the mesh into a pose and save it (.obj or .off)
@@ -124,6 +129,9 @@ Usage:
                                    always included)
       --up y|z                     the mesh's up axis (default y: coordinates kept); z turns
                                    a Z-up mesh into glTF's Y-up
+      --names generic|labels|mixamo [--flip-sides]
+                                   rename the joints (and the clips' tracks) as rig --names
+                                   does, so engines' humanoid importers recognise the rig
   animate3d render PROJECT_OR_MESH -o OUT.avi [options]
                                    record an AVI off screen (under xvfb-run without a
                                    display); a bare mesh turns once around over the frames
@@ -1078,12 +1086,21 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
 int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::optional<std::filesystem::path> input, output, skel, weights_file;
   std::vector<std::filesystem::path> anims;
-  bool z_up = false;
+  std::optional<UpAxis> up;
+  std::string names = "generic";
+  bool flip_sides = false;
   ArgumentCursor cursor(args, 1);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
     if (arg == "-o" || arg == "--out") {
       output = cursor.value_of(arg);
+    } else if (arg == "--names") {
+      names = cursor.value_of(arg);
+      const auto& presets = joint_name_presets();
+      if (std::find(presets.begin(), presets.end(), names) == presets.end())
+        throw UsageError("--names takes generic, labels or mixamo, not '" + names + "'");
+    } else if (arg == "--flip-sides") {
+      flip_sides = true;
     } else if (arg == "--skel") {
       skel = cursor.value_of(arg);
     } else if (arg == "--weights") {
@@ -1091,7 +1108,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     } else if (arg == "--anim") {
       anims.push_back(cursor.value_of(arg));
     } else if (arg == "--up") {
-      z_up = take_up_axis(cursor) == UpAxis::kZ;
+      up = take_up_axis(cursor);
     } else if (arg.starts_with("-")) {
       throw UsageError("export: unknown option " + arg);
     } else {
@@ -1115,6 +1132,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
 
   RawMesh mesh;
   std::string mesh_name;
+  UpAxisChoice mesh_up;  // which way the mesh stands, for the joint labels behind --names
   std::optional<Skeleton> skeleton;
   std::optional<SkinWeights> weights;
   std::vector<ProjectClip> clips;
@@ -1127,6 +1145,9 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       return kExitBadInput;
     }
     for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
+    mesh_up = loaded.project.up_axis
+                  ? UpAxisChoice{*loaded.project.up_axis, "project", ""}
+                  : choose_up_axis({loaded.mesh, {}, loaded.file_up_axis}, std::nullopt);
     mesh = std::move(loaded.mesh);
     mesh_name = std::filesystem::path(loaded.project.mesh_name).stem().string();
     if (loaded.project.skeleton && loaded.project.weights) {
@@ -1139,9 +1160,10 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       return kExitBadInput;
     }
   } else {
-    std::optional<RawMesh> read = read_command_mesh(*input, err);
+    std::optional<ImportedScene> read = read_command_scene(*input, err);
     if (!read) return kExitBadInput;
-    mesh = std::move(*read);
+    mesh_up = choose_up_axis(*read, std::nullopt);
+    mesh = std::move(read->mesh);
     mesh_name = input->stem().string();
   }
   try {
@@ -1163,13 +1185,26 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     }
   }
 
+  if (skeleton && names != "generic") {
+    // Engines' humanoid importers look for names they know: rename joints and clip tracks.
+    const JointLabels labels =
+        label_joints(*skeleton, {up_vector(up.value_or(mesh_up.axis)), flip_sides});
+    const std::vector<std::string> renamed = preset_joint_names(*skeleton, labels, names);
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (std::size_t j = 0; j < renamed.size(); ++j) {
+      pairs.push_back({skeleton->joints[j].name, renamed[j]});
+      skeleton->joints[j].name = renamed[j];
+    }
+    for (ProjectClip& clip : clips) rename_tracks(clip.clip, pairs);
+  }
+
   GltfExportInput request;
   request.mesh = &mesh;
   request.mesh_name = mesh_name;
   request.skeleton = skeleton ? &*skeleton : nullptr;
   request.weights = weights ? &*weights : nullptr;
   for (const ProjectClip& clip : clips) request.clips.push_back({clip.name, &clip.clip});
-  request.z_up = z_up;
+  request.z_up = up == UpAxis::kZ;
   const auto start = std::chrono::steady_clock::now();
   GltfExportReport report;
   try {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 namespace a3d {
 namespace {
@@ -65,13 +66,31 @@ std::string rename_joint(const Skeleton& skeleton, int joint, const std::string&
                          SkeletonEdit& out) {
   if (!valid_index(skeleton, joint)) return no_joint(joint);
   if (!is_valid_joint_name(name))
-    return "'" + name + "' is not a joint name: use 1 to 64 of A-Z a-z 0-9 _ . -";
+    return "'" + name + "' is not a joint name: use 1 to 64 of A-Z a-z 0-9 _ . - :";
   const int other = skeleton.find(name);
   if (other >= 0 && other != joint) return "there is already a joint named '" + name + "'";
   out.skeleton = skeleton;
   out.skeleton.joints[std::size_t(joint)].name = name;
   out.new_index = identity(skeleton.joints.size());
   out.focus = joint;
+  return {};
+}
+
+std::string rename_joints(const Skeleton& skeleton, const std::vector<std::string>& names,
+                          SkeletonEdit& out) {
+  if (names.size() != skeleton.joints.size())
+    return std::to_string(names.size()) + " names for " + std::to_string(skeleton.joints.size()) +
+           " joints";
+  std::set<std::string> seen;
+  for (const std::string& name : names) {
+    if (!is_valid_joint_name(name))
+      return "'" + name + "' is not a joint name: use 1 to 64 of A-Z a-z 0-9 _ . - :";
+    if (!seen.insert(name).second) return "two joints would be named '" + name + "'";
+  }
+  out.skeleton = skeleton;
+  for (std::size_t j = 0; j < names.size(); ++j) out.skeleton.joints[j].name = names[j];
+  out.new_index = identity(skeleton.joints.size());
+  out.focus = -1;
   return {};
 }
 

@@ -28,6 +28,9 @@ std::string rename_joint(const Skeleton& skeleton, int joint, const std::string&
                          SkeletonEdit& out);
 std::string move_joint(const Skeleton& skeleton, int joint, const glm::dvec3& position,
                        SkeletonEdit& out);
+// Every joint renamed at once (a naming preset): `names` has one valid, unique name per joint.
+std::string rename_joints(const Skeleton& skeleton, const std::vector<std::string>& names,
+                          SkeletonEdit& out);
 // The joint goes; its children hang from its parent (a deleted root's children become roots).
 // Loop bones that ended at it go with it. `focus` is the parent (-1 for a root).
 std::string delete_joint(const Skeleton& skeleton, int joint, SkeletonEdit& out);

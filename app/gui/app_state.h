@@ -13,6 +13,7 @@
 #include "app/gui/project_state.h"
 #include "app/settings.h"
 #include "engine/camera.h"
+#include "skeleton/joint_labels.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_report.h"
@@ -192,6 +193,13 @@ struct AppState {
   FileBrowser file_browser;
   std::optional<std::string> error_popup;  // shown as a modal until dismissed
   bool show_controls_help = false;
+  // The joints' labels as last computed (for rig_revision), and the naming the panel offers.
+  struct {
+    JointLabels labels;
+    int rig_revision = -1;
+    bool flip_sides = false;
+    int preset = 0;  // into joint_name_presets()
+  } joint_labels;
   bool quit_requested = false;
 
   std::optional<std::vector<float>> frame_times;  // each frame's ms while a script records

@@ -3,6 +3,7 @@
 
 #include "app/cli.h"
 #include "app/gui/app_state.h"
+#include "skeleton/joint_labels.h"
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -118,10 +119,17 @@ bool move_key(AppState& state, int from, int to, int joint);
 bool insert_frames(AppState& state, int at, int count);
 bool remove_frames(AppState& state, int at, int count);
 
-// Fixing the rig at rest. Names are 1-64 of A-Z a-z 0-9 _ . - and unique; the clip's track
+// Fixing the rig at rest. Names are 1-64 of A-Z a-z 0-9 _ . - : and unique; the clip's track
 // follows a renamed joint and goes with a deleted one. Edits that change bones (all but
 // rename) carry the weights over at once and compute them again on the weights worker.
 bool rename_joint(AppState& state, int joint, const std::string& name);
+// What each joint of the document's skeleton is (skeleton/joint_labels.h), standing on the
+// document's up axis; empty without a rig.
+JointLabels document_joint_labels(const AppState& state, bool flip_sides = false);
+// The same, kept in state.joint_labels and computed again only when the rig has changed.
+const JointLabels& current_joint_labels(AppState& state);
+// Renames every joint by a preset (generic, labels, mixamo) as one edit; the clip follows.
+bool name_joints(AppState& state, const std::string& preset, bool flip_sides);
 // `from`: where the joint was before a drag that previewed the move; null for where it is.
 bool move_joint(AppState& state, int joint, const glm::dvec3& position,
                 const glm::dvec3* from = nullptr);

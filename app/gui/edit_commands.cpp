@@ -276,6 +276,45 @@ bool rename_joint(AppState& state, int joint, const std::string& name) {
                              [&](Clip& clip) { rename_track(clip, old, name); });
 }
 
+JointLabels document_joint_labels(const AppState& state, bool flip_sides) {
+  if (!state.document || !state.document->rig) return {};
+  return label_joints(state.document->rig->skeleton,
+                      {up_vector(state.document->up_axis.axis), flip_sides});
+}
+
+const JointLabels& current_joint_labels(AppState& state) {
+  auto& cache = state.joint_labels;
+  if (cache.rig_revision != state.rig_revision) {
+    cache.labels = document_joint_labels(state, cache.flip_sides);
+    cache.rig_revision = state.rig_revision;
+  }
+  return cache.labels;
+}
+
+bool name_joints(AppState& state, const std::string& preset, bool flip_sides) {
+  if (!state.document || !state.document->rig)
+    return refuse(state, "Cannot name joints: there is no skeleton");
+  // The sides the names were given by are the ones the labels show from now on.
+  state.joint_labels.flip_sides = flip_sides;
+  state.joint_labels.rig_revision = -1;
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  std::vector<std::string> names;
+  try {
+    names = preset_joint_names(skeleton, document_joint_labels(state, flip_sides), preset);
+  } catch (const std::invalid_argument& error) {
+    return refuse(state, std::string("Cannot name joints: ") + error.what());
+  }
+  std::vector<std::pair<std::string, std::string>> renamed;
+  for (std::size_t j = 0; j < names.size(); ++j)
+    if (names[j] != skeleton.joints[j].name) renamed.push_back({skeleton.joints[j].name, names[j]});
+  if (renamed.empty()) return true;
+  SkeletonEdit edit;
+  const std::string problem = rename_joints(skeleton, names, edit);
+  edit.focus = state.selected_joint;
+  return apply_skeleton_edit(state, "Name joints (" + preset + ")", problem, edit, false,
+                             [&](Clip& clip) { rename_tracks(clip, renamed); });
+}
+
 void preview_joint_position(AppState& state, int joint, const glm::dvec3& position) {
   if (!state.document || !state.document->rig || joint < 0 ||
       joint >= int(state.document->rig->skeleton.joints.size()))

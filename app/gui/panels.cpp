@@ -771,6 +771,13 @@ void draw_joint_properties(AppState& state, int joint) {
   if (ImGui::InputScalarN("##position", ImGuiDataType_Double, position, 3, nullptr, nullptr, "%.4g",
                           ImGuiInputTextFlags_EnterReturnsTrue))
     move_joint(state, joint, {position[0], position[1], position[2]});
+  property_label("Label");
+  const JointLabels& labels = current_joint_labels(state);
+  if (std::size_t(joint) < labels.labels.size()) {
+    const BodySide side = labels.sides[std::size_t(joint)];
+    ImGui::Text("%s%s%s", side == BodySide::kCenter ? "" : body_side_name(side),
+                side == BodySide::kCenter ? "" : " ", joint_label_name(labels.labels[std::size_t(joint)]));
+  }
   property_label("From parent");
   ImGui::Text("%.4g", skeleton.bone_length(joint));
   property_label("Radius");
@@ -1027,6 +1034,9 @@ void draw_rig_controls(AppState& state) {
           report_row("Unbound vertices", std::size_t(weights.unbound_vertices), true);
         }
       }
+      const JointLabels& labels = current_joint_labels(state);
+      row("Body plan", std::string(body_plan_name(labels.plan)) +
+                           (labels.plan == BodyPlan::kOther ? "" : ", facing from the " + labels.facing_from));
       if (!from_file) {
         for (int stage = 0; stage < kRigStageCount; ++stage) {
           char ms[32];
@@ -1039,6 +1049,25 @@ void draw_rig_controls(AppState& state) {
       }
       ImGui::EndTable();
     }
+    // Joint names from the labels: ours, the labels, or Mixamo's humanoid names for engines.
+    auto& naming = state.joint_labels;
+    const std::vector<std::string>& presets = joint_name_presets();
+    ImGui::SetNextItemWidth(110.0f);
+    if (ImGui::BeginCombo("##names", presets[std::size_t(naming.preset)].c_str())) {
+      for (int p = 0; p < int(presets.size()); ++p)
+        if (ImGui::Selectable(presets[std::size_t(p)].c_str(), p == naming.preset)) naming.preset = p;
+      ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Name joints"))
+      name_joints(state, presets[std::size_t(naming.preset)], naming.flip_sides);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Rename every joint from what it is: generic (root, limb6_2), labels "
+                        "(left_shin) or mixamo (mixamorig:LeftLeg), as one undoable edit");
+    if (ImGui::Checkbox("Flip left and right", &naming.flip_sides)) naming.rig_revision = -1;
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The facing is estimated from the toes, the head or the tail; tick this "
+                        "where it came out backwards");
   }
 }
 

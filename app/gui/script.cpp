@@ -60,6 +60,7 @@ const std::map<std::string, Syntax>& commands() {
       {"body-parts", {1, 1, "w"}},
       {"hover-part", {1, 1, "w"}},
       {"up-axis", {1, 1, "w"}},
+      {"name-joints", {1, 2, "ww"}},
   };
   return kCommands;
 }
@@ -70,7 +71,7 @@ const std::map<std::string, Syntax>& expectations() {
       {"selected", {1, 1, "w"}},    {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
       {"position", {4, 4, "wddd"}}, {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
       {"part-role", {2, 2, "iw"}},  {"part-bone", {2, 2, "iw"}},  {"up-axis", {1, 2, "ww"}},
-      {"artist-joints", {1, 1, "i"}},
+      {"artist-joints", {1, 1, "i"}}, {"label", {2, 3, "www"}},
   };
   return kExpectations;
 }
@@ -351,6 +352,11 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     state.frame_all_requested = true;
     return {};
   }
+  if (command == "name-joints") {  // name-joints generic|labels|mixamo [flip]
+    if (args.size() == 2 && args[1] != "flip")
+      return "'name-joints' takes flip after the preset, not '" + args[1] + "'";
+    return ok(name_joints(state, args[0], args.size() == 2));
+  }
   if (command == "up-axis") {
     const std::optional<UpAxis> axis = parse_up_axis(args[0]);
     if (!axis) return "'up-axis' takes y or z, not '" + args[0] + "'";
@@ -538,6 +544,17 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
       return "expected up axis " + rest[0] + (rest.size() > 1 ? " from " + rest[1] : "") +
              ", it is " + axis + " from " + up.source + " (" + up.evidence + ")";
     if (state.camera.up_axis() != up.axis) return "the view does not stand on the document's axis";
+    return {};
+  }
+  if (what == "label") {  // label JOINT LABEL [SIDE]
+    int joint = -1;
+    if (const std::string problem = joint_named(rest[0], joint); !problem.empty()) return problem;
+    const JointLabels& labels = current_joint_labels(state);
+    const std::string label = joint_label_name(labels.labels[std::size_t(joint)]);
+    const std::string side = body_side_name(labels.sides[std::size_t(joint)]);
+    if (label != rest[1] || (rest.size() > 2 && side != rest[2]))
+      return "expected " + rest[0] + " to be " + (rest.size() > 2 ? rest[2] + " " : "") + rest[1] +
+             ", it is " + side + " " + label;
     return {};
   }
   if (what == "artist-joints") {

@@ -154,6 +154,11 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_up_axis_screenshot_stands_upright
                        gui_script_y_up_screenshot_lies_down PROPERTIES
     DEPENDS gui_script_stands_the_model_on_its_up_axis)
+  # Joint labels and the naming presets as the Pipeline panel applies them, undoable.
+  add_test(NAME gui_script_names_joints_from_their_labels
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
+  set_tests_properties(gui_script_names_joints_from_their_labels PROPERTIES
+    PASS_REGULAR_EXPRESSION "exit code 0")
   # A rigged game character: the file's own skeleton drawn beside ours.
   add_test(NAME gui_script_shows_the_artist_skeleton
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X' --script '${scripts}/artist_skeleton.txt' --size 1400x900")
@@ -183,7 +188,7 @@ if(ANIMATE3D_GUI)
                        gui_script_paced_as_for_a_user gui_script_chooses_the_body_parts
                        gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
                        gui_script_refusing_a_cycle_exits_2 gui_script_stands_the_model_on_its_up_axis
-                       gui_script_shows_the_artist_skeleton
+                       gui_script_shows_the_artist_skeleton gui_script_names_joints_from_their_labels
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
   # The Record dialog's commands, step by step, in a hidden window's OpenGL context.

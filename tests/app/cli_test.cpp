@@ -619,3 +619,49 @@ TEST_CASE("rig --json says which way the mesh stands; project new keeps the user
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("rig --json labels every joint; --names gives label or Mixamo names to files and glTF") {
+  test::ScratchDir dir;
+  const std::string man = test::test_mesh("man.off").string();
+  const Run rig = run({"rig", man, "--json", "--no-weights", "--out", dir.path().string()});
+  REQUIRE(rig.exit_code() == kExitOk);
+  const auto report = nlohmann::json::parse(rig.out);
+  CHECK(report.at("labels").at("plan") == "biped");
+  CHECK(report.at("labels").at("names") == "generic");
+  int left_feet = 0;
+  for (const auto& joint : report.at("joints")) {
+    CHECK(joint.contains("label"));
+    CHECK(joint.contains("side"));
+    if (joint.at("label") == "foot" && joint.at("side") == "left") {
+      ++left_feet;
+      CHECK(joint.at("position").at(0).get<double>() > 0.0);  // this man's left is +X
+    }
+  }
+  CHECK(left_feet > 0);
+
+  const std::string out = (dir / "mixamo").string();
+  REQUIRE(run({"rig", man, "--names", "mixamo", "--out", out}).exit_code() == kExitOk);
+  const Skeleton skeleton = read_skeleton(dir / "mixamo" / "man.skel");
+  CHECK(skeleton.find("mixamorig:Hips") >= 0);
+  CHECK(skeleton.find("mixamorig:LeftUpLeg") >= 0);
+  CHECK(run({"rig", man, "--names", "unreal"}).exit_code() == kExitUsage);
+
+  // The export renames a generic rig for engines; our importer reads the names back.
+  const std::string glb = (dir / "man.glb").string();
+  REQUIRE(run({"rig", man, "--out", dir.path().string()}).exit_code() == kExitOk);
+  REQUIRE(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
+               (dir / "man.weights").string(), "--names", "mixamo", "-o", glb})
+              .exit_code() == kExitOk);
+  const Run info = run({"info", glb, "--json"});
+  REQUIRE(info.exit_code() == kExitOk);
+  const auto imported = nlohmann::json::parse(info.out);
+  std::vector<std::string> names;
+  for (const auto& joint : imported.at("file_skeleton").at("joints"))
+    names.push_back(joint.at("name"));
+  CHECK(std::find(names.begin(), names.end(), "mixamorig:Hips") != names.end());
+  CHECK(std::find(names.begin(), names.end(), "mixamorig:RightHand") != names.end());
+}
+
+}  // namespace a3d
