@@ -11,6 +11,7 @@ add_library(a3d_app_core
   settings.cpp
   file_listing.cpp
   rig_report.cpp
+  retarget_command.cpp
   project.cpp
   gltf_export.cpp
 )
@@ -36,6 +37,7 @@ if(ANIMATE3D_GUI)
     gui/project_dialogs.cpp
     gui/record_dialog.cpp
     gui/gltf_dialog.cpp
+    gui/motion_import.cpp
     gui/library_panel.cpp
     gui/parts_panel.cpp
   )

@@ -7,6 +7,7 @@
 #include "animation/skinning.h"
 #include "app/gltf_export.h"
 #include "app/project.h"
+#include "app/retarget_command.h"
 #include "app/rig_report.h"
 #include "app/skeleton_library_store.h"
 #include "engine/file_io.h"
@@ -132,6 +133,13 @@ Usage:
       --names generic|labels|mixamo [--flip-sides]
                                    rename the joints (and the clips' tracks) as rig --names
                                    does, so engines' humanoid importers recognise the rig
+  animate3d retarget MOTION.bvh --skel S -o CLIP.a3d [options]
+                                   motion capture onto our skeleton: the capture's joints
+                                   matched to ours by name or shape, one frame per capture frame
+      --map FILE                   overrides, one OUR_JOINT CAPTURE_JOINT (or -) a line
+      --mesh MESH | --up y|z       which way the skeleton stands (default: guessed from it)
+      --flip-sides                 swap our left and right where the facing came out backwards
+      --json                       print mapping, unmapped, unused, bone angles, foot sliding
   animate3d render PROJECT_OR_MESH -o OUT.avi [options]
                                    record an AVI off screen (under xvfb-run without a
                                    display); a bare mesh turns once around over the frames
@@ -1083,6 +1091,86 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   return kExitOk;
 }
 
+int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<std::filesystem::path> input, output, skel, map_file, mesh_file;
+  std::optional<UpAxis> up;
+  bool json = false, flip_sides = false;
+  ArgumentCursor cursor(args, 1);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "-o" || arg == "--out") {
+      output = cursor.value_of(arg);
+    } else if (arg == "--skel") {
+      skel = cursor.value_of(arg);
+    } else if (arg == "--map") {
+      map_file = cursor.value_of(arg);
+    } else if (arg == "--mesh") {
+      mesh_file = cursor.value_of(arg);
+    } else if (arg == "--up") {
+      up = take_up_axis(cursor);
+    } else if (arg == "--flip-sides") {
+      flip_sides = true;
+    } else if (arg == "--json") {
+      json = true;
+    } else if (arg.starts_with("-")) {
+      throw UsageError("retarget: unknown option " + arg);
+    } else {
+      take_operand(input, arg, "retarget takes one MOTION.bvh");
+    }
+  }
+  if (!input) throw UsageError("retarget needs a MOTION.bvh");
+  if (!skel) throw UsageError("retarget needs --skel S: the skeleton the motion goes onto");
+  if (!output) throw UsageError("retarget needs -o CLIP.a3d");
+  const auto start = std::chrono::steady_clock::now();
+  BvhMotion motion;
+  Skeleton skeleton;
+  std::vector<std::pair<std::string, std::string>> overrides;
+  try {
+    motion = read_bvh(*input);
+    skeleton = read_skeleton(*skel);
+    if (map_file) overrides = read_retarget_map(*map_file);
+  } catch (const TextFileError& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  const double read_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  // Which way our skeleton stands: --up, else its mesh's, else what makes it a body.
+  if (!up && mesh_file) {
+    const std::optional<ImportedScene> scene = read_command_scene(*mesh_file, err);
+    if (!scene) return kExitBadInput;
+    up = choose_up_axis(*scene, std::nullopt).axis;
+  }
+  const UpAxis axis = up.value_or(guess_skeleton_up_axis(skeleton));
+  MotionRetarget result;
+  try {
+    result = retarget_motion(motion, skeleton, axis, overrides, flip_sides);
+  } catch (const std::invalid_argument& error) {
+    err << "animate3d: " << input->string() << " onto " << skel->string() << ": " << error.what()
+        << '\n';
+    return kExitBadInput;
+  }
+  try {
+    write_clip(*output, result.clip, ClipFileKind::kFrames);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  if (json) {
+    nlohmann::ordered_json doc = retarget_json(result, skeleton, motion);
+    doc["up_axis"] = up_axis_name(axis);
+    doc["timings_ms"]["read"] = read_ms;
+    out << doc.dump(2) << '\n';
+  } else {
+    out << output->string() << ": " << result.clip.frame_count() << " frames at "
+        << result.clip.frame_rate << " fps, " << result.mapping.anchors.size() << " of "
+        << skeleton.joints.size() << " joints following the capture (mean bone angle "
+        << std::fixed << std::setprecision(1) << result.report.mean_bone_angle_deg << " degrees)\n";
+    for (const std::string& note : result.mapping.notes) err << "note: " << note << '\n';
+  }
+  return kExitOk;
+}
+
 int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::optional<std::filesystem::path> input, output, skel, weights_file;
   std::vector<std::filesystem::path> anims;
@@ -1631,6 +1719,7 @@ CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::o
     if (command == "project") return run_project(args, out, err);
     if (command == "render") return parse_render(args, out);
     if (command == "export") return run_export(args, out, err);
+    if (command == "retarget") return run_retarget(args, out, err);
     if (command == "library") {
       try {
         return run_library(args, out, err);

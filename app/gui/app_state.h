@@ -12,14 +12,15 @@
 #include "app/gui/frame_pacing.h"
 #include "app/gui/project_state.h"
 #include "app/settings.h"
+#include "app/retarget_command.h"
 #include "engine/camera.h"
-#include "skeleton/joint_labels.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_report.h"
 #include "engine/render/scene_renderer.h"
 #include "engine/render/skeleton_renderer.h"
 #include "engine/worker.h"
+#include "skeleton/joint_labels.h"
 #include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
 
@@ -193,6 +194,15 @@ struct AppState {
   FileBrowser file_browser;
   std::optional<std::string> error_popup;  // shown as a modal until dismissed
   bool show_controls_help = false;
+  // File > Import Motion: the capture read, the mapping shown (and changed), its result.
+  struct {
+    bool dialog_open = false;
+    std::filesystem::path file;
+    std::shared_ptr<const BvhMotion> motion;
+    std::vector<std::pair<std::string, std::string>> overrides;  // the user's table changes
+    std::optional<MotionRetarget> preview;                      // with the overrides applied
+    std::string error;
+  } motion_import;
   // The joints' labels as last computed (for rig_revision), and the naming the panel offers.
   struct {
     JointLabels labels;

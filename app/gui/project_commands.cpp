@@ -1,5 +1,7 @@
 #include "app/gui/project_commands.h"
 
+#include "app/gui/motion_import.h"
+
 #include "animation/clip_io.h"
 #include "app/gui/application.h"
 #include "app/gui/record_dialog.h"
@@ -198,6 +200,7 @@ void end_project_session(AppState& state, bool clean_exit) {
 
 bool open_any(AppState& state, const std::filesystem::path& file) {
   if (file.extension() == ".a3d") return load_animation(state, file);
+  if (file.extension() == ".bvh" || file.extension() == ".BVH") return open_motion_import(state, file);
   request_action(state, {PendingAction::Kind::kOpen, file});
   return true;
 }

@@ -1,6 +1,7 @@
 #include "app/gui/project_dialogs.h"
 
 #include "app/gui/gltf_dialog.h"
+#include "app/gui/motion_import.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
 #include "engine/scene_import.h"
@@ -154,7 +155,10 @@ void open_browser_near_document(AppState& state, BrowseFor what) {
                     : state.document->file.project.parent_path();
   }
   FileBrowser& browser = state.file_browser;
-  if (what == BrowseFor::kImport) {
+  if (what == BrowseFor::kMotion) {
+    browser.title = "Import Motion (BVH capture onto the rig)";
+    browser.extensions = {".bvh"};
+  } else if (what == BrowseFor::kImport) {
     // The game and interchange formats, the ones an animator brings from elsewhere.
     browser.title = "Import Character (glTF, FBX, COLLADA, DirectX, SMD, MilkShape, PLY, STL)";
     browser.extensions = scene_file_extensions();
@@ -192,6 +196,12 @@ void draw_file_menu(AppState& state) {
   if (ImGui::MenuItem("Record AVI...", "Ctrl+Shift+R", false, has_document))
     open_record_dialog(state);
   if (ImGui::MenuItem("Export glTF...", nullptr, false, has_document)) open_gltf_dialog(state);
+  const bool rigged = has_document && state.document->rig.has_value();
+  if (ImGui::MenuItem("Import Motion...", nullptr, false, rigged))
+    open_browser_near_document(state, BrowseFor::kMotion);
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("A BVH motion capture onto this rig: its joints matched to ours by name "
+                      "or shape, the table yours to change, then played");
   ImGui::Separator();
   if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit(state);
   ImGui::EndMenu();
@@ -218,6 +228,7 @@ void handle_file_shortcuts(AppState& state) {
 void draw_project_dialogs(AppState& state) {
   draw_record_dialog(state);
   draw_gltf_dialog(state);
+  draw_motion_import_dialog(state);
   draw_save_as(state);
   draw_unsaved_prompt(state);
   draw_problems_popup(state);

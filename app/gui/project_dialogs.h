@@ -12,7 +12,7 @@ void handle_file_shortcuts(AppState& state);  // Ctrl+N, O, I, S, Shift+S, Shift
 void draw_project_dialogs(AppState& state);
 // Shows the file browser in the document's folder: for every mesh format and projects
 // (File > Open), or for the scene formats other tools write (File > Import).
-enum class BrowseFor { kOpen, kImport };
+enum class BrowseFor { kOpen, kImport, kMotion };
 void open_browser_near_document(AppState& state, BrowseFor what);
 
 }  // namespace a3d

@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "app/gui/application.h"
 #include "app/gui/gltf_dialog.h"
+#include "app/gui/motion_import.h"
 #include "app/gui/parts_panel.h"
 #include "engine/file_io.h"
 
@@ -61,6 +62,9 @@ const std::map<std::string, Syntax>& commands() {
       {"hover-part", {1, 1, "w"}},
       {"up-axis", {1, 1, "w"}},
       {"name-joints", {1, 2, "ww"}},
+      {"import-motion", {1, 1, "w"}},
+      {"motion-source", {2, 2, "ww"}},
+      {"apply-motion", {0, 0, ""}},
   };
   return kCommands;
 }
@@ -352,6 +356,17 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     state.frame_all_requested = true;
     return {};
   }
+  if (command == "import-motion") return ok(open_motion_import(state, args[0]));
+  if (command == "motion-source") {  // motion-source OUR_JOINT CAPTURE_JOINT|none
+    const auto& import = state.motion_import;
+    if (!import.motion) return "'motion-source' needs an import-motion first";
+    if (!joint_of(args[0], joint)) return last_error(state, refused);
+    const int source = args[1] == "none" ? -1 : import.motion->find(args[1]);
+    if (source < 0 && args[1] != "none") return "the capture has no joint '" + args[1] + "'";
+    choose_motion_source(state, joint, source);
+    return import.error;
+  }
+  if (command == "apply-motion") return ok(apply_motion_import(state));
   if (command == "name-joints") {  // name-joints generic|labels|mixamo [flip]
     if (args.size() == 2 && args[1] != "flip")
       return "'name-joints' takes flip after the preset, not '" + args[1] + "'";

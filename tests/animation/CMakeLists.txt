@@ -5,3 +5,5 @@ a3d_add_unit_test(animation_clip_test SOURCES clip_test.cpp LIBS a3d_animation)
 add_dependencies(animation_clip_test make_sample_animation)
 target_compile_definitions(animation_clip_test PRIVATE
   ANIMATE3D_MAKE_SAMPLE="$<TARGET_FILE:make_sample_animation>")
+# Motion capture onto rigs: labels from names and shape, the mapping, bone angles, overrides.
+a3d_add_unit_test(animation_retarget_test SOURCES retarget_test.cpp LIBS a3d_app_core a3d_animation)

@@ -1,0 +1,576 @@
+#include "animation/retarget.h"
+
+#include "animation/pose.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <limits>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+namespace a3d {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string lowercase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
+}
+
+bool contains(const std::string& text, const char* part) {
+  return text.find(part) != std::string::npos;
+}
+
+// The capture's rest pose as one of our skeletons (End Sites included), for the labeller.
+Skeleton rest_skeleton(const BvhMotion& motion) {
+  Skeleton skeleton;
+  for (const BvhJoint& joint : motion.joints) {
+    Joint j;
+    j.name = joint.name;
+    j.parent = joint.parent;
+    j.position = joint.offset + (joint.parent >= 0 ? skeleton.joints[std::size_t(joint.parent)].position
+                                                   : glm::dvec3(0.0));
+    skeleton.joints.push_back(j);
+  }
+  // No radii in a capture: a bone's length stands in for its thickness.
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const int parent = skeleton.joints[j].parent;
+    skeleton.joints[j].radius =
+        parent >= 0 ? 0.2 * glm::length(skeleton.joints[j].position -
+                                        skeleton.joints[std::size_t(parent)].position)
+                    : 0.0;
+  }
+  return skeleton;
+}
+
+// Side and part from a capture joint's name, where the name follows one of the usual
+// conventions (CMU's LeftUpLeg and LHipJoint, Mixamo's mixamorig:LeftForeArm, 3ds Max's
+// Bip01 L Thigh, simLeftArm). nullopt when the name says nothing.
+std::optional<std::pair<JointLabel, BodySide>> label_from_name(const std::string& original) {
+  std::string name = original;
+  if (const auto colon = name.rfind(':'); colon != std::string::npos) name = name.substr(colon + 1);
+  const std::string low = lowercase(name);
+  BodySide side = BodySide::kCenter;
+  std::string part = low;
+  auto strip = [&](const std::string& word, BodySide s) {
+    const auto at = part.find(word);
+    if (at == std::string::npos) return false;
+    part.erase(at, word.size());
+    side = s;
+    return true;
+  };
+  if (!strip("left", BodySide::kLeft) && !strip("right", BodySide::kRight)) {
+    // A lone L or R: a capital before another capital (LHipJoint, RThumb), or a word of its own
+    // (Bip01 L Thigh, thigh_l, thigh.L).
+    const bool capital_l = name.size() > 1 && (name[0] == 'L' || name[0] == 'R') &&
+                           std::isupper(static_cast<unsigned char>(name[1]));
+    if (capital_l) {
+      side = name[0] == 'L' ? BodySide::kLeft : BodySide::kRight;
+      part = low.substr(1);
+    } else {
+      for (const char* l : {" l ", "_l_", "_l", ".l", " l"}) {
+        const std::string word = l;
+        const auto at = low.find(word);
+        if (at != std::string::npos && (word.size() == 3 || at + word.size() == low.size())) {
+          side = BodySide::kLeft;
+          part = low.substr(0, at) + low.substr(at + word.size());
+          break;
+        }
+      }
+      for (const char* r : {" r ", "_r_", "_r", ".r", " r"}) {
+        const std::string word = r;
+        const auto at = low.find(word);
+        if (at != std::string::npos && (word.size() == 3 || at + word.size() == low.size())) {
+          side = BodySide::kRight;
+          part = low.substr(0, at) + low.substr(at + word.size());
+          break;
+        }
+      }
+    }
+  }
+  JointLabel label;
+  if (contains(part, "toe") || contains(part, "foot") || contains(part, "ankle")) label = JointLabel::kFoot;
+  else if (contains(part, "upleg") || contains(part, "thigh") || contains(part, "upperleg")) label = JointLabel::kThigh;
+  else if (contains(part, "hipjoint") || contains(part, "hips") || contains(part, "pelvis") ||
+           part == "root")
+    label = side == BodySide::kCenter ? JointLabel::kPelvis : JointLabel::kUnknown;  // a hip bone
+  else if (contains(part, "hip")) label = JointLabel::kThigh;
+  else if (contains(part, "leg") || contains(part, "knee") || contains(part, "shin") || contains(part, "calf")) label = JointLabel::kShin;
+  else if (contains(part, "forearm") || contains(part, "lowarm") || contains(part, "lowerarm") || contains(part, "elbow")) label = JointLabel::kForearm;
+  else if (contains(part, "shoulder") || contains(part, "collar") || contains(part, "clavicle")) label = JointLabel::kUnknown;  // not the arm yet
+  else if (contains(part, "arm") || contains(part, "humerus")) label = JointLabel::kUpperArm;
+  else if (contains(part, "hand") || contains(part, "wrist") || contains(part, "finger") || contains(part, "thumb") ||
+           contains(part, "index") || contains(part, "middle") || contains(part, "ring") || contains(part, "pinky"))
+    label = JointLabel::kHand;
+  else if (contains(part, "neck")) label = JointLabel::kNeck;
+  else if (contains(part, "head")) label = JointLabel::kHead;
+  else if (contains(part, "chest")) label = JointLabel::kChest;
+  else if (contains(part, "spine") || contains(part, "back") || contains(part, "torso") || contains(part, "abdomen") || contains(part, "waist")) label = JointLabel::kSpine;
+  else if (contains(part, "tail")) label = JointLabel::kTail;
+  else return std::nullopt;
+  const bool midline = label == JointLabel::kPelvis || label == JointLabel::kSpine ||
+                       label == JointLabel::kChest || label == JointLabel::kNeck ||
+                       label == JointLabel::kHead || label == JointLabel::kTail;
+  if (midline) side = BodySide::kCenter;
+  else if (side == BodySide::kCenter && label != JointLabel::kUnknown) return std::nullopt;
+  return std::pair{label, side};
+}
+
+// The children lists of a skeleton, and each joint's longest path down.
+struct Family {
+  std::vector<std::vector<int>> children;
+  std::vector<double> reach;  // longest path to an end below
+};
+
+Family family_of(const Skeleton& s) {
+  Family f;
+  f.children.resize(s.joints.size());
+  for (std::size_t j = 0; j < s.joints.size(); ++j)
+    if (s.joints[j].parent >= 0) f.children[std::size_t(s.joints[j].parent)].push_back(int(j));
+  f.reach.assign(s.joints.size(), 0.0);
+  for (std::size_t k = s.joints.size(); k-- > 0;)
+    for (const int c : f.children[k])
+      f.reach[k] = std::max(f.reach[k], f.reach[std::size_t(c)] +
+                                            glm::length(s.joints[std::size_t(c)].position - s.joints[k].position));
+  return f;
+}
+
+// A part's main chain: from its top down through the child that reaches farthest and stays in
+// the part. Returns the chain and, per key label (the first joint of each label in `keys`,
+// then the end), its index in the chain (-1 when absent).
+struct Chain {
+  std::vector<int> joints;
+  std::vector<int> keys;  // size keys + 1: first joint of each label, then the chain's end
+};
+
+Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, BodySide side,
+                 const std::vector<JointLabel>& keys, bool include_end_children) {
+  auto in_part = [&](int j) {
+    return labels.sides[std::size_t(j)] == side &&
+           std::find(keys.begin(), keys.end(), labels.labels[std::size_t(j)]) != keys.end();
+  };
+  Chain chain;
+  int top = -1;
+  for (std::size_t j = 0; j < s.joints.size() && top < 0; ++j)
+    if (in_part(int(j)) && (s.joints[j].parent < 0 || !in_part(s.joints[j].parent))) top = int(j);
+  if (top < 0) return chain;
+  for (int j = top; j >= 0;) {
+    chain.joints.push_back(j);
+    int next = -1;
+    for (const int c : f.children[std::size_t(j)])
+      if ((in_part(c) || (include_end_children && f.children[std::size_t(c)].empty())) &&
+          (next < 0 || f.reach[std::size_t(c)] > f.reach[std::size_t(next)]))
+        next = c;
+    j = next;
+  }
+  for (const JointLabel key : keys) {
+    int at = -1;
+    for (std::size_t k = 0; k < chain.joints.size() && at < 0; ++k)
+      if (labels.labels[std::size_t(chain.joints[k])] == key) at = int(k);
+    chain.keys.push_back(at);
+  }
+  chain.keys.push_back(int(chain.joints.size()) - 1);
+  return chain;
+}
+
+// The torso from the pelvis to the top of the head: pelvis, chest, neck, head keys, then the end.
+Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels) {
+  Chain chain;
+  int pelvis = -1;
+  for (std::size_t j = 0; j < s.joints.size() && pelvis < 0; ++j)
+    if (labels.labels[j] == JointLabel::kPelvis && labels.sides[j] == BodySide::kCenter) pelvis = int(j);
+  if (pelvis < 0) return chain;
+  const std::array<JointLabel, 5> order = {JointLabel::kPelvis, JointLabel::kSpine, JointLabel::kChest,
+                                           JointLabel::kNeck, JointLabel::kHead};
+  auto rank = [&](int j) {
+    const auto at = std::find(order.begin(), order.end(), labels.labels[std::size_t(j)]);
+    return labels.sides[std::size_t(j)] == BodySide::kCenter && at != order.end() ? int(at - order.begin()) : -1;
+  };
+  for (int j = pelvis; j >= 0;) {
+    chain.joints.push_back(j);
+    int next = -1;
+    for (const int c : f.children[std::size_t(j)]) {
+      const bool end_of_head = f.children[std::size_t(c)].empty() && rank(j) == 4;
+      if ((rank(c) >= rank(j) || end_of_head) && (next < 0 || f.reach[std::size_t(c)] > f.reach[std::size_t(next)]))
+        next = c;
+    }
+    j = next;
+  }
+  for (const JointLabel key : {JointLabel::kPelvis, JointLabel::kChest, JointLabel::kNeck, JointLabel::kHead}) {
+    int at = -1;
+    for (std::size_t k = 0; k < chain.joints.size() && at < 0; ++k)
+      if (labels.labels[std::size_t(chain.joints[k])] == key) at = int(k);
+    chain.keys.push_back(at);
+  }
+  chain.keys.push_back(int(chain.joints.size()) - 1);
+  return chain;
+}
+
+std::vector<double> lengths_along(const Skeleton& s, const std::vector<int>& chain) {
+  std::vector<double> along(chain.size(), 0.0);
+  for (std::size_t k = 1; k < chain.size(); ++k)
+    along[k] = along[k - 1] + glm::length(s.joints[std::size_t(chain[k])].position -
+                                          s.joints[std::size_t(chain[k - 1])].position);
+  return along;
+}
+
+// Ties every joint of the target chain between two keys both chains have to the point of the
+// source chain at the same fraction of the way between the same keys.
+void tie_chains(const Skeleton& target, const Chain& ours, const Skeleton& source, const Chain& theirs,
+                std::vector<RetargetAnchor>& anchors, std::vector<char>& tied) {
+  if (ours.joints.empty() || theirs.joints.empty()) return;
+  const std::vector<double> a = lengths_along(target, ours.joints), b = lengths_along(source, theirs.joints);
+  std::vector<std::pair<int, int>> common;  // chain indices of keys both have, in order
+  for (std::size_t k = 0; k < ours.keys.size(); ++k)
+    if (ours.keys[k] >= 0 && theirs.keys[k] >= 0 &&
+        (common.empty() || (ours.keys[k] > common.back().first && theirs.keys[k] > common.back().second)))
+      common.push_back({ours.keys[k], theirs.keys[k]});
+  for (std::size_t c = 0; c < common.size(); ++c) {
+    const auto [o0, s0] = common[c];
+    const bool last = c + 1 == common.size();
+    const int o1 = last ? o0 : common[c + 1].first, s1 = last ? s0 : common[c + 1].second;
+    for (int k = o0; k <= (last ? o0 : o1 - 1); ++k) {
+      const int joint = ours.joints[std::size_t(k)];
+      if (tied[std::size_t(joint)]) continue;
+      const double span = a[std::size_t(o1)] - a[std::size_t(o0)];
+      const double fraction = span > 0.0 ? (a[std::size_t(k)] - a[std::size_t(o0)]) / span : 0.0;
+      const double want = b[std::size_t(s0)] + fraction * (b[std::size_t(s1)] - b[std::size_t(s0)]);
+      int seg = s0;
+      while (seg + 1 < s1 && b[std::size_t(seg + 1)] <= want) ++seg;
+      RetargetAnchor anchor{joint, theirs.joints[std::size_t(seg)], -1, 0.0};
+      if (seg + 1 <= s1 && seg < int(theirs.joints.size()) - 1 && b[std::size_t(seg + 1)] > b[std::size_t(seg)]) {
+        anchor.source_b = theirs.joints[std::size_t(seg + 1)];
+        anchor.t = std::clamp((want - b[std::size_t(seg)]) / (b[std::size_t(seg + 1)] - b[std::size_t(seg)]), 0.0, 1.0);
+        if (anchor.t == 0.0) anchor.source_b = -1;
+      }
+      anchors.push_back(anchor);
+      tied[std::size_t(joint)] = 1;
+    }
+  }
+}
+
+// The rotation that best turns each `from` onto its `to` (weighted least squares): Horn's
+// quaternion, the eigenvector of the largest eigenvalue of his 4x4 matrix, by Jacobi sweeps.
+glm::dquat best_rotation(const std::vector<glm::dvec3>& from, const std::vector<glm::dvec3>& to,
+                         const std::vector<double>& weight) {
+  double m[3][3] = {};
+  for (std::size_t i = 0; i < from.size(); ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m[r][c] += weight[i] * from[i][r] * to[i][c];
+  double n[4][4] = {
+      {m[0][0] + m[1][1] + m[2][2], m[1][2] - m[2][1], m[2][0] - m[0][2], m[0][1] - m[1][0]},
+      {m[1][2] - m[2][1], m[0][0] - m[1][1] - m[2][2], m[0][1] + m[1][0], m[2][0] + m[0][2]},
+      {m[2][0] - m[0][2], m[0][1] + m[1][0], -m[0][0] + m[1][1] - m[2][2], m[1][2] + m[2][1]},
+      {m[0][1] - m[1][0], m[2][0] + m[0][2], m[1][2] + m[2][1], -m[0][0] - m[1][1] + m[2][2]}};
+  double v[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    double off = 0.0;
+    for (int p = 0; p < 4; ++p)
+      for (int q = p + 1; q < 4; ++q) off += n[p][q] * n[p][q];
+    if (off < 1e-24) break;
+    for (int p = 0; p < 4; ++p)
+      for (int q = p + 1; q < 4; ++q) {
+        if (std::abs(n[p][q]) < 1e-300) continue;
+        const double theta = 0.5 * std::atan2(2.0 * n[p][q], n[q][q] - n[p][p]);
+        const double c = std::cos(theta), s = std::sin(theta);
+        for (int k = 0; k < 4; ++k) {  // columns p and q
+          const double kp = n[k][p], kq = n[k][q];
+          n[k][p] = c * kp - s * kq;
+          n[k][q] = s * kp + c * kq;
+        }
+        for (int k = 0; k < 4; ++k) {  // rows p and q
+          const double pk = n[p][k], qk = n[q][k];
+          n[p][k] = c * pk - s * qk;
+          n[q][k] = s * pk + c * qk;
+        }
+        for (int k = 0; k < 4; ++k) {
+          const double kp = v[k][p], kq = v[k][q];
+          v[k][p] = c * kp - s * kq;
+          v[k][q] = s * kp + c * kq;
+        }
+      }
+  }
+  int best = 0;
+  for (int k = 1; k < 4; ++k)
+    if (n[k][k] > n[best][best]) best = k;
+  return glm::normalize(glm::dquat(v[0][best], v[1][best], v[2][best], v[3][best]));
+}
+
+glm::dquat turn_between(const glm::dvec3& a, const glm::dvec3& b) {
+  const double la = glm::length(a), lb = glm::length(b);
+  if (la < 1e-15 || lb < 1e-15) return {1.0, 0.0, 0.0, 0.0};
+  const glm::dvec3 u = a / la, v = b / lb;
+  const double d = glm::dot(u, v);
+  if (d < -1.0 + 1e-12) {
+    glm::dvec3 axis = glm::cross(u, glm::dvec3(1, 0, 0));
+    if (glm::length(axis) < 1e-6) axis = glm::cross(u, glm::dvec3(0, 1, 0));
+    return glm::angleAxis(kPi, glm::normalize(axis));
+  }
+  return glm::normalize(glm::dquat(1.0 + d, glm::cross(u, v)));
+}
+
+glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) { return v - glm::dot(v, up) * up; }
+
+}  // namespace
+
+JointLabels label_capture(const BvhMotion& motion) {
+  const Skeleton rest = rest_skeleton(motion);
+  JointLabels labels = label_joints(rest, {{0.0, 1.0, 0.0}, false});
+  // Names, where they say, overrule the shape; End Sites follow their joints.
+  bool named = false;
+  std::vector<char> by_name(rest.joints.size(), 0);
+  for (std::size_t j = 0; j < rest.joints.size(); ++j) {
+    if (motion.joints[j].end_site) continue;
+    if (const auto found = label_from_name(motion.joints[j].name)) {
+      labels.labels[j] = found->first;
+      labels.sides[j] = found->second;
+      by_name[j] = 1;
+      named = true;
+    }
+  }
+  for (std::size_t j = 0; j < rest.joints.size(); ++j)
+    if (motion.joints[j].end_site && motion.joints[j].parent >= 0 && by_name[std::size_t(motion.joints[j].parent)]) {
+      labels.labels[j] = labels.labels[std::size_t(motion.joints[j].parent)];
+      labels.sides[j] = labels.sides[std::size_t(motion.joints[j].parent)];
+    }
+  if (named && labels.plan == BodyPlan::kOther) {
+    labels.plan = BodyPlan::kBiped;
+    labels.reason = "the capture's joint names";
+  }
+  if (glm::length(labels.forward) < 0.5) {
+    labels.forward = {0.0, 0.0, 1.0};
+    labels.facing_from = "convention";
+  }
+  return labels;
+}
+
+RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_labels,
+                            const BvhMotion& motion, const JointLabels& source_labels,
+                            const std::vector<std::pair<std::string, std::string>>& overrides) {
+  RetargetMapping mapping;
+  const Skeleton source = rest_skeleton(motion);
+  const Family ft = family_of(target), fs = family_of(source);
+  std::vector<char> tied(target.joints.size(), 0);
+  // User's overrides first: they win over anything found.
+  for (const auto& [ours, theirs] : overrides) {
+    const int t = target.find(ours);
+    if (t < 0) throw std::invalid_argument("the skeleton has no joint '" + ours + "'");
+    tied[std::size_t(t)] = 1;
+    if (theirs == "-") continue;
+    const int s = motion.find(theirs);
+    if (s < 0) throw std::invalid_argument("the capture has no joint '" + theirs + "'");
+    mapping.anchors.push_back({t, s, -1, 0.0});
+  }
+  tie_chains(target, torso_chain(target, ft, target_labels), source, torso_chain(source, fs, source_labels),
+             mapping.anchors, tied);
+  struct Part {
+    const char* name;
+    std::vector<JointLabel> ours, theirs;
+  };
+  const std::vector<Part> parts = {
+      {"leg", {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}, {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}},
+      {"arm", {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}, {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}},
+      {"front leg", {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot},
+       {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot}},
+      {"tail", {JointLabel::kTail}, {JointLabel::kTail}},
+  };
+  for (const Part& part : parts)
+    for (const BodySide side : {BodySide::kLeft, BodySide::kRight, BodySide::kCenter}) {
+      const Chain ours = main_chain(target, ft, target_labels, side, part.ours, false);
+      if (ours.joints.empty()) continue;
+      const Chain theirs = main_chain(source, fs, source_labels, side, part.theirs, true);
+      if (theirs.joints.empty()) {
+        mapping.notes.push_back(std::string("the capture has no ") + (side == BodySide::kCenter ? "" : body_side_name(side)) +
+                                (side == BodySide::kCenter ? "" : " ") + part.name);
+        continue;
+      }
+      tie_chains(target, ours, source, theirs, mapping.anchors, tied);
+    }
+  for (std::size_t j = 0; j < target.joints.size(); ++j)
+    if (!tied[j]) mapping.unmapped.push_back(int(j));
+  std::sort(mapping.anchors.begin(), mapping.anchors.end(),
+            [](const RetargetAnchor& a, const RetargetAnchor& b) { return a.target < b.target; });
+  return mapping;
+}
+
+std::string RetargetJob::Validate() const {
+  if (!target || !target_labels || !motion || !mapping) return "a skeleton, its labels, a capture and a mapping are needed";
+  if (target->joints.empty()) return "the skeleton has no joints";
+  if (target_labels->labels.size() != target->joints.size()) return "the labels do not fit the skeleton";
+  if (motion->frame_count < 1) return "the capture has no frames";
+  if (const std::string problem = motion->validate(); !problem.empty()) return problem;
+  if (mapping->anchors.empty()) return "no joint of the skeleton matches one of the capture";
+  for (const RetargetAnchor& a : mapping->anchors)
+    if (a.target < 0 || a.target >= int(target->joints.size()) || a.source_a < 0 ||
+        a.source_a >= int(motion->joints.size()) || a.source_b >= int(motion->joints.size()))
+      return "the mapping does not fit the skeleton and the capture";
+  return {};
+}
+
+Clip RetargetJob::Run(RetargetReport* report) const {
+  if (const std::string problem = Validate(); !problem.empty()) throw std::invalid_argument(problem);
+  const Skeleton& s = *target;
+  const std::size_t n = s.joints.size();
+  const glm::dvec3 vertical = glm::normalize(up);
+  std::vector<const RetargetAnchor*> anchor_of(n, nullptr);
+  for (const RetargetAnchor& a : mapping->anchors) anchor_of[std::size_t(a.target)] = &a;
+  auto anchor_point = [&](const RetargetAnchor& a, const std::vector<glm::dvec3>& p) {
+    const glm::dvec3 pa = p[std::size_t(a.source_a)];
+    return a.source_b >= 0 ? pa + a.t * (p[std::size_t(a.source_b)] - pa) : pa;
+  };
+
+  // Capture to mesh: its Y up onto our up, its facing onto ours, leg lengths, pelvis onto pelvis.
+  const bool z_up = std::abs(vertical.z) > std::abs(vertical.y);
+  auto axes = [&](const glm::dvec3& v) { return z_up ? glm::dvec3(v.x, -v.z, v.y) : v; };
+  const JointLabels source_labels = label_capture(*motion);
+  const glm::dvec3 their_forward = horizontal(axes(source_labels.forward), vertical);
+  const glm::dvec3 our_forward = horizontal(target_labels->forward, vertical);
+  const glm::dquat yaw = glm::length(their_forward) > 1e-9 && glm::length(our_forward) > 1e-9
+                             ? turn_between(their_forward, our_forward)
+                             : glm::dquat(1.0, 0.0, 0.0, 0.0);
+  int pelvis = -1;
+  for (std::size_t j = 0; j < n && pelvis < 0; ++j)
+    if (target_labels->labels[j] == JointLabel::kPelvis && anchor_of[j]) pelvis = int(j);
+  if (pelvis < 0)
+    for (std::size_t j = 0; j < n && pelvis < 0; ++j)
+      if (anchor_of[j]) pelvis = int(j);
+  const Skeleton source_rest = rest_skeleton(*motion);
+  std::vector<glm::dvec3> rest_points(source_rest.joints.size());
+  for (std::size_t j = 0; j < rest_points.size(); ++j) rest_points[j] = source_rest.joints[j].position;
+  double their_low = std::numeric_limits<double>::infinity(), our_low = their_low;
+  for (const glm::dvec3& p : rest_points) their_low = std::min(their_low, p.y);
+  for (const Joint& joint : s.joints) our_low = std::min(our_low, glm::dot(joint.position, vertical));
+  const double their_leg = anchor_point(*anchor_of[std::size_t(pelvis)], rest_points).y - their_low;
+  const double our_leg = glm::dot(s.joints[std::size_t(pelvis)].position, vertical) - our_low;
+  const double scale = their_leg > 1e-12 && our_leg > 1e-12 ? our_leg / their_leg : 1.0;
+  const std::vector<glm::dvec3> first = bvh_joint_positions(*motion, 0);
+  const glm::dvec3 offset = s.joints[std::size_t(pelvis)].position -
+                            scale * (yaw * axes(anchor_point(*anchor_of[std::size_t(pelvis)], first)));
+  auto to_mesh = [&](const glm::dvec3& p) { return scale * (yaw * axes(p)) + offset; };
+
+  std::vector<std::vector<int>> children(n);
+  for (std::size_t j = 0; j < n; ++j)
+    if (s.joints[j].parent >= 0) children[std::size_t(s.joints[j].parent)].push_back(int(j));
+
+  Clip clip;
+  clip.frame_rate = 1.0 / motion->frame_time;
+  clip.first_frame = 1;
+  clip.last_frame = motion->frame_count;
+  std::vector<Track> tracks(n);
+  for (std::size_t j = 0; j < n; ++j) tracks[j].joint = s.joints[j].name;
+  double angle_sum = 0.0, angle_max = 0.0;
+  long angle_count = 0;
+  std::vector<std::vector<glm::dvec3>> target_path, source_path;  // per frame, tied joints' places
+
+  std::vector<glm::dvec3> goal(n);
+  std::vector<glm::dquat> global(n);
+  for (int frame = 0; frame < motion->frame_count; ++frame) {
+    const std::vector<glm::dvec3> points = bvh_joint_positions(*motion, frame);
+    for (std::size_t j = 0; j < n; ++j)
+      if (anchor_of[j]) goal[j] = to_mesh(anchor_point(*anchor_of[j], points));
+    Pose pose = Pose::rest(s);
+    for (std::size_t j = 0; j < n; ++j) {
+      const int parent = s.joints[j].parent;
+      const glm::dquat above = parent >= 0 ? global[std::size_t(parent)] : glm::dquat(1.0, 0.0, 0.0, 0.0);
+      std::vector<glm::dvec3> from, to;
+      std::vector<double> weight;
+      if (anchor_of[j])
+        for (const int c : children[j]) {
+          if (!anchor_of[std::size_t(c)]) continue;
+          const glm::dvec3 rest = s.joints[std::size_t(c)].position - s.joints[j].position;
+          const glm::dvec3 want = goal[std::size_t(c)] - goal[j];
+          if (glm::length(rest) < 1e-12 || glm::length(want) < 1e-12) continue;
+          from.push_back(glm::normalize(rest));
+          to.push_back(glm::normalize(want));
+          weight.push_back(glm::length(rest));
+        }
+      glm::dquat turned = above;
+      if (from.size() == 1) {
+        turned = turn_between(above * from[0], to[0]) * above;
+      } else if (from.size() >= 2) {
+        turned = best_rotation(from, to, weight);
+      }
+      global[j] = glm::normalize(turned);
+      pose.local[j].rotation = glm::normalize(glm::inverse(above) * global[j]);
+    }
+    // The root travels where the capture's pelvis goes.
+    for (std::size_t j = 0; j < n; ++j)
+      if (s.joints[j].parent < 0) {
+        const glm::dvec3 moved = goal[std::size_t(pelvis)] - s.joints[std::size_t(pelvis)].position;
+        pose.local[j].translation = moved;
+      }
+    for (std::size_t j = 0; j < n; ++j)
+      tracks[j].keys.push_back({frame + 1, pose.local[j], Interpolation::kLinear});
+    if (report) {
+      const std::vector<glm::dvec3> posed = posed_joint_positions(s, pose);
+      std::vector<glm::dvec3> ours, theirs;
+      for (std::size_t j = 0; j < n; ++j) {
+        const int parent = s.joints[j].parent;
+        if (!anchor_of[j]) continue;
+        ours.push_back(posed[j]);
+        theirs.push_back(goal[j]);
+        if (parent < 0 || !anchor_of[std::size_t(parent)]) continue;
+        const glm::dvec3 a = posed[j] - posed[std::size_t(parent)], b = goal[j] - goal[std::size_t(parent)];
+        if (glm::length(a) < 1e-12 || glm::length(b) < 1e-12) continue;
+        const double angle = std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) * 180.0 / kPi;
+        angle_sum += angle;
+        angle_max = std::max(angle_max, angle);
+        ++angle_count;
+      }
+      target_path.push_back(std::move(ours));
+      source_path.push_back(std::move(theirs));
+    }
+  }
+  // Untouched joints need no track; a root that travels does.
+  for (std::size_t j = 0; j < n; ++j) {
+    bool moves = false;
+    for (const Key& key : tracks[j].keys)
+      moves = moves || std::abs(key.value.rotation.w) < 1.0 - 1e-12 || glm::length(key.value.translation) > 0.0;
+    if (moves) clip.tracks.push_back(std::move(tracks[j]));
+  }
+  if (report) {
+    report->scale = scale;
+    report->mean_bone_angle_deg = angle_count > 0 ? angle_sum / double(angle_count) : 0.0;
+    report->max_bone_angle_deg = angle_max;
+    // Feet the capture plants: an ankle or toe of ours tied to the capture, where the capture's
+    // point is near its lowest and still; how far ours slides meanwhile, along the ground.
+    std::vector<std::size_t> feet;  // indices into the per-frame lists
+    std::size_t index = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!anchor_of[j]) continue;
+      const JointLabel label = target_labels->labels[j];
+      if ((label == JointLabel::kFoot || label == JointLabel::kFrontFoot) &&
+          (s.joints[j].parent < 0 || target_labels->labels[std::size_t(s.joints[j].parent)] != label))
+        feet.push_back(index);
+      ++index;
+    }
+    double slide_sum = 0.0, slide_max = 0.0;
+    int planted = 0;
+    for (const std::size_t foot : feet) {
+      double low = std::numeric_limits<double>::infinity();
+      for (const auto& frame : source_path) low = std::min(low, glm::dot(frame[foot], vertical));
+      for (std::size_t f = 1; f < source_path.size(); ++f) {
+        const glm::dvec3 step = source_path[f][foot] - source_path[f - 1][foot];
+        const bool down = glm::dot(source_path[f][foot], vertical) - low < 0.03 * our_leg;
+        if (!down || glm::length(step) > 0.005 * our_leg) continue;
+        const double slide = glm::length(horizontal(target_path[f][foot] - target_path[f - 1][foot], vertical));
+        slide_sum += slide;
+        slide_max = std::max(slide_max, slide);
+        ++planted;
+      }
+    }
+    report->planted_frames = planted;
+    report->mean_foot_slide = planted > 0 ? slide_sum / planted : 0.0;
+    report->max_foot_slide = slide_max;
+  }
+  return clip;
+}
+
+}  // namespace a3d

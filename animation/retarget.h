@@ -1,0 +1,79 @@
+// Motion capture onto an automatic skeleton: which capture joint drives which of ours, and
+// the clip that makes ours move as the capture does.
+//
+// Both skeletons are labelled (skeleton/joint_labels.h): ours from its shape, the capture's
+// from its joint names where they follow the usual conventions (Hips, LeftUpLeg, LeftForeArm,
+// mixamorig:Spine, Bip01 L Thigh, ...) and from the shape of its own rest pose otherwise. Each
+// of our joints is then tied to a point of the capture: a limb's top, elbow or knee, wrist or
+// ankle and tip to the capture's, the pelvis, chest, neck and head top likewise, and the
+// joints between at the same fraction of the way along the capture's bones (so skeletons with
+// other joint counts still match). Joints with nothing to follow (ears, a trunk, props) move
+// rigidly with their parents.
+//
+// Per frame the capture's joints are posed (bvh.h), carried into our frame (its Y up onto our
+// up axis, its facing onto ours, scaled by the ratio of leg lengths, its first frame's pelvis
+// onto our rest pelvis), and each of our joints is turned so that its bones point where the
+// capture's do: the smallest turn for one child, the best fitting rotation (Kabsch) for
+// several. Directions, not angles, are copied, so a T-pose capture drives an A-pose mesh. The
+// root travels as the capture's pelvis does, scaled the same way. The clip has one key per
+// capture frame (linear), frame 1 the capture's first, at the capture's rate.
+#pragma once
+
+#include "animation/bvh.h"
+#include "animation/clip.h"
+#include "skeleton/joint_labels.h"
+#include "skeleton/skeleton.h"
+
+#include <glm/vec3.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace a3d {
+
+// One of our joints tied to the capture: at source_a, or `t` of the way from source_a to
+// source_b (indices into the BvhMotion's joints).
+struct RetargetAnchor {
+  int target = -1;
+  int source_a = -1;
+  int source_b = -1;
+  double t = 0.0;
+};
+
+struct RetargetMapping {
+  std::vector<RetargetAnchor> anchors;  // one per tied joint of ours
+  std::vector<int> unmapped;            // our joints nothing drives
+  std::vector<std::string> notes;       // what could not be matched, in words
+};
+
+// The labels of a capture's joints: from names where they say, else from the rest pose's shape.
+JointLabels label_capture(const BvhMotion& motion);
+
+// Our joints tied to the capture's. `overrides` (our joint name, capture joint name; "-" for
+// none) replace what was found. Throws std::invalid_argument for an override naming a joint
+// that does not exist.
+RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_labels,
+                            const BvhMotion& motion, const JointLabels& source_labels,
+                            const std::vector<std::pair<std::string, std::string>>& overrides = {});
+
+struct RetargetReport {
+  double scale = 1.0;              // ours per capture unit (leg lengths)
+  double mean_bone_angle_deg = 0;  // between our posed bones and the capture's, over all frames
+  double max_bone_angle_deg = 0;
+  int planted_frames = 0;          // foot-frames the capture holds a foot still on the ground
+  double mean_foot_slide = 0.0;    // our foot's travel over those, per frame, in mesh units
+  double max_foot_slide = 0.0;
+};
+
+struct RetargetJob {
+  const Skeleton* target = nullptr;
+  const JointLabels* target_labels = nullptr;
+  glm::dvec3 up{0.0, 1.0, 0.0};  // our mesh's up
+  const BvhMotion* motion = nullptr;
+  const RetargetMapping* mapping = nullptr;
+
+  std::string Validate() const;  // empty when it can run
+  Clip Run(RetargetReport* report = nullptr) const;
+};
+
+}  // namespace a3d

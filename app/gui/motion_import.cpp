@@ -1,0 +1,169 @@
+#include "app/gui/motion_import.h"
+
+#include "app/gui/application.h"
+
+#include <imgui.h>
+#include <algorithm>
+
+namespace a3d {
+namespace {
+
+bool fail(AppState& state, const std::string& message) {
+  state.motion_import.error = message;
+  state.log.error(message);
+  state.error_popup = message;
+  return false;
+}
+
+// The mapping again with the table's overrides; the preview's figures follow.
+bool remake_preview(AppState& state) {
+  auto& import = state.motion_import;
+  try {
+    import.preview = retarget_motion(*import.motion, state.document->rig->skeleton,
+                                     state.document->up_axis.axis, import.overrides,
+                                     state.joint_labels.flip_sides);
+    import.error.clear();
+    return true;
+  } catch (const std::invalid_argument& error) {
+    import.preview.reset();
+    import.error = error.what();
+    return false;
+  }
+}
+
+// The capture joint (index) our joint follows in the preview, -1 for none.
+int source_of(const MotionRetarget& preview, int joint) {
+  for (const RetargetAnchor& a : preview.mapping.anchors)
+    if (a.target == joint) return a.source_a;
+  return -1;
+}
+
+}  // namespace
+
+bool open_motion_import(AppState& state, const std::filesystem::path& bvh) {
+  if (!state.document || !state.document->rig)
+    return fail(state, "Cannot import " + bvh.filename().string() +
+                           ": rig the model first (the motion goes onto its skeleton)");
+  auto& import = state.motion_import;
+  try {
+    import.motion = std::make_shared<const BvhMotion>(read_bvh(bvh));
+  } catch (const TextFileError& error) {
+    return fail(state, std::string("Cannot import the motion: ") + error.what());
+  }
+  import.file = bvh;
+  import.overrides.clear();
+  if (!remake_preview(state))
+    return fail(state, "Cannot put " + bvh.filename().string() + " on this rig: " + import.error);
+  import.dialog_open = true;
+  state.log.info("Read " + bvh.filename().string() + ": " +
+                 std::to_string(import.motion->frame_count) + " frames, " +
+                 std::to_string(import.preview->mapping.anchors.size()) + " of our joints matched");
+  return true;
+}
+
+void choose_motion_source(AppState& state, int joint, int source) {
+  auto& import = state.motion_import;
+  if (!import.motion || !state.document || !state.document->rig) return;
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  if (joint < 0 || joint >= int(skeleton.joints.size())) return;
+  const std::string& ours = skeleton.joints[std::size_t(joint)].name;
+  import.overrides.erase(std::remove_if(import.overrides.begin(), import.overrides.end(),
+                                        [&](const auto& o) { return o.first == ours; }),
+                         import.overrides.end());
+  import.overrides.push_back(
+      {ours, source >= 0 ? import.motion->joints[std::size_t(source)].name : std::string("-")});
+  remake_preview(state);
+}
+
+bool apply_motion_import(AppState& state) {
+  auto& import = state.motion_import;
+  if (!import.preview || !state.document || !state.document->rig)
+    return fail(state, "Nothing to import: " + (import.error.empty() ? "no motion read" : import.error));
+  std::filesystem::path name = import.file;
+  name.replace_extension(".a3d");
+  if (!install_clip(state, import.preview->clip, name)) return false;
+  set_playback_frame(state, import.preview->clip.first_frame);
+  set_playing(state, true);
+  char text[160];
+  std::snprintf(text, sizeof text, "%s on the rig: %d frames, mean bone angle %.1f degrees",
+                import.file.filename().string().c_str(), import.preview->clip.frame_count(),
+                import.preview->report.mean_bone_angle_deg);
+  state.log.info(text);
+  import.dialog_open = false;
+  return true;
+}
+
+void draw_motion_import_dialog(AppState& state) {
+  auto& import = state.motion_import;
+  if (!import.dialog_open) return;
+  if (!state.document || !state.document->rig || !import.motion) {
+    import.dialog_open = false;
+    return;
+  }
+  ImGui::OpenPopup("Import Motion");
+  const ImGuiViewport* screen = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+                          ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(560, 520), ImGuiCond_Appearing);
+  if (!ImGui::BeginPopupModal("Import Motion", nullptr)) return;
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  const BvhMotion& motion = *import.motion;
+  ImGui::Text("%s: %d frames at %.0f fps, %zu joints", import.file.filename().string().c_str(),
+              motion.frame_count, 1.0 / motion.frame_time, motion.joints.size());
+  if (import.preview) {
+    const RetargetReport& r = import.preview->report;
+    ImGui::Text("Matched %zu of our %zu joints; bones within %.1f degrees of the capture's on "
+                "average (%.1f at most)",
+                import.preview->mapping.anchors.size(), skeleton.joints.size(),
+                r.mean_bone_angle_deg, r.max_bone_angle_deg);
+    for (const std::string& note : import.preview->mapping.notes) ImGui::TextDisabled("%s", note.c_str());
+  }
+  if (!import.error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", import.error.c_str());
+  const JointLabels* labels = import.preview ? &import.preview->target_labels : nullptr;
+  if (ImGui::BeginTable("mapping", 3,
+                        ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV,
+                        ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.4f))) {
+    ImGui::TableSetupColumn("Our joint");
+    ImGui::TableSetupColumn("What it is");
+    ImGui::TableSetupColumn("Follows");
+    ImGui::TableHeadersRow();
+    int change_joint = -1, change_source = -2;
+    for (int j = 0; j < int(skeleton.joints.size()); ++j) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(skeleton.joints[std::size_t(j)].name.c_str());
+      ImGui::TableNextColumn();
+      if (labels && std::size_t(j) < labels->labels.size()) {
+        const BodySide side = labels->sides[std::size_t(j)];
+        ImGui::Text("%s%s%s", side == BodySide::kCenter ? "" : body_side_name(side),
+                    side == BodySide::kCenter ? "" : " ", joint_label_name(labels->labels[std::size_t(j)]));
+      }
+      ImGui::TableNextColumn();
+      const int source = import.preview ? source_of(*import.preview, j) : -1;
+      ImGui::PushID(j);
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::BeginCombo("##source", source >= 0 ? motion.joints[std::size_t(source)].name.c_str() : "(stays with its parent)")) {
+        if (ImGui::Selectable("(stays with its parent)", source < 0)) change_joint = j, change_source = -1;
+        for (int k = 0; k < int(motion.joints.size()); ++k)
+          if (!motion.joints[std::size_t(k)].end_site &&
+              ImGui::Selectable(motion.joints[std::size_t(k)].name.c_str(), k == source))
+            change_joint = j, change_source = k;
+        ImGui::EndCombo();
+      }
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+    if (change_joint >= 0) choose_motion_source(state, change_joint, change_source);
+  }
+  if (ImGui::Button("Apply", ImVec2(100, 0))) {
+    if (apply_motion_import(state)) ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel", ImVec2(100, 0))) {
+    import.dialog_open = false;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndPopup();
+}
+
+}  // namespace a3d
