@@ -5,3 +5,5 @@ a3d_add_unit_test(animation_clip_test SOURCES clip_test.cpp LIBS a3d_animation)
 add_dependencies(animation_clip_test make_sample_animation)
 target_compile_definitions(animation_clip_test PRIVATE
   ANIMATE3D_MAKE_SAMPLE="$<TARGET_FILE:make_sample_animation>")
+# BVH motion capture: the reader, the joints it poses, our clips written as BVH and read back.
+a3d_add_unit_test(animation_bvh_test SOURCES bvh_test.cpp LIBS a3d_animation)

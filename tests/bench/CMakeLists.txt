@@ -85,3 +85,8 @@ target_link_libraries(bench_artist PRIVATE a3d_artist_models a3d_skeleton a3d_wa
 add_executable(bench_grid bench_grid.cpp)
 target_link_libraries(bench_grid PRIVATE a3d_skeleton a3d_warnings)
 target_compile_definitions(bench_grid PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
+
+# bench_bvh: the BVH reader on the CMU capture 01_01 and on longer captures made of its lines.
+add_executable(bench_bvh bench_bvh.cpp)
+target_link_libraries(bench_bvh PRIVATE a3d_animation a3d_warnings)
+target_compile_definitions(bench_bvh PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
