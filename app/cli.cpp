@@ -1,5 +1,6 @@
 #include "app/cli.h"
 
+#include "animation/bvh.h"
 #include "animation/clip.h"
 #include "animation/clip_io.h"
 #include "animation/pose.h"
@@ -114,6 +115,13 @@ Usage:
   animate3d anim reduce IN.a3d --tolerance T -o OUT.a3d
                                    the fewest smooth keys that stay within T (translation and
                                    scale in mesh units, rotation as quaternion distance)
+  animate3d anim joints CLIP.a3d --skel S --frame F [--json]
+                                   where the skeleton's joints stand at frame F of the clip
+                                   (fractions allowed), in the mesh's coordinates: one line
+                                   per joint (name x y z), or {"joints": [{"name", "position"}]}
+  animate3d anim export-bvh CLIP.a3d --skel S -o OUT.bvh
+                                   the skeleton posed by the clip as BVH motion capture, one
+                                   frame per clip frame (docs/formats.md, "BVH")
   animate3d export PROJECT_OR_MESH -o OUT.glb|OUT.gltf [options]
                                    write glTF 2.0 for Blender and game engines: the mesh with
                                    normals, its skin (one node per joint under "Armature") and
@@ -600,6 +608,27 @@ std::optional<Clip> read_input_clip(const std::filesystem::path& file, std::ostr
   }
 }
 
+// Warns on `err` about the clip's joints the skeleton lacks (their tracks move nothing).
+BoundClip bind_clip_warning(const Clip& clip, const std::filesystem::path& clip_file,
+                            const Skeleton& skeleton, const std::filesystem::path& skel_file,
+                            std::ostream& err) {
+  std::vector<std::string> unknown;
+  BoundClip bound = bind_clip(clip, skeleton, &unknown);
+  for (const auto& name : unknown)
+    err << "warning: " << skel_file.string() << " has no joint '" << name << "' of "
+        << clip_file.string() << '\n';
+  return bound;
+}
+
+// The clip's pose of the skeleton at `frame` (fractions allowed; untracked joints at rest):
+// what `pose --anim --frame` bends the mesh into and `anim joints` prints.
+Pose clip_pose(const Clip& clip, const std::filesystem::path& clip_file, const Skeleton& skeleton,
+               const std::filesystem::path& skel_file, double frame, std::ostream& err) {
+  Pose pose = Pose::rest(skeleton);
+  evaluate_pose(bind_clip_warning(clip, clip_file, skeleton, skel_file, err), frame, pose);
+  return pose;
+}
+
 // JOINT:X,Y,Z (or JOINT:S where `single` allows one number for all three).
 std::pair<std::string, glm::dvec3> parse_joint_vector(const std::string& text,
                                                       const std::string& option, bool single) {
@@ -696,11 +725,7 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (anim) {
     const std::optional<Clip> clip = read_input_clip(*anim, err);
     if (!clip) return kExitBadInput;
-    std::vector<std::string> unknown;
-    evaluate_pose(bind_clip(*clip, skeleton, &unknown), *frame, pose);
-    for (const auto& name : unknown)
-      err << "warning: " << skel->string() << " has no joint '" << name << "' of " << anim->string()
-          << '\n';
+    pose = clip_pose(*clip, *anim, skeleton, *skel, *frame, err);
   }
   for (const Edit& edit : edits) {
     const int joint = skeleton.find(edit.joint);
@@ -741,25 +766,83 @@ int write_output_clip(const std::filesystem::path& file, const Clip& clip, ClipF
   return kExitOk;
 }
 
+// `anim joints`: where the skeleton's joints stand at a frame of the clip, in mesh coordinates
+// (the pose `pose --anim --frame` bends the mesh into).
+int print_clip_joints(const Clip& clip, const std::filesystem::path& clip_file,
+                      const Skeleton& skeleton, const std::filesystem::path& skel_file,
+                      double frame, bool json, std::ostream& out, std::ostream& err) {
+  const std::vector<glm::dvec3> positions =
+      posed_joint_positions(skeleton, clip_pose(clip, clip_file, skeleton, skel_file, frame, err));
+  if (json) {
+    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+    for (std::size_t j = 0; j < positions.size(); ++j)
+      joints.push_back({{"name", skeleton.joints[j].name},
+                        {"position", {positions[j].x, positions[j].y, positions[j].z}}});
+    out << nlohmann::ordered_json{{"joints", joints}}.dump(2) << '\n';
+  } else {
+    std::string line;
+    for (std::size_t j = 0; j < positions.size(); ++j) {
+      line = skeleton.joints[j].name;
+      for (int axis = 0; axis < 3; ++axis) {
+        line += ' ';
+        append_number(line, positions[j][axis]);
+      }
+      out << line << '\n';
+    }
+  }
+  return kExitOk;
+}
+
+// `anim export-bvh`: the skeleton posed by the clip, frame by frame, as a BVH file.
+int export_clip_bvh(const Clip& clip, const std::filesystem::path& clip_file,
+                    const Skeleton& skeleton, const std::filesystem::path& skel_file,
+                    const std::filesystem::path& output, std::ostream& out, std::ostream& err) {
+  bind_clip_warning(clip, clip_file, skeleton, skel_file, err);
+  BvhMotion motion;
+  try {
+    motion = bvh_from_clip(skeleton, clip);
+  } catch (const std::invalid_argument& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitBadInput;
+  }
+  try {
+    write_bvh(output, motion);
+  } catch (const std::exception& error) {
+    err << "animate3d: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
+  const auto end_sites = std::count_if(motion.joints.begin(), motion.joints.end(),
+                                       [](const BvhJoint& joint) { return joint.end_site; });
+  out << output.string() << ": " << motion.joints.size() - std::size_t(end_sites) << " joints, "
+      << end_sites << (end_sites == 1 ? " End Site, " : " End Sites, ") << motion.channel_count()
+      << " channels, " << motion.frame_count << " frames at " << clip.frame_rate << " fps\n";
+  return kExitOk;
+}
+
 int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.size() < 2) throw UsageError("anim needs info, bake or reduce");
+  const char* actions = "info, bake, reduce, joints or export-bvh";
+  if (args.size() < 2) throw UsageError(std::string("anim needs ") + actions);
   const std::string& action = args[1];
-  if (action != "info" && action != "bake" && action != "reduce")
-    throw UsageError("anim takes info, bake or reduce, not '" + action + "'");
+  if (action != "info" && action != "bake" && action != "reduce" && action != "joints" &&
+      action != "export-bvh")
+    throw UsageError(std::string("anim takes ") + actions + ", not '" + action + "'");
+  const bool needs_skel = action == "joints" || action == "export-bvh";
   std::optional<std::filesystem::path> file, output, skel;
-  std::optional<double> tolerance;
+  std::optional<double> tolerance, frame;
   bool json = false;
   ArgumentCursor cursor(args, 2);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
-    if (arg == "-o" || arg == "--out") {
+    if ((arg == "-o" || arg == "--out") && action != "info" && action != "joints") {
       output = cursor.value_of(arg);
     } else if (arg == "--tolerance" && action == "reduce") {
       tolerance = parse_number(cursor.value_of(arg), arg);
       if (!(*tolerance > 0.0)) throw UsageError("--tolerance must be more than 0");
-    } else if (arg == "--skel" && action == "info") {
+    } else if (arg == "--skel" && (action == "info" || needs_skel)) {
       skel = cursor.value_of(arg);
-    } else if (arg == "--json" && action == "info") {
+    } else if (arg == "--frame" && action == "joints") {
+      frame = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--json" && (action == "info" || action == "joints")) {
       json = true;
     } else if (arg.starts_with("-")) {
       throw UsageError("anim " + action + ": unknown option " + arg);
@@ -768,11 +851,18 @@ int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostre
     }
   }
   if (!file) throw UsageError("anim " + action + " needs a FILE.a3d");
-  if (action != "info") {
-    if (!output) throw UsageError("anim " + action + " needs -o OUT.a3d");
+  if (needs_skel && !skel) throw UsageError("anim " + action + " needs --skel S");
+  if (action == "joints" && !frame) throw UsageError("anim joints needs --frame F");
+  if (action == "bake" || action == "reduce" || action == "export-bvh") {
+    const char* kind = action == "export-bvh" ? "OUT.bvh" : "OUT.a3d";
+    if (!output) throw UsageError("anim " + action + " needs -o " + kind);
     std::error_code same_error;
     if (std::filesystem::equivalent(*file, *output, same_error))
       throw UsageError("-o would overwrite the input; choose another name");
+    std::string extension = output->extension().string();
+    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (action == "export-bvh" && extension != ".bvh")
+      throw UsageError("-o must name a .bvh file, not '" + output->string() + "'");
   }
   if (action == "reduce" && !tolerance) throw UsageError("anim reduce needs --tolerance T");
   ClipFileKind kind = ClipFileKind::kKeyFrames;
@@ -787,6 +877,18 @@ int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (action == "reduce")
     return write_output_clip(*output, reduce_clip(*clip, *tolerance), ClipFileKind::kKeyFrames, out,
                              err);
+  if (needs_skel) {
+    Skeleton skeleton;
+    try {
+      skeleton = read_skeleton(*skel);
+    } catch (const TextFileError& error) {
+      err << "animate3d: " << error.what() << '\n';
+      return kExitBadInput;
+    }
+    if (action == "joints")
+      return print_clip_joints(*clip, *file, skeleton, *skel, *frame, json, out, err);
+    return export_clip_bvh(*clip, *file, skeleton, *skel, *output, out, err);
+  }
 
   std::vector<std::string> unknown;
   if (skel) {

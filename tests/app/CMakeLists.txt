@@ -288,6 +288,23 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gltf_blender_deforms_man_as_we_do gltf_blender_deforms_the_elephant_sample_as_we_do
                        gltf_blender_deforms_man_turned_z_up_as_we_do
     PROPERTIES TIMEOUT 180 LABELS gltf)
+
+  # BVH export read by Blender 3.4's BVH importer (docs/formats.md, "BVH"): one bone per joint,
+  # the action over the file's frames, the bone heads where `anim joints` puts our joints.
+  # man.off rigged with a clip that turns, moves and scales (position channels below the
+  # root), and the bundled elephant with its loop.
+  set(bvh_check "${CMAKE_CURRENT_SOURCE_DIR}/bvh_blender_check.sh")
+  set(bvh_out "${CMAKE_BINARY_DIR}/test-output/bvh")
+  add_test(NAME bvh_blender_reads_man_as_we_pose_him
+    COMMAND ${bvh_check} "${bvh_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_bvh_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  add_test(NAME bvh_blender_reads_the_elephant_sample_as_we_pose_it
+    COMMAND ${bvh_check} "${bvh_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_bvh_check.py" "${CMAKE_SOURCE_DIR}/assets/elephant.off"
+            "${CMAKE_SOURCE_DIR}/assets/elephant.skel" "${CMAKE_SOURCE_DIR}/assets/elephant.a3d")
+  set_tests_properties(bvh_blender_reads_man_as_we_pose_him
+                       bvh_blender_reads_the_elephant_sample_as_we_pose_it PROPERTIES
+    TIMEOUT 180 LABELS gltf)
 endif()
 
 if(ANIMATE3D_GUI)

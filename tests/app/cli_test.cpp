@@ -1,5 +1,9 @@
 #include "app/cli.h"
 
+#include "animation/bvh.h"
+#include "animation/clip.h"
+#include "animation/clip_io.h"
+#include "animation/pose.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
@@ -8,6 +12,7 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <glm/geometric.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -528,6 +533,105 @@ TEST_CASE("anim refuses bad files and bad command lines") {
   const Run other = run({"anim", "info", clip, "--skel", (dir / "eight.skel").string()});
   CHECK(other.exit_code() == kExitOk);
   CHECK(other.err.find("has no joint") != std::string::npos);
+}
+
+TEST_CASE("anim joints prints the posed joints; export-bvh writes a BVH that poses the same") {
+  test::ScratchDir dir;
+  const auto assets = test::source_dir() / "assets";
+  const std::string clip_file = (assets / "elephant.a3d").string();
+  const std::string skel_file = (assets / "elephant.skel").string();
+  const Skeleton skeleton = read_skeleton(skel_file);
+  const Clip clip = read_clip(clip_file);
+
+  // --json: every joint, where evaluate_pose and posed_joint_positions put it.
+  const Run json =
+      run({"anim", "joints", clip_file, "--skel", skel_file, "--frame", "13", "--json"});
+  REQUIRE(json.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(json.out);
+  REQUIRE(doc.at("joints").size() == skeleton.joints.size());
+  Pose pose = Pose::rest(skeleton);
+  evaluate_pose(bind_clip(clip, skeleton), 13.0, pose);
+  const auto expected = posed_joint_positions(skeleton, pose);
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const auto& joint = doc.at("joints").at(j);
+    CHECK(joint.at("name") == skeleton.joints[j].name);
+    for (int axis = 0; axis < 3; ++axis)
+      CHECK(joint.at("position").at(axis).get<double>() == expected[j][axis]);
+  }
+  // The trunk has swung between frames 1 and 13.
+  const auto first = nlohmann::json::parse(
+      run({"anim", "joints", clip_file, "--skel", skel_file, "--frame", "1", "--json"}).out);
+  CHECK(first.at("joints") != doc.at("joints"));
+  // Text: one line per joint, name and three numbers.
+  const Run text = run({"anim", "joints", clip_file, "--skel", skel_file, "--frame", "13"});
+  REQUIRE(text.exit_code() == kExitOk);
+  std::istringstream lines(text.out);
+  std::size_t count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    std::istringstream fields(line);
+    std::string name;
+    double x = 0, y = 0, z = 0;
+    REQUIRE(static_cast<bool>(fields >> name >> x >> y >> z));
+    CHECK(name == skeleton.joints[count].name);
+    CHECK(x == doctest::Approx(expected[count].x));
+  }
+  CHECK(count == skeleton.joints.size());
+
+  // export-bvh: read back, the same joints at every frame.
+  const std::string bvh = (dir / "elephant.bvh").string();
+  const Run exported = run({"anim", "export-bvh", clip_file, "--skel", skel_file, "-o", bvh});
+  REQUIRE(exported.exit_code() == kExitOk);
+  CHECK(exported.out.find("43 joints") != std::string::npos);
+  CHECK(exported.out.find("48 frames at 24 fps") != std::string::npos);
+  const BvhMotion motion = read_bvh(bvh);
+  CHECK(motion.frame_count == 48);
+  CHECK(motion.frame_time == 1.0 / 24.0);
+  for (int frame : {0, 12, 47}) {
+    evaluate_pose(bind_clip(clip, skeleton), double(clip.first_frame + frame), pose);
+    const auto ours = posed_joint_positions(skeleton, pose);
+    const auto theirs = bvh_joint_positions(motion, frame);
+    for (std::size_t b = 0; b < motion.joints.size(); ++b) {
+      if (motion.joints[b].end_site) continue;
+      const int j = skeleton.find(motion.joints[b].name);
+      REQUIRE(j >= 0);
+      CHECK(glm::length(theirs[b] - ours[std::size_t(j)]) < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("anim joints and export-bvh refuse what they cannot do") {
+  test::ScratchDir dir;
+  const auto assets = test::source_dir() / "assets";
+  const std::string clip = (assets / "elephant.a3d").string();
+  const std::string skel = (assets / "elephant.skel").string();
+  CHECK(run({"anim", "joints", clip, "--frame", "1"}).exit_code() == kExitUsage);  // no --skel
+  CHECK(run({"anim", "joints", clip, "--skel", skel}).exit_code() == kExitUsage);  // no --frame
+  CHECK(run({"anim", "joints", clip, "--skel", skel, "--frame", "x"}).exit_code() == kExitUsage);
+  CHECK(run({"anim", "export-bvh", clip, "--skel", skel}).exit_code() == kExitUsage);  // no -o
+  CHECK(run({"anim", "export-bvh", clip, "--skel", skel, "-o", (dir / "a.a3d").string()})
+            .exit_code() == kExitUsage);  // not .bvh
+  CHECK(run({"anim", "export-bvh", clip, "-o", (dir / "a.bvh").string()}).exit_code() ==
+        kExitUsage);  // no --skel
+  test::write_text(dir / "bad.skel", "animate3d_skeleton 1\njoints two\n");
+  const Run bad =
+      run({"anim", "joints", clip, "--skel", (dir / "bad.skel").string(), "--frame", "1"});
+  CHECK(bad.exit_code() == kExitBadInput);
+  CHECK(bad.err.find("bad.skel:2:") != std::string::npos);
+  const Run unwritable = run(
+      {"anim", "export-bvh", clip, "--skel", skel, "-o", (dir / "no" / "such" / "a.bvh").string()});
+  CHECK(unwritable.exit_code() == kExitCannotWrite);
+  CHECK(!std::filesystem::exists(dir / "no"));
+  // A skeleton without the clip's joints: warned, not fatal.
+  REQUIRE(run({"rig", test::test_mesh("eight.off").string(), "--out", dir.path().string(),
+               "--no-weights"})
+              .exit_code() == kExitOk);
+  const Run other = run({"anim", "export-bvh", clip, "--skel", (dir / "eight.skel").string(), "-o",
+                         (dir / "eight.bvh").string()});
+  CHECK(other.exit_code() == kExitOk);
+  CHECK(other.err.find("has no joint") != std::string::npos);
+  const Run help = run({"--help"});
+  CHECK(help.out.find("anim joints") != std::string::npos);
+  CHECK(help.out.find("anim export-bvh") != std::string::npos);
 }
 
 TEST_CASE("pose takes a clip's frame") {
