@@ -6,5 +6,6 @@ add_library(a3d_animation
   clip_edit.cpp
   clip_io.cpp
   bvh.cpp
+  retarget.cpp
 )
 target_link_libraries(a3d_animation PUBLIC a3d_skeleton PRIVATE a3d_warnings)

@@ -363,9 +363,6 @@ void read_motion(const std::filesystem::path& file, LineWalker& lines, BvhMotion
         throw BvhError(file, lines.number(), quote_word(word) + " is not a number");
       if (motion.values.size() - before == channels) {
         const std::size_t count = channels + 1 + split_words(text.substr(i)).size();
-        if (frame >= motion.frame_count)
-          throw BvhError(file, lines.number(),
-                         "more frames than 'Frames: " + std::to_string(motion.frame_count) + "'");
         throw BvhError(file, lines.number(),
                        "frame " + std::to_string(frame + 1) + " has " + std::to_string(count) +
                            " numbers; the hierarchy has " + std::to_string(channels) + " channels");
@@ -374,14 +371,17 @@ void read_motion(const std::filesystem::path& file, LineWalker& lines, BvhMotion
     }
     const std::size_t count = motion.values.size() - before;
     if (count == 0) continue;  // a blank line
-    if (frame >= motion.frame_count)
-      throw BvhError(file, lines.number(),
-                     "more frames than 'Frames: " + std::to_string(motion.frame_count) + "'");
     if (count != channels)
       throw BvhError(file, lines.number(),
                      "frame " + std::to_string(frame + 1) + " has " + std::to_string(count) +
                          " numbers; the hierarchy has " + std::to_string(channels) + " channels");
     ++frame;
+  }
+  // Some exporters write one frame more than they count (assimp's Boxing_Toes.bvh): Blender
+  // reads them all, and so do we, keeping what the file said.
+  if (frame > motion.frame_count) {
+    motion.declared_frames = motion.frame_count;
+    motion.frame_count = frame;
   }
   if (channels > 0 && frame != motion.frame_count)
     throw BvhError(file, lines.number(),

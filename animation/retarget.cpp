@@ -335,6 +335,14 @@ JointLabels label_capture(const BvhMotion& motion) {
       named = true;
     }
   }
+  // A shoulder below a collar bone is the upper arm (Boxing_Toes: LeftCollar, LeftShoulder,
+  // LeftElbow); without one it is the collar bone itself (CMU, Mixamo: LeftShoulder, LeftArm).
+  for (std::size_t j = 0; j < rest.joints.size(); ++j) {
+    const int parent = motion.joints[j].parent;
+    if (parent < 0 || !contains(lowercase(motion.joints[j].name), "shoulder")) continue;
+    const std::string above = lowercase(motion.joints[std::size_t(parent)].name);
+    if (contains(above, "collar") || contains(above, "clavicle")) labels.labels[j] = JointLabel::kUpperArm;
+  }
   for (std::size_t j = 0; j < rest.joints.size(); ++j)
     if (motion.joints[j].end_site && motion.joints[j].parent >= 0 && by_name[std::size_t(motion.joints[j].parent)]) {
       labels.labels[j] = labels.labels[std::size_t(motion.joints[j].parent)];

@@ -226,6 +226,19 @@ TEST_CASE("the examples in docs/formats.md read as they say") {
   CHECK(near(bvh_joint_positions(written, 0)[2], {0, 0, 0}, 1e-15));
 }
 
+TEST_CASE("frames past the count the file states are read, as Blender reads them") {
+  const std::string small = kSmall;
+  const BvhMotion motion = parse_bvh(replace_all(small, "Frames: 2", "Frames: 1"), "short.bvh");
+  CHECK(motion.frame_count == 2);
+  CHECK(motion.declared_frames == 1);
+  CHECK(motion.validate().empty());
+  CHECK(parse_bvh(small, "exact.bvh").declared_frames == -1);
+  // assimp's boxing capture says 3069 frames and holds 3070.
+  const BvhMotion boxing = read_bvh(test::assimp_model("BVH/Boxing_Toes.bvh"));
+  CHECK(boxing.frame_count == 3070);
+  CHECK(boxing.declared_frames == 3069);
+}
+
 TEST_CASE("every error names the file and the line") {
   struct Case {
     std::string text;
@@ -275,7 +288,6 @@ TEST_CASE("every error names the file and the line") {
       {replace_all(small, "1.5 10 -2", "1.5 nan -2"), 25, "'nan' is not a number"},
       {replace_all(small, "Frames: 2", "Frames: 3"), 25,
        "ends after 2 frames; 'Frames: 3' promised more"},
-      {replace_all(small, "Frames: 2", "Frames: 1"), 25, "more frames than 'Frames: 1'"},
       {small.substr(0, small.find("MOTION")), 20, "ends before MOTION"},
       {small.substr(0, small.find("Frame Time")), 22, "ends before 'Frame Time:'"},
   };

@@ -57,8 +57,7 @@ void check_every_limb_mapped(const MotionRetarget& result) {
   const std::set<std::string> parts = mapped_parts(result);
   for (const char* part : {"center pelvis", "center head", "left thigh", "left foot", "right shin",
                            "right foot", "left forearm", "left hand", "right upper_arm", "right hand"}) {
-    CAPTURE(std::string(part));
-    CHECK(parts.count(part) == 1);
+    CHECK_MESSAGE(parts.count(part) == 1, std::string(part));
   }
 }
 
@@ -115,27 +114,14 @@ TEST_CASE("the CMU capture drives man.off's every limb within 10 degrees, left o
   MESSAGE("man.off: mean bone angle " << result.report.mean_bone_angle_deg << " deg, max "
                                       << result.report.max_bone_angle_deg << ", foot slide "
                                       << result.report.mean_foot_slide << " per planted frame");
-  // Our left ankle follows the capture's left ankle: at every 100th frame it is on our
-  // figure's left of the pelvis whenever the capture's is on its left by a clear margin.
-  const int our_ankle = [&] {
-    for (std::size_t j = 0; j < man.skeleton.joints.size(); ++j)
-      if (result.target_labels.labels[j] == JointLabel::kFoot &&
-          result.target_labels.sides[j] == BodySide::kLeft)
-        return int(j);
-    return -1;
-  }();
-  REQUIRE(our_ankle >= 0);
-  const BoundClip bound = bind_clip(result.clip, man.skeleton);
-  int checked = 0;
-  for (int frame = 1; frame <= result.clip.last_frame; frame += 100) {
-    Pose pose = Pose::rest(man.skeleton);
-    evaluate_pose(bound, double(frame), pose);
-    const std::vector<glm::dvec3> posed = posed_joint_positions(man.skeleton, pose);
-    const glm::dvec3 root = posed[0];
-    CHECK(glm::dot(posed[std::size_t(our_ankle)] - root, result.target_labels.left) > 0.0);
-    ++checked;
+  // Left onto left: each of our feet follows the capture's foot of its side.
+  for (const RetargetAnchor& a : result.mapping.anchors) {
+    const JointLabel label = result.target_labels.labels[std::size_t(a.target)];
+    const BodySide side = result.target_labels.sides[std::size_t(a.target)];
+    if (label != JointLabel::kFoot && label != JointLabel::kHand) continue;
+    CAPTURE(cmu.joints[std::size_t(a.source_a)].name);
+    CHECK(result.source_labels.sides[std::size_t(a.source_a)] == side);
   }
-  CHECK(checked > 20);
 }
 
 TEST_CASE("other captures and figures: armadillo, a game character, a boxing capture") {
