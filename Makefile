@@ -27,11 +27,25 @@ test: build build-sanitize
 	ctest --test-dir build --output-on-failure -j $(JOBS)
 	ctest --test-dir build-sanitize --output-on-failure -L unit -j $(JOBS)
 
-# Benchmarks (Release): reading meshes, and the skeleton pipeline against CGAL when
-# libcgal-dev and libeigen3-dev are installed (see docs/benchmarks.md).
+# Benchmarks (Release): reading meshes, the skeleton pipeline against CGAL when
+# libcgal-dev and libeigen3-dev are installed, and `animate3d info` against `assimp info` on
+# scene files in fresh processes (see docs/benchmarks.md).
+ASSIMP_MODELS ?= /usr/share/assimp/models
+IMPORT_BENCH_MODELS = X/BCN_Epileptic.X FBX/animation_with_skeleton.fbx Collada/human.zae \
+  SMD/WusonSMD.smd MS3D/Wuson.ms3d FBX/spider.fbx glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb \
+  glTF2/BoxTextured-glTF-Binary/BoxTextured.glb glTF2/simple_skin/simple_skin.gltf
+IMPORT_BENCH_MORE = PLY/Wuson.ply STL/Wuson.stl STL/Spider_ascii.stl
 bench: build
 	./build/bin/bench_mesh_io
 	./build/bin/bench_rig
+	mkdir -p build/bench-import
+	./build/bin/animate3d rig build/test-data/meshes/man.off --out build/bench-import > /dev/null
+	./build/bin/make_test_clip build/bench-import/man.skel build/bench-import/man-48.a3d --frames 48
+	./build/bin/animate3d export build/test-data/meshes/man.off --skel build/bench-import/man.skel \
+	  --weights build/bench-import/man.weights --anim build/bench-import/man-48.a3d -o build/bench-import/man.glb
+	sh tests/bench/import_vs_assimp.sh build/bin/animate3d 9 \
+	  $(addprefix $(ASSIMP_MODELS)/,$(IMPORT_BENCH_MODELS)) build/bench-import/man.glb \
+	  $(addprefix $(ASSIMP_MODELS)/,$(IMPORT_BENCH_MORE)) build/test-data/meshes/*.off
 
 # docs/results.md and docs/images/results/: the MRG baseline, ours and CGAL on every shared
 # mesh, with pictures rendered by the app under xvfb-run (see docs/results.md).

@@ -154,4 +154,5 @@ def main():
     print("blender_gltf_check: OK")
 
 
-main()
+if __name__ == "__main__":  # blender --python runs it as __main__; blender_fbx_check imports it
+    main()
