@@ -243,7 +243,9 @@ void tie_chains(const Skeleton& target, const Chain& ours, const Skeleton& sourc
       const double fraction = span > 0.0 ? (a[std::size_t(k)] - a[std::size_t(o0)]) / span : 0.0;
       const double want = b[std::size_t(s0)] + fraction * (b[std::size_t(s1)] - b[std::size_t(s0)]);
       int seg = s0;
-      while (seg + 1 < s1 && b[std::size_t(seg + 1)] <= want) ++seg;
+      // The earliest joint at that distance: of joints stacked on one spot (CMU's Hips and
+      // LowerBack), the one nearer the top of the chain.
+      while (seg + 1 < s1 && b[std::size_t(seg + 1)] < want) ++seg;
       RetargetAnchor anchor{joint, theirs.joints[std::size_t(seg)], -1, 0.0};
       if (seg + 1 <= s1 && seg < int(theirs.joints.size()) - 1 && b[std::size_t(seg + 1)] > b[std::size_t(seg)]) {
         anchor.source_b = theirs.joints[std::size_t(seg + 1)];
@@ -317,6 +319,58 @@ glm::dquat turn_between(const glm::dvec3& a, const glm::dvec3& b) {
 }
 
 glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) { return v - glm::dot(v, up) * up; }
+
+// Where the capture stands in our mesh: its Y up onto our up, its facing onto ours, scaled
+// by leg lengths, its first frame's pelvis onto our rest pelvis.
+struct Placement {
+  bool z_up = false;
+  glm::dquat yaw{1.0, 0.0, 0.0, 0.0};
+  double scale = 1.0;
+  glm::dvec3 offset{0.0};
+  int pelvis = 0;          // our joint the capture's pelvis is put on
+  double our_leg = 1.0;    // its height above our lowest joint
+  glm::dvec3 axes(const glm::dvec3& v) const { return z_up ? glm::dvec3(v.x, -v.z, v.y) : v; }
+  glm::dvec3 apply(const glm::dvec3& p) const { return scale * (yaw * axes(p)) + offset; }
+};
+
+glm::dvec3 anchor_at(const RetargetAnchor& a, const std::vector<glm::dvec3>& p) {
+  const glm::dvec3 pa = p[std::size_t(a.source_a)];
+  return a.source_b >= 0 ? pa + a.t * (p[std::size_t(a.source_b)] - pa) : pa;
+}
+
+Placement place_capture(const RetargetJob& job) {
+  const Skeleton& s = *job.target;
+  const glm::dvec3 vertical = glm::normalize(job.up);
+  std::vector<const RetargetAnchor*> anchor_of(s.joints.size(), nullptr);
+  for (const RetargetAnchor& a : job.mapping->anchors) anchor_of[std::size_t(a.target)] = &a;
+  Placement place;
+  place.z_up = std::abs(vertical.z) > std::abs(vertical.y);
+  const JointLabels source_labels = label_capture(*job.motion);
+  const glm::dvec3 their_forward = horizontal(place.axes(source_labels.forward), vertical);
+  const glm::dvec3 our_forward = horizontal(job.target_labels->forward, vertical);
+  if (glm::length(their_forward) > 1e-9 && glm::length(our_forward) > 1e-9)
+    place.yaw = turn_between(their_forward, our_forward);
+  int pelvis = -1;
+  for (std::size_t j = 0; j < s.joints.size() && pelvis < 0; ++j)
+    if (job.target_labels->labels[j] == JointLabel::kPelvis && anchor_of[j]) pelvis = int(j);
+  for (std::size_t j = 0; j < s.joints.size() && pelvis < 0; ++j)
+    if (anchor_of[j]) pelvis = int(j);
+  place.pelvis = pelvis;
+  const Skeleton source_rest = rest_skeleton(*job.motion);
+  std::vector<glm::dvec3> rest_points(source_rest.joints.size());
+  for (std::size_t j = 0; j < rest_points.size(); ++j) rest_points[j] = source_rest.joints[j].position;
+  double their_low = std::numeric_limits<double>::infinity(), our_low = their_low;
+  for (const glm::dvec3& p : rest_points) their_low = std::min(their_low, p.y);
+  for (const Joint& joint : s.joints) our_low = std::min(our_low, glm::dot(joint.position, vertical));
+  const RetargetAnchor& hips = *anchor_of[std::size_t(pelvis)];
+  const double their_leg = anchor_at(hips, rest_points).y - their_low;
+  place.our_leg = glm::dot(s.joints[std::size_t(pelvis)].position, vertical) - our_low;
+  place.scale = their_leg > 1e-12 && place.our_leg > 1e-12 ? place.our_leg / their_leg : 1.0;
+  const std::vector<glm::dvec3> first = bvh_joint_positions(*job.motion, 0);
+  place.offset = s.joints[std::size_t(pelvis)].position -
+                 place.scale * (place.yaw * place.axes(anchor_at(hips, first)));
+  return place;
+}
 
 }  // namespace
 
@@ -401,11 +455,21 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
       }
       tie_chains(target, ours, source, theirs, mapping.anchors, tied);
     }
+  std::vector<char> anchored(target.joints.size(), 0);
+  for (const RetargetAnchor& a : mapping.anchors) anchored[std::size_t(a.target)] = 1;
   for (std::size_t j = 0; j < target.joints.size(); ++j)
-    if (!tied[j]) mapping.unmapped.push_back(int(j));
+    if (!anchored[j]) mapping.unmapped.push_back(int(j));
   std::sort(mapping.anchors.begin(), mapping.anchors.end(),
             [](const RetargetAnchor& a, const RetargetAnchor& b) { return a.target < b.target; });
   return mapping;
+}
+
+std::vector<glm::dvec3> capture_in_mesh(const RetargetJob& job, int frame) {
+  if (const std::string problem = job.Validate(); !problem.empty()) throw std::invalid_argument(problem);
+  const Placement place = place_capture(job);
+  std::vector<glm::dvec3> points = bvh_joint_positions(*job.motion, frame);
+  for (glm::dvec3& p : points) p = place.apply(p);
+  return points;
 }
 
 std::string RetargetJob::Validate() const {
@@ -429,39 +493,11 @@ Clip RetargetJob::Run(RetargetReport* report) const {
   const glm::dvec3 vertical = glm::normalize(up);
   std::vector<const RetargetAnchor*> anchor_of(n, nullptr);
   for (const RetargetAnchor& a : mapping->anchors) anchor_of[std::size_t(a.target)] = &a;
-  auto anchor_point = [&](const RetargetAnchor& a, const std::vector<glm::dvec3>& p) {
-    const glm::dvec3 pa = p[std::size_t(a.source_a)];
-    return a.source_b >= 0 ? pa + a.t * (p[std::size_t(a.source_b)] - pa) : pa;
-  };
 
-  // Capture to mesh: its Y up onto our up, its facing onto ours, leg lengths, pelvis onto pelvis.
-  const bool z_up = std::abs(vertical.z) > std::abs(vertical.y);
-  auto axes = [&](const glm::dvec3& v) { return z_up ? glm::dvec3(v.x, -v.z, v.y) : v; };
-  const JointLabels source_labels = label_capture(*motion);
-  const glm::dvec3 their_forward = horizontal(axes(source_labels.forward), vertical);
-  const glm::dvec3 our_forward = horizontal(target_labels->forward, vertical);
-  const glm::dquat yaw = glm::length(their_forward) > 1e-9 && glm::length(our_forward) > 1e-9
-                             ? turn_between(their_forward, our_forward)
-                             : glm::dquat(1.0, 0.0, 0.0, 0.0);
-  int pelvis = -1;
-  for (std::size_t j = 0; j < n && pelvis < 0; ++j)
-    if (target_labels->labels[j] == JointLabel::kPelvis && anchor_of[j]) pelvis = int(j);
-  if (pelvis < 0)
-    for (std::size_t j = 0; j < n && pelvis < 0; ++j)
-      if (anchor_of[j]) pelvis = int(j);
-  const Skeleton source_rest = rest_skeleton(*motion);
-  std::vector<glm::dvec3> rest_points(source_rest.joints.size());
-  for (std::size_t j = 0; j < rest_points.size(); ++j) rest_points[j] = source_rest.joints[j].position;
-  double their_low = std::numeric_limits<double>::infinity(), our_low = their_low;
-  for (const glm::dvec3& p : rest_points) their_low = std::min(their_low, p.y);
-  for (const Joint& joint : s.joints) our_low = std::min(our_low, glm::dot(joint.position, vertical));
-  const double their_leg = anchor_point(*anchor_of[std::size_t(pelvis)], rest_points).y - their_low;
-  const double our_leg = glm::dot(s.joints[std::size_t(pelvis)].position, vertical) - our_low;
-  const double scale = their_leg > 1e-12 && our_leg > 1e-12 ? our_leg / their_leg : 1.0;
-  const std::vector<glm::dvec3> first = bvh_joint_positions(*motion, 0);
-  const glm::dvec3 offset = s.joints[std::size_t(pelvis)].position -
-                            scale * (yaw * axes(anchor_point(*anchor_of[std::size_t(pelvis)], first)));
-  auto to_mesh = [&](const glm::dvec3& p) { return scale * (yaw * axes(p)) + offset; };
+  const Placement place = place_capture(*this);
+  const int pelvis = place.pelvis;
+  const double our_leg = place.our_leg;
+  auto to_mesh = [&](const glm::dvec3& p) { return place.apply(p); };
 
   std::vector<std::vector<int>> children(n);
   for (std::size_t j = 0; j < n; ++j)
@@ -482,7 +518,7 @@ Clip RetargetJob::Run(RetargetReport* report) const {
   for (int frame = 0; frame < motion->frame_count; ++frame) {
     const std::vector<glm::dvec3> points = bvh_joint_positions(*motion, frame);
     for (std::size_t j = 0; j < n; ++j)
-      if (anchor_of[j]) goal[j] = to_mesh(anchor_point(*anchor_of[j], points));
+      if (anchor_of[j]) goal[j] = to_mesh(anchor_at(*anchor_of[j], points));
     Pose pose = Pose::rest(s);
     for (std::size_t j = 0; j < n; ++j) {
       const int parent = s.joints[j].parent;
@@ -544,7 +580,7 @@ Clip RetargetJob::Run(RetargetReport* report) const {
     if (moves) clip.tracks.push_back(std::move(tracks[j]));
   }
   if (report) {
-    report->scale = scale;
+    report->scale = place.scale;
     report->mean_bone_angle_deg = angle_count > 0 ? angle_sum / double(angle_count) : 0.0;
     report->max_bone_angle_deg = angle_max;
     // Feet the capture plants: an ankle or toe of ours tied to the capture, where the capture's

@@ -76,4 +76,8 @@ struct RetargetJob {
   Clip Run(RetargetReport* report = nullptr) const;
 };
 
+// The capture's joints at `frame` (from 0) where Run puts them in our mesh's coordinates: to
+// draw the capture beside the figure it drives. Throws std::invalid_argument as Run does.
+std::vector<glm::dvec3> capture_in_mesh(const RetargetJob& job, int frame);
+
 }  // namespace a3d

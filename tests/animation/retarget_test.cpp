@@ -39,7 +39,10 @@ Rigged rig(const std::filesystem::path& file) {
 
 // The capture's joints named only by number: what is left is the shape of its hierarchy.
 BvhMotion without_names(BvhMotion motion) {
-  for (std::size_t j = 0; j < motion.joints.size(); ++j) motion.joints[j].name = "j" + std::to_string(j);
+  for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+    motion.joints[j].name = "j";
+    motion.joints[j].name += std::to_string(j);
+  }
   return motion;
 }
 
@@ -48,7 +51,10 @@ std::set<std::string> mapped_parts(const MotionRetarget& result) {
   for (const RetargetAnchor& a : result.mapping.anchors) {
     const JointLabel label = result.target_labels.labels[std::size_t(a.target)];
     const BodySide side = result.target_labels.sides[std::size_t(a.target)];
-    parts.insert(std::string(body_side_name(side)) + " " + joint_label_name(label));
+    std::string part = body_side_name(side);  // built by appending: GCC 12 misreads a + chain
+    part += ' ';
+    part += joint_label_name(label);
+    parts.insert(part);
   }
   return parts;
 }

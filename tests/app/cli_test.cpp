@@ -769,3 +769,49 @@ TEST_CASE("rig --json labels every joint; --names gives label or Mixamo names to
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapping as JSON") {
+  test::ScratchDir dir;
+  const std::string man = test::test_mesh("man.off").string();
+  REQUIRE(run({"rig", man, "--no-weights", "--out", dir.path().string()}).exit_code() == kExitOk);
+  const std::string skel = (dir / "man.skel").string(), clip = (dir / "walk.a3d").string();
+  const std::string bvh = test::assimp_model("BVH/01_01.bvh").string();
+  const Run result = run({"retarget", bvh, "--skel", skel, "--mesh", man, "-o", clip, "--json"});
+  REQUIRE(result.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(result.out);
+  CHECK(doc.at("frames") == 2752);
+  CHECK(doc.at("frame_rate").get<double>() == doctest::Approx(120.0).epsilon(1e-3));
+  CHECK(doc.at("up_axis") == "z");
+  CHECK(doc.at("mean_bone_angle_deg").get<double>() < 10.0);
+  CHECK(doc.at("foot_sliding").at("planted_frames").get<int>() > 0);
+  bool pelvis_to_hips = false;
+  for (const auto& entry : doc.at("mapping")) {
+    CHECK(entry.contains("target"));
+    CHECK(entry.contains("source"));
+    pelvis_to_hips = pelvis_to_hips || (entry.at("target") == "root" && entry.at("source") == "Hips");
+  }
+  CHECK(pelvis_to_hips);
+  // The clip is one frame per capture frame and plays on the rig.
+  const Run info = run({"anim", "info", clip, "--skel", skel, "--json"});
+  REQUIRE(info.exit_code() == kExitOk);
+  CHECK(nlohmann::json::parse(info.out).at("frames") == 2752);
+  // Without --mesh the skeleton's own shape says it stands on Z.
+  const Run guessed = run({"retarget", bvh, "--skel", skel, "-o", clip, "--json"});
+  REQUIRE(guessed.exit_code() == kExitOk);
+  CHECK(nlohmann::json::parse(guessed.out).at("up_axis") == "z");
+  // A map override, and the errors.
+  test::write_text(dir / "map.txt", "limb4_2 -\n");
+  const Run mapped = run({"retarget", bvh, "--skel", skel, "--map", (dir / "map.txt").string(), "-o", clip, "--json"});
+  REQUIRE(mapped.exit_code() == kExitOk);
+  const auto unmapped = nlohmann::json::parse(mapped.out).at("unmapped");
+  CHECK(std::find(unmapped.begin(), unmapped.end(), "limb4_2") != unmapped.end());
+  test::write_text(dir / "bad.bvh", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
+  const Run bad = run({"retarget", (dir / "bad.bvh").string(), "--skel", skel, "-o", clip});
+  CHECK(bad.exit_code() == kExitBadInput);
+  CHECK(bad.err.find("bad.bvh:4") != std::string::npos);
+  CHECK(run({"retarget", bvh, "-o", clip}).exit_code() == kExitUsage);
+}
+
+}  // namespace a3d
