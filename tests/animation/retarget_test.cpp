@@ -13,6 +13,7 @@
 
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
@@ -40,8 +41,9 @@ Rigged rig(const std::filesystem::path& file) {
 // The capture's joints named only by number: what is left is the shape of its hierarchy.
 BvhMotion without_names(BvhMotion motion) {
   for (std::size_t j = 0; j < motion.joints.size(); ++j) {
-    motion.joints[j].name = "j";
-    motion.joints[j].name += std::to_string(j);
+    char name[24];
+    std::snprintf(name, sizeof name, "j%zu", j);
+    motion.joints[j].name = name;
   }
   return motion;
 }
