@@ -320,6 +320,106 @@ glm::dquat turn_between(const glm::dvec3& a, const glm::dvec3& b) {
 
 glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) { return v - glm::dot(v, up) * up; }
 
+// A leg whose foot the capture plants: the joints IK turns and, per frame, where the foot is
+// held (nullopt while it moves).
+struct PlantedLeg {
+  int hip = -1, knee = -1, ankle = -1;
+  std::vector<int> thigh, shin;  // the chains hip..knee and knee..ankle, without their ends
+  std::vector<char> planted;     // per frame
+};
+
+std::vector<PlantedLeg> planted_legs(const Skeleton& s, const JointLabels& labels,
+                                     const std::vector<const RetargetAnchor*>& anchor_of,
+                                     const std::vector<std::vector<glm::dvec3>>& goals,
+                                     const glm::dvec3& up, double leg_length) {
+  std::vector<int> child_count(s.joints.size(), 0);
+  for (const Joint& joint : s.joints)
+    if (joint.parent >= 0) ++child_count[std::size_t(joint.parent)];
+  auto is = [&](int j, std::initializer_list<JointLabel> set) {
+    return j >= 0 && std::find(set.begin(), set.end(), labels.labels[std::size_t(j)]) != set.end();
+  };
+  std::vector<PlantedLeg> legs;
+  for (std::size_t f = 0; f < s.joints.size(); ++f) {
+    const int parent = s.joints[f].parent;
+    const bool foot = is(int(f), {JointLabel::kFoot, JointLabel::kFrontFoot});
+    if (!foot || !anchor_of[f] || is(parent, {JointLabel::kFoot, JointLabel::kFrontFoot})) continue;
+    PlantedLeg leg;
+    leg.ankle = int(f);
+    int j = parent;
+    while (is(j, {JointLabel::kShin, JointLabel::kFrontShin}) &&
+           is(s.joints[std::size_t(j)].parent, {JointLabel::kShin, JointLabel::kFrontShin})) {
+      leg.shin.push_back(j);
+      j = s.joints[std::size_t(j)].parent;
+    }
+    if (!is(j, {JointLabel::kShin, JointLabel::kFrontShin})) continue;
+    leg.knee = j;
+    leg.shin.push_back(j);
+    j = s.joints[std::size_t(j)].parent;
+    while (is(j, {JointLabel::kThigh, JointLabel::kFrontThigh}) &&
+           is(s.joints[std::size_t(j)].parent, {JointLabel::kThigh, JointLabel::kFrontThigh})) {
+      leg.thigh.push_back(j);
+      j = s.joints[std::size_t(j)].parent;
+    }
+    // The hip turns the thigh; one that is also the pelvis (other limbs hang from it) cannot.
+    if (!is(j, {JointLabel::kThigh, JointLabel::kFrontThigh}) || child_count[std::size_t(j)] != 1) continue;
+    leg.hip = j;
+    leg.thigh.push_back(j);
+    double low = std::numeric_limits<double>::infinity();
+    for (const auto& goal : goals) low = std::min(low, glm::dot(goal[f], up));
+    leg.planted.assign(goals.size(), 0);
+    for (std::size_t frame = 1; frame < goals.size(); ++frame) {
+      const bool down = glm::dot(goals[frame][f], up) - low < 0.03 * leg_length;
+      const bool still = glm::length(goals[frame][f] - goals[frame - 1][f]) < 0.005 * leg_length;
+      leg.planted[frame] = down && still;
+    }
+    legs.push_back(std::move(leg));
+  }
+  return legs;
+}
+
+// Turns each planted leg's thigh and shin so its ankle reaches where the foot was put down;
+// `held` (per leg, NaN while the foot moves) carries those places from frame to frame.
+void lock_planted_feet(const Skeleton& s, const std::vector<PlantedLeg>& legs, int frame,
+                       const Pose& pose, std::vector<glm::dquat>& global,
+                       std::vector<glm::dvec3>& held) {
+  // Posed joint positions from the globals (the pose's root translation and rest offsets).
+  auto positions = [&] {
+    std::vector<glm::dvec3> p(s.joints.size());
+    for (std::size_t j = 0; j < s.joints.size(); ++j) {
+      const int parent = s.joints[j].parent;
+      p[j] = parent < 0 ? s.joints[j].position + pose.local[j].translation
+                        : p[std::size_t(parent)] + global[std::size_t(parent)] *
+                                                       (s.joints[j].position - s.joints[std::size_t(parent)].position);
+    }
+    return p;
+  };
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    const PlantedLeg& leg = legs[l];
+    if (!leg.planted[std::size_t(frame)]) {
+      held[l] = glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    const std::vector<glm::dvec3> p = positions();
+    const glm::dvec3 hip = p[std::size_t(leg.hip)], knee = p[std::size_t(leg.knee)], ankle = p[std::size_t(leg.ankle)];
+    if (std::isnan(held[l].x)) held[l] = ankle;  // put down here
+    const double l1 = glm::length(knee - hip), l2 = glm::length(ankle - knee);
+    if (l1 < 1e-12 || l2 < 1e-12) continue;
+    const glm::dvec3 reach = held[l] - hip;
+    const double d = std::clamp(glm::length(reach), std::abs(l1 - l2) + 1e-9, l1 + l2 - 1e-9);
+    const glm::dvec3 u = glm::length(reach) > 1e-12 ? glm::normalize(reach) : glm::normalize(ankle - hip);
+    glm::dvec3 side = (knee - hip) - glm::dot(knee - hip, u) * u;  // keep the knee's side
+    if (glm::length(side) < 1e-9) continue;
+    side = glm::normalize(side);
+    const double cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0);
+    const glm::dvec3 new_knee = hip + l1 * (cos_a * u + std::sqrt(1.0 - cos_a * cos_a) * side);
+    const glm::dvec3 new_ankle = hip + d * u;
+    const glm::dquat q1 = turn_between(knee - hip, new_knee - hip);
+    const glm::dquat q2 = turn_between(q1 * (ankle - knee), new_ankle - new_knee);
+    for (const int j : leg.thigh) global[std::size_t(j)] = glm::normalize(q1 * global[std::size_t(j)]);
+    for (const int j : leg.shin) global[std::size_t(j)] = glm::normalize(q2 * q1 * global[std::size_t(j)]);
+  }
+}
+
 // Where the capture stands in our mesh: its Y up onto our up, its facing onto ours, scaled
 // by leg lengths, its first frame's pelvis onto our rest pelvis.
 struct Placement {
@@ -513,12 +613,19 @@ Clip RetargetJob::Run(RetargetReport* report) const {
   long angle_count = 0;
   std::vector<std::vector<glm::dvec3>> target_path, source_path;  // per frame, tied joints' places
 
-  std::vector<glm::dvec3> goal(n);
-  std::vector<glm::dquat> global(n);
+  // Where the capture puts each tied joint, at every frame.
+  std::vector<std::vector<glm::dvec3>> goals(std::size_t(motion->frame_count), std::vector<glm::dvec3>(n));
   for (int frame = 0; frame < motion->frame_count; ++frame) {
     const std::vector<glm::dvec3> points = bvh_joint_positions(*motion, frame);
     for (std::size_t j = 0; j < n; ++j)
-      if (anchor_of[j]) goal[j] = to_mesh(anchor_at(*anchor_of[j], points));
+      if (anchor_of[j]) goals[std::size_t(frame)][j] = to_mesh(anchor_at(*anchor_of[j], points));
+  }
+  const std::vector<PlantedLeg> legs = planted_legs(s, *target_labels, anchor_of, goals, vertical, our_leg);
+
+  std::vector<glm::dquat> global(n);
+  std::vector<glm::dvec3> held(legs.size(), glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
+  for (int frame = 0; frame < motion->frame_count; ++frame) {
+    const std::vector<glm::dvec3>& goal = goals[std::size_t(frame)];
     Pose pose = Pose::rest(s);
     for (std::size_t j = 0; j < n; ++j) {
       const int parent = s.joints[j].parent;
@@ -542,14 +649,19 @@ Clip RetargetJob::Run(RetargetReport* report) const {
         turned = best_rotation(from, to, weight);
       }
       global[j] = glm::normalize(turned);
-      pose.local[j].rotation = glm::normalize(glm::inverse(above) * global[j]);
     }
     // The root travels where the capture's pelvis goes.
     for (std::size_t j = 0; j < n; ++j)
-      if (s.joints[j].parent < 0) {
-        const glm::dvec3 moved = goal[std::size_t(pelvis)] - s.joints[std::size_t(pelvis)].position;
-        pose.local[j].translation = moved;
-      }
+      if (s.joints[j].parent < 0)
+        pose.local[j].translation = goal[std::size_t(pelvis)] - s.joints[std::size_t(pelvis)].position;
+    // A foot the capture holds on the ground stays where it was put down: the leg bends at the
+    // knee to reach it (two-bone inverse kinematics in the leg's own plane).
+    lock_planted_feet(s, legs, frame, pose, global, held);
+    for (std::size_t j = 0; j < n; ++j) {
+      const int parent = s.joints[j].parent;
+      const glm::dquat above = parent >= 0 ? global[std::size_t(parent)] : glm::dquat(1.0, 0.0, 0.0, 0.0);
+      pose.local[j].rotation = glm::normalize(glm::inverse(above) * global[j]);
+    }
     for (std::size_t j = 0; j < n; ++j)
       tracks[j].keys.push_back({frame + 1, pose.local[j], Interpolation::kLinear});
     if (report) {

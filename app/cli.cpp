@@ -148,6 +148,9 @@ Usage:
       --mesh MESH | --up y|z       which way the skeleton stands (default: guessed from it)
       --flip-sides                 swap our left and right where the facing came out backwards
       --json                       print mapping, unmapped, unused, bone angles, foot sliding
+      --graph-out DIR --graph-frames F[,F...]
+                                   also write the capture's bones at those frames, placed on
+                                   our mesh, as DIR/capture-F.obj (for open --graph)
   animate3d render PROJECT_OR_MESH -o OUT.avi [options]
                                    record an AVI off screen (under xvfb-run without a
                                    display); a bare mesh turns once around over the frames
@@ -1194,7 +1197,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
 }
 
 int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::optional<std::filesystem::path> input, output, skel, map_file, mesh_file;
+  std::optional<std::filesystem::path> input, output, skel, map_file, mesh_file, graph_dir;
+  std::vector<int> graph_frames;
   std::optional<UpAxis> up;
   bool json = false, flip_sides = false;
   ArgumentCursor cursor(args, 1);
@@ -1214,6 +1218,15 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
       flip_sides = true;
     } else if (arg == "--json") {
       json = true;
+    } else if (arg == "--graph-out") {
+      graph_dir = cursor.value_of(arg);
+    } else if (arg == "--graph-frames") {
+      const std::string list = cursor.value_of(arg);
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        graph_frames.push_back(parse_positive_int(list.substr(at, comma - at), arg));
+        at = comma + 1;
+      }
     } else if (arg.starts_with("-")) {
       throw UsageError("retarget: unknown option " + arg);
     } else {
@@ -1237,6 +1250,9 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   }
   const double read_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (motion.declared_frames >= 0)
+    err << "warning: " << input->string() << ": 'Frames: " << motion.declared_frames
+        << "' but the file holds " << motion.frame_count << " frames; all are read\n";
   // Which way our skeleton stands: --up, else its mesh's, else what makes it a body.
   if (!up && mesh_file) {
     const std::optional<ImportedScene> scene = read_command_scene(*mesh_file, err);
@@ -1254,7 +1270,23 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   }
   try {
     write_clip(*output, result.clip, ClipFileKind::kFrames);
-  } catch (const std::exception& error) {
+    // The capture's bones at chosen frames, where they stand on our mesh, as line graphs
+    // `open --graph` draws over the posed figure.
+    if (graph_dir) {
+      std::filesystem::create_directories(*graph_dir);
+      const RetargetJob job{&skeleton, &result.target_labels, up_vector(axis), &motion, &result.mapping};
+      for (const int frame : graph_frames) {
+        if (frame > motion.frame_count)
+          throw UsageError("--graph-frames: the capture has " + std::to_string(motion.frame_count) + " frames");
+        LineGraph graph;
+        for (const glm::dvec3& p : capture_in_mesh(job, frame - 1)) graph.points.push_back(p);
+        for (std::size_t j = 0; j < motion.joints.size(); ++j)
+          if (motion.joints[j].parent >= 0) graph.edges.push_back({motion.joints[j].parent, int(j)});
+        write_line_graph(*graph_dir / ("capture-" + std::to_string(frame) + ".obj"), graph,
+                         input->filename().string() + " at frame " + std::to_string(frame));
+      }
+    }
+  } catch (const FileError& error) {
     err << "animate3d: " << error.what() << '\n';
     return kExitCannotWrite;
   }

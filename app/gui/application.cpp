@@ -753,7 +753,10 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
     bool animation_pending = opened && anim && request.rig;
     auto start_animation = [&] {
       if (!loaded(load_animation(state, *anim))) return;
-      if (request.frame) set_playback_frame(state, *request.frame);
+      if (request.frame) {
+        set_playback_frame(state, *request.frame);
+        state.frame_all_requested = true;  // the figure where that frame has carried it
+      }
       if (request.pause) set_playing(state, false);
     };
     if (rig_loaded && anim && exit_code == kExitOk) start_animation();

@@ -580,7 +580,12 @@ void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rec
     }
     viewport.renderer.set_up_axis(state.camera.up_axis());  // the grid under the figure
     if (state.frame_all_requested && state.document) {
-      state.camera.frame(state.document->report.bbox, float(width) / float(height));
+      // The model as it stands now: a clip may have carried it far from its rest place.
+      const auto& animation = state.document->animation;
+      const bool posed = !state.edit_rest_pose && animation && !animation->posed_positions.empty();
+      state.camera.frame(posed ? compute_bounding_box(animation->posed_positions)
+                               : state.document->report.bbox,
+                         float(width) / float(height));
       state.frame_all_requested = false;
     }
     if (state.frame_selected_requested) {

@@ -119,6 +119,9 @@ TEST_CASE("the CMU capture drives man.off's every limb within 10 degrees, left o
   CHECK(result.clip.validate().empty());
   CHECK(result.report.mean_bone_angle_deg < 10.0);
   CHECK(result.report.planted_frames > 0);
+  // Planted feet are held where they were put down: under 0.02% of the figure's height a frame
+  // (without the lock they slid 0.08%).
+  CHECK(result.report.mean_foot_slide < 2e-4);
   MESSAGE("man.off: mean bone angle " << result.report.mean_bone_angle_deg << " deg, max "
                                       << result.report.max_bone_angle_deg << ", foot slide "
                                       << result.report.mean_foot_slide << " per planted frame");

@@ -159,6 +159,13 @@ if(ANIMATE3D_GUI)
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
   set_tests_properties(gui_script_names_joints_from_their_labels PROPERTIES
     PASS_REGULAR_EXPRESSION "exit code 0")
+  # File > Import Motion from a script: the CMU capture read, one row of the mapping changed,
+  # applied and played on the rig the window made.
+  add_test(NAME gui_script_imports_motion_capture
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\nmotion-source limb4_2 none\\napply-motion\\nexpect keys limb6_2 2752\\nframe 700\\nview all\\nscreenshot script-motion.png viewport\\n' > motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-motion.png")
+  set_tests_properties(gui_script_imports_motion_capture PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-motion.png.*exit code 0"
+    FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
   # A rigged game character: the file's own skeleton drawn beside ours.
   add_test(NAME gui_script_shows_the_artist_skeleton
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X' --script '${scripts}/artist_skeleton.txt' --size 1400x900")
@@ -189,6 +196,7 @@ if(ANIMATE3D_GUI)
                        gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
                        gui_script_refusing_a_cycle_exits_2 gui_script_stands_the_model_on_its_up_axis
                        gui_script_shows_the_artist_skeleton gui_script_names_joints_from_their_labels
+                       gui_script_imports_motion_capture
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
   # The Record dialog's commands, step by step, in a hidden window's OpenGL context.

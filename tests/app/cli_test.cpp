@@ -786,6 +786,7 @@ TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapp
   CHECK(doc.at("up_axis") == "z");
   CHECK(doc.at("mean_bone_angle_deg").get<double>() < 10.0);
   CHECK(doc.at("foot_sliding").at("planted_frames").get<int>() > 0);
+  CHECK(doc.at("foot_sliding").at("mean_of_leg").get<double>() < 1e-3);
   bool pelvis_to_hips = false;
   for (const auto& entry : doc.at("mapping")) {
     CHECK(entry.contains("target"));

@@ -88,5 +88,5 @@ target_compile_definitions(bench_grid PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE
 
 # bench_bvh: the BVH reader on the CMU capture 01_01 and on longer captures made of its lines.
 add_executable(bench_bvh bench_bvh.cpp)
-target_link_libraries(bench_bvh PRIVATE a3d_animation a3d_warnings)
+target_link_libraries(bench_bvh PRIVATE a3d_animation a3d_skeleton a3d_engine a3d_warnings)
 target_compile_definitions(bench_bvh PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")

@@ -3,7 +3,10 @@
 // every joint's position at every frame. Prints a Markdown table.
 // Usage: bench_bvh [test-data dir or a .bvh file]
 #include "animation/bvh.h"
+#include "animation/retarget.h"
+#include "engine/mesh_io.h"
 #include "engine/text_file.h"
+#include "skeleton/rig.h"
 #include "tests/bench/bench_support.h"
 
 #include <chrono>
@@ -89,5 +92,34 @@ int main(int argc, char** argv) {
     print_row(std::to_string(frames) + " frames of its lines", capture_of_length(text, frames),
               nullptr);
   std::printf("\nparse: parse_bvh on the text in memory; read_bvh: the file read and parsed.\n");
+
+  // Retargeting onto man.off's rig (rigged here at the defaults, without weights): labelling
+  // both skeletons and mapping them, then the clip for a 2000-frame capture.
+  const std::filesystem::path man = (given.extension() == ".bvh" ? std::filesystem::path(ANIMATE3D_TEST_DATA_DIR) : given) / "meshes" / "man.off";
+  a3d::MeshWarnings warnings;
+  const a3d::RawMesh mesh = a3d::read_raw_mesh(man, warnings);
+  a3d::RigParams params;
+  params.skin_weights = false;
+  const a3d::Skeleton skeleton = a3d::RigJob{&mesh, params}.Run().skeleton;
+  const a3d::BvhMotion take = a3d::parse_bvh(capture_of_length(text, 2000), "2000 frames");
+  const glm::dvec3 up(0.0, 0.0, 1.0);  // man.off stands on Z
+  a3d::JointLabels ours, theirs;
+  a3d::RetargetMapping mapping;
+  const double map_ms = median_ms([&] {
+    ours = a3d::label_joints(skeleton, {up, false});
+    theirs = a3d::label_capture(take);
+    mapping = a3d::map_capture(skeleton, ours, take, theirs);
+  });
+  const a3d::RetargetJob job{&skeleton, &ours, up, &take, &mapping};
+  a3d::Clip clip;
+  const double run_ms = median_ms([&] { clip = job.Run(); });
+  a3d::RetargetReport report;
+  job.Run(&report);
+  std::printf("\n| retarget onto man.off (%zu joints) | frames | label and map ms | clip ms | "
+              "with the report ms | mean bone angle |\n|---|---:|---:|---:|---:|---:|\n",
+              skeleton.joints.size());
+  const double report_ms = median_ms([&] { job.Run(&report); });
+  std::printf("| 2000 frames of %s | %d | %.2f | %.1f | %.1f | %.2f deg |\n", file.filename().c_str(),
+              clip.frame_count(), map_ms, run_ms, report_ms, report.mean_bone_angle_deg);
   return 0;
 }
