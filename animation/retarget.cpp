@@ -75,24 +75,20 @@ std::optional<std::pair<JointLabel, BodySide>> label_from_name(const std::string
       side = name[0] == 'L' ? BodySide::kLeft : BodySide::kRight;
       part = low.substr(1);
     } else {
-      for (const char* l : {" l ", "_l_", "_l", ".l", " l"}) {
-        const std::string word = l;
-        const auto at = low.find(word);
-        if (at != std::string::npos && (word.size() == 3 || at + word.size() == low.size())) {
-          side = BodySide::kLeft;
+      // The letter as a word: between separators, or a separator and the end of the name.
+      auto lone_letter = [&](char letter, BodySide s) {
+        for (const char* form : {" ? ", "_?_", "_?", ".?", " ?"}) {
+          std::string word = form;
+          word[word.find('?')] = letter;
+          const auto at = low.find(word);
+          if (at == std::string::npos || (word.size() != 3 && at + word.size() != low.size())) continue;
+          side = s;
           part = low.substr(0, at) + low.substr(at + word.size());
-          break;
+          return true;
         }
-      }
-      for (const char* r : {" r ", "_r_", "_r", ".r", " r"}) {
-        const std::string word = r;
-        const auto at = low.find(word);
-        if (at != std::string::npos && (word.size() == 3 || at + word.size() == low.size())) {
-          side = BodySide::kRight;
-          part = low.substr(0, at) + low.substr(at + word.size());
-          break;
-        }
-      }
+        return false;
+      };
+      if (!lone_letter('l', BodySide::kLeft)) lone_letter('r', BodySide::kRight);
     }
   }
   JointLabel label;

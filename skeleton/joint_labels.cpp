@@ -451,10 +451,15 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     out.forward = choose_facing(candidate, toes, head_lean, tail_way, up, out.facing_from);
     out.reason = "two feet; " + std::string(arms.empty() ? "no pair of arms" : "two arms") +
                  (tails.empty() ? "" : ", a tail");
-  } else if (legs.size() == 4) {
+  } else if (legs.size() == 4 || legs.size() == 3) {
     out.plan = BodyPlan::kQuadruped;
-    // Pair the legs so that the two of each pair hang closest together.
-    const std::array<std::array<int, 4>, 3> pairings = {{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}};
+    // Pair the legs so that the two of each pair hang closest together. Three feet are a
+    // quadruped whose skeleton lost a leg (the pipeline merged it, or it is lifted too high):
+    // the two that pair best, and the third alone as the other end's pair.
+    const std::vector<std::array<int, 4>> pairings =
+        legs.size() == 4
+            ? std::vector<std::array<int, 4>>{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}
+            : std::vector<std::array<int, 4>>{{0, 1, 2, 2}, {0, 2, 1, 1}, {1, 2, 0, 0}};
     double best = std::numeric_limits<double>::infinity();
     std::array<int, 4> chosen = pairings[0];
     auto tree_distance = [&](int a, int b) {
@@ -535,7 +540,8 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     out.forward = unit_or(horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
                           {0.0, 0.0, 1.0});
     out.facing_from = "head";
-    out.reason = "four feet; the front carries the head";
+    out.reason = legs.size() == 4 ? "four feet; the front carries the head"
+                                  : "three feet, a leg missing; the front carries the head";
   } else {
     out.reason = std::to_string(legs.size()) + " feet found: labelled for two or four";
     return out;

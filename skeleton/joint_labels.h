@@ -8,7 +8,7 @@
 // 1. Feet: end joints within 12% of the skeleton's height from its lowest joint, grouped when
 //    their common ancestor is low too (toes of one foot). Each group climbs to its leg's top:
 //    the joint below the first junction that holds anything else. Two legs make a biped, four
-//    a quadruped; anything else is labelled unknown.
+//    a quadruped, three a quadruped whose skeleton lost a leg; anything else is unknown.
 // 2. Biped: the pelvis is where the legs meet. The arms are the pair of other limbs, attached
 //    above the pelvis, of like length, whose tips lie farthest apart across the hips' axis; the
 //    chest is where they attach; the head is the subtree above the chest that reaches highest,

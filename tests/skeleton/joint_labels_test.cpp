@@ -168,6 +168,25 @@ TEST_CASE("cow.off: a quadruped, head and front legs toward +X, the tail behind"
   check_limbs_in_order(cow);
 }
 
+TEST_CASE("quadrupeds whose skeleton lost a leg: camel.off and elephant.off") {
+  // The pipeline keeps three of the camel's legs; it still stands as a quadruped facing +Z,
+  // its head up on its neck in front and its tail behind.
+  const Labelled camel = rig_and_label(test::test_mesh("camel.off"));
+  CHECK(camel.labels.plan == BodyPlan::kQuadruped);
+  CHECK(camel.labels.forward.z > 0.9);
+  check_all(camel, JointLabel::kHead, BodySide::kCenter, [](const glm::dvec3& p) { return p.z > 0.2; });
+  check_all(camel, JointLabel::kTail, BodySide::kCenter, [](const glm::dvec3& p) { return p.z < -0.3; });
+  check_limbs_in_order(camel);
+  const Labelled elephant = rig_and_label(test::test_mesh("elephant.off"));
+  CHECK(elephant.labels.plan == BodyPlan::kQuadruped);
+  // The raised trunk's tip, the highest joint, is part of the head.
+  std::size_t top = 0;
+  for (std::size_t j = 0; j < elephant.skeleton.joints.size(); ++j)
+    if (elephant.skeleton.joints[j].position.y > elephant.skeleton.joints[top].position.y) top = j;
+  CHECK((elephant.labels.labels[top] == JointLabel::kHead || elephant.labels.labels[top] == JointLabel::kNeck));
+  check_limbs_in_order(elephant);
+}
+
 TEST_CASE("the same game creature in Y-up and Z-up files gets the same labels") {
   // Wuson.ms3d stands on Y, WusonSMD.smd on Z: the same surface, the same skeleton.
   const Labelled y = rig_and_label(test::assimp_model("MS3D/Wuson.ms3d"));
