@@ -135,18 +135,22 @@ TEST_CASE("the CMU capture drives man.off's every limb within 10 degrees, left o
   }
 }
 
-TEST_CASE("other captures and figures: armadillo, a game character, a boxing capture") {
-  const BvhMotion cmu = read_bvh(capture("01_03.bvh"));
-  const BvhMotion boxing = read_bvh(capture("Boxing_Toes.bvh"));
+TEST_CASE("every capture of the test set on every figure: man, armadillo, a game character") {
+  const std::vector<BvhMotion> captures = {read_bvh(capture("01_01.bvh")), read_bvh(capture("01_03.bvh")),
+                                           read_bvh(capture("Boxing_Toes.bvh"))};
   for (const std::filesystem::path& mesh :
-       {test::test_mesh("armadillo.off"), test::assimp_model("X/BCN_Epileptic.X")}) {
+       {test::test_mesh("man.off"), test::test_mesh("armadillo.off"), test::assimp_model("X/BCN_Epileptic.X")}) {
     CAPTURE(mesh.filename().string());
     const Rigged figure = rig(mesh);
-    for (const BvhMotion* motion : {&cmu, &boxing}) {
-      const MotionRetarget result = retarget_motion(*motion, figure.skeleton, figure.up, {});
+    for (std::size_t c = 0; c < captures.size(); ++c) {
+      CAPTURE(c);
+      const MotionRetarget result = retarget_motion(captures[c], figure.skeleton, figure.up, {});
       check_every_limb_mapped(result);
       CHECK(result.report.mean_bone_angle_deg < 10.0);
-      MESSAGE(mesh.filename().string() << ": mean bone angle " << result.report.mean_bone_angle_deg);
+      CHECK(result.report.planted_frames > 0);
+      MESSAGE(mesh.filename().string() << " with capture " << c << ": mean bone angle "
+                                       << result.report.mean_bone_angle_deg << " deg, foot slide "
+                                       << result.report.mean_foot_slide << " per planted frame");
     }
   }
 }
