@@ -30,7 +30,7 @@ if(ANIMATE3D_GUI)
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --overlay control
             --screenshot "${screenshot_dir}/man-rig.png" --frames 2 --size 1280x800)
-  set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png")
+  set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png.*exit code 0")
   add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
   set_tests_properties(gui_rig_screenshot_draws_bones PROPERTIES DEPENDS gui_rig_screenshot_shows_the_skeleton)
   # A game file (MilkShape 3D, through assimp) opens and rigs in the window like an OFF file.
@@ -38,14 +38,14 @@ if(ANIMATE3D_GUI)
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d" --rig --overlay control,xray
             --screenshot "${screenshot_dir}/wuson-rig.png" --frames 2 --size 1280x800)
-  set_tests_properties(gui_scene_file_opens_and_rigs PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*wuson-rig.png")
+  set_tests_properties(gui_scene_file_opens_and_rigs PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*wuson-rig.png.*exit code 0")
   add_test(NAME gui_scene_file_rig_draws_bones COMMAND image_check "${screenshot_dir}/wuson-rig.png" --size 1280x800 --skeleton)
   set_tests_properties(gui_scene_file_rig_draws_bones PROPERTIES DEPENDS gui_scene_file_opens_and_rigs)
   # The Reeb-graph baseline drawn beside the model, in a picture of the 3D view alone.
   add_test(NAME gui_graph_overlay_shows_the_reeb_graph
     COMMAND sh -c "$<TARGET_FILE:animate3d> mrg '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' --graph-out '${screenshot_dir}/eight-mrg.obj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' --graph '${screenshot_dir}/eight-mrg.obj' --overlay graph,xray --viewport-only --screenshot '${screenshot_dir}/eight-mrg.png' --frames 2 --size 1280x800")
   set_tests_properties(gui_graph_overlay_shows_the_reeb_graph PROPERTIES
-    PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png")
+    PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png.*exit code 0")
   add_test(NAME gui_graph_overlay_draws_the_graph COMMAND image_check "${screenshot_dir}/eight-mrg.png" --graph)
   set_tests_properties(gui_graph_overlay_draws_the_graph PROPERTIES DEPENDS gui_graph_overlay_shows_the_reeb_graph)
   # The hip joint limb6_1 (the name the pipeline gives man.off's right hip) starts the thigh's
@@ -55,7 +55,7 @@ if(ANIMATE3D_GUI)
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --select limb6_1 --overlay weights
             --viewport-only --screenshot "${screenshot_dir}/man-weights.png" --frames 2 --size 1280x800)
   set_tests_properties(gui_weight_heat_map_of_the_selected_joint PROPERTIES
-    PASS_REGULAR_EXPRESSION "screenshot .*man-weights.png")
+    PASS_REGULAR_EXPRESSION "screenshot .*man-weights.png.*exit code 0")
   add_test(NAME gui_weight_heat_map_is_warm_and_cold COMMAND image_check "${screenshot_dir}/man-weights.png" --heat)
   set_tests_properties(gui_weight_heat_map_is_warm_and_cold PROPERTIES DEPENDS gui_weight_heat_map_of_the_selected_joint)
   add_test(NAME gui_select_of_an_unknown_joint_exits_2
@@ -68,7 +68,7 @@ if(ANIMATE3D_GUI)
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             --screenshot "${screenshot_dir}/sample.png" --frames 2)
   set_tests_properties(gui_opens_the_bundled_sample_with_no_arguments PROPERTIES
-    PASS_REGULAR_EXPRESSION "screenshot .*sample.png")
+    PASS_REGULAR_EXPRESSION "screenshot .*sample.png.*exit code 0")
   add_test(NAME gui_screenshot_of_an_unreadable_mesh_exits_2
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/badinput/invalid.off" --screenshot "${screenshot_dir}/bad.png")
@@ -81,7 +81,7 @@ if(ANIMATE3D_GUI)
               --frame ${frame} --viewport-only --screenshot "${screenshot_dir}/sample-frame-${frame}.png"
               --frames 2 --size 1280x800)
     set_tests_properties(gui_sample_shows_frame_${frame} PROPERTIES
-      PASS_REGULAR_EXPRESSION "screenshot .*sample-frame-${frame}.png" TIMEOUT 120 LABELS gui)
+      PASS_REGULAR_EXPRESSION "screenshot .*sample-frame-${frame}.png.*exit code 0" TIMEOUT 120 LABELS gui)
   endforeach()
   add_test(NAME gui_sample_frames_differ
     COMMAND image_check "${screenshot_dir}/sample-frame-13.png" --differs "${screenshot_dir}/sample-frame-1.png")
@@ -233,7 +233,7 @@ if(ANIMATE3D_GUI)
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> --dialog record --pause
             --screenshot "${screenshot_dir}/record-dialog.png" --frames 3 --size 1400x900)
   set_tests_properties(gui_record_dialog_screenshot PROPERTIES
-    PASS_REGULAR_EXPRESSION "screenshot .*record-dialog.png" TIMEOUT 120 LABELS gui)
+    PASS_REGULAR_EXPRESSION "screenshot .*record-dialog.png.*exit code 0" TIMEOUT 120 LABELS gui)
   add_test(NAME gui_record_dialog_is_not_blank
     COMMAND image_check "${screenshot_dir}/record-dialog.png" --size 1400x900)
   set_tests_properties(gui_record_dialog_is_not_blank PROPERTIES DEPENDS gui_record_dialog_screenshot)
@@ -253,7 +253,7 @@ if(ANIMATE3D_GUI)
   add_test(NAME cli_info_of_an_unreadable_file_exits_2
     COMMAND sh -c "$<TARGET_FILE:animate3d> info '${ANIMATE3D_TEST_DATA_DIR}/badinput/point_cloud.obj'; echo \"exit code $?\"")
   set_tests_properties(cli_info_of_an_unreadable_file_exits_2 PROPERTIES
-    PASS_REGULAR_EXPRESSION "point_cloud.obj.*exit code 2")
+    PASS_REGULAR_EXPRESSION "point_cloud.obj: no faces: .*points only.*exit code 2")
 endif()
 
 # glTF export: the joint rests and clip conversion against our own skinning, and the round

@@ -130,11 +130,18 @@ TEST_CASE("a save whose rename fails keeps what was there and removes its tempor
   CHECK(temporary_files_in(dir.path()) == 0);
 }
 
-TEST_CASE("a save into a read-only directory throws FileError and keeps the old file") {
-  if (::geteuid() == 0) {
-    MESSAGE("skipped: root writes into read-only directories");
-    return;
-  }
+TEST_CASE("a save whose folder is a file throws FileError and leaves that file alone") {
+  // Refused for every user, root included (unlike a read-only folder, below).
+  ScratchDir dir;
+  write_text(dir / "notes", "kept");
+  CHECK_THROWS_AS(write_file_atomically(dir / "notes" / "mesh.off", "new"), FileError);
+  CHECK(read_file(dir / "notes") == "kept");
+  CHECK(temporary_files_in(dir.path()) == 0);
+}
+
+// Root writes into read-only folders, so there the case is reported as skipped, not passed.
+TEST_CASE("a save into a read-only directory throws FileError and keeps the old file" *
+          doctest::skip(::geteuid() == 0)) {
   ScratchDir dir;
   std::filesystem::create_directory(dir / "locked");
   write_text(dir / "locked" / "mesh.off", "old");

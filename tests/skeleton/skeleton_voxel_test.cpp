@@ -496,14 +496,17 @@ TEST_CASE("eight keeps two loops and knot keeps one") {
 }
 
 TEST_CASE("every shared mesh thins to a thin curve per solid component, keeping its topology") {
+  int meshes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(test::test_data_dir() / "meshes")) {
     if (entry.path().extension() != ".off") continue;
+    ++meshes;
     CAPTURE(entry.path().filename().string());
     const Stages s = run_stages(shared(entry.path().filename().string()), 64);
     CHECK(s.solid.inside_count > 1000);
     CHECK(!s.skeleton.points.empty());
     check_thin_and_homotopic(s);
   }
+  CHECK(meshes >= 12);  // CGAL's data set as tests/test_data.cmake gathers it: an empty folder fails
 }
 
 TEST_CASE("every end-point rule and schedule keeps topology and thinness") {
