@@ -64,11 +64,49 @@ TEST_CASE("each interpolation mode at, between and outside its keys") {
   }
 }
 
-TEST_CASE("fractional frames and jumping around give the same values as playing forward") {
-  const Clip clip = one_track({{1, 0.0}, {7, 3.0}, {19, -2.0}, {33, 5.0}}, Interpolation::kSmooth);
-  std::vector<double> forward;
-  for (int i = 0; i <= 400; ++i) forward.push_back(x_at(clip, 1.0 + i * 0.1));
-  for (int i = 400; i >= 0; i -= 7) CHECK(x_at(clip, 1.0 + i * 0.1) == forward[std::size_t(i)]);
+TEST_CASE("smooth spans are the cubic Hermite of their keys, worked out by hand") {
+  // A span from key a to key b, s = (frame - fa) / h with h = fb - fa, is
+  //   x(s) = h00 xa + h10 h ma + h01 xb + h11 h mb,
+  //   h00 = 2s^3 - 3s^2 + 1, h10 = s^3 - 2s^2 + s, h01 = -2s^3 + 3s^2, h11 = s^3 - s^2,
+  // with slopes ma, mb per frame: 0 at the first and last key (held outside); at an inner
+  // key the chord of its neighbours, limited to 3 times the smaller secant either side.
+  //   s:     0.25    0.5    0.75
+  //   h00:  54/64    1/2   10/64
+  //   h10:   9/64    1/8    3/64
+  //   h01:  10/64    1/2   54/64
+  //   h11:  -3/64   -1/8   -9/64
+  struct Expected {
+    double frame, x;
+  };
+  // Keys 10: 0, 20: 10, 30: 40. At 20 the secants are 1 and 3, the chord 40 / 20 = 2 (under
+  // 3 * 1): slope 2, h = 10, so h * m = 20.
+  //   10..20: x = 10 h01 + 20 h11: at s 0.25 100/64 - 60/64 = 0.625, at 0.5 5 - 2.5 = 2.5.
+  //   20..30: x = 10 h00 + 20 h10 + 40 h01: at 0.25 540/64 + 180/64 + 400/64 = 17.5,
+  //           at 0.5 5 + 2.5 + 20 = 27.5, at 0.75 100/64 + 60/64 + 2160/64 = 36.25.
+  const Clip rising = one_track({{10, 0.0}, {20, 10.0}, {30, 40.0}}, Interpolation::kSmooth);
+  const std::vector<Expected> rising_values = {{12.5, 0.625}, {15, 2.5}, {22.5, 17.5},
+                                               {25, 27.5},    {27.5, 36.25}};
+  // Keys 10: 0, 20: 1, 30: 11. At 20 the secants are 0.1 and 1, the chord 11 / 20 = 0.55 is
+  // limited to 3 * 0.1 = 0.3, so h * m = 3: 10..20 at s 0.5 is 0.5 - 3 / 8 = 0.125 (the limit
+  // is what keeps it from dipping below 0 near the first key: at 0.25, 10/64 - 9/64 = 1/64).
+  const Clip limited = one_track({{10, 0.0}, {20, 1.0}, {30, 11.0}}, Interpolation::kSmooth);
+  const std::vector<Expected> limited_values = {{12.5, 1.0 / 64.0}, {15, 0.125}};
+  // Jumping around the timeline (backwards, then forwards again) gives the same values.
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t i = 0; i < rising_values.size(); ++i) {
+      const Expected& e = rising_values[pass == 0 ? rising_values.size() - 1 - i : i];
+      CAPTURE(e.frame);
+      CHECK(x_at(rising, e.frame) == doctest::Approx(e.x).epsilon(1e-12));
+    }
+  for (const Expected& e : limited_values) {
+    CAPTURE(e.frame);
+    CHECK(x_at(limited, e.frame) == doctest::Approx(e.x).epsilon(1e-12));
+  }
+  // A peak (at 20 in 10: 0, 20: 10, 30: 4) is flat, so both its spans ease: 10..20 at s 0.5
+  // is 10 h01 = 5, 20..30 is 10 h00 + 4 h01 = 5 + 2 = 7.
+  const Clip peak = one_track({{10, 0.0}, {20, 10.0}, {30, 4.0}}, Interpolation::kSmooth);
+  CHECK(x_at(peak, 15) == doctest::Approx(5.0).epsilon(1e-12));
+  CHECK(x_at(peak, 25) == doctest::Approx(7.0).epsilon(1e-12));
 }
 
 TEST_CASE("linear rotation takes the short way round") {
@@ -195,6 +233,43 @@ TEST_CASE("bake, then reduce, gives back the motion within the tolerance") {
     CHECK(reduced.key_count() < (tolerance > 1e-4 ? baked.key_count() / 2 : baked.key_count()));
   }
   CHECK(reduce_clip(baked, 1e-2).key_count() <= clip.key_count() + 6);
+  // The key counts docs/algorithm.md ("Bake and reduce") gives for this walk: 16, 29 and 65
+  // keys (of 144 baked); 2 keys of margin, so a compiler's rounding may move a frame's error
+  // across the tolerance but a reduce that keeps noticeably more (or fewer) keys fails here and
+  // the docs must change with it.
+  const std::pair<double, std::size_t> documented[] = {{1e-2, 16}, {1e-3, 29}, {1e-4, 65}};
+  for (const auto& [tolerance, keys] : documented) {
+    CAPTURE(tolerance);
+    const std::size_t reduced = reduce_clip(baked, tolerance).key_count();
+    MESSAGE("walk reduced at " << tolerance << ": " << reduced << " keys");
+    CHECK(reduced + 2 >= keys);
+    CHECK(reduced <= keys + 2);
+  }
+}
+
+// Field by field, exactly (keys have no tangents of their own: the smooth mode's slopes come
+// from the neighbouring keys, so equal keys give equal curves).
+void check_same_clip(const Clip& back, const Clip& clip) {
+  CHECK(back.frame_rate == clip.frame_rate);
+  CHECK(back.first_frame == clip.first_frame);
+  CHECK(back.last_frame == clip.last_frame);
+  CHECK(back.extrapolation == clip.extrapolation);
+  REQUIRE(back.tracks.size() == clip.tracks.size());
+  for (std::size_t t = 0; t < clip.tracks.size(); ++t) {
+    CAPTURE(t);
+    CHECK(back.tracks[t].joint == clip.tracks[t].joint);
+    REQUIRE(back.tracks[t].keys.size() == clip.tracks[t].keys.size());
+    for (std::size_t k = 0; k < clip.tracks[t].keys.size(); ++k) {
+      CAPTURE(k);
+      const Key& a = back.tracks[t].keys[k];
+      const Key& b = clip.tracks[t].keys[k];
+      CHECK(a.frame == b.frame);
+      CHECK(a.value.translation == b.value.translation);
+      CHECK(a.value.rotation == b.value.rotation);
+      CHECK(a.value.scale == b.value.scale);
+      CHECK(a.interpolation == b.interpolation);
+    }
+  }
 }
 
 TEST_CASE("a clip saved and loaded is identical, in both kinds") {
@@ -204,18 +279,12 @@ TEST_CASE("a clip saved and loaded is identical, in both kinds") {
   ClipFileKind kind = ClipFileKind::kFrames;
   const Clip back = read_clip(dir / "walk.a3d", &kind);
   CHECK(kind == ClipFileKind::kKeyFrames);
-  CHECK(format_clip(back, ClipFileKind::kKeyFrames) == format_clip(clip, ClipFileKind::kKeyFrames));
-  for (std::size_t t = 0; t < 3; ++t)
-    for (std::size_t k = 0; k < clip.tracks[t].keys.size(); ++k) {
-      CHECK(back.tracks[t].keys[k].value.rotation == clip.tracks[t].keys[k].value.rotation);
-      CHECK(back.tracks[t].keys[k].interpolation == clip.tracks[t].keys[k].interpolation);
-    }
+  check_same_clip(back, clip);
   write_clip(dir / "walk-frames.a3d", clip, ClipFileKind::kFrames);
   const Clip frames = read_clip(dir / "walk-frames.a3d", &kind);
   CHECK(kind == ClipFileKind::kFrames);
   CHECK(frames.key_count() == 3u * 48u);
-  CHECK(format_clip(frames, ClipFileKind::kFrames) ==
-        format_clip(bake_clip(clip), ClipFileKind::kFrames));
+  check_same_clip(frames, bake_clip(clip));
 }
 
 // Every malformed variant of a valid file that changes one line: removed, or with one field

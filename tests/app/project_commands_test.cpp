@@ -317,24 +317,34 @@ TEST_CASE_FIXTURE(ProjectApp, "Save As refuses a name that is not a project's") 
         std::filesystem::absolute(sample_asset("elephant.a3dproj")));
 }
 
-TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig takes well under a frame's budget") {
+// How long the save and the fingerprint take is printed by bench_project, not asserted here.
+TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig completes and writes the whole rig") {
   REQUIRE(open_mesh(state, test::test_mesh("man.off")));
   state.rig_params.resolution = 64;
   start_rig(state);
   while (rig_running(state)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   collect_finished_rig(state);
   REQUIRE(state.document->rig.has_value());
-  const auto start = std::chrono::steady_clock::now();
-  REQUIRE(save_document_as(state, dir / "man.a3dproj"));
-  const double save_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const auto fingerprint_start = std::chrono::steady_clock::now();
-  document_fingerprint(*state.document);
-  const double fingerprint_ms = std::chrono::duration<double, std::milli>(
-                                    std::chrono::steady_clock::now() - fingerprint_start)
-                                    .count();
-  MESSAGE("man.off: save " << save_ms << " ms, fingerprint " << fingerprint_ms << " ms");
-  CHECK(save_ms < 500.0);  // generous: CI machines are slow; measured numbers are in the docs
+  const std::filesystem::path package = dir / "man.a3dproj";
+  REQUIRE(save_document_as(state, package));
+  CHECK_FALSE(has_unsaved_changes(state));
+  // The file is complete: opened again it has every vertex, joint and weight it was saved with.
+  AppState other;
+  share_folders(other);
+  REQUIRE(open_project(other, package));
+  const Document& reopened = *other.document;
+  CHECK(reopened.mesh.raw.positions.size() == state.document->mesh.raw.positions.size());
+  REQUIRE(reopened.rig.has_value());
+  const Skeleton& saved = state.document->rig->skeleton;
+  REQUIRE(reopened.rig->skeleton.joints.size() == saved.joints.size());
+  for (std::size_t j = 0; j < saved.joints.size(); ++j) {
+    CHECK(reopened.rig->skeleton.joints[j].name == saved.joints[j].name);
+    CHECK(reopened.rig->skeleton.joints[j].parent == saved.joints[j].parent);
+  }
+  REQUIRE(reopened.rig->weights.vertices.size() == state.document->rig->weights.vertices.size());
+  for (std::size_t v = 0; v < reopened.rig->weights.vertices.size(); ++v)
+    REQUIRE(reopened.rig->weights.vertices[v].joint ==
+            state.document->rig->weights.vertices[v].joint);
 }
 
 }  // namespace a3d

@@ -67,29 +67,78 @@ TEST_CASE("a library keeps models, finds them by id or name, and forgets them") 
   CHECK(store.list().empty());
 }
 
+// Two forked processes meet here: each tells the other it has arrived (a byte down the other's
+// pipe) and waits for the other's byte, so neither goes on before both are there. Each child
+// keeps only its own two ends and the parent none, so a child that died makes the other's
+// wait end (false) instead of hanging.
+class TwoProcessBarrier {
+ public:
+  TwoProcessBarrier() {
+    REQUIRE(pipe(to_[0]) == 0);
+    REQUIRE(pipe(to_[1]) == 0);
+  }
+  ~TwoProcessBarrier() { keep_ends_of(-1); }
+  TwoProcessBarrier(const TwoProcessBarrier&) = delete;
+  TwoProcessBarrier& operator=(const TwoProcessBarrier&) = delete;
+  // In process `me` (0 or 1) right after the fork; -1 in the parent once both are forked.
+  void keep_ends_of(int me) {
+    for (int p = 0; p < 2; ++p)
+      for (int end = 0; end < 2; ++end) {
+        const bool mine = (p == me && end == 0) || (p == 1 - me && end == 1 && me >= 0);
+        if (!mine && to_[p][end] >= 0) {
+          close(to_[p][end]);
+          to_[p][end] = -1;
+        }
+      }
+  }
+  // False when the other process is gone.
+  bool arrive(int me) const {
+    const char byte = 1;
+    char other = 0;
+    return write(to_[1 - me][1], &byte, 1) == 1 && read(to_[me][0], &other, 1) == 1;
+  }
+
+ private:
+  int to_[2][2];  // to_[p]: the pipe into process p ([0] its read end, [1] the write end)
+};
+
 TEST_CASE("two processes adding at once both succeed and nothing is lost") {
   test::ScratchDir dir;
   const std::filesystem::path file = dir / "shared.sqlite";
   const Model m = box_model();
   constexpr int kEach = 25;
-  auto add_many = [&](const std::string& prefix) {
-    // Each process opens its own connection, as two app instances would; the first open
-    // races to create the schema as well.
+  TwoProcessBarrier barrier;
+  // Exit codes of a child: 0 fine, 1 an add or open failed, 2 the other process was gone at a
+  // barrier, 3 the other's first half was not there at the halfway barrier.
+  auto add_many = [&](int me, const std::string& prefix, const std::string& other) {
+    // Both start together, so the first opens race to create the schema as well; each process
+    // opens its own connection, as two app instances would.
+    if (!barrier.arrive(me)) return 2;
     SkeletonLibraryStore store(file);
     for (int i = 0; i < kEach; ++i) {
+      if (i == kEach / 2) {
+        // Halfway, both meet again: from here both write at once for certain, and each must
+        // already see the other's first half.
+        if (!barrier.arrive(me)) return 2;
+        int others = 0;
+        for (const auto& record : store.list()) others += record.name.rfind(other, 0) == 0;
+        if (others < kEach / 2) return 3;
+      }
       store.add(prefix + std::to_string(i), "box.off", m.descriptor, m.skeleton, 8, 12);
       SkeletonLibraryStore reader(file);  // a reader while the other process writes
       (void)reader.list();
     }
+    return 0;
   };
   std::vector<pid_t> children;
-  for (const std::string prefix : {"a", "b"}) {
+  for (int me = 0; me < 2; ++me) {
     const pid_t pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
-      int code = 0;
+      barrier.keep_ends_of(me);
+      int code = 1;
       try {
-        add_many(prefix);
+        code = add_many(me, me == 0 ? "a" : "b", me == 0 ? "b" : "a");
       } catch (...) {
         code = 1;
       }
@@ -97,6 +146,7 @@ TEST_CASE("two processes adding at once both succeed and nothing is lost") {
     }
     children.push_back(pid);
   }
+  barrier.keep_ends_of(-1);
   for (const pid_t pid : children) {
     int status = 0;
     REQUIRE(waitpid(pid, &status, 0) == pid);

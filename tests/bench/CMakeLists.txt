@@ -73,6 +73,10 @@ if(ANIMATE3D_GUI)
   add_executable(bench_export bench_export.cpp)
   target_link_libraries(bench_export PRIVATE a3d_gui a3d_warnings)
   target_compile_definitions(bench_export PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
+  # bench_project: File > Save As of man.off with its rig, and the unsaved-changes fingerprint.
+  add_executable(bench_project bench_project.cpp)
+  target_link_libraries(bench_project PRIVATE a3d_gui a3d_warnings)
+  target_compile_definitions(bench_project PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 endif()
 
 # bench_artist: our rigs against the artists' skeletons in Debian's assimp-testmodels (CD-J2J,

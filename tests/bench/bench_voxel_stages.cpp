@@ -6,8 +6,11 @@
 // the row's runs, reset before each row where the kernel allows (/proc/self/clear_refs), so
 // it includes the mesh and everything the process already holds (glibc; Linux). A second table
 // counts the thinning's end points on elephant.off for each end-point rule and schedule (the spur
-// measurement thinning.cpp quotes).
+// measurement thinning.cpp quotes), and a third the cancel latency of each stage on
+// armadillo.off: from the flag set at the stage's first progress report to Cancelled caught
+// (engine/progress.h promises under 100 ms; tests check only that the cancel is honoured).
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "skeleton/shape_frame.h"
 #include "skeleton/voxel_grid.h"
 #include "skeleton/voxel_skeleton.h"
@@ -16,6 +19,7 @@
 #include <malloc.h>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -168,6 +172,60 @@ void count_spurs(const std::filesystem::path& file) {
   }
 }
 
+// Each stage cancelled at its first progress report, at each resolution: the time from the
+// request to Cancelled caught, the longest of three runs.
+void cancel_latency(const std::filesystem::path& file) {
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(file, warnings);
+  std::printf("\nCancel latency on %s (ms, from the request to Cancelled; the longest of %d)\n\n",
+              file.filename().string().c_str(), kRuns);
+  std::printf("| stage |");
+  for (int resolution : kResolutions) std::printf(" %d |", resolution);
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < kResolutions.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  auto latency_ms = [](auto&& stage) {
+    double worst = 0.0;
+    for (int run = 0; run < kRuns; ++run) {
+      std::atomic<bool> flag{false};
+      Stopwatch since_request;
+      Progress progress;
+      progress.cancel_requested = &flag;
+      progress.on_update = [&](float) {
+        if (!flag.exchange(true)) since_request.restart();
+      };
+      try {
+        stage(progress);
+      } catch (const Cancelled&) {
+      }
+      worst = std::max(worst, flag.load() ? since_request.elapsed_ms() : -1.0);
+    }
+    return worst;
+  };
+  std::vector<SolidVoxels> solids;
+  std::vector<std::vector<std::uint32_t>> distances;
+  std::vector<VoxelGrid> grids;
+  for (int resolution : kResolutions) {
+    grids.push_back(make_voxel_grid(mesh, compute_shape_frame(mesh), resolution));
+    solids.push_back(voxelize_solid(mesh, grids.back(), Progress{}));
+    distances.push_back(squared_distance_transform(solids.back(), Progress{}));
+  }
+  const char* stages[] = {"voxelize", "distance transform", "thinning"};
+  for (int stage = 0; stage < 3; ++stage) {
+    std::printf("| %s |", stages[stage]);
+    for (std::size_t r = 0; r < kResolutions.size(); ++r) {
+      const double ms = latency_ms([&](const Progress& p) {
+        if (stage == 0) (void)voxelize_solid(mesh, grids[r], p);
+        if (stage == 1) (void)squared_distance_transform(solids[r], p);
+        if (stage == 2) (void)thin_to_curve_skeleton(solids[r], distances[r], p);
+      });
+      std::printf(" %s |", ms < 0.0 ? "no report" : fixed(ms, 2).c_str());
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -180,5 +238,7 @@ int main(int argc, char** argv) {
   time_stages(files);
   for (const auto& file : files)
     if (file.filename() == "elephant.off") count_spurs(file);
+  for (const auto& file : files)
+    if (file.filename() == "armadillo.off") cancel_latency(file);
   return 0;
 }

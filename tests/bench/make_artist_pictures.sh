@@ -12,16 +12,15 @@ build=${BUILD_DIR:-$root/build}
 models=${ASSIMP_MODELS_DIR:-/usr/share/assimp/models}
 work=$build/artist
 images=$root/docs/images/artist
+. "$root/tests/bench/pictures.sh"
 rm -rf "$work"
 mkdir -p "$work/rigs" "$work/shots" "$images"
 
 "$build/bin/bench_artist" --models "$models" --out "$work/rigs" > "$work/tables.md"
 
 # The six models of the issue; the names must match bench_artist's list.
-cat > "$work/shoot.sh" <<SHOOT
-set -eu
-export XDG_CONFIG_HOME="$work/config"
-shoot() { "$build/bin/animate3d" open "\$@" --viewport-only --size 900x900 --frames 3 > /dev/null; }
+shoot_header "$work/config" 900x900 > "$work/shoot.sh"
+cat >> "$work/shoot.sh" <<SHOOT
 for model in X/BCN_Epileptic.X FBX/animation_with_skeleton.fbx Collada/human.zae \
              SMD/WusonSMD.smd MS3D/Wuson.ms3d FBX/spider.fbx; do
   mesh="$models/\$model"
@@ -43,5 +42,5 @@ for model in X/BCN_Epileptic.X FBX/animation_with_skeleton.fbx Collada/human.zae
     "$work/shots/\$stem.artist.png"
 done
 SHOOT
-if [ -n "${DISPLAY:-}" ]; then sh "$work/shoot.sh"; else xvfb-run -a -s "-screen 0 1600x1000x24" sh "$work/shoot.sh"; fi
+run_shots "$work/shoot.sh"
 echo "wrote $images/ and $work/tables.md"

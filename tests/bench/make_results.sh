@@ -10,17 +10,29 @@ build=${BUILD_DIR:-$root/build}
 meshes=${MESHES_DIR:-$build/test-data/meshes}
 work=$build/results
 images=$root/docs/images/results
+. "$root/tests/bench/pictures.sh"
+
+# Every shared mesh the build gathers (tests/test_data.cmake) must be there: a missing one
+# would leave a hole in every table of docs/results.md, so stop before writing anything.
+expected=$(sed -n '/^set(a3d_test_meshes/,/)/p' "$root/tests/test_data.cmake" |
+  tr ' ()' '\n\n\n' | grep -E '\.(off|obj)$')
+[ -n "$expected" ] || { echo "make_results.sh: no mesh list in tests/test_data.cmake" >&2; exit 1; }
+for name in $expected; do
+  if [ ! -f "$meshes/$name" ]; then
+    echo "make_results.sh: $meshes/$name is missing (configure the build to gather the test data, or set MESHES_DIR); docs/results.md left as it was" >&2
+    exit 1
+  fi
+done
+
 rm -rf "$work"
 mkdir -p "$work/graphs" "$work/shots" "$images"
 
 "$build/bin/bench_results" --meshes "$meshes" --graphs "$work/graphs" > "$work/tables.md"
+[ -s "$work/tables.md" ] || { echo "make_results.sh: bench_results wrote no tables" >&2; exit 1; }
 
-# One X server for every screenshot; the app's settings (recent files) go to the scratch
-# folder, not the user's.
-cat > "$work/shoot.sh" <<SHOOT
-set -eu
-export XDG_CONFIG_HOME="$work/config"
-shoot() { "$build/bin/animate3d" open "\$@" --viewport-only --size 1400x900 --frames 3 > /dev/null; }
+# One X server for every screenshot.
+shoot_header "$work/config" 1400x900 > "$work/shoot.sh"
+cat >> "$work/shoot.sh" <<SHOOT
 for mesh in "$meshes"/*.off "$meshes"/*.obj; do
   [ -f "\$mesh" ] || continue
   stem=\$(basename "\$mesh"); stem=\${stem%.*}
@@ -35,7 +47,7 @@ for mesh in "$meshes"/*.off "$meshes"/*.obj; do
     "$work/shots/\$stem.mrg.png" "$work/shots/\$stem.cgal.png"
 done
 SHOOT
-if [ -n "${DISPLAY:-}" ]; then sh "$work/shoot.sh"; else xvfb-run -a -s "-screen 0 1600x1000x24" sh "$work/shoot.sh"; fi
+run_shots "$work/shoot.sh"
 
 BUILD_DIR="$build" "$root/tests/bench/make_artist_pictures.sh" > /dev/null
 
@@ -57,5 +69,8 @@ machine="$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(nproc) hardw
     printf '![%s: ours (left), the artist'"'"'s (right)](images/artist/%s.png)\n\n' "$stem" "$stem"
   done
   sed -n '/@ARTIST_PICTURES@/,$p' "$root/tests/bench/results_template.md" | sed '1d'
-} > "$root/docs/results.md"
+} > "$work/results.md"
+# Whole or not at all: a run stopped halfway leaves the old docs/results.md.
+cp "$work/results.md" "$root/docs/results.md.new"
+mv -f "$root/docs/results.md.new" "$root/docs/results.md"
 echo "wrote $root/docs/results.md and $images/"

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <glm/geometric.hpp>
@@ -651,20 +650,21 @@ TEST_CASE("a set cancel flag stops every stage with Cancelled") {
   CHECK_THROWS_AS(squared_distance_transform(solid, stopped), Cancelled);
   CHECK_THROWS_AS(thin_to_curve_skeleton(solid, distance, stopped), Cancelled);
 
-  // Cancelled from the first progress report on: each stage stops soon after.
-  using Clock = std::chrono::steady_clock;
+  // Cancelled from the first progress report on: each stage stops there, before the end of
+  // its work (the last report it makes is short of done). How soon is a timing, printed by
+  // bench_voxel_stages ("cancel latency"), never asserted here.
   auto stops_quickly = [&](auto&& stage) {
     std::atomic<bool> flag{false};
-    Clock::time_point requested;
+    float last_report = -1.0f;
     Progress progress;
     progress.cancel_requested = &flag;
-    progress.on_update = [&](float) {
-      if (!flag.exchange(true)) requested = Clock::now();
+    progress.on_update = [&](float fraction) {
+      flag.store(true);
+      last_report = fraction;
     };
     CHECK_THROWS_AS(stage(progress), Cancelled);
     REQUIRE(flag.load());
-    // Generous for sanitizer builds; in Release it is well under a millisecond.
-    CHECK(Clock::now() - requested < std::chrono::milliseconds(300));
+    CHECK(last_report < 1.0f);
   };
   stops_quickly([&](const Progress& p) { return voxelize_solid(mesh, grid, p); });
   stops_quickly([&](const Progress& p) { return squared_distance_transform(solid, p); });

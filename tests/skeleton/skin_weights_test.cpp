@@ -27,7 +27,12 @@ void check_normalised(const SkinWeights& weights, const Skeleton& skeleton, std:
   }
 }
 
+// The figures docs/algorithm.md gives as measured ("Measured on the shared meshes", skin
+// weights): at most 4 influences, 1.8 to 3.6 on average; smoothness 0.0009 to 0.050; bleed 0
+// on 9 meshes and at most 0.0002 on the others. The bounds allow a margin (stated at each) so
+// that a small change in the pipeline passes, and a change the docs would have to follow fails.
 TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
+  int meshes_without_bleed = 0;
   for (const char* name :
        {"armadillo.off", "cow.off", "dino.off", "eight.off", "elephant-with-holes.off",
         "elephant.off", "femur.off", "hand.off", "homer.off", "knot.off", "man.off"}) {
@@ -37,13 +42,106 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
     const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
     check_normalised(rig.weights, rig.skeleton, mesh.positions.size());
     const SkinWeightsReport& report = rig.weights_report;
+    MESSAGE(name << ": " << report.avg_influences << " influences on average, smoothness "
+                 << report.smoothness_energy << ", bleed " << report.bleed_fraction);
     CHECK(report.max_influences <= kMaxInfluences);
     CHECK(report.unbound_vertices == 0);
-    CHECK(report.bleed_fraction < 1e-3);
+    // Documented 1.8 to 3.6; 0.1 of margin either way.
+    CHECK(report.avg_influences >= 1.7);
+    CHECK(report.avg_influences <= 3.7);
+    // Documented at most 0.0002; half as much again of margin.
+    CHECK(report.bleed_fraction <= 3e-4);
+    if (report.bleed_fraction == 0.0) ++meshes_without_bleed;
     // Per edge, so the coarsest mesh (eight.off, 315 vertices) changes most from edge to edge.
-    CHECK(report.smoothness_energy < 0.06);
-    CHECK(report.smoothness_energy == doctest::Approx(skin_weight_smoothness(mesh, rig.weights)));
+    // Documented 0.0009 to 0.050; a fifth of margin.
+    CHECK(report.smoothness_energy >= 0.0007);
+    CHECK(report.smoothness_energy <= 0.06);
   }
+  CHECK(meshes_without_bleed >= 9);
+}
+
+// The two-bone tube of the tests below: make_capsule(0.2, 2, 24, 0.05) has 8 rings on each
+// cap and length / spacing - 1 = 39 on the straight part, 55 rings of 24 vertices and the two
+// poles: V = 1322. Its triangles are 24 per pole fan and 2 * 24 between each two of the 55
+// rings: F = 48 + 54 * 48 = 2640, and as the tube is closed every edge has two triangles:
+// E = 3F / 2 = 3960. The straight rings sit at x = -1 + i / 20 (i = 1..39), so ring i = 20 is
+// at x = 0 and ring 19 at x = -0.05. Between two neighbouring rings there are two edges per
+// segment (one along the axis, one diagonal): 48.
+constexpr double kTubeEdges = 3960.0;
+constexpr double kEdgesBetweenTwoRings = 48.0;
+
+RawMesh two_bone_tube() { return test::make_capsule(0.2f, 2.0f, 24, 0.05f); }
+
+Skeleton two_bone_skeleton() {
+  Skeleton skeleton;
+  skeleton.joints = {
+      {"root", -1, {-1, 0, 0}, 0.2}, {"mid", 0, {0, 0, 0}, 0.2}, {"tip", 1, {1, 0, 0}, 0.2}};
+  return skeleton;
+}
+
+VertexInfluences only(int joint) {
+  VertexInfluences v;
+  v.joint[0] = joint;
+  v.weight[0] = 1.0f;
+  return v;
+}
+
+VertexInfluences half_and_half(int a, int b) {
+  VertexInfluences v;
+  v.joint = {a, b, -1, -1};
+  v.weight = {0.5f, 0.5f, 0.0f, 0.0f};
+  return v;
+}
+
+TEST_CASE("smoothness of weights worked out by hand on the two-bone tube") {
+  const RawMesh tube = two_bone_tube();
+  REQUIRE(tube.positions.size() == 1322);
+  REQUIRE(tube.triangles.size() == 2640);
+  SkinWeights weights;
+  // One joint everywhere: no edge changes, energy 0.
+  weights.vertices.assign(tube.positions.size(), only(0));
+  CHECK(skin_weight_smoothness(tube, weights) == 0.0);
+  // A hard cut between rings 19 and 20 (x < -0.025 on the root's bone, the rest on mid's):
+  // each of the 48 edges across the cut goes from (1, 0) to (0, 1), energy 1 + 1 = 2; every
+  // other edge 0. Mean: 2 * 48 / 3960.
+  for (std::size_t v = 0; v < tube.positions.size(); ++v)
+    weights.vertices[v] = tube.positions[v].x < -0.025f ? only(0) : only(1);
+  CHECK(skin_weight_smoothness(tube, weights) ==
+        doctest::Approx(2.0 * kEdgesBetweenTwoRings / kTubeEdges));
+  // Ring 20 (x = 0) blended half and half: the 48 edges from ring 19 go from (1, 0) to
+  // (0.5, 0.5), energy 0.25 + 0.25 = 0.5; the 48 to ring 21 from (0.5, 0.5) to (0, 1), 0.5
+  // too; those around ring 20 itself 0. Mean: (48 * 0.5 + 48 * 0.5) / 3960, half the cut's.
+  for (std::size_t v = 0; v < tube.positions.size(); ++v)
+    if (std::abs(tube.positions[v].x) < 0.001f) weights.vertices[v] = half_and_half(1, 0);
+  CHECK(skin_weight_smoothness(tube, weights) ==
+        doctest::Approx(kEdgesBetweenTwoRings / kTubeEdges));
+}
+
+TEST_CASE("the tube's report gives the smoothness of its weights, within hand-worked bounds") {
+  const RawMesh tube = two_bone_tube();
+  const Skeleton skeleton = two_bone_skeleton();
+  const VoxelGrid grid = make_voxel_grid(tube, compute_shape_frame(tube), 96);
+  const SolidVoxels solid = voxelize_solid(tube, grid, {});
+  SkinWeightsReport report;
+  const SkinWeights weights =
+      compute_skin_weights(tube, skeleton, grid, solid.inside, SkinWeightsParams{}, {}, &report);
+  // skin_weight_smoothness is checked by hand above; the report must agree with it.
+  CHECK(report.smoothness_energy == doctest::Approx(skin_weight_smoothness(tube, weights)));
+  // Bounds by hand. Only root and mid have children, so every vertex splits its weight w0 +
+  // w1 = 1 between them and an edge's energy is 2 (dw0)^2. The weights are checked below to
+  // go from w0 > 0.99 (x < -0.6) to w0 < 0.01 (x > 0.6), so along each of the 24 lines of
+  // axial edges and each of the 24 lines of diagonal edges w0 falls by at least 0.98 over the
+  // 24 ring steps from x = -0.6 to 0.6. By Cauchy-Schwarz, 24 steps whose falls add up to at
+  // least 0.98 have squares adding up to at least 0.98^2 / 24, so the 48 lines give at least
+  // 48 * 2 * 0.98^2 / 24 = 4 * 0.98^2, and the mean over the 3960 edges is at least that over
+  // 3960. A blend that never turns back is at most as rough as the hard cut (the squares of
+  // falls adding up to 1 add up to at most 1) along those lines; the round edges of a ring
+  // add a little where the blend is not the same all round: at most twice the cut, 4 * 48.
+  const double lower = 4.0 * 0.98 * 0.98 / kTubeEdges;
+  const double upper = 2.0 * 2.0 * kEdgesBetweenTwoRings / kTubeEdges;
+  CAPTURE(report.smoothness_energy);
+  CHECK(report.smoothness_energy >= lower);
+  CHECK(report.smoothness_energy <= upper);
 }
 
 TEST_CASE("a part with no bone in it is bound to the nearest bone and reported") {
