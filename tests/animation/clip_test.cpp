@@ -84,8 +84,8 @@ TEST_CASE("smooth spans are the cubic Hermite of their keys, worked out by hand"
   //   20..30: x = 10 h00 + 20 h10 + 40 h01: at 0.25 540/64 + 180/64 + 400/64 = 17.5,
   //           at 0.5 5 + 2.5 + 20 = 27.5, at 0.75 100/64 + 60/64 + 2160/64 = 36.25.
   const Clip rising = one_track({{10, 0.0}, {20, 10.0}, {30, 40.0}}, Interpolation::kSmooth);
-  const std::vector<Expected> rising_values = {{12.5, 0.625}, {15, 2.5}, {22.5, 17.5},
-                                               {25, 27.5},    {27.5, 36.25}};
+  const std::vector<Expected> rising_values = {
+      {12.5, 0.625}, {15, 2.5}, {22.5, 17.5}, {25, 27.5}, {27.5, 36.25}};
   // Keys 10: 0, 20: 1, 30: 11. At 20 the secants are 0.1 and 1, the chord 11 / 20 = 0.55 is
   // limited to 3 * 0.1 = 0.3, so h * m = 3: 10..20 at s 0.5 is 0.5 - 3 / 8 = 0.125 (the limit
   // is what keeps it from dipping below 0 near the first key: at 0.25, 10/64 - 9/64 = 1/64).

@@ -19,20 +19,42 @@ if(ANIMATE3D_GUI)
 
   set(screenshot_dir "${CMAKE_BINARY_DIR}/test-output")
   set(run_gui "${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh")
+  # a3d_outputs_of(PRODUCER FILES file... [CHECKS test...]): PRODUCER writes FILES, which the
+  # CHECKS read. The files are removed first (a setup test of PRODUCER's), and the checks
+  # need PRODUCER as a fixture: they run only after it ran and passed in the same ctest run
+  # (ctest adds it when only a check is asked for), so no check reads a file an earlier run
+  # left behind. DEPENDS alone only orders tests that happen to run together.
+  function(a3d_outputs_of producer)
+    cmake_parse_arguments(arg "" "" "FILES;CHECKS" ${ARGN})
+    add_test(NAME ${producer}_removes_old_outputs COMMAND ${CMAKE_COMMAND} -E rm -rf ${arg_FILES})
+    set_tests_properties(${producer}_removes_old_outputs PROPERTIES
+      FIXTURES_SETUP ${producer}_clean LABELS gui)
+    set_property(TEST ${producer} APPEND PROPERTY FIXTURES_REQUIRED ${producer}_clean)
+    if(arg_CHECKS)
+      set_property(TEST ${producer} APPEND PROPERTY FIXTURES_SETUP ${producer}_outputs)
+      set_property(TEST ${arg_CHECKS} APPEND PROPERTY FIXTURES_REQUIRED ${producer}_outputs)
+    endif()
+  endfunction()
+  # A pass pattern makes ctest ignore the exit code, so every pattern ends in the exit code the
+  # wrapper prints (run_under_xvfb.sh: "exit code N"), and a command of several steps ends with
+  # this, the exit code of them all (the first that failed).
+  set(all_steps "; echo \"all steps: exit code $?\"")
   add_test(NAME gui_screenshot_shows_the_lit_sample
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/elephant.off"
             --screenshot "${screenshot_dir}/elephant.png" --frames 4 --size 1280x800)
   add_test(NAME gui_screenshot_is_not_blank
     COMMAND image_check "${screenshot_dir}/elephant.png" --size 1280x800)
-  set_tests_properties(gui_screenshot_is_not_blank PROPERTIES DEPENDS gui_screenshot_shows_the_lit_sample)
+  a3d_outputs_of(gui_screenshot_shows_the_lit_sample FILES "${screenshot_dir}/elephant.png"
+                 CHECKS gui_screenshot_is_not_blank)
   add_test(NAME gui_rig_screenshot_shows_the_skeleton
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --overlay control
             --screenshot "${screenshot_dir}/man-rig.png" --frames 2 --size 1280x800)
   set_tests_properties(gui_rig_screenshot_shows_the_skeleton PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*man-rig.png.*exit code 0")
   add_test(NAME gui_rig_screenshot_draws_bones COMMAND image_check "${screenshot_dir}/man-rig.png" --size 1280x800 --skeleton)
-  set_tests_properties(gui_rig_screenshot_draws_bones PROPERTIES DEPENDS gui_rig_screenshot_shows_the_skeleton)
+  a3d_outputs_of(gui_rig_screenshot_shows_the_skeleton FILES "${screenshot_dir}/man-rig.png"
+                 CHECKS gui_rig_screenshot_draws_bones)
   # A game file (MilkShape 3D, through assimp) opens and rigs in the window like an OFF file.
   add_test(NAME gui_scene_file_opens_and_rigs
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
@@ -40,16 +62,21 @@ if(ANIMATE3D_GUI)
             --screenshot "${screenshot_dir}/wuson-rig.png" --frames 2 --size 1280x800)
   set_tests_properties(gui_scene_file_opens_and_rigs PROPERTIES PASS_REGULAR_EXPRESSION "screenshot .*wuson-rig.png.*exit code 0")
   add_test(NAME gui_scene_file_rig_draws_bones COMMAND image_check "${screenshot_dir}/wuson-rig.png" --size 1280x800 --skeleton)
-  set_tests_properties(gui_scene_file_rig_draws_bones PROPERTIES DEPENDS gui_scene_file_opens_and_rigs)
+  a3d_outputs_of(gui_scene_file_opens_and_rigs FILES "${screenshot_dir}/wuson-rig.png"
+                 CHECKS gui_scene_file_rig_draws_bones)
   # The Reeb-graph baseline drawn beside the model, in a picture of the 3D view alone.
   add_test(NAME gui_graph_overlay_shows_the_reeb_graph
     COMMAND sh -c "$<TARGET_FILE:animate3d> mrg '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' --graph-out '${screenshot_dir}/eight-mrg.obj' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' --graph '${screenshot_dir}/eight-mrg.obj' --overlay graph,xray --viewport-only --screenshot '${screenshot_dir}/eight-mrg.png' --frames 2 --size 1280x800")
   set_tests_properties(gui_graph_overlay_shows_the_reeb_graph PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*eight-mrg.png.*exit code 0")
   add_test(NAME gui_graph_overlay_draws_the_graph COMMAND image_check "${screenshot_dir}/eight-mrg.png" --graph)
-  set_tests_properties(gui_graph_overlay_draws_the_graph PROPERTIES DEPENDS gui_graph_overlay_shows_the_reeb_graph)
-  # The hip joint limb6_1 (the name the pipeline gives man.off's right hip) starts the thigh's
-  # bone: red on the thigh, blue on the rest of the body.
+  a3d_outputs_of(gui_graph_overlay_shows_the_reeb_graph
+                 FILES "${screenshot_dir}/eight-mrg.obj" "${screenshot_dir}/eight-mrg.png"
+                 CHECKS gui_graph_overlay_draws_the_graph)
+  # The hip joint limb6_1 starts the thigh's bone: red on the thigh, blue on the rest of the
+  # body. limb6_1 is the name `animate3d rig man.off` gives man.off's right hip at the default
+  # settings (read from the names it prints); change it here when the pipeline names the
+  # man's joints differently.
   add_test(NAME gui_weight_heat_map_of_the_selected_joint
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --select limb6_1 --overlay weights
@@ -57,7 +84,8 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_weight_heat_map_of_the_selected_joint PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*man-weights.png.*exit code 0")
   add_test(NAME gui_weight_heat_map_is_warm_and_cold COMMAND image_check "${screenshot_dir}/man-weights.png" --heat)
-  set_tests_properties(gui_weight_heat_map_is_warm_and_cold PROPERTIES DEPENDS gui_weight_heat_map_of_the_selected_joint)
+  a3d_outputs_of(gui_weight_heat_map_of_the_selected_joint FILES "${screenshot_dir}/man-weights.png"
+                 CHECKS gui_weight_heat_map_is_warm_and_cold)
   add_test(NAME gui_select_of_an_unknown_joint_exits_2
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off" --rig --select no_such_joint
@@ -85,7 +113,10 @@ if(ANIMATE3D_GUI)
   endforeach()
   add_test(NAME gui_sample_frames_differ
     COMMAND image_check "${screenshot_dir}/sample-frame-13.png" --differs "${screenshot_dir}/sample-frame-1.png")
-  set_tests_properties(gui_sample_frames_differ PROPERTIES DEPENDS "gui_sample_shows_frame_1;gui_sample_shows_frame_13")
+  foreach(frame 1 13)
+    a3d_outputs_of(gui_sample_shows_frame_${frame} FILES "${screenshot_dir}/sample-frame-${frame}.png"
+                   CHECKS gui_sample_frames_differ)
+  endforeach()
   # A clip that cannot be read: file and line on stderr, exit code 2.
   add_test(NAME gui_screenshot_with_an_unreadable_animation_exits_2
     COMMAND sh -c "printf 'Animate3D2 1 keyframes\\nframe_rate 24\\nrange 1 10\\nextrapolation sideways\\n' > '${screenshot_dir}/bad.a3d' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${CMAKE_SOURCE_DIR}/assets/elephant.off' --skel '${CMAKE_SOURCE_DIR}/assets/elephant.skel' --weights '${CMAKE_SOURCE_DIR}/assets/elephant.weights' --anim '${screenshot_dir}/bad.a3d' --screenshot '${screenshot_dir}/bad-anim.png'")
@@ -107,25 +138,30 @@ if(ANIMATE3D_GUI)
     COMMAND image_check "${screenshot_dir}/script-posed.png" --size 1400x900 --skeleton)
   add_test(NAME gui_script_screenshot_shows_the_selection
     COMMAND image_check "${screenshot_dir}/script-selected.png" --skeleton --selected)
-  set_tests_properties(gui_script_screenshot_shows_the_posed_skeleton
-                       gui_script_screenshot_shows_the_selection PROPERTIES
-    DEPENDS gui_script_poses_and_keys)
+  # limb6_2: the knee pose_and_key.txt keys (the name `animate3d rig man.off` gives it at the
+  # default settings; the script says how to change it).
   add_test(NAME gui_script_saves_the_keyed_clip
-    COMMAND animate3d anim info "${screenshot_dir}/script-knee.a3d")
+    COMMAND sh -c "$<TARGET_FILE:animate3d> anim info '${screenshot_dir}/script-knee.a3d'${all_steps}")
   set_tests_properties(gui_script_saves_the_keyed_clip PROPERTIES
-    DEPENDS gui_script_poses_and_keys PASS_REGULAR_EXPRESSION "limb6_2")
+    PASS_REGULAR_EXPRESSION "limb6_2.*all steps: exit code 0")
+  a3d_outputs_of(gui_script_poses_and_keys
+                 FILES "${screenshot_dir}/script-posed.png" "${screenshot_dir}/script-selected.png"
+                       "${screenshot_dir}/script-knee.a3d"
+                 CHECKS gui_script_screenshot_shows_the_posed_skeleton
+                        gui_script_screenshot_shows_the_selection gui_script_saves_the_keyed_clip)
   add_test(NAME gui_script_fixes_the_rig
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-rest.png.*exit code 0")
+  a3d_outputs_of(gui_script_fixes_the_rig FILES "${screenshot_dir}/script-rest.png")
   add_test(NAME gui_script_paced_as_for_a_user
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/paced_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_paced_as_for_a_user PROPERTIES
     PASS_REGULAR_EXPRESSION "25 joints.*installed [0-9]+ ms after it started.*screenshot script-paced.png.*exit code 0")
   add_test(NAME gui_script_paced_screenshot_shows_the_skeleton
     COMMAND image_check "${screenshot_dir}/script-paced.png" --skeleton)
-  set_tests_properties(gui_script_paced_screenshot_shows_the_skeleton PROPERTIES
-    DEPENDS gui_script_paced_as_for_a_user)
+  a3d_outputs_of(gui_script_paced_as_for_a_user FILES "${screenshot_dir}/script-paced.png"
+                 CHECKS gui_script_paced_screenshot_shows_the_skeleton)
   # The Parts list on a model of 18 parts (assimp's spider): the body chosen by hand, rigged,
   # the roles and bones checked, and a part highlighted in the viewport.
   add_test(NAME gui_script_chooses_the_body_parts
@@ -137,9 +173,11 @@ if(ANIMATE3D_GUI)
             --differs "${screenshot_dir}/script-parts-plain.png")
   add_test(NAME gui_script_parts_screenshot_shows_the_skeleton
     COMMAND image_check "${screenshot_dir}/script-parts.png" --size 1400x900 --skeleton)
-  set_tests_properties(gui_script_highlights_the_hovered_part
-                       gui_script_parts_screenshot_shows_the_skeleton PROPERTIES
-    DEPENDS gui_script_chooses_the_body_parts)
+  a3d_outputs_of(gui_script_chooses_the_body_parts
+                 FILES "${screenshot_dir}/script-parts-hover.png" "${screenshot_dir}/script-parts-plain.png"
+                       "${screenshot_dir}/script-parts.png"
+                 CHECKS gui_script_highlights_the_hovered_part
+                        gui_script_parts_screenshot_shows_the_skeleton)
   # View > Up Axis: man.off stands on Z as found from its feet; choosing Y lays it on its back.
   add_test(NAME gui_script_stands_the_model_on_its_up_axis
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/up_axis.txt' --size 1400x900")
@@ -148,12 +186,15 @@ if(ANIMATE3D_GUI)
   add_test(NAME gui_script_up_axis_screenshot_stands_upright
     COMMAND image_check "${screenshot_dir}/script-up-z.png" --upright
             --differs "${screenshot_dir}/script-up-y.png")
+  # Refused for the reason asked about, not for any failure (a missing file fails too).
   add_test(NAME gui_script_y_up_screenshot_lies_down
-    COMMAND image_check "${screenshot_dir}/script-up-y.png" --upright)
-  set_tests_properties(gui_script_y_up_screenshot_lies_down PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(gui_script_up_axis_screenshot_stands_upright
-                       gui_script_y_up_screenshot_lies_down PROPERTIES
-    DEPENDS gui_script_stands_the_model_on_its_up_axis)
+    COMMAND sh -c "$<TARGET_FILE:image_check> '${screenshot_dir}/script-up-y.png' --upright${all_steps}")
+  set_tests_properties(gui_script_y_up_screenshot_lies_down PROPERTIES
+    PASS_REGULAR_EXPRESSION "script-up-y.png: no upright figure.*all steps: exit code 1")
+  a3d_outputs_of(gui_script_stands_the_model_on_its_up_axis
+                 FILES "${screenshot_dir}/script-up-z.png" "${screenshot_dir}/script-up-y.png"
+                 CHECKS gui_script_up_axis_screenshot_stands_upright
+                        gui_script_y_up_screenshot_lies_down)
   # Joint labels and the naming presets as the Pipeline panel applies them, undoable.
   add_test(NAME gui_script_names_joints_from_their_labels
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
@@ -162,9 +203,9 @@ if(ANIMATE3D_GUI)
   # File > Import Motion from a script: the CMU capture read, one row of the mapping changed,
   # applied and played on the rig the window made.
   add_test(NAME gui_script_imports_motion_capture
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\nmotion-source limb4_2 none\\napply-motion\\nexpect keys limb6_2 2752\\nframe 700\\nview all\\nscreenshot script-motion.png viewport\\n' > motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-motion.png")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\nmotion-source limb4_2 none\\napply-motion\\nexpect keys limb6_2 2752\\nframe 700\\nview all\\nscreenshot script-motion.png viewport\\n' > motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-motion.png${all_steps}")
   set_tests_properties(gui_script_imports_motion_capture PROPERTIES
-    PASS_REGULAR_EXPRESSION "screenshot script-motion.png.*exit code 0"
+    PASS_REGULAR_EXPRESSION "screenshot script-motion.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
   # A rigged game character: the file's own skeleton drawn beside ours.
   add_test(NAME gui_script_shows_the_artist_skeleton
@@ -173,12 +214,16 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "screenshot script-no-artist.png.*exit code 0")
   add_test(NAME gui_script_artist_screenshot_shows_both_skeletons
     COMMAND image_check "${screenshot_dir}/script-artist.png" --artist --skeleton)
+  # Refused for the reason asked about, not for any failure (a missing file fails too).
   add_test(NAME gui_script_artist_overlay_turns_off
-    COMMAND image_check "${screenshot_dir}/script-no-artist.png" --artist)
-  set_tests_properties(gui_script_artist_overlay_turns_off PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(gui_script_artist_screenshot_shows_both_skeletons
-                       gui_script_artist_overlay_turns_off PROPERTIES
-    DEPENDS gui_script_shows_the_artist_skeleton)
+    COMMAND sh -c "$<TARGET_FILE:image_check> '${screenshot_dir}/script-no-artist.png' --artist${all_steps}")
+  set_tests_properties(gui_script_artist_overlay_turns_off PROPERTIES
+    PASS_REGULAR_EXPRESSION "script-no-artist.png: no artist skeleton drawn.*all steps: exit code 1")
+  a3d_outputs_of(gui_script_shows_the_artist_skeleton
+                 FILES "${screenshot_dir}/script-artist.png" "${screenshot_dir}/script-no-artist.png"
+                       "${screenshot_dir}/guide-artist.png"
+                 CHECKS gui_script_artist_screenshot_shows_both_skeletons
+                        gui_script_artist_overlay_turns_off)
   add_test(NAME gui_script_with_a_bad_line_exits_2
     COMMAND sh -c "printf 'rig\\nfly away\\n' > '${screenshot_dir}/bad-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/bad-script.txt'")
   set_tests_properties(gui_script_with_a_bad_line_exits_2 PROPERTIES
@@ -217,7 +262,8 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "render-sample.avi: 48 frames.*exit code 0" TIMEOUT 180 LABELS gui)
   add_test(NAME render_project_avi_is_what_was_asked
     COMMAND ${check_avi} "${screenshot_dir}/render-sample.avi" mpeg4 48 24/1 320 240)
-  set_tests_properties(render_project_avi_is_what_was_asked PROPERTIES DEPENDS render_records_a_project)
+  a3d_outputs_of(render_records_a_project FILES "${screenshot_dir}/render-sample.avi"
+                 CHECKS render_project_avi_is_what_was_asked)
   add_test(NAME render_records_a_turntable_of_a_bare_mesh
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> render
             "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off" -o "${screenshot_dir}/turntable.avi"
@@ -226,7 +272,8 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "turntable.avi: 24 frames.*exit code 0" TIMEOUT 180 LABELS gui)
   add_test(NAME render_turntable_frames_differ
     COMMAND ${check_avi} "${screenshot_dir}/turntable.avi" mpeg4 24 24/1 160 120)
-  set_tests_properties(render_turntable_frames_differ PROPERTIES DEPENDS render_records_a_turntable_of_a_bare_mesh)
+  a3d_outputs_of(render_records_a_turntable_of_a_bare_mesh FILES "${screenshot_dir}/turntable.avi"
+                 CHECKS render_turntable_frames_differ)
 
   # The Record dialog and the recovery offer, as the user sees them.
   add_test(NAME gui_record_dialog_screenshot
@@ -236,7 +283,8 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "screenshot .*record-dialog.png.*exit code 0" TIMEOUT 120 LABELS gui)
   add_test(NAME gui_record_dialog_is_not_blank
     COMMAND image_check "${screenshot_dir}/record-dialog.png" --size 1400x900)
-  set_tests_properties(gui_record_dialog_is_not_blank PROPERTIES DEPENDS gui_record_dialog_screenshot)
+  a3d_outputs_of(gui_record_dialog_screenshot FILES "${screenshot_dir}/record-dialog.png"
+                 CHECKS gui_record_dialog_is_not_blank)
   # A recovery package left by a run that did not exit cleanly (made here by hand).
   set(recovery "${screenshot_dir}/recovery-run/data/animate3d/recovery")
   add_test(NAME gui_recovery_offer_screenshot
@@ -245,11 +293,13 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "screenshot .*recovery-offer.png.*exit code 0.*offer kept" TIMEOUT 120 LABELS gui)
   add_test(NAME gui_recovery_offer_is_not_blank
     COMMAND image_check "${screenshot_dir}/recovery-offer.png" --size 1400x900)
-  set_tests_properties(gui_recovery_offer_is_not_blank PROPERTIES DEPENDS gui_recovery_offer_screenshot)
+  a3d_outputs_of(gui_recovery_offer_screenshot FILES "${screenshot_dir}/recovery-offer.png"
+                 CHECKS gui_recovery_offer_is_not_blank)
 
-  add_test(NAME cli_version_prints_the_version COMMAND animate3d --version)
+  add_test(NAME cli_version_prints_the_version
+    COMMAND sh -c "$<TARGET_FILE:animate3d> --version${all_steps}")
   set_tests_properties(cli_version_prints_the_version PROPERTIES
-    PASS_REGULAR_EXPRESSION "^animate3d ${PROJECT_VERSION}")
+    PASS_REGULAR_EXPRESSION "^animate3d ${PROJECT_VERSION}.*all steps: exit code 0")
   add_test(NAME cli_info_of_an_unreadable_file_exits_2
     COMMAND sh -c "$<TARGET_FILE:animate3d> info '${ANIMATE3D_TEST_DATA_DIR}/badinput/point_cloud.obj'; echo \"exit code $?\"")
   set_tests_properties(cli_info_of_an_unreadable_file_exits_2 PROPERTIES
@@ -324,18 +374,21 @@ if(ANIMATE3D_GUI)
   # File > Export glTF from a script in the real window; the Khronos validator then accepts both
   # files (node and the validator as for the export tests above).
   add_test(NAME gui_script_exports_gltf
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-sample.glb script-sample-no-clip.gltf && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> --script '${scripts}/export_gltf.txt' --size 1280x800 && node '${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js' script-sample.glb && node '${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js' script-sample-no-clip.gltf")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-sample.glb script-sample-no-clip.gltf && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> --script '${scripts}/export_gltf.txt' --size 1280x800 && node '${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js' script-sample.glb && node '${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js' script-sample-no-clip.gltf${all_steps}")
   set_tests_properties(gui_script_exports_gltf PROPERTIES
     ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}"
-    PASS_REGULAR_EXPRESSION "Exported .*script-sample.glb: 2775 vertices, 43 joints, 1 animations.*script-sample-no-clip.gltf: 0 errors, 0 warnings"
+    PASS_REGULAR_EXPRESSION "Exported .*script-sample.glb: 2775 vertices, 43 joints, 1 animations.*script-sample-no-clip.gltf: 0 errors, 0 warnings.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "exit code [1-9]|[1-9][0-9]* (errors|warnings)"
     TIMEOUT 120 LABELS gui)
   # That .glb imported again in the window: its skeleton shows beside the one rigged now.
   add_test(NAME gui_script_reimports_the_gltf_with_its_skeleton
-    COMMAND sh -c "cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open script-sample.glb --script '${scripts}/reimport_gltf.txt' --size 1400x900 && $<TARGET_FILE:image_check> script-glb-artist.png --artist --skeleton")
+    COMMAND sh -c "cd '${screenshot_dir}' && rm -f script-glb-artist.png && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open script-sample.glb --script '${scripts}/reimport_gltf.txt' --size 1400x900 && $<TARGET_FILE:image_check> script-glb-artist.png --artist --skeleton${all_steps}")
   set_tests_properties(gui_script_reimports_the_gltf_with_its_skeleton PROPERTIES
-    DEPENDS gui_script_exports_gltf
-    PASS_REGULAR_EXPRESSION "screenshot script-glb-artist.png.*exit code 0"
+    PASS_REGULAR_EXPRESSION "screenshot script-glb-artist.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "exit code [1-9]|no artist skeleton|no skeleton"
     TIMEOUT 120 LABELS gui)
+  # The export removes its own old files before it runs (above); the reimport needs it.
+  set_tests_properties(gui_script_exports_gltf PROPERTIES FIXTURES_SETUP gui_script_exports_gltf_outputs)
+  set_tests_properties(gui_script_reimports_the_gltf_with_its_skeleton PROPERTIES
+    FIXTURES_REQUIRED gui_script_exports_gltf_outputs)
 endif()

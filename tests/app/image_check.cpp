@@ -50,6 +50,15 @@ int count_pixels(const a3d::Image& image, Accept accept) {
   return count;
 }
 
+// False, after saying so, when an overlay the check asks for has fewer than `needed` pixels of
+// its colour (`what`: "no graph drawn", the colour: "orange").
+bool enough_pixels(const char* file, bool wanted, int pixels, int needed, const char* what,
+                   const char* colour) {
+  if (!wanted || pixels >= needed) return true;
+  std::fprintf(stderr, "%s: %s (%d %s pixels)\n", file, what, pixels, colour);
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -135,41 +144,30 @@ int main(int argc, char** argv) {
       if (r > 50 && b / r > 1.2 && b / r < 1.45 && g / r > 1.05 && g / r < 1.22) ++bone_pixels;
     }
   }
-  if (want_skeleton && bone_pixels < 300) {
-    std::fprintf(stderr, "%s: no skeleton drawn (%d bone-coloured pixels)\n", argv[1], bone_pixels);
+  if (!enough_pixels(argv[1], want_skeleton, bone_pixels, 300, "no skeleton drawn",
+                     "bone-coloured"))
     return 1;
-  }
   const int graph_pixels = count_pixels(image, [](double r, double g, double b) {
     return r > 90 && g / r > 0.4 && g / r < 0.7 && b / r < 0.3;
   });
-  if (want_graph && graph_pixels < 300) {
-    std::fprintf(stderr, "%s: no graph drawn (%d orange pixels)\n", argv[1], graph_pixels);
-    return 1;
-  }
+  if (!enough_pixels(argv[1], want_graph, graph_pixels, 300, "no graph drawn", "orange")) return 1;
   const int selected_pixels = count_pixels(image, [](double r, double g, double b) {
     return r > 100 && g / r > 0.55 && g / r < 0.70 && b / r > 0.12 && b / r < 0.24;
   });
-  if (want_selected && selected_pixels < 100) {
-    std::fprintf(stderr, "%s: no selected joint drawn (%d selection-orange pixels)\n", argv[1],
-                 selected_pixels);
+  if (!enough_pixels(argv[1], want_selected, selected_pixels, 100, "no selected joint drawn",
+                     "selection-orange"))
     return 1;
-  }
   const int highlight_pixels = count_pixels(image, [](double r, double g, double b) {
     return g > 80 && r < 0.6 * g && b > 0.95 * g && b < 1.45 * g;
   });
-  if (want_highlight && highlight_pixels < 300) {
-    std::fprintf(stderr, "%s: no part highlighted (%d highlight-blue pixels)\n", argv[1],
-                 highlight_pixels);
+  if (!enough_pixels(argv[1], want_highlight, highlight_pixels, 300, "no part highlighted",
+                     "highlight-blue"))
     return 1;
-  }
   const int artist_pixels = count_pixels(image, [](double r, double g, double b) {
     return r > 90 && g / r > 0.28 && g / r < 0.5 && b / r > 0.6 && b / r < 0.9;
   });
-  if (want_artist && artist_pixels < 300) {
-    std::fprintf(stderr, "%s: no artist skeleton drawn (%d pink pixels)\n", argv[1],
-                 artist_pixels);
+  if (!enough_pixels(argv[1], want_artist, artist_pixels, 300, "no artist skeleton drawn", "pink"))
     return 1;
-  }
   int surface_pixels = 0, top = image.height, bottom = -1, left = image.width, right = -1;
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {

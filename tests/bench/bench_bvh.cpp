@@ -19,18 +19,6 @@ namespace {
 
 constexpr int kRuns = 7;
 
-template <typename Work>
-double median_ms(Work work) {
-  std::vector<double> times;
-  for (int run = 0; run < kRuns; ++run) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    const auto stop = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
-  }
-  return a3d::bench::median(times);
-}
-
 // The capture's hierarchy with `frames` motion lines, its own taken in turn (repeated from
 // the first when it has fewer).
 std::string capture_of_length(const std::string& text, int frames) {
@@ -55,9 +43,9 @@ std::string capture_of_length(const std::string& text, int frames) {
 void print_row(const std::string& label, const std::string& text,
                const std::filesystem::path* file) {
   const a3d::BvhMotion probe = a3d::parse_bvh(text, label);
-  const double parse_ms = median_ms([&] { a3d::parse_bvh(text, label); });
-  const double read_ms = file ? median_ms([&] { a3d::read_bvh(*file); }) : 0.0;
-  const double pose_ms = median_ms([&] {
+  const double parse_ms = a3d::bench::median_ms(kRuns, [&] { a3d::parse_bvh(text, label); });
+  const double read_ms = file ? a3d::bench::median_ms(kRuns, [&] { a3d::read_bvh(*file); }) : 0.0;
+  const double pose_ms = a3d::bench::median_ms(kRuns, [&] {
     for (int f = 0; f < probe.frame_count; ++f) a3d::bvh_joint_positions(probe, f);
   });
   const double mb = double(text.size()) / (1024.0 * 1024.0);
@@ -105,20 +93,20 @@ int main(int argc, char** argv) {
   const glm::dvec3 up(0.0, 0.0, 1.0);  // man.off stands on Z
   a3d::JointLabels ours, theirs;
   a3d::RetargetMapping mapping;
-  const double map_ms = median_ms([&] {
+  const double map_ms = a3d::bench::median_ms(kRuns, [&] {
     ours = a3d::label_joints(skeleton, {up, false});
     theirs = a3d::label_capture(take);
     mapping = a3d::map_capture(skeleton, ours, take, theirs);
   });
   const a3d::RetargetJob job{&skeleton, &ours, up, &take, &mapping};
   a3d::Clip clip;
-  const double run_ms = median_ms([&] { clip = job.Run(); });
+  const double run_ms = a3d::bench::median_ms(kRuns, [&] { clip = job.Run(); });
   a3d::RetargetReport report;
   job.Run(&report);
   std::printf("\n| retarget onto man.off (%zu joints) | frames | label and map ms | clip ms | "
               "with the report ms | mean bone angle |\n|---|---:|---:|---:|---:|---:|\n",
               skeleton.joints.size());
-  const double report_ms = median_ms([&] { job.Run(&report); });
+  const double report_ms = a3d::bench::median_ms(kRuns, [&] { job.Run(&report); });
   std::printf("| 2000 frames of %s | %d | %.2f | %.1f | %.1f | %.2f deg |\n", file.filename().c_str(),
               clip.frame_count(), map_ms, run_ms, report_ms, report.mean_bone_angle_deg);
   return 0;

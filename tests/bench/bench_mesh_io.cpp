@@ -20,19 +20,6 @@ namespace {
 
 constexpr int kRuns = 7;
 
-template <typename Work>
-double median_ms(Work work) {
-  std::vector<double> times;
-  for (int run = 0; run < kRuns; ++run) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    const auto stop = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[kRuns / 2];
-}
-
 std::string two_decimals(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", value);
@@ -44,15 +31,15 @@ void print_row(const std::filesystem::path& file, const std::string& label) {
   try {
     a3d::MeshWarnings warnings;
     const a3d::RawMesh probe = a3d::read_raw_mesh(file, warnings);
-    const double raw_ms = median_ms([&] {
+    const double raw_ms = a3d::bench::median_ms(kRuns, [&] {
       a3d::MeshWarnings ignored;
       a3d::read_raw_mesh(file, ignored);
     });
-    const double loaded_ms = median_ms([&] { a3d::load_mesh(file); });
+    const double loaded_ms = a3d::bench::median_ms(kRuns, [&] { a3d::load_mesh(file); });
     OpenMesh::IO::Options options;
     if (!probe.colors.empty()) options += OpenMesh::IO::Options::VertexColor;
     bool peer_ok = true;
-    const double peer_ms = median_ms([&] {
+    const double peer_ms = a3d::bench::median_ms(kRuns, [&] {
       a3d::TriMesh mesh;
       OpenMesh::IO::Options used = options;
       peer_ok = OpenMesh::IO::read_mesh(mesh, file.string(), used) && peer_ok;

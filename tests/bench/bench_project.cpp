@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
     fingerprint_ms.push_back(watch.lap_ms());
   }
   std::filesystem::remove_all(scratch);
-  std::printf("| %s, rig at 64 voxels | median of %d |\n|---|---|\n", mesh.filename().string().c_str(),
-              kRuns);
+  std::printf("| %s, rig at 64 voxels | median of %d |\n|---|---|\n",
+              mesh.filename().string().c_str(), kRuns);
   std::printf("| Save As (ms) | %.1f |\n| fingerprint (ms) | %.1f |\n", bench::median(save_ms),
               bench::median(fingerprint_ms));
   return 0;

@@ -1,6 +1,8 @@
 // What every benchmark needs: where the test meshes are and which files to run on.
 #pragma once
 
+#include "engine/stopwatch.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -13,6 +15,18 @@ inline double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t mid = values.size() / 2;
   return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
+// The median of `runs` timings of work(), in milliseconds.
+template <typename Work>
+double median_ms(int runs, Work work) {
+  std::vector<double> times;
+  for (int run = 0; run < runs; ++run) {
+    const Stopwatch watch;
+    work();
+    times.push_back(watch.elapsed_ms());
+  }
+  return median(times);
 }
 
 // The meshes folder: `given` (a test-data folder or the meshes folder itself), else the

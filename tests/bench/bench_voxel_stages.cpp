@@ -35,18 +35,6 @@ using namespace a3d;
 constexpr int kRuns = 3;
 constexpr std::array<int, 3> kResolutions = {128, 192, 256};
 
-template <typename Work>
-double median_ms(Work work) {
-  std::array<double, kRuns> times{};
-  for (double& t : times) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
-  std::sort(times.begin(), times.end());
-  return times[kRuns / 2];
-}
-
 // Peak resident set size in MiB (VmHWM), or -1 where /proc is not there.
 double peak_rss_mib() {
   std::ifstream status("/proc/self/status");
@@ -100,13 +88,14 @@ void time_stages(const std::vector<std::filesystem::path>& files) {
       SolidVoxels solid;
       std::vector<std::uint32_t> distance;
       CurveSkeleton skeleton;
-      const double frame_ms =
-          median_ms([&] { grid = make_voxel_grid(mesh, compute_shape_frame(mesh), resolution); });
-      const double voxelize_ms = median_ms([&] { solid = voxelize_solid(mesh, grid, progress); });
+      const double frame_ms = bench::median_ms(
+          kRuns, [&] { grid = make_voxel_grid(mesh, compute_shape_frame(mesh), resolution); });
+      const double voxelize_ms =
+          bench::median_ms(kRuns, [&] { solid = voxelize_solid(mesh, grid, progress); });
       const double edt_ms =
-          median_ms([&] { distance = squared_distance_transform(solid, progress); });
-      const double thin_ms =
-          median_ms([&] { skeleton = thin_to_curve_skeleton(solid, distance, progress); });
+          bench::median_ms(kRuns, [&] { distance = squared_distance_transform(solid, progress); });
+      const double thin_ms = bench::median_ms(
+          kRuns, [&] { skeleton = thin_to_curve_skeleton(solid, distance, progress); });
       std::printf("| %s | %d | %dx%dx%d | %s | %s | %s | %s | %s | %zu | %zu | %d | %s |\n",
                   file.filename().string().c_str(), resolution, grid.size.x, grid.size.y,
                   grid.size.z, fixed(frame_ms, 1).c_str(), fixed(voxelize_ms, 1).c_str(),

@@ -70,7 +70,9 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
 constexpr double kTubeEdges = 3960.0;
 constexpr double kEdgesBetweenTwoRings = 48.0;
 
-RawMesh two_bone_tube() { return test::make_capsule(0.2f, 2.0f, 24, 0.05f); }
+RawMesh two_bone_tube() {
+  return test::make_capsule(0.2f, 2.0f, 24, 0.05f);
+}
 
 Skeleton two_bone_skeleton() {
   Skeleton skeleton;
