@@ -27,10 +27,10 @@ void check_normalised(const SkinWeights& weights, const Skeleton& skeleton, std:
   }
 }
 
-// The figures docs/algorithm.md gives as measured ("Measured on the shared meshes", skin
-// weights): at most 4 influences, 1.8 to 3.6 on average; smoothness 0.0009 to 0.050; bleed 0
-// on 9 meshes and at most 0.0002 on the others. The bounds allow a margin (stated at each) so
-// that a small change in the pipeline passes, and a change the docs would have to follow fails.
+// The figures docs/algorithm.md gives as measured ("Measured on 11 of the shared meshes", skin
+// weights): at most 4 influences, 2.4 to 3.9 on average; smoothness 0.0021 to 0.048; bleed 0 on
+// 9 meshes and under 0.0001 on the others. The bounds allow a margin (stated at each) so that a
+// small change in the pipeline passes, and a change the docs would have to follow fails.
 TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
   int meshes_without_bleed = 0;
   for (const char* name :
@@ -42,20 +42,21 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
     const RigResult rig = RigJob{&mesh, RigParams{}}.Run();
     check_normalised(rig.weights, rig.skeleton, mesh.positions.size());
     const SkinWeightsReport& report = rig.weights_report;
-    MESSAGE(name << ": " << report.avg_influences << " influences on average, smoothness "
-                 << report.smoothness_energy << ", bleed " << report.bleed_fraction);
+    MESSAGE(std::string(name) << ": " << report.avg_influences
+                              << " influences on average, smoothness " << report.smoothness_energy
+                              << ", bleed " << report.bleed_fraction);
     CHECK(report.max_influences <= kMaxInfluences);
     CHECK(report.unbound_vertices == 0);
-    // Documented 1.8 to 3.6; 0.1 of margin either way.
-    CHECK(report.avg_influences >= 1.7);
-    CHECK(report.avg_influences <= 3.7);
-    // Documented at most 0.0002; half as much again of margin.
-    CHECK(report.bleed_fraction <= 3e-4);
+    // Documented 2.4 to 3.9; 0.1 of margin either way (of at most 4).
+    CHECK(report.avg_influences >= 2.3);
+    CHECK(report.avg_influences <= 4.0);
+    // Documented under 0.0001 (at most 0.00007 measured): the bound is the documented one.
+    CHECK(report.bleed_fraction < 1e-4);
     if (report.bleed_fraction == 0.0) ++meshes_without_bleed;
     // Per edge, so the coarsest mesh (eight.off, 315 vertices) changes most from edge to edge.
-    // Documented 0.0009 to 0.050; a fifth of margin.
-    CHECK(report.smoothness_energy >= 0.0007);
-    CHECK(report.smoothness_energy <= 0.06);
+    // Documented 0.0021 to 0.048; a fifth of margin.
+    CHECK(report.smoothness_energy >= 0.0017);
+    CHECK(report.smoothness_energy <= 0.058);
   }
   CHECK(meshes_without_bleed >= 9);
 }
@@ -136,9 +137,10 @@ TEST_CASE("the tube's report gives the smoothness of its weights, within hand-wo
   // 24 ring steps from x = -0.6 to 0.6. By Cauchy-Schwarz, 24 steps whose falls add up to at
   // least 0.98 have squares adding up to at least 0.98^2 / 24, so the 48 lines give at least
   // 48 * 2 * 0.98^2 / 24 = 4 * 0.98^2, and the mean over the 3960 edges is at least that over
-  // 3960. A blend that never turns back is at most as rough as the hard cut (the squares of
-  // falls adding up to 1 add up to at most 1) along those lines; the round edges of a ring
-  // add a little where the blend is not the same all round: at most twice the cut, 4 * 48.
+  // 3960 (about 0.00097; the tube gives about 0.0014). From above: where w0 falls without
+  // turning back, falls adding up to 1 have squares adding up to at most 1, so the 48 lines
+  // are at most as rough as the hard cut, 2 * 48; the round edges of each ring, which this does
+  // not bound, are allowed as much again: 4 * 48 / 3960.
   const double lower = 4.0 * 0.98 * 0.98 / kTubeEdges;
   const double upper = 2.0 * 2.0 * kEdgesBetweenTwoRings / kTubeEdges;
   CAPTURE(report.smoothness_energy);
