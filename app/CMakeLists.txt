@@ -30,6 +30,16 @@ if(ANIMATE3D_GUI)
     gui/script.cpp
     gui/viewport_tools.cpp
     gui/panels.cpp
+    gui/widgets.cpp
+    gui/menu_bar.cpp
+    gui/keymap.cpp
+    gui/shortcuts.cpp
+    gui/viewport_uploads.cpp
+    gui/viewport_panel.cpp
+    gui/outliner_panel.cpp
+    gui/pipeline_panel.cpp
+    gui/timeline_panel.cpp
+    gui/log_panel.cpp
     gui/file_browser.cpp
     gui/video_export.cpp
     gui/render_command.cpp

@@ -9,6 +9,35 @@
 namespace a3d {
 namespace {
 
+template <typename Vec>
+typename Vec::value_type segment_distance(const Vec& point, const Vec& a, const Vec& b) {
+  using T = typename Vec::value_type;
+  const Vec ab = b - a;
+  const T length2 = glm::dot(ab, ab);
+  const T t = length2 > T(0) ? std::clamp(glm::dot(point - a, ab) / length2, T(0), T(1)) : T(0);
+  return glm::length(point - (a + t * ab));
+}
+
+template <typename T, glm::qualifier Q>
+std::optional<RayTriangleHit<T>> moeller_trumbore(const glm::vec<3, T, Q>& origin,
+                                                  const glm::vec<3, T, Q>& direction,
+                                                  const glm::vec<3, T, Q>& a,
+                                                  const glm::vec<3, T, Q>& b,
+                                                  const glm::vec<3, T, Q>& c, T parallel) {
+  const glm::vec<3, T, Q> ab = b - a, ac = c - a;
+  const glm::vec<3, T, Q> p = glm::cross(direction, ac);
+  const T determinant = glm::dot(ab, p);
+  if (determinant == T(0) || std::abs(determinant) < parallel) return std::nullopt;
+  const T inverse = T(1) / determinant;
+  const glm::vec<3, T, Q> s = origin - a;
+  const T u = glm::dot(s, p) * inverse;
+  if (u < T(0) || u > T(1)) return std::nullopt;
+  const glm::vec<3, T, Q> q = glm::cross(s, ab);
+  const T v = glm::dot(direction, q) * inverse;
+  if (v < T(0) || u + v > T(1)) return std::nullopt;
+  return RayTriangleHit<T>{glm::dot(ac, q) * inverse, determinant};
+}
+
 // Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
 glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
                                      const glm::dvec3& c) {
@@ -147,32 +176,38 @@ int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point) {
       glm::normalize(glm::dvec3(0.8506508083520399, 0.3090169943749474, 0.4253254041760200));
   int winding = 0;
   for (const auto& t : mesh.triangles) {
-    // Moeller-Trumbore: the ray meets the triangle at a positive distance.
-    const glm::dvec3 a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
-    const glm::dvec3 ab = b - a, ac = c - a;
-    const glm::dvec3 p = glm::cross(direction, ac);
-    const double det = glm::dot(ab, p);
-    if (det == 0.0) continue;
-    const double inverse = 1.0 / det;
-    const glm::dvec3 s = point - a;
-    const double u = glm::dot(s, p) * inverse;
-    if (u < 0.0 || u > 1.0) continue;
-    const glm::dvec3 q = glm::cross(s, ab);
-    const double v = glm::dot(direction, q) * inverse;
-    if (v < 0.0 || u + v > 1.0) continue;
-    if (glm::dot(ac, q) * inverse <= 0.0) continue;
+    // The ray meets the triangle at a positive distance.
+    const auto hit = ray_triangle_hit(point, direction, glm::dvec3(mesh.positions[t[0]]),
+                                      glm::dvec3(mesh.positions[t[1]]),
+                                      glm::dvec3(mesh.positions[t[2]]));
+    if (!hit || hit->t <= 0.0) continue;
     // det = -(direction . normal): leaving through an outward face (its normal along the ray)
     // counts +1, as the point was inside it.
-    winding += det < 0.0 ? 1 : -1;
+    winding += hit->determinant < 0.0 ? 1 : -1;
   }
   return winding;
 }
 
 double distance_to_segment(const glm::dvec3& point, const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 ab = b - a;
-  const double length2 = glm::dot(ab, ab);
-  const double t = length2 > 0.0 ? std::clamp(glm::dot(point - a, ab) / length2, 0.0, 1.0) : 0.0;
-  return glm::length(point - (a + t * ab));
+  return segment_distance(point, a, b);
+}
+
+float distance_to_segment(glm::vec2 point, glm::vec2 a, glm::vec2 b) {
+  return segment_distance(point, a, b);
+}
+
+std::optional<RayTriangleHit<double>> ray_triangle_hit(const glm::dvec3& origin,
+                                                       const glm::dvec3& direction,
+                                                       const glm::dvec3& a, const glm::dvec3& b,
+                                                       const glm::dvec3& c, double parallel) {
+  return moeller_trumbore(origin, direction, a, b, c, parallel);
+}
+
+std::optional<RayTriangleHit<float>> ray_triangle_hit(const glm::vec3& origin,
+                                                      const glm::vec3& direction,
+                                                      const glm::vec3& a, const glm::vec3& b,
+                                                      const glm::vec3& c, float parallel) {
+  return moeller_trumbore(origin, direction, a, b, c, parallel);
 }
 
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
 #include <vector>
 
 namespace a3d {
@@ -28,8 +29,28 @@ bool is_inside(const RawMesh& mesh, const glm::dvec3& point);
 int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point);
 
 // Distance from `point` to the segment from `a` to `b` (to `a` when they coincide): how far a
-// vertex or a part is from a bone.
+// vertex or a part is from a bone, or on screen the pointer from a bone's picture. One
+// implementation for both.
 double distance_to_segment(const glm::dvec3& point, const glm::dvec3& a, const glm::dvec3& b);
+float distance_to_segment(glm::vec2 point, glm::vec2 a, glm::vec2 b);
+
+// Where the ray `origin + t * direction` crosses the triangle `a`, `b`, `c` (Moeller-Trumbore),
+// from either side: `t` (negative behind the origin), and `determinant`, which is
+// -(direction . the triangle's normal (b - a) x (c - a)) and so says which way the ray goes
+// through. None when it misses, or runs along the triangle's plane (|determinant| below
+// `parallel`, or zero). The same arithmetic in float (picking on screen) and double.
+template <typename T>
+struct RayTriangleHit {
+  T t, determinant;
+};
+std::optional<RayTriangleHit<double>> ray_triangle_hit(const glm::dvec3& origin,
+                                                       const glm::dvec3& direction,
+                                                       const glm::dvec3& a, const glm::dvec3& b,
+                                                       const glm::dvec3& c, double parallel = 0.0);
+std::optional<RayTriangleHit<float>> ray_triangle_hit(const glm::vec3& origin,
+                                                      const glm::vec3& direction,
+                                                      const glm::vec3& a, const glm::vec3& b,
+                                                      const glm::vec3& c, float parallel = 0.0f);
 
 // Distance from `point` to the nearest point of any triangle.
 double distance_to_surface(const RawMesh& mesh, const glm::dvec3& point);

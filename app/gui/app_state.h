@@ -17,6 +17,7 @@
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_report.h"
+#include "engine/stopwatch.h"
 #include "engine/render/scene_renderer.h"
 #include "engine/render/skeleton_renderer.h"
 #include "engine/worker.h"
@@ -126,7 +127,7 @@ struct RigTask {
   std::shared_ptr<Shared> shared;
   int document_revision = -1;  // the document it rigs; a result for another one is dropped
   RigParams params;
-  std::chrono::steady_clock::time_point started;
+  Stopwatch started;  // since the rig was asked for: what the user waited
 };
 
 // Skin weights computed again after a rig edit, on their own worker thread (voxelizing the
@@ -145,7 +146,7 @@ struct WeightsTask {
   int document_revision = -1;
   int serial = -1;               // the skeleton version it computes for
   bool restart_pending = false;  // the skeleton changed again while it ran
-  std::chrono::steady_clock::time_point started;
+  Stopwatch started;
 };
 
 // A drag in the viewport that edits: a gizmo ring turning the selected joint (pose), or the

@@ -11,6 +11,7 @@
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
 #include "engine/render/gl.h"
+#include "engine/stopwatch.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -213,7 +214,7 @@ void pose_document(Document& document) {
   if (!document.animation || !document.rig) return;
   Animation& animation = *document.animation;
   const Skeleton& skeleton = document.rig->skeleton;
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   evaluate_pose(animation.bound, animation.frame, animation.pose);
   for (const auto& [joint, transform] : animation.pose_edits)
     if (joint >= 0 && std::size_t(joint) < animation.pose.local.size())
@@ -226,8 +227,7 @@ void pose_document(Document& document) {
     animation.posed_positions = skin_positions(rest, weights, transforms, animation.method);
   else
     animation.posed_positions.clear();
-  animation.skinning_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  animation.skinning_ms = watch.elapsed_ms();
   ++animation.pose_revision;
 }
 
@@ -271,6 +271,63 @@ FrameDemand frame_demand(const AppState& state, bool unattended) {
   return demand;
 }
 
+namespace {
+
+// The pipeline on the rig worker's thread: its result, progress and failure go to `shared`.
+void run_rig_job(RigTask::Shared& shared, const RawMesh& mesh, const RigParams& params,
+                 const std::atomic<bool>& cancel) {
+  try {
+    const RigJob job{&mesh, params};
+    shared.result = job.Run(
+        [&shared](RigStage stage, float fraction) {
+          shared.progress[std::size_t(stage)].store(fraction, std::memory_order_relaxed);
+        },
+        &cancel);
+  } catch (const Cancelled&) {
+    shared.cancelled = true;
+  } catch (const std::exception& error) {
+    shared.error = error.what();
+  }
+}
+
+// "Rigging man.off at automatic resolution, body parts 0,2...": what was asked for.
+void log_rig_start(AppState& state) {
+  std::string body;  // the parts the user chose, as `rig --body` takes them
+  for (const int part : state.rig_params.body_parts)
+    body += (body.empty() ? ", body parts " : ",") + std::to_string(part);
+  state.log.info("Rigging " + state.document->mesh.file.filename().string() + " at " +
+                 (state.rig_params.resolution == 0
+                      ? std::string("automatic resolution")
+                      : "resolution " + std::to_string(state.rig_params.resolution)) +
+                 body + "...");
+}
+
+// Makes the pipeline's finished rig the document's, in place of the rig and the edits before.
+void install_pipeline_rig(AppState& state, RigTask& task, RigTask::Shared& shared) {
+  const RigResult& rig = *shared.result;
+  // What the user waited, beside what the pipeline took: the window's own share shows.
+  const double waited_ms = task.started.elapsed_ms();
+  state.log.info(state.document->mesh.file.filename().string() + ": " +
+                 std::to_string(rig.skeleton.joints.size()) + " joints, " +
+                 std::to_string(rig.skeleton.bone_count()) + " bones from " +
+                 std::to_string(rig.thinned.points.size()) + " skeleton points in " +
+                 std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
+                 std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
+  state.document->rig = std::move(shared.result);
+  state.document->rig_params = task.params;
+  state.document->rig_file.clear();
+  state.document->history.clear();  // its rig edits were of the skeleton this one replaces
+  state.document->skeleton_serial = ++state.document->last_skeleton_serial;
+  state.document->part_joints_serial = state.document->skeleton_serial;
+  state.document->weights_exact = true;
+  if (state.document->animation) state.document->animation->pose_edits.clear();
+  state.selected_joint = -1;
+  ++state.rig_revision;
+  rebind_animation(state);
+}
+
+}  // namespace
+
 void start_rig(AppState& state) {
   if (!state.document || rig_running(state)) return;
   const RigJob check{&state.document->mesh.raw, state.rig_params};
@@ -282,31 +339,13 @@ void start_rig(AppState& state) {
   task.shared = std::make_shared<RigTask::Shared>();
   task.document_revision = state.document_revision;
   task.params = state.rig_params;
-  task.started = std::chrono::steady_clock::now();
+  task.started.restart();
   // The worker gets its own copy of the mesh: the user may open another file meanwhile.
   task.worker.start([shared = task.shared, mesh = state.document->mesh.raw,
                      params = state.rig_params](const std::atomic<bool>& cancel) {
-    try {
-      const RigJob job{&mesh, params};
-      shared->result = job.Run(
-          [&shared](RigStage stage, float fraction) {
-            shared->progress[std::size_t(stage)].store(fraction, std::memory_order_relaxed);
-          },
-          &cancel);
-    } catch (const Cancelled&) {
-      shared->cancelled = true;
-    } catch (const std::exception& error) {
-      shared->error = error.what();
-    }
+    run_rig_job(*shared, mesh, params, cancel);
   });
-  std::string body;  // the parts the user chose, as `rig --body` takes them
-  for (const int part : state.rig_params.body_parts)
-    body += (body.empty() ? ", body parts " : ",") + std::to_string(part);
-  state.log.info("Rigging " + state.document->mesh.file.filename().string() + " at " +
-                 (state.rig_params.resolution == 0
-                      ? std::string("automatic resolution")
-                      : "resolution " + std::to_string(state.rig_params.resolution)) +
-                 body + "...");
+  log_rig_start(state);
 }
 
 void cancel_rig(AppState& state) {
@@ -325,28 +364,7 @@ void collect_finished_rig(AppState& state) {
   } else if (!state.document || task.document_revision != state.document_revision) {
     state.log.info("A rig finished for a model that is no longer open; it was dropped.");
   } else {
-    const RigResult& rig = *shared->result;
-    // What the user waited, beside what the pipeline took: the window's own share shows.
-    const double waited_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - task.started)
-            .count();
-    state.log.info(state.document->mesh.file.filename().string() + ": " +
-                   std::to_string(rig.skeleton.joints.size()) + " joints, " +
-                   std::to_string(rig.skeleton.bone_count()) + " bones from " +
-                   std::to_string(rig.thinned.points.size()) + " skeleton points in " +
-                   std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
-                   std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
-    state.document->rig = std::move(shared->result);
-    state.document->rig_params = task.params;
-    state.document->rig_file.clear();
-    state.document->history.clear();  // its rig edits were of the skeleton this one replaces
-    state.document->skeleton_serial = ++state.document->last_skeleton_serial;
-    state.document->part_joints_serial = state.document->skeleton_serial;
-    state.document->weights_exact = true;
-    if (state.document->animation) state.document->animation->pose_edits.clear();
-    state.selected_joint = -1;
-    ++state.rig_revision;
-    rebind_animation(state);
+    install_pipeline_rig(state, task, *shared);
   }
 }
 
@@ -598,7 +616,7 @@ void set_up_axis(AppState& state, UpAxis axis) {
 }
 
 bool open_mesh(AppState& state, const std::filesystem::path& file) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   try {
     Document document;
     document.mesh = load_mesh(file);
@@ -607,8 +625,7 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
     document.report = compute_mesh_report(document.mesh.raw);
     document.up_axis = document.mesh.up_axis;
     state.camera.set_up_axis(document.up_axis.axis);
-    document.load_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    document.load_ms = watch.elapsed_ms();
     for (const auto& warning : document.mesh.warnings) state.log.warning(warning);
     state.log.info(file.filename().string() + ": " + std::to_string(document.report.vertices) +
                    " vertices, " + std::to_string(document.report.faces) + " faces, " +
@@ -629,81 +646,192 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
   }
 }
 
-int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh) {
-  // A script is checked whole before the window opens: a bad line never gets as far as a hang.
-  std::optional<ScriptRunner> script;
-  if (request.script) {
-    try {
-      script.emplace(read_script(*request.script));
-    } catch (const ScriptError& error) {
-      std::cerr << "animate3d: " << error.what() << '\n';
-      return kExitBadInput;
+SampleCharacter sample_character(const std::filesystem::path& assets) {
+  SampleCharacter sample;
+  sample.mesh = assets / "elephant.off";
+  std::error_code error;
+  const auto present = [&error](const std::filesystem::path& file) {
+    return std::filesystem::exists(file, error) ? std::optional(file) : std::nullopt;
+  };
+  // The rig comes whole or not at all: a skeleton without its weights cannot move the skin.
+  if (const auto skeleton = present(assets / "elephant.skel")) {
+    if (const auto weights = present(assets / "elephant.weights")) {
+      sample.skeleton = skeleton;
+      sample.weights = weights;
+      sample.clip = present(assets / "elephant.a3d");
     }
   }
-  const bool unattended = request.screenshot || script;
-  glfwSetErrorCallback(on_glfw_error);
-  if (!glfwInit()) {
-    std::cerr << "animate3d: cannot open a window: " << last_glfw_error
-              << "\n(no display? on a machine without one, run under xvfb-run)\n";
-    return kExitCannotWrite;
-  }
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* window =
-      glfwCreateWindow(request.width, request.height, "Animate3D", nullptr, nullptr);
-  if (!window) {
-    std::cerr << "animate3d: cannot create an OpenGL 3.3 window: " << last_glfw_error << '\n';
-    glfwTerminate();
-    return kExitCannotWrite;
-  }
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(unattended ? 0 : 1);
+  return sample;
+}
 
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
-  // A blinking text cursor would need a frame twice a second while nothing else changes.
-  if (!unattended) ImGui::GetIO().ConfigInputTextCursorBlink = false;
-  apply_style();
-  load_fonts();
-  install_input_callbacks(window);
-  ImGui_ImplGlfw_InitForOpenGL(window, true);
-  ImGui_ImplOpenGL3_Init("#version 330 core");
+namespace {
 
-  int exit_code = kExitOk;
-  {
-    AppState state;
-    state.settings_file = config_directory() / "settings.json";
-    std::string settings_problem;
-    state.recent_files = RecentFiles::load(state.settings_file, &settings_problem);
-    if (!settings_problem.empty()) state.log.warning(settings_problem);
+// GLFW from glfwInit to glfwTerminate; false when it could not start (no display).
+class GlfwSession {
+ public:
+  GlfwSession() : started_(glfwInit() == GLFW_TRUE) {}
+  ~GlfwSession() {
+    if (started_) glfwTerminate();
+  }
+  GlfwSession(const GlfwSession&) = delete;
+  GlfwSession& operator=(const GlfwSession&) = delete;
+  explicit operator bool() const { return started_; }
+
+ private:
+  bool started_;
+};
+
+// A window with an OpenGL 3.3 core context, made current on this thread; null when the system
+// refused one.
+class GlfwWindow {
+ public:
+  GlfwWindow(int width, int height, const char* title) {
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    window_ = glfwCreateWindow(width, height, title, nullptr, nullptr);
+    if (window_) glfwMakeContextCurrent(window_);
+  }
+  ~GlfwWindow() {
+    if (window_) glfwDestroyWindow(window_);
+  }
+  GlfwWindow(const GlfwWindow&) = delete;
+  GlfwWindow& operator=(const GlfwWindow&) = delete;
+  GLFWwindow* get() const { return window_; }
+
+ private:
+  GLFWwindow* window_ = nullptr;
+};
+
+// Dear ImGui's context and its GLFW and OpenGL 3 backends on a window, styled for the
+// application; taken down in the reverse order, each part only if it was set up.
+class ImGuiSession {
+ public:
+  ImGuiSession(GLFWwindow* window, bool unattended) {
+    IMGUI_CHECKVERSION();
+    context_.reset(ImGui::CreateContext());
+    ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+    // A blinking text cursor would need a frame twice a second while nothing else changes.
+    if (!unattended) ImGui::GetIO().ConfigInputTextCursorBlink = false;
+    apply_style();
+    load_fonts();
+    glfw_backend_ = ImGui_ImplGlfw_InitForOpenGL(window, true);
+    opengl_backend_ = ImGui_ImplOpenGL3_Init("#version 330 core");
+  }
+  ~ImGuiSession() {
+    if (opengl_backend_) ImGui_ImplOpenGL3_Shutdown();
+    if (glfw_backend_) ImGui_ImplGlfw_Shutdown();
+  }
+  ImGuiSession(const ImGuiSession&) = delete;
+  ImGuiSession& operator=(const ImGuiSession&) = delete;
+
+ private:
+  struct DestroyContext {
+    void operator()(ImGuiContext* context) const { ImGui::DestroyContext(context); }
+  };
+  std::unique_ptr<ImGuiContext, DestroyContext> context_;  // destroyed after the backends
+  bool glfw_backend_ = false, opengl_backend_ = false;
+};
+
+// The window's callbacks reach `state` while this lives; after it, they find none (the state
+// is destroyed first, its workers joined, before GLFW ends).
+class WindowStateBinding {
+ public:
+  WindowStateBinding(GLFWwindow* window, AppState& state) : window_(window) {
     glfwSetWindowUserPointer(window, &state);
     glfwSetDropCallback(window, on_drop);
     // A job's end wakes the loop at once, so its result is installed and shown without waiting
-    // for the next progress frame. glfwPostEmptyEvent may be called from any thread, and the
-    // workers are joined (with `state`) before GLFW ends.
+    // for the next progress frame. glfwPostEmptyEvent may be called from any thread.
     for (Worker* worker : {&state.rig_task.worker, &state.weights_task.worker,
                            &state.library.worker, &state.parts.worker})
       worker->set_on_finished([] { glfwPostEmptyEvent(); });
-    start_project_session(state, request);
+  }
+  ~WindowStateBinding() { glfwSetWindowUserPointer(window_, nullptr); }
+  WindowStateBinding(const WindowStateBinding&) = delete;
+  WindowStateBinding& operator=(const WindowStateBinding&) = delete;
 
-    SceneRenderer renderer;
-    SkeletonRenderer skeleton_renderer;
-    Framebuffer framebuffer;
-    ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1, -1, std::nullopt,
-                               0};
+ private:
+  GLFWwindow* window_;
+};
 
-    state.log.info(std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
-                   " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
-    const std::filesystem::path first = request.file.value_or(sample_mesh);
-    const bool opened = open_document_file(state, first);
-    if (!opened && unattended) {
-      std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first.string())
+// A script is checked whole before the window opens: a bad line never gets as far as a hang.
+// Returns false (the error on stderr) for a script that cannot be read.
+bool read_requested_script(const GuiRequest& request, std::optional<ScriptRunner>& script) {
+  if (!request.script) return true;
+  try {
+    script.emplace(read_script(*request.script));
+    return true;
+  } catch (const ScriptError& error) {
+    std::cerr << "animate3d: " << error.what() << '\n';
+    return false;
+  }
+}
+
+// The settings file and the recent files in it.
+void load_settings(AppState& state) {
+  state.settings_file = config_directory() / "settings.json";
+  std::string settings_problem;
+  state.recent_files = RecentFiles::load(state.settings_file, &settings_problem);
+  if (!settings_problem.empty()) state.log.warning(settings_problem);
+}
+
+// What the command line asked the window to open and show, carried out: some of it at once,
+// some (a clip on a rig the pipeline makes, a joint of it to select) once that rig is
+// installed. A failure fails a screenshot or script run with kExitBadInput.
+class Launch {
+ public:
+  Launch(const GuiRequest& request, const SampleCharacter& sample, bool unattended)
+      : request_(request),
+        sample_(sample),
+        unattended_(unattended),
+        first_(request.file.value_or(sample.mesh)) {}
+
+  // Opens the file (or the sample) with the rig, clip, overlays and view asked for.
+  void start(AppState& state) {
+    opened_ = open_document_file(state, first_);
+    if (!opened_ && unattended_) {
+      std::cerr << "animate3d: " << state.error_popup.value_or("cannot open " + first_.string())
                 << '\n';
-      exit_code = kExitBadInput;
+      exit_code_ = kExitBadInput;
     }
+    apply_view_options(state);
+    load_graphs(state);
+    load_rig_and_clip(state);
+    mark_document_saved(state);  // what the command line opened is the unchanged document
+    if (request_.dialog == "record") open_record_dialog(state);
+    if (request_.dialog == "save-as") open_save_as_dialog(state);
+    // A joint named on the command line can only be found once its rig is installed.
+    selection_pending_ = opened_ && !request_.select.empty();
+  }
+
+  // Called every frame: what waited for the rig the pipeline was making, once it is in.
+  void continue_after_rig(AppState& state, bool rig_outstanding) {
+    if (rig_outstanding) return;
+    if (animation_pending_) {
+      animation_pending_ = false;
+      start_animation(state);
+      if (exit_code_ != kExitOk) return;
+    }
+    if (selection_pending_) {
+      selection_pending_ = false;
+      if (!select_joint_by_name(state, request_.select) && request_.screenshot) {
+        std::cerr << "animate3d: --select: no joint named '" << request_.select << "' in "
+                  << (state.document && state.document->rig ? "the skeleton of "
+                                                            : "(no skeleton was made of) ")
+                  << first_.filename().string() << '\n';
+        exit_code_ = kExitBadInput;
+      }
+    }
+  }
+
+  // Whether a script may act: not while the command line's own requests are pending.
+  bool settled() const { return !animation_pending_ && !selection_pending_; }
+  int exit_code() const { return exit_code_; }
+
+ private:
+  void apply_view_options(AppState& state) {
+    const GuiRequest& request = request_;
     if (!request.overlays.empty()) {
       auto shown = [&](const char* name) {
         return std::find(request.overlays.begin(), request.overlays.end(), name) !=
@@ -714,216 +842,316 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       state.viewport_style.xray = shown("xray");
       state.viewport_style.weights = shown("weights");
     }
-    if (request.up && opened) set_up_axis(state, *request.up);
+    if (request.up && opened_) set_up_axis(state, *request.up);
     if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
     if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
     if (request.view == "top") state.camera.set_view(OrbitCamera::View::kTop);
-    for (const auto& graph : request.graphs)
-      if (opened && !add_overlay_graph(state, graph) && request.screenshot) {
+  }
+
+  void load_graphs(AppState& state) {
+    for (const auto& graph : request_.graphs)
+      if (opened_ && !add_overlay_graph(state, graph) && request_.screenshot) {
         std::cerr << "animate3d: " << state.error_popup.value_or(graph.string()) << '\n';
-        exit_code = kExitBadInput;
+        exit_code_ = kExitBadInput;
       }
-    // A bad rig or clip named on the command line fails a screenshot run like a bad mesh.
-    auto loaded = [&](bool ok) {
-      if (!ok && request.screenshot) {
-        std::cerr << "animate3d: " << state.error_popup.value_or("cannot load the animation")
-                  << '\n';
-        exit_code = kExitBadInput;
-      }
-      return ok;
-    };
+  }
+
+  // A bad rig or clip named on the command line fails a screenshot run like a bad mesh.
+  bool loaded(const AppState& state, bool ok) {
+    if (!ok && request_.screenshot) {
+      std::cerr << "animate3d: " << state.error_popup.value_or("cannot load the animation") << '\n';
+      exit_code_ = kExitBadInput;
+    }
+    return ok;
+  }
+
+  void load_rig_and_clip(AppState& state) {
+    const GuiRequest& request = request_;
     // The bundled sample brings its rig and its loop beside it.
-    std::optional<std::filesystem::path> skel = request.skel, weights = request.weights,
-                                         anim = request.anim;
-    if (!request.file && !skel && !request.rig) {
-      const std::filesystem::path folder = sample_mesh.parent_path();
-      std::error_code error;
-      if (std::filesystem::exists(folder / "elephant.skel", error) &&
-          std::filesystem::exists(folder / "elephant.weights", error)) {
-        skel = folder / "elephant.skel";
-        weights = folder / "elephant.weights";
-        if (!anim && std::filesystem::exists(folder / "elephant.a3d", error))
-          anim = folder / "elephant.a3d";
-      }
+    skel_ = request.skel;
+    weights_ = request.weights;
+    anim_ = request.anim;
+    if (!request.file && !skel_ && !request.rig && sample_.skeleton && sample_.weights) {
+      skel_ = sample_.skeleton;
+      weights_ = sample_.weights;
+      if (!anim_) anim_ = sample_.clip;
     }
     bool rig_loaded = false;
-    if (opened && skel && weights) rig_loaded = loaded(load_rig_files(state, *skel, *weights));
-    if (opened && request.rig) start_rig(state);
+    if (opened_ && skel_ && weights_)
+      rig_loaded = loaded(state, load_rig_files(state, *skel_, *weights_));
+    if (opened_ && request.rig) start_rig(state);
     // A clip on a rig the pipeline makes is bound once that rig is installed.
-    bool animation_pending = opened && anim && request.rig;
-    auto start_animation = [&] {
-      if (!loaded(load_animation(state, *anim))) return;
-      if (request.frame) {
-        set_playback_frame(state, *request.frame);
-        state.frame_all_requested = true;  // the figure where that frame has carried it
-      }
-      if (request.pause) set_playing(state, false);
-    };
-    if (rig_loaded && anim && exit_code == kExitOk) start_animation();
-    if (opened && !anim && is_project_path(first)) {  // a project brings its own clip
+    animation_pending_ = opened_ && anim_ && request.rig;
+    if (rig_loaded && anim_ && exit_code_ == kExitOk) start_animation(state);
+    if (opened_ && !anim_ && is_project_path(first_)) {  // a project brings its own clip
       if (request.frame) set_playback_frame(state, *request.frame);
       if (request.pause) set_playing(state, false);
     }
-    mark_document_saved(state);  // what the command line opened is the unchanged document
-    if (request.dialog == "record") open_record_dialog(state);
-    if (request.dialog == "save-as") open_save_as_dialog(state);
-    // Played in real time; a screenshot of a chosen frame shows that frame, not a later one.
-    const bool advance_time = !(request.screenshot && request.frame);
-    auto last_tick = std::chrono::steady_clock::now();
-    // A joint named on the command line can only be found once its rig is installed.
-    bool selection_pending = opened && !request.select.empty();
-
-    int frame = 0;
-    float frame_ms = 0.0f;  // the last frame's work, not the idle wait before it
-    // What the status bar shows. Where frames are rendered only when their picture changes, it
-    // is held for a second: a number new on every frame would make every frame a new picture.
-    float shown_frame_ms = 0.0f;
-    auto shown_at = std::chrono::steady_clock::time_point{};
-    std::optional<ScriptAction> script_shot;  // a screenshot the script asked for
-    int script_shot_frames = 0;
-    auto previous_frame_start = std::chrono::steady_clock::now();
-    while (exit_code == kExitOk && !state.quit_requested) {
-      // Drawn only when something changed (see frame_pacing.h); in between, the loop sleeps
-      // until input, a job's end, its next progress frame or the next timer.
-      FramePacer& pacer = state.frame_pacer;
-      const FrameDemand demand = frame_demand(state, unattended);
-      take_demand(pacer, demand);
-      if (const std::optional<double> wait =
-              wait_seconds(pacer, demand, std::chrono::steady_clock::now());
-          !wait)
-        glfwWaitEvents();
-      else if (*wait > 0.0)
-        glfwWaitEventsTimeout(*wait);
-      else
-        glfwPollEvents();
-      // The close button asks about unsaved changes first, as Quit does.
-      if (glfwWindowShouldClose(window)) {
-        glfwSetWindowShouldClose(window, GLFW_FALSE);
-        request_quit(state);
-        if (state.quit_requested) break;
-      }
-      const auto now = std::chrono::steady_clock::now();
-      const double elapsed = std::chrono::duration<double>(now - last_tick).count();
-      last_tick = now;
-
-      for (const auto& file : std::exchange(state.pending_opens, {})) open_any(state, file);
-      collect_finished_rig(state);
-      collect_finished_weights(state);
-      update_document_parts(state);
-      collect_library_task(state);
-      tick_project(state, now);
-      step_record(state, 12.0);  // a UI frame's worth of recording; the window keeps drawing
-      if (const std::string title = window_title(state); title != state.project.window_title) {
-        glfwSetWindowTitle(window, title.c_str());
-        state.project.window_title = title;
-      }
-      // `shared` stays until the rig is collected: the worker may finish after the collect.
-      const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
-      if (animation_pending && !rig_outstanding) {
-        animation_pending = false;
-        start_animation();
-        if (exit_code != kExitOk) break;
-      }
-      if (advance_time) advance_playback(state, elapsed);
-      if (selection_pending && !rig_outstanding) {
-        selection_pending = false;
-        if (!select_joint_by_name(state, request.select) && request.screenshot) {
-          std::cerr << "animate3d: --select: no joint named '" << request.select << "' in "
-                    << (state.document && state.document->rig ? "the skeleton of "
-                                                              : "(no skeleton was made of) ")
-                    << first.filename().string() << '\n';
-          exit_code = kExitBadInput;
-          break;
-        }
-      }
-
-      if (script && !script_shot && !animation_pending && !selection_pending) {
-        const ScriptAction action = script->step(state);
-        if (action.kind == ScriptAction::Kind::kFailed) {
-          std::cerr << "animate3d: " << action.message << '\n';
-          exit_code = kExitBadInput;
-          break;
-        }
-        if (action.kind == ScriptAction::Kind::kQuit) break;
-        if (action.kind == ScriptAction::Kind::kScreenshot) {
-          script_shot = action;
-          script_shot_frames = 0;
-        }
-        // A paced script acts as a user would: what a line did is drawn, and waiting for a
-        // job shows its progress a few times a second.
-        if (!action.waiting_for_jobs) note_change(pacer);
-      }
-      if (!needs_frame(pacer, demand, now)) continue;
-
-      const auto frame_start = std::chrono::steady_clock::now();
-      // The whole interval between frames (events, work, drawing, swap) is what a user feels.
-      if (state.frame_times)
-        state.frame_times->push_back(
-            std::chrono::duration<float, std::milli>(frame_start - previous_frame_start).count());
-      previous_frame_start = frame_start;
-
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      draw_main_window(state, viewport, demand.continuous ? frame_ms : shown_frame_ms);
-      ImGui::Render();
-
-      int width = 0, height = 0;
-      glfwGetFramebufferSize(window, &width, &height);
-      ++frame;
-      const std::uint64_t picture =
-          picture_hash(*ImGui::GetDrawData(), width, height, viewport.pictures);
-      // A screenshot reads the frame back, so its frames are rendered whatever they show.
-      if (!script_shot && !request.screenshot && !needs_render(pacer, demand, picture)) {
-        frame_ms =
-            std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
-                .count();
-        note_frame(pacer, frame_start, frame_ms / 1000.0);
-        continue;
-      }
-      glViewport(0, 0, width, height);
-      glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
-      glClear(GL_COLOR_BUFFER_BIT);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-
-      // Two frames after the script asked: the first lays out windows that just appeared.
-      if (script_shot && ++script_shot_frames >= 2) {
-        glFinish();
-        if (!write_screenshot(window, script_shot->viewport_only ? &framebuffer : nullptr,
-                              script_shot->file, state)) {
-          exit_code = kExitCannotWrite;
-          break;
-        }
-        script_shot.reset();
-      }
-      // A screenshot waits for a rig it asked for, so the picture shows the skeleton.
-      if (request.screenshot && frame >= request.frames && !rig_outstanding) {
-        glFinish();
-        if (!write_screenshot(window, request.viewport_only ? &framebuffer : nullptr,
-                              *request.screenshot, state))
-          exit_code = kExitCannotWrite;
-        break;
-      }
-      glfwSwapBuffers(window);
-      note_render(pacer, picture);
-      frame_ms =
-          std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
-              .count();
-      note_frame(pacer, frame_start, frame_ms / 1000.0);
-      if (frame_start - shown_at >= std::chrono::seconds(1)) {
-        shown_frame_ms = frame_ms;
-        shown_at = frame_start;
-      }
-    }
-    end_project_session(state, exit_code == kExitOk);
-    glfwSetWindowUserPointer(window, nullptr);
   }
 
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
-  glfwDestroyWindow(window);
-  glfwTerminate();
+  void start_animation(AppState& state) {
+    if (!loaded(state, load_animation(state, *anim_))) return;
+    if (request_.frame) {
+      set_playback_frame(state, *request_.frame);
+      state.frame_all_requested = true;  // the figure where that frame has carried it
+    }
+    if (request_.pause) set_playing(state, false);
+  }
+
+  const GuiRequest& request_;
+  const SampleCharacter& sample_;
+  const bool unattended_;
+  const std::filesystem::path first_;
+  bool opened_ = false;
+  std::optional<std::filesystem::path> skel_, weights_, anim_;
+  bool animation_pending_ = false;
+  bool selection_pending_ = false;
+  int exit_code_ = kExitOk;
+};
+
+// The window's frames until the user quits, a script ends or a screenshot is written: events,
+// the background jobs' results, playback, the script's next line, then a frame drawn only when
+// something changed (see frame_pacing.h).
+class FrameLoop {
+ public:
+  FrameLoop(GLFWwindow* window, AppState& state, ViewportResources& viewport,
+            const GuiRequest& request, std::optional<ScriptRunner>& script, Launch& launch,
+            bool unattended)
+      : window_(window),
+        state_(state),
+        viewport_(viewport),
+        request_(request),
+        script_(script),
+        launch_(launch),
+        unattended_(unattended),
+        // Played in real time; a screenshot of a chosen frame shows that frame, not a later one.
+        advance_time_(!(request.screenshot && request.frame)) {}
+
+  // Returns the run's exit code.
+  int run() {
+    exit_code_ = launch_.exit_code();
+    while (exit_code_ == kExitOk && !state_.quit_requested) {
+      FramePacer& pacer = state_.frame_pacer;
+      const FrameDemand demand = frame_demand(state_, unattended_);
+      take_demand(pacer, demand);
+      wait_for_events(demand);
+      // The close button asks about unsaved changes first, as Quit does.
+      if (glfwWindowShouldClose(window_)) {
+        glfwSetWindowShouldClose(window_, GLFW_FALSE);
+        request_quit(state_);
+        if (state_.quit_requested) break;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!update(now)) break;
+      if (!needs_frame(pacer, demand, now)) continue;
+      if (!draw_frame(demand)) break;
+    }
+    return exit_code_;
+  }
+
+ private:
+  // Sleeps until input, a job's end, its next progress frame or the next timer.
+  void wait_for_events(const FrameDemand& demand) {
+    if (const std::optional<double> wait =
+            wait_seconds(state_.frame_pacer, demand, std::chrono::steady_clock::now());
+        !wait)
+      glfwWaitEvents();
+    else if (*wait > 0.0)
+      glfwWaitEventsTimeout(*wait);
+    else
+      glfwPollEvents();
+  }
+
+  // Everything between frames: files dropped, jobs finished, playback, the script's next line.
+  // Returns false when the loop is to end (exit_code_ says how).
+  bool update(std::chrono::steady_clock::time_point now) {
+    const double elapsed = std::chrono::duration<double>(now - last_tick_).count();
+    last_tick_ = now;
+
+    for (const auto& file : std::exchange(state_.pending_opens, {})) open_any(state_, file);
+    collect_finished_rig(state_);
+    collect_finished_weights(state_);
+    update_document_parts(state_);
+    collect_library_task(state_);
+    tick_project(state_, now);
+    step_record(state_, 12.0);  // a UI frame's worth of recording; the window keeps drawing
+    if (const std::string title = window_title(state_); title != state_.project.window_title) {
+      glfwSetWindowTitle(window_, title.c_str());
+      state_.project.window_title = title;
+    }
+    // `shared` stays until the rig is collected: the worker may finish after the collect.
+    rig_outstanding_ = rig_running(state_) || state_.rig_task.shared != nullptr;
+    launch_.continue_after_rig(state_, rig_outstanding_);
+    if (launch_.exit_code() != kExitOk) {
+      exit_code_ = launch_.exit_code();
+      return false;
+    }
+    if (advance_time_) advance_playback(state_, elapsed);
+    return step_script();
+  }
+
+  // The script's next line, unless a screenshot it asked for is still to be taken.
+  bool step_script() {
+    if (!script_ || script_shot_ || !launch_.settled()) return true;
+    const ScriptAction action = script_->step(state_);
+    if (action.kind == ScriptAction::Kind::kFailed) {
+      std::cerr << "animate3d: " << action.message << '\n';
+      exit_code_ = kExitBadInput;
+      return false;
+    }
+    if (action.kind == ScriptAction::Kind::kQuit) return false;
+    if (action.kind == ScriptAction::Kind::kScreenshot) {
+      script_shot_ = action;
+      script_shot_frames_ = 0;
+    }
+    // A paced script acts as a user would: what a line did is drawn, and waiting for a job
+    // shows its progress a few times a second.
+    if (!action.waiting_for_jobs) note_change(state_.frame_pacer);
+    return true;
+  }
+
+  // Lays the frame out, and renders and shows it when its picture changed or a screenshot
+  // needs it. Returns false when the loop is to end (a screenshot taken, or one that failed).
+  bool draw_frame(const FrameDemand& demand) {
+    FramePacer& pacer = state_.frame_pacer;
+    const auto frame_start = std::chrono::steady_clock::now();
+    // The whole interval between frames (events, work, drawing, swap) is what a user feels.
+    if (state_.frame_times)
+      state_.frame_times->push_back(
+          std::chrono::duration<float, std::milli>(frame_start - previous_frame_start_).count());
+    previous_frame_start_ = frame_start;
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    draw_main_window(state_, viewport_, demand.continuous ? frame_ms_ : shown_frame_ms_);
+    ImGui::Render();
+
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window_, &width, &height);
+    ++frame_;
+    const std::uint64_t picture =
+        picture_hash(*ImGui::GetDrawData(), width, height, viewport_.pictures);
+    // A screenshot reads the frame back, so its frames are rendered whatever they show.
+    if (!script_shot_ && !request_.screenshot && !needs_render(pacer, demand, picture)) {
+      note_frame_work(frame_start);
+      return true;
+    }
+    glViewport(0, 0, width, height);
+    glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+    if (!take_screenshots()) return false;
+    glfwSwapBuffers(window_);
+    note_render(pacer, picture);
+    note_frame_work(frame_start);
+    if (frame_start - shown_at_ >= std::chrono::seconds(1)) {
+      shown_frame_ms_ = frame_ms_;
+      shown_at_ = frame_start;
+    }
+    return true;
+  }
+
+  // The screenshots due on this rendered frame: the script's, two frames after it asked (the
+  // first lays out windows that just appeared), and --screenshot's, which ends the run.
+  // Returns false when the loop is to end.
+  bool take_screenshots() {
+    if (script_shot_ && ++script_shot_frames_ >= 2) {
+      glFinish();
+      if (!write_screenshot(window_, script_shot_->viewport_only ? &viewport_.framebuffer : nullptr,
+                            script_shot_->file, state_)) {
+        exit_code_ = kExitCannotWrite;
+        return false;
+      }
+      script_shot_.reset();
+    }
+    // A screenshot waits for a rig it asked for, so the picture shows the skeleton.
+    if (request_.screenshot && frame_ >= request_.frames && !rig_outstanding_) {
+      glFinish();
+      if (!write_screenshot(window_, request_.viewport_only ? &viewport_.framebuffer : nullptr,
+                            *request_.screenshot, state_))
+        exit_code_ = kExitCannotWrite;
+      return false;
+    }
+    return true;
+  }
+
+  // The frame's own work, not the idle wait before it: for the pacer and the status bar.
+  void note_frame_work(std::chrono::steady_clock::time_point frame_start) {
+    frame_ms_ =
+        std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - frame_start)
+            .count();
+    note_frame(state_.frame_pacer, frame_start, frame_ms_ / 1000.0);
+  }
+
+  GLFWwindow* window_;
+  AppState& state_;
+  ViewportResources& viewport_;
+  const GuiRequest& request_;
+  std::optional<ScriptRunner>& script_;
+  Launch& launch_;
+  const bool unattended_;
+  const bool advance_time_;
+  int exit_code_ = kExitOk;
+  bool rig_outstanding_ = false;
+
+  std::chrono::steady_clock::time_point last_tick_ = std::chrono::steady_clock::now();
+  int frame_ = 0;
+  float frame_ms_ = 0.0f;  // the last frame's work, not the idle wait before it
+  // What the status bar shows. Where frames are rendered only when their picture changes, it
+  // is held for a second: a number new on every frame would make every frame a new picture.
+  float shown_frame_ms_ = 0.0f;
+  std::chrono::steady_clock::time_point shown_at_{};
+  std::optional<ScriptAction> script_shot_;  // a screenshot the script asked for
+  int script_shot_frames_ = 0;
+  std::chrono::steady_clock::time_point previous_frame_start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int run_gui(const GuiRequest& request, const SampleCharacter& sample) {
+  std::optional<ScriptRunner> script;
+  if (!read_requested_script(request, script)) return kExitBadInput;
+  const bool unattended = request.screenshot || script;
+
+  glfwSetErrorCallback(on_glfw_error);
+  const GlfwSession glfw;
+  if (!glfw) {
+    std::cerr << "animate3d: cannot open a window: " << last_glfw_error
+              << "\n(no display? on a machine without one, run under xvfb-run)\n";
+    return kExitCannotWrite;
+  }
+  const GlfwWindow window(request.width, request.height, "Animate3D");
+  if (!window.get()) {
+    std::cerr << "animate3d: cannot create an OpenGL 3.3 window: " << last_glfw_error << '\n';
+    return kExitCannotWrite;
+  }
+  glfwSwapInterval(unattended ? 0 : 1);
+  // Before Dear ImGui's backend, which keeps these and calls them after its own.
+  install_input_callbacks(window.get());
+  const ImGuiSession imgui(window.get(), unattended);
+
+  // Destroyed before the window and GLFW, in the reverse order: the renderers while the
+  // context is current, the state's workers joined while glfwPostEmptyEvent still may be
+  // called.
+  AppState state;
+  load_settings(state);
+  const WindowStateBinding binding(window.get(), state);
+  start_project_session(state, request);
+
+  SceneRenderer renderer;
+  SkeletonRenderer skeleton_renderer;
+  Framebuffer framebuffer;
+  ViewportResources viewport{renderer, skeleton_renderer, framebuffer, -1, -1, -1, std::nullopt, 0};
+  state.log.info(std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
+                 " on " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+
+  Launch launch(request, sample, unattended);
+  launch.start(state);
+  const int exit_code =
+      FrameLoop(window.get(), state, viewport, request, script, launch, unattended).run();
+  end_project_session(state, exit_code == kExitOk);
   return exit_code;
 }
 

@@ -8,14 +8,25 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace a3d {
 
+// The character the window opens when no file is named: a mesh with its rig (skeleton and
+// weights, both or neither) and its loop.
+struct SampleCharacter {
+  std::filesystem::path mesh;
+  std::optional<std::filesystem::path> skeleton, weights, clip;
+};
+// The sample as installed in `assets` (share/animate3d/assets beside the executable's bin/):
+// the mesh named whether or not it is there (opening it says so), the rest where present.
+SampleCharacter sample_character(const std::filesystem::path& assets);
+
 // Runs the window until the user quits, or for a screenshot request until the picture is
 // written. Returns an ExitCode.
-int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh);
+int run_gui(const GuiRequest& request, const SampleCharacter& sample);
 
 // Commands the panels issue.
 // Loads a mesh and makes it the document; on failure logs the error, shows it in a popup

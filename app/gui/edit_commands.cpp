@@ -383,7 +383,7 @@ void start_weights(AppState& state) {
   task.document_revision = state.document_revision;
   task.serial = document.skeleton_serial;
   task.restart_pending = false;
-  task.started = std::chrono::steady_clock::now();
+  task.started.restart();
   // The rig's own solid for the weights, unless they had a finer one of their own.
   std::optional<BodySolid> body;
   if (!document.rig->body.solid.inside.empty()) {
@@ -446,9 +446,7 @@ void collect_finished_weights(AppState& state) {
     document.weights_exact = true;
     ++state.rig_revision;
     pose_document(document);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - task.started)
-            .count();
+    const double ms = task.started.elapsed_ms();
     state.log.info("Skin weights computed again in " + std::to_string(int(ms + 0.5)) + " ms");
   } else if (document.rig && !document.weights_exact) {
     start_weights(state);  // the skeleton moved on (an undo, say) while they were computed

@@ -2,11 +2,11 @@
 
 #include "app/gltf_export.h"
 #include "engine/file_io.h"
+#include "engine/stopwatch.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include <chrono>
 #include <cstdio>
 
 namespace a3d {
@@ -61,11 +61,10 @@ bool export_document_gltf(AppState& state, const std::filesystem::path& file, bo
       input.clips.push_back({name, document.animation->clip.get()});
     }
   }
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   try {
     const GltfExportReport report = export_gltf(file, input);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms = watch.elapsed_ms();
     for (const auto& warning : report.warnings) state.log.warning(warning);
     char text[512];
     std::snprintf(text, sizeof text, "%s: %zu vertices, %zu joints, %zu animations, in %.1f ms",

@@ -6,6 +6,7 @@
 #include "app/gui/application.h"
 #include "app/gui/record_dialog.h"
 #include "engine/file_io.h"
+#include "engine/stopwatch.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -20,10 +21,6 @@ namespace a3d {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 bool fail(AppState& state, const std::string& message) {
   state.log.error(message);
@@ -65,7 +62,7 @@ std::string local_time_text(std::time_t time) {
 }
 
 bool open_project_file(AppState& state, const std::filesystem::path& package, bool remember) {
-  const auto start = Clock::now();
+  const Stopwatch watch;
   LoadedProject loaded;
   try {
     loaded = load_project(package);
@@ -88,7 +85,7 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
     document.file.project = document.file.project.parent_path();
   document.file.mesh_bytes = std::move(project.mesh_bytes);
   document.file.render = project.render;
-  document.load_ms = ms_since(start);
+  document.load_ms = watch.elapsed_ms();
   for (const auto& warning : document.mesh.warnings) state.log.warning(warning);
   state.document = std::move(document);
   ++state.document_revision;
@@ -126,7 +123,7 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
                  std::to_string(state.document->report.vertices) + " vertices" +
                  (state.document->rig ? ", rigged" : "") +
                  (state.document->animation ? ", animated" : "") + "; opened in " +
-                 std::to_string(int(ms_since(start) + 0.5)) + " ms");
+                 std::to_string(int(watch.elapsed_ms() + 0.5)) + " ms");
   if (!problems.empty()) {
     std::string text = package.filename().string() + " opened with problems:";
     for (const std::string& problem : problems) {
@@ -243,7 +240,7 @@ bool save_document_as(AppState& state, const std::filesystem::path& package) {
   if (state.document->file.mesh_bytes.empty())
     return fail(state, "Cannot save " + package.string() + ": the mesh's file contents are not " +
                            "in memory (open the mesh again)");
-  const auto start = Clock::now();
+  const Stopwatch watch;
   try {
     save_project(package, project_of_document(state));
   } catch (const std::exception& error) {
@@ -255,7 +252,7 @@ bool save_document_as(AppState& state, const std::filesystem::path& package) {
   mark_document_saved(state);
   remove_recovery(state);
   remember_recent_file(state, saved);
-  state.log.info("Saved " + saved.string() + " in " + std::to_string(int(ms_since(start) + 0.5)) +
+  state.log.info("Saved " + saved.string() + " in " + std::to_string(int(watch.elapsed_ms() + 0.5)) +
                  " ms");
   return true;
 }
@@ -396,7 +393,7 @@ std::optional<Clock::time_point> project_deadline(const AppState& state) {
 bool autosave_now(AppState& state) {
   if (!state.document || state.project.recovery_directory.empty()) return false;
   if (state.document->file.mesh_bytes.empty()) return false;
-  const auto start = Clock::now();
+  const Stopwatch watch;
   const std::filesystem::path package = recovery_package_of(state);
   try {
     std::filesystem::create_directories(state.project.recovery_directory);
@@ -420,7 +417,7 @@ bool autosave_now(AppState& state) {
     remove_recovery(state);
   state.project.last_recovery = package;
   state.log.info("Autosaved to " + package.string() + " in " +
-                 std::to_string(int(ms_since(start) + 0.5)) + " ms");
+                 std::to_string(int(watch.elapsed_ms() + 0.5)) + " ms");
   return true;
 }
 

@@ -1,6 +1,7 @@
 #include "app/gui/project_dialogs.h"
 
 #include "app/gui/gltf_dialog.h"
+#include "app/gui/keymap.h"
 #include "app/gui/motion_import.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
@@ -25,14 +26,6 @@ void center_next_window() {
 
 bool escape_pressed() {
   return ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));
-}
-
-void save(AppState& state) {
-  if (!state.document) return;
-  if (state.document->file.project.empty())
-    open_save_as_dialog(state);
-  else
-    save_document(state);
 }
 
 void draw_save_as(AppState& state) {
@@ -147,6 +140,14 @@ void draw_recovery_offer(AppState& state) {
 
 }  // namespace
 
+void save_or_save_as(AppState& state) {
+  if (!state.document) return;
+  if (state.document->file.project.empty())
+    open_save_as_dialog(state);
+  else
+    save_document(state);
+}
+
 void open_browser_near_document(AppState& state, BrowseFor what) {
   std::filesystem::path directory;
   if (state.document) {
@@ -174,10 +175,11 @@ void open_browser_near_document(AppState& state, BrowseFor what) {
 void draw_file_menu(AppState& state) {
   if (!ImGui::BeginMenu("File")) return;
   const bool has_document = state.document.has_value();
-  if (ImGui::MenuItem("New Project", "Ctrl+N"))
+  if (ImGui::MenuItem("New Project", shortcut_label(Command::kNewProject).c_str()))
     request_action(state, {PendingAction::Kind::kNew, {}});
-  if (ImGui::MenuItem("Open...", "Ctrl+O")) open_browser_near_document(state, BrowseFor::kOpen);
-  if (ImGui::MenuItem("Import...", "Ctrl+I"))
+  if (ImGui::MenuItem("Open...", shortcut_label(Command::kOpen).c_str()))
+    open_browser_near_document(state, BrowseFor::kOpen);
+  if (ImGui::MenuItem("Import...", shortcut_label(Command::kImport).c_str()))
     open_browser_near_document(state, BrowseFor::kImport);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("A character from another tool: .glb .gltf .fbx .dae .zae .x .smd .ms3d "
@@ -189,11 +191,13 @@ void draw_file_menu(AppState& state) {
     ImGui::EndMenu();
   }
   ImGui::Separator();
-  if (ImGui::MenuItem("Save", "Ctrl+S", false, has_document)) save(state);
-  if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S", false, has_document))
+  if (ImGui::MenuItem("Save", shortcut_label(Command::kSave).c_str(), false, has_document))
+    save_or_save_as(state);
+  if (ImGui::MenuItem("Save As...", shortcut_label(Command::kSaveAs).c_str(), false, has_document))
     open_save_as_dialog(state);
   ImGui::Separator();
-  if (ImGui::MenuItem("Record AVI...", "Ctrl+Shift+R", false, has_document))
+  if (ImGui::MenuItem("Record AVI...", shortcut_label(Command::kRecord).c_str(), false,
+                      has_document))
     open_record_dialog(state);
   if (ImGui::MenuItem("Export glTF...", nullptr, false, has_document)) open_gltf_dialog(state);
   const bool rigged = has_document && state.document->rig.has_value();
@@ -203,26 +207,8 @@ void draw_file_menu(AppState& state) {
     ImGui::SetTooltip("A BVH motion capture onto this rig: its joints matched to ours by name "
                       "or shape, the table yours to change, then played");
   ImGui::Separator();
-  if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit(state);
+  if (ImGui::MenuItem("Quit", shortcut_label(Command::kQuit).c_str())) request_quit(state);
   ImGui::EndMenu();
-}
-
-void handle_file_shortcuts(AppState& state) {
-  const ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput || !io.KeyCtrl) return;
-  if (ImGui::IsKeyPressed(GLFW_KEY_N, false))
-    request_action(state, {PendingAction::Kind::kNew, {}});
-  if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser_near_document(state, BrowseFor::kOpen);
-  if (ImGui::IsKeyPressed(GLFW_KEY_I, false)) open_browser_near_document(state, BrowseFor::kImport);
-  if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
-    if (io.KeyShift)
-      open_save_as_dialog(state);
-    else
-      save(state);
-  }
-  if (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_R, false) && state.document)
-    open_record_dialog(state);
-  if (ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request_quit(state);
 }
 
 void draw_project_dialogs(AppState& state) {

@@ -8,7 +8,8 @@
 namespace a3d {
 
 void draw_file_menu(AppState& state);         // inside the main menu bar
-void handle_file_shortcuts(AppState& state);  // Ctrl+N, O, I, S, Shift+S, Shift+R, Q
+// File > Save: into the document's project, or Save As for a document that has none yet.
+void save_or_save_as(AppState& state);
 void draw_project_dialogs(AppState& state);
 // Shows the file browser in the document's folder: for every mesh format and projects
 // (File > Open), or for the scene formats other tools write (File > Import).

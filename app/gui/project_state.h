@@ -7,6 +7,7 @@
 #include "app/project.h"
 #include "engine/image.h"
 #include "engine/render/texture.h"
+#include "engine/stopwatch.h"
 #include "engine/worker.h"
 #include "skeleton/skeleton_library.h"
 
@@ -96,7 +97,7 @@ struct RecordSession {
   std::unique_ptr<RecordScene> scene;
   std::unique_ptr<VideoExport> video;
   std::filesystem::path file;  // what the run writes
-  std::chrono::steady_clock::time_point started{};
+  Stopwatch started;  // since the run began, for the time left
 };
 
 // File > Export glTF...: the form and the last export's outcome.

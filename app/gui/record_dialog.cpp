@@ -1,6 +1,7 @@
 #include "app/gui/record_dialog.h"
 
 #include "engine/render/gl.h"
+#include "engine/stopwatch.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -10,12 +11,6 @@
 
 namespace a3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The export binds its own framebuffer and viewport; the window's drawing expects its own back.
 class SavedGlState {
@@ -58,7 +53,7 @@ void finish_record(AppState& state) {
     std::snprintf(text, sizeof text,
                   "%s: %.2f MB, %.2f s (%d frames at %g fps), recorded in %.1f s",
                   record.file.string().c_str(), mb, frames / record.frame_rate, frames,
-                  record.frame_rate, seconds_since(record.started));
+                  record.frame_rate, record.started.elapsed_seconds());
     record.result = text;
     state.log.info("Recorded " + record.result);
   } catch (const std::exception& error) {
@@ -184,7 +179,7 @@ bool start_record(AppState& state) {
   }
   record.scene = std::move(scene);
   record.file = job.file;
-  record.started = Clock::now();
+  record.started.restart();
   state.log.info("Recording " + record.file.string() + ": " +
                  std::to_string(record.video->frame_count()) + " frames at " +
                  std::to_string(record.width) + "x" + std::to_string(record.height) + ", " +
@@ -199,14 +194,14 @@ bool record_running(const AppState& state) {
 void step_record(AppState& state, double budget_ms) {
   RecordSession& record = state.record;
   if (!record.video) return;
-  const auto start = Clock::now();
+  const Stopwatch watch;
   bool more = true;
   {
     SavedGlState saved;
     try {
       do {
         more = record.video->step();
-      } while (more && seconds_since(start) * 1000.0 < budget_ms);
+      } while (more && watch.elapsed_ms() < budget_ms);
     } catch (const std::exception& error) {
       record.error = "Recording failed: " + std::string(error.what());
       state.log.error(record.error);
@@ -303,7 +298,7 @@ void draw_record_dialog(AppState& state) {
   ImGui::Separator();
   if (running) {
     const int done = record.video->frames_done(), total = record.video->frame_count();
-    const double elapsed = seconds_since(record.started);
+    const double elapsed = record.started.elapsed_seconds();
     const double remaining = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
     char overlay[128];
     std::snprintf(overlay, sizeof overlay, "frame %d of %d", done, total);

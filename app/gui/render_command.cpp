@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "app/gui/video_export.h"
 #include "app/project.h"
+#include "engine/stopwatch.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -10,7 +11,6 @@
 #include <GLFW/glfw3.h>
 
 #include <unistd.h>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 
@@ -146,7 +146,7 @@ int run_render(const RenderRequest& request) {
 
   int exit_code = kExitOk;
   try {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     VideoExport video(job);
     // Progress on a terminal only: a log file gets the result line alone.
     const bool terminal = isatty(STDERR_FILENO);
@@ -160,8 +160,7 @@ int run_render(const RenderRequest& request) {
     }
     if (terminal) std::cerr << "                \r";
     video.finish();
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = watch.elapsed_seconds();
     const VideoExportTimings t = video.timings();
     const int frames = video.frame_count();
     std::cout << job.file.string() << ": " << frames << " frames, " << job.video.width << "x"

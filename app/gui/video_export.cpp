@@ -4,8 +4,8 @@
 #include "engine/render/framebuffer.h"
 #include "engine/render/gl.h"
 #include "engine/render/skeleton_renderer.h"
+#include "engine/stopwatch.h"
 
-#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -14,12 +14,6 @@
 
 namespace a3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 constexpr std::size_t kQueuedFrames = 3;  // enough to overlap drawing with encoding
 
@@ -129,7 +123,7 @@ bool VideoExport::step() {
   const int frame = job.first_frame + s.next;
   const int width = job.video.width, height = job.video.height;
 
-  auto start = Clock::now();
+  Stopwatch watch;  // each stage in turn
   std::vector<glm::dvec3> joints;
   if (job.skeleton) {
     joints.resize(job.skeleton->joints.size());
@@ -150,9 +144,8 @@ bool VideoExport::step() {
     pose.yaw += 6.283185307179586f * float(s.next) / float(frame_count());
     s.camera.set_pose(pose);
   }
-  s.timings.pose_ms += ms_since(start);
+  s.timings.pose_ms += watch.lap_ms();
 
-  start = Clock::now();
   s.framebuffer.begin(width, height);
   s.scene.draw(s.camera, width, height, job.style);
   if (job.draw_skeleton && job.skeleton) {
@@ -167,11 +160,10 @@ bool VideoExport::step() {
   }
   s.framebuffer.end();
   glFinish();  // so the drawing's cost is counted here, not in the read-back
-  s.timings.render_ms += ms_since(start);
+  s.timings.render_ms += watch.lap_ms();
 
-  start = Clock::now();
   Image image = s.framebuffer.read_image();
-  s.timings.readback_ms += ms_since(start);
+  s.timings.readback_ms += watch.lap_ms();
 
   {
     std::unique_lock lock(s.mutex);

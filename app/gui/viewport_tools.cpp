@@ -1,5 +1,7 @@
 #include "app/gui/viewport_tools.h"
 
+#include "engine/mesh_queries.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -9,13 +11,6 @@ namespace a3d {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-float distance_to_segment(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
-  const glm::vec2 ab = b - a;
-  const float length2 = glm::dot(ab, ab);
-  const float t = length2 > 0.0f ? std::clamp(glm::dot(p - a, ab) / length2, 0.0f, 1.0f) : 0.0f;
-  return glm::length(p - (a + t * ab));
-}
 
 glm::vec3 perpendicular(glm::vec3 d) {
   const glm::vec3 helper = std::abs(d.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
@@ -90,7 +85,7 @@ int pick_triangle(const ScreenProjector& projector, const std::vector<glm::vec3>
   if (std::abs(near_point.w) < 1e-12f || std::abs(far_point.w) < 1e-12f) return -1;
   const glm::vec3 origin = glm::vec3(near_point) / near_point.w;
   const glm::vec3 direction = glm::vec3(far_point) / far_point.w - origin;
-  // Moller-Trumbore; t in [0, 1] runs from the near plane to the far one.
+  // t in [0, 1] runs from the near plane to the far one.
   int best = -1;
   float best_t = 1.0f;
   const int count = int(positions.size());
@@ -98,21 +93,12 @@ int pick_triangle(const ScreenProjector& projector, const std::vector<glm::vec3>
     const std::array<int, 3>& t = triangles[f];
     if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= count || t[1] >= count || t[2] >= count)
       continue;
-    const glm::vec3& a = positions[std::size_t(t[0])];
-    const glm::vec3 ab = positions[std::size_t(t[1])] - a, ac = positions[std::size_t(t[2])] - a;
-    const glm::vec3 p = glm::cross(direction, ac);
-    const float determinant = glm::dot(ab, p);
-    if (std::abs(determinant) < 1e-20f) continue;  // the ray runs along the triangle
-    const float inverse_determinant = 1.0f / determinant;
-    const glm::vec3 s = origin - a;
-    const float u = glm::dot(s, p) * inverse_determinant;
-    if (u < 0.0f || u > 1.0f) continue;
-    const glm::vec3 q = glm::cross(s, ab);
-    const float v = glm::dot(direction, q) * inverse_determinant;
-    if (v < 0.0f || u + v > 1.0f) continue;
-    const float along = glm::dot(ac, q) * inverse_determinant;
-    if (along >= 0.0f && along < best_t) {
-      best_t = along;
+    // 1e-20: a ray running along the triangle misses it.
+    const auto hit =
+        ray_triangle_hit(origin, direction, positions[std::size_t(t[0])],
+                         positions[std::size_t(t[1])], positions[std::size_t(t[2])], 1e-20f);
+    if (hit && hit->t >= 0.0f && hit->t < best_t) {
+      best_t = hit->t;
       best = int(f);
     }
   }

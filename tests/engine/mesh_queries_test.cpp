@@ -93,4 +93,40 @@ TEST_CASE("the ray count and the tree give the winding number the solid angles g
   CHECK(inside > 20);  // the lattice reaches into the body, not only around it
 }
 
+TEST_CASE("a segment is as far from a point on screen as in space") {
+  // Beside the middle, past either end, and a segment of no length.
+  CHECK(distance_to_segment(glm::vec2(1, 2), glm::vec2(0, 0), glm::vec2(2, 0)) ==
+        doctest::Approx(2.0));
+  CHECK(distance_to_segment(glm::vec2(5, 4), glm::vec2(0, 0), glm::vec2(2, 0)) ==
+        doctest::Approx(5.0));
+  CHECK(distance_to_segment(glm::vec2(-3, 4), glm::vec2(0, 0), glm::vec2(0, 0)) ==
+        doctest::Approx(5.0));
+  CHECK(distance_to_segment(glm::dvec3(5, 4, 0), glm::dvec3(0, 0, 0), glm::dvec3(2, 0, 0)) ==
+        doctest::Approx(5.0));
+}
+
+TEST_CASE("a ray crosses a triangle where it lies, from either side, and misses beside it") {
+  const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);  // normal +z
+  const auto down = ray_triangle_hit(glm::dvec3(0.25, 0.25, 2), glm::dvec3(0, 0, -1), a, b, c);
+  REQUIRE(down);
+  CHECK(down->t == doctest::Approx(2.0));
+  CHECK(down->determinant > 0.0);  // against the normal
+  const auto up = ray_triangle_hit(glm::dvec3(0.25, 0.25, -1), glm::dvec3(0, 0, 1), a, b, c);
+  REQUIRE(up);
+  CHECK(up->t == doctest::Approx(1.0));
+  CHECK(up->determinant < 0.0);  // along the normal
+  const auto behind = ray_triangle_hit(glm::dvec3(0.25, 0.25, 2), glm::dvec3(0, 0, 1), a, b, c);
+  REQUIRE(behind);
+  CHECK(behind->t < 0.0);
+  CHECK_FALSE(ray_triangle_hit(glm::dvec3(0.75, 0.75, 2), glm::dvec3(0, 0, -1), a, b, c));
+  CHECK_FALSE(ray_triangle_hit(glm::dvec3(0.25, 0.25, 0), glm::dvec3(1, 0, 0), a, b, c));
+  // The float version answers the same; a tolerance turns near-grazing rays away.
+  const auto single = ray_triangle_hit(glm::vec3(0.25f, 0.25f, 2.0f), glm::vec3(0, 0, -1),
+                                       glm::vec3(a), glm::vec3(b), glm::vec3(c));
+  REQUIRE(single);
+  CHECK(single->t == doctest::Approx(2.0f));
+  CHECK_FALSE(ray_triangle_hit(glm::vec3(0.25f, 0.25f, 2.0f), glm::vec3(0, 0, -1), glm::vec3(a),
+                               glm::vec3(b), glm::vec3(c), 10.0f));
+}
+
 }  // namespace a3d

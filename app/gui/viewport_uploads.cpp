@@ -1,0 +1,152 @@
+#include "app/gui/viewport_uploads.h"
+
+#include "app/gui/application.h"
+#include "app/gui/parts_panel.h"
+
+#include <vector>
+
+namespace a3d {
+namespace {
+
+std::vector<glm::vec3> world_points(const CurveSkeleton& skeleton) {
+  std::vector<glm::vec3> points;
+  points.reserve(skeleton.points.size());
+  for (const glm::ivec3& p : skeleton.points) points.emplace_back(skeleton.grid.center_world(p));
+  return points;
+}
+
+// Comparison graphs in orange, green, then purple: as many as a reader tells apart.
+void upload_graphs(const Document& document, SkeletonRenderer& renderer) {
+  static constexpr glm::vec3 kColors[] = {
+      {1.0f, 0.55f, 0.15f}, {0.25f, 0.85f, 0.45f}, {0.75f, 0.45f, 0.95f}};
+  std::vector<GraphDrawing> drawings;
+  for (std::size_t g = 0; g < document.graphs.size(); ++g) {
+    GraphDrawing drawing;
+    for (const glm::dvec3& p : document.graphs[g].graph.points) drawing.points.emplace_back(p);
+    drawing.edges = document.graphs[g].graph.edges;
+    drawing.color = kColors[g % std::size(kColors)];
+    drawing.radius = 0.004f * document.report.bbox.diagonal();
+    drawings.push_back(std::move(drawing));
+  }
+  renderer.set_graphs(drawings);
+}
+
+// The skeleton the file brought (an artist's rig), in a pink no other layer uses, so it can be
+// compared with ours; the balls a little larger than a comparison graph's.
+void upload_artist_skeleton(const Document& document, SkeletonRenderer& renderer) {
+  const FileSkeleton& skeleton = document.mesh.file_skeleton;
+  GraphDrawing drawing;
+  for (const glm::dvec3& p : skeleton.positions) drawing.points.emplace_back(p);
+  for (std::size_t j = 0; j < skeleton.size(); ++j)
+    if (skeleton.parents[j] >= 0) drawing.edges.emplace_back(skeleton.parents[j], int(j));
+  drawing.color = kArtistSkeletonColor;
+  drawing.radius = 0.005f * document.report.bbox.diagonal();
+  renderer.set_artist_skeleton(drawing);
+}
+
+// The selected joint's weights as the surface's heat map; without a selection or weights the
+// surface keeps its own colours.
+void upload_weights(const AppState& state, SceneRenderer& renderer) {
+  std::vector<float> scalars;
+  if (state.document) scalars = joint_weight_scalars(*state.document, state.selected_joint);
+  if (scalars.empty())
+    renderer.clear_vertex_scalars();
+  else
+    renderer.set_vertex_scalars(scalars);
+}
+
+// The control skeleton where the animation has put it, or at rest.
+void upload_skeleton(const AppState& state, SkeletonRenderer& renderer) {
+  if (!state.document || !state.document->rig) return;
+  const RigResult& rig = *state.document->rig;
+  const Animation* animation = state.document->animation ? &*state.document->animation : nullptr;
+  const bool posed = !state.edit_rest_pose && animation &&
+                     animation->posed_joints.size() == rig.skeleton.joints.size();
+  SkeletonDrawing drawing;
+  for (std::size_t j = 0; j < rig.skeleton.joints.size(); ++j) {
+    drawing.joints.emplace_back(posed ? animation->posed_joints[j]
+                                      : rig.skeleton.joints[j].position);
+    drawing.parents.push_back(rig.skeleton.joints[j].parent);
+  }
+  drawing.cut_links = rig.skeleton.cut_bones;
+  drawing.joint_radius = 0.006f * state.document->report.bbox.diagonal();
+  drawing.selected = state.selected_joint;
+  renderer.set_skeleton(drawing);
+}
+
+// A rig read from files has no voxel skeletons; their layers are then simply empty.
+void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
+  renderer.clear();
+  if (!state.document) return;
+  upload_graphs(*state.document, renderer);
+  upload_artist_skeleton(*state.document, renderer);
+  if (!state.document->rig) return;
+  const RigResult& rig = *state.document->rig;
+  renderer.set_points(PointLayer::kThinned, world_points(rig.thinned));
+  renderer.set_points(PointLayer::kPruned, world_points(rig.pruned));
+  upload_skeleton(state, renderer);
+}
+
+// The skinned surface in the renderer's vertex order (corner copies follow their raw vertex);
+// the rest surface when the weights could not move it.
+void upload_posed_mesh(const Document& document, SceneRenderer& renderer, bool rest) {
+  const LoadedMesh& mesh = document.mesh;
+  const std::vector<glm::vec3>& raw =
+      !rest && document.animation && !document.animation->posed_positions.empty()
+          ? document.animation->posed_positions
+          : mesh.raw.positions;
+  std::vector<glm::vec3> positions;
+  positions.reserve(mesh.raw_vertex_of.size());
+  for (const int v : mesh.raw_vertex_of) positions.push_back(raw[std::size_t(v)]);
+  renderer.update_positions(positions);
+}
+
+}  // namespace
+
+bool upload_viewport_changes(const AppState& state, ViewportResources& viewport) {
+  bool uploaded = false;
+  if (viewport.uploaded_revision != state.document_revision) {
+    uploaded = true;
+    if (state.document) {
+      viewport.renderer.set_mesh(state.document->mesh.mesh,
+                                 !state.document->mesh.raw.colors.empty());
+    } else
+      viewport.renderer.clear_mesh();
+    viewport.uploaded_revision = state.document_revision;
+    viewport.uploaded_rig_revision = -1;  // a new mesh drops its heat map; lay it again
+    viewport.uploaded_pose_revision = -1;
+    viewport.uploaded_highlight = -1;
+  }
+  viewport.renderer.set_up_axis(state.camera.up_axis());  // the grid under the figure
+
+  if (viewport.uploaded_rig_revision != state.rig_revision) {
+    uploaded = true;
+    upload_rig(state, viewport.skeleton_renderer);
+    upload_weights(state, viewport.renderer);
+    viewport.uploaded_rig_revision = state.rig_revision;
+    viewport.uploaded_pose_revision = -1;
+  }
+  // The rest pose shows as its own revision, so toggling it uploads once.
+  const int pose_revision = state.edit_rest_pose ? -2
+                            : state.document && state.document->animation
+                                ? state.document->animation->pose_revision
+                                : -1;
+  if (viewport.uploaded_pose_revision != pose_revision && state.document) {
+    uploaded = true;
+    upload_posed_mesh(*state.document, viewport.renderer, state.edit_rest_pose);
+    upload_skeleton(state, viewport.skeleton_renderer);
+    viewport.uploaded_pose_revision = pose_revision;
+  }
+
+  if (const int part = highlighted_part(state); viewport.uploaded_highlight != part) {
+    uploaded = true;
+    if (part >= 0)
+      viewport.renderer.set_highlighted_faces(state.document->parts->faces[std::size_t(part)]);
+    else
+      viewport.renderer.clear_highlight();
+    viewport.uploaded_highlight = part;
+  }
+  return uploaded;
+}
+
+}  // namespace a3d

@@ -1,0 +1,16 @@
+// Bringing the viewport's renderers up to date with the document: the mesh, the rig's layers
+// (skeleton, voxel points, comparison graphs, the file's own skeleton), the heat map, the
+// posed surface and the highlighted part. Each is uploaded only when its revision changed.
+#pragma once
+
+#include "app/gui/app_state.h"
+#include "app/gui/panels.h"
+
+namespace a3d {
+
+// Uploads what changed since the renderers last saw the state (the revisions kept in
+// `viewport`), and stands the grid on the camera's up axis. Returns whether anything was
+// uploaded: the viewport's picture is then new.
+bool upload_viewport_changes(const AppState& state, ViewportResources& viewport);
+
+}  // namespace a3d

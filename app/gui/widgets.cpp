@@ -1,0 +1,33 @@
+#include "app/gui/widgets.h"
+
+namespace a3d {
+
+bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra) {
+  ImGui::SetNextWindowPos(rect.pos);
+  ImGui::SetNextWindowSize(rect.size);
+  return ImGui::Begin(name, nullptr, kPanelFlags | extra);
+}
+
+void tooltip(const char* text) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(320.0f);
+    ImGui::TextUnformatted(text);
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
+}
+
+void property_label(const char* name) {
+  ImGui::TextDisabled("%s", name);
+  ImGui::SameLine(90);
+}
+
+bool begin_two_column_table(const char* id) {
+  if (!ImGui::BeginTable(id, 2, ImGuiTableFlags_RowBg)) return false;
+  ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthStretch, 0.58f);
+  ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 0.42f);
+  return true;
+}
+
+}  // namespace a3d
