@@ -8,6 +8,7 @@
 
 #include <imgui.h>
 
+#include <cfloat>
 #include <cmath>
 #include <string>
 
@@ -147,9 +148,14 @@ void handle_shortcuts(AppState& state, KeyContext context) {
 
 void draw_controls_help(AppState& state) {
   if (!state.show_controls_help) return;
-  ImGui::SetNextWindowSize(ImVec2(660, 0), ImGuiCond_Appearing);
+  // As tall as its rows, but never past the window: the rest scrolls.
+  ImGui::SetNextWindowSize(ImVec2(720, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(400, 200),
+                                      ImVec2(FLT_MAX, ImGui::GetMainViewport()->Size.y * 0.9f));
   if (ImGui::Begin("Controls", &state.show_controls_help, ImGuiWindowFlags_NoCollapse)) {
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+      ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthStretch, 0.45f);
+      ImGui::TableSetupColumn("does", ImGuiTableColumnFlags_WidthStretch, 0.55f);
       std::string category;
       for (const HelpRow& row : controls_help_rows()) {
         if (row.category != category) {
