@@ -202,9 +202,10 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_names_joints_from_their_labels PROPERTIES
     PASS_REGULAR_EXPRESSION "exit code 0")
   # File > Import Motion from a script: the CMU capture read, one row of the mapping changed,
-  # applied and played on the rig the window made.
+  # applied and played on the rig the window made; paused before the screenshot so it shows
+  # frame 700 however slowly a loaded machine draws (the 120 fps clip would walk out of view).
   add_test(NAME gui_script_imports_motion_capture
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\nmotion-source limb4_2 none\\napply-motion\\nexpect keys limb6_2 2752\\nframe 700\\nview all\\nscreenshot script-motion.png viewport\\n' > motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-motion.png${all_steps}")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\nmotion-source limb4_2 none\\napply-motion\\nexpect keys limb6_2 2752\\npause\\nframe 700\\nview all\\nscreenshot script-motion.png viewport\\n' > motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-motion.png${all_steps}")
   set_tests_properties(gui_script_imports_motion_capture PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-motion.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
