@@ -7,6 +7,11 @@ target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 a
 # The parts of the application that need no window: the command line, settings, the log.
 add_library(a3d_app_core
   cli.cpp
+  cli_helpers.cpp
+  cli_mesh.cpp
+  cli_anim.cpp
+  cli_library.cpp
+  cli_window.cpp
   app_log.cpp
   settings.cpp
   file_listing.cpp

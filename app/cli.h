@@ -2,14 +2,19 @@
 //
 // Commands that work without a window (info, --help, --version) run here to completion and
 // give an exit code; `open` and no command at all give back the window the user asked for.
+// One table (command_line_options) lists every command and option; the parser takes only
+// what it lists and --help is printed from it.
 #pragma once
 
+#include "engine/camera.h"
+#include "engine/error.h"
 #include "engine/up_axis.h"
 
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -21,7 +26,41 @@ enum ExitCode : int {
   kExitUsage = 1,        // the command line itself is wrong
   kExitBadInput = 2,     // an input file cannot be read
   kExitCannotWrite = 3,  // an output cannot be written
+  kExitInternal = 4,     // a bug: an error nothing handled (main's last resort)
+  kExitCancelled = 5,    // the work was cancelled
 };
+
+// The exit code for an error of this kind: the one mapping from errors to exit codes.
+int exit_code_for(ErrorKind kind);
+
+// The dialog `open --dialog` shows at start (for screenshots).
+enum class StartDialog { kRecord, kSaveAs };
+const char* start_dialog_name(StartDialog dialog);  // "record", "save-as"
+std::optional<StartDialog> parse_start_dialog(std::string_view name);
+
+// One command (`rig`, `anim joints`) or one of its options, as the parser takes it and --help
+// prints it.
+struct CommandLineCommand {
+  std::string name;      // as typed after `animate3d`: "rig", "anim joints"; "" for none
+  std::string synopsis;  // what follows `animate3d `: "rig MESH [options]"
+  std::string help;
+};
+struct CommandLineOption {
+  // The commands that take it, separated by '|' ("library match|library rig"); a group's
+  // name ("library") lends it to every command of the group. Printed after the first.
+  std::string commands;
+  std::string name;   // "--frames"
+  std::string alias;  // another spelling ("--out" for "-o"); empty: none
+  std::string value;  // its value's placeholder ("N"); empty: a flag
+  std::string help;
+  std::string default_text;  // what the code uses when it is not given; empty: nothing to say
+};
+const std::vector<CommandLineCommand>& command_line_commands();
+const std::vector<CommandLineOption>& command_line_options();
+// Whether `command` takes `option` (by its name or its alias).
+bool takes_option(std::string_view command, std::string_view option);
+// The help of every command, or of one command or group ("anim"); empty for an unknown one.
+std::string usage_text(std::string_view command = {});
 
 struct GuiRequest {
   std::optional<std::filesystem::path> file;        // none: the bundled sample
@@ -35,7 +74,7 @@ struct GuiRequest {
   // empty keeps the defaults.
   std::vector<std::string> overlays;
   std::string select;  // the joint to select once the rig is done (needs `rig`); empty: none
-  std::string view;    // "front", "right" or "top" to start from an axis view; empty: the default
+  std::optional<OrbitCamera::View> view;  // start from an axis view; none: the default
   std::optional<UpAxis> up;  // the mesh's up axis; none: the project's, the file's or the guess
   // A rig read from files instead of the pipeline; both or neither. The bundled sample brings
   // its own when none is named.
@@ -47,7 +86,7 @@ struct GuiRequest {
   std::optional<std::filesystem::path> script;
   int frames = 3;                          // frames rendered before the screenshot
   std::optional<double> autosave_seconds;  // overrides settings.json (tests; 0: off)
-  std::string dialog;  // "record" or "save-as": open that dialog at start (for screenshots)
+  std::optional<StartDialog> dialog;       // open that dialog at start (for screenshots)
   int width = 1600;
   int height = 960;
 };
@@ -64,9 +103,12 @@ struct RenderRequest {
   std::optional<std::filesystem::path> skel, weights, anim;  // a bare mesh's rig and clip
   bool skeleton = false;                                     // draw the control skeleton
   bool dual_quaternion = false;                              // skinning method
-  std::string view;  // "front", "right", "top"; empty: the default three-quarter
+  std::optional<OrbitCamera::View> view;  // none: the default three-quarter view
   std::optional<UpAxis> up;  // none: the project's, the file's or the shape's guess
 };
+
+// A bare mesh's turntable runs over frames 1 to this when --frames does not say.
+constexpr int kTurntableLastFrame = 120;
 
 using CommandLineOutcome = std::variant<int, GuiRequest, RenderRequest>;
 

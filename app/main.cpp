@@ -3,6 +3,8 @@
 #include "app/gui/application.h"
 #include "app/gui/render_command.h"
 
+#include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,12 +20,44 @@ std::filesystem::path bundled_sample_mesh() {
   return bin.parent_path() / "share" / "animate3d" / "assets" / "elephant.off";
 }
 
-}  // namespace
+// What ends the program when nothing else could: an exception no one caught (one escaping a
+// worker thread included), or std::terminate called outright. Says so, and exits with the
+// internal-error code instead of aborting with a core dump.
+[[noreturn]] void on_terminate() {
+  std::cerr << "animate3d: internal error: ";
+  if (const std::exception_ptr current = std::current_exception()) {
+    try {
+      std::rethrow_exception(current);
+    } catch (const std::exception& error) {
+      std::cerr << error.what();
+    } catch (...) {
+      std::cerr << "an exception of unknown type";
+    }
+  } else {
+    std::cerr << "terminated";
+  }
+  std::cerr << std::endl;
+  std::_Exit(a3d::kExitInternal);
+}
 
-int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
+int run(const std::vector<std::string>& args) {
   const a3d::CommandLineOutcome outcome = a3d::run_command_line(args, std::cout, std::cerr);
   if (const int* exit_code = std::get_if<int>(&outcome)) return *exit_code;
   if (const auto* render = std::get_if<a3d::RenderRequest>(&outcome)) return a3d::run_render(*render);
   return a3d::run_gui(std::get<a3d::GuiRequest>(outcome), bundled_sample_mesh());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::set_terminate(on_terminate);
+  // The last resort: the commands report every error they expect; anything else is a bug.
+  try {
+    return run(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const std::exception& error) {
+    std::cerr << "animate3d: internal error: " << error.what() << '\n';
+  } catch (...) {
+    std::cerr << "animate3d: internal error: an exception of unknown type\n";
+  }
+  return a3d::kExitInternal;
 }

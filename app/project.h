@@ -18,6 +18,7 @@
 
 #include "animation/clip.h"
 #include "engine/camera.h"
+#include "engine/error.h"
 #include "engine/mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/up_axis.h"
@@ -61,9 +62,9 @@ struct Project {
   std::optional<UpAxis> up_axis;
 };
 
-class ProjectError : public std::runtime_error {
+class ProjectError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ProjectError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
 // A project from a mesh file (read, checked, copied into memory). Throws MeshReadError.

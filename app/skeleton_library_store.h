@@ -7,6 +7,7 @@
 // refused with a LibraryStoreError naming the file, before anything is written to it.
 #pragma once
 
+#include "engine/error.h"
 #include "skeleton/skeleton_library.h"
 
 #include <cstdint>
@@ -23,9 +24,9 @@ namespace a3d {
 // 2 added thumbnails; a version 1 file is upgraded in place when opened.
 constexpr int kLibrarySchemaVersion = 2;
 
-class LibraryStoreError : public std::runtime_error {
+class LibraryStoreError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit LibraryStoreError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
 // $XDG_DATA_HOME/animate3d/library.sqlite, else ~/.local/share/animate3d/library.sqlite;

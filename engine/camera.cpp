@@ -98,4 +98,20 @@ glm::mat4 OrbitCamera::projection_matrix(float aspect) const {
   return glm::perspective(fov_y_, std::max(aspect, 1e-3f), near_plane, far_plane);
 }
 
+const char* view_name(OrbitCamera::View view) {
+  switch (view) {
+    case OrbitCamera::View::kFront: return "front";
+    case OrbitCamera::View::kRight: return "right";
+    case OrbitCamera::View::kTop: return "top";
+  }
+  return "front";
+}
+
+std::optional<OrbitCamera::View> parse_view(std::string_view name) {
+  for (OrbitCamera::View view :
+       {OrbitCamera::View::kFront, OrbitCamera::View::kRight, OrbitCamera::View::kTop})
+    if (name == view_name(view)) return view;
+  return std::nullopt;
+}
+
 }  // namespace a3d

@@ -13,6 +13,8 @@
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
+#include <string_view>
 
 namespace a3d {
 
@@ -63,5 +65,10 @@ class OrbitCamera {
   float scene_radius_ = 1.0f;
   UpAxis up_ = UpAxis::kY;
 };
+
+// The axis views by name, as --view and the script's `view` spell them: "front", "right",
+// "top"; parse_view gives none for any other name.
+const char* view_name(OrbitCamera::View view);
+std::optional<OrbitCamera::View> parse_view(std::string_view name);
 
 }  // namespace a3d

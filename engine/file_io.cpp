@@ -89,16 +89,19 @@ int sync_directory(const std::filesystem::path& directory) {
 
 }  // namespace
 
-FileError::FileError(const std::filesystem::path& file, const std::string& problem)
-    : std::runtime_error(file.string() + ": " + problem), file_(file), problem_(problem) {}
+FileError::FileError(const std::filesystem::path& file, const std::string& problem,
+                     ErrorKind kind)
+    : Error(kind, file.string() + ": " + problem), file_(file), problem_(problem) {}
 
 std::string read_file(const std::filesystem::path& file) {
   FileDescriptor fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC));
-  if (!fd.valid()) throw FileError(file, "cannot open: " + system_reason(errno));
+  if (!fd.valid())
+    throw FileError(file, "cannot open: " + system_reason(errno), ErrorKind::kBadInput);
   struct stat status {};
   if (::fstat(fd.get(), &status) != 0)
-    throw FileError(file, "cannot read: " + system_reason(errno));
-  if (S_ISDIR(status.st_mode)) throw FileError(file, "cannot read: " + system_reason(EISDIR));
+    throw FileError(file, "cannot read: " + system_reason(errno), ErrorKind::kBadInput);
+  if (S_ISDIR(status.st_mode))
+    throw FileError(file, "cannot read: " + system_reason(EISDIR), ErrorKind::kBadInput);
 
   std::string contents;
   // The size is only a hint: the loop reads until end of file in case the file changes.
@@ -111,7 +114,7 @@ std::string read_file(const std::filesystem::path& file) {
     const ssize_t got = ::read(fd.get(), contents.data() + used, contents.size() - used);
     if (got < 0) {
       if (errno == EINTR) continue;
-      throw FileError(file, "cannot read: " + system_reason(errno));
+      throw FileError(file, "cannot read: " + system_reason(errno), ErrorKind::kBadInput);
     }
     if (got == 0) break;
     used += static_cast<std::size_t>(got);

@@ -5,6 +5,8 @@
 // directory, so after a crash the target holds either the old or the new contents.
 #pragma once
 
+#include "engine/error.h"
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -12,10 +14,12 @@
 
 namespace a3d {
 
-// An I/O failure; what() names the file and the system's reason.
-class FileError : public std::runtime_error {
+// An I/O failure; what() names the file and the system's reason. Its kind is kCannotWrite,
+// kBadInput when read_file could not read.
+class FileError : public Error {
  public:
-  FileError(const std::filesystem::path& file, const std::string& problem);
+  FileError(const std::filesystem::path& file, const std::string& problem,
+            ErrorKind kind = ErrorKind::kCannotWrite);
   const std::filesystem::path& file() const { return file_; }
   const std::string& problem() const { return problem_; }  // what() without the file name
 

@@ -5,15 +5,17 @@
 // callback or flag is attached.
 #pragma once
 
+#include "engine/error.h"
+
 #include <atomic>
 #include <functional>
 #include <stdexcept>
 
 namespace a3d {
 
-class Cancelled : public std::runtime_error {
+class Cancelled : public Error {
  public:
-  Cancelled() : std::runtime_error("cancelled") {}
+  Cancelled() : Error(ErrorKind::kCancelled, "cancelled") {}
 };
 
 struct Progress {

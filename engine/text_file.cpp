@@ -22,7 +22,7 @@ std::string located_message(const std::filesystem::path& file, int line,
 
 TextFileError::TextFileError(const std::filesystem::path& file, int line,
                              const std::string& problem)
-    : std::runtime_error(located_message(file, line, problem)),
+    : Error(ErrorKind::kBadInput, located_message(file, line, problem)),
       file_(file),
       line_(line),
       problem_(problem) {}

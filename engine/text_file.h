@@ -3,6 +3,8 @@
 // bit for bit.
 #pragma once
 
+#include "engine/error.h"
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -18,7 +20,7 @@ std::string located_message(const std::filesystem::path& file, int line,
 
 // A file that cannot be read as its format; what() is "file:line: problem" ("file: problem"
 // when line is 0).
-class TextFileError : public std::runtime_error {
+class TextFileError : public Error {  // ErrorKind::kBadInput
  public:
   TextFileError(const std::filesystem::path& file, int line, const std::string& problem);
   const std::filesystem::path& file() const { return file_; }

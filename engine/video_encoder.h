@@ -6,6 +6,8 @@
 // half a file. Sizes must be even (the 4:2:0 codecs need it); the caller picks them.
 #pragma once
 
+#include "engine/error.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -15,9 +17,9 @@
 
 namespace a3d {
 
-class VideoError : public std::runtime_error {
+class VideoError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit VideoError(const std::string& what) : Error(ErrorKind::kCannotWrite, what) {}
 };
 
 struct VideoCodecInfo {

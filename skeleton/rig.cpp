@@ -99,13 +99,24 @@ const char* rig_stage_name(RigStage stage) {
 std::string RigJob::Validate() const {
   if (!mesh) return "no mesh to rig";
   if (mesh->triangles.empty()) return "the mesh has no faces to rig";
-  if (params.resolution != 0 && (params.resolution < 16 || params.resolution > 512)) {
-    return "resolution " + std::to_string(params.resolution) +
-           " is out of range (16 to 512, or 0 for automatic)";
+  if (params.resolution != 0 && !kResolutionRange.contains(params.resolution)) {
+    std::string problem = "resolution ";
+    problem.append(std::to_string(params.resolution))
+        .append(" is out of range (")
+        .append(std::to_string(kResolutionRange.min))
+        .append(" to ")
+        .append(std::to_string(kResolutionRange.max))
+        .append(", or 0 for automatic)");
+    return problem;
   }
-  if (!(params.voxels_per_radius >= 1.0 && params.voxels_per_radius <= 64.0) ||
-      !(params.weights_voxels_per_radius >= 1.0 && params.weights_voxels_per_radius <= 64.0))
-    return "voxels per radius must lie between 1 and 64";
+  if (!kVoxelsPerRadiusRange.contains(params.voxels_per_radius) ||
+      !kVoxelsPerRadiusRange.contains(params.weights_voxels_per_radius)) {
+    std::string problem = "voxels per radius must lie between ";
+    problem.append(std::to_string(int(kVoxelsPerRadiusRange.min)))
+        .append(" and ")
+        .append(std::to_string(int(kVoxelsPerRadiusRange.max)));
+    return problem;
+  }
   if (!(params.threshold > 0.0 && params.threshold < 1.0))
     return "threshold must lie between 0 and 1";
   if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length)))
@@ -120,8 +131,14 @@ std::string RigJob::Validate() const {
     return "weight falloff must lie between 0 and 32";
   if (!(params.weights.cutoff_factor >= 1.0 && params.weights.cutoff_factor <= 100.0))
     return "weight cutoff factor must lie between 1 and 100";
-  if (params.weights.smoothing < 0 || params.weights.smoothing > 100)
-    return "weight smoothing must be 0 to 100 rounds";
+  if (!kWeightSmoothingRange.contains(params.weights.smoothing)) {
+    std::string problem = "weight smoothing must be ";
+    problem.append(std::to_string(kWeightSmoothingRange.min))
+        .append(" to ")
+        .append(std::to_string(kWeightSmoothingRange.max))
+        .append(" rounds");
+    return problem;
+  }
   if (!(params.weld_tolerance >= 0.0 && params.weld_tolerance < 1e-2))
     return "weld tolerance must lie between 0 and 0.01 of the diagonal";
   if (!(params.accessory_volume >= 0.0 && params.accessory_volume < 0.5))

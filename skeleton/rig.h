@@ -15,6 +15,7 @@
 // throws Cancelled within 100 ms of `cancel` being set.
 #pragma once
 
+#include "engine/error.h"
 #include "engine/mesh.h"
 #include "skeleton/body_solid.h"
 #include "skeleton/curve_graph.h"
@@ -31,6 +32,26 @@
 #include <string>
 
 namespace a3d {
+
+// A closed range of whole numbers (or of reals): what a parameter may be, for its check, its
+// command-line help and the control that offers it.
+struct IntRange {
+  int min = 0, max = 0;
+  constexpr bool contains(int value) const { return value >= min && value <= max; }
+};
+struct RealRange {
+  double min = 0.0, max = 0.0;
+  constexpr bool contains(double value) const { return value >= min && value <= max; }
+};
+
+// RigParams::resolution when given (0 asks for the automatic grid, kMinResolution to
+// kMaxResolution from the body's thickness).
+constexpr IntRange kResolutionRange{16, 512};
+// The window's slider offers the part of that range worth dragging through: coarser grids lose
+// limbs, finer ones take seconds; the command line takes the whole range.
+constexpr IntRange kResolutionSliderRange{32, 384};
+constexpr RealRange kVoxelsPerRadiusRange{1.0, 64.0};  // voxels_per_radius and the weights'
+constexpr IntRange kWeightSmoothingRange{0, 100};      // SkinWeightsParams::smoothing rounds
 
 struct RigParams {
   int resolution = 0;  // voxels along the body's longest extent; 0: from its thickness
@@ -54,6 +75,7 @@ struct RigParams {
   int min_joints = 12;          // a figure (four limb tips or more) gets at least this many joints
   int max_joints = 60;          // and no skeleton more (limit_joint_count)
   std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic
+  unsigned threads = 0;
 };
 
 enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
@@ -86,9 +108,9 @@ struct RigResult {
 };
 
 // The input cannot be rigged (it encloses no volume at this resolution, say).
-class RigError : public std::runtime_error {
+class RigError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit RigError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
 // Stage 1 as the skin weights see it: the body, at the weights' grid (the parameters it reads:

@@ -715,9 +715,7 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       state.viewport_style.weights = shown("weights");
     }
     if (request.up && opened) set_up_axis(state, *request.up);
-    if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
-    if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
-    if (request.view == "top") state.camera.set_view(OrbitCamera::View::kTop);
+    if (request.view) state.camera.set_view(*request.view);
     for (const auto& graph : request.graphs)
       if (opened && !add_overlay_graph(state, graph) && request.screenshot) {
         std::cerr << "animate3d: " << state.error_popup.value_or(graph.string()) << '\n';
@@ -765,8 +763,8 @@ int run_gui(const GuiRequest& request, const std::filesystem::path& sample_mesh)
       if (request.pause) set_playing(state, false);
     }
     mark_document_saved(state);  // what the command line opened is the unchanged document
-    if (request.dialog == "record") open_record_dialog(state);
-    if (request.dialog == "save-as") open_save_as_dialog(state);
+    if (request.dialog == StartDialog::kRecord) open_record_dialog(state);
+    if (request.dialog == StartDialog::kSaveAs) open_save_as_dialog(state);
     // Played in real time; a screenshot of a chosen frame shows that frame, not a later one.
     const bool advance_time = !(request.screenshot && request.frame);
     auto last_tick = std::chrono::steady_clock::now();

@@ -926,7 +926,8 @@ void draw_rig_controls(AppState& state) {
   ImGui::BeginDisabled(automatic);
   ImGui::SetNextItemWidth(slider_width);
   int resolution = automatic ? 0 : params.resolution;
-  if (ImGui::SliderInt("Resolution", &resolution, 32, 384, automatic ? "Automatic" : "%d voxels") &&
+  if (ImGui::SliderInt("Resolution", &resolution, kResolutionSliderRange.min,
+                       kResolutionSliderRange.max, automatic ? "Automatic" : "%d voxels") &&
       !automatic)
     params.resolution = resolution;
   ImGui::EndDisabled();

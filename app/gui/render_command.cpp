@@ -75,7 +75,7 @@ Scene load_scene(const RenderRequest& request) {
     scene.render.video.frame_rate = scene.clip->frame_rate;
   } else {
     scene.render.first_frame = 1;
-    scene.render.last_frame = 120;
+    scene.render.last_frame = kTurntableLastFrame;
   }
   return scene;
 }
@@ -112,12 +112,10 @@ int run_render(const RenderRequest& request) {
   OrbitCamera camera;
   camera.set_up_axis(scene.up_axis);
   job.up_axis = scene.up_axis;
-  if (scene.camera && request.view.empty() && !request.up) {  // --up: the saved view may not fit
+  if (scene.camera && !request.view && !request.up) {  // --up: the saved view may not fit
     camera.set_pose(*scene.camera);
   } else {
-    if (request.view == "front") camera.set_view(OrbitCamera::View::kFront);
-    if (request.view == "right") camera.set_view(OrbitCamera::View::kRight);
-    if (request.view == "top") camera.set_view(OrbitCamera::View::kTop);
+    if (request.view) camera.set_view(*request.view);
     camera.frame(compute_bounding_box(scene.mesh.raw.positions),
                  float(job.video.width) / float(job.video.height));
   }

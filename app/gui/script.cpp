@@ -182,8 +182,7 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     }
     if (command == "screenshot" && args.size() == 2 && args[1] != "viewport")
       fail("'screenshot FILE' takes 'viewport' or nothing after the file, not '" + args[1] + "'");
-    if (command == "view" && args[0] != "front" && args[0] != "right" && args[0] != "top" &&
-        args[0] != "all")
+    if (command == "view" && !parse_view(args[0]) && args[0] != "all")
       fail("'view' takes front, right, top or all, not '" + args[0] + "'");
     if (command == "frame-times" && !(args.size() == 1 && args[0] == "start") &&
         !(args.size() == 2 && args[0] == "save"))
@@ -350,9 +349,7 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     return {};
   }
   if (command == "view") {
-    if (args[0] == "front") state.camera.set_view(OrbitCamera::View::kFront);
-    if (args[0] == "right") state.camera.set_view(OrbitCamera::View::kRight);
-    if (args[0] == "top") state.camera.set_view(OrbitCamera::View::kTop);
+    if (const auto view = parse_view(args[0])) state.camera.set_view(*view);
     state.frame_all_requested = true;
     return {};
   }

@@ -32,6 +32,7 @@
 #pragma once
 
 #include "app/gui/app_state.h"
+#include "engine/error.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -40,9 +41,9 @@
 
 namespace a3d {
 
-class ScriptError : public std::runtime_error {
+class ScriptError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScriptError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
 struct ScriptLine {

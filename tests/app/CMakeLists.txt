@@ -1,6 +1,6 @@
 find_package(nlohmann_json REQUIRED)
 a3d_add_unit_test(app_core_test
-  SOURCES cli_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
+  SOURCES cli_test.cpp cli_help_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
           project_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 

@@ -1,0 +1,451 @@
+// The commands on files that hold more than one model's worth: project (new, info) and
+// library (add, match, rig, list, remove, thumbnail).
+#include "app/cli_internal.h"
+
+#include "animation/clip_io.h"
+#include "app/project.h"
+#include "app/rig_report.h"
+#include "app/skeleton_library_store.h"
+#include "engine/file_io.h"
+#include "engine/image.h"
+#include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
+#include "engine/thumbnail.h"
+#include "skeleton/skeleton_io.h"
+#include "skeleton/skeleton_library.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+
+namespace a3d::cli {
+namespace {
+
+int run_project_info(const std::filesystem::path& input, bool json, std::ostream& out,
+                     std::ostream& err) {
+  const LoadedProject loaded = load_project(input);
+  const Project& p = loaded.project;
+  if (json) {
+    nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+    for (const ProjectClip& c : p.clips)
+      clips.push_back(
+          {{"name", c.name}, {"frames", c.clip.frame_count()}, {"keys", c.clip.key_count()}});
+    const nlohmann::ordered_json doc = {
+        {"project", input.string()},
+        {"mesh",
+         {{"name", p.mesh_name},
+          {"vertices", loaded.mesh.positions.size()},
+          {"faces", loaded.mesh.triangles.size()}}},
+        {"up_axis", up_axis_json(p.up_axis ? UpAxisChoice{*p.up_axis, "project", "saved with the project"}
+                                           : choose_up_axis({loaded.mesh, loaded.file_skeleton, loaded.file_up_axis}, std::nullopt))},
+        {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
+        {"weights", p.weights.has_value()},
+        {"clips", clips},
+        {"render",
+         {{"width", p.render.video.width},
+          {"height", p.render.video.height},
+          {"frame_rate", p.render.video.frame_rate},
+          {"codec", p.render.video.codec},
+          {"first_frame", p.render.first_frame},
+          {"last_frame", p.render.last_frame}}},
+        {"problems", loaded.problems},
+    };
+    out << doc.dump(2) << '\n';
+  } else {
+    out << input.string() << ": " << p.mesh_name << " (" << loaded.mesh.positions.size()
+        << " vertices), "
+        << (p.skeleton ? std::to_string(p.skeleton->joints.size()) + " joints" : "no skeleton")
+        << ", " << (p.weights ? "weights" : "no weights") << ", " << p.clips.size() << " clips\n";
+    for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
+  }
+  return kExitOk;
+}
+
+struct ProjectNewArgs {
+  std::filesystem::path input, output;
+  std::optional<std::filesystem::path> skel, weights_file, anim;
+  std::optional<UpAxis> up;
+  bool rig = false;
+  unsigned threads = 0;
+};
+
+int run_project_new(const ProjectNewArgs& a, std::ostream& out) {
+  Project project = project_from_mesh(a.input);
+  project.up_axis = a.up;
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(a.input, warnings);
+  if (a.rig) {
+    RigParams params;
+    params.threads = a.threads;
+    const RigResult result = run_rig_job(RigJob{&mesh, params}, a.input);
+    project.skeleton = result.skeleton;
+    project.weights = result.weights;
+  } else if (a.skel) {
+    RigFiles rig = read_rig_files(*a.skel, *a.weights_file, a.input, mesh.positions.size());
+    project.skeleton = std::move(rig.skeleton);
+    project.weights = std::move(rig.weights);
+  }
+  if (a.anim) project.clips.push_back({a.anim->stem().string(), read_clip(*a.anim)});
+  if (!project.clips.empty()) {
+    project.render.first_frame = project.clips[0].clip.first_frame;
+    project.render.last_frame = project.clips[0].clip.last_frame;
+    project.render.video.frame_rate = project.clips[0].clip.frame_rate;
+  }
+  writing([&] { save_project(a.output, project); });
+  out << a.output.string() << ": " << project.mesh_name << ", "
+      << (project.skeleton ? std::to_string(project.skeleton->joints.size()) + " joints"
+                           : "no skeleton")
+      << ", " << project.clips.size() << " clips\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_project(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() < 2) throw UsageError("project needs new or info");
+  const std::string& action = args[1];
+  if (action != "new" && action != "info")
+    throw UsageError("project takes new or info, not '" + action + "'");
+  std::optional<std::filesystem::path> input, output;
+  ProjectNewArgs a;
+  bool json = false;
+  ArgumentCursor cursor(args, 2, "project " + action);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--up") {
+      a.up = take_up_axis(cursor);
+    } else if (arg == "-o" || arg == "--out") {
+      output = cursor.value_of(arg);
+    } else if (arg == "--rig") {
+      a.rig = true;
+    } else if (arg == "--threads") {
+      a.threads = take_threads(cursor);
+    } else if (arg == "--skel") {
+      a.skel = cursor.value_of(arg);
+    } else if (arg == "--weights") {
+      a.weights_file = cursor.value_of(arg);
+    } else if (arg == "--anim") {
+      a.anim = cursor.value_of(arg);
+    } else if (arg == "--json") {
+      json = true;
+    } else if (is_option(arg)) {
+      cursor.unhandled(arg);
+    } else {
+      take_operand(input, arg, "project " + action + " takes one input");
+    }
+  }
+  if (!input)
+    throw UsageError(action == "new" ? "project new needs a MESH"
+                                     : "project info needs NAME.a3dproj");
+  if (action == "info") return run_project_info(*input, json, out, err);
+
+  if (!output) throw UsageError("project new needs -o NAME.a3dproj");
+  if (!is_project_path(*output)) throw UsageError("-o must name a folder ending in .a3dproj");
+  if (a.rig && a.skel) throw UsageError("--rig and --skel both give a skeleton: choose one");
+  if (a.skel.has_value() != a.weights_file.has_value())
+    throw UsageError("--skel and --weights go together");
+  a.input = *input;
+  a.output = *output;
+  return run_project_new(a, out);
+}
+
+namespace {
+
+// The library file: --library, else the user's data directory (created on first use).
+SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& given) {
+  std::filesystem::path file = given ? *given : default_library_path();
+  if (!given && !file.empty()) {
+    std::error_code ignored;
+    std::filesystem::create_directories(file.parent_path(), ignored);
+  }
+  return SkeletonLibraryStore(file);
+}
+
+nlohmann::ordered_json matches_json(const LibraryPlan& plan,
+                                    const std::vector<LibraryEntry>& entries, std::size_t top) {
+  nlohmann::ordered_json matches = nlohmann::ordered_json::array();
+  for (std::size_t r = 0; r < plan.ranked.size() && r < top; ++r) {
+    const LibraryEntry& entry = entries[plan.ranked[r].entry];
+    const bool used = std::find(plan.used.begin(), plan.used.end(), r) != plan.used.end();
+    matches.push_back({{"id", entry.id},
+                       {"name", entry.name},
+                       {"similarity", plan.ranked[r].similarity},
+                       {"used", used}});
+  }
+  return matches;
+}
+
+void print_matches(const LibraryPlan& plan, const std::vector<LibraryEntry>& entries,
+                   std::size_t top, std::ostream& out) {
+  for (std::size_t r = 0; r < plan.ranked.size() && r < top; ++r) {
+    const LibraryEntry& entry = entries[plan.ranked[r].entry];
+    const bool used = std::find(plan.used.begin(), plan.used.end(), r) != plan.used.end();
+    out << "  #" << std::left << std::setw(6) << entry.id << std::setw(28) << entry.name
+        << std::fixed << std::setprecision(6) << plan.ranked[r].similarity << std::defaultfloat
+        << (used ? "  used" : "") << '\n';
+  }
+}
+
+// What the library commands take; the table says which command takes which.
+struct LibraryArgs {
+  std::string command;  // "library add"
+  std::optional<std::filesystem::path> picture, library_file, skel, out_dir;
+  std::optional<std::string> operand, name;
+  bool json = false, add_computed = false;
+  std::size_t top = kDefaultMatchesShown;
+  LibraryParams params;
+  RigParams rig_params;  // the pipeline's, where a command runs it
+};
+
+LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::string& action) {
+  LibraryArgs a;
+  a.command = "library " + action;
+  ArgumentCursor cursor(args, 2, a.command);
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (arg == "--library") {
+      a.library_file = cursor.value_of(arg);
+    } else if (arg == "--json") {
+      a.json = true;
+    } else if (arg == "--skel") {
+      a.skel = cursor.value_of(arg);
+    } else if (arg == "--name") {
+      a.name = cursor.value_of(arg);
+    } else if (arg == "--out") {
+      a.out_dir = cursor.value_of(arg);
+    } else if (arg == "--add") {
+      a.add_computed = true;
+    } else if (arg == "-o") {
+      a.picture = cursor.value_of(arg);
+    } else if (arg == "--top") {
+      a.top = std::size_t(parse_positive_int(cursor.value_of(arg), arg));
+    } else if (arg == "--reuse-threshold") {
+      a.params.reuse_threshold = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--average-threshold") {
+      a.params.average_threshold = parse_number(cursor.value_of(arg), arg);
+    } else if (arg == "--threads") {
+      a.rig_params.threads = take_threads(cursor);
+    } else if (is_option(arg)) {
+      cursor.unhandled(arg);
+    } else if (a.operand || action == "list") {
+      throw UsageError(a.command +
+                       (action == "list"                              ? " takes no operand"
+                        : action == "remove" || action == "thumbnail" ? " takes one ID or NAME"
+                                                                      : " takes one MESH"));
+    } else {
+      a.operand = arg;
+    }
+  }
+  if (action != "list" && !a.operand)
+    throw UsageError(
+        a.command +
+        (action == "remove" || action == "thumbnail" ? " needs an ID or NAME" : " needs a MESH"));
+  if (action == "thumbnail" && !a.picture) throw UsageError("library thumbnail needs -o OUT.png");
+  if (action == "rig" && !a.out_dir) throw UsageError("library rig needs --out DIR");
+  if (const std::string problem = a.params.Validate(); !problem.empty())
+    throw UsageError("library: " + problem);
+  return a;
+}
+
+// The mesh a command adds or matches, and how its thumbnail stands. Read before the library is
+// opened, so a bad input is reported before the library is touched.
+struct LibraryMesh {
+  RawMesh mesh;
+  UpAxis up = UpAxis::kY;
+};
+
+LibraryMesh read_library_mesh(const std::filesystem::path& file, std::ostream& err) {
+  ImportedScene scene = read_command_scene(file, err);
+  const UpAxis up = choose_up_axis(scene, std::nullopt).axis;
+  return {std::move(scene.mesh), up};
+}
+
+// Stores the model with its skeleton and picture; gives back its id.
+std::int64_t add_to_library(SkeletonLibraryStore& store, const std::string& name,
+                            const std::filesystem::path& mesh_file,
+                            const ShapeDescriptor& descriptor, const Skeleton& skeleton,
+                            const LibraryMesh& model) {
+  const std::int64_t id = store.add(name, mesh_file.string(), descriptor,
+                                    normalize_skeleton(skeleton, descriptor),
+                                    int(model.mesh.positions.size()),
+                                    int(model.mesh.triangles.size()));
+  store.set_thumbnail(id, encode_png(render_thumbnail(model.mesh, model.up)));
+  return id;
+}
+
+int run_library_list(const LibraryArgs& a, std::ostream& out) {
+  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::vector<LibraryRecord> records = store.list();
+  if (a.json) {
+    nlohmann::ordered_json models = nlohmann::ordered_json::array();
+    for (const auto& r : records)
+      models.push_back({{"id", r.id},
+                        {"name", r.name},
+                        {"source", r.source},
+                        {"added", r.added},
+                        {"joints", r.joints},
+                        {"vertices", r.vertices},
+                        {"triangles", r.triangles},
+                        {"thumbnail", store.thumbnail(r.id).has_value()}});
+    out << nlohmann::ordered_json{{"library", store.file().string()}, {"models", models}}.dump(2)
+        << '\n';
+  } else {
+    out << store.file().string() << ": " << records.size() << " model"
+        << (records.size() == 1 ? "" : "s") << '\n';
+    for (const auto& r : records)
+      out << "  #" << std::left << std::setw(6) << r.id << std::setw(28) << r.name << r.joints
+          << " joints, from " << r.source << " (" << r.added << ")\n";
+  }
+  return kExitOk;
+}
+
+// The model named by ID or NAME; none is bad input naming the library.
+LibraryRecord find_model(const SkeletonLibraryStore& store, const std::string& id_or_name) {
+  const std::optional<LibraryRecord> record = store.find(id_or_name);
+  if (!record)
+    throw bad_input(store.file().string() + ": no model with id or name '" + id_or_name + "'");
+  return *record;
+}
+
+int run_library_thumbnail(const LibraryArgs& a, std::ostream& out) {
+  SkeletonLibraryStore store = open_library(a.library_file);
+  const LibraryRecord record = find_model(store, *a.operand);
+  const auto png = store.thumbnail(record.id);
+  if (!png)
+    throw bad_input(store.file().string() + ": model '" + record.name +
+                    "' has no picture (added by an older version)");
+  writing([&] {
+    write_file_atomically(
+        *a.picture, std::string_view(reinterpret_cast<const char*>(png->data()), png->size()));
+  });
+  out << a.picture->string() << ": the picture of #" << record.id << " '" << record.name
+      << "'\n";
+  return kExitOk;
+}
+
+int run_library_remove(const LibraryArgs& a, std::ostream& out) {
+  SkeletonLibraryStore store = open_library(a.library_file);
+  const LibraryRecord record = find_model(store, *a.operand);
+  store.remove(record.id);
+  out << "removed #" << record.id << " '" << record.name << "' from " << store.file().string()
+      << '\n';
+  return kExitOk;
+}
+
+int run_library_add(const LibraryArgs& a, std::ostream& out, std::ostream& err) {
+  const std::filesystem::path mesh_file = *a.operand;
+  const LibraryMesh model = read_library_mesh(mesh_file, err);
+  SkeletonLibraryStore store = open_library(a.library_file);
+  Skeleton skeleton;
+  if (a.skel) {
+    skeleton = read_skeleton(*a.skel);
+  } else {
+    RigParams params_no_weights = a.rig_params;
+    params_no_weights.skin_weights = false;
+    skeleton = run_rig_job(RigJob{&model.mesh, params_no_weights}, mesh_file).skeleton;
+  }
+  const ShapeDescriptor descriptor = compute_shape_descriptor(model.mesh);
+  const std::string model_name = a.name ? *a.name : mesh_file.stem().string();
+  const std::int64_t id = add_to_library(store, model_name, mesh_file, descriptor, skeleton, model);
+  out << "added #" << id << " '" << model_name << "' (" << skeleton.joints.size() << " joints"
+      << (a.skel ? ", from " + a.skel->string() : std::string(", rigged by the pipeline"))
+      << ") to " << store.file().string() << '\n';
+  return kExitOk;
+}
+
+int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err) {
+  const std::filesystem::path mesh_file = *a.operand;
+  const LibraryMesh model = read_library_mesh(mesh_file, err);
+  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::vector<LibraryEntry> entries = store.load_entries();
+  const Stopwatch matching;
+  const LibraryPlan plan =
+      plan_from_library(compute_shape_descriptor(model.mesh), entries, a.params, &model.mesh);
+  const double ms = matching.elapsed_ms();
+  if (a.json) {
+    nlohmann::ordered_json doc = {
+        {"file", mesh_file.string()},
+        {"library", store.file().string()},
+        {"models", entries.size()},
+        {"action", library_action_name(plan.action)},
+        {"reason", plan.reason},
+        {"outside_joints", plan.outside_joints},
+        {"reuse_threshold", a.params.reuse_threshold},
+        {"average_threshold", a.params.average_threshold},
+        {"matches", matches_json(plan, entries, a.top)},
+        {"match_ms", ms},
+    };
+    out << doc.dump(2) << '\n';
+  } else {
+    out << mesh_file.string() << " against " << entries.size() << " models in "
+        << store.file().string() << " (" << int(ms + 0.5) << " ms):\n";
+    print_matches(plan, entries, a.top, out);
+    out << library_action_name(plan.action) << ": " << plan.reason << '\n';
+  }
+  return kExitOk;
+}
+
+int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) {
+  const std::filesystem::path mesh_file = *a.operand;
+  const LibraryMesh model = read_library_mesh(mesh_file, err);
+  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::vector<LibraryEntry> entries = store.load_entries();
+  const LibraryRigJob job{&model.mesh, &entries, a.params, a.rig_params};
+  if (const std::string problem = job.Validate(); !problem.empty())
+    throw bad_input(mesh_file.string() + ": " + problem);
+  const LibraryRigResult result = run_rig_job(job, mesh_file);
+  const auto [skeleton_file, weights_file] =
+      write_rig_files(*a.out_dir, mesh_file.stem().string(), result.skeleton, result.weights);
+  std::optional<std::int64_t> added;
+  if (a.add_computed && result.computed)
+    added = add_to_library(store, mesh_file.stem().string(), mesh_file, result.descriptor,
+                           result.skeleton, model);
+  if (a.json) {
+    nlohmann::ordered_json doc = {
+        {"file", mesh_file.string()},
+        {"library", store.file().string()},
+        {"action", library_action_name(result.plan.action)},
+        {"reason", result.plan.reason},
+        {"outside_joints", result.plan.outside_joints},
+        {"matches", matches_json(result.plan, entries, a.top)},
+        {"skeleton", skeleton_file.string()},
+        {"weights", result.weights.vertices.empty() ? "" : weights_file.string()},
+        {"joints", result.skeleton.joints.size()},
+        {"match_ms", result.match_ms},
+        {"total_ms", result.total_ms},
+    };
+    if (added) doc["added_id"] = *added;
+    out << doc.dump(2) << '\n';
+  } else {
+    out << library_action_name(result.plan.action) << ": " << result.plan.reason << '\n';
+    out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "
+        << result.skeleton.bone_count() << " bones, in " << int(result.total_ms + 0.5) << " ms\n";
+    if (!result.weights.vertices.empty())
+      out << weights_file.string() << ": " << result.weights.vertices.size()
+          << " vertices bound to " << result.weights_report.influences << " joints\n";
+    if (added)
+      out << "added #" << *added << " '" << mesh_file.stem().string() << "' to "
+          << store.file().string() << '\n';
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_library(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() < 2) throw UsageError("library needs add, match, rig, list, remove or thumbnail");
+  const std::string& action = args[1];
+  if (action != "add" && action != "match" && action != "rig" && action != "list" &&
+      action != "remove" && action != "thumbnail")
+    throw UsageError("library takes add, match, rig, list, remove or thumbnail, not '" + action +
+                     "'");
+  const LibraryArgs a = parse_library_args(args, action);
+  if (action == "list") return run_library_list(a, out);
+  if (action == "thumbnail") return run_library_thumbnail(a, out);
+  if (action == "remove") return run_library_remove(a, out);
+  if (action == "add") return run_library_add(a, out, err);
+  if (action == "match") return run_library_match(a, out, err);
+  return run_library_rig(a, out, err);
+}
+
+}  // namespace a3d::cli
