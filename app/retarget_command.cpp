@@ -1,18 +1,14 @@
 #include "app/retarget_command.h"
 
 #include "engine/file_io.h"
+#include "engine/stopwatch.h"
 #include "engine/text_file.h"
 
 #include <algorithm>
-#include <chrono>
 #include <sstream>
 
 namespace a3d {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 int labelled_joints(const JointLabels& labels) {
   return int(std::count_if(labels.labels.begin(), labels.labels.end(),
@@ -59,16 +55,15 @@ MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton
                                const std::vector<std::pair<std::string, std::string>>& overrides,
                                bool flip_sides) {
   MotionRetarget result;
-  auto start = std::chrono::steady_clock::now();
+  Stopwatch stage;
   result.target_labels = label_joints(skeleton, {up_vector(up), flip_sides});
   result.source_labels = label_capture(motion);
   result.mapping = map_capture(skeleton, result.target_labels, motion, result.source_labels, overrides);
-  result.map_ms = ms_since(start);
-  start = std::chrono::steady_clock::now();
+  result.map_ms = stage.lap_ms();
   const RetargetJob job{&skeleton, &result.target_labels, up_vector(up), &motion, &result.mapping};
   if (const std::string problem = job.Validate(); !problem.empty()) throw std::invalid_argument(problem);
   result.clip = job.Run(&result.report);
-  result.retarget_ms = ms_since(start);
+  result.retarget_ms = stage.lap_ms();
   return result;
 }
 
