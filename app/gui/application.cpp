@@ -799,8 +799,8 @@ class Launch {
     load_graphs(state);
     load_rig_and_clip(state);
     mark_document_saved(state);  // what the command line opened is the unchanged document
-    if (request_.dialog == "record") open_record_dialog(state);
-    if (request_.dialog == "save-as") open_save_as_dialog(state);
+    if (request_.dialog == StartDialog::kRecord) open_record_dialog(state);
+    if (request_.dialog == StartDialog::kSaveAs) open_save_as_dialog(state);
     // A joint named on the command line can only be found once its rig is installed.
     selection_pending_ = opened_ && !request_.select.empty();
   }
@@ -843,9 +843,7 @@ class Launch {
       state.viewport_style.weights = shown("weights");
     }
     if (request.up && opened_) set_up_axis(state, *request.up);
-    if (request.view == "front") state.camera.set_view(OrbitCamera::View::kFront);
-    if (request.view == "right") state.camera.set_view(OrbitCamera::View::kRight);
-    if (request.view == "top") state.camera.set_view(OrbitCamera::View::kTop);
+    if (request.view) state.camera.set_view(*request.view);
   }
 
   void load_graphs(AppState& state) {

@@ -37,7 +37,8 @@ void draw_rig_controls(AppState& state) {
   if (ImGui::Checkbox("Automatic resolution", &automatic)) {
     const int last =
         state.document && state.document->rig ? state.document->rig->body.resolution : 0;
-    params.resolution = automatic ? 0 : std::clamp(last > 0 ? last : 128, 32, 384);
+    params.resolution = automatic ? 0 : std::clamp(last > 0 ? last : 128, kResolutionSliderRange.min,
+                                                       kResolutionSliderRange.max);
   }
   tooltip(
       "The grid follows the body's thickness: about seven voxels across its typical limb, "
@@ -45,7 +46,8 @@ void draw_rig_controls(AppState& state) {
   ImGui::BeginDisabled(automatic);
   ImGui::SetNextItemWidth(slider_width);
   int resolution = automatic ? 0 : params.resolution;
-  if (ImGui::SliderInt("Resolution", &resolution, 32, 384, automatic ? "Automatic" : "%d voxels") &&
+  if (ImGui::SliderInt("Resolution", &resolution, kResolutionSliderRange.min,
+                       kResolutionSliderRange.max, automatic ? "Automatic" : "%d voxels") &&
       !automatic)
     params.resolution = resolution;
   ImGui::EndDisabled();

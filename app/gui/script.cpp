@@ -182,8 +182,7 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     }
     if (command == "screenshot" && args.size() == 2 && args[1] != "viewport")
       fail("'screenshot FILE' takes 'viewport' or nothing after the file, not '" + args[1] + "'");
-    if (command == "view" && args[0] != "front" && args[0] != "right" && args[0] != "top" &&
-        args[0] != "all")
+    if (command == "view" && !parse_view(args[0]) && args[0] != "all")
       fail("'view' takes front, right, top or all, not '" + args[0] + "'");
     if (command == "frame-times" && !(args.size() == 1 && args[0] == "start") &&
         !(args.size() == 2 && args[0] == "save"))
@@ -350,9 +349,7 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     return {};
   }
   if (command == "view") {
-    if (args[0] == "front") state.camera.set_view(OrbitCamera::View::kFront);
-    if (args[0] == "right") state.camera.set_view(OrbitCamera::View::kRight);
-    if (args[0] == "top") state.camera.set_view(OrbitCamera::View::kTop);
+    if (const auto view = parse_view(args[0])) state.camera.set_view(*view);
     state.frame_all_requested = true;
     return {};
   }
@@ -562,11 +559,12 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     return {};
   }
   if (what == "label") {  // label JOINT LABEL [SIDE]
-    int joint = -1;
-    if (const std::string problem = joint_named(rest[0], joint); !problem.empty()) return problem;
+    int labelled = -1;
+    if (const std::string problem = joint_named(rest[0], labelled); !problem.empty())
+      return problem;
     const JointLabels& labels = current_joint_labels(state);
-    const std::string label = joint_label_name(labels.labels[std::size_t(joint)]);
-    const std::string side = body_side_name(labels.sides[std::size_t(joint)]);
+    const std::string label = joint_label_name(labels.labels[std::size_t(labelled)]);
+    const std::string side = body_side_name(labels.sides[std::size_t(labelled)]);
     if (label != rest[1] || (rest.size() > 2 && side != rest[2]))
       return "expected " + rest[0] + " to be " + (rest.size() > 2 ? rest[2] + " " : "") + rest[1] +
              ", it is " + side + " " + label;

@@ -326,9 +326,9 @@ void SceneRenderer::upload_grid() {
 
   std::vector<LineVertex> lines;
   const float y = grid_center_.y;
-  auto add_line = [&](glm::vec3 a, glm::vec3 b, glm::vec4 c) {
-    lines.push_back({{a.x, a.y, a.z}, {c.r, c.g, c.b, c.a}});
-    lines.push_back({{b.x, b.y, b.z}, {c.r, c.g, c.b, c.a}});
+  auto add_line = [&](glm::vec3 from, glm::vec3 to, glm::vec4 c) {
+    lines.push_back({{from.x, from.y, from.z}, {c.r, c.g, c.b, c.a}});
+    lines.push_back({{to.x, to.y, to.z}, {c.r, c.g, c.b, c.a}});
   };
   const glm::vec4 minor(0.55f, 0.55f, 0.58f, 0.35f);
   // Blender's axis colours: X red; the ground's other axis is the mesh's Z (blue) for a Y-up
