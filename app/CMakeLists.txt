@@ -5,6 +5,7 @@ add_library(a3d_store skeleton_library_store.cpp)
 target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 a3d_warnings)
 
 # The parts of the application that need no window: the command line, settings, the log.
+# a3d_media for the thumbnails, PNG files and video settings the commands and projects use.
 add_library(a3d_app_core
   cli.cpp
   app_log.cpp
@@ -15,13 +16,14 @@ add_library(a3d_app_core
   project.cpp
   gltf_export.cpp
 )
-target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
+target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_media a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
 target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
 
 if(ANIMATE3D_GUI)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
-  # The window, as a library so its commands (open, rig) can be tested without one.
+  # The window, as a library so its commands (open, rig) can be tested without one; a3d_media
+  # for its video export and screenshots.
   add_library(a3d_gui STATIC
     gui/application.cpp
     gui/edit_commands.cpp
@@ -41,7 +43,7 @@ if(ANIMATE3D_GUI)
     gui/library_panel.cpp
     gui/parts_panel.cpp
   )
-  target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_store a3d_render PkgConfig::IMGUI PkgConfig::GLFW
+  target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_store a3d_render a3d_media PkgConfig::IMGUI PkgConfig::GLFW
                                        Threads::Threads ${CMAKE_DL_LIBS} PRIVATE a3d_warnings)
   add_executable(animate3d main.cpp)
   target_link_libraries(animate3d PRIVATE a3d_gui a3d_warnings)

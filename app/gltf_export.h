@@ -35,7 +35,7 @@
 
 #include "animation/clip.h"
 #include "engine/gltf_writer.h"
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"

@@ -18,8 +18,8 @@
 
 #include "animation/clip.h"
 #include "engine/camera.h"
-#include "engine/mesh.h"
 #include "engine/mesh_io.h"
+#include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 #include "engine/video_encoder.h"
 #include "skeleton/skeleton.h"

@@ -1,8 +1,8 @@
 // What a rig run produced, as `animate3d rig --json` prints it and the pipeline panel shows it.
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/mesh_cleanup.h"
+#include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 #include "skeleton/joint_labels.h"
 #include "skeleton/part_roles.h"

@@ -1,5 +1,10 @@
+# engine/: meshes (plain RawMesh and the OpenMesh TriMesh), mesh files and scene import, mesh
+# reports and repair, the camera, strict text files, jobs. No OpenGL, no video, no images:
+# everything above it (skeleton/, animation/, their tests) links it alone.
 add_library(a3d_engine
+  raw_mesh.cpp
   mesh.cpp
+  loaded_mesh.cpp
   file_io.cpp
   mesh_io.cpp
   up_axis.cpp
@@ -10,21 +15,30 @@ add_library(a3d_engine
   mesh_cleanup.cpp
   mesh_parts.cpp
   line_graph.cpp
-  video_encoder.cpp
-  thumbnail.cpp
   camera.cpp
-  image.cpp
   text_file.cpp
   worker.cpp
   gltf_writer.cpp
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
+# Scene formats (glTF, FBX, COLLADA, ...) for scene_import.cpp; private, so assimp's headers
+# stay out of every other target. It stays in a3d_engine because mesh_io.cpp's
+# read_mesh_file, which every mesh reader goes through, hands those formats to it.
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads
+                                 PRIVATE nlohmann_json::nlohmann_json PkgConfig::ASSIMP a3d_warnings)
+
+# a3d_media: PNG files, AVI video and mesh thumbnails. Its own library so that FFmpeg and stb
+# (private to it) stay off the link and include lines of the engine, the skeleton pipeline,
+# the animation code and their tests; whatever writes pictures or video links it by name.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
-# Scene formats (glTF, FBX, COLLADA, ...) for scene_import.cpp; private, so assimp's headers
-# stay out of every other target.
-pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
-target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::FFMPEG PkgConfig::ASSIMP a3d_warnings)
+add_library(a3d_media
+  image.cpp
+  thumbnail.cpp
+  video_encoder.cpp
+)
+target_link_libraries(a3d_media PUBLIC a3d_engine PRIVATE PkgConfig::STB PkgConfig::FFMPEG a3d_warnings)
 
 if(ANIMATE3D_GUI)
   add_subdirectory(render)

@@ -8,7 +8,7 @@
 // coordinates while the figure stands upright. The pose (target, angles) is in that frame.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 
 #include <glm/mat4x4.hpp>

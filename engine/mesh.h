@@ -1,15 +1,13 @@
-// Meshes as Animate3D holds them.
-//
-// RawMesh is plain data: a file's content as read (positions, optional colours, triangles
-// after polygons were split), indexed exactly as the file indexed its vertices. Reports,
-// writers and the skeleton pipeline work on it. TriMesh is the runtime halfedge mesh
-// (OpenMesh) built from a RawMesh for rendering and surface queries.
+// The runtime halfedge mesh (OpenMesh) built from a RawMesh (engine/raw_mesh.h) for
+// rendering and surface queries. Only code that walks or draws the halfedge structure needs
+// this header; code that needs positions and triangles includes engine/raw_mesh.h and does
+// not compile OpenMesh.
 #pragma once
+
+#include "engine/raw_mesh.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <array>
-#include <glm/vec3.hpp>
-#include <string>
 #include <vector>
 
 namespace a3d {
@@ -19,23 +17,6 @@ struct MeshTraits : OpenMesh::DefaultTraits {
   FaceAttributes(OpenMesh::Attributes::Normal);
 };
 using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
-
-struct RawMesh {
-  std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> colors;  // empty, or one RGB in [0, 1] per position
-  std::vector<std::array<int, 3>> triangles;
-};
-
-struct BoundingBox {
-  glm::vec3 min{0.0f};
-  glm::vec3 max{0.0f};
-  glm::vec3 center() const { return 0.5f * (min + max); }
-  glm::vec3 size() const { return max - min; }
-  float diagonal() const;
-};
-
-// The box around every position (all zeros for no positions).
-BoundingBox compute_bounding_box(const std::vector<glm::vec3>& positions);
 
 // Builds the halfedge mesh with vertex and face normals. Vertex i of the result is vertex i
 // of `raw`. A triangle OpenMesh cannot attach (it would make an edge or vertex

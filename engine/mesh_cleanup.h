@@ -16,7 +16,7 @@
 // have distinct vertices 1.5e-5 of its size apart (CGAL's man.off), which must stay apart.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <cstddef>
 #include <vector>

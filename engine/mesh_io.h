@@ -14,7 +14,7 @@
 // element) is reported in the warnings.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "engine/text_file.h"
 #include "engine/up_axis.h"
 
@@ -80,22 +80,6 @@ ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::pat
 
 // The up axis for a mesh: the user's when given, else the file's, else guess_up_axis's.
 UpAxisChoice choose_up_axis(const ImportedScene& scene, std::optional<UpAxis> user);
-
-struct LoadedMesh {
-  std::filesystem::path file;
-  RawMesh raw;
-  TriMesh mesh;
-  std::vector<int> raw_vertex_of;  // per vertex of `mesh`, the vertex of `raw` it stands for
-  MeshWarnings warnings;
-  FileSkeleton file_skeleton;  // the artist's skeleton, when the file has bones
-  UpAxisChoice up_axis;        // the file's, or guessed from the shape
-};
-
-// read_raw_mesh followed by build_trimesh; split triangles are reported as a warning.
-LoadedMesh load_mesh(const std::filesystem::path& file);
-// The same for a mesh already read (from a project package, say); `file` names it.
-LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file);
-LoadedMesh loaded_mesh_from(ImportedScene scene, const std::filesystem::path& file);
 
 // Writes OFF or OBJ (by extension) atomically, with every coordinate written so that it
 // reads back bit for bit. Throws FileError.

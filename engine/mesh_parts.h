@@ -5,7 +5,7 @@
 // `animate3d rig --body` names them.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <cstddef>
 #include <vector>

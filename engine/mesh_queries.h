@@ -3,7 +3,7 @@
 // approximations: is a joint inside the body, how far is it from the skin.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <array>
 #include <cstdint>

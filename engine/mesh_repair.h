@@ -2,7 +2,7 @@
 // tests), applied to a copy: the user's mesh is never changed.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 namespace a3d {
 

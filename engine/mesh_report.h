@@ -1,7 +1,7 @@
 // What a mesh is made of: the figures `animate3d info` prints and the GUI shows on load.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <cstddef>
 #include <vector>

@@ -26,8 +26,8 @@
 // triangles) raises MeshReadError naming the file and the problem.
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/mesh_io.h"
+#include "engine/raw_mesh.h"
 
 #include <filesystem>
 #include <string>

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "engine/image.h"
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 
 namespace a3d {

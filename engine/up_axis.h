@@ -8,7 +8,7 @@
 // Axis, saved with the project) overrides both.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>

@@ -13,10 +13,10 @@
 // both see the same solid.
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/mesh_cleanup.h"
 #include "engine/mesh_parts.h"
 #include "engine/progress.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/part_roles.h"
 #include "skeleton/voxel_grid.h"
 

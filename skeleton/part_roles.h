@@ -26,9 +26,9 @@
 // The user can name the body instead (`animate3d rig --body`).
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/mesh_parts.h"
 #include "engine/progress.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/shape_frame.h"
 
 #include <glm/mat3x3.hpp>

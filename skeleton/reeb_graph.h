@@ -15,8 +15,8 @@
 // what the thesis counts as the MRG's joints; nothing keeps them inside the body.
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/progress.h"
+#include "engine/raw_mesh.h"
 
 #include <glm/vec3.hpp>
 #include <string>

@@ -15,7 +15,7 @@
 // throws Cancelled within 100 ms of `cancel` being set.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/body_solid.h"
 #include "skeleton/curve_graph.h"
 #include "skeleton/joints.h"

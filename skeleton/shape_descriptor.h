@@ -23,7 +23,7 @@
 // copy of itself at 1 within 1e-9 (D is exactly 0, P is 1 to rounding).
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/shape_frame.h"
 
 #include <array>

@@ -25,7 +25,7 @@
 // but an axis-aligned box or cylinder gets an axis-aligned frame.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>

@@ -19,8 +19,8 @@
 // (app/skeleton_library_store.h keeps them in SQLite).
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/progress.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/rig.h"
 #include "skeleton/shape_descriptor.h"
 #include "skeleton/skeleton.h"

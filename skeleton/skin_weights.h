@@ -23,8 +23,8 @@
 // touches nothing follows the bone nearest to it.
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/progress.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/voxel_grid.h"
 

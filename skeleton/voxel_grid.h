@@ -5,7 +5,7 @@
 // and is stored at index (z * size.y + y) * size.x + x.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/shape_frame.h"
 
 #include <array>

@@ -8,8 +8,8 @@
 // Each takes plain data and a Progress (reports 0-1 for its own work, throws Cancelled).
 #pragma once
 
-#include "engine/mesh.h"
 #include "engine/progress.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/voxel_grid.h"
 
 #include <cstdint>

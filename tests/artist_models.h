@@ -4,7 +4,7 @@
 // are the limb tips and which the major joints.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "engine/scene_import.h"
 
 #include <glm/mat3x3.hpp>

@@ -5,7 +5,7 @@
 // side by side (overlapping, not merged): the voxelizer must handle that.
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>

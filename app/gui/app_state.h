@@ -15,7 +15,7 @@
 #include "app/retarget_command.h"
 #include "engine/camera.h"
 #include "engine/line_graph.h"
-#include "engine/mesh_io.h"
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_report.h"
 #include "engine/render/scene_renderer.h"
 #include "engine/render/skeleton_renderer.h"

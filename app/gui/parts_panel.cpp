@@ -1,6 +1,7 @@
 #include "app/gui/parts_panel.h"
 
 #include "app/gui/application.h"
+#include "engine/mesh.h"
 #include "engine/mesh_cleanup.h"
 
 #include <imgui.h>

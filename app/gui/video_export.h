@@ -10,7 +10,7 @@
 #include "animation/clip.h"
 #include "animation/skinning.h"
 #include "engine/camera.h"
-#include "engine/mesh_io.h"
+#include "engine/loaded_mesh.h"
 #include "engine/render/scene_renderer.h"
 #include "engine/video_encoder.h"
 #include "skeleton/skeleton.h"

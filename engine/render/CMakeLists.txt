@@ -1,4 +1,6 @@
 find_package(OpenGL REQUIRED)
+# a3d_render: OpenGL drawing of meshes and skeletons, only in the window build. Its textures
+# and framebuffers trade in engine/image.h pictures, hence a3d_media.
 add_library(a3d_render
   gl_program.cpp
   framebuffer.cpp
@@ -6,4 +8,4 @@ add_library(a3d_render
   skeleton_renderer.cpp
   texture.cpp
 )
-target_link_libraries(a3d_render PUBLIC a3d_engine OpenGL::GL PRIVATE a3d_warnings)
+target_link_libraries(a3d_render PUBLIC a3d_engine a3d_media OpenGL::GL PRIVATE a3d_warnings)

@@ -6,7 +6,7 @@ a3d_add_unit_test(app_core_test
 
 # The skeleton library's SQLite file, concurrency and refusal of foreign files included.
 a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp
-  LIBS a3d_store PkgConfig::SQLITE3)
+  LIBS a3d_store a3d_media PkgConfig::SQLITE3)
 
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test
@@ -15,7 +15,7 @@ if(ANIMATE3D_GUI)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
   add_executable(image_check image_check.cpp)
-  target_link_libraries(image_check PRIVATE a3d_engine a3d_warnings)
+  target_link_libraries(image_check PRIVATE a3d_media a3d_warnings)
 
   set(screenshot_dir "${CMAKE_BINARY_DIR}/test-output")
   set(run_gui "${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh")

@@ -20,7 +20,7 @@ target_compile_definitions(bench_rig PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3
 # bench_results: docs/results.md (the MRG baseline, ours and CGAL side by side); run it
 # through tests/bench/make_results.sh, which also renders the pictures (`make results`).
 add_executable(bench_results bench_results.cpp)
-target_link_libraries(bench_results PRIVATE a3d_skeleton a3d_warnings)
+target_link_libraries(bench_results PRIVATE a3d_skeleton a3d_media a3d_warnings)
 target_compile_definitions(bench_results PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 # CGAL 5 otherwise warns at the end of configuring about the build type of every target.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
@@ -79,7 +79,7 @@ endif()
 # limb-tip recall, joint counts); run through tests/bench/make_artist_pictures.sh for the
 # pictures (`make artist`).
 add_executable(bench_artist bench_artist.cpp)
-target_link_libraries(bench_artist PRIVATE a3d_artist_models a3d_skeleton a3d_warnings)
+target_link_libraries(bench_artist PRIVATE a3d_artist_models a3d_skeleton a3d_media a3d_warnings)
 
 # bench_grid: skeleton quality and speed against the automatic grid's voxels per limb radius.
 add_executable(bench_grid bench_grid.cpp)

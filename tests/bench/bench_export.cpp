@@ -8,6 +8,7 @@
 #include "animation/clip.h"
 #include "app/gui/video_export.h"
 #include "engine/file_io.h"
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/video_encoder.h"
 #include "skeleton/rig.h"

@@ -5,6 +5,7 @@
 // also builds the OpenMesh TriMesh and its normals. OpenMesh's read_mesh fills the same
 // TriMesh type without normals, so the ratio (OpenMesh / ours with halfedge) is, if
 // anything, unfair to us.
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "tests/bench/bench_support.h"
 

@@ -3,7 +3,7 @@
 // rest of the benchmark compiles fast (and without CGAL when it is not installed).
 #pragma once
 
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 
 #include <cstddef>
 #include <glm/vec3.hpp>

@@ -11,7 +11,7 @@ a3d_add_unit_test(engine_mesh_repair_test SOURCES mesh_repair_test.cpp mesh_clea
 a3d_add_unit_test(engine_worker_test SOURCES worker_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_text_file_test SOURCES text_file_test.cpp line_graph_test.cpp LIBS a3d_engine)
 # AVI export, checked with ffprobe (Debian package ffmpeg, a test dependency only).
-a3d_add_unit_test(engine_video_encoder_test SOURCES video_encoder_test.cpp LIBS a3d_engine nlohmann_json::nlohmann_json)
+a3d_add_unit_test(engine_video_encoder_test SOURCES video_encoder_test.cpp LIBS a3d_media nlohmann_json::nlohmann_json)
 # Scene formats through assimp, on the rigged characters of Debian's assimp-testmodels.
 a3d_add_unit_test(engine_scene_import_test SOURCES scene_import_test.cpp LIBS a3d_engine)
 # Which way is up: what the file says, else the guess from the shape.

@@ -4,6 +4,7 @@
 #include "engine/mesh_io.h"
 
 #include "engine/file_io.h"
+#include "engine/loaded_mesh.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>

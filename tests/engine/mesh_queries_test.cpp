@@ -1,5 +1,6 @@
 #include "engine/mesh_queries.h"
 
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"

@@ -5,6 +5,7 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <algorithm>
 
 namespace a3d {
 namespace {

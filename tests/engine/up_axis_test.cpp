@@ -4,6 +4,7 @@
 #include "engine/up_axis.h"
 
 #include "engine/file_io.h"
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 
