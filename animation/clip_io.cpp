@@ -147,17 +147,11 @@ Clip parse_clip(std::string text, const std::filesystem::path& file, ClipFileKin
     clip.extrapolation = Extrapolation::kCycle;
   else
     reader.fail("extrapolation must be hold or cycle, not '" + reader.token(1) + "'");
-  reader.next_record("joints");
-  reader.expect_fields(2, "'joints'");
-  const long joints = reader.integer(1, "joint count");
+  const long joints = reader.next_count("joints", "joint count");
   if (joints < 0 || joints > 100000) reader.fail("joint count is out of range");
   std::unordered_set<std::string> names;
   for (long j = 0; j < joints; ++j) {
-    reader.next_record("joint");
-    reader.expect_fields(3, "a joint");
-    if (reader.integer(1, "joint index") != j)
-      reader.fail("joint " + reader.token(1) + " is out of order (expected " + std::to_string(j) +
-                  ")");
+    reader.next_row("joint", 3, "a joint", j);
     const std::string& name = reader.token(2);
     if (!is_valid_joint_name(name))
       reader.fail("joint name '" + name + "' must be 1-64 letters, digits, '_', '.' or '-'");

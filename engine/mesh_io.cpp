@@ -80,6 +80,14 @@ std::string_view decode_text(std::string_view text, std::string& storage) {
   return storage;
 }
 
+// What both readers start from: the file's text decoded as above, refused when it holds
+// nothing but blanks.
+std::string_view decode_mesh_text(std::string_view text, std::string& storage, const Context& ctx) {
+  text = decode_text(text, storage);
+  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  return text;
+}
+
 // Physical lines. "\n", "\r\n" and a lone "\r" (classic Mac OS) all end a line, so line
 // numbers in messages match what an editor shows. '#' starts a comment in both formats.
 class LineReader {
@@ -929,8 +937,7 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
                   MeshWarnings& warnings) {
   const Context ctx(file, warnings);
   std::string decoded;
-  text = decode_text(text, decoded);
-  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  text = decode_mesh_text(text, decoded, ctx);
   LineReader lines(text);
   const OffHeader header = read_off_header(lines, ctx);
 
@@ -975,8 +982,7 @@ RawMesh parse_obj(std::string_view text, const std::filesystem::path& file,
                   MeshWarnings& warnings) {
   const Context ctx(file, warnings);
   std::string decoded;
-  text = decode_text(text, decoded);
-  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  text = decode_mesh_text(text, decoded, ctx);
   return ObjParser(ctx).parse(text);
 }
 

@@ -131,6 +131,34 @@ void TextLineReader::next_record(const char* keyword) {
   expect_keyword(0, keyword);
 }
 
+long TextLineReader::next_count(const char* keyword, const char* what) {
+  next_record(keyword);
+  std::string record = "'";
+  record.append(keyword).append("'");
+  expect_fields(2, record.c_str());
+  return integer(1, what);
+}
+
+void TextLineReader::next_row(const char* keyword, std::size_t fields, const char* what,
+                              long index) {
+  next_record(keyword);
+  expect_fields(fields, what);
+  std::string index_name = keyword;
+  index_name.append(" index");
+  if (integer(1, index_name.c_str()) != index) {
+    std::string problem = keyword;
+    problem.append(" ").append(token(1)).append(" is out of order (expected ");
+    problem.append(std::to_string(index)).append(")");
+    fail(problem);
+  }
+}
+
+void TextLineReader::expect_end() {
+  next_record("end");
+  expect_fields(1, "'end'");
+  if (next()) fail("unexpected content after 'end'");
+}
+
 namespace {
 template <class T>
 void append_with_to_chars(std::string& out, T value) {

@@ -66,6 +66,14 @@ class TextLineReader {
   long integer(std::size_t i, const char* what) const;
   // Moves to the next line and checks it starts with `keyword`; throws at the end of file.
   void next_record(const char* keyword);
+  // The next line as `keyword COUNT` (a table's size); returns COUNT, `what` naming it in
+  // messages ("joint count"). The range is the caller's to check, in its format's words.
+  long next_count(const char* keyword, const char* what);
+  // The next line as the table row `keyword INDEX ...` of `fields` fields, `what` naming it
+  // ("a joint"); rows are numbered from 0 in order, so INDEX must be `index`.
+  void next_row(const char* keyword, std::size_t fields, const char* what, long index);
+  // The last line is `end` alone and nothing follows it.
+  void expect_end();
   // Reads the first line as `header` describes it and returns its version (1 to newest);
   // an empty file, another magic word, a wrong field count or an unknown version throws.
   long read_header(const TextFormatHeader& header);

@@ -36,20 +36,14 @@ Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
   reader.read_header({"animate3d_skeleton", "an Animate3D skeleton", "animate3d_skeleton VERSION",
                       "skeleton format version", kSkeletonFormatVersion});
 
-  reader.next_record("joints");
-  reader.expect_fields(2, "'joints'");
-  const long joint_count = reader.integer(1, "joint count");
+  const long joint_count = reader.next_count("joints", "joint count");
   if (joint_count < 0 || joint_count > 100000)
     reader.fail("joint count " + std::to_string(joint_count) + " is out of range");
 
   Skeleton skeleton;
   std::unordered_set<std::string> names;
   for (long i = 0; i < joint_count; ++i) {
-    reader.next_record("joint");
-    reader.expect_fields(8, "a joint");
-    if (reader.integer(1, "joint index") != i)
-      reader.fail("joint " + reader.token(1) + " is out of order (expected " + std::to_string(i) +
-                  ")");
+    reader.next_row("joint", 8, "a joint", i);
     Joint joint;
     joint.name = reader.token(2);
     if (!is_valid_joint_name(joint.name))
@@ -68,9 +62,7 @@ Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
     skeleton.joints.push_back(joint);
   }
 
-  reader.next_record("cut_bones");
-  reader.expect_fields(2, "'cut_bones'");
-  const long cut_count = reader.integer(1, "cut bone count");
+  const long cut_count = reader.next_count("cut_bones", "cut bone count");
   if (cut_count < 0 || cut_count > 100000) reader.fail("cut bone count is out of range");
   for (long i = 0; i < cut_count; ++i) {
     reader.next_record("cut");
@@ -82,9 +74,7 @@ Skeleton parse_skeleton(std::string text, const std::filesystem::path& file) {
     }
     skeleton.cut_bones.emplace_back(int(a), int(b));
   }
-  reader.next_record("end");
-  reader.expect_fields(1, "'end'");
-  if (reader.next()) reader.fail("unexpected content after 'end'");
+  reader.expect_end();
   return skeleton;
 }
 

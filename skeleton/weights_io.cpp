@@ -47,14 +47,10 @@ SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& fi
   reader.read_header({"animate3d_weights", "Animate3D skin weights", "animate3d_weights VERSION",
                       "weights format version", kWeightsFormatVersion});
 
-  reader.next_record("vertices");
-  reader.expect_fields(2, "'vertices'");
-  const long vertex_count = reader.integer(1, "vertex count");
+  const long vertex_count = reader.next_count("vertices", "vertex count");
   if (vertex_count < 0 || vertex_count > 100000000) reader.fail("vertex count is out of range");
 
-  reader.next_record("joints");
-  reader.expect_fields(2, "'joints'");
-  const long joint_count = reader.integer(1, "joint count");
+  const long joint_count = reader.next_count("joints", "joint count");
   if (joint_count < 0 || joint_count > long(skeleton.joints.size()))
     reader.fail("joint count " + std::to_string(joint_count) +
                 " is out of range (the skeleton has " + std::to_string(skeleton.joints.size()) +
@@ -65,11 +61,7 @@ SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& fi
   const std::vector<int> children = skeleton.child_counts();
   std::vector<int> skeleton_joint;
   for (long i = 0; i < joint_count; ++i) {
-    reader.next_record("joint");
-    reader.expect_fields(3, "a joint");
-    if (reader.integer(1, "joint index") != i)
-      reader.fail("joint " + reader.token(1) + " is out of order (expected " + std::to_string(i) +
-                  ")");
+    reader.next_row("joint", 3, "a joint", i);
     const auto found = by_name.find(reader.token(2));
     if (found == by_name.end())
       reader.fail("joint '" + reader.token(2) + "' is not in the skeleton");
@@ -110,9 +102,7 @@ SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& fi
     if (std::abs(sum - 1.0) > 1e-5)
       reader.fail("the weights sum to " + std::to_string(sum) + ", not 1");
   }
-  reader.next_record("end");
-  reader.expect_fields(1, "'end'");
-  if (reader.next()) reader.fail("unexpected content after 'end'");
+  reader.expect_end();
   return weights;
 }
 
