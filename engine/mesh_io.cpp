@@ -80,6 +80,14 @@ std::string_view decode_text(std::string_view text, std::string& storage) {
   return storage;
 }
 
+// What both readers start from: the file's text decoded as above, refused when it holds
+// nothing but blanks.
+std::string_view decode_mesh_text(std::string_view text, std::string& storage, const Context& ctx) {
+  text = decode_text(text, storage);
+  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  return text;
+}
+
 // Physical lines. "\n", "\r\n" and a lone "\r" (classic Mac OS) all end a line, so line
 // numbers in messages match what an editor shows. '#' starts a comment in both formats.
 class LineReader {
@@ -929,8 +937,7 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
                   MeshWarnings& warnings) {
   const Context ctx(file, warnings);
   std::string decoded;
-  text = decode_text(text, decoded);
-  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  text = decode_mesh_text(text, decoded, ctx);
   LineReader lines(text);
   const OffHeader header = read_off_header(lines, ctx);
 
@@ -975,8 +982,7 @@ RawMesh parse_obj(std::string_view text, const std::filesystem::path& file,
                   MeshWarnings& warnings) {
   const Context ctx(file, warnings);
   std::string decoded;
-  text = decode_text(text, decoded);
-  if (is_blank_text(text)) ctx.fail(0, "the file is empty");
+  text = decode_mesh_text(text, decoded, ctx);
   return ObjParser(ctx).parse(text);
 }
 
@@ -1042,36 +1048,6 @@ UpAxisChoice choose_up_axis(const ImportedScene& scene, std::optional<UpAxis> us
   if (user) return {*user, "user", "--up " + std::string(up_axis_name(*user))};
   if (scene.file_up_axis) return *scene.file_up_axis;
   return guess_up_axis(scene.mesh);
-}
-
-LoadedMesh load_mesh(const std::filesystem::path& file) {
-  MeshWarnings warnings;
-  LoadedMesh loaded = loaded_mesh_from(read_mesh_file(file, warnings), file);
-  loaded.warnings.insert(loaded.warnings.begin(), warnings.begin(), warnings.end());
-  return loaded;
-}
-
-LoadedMesh loaded_mesh_from(ImportedScene scene, const std::filesystem::path& file) {
-  LoadedMesh loaded = loaded_mesh_from(std::move(scene.mesh), file);
-  loaded.file_skeleton = std::move(scene.skeleton);
-  if (scene.file_up_axis) loaded.up_axis = *scene.file_up_axis;
-  return loaded;
-}
-
-LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file) {
-  LoadedMesh loaded;
-  loaded.file = file;
-  loaded.raw = std::move(raw);
-  int split = 0;
-  loaded.mesh = build_trimesh(loaded.raw, &split, &loaded.raw_vertex_of);
-  if (split > 0) {
-    loaded.warnings.push_back(located_message(
-        file, 0,
-        plural(split, "triangle") +
-            " would make an edge or vertex non-manifold; each got its own copies of its corners"));
-  }
-  loaded.up_axis = guess_up_axis(loaded.raw);
-  return loaded;
 }
 
 void write_mesh(const std::filesystem::path& file, const RawMesh& mesh) {

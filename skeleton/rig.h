@@ -16,7 +16,7 @@
 #pragma once
 
 #include "engine/error.h"
-#include "engine/mesh.h"
+#include "engine/raw_mesh.h"
 #include "skeleton/body_solid.h"
 #include "skeleton/curve_graph.h"
 #include "skeleton/joints.h"
