@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <stdexcept>
 
 namespace a3d {
@@ -146,6 +147,18 @@ struct Chain {
   std::vector<int> keys;  // size keys + 1: first joint of each label, then the chain's end
 };
 
+// Fills chain.keys from chain.joints: per label of `keys`, the index of its first joint with
+// that label (-1 when absent), then the chain's end.
+void find_chain_keys(Chain& chain, const JointLabels& labels, std::span<const JointLabel> keys) {
+  for (const JointLabel key : keys) {
+    int at = -1;
+    for (std::size_t k = 0; k < chain.joints.size() && at < 0; ++k)
+      if (labels.labels[std::size_t(chain.joints[k])] == key) at = int(k);
+    chain.keys.push_back(at);
+  }
+  chain.keys.push_back(int(chain.joints.size()) - 1);
+}
+
 Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, BodySide side,
                  const std::vector<JointLabel>& keys, bool include_end_children) {
   auto in_part = [&](int j) {
@@ -166,13 +179,7 @@ Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, 
         next = c;
     j = next;
   }
-  for (const JointLabel key : keys) {
-    int at = -1;
-    for (std::size_t k = 0; k < chain.joints.size() && at < 0; ++k)
-      if (labels.labels[std::size_t(chain.joints[k])] == key) at = int(k);
-    chain.keys.push_back(at);
-  }
-  chain.keys.push_back(int(chain.joints.size()) - 1);
+  find_chain_keys(chain, labels, keys);
   return chain;
 }
 
@@ -199,13 +206,9 @@ Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels)
     }
     j = next;
   }
-  for (const JointLabel key : {JointLabel::kPelvis, JointLabel::kChest, JointLabel::kNeck, JointLabel::kHead}) {
-    int at = -1;
-    for (std::size_t k = 0; k < chain.joints.size() && at < 0; ++k)
-      if (labels.labels[std::size_t(chain.joints[k])] == key) at = int(k);
-    chain.keys.push_back(at);
-  }
-  chain.keys.push_back(int(chain.joints.size()) - 1);
+  constexpr std::array<JointLabel, 4> kKeys = {JointLabel::kPelvis, JointLabel::kChest,
+                                               JointLabel::kNeck, JointLabel::kHead};
+  find_chain_keys(chain, labels, kKeys);
   return chain;
 }
 
@@ -582,7 +585,7 @@ std::string RetargetJob::Validate() const {
   return {};
 }
 
-Clip RetargetJob::Run(RetargetReport* report) const {
+Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
   if (const std::string problem = Validate(); !problem.empty()) throw std::invalid_argument(problem);
   const Skeleton& s = *target;
   const std::size_t n = s.joints.size();
@@ -611,7 +614,11 @@ Clip RetargetJob::Run(RetargetReport* report) const {
 
   // Where the capture puts each tied joint, at every frame.
   std::vector<std::vector<glm::dvec3>> goals(std::size_t(motion->frame_count), std::vector<glm::dvec3>(n));
+  // Progress: the capture's places 0-0.3, our poses 0.3-1.
+  const Progress placing = progress.sub(0.0f, 0.3f), posing = progress.sub(0.3f, 1.0f);
+  const float frames = float(motion->frame_count);
   for (int frame = 0; frame < motion->frame_count; ++frame) {
+    if (frame % 64 == 0) placing.step(float(frame) / frames);
     const std::vector<glm::dvec3> points = bvh_joint_positions(*motion, frame);
     for (std::size_t j = 0; j < n; ++j)
       if (anchor_of[j]) goals[std::size_t(frame)][j] = to_mesh(anchor_at(*anchor_of[j], points));
@@ -621,6 +628,7 @@ Clip RetargetJob::Run(RetargetReport* report) const {
   std::vector<glm::dquat> global(n);
   std::vector<glm::dvec3> held(legs.size(), glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
   for (int frame = 0; frame < motion->frame_count; ++frame) {
+    if (frame % 16 == 0) posing.step(float(frame) / frames);
     const std::vector<glm::dvec3>& goal = goals[std::size_t(frame)];
     Pose pose = Pose::rest(s);
     for (std::size_t j = 0; j < n; ++j) {
@@ -722,6 +730,7 @@ Clip RetargetJob::Run(RetargetReport* report) const {
     report->mean_foot_slide = planted > 0 ? slide_sum / planted : 0.0;
     report->max_foot_slide = slide_max;
   }
+  progress.update(1.0f);
   return clip;
 }
 

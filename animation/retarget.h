@@ -21,6 +21,7 @@
 
 #include "animation/bvh.h"
 #include "animation/clip.h"
+#include "engine/progress.h"
 #include "skeleton/joint_labels.h"
 #include "skeleton/skeleton.h"
 
@@ -73,7 +74,8 @@ struct RetargetJob {
   const RetargetMapping* mapping = nullptr;
 
   std::string Validate() const;  // empty when it can run
-  Clip Run(RetargetReport* report = nullptr) const;
+  // Throws std::invalid_argument when Validate() fails, and Cancelled.
+  Clip Run(const Progress& progress = {}, RetargetReport* report = nullptr) const;
 };
 
 // The capture's joints at `frame` (from 0) where Run puts them in our mesh's coordinates: to

@@ -67,7 +67,7 @@ MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton
   start = std::chrono::steady_clock::now();
   const RetargetJob job{&skeleton, &result.target_labels, up_vector(up), &motion, &result.mapping};
   if (const std::string problem = job.Validate(); !problem.empty()) throw std::invalid_argument(problem);
-  result.clip = job.Run(&result.report);
+  result.clip = job.Run({}, &result.report);
   result.retarget_ms = ms_since(start);
   return result;
 }

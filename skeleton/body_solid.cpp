@@ -2,6 +2,7 @@
 
 #include "engine/mesh_repair.h"
 #include "engine/union_find.h"
+#include "skeleton/parallel.h"
 #include "skeleton/shape_frame.h"
 #include "skeleton/voxel_skeleton.h"
 
@@ -192,9 +193,11 @@ int body_resolution(const BodySolid& body, double voxels_per_radius) {
                               voxels_per_radius);
 }
 
-SolidVoxels voxelize_body(const BodySolid& body, int resolution, const Progress& progress) {
-  SolidVoxels solid =
-      voxelize_solid(body.body, make_voxel_grid(body.body, body.frame, resolution), progress);
+SolidVoxels voxelize_body(const BodySolid& body, int resolution, const Progress& progress,
+                          unsigned threads) {
+  ThreadTeam team(threads);
+  SolidVoxels solid = voxelize_solid(body.body, make_voxel_grid(body.body, body.frame, resolution),
+                                     progress, &team);
   connect_solid(solid);
   return solid;
 }
@@ -204,8 +207,8 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   BodySolid body;
   body.clean = clean_mesh(mesh, params.weld_tolerance);
   const RawMesh& clean = body.clean.mesh;
-  ModelParts model =
-      find_model_parts(clean, params.roles, params.contact_resolution, progress.sub(0.0f, 0.3f));
+  ModelParts model = find_model_parts(clean, params.roles, params.contact_resolution,
+                                      progress.sub(0.0f, 0.3f), params.threads);
   body.parts = std::move(model.parts);
   body.shapes = std::move(model.shapes);
   body.roles = std::move(model.roles);
@@ -230,11 +233,12 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   // One closed part is its own body: its frame is already known (the same triangles).
   body.frame = body.roles.body_parts() == 1 && !open && heaviest >= 0
                    ? body.shapes[std::size_t(heaviest)].frame
-                   : compute_shape_frame(body.body);
+                   : compute_shape_frame(body.body, params.threads);
   body.resolution =
       params.resolution > 0 ? params.resolution : body_resolution(body, params.voxels_per_radius);
   const VoxelGrid grid = make_voxel_grid(body.body, body.frame, body.resolution);
-  body.solid = voxelize_solid(body.body, grid, progress.sub(0.3f, 0.95f));
+  ThreadTeam team(params.threads);
+  body.solid = voxelize_solid(body.body, grid, progress.sub(0.3f, 0.95f), &team);
   connect_solid(body.solid, 1.5, 1e-3, &body.connect);
   progress.step(1.0f);
   return body;

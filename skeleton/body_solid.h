@@ -56,6 +56,7 @@ struct BodySolidParams {
   double weld_tolerance = kDefaultWeldTolerance;  // of the diagonal
   int contact_resolution = kContactResolution;    // the grid the parts' contacts are found on
   PartRoleParams roles;
+  unsigned threads = 0;  // for the stages' thread teams; 0: one per hardware thread
 };
 
 struct BodySolid {
@@ -86,6 +87,7 @@ int body_resolution(const BodySolid& body, double voxels_per_radius);
 
 // The same body voxelized at another resolution, in the same frame, made one piece: the skin
 // weights' solid, which must keep apart limbs a coarser skeleton grid may fuse.
-SolidVoxels voxelize_body(const BodySolid& body, int resolution, const Progress& progress = {});
+SolidVoxels voxelize_body(const BodySolid& body, int resolution, const Progress& progress = {},
+                          unsigned threads = 0);
 
 }  // namespace a3d

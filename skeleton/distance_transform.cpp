@@ -81,13 +81,13 @@ void squared_distance_1d(std::uint32_t* line, std::ptrdiff_t stride, int n, Enve
 }  // namespace
 
 std::vector<std::uint32_t> squared_distance_transform(const SolidVoxels& solid,
-                                                      const Progress& progress) {
+                                                      const Progress& progress, unsigned threads) {
   progress.check();
   const glm::ivec3 size = solid.grid.size;
   const std::size_t nx = std::size_t(size.x), ny = std::size_t(size.y), nz = std::size_t(size.z);
   std::vector<std::uint32_t> d(solid.grid.count(), 0);
   if (d.empty()) return d;
-  ThreadTeam team;
+  ThreadTeam team(threads);
 
   // x: distance to the nearest outside voxel of the row (beyond the grid counts as outside).
   team.for_range(ny * nz, 256, [&](std::size_t begin, std::size_t end) {

@@ -89,6 +89,20 @@ std::vector<int> subtree(const Tree& tree, int child, int parent,
   return out;
 }
 
+// The branches hanging off `path`: for the path's k-th joint v and each neighbour c of it
+// that is neither on the path nor `blocked`, visit(k, v, c, the subtree below c). The path's
+// joints are added to `blocked` first, so no branch runs back along it.
+template <class Visit>
+void for_each_side_branch(const Tree& tree, const std::vector<int>& path,
+                          std::vector<char>& blocked, Visit&& visit) {
+  for (const int j : path) blocked[std::size_t(j)] = 1;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const int v = path[k];
+    for (const int c : tree.neighbours[std::size_t(v)])
+      if (!blocked[std::size_t(c)]) visit(k, v, c, subtree(tree, c, v, &blocked));
+  }
+}
+
 std::vector<int> path_between(const Tree& tree, int from, int to) {
   const Hanging h = hang(tree, from);
   std::vector<int> path;
@@ -367,21 +381,18 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     };
     std::vector<Branch> branches;
     std::vector<char> blocked = in_leg;
-    for (const int j : spine_path) blocked[std::size_t(j)] = 1;
-    for (std::size_t k = 0; k < spine_path.size(); ++k) {
-      const int v = spine_path[k];
-      for (const int c : tree.neighbours[std::size_t(v)]) {
-        if (blocked[std::size_t(c)]) continue;
-        const std::vector<int> joints = subtree(tree, c, v, &blocked);
-        double lateral = 0.0;
-        for (const int j : joints) {
-          const double d = glm::dot(tree.positions[std::size_t(j)] - tree.positions[std::size_t(pelvis)], across);
-          if (std::abs(d) > std::abs(lateral)) lateral = d;
-        }
-        const glm::dvec3 out_dir = lateral >= 0.0 ? across : -across;
-        branches.push_back({limb_below(tree, c, v, out_dir, &blocked), k, lateral});
-      }
-    }
+    for_each_side_branch(
+        tree, spine_path, blocked,
+        [&](std::size_t k, int v, int c, const std::vector<int>& joints) {
+          double lateral = 0.0;
+          for (const int j : joints) {
+            const double d = glm::dot(
+                tree.positions[std::size_t(j)] - tree.positions[std::size_t(pelvis)], across);
+            if (std::abs(d) > std::abs(lateral)) lateral = d;
+          }
+          const glm::dvec3 out_dir = lateral >= 0.0 ? across : -across;
+          branches.push_back({limb_below(tree, c, v, out_dir, &blocked), k, lateral});
+        });
     // The arms: two branches above the pelvis on opposite sides, of like length, as far out as
     // can be found.
     double best = 0.0;
@@ -491,20 +502,16 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     double weight[2] = {0.0, 0.0};
     std::vector<std::pair<Limb, int>> hanging;  // limb, the end it counts to
     std::vector<char> blocked = in_leg;
-    for (const int j : spine) blocked[std::size_t(j)] = 1;
-    for (std::size_t k = 0; k < spine.size(); ++k) {
-      const int v = spine[k];
-      for (const int c : tree.neighbours[std::size_t(v)]) {
-        if (blocked[std::size_t(c)]) continue;
-        const std::vector<int> joints = subtree(tree, c, v, &blocked);
-        double volume = 0.0;
-        for (const int j : joints) volume += std::pow(tree.radii[std::size_t(j)], 3.0);
-        const int end = 2 * k < spine.size() ? 0 : 1;
-        weight[end] += volume;
-        const glm::dvec3 away = unit_or(tree.positions[std::size_t(c)] - tree.positions[std::size_t(v)], up);
-        hanging.push_back({limb_below(tree, c, v, away, &blocked), end});
-      }
-    }
+    for_each_side_branch(
+        tree, spine, blocked, [&](std::size_t k, int v, int c, const std::vector<int>& joints) {
+          double volume = 0.0;
+          for (const int j : joints) volume += std::pow(tree.radii[std::size_t(j)], 3.0);
+          const int end = 2 * k < spine.size() ? 0 : 1;
+          weight[end] += volume;
+          const glm::dvec3 away =
+              unit_or(tree.positions[std::size_t(c)] - tree.positions[std::size_t(v)], up);
+          hanging.push_back({limb_below(tree, c, v, away, &blocked), end});
+        });
     const int front_end = weight[0] >= weight[1] ? 0 : 1;
     const int front = front_end == 0 ? g0 : g1, hind = front_end == 0 ? g1 : g0;
     pelvis = hind;

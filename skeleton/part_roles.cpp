@@ -115,7 +115,8 @@ int PartRoles::body_parts() const {
   return int(std::count(roles.begin(), roles.end(), PartRole::kBody));
 }
 
-std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts& parts) {
+std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts& parts,
+                                           unsigned threads) {
   std::vector<PartShape> shapes(parts.parts.size());
   std::vector<int> index(mesh.positions.size(), -1);
   for (std::size_t p = 0; p < parts.parts.size(); ++p) {
@@ -130,7 +131,7 @@ std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts&
       shape.cap_area = mesh_area(capped) - part.area;
       shape.volume = std::abs(mesh_signed_volume(capped));
     }
-    shape.frame = compute_shape_frame(own);
+    shape.frame = compute_shape_frame(own, threads);
     const ShapeFrame& frame = shape.frame;
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const glm::vec3& p3 : own.positions) {
@@ -164,11 +165,11 @@ std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts&
 
 PartContacts find_part_contacts(const RawMesh& mesh, const MeshParts& parts,
                                 const std::vector<PartShape>& shapes, int resolution,
-                                double max_gap, const Progress& progress) {
+                                double max_gap, const Progress& progress, unsigned threads) {
   PartContacts contacts;
   contacts.points.resize(parts.parts.size());
   if (parts.parts.size() < 2) return contacts;
-  const ShapeFrame frame = compute_shape_frame(mesh);
+  const ShapeFrame frame = compute_shape_frame(mesh, threads);
   VoxelGrid grid = make_voxel_grid(mesh, frame, resolution);
   const int gap_voxels = std::clamp(int(std::ceil(max_gap / grid.voxel_size)), 0, 12);
   grid = make_voxel_grid(mesh, frame, resolution, 2 + gap_voxels);
@@ -180,7 +181,7 @@ PartContacts find_part_contacts(const RawMesh& mesh, const MeshParts& parts,
   // Every part's voxels: those its surface passes through, and the solid of a part that
   // encloses volume (teeth inside a head touch it only through the head's solid).
   std::vector<std::vector<std::uint32_t>> occupied(parts.parts.size());
-  ThreadTeam team;
+  ThreadTeam team(threads);
   team.run(team.plan(parts.parts.size(), 1), [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<int> index(mesh.positions.size(), -1);
     for (std::size_t p = begin; p < end; ++p) {
@@ -483,10 +484,10 @@ PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
 }
 
 ModelParts find_model_parts(const RawMesh& clean, const PartRoleParams& params,
-                            int contact_resolution, const Progress& progress) {
+                            int contact_resolution, const Progress& progress, unsigned threads) {
   ModelParts model;
   model.parts = find_mesh_parts(clean);
-  model.shapes = measure_part_shapes(clean, model.parts);
+  model.shapes = measure_part_shapes(clean, model.parts, threads);
   progress.step(0.2f);
   PartContacts contacts;
   contacts.points.resize(model.parts.parts.size());
@@ -495,7 +496,7 @@ ModelParts find_model_parts(const RawMesh& clean, const PartRoleParams& params,
     double max_gap = 0.0;
     for (const PartShape& shape : model.shapes) max_gap = std::max(max_gap, shape.radius);
     contacts = find_part_contacts(clean, model.parts, model.shapes, contact_resolution, max_gap,
-                                  progress.sub(0.2f, 0.95f));
+                                  progress.sub(0.2f, 0.95f), threads);
   }
   model.roles = assign_part_roles(clean, model.parts, model.shapes, contacts, params);
   progress.step(1.0f);

@@ -54,7 +54,9 @@ struct PartShape {
   PartShapeKind kind = PartShapeKind::kBlob;
 };
 
-std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts& parts);
+// `threads` as for ThreadTeam (0: one per hardware thread), here and below.
+std::vector<PartShape> measure_part_shapes(const RawMesh& mesh, const MeshParts& parts,
+                                           unsigned threads = 0);
 
 struct PartContact {
   int a = -1, b = -1;  // a < b
@@ -73,7 +75,8 @@ struct PartContacts {
 // they come within `max_gap` (mesh units) of each other through empty voxels.
 PartContacts find_part_contacts(const RawMesh& mesh, const MeshParts& parts,
                                 const std::vector<PartShape>& shapes, int resolution,
-                                double max_gap, const Progress& progress = {});
+                                double max_gap, const Progress& progress = {},
+                                unsigned threads = 0);
 
 enum class PartRole { kBody, kAccessory, kProp };
 const char* part_role_name(PartRole role);  // "body", "accessory", "prop"
@@ -104,6 +107,6 @@ struct ModelParts {
 constexpr int kContactResolution = 64;
 ModelParts find_model_parts(const RawMesh& clean, const PartRoleParams& params,
                             int contact_resolution = kContactResolution,
-                            const Progress& progress = {});
+                            const Progress& progress = {}, unsigned threads = 0);
 
 }  // namespace a3d

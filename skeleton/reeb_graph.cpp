@@ -1,10 +1,10 @@
 #include "skeleton/reeb_graph.h"
 
+#include "engine/stopwatch.h"
 #include "engine/union_find.h"
 #include "skeleton/parallel.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -15,12 +15,6 @@
 
 namespace a3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // Numbers the sets 0, 1, ... in order of their smallest member; returns the count.
 std::size_t number_sets(UnionFind& sets, std::size_t count, std::vector<int>& label) {
@@ -490,17 +484,15 @@ MultiresolutionReebGraph MrgJob::Run(const Progress& progress) const {
   const std::string problem = Validate();
   if (!problem.empty()) throw std::invalid_argument(problem);
   MultiresolutionReebGraph graph;
-  const auto start = Clock::now();
-  Progress geodesic = progress;
-  geodesic.on_update = [&progress](float f) { progress.update(0.8f * f); };
-  graph.mu =
-      compute_geodesic_mapping_function(*mesh, params.base_points, geodesic, &graph.base_vertices);
-  graph.geodesic_ms = elapsed_ms(start);
-  const auto regions_start = Clock::now();
+  const Stopwatch total;
+  Stopwatch phase;
+  graph.mu = compute_geodesic_mapping_function(*mesh, params.base_points, progress.sub(0.0f, 0.8f),
+                                               &graph.base_vertices);
+  graph.geodesic_ms = phase.lap_ms();
   progress.step(0.8f);
-  graph.levels = compute_reeb_levels(*mesh, graph.mu, params.levels, progress);
-  graph.regions_ms = elapsed_ms(regions_start);
-  graph.total_ms = elapsed_ms(start);
+  graph.levels = compute_reeb_levels(*mesh, graph.mu, params.levels, progress.sub(0.8f, 1.0f));
+  graph.regions_ms = phase.elapsed_ms();
+  graph.total_ms = total.elapsed_ms();
   progress.update(1.0f);
   return graph;
 }

@@ -1,9 +1,9 @@
 #include "skeleton/rig.h"
 
 #include "engine/mesh_queries.h"
+#include "engine/stopwatch.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iterator>
 
@@ -12,12 +12,6 @@
 namespace a3d {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 BodySolidParams body_solid_params(const RigParams& params) {
   BodySolidParams out;
   out.resolution = params.resolution;
@@ -25,6 +19,7 @@ BodySolidParams body_solid_params(const RigParams& params) {
   out.weld_tolerance = params.weld_tolerance;
   out.roles.accessory_volume = params.accessory_volume;
   out.roles.body = params.body_parts;
+  out.threads = params.threads;
   return out;
 }
 
@@ -96,6 +91,14 @@ const char* rig_stage_name(RigStage stage) {
   return kNames[int(stage)];
 }
 
+RigStageFraction rig_stage_at(float overall) {
+  int stage = 0;
+  while (stage + 1 < kRigStageCount && overall >= kRigStageStart[std::size_t(stage + 1)]) ++stage;
+  const float from = kRigStageStart[std::size_t(stage)];
+  const float to = kRigStageStart[std::size_t(stage + 1)];
+  return {RigStage(stage), std::clamp((overall - from) / (to - from), 0.0f, 1.0f)};
+}
+
 std::string RigJob::Validate() const {
   if (!mesh) return "no mesh to rig";
   if (mesh->triangles.empty()) return "the mesh has no faces to rig";
@@ -133,27 +136,29 @@ std::string RigJob::Validate() const {
   return {};
 }
 
-RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
-                      const std::atomic<bool>* cancel) const {
+RigResult RigJob::Run(const Progress& progress) const {
   const std::string problem = Validate();
   if (!problem.empty()) throw std::invalid_argument(problem);
   RigResult result;
-  const auto start = Clock::now();
-  auto stage_progress = [&](RigStage stage) {
-    Progress progress;
-    progress.cancel_requested = cancel;
-    if (on_progress) progress.on_update = [&on_progress, stage](float f) { on_progress(stage, f); };
-    progress.step(0.0f);
-    return progress;
+  const Stopwatch total;
+  Stopwatch stage_clock;
+  // Each stage reports in its own range, from its start; a cancel that arrived while it ran
+  // is honoured before it reports its end.
+  auto begin_stage = [&](RigStage stage) {
+    const Progress piece =
+        progress.sub(kRigStageStart[std::size_t(stage)], kRigStageStart[std::size_t(stage) + 1]);
+    piece.step(0.0f);
+    stage_clock.restart();
+    return piece;
   };
-  auto finish = [&](RigStage stage, Clock::time_point stage_start) {
-    result.stage_ms[int(stage)] = elapsed_ms(stage_start);
-    if (on_progress) on_progress(stage, 1.0f);
+  auto finish = [&](RigStage stage, const Progress& piece) {
+    result.stage_ms[std::size_t(stage)] = stage_clock.elapsed_ms();
+    piece.check();
+    piece.update(1.0f);
   };
 
-  auto t = Clock::now();
-  Progress progress = stage_progress(RigStage::kVoxelize);
-  result.body = prepare_body_solid(*mesh, body_solid_params(params), progress);
+  Progress stage = begin_stage(RigStage::kVoxelize);
+  result.body = prepare_body_solid(*mesh, body_solid_params(params), stage);
   const SolidVoxels& solid = result.body.solid;
   result.grid = solid.grid;
   if (solid.inside_count == 0) {
@@ -161,56 +166,57 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
                    std::to_string(result.body.resolution) +
                    " (it is flat, or too thin for this resolution): there is nothing to rig");
   }
-  finish(RigStage::kVoxelize, t);
+  finish(RigStage::kVoxelize, stage);
 
-  t = Clock::now();
-  progress = stage_progress(RigStage::kDistance);
-  const std::vector<std::uint32_t> distance = squared_distance_transform(solid, progress);
-  finish(RigStage::kDistance, t);
+  stage = begin_stage(RigStage::kDistance);
+  const std::vector<std::uint32_t> distance =
+      squared_distance_transform(solid, stage, params.threads);
+  finish(RigStage::kDistance, stage);
 
-  t = Clock::now();
-  progress = stage_progress(RigStage::kThin);
-  result.thinned = thin_to_curve_skeleton(solid, distance, progress);
-  finish(RigStage::kThin, t);
+  stage = begin_stage(RigStage::kThin);
+  ThinningOptions thinning;
+  thinning.threads = params.threads;
+  result.thinned = thin_to_curve_skeleton(solid, distance, stage, thinning);
+  finish(RigStage::kThin, stage);
 
-  t = Clock::now();
-  progress = stage_progress(RigStage::kPrune);
+  stage = begin_stage(RigStage::kPrune);
   CurveSkeleton pruned = prune_branched_regions(result.thinned, &result.branched_regions);
-  progress.step(0.3f);
+  stage.step(0.3f);
   const int genus = result.body.genus;
-  pruned = close_spurious_loops(pruned, genus, params.loop_length, &result.loops_closed, progress);
-  progress.step(0.5f);
+  pruned = close_spurious_loops(pruned, genus, params.loop_length, &result.loops_closed, stage);
+  stage.step(0.5f);
   const double body_volume = double(solid.inside_count) * std::pow(result.grid.voxel_size, 3.0);
   pruned = remove_spurs(pruned, params.spur_length, params.min_limb_volume * body_volume,
-                        &result.spurs_removed, progress);
+                        &result.spurs_removed, stage);
   // Blunt extremities the thinning gave no branch (a head, a snout): big enough to be limbs.
   pruned = restore_blunt_limbs(pruned, solid, distance,
                                std::size_t(params.blunt_limb_volume * double(solid.inside_count)),
-                               &result.limbs_restored, progress);
+                               &result.limbs_restored, stage);
   // Spurs can hide a small loop behind them (fingers touching at the tips): look once more.
   int closed_after_spurs = 0;
-  pruned = close_spurious_loops(pruned, genus, params.loop_length, &closed_after_spurs, progress);
+  pruned = close_spurious_loops(pruned, genus, params.loop_length, &closed_after_spurs, stage);
   result.loops_closed += closed_after_spurs;
   result.pruned = std::move(pruned);
-  finish(RigStage::kPrune, t);
+  finish(RigStage::kPrune, stage);
 
-  t = Clock::now();
-  progress = stage_progress(RigStage::kJoints);
+  stage = begin_stage(RigStage::kJoints);
   result.branches = trace_branches(result.pruned, voxel_adjacency(result.pruned.points));
+  stage.step(0.2f);
   JointParams joint_params;
   joint_params.threshold = params.threshold;
   joint_params.use_radius_cue = params.radius_cue;
   joint_params.radius_dip = params.radius_dip;
   result.joint_graph = place_joints(result.pruned, result.branches, joint_params);
+  stage.step(0.6f);
   add_fold_tips(result.joint_graph);
   split_long_bones(result.joint_graph, params.max_bone_length * result.grid.voxel_size *
                                            double(result.body.resolution));
   limit_joint_count(result.joint_graph, params.min_joints, params.max_joints);
-  finish(RigStage::kJoints, t);
+  finish(RigStage::kJoints, stage);
 
-  t = Clock::now();
-  progress = stage_progress(RigStage::kHierarchy);
+  stage = begin_stage(RigStage::kHierarchy);
   result.skeleton = build_joint_hierarchy(result.joint_graph);
+  stage.step(0.5f);
   // A joint whose voxel is inside with inside neighbours all round is deeper than the voxel
   // grid can be wrong about; only the others are checked against the surface itself.
   const VoxelGrid& grid = result.grid;
@@ -225,24 +231,24 @@ RigResult RigJob::Run(const std::function<void(RigStage, float)>& on_progress,
             }
         return false;
       });
-  finish(RigStage::kHierarchy, t);
+  finish(RigStage::kHierarchy, stage);
 
-  t = Clock::now();
-  progress = stage_progress(RigStage::kWeights);
+  stage = begin_stage(RigStage::kWeights);
   if (params.skin_weights && result.skeleton.bone_count() > 0) {
     const int weights_resolution =
         params.resolution > 0 ? params.resolution
                               : body_resolution(result.body, params.weights_voxels_per_radius);
     if (weights_resolution != result.body.resolution)
       result.weights_solid =
-          voxelize_body(result.body, weights_resolution, progress.sub(0.0f, 0.2f));
-    result.weights =
-        bind_skin(*mesh, result.body, result.binding_solid(), result.skeleton, params.weights,
-                  progress.sub(0.2f, 1.0f), &result.weights_report, &result.part_joints);
+          voxelize_body(result.body, weights_resolution, stage.sub(0.0f, 0.2f), params.threads);
+    SkinWeightsParams weights = params.weights;
+    weights.threads = params.threads;
+    result.weights = bind_skin(*mesh, result.body, result.binding_solid(), result.skeleton, weights,
+                               stage.sub(0.2f, 1.0f), &result.weights_report, &result.part_joints);
   }
-  finish(RigStage::kWeights, t);
+  finish(RigStage::kWeights, stage);
 
-  result.total_ms = elapsed_ms(start);
+  result.total_ms = total.elapsed_ms();
   return result;
 }
 

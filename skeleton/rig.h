@@ -11,8 +11,10 @@
 //   7 weights      skin weights through the solid's interior, accessories and props rigid
 //                  (skin_weights.h), handed back per file vertex
 //
-// RigJob::Validate says what is wrong with the inputs; Run reports progress per stage and
-// throws Cancelled within 100 ms of `cancel` being set.
+// RigJob::Validate says what is wrong with the inputs; Run reports progress, each stage in its
+// own range (kRigStageStart), and throws Cancelled within 100 ms of the cancel being set; a
+// cancel is honoured by the stage it arrives in. Progress may be reported from worker threads
+// (the skin weights'). The results are the same for any thread count (RigParams::threads).
 #pragma once
 
 #include "engine/mesh.h"
@@ -54,11 +56,28 @@ struct RigParams {
   int min_joints = 12;          // a figure (four limb tips or more) gets at least this many joints
   int max_joints = 60;          // and no skeleton more (limit_joint_count)
   std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic
+  unsigned threads = 0;         // for every stage's thread team; 0: one per hardware thread
 };
 
 enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
 constexpr int kRigStageCount = 7;
 const char* rig_stage_name(RigStage stage);  // "voxelize", "distance_transform", ...
+
+// Where each stage reports within RigJob::Run's progress: stage s from kRigStageStart[s] to
+// kRigStageStart[s + 1], equal shares.
+constexpr std::array<float, kRigStageCount + 1> kRigStageStart = [] {
+  std::array<float, kRigStageCount + 1> start{};
+  for (int s = 0; s <= kRigStageCount; ++s) start[std::size_t(s)] = float(s) / kRigStageCount;
+  return start;
+}();
+
+// The stage an overall fraction of Run's progress falls in, and how far that stage is (0-1);
+// a stage's end is the next one's start.
+struct RigStageFraction {
+  RigStage stage = RigStage::kVoxelize;
+  float fraction = 0.0f;
+};
+RigStageFraction rig_stage_at(float overall);
 
 struct RigResult {
   BodySolid body;             // the clean mesh, its parts and their roles, the body's solid
@@ -92,8 +111,9 @@ class RigError : public std::runtime_error {
 };
 
 // Stage 1 as the skin weights see it: the body, at the weights' grid (the parameters it reads:
-// resolution, weights_voxels_per_radius, weld tolerance, accessory volume, body parts). What
-// the weights need to be computed again for a rig read from files, which keeps no solid.
+// resolution, weights_voxels_per_radius, weld tolerance, accessory volume, body parts,
+// threads). What the weights need to be computed again for a rig read from files, which keeps
+// no solid.
 BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params,
                            const Progress& progress = {});
 
@@ -115,8 +135,7 @@ struct RigJob {
   std::string Validate() const;
   // Throws std::invalid_argument when Validate() fails, RigError when the mesh turns out to
   // hold nothing to rig, and Cancelled.
-  RigResult Run(const std::function<void(RigStage, float)>& on_progress = {},
-                const std::atomic<bool>* cancel = nullptr) const;
+  RigResult Run(const Progress& progress = {}) const;
 };
 
 }  // namespace a3d

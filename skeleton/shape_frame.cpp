@@ -101,7 +101,8 @@ struct SurfaceMoments {
 // Exact area integrals of 1, x, x x^T and x (x) x (x) x over the triangles (linear
 // functions integrated against barycentric monomials), so the frame depends on the surface
 // and not on how it is sampled by vertices.
-SurfaceMoments surface_moments(const RawMesh& mesh, const std::vector<int>& triangles) {
+SurfaceMoments surface_moments(const RawMesh& mesh, const std::vector<int>& triangles,
+                               unsigned threads) {
   SurfaceMoments m;
   auto corners = [&](int t) {
     const auto& tri = mesh.triangles[std::size_t(t)];
@@ -137,7 +138,7 @@ SurfaceMoments surface_moments(const RawMesh& mesh, const std::vector<int>& tria
   constexpr std::size_t kPieces = 16;
   std::array<glm::dmat3, kPieces> second_of{};
   std::array<Tensor3, kPieces> third_of{};
-  ThreadTeam team;
+  ThreadTeam team(threads);
   team.run(plan_chunks(triangles.size(), 1024, kPieces),
            [&](std::size_t piece, std::size_t begin, std::size_t end) {
              glm::dmat3 second{0.0};
@@ -335,9 +336,9 @@ glm::dvec3 skewest_direction_in_plane(const glm::dvec3& p, const glm::dvec3& q,
 
 }  // namespace
 
-ShapeFrame compute_shape_frame(const RawMesh& mesh) {
+ShapeFrame compute_shape_frame(const RawMesh& mesh, unsigned threads) {
   const std::vector<int> triangles = distinct_triangles(mesh);
-  const SurfaceMoments m = surface_moments(mesh, triangles);
+  const SurfaceMoments m = surface_moments(mesh, triangles, threads);
   ShapeFrame frame;
   frame.origin = m.centroid;
   if (m.area == 0.0) return frame;  // nothing to measure: world axes at the centre

@@ -42,7 +42,8 @@ struct ShapeFrame {
   glm::dvec3 to_world(const glm::dvec3& local) const;
 };
 
-ShapeFrame compute_shape_frame(const RawMesh& mesh);
+// `threads` as for ThreadTeam (0: one per hardware thread); the frame does not depend on it.
+ShapeFrame compute_shape_frame(const RawMesh& mesh, unsigned threads = 0);
 
 // Indices, ascending, of the triangles the skeleton stages use: those with three in-range
 // corners at finite, pairwise different positions, keeping only the first of every group of

@@ -3,21 +3,15 @@
 #include "engine/mesh_queries.h"
 #include "engine/mesh_repair.h"
 #include "engine/mesh_report.h"
+#include "engine/stopwatch.h"
 #include "skeleton/voxel_skeleton.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 namespace a3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -176,53 +170,39 @@ std::string LibraryRigJob::Validate() const {
   return RigJob{mesh, rig}.Validate();
 }
 
-LibraryRigResult LibraryRigJob::Run(const std::function<void(float)>& on_progress,
-                                    const std::atomic<bool>* cancel) const {
+LibraryRigResult LibraryRigJob::Run(const Progress& progress) const {
   if (const std::string problem = Validate(); !problem.empty())
     throw std::invalid_argument(problem);
-  const auto start = Clock::now();
+  const Stopwatch clock;
   // Progress: matching 0-0.1, then the pipeline or the solid and weights 0.1-1.
-  auto part = [&](float from, float to) {
-    Progress progress;
-    progress.cancel_requested = cancel;
-    if (on_progress)
-      progress.on_update = [&on_progress, from, to](float f) {
-        on_progress(from + (to - from) * f);
-      };
-    return progress;
-  };
   LibraryRigResult result;
-  const Progress matching = part(0.0f, 0.1f);
   result.descriptor = compute_shape_descriptor(*mesh);
-  result.plan = plan_from_library(result.descriptor, *entries, library, mesh, matching);
-  result.match_ms = elapsed_ms(start);
+  result.plan =
+      plan_from_library(result.descriptor, *entries, library, mesh, progress.sub(0.0f, 0.1f));
+  result.match_ms = clock.elapsed_ms();
 
   if (result.plan.action == LibraryAction::kCompute) {
     result.computed = true;
-    const RigJob job{mesh, rig};
-    RigResult rigged = job.Run(
-        [&](RigStage stage, float f) {
-          if (on_progress)
-            on_progress(0.1f + 0.9f * (float(int(stage)) + f) / float(kRigStageCount));
-        },
-        cancel);
+    RigResult rigged = RigJob{mesh, rig}.Run(progress.sub(0.1f, 1.0f));
     result.skeleton = std::move(rigged.skeleton);
     result.weights = std::move(rigged.weights);
     result.weights_report = rigged.weights_report;
   } else {
     result.skeleton = result.plan.skeleton;
     if (rig.skin_weights && result.skeleton.bone_count() > 0) {
-      // The same solid RigJob binds through.
-      const BodySolid body = voxelize_for_rig(*mesh, rig, part(0.1f, 0.4f));
+      // Stage 1 as RigJob's weights see it, and the same stage 7.
+      const BodySolid body = voxelize_for_rig(*mesh, rig, progress.sub(0.1f, 0.4f));
       if (body.solid.inside_count == 0)
         throw RigError("the mesh encloses no volume at resolution " +
                        std::to_string(rig.resolution) + ": there is nothing to bind the skin to");
-      result.weights = bind_skin(*mesh, body, body.solid, result.skeleton, rig.weights,
-                                 part(0.4f, 1.0f), &result.weights_report);
+      SkinWeightsParams weights = rig.weights;
+      weights.threads = rig.threads;
+      result.weights = bind_skin(*mesh, body, body.solid, result.skeleton, weights,
+                                 progress.sub(0.4f, 1.0f), &result.weights_report);
     }
   }
-  if (on_progress) on_progress(1.0f);
-  result.total_ms = elapsed_ms(start);
+  progress.update(1.0f);
+  result.total_ms = clock.elapsed_ms();
   return result;
 }
 

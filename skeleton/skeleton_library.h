@@ -106,8 +106,7 @@ struct LibraryRigJob {
 
   std::string Validate() const;
   // Throws std::invalid_argument when Validate() fails, RigError and Cancelled.
-  LibraryRigResult Run(const std::function<void(float)>& on_progress = {},
-                       const std::atomic<bool>* cancel = nullptr) const;
+  LibraryRigResult Run(const Progress& progress = {}) const;
 };
 
 }  // namespace a3d

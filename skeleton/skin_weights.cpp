@@ -319,35 +319,52 @@ Influences find_influences(const Skeleton& skeleton) {
   return out;
 }
 
-// Phases 1 and 2: every inside voxel's nearest influences through the inside.
-std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
-                                              std::size_t influences, const VoxelGrid& grid,
-                                              const InsideVoxels& voxels,
-                                              const SkinWeightsParams& params, ThreadTeam& team,
-                                              const Progress& progress) {
-  const std::size_t n = voxels.grid_index.size();
-  std::vector<float> best(n, kFar);
-  std::vector<int> touched;
-  // 1: the nearest bone's distance everywhere, which bounds every influence's reach.
+// Every influence's seeds: the voxels along its bones (bone_seeds), in bone order.
+std::vector<std::vector<Seed>> influence_seeds(const std::vector<Bone>& bones,
+                                               std::size_t influences, const VoxelGrid& grid,
+                                               const InsideVoxels& voxels) {
   std::vector<std::vector<Seed>> seeds_of(influences);
   for (const Bone& bone : bones) {
     const auto seeds = bone_seeds(bone, grid, voxels);
     auto& list = seeds_of[std::size_t(bone.influence)];
     list.insert(list.end(), seeds.begin(), seeds.end());
   }
+  return seeds_of;
+}
+
+// Phase 1: one Dijkstra from all bones at once gives every inside voxel its nearest bone's
+// distance d1, and so the reach of every influence there: cutoff_factor * d1 + 2 voxels
+// (-1 where no bone's path arrives, which admits nothing).
+std::vector<float> influence_cutoffs(const InsideVoxels& voxels,
+                                     const std::vector<std::vector<Seed>>& seeds_of,
+                                     double cutoff_factor, const Progress& progress) {
+  const std::size_t n = voxels.grid_index.size();
+  std::vector<float> best(n, kFar);
+  std::vector<int> touched;
   std::vector<Seed> all_seeds;
   for (const auto& list : seeds_of) all_seeds.insert(all_seeds.end(), list.begin(), list.end());
-  std::vector<float> cutoff(n, -1.0f);  // unreached voxels admit nothing
+  std::vector<float> cutoff(n, -1.0f);
+  std::size_t settled = 0;
   voxel_dijkstra(voxels, all_seeds, nullptr, best, touched, progress, [&](int v, float d) {
-    cutoff[std::size_t(v)] = float(params.cutoff_factor) * d + 2.0f;
+    cutoff[std::size_t(v)] = float(cutoff_factor) * d + 2.0f;
+    // A voxel can be settled twice (see BucketQueue), so the count only nears n.
+    if (++settled % 16384 == 0) progress.update(std::min(0.99f, float(settled) / float(n)));
   });
-  progress.update(0.1f);
+  progress.step(1.0f);
+  return cutoff;
+}
 
-  // 2: each influence within its reach. A voxel that already holds kCandidates nearer
-  // influences admits no farther one, which keeps each search to the region where its influence
-  // still counts. The influences are dealt into a fixed number of groups searched side by side,
-  // each with its own candidates and cutoffs, merged in group order: the same result on any
-  // number of threads.
+// Phase 2: each influence searched within its reach, every inside voxel keeping its nearest
+// kCandidates influences. A voxel that already holds kCandidates nearer influences admits no
+// farther one, which keeps each search to the region where its influence still counts. The
+// influences are dealt into a fixed number of groups searched side by side, each with its own
+// candidates and cutoffs, merged in group order: the same result on any number of threads.
+std::vector<CandidateList> nearest_influences(const InsideVoxels& voxels,
+                                              const std::vector<std::vector<Seed>>& seeds_of,
+                                              const std::vector<float>& cutoff, ThreadTeam& team,
+                                              const Progress& progress) {
+  const std::size_t n = voxels.grid_index.size();
+  const std::size_t influences = seeds_of.size();
   std::vector<std::vector<CandidateList>> group_nearest(kInfluenceGroups);
   std::atomic<std::size_t> searched{0};
   team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups), [&](std::size_t, std::size_t first,
@@ -359,6 +376,9 @@ std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
       std::vector<CandidateList>& nearest = group_nearest[g];
       nearest.assign(n, CandidateList{});
       for (std::size_t i = g; i < influences; i += kInfluenceGroups) {
+        // A search far from the body's thick parts can be shorter than the Dijkstra's own
+        // check interval: one check per influence keeps a cancel prompt.
+        progress.check();
         voxel_dijkstra(voxels, seeds_of[i], &own_cutoff, own_best, own_touched, progress,
                        [&](int v, float d) {
                          CandidateList& list = nearest[std::size_t(v)];
@@ -367,16 +387,18 @@ std::vector<CandidateList> nearest_influences(const std::vector<Bone>& bones,
                            own_cutoff[std::size_t(v)] =
                                std::min(own_cutoff[std::size_t(v)], list.back().distance);
                        });
-        progress.update(0.1f + 0.7f * float(searched.fetch_add(1) + 1) / float(influences));
+        progress.update(float(searched.fetch_add(1) + 1) / float(influences));
       }
     }
   });
   std::vector<CandidateList> nearest = std::move(group_nearest[0]);
-  for (std::size_t g = 1; g < kInfluenceGroups; ++g)
+  for (std::size_t g = 1; g < kInfluenceGroups; ++g) {
+    progress.check();
     for (std::size_t v = 0; v < n; ++v)
       for (const Candidate& c : group_nearest[g][v])
         if (c.influence >= 0) insert_candidate(nearest[v], c.influence, c.distance);
-  progress.step(0.8f);
+  }
+  progress.step(1.0f);
   return nearest;
 }
 
@@ -481,81 +503,107 @@ int rigid_group_joint(const std::vector<int>& group, const RawMesh& mesh, const 
   return common.empty() ? chosen.front() : common.front();
 }
 
-}  // namespace
+// World coordinates to the grid's voxel coordinates (voxel centres at integers).
+glm::dvec3 to_voxel(const VoxelGrid& grid, const glm::dvec3& world) {
+  return (grid.frame.to_local(world) - grid.local_min) / grid.voxel_size - 0.5;
+}
 
-SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
-                                 const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
-                                 const SkinWeightsParams& params, const Progress& progress,
-                                 SkinWeightsReport* report, RigidGroups* rigid) {
-  if (inside.size() != grid.count())
-    throw std::invalid_argument("skin weights: the solid does not match its grid");
-  const Influences influences = find_influences(skeleton);
-  if (influences.joint_of.empty())
-    throw std::invalid_argument("skin weights: the skeleton has no bone");
-  const std::vector<int>& influence_of = influences.influence_of;
-  const std::vector<int>& joint_of = influences.joint_of;
-
-  auto to_voxel = [&grid](const glm::dvec3& world) {
-    return (grid.frame.to_local(world) - grid.local_min) / grid.voxel_size - 0.5;
-  };
+// Every bone in voxel coordinates, with the influence (its parent joint) that moves it.
+std::vector<Bone> voxel_bones(const Skeleton& skeleton, const Influences& influences,
+                              const VoxelGrid& grid) {
   std::vector<Bone> bones;
   for (const Joint& joint : skeleton.joints)
     if (joint.parent >= 0)
-      bones.push_back({to_voxel(skeleton.joints[std::size_t(joint.parent)].position),
-                       to_voxel(joint.position), influence_of[std::size_t(joint.parent)]});
+      bones.push_back({to_voxel(grid, skeleton.joints[std::size_t(joint.parent)].position),
+                       to_voxel(grid, joint.position),
+                       influences.influence_of[std::size_t(joint.parent)]});
+  return bones;
+}
 
-  const InsideVoxels voxels = number_inside_voxels(grid, inside);
-  // Phases 3 and 4 and the report are per vertex; every chunk writes only its own vertices.
-  ThreadTeam team;
-  constexpr std::size_t kVertexGrain = 1024;
-  const std::vector<CandidateList> nearest =
-      nearest_influences(bones, joint_of.size(), grid, voxels, params, team, progress);
-
-  // Rigid groups first: their vertices take no part in the smooth weights.
-  const std::size_t vertex_count = mesh.positions.size();
-  std::vector<int> rigid_joint(vertex_count, -1);
-  if (rigid) {
-    rigid->joints.assign(rigid->vertices.size(), -1);
-    const std::function<glm::dvec3(const glm::vec3&)> vertex_to_voxel = [&](const glm::vec3& p) {
-      return to_voxel(glm::dvec3(p));
-    };
-    for (std::size_t g = 0; g < rigid->vertices.size(); ++g) {
-      if (rigid->vertices[g].empty()) continue;
-      progress.check();
-      const int joint = rigid_group_joint(rigid->vertices[g], mesh, skeleton, influences, bones,
-                                          vertex_to_voxel, grid, voxels, nearest);
-      rigid->joints[g] = joint;
-      for (int v : rigid->vertices[g]) rigid_joint[std::size_t(v)] = joint;
-    }
+// Rigid groups, before phase 3: each group's joint (rigid_group_joint) into `rigid->joints`;
+// returned per vertex, the joint of its group, -1 for the vertices the smooth weights take.
+std::vector<int> bind_rigid_groups(const RawMesh& mesh, const Skeleton& skeleton,
+                                   const Influences& influences, const std::vector<Bone>& bones,
+                                   const VoxelGrid& grid, const InsideVoxels& voxels,
+                                   const std::vector<CandidateList>& nearest, RigidGroups* rigid,
+                                   const Progress& progress) {
+  std::vector<int> rigid_joint(mesh.positions.size(), -1);
+  if (!rigid) return rigid_joint;
+  rigid->joints.assign(rigid->vertices.size(), -1);
+  const std::function<glm::dvec3(const glm::vec3&)> vertex_to_voxel = [&](const glm::vec3& p) {
+    return to_voxel(grid, glm::dvec3(p));
+  };
+  for (std::size_t g = 0; g < rigid->vertices.size(); ++g) {
+    if (rigid->vertices[g].empty()) continue;
+    progress.check();
+    const int joint = rigid_group_joint(rigid->vertices[g], mesh, skeleton, influences, bones,
+                                        vertex_to_voxel, grid, voxels, nearest);
+    rigid->joints[g] = joint;
+    for (int v : rigid->vertices[g]) rigid_joint[std::size_t(v)] = joint;
   }
+  return rigid_joint;
+}
 
-  // 3: per vertex, the candidates of the inside voxels around it.
-  // Rigid and unbound vertices keep their one influence: no smoothing, no bleed.
-  std::vector<VertexCandidates> candidates(vertex_count);
-  std::vector<char> unbound(vertex_count, 0), fixed(vertex_count, 0);
+// Per vertex, its candidate influences; `fixed` (rigid or unbound) vertices keep their one
+// influence: no smoothing, no bleed.
+struct VertexBinding {
+  std::vector<VertexCandidates> candidates;
+  std::vector<char> unbound;  // no voxel path: bound to the nearest bone in a straight line
+  std::vector<char> fixed;
+};
+
+constexpr std::size_t kVertexGrain = 1024;
+
+// Phase 3: per vertex, the candidates of the inside voxels around it (point_candidates); a
+// rigid vertex takes its group's joint. Every chunk writes only its own vertices.
+VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bones,
+                                const Influences& influences, const std::vector<int>& rigid_joint,
+                                const VoxelGrid& grid, const InsideVoxels& voxels,
+                                const std::vector<CandidateList>& nearest, ThreadTeam& team,
+                                const Progress& progress) {
+  const std::size_t vertex_count = mesh.positions.size();
+  VertexBinding out;
+  out.candidates.resize(vertex_count);
+  out.unbound.assign(vertex_count, 0);
+  out.fixed.assign(vertex_count, 0);
+  std::atomic<std::size_t> done{0};
   team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
     std::vector<std::pair<double, int>> found;
     for (std::size_t v = begin; v < end; ++v) {
       if ((v - begin) % 4096 == 0) progress.check();
+      VertexCandidates& vc = out.candidates[v];
       if (rigid_joint[v] >= 0) {
-        candidates[v].influence[0] = influence_of[std::size_t(rigid_joint[v])];
-        candidates[v].distance[0] = 0.0;
-        candidates[v].count = 1;
-        fixed[v] = 1;
+        vc.influence[0] = influences.influence_of[std::size_t(rigid_joint[v])];
+        vc.distance[0] = 0.0;
+        vc.count = 1;
+        out.fixed[v] = 1;
         continue;
       }
-      const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
-      candidates[v] = point_candidates(p, 4, grid, voxels, nearest, found);
-      if (candidates[v].count == 0) {
-        // No voxel path: the nearest bone in a straight line.
-        candidates[v] = nearest_bone(p, bones);
-        unbound[v] = fixed[v] = 1;
+      const glm::dvec3 p = to_voxel(grid, glm::dvec3(mesh.positions[v]));
+      vc = point_candidates(p, 4, grid, voxels, nearest, found);
+      if (vc.count == 0) {
+        vc = nearest_bone(p, bones);
+        out.unbound[v] = out.fixed[v] = 1;
       }
     }
+    progress.update(float(done.fetch_add(end - begin) + (end - begin)) / float(vertex_count));
   });
-  progress.update(0.85f);
-  // 4: weights from distances, smoothed among each vertex's own candidates.
-  std::vector<std::array<double, kCandidates>> raw(vertex_count);
+  progress.step(1.0f);
+  return out;
+}
+
+using CandidateWeights = std::array<double, kCandidates>;  // per candidate of a vertex
+
+// Phase 4, first half: weight ~ (d1 / d)^falloff per candidate, normalised, then `smoothing`
+// rounds of averaging with the neighbouring vertices over the vertex's own candidates.
+std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& binding,
+                                                         const VertexNeighbours& neighbours,
+                                                         const SkinWeightsParams& params,
+                                                         ThreadTeam& team,
+                                                         const Progress& progress) {
+  const std::vector<VertexCandidates>& candidates = binding.candidates;
+  const std::size_t vertex_count = candidates.size();
+  std::vector<CandidateWeights> raw(vertex_count);
   team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
       const VertexCandidates& vc = candidates[v];
@@ -569,22 +617,21 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
       for (int k = 0; k < vc.count; ++k) raw[v][std::size_t(k)] /= sum;
     }
   });
-  const auto edges = mesh_edges(mesh);
-  const VertexNeighbours neighbours = vertex_neighbours(edges, vertex_count);
+  const float steps = float(params.smoothing + 1);
+  progress.step(1.0f / steps);
   auto weight_of = [&](std::size_t v, int influence) {
     const VertexCandidates& vc = candidates[v];
     for (int k = 0; k < vc.count; ++k)
       if (vc.influence[std::size_t(k)] == influence) return raw[v][std::size_t(k)];
     return 0.0;
   };
-  std::vector<std::array<double, kCandidates>> next(vertex_count);
+  std::vector<CandidateWeights> next(vertex_count);
   for (int round = 0; round < params.smoothing; ++round) {
-    progress.check();
     team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
       for (std::size_t v = begin; v < end; ++v) {
         next[v] = raw[v];
         const std::size_t first = neighbours.offsets[v], last = neighbours.offsets[v + 1];
-        if (first == last || fixed[v]) continue;
+        if (first == last || binding.fixed[v]) continue;
         const VertexCandidates& vc = candidates[v];
         double sum = 0.0;
         for (int k = 0; k < vc.count; ++k) {
@@ -600,13 +647,28 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
       }
     });
     raw.swap(next);
+    progress.step(float(round + 2) / steps);
   }
+  return raw;
+}
 
+// Phase 4, second half: the four largest candidate weights with the fifth's subtracted (so
+// an influence fades out instead of dropping), normalised in float so the stored weights
+// themselves sum to 1. `bleed_of` receives, per vertex, its weight on influences whose path
+// through the inside is longer than twice the straight line to their bones plus two voxels.
+SkinWeights strongest_influences(const RawMesh& mesh, const VertexBinding& binding,
+                                 const std::vector<CandidateWeights>& raw,
+                                 const std::vector<Bone>& bones, const Influences& influences,
+                                 const VoxelGrid& grid, ThreadTeam& team,
+                                 std::vector<double>& bleed_of, const Progress& progress) {
+  const std::vector<VertexCandidates>& candidates = binding.candidates;
+  const std::size_t vertex_count = candidates.size();
   SkinWeights weights;
   weights.vertices.resize(vertex_count);
-  std::vector<double> bleed_of(vertex_count, 0.0);
+  bleed_of.assign(vertex_count, 0.0);
   team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
+      if ((v - begin) % 4096 == 0) progress.check();
       const VertexCandidates& vc = candidates[v];
       std::array<std::pair<double, int>, kCandidates> order;
       for (int k = 0; k < vc.count; ++k) order[std::size_t(k)] = {raw[v][std::size_t(k)], k};
@@ -626,19 +688,19 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
             sum > 0.0 ? (order[std::size_t(k)].first - fade) / sum : (k == 0 ? 1.0 : 0.0);
         if (w <= 0.0) continue;
         const int c = order[std::size_t(k)].second;
-        out.joint[std::size_t(slot)] = joint_of[std::size_t(vc.influence[std::size_t(c)])];
+        out.joint[std::size_t(slot)] =
+            influences.joint_of[std::size_t(vc.influence[std::size_t(c)])];
         out.weight[std::size_t(slot)] = float(w);
         ++slot;
       }
-      // Normalised again in float, so the stored weights themselves sum to 1.
       float total = 0.0f;
       for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
       for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
 
-      if (!fixed[v]) {
-        const glm::dvec3 p = to_voxel(glm::dvec3(mesh.positions[v]));
+      if (!binding.fixed[v]) {
+        const glm::dvec3 p = to_voxel(grid, glm::dvec3(mesh.positions[v]));
         for (int k = 0; k < slot; ++k) {
-          const int influence = influence_of[std::size_t(out.joint[std::size_t(k)])];
+          const int influence = influences.influence_of[std::size_t(out.joint[std::size_t(k)])];
           double straight = INFINITY;
           for (const Bone& bone : bones)
             if (bone.influence == influence)
@@ -651,25 +713,76 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
       }
     }
   });
+  progress.step(1.0f);
+  return weights;
+}
+
+SkinWeightsReport weights_report(const SkinWeights& weights, const VertexBinding& binding,
+                                 const std::vector<int>& rigid_joint,
+                                 const std::vector<double>& bleed_of,
+                                 const std::vector<std::pair<int, int>>& edges,
+                                 std::size_t influences) {
+  const std::size_t vertex_count = weights.vertices.size();
+  SkinWeightsReport report;
+  report.influences = int(influences);
+  for (char u : binding.unbound) report.unbound_vertices += u;
+  for (int j : rigid_joint) report.rigid_vertices += j >= 0;
   double bleed = 0.0;  // summed in vertex order: the same on any number of threads
   for (double b : bleed_of) bleed += b;
-
-  if (report) {
-    *report = {};
-    report->influences = int(joint_of.size());
-    for (char u : unbound) report->unbound_vertices += u;
-    for (int j : rigid_joint) report->rigid_vertices += j >= 0;
-    report->bleed_fraction = vertex_count ? bleed / double(vertex_count) : 0.0;
-    report->smoothness_energy = edge_smoothness(edges, weights);
-    double total = 0.0;
-    for (const VertexInfluences& vi : weights.vertices) {
-      const int c = vi.count();
-      if (c > 0) ++report->influence_histogram[std::size_t(c - 1)];
-      report->max_influences = std::max(report->max_influences, c);
-      total += c;
-    }
-    report->avg_influences = vertex_count ? total / double(vertex_count) : 0.0;
+  report.bleed_fraction = vertex_count ? bleed / double(vertex_count) : 0.0;
+  report.smoothness_energy = edge_smoothness(edges, weights);
+  double total = 0.0;
+  for (const VertexInfluences& vi : weights.vertices) {
+    const int c = vi.count();
+    if (c > 0) ++report.influence_histogram[std::size_t(c - 1)];
+    report.max_influences = std::max(report.max_influences, c);
+    total += c;
   }
+  report.avg_influences = vertex_count ? total / double(vertex_count) : 0.0;
+  return report;
+}
+
+}  // namespace
+
+SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
+                                 const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
+                                 const SkinWeightsParams& params, const Progress& progress,
+                                 SkinWeightsReport* report, RigidGroups* rigid) {
+  if (inside.size() != grid.count())
+    throw std::invalid_argument("skin weights: the solid does not match its grid");
+  const Influences influences = find_influences(skeleton);
+  if (influences.joint_of.empty())
+    throw std::invalid_argument("skin weights: the skeleton has no bone");
+  auto phase = [&progress](int k) {  // phase k's share of the progress (1 to 4)
+    return progress.sub(kSkinWeightsPhaseStart[std::size_t(k - 1)],
+                        kSkinWeightsPhaseStart[std::size_t(k)]);
+  };
+  const std::vector<Bone> bones = voxel_bones(skeleton, influences, grid);
+  const InsideVoxels voxels = number_inside_voxels(grid, inside);
+  ThreadTeam team(params.threads);
+
+  const auto seeds_of = influence_seeds(bones, influences.joint_of.size(), grid, voxels);
+  const std::vector<float> cutoff =
+      influence_cutoffs(voxels, seeds_of, params.cutoff_factor, phase(1));
+  const std::vector<CandidateList> nearest =
+      nearest_influences(voxels, seeds_of, cutoff, team, phase(2));
+  // Rigid groups first: their vertices take no part in the smooth weights.
+  const std::vector<int> rigid_joint =
+      bind_rigid_groups(mesh, skeleton, influences, bones, grid, voxels, nearest, rigid, phase(3));
+  const VertexBinding binding = vertex_candidates(mesh, bones, influences, rigid_joint, grid,
+                                                  voxels, nearest, team, phase(3));
+  const auto edges = mesh_edges(mesh);
+  const Progress weighing = phase(4);
+  const float smoothing_share = float(params.smoothing + 1) / float(params.smoothing + 2);
+  const std::vector<CandidateWeights> raw =
+      smoothed_candidate_weights(binding, vertex_neighbours(edges, mesh.positions.size()), params,
+                                 team, weighing.sub(0.0f, smoothing_share));
+  std::vector<double> bleed_of;
+  SkinWeights weights = strongest_influences(mesh, binding, raw, bones, influences, grid, team,
+                                             bleed_of, weighing.sub(smoothing_share, 1.0f));
+  if (report)
+    *report =
+        weights_report(weights, binding, rigid_joint, bleed_of, edges, influences.joint_of.size());
   progress.update(1.0f);
   return weights;
 }

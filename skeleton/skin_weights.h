@@ -50,7 +50,14 @@ struct SkinWeightsParams {
   double falloff = 4.0;        // weight ~ (nearest distance / distance)^falloff
   double cutoff_factor = 3.0;  // an influence reaches this many times the nearest distance
   int smoothing = 6;           // rounds of neighbour averaging
+  unsigned threads = 0;        // 0: one per hardware thread (the weights do not depend on it)
 };
+
+// Where each phase reports within compute_skin_weights' progress: phase k (1 to 4, as above;
+// the rigid groups with phase 3) from kSkinWeightsPhaseStart[k - 1] to kSkinWeightsPhaseStart[k].
+// Every phase reports as it goes and honours a cancel before the next one starts; phase 2
+// reports from its worker threads, so `on_update` must be safe to call from several at once.
+constexpr std::array<float, 5> kSkinWeightsPhaseStart{0.0f, 0.1f, 0.8f, 0.85f, 1.0f};
 
 struct SkinWeightsReport {
   int influences = 0;        // joints with children

@@ -207,7 +207,7 @@ class Thinner {
       : solid_(solid),
         progress_(progress),
         options_(options),
-        team_(solid.inside_count >= kParallelFrom ? 0 : 1),
+        team_(solid.inside_count >= kParallelFrom ? options.threads : 1),
         squared_distance_(&squared_distance) {
     if (squared_distance.size() != solid.grid.count())
       throw std::invalid_argument("thin_to_curve_skeleton: distance map does not fit the grid");

@@ -39,8 +39,10 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
 // Squared distance, in voxel units, from each inside voxel's centre to the nearest outside
 // voxel's centre; 0 outside. Exact (Felzenszwalb-Huttenlocher, separable, linear time).
 // Voxels beyond the grid count as outside, so a solid touching the border is still finite.
+// `threads` as for ThreadTeam (0: one per hardware thread).
 std::vector<std::uint32_t> squared_distance_transform(const SolidVoxels& solid,
-                                                      const Progress& progress);
+                                                      const Progress& progress,
+                                                      unsigned threads = 0);
 
 struct CurveSkeleton {
   VoxelGrid grid;
@@ -80,6 +82,9 @@ struct ThinningOptions {
   // entirely. Both terms scale with the shape, not with the voxel size.
   double spur_radius_factor = 1.0;
   double spur_length_fraction = 0.02;
+  // For large solids (small ones run on one thread); 0: one per hardware thread. The result
+  // does not depend on it.
+  unsigned threads = 0;
 };
 
 // Every schedule and rule gives a one-voxel-thick result with the same topology: every

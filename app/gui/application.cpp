@@ -288,11 +288,15 @@ void start_rig(AppState& state) {
                      params = state.rig_params](const std::atomic<bool>& cancel) {
     try {
       const RigJob job{&mesh, params};
-      shared->result = job.Run(
-          [&shared](RigStage stage, float fraction) {
-            shared->progress[std::size_t(stage)].store(fraction, std::memory_order_relaxed);
-          },
-          &cancel);
+      Progress progress;
+      progress.cancel_requested = &cancel;
+      progress.on_update = [&shared](float overall) {
+        const RigStageFraction at = rig_stage_at(overall);
+        for (int stage = 0; stage < int(at.stage); ++stage)
+          shared->progress[std::size_t(stage)].store(1.0f, std::memory_order_relaxed);
+        shared->progress[std::size_t(at.stage)].store(at.fraction, std::memory_order_relaxed);
+      };
+      shared->result = job.Run(progress);
     } catch (const Cancelled&) {
       shared->cancelled = true;
     } catch (const std::exception& error) {

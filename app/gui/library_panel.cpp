@@ -78,11 +78,12 @@ bool use_library_match(AppState& state, std::size_t rank) {
                         rig = state.rig_params](const std::atomic<bool>& cancel) {
     try {
       const LibraryRigJob job{&mesh, &entries, params, rig};
-      shared->rig = job.Run(
-          [&shared](float fraction) {
-            shared->progress.store(fraction, std::memory_order_relaxed);
-          },
-          &cancel);
+      Progress progress;
+      progress.cancel_requested = &cancel;
+      progress.on_update = [&shared](float fraction) {
+        shared->progress.store(fraction, std::memory_order_relaxed);
+      };
+      shared->rig = job.Run(progress);
     } catch (const Cancelled&) {
       shared->cancelled = true;
     } catch (const std::exception& error) {

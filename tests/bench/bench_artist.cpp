@@ -22,6 +22,7 @@
 #include "engine/line_graph.h"
 #include "engine/mesh_queries.h"
 #include "engine/scene_import.h"
+#include "engine/stopwatch.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/skeleton_metrics.h"
@@ -31,7 +32,6 @@
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -52,12 +52,6 @@ constexpr double kCdJ2JTarget = 0.04;
 constexpr double kTipRecallTarget = 0.90;
 constexpr double kTipRadius = 0.10;  // of the diagonal
 constexpr double kJointRatioLow = 0.5, kJointRatioHigh = 1.5;
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // Corners at the very same position merged: what a triangle soup needs before a pipeline
 // that caps boundary loops sees it. Only for the second table, which asks what the rig would
@@ -117,7 +111,7 @@ struct Comparison {
 Comparison compare(const RawMesh& mesh, const std::optional<Artist>& artist, const ModelCase& c,
                    double diagonal) {
   Comparison result;
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   RigResult rig;
   try {
     rig = RigJob{&mesh, RigParams{}}.Run();
@@ -125,7 +119,7 @@ Comparison compare(const RawMesh& mesh, const std::optional<Artist>& artist, con
     result.failure = error.what();
     return result;
   }
-  result.rig_ms = ms_since(start);
+  result.rig_ms = start.elapsed_ms();
   result.rigged = true;
   result.skeleton = rig.skeleton;
   result.weights = rig.weights;
@@ -241,9 +235,9 @@ int run(int argc, char** argv) {
   std::string imported_table = kHeader, welded_table = kHeader, sources;
   for (const ModelCase& c : test::model_cases()) {
     MeshWarnings warnings;
-    const Clock::time_point read_start = Clock::now();
+    const Stopwatch read_start;
     const ImportedScene scene = read_scene(models / c.model, warnings);
-    const double read_ms = ms_since(read_start);
+    const double read_ms = read_start.elapsed_ms();
     const RawMesh& mesh = scene.mesh;
     const double diagonal = compute_bounding_box(mesh.positions).diagonal();
 

@@ -5,11 +5,11 @@
 #include "animation/bvh.h"
 #include "animation/retarget.h"
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "engine/text_file.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_support.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -23,10 +23,9 @@ template <typename Work>
 double median_ms(Work work) {
   std::vector<double> times;
   for (int run = 0; run < kRuns; ++run) {
-    const auto start = std::chrono::steady_clock::now();
+    const a3d::Stopwatch clock;
     work();
-    const auto stop = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+    times.push_back(clock.elapsed_ms());
   }
   return a3d::bench::median(times);
 }
@@ -114,11 +113,11 @@ int main(int argc, char** argv) {
   a3d::Clip clip;
   const double run_ms = median_ms([&] { clip = job.Run(); });
   a3d::RetargetReport report;
-  job.Run(&report);
+  job.Run({}, &report);
   std::printf("\n| retarget onto man.off (%zu joints) | frames | label and map ms | clip ms | "
               "with the report ms | mean bone angle |\n|---|---:|---:|---:|---:|---:|\n",
               skeleton.joints.size());
-  const double report_ms = median_ms([&] { job.Run(&report); });
+  const double report_ms = median_ms([&] { job.Run({}, &report); });
   std::printf("| 2000 frames of %s | %d | %.2f | %.1f | %.1f | %.2f deg |\n", file.filename().c_str(),
               clip.frame_count(), map_ms, run_ms, report_ms, report.mean_bone_angle_deg);
   return 0;

@@ -9,6 +9,7 @@
 #include "app/gui/video_export.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "engine/video_encoder.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_clips.h"
@@ -17,19 +18,12 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include <chrono>
 #include <cstdio>
 #include <random>
 #include <string>
 
 namespace a3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 int run(const std::string& meshes, int frames, const std::string& codec) {
   MeshWarnings warnings;
@@ -69,10 +63,10 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
   camera.frame(compute_bounding_box(mesh.raw.positions), 1280.0f / 720.0f);
   job.camera = camera.pose();
 
-  auto start = Clock::now();
+  Stopwatch start;
   VideoExport video(job);
   video.finish();
-  const double ours_s = seconds_since(start);
+  const double ours_s = start.elapsed_seconds();
   const VideoExportTimings t = video.timings();
 
   // The same frames for FFmpeg's encoder alone: rendered again into an uncompressed AVI and
@@ -92,12 +86,12 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
   {
     const std::string frames_data = read_file(dir / "frames.rgba");
     const std::size_t frame_bytes = 1280u * 720u * 4u;
-    start = Clock::now();
+    start.restart();
     VideoEncoder encoder(dir / "alone.avi", job.video);
     for (std::size_t offset = 0; offset + frame_bytes <= frames_data.size(); offset += frame_bytes)
       encoder.add_frame(reinterpret_cast<const std::uint8_t*>(frames_data.data() + offset));
     encoder.finish();
-    encoder_alone_s = seconds_since(start);
+    encoder_alone_s = start.elapsed_seconds();
   }
   const int qscale = 2 + 29 * (100 - job.video.quality) / 99;
   const std::string encode =
@@ -105,17 +99,17 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
       (dir / "frames.rgba").string() + "' -c:v " + codec +
       (codec == "mpeg4" || codec == "mjpeg" ? " -q:v " + std::to_string(qscale) : "") +
       " -threads 1 '" + (dir / "ffmpeg.avi").string() + "'";
-  start = Clock::now();
+  start.restart();
   if (std::system(encode.c_str()) != 0) return 1;
-  const double ffmpeg_s = seconds_since(start);
+  const double ffmpeg_s = start.elapsed_seconds();
   const std::string encode_all =
       "ffmpeg -v error -y -f rawvideo -pix_fmt rgba -s 1280x720 -r 24 -i '" +
       (dir / "frames.rgba").string() + "' -c:v " + codec +
       (codec == "mpeg4" || codec == "mjpeg" ? " -q:v " + std::to_string(qscale) : "") + " '" +
       (dir / "ffmpeg.avi").string() + "'";
-  start = Clock::now();
+  start.restart();
   if (std::system(encode_all.c_str()) != 0) return 1;
-  const double ffmpeg_threads_s = seconds_since(start);
+  const double ffmpeg_threads_s = start.elapsed_seconds();
 
   const double n = frames;
   std::printf("| %s, %d frames 1280x720 | ms a frame |\n|---|---:|\n", codec.c_str(), frames);

@@ -14,7 +14,6 @@
 #include "skeleton/skeleton_metrics.h"
 #include "tests/bench/bench_support.h"
 
-#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>

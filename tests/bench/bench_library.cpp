@@ -10,24 +10,18 @@
 #include "app/skeleton_library_store.h"
 #include "bench_support.h"
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_library.h"
 
 #include <unistd.h>
-#include <chrono>
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <random>
 
 using namespace a3d;
-using Clock = std::chrono::steady_clock;
-
 namespace {
-
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 glm::mat4 random_variant(std::mt19937& rng, float size) {
   std::normal_distribution<float> normal;
@@ -62,7 +56,7 @@ int main(int argc, char** argv) {
                                      ("bench_library_" + std::to_string(getpid()) + ".sqlite");
   std::filesystem::remove(file);
   std::mt19937 rng(2009);
-  const auto build_start = Clock::now();
+  const a3d::Stopwatch build_start;
   {
     SkeletonLibraryStore store(file);
     for (int i = 0; i < count; ++i) {
@@ -83,7 +77,7 @@ int main(int argc, char** argv) {
                 int(variant.triangles.size()));
     }
   }
-  const double build_s = ms_since(build_start) / 1000.0;
+  const double build_s = build_start.elapsed_ms() / 1000.0;
   std::printf("library: %d entries in %s (%.1f MB), built in %.1f s\n", count, file.c_str(),
               double(std::filesystem::file_size(file)) / 1e6, build_s);
   std::printf(
@@ -96,16 +90,16 @@ int main(int argc, char** argv) {
     LibraryPlan plan;
     std::vector<LibraryEntry> entries;
     for (int repeat = 0; repeat < 3; ++repeat) {
-      auto t = Clock::now();
+      a3d::Stopwatch t;
       const ShapeDescriptor d = compute_shape_descriptor(meshes[k]);
-      descriptor_ms.push_back(ms_since(t));
-      t = Clock::now();
+      descriptor_ms.push_back(t.elapsed_ms());
+      t.restart();
       SkeletonLibraryStore store(file);
       entries = store.load_entries();
-      load_ms.push_back(ms_since(t));
-      t = Clock::now();
+      load_ms.push_back(t.elapsed_ms());
+      t.restart();
       plan = plan_from_library(d, entries, {}, &meshes[k]);
-      plan_ms.push_back(ms_since(t));
+      plan_ms.push_back(t.elapsed_ms());
     }
     const double library_ms =
         bench::median(descriptor_ms) + bench::median(load_ms) + bench::median(plan_ms);

@@ -6,11 +6,11 @@
 // TriMesh type without normals, so the ratio (OpenMesh / ours with halfedge) is, if
 // anything, unfair to us.
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "tests/bench/bench_support.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -24,10 +24,9 @@ template <typename Work>
 double median_ms(Work work) {
   std::vector<double> times;
   for (int run = 0; run < kRuns; ++run) {
-    const auto start = std::chrono::steady_clock::now();
+    const a3d::Stopwatch clock;
     work();
-    const auto stop = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+    times.push_back(clock.elapsed_ms());
   }
   std::sort(times.begin(), times.end());
   return times[kRuns / 2];

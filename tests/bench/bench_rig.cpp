@@ -4,7 +4,7 @@
 //   bench_rig [meshes dir]                 everything below, one child process per measurement
 //   bench_rig --only-ours FILE [--resolution N] [--runs N] [--one-core]
 //   bench_rig --only-cgal FILE
-//   bench_rig --cancel-latency FILE [--resolution N] [--trials N]
+//   bench_rig --cancel-latency FILE [--resolution N] [--trials N]   (N moments per stage)
 //
 // The voxel stages use every hardware thread and CGAL's flow uses one, so the driver also
 // times ours pinned to one core (--one-core): the ratio is ours as the app runs it, the
@@ -16,6 +16,7 @@
 // driver parses; everything else they write passes through.
 #include "engine/mesh_io.h"
 #include "engine/progress.h"
+#include "engine/stopwatch.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_support.h"
 #ifdef ANIMATE3D_BENCH_WITH_CGAL
@@ -31,7 +32,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -40,23 +40,15 @@
 namespace a3d {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 constexpr int kOurRuns = 5;
 constexpr int kCgalRuns = 3;
 constexpr double kCgalSingleRunOverMs = 2000.0;
 constexpr int kHighResolution = 256;
 constexpr int kHighResolutionRuns = 3;
-constexpr int kCancelTrials = 10;
-constexpr const char* kCancelMesh = "armadillo.off";
-// Fixed, so a re-run cancels at the same moments and figures stay comparable.
-constexpr unsigned kCancelSeed = 20240611;
+constexpr int kCancelTrials = 5;  // moments per stage
+constexpr std::array<const char*, 2> kCancelMeshes = {"man.off", "armadillo.off"};
 
 using bench::median;
-
-double ms_between(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::milli>(to - from).count();
-}
 
 // The process's peak resident set in kB, 0 when /proc cannot tell.
 long peak_rss_kb() {
@@ -162,44 +154,56 @@ int only_cgal(const std::filesystem::path& file) {
 }
 #endif
 
-// Cancels a rig at random moments and reports, per trial, the time from setting the flag to
-// Run() throwing Cancelled as its caller sees it (stack unwinding and the stage's own
-// clean-up included, since the UI waits for exactly that).
+// Cancels a rig in every stage at `trials` moments spread evenly over the time the stage took
+// in an uncancelled run, and reports, per trial, the time from setting the flag to Run()
+// throwing Cancelled as its caller sees it (stack unwinding and the stage's own clean-up
+// included, since the UI waits for exactly that). The flag is set from another thread, as
+// the window's Cancel button does; the stage it landed in is the last one that reported.
 int cancel_latency(const std::filesystem::path& file, int resolution, int trials) {
   const RawMesh mesh = read_mesh_file(file);
   RigJob job{&mesh, RigParams{}};
   job.params.resolution = resolution;
-  const double full_ms = job.Run().total_ms;  // also warms caches and the allocator
-  std::printf("@full_ms %.3f\n", full_ms);
-  std::mt19937 random(kCancelSeed);
-  // Up to 95% of a full run, so that the flag almost always lands while the rig still runs.
-  std::uniform_real_distribution<double> when(0.0, 0.95 * full_ms);
-  for (int trial = 0; trial < trials; ++trial) {
-    const double delay_ms = when(random);
-    std::atomic<bool> cancel{false};
-    std::atomic<int> stage{-1};
-    Clock::time_point thrown_at{};
-    bool finished = false;
-    const Clock::time_point start = Clock::now();
-    std::thread worker([&] {
-      try {
-        job.Run([&stage](RigStage s, float) { stage.store(int(s), std::memory_order_relaxed); },
-                &cancel);
-        finished = true;
-      } catch (const Cancelled&) {
-        thrown_at = Clock::now();
+  const RigResult full = job.Run();  // also warms caches and the allocator
+  std::printf("@full_ms %.3f\n", full.total_ms);
+  for (int planned = 0; planned < kRigStageCount; ++planned) {
+    for (int trial = 0; trial < trials; ++trial) {
+      const double delay_ms =
+          full.stage_ms[std::size_t(planned)] * (double(trial) + 0.5) / double(trials);
+      std::atomic<bool> cancel{false};
+      std::atomic<int> stage{-1};
+      std::atomic<bool> done{false};
+      std::atomic<double> thrown_at{-1.0};
+      Progress progress;
+      progress.cancel_requested = &cancel;
+      progress.on_update = [&stage](float f) {
+        stage.store(int(rig_stage_at(f).stage), std::memory_order_relaxed);
+      };
+      const Stopwatch clock;
+      std::thread worker([&] {
+        try {
+          job.Run(progress);
+        } catch (const Cancelled&) {
+          thrown_at = clock.elapsed_ms();
+        }
+        done = true;
+      });
+      while (stage.load() < planned && !done.load())
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+      const Stopwatch in_stage;
+      while (in_stage.elapsed_ms() < delay_ms && !done.load())
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+      const int stage_at_flag = stage.load();
+      const double set_at = clock.elapsed_ms();
+      cancel = true;
+      worker.join();
+      const char* landed = stage_at_flag < 0 ? "start" : rig_stage_name(RigStage(stage_at_flag));
+      if (thrown_at < 0.0) {
+        std::printf("@trial %s %.1f %s finished\n", rig_stage_name(RigStage(planned)), delay_ms,
+                    landed);
+      } else {
+        std::printf("@trial %s %.1f %s %.3f\n", rig_stage_name(RigStage(planned)), delay_ms, landed,
+                    thrown_at - set_at);
       }
-    });
-    std::this_thread::sleep_until(start + std::chrono::duration<double, std::milli>(delay_ms));
-    const int stage_at_flag = stage.load(std::memory_order_relaxed);
-    const Clock::time_point set_at = Clock::now();
-    cancel.store(true);
-    worker.join();
-    const char* stage_name = stage_at_flag < 0 ? "start" : rig_stage_name(RigStage(stage_at_flag));
-    if (finished) {
-      std::printf("@trial %.1f %s finished\n", delay_ms, stage_name);
-    } else {
-      std::printf("@trial %.1f %s %.3f\n", delay_ms, stage_name, ms_between(set_at, thrown_at));
     }
   }
   std::printf("@peak_kb %ld\n", peak_rss_kb());
@@ -279,6 +283,47 @@ struct Row {
   bool high_ok = false;
 };
 
+// Per mesh and stage: how long Cancelled took to reach the caller once the flag was set.
+void print_cancel_latency(const std::vector<std::pair<Lines, bool>>& cancels) {
+  std::printf(
+      "\nCancel latency (resolution %d): per stage, the flag is set at %d moments spread over "
+      "the time the stage took uncancelled, from another thread; latency = flag set to Run() "
+      "throwing Cancelled. Grouped by the stage the flag landed in.\n\n",
+      RigParams{}.resolution, kCancelTrials);
+  std::printf("| mesh | uncancelled ms | stage | trials | median ms | max ms |\n");
+  std::printf("|---|---:|---|---:|---:|---:|\n");
+  double worst = 0.0;
+  std::string worst_where = "-";
+  for (std::size_t m = 0; m < kCancelMeshes.size(); ++m) {
+    const auto& [lines, ok] = cancels[m];
+    if (!ok || !first(lines, "full_ms")) {
+      std::printf("| %s | failed or missing | | | | |\n", kCancelMeshes[m]);
+      continue;
+    }
+    std::map<std::string, std::vector<double>> by_stage;
+    const auto trials = lines.find("trial");
+    if (trials != lines.end())
+      for (const std::vector<std::string>& trial : trials->second)
+        if (trial.size() >= 4 && trial[3] != "finished")
+          by_stage[trial[2]].push_back(std::atof(trial[3].c_str()));
+    for (int s = 0; s < kRigStageCount; ++s) {
+      const std::string name = rig_stage_name(RigStage(s));
+      const auto found = by_stage.find(name);
+      if (found == by_stage.end()) continue;
+      const double most = *std::max_element(found->second.begin(), found->second.end());
+      std::printf("| %s | %s | %s | %zu | %s | %s |\n", kCancelMeshes[m],
+                  fixed(number(lines, "full_ms", 0), 1).c_str(), name.c_str(), found->second.size(),
+                  fixed(median(found->second), 2).c_str(), fixed(most, 2).c_str());
+      if (most >= worst) {
+        worst = most;
+        worst_where = std::string(kCancelMeshes[m]) + ", " + name;
+      }
+    }
+  }
+  std::printf("\nMax cancel latency: %s ms (%s; target under 100 ms: %s).\n",
+              fixed(worst, 2).c_str(), worst_where.c_str(), worst < 100.0 ? "met" : "MISSED");
+}
+
 int driver(const std::string& command_line, const std::string& dir_argument) {
   const std::filesystem::path dir = bench::meshes_dir(dir_argument);
   const std::vector<std::filesystem::path> files = bench::mesh_files(dir);
@@ -307,12 +352,16 @@ int driver(const std::string& command_line, const std::string& dir_argument) {
                          row.high_ok);
     rows.push_back(std::move(row));
   }
-  Lines cancel;
-  bool cancel_ok = false;
-  const std::filesystem::path cancel_file = dir / kCancelMesh;
-  if (std::filesystem::exists(cancel_file)) {
-    std::fprintf(stderr, "bench_rig: cancel latency on %s\n", kCancelMesh);
-    cancel = run_child("--cancel-latency " + shell_quote(cancel_file.string()), cancel_ok);
+  std::vector<std::pair<Lines, bool>> cancels;  // per kCancelMeshes
+  for (const char* name : kCancelMeshes) {
+    bool ok = false;
+    Lines lines;
+    const std::filesystem::path cancel_file = dir / name;
+    if (std::filesystem::exists(cancel_file)) {
+      std::fprintf(stderr, "bench_rig: cancel latency on %s\n", name);
+      lines = run_child("--cancel-latency " + shell_quote(cancel_file.string()), ok);
+    }
+    cancels.emplace_back(std::move(lines), ok);
   }
 
   std::printf("Command: `%s`\n\n", command_line.c_str());
@@ -426,28 +475,7 @@ int driver(const std::string& command_line, const std::string& dir_argument) {
               mib(worst_peak_kb).c_str(),
               worst_peak_kb * 1024L < 1000L * 1000L * 1000L ? "met" : "MISSED");
 
-  std::printf(
-      "\nCancel latency on %s (resolution %d): the flag is set at %d random moments "
-      "(seed %u) in a run; latency = flag set to Run() throwing Cancelled.\n\n",
-      kCancelMesh, RigParams{}.resolution, kCancelTrials, kCancelSeed);
-  if (!cancel_ok || !first(cancel, "full_ms")) {
-    std::printf("cancel-latency run failed or %s is missing\n", kCancelMesh);
-  } else {
-    std::printf("Uncancelled run: %s ms.\n\n", fixed(number(cancel, "full_ms", 0), 1).c_str());
-    std::printf("| flag at ms | stage | latency ms |\n|---:|---|---:|\n");
-    double worst = 0.0;
-    std::string worst_stage = "-";
-    for (const std::vector<std::string>& trial : cancel["trial"]) {
-      if (trial.size() < 3) continue;
-      std::printf("| %s | %s | %s |\n", trial[0].c_str(), trial[1].c_str(), trial[2].c_str());
-      if (trial[2] != "finished" && std::atof(trial[2].c_str()) >= worst) {
-        worst = std::atof(trial[2].c_str());
-        worst_stage = trial[1];
-      }
-    }
-    std::printf("\nMax cancel latency: %s ms (in %s; target under 100 ms: %s).\n",
-                fixed(worst, 2).c_str(), worst_stage.c_str(), worst < 100.0 ? "met" : "MISSED");
-  }
+  print_cancel_latency(cancels);
   return 0;
 }
 

@@ -12,11 +12,11 @@
 #include "animation/pose.h"
 #include "animation/skinning.h"
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_clips.h"
 #include "tests/bench/bench_support.h"
 
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -24,12 +24,6 @@
 
 namespace a3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 const std::map<std::string, std::string> kPinocchioSeconds = {
     {"elephant.off", "3.4"}, {"armadillo.off", "6.1"}, {"man.off", "fails"}};
@@ -60,9 +54,9 @@ int run(const std::string& meshes, int runs) {
     auto throughput = [&](SkinningMethod method) {
       std::vector<double> ms;
       for (int r = 0; r < 9; ++r) {
-        const auto start = Clock::now();
+        const Stopwatch start;
         const auto posed = skin_positions(mesh.positions, rig.weights, transforms, method);
-        ms.push_back(ms_since(start));
+        ms.push_back(start.elapsed_ms());
         if (posed.empty()) std::abort();
       }
       return double(mesh.positions.size()) / (bench::median(ms) * 1e3);  // million a second
@@ -106,19 +100,19 @@ int player(const std::string& meshes) {
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
   std::vector<double> evaluate, transforms_ms, lbs, dqs;
   for (int r = 0; r < 200; ++r) {
-    auto t0 = Clock::now();
+    Stopwatch t0;
     evaluate_pose(bound, when(random), pose);
-    evaluate.push_back(ms_since(t0));
-    t0 = Clock::now();
+    evaluate.push_back(t0.elapsed_ms());
+    t0.restart();
     const auto transforms = compute_skinning_transforms(rig.skeleton, pose);
-    transforms_ms.push_back(ms_since(t0));
-    t0 = Clock::now();
+    transforms_ms.push_back(t0.elapsed_ms());
+    t0.restart();
     auto posed = skin_positions(mesh.positions, rig.weights, transforms, SkinningMethod::kLinear);
-    lbs.push_back(ms_since(t0));
-    t0 = Clock::now();
+    lbs.push_back(t0.elapsed_ms());
+    t0.restart();
     posed =
         skin_positions(mesh.positions, rig.weights, transforms, SkinningMethod::kDualQuaternion);
-    dqs.push_back(ms_since(t0));
+    dqs.push_back(t0.elapsed_ms());
   }
   const double e = bench::median(evaluate), t = bench::median(transforms_ms),
                l = bench::median(lbs), d = bench::median(dqs);

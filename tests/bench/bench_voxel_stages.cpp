@@ -8,6 +8,7 @@
 // counts the thinning's end points on elephant.off for each end-point rule and schedule (the spur
 // measurement thinning.cpp quotes).
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "skeleton/shape_frame.h"
 #include "skeleton/voxel_grid.h"
 #include "skeleton/voxel_skeleton.h"
@@ -16,7 +17,6 @@
 #include <malloc.h>
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -35,9 +35,9 @@ template <typename Work>
 double median_ms(Work work) {
   std::array<double, kRuns> times{};
   for (double& t : times) {
-    const auto start = std::chrono::steady_clock::now();
+    const a3d::Stopwatch clock;
     work();
-    t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    t = clock.elapsed_ms();
   }
   std::sort(times.begin(), times.end());
   return times[kRuns / 2];
@@ -155,12 +155,10 @@ void count_spurs(const std::filesystem::path& file) {
       ThinningOptions options;
       options.schedule = variant.schedule;
       options.end_points = variant.rule;
-      const auto start = std::chrono::steady_clock::now();
+      const a3d::Stopwatch clock;
       const CurveSkeleton skeleton =
           thin_to_curve_skeleton(solids[r], distances[r], progress, options);
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count();
+      const double ms = clock.elapsed_ms();
       std::printf(" %d | %s |", end_points(skeleton), fixed(ms, 0).c_str());
     }
     std::printf("\n");

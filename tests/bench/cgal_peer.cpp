@@ -1,4 +1,5 @@
 #include "cgal_peer.h"
+#include "engine/stopwatch.h"
 
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/repair.h>
@@ -7,7 +8,6 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/extract_mean_curvature_flow_skeleton.h>
 
-#include <chrono>
 #include <exception>
 
 namespace a3d {
@@ -64,10 +64,9 @@ CgalPeerRun run_cgal_peer(const RawMesh& mesh, int max_runs, double single_run_o
   try {
     for (int run = 0; run < max_runs; ++run) {
       Skeletonization::Skeleton skeleton;
-      const auto start = std::chrono::steady_clock::now();
+      const Stopwatch clock;
       CGAL::extract_mean_curvature_flow_skeleton(surface, skeleton);
-      const auto stop = std::chrono::steady_clock::now();
-      result.run_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+      result.run_ms.push_back(clock.elapsed_ms());
       result.skeleton_vertices = num_vertices(skeleton);
       result.skeleton_edges = num_edges(skeleton);
       result.points.clear();

@@ -4,6 +4,7 @@
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "skeleton/skeleton_io.h"
+#include "tests/skeleton/cancel_in_range.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
@@ -164,18 +165,63 @@ TEST_CASE("the same mesh gives the same skeleton, byte for byte") {
   CHECK(format_skeleton(rig(mesh).skeleton) == format_skeleton(rig(mesh).skeleton));
 }
 
-TEST_CASE("a cancelled rig stops in the stage it was asked to stop in") {
-  const RawMesh mesh = shared("armadillo.off");
-  for (int stop_in = 0; stop_in < kRigStageCount; ++stop_in) {
-    CAPTURE(stop_in);
-    std::atomic<bool> cancel{false};
-    int last_stage = -1;
-    auto on_progress = [&](RigStage stage, float) {
-      last_stage = std::max(last_stage, int(stage));
-      if (int(stage) == stop_in) cancel = true;
-    };
-    CHECK_THROWS_AS(RigJob({&mesh, {}}).Run(on_progress, &cancel), Cancelled);
-    CHECK(last_stage == stop_in);
+TEST_CASE("a cancel is honoured by the stage it arrives in, before the next stage reports") {
+  const RawMesh mesh = shared("man.off");
+  for (int stage = 0; stage < kRigStageCount; ++stage) {
+    CAPTURE(rig_stage_name(RigStage(stage)));
+    const test::CancelInRange run = test::cancel_in_range(kRigStageStart[std::size_t(stage)],
+                                                          kRigStageStart[std::size_t(stage) + 1],
+                                                          [&](const Progress& progress) {
+                                                            RigJob{&mesh, {}}.Run(progress);
+                                                          });
+    CHECK(run.cancel_set);  // the stage reports as it goes, not only at its ends
+    CHECK(run.threw_cancelled);
+    CHECK_FALSE(run.reported_after);
+  }
+}
+
+TEST_CASE("the stage a fraction of the rig's progress falls in") {
+  CHECK(rig_stage_at(0.0f).stage == RigStage::kVoxelize);
+  CHECK(rig_stage_at(0.0f).fraction == 0.0f);
+  CHECK(rig_stage_at(kRigStageStart[2]).stage == RigStage::kThin);
+  CHECK(rig_stage_at(1.0f).stage == RigStage::kWeights);
+  CHECK(rig_stage_at(1.0f).fraction == 1.0f);
+  const float middle = 0.5f * (kRigStageStart[3] + kRigStageStart[4]);
+  CHECK(rig_stage_at(middle).stage == RigStage::kPrune);
+  CHECK(rig_stage_at(middle).fraction == doctest::Approx(0.5f));
+}
+
+TEST_CASE("the rig is the same on 1, 2 and 5 threads") {
+  for (const char* name : {"man.off", "armadillo.off"}) {
+    CAPTURE(std::string(name));
+    const RawMesh mesh = shared(name);
+    RigParams params;
+    params.threads = 1;
+    const RigResult alone = rig(mesh, params);
+    REQUIRE(alone.skeleton.bone_count() > 0);
+    REQUIRE(alone.weights.vertices.size() == mesh.positions.size());
+    for (const unsigned threads : {2u, 5u}) {
+      CAPTURE(threads);
+      params.threads = threads;
+      const RigResult team = rig(mesh, params);
+      CHECK(team.body.solid.inside == alone.body.solid.inside);
+      CHECK(team.thinned.points == alone.thinned.points);
+      REQUIRE(team.skeleton.joints.size() == alone.skeleton.joints.size());
+      for (std::size_t j = 0; j < alone.skeleton.joints.size(); ++j) {
+        const Joint& a = alone.skeleton.joints[j];
+        const Joint& b = team.skeleton.joints[j];
+        CHECK((a.name == b.name && a.parent == b.parent && a.position == b.position &&
+               a.radius == b.radius));
+      }
+      REQUIRE(team.weights.vertices.size() == alone.weights.vertices.size());
+      std::size_t differing = 0;
+      for (std::size_t v = 0; v < alone.weights.vertices.size(); ++v) {
+        const VertexInfluences& a = alone.weights.vertices[v];
+        const VertexInfluences& b = team.weights.vertices[v];
+        differing += a.joint != b.joint || a.weight != b.weight;
+      }
+      CHECK(differing == 0);
+    }
   }
 }
 

@@ -8,8 +8,10 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <mutex>
 #include <random>
 
 namespace a3d {
@@ -212,7 +214,13 @@ TEST_CASE("a reused skeleton gets skin weights like a computed one") {
   const LibraryRigJob job{&copy, &entries, {}, rig};
   CHECK(job.Validate().empty());
   std::vector<float> seen;
-  const LibraryRigResult result = job.Run([&](float f) { seen.push_back(f); });
+  Progress progress;
+  std::mutex seen_mutex;  // the weights report from their worker threads too
+  progress.on_update = [&](float f) {
+    const std::lock_guard lock(seen_mutex);
+    seen.push_back(f);
+  };
+  const LibraryRigResult result = job.Run(progress);
   CHECK_FALSE(result.computed);
   CHECK(result.plan.action == LibraryAction::kReuse);
   CHECK(check_skin_weights(result.weights, result.skeleton, copy.positions.size()).empty());
@@ -220,7 +228,8 @@ TEST_CASE("a reused skeleton gets skin weights like a computed one") {
   CHECK(seen.back() == 1.0f);
 
   std::atomic<bool> cancel{true};
-  CHECK_THROWS_AS(job.Run({}, &cancel), Cancelled);
+  progress.cancel_requested = &cancel;
+  CHECK_THROWS_AS(job.Run(progress), Cancelled);
   LibraryParams bad;
   bad.average_threshold = 1.5;
   CHECK_FALSE(LibraryRigJob{&copy, &entries, bad, rig}.Validate().empty());

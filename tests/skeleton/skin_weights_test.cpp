@@ -4,6 +4,7 @@
 #include "engine/text_file.h"
 #include "skeleton/rig.h"
 #include "skeleton/weights_io.h"
+#include "tests/skeleton/cancel_in_range.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
@@ -43,6 +44,27 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
     // Per edge, so the coarsest mesh (eight.off, 315 vertices) changes most from edge to edge.
     CHECK(report.smoothness_energy < 0.06);
     CHECK(report.smoothness_energy == doctest::Approx(skin_weight_smoothness(mesh, rig.weights)));
+  }
+}
+
+TEST_CASE("a cancel is honoured by the weights phase it arrives in, before the next reports") {
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(test::test_mesh("man.off"), warnings);
+  RigParams params;
+  params.skin_weights = false;
+  const RigResult rig = RigJob{&mesh, params}.Run();
+  const RawMesh& clean = rig.body.clean.mesh;
+  const SolidVoxels& solid = rig.body.solid;
+  for (std::size_t phase = 1; phase <= 4; ++phase) {
+    CAPTURE(phase);
+    const test::CancelInRange run = test::cancel_in_range(
+        kSkinWeightsPhaseStart[phase - 1], kSkinWeightsPhaseStart[phase],
+        [&](const Progress& progress) {
+          compute_skin_weights(clean, rig.skeleton, solid.grid, solid.inside, {}, progress);
+        });
+    CHECK(run.cancel_set);  // the phase reports as it goes, not only at its ends
+    CHECK(run.threw_cancelled);
+    CHECK_FALSE(run.reported_after);
   }
 }
 
