@@ -206,9 +206,10 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
                              const Progress& progress) {
   BodySolid body;
   body.clean = clean_mesh(mesh, params.weld_tolerance);
+  progress.step(0.05f);
   const RawMesh& clean = body.clean.mesh;
   ModelParts model = find_model_parts(clean, params.roles, params.contact_resolution,
-                                      progress.sub(0.0f, 0.3f), params.threads);
+                                      progress.sub(0.05f, 0.25f), params.threads);
   body.parts = std::move(model.parts);
   body.shapes = std::move(model.shapes);
   body.roles = std::move(model.roles);
@@ -230,6 +231,7 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   if (heaviest >= 0) body.genus = body.parts.parts[std::size_t(heaviest)].genus();
   // Holes are capped first: parity along rays through a hole is meaningless.
   if (open) body.body = cap_boundary_loops(body.body, &body.holes_capped);
+  progress.step(0.27f);
   // One closed part is its own body: its frame is already known (the same triangles).
   body.frame = body.roles.body_parts() == 1 && !open && heaviest >= 0
                    ? body.shapes[std::size_t(heaviest)].frame
@@ -237,6 +239,7 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   body.resolution =
       params.resolution > 0 ? params.resolution : body_resolution(body, params.voxels_per_radius);
   const VoxelGrid grid = make_voxel_grid(body.body, body.frame, body.resolution);
+  progress.step(0.3f);
   ThreadTeam team(params.threads);
   body.solid = voxelize_solid(body.body, grid, progress.sub(0.3f, 0.95f), &team);
   connect_solid(body.solid, 1.5, 1e-3, &body.connect);

@@ -487,6 +487,7 @@ ModelParts find_model_parts(const RawMesh& clean, const PartRoleParams& params,
                             int contact_resolution, const Progress& progress, unsigned threads) {
   ModelParts model;
   model.parts = find_mesh_parts(clean);
+  progress.check();
   model.shapes = measure_part_shapes(clean, model.parts, threads);
   progress.step(0.2f);
   PartContacts contacts;
