@@ -133,6 +133,8 @@ std::string RigJob::Validate() const {
     return "joint counts must satisfy 2 <= min <= max <= 1000";
   for (int part : params.body_parts)
     if (part < 0) return "part numbers start at 0, not " + std::to_string(part);
+  if (params.threads > kMaxRigThreads)
+    return "threads must lie between 1 and 256, or 0 for one per hardware thread";
   return {};
 }
 

@@ -58,6 +58,7 @@ struct RigParams {
   std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic
   unsigned threads = 0;         // for every stage's thread team; 0: one per hardware thread
 };
+constexpr unsigned kMaxRigThreads = 256;  // RigJob::Validate refuses more
 
 enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
 constexpr int kRigStageCount = 7;

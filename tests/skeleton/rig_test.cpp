@@ -243,6 +243,11 @@ TEST_CASE("Validate names what is wrong with the inputs") {
   params = {};
   params.threshold = 1.5;
   CHECK(RigJob{&mesh, params}.Validate().find("threshold") != std::string::npos);
+  params = {};
+  params.threads = kMaxRigThreads + 1;
+  CHECK(RigJob{&mesh, params}.Validate().find("threads") != std::string::npos);
+  params.threads = kMaxRigThreads;
+  CHECK(RigJob{&mesh, params}.Validate().empty());
   const RawMesh empty;
   CHECK(RigJob{&empty, {}}.Validate().find("no faces") != std::string::npos);
   CHECK_THROWS_AS(RigJob({&empty, {}}).Run(), std::invalid_argument);
