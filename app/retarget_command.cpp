@@ -62,7 +62,7 @@ MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton
   result.map_ms = stage.lap_ms();
   const RetargetJob job{&skeleton, &result.target_labels, up_vector(up), &motion, &result.mapping};
   if (const std::string problem = job.Validate(); !problem.empty()) throw std::invalid_argument(problem);
-  result.clip = job.Run(&result.report);
+  result.clip = job.Run({}, &result.report);
   result.retarget_ms = stage.lap_ms();
   return result;
 }

@@ -5,11 +5,11 @@
 #include "animation/bvh.h"
 #include "animation/retarget.h"
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "engine/text_file.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_support.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -102,11 +102,11 @@ int main(int argc, char** argv) {
   a3d::Clip clip;
   const double run_ms = a3d::bench::median_ms(kRuns, [&] { clip = job.Run(); });
   a3d::RetargetReport report;
-  job.Run(&report);
+  job.Run({}, &report);
   std::printf("\n| retarget onto man.off (%zu joints) | frames | label and map ms | clip ms | "
               "with the report ms | mean bone angle |\n|---|---:|---:|---:|---:|---:|\n",
               skeleton.joints.size());
-  const double report_ms = a3d::bench::median_ms(kRuns, [&] { job.Run(&report); });
+  const double report_ms = a3d::bench::median_ms(kRuns, [&] { job.Run({}, &report); });
   std::printf("| 2000 frames of %s | %d | %.2f | %.1f | %.1f | %.2f deg |\n", file.filename().c_str(),
               clip.frame_count(), map_ms, run_ms, report_ms, report.mean_bone_angle_deg);
   return 0;

@@ -7,11 +7,11 @@
 // anything, unfair to us.
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "tests/bench/bench_support.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>

@@ -148,12 +148,10 @@ void count_spurs(const std::filesystem::path& file) {
       ThinningOptions options;
       options.schedule = variant.schedule;
       options.end_points = variant.rule;
-      const auto start = std::chrono::steady_clock::now();
+      const a3d::Stopwatch clock;
       const CurveSkeleton skeleton =
           thin_to_curve_skeleton(solids[r], distances[r], progress, options);
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count();
+      const double ms = clock.elapsed_ms();
       std::printf(" %d | %s |", end_points(skeleton), fixed(ms, 0).c_str());
     }
     std::printf("\n");
