@@ -1,10 +1,11 @@
 # The two commands a new user needs; everything else is CMake.
 #   make run    install what is missing, build Release, open the sample character
 #   make test   install, build, run every test (and the unit tests again under ASan/UBSan)
+#   make fuzz   every file reader under libFuzzer (clang), FUZZ_SECONDS each
 JOBS ?= $(shell nproc)
 WERROR ?= OFF
 
-.PHONY: run test deps build build-sanitize bench results artist clean
+.PHONY: run test deps build build-sanitize build-fuzz fuzz bench results artist clean
 
 deps:
 	@./.ci/install-deps
@@ -26,6 +27,19 @@ run: build
 test: build build-sanitize
 	ctest --test-dir build --output-on-failure -j $(JOBS)
 	ctest --test-dir build-sanitize --output-on-failure -L unit -j $(JOBS)
+
+# Every file reader under libFuzzer with ASan and UBSan (clang; tests/fuzz/), FUZZ_SECONDS a
+# reader (FUZZ_SECONDS_<reader> for one reader's own, FUZZ_READERS to pick some), seeded from
+# the test data. Fails on any crash, hang, huge allocation or sanitizer report.
+FUZZ_SECONDS ?= 120
+FUZZ_READERS ?=
+build-fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DANIMATE3D_FUZZ=ON > /dev/null
+	cmake --build build-fuzz -j $(JOBS) --target fuzzers
+
+fuzz: build-fuzz
+	./tests/fuzz/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_READERS)
 
 # Benchmarks (Release): reading meshes, the skeleton pipeline against CGAL when
 # libcgal-dev and libeigen3-dev are installed, and `animate3d info` against `assimp info` on
@@ -60,4 +74,4 @@ artist: build
 	@cat build/artist/tables.md
 
 clean:
-	rm -rf build build-sanitize
+	rm -rf build build-sanitize build-fuzz

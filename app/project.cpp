@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
+#include "engine/text_file.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -75,18 +76,9 @@ RenderSettings render_from_json(const nlohmann::json& j) {
 }
 
 // Which file holds what: read from the manifest, or guessed from the folder.
-struct Layout {
-  int generation = 0;
-  std::string mesh_file, mesh_name;
-  std::string skeleton_file, weights_file;
-  std::vector<std::pair<std::string, std::string>> clips;  // name, file
-  std::optional<RenderSettings> render;
-  std::optional<CameraPose> camera;
-  std::optional<UpAxis> up_axis;
-};
+using Layout = ProjectManifest;
 
-Layout layout_from_manifest(const std::filesystem::path& package) {
-  const nlohmann::json m = nlohmann::json::parse(read_file(package / kManifest));
+ProjectManifest manifest_from_json(const nlohmann::json& m) {
   if (m.at("format") != "animate3d_project")
     throw ProjectError("not an Animate3D project manifest");
   const int version = m.at("version").get<int>();
@@ -127,6 +119,17 @@ Layout layout_from_manifest(const std::filesystem::path& package) {
   if (!ok || layout.mesh_file.empty())
     throw ProjectError("the manifest names a file outside the package");
   return layout;
+}
+
+Layout layout_from_manifest(const std::filesystem::path& package) {
+  const std::filesystem::path file = package / kManifest;
+  std::string text;
+  try {
+    text = read_file(file);
+  } catch (const FileError& error) {
+    throw ProjectError(located_message(file, 0, error.problem()));
+  }
+  return parse_project_manifest(text, file);
 }
 
 // The generation number in "kind-<g>..." file names, or -1.
@@ -171,6 +174,16 @@ Layout layout_from_folder(const std::filesystem::path& package) {
 }
 
 }  // namespace
+
+ProjectManifest parse_project_manifest(std::string_view text, const std::filesystem::path& file) {
+  try {
+    return manifest_from_json(nlohmann::json::parse(text));
+  } catch (const nlohmann::json::exception& error) {
+    throw ProjectError(located_message(file, 0, error.what()));
+  } catch (const ProjectError& error) {
+    throw ProjectError(located_message(file, 0, error.what()));
+  }
+}
 
 bool is_project_path(const std::filesystem::path& path) {
   std::string text = path.string();
@@ -260,8 +273,8 @@ LoadedProject load_project(const std::filesystem::path& package) {
   Layout layout;
   try {
     layout = layout_from_manifest(package);
-  } catch (const std::exception& error) {
-    loaded.problems.push_back((package / kManifest).string() + ": " + error.what() +
+  } catch (const ProjectError& error) {
+    loaded.problems.push_back(std::string(error.what()) +
                               "; opened the newest files found in the folder instead");
     layout = layout_from_folder(package);
   }

@@ -29,6 +29,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace a3d {
@@ -65,6 +67,23 @@ class ProjectError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// What manifest.json says: which file of the package holds what (plain names inside the
+// package; empty when there is none), and the settings saved with them.
+struct ProjectManifest {
+  int generation = 0;
+  std::string mesh_file, mesh_name;
+  std::string skeleton_file, weights_file;
+  std::vector<std::pair<std::string, std::string>> clips;  // name, file
+  std::optional<RenderSettings> render;
+  std::optional<CameraPose> camera;
+  std::optional<UpAxis> up_axis;
+};
+
+// Reads a manifest's text; `file` names it in messages. Anything malformed (not JSON, another
+// format or version, a field missing or of the wrong type, a name outside the package) is a
+// ProjectError "file: problem".
+ProjectManifest parse_project_manifest(std::string_view text, const std::filesystem::path& file);
 
 // A project from a mesh file (read, checked, copied into memory). Throws MeshReadError.
 Project project_from_mesh(const std::filesystem::path& mesh_file);

@@ -697,7 +697,14 @@ ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& f
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
   return import_isolated(file, warnings,
-                         [&](MeshWarnings& w) { return import_bytes_here(bytes, file, w); });
+                         [&](MeshWarnings& w) { return parse_scene_in_process(bytes, file, w); });
+}
+
+ImportedScene parse_scene_in_process(std::string_view bytes, const std::filesystem::path& file,
+                                     MeshWarnings& warnings) {
+  check_known(file);
+  if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  return import_bytes_here(bytes, file, warnings);
 }
 
 }  // namespace a3d

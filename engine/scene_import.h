@@ -51,4 +51,10 @@ ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnin
 ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& file,
                           MeshWarnings& warnings);
 
+// parse_scene without the isolation: assimp runs in this process, so a crash or a hang in it
+// is this process's. parse_scene runs exactly this in its child; the fuzz targets
+// (tests/fuzz) call it directly so that the sanitizers see the conversion.
+ImportedScene parse_scene_in_process(std::string_view bytes, const std::filesystem::path& file,
+                                     MeshWarnings& warnings);
+
 }  // namespace a3d

@@ -69,10 +69,12 @@ constexpr std::uint32_t kXLow = mask_where([](int dx, int, int) { return dx == -
 constexpr std::uint32_t kXHigh = mask_where([](int dx, int, int) { return dx == 1; });
 constexpr std::uint32_t kYLow = mask_where([](int, int dy, int) { return dy == -1; });
 constexpr std::uint32_t kYHigh = mask_where([](int, int dy, int) { return dy == 1; });
-constexpr std::uint32_t kFaces = mask_where(
-    [](int dx, int dy, int dz) { return std::abs(dx) + std::abs(dy) + std::abs(dz) == 1; });
+// Offsets are -1, 0 or 1, so a square is an absolute value (std::abs is not constexpr in
+// C++20; GCC accepts it as an extension, clang does not).
+constexpr std::uint32_t kFaces =
+    mask_where([](int dx, int dy, int dz) { return dx * dx + dy * dy + dz * dz == 1; });
 constexpr std::uint32_t kN18 = mask_where([](int dx, int dy, int dz) {
-  const int l1 = std::abs(dx) + std::abs(dy) + std::abs(dz);
+  const int l1 = dx * dx + dy * dy + dz * dz;
   return l1 == 1 || l1 == 2;
 });
 

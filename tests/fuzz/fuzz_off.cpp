@@ -1,0 +1,14 @@
+// OFF text as the window opens it: parse_off, then the halfedge mesh (loaded_mesh_from).
+#include "engine/mesh_io.h"
+#include "tests/fuzz/fuzz_check.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  a3d::MeshWarnings warnings;
+  try {
+    a3d::RawMesh raw = a3d::parse_off(a3d::fuzz::text_of(data, size), "fuzz.off", warnings);
+    a3d::fuzz::check_raw_mesh(raw);
+    a3d::loaded_mesh_from(std::move(raw), "fuzz.off");
+  } catch (const a3d::MeshReadError&) {
+  }
+  return 0;
+}
