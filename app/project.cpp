@@ -10,6 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cfloat>
+#include <climits>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -61,15 +65,36 @@ nlohmann::ordered_json render_json(const RenderSettings& r) {
           {"method", r.dual_quaternion ? "dqs" : "lbs"}};
 }
 
+// Numbers are checked before they are converted: nlohmann's get<int>() turns 1e42 into an int
+// with undefined behaviour and 2^40 into whatever it wraps to; get<float>() turns 1e300 into
+// infinity.
+int whole_number(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& value = j.at(key);
+  if (value.is_number_unsigned() && value.get<std::uint64_t>() <= std::uint64_t(INT_MAX))
+    return int(value.get<std::uint64_t>());
+  if (value.is_number_integer() && !value.is_number_unsigned() &&
+      value.get<std::int64_t>() >= INT_MIN && value.get<std::int64_t>() <= INT_MAX)
+    return int(value.get<std::int64_t>());
+  throw ProjectError(std::string(key) + " must be a whole number that fits an int, not " +
+                     value.dump());
+}
+
+double finite_number(const nlohmann::json& value, const char* what) {
+  if (!value.is_number() || !std::isfinite(value.get<double>()) ||
+      std::abs(value.get<double>()) > double(FLT_MAX))
+    throw ProjectError(std::string(what) + " must be a finite number, not " + value.dump());
+  return value.get<double>();
+}
+
 RenderSettings render_from_json(const nlohmann::json& j) {
   RenderSettings r;
-  r.video.width = j.at("width").get<int>();
-  r.video.height = j.at("height").get<int>();
-  r.video.frame_rate = j.at("frame_rate").get<double>();
+  r.video.width = whole_number(j, "width");
+  r.video.height = whole_number(j, "height");
+  r.video.frame_rate = finite_number(j.at("frame_rate"), "frame_rate");
   r.video.codec = j.at("codec").get<std::string>();
-  r.video.quality = j.at("quality").get<int>();
-  r.first_frame = j.at("first_frame").get<int>();
-  r.last_frame = j.at("last_frame").get<int>();
+  r.video.quality = whole_number(j, "quality");
+  r.first_frame = whole_number(j, "first_frame");
+  r.last_frame = whole_number(j, "last_frame");
   r.draw_skeleton = j.at("skeleton").get<bool>();
   r.dual_quaternion = j.at("method").get<std::string>() == "dqs";
   return r;
@@ -81,13 +106,13 @@ using Layout = ProjectManifest;
 ProjectManifest manifest_from_json(const nlohmann::json& m) {
   if (m.at("format") != "animate3d_project")
     throw ProjectError("not an Animate3D project manifest");
-  const int version = m.at("version").get<int>();
+  const int version = whole_number(m, "version");
   if (version < 1 || version > kProjectFormatVersion)
     throw ProjectError("project format version " + std::to_string(version) +
                        " is not supported (this build reads 1 to " +
                        std::to_string(kProjectFormatVersion) + ")");
   Layout layout;
-  layout.generation = m.at("generation").get<int>();
+  layout.generation = whole_number(m, "generation");
   layout.mesh_file = m.at("mesh").at("file").get<std::string>();
   layout.mesh_name = m.at("mesh").at("name").get<std::string>();
   if (m.contains("skeleton")) layout.skeleton_file = m.at("skeleton").get<std::string>();
@@ -99,11 +124,11 @@ ProjectManifest manifest_from_json(const nlohmann::json& m) {
   if (m.contains("camera")) {
     const auto& c = m.at("camera");
     CameraPose pose;
-    pose.target = {c.at("target").at(0).get<float>(), c.at("target").at(1).get<float>(),
-                   c.at("target").at(2).get<float>()};
-    pose.distance = c.at("distance").get<float>();
-    pose.yaw = c.at("yaw").get<float>();
-    pose.pitch = c.at("pitch").get<float>();
+    for (int axis = 0; axis < 3; ++axis)
+      pose.target[axis] = float(finite_number(c.at("target").at(std::size_t(axis)), "target"));
+    pose.distance = float(finite_number(c.at("distance"), "distance"));
+    pose.yaw = float(finite_number(c.at("yaw"), "yaw"));
+    pose.pitch = float(finite_number(c.at("pitch"), "pitch"));
     layout.camera = pose;
   }
   if (m.contains("up_axis")) {

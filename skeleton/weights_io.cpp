@@ -2,6 +2,7 @@
 
 #include "engine/file_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -43,6 +44,9 @@ std::string format_skin_weights(const SkinWeights& weights, const Skeleton& skel
 
 SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& file,
                                const Skeleton& skeleton) {
+  // The shortest weight record, "w 0 1 0 1\n", takes 10 bytes: a vertex count the file cannot
+  // hold must not reserve gigabytes (a 70-byte file claiming 99999999 vertices asked for 3 GB).
+  const std::size_t plausible_vertices = text.size() / 10 + 1;
   TextLineReader reader(std::move(text), file);
   reader.read_header({"animate3d_weights", "Animate3D skin weights", "animate3d_weights VERSION",
                       "weights format version", kWeightsFormatVersion});
@@ -80,7 +84,7 @@ SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& fi
   }
 
   SkinWeights weights;
-  weights.vertices.resize(std::size_t(vertex_count));
+  weights.vertices.reserve(std::min(std::size_t(vertex_count), plausible_vertices));
   for (long v = 0; v < vertex_count; ++v) {
     reader.next_record("w");
     if (reader.size() < 3) reader.fail("a weight record needs a vertex and a count");
@@ -92,7 +96,7 @@ SkinWeights parse_skin_weights(std::string text, const std::filesystem::path& fi
       reader.fail("a vertex needs 1 to " + std::to_string(kMaxInfluences) + " influences, not " +
                   std::to_string(count));
     reader.expect_fields(3 + 2 * std::size_t(count), "this weight record");
-    VertexInfluences& vi = weights.vertices[std::size_t(v)];
+    VertexInfluences& vi = weights.vertices.emplace_back();
     double sum = 0.0;
     for (long k = 0; k < count; ++k) {
       const long joint = reader.integer(3 + 2 * std::size_t(k), "joint");

@@ -191,6 +191,48 @@ TEST_CASE("a damaged package opens what it can and says what is missing") {
   CHECK_THROWS_AS(load_project(f.dir / "nothing.a3dproj"), ProjectError);
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_manifest.cpp): numbers were converted unchecked, so a
+// generation of 1e42 was undefined behaviour (UBSan stopped there), 2^40 wrapped round to 0
+// and a camera distance of 1e300 became infinity. Each is now a ProjectError naming the file.
+TEST_CASE("a manifest's numbers must fit what they are read into") {
+  const std::string mesh = R"("mesh": {"file": "mesh-1.off", "name": "x.off"})";
+  auto manifest = [&](const std::string& fields) {
+    std::string text = R"({"format": "animate3d_project", "version": 1, )";
+    text.append(mesh).append(", ").append(fields).append("}");
+    return text;
+  };
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_project_manifest(text, "p.a3dproj/manifest.json");
+    } catch (const ProjectError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(error_of(manifest(R"("generation": 3)")) == "no error");
+  CHECK(parse_project_manifest(manifest(R"("generation": 3)"), "m.json").generation == 3);
+  for (const char* generation : {"1.5e42", "1099511627776", "-1e300", "2.5", "\"3\""}) {
+    CAPTURE(generation);
+    const std::string field = std::string("\"generation\": ").append(generation);
+    const std::string error = error_of(manifest(field));
+    CHECK(error.find("p.a3dproj/manifest.json: ") == 0);
+    CHECK(error.find("generation must be a whole number") != std::string::npos);
+  }
+  const std::string camera =
+      R"("generation": 1, "camera": {"target": [0, 0, 0], "yaw": 0, "pitch": 0, "distance": )";
+  CHECK(error_of(manifest(camera + "2.5}")) == "no error");
+  CHECK(error_of(manifest(camera + "1e300}")).find("distance must be a finite number") !=
+        std::string::npos);
+  const std::string render =
+      R"("generation": 1, "render": {"width": 1280, "height": 720, "frame_rate": 24,
+         "codec": "mpeg4", "quality": 80, "first_frame": 1, "skeleton": false, "method": "lbs",
+         "last_frame": )";
+  CHECK(error_of(manifest(render + "48}")) == "no error");
+  CHECK(error_of(manifest(render + "4.8e10}")).find("last_frame must be a whole number") !=
+        std::string::npos);
+  CHECK(error_of("{\"format\": ").find("p.a3dproj/manifest.json: ") == 0);  // not JSON
+}
+
 }  // namespace
 TEST_CASE("a scene file's project keeps its format, and reads back from the package") {
   test::ScratchDir dir;

@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         a3d::parse_skeleton(std::string(a3d::fuzz::text_of(data, size)), "fuzz.skel");
     const int joints = int(skeleton.joints.size());
     for (int j = 0; j < joints; ++j)
-      if (skeleton.joints[std::size_t(j)].parent < -1 || skeleton.joints[std::size_t(j)].parent >= j)
+      if (skeleton.joints[std::size_t(j)].parent < -1 ||
+          skeleton.joints[std::size_t(j)].parent >= j)
         a3d::fuzz::inconsistent("a joint whose parent does not come before it");
     for (const auto& [a, b] : skeleton.cut_bones)
       if (a < 0 || a >= joints || b < 0 || b >= joints)

@@ -31,10 +31,20 @@ weights 4096 weights -
 a3d 4096 a3d -
 manifest 4096 manifest -"
 
-# The first frame of the report's stack that is neither the sanitizers, libFuzzer, the C
-# library nor an allocator: where the problem is.
-culprit() {
-  grep -E '^ *#[0-9]+ 0x' "$1" | grep -v -E '__sanitizer|__interceptor|__asan|__ubsan|__lsan|fuzzer::|libc\.so|operator new|malloc|calloc|realloc|memset|memcpy|memmove|AlarmCallback|PrintStackTrace|in main ' | head -n 1
+# Counts the reports in a log whose problem is ours: for each report (a sanitizer error, a
+# hang, an out-of-memory), the first frame of its stack that is neither the sanitizers,
+# libFuzzer, the C library nor an allocator; a report is assimp's when that frame is in
+# libassimp (Debian's build, not instrumented, so UBSan's reports are always ours).
+ours() {
+  awk '
+    /==[0-9]+==ERROR|ALARM: working|out-of-memory \(|deadly signal/ { if (open && !seen) n++; open = 1; seen = 0; next }
+    /runtime error:/ { n++; open = 0; next }
+    open && !seen && /^ *#[0-9]+ 0x/ {
+      if ($0 ~ /__sanitizer|__interceptor|__asan|__ubsan|__lsan|fuzzer::|libc\.so|operator new|operator delete|in free |malloc|calloc|realloc|memset|memcpy|memmove|AlarmCallback|PrintStackTrace|in main /) next
+      seen = 1
+      if ($0 !~ /libassimp\.so/) n++
+    }
+    END { if (open && !seen) n++; print n + 0 }' "$1"
 }
 
 rm -f "$build/fuzz/failed.txt"
@@ -46,26 +56,55 @@ echo "$readers" | while read -r reader max_len dict library; do
   dir="$build/fuzz/$reader"
   mkdir -p "$dir/corpus" "$dir/seeds"
   own=$(eval echo "\${FUZZ_SECONDS_$reader:-$seconds}")
+  touch "$dir/started"
   dict_option=""
   [ "$dict" != "-" ] && dict_option="-dict=$here/dict/$dict.dict"
+  # assimp's loaders leak and crash on bad input, inside the library: there the fuzzer keeps
+  # going after a crash (-fork, -ignore_*) and each report is sorted into ours or assimp's.
   leaks=1
-  [ "$library" = assimp ] && leaks=0
+  keep_going=""
+  if [ "$library" = assimp ]; then
+    leaks=0
+    keep_going="-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1"
+  fi
   # -timeout: one input running this long is a hang; -rss_limit_mb also bounds any single
   # allocation (malloc_limit_mb defaults to it), so a huge allocation is a finding too.
-  "$build/bin/fuzz_$reader" -max_total_time="$own" -max_len="$max_len" -timeout=10 \
+  ASAN_OPTIONS="detect_leaks=$leaks${ASAN_OPTIONS:+:$ASAN_OPTIONS}" \
+  UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}" \
+  "$build/bin/fuzz_$reader" $keep_going -max_total_time="$own" -max_len="$max_len" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -detect_leaks=$leaks -artifact_prefix="$dir/" $dict_option \
     "$dir/corpus" "$dir/seeds" > "$dir/log.txt" 2>&1
   status=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log.txt" | tail -n 1)
+  # (fork mode prints no stats, only its progress lines "#RUNS: cov: ...")
+  [ -z "$runs" ] && runs=$(sed -n 's/^#\([0-9][0-9]*\):* .*/\1/p' "$dir/log.txt" | tail -n 1)
   corpus=$(find "$dir/corpus" -type f | wc -l)
-  if [ $status -eq 0 ]; then
+  # Fork mode logs only the first line of each report: replay every input it kept, alone,
+  # to see where each problem is.
+  upstream=0
+  mine=0
+  if [ "$library" = assimp ]; then
+    for input in $(find "$dir" -maxdepth 1 -newer "$dir/started" -name 'crash-*' -o \
+                   -maxdepth 1 -newer "$dir/started" -name 'timeout-*' -o \
+                   -maxdepth 1 -newer "$dir/started" -name 'oom-*'); do
+      ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+        timeout 120 "$build/bin/fuzz_$reader" -timeout=10 -rss_limit_mb=2048 "$input" \
+        > "$input.log" 2>&1
+      if [ "$(ours "$input.log")" -eq 0 ]; then
+        upstream=$((upstream + 1))
+      else
+        mine=$((mine + 1))
+        echo "in our code: $input (log: $input.log)" >> "$dir/log.txt"
+      fi
+    done
+  fi
+  if [ "$library" = assimp ] && [ "$mine" -eq 0 ]; then
+    # Every problem was inside assimp itself: the application runs assimp in a child process
+    # with a time limit (engine/scene_import.cpp), so such a file costs the child only.
+    result="no crash, hang or sanitizer report in our code"
+    [ "$upstream" -gt 0 ] && result="$result; $upstream inputs that trip assimp itself kept in $dir"
+  elif [ $status -eq 0 ]; then
     result="no crash, hang or sanitizer report"
-  elif [ "$library" = assimp ] && culprit "$dir/log.txt" | grep -q 'libassimp\.so'; then
-    # Inside assimp itself (Debian's build, not ours to fix): the application runs assimp in
-    # a child process with a time limit (engine/scene_import.cpp), so this costs the child
-    # only. Reported, not failed; the fuzzing stopped there.
-    artifact=$(sed -n 's/.*Test unit written to \(.*\)$/\1/p' "$dir/log.txt" | tail -n 1)
-    result="stopped by a problem inside libassimp (isolated in the app; input: ${artifact:-none})"
   else
     artifact=$(sed -n 's/.*Test unit written to \(.*\)$/\1/p' "$dir/log.txt" | tail -n 1)
     summary=$(grep -m 1 -E '^(==[0-9]+==ERROR|SUMMARY|.*runtime error|.*ALARM|.*out-of-memory|.*deadly signal)' "$dir/log.txt")

@@ -9,8 +9,12 @@
 
 #include <doctest/doctest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace a3d {
@@ -139,6 +143,50 @@ TEST_CASE("weights files round-trip exactly and bad ones name their line") {
   CHECK(error_of("animate3d_weights 2\n").find("version 2 is not supported") != std::string::npos);
   CHECK(error_of(head + "w 0 2 0 0.5 0 0.5\nw 1 1 1 1\nend\n").find("listed twice") !=
         std::string::npos);
+}
+
+// Found by fuzzing (tests/fuzz/fuzz_weights.cpp): the reader sized its table by the file's
+// vertex count before reading a record, so 70 bytes claiming 99999999 vertices asked for
+// 3.2 GB. Read in a child with 1 GB more address space than it has (not under AddressSanitizer,
+// which reserves terabytes of shadow memory up front): the claim must cost nothing and end
+// as the usual error at the line where the records stop.
+TEST_CASE("a weights file's vertex count is not trusted beyond what the file holds") {
+  Skeleton small;
+  small.joints = {{"root", -1, {0, 0, 0}, 1}, {"arm", 0, {1, 0, 0}, 1}};
+  const std::string text =
+      "animate3d_weights 1\nvertices 99999999\njoints 1\njoint 0 root\n"
+      "w 0 1 0 1\nend\n";
+  auto read_it = [&] {
+    try {
+      parse_skin_weights(text, "big.weights", small);
+    } catch (const TextFileError& error) {
+      return std::string(error.what()).find("big.weights:6:") != std::string::npos ? 0 : 2;
+    } catch (const std::bad_alloc&) {
+      return 3;
+    }
+    return 4;
+  };
+#if defined(__SANITIZE_ADDRESS__)
+  CHECK(read_it() == 0);
+#else
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    long pages = 0;  // the address space in use now, from /proc/self/statm
+    if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(statm, "%ld", &pages) != 1) pages = 0;
+      std::fclose(statm);
+    }
+    const rlim_t cap = rlim_t(pages) * rlim_t(sysconf(_SC_PAGESIZE)) + (rlim_t(1) << 30);
+    const rlimit one_more_gigabyte = {cap, cap};
+    setrlimit(RLIMIT_AS, &one_more_gigabyte);
+    _exit(read_it());
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);  // 3: the count was believed (std::bad_alloc)
+#endif
 }
 
 }  // namespace
