@@ -32,22 +32,24 @@ a3d 4096 a3d -
 manifest 4096 manifest -"
 
 # Counts the reports in a log whose problem is ours: for each report (a sanitizer error, a
-# hang, an out-of-memory), the first frame of its stack that is neither the sanitizers,
-# libFuzzer, the C library nor an allocator; a report is assimp's when that frame is in
-# libassimp (Debian's build, not instrumented, so UBSan's reports are always ours).
+# hang, an out-of-memory), the first frame of its stack outside the sanitizers, libFuzzer
+# and the system's libraries (the C and C++ runtimes); a report is assimp's when that frame
+# is in libassimp (Debian's build, not instrumented, so UBSan's reports are always ours).
 ours() {
   awk '
     /==[0-9]+==ERROR|ALARM: working|out-of-memory \(|deadly signal/ { if (open && !seen) n++; open = 1; seen = 0; next }
     /runtime error:/ { n++; open = 0; next }
     open && !seen && /^ *#[0-9]+ 0x/ {
-      if ($0 ~ /__sanitizer|__interceptor|__asan|__ubsan|__lsan|fuzzer::|libc\.so|operator new|operator delete|in free |malloc|calloc|realloc|memset|memcpy|memmove|AlarmCallback|PrintStackTrace|in main /) next
+      if ($0 ~ /libassimp\.so/) { seen = 1; next }
+      if ($0 ~ /\((\/usr)?\/lib\/|__sanitizer|__interceptor|__asan|__ubsan|__lsan|fuzzer::|operator new|operator delete|in free |malloc|calloc|realloc|memset|memcpy|memmove|strcmp|pthread_|nptl[/]|sysdeps[/]|include[/]c[+][+][/]|in main /) next
       seen = 1
-      if ($0 !~ /libassimp\.so/) n++
+      n++
     }
     END { if (open && !seen) n++; print n + 0 }' "$1"
 }
 
-rm -f "$build/fuzz/failed.txt"
+failed="$build/fuzz/failed-$$.txt"  # this run's own: runs side by side stay apart
+rm -f "$failed"
 printf '%-9s %12s %8s %7s  %s\n' reader executions seconds corpus result
 echo "$readers" | while read -r reader max_len dict library; do
   if [ $# -gt 0 ]; then
@@ -87,7 +89,8 @@ echo "$readers" | while read -r reader max_len dict library; do
     for input in $(find "$dir" -maxdepth 1 -newer "$dir/started" -name 'crash-*' -o \
                    -maxdepth 1 -newer "$dir/started" -name 'timeout-*' -o \
                    -maxdepth 1 -newer "$dir/started" -name 'oom-*'); do
-      ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+      # (the slow unwinder: assimp has no frame pointers, so a hang's stack is empty without it)
+      ASAN_OPTIONS=detect_leaks=0:fast_unwind_on_fatal=0 UBSAN_OPTIONS=print_stacktrace=1 \
         timeout 120 "$build/bin/fuzz_$reader" -timeout=10 -rss_limit_mb=2048 "$input" \
         > "$input.log" 2>&1
       if [ "$(ours "$input.log")" -eq 0 ]; then
@@ -109,12 +112,12 @@ echo "$readers" | while read -r reader max_len dict library; do
     artifact=$(sed -n 's/.*Test unit written to \(.*\)$/\1/p' "$dir/log.txt" | tail -n 1)
     summary=$(grep -m 1 -E '^(==[0-9]+==ERROR|SUMMARY|.*runtime error|.*ALARM|.*out-of-memory|.*deadly signal)' "$dir/log.txt")
     result="FAILED: ${summary:-exit $status} (input: ${artifact:-none}; log: $dir/log.txt)"
-    echo "$reader" >> "$build/fuzz/failed.txt"
+    echo "$reader" >> "$failed"
   fi
   printf '%-9s %12s %8s %7s  %s\n' "$reader" "${runs:-?}" "$own" "$corpus" "$result"
 done
-if [ -s "$build/fuzz/failed.txt" ]; then
-  echo "fuzzing found problems in: $(tr '\n' ' ' < "$build/fuzz/failed.txt")"
-  rm -f "$build/fuzz/failed.txt"
+if [ -s "$failed" ]; then
+  echo "fuzzing found problems in: $(tr '\n' ' ' < "$failed")"
+  rm -f "$failed"
   exit 1
 fi
