@@ -1,0 +1,123 @@
+#!/bin/sh
+# Runs every reader's fuzz target for a while and prints how many inputs each survived.
+#   tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS] [READER...]
+# SECONDS (default 120) is each reader's time; FUZZ_SECONDS_<reader> (FUZZ_SECONDS_fbx=600)
+# sets one reader's own. Each reader's log, grown corpus and any crashing input stay in
+# BUILD_DIR/fuzz/<reader>/. Exits 1 when any reader crashed, hung, ran out of memory or
+# tripped a sanitizer, naming the input that did it.
+set -u
+build=$1
+seconds=${2:-120}
+shift
+[ $# -gt 0 ] && shift
+here=$(cd "$(dirname "$0")" && pwd)
+
+# reader, -max_len (bytes: room for a few records of text, a small binary model), dictionary,
+# whether it runs assimp (whose loaders leak on bad input: leak checks off there)
+readers="off 8192 off -
+obj 8192 obj -
+glb 65536 gltf assimp
+gltf 16384 gltf assimp
+fbx 65536 - assimp
+dae 32768 - assimp
+x 16384 - assimp
+smd 16384 - assimp
+ms3d 32768 - assimp
+ply 16384 - assimp
+stl 16384 - assimp
+bvh 16384 bvh -
+skel 4096 skel -
+weights 4096 weights -
+a3d 4096 a3d -
+manifest 4096 manifest -"
+
+# Counts the reports in a log whose problem is ours: for each report (a sanitizer error, a
+# hang, an out-of-memory), the first frame of its stack outside the sanitizers, libFuzzer
+# and the system's libraries (the C and C++ runtimes); a report is assimp's when that frame
+# is in libassimp (Debian's build, not instrumented, so UBSan's reports are always ours).
+ours() {
+  awk '
+    /==[0-9]+==ERROR|ALARM: working|out-of-memory \(|deadly signal/ { if (open && !seen) n++; open = 1; seen = 0; next }
+    /runtime error:/ { n++; open = 0; next }
+    open && !seen && /^ *#[0-9]+ 0x/ {
+      if ($0 ~ /libassimp\.so/) { seen = 1; next }
+      if ($0 ~ /\((\/usr)?\/lib\/|__sanitizer|__interceptor|__asan|__ubsan|__lsan|fuzzer::|operator new|operator delete|in free |malloc|calloc|realloc|memset|memcpy|memmove|strcmp|pthread_|nptl[/]|sysdeps[/]|include[/]c[+][+][/]|in main /) next
+      seen = 1
+      n++
+    }
+    END { if (open && !seen) n++; print n + 0 }' "$1"
+}
+
+failed="$build/fuzz/failed-$$.txt"  # this run's own: runs side by side stay apart
+rm -f "$failed"
+printf '%-9s %12s %8s %7s  %s\n' reader executions seconds corpus result
+echo "$readers" | while read -r reader max_len dict library; do
+  if [ $# -gt 0 ]; then
+    case " $* " in *" $reader "*) ;; *) continue ;; esac
+  fi
+  dir="$build/fuzz/$reader"
+  mkdir -p "$dir/corpus" "$dir/seeds"
+  own=$(eval echo "\${FUZZ_SECONDS_$reader:-$seconds}")
+  touch "$dir/started"
+  dict_option=""
+  [ "$dict" != "-" ] && dict_option="-dict=$here/dict/$dict.dict"
+  # assimp's loaders leak and crash on bad input, inside the library: there the fuzzer keeps
+  # going after a crash (-fork, -ignore_*) and each report is sorted into ours or assimp's.
+  leaks=1
+  keep_going=""
+  if [ "$library" = assimp ]; then
+    leaks=0
+    keep_going="-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1"
+  fi
+  # -timeout: one input running this long is a hang; -rss_limit_mb also bounds any single
+  # allocation (malloc_limit_mb defaults to it), so a huge allocation is a finding too.
+  ASAN_OPTIONS="detect_leaks=$leaks${ASAN_OPTIONS:+:$ASAN_OPTIONS}" \
+  UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}" \
+  "$build/bin/fuzz_$reader" $keep_going -max_total_time="$own" -max_len="$max_len" -timeout=10 \
+    -rss_limit_mb=2048 -print_final_stats=1 -detect_leaks=$leaks -artifact_prefix="$dir/" $dict_option \
+    "$dir/corpus" "$dir/seeds" > "$dir/log.txt" 2>&1
+  status=$?
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log.txt" | tail -n 1)
+  # (fork mode prints no stats, only its progress lines "#RUNS: cov: ...")
+  [ -z "$runs" ] && runs=$(sed -n 's/^#\([0-9][0-9]*\):* .*/\1/p' "$dir/log.txt" | tail -n 1)
+  corpus=$(find "$dir/corpus" -type f | wc -l)
+  # Fork mode logs only the first line of each report: replay every input it kept, alone,
+  # to see where each problem is.
+  upstream=0
+  mine=0
+  if [ "$library" = assimp ]; then
+    for input in $(find "$dir" -maxdepth 1 -newer "$dir/started" -name 'crash-*' -o \
+                   -maxdepth 1 -newer "$dir/started" -name 'timeout-*' -o \
+                   -maxdepth 1 -newer "$dir/started" -name 'oom-*'); do
+      # (the slow unwinder: assimp has no frame pointers, so a hang's stack is empty without it)
+      ASAN_OPTIONS=detect_leaks=0:fast_unwind_on_fatal=0 UBSAN_OPTIONS=print_stacktrace=1 \
+        timeout 120 "$build/bin/fuzz_$reader" -timeout=10 -rss_limit_mb=2048 "$input" \
+        > "$input.log" 2>&1
+      if [ "$(ours "$input.log")" -eq 0 ]; then
+        upstream=$((upstream + 1))
+      else
+        mine=$((mine + 1))
+        echo "in our code: $input (log: $input.log)" >> "$dir/log.txt"
+      fi
+    done
+  fi
+  if [ "$library" = assimp ] && [ "$mine" -eq 0 ]; then
+    # Every problem was inside assimp itself: the application runs assimp in a child process
+    # with a time limit (engine/scene_import.cpp), so such a file costs the child only.
+    result="no crash, hang or sanitizer report in our code"
+    [ "$upstream" -gt 0 ] && result="$result; $upstream inputs that trip assimp itself kept in $dir"
+  elif [ $status -eq 0 ]; then
+    result="no crash, hang or sanitizer report"
+  else
+    artifact=$(sed -n 's/.*Test unit written to \(.*\)$/\1/p' "$dir/log.txt" | tail -n 1)
+    summary=$(grep -m 1 -E '^(==[0-9]+==ERROR|SUMMARY|.*runtime error|.*ALARM|.*out-of-memory|.*deadly signal)' "$dir/log.txt")
+    result="FAILED: ${summary:-exit $status} (input: ${artifact:-none}; log: $dir/log.txt)"
+    echo "$reader" >> "$failed"
+  fi
+  printf '%-9s %12s %8s %7s  %s\n' "$reader" "${runs:-?}" "$own" "$corpus" "$result"
+done
+if [ -s "$failed" ]; then
+  echo "fuzzing found problems in: $(tr '\n' ' ' < "$failed")"
+  rm -f "$failed"
+  exit 1
+fi
