@@ -405,8 +405,10 @@ void start_weights(AppState& state) {
       Progress progress;
       progress.cancel_requested = &cancel;
       progress.on_update = [&shared](float f) { shared->weights_progress.store(f); };
+      SkinWeightsParams weights = params.weights;
+      weights.threads = params.threads;  // as the pipeline's own weights stage
       shared->weights =
-          bind_skin(mesh, *body, body->solid, skeleton, params.weights, progress, &shared->report);
+          bind_skin(mesh, *body, body->solid, skeleton, weights, progress, &shared->report);
       shared->weights_progress.store(1.0f);
     } catch (const Cancelled&) {
       shared->cancelled = true;
