@@ -37,7 +37,7 @@ endif()
 add_library(a3d_warnings INTERFACE)
 # GCC 12 at -O2 reports maybe-uninitialized inside OpenMesh's property vectors (a known false
 # positive after inlining libstdc++); it would otherwise fail every Release build.
-target_compile_options(a3d_warnings INTERFACE -Wall -Wextra -Wpedantic
+target_compile_options(a3d_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                               $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
                                               $<$<BOOL:${ANIMATE3D_WERROR}>:-Werror>)
 

@@ -2,10 +2,11 @@
 #   make run    install what is missing, build Release, open the sample character
 #   make test   install, build, run every test (and the unit tests again under ASan/UBSan)
 #   make fuzz   every file reader under libFuzzer (clang), FUZZ_SECONDS each
+#   make format rewrite the C++ files as .clang-format says (make check-format only checks)
 JOBS ?= $(shell nproc)
 WERROR ?= OFF
 
-.PHONY: run test deps build build-sanitize build-fuzz fuzz bench results artist clean
+.PHONY: run test deps build build-sanitize build-fuzz fuzz format check-format bench results artist clean
 
 deps:
 	@./.ci/install-deps
@@ -72,6 +73,12 @@ results: build
 artist: build
 	./tests/bench/make_artist_pictures.sh
 	@cat build/artist/tables.md
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+check-format: deps
+	./.ci/check-format
 
 clean:
 	rm -rf build build-sanitize build-fuzz

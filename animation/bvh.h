@@ -54,7 +54,7 @@ struct BvhMotion {
   std::vector<BvhJoint> joints;  // file order, parents before children
   double frame_time = 1.0 / 30.0;
   int frame_count = 0;
-  int declared_frames = -1;  // "Frames:" when the file holds more frames than it says; else -1
+  int declared_frames = -1;    // "Frames:" when the file holds more frames than it says; else -1
   std::vector<double> values;  // frame_count * channel_count(), frame after frame
 
   int channel_count() const;

@@ -36,8 +36,9 @@ Skeleton rest_skeleton(const BvhMotion& motion) {
     Joint j;
     j.name = joint.name;
     j.parent = joint.parent;
-    j.position = joint.offset + (joint.parent >= 0 ? skeleton.joints[std::size_t(joint.parent)].position
-                                                   : glm::dvec3(0.0));
+    j.position =
+        joint.offset +
+        (joint.parent >= 0 ? skeleton.joints[std::size_t(joint.parent)].position : glm::dvec3(0.0));
     skeleton.joints.push_back(j);
   }
   // No radii in a capture: a bone's length stands in for its thickness.
@@ -82,7 +83,8 @@ std::optional<std::pair<JointLabel, BodySide>> label_from_name(const std::string
           std::string word = form;
           word[word.find('?')] = letter;
           const auto at = low.find(word);
-          if (at == std::string::npos || (word.size() != 3 && at + word.size() != low.size())) continue;
+          if (at == std::string::npos || (word.size() != 3 && at + word.size() != low.size()))
+            continue;
           side = s;
           part = low.substr(0, at) + low.substr(at + word.size());
           return true;
@@ -93,30 +95,49 @@ std::optional<std::pair<JointLabel, BodySide>> label_from_name(const std::string
     }
   }
   JointLabel label;
-  if (contains(part, "toe") || contains(part, "foot") || contains(part, "ankle")) label = JointLabel::kFoot;
-  else if (contains(part, "upleg") || contains(part, "thigh") || contains(part, "upperleg")) label = JointLabel::kThigh;
+  if (contains(part, "toe") || contains(part, "foot") || contains(part, "ankle"))
+    label = JointLabel::kFoot;
+  else if (contains(part, "upleg") || contains(part, "thigh") || contains(part, "upperleg"))
+    label = JointLabel::kThigh;
   else if (contains(part, "hipjoint") || contains(part, "hips") || contains(part, "pelvis") ||
            part == "root")
     label = side == BodySide::kCenter ? JointLabel::kPelvis : JointLabel::kUnknown;  // a hip bone
-  else if (contains(part, "hip")) label = JointLabel::kThigh;
-  else if (contains(part, "leg") || contains(part, "knee") || contains(part, "shin") || contains(part, "calf")) label = JointLabel::kShin;
-  else if (contains(part, "forearm") || contains(part, "lowarm") || contains(part, "lowerarm") || contains(part, "elbow")) label = JointLabel::kForearm;
-  else if (contains(part, "shoulder") || contains(part, "collar") || contains(part, "clavicle")) label = JointLabel::kUnknown;  // not the arm yet
-  else if (contains(part, "arm") || contains(part, "humerus")) label = JointLabel::kUpperArm;
-  else if (contains(part, "hand") || contains(part, "wrist") || contains(part, "finger") || contains(part, "thumb") ||
-           contains(part, "index") || contains(part, "middle") || contains(part, "ring") || contains(part, "pinky"))
+  else if (contains(part, "hip"))
+    label = JointLabel::kThigh;
+  else if (contains(part, "leg") || contains(part, "knee") || contains(part, "shin") ||
+           contains(part, "calf"))
+    label = JointLabel::kShin;
+  else if (contains(part, "forearm") || contains(part, "lowarm") || contains(part, "lowerarm") ||
+           contains(part, "elbow"))
+    label = JointLabel::kForearm;
+  else if (contains(part, "shoulder") || contains(part, "collar") || contains(part, "clavicle"))
+    label = JointLabel::kUnknown;  // not the arm yet
+  else if (contains(part, "arm") || contains(part, "humerus"))
+    label = JointLabel::kUpperArm;
+  else if (contains(part, "hand") || contains(part, "wrist") || contains(part, "finger") ||
+           contains(part, "thumb") || contains(part, "index") || contains(part, "middle") ||
+           contains(part, "ring") || contains(part, "pinky"))
     label = JointLabel::kHand;
-  else if (contains(part, "neck")) label = JointLabel::kNeck;
-  else if (contains(part, "head")) label = JointLabel::kHead;
-  else if (contains(part, "chest")) label = JointLabel::kChest;
-  else if (contains(part, "spine") || contains(part, "back") || contains(part, "torso") || contains(part, "abdomen") || contains(part, "waist")) label = JointLabel::kSpine;
-  else if (contains(part, "tail")) label = JointLabel::kTail;
-  else return std::nullopt;
+  else if (contains(part, "neck"))
+    label = JointLabel::kNeck;
+  else if (contains(part, "head"))
+    label = JointLabel::kHead;
+  else if (contains(part, "chest"))
+    label = JointLabel::kChest;
+  else if (contains(part, "spine") || contains(part, "back") || contains(part, "torso") ||
+           contains(part, "abdomen") || contains(part, "waist"))
+    label = JointLabel::kSpine;
+  else if (contains(part, "tail"))
+    label = JointLabel::kTail;
+  else
+    return std::nullopt;
   const bool midline = label == JointLabel::kPelvis || label == JointLabel::kSpine ||
                        label == JointLabel::kChest || label == JointLabel::kNeck ||
                        label == JointLabel::kHead || label == JointLabel::kTail;
-  if (midline) side = BodySide::kCenter;
-  else if (side == BodySide::kCenter && label != JointLabel::kUnknown) return std::nullopt;
+  if (midline)
+    side = BodySide::kCenter;
+  else if (side == BodySide::kCenter && label != JointLabel::kUnknown)
+    return std::nullopt;
   return std::pair{label, side};
 }
 
@@ -134,8 +155,9 @@ Family family_of(const Skeleton& s) {
   f.reach.assign(s.joints.size(), 0.0);
   for (std::size_t k = s.joints.size(); k-- > 0;)
     for (const int c : f.children[k])
-      f.reach[k] = std::max(f.reach[k], f.reach[std::size_t(c)] +
-                                            glm::length(s.joints[std::size_t(c)].position - s.joints[k].position));
+      f.reach[k] = std::max(
+          f.reach[k], f.reach[std::size_t(c)] +
+                          glm::length(s.joints[std::size_t(c)].position - s.joints[k].position));
   return f;
 }
 
@@ -188,20 +210,25 @@ Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels)
   Chain chain;
   int pelvis = -1;
   for (std::size_t j = 0; j < s.joints.size() && pelvis < 0; ++j)
-    if (labels.labels[j] == JointLabel::kPelvis && labels.sides[j] == BodySide::kCenter) pelvis = int(j);
+    if (labels.labels[j] == JointLabel::kPelvis && labels.sides[j] == BodySide::kCenter)
+      pelvis = int(j);
   if (pelvis < 0) return chain;
-  const std::array<JointLabel, 5> order = {JointLabel::kPelvis, JointLabel::kSpine, JointLabel::kChest,
-                                           JointLabel::kNeck, JointLabel::kHead};
+  const std::array<JointLabel, 5> order = {JointLabel::kPelvis, JointLabel::kSpine,
+                                           JointLabel::kChest, JointLabel::kNeck,
+                                           JointLabel::kHead};
   auto rank = [&](int j) {
     const auto at = std::find(order.begin(), order.end(), labels.labels[std::size_t(j)]);
-    return labels.sides[std::size_t(j)] == BodySide::kCenter && at != order.end() ? int(at - order.begin()) : -1;
+    return labels.sides[std::size_t(j)] == BodySide::kCenter && at != order.end()
+               ? int(at - order.begin())
+               : -1;
   };
   for (int j = pelvis; j >= 0;) {
     chain.joints.push_back(j);
     int next = -1;
     for (const int c : f.children[std::size_t(j)]) {
       const bool end_of_head = f.children[std::size_t(c)].empty() && rank(j) == 4;
-      if ((rank(c) >= rank(j) || end_of_head) && (next < 0 || f.reach[std::size_t(c)] > f.reach[std::size_t(next)]))
+      if ((rank(c) >= rank(j) || end_of_head) &&
+          (next < 0 || f.reach[std::size_t(c)] > f.reach[std::size_t(next)]))
         next = c;
     }
     j = next;
@@ -222,14 +249,17 @@ std::vector<double> lengths_along(const Skeleton& s, const std::vector<int>& cha
 
 // Ties every joint of the target chain between two keys both chains have to the point of the
 // source chain at the same fraction of the way between the same keys.
-void tie_chains(const Skeleton& target, const Chain& ours, const Skeleton& source, const Chain& theirs,
-                std::vector<RetargetAnchor>& anchors, std::vector<char>& tied) {
+void tie_chains(const Skeleton& target, const Chain& ours, const Skeleton& source,
+                const Chain& theirs, std::vector<RetargetAnchor>& anchors,
+                std::vector<char>& tied) {
   if (ours.joints.empty() || theirs.joints.empty()) return;
-  const std::vector<double> a = lengths_along(target, ours.joints), b = lengths_along(source, theirs.joints);
+  const std::vector<double> a = lengths_along(target, ours.joints),
+                            b = lengths_along(source, theirs.joints);
   std::vector<std::pair<int, int>> common;  // chain indices of keys both have, in order
   for (std::size_t k = 0; k < ours.keys.size(); ++k)
     if (ours.keys[k] >= 0 && theirs.keys[k] >= 0 &&
-        (common.empty() || (ours.keys[k] > common.back().first && theirs.keys[k] > common.back().second)))
+        (common.empty() ||
+         (ours.keys[k] > common.back().first && theirs.keys[k] > common.back().second)))
       common.push_back({ours.keys[k], theirs.keys[k]});
   for (std::size_t c = 0; c < common.size(); ++c) {
     const auto [o0, s0] = common[c];
@@ -246,9 +276,12 @@ void tie_chains(const Skeleton& target, const Chain& ours, const Skeleton& sourc
       // LowerBack), the one nearer the top of the chain.
       while (seg + 1 < s1 && b[std::size_t(seg + 1)] < want) ++seg;
       RetargetAnchor anchor{joint, theirs.joints[std::size_t(seg)], -1, 0.0};
-      if (seg + 1 <= s1 && seg < int(theirs.joints.size()) - 1 && b[std::size_t(seg + 1)] > b[std::size_t(seg)]) {
+      if (seg + 1 <= s1 && seg < int(theirs.joints.size()) - 1 &&
+          b[std::size_t(seg + 1)] > b[std::size_t(seg)]) {
         anchor.source_b = theirs.joints[std::size_t(seg + 1)];
-        anchor.t = std::clamp((want - b[std::size_t(seg)]) / (b[std::size_t(seg + 1)] - b[std::size_t(seg)]), 0.0, 1.0);
+        anchor.t = std::clamp(
+            (want - b[std::size_t(seg)]) / (b[std::size_t(seg + 1)] - b[std::size_t(seg)]), 0.0,
+            1.0);
         if (anchor.t == 0.0) anchor.source_b = -1;
       }
       anchors.push_back(anchor);
@@ -317,7 +350,9 @@ glm::dquat turn_between(const glm::dvec3& a, const glm::dvec3& b) {
   return glm::normalize(glm::dquat(1.0 + d, glm::cross(u, v)));
 }
 
-glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) { return v - glm::dot(v, up) * up; }
+glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) {
+  return v - glm::dot(v, up) * up;
+}
 
 // A leg whose foot the capture plants: the joints IK turns and, per frame, where the foot is
 // held (nullopt while it moves).
@@ -360,7 +395,8 @@ std::vector<PlantedLeg> planted_legs(const Skeleton& s, const JointLabels& label
       j = s.joints[std::size_t(j)].parent;
     }
     // The hip turns the thigh; one that is also the pelvis (other limbs hang from it) cannot.
-    if (!is(j, {JointLabel::kThigh, JointLabel::kFrontThigh}) || child_count[std::size_t(j)] != 1) continue;
+    if (!is(j, {JointLabel::kThigh, JointLabel::kFrontThigh}) || child_count[std::size_t(j)] != 1)
+      continue;
     leg.hip = j;
     leg.thigh.push_back(j);
     double low = std::numeric_limits<double>::infinity();
@@ -387,8 +423,9 @@ void lock_planted_feet(const Skeleton& s, const std::vector<PlantedLeg>& legs, i
     for (std::size_t j = 0; j < s.joints.size(); ++j) {
       const int parent = s.joints[j].parent;
       p[j] = parent < 0 ? s.joints[j].position + pose.local[j].translation
-                        : p[std::size_t(parent)] + global[std::size_t(parent)] *
-                                                       (s.joints[j].position - s.joints[std::size_t(parent)].position);
+                        : p[std::size_t(parent)] +
+                              global[std::size_t(parent)] *
+                                  (s.joints[j].position - s.joints[std::size_t(parent)].position);
     }
     return p;
   };
@@ -399,13 +436,15 @@ void lock_planted_feet(const Skeleton& s, const std::vector<PlantedLeg>& legs, i
       continue;
     }
     const std::vector<glm::dvec3> p = positions();
-    const glm::dvec3 hip = p[std::size_t(leg.hip)], knee = p[std::size_t(leg.knee)], ankle = p[std::size_t(leg.ankle)];
+    const glm::dvec3 hip = p[std::size_t(leg.hip)], knee = p[std::size_t(leg.knee)],
+                     ankle = p[std::size_t(leg.ankle)];
     if (std::isnan(held[l].x)) held[l] = ankle;  // put down here
     const double l1 = glm::length(knee - hip), l2 = glm::length(ankle - knee);
     if (l1 < 1e-12 || l2 < 1e-12) continue;
     const glm::dvec3 reach = held[l] - hip;
     const double d = std::clamp(glm::length(reach), std::abs(l1 - l2) + 1e-9, l1 + l2 - 1e-9);
-    const glm::dvec3 u = glm::length(reach) > 1e-12 ? glm::normalize(reach) : glm::normalize(ankle - hip);
+    const glm::dvec3 u =
+        glm::length(reach) > 1e-12 ? glm::normalize(reach) : glm::normalize(ankle - hip);
     glm::dvec3 side = (knee - hip) - glm::dot(knee - hip, u) * u;  // keep the knee's side
     if (glm::length(side) < 1e-9) continue;
     side = glm::normalize(side);
@@ -414,8 +453,10 @@ void lock_planted_feet(const Skeleton& s, const std::vector<PlantedLeg>& legs, i
     const glm::dvec3 new_ankle = hip + d * u;
     const glm::dquat q1 = turn_between(knee - hip, new_knee - hip);
     const glm::dquat q2 = turn_between(q1 * (ankle - knee), new_ankle - new_knee);
-    for (const int j : leg.thigh) global[std::size_t(j)] = glm::normalize(q1 * global[std::size_t(j)]);
-    for (const int j : leg.shin) global[std::size_t(j)] = glm::normalize(q2 * q1 * global[std::size_t(j)]);
+    for (const int j : leg.thigh)
+      global[std::size_t(j)] = glm::normalize(q1 * global[std::size_t(j)]);
+    for (const int j : leg.shin)
+      global[std::size_t(j)] = glm::normalize(q2 * q1 * global[std::size_t(j)]);
   }
 }
 
@@ -426,8 +467,8 @@ struct Placement {
   glm::dquat yaw{1.0, 0.0, 0.0, 0.0};
   double scale = 1.0;
   glm::dvec3 offset{0.0};
-  int pelvis = 0;          // our joint the capture's pelvis is put on
-  double our_leg = 1.0;    // its height above our lowest joint
+  int pelvis = 0;        // our joint the capture's pelvis is put on
+  double our_leg = 1.0;  // its height above our lowest joint
   glm::dvec3 axes(const glm::dvec3& v) const { return z_up ? glm::dvec3(v.x, -v.z, v.y) : v; }
   glm::dvec3 apply(const glm::dvec3& p) const { return scale * (yaw * axes(p)) + offset; }
 };
@@ -457,10 +498,12 @@ Placement place_capture(const RetargetJob& job) {
   place.pelvis = pelvis;
   const Skeleton source_rest = rest_skeleton(*job.motion);
   std::vector<glm::dvec3> rest_points(source_rest.joints.size());
-  for (std::size_t j = 0; j < rest_points.size(); ++j) rest_points[j] = source_rest.joints[j].position;
+  for (std::size_t j = 0; j < rest_points.size(); ++j)
+    rest_points[j] = source_rest.joints[j].position;
   double their_low = std::numeric_limits<double>::infinity(), our_low = their_low;
   for (const glm::dvec3& p : rest_points) their_low = std::min(their_low, p.y);
-  for (const Joint& joint : s.joints) our_low = std::min(our_low, glm::dot(joint.position, vertical));
+  for (const Joint& joint : s.joints)
+    our_low = std::min(our_low, glm::dot(joint.position, vertical));
   const RetargetAnchor& hips = *anchor_of[std::size_t(pelvis)];
   const double their_leg = anchor_at(hips, rest_points).y - their_low;
   place.our_leg = glm::dot(s.joints[std::size_t(pelvis)].position, vertical) - our_low;
@@ -494,10 +537,12 @@ JointLabels label_capture(const BvhMotion& motion) {
     const int parent = motion.joints[j].parent;
     if (parent < 0 || !contains(lowercase(motion.joints[j].name), "shoulder")) continue;
     const std::string above = lowercase(motion.joints[std::size_t(parent)].name);
-    if (contains(above, "collar") || contains(above, "clavicle")) labels.labels[j] = JointLabel::kUpperArm;
+    if (contains(above, "collar") || contains(above, "clavicle"))
+      labels.labels[j] = JointLabel::kUpperArm;
   }
   for (std::size_t j = 0; j < rest.joints.size(); ++j)
-    if (motion.joints[j].end_site && motion.joints[j].parent >= 0 && by_name[std::size_t(motion.joints[j].parent)]) {
+    if (motion.joints[j].end_site && motion.joints[j].parent >= 0 &&
+        by_name[std::size_t(motion.joints[j].parent)]) {
       labels.labels[j] = labels.labels[std::size_t(motion.joints[j].parent)];
       labels.sides[j] = labels.sides[std::size_t(motion.joints[j].parent)];
     }
@@ -529,16 +574,21 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
     if (s < 0) throw std::invalid_argument("the capture has no joint '" + theirs + "'");
     mapping.anchors.push_back({t, s, -1, 0.0});
   }
-  tie_chains(target, torso_chain(target, ft, target_labels), source, torso_chain(source, fs, source_labels),
-             mapping.anchors, tied);
+  tie_chains(target, torso_chain(target, ft, target_labels), source,
+             torso_chain(source, fs, source_labels), mapping.anchors, tied);
   struct Part {
     const char* name;
     std::vector<JointLabel> ours, theirs;
   };
   const std::vector<Part> parts = {
-      {"leg", {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}, {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}},
-      {"arm", {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}, {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}},
-      {"front leg", {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot},
+      {"leg",
+       {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot},
+       {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}},
+      {"arm",
+       {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand},
+       {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}},
+      {"front leg",
+       {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot},
        {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot}},
       {"tail", {JointLabel::kTail}, {JointLabel::kTail}},
   };
@@ -548,7 +598,8 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
       if (ours.joints.empty()) continue;
       const Chain theirs = main_chain(source, fs, source_labels, side, part.theirs, true);
       if (theirs.joints.empty()) {
-        mapping.notes.push_back(std::string("the capture has no ") + (side == BodySide::kCenter ? "" : body_side_name(side)) +
+        mapping.notes.push_back(std::string("the capture has no ") +
+                                (side == BodySide::kCenter ? "" : body_side_name(side)) +
                                 (side == BodySide::kCenter ? "" : " ") + part.name);
         continue;
       }
@@ -564,7 +615,8 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
 }
 
 std::vector<glm::dvec3> capture_in_mesh(const RetargetJob& job, int frame) {
-  if (const std::string problem = job.Validate(); !problem.empty()) throw std::invalid_argument(problem);
+  if (const std::string problem = job.Validate(); !problem.empty())
+    throw std::invalid_argument(problem);
   const Placement place = place_capture(job);
   std::vector<glm::dvec3> points = bvh_joint_positions(*job.motion, frame);
   for (glm::dvec3& p : points) p = place.apply(p);
@@ -572,9 +624,11 @@ std::vector<glm::dvec3> capture_in_mesh(const RetargetJob& job, int frame) {
 }
 
 std::string RetargetJob::Validate() const {
-  if (!target || !target_labels || !motion || !mapping) return "a skeleton, its labels, a capture and a mapping are needed";
+  if (!target || !target_labels || !motion || !mapping)
+    return "a skeleton, its labels, a capture and a mapping are needed";
   if (target->joints.empty()) return "the skeleton has no joints";
-  if (target_labels->labels.size() != target->joints.size()) return "the labels do not fit the skeleton";
+  if (target_labels->labels.size() != target->joints.size())
+    return "the labels do not fit the skeleton";
   if (motion->frame_count < 1) return "the capture has no frames";
   if (const std::string problem = motion->validate(); !problem.empty()) return problem;
   if (mapping->anchors.empty()) return "no joint of the skeleton matches one of the capture";
@@ -586,7 +640,8 @@ std::string RetargetJob::Validate() const {
 }
 
 Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
-  if (const std::string problem = Validate(); !problem.empty()) throw std::invalid_argument(problem);
+  if (const std::string problem = Validate(); !problem.empty())
+    throw std::invalid_argument(problem);
   const Skeleton& s = *target;
   const std::size_t n = s.joints.size();
   const glm::dvec3 vertical = glm::normalize(up);
@@ -613,7 +668,8 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
   std::vector<std::vector<glm::dvec3>> target_path, source_path;  // per frame, tied joints' places
 
   // Where the capture puts each tied joint, at every frame.
-  std::vector<std::vector<glm::dvec3>> goals(std::size_t(motion->frame_count), std::vector<glm::dvec3>(n));
+  std::vector<std::vector<glm::dvec3>> goals(std::size_t(motion->frame_count),
+                                             std::vector<glm::dvec3>(n));
   // Progress: the capture's places 0-0.3, our poses 0.3-1.
   const Progress placing = progress.sub(0.0f, 0.3f), posing = progress.sub(0.3f, 1.0f);
   const float frames = float(motion->frame_count);
@@ -623,7 +679,8 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
     for (std::size_t j = 0; j < n; ++j)
       if (anchor_of[j]) goals[std::size_t(frame)][j] = to_mesh(anchor_at(*anchor_of[j], points));
   }
-  const std::vector<PlantedLeg> legs = planted_legs(s, *target_labels, anchor_of, goals, vertical, our_leg);
+  const std::vector<PlantedLeg> legs =
+      planted_legs(s, *target_labels, anchor_of, goals, vertical, our_leg);
 
   std::vector<glm::dquat> global(n);
   std::vector<glm::dvec3> held(legs.size(), glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
@@ -633,7 +690,8 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
     Pose pose = Pose::rest(s);
     for (std::size_t j = 0; j < n; ++j) {
       const int parent = s.joints[j].parent;
-      const glm::dquat above = parent >= 0 ? global[std::size_t(parent)] : glm::dquat(1.0, 0.0, 0.0, 0.0);
+      const glm::dquat above =
+          parent >= 0 ? global[std::size_t(parent)] : glm::dquat(1.0, 0.0, 0.0, 0.0);
       std::vector<glm::dvec3> from, to;
       std::vector<double> weight;
       if (anchor_of[j])
@@ -657,13 +715,15 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
     // The root travels where the capture's pelvis goes.
     for (std::size_t j = 0; j < n; ++j)
       if (s.joints[j].parent < 0)
-        pose.local[j].translation = goal[std::size_t(pelvis)] - s.joints[std::size_t(pelvis)].position;
+        pose.local[j].translation =
+            goal[std::size_t(pelvis)] - s.joints[std::size_t(pelvis)].position;
     // A foot the capture holds on the ground stays where it was put down: the leg bends at the
     // knee to reach it (two-bone inverse kinematics in the leg's own plane).
     lock_planted_feet(s, legs, frame, pose, global, held);
     for (std::size_t j = 0; j < n; ++j) {
       const int parent = s.joints[j].parent;
-      const glm::dquat above = parent >= 0 ? global[std::size_t(parent)] : glm::dquat(1.0, 0.0, 0.0, 0.0);
+      const glm::dquat above =
+          parent >= 0 ? global[std::size_t(parent)] : glm::dquat(1.0, 0.0, 0.0, 0.0);
       pose.local[j].rotation = glm::normalize(glm::inverse(above) * global[j]);
     }
     for (std::size_t j = 0; j < n; ++j)
@@ -677,9 +737,12 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
         ours.push_back(posed[j]);
         theirs.push_back(goal[j]);
         if (parent < 0 || !anchor_of[std::size_t(parent)]) continue;
-        const glm::dvec3 a = posed[j] - posed[std::size_t(parent)], b = goal[j] - goal[std::size_t(parent)];
+        const glm::dvec3 a = posed[j] - posed[std::size_t(parent)],
+                         b = goal[j] - goal[std::size_t(parent)];
         if (glm::length(a) < 1e-12 || glm::length(b) < 1e-12) continue;
-        const double angle = std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) * 180.0 / kPi;
+        const double angle =
+            std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) *
+            180.0 / kPi;
         angle_sum += angle;
         angle_max = std::max(angle_max, angle);
         ++angle_count;
@@ -692,7 +755,8 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
   for (std::size_t j = 0; j < n; ++j) {
     bool moves = false;
     for (const Key& key : tracks[j].keys)
-      moves = moves || std::abs(key.value.rotation.w) < 1.0 - 1e-12 || glm::length(key.value.translation) > 0.0;
+      moves = moves || std::abs(key.value.rotation.w) < 1.0 - 1e-12 ||
+              glm::length(key.value.translation) > 0.0;
     if (moves) clip.tracks.push_back(std::move(tracks[j]));
   }
   if (report) {
@@ -707,7 +771,8 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
       if (!anchor_of[j]) continue;
       const JointLabel label = target_labels->labels[j];
       if ((label == JointLabel::kFoot || label == JointLabel::kFrontFoot) &&
-          (s.joints[j].parent < 0 || target_labels->labels[std::size_t(s.joints[j].parent)] != label))
+          (s.joints[j].parent < 0 ||
+           target_labels->labels[std::size_t(s.joints[j].parent)] != label))
         feet.push_back(index);
       ++index;
     }
@@ -720,7 +785,8 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
         const glm::dvec3 step = source_path[f][foot] - source_path[f - 1][foot];
         const bool down = glm::dot(source_path[f][foot], vertical) - low < 0.03 * our_leg;
         if (!down || glm::length(step) > 0.005 * our_leg) continue;
-        const double slide = glm::length(horizontal(target_path[f][foot] - target_path[f - 1][foot], vertical));
+        const double slide =
+            glm::length(horizontal(target_path[f][foot] - target_path[f - 1][foot], vertical));
         slide_sum += slide;
         slide_max = std::max(slide_max, slide);
         ++planted;

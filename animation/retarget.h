@@ -61,8 +61,8 @@ struct RetargetReport {
   double scale = 1.0;              // ours per capture unit (leg lengths)
   double mean_bone_angle_deg = 0;  // between our posed bones and the capture's, over all frames
   double max_bone_angle_deg = 0;
-  int planted_frames = 0;          // foot-frames the capture holds a foot still on the ground
-  double mean_foot_slide = 0.0;    // our foot's travel over those, per frame, in mesh units
+  int planted_frames = 0;        // foot-frames the capture holds a foot still on the ground
+  double mean_foot_slide = 0.0;  // our foot's travel over those, per frame, in mesh units
   double max_foot_slide = 0.0;
 };
 

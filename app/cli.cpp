@@ -22,7 +22,9 @@ std::string number_text(double value) {
   return text.str();
 }
 
-std::string int_text(int value) { return std::to_string(value); }
+std::string int_text(int value) {
+  return std::to_string(value);
+}
 
 // "A to B".
 std::string range_text(int min, int max) {
@@ -105,7 +107,8 @@ std::vector<CommandLineCommand> make_commands() {
        "DIR/<name>.weights"},
       {"library list", "library list [--json]", "the stored models"},
       {"library remove", "library remove ID|NAME", "forget a model"},
-      {"library thumbnail", "library thumbnail ID|NAME -o OUT.png", "the picture stored with a model"},
+      {"library thumbnail", "library thumbnail ID|NAME -o OUT.png",
+       "the picture stored with a model"},
       {"help", "help [COMMAND]", "this text, or one command's (also: animate3d COMMAND --help)"},
       {"--help", "--help", "this text"},
       {"--version", "--version", "the version"},
@@ -122,13 +125,15 @@ std::vector<CommandLineOption> make_options() {
   const char* names_help =
       "joint names: ours (root, limb6_2), from the labels (left_shin) or Mixamo's humanoid "
       "names (mixamorig:LeftLeg)";
-  const std::string threads_default = joined({int_text(int(rig.threads)), ", one per hardware thread"});
+  const std::string threads_default =
+      joined({int_text(int(rig.threads)), ", one per hardware thread"});
   const char* threads_help = "threads the skeleton pipeline uses";
   const char* skel_help = "a skeleton (from `animate3d rig`); with --weights";
   const char* weights_help = "its skin weights (from `animate3d rig`); with --skel";
   return {
       // open, and no command at all
-      {"open", "--screenshot", "", "OUT.png", "render, save a PNG of the whole window, and exit", ""},
+      {"open", "--screenshot", "", "OUT.png", "render, save a PNG of the whole window, and exit",
+       ""},
       {"open", "--frames", "", "N", "frames to render before the screenshot", int_text(gui.frames)},
       {"open", "--size", "", "WxH", "window size in pixels", size_text(gui.width, gui.height)},
       {"open", "--rig", "", "", "extract the skeleton when the mesh opens", ""},
@@ -146,7 +151,8 @@ std::vector<CommandLineOption> make_options() {
        "be repeated",
        ""},
       {"open", "--viewport-only", "", "", "the screenshot shows the 3D view alone", ""},
-      {"open", "--skel", "", "S", "use this skeleton (from `animate3d rig`) instead of rigging; with --weights", ""},
+      {"open", "--skel", "", "S",
+       "use this skeleton (from `animate3d rig`) instead of rigging; with --weights", ""},
       {"open", "--weights", "", "W", weights_help, ""},
       {"open", "--anim", "", "CLIP.a3d",
        "play this Animate3D2 clip on the rig (--skel and --weights, or --rig: it starts once the "
@@ -165,7 +171,8 @@ std::vector<CommandLineOption> make_options() {
       {"open", "--dialog", "", "record|save-as", "open that dialog at start (for screenshots)", ""},
       // info
       {"info", "--json", "", "", "print the report as JSON", ""},
-      {"info", "--up", "", "y|z", "the mesh's up axis", "what the file says, else guessed from the shape"},
+      {"info", "--up", "", "y|z", "the mesh's up axis",
+       "what the file says, else guessed from the shape"},
       // rig
       {"rig", "--out", "", "DIR", "where to write", "the current directory"},
       {"rig", "--resolution", "", "N",
@@ -183,7 +190,8 @@ std::vector<CommandLineOption> make_options() {
        "limbs under this fraction of the body's volume are pruned (0 keeps fingers and ear "
        "tips)",
        number_text(rig.min_limb_volume)},
-      {"rig", "--no-radius-cue", "", "", "no knee/elbow joints at narrowings of straight limbs", ""},
+      {"rig", "--no-radius-cue", "", "", "no knee/elbow joints at narrowings of straight limbs",
+       ""},
       {"rig", "--weight-falloff", "", "F", "weight ~ (nearest distance / distance)^F",
        number_text(rig.weights.falloff)},
       {"rig", "--weight-smoothing", "", "N",
@@ -202,8 +210,10 @@ std::vector<CommandLineOption> make_options() {
        "the joint labels do)",
        ""},
       {"rig", "--names", "", "generic|labels|mixamo", names_help, "generic"},
-      {"rig", "--flip-sides", "", "", "swap left and right where the facing came out backwards", ""},
-      {"rig|library add|library rig|project new", "--threads", "", "N", threads_help, threads_default},
+      {"rig", "--flip-sides", "", "", "swap left and right where the facing came out backwards",
+       ""},
+      {"rig|library add|library rig|project new", "--threads", "", "N", threads_help,
+       threads_default},
       {"rig", "--json", "", "", "print counts, joints, weights and timings as JSON", ""},
       // pose
       {"pose", "--skel", "", "S", skel_help, ""},
@@ -229,7 +239,8 @@ std::vector<CommandLineOption> make_options() {
       {"anim export-bvh", "-o", "--out", "OUT.bvh", "the BVH file to write", ""},
       // export
       {"export", "-o", "--out", "OUT.glb|OUT.gltf", "the glTF file to write", ""},
-      {"export", "--skel", "", "S", "a bare mesh's skeleton (a project brings its own); with --weights", ""},
+      {"export", "--skel", "", "S",
+       "a bare mesh's skeleton (a project brings its own); with --weights", ""},
       {"export", "--weights", "", "W", weights_help, ""},
       {"export", "--anim", "", "CLIP.a3d",
        "a clip to include; may be repeated (a project's clip is always included)", ""},
@@ -239,7 +250,8 @@ std::vector<CommandLineOption> make_options() {
        "rename the joints (and the clips' tracks) as rig --names does, so engines' humanoid "
        "importers recognise the rig",
        "generic"},
-      {"export", "--flip-sides", "", "", "with --names: swap left and right where the facing came out backwards", ""},
+      {"export", "--flip-sides", "", "",
+       "with --names: swap left and right where the facing came out backwards", ""},
       // retarget
       {"retarget", "-o", "--out", "CLIP.a3d", "the clip to write", ""},
       {"retarget", "--skel", "", "S", "the skeleton the motion goes onto", ""},
@@ -247,8 +259,10 @@ std::vector<CommandLineOption> make_options() {
       {"retarget", "--mesh", "", "MESH", "which way the skeleton stands: as this mesh does",
        "guessed from the skeleton"},
       {"retarget", "--up", "", "y|z", "which way the skeleton stands", "guessed from the skeleton"},
-      {"retarget", "--flip-sides", "", "", "swap our left and right where the facing came out backwards", ""},
-      {"retarget", "--json", "", "", "print mapping, unmapped, unused, bone angles, foot sliding", ""},
+      {"retarget", "--flip-sides", "", "",
+       "swap our left and right where the facing came out backwards", ""},
+      {"retarget", "--json", "", "", "print mapping, unmapped, unused, bone angles, foot sliding",
+       ""},
       {"retarget", "--graph-out", "", "DIR",
        "with --graph-frames: also write the capture's bones at those frames, placed on our mesh, "
        "as DIR/capture-F.obj (for open --graph)",
@@ -258,17 +272,20 @@ std::vector<CommandLineOption> make_options() {
       {"render", "-o", "--out", "OUT.avi", "the video to write", ""},
       {"render", "--size", "", "WxH", "even sizes",
        joined({"the project's, else ", size_text(video.width, video.height)})},
-      {"render", "--fps", "", "N", "frame rate", joined({"the clip's, else ", number_text(video.frame_rate)})},
+      {"render", "--fps", "", "N", "frame rate",
+       joined({"the clip's, else ", number_text(video.frame_rate)})},
       {"render", "--frames", "", "A:B", "frames A to B inclusive",
        joined({"the clip's range, 1:", int_text(kTurntableLastFrame), " for a turntable"})},
       {"render", "--codec", "", "NAME", "one of --list-codecs", kDefaultVideoCodec},
       {"render", "--quality", "", "Q", "1 (smallest) to 100 (best)", int_text(video.quality)},
       {"render", "--skel", "", "S", "a bare mesh's skeleton; with --weights", ""},
       {"render", "--weights", "", "W", weights_help, ""},
-      {"render", "--anim", "", "CLIP.a3d", "a bare mesh's animation (with --skel and --weights)", ""},
+      {"render", "--anim", "", "CLIP.a3d", "a bare mesh's animation (with --skel and --weights)",
+       ""},
       {"render", "--skeleton", "", "", "draw the control skeleton over the surface", ""},
       {"render", "--method", "", "lbs|dqs", "skinning", "the project's, else lbs"},
-      {"render", "--view", "", "front|right|top", "an axis view instead of the three-quarter one", ""},
+      {"render", "--view", "", "front|right|top", "an axis view instead of the three-quarter one",
+       ""},
       {"render", "--up", "", "y|z", "the mesh's up axis", up_default},
       {"render", "--list-codecs", "", "",
        "print the encoders this FFmpeg has that an AVI can hold, and exit", ""},
@@ -284,7 +301,8 @@ std::vector<CommandLineOption> make_options() {
       // mrg
       {"mrg", "--levels", "", "K", "finest level has 2^K intervals", int_text(mrg.levels)},
       {"mrg", "--base-points", "", "N", "geodesic base points", int_text(mrg.base_points)},
-      {"mrg", "--graph-out", "", "FILE.obj", "write the finest level's nodes and edges as OBJ lines", ""},
+      {"mrg", "--graph-out", "", "FILE.obj",
+       "write the finest level's nodes and edges as OBJ lines", ""},
       {"mrg", "--json", "", "", "print nodes, edges, levels, nodes_inside and timings", ""},
       // library
       {"library", "--library", "", "FILE", "the library to use",
@@ -411,8 +429,7 @@ CommandLineOutcome dispatch(const std::vector<std::string>& args, std::ostream& 
   if (command == "--help" || command == "-h" || command == "help") {
     const std::vector<std::string> topic(args.begin() + 1, args.end());
     const std::string name = command_named(topic);
-    if (!topic.empty() && name.empty())
-      throw UsageError("help: no command '" + topic[0] + "'");
+    if (!topic.empty() && name.empty()) throw UsageError("help: no command '" + topic[0] + "'");
     out << usage_text(name);
     return kExitOk;
   }
@@ -449,11 +466,16 @@ CommandLineOutcome dispatch(const std::vector<std::string>& args, std::ostream& 
 
 int exit_code_for(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kUsage: return kExitUsage;
-    case ErrorKind::kBadInput: return kExitBadInput;
-    case ErrorKind::kCannotWrite: return kExitCannotWrite;
-    case ErrorKind::kCancelled: return kExitCancelled;
-    case ErrorKind::kInternal: return kExitInternal;
+    case ErrorKind::kUsage:
+      return kExitUsage;
+    case ErrorKind::kBadInput:
+      return kExitBadInput;
+    case ErrorKind::kCannotWrite:
+      return kExitCannotWrite;
+    case ErrorKind::kCancelled:
+      return kExitCancelled;
+    case ErrorKind::kInternal:
+      return kExitInternal;
   }
   return kExitInternal;
 }
@@ -498,10 +520,9 @@ std::string usage_text(std::string_view command) {
       // The whole text prints an option once, under its first command; one command's text
       // prints every option it takes.
       // prints every option it takes, but a group's own options once, under the group.
-      const bool listed = command.empty()
-                              ? first_command(option) == c.name
-                              : option_for(option, c.name) &&
-                                    (c.name == command || !option_for(option, command));
+      const bool listed = command.empty() ? first_command(option) == c.name
+                                          : option_for(option, c.name) &&
+                                                (c.name == command || !option_for(option, command));
       if (listed) append_option(text, option, command.empty());
     }
   }

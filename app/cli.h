@@ -103,7 +103,7 @@ struct RenderRequest {
   std::optional<std::filesystem::path> skel, weights, anim;  // a bare mesh's rig and clip
   bool skeleton = false;                                     // draw the control skeleton
   bool dual_quaternion = false;                              // skinning method
-  std::optional<OrbitCamera::View> view;  // none: the default three-quarter view
+  std::optional<OrbitCamera::View> view;                     // none: the default three-quarter view
   std::optional<UpAxis> up;  // none: the project's, the file's or the shape's guess
 };
 

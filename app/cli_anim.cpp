@@ -158,9 +158,8 @@ int run_anim_info(const AnimArgs& a, std::ostream& out, std::ostream& err) {
   } else {
     out << a.file->string() << ": " << clip_file_kind_name(kind) << ", frames " << clip.first_frame
         << " to " << clip.last_frame << " at " << clip.frame_rate << " fps ("
-        << clip.frame_count() / clip.frame_rate << " s), "
-        << extrapolation_name(clip.extrapolation) << ", " << clip.tracks.size() << " joints, "
-        << clip.key_count() << " keys\n";
+        << clip.frame_count() / clip.frame_rate << " s), " << extrapolation_name(clip.extrapolation)
+        << ", " << clip.tracks.size() << " joints, " << clip.key_count() << " keys\n";
     for (const Track& track : clip.tracks)
       out << "  " << track.joint << ": " << track.keys.size() << " keys\n";
     if (!unknown.empty()) {
@@ -288,12 +287,14 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
     // `open --graph` draws over the posed figure.
     if (graph_dir) {
       std::filesystem::create_directories(*graph_dir);
-      const RetargetJob job{&skeleton, &result.target_labels, up_vector(axis), &motion, &result.mapping};
+      const RetargetJob job{&skeleton, &result.target_labels, up_vector(axis), &motion,
+                            &result.mapping};
       for (const int frame : graph_frames) {
         LineGraph graph;
         for (const glm::dvec3& p : capture_in_mesh(job, frame - 1)) graph.points.push_back(p);
         for (std::size_t j = 0; j < motion.joints.size(); ++j)
-          if (motion.joints[j].parent >= 0) graph.edges.push_back({motion.joints[j].parent, int(j)});
+          if (motion.joints[j].parent >= 0)
+            graph.edges.push_back({motion.joints[j].parent, int(j)});
         write_line_graph(*graph_dir / ("capture-" + std::to_string(frame) + ".obj"), graph,
                          input->filename().string() + " at frame " + std::to_string(frame));
       }
@@ -307,8 +308,8 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   } else {
     out << output->string() << ": " << result.clip.frame_count() << " frames at "
         << result.clip.frame_rate << " fps, " << result.mapping.anchors.size() << " of "
-        << skeleton.joints.size() << " joints following the capture (mean bone angle "
-        << std::fixed << std::setprecision(1) << result.report.mean_bone_angle_deg << " degrees)\n";
+        << skeleton.joints.size() << " joints following the capture (mean bone angle " << std::fixed
+        << std::setprecision(1) << result.report.mean_bone_angle_deg << " degrees)\n";
     for (const std::string& note : result.mapping.notes) err << "note: " << note << '\n';
   }
   return kExitOk;

@@ -74,7 +74,8 @@ std::pair<std::string, glm::dvec3> parse_joint_vector(const std::string& text,
     throw UsageError(option + " takes JOINT:X,Y,Z, not '" + text + "'");
   const std::string joint = text.substr(0, colon), values = text.substr(colon + 1);
   std::vector<double> numbers;
-  for (const std::string& item : split_commas(values)) numbers.push_back(parse_number(item, option));
+  for (const std::string& item : split_commas(values))
+    numbers.push_back(parse_number(item, option));
   if (single && numbers.size() == 1) return {joint, glm::dvec3(numbers[0])};
   if (numbers.size() != 3)
     throw UsageError(option + " takes three numbers after the joint name, not '" + values + "'");
@@ -109,7 +110,9 @@ void ArgumentCursor::unhandled(const std::string& option) const {
   throw Error(ErrorKind::kInternal, what);
 }
 
-bool is_option(const std::string& arg) { return arg.size() > 1 && arg[0] == '-'; }
+bool is_option(const std::string& arg) {
+  return arg.size() > 1 && arg[0] == '-';
+}
 
 void take_operand(std::optional<std::filesystem::path>& operand, const std::string& arg,
                   const std::string& usage) {

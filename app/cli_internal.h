@@ -37,8 +37,12 @@ class UsageError : public Error {
 
 // An input that cannot be used, an output that was not written; what() is printed after
 // "animate3d: ".
-inline Error bad_input(const std::string& what) { return Error(ErrorKind::kBadInput, what); }
-inline Error cannot_write(const std::string& what) { return Error(ErrorKind::kCannotWrite, what); }
+inline Error bad_input(const std::string& what) {
+  return Error(ErrorKind::kBadInput, what);
+}
+inline Error cannot_write(const std::string& what) {
+  return Error(ErrorKind::kCannotWrite, what);
+}
 
 // `library match --top`: how many of the ranked models are shown.
 constexpr std::size_t kDefaultMatchesShown = 10;
@@ -82,11 +86,11 @@ bool is_option(const std::string& arg);
 // The one operand a command takes; a second one is a usage error naming the command.
 void take_operand(std::optional<std::filesystem::path>& operand, const std::string& arg,
                   const std::string& usage);
-UpAxis take_up_axis(ArgumentCursor& cursor);                     // --up y|z
-std::string take_joint_names(ArgumentCursor& cursor);            // --names, one of the presets
-SkinningMethod take_skinning_method(ArgumentCursor& cursor);     // --method lbs|dqs
-OrbitCamera::View take_view(ArgumentCursor& cursor);             // --view front|right|top
-unsigned take_threads(ArgumentCursor& cursor);                   // --threads N (0: all)
+UpAxis take_up_axis(ArgumentCursor& cursor);                  // --up y|z
+std::string take_joint_names(ArgumentCursor& cursor);         // --names, one of the presets
+SkinningMethod take_skinning_method(ArgumentCursor& cursor);  // --method lbs|dqs
+OrbitCamera::View take_view(ArgumentCursor& cursor);          // --view front|right|top
+unsigned take_threads(ArgumentCursor& cursor);                // --threads N (0: all)
 // -o would overwrite the input.
 void refuse_overwrite(const std::filesystem::path& input, const std::filesystem::path& output,
                       const char* message);

@@ -36,8 +36,11 @@ int run_project_info(const std::filesystem::path& input, bool json, std::ostream
          {{"name", p.mesh_name},
           {"vertices", loaded.mesh.positions.size()},
           {"faces", loaded.mesh.triangles.size()}}},
-        {"up_axis", up_axis_json(p.up_axis ? UpAxisChoice{*p.up_axis, "project", "saved with the project"}
-                                           : choose_up_axis({loaded.mesh, loaded.file_skeleton, loaded.file_up_axis}, std::nullopt))},
+        {"up_axis",
+         up_axis_json(p.up_axis
+                          ? UpAxisChoice{*p.up_axis, "project", "saved with the project"}
+                          : choose_up_axis({loaded.mesh, loaded.file_skeleton, loaded.file_up_axis},
+                                           std::nullopt))},
         {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
         {"weights", p.weights.has_value()},
         {"clips", clips},
@@ -228,18 +231,18 @@ LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::
     } else if (is_option(arg)) {
       cursor.unhandled(arg);
     } else if (a.operand || action == "list") {
-      throw UsageError(a.command +
-                       (action == "list"                              ? " takes no operand"
-                        : action == "remove" || action == "thumbnail" ? " takes one ID or NAME"
-                                                                      : " takes one MESH"));
+      throw UsageError(a.command + (action == "list" ? " takes no operand"
+                                    : action == "remove" || action == "thumbnail"
+                                        ? " takes one ID or NAME"
+                                        : " takes one MESH"));
     } else {
       a.operand = arg;
     }
   }
   if (action != "list" && !a.operand)
-    throw UsageError(
-        a.command +
-        (action == "remove" || action == "thumbnail" ? " needs an ID or NAME" : " needs a MESH"));
+    throw UsageError(a.command + (action == "remove" || action == "thumbnail"
+                                      ? " needs an ID or NAME"
+                                      : " needs a MESH"));
   if (action == "thumbnail" && !a.picture) throw UsageError("library thumbnail needs -o OUT.png");
   if (action == "rig" && !a.out_dir) throw UsageError("library rig needs --out DIR");
   if (const std::string problem = a.params.Validate(); !problem.empty())
@@ -265,10 +268,9 @@ std::int64_t add_to_library(SkeletonLibraryStore& store, const std::string& name
                             const std::filesystem::path& mesh_file,
                             const ShapeDescriptor& descriptor, const Skeleton& skeleton,
                             const LibraryMesh& model) {
-  const std::int64_t id = store.add(name, mesh_file.string(), descriptor,
-                                    normalize_skeleton(skeleton, descriptor),
-                                    int(model.mesh.positions.size()),
-                                    int(model.mesh.triangles.size()));
+  const std::int64_t id =
+      store.add(name, mesh_file.string(), descriptor, normalize_skeleton(skeleton, descriptor),
+                int(model.mesh.positions.size()), int(model.mesh.triangles.size()));
   store.set_thumbnail(id, encode_png(render_thumbnail(model.mesh, model.up)));
   return id;
 }
@@ -318,8 +320,7 @@ int run_library_thumbnail(const LibraryArgs& a, std::ostream& out) {
     write_file_atomically(
         *a.picture, std::string_view(reinterpret_cast<const char*>(png->data()), png->size()));
   });
-  out << a.picture->string() << ": the picture of #" << record.id << " '" << record.name
-      << "'\n";
+  out << a.picture->string() << ": the picture of #" << record.id << " '" << record.name << "'\n";
   return kExitOk;
 }
 

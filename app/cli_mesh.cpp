@@ -107,8 +107,9 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << doc.dump(2) << '\n';
   } else {
     print_report_text(*file, report, out);
-    out << "  " << std::left << std::setw(24) << "up axis" << (up_axis.axis == UpAxis::kZ ? 'Z' : 'Y')
-        << " (" << up_axis.source << ": " << up_axis.evidence << ")\n";
+    out << "  " << std::left << std::setw(24) << "up axis"
+        << (up_axis.axis == UpAxis::kZ ? 'Z' : 'Y') << " (" << up_axis.source << ": "
+        << up_axis.evidence << ")\n";
     const MeshCleanupReport& c = clean.report;
     out << "  " << std::left << std::setw(24) << "clean-up" << c.vertices_merged
         << " vertices welded, " << c.degenerate_faces_removed << " degenerate and "
@@ -205,8 +206,7 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   // What each joint is, from the shape standing on its up axis; the names the preset gives.
   const UpAxisChoice up_axis = choose_up_axis(scene, up);
-  const JointLabels labels =
-      label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
+  const JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
   rename_joints(result.skeleton, labels, names);
 
   const auto [skeleton_file, weights_file] =

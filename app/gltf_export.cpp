@@ -131,7 +131,9 @@ std::vector<glm::dquat> joint_rest_rotations(const Skeleton& skeleton) {
   return rests;
 }
 
-glm::dvec3 z_up_to_y_up(const glm::dvec3& v) { return y_up_from(UpAxis::kZ, v); }
+glm::dvec3 z_up_to_y_up(const glm::dvec3& v) {
+  return y_up_from(UpAxis::kZ, v);
+}
 
 JointTransform z_up_to_y_up(const JointTransform& transform) {
   // C R C^-1 with C the turn of -90 degrees about X; a diagonal scale swaps its y and z.

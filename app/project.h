@@ -94,10 +94,10 @@ void save_project(const std::filesystem::path& package, const Project& project);
 
 struct LoadedProject {
   Project project;
-  RawMesh mesh;                       // parsed from mesh_bytes
-  FileSkeleton file_skeleton;         // the artist's skeleton in mesh_bytes, if any
+  RawMesh mesh;                              // parsed from mesh_bytes
+  FileSkeleton file_skeleton;                // the artist's skeleton in mesh_bytes, if any
   std::optional<UpAxisChoice> file_up_axis;  // what mesh_bytes' format says, if anything
-  std::vector<std::string> problems;  // what was missing or damaged, one sentence each
+  std::vector<std::string> problems;         // what was missing or damaged, one sentence each
 };
 
 // Throws ProjectError when not even the mesh can be read.

@@ -17,7 +17,8 @@ int labelled_joints(const JointLabels& labels) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> read_retarget_map(const std::filesystem::path& file) {
+std::vector<std::pair<std::string, std::string>> read_retarget_map(
+    const std::filesystem::path& file) {
   std::string text;
   try {
     text = read_file(file);
@@ -35,7 +36,8 @@ std::vector<std::pair<std::string, std::string>> read_retarget_map(const std::fi
     if (!(words >> theirs))
       throw TextFileError(file, number, "'" + ours + "' needs the capture joint it follows (or -)");
     if (words >> extra)
-      throw TextFileError(file, number, "a line is OUR_JOINT CAPTURE_JOINT; '" + extra + "' is one word too many");
+      throw TextFileError(
+          file, number, "a line is OUR_JOINT CAPTURE_JOINT; '" + extra + "' is one word too many");
     overrides.push_back({ours, theirs});
   }
   return overrides;
@@ -45,7 +47,9 @@ UpAxis guess_skeleton_up_axis(const Skeleton& skeleton) {
   const JointLabels y = label_joints(skeleton, {up_vector(UpAxis::kY), false});
   const JointLabels z = label_joints(skeleton, {up_vector(UpAxis::kZ), false});
   auto score = [](const JointLabels& l) {
-    return (l.plan == BodyPlan::kBiped ? 2000 : l.plan == BodyPlan::kQuadruped ? 1000 : 0) +
+    return (l.plan == BodyPlan::kBiped       ? 2000
+            : l.plan == BodyPlan::kQuadruped ? 1000
+                                             : 0) +
            labelled_joints(l);
   };
   return score(z) > score(y) ? UpAxis::kZ : UpAxis::kY;
@@ -58,10 +62,12 @@ MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton
   Stopwatch stage;
   result.target_labels = label_joints(skeleton, {up_vector(up), flip_sides});
   result.source_labels = label_capture(motion);
-  result.mapping = map_capture(skeleton, result.target_labels, motion, result.source_labels, overrides);
+  result.mapping =
+      map_capture(skeleton, result.target_labels, motion, result.source_labels, overrides);
   result.map_ms = stage.lap_ms();
   const RetargetJob job{&skeleton, &result.target_labels, up_vector(up), &motion, &result.mapping};
-  if (const std::string problem = job.Validate(); !problem.empty()) throw std::invalid_argument(problem);
+  if (const std::string problem = job.Validate(); !problem.empty())
+    throw std::invalid_argument(problem);
   result.clip = job.Run({}, &result.report);
   result.retarget_ms = stage.lap_ms();
   return result;
@@ -83,7 +89,8 @@ nlohmann::ordered_json retarget_json(const MotionRetarget& result, const Skeleto
     mapping.push_back(entry);
   }
   nlohmann::ordered_json unmapped = nlohmann::ordered_json::array();
-  for (const int j : result.mapping.unmapped) unmapped.push_back(skeleton.joints[std::size_t(j)].name);
+  for (const int j : result.mapping.unmapped)
+    unmapped.push_back(skeleton.joints[std::size_t(j)].name);
   nlohmann::ordered_json unused = nlohmann::ordered_json::array();
   for (std::size_t j = 0; j < motion.joints.size(); ++j)
     if (!used[j] && !motion.joints[j].end_site) unused.push_back(motion.joints[j].name);
@@ -91,12 +98,14 @@ nlohmann::ordered_json retarget_json(const MotionRetarget& result, const Skeleto
   double leg = 0.0;  // our pelvis above our lowest joint, for the slide as a share of it
   {
     double low = 1e300, pelvis = 0.0;
-    const glm::dvec3 up = glm::length(result.target_labels.left) > 0.5
-                              ? glm::normalize(glm::cross(result.target_labels.forward, result.target_labels.left))
-                              : glm::dvec3(0, 1, 0);
+    const glm::dvec3 up =
+        glm::length(result.target_labels.left) > 0.5
+            ? glm::normalize(glm::cross(result.target_labels.forward, result.target_labels.left))
+            : glm::dvec3(0, 1, 0);
     for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
       low = std::min(low, glm::dot(skeleton.joints[j].position, up));
-      if (result.target_labels.labels[j] == JointLabel::kPelvis) pelvis = glm::dot(skeleton.joints[j].position, up);
+      if (result.target_labels.labels[j] == JointLabel::kPelvis)
+        pelvis = glm::dot(skeleton.joints[j].position, up);
     }
     leg = pelvis - low;
   }
@@ -105,8 +114,9 @@ nlohmann::ordered_json retarget_json(const MotionRetarget& result, const Skeleto
       {"unmapped", unmapped},
       {"unused", unused},
       {"notes", result.mapping.notes},
-      {"plan", {{"target", body_plan_name(result.target_labels.plan)},
-                {"source", body_plan_name(result.source_labels.plan)}}},
+      {"plan",
+       {{"target", body_plan_name(result.target_labels.plan)},
+        {"source", body_plan_name(result.source_labels.plan)}}},
       {"frames", result.clip.frame_count()},
       {"frame_rate", result.clip.frame_rate},
       {"scale", r.scale},

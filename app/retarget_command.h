@@ -20,7 +20,8 @@ namespace a3d {
 
 // A user's mapping overrides: one `OUR_JOINT CAPTURE_JOINT` a line (`-` for "drive nothing"),
 // `#` comments. Throws TextFileError naming the file and line.
-std::vector<std::pair<std::string, std::string>> read_retarget_map(const std::filesystem::path& file);
+std::vector<std::pair<std::string, std::string>> read_retarget_map(
+    const std::filesystem::path& file);
 
 // The up axis a bare skeleton stands on: the one under which its joints make a body plan
 // (a biped before a quadruped), Y when neither does.

@@ -90,7 +90,9 @@ glm::mat4 OrbitCamera::display_view_matrix() const {
   return glm::lookAt(eye(), target_, glm::vec3(0.0f, 1.0f, 0.0f));
 }
 
-glm::mat4 OrbitCamera::view_matrix() const { return display_view_matrix() * y_up_from(up_); }
+glm::mat4 OrbitCamera::view_matrix() const {
+  return display_view_matrix() * y_up_from(up_);
+}
 
 glm::mat4 OrbitCamera::projection_matrix(float aspect) const {
   const float near_plane = std::max(distance_ - 2.0f * scene_radius_, distance_ * 0.01f);
@@ -100,9 +102,12 @@ glm::mat4 OrbitCamera::projection_matrix(float aspect) const {
 
 const char* view_name(OrbitCamera::View view) {
   switch (view) {
-    case OrbitCamera::View::kFront: return "front";
-    case OrbitCamera::View::kRight: return "right";
-    case OrbitCamera::View::kTop: return "top";
+    case OrbitCamera::View::kFront:
+      return "front";
+    case OrbitCamera::View::kRight:
+      return "right";
+    case OrbitCamera::View::kTop:
+      return "top";
   }
   return "front";
 }

@@ -22,11 +22,16 @@ enum class ErrorKind {
 // "bad input", "cannot write", "cancelled", "usage", "internal".
 constexpr const char* error_kind_name(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kBadInput: return "bad input";
-    case ErrorKind::kCannotWrite: return "cannot write";
-    case ErrorKind::kCancelled: return "cancelled";
-    case ErrorKind::kUsage: return "usage";
-    case ErrorKind::kInternal: return "internal";
+    case ErrorKind::kBadInput:
+      return "bad input";
+    case ErrorKind::kCannotWrite:
+      return "cannot write";
+    case ErrorKind::kCancelled:
+      return "cancelled";
+    case ErrorKind::kUsage:
+      return "usage";
+    case ErrorKind::kInternal:
+      return "internal";
   }
   return "internal";
 }

@@ -89,8 +89,7 @@ int sync_directory(const std::filesystem::path& directory) {
 
 }  // namespace
 
-FileError::FileError(const std::filesystem::path& file, const std::string& problem,
-                     ErrorKind kind)
+FileError::FileError(const std::filesystem::path& file, const std::string& problem, ErrorKind kind)
     : Error(kind, file.string() + ": " + problem), file_(file), problem_(problem) {}
 
 std::string read_file(const std::filesystem::path& file) {

@@ -1023,7 +1023,8 @@ ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& wa
     throw MeshReadError(file, 0, error.problem());
   }
   return {extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings),
-          {}, std::nullopt};
+          {},
+          std::nullopt};
 }
 
 ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::path& file,

@@ -177,9 +177,9 @@ int closed_winding_number(const RawMesh& mesh, const glm::dvec3& point) {
   int winding = 0;
   for (const auto& t : mesh.triangles) {
     // The ray meets the triangle at a positive distance.
-    const auto hit = ray_triangle_hit(point, direction, glm::dvec3(mesh.positions[t[0]]),
-                                      glm::dvec3(mesh.positions[t[1]]),
-                                      glm::dvec3(mesh.positions[t[2]]));
+    const auto hit =
+        ray_triangle_hit(point, direction, glm::dvec3(mesh.positions[t[0]]),
+                         glm::dvec3(mesh.positions[t[1]]), glm::dvec3(mesh.positions[t[2]]));
     if (!hit || hit->t <= 0.0) continue;
     // det = -(direction . normal): leaving through an outward face (its normal along the ray)
     // counts +1, as the point was inside it.

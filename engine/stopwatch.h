@@ -13,7 +13,8 @@ class Stopwatch {
   Stopwatch() : start_(std::chrono::steady_clock::now()) {}
 
   double elapsed_ms() const {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
+        .count();
   }
   double elapsed_seconds() const { return elapsed_ms() / 1000.0; }
   // The time so far, and the watch starts again from now (for one stage after another).

@@ -9,7 +9,7 @@
 namespace a3d {
 namespace {
 
-constexpr float kFootSlab = 0.03f;      // of the height along the candidate axis
+constexpr float kFootSlab = 0.03f;       // of the height along the candidate axis
 constexpr float kFootprintCell = 0.02f;  // of the bounding-box diagonal
 constexpr float kTallerTie = 1.05f;
 constexpr double kFeetApart = 0.1;  // of the width across X
@@ -85,7 +85,9 @@ int count_foot_contacts(const RawMesh& mesh, const BoundingBox& box, int up) {
 
 }  // namespace
 
-std::string_view up_axis_name(UpAxis axis) { return axis == UpAxis::kZ ? "z" : "y"; }
+std::string_view up_axis_name(UpAxis axis) {
+  return axis == UpAxis::kZ ? "z" : "y";
+}
 
 std::optional<UpAxis> parse_up_axis(std::string_view text) {
   if (text.size() != 1) return std::nullopt;

@@ -14,12 +14,12 @@
 namespace a3d {
 namespace {
 
-constexpr double kFootHeight = 0.12;     // of the skeleton's height: an end this low is a foot
-constexpr double kToeGroupHeight = 0.25; // toes whose common ancestor is this low: one foot
-constexpr double kSpurLength = 0.15;     // a side branch shorter than this stays on its leg
-constexpr double kCentreBand = 0.04;     // of the height: joints this near the midline are centre
-constexpr double kNeckShare = 0.5;       // of the path from the chest to the head's top
-constexpr double kThighEnd = 0.45;       // of a leg's drop from the pelvis
+constexpr double kFootHeight = 0.12;      // of the skeleton's height: an end this low is a foot
+constexpr double kToeGroupHeight = 0.25;  // toes whose common ancestor is this low: one foot
+constexpr double kSpurLength = 0.15;      // a side branch shorter than this stays on its leg
+constexpr double kCentreBand = 0.04;      // of the height: joints this near the midline are centre
+constexpr double kNeckShare = 0.5;        // of the path from the chest to the head's top
+constexpr double kThighEnd = 0.45;        // of a leg's drop from the pelvis
 constexpr double kShinEnd = 0.88;
 
 // The skeleton as an undirected tree, so the analysis can hang it from any joint.
@@ -112,7 +112,9 @@ std::vector<int> path_between(const Tree& tree, int from, int to) {
   return path;
 }
 
-glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) { return v - glm::dot(v, up) * up; }
+glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) {
+  return v - glm::dot(v, up) * up;
+}
 
 glm::dvec3 unit_or(const glm::dvec3& v, const glm::dvec3& fallback) {
   const double length = glm::length(v);
@@ -129,7 +131,7 @@ struct Limb {
 };
 
 Limb limb_below(const Tree& tree, int top, int attach, const glm::dvec3& way,
-               const std::vector<char>* blocked = nullptr) {
+                const std::vector<char>* blocked = nullptr) {
   Limb limb;
   limb.attach = attach;
   limb.joints = subtree(tree, top, attach, blocked);
@@ -139,8 +141,8 @@ Limb limb_below(const Tree& tree, int top, int attach, const glm::dvec3& way,
   int tip = top;
   double best = -std::numeric_limits<double>::infinity();
   for (const int j : limb.joints) {
-    const double score = h.depth[std::size_t(j)] +
-                         1e-6 * glm::dot(tree.positions[std::size_t(j)], way);
+    const double score =
+        h.depth[std::size_t(j)] + 1e-6 * glm::dot(tree.positions[std::size_t(j)], way);
     if (score > best) best = score, tip = j;
   }
   for (int j = tip; j >= 0 && j != attach; j = h.parent[std::size_t(j)]) limb.chain.push_back(j);
@@ -275,8 +277,8 @@ glm::dvec3 choose_facing(const glm::dvec3& candidate, const glm::dvec3& toes,
   } else if (std::abs(tail) > 1e-9) {
     sign = -tail, from = "tail";
   } else {
-    const glm::dvec3 convention = std::abs(up.y) >= std::abs(up.z) ? glm::dvec3(0, 0, 1)
-                                                                   : glm::dvec3(0, -1, 0);
+    const glm::dvec3 convention =
+        std::abs(up.y) >= std::abs(up.z) ? glm::dvec3(0, 0, 1) : glm::dvec3(0, -1, 0);
     sign = glm::dot(convention, candidate), from = "convention";
   }
   return sign >= 0.0 ? candidate : -candidate;
@@ -286,22 +288,38 @@ glm::dvec3 choose_facing(const glm::dvec3& candidate, const glm::dvec3& toes,
 
 const char* joint_label_name(JointLabel label) {
   switch (label) {
-    case JointLabel::kUnknown: return "unknown";
-    case JointLabel::kPelvis: return "pelvis";
-    case JointLabel::kSpine: return "spine";
-    case JointLabel::kChest: return "chest";
-    case JointLabel::kNeck: return "neck";
-    case JointLabel::kHead: return "head";
-    case JointLabel::kUpperArm: return "upper_arm";
-    case JointLabel::kForearm: return "forearm";
-    case JointLabel::kHand: return "hand";
-    case JointLabel::kThigh: return "thigh";
-    case JointLabel::kShin: return "shin";
-    case JointLabel::kFoot: return "foot";
-    case JointLabel::kTail: return "tail";
-    case JointLabel::kFrontThigh: return "front_thigh";
-    case JointLabel::kFrontShin: return "front_shin";
-    case JointLabel::kFrontFoot: return "front_foot";
+    case JointLabel::kUnknown:
+      return "unknown";
+    case JointLabel::kPelvis:
+      return "pelvis";
+    case JointLabel::kSpine:
+      return "spine";
+    case JointLabel::kChest:
+      return "chest";
+    case JointLabel::kNeck:
+      return "neck";
+    case JointLabel::kHead:
+      return "head";
+    case JointLabel::kUpperArm:
+      return "upper_arm";
+    case JointLabel::kForearm:
+      return "forearm";
+    case JointLabel::kHand:
+      return "hand";
+    case JointLabel::kThigh:
+      return "thigh";
+    case JointLabel::kShin:
+      return "shin";
+    case JointLabel::kFoot:
+      return "foot";
+    case JointLabel::kTail:
+      return "tail";
+    case JointLabel::kFrontThigh:
+      return "front_thigh";
+    case JointLabel::kFrontShin:
+      return "front_shin";
+    case JointLabel::kFrontFoot:
+      return "front_foot";
   }
   return "unknown";
 }
@@ -411,7 +429,8 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     std::size_t chest_at = 0;
     if (pick.first >= 0) {
       arms = {branches[std::size_t(pick.first)].limb, branches[std::size_t(pick.second)].limb};
-      chest_at = std::max(branches[std::size_t(pick.first)].at, branches[std::size_t(pick.second)].at);
+      chest_at =
+          std::max(branches[std::size_t(pick.first)].at, branches[std::size_t(pick.second)].at);
     } else {
       while (chest_at + 1 < spine_path.size() &&
              from_pelvis.depth[std::size_t(spine_path[chest_at + 1])] <
@@ -426,11 +445,13 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
       const Branch& branch = branches[b];
       const double at = from_pelvis.depth[std::size_t(spine_path[branch.at])];
       const int tip = branch.limb.chain.back();
-      if (at <= 0.25 * torso && height[std::size_t(tip)] < height[std::size_t(spine_path[branch.at])] + 0.1 * span &&
+      if (at <= 0.25 * torso &&
+          height[std::size_t(tip)] < height[std::size_t(spine_path[branch.at])] + 0.1 * span &&
           branch.limb.length > 0.1 * span) {
         tails.push_back(int(b));
         for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kTail;
-        tail_way += horizontal(tree.positions[std::size_t(tip)] - tree.positions[std::size_t(pelvis)], up);
+        tail_way +=
+            horizontal(tree.positions[std::size_t(tip)] - tree.positions[std::size_t(pelvis)], up);
       }
     }
     // The torso: pelvis, spine, chest; above the chest the neck, then the head with whatever
@@ -440,8 +461,10 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     for (std::size_t k = 0; k < spine_path.size(); ++k) {
       const int j = spine_path[k];
       JointLabel label = JointLabel::kSpine;
-      if (k == 0) label = JointLabel::kPelvis;
-      else if (k == chest_at) label = JointLabel::kChest;
+      if (k == 0)
+        label = JointLabel::kPelvis;
+      else if (k == chest_at)
+        label = JointLabel::kChest;
       else if (k > chest_at)
         label = from_pelvis.depth[std::size_t(j)] - chest_depth < kNeckShare * head_depth
                     ? JointLabel::kNeck
@@ -451,13 +474,14 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     for (const Branch& branch : branches)
       if (branch.at > chest_at)
         for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kHead;
-    head_lean = horizontal(tree.positions[std::size_t(top)] - tree.positions[std::size_t(spine_path[chest_at])], up);
+    head_lean = horizontal(
+        tree.positions[std::size_t(top)] - tree.positions[std::size_t(spine_path[chest_at])], up);
     for (const Limb& arm : arms)
       label_limb(tree, arm, {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}, 0.42,
                  0.78, out.labels);
     for (const Limb& leg : legs)
-      label_limb(tree, leg, {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot},
-                 kThighEnd, kShinEnd, out.labels, &up);
+      label_limb(tree, leg, {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}, kThighEnd,
+                 kShinEnd, out.labels, &up);
     const glm::dvec3 candidate = unit_or(glm::cross(up, across), {0.0, 0.0, 1.0});
     out.forward = choose_facing(candidate, toes, head_lean, tail_way, up, out.facing_from);
     out.reason = "two feet; " + std::string(arms.empty() ? "no pair of arms" : "two arms") +
@@ -480,8 +504,9 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
       return path.empty() ? std::numeric_limits<double>::infinity() : length;
     };
     for (const auto& p : pairings) {
-      const double cost = tree_distance(legs[std::size_t(p[0])].attach, legs[std::size_t(p[1])].attach) +
-                          tree_distance(legs[std::size_t(p[2])].attach, legs[std::size_t(p[3])].attach);
+      const double cost =
+          tree_distance(legs[std::size_t(p[0])].attach, legs[std::size_t(p[1])].attach) +
+          tree_distance(legs[std::size_t(p[2])].attach, legs[std::size_t(p[3])].attach);
       if (cost < best) best = cost, chosen = p;
     }
     // Each pair's girdle: the joint on its path nearest the other pair.
@@ -524,9 +549,12 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     double head_volume = 0.0, tail_volume = 0.0;
     for (std::size_t h = 0; h < hanging.size(); ++h) {
       double volume = 0.0;
-      for (const int j : hanging[h].first.joints) volume += std::pow(tree.radii[std::size_t(j)], 3.0);
-      if (hanging[h].second == front_end && volume > head_volume) head_volume = volume, head_limb = int(h);
-      if (hanging[h].second != front_end && volume > tail_volume) tail_volume = volume, tail_limb = int(h);
+      for (const int j : hanging[h].first.joints)
+        volume += std::pow(tree.radii[std::size_t(j)], 3.0);
+      if (hanging[h].second == front_end && volume > head_volume)
+        head_volume = volume, head_limb = int(h);
+      if (hanging[h].second != front_end && volume > tail_volume)
+        tail_volume = volume, tail_limb = int(h);
     }
     if (head_limb >= 0) {
       const Limb& head = hanging[std::size_t(head_limb)].first;
@@ -535,17 +563,22 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
                  out.labels);
     }
     if (tail_limb >= 0)
-      for (const int j : hanging[std::size_t(tail_limb)].first.joints) out.labels[std::size_t(j)] = JointLabel::kTail;
+      for (const int j : hanging[std::size_t(tail_limb)].first.joints)
+        out.labels[std::size_t(j)] = JointLabel::kTail;
     for (int k = 0; k < 4; ++k) {
       const Limb& leg = legs[std::size_t(chosen[std::size_t(k)])];
       const bool front_leg = (k < 2) == (front_end == 0);
-      label_limb(tree, leg,
-                 front_leg ? std::array<JointLabel, 3>{JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot}
-                           : std::array<JointLabel, 3>{JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot},
-                 kThighEnd, kShinEnd, out.labels, &up);
+      label_limb(
+          tree, leg,
+          front_leg
+              ? std::array<JointLabel, 3>{JointLabel::kFrontThigh, JointLabel::kFrontShin,
+                                          JointLabel::kFrontFoot}
+              : std::array<JointLabel, 3>{JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot},
+          kThighEnd, kShinEnd, out.labels, &up);
     }
-    out.forward = unit_or(horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
-                          {0.0, 0.0, 1.0});
+    out.forward = unit_or(
+        horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
+        {0.0, 0.0, 1.0});
     out.facing_from = "head";
     out.reason = legs.size() == 4 ? "four feet; the front carries the head"
                                   : "three feet, a leg missing; the front carries the head";
@@ -561,7 +594,9 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
   const glm::dvec3 centre = tree.positions[std::size_t(pelvis)];
   auto side_of = [&](const glm::dvec3& p) {
     const double d = glm::dot(p - centre, out.left);
-    return std::abs(d) < kCentreBand * span ? BodySide::kCenter : d > 0 ? BodySide::kLeft : BodySide::kRight;
+    return std::abs(d) < kCentreBand * span ? BodySide::kCenter
+           : d > 0                          ? BodySide::kLeft
+                                            : BodySide::kRight;
   };
   for (std::size_t j = 0; j < n; ++j) {
     const JointLabel label = out.labels[j];

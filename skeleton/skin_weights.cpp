@@ -367,30 +367,30 @@ std::vector<CandidateList> nearest_influences(const InsideVoxels& voxels,
   const std::size_t influences = seeds_of.size();
   std::vector<std::vector<CandidateList>> group_nearest(kInfluenceGroups);
   std::atomic<std::size_t> searched{0};
-  team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups), [&](std::size_t, std::size_t first,
-                                                                   std::size_t last) {
-    std::vector<float> own_best(n, kFar);
-    std::vector<int> own_touched;
-    for (std::size_t g = first; g < last; ++g) {
-      std::vector<float> own_cutoff = cutoff;
-      std::vector<CandidateList>& nearest = group_nearest[g];
-      nearest.assign(n, CandidateList{});
-      for (std::size_t i = g; i < influences; i += kInfluenceGroups) {
-        // A search far from the body's thick parts can be shorter than the Dijkstra's own
-        // check interval: one check per influence keeps a cancel prompt.
-        progress.check();
-        voxel_dijkstra(voxels, seeds_of[i], &own_cutoff, own_best, own_touched, progress,
-                       [&](int v, float d) {
-                         CandidateList& list = nearest[std::size_t(v)];
-                         insert_candidate(list, int(i), d);
-                         if (list.back().influence >= 0)
-                           own_cutoff[std::size_t(v)] =
-                               std::min(own_cutoff[std::size_t(v)], list.back().distance);
-                       });
-        progress.update(float(searched.fetch_add(1) + 1) / float(influences));
-      }
-    }
-  });
+  team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups),
+           [&](std::size_t, std::size_t first, std::size_t last) {
+             std::vector<float> own_best(n, kFar);
+             std::vector<int> own_touched;
+             for (std::size_t g = first; g < last; ++g) {
+               std::vector<float> own_cutoff = cutoff;
+               std::vector<CandidateList>& nearest = group_nearest[g];
+               nearest.assign(n, CandidateList{});
+               for (std::size_t i = g; i < influences; i += kInfluenceGroups) {
+                 // A search far from the body's thick parts can be shorter than the Dijkstra's own
+                 // check interval: one check per influence keeps a cancel prompt.
+                 progress.check();
+                 voxel_dijkstra(voxels, seeds_of[i], &own_cutoff, own_best, own_touched, progress,
+                                [&](int v, float d) {
+                                  CandidateList& list = nearest[std::size_t(v)];
+                                  insert_candidate(list, int(i), d);
+                                  if (list.back().influence >= 0)
+                                    own_cutoff[std::size_t(v)] =
+                                        std::min(own_cutoff[std::size_t(v)], list.back().distance);
+                                });
+                 progress.update(float(searched.fetch_add(1) + 1) / float(influences));
+               }
+             }
+           });
   std::vector<CandidateList> nearest = std::move(group_nearest[0]);
   for (std::size_t g = 1; g < kInfluenceGroups; ++g) {
     progress.check();

@@ -11,15 +11,15 @@
 #include "app/gui/file_browser.h"
 #include "app/gui/frame_pacing.h"
 #include "app/gui/project_state.h"
-#include "app/settings.h"
 #include "app/retarget_command.h"
+#include "app/settings.h"
 #include "engine/camera.h"
 #include "engine/line_graph.h"
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_report.h"
-#include "engine/stopwatch.h"
 #include "engine/render/scene_renderer.h"
 #include "engine/render/skeleton_renderer.h"
+#include "engine/stopwatch.h"
 #include "engine/worker.h"
 #include "skeleton/joint_labels.h"
 #include "skeleton/part_roles.h"
@@ -201,7 +201,7 @@ struct AppState {
     std::filesystem::path file;
     std::shared_ptr<const BvhMotion> motion;
     std::vector<std::pair<std::string, std::string>> overrides;  // the user's table changes
-    std::optional<MotionRetarget> preview;                      // with the overrides applied
+    std::optional<MotionRetarget> preview;                       // with the overrides applied
     std::string error;
   } motion_import;
   // The joints' labels as last computed (for rig_revision), and the naming the panel offers.

@@ -615,7 +615,7 @@ void set_up_axis(AppState& state, UpAxis axis) {
   if (state.camera.up_axis() == axis) return;
   state.camera.set_up_axis(axis);
   state.joint_labels.rig_revision = -1;  // heads and feet are found along the up axis
-  state.frame_all_requested = true;  // the old view's angles look at the model from elsewhere
+  state.frame_all_requested = true;      // the old view's angles look at the model from elsewhere
   state.document->file.fingerprint_stale = true;
 }
 

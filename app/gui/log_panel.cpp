@@ -20,7 +20,6 @@ ImVec4 log_level_color(LogLevel level) {
   return ImGui::GetStyleColorVec4(ImGuiCol_Text);
 }
 
-
 void draw_log(AppState& state, const Rect& rect) {
   if (begin_panel("Log", rect, ImGuiWindowFlags_MenuBar)) {
     if (ImGui::BeginMenuBar()) {

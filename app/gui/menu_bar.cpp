@@ -22,7 +22,8 @@ void draw_menu_bar(AppState& state) {
   const bool has_clip = state.document && state.document->animation;
   // Where a key works only in one place or mode, the menu says so beside it.
   const std::string rename_label = shortcut_label(Command::kRenameJoint).append(" / double-click");
-  const std::string delete_joint_label = shortcut_label(Command::kDeleteJoint).append(" (rest pose)");
+  const std::string delete_joint_label =
+      shortcut_label(Command::kDeleteJoint).append(" (rest pose)");
   if (ImGui::BeginMenu("Edit")) {
     const bool can_undo = state.document && state.document->history.can_undo();
     const bool can_redo = state.document && state.document->history.can_redo();

@@ -19,9 +19,9 @@ bool fail(AppState& state, const std::string& message) {
 bool remake_preview(AppState& state) {
   auto& import = state.motion_import;
   try {
-    import.preview = retarget_motion(*import.motion, state.document->rig->skeleton,
-                                     state.document->up_axis.axis, import.overrides,
-                                     state.joint_labels.flip_sides);
+    import.preview =
+        retarget_motion(*import.motion, state.document->rig->skeleton, state.document->up_axis.axis,
+                        import.overrides, state.joint_labels.flip_sides);
     import.error.clear();
     return true;
   } catch (const std::invalid_argument& error) {
@@ -68,17 +68,19 @@ void choose_motion_source(AppState& state, int joint, int source) {
   if (joint < 0 || joint >= int(skeleton.joints.size())) return;
   const std::string& ours = skeleton.joints[std::size_t(joint)].name;
   import.overrides.erase(std::remove_if(import.overrides.begin(), import.overrides.end(),
-                                        [&](const auto& o) { return o.first == ours; }),
+                                        [&](const auto& o) { return o.first == ours;
+}),
                          import.overrides.end());
-  import.overrides.push_back(
-      {ours, source >= 0 ? import.motion->joints[std::size_t(source)].name : std::string("-")});
-  remake_preview(state);
-}
+import.overrides.push_back({ours, source >= 0 ? import.motion->joints[std::size_t(source)].name
+                                              : std::string("-")});
+remake_preview(state);
+}  // namespace a3d
 
 bool apply_motion_import(AppState& state) {
   auto& import = state.motion_import;
   if (!import.preview || !state.document || !state.document->rig)
-    return fail(state, "Nothing to import: " + (import.error.empty() ? "no motion read" : import.error));
+    return fail(state,
+                "Nothing to import: " + (import.error.empty() ? "no motion read" : import.error));
   std::filesystem::path name = import.file;
   name.replace_extension(".a3d");
   if (!install_clip(state, import.preview->clip, name)) return false;
@@ -102,8 +104,9 @@ void draw_motion_import_dialog(AppState& state) {
   }
   ImGui::OpenPopup("Import Motion");
   const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-                          ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowPos(
+      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(560, 520), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Import Motion", nullptr)) return;
   const Skeleton& skeleton = state.document->rig->skeleton;
@@ -112,17 +115,21 @@ void draw_motion_import_dialog(AppState& state) {
               motion.frame_count, 1.0 / motion.frame_time, motion.joints.size());
   if (import.preview) {
     const RetargetReport& r = import.preview->report;
-    ImGui::Text("Matched %zu of our %zu joints; bones within %.1f degrees of the capture's on "
-                "average (%.1f at most)",
-                import.preview->mapping.anchors.size(), skeleton.joints.size(),
-                r.mean_bone_angle_deg, r.max_bone_angle_deg);
-    for (const std::string& note : import.preview->mapping.notes) ImGui::TextDisabled("%s", note.c_str());
+    ImGui::Text(
+        "Matched %zu of our %zu joints; bones within %.1f degrees of the capture's on "
+        "average (%.1f at most)",
+        import.preview->mapping.anchors.size(), skeleton.joints.size(), r.mean_bone_angle_deg,
+        r.max_bone_angle_deg);
+    for (const std::string& note : import.preview->mapping.notes)
+      ImGui::TextDisabled("%s", note.c_str());
   }
-  if (!import.error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", import.error.c_str());
+  if (!import.error.empty())
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", import.error.c_str());
   const JointLabels* labels = import.preview ? &import.preview->target_labels : nullptr;
-  if (ImGui::BeginTable("mapping", 3,
-                        ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV,
-                        ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.4f))) {
+  if (ImGui::BeginTable(
+          "mapping", 3,
+          ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV,
+          ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.4f))) {
     ImGui::TableSetupColumn("Our joint");
     ImGui::TableSetupColumn("What it is");
     ImGui::TableSetupColumn("Follows");
@@ -136,14 +143,18 @@ void draw_motion_import_dialog(AppState& state) {
       if (labels && std::size_t(j) < labels->labels.size()) {
         const BodySide side = labels->sides[std::size_t(j)];
         ImGui::Text("%s%s%s", side == BodySide::kCenter ? "" : body_side_name(side),
-                    side == BodySide::kCenter ? "" : " ", joint_label_name(labels->labels[std::size_t(j)]));
+                    side == BodySide::kCenter ? "" : " ",
+                    joint_label_name(labels->labels[std::size_t(j)]));
       }
       ImGui::TableNextColumn();
       const int source = import.preview ? source_of(*import.preview, j) : -1;
       ImGui::PushID(j);
       ImGui::SetNextItemWidth(-1);
-      if (ImGui::BeginCombo("##source", source >= 0 ? motion.joints[std::size_t(source)].name.c_str() : "(stays with its parent)")) {
-        if (ImGui::Selectable("(stays with its parent)", source < 0)) change_joint = j, change_source = -1;
+      if (ImGui::BeginCombo("##source", source >= 0
+                                            ? motion.joints[std::size_t(source)].name.c_str()
+                                            : "(stays with its parent)")) {
+        if (ImGui::Selectable("(stays with its parent)", source < 0))
+          change_joint = j, change_source = -1;
         for (int k = 0; k < int(motion.joints.size()); ++k)
           if (!motion.joints[std::size_t(k)].end_site &&
               ImGui::Selectable(motion.joints[std::size_t(k)].name.c_str(), k == source))

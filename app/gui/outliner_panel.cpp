@@ -116,7 +116,8 @@ void draw_joint_properties(AppState& state, int joint) {
   if (std::size_t(joint) < labels.labels.size()) {
     const BodySide side = labels.sides[std::size_t(joint)];
     ImGui::Text("%s%s%s", side == BodySide::kCenter ? "" : body_side_name(side),
-                side == BodySide::kCenter ? "" : " ", joint_label_name(labels.labels[std::size_t(joint)]));
+                side == BodySide::kCenter ? "" : " ",
+                joint_label_name(labels.labels[std::size_t(joint)]));
   }
   property_label("From parent");
   ImGui::Text("%.4g", skeleton.bone_length(joint));
@@ -170,10 +171,11 @@ void draw_outliner(AppState& state, const Rect& rect) {
                           "Mesh  (%zu vertices)", state.document->report.vertices);
         if (const FileSkeleton& artist = state.document->mesh.file_skeleton; !artist.empty()) {
           // The file's own rig, for comparison with ours: pink, as the viewport draws it.
-          ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(kArtistSkeletonColor.r, kArtistSkeletonColor.g,
-                                                      kArtistSkeletonColor.b, 1.0f));
-          const bool open = ImGui::TreeNode("artist", "Artist skeleton  (%zu joints, the file's)",
-                                            artist.size());
+          ImGui::PushStyleColor(
+              ImGuiCol_Text,
+              ImVec4(kArtistSkeletonColor.r, kArtistSkeletonColor.g, kArtistSkeletonColor.b, 1.0f));
+          const bool open =
+              ImGui::TreeNode("artist", "Artist skeleton  (%zu joints, the file's)", artist.size());
           ImGui::PopStyleColor();
           if (ImGui::IsItemHovered())
             ImGui::SetTooltip("The skeleton %s brings, drawn in pink (View > Artist skeleton)",

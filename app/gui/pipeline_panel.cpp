@@ -37,8 +37,9 @@ void draw_rig_controls(AppState& state) {
   if (ImGui::Checkbox("Automatic resolution", &automatic)) {
     const int last =
         state.document && state.document->rig ? state.document->rig->body.resolution : 0;
-    params.resolution = automatic ? 0 : std::clamp(last > 0 ? last : 128, kResolutionSliderRange.min,
-                                                       kResolutionSliderRange.max);
+    params.resolution = automatic ? 0
+                                  : std::clamp(last > 0 ? last : 128, kResolutionSliderRange.min,
+                                               kResolutionSliderRange.max);
   }
   tooltip(
       "The grid follows the body's thickness: about seven voxels across its typical limb, "
@@ -161,8 +162,9 @@ void draw_rig_controls(AppState& state) {
         }
       }
       const JointLabels& labels = current_joint_labels(state);
-      row("Body plan", std::string(body_plan_name(labels.plan)) +
-                           (labels.plan == BodyPlan::kOther ? "" : ", facing from the " + labels.facing_from));
+      row("Body plan",
+          std::string(body_plan_name(labels.plan)) +
+              (labels.plan == BodyPlan::kOther ? "" : ", facing from the " + labels.facing_from));
       if (!from_file) {
         for (int stage = 0; stage < kRigStageCount; ++stage) {
           char ms[32];
@@ -181,19 +183,22 @@ void draw_rig_controls(AppState& state) {
     ImGui::SetNextItemWidth(110.0f);
     if (ImGui::BeginCombo("##names", presets[std::size_t(naming.preset)].c_str())) {
       for (int p = 0; p < int(presets.size()); ++p)
-        if (ImGui::Selectable(presets[std::size_t(p)].c_str(), p == naming.preset)) naming.preset = p;
+        if (ImGui::Selectable(presets[std::size_t(p)].c_str(), p == naming.preset))
+          naming.preset = p;
       ImGui::EndCombo();
     }
     ImGui::SameLine();
     if (ImGui::Button("Name joints"))
       name_joints(state, presets[std::size_t(naming.preset)], naming.flip_sides);
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("Rename every joint from what it is: generic (root, limb6_2), labels "
-                        "(left_shin) or mixamo (mixamorig:LeftLeg), as one undoable edit");
+      ImGui::SetTooltip(
+          "Rename every joint from what it is: generic (root, limb6_2), labels "
+          "(left_shin) or mixamo (mixamorig:LeftLeg), as one undoable edit");
     if (ImGui::Checkbox("Flip left and right", &naming.flip_sides)) naming.rig_revision = -1;
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("The facing is estimated from the toes, the head or the tail; tick this "
-                        "where it came out backwards");
+      ImGui::SetTooltip(
+          "The facing is estimated from the toes, the head or the tail; tick this "
+          "where it came out backwards");
   }
 }
 

@@ -197,7 +197,8 @@ void end_project_session(AppState& state, bool clean_exit) {
 
 bool open_any(AppState& state, const std::filesystem::path& file) {
   if (file.extension() == ".a3d") return load_animation(state, file);
-  if (file.extension() == ".bvh" || file.extension() == ".BVH") return open_motion_import(state, file);
+  if (file.extension() == ".bvh" || file.extension() == ".BVH")
+    return open_motion_import(state, file);
   request_action(state, {PendingAction::Kind::kOpen, file});
   return true;
 }
@@ -252,8 +253,8 @@ bool save_document_as(AppState& state, const std::filesystem::path& package) {
   mark_document_saved(state);
   remove_recovery(state);
   remember_recent_file(state, saved);
-  state.log.info("Saved " + saved.string() + " in " + std::to_string(int(watch.elapsed_ms() + 0.5)) +
-                 " ms");
+  state.log.info("Saved " + saved.string() + " in " +
+                 std::to_string(int(watch.elapsed_ms() + 0.5)) + " ms");
   return true;
 }
 

@@ -182,8 +182,9 @@ void draw_file_menu(AppState& state) {
   if (ImGui::MenuItem("Import...", shortcut_label(Command::kImport).c_str()))
     open_browser_near_document(state, BrowseFor::kImport);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("A character from another tool: .glb .gltf .fbx .dae .zae .x .smd .ms3d "
-                      ".ply .stl, at its rest pose, with its own skeleton shown beside ours");
+    ImGui::SetTooltip(
+        "A character from another tool: .glb .gltf .fbx .dae .zae .x .smd .ms3d "
+        ".ply .stl, at its rest pose, with its own skeleton shown beside ours");
   if (ImGui::BeginMenu("Open Recent", !state.recent_files.files().empty())) {
     for (const auto& file : state.recent_files.files()) {
       if (ImGui::MenuItem(file.string().c_str())) state.pending_opens.push_back(file);
@@ -204,8 +205,9 @@ void draw_file_menu(AppState& state) {
   if (ImGui::MenuItem("Import Motion...", nullptr, false, rigged))
     open_browser_near_document(state, BrowseFor::kMotion);
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("A BVH motion capture onto this rig: its joints matched to ours by name "
-                      "or shape, the table yours to change, then played");
+    ImGui::SetTooltip(
+        "A BVH motion capture onto this rig: its joints matched to ours by name "
+        "or shape, the table yours to change, then played");
   ImGui::Separator();
   if (ImGui::MenuItem("Quit", shortcut_label(Command::kQuit).c_str())) request_quit(state);
   ImGui::EndMenu();

@@ -7,7 +7,7 @@
 
 namespace a3d {
 
-void draw_file_menu(AppState& state);         // inside the main menu bar
+void draw_file_menu(AppState& state);  // inside the main menu bar
 // File > Save: into the document's project, or Save As for a document that has none yet.
 void save_or_save_as(AppState& state);
 void draw_project_dialogs(AppState& state);

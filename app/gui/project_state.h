@@ -97,7 +97,7 @@ struct RecordSession {
   std::unique_ptr<RecordScene> scene;
   std::unique_ptr<VideoExport> video;
   std::filesystem::path file;  // what the run writes
-  Stopwatch started;  // since the run began, for the time left
+  Stopwatch started;           // since the run began, for the time left
 };
 
 // File > Export glTF...: the form and the last export's outcome.

@@ -71,10 +71,10 @@ const std::map<std::string, Syntax>& commands() {
 
 const std::map<std::string, Syntax>& expectations() {
   static const std::map<std::string, Syntax> kExpectations = {
-      {"joints", {1, 1, "i"}},      {"keys", {2, 2, "wi"}},      {"frame", {1, 1, "d"}},
-      {"selected", {1, 1, "w"}},    {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
-      {"position", {4, 4, "wddd"}}, {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
-      {"part-role", {2, 2, "iw"}},  {"part-bone", {2, 2, "iw"}},  {"up-axis", {1, 2, "ww"}},
+      {"joints", {1, 1, "i"}},        {"keys", {2, 2, "wi"}},      {"frame", {1, 1, "d"}},
+      {"selected", {1, 1, "w"}},      {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
+      {"position", {4, 4, "wddd"}},   {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
+      {"part-role", {2, 2, "iw"}},    {"part-bone", {2, 2, "iw"}}, {"up-axis", {1, 2, "ww"}},
       {"artist-joints", {1, 1, "i"}}, {"label", {2, 3, "www"}},
   };
   return kExpectations;

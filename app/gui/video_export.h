@@ -29,10 +29,10 @@ struct VideoExportJob {
   const SkinWeights* weights = nullptr;
   const Clip* clip = nullptr;
   SkinningMethod method = SkinningMethod::kLinear;
-  CameraPose camera;           // where the camera starts (a turntable orbits from here)
+  CameraPose camera;            // where the camera starts (a turntable orbits from here)
   UpAxis up_axis = UpAxis::kY;  // the mesh axis the picture stands up, as in the viewport
-  ViewportStyle style;         // grid, x-ray, wireframe as in the viewport
-  bool draw_skeleton = false;  // the control skeleton over the surface
+  ViewportStyle style;          // grid, x-ray, wireframe as in the viewport
+  bool draw_skeleton = false;   // the control skeleton over the surface
 
   // The video.
   std::filesystem::path file;

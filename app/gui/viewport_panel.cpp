@@ -218,9 +218,9 @@ void apply_frame_requests(AppState& state, float aspect) {
     // The model as it stands now: a clip may have carried it far from its rest place.
     const auto& animation = state.document->animation;
     const bool posed = !state.edit_rest_pose && animation && !animation->posed_positions.empty();
-    state.camera.frame(posed ? compute_bounding_box(animation->posed_positions)
-                             : state.document->report.bbox,
-                       aspect);
+    state.camera.frame(
+        posed ? compute_bounding_box(animation->posed_positions) : state.document->report.bbox,
+        aspect);
     state.frame_all_requested = false;
   }
   if (state.frame_selected_requested) {

@@ -12,8 +12,8 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
-#include <glm/geometric.hpp>
 #include <cstdio>
+#include <glm/geometric.hpp>
 #include <map>
 #include <set>
 #include <string>
@@ -63,8 +63,9 @@ std::set<std::string> mapped_parts(const MotionRetarget& result) {
 
 void check_every_limb_mapped(const MotionRetarget& result) {
   const std::set<std::string> parts = mapped_parts(result);
-  for (const char* part : {"center pelvis", "center head", "left thigh", "left foot", "right shin",
-                           "right foot", "left forearm", "left hand", "right upper_arm", "right hand"}) {
+  for (const char* part :
+       {"center pelvis", "center head", "left thigh", "left foot", "right shin", "right foot",
+        "left forearm", "left hand", "right upper_arm", "right hand"}) {
     CHECK_MESSAGE(parts.count(part) == 1, std::string(part));
   }
 }
@@ -97,10 +98,12 @@ TEST_CASE("a capture's joints are labelled from the usual naming conventions") {
   }
   // Other tools' spellings, on a copy of the capture renamed.
   BvhMotion renamed = cmu;
-  const std::map<std::string, std::string> spellings = {
-      {"LeftUpLeg", "mixamorig:LeftUpLeg"}, {"RightUpLeg", "Bip01 R Thigh"},
-      {"LeftArm", "simLeftArm"},            {"RightForeArm", "lowerarm_r"}};
-  for (const auto& [from, to] : spellings) renamed.joints[std::size_t(renamed.find(from))].name = to;
+  const std::map<std::string, std::string> spellings = {{"LeftUpLeg", "mixamorig:LeftUpLeg"},
+                                                        {"RightUpLeg", "Bip01 R Thigh"},
+                                                        {"LeftArm", "simLeftArm"},
+                                                        {"RightForeArm", "lowerarm_r"}};
+  for (const auto& [from, to] : spellings)
+    renamed.joints[std::size_t(renamed.find(from))].name = to;
   const JointLabels other = label_capture(renamed);
   CHECK(other.labels[std::size_t(renamed.find("mixamorig:LeftUpLeg"))] == JointLabel::kThigh);
   CHECK(other.sides[std::size_t(renamed.find("Bip01 R Thigh"))] == BodySide::kRight);
@@ -136,10 +139,12 @@ TEST_CASE("the CMU capture drives man.off's every limb within 10 degrees, left o
 }
 
 TEST_CASE("every capture of the test set on every figure: man, armadillo, a game character") {
-  const std::vector<BvhMotion> captures = {read_bvh(capture("01_01.bvh")), read_bvh(capture("01_03.bvh")),
+  const std::vector<BvhMotion> captures = {read_bvh(capture("01_01.bvh")),
+                                           read_bvh(capture("01_03.bvh")),
                                            read_bvh(capture("Boxing_Toes.bvh"))};
   for (const std::filesystem::path& mesh :
-       {test::test_mesh("man.off"), test::test_mesh("armadillo.off"), test::assimp_model("X/BCN_Epileptic.X")}) {
+       {test::test_mesh("man.off"), test::test_mesh("armadillo.off"),
+        test::assimp_model("X/BCN_Epileptic.X")}) {
     CAPTURE(mesh.filename().string());
     const Rigged figure = rig(mesh);
     for (std::size_t c = 0; c < captures.size(); ++c) {
@@ -148,9 +153,9 @@ TEST_CASE("every capture of the test set on every figure: man, armadillo, a game
       check_every_limb_mapped(result);
       CHECK(result.report.mean_bone_angle_deg < 10.0);
       CHECK(result.report.planted_frames > 0);
-      MESSAGE(mesh.filename().string() << " with capture " << c << ": mean bone angle "
-                                       << result.report.mean_bone_angle_deg << " deg, foot slide "
-                                       << result.report.mean_foot_slide << " per planted frame");
+      MESSAGE(mesh.filename().string()
+              << " with capture " << c << ": mean bone angle " << result.report.mean_bone_angle_deg
+              << " deg, foot slide " << result.report.mean_foot_slide << " per planted frame");
     }
   }
 }
@@ -169,8 +174,8 @@ TEST_CASE("the user's map overrides what was found; a bad map names its file and
   const Rigged man = rig(test::test_mesh("man.off"));
   const std::string head = man.skeleton.joints.back().name;
   const MotionRetarget plain = retarget_motion(cmu, man.skeleton, man.up, {});
-  const MotionRetarget overridden =
-      retarget_motion(cmu, man.skeleton, man.up, {{man.skeleton.joints[0].name, "Spine"}, {head, "-"}});
+  const MotionRetarget overridden = retarget_motion(
+      cmu, man.skeleton, man.up, {{man.skeleton.joints[0].name, "Spine"}, {head, "-"}});
   bool found = false;
   for (const RetargetAnchor& a : overridden.mapping.anchors) {
     if (a.target == 0) {
@@ -181,8 +186,10 @@ TEST_CASE("the user's map overrides what was found; a bad map names its file and
   }
   CHECK(found);
   CHECK(overridden.mapping.anchors.size() + 1 <= plain.mapping.anchors.size() + 1);
-  CHECK_THROWS_AS(retarget_motion(cmu, man.skeleton, man.up, {{"nobody", "Hips"}}), std::invalid_argument);
-  CHECK_THROWS_AS(retarget_motion(cmu, man.skeleton, man.up, {{head, "Tail"}}), std::invalid_argument);
+  CHECK_THROWS_AS(retarget_motion(cmu, man.skeleton, man.up, {{"nobody", "Hips"}}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(retarget_motion(cmu, man.skeleton, man.up, {{head, "Tail"}}),
+                  std::invalid_argument);
 
   test::ScratchDir dir;
   test::write_text(dir / "map.txt", "# ours theirs\nroot Hips\nlimb4_2\n");

@@ -82,7 +82,8 @@ TEST_CASE("every option the parser takes appears in --help, and the parser takes
       CHECK(own.out.find("      " + label) != std::string::npos);
       CHECK(takes_option(command, option.name));
       // Taken: whatever else is wrong with the command line, not an unknown option.
-      std::vector<std::string> args = words_of(command == "library" ? "library list" : command, ' ');
+      std::vector<std::string> args =
+          words_of(command == "library" ? "library list" : command, ' ');
       for (const std::string& name : {option.name, option.alias}) {
         if (name.empty()) continue;
         std::vector<std::string> with = args;
@@ -99,19 +100,19 @@ TEST_CASE("every option the parser takes appears in --help, and the parser takes
     }
   }
   // And nothing else: an option the table does not give the command is refused.
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"rig", "m.off", "--levels", "3"},
-           {"info", "m.off", "--out", "x"},
-           {"anim", "info", "a.a3d", "-o", "b.a3d"},
-           {"library", "add", "m.off", "--top", "3"},
-           {"open", "m.off", "--quality", "3"}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"rig", "m.off", "--levels", "3"},
+                                             {"info", "m.off", "--out", "x"},
+                                             {"anim", "info", "a.a3d", "-o", "b.a3d"},
+                                             {"library", "add", "m.off", "--top", "3"},
+                                             {"open", "m.off", "--quality", "3"}}) {
     CAPTURE(args[0]);
     const Run result = run(args);
     CHECK(result.exit_code() == kExitUsage);
     CHECK(result.err.find("unknown option") != std::string::npos);
-    CHECK(!takes_option(args[0] == "anim" || args[0] == "library" ? args[0] + " " + args[1]
-                                                                  : args[0],
-                        args[args.size() - 2]));
+    CHECK(
+        !takes_option(args[0] == "anim" || args[0] == "library" ? args[0] + " " + args[1] : args[0],
+                      args[args.size() - 2]));
   }
 }
 
@@ -208,8 +209,8 @@ TEST_CASE("--view and --dialog give enums; --threads reaches the pipeline's para
   CHECK(!parse_view("side"));
   CHECK(run({"open", "m.off", "--view", "side"}).exit_code() == kExitUsage);
   CHECK(run({"open", "m.off", "--dialog", "print"}).exit_code() == kExitUsage);
-  const auto render = std::get<RenderRequest>(
-      run({"render", "m.off", "-o", "out.avi", "--view", "right"}).outcome);
+  const auto render =
+      std::get<RenderRequest>(run({"render", "m.off", "-o", "out.avi", "--view", "right"}).outcome);
   CHECK(render.view == OrbitCamera::View::kRight);
   const Run threads = run({"rig", "m.off", "--threads", "many"});
   CHECK(threads.exit_code() == kExitUsage);

@@ -666,15 +666,14 @@ TEST_CASE("info reports which way is up: guessed for OFF, stated by the file, or
   CHECK(man.at("evidence").get<std::string>().find("contacts") != std::string::npos);
   const auto elephant = up_of({"info", test::test_mesh("elephant.off").string(), "--json"});
   CHECK(elephant.at("axis") == "y");
-  const auto fbx = up_of(
-      {"info", test::assimp_model("FBX/animation_with_skeleton.fbx").string(), "--json"});
+  const auto fbx =
+      up_of({"info", test::assimp_model("FBX/animation_with_skeleton.fbx").string(), "--json"});
   CHECK(fbx.at("axis") == "y");
   CHECK(fbx.at("source") == "file");
   const auto smd = up_of({"info", test::assimp_model("SMD/WusonSMD.smd").string(), "--json"});
   CHECK(smd.at("axis") == "z");
   CHECK(smd.at("source") == "file");
-  const auto user =
-      up_of({"info", test::test_mesh("man.off").string(), "--json", "--up", "y"});
+  const auto user = up_of({"info", test::test_mesh("man.off").string(), "--json", "--up", "y"});
   CHECK(user.at("axis") == "y");
   CHECK(user.at("source") == "user");
   // As text too.
@@ -704,9 +703,9 @@ TEST_CASE("rig --json says which way the mesh stands; project new keeps the user
   CHECK(report.at("up_axis").at("source") == "user");
 
   const std::string package = (dir / "man.a3dproj").string();
-  REQUIRE(run({"project", "new", test::test_mesh("elephant.off").string(), "--up", "z", "-o",
-               package})
-              .exit_code() == kExitOk);
+  REQUIRE(
+      run({"project", "new", test::test_mesh("elephant.off").string(), "--up", "z", "-o", package})
+          .exit_code() == kExitOk);
   const Run info = run({"project", "info", package, "--json"});
   REQUIRE(info.exit_code() == kExitOk);
   const auto saved = nlohmann::json::parse(info.out).at("up_axis");
@@ -791,7 +790,8 @@ TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapp
   for (const auto& entry : doc.at("mapping")) {
     CHECK(entry.contains("target"));
     CHECK(entry.contains("source"));
-    pelvis_to_hips = pelvis_to_hips || (entry.at("target") == "root" && entry.at("source") == "Hips");
+    pelvis_to_hips =
+        pelvis_to_hips || (entry.at("target") == "root" && entry.at("source") == "Hips");
   }
   CHECK(pelvis_to_hips);
   // The clip is one frame per capture frame and plays on the rig.
@@ -804,7 +804,8 @@ TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapp
   CHECK(nlohmann::json::parse(guessed.out).at("up_axis") == "z");
   // A map override, and the errors.
   test::write_text(dir / "map.txt", "limb4_2 -\n");
-  const Run mapped = run({"retarget", bvh, "--skel", skel, "--map", (dir / "map.txt").string(), "-o", clip, "--json"});
+  const Run mapped = run(
+      {"retarget", bvh, "--skel", skel, "--map", (dir / "map.txt").string(), "-o", clip, "--json"});
   REQUIRE(mapped.exit_code() == kExitOk);
   const auto unmapped = nlohmann::json::parse(mapped.out).at("unmapped");
   CHECK(std::find(unmapped.begin(), unmapped.end(), "limb4_2") != unmapped.end());

@@ -83,7 +83,9 @@ int main(int argc, char** argv) {
 
   // Retargeting onto man.off's rig (rigged here at the defaults, without weights): labelling
   // both skeletons and mapping them, then the clip for a 2000-frame capture.
-  const std::filesystem::path man = (given.extension() == ".bvh" ? std::filesystem::path(ANIMATE3D_TEST_DATA_DIR) : given) / "meshes" / "man.off";
+  const std::filesystem::path man =
+      (given.extension() == ".bvh" ? std::filesystem::path(ANIMATE3D_TEST_DATA_DIR) : given) /
+      "meshes" / "man.off";
   a3d::MeshWarnings warnings;
   const a3d::RawMesh mesh = a3d::read_raw_mesh(man, warnings);
   a3d::RigParams params;
@@ -103,11 +105,13 @@ int main(int argc, char** argv) {
   const double run_ms = a3d::bench::median_ms(kRuns, [&] { clip = job.Run(); });
   a3d::RetargetReport report;
   job.Run({}, &report);
-  std::printf("\n| retarget onto man.off (%zu joints) | frames | label and map ms | clip ms | "
-              "with the report ms | mean bone angle |\n|---|---:|---:|---:|---:|---:|\n",
-              skeleton.joints.size());
+  std::printf(
+      "\n| retarget onto man.off (%zu joints) | frames | label and map ms | clip ms | "
+      "with the report ms | mean bone angle |\n|---|---:|---:|---:|---:|---:|\n",
+      skeleton.joints.size());
   const double report_ms = a3d::bench::median_ms(kRuns, [&] { job.Run({}, &report); });
-  std::printf("| 2000 frames of %s | %d | %.2f | %.1f | %.1f | %.2f deg |\n", file.filename().c_str(),
-              clip.frame_count(), map_ms, run_ms, report_ms, report.mean_bone_angle_deg);
+  std::printf("| 2000 frames of %s | %d | %.2f | %.1f | %.1f | %.2f deg |\n",
+              file.filename().c_str(), clip.frame_count(), map_ms, run_ms, report_ms,
+              report.mean_bone_angle_deg);
   return 0;
 }

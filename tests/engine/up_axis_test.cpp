@@ -83,7 +83,7 @@ TEST_CASE("real characters are stood on the axis their feet are on") {
     const char* mesh;
     UpAxis up;
     bool turned_too;
-  } cases[] = {{"man.off", UpAxis::kZ, true},      {"dino.off", UpAxis::kZ, true},
+  } cases[] = {{"man.off", UpAxis::kZ, true},       {"dino.off", UpAxis::kZ, true},
                {"armadillo.off", UpAxis::kY, true}, {"cow.off", UpAxis::kY, true},
                {"elephant.off", UpAxis::kY, true},  {"homer.off", UpAxis::kY, false}};
   for (const auto& c : cases) {

@@ -70,10 +70,20 @@ double share_of_height(const Labelled& l, const glm::dvec3& p) {
 void check_limbs_in_order(const Labelled& l) {
   auto rank = [](JointLabel label) {
     switch (label) {
-      case JointLabel::kUpperArm: case JointLabel::kThigh: case JointLabel::kFrontThigh: return 1;
-      case JointLabel::kForearm: case JointLabel::kShin: case JointLabel::kFrontShin: return 2;
-      case JointLabel::kHand: case JointLabel::kFoot: case JointLabel::kFrontFoot: return 3;
-      default: return 0;
+      case JointLabel::kUpperArm:
+      case JointLabel::kThigh:
+      case JointLabel::kFrontThigh:
+        return 1;
+      case JointLabel::kForearm:
+      case JointLabel::kShin:
+      case JointLabel::kFrontShin:
+        return 2;
+      case JointLabel::kHand:
+      case JointLabel::kFoot:
+      case JointLabel::kFrontFoot:
+        return 3;
+      default:
+        return 0;
     }
   };
   for (std::size_t j = 0; j < l.skeleton.joints.size(); ++j) {
@@ -108,8 +118,7 @@ TEST_CASE("man.off: a biped facing -Y, its left on +X, head on top and feet at t
     check_all(man, JointLabel::kThigh, side,
               [&](const glm::dvec3& p) { return share_of_height(man, p) < 0.5; });
     // The arms hang at the sides: hands out from the hips, upper arms at the shoulders.
-    check_all(man, JointLabel::kHand, side,
-              [&](const glm::dvec3& p) { return sign * p.x > 0.08; });
+    check_all(man, JointLabel::kHand, side, [&](const glm::dvec3& p) { return sign * p.x > 0.08; });
     check_all(man, JointLabel::kUpperArm, side,
               [&](const glm::dvec3& p) { return share_of_height(man, p) > 0.7; });
     check_all(man, JointLabel::kForearm, side, [&](const glm::dvec3& p) {
@@ -125,8 +134,10 @@ TEST_CASE("homer, armadillo and dino: bipeds, the last two with their tails behi
   const Labelled homer = rig_and_label(test::test_mesh("homer.off"));
   CHECK(homer.labels.plan == BodyPlan::kBiped);
   CHECK(homer.labels.forward.z > 0.8);  // Y-up, facing +Z: glTF's convention
-  check_all(homer, JointLabel::kHand, BodySide::kLeft, [](const glm::dvec3& p) { return p.x > 0.15; });
-  check_all(homer, JointLabel::kHand, BodySide::kRight, [](const glm::dvec3& p) { return p.x < -0.15; });
+  check_all(homer, JointLabel::kHand, BodySide::kLeft,
+            [](const glm::dvec3& p) { return p.x > 0.15; });
+  check_all(homer, JointLabel::kHand, BodySide::kRight,
+            [](const glm::dvec3& p) { return p.x < -0.15; });
   check_all(homer, JointLabel::kHead, BodySide::kCenter,
             [&](const glm::dvec3& p) { return share_of_height(homer, p) > 0.7; });
   check_limbs_in_order(homer);
@@ -136,18 +147,22 @@ TEST_CASE("homer, armadillo and dino: bipeds, the last two with their tails behi
   CHECK(armadillo.labels.forward.z < -0.8);  // it faces -Z: its tail reaches out along +Z
   check_all(armadillo, JointLabel::kTail, BodySide::kCenter,
             [](const glm::dvec3& p) { return p.z > 10.0; });
-  check_all(armadillo, JointLabel::kHand, BodySide::kLeft, [](const glm::dvec3& p) { return p.x < -30.0; });
-  check_all(armadillo, JointLabel::kFoot, BodySide::kRight,
-            [&](const glm::dvec3& p) { return share_of_height(armadillo, p) < 0.15 && p.x > 15.0; });
+  check_all(armadillo, JointLabel::kHand, BodySide::kLeft,
+            [](const glm::dvec3& p) { return p.x < -30.0; });
+  check_all(armadillo, JointLabel::kFoot, BodySide::kRight, [&](const glm::dvec3& p) {
+    return share_of_height(armadillo, p) < 0.15 && p.x > 15.0;
+  });
   check_limbs_in_order(armadillo);
 
   const Labelled dino = rig_and_label(test::test_mesh("dino.off"));
   CHECK(dino.labels.plan == BodyPlan::kBiped);
   CHECK(dino.labels.forward.y < -0.8);  // Z-up, its snout toward -Y, its tail toward +Y
-  check_all(dino, JointLabel::kTail, BodySide::kCenter, [](const glm::dvec3& p) { return p.y > 1.2; });
+  check_all(dino, JointLabel::kTail, BodySide::kCenter,
+            [](const glm::dvec3& p) { return p.y > 1.2; });
   check_all(dino, JointLabel::kHead, BodySide::kCenter,
             [&](const glm::dvec3& p) { return share_of_height(dino, p) > 0.6; });
-  check_all(dino, JointLabel::kHand, BodySide::kLeft, [](const glm::dvec3& p) { return p.x > 0.6; });
+  check_all(dino, JointLabel::kHand, BodySide::kLeft,
+            [](const glm::dvec3& p) { return p.x > 0.6; });
   check_limbs_in_order(dino);
 }
 
@@ -155,8 +170,10 @@ TEST_CASE("cow.off: a quadruped, head and front legs toward +X, the tail behind"
   const Labelled cow = rig_and_label(test::test_mesh("cow.off"));
   CHECK(cow.labels.plan == BodyPlan::kQuadruped);
   CHECK(cow.labels.forward.x > 0.9);
-  check_all(cow, JointLabel::kHead, BodySide::kCenter, [](const glm::dvec3& p) { return p.x > 0.25; });
-  check_all(cow, JointLabel::kTail, BodySide::kCenter, [](const glm::dvec3& p) { return p.x < -0.4; });
+  check_all(cow, JointLabel::kHead, BodySide::kCenter,
+            [](const glm::dvec3& p) { return p.x > 0.25; });
+  check_all(cow, JointLabel::kTail, BodySide::kCenter,
+            [](const glm::dvec3& p) { return p.x < -0.4; });
   for (const BodySide side : {BodySide::kLeft, BodySide::kRight}) {
     // Facing +X with Y up, its left is -Z.
     const double sign = side == BodySide::kLeft ? -1.0 : 1.0;
@@ -174,8 +191,10 @@ TEST_CASE("quadrupeds whose skeleton lost a leg: camel.off and elephant.off") {
   const Labelled camel = rig_and_label(test::test_mesh("camel.off"));
   CHECK(camel.labels.plan == BodyPlan::kQuadruped);
   CHECK(camel.labels.forward.z > 0.9);
-  check_all(camel, JointLabel::kHead, BodySide::kCenter, [](const glm::dvec3& p) { return p.z > 0.2; });
-  check_all(camel, JointLabel::kTail, BodySide::kCenter, [](const glm::dvec3& p) { return p.z < -0.3; });
+  check_all(camel, JointLabel::kHead, BodySide::kCenter,
+            [](const glm::dvec3& p) { return p.z > 0.2; });
+  check_all(camel, JointLabel::kTail, BodySide::kCenter,
+            [](const glm::dvec3& p) { return p.z < -0.3; });
   check_limbs_in_order(camel);
   const Labelled elephant = rig_and_label(test::test_mesh("elephant.off"));
   CHECK(elephant.labels.plan == BodyPlan::kQuadruped);
@@ -183,7 +202,8 @@ TEST_CASE("quadrupeds whose skeleton lost a leg: camel.off and elephant.off") {
   std::size_t top = 0;
   for (std::size_t j = 0; j < elephant.skeleton.joints.size(); ++j)
     if (elephant.skeleton.joints[j].position.y > elephant.skeleton.joints[top].position.y) top = j;
-  CHECK((elephant.labels.labels[top] == JointLabel::kHead || elephant.labels.labels[top] == JointLabel::kNeck));
+  CHECK((elephant.labels.labels[top] == JointLabel::kHead ||
+         elephant.labels.labels[top] == JointLabel::kNeck));
   check_limbs_in_order(elephant);
 }
 
@@ -230,10 +250,10 @@ TEST_CASE("naming presets: label names and Mixamo's humanoid names, unique and v
   CHECK(std::count(labels.begin(), labels.end(), "left_thigh") == 1);
   CHECK(std::count(labels.begin(), labels.end(), "pelvis") == 1);
   const std::vector<std::string> mixamo = preset_joint_names(man.skeleton, man.labels, "mixamo");
-  for (const char* name : {"mixamorig:Hips", "mixamorig:Spine2", "mixamorig:Head",
-                           "mixamorig:LeftUpLeg", "mixamorig:LeftLeg", "mixamorig:LeftFoot",
-                           "mixamorig:RightUpLeg", "mixamorig:LeftArm", "mixamorig:LeftForeArm",
-                           "mixamorig:LeftHand", "mixamorig:RightHand"}) {
+  for (const char* name :
+       {"mixamorig:Hips", "mixamorig:Spine2", "mixamorig:Head", "mixamorig:LeftUpLeg",
+        "mixamorig:LeftLeg", "mixamorig:LeftFoot", "mixamorig:RightUpLeg", "mixamorig:LeftArm",
+        "mixamorig:LeftForeArm", "mixamorig:LeftHand", "mixamorig:RightHand"}) {
     CAPTURE(std::string(name));
     const auto found = std::find(mixamo.begin(), mixamo.end(), name);
     REQUIRE(found != mixamo.end());

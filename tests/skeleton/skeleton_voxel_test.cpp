@@ -505,7 +505,8 @@ TEST_CASE("every shared mesh thins to a thin curve per solid component, keeping 
     CHECK(!s.skeleton.points.empty());
     check_thin_and_homotopic(s);
   }
-  CHECK(meshes >= 12);  // CGAL's data set as tests/test_data.cmake gathers it: an empty folder fails
+  CHECK(meshes >=
+        12);  // CGAL's data set as tests/test_data.cmake gathers it: an empty folder fails
 }
 
 TEST_CASE("every end-point rule and schedule keeps topology and thinness") {
