@@ -23,6 +23,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 #include <map>
+#include <new>
 #include <set>
 #include <system_error>
 #include <unordered_map>
@@ -373,12 +374,48 @@ std::optional<UpAxisChoice> stated_up_axis(const aiScene& scene, const std::stri
   return std::nullopt;  // PLY, STL and COLLADA archives do not say
 }
 
+// Some damaged files make assimp ask for tens of gigabytes (a count read as 2^32); in the
+// child that would push the whole machine into swap before the time limit. Its address space
+// is capped at half the machine's memory, at least 4 GiB: far above what a real character
+// needs (man-sized FBX: under 200 MiB). Not under AddressSanitizer, whose shadow memory
+// reserves terabytes of address space.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kCapChildMemory = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kCapChildMemory = false;
+#else
+constexpr bool kCapChildMemory = true;
+#endif
+#else
+constexpr bool kCapChildMemory = true;
+#endif
+
+std::uint64_t child_memory_cap_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGESIZE);
+  const std::uint64_t physical =
+      pages > 0 && page_size > 0 ? std::uint64_t(pages) * std::uint64_t(page_size) : 0;
+  return std::max<std::uint64_t>(physical / 2, std::uint64_t(4) << 30);
+}
+
+// What a reader that ran out of that memory says.
+MeshReadError out_of_memory(const std::filesystem::path& file) {
+  std::string problem = "cannot be read as ";
+  problem.append(format_name(extension_of(file)))
+      .append(": the reader asked for more than ")
+      .append(std::to_string(child_memory_cap_bytes() >> 30))
+      .append(" GiB of memory; the file is probably damaged (a size or count far too large)");
+  return MeshReadError(file, 0, problem);
+}
+
 ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
                               const std::filesystem::path& file, std::string_view head,
                               MeshWarnings& warnings) {
   if (scene == nullptr) {
     std::string reason = importer.GetErrorString();
     while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
+    // Assimp's loaders catch their own exceptions and keep only the text.
+    if (reason == std::bad_alloc().what()) throw out_of_memory(file);
     throw MeshReadError(file, 0,
                         "cannot be read as " + format_name(extension_of(file)) +
                             (reason.empty() ? std::string() : ": " + reason));
@@ -403,6 +440,8 @@ ImportedScene import_file_here(const std::filesystem::path& file, MeshWarnings& 
   const aiScene* scene = nullptr;
   try {
     scene = importer.ReadFile(file.string(), kImportFlags);
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory(file);
   } catch (const std::exception& failure) {
     // Assimp catches its own errors; what escapes is the system's (a corrupt size asking
     // for more memory than there is).
@@ -424,6 +463,8 @@ ImportedScene import_bytes_here(std::string_view bytes, const std::filesystem::p
   const aiScene* scene = nullptr;
   try {
     scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory(file);
   } catch (const std::exception& failure) {
     throw MeshReadError(
         file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
@@ -612,6 +653,11 @@ ImportedScene import_isolated(const std::filesystem::path& file, MeshWarnings& w
       std::signal(signal, SIG_DFL);
     const struct rlimit no_core = {0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);
+    const std::uint64_t memory_cap = child_memory_cap_bytes();
+    if (kCapChildMemory) {
+      const struct rlimit capped = {rlim_t(memory_cap), rlim_t(memory_cap)};
+      ::setrlimit(RLIMIT_AS, &capped);
+    }
     std::string answer;
     try {
       MeshWarnings child_warnings;
@@ -619,6 +665,8 @@ ImportedScene import_isolated(const std::filesystem::path& file, MeshWarnings& w
       answer = encode_scene(scene, child_warnings);
     } catch (const MeshReadError& error) {
       answer = encode_error(error);
+    } catch (const std::bad_alloc&) {
+      answer = encode_error(out_of_memory(file));
     } catch (const std::exception& error) {
       answer = encode_error(MeshReadError(file, 0, error.what()));
     }

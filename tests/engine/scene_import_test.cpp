@@ -227,6 +227,26 @@ TEST_CASE("an empty .fbx is refused, naming the file") {
   CHECK_THROWS_AS(read_raw_mesh(dir / "empty.fbx", warnings), MeshReadError);
 }
 
+// A PLY header that promises three billion vertices (36 GB of positions) over one triangle: the
+// reader's allocation meets the import's memory cap and the file is refused, naming it, instead
+// of the machine going into swap. AddressSanitizer's shadow memory rules the cap out there.
+TEST_CASE("a file whose sizes ask for tens of gigabytes is refused as damaged") {
+#if defined(__SANITIZE_ADDRESS__)
+  MESSAGE("skipped under AddressSanitizer: the import's memory cap is off there");
+#else
+  ScratchDir dir;
+  write_bytes(dir / "huge.ply",
+              "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\n"
+              "property float y\nproperty float z\nelement face 1\n"
+              "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+              "3 0 1 2\n");
+  const MeshReadError error = scene_error(dir / "huge.ply");
+  CHECK(contains(error.what(), "huge.ply"));
+  CHECK(contains(error.what(), "GiB of memory"));
+  CHECK(contains(error.what(), "probably damaged"));
+#endif
+}
+
 TEST_CASE("truncated and corrupted .glb files are refused, naming the file and the problem") {
   ScratchDir dir;
   const std::string glb = read_bytes(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
