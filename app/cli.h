@@ -38,6 +38,18 @@ enum class StartDialog { kRecord, kSaveAs };
 const char* start_dialog_name(StartDialog dialog);  // "record", "save-as"
 std::optional<StartDialog> parse_start_dialog(std::string_view name);
 
+// What the viewport can show over the mesh (`open --overlay`, the script's `overlay`): the
+// thinned voxels, the pruned curve skeleton, the control skeleton, comparison graphs, the
+// wireframe, a see-through surface, the selected joint's weights as a heat map, and the
+// file's own (artist's) skeleton.
+enum class Overlay { kThinned, kPruned, kControl, kGraph, kWireframe, kXray, kWeights, kArtist };
+constexpr Overlay kOverlays[] = {Overlay::kThinned, Overlay::kPruned,    Overlay::kControl,
+                                 Overlay::kGraph,   Overlay::kWireframe, Overlay::kXray,
+                                 Overlay::kWeights, Overlay::kArtist};
+const char* overlay_name(Overlay overlay);  // "thinned", "pruned", ... "artist"
+std::optional<Overlay> parse_overlay(std::string_view name);
+std::string overlay_names();  // "thinned, pruned, ..., weights or artist", for messages
+
 // One command (`rig`, `anim joints`) or one of its options, as the parser takes it and --help
 // prints it.
 struct CommandLineCommand {
@@ -68,11 +80,8 @@ struct GuiRequest {
   bool rig = false;            // run the skeleton pipeline as soon as the mesh is open
   bool viewport_only = false;  // the screenshot shows the 3D view alone, not the panels
   std::vector<std::filesystem::path> graphs;  // line graphs (OBJ) drawn beside the model
-  // Viewport overlays to show from the start: "thinned", "pruned", "control", "graph",
-  // "wireframe", "xray" (a see-through surface), "weights" (the selected joint's heat map),
-  // "artist" (the file's own skeleton);
-  // empty keeps the defaults.
-  std::vector<std::string> overlays;
+  // Viewport overlays to show from the start, the others hidden; empty keeps the defaults.
+  std::vector<Overlay> overlays;
   std::string select;  // the joint to select once the rig is done (needs `rig`); empty: none
   std::optional<OrbitCamera::View> view;  // start from an axis view; none: the default
   std::optional<UpAxis> up;  // the mesh's up axis; none: the project's, the file's or the guess

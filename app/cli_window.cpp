@@ -40,14 +40,13 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.view = take_view(cursor);
     } else if (arg == "--overlay") {
       for (const std::string& name : split_commas(cursor.value_of(arg))) {
-        if (name != "thinned" && name != "pruned" && name != "control" && name != "graph" &&
-            name != "wireframe" && name != "xray" && name != "weights" && name != "artist") {
-          throw UsageError(
-              "--overlay takes thinned, pruned, control, graph, wireframe, xray, weights or "
-              "artist, not '" +
-              name + "'");
+        const std::optional<Overlay> overlay = parse_overlay(name);
+        if (!overlay) {
+          std::string problem = "--overlay takes ";
+          problem.append(overlay_names()).append(", not '").append(name).append("'");
+          throw UsageError(problem);
         }
-        request.overlays.push_back(name);
+        request.overlays.push_back(*overlay);
       }
     } else if (arg == "--skel") {
       request.skel = cursor.value_of(arg);

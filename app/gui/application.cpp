@@ -479,6 +479,35 @@ void advance_playback(AppState& state, double seconds) {
   pose_document(*state.document);
 }
 
+void show_overlay(AppState& state, Overlay overlay, bool shown) {
+  switch (overlay) {
+    case Overlay::kThinned:
+      state.skeleton_style.thinned = shown;
+      break;
+    case Overlay::kPruned:
+      state.skeleton_style.pruned = shown;
+      break;
+    case Overlay::kControl:
+      state.skeleton_style.control = shown;
+      break;
+    case Overlay::kGraph:
+      state.skeleton_style.graphs = shown;
+      break;
+    case Overlay::kArtist:
+      state.skeleton_style.artist = shown;
+      break;
+    case Overlay::kWireframe:
+      state.viewport_style.wireframe = shown;
+      break;
+    case Overlay::kXray:
+      state.viewport_style.xray = shown;
+      break;
+    case Overlay::kWeights:
+      state.viewport_style.weights = shown;
+      break;
+  }
+}
+
 void set_playing(AppState& state, bool playing) {
   if (!state.document || !state.document->animation) return;
   Animation& animation = *state.document->animation;
@@ -836,16 +865,11 @@ class Launch {
  private:
   void apply_view_options(AppState& state) {
     const GuiRequest& request = request_;
-    if (!request.overlays.empty()) {
-      auto shown = [&](const char* name) {
-        return std::find(request.overlays.begin(), request.overlays.end(), name) !=
-               request.overlays.end();
-      };
-      state.skeleton_style = {shown("thinned"), shown("pruned"), shown("control"), shown("graph")};
-      state.viewport_style.wireframe = shown("wireframe");
-      state.viewport_style.xray = shown("xray");
-      state.viewport_style.weights = shown("weights");
-    }
+    if (!request.overlays.empty())
+      for (const Overlay overlay : kOverlays)
+        show_overlay(state, overlay,
+                     std::find(request.overlays.begin(), request.overlays.end(), overlay) !=
+                         request.overlays.end());
     if (request.up && opened_) set_up_axis(state, *request.up);
     if (request.view) state.camera.set_view(*request.view);
   }

@@ -379,26 +379,13 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
   if (command == "overlay") {
     const bool on = args[1] == "on";
     const std::string& name = args[0];
-    if (name == "control")
-      state.skeleton_style.control = on;
-    else if (name == "thinned")
-      state.skeleton_style.thinned = on;
-    else if (name == "pruned")
-      state.skeleton_style.pruned = on;
-    else if (name == "graph")
-      state.skeleton_style.graphs = on;
-    else if (name == "artist")
-      state.skeleton_style.artist = on;
-    else if (name == "wireframe")
-      state.viewport_style.wireframe = on;
-    else if (name == "xray")
-      state.viewport_style.xray = on;
-    else if (name == "weights")
-      state.viewport_style.weights = on;
-    else if (name == "help")
+    if (name == "help") {
       state.show_controls_help = on;
-    else
+    } else if (const std::optional<Overlay> overlay = parse_overlay(name)) {
+      show_overlay(state, *overlay, on);
+    } else {
       return "no overlay called '" + name + "'";
+    }
     return {};
   }
   if (command == "rest") {

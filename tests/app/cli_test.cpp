@@ -392,7 +392,17 @@ TEST_CASE("open takes comparison graphs and a viewport-only screenshot") {
   const auto& request = std::get<GuiRequest>(outcome);
   CHECK(request.graphs == std::vector<std::filesystem::path>{"a.obj", "b.obj"});
   CHECK(request.viewport_only);
-  CHECK(request.overlays == std::vector<std::string>{"graph", "control"});
+  CHECK(request.overlays == std::vector<Overlay>{Overlay::kGraph, Overlay::kControl});
+}
+
+TEST_CASE("every overlay's name reads back as that overlay, and --overlay refuses others") {
+  for (const Overlay overlay : kOverlays) CHECK(parse_overlay(overlay_name(overlay)) == overlay);
+  CHECK_FALSE(parse_overlay("skeleton"));
+  std::ostringstream out, err;
+  const auto outcome = run_command_line({"open", "m.off", "--overlay", "control,bones"}, out, err);
+  CHECK(std::get<int>(outcome) == kExitUsage);
+  CHECK(err.str().find("--overlay takes thinned, pruned, control, graph, wireframe, xray, "
+                       "weights or artist, not 'bones'") != std::string::npos);
 }
 
 TEST_CASE("open --rig --select names the joint to select and --overlay takes weights") {
@@ -402,7 +412,7 @@ TEST_CASE("open --rig --select names the joint to select and --overlay takes wei
   const auto& request = std::get<GuiRequest>(outcome);
   CHECK(request.rig);
   CHECK(request.select == "knee_l");
-  CHECK(request.overlays == std::vector<std::string>{"weights", "xray"});
+  CHECK(request.overlays == std::vector<Overlay>{Overlay::kWeights, Overlay::kXray});
   CHECK(std::get<GuiRequest>(run_command_line({"open", "m.off"}, std::cout, std::cerr))
             .select.empty());
   const Run help = run({"--help"});

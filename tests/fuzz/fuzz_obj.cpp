@@ -1,4 +1,5 @@
 // OBJ text as the window opens it: parse_obj, then the halfedge mesh (loaded_mesh_from).
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "tests/fuzz/fuzz_check.h"
 

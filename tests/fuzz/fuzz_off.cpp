@@ -1,4 +1,5 @@
 // OFF text as the window opens it: parse_off, then the halfedge mesh (loaded_mesh_from).
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "tests/fuzz/fuzz_check.h"
 

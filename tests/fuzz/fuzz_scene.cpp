@@ -1,6 +1,7 @@
 // A scene file's bytes through assimp and our conversion, in this process (what parse_scene
 // runs in its child), then the halfedge mesh. The format comes from the extension the build
 // gives each target (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's format hint.
+#include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 #include "tests/fuzz/fuzz_check.h"
