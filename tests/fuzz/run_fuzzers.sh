@@ -32,16 +32,19 @@ a3d 4096 a3d -
 manifest 4096 manifest -"
 
 # Counts the reports in a log whose problem is ours: for each report (a sanitizer error, a
-# hang, an out-of-memory), the first frame of its stack outside the sanitizers, libFuzzer
-# and the system's libraries (the C and C++ runtimes); a report is assimp's when that frame
-# is in libassimp (Debian's build, not instrumented, so UBSan's reports are always ours).
+# hang, an out-of-memory), the first frame of its stack that is either in libassimp
+# (Debian's build, not instrumented: assimp's) or in this repository's sources, a .cpp or .h
+# line (ours); the
+# sanitizers, libFuzzer, the C and C++ runtimes and header-only libraries in between are
+# passed over, whatever names their frames carry. UBSan's reports are always ours.
+repository=$(cd "$here/../.." && pwd)
 ours() {
-  awk '
+  awk -v repository="$repository/" '
     /==[0-9]+==ERROR|ALARM: working|out-of-memory \(|deadly signal/ { if (open && !seen) n++; open = 1; seen = 0; next }
     /runtime error:/ { n++; open = 0; next }
     open && !seen && /^ *#[0-9]+ 0x/ {
       if ($0 ~ /libassimp\.so/) { seen = 1; next }
-      if ($0 ~ /\((\/usr)?\/lib\/|__sanitizer|__interceptor|__asan|__ubsan|__lsan|fuzzer::|operator new|operator delete|in free |malloc|calloc|realloc|memset|memcpy|memmove|strcmp|pthread_|nptl[/]|sysdeps[/]|include[/]c[+][+][/]|in main /) next
+      if (index($0, repository) == 0 || $0 !~ /[.](cpp|h):[0-9]+/ || $0 ~ /fuzzer::|LLVMFuzzerTestOneInput/) next
       seen = 1
       n++
     }
