@@ -40,6 +40,7 @@ manifest 4096 manifest -"
 repository=$(cd "$here/../.." && pwd)
 ours() {
   awk -v repository="$repository/" '
+    /^SUMMARY:/ { next }
     /==[0-9]+==ERROR|ALARM: working|out-of-memory \(|deadly signal/ { if (open && !seen) n++; open = 1; seen = 0; next }
     /runtime error:/ { n++; open = 0; next }
     open && !seen && /^ *#[0-9]+ 0x/ {
@@ -93,8 +94,11 @@ echo "$readers" | while read -r reader max_len dict library; do
                    -maxdepth 1 -newer "$dir/started" -name 'timeout-*' -o \
                    -maxdepth 1 -newer "$dir/started" -name 'oom-*'); do
       # (the slow unwinder: assimp has no frame pointers, so a hang's stack is empty without it)
-      ASAN_OPTIONS=detect_leaks=0:fast_unwind_on_fatal=0 UBSAN_OPTIONS=print_stacktrace=1 \
-        timeout 120 "$build/bin/fuzz_$reader" -timeout=10 -rss_limit_mb=2048 "$input" \
+      # An allocation over 2 GB is reported where it is made (max_allocation_size_mb), so an
+      # out-of-memory has a stack to place it by; the process as a whole may grow to 4 GB.
+      ASAN_OPTIONS=detect_leaks=0:fast_unwind_on_fatal=0:max_allocation_size_mb=2048:allocator_may_return_null=0 \
+        UBSAN_OPTIONS=print_stacktrace=1 \
+        timeout 120 "$build/bin/fuzz_$reader" -timeout=10 -rss_limit_mb=4096 -malloc_limit_mb=2048 "$input" \
         > "$input.log" 2>&1
       if [ "$(ours "$input.log")" -eq 0 ]; then
         upstream=$((upstream + 1))
