@@ -14,8 +14,13 @@ void add_labels_json(nlohmann::ordered_json& report, const JointLabels& labels,
   for (std::size_t j = 0; j < joints.size() && j < labels.labels.size(); ++j) {
     joints[j]["label"] = joint_label_name(labels.labels[j]);
     joints[j]["side"] = body_side_name(labels.sides[j]);
+    if (j < labels.segments.size() && labels.segments[j] > 0)
+      joints[j]["segment"] = labels.segments[j];
+    if (j < labels.tips.size() && labels.tips[j]) joints[j]["tip"] = true;
+    if (j < labels.legs.size() && labels.legs[j] > 0) joints[j]["leg"] = labels.legs[j];
   }
   report["labels"] = {{"plan", body_plan_name(labels.plan)},
+                      {"confidence", labels.confidence},
                       {"forward", {labels.forward.x, labels.forward.y, labels.forward.z}},
                       {"left", {labels.left.x, labels.left.y, labels.left.z}},
                       {"facing_from", labels.facing_from},

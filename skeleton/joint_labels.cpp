@@ -320,8 +320,57 @@ const char* joint_label_name(JointLabel label) {
       return "front_shin";
     case JointLabel::kFrontFoot:
       return "front_foot";
+    case JointLabel::kClavicle:
+      return "clavicle";
+    case JointLabel::kToe:
+      return "toe";
+    case JointLabel::kExtra:
+      return "extra";
+    case JointLabel::kThumb:
+      return "thumb";
+    case JointLabel::kIndex:
+      return "index";
+    case JointLabel::kMiddle:
+      return "middle";
+    case JointLabel::kRing:
+      return "ring";
+    case JointLabel::kPinky:
+      return "pinky";
   }
   return "unknown";
+}
+
+std::optional<JointLabel> parse_joint_label(const std::string& name) {
+  for (int k = 0; k <= int(JointLabel::kPinky); ++k)
+    if (name == joint_label_name(JointLabel(k))) return JointLabel(k);
+  return std::nullopt;
+}
+
+std::optional<BodySide> parse_body_side(const std::string& name) {
+  for (const BodySide side : {BodySide::kCenter, BodySide::kLeft, BodySide::kRight})
+    if (name == body_side_name(side)) return side;
+  return std::nullopt;
+}
+
+std::optional<BodyPlan> parse_body_plan(const std::string& name) {
+  for (const BodyPlan plan :
+       {BodyPlan::kOther, BodyPlan::kBiped, BodyPlan::kQuadruped, BodyPlan::kMultileg})
+    if (name == body_plan_name(plan)) return plan;
+  return std::nullopt;
+}
+
+bool is_finger_label(JointLabel label) {
+  return label == JointLabel::kThumb || label == JointLabel::kIndex ||
+         label == JointLabel::kMiddle || label == JointLabel::kRing || label == JointLabel::kPinky;
+}
+
+void JointLabels::reset(std::size_t joint_count) {
+  labels.assign(joint_count, JointLabel::kUnknown);
+  sides.assign(joint_count, BodySide::kCenter);
+  segments.assign(joint_count, 0);
+  tips.assign(joint_count, 0);
+  legs.assign(joint_count, 0);
+  extra_of.assign(joint_count, -1);
 }
 
 const char* body_side_name(BodySide side) {
@@ -329,14 +378,23 @@ const char* body_side_name(BodySide side) {
 }
 
 const char* body_plan_name(BodyPlan plan) {
-  return plan == BodyPlan::kBiped ? "biped" : plan == BodyPlan::kQuadruped ? "quadruped" : "other";
+  switch (plan) {
+    case BodyPlan::kBiped:
+      return "biped";
+    case BodyPlan::kQuadruped:
+      return "quadruped";
+    case BodyPlan::kMultileg:
+      return "multileg";
+    case BodyPlan::kOther:
+      break;
+  }
+  return "other";
 }
 
 JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& params) {
   const std::size_t n = skeleton.joints.size();
   JointLabels out;
-  out.labels.assign(n, JointLabel::kUnknown);
-  out.sides.assign(n, BodySide::kCenter);
+  out.reset(n);
   if (n < 3) {
     out.reason = "too few joints to tell a body plan";
     return out;

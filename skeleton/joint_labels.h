@@ -27,6 +27,7 @@
 #include "skeleton/skeleton.h"
 
 #include <glm/vec3.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,13 +50,27 @@ enum class JointLabel {
   kFrontThigh,
   kFrontShin,
   kFrontFoot,
+  kClavicle,  // the shoulder bone between the chest and an upper arm
+  kToe,       // past the ball of a foot
+  kExtra,     // a chain that is no limb: a cape, a kilt, hair, a plume, a prop's bones
+  kThumb,
+  kIndex,
+  kMiddle,
+  kRing,
+  kPinky,
 };
 enum class BodySide { kCenter, kLeft, kRight };
-enum class BodyPlan { kOther, kBiped, kQuadruped };
+// kMultileg: more legs than four (spiders, insects), numbered front to back in JointLabels::legs.
+enum class BodyPlan { kOther, kBiped, kQuadruped, kMultileg };
 
 const char* joint_label_name(JointLabel label);  // "pelvis", "upper_arm", "front_thigh", ...
 const char* body_side_name(BodySide side);       // "center", "left", "right"
-const char* body_plan_name(BodyPlan plan);       // "other", "biped", "quadruped"
+const char* body_plan_name(BodyPlan plan);       // "other", "biped", "quadruped", "multileg"
+// The inverses, for files that store labels (.skel version 2); nullopt for an unknown word.
+std::optional<JointLabel> parse_joint_label(const std::string& name);
+std::optional<BodySide> parse_body_side(const std::string& name);
+std::optional<BodyPlan> parse_body_plan(const std::string& name);
+bool is_finger_label(JointLabel label);  // thumb, index, middle, ring, pinky
 
 struct JointLabelParams {
   glm::dvec3 up{0.0, 1.0, 0.0};  // the mesh's up direction (unit)
@@ -64,11 +79,19 @@ struct JointLabelParams {
 
 struct JointLabels {
   BodyPlan plan = BodyPlan::kOther;
+  double confidence = 0.0;         // in [0,1]: how well the skeleton fits the plan
   std::vector<JointLabel> labels;  // per joint
   std::vector<BodySide> sides;     // per joint
+  std::vector<int> segments;       // per joint: a finger joint's 1 (knuckle) to 3, else 0
+  std::vector<char> tips;          // per joint: 1 for a fingertip end joint
+  std::vector<int> legs;      // per joint: a multileg leg's number from the front (1..), else 0
+  std::vector<int> extra_of;  // per joint: for an `extra` chain, the joint it hangs from, else -1
   glm::dvec3 forward{0.0}, left{0.0};
   std::string facing_from;  // "toes", "head", "tail", "convention"
   std::string reason;       // how the plan was found, in words
+
+  // Every per-joint vector sized for `joint_count` joints, each joint unknown and centred.
+  void reset(std::size_t joint_count);
 };
 
 JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& params);
