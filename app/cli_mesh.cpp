@@ -205,7 +205,7 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
 
   // What each joint is, from the shape standing on its up axis; the names the preset gives.
-  const UpAxisChoice up_axis = choose_up_axis(scene, up);
+  const UpAxisChoice up_axis = choose_up_axis_by_labels(result.skeleton, choose_up_axis(scene, up));
   const JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
   rename_joints(result.skeleton, labels, names);
 

@@ -8,15 +8,6 @@
 #include <sstream>
 
 namespace a3d {
-namespace {
-
-int labelled_joints(const JointLabels& labels) {
-  return int(std::count_if(labels.labels.begin(), labels.labels.end(),
-                           [](JointLabel l) { return l != JointLabel::kUnknown; }));
-}
-
-}  // namespace
-
 std::vector<std::pair<std::string, std::string>> read_retarget_map(
     const std::filesystem::path& file) {
   std::string text;
@@ -44,15 +35,7 @@ std::vector<std::pair<std::string, std::string>> read_retarget_map(
 }
 
 UpAxis guess_skeleton_up_axis(const Skeleton& skeleton) {
-  const JointLabels y = label_joints(skeleton, {up_vector(UpAxis::kY), false});
-  const JointLabels z = label_joints(skeleton, {up_vector(UpAxis::kZ), false});
-  auto score = [](const JointLabels& l) {
-    return (l.plan == BodyPlan::kBiped       ? 2000
-            : l.plan == BodyPlan::kQuadruped ? 1000
-                                             : 0) +
-           labelled_joints(l);
-  };
-  return score(z) > score(y) ? UpAxis::kZ : UpAxis::kY;
+  return choose_up_axis_by_labels(skeleton, {UpAxis::kY, "shape", "a bare skeleton"}).axis;
 }
 
 MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton, UpAxis up,

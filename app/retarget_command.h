@@ -23,8 +23,8 @@ namespace a3d {
 std::vector<std::pair<std::string, std::string>> read_retarget_map(
     const std::filesystem::path& file);
 
-// The up axis a bare skeleton stands on: the one under which its joints make a body plan
-// (a biped before a quadruped), Y when neither does.
+// The up axis a bare skeleton stands on: the one under which its joints make the surer body
+// plan (choose_up_axis_by_labels), Y unless Z is clearly surer.
 UpAxis guess_skeleton_up_axis(const Skeleton& skeleton);
 
 struct MotionRetarget {

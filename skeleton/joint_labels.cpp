@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <map>
@@ -391,6 +393,527 @@ const char* body_plan_name(BodyPlan plan) {
   return "other";
 }
 
+namespace {
+
+// What every plan's labelling starts from: the skeleton as a tree, heights along the up axis,
+// and the legs found under it.
+struct Body {
+  const Tree& tree;
+  glm::dvec3 up;
+  std::vector<double> height;
+  double lowest = 0.0, span = 1.0;
+  std::vector<Limb> legs;
+  std::vector<char> in_leg;
+  glm::dvec3 toes{0.0};  // the feet's last bones, summed along the ground
+};
+
+// What a plan's labelling finds besides the labels: the joint the sides are measured from,
+// the limbs whose sides are decided whole, and the facing.
+struct Found {
+  int pelvis = -1;
+  std::vector<Limb> paired;  // arms and legs
+  glm::dvec3 forward{0.0};
+  std::string facing_from;
+};
+
+constexpr std::array<JointLabel, 3> kArmParts = {JointLabel::kUpperArm, JointLabel::kForearm,
+                                                 JointLabel::kHand};
+constexpr std::array<JointLabel, 3> kLegParts = {JointLabel::kThigh, JointLabel::kShin,
+                                                 JointLabel::kFoot};
+constexpr std::array<JointLabel, 3> kFrontLegParts = {
+    JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot};
+// Along an arm from the shoulder: the elbow and the wrist as shares of its length, and how far
+// past a joint the bone it starts is judged (a joint just short of the elbow starts the
+// forearm).
+constexpr double kElbowShare = 0.4;
+constexpr double kWristShare = 0.75;
+constexpr double kBoneReach = 0.1;
+// A multileg figure's legs, labelled by where each bone's middle lies along the leg.
+constexpr double kLegThighEnd = 0.42;
+constexpr double kLegShinEnd = 0.78;
+// A head's side branch or continuation thinner than this share of the head's radius, and
+// farther from its centre than kHeadReach radii, is no part of the head: a plume, a ponytail.
+constexpr double kThinShare = 0.45;
+constexpr double kHeadReach = 1.2;
+// A biped's low branch is a tail only where its tip stays within this share of the hips'
+// half width of the midline and it reaches out at least as far as it hangs down.
+constexpr double kTailMidline = 0.6;
+
+// Every joint of `joints` an extra chain hanging from `from`.
+void mark_extra(JointLabels& out, const std::vector<int>& joints, int from) {
+  for (const int j : joints) {
+    out.labels[std::size_t(j)] = JointLabel::kExtra;
+    out.extra_of[std::size_t(j)] = from;
+  }
+}
+
+// A leg's own joints past the first foot joint are its toes, and the leg's first joint starts
+// its thigh whenever the chain has a knee and an ankle below it (a skeleton whose hip joint
+// sits low still has a thigh).
+void refine_leg(const Limb& leg, std::vector<JointLabel>& labels) {
+  const std::vector<int>& chain = leg.chain;
+  if (chain.size() >= 3) {
+    const JointLabel thigh = labels[std::size_t(chain[0])] == JointLabel::kFrontShin ||
+                                     labels[std::size_t(chain[0])] == JointLabel::kFrontThigh
+                                 ? JointLabel::kFrontThigh
+                                 : JointLabel::kThigh;
+    if (labels[std::size_t(chain[1])] != JointLabel::kFoot &&
+        labels[std::size_t(chain[1])] != JointLabel::kFrontFoot)
+      labels[std::size_t(chain[0])] = thigh;
+  }
+  bool past_foot = false;
+  for (const int j : chain) {
+    JointLabel& label = labels[std::size_t(j)];
+    if (label != JointLabel::kFoot && label != JointLabel::kFrontFoot) continue;
+    if (past_foot) label = JointLabel::kToe;
+    past_foot = true;
+  }
+}
+
+// An arm hung from `attach`: its length is measured from where it leaves the chest (the attach
+// joint's ball, the chest's thickness), since a skeleton's first arm joint may sit anywhere
+// from the collar bone to the elbow. Joints before that point are the clavicle where four more
+// follow (a shoulder, an elbow, a wrist and the tip); each other joint is labelled by the part that
+// holds the point a little past it (kBoneReach), so that a sparse chain (shoulder, elbow,
+// fingertip) reads upper arm, forearm, hand.
+void label_arm(const Tree& tree, const Limb& arm, std::vector<JointLabel>& labels) {
+  const std::vector<int>& chain = arm.chain;
+  const double shoulder = tree.radii[std::size_t(arm.attach)];
+  std::vector<double> along(chain.size());
+  along[0] = tree.length(arm.attach, chain[0]) - shoulder;
+  for (std::size_t k = 1; k < chain.size(); ++k)
+    along[k] = along[k - 1] + tree.length(chain[k - 1], chain[k]);
+  const double total = std::max(along.back(), 1e-12);
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const double share = along[k] / total + kBoneReach;
+    // The joint a clavicle ends at is the shoulder, however wide the chest.
+    const bool shoulder_joint = k > 0 && labels[std::size_t(chain[k - 1])] == JointLabel::kClavicle;
+    labels[std::size_t(chain[k])] = along[k] < 0.0 && k + 4 < chain.size()  ? JointLabel::kClavicle
+                                    : share < kElbowShare || shoulder_joint ? JointLabel::kUpperArm
+                                    : share < kWristShare                   ? JointLabel::kForearm
+                                                                            : JointLabel::kHand;
+  }
+  // Side branches (fingers, a thumb the grid kept): the label of the chain joint they leave.
+  const Hanging h = hang(tree, arm.attach);
+  for (const int j : h.order) {
+    if (std::find(arm.joints.begin(), arm.joints.end(), j) == arm.joints.end() ||
+        std::find(chain.begin(), chain.end(), j) != chain.end())
+      continue;
+    labels[std::size_t(j)] = labels[std::size_t(h.parent[std::size_t(j)])];
+  }
+}
+
+// The head of a biped or quadruped: `head` is its chain from the neck's base up, `branches`
+// the branches off that chain. The widest joint past the neck is the skull's centre; thin
+// branches or continuations that reach out from it (a plume, a ponytail, antennae) are extra.
+void label_head(const Tree& tree, const std::vector<int>& chain, std::size_t neck_end,
+                JointLabels& out) {
+  std::size_t centre = std::min(neck_end, chain.size() - 1);
+  for (std::size_t k = neck_end; k < chain.size(); ++k)
+    if (tree.radii[std::size_t(chain[k])] > tree.radii[std::size_t(chain[centre])]) centre = k;
+  const glm::dvec3 middle = tree.positions[std::size_t(chain[centre])];
+  const double radius = tree.radii[std::size_t(chain[centre])];
+  auto outside = [&](int j) {
+    return tree.radii[std::size_t(j)] < kThinShare * radius &&
+           glm::length(tree.positions[std::size_t(j)] - middle) > kHeadReach * radius;
+  };
+  for (std::size_t k = centre + 1; k < chain.size(); ++k)
+    if (outside(chain[k])) {
+      std::vector<int> rest(chain.begin() + std::ptrdiff_t(k), chain.end());
+      // What hangs below the continuation goes with it.
+      std::vector<char> blocked(tree.size(), 0);
+      for (std::size_t i = 0; i < k; ++i) blocked[std::size_t(chain[i])] = 1;
+      const std::vector<int> below = subtree(tree, chain[k], chain[k - 1], &blocked);
+      mark_extra(out, below, chain[k - 1]);
+      break;
+    }
+}
+
+// Biped: the pelvis where the legs meet; the upper body up to the head's top; arms, tails and
+// extras along it.
+Found label_biped(const Body& body, JointLabels& out) {
+  const Tree& tree = body.tree;
+  const std::vector<Limb>& legs = body.legs;
+  const glm::dvec3& up = body.up;
+  const std::vector<double>& height = body.height;
+  const double span = body.span;
+  Found found;
+  const std::vector<int> between = path_between(tree, legs[0].attach, legs[1].attach);
+  const int pelvis = between.empty() ? legs[0].attach : between[between.size() / 2];
+  found.pelvis = pelvis;
+  const glm::dvec3 hips = tree.positions[std::size_t(legs[0].chain.front())] -
+                          tree.positions[std::size_t(legs[1].chain.front())];
+  const glm::dvec3 across = unit_or(horizontal(hips, up), {1.0, 0.0, 0.0});
+  const double hip_half_width = std::max(0.5 * glm::length(horizontal(hips, up)), 0.02 * span);
+  // The head's top: the highest joint of the upper body, less its distance across the hips
+  // from the pelvis, so that a T-posed character's raised hands do not pass for the head (a
+  // figure leaning forward keeps its head).
+  const Hanging from_pelvis = hang(tree, pelvis);
+  const glm::dvec3 base = tree.positions[std::size_t(pelvis)];
+  int top = pelvis;
+  double best_top = -std::numeric_limits<double>::infinity();
+  for (const int j : from_pelvis.order) {
+    if (body.in_leg[std::size_t(j)]) continue;
+    const double off = std::abs(glm::dot(tree.positions[std::size_t(j)] - base, across));
+    const double score = height[std::size_t(j)] - off;
+    if (score > best_top) best_top = score, top = j;
+  }
+  std::vector<int> spine_path;
+  for (int j = top; j >= 0; j = from_pelvis.parent[std::size_t(j)]) spine_path.push_back(j);
+  std::reverse(spine_path.begin(), spine_path.end());
+  // Side branches along that path: arm candidates, tails and extras.
+  struct Branch {
+    Limb limb;
+    std::size_t at;  // index on the path
+    double lateral;  // signed, of its farthest joint across the hips
+  };
+  std::vector<Branch> branches;
+  std::vector<char> blocked = body.in_leg;
+  for_each_side_branch(
+      tree, spine_path, blocked, [&](std::size_t k, int v, int c, const std::vector<int>& joints) {
+        double lateral = 0.0;
+        for (const int j : joints) {
+          const double d = glm::dot(tree.positions[std::size_t(j)] - base, across);
+          if (std::abs(d) > std::abs(lateral)) lateral = d;
+        }
+        const glm::dvec3 out_dir = lateral >= 0.0 ? across : -across;
+        branches.push_back({limb_below(tree, c, v, out_dir, &blocked), k, lateral});
+      });
+  // The arms: two branches above the pelvis on opposite sides, of like length, as far out as
+  // can be found.
+  double best = 0.0;
+  std::pair<int, int> pick{-1, -1};
+  for (std::size_t a = 0; a < branches.size(); ++a)
+    for (std::size_t b = a + 1; b < branches.size(); ++b) {
+      const Branch &p = branches[a], &q = branches[b];
+      if (p.at == 0 || q.at == 0 || p.lateral * q.lateral >= 0.0) continue;
+      const double shorter = std::min(p.limb.length, q.limb.length),
+                   longer = std::max(p.limb.length, q.limb.length);
+      if (shorter < 0.15 * span || longer > 2.0 * shorter) continue;
+      const double score = std::min(std::abs(p.lateral), std::abs(q.lateral));
+      if (score > best) best = score, pick = {int(a), int(b)};
+    }
+  // The chest: where the arms attach; without arms, two thirds of the way to the top.
+  std::size_t chest_at = 0;
+  std::vector<Limb> arms;
+  if (pick.first >= 0) {
+    arms = {branches[std::size_t(pick.first)].limb, branches[std::size_t(pick.second)].limb};
+    chest_at =
+        std::max(branches[std::size_t(pick.first)].at, branches[std::size_t(pick.second)].at);
+  } else {
+    while (chest_at + 1 < spine_path.size() &&
+           from_pelvis.depth[std::size_t(spine_path[chest_at + 1])] <
+               0.67 * from_pelvis.depth[std::size_t(top)])
+      ++chest_at;
+  }
+  // Low branches: a tail reaches out along the midline; a kilt's panels, a coat's tails and a
+  // cape hang down or off to the sides, and are extra.
+  const double torso = std::max(from_pelvis.depth[std::size_t(spine_path[chest_at])], 1e-12);
+  int tails = 0, extras = 0;
+  glm::dvec3 tail_way(0.0);
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    if (int(b) == pick.first || int(b) == pick.second || branches[b].at > chest_at) continue;
+    const Branch& branch = branches[b];
+    const int from = spine_path[branch.at];
+    const int tip = branch.limb.chain.back();
+    const glm::dvec3 reach = tree.positions[std::size_t(tip)] - tree.positions[std::size_t(from)];
+    const double drop = -glm::dot(reach, up), out_far = glm::length(horizontal(reach, up));
+    const double off_midline = std::abs(glm::dot(tree.positions[std::size_t(tip)] - base, across));
+    const bool low = from_pelvis.depth[std::size_t(from)] <= 0.25 * torso;
+    const bool not_rising = height[std::size_t(tip)] < height[std::size_t(from)] + 0.1 * span;
+    if (low && not_rising && branch.limb.length > 0.1 * span &&
+        off_midline < kTailMidline * hip_half_width && out_far >= drop) {
+      ++tails;
+      for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kTail;
+      tail_way += horizontal(reach, up);
+    } else if (branch.limb.length > 0.05 * span) {
+      ++extras;
+      mark_extra(out, branch.limb.joints, from);
+    }
+  }
+  // The torso: pelvis, spine, chest; above the chest the neck, then the head with whatever
+  // hangs from it (ears, a snout).
+  const double chest_depth = from_pelvis.depth[std::size_t(spine_path[chest_at])];
+  const double head_depth = from_pelvis.depth[std::size_t(top)] - chest_depth;
+  std::size_t neck_end = spine_path.size();
+  for (std::size_t k = 0; k < spine_path.size(); ++k) {
+    const int j = spine_path[k];
+    JointLabel label = JointLabel::kSpine;
+    if (k == 0) {
+      label = JointLabel::kPelvis;
+    } else if (k == chest_at) {
+      label = JointLabel::kChest;
+    } else if (k > chest_at) {
+      const bool neck = from_pelvis.depth[std::size_t(j)] - chest_depth < kNeckShare * head_depth;
+      // Two joints above the chest are a neck and a head, however the lengths fall.
+      const bool last = k + 1 == spine_path.size();
+      label =
+          (neck && !last) || (k == chest_at + 1 && !last) ? JointLabel::kNeck : JointLabel::kHead;
+    }
+    if (label == JointLabel::kHead && neck_end == spine_path.size()) neck_end = k;
+    out.labels[std::size_t(j)] = label;
+  }
+  for (const Branch& branch : branches)
+    if (branch.at > chest_at && int(&branch - branches.data()) != pick.first &&
+        int(&branch - branches.data()) != pick.second)
+      for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kHead;
+  if (neck_end < spine_path.size()) {
+    // The head's chain goes on into the branches above the top (a plume's end, hair).
+    std::vector<int> head_chain(spine_path.begin() + std::ptrdiff_t(chest_at), spine_path.end());
+    for (const Branch& branch : branches)
+      if (branch.at + 1 == spine_path.size())
+        head_chain.insert(head_chain.end(), branch.limb.chain.begin(), branch.limb.chain.end());
+    label_head(tree, head_chain, neck_end - chest_at, out);
+    for (const Branch& branch : branches)
+      if (branch.at > chest_at && branch.at + 1 < spine_path.size() &&
+          int(&branch - branches.data()) != pick.first &&
+          int(&branch - branches.data()) != pick.second) {
+        // A long thin branch off the head or neck (hair, a cape's strap) is extra.
+        const double head_radius = tree.radii[std::size_t(spine_path[neck_end])];
+        bool thin = true;
+        for (const int j : branch.limb.joints)
+          thin = thin && tree.radii[std::size_t(j)] < kThinShare * head_radius;
+        if (thin && branch.limb.length > kHeadReach * head_radius)
+          mark_extra(out, branch.limb.joints, spine_path[branch.at]);
+      }
+  }
+  const glm::dvec3 head_lean = horizontal(
+      tree.positions[std::size_t(top)] - tree.positions[std::size_t(spine_path[chest_at])], up);
+  for (const Limb& arm : arms) label_arm(tree, arm, out.labels);
+  for (const Limb& leg : legs) {
+    label_limb(tree, leg, kLegParts, kThighEnd, kShinEnd, out.labels, &up);
+    refine_leg(leg, out.labels);
+  }
+  const glm::dvec3 candidate = unit_or(glm::cross(up, across), {0.0, 0.0, 1.0});
+  found.forward = choose_facing(candidate, body.toes, head_lean, tail_way, up, found.facing_from);
+  found.paired = legs;
+  found.paired.insert(found.paired.end(), arms.begin(), arms.end());
+  out.confidence = 0.5 + (arms.empty() ? 0.0 : 0.3) + (neck_end < spine_path.size() ? 0.2 : 0.0);
+  out.reason = "two feet; " + std::string(arms.empty() ? "no pair of arms" : "two arms") +
+               (tails == 0 ? "" : ", a tail") +
+               (extras == 0 ? "" : ", " + std::to_string(extras) + " extra chains");
+  return found;
+}
+
+// Quadruped (three feet are a quadruped whose skeleton lost a leg): the legs pair up by their
+// nearest common ancestors; the pair whose end of the body carries more of the rest (head,
+// neck, trunk, ears) is the front.
+Found label_quadruped(const Body& body, JointLabels& out) {
+  const Tree& tree = body.tree;
+  const std::vector<Limb>& legs = body.legs;
+  const glm::dvec3& up = body.up;
+  Found found;
+  const std::vector<std::array<int, 4>> pairings =
+      legs.size() == 4 ? std::vector<std::array<int, 4>>{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}
+                       : std::vector<std::array<int, 4>>{{0, 1, 2, 2}, {0, 2, 1, 1}, {1, 2, 0, 0}};
+  double best = std::numeric_limits<double>::infinity();
+  std::array<int, 4> chosen = pairings[0];
+  auto tree_distance = [&](int a, int b) {
+    const std::vector<int> path = path_between(tree, a, b);
+    double length = 0.0;
+    for (std::size_t k = 1; k < path.size(); ++k) length += tree.length(path[k - 1], path[k]);
+    return path.empty() ? std::numeric_limits<double>::infinity() : length;
+  };
+  for (const auto& p : pairings) {
+    const double cost =
+        tree_distance(legs[std::size_t(p[0])].attach, legs[std::size_t(p[1])].attach) +
+        tree_distance(legs[std::size_t(p[2])].attach, legs[std::size_t(p[3])].attach);
+    if (cost < best) best = cost, chosen = p;
+  }
+  // Each pair's girdle: the joint on its path nearest the other pair.
+  auto girdle = [&](int a, int b, int other) {
+    const std::vector<int> path = path_between(tree, a, b);
+    int nearest = a;
+    double d = std::numeric_limits<double>::infinity();
+    for (const int j : path)
+      if (const double e = tree_distance(j, other); e < d) d = e, nearest = j;
+    return nearest;
+  };
+  const int g0 = girdle(legs[std::size_t(chosen[0])].attach, legs[std::size_t(chosen[1])].attach,
+                        legs[std::size_t(chosen[2])].attach);
+  const int g1 = girdle(legs[std::size_t(chosen[2])].attach, legs[std::size_t(chosen[3])].attach,
+                        legs[std::size_t(chosen[0])].attach);
+  const std::vector<int> spine = path_between(tree, g0, g1);
+  // What hangs off the spine (head, tail, ears), weighed by volume, counted to the nearer end.
+  double weight[2] = {0.0, 0.0};
+  std::vector<std::pair<Limb, int>> hanging;  // limb, the end it counts to
+  std::vector<char> blocked = body.in_leg;
+  for_each_side_branch(
+      tree, spine, blocked, [&](std::size_t k, int v, int c, const std::vector<int>& joints) {
+        double volume = 0.0;
+        for (const int j : joints) volume += std::pow(tree.radii[std::size_t(j)], 3.0);
+        const int end = 2 * k < spine.size() ? 0 : 1;
+        weight[end] += volume;
+        const glm::dvec3 away =
+            unit_or(tree.positions[std::size_t(c)] - tree.positions[std::size_t(v)], up);
+        hanging.push_back({limb_below(tree, c, v, away, &blocked), end});
+      });
+  const int front_end = weight[0] >= weight[1] ? 0 : 1;
+  const int front = front_end == 0 ? g0 : g1, hind = front_end == 0 ? g1 : g0;
+  found.pelvis = hind;
+  for (const int j : spine) out.labels[std::size_t(j)] = JointLabel::kSpine;
+  out.labels[std::size_t(hind)] = JointLabel::kPelvis;
+  out.labels[std::size_t(front)] = JointLabel::kChest;
+  // The heaviest limb at the front end is the neck and head; at the hind end, the tail. The
+  // rest is extra (a saddle's straps, a rider's props) unless it hangs from the head.
+  int head_limb = -1, tail_limb = -1;
+  double head_volume = 0.0, tail_volume = 0.0;
+  for (std::size_t h = 0; h < hanging.size(); ++h) {
+    double volume = 0.0;
+    for (const int j : hanging[h].first.joints) volume += std::pow(tree.radii[std::size_t(j)], 3.0);
+    if (hanging[h].second == front_end && volume > head_volume)
+      head_volume = volume, head_limb = int(h);
+    if (hanging[h].second != front_end && volume > tail_volume)
+      tail_volume = volume, tail_limb = int(h);
+  }
+  if (head_limb >= 0) {
+    const Limb& head = hanging[std::size_t(head_limb)].first;
+    for (const int j : head.joints) out.labels[std::size_t(j)] = JointLabel::kHead;
+    label_limb(tree, head, {JointLabel::kNeck, JointLabel::kHead, JointLabel::kHead}, 0.4, 0.4,
+               out.labels);
+  }
+  if (tail_limb >= 0)
+    for (const int j : hanging[std::size_t(tail_limb)].first.joints)
+      out.labels[std::size_t(j)] = JointLabel::kTail;
+  for (std::size_t h = 0; h < hanging.size(); ++h)
+    if (int(h) != head_limb && int(h) != tail_limb && hanging[h].first.length > 0.05 * body.span)
+      mark_extra(out, hanging[h].first.joints, hanging[h].first.attach);
+  for (int k = 0; k < 4; ++k) {
+    const Limb& leg = legs[std::size_t(chosen[std::size_t(k)])];
+    const bool front_leg = (k < 2) == (front_end == 0);
+    label_limb(tree, leg, front_leg ? kFrontLegParts : kLegParts, kThighEnd, kShinEnd, out.labels,
+               &up);
+    refine_leg(leg, out.labels);
+  }
+  found.forward = unit_or(
+      horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
+      {0.0, 0.0, 1.0});
+  found.facing_from = "head";
+  found.paired = legs;
+  out.confidence =
+      (legs.size() == 4 ? 0.7 : 0.45) + (head_limb >= 0 ? 0.2 : 0.0) + (tail_limb >= 0 ? 0.1 : 0.0);
+  out.reason = legs.size() == 4 ? "four feet; the front carries the head"
+                                : "three feet, a leg missing; the front carries the head";
+  return found;
+}
+
+// Many legs (spiders, insects, centipedes): the body's long axis is the line the legs' tops
+// spread along; its end that carries more of the rest (the head) is the front. Legs are
+// numbered front to back on each side, and labelled along their length as arms are: a
+// spider's leg rises to its knee before it falls to the ground.
+Found label_multileg(const Body& standing, JointLabels& out) {
+  const Tree& tree = standing.tree;
+  const glm::dvec3& up = standing.up;
+  Found found;
+  // A leg climbs from its foot only to where it is highest; a spider's rises from the body to
+  // its knee first. Each leg takes the chain above it, up to the junction it leaves the body at.
+  Body body = standing;
+  for (Limb& leg : body.legs) {
+    int top = leg.chain.front(), attach = leg.attach;
+    while (tree.neighbours[std::size_t(attach)].size() == 2 && !body.in_leg[std::size_t(attach)]) {
+      const std::vector<int>& next = tree.neighbours[std::size_t(attach)];
+      const int above = next[0] == top ? next[1] : next[0];
+      top = attach, attach = above;
+    }
+    leg = limb_below(tree, top, attach, -up);
+    for (const int j : leg.joints) body.in_leg[std::size_t(j)] = 1;
+  }
+  // The body's axis: the line across whose vertical plane the legs' tops mirror best (legs
+  // come in left and right pairs).
+  glm::dvec3 mean(0.0);
+  for (const Limb& leg : body.legs) mean += tree.positions[std::size_t(leg.chain.front())];
+  mean /= double(body.legs.size());
+  const glm::dvec3 e1 = unit_or(horizontal({1.0, 0.0, 0.0}, up), horizontal({0.0, 0.0, 1.0}, up));
+  const glm::dvec3 e2 = glm::cross(up, e1);
+  glm::dvec3 axis = e1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < 180; ++step) {
+    const double angle = step * 3.14159265358979 / 180.0;
+    const glm::dvec3 d = std::cos(angle) * e1 + std::sin(angle) * e2;
+    const glm::dvec3 normal = glm::cross(up, d);
+    double cost = 0.0;
+    for (const Limb& a : body.legs) {
+      const glm::dvec3 p = horizontal(tree.positions[std::size_t(a.chain.front())] - mean, up);
+      const glm::dvec3 mirrored = p - 2.0 * glm::dot(p, normal) * normal;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Limb& b : body.legs)
+        if (&a != &b)
+          nearest = std::min(
+              nearest,
+              glm::length(horizontal(tree.positions[std::size_t(b.chain.front())] - mean, up) -
+                          mirrored));
+      cost += nearest;
+    }
+    if (cost < best_cost - 1e-12) best_cost = cost, axis = d;
+  }
+  // The front: legs carry the fore body, and what the body holds beyond them is mostly behind
+  // (a spider's or an insect's abdomen is larger than its head), so the end with less volume
+  // past the legs' span is the front; where neither end holds more, the body's own ends (a
+  // head, palps, antennae: ends that are no leg) point ahead.
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  for (const Limb& leg : body.legs) {
+    const double t = glm::dot(tree.positions[std::size_t(leg.chain.front())] - mean, axis);
+    first = std::min(first, t), last = std::max(last, t);
+  }
+  double beyond_ahead = 0.0, beyond_behind = 0.0;
+  glm::dvec3 ends(0.0);
+  for (std::size_t j = 0; j < tree.size(); ++j) {
+    if (body.in_leg[j]) continue;
+    const double t = glm::dot(tree.positions[j] - mean, axis),
+                 volume = std::pow(tree.radii[j], 3.0);
+    if (t > last) beyond_ahead += volume;
+    if (t < first) beyond_behind += volume;
+    if (tree.neighbours[j].size() == 1) ends += tree.positions[j] - mean;
+  }
+  const double total = beyond_ahead + beyond_behind;
+  double ahead = total > 0.0 && std::abs(beyond_ahead - beyond_behind) > 0.2 * total
+                     ? beyond_behind - beyond_ahead
+                     : glm::dot(ends, axis);
+  if (ahead < 0.0) axis = -axis;
+  found.forward = axis;
+  found.facing_from = "head";
+  // The root joint of the body nearest the legs' middle stands for the pelvis.
+  int centre = -1;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < tree.size(); ++j) {
+    if (body.in_leg[j]) continue;
+    const double d = glm::length(tree.positions[j] - mean);
+    if (d < nearest) nearest = d, centre = int(j);
+  }
+  found.pelvis = centre;
+  const glm::dvec3 left = unit_or(glm::cross(up, axis), {1.0, 0.0, 0.0});
+  std::vector<std::pair<double, std::size_t>> order[2];  // per side: along the axis, leg
+  for (std::size_t l = 0; l < body.legs.size(); ++l) {
+    const glm::dvec3 top = tree.positions[std::size_t(body.legs[l].chain.front())] - mean;
+    order[glm::dot(top, left) >= 0.0 ? 0 : 1].push_back({-glm::dot(top, axis), l});
+  }
+  for (auto& side : order) {
+    std::sort(side.begin(), side.end());
+    for (std::size_t rank = 0; rank < side.size(); ++rank) {
+      const Limb& leg = body.legs[side[rank].second];
+      label_limb(tree, leg, kLegParts, kLegThighEnd, kLegShinEnd, out.labels);
+      refine_leg(leg, out.labels);
+      for (const int j : leg.joints) out.legs[std::size_t(j)] = int(rank) + 1;
+    }
+  }
+  for (std::size_t j = 0; j < tree.size(); ++j)
+    if (!body.in_leg[j]) out.labels[j] = JointLabel::kSpine;
+  if (centre >= 0) out.labels[std::size_t(centre)] = JointLabel::kPelvis;
+  // The body's joint farthest ahead is the head.
+  int head = -1;
+  double front_most = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < tree.size(); ++j)
+    if (!body.in_leg[j] && glm::dot(tree.positions[j] - mean, axis) > front_most)
+      front_most = glm::dot(tree.positions[j] - mean, axis), head = int(j);
+  if (head >= 0 && head != centre) out.labels[std::size_t(head)] = JointLabel::kHead;
+  found.paired = body.legs;
+  out.confidence = std::min(1.0, 0.4 + 0.075 * double(body.legs.size()));
+  out.reason = std::to_string(body.legs.size()) + " feet; numbered from the head's end";
+  return found;
+}
+
+}  // namespace
+
 JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& params) {
   const std::size_t n = skeleton.joints.size();
   JointLabels out;
@@ -399,262 +922,61 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
     out.reason = "too few joints to tell a body plan";
     return out;
   }
-  const glm::dvec3 up = unit_or(params.up, {0.0, 1.0, 0.0});
   const Tree tree(skeleton);
-  std::vector<double> height(n);
-  for (std::size_t j = 0; j < n; ++j) height[j] = glm::dot(tree.positions[j], up);
-  const double lowest = *std::min_element(height.begin(), height.end());
-  const double span = std::max(*std::max_element(height.begin(), height.end()) - lowest, 1e-12);
+  Body body{tree, unit_or(params.up, {0.0, 1.0, 0.0}), std::vector<double>(n), 0.0, 1.0, {}, {}};
+  const glm::dvec3 up = body.up;
+  for (std::size_t j = 0; j < n; ++j) body.height[j] = glm::dot(tree.positions[j], up);
+  body.lowest = *std::min_element(body.height.begin(), body.height.end());
+  body.span =
+      std::max(*std::max_element(body.height.begin(), body.height.end()) - body.lowest, 1e-12);
 
   // A foot may be lifted (a step, a raised paw): when the ends near the ground make neither two
   // nor four feet, ends up to twice as high are taken too.
-  Feet feet = find_feet(skeleton, tree, height, lowest, span, kFootHeight);
+  Feet feet = find_feet(skeleton, tree, body.height, body.lowest, body.span, kFootHeight);
   if (feet.tops.size() != 2 && feet.tops.size() != 4) {
-    Feet higher = find_feet(skeleton, tree, height, lowest, span, 2.0 * kFootHeight);
+    Feet higher = find_feet(skeleton, tree, body.height, body.lowest, body.span, 2.0 * kFootHeight);
     if (higher.tops.size() == 2 || higher.tops.size() == 4) feet = std::move(higher);
   }
-  std::vector<Limb> legs;
   for (std::size_t g = 0; g < feet.tops.size(); ++g) {
     if (feet.attach[g] < 0) continue;
-    legs.push_back(limb_below(tree, feet.tops[g], feet.attach[g], -up));
+    body.legs.push_back(limb_below(tree, feet.tops[g], feet.attach[g], -up));
   }
-  std::vector<char> in_leg(n, 0);
-  for (const Limb& leg : legs)
-    for (const int j : leg.joints) in_leg[std::size_t(j)] = 1;
+  body.in_leg.assign(n, 0);
+  for (const Limb& leg : body.legs)
+    for (const int j : leg.joints) body.in_leg[std::size_t(j)] = 1;
   // Toes: the last bone of each leg's chain, along the ground.
-  glm::dvec3 toes(0.0);
-  for (const Limb& leg : legs)
+  for (const Limb& leg : body.legs)
     if (leg.chain.size() >= 2)
-      toes += horizontal(tree.positions[std::size_t(leg.chain.back())] -
-                             tree.positions[std::size_t(leg.chain[leg.chain.size() - 2])],
-                         up);
+      body.toes += horizontal(tree.positions[std::size_t(leg.chain.back())] -
+                                  tree.positions[std::size_t(leg.chain[leg.chain.size() - 2])],
+                              up);
 
-  std::vector<Limb> arms;
-  int chest = -1, pelvis = -1;
-  std::vector<int> spine_path;  // the pelvis to the head's top (biped) or to the chest (quadruped)
-  glm::dvec3 head_lean(0.0), tail_way(0.0), across(0.0);
-  std::vector<int> tails;
-  if (legs.size() == 2) {
+  Found found;
+  if (body.legs.size() == 2) {
     out.plan = BodyPlan::kBiped;
-    const std::vector<int> between = path_between(tree, legs[0].attach, legs[1].attach);
-    pelvis = between.empty() ? legs[0].attach : between[between.size() / 2];
-    across = unit_or(horizontal(tree.positions[std::size_t(legs[0].chain.front())] -
-                                    tree.positions[std::size_t(legs[1].chain.front())],
-                                up),
-                     {1.0, 0.0, 0.0});
-    // The upper body: the branch from the pelvis that reaches highest.
-    const Hanging from_pelvis = hang(tree, pelvis);
-    int top = pelvis;
-    for (const int j : from_pelvis.order)
-      if (!in_leg[std::size_t(j)] && height[std::size_t(j)] > height[std::size_t(top)]) top = j;
-    for (int j = top; j >= 0; j = from_pelvis.parent[std::size_t(j)]) spine_path.push_back(j);
-    std::reverse(spine_path.begin(), spine_path.end());
-    // Side branches along that path: arm candidates and tails.
-    struct Branch {
-      Limb limb;
-      std::size_t at;  // index on the path
-      double lateral;  // signed, of its farthest joint across the hips
-    };
-    std::vector<Branch> branches;
-    std::vector<char> blocked = in_leg;
-    for_each_side_branch(
-        tree, spine_path, blocked,
-        [&](std::size_t k, int v, int c, const std::vector<int>& joints) {
-          double lateral = 0.0;
-          for (const int j : joints) {
-            const double d = glm::dot(
-                tree.positions[std::size_t(j)] - tree.positions[std::size_t(pelvis)], across);
-            if (std::abs(d) > std::abs(lateral)) lateral = d;
-          }
-          const glm::dvec3 out_dir = lateral >= 0.0 ? across : -across;
-          branches.push_back({limb_below(tree, c, v, out_dir, &blocked), k, lateral});
-        });
-    // The arms: two branches above the pelvis on opposite sides, of like length, as far out as
-    // can be found.
-    double best = 0.0;
-    std::pair<int, int> pick{-1, -1};
-    for (std::size_t a = 0; a < branches.size(); ++a)
-      for (std::size_t b = a + 1; b < branches.size(); ++b) {
-        const Branch &p = branches[a], &q = branches[b];
-        if (p.at == 0 || q.at == 0 || p.lateral * q.lateral >= 0.0) continue;
-        const double shorter = std::min(p.limb.length, q.limb.length),
-                     longer = std::max(p.limb.length, q.limb.length);
-        if (shorter < 0.15 * span || longer > 2.0 * shorter) continue;
-        const double score = std::min(std::abs(p.lateral), std::abs(q.lateral));
-        if (score > best) best = score, pick = {int(a), int(b)};
-      }
-    // The chest: where the arms attach; without arms, two thirds of the way to the top.
-    std::size_t chest_at = 0;
-    if (pick.first >= 0) {
-      arms = {branches[std::size_t(pick.first)].limb, branches[std::size_t(pick.second)].limb};
-      chest_at =
-          std::max(branches[std::size_t(pick.first)].at, branches[std::size_t(pick.second)].at);
-    } else {
-      while (chest_at + 1 < spine_path.size() &&
-             from_pelvis.depth[std::size_t(spine_path[chest_at + 1])] <
-                 0.67 * from_pelvis.depth[std::size_t(top)])
-        ++chest_at;
-    }
-    chest = spine_path[chest_at];
-    // Tails: other branches leaving in the lower quarter of the torso, not reaching upwards.
-    const double torso = std::max(from_pelvis.depth[std::size_t(chest >= 0 ? chest : top)], 1e-12);
-    for (std::size_t b = 0; b < branches.size(); ++b) {
-      if (int(b) == pick.first || int(b) == pick.second) continue;
-      const Branch& branch = branches[b];
-      const double at = from_pelvis.depth[std::size_t(spine_path[branch.at])];
-      const int tip = branch.limb.chain.back();
-      if (at <= 0.25 * torso &&
-          height[std::size_t(tip)] < height[std::size_t(spine_path[branch.at])] + 0.1 * span &&
-          branch.limb.length > 0.1 * span) {
-        tails.push_back(int(b));
-        for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kTail;
-        tail_way +=
-            horizontal(tree.positions[std::size_t(tip)] - tree.positions[std::size_t(pelvis)], up);
-      }
-    }
-    // The torso: pelvis, spine, chest; above the chest the neck, then the head with whatever
-    // hangs from it (ears, a snout).
-    const double chest_depth = from_pelvis.depth[std::size_t(spine_path[chest_at])];
-    const double head_depth = from_pelvis.depth[std::size_t(top)] - chest_depth;
-    for (std::size_t k = 0; k < spine_path.size(); ++k) {
-      const int j = spine_path[k];
-      JointLabel label = JointLabel::kSpine;
-      if (k == 0)
-        label = JointLabel::kPelvis;
-      else if (k == chest_at)
-        label = JointLabel::kChest;
-      else if (k > chest_at)
-        label = from_pelvis.depth[std::size_t(j)] - chest_depth < kNeckShare * head_depth
-                    ? JointLabel::kNeck
-                    : JointLabel::kHead;
-      out.labels[std::size_t(j)] = label;
-    }
-    for (const Branch& branch : branches)
-      if (branch.at > chest_at)
-        for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kHead;
-    head_lean = horizontal(
-        tree.positions[std::size_t(top)] - tree.positions[std::size_t(spine_path[chest_at])], up);
-    for (const Limb& arm : arms)
-      label_limb(tree, arm, {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}, 0.42,
-                 0.78, out.labels);
-    for (const Limb& leg : legs)
-      label_limb(tree, leg, {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}, kThighEnd,
-                 kShinEnd, out.labels, &up);
-    const glm::dvec3 candidate = unit_or(glm::cross(up, across), {0.0, 0.0, 1.0});
-    out.forward = choose_facing(candidate, toes, head_lean, tail_way, up, out.facing_from);
-    out.reason = "two feet; " + std::string(arms.empty() ? "no pair of arms" : "two arms") +
-                 (tails.empty() ? "" : ", a tail");
-  } else if (legs.size() == 4 || legs.size() == 3) {
+    found = label_biped(body, out);
+  } else if (body.legs.size() == 4 || body.legs.size() == 3) {
     out.plan = BodyPlan::kQuadruped;
-    // Pair the legs so that the two of each pair hang closest together. Three feet are a
-    // quadruped whose skeleton lost a leg (the pipeline merged it, or it is lifted too high):
-    // the two that pair best, and the third alone as the other end's pair.
-    const std::vector<std::array<int, 4>> pairings =
-        legs.size() == 4
-            ? std::vector<std::array<int, 4>>{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}
-            : std::vector<std::array<int, 4>>{{0, 1, 2, 2}, {0, 2, 1, 1}, {1, 2, 0, 0}};
-    double best = std::numeric_limits<double>::infinity();
-    std::array<int, 4> chosen = pairings[0];
-    auto tree_distance = [&](int a, int b) {
-      const std::vector<int> path = path_between(tree, a, b);
-      double length = 0.0;
-      for (std::size_t k = 1; k < path.size(); ++k) length += tree.length(path[k - 1], path[k]);
-      return path.empty() ? std::numeric_limits<double>::infinity() : length;
-    };
-    for (const auto& p : pairings) {
-      const double cost =
-          tree_distance(legs[std::size_t(p[0])].attach, legs[std::size_t(p[1])].attach) +
-          tree_distance(legs[std::size_t(p[2])].attach, legs[std::size_t(p[3])].attach);
-      if (cost < best) best = cost, chosen = p;
-    }
-    // Each pair's girdle: the joint on its path nearest the other pair.
-    auto girdle = [&](int a, int b, int other) {
-      const std::vector<int> path = path_between(tree, a, b);
-      int nearest = a;
-      double d = std::numeric_limits<double>::infinity();
-      for (const int j : path)
-        if (const double e = tree_distance(j, other); e < d) d = e, nearest = j;
-      return nearest;
-    };
-    const int g0 = girdle(legs[std::size_t(chosen[0])].attach, legs[std::size_t(chosen[1])].attach,
-                          legs[std::size_t(chosen[2])].attach);
-    const int g1 = girdle(legs[std::size_t(chosen[2])].attach, legs[std::size_t(chosen[3])].attach,
-                          legs[std::size_t(chosen[0])].attach);
-    const std::vector<int> spine = path_between(tree, g0, g1);
-    // What hangs off the spine (head, tail, ears), weighed by volume, counted to the nearer end.
-    double weight[2] = {0.0, 0.0};
-    std::vector<std::pair<Limb, int>> hanging;  // limb, the end it counts to
-    std::vector<char> blocked = in_leg;
-    for_each_side_branch(
-        tree, spine, blocked, [&](std::size_t k, int v, int c, const std::vector<int>& joints) {
-          double volume = 0.0;
-          for (const int j : joints) volume += std::pow(tree.radii[std::size_t(j)], 3.0);
-          const int end = 2 * k < spine.size() ? 0 : 1;
-          weight[end] += volume;
-          const glm::dvec3 away =
-              unit_or(tree.positions[std::size_t(c)] - tree.positions[std::size_t(v)], up);
-          hanging.push_back({limb_below(tree, c, v, away, &blocked), end});
-        });
-    const int front_end = weight[0] >= weight[1] ? 0 : 1;
-    const int front = front_end == 0 ? g0 : g1, hind = front_end == 0 ? g1 : g0;
-    pelvis = hind;
-    chest = front;
-    for (const int j : spine) out.labels[std::size_t(j)] = JointLabel::kSpine;
-    out.labels[std::size_t(hind)] = JointLabel::kPelvis;
-    out.labels[std::size_t(front)] = JointLabel::kChest;
-    // The heaviest limb at the front end is the neck and head; at the hind end, the tail.
-    int head_limb = -1, tail_limb = -1;
-    double head_volume = 0.0, tail_volume = 0.0;
-    for (std::size_t h = 0; h < hanging.size(); ++h) {
-      double volume = 0.0;
-      for (const int j : hanging[h].first.joints)
-        volume += std::pow(tree.radii[std::size_t(j)], 3.0);
-      if (hanging[h].second == front_end && volume > head_volume)
-        head_volume = volume, head_limb = int(h);
-      if (hanging[h].second != front_end && volume > tail_volume)
-        tail_volume = volume, tail_limb = int(h);
-    }
-    if (head_limb >= 0) {
-      const Limb& head = hanging[std::size_t(head_limb)].first;
-      for (const int j : head.joints) out.labels[std::size_t(j)] = JointLabel::kHead;
-      label_limb(tree, head, {JointLabel::kNeck, JointLabel::kHead, JointLabel::kHead}, 0.4, 0.4,
-                 out.labels);
-    }
-    if (tail_limb >= 0)
-      for (const int j : hanging[std::size_t(tail_limb)].first.joints)
-        out.labels[std::size_t(j)] = JointLabel::kTail;
-    for (int k = 0; k < 4; ++k) {
-      const Limb& leg = legs[std::size_t(chosen[std::size_t(k)])];
-      const bool front_leg = (k < 2) == (front_end == 0);
-      label_limb(
-          tree, leg,
-          front_leg
-              ? std::array<JointLabel, 3>{JointLabel::kFrontThigh, JointLabel::kFrontShin,
-                                          JointLabel::kFrontFoot}
-              : std::array<JointLabel, 3>{JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot},
-          kThighEnd, kShinEnd, out.labels, &up);
-    }
-    out.forward = unit_or(
-        horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
-        {0.0, 0.0, 1.0});
-    out.facing_from = "head";
-    out.reason = legs.size() == 4 ? "four feet; the front carries the head"
-                                  : "three feet, a leg missing; the front carries the head";
+    found = label_quadruped(body, out);
+  } else if (body.legs.size() >= 5) {
+    out.plan = BodyPlan::kMultileg;
+    found = label_multileg(body, out);
   } else {
-    out.reason = std::to_string(legs.size()) + " feet found: labelled for two or four";
+    out.reason = std::to_string(body.legs.size()) + " feet found: no body plan stands on them";
     return out;
   }
-  if (params.flip_sides) out.forward = -out.forward;
+  out.forward = params.flip_sides ? -found.forward : found.forward;
+  out.facing_from = found.facing_from;
   out.left = unit_or(glm::cross(up, out.forward), {1.0, 0.0, 0.0});
 
   // Sides: a whole arm or leg by its farthest joint across the body; other joints off the
   // midline by their own place.
-  const glm::dvec3 centre = tree.positions[std::size_t(pelvis)];
+  const glm::dvec3 centre = tree.positions[std::size_t(found.pelvis)];
   auto side_of = [&](const glm::dvec3& p) {
     const double d = glm::dot(p - centre, out.left);
-    return std::abs(d) < kCentreBand * span ? BodySide::kCenter
-           : d > 0                          ? BodySide::kLeft
-                                            : BodySide::kRight;
+    return std::abs(d) < kCentreBand * body.span ? BodySide::kCenter
+           : d > 0                               ? BodySide::kLeft
+                                                 : BodySide::kRight;
   };
   for (std::size_t j = 0; j < n; ++j) {
     const JointLabel label = out.labels[j];
@@ -663,19 +985,36 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
                          label == JointLabel::kHead || label == JointLabel::kTail;
     out.sides[j] = midline ? BodySide::kCenter : side_of(tree.positions[j]);
   }
-  std::vector<const Limb*> paired;
-  for (const Limb& leg : legs) paired.push_back(&leg);
-  for (const Limb& arm : arms) paired.push_back(&arm);
-  for (const Limb* limb : paired) {
+  for (const Limb& limb : found.paired) {
     double farthest = 0.0;
-    for (const int j : limb->joints) {
+    for (const int j : limb.joints) {
       const double d = glm::dot(tree.positions[std::size_t(j)] - centre, out.left);
       if (std::abs(d) > std::abs(farthest)) farthest = d;
     }
-    for (const int j : limb->joints)
-      out.sides[std::size_t(j)] = farthest >= 0.0 ? BodySide::kLeft : BodySide::kRight;
+    for (const int j : limb.joints)
+      if (out.labels[std::size_t(j)] != JointLabel::kExtra)
+        out.sides[std::size_t(j)] = farthest >= 0.0 ? BodySide::kLeft : BodySide::kRight;
   }
   return out;
+}
+
+UpAxisChoice choose_up_axis_by_labels(const Skeleton& skeleton, const UpAxisChoice& guess) {
+  if (guess.source != "shape") return guess;
+  const UpAxis other = guess.axis == UpAxis::kY ? UpAxis::kZ : UpAxis::kY;
+  const JointLabels kept = label_joints(skeleton, {up_vector(guess.axis), false});
+  const JointLabels turned = label_joints(skeleton, {up_vector(other), false});
+  // A clear margin: both axes often give some plan, and the shape's guess saw the feet.
+  constexpr double kMargin = 0.15;
+  if (turned.confidence <= kept.confidence + kMargin) return guess;
+  auto plan_text = [](const JointLabels& l, UpAxis axis) {
+    char confidence[16];
+    std::snprintf(confidence, sizeof confidence, "%.2f", l.confidence);
+    return std::string(body_plan_name(l.plan)) + " on " + std::string(up_axis_name(axis)) +
+           " (confidence " + confidence + ")";
+  };
+  return {other, "labels",
+          "the skeleton stands as a " + plan_text(turned, other) + ", not a " +
+              plan_text(kept, guess.axis) + " as the shape suggested (" + guess.evidence + ")"};
 }
 
 const std::vector<std::string>& joint_name_presets() {
@@ -691,10 +1030,25 @@ std::vector<std::string> preset_joint_names(const Skeleton& skeleton, const Join
   if (preset == "generic") return names;
   if (preset != "labels" && preset != "mixamo")
     throw std::invalid_argument("joint names take generic, labels or mixamo, not '" + preset + "'");
-  auto label_name = [&](std::size_t j) {
+  // left_thigh, left_leg2_thigh (a multileg's second leg), left_index_1 (a finger's knuckle),
+  // pelvis_extra (a chain hanging from the pelvis).
+  auto plain_name = [&](std::size_t j) {
     const BodySide side = labels.sides[j];
-    return std::string(side == BodySide::kCenter ? "" : body_side_name(side)) +
-           (side == BodySide::kCenter ? "" : "_") + joint_label_name(labels.labels[j]);
+    std::string name = side == BodySide::kCenter ? "" : std::string(body_side_name(side)) + "_";
+    if (j < labels.legs.size() && labels.legs[j] > 0)
+      name += "leg" + std::to_string(labels.legs[j]) + "_";
+    name += joint_label_name(labels.labels[j]);
+    if (j < labels.segments.size() && labels.segments[j] > 0)
+      name += "_" + std::to_string(labels.segments[j]);
+    return name;
+  };
+  auto label_name = [&](std::size_t j) {
+    if (labels.labels[j] != JointLabel::kExtra) return plain_name(j);
+    const int from = j < labels.extra_of.size() ? labels.extra_of[j] : -1;
+    return (from >= 0 && labels.labels[std::size_t(from)] != JointLabel::kExtra
+                ? plain_name(std::size_t(from)) + "_"
+                : std::string()) +
+           "extra";
   };
   // Mixamo's humanoid names for the first joints (parents first) of each label and side; the
   // bones of one part after the first keep their label names.
@@ -712,11 +1066,24 @@ std::vector<std::string> preset_joint_names(const Skeleton& skeleton, const Join
       {"right_hand", {"RightHand"}},
       {"left_thigh", {"LeftUpLeg"}},
       {"left_shin", {"LeftLeg"}},
-      {"left_foot", {"LeftFoot", "LeftToeBase"}},
+      {"left_foot", {"LeftFoot"}},
+      {"left_toe", {"LeftToeBase"}},
+      {"left_clavicle", {"LeftShoulder"}},
       {"right_thigh", {"RightUpLeg"}},
       {"right_shin", {"RightLeg"}},
-      {"right_foot", {"RightFoot", "RightToeBase"}},
+      {"right_foot", {"RightFoot"}},
+      {"right_toe", {"RightToeBase"}},
+      {"right_clavicle", {"RightShoulder"}},
   };
+  for (const char* side : {"left", "right"})
+    for (const char* finger : {"thumb", "index", "middle", "ring", "pinky"}) {
+      std::string word = finger;
+      word[0] = char(std::toupper(word[0]));
+      for (int segment = 1; segment <= 3; ++segment)
+        mixamo[std::string(side) + "_" + finger + "_" + std::to_string(segment)] = {
+            std::string(side[0] == 'l' ? "Left" : "Right") + "Hand" + word +
+            std::to_string(segment)};
+    }
   const bool humanoid = preset == "mixamo" && labels.plan == BodyPlan::kBiped;
   std::map<std::string, int> used;
   std::set<std::string> taken;

@@ -1,29 +1,41 @@
 // What each joint of an extracted skeleton is, from the shape alone: pelvis, spine, chest,
-// neck, head, upper arm, forearm, hand, thigh, shin, foot, tail (front legs of four-legged
-// shapes as front_thigh, front_shin, front_foot), or unknown, and which side of the body it is
-// on. Plain data in (the skeleton and the up direction), plain data out; no names are read,
-// since ours (`limb6_2`) say nothing.
+// neck, head, clavicle, upper arm, forearm, hand, thigh, shin, foot, toe, tail (front legs of
+// four-legged shapes as front_thigh, front_shin, front_foot), the fingers, `extra` for chains
+// that are no limb (a kilt, a cape, a plume, a prop's bones), or unknown; which side of the
+// body each is on; and the body plan (biped, quadruped, multileg or other) with a confidence.
+// Plain data in (the skeleton and the up direction), plain data out; no names are read, since
+// ours (`limb6_2`) say nothing.
 //
 // The rule (docs/algorithm.md, "Joint labels"):
 // 1. Feet: end joints within 12% of the skeleton's height from its lowest joint, grouped when
 //    their common ancestor is low too (toes of one foot). Each group climbs to its leg's top:
 //    the joint below the first junction that holds anything else. Two legs make a biped, four
-//    a quadruped, three a quadruped whose skeleton lost a leg; anything else is unknown.
-// 2. Biped: the pelvis is where the legs meet. The arms are the pair of other limbs, attached
-//    above the pelvis, of like length, whose tips lie farthest apart across the hips' axis; the
-//    chest is where they attach; the head is the subtree above the chest that reaches highest,
-//    the tail a limb attached at or below the pelvis, not touching the ground.
+//    a quadruped, three a quadruped whose skeleton lost a leg, five or more a multileg figure;
+//    anything else is other.
+// 2. Biped: the pelvis is where the legs meet; the torso runs up to the head's top (the highest
+//    joint less its reach across the hips, so raised T-pose hands are not a head). The arms
+//    are the pair of side branches above the pelvis, of like length, whose tips lie farthest
+//    apart across the hips; the chest is where they attach. Low branches that reach out along
+//    the midline are a tail; those that hang down or off to the sides (a kilt) are extra, as
+//    are thin chains that reach out from the skull (a plume, a ponytail).
 // 3. Quadruped: the legs pair up by their nearest common ancestors; the pair whose end of the
-//    body carries more of the rest (head, neck, trunk, ears) is the front.
-// 4. Within an arm or leg each joint is labelled by where the bone it starts lies: along an arm
-//    as a fraction of its length from its top (upper arm below 0.42, forearm to 0.78, hand
-//    after); down a leg as a fraction of the drop from the joint it hangs from to its lowest
-//    (thigh above 0.45, shin to 0.88, foot below).
-// 5. Facing: the toes' direction (the feet's last bones), else the head's lean, else the tail's
+//    body carries more of the rest (head, neck, trunk, ears) is the front; its heaviest branch
+//    is the head, the hind end's the tail, any other branch extra.
+// 4. Multileg: each leg climbs on to the junction it leaves the body at; the body's axis is the
+//    line the legs' tops mirror across; the front is the end with less body past the legs (an
+//    abdomen is behind). Legs are numbered front to back on each side (JointLabels::legs).
+// 5. Within an arm each joint is labelled by the part that holds the point a tenth of the arm
+//    past it, the arm measured from where it leaves the chest's ball (elbow at 0.4, wrist at
+//    0.75), joints inside the ball with four after them being the clavicle; down a leg by where
+//    the bone it starts lies, as a fraction of the drop from the joint it hangs from to its
+//    lowest (thigh above 0.45, shin to 0.88, foot below), the leg's first joint its thigh, and
+//    foot joints past the first its toes.
+// 6. Facing: the toes' direction (the feet's last bones), else the head's lean, else the tail's
 //    (backwards), else the file convention (+Z for Y-up, -Y for Z-up); left = up x forward.
 //    `flip_sides` swaps left and right where the estimate is wrong.
 #pragma once
 
+#include "engine/up_axis.h"
 #include "skeleton/skeleton.h"
 
 #include <glm/vec3.hpp>
@@ -95,6 +107,13 @@ struct JointLabels {
 };
 
 JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& params);
+
+// The up axis where the file does not state it (`guess.source` "shape"): of +Y and +Z, the one
+// under which the skeleton makes the surer body plan (JointLabels::confidence), so that a
+// quadruped longer than it is tall stands on its legs rather than on "the taller axis". The
+// guess stays on a tie, and any other source (file, user, project) always stays; a changed
+// axis has source "labels" and says why in `evidence`.
+UpAxisChoice choose_up_axis_by_labels(const Skeleton& skeleton, const UpAxisChoice& guess);
 
 // Joint names by preset: "generic" keeps ours (root, limb6_2), "labels" names each joint by its
 // label and side (left_thigh, left_shin, left_shin_2, spine, spine_2), "mixamo" gives the main

@@ -327,6 +327,15 @@ void install_pipeline_rig(AppState& state, RigTask& task, RigTask::Shared& share
   if (state.document->animation) state.document->animation->pose_edits.clear();
   state.selected_joint = -1;
   ++state.rig_revision;
+  // Where the shape guessed the up axis, the skeleton's body plan may know better.
+  Document& document = *state.document;
+  const UpAxisChoice up = choose_up_axis_by_labels(document.rig->skeleton, document.up_axis);
+  if (up.axis != document.up_axis.axis) {
+    document.up_axis = up;
+    state.camera.set_up_axis(up.axis);
+    state.frame_all_requested = true;
+    state.log.info("Up axis " + std::string(up_axis_name(up.axis)) + ": " + up.evidence);
+  }
   rebind_animation(state);
 }
 

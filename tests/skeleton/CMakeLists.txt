@@ -24,3 +24,6 @@ a3d_add_unit_test(skeleton_artist_models_test SOURCES artist_models_test.cpp
   LIBS a3d_artist_models a3d_skeleton)
 # Joint labels (pelvis, arms, legs, head, tail, sides) and naming presets on real characters.
 a3d_add_unit_test(skeleton_joint_labels_test SOURCES joint_labels_test.cpp LIBS a3d_skeleton)
+# Body plans on made-up characters with known answers: bipeds in three poses, a robot of
+# touching boxes, a kilted soldier, a long quadruped, a spider.
+a3d_add_unit_test(skeleton_body_plans_test SOURCES body_plans_test.cpp LIBS a3d_skeleton)

@@ -227,6 +227,35 @@ TEST_CASE("the same game creature in Y-up and Z-up files gets the same labels") 
   }
 }
 
+TEST_CASE(
+    "the spider of the test set is a multileg figure: four legs a side, numbered from its head") {
+  // spider.fbx stands on Y (its FBX settings say so); its head ("Kopf") and the first pair of
+  // legs ("Bein1") lie toward -X, its abdomen ("HLeib") toward +X.
+  const Labelled spider = rig_and_label(test::assimp_model("FBX/spider.fbx"));
+  CHECK(spider.labels.plan == BodyPlan::kMultileg);
+  CHECK(spider.labels.forward.x < -0.9);
+  for (const BodySide side : {BodySide::kLeft, BodySide::kRight}) {
+    CAPTURE(std::string(body_side_name(side)));
+    double last_x = -1e300;
+    for (int leg = 1; leg <= 4; ++leg) {
+      double x = 0.0, lowest = 1e300;
+      int joints = 0;
+      for (std::size_t j = 0; j < spider.skeleton.joints.size(); ++j)
+        if (spider.labels.legs[j] == leg && spider.labels.sides[j] == side) {
+          x += spider.skeleton.joints[j].position.x;
+          lowest = std::min(lowest, share_of_height(spider, spider.skeleton.joints[j].position));
+          ++joints;
+        }
+      CAPTURE(leg);
+      REQUIRE(joints > 0);
+      CHECK(x / joints > last_x);  // front to back: along +X
+      CHECK(lowest < 0.1);         // every leg reaches the ground
+      last_x = x / joints;
+    }
+    CHECK(std::count(spider.labels.legs.begin(), spider.labels.legs.end(), 5) == 0);
+  }
+}
+
 TEST_CASE("flipping the sides swaps left and right and nothing else") {
   const Labelled man = rig_and_label(test::test_mesh("homer.off"));
   const JointLabels flipped = label_joints(man.skeleton, {man.up, true});
