@@ -438,6 +438,8 @@ constexpr double kHeadReach = 1.2;
 // A biped's low branch is a tail only where its tip stays within this share of the hips'
 // half width of the midline and it reaches out at least as far as it hangs down.
 constexpr double kTailMidline = 0.6;
+// Two legs whose tops lie farther apart than this share of the height are no biped's.
+constexpr double kMergedPairSpread = 0.45;
 
 // Every joint of `joints` an extra chain hanging from `from`.
 void mark_extra(JointLabels& out, const std::vector<int>& joints, int from) {
@@ -703,9 +705,13 @@ Found label_quadruped(const Body& body, JointLabels& out) {
   const std::vector<Limb>& legs = body.legs;
   const glm::dvec3& up = body.up;
   Found found;
+  // Three feet are a quadruped whose skeleton lost a leg: the two that pair best, and the third
+  // alone as the other end's pair. Two are a quadruped whose legs merged in pairs (front legs
+  // that touch, hind legs that touch): each is its end's pair.
   const std::vector<std::array<int, 4>> pairings =
-      legs.size() == 4 ? std::vector<std::array<int, 4>>{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}
-                       : std::vector<std::array<int, 4>>{{0, 1, 2, 2}, {0, 2, 1, 1}, {1, 2, 0, 0}};
+      legs.size() == 4   ? std::vector<std::array<int, 4>>{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}
+      : legs.size() == 3 ? std::vector<std::array<int, 4>>{{0, 1, 2, 2}, {0, 2, 1, 1}, {1, 2, 0, 0}}
+                         : std::vector<std::array<int, 4>>{{0, 0, 1, 1}};
   double best = std::numeric_limits<double>::infinity();
   std::array<int, 4> chosen = pairings[0];
   auto tree_distance = [&](int a, int b) {
@@ -789,11 +795,14 @@ Found label_quadruped(const Body& body, JointLabels& out) {
       horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
       {0.0, 0.0, 1.0});
   found.facing_from = "head";
-  found.paired = legs;
+  // A merged pair stands on the midline: its side is its own joints' place.
+  if (legs.size() > 2) found.paired = legs;
   out.confidence =
       (legs.size() == 4 ? 0.7 : 0.45) + (head_limb >= 0 ? 0.2 : 0.0) + (tail_limb >= 0 ? 0.1 : 0.0);
-  out.reason = legs.size() == 4 ? "four feet; the front carries the head"
-                                : "three feet, a leg missing; the front carries the head";
+  out.reason = legs.size() == 4   ? "four feet; the front carries the head"
+               : legs.size() == 3 ? "three feet, a leg missing; the front carries the head"
+                                  : "two feet, one behind the other (legs merged in pairs); the "
+                                    "front carries the head";
   return found;
 }
 
@@ -951,11 +960,19 @@ JointLabels label_joints(const Skeleton& skeleton, const JointLabelParams& param
                                   tree.positions[std::size_t(leg.chain[leg.chain.size() - 2])],
                               up);
 
-  Found found;
+  // Two feet far apart along the body, not side by side, are a quadruped's merged pairs of
+  // legs: a biped's hips are narrow beside its height.
+  bool merged_pairs = false;
   if (body.legs.size() == 2) {
+    const glm::dvec3 hips = tree.positions[std::size_t(body.legs[0].chain.front())] -
+                            tree.positions[std::size_t(body.legs[1].chain.front())];
+    merged_pairs = glm::length(horizontal(hips, up)) > kMergedPairSpread * body.span;
+  }
+  Found found;
+  if (body.legs.size() == 2 && !merged_pairs) {
     out.plan = BodyPlan::kBiped;
     found = label_biped(body, out);
-  } else if (body.legs.size() == 4 || body.legs.size() == 3) {
+  } else if (body.legs.size() >= 2 && body.legs.size() <= 4) {
     out.plan = BodyPlan::kQuadruped;
     found = label_quadruped(body, out);
   } else if (body.legs.size() >= 5) {

@@ -10,8 +10,9 @@
 // 1. Feet: end joints within 12% of the skeleton's height from its lowest joint, grouped when
 //    their common ancestor is low too (toes of one foot). Each group climbs to its leg's top:
 //    the joint below the first junction that holds anything else. Two legs make a biped, four
-//    a quadruped, three a quadruped whose skeleton lost a leg, five or more a multileg figure;
-//    anything else is other.
+//    a quadruped, three a quadruped whose skeleton lost a leg, two far apart along the body a
+//    quadruped whose legs merged in pairs, five or more a multileg figure; anything else is
+//    other.
 // 2. Biped: the pelvis is where the legs meet; the torso runs up to the head's top (the highest
 //    joint less its reach across the hips, so raised T-pose hands are not a head). The arms
 //    are the pair of side branches above the pelvis, of like length, whose tips lie farthest

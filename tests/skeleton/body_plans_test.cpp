@@ -85,10 +85,11 @@ RawMesh make_soldier() {
 }
 
 // A horse-like creature facing +Z: a body much longer than it is tall, four legs, a neck rising
-// to a head in front, a tail hanging behind. 2.5 long, 1.65 tall.
-RawMesh make_quadruped() {
+// to a head in front, a tail hanging behind. 2.5 long, 1.65 tall. `leg_x` is each leg's
+// distance from the midline: at 0.05 the legs of a pair touch and the skeleton merges them.
+RawMesh make_quadruped(float leg_x = 0.15f) {
   RawMesh m = make_box({-0.22f, 0.85f, -0.75f}, {0.22f, 1.3f, 0.75f});  // barrel
-  for (const float x : {-0.15f, 0.15f})
+  for (const float x : {-leg_x, leg_x})
     for (const float z : {-0.6f, 0.6f}) {
       m = append(m, make_cylinder({x, 0.9f, z}, {x, 0.45f, z + 0.03f}, 0.07f, 16));
       m = append(m, make_cylinder({x, 0.45f, z + 0.03f}, {x, 0.05f, z}, 0.05f, 16));
@@ -238,6 +239,14 @@ TEST_CASE("a four-legged creature longer than it is tall is a quadruped facing i
   }
   CHECK(count(horse, JointLabel::kTail, BodySide::kCenter) >= 1);
   check_sides(horse);
+  // With the legs of each pair touching, the skeleton has one leg in front and one behind: a
+  // quadruped still, never a biped.
+  const Labelled merged = rig_and_label(make_quadruped(0.05f));
+  CAPTURE(describe(merged));
+  CHECK(merged.labels.plan == BodyPlan::kQuadruped);
+  CHECK(merged.labels.forward.z > 0.9);
+  CHECK(count(merged, JointLabel::kTail, BodySide::kCenter) >= 1);
+  CHECK(count(merged, JointLabel::kHead, BodySide::kCenter) >= 1);
 }
 
 TEST_CASE("an eight-legged spider is a multileg figure, legs numbered front to back") {
