@@ -210,6 +210,10 @@ std::vector<CommandLineOption> make_options() {
        "the joint labels do)",
        ""},
       {"rig", "--names", "", "generic|labels|mixamo", names_help, "generic"},
+      {"rig|export|library rig|project new", "--template", "", "mixamo|unreal|unity|vrm|rigify",
+       "conform the skeleton to that engine's humanoid template: its bones, hierarchy, names and "
+       "bone roll (docs/formats.md); the weights are for its joints; not with --names",
+       ""},
       {"rig", "--flip-sides", "", "", "swap left and right where the facing came out backwards",
        ""},
       {"rig|library add|library rig|project new", "--threads", "", "N", threads_help,

@@ -320,6 +320,8 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::vector<std::filesystem::path> anims;
   std::optional<UpAxis> up;
   std::string names = "generic";
+  bool names_given = false;
+  std::optional<RigTemplate> rig_template;
   bool flip_sides = false;
   ArgumentCursor cursor(args, 1, "export");
   while (!cursor.done()) {
@@ -328,6 +330,9 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       output = cursor.value_of(arg);
     } else if (arg == "--names") {
       names = take_joint_names(cursor);
+      names_given = true;
+    } else if (arg == "--template") {
+      rig_template = take_rig_template(cursor);
     } else if (arg == "--flip-sides") {
       flip_sides = true;
     } else if (arg == "--skel") {
@@ -356,6 +361,9 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     throw UsageError("a project brings its own rig; --skel and --weights are for a bare mesh");
   if (!anims.empty() && !project_input && !skel)
     throw UsageError("--anim needs a rig: --skel and --weights, or a project");
+  refuse_template_with_names(rig_template, names_given);
+  if (rig_template && !project_input && !skel)
+    throw UsageError("--template needs a rig: --skel and --weights, or a project");
 
   RawMesh mesh;
   std::string mesh_name;
@@ -393,7 +401,33 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   for (const auto& anim : anims) clips.push_back({anim.stem().string(), read_clip(anim)});
 
-  if (skeleton && names != "generic") {
+  if (skeleton && rig_template) {
+    // The rig conformed to the template; its weights computed for the conformed joints, and
+    // the clips' tracks following the joints they moved.
+    const JointLabels labels =
+        label_joints(*skeleton, {up_vector(up.value_or(mesh_up.axis)), flip_sides});
+    ConformedSkeleton conformed = conform_for_command(*skeleton, labels, *rig_template, *input);
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (std::size_t c = 0; c < conformed.origin.size(); ++c)
+      if (const int o = conformed.origin[c]; o >= 0)
+        pairs.push_back({skeleton->joints[std::size_t(o)].name, conformed.skeleton.joints[c].name});
+    for (ProjectClip& clip : clips) {
+      rename_tracks(clip.clip, pairs);
+      std::erase_if(clip.clip.tracks,
+                    [&](const Track& track) { return conformed.skeleton.find(track.joint) < 0; });
+    }
+    SkinWeights carried = carry_skin_weights(*weights, conformed);
+    try {
+      RigParams rig;
+      const BodySolid body = voxelize_for_rig(mesh, rig);
+      weights = bind_skin(mesh, body, body.solid, conformed.skeleton, rig.weights);
+    } catch (const RigError& error) {
+      err << "warning: " << input->string() << ": " << error.what()
+          << "; the weights are carried over from the rig instead\n";
+      weights = std::move(carried);
+    }
+    skeleton = std::move(conformed.skeleton);
+  } else if (skeleton && names != "generic") {
     // Engines' humanoid importers look for names they know: rename joints and clip tracks.
     const JointLabels labels =
         label_joints(*skeleton, {up_vector(up.value_or(mesh_up.axis)), flip_sides});

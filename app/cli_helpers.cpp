@@ -2,6 +2,7 @@
 #include "app/cli_internal.h"
 
 #include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -135,6 +136,51 @@ std::string take_joint_names(ArgumentCursor& cursor) {
   return names;
 }
 
+RigTemplate take_rig_template(ArgumentCursor& cursor) {
+  const std::string& name = cursor.value_of("--template");
+  const std::optional<RigTemplate> id = parse_rig_template(name);
+  if (!id)
+    throw UsageError("--template takes mixamo, unreal, unity, vrm or rigify, not '" + name + "'");
+  return *id;
+}
+
+void refuse_template_with_names(const std::optional<RigTemplate>& rig_template, bool names_given) {
+  if (rig_template && names_given)
+    throw UsageError(
+        "--template gives the template's names itself; --names is for renaming alone: choose one");
+}
+
+ConformedSkeleton conform_for_command(const Skeleton& skeleton, const JointLabels& labels,
+                                      RigTemplate rig_template,
+                                      const std::filesystem::path& mesh_file) {
+  try {
+    return conform_to_template(skeleton, labels, rig_template);
+  } catch (const TemplateError& error) {
+    throw bad_input(mesh_file.string() + ": --template " + rig_template_name(rig_template) + ": " +
+                    error.what());
+  }
+}
+
+double conform_rig_result(const RawMesh& mesh, RigParams params, bool weights,
+                          RigTemplate rig_template, const std::filesystem::path& mesh_file,
+                          RigResult& result, JointLabels& labels) {
+  const Stopwatch conforming;
+  ConformedSkeleton conformed =
+      conform_for_command(result.skeleton, labels, rig_template, mesh_file);
+  result.skeleton = std::move(conformed.skeleton);
+  labels = std::move(conformed.labels);
+  const double ms = conforming.elapsed_ms();
+  if (weights) {
+    params.skin_weights = true;
+    const Stopwatch binding;
+    bind_rig_weights(mesh, params, result);
+    result.stage_ms[std::size_t(RigStage::kWeights)] += binding.elapsed_ms();
+    result.total_ms += binding.elapsed_ms();
+  }
+  result.total_ms += ms;
+  return ms;
+}
+
 SkinningMethod take_skinning_method(ArgumentCursor& cursor) {
   const std::string& name = cursor.value_of("--method");
   for (SkinningMethod method : {SkinningMethod::kLinear, SkinningMethod::kDualQuaternion})
@@ -181,11 +227,12 @@ RigFiles read_rig_files(const std::filesystem::path& skel, const std::filesystem
 }
 
 RigFilePaths write_rig_files(const std::filesystem::path& dir, const std::string& stem,
-                             const Skeleton& skeleton, const SkinWeights& weights) {
+                             const Skeleton& skeleton, const SkinWeights& weights,
+                             const JointLabels* labels) {
   const RigFilePaths paths{dir / (stem + ".skel"), dir / (stem + ".weights")};
   writing([&] {
     std::filesystem::create_directories(dir);
-    write_skeleton(paths.skeleton, skeleton);
+    write_skeleton(paths.skeleton, skeleton, labels);
     if (!weights.vertices.empty()) write_skin_weights(paths.weights, weights, skeleton);
   });
   return paths;

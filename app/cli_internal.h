@@ -15,6 +15,7 @@
 #include "engine/scene_import.h"
 #include "skeleton/joint_labels.h"
 #include "skeleton/rig.h"
+#include "skeleton/rig_template.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
 
@@ -86,8 +87,21 @@ bool is_option(const std::string& arg);
 // The one operand a command takes; a second one is a usage error naming the command.
 void take_operand(std::optional<std::filesystem::path>& operand, const std::string& arg,
                   const std::string& usage);
-UpAxis take_up_axis(ArgumentCursor& cursor);                  // --up y|z
-std::string take_joint_names(ArgumentCursor& cursor);         // --names, one of the presets
+UpAxis take_up_axis(ArgumentCursor& cursor);            // --up y|z
+std::string take_joint_names(ArgumentCursor& cursor);   // --names, one of the presets
+RigTemplate take_rig_template(ArgumentCursor& cursor);  // --template
+// --template renames and restructures; --names renames alone: both at once is a usage error.
+void refuse_template_with_names(const std::optional<RigTemplate>& rig_template, bool names_given);
+// conform_to_template, a misfit being bad input naming the mesh file and the plan.
+ConformedSkeleton conform_for_command(const Skeleton& skeleton, const JointLabels& labels,
+                                      RigTemplate rig_template,
+                                      const std::filesystem::path& mesh_file);
+// After RigJob ran without weights: the skeleton conformed to the template (its labels in
+// `labels`, replaced by the conformed ones), then stage 7 for the conformed joints where
+// `weights` asks for them. Returns the milliseconds the conformance itself took.
+double conform_rig_result(const RawMesh& mesh, RigParams params, bool weights,
+                          RigTemplate rig_template, const std::filesystem::path& mesh_file,
+                          RigResult& result, JointLabels& labels);
 SkinningMethod take_skinning_method(ArgumentCursor& cursor);  // --method lbs|dqs
 OrbitCamera::View take_view(ArgumentCursor& cursor);          // --view front|right|top
 unsigned take_threads(ArgumentCursor& cursor);                // --threads N (0: all)
@@ -137,7 +151,8 @@ struct RigFilePaths {
   std::filesystem::path skeleton, weights;
 };
 RigFilePaths write_rig_files(const std::filesystem::path& dir, const std::string& stem,
-                             const Skeleton& skeleton, const SkinWeights& weights);
+                             const Skeleton& skeleton, const SkinWeights& weights,
+                             const JointLabels* labels = nullptr);
 
 // Renames the joints as the preset (`--names`) does; gives back (old, new) per joint for the
 // clips' tracks.

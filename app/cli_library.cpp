@@ -68,6 +68,7 @@ struct ProjectNewArgs {
   std::filesystem::path input, output;
   std::optional<std::filesystem::path> skel, weights_file, anim;
   std::optional<UpAxis> up;
+  std::optional<RigTemplate> rig_template;
   bool rig = false;
   unsigned threads = 0;
 };
@@ -75,16 +76,31 @@ struct ProjectNewArgs {
 int run_project_new(const ProjectNewArgs& a, std::ostream& out) {
   Project project = project_from_mesh(a.input);
   project.up_axis = a.up;
+  project.rig_template = a.rig_template;
   MeshWarnings warnings;
-  const RawMesh mesh = read_raw_mesh(a.input, warnings);
+  ImportedScene scene = read_mesh_file(a.input, warnings);
+  const RawMesh& mesh = scene.mesh;
+  const UpAxis up = choose_up_axis(scene, a.up).axis;
   if (a.rig) {
     RigParams params;
     params.threads = a.threads;
-    const RigResult result = run_rig_job(RigJob{&mesh, params}, a.input);
+    params.skin_weights = !a.rig_template;  // with a template, for the conformed joints only
+    RigResult result = run_rig_job(RigJob{&mesh, params}, a.input);
+    if (a.rig_template) {
+      JointLabels labels = label_joints(result.skeleton, {up_vector(up), false});
+      conform_rig_result(mesh, params, true, *a.rig_template, a.input, result, labels);
+    }
     project.skeleton = result.skeleton;
     project.weights = result.weights;
   } else if (a.skel) {
     RigFiles rig = read_rig_files(*a.skel, *a.weights_file, a.input, mesh.positions.size());
+    if (a.rig_template) {
+      const JointLabels labels = label_joints(rig.skeleton, {up_vector(up), false});
+      ConformedSkeleton conformed =
+          conform_for_command(rig.skeleton, labels, *a.rig_template, a.input);
+      rig.weights = carry_skin_weights(rig.weights, conformed);
+      rig.skeleton = std::move(conformed.skeleton);
+    }
     project.skeleton = std::move(rig.skeleton);
     project.weights = std::move(rig.weights);
   }
@@ -121,6 +137,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       output = cursor.value_of(arg);
     } else if (arg == "--rig") {
       a.rig = true;
+    } else if (arg == "--template" && action == "new") {
+      a.rig_template = take_rig_template(cursor);
     } else if (arg == "--threads") {
       a.threads = take_threads(cursor);
     } else if (arg == "--skel") {
@@ -145,6 +163,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   if (!output) throw UsageError("project new needs -o NAME.a3dproj");
   if (!is_project_path(*output)) throw UsageError("-o must name a folder ending in .a3dproj");
   if (a.rig && a.skel) throw UsageError("--rig and --skel both give a skeleton: choose one");
+  if (a.rig_template && !a.rig && !a.skel)
+    throw UsageError("--template needs a rig: --rig, or --skel and --weights");
   if (a.skel.has_value() != a.weights_file.has_value())
     throw UsageError("--skel and --weights go together");
   a.input = *input;
@@ -197,7 +217,8 @@ struct LibraryArgs {
   bool json = false, add_computed = false;
   std::size_t top = kDefaultMatchesShown;
   LibraryParams params;
-  RigParams rig_params;  // the pipeline's, where a command runs it
+  RigParams rig_params;                     // the pipeline's, where a command runs it
+  std::optional<RigTemplate> rig_template;  // library rig --template
 };
 
 LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::string& action) {
@@ -218,6 +239,8 @@ LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::
       a.out_dir = cursor.value_of(arg);
     } else if (arg == "--add") {
       a.add_computed = true;
+    } else if (arg == "--template" && action == "rig") {
+      a.rig_template = take_rig_template(cursor);
     } else if (arg == "-o") {
       a.picture = cursor.value_of(arg);
     } else if (arg == "--top") {
@@ -391,16 +414,37 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
   const LibraryMesh model = read_library_mesh(mesh_file, err);
   SkeletonLibraryStore store = open_library(a.library_file);
   const std::vector<LibraryEntry> entries = store.load_entries();
-  const LibraryRigJob job{&model.mesh, &entries, a.params, a.rig_params};
+  RigParams rig_params = a.rig_params;
+  if (a.rig_template) rig_params.skin_weights = false;  // computed for the conformed joints
+  const LibraryRigJob job{&model.mesh, &entries, a.params, rig_params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw bad_input(mesh_file.string() + ": " + problem);
-  const LibraryRigResult result = run_rig_job(job, mesh_file);
-  const auto [skeleton_file, weights_file] =
-      write_rig_files(*a.out_dir, mesh_file.stem().string(), result.skeleton, result.weights);
+  LibraryRigResult result = run_rig_job(job, mesh_file);
   std::optional<std::int64_t> added;
+  // The library keeps our own skeletons: what it stores is the one before any template.
   if (a.add_computed && result.computed)
     added = add_to_library(store, mesh_file.stem().string(), mesh_file, result.descriptor,
                            result.skeleton, model);
+  std::optional<JointLabels> conformed_labels;
+  if (a.rig_template) {
+    const Stopwatch conforming;
+    const JointLabels labels = label_joints(result.skeleton, {up_vector(model.up), false});
+    ConformedSkeleton conformed =
+        conform_for_command(result.skeleton, labels, *a.rig_template, mesh_file);
+    result.skeleton = std::move(conformed.skeleton);
+    conformed_labels = std::move(conformed.labels);
+    if (a.rig_params.skin_weights) {
+      const BodySolid body = voxelize_for_rig(model.mesh, a.rig_params);
+      SkinWeightsParams weights = a.rig_params.weights;
+      weights.threads = a.rig_params.threads;
+      result.weights = bind_skin(model.mesh, body, body.solid, result.skeleton, weights, {},
+                                 &result.weights_report);
+    }
+    result.total_ms += conforming.elapsed_ms();
+  }
+  const auto [skeleton_file, weights_file] =
+      write_rig_files(*a.out_dir, mesh_file.stem().string(), result.skeleton, result.weights,
+                      conformed_labels ? &*conformed_labels : nullptr);
   if (a.json) {
     nlohmann::ordered_json doc = {
         {"file", mesh_file.string()},
@@ -412,6 +456,8 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
         {"skeleton", skeleton_file.string()},
         {"weights", result.weights.vertices.empty() ? "" : weights_file.string()},
         {"joints", result.skeleton.joints.size()},
+        {"template", a.rig_template ? nlohmann::ordered_json(rig_template_name(*a.rig_template))
+                                    : nlohmann::ordered_json()},
         {"match_ms", result.match_ms},
         {"total_ms", result.total_ms},
     };

@@ -146,6 +146,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   RigParams params;
   std::optional<UpAxis> up;
   std::string names = "generic";
+  bool names_given = false;
+  std::optional<RigTemplate> rig_template;
   bool flip_sides = false;
   ArgumentCursor cursor(args, 1, "rig");
   while (!cursor.done()) {
@@ -156,6 +158,9 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       up = take_up_axis(cursor);
     } else if (arg == "--names") {
       names = take_joint_names(cursor);
+      names_given = true;
+    } else if (arg == "--template") {
+      rig_template = take_rig_template(cursor);
     } else if (arg == "--flip-sides") {
       flip_sides = true;
     } else if (arg == "--out") {
@@ -191,9 +196,13 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
   }
   if (!file) throw UsageError("rig needs a MESH");
+  refuse_template_with_names(rig_template, names_given);
 
   const ImportedScene scene = read_command_scene(*file, err);
   const RawMesh* mesh = &scene.mesh;
+  // With a template the weights are computed once, for the conformed joints.
+  const bool weights_wanted = params.skin_weights;
+  if (rig_template) params.skin_weights = false;
   const RigJob job{mesh, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw UsageError("rig: " + problem);
@@ -206,15 +215,27 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   // What each joint is, from the shape standing on its up axis; the names the preset gives.
   const UpAxisChoice up_axis = choose_up_axis(scene, up);
-  const JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
-  rename_joints(result.skeleton, labels, names);
+  JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
+  double template_ms = 0.0;
+  if (rig_template) {
+    template_ms =
+        conform_rig_result(*mesh, params, weights_wanted, *rig_template, *file, result, labels);
+    params.skin_weights = weights_wanted;
+  } else {
+    rename_joints(result.skeleton, labels, names);
+  }
 
   const auto [skeleton_file, weights_file] =
-      write_rig_files(out_dir, file->stem().string(), result.skeleton, result.weights);
+      write_rig_files(out_dir, file->stem().string(), result.skeleton, result.weights,
+                      rig_template ? &labels : nullptr);
   if (json) {
     nlohmann::ordered_json report = rig_report_json(*mesh, params, result);
     report["up_axis"] = up_axis_json(up_axis);
-    add_labels_json(report, labels, names);
+    add_labels_json(report, labels, rig_template ? rig_template_name(*rig_template) : names);
+    if (rig_template) {
+      report["template"] = rig_template_name(*rig_template);
+      report["timings_ms"]["template"] = template_ms;
+    }
     out << report.dump(2) << '\n';
   } else {
     out << skeleton_file.string() << ": " << result.skeleton.joints.size() << " joints, "

@@ -113,6 +113,8 @@ std::vector<int> main_children(const Skeleton& skeleton) {
 }
 
 std::vector<glm::dquat> joint_rest_rotations(const Skeleton& skeleton) {
+  if (!skeleton.joints.empty() && skeleton.rest_rotations.size() == skeleton.joints.size())
+    return skeleton.rest_rotations;
   const std::vector<int> main = main_children(skeleton);
   std::vector<glm::dquat> rests(skeleton.joints.size(), glm::dquat(1.0, 0.0, 0.0, 0.0));
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
@@ -164,8 +166,11 @@ GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* repor
           "glTF export: the weights are for " + std::to_string(input.weights->vertices.size()) +
           " vertices, the mesh has " + std::to_string(mesh.positions.size()));
     Skeleton skeleton = *input.skeleton;
-    if (input.z_up)
+    if (input.z_up) {
       for (Joint& joint : skeleton.joints) joint.position = z_up_to_y_up(joint.position);
+      const glm::dquat turn = glm::angleAxis(-glm::half_pi<double>(), glm::dvec3(1.0, 0.0, 0.0));
+      for (glm::dquat& rest : skeleton.rest_rotations) rest = glm::normalize(turn * rest);
+    }
     const NodeFrames frames(skeleton, joint_rest_rotations(skeleton));
     const int joint_count = int(skeleton.joints.size());
     for (int j = 0; j < joint_count; ++j) {

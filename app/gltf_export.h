@@ -10,6 +10,10 @@
 // bone, composed with the parent's Q, so rolls follow the chain instead of flipping. A joint
 // with no child, or whose main child sits on it, keeps its parent's Q (identity for a root).
 //
+// A skeleton conformed to an engine template (skeleton/rig_template.h) brings its own Q_j
+// (Skeleton::rest_rotations: the template's bone axis along the bone, its hinge axis the same
+// on both sides), and those are written instead.
+//
 // With B_j = T(p_j) Q_j the rest frame (p_j the rest position) and our skinning transform
 //   S_j = S_parent T(p_j) T(t_j) R_j Sc_j T(-p_j)     (animation/pose.h),
 // a node whose global transform is N_j = S_j B_j skins exactly as we do, since glTF skins by
@@ -68,7 +72,8 @@ struct GltfExportReport {
 // Per joint, its main child (the child with the largest subtree, ties to the farthest), or -1.
 std::vector<int> main_children(const Skeleton& skeleton);
 
-// Per joint, its rest rotation Q_j in the mesh's frame (see above).
+// Per joint, its rest rotation Q_j in the mesh's frame (see above): the skeleton's own
+// rest_rotations where it has one per joint.
 std::vector<glm::dquat> joint_rest_rotations(const Skeleton& skeleton);
 
 // (x, y, z) -> (x, z, -y) (up_axis.h's y_up_from) and the same turn on transforms: what

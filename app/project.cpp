@@ -135,6 +135,12 @@ ProjectManifest manifest_from_json(const nlohmann::json& m) {
     layout.up_axis = parse_up_axis(m.at("up_axis").get<std::string>());
     if (!layout.up_axis) throw ProjectError("up_axis must be \"y\" or \"z\"");
   }
+  if (m.contains("template")) {
+    layout.rig_template = parse_rig_template(m.at("template").get<std::string>());
+    if (!layout.rig_template)
+      throw ProjectError(
+          "template must be \"mixamo\", \"unreal\", \"unity\", \"vrm\" or \"rigify\"");
+  }
   // Names are plain file names inside the package: a manifest cannot point elsewhere.
   auto plain = [](const std::string& name) {
     return name.empty() || (name.find('/') == std::string::npos && name != "." && name != "..");
@@ -279,6 +285,7 @@ void save_project(const std::filesystem::path& package, const Project& project) 
                           {"pitch", c.pitch}};
   }
   if (project.up_axis) manifest["up_axis"] = up_axis_name(*project.up_axis);
+  if (project.rig_template) manifest["template"] = rig_template_name(*project.rig_template);
   // The switch: before this rename the previous save is the package, after it this one.
   write_file_atomically(package / kManifest, manifest.dump(2) + "\n");
 
@@ -352,6 +359,7 @@ LoadedProject load_project(const std::filesystem::path& package) {
   if (layout.render) project.render = *layout.render;
   project.camera = layout.camera;
   project.up_axis = layout.up_axis;
+  project.rig_template = layout.rig_template;
   return loaded;
 }
 

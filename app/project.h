@@ -23,6 +23,7 @@
 #include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 #include "engine/video_encoder.h"
+#include "skeleton/rig_template.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
 
@@ -62,6 +63,9 @@ struct Project {
   std::optional<CameraPose> camera;  // in the view's Y-up frame (after the up axis's turn)
   // The up axis the user chose (View > Up Axis, --up); none: the file's, or the shape's guess.
   std::optional<UpAxis> up_axis;
+  // The engine template the rig is conformed to (the Pipeline panel's, `--template`); none:
+  // our own skeleton. Saved as the manifest's `template`; packages without it open as none.
+  std::optional<RigTemplate> rig_template;
 };
 
 class ProjectError : public Error {
@@ -79,6 +83,7 @@ struct ProjectManifest {
   std::optional<RenderSettings> render;
   std::optional<CameraPose> camera;
   std::optional<UpAxis> up_axis;
+  std::optional<RigTemplate> rig_template;
 };
 
 // Reads a manifest's text; `file` names it in messages. Anything malformed (not JSON, another

@@ -155,6 +155,21 @@ std::string RigJob::Validate() const {
   return {};
 }
 
+void bind_rig_weights(const RawMesh& mesh, const RigParams& params, RigResult& result,
+                      const Progress& progress) {
+  if (result.skeleton.bone_count() == 0) return;
+  const int weights_resolution =
+      params.resolution > 0 ? params.resolution
+                            : body_resolution(result.body, params.weights_voxels_per_radius);
+  if (weights_resolution != result.body.resolution && result.weights_solid.inside.empty())
+    result.weights_solid =
+        voxelize_body(result.body, weights_resolution, progress.sub(0.0f, 0.2f), params.threads);
+  SkinWeightsParams weights = params.weights;
+  weights.threads = params.threads;
+  result.weights = bind_skin(mesh, result.body, result.binding_solid(), result.skeleton, weights,
+                             progress.sub(0.2f, 1.0f), &result.weights_report, &result.part_joints);
+}
+
 RigResult RigJob::Run(const Progress& progress) const {
   const std::string problem = Validate();
   if (!problem.empty()) throw std::invalid_argument(problem);
@@ -253,18 +268,7 @@ RigResult RigJob::Run(const Progress& progress) const {
   finish(RigStage::kHierarchy, stage);
 
   stage = begin_stage(RigStage::kWeights);
-  if (params.skin_weights && result.skeleton.bone_count() > 0) {
-    const int weights_resolution =
-        params.resolution > 0 ? params.resolution
-                              : body_resolution(result.body, params.weights_voxels_per_radius);
-    if (weights_resolution != result.body.resolution)
-      result.weights_solid =
-          voxelize_body(result.body, weights_resolution, stage.sub(0.0f, 0.2f), params.threads);
-    SkinWeightsParams weights = params.weights;
-    weights.threads = params.threads;
-    result.weights = bind_skin(*mesh, result.body, result.binding_solid(), result.skeleton, weights,
-                               stage.sub(0.2f, 1.0f), &result.weights_report, &result.part_joints);
-  }
+  if (params.skin_weights) bind_rig_weights(*mesh, params, result, stage);
   finish(RigStage::kWeights, stage);
 
   result.total_ms = total.elapsed_ms();

@@ -149,6 +149,12 @@ SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVox
                       const Progress& progress = {}, SkinWeightsReport* report = nullptr,
                       std::vector<int>* part_joints = nullptr);
 
+// Stage 7 on `result` as it stands: after the skeleton was changed (conformed to an engine
+// template, rig_template.h), the weights are computed for its joints through the rig's own
+// body, voxelized again at the weights' grid where that differs (kept in weights_solid).
+void bind_rig_weights(const RawMesh& mesh, const RigParams& params, RigResult& result,
+                      const Progress& progress = {});
+
 struct RigJob {
   const RawMesh* mesh = nullptr;
   RigParams params;
