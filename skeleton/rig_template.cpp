@@ -621,16 +621,40 @@ ConformedSkeleton conform_to_template(const Skeleton& skeleton, const JointLabel
     const BodySide side = s == 0 ? BodySide::kLeft : BodySide::kRight;
     const char* side_name = s == 0 ? "left" : "right";
     SidePoints& p = sides[std::size_t(s)];
-    p.upper = closest(JointLabel::kUpperArm, side, pelvis);
-    p.hand = closest(JointLabel::kHand, side, p.upper);
-    if (p.upper < 0 || p.hand < 0)
+    // Along the limb from the pelvis, the first joint of each label; a limb too short for
+    // its top label (Homer's legs are shins and feet) starts at its first joint of that side.
+    auto along_limb = [&](int end, std::initializer_list<JointLabel> tops, JointLabel middle,
+                          int& top, int& mid) {
+      const std::vector<int> chain = tree.path(pelvis, end);
+      for (int j : chain)
+        if (top < 0 &&
+            std::find(tops.begin(), tops.end(), labels.labels[std::size_t(j)]) != tops.end())
+          top = j;
+      if (top < 0)
+        for (int j : chain)
+          if (j != pelvis && labels.sides[std::size_t(j)] == side &&
+              labels.labels[std::size_t(j)] != JointLabel::kClavicle) {
+            top = j;
+            break;
+          }
+      bool after = false;
+      for (int j : chain) {
+        if (after && j != end && labels.labels[std::size_t(j)] == middle) {
+          mid = j;
+          break;
+        }
+        after = after || j == top;
+      }
+    };
+    p.hand = closest(JointLabel::kHand, side, pelvis);
+    if (p.hand >= 0)
+      along_limb(p.hand, {JointLabel::kUpperArm}, JointLabel::kForearm, p.upper, p.forearm);
+    if (p.upper < 0 || p.hand < 0 || p.upper == p.hand)
       fail(std::string("its labels have no ") + side_name + " arm (an upper arm and a hand)");
-    p.forearm = closest(JointLabel::kForearm, side, p.upper);
-    p.thigh = closest(JointLabel::kThigh, side, pelvis);
-    p.foot = closest(JointLabel::kFoot, side, p.thigh);
-    if (p.thigh < 0 || p.foot < 0)
+    p.foot = closest(JointLabel::kFoot, side, pelvis);
+    if (p.foot >= 0) along_limb(p.foot, {JointLabel::kThigh}, JointLabel::kShin, p.thigh, p.shin);
+    if (p.thigh < 0 || p.foot < 0 || p.thigh == p.foot)
       fail(std::string("its labels have no ") + side_name + " leg (a thigh and a foot)");
-    p.shin = closest(JointLabel::kShin, side, p.thigh);
   }
 
   // The chest: where the arms leave the spine.

@@ -24,3 +24,6 @@ a3d_add_unit_test(skeleton_artist_models_test SOURCES artist_models_test.cpp
   LIBS a3d_artist_models a3d_skeleton)
 # Joint labels (pelvis, arms, legs, head, tail, sides) and naming presets on real characters.
 a3d_add_unit_test(skeleton_joint_labels_test SOURCES joint_labels_test.cpp LIBS a3d_skeleton)
+# Engine templates: the tables of docs/formats.md, conformed bipeds (hand-made with fingers,
+# and the test data's), their bone roll, the refusals, and .skel version 2.
+a3d_add_unit_test(skeleton_rig_template_test SOURCES rig_template_test.cpp LIBS a3d_skeleton)
