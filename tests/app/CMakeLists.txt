@@ -354,6 +354,43 @@ if(ANIMATE3D_GUI)
                        gltf_blender_deforms_man_turned_z_up_as_we_do
     PROPERTIES TIMEOUT 180 LABELS gltf)
 
+  # Engine templates (docs/formats.md, "Engine templates"): a conformed rig passes the
+  # validator on every template (man.off), and on the other bipeds of the test data (the CGAL
+  # armadillo and dino, assimp's BCN_Epileptic.X and human.zae) for the Y-along Mixamo and the
+  # X-along Unreal convention; Blender imports the template's bone names and deforms as we do.
+  set(template_validator_tests "")
+  foreach(template mixamo unreal unity vrm rigify)
+    list(APPEND template_validator_tests "man.off:${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off:${template}")
+  endforeach()
+  foreach(template mixamo unreal)
+    foreach(biped "armadillo.off:${ANIMATE3D_TEST_DATA_DIR}/meshes/armadillo.off"
+                  "dino.off:${ANIMATE3D_TEST_DATA_DIR}/meshes/dino.off"
+                  "BCN_Epileptic.X:${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X"
+                  "human.zae:${ANIMATE3D_ASSIMP_MODELS}/Collada/human.zae")
+      list(APPEND template_validator_tests "${biped}:${template}")
+    endforeach()
+  endforeach()
+  foreach(entry ${template_validator_tests})
+    string(REPLACE ":" ";" fields "${entry}")
+    list(GET fields 0 label)
+    list(GET fields 1 file)
+    list(GET fields 2 template)
+    string(REGEX REPLACE "\\.[^.]*$" "" label "${label}")
+    add_test(NAME gltf_validator_accepts_${label}_conformed_to_${template}
+      COMMAND ${gltf_check} validate "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+              "${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js" "${file}")
+    set_tests_properties(gltf_validator_accepts_${label}_conformed_to_${template} PROPERTIES
+      ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR};A3D_EXPORT_TEMPLATE=${template}"
+      TIMEOUT 120 LABELS gltf)
+  endforeach()
+  foreach(template mixamo unreal rigify)
+    add_test(NAME gltf_blender_deforms_man_conformed_to_${template}_as_we_do
+      COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+              "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+    set_tests_properties(gltf_blender_deforms_man_conformed_to_${template}_as_we_do PROPERTIES
+      ENVIRONMENT "A3D_EXPORT_TEMPLATE=${template}" TIMEOUT 180 LABELS gltf)
+  endforeach()
+
   # BVH export read by Blender 3.4's BVH importer (docs/formats.md, "BVH"): one bone per joint,
   # the action over the file's frames, the bone heads where `anim joints` puts our joints.
   # man.off rigged with a clip that turns, moves and scales (position channels below the

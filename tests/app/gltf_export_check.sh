@@ -11,12 +11,13 @@
 set -eu
 mode="$1"; out="$2"; animate3d="$3"; make_clip="$4"; checker="$5"; mesh="$6"
 name=$(basename "$mesh"); name="${name%.*}"
-dir="$out/$name-$mode-up-${A3D_EXPORT_UP:-y}"
+dir="$out/$name-$mode-up-${A3D_EXPORT_UP:-y}${A3D_EXPORT_TEMPLATE:+-$A3D_EXPORT_TEMPLATE}"
 rm -rf "$dir"; mkdir -p "$dir"
 if [ $# -ge 9 ]; then
   skel="$7"; weights="$8"; clip="$9"
 else
-  "$animate3d" rig "$mesh" --out "$dir" > /dev/null
+  # A3D_EXPORT_TEMPLATE=T rigs with --template T (an engine template's bones and bone roll).
+  "$animate3d" rig "$mesh" --out "$dir" ${A3D_EXPORT_TEMPLATE:+--template "$A3D_EXPORT_TEMPLATE"} > /dev/null
   skel="$dir/$name.skel"; weights="$dir/$name.weights"; clip="$dir/$name-clip.a3d"
   "$make_clip" "$skel" "$clip" --frames 24
 fi

@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "animation/pose.h"
 #include "app/cli.h"
+#include "app/project.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
@@ -14,8 +15,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -93,6 +96,154 @@ RawMesh one_triangle_per_joint(const Skeleton& skeleton, SkinWeights& weights) {
     }
   }
   return mesh;
+}
+
+// The exported glTF's node tree, posed: each node's rest transform from the file, with the
+// rotations in `keyed` (by node name) put in place of its rest rotation, as a player applies
+// a clip's rotation channels. Global positions by node name.
+std::map<std::string, glm::dvec3> posed_node_positions(
+    const nlohmann::json& doc, const std::map<std::string, glm::dquat>& keyed) {
+  const auto& nodes = doc.at("nodes");
+  std::vector<int> parent(nodes.size(), -1);
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].contains("children"))
+      for (const auto& child : nodes[i].at("children")) parent[child.get<std::size_t>()] = int(i);
+  std::vector<glm::dmat4> global(nodes.size());
+  std::vector<char> done(nodes.size(), 0);
+  std::function<glm::dmat4(std::size_t)> solve = [&](std::size_t i) -> glm::dmat4 {
+    if (done[i]) return global[i];
+    const auto& node = nodes[i];
+    glm::dvec3 t(0.0), sc(1.0);
+    glm::dquat r(1.0, 0.0, 0.0, 0.0);
+    if (node.contains("translation"))
+      for (int k = 0; k < 3; ++k) t[k] = node.at("translation").at(std::size_t(k)).get<double>();
+    if (node.contains("rotation")) {
+      const auto& q = node.at("rotation");
+      r = glm::dquat(q.at(3).get<double>(), q.at(0).get<double>(), q.at(1).get<double>(),
+                     q.at(2).get<double>());
+    }
+    const std::string name = node.value("name", "");
+    if (const auto it = keyed.find(name); it != keyed.end()) r = it->second;
+    const glm::dmat4 local = trs(t, r, sc);
+    global[i] = parent[i] >= 0 ? solve(std::size_t(parent[i])) * local : local;
+    done[i] = 1;
+    return global[i];
+  };
+  std::map<std::string, glm::dvec3> positions;
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    positions[nodes[i].value("name", "")] = glm::dvec3(solve(i)[3]);
+  return positions;
+}
+
+TEST_CASE("a clip keyed on a template's bone names turns both forearms so the hands go forward") {
+  const test::ScratchDir dir;
+  const std::string mesh = test::test_mesh("man.off").string();
+  struct Forearms {
+    const char* left_fore;
+    const char* left_hand;
+    const char* right_fore;
+    const char* right_hand;
+  };
+  const std::map<std::string, Forearms> forearms = {
+      {"mixamo",
+       {"mixamorig:LeftForeArm", "mixamorig:LeftHand", "mixamorig:RightForeArm",
+        "mixamorig:RightHand"}},
+      {"unreal", {"lowerarm_l", "hand_l", "lowerarm_r", "hand_r"}},
+      {"unity", {"LeftLowerArm", "LeftHand", "RightLowerArm", "RightHand"}},
+      {"vrm", {"leftLowerArm", "leftHand", "rightLowerArm", "rightHand"}},
+      {"rigify", {"DEF-forearm.L", "DEF-hand.L", "DEF-forearm.R", "DEF-hand.R"}},
+  };
+  for (const auto& [name, bones] : forearms) {
+    CAPTURE(name);
+    const auto out = dir / name;
+    std::ostringstream rig_out, err;
+    REQUIRE(std::get<int>(
+                run_command_line({"rig", mesh, "--template", name, "--out", out.string(), "--json"},
+                                 rig_out, err)) == kExitOk);
+    const auto report = nlohmann::json::parse(rig_out.str());
+    CHECK(report.at("template") == name);
+    const auto& f = report.at("labels").at("forward");
+    const glm::dvec3 forward(f.at(0).get<double>(), f.at(1).get<double>(), f.at(2).get<double>());
+    const std::string gltf = (out / "man.gltf").string();
+    std::ostringstream export_out;
+    REQUIRE(
+        std::get<int>(run_command_line({"export", mesh, "--skel", (out / "man.skel").string(),
+                                        "--weights", (out / "man.weights").string(), "-o", gltf},
+                                       export_out, err)) == kExitOk);
+    const auto doc = nlohmann::json::parse(read_file(gltf));
+    // The clip: each forearm's rest rotation, then 90 degrees about the template's hinge.
+    const bool unreal = name == "unreal";
+    const glm::dquat turn =
+        glm::angleAxis(glm::half_pi<double>(), unreal ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0));
+    std::map<std::string, glm::dquat> keyed;
+    for (const auto& node : doc.at("nodes")) {
+      const std::string node_name = node.value("name", "");
+      if (node_name != bones.left_fore && node_name != bones.right_fore) continue;
+      const auto& q = node.at("rotation");
+      keyed[node_name] = glm::dquat(q.at(3).get<double>(), q.at(0).get<double>(),
+                                    q.at(1).get<double>(), q.at(2).get<double>()) *
+                         turn;
+    }
+    REQUIRE(keyed.size() == 2);
+    const auto rest = posed_node_positions(doc, {});
+    const auto posed = posed_node_positions(doc, keyed);
+    for (const auto& [fore, hand] : {std::pair{bones.left_fore, bones.left_hand},
+                                     std::pair{bones.right_fore, bones.right_hand}}) {
+      CAPTURE(std::string(hand));
+      REQUIRE(posed.count(hand) == 1);
+      const glm::dvec3 before = glm::normalize(rest.at(hand) - rest.at(fore));
+      const glm::dvec3 after = glm::normalize(posed.at(hand) - rest.at(fore));
+      // man.off's forearms lie across his facing: the turned forearm points forward, and the
+      // hand moved forward (a wrong roll sends it up, down or back).
+      CHECK(std::abs(glm::dot(before, forward)) < 0.5);
+      CHECK(glm::dot(after, forward) > 0.85);
+      CHECK(glm::dot(posed.at(hand) - rest.at(hand), forward) > 0.0);
+    }
+  }
+}
+
+TEST_CASE("--template: not with --names, refused for a quadruped, saved with the project") {
+  const test::ScratchDir dir;
+  auto run = [](std::vector<std::string> args, std::string* err_text = nullptr) {
+    std::ostringstream out, err;
+    const int code = std::get<int>(run_command_line(args, out, err));
+    if (err_text) *err_text = err.str();
+    return code;
+  };
+  const std::string man = test::test_mesh("man.off").string();
+  std::string err;
+  CHECK(run({"rig", man, "--template", "mixamo", "--names", "labels", "--out", dir.path().string()},
+            &err) == kExitUsage);
+  CHECK(err.find("--names") != std::string::npos);
+  CHECK(run({"rig", man, "--template", "maya", "--out", dir.path().string()}, &err) == kExitUsage);
+  const std::string cow = test::test_mesh("cow.off").string();
+  CHECK(run({"rig", cow, "--template", "mixamo", "--no-weights", "--out", dir.path().string()},
+            &err) == kExitBadInput);
+  CHECK(err.find("cow.off") != std::string::npos);
+  CHECK(err.find("plan is quadruped") != std::string::npos);
+  const std::string project = (dir / "man.a3dproj").string();
+  REQUIRE(run({"project", "new", man, "--rig", "--template", "vrm", "-o", project}) == kExitOk);
+  const auto manifest = nlohmann::json::parse(read_file(dir / "man.a3dproj" / "manifest.json"));
+  CHECK(manifest.at("template") == "vrm");
+  const LoadedProject loaded = load_project(project);
+  CHECK(loaded.project.rig_template == RigTemplate::kVrm);
+  REQUIRE(loaded.project.skeleton.has_value());
+  CHECK(loaded.project.skeleton->find("leftLowerArm") >= 0);
+  CHECK(loaded.project.skeleton->rest_rotations.size() == loaded.project.skeleton->joints.size());
+  // Its export keeps the template's names; --template on export conforms a plain rig too.
+  CHECK(run({"export", project, "-o", (dir / "vrm.glb").string()}) == kExitOk);
+  MeshWarnings warnings;
+  const FileSkeleton read = read_scene(dir / "vrm.glb", warnings).skeleton;
+  CHECK(std::find(read.names.begin(), read.names.end(), "rightUpperLeg") != read.names.end());
+  REQUIRE(run({"rig", man, "--out", dir.path().string()}) == kExitOk);
+  CHECK(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
+             (dir / "man.weights").string(), "--template", "unreal", "-o",
+             (dir / "unreal.glb").string()}) == kExitOk);
+  const FileSkeleton unreal = read_scene(dir / "unreal.glb", warnings).skeleton;
+  CHECK(std::find(unreal.names.begin(), unreal.names.end(), "spine_05") != unreal.names.end());
+  CHECK(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
+             (dir / "man.weights").string(), "--template", "unreal", "--names", "mixamo", "-o",
+             (dir / "x.glb").string()}) == kExitUsage);
 }
 
 }  // namespace
