@@ -24,6 +24,7 @@
 #include "skeleton/joint_labels.h"
 #include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
+#include "skeleton/rig_template.h"
 
 #include <array>
 #include <atomic>
@@ -127,7 +128,8 @@ struct RigTask {
   std::shared_ptr<Shared> shared;
   int document_revision = -1;  // the document it rigs; a result for another one is dropped
   RigParams params;
-  Stopwatch started;  // since the rig was asked for: what the user waited
+  std::optional<RigTemplate> rig_template;  // what it conforms to
+  Stopwatch started;                        // since the rig was asked for: what the user waited
 };
 
 // Skin weights computed again after a rig edit, on their own worker thread (voxelizing the
@@ -171,6 +173,9 @@ struct AppState {
   int rig_revision = 0;       // bumped when the document's rig or the selection changes
 
   RigParams rig_params;  // what the pipeline panel edits
+  // The Pipeline panel's Template: the next rig is conformed to it (none: our own skeleton).
+  // Saved with the project.
+  std::optional<RigTemplate> rig_template;
   RigTask rig_task;
   int selected_joint = -1;
   SkeletonOverlayStyle skeleton_style;

@@ -274,9 +274,19 @@ FrameDemand frame_demand(const AppState& state, bool unattended) {
 namespace {
 
 // The pipeline on the rig worker's thread: its result, progress and failure go to `shared`.
-void run_rig_job(RigTask::Shared& shared, const RawMesh& mesh, const RigParams& params,
-                 const std::atomic<bool>& cancel) {
+// With a template, the skeleton is labelled and conformed after the hierarchy, and the
+// weights stage runs for the conformed joints.
+struct RigTemplateRequest {
+  std::optional<RigTemplate> rig_template;
+  glm::dvec3 up{0.0, 1.0, 0.0};
+  bool flip_sides = false;
+};
+
+void run_rig_job(RigTask::Shared& shared, const RawMesh& mesh, RigParams params,
+                 const RigTemplateRequest& request, const std::atomic<bool>& cancel) {
   try {
+    const bool weights = params.skin_weights;
+    if (request.rig_template) params.skin_weights = false;
     const RigJob job{&mesh, params};
     Progress progress;
     progress.cancel_requested = &cancel;
@@ -287,6 +297,24 @@ void run_rig_job(RigTask::Shared& shared, const RawMesh& mesh, const RigParams& 
       shared.progress[std::size_t(at.stage)].store(at.fraction, std::memory_order_relaxed);
     };
     shared.result = job.Run(progress);
+    if (request.rig_template) {
+      RigResult& result = *shared.result;
+      const Stopwatch conforming;
+      const JointLabels labels = label_joints(result.skeleton, {request.up, request.flip_sides});
+      result.skeleton =
+          conform_to_template(result.skeleton, labels, *request.rig_template).skeleton;
+      if (weights) {
+        params.skin_weights = true;
+        Progress weights_progress;
+        weights_progress.cancel_requested = &cancel;
+        weights_progress.on_update = [&shared](float fraction) {
+          shared.progress[std::size_t(RigStage::kWeights)].store(fraction,
+                                                                 std::memory_order_relaxed);
+        };
+        bind_rig_weights(mesh, params, result, weights_progress);
+      }
+      result.total_ms += conforming.elapsed_ms();
+    }
   } catch (const Cancelled&) {
     shared.cancelled = true;
   } catch (const std::exception& error) {
@@ -314,8 +342,11 @@ void install_pipeline_rig(AppState& state, RigTask& task, RigTask::Shared& share
   state.log.info(state.document->mesh.file.filename().string() + ": " +
                  std::to_string(rig.skeleton.joints.size()) + " joints, " +
                  std::to_string(rig.skeleton.bone_count()) + " bones from " +
-                 std::to_string(rig.thinned.points.size()) + " skeleton points in " +
-                 std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
+                 std::to_string(rig.thinned.points.size()) + " skeleton points" +
+                 (task.rig_template ? std::string(", conformed to the ") +
+                                          rig_template_name(*task.rig_template) + " template,"
+                                    : std::string()) +
+                 " in " + std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
                  std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
   state.document->rig = std::move(shared.result);
   state.document->rig_params = task.params;
@@ -343,11 +374,14 @@ void start_rig(AppState& state) {
   task.shared = std::make_shared<RigTask::Shared>();
   task.document_revision = state.document_revision;
   task.params = state.rig_params;
+  task.rig_template = state.rig_template;
   task.started.restart();
+  const RigTemplateRequest request{state.rig_template, up_vector(state.document->up_axis.axis),
+                                   state.joint_labels.flip_sides};
   // The worker gets its own copy of the mesh: the user may open another file meanwhile.
   task.worker.start([shared = task.shared, mesh = state.document->mesh.raw,
-                     params = state.rig_params](const std::atomic<bool>& cancel) {
-    run_rig_job(*shared, mesh, params, cancel);
+                     params = state.rig_params, request](const std::atomic<bool>& cancel) {
+    run_rig_job(*shared, mesh, params, request, cancel);
   });
   log_rig_start(state);
 }

@@ -25,6 +25,28 @@ void report_row(const char* name, std::size_t value, bool flag_nonzero = false) 
     ImGui::Text("%zu", value);
 }
 
+// The engine template the next rig conforms to (`--template`), saved with the project.
+void draw_template_choice(AppState& state, float width) {
+  static const char* const kTitles[] = {"Mixamo", "Unreal (Manny)", "Unity (Humanoid)", "VRM 1.0",
+                                        "Rigify"};
+  const char* current =
+      state.rig_template ? kTitles[std::size_t(*state.rig_template)] : "None: our own skeleton";
+  ImGui::SetNextItemWidth(width);
+  if (ImGui::BeginCombo("Template", current)) {
+    if (ImGui::Selectable("None: our own skeleton", !state.rig_template))
+      state.rig_template.reset();
+    for (RigTemplate id : rig_templates())
+      if (ImGui::Selectable(kTitles[std::size_t(id)], state.rig_template == id))
+        state.rig_template = id;
+    ImGui::EndCombo();
+  }
+  tooltip(
+      "Conform the rig to an engine's humanoid skeleton: its bones and hierarchy (spine "
+      "segments, clavicles, toes and the fingers found), its names and its bone roll, so its "
+      "animations and retargeters take the rig as it is. The weights are computed for its "
+      "joints. Needs a biped. Saved with the project.");
+}
+
 void draw_rig_controls(AppState& state) {
   RigParams& params = state.rig_params;
   const bool running = rig_running(state);
@@ -93,6 +115,7 @@ void draw_rig_controls(AppState& state) {
   tooltip(
       "Rounds of averaging each vertex's weights with its neighbours'. More rounds smooth the "
       "seams between bones; 0 keeps the raw distances.");
+  draw_template_choice(state, slider_width);
   ImGui::EndDisabled();
 
   if (!running) {

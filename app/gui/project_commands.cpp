@@ -80,6 +80,7 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
                          ? UpAxisChoice{*project.up_axis, "project", "saved with the project"}
                          : document.mesh.up_axis;
   state.camera.set_up_axis(document.up_axis.axis);
+  state.rig_template = project.rig_template;  // the Pipeline panel's choice, as saved
   document.file.project = std::filesystem::absolute(package).lexically_normal();
   if (document.file.project.filename().empty())  // "x.a3dproj/" names the folder too
     document.file.project = document.file.project.parent_path();
@@ -217,6 +218,7 @@ Project project_of_document(const AppState& state) {
   project.render = document.file.render;
   project.camera = state.camera.pose();
   project.up_axis = document.up_axis.axis;
+  project.rig_template = state.rig_template;
   return project;
 }
 

@@ -62,6 +62,7 @@ const std::map<std::string, Syntax>& commands() {
       {"hover-part", {1, 1, "w"}},
       {"up-axis", {1, 1, "w"}},
       {"name-joints", {1, 2, "ww"}},
+      {"template", {1, 1, "w"}},
       {"import-motion", {1, 1, "w"}},
       {"motion-source", {2, 2, "ww"}},
       {"apply-motion", {0, 0, ""}},
@@ -364,6 +365,17 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     return import.error;
   }
   if (command == "apply-motion") return ok(apply_motion_import(state));
+  if (command == "template") {  // template mixamo|unreal|unity|vrm|rigify|none: the panel's
+    if (args[0] == "none") {
+      state.rig_template.reset();
+      return {};
+    }
+    const std::optional<RigTemplate> id = parse_rig_template(args[0]);
+    if (!id)
+      return "'template' takes mixamo, unreal, unity, vrm, rigify or none, not '" + args[0] + "'";
+    state.rig_template = id;
+    return {};
+  }
   if (command == "name-joints") {  // name-joints generic|labels|mixamo [flip]
     if (args.size() == 2 && args[1] != "flip")
       return "'name-joints' takes flip after the preset, not '" + args[1] + "'";

@@ -201,6 +201,11 @@ if(ANIMATE3D_GUI)
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
   set_tests_properties(gui_script_names_joints_from_their_labels PROPERTIES
     PASS_REGULAR_EXPRESSION "exit code 0")
+  # The Pipeline panel's Template: the rig conformed to Mixamo's and then Unreal's skeleton.
+  add_test(NAME gui_script_rigs_to_an_engine_template
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-template.png && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/rig_template.txt' --size 1400x900 && $<TARGET_FILE:image_check> script-template.png${all_steps}")
+  set_tests_properties(gui_script_rigs_to_an_engine_template PROPERTIES
+    PASS_REGULAR_EXPRESSION "all steps: exit code 0")
   # File > Import Motion from a script: the CMU capture read, one row of the mapping changed,
   # applied and played on the rig the window made; paused before the screenshot so it shows
   # frame 700 however slowly a loaded machine draws (the 120 fps clip would walk out of view).
