@@ -416,16 +416,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       std::erase_if(clip.clip.tracks,
                     [&](const Track& track) { return conformed.skeleton.find(track.joint) < 0; });
     }
-    SkinWeights carried = carry_skin_weights(*weights, conformed);
-    try {
-      RigParams rig;
-      const BodySolid body = voxelize_for_rig(mesh, rig);
-      weights = bind_skin(mesh, body, body.solid, conformed.skeleton, rig.weights);
-    } catch (const RigError& error) {
-      err << "warning: " << input->string() << ": " << error.what()
-          << "; the weights are carried over from the rig instead\n";
-      weights = std::move(carried);
-    }
+    weights = weights_for_conformed(mesh, conformed, *weights, *input, err);
     skeleton = std::move(conformed.skeleton);
   } else if (skeleton && names != "generic") {
     // Engines' humanoid importers look for names they know: rename joints and clip tracks.

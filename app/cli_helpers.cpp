@@ -161,6 +161,22 @@ ConformedSkeleton conform_for_command(const Skeleton& skeleton, const JointLabel
   }
 }
 
+SkinWeights weights_for_conformed(const RawMesh& mesh, const ConformedSkeleton& conformed,
+                                  const SkinWeights& weights,
+                                  const std::filesystem::path& mesh_file, std::ostream& err) {
+  try {
+    const RigParams rig;
+    const BodySolid body = voxelize_for_rig(mesh, rig);
+    if (body.solid.inside_count > 0)
+      return bind_skin(mesh, body, body.solid, conformed.skeleton, rig.weights);
+  } catch (const RigError&) {
+  }
+  err << "warning: " << mesh_file.string()
+      << ": the mesh encloses no volume to compute the conformed rig's weights through; the "
+         "rig's own weights are carried over\n";
+  return carry_skin_weights(weights, conformed);
+}
+
 double conform_rig_result(const RawMesh& mesh, RigParams params, bool weights,
                           RigTemplate rig_template, const std::filesystem::path& mesh_file,
                           RigResult& result, JointLabels& labels) {

@@ -96,6 +96,12 @@ void refuse_template_with_names(const std::optional<RigTemplate>& rig_template, 
 ConformedSkeleton conform_for_command(const Skeleton& skeleton, const JointLabels& labels,
                                       RigTemplate rig_template,
                                       const std::filesystem::path& mesh_file);
+// Weights for a rig read from files and then conformed: computed for the conformed joints
+// through the mesh's solid at the default settings, as the rig's weights stage does; where the
+// mesh encloses no volume, `weights` (the rig's own) carried over, with a warning on `err`.
+SkinWeights weights_for_conformed(const RawMesh& mesh, const ConformedSkeleton& conformed,
+                                  const SkinWeights& weights,
+                                  const std::filesystem::path& mesh_file, std::ostream& err);
 // After RigJob ran without weights: the skeleton conformed to the template (its labels in
 // `labels`, replaced by the conformed ones), then stage 7 for the conformed joints where
 // `weights` asks for them. Returns the milliseconds the conformance itself took.

@@ -73,7 +73,7 @@ struct ProjectNewArgs {
   unsigned threads = 0;
 };
 
-int run_project_new(const ProjectNewArgs& a, std::ostream& out) {
+int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& err) {
   Project project = project_from_mesh(a.input);
   project.up_axis = a.up;
   project.rig_template = a.rig_template;
@@ -98,7 +98,7 @@ int run_project_new(const ProjectNewArgs& a, std::ostream& out) {
       const JointLabels labels = label_joints(rig.skeleton, {up_vector(up), false});
       ConformedSkeleton conformed =
           conform_for_command(rig.skeleton, labels, *a.rig_template, a.input);
-      rig.weights = carry_skin_weights(rig.weights, conformed);
+      rig.weights = weights_for_conformed(mesh, conformed, rig.weights, a.input, err);
       rig.skeleton = std::move(conformed.skeleton);
     }
     project.skeleton = std::move(rig.skeleton);
@@ -169,7 +169,7 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     throw UsageError("--skel and --weights go together");
   a.input = *input;
   a.output = *output;
-  return run_project_new(a, out);
+  return run_project_new(a, out, err);
 }
 
 namespace {
