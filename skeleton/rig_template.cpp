@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <glm/geometric.hpp>
@@ -362,6 +363,42 @@ class Tree {
     std::reverse(out.begin(), out.end());
     return out;
   }
+  // Bones from `a` to every joint (-1 where not connected).
+  std::vector<int> hops_from(int a) const {
+    std::vector<int> hops(n_, -1);
+    std::queue<int> open;
+    open.push(a);
+    hops[std::size_t(a)] = 0;
+    while (!open.empty()) {
+      const int j = open.front();
+      open.pop();
+      for (int k : adjacent_[std::size_t(j)])
+        if (hops[std::size_t(k)] < 0) {
+          hops[std::size_t(k)] = hops[std::size_t(j)] + 1;
+          open.push(k);
+        }
+    }
+    return hops;
+  }
+  // Per joint, its neighbour on the way to `a` (-1 for a itself and the unconnected).
+  std::vector<int> toward(int a) const {
+    std::vector<int> previous(n_, -1);
+    std::vector<char> seen(n_, 0);
+    std::queue<int> open;
+    open.push(a);
+    seen[std::size_t(a)] = 1;
+    while (!open.empty()) {
+      const int j = open.front();
+      open.pop();
+      for (int k : adjacent_[std::size_t(j)])
+        if (!seen[std::size_t(k)]) {
+          seen[std::size_t(k)] = 1;
+          previous[std::size_t(k)] = j;
+          open.push(k);
+        }
+    }
+    return previous;
+  }
   // Joints reachable from `a` without passing through `block`, a first.
   std::vector<int> beyond(int a, int block) const {
     std::vector<char> seen(n_, 0);
@@ -568,17 +605,14 @@ ConformedSkeleton conform_to_template(const Skeleton& skeleton, const JointLabel
   auto pos = [&](int j) { return skeleton.joints[std::size_t(j)].position; };
 
   const Tree tree(skeleton);
-  auto hops = [&](int a, int b) {
-    const std::vector<int> p = tree.path(a, b);
-    return p.empty() ? std::numeric_limits<int>::max() : int(p.size());
-  };
-  // The joint with `label` (on `side`, any side for kCenter's head) closest to `from`.
+  // The joint with `label` (on `side`, any side when none is given) fewest bones from `from`.
   auto closest = [&](JointLabel label, std::optional<BodySide> side, int from) {
+    if (from < 0) return -1;
+    const std::vector<int> hops = tree.hops_from(from);
     int best = -1, best_hops = std::numeric_limits<int>::max();
     for (std::size_t j = 0; j < n; ++j) {
-      if (labels.labels[j] != label || (side && labels.sides[j] != *side)) continue;
-      const int h = from >= 0 ? hops(from, int(j)) : 0;
-      if (h < best_hops) best = int(j), best_hops = h;
+      if (labels.labels[j] != label || (side && labels.sides[j] != *side) || hops[j] < 0) continue;
+      if (hops[j] < best_hops) best = int(j), best_hops = hops[j];
     }
     return best;
   };
@@ -719,13 +753,16 @@ ConformedSkeleton conform_to_template(const Skeleton& skeleton, const JointLabel
 
     // Fingers: segments 1-3 and the tip, each taken where labelled, else spread evenly along
     // what was found.
+    const std::vector<int> from_hand = tree.hops_from(p.hand);
     for (std::size_t f = 0; f < kFingers.size(); ++f) {
       std::array<int, 4> joint{-1, -1, -1, -1};
       for (std::size_t j = 0; j < n; ++j) {
-        if (labels.labels[j] != kFingers[f] || labels.sides[j] != side) continue;
+        if (labels.labels[j] != kFingers[f] || labels.sides[j] != side || from_hand[j] < 0)
+          continue;
         const int k = tip_of(int(j)) ? 3 : segment_of(int(j)) - 1;
         if (k < 0 || k > 3) continue;
-        if (joint[std::size_t(k)] < 0 || hops(p.hand, int(j)) < hops(p.hand, joint[std::size_t(k)]))
+        if (joint[std::size_t(k)] < 0 ||
+            from_hand[j] < from_hand[std::size_t(joint[std::size_t(k)])])
           joint[std::size_t(k)] = int(j);
       }
       std::vector<glm::dvec3> found;
@@ -862,9 +899,12 @@ ConformedSkeleton conform_to_template(const Skeleton& skeleton, const JointLabel
   // Which input joints the template's bones stand for: every labelled body joint, and those
   // between them; the rest hang off the body as extra chains.
   std::vector<char> core(n, 0);
+  const std::vector<int> to_pelvis = tree.toward(pelvis);
+  core[std::size_t(pelvis)] = 1;
   for (std::size_t j = 0; j < n; ++j)
     if (is_core_label(labels.labels[j]))
-      for (int k : tree.path(pelvis, int(j))) core[std::size_t(k)] = 1;
+      for (int k = int(j); k >= 0 && !core[std::size_t(k)]; k = to_pelvis[std::size_t(k)])
+        core[std::size_t(k)] = 1;
   out.joint_of.assign(n, -1);
   for (int c = 0; c < template_joints; ++c)
     if (const int o = out.origin[std::size_t(c)]; o >= 0) out.joint_of[std::size_t(o)] = c;
@@ -883,43 +923,51 @@ ConformedSkeleton conform_to_template(const Skeleton& skeleton, const JointLabel
     out.joint_of[j] = best;
   }
 
-  // Extra chains, in the order they hang from the body, each under its anchor's bone.
+  // Extra chains, in the order they hang from the body, each under its anchor's bone; pieces
+  // of the skeleton that do not touch the body (a second root: a prop) hang from the hips.
   std::map<int, int> chains_at;  // per conformed anchor, the chains named after it so far
   std::vector<char> placed_extra(n, 0);
+  // `members` in breadth-first order from the chain's top; `back` per joint its neighbour
+  // toward the anchor (or -1 / the anchor's input joint for the top).
+  auto add_chain = [&](const std::vector<int>& members, const std::vector<int>& back, int top,
+                       int anchor) {
+    const std::string suffix = "_extra" + std::to_string(++chains_at[anchor]) + "_";
+    const std::string base = result.joints[std::size_t(anchor)].name;
+    int k = 0;
+    for (int j : members) {
+      placed_extra[std::size_t(j)] = 1;
+      const std::string tail_name = suffix + std::to_string(++k);
+      std::string joint_name = base.substr(0, 64 - tail_name.size()) + tail_name;
+      for (int copy = 2; index_of.count(joint_name); ++copy) {  // an input name's clash
+        const std::string again = tail_name + "_" + std::to_string(copy);
+        joint_name = base.substr(0, 64 - again.size()) + again;
+      }
+      Joint joint = skeleton.joints[std::size_t(j)];
+      joint.name = joint_name;
+      joint.parent = j == top ? anchor : out.joint_of[std::size_t(back[std::size_t(j)])];
+      index_of[joint_name] = int(result.joints.size());
+      out.joint_of[std::size_t(j)] = int(result.joints.size());
+      result.joints.push_back(joint);
+      out.origin.push_back(j);
+      bends.push_back(Bend::kForward);
+      out_labels.push_back(JointLabel::kExtra);
+      out_sides.push_back(labels.sides[std::size_t(j)]);
+      out_segments.push_back(0);
+      out_tips.push_back(0);
+      out_extra_of.push_back(anchor);
+      tails.push_back(glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
+    }
+  };
   for (std::size_t a = 0; a < n; ++a) {
     if (!core[a]) continue;
-    for (int top : tree.adjacent(int(a))) {
-      if (core[std::size_t(top)] || placed_extra[std::size_t(top)]) continue;
-      const int anchor = out.joint_of[a];
-      const int chain = ++chains_at[anchor];
-      std::string base = result.joints[std::size_t(anchor)].name;
-      const std::string suffix = "_extra" + std::to_string(chain) + "_";
-      int k = 0;
-      std::vector<int> members = tree.beyond(top, int(a));
-      for (int j : members) {
-        placed_extra[std::size_t(j)] = 1;
-        std::string tail_name = suffix + std::to_string(++k);
-        std::string joint_name = base.substr(0, 64 - tail_name.size()) + tail_name;
-        while (index_of.count(joint_name)) joint_name += "x";
-        Joint joint = skeleton.joints[std::size_t(j)];
-        joint.name = joint_name;
-        // Its parent in the chain: the neighbour on its way back to the anchor.
-        const int back = toward(j, int(a));
-        joint.parent = back == int(a) ? anchor : out.joint_of[std::size_t(back)];
-        index_of[joint_name] = int(result.joints.size());
-        out.joint_of[std::size_t(j)] = int(result.joints.size());
-        result.joints.push_back(joint);
-        out.origin.push_back(j);
-        bends.push_back(Bend::kForward);
-        out_labels.push_back(JointLabel::kExtra);
-        out_sides.push_back(labels.sides[std::size_t(j)]);
-        out_segments.push_back(0);
-        out_tips.push_back(0);
-        out_extra_of.push_back(anchor);
-        tails.push_back(glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
-      }
-    }
+    for (int top : tree.adjacent(int(a)))
+      if (!core[std::size_t(top)] && !placed_extra[std::size_t(top)])
+        add_chain(tree.beyond(top, int(a)), to_pelvis, top, out.joint_of[a]);
   }
+  const int hips_bone = out.joint_of[std::size_t(pelvis)];
+  for (std::size_t j = 0; j < n; ++j)
+    if (!core[j] && !placed_extra[j])
+      add_chain(tree.beyond(int(j), -1), tree.toward(int(j)), int(j), hips_bone);
   out.extra_bones = int(result.joints.size()) - template_joints;
   // An extra joint points to its first child, else on from its parent.
   for (std::size_t c = std::size_t(template_joints); c < result.joints.size(); ++c) {

@@ -270,6 +270,31 @@ TEST_CASE("a hand without fingers keeps one hand bone; a finger's segments follo
   CHECK(mixamo.origin[std::size_t(tip)] == with.skeleton.find("f1_4l"));
 }
 
+TEST_CASE("a piece of the skeleton apart from the body hangs from the hips as an extra chain") {
+  HandMade biped = hand_made_biped(false);
+  biped.skeleton.joints.push_back({"prop", -1, {0.9, 1.0, 0.3}, 0.02});
+  biped.skeleton.joints.push_back(
+      {"prop_2", int(biped.skeleton.joints.size()) - 1, {0.9, 1.3, 0.3}, 0.02});
+  for (int k = 0; k < 2; ++k) {
+    biped.labels.labels.push_back(JointLabel::kUnknown);
+    biped.labels.sides.push_back(BodySide::kCenter);
+    biped.labels.segments.push_back(0);
+    biped.labels.tips.push_back(0);
+    biped.labels.legs.push_back(0);
+    biped.labels.extra_of.push_back(-1);
+  }
+  const ConformedSkeleton conformed =
+      conform_to_template(biped.skeleton, biped.labels, RigTemplate::kMixamo);
+  for (int c : conformed.joint_of) CHECK(c >= 0);
+  const Skeleton& s = conformed.skeleton;
+  const int prop = conformed.joint_of[std::size_t(biped.skeleton.find("prop"))];
+  const int prop_2 = conformed.joint_of[std::size_t(biped.skeleton.find("prop_2"))];
+  CHECK(s.joints[std::size_t(prop)].name == "mixamorig:Hips_extra2_1");
+  CHECK(s.joints[std::size_t(prop)].parent == 0);
+  CHECK(s.joints[std::size_t(prop_2)].parent == prop);
+  CHECK(count_roots(s) == 1);
+}
+
 TEST_CASE("a quadruped, or a biped with no arm, is refused naming the plan") {
   HandMade biped = hand_made_biped(false);
   JointLabels four = biped.labels;
