@@ -231,6 +231,12 @@ TEST_CASE("a manifest's numbers must fit what they are read into") {
   CHECK(error_of(manifest(render + "4.8e10}")).find("last_frame must be a whole number") !=
         std::string::npos);
   CHECK(error_of("{\"format\": ").find("p.a3dproj/manifest.json: ") == 0);  // not JSON
+  // The engine template: absent in older packages (none), one of the five names, else refused.
+  CHECK_FALSE(parse_project_manifest(manifest(R"("generation": 1)"), "m.json").rig_template);
+  CHECK(parse_project_manifest(manifest(R"("generation": 1, "template": "rigify")"), "m.json")
+            .rig_template == RigTemplate::kRigify);
+  CHECK(error_of(manifest(R"("generation": 1, "template": "maya")")).find("template must be") !=
+        std::string::npos);
 }
 
 }  // namespace
