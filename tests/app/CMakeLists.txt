@@ -395,6 +395,12 @@ if(ANIMATE3D_GUI)
     set_tests_properties(gltf_blender_deforms_man_conformed_to_${template}_as_we_do PROPERTIES
       ENVIRONMENT "A3D_EXPORT_TEMPLATE=${template}" TIMEOUT 180 LABELS gltf)
   endforeach()
+  # The template's rest frames turned with the rest by --up z.
+  add_test(NAME gltf_blender_deforms_man_conformed_to_mixamo_turned_z_up_as_we_do
+    COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  set_tests_properties(gltf_blender_deforms_man_conformed_to_mixamo_turned_z_up_as_we_do PROPERTIES
+    ENVIRONMENT "A3D_EXPORT_TEMPLATE=mixamo;A3D_EXPORT_UP=z" TIMEOUT 180 LABELS gltf)
 
   # BVH export read by Blender 3.4's BVH importer (docs/formats.md, "BVH"): one bone per joint,
   # the action over the file's frames, the bone heads where `anim joints` puts our joints.
