@@ -135,6 +135,102 @@ std::map<std::string, glm::dvec3> posed_node_positions(
   return positions;
 }
 
+std::string base64(const std::string& bytes) {
+  static const char* const kDigits =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    unsigned v = unsigned(static_cast<unsigned char>(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= unsigned(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= unsigned(static_cast<unsigned char>(bytes[i + 2]));
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+// Adds to the glTF document an animation "bend" that holds each node of `keyed` (by name) at
+// its rotation over one second: a clip keyed on bone names alone, as another tool writes one.
+void add_clip_keyed_by_name(nlohmann::json& doc, const std::map<std::string, glm::dquat>& keyed) {
+  std::string bytes;
+  auto put = [&](float v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(0.0f);
+  put(1.0f);
+  const std::size_t buffer = doc.at("buffers").size();
+  nlohmann::json& accessors = doc["accessors"];
+  nlohmann::json& views = doc["bufferViews"];
+  const std::size_t times = accessors.size();
+  views.push_back({{"buffer", buffer}, {"byteOffset", 0}, {"byteLength", 8}});
+  accessors.push_back({{"bufferView", views.size() - 1},
+                       {"componentType", 5126},
+                       {"count", 2},
+                       {"type", "SCALAR"},
+                       {"min", {0.0}},
+                       {"max", {1.0}}});
+  nlohmann::json animation = {{"name", "bend"},
+                              {"samplers", nlohmann::json::array()},
+                              {"channels", nlohmann::json::array()}};
+  const auto& nodes = doc.at("nodes");
+  for (const auto& [name, q] : keyed) {
+    std::size_t node = 0;
+    while (node < nodes.size() && nodes[node].value("name", "") != name) ++node;
+    REQUIRE(node < nodes.size());
+    const std::size_t offset = bytes.size();
+    for (int k = 0; k < 2; ++k)
+      for (double c : {q.x, q.y, q.z, q.w}) put(float(c));
+    views.push_back({{"buffer", buffer}, {"byteOffset", offset}, {"byteLength", 32}});
+    accessors.push_back({{"bufferView", views.size() - 1},
+                         {"componentType", 5126},
+                         {"count", 2},
+                         {"type", "VEC4"}});
+    animation["samplers"].push_back(
+        {{"input", times}, {"output", accessors.size() - 1}, {"interpolation", "LINEAR"}});
+    animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
+                                     {"target", {{"node", node}, {"path", "rotation"}}}});
+  }
+  doc["buffers"].push_back({{"byteLength", bytes.size()},
+                            {"uri", "data:application/octet-stream;base64," + base64(bytes)}});
+  doc["animations"].push_back(animation);
+}
+
+// Global node positions of a file as assimp reads it, with the rotation keys of its animation
+// `clip` (at its last key) in place of the nodes' rest rotations.
+std::map<std::string, glm::dvec3> assimp_posed_positions(const std::filesystem::path& file,
+                                                         const std::string& clip) {
+  Assimp::Importer importer;
+  const aiScene* ai = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  REQUIRE(ai != nullptr);
+  std::map<std::string, aiQuaternion> keyed;
+  for (unsigned a = 0; a < ai->mNumAnimations; ++a) {
+    if (std::string(ai->mAnimations[a]->mName.C_Str()) != clip) continue;
+    for (unsigned c = 0; c < ai->mAnimations[a]->mNumChannels; ++c) {
+      const aiNodeAnim* channel = ai->mAnimations[a]->mChannels[c];
+      REQUIRE(channel->mNumRotationKeys > 0);
+      keyed[channel->mNodeName.C_Str()] =
+          channel->mRotationKeys[channel->mNumRotationKeys - 1].mValue;
+    }
+  }
+  REQUIRE_FALSE(keyed.empty());
+  std::map<std::string, glm::dvec3> positions;
+  std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node,
+                                                                    const aiMatrix4x4& parent) {
+    aiMatrix4x4 local = node->mTransformation;
+    if (const auto it = keyed.find(node->mName.C_Str()); it != keyed.end()) {
+      aiVector3D scale, translation;
+      aiQuaternion rotation;
+      local.Decompose(scale, rotation, translation);
+      local = aiMatrix4x4(scale, it->second, translation);
+    }
+    const aiMatrix4x4 global = parent * local;
+    positions[node->mName.C_Str()] = glm::dvec3(global.a4, global.b4, global.c4);
+    for (unsigned k = 0; k < node->mNumChildren; ++k) walk(node->mChildren[k], global);
+  };
+  walk(ai->mRootNode, aiMatrix4x4());
+  return positions;
+}
+
 TEST_CASE("a clip keyed on a template's bone names turns both forearms so the hands go forward") {
   const test::ScratchDir dir;
   const std::string mesh = test::test_mesh("man.off").string();
@@ -187,6 +283,17 @@ TEST_CASE("a clip keyed on a template's bone names turns both forearms so the ha
     REQUIRE(keyed.size() == 2);
     const auto rest = posed_node_positions(doc, {});
     const auto posed = posed_node_positions(doc, keyed);
+    // The same clip written into the file and read back by assimp, which knows nothing of us:
+    // the hands go where the nodes above put them.
+    nlohmann::json clip_doc = doc;
+    add_clip_keyed_by_name(clip_doc, keyed);
+    write_file_atomically(out / "bend.gltf", clip_doc.dump());
+    const auto read_back = assimp_posed_positions(out / "bend.gltf", "bend");
+    for (const char* hand : {bones.left_hand, bones.right_hand}) {
+      REQUIRE(read_back.count(hand) == 1);
+      CHECK(glm::length(read_back.at(hand) - posed.at(hand)) <
+            1e-4 * (1.0 + glm::length(posed.at(hand))));
+    }
     for (const auto& [fore, hand] : {std::pair{bones.left_fore, bones.left_hand},
                                      std::pair{bones.right_fore, bones.right_hand}}) {
       CAPTURE(std::string(hand));
