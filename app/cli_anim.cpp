@@ -394,10 +394,12 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     mesh = std::move(read.mesh);
     mesh_name = input->stem().string();
   }
+  std::optional<JointLabels> file_labels;  // what a conformed rig's .skel says its joints are
   if (skel) {
     RigFiles rig = read_rig_files(*skel, *weights_file, *input, mesh.positions.size());
     skeleton = std::move(rig.skeleton);
     weights = std::move(rig.weights);
+    file_labels = std::move(rig.labels);
   }
   for (const auto& anim : anims) clips.push_back({anim.stem().string(), read_clip(anim)});
 
@@ -405,7 +407,9 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     // The rig conformed to the template; its weights computed for the conformed joints, and
     // the clips' tracks following the joints they moved.
     const JointLabels labels =
-        label_joints(*skeleton, {up_vector(up.value_or(mesh_up.axis)), flip_sides});
+        file_labels && !flip_sides
+            ? *file_labels
+            : label_joints(*skeleton, {up_vector(up.value_or(mesh_up.axis)), flip_sides});
     ConformedSkeleton conformed = conform_for_command(*skeleton, labels, *rig_template, *input);
     std::vector<std::pair<std::string, std::string>> pairs;
     for (std::size_t c = 0; c < conformed.origin.size(); ++c)

@@ -231,7 +231,7 @@ ImportedScene read_command_scene(const std::filesystem::path& file, std::ostream
 RigFiles read_rig_files(const std::filesystem::path& skel, const std::filesystem::path& weights,
                         const std::filesystem::path& mesh_file, std::size_t mesh_vertices) {
   RigFiles rig;
-  rig.skeleton = read_skeleton(skel);
+  rig.skeleton = read_skeleton(skel, &rig.labels);
   rig.weights = read_skin_weights(weights, rig.skeleton);
   if (const std::string problem = check_skin_weights(rig.weights, rig.skeleton, mesh_vertices);
       !problem.empty()) {

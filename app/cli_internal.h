@@ -122,6 +122,7 @@ ImportedScene read_command_scene(const std::filesystem::path& file, std::ostream
 struct RigFiles {
   Skeleton skeleton;
   SkinWeights weights;
+  std::optional<JointLabels> labels;  // a version 2 .skel's (a conformed rig's), else none
 };
 RigFiles read_rig_files(const std::filesystem::path& skel, const std::filesystem::path& weights,
                         const std::filesystem::path& mesh_file, std::size_t mesh_vertices);

@@ -95,7 +95,8 @@ int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& er
   } else if (a.skel) {
     RigFiles rig = read_rig_files(*a.skel, *a.weights_file, a.input, mesh.positions.size());
     if (a.rig_template) {
-      const JointLabels labels = label_joints(rig.skeleton, {up_vector(up), false});
+      const JointLabels labels =
+          rig.labels ? *rig.labels : label_joints(rig.skeleton, {up_vector(up), false});
       ConformedSkeleton conformed =
           conform_for_command(rig.skeleton, labels, *a.rig_template, a.input);
       rig.weights = weights_for_conformed(mesh, conformed, rig.weights, a.input, err);

@@ -389,7 +389,7 @@ int run_pose(const std::vector<std::string>& args, std::ostream& out, std::ostre
 
   MeshWarnings warnings;
   const RawMesh mesh = read_mesh_file(*file, warnings).mesh;
-  const auto [skeleton, weights] =
+  const auto [skeleton, weights, labels] =
       read_rig_files(*skel, *weights_file, *file, mesh.positions.size());
   Pose pose = Pose::rest(skeleton);
   if (anim) pose = clip_pose(read_clip(*anim), *anim, skeleton, *skel, *frame, err);

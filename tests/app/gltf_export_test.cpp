@@ -348,6 +348,16 @@ TEST_CASE("--template: not with --names, refused for a quadruped, saved with the
              (dir / "unreal.glb").string()}) == kExitOk);
   const FileSkeleton unreal = read_scene(dir / "unreal.glb", warnings).skeleton;
   CHECK(std::find(unreal.names.begin(), unreal.names.end(), "spine_05") != unreal.names.end());
+  // A rig conformed to one template goes to another by the labels its .skel keeps.
+  const auto mixamo = dir / "mixamo";
+  REQUIRE(run({"rig", man, "--template", "mixamo", "--out", mixamo.string()}) == kExitOk);
+  CHECK(read_file(mixamo / "man.skel").find("label 0 pelvis center") != std::string::npos);
+  CHECK(run({"export", man, "--skel", (mixamo / "man.skel").string(), "--weights",
+             (mixamo / "man.weights").string(), "--template", "unity", "-o",
+             (dir / "unity.glb").string()}) == kExitOk);
+  const FileSkeleton unity = read_scene(dir / "unity.glb", warnings).skeleton;
+  CHECK(unity.size() == 22);
+  CHECK(std::find(unity.names.begin(), unity.names.end(), "UpperChest") != unity.names.end());
   CHECK(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
              (dir / "man.weights").string(), "--template", "unreal", "--names", "mixamo", "-o",
              (dir / "x.glb").string()}) == kExitUsage);
