@@ -255,7 +255,7 @@ std::vector<CommandLineOption> make_options() {
        "importers recognise the rig",
        "generic"},
       {"export", "--flip-sides", "", "",
-       "with --names: swap left and right where the facing came out backwards", ""},
+       "with --names or --template: swap left and right where the facing came out backwards", ""},
       // retarget
       {"retarget", "-o", "--out", "CLIP.a3d", "the clip to write", ""},
       {"retarget", "--skel", "", "S", "the skeleton the motion goes onto", ""},
