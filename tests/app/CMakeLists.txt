@@ -201,6 +201,11 @@ if(ANIMATE3D_GUI)
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
   set_tests_properties(gui_script_names_joints_from_their_labels PROPERTIES
     PASS_REGULAR_EXPRESSION "exit code 0")
+  # The Pipeline panel's Template: the rig conformed to Mixamo's and then Unreal's skeleton.
+  add_test(NAME gui_script_rigs_to_an_engine_template
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-template.png && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/rig_template.txt' --size 1400x900 && $<TARGET_FILE:image_check> script-template.png${all_steps}")
+  set_tests_properties(gui_script_rigs_to_an_engine_template PROPERTIES
+    PASS_REGULAR_EXPRESSION "all steps: exit code 0")
   # File > Import Motion from a script: the CMU capture read, one row of the mapping changed,
   # applied and played on the rig the window made; paused before the screenshot so it shows
   # frame 700 however slowly a loaded machine draws (the 120 fps clip would walk out of view).
@@ -353,6 +358,49 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gltf_blender_deforms_man_as_we_do gltf_blender_deforms_the_elephant_sample_as_we_do
                        gltf_blender_deforms_man_turned_z_up_as_we_do
     PROPERTIES TIMEOUT 180 LABELS gltf)
+
+  # Engine templates (docs/formats.md, "Engine templates"): a conformed rig passes the
+  # validator on every template (man.off), and on the other bipeds of the test data (the CGAL
+  # armadillo and dino, assimp's BCN_Epileptic.X and human.zae) for the Y-along Mixamo and the
+  # X-along Unreal convention; Blender imports the template's bone names and deforms as we do.
+  set(template_validator_tests "")
+  foreach(template mixamo unreal unity vrm rigify)
+    list(APPEND template_validator_tests "man.off:${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off:${template}")
+  endforeach()
+  foreach(template mixamo unreal)
+    foreach(biped "armadillo.off:${ANIMATE3D_TEST_DATA_DIR}/meshes/armadillo.off"
+                  "dino.off:${ANIMATE3D_TEST_DATA_DIR}/meshes/dino.off"
+                  "BCN_Epileptic.X:${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X"
+                  "human.zae:${ANIMATE3D_ASSIMP_MODELS}/Collada/human.zae")
+      list(APPEND template_validator_tests "${biped}:${template}")
+    endforeach()
+  endforeach()
+  foreach(entry ${template_validator_tests})
+    string(REPLACE ":" ";" fields "${entry}")
+    list(GET fields 0 label)
+    list(GET fields 1 file)
+    list(GET fields 2 template)
+    string(REGEX REPLACE "\\.[^.]*$" "" label "${label}")
+    add_test(NAME gltf_validator_accepts_${label}_conformed_to_${template}
+      COMMAND ${gltf_check} validate "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+              "${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js" "${file}")
+    set_tests_properties(gltf_validator_accepts_${label}_conformed_to_${template} PROPERTIES
+      ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR};A3D_EXPORT_TEMPLATE=${template}"
+      TIMEOUT 120 LABELS gltf)
+  endforeach()
+  foreach(template mixamo unreal rigify)
+    add_test(NAME gltf_blender_deforms_man_conformed_to_${template}_as_we_do
+      COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+              "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+    set_tests_properties(gltf_blender_deforms_man_conformed_to_${template}_as_we_do PROPERTIES
+      ENVIRONMENT "A3D_EXPORT_TEMPLATE=${template}" TIMEOUT 180 LABELS gltf)
+  endforeach()
+  # The template's rest frames turned with the rest by --up z.
+  add_test(NAME gltf_blender_deforms_man_conformed_to_mixamo_turned_z_up_as_we_do
+    COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  set_tests_properties(gltf_blender_deforms_man_conformed_to_mixamo_turned_z_up_as_we_do PROPERTIES
+    ENVIRONMENT "A3D_EXPORT_TEMPLATE=mixamo;A3D_EXPORT_UP=z" TIMEOUT 180 LABELS gltf)
 
   # BVH export read by Blender 3.4's BVH importer (docs/formats.md, "BVH"): one bone per joint,
   # the action over the file's frames, the bone heads where `anim joints` puts our joints.

@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "animation/pose.h"
 #include "app/cli.h"
+#include "app/project.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
@@ -14,8 +15,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -93,6 +96,271 @@ RawMesh one_triangle_per_joint(const Skeleton& skeleton, SkinWeights& weights) {
     }
   }
   return mesh;
+}
+
+// The exported glTF's node tree, posed: each node's rest transform from the file, with the
+// rotations in `keyed` (by node name) put in place of its rest rotation, as a player applies
+// a clip's rotation channels. Global positions by node name.
+std::map<std::string, glm::dvec3> posed_node_positions(
+    const nlohmann::json& doc, const std::map<std::string, glm::dquat>& keyed) {
+  const auto& nodes = doc.at("nodes");
+  std::vector<int> parent(nodes.size(), -1);
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].contains("children"))
+      for (const auto& child : nodes[i].at("children")) parent[child.get<std::size_t>()] = int(i);
+  std::vector<glm::dmat4> global(nodes.size());
+  std::vector<char> done(nodes.size(), 0);
+  std::function<glm::dmat4(std::size_t)> solve = [&](std::size_t i) -> glm::dmat4 {
+    if (done[i]) return global[i];
+    const auto& node = nodes[i];
+    glm::dvec3 t(0.0), sc(1.0);
+    glm::dquat r(1.0, 0.0, 0.0, 0.0);
+    if (node.contains("translation"))
+      for (int k = 0; k < 3; ++k) t[k] = node.at("translation").at(std::size_t(k)).get<double>();
+    if (node.contains("rotation")) {
+      const auto& q = node.at("rotation");
+      r = glm::dquat(q.at(3).get<double>(), q.at(0).get<double>(), q.at(1).get<double>(),
+                     q.at(2).get<double>());
+    }
+    const std::string name = node.value("name", "");
+    if (const auto it = keyed.find(name); it != keyed.end()) r = it->second;
+    const glm::dmat4 local = trs(t, r, sc);
+    global[i] = parent[i] >= 0 ? solve(std::size_t(parent[i])) * local : local;
+    done[i] = 1;
+    return global[i];
+  };
+  std::map<std::string, glm::dvec3> positions;
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    positions[nodes[i].value("name", "")] = glm::dvec3(solve(i)[3]);
+  return positions;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* const kDigits =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    unsigned v = unsigned(static_cast<unsigned char>(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= unsigned(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= unsigned(static_cast<unsigned char>(bytes[i + 2]));
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+// Adds to the glTF document an animation "bend" that holds each node of `keyed` (by name) at
+// its rotation over one second: a clip keyed on bone names alone, as another tool writes one.
+void add_clip_keyed_by_name(nlohmann::json& doc, const std::map<std::string, glm::dquat>& keyed) {
+  std::string bytes;
+  auto put = [&](float v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(0.0f);
+  put(1.0f);
+  const std::size_t buffer = doc.at("buffers").size();
+  nlohmann::json& accessors = doc["accessors"];
+  nlohmann::json& views = doc["bufferViews"];
+  const std::size_t times = accessors.size();
+  views.push_back({{"buffer", buffer}, {"byteOffset", 0}, {"byteLength", 8}});
+  accessors.push_back({{"bufferView", views.size() - 1},
+                       {"componentType", 5126},
+                       {"count", 2},
+                       {"type", "SCALAR"},
+                       {"min", {0.0}},
+                       {"max", {1.0}}});
+  nlohmann::json animation = {{"name", "bend"},
+                              {"samplers", nlohmann::json::array()},
+                              {"channels", nlohmann::json::array()}};
+  const auto& nodes = doc.at("nodes");
+  for (const auto& [name, q] : keyed) {
+    std::size_t node = 0;
+    while (node < nodes.size() && nodes[node].value("name", "") != name) ++node;
+    REQUIRE(node < nodes.size());
+    const std::size_t offset = bytes.size();
+    for (int k = 0; k < 2; ++k)
+      for (double c : {q.x, q.y, q.z, q.w}) put(float(c));
+    views.push_back({{"buffer", buffer}, {"byteOffset", offset}, {"byteLength", 32}});
+    accessors.push_back({{"bufferView", views.size() - 1},
+                         {"componentType", 5126},
+                         {"count", 2},
+                         {"type", "VEC4"}});
+    animation["samplers"].push_back(
+        {{"input", times}, {"output", accessors.size() - 1}, {"interpolation", "LINEAR"}});
+    animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
+                                     {"target", {{"node", node}, {"path", "rotation"}}}});
+  }
+  doc["buffers"].push_back({{"byteLength", bytes.size()},
+                            {"uri", "data:application/octet-stream;base64," + base64(bytes)}});
+  doc["animations"].push_back(animation);
+}
+
+// Global node positions of a file as assimp reads it, with the rotation keys of its animation
+// `clip` (at its last key) in place of the nodes' rest rotations.
+std::map<std::string, glm::dvec3> assimp_posed_positions(const std::filesystem::path& file,
+                                                         const std::string& clip) {
+  Assimp::Importer importer;
+  const aiScene* ai = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  REQUIRE(ai != nullptr);
+  std::map<std::string, aiQuaternion> keyed;
+  for (unsigned a = 0; a < ai->mNumAnimations; ++a) {
+    if (std::string(ai->mAnimations[a]->mName.C_Str()) != clip) continue;
+    for (unsigned c = 0; c < ai->mAnimations[a]->mNumChannels; ++c) {
+      const aiNodeAnim* channel = ai->mAnimations[a]->mChannels[c];
+      REQUIRE(channel->mNumRotationKeys > 0);
+      keyed[channel->mNodeName.C_Str()] =
+          channel->mRotationKeys[channel->mNumRotationKeys - 1].mValue;
+    }
+  }
+  REQUIRE_FALSE(keyed.empty());
+  std::map<std::string, glm::dvec3> positions;
+  std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node,
+                                                                    const aiMatrix4x4& parent) {
+    aiMatrix4x4 local = node->mTransformation;
+    if (const auto it = keyed.find(node->mName.C_Str()); it != keyed.end()) {
+      aiVector3D scale, translation;
+      aiQuaternion rotation;
+      local.Decompose(scale, rotation, translation);
+      local = aiMatrix4x4(scale, it->second, translation);
+    }
+    const aiMatrix4x4 global = parent * local;
+    positions[node->mName.C_Str()] = glm::dvec3(global.a4, global.b4, global.c4);
+    for (unsigned k = 0; k < node->mNumChildren; ++k) walk(node->mChildren[k], global);
+  };
+  walk(ai->mRootNode, aiMatrix4x4());
+  return positions;
+}
+
+TEST_CASE("a clip keyed on a template's bone names turns both forearms so the hands go forward") {
+  const test::ScratchDir dir;
+  const std::string mesh = test::test_mesh("man.off").string();
+  struct Forearms {
+    const char* left_fore;
+    const char* left_hand;
+    const char* right_fore;
+    const char* right_hand;
+  };
+  const std::map<std::string, Forearms> forearms = {
+      {"mixamo",
+       {"mixamorig:LeftForeArm", "mixamorig:LeftHand", "mixamorig:RightForeArm",
+        "mixamorig:RightHand"}},
+      {"unreal", {"lowerarm_l", "hand_l", "lowerarm_r", "hand_r"}},
+      {"unity", {"LeftLowerArm", "LeftHand", "RightLowerArm", "RightHand"}},
+      {"vrm", {"leftLowerArm", "leftHand", "rightLowerArm", "rightHand"}},
+      {"rigify", {"DEF-forearm.L", "DEF-hand.L", "DEF-forearm.R", "DEF-hand.R"}},
+  };
+  for (const auto& [name, bones] : forearms) {
+    CAPTURE(name);
+    const auto out = dir / name;
+    std::ostringstream rig_out, err;
+    REQUIRE(std::get<int>(
+                run_command_line({"rig", mesh, "--template", name, "--out", out.string(), "--json"},
+                                 rig_out, err)) == kExitOk);
+    const auto report = nlohmann::json::parse(rig_out.str());
+    CHECK(report.at("template") == name);
+    const auto& f = report.at("labels").at("forward");
+    const glm::dvec3 forward(f.at(0).get<double>(), f.at(1).get<double>(), f.at(2).get<double>());
+    const std::string gltf = (out / "man.gltf").string();
+    std::ostringstream export_out;
+    REQUIRE(
+        std::get<int>(run_command_line({"export", mesh, "--skel", (out / "man.skel").string(),
+                                        "--weights", (out / "man.weights").string(), "-o", gltf},
+                                       export_out, err)) == kExitOk);
+    const auto doc = nlohmann::json::parse(read_file(gltf));
+    // The clip: each forearm's rest rotation, then 90 degrees about the template's hinge.
+    const bool unreal = name == "unreal";
+    const glm::dquat turn =
+        glm::angleAxis(glm::half_pi<double>(), unreal ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0));
+    std::map<std::string, glm::dquat> keyed;
+    for (const auto& node : doc.at("nodes")) {
+      const std::string node_name = node.value("name", "");
+      if (node_name != bones.left_fore && node_name != bones.right_fore) continue;
+      const auto& q = node.at("rotation");
+      keyed[node_name] = glm::dquat(q.at(3).get<double>(), q.at(0).get<double>(),
+                                    q.at(1).get<double>(), q.at(2).get<double>()) *
+                         turn;
+    }
+    REQUIRE(keyed.size() == 2);
+    const auto rest = posed_node_positions(doc, {});
+    const auto posed = posed_node_positions(doc, keyed);
+    // The same clip written into the file and read back by assimp, which knows nothing of us:
+    // the hands go where the nodes above put them.
+    nlohmann::json clip_doc = doc;
+    add_clip_keyed_by_name(clip_doc, keyed);
+    write_file_atomically(out / "bend.gltf", clip_doc.dump());
+    const auto read_back = assimp_posed_positions(out / "bend.gltf", "bend");
+    for (const char* hand : {bones.left_hand, bones.right_hand}) {
+      REQUIRE(read_back.count(hand) == 1);
+      CHECK(glm::length(read_back.at(hand) - posed.at(hand)) <
+            1e-4 * (1.0 + glm::length(posed.at(hand))));
+    }
+    for (const auto& [fore, hand] : {std::pair{bones.left_fore, bones.left_hand},
+                                     std::pair{bones.right_fore, bones.right_hand}}) {
+      CAPTURE(std::string(hand));
+      REQUIRE(posed.count(hand) == 1);
+      const glm::dvec3 before = glm::normalize(rest.at(hand) - rest.at(fore));
+      const glm::dvec3 after = glm::normalize(posed.at(hand) - rest.at(fore));
+      // man.off's forearms lie across his facing: the turned forearm points forward, and the
+      // hand moved forward (a wrong roll sends it up, down or back).
+      CHECK(std::abs(glm::dot(before, forward)) < 0.5);
+      CHECK(glm::dot(after, forward) > 0.85);
+      CHECK(glm::dot(posed.at(hand) - rest.at(hand), forward) > 0.0);
+    }
+  }
+}
+
+TEST_CASE("--template: not with --names, refused for a quadruped, saved with the project") {
+  const test::ScratchDir dir;
+  auto run = [](std::vector<std::string> args, std::string* err_text = nullptr) {
+    std::ostringstream out, err;
+    const int code = std::get<int>(run_command_line(args, out, err));
+    if (err_text) *err_text = err.str();
+    return code;
+  };
+  const std::string man = test::test_mesh("man.off").string();
+  std::string err;
+  CHECK(run({"rig", man, "--template", "mixamo", "--names", "labels", "--out", dir.path().string()},
+            &err) == kExitUsage);
+  CHECK(err.find("--names") != std::string::npos);
+  CHECK(run({"rig", man, "--template", "maya", "--out", dir.path().string()}, &err) == kExitUsage);
+  const std::string cow = test::test_mesh("cow.off").string();
+  CHECK(run({"rig", cow, "--template", "mixamo", "--no-weights", "--out", dir.path().string()},
+            &err) == kExitBadInput);
+  CHECK(err.find("cow.off") != std::string::npos);
+  CHECK(err.find("plan is quadruped") != std::string::npos);
+  const std::string project = (dir / "man.a3dproj").string();
+  REQUIRE(run({"project", "new", man, "--rig", "--template", "vrm", "-o", project}) == kExitOk);
+  const auto manifest = nlohmann::json::parse(read_file(dir / "man.a3dproj" / "manifest.json"));
+  CHECK(manifest.at("template") == "vrm");
+  const LoadedProject loaded = load_project(project);
+  CHECK(loaded.project.rig_template == RigTemplate::kVrm);
+  REQUIRE(loaded.project.skeleton.has_value());
+  CHECK(loaded.project.skeleton->find("leftLowerArm") >= 0);
+  CHECK(loaded.project.skeleton->rest_rotations.size() == loaded.project.skeleton->joints.size());
+  // Its export keeps the template's names; --template on export conforms a plain rig too.
+  CHECK(run({"export", project, "-o", (dir / "vrm.glb").string()}) == kExitOk);
+  MeshWarnings warnings;
+  const FileSkeleton read = read_scene(dir / "vrm.glb", warnings).skeleton;
+  CHECK(std::find(read.names.begin(), read.names.end(), "rightUpperLeg") != read.names.end());
+  REQUIRE(run({"rig", man, "--out", dir.path().string()}) == kExitOk);
+  CHECK(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
+             (dir / "man.weights").string(), "--template", "unreal", "-o",
+             (dir / "unreal.glb").string()}) == kExitOk);
+  const FileSkeleton unreal = read_scene(dir / "unreal.glb", warnings).skeleton;
+  CHECK(std::find(unreal.names.begin(), unreal.names.end(), "spine_05") != unreal.names.end());
+  // A rig conformed to one template goes to another by the labels its .skel keeps.
+  const auto mixamo = dir / "mixamo";
+  REQUIRE(run({"rig", man, "--template", "mixamo", "--out", mixamo.string()}) == kExitOk);
+  CHECK(read_file(mixamo / "man.skel").find("label 0 pelvis center") != std::string::npos);
+  CHECK(run({"export", man, "--skel", (mixamo / "man.skel").string(), "--weights",
+             (mixamo / "man.weights").string(), "--template", "unity", "-o",
+             (dir / "unity.glb").string()}) == kExitOk);
+  const FileSkeleton unity = read_scene(dir / "unity.glb", warnings).skeleton;
+  CHECK(unity.size() == 22);
+  CHECK(std::find(unity.names.begin(), unity.names.end(), "UpperChest") != unity.names.end());
+  CHECK(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
+             (dir / "man.weights").string(), "--template", "unreal", "--names", "mixamo", "-o",
+             (dir / "x.glb").string()}) == kExitUsage);
 }
 
 }  // namespace

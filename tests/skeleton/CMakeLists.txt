@@ -27,3 +27,6 @@ a3d_add_unit_test(skeleton_joint_labels_test SOURCES joint_labels_test.cpp LIBS 
 # Body plans on made-up characters with known answers: bipeds in three poses, a robot of
 # touching boxes, a kilted soldier, a long quadruped, a spider.
 a3d_add_unit_test(skeleton_body_plans_test SOURCES body_plans_test.cpp LIBS a3d_skeleton)
+# Engine templates: the tables of docs/formats.md, conformed bipeds (hand-made with fingers,
+# and the test data's), their bone roll, the refusals, and .skel version 2.
+a3d_add_unit_test(skeleton_rig_template_test SOURCES rig_template_test.cpp LIBS a3d_skeleton)
