@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <span>
 #include <stdexcept>
 
@@ -95,8 +96,12 @@ std::optional<std::pair<JointLabel, BodySide>> label_from_name(const std::string
     }
   }
   JointLabel label;
-  if (contains(part, "toe") || contains(part, "foot") || contains(part, "ankle"))
+  // Unreal's ball_l is the ball of the foot (an eyeball is the head's).
+  if (contains(part, "toe") || contains(part, "foot") || contains(part, "ankle") ||
+      (contains(part, "ball") && !contains(part, "eye")))
     label = JointLabel::kFoot;
+  else if (contains(part, "foreleg") || contains(part, "frontleg"))
+    label = JointLabel::kFrontShin;  // which segment, the shape says (label_capture)
   else if (contains(part, "upleg") || contains(part, "thigh") || contains(part, "upperleg"))
     label = JointLabel::kThigh;
   else if (contains(part, "hipjoint") || contains(part, "hips") || contains(part, "pelvis") ||
@@ -111,7 +116,7 @@ std::optional<std::pair<JointLabel, BodySide>> label_from_name(const std::string
            contains(part, "elbow"))
     label = JointLabel::kForearm;
   else if (contains(part, "shoulder") || contains(part, "collar") || contains(part, "clavicle"))
-    label = JointLabel::kUnknown;  // not the arm yet
+    label = JointLabel::kClavicle;  // not the arm yet (a shoulder below a collar is; see below)
   else if (contains(part, "arm") || contains(part, "humerus"))
     label = JointLabel::kUpperArm;
   else if (contains(part, "hand") || contains(part, "wrist") || contains(part, "finger") ||
@@ -189,8 +194,12 @@ Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, 
   };
   Chain chain;
   int top = -1;
+  // A toe only continues a foot: one whose foot is another part's (a front foot's toe among
+  // the hind leg's labels) starts nothing.
   for (std::size_t j = 0; j < s.joints.size() && top < 0; ++j)
-    if (in_part(int(j)) && (s.joints[j].parent < 0 || !in_part(s.joints[j].parent))) top = int(j);
+    if (in_part(int(j)) && labels.labels[j] != JointLabel::kToe &&
+        (s.joints[j].parent < 0 || !in_part(s.joints[j].parent)))
+      top = int(j);
   if (top < 0) return chain;
   for (int j = top; j >= 0;) {
     chain.joints.push_back(j);
@@ -206,13 +215,60 @@ Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, 
 }
 
 // The torso from the pelvis to the top of the head: pelvis, chest, neck, head keys, then the end.
+Chain torso_chain_from(const Skeleton& s, const Family& f, const JointLabels& labels, int pelvis);
+
+// Of several pelvis joints (BCN_Epileptic's B_LowerPelvis holds the legs, B_Root_Pelvis_T the
+// spine), the one whose chain climbs farthest up the torso.
 Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels) {
+  Chain best;
+  int best_rank = -1;
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    if (labels.labels[j] != JointLabel::kPelvis || labels.sides[j] != BodySide::kCenter) continue;
+    Chain chain = torso_chain_from(s, f, labels, int(j));
+    int rank = 0;
+    for (std::size_t k = 0; k + 1 < chain.keys.size(); ++k)
+      if (chain.keys[k] >= 0) rank = int(k);
+    if (rank > best_rank) {
+      best_rank = rank;
+      best = std::move(chain);
+    }
+  }
+  if (best.joints.empty() || best_rank >= 3) return best;
+  // The head is not above the pelvis: the hierarchy hangs from the middle of the back (the
+  // Wuson's Root, with the pelvis at the end of one spine and the head at the end of another).
+  // The torso is then the path through the tree from the pelvis to the head.
+  int head = -1;
+  for (std::size_t j = 0; j < s.joints.size() && head < 0; ++j)
+    if (labels.labels[j] == JointLabel::kHead && labels.sides[j] == BodySide::kCenter &&
+        (s.joints[j].parent < 0 ||
+         labels.labels[std::size_t(s.joints[j].parent)] != JointLabel::kHead))
+      head = int(j);
+  if (head < 0) return best;
+  std::vector<int> up;  // the pelvis and its ancestors
+  for (int j = best.joints[0]; j >= 0; j = s.joints[std::size_t(j)].parent) up.push_back(j);
+  std::vector<int> down;  // the head and its ancestors up to the first one the pelvis shares
+  int meet = head;
+  while (meet >= 0 && std::find(up.begin(), up.end(), meet) == up.end()) {
+    down.push_back(meet);
+    meet = s.joints[std::size_t(meet)].parent;
+  }
+  if (meet < 0) return best;
+  Chain path;
+  for (const int j : up) {
+    path.joints.push_back(j);
+    if (j == meet) break;
+  }
+  path.joints.insert(path.joints.end(), down.rbegin(), down.rend());
+  const Chain rest_of_head = torso_chain_from(s, f, labels, head);
+  path.joints.insert(path.joints.end(), rest_of_head.joints.begin() + 1, rest_of_head.joints.end());
+  constexpr std::array<JointLabel, 4> kKeys = {JointLabel::kPelvis, JointLabel::kChest,
+                                               JointLabel::kNeck, JointLabel::kHead};
+  find_chain_keys(path, labels, kKeys);
+  return path;
+}
+
+Chain torso_chain_from(const Skeleton& s, const Family& f, const JointLabels& labels, int pelvis) {
   Chain chain;
-  int pelvis = -1;
-  for (std::size_t j = 0; j < s.joints.size() && pelvis < 0; ++j)
-    if (labels.labels[j] == JointLabel::kPelvis && labels.sides[j] == BodySide::kCenter)
-      pelvis = int(j);
-  if (pelvis < 0) return chain;
   const std::array<JointLabel, 5> order = {JointLabel::kPelvis, JointLabel::kSpine,
                                            JointLabel::kChest, JointLabel::kNeck,
                                            JointLabel::kHead};
@@ -514,7 +570,121 @@ Placement place_capture(const RetargetJob& job) {
   return place;
 }
 
+// The kind of part a chain is (its name's first word, the torso's two as one): what the
+// automatic mapping keeps to.
+std::string chain_kind(const std::string& chain) {
+  if (chain == "spine" || chain == "head") return "torso";
+  if (chain.starts_with("leg.front")) return "leg.front";
+  return chain.substr(0, chain.find('.'));
+}
+
+std::vector<std::string> joint_names_of(const Skeleton& s) {
+  std::vector<std::string> names;
+  for (const Joint& joint : s.joints) names.push_back(joint.name);
+  return names;
+}
+
+// Every labelled chain of ours, what drives it (by the anchors), and whether it counts.
+std::vector<ChainCoverage> chain_coverage(const Skeleton& target, const JointLabels& ours,
+                                          const Skeleton& source, const JointLabels& theirs,
+                                          const std::vector<RetargetAnchor>& anchors) {
+  const std::vector<std::string> our_names = joint_names_of(target),
+                                 their_names = joint_names_of(source);
+  std::vector<std::string> their_chain(source.joints.size());
+  std::set<std::string> their_kinds;
+  for (std::size_t j = 0; j < source.joints.size(); ++j) {
+    their_chain[j] = chain_name(theirs, j, their_names);
+    if (!their_chain[j].empty()) their_kinds.insert(chain_kind(their_chain[j]));
+  }
+  std::vector<const RetargetAnchor*> anchor_of(target.joints.size(), nullptr);
+  for (const RetargetAnchor& a : anchors) anchor_of[std::size_t(a.target)] = &a;
+  std::vector<ChainCoverage> coverage;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t j = 0; j < target.joints.size(); ++j) {
+    const std::string name = chain_name(ours, j, our_names);
+    if (name.empty()) continue;
+    const auto [at, added] = index.emplace(name, coverage.size());
+    if (added) {
+      ChainCoverage chain;
+      chain.chain = name;
+      const std::string kind = chain_kind(name);
+      chain.counted =
+          (kind != "finger" && kind != "tail" && kind != "extra") || their_kinds.count(kind) > 0;
+      coverage.push_back(chain);
+    }
+    coverage[at->second].joints.push_back(int(j));
+  }
+  for (ChainCoverage& chain : coverage) {
+    std::map<std::string, int> votes;
+    for (const int j : chain.joints) {
+      const RetargetAnchor* a = anchor_of[std::size_t(j)];
+      if (!a) continue;
+      std::string from = their_chain[std::size_t(a->source_a)];
+      if (from.empty() && a->source_b >= 0) from = their_chain[std::size_t(a->source_b)];
+      ++votes[from.empty() ? their_names[std::size_t(a->source_a)] : from];
+    }
+    int best = 0;
+    for (const auto& [from, count] : votes)
+      if (count > best) {
+        best = count;
+        chain.source = from;
+      }
+  }
+  return coverage;
+}
+
 }  // namespace
+
+std::string chain_name(const JointLabels& labels, std::size_t joint,
+                       const std::vector<std::string>& joint_names) {
+  const BodySide side = labels.sides[joint];
+  const std::string sided =
+      side == BodySide::kCenter ? "" : std::string(".") + body_side_name(side);
+  switch (labels.labels[joint]) {
+    case JointLabel::kUnknown:
+      return "";
+    case JointLabel::kPelvis:
+    case JointLabel::kSpine:
+    case JointLabel::kChest:
+      return "spine";
+    case JointLabel::kNeck:
+    case JointLabel::kHead:
+      return "head";
+    case JointLabel::kClavicle:
+    case JointLabel::kUpperArm:
+    case JointLabel::kForearm:
+    case JointLabel::kHand:
+      return "arm" + sided;
+    case JointLabel::kThigh:
+    case JointLabel::kShin:
+    case JointLabel::kFoot:
+    case JointLabel::kToe: {
+      const int leg = joint < labels.legs.size() ? labels.legs[joint] : 0;
+      if (labels.plan == BodyPlan::kMultileg && leg > 0)
+        return "leg." + std::to_string(leg) + sided;
+      return (labels.plan == BodyPlan::kQuadruped ? "leg.hind" : "leg") + sided;
+    }
+    case JointLabel::kFrontThigh:
+    case JointLabel::kFrontShin:
+    case JointLabel::kFrontFoot:
+      return "leg.front" + sided;
+    case JointLabel::kTail:
+      return "tail";
+    case JointLabel::kExtra: {
+      const int from = joint < labels.extra_of.size() ? labels.extra_of[joint] : -1;
+      return from >= 0 && std::size_t(from) < joint_names.size()
+                 ? "extra." + joint_names[std::size_t(from)]
+                 : "extra";
+    }
+    case JointLabel::kThumb:
+    case JointLabel::kIndex:
+    case JointLabel::kMiddle:
+    case JointLabel::kRing:
+    case JointLabel::kPinky:
+      return std::string("finger.") + joint_label_name(labels.labels[joint]) + sided;
+  }
+  return "";
+}
 
 JointLabels label_capture(const BvhMotion& motion) {
   const Skeleton rest = rest_skeleton(motion);
@@ -522,6 +692,12 @@ JointLabels label_capture(const BvhMotion& motion) {
   // Names, where they say, overrule the shape; End Sites follow their joints.
   bool named = false;
   std::vector<char> by_name(rest.joints.size(), 0);
+  const JointLabels shape = labels;
+  auto leg_label = [](JointLabel l) {
+    return l == JointLabel::kThigh || l == JointLabel::kShin || l == JointLabel::kFoot ||
+           l == JointLabel::kFrontThigh || l == JointLabel::kFrontShin ||
+           l == JointLabel::kFrontFoot || l == JointLabel::kToe;
+  };
   for (std::size_t j = 0; j < rest.joints.size(); ++j) {
     if (motion.joints[j].end_site) continue;
     if (const auto found = label_from_name(motion.joints[j].name)) {
@@ -529,6 +705,17 @@ JointLabels label_capture(const BvhMotion& motion) {
       labels.sides[j] = found->second;
       by_name[j] = 1;
       named = true;
+      // A name that says only "leg" (the Wuson's HindLeg_L_02, ForeLeg_R_03) on a four-legged
+      // shape: the shape knows front from hind and thigh from foot.
+      const std::string low = lowercase(motion.joints[j].name);
+      const bool just_leg =
+          (found->first == JointLabel::kShin || found->first == JointLabel::kFrontShin) &&
+          contains(low, "leg") && !contains(low, "knee") && !contains(low, "shin") &&
+          !contains(low, "calf") && !contains(low, "lowleg") && !contains(low, "lowerleg");
+      if (just_leg && shape.plan == BodyPlan::kQuadruped && leg_label(shape.labels[j])) {
+        labels.labels[j] = shape.labels[j];
+        if (labels.sides[j] == BodySide::kCenter) labels.sides[j] = shape.sides[j];
+      }
     }
   }
   // A shoulder below a collar bone is the upper arm (Boxing_Toes: LeftCollar, LeftShoulder,
@@ -540,12 +727,55 @@ JointLabels label_capture(const BvhMotion& motion) {
     if (contains(above, "collar") || contains(above, "clavicle"))
       labels.labels[j] = JointLabel::kUpperArm;
   }
+  // Unreal's ground `root` sits above its `pelvis`: where another joint is named the pelvis
+  // (pelvis, hips), a joint named `root` is not.
+  {
+    bool named_pelvis = false;
+    for (std::size_t j = 0; j < rest.joints.size(); ++j)
+      named_pelvis = named_pelvis || (by_name[j] && labels.labels[j] == JointLabel::kPelvis &&
+                                      lowercase(motion.joints[j].name) != "root");
+    for (std::size_t j = 0; j < rest.joints.size() && named_pelvis; ++j)
+      if (lowercase(motion.joints[j].name) == "root") {
+        labels.labels[j] = JointLabel::kUnknown;
+        by_name[j] = 0;
+      }
+  }
+  // No joint named the head: the last neck joint, the one the face hangs from (three or more
+  // children: jaw, eyes, lips), is the head (BCN_Epileptic's B_Neck).
+  {
+    bool head = false;
+    std::vector<int> children(rest.joints.size(), 0);
+    for (std::size_t j = 0; j < rest.joints.size(); ++j) {
+      head = head || (by_name[j] && labels.labels[j] == JointLabel::kHead);
+      if (motion.joints[j].parent >= 0) ++children[std::size_t(motion.joints[j].parent)];
+    }
+    for (std::size_t j = 0; j < rest.joints.size() && !head; ++j)
+      if (by_name[j] && labels.labels[j] == JointLabel::kNeck && children[j] >= 3) {
+        labels.labels[j] = JointLabel::kHead;
+        head = true;
+      }
+  }
+  // A "tail" hanging from the head is hair (BCN_Epileptic's ponytail, B_PTail1..3): an extra.
+  for (std::size_t j = 0; j < rest.joints.size(); ++j) {
+    if (labels.labels[j] != JointLabel::kTail) continue;
+    int above = motion.joints[j].parent;
+    while (above >= 0 && (labels.labels[std::size_t(above)] == JointLabel::kTail ||
+                          labels.labels[std::size_t(above)] == JointLabel::kExtra))
+      above = motion.joints[std::size_t(above)].parent;
+    if (above < 0) continue;
+    const JointLabel from = labels.labels[std::size_t(above)];
+    if (from != JointLabel::kHead && from != JointLabel::kNeck) continue;
+    labels.labels[j] = JointLabel::kExtra;
+    if (j < labels.extra_of.size()) labels.extra_of[j] = above;
+    labels.sides[j] = BodySide::kCenter;
+  }
   for (std::size_t j = 0; j < rest.joints.size(); ++j)
     if (motion.joints[j].end_site && motion.joints[j].parent >= 0 &&
         by_name[std::size_t(motion.joints[j].parent)]) {
       labels.labels[j] = labels.labels[std::size_t(motion.joints[j].parent)];
       labels.sides[j] = labels.sides[std::size_t(motion.joints[j].parent)];
     }
+  // Names that make a biped of a capture whose shape says nothing; a four-legged shape stays.
   if (named && labels.plan == BodyPlan::kOther) {
     labels.plan = BodyPlan::kBiped;
     labels.reason = "the capture's joint names";
@@ -582,35 +812,71 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
   };
   const std::vector<Part> parts = {
       {"leg",
-       {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot},
-       {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot}},
+       {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot, JointLabel::kToe},
+       {JointLabel::kThigh, JointLabel::kShin, JointLabel::kFoot, JointLabel::kToe}},
       {"arm",
-       {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand},
-       {JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}},
+       {JointLabel::kClavicle, JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand},
+       {JointLabel::kClavicle, JointLabel::kUpperArm, JointLabel::kForearm, JointLabel::kHand}},
       {"front leg",
-       {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot},
-       {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot}},
+       {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot, JointLabel::kToe},
+       {JointLabel::kFrontThigh, JointLabel::kFrontShin, JointLabel::kFrontFoot, JointLabel::kToe}},
       {"tail", {JointLabel::kTail}, {JointLabel::kTail}},
   };
   for (const Part& part : parts)
     for (const BodySide side : {BodySide::kLeft, BodySide::kRight, BodySide::kCenter}) {
       const Chain ours = main_chain(target, ft, target_labels, side, part.ours, false);
       if (ours.joints.empty()) continue;
-      const Chain theirs = main_chain(source, fs, source_labels, side, part.theirs, true);
+      Chain theirs = main_chain(source, fs, source_labels, side, part.theirs, true);
       if (theirs.joints.empty()) {
         mapping.notes.push_back(std::string("the capture has no ") +
                                 (side == BodySide::kCenter ? "" : body_side_name(side)) +
                                 (side == BodySide::kCenter ? "" : " ") + part.name);
         continue;
       }
+      // Our clavicle where the capture has none follows the joint its upper arm hangs from
+      // (a collar bone by another name, or the chest).
+      const int their_top_parent = source.joints[std::size_t(theirs.joints[0])].parent;
+      if (ours.keys[0] == 0 && theirs.keys[0] < 0 && their_top_parent >= 0) {
+        theirs.joints.insert(theirs.joints.begin(), their_top_parent);
+        for (int& key : theirs.keys)
+          if (key >= 0) ++key;
+        theirs.keys[0] = 0;
+      }
       tie_chains(target, ours, source, theirs, mapping.anchors, tied);
     }
+  // What was found keeps to its kind of part: an arm of ours never follows the capture's spine.
+  {
+    const std::vector<std::string> our_names = joint_names_of(target),
+                                   their_names = joint_names_of(source);
+    std::vector<char> overridden(target.joints.size(), 0);
+    for (const auto& [ours, theirs] : overrides) overridden[std::size_t(target.find(ours))] = 1;
+    auto kind_of = [](const JointLabels& labels, int j, const std::vector<std::string>& names) {
+      const std::string chain = j >= 0 ? chain_name(labels, std::size_t(j), names) : "";
+      return chain.empty() ? chain : chain_kind(chain);
+    };
+    std::vector<RetargetAnchor> kept;
+    for (const RetargetAnchor& a : mapping.anchors) {
+      const std::string ours = kind_of(target_labels, a.target, our_names);
+      const std::string theirs = kind_of(source_labels, a.source_a, their_names);
+      const bool clash =
+          !overridden[std::size_t(a.target)] && !ours.empty() && !theirs.empty() && ours != theirs;
+      if (clash) {
+        mapping.notes.push_back("left '" + our_names[std::size_t(a.target)] + "' (" + ours +
+                                ") undriven rather than following the capture's '" +
+                                their_names[std::size_t(a.source_a)] + "' (" + theirs + ")");
+        continue;
+      }
+      kept.push_back(a);
+    }
+    mapping.anchors = std::move(kept);
+  }
   std::vector<char> anchored(target.joints.size(), 0);
   for (const RetargetAnchor& a : mapping.anchors) anchored[std::size_t(a.target)] = 1;
   for (std::size_t j = 0; j < target.joints.size(); ++j)
     if (!anchored[j]) mapping.unmapped.push_back(int(j));
   std::sort(mapping.anchors.begin(), mapping.anchors.end(),
             [](const RetargetAnchor& a, const RetargetAnchor& b) { return a.target < b.target; });
+  mapping.coverage = chain_coverage(target, target_labels, source, source_labels, mapping.anchors);
   return mapping;
 }
 
@@ -665,6 +931,20 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
   for (std::size_t j = 0; j < n; ++j) tracks[j].joint = s.joints[j].name;
   double angle_sum = 0.0, angle_max = 0.0;
   long angle_count = 0;
+  int undriven_bones = 0;
+  // The bones measured: every bone into a joint of a counted limb (the mapping's coverage:
+  // arms, legs, and fingers and tails the capture has), 90 degrees where nothing drives it;
+  // the spine's and head's where driven. A mapping made without coverage measures the bones
+  // it drives.
+  std::vector<char> counted_bone(n, 0), measured_bone(n, mapping->coverage.empty() ? 1 : 0);
+  for (const ChainCoverage& chain : mapping->coverage) {
+    const bool torso = chain.chain == "spine" || chain.chain == "head";
+    for (const int j : chain.joints)
+      if (j >= 0 && std::size_t(j) < n && s.joints[std::size_t(j)].parent >= 0) {
+        counted_bone[std::size_t(j)] = chain.counted && !torso;
+        measured_bone[std::size_t(j)] = 1;
+      }
+  }
   std::vector<std::vector<glm::dvec3>> target_path, source_path;  // per frame, tied joints' places
 
   // Where the capture puts each tied joint, at every frame.
@@ -732,11 +1012,21 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
       const std::vector<glm::dvec3> posed = posed_joint_positions(s, pose);
       std::vector<glm::dvec3> ours, theirs;
       for (std::size_t j = 0; j < n; ++j) {
-        const int parent = s.joints[j].parent;
+        // A bone is driven where its end is tied to the capture: measured from the nearest
+        // tied joint above (its parent, unless that one rides along untied).
+        int parent = s.joints[j].parent;
+        while (parent >= 0 && !anchor_of[std::size_t(parent)])
+          parent = s.joints[std::size_t(parent)].parent;
+        const bool driven = anchor_of[j] && parent >= 0;
+        if (counted_bone[j] && !driven) {
+          angle_sum += 90.0;
+          ++angle_count;
+          if (frame == 0) ++undriven_bones;
+        }
         if (!anchor_of[j]) continue;
         ours.push_back(posed[j]);
         theirs.push_back(goal[j]);
-        if (parent < 0 || !anchor_of[std::size_t(parent)]) continue;
+        if (!driven || (!counted_bone[j] && !measured_bone[j])) continue;
         const glm::dvec3 a = posed[j] - posed[std::size_t(parent)],
                          b = goal[j] - goal[std::size_t(parent)];
         if (glm::length(a) < 1e-12 || glm::length(b) < 1e-12) continue;
@@ -763,6 +1053,7 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
     report->scale = place.scale;
     report->mean_bone_angle_deg = angle_count > 0 ? angle_sum / double(angle_count) : 0.0;
     report->max_bone_angle_deg = angle_max;
+    report->undriven_bones = undriven_bones;
     // Feet the capture plants: an ankle or toe of ours tied to the capture, where the capture's
     // point is near its lowest and still; how far ours slides meanwhile, along the ground.
     std::vector<std::size_t> feet;  // indices into the per-frame lists

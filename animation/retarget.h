@@ -41,28 +41,52 @@ struct RetargetAnchor {
   double t = 0.0;
 };
 
+// One labelled chain of our skeleton and the capture's chain that drives it. Chains are named
+// by part and side: `spine` (pelvis, spine, chest), `head` (neck, head), `arm.left` (clavicle
+// to hand), `leg.right` (a biped's thigh to toe; a quadruped's `leg.front.left` and
+// `leg.hind.left`, a multileg's `leg.N.left`), `tail`, `finger.index.left`, `extra.JOINT`
+// (the joint an extra chain hangs from).
+struct ChainCoverage {
+  std::string chain;
+  std::vector<int> joints;  // ours, in skeleton order
+  std::string source;       // the capture's chain most of its tied joints follow; "" for none
+  // Whether nothing driving it is a failure: limbs, the spine and the head always; fingers,
+  // tails and extras where the capture has such a chain.
+  bool counted = false;
+  bool undriven() const { return counted && source.empty(); }
+};
+
 struct RetargetMapping {
   std::vector<RetargetAnchor> anchors;  // one per tied joint of ours
   std::vector<int> unmapped;            // our joints nothing drives
   std::vector<std::string> notes;       // what could not be matched, in words
+  std::vector<ChainCoverage> coverage;  // every labelled chain of ours, skeleton order
 };
+
+// The chain a joint belongs to by its labels (ChainCoverage's names); "" for an unknown joint.
+std::string chain_name(const JointLabels& labels, std::size_t joint,
+                       const std::vector<std::string>& joint_names);
 
 // The labels of a capture's joints: from names where they say, else from the rest pose's shape.
 JointLabels label_capture(const BvhMotion& motion);
 
 // Our joints tied to the capture's. `overrides` (our joint name, capture joint name; "-" for
-// none) replace what was found. Throws std::invalid_argument for an override naming a joint
-// that does not exist.
+// none) replace what was found. What is found never ties a joint of ours to a capture joint of
+// another kind of part (an arm to the spine, a leg to an arm). Throws std::invalid_argument for
+// an override naming a joint that does not exist.
 RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_labels,
                             const BvhMotion& motion, const JointLabels& source_labels,
                             const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 struct RetargetReport {
-  double scale = 1.0;              // ours per capture unit (leg lengths)
-  double mean_bone_angle_deg = 0;  // between our posed bones and the capture's, over all frames
-  double max_bone_angle_deg = 0;
-  int planted_frames = 0;        // foot-frames the capture holds a foot still on the ground
-  double mean_foot_slide = 0.0;  // our foot's travel over those, per frame, in mesh units
+  double scale = 1.0;  // ours per capture unit (leg lengths)
+  // Between our posed bones and the capture's, over all frames, over every bone of our counted
+  // chains (ChainCoverage::counted): a bone nothing drives counts as 90 degrees in the mean.
+  double mean_bone_angle_deg = 0;
+  double max_bone_angle_deg = 0;  // over the bones driven
+  int undriven_bones = 0;         // of those counted
+  int planted_frames = 0;         // foot-frames the capture holds a foot still on the ground
+  double mean_foot_slide = 0.0;   // our foot's travel over those, per frame, in mesh units
   double max_foot_slide = 0.0;
 };
 

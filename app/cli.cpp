@@ -80,9 +80,10 @@ std::vector<CommandLineCommand> make_commands() {
       {"export", "export PROJECT_OR_MESH -o OUT.glb|OUT.gltf [options]",
        "write glTF 2.0 for Blender and game engines: the mesh with normals, its skin (one node "
        "per joint under \"Armature\") and every clip as an animation named after its file"},
-      {"retarget", "retarget MOTION.bvh --skel S -o CLIP.a3d [options]",
-       "motion capture onto our skeleton: the capture's joints matched to ours by name or "
-       "shape, one frame per capture frame"},
+      {"retarget", "retarget MOTION --skel S -o CLIP.a3d [options]",
+       "motion onto our skeleton, from a BVH capture or a scene file's animation (glTF, FBX, "
+       "COLLADA, .x, .smd, .ms3d): its joints matched to ours by name or shape, one frame per "
+       "frame of the motion"},
       {"render", "render PROJECT_OR_MESH -o OUT.avi [options]",
        "record an AVI off screen (under xvfb-run without a display); a bare mesh turns once "
        "around over the frames"},
@@ -261,7 +262,15 @@ std::vector<CommandLineOption> make_options() {
       {"retarget", "--up", "", "y|z", "which way the skeleton stands", "guessed from the skeleton"},
       {"retarget", "--flip-sides", "", "",
        "swap our left and right where the facing came out backwards", ""},
-      {"retarget", "--json", "", "", "print mapping, unmapped, unused, bone angles, foot sliding",
+      {"retarget", "--json", "", "",
+       "print mapping, unmapped, unused, coverage, undriven, bone angles, foot sliding", ""},
+      {"retarget", "--clip", "", "NAME|INDEX",
+       "which animation of a scene file: its exact name, else a 0-based index into info's "
+       "animations",
+       "the first"},
+      {"retarget", "--force", "", "",
+       "retarget even where the motion's body plan differs from the skeleton's (a biped onto a "
+       "quadruped)",
        ""},
       {"retarget", "--graph-out", "", "DIR",
        "with --graph-frames: also write the capture's bones at those frames, placed on our mesh, "

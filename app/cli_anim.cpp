@@ -223,7 +223,8 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   std::optional<std::filesystem::path> input, output, skel, map_file, mesh_file, graph_dir;
   std::vector<int> graph_frames;
   std::optional<UpAxis> up;
-  bool json = false, flip_sides = false;
+  std::optional<std::string> clip_choice;
+  bool json = false, flip_sides = false, force = false;
   ArgumentCursor cursor(args, 1, "retarget");
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
@@ -241,6 +242,10 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
       flip_sides = true;
     } else if (arg == "--json") {
       json = true;
+    } else if (arg == "--clip") {
+      clip_choice = cursor.value_of(arg);
+    } else if (arg == "--force") {
+      force = true;
     } else if (arg == "--graph-out") {
       graph_dir = cursor.value_of(arg);
     } else if (arg == "--graph-frames") {
@@ -249,14 +254,21 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
     } else if (is_option(arg)) {
       cursor.unhandled(arg);
     } else {
-      take_operand(input, arg, "retarget takes one MOTION.bvh");
+      take_operand(input, arg, "retarget takes one MOTION");
     }
   }
-  if (!input) throw UsageError("retarget needs a MOTION.bvh");
+  if (!input) throw UsageError("retarget needs a MOTION (a BVH or an animated scene file)");
   if (!skel) throw UsageError("retarget needs --skel S: the skeleton the motion goes onto");
   if (!output) throw UsageError("retarget needs -o CLIP.a3d");
   const Stopwatch reading;
-  const BvhMotion motion = read_bvh(*input);
+  if (!is_motion_file(*input))
+    throw bad_input(input->string() +
+                    ": not a motion file: retarget reads BVH and scene files (.glb, .gltf, .fbx, "
+                    ".dae, .x, .smd, .ms3d)");
+  MeshWarnings motion_warnings;
+  const MotionSource source = read_motion_source(*input, clip_choice, motion_warnings);
+  for (const std::string& warning : motion_warnings) err << "warning: " << warning << '\n';
+  const BvhMotion& motion = source.motion;
   const Skeleton skeleton = read_skeleton(*skel);
   std::vector<std::pair<std::string, std::string>> overrides;
   if (map_file) overrides = read_retarget_map(*map_file);
@@ -271,12 +283,14 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   const UpAxis axis = up.value_or(guess_skeleton_up_axis(skeleton));
   MotionRetarget result;
   try {
-    result = retarget_motion(motion, skeleton, axis, overrides, flip_sides);
+    result = retarget_motion(motion, skeleton, axis, overrides, flip_sides, force);
   } catch (const std::invalid_argument& error) {
     std::string what = input->string();
     what.append(" onto ").append(skel->string()).append(": ").append(error.what());
     throw bad_input(what);
   }
+  for (const std::string& warning : undriven_warnings(result))
+    err << "warning: " << input->string() << " onto " << skel->string() << ": " << warning << '\n';
   for (const int frame : graph_frames)
     if (graph_dir && frame > motion.frame_count)
       throw UsageError("--graph-frames: the capture has " + std::to_string(motion.frame_count) +
@@ -303,6 +317,8 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   if (json) {
     nlohmann::ordered_json doc = retarget_json(result, skeleton, motion);
     doc["up_axis"] = up_axis_name(axis);
+    if (source.clip_index >= 0)
+      doc["clip"] = {{"name", source.clip_name}, {"index", source.clip_index}};
     doc["timings_ms"]["read"] = read_ms;
     out << doc.dump(2) << '\n';
   } else {

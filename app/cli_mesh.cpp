@@ -3,12 +3,14 @@
 
 #include "animation/clip_io.h"
 #include "animation/pose.h"
+#include "app/retarget_command.h"
 #include "app/rig_report.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_cleanup.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "engine/mesh_report.h"
+#include "engine/scene_import.h"
 #include "skeleton/reeb_graph.h"
 #include "skeleton/skeleton_io.h"
 
@@ -44,6 +46,49 @@ void print_report_text(const std::filesystem::path& file, const MeshReport& repo
       << box.max.y << ", " << box.max.z << ")\n";
 }
 
+void print_animations(const SceneMotion& motion, std::ostream& out) {
+  if (motion.animations.empty()) return;
+  out << "  " << std::left << std::setw(24) << "animations" << motion.animations.size() << '\n';
+  for (std::size_t a = 0; a < motion.animations.size(); ++a) {
+    const SceneAnimation& clip = motion.animations[a];
+    out << "    " << std::setw(4) << std::right << a << std::left << "  '" << clip.name << "' "
+        << clip.frames << " frames at " << clip.rate << " fps, " << clip.joints
+        << " joints animated\n";
+  }
+}
+
+// A scene file with a skeleton and clips but no surface (a Mixamo download without skin):
+// what motion it holds, and why there is no mesh.
+int print_motion_info(const std::filesystem::path& file, const SceneMotion& motion,
+                      const std::string& no_mesh, bool json, std::ostream& out) {
+  const FileSkeleton skeleton = scene_motion_skeleton(motion);
+  if (json) {
+    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+    for (std::size_t j = 0; j < skeleton.size(); ++j) {
+      const glm::dvec3& p = skeleton.positions[j];
+      joints.push_back({{"name", skeleton.names[j]},
+                        {"parent", skeleton.parents[j]},
+                        {"position", {p.x, p.y, p.z}}});
+    }
+    nlohmann::ordered_json doc = {{"file", file.string()},
+                                  {"vertices", 0},
+                                  {"faces", 0},
+                                  {"no_surface", no_mesh},
+                                  {"file_skeleton", {{"joints", joints}}},
+                                  {"animations", scene_animations_json(motion)}};
+    if (motion.file_up_axis) doc["up_axis"] = up_axis_json(*motion.file_up_axis);
+    out << doc.dump(2) << '\n';
+  } else {
+    out << file.string() << '\n';
+    out << "  " << std::left << std::setw(24) << "surface"
+        << "none (" << no_mesh << "): a motion source\n";
+    out << "  " << std::left << std::setw(24) << "file skeleton" << skeleton.size()
+        << " joints, root " << skeleton.names.front() << '\n';
+    print_animations(motion, out);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -66,8 +111,24 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (!file) throw UsageError("info needs a MESH");
 
   MeshWarnings warnings;
-  // Scene files may carry the artist's skeleton, which info shows beside the surface.
-  ImportedScene scene = read_mesh_file(*file, warnings);
+  // Scene files may carry the artist's skeleton and its animations, which info shows beside
+  // the surface; one with a skeleton and clips but no surface is a motion source.
+  std::optional<SceneMotion> motion;
+  if (is_scene_file(*file)) {
+    try {
+      MeshWarnings motion_warnings;
+      motion = read_scene_motion(*file, motion_warnings);
+    } catch (const MeshReadError&) {
+      // What is wrong with the file is said by the mesh's reading below.
+    }
+  }
+  ImportedScene scene;
+  try {
+    scene = read_mesh_file(*file, warnings);
+  } catch (const MeshReadError& error) {
+    if (!motion || motion->names.empty() || motion->animations.empty()) throw;
+    return print_motion_info(*file, *motion, error.problem(), json, out);
+  }
   const UpAxisChoice up_axis = choose_up_axis(scene, up);
   const std::optional<RawMesh> mesh = std::move(scene.mesh);
   const FileSkeleton file_skeleton = std::move(scene.skeleton);
@@ -104,6 +165,7 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       }
       doc["file_skeleton"] = {{"joints", joints}};
     }
+    if (motion) doc["animations"] = scene_animations_json(*motion);
     out << doc.dump(2) << '\n';
   } else {
     print_report_text(*file, report, out);
@@ -134,6 +196,7 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       out << "  " << std::left << std::setw(24) << "file skeleton" << file_skeleton.size()
           << " joints, root " << file_skeleton.names.front() << '\n';
     }
+    if (motion) print_animations(*motion, out);
     for (const auto& warning : warnings) err << "warning: " << warning << '\n';
   }
   return kExitOk;

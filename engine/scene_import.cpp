@@ -20,12 +20,16 @@
 #include <fstream>
 #include <functional>
 #include <glm/common.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
 #include <glm/vec4.hpp>
 #include <map>
 #include <new>
 #include <set>
 #include <system_error>
+#include <type_traits>
 #include <unordered_map>
 
 namespace a3d {
@@ -114,6 +118,60 @@ class SceneConverter {
     return result;
   }
 
+  SceneMotion convert_motion() {
+    if (scene_.mRootNode == nullptr) fail("the file holds no scene");
+    collect_nodes(scene_.mRootNode, nullptr, glm::dmat4(1.0));
+    std::set<const aiNode*> moved;  // the joints: bones and animated nodes
+    for (unsigned m = 0; m < scene_.mNumMeshes; ++m) {
+      const aiMesh* mesh = scene_.mMeshes[m];
+      if (mesh == nullptr) continue;
+      for (unsigned b = 0; b < mesh->mNumBones; ++b)
+        if (mesh->mBones[b] != nullptr)
+          if (const aiNode* node = node_named(mesh->mBones[b]->mName)) moved.insert(joint_of(node));
+    }
+    for (unsigned a = 0; a < scene_.mNumAnimations; ++a) {
+      const aiAnimation* animation = scene_.mAnimations[a];
+      if (animation == nullptr) fail("animation " + std::to_string(a) + " is missing");
+      for (unsigned c = 0; c < animation->mNumChannels; ++c) {
+        const aiNodeAnim* channel = animation->mChannels[c];
+        if (channel == nullptr) fail("a channel of animation " + std::to_string(a) + " is missing");
+        const aiNode* node = node_named(channel->mNodeName);
+        // An animated mesh node (a prop's box) is no joint of the skeleton.
+        if (node != nullptr && node->mNumMeshes == 0) moved.insert(joint_of(node));
+      }
+    }
+    moved.erase(nullptr);
+    SceneMotion motion;
+    if (moved.empty()) return motion;
+    const std::vector<const aiNode*> joints = joint_nodes(moved);
+    std::unordered_map<const aiNode*, int> index_of;
+    for (const aiNode* node : joints) {
+      const int index = int(motion.names.size());
+      index_of.emplace(node, index);
+      motion.names.push_back(node->mName.C_Str());
+      const aiNode* above = parent_.at(node);
+      while (above != nullptr && !index_of.count(above)) above = parent_.at(above);
+      motion.parents.push_back(above == nullptr ? -1 : index_of.at(above));
+    }
+    // Per joint, the nodes whose local transforms make its own: from below its parent joint
+    // (or the scene's root, for the root joint) down to it, top first.
+    std::vector<std::vector<const aiNode*>> folded(joints.size());
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      const aiNode* stop = motion.parents[j] < 0 ? nullptr : joints[std::size_t(motion.parents[j])];
+      for (const aiNode* node = joints[j]; node != stop; node = parent_.at(node))
+        folded[j].push_back(node);
+      std::reverse(folded[j].begin(), folded[j].end());
+    }
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      glm::dmat4 local(1.0);
+      for (const aiNode* node : folded[j]) local *= to_glm(node->mTransformation);
+      motion.rest.push_back(decompose(local));
+    }
+    for (unsigned a = 0; a < scene_.mNumAnimations; ++a)
+      motion.animations.push_back(sample(*scene_.mAnimations[a], folded, index_of));
+    return motion;
+  }
+
  private:
   [[noreturn]] void fail(const std::string& problem) const {
     throw MeshReadError(file_, 0, problem);
@@ -138,6 +196,170 @@ class SceneConverter {
   const aiNode* node_named(const aiString& name) const {
     const aiNode* node = scene_.mRootNode->FindNode(name);
     return node && global_.count(node) ? node : nullptr;
+  }
+
+  static bool is_pivot_helper(const aiNode* node) {
+    return std::string_view(node->mName.C_Str()).find("$AssimpFbx$") != std::string_view::npos;
+  }
+
+  // The joint a node stands for: itself, or for a pivot helper the first node below it in its
+  // chain that is not one (the helpers of joint `Hips` are `Hips_$AssimpFbx$_Translation`, ...).
+  static const aiNode* joint_of(const aiNode* node) {
+    while (node != nullptr && is_pivot_helper(node))
+      node = node->mNumChildren > 0 ? node->mChildren[0] : nullptr;
+    return node;
+  }
+
+  // The joints, parents first: the moved nodes, the nodes between them and their lowest
+  // common ancestor, and the mesh-free nodes below a moved one; pivot helpers left out.
+  std::vector<const aiNode*> joint_nodes(const std::set<const aiNode*>& moved) const {
+    auto path_from_root = [&](const aiNode* node) {
+      std::vector<const aiNode*> path;
+      for (; node != nullptr; node = parent_.at(node)) path.push_back(node);
+      std::reverse(path.begin(), path.end());
+      return path;
+    };
+    std::vector<const aiNode*> common = path_from_root(*moved.begin());
+    for (const aiNode* node : moved) {
+      const std::vector<const aiNode*> path = path_from_root(node);
+      std::size_t shared = 0;
+      while (shared < common.size() && shared < path.size() && common[shared] == path[shared])
+        ++shared;
+      common.resize(shared);
+    }
+    const aiNode* top = common.back();
+    std::set<const aiNode*> kept{top};
+    for (const aiNode* node : moved)
+      for (const aiNode* at = node; at != top; at = parent_.at(at)) kept.insert(at);
+    std::vector<const aiNode*> stack(moved.begin(), moved.end());
+    while (!stack.empty()) {
+      const aiNode* node = stack.back();
+      stack.pop_back();
+      for (unsigned c = 0; c < node->mNumChildren; ++c) {
+        const aiNode* child = node->mChildren[c];
+        if (child->mNumMeshes > 0 || kept.count(child)) continue;
+        kept.insert(child);
+        stack.push_back(child);
+      }
+    }
+    std::vector<const aiNode*> joints;
+    for (const aiNode* node : nodes_)
+      if (kept.count(node) && !is_pivot_helper(node)) joints.push_back(node);
+    return joints;
+  }
+
+  static SceneJointPose decompose(const glm::dmat4& m) {
+    SceneJointPose pose;
+    pose.translation = glm::dvec3(m[3]);
+    glm::dmat3 basis(m);
+    for (int c = 0; c < 3; ++c) {
+      pose.scale[c] = glm::length(basis[c]);
+      if (pose.scale[c] > 0.0) basis[c] /= pose.scale[c];
+    }
+    if (glm::determinant(basis) < 0.0) {  // a mirror: one negative scale, not a rotation
+      pose.scale.x = -pose.scale.x;
+      basis[0] = -basis[0];
+    }
+    pose.rotation = glm::normalize(glm::quat_cast(basis));
+    return pose;
+  }
+
+  static glm::dmat4 compose(const SceneJointPose& pose) {
+    glm::dmat4 m = glm::mat4_cast(pose.rotation);
+    for (int c = 0; c < 3; ++c) m[c] *= pose.scale[c];
+    m[3] = glm::dvec4(pose.translation, 1.0);
+    return m;
+  }
+
+  // A channel's value at `time` (ticks): linear between keys, held before the first and
+  // after the last.
+  template <typename Key, typename Value, typename Blend>
+  static Value key_at(const Key* keys, unsigned count, double time, Value fallback, Blend blend) {
+    if (keys == nullptr || count == 0) return fallback;
+    if (time <= keys[0].mTime) return Value(keys[0].mValue);
+    for (unsigned k = 1; k < count; ++k) {
+      if (time > keys[k].mTime) continue;
+      const double span = keys[k].mTime - keys[k - 1].mTime;
+      const double t = span > 0.0 ? (time - keys[k - 1].mTime) / span : 1.0;
+      return blend(Value(keys[k - 1].mValue), Value(keys[k].mValue), t);
+    }
+    return Value(keys[count - 1].mValue);
+  }
+
+  SceneAnimation sample(const aiAnimation& animation,
+                        const std::vector<std::vector<const aiNode*>>& folded,
+                        const std::unordered_map<const aiNode*, int>& index_of) const {
+    SceneAnimation result;
+    result.name = animation.mName.C_Str();
+    // Ticks of a frame or coarser are the file's frames; finer ones (milliseconds) state none.
+    const double ticks = animation.mTicksPerSecond > 0.0 ? animation.mTicksPerSecond : 25.0;
+    result.rate = ticks <= 240.0 ? ticks : 30.0;
+    const double seconds = std::isfinite(animation.mDuration) && animation.mDuration > 0.0
+                               ? animation.mDuration / ticks
+                               : 0.0;
+    constexpr double kMostSeconds = 24.0 * 3600.0;  // a damaged duration must not fill memory
+    if (seconds > kMostSeconds)
+      fail("animation '" + result.name + "' lasts " + std::to_string(seconds) + " s");
+    result.frames = int(std::floor(seconds * result.rate + 1e-6)) + 1;
+    constexpr double kMostSamples = 2e7;  // joint-frames: hours of a full body at 60 fps
+    if (double(result.frames) * double(folded.size()) > kMostSamples)
+      fail("animation '" + result.name +
+           "' is too long to sample: " + std::to_string(result.frames) + " frames of " +
+           std::to_string(folded.size()) + " joints");
+    std::unordered_map<const aiNode*, const aiNodeAnim*> channel_of;
+    std::set<int> animated;
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+      const aiNode* node = node_named(animation.mChannels[c]->mNodeName);
+      if (node == nullptr) continue;
+      channel_of.emplace(node, animation.mChannels[c]);
+      if (const auto found = index_of.find(joint_of(node)); found != index_of.end())
+        animated.insert(found->second);
+    }
+    result.joints = int(animated.size());
+    const std::size_t count = folded.size();
+    result.local.resize(std::size_t(result.frames) * count);
+    auto lerp = [](const aiVector3D& a, const aiVector3D& b, double t) {
+      return aiVector3D(a + (b - a) * ai_real(t));
+    };
+    auto slerp = [](const aiQuaternion& a, const aiQuaternion& b, double t) {
+      aiQuaternion out;
+      aiQuaternion::Interpolate(out, a, b, ai_real(t));
+      return out;
+    };
+    for (int frame = 0; frame < result.frames; ++frame) {
+      const double time = double(frame) / result.rate * ticks;
+      for (std::size_t j = 0; j < count; ++j) {
+        glm::dmat4 local(1.0);
+        for (const aiNode* node : folded[j]) {
+          const auto found = channel_of.find(node);
+          if (found == channel_of.end()) {
+            local *= to_glm(node->mTransformation);
+            continue;
+          }
+          const aiNodeAnim& ch = *found->second;
+          aiVector3D rest_scale, rest_position;
+          aiQuaternion rest_rotation;
+          node->mTransformation.Decompose(rest_scale, rest_rotation, rest_position);
+          const aiVector3D p =
+              key_at(ch.mPositionKeys, ch.mNumPositionKeys, time, rest_position, lerp);
+          const aiQuaternion r =
+              key_at(ch.mRotationKeys, ch.mNumRotationKeys, time, rest_rotation, slerp);
+          const aiVector3D k = key_at(ch.mScalingKeys, ch.mNumScalingKeys, time, rest_scale, lerp);
+          SceneJointPose pose;
+          pose.translation = {p.x, p.y, p.z};
+          pose.rotation = glm::normalize(glm::dquat(r.w, r.x, r.y, r.z));
+          pose.scale = {k.x, k.y, k.z};
+          local *= compose(pose);
+        }
+        const SceneJointPose pose = decompose(local);
+        if (!finite(pose.translation) || !finite(pose.scale) ||
+            !std::isfinite(pose.rotation.w + pose.rotation.x + pose.rotation.y + pose.rotation.z))
+          fail("animation '" + result.name + "' moves joint '" + folded[j].back()->mName.C_Str() +
+               "' by a key that is not a finite number");
+        result.local[std::size_t(frame) * count + j] = pose;
+      }
+    }
+    return result;
   }
 
   void add_mesh(const aiMesh& mesh, unsigned index, const glm::dmat4& node_global) {
@@ -408,9 +630,10 @@ MeshReadError out_of_memory(const std::filesystem::path& file) {
   return MeshReadError(file, 0, problem);
 }
 
-ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
-                              const std::filesystem::path& file, std::string_view head,
-                              MeshWarnings& warnings) {
+// Fails unless assimp gave a scene; `motion`: a scene without meshes (only a skeleton and
+// its animation) is wanted too.
+void check_imported(const aiScene* scene, Assimp::Importer& importer,
+                    const std::filesystem::path& file, bool motion) {
   if (scene == nullptr) {
     std::string reason = importer.GetErrorString();
     while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
@@ -420,13 +643,39 @@ ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
                         "cannot be read as " + format_name(extension_of(file)) +
                             (reason.empty() ? std::string() : ": " + reason));
   }
-  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
+  if (!motion && (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw MeshReadError(file, 0,
                         "no meshes: the file has no surface to read (only cameras, lights or "
                         "animation)");
+}
+
+ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
+                              const std::filesystem::path& file, std::string_view head,
+                              MeshWarnings& warnings) {
+  check_imported(scene, importer, file, false);
   ImportedScene result = SceneConverter(*scene, file, warnings).convert();
   result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
   return result;
+}
+
+SceneMotion convert_motion_or_fail(const aiScene* scene, Assimp::Importer& importer,
+                                   const std::filesystem::path& file, std::string_view head,
+                                   MeshWarnings& warnings) {
+  check_imported(scene, importer, file, true);
+  SceneMotion result = SceneConverter(*scene, file, warnings).convert_motion();
+  result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
+  return result;
+}
+
+// The surface (ImportedScene) or the motion (SceneMotion) of what assimp read.
+template <typename Result>
+Result convert_as(const aiScene* scene, Assimp::Importer& importer,
+                  const std::filesystem::path& file, std::string_view head,
+                  MeshWarnings& warnings) {
+  if constexpr (std::is_same_v<Result, SceneMotion>)
+    return convert_motion_or_fail(scene, importer, file, head, warnings);
+  else
+    return convert_or_fail(scene, importer, file, head, warnings);
 }
 
 void check_known(const std::filesystem::path& file) {
@@ -434,7 +683,8 @@ void check_known(const std::filesystem::path& file) {
     throw MeshReadError(file, 0, "unsupported file type '" + extension_of(file) + "'");
 }
 
-ImportedScene import_file_here(const std::filesystem::path& file, MeshWarnings& warnings) {
+template <typename Result>
+Result import_file_here(const std::filesystem::path& file, MeshWarnings& warnings) {
   Assimp::Importer importer;
   configure(importer);
   const aiScene* scene = nullptr;
@@ -452,11 +702,12 @@ ImportedScene import_file_here(const std::filesystem::path& file, MeshWarnings& 
   std::ifstream stream(file, std::ios::binary);
   stream.read(head.data(), std::streamsize(head.size()));
   head.resize(std::size_t(std::max<std::streamsize>(stream.gcount(), 0)));
-  return convert_or_fail(scene, importer, file, head, warnings);
+  return convert_as<Result>(scene, importer, file, head, warnings);
 }
 
-ImportedScene import_bytes_here(std::string_view bytes, const std::filesystem::path& file,
-                                MeshWarnings& warnings) {
+template <typename Result>
+Result import_bytes_here(std::string_view bytes, const std::filesystem::path& file,
+                         MeshWarnings& warnings) {
   Assimp::Importer importer;
   configure(importer);
   const std::string hint = extension_of(file).substr(1);
@@ -469,7 +720,7 @@ ImportedScene import_bytes_here(std::string_view bytes, const std::filesystem::p
     throw MeshReadError(
         file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
   }
-  return convert_or_fail(scene, importer, file, bytes.substr(0, kHeadBytes), warnings);
+  return convert_as<Result>(scene, importer, file, bytes.substr(0, kHeadBytes), warnings);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -539,20 +790,96 @@ class Reader {
 
 enum class Outcome : std::uint8_t { kScene = 1, kError = 2 };
 
-std::string encode_scene(const ImportedScene& scene, const MeshWarnings& warnings) {
-  Writer out;
-  out.put(Outcome::kScene);
-  out.put(std::uint64_t(warnings.size()));
-  for (const std::string& warning : warnings) out.put_string(warning);
+void put_up_axis(Writer& out, const std::optional<UpAxisChoice>& up) {
+  out.put(std::uint8_t(up ? 1 + int(up->axis) : 0));
+  if (up) out.put_string(up->evidence);
+}
+
+bool get_up_axis(Reader& in, std::optional<UpAxisChoice>& up) {
+  std::uint8_t stated = 0;
+  if (!in.get(stated) || stated > 2) return false;
+  if (stated == 0) return true;
+  up = UpAxisChoice{stated == 1 ? UpAxis::kY : UpAxis::kZ, "file", ""};
+  return in.get_string(up->evidence);
+}
+
+bool get_strings(Reader& in, std::vector<std::string>& strings) {
+  std::uint64_t count = 0;
+  if (!in.get(count)) return false;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    std::string text;
+    if (!in.get_string(text)) return false;
+    strings.push_back(std::move(text));
+  }
+  return true;
+}
+
+void put_strings(Writer& out, const std::vector<std::string>& strings) {
+  out.put(std::uint64_t(strings.size()));
+  for (const std::string& text : strings) out.put_string(text);
+}
+
+void encode_body(Writer& out, const ImportedScene& scene) {
   out.put_vector(scene.mesh.positions);
   out.put_vector(scene.mesh.colors);
   out.put_vector(scene.mesh.triangles);
-  out.put(std::uint64_t(scene.skeleton.size()));
-  for (const std::string& name : scene.skeleton.names) out.put_string(name);
+  put_strings(out, scene.skeleton.names);
   out.put_vector(scene.skeleton.parents);
   out.put_vector(scene.skeleton.positions);
-  out.put(std::uint8_t(scene.file_up_axis ? 1 + int(scene.file_up_axis->axis) : 0));
-  if (scene.file_up_axis) out.put_string(scene.file_up_axis->evidence);
+  put_up_axis(out, scene.file_up_axis);
+}
+
+bool decode_body(Reader& in, ImportedScene& scene) {
+  return in.get_vector(scene.mesh.positions) && in.get_vector(scene.mesh.colors) &&
+         in.get_vector(scene.mesh.triangles) && get_strings(in, scene.skeleton.names) &&
+         in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions) &&
+         get_up_axis(in, scene.file_up_axis) &&
+         scene.skeleton.parents.size() == scene.skeleton.names.size() &&
+         scene.skeleton.positions.size() == scene.skeleton.names.size();
+}
+
+void encode_body(Writer& out, const SceneMotion& motion) {
+  put_strings(out, motion.names);
+  out.put_vector(motion.parents);
+  out.put_vector(motion.rest);
+  out.put(std::uint64_t(motion.animations.size()));
+  for (const SceneAnimation& animation : motion.animations) {
+    out.put_string(animation.name);
+    out.put(animation.rate);
+    out.put(std::int32_t(animation.frames));
+    out.put(std::int32_t(animation.joints));
+    out.put_vector(animation.local);
+  }
+  put_up_axis(out, motion.file_up_axis);
+}
+
+bool decode_body(Reader& in, SceneMotion& motion) {
+  std::uint64_t count = 0;
+  if (!get_strings(in, motion.names) || !in.get_vector(motion.parents) ||
+      !in.get_vector(motion.rest) || !in.get(count))
+    return false;
+  const std::size_t joints = motion.names.size();
+  if (motion.parents.size() != joints || motion.rest.size() != joints) return false;
+  for (std::uint64_t a = 0; a < count; ++a) {
+    SceneAnimation animation;
+    std::int32_t frames = 0, animated = 0;
+    if (!in.get_string(animation.name) || !in.get(animation.rate) || !in.get(frames) ||
+        !in.get(animated) || !in.get_vector(animation.local) || frames < 1 ||
+        animation.local.size() != std::size_t(frames) * joints)
+      return false;
+    animation.frames = frames;
+    animation.joints = animated;
+    motion.animations.push_back(std::move(animation));
+  }
+  return get_up_axis(in, motion.file_up_axis);
+}
+
+template <typename Result>
+std::string encode_result(const Result& result, const MeshWarnings& warnings) {
+  Writer out;
+  out.put(Outcome::kScene);
+  put_strings(out, warnings);
+  encode_body(out, result);
   return out.bytes();
 }
 
@@ -565,8 +892,9 @@ std::string encode_error(const MeshReadError& error) {
 }
 
 // The child's answer, rebuilt; a MeshReadError when it reported one.
-ImportedScene decode(std::string_view bytes, const std::filesystem::path& file,
-                     MeshWarnings& warnings, const std::string& incomplete) {
+template <typename Result>
+Result decode(std::string_view bytes, const std::filesystem::path& file, MeshWarnings& warnings,
+              const std::string& incomplete) {
   Reader in(bytes);
   Outcome outcome{};
   if (!in.get(outcome)) throw MeshReadError(file, 0, incomplete);
@@ -576,34 +904,13 @@ ImportedScene decode(std::string_view bytes, const std::filesystem::path& file,
     if (!in.get(line) || !in.get_string(problem)) throw MeshReadError(file, 0, incomplete);
     throw MeshReadError(file, line, problem);
   }
-  ImportedScene scene;
-  std::uint64_t count = 0;
+  Result result;
   MeshWarnings received;
-  bool ok = outcome == Outcome::kScene && in.get(count);
-  for (std::uint64_t i = 0; ok && i < count; ++i) {
-    std::string warning;
-    ok = in.get_string(warning);
-    received.push_back(std::move(warning));
-  }
-  ok = ok && in.get_vector(scene.mesh.positions) && in.get_vector(scene.mesh.colors) &&
-       in.get_vector(scene.mesh.triangles) && in.get(count);
-  for (std::uint64_t i = 0; ok && i < count; ++i) {
-    std::string name;
-    ok = in.get_string(name);
-    scene.skeleton.names.push_back(std::move(name));
-  }
-  ok = ok && in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions);
-  std::uint8_t stated = 0;
-  ok = ok && in.get(stated) && stated <= 2;
-  if (ok && stated > 0) {
-    scene.file_up_axis = UpAxisChoice{stated == 1 ? UpAxis::kY : UpAxis::kZ, "file", ""};
-    ok = in.get_string(scene.file_up_axis->evidence);
-  }
-  ok = ok && in.done() && scene.skeleton.parents.size() == scene.skeleton.names.size() &&
-       scene.skeleton.positions.size() == scene.skeleton.names.size();
+  const bool ok = outcome == Outcome::kScene && get_strings(in, received) &&
+                  decode_body(in, result) && in.done();
   if (!ok) throw MeshReadError(file, 0, incomplete);
   warnings.insert(warnings.end(), received.begin(), received.end());
-  return scene;
+  return result;
 }
 
 void write_all(int fd, const std::string& bytes) {
@@ -635,8 +942,9 @@ std::string signal_name(int signal) {
   }
 }
 
-ImportedScene import_isolated(const std::filesystem::path& file, MeshWarnings& warnings,
-                              const std::function<ImportedScene(MeshWarnings&)>& import) {
+template <typename Result>
+Result import_isolated(const std::filesystem::path& file, MeshWarnings& warnings,
+                       const std::function<Result(MeshWarnings&)>& import) {
   int fds[2];
   if (::pipe(fds) != 0) return import(warnings);  // no isolation to be had: read it here
   const pid_t child = ::fork();
@@ -661,8 +969,8 @@ ImportedScene import_isolated(const std::filesystem::path& file, MeshWarnings& w
     std::string answer;
     try {
       MeshWarnings child_warnings;
-      const ImportedScene scene = import(child_warnings);
-      answer = encode_scene(scene, child_warnings);
+      const Result result = import(child_warnings);
+      answer = encode_result(result, child_warnings);
     } catch (const MeshReadError& error) {
       answer = encode_error(error);
     } catch (const std::bad_alloc&) {
@@ -711,7 +1019,7 @@ ImportedScene import_isolated(const std::filesystem::path& file, MeshWarnings& w
     throw MeshReadError(file, 0,
                         reader + " stopped with " + signal_name(WTERMSIG(status)) +
                             " on this file; it is probably damaged");
-  return decode(received, file, warnings, reader + " stopped without a result");
+  return decode<Result>(received, file, warnings, reader + " stopped without a result");
 }
 
 }  // namespace
@@ -727,7 +1035,10 @@ bool is_scene_file(const std::filesystem::path& file) {
   return std::find(known.begin(), known.end(), extension_of(file)) != known.end();
 }
 
-ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnings) {
+namespace {
+
+template <typename Result>
+Result read_scene_as(const std::filesystem::path& file, MeshWarnings& warnings) {
   check_known(file);
   // Assimp only says "unable to open file"; the system's reason is more use.
   std::error_code error;
@@ -736,23 +1047,33 @@ ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnin
   if (!std::ifstream(file, std::ios::binary))
     throw MeshReadError(file, 0, "cannot open: permission denied or not a file");
   if (size == 0) throw MeshReadError(file, 0, "the file is empty");
-  return import_isolated(file, warnings,
-                         [&](MeshWarnings& w) { return import_file_here(file, w); });
+  return import_isolated<Result>(
+      file, warnings, [&](MeshWarnings& w) { return import_file_here<Result>(file, w); });
+}
+
+}  // namespace
+
+ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnings) {
+  return read_scene_as<ImportedScene>(file, warnings);
+}
+
+SceneMotion read_scene_motion(const std::filesystem::path& file, MeshWarnings& warnings) {
+  return read_scene_as<SceneMotion>(file, warnings);
 }
 
 ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& file,
                           MeshWarnings& warnings) {
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
-  return import_isolated(file, warnings,
-                         [&](MeshWarnings& w) { return parse_scene_in_process(bytes, file, w); });
+  return import_isolated<ImportedScene>(
+      file, warnings, [&](MeshWarnings& w) { return parse_scene_in_process(bytes, file, w); });
 }
 
 ImportedScene parse_scene_in_process(std::string_view bytes, const std::filesystem::path& file,
                                      MeshWarnings& warnings) {
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
-  return import_bytes_here(bytes, file, warnings);
+  return import_bytes_here<ImportedScene>(bytes, file, warnings);
 }
 
 }  // namespace a3d

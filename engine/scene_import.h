@@ -24,12 +24,18 @@
 //
 // A file that cannot be read (empty, truncated, corrupt, an external buffer missing, no
 // triangles) raises MeshReadError naming the file and the problem.
+//
+// read_scene_motion reads the same files as motion: the skeleton and its animations, sampled
+// into plain numbers (SceneMotion). It needs no triangles, so a skeleton with clips and no
+// skin (Mixamo's "without skin" downloads) reads.
 #pragma once
 
 #include "engine/mesh_io.h"
 #include "engine/raw_mesh.h"
 
 #include <filesystem>
+#include <glm/gtc/quaternion.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,5 +62,43 @@ ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& f
 // (tests/fuzz) call it directly so that the sanitizers see the conversion.
 ImportedScene parse_scene_in_process(std::string_view bytes, const std::filesystem::path& file,
                                      MeshWarnings& warnings);
+
+// A joint's transform relative to its parent joint: translation * rotation * scale.
+struct SceneJointPose {
+  glm::dvec3 translation{0.0};
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+  glm::dvec3 scale{1.0};
+};
+
+// One of the file's animations (aiAnimation), sampled at `rate` from time 0 to its duration.
+// `rate` is the file's frame rate where the format's ticks are frames (ticks per second of at
+// most 240: FBX's time mode, SMD's frame rate), else 30 (glTF's and COLLADA's milliseconds,
+// DirectX's 4800 ticks a second state no frame rate).
+struct SceneAnimation {
+  std::string name;                   // as the file spells it; may be empty
+  double rate = 30.0;                 // samples per second
+  int frames = 0;                     // samples, the first at time 0, the last at the duration
+  int joints = 0;                     // skeleton joints it has keys for
+  std::vector<SceneJointPose> local;  // frames * joint count, frame after frame
+};
+
+// A file's skeleton as motion sees it: the bone nodes and the nodes its animations move
+// (nodes holding a mesh excepted), the nodes between them up to their lowest common ancestor,
+// and the mesh-free nodes below them (bone tails). Assimp's `$AssimpFbx$` pivot helpers
+// (Translation, PreRotation, Rotation, ... nodes that its FBX reader inserts) are no joints:
+// each is folded into the joint below it, whose local transform is the product of theirs and
+// its own. The root joint's local transform is its global one (what lies above it is still).
+struct SceneMotion {
+  std::vector<std::string> names;    // the nodes' names as the file spells them
+  std::vector<int> parents;          // -1 for the root; parents before children (file order)
+  std::vector<SceneJointPose> rest;  // the node hierarchy's own pose
+  std::vector<SceneAnimation> animations;
+  std::optional<UpAxisChoice> file_up_axis;  // as for ImportedScene
+};
+
+// The skeleton and animations of a scene file, isolated as read_scene is. A file with no
+// skeleton has no joints; one with no animation has none. Throws MeshReadError as read_scene
+// does, except that a file with no triangles (or no meshes at all) reads.
+SceneMotion read_scene_motion(const std::filesystem::path& file, MeshWarnings& warnings);
 
 }  // namespace a3d
