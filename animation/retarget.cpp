@@ -215,7 +215,7 @@ Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, 
 }
 
 // The torso from the pelvis to the top of the head: pelvis, chest, neck, head keys, then the end.
-Chain torso_chain_from(const Skeleton& s, const Family& f, const JointLabels& labels, int pelvis);
+Chain torso_chain_from(const Family& f, const JointLabels& labels, int pelvis);
 
 // Of several pelvis joints (BCN_Epileptic's B_LowerPelvis holds the legs, B_Root_Pelvis_T the
 // spine), the one whose chain climbs farthest up the torso.
@@ -224,7 +224,7 @@ Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels)
   int best_rank = -1;
   for (std::size_t j = 0; j < s.joints.size(); ++j) {
     if (labels.labels[j] != JointLabel::kPelvis || labels.sides[j] != BodySide::kCenter) continue;
-    Chain chain = torso_chain_from(s, f, labels, int(j));
+    Chain chain = torso_chain_from(f, labels, int(j));
     int rank = 0;
     for (std::size_t k = 0; k + 1 < chain.keys.size(); ++k)
       if (chain.keys[k] >= 0) rank = int(k);
@@ -259,7 +259,7 @@ Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels)
     if (j == meet) break;
   }
   path.joints.insert(path.joints.end(), down.rbegin(), down.rend());
-  const Chain rest_of_head = torso_chain_from(s, f, labels, head);
+  const Chain rest_of_head = torso_chain_from(f, labels, head);
   path.joints.insert(path.joints.end(), rest_of_head.joints.begin() + 1, rest_of_head.joints.end());
   constexpr std::array<JointLabel, 4> kKeys = {JointLabel::kPelvis, JointLabel::kChest,
                                                JointLabel::kNeck, JointLabel::kHead};
@@ -267,7 +267,7 @@ Chain torso_chain(const Skeleton& s, const Family& f, const JointLabels& labels)
   return path;
 }
 
-Chain torso_chain_from(const Skeleton& s, const Family& f, const JointLabels& labels, int pelvis) {
+Chain torso_chain_from(const Family& f, const JointLabels& labels, int pelvis) {
   Chain chain;
   const std::array<JointLabel, 5> order = {JointLabel::kPelvis, JointLabel::kSpine,
                                            JointLabel::kChest, JointLabel::kNeck,
