@@ -15,7 +15,9 @@
 #include <glm/geometric.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 namespace a3d {
 namespace {
@@ -824,6 +826,130 @@ TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapp
   CHECK(bad.exit_code() == kExitBadInput);
   CHECK(bad.err.find("bad.bvh:4") != std::string::npos);
   CHECK(run({"retarget", bvh, "-o", clip}).exit_code() == kExitUsage);
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("info --json lists a scene file's animations with their frames, rate and joints") {
+  struct Expected {
+    const char* file;
+    std::vector<std::tuple<std::string, int, double, int>> clips;  // name, frames, rate, joints
+  };
+  // As assimp reads them: DirectX ticks (4800 a second) state no frame rate, so 30 fps
+  // (keys every 160 ticks: 100 and 30 keys); FBX's ticks are its frames (25 fps, 0 to 39).
+  const std::vector<Expected> files = {
+      {"X/BCN_Epileptic.X", {{"Epileptisch", 100, 30.0, 54}}},
+      {"X/Testwuson.X",
+       {{"Wuson_Run", 30, 30.0, 38}, {"Wuson_Walk", 109, 30.0, 38}, {"Wuson_Bind", 1, 30.0, 38}}},
+      {"FBX/huesitos.fbx", {{"Armature|Action", 40, 25.0, 10}}},
+  };
+  for (const Expected& expected : files) {
+    CAPTURE(expected.file);
+    const Run result = run({"info", test::assimp_model(expected.file).string(), "--json"});
+    REQUIRE(result.exit_code() == kExitOk);
+    const auto list = nlohmann::json::parse(result.out).at("animations");
+    REQUIRE(list.size() == expected.clips.size());
+    for (std::size_t a = 0; a < list.size(); ++a) {
+      const auto& [name, frames, rate, joints] = expected.clips[a];
+      CHECK(list[a].at("name") == name);
+      CHECK(list[a].at("frames") == frames);
+      CHECK(list[a].at("rate").get<double>() == rate);
+      CHECK(list[a].at("joints") == joints);
+    }
+  }
+  // A mesh without animation lists none.
+  const Run still = run({"info", test::assimp_model("MS3D/Wuson.ms3d").string(), "--json"});
+  REQUIRE(still.exit_code() == kExitOk);
+  CHECK(nlohmann::json::parse(still.out).at("animations").empty());
+  // A skeleton with a clip and no mesh (a download without skin) is reported, not refused:
+  // Hips turns a quarter about Z over a second, Spine rides along.
+  test::ScratchDir dir;
+  test::write_text(dir / "bare.gltf", R"({
+  "asset": {"version": "2.0"},
+  "scene": 0, "scenes": [{"nodes": [0]}],
+  "nodes": [{"name": "mixamorig:Hips", "children": [1]},
+            {"name": "mixamorig:Spine", "translation": [0, 0.1, 0]}],
+  "buffers": [{"byteLength": 40,
+    "uri": "data:application/octet-stream;base64,AAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAADzBDU/8wQ1Pw=="}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 8},
+                  {"buffer": 0, "byteOffset": 8, "byteLength": 32}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
+                 "min": [0], "max": [1]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC4"}],
+  "animations": [{"name": "Take", "samplers": [{"input": 0, "output": 1}],
+                  "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}]}]
+})");
+  const Run bare = run({"info", (dir / "bare.gltf").string(), "--json"});
+  REQUIRE(bare.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(bare.out);
+  CHECK(doc.at("faces") == 0);
+  CHECK(doc.at("file_skeleton").at("joints").size() == 2);
+  REQUIRE(doc.at("animations").size() == 1);
+  CHECK(doc.at("animations")[0].at("name") == "Take");
+  CHECK(doc.at("animations")[0].at("frames") == 31);
+  CHECK(doc.at("animations")[0].at("joints") == 1);
+  // Reading it as a mesh still says why it is none.
+  const Run rig = run({"rig", (dir / "bare.gltf").string(), "--out", dir.path().string()});
+  CHECK(rig.exit_code() == kExitBadInput);
+}
+
+TEST_CASE("retarget takes a scene file's clip, reports coverage, and refuses a plan mismatch") {
+  test::ScratchDir dir;
+  const std::string wuson = test::assimp_model("MS3D/Wuson.ms3d").string();
+  REQUIRE(run({"rig", wuson, "--no-weights", "--out", dir.path().string()}).exit_code() == kExitOk);
+  const std::string skel = (dir / "Wuson.skel").string(), clip = (dir / "walk.a3d").string();
+  const std::string x = test::assimp_model("X/Testwuson.X").string();
+  for (const char* pick : {"Wuson_Walk", "1"}) {
+    CAPTURE(pick);
+    const Run result = run({"retarget", x, "--clip", pick, "--skel", skel, "-o", clip, "--json"});
+    REQUIRE(result.exit_code() == kExitOk);
+    const auto doc = nlohmann::json::parse(result.out);
+    CHECK(doc.at("clip").at("name") == "Wuson_Walk");
+    CHECK(doc.at("clip").at("index") == 1);
+    CHECK(doc.at("frames") == 109);
+    CHECK(doc.at("plan").at("target") == "quadruped");
+    CHECK(doc.at("undriven").empty());
+    CHECK(doc.at("mean_bone_angle_deg").get<double>() <= 10.0);
+    std::set<std::string> chains;
+    for (const auto& chain : doc.at("coverage")) {
+      chains.insert(chain.at("chain").get<std::string>());
+      CHECK(chain.at("joints").get<int>() > 0);
+      CHECK(chain.at("source") == chain.at("chain"));
+    }
+    for (const char* chain : {"spine", "head", "tail", "leg.front.left", "leg.front.right",
+                              "leg.hind.left", "leg.hind.right"})
+      CHECK(chains.count(chain) == 1);
+    CHECK(result.err.find("warning") == std::string::npos);
+  }
+  // A clip that is not there: exit 2, naming the file and listing the clips.
+  const Run missing = run({"retarget", x, "--clip", "Wuson_Jump", "--skel", skel, "-o", clip});
+  CHECK(missing.exit_code() == kExitBadInput);
+  CHECK(missing.err.find("Testwuson.X") != std::string::npos);
+  CHECK(missing.err.find("1 'Wuson_Walk'") != std::string::npos);
+  // No animation at all.
+  const Run none = run({"retarget", wuson, "--skel", skel, "-o", clip});
+  CHECK(none.exit_code() == kExitBadInput);
+  CHECK(none.err.find("Wuson.ms3d") != std::string::npos);
+  // A human capture onto the four-legged Wuson: refused, naming both plans; forced, it runs
+  // and says which of the Wuson's chains nothing drives.
+  const std::string bvh = test::assimp_model("BVH/01_01.bvh").string();
+  const Run refused = run({"retarget", bvh, "--skel", skel, "-o", clip});
+  CHECK(refused.exit_code() == kExitBadInput);
+  CHECK(refused.err.find("biped") != std::string::npos);
+  CHECK(refused.err.find("quadruped") != std::string::npos);
+  const Run forced = run({"retarget", bvh, "--skel", skel, "-o", clip, "--force", "--json"});
+  REQUIRE(forced.exit_code() == kExitOk);
+  const auto undriven = nlohmann::json::parse(forced.out).at("undriven");
+  CHECK(std::find(undriven.begin(), undriven.end(), "leg.front.left") != undriven.end());
+  CHECK(forced.err.find("warning: ") != std::string::npos);
+  CHECK(forced.err.find("leg.front.left") != std::string::npos);
+  for (const auto& chain : nlohmann::json::parse(forced.out).at("coverage"))
+    if (chain.at("chain") == "leg.front.left") CHECK(chain.at("source").is_null());
+  // --clip means nothing to a BVH.
+  CHECK(run({"retarget", bvh, "--clip", "0", "--skel", skel, "-o", clip}).exit_code() ==
+        kExitBadInput);
 }
 
 }  // namespace a3d
