@@ -200,9 +200,13 @@ struct AppState {
     bool dialog_open = false;
     std::filesystem::path file;
     std::shared_ptr<const BvhMotion> motion;
+    std::shared_ptr<const SceneMotion> scene;  // a scene file's clips; null for a BVH
+    int clip = -1;                             // the clip of `scene` picked
     std::vector<std::pair<std::string, std::string>> overrides;  // the user's table changes
     std::optional<MotionRetarget> preview;                       // with the overrides applied
     std::string error;
+    std::string plan_mismatch;  // the motion's body plan is not the rig's: asked before applying
+    bool force = false;         // the user said apply anyway
   } motion_import;
   // The joints' labels as last computed (for rig_revision), and the naming the panel offers.
   struct {

@@ -21,14 +21,25 @@ bool remake_preview(AppState& state) {
   try {
     import.preview =
         retarget_motion(*import.motion, state.document->rig->skeleton, state.document->up_axis.axis,
-                        import.overrides, state.joint_labels.flip_sides);
+                        import.overrides, state.joint_labels.flip_sides, import.force);
     import.error.clear();
+    import.plan_mismatch.clear();
     return true;
+  } catch (const RetargetPlanMismatch& mismatch) {
+    import.preview.reset();
+    import.plan_mismatch = mismatch.what();
+    import.error.clear();
+    return true;  // the dialog asks
   } catch (const std::invalid_argument& error) {
     import.preview.reset();
     import.error = error.what();
     return false;
   }
+}
+
+std::string clip_label(const SceneAnimation& clip, int index) {
+  return std::to_string(index) + " " + (clip.name.empty() ? "(unnamed)" : clip.name) + " - " +
+         std::to_string(clip.frames) + " frames";
 }
 
 // The capture joint (index) our joint follows in the preview, -1 for none.
@@ -40,25 +51,65 @@ int source_of(const MotionRetarget& preview, int joint) {
 
 }  // namespace
 
-bool open_motion_import(AppState& state, const std::filesystem::path& bvh) {
+bool open_motion_import(AppState& state, const std::filesystem::path& file) {
   if (!state.document || !state.document->rig)
-    return fail(state, "Cannot import " + bvh.filename().string() +
+    return fail(state, "Cannot import " + file.filename().string() +
                            ": rig the model first (the motion goes onto its skeleton)");
   auto& import = state.motion_import;
+  std::shared_ptr<const SceneMotion> scene;
+  std::shared_ptr<const BvhMotion> motion;
+  int clip = -1;
   try {
-    import.motion = std::make_shared<const BvhMotion>(read_bvh(bvh));
+    if (is_scene_file(file)) {
+      MeshWarnings warnings;
+      auto read = std::make_shared<SceneMotion>(read_scene_motion(file, warnings));
+      for (const std::string& warning : warnings) state.log.warning(warning);
+      clip = int(pick_scene_clip(*read, "0", file));
+      scene = std::move(read);
+      motion = std::make_shared<const BvhMotion>(motion_from_scene(*scene, std::size_t(clip)));
+    } else {
+      motion = std::make_shared<const BvhMotion>(read_bvh(file));
+    }
   } catch (const TextFileError& error) {
     return fail(state, std::string("Cannot import the motion: ") + error.what());
   }
-  import.file = bvh;
+  import.file = file;
+  import.scene = std::move(scene);
+  import.clip = clip;
+  import.motion = std::move(motion);
   import.overrides.clear();
+  import.force = false;
   if (!remake_preview(state))
-    return fail(state, "Cannot put " + bvh.filename().string() + " on this rig: " + import.error);
+    return fail(state, "Cannot put " + file.filename().string() + " on this rig: " + import.error);
   import.dialog_open = true;
-  state.log.info("Read " + bvh.filename().string() + ": " +
-                 std::to_string(import.motion->frame_count) + " frames, " +
-                 std::to_string(import.preview->mapping.anchors.size()) + " of our joints matched");
+  state.log.info("Read " + file.filename().string() +
+                 (import.scene ? " (clip '" + import.scene->animations[std::size_t(clip)].name +
+                                     "' of " + std::to_string(import.scene->animations.size()) + ")"
+                               : std::string()) +
+                 ": " + std::to_string(import.motion->frame_count) + " frames, " +
+                 (import.preview ? std::to_string(import.preview->mapping.anchors.size()) +
+                                       " of our joints matched"
+                                 : import.plan_mismatch));
   return true;
+}
+
+bool choose_motion_clip(AppState& state, int index) {
+  auto& import = state.motion_import;
+  if (!import.scene || !state.document || !state.document->rig) return false;
+  if (index < 0 || index >= int(import.scene->animations.size()))
+    return fail(state, import.file.filename().string() + " has no clip " + std::to_string(index));
+  import.clip = index;
+  import.motion =
+      std::make_shared<const BvhMotion>(motion_from_scene(*import.scene, std::size_t(index)));
+  import.overrides.clear();
+  return remake_preview(state);
+}
+
+void force_motion_import(AppState& state) {
+  auto& import = state.motion_import;
+  if (!import.motion || !state.document || !state.document->rig) return;
+  import.force = true;
+  remake_preview(state);
 }
 
 void choose_motion_source(AppState& state, int joint, int source) {
@@ -78,9 +129,12 @@ remake_preview(state);
 
 bool apply_motion_import(AppState& state) {
   auto& import = state.motion_import;
+  if (!import.plan_mismatch.empty()) return fail(state, "Not applied: " + import.plan_mismatch);
   if (!import.preview || !state.document || !state.document->rig)
     return fail(state,
                 "Nothing to import: " + (import.error.empty() ? "no motion read" : import.error));
+  for (const std::string& warning : undriven_warnings(*import.preview))
+    state.log.warning(import.file.filename().string() + ": " + warning);
   std::filesystem::path name = import.file;
   name.replace_extension(".a3d");
   if (!install_clip(state, import.preview->clip, name)) return false;
@@ -113,6 +167,23 @@ void draw_motion_import_dialog(AppState& state) {
   const BvhMotion& motion = *import.motion;
   ImGui::Text("%s: %d frames at %.0f fps, %zu joints", import.file.filename().string().c_str(),
               motion.frame_count, 1.0 / motion.frame_time, motion.joints.size());
+  if (import.scene && import.clip >= 0) {
+    const auto& clips = import.scene->animations;
+    int picked = -1;
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::BeginCombo("##clip",
+                          clip_label(clips[std::size_t(import.clip)], import.clip).c_str())) {
+      for (int c = 0; c < int(clips.size()); ++c)
+        if (ImGui::Selectable(clip_label(clips[std::size_t(c)], c).c_str(), c == import.clip))
+          picked = c;
+      ImGui::EndCombo();
+    }
+    if (picked >= 0 && picked != import.clip) choose_motion_clip(state, picked);
+  }
+  if (!import.plan_mismatch.empty()) {
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s", import.plan_mismatch.c_str());
+    if (ImGui::Button("Retarget anyway")) force_motion_import(state);
+  }
   if (import.preview) {
     const RetargetReport& r = import.preview->report;
     ImGui::Text(
@@ -120,6 +191,8 @@ void draw_motion_import_dialog(AppState& state) {
         "average (%.1f at most)",
         import.preview->mapping.anchors.size(), skeleton.joints.size(), r.mean_bone_angle_deg,
         r.max_bone_angle_deg);
+    for (const std::string& warning : undriven_warnings(*import.preview))
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s", warning.c_str());
     for (const std::string& note : import.preview->mapping.notes)
       ImGui::TextDisabled("%s", note.c_str());
   }

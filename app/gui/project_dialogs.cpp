@@ -157,8 +157,10 @@ void open_browser_near_document(AppState& state, BrowseFor what) {
   }
   FileBrowser& browser = state.file_browser;
   if (what == BrowseFor::kMotion) {
-    browser.title = "Import Motion (BVH capture onto the rig)";
-    browser.extensions = {".bvh"};
+    browser.title =
+        "Import Motion (BVH, or an animated glTF, FBX, COLLADA, DirectX, SMD, MilkShape)";
+    browser.extensions = scene_file_extensions();
+    browser.extensions.insert(browser.extensions.begin(), ".bvh");
   } else if (what == BrowseFor::kImport) {
     // The game and interchange formats, the ones an animator brings from elsewhere.
     browser.title = "Import Character (glTF, FBX, COLLADA, DirectX, SMD, MilkShape, PLY, STL)";

@@ -64,7 +64,8 @@ const std::map<std::string, Syntax>& commands() {
       {"name-joints", {1, 2, "ww"}},
       {"import-motion", {1, 1, "w"}},
       {"motion-source", {2, 2, "ww"}},
-      {"apply-motion", {0, 0, ""}},
+      {"apply-motion", {0, 1, "w"}},
+      {"motion-clip", {1, 1, "w"}},
   };
   return kCommands;
 }
@@ -363,7 +364,22 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     choose_motion_source(state, joint, source);
     return import.error;
   }
-  if (command == "apply-motion") return ok(apply_motion_import(state));
+  if (command == "motion-clip") {  // motion-clip NAME|INDEX, as retarget --clip takes it
+    const auto& import = state.motion_import;
+    if (!import.scene) return "'motion-clip' needs an import-motion of a scene file first";
+    try {
+      return ok(
+          choose_motion_clip(state, int(pick_scene_clip(*import.scene, args[0], import.file))));
+    } catch (const MeshReadError& error) {
+      return error.what();
+    }
+  }
+  if (command == "apply-motion") {  // apply-motion [force]: force answers "the plans differ"
+    if (args.size() == 1 && args[0] != "force")
+      return "'apply-motion' takes force, not '" + args[0] + "'";
+    if (args.size() == 1) force_motion_import(state);
+    return ok(apply_motion_import(state));
+  }
   if (command == "name-joints") {  // name-joints generic|labels|mixamo [flip]
     if (args.size() == 2 && args[1] != "flip")
       return "'name-joints' takes flip after the preset, not '" + args[1] + "'";

@@ -209,6 +209,14 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_imports_motion_capture PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-motion.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
+  # File > Import Motion from an animated scene file: the Wuson's walk picked among its clips
+  # and applied on the Wuson rig the window made (the screenshot mid-stride); then a human
+  # capture, whose body plan is not the Wuson's, applied only when forced.
+  add_test(NAME gui_script_imports_a_scene_files_clip
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-scene-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_ASSIMP_MODELS}/X/Testwuson.X\\nmotion-clip Wuson_Walk\\napply-motion\\nexpect keys root 109\\npause\\nframe 50\\nview all\\nscreenshot script-scene-motion.png viewport\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\napply-motion force\\nexpect keys root 2752\\n' > scene-motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d' --script scene-motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-scene-motion.png${all_steps}")
+  set_tests_properties(gui_script_imports_a_scene_files_clip PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-scene-motion.png.*exit code 0.*all steps: exit code 0"
+    FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
   # A rigged game character: the file's own skeleton drawn beside ours.
   add_test(NAME gui_script_shows_the_artist_skeleton
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X' --script '${scripts}/artist_skeleton.txt' --size 1400x900")
