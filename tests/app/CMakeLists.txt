@@ -345,6 +345,13 @@ if(ANIMATE3D_GUI)
     set_tests_properties(gltf_validator_accepts_${mesh} PROPERTIES
       ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}" TIMEOUT 120 LABELS gltf)
   endforeach()
+  # Motion from an FBX without skin as Blender writes it (Mixamo's "without skin" downloads).
+  add_test(NAME motion_from_blender_fbx_without_skin
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/motion_fbx_check.sh" "${CMAKE_BINARY_DIR}/test-output/motion-fbx"
+            $<TARGET_FILE:animate3d> "${CMAKE_CURRENT_SOURCE_DIR}/blender_mixamo_fbx.py"
+            "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  set_tests_properties(motion_from_blender_fbx_without_skin PROPERTIES
+    TIMEOUT 180 LABELS gltf PASS_REGULAR_EXPRESSION "motion from the FBX without skin: ok")
   add_test(NAME gltf_blender_deforms_man_as_we_do
     COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
             "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
