@@ -104,6 +104,7 @@ std::vector<std::pair<std::string, std::string>> read_retarget_map(
 BvhMotion motion_from_scene(const SceneMotion& scene, std::size_t animation) {
   const SceneAnimation& clip = scene.animations.at(animation);
   const std::size_t n = scene.names.size();
+  if (n == 0) throw std::out_of_range("the scene has no skeleton");
   // Standing on Z: turned -90 degrees about X, so that Z goes to Y (captures stand on Y).
   const glm::dmat4 upright = scene.file_up_axis && scene.file_up_axis->axis == UpAxis::kZ
                                  ? glm::dmat4(glm::mat4_cast(glm::angleAxis(

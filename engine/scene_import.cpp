@@ -860,11 +860,16 @@ bool decode_body(Reader& in, SceneMotion& motion) {
     return false;
   const std::size_t joints = motion.names.size();
   if (motion.parents.size() != joints || motion.rest.size() != joints) return false;
+  for (std::size_t j = 0; j < joints; ++j)  // parents first, one root
+    if (motion.parents[j] >= int(j) || motion.parents[j] < -1 ||
+        (motion.parents[j] == -1) != (j == 0))
+      return false;
   for (std::uint64_t a = 0; a < count; ++a) {
     SceneAnimation animation;
     std::int32_t frames = 0, animated = 0;
     if (!in.get_string(animation.name) || !in.get(animation.rate) || !in.get(frames) ||
         !in.get(animated) || !in.get_vector(animation.local) || frames < 1 ||
+        !(animation.rate > 0.0) || !std::isfinite(animation.rate) ||
         animation.local.size() != std::size_t(frames) * joints)
       return false;
     animation.frames = frames;
