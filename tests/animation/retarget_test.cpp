@@ -80,6 +80,8 @@ void check_all_driven(const MotionRetarget& result) {
   }
   CHECK(limbs >= 4);
   CHECK(result.report.undriven_bones == 0);
+  // The root is the pelvis, so our figure travels as the motion's pelvis does.
+  CHECK(result.target_labels.labels[0] == JointLabel::kPelvis);
 }
 
 // A scene file's motion, `clip` picked as --clip picks it.
