@@ -434,13 +434,55 @@ TEST_CASE("Mixamo, Unreal and unnamed source skeletons all map, from BVH and fro
     const auto found = unreal.find(renamed.joints[j].name);
     renamed.joints[j].name = found != unreal.end() ? found->second : "bone" + std::to_string(j);
   }
+  // Unreal's ground `root` above the pelvis: a joint of its own at the origin, still.
+  {
+    BvhMotion grounded;
+    grounded.frame_time = renamed.frame_time;
+    grounded.frame_count = renamed.frame_count;
+    BvhJoint root;
+    root.name = "root";
+    root.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
+    grounded.joints.push_back(root);
+    for (BvhJoint joint : renamed.joints) {
+      joint.parent = joint.parent + 1;  // the old root (-1) hangs from `root` (0)
+      joint.first_channel += 3;
+      grounded.joints.push_back(joint);
+    }
+    const int channels = renamed.channel_count();
+    for (int f = 0; f < renamed.frame_count; ++f) {
+      grounded.values.insert(grounded.values.end(), {0.0, 0.0, 0.0});
+      grounded.values.insert(grounded.values.end(), renamed.frame(f), renamed.frame(f) + channels);
+    }
+    REQUIRE(grounded.validate().empty());
+    renamed = std::move(grounded);
+  }
   const JointLabels labels = label_capture(renamed);
+  CHECK(labels.labels[std::size_t(renamed.find("root"))] != JointLabel::kPelvis);
   CHECK(labels.labels[std::size_t(renamed.find("ball_l"))] == JointLabel::kFoot);
   CHECK(labels.labels[std::size_t(renamed.find("clavicle_r"))] == JointLabel::kClavicle);
   CHECK(labels.sides[std::size_t(renamed.find("clavicle_r"))] == BodySide::kRight);
   CHECK(labels.labels[std::size_t(renamed.find("upperarm_l"))] == JointLabel::kUpperArm);
   CHECK(labels.labels[std::size_t(renamed.find("calf_r"))] == JointLabel::kShin);
   CHECK(labels.labels[std::size_t(renamed.find("pelvis"))] == JointLabel::kPelvis);
+  // 3ds Max's biped names, the same way.
+  BvhMotion biped = cmu;
+  const std::map<std::string, std::string> max_names = {{"Hips", "Bip01 Pelvis"},
+                                                        {"LeftShoulder", "Bip01 L Clavicle"},
+                                                        {"RightArm", "Bip01 R UpperArm"},
+                                                        {"LeftForeArm", "Bip01 L Forearm"},
+                                                        {"LeftLeg", "Bip01 L Calf"},
+                                                        {"RightToeBase", "Bip01 R Toe0"},
+                                                        {"Head", "Bip01 Head"}};
+  for (const auto& [from, to] : max_names) biped.joints[std::size_t(biped.find(from))].name = to;
+  const JointLabels max_labels = label_capture(biped);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 Pelvis"))] == JointLabel::kPelvis);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 L Clavicle"))] == JointLabel::kClavicle);
+  CHECK(max_labels.sides[std::size_t(biped.find("Bip01 L Clavicle"))] == BodySide::kLeft);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 R UpperArm"))] == JointLabel::kUpperArm);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 L Forearm"))] == JointLabel::kForearm);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 L Calf"))] == JointLabel::kShin);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 R Toe0"))] == JointLabel::kFoot);
+  CHECK(max_labels.labels[std::size_t(biped.find("Bip01 Head"))] == JointLabel::kHead);
   for (const BvhMotion& source : {renamed, without_names(cmu)}) {
     const MotionRetarget result = retarget_motion(source, man.skeleton, man.up, {});
     check_every_limb_mapped(result);
