@@ -20,19 +20,12 @@ namespace {
 constexpr double kDegrees = 180.0 / 3.14159265358979323846;
 
 glm::dmat4 compose(const SceneJointPose& pose) {
-  glm::dmat4 m = glm::mat4_cast(pose.rotation);
-  for (int c = 0; c < 3; ++c) m[c] *= pose.scale[c];
-  m[3] = glm::dvec4(pose.translation, 1.0);
-  return m;
+  return scene_joint_matrix(pose);
 }
 
 // The rotation of a transform with its scale (and a mirror) taken out.
 glm::dquat rotation_of(const glm::dmat4& m) {
-  glm::dmat3 basis(m);
-  for (int c = 0; c < 3; ++c)
-    if (const double length = glm::length(basis[c]); length > 0.0) basis[c] /= length;
-  if (glm::determinant(basis) < 0.0) basis[0] = -basis[0];
-  return glm::normalize(glm::quat_cast(basis));
+  return scene_joint_pose(m).rotation;
 }
 
 // Angles in degrees (Z, X, Y) with R = Rz * Rx * Ry, as BVH's Zrotation Xrotation Yrotation.

@@ -248,28 +248,8 @@ class SceneConverter {
     return joints;
   }
 
-  static SceneJointPose decompose(const glm::dmat4& m) {
-    SceneJointPose pose;
-    pose.translation = glm::dvec3(m[3]);
-    glm::dmat3 basis(m);
-    for (int c = 0; c < 3; ++c) {
-      pose.scale[c] = glm::length(basis[c]);
-      if (pose.scale[c] > 0.0) basis[c] /= pose.scale[c];
-    }
-    if (glm::determinant(basis) < 0.0) {  // a mirror: one negative scale, not a rotation
-      pose.scale.x = -pose.scale.x;
-      basis[0] = -basis[0];
-    }
-    pose.rotation = glm::normalize(glm::quat_cast(basis));
-    return pose;
-  }
-
-  static glm::dmat4 compose(const SceneJointPose& pose) {
-    glm::dmat4 m = glm::mat4_cast(pose.rotation);
-    for (int c = 0; c < 3; ++c) m[c] *= pose.scale[c];
-    m[3] = glm::dvec4(pose.translation, 1.0);
-    return m;
-  }
+  static SceneJointPose decompose(const glm::dmat4& m) { return scene_joint_pose(m); }
+  static glm::dmat4 compose(const SceneJointPose& pose) { return scene_joint_matrix(pose); }
 
   // A channel's value at `time` (ticks): linear between keys, held before the first and
   // after the last.
@@ -1060,6 +1040,42 @@ Result read_scene_as(const std::filesystem::path& file, MeshWarnings& warnings) 
 
 ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnings) {
   return read_scene_as<ImportedScene>(file, warnings);
+}
+
+SceneJointPose scene_joint_pose(const glm::dmat4& m) {
+  SceneJointPose pose;
+  pose.translation = glm::dvec3(m[3]);
+  glm::dmat3 basis(m);
+  int flat = 0;  // axes scaled to nothing (a bone hidden by a zero scale)
+  for (int c = 0; c < 3; ++c) {
+    pose.scale[c] = glm::length(basis[c]);
+    if (pose.scale[c] > 1e-12)
+      basis[c] /= pose.scale[c];
+    else
+      ++flat;
+  }
+  if (flat >= 2) return pose;  // no direction left to read a rotation from
+  for (int c = 0; c < 3 && flat == 1; ++c)
+    if (pose.scale[c] <= 1e-12) basis[c] = glm::cross(basis[(c + 1) % 3], basis[(c + 2) % 3]);
+  if (glm::determinant(basis) < 0.0) {  // a mirror: one negative scale, not a rotation
+    pose.scale.x = -pose.scale.x;
+    basis[0] = -basis[0];
+  }
+  // Orthonormal (a sheared or rounded basis is not a rotation), nearest the X and Y axes.
+  const glm::dvec3 x = glm::normalize(basis[0]);
+  glm::dvec3 y = basis[1] - glm::dot(basis[1], x) * x;
+  if (glm::length(y) < 1e-12) return pose;
+  y = glm::normalize(y);
+  const glm::dmat3 rotation(x, y, glm::cross(x, y));
+  pose.rotation = glm::normalize(glm::quat_cast(rotation));
+  return pose;
+}
+
+glm::dmat4 scene_joint_matrix(const SceneJointPose& pose) {
+  glm::dmat4 m = glm::mat4_cast(pose.rotation);
+  for (int c = 0; c < 3; ++c) m[c] *= pose.scale[c];
+  m[3] = glm::dvec4(pose.translation, 1.0);
+  return m;
 }
 
 SceneMotion read_scene_motion(const std::filesystem::path& file, MeshWarnings& warnings) {

@@ -35,6 +35,7 @@
 
 #include <filesystem>
 #include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -69,6 +70,11 @@ struct SceneJointPose {
   glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
   glm::dvec3 scale{1.0};
 };
+
+// A transform as translation, rotation and scale (a zero or sheared scale still gives a unit
+// rotation), and back.
+SceneJointPose scene_joint_pose(const glm::dmat4& transform);
+glm::dmat4 scene_joint_matrix(const SceneJointPose& pose);
 
 // One of the file's animations (aiAnimation), sampled at `rate` from time 0 to its duration.
 // `rate` is the file's frame rate where the format's ticks are frames (ticks per second of at

@@ -522,7 +522,8 @@ namespace a3d {
 
 TEST_CASE("assimp's FBX pivot helper nodes are folded into the joint below them") {
   // Hips' translation lives on its helper node (as assimp writes FBX pivots), keyed from
-  // (0, 1, 0) to (1, 1, 0) over a second; Spine hangs half a unit above Hips.
+  // (0, 1, 0) to (1, 1, 0) over a second; Spine hangs half a unit above Hips and shrinks to
+  // nothing (as games hide a bone), which still reads.
   test::ScratchDir dir;
   test::write_text(dir / "pivots.gltf", R"({
   "asset": {"version": "2.0"},
@@ -530,15 +531,18 @@ TEST_CASE("assimp's FBX pivot helper nodes are folded into the joint below them"
   "nodes": [{"name": "Hips_$AssimpFbx$_Translation", "translation": [0, 1, 0], "children": [1]},
             {"name": "Hips", "children": [2]},
             {"name": "Spine", "translation": [0, 0.5, 0]}],
-  "buffers": [{"byteLength": 32,
-    "uri": "data:application/octet-stream;base64,AAAAAAAAgD8AAAAAAACAPwAAAAAAAIA/AACAPwAAAAA="}],
+  "buffers": [{"byteLength": 56,
+    "uri": "data:application/octet-stream;base64,AAAAAAAAgD8AAAAAAACAPwAAAAAAAIA/AACAPwAAAAAAAIA/AACAPwAAgD8AAAAAAAAAAAAAAAA="}],
   "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 8},
-                  {"buffer": 0, "byteOffset": 8, "byteLength": 24}],
+                  {"buffer": 0, "byteOffset": 8, "byteLength": 24},
+                  {"buffer": 0, "byteOffset": 32, "byteLength": 24}],
   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
                  "min": [0], "max": [1]},
-                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}],
-  "animations": [{"name": "slide", "samplers": [{"input": 0, "output": 1}],
-                  "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"},
+                {"bufferView": 2, "componentType": 5126, "count": 2, "type": "VEC3"}],
+  "animations": [{"name": "slide", "samplers": [{"input": 0, "output": 1}, {"input": 0, "output": 2}],
+                  "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}},
+                               {"sampler": 1, "target": {"node": 2, "path": "scale"}}]}]
 })");
   MeshWarnings warnings;
   const SceneMotion scene = read_scene_motion(dir / "pivots.gltf", warnings);
@@ -547,13 +551,15 @@ TEST_CASE("assimp's FBX pivot helper nodes are folded into the joint below them"
   CHECK(glm::length(scene.rest[0].translation - glm::dvec3(0.0, 1.0, 0.0)) < 1e-9);
   REQUIRE(scene.animations.size() == 1);
   const SceneAnimation& clip = scene.animations[0];
-  CHECK(clip.joints == 1);  // Hips, through its helper
+  CHECK(clip.joints == 2);  // Hips, through its helper, and Spine
   CHECK(clip.frames == 31);
   const std::size_t last = std::size_t(clip.frames - 1) * 2;
   CHECK(glm::length(clip.local[last].translation - glm::dvec3(1.0, 1.0, 0.0)) < 1e-6);
   const BvhMotion motion = motion_from_scene(scene, 0);
   const std::vector<glm::dvec3> end = bvh_joint_positions(motion, clip.frames - 1);
   CHECK(glm::length(end[1] - glm::dvec3(1.0, 1.5, 0.0)) < 1e-6);
+  CHECK(glm::length(clip.local[last + 1].scale) < 1e-9);
+  CHECK(std::abs(glm::length(clip.local[last + 1].rotation) - 1.0) < 1e-9);
 }
 
 }  // namespace a3d
