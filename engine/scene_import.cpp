@@ -1042,6 +1042,13 @@ ImportedScene read_scene(const std::filesystem::path& file, MeshWarnings& warnin
   return read_scene_as<ImportedScene>(file, warnings);
 }
 
+SceneMotion parse_scene_motion_in_process(std::string_view bytes, const std::filesystem::path& file,
+                                          MeshWarnings& warnings) {
+  check_known(file);
+  if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  return import_bytes_here<SceneMotion>(bytes, file, warnings);
+}
+
 SceneJointPose scene_joint_pose(const glm::dmat4& m) {
   SceneJointPose pose;
   pose.translation = glm::dvec3(m[3]);

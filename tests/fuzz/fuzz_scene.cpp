@@ -1,6 +1,7 @@
 // A scene file's bytes through assimp and our conversion, in this process (what parse_scene
-// runs in its child), then the halfedge mesh. The format comes from the extension the build
-// gives each target (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's format hint.
+// runs in its child), then the halfedge mesh, and the same bytes as motion. The format comes from
+// the extension the build gives each target (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's
+// format hint.
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
@@ -20,6 +21,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (skeleton.parents[i] < -1 || skeleton.parents[i] >= int(i))
         a3d::fuzz::inconsistent("a skeleton joint whose parent does not come before it");
     a3d::loaded_mesh_from(std::move(scene), file);
+  } catch (const a3d::MeshReadError&) {
+  }
+  // The same bytes as motion (retarget's and info's reading): skeleton and sampled clips.
+  try {
+    const a3d::SceneMotion motion =
+        a3d::parse_scene_motion_in_process(a3d::fuzz::text_of(data, size), file, warnings);
+    const std::size_t joints = motion.names.size();
+    if (motion.parents.size() != joints || motion.rest.size() != joints)
+      a3d::fuzz::inconsistent("a motion skeleton whose tables differ in length");
+    for (std::size_t i = 0; i < joints; ++i)
+      if (motion.parents[i] >= int(i) || (motion.parents[i] == -1) != (i == 0))
+        a3d::fuzz::inconsistent("a motion joint whose parent does not come before it");
+    for (const a3d::SceneAnimation& clip : motion.animations)
+      if (clip.frames < 1 || clip.local.size() != std::size_t(clip.frames) * joints)
+        a3d::fuzz::inconsistent("a clip whose samples do not fit its frames and joints");
   } catch (const a3d::MeshReadError&) {
   }
   return 0;
