@@ -214,6 +214,14 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_imports_motion_capture PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-motion.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
+  # File > Import Motion from an animated scene file: the Wuson's walk picked among its clips
+  # and applied on the Wuson rig the window made (the screenshot mid-stride); then a human
+  # capture, whose body plan is not the Wuson's, applied only when forced.
+  add_test(NAME gui_script_imports_a_scene_files_clip
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-scene-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_ASSIMP_MODELS}/X/Testwuson.X\\nmotion-clip Wuson_Walk\\napply-motion\\nexpect keys root 109\\npause\\nframe 50\\nview all\\nscreenshot script-scene-motion.png viewport\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\napply-motion force\\nexpect keys root 2752\\n' > scene-motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d' --script scene-motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-scene-motion.png${all_steps}")
+  set_tests_properties(gui_script_imports_a_scene_files_clip PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-scene-motion.png.*exit code 0.*all steps: exit code 0"
+    FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
   # A rigged game character: the file's own skeleton drawn beside ours.
   add_test(NAME gui_script_shows_the_artist_skeleton
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/X/BCN_Epileptic.X' --script '${scripts}/artist_skeleton.txt' --size 1400x900")
@@ -342,6 +350,13 @@ if(ANIMATE3D_GUI)
     set_tests_properties(gltf_validator_accepts_${mesh} PROPERTIES
       ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}" TIMEOUT 120 LABELS gltf)
   endforeach()
+  # Motion from an FBX without skin as Blender writes it (Mixamo's "without skin" downloads).
+  add_test(NAME motion_from_blender_fbx_without_skin
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/motion_fbx_check.sh" "${CMAKE_BINARY_DIR}/test-output/motion-fbx"
+            $<TARGET_FILE:animate3d> "${CMAKE_CURRENT_SOURCE_DIR}/blender_mixamo_fbx.py"
+            "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
+  set_tests_properties(motion_from_blender_fbx_without_skin PROPERTIES
+    TIMEOUT 180 LABELS gltf PASS_REGULAR_EXPRESSION "motion from the FBX without skin: ok")
   add_test(NAME gltf_blender_deforms_man_as_we_do
     COMMAND ${gltf_check} blender "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
             "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_check.py" "${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off")
