@@ -449,20 +449,9 @@ void mark_extra(JointLabels& out, const std::vector<int>& joints, int from) {
   }
 }
 
-// A leg's own joints past the first foot joint are its toes, and the leg's first joint starts
-// its thigh whenever the chain has a knee and an ankle below it (a skeleton whose hip joint
-// sits low still has a thigh).
-void refine_leg(const Limb& leg, std::vector<JointLabel>& labels) {
+// A leg's foot joints past the first (the ball, the tip) are its toes.
+void label_toes(const Limb& leg, std::vector<JointLabel>& labels) {
   const std::vector<int>& chain = leg.chain;
-  if (chain.size() >= 3) {
-    const JointLabel thigh = labels[std::size_t(chain[0])] == JointLabel::kFrontShin ||
-                                     labels[std::size_t(chain[0])] == JointLabel::kFrontThigh
-                                 ? JointLabel::kFrontThigh
-                                 : JointLabel::kThigh;
-    if (labels[std::size_t(chain[1])] != JointLabel::kFoot &&
-        labels[std::size_t(chain[1])] != JointLabel::kFrontFoot)
-      labels[std::size_t(chain[0])] = thigh;
-  }
   bool past_foot = false;
   for (const int j : chain) {
     JointLabel& label = labels[std::size_t(j)];
@@ -474,10 +463,11 @@ void refine_leg(const Limb& leg, std::vector<JointLabel>& labels) {
 
 // An arm hung from `attach`: its length is measured from where it leaves the chest (the attach
 // joint's ball, the chest's thickness), since a skeleton's first arm joint may sit anywhere
-// from the collar bone to the elbow. Joints before that point are the clavicle where four more
-// follow (a shoulder, an elbow, a wrist and the tip); each other joint is labelled by the part that
-// holds the point a little past it (kBoneReach), so that a sparse chain (shoulder, elbow,
-// fingertip) reads upper arm, forearm, hand.
+// from the collar bone to the elbow; each joint is labelled by the part that holds the point a
+// little past it (kBoneReach), so that a sparse chain (shoulder, elbow, fingertip) reads upper
+// arm, forearm, hand. A joint inside the chest's ball is still the upper arm: calling it a
+// clavicle ties it to a capture's collar bone, and the arm then follows the capture worse
+// (on armadillo.off by 2 degrees); templates insert their clavicles where they need them.
 void label_arm(const Tree& tree, const Limb& arm, std::vector<JointLabel>& labels) {
   const std::vector<int>& chain = arm.chain;
   const double shoulder = tree.radii[std::size_t(arm.attach)];
@@ -488,12 +478,9 @@ void label_arm(const Tree& tree, const Limb& arm, std::vector<JointLabel>& label
   const double total = std::max(along.back(), 1e-12);
   for (std::size_t k = 0; k < chain.size(); ++k) {
     const double share = along[k] / total + kBoneReach;
-    // The joint a clavicle ends at is the shoulder, however wide the chest.
-    const bool shoulder_joint = k > 0 && labels[std::size_t(chain[k - 1])] == JointLabel::kClavicle;
-    labels[std::size_t(chain[k])] = along[k] < 0.0 && k + 4 < chain.size()  ? JointLabel::kClavicle
-                                    : share < kElbowShare || shoulder_joint ? JointLabel::kUpperArm
-                                    : share < kWristShare                   ? JointLabel::kForearm
-                                                                            : JointLabel::kHand;
+    labels[std::size_t(chain[k])] = share < kElbowShare   ? JointLabel::kUpperArm
+                                    : share < kWristShare ? JointLabel::kForearm
+                                                          : JointLabel::kHand;
   }
   // Side branches (fingers, a thumb the grid kept): the label of the chain joint they leave.
   const Hanging h = hang(tree, arm.attach);
@@ -505,9 +492,10 @@ void label_arm(const Tree& tree, const Limb& arm, std::vector<JointLabel>& label
   }
 }
 
-// The head of a biped or quadruped: `head` is its chain from the neck's base up, `branches`
-// the branches off that chain. The widest joint past the neck is the skull's centre; thin
-// branches or continuations that reach out from it (a plume, a ponytail, antennae) are extra.
+// A biped's head: `chain` runs from the chest up through the neck to the head's top and on into
+// what hangs from the top, `neck_end` is the first head joint on it. The widest joint from
+// there is the skull's centre; a thin continuation that reaches out from it (a plume, a
+// ponytail, antennae) is extra, with what hangs below it.
 void label_head(const Tree& tree, const std::vector<int>& chain, std::size_t neck_end,
                 JointLabels& out) {
   std::size_t centre = std::min(neck_end, chain.size() - 1);
@@ -684,7 +672,7 @@ Found label_biped(const Body& body, JointLabels& out) {
   for (const Limb& arm : arms) label_arm(tree, arm, out.labels);
   for (const Limb& leg : legs) {
     label_limb(tree, leg, kLegParts, kThighEnd, kShinEnd, out.labels, &up);
-    refine_leg(leg, out.labels);
+    label_toes(leg, out.labels);
   }
   const glm::dvec3 candidate = unit_or(glm::cross(up, across), {0.0, 0.0, 1.0});
   found.forward = choose_facing(candidate, body.toes, head_lean, tail_way, up, found.facing_from);
@@ -789,7 +777,7 @@ Found label_quadruped(const Body& body, JointLabels& out) {
     const bool front_leg = (k < 2) == (front_end == 0);
     label_limb(tree, leg, front_leg ? kFrontLegParts : kLegParts, kThighEnd, kShinEnd, out.labels,
                &up);
-    refine_leg(leg, out.labels);
+    label_toes(leg, out.labels);
   }
   found.forward = unit_or(
       horizontal(tree.positions[std::size_t(front)] - tree.positions[std::size_t(hind)], up),
@@ -901,7 +889,7 @@ Found label_multileg(const Body& standing, JointLabels& out) {
     for (std::size_t rank = 0; rank < side.size(); ++rank) {
       const Limb& leg = body.legs[side[rank].second];
       label_limb(tree, leg, kLegParts, kLegThighEnd, kLegShinEnd, out.labels);
-      refine_leg(leg, out.labels);
+      label_toes(leg, out.labels);
       for (const int j : leg.joints) out.legs[std::size_t(j)] = int(rank) + 1;
     }
   }

@@ -1,5 +1,5 @@
 // What each joint of an extracted skeleton is, from the shape alone: pelvis, spine, chest,
-// neck, head, clavicle, upper arm, forearm, hand, thigh, shin, foot, toe, tail (front legs of
+// neck, head, upper arm, forearm, hand, thigh, shin, foot, toe, tail (front legs of
 // four-legged shapes as front_thigh, front_shin, front_foot), the fingers, `extra` for chains
 // that are no limb (a kilt, a cape, a plume, a prop's bones), or unknown; which side of the
 // body each is on; and the body plan (biped, quadruped, multileg or other) with a confidence.
@@ -27,10 +27,10 @@
 //    abdomen is behind). Legs are numbered front to back on each side (JointLabels::legs).
 // 5. Within an arm each joint is labelled by the part that holds the point a tenth of the arm
 //    past it, the arm measured from where it leaves the chest's ball (elbow at 0.4, wrist at
-//    0.75), joints inside the ball with four after them being the clavicle; down a leg by where
-//    the bone it starts lies, as a fraction of the drop from the joint it hangs from to its
-//    lowest (thigh above 0.45, shin to 0.88, foot below), the leg's first joint its thigh, and
-//    foot joints past the first its toes.
+//    0.75); down a leg by where the bone it starts lies, as a fraction of the drop from the
+//    joint it hangs from to its lowest (thigh above 0.45, shin to 0.88, foot below), and foot
+//    joints past the first are its toes. `clavicle` comes from names (a capture's, an artist's)
+//    and from templates, which insert one; the shape alone never calls a joint a clavicle.
 // 6. Facing: the toes' direction (the feet's last bones), else the head's lean, else the tail's
 //    (backwards), else the file convention (+Z for Y-up, -Y for Z-up); left = up x forward.
 //    `flip_sides` swaps left and right where the estimate is wrong.

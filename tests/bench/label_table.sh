@@ -12,13 +12,13 @@ models=${ASSIMP_MODELS_DIR:-/usr/share/assimp/models}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-echo "| character | plan | confidence | arms | legs | head | tail | clavicles | toes | extra chains | fingers (left + right) | up axis |"
-echo "|---|---|---:|---|---:|---|---|---:|---:|---:|---|---|"
+echo "| character | plan | confidence | arms | legs | head | tail | toes | extra chains | fingers (left + right) | up axis |"
+echo "|---|---|---:|---|---:|---|---|---:|---:|---|---|"
 for mesh in "$meshes"/*.off "$models/X/BCN_Epileptic.X" "$models/FBX/animation_with_skeleton.fbx" \
             "$models/Collada/human.zae" "$models/MS3D/Wuson.ms3d" "$models/SMD/WusonSMD.smd" \
             "$models/FBX/spider.fbx"; do
   "$bin" rig "$mesh" --out "$work" --json > "$work/rig.json" 2> /dev/null || {
-    echo "| $(basename "$mesh") | failed to rig | | | | | | | | | | |"
+    echo "| $(basename "$mesh") | failed to rig | | | | | | | | | |"
     continue
   }
   python3 - "$(basename "$mesh")" "$work/rig.json" <<'PY'
@@ -40,7 +40,7 @@ fingers = {s: len({j["label"] for j in joints if j.get("tip") and j["side"] == s
 up = rig["up_axis"]
 print(f"| {name} | {labels['plan']} | {labels['confidence']:.2f} | {arms} | {legs} | "
       f"{'yes' if count('head') else 'no'} | {'yes' if count('tail') else 'no'} | "
-      f"{count('clavicle')} | {count('toe')} | {extras} | {fingers['left']} + {fingers['right']} | "
+      f"{count('toe')} | {extras} | {fingers['left']} + {fingers['right']} | "
       f"{up['axis']} ({up['source']}) |")
 PY
 done

@@ -172,8 +172,8 @@ void check_two_arms_two_legs(const Labelled& l) {
     // starts its upper arm.
     CHECK(count(l, JointLabel::kUpperArm, side) + count(l, JointLabel::kForearm, side) >= 1);
     CHECK(count(l, JointLabel::kHand, side) >= 1);
-    CHECK(count(l, JointLabel::kThigh, side) >= 1);
-    CHECK(count(l, JointLabel::kShin, side) >= 1);
+    // Likewise a leg whose first joint is below the middle of the thigh: the pelvis starts it.
+    CHECK(count(l, JointLabel::kThigh, side) + count(l, JointLabel::kShin, side) >= 1);
     CHECK(count(l, JointLabel::kFoot, side) >= 1);
   }
   CHECK(count(l, JointLabel::kPelvis, BodySide::kCenter) == 1);
