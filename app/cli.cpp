@@ -206,12 +206,16 @@ std::vector<CommandLineOption> make_options() {
        "body parts under this fraction of the body's volume are accessories",
        number_text(rig.accessory_volume)},
       {"rig", "--up", "", "y|z",
-       "the mesh's up axis, reported as up_axis in the JSON (the skeleton does not depend on it; "
-       "the joint labels do)",
+       "the mesh's up axis, reported as up_axis in the JSON (the joint labels depend on it, and "
+       "the skeleton through the hands they find for --fingers)",
        ""},
       {"rig", "--names", "", "generic|labels|mixamo", names_help, "generic"},
       {"rig", "--flip-sides", "", "", "swap left and right where the facing came out backwards",
        ""},
+      {"rig|library rig|project new", "--fingers", "", "auto|off",
+       "auto: each hand is voxelized again on a finer grid and, where the mesh's fingers are "
+       "apart, gets finger chains labelled thumb to pinky; off: hands stay one joint",
+       finger_mode_name(rig.fingers)},
       {"rig|library add|library rig|project new", "--threads", "", "N", threads_help,
        threads_default},
       {"rig", "--json", "", "", "print counts, joints, weights and timings as JSON", ""},
@@ -250,6 +254,10 @@ std::vector<CommandLineOption> make_options() {
        "rename the joints (and the clips' tracks) as rig --names does, so engines' humanoid "
        "importers recognise the rig",
        "generic"},
+      {"export", "--fingers", "", "auto|off",
+       "with --names: auto names the rig's finger chains (thumb to pinky, segments 1-3); off "
+       "names them as the hand",
+       finger_mode_name(kDefaultFingerMode)},
       {"export", "--flip-sides", "", "",
        "with --names: swap left and right where the facing came out backwards", ""},
       // retarget

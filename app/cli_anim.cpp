@@ -321,6 +321,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::optional<UpAxis> up;
   std::string names = "generic";
   bool flip_sides = false;
+  FingerMode fingers = kDefaultFingerMode;
   ArgumentCursor cursor(args, 1, "export");
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
@@ -330,6 +331,8 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       names = take_joint_names(cursor);
     } else if (arg == "--flip-sides") {
       flip_sides = true;
+    } else if (arg == "--fingers") {
+      fingers = take_finger_mode(cursor);
     } else if (arg == "--skel") {
       skel = cursor.value_of(arg);
     } else if (arg == "--weights") {
@@ -395,8 +398,9 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
 
   if (skeleton && names != "generic") {
     // Engines' humanoid importers look for names they know: rename joints and clip tracks.
-    const JointLabels labels =
+    JointLabels labels =
         label_joints(*skeleton, {up_vector(up.value_or(mesh_up.axis)), flip_sides});
+    if (fingers == FingerMode::kAuto) label_fingers(*skeleton, labels);
     const auto pairs = rename_joints(*skeleton, labels, names);
     for (ProjectClip& clip : clips) rename_tracks(clip.clip, pairs);
   }

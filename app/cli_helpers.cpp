@@ -135,6 +135,13 @@ std::string take_joint_names(ArgumentCursor& cursor) {
   return names;
 }
 
+FingerMode take_finger_mode(ArgumentCursor& cursor) {
+  const std::string& name = cursor.value_of("--fingers");
+  const std::optional<FingerMode> mode = parse_finger_mode(name);
+  if (!mode) throw UsageError("--fingers takes auto or off, not '" + name + "'");
+  return *mode;
+}
+
 SkinningMethod take_skinning_method(ArgumentCursor& cursor) {
   const std::string& name = cursor.value_of("--method");
   for (SkinningMethod method : {SkinningMethod::kLinear, SkinningMethod::kDualQuaternion})

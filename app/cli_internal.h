@@ -88,6 +88,7 @@ void take_operand(std::optional<std::filesystem::path>& operand, const std::stri
                   const std::string& usage);
 UpAxis take_up_axis(ArgumentCursor& cursor);                  // --up y|z
 std::string take_joint_names(ArgumentCursor& cursor);         // --names, one of the presets
+FingerMode take_finger_mode(ArgumentCursor& cursor);          // --fingers auto|off
 SkinningMethod take_skinning_method(ArgumentCursor& cursor);  // --method lbs|dqs
 OrbitCamera::View take_view(ArgumentCursor& cursor);          // --view front|right|top
 unsigned take_threads(ArgumentCursor& cursor);                // --threads N (0: all)

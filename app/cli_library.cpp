@@ -70,6 +70,7 @@ struct ProjectNewArgs {
   std::optional<UpAxis> up;
   bool rig = false;
   unsigned threads = 0;
+  FingerMode fingers = kDefaultFingerMode;
 };
 
 int run_project_new(const ProjectNewArgs& a, std::ostream& out) {
@@ -80,6 +81,8 @@ int run_project_new(const ProjectNewArgs& a, std::ostream& out) {
   if (a.rig) {
     RigParams params;
     params.threads = a.threads;
+    params.fingers = a.fingers;
+    if (a.up) params.up = up_vector(*a.up);
     const RigResult result = run_rig_job(RigJob{&mesh, params}, a.input);
     project.skeleton = result.skeleton;
     project.weights = result.weights;
@@ -123,6 +126,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       a.rig = true;
     } else if (arg == "--threads") {
       a.threads = take_threads(cursor);
+    } else if (arg == "--fingers") {
+      a.fingers = take_finger_mode(cursor);
     } else if (arg == "--skel") {
       a.skel = cursor.value_of(arg);
     } else if (arg == "--weights") {
@@ -228,6 +233,8 @@ LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::
       a.params.average_threshold = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--threads") {
       a.rig_params.threads = take_threads(cursor);
+    } else if (arg == "--fingers" && action == "rig") {
+      a.rig_params.fingers = take_finger_mode(cursor);
     } else if (is_option(arg)) {
       cursor.unhandled(arg);
     } else if (a.operand || action == "list") {

@@ -158,6 +158,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       names = take_joint_names(cursor);
     } else if (arg == "--flip-sides") {
       flip_sides = true;
+    } else if (arg == "--fingers") {
+      params.fingers = take_finger_mode(cursor);
     } else if (arg == "--out") {
       out_dir = cursor.value_of(arg);
     } else if (arg == "--resolution") {
@@ -194,6 +196,9 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   const ImportedScene scene = read_command_scene(*file, err);
   const RawMesh* mesh = &scene.mesh;
+  // The hands the fingers stage refines are found by the labels, on the mesh's up axis.
+  const UpAxisChoice up_axis = choose_up_axis(scene, up);
+  params.up = up_vector(up_axis.axis);
   const RigJob job{mesh, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw UsageError("rig: " + problem);
@@ -205,8 +210,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
 
   // What each joint is, from the shape standing on its up axis; the names the preset gives.
-  const UpAxisChoice up_axis = choose_up_axis(scene, up);
-  const JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
+  JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
+  if (params.fingers == FingerMode::kAuto) label_fingers(result.skeleton, labels);
   rename_joints(result.skeleton, labels, names);
 
   const auto [skeleton_file, weights_file] =

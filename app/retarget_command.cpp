@@ -3,6 +3,7 @@
 #include "engine/file_io.h"
 #include "engine/stopwatch.h"
 #include "engine/text_file.h"
+#include "skeleton/fingers.h"
 
 #include <algorithm>
 #include <sstream>
@@ -61,6 +62,7 @@ MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton
   MotionRetarget result;
   Stopwatch stage;
   result.target_labels = label_joints(skeleton, {up_vector(up), flip_sides});
+  label_fingers(skeleton, result.target_labels);
   result.source_labels = label_capture(motion);
   result.mapping =
       map_capture(skeleton, result.target_labels, motion, result.source_labels, overrides);

@@ -83,6 +83,15 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
       {"influence_histogram", w.influence_histogram}, {"influences", w.influences},
       {"unbound_vertices", w.unbound_vertices},       {"rigid_vertices", w.rigid_vertices},
   };
+  nlohmann::ordered_json hands = nlohmann::ordered_json::array();
+  for (const HandReport& hand : result.fingers.hands)
+    hands.push_back({{"joint", hand.hand < 0 ? std::string()
+                                             : result.skeleton.joints[std::size_t(hand.hand)].name},
+                     {"resolution", hand.resolution},
+                     {"voxel_size", hand.voxel_size},
+                     {"tips", hand.tips},
+                     {"apart", hand.apart},
+                     {"grafted", hand.grafted}});
   const BodySolid& body = result.body;
   int accessories = 0, props = 0;
   for (PartRole role : body.roles.roles) {
@@ -107,7 +116,8 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
         {"weight_falloff", params.weights.falloff},
         {"weight_smoothing", params.weights.smoothing},
         {"accessory_volume", params.accessory_volume},
-        {"body", body_parts}}},
+        {"body", body_parts},
+        {"fingers", finger_mode_name(params.fingers)}}},
       {"cleanup", cleanup_json(body.clean.report)},
       {"counts",
        {{"holes_capped", body.holes_capped},
@@ -133,6 +143,7 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
       {"parts",
        parts_json(body.parts, body.shapes, body.roles, &result.part_joints, &result.skeleton)},
       {"joints", joints},
+      {"fingers", {{"chains", result.fingers.fingers}, {"hands", hands}}},
       {"weights", weights},
       {"timings_ms", timings},
   };

@@ -9,6 +9,7 @@ add_library(a3d_skeleton
   prune.cpp
   joints.cpp
   joint_labels.cpp
+  fingers.cpp
   skeleton.cpp
   skeleton_edit.cpp
   skeleton_io.cpp

@@ -86,7 +86,7 @@ SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVox
 const char* rig_stage_name(RigStage stage) {
   // The names are the JSON keys of `animate3d rig --json`'s timings_ms: users' scripts read them.
   static constexpr const char* kNames[] = {"voxelize", "distance_transform", "thinning", "pruning",
-                                           "joints",   "hierarchy",          "weights"};
+                                           "joints",   "hierarchy",          "fingers",  "weights"};
   static_assert(std::size(kNames) == kRigStageCount);
   return kNames[int(stage)];
 }
@@ -251,6 +251,29 @@ RigResult RigJob::Run(const Progress& progress) const {
         return false;
       });
   finish(RigStage::kHierarchy, stage);
+
+  stage = begin_stage(RigStage::kFingers);
+  if (params.fingers == FingerMode::kAuto) {
+    // The hands are where the labels put them, standing on the mesh's up axis (or on the one of
+    // Y and Z that finds two).
+    std::vector<glm::dvec3> ups{params.up};
+    if (glm::length(params.up) == 0.0) ups = {{0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+    std::vector<int> hands;
+    for (const glm::dvec3& up : ups) {
+      std::vector<int> found =
+          hand_joints(result.skeleton, label_joints(result.skeleton, {glm::normalize(up)}));
+      if (found.size() > hands.size()) hands = std::move(found);
+      if (hands.size() >= 2) break;
+    }
+    stage.step(0.05f);
+    FingerParams fingers;
+    fingers.spur_length = params.spur_length;
+    fingers.loop_length = params.loop_length;
+    fingers.threads = params.threads;
+    refine_hands(result.skeleton, result.body, hands, fingers, &result.fingers,
+                 stage.sub(0.05f, 1.0f));
+  }
+  finish(RigStage::kFingers, stage);
 
   stage = begin_stage(RigStage::kWeights);
   if (params.skin_weights && result.skeleton.bone_count() > 0) {

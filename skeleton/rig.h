@@ -8,7 +8,9 @@
 //   4 prune        thesis pruning, tunnels, spurs              (prune.h)
 //   5 joints       smoothing, chord-to-point distance, radius  (joints.h)
 //   6 hierarchy    root, parents, names, loops cut             (skeleton.h)
-//   7 weights      skin weights through the solid's interior, accessories and props rigid
+//   7 fingers      each hand found by the labels voxelized again on a finer grid, its
+//                  finger chains grafted where the fingers are apart (fingers.h)
+//   8 weights      skin weights through the solid's interior, accessories and props rigid
 //                  (skin_weights.h), handed back per file vertex
 //
 // RigJob::Validate says what is wrong with the inputs; Run reports progress, each stage in its
@@ -21,6 +23,7 @@
 #include "engine/raw_mesh.h"
 #include "skeleton/body_solid.h"
 #include "skeleton/curve_graph.h"
+#include "skeleton/fingers.h"
 #include "skeleton/joints.h"
 #include "skeleton/prune.h"
 #include "skeleton/skeleton.h"
@@ -55,6 +58,9 @@ constexpr IntRange kResolutionSliderRange{32, 384};
 constexpr RealRange kVoxelsPerRadiusRange{1.0, 64.0};  // voxels_per_radius and the weights'
 constexpr IntRange kWeightSmoothingRange{0, 100};      // SkinWeightsParams::smoothing rounds
 
+// RigParams::fingers when not given: `--fingers auto`.
+constexpr FingerMode kDefaultFingerMode = FingerMode::kAuto;
+
 struct RigParams {
   int resolution = 0;  // voxels along the body's longest extent; 0: from its thickness
   double voxels_per_radius = kVoxelsPerRadius;  // the automatic grid: voxels per limb radius
@@ -77,12 +83,25 @@ struct RigParams {
   int min_joints = 12;          // a figure (four limb tips or more) gets at least this many joints
   int max_joints = 60;          // and no skeleton more (limit_joint_count)
   std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic
-  unsigned threads = 0;         // for every stage's thread team; 0: one per hardware thread
+  FingerMode fingers = kDefaultFingerMode;  // `--fingers`: hands refined for fingers, or not
+  // The mesh's up direction, for the labels that find the hands; zero: whichever of Y and Z up
+  // finds a pair of hands (Y first).
+  glm::dvec3 up{0.0};
+  unsigned threads = 0;  // for every stage's thread team; 0: one per hardware thread
 };
 constexpr unsigned kMaxRigThreads = 256;  // RigJob::Validate refuses more
 
-enum class RigStage { kVoxelize, kDistance, kThin, kPrune, kJoints, kHierarchy, kWeights };
-constexpr int kRigStageCount = 7;
+enum class RigStage {
+  kVoxelize,
+  kDistance,
+  kThin,
+  kPrune,
+  kJoints,
+  kHierarchy,
+  kFingers,
+  kWeights
+};
+constexpr int kRigStageCount = 8;
 const char* rig_stage_name(RigStage stage);  // "voxelize", "distance_transform", ...
 
 // Where each stage reports within RigJob::Run's progress: stage s from kRigStageStart[s] to
@@ -115,6 +134,7 @@ struct RigResult {
   JointGraph joint_graph;
   Skeleton skeleton;
   int joints_moved_inside = 0;  // joints the surface did not enclose, moved along their bone
+  FingerReport fingers;         // the hands refined and the finger chains grafted
   SkinWeights weights;          // per vertex of the input mesh
   SkinWeightsReport weights_report;
   std::vector<int> part_joints;  // per part: the joint moving an accessory or prop, -1 for body

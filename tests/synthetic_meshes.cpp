@@ -1,10 +1,14 @@
 #include "tests/synthetic_meshes.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <map>
+#include <unordered_map>
 #include <vector>
 
 namespace a3d::test {
@@ -259,6 +263,182 @@ RawMesh make_card(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& 
   m.positions = {corner, corner + u, corner + u + v, corner + v};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   return m;
+}
+
+namespace {
+
+struct Capsule {
+  glm::vec3 a, b;
+  float radius;
+};
+struct RoundedBox {
+  glm::vec3 centre, half;  // half extents of the inner box
+  float rounding;
+};
+
+float capsule_distance(const Capsule& c, const glm::vec3& p) {
+  const glm::vec3 ab = c.b - c.a;
+  const float t = std::clamp(glm::dot(p - c.a, ab) / glm::dot(ab, ab), 0.0f, 1.0f);
+  return glm::length(p - (c.a + t * ab)) - c.radius;
+}
+float rounded_box_distance(const RoundedBox& box, const glm::vec3& p) {
+  const glm::vec3 q = glm::abs(p - box.centre) - box.half;
+  return glm::length(glm::max(q, glm::vec3(0.0f))) + std::min(std::max({q.x, q.y, q.z}), 0.0f) -
+         box.rounding;
+}
+
+// Grid coordinates from `lo` to `hi`: `fine` spacing inside the intervals `fine_at`, `coarse`
+// elsewhere.
+std::vector<float> axis_samples(float lo, float hi, float coarse, float fine,
+                                const std::vector<std::pair<float, float>>& fine_at) {
+  std::vector<float> out;
+  for (float x = lo; x <= hi;) {
+    out.push_back(x);
+    bool in_fine = false;
+    for (const auto& [a, b] : fine_at) in_fine = in_fine || (x + coarse > a && x < b);
+    x += in_fine ? fine : coarse;
+  }
+  return out;
+}
+
+// Marching tetrahedra (six tetrahedra a cube around its main diagonal, the same split in every
+// cube, so neighbouring cubes share their faces' triangulation) over the rectilinear grid
+// xs x ys x zs of `distance` (negative inside): a closed, welded, outward surface.
+RawMesh mesh_implicit(const std::function<float(const glm::vec3&)>& distance,
+                      const std::vector<float>& xs, const std::vector<float>& ys,
+                      const std::vector<float>& zs) {
+  const std::size_t nx = xs.size(), ny = ys.size(), nz = zs.size();
+  auto index = [&](std::size_t x, std::size_t y, std::size_t z) { return (z * ny + y) * nx + x; };
+  auto point = [&](std::size_t i) {
+    return glm::vec3(xs[i % nx], ys[(i / nx) % ny], zs[i / (nx * ny)]);
+  };
+  std::vector<float> value(nx * ny * nz);
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    // No grid point on or next to the surface, so that no two vertices come close enough to be
+    // welded (the distance is 1-Lipschitz: a vertex lies at least |value| from a grid point).
+    value[i] = distance(point(i));
+    if (std::abs(value[i]) < 4e-5f) value[i] = value[i] < 0.0f ? -4e-5f : 4e-5f;
+  }
+  RawMesh mesh;
+  std::unordered_map<std::uint64_t, int> vertex_on_edge;
+  auto vertex = [&](std::size_t a, std::size_t b) {
+    const std::uint64_t key = std::uint64_t(std::min(a, b)) * value.size() + std::max(a, b);
+    const auto [it, added] = vertex_on_edge.try_emplace(key, int(mesh.positions.size()));
+    if (added) {
+      const float t = value[a] / (value[a] - value[b]);
+      mesh.positions.push_back(point(a) + t * (point(b) - point(a)));
+    }
+    return it->second;
+  };
+  auto emit = [&](int p, int q, int r, const glm::vec3& outward) {
+    const glm::vec3 n = glm::cross(mesh.positions[std::size_t(q)] - mesh.positions[std::size_t(p)],
+                                   mesh.positions[std::size_t(r)] - mesh.positions[std::size_t(p)]);
+    if (glm::dot(n, outward) < 0.0f) std::swap(q, r);
+    mesh.triangles.push_back({p, q, r});
+  };
+  static constexpr int kTets[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7},
+                                      {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
+  for (std::size_t z = 0; z + 1 < nz; ++z)
+    for (std::size_t y = 0; y + 1 < ny; ++y)
+      for (std::size_t x = 0; x + 1 < nx; ++x) {
+        std::array<std::size_t, 8> corner{};
+        int inside = 0;
+        for (int c = 0; c < 8; ++c) {
+          corner[std::size_t(c)] = index(x + (c & 1), y + (c >> 1 & 1), z + (c >> 2 & 1));
+          inside += value[corner[std::size_t(c)]] < 0.0f;
+        }
+        if (inside == 0 || inside == 8) continue;
+        for (const auto& tet : kTets) {
+          std::vector<std::size_t> in, out;
+          for (int k : tet) {
+            const std::size_t g = corner[std::size_t(k)];
+            (value[g] < 0.0f ? in : out).push_back(g);
+          }
+          if (in.empty() || out.empty()) continue;
+          glm::vec3 from(0.0f), to(0.0f);
+          for (std::size_t g : in) from += point(g) / float(in.size());
+          for (std::size_t g : out) to += point(g) / float(out.size());
+          const glm::vec3 outward = to - from;
+          if (in.size() == 1 || out.size() == 1) {
+            const std::size_t lone = in.size() == 1 ? in[0] : out[0];
+            const auto& others = in.size() == 1 ? out : in;
+            emit(vertex(lone, others[0]), vertex(lone, others[1]), vertex(lone, others[2]),
+                 outward);
+          } else {
+            const int ac = vertex(in[0], out[0]), ad = vertex(in[0], out[1]);
+            const int bd = vertex(in[1], out[1]), bc = vertex(in[1], out[0]);
+            emit(ac, ad, bd, outward);
+            emit(ac, bd, bc, outward);
+          }
+        }
+      }
+  return mesh;
+}
+
+struct FigureFinger {
+  glm::vec3 base, direction;
+  float length, radius;
+};
+// The left hand's fingers (x > 0), thumb first, then index to pinky.
+std::vector<FigureFinger> figure_fingers() {
+  auto fanned = [](float y, float degrees, float length) {
+    const float a = degrees * kPi / 180.0f;
+    return FigureFinger{{0.89f, y, 0.0f}, {std::cos(a), std::sin(a), 0.0f}, length, 0.011f};
+  };
+  return {{{0.82f, 1.45f, 0.004f}, glm::normalize(glm::vec3(0.55f, 0.83f, 0.05f)), 0.075f, 0.013f},
+          fanned(1.453f, 28.0f, 0.085f),
+          fanned(1.431f, 9.0f, 0.095f),
+          fanned(1.409f, -9.0f, 0.088f),
+          fanned(1.387f, -28.0f, 0.07f)};
+}
+
+}  // namespace
+
+std::vector<glm::vec3> figure_fingertips(bool left) {
+  std::vector<glm::vec3> tips;
+  for (const FigureFinger& f : figure_fingers()) {
+    glm::vec3 tip = f.base + f.length * f.direction;
+    if (!left) tip.x = -tip.x;
+    tips.push_back(tip);
+  }
+  return tips;
+}
+
+RawMesh make_fingered_figure(bool mittens) {
+  std::vector<Capsule> capsules;
+  std::vector<RoundedBox> boxes;
+  capsules.push_back({{0.0f, 0.98f, 0.0f}, {0.0f, 1.40f, 0.0f}, 0.16f});    // torso
+  capsules.push_back({{0.0f, 1.40f, 0.0f}, {0.0f, 1.60f, 0.0f}, 0.055f});   // neck
+  capsules.push_back({{0.0f, 1.72f, 0.01f}, {0.0f, 1.74f, 0.01f}, 0.11f});  // head
+  for (const float side : {1.0f, -1.0f}) {
+    auto at = [side](float x, float y, float z) { return glm::vec3(side * x, y, z); };
+    capsules.push_back({at(0.10f, 0.98f, 0.0f), at(0.11f, 0.52f, 0.01f), 0.075f});    // thigh
+    capsules.push_back({at(0.11f, 0.52f, 0.01f), at(0.11f, 0.09f, 0.0f), 0.055f});    // shin
+    capsules.push_back({at(0.11f, 0.06f, -0.02f), at(0.11f, 0.045f, 0.16f), 0.04f});  // foot
+    capsules.push_back({at(0.12f, 1.42f, 0.0f), at(0.48f, 1.42f, 0.0f), 0.055f});     // upper arm
+    capsules.push_back({at(0.48f, 1.42f, 0.0f), at(0.80f, 1.42f, 0.0f), 0.042f});     // forearm
+    boxes.push_back({at(0.855f, 1.42f, 0.0f), {0.05f, 0.04f, 0.012f}, 0.009f});       // palm
+    const std::vector<FigureFinger> fingers = figure_fingers();
+    for (std::size_t f = 0; f < fingers.size(); ++f) {
+      if (mittens && f > 0) continue;
+      const FigureFinger& finger = fingers[f];
+      const glm::vec3 base = at(finger.base.x, finger.base.y, finger.base.z);
+      const glm::vec3 direction = at(finger.direction.x, finger.direction.y, finger.direction.z);
+      capsules.push_back({base, base + finger.length * direction, finger.radius});
+    }
+    if (mittens) boxes.push_back({at(0.945f, 1.42f, 0.0f), {0.045f, 0.04f, 0.002f}, 0.01f});
+  }
+  const auto distance = [&](const glm::vec3& p) {
+    float d = 1e9f;
+    for (const Capsule& c : capsules) d = std::min(d, capsule_distance(c, p));
+    for (const RoundedBox& b : boxes) d = std::min(d, rounded_box_distance(b, p));
+    return d;
+  };
+  const float fine = 0.004f, coarse = 0.016f;
+  return mesh_implicit(
+      distance, axis_samples(-1.03f, 1.03f, coarse, fine, {{-1.02f, -0.77f}, {0.77f, 1.02f}}),
+      axis_samples(-0.02f, 1.87f, coarse, fine, {{1.33f, 1.53f}}),
+      axis_samples(-0.2f, 0.24f, coarse, fine, {{-0.03f, 0.035f}}));
 }
 
 RawMesh split_every_face(const RawMesh& mesh) {

@@ -9,6 +9,7 @@
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace a3d::test {
 
@@ -48,6 +49,16 @@ RawMesh make_open_cylinder(const glm::vec3& a, const glm::vec3& b, float radius,
 
 // A single-sided rectangle (two triangles) with corner `corner` and sides `u` and `v`: a card.
 RawMesh make_card(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v);
+
+// A man-like figure, Y up, facing +Z, in T-pose with the palms forward: one closed, welded
+// surface (the union of capsules and rounded boxes, meshed by marching tetrahedra on a grid that
+// is finer around the hands), about 1.9 tall. Each hand has a palm, a thumb pointing up and four
+// fingers of radius 0.011 fanned out in the palm's plane, with gaps between them from the
+// knuckles on; with `mittens`, the four fingers are one flat paddle (the thumb stays apart).
+// Known answers: the fingertips of the left hand (on +X) are `figure_fingertips(true)`, thumb
+// first, then index to pinky; the right hand's mirror them in x.
+RawMesh make_fingered_figure(bool mittens);
+std::vector<glm::vec3> figure_fingertips(bool left);
 
 // Every triangle with three vertices of its own, as exporters that split every vertex per face
 // write them: the same surface, no vertex shared.

@@ -2,6 +2,7 @@
 // the weights worker that follows rig edits.
 #include "app/gui/application.h"
 
+#include "skeleton/fingers.h"
 #include "skeleton/skeleton_edit.h"
 
 #include <algorithm>
@@ -278,8 +279,11 @@ bool rename_joint(AppState& state, int joint, const std::string& name) {
 
 JointLabels document_joint_labels(const AppState& state, bool flip_sides) {
   if (!state.document || !state.document->rig) return {};
-  return label_joints(state.document->rig->skeleton,
-                      {up_vector(state.document->up_axis.axis), flip_sides});
+  const Skeleton& skeleton = state.document->rig->skeleton;
+  JointLabels labels =
+      label_joints(skeleton, {up_vector(state.document->up_axis.axis), flip_sides});
+  if (state.document->rig_params.fingers == FingerMode::kAuto) label_fingers(skeleton, labels);
+  return labels;
 }
 
 const JointLabels& current_joint_labels(AppState& state) {

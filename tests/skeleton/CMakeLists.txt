@@ -24,3 +24,5 @@ a3d_add_unit_test(skeleton_artist_models_test SOURCES artist_models_test.cpp
   LIBS a3d_artist_models a3d_skeleton)
 # Joint labels (pelvis, arms, legs, head, tail, sides) and naming presets on real characters.
 a3d_add_unit_test(skeleton_joint_labels_test SOURCES joint_labels_test.cpp LIBS a3d_skeleton)
+# Fingers: hands refined on a finer grid, finger chains grafted and labelled.
+a3d_add_unit_test(skeleton_fingers_test SOURCES fingers_test.cpp LIBS a3d_skeleton)
