@@ -2,6 +2,7 @@
 
 #include "engine/mesh_queries.h"
 #include "engine/stopwatch.h"
+#include "engine/up_axis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -254,17 +255,12 @@ RigResult RigJob::Run(const Progress& progress) const {
 
   stage = begin_stage(RigStage::kFingers);
   if (params.fingers == FingerMode::kAuto) {
-    // The hands are where the labels put them, standing on the mesh's up axis (or on the one of
-    // Y and Z that finds two).
-    std::vector<glm::dvec3> ups{params.up};
-    if (glm::length(params.up) == 0.0) ups = {{0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-    std::vector<int> hands;
-    for (const glm::dvec3& up : ups) {
-      std::vector<int> found =
-          hand_joints(result.skeleton, label_joints(result.skeleton, {glm::normalize(up)}));
-      if (found.size() > hands.size()) hands = std::move(found);
-      if (hands.size() >= 2) break;
-    }
+    // The hands are where the labels put them, standing on the mesh's up axis (the shape's
+    // guess where the caller names none, as the window and the commands guess it).
+    const glm::dvec3 up = glm::length(params.up) > 0.0 ? glm::normalize(params.up)
+                                                       : up_vector(guess_up_axis(*mesh).axis);
+    const std::vector<int> hands =
+        hand_joints(result.skeleton, label_joints(result.skeleton, {up}));
     stage.step(0.05f);
     FingerParams fingers;
     fingers.spur_length = params.spur_length;

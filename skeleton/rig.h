@@ -84,8 +84,7 @@ struct RigParams {
   int max_joints = 60;          // and no skeleton more (limit_joint_count)
   std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic
   FingerMode fingers = kDefaultFingerMode;  // `--fingers`: hands refined for fingers, or not
-  // The mesh's up direction, for the labels that find the hands; zero: whichever of Y and Z up
-  // finds a pair of hands (Y first).
+  // The mesh's up direction, for the labels that find the hands; zero: guess_up_axis's.
   glm::dvec3 up{0.0};
   unsigned threads = 0;  // for every stage's thread team; 0: one per hardware thread
 };

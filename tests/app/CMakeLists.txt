@@ -158,7 +158,7 @@ if(ANIMATE3D_GUI)
   add_test(NAME gui_script_paced_as_for_a_user
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/paced_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_paced_as_for_a_user PROPERTIES
-    PASS_REGULAR_EXPRESSION "25 joints.*installed [0-9]+ ms after it started.*screenshot script-paced.png.*exit code 0")
+    PASS_REGULAR_EXPRESSION "44 joints.*installed [0-9]+ ms after it started.*screenshot script-paced.png.*exit code 0")
   add_test(NAME gui_script_paced_screenshot_shows_the_skeleton
     COMMAND image_check "${screenshot_dir}/script-paced.png" --skeleton)
   a3d_outputs_of(gui_script_paced_as_for_a_user FILES "${screenshot_dir}/script-paced.png"

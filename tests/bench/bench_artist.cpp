@@ -52,6 +52,8 @@ constexpr double kCdJ2JTarget = 0.04;
 constexpr double kTipRecallTarget = 0.90;
 constexpr double kTipRadius = 0.10;  // of the diagonal
 constexpr double kJointRatioLow = 0.5, kJointRatioHigh = 1.5;
+constexpr double kFingertipRadius = 0.02;   // of the diagonal: a fingertip, not the hand
+FingerMode g_fingers = kDefaultFingerMode;  // --fingers
 
 // Corners at the very same position merged: what a triangle soup needs before a pipeline
 // that caps boundary loops sees it. Only for the second table, which asks what the rig would
@@ -103,6 +105,11 @@ struct Comparison {
   std::string failure;
   int joints = 0, roots = 0, end_joints = 0;
   double cd_major = NAN, cd_all = NAN, recall = NAN, inside = NAN, rig_ms = 0.0;
+  // Fingers: the artist's finger bones (named finger or thumb) and their chains' ends, our
+  // finger chains, the share of the artist's fingertips with one of our fingertips within
+  // kFingertipRadius, and CD-J2J between the two sets of finger joints.
+  int artist_finger_joints = 0, artist_fingertips = 0, our_fingers = 0;
+  double fingertip_recall = NAN, cd_fingers = NAN;
   std::vector<std::string> missed_tips;  // no end joint of ours within the radius
   Skeleton skeleton;
   SkinWeights weights;
@@ -114,7 +121,9 @@ Comparison compare(const RawMesh& mesh, const std::optional<Artist>& artist, con
   const Stopwatch start;
   RigResult rig;
   try {
-    rig = RigJob{&mesh, RigParams{}}.Run();
+    RigParams params;
+    params.fingers = g_fingers;
+    rig = RigJob{&mesh, params}.Run();
   } catch (const RigError& error) {
     result.failure = error.what();
     return result;
@@ -129,9 +138,45 @@ Comparison compare(const RawMesh& mesh, const std::optional<Artist>& artist, con
   const std::vector<glm::dvec3> ends = end_joint_positions(rig.skeleton);
   result.end_joints = int(ends.size());
   result.inside = inside_share(mesh, ours);
+  result.our_fingers = rig.fingers.fingers;
+  std::vector<glm::dvec3> body_joints, our_finger_joints, our_fingertips;
+  std::vector<int> children(rig.skeleton.joints.size(), 0);
+  for (const Joint& joint : rig.skeleton.joints)
+    if (joint.parent >= 0) ++children[std::size_t(joint.parent)];
+  for (std::size_t j = 0; j < rig.skeleton.joints.size(); ++j) {
+    const Joint& joint = rig.skeleton.joints[j];
+    if (joint.name.rfind("finger", 0) != 0) {
+      body_joints.push_back(joint.position);
+      continue;
+    }
+    our_finger_joints.push_back(joint.position);
+    if (children[j] == 0) our_fingertips.push_back(joint.position);
+  }
   if (artist) {
-    result.cd_major =
-        chamfer_joint_distance(ours, test::positions_named(*artist, c.major, c.model), diagonal);
+    const FileSkeleton& bones = artist->skeleton;
+    std::vector<int> artist_children(bones.size(), 0);
+    for (std::size_t b = 0; b < bones.size(); ++b)
+      if (bones.parents[b] >= 0) ++artist_children[std::size_t(bones.parents[b])];
+    std::vector<glm::dvec3> artist_fingers, artist_tips;
+    for (std::size_t b = 0; b < bones.size(); ++b) {
+      std::string name = bones.names[b];
+      std::transform(name.begin(), name.end(), name.begin(),
+                     [](unsigned char ch) { return char(std::tolower(ch)); });
+      if (name.find("finger") == std::string::npos && name.find("thumb") == std::string::npos)
+        continue;
+      artist_fingers.push_back(bones.positions[b]);
+      if (artist_children[b] == 0) artist_tips.push_back(bones.positions[b]);
+    }
+    result.artist_finger_joints = int(artist_fingers.size());
+    result.artist_fingertips = int(artist_tips.size());
+    if (!artist_tips.empty())
+      result.fingertip_recall =
+          limb_tip_recall(artist_tips, our_fingertips, kFingertipRadius * diagonal);
+    if (!artist_fingers.empty() && !our_finger_joints.empty())
+      result.cd_fingers = chamfer_joint_distance(our_finger_joints, artist_fingers, diagonal);
+    // The major joints leave the artist's fingers out; ours too.
+    result.cd_major = chamfer_joint_distance(
+        body_joints, test::positions_named(*artist, c.major, c.model), diagonal);
     result.cd_all = chamfer_joint_distance(ours, artist->skeleton.positions, diagonal);
     const std::vector<glm::dvec3> tips = test::positions_named(*artist, c.tips, c.model);
     result.recall = limb_tip_recall(tips, ends, kTipRadius * diagonal);
@@ -223,16 +268,18 @@ int run(int argc, char** argv) {
       models = argv[++i];
     } else if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (arg == "--fingers" && i + 1 < argc && parse_finger_mode(argv[i + 1])) {
+      g_fingers = *parse_finger_mode(argv[++i]);
     } else {
       std::fprintf(stderr,
-                   "usage: bench_artist [--models DIR] [--out DIR]\n"
+                   "usage: bench_artist [--models DIR] [--out DIR] [--fingers auto|off]\n"
                    "       bench_artist --tile OUT.png LEFT.png RIGHT.png\n");
       return 1;
     }
   }
   if (out) std::filesystem::create_directories(*out);
 
-  std::string imported_table = kHeader, welded_table = kHeader, sources;
+  std::string imported_table = kHeader, welded_table = kHeader, sources, fingers;
   for (const ModelCase& c : test::model_cases()) {
     MeshWarnings warnings;
     const Stopwatch read_start;
@@ -256,6 +303,11 @@ int run(int argc, char** argv) {
                   milliseconds(imported.rigged ? imported.rig_ms : NAN).c_str(),
                   milliseconds(welded.rigged ? welded.rig_ms : NAN).c_str(), c.note);
     sources += line;
+    if (imported.rigged)
+      fingers += "| " + name + " | " + std::to_string(imported.artist_finger_joints) + " (" +
+                 std::to_string(imported.artist_fingertips) + ") | " +
+                 std::to_string(imported.our_fingers) + " | " + percent(imported.fingertip_recall) +
+                 " | " + percent(imported.cd_fingers) + " | " + percent(imported.cd_all) + " |\n";
 
     if (out) {
       const std::string stem = std::filesystem::path(c.model).stem().string();
@@ -283,6 +335,11 @@ int run(int argc, char** argv) {
       "| model | triangles | artist skeleton from | read ms | rig ms (as imported) | rig ms "
       "(merged) | note |\n|---|---:|---|---:|---:|---:|---|\n%s",
       sources.c_str());
+  std::printf(
+      "\n### Fingers (as imported, --fingers %s)\n\n"
+      "| model | artist finger joints (tips) | our finger chains | fingertip recall (within 2%% "
+      "of the diagonal) | CD-J2J fingers | CD-J2J all |\n|---|---:|---:|---:|---:|---:|\n%s",
+      finger_mode_name(g_fingers), fingers.c_str());
   return 0;
 }
 

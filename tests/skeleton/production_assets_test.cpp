@@ -31,7 +31,17 @@ const RawMesh& man() {
   return mesh;
 }
 
-RigResult rig(const RawMesh& mesh, RigParams params = {}) {
+// The body's skeleton without the fingers stage: the scan's right hand has its fingers at the
+// margin of apart on the hand's grid, where a part that turns the body's frame by a degree
+// decides whether a finger's branch reaches 4 of its radii (skeleton_fingers_test holds the
+// fingers); here what parts do to the body is measured.
+RigParams body_params() {
+  RigParams params;
+  params.fingers = FingerMode::kOff;
+  return params;
+}
+
+RigResult rig(const RawMesh& mesh, RigParams params = body_params()) {
   return RigJob{&mesh, params}.Run();
 }
 

@@ -3,6 +3,7 @@
 
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
+#include "engine/up_axis.h"
 #include "skeleton/skeleton_io.h"
 #include "tests/skeleton/cancel_in_range.h"
 #include "tests/synthetic_meshes.h"
@@ -128,12 +129,17 @@ TEST_CASE("characters get one end joint per limb tip and 15 to 45 joints") {
     }
     CHECK(feet >= 3);
   }
-  SUBCASE("man: head, hands and feet") {
+  SUBCASE("man: head, hands and feet; five fingertips on the right hand") {
     const RawMesh mesh = shared("man.off");
     const Skeleton skeleton = rig(mesh).skeleton;
     CHECK(skeleton.joints.size() >= 15);
     CHECK(skeleton.joints.size() <= 45);
-    CHECK(count_end_joints(skeleton) == 5);
+    // The scan's right hand has its fingers apart (the fingers stage gives it five chains, one
+    // tip each, in place of the hand's one); its left hand is closed.
+    CHECK(count_end_joints(skeleton) == 9);
+    RigParams no_fingers;
+    no_fingers.fingers = FingerMode::kOff;
+    CHECK(count_end_joints(rig(mesh, no_fingers).skeleton) == 5);
   }
 }
 
@@ -143,13 +149,19 @@ TEST_CASE("rigging a rotated, moved and scaled mesh gives the same skeleton, mov
   for (const std::string name : {"elephant.off", "man.off", "dino.off"}) {
     CAPTURE(name);
     const RawMesh mesh = shared(name);
-    const Skeleton original = rig(mesh).skeleton;
+    // The hands the fingers stage refines are found by the labels, which stand the skeleton on
+    // the up axis: the turned copy is told its turned up axis, as a file would state it.
+    RigParams params;
+    params.up = up_vector(guess_up_axis(mesh).axis);
+    const Skeleton original = rig(mesh, params).skeleton;
     for (int trial = 0; trial < 2; ++trial) {
       glm::mat4 motion = glm::translate(glm::mat4(1.0f), glm::vec3(3.0f, -1.5f, 7.0f));
       motion = glm::rotate(motion, angle(random),
                            glm::normalize(glm::vec3(angle(random), angle(random), angle(random))));
       motion = glm::scale(motion, glm::vec3(trial == 0 ? 3.7f : 0.21f));
-      const Skeleton moved = rig(test::transformed(mesh, motion)).skeleton;
+      RigParams turned = params;
+      turned.up = glm::normalize(glm::dvec3(glm::mat3(motion) * glm::vec3(params.up)));
+      const Skeleton moved = rig(test::transformed(mesh, motion), turned).skeleton;
       CHECK(moved.joints.size() == original.joints.size());
       Skeleton mapped_back = moved;
       const glm::dmat4 inverse = glm::inverse(glm::dmat4(motion));
