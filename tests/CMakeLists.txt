@@ -41,3 +41,8 @@ target_link_libraries(make_sample_animation PRIVATE a3d_animation a3d_warnings)
 # A clip that exercises every kind of key on any skeleton (the export tests, the benchmark).
 add_executable(make_test_clip tools/make_test_clip.cpp)
 target_link_libraries(make_test_clip PRIVATE a3d_animation a3d_warnings)
+
+# The made-up figures with five spread fingers a hand and with mittens, as OFF files (the
+# fingers' measurements in docs/algorithm.md).
+add_executable(make_fingered_figure tools/make_fingered_figure.cpp synthetic_meshes.cpp)
+target_link_libraries(make_fingered_figure PRIVATE a3d_engine a3d_warnings)

@@ -133,6 +133,7 @@ TEST_CASE("the defaults --help prints are the ones the code uses") {
       {"--weight-falloff F", number_text(rig.weights.falloff)},
       {"--weight-smoothing N", std::to_string(rig.weights.smoothing)},
       {"--accessory-volume F", number_text(rig.accessory_volume)},
+      {"--fingers auto|off", finger_mode_name(rig.fingers)},
       {"--levels K", std::to_string(mrg.levels)},
       {"--base-points N", std::to_string(mrg.base_points)},
       {"--reuse-threshold T", number_text(library.reuse_threshold)},
