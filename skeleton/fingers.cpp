@@ -177,8 +177,9 @@ std::vector<FingerPath> find_fingers(const Skeleton& skeleton, const BodySolid& 
   lo -= glm::dvec3(padding);
   hi += glm::dvec3(padding);
   const double voxel = body.solid.grid.voxel_size / params.refinement;
-  // A box that cuts (or nearly touches) the hand's solid away from the forearm's side (a thumb the
-  // coarse skeleton lost, reaching past the padding) grows on that side, up to twice.
+  // A box that cuts (or nearly touches) a finger away from the forearm's side (a thumb the
+  // coarse skeleton lost, reaching past the padding) grows on that side, once. A cut wider than
+  // the wrist is no finger (a thigh the hand rests on) and is left.
   SolidVoxels solid;
   for (int attempt = 0;; ++attempt) {
     VoxelGrid grid;
@@ -189,31 +190,37 @@ std::vector<FingerPath> find_fingers(const Skeleton& skeleton, const BodySolid& 
     grid.size = glm::max(glm::ivec3(glm::ceil((hi - lo) / grid.voxel_size)), glm::ivec3(3));
     report.resolution = std::max({grid.size.x, grid.size.y, grid.size.z});
     report.voxel_size = grid.voxel_size;
-    const Progress piece =
-        progress.sub(0.4f * float(attempt) / 3.0f, 0.4f * float(attempt + 1) / 3.0f);
-    solid = voxelize_solid(body.body, grid, piece, &team);
+    solid = voxelize_solid(body.body, grid,
+                           progress.sub(0.2f * float(attempt), 0.2f * float(attempt + 1)), &team);
     const glm::ivec3 seed(glm::floor((frame.to_local(wrist.position) - lo) / grid.voxel_size));
     if (!keep_piece_at(solid, seed)) return {};
-    if (attempt == 2) break;
+    if (attempt == 1) break;
     const glm::dvec3 entry_local = frame.to_local(entry);
     const glm::dvec3 to_forearm =
         glm::normalize(frame.to_local(forearm) - frame.to_local(wrist.position));
-    std::array<bool, 6> cut{};
+    std::array<std::size_t, 6> cut{};  // inside voxels in each face's two outer layers
     for (std::size_t i = 0; i < solid.inside.size(); ++i) {
       if (!solid.inside[i]) continue;
       const glm::ivec3 v = grid.coordinates(i);
       // The forearm leaves the box on purpose.
       if (glm::dot(grid.center_local(v) - entry_local, to_forearm) > -wrist_radius) continue;
       for (int a = 0; a < 3; ++a) {
-        cut[std::size_t(2 * a)] = cut[std::size_t(2 * a)] || v[a] <= 1;
-        cut[std::size_t(2 * a + 1)] = cut[std::size_t(2 * a + 1)] || v[a] >= grid.size[a] - 2;
+        cut[std::size_t(2 * a)] += v[a] <= 1;
+        cut[std::size_t(2 * a + 1)] += v[a] >= grid.size[a] - 2;
       }
     }
-    if (std::none_of(cut.begin(), cut.end(), [](bool c) { return c; })) break;
-    for (int a = 0; a < 3; ++a) {
-      if (cut[std::size_t(2 * a)]) lo[a] -= padding;
-      if (cut[std::size_t(2 * a + 1)]) hi[a] += padding;
-    }
+    // Two layers of a finger's cross-section: under two of the wrist's.
+    const double finger_cut =
+        2.0 * 3.14159265358979 * wrist_radius * wrist_radius / (grid.voxel_size * grid.voxel_size);
+    bool grow = false;
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        const std::size_t count = cut[std::size_t(2 * a + side)];
+        if (count == 0 || double(count) > finger_cut) continue;
+        grow = true;
+        (side == 0 ? lo : hi)[a] += side == 0 ? -padding : padding;
+      }
+    if (!grow) break;
   }
   const std::vector<std::uint32_t> distance =
       squared_distance_transform(solid, progress.sub(0.4f, 0.5f), params.threads);
