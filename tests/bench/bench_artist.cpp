@@ -2,7 +2,7 @@
 // rigged characters of Debian's assimp-testmodels, imported at their rest pose, rigged by
 // RigJob at its defaults, and compared with the skeleton the artist built into the file.
 //
-//   bench_artist [--models DIR] [--out DIR] > artist.md
+//   bench_artist [--models DIR] [--out DIR] [--fingers auto|off] > artist.md
 //       DIR: assimp-testmodels' models folder (default /usr/share/assimp/models)
 //       --out: per model <name>.artist.obj (the artist's skeleton as OBJ lines, in the
 //              model's coordinates), <name>.skel and <name>.weights (ours), for
@@ -14,8 +14,10 @@
 //   CD-J2J     RigNet's chamfer joint distance (skeleton_metrics.h) over the mesh's bounding-box
 //              diagonal, against the artist's major joints (and against all of them)
 //   tip recall the artist's limb tips with one of our end joints within 10% of the diagonal
-//   joints     ours against the artist's major joints: fingers, toes, face, eye, jaw, hair,
-//              twist, helper and end bones aside
+//   joints     ours (our finger chains aside) against the artist's major joints: fingers, toes,
+//              face, eye, jaw, hair, twist, helper and end bones aside
+//   fingers    the artist's finger bones (named finger or thumb), ours, the artist's fingertips
+//              with one of ours within 2% of the diagonal, and CD-J2J between the two sets
 //   inside     our joints inside the surface (exact winding number, engine/mesh_queries.h)
 // Targets (the issue's): CD-J2J <= 4%, tip recall >= 90%, joints 0.5-1.5x the major joints.
 #include "engine/image.h"
@@ -207,7 +209,8 @@ std::string row(const ModelCase& c, const RawMesh& mesh, const std::optional<Art
   if (!artist)
     return cells(
         {name, vertices, "-", ours, "-", roots, ends, "-", "-", "-", "-", percent(r.inside), "-"});
-  const double ratio = double(r.joints) / double(c.major.size());
+  // The major joints leave the artist's fingers out; the ratio leaves ours out too.
+  const double ratio = double(r.joints - 4 * r.our_fingers) / double(c.major.size());
   const bool cd_met = r.cd_major <= kCdJ2JTarget;
   const bool recall_met = r.recall >= kTipRecallTarget;
   const bool count_met = ratio >= kJointRatioLow && ratio <= kJointRatioHigh;
