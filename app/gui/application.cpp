@@ -343,10 +343,12 @@ void start_rig(AppState& state) {
   task.shared = std::make_shared<RigTask::Shared>();
   task.document_revision = state.document_revision;
   task.params = state.rig_params;
+  // The hands the fingers stage refines are found on the up axis the view stands the mesh on.
+  task.params.up = up_vector(state.document->up_axis.axis);
   task.started.restart();
   // The worker gets its own copy of the mesh: the user may open another file meanwhile.
   task.worker.start([shared = task.shared, mesh = state.document->mesh.raw,
-                     params = state.rig_params](const std::atomic<bool>& cancel) {
+                     params = task.params](const std::atomic<bool>& cancel) {
     run_rig_job(*shared, mesh, params, cancel);
   });
   log_rig_start(state);

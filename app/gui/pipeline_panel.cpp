@@ -77,6 +77,12 @@ void draw_rig_controls(AppState& state) {
       "Limbs standing for less of the body's volume are pruned: fingers, ear tips, the bristles "
       "thin "
       "plates leave. 0 keeps every one.");
+  bool fingers = params.fingers == FingerMode::kAuto;
+  if (ImGui::Checkbox("Fingers", &fingers))
+    params.fingers = fingers ? FingerMode::kAuto : FingerMode::kOff;
+  tooltip(
+      "Each hand is voxelized again on a finer grid and, where the mesh's fingers are apart, gets "
+      "a chain per finger, thumb to pinky (--fingers auto|off).");
   ImGui::Checkbox("Knees and elbows at narrowings", &params.radius_cue);
   tooltip(
       "Straight limbs have no bend to find; this also places joints where a limb clearly narrows.");
