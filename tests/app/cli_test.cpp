@@ -9,11 +9,13 @@
 #include "engine/mesh_io.h"
 #include "skeleton/skeleton_io.h"
 
+#include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -826,4 +828,50 @@ TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapp
   CHECK(run({"retarget", bvh, "-o", clip}).exit_code() == kExitUsage);
 }
 
+}  // namespace a3d
+
+namespace a3d {
+namespace {
+
+TEST_CASE("rig --fingers: finger chains labelled with segments and tips, or none with off") {
+  test::ScratchDir dir;
+  const std::string mesh = (dir / "figure.off").string();
+  write_mesh(mesh, test::make_fingered_figure(false));
+  const Run on = run({"rig", mesh, "--out", dir.path().string(), "--no-weights", "--json"});
+  REQUIRE(on.exit_code() == kExitOk);
+  const auto doc = nlohmann::json::parse(on.out);
+  CHECK(doc.at("params").at("fingers") == "auto");
+  CHECK(doc.at("fingers").at("chains") == 10);
+  CHECK(doc.at("fingers").at("hands").size() == 2);
+  std::map<std::string, int> tips, segments;
+  for (const auto& joint : doc.at("joints")) {
+    const std::string label = joint.at("label");
+    if (label != "thumb" && label != "index" && label != "middle" && label != "ring" &&
+        label != "pinky")
+      continue;
+    const std::string key = label + "." + joint.at("side").get<std::string>();
+    if (joint.contains("tip")) ++tips[key];
+    if (joint.contains("segment")) segments[key] += joint.at("segment").get<int>();
+  }
+  CHECK(tips.size() == 10);  // five fingers on each side, one tip each
+  for (const auto& [key, count] : tips) {
+    CAPTURE(key);
+    CHECK(count == 1);
+    CHECK(segments[key] == 1 + 2 + 3);
+  }
+  CHECK(doc.at("timings_ms").at("fingers").get<double>() > 0.0);
+
+  const Run off = run(
+      {"rig", mesh, "--out", dir.path().string(), "--no-weights", "--json", "--fingers", "off"});
+  REQUIRE(off.exit_code() == kExitOk);
+  const auto plain = nlohmann::json::parse(off.out);
+  CHECK(plain.at("fingers").at("chains") == 0);
+  for (const auto& joint : plain.at("joints")) CHECK_FALSE(joint.contains("tip"));
+
+  const Run bad = run({"rig", mesh, "--fingers", "some"});
+  CHECK(bad.exit_code() == kExitUsage);
+  CHECK(bad.err.find("--fingers takes auto or off, not 'some'") != std::string::npos);
+}
+
+}  // namespace
 }  // namespace a3d
