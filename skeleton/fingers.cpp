@@ -14,7 +14,6 @@
 #include <glm/geometric.hpp>
 #include <limits>
 #include <queue>
-#include <set>
 
 namespace a3d {
 namespace {

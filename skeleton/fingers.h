@@ -9,11 +9,12 @@
 //   label_fingers   thumb, index, middle, ring, pinky with segments 1-3 and tips, on any
 //                   skeleton whose hand has three to five chains (ours or an artist's)
 //
-// The rule (docs/algorithm.md, "Fingers"): a fine-grid tip is a finger where its branch, from
-// the tip to the junction it leaves, is at least `apart_share` of the finger's length, measured
-// from the tip to the palm (the junction nearest the middle of the fingers' junctions), less
-// the palm's radius. A mitten, whose fingers the fine solid does not separate, leaves fewer than
-// three such tips, and the hand keeps its coarse joints.
+// The rule (docs/algorithm.md, "6b. Fingers"): a fine-grid tip is a finger apart where its own
+// branch, from the tip to the junction it leaves (less that junction's radius), is at least
+// `apart_share` of the finger's length, taken as 8 of the branch's median radii (human fingers
+// are 7-10 of their radii long) or the branch's length where that is more. A mitten, whose
+// fingers the fine solid does not separate, leaves fewer than three such tips, and the hand keeps
+// its coarse joints.
 #pragma once
 
 #include "engine/progress.h"
