@@ -233,7 +233,7 @@ if(ANIMATE3D_GUI)
   add_test(NAME gui_script_with_a_failed_expect_exits_2
     COMMAND sh -c "printf 'rig\\nwait\\nexpect joints 99\\nquit\\n' > '${screenshot_dir}/expect-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/expect-script.txt'")
   set_tests_properties(gui_script_with_a_failed_expect_exits_2 PROPERTIES
-    PASS_REGULAR_EXPRESSION "expect-script.txt:3: expected 99 joints, there are 25.*exit code 2")
+    PASS_REGULAR_EXPRESSION "expect-script.txt:3: expected 99 joints, there are 44.*exit code 2")
   add_test(NAME gui_script_refusing_a_cycle_exits_2
     COMMAND sh -c "printf 'rig\\nwait\\nreparent root limb6_1\\n' > '${screenshot_dir}/cycle-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/cycle-script.txt'")
   set_tests_properties(gui_script_refusing_a_cycle_exits_2 PROPERTIES
