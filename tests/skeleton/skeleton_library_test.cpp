@@ -43,6 +43,9 @@ RigParams quick_rig() {
   RigParams params;
   params.resolution = 128;  // the default; at 96 the pipeline itself leaves a fingertip on the skin
   params.skin_weights = false;
+  // The copies here are turned at random with no up axis to stand on, so the labels that find
+  // the hands for the fingers stage cannot; the library is measured on the body's skeleton.
+  params.fingers = FingerMode::kOff;
   return params;
 }
 
