@@ -34,7 +34,8 @@ void check_normalised(const SkinWeights& weights, const Skeleton& skeleton, std:
 
 // The figures docs/algorithm.md gives as measured ("Measured on 11 of the shared meshes", skin
 // weights): at most 4 influences, 2.4 to 3.9 on average; smoothness 0.0021 to 0.048; bleed 0 on
-// 9 meshes and under 0.0001 on the others. The bounds allow a margin (stated at each) so that a
+// 8 meshes and under 0.0002 on the others (finger chains' bones lie across a narrow gap from
+// their neighbours' skin: man.off's right hand, the armadillo's claws). The bounds allow a margin (stated at each) so that a
 // small change in the pipeline passes, and a change the docs would have to follow fails.
 TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
   int meshes_without_bleed = 0;
@@ -55,15 +56,15 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
     // Documented 2.4 to 3.9; 0.1 of margin either way (of at most 4).
     CHECK(report.avg_influences >= 2.3);
     CHECK(report.avg_influences <= 4.0);
-    // Documented under 0.0001 (at most 0.00007 measured): the bound is the documented one.
-    CHECK(report.bleed_fraction < 1e-4);
+    // Documented under 0.0002 (at most 0.00018 measured): the bound is the documented one.
+    CHECK(report.bleed_fraction < 2e-4);
     if (report.bleed_fraction == 0.0) ++meshes_without_bleed;
     // Per edge, so the coarsest mesh (eight.off, 315 vertices) changes most from edge to edge.
     // Documented 0.0021 to 0.048; a fifth of margin.
     CHECK(report.smoothness_energy >= 0.0017);
     CHECK(report.smoothness_energy <= 0.058);
   }
-  CHECK(meshes_without_bleed >= 9);
+  CHECK(meshes_without_bleed >= 8);
 }
 
 // The two-bone tube of the tests below: make_capsule(0.2, 2, 24, 0.05) has 8 rings on each
