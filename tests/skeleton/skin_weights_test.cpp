@@ -35,8 +35,9 @@ void check_normalised(const SkinWeights& weights, const Skeleton& skeleton, std:
 // The figures docs/algorithm.md gives as measured ("Measured on 11 of the shared meshes", skin
 // weights): at most 4 influences, 2.4 to 3.9 on average; smoothness 0.0021 to 0.048; bleed 0 on
 // 8 meshes and under 0.0002 on the others (finger chains' bones lie across a narrow gap from
-// their neighbours' skin: man.off's right hand, the armadillo's claws). The bounds allow a margin (stated at each) so that a
-// small change in the pipeline passes, and a change the docs would have to follow fails.
+// their neighbours' skin: man.off's right hand, the armadillo's claws). The bounds allow a margin
+// (stated at each) so that a small change in the pipeline passes, and a change the docs would have
+// to follow fails.
 TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
   int meshes_without_bleed = 0;
   for (const char* name :
