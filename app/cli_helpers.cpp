@@ -197,6 +197,13 @@ double conform_rig_result(const RawMesh& mesh, RigParams params, bool weights,
   return ms;
 }
 
+FingerMode take_finger_mode(ArgumentCursor& cursor) {
+  const std::string& name = cursor.value_of("--fingers");
+  const std::optional<FingerMode> mode = parse_finger_mode(name);
+  if (!mode) throw UsageError("--fingers takes auto or off, not '" + name + "'");
+  return *mode;
+}
+
 SkinningMethod take_skinning_method(ArgumentCursor& cursor) {
   const std::string& name = cursor.value_of("--method");
   for (SkinningMethod method : {SkinningMethod::kLinear, SkinningMethod::kDualQuaternion})

@@ -90,6 +90,7 @@ void take_operand(std::optional<std::filesystem::path>& operand, const std::stri
 UpAxis take_up_axis(ArgumentCursor& cursor);            // --up y|z
 std::string take_joint_names(ArgumentCursor& cursor);   // --names, one of the presets
 RigTemplate take_rig_template(ArgumentCursor& cursor);  // --template
+FingerMode take_finger_mode(ArgumentCursor& cursor);    // --fingers auto|off
 // --template renames and restructures; --names renames alone: both at once is a usage error.
 void refuse_template_with_names(const std::optional<RigTemplate>& rig_template, bool names_given);
 // conform_to_template, a misfit being bad input naming the mesh file and the plan.

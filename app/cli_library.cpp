@@ -71,6 +71,7 @@ struct ProjectNewArgs {
   std::optional<RigTemplate> rig_template;
   bool rig = false;
   unsigned threads = 0;
+  FingerMode fingers = kDefaultFingerMode;
 };
 
 int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& err) {
@@ -84,10 +85,13 @@ int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& er
   if (a.rig) {
     RigParams params;
     params.threads = a.threads;
+    params.fingers = a.fingers;
+    if (a.up) params.up = up_vector(*a.up);
     params.skin_weights = !a.rig_template;  // with a template, for the conformed joints only
     RigResult result = run_rig_job(RigJob{&mesh, params}, a.input);
     if (a.rig_template) {
       JointLabels labels = label_joints(result.skeleton, {up_vector(up), false});
+      if (params.fingers == FingerMode::kAuto) label_fingers(result.skeleton, labels);
       conform_rig_result(mesh, params, true, *a.rig_template, a.input, result, labels);
     }
     project.skeleton = result.skeleton;
@@ -142,6 +146,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       a.rig_template = take_rig_template(cursor);
     } else if (arg == "--threads") {
       a.threads = take_threads(cursor);
+    } else if (arg == "--fingers") {
+      a.fingers = take_finger_mode(cursor);
     } else if (arg == "--skel") {
       a.skel = cursor.value_of(arg);
     } else if (arg == "--weights") {
@@ -252,6 +258,8 @@ LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::
       a.params.average_threshold = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--threads") {
       a.rig_params.threads = take_threads(cursor);
+    } else if (arg == "--fingers" && action == "rig") {
+      a.rig_params.fingers = take_finger_mode(cursor);
     } else if (is_option(arg)) {
       cursor.unhandled(arg);
     } else if (a.operand || action == "list") {

@@ -226,6 +226,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       rig_template = take_rig_template(cursor);
     } else if (arg == "--flip-sides") {
       flip_sides = true;
+    } else if (arg == "--fingers") {
+      params.fingers = take_finger_mode(cursor);
     } else if (arg == "--out") {
       out_dir = cursor.value_of(arg);
     } else if (arg == "--resolution") {
@@ -266,6 +268,9 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   // With a template the weights are computed once, for the conformed joints.
   const bool weights_wanted = params.skin_weights;
   if (rig_template) params.skin_weights = false;
+  // The hands the fingers stage refines are found by the labels, on the mesh's up axis.
+  const UpAxisChoice guessed_up = choose_up_axis(scene, up);
+  params.up = up_vector(guessed_up.axis);
   const RigJob job{mesh, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw UsageError("rig: " + problem);
@@ -277,8 +282,9 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
 
   // What each joint is, from the shape standing on its up axis; the names the preset gives.
-  const UpAxisChoice up_axis = choose_up_axis_by_labels(result.skeleton, choose_up_axis(scene, up));
+  const UpAxisChoice up_axis = choose_up_axis_by_labels(result.skeleton, guessed_up);
   JointLabels labels = label_joints(result.skeleton, {up_vector(up_axis.axis), flip_sides});
+  if (params.fingers == FingerMode::kAuto) label_fingers(result.skeleton, labels);
   double template_ms = 0.0;
   if (rig_template) {
     template_ms =

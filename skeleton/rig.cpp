@@ -2,6 +2,7 @@
 
 #include "engine/mesh_queries.h"
 #include "engine/stopwatch.h"
+#include "engine/up_axis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -86,7 +87,7 @@ SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVox
 const char* rig_stage_name(RigStage stage) {
   // The names are the JSON keys of `animate3d rig --json`'s timings_ms: users' scripts read them.
   static constexpr const char* kNames[] = {"voxelize", "distance_transform", "thinning", "pruning",
-                                           "joints",   "hierarchy",          "weights"};
+                                           "joints",   "hierarchy",          "fingers",  "weights"};
   static_assert(std::size(kNames) == kRigStageCount);
   return kNames[int(stage)];
 }
@@ -266,6 +267,24 @@ RigResult RigJob::Run(const Progress& progress) const {
         return false;
       });
   finish(RigStage::kHierarchy, stage);
+
+  stage = begin_stage(RigStage::kFingers);
+  if (params.fingers == FingerMode::kAuto) {
+    // The hands are where the labels put them, standing on the mesh's up axis (the shape's
+    // guess where the caller names none, as the window and the commands guess it).
+    const glm::dvec3 up = glm::length(params.up) > 0.0 ? glm::normalize(params.up)
+                                                       : up_vector(guess_up_axis(*mesh).axis);
+    const std::vector<int> hands =
+        hand_joints(result.skeleton, label_joints(result.skeleton, {up}));
+    stage.step(0.05f);
+    FingerParams fingers;
+    fingers.spur_length = params.spur_length;
+    fingers.loop_length = params.loop_length;
+    fingers.threads = params.threads;
+    refine_hands(result.skeleton, result.body, hands, fingers, &result.fingers,
+                 stage.sub(0.05f, 1.0f));
+  }
+  finish(RigStage::kFingers, stage);
 
   stage = begin_stage(RigStage::kWeights);
   if (params.skin_weights) bind_rig_weights(*mesh, params, result, stage);

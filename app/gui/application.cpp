@@ -300,7 +300,8 @@ void run_rig_job(RigTask::Shared& shared, const RawMesh& mesh, RigParams params,
     if (request.rig_template) {
       RigResult& result = *shared.result;
       const Stopwatch conforming;
-      const JointLabels labels = label_joints(result.skeleton, {request.up, request.flip_sides});
+      JointLabels labels = label_joints(result.skeleton, {request.up, request.flip_sides});
+      if (params.fingers == FingerMode::kAuto) label_fingers(result.skeleton, labels);
       result.skeleton =
           conform_to_template(result.skeleton, labels, *request.rig_template).skeleton;
       if (weights) {
@@ -384,12 +385,14 @@ void start_rig(AppState& state) {
   task.document_revision = state.document_revision;
   task.params = state.rig_params;
   task.rig_template = state.rig_template;
+  // The hands the fingers stage refines are found on the up axis the view stands the mesh on.
+  task.params.up = up_vector(state.document->up_axis.axis);
   task.started.restart();
   const RigTemplateRequest request{state.rig_template, up_vector(state.document->up_axis.axis),
                                    state.joint_labels.flip_sides};
   // The worker gets its own copy of the mesh: the user may open another file meanwhile.
-  task.worker.start([shared = task.shared, mesh = state.document->mesh.raw,
-                     params = state.rig_params, request](const std::atomic<bool>& cancel) {
+  task.worker.start([shared = task.shared, mesh = state.document->mesh.raw, params = task.params,
+                     request](const std::atomic<bool>& cancel) {
     run_rig_job(*shared, mesh, params, request, cancel);
   });
   log_rig_start(state);

@@ -30,3 +30,5 @@ a3d_add_unit_test(skeleton_body_plans_test SOURCES body_plans_test.cpp LIBS a3d_
 # Engine templates: the tables of docs/formats.md, conformed bipeds (hand-made with fingers,
 # and the test data's), their bone roll, the refusals, and .skel version 2.
 a3d_add_unit_test(skeleton_rig_template_test SOURCES rig_template_test.cpp LIBS a3d_skeleton)
+# Fingers: hands refined on a finer grid, finger chains grafted and labelled.
+a3d_add_unit_test(skeleton_fingers_test SOURCES fingers_test.cpp LIBS a3d_skeleton)
