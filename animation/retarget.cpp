@@ -201,11 +201,18 @@ Chain main_chain(const Skeleton& s, const Family& f, const JointLabels& labels, 
         (s.joints[j].parent < 0 || !in_part(s.joints[j].parent)))
       top = int(j);
   if (top < 0) return chain;
+  // An arm goes on through its longest finger to the fingertip, so that its end is where a
+  // capture's hand ends (a skeleton with finger chains has no hand tip of its own).
+  const bool arm = std::find(keys.begin(), keys.end(), JointLabel::kHand) != keys.end();
+  auto continues = [&](int j) {
+    return in_part(j) || (arm && labels.sides[std::size_t(j)] == side &&
+                          is_finger_label(labels.labels[std::size_t(j)]));
+  };
   for (int j = top; j >= 0;) {
     chain.joints.push_back(j);
     int next = -1;
     for (const int c : f.children[std::size_t(j)])
-      if ((in_part(c) || (include_end_children && f.children[std::size_t(c)].empty())) &&
+      if ((continues(c) || (include_end_children && f.children[std::size_t(c)].empty())) &&
           (next < 0 || f.reach[std::size_t(c)] > f.reach[std::size_t(next)]))
         next = c;
     j = next;
@@ -858,8 +865,11 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
     for (const RetargetAnchor& a : mapping.anchors) {
       const std::string ours = kind_of(target_labels, a.target, our_names);
       const std::string theirs = kind_of(source_labels, a.source_a, their_names);
-      const bool clash =
-          !overridden[std::size_t(a.target)] && !ours.empty() && !theirs.empty() && ours != theirs;
+      // Our longest finger follows the capture's hand where the capture has no fingers of its
+      // own: it is the hand's continuation (main_chain).
+      const bool finger_on_hand = ours == "finger" && theirs == "arm";
+      const bool clash = !overridden[std::size_t(a.target)] && !ours.empty() && !theirs.empty() &&
+                         ours != theirs && !finger_on_hand;
       if (clash) {
         mapping.notes.push_back("left '" + our_names[std::size_t(a.target)] + "' (" + ours +
                                 ") undriven rather than following the capture's '" +
@@ -934,15 +944,18 @@ Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
   int undriven_bones = 0;
   // The bones measured: every bone into a joint of a counted limb (the mapping's coverage:
   // arms, legs, and fingers and tails the capture has), 90 degrees where nothing drives it;
-  // the spine's and head's where driven. A mapping made without coverage measures the bones
-  // it drives.
+  // the spine's and head's where driven; of a chain that is not counted, only what a capture
+  // chain drives. A mapping made without coverage measures the bones it drives.
   std::vector<char> counted_bone(n, 0), measured_bone(n, mapping->coverage.empty() ? 1 : 0);
   for (const ChainCoverage& chain : mapping->coverage) {
     const bool torso = chain.chain == "spine" || chain.chain == "head";
     for (const int j : chain.joints)
       if (j >= 0 && std::size_t(j) < n && s.joints[std::size_t(j)].parent >= 0) {
         counted_bone[std::size_t(j)] = chain.counted && !torso;
-        measured_bone[std::size_t(j)] = 1;
+        // Fingers, tails and extras the capture lacks ride along with what they hang from and
+        // are not measured, except a chain something of the capture drives (the longest
+        // finger, which carries on the capture's hand).
+        measured_bone[std::size_t(j)] = chain.counted || !chain.source.empty();
       }
   }
   std::vector<std::vector<glm::dvec3>> target_path, source_path;  // per frame, tied joints' places

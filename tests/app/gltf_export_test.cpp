@@ -356,7 +356,9 @@ TEST_CASE("--template: not with --names, refused for a quadruped, saved with the
              (mixamo / "man.weights").string(), "--template", "unity", "-o",
              (dir / "unity.glb").string()}) == kExitOk);
   const FileSkeleton unity = read_scene(dir / "unity.glb", warnings).skeleton;
-  CHECK(unity.size() == 22);
+  // Unity's 22 bones without fingers and the 15 of man.off's right hand (its five fingers are
+  // apart, the left hand's are not).
+  CHECK(unity.size() == 22 + 15);
   CHECK(std::find(unity.names.begin(), unity.names.end(), "UpperChest") != unity.names.end());
   CHECK(run({"export", man, "--skel", (dir / "man.skel").string(), "--weights",
              (dir / "man.weights").string(), "--template", "unreal", "--names", "mixamo", "-o",
