@@ -947,7 +947,8 @@ TEST_CASE("retarget takes a scene file's clip, reports coverage, and refuses a p
   CHECK(std::find(undriven.begin(), undriven.end(), "leg.front.left") != undriven.end());
   CHECK(forced.err.find("warning: ") != std::string::npos);
   CHECK(forced.err.find("leg.front.left") != std::string::npos);
-  for (const auto& chain : nlohmann::json::parse(forced.out).at("coverage"))
+  const auto forced_doc = nlohmann::json::parse(forced.out);
+  for (const auto& chain : forced_doc.at("coverage"))
     if (chain.at("chain") == "leg.front.left") CHECK(chain.at("source").is_null());
   // --clip means nothing to a BVH.
   CHECK(run({"retarget", bvh, "--clip", "0", "--skel", skel, "-o", clip}).exit_code() ==
