@@ -18,7 +18,7 @@
 namespace a3d {
 namespace {
 
-// Knuckle to tip, in its own radii: 7-10 on human hands; a cartoon's are stubbier.
+// Knuckle to tip, in its own radii: 7-10 on human hands; a cartoon's are shorter.
 constexpr double kFingerAspect = 8.0;
 
 // A finger found on the fine grid: its path from the palm to the tip, smoothed, with radii.
