@@ -210,27 +210,38 @@ class SceneConverter {
     return node;
   }
 
-  // The joints, parents first: the moved nodes, the nodes between them and their lowest
-  // common ancestor, and the mesh-free nodes below a moved one; pivot helpers left out.
-  std::vector<const aiNode*> joint_nodes(const std::set<const aiNode*>& moved) const {
+  // The lowest common ancestor of `nodes` (not empty) in the node hierarchy, and the nodes
+  // from each of them up to it, it included: the one tree they make.
+  const aiNode* lowest_common_ancestor(const std::set<const aiNode*>& nodes) const {
     auto path_from_root = [&](const aiNode* node) {
       std::vector<const aiNode*> path;
       for (; node != nullptr; node = parent_.at(node)) path.push_back(node);
       std::reverse(path.begin(), path.end());
       return path;
     };
-    std::vector<const aiNode*> common = path_from_root(*moved.begin());
-    for (const aiNode* node : moved) {
+    std::vector<const aiNode*> common = path_from_root(*nodes.begin());
+    for (const aiNode* node : nodes) {
       const std::vector<const aiNode*> path = path_from_root(node);
       std::size_t shared = 0;
       while (shared < common.size() && shared < path.size() && common[shared] == path[shared])
         ++shared;
       common.resize(shared);
     }
-    const aiNode* top = common.back();
+    return common.back();  // every path starts at the root, so one is shared
+  }
+  std::set<const aiNode*> nodes_up_to(const std::set<const aiNode*>& nodes,
+                                      const aiNode* top) const {
     std::set<const aiNode*> kept{top};
-    for (const aiNode* node : moved)
+    for (const aiNode* node : nodes)
       for (const aiNode* at = node; at != top; at = parent_.at(at)) kept.insert(at);
+    return kept;
+  }
+
+  // The joints, parents first: the moved nodes, the nodes between them and their lowest
+  // common ancestor, and the mesh-free nodes below a moved one; pivot helpers left out.
+  std::vector<const aiNode*> joint_nodes(const std::set<const aiNode*>& moved) const {
+    const aiNode* top = lowest_common_ancestor(moved);
+    std::set<const aiNode*> kept = nodes_up_to(moved, top);
     std::vector<const aiNode*> stack(moved.begin(), moved.end());
     while (!stack.empty()) {
       const aiNode* node = stack.back();
@@ -465,27 +476,8 @@ class SceneConverter {
     }
     if (bones.empty()) return {};
 
-    auto path_from_root = [&](const aiNode* node) {
-      std::vector<const aiNode*> path;
-      for (; node != nullptr; node = parent_.at(node)) path.push_back(node);
-      std::reverse(path.begin(), path.end());
-      return path;
-    };
-    std::vector<const aiNode*> common = path_from_root(*bones.begin());
-    for (const aiNode* bone : bones) {
-      const std::vector<const aiNode*> path = path_from_root(bone);
-      std::size_t shared = 0;
-      while (shared < common.size() && shared < path.size() && common[shared] == path[shared])
-        ++shared;
-      common.resize(shared);
-    }
-    const aiNode* top = common.back();  // every path starts at the root, so one is shared
-
-    std::set<const aiNode*> kept;
-    for (const aiNode* bone : bones) {
-      for (const aiNode* node = bone; node != top; node = parent_.at(node)) kept.insert(node);
-    }
-    kept.insert(top);
+    const aiNode* top = lowest_common_ancestor(bones);
+    std::set<const aiNode*> kept = nodes_up_to(bones, top);
     // Bone tails: mesh-free nodes below a bone mark where its limb ends.
     std::vector<const aiNode*> stack(bones.begin(), bones.end());
     while (!stack.empty()) {
