@@ -395,7 +395,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
     mesh_up = loaded.project.up_axis
                   ? UpAxisChoice{*loaded.project.up_axis, "project", ""}
-                  : choose_up_axis({loaded.mesh, {}, loaded.file_up_axis}, std::nullopt);
+                  : choose_up_axis({loaded.mesh, {}, loaded.file_up_axis, {}}, std::nullopt);
     mesh = std::move(loaded.mesh);
     mesh_name = std::filesystem::path(loaded.project.mesh_name).stem().string();
     if (loaded.project.skeleton && loaded.project.weights) {

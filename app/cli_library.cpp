@@ -37,10 +37,10 @@ int run_project_info(const std::filesystem::path& input, bool json, std::ostream
           {"vertices", loaded.mesh.positions.size()},
           {"faces", loaded.mesh.triangles.size()}}},
         {"up_axis",
-         up_axis_json(p.up_axis
-                          ? UpAxisChoice{*p.up_axis, "project", "saved with the project"}
-                          : choose_up_axis({loaded.mesh, loaded.file_skeleton, loaded.file_up_axis},
-                                           std::nullopt))},
+         up_axis_json(p.up_axis ? UpAxisChoice{*p.up_axis, "project", "saved with the project"}
+                                : choose_up_axis(
+                                      {loaded.mesh, loaded.file_skeleton, loaded.file_up_axis, {}},
+                                      std::nullopt))},
         {"joints", p.skeleton ? p.skeleton->joints.size() : 0},
         {"weights", p.weights.has_value()},
         {"clips", clips},

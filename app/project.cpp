@@ -49,7 +49,7 @@ ImportedScene parse_mesh_bytes(const std::string& bytes, const std::filesystem::
   MeshWarnings warnings;
   const std::vector<std::string>& known = mesh_file_extensions();
   if (std::find(known.begin(), known.end(), lowercase(file.extension().string())) == known.end())
-    return {parse_off(bytes, file, warnings), {}, std::nullopt};
+    return {parse_off(bytes, file, warnings), {}, std::nullopt, {}};
   return parse_mesh_file(bytes, file, warnings);
 }
 

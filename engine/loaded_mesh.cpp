@@ -16,6 +16,7 @@ LoadedMesh load_mesh(const std::filesystem::path& file) {
 
 LoadedMesh loaded_mesh_from(ImportedScene scene, const std::filesystem::path& file) {
   LoadedMesh loaded = loaded_mesh_from(std::move(scene.mesh), file);
+  loaded.look = std::move(scene.look);
   loaded.file_skeleton = std::move(scene.skeleton);
   if (scene.file_up_axis) loaded.up_axis = *scene.file_up_axis;
   return loaded;

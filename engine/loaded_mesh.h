@@ -16,6 +16,7 @@ namespace a3d {
 struct LoadedMesh {
   std::filesystem::path file;
   RawMesh raw;
+  MeshLook look;  // what an export gives back (mesh_look.h); empty for OFF and plain OBJ
   TriMesh mesh;
   std::vector<int> raw_vertex_of;  // per vertex of `mesh`, the vertex of `raw` it stands for
   MeshWarnings warnings;

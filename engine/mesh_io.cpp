@@ -1024,15 +1024,16 @@ ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& wa
   }
   return {extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings),
           {},
-          std::nullopt};
+          std::nullopt,
+          {}};
 }
 
 ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::path& file,
                               MeshWarnings& warnings) {
   const std::string extension = lowercase_extension(file);
   if (is_scene_file(file)) return parse_scene(bytes, file, warnings);
-  if (extension == ".off") return {parse_off(bytes, file, warnings), {}, std::nullopt};
-  if (extension == ".obj") return {parse_obj(bytes, file, warnings), {}, std::nullopt};
+  if (extension == ".off") return {parse_off(bytes, file, warnings), {}, std::nullopt, {}};
+  if (extension == ".obj") return {parse_obj(bytes, file, warnings), {}, std::nullopt, {}};
   refuse_extension(file, extension);
 }
 

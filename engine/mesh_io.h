@@ -14,6 +14,7 @@
 // element) is reported in the warnings.
 #pragma once
 
+#include "engine/mesh_look.h"
 #include "engine/raw_mesh.h"
 #include "engine/text_file.h"
 #include "engine/up_axis.h"
@@ -70,6 +71,7 @@ struct ImportedScene {
   RawMesh mesh;
   FileSkeleton skeleton;                     // empty when the file has no bones
   std::optional<UpAxisChoice> file_up_axis;  // source "file"; nullopt: the file does not say
+  MeshLook look;  // normals, UVs, materials, meshes: as the file has them (mesh_look.h)
 };
 
 // Any mesh file, the reader chosen by extension: read_raw_mesh's surface with the scene

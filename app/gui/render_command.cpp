@@ -35,7 +35,8 @@ Scene load_scene(const RenderRequest& request) {
     LoadedProject loaded = load_project(request.input);
     for (const auto& problem : loaded.problems) std::cerr << "warning: " << problem << '\n';
     scene.mesh = loaded_mesh_from(
-        ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis},
+        ImportedScene{
+            std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis, {}},
         request.input / loaded.project.mesh_name);
     scene.up_axis = request.up.value_or(loaded.project.up_axis.value_or(scene.mesh.up_axis.axis));
     scene.skeleton = loaded.project.skeleton;
