@@ -78,10 +78,15 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
   timings["total"] = result.total_ms;
   const SkinWeightsReport& w = result.weights_report;
   const nlohmann::ordered_json weights = {
-      {"max_influences", w.max_influences},           {"avg_influences", w.avg_influences},
-      {"smoothness_energy", w.smoothness_energy},     {"bleed_fraction", w.bleed_fraction},
-      {"influence_histogram", w.influence_histogram}, {"influences", w.influences},
-      {"unbound_vertices", w.unbound_vertices},       {"rigid_vertices", w.rigid_vertices},
+      {"max_influences", w.max_influences},
+      {"avg_influences", w.avg_influences},
+      {"smoothness_energy", w.smoothness_energy},
+      {"bleed_fraction", w.bleed_fraction},
+      {"influence_histogram", w.influence_histogram},
+      {"influences", w.influences},
+      {"unbound_vertices", w.unbound_vertices},
+      {"rigid_vertices", w.rigid_vertices},
+      {"transferred_vertices", w.transferred_vertices},
   };
   nlohmann::ordered_json hands = nlohmann::ordered_json::array();
   for (const HandReport& hand : result.fingers.hands)
@@ -101,6 +106,21 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
   nlohmann::ordered_json body_parts = nlohmann::ordered_json::array();
   for (std::size_t p = 0; p < body.roles.roles.size(); ++p)
     if (body.roles.roles[p] == PartRole::kBody) body_parts.push_back(p);
+  // Each prop, the joint holding it, and what it cuts into at rest: a grip through the fist
+  // is expected, a blade through the thigh is a rest pose to fix before animating.
+  nlohmann::ordered_json prop_list = nlohmann::ordered_json::array();
+  for (std::size_t p = 0; p < body.roles.roles.size(); ++p) {
+    if (body.roles.roles[p] != PartRole::kProp) continue;
+    const int joint = p < result.part_joints.size() ? result.part_joints[p] : -1;
+    nlohmann::ordered_json collides = nlohmann::ordered_json::array();
+    for (int q : find_part_collisions(body.clean.mesh, body.parts, int(p)))
+      collides.push_back({{"part", q}, {"role", part_role_name(body.roles.roles[std::size_t(q)])}});
+    prop_list.push_back({{"part", p},
+                         {"joint", joint >= 0 ? nlohmann::ordered_json(
+                                                    result.skeleton.joints[std::size_t(joint)].name)
+                                              : nlohmann::ordered_json(nullptr)},
+                         {"collides_with", collides}});
+  }
   return {
       {"mesh", {{"vertices", mesh.positions.size()}, {"faces", mesh.triangles.size()}}},
       {"params",
@@ -142,6 +162,7 @@ nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& par
       {"voxel_size", result.grid.voxel_size},
       {"parts",
        parts_json(body.parts, body.shapes, body.roles, &result.part_joints, &result.skeleton)},
+      {"props", prop_list},
       {"joints", joints},
       {"fingers", {{"chains", result.fingers.fingers}, {"hands", hands}}},
       {"weights", weights},

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <limits>
 
 namespace a3d {
@@ -38,27 +39,49 @@ std::optional<RayTriangleHit<T>> moeller_trumbore(const glm::vec<3, T, Q>& origi
   return RayTriangleHit<T>{glm::dot(ac, q) * inverse, determinant};
 }
 
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
-glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
-                                     const glm::dvec3& c) {
+// Barycentric weights of the point of triangle abc closest to p (Ericson, Real-Time Collision
+// Detection, 5.1.5).
+glm::dvec3 closest_weights_on_triangle(const glm::dvec3& p, const glm::dvec3& a,
+                                       const glm::dvec3& b, const glm::dvec3& c) {
   const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  if (d1 <= 0.0 && d2 <= 0.0) return {1.0, 0.0, 0.0};
   const glm::dvec3 bp = p - b;
   const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
+  if (d3 >= 0.0 && d4 <= d3) return {0.0, 1.0, 0.0};
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + ab * (d1 / (d1 - d3));
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    const double t = d1 / (d1 - d3);
+    return {1.0 - t, t, 0.0};
+  }
   const glm::dvec3 cp = p - c;
   const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
+  if (d6 >= 0.0 && d5 <= d6) return {0.0, 0.0, 1.0};
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    const double t = d2 / (d2 - d6);
+    return {1.0 - t, 0.0, t};
+  }
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0.0, 1.0 - t, t};
+  }
   const double denominator = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denominator) + ac * (vc * denominator);
+  const double v = vb * denominator, w = vc * denominator;
+  return {1.0 - v - w, v, w};
+}
+
+glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                     const glm::dvec3& c) {
+  const glm::dvec3 w = closest_weights_on_triangle(p, a, b, c);
+  return w.x * a + w.y * b + w.z * c;
+}
+
+// Squared distance from p to the box [low, high] (0 inside it).
+double box_distance2(const glm::dvec3& p, const glm::dvec3& low, const glm::dvec3& high) {
+  const glm::dvec3 d = glm::max(glm::max(low - p, p - high), glm::dvec3(0.0));
+  return glm::dot(d, d);
 }
 
 // Signed solid angle of the triangle seen from q (Van Oosterom and Strackee 1983).
@@ -319,6 +342,151 @@ void WindingNumberTree::build(std::uint32_t index, std::size_t first, std::size_
     build(node.left, first, count / 2);
     build(node.left + 1, first + count / 2, count - count / 2);
   }
+}
+
+TriangleTree::TriangleTree(const RawMesh& mesh, const std::vector<int>& triangles)
+    : mesh_(&mesh), triangles_(triangles) {
+  if (triangles_.empty()) return;
+  nodes_.reserve(2 * (triangles_.size() / kLeafSize + 1));
+  nodes_.resize(1);
+  build(0, 0, triangles_.size());
+}
+
+void TriangleTree::build(std::uint32_t index, std::size_t first, std::size_t count) {
+  Node node;
+  node.first = std::uint32_t(first);
+  node.count = std::uint32_t(count);
+  node.low = glm::dvec3(std::numeric_limits<double>::infinity());
+  node.high = -node.low;
+  for (std::size_t t = first; t < first + count; ++t)
+    for (int v : mesh_->triangles[std::size_t(triangles_[t])]) {
+      const glm::dvec3 p(mesh_->positions[std::size_t(v)]);
+      node.low = glm::min(node.low, p);
+      node.high = glm::max(node.high, p);
+    }
+  if (count > kLeafSize) {
+    const glm::dvec3 extent = node.high - node.low;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                     : extent.y >= extent.z                       ? 1
+                                                                  : 2;
+    auto key = [&](int t) {
+      const auto& tri = mesh_->triangles[std::size_t(t)];
+      return double(mesh_->positions[std::size_t(tri[0])][axis]) +
+             mesh_->positions[std::size_t(tri[1])][axis] +
+             mesh_->positions[std::size_t(tri[2])][axis];
+    };
+    const auto begin = triangles_.begin() + std::ptrdiff_t(first);
+    std::nth_element(begin, begin + std::ptrdiff_t(count / 2), begin + std::ptrdiff_t(count),
+                     [&](int a, int b) { return key(a) < key(b); });
+    node.left = std::uint32_t(nodes_.size());
+    nodes_.resize(nodes_.size() + 2);
+  }
+  nodes_[index] = node;
+  if (node.left != 0) {
+    build(node.left, first, count / 2);
+    build(node.left + 1, first + count / 2, count - count / 2);
+  }
+}
+
+TriangleTree::Nearest TriangleTree::nearest(const glm::dvec3& point) const {
+  Nearest best;
+  if (nodes_.empty()) return best;
+  double best2 = std::numeric_limits<double>::infinity();
+  // A balanced tree over 2^32 triangles is 32 deep; each level leaves at most one node waiting.
+  std::array<std::pair<double, std::uint32_t>, 96> stack;
+  std::size_t top = 0;
+  stack[top++] = {box_distance2(point, nodes_[0].low, nodes_[0].high), 0};
+  while (top > 0) {
+    const auto [d2, index] = stack[--top];
+    if (d2 >= best2) continue;
+    const Node& node = nodes_[index];
+    if (node.left == 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const int t = triangles_[k];
+        const auto& tri = mesh_->triangles[std::size_t(t)];
+        const glm::dvec3 a(mesh_->positions[std::size_t(tri[0])]);
+        const glm::dvec3 b(mesh_->positions[std::size_t(tri[1])]);
+        const glm::dvec3 c(mesh_->positions[std::size_t(tri[2])]);
+        const glm::dvec3 w = closest_weights_on_triangle(point, a, b, c);
+        const glm::dvec3 q = w.x * a + w.y * b + w.z * c;
+        const double e2 = glm::dot(q - point, q - point);
+        if (e2 < best2) {
+          best2 = e2;
+          best = {t, q, w, 0.0};
+        }
+      }
+      continue;
+    }
+    const double near2 = box_distance2(point, nodes_[node.left].low, nodes_[node.left].high);
+    const double far2 = box_distance2(point, nodes_[node.left + 1].low, nodes_[node.left + 1].high);
+    // The nearer child on top, searched first, so the farther one is often pruned.
+    const bool left_nearer = near2 <= far2;
+    const std::pair<double, std::uint32_t> first{left_nearer ? near2 : far2,
+                                                 left_nearer ? node.left : node.left + 1};
+    const std::pair<double, std::uint32_t> second{left_nearer ? far2 : near2,
+                                                  left_nearer ? node.left + 1 : node.left};
+    if (second.first < best2) stack[top++] = second;
+    if (first.first < best2) stack[top++] = first;
+  }
+  best.distance = std::sqrt(best2);
+  return best;
+}
+
+void TriangleTree::overlapping(const glm::dvec3& low, const glm::dvec3& high,
+                               const std::function<void(int triangle)>& visit) const {
+  if (nodes_.empty()) return;
+  std::vector<std::uint32_t> stack{0};
+  while (!stack.empty()) {
+    const Node& node = nodes_[stack.back()];
+    stack.pop_back();
+    if (glm::any(glm::greaterThan(low, node.high)) || glm::any(glm::lessThan(high, node.low)))
+      continue;
+    if (node.left == 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const auto& tri = mesh_->triangles[std::size_t(triangles_[k])];
+        glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+        for (int v : tri) {
+          lo = glm::min(lo, glm::dvec3(mesh_->positions[std::size_t(v)]));
+          hi = glm::max(hi, glm::dvec3(mesh_->positions[std::size_t(v)]));
+        }
+        if (!glm::any(glm::greaterThan(low, hi)) && !glm::any(glm::lessThan(high, lo)))
+          visit(triangles_[k]);
+      }
+      continue;
+    }
+    stack.push_back(node.left);
+    stack.push_back(node.left + 1);
+  }
+}
+
+bool triangles_cross(const std::array<glm::dvec3, 3>& a, const std::array<glm::dvec3, 3>& b) {
+  // Two triangles in general position cross exactly where an edge of one pierces the other:
+  // its ends strictly on either side of the other's plane, and the crossing strictly inside it.
+  // Within a ten-millionth of the sizes counts as touching (a figure standing on its base).
+  constexpr double kSliver = 1e-7;
+  auto pierces = [](const std::array<glm::dvec3, 3>& edges, const std::array<glm::dvec3, 3>& face) {
+    const glm::dvec3 normal = glm::cross(face[1] - face[0], face[2] - face[0]);
+    const double area2 = glm::dot(normal, normal);
+    if (!(area2 > 0.0)) return false;
+    const double size = std::sqrt(std::sqrt(area2));
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3& from = edges[std::size_t(k)];
+      const glm::dvec3& to = edges[std::size_t((k + 1) % 3)];
+      const double side_from = glm::dot(from - face[0], normal) / size;
+      const double side_to = glm::dot(to - face[0], normal) / size;
+      const double margin = kSliver * std::max(size, glm::length(to - from)) * size;
+      if (!((side_from > margin && side_to < -margin) || (side_from < -margin && side_to > margin)))
+        continue;
+      const glm::dvec3 x = from + (to - from) * (side_from / (side_from - side_to));
+      // Barycentric coordinates of x from the sub-triangles' signed areas.
+      const double u = glm::dot(glm::cross(face[1] - x, face[2] - x), normal) / area2;
+      const double v = glm::dot(glm::cross(face[2] - x, face[0] - x), normal) / area2;
+      const double w = 1.0 - u - v;
+      if (u > kSliver && v > kSliver && w > kSliver) return true;
+    }
+    return false;
+  };
+  return pierces(a, b) || pierces(b, a);
 }
 
 }  // namespace a3d

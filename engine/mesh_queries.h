@@ -1,12 +1,13 @@
-// Geometric questions about a triangle surface, answered exactly (no acceleration
-// structure: every triangle is visited), for checks that must not share the voxel grid's
-// approximations: is a joint inside the body, how far is it from the skin.
+// Geometric questions about a triangle surface, answered exactly, for checks that must not
+// share the voxel grid's approximations: is a joint inside the body, how far is it from the
+// skin. The plain functions visit every triangle; the classes at the end answer many points.
 #pragma once
 
 #include "engine/raw_mesh.h"
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <optional>
@@ -103,5 +104,45 @@ class WindingNumberTree {
   std::vector<Triangle> triangles_;
   std::vector<Node> nodes_;
 };
+
+// The nearest point of a set of triangles to many points, and the triangles near a box: a
+// hierarchy of bounding boxes over them (median splits, a few triangles a leaf), searched
+// nearer box first and pruned by the best distance so far, so a query costs about the log of
+// the triangles instead of all of them (an accessory's 100k vertices against the body).
+class TriangleTree {
+ public:
+  // The triangles `triangles` of `mesh` (indices into mesh.triangles), at its positions.
+  TriangleTree(const RawMesh& mesh, const std::vector<int>& triangles);
+
+  struct Nearest {
+    int triangle = -1;  // into mesh.triangles; -1 when the tree holds no triangle
+    glm::dvec3 point{0.0};
+    glm::dvec3 barycentric{0.0};  // of `point`, per corner of the triangle, summing to 1
+    double distance = 0.0;
+  };
+  Nearest nearest(const glm::dvec3& point) const;
+
+  // Calls `visit` with every triangle (into mesh.triangles) whose box meets [low, high].
+  void overlapping(const glm::dvec3& low, const glm::dvec3& high,
+                   const std::function<void(int triangle)>& visit) const;
+
+  bool empty() const { return nodes_.empty(); }
+
+ private:
+  struct Node {
+    glm::dvec3 low{0.0}, high{0.0};
+    std::uint32_t first = 0, count = 0;
+    std::uint32_t left = 0;  // children at left and left + 1; 0 for a leaf
+  };
+  void build(std::uint32_t index, std::size_t first, std::size_t count);
+
+  const RawMesh* mesh_;
+  std::vector<int> triangles_;  // reordered so every node's are contiguous
+  std::vector<Node> nodes_;
+};
+
+// Whether two triangles cross: an edge of one passes through the other (touching at a corner
+// or lying in one plane counts as not crossing, as two faces resting on each other do not).
+bool triangles_cross(const std::array<glm::dvec3, 3>& a, const std::array<glm::dvec3, 3>& b);
 
 }  // namespace a3d

@@ -1,5 +1,6 @@
 #include "skeleton/part_roles.h"
 
+#include "engine/mesh_queries.h"
 #include "engine/mesh_repair.h"
 #include "engine/union_find.h"
 #include "skeleton/parallel.h"
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -502,6 +504,66 @@ ModelParts find_model_parts(const RawMesh& clean, const PartRoleParams& params,
   model.roles = assign_part_roles(clean, model.parts, model.shapes, contacts, params);
   progress.step(1.0f);
   return model;
+}
+
+std::vector<int> find_part_collisions(const RawMesh& mesh, const MeshParts& parts, int part) {
+  if (part < 0 || std::size_t(part) >= parts.parts.size())
+    throw std::invalid_argument("no part " + std::to_string(part) + " in a model of " +
+                                std::to_string(parts.parts.size()) + " parts");
+  const MeshPart& own = parts.parts[std::size_t(part)];
+  std::vector<int> others;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (parts.part_of_triangle[t] != part) others.push_back(int(t));
+  const TriangleTree others_tree(mesh, others);
+  auto corners = [&](int t) {
+    const auto& tri = mesh.triangles[std::size_t(t)];
+    return std::array<glm::dvec3, 3>{glm::dvec3(mesh.positions[std::size_t(tri[0])]),
+                                     glm::dvec3(mesh.positions[std::size_t(tri[1])]),
+                                     glm::dvec3(mesh.positions[std::size_t(tri[2])])};
+  };
+  std::vector<char> hit(parts.parts.size(), 0);
+  for (int t : own.triangles) {
+    const auto a = corners(t);
+    const glm::dvec3 low = glm::min(glm::min(a[0], a[1]), a[2]);
+    const glm::dvec3 high = glm::max(glm::max(a[0], a[1]), a[2]);
+    others_tree.overlapping(low, high, [&](int u) {
+      const int q = parts.part_of_triangle[std::size_t(u)];
+      if (!hit[std::size_t(q)] && triangles_cross(a, corners(u))) hit[std::size_t(q)] = 1;
+    });
+  }
+  // No surfaces crossing, yet one inside the other: a bead wholly in the fist. A corner inside
+  // (winding number past 1/2) and off the surface says so; one on it (a figure standing on its
+  // base) says nothing, its winding number there being any of 0, 1/2 or 1.
+  const std::vector<glm::dvec3> positions(mesh.positions.begin(), mesh.positions.end());
+  auto box_holds = [](const BoundingBox& box, const glm::dvec3& p) {
+    return !glm::any(glm::greaterThan(glm::vec3(p), box.max)) &&
+           !glm::any(glm::lessThan(glm::vec3(p), box.min));
+  };
+  auto any_corner_inside = [&](const MeshPart& inner, const MeshPart& outer) {
+    if (!outer.closed()) return false;
+    const WindingNumberTree winding(positions, mesh, outer.triangles);
+    const TriangleTree surface(mesh, outer.triangles);
+    const double touching = 1e-6 * double(outer.bbox.diagonal());
+    for (int t : inner.triangles)
+      for (int v : mesh.triangles[std::size_t(t)]) {
+        const glm::dvec3& p = positions[std::size_t(v)];
+        if (box_holds(outer.bbox, p) && winding.inside(p) && surface.nearest(p).distance > touching)
+          return true;
+      }
+    return false;
+  };
+  auto boxes_meet = [](const BoundingBox& x, const BoundingBox& y) {
+    return !glm::any(glm::greaterThan(x.min, y.max)) && !glm::any(glm::lessThan(x.max, y.min));
+  };
+  for (std::size_t q = 0; q < parts.parts.size(); ++q) {
+    const MeshPart& other = parts.parts[q];
+    if (int(q) == part || hit[q] || !boxes_meet(own.bbox, other.bbox)) continue;
+    hit[q] = any_corner_inside(own, other) || any_corner_inside(other, own);
+  }
+  std::vector<int> out;
+  for (std::size_t q = 0; q < hit.size(); ++q)
+    if (hit[q]) out.push_back(int(q));
+  return out;
 }
 
 }  // namespace a3d

@@ -3,8 +3,11 @@
 // Production characters come in pieces (engine/mesh_parts.h): a body, often itself several
 // closed or open meshes (a robot's limbs, a shirt and trousers over a torso), plus eyes, teeth,
 // buttons and hair cards, and props such as a spear, a shield or the base the figure stands on.
-// Only the body gets joints; everything else is bound rigidly to the bone it sits on. The rule,
-// in three steps (docs/algorithm.md, "Body, accessories and props"):
+// Only the body gets joints. An accessory takes the skin weights of the body surface it lies on
+// (skin_weights.h: a strap bends with the chest and shoulder under it); a prop is bound rigidly
+// to the one joint that holds it, and find_part_collisions says what it cuts into at rest (a
+// sword's grip through the fist holding it). The rule, in three steps (docs/algorithm.md, "Body,
+// accessories and props"):
 //
 //   measure_part_shapes   each part's area, capped volume, radius (2 volume / area), principal
 //                         extents and kind: a card (encloses no volume: its holes' caps would
@@ -96,6 +99,13 @@ struct PartRoles {
 PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
                             const std::vector<PartShape>& shapes, const PartContacts& contacts,
                             const PartRoleParams& params);
+
+// The parts that part `part` collides with where it stands, ascending: those whose surface its
+// own crosses (triangles_cross, engine/mesh_queries.h, on a bounding-box tree of the others'
+// triangles), and those it lies wholly inside or that lie wholly inside it (a closed part's
+// winding number at a corner of the other). What a prop held in a hand penetrates in the rest
+// pose, for `animate3d rig --json` ("props"). Throws std::invalid_argument for no such part.
+std::vector<int> find_part_collisions(const RawMesh& mesh, const MeshParts& parts, int part);
 
 // All three steps on a clean mesh (engine/mesh_cleanup.h), contacts on a grid of
 // `contact_resolution` (skipped for a model of one part, which is the body).

@@ -38,25 +38,62 @@ SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVox
                       std::vector<int>* part_joints) {
   const RawMesh& clean_mesh = body.clean.mesh;
   RigidGroups rigid;
+  TransferredVertices accessories;
   std::vector<int> group_of_part(body.parts.parts.size(), -1);
   std::vector<int> seen(clean_mesh.positions.size(), -1);
+  std::vector<std::pair<std::size_t, std::vector<int>>> accessory_parts;
   for (std::size_t p = 0; p < body.parts.parts.size(); ++p) {
-    if (body.roles.roles[p] == PartRole::kBody) continue;
-    group_of_part[p] = int(rigid.vertices.size());
-    std::vector<int>& group = rigid.vertices.emplace_back();
-    for (int f : body.parts.parts[p].triangles)
+    const std::vector<int>& triangles = body.parts.parts[p].triangles;
+    if (body.roles.roles[p] == PartRole::kBody) {
+      accessories.surface.insert(accessories.surface.end(), triangles.begin(), triangles.end());
+      continue;
+    }
+    std::vector<int> part_vertices;
+    for (int f : triangles)
       for (int v : clean_mesh.triangles[std::size_t(f)])
         if (seen[std::size_t(v)] != int(p)) {
           seen[std::size_t(v)] = int(p);
-          group.push_back(v);
+          part_vertices.push_back(v);
         }
+    if (body.roles.roles[p] == PartRole::kAccessory) {
+      accessory_parts.emplace_back(p, std::move(part_vertices));
+      continue;
+    }
+    group_of_part[p] = int(rigid.vertices.size());
+    rigid.vertices.push_back(std::move(part_vertices));
   }
-  const SkinWeights clean = compute_skin_weights(clean_mesh, skeleton, solid.grid, solid.inside,
-                                                 params, progress, report, &rigid);
+  for (auto& [p, part_vertices] : accessory_parts) {
+    if (accessories.surface.empty()) {
+      // No body surface to take weights from (every part an accessory): rigid, as props are.
+      group_of_part[p] = int(rigid.vertices.size());
+      rigid.vertices.push_back(std::move(part_vertices));
+    } else {
+      accessories.vertices.insert(accessories.vertices.end(), part_vertices.begin(),
+                                  part_vertices.end());
+    }
+  }
+  const SkinWeights clean =
+      compute_skin_weights(clean_mesh, skeleton, solid.grid, solid.inside, params, progress, report,
+                           &rigid, accessories.surface.empty() ? nullptr : &accessories);
   if (part_joints) {
     part_joints->assign(body.parts.parts.size(), -1);
-    for (std::size_t p = 0; p < group_of_part.size(); ++p)
-      if (group_of_part[p] >= 0) (*part_joints)[p] = rigid.joints[std::size_t(group_of_part[p])];
+    for (std::size_t p = 0; p < group_of_part.size(); ++p) {
+      if (group_of_part[p] >= 0) {
+        (*part_joints)[p] = rigid.joints[std::size_t(group_of_part[p])];
+        continue;
+      }
+      if (body.roles.roles[p] != PartRole::kAccessory) continue;
+      // An accessory's weights are the body's under it; the joint named for it is the one that
+      // carries most of them.
+      std::vector<double> carried(skeleton.joints.size(), 0.0);
+      for (int f : body.parts.parts[p].triangles)
+        for (int v : clean_mesh.triangles[std::size_t(f)]) {
+          const VertexInfluences& w = clean.vertices[std::size_t(v)];
+          for (int k = 0; k < w.count(); ++k)
+            carried[std::size_t(w.joint[std::size_t(k)])] += w.weight[std::size_t(k)];
+        }
+      (*part_joints)[p] = int(std::max_element(carried.begin(), carried.end()) - carried.begin());
+    }
   }
   SkinWeights weights;
   weights.vertices.resize(mesh.positions.size());

@@ -555,10 +555,12 @@ struct VertexBinding {
 constexpr std::size_t kVertexGrain = 1024;
 
 // Phase 3: per vertex, the candidates of the inside voxels around it (point_candidates); a
-// rigid vertex takes its group's joint. Every chunk writes only its own vertices.
+// rigid vertex takes its group's joint, a transferred one the nearest bone until its weights
+// come from the surface. Every chunk writes only its own vertices.
 VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bones,
                                 const Influences& influences, const std::vector<int>& rigid_joint,
-                                const VoxelGrid& grid, const InsideVoxels& voxels,
+                                const std::vector<char>& transferred, const VoxelGrid& grid,
+                                const InsideVoxels& voxels,
                                 const std::vector<CandidateList>& nearest, ThreadTeam& team,
                                 const Progress& progress) {
   const std::size_t vertex_count = mesh.positions.size();
@@ -580,6 +582,11 @@ VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bo
         continue;
       }
       const glm::dvec3 p = to_voxel(grid, glm::dvec3(mesh.positions[v]));
+      if (transferred[v]) {
+        vc = nearest_bone(p, bones);
+        out.fixed[v] = 1;
+        continue;
+      }
       vc = point_candidates(p, 4, grid, voxels, nearest, found);
       if (vc.count == 0) {
         vc = nearest_bone(p, bones);
@@ -719,6 +726,7 @@ SkinWeights strongest_influences(const RawMesh& mesh, const VertexBinding& bindi
 
 SkinWeightsReport weights_report(const SkinWeights& weights, const VertexBinding& binding,
                                  const std::vector<int>& rigid_joint,
+                                 const std::vector<char>& transferred,
                                  const std::vector<double>& bleed_of,
                                  const std::vector<std::pair<int, int>>& edges,
                                  std::size_t influences) {
@@ -727,6 +735,7 @@ SkinWeightsReport weights_report(const SkinWeights& weights, const VertexBinding
   report.influences = int(influences);
   for (char u : binding.unbound) report.unbound_vertices += u;
   for (int j : rigid_joint) report.rigid_vertices += j >= 0;
+  for (char t : transferred) report.transferred_vertices += t;
   double bleed = 0.0;  // summed in vertex order: the same on any number of threads
   for (double b : bleed_of) bleed += b;
   report.bleed_fraction = vertex_count ? bleed / double(vertex_count) : 0.0;
@@ -742,12 +751,81 @@ SkinWeightsReport weights_report(const SkinWeights& weights, const VertexBinding
   return report;
 }
 
+// The influences of a blend of several vertices' weights (joint, weight; a joint may come more
+// than once): summed per joint, the four largest kept with the fifth's subtracted, normalised
+// in float.
+VertexInfluences strongest_of_blend(std::vector<std::pair<int, double>>& blend) {
+  std::sort(blend.begin(), blend.end());
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < blend.size(); ++k) {
+    if (n > 0 && blend[n - 1].first == blend[k].first)
+      blend[n - 1].second += blend[k].second;
+    else
+      blend[n++] = blend[k];
+  }
+  blend.resize(n);
+  std::sort(blend.begin(), blend.end(),
+            [](const auto& a, const auto& b) { return a.second > b.second; });
+  const std::size_t kept = std::min(blend.size(), std::size_t(kMaxInfluences));
+  const double fade = blend.size() > kept ? blend[kept].second : 0.0;
+  VertexInfluences out;
+  int slot = 0;
+  for (std::size_t k = 0; k < kept; ++k) {
+    const double w = blend[k].second - fade;
+    if (!(w > 0.0)) continue;
+    out.joint[std::size_t(slot)] = blend[k].first;
+    out.weight[std::size_t(slot)] = float(w);
+    ++slot;
+  }
+  if (slot == 0) {  // every weight zero: a blend of nothing, so the strongest joint alone
+    out.joint[0] = blend.empty() ? 0 : blend[0].first;
+    out.weight[0] = 1.0f;
+    return out;
+  }
+  float total = 0.0f;
+  for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
+  for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
+  return out;
+}
+
 }  // namespace
+
+std::vector<double> transfer_skin_weights(const RawMesh& mesh, const std::vector<int>& surface,
+                                          const std::vector<int>& targets, SkinWeights& weights,
+                                          unsigned threads, const Progress& progress) {
+  std::vector<double> distance(targets.size(), 0.0);
+  if (surface.empty() || targets.empty()) return distance;
+  const TriangleTree tree(mesh, surface);
+  ThreadTeam team(threads);
+  std::atomic<std::size_t> done{0};
+  team.for_range(targets.size(), kVertexGrain, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::pair<int, double>> blend;
+    for (std::size_t i = begin; i < end; ++i) {
+      if ((i - begin) % 4096 == 0) progress.check();
+      const std::size_t v = std::size_t(targets[i]);
+      const TriangleTree::Nearest nearest = tree.nearest(glm::dvec3(mesh.positions[v]));
+      distance[i] = nearest.distance;
+      const auto& corners = mesh.triangles[std::size_t(nearest.triangle)];
+      blend.clear();
+      for (std::size_t c = 0; c < 3; ++c) {
+        const VertexInfluences& w = weights.vertices[std::size_t(corners[c])];
+        for (int k = 0; k < w.count(); ++k)
+          blend.push_back(
+              {w.joint[std::size_t(k)], nearest.barycentric[int(c)] * w.weight[std::size_t(k)]});
+      }
+      weights.vertices[v] = strongest_of_blend(blend);
+    }
+    progress.update(float(done.fetch_add(end - begin) + (end - begin)) / float(targets.size()));
+  });
+  progress.step(1.0f);
+  return distance;
+}
 
 SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
                                  const SkinWeightsParams& params, const Progress& progress,
-                                 SkinWeightsReport* report, RigidGroups* rigid) {
+                                 SkinWeightsReport* report, RigidGroups* rigid,
+                                 const TransferredVertices* transferred) {
   if (inside.size() != grid.count())
     throw std::invalid_argument("skin weights: the solid does not match its grid");
   const Influences influences = find_influences(skeleton);
@@ -769,8 +847,16 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   // Rigid groups first: their vertices take no part in the smooth weights.
   const std::vector<int> rigid_joint =
       bind_rigid_groups(mesh, skeleton, influences, bones, grid, voxels, nearest, rigid, phase(3));
-  const VertexBinding binding = vertex_candidates(mesh, bones, influences, rigid_joint, grid,
-                                                  voxels, nearest, team, phase(3));
+  // Accessories next: their weights come from the body's, so they take no part either.
+  const bool transfer = transferred && !transferred->surface.empty();
+  std::vector<char> transferred_vertex(mesh.positions.size(), 0);
+  if (transfer)
+    for (int v : transferred->vertices)
+      if (v >= 0 && std::size_t(v) < transferred_vertex.size() && rigid_joint[std::size_t(v)] < 0)
+        transferred_vertex[std::size_t(v)] = 1;
+  const VertexBinding binding =
+      vertex_candidates(mesh, bones, influences, rigid_joint, transferred_vertex, grid, voxels,
+                        nearest, team, phase(3));
   const auto edges = mesh_edges(mesh);
   const Progress weighing = phase(4);
   const float smoothing_share = float(params.smoothing + 1) / float(params.smoothing + 2);
@@ -778,11 +864,20 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
       smoothed_candidate_weights(binding, vertex_neighbours(edges, mesh.positions.size()), params,
                                  team, weighing.sub(0.0f, smoothing_share));
   std::vector<double> bleed_of;
-  SkinWeights weights = strongest_influences(mesh, binding, raw, bones, influences, grid, team,
-                                             bleed_of, weighing.sub(smoothing_share, 1.0f));
+  const float transfer_start = transfer ? 0.5f * (smoothing_share + 1.0f) : 1.0f;
+  SkinWeights weights =
+      strongest_influences(mesh, binding, raw, bones, influences, grid, team, bleed_of,
+                           weighing.sub(smoothing_share, transfer_start));
+  if (transfer) {
+    std::vector<int> targets;
+    for (std::size_t v = 0; v < transferred_vertex.size(); ++v)
+      if (transferred_vertex[v]) targets.push_back(int(v));
+    transfer_skin_weights(mesh, transferred->surface, targets, weights, params.threads,
+                          weighing.sub(transfer_start, 1.0f));
+  }
   if (report)
-    *report =
-        weights_report(weights, binding, rigid_joint, bleed_of, edges, influences.joint_of.size());
+    *report = weights_report(weights, binding, rigid_joint, transferred_vertex, bleed_of, edges,
+                             influences.joint_of.size());
   progress.update(1.0f);
   return weights;
 }

@@ -16,11 +16,17 @@
 // A vertex with no inside voxel near it (a loose part with no volume or no bone) is bound to
 // the nearest bone in straight-line distance and counted in `unbound_vertices`.
 //
-// Rigid groups (accessories and props: eyes, buttons, a spear) move as one with a single
-// joint: the one nearest through the inside to most of the group's vertices that touch the
-// solid (within two voxels), or, where no joint takes half of them, the lowest common ancestor
-// of those taking a fifth or more (a base under four feet follows the root); a group that
-// touches nothing follows the bone nearest to it.
+// Accessories (straps, belts, sleeves, eyes, hair) take no part in that: each of their vertices
+// takes the weights of the nearest point of the body's surface, the weights of that triangle's
+// corners blended by the point's barycentric coordinates (transfer_skin_weights; Blender's Data
+// Transfer "nearest face interpolated", Maya's Copy Skin Weights), so they move with what they
+// lie on.
+//
+// Rigid groups (props: a spear, a shield, a display base) move as one with a single joint:
+// the one nearest through the inside to most of the group's vertices that touch the solid
+// (within two voxels), or, where no joint takes half of them, the lowest common ancestor of
+// those taking a fifth or more (a base under four feet follows the root); a group that touches
+// nothing follows the bone nearest to it.
 #pragma once
 
 #include "engine/progress.h"
@@ -60,9 +66,10 @@ struct SkinWeightsParams {
 constexpr std::array<float, 5> kSkinWeightsPhaseStart{0.0f, 0.1f, 0.8f, 0.85f, 1.0f};
 
 struct SkinWeightsReport {
-  int influences = 0;        // joints with children
-  int unbound_vertices = 0;  // bound by straight-line distance (no voxel path)
-  int rigid_vertices = 0;    // in rigid groups
+  int influences = 0;            // joints with children
+  int unbound_vertices = 0;      // bound by straight-line distance (no voxel path)
+  int rigid_vertices = 0;        // in rigid groups
+  int transferred_vertices = 0;  // taking the weights of the nearest body surface
   // Share of all weight (a mean over vertices) on influences that are not geodesically local:
   // whose path through the inside is longer than twice the straight line to their bones plus
   // two voxels, i.e. the straight way there leaves the body.
@@ -78,13 +85,33 @@ struct RigidGroups {
   std::vector<int> joints;                 // out: per group, the joint that moves it
 };
 
+// Vertices whose weights come from a surface of the same mesh rather than the solid.
+struct TransferredVertices {
+  std::vector<int> vertices;  // the accessories' vertices, none of them a corner of `surface`
+  std::vector<int> surface;   // the triangles they take weights from (the body's)
+};
+
 // `inside` is the solid the skeleton came from; its grid must match. `rigid`, when given,
-// names the vertices bound rigidly and receives their joints. Throws std::invalid_argument for
-// a skeleton with no bone, and Cancelled.
+// names the vertices bound rigidly and receives their joints; `transferred`, when given (and
+// its surface not empty), names the vertices that take the weights of the nearest point of its
+// surface once the surface's own weights are done. Throws std::invalid_argument for a skeleton
+// with no bone, and Cancelled.
 SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,
                                  const SkinWeightsParams& params, const Progress& progress = {},
-                                 SkinWeightsReport* report = nullptr, RigidGroups* rigid = nullptr);
+                                 SkinWeightsReport* report = nullptr, RigidGroups* rigid = nullptr,
+                                 const TransferredVertices* transferred = nullptr);
+
+// Weights for `targets` from the nearest point of the triangles `surface` of `mesh`, whose
+// corners' weights in `weights` are final: per target, the corners' influences blended by the
+// nearest point's barycentric coordinates, the four largest kept with the fifth's subtracted
+// (as compute_skin_weights keeps them), normalised to sum to 1. Written into `weights` at the
+// targets; the nearest points are found on a bounding-box tree (engine/mesh_queries.h), in
+// parallel (`threads` as for ThreadTeam). Returns per target its distance to the surface.
+// Does nothing when `surface` is empty.
+std::vector<double> transfer_skin_weights(const RawMesh& mesh, const std::vector<int>& surface,
+                                          const std::vector<int>& targets, SkinWeights& weights,
+                                          unsigned threads = 0, const Progress& progress = {});
 
 // Mean over the mesh's edges of the squared difference of the two ends' weight vectors.
 double skin_weight_smoothness(const RawMesh& mesh, const SkinWeights& weights);

@@ -106,9 +106,16 @@ TEST_CASE("rig --body makes the named parts the body; a part the model lacks is 
   auto doc = nlohmann::json::parse(result.out);
   CHECK(doc.at("counts").at("roots") == 1);
   CHECK(doc.at("params").at("body") == nlohmann::json::array({0}));
-  // The base and the card follow the figure's joints rigidly.
+  // The base follows one of the figure's joints rigidly; the card takes the weights of the skin
+  // under it, and is named for the joint that carries most of them.
   CHECK(doc.at("parts").at(1).at("bone").is_string());
   CHECK(doc.at("parts").at(2).at("bone").is_string());
+  CHECK(doc.at("weights").at("transferred_vertices").get<int>() > 0);
+  // The base is the one prop, held by that joint; the figure stands on it, cutting into nothing.
+  REQUIRE(doc.at("props").size() == 1);
+  CHECK(doc.at("props").at(0).at("part") == 1);
+  CHECK(doc.at("props").at(0).at("joint") == doc.at("parts").at(1).at("bone"));
+  CHECK(doc.at("props").at(0).at("collides_with").empty());
 
   result = run({"rig", file.string(), "--out", (dir / "out").string(), "--json", "--body", "1"});
   REQUIRE(result.exit_code() == kExitOk);

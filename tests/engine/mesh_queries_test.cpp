@@ -6,6 +6,7 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <array>
 #include <cmath>
 
 namespace a3d {
@@ -128,6 +129,43 @@ TEST_CASE("a ray crosses a triangle where it lies, from either side, and misses 
   CHECK(single->t == doctest::Approx(2.0f));
   CHECK_FALSE(ray_triangle_hit(glm::vec3(0.25f, 0.25f, 2.0f), glm::vec3(0, 0, -1), glm::vec3(a),
                                glm::vec3(b), glm::vec3(c), 10.0f));
+}
+
+TEST_CASE("the triangle tree finds the nearest point of a surface as the brute force does") {
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(test::test_mesh("man.off"), warnings);
+  std::vector<int> all(mesh.triangles.size());
+  for (std::size_t t = 0; t < all.size(); ++t) all[t] = int(t);
+  const TriangleTree tree(mesh, all);
+  for (int i = 0; i < 200; ++i) {
+    const glm::dvec3 p(0.37 * std::sin(1.7 * i), 0.23 * std::cos(2.3 * i), 0.6 * std::sin(0.9 * i));
+    const TriangleTree::Nearest nearest = tree.nearest(p);
+    CHECK(nearest.distance == doctest::Approx(distance_to_surface(mesh, p)).epsilon(1e-9));
+    const auto& t = mesh.triangles[std::size_t(nearest.triangle)];
+    const glm::dvec3 from_weights = nearest.barycentric.x * glm::dvec3(mesh.positions[t[0]]) +
+                                    nearest.barycentric.y * glm::dvec3(mesh.positions[t[1]]) +
+                                    nearest.barycentric.z * glm::dvec3(mesh.positions[t[2]]);
+    CHECK(glm::distance(from_weights, nearest.point) < 1e-12);
+    CHECK(nearest.barycentric.x + nearest.barycentric.y + nearest.barycentric.z ==
+          doctest::Approx(1.0));
+  }
+  CHECK(TriangleTree(mesh, {}).nearest({0, 0, 0}).triangle == -1);
+}
+
+TEST_CASE("triangles cross where an edge of one passes through the other") {
+  const std::array<glm::dvec3, 3> flat{glm::dvec3(0, 0, 0), glm::dvec3(1, 0, 0),
+                                       glm::dvec3(0, 1, 0)};
+  // Standing through the flat one's middle.
+  CHECK(triangles_cross(
+      flat, {glm::dvec3(0.2, 0.2, -1), glm::dvec3(0.3, 0.2, 1), glm::dvec3(0.2, 0.3, 1)}));
+  // The flat one's edge through a standing one's middle, no corner of it passing through.
+  CHECK(triangles_cross(flat,
+                        {glm::dvec3(0.5, -1, -1), glm::dvec3(0.5, -1, 1), glm::dvec3(0.5, 1, 0)}));
+  // Above it, and beside it.
+  CHECK_FALSE(triangles_cross(
+      flat, {glm::dvec3(0.2, 0.2, 0.1), glm::dvec3(0.3, 0.2, 1), glm::dvec3(0.2, 0.3, 1)}));
+  CHECK_FALSE(
+      triangles_cross(flat, {glm::dvec3(2, 2, -1), glm::dvec3(3, 2, 1), glm::dvec3(2, 3, 1)}));
 }
 
 }  // namespace a3d

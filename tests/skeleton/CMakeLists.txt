@@ -17,11 +17,15 @@ a3d_add_unit_test(skeleton_edit_test SOURCES skeleton_edit_test.cpp LIBS a3d_ske
 # Production characters: split vertices, parts, accessories, props, gaps (made-up parts on a
 # real scan, and the game models of assimp's test set).
 a3d_add_unit_test(skeleton_production_test SOURCES production_assets_test.cpp LIBS a3d_skeleton)
+# Accessories weighted from the body surface under them (a sash on man.off as the arm lifts),
+# props rigid with their rest collisions reported.
+a3d_add_unit_test(skeleton_accessories_test SOURCES accessories_test.cpp
+  LIBS a3d_app_core a3d_animation a3d_skeleton)
 # CD-J2J, limb-tip recall and the skeleton counts the artist benchmark reports.
 a3d_add_unit_test(skeleton_metrics_test SOURCES skeleton_metrics_test.cpp LIBS a3d_skeleton)
 # The artist-rigged game characters of assimp-testmodels, at the defaults.
 a3d_add_unit_test(skeleton_artist_models_test SOURCES artist_models_test.cpp
-  LIBS a3d_artist_models a3d_skeleton)
+  LIBS a3d_artist_models a3d_animation a3d_skeleton)
 # Joint labels (pelvis, arms, legs, head, tail, sides) and naming presets on real characters.
 a3d_add_unit_test(skeleton_joint_labels_test SOURCES joint_labels_test.cpp LIBS a3d_skeleton)
 # Body plans on made-up characters with known answers: bipeds in three poses, a robot of

@@ -1,9 +1,11 @@
 // Game characters nobody here made (Debian's assimp-testmodels), rigged at the defaults as a
 // user would open them: one tree, every joint inside, an animator's joint count, hands, feet,
-// head and tail where the artist put them, accessories following the bone they sit on, and
+// head and tail where the artist put them, accessories following the skin they sit on, and
 // weights that sum to one.
 #include "skeleton/rig.h"
 
+#include "animation/pose.h"
+#include "animation/skinning.h"
 #include "engine/mesh_queries.h"
 #include "engine/scene_import.h"
 #include "skeleton/skeleton_metrics.h"
@@ -81,11 +83,16 @@ TEST_CASE("the artists' game characters rig at the defaults as an animator expec
     CHECK(accessories == expected.accessories);
     CHECK(props == 0);
 
-    // Every accessory follows one joint whose bones pass near it, and moves with it rigidly.
+    // Every accessory is named for a joint whose bones pass near it.
     const CleanMesh& clean = rig.body.clean;
     std::vector<int> part_of_clean_vertex(clean.mesh.positions.size(), -1);
+    std::vector<int> body_triangles;
     for (std::size_t p = 0; p < rig.body.parts.parts.size(); ++p) {
-      if (rig.body.roles.roles[p] == PartRole::kBody) continue;
+      if (rig.body.roles.roles[p] == PartRole::kBody) {
+        const auto& triangles = rig.body.parts.parts[p].triangles;
+        body_triangles.insert(body_triangles.end(), triangles.begin(), triangles.end());
+        continue;
+      }
       CAPTURE(p);
       const int joint = rig.part_joints[p];
       REQUIRE(joint >= 0);
@@ -101,19 +108,49 @@ TEST_CASE("the artists' game characters rig at the defaults as an animator expec
       CHECK(distance_to_bones_of(skeleton, joint, centre) < 0.15 * diagonal);
     }
     REQUIRE(rig.weights.vertices.size() == mesh.positions.size());
-    int not_rigid = 0, bad_sums = 0;
+    int bad_sums = 0;
+    SkinWeights clean_weights;
+    clean_weights.vertices.resize(clean.mesh.positions.size());
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
       const VertexInfluences& w = rig.weights.vertices[v];
       double sum = 0.0;
       for (int k = 0; k < w.count(); ++k) sum += w.weight[std::size_t(k)];
       bad_sums += std::abs(sum - 1.0) > 1e-5;
-      const int at = clean.vertex_of[v];
-      if (at < 0 || part_of_clean_vertex[std::size_t(at)] < 0) continue;
-      const int joint = rig.part_joints[std::size_t(part_of_clean_vertex[std::size_t(at)])];
-      not_rigid += !(w.count() == 1 && w.joint[0] == joint);
+      if (clean.vertex_of[v] >= 0) clean_weights.vertices[std::size_t(clean.vertex_of[v])] = w;
     }
     CHECK(bad_sums == 0);
-    CHECK(not_rigid == 0);
+    // Every joint bent by 20 degrees: an accessory's vertex keeps its distance to the point of
+    // the body's skin nearest it at rest, as a strap on the skin would, within 0.2 % of the
+    // diagonal (bound rigidly to the joint they are named for, as they were, these models'
+    // accessories drift by 0.6 to 1.2 %).
+    Pose bent = Pose::rest(skeleton);
+    for (JointTransform& joint : bent.local)
+      joint.rotation = rotation_from_euler_degrees({20.0, 0.0, 10.0});
+    const std::vector<glm::vec3> posed =
+        skin_positions(clean.mesh.positions, clean_weights,
+                       compute_skinning_transforms(skeleton, bent), SkinningMethod::kLinear);
+    const TriangleTree body_tree(clean.mesh, body_triangles);
+    int drifting = 0, accessory_vertices = 0;
+    for (std::size_t v = 0; v < clean.mesh.positions.size(); ++v) {
+      const int p = part_of_clean_vertex[v];
+      if (p < 0) continue;
+      const VertexInfluences& w = clean_weights.vertices[v];
+      if (rig.body.roles.roles[std::size_t(p)] == PartRole::kProp) {
+        // A prop stays rigid, on the joint it is named for.
+        CHECK((w.count() == 1 && w.joint[0] == rig.part_joints[std::size_t(p)]));
+        continue;
+      }
+      ++accessory_vertices;
+      const TriangleTree::Nearest under = body_tree.nearest(glm::dvec3(clean.mesh.positions[v]));
+      const auto& t = clean.mesh.triangles[std::size_t(under.triangle)];
+      glm::dvec3 skin(0.0);
+      for (int k = 0; k < 3; ++k)
+        skin += under.barycentric[k] * glm::dvec3(posed[std::size_t(t[std::size_t(k)])]);
+      const double gap = glm::distance(glm::dvec3(posed[v]), skin);
+      drifting += std::abs(gap - under.distance) > 0.002 * diagonal;
+    }
+    CAPTURE(accessory_vertices);
+    CHECK(drifting == 0);
 
     // Against the artist: the limb tips reached, the joints near the artist's.
     const std::optional<test::Artist> artist = test::load_artist(models, c, scene);

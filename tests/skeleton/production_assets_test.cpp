@@ -2,7 +2,7 @@
 // robots made of separate closed parts. A real scan (CGAL's man.off, Z up, arms down) is
 // dressed with made-up parts placed from its own geometry, so every case has a known answer:
 // the body's skeleton stays the one of the bare man, and each added part gets the role and the
-// bone an animator would give it.
+// bone an animator would give it (for an accessory, the one carrying most of its weights).
 #include "skeleton/rig.h"
 
 #include "engine/mesh_io.h"
@@ -295,10 +295,15 @@ TEST_CASE("separate eyeballs are accessories that follow the head") {
   const int eye = part_of_triangle(result, int(man().triangles.size()));
   CHECK(roles_of(result)[std::size_t(eye)] == PartRole::kAccessory);
   CHECK(result.part_joints[std::size_t(eye)] == head_joint(result));
-  // Rigid: every vertex of the eyes has one influence, of weight 1.
+  // They take the weights of the face under them: the head's, mostly, as its skin has.
+  const std::vector<int> face = joints_moving(result, landmarks().head_centre, 0.04f);
   for (std::size_t v = man().positions.size(); v < mesh.positions.size(); ++v) {
-    CHECK(result.weights.vertices[v].count() == 1);
-    CHECK(result.weights.vertices[v].weight[0] == 1.0f);
+    const VertexInfluences& w = result.weights.vertices[v];
+    CHECK(w.joint[0] == head_joint(result));
+    CHECK(w.weight[0] > 0.5f);
+    for (int k = 0; k < w.count(); ++k)  // what carries a fifth of it carries the face too
+      if (w.weight[std::size_t(k)] >= 0.2f)
+        CHECK(std::count(face.begin(), face.end(), w.joint[std::size_t(k)]) == 1);
   }
 }
 
