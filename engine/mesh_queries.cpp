@@ -350,6 +350,13 @@ TriangleTree::TriangleTree(const RawMesh& mesh, const std::vector<int>& triangle
   nodes_.reserve(2 * (triangles_.size() / kLeafSize + 1));
   nodes_.resize(1);
   build(0, 0, triangles_.size());
+  corners_.reserve(triangles_.size());
+  for (int t : triangles_) {
+    const auto& tri = mesh.triangles[std::size_t(t)];
+    corners_.push_back({glm::dvec3(mesh.positions[std::size_t(tri[0])]),
+                        glm::dvec3(mesh.positions[std::size_t(tri[1])]),
+                        glm::dvec3(mesh.positions[std::size_t(tri[2])])});
+  }
 }
 
 void TriangleTree::build(std::uint32_t index, std::size_t first, std::size_t count) {
@@ -402,17 +409,13 @@ TriangleTree::Nearest TriangleTree::nearest(const glm::dvec3& point) const {
     const Node& node = nodes_[index];
     if (node.left == 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const int t = triangles_[k];
-        const auto& tri = mesh_->triangles[std::size_t(t)];
-        const glm::dvec3 a(mesh_->positions[std::size_t(tri[0])]);
-        const glm::dvec3 b(mesh_->positions[std::size_t(tri[1])]);
-        const glm::dvec3 c(mesh_->positions[std::size_t(tri[2])]);
+        const auto& [a, b, c] = corners_[k];
         const glm::dvec3 w = closest_weights_on_triangle(point, a, b, c);
         const glm::dvec3 q = w.x * a + w.y * b + w.z * c;
         const double e2 = glm::dot(q - point, q - point);
         if (e2 < best2) {
           best2 = e2;
-          best = {t, q, w, 0.0};
+          best = {triangles_[k], q, w, 0.0};
         }
       }
       continue;
@@ -443,12 +446,8 @@ void TriangleTree::overlapping(const glm::dvec3& low, const glm::dvec3& high,
       continue;
     if (node.left == 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const auto& tri = mesh_->triangles[std::size_t(triangles_[k])];
-        glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-        for (int v : tri) {
-          lo = glm::min(lo, glm::dvec3(mesh_->positions[std::size_t(v)]));
-          hi = glm::max(hi, glm::dvec3(mesh_->positions[std::size_t(v)]));
-        }
+        const auto& [a, b, c] = corners_[k];
+        const glm::dvec3 lo = glm::min(glm::min(a, b), c), hi = glm::max(glm::max(a, b), c);
         if (!glm::any(glm::greaterThan(low, hi)) && !glm::any(glm::lessThan(high, lo)))
           visit(triangles_[k]);
       }

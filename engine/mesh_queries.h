@@ -137,7 +137,8 @@ class TriangleTree {
   void build(std::uint32_t index, std::size_t first, std::size_t count);
 
   const RawMesh* mesh_;
-  std::vector<int> triangles_;  // reordered so every node's are contiguous
+  std::vector<int> triangles_;                      // reordered so every node's are contiguous
+  std::vector<std::array<glm::dvec3, 3>> corners_;  // per entry of triangles_, read in place
   std::vector<Node> nodes_;
 };
 

@@ -61,6 +61,12 @@ add_executable(bench_skinning bench_skinning.cpp)
 target_link_libraries(bench_skinning PRIVATE a3d_animation a3d_warnings)
 target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
+# bench_accessories: accessory weights from the nearest body surface for 10k and 100k vertices,
+# and a held prop's rest-pose collisions (docs/benchmarks.md, "Accessory weights").
+add_executable(bench_accessories bench_accessories.cpp)
+target_link_libraries(bench_accessories PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_accessories PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
+
 # bench_library: matching against a 1000-model skeleton library next to the full pipeline.
 add_executable(bench_library bench_library.cpp)
 target_link_libraries(bench_library PRIVATE a3d_store a3d_warnings)
