@@ -201,7 +201,7 @@ std::vector<CommandLineOption> make_options() {
        int_text(rig.weights.smoothing)},
       {"rig", "--no-weights", "", "", "skip the skin weights (DIR/<name>.weights)", ""},
       {"rig", "--body", "", "PART[,PART...]",
-       "these parts (numbered as info lists them) are the body; the rest follow it rigidly",
+       "these parts (numbered as info lists them) are the body; the rest follow it",
        "found automatically"},
       {"rig", "--accessory-volume", "", "F",
        "body parts under this fraction of the body's volume are accessories",

@@ -12,7 +12,8 @@
 
 namespace a3d {
 
-// Keys: mesh {vertices, faces}, params {...}, cleanup {...}, parts [...], counts
+// Keys: mesh {vertices, faces}, params {...}, cleanup {...}, parts [...], props [{part, joint,
+// collides_with [{part, role}]}] (docs/formats.md), counts
 // {skeleton_points, pruned_points, joints, bones, end_joints, junction_joints, roots, ...},
 // joints [{name, parent, position, radius}], weights {...}, timings_ms {one per stage, total}.
 nlohmann::ordered_json rig_report_json(const RawMesh& mesh, const RigParams& params,
@@ -32,8 +33,8 @@ void add_labels_json(nlohmann::ordered_json& report, const JointLabels& labels,
 nlohmann::ordered_json cleanup_json(const MeshCleanupReport& report);
 
 // One entry per part: index, faces, vertices, closed, shape, volume, role, reason, and with
-// `part_joints` and `skeleton` the bone (joint name) that moves an accessory or prop, null for
-// the body (skinned smoothly).
+// `part_joints` and `skeleton` the bone (joint name) that moves a prop or carries most of an
+// accessory's weights, null for the body (skinned smoothly).
 nlohmann::ordered_json parts_json(const MeshParts& parts, const std::vector<PartShape>& shapes,
                                   const PartRoles& roles,
                                   const std::vector<int>* part_joints = nullptr,

@@ -10,7 +10,8 @@
 //   6 hierarchy    root, parents, names, loops cut             (skeleton.h)
 //   7 fingers      each hand found by the labels voxelized again on a finer grid, its
 //                  finger chains grafted where the fingers are apart (fingers.h)
-//   8 weights      skin weights through the solid's interior, accessories and props rigid
+//   8 weights      skin weights through the solid's interior, accessories taking the body's
+//                  from its surface under them, props rigid
 //                  (skin_weights.h), handed back per file vertex
 //
 // RigJob::Validate says what is wrong with the inputs; Run reports progress, each stage in its
@@ -136,7 +137,8 @@ struct RigResult {
   FingerReport fingers;         // the hands refined and the finger chains grafted
   SkinWeights weights;          // per vertex of the input mesh
   SkinWeightsReport weights_report;
-  std::vector<int> part_joints;  // per part: the joint moving an accessory or prop, -1 for body
+  // Per part: the joint moving a prop, or carrying most of an accessory's weights; -1 for body.
+  std::vector<int> part_joints;
   std::array<double, kRigStageCount> stage_ms{};
   // What the weights were bound through (and are computed again through after an edit).
   const SolidVoxels& binding_solid() const {
@@ -158,9 +160,11 @@ class RigError : public Error {
 BodySolid voxelize_for_rig(const RawMesh& mesh, const RigParams& params,
                            const Progress& progress = {});
 
-// Stage 7 alone: smooth weights for the body's vertices through its solid, every accessory and
-// prop moved by one joint (per part in `part_joints`, -1 for body parts), handed back per
-// vertex of the input mesh (a vertex the file splits in two gets one set of weights; one no
+// Stage 7 alone: smooth weights for the body's vertices through its solid, every accessory
+// taking the weights of the body's surface nearest it (transfer_skin_weights; rigid, as a prop,
+// when there is no body surface), every prop moved by one joint (per part in `part_joints`,
+// with each accessory's strongest joint; -1 for body parts), handed back per vertex of the
+// input mesh (a vertex the file splits in two gets one set of weights; one no
 // face uses follows the nearest bone). `body` must come from that mesh.
 // `solid` is what the weights' paths run through: body.solid, or the body voxelized again.
 SkinWeights bind_skin(const RawMesh& mesh, const BodySolid& body, const SolidVoxels& solid,

@@ -104,7 +104,10 @@ void part_tooltip(const Document& document, const DocumentParts& parts, int p) {
   ImGui::TextDisabled("%zu faces, %zu vertices, %s, %s", part.triangles.size(), part.vertices,
                       part.closed() ? "closed" : "open",
                       part_shape_name(parts.model.shapes[std::size_t(p)].kind));
-  if (const std::string bone = part_bone(document, p); !bone.empty())
+  const std::string bone = part_bone(document, p);
+  if (!bone.empty() && role == PartRole::kAccessory)
+    ImGui::TextDisabled("Follows the skin under it, mostly %s", bone.c_str());
+  else if (!bone.empty())
     ImGui::TextDisabled("Moves rigidly with %s", bone.c_str());
   ImGui::PopTextWrapPos();
   ImGui::EndTooltip();
