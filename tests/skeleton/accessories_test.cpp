@@ -223,8 +223,9 @@ TEST_CASE("a sash over the shoulder follows the chest and shoulder when the arm 
     const Pose pose = raise_left_arm(d.rig.skeleton, degrees);
     const double follows = largest_gap_change(d.mesh, first, d.rig.weights, d.rig.skeleton, pose);
     const double stiff = largest_gap_change(d.mesh, first, rigid, d.rig.skeleton, pose);
-    CAPTURE(follows / height());
-    CAPTURE(stiff / height());
+    MESSAGE("arm lifted " << degrees << " degrees: the sash's distance to the skin changes by "
+                          << 100.0 * follows / height() << " % of the height, bound rigidly by "
+                          << 100.0 * stiff / height() << " %");
     CHECK(follows <= 0.02 * height());
     CHECK(stiff > 0.02 * height());
   }

@@ -121,8 +121,8 @@ TEST_CASE("the artists' game characters rig at the defaults as an animator expec
     CHECK(bad_sums == 0);
     // Every joint bent by 20 degrees: an accessory's vertex keeps its distance to the point of
     // the body's skin nearest it at rest, as a strap on the skin would, within 0.2 % of the
-    // diagonal (bound rigidly to the joint they are named for, as they were, these models'
-    // accessories drift by 0.6 to 1.2 %).
+    // diagonal (bound rigidly to one joint, as they were before, these models' accessories
+    // drift by three times that and more).
     Pose bent = Pose::rest(skeleton);
     for (JointTransform& joint : bent.local)
       joint.rotation = rotation_from_euler_degrees({20.0, 0.0, 10.0});
@@ -131,6 +131,7 @@ TEST_CASE("the artists' game characters rig at the defaults as an animator expec
                        compute_skinning_transforms(skeleton, bent), SkinningMethod::kLinear);
     const TriangleTree body_tree(clean.mesh, body_triangles);
     int drifting = 0, accessory_vertices = 0;
+    double worst = 0.0;
     for (std::size_t v = 0; v < clean.mesh.positions.size(); ++v) {
       const int p = part_of_clean_vertex[v];
       if (p < 0) continue;
@@ -147,9 +148,13 @@ TEST_CASE("the artists' game characters rig at the defaults as an animator expec
       for (int k = 0; k < 3; ++k)
         skin += under.barycentric[k] * glm::dvec3(posed[std::size_t(t[std::size_t(k)])]);
       const double gap = glm::distance(glm::dvec3(posed[v]), skin);
+      worst = std::max(worst, std::abs(gap - under.distance));
       drifting += std::abs(gap - under.distance) > 0.002 * diagonal;
     }
-    CAPTURE(accessory_vertices);
+    if (accessory_vertices > 0)
+      MESSAGE(std::string(c.model) << ": " << accessory_vertices
+                                   << " accessory vertices, the largest drift from the skin "
+                                   << 100.0 * worst / diagonal << " % of the diagonal");
     CHECK(drifting == 0);
 
     // Against the artist: the limb tips reached, the joints near the artist's.
