@@ -212,6 +212,63 @@ const Dressed& sashed() {
 
 }  // namespace
 
+TEST_CASE("a transferred vertex blends the nearest triangle's corners by where it lies") {
+  RawMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.25f, 0.25f, 0.1f}, {2, -1, 0}};
+  mesh.triangles = {{0, 1, 2}};
+  SkinWeights weights;
+  weights.vertices.resize(5);
+  weights.vertices[0].joint = {0, -1, -1, -1};
+  weights.vertices[0].weight = {1, 0, 0, 0};
+  weights.vertices[1].joint = {1, -1, -1, -1};
+  weights.vertices[1].weight = {1, 0, 0, 0};
+  weights.vertices[2].joint = {0, 2, -1, -1};
+  weights.vertices[2].weight = {0.5f, 0.5f, 0, 0};
+  const std::vector<double> distance = transfer_skin_weights(mesh, {0}, {3, 4}, weights, 1);
+  CHECK(distance[0] == doctest::Approx(0.1));
+  CHECK(distance[1] == doctest::Approx(std::sqrt(2.0)));
+  // Above (0.25, 0.25): the corners' shares are 1/2, 1/4 and 1/4.
+  const VertexInfluences& above = weights.vertices[3];
+  REQUIRE(above.count() == 3);
+  CHECK(above.joint[0] == 0);
+  CHECK(above.weight[0] == doctest::Approx(0.625));
+  CHECK(above.joint[1] == 1);
+  CHECK(above.weight[1] == doctest::Approx(0.25));
+  CHECK(above.joint[2] == 2);
+  CHECK(above.weight[2] == doctest::Approx(0.125));
+  // Beyond corner 1: that corner's weights alone.
+  CHECK(weights.vertices[4].count() == 1);
+  CHECK(weights.vertices[4].joint[0] == 1);
+  CHECK(weights.vertices[4].weight[0] == 1.0f);
+  // No surface: nothing changes.
+  const SkinWeights before = weights;
+  transfer_skin_weights(mesh, {}, {3}, weights);
+  CHECK(weights.vertices[3].joint == before.vertices[3].joint);
+}
+
+TEST_CASE("five joints blended keep the four strongest, the fifth's weight taken off") {
+  RawMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3f, 0.3f, 0.05f}};
+  mesh.triangles = {{0, 1, 2}};
+  SkinWeights weights;
+  weights.vertices.resize(4);
+  weights.vertices[0].joint = {0, 1, -1, -1};
+  weights.vertices[0].weight = {0.6f, 0.4f, 0, 0};
+  weights.vertices[1].joint = {2, 3, -1, -1};
+  weights.vertices[1].weight = {0.7f, 0.3f, 0, 0};
+  weights.vertices[2].joint = {4, -1, -1, -1};
+  weights.vertices[2].weight = {1, 0, 0, 0};
+  transfer_skin_weights(mesh, {0}, {3}, weights, 1);
+  // Shares 0.4, 0.3, 0.3: joints 0 0.24, 1 0.16, 2 0.21, 3 0.09, 4 0.3; joint 3 is the fifth.
+  const VertexInfluences& w = weights.vertices[3];
+  REQUIRE(w.count() == 4);
+  CHECK(w.joint == std::array<int, 4>{4, 0, 2, 1});
+  const double total = (0.30 - 0.09) + (0.24 - 0.09) + (0.21 - 0.09) + (0.16 - 0.09);
+  CHECK(w.weight[0] == doctest::Approx((0.30 - 0.09) / total));
+  CHECK(w.weight[3] == doctest::Approx((0.16 - 0.09) / total));
+  CHECK(w.weight[0] + w.weight[1] + w.weight[2] + w.weight[3] == doctest::Approx(1.0));
+}
+
 TEST_CASE("a sash over the shoulder follows the chest and shoulder when the arm lifts") {
   const Dressed& d = sashed();
   REQUIRE(d.rig.body.roles.roles[std::size_t(d.part)] == PartRole::kAccessory);
