@@ -850,10 +850,14 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   // Accessories next: their weights come from the body's, so they take no part either.
   const bool transfer = transferred && !transferred->surface.empty();
   std::vector<char> transferred_vertex(mesh.positions.size(), 0);
-  if (transfer)
+  if (transfer) {
     for (int v : transferred->vertices)
       if (v >= 0 && std::size_t(v) < transferred_vertex.size() && rigid_joint[std::size_t(v)] < 0)
         transferred_vertex[std::size_t(v)] = 1;
+    // A corner of the surface keeps its own weights: the others are read from it meanwhile.
+    for (int t : transferred->surface)
+      for (int v : mesh.triangles[std::size_t(t)]) transferred_vertex[std::size_t(v)] = 0;
+  }
   const VertexBinding binding =
       vertex_candidates(mesh, bones, influences, rigid_joint, transferred_vertex, grid, voxels,
                         nearest, team, phase(3));
