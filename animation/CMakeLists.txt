@@ -7,5 +7,6 @@ add_library(a3d_animation
   clip_io.cpp
   bvh.cpp
   retarget.cpp
+  file_rig.cpp
 )
 target_link_libraries(a3d_animation PUBLIC a3d_skeleton PRIVATE a3d_warnings)

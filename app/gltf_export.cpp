@@ -171,6 +171,9 @@ GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* repor
       const glm::dquat turn = glm::angleAxis(-glm::half_pi<double>(), glm::dvec3(1.0, 0.0, 0.0));
       for (glm::dquat& rest : skeleton.rest_rotations) rest = glm::normalize(turn * rest);
     }
+    // Readers find bones by node name; an armature node named as a joint (a file's rig whose
+    // root is its `Armature`) would take that joint's place.
+    while (skeleton.find(scene.armature_name) >= 0) scene.armature_name += "_node";
     const NodeFrames frames(skeleton, joint_rest_rotations(skeleton));
     const int joint_count = int(skeleton.joints.size());
     for (int j = 0; j < joint_count; ++j) {

@@ -19,8 +19,11 @@
 #include "engine/text_file.h"
 #include "engine/up_axis.h"
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 #include <optional>
+
+#include <cstdint>
 
 #include <filesystem>
 #include <stdexcept>
@@ -56,10 +59,26 @@ RawMesh parse_mesh(std::string_view bytes, const std::filesystem::path& file,
                    MeshWarnings& warnings);
 
 // The file's own skeleton, when it has bones (scene formats only; see scene_import.h).
+// One weight of the file's skin: how much `joint` (an index into FileSkeleton) moves `vertex`
+// (of ImportedScene::mesh).
+struct FileBoneWeight {
+  std::uint32_t vertex = 0;
+  std::int32_t joint = 0;
+  float weight = 0.0f;
+};
+
 struct FileSkeleton {
   std::vector<std::string> names;     // the nodes' names as the file spells them
   std::vector<int> parents;           // -1 for the root; parents come before their children
   std::vector<glm::dvec3> positions;  // each node's global translation at the rest pose
+  // Each node's global rotation at the rest pose: the bone's frame, which the file's local
+  // rotations and its clips are relative to.
+  std::vector<glm::dquat> rotations;
+  // The skin, by vertex (ascending), each vertex's weights summing to 1: the bone weights of a
+  // skinned mesh, and weight 1 on the nearest joint at or above its node for the vertices of a
+  // mesh without bones (or a skinned mesh's vertices no bone weighs). Vertices hung from no
+  // joint have none.
+  std::vector<FileBoneWeight> weights;
 
   std::size_t size() const { return names.size(); }
   bool empty() const { return names.empty(); }

@@ -102,19 +102,21 @@ class SceneConverter {
         // A skinned mesh's place is set by its bones, so a second node showing it would only
         // add a copy in the same place.
         if (mesh.mNumBones > 0 && emitted[index]) continue;
-        add_mesh(mesh, index, global_.at(node));
+        add_mesh(mesh, index, node);
         emitted[index] = true;
       }
     }
     // A mesh no node shows is still the file's geometry (some loaders leave it so).
     for (unsigned index = 0; index < scene_.mNumMeshes; ++index) {
       if (!emitted[index] && scene_.mMeshes[index] != nullptr)
-        add_mesh(*scene_.mMeshes[index], index, glm::dmat4(1.0));
+        add_mesh(*scene_.mMeshes[index], index, nullptr);
     }
     finish_mesh();
     ImportedScene result;
     result.mesh = std::move(mesh_);
-    result.skeleton = build_skeleton();
+    std::unordered_map<const aiNode*, int> joint_of_node;
+    result.skeleton = build_skeleton(&joint_of_node);
+    result.skeleton.weights = skin_weights(joint_of_node, result.mesh.positions.size());
     return result;
   }
 
@@ -353,7 +355,8 @@ class SceneConverter {
     return result;
   }
 
-  void add_mesh(const aiMesh& mesh, unsigned index, const glm::dmat4& node_global) {
+  void add_mesh(const aiMesh& mesh, unsigned index, const aiNode* node) {
+    const glm::dmat4 node_global = node ? global_.at(node) : glm::dmat4(1.0);
     const std::string label =
         "mesh " + std::to_string(index) +
         (mesh.mName.length ? " '" + std::string(mesh.mName.C_Str()) + "'" : "");
@@ -361,13 +364,14 @@ class SceneConverter {
       fail(label + " has no vertex positions");
     const std::size_t base = positions_.size();
     const unsigned count = mesh.mNumVertices;
+    mesh_nodes_.push_back({base, count, node});
 
     std::vector<glm::dvec3> placed(count);
     if (mesh.mNumBones == 0) {
       for (unsigned v = 0; v < count; ++v)
         placed[v] = transform_point(node_global, mesh.mVertices[v]);
     } else {
-      skin(mesh, label, node_global, placed);
+      skin(mesh, label, node_global, base, placed);
     }
     for (unsigned v = 0; v < count; ++v) {
       if (!finite(placed[v]))
@@ -407,7 +411,7 @@ class SceneConverter {
 
   // Linear blend skinning at the node pose: the same transforms the bones are drawn with.
   void skin(const aiMesh& mesh, const std::string& label, const glm::dmat4& node_global,
-            std::vector<glm::dvec3>& placed) {
+            std::size_t base, std::vector<glm::dvec3>& placed) {
     const unsigned count = mesh.mNumVertices;
     std::vector<glm::dmat4> blend(count, glm::dmat4(0.0));
     std::vector<double> total(count, 0.0);
@@ -432,6 +436,7 @@ class SceneConverter {
         if (!std::isfinite(weight.mWeight) || weight.mWeight <= 0.0f) continue;
         blend[weight.mVertexId] += double(weight.mWeight) * transform;
         total[weight.mVertexId] += weight.mWeight;
+        bone_weights_.push_back({base + weight.mVertexId, node, weight.mWeight});
       }
     }
     std::size_t unweighted = 0;
@@ -469,7 +474,8 @@ class SceneConverter {
     }
   }
 
-  FileSkeleton build_skeleton() const {
+  // `joint_of_node` receives each joint's node.
+  FileSkeleton build_skeleton(std::unordered_map<const aiNode*, int>* joint_of_node) const {
     std::set<const aiNode*> bones;
     for (const std::string& name : bone_names_) {
       if (const aiNode* node = node_named(aiString(name))) bones.insert(node);
@@ -501,9 +507,56 @@ class SceneConverter {
       skeleton.names.push_back(node->mName.C_Str());
       skeleton.parents.push_back(node == top ? -1 : index_of.at(parent_.at(node)));
       skeleton.positions.push_back(glm::dvec3(global_.at(node)[3]));
+      skeleton.rotations.push_back(scene_joint_pose(global_.at(node)).rotation);
     }
+    *joint_of_node = std::move(index_of);
     return skeleton;
   }
+
+  // The skin on the joints (FileSkeleton::weights): the bones' weights normalised per vertex,
+  // and the vertices no bone weighs hung from the nearest joint at or above their mesh's node.
+  std::vector<FileBoneWeight> skin_weights(
+      const std::unordered_map<const aiNode*, int>& joint_of_node, std::size_t vertices) const {
+    std::vector<std::vector<std::pair<int, double>>> of_vertex(vertices);
+    for (const BoneWeight& w : bone_weights_) {
+      const auto found = joint_of_node.find(w.node);
+      if (found == joint_of_node.end()) continue;
+      auto& list = of_vertex[w.vertex];
+      auto same = std::find_if(list.begin(), list.end(),
+                               [&](const auto& entry) { return entry.first == found->second; });
+      if (same == list.end())
+        list.emplace_back(found->second, double(w.weight));
+      else
+        same->second += double(w.weight);  // a bone listed twice
+    }
+    for (const MeshNode& range : mesh_nodes_) {
+      const aiNode* node = range.node;
+      while (node != nullptr && !joint_of_node.count(node)) node = parent_.at(node);
+      if (node == nullptr) continue;
+      for (std::size_t v = range.base; v < range.base + range.count; ++v)
+        if (of_vertex[v].empty()) of_vertex[v].emplace_back(joint_of_node.at(node), 1.0);
+    }
+    std::vector<FileBoneWeight> weights;
+    for (std::size_t v = 0; v < of_vertex.size(); ++v) {
+      auto& list = of_vertex[v];
+      std::sort(list.begin(), list.end());
+      double total = 0.0;
+      for (const auto& entry : list) total += entry.second;
+      for (const auto& entry : list)
+        weights.push_back({std::uint32_t(v), entry.first, float(entry.second / total)});
+    }
+    return weights;
+  }
+
+  struct BoneWeight {
+    std::size_t vertex;  // of the whole mesh
+    const aiNode* node;  // the bone's
+    float weight;
+  };
+  struct MeshNode {
+    std::size_t base, count;  // the mesh's vertices
+    const aiNode* node;       // the node that shows it; nullptr for none
+  };
 
   const aiScene& scene_;
   const std::filesystem::path& file_;
@@ -512,6 +565,8 @@ class SceneConverter {
   std::unordered_map<const aiNode*, glm::dmat4> global_;
   std::unordered_map<const aiNode*, const aiNode*> parent_;
   std::set<std::string> bone_names_;
+  std::vector<BoneWeight> bone_weights_;
+  std::vector<MeshNode> mesh_nodes_;
   RawMesh mesh_;
   std::vector<glm::vec3> positions_;
   std::vector<glm::vec3> colours_;
@@ -791,6 +846,26 @@ void put_strings(Writer& out, const std::vector<std::string>& strings) {
   for (const std::string& text : strings) out.put_string(text);
 }
 
+// The skeleton's bind frames and skin (FileSkeleton::rotations and weights).
+void put_skin(Writer& out, const FileSkeleton& skeleton) {
+  out.put_vector(skeleton.rotations);
+  out.put_vector(skeleton.weights);
+}
+
+bool get_skin(Reader& in, FileSkeleton& skeleton, std::size_t vertices) {
+  if (!in.get_vector(skeleton.rotations) || !in.get_vector(skeleton.weights) ||
+      skeleton.rotations.size() != skeleton.names.size())
+    return false;
+  std::uint64_t previous = 0;
+  for (const FileBoneWeight& w : skeleton.weights)  // by vertex, on joints, in (0, 1]
+    if (w.vertex < previous || w.vertex >= vertices || w.joint < 0 ||
+        std::size_t(w.joint) >= skeleton.names.size() || !(w.weight > 0.0f && w.weight <= 1.0f))
+      return false;
+    else
+      previous = w.vertex;
+  return true;
+}
+
 void encode_body(Writer& out, const ImportedScene& scene) {
   out.put_vector(scene.mesh.positions);
   out.put_vector(scene.mesh.colors);
@@ -798,6 +873,7 @@ void encode_body(Writer& out, const ImportedScene& scene) {
   put_strings(out, scene.skeleton.names);
   out.put_vector(scene.skeleton.parents);
   out.put_vector(scene.skeleton.positions);
+  put_skin(out, scene.skeleton);
   put_up_axis(out, scene.file_up_axis);
 }
 
@@ -805,6 +881,7 @@ bool decode_body(Reader& in, ImportedScene& scene) {
   return in.get_vector(scene.mesh.positions) && in.get_vector(scene.mesh.colors) &&
          in.get_vector(scene.mesh.triangles) && get_strings(in, scene.skeleton.names) &&
          in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions) &&
+         get_skin(in, scene.skeleton, scene.mesh.positions.size()) &&
          get_up_axis(in, scene.file_up_axis) &&
          scene.skeleton.parents.size() == scene.skeleton.names.size() &&
          scene.skeleton.positions.size() == scene.skeleton.names.size();

@@ -9,3 +9,5 @@ target_compile_definitions(animation_clip_test PRIVATE
 a3d_add_unit_test(animation_bvh_test SOURCES bvh_test.cpp LIBS a3d_animation)
 # Motion capture onto rigs: labels from names and shape, the mapping, bone angles, overrides.
 a3d_add_unit_test(animation_retarget_test SOURCES retarget_test.cpp LIBS a3d_app_core a3d_animation)
+# The file's own rig: skeleton, skin and clips taken as they are, and again from our export.
+a3d_add_unit_test(animation_file_rig_test SOURCES file_rig_test.cpp LIBS a3d_app_core a3d_animation)
