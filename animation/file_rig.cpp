@@ -16,8 +16,9 @@ bool usable_character(char c) {
          c == ':';
 }
 
-// The file's names made valid (is_valid_joint_name) and unique.
-std::vector<std::string> joint_names(const std::vector<std::string>& file_names) {
+}  // namespace
+
+std::vector<std::string> file_joint_names(const std::vector<std::string>& file_names) {
   std::vector<std::string> names;
   std::set<std::string> taken;
   for (std::size_t j = 0; j < file_names.size(); ++j) {
@@ -37,6 +38,8 @@ std::vector<std::string> joint_names(const std::vector<std::string>& file_names)
   }
   return names;
 }
+
+namespace {
 
 // Global transforms from local ones, parents first.
 std::vector<glm::dmat4> globals(const std::vector<int>& parents, const SceneJointPose* local) {
@@ -70,7 +73,7 @@ FileRig file_rig_from_scene(const FileSkeleton& file_skeleton, std::size_t verte
 
   FileRig rig;
   Skeleton& skeleton = rig.skeleton;
-  const std::vector<std::string> names = joint_names(file_skeleton.names);
+  const std::vector<std::string> names = file_joint_names(file_skeleton.names);
   for (std::size_t j = 0; j < n; ++j) {
     skeleton.joints.push_back(
         {names[j], file_skeleton.parents[j], file_skeleton.positions[j], 0.0});

@@ -59,6 +59,9 @@ class FileRigError : public Error {
   explicit FileRigError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
+// The joint names a file's rig gives the file's node names (above): valid and unique.
+std::vector<std::string> file_joint_names(const std::vector<std::string>& file_names);
+
 // `skeleton` and `vertex_count` from read_scene (ImportedScene::skeleton and its mesh's
 // vertex count), `motion` from read_scene_motion of the same file; `file` names it in messages.
 // Throws FileRigError "FILE: problem" when the file has no bones, or when some vertices carry no

@@ -138,6 +138,10 @@ std::vector<CommandLineOption> make_options() {
       {"open", "--frames", "", "N", "frames to render before the screenshot", int_text(gui.frames)},
       {"open", "--size", "", "WxH", "window size in pixels", size_text(gui.width, gui.height)},
       {"open", "--rig", "", "", "extract the skeleton when the mesh opens", ""},
+      {"open|project new", "--file-rig", "", "",
+       "take the skeleton, skin weights and clips as the file has them instead of rigging (our "
+       "own glTF exports do so unasked); the first clip plays",
+       ""},
       {"open", "--view", "", "front|right|top", "start from an axis view (numpad 1, 3, 7)", ""},
       {"open", "--up", "", "y|z", "the mesh's up axis (View > Up Axis)", up_default},
       {"open", "--select", "", "JOINT",

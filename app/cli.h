@@ -88,6 +88,7 @@ struct GuiRequest {
   // A rig read from files instead of the pipeline; both or neither. The bundled sample brings
   // its own when none is named.
   std::optional<std::filesystem::path> skel, weights;
+  bool file_rig = false;  // the file's own skeleton, weights and clips (animation/file_rig.h)
   std::optional<std::filesystem::path> anim;  // a clip to play (needs a rig: files or --rig)
   std::optional<double> frame;                // start at this frame; a screenshot shows it
   bool pause = false;                         // start paused

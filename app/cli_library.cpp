@@ -3,6 +3,7 @@
 #include "app/cli_internal.h"
 
 #include "animation/clip_io.h"
+#include "app/file_rig_import.h"
 #include "app/project.h"
 #include "app/rig_report.h"
 #include "app/skeleton_library_store.h"
@@ -70,6 +71,7 @@ struct ProjectNewArgs {
   std::optional<UpAxis> up;
   std::optional<RigTemplate> rig_template;
   bool rig = false;
+  bool file_rig = false;
   unsigned threads = 0;
   FingerMode fingers = kDefaultFingerMode;
 };
@@ -96,6 +98,15 @@ int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& er
     }
     project.skeleton = result.skeleton;
     project.weights = result.weights;
+  } else if (a.file_rig ||
+             (!a.skel && is_animate3d_gltf(project.mesh_bytes) && !scene.skeleton.empty())) {
+    // Taken as the file has it; one of our own exports unasked.
+    FileRig rig = read_file_rig(a.input, scene.skeleton, mesh.positions.size());
+    for (const std::string& warning : rig.warnings) err << "warning: " << warning << '\n';
+    project.skeleton = std::move(rig.skeleton);
+    project.weights = std::move(rig.weights);
+    for (FileClip& clip : rig.clips)
+      project.clips.push_back({std::move(clip.name), std::move(clip.clip)});
   } else if (a.skel) {
     RigFiles rig = read_rig_files(*a.skel, *a.weights_file, a.input, mesh.positions.size());
     if (a.rig_template) {
@@ -142,6 +153,8 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
       output = cursor.value_of(arg);
     } else if (arg == "--rig") {
       a.rig = true;
+    } else if (arg == "--file-rig" && action == "new") {
+      a.file_rig = true;
     } else if (arg == "--template" && action == "new") {
       a.rig_template = take_rig_template(cursor);
     } else if (arg == "--threads") {
@@ -170,6 +183,10 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   if (!output) throw UsageError("project new needs -o NAME.a3dproj");
   if (!is_project_path(*output)) throw UsageError("-o must name a folder ending in .a3dproj");
   if (a.rig && a.skel) throw UsageError("--rig and --skel both give a skeleton: choose one");
+  if (a.file_rig && (a.rig || a.skel))
+    throw UsageError("--file-rig takes the file's rig; --rig and --skel make another: choose one");
+  if (a.file_rig && a.rig_template)
+    throw UsageError("--template conforms a rig we make; --file-rig keeps the file's as it is");
   if (a.rig_template && !a.rig && !a.skel)
     throw UsageError("--template needs a rig: --rig, or --skel and --weights");
   if (a.skel.has_value() != a.weights_file.has_value())

@@ -2,6 +2,7 @@
 // (and no command at all) and render.
 #include "app/cli_internal.h"
 
+#include "app/file_rig_import.h"
 #include "engine/video_encoder.h"
 
 #include <tuple>
@@ -30,6 +31,8 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
       request.up = take_up_axis(cursor);
     } else if (arg == "--rig") {
       request.rig = true;
+    } else if (arg == "--file-rig") {
+      request.file_rig = true;
     } else if (arg == "--select") {
       request.select = cursor.value_of(arg);
     } else if (arg == "--viewport-only") {
@@ -89,12 +92,18 @@ GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, b
   if (request.skel.has_value() != request.weights.has_value())
     throw UsageError("--skel and --weights go together");
   if (request.skel && request.rig) throw UsageError("--rig and --skel both make a rig; choose one");
+  if (request.file_rig && (request.rig || request.skel))
+    throw UsageError("--file-rig takes the file's rig; --rig and --skel make another: choose one");
+  if (request.file_rig && (!request.file || request.file->extension() == ".a3dproj"))
+    throw UsageError("--file-rig needs a mesh file with bones (.glb .gltf .fbx .dae .x ...)");
   // The bundled sample (no file) brings its own rig and clip.
-  const bool has_rig = request.skel || request.rig || !request.file;
+  const bool has_rig = request.skel || request.rig || request.file_rig || !request.file;
   if (request.anim && !has_rig)
     throw UsageError("--anim needs a rig: --skel S --weights W, or --rig");
   const bool project = request.file && request.file->extension() == ".a3dproj";
-  if ((request.frame || request.pause) && !request.anim && request.file && !project)
+  // A file's own rig (asked for, or one of our exports) brings its clip.
+  if ((request.frame || request.pause) && !request.anim && request.file && !project &&
+      !request.file_rig && !is_animate3d_gltf_file(*request.file))
     throw UsageError(std::string(request.frame ? "--frame" : "--pause") +
                      " needs an animation (--anim CLIP.a3d)");
   return request;

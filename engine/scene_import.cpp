@@ -1158,6 +1158,15 @@ SceneMotion read_scene_motion(const std::filesystem::path& file, MeshWarnings& w
   return read_scene_as<SceneMotion>(file, warnings);
 }
 
+SceneMotion parse_scene_motion(std::string_view bytes, const std::filesystem::path& file,
+                               MeshWarnings& warnings) {
+  check_known(file);
+  if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  return import_isolated<SceneMotion>(file, warnings, [&](MeshWarnings& w) {
+    return parse_scene_motion_in_process(bytes, file, w);
+  });
+}
+
 ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& file,
                           MeshWarnings& warnings) {
   check_known(file);

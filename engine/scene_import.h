@@ -106,6 +106,9 @@ struct SceneMotion {
 // skeleton has no joints; one with no animation has none. Throws MeshReadError as read_scene
 // does, except that a file with no triangles (or no meshes at all) reads.
 SceneMotion read_scene_motion(const std::filesystem::path& file, MeshWarnings& warnings);
+// The same for a file's bytes already in memory (a project package's copy), isolated.
+SceneMotion parse_scene_motion(std::string_view bytes, const std::filesystem::path& file,
+                               MeshWarnings& warnings);
 // The same for bytes, in this process (for the fuzz targets, as parse_scene_in_process).
 SceneMotion parse_scene_motion_in_process(std::string_view bytes, const std::filesystem::path& file,
                                           MeshWarnings& warnings);

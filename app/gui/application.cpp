@@ -1,6 +1,7 @@
 #include "app/gui/application.h"
 
 #include "animation/clip_io.h"
+#include "app/file_rig_import.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
 #include "app/gui/parts_panel.h"
@@ -26,6 +27,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <glm/geometric.hpp>
 #include <iostream>
 #include <memory>
 
@@ -462,6 +464,50 @@ bool load_rig_files(AppState& state, const std::filesystem::path& skel,
     state.log.info(counts);
     return true;
   } catch (const TextFileError& error) {
+    return report_failure(state, error.what());
+  }
+}
+
+std::vector<glm::dvec3> artist_joint_positions(const AppState& state) {
+  if (!state.document) return {};
+  const Document& document = *state.document;
+  const FileSkeleton& skeleton = document.mesh.file_skeleton;
+  std::vector<glm::dvec3> at = skeleton.positions;
+  const Animation* animation = document.animation ? &*document.animation : nullptr;
+  if (!document.rig || !animation || state.edit_rest_pose ||
+      animation->posed_joints.size() != document.rig->skeleton.joints.size())
+    return at;
+  const Skeleton& rig = document.rig->skeleton;
+  const std::vector<std::string> names = file_joint_names(skeleton.names);
+  const double same = 1e-6 * std::max(double(document.report.bbox.diagonal()), 1e-12);
+  for (std::size_t j = 0; j < at.size(); ++j) {
+    const int k = rig.find(names[j]);
+    if (k >= 0 && glm::length(rig.joints[std::size_t(k)].position - at[j]) <= same)
+      at[j] = animation->posed_joints[std::size_t(k)];
+  }
+  return at;
+}
+
+bool use_file_rig(AppState& state) {
+  if (!state.document) return report_failure(state, "Cannot use the file's rig: no model is open");
+  const LoadedMesh& mesh = state.document->mesh;
+  try {
+    FileRig rig = read_file_rig(mesh.file, mesh.file_skeleton, mesh.raw.positions.size());
+    for (const std::string& warning : rig.warnings) state.log.warning(warning);
+    const std::string counts = mesh.file.filename().string() + ": the file's rig, " +
+                               std::to_string(rig.skeleton.joints.size()) + " joints, " +
+                               std::to_string(rig.clips.size()) + " clips";
+    if (!install_rig(state, std::move(rig.skeleton), std::move(rig.weights), mesh.file))
+      return false;
+    state.log.info(counts);
+    // The document plays one clip; the others are named so that the user knows they are there.
+    for (std::size_t c = 1; c < rig.clips.size(); ++c)
+      state.log.info("Also in the file: clip '" + rig.clips[c].name + "' (" +
+                     std::to_string(rig.clips[c].clip.frame_count()) + " frames)");
+    if (!rig.clips.empty())
+      return install_clip(state, std::move(rig.clips[0].clip), rig.clips[0].name);
+    return true;
+  } catch (const Error& error) {
     return report_failure(state, error.what());
   }
 }
@@ -951,6 +997,18 @@ class Launch {
     bool rig_loaded = false;
     if (opened_ && skel_ && weights_)
       rig_loaded = loaded(state, load_rig_files(state, *skel_, *weights_));
+    // --file-rig, or one of our own exports opened with no other rig asked for.
+    const bool own_export =
+        opened_ && state.document && !skel_ && !request.rig && !is_project_path(first_) &&
+        !state.document->mesh.file_skeleton.empty() && is_animate3d_gltf_file(first_);
+    if (opened_ && (request.file_rig || own_export)) {
+      rig_loaded = loaded(state, use_file_rig(state));
+      // Its clip plays unless a clip is named.
+      if (rig_loaded && !anim_) {
+        if (request.frame) set_playback_frame(state, *request.frame);
+        if (request.pause) set_playing(state, false);
+      }
+    }
     if (opened_ && request.rig) start_rig(state);
     // A clip on a rig the pipeline makes is bound once that rig is installed.
     animation_pending_ = opened_ && anim_ && request.rig;

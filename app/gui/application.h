@@ -66,6 +66,14 @@ bool load_rig_files(AppState& state, const std::filesystem::path& skel,
 // logged and shown, and the previous rig stays. Returns whether it was installed.
 bool install_rig(AppState& state, Skeleton skeleton, SkinWeights weights,
                  const std::filesystem::path& source);
+// Where the file's own skeleton (LoadedMesh::file_skeleton, the "artist skeleton" overlay) stands
+// now: joints the rig shares with it (the same name and rest position: the file's rig taken as
+// it is) where the animation has put them, the others at the file's rest pose.
+std::vector<glm::dvec3> artist_joint_positions(const AppState& state);
+// Makes the open file's own rig (animation/file_rig.h: its skeleton, skin weights and clips)
+// the document's rig, and plays its first clip. Failures (no bones, vertices no bone weighs)
+// are logged and shown like a bad mesh, and the previous rig stays. Returns whether it loaded.
+bool use_file_rig(AppState& state);
 // Binds a clip to the rig and plays it from its first frame; `name` is its file (or a name
 // inside a project). Needs a rig. Returns whether it was installed.
 bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name);

@@ -128,6 +128,12 @@ void draw_rig_controls(AppState& state) {
     ImGui::BeginDisabled(!state.document);
     if (ImGui::Button("Rig", ImVec2(-1, 0))) start_rig(state);
     ImGui::EndDisabled();
+    ImGui::BeginDisabled(!state.document || state.document->mesh.file_skeleton.empty());
+    if (ImGui::Button("Use the file's rig", ImVec2(-1, 0))) use_file_rig(state);
+    ImGui::EndDisabled();
+    tooltip(
+        "Take the skeleton, skin weights and clips as the file has them (an artist's rig, or "
+        "ours from an earlier export) instead of rigging; the first clip plays.");
   } else {
     if (ImGui::Button(state.rig_task.worker.cancel_requested() ? "Cancelling..." : "Cancel",
                       ImVec2(-1, 0))) {

@@ -32,11 +32,13 @@ void upload_graphs(const Document& document, SkeletonRenderer& renderer) {
 }
 
 // The skeleton the file brought (an artist's rig), in a pink no other layer uses, so it can be
-// compared with ours; the balls a little larger than a comparison graph's.
-void upload_artist_skeleton(const Document& document, SkeletonRenderer& renderer) {
+// compared with ours; the balls a little larger than a comparison graph's; posed where the rig
+// shares its joints (artist_joint_positions).
+void upload_artist_skeleton(const AppState& state, SkeletonRenderer& renderer) {
+  const Document& document = *state.document;
   const FileSkeleton& skeleton = document.mesh.file_skeleton;
   GraphDrawing drawing;
-  for (const glm::dvec3& p : skeleton.positions) drawing.points.emplace_back(p);
+  for (const glm::dvec3& p : artist_joint_positions(state)) drawing.points.emplace_back(p);
   for (std::size_t j = 0; j < skeleton.size(); ++j)
     if (skeleton.parents[j] >= 0) drawing.edges.emplace_back(skeleton.parents[j], int(j));
   drawing.color = kArtistSkeletonColor;
@@ -79,7 +81,7 @@ void upload_rig(const AppState& state, SkeletonRenderer& renderer) {
   renderer.clear();
   if (!state.document) return;
   upload_graphs(*state.document, renderer);
-  upload_artist_skeleton(*state.document, renderer);
+  upload_artist_skeleton(state, renderer);
   if (!state.document->rig) return;
   const RigResult& rig = *state.document->rig;
   renderer.set_points(PointLayer::kThinned, world_points(rig.thinned));
@@ -135,6 +137,7 @@ bool upload_viewport_changes(const AppState& state, ViewportResources& viewport)
     uploaded = true;
     upload_posed_mesh(*state.document, viewport.renderer, state.edit_rest_pose);
     upload_skeleton(state, viewport.skeleton_renderer);
+    upload_artist_skeleton(state, viewport.skeleton_renderer);
     viewport.uploaded_pose_revision = pose_revision;
   }
 
