@@ -4,10 +4,12 @@
 #include "animation/clip.h"
 #include "animation/clip_io.h"
 #include "animation/pose.h"
+#include "app/project.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"
 #include "skeleton/skeleton_io.h"
+#include "skeleton/skin_weights.h"
 
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
@@ -997,5 +999,104 @@ TEST_CASE("rig --fingers: finger chains labelled with segments and tips, or none
   CHECK(bad.err.find("--fingers takes auto or off, not 'some'") != std::string::npos);
 }
 
+// How far a clip carries the skeleton's joints from their rest, at its farthest.
+double clip_travel(const Skeleton& skeleton, const Clip& clip) {
+  const BoundClip bound = bind_clip(clip, skeleton);
+  Pose pose;
+  double travel = 0.0;
+  for (int f = clip.first_frame; f <= clip.last_frame; ++f) {
+    evaluate_pose(bound, double(f), pose);
+    const std::vector<glm::dvec3> at = posed_joint_positions(skeleton, pose);
+    for (std::size_t j = 0; j < at.size(); ++j)
+      travel = std::max(travel, glm::length(at[j] - skeleton.joints[j].position));
+  }
+  return travel;
+}
+
+// Per vertex and joint, the weight (0 where the vertex has none on it).
+std::vector<float> dense_weights(const SkinWeights& weights, std::size_t joints) {
+  std::vector<float> dense(weights.vertices.size() * joints, 0.0f);
+  for (std::size_t v = 0; v < weights.vertices.size(); ++v)
+    for (int k = 0; k < weights.vertices[v].count(); ++k)
+      dense[v * joints + std::size_t(weights.vertices[v].joint[std::size_t(k)])] =
+          weights.vertices[v].weight[std::size_t(k)];
+  return dense;
+}
+
 }  // namespace
+
+TEST_CASE(
+    "--file-rig takes a rigged file's skeleton, weights and clip; its export gives them back") {
+  test::ScratchDir dir;
+  const std::filesystem::path fbx = test::assimp_model("FBX/animation_with_skeleton.fbx");
+  const std::filesystem::path first = dir / "first.a3dproj", glb = dir / "exported.glb",
+                              second = dir / "second.a3dproj", ours = dir / "ours.a3dproj";
+  const Run made = run({"project", "new", fbx.string(), "--file-rig", "-o", first.string()});
+  REQUIRE(made.exit_code() == kExitOk);
+  CHECK(made.out.find("17 joints, 1 clips") != std::string::npos);
+  REQUIRE(run({"export", first.string(), "-o", glb.string()}).exit_code() == kExitOk);
+  REQUIRE(run({"project", "new", glb.string(), "--file-rig", "-o", second.string()}).exit_code() ==
+          kExitOk);
+  // Our own export brings its rig and clip back unasked.
+  REQUIRE(run({"project", "new", glb.string(), "-o", ours.string()}).exit_code() == kExitOk);
+
+  const LoadedProject a = load_project(first), b = load_project(second), c = load_project(ours);
+  for (const LoadedProject* p : {&a, &b, &c}) {
+    REQUIRE(p->project.skeleton);
+    REQUIRE(p->project.weights);
+    REQUIRE(p->project.clips.size() == 1);
+    CHECK(p->problems.empty());
+  }
+  const Skeleton& sa = *a.project.skeleton;
+  double size = 0.0;
+  for (const Joint& joint : sa.joints)
+    size = std::max(size, glm::length(joint.position - sa.joints[0].position));
+  for (const LoadedProject* p : {&b, &c}) {
+    const Skeleton& sb = *p->project.skeleton;
+    REQUIRE(sb.joints.size() == sa.joints.size());
+    for (std::size_t j = 0; j < sa.joints.size(); ++j) {
+      CHECK(sb.joints[j].name == sa.joints[j].name);
+      CHECK(sb.joints[j].parent == sa.joints[j].parent);
+      CHECK(glm::length(sb.joints[j].position - sa.joints[j].position) <= 1e-5 * size);
+    }
+    const std::vector<float> wa = dense_weights(*a.project.weights, sa.joints.size());
+    const std::vector<float> wb = dense_weights(*p->project.weights, sa.joints.size());
+    REQUIRE(wa.size() == wb.size());
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < wa.size(); ++i) worst = std::max(worst, std::abs(wa[i] - wb[i]));
+    CHECK(worst <= 1.0f / 255.0f);
+    CHECK(p->project.clips[0].name == "Armature|ArmatureAction");
+  }
+  // The clip plays in both: frames, and joints carried well away from their rest.
+  CHECK(a.project.clips[0].clip.frame_count() > 10);
+  CHECK(b.project.clips[0].clip.frame_count() > 10);
+  CHECK(clip_travel(sa, a.project.clips[0].clip) > 0.05 * size);
+  CHECK(clip_travel(*b.project.skeleton, b.project.clips[0].clip) > 0.05 * size);
+  CHECK(std::abs(clip_travel(sa, a.project.clips[0].clip) -
+                 clip_travel(*b.project.skeleton, b.project.clips[0].clip)) <= 0.01 * size);
+}
+
+TEST_CASE("--file-rig refuses files without bones and other rigs, naming the file") {
+  test::ScratchDir dir;
+  const std::filesystem::path spider = test::assimp_model("FBX/spider.fbx");
+  const Run boneless =
+      run({"project", "new", spider.string(), "--file-rig", "-o", (dir / "s.a3dproj").string()});
+  CHECK(boneless.exit_code() == kExitBadInput);
+  CHECK(boneless.err.find("spider.fbx: the file has no bones") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "s.a3dproj"));
+  const Run off = run({"project", "new", test::test_mesh("elephant.off").string(), "--file-rig",
+                       "-o", (dir / "e.a3dproj").string()});
+  CHECK(off.exit_code() == kExitBadInput);
+  CHECK(off.err.find("elephant.off: the file has no bones") != std::string::npos);
+  const Run both = run({"project", "new", spider.string(), "--file-rig", "--rig", "-o",
+                        (dir / "b.a3dproj").string()});
+  CHECK(both.exit_code() == kExitUsage);
+  CHECK(both.err.find("--file-rig takes the file's rig") != std::string::npos);
+  const Run open_both = run({"open", spider.string(), "--file-rig", "--rig"});
+  CHECK(open_both.exit_code() == kExitUsage);
+  const Run open = run({"open", spider.string(), "--file-rig", "--frame", "3"});
+  REQUIRE(std::holds_alternative<GuiRequest>(open.outcome));
+  CHECK(std::get<GuiRequest>(open.outcome).file_rig);
+}
+
 }  // namespace a3d

@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 #include <algorithm>
 #include <chrono>
+#include <glm/geometric.hpp>
 #include <thread>
 
 namespace a3d {
@@ -592,6 +593,44 @@ TEST_CASE_FIXTURE(RiggedApp, "a script runs user actions through the commands an
   }
   CHECK_THROWS_AS(parse_script("rotate root 1 2\n", "s.txt"), ScriptError);
   CHECK_THROWS_AS(parse_script("frame twelve\n", "s.txt"), ScriptError);
+}
+
+TEST_CASE_FIXTURE(FreshApp,
+                  "the file's own rig plays its clip, and the artist skeleton follows it") {
+  REQUIRE(open_mesh(state, test::assimp_model("FBX/animation_with_skeleton.fbx")));
+  REQUIRE(use_file_rig(state));
+  const Document& document = *state.document;
+  REQUIRE(document.rig);
+  CHECK(document.rig->skeleton.joints.size() == document.mesh.file_skeleton.size());
+  REQUIRE(document.animation);
+  CHECK(document.animation->playing);
+  CHECK(log_contains(state, "the file's rig, 17 joints, 1 clips"));
+  CHECK(log_contains(state, "Armature|ArmatureAction"));
+
+  const std::vector<glm::dvec3>& rest = document.mesh.file_skeleton.positions;
+  double moved = 0.0, apart = 0.0;
+  for (int frame = 1; frame <= document.animation->clip->last_frame; ++frame) {
+    set_playback_frame(state, double(frame));
+    const std::vector<glm::dvec3> at = artist_joint_positions(state);
+    REQUIRE(at.size() == rest.size());
+    for (std::size_t j = 0; j < at.size(); ++j) {
+      moved = std::max(moved, glm::length(at[j] - rest[j]));
+      apart = std::max(apart, glm::length(at[j] - document.animation->posed_joints[j]));
+    }
+  }
+  CHECK(moved > 0.02 * document.report.bbox.diagonal());
+  CHECK(apart == 0.0);  // drawn where the rig's joints are posed
+  // At rest (editing the rest pose) it stands where the file has it.
+  state.edit_rest_pose = true;
+  CHECK(artist_joint_positions(state) == rest);
+}
+
+TEST_CASE_FIXTURE(FreshApp, "a file without bones has no rig of its own to use") {
+  REQUIRE(open_mesh(state, test::assimp_model("FBX/spider.fbx")));
+  CHECK_FALSE(use_file_rig(state));
+  REQUIRE(state.error_popup);
+  CHECK(state.error_popup->find("spider.fbx: the file has no bones") != std::string::npos);
+  CHECK_FALSE(state.document->rig);
 }
 
 }  // namespace a3d
