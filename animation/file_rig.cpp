@@ -129,6 +129,27 @@ FileRig file_rig_from_scene(const FileSkeleton& file_skeleton, std::size_t verte
     skeleton.joints.push_back({name, int(j), leaf.position + step, 0.0});
     skeleton.rest_rotations.push_back(skeleton.rest_rotations[j]);
   }
+  // Each tail right after its leaf: depth first, the order a reader gives the export's nodes
+  // back in, so that the joints read again are these.
+  std::vector<int> tail_of(n, -1), order;  // order: per joint, the one it was above
+  for (std::size_t t = n; t < skeleton.joints.size(); ++t)
+    tail_of[std::size_t(skeleton.joints[t].parent)] = int(t);
+  for (std::size_t j = 0; j < n; ++j) {
+    order.push_back(int(j));
+    if (tail_of[j] >= 0) order.push_back(tail_of[j]);
+  }
+  std::vector<int> new_index(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) new_index[std::size_t(order[k])] = int(k);
+  Skeleton sorted;
+  for (const int old : order) {
+    Joint joint = skeleton.joints[std::size_t(old)];
+    if (joint.parent >= 0) joint.parent = new_index[std::size_t(joint.parent)];
+    sorted.joints.push_back(joint);
+    sorted.rest_rotations.push_back(skeleton.rest_rotations[std::size_t(old)]);
+  }
+  skeleton = std::move(sorted);
+  for (auto& list : of_vertex)
+    for (auto& entry : list) entry.second = new_index[std::size_t(entry.second)];
 
   rig.weights.vertices.resize(vertex_count);
   for (std::size_t v = 0; v < vertex_count; ++v) {
@@ -152,10 +173,12 @@ FileRig file_rig_from_scene(const FileSkeleton& file_skeleton, std::size_t verte
   // The clips.
   std::unordered_map<std::string, std::size_t> motion_joint;
   for (std::size_t m = 0; m < motion.names.size(); ++m) motion_joint.emplace(motion.names[m], m);
-  std::vector<int> source(skeleton.joints.size(), -1);
-  for (std::size_t j = 0; j < n; ++j)
-    if (const auto found = motion_joint.find(file_skeleton.names[j]); found != motion_joint.end())
-      source[j] = int(found->second);
+  std::vector<int> source(skeleton.joints.size(), -1);  // per joint, the motion's; tails none
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (order[k] >= int(n)) continue;
+    const auto found = motion_joint.find(file_skeleton.names[std::size_t(order[k])]);
+    if (found != motion_joint.end()) source[k] = int(found->second);
+  }
   const std::vector<glm::dmat4> rest_global = motion.names.empty()
                                                   ? std::vector<glm::dmat4>{}
                                                   : globals(motion.parents, motion.rest.data());

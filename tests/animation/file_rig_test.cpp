@@ -143,9 +143,10 @@ TEST_CASE("a weighted leaf bone gets a tail, and the glTF skin's weights are the
 
 TEST_CASE("our glTF export of a file's rig reads back as the same joints, weights and motion") {
   test::ScratchDir dir;
-  for (const char* model :
-       {"FBX/animation_with_skeleton.fbx", "glTF2/simple_skin/simple_skin.gltf"}) {
-    CAPTURE(model);
+  for (const char* model : {"FBX/animation_with_skeleton.fbx", "glTF2/simple_skin/simple_skin.gltf",
+                            "X/Testwuson.X", "X/BCN_Epileptic.X"}) {
+    const std::string name = model;
+    CAPTURE(name);
     const ReadRig first = read_rig(test::assimp_model(model));
     GltfExportInput input;
     input.mesh = &first.scene.mesh;
@@ -182,23 +183,29 @@ TEST_CASE("our glTF export of a file's rig reads back as the same joints, weight
     // The clip comes back and moves the joints as it did (glTF keeps times, and the reader
     // samples at its own 30 fps, so poses are compared at equal times).
     REQUIRE(again.rig.clips.size() == first.rig.clips.size());
-    const Clip& ca = first.rig.clips[0].clip;
-    const Clip& cb = again.rig.clips[0].clip;
-    CHECK(again.rig.clips[0].name == first.rig.clips[0].name);
-    const BoundClip ba = bind_clip(ca, a), bb = bind_clip(cb, b);
-    Pose pa, pb;
-    double drift = 0.0;
-    for (int frame = ca.first_frame; frame <= ca.last_frame; frame += 3) {
-      const double seconds = double(frame - ca.first_frame) / ca.frame_rate;
-      evaluate_pose(ba, double(frame), pa);
-      evaluate_pose(bb, cb.first_frame + seconds * cb.frame_rate, pb);
-      const std::vector<glm::dvec3> ja = posed_joint_positions(a, pa),
-                                    jb = posed_joint_positions(b, pb);
-      for (std::size_t j = 0; j < ja.size(); ++j)
-        drift = std::max(drift, glm::length(ja[j] - jb[j]));
+    double most = 0.0;
+    for (std::size_t c = 0; c < first.rig.clips.size(); ++c) {
+      const Clip& ca = first.rig.clips[c].clip;
+      const Clip& cb = again.rig.clips[c].clip;
+      CAPTURE(first.rig.clips[c].name);
+      CHECK(again.rig.clips[c].name == first.rig.clips[c].name);
+      const BoundClip ba = bind_clip(ca, a), bb = bind_clip(cb, b);
+      Pose pa, pb;
+      double drift = 0.0;
+      for (int frame = ca.first_frame; frame <= ca.last_frame; frame += 3) {
+        const double seconds = double(frame - ca.first_frame) / ca.frame_rate;
+        evaluate_pose(ba, double(frame), pa);
+        evaluate_pose(bb, cb.first_frame + seconds * cb.frame_rate, pb);
+        const std::vector<glm::dvec3> ja = posed_joint_positions(a, pa),
+                                      jb = posed_joint_positions(b, pb);
+        for (std::size_t j = 0; j < ja.size(); ++j)
+          drift = std::max(drift, glm::length(ja[j] - jb[j]));
+      }
+      CHECK(drift <= 1e-3 * extent(a));
+      CHECK(std::abs(largest_travel(b, cb) - largest_travel(a, ca)) <= 1e-3 * extent(a));
+      most = std::max(most, largest_travel(b, cb));
     }
-    CHECK(drift <= 1e-3 * extent(a));
-    CHECK(largest_travel(b, cb) > 0.05 * extent(b));
+    CHECK(most > 0.05 * extent(b));  // a clip that plays (Testwuson's Wuson_Bind stands still)
   }
 }
 
