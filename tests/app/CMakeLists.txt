@@ -373,6 +373,21 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gltf_blender_deforms_man_as_we_do gltf_blender_deforms_the_elephant_sample_as_we_do
                        gltf_blender_deforms_man_turned_z_up_as_we_do
     PROPERTIES TIMEOUT 180 LABELS gltf)
+  # A file's own rig (--file-rig) exported: the validator, and Blender's bones and actions.
+  foreach(entry "Testwuson:X/Testwuson.X:46:3" "animation_with_skeleton:FBX/animation_with_skeleton.fbx:17:1")
+    string(REPLACE ":" ";" fields "${entry}")
+    list(GET fields 0 label)
+    list(GET fields 1 file)
+    list(GET fields 2 joints)
+    list(GET fields 3 clips)
+    add_test(NAME file_rig_export_passes_the_validator_and_blender_${label}
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/file_rig_check.sh" "${CMAKE_BINARY_DIR}/test-output/file-rig"
+              $<TARGET_FILE:animate3d> "${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.js"
+              "${ANIMATE3D_ASSIMP_MODELS}/${file}" ${joints} ${clips})
+    set_tests_properties(file_rig_export_passes_the_validator_and_blender_${label} PROPERTIES
+      ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}" TIMEOUT 180 LABELS gltf
+      PASS_REGULAR_EXPRESSION "file rig of ${label}: ok")
+  endforeach()
 
   # Engine templates (docs/formats.md, "Engine templates"): a conformed rig passes the
   # validator on every template (man.off), and on the other bipeds of the test data (the CGAL
