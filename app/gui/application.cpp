@@ -492,7 +492,12 @@ bool use_file_rig(AppState& state) {
   if (!state.document) return report_failure(state, "Cannot use the file's rig: no model is open");
   const LoadedMesh& mesh = state.document->mesh;
   try {
-    FileRig rig = read_file_rig(mesh.file, mesh.file_skeleton, mesh.raw.positions.size());
+    // A project's mesh is its package's copy, not a file of that name.
+    std::error_code error;
+    const std::string_view bytes = std::filesystem::is_regular_file(mesh.file, error)
+                                       ? std::string_view()
+                                       : std::string_view(state.document->file.mesh_bytes);
+    FileRig rig = read_file_rig(mesh.file, mesh.file_skeleton, mesh.raw.positions.size(), bytes);
     for (const std::string& warning : rig.warnings) state.log.warning(warning);
     const std::string counts = mesh.file.filename().string() + ": the file's rig, " +
                                std::to_string(rig.skeleton.joints.size()) + " joints, " +

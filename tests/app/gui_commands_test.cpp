@@ -1,7 +1,9 @@
 // The window's commands on AppState, without a window: what the panels and menus call.
 #include "app/gui/application.h"
+#include "app/gui/project_commands.h"
 #include "app/gui/script.h"
 #include "app/gui/viewport_tools.h"
+#include "app/project.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/skin_weights.h"
 
@@ -623,6 +625,16 @@ TEST_CASE_FIXTURE(FreshApp,
   // At rest (editing the rest pose) it stands where the file has it.
   state.edit_rest_pose = true;
   CHECK(artist_joint_positions(state) == rest);
+}
+
+TEST_CASE_FIXTURE(FreshApp, "a project's copy of a rigged file gives the file's rig too") {
+  const std::filesystem::path package = dir / "soldier.a3dproj";
+  save_project(package, project_from_mesh(test::assimp_model("X/Testwuson.X")));
+  REQUIRE(open_project(state, package));
+  REQUIRE(use_file_rig(state));
+  CHECK(state.document->rig->skeleton.joints.size() == 46);
+  REQUIRE(state.document->animation);
+  CHECK(log_contains(state, "Also in the file: clip '"));
 }
 
 TEST_CASE_FIXTURE(FreshApp, "a file without bones has no rig of its own to use") {
