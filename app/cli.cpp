@@ -140,7 +140,7 @@ std::vector<CommandLineOption> make_options() {
       {"open", "--rig", "", "", "extract the skeleton when the mesh opens", ""},
       {"open|project new", "--file-rig", "", "",
        "take the skeleton, skin weights and clips as the file has them instead of rigging (our "
-       "own glTF exports do so unasked); the first clip plays",
+       "own glTF exports do so unasked); a project keeps every clip, the window plays the first",
        ""},
       {"open", "--view", "", "front|right|top", "start from an axis view (numpad 1, 3, 7)", ""},
       {"open", "--up", "", "y|z", "the mesh's up axis (View > Up Axis)", up_default},

@@ -767,6 +767,13 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
     state.selected_joint = -1;
     state.frame_all_requested = true;
     remember_recent_file(state, file);
+    // One of our own exports brings our rig and clips back (docs/formats.md).
+    if (!state.document->mesh.file_skeleton.empty() &&
+        is_animate3d_gltf(state.document->file.mesh_bytes)) {
+      state.log.info(file.filename().string() +
+                     " was written by Animate3D: its rig and clips are taken as they are");
+      use_file_rig(state);
+    }
     return true;
   } catch (const std::runtime_error& error) {  // MeshReadError, or FileError re-reading it
     state.log.error(error.what());
@@ -1002,12 +1009,11 @@ class Launch {
     bool rig_loaded = false;
     if (opened_ && skel_ && weights_)
       rig_loaded = loaded(state, load_rig_files(state, *skel_, *weights_));
-    // --file-rig, or one of our own exports opened with no other rig asked for.
-    const bool own_export =
-        opened_ && state.document && !skel_ && !request.rig && !is_project_path(first_) &&
-        !state.document->mesh.file_skeleton.empty() && is_animate3d_gltf_file(first_);
+    // --file-rig; our own exports took theirs on opening (open_mesh).
+    const bool own_export = opened_ && !skel_ && !request.rig && state.document->rig &&
+                            is_animate3d_gltf(state.document->file.mesh_bytes);
     if (opened_ && (request.file_rig || own_export)) {
-      rig_loaded = loaded(state, use_file_rig(state));
+      rig_loaded = own_export || loaded(state, use_file_rig(state));
       // Its clip plays unless a clip is named.
       if (rig_loaded && !anim_) {
         if (request.frame) set_playback_frame(state, *request.frame);

@@ -1,9 +1,12 @@
 // The window's commands on AppState, without a window: what the panels and menus call.
+#include "app/file_rig_import.h"
+#include "app/gltf_export.h"
 #include "app/gui/application.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/script.h"
 #include "app/gui/viewport_tools.h"
 #include "app/project.h"
+#include "engine/scene_import.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/skin_weights.h"
 
@@ -635,6 +638,28 @@ TEST_CASE_FIXTURE(FreshApp, "a project's copy of a rigged file gives the file's 
   CHECK(state.document->rig->skeleton.joints.size() == 46);
   REQUIRE(state.document->animation);
   CHECK(log_contains(state, "Also in the file: clip '"));
+}
+
+TEST_CASE_FIXTURE(FreshApp, "our own export opens with our rig and clip, unasked") {
+  const std::filesystem::path fbx = test::assimp_model("FBX/animation_with_skeleton.fbx");
+  MeshWarnings warnings;
+  const ImportedScene scene = read_scene(fbx, warnings);
+  const FileRig rig = read_file_rig(fbx, scene.skeleton, scene.mesh.positions.size());
+  GltfExportInput input;
+  input.mesh = &scene.mesh;
+  input.skeleton = &rig.skeleton;
+  input.weights = &rig.weights;
+  input.clips.push_back({rig.clips[0].name, &rig.clips[0].clip});
+  export_gltf(dir / "ours.glb", input);
+  REQUIRE(open_mesh(state, dir / "ours.glb"));
+  REQUIRE(state.document->rig);
+  CHECK(state.document->rig->skeleton.joints.size() == rig.skeleton.joints.size());
+  REQUIRE(state.document->animation);
+  CHECK(state.document->animation->playing);
+  CHECK(log_contains(state, "ours.glb was written by Animate3D"));
+  // Another tool's file opens unrigged until asked.
+  REQUIRE(open_mesh(state, fbx));
+  CHECK_FALSE(state.document->rig);
 }
 
 TEST_CASE_FIXTURE(FreshApp, "a file without bones has no rig of its own to use") {
