@@ -9,7 +9,10 @@
 
 #include <doctest/doctest.h>
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <glm/gtc/quaternion.hpp>
 #include <iterator>
 #include <string>
 
@@ -358,6 +361,40 @@ TEST_CASE("missing files and unknown extensions are refused by name") {
   const std::vector<std::string>& all = mesh_file_extensions();
   CHECK(std::find(all.begin(), all.end(), ".zae") != all.end());
   CHECK(std::find(all.begin(), all.end(), ".off") != all.end());
+}
+
+TEST_CASE("a skinned file's skin and bind frames cross from the reader whole") {
+  MeshWarnings warnings;
+  for (const char* model : {"FBX/animation_with_skeleton.fbx", "X/BCN_Epileptic.X"}) {
+    CAPTURE(std::string(model));
+    const ImportedScene scene = read_scene(assimp_model(model), warnings);
+    const FileSkeleton& skeleton = scene.skeleton;
+    REQUIRE(skeleton.rotations.size() == skeleton.size());
+    for (const glm::dquat& q : skeleton.rotations) CHECK(std::abs(glm::length(q) - 1.0) <= 1e-9);
+    // Every vertex weighted, by vertex, on the skeleton's joints, summing to 1.
+    std::vector<double> total(scene.mesh.positions.size(), 0.0);
+    std::uint32_t previous = 0;
+    for (const FileBoneWeight& w : skeleton.weights) {
+      CHECK(w.vertex >= previous);
+      previous = w.vertex;
+      REQUIRE(w.vertex < total.size());
+      CHECK(w.joint >= 0);
+      CHECK(std::size_t(w.joint) < skeleton.size());
+      total[w.vertex] += w.weight;
+    }
+    for (const double sum : total) CHECK(std::abs(sum - 1.0) <= 1e-5);
+    // The same read in this process, without the pipe.
+    const std::string bytes = read_bytes(assimp_model(model));
+    const ImportedScene here = parse_scene_in_process(bytes, assimp_model(model), warnings);
+    REQUIRE(here.skeleton.weights.size() == skeleton.weights.size());
+    CHECK(std::equal(here.skeleton.weights.begin(), here.skeleton.weights.end(),
+                     skeleton.weights.begin(),
+                     [](const FileBoneWeight& a, const FileBoneWeight& b) {
+                       return a.vertex == b.vertex && a.joint == b.joint && a.weight == b.weight;
+                     }));
+  }
+  // No bones, no skin.
+  CHECK(read_scene(assimp_model("FBX/spider.fbx"), warnings).skeleton.weights.empty());
 }
 
 }  // namespace a3d
