@@ -856,13 +856,13 @@ bool get_skin(Reader& in, FileSkeleton& skeleton, std::size_t vertices) {
   if (!in.get_vector(skeleton.rotations) || !in.get_vector(skeleton.weights) ||
       skeleton.rotations.size() != skeleton.names.size())
     return false;
-  std::uint64_t previous = 0;
-  for (const FileBoneWeight& w : skeleton.weights)  // by vertex, on joints, in (0, 1]
+  std::uint32_t previous = 0;
+  for (const FileBoneWeight& w : skeleton.weights) {  // by vertex, on joints, in (0, 1]
     if (w.vertex < previous || w.vertex >= vertices || w.joint < 0 ||
         std::size_t(w.joint) >= skeleton.names.size() || !(w.weight > 0.0f && w.weight <= 1.0f))
       return false;
-    else
-      previous = w.vertex;
+    previous = w.vertex;
+  }
   return true;
 }
 
