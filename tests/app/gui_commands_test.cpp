@@ -1,7 +1,12 @@
 // The window's commands on AppState, without a window: what the panels and menus call.
+#include "app/file_rig_import.h"
+#include "app/gltf_export.h"
 #include "app/gui/application.h"
+#include "app/gui/project_commands.h"
 #include "app/gui/script.h"
 #include "app/gui/viewport_tools.h"
+#include "app/project.h"
+#include "engine/scene_import.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/skin_weights.h"
 
@@ -10,6 +15,7 @@
 #include <doctest/doctest.h>
 #include <algorithm>
 #include <chrono>
+#include <glm/geometric.hpp>
 #include <thread>
 
 namespace a3d {
@@ -592,6 +598,76 @@ TEST_CASE_FIXTURE(RiggedApp, "a script runs user actions through the commands an
   }
   CHECK_THROWS_AS(parse_script("rotate root 1 2\n", "s.txt"), ScriptError);
   CHECK_THROWS_AS(parse_script("frame twelve\n", "s.txt"), ScriptError);
+}
+
+TEST_CASE_FIXTURE(FreshApp,
+                  "the file's own rig plays its clip, and the artist skeleton follows it") {
+  REQUIRE(open_mesh(state, test::assimp_model("FBX/animation_with_skeleton.fbx")));
+  REQUIRE(use_file_rig(state));
+  const Document& document = *state.document;
+  REQUIRE(document.rig);
+  CHECK(document.rig->skeleton.joints.size() == document.mesh.file_skeleton.size());
+  REQUIRE(document.animation);
+  CHECK(document.animation->playing);
+  CHECK(log_contains(state, "the file's rig, 17 joints, 1 clips"));
+  CHECK(log_contains(state, "Armature|ArmatureAction"));
+
+  const std::vector<glm::dvec3>& rest = document.mesh.file_skeleton.positions;
+  double moved = 0.0, apart = 0.0;
+  for (int frame = 1; frame <= document.animation->clip->last_frame; ++frame) {
+    set_playback_frame(state, double(frame));
+    const std::vector<glm::dvec3> at = artist_joint_positions(state);
+    REQUIRE(at.size() == rest.size());
+    for (std::size_t j = 0; j < at.size(); ++j) {
+      moved = std::max(moved, glm::length(at[j] - rest[j]));
+      apart = std::max(apart, glm::length(at[j] - document.animation->posed_joints[j]));
+    }
+  }
+  CHECK(moved > 0.02 * document.report.bbox.diagonal());
+  CHECK(apart == 0.0);  // drawn where the rig's joints are posed
+  // At rest (editing the rest pose) it stands where the file has it.
+  state.edit_rest_pose = true;
+  CHECK(artist_joint_positions(state) == rest);
+}
+
+TEST_CASE_FIXTURE(FreshApp, "a project's copy of a rigged file gives the file's rig too") {
+  const std::filesystem::path package = dir / "soldier.a3dproj";
+  save_project(package, project_from_mesh(test::assimp_model("X/Testwuson.X")));
+  REQUIRE(open_project(state, package));
+  REQUIRE(use_file_rig(state));
+  CHECK(state.document->rig->skeleton.joints.size() == 46);
+  REQUIRE(state.document->animation);
+  CHECK(log_contains(state, "Also in the file: clip '"));
+}
+
+TEST_CASE_FIXTURE(FreshApp, "our own export opens with our rig and clip, unasked") {
+  const std::filesystem::path fbx = test::assimp_model("FBX/animation_with_skeleton.fbx");
+  MeshWarnings warnings;
+  const ImportedScene scene = read_scene(fbx, warnings);
+  const FileRig rig = read_file_rig(fbx, scene.skeleton, scene.mesh.positions.size());
+  GltfExportInput input;
+  input.mesh = &scene.mesh;
+  input.skeleton = &rig.skeleton;
+  input.weights = &rig.weights;
+  input.clips.push_back({rig.clips[0].name, &rig.clips[0].clip});
+  export_gltf(dir / "ours.glb", input);
+  REQUIRE(open_mesh(state, dir / "ours.glb"));
+  REQUIRE(state.document->rig);
+  CHECK(state.document->rig->skeleton.joints.size() == rig.skeleton.joints.size());
+  REQUIRE(state.document->animation);
+  CHECK(state.document->animation->playing);
+  CHECK(log_contains(state, "ours.glb was written by Animate3D"));
+  // Another tool's file opens unrigged until asked.
+  REQUIRE(open_mesh(state, fbx));
+  CHECK_FALSE(state.document->rig);
+}
+
+TEST_CASE_FIXTURE(FreshApp, "a file without bones has no rig of its own to use") {
+  REQUIRE(open_mesh(state, test::assimp_model("FBX/spider.fbx")));
+  CHECK_FALSE(use_file_rig(state));
+  REQUIRE(state.error_popup);
+  CHECK(state.error_popup->find("spider.fbx: the file has no bones") != std::string::npos);
+  CHECK_FALSE(state.document->rig);
 }
 
 }  // namespace a3d
