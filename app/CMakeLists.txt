@@ -33,6 +33,7 @@ if(ANIMATE3D_GUI)
     gui/application.cpp
     gui/edit_commands.cpp
     gui/document_history.cpp
+    gui/clip_list.cpp
     gui/frame_pacing.cpp
     gui/script.cpp
     gui/viewport_tools.cpp

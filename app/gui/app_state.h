@@ -57,6 +57,14 @@ struct Animation {
   PoseEdits pose_edits;  // at `frame`, over the clip; dropped when the frame changes
 };
 
+// One of the document's named clips (idle, walk, punch). The active one plays as
+// Document::animation, whose `clip` is this one's `clip` (the same object).
+struct DocumentClip {
+  std::string name;            // unique in the document; the glTF animation's and the package's
+  std::shared_ptr<Clip> clip;  // edited in place through the document's history
+  std::filesystem::path file;  // where it was read from; empty for one made here
+};
+
 // The open mesh's parts as the rig sees them (after clean-up, numbered as `animate3d info
 // --json` lists them), their roles under the rule they were found with, and where they lie in
 // the file's triangles and the viewport's faces.
@@ -78,7 +86,9 @@ struct Document {
   std::optional<RigResult> rig;    // the last completed rig of this mesh
   RigParams rig_params;            // what it was made with
   std::filesystem::path rig_file;  // the .skel it was read from; empty when the pipeline made it
-  std::optional<Animation> animation;
+  std::optional<Animation> animation;  // the active clip playing; none with no clip
+  std::vector<DocumentClip> clips;     // all of them, in the Timeline's order (app/gui/clip_list.h)
+  int active_clip = -1;                // which one `animation` plays; -1 without one
   // Graphs shown beside the skeleton for comparison (a Reeb graph, another tool's skeleton).
   struct OverlayGraph {
     std::filesystem::path file;
@@ -212,6 +222,7 @@ struct AppState {
     std::string error;
     std::string plan_mismatch;  // the motion's body plan is not the rig's: asked before applying
     bool force = false;         // the user said apply anyway
+    bool asking = false;        // Apply met a clip with keys: new clip, replace it, or cancel?
   } motion_import;
   // The joints' labels as last computed (for rig_revision), and the naming the panel offers.
   struct {

@@ -1,6 +1,7 @@
 #include "app/gui/application.h"
 
 #include "animation/clip_io.h"
+#include "app/gui/clip_list.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
 #include "app/gui/parts_panel.h"
@@ -472,20 +473,12 @@ bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name)
                                      ": there is no skeleton to move (rig the model, or open it "
                                      "with --skel and --weights)");
   }
-  Document& document = *state.document;
+  // Added beside the clips there are, never over one: loading replaces no one's work.
   auto shared = std::make_shared<Clip>(std::move(clip));
-  Animation animation;
-  if (document.animation) {
-    animation.method = document.animation->method;
-    // Counting on from the last clip, so the viewport sees the new one's pose as new.
-    animation.pose_revision = document.animation->pose_revision + 1;
-  }
-  animation.file = name;
-  animation.clip = shared;
-  animation.frame = shared->first_frame;
-  document.animation = std::move(animation);
-  document.history.clear();  // its key edits were of the clip this one replaces
-  rebind_animation(state);
+  if (!add_clip(state, {name.stem().string(), shared, name},
+                "Open clip " + name.filename().string()))
+    return false;
+  set_playing(state, true);
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", shared->frame_rate);
   state.log.info(name.filename().string() + ": " + std::to_string(shared->tracks.size()) +

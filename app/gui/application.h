@@ -66,8 +66,9 @@ bool load_rig_files(AppState& state, const std::filesystem::path& skel,
 // logged and shown, and the previous rig stays. Returns whether it was installed.
 bool install_rig(AppState& state, Skeleton skeleton, SkinWeights weights,
                  const std::filesystem::path& source);
-// Binds a clip to the rig and plays it from its first frame; `name` is its file (or a name
-// inside a project). Needs a rig. Returns whether it was installed.
+// Adds a clip to the document's clips (app/gui/clip_list.h; named after `name`'s stem, made
+// unique), makes it active and plays it from its first frame: one undoable step that replaces
+// no clip. `name` is its file. Needs a rig. Returns whether it was installed.
 bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name);
 // Reads an .a3d clip, binds it to the rig's skeleton (joints it lacks are logged as warnings)
 // and plays it from its first frame. Needs a rig; failures are logged and shown like a bad mesh.

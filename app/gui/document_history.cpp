@@ -2,6 +2,8 @@
 
 #include "app/gui/app_state.h"
 
+#include <algorithm>
+
 namespace a3d {
 namespace {
 
@@ -91,17 +93,75 @@ class RigChange : public DocumentCommand {
     document.rig->weights_report = snapshot.weights_report;
     document.skeleton_serial = snapshot.serial;
     document.weights_exact = snapshot.weights_exact;
-    if (document.animation) {
-      if (snapshot.clip) *document.animation->clip = *snapshot.clip;
+    if (snapshot.clips.size() == document.clips.size())
+      for (std::size_t c = 0; c < document.clips.size(); ++c)
+        *document.clips[c].clip = snapshot.clips[c];
+    if (document.animation)
       document.animation->pose_edits.clear();  // indexed by joint, which the edit renumbered
-    }
   }
   std::string name_;
   RigSnapshot before_, after_;
   int selected_before_, selected_after_;
 };
 
+class ClipListChange : public DocumentCommand {
+ public:
+  ClipListChange(std::string name, ClipListSnapshot before, ClipListSnapshot after)
+      : name_(std::move(name)), before_(std::move(before)), after_(std::move(after)) {}
+  std::string name() const override { return name_; }
+  void redo(Document& document, int&) override { restore(document, after_); }
+  void undo(Document& document, int&) override { restore(document, before_); }
+
+ private:
+  static void restore(Document& document, const ClipListSnapshot& snapshot) {
+    // New objects, not the ones the snapshot was taken of: Animation::clip and the bound
+    // tracks are set again from them.
+    document.clips.clear();
+    for (const ClipListSnapshot::Entry& entry : snapshot.clips)
+      document.clips.push_back({entry.name, std::make_shared<Clip>(entry.clip), entry.file});
+    document.active_clip = -1;
+    make_clip_active(document, snapshot.active, snapshot.frame);
+  }
+  std::string name_;
+  ClipListSnapshot before_, after_;
+};
+
 }  // namespace
+
+ClipListSnapshot snapshot_clip_list(const Document& document) {
+  ClipListSnapshot snapshot;
+  for (const DocumentClip& clip : document.clips)
+    snapshot.clips.push_back({clip.name, *clip.clip, clip.file});
+  snapshot.active = document.active_clip;
+  if (document.animation) snapshot.frame = document.animation->frame;
+  return snapshot;
+}
+
+void make_clip_active(Document& document, int index, double frame) {
+  std::optional<Animation> before = std::move(document.animation);
+  document.animation.reset();
+  document.active_clip = index >= 0 && index < int(document.clips.size()) ? index : -1;
+  if (document.active_clip < 0) return;
+  const DocumentClip& active = document.clips[std::size_t(index)];
+  Animation animation;
+  if (before) {
+    animation.method = before->method;
+    animation.loop = before->loop;
+    // Counting on from the last clip, so the viewport sees the new one's pose as new.
+    animation.pose_revision = before->pose_revision + 1;
+  }
+  animation.file = active.file;
+  animation.clip = active.clip;
+  animation.frame = std::clamp(frame, double(active.clip->first_frame),
+                               double(std::max(active.clip->first_frame, active.clip->last_frame)));
+  animation.playing = false;
+  document.animation = std::move(animation);
+}
+
+std::unique_ptr<DocumentCommand> make_clip_list_change(std::string name, ClipListSnapshot before,
+                                                       ClipListSnapshot after) {
+  return std::make_unique<ClipListChange>(std::move(name), std::move(before), std::move(after));
+}
 
 std::unique_ptr<DocumentCommand> make_clip_change(std::unique_ptr<ClipCommand> command,
                                                   PoseEdits pose_before, PoseEdits pose_after) {

@@ -1,12 +1,16 @@
-// The document's one undo history: key edits (the clip's own ClipCommands), pose edits and
-// rig edits (snapshots of skeleton, weights and the clip's tracks), in the order they were
-// made. Commands change the Document only; the caller re-poses and redraws after each step.
+// The document's one undo history: key edits (the clip's own ClipCommands), pose edits, rig
+// edits (snapshots of skeleton, weights and the clips' tracks) and clip-list edits (snapshots
+// of the named clips: added, imported, replaced, renamed, duplicated, deleted, switched), in
+// the order they were made. Key edits act on the active clip: switching is an edit too, so
+// undoing goes back through the switch before it reaches an edit of the clip before. Commands
+// change the Document only; the caller re-poses and redraws after each step.
 #pragma once
 
 #include "animation/clip_edit.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,8 +44,24 @@ struct RigSnapshot {
   SkinWeightsReport weights_report;
   int serial = 0;             // Document::skeleton_serial of this version
   bool weights_exact = true;  // false: carried over from the skeleton before, to be recomputed
-  std::optional<Clip> clip;   // the clip's tracks follow joint names
+  std::vector<Clip> clips;    // every clip's, in the document's order: tracks follow joint names
 };
+
+// The document's clips as a clip-list edit records them, bit for bit.
+struct ClipListSnapshot {
+  struct Entry {
+    std::string name;
+    Clip clip;
+    std::filesystem::path file;
+  };
+  std::vector<Entry> clips;
+  int active = -1;
+  double frame = 1.0;  // the active clip's current frame
+};
+ClipListSnapshot snapshot_clip_list(const Document& document);
+// Makes clip `index` the one Document::animation plays (-1: none), keeping the playback
+// settings; at `frame`, clamped to its range. The caller binds it again (rebind_animation).
+void make_clip_active(Document& document, int index, double frame);
 
 // A clip edit through one of clip_edit.h's commands, with the pose edits it consumed.
 std::unique_ptr<DocumentCommand> make_clip_change(std::unique_ptr<ClipCommand> command,
@@ -49,6 +69,8 @@ std::unique_ptr<DocumentCommand> make_clip_change(std::unique_ptr<ClipCommand> c
 // Pose edits at `frame`.
 std::unique_ptr<DocumentCommand> make_pose_change(std::string name, double frame, PoseEdits before,
                                                   PoseEdits after);
+std::unique_ptr<DocumentCommand> make_clip_list_change(std::string name, ClipListSnapshot before,
+                                                       ClipListSnapshot after);
 std::unique_ptr<DocumentCommand> make_rig_change(std::string name, RigSnapshot before,
                                                  RigSnapshot after, int selected_before,
                                                  int selected_after);

@@ -2,6 +2,8 @@
 // the weights worker that follows rig edits.
 #include "app/gui/application.h"
 
+#include "app/gui/clip_list.h"
+
 #include "skeleton/fingers.h"
 #include "skeleton/skeleton_edit.h"
 
@@ -75,7 +77,7 @@ RigSnapshot snapshot_rig(const Document& document) {
   snapshot.weights_report = document.rig->weights_report;
   snapshot.serial = document.skeleton_serial;
   snapshot.weights_exact = document.weights_exact;
-  if (document.animation) snapshot.clip = *document.animation->clip;
+  for (const DocumentClip& clip : document.clips) snapshot.clips.push_back(*clip.clip);
   return snapshot;
 }
 
@@ -98,10 +100,11 @@ bool apply_skeleton_edit(AppState& state, const std::string& name, const std::st
     document.skeleton_serial = ++document.last_skeleton_serial;
   }
   document.rig->skeleton = edit.skeleton;
-  if (document.animation) {
-    if (fix_clip) fix_clip(*document.animation->clip);
+  // Every clip's tracks follow the joints they name, not only the one playing.
+  if (fix_clip)
+    for (DocumentClip& clip : document.clips) fix_clip(*clip.clip);
+  if (document.animation)
     document.animation->pose_edits.clear();  // indexed by joint, which the edit may renumber
-  }
   state.selected_joint = edit.focus;
   document.history.push(make_rig_change(name, std::move(before), snapshot_rig(document),
                                         selected_before, state.selected_joint));
@@ -115,13 +118,9 @@ bool apply_skeleton_edit(AppState& state, const std::string& name, const std::st
 Animation& ensure_animation(AppState& state) {
   Document& document = *state.document;
   if (!document.animation) {
-    Animation animation;
-    animation.clip = std::make_shared<Clip>();
-    animation.frame = animation.clip->first_frame;
-    animation.playing = false;
-    document.animation = std::move(animation);
+    // A step of its own: the keys that follow go into it, and undoing past them removes it.
+    add_clip(state, {"clip", std::make_shared<Clip>(), {}}, "New clip");
     state.log.info("New clip: 24 fps, frames 1-48");
-    rebind_animation(state);
   }
   return *document.animation;
 }

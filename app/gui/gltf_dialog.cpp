@@ -22,7 +22,7 @@ void open_gltf_dialog(AppState& state) {
                                      ? std::filesystem::absolute(document.mesh.file)
                                      : document.file.project;
   session.path = beside.replace_extension(".glb").string();
-  session.include_clip = document.animation.has_value();
+  session.include_clip = !document.clips.empty();
   // As the view stands it: a Z-up figure is turned so it stands in glTF's Y-up too.
   session.z_up = document.up_axis.axis == UpAxis::kZ;
 }
@@ -54,12 +54,9 @@ bool export_document_gltf(AppState& state, const std::filesystem::path& file, bo
   if (rigged) {
     input.skeleton = &document.rig->skeleton;
     input.weights = &document.rig->weights;
-    if (include_clip && document.animation) {
-      const std::string name = document.animation->file.empty()
-                                   ? std::string("clip")
-                                   : document.animation->file.stem().string();
-      input.clips.push_back({name, document.animation->clip.get()});
-    }
+    if (include_clip)  // every clip, each an animation named as the Timeline lists it
+      for (const DocumentClip& clip : document.clips)
+        input.clips.push_back({clip.name, clip.clip.get()});
   }
   const Stopwatch watch;
   try {
@@ -92,18 +89,19 @@ void draw_gltf_dialog(AppState& state) {
   ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Export glTF", nullptr, ImGuiWindowFlags_NoResize)) return;
   const bool rigged = state.document && state.document->rig;
-  const bool has_clip = rigged && state.document->animation;
+  const bool has_clip = rigged && !state.document->clips.empty();
   ImGui::SetNextItemWidth(420.0f);
   ImGui::InputText("File (.glb or .gltf)", &session.path);
   ImGui::TextDisabled(rigged ? "The mesh with normals, its skin (one node per joint) and:"
                              : "The mesh with normals (no rig to export yet).");
   ImGui::BeginDisabled(!has_clip);
-  std::string clip_label = "Clip";
+  std::string clip_label = "Clips";
   if (has_clip) {
-    const Animation& animation = *state.document->animation;
-    clip_label = (animation.file.empty() ? std::string("clip") : animation.file.stem().string()) +
-                 " (frames " + std::to_string(animation.clip->first_frame) + "-" +
-                 std::to_string(animation.clip->last_frame) + ")";
+    const std::vector<DocumentClip>& clips = state.document->clips;
+    clip_label = clips.size() == 1 ? "The clip " : std::to_string(clips.size()) + " clips: ";
+    for (std::size_t c = 0; c < clips.size(); ++c)
+      clip_label += (c ? ", " : "") + clips[c].name + " (" +
+                    std::to_string(clips[c].clip->frame_count()) + " frames)";
   }
   bool include = has_clip && session.include_clip;
   if (ImGui::Checkbox(clip_label.c_str(), &include)) session.include_clip = include;

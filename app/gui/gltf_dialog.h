@@ -12,12 +12,13 @@
 
 namespace a3d {
 
-// Fills the form: <name>.glb beside the project or mesh, the clip included when there is one.
+// Fills the form: <name>.glb beside the project or mesh, the clips included when there are any.
 void open_gltf_dialog(AppState& state);
 
 // Writes the open document to `file` (.glb or .gltf): the mesh, the rig when there is one with
-// weights that fit, and the clip when `include_clip`; `z_up` turns a Z-up mesh into glTF's
-// Y-up. Reports to the log and state.gltf_export (result or error); returns whether it wrote.
+// weights that fit, and every clip of the document when `include_clip`; `z_up` turns a Z-up
+// mesh into glTF's Y-up. Reports to the log and state.gltf_export (result or error); returns
+// whether it wrote.
 bool export_document_gltf(AppState& state, const std::filesystem::path& file, bool include_clip,
                           bool z_up);
 

@@ -1,6 +1,7 @@
 #include "app/gui/motion_import.h"
 
 #include "app/gui/application.h"
+#include "app/gui/clip_list.h"
 
 #include <imgui.h>
 #include <algorithm>
@@ -79,6 +80,7 @@ bool open_motion_import(AppState& state, const std::filesystem::path& file) {
   import.motion = std::move(motion);
   import.overrides.clear();
   import.force = false;
+  import.asking = false;
   if (!remake_preview(state))
     return fail(state, "Cannot put " + file.filename().string() + " on this rig: " + import.error);
   import.dialog_open = true;
@@ -127,17 +129,41 @@ import.overrides.push_back({ours, source >= 0 ? import.motion->joints[std::size_
 remake_preview(state);
 }  // namespace a3d
 
-bool apply_motion_import(AppState& state) {
+bool apply_motion_import(AppState& state, MotionTarget target) {
   auto& import = state.motion_import;
   if (!import.plan_mismatch.empty()) return fail(state, "Not applied: " + import.plan_mismatch);
   if (!import.preview || !state.document || !state.document->rig)
     return fail(state,
                 "Nothing to import: " + (import.error.empty() ? "no motion read" : import.error));
+  Document& document = *state.document;
+  const bool has_keys = document.animation && document.animation->clip->key_count() > 0;
+  if (target == MotionTarget::kAsk) {
+    if (has_keys) {
+      import.asking = true;
+      state.log.info("Apply " + import.file.filename().string() + ": the clip '" +
+                     document.clips[std::size_t(document.active_clip)].name + "' has " +
+                     std::to_string(document.animation->clip->key_count()) +
+                     " keys; add the motion as a new clip, replace the clip, or cancel?");
+      return true;
+    }
+    // Nothing to lose: over an empty clip, else as the first.
+    target = document.animation ? MotionTarget::kReplace : MotionTarget::kNewClip;
+  }
+  import.asking = false;
   for (const std::string& warning : undriven_warnings(*import.preview))
     state.log.warning(import.file.filename().string() + ": " + warning);
-  std::filesystem::path name = import.file;
-  name.replace_extension(".a3d");
-  if (!install_clip(state, import.preview->clip, name)) return false;
+  const std::string file_name = import.file.filename().string();
+  if (target == MotionTarget::kReplace && document.animation) {
+    const std::string replaced = document.clips[std::size_t(document.active_clip)].name;
+    if (!replace_active_clip(state, import.preview->clip, import.file,
+                             "Replace clip " + replaced + " with " + file_name))
+      return false;
+  } else if (!add_clip(state,
+                       {import.file.stem().string(), std::make_shared<Clip>(import.preview->clip),
+                        import.file},
+                       "Import " + file_name + " as a new clip")) {
+    return false;
+  }
   set_playback_frame(state, import.preview->clip.first_frame);
   set_playing(state, true);
   char text[160];
@@ -147,6 +173,13 @@ bool apply_motion_import(AppState& state) {
   state.log.info(text);
   import.dialog_open = false;
   return true;
+}
+
+void cancel_motion_choice(AppState& state) {
+  if (!state.motion_import.asking) return;
+  state.motion_import.asking = false;
+  state.log.info("Not applied: " + state.motion_import.file.filename().string() +
+                 "; the clip stays as it was");
 }
 
 void draw_motion_import_dialog(AppState& state) {
@@ -202,7 +235,7 @@ void draw_motion_import_dialog(AppState& state) {
   if (ImGui::BeginTable(
           "mapping", 3,
           ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV,
-          ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.4f))) {
+          ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * (import.asking ? 2.4f : 1.4f)))) {
     ImGui::TableSetupColumn("Our joint");
     ImGui::TableSetupColumn("What it is");
     ImGui::TableSetupColumn("Follows");
@@ -239,13 +272,31 @@ void draw_motion_import_dialog(AppState& state) {
     ImGui::EndTable();
     if (change_joint >= 0) choose_motion_source(state, change_joint, change_source);
   }
-  if (ImGui::Button("Apply", ImVec2(100, 0))) {
-    if (apply_motion_import(state)) ImGui::CloseCurrentPopup();
-  }
-  ImGui::SameLine();
-  if (ImGui::Button("Cancel", ImVec2(100, 0))) {
-    import.dialog_open = false;
-    ImGui::CloseCurrentPopup();
+  if (import.asking && state.document->animation) {
+    const Document& document = *state.document;
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f),
+                       "The clip '%s' has %zu keys. Put the motion into a new clip, or replace "
+                       "its keys?",
+                       document.clips[std::size_t(document.active_clip)].name.c_str(),
+                       document.animation->clip->key_count());
+    if (ImGui::Button("Add as new clip", ImVec2(150, 0))) {
+      if (apply_motion_import(state, MotionTarget::kNewClip)) ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Replace current clip", ImVec2(170, 0))) {
+      if (apply_motion_import(state, MotionTarget::kReplace)) ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel", ImVec2(100, 0))) cancel_motion_choice(state);
+  } else {
+    if (ImGui::Button("Apply", ImVec2(100, 0))) {
+      if (apply_motion_import(state) && !import.dialog_open) ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel", ImVec2(100, 0))) {
+      import.dialog_open = false;
+      ImGui::CloseCurrentPopup();
+    }
   }
   ImGui::EndPopup();
 }

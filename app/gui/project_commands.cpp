@@ -1,5 +1,6 @@
 #include "app/gui/project_commands.h"
 
+#include "app/gui/clip_list.h"
 #include "app/gui/motion_import.h"
 
 #include "animation/clip_io.h"
@@ -110,13 +111,14 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
     }
   }
   if (!project.clips.empty()) {
-    ProjectClip& first = project.clips.front();
-    if (state.document->rig) {
-      install_clip(state, std::move(first.clip), package / (first.name + ".a3d"));
+    std::vector<std::string> names;
+    for (const ProjectClip& clip : project.clips) names.push_back(clip.name);
+    if (set_document_clips(state, std::move(project.clips), package)) {
       set_skinning_method(state, project.render.dual_quaternion ? SkinningMethod::kDualQuaternion
                                                                 : SkinningMethod::kLinear);
     } else {
-      problems.push_back("the clip '" + first.name + "' has no rig to move; it is left out");
+      for (const std::string& name : names)
+        problems.push_back("the clip '" + name + "' has no rig to move; it is left out");
     }
   }
   mark_document_saved(state);
@@ -213,8 +215,7 @@ Project project_of_document(const AppState& state) {
     project.skeleton = document.rig->skeleton;
     if (!document.rig->weights.vertices.empty()) project.weights = document.rig->weights;
   }
-  if (document.animation)
-    project.clips.push_back({document.animation->file.stem().string(), *document.animation->clip});
+  project.clips = document_project_clips(document);
   project.render = document.file.render;
   project.camera = state.camera.pose();
   project.up_axis = document.up_axis.axis;
@@ -270,11 +271,11 @@ std::string document_fingerprint(const Document& document) {
   } else {
     print.add("no rig");
   }
-  if (document.animation) {
-    print.add(document.animation->file.stem().string());
-    print.add(format_clip(*document.animation->clip, ClipFileKind::kKeyFrames));
-  } else {
-    print.add("no clip");
+  // Every clip, by name and keys: any of them changed is an unsaved change.
+  print.add(std::to_string(document.clips.size()) + " clips");
+  for (const DocumentClip& clip : document.clips) {
+    print.add(clip.name);
+    print.add(format_clip(*clip.clip, ClipFileKind::kKeyFrames));
   }
   const RenderSettings& r = document.file.render;
   char render[256];

@@ -170,10 +170,16 @@ TEST_CASE_FIXTURE(ProjectApp, "an edit marks the document unsaved and saving cle
   REQUIRE(save_document_as(state, dir / "edited.a3dproj"));
   CHECK_FALSE(has_unsaved_changes(state));
   CHECK(window_title(state) == "Animate3D - edited.a3dproj");
-  // A new clip is a change too.
+  // A clip loaded is added beside the others, replacing none: a change, and undone, none.
+  const std::size_t clips = state.document->clips.size();
   REQUIRE(load_animation(state, sample_asset("elephant.a3d")));
+  CHECK(state.document->clips.size() == clips + 1);
   update_fingerprint(state, std::chrono::steady_clock::now(), true);
-  CHECK_FALSE(has_unsaved_changes(state));  // the same clip again: nothing to save
+  CHECK(has_unsaved_changes(state));
+  REQUIRE(undo(state));
+  CHECK(state.document->clips.size() == clips);
+  update_fingerprint(state, std::chrono::steady_clock::now(), true);
+  CHECK_FALSE(has_unsaved_changes(state));
   state.camera.set_pose(pose);
   REQUIRE(save_document(state));
   CHECK(log_contains(state, "Saved "));
