@@ -77,6 +77,11 @@ std::vector<CommandLineCommand> make_commands() {
       {"anim export-bvh", "anim export-bvh CLIP.a3d --skel S -o OUT.bvh",
        "the skeleton posed by the clip as BVH motion capture, one frame per clip frame "
        "(docs/formats.md, \"BVH\")"},
+      {"anim list", "anim list PROJECT.a3dproj [--json]",
+       "the project's clips, in order: name, frames and frame rate ({\"clips\": [{\"name\", "
+       "\"frames\", \"rate\"}]})"},
+      {"anim extract", "anim extract PROJECT.a3dproj --clip NAME -o CLIP.a3d",
+       "write one of the project's clips out as an Animate3D2 clip"},
       {"export", "export PROJECT_OR_MESH -o OUT.glb|OUT.gltf [options]",
        "write glTF 2.0 for Blender and game engines: the mesh with normals, its skin (one node "
        "per joint under \"Armature\") and every clip as an animation named after its file"},
@@ -240,8 +245,10 @@ std::vector<CommandLineOption> make_options() {
       {"pose", "--frame", "", "F", "the clip's frame (fractions allowed); with --anim", ""},
       // anim
       {"anim info", "--skel", "", "S", "also list the clip's joints this skeleton lacks", ""},
-      {"anim info|anim joints", "--json", "", "", "print it as JSON", ""},
-      {"anim bake|anim reduce", "-o", "--out", "OUT.a3d", "the clip to write", ""},
+      {"anim info|anim joints|anim list", "--json", "", "", "print it as JSON", ""},
+      {"anim bake|anim reduce|anim extract", "-o", "--out", "OUT.a3d", "the clip to write", ""},
+      {"anim extract", "--clip", "", "NAME", "which clip, by its name as `anim list` prints it",
+       ""},
       {"anim reduce", "--tolerance", "", "T", "how far the reduced clip may stray", ""},
       {"anim joints|anim export-bvh", "--skel", "", "S", "the skeleton the clip moves", ""},
       {"anim joints", "--frame", "", "F", "the frame (fractions allowed)", ""},
@@ -266,8 +273,16 @@ std::vector<CommandLineOption> make_options() {
       {"export", "--flip-sides", "", "",
        "with --names or --template: swap left and right where the facing came out backwards", ""},
       // retarget
-      {"retarget", "-o", "--out", "CLIP.a3d", "the clip to write", ""},
-      {"retarget", "--skel", "", "S", "the skeleton the motion goes onto", ""},
+      {"retarget", "-o", "--out", "CLIP.a3d|PROJECT.a3dproj",
+       "the clip to write, or the project to write it into (as the clip named after the motion's "
+       "file, or --as-new-clip); an existing clip with keys is refused without --force",
+       ""},
+      {"retarget", "--skel", "", "S",
+       "the skeleton the motion goes onto (into a project: the project's, unless given)", ""},
+      {"retarget", "--as-new-clip", "", "NAME",
+       "with -o PROJECT.a3dproj: add the motion as a new clip NAME (a name the project has is "
+       "refused)",
+       ""},
       {"retarget", "--map", "", "FILE", "overrides, one OUR_JOINT CAPTURE_JOINT (or -) a line", ""},
       {"retarget", "--mesh", "", "MESH", "which way the skeleton stands: as this mesh does",
        "guessed from the skeleton"},
@@ -281,8 +296,8 @@ std::vector<CommandLineOption> make_options() {
        "animations",
        "the first"},
       {"retarget", "--force", "", "",
-       "retarget even where the motion's body plan differs from the skeleton's (a biped onto a "
-       "quadruped)",
+       "go ahead where retarget refuses: a motion whose body plan differs from the skeleton's (a "
+       "biped onto a quadruped), an -o that exists or a project clip with keys (replaced)",
        ""},
       {"retarget", "--graph-out", "", "DIR",
        "with --graph-frames: also write the capture's bones at those frames, placed on our mesh, "
@@ -315,7 +330,8 @@ std::vector<CommandLineOption> make_options() {
       {"project new", "--rig", "", "", "rig the mesh with the pipeline", ""},
       {"project new", "--skel", "", "S", "the rig from files instead; with --weights", ""},
       {"project new", "--weights", "", "W", weights_help, ""},
-      {"project new", "--anim", "", "CLIP.a3d", "a clip to include", ""},
+      {"project new", "--anim", "", "CLIP.a3d",
+       "a clip to include, named after its file (made unique); may be repeated", ""},
       {"project new", "--up", "", "y|z", "the mesh's up axis, saved with the project",
        "the file's, else guessed from the shape"},
       {"project info", "--json", "", "", "print it as JSON", ""},

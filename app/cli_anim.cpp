@@ -1,4 +1,5 @@
-// The commands on clips and their rigs: anim (info, bake, reduce, joints, export-bvh),
+// The commands on clips and their rigs: anim (info, bake, reduce, joints, export-bvh, and a
+// project's clips: list, extract),
 // retarget (motion capture onto our skeleton) and export (glTF).
 #include "app/cli_internal.h"
 
@@ -90,6 +91,7 @@ Clip read_checked_clip(const std::filesystem::path& file, ClipFileKind* kind = n
 struct AnimArgs {
   std::string command;  // "anim bake"
   std::optional<std::filesystem::path> file, output, skel;
+  std::optional<std::string> clip;  // anim extract's --clip
   std::optional<double> tolerance, frame;
   bool json = false;
 };
@@ -97,6 +99,8 @@ struct AnimArgs {
 AnimArgs parse_anim_args(const std::vector<std::string>& args, const std::string& action) {
   AnimArgs a;
   a.command = "anim " + action;
+  const std::string operand =
+      action == "list" || action == "extract" ? "PROJECT.a3dproj" : "FILE.a3d";
   ArgumentCursor cursor(args, 2, a.command);
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
@@ -111,13 +115,15 @@ AnimArgs parse_anim_args(const std::vector<std::string>& args, const std::string
       a.frame = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--json") {
       a.json = true;
+    } else if (arg == "--clip") {
+      a.clip = cursor.value_of(arg);
     } else if (is_option(arg)) {
       cursor.unhandled(arg);
     } else {
-      take_operand(a.file, arg, a.command + " takes one FILE.a3d");
+      take_operand(a.file, arg, a.command + " takes one " + operand);
     }
   }
-  if (!a.file) throw UsageError(a.command + " needs a FILE.a3d");
+  if (!a.file) throw UsageError(a.command + " needs a " + operand);
   return a;
 }
 
@@ -202,20 +208,67 @@ int run_anim_export_bvh(const AnimArgs& a, std::ostream& out, std::ostream& err)
   return export_clip_bvh(clip, *a.file, read_anim_skeleton(a), *a.skel, *a.output, out, err);
 }
 
+// The package anim list and anim extract read; what it lacks or has damaged is a warning.
+LoadedProject read_anim_project(const AnimArgs& a, std::ostream& err) {
+  if (!is_project_path(*a.file))
+    throw UsageError(a.command + " reads a PROJECT.a3dproj, not '" + a.file->string() + "'");
+  LoadedProject loaded = load_project(*a.file);
+  for (const std::string& problem : loaded.problems) err << "warning: " << problem << '\n';
+  return loaded;
+}
+
+int run_anim_list(const AnimArgs& a, std::ostream& out, std::ostream& err) {
+  const LoadedProject loaded = read_anim_project(a, err);
+  const std::vector<ProjectClip>& clips = loaded.project.clips;
+  if (a.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const ProjectClip& clip : clips)
+      list.push_back({{"name", clip.name},
+                      {"frames", clip.clip.frame_count()},
+                      {"rate", clip.clip.frame_rate}});
+    out << nlohmann::ordered_json{{"clips", list}}.dump(2) << '\n';
+  } else {
+    out << a.file->string() << ": " << clips.size() << (clips.size() == 1 ? " clip\n" : " clips\n");
+    for (const ProjectClip& clip : clips)
+      out << "  " << clip.name << ": " << clip.clip.frame_count() << " frames at "
+          << clip.clip.frame_rate << " fps, " << clip.clip.tracks.size() << " joints, "
+          << clip.clip.key_count() << " keys\n";
+  }
+  return kExitOk;
+}
+
+int run_anim_extract(const AnimArgs& a, std::ostream& out, std::ostream& err) {
+  if (!a.clip) throw UsageError("anim extract needs --clip NAME (anim list names them)");
+  if (!a.output) throw UsageError("anim extract needs -o CLIP.a3d");
+  if (lowercase_extension(*a.output) != ".a3d")
+    throw UsageError("-o must name an .a3d file, not '" + a.output->string() + "'");
+  const LoadedProject loaded = read_anim_project(a, err);
+  std::string names;
+  for (const ProjectClip& clip : loaded.project.clips) {
+    if (clip.name == *a.clip)
+      return write_output_clip(*a.output, clip.clip, ClipFileKind::kKeyFrames, out);
+    names += (names.empty() ? "'" : ", '") + clip.name + "'";
+  }
+  throw bad_input(a.file->string() + ": no clip '" + *a.clip + "'; " +
+                  (names.empty() ? std::string("it has no clips") : "its clips: " + names));
+}
+
 }  // namespace
 
 int run_anim(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const char* actions = "info, bake, reduce, joints or export-bvh";
+  const char* actions = "info, bake, reduce, joints, export-bvh, list or extract";
   if (args.size() < 2) throw UsageError(std::string("anim needs ") + actions);
   const std::string& action = args[1];
   if (action != "info" && action != "bake" && action != "reduce" && action != "joints" &&
-      action != "export-bvh")
+      action != "export-bvh" && action != "list" && action != "extract")
     throw UsageError(std::string("anim takes ") + actions + ", not '" + action + "'");
   const AnimArgs a = parse_anim_args(args, action);
   if (action == "info") return run_anim_info(a, out, err);
   if (action == "bake") return run_anim_bake(a, out);
   if (action == "reduce") return run_anim_reduce(a, out);
   if (action == "joints") return run_anim_joints(a, out, err);
+  if (action == "list") return run_anim_list(a, out, err);
+  if (action == "extract") return run_anim_extract(a, out, err);
   return run_anim_export_bvh(a, out, err);
 }
 
@@ -223,7 +276,7 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   std::optional<std::filesystem::path> input, output, skel, map_file, mesh_file, graph_dir;
   std::vector<int> graph_frames;
   std::optional<UpAxis> up;
-  std::optional<std::string> clip_choice;
+  std::optional<std::string> clip_choice, as_new_clip;
   bool json = false, flip_sides = false, force = false;
   ArgumentCursor cursor(args, 1, "retarget");
   while (!cursor.done()) {
@@ -246,6 +299,9 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
       clip_choice = cursor.value_of(arg);
     } else if (arg == "--force") {
       force = true;
+    } else if (arg == "--as-new-clip") {
+      as_new_clip = cursor.value_of(arg);
+      if (as_new_clip->empty()) throw UsageError("--as-new-clip needs a name");
     } else if (arg == "--graph-out") {
       graph_dir = cursor.value_of(arg);
     } else if (arg == "--graph-frames") {
@@ -258,8 +314,34 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
     }
   }
   if (!input) throw UsageError("retarget needs a MOTION (a BVH or an animated scene file)");
-  if (!skel) throw UsageError("retarget needs --skel S: the skeleton the motion goes onto");
-  if (!output) throw UsageError("retarget needs -o CLIP.a3d");
+  if (!output) throw UsageError("retarget needs -o CLIP.a3d (or -o PROJECT.a3dproj)");
+  const bool into_project = is_project_path(*output);
+  if (as_new_clip && !into_project)
+    throw UsageError("--as-new-clip names a clip of a project: -o must be a PROJECT.a3dproj");
+  if (!skel && !into_project)
+    throw UsageError("retarget needs --skel S: the skeleton the motion goes onto");
+  // Into a project: its skeleton (unless --skel) and its clips, which the motion joins.
+  std::optional<LoadedProject> project;
+  std::string clip_name;
+  int replaced = -1;  // the project's clip the motion replaces
+  if (into_project) {
+    if (!std::filesystem::is_directory(*output))
+      throw bad_input(output->string() +
+                      ": no such project (make one with `animate3d project new`)");
+    project = load_project(*output);
+    if (!project->problems.empty())
+      throw bad_input(output->string() +
+                      " opened with problems, and retarget does not save over "
+                      "them: " +
+                      project->problems.front());
+    if (!skel && !project->project.skeleton)
+      throw bad_input(output->string() + ": the project has no skeleton; give --skel S");
+    clip_name = as_new_clip.value_or(input->stem().string());
+    const std::vector<ProjectClip>& clips = project->project.clips;
+    for (std::size_t c = 0; c < clips.size(); ++c)
+      if (clips[c].name == clip_name) replaced = int(c);
+  }
+  const std::string skel_name = skel ? skel->string() : output->string();
   const Stopwatch reading;
   if (!is_motion_file(*input))
     throw bad_input(input->string() +
@@ -269,7 +351,8 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   const MotionSource source = read_motion_source(*input, clip_choice, motion_warnings);
   for (const std::string& warning : motion_warnings) err << "warning: " << warning << '\n';
   const BvhMotion& motion = source.motion;
-  const Skeleton skeleton = read_skeleton(*skel);
+  const Skeleton skeleton = skel ? read_skeleton(*skel) : *project->project.skeleton;
+  if (!up && !mesh_file && project) up = project->project.up_axis;
   std::vector<std::pair<std::string, std::string>> overrides;
   if (map_file) overrides = read_retarget_map(*map_file);
   const double read_ms = reading.elapsed_ms();
@@ -286,17 +369,42 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
     result = retarget_motion(motion, skeleton, axis, overrides, flip_sides, force);
   } catch (const std::invalid_argument& error) {
     std::string what = input->string();
-    what.append(" onto ").append(skel->string()).append(": ").append(error.what());
+    what.append(" onto ").append(skel_name).append(": ").append(error.what());
     throw bad_input(what);
   }
   for (const std::string& warning : undriven_warnings(result))
-    err << "warning: " << input->string() << " onto " << skel->string() << ": " << warning << '\n';
+    err << "warning: " << input->string() << " onto " << skel_name << ": " << warning << '\n';
   for (const int frame : graph_frames)
     if (graph_dir && frame > motion.frame_count)
       throw UsageError("--graph-frames: the capture has " + std::to_string(motion.frame_count) +
                        " frames");
+  // What would be written over is refused once the inputs are known good, before anything is
+  // written: a motion never replaces a clip or keys unasked.
+  if (project && replaced >= 0) {
+    const std::size_t keys = project->project.clips[std::size_t(replaced)].clip.key_count();
+    if (as_new_clip)
+      throw cannot_write(output->string() + " already has a clip '" + clip_name +
+                         "'; --as-new-clip needs a name it does not have");
+    if (keys > 0 && !force)
+      throw cannot_write(output->string() + ": the clip '" + clip_name + "' has " +
+                         std::to_string(keys) +
+                         " keys; not replaced. Give --as-new-clip NAME to add the motion beside "
+                         "it, or --force to replace it");
+  } else if (!project && std::filesystem::exists(*output) && !force) {
+    throw cannot_write(output->string() +
+                       " exists; not written over. Give another -o, or --force to replace it");
+  }
   writing([&] {
-    write_clip(*output, result.clip, ClipFileKind::kFrames);
+    if (project) {
+      std::vector<ProjectClip>& clips = project->project.clips;
+      if (replaced >= 0)
+        clips[std::size_t(replaced)].clip = result.clip;
+      else
+        clips.push_back({clip_name, result.clip});
+      save_project(*output, project->project);
+    } else {
+      write_clip(*output, result.clip, ClipFileKind::kFrames);
+    }
     // The capture's bones at chosen frames, where they stand on our mesh, as line graphs
     // `open --graph` draws over the posed figure.
     if (graph_dir) {
@@ -319,13 +427,19 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
     doc["up_axis"] = up_axis_name(axis);
     if (source.clip_index >= 0)
       doc["clip"] = {{"name", source.clip_name}, {"index", source.clip_index}};
+    if (project) doc["project_clip"] = {{"name", clip_name}, {"replaced", replaced >= 0}};
     doc["timings_ms"]["read"] = read_ms;
     out << doc.dump(2) << '\n';
   } else {
-    out << output->string() << ": " << result.clip.frame_count() << " frames at "
-        << result.clip.frame_rate << " fps, " << result.mapping.anchors.size() << " of "
-        << skeleton.joints.size() << " joints following the capture (mean bone angle " << std::fixed
-        << std::setprecision(1) << result.report.mean_bone_angle_deg << " degrees)\n";
+    if (project)
+      out << output->string() << ": clip '" << clip_name << "' "
+          << (replaced >= 0 ? "replaced" : "added") << ", ";
+    else
+      out << output->string() << ": ";
+    out << result.clip.frame_count() << " frames at " << result.clip.frame_rate << " fps, "
+        << result.mapping.anchors.size() << " of " << skeleton.joints.size()
+        << " joints following the capture (mean bone angle " << std::fixed << std::setprecision(1)
+        << result.report.mean_bone_angle_deg << " degrees)\n";
     for (const std::string& note : result.mapping.notes) err << "note: " << note << '\n';
   }
   return kExitOk;

@@ -66,7 +66,8 @@ int run_project_info(const std::filesystem::path& input, bool json, std::ostream
 
 struct ProjectNewArgs {
   std::filesystem::path input, output;
-  std::optional<std::filesystem::path> skel, weights_file, anim;
+  std::optional<std::filesystem::path> skel, weights_file;
+  std::vector<std::filesystem::path> anims;  // in order, each a clip named after its file
   std::optional<UpAxis> up;
   std::optional<RigTemplate> rig_template;
   bool rig = false;
@@ -109,7 +110,11 @@ int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& er
     project.skeleton = std::move(rig.skeleton);
     project.weights = std::move(rig.weights);
   }
-  if (a.anim) project.clips.push_back({a.anim->stem().string(), read_clip(*a.anim)});
+  for (const std::filesystem::path& anim : a.anims) {
+    std::vector<std::string> taken;
+    for (const ProjectClip& clip : project.clips) taken.push_back(clip.name);
+    project.clips.push_back({unique_clip_name(taken, anim.stem().string()), read_clip(anim)});
+  }
   if (!project.clips.empty()) {
     project.render.first_frame = project.clips[0].clip.first_frame;
     project.render.last_frame = project.clips[0].clip.last_frame;
@@ -153,7 +158,7 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
     } else if (arg == "--weights") {
       a.weights_file = cursor.value_of(arg);
     } else if (arg == "--anim") {
-      a.anim = cursor.value_of(arg);
+      a.anims.push_back(cursor.value_of(arg));
     } else if (arg == "--json") {
       json = true;
     } else if (is_option(arg)) {

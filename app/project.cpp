@@ -216,6 +216,16 @@ ProjectManifest parse_project_manifest(std::string_view text, const std::filesys
   }
 }
 
+std::string unique_clip_name(const std::vector<std::string>& taken, const std::string& wanted) {
+  const std::string base = wanted.empty() ? std::string("clip") : wanted;
+  auto free = [&](const std::string& name) {
+    return std::find(taken.begin(), taken.end(), name) == taken.end();
+  };
+  if (free(base)) return base;
+  for (int n = 2;; ++n)
+    if (std::string name = base + " " + std::to_string(n); free(name)) return name;
+}
+
 bool is_project_path(const std::filesystem::path& path) {
   std::string text = path.string();
   while (!text.empty() && text.back() == '/') text.pop_back();

@@ -45,6 +45,10 @@ struct ProjectClip {
   Clip clip;
 };
 
+// `wanted` where no name in `taken` is it, else "wanted 2", "wanted 3", ...; empty becomes
+// "clip". Clip names in a project are unique: they name its glTF animations.
+std::string unique_clip_name(const std::vector<std::string>& taken, const std::string& wanted);
+
 struct RenderSettings {
   VideoSettings video;
   int first_frame = 1;  // inclusive

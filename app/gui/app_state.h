@@ -203,6 +203,8 @@ struct AppState {
   WeightsTask weights_task;
   int renaming_joint = -1;  // the outliner row whose name is being typed
   std::string rename_buffer;
+  int renaming_clip = -1;  // the Timeline's clip whose name is being typed
+  std::string clip_name_buffer;
   int dragged_key = -1;        // the timeline key (its frame) being dragged in time
   int dragged_key_joint = -1;  // whose key: a joint, or -1 for the summary row (every track)
   int timeline_first_row = 0;  // the dope sheet's scroll position, in rows

@@ -38,11 +38,9 @@ void edit_clips(AppState& state, const std::string& name,
 }  // namespace
 
 std::string unique_clip_name(const Document& document, const std::string& wanted) {
-  const std::string base = wanted.empty() ? std::string("clip") : wanted;
-  if (find_clip(document, base) < 0) return base;
-  for (int n = 2;; ++n)
-    if (const std::string name = base + " " + std::to_string(n); find_clip(document, name) < 0)
-      return name;
+  std::vector<std::string> taken;
+  for (const DocumentClip& clip : document.clips) taken.push_back(clip.name);
+  return unique_clip_name(taken, wanted);
 }
 
 int find_clip(const Document& document, const std::string& name) {

@@ -119,8 +119,7 @@ Animation& ensure_animation(AppState& state) {
   Document& document = *state.document;
   if (!document.animation) {
     // A step of its own: the keys that follow go into it, and undoing past them removes it.
-    add_clip(state, {"clip", std::make_shared<Clip>(), {}}, "New clip");
-    state.log.info("New clip: 24 fps, frames 1-48");
+    add_clip(state, {"clip", std::make_shared<Clip>(), {}}, "New clip: 24 fps, frames 1-48");
   }
   return *document.animation;
 }

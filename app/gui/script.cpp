@@ -2,6 +2,7 @@
 
 #include "animation/clip_io.h"
 #include "app/gui/application.h"
+#include "app/gui/clip_list.h"
 #include "app/gui/gltf_dialog.h"
 #include "app/gui/motion_import.h"
 #include "app/gui/parts_panel.h"
@@ -67,6 +68,12 @@ const std::map<std::string, Syntax>& commands() {
       {"motion-source", {2, 2, "ww"}},
       {"apply-motion", {0, 1, "w"}},
       {"motion-clip", {1, 1, "w"}},
+      {"motion-choice", {1, 1, "w"}},
+      {"new-clip", {0, 1, "w"}},
+      {"clip", {1, 1, "w"}},
+      {"rename-clip", {2, 2, "ww"}},
+      {"duplicate-clip", {1, 1, "w"}},
+      {"delete-clip", {1, 1, "w"}},
   };
   return kCommands;
 }
@@ -77,7 +84,8 @@ const std::map<std::string, Syntax>& expectations() {
       {"selected", {1, 1, "w"}},      {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
       {"position", {4, 4, "wddd"}},   {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
       {"part-role", {2, 2, "iw"}},    {"part-bone", {2, 2, "iw"}}, {"up-axis", {1, 2, "ww"}},
-      {"artist-joints", {1, 1, "i"}}, {"label", {2, 3, "www"}},
+      {"artist-joints", {1, 1, "i"}}, {"label", {2, 3, "www"}},    {"clips", {1, 99, "w"}},
+      {"clip", {1, 99, "w"}},
   };
   return kExpectations;
 }
@@ -201,6 +209,9 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     if (command == "expect" && args[0] == "part-role" && args[2] != "body" &&
         args[2] != "accessory" && args[2] != "prop")
       fail("'expect part-role PART' takes body, accessory or prop, not '" + args[2] + "'");
+    if (command == "motion-choice" && args[0] != "new" && args[0] != "replace" &&
+        args[0] != "cancel")
+      fail("'motion-choice' takes new, replace or cancel, not '" + args[0] + "'");
     if (command == "overlay" && args[1] != "on" && args[1] != "off")
       fail("'overlay NAME' takes on or off, not '" + args[1] + "'");
     script.lines.push_back(std::move(parsed));
@@ -381,6 +392,32 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     if (args.size() == 1) force_motion_import(state);
     return ok(apply_motion_import(state));
   }
+  if (command == "motion-choice") {  // the answer to Apply's question over a keyed clip
+    if (!state.motion_import.asking) return "'motion-choice' needs an apply-motion that asks";
+    if (args[0] == "cancel") {
+      cancel_motion_choice(state);
+      return {};
+    }
+    return ok(apply_motion_import(
+        state, args[0] == "new" ? MotionTarget::kNewClip : MotionTarget::kReplace));
+  }
+  // The Timeline's clip list; clips by name.
+  auto clip_of = [&](const std::string& name, int& index) {
+    index = state.document ? find_clip(*state.document, name) : -1;
+    if (index < 0) state.log.error("'" + command + "': the document has no clip '" + name + "'");
+    return index >= 0;
+  };
+  int clip = -1;
+  if (command == "new-clip") {
+    if (!state.document) return "'new-clip' needs a model";
+    return ok(add_clip(state, {args.empty() ? "clip" : args[0], std::make_shared<Clip>(), {}},
+                       "New clip"));
+  }
+  if (command == "clip") return ok(clip_of(args[0], clip) && switch_clip(state, clip));
+  if (command == "rename-clip")
+    return ok(clip_of(args[0], clip) && rename_clip(state, clip, args[1]));
+  if (command == "duplicate-clip") return ok(clip_of(args[0], clip) && duplicate_clip(state, clip));
+  if (command == "delete-clip") return ok(clip_of(args[0], clip) && delete_clip(state, clip));
   if (command == "template") {  // template mixamo|unreal|unity|vrm|rigify|none: the panel's
     if (args[0] == "none") {
       state.rig_template.reset();
@@ -518,6 +555,27 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     if (count != whole(rest[1]))
       return "expected " + rest[1] + " keys of '" + rest[0] + "', there are " +
              std::to_string(count);
+    return {};
+  }
+  if (what == "clips") {  // expect clips NAME...: the document's clips, in order
+    std::string names;
+    if (state.document)
+      for (const DocumentClip& c : state.document->clips)
+        names += (names.empty() ? "" : " ") + c.name;
+    std::string wanted;
+    for (const std::string& name : rest) wanted += (wanted.empty() ? "" : " ") + name;
+    if (rest.size() == 1 && rest[0] == "none" && names.empty()) return {};
+    if (names != wanted)
+      return "expected the clips " + wanted + ", there are: " + (names.empty() ? "none" : names);
+    return {};
+  }
+  if (what == "clip") {  // expect clip NAME: the active one
+    const Document* d = state.document ? &*state.document : nullptr;
+    const std::string name =
+        d && d->active_clip >= 0 ? d->clips[std::size_t(d->active_clip)].name : "none";
+    std::string wanted;  // a name of several words is written as it is
+    for (const std::string& word : rest) wanted += (wanted.empty() ? "" : " ") + word;
+    if (name != wanted) return "expected the clip " + wanted + " to play, " + name + " does";
     return {};
   }
   if (what == "frame") {

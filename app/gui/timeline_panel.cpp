@@ -1,9 +1,11 @@
 #include "app/gui/timeline_panel.h"
 
 #include "app/gui/application.h"
+#include "app/gui/clip_list.h"
 #include "app/gui/shortcuts.h"
 
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -237,6 +239,67 @@ std::string frame_label(const Animation& animation) {
   return text;
 }
 
+// The document's clips as a row of tabs: the highlighted one plays and takes keys; a click
+// switches, a double click (or Rename) names it. Each change is an undoable edit.
+void draw_clip_bar(AppState& state) {
+  Document& document = *state.document;
+  int picked = -1;
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted("Clips:");
+  for (int c = 0; c < int(document.clips.size()); ++c) {
+    ImGui::SameLine();
+    ImGui::PushID(c);
+    if (c == state.renaming_clip) {
+      ImGui::SetNextItemWidth(160.0f);
+      if (ImGui::IsWindowAppearing() || !ImGui::IsAnyItemActive()) ImGui::SetKeyboardFocusHere();
+      if (ImGui::InputText(
+              "##name", &state.clip_name_buffer,
+              ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll)) {
+        rename_clip(state, c, state.clip_name_buffer);
+        state.renaming_clip = -1;
+      } else if (ImGui::IsKeyPressed(ImGuiKey_Escape)) {
+        state.renaming_clip = -1;
+      }
+    } else {
+      const DocumentClip& clip = document.clips[std::size_t(c)];
+      const std::string label = clip.name + " (" + std::to_string(clip.clip->frame_count()) + ")";
+      if (ImGui::Selectable(label.c_str(), c == document.active_clip,
+                            ImGuiSelectableFlags_AllowDoubleClick,
+                            ImVec2(ImGui::CalcTextSize(label.c_str()).x + 8.0f, 0.0f))) {
+        picked = c;
+        if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+          state.renaming_clip = c;
+          state.clip_name_buffer = clip.name;
+        }
+      }
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s: frames %d-%d at %g fps, %zu keys%s%s", clip.name.c_str(),
+                          clip.clip->first_frame, clip.clip->last_frame, clip.clip->frame_rate,
+                          clip.clip->key_count(), clip.file.empty() ? "" : ", from ",
+                          clip.file.empty() ? "" : clip.file.filename().string().c_str());
+    }
+    ImGui::PopID();
+  }
+  const int active = document.active_clip;
+  ImGui::SameLine(0.0f, 16.0f);
+  if (ImGui::SmallButton("New"))
+    add_clip(state, {"clip", std::make_shared<Clip>(), {}}, "New clip");
+  tooltip("An empty clip (24 fps, frames 1-48) beside the others; the clip before keeps its keys.");
+  ImGui::BeginDisabled(active < 0);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Rename") && active >= 0) {
+    state.renaming_clip = active;
+    state.clip_name_buffer = document.clips[std::size_t(active)].name;
+  }
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Duplicate") && active >= 0) duplicate_clip(state, active);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Delete") && active >= 0) delete_clip(state, active);
+  tooltip("Every clip is saved with the project and exported as a glTF animation. Ctrl+Z undoes.");
+  ImGui::EndDisabled();
+  if (picked >= 0 && picked != document.active_clip) switch_clip(state, picked);
+}
+
 void draw_timeline(AppState& state, const Rect& rect) {
   if (begin_panel("Timeline", rect, ImGuiWindowFlags_NoScrollbar)) {
     if (!state.document || !state.document->animation) {
@@ -253,6 +316,11 @@ void draw_timeline(AppState& state, const Rect& rect) {
             "are shown here.");
       ImGui::PopStyleColor();
     } else {
+      draw_clip_bar(state);
+      if (!state.document->animation) {
+        ImGui::End();
+        return;
+      }
       Animation& animation = *state.document->animation;
       const Clip& clip = *animation.clip;
       if (ImGui::Button(animation.playing ? "Pause" : "Play", ImVec2(70, 0)))
@@ -274,7 +342,7 @@ void draw_timeline(AppState& state, const Rect& rect) {
       ImGui::SameLine();
       ImGui::TextDisabled(
           "range %d-%d, %g fps, %s", clip.first_frame, clip.last_frame, clip.frame_rate,
-          animation.file.empty() ? "new clip" : animation.file.filename().string().c_str());
+          animation.file.empty() ? "made here" : animation.file.filename().string().c_str());
       const RigResult& rig = *state.document->rig;
       if (state.selected_joint >= 0 && state.selected_joint < int(rig.skeleton.joints.size())) {
         ImGui::SameLine();

@@ -1,6 +1,7 @@
 find_package(nlohmann_json REQUIRED)
 a3d_add_unit_test(app_core_test
   SOURCES cli_test.cpp cli_help_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
+          cli_clips_test.cpp
           project_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
@@ -151,6 +152,20 @@ if(ANIMATE3D_GUI)
                        "${screenshot_dir}/script-knee.a3d"
                  CHECKS gui_script_screenshot_shows_the_posed_skeleton
                         gui_script_screenshot_shows_the_selection gui_script_saves_the_keyed_clip)
+  # Several clips and motion import over keys (tests/app/scripts/clips.txt): Apply asks, each
+  # answer and each clip-list change is one step Undo takes back; the screenshots are the
+  # user guide's.
+  add_test(NAME gui_script_keeps_keyed_clips_through_motion_import
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && cp '${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh' . && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/clips.txt' --size 1400x900")
+  set_tests_properties(gui_script_keeps_keyed_clips_through_motion_import PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-motion-choice.png.*screenshot script-clips.png.*exit code 0")
+  add_test(NAME gui_script_clip_screenshots_show_the_window
+    COMMAND sh -c "$<TARGET_FILE:image_check> '${screenshot_dir}/script-motion-choice.png' --size 1400x900 && $<TARGET_FILE:image_check> '${screenshot_dir}/script-clips.png' --size 1400x900 --skeleton${all_steps}")
+  set_tests_properties(gui_script_clip_screenshots_show_the_window PROPERTIES
+    PASS_REGULAR_EXPRESSION "all steps: exit code 0")
+  a3d_outputs_of(gui_script_keeps_keyed_clips_through_motion_import
+                 FILES "${screenshot_dir}/script-motion-choice.png" "${screenshot_dir}/script-clips.png"
+                 CHECKS gui_script_clip_screenshots_show_the_window)
   add_test(NAME gui_script_fixes_the_rig
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
@@ -219,7 +234,7 @@ if(ANIMATE3D_GUI)
   # and applied on the Wuson rig the window made (the screenshot mid-stride); then a human
   # capture, whose body plan is not the Wuson's, applied only when forced.
   add_test(NAME gui_script_imports_a_scene_files_clip
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-scene-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_ASSIMP_MODELS}/X/Testwuson.X\\nmotion-clip Wuson_Walk\\napply-motion\\nexpect keys root 109\\npause\\nframe 50\\nview all\\nscreenshot script-scene-motion.png viewport\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\napply-motion force\\nexpect keys root 2752\\n' > scene-motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d' --script scene-motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-scene-motion.png${all_steps}")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-scene-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_ASSIMP_MODELS}/X/Testwuson.X\\nmotion-clip Wuson_Walk\\napply-motion\\nexpect keys root 109\\npause\\nframe 50\\nview all\\nscreenshot script-scene-motion.png viewport\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\napply-motion force\\nmotion-choice replace\\nexpect keys root 2752\\nundo\\nexpect keys root 109\\nexpect clips Testwuson\\n' > scene-motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d' --script scene-motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-scene-motion.png${all_steps}")
   set_tests_properties(gui_script_imports_a_scene_files_clip PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-scene-motion.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")

@@ -813,13 +813,13 @@ TEST_CASE("retarget puts the CMU capture onto man.off's rig and reports the mapp
   REQUIRE(info.exit_code() == kExitOk);
   CHECK(nlohmann::json::parse(info.out).at("frames") == 2752);
   // Without --mesh the skeleton's own shape says it stands on Z.
-  const Run guessed = run({"retarget", bvh, "--skel", skel, "-o", clip, "--json"});
+  const Run guessed = run({"retarget", bvh, "--skel", skel, "-o", clip, "--json", "--force"});
   REQUIRE(guessed.exit_code() == kExitOk);
   CHECK(nlohmann::json::parse(guessed.out).at("up_axis") == "z");
   // A map override, and the errors.
   test::write_text(dir / "map.txt", "limb4_2 -\n");
-  const Run mapped = run(
-      {"retarget", bvh, "--skel", skel, "--map", (dir / "map.txt").string(), "-o", clip, "--json"});
+  const Run mapped = run({"retarget", bvh, "--skel", skel, "--map", (dir / "map.txt").string(),
+                          "-o", (dir / "mapped.a3d").string(), "--json"});
   REQUIRE(mapped.exit_code() == kExitOk);
   const auto unmapped = nlohmann::json::parse(mapped.out).at("unmapped");
   CHECK(std::find(unmapped.begin(), unmapped.end(), "limb4_2") != unmapped.end());
@@ -905,7 +905,8 @@ TEST_CASE("retarget takes a scene file's clip, reports coverage, and refuses a p
   const std::string x = test::assimp_model("X/Testwuson.X").string();
   for (const char* pick : {"Wuson_Walk", "1"}) {
     CAPTURE(pick);
-    const Run result = run({"retarget", x, "--clip", pick, "--skel", skel, "-o", clip, "--json"});
+    const Run result = run({"retarget", x, "--clip", pick, "--skel", skel, "-o",
+                            (dir / (std::string(pick) + ".a3d")).string(), "--json"});
     REQUIRE(result.exit_code() == kExitOk);
     const auto doc = nlohmann::json::parse(result.out);
     CHECK(doc.at("clip").at("name") == "Wuson_Walk");
