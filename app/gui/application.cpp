@@ -350,10 +350,15 @@ void install_pipeline_rig(AppState& state, RigTask& task, RigTask::Shared& share
                                     : std::string()) +
                  " in " + std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
                  std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
+  // One step of the history: undoing it brings back the rig before, under which the edits
+  // recorded before it hold again.
+  const int selected_before = state.selected_joint;
+  state.document->history.push(
+      make_rig_install("Rig " + state.document->mesh.file.filename().string(),
+                       take_installed_rig(*state.document), selected_before));
   state.document->rig = std::move(shared.result);
   state.document->rig_params = task.params;
   state.document->rig_file.clear();
-  state.document->history.clear();  // its rig edits were of the skeleton this one replaces
   state.document->skeleton_serial = ++state.document->last_skeleton_serial;
   state.document->part_joints_serial = state.document->skeleton_serial;
   state.document->weights_exact = true;
@@ -434,10 +439,12 @@ bool install_rig(AppState& state, Skeleton skeleton, SkinWeights weights,
   rig.skeleton = std::move(skeleton);
   rig.weights = std::move(weights);
   rig.weights_report = describe_loaded_weights(document.mesh.raw, rig.skeleton, rig.weights);
+  // One step of the history, as the pipeline's rig is.
+  const int selected_before = state.selected_joint;
+  document.history.push(make_rig_install("Use the rig of " + source.filename().string(),
+                                         take_installed_rig(document), selected_before));
   document.rig = std::move(rig);
   document.rig_file = source;
-  // Edits recorded against the rig this one replaces cannot be undone on it.
-  document.history.clear();
   document.skeleton_serial = ++document.last_skeleton_serial;
   document.weights_exact = true;
   if (document.animation) document.animation->pose_edits.clear();

@@ -126,7 +126,51 @@ class ClipListChange : public DocumentCommand {
   ClipListSnapshot before_, after_;
 };
 
+class RigInstall : public DocumentCommand {
+ public:
+  RigInstall(std::string name, InstalledRig other, int selected_other)
+      : name_(std::move(name)), other_(std::move(other)), selected_other_(selected_other) {}
+  std::string name() const override { return name_; }
+  void redo(Document& document, int& selected) override { swap(document, selected); }
+  void undo(Document& document, int& selected) override { swap(document, selected); }
+  void weights_ready(int serial, const SkinWeights& weights,
+                     const SkinWeightsReport& report) override {
+    if (other_.rig && other_.skeleton_serial == serial && !other_.weights_exact) {
+      other_.rig->weights = weights;
+      other_.rig->weights_report = report;
+      other_.weights_exact = true;
+    }
+  }
+
+ private:
+  void swap(Document& document, int& selected) {
+    std::swap(document.rig, other_.rig);
+    std::swap(document.rig_params, other_.rig_params);
+    std::swap(document.rig_file, other_.rig_file);
+    std::swap(document.skeleton_serial, other_.skeleton_serial);
+    std::swap(document.part_joints_serial, other_.part_joints_serial);
+    std::swap(document.weights_exact, other_.weights_exact);
+    std::swap(selected, selected_other_);
+    if (document.animation) document.animation->pose_edits.clear();  // by joint of the other rig
+  }
+  std::string name_;
+  InstalledRig other_;
+  int selected_other_;
+};
+
 }  // namespace
+
+InstalledRig take_installed_rig(Document& document) {
+  InstalledRig taken{std::move(document.rig),  document.rig_params,         document.rig_file,
+                     document.skeleton_serial, document.part_joints_serial, document.weights_exact};
+  document.rig.reset();
+  return taken;
+}
+
+std::unique_ptr<DocumentCommand> make_rig_install(std::string name, InstalledRig before,
+                                                  int selected_before) {
+  return std::make_unique<RigInstall>(std::move(name), std::move(before), selected_before);
+}
 
 ClipListSnapshot snapshot_clip_list(const Document& document) {
   ClipListSnapshot snapshot;

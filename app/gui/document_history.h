@@ -7,6 +7,7 @@
 #pragma once
 
 #include "animation/clip_edit.h"
+#include "skeleton/rig.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
 
@@ -69,6 +70,21 @@ std::unique_ptr<DocumentCommand> make_clip_change(std::unique_ptr<ClipCommand> c
 // Pose edits at `frame`.
 std::unique_ptr<DocumentCommand> make_pose_change(std::string name, double frame, PoseEdits before,
                                                   PoseEdits after);
+// The document's rig as installing another one (the pipeline's, from files, a project's)
+// replaces it: the whole result, or none, with where it came from.
+struct InstalledRig {
+  std::optional<RigResult> rig;
+  RigParams rig_params;
+  std::filesystem::path rig_file;
+  int skeleton_serial = 0;
+  int part_joints_serial = -1;
+  bool weights_exact = true;
+};
+InstalledRig take_installed_rig(Document& document);  // moved out of the document
+// A rig installed over `before` (moved out of the document just before): undo and redo swap
+// the two, so no copy of either is made; the edits recorded before it stay valid under it.
+std::unique_ptr<DocumentCommand> make_rig_install(std::string name, InstalledRig before,
+                                                  int selected_before);
 std::unique_ptr<DocumentCommand> make_clip_list_change(std::string name, ClipListSnapshot before,
                                                        ClipListSnapshot after);
 std::unique_ptr<DocumentCommand> make_rig_change(std::string name, RigSnapshot before,

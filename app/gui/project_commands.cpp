@@ -121,6 +121,7 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
         problems.push_back("the clip '" + name + "' has no rig to move; it is left out");
     }
   }
+  state.document->history.clear();  // opening is not an edit: Undo does not unmake the package
   mark_document_saved(state);
   state.log.info(package.filename().string() + ": " + project.mesh_name + ", " +
                  std::to_string(state.document->report.vertices) + " vertices" +

@@ -248,3 +248,38 @@ TEST_CASE("a package written with one clip before clips were named opens with th
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("using a rig is one step: undo brings back the rig before, and the edits under it") {
+  test::ScratchDir dir;
+  AppState state;
+  state.settings_file = dir / "settings.json";
+  REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+  REQUIRE(load_rig_files(state, sample_asset("elephant.skel"), sample_asset("elephant.weights")));
+  Document& document = *state.document;
+  const std::string old = document.rig->skeleton.joints[1].name;
+  REQUIRE(rename_joint(state, 1, "trunk_base"));
+  // A second rig over the edited one, as Rig or File > Load rig would put it there.
+  Skeleton other = document.rig->skeleton;
+  SkinWeights weights = document.rig->weights;
+  other.joints[2].name = "other_rig";
+  REQUIRE(install_rig(state, other, weights, dir / "other.skel"));
+  CHECK(undo_label(state) == "Undo Use the rig of other.skel");
+  CHECK(document.rig->skeleton.joints[2].name == "other_rig");
+  REQUIRE(undo(state));  // the rig before, as edited
+  CHECK(document.rig->skeleton.joints[1].name == "trunk_base");
+  CHECK(document.rig->skeleton.joints[2].name != "other_rig");
+  CHECK(document.rig_file.filename() == "elephant.skel");
+  REQUIRE(undo(state));  // the edit under it
+  CHECK(document.rig->skeleton.joints[1].name == old);
+  REQUIRE(undo(state));  // the first rig itself
+  CHECK_FALSE(document.rig.has_value());
+  REQUIRE(redo(state));
+  REQUIRE(redo(state));
+  REQUIRE(redo(state));
+  CHECK(document.rig->skeleton.joints[2].name == "other_rig");
+  CHECK(document.rig->skeleton.joints[1].name == "trunk_base");
+}
+
+}  // namespace a3d

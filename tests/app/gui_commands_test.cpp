@@ -512,9 +512,12 @@ TEST_CASE_FIXTURE(RiggedApp,
 TEST_CASE_FIXTURE(RiggedApp, "reparenting refuses a cycle and keeps the skeleton as it was") {
   const int spine = branching();
   const std::string below = skeleton().joints[std::size_t(tip_below(spine))].name;
+  const std::string last_step = state.document->history.undo_name();  // the rig's install
+  const std::size_t steps = state.document->history.size();
   CHECK_FALSE(reparent_joint(state, spine, joint(below)));
   CHECK(log_contains(state, "cycle"));
-  CHECK_FALSE(state.document->history.can_undo());
+  CHECK(state.document->history.size() == steps);
+  CHECK(state.document->history.undo_name() == last_step);
   REQUIRE(reparent_joint(state, joint(below), joint("root")));
   CHECK(skeleton().joints[std::size_t(joint(below))].parent == joint("root"));
   for (int j = 0; j < int(skeleton().joints.size()); ++j)
