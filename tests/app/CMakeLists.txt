@@ -163,9 +163,18 @@ if(ANIMATE3D_GUI)
     COMMAND sh -c "$<TARGET_FILE:image_check> '${screenshot_dir}/script-motion-choice.png' --size 1400x900 && $<TARGET_FILE:image_check> '${screenshot_dir}/script-clips.png' --size 1400x900 --skeleton${all_steps}")
   set_tests_properties(gui_script_clip_screenshots_show_the_window PROPERTIES
     PASS_REGULAR_EXPRESSION "all steps: exit code 0")
+  # The window's export of those clips read by Blender's importer: an action for each.
+  add_test(NAME gltf_blender_has_an_action_for_every_clip_the_window_exports
+    COMMAND blender -b --factory-startup --python-exit-code 1
+            --python "${CMAKE_CURRENT_SOURCE_DIR}/blender_clips_check.py" --
+            "${screenshot_dir}/script-clips.glb" knee:48:24 01_01:2752:120 "knee copy:48:24")
+  set_tests_properties(gltf_blender_has_an_action_for_every_clip_the_window_exports PROPERTIES
+    PASS_REGULAR_EXPRESSION "3 clips, an action for each: ok" TIMEOUT 180 LABELS gltf)
   a3d_outputs_of(gui_script_keeps_keyed_clips_through_motion_import
                  FILES "${screenshot_dir}/script-motion-choice.png" "${screenshot_dir}/script-clips.png"
-                 CHECKS gui_script_clip_screenshots_show_the_window)
+                       "${screenshot_dir}/script-clips.glb"
+                 CHECKS gui_script_clip_screenshots_show_the_window
+                        gltf_blender_has_an_action_for_every_clip_the_window_exports)
   add_test(NAME gui_script_fixes_the_rig
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
@@ -448,6 +457,16 @@ if(ANIMATE3D_GUI)
             "${CMAKE_SOURCE_DIR}/assets/elephant.skel" "${CMAKE_SOURCE_DIR}/assets/elephant.a3d")
   set_tests_properties(bvh_blender_reads_man_as_we_pose_him
                        bvh_blender_reads_the_elephant_sample_as_we_pose_it PROPERTIES
+    TIMEOUT 180 LABELS gltf)
+
+  # A project of three clips (the elephant's walk, the walk with fewer keys, and a motion
+  # retargeted into it) exported by `animate3d export PROJECT`: Blender finds an action for each.
+  set(clips_out "${CMAKE_BINARY_DIR}/test-output/clips")
+  set(elephant_rig "--skel '${CMAKE_SOURCE_DIR}/assets/elephant.skel' --weights '${CMAKE_SOURCE_DIR}/assets/elephant.weights'")
+  add_test(NAME gltf_blender_has_an_action_for_every_clip_of_a_project
+    COMMAND sh -c "rm -rf '${clips_out}' && mkdir -p '${clips_out}' && cd '${clips_out}' && $<TARGET_FILE:animate3d> anim reduce '${CMAKE_SOURCE_DIR}/assets/elephant.a3d' --tolerance 0.05 -o walk.a3d && $<TARGET_FILE:animate3d> anim export-bvh '${CMAKE_SOURCE_DIR}/assets/elephant.a3d' --skel '${CMAKE_SOURCE_DIR}/assets/elephant.skel' -o trot.bvh && $<TARGET_FILE:animate3d> project new '${CMAKE_SOURCE_DIR}/assets/elephant.off' ${elephant_rig} --anim '${CMAKE_SOURCE_DIR}/assets/elephant.a3d' --anim walk.a3d -o three.a3dproj && $<TARGET_FILE:animate3d> retarget trot.bvh -o three.a3dproj && $<TARGET_FILE:animate3d> export three.a3dproj -o three.glb && blender -b --factory-startup --python-exit-code 1 --python '${CMAKE_CURRENT_SOURCE_DIR}/blender_clips_check.py' -- three.glb elephant:48:24 walk:48:24 trot:48:24${all_steps}")
+  set_tests_properties(gltf_blender_has_an_action_for_every_clip_of_a_project PROPERTIES
+    PASS_REGULAR_EXPRESSION "3 clips, an action for each: ok.*all steps: exit code 0"
     TIMEOUT 180 LABELS gltf)
 endif()
 
