@@ -685,8 +685,18 @@ std::vector<float> joint_weight_scalars(const Document& document, int joint) {
 void set_up_axis(AppState& state, UpAxis axis) {
   if (!state.document) return;
   Document& document = *state.document;
-  if (document.up_axis.axis != axis || document.up_axis.source != "user")
+  if (document.up_axis.axis != axis) {  // saved with the document: a step of its history
+    const UpAxisChoice before = document.up_axis;
     document.up_axis = {axis, "user", "chosen in View > Up Axis"};
+    document.history.push(make_up_axis_change(before, document.up_axis));
+  } else if (document.up_axis.source != "user") {
+    document.up_axis = {axis, "user", "chosen in View > Up Axis"};
+  }
+  follow_up_axis(state);
+}
+
+void follow_up_axis(AppState& state) {
+  const UpAxis axis = state.document->up_axis.axis;
   if (state.camera.up_axis() == axis) return;
   state.camera.set_up_axis(axis);
   state.joint_labels.rig_revision = -1;  // heads and feet are found along the up axis

@@ -35,6 +35,8 @@ bool open_mesh(AppState& state, const std::filesystem::path& file);
 // Stands the view on this mesh axis (View > Up Axis; saved with the project) and frames the
 // model again. The mesh's coordinates do not change.
 void set_up_axis(AppState& state, UpAxis axis);
+// The view turned to stand the document's up axis up (after an undo of View > Up Axis).
+void follow_up_axis(AppState& state);
 // Shows or hides one of the viewport's overlays.
 void show_overlay(AppState& state, Overlay overlay, bool shown);
 // Adds a line graph (OBJ `v`/`l` records) to the document's overlays; a bad file is logged

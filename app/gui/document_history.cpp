@@ -158,7 +158,25 @@ class RigInstall : public DocumentCommand {
   int selected_other_;
 };
 
+class UpAxisChange : public DocumentCommand {
+ public:
+  UpAxisChange(UpAxisChoice before, UpAxisChoice after)
+      : before_(std::move(before)), after_(std::move(after)) {}
+  std::string name() const override {
+    return std::string("Up axis ") + (after_.axis == UpAxis::kZ ? "Z" : "Y");
+  }
+  void redo(Document& document, int&) override { document.up_axis = after_; }
+  void undo(Document& document, int&) override { document.up_axis = before_; }
+
+ private:
+  UpAxisChoice before_, after_;
+};
+
 }  // namespace
+
+std::unique_ptr<DocumentCommand> make_up_axis_change(UpAxisChoice before, UpAxisChoice after) {
+  return std::make_unique<UpAxisChange>(std::move(before), std::move(after));
+}
 
 InstalledRig take_installed_rig(Document& document) {
   InstalledRig taken{std::move(document.rig),  document.rig_params,         document.rig_file,

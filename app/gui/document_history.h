@@ -7,6 +7,7 @@
 #pragma once
 
 #include "animation/clip_edit.h"
+#include "engine/up_axis.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton.h"
 #include "skeleton/skin_weights.h"
@@ -85,6 +86,9 @@ InstalledRig take_installed_rig(Document& document);  // moved out of the docume
 // the two, so no copy of either is made; the edits recorded before it stay valid under it.
 std::unique_ptr<DocumentCommand> make_rig_install(std::string name, InstalledRig before,
                                                   int selected_before);
+// View > Up Axis: which axis the document stands up (saved with it), before and after. The
+// caller turns the view to follow after each step.
+std::unique_ptr<DocumentCommand> make_up_axis_change(UpAxisChoice before, UpAxisChoice after);
 std::unique_ptr<DocumentCommand> make_clip_list_change(std::string name, ClipListSnapshot before,
                                                        ClipListSnapshot after);
 std::unique_ptr<DocumentCommand> make_rig_change(std::string name, RigSnapshot before,

@@ -47,6 +47,7 @@ void refresh_after_edit(AppState& state, bool rig_changed) {
                        state.selected_joint >= int(document.rig->skeleton.joints.size())))
     state.selected_joint = -1;
   rebind_animation(state);
+  follow_up_axis(state);  // a step of View > Up Axis turns the view with it
   if (rig_changed) ++state.rig_revision;
   if (!document.weights_exact && !weights_running(state)) start_weights(state);
 }

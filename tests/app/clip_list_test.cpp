@@ -283,3 +283,25 @@ TEST_CASE("using a rig is one step: undo brings back the rig before, and the edi
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("View > Up Axis is saved with the document, so it is a step Undo takes back") {
+  test::ScratchDir dir;
+  AppState state;
+  state.settings_file = dir / "settings.json";
+  REQUIRE(open_mesh(state, sample_asset("elephant.off")));
+  const UpAxis first = state.document->up_axis.axis;
+  const UpAxis other = first == UpAxis::kY ? UpAxis::kZ : UpAxis::kY;
+  set_up_axis(state, other);
+  CHECK(state.camera.up_axis() == other);
+  REQUIRE(undo(state));
+  CHECK(state.document->up_axis.axis == first);
+  CHECK(state.camera.up_axis() == first);  // the view follows
+  REQUIRE(redo(state));
+  CHECK(state.document->up_axis.axis == other);
+  CHECK(state.document->up_axis.source == "user");
+  CHECK(state.camera.up_axis() == other);
+}
+
+}  // namespace a3d
