@@ -2,6 +2,7 @@
 
 #include "animation/clip_io.h"
 #include "app/file_rig_import.h"
+#include "app/gui/clip_list.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
 #include "app/gui/parts_panel.h"
@@ -351,10 +352,15 @@ void install_pipeline_rig(AppState& state, RigTask& task, RigTask::Shared& share
                                     : std::string()) +
                  " in " + std::to_string(int(rig.total_ms + 0.5)) + " ms (installed " +
                  std::to_string(int(waited_ms + 0.5)) + " ms after it started)");
+  // One step of the history: undoing it brings back the rig before, under which the edits
+  // recorded before it hold again.
+  const int selected_before = state.selected_joint;
+  state.document->history.push(
+      make_rig_install("Rig " + state.document->mesh.file.filename().string(),
+                       take_installed_rig(*state.document), selected_before));
   state.document->rig = std::move(shared.result);
   state.document->rig_params = task.params;
   state.document->rig_file.clear();
-  state.document->history.clear();  // its rig edits were of the skeleton this one replaces
   state.document->skeleton_serial = ++state.document->last_skeleton_serial;
   state.document->part_joints_serial = state.document->skeleton_serial;
   state.document->weights_exact = true;
@@ -435,10 +441,12 @@ bool install_rig(AppState& state, Skeleton skeleton, SkinWeights weights,
   rig.skeleton = std::move(skeleton);
   rig.weights = std::move(weights);
   rig.weights_report = describe_loaded_weights(document.mesh.raw, rig.skeleton, rig.weights);
+  // One step of the history, as the pipeline's rig is.
+  const int selected_before = state.selected_joint;
+  document.history.push(make_rig_install("Use the rig of " + source.filename().string(),
+                                         take_installed_rig(document), selected_before));
   document.rig = std::move(rig);
   document.rig_file = source;
-  // Edits recorded against the rig this one replaces cannot be undone on it.
-  document.history.clear();
   document.skeleton_serial = ++document.last_skeleton_serial;
   document.weights_exact = true;
   if (document.animation) document.animation->pose_edits.clear();
@@ -505,12 +513,18 @@ bool use_file_rig(AppState& state) {
     if (!install_rig(state, std::move(rig.skeleton), std::move(rig.weights), mesh.file))
       return false;
     state.log.info(counts);
-    // The document plays one clip; the others are named so that the user knows they are there.
-    for (std::size_t c = 1; c < rig.clips.size(); ++c)
-      state.log.info("Also in the file: clip '" + rig.clips[c].name + "' (" +
-                     std::to_string(rig.clips[c].clip.frame_count()) + " frames)");
-    if (!rig.clips.empty())
-      return install_clip(state, std::move(rig.clips[0].clip), rig.clips[0].name);
+    // Every clip of the file joins the document's clips, each an undoable step beside the
+    // clips already there; the first of them plays.
+    const int first = int(state.document->clips.size());
+    for (FileClip& named : rig.clips) {
+      auto shared = std::make_shared<Clip>(std::move(named.clip));
+      if (!add_clip(state, {named.name, shared, mesh.file}, "Use the file's clip " + named.name))
+        return false;
+    }
+    if (!rig.clips.empty()) {
+      switch_clip(state, first);
+      set_playing(state, true);
+    }
     return true;
   } catch (const Error& error) {
     return report_failure(state, error.what());
@@ -523,20 +537,12 @@ bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name)
                                      ": there is no skeleton to move (rig the model, or open it "
                                      "with --skel and --weights)");
   }
-  Document& document = *state.document;
+  // Added beside the clips there are, never over one: loading replaces no one's work.
   auto shared = std::make_shared<Clip>(std::move(clip));
-  Animation animation;
-  if (document.animation) {
-    animation.method = document.animation->method;
-    // Counting on from the last clip, so the viewport sees the new one's pose as new.
-    animation.pose_revision = document.animation->pose_revision + 1;
-  }
-  animation.file = name;
-  animation.clip = shared;
-  animation.frame = shared->first_frame;
-  document.animation = std::move(animation);
-  document.history.clear();  // its key edits were of the clip this one replaces
-  rebind_animation(state);
+  if (!add_clip(state, {name.stem().string(), shared, name},
+                "Open clip " + name.filename().string()))
+    return false;
+  set_playing(state, true);
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", shared->frame_rate);
   state.log.info(name.filename().string() + ": " + std::to_string(shared->tracks.size()) +
@@ -736,8 +742,18 @@ std::vector<float> joint_weight_scalars(const Document& document, int joint) {
 void set_up_axis(AppState& state, UpAxis axis) {
   if (!state.document) return;
   Document& document = *state.document;
-  if (document.up_axis.axis != axis || document.up_axis.source != "user")
+  if (document.up_axis.axis != axis) {  // saved with the document: a step of its history
+    const UpAxisChoice before = document.up_axis;
     document.up_axis = {axis, "user", "chosen in View > Up Axis"};
+    document.history.push(make_up_axis_change(before, document.up_axis));
+  } else if (document.up_axis.source != "user") {
+    document.up_axis = {axis, "user", "chosen in View > Up Axis"};
+  }
+  follow_up_axis(state);
+}
+
+void follow_up_axis(AppState& state) {
+  const UpAxis axis = state.document->up_axis.axis;
   if (state.camera.up_axis() == axis) return;
   state.camera.set_up_axis(axis);
   state.joint_labels.rig_revision = -1;  // heads and feet are found along the up axis

@@ -35,6 +35,8 @@ bool open_mesh(AppState& state, const std::filesystem::path& file);
 // Stands the view on this mesh axis (View > Up Axis; saved with the project) and frames the
 // model again. The mesh's coordinates do not change.
 void set_up_axis(AppState& state, UpAxis axis);
+// The view turned to stand the document's up axis up (after an undo of View > Up Axis).
+void follow_up_axis(AppState& state);
 // Shows or hides one of the viewport's overlays.
 void show_overlay(AppState& state, Overlay overlay, bool shown);
 // Adds a line graph (OBJ `v`/`l` records) to the document's overlays; a bad file is logged
@@ -74,8 +76,9 @@ std::vector<glm::dvec3> artist_joint_positions(const AppState& state);
 // the document's rig, and plays its first clip. Failures (no bones, vertices no bone weighs)
 // are logged and shown like a bad mesh, and the previous rig stays. Returns whether it loaded.
 bool use_file_rig(AppState& state);
-// Binds a clip to the rig and plays it from its first frame; `name` is its file (or a name
-// inside a project). Needs a rig. Returns whether it was installed.
+// Adds a clip to the document's clips (app/gui/clip_list.h; named after `name`'s stem, made
+// unique), makes it active and plays it from its first frame: one undoable step that replaces
+// no clip. `name` is its file. Needs a rig. Returns whether it was installed.
 bool install_clip(AppState& state, Clip clip, const std::filesystem::path& name);
 // Reads an .a3d clip, binds it to the rig's skeleton (joints it lacks are logged as warnings)
 // and plays it from its first frame. Needs a rig; failures are logged and shown like a bad mesh.

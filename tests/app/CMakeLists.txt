@@ -1,6 +1,7 @@
 find_package(nlohmann_json REQUIRED)
 a3d_add_unit_test(app_core_test
   SOURCES cli_test.cpp cli_help_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
+          cli_clips_test.cpp
           project_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
@@ -11,6 +12,7 @@ a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test
     SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
+            clip_list_test.cpp
             keymap_test.cpp
     LIBS a3d_gui)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
@@ -150,6 +152,29 @@ if(ANIMATE3D_GUI)
                        "${screenshot_dir}/script-knee.a3d"
                  CHECKS gui_script_screenshot_shows_the_posed_skeleton
                         gui_script_screenshot_shows_the_selection gui_script_saves_the_keyed_clip)
+  # Several clips and motion import over keys (tests/app/scripts/clips.txt): Apply asks, each
+  # answer and each clip-list change is one step Undo takes back; the screenshots are the
+  # user guide's.
+  add_test(NAME gui_script_keeps_keyed_clips_through_motion_import
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && cp '${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh' . && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/clips.txt' --size 1400x900")
+  set_tests_properties(gui_script_keeps_keyed_clips_through_motion_import PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-motion-choice.png.*screenshot script-clips.png.*exit code 0")
+  add_test(NAME gui_script_clip_screenshots_show_the_window
+    COMMAND sh -c "$<TARGET_FILE:image_check> '${screenshot_dir}/script-motion-choice.png' --size 1400x900 && $<TARGET_FILE:image_check> '${screenshot_dir}/script-clips.png' --size 1400x900 --skeleton${all_steps}")
+  set_tests_properties(gui_script_clip_screenshots_show_the_window PROPERTIES
+    PASS_REGULAR_EXPRESSION "all steps: exit code 0")
+  # The window's export of those clips read by Blender's importer: an action for each.
+  add_test(NAME gltf_blender_has_an_action_for_every_clip_the_window_exports
+    COMMAND blender -b --factory-startup --python-exit-code 1
+            --python "${CMAKE_CURRENT_SOURCE_DIR}/blender_clips_check.py" --
+            "${screenshot_dir}/script-clips.glb" knee:48:24 01_01:2752:120 "knee copy:48:24")
+  set_tests_properties(gltf_blender_has_an_action_for_every_clip_the_window_exports PROPERTIES
+    PASS_REGULAR_EXPRESSION "3 clips, an action for each: ok" TIMEOUT 180 LABELS gltf)
+  a3d_outputs_of(gui_script_keeps_keyed_clips_through_motion_import
+                 FILES "${screenshot_dir}/script-motion-choice.png" "${screenshot_dir}/script-clips.png"
+                       "${screenshot_dir}/script-clips.glb"
+                 CHECKS gui_script_clip_screenshots_show_the_window
+                        gltf_blender_has_an_action_for_every_clip_the_window_exports)
   add_test(NAME gui_script_fixes_the_rig
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
@@ -218,7 +243,7 @@ if(ANIMATE3D_GUI)
   # and applied on the Wuson rig the window made (the screenshot mid-stride); then a human
   # capture, whose body plan is not the Wuson's, applied only when forced.
   add_test(NAME gui_script_imports_a_scene_files_clip
-    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-scene-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_ASSIMP_MODELS}/X/Testwuson.X\\nmotion-clip Wuson_Walk\\napply-motion\\nexpect keys root 109\\npause\\nframe 50\\nview all\\nscreenshot script-scene-motion.png viewport\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\napply-motion force\\nexpect keys root 2752\\n' > scene-motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d' --script scene-motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-scene-motion.png${all_steps}")
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -f script-scene-motion.png && printf 'rig\\nwait\\nimport-motion ${ANIMATE3D_ASSIMP_MODELS}/X/Testwuson.X\\nmotion-clip Wuson_Walk\\napply-motion\\nexpect keys root 109\\npause\\nframe 50\\nview all\\nscreenshot script-scene-motion.png viewport\\nimport-motion ${ANIMATE3D_TEST_DATA_DIR}/motion/01_01.bvh\\napply-motion force\\nmotion-choice replace\\nexpect keys root 2752\\nundo\\nexpect keys root 109\\nexpect clips Testwuson\\n' > scene-motion-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d' --script scene-motion-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-scene-motion.png${all_steps}")
   set_tests_properties(gui_script_imports_a_scene_files_clip PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-scene-motion.png.*exit code 0.*all steps: exit code 0"
     FAIL_REGULAR_EXPRESSION "looks blank|looks empty|exit code [1-9]")
@@ -447,6 +472,16 @@ if(ANIMATE3D_GUI)
             "${CMAKE_SOURCE_DIR}/assets/elephant.skel" "${CMAKE_SOURCE_DIR}/assets/elephant.a3d")
   set_tests_properties(bvh_blender_reads_man_as_we_pose_him
                        bvh_blender_reads_the_elephant_sample_as_we_pose_it PROPERTIES
+    TIMEOUT 180 LABELS gltf)
+
+  # A project of three clips (the elephant's walk, the walk with fewer keys, and a motion
+  # retargeted into it) exported by `animate3d export PROJECT`: Blender finds an action for each.
+  set(clips_out "${CMAKE_BINARY_DIR}/test-output/clips")
+  set(elephant_rig "--skel '${CMAKE_SOURCE_DIR}/assets/elephant.skel' --weights '${CMAKE_SOURCE_DIR}/assets/elephant.weights'")
+  add_test(NAME gltf_blender_has_an_action_for_every_clip_of_a_project
+    COMMAND sh -c "rm -rf '${clips_out}' && mkdir -p '${clips_out}' && cd '${clips_out}' && $<TARGET_FILE:animate3d> anim reduce '${CMAKE_SOURCE_DIR}/assets/elephant.a3d' --tolerance 0.05 -o walk.a3d && $<TARGET_FILE:animate3d> anim export-bvh '${CMAKE_SOURCE_DIR}/assets/elephant.a3d' --skel '${CMAKE_SOURCE_DIR}/assets/elephant.skel' -o trot.bvh && $<TARGET_FILE:animate3d> project new '${CMAKE_SOURCE_DIR}/assets/elephant.off' ${elephant_rig} --anim '${CMAKE_SOURCE_DIR}/assets/elephant.a3d' --anim walk.a3d -o three.a3dproj && $<TARGET_FILE:animate3d> retarget trot.bvh -o three.a3dproj && $<TARGET_FILE:animate3d> export three.a3dproj -o three.glb && blender -b --factory-startup --python-exit-code 1 --python '${CMAKE_CURRENT_SOURCE_DIR}/blender_clips_check.py' -- three.glb elephant:48:24 walk:48:24 trot:48:24${all_steps}")
+  set_tests_properties(gltf_blender_has_an_action_for_every_clip_of_a_project PROPERTIES
+    PASS_REGULAR_EXPRESSION "3 clips, an action for each: ok.*all steps: exit code 0"
     TIMEOUT 180 LABELS gltf)
 endif()
 
