@@ -19,7 +19,8 @@ namespace a3d {
 
 // An image as the file holds it (PNG or JPEG bytes, never decoded and encoded again).
 struct MeshTexture {
-  std::string name;       // the file name it had (its URI's last part), or "" when embedded
+  std::string name;       // the file name it had (its URI's last part, or the name an embedded
+                          // image carries), or
   std::string mime_type;  // "image/png" or "image/jpeg"
   std::string bytes;      // the encoded image
 };
@@ -27,7 +28,7 @@ struct MeshTexture {
 // A texture slot of a material: which image, read through which texture coordinate set.
 struct MeshTextureRef {
   int texture = -1;  // index into MeshLook::textures; -1: none
-  int uv_set = 0;    // index into MeshLook::uvs
+  int uv_set = 0;    // index into MeshLook::uvs (glTF's texCoord)
 };
 
 enum class MeshAlphaMode { kOpaque, kMask, kBlend };
@@ -58,18 +59,24 @@ struct SourceMesh {
   int material = -1;      // index into MeshLook::materials; -1: the default material
   int first_vertex = 0, vertex_count = 0;
   int first_triangle = 0, triangle_count = 0;
+  int uv_sets = -1;  // how many of MeshLook::uvs this mesh has (the others hold zeros); -1: all
 };
 
 struct MeshLook {
-  std::vector<glm::vec3> normals;           // empty, or one unit vector per RawMesh position
-  std::vector<std::vector<glm::vec2>> uvs;  // per set (TEXCOORD_n), one per RawMesh position
+  std::vector<glm::vec3> normals;  // empty, or one unit vector per RawMesh position
+  // Per set (TEXCOORD_n), one per RawMesh position, V up as OBJ's vt and assimp have them
+  // (origin at the image's bottom left); glTF's V runs down, so its export writes 1 - v.
+  std::vector<std::vector<glm::vec2>> uvs;
+  // Empty, or the alpha of RawMesh::colors per position (COLOR_0's fourth component), kept
+  // only when one is below 1.
+  std::vector<float> color_alpha;
   std::vector<MeshMaterial> materials;
   std::vector<MeshTexture> textures;
   std::vector<SourceMesh> meshes;  // empty: all of RawMesh is one mesh
 
   bool empty() const {
-    return normals.empty() && uvs.empty() && materials.empty() && textures.empty() &&
-           meshes.empty();
+    return normals.empty() && uvs.empty() && color_alpha.empty() && materials.empty() &&
+           textures.empty() && meshes.empty();
   }
 };
 

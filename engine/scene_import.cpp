@@ -1,5 +1,6 @@
 #include "engine/scene_import.h"
 
+#include <assimp/GltfMaterial.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -8,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
@@ -87,7 +89,10 @@ class SceneConverter {
   SceneConverter(const aiScene& scene, const std::filesystem::path& file, MeshWarnings& warnings)
       : scene_(scene), file_(file), warnings_(warnings) {}
 
-  ImportedScene convert() {
+  // `images_beside`: whether images the file names (not embedded) are read from beside it;
+  // a file read from bytes has no folder to look in.
+  ImportedScene convert(bool images_beside) {
+    images_beside_ = images_beside;
     if (scene_.mRootNode == nullptr) fail("the file holds no scene");
     collect_nodes(scene_.mRootNode, nullptr, glm::dmat4(1.0));
     std::vector<bool> emitted(scene_.mNumMeshes, false);
@@ -102,19 +107,20 @@ class SceneConverter {
         // A skinned mesh's place is set by its bones, so a second node showing it would only
         // add a copy in the same place.
         if (mesh.mNumBones > 0 && emitted[index]) continue;
-        add_mesh(mesh, index, global_.at(node));
+        add_mesh(mesh, index, global_.at(node), node->mName.C_Str());
         emitted[index] = true;
       }
     }
     // A mesh no node shows is still the file's geometry (some loaders leave it so).
     for (unsigned index = 0; index < scene_.mNumMeshes; ++index) {
       if (!emitted[index] && scene_.mMeshes[index] != nullptr)
-        add_mesh(*scene_.mMeshes[index], index, glm::dmat4(1.0));
+        add_mesh(*scene_.mMeshes[index], index, glm::dmat4(1.0), "");
     }
     finish_mesh();
     ImportedScene result;
     result.mesh = std::move(mesh_);
     result.skeleton = build_skeleton();
+    result.look = std::move(look_);
     return result;
   }
 
@@ -353,7 +359,8 @@ class SceneConverter {
     return result;
   }
 
-  void add_mesh(const aiMesh& mesh, unsigned index, const glm::dmat4& node_global) {
+  void add_mesh(const aiMesh& mesh, unsigned index, const glm::dmat4& node_global,
+                const std::string& node_name) {
     const std::string label =
         "mesh " + std::to_string(index) +
         (mesh.mName.length ? " '" + std::string(mesh.mName.C_Str()) + "'" : "");
@@ -362,14 +369,12 @@ class SceneConverter {
     const std::size_t base = positions_.size();
     const unsigned count = mesh.mNumVertices;
 
+    // Per vertex, the transform that places it: its node's, or its bones' blend.
+    std::vector<glm::dmat4> placement(count, node_global);
+    if (mesh.mNumBones > 0) skin(mesh, label, placement);
     std::vector<glm::dvec3> placed(count);
-    if (mesh.mNumBones == 0) {
-      for (unsigned v = 0; v < count; ++v)
-        placed[v] = transform_point(node_global, mesh.mVertices[v]);
-    } else {
-      skin(mesh, label, node_global, placed);
-    }
     for (unsigned v = 0; v < count; ++v) {
+      placed[v] = transform_point(placement[v], mesh.mVertices[v]);
       if (!finite(placed[v]))
         fail(label + ": vertex " + std::to_string(v) +
              " has a coordinate that is not a finite number");
@@ -382,7 +387,9 @@ class SceneConverter {
     for (unsigned v = 0; v < count; ++v) {
       const aiColor4D c = colors ? colors[v] : aiColor4D(1.0f, 1.0f, 1.0f, 1.0f);
       colours_.push_back(glm::clamp(glm::vec3(c.r, c.g, c.b), 0.0f, 1.0f));
+      alphas_.push_back(std::isfinite(c.a) ? std::clamp(c.a, 0.0f, 1.0f) : 1.0f);
     }
+    const std::size_t first_triangle = mesh_.triangles.size();
 
     if (mesh.mFaces == nullptr && mesh.mNumFaces > 0) fail(label + " has no face list");
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
@@ -403,11 +410,230 @@ class SceneConverter {
         ++polygons_left_;  // triangulation gave up on it
       }
     }
+    add_look(mesh, node_name, placement, base, first_triangle);
+  }
+
+  // The mesh's part of MeshLook: its normals placed as its positions are, its texture
+  // coordinates, its material, and its range.
+  void add_look(const aiMesh& mesh, const std::string& node_name,
+                const std::vector<glm::dmat4>& placement, std::size_t base,
+                std::size_t first_triangle) {
+    const unsigned count = mesh.mNumVertices;
+    const std::size_t end = positions_.size();
+    // A mesh without normals gets area-weighted ones from its own triangles, so that the file's
+    // normals elsewhere are kept.
+    std::vector<glm::dvec3> sums(count, glm::dvec3(0.0));
+    for (std::size_t t = first_triangle; t < mesh_.triangles.size(); ++t) {
+      const auto& tri = mesh_.triangles[t];
+      const glm::dvec3 a(positions_[std::size_t(tri[0])]), b(positions_[std::size_t(tri[1])]),
+          c(positions_[std::size_t(tri[2])]);
+      for (int corner : tri) sums[std::size_t(corner) - base] += glm::cross(b - a, c - a);
+    }
+    meshes_with_normals_ += mesh.mNormals != nullptr ? 1 : 0;
+    glm::dmat4 last(0.0);
+    glm::dmat3 normal_matrix(1.0);
+    for (unsigned v = 0; v < count; ++v) {
+      glm::dvec3 n = sums[v];
+      if (mesh.mNormals != nullptr) {
+        if (placement[v] != last) {  // one inverse per node, one per blend of bones
+          last = placement[v];
+          normal_matrix = glm::transpose(glm::inverse(glm::dmat3(last)));
+        }
+        const glm::dvec3 file_normal =
+            normal_matrix * glm::dvec3(mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z);
+        if (finite(file_normal) && glm::length(file_normal) > 1e-12) n = file_normal;
+      }
+      const double length = glm::length(n);
+      normals_.push_back(length > 0.0 && std::isfinite(length) ? glm::vec3(n / length)
+                                                               : glm::vec3(0.0f, 1.0f, 0.0f));
+    }
+    int sets = 0;
+    for (unsigned k = 0; k < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++k)
+      if (mesh.mTextureCoords[k] != nullptr) sets = int(k) + 1;
+    if (std::size_t(sets) > look_.uvs.size()) look_.uvs.resize(std::size_t(sets));
+    for (std::size_t k = 0; k < look_.uvs.size(); ++k) {
+      std::vector<glm::vec2>& set = look_.uvs[k];
+      set.resize(base, glm::vec2(0.0f));  // a set the meshes before did not have
+      const aiVector3D* uv = k < AI_MAX_NUMBER_OF_TEXTURECOORDS ? mesh.mTextureCoords[k] : nullptr;
+      for (unsigned v = 0; v < count; ++v)
+        set.push_back(uv != nullptr && std::isfinite(uv[v].x) && std::isfinite(uv[v].y)
+                          ? glm::vec2(uv[v].x, uv[v].y)
+                          : glm::vec2(0.0f));
+    }
+    SourceMesh part;
+    part.name = mesh.mName.C_Str();
+    part.node_name = node_name;
+    part.material = material_for(mesh.mMaterialIndex);
+    part.first_vertex = int(base);
+    part.vertex_count = int(end - base);
+    part.first_triangle = int(first_triangle);
+    part.triangle_count = int(mesh_.triangles.size() - first_triangle);
+    part.uv_sets = sets;
+    look_.meshes.push_back(std::move(part));
+  }
+
+  // The MeshLook material for assimp's material `index`, converted on first use; -1 for none.
+  int material_for(unsigned index) {
+    if (index >= scene_.mNumMaterials || scene_.mMaterials[index] == nullptr) return -1;
+    if (const auto found = material_of_.find(index); found != material_of_.end())
+      return found->second;
+    const aiMaterial& source = *scene_.mMaterials[index];
+    MeshMaterial material;
+    aiString name;
+    if (source.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) material.name = name.C_Str();
+    auto color = [&](const char* key, unsigned type, unsigned slot, glm::vec4& out) {
+      aiColor4D c;
+      if (source.Get(key, type, slot, c) != AI_SUCCESS) return false;
+      const glm::vec4 value(c.r, c.g, c.b, c.a);
+      if (!std::isfinite(value.x + value.y + value.z + value.w)) return false;
+      out = glm::clamp(value, 0.0f, 1.0f);
+      return true;
+    };
+    auto number = [&](const char* key, unsigned type, unsigned slot, float& out) {
+      ai_real value = 0;
+      if (source.Get(key, type, slot, value) != AI_SUCCESS || !std::isfinite(value)) return false;
+      out = float(value);
+      return true;
+    };
+    glm::vec4 emissive(0.0f);
+    const std::string extension = extension_of(file_);
+    if (extension == ".glb" || extension == ".gltf") {
+      if (!color(AI_MATKEY_BASE_COLOR, material.base_color))
+        color(AI_MATKEY_COLOR_DIFFUSE, material.base_color);
+      material.base_color_texture = texture_slot(source, aiTextureType_BASE_COLOR);
+      if (material.base_color_texture.texture < 0)
+        material.base_color_texture = texture_slot(source, aiTextureType_DIFFUSE);
+      number(AI_MATKEY_METALLIC_FACTOR, material.metallic);
+      number(AI_MATKEY_ROUGHNESS_FACTOR, material.roughness);
+      material.metallic_roughness_texture =
+          texture_slot(source, AI_MATKEY_GLTF_PBRMETALLICROUGHNESS_METALLICROUGHNESS_TEXTURE);
+      aiString mode;
+      if (source.Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS) {
+        const std::string_view text = mode.C_Str();
+        material.alpha_mode = text == "MASK"    ? MeshAlphaMode::kMask
+                              : text == "BLEND" ? MeshAlphaMode::kBlend
+                                                : MeshAlphaMode::kOpaque;
+      }
+      number(AI_MATKEY_GLTF_ALPHACUTOFF, material.alpha_cutoff);
+    } else {
+      // Phong-style formats: the diffuse colour and map, no metal, and the roughness whose
+      // Beckmann lobe matches the Phong exponent (Walter et al. 2007: alpha^2 = 2 / (s + 2)).
+      color(AI_MATKEY_COLOR_DIFFUSE, material.base_color);
+      float opacity = 1.0f;
+      if (number(AI_MATKEY_OPACITY, opacity) && opacity >= 0.0f && opacity < 1.0f) {
+        material.base_color.a = opacity;
+        material.alpha_mode = MeshAlphaMode::kBlend;
+      } else {
+        material.base_color.a = 1.0f;
+      }
+      material.base_color_texture = texture_slot(source, aiTextureType_DIFFUSE);
+      material.metallic = 0.0f;
+      float shininess = 0.0f;
+      if (number(AI_MATKEY_SHININESS, shininess) && shininess > 0.0f)
+        material.roughness =
+            std::clamp(float(std::sqrt(std::sqrt(2.0 / (shininess + 2.0)))), 0.0f, 1.0f);
+    }
+    material.normal_texture = texture_slot(source, aiTextureType_NORMALS);
+    material.emissive_texture = texture_slot(source, aiTextureType_EMISSIVE);
+    if (color(AI_MATKEY_COLOR_EMISSIVE, emissive)) material.emissive = glm::vec3(emissive);
+    int two_sided = 0;
+    if (source.Get(AI_MATKEY_TWOSIDED, two_sided) == AI_SUCCESS) material.double_sided = two_sided;
+    material.metallic = std::clamp(material.metallic, 0.0f, 1.0f);
+    material.roughness = std::clamp(material.roughness, 0.0f, 1.0f);
+    material.alpha_cutoff = std::max(material.alpha_cutoff, 0.0f);
+    const int ours = int(look_.materials.size());
+    look_.materials.push_back(std::move(material));
+    material_of_.emplace(index, ours);
+    return ours;
+  }
+
+  // The material's first texture of `type`: its image (embedded, or read beside the file)
+  // and its texture coordinate set; no image when it cannot be had (with a warning).
+  MeshTextureRef texture_slot(const aiMaterial& source, aiTextureType type, unsigned slot = 0) {
+    MeshTextureRef ref;
+    aiString path;
+    if (source.GetTexture(type, slot, &path) != AI_SUCCESS || path.length == 0) return ref;
+    int uv_set = 0;
+    if (source.Get(AI_MATKEY_UVWSRC(type, slot), uv_set) == AI_SUCCESS && uv_set >= 0 &&
+        uv_set < int(AI_MAX_NUMBER_OF_TEXTURECOORDS))
+      ref.uv_set = uv_set;
+    ref.texture = texture_for(path.C_Str());
+    return ref;
+  }
+
+  static std::string image_mime_type(std::string_view bytes) {
+    if (bytes.starts_with("\x89PNG\r\n\x1a\n")) return "image/png";
+    if (bytes.starts_with("\xff\xd8\xff")) return "image/jpeg";
+    return "";
+  }
+
+  // A file name as a glTF URI writes it (%20 for a space) read back; assimp gives it as written.
+  static std::string percent_decoded(const std::string& text) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '%' && i + 2 < text.size() && std::isxdigit((unsigned char)text[i + 1]) &&
+          std::isxdigit((unsigned char)text[i + 2])) {
+        out.push_back(char(std::stoi(text.substr(i + 1, 2), nullptr, 16)));
+        i += 2;
+      } else {
+        out.push_back(text[i]);
+      }
+    }
+    return out;
+  }
+
+  // The MeshLook texture for a material's image reference, read once; -1 when it is left out.
+  int texture_for(const std::string& reference) {
+    if (const auto found = texture_of_.find(reference); found != texture_of_.end())
+      return found->second;
+    int& index = texture_of_[reference];
+    index = -1;
+    MeshTexture texture;
+    if (const aiTexture* embedded = scene_.GetEmbeddedTexture(reference.c_str())) {
+      if (embedded->mHeight != 0 || embedded->pcData == nullptr) {
+        warn("image '" + reference + "' left out: it is embedded as raw texels, not PNG or JPEG");
+        return index;
+      }
+      texture.bytes.assign(reinterpret_cast<const char*>(embedded->pcData), embedded->mWidth);
+      texture.name = std::filesystem::path(embedded->mFilename.C_Str()).filename().string();
+    } else if (reference.starts_with("*")) {
+      warn("image '" + reference + "' left out: the file embeds no such image");
+      return index;
+    } else if (!images_beside_) {
+      warn("image '" + reference +
+           "' left out: a file read from memory has no folder to find its images in");
+      return index;
+    } else {
+      std::string name = reference;
+      std::replace(name.begin(), name.end(), '\\', '/');  // Windows exporters' separators
+      std::filesystem::path image = file_.parent_path() / name;
+      std::error_code error;
+      if (!std::filesystem::is_regular_file(image, error))
+        image = file_.parent_path() / percent_decoded(name);
+      if (!std::filesystem::is_regular_file(image, error)) {
+        warn("image '" + reference + "' left out: no such file beside it (" + image.string() + ")");
+        return index;
+      }
+      std::ifstream stream(image, std::ios::binary);
+      texture.bytes.assign(std::istreambuf_iterator<char>(stream), {});
+      if (!stream.good() && !stream.eof()) {
+        warn("image '" + reference + "' left out: it cannot be read");
+        return index;
+      }
+      texture.name = image.filename().string();
+    }
+    texture.mime_type = image_mime_type(texture.bytes);
+    if (texture.mime_type.empty()) {
+      warn("image '" + reference + "' left out: glTF takes PNG and JPEG images, and it is neither");
+      return index;
+    }
+    index = int(look_.textures.size());
+    look_.textures.push_back(std::move(texture));
+    return index;
   }
 
   // Linear blend skinning at the node pose: the same transforms the bones are drawn with.
-  void skin(const aiMesh& mesh, const std::string& label, const glm::dmat4& node_global,
-            std::vector<glm::dvec3>& placed) {
+  void skin(const aiMesh& mesh, const std::string& label, std::vector<glm::dmat4>& placement) {
     const unsigned count = mesh.mNumVertices;
     std::vector<glm::dmat4> blend(count, glm::dmat4(0.0));
     std::vector<double> total(count, 0.0);
@@ -437,10 +663,9 @@ class SceneConverter {
     std::size_t unweighted = 0;
     for (unsigned v = 0; v < count; ++v) {
       if (total[v] > 0.0) {
-        placed[v] = transform_point(blend[v] / total[v], mesh.mVertices[v]);
+        placement[v] = blend[v] / total[v];
       } else {
-        placed[v] = transform_point(node_global, mesh.mVertices[v]);
-        ++unweighted;
+        ++unweighted;  // placed by the mesh's node, as placement already holds
       }
     }
     if (unweighted > 0)
@@ -450,9 +675,12 @@ class SceneConverter {
 
   void finish_mesh() {
     mesh_.positions = std::move(positions_);
+    if (meshes_with_normals_ > 0) look_.normals = std::move(normals_);
     // Colours only mean something when every part has them; white fill-ins would lie.
     if (meshes_ > 0 && meshes_with_colours_ == meshes_) {
       mesh_.colors = std::move(colours_);
+      if (std::any_of(alphas_.begin(), alphas_.end(), [](float a) { return a < 1.0f; }))
+        look_.color_alpha = std::move(alphas_);
     } else if (meshes_with_colours_ > 0) {
       warn("vertex colours left out: " + plural(meshes_with_colours_, "mesh") + " of " +
            std::to_string(meshes_) + " have them");
@@ -515,6 +743,13 @@ class SceneConverter {
   RawMesh mesh_;
   std::vector<glm::vec3> positions_;
   std::vector<glm::vec3> colours_;
+  std::vector<float> alphas_;
+  std::vector<glm::vec3> normals_;
+  MeshLook look_;
+  bool images_beside_ = false;
+  std::unordered_map<unsigned, int> material_of_;    // assimp's index to look_'s
+  std::unordered_map<std::string, int> texture_of_;  // image reference to look_'s, or -1
+  std::size_t meshes_with_normals_ = 0;
   std::size_t meshes_ = 0;
   std::size_t meshes_with_colours_ = 0;
   std::size_t lines_and_points_ = 0;
@@ -623,9 +858,9 @@ void check_imported(const aiScene* scene, Assimp::Importer& importer,
 
 ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
                               const std::filesystem::path& file, std::string_view head,
-                              MeshWarnings& warnings) {
+                              MeshWarnings& warnings, bool images_beside) {
   check_imported(scene, importer, file, false);
-  ImportedScene result = SceneConverter(*scene, file, warnings).convert();
+  ImportedScene result = SceneConverter(*scene, file, warnings).convert(images_beside);
   result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
   return result;
 }
@@ -642,12 +877,12 @@ SceneMotion convert_motion_or_fail(const aiScene* scene, Assimp::Importer& impor
 // The surface (ImportedScene) or the motion (SceneMotion) of what assimp read.
 template <typename Result>
 Result convert_as(const aiScene* scene, Assimp::Importer& importer,
-                  const std::filesystem::path& file, std::string_view head,
-                  MeshWarnings& warnings) {
+                  const std::filesystem::path& file, std::string_view head, MeshWarnings& warnings,
+                  bool images_beside) {
   if constexpr (std::is_same_v<Result, SceneMotion>)
     return convert_motion_or_fail(scene, importer, file, head, warnings);
   else
-    return convert_or_fail(scene, importer, file, head, warnings);
+    return convert_or_fail(scene, importer, file, head, warnings, images_beside);
 }
 
 void check_known(const std::filesystem::path& file) {
@@ -674,7 +909,7 @@ Result import_file_here(const std::filesystem::path& file, MeshWarnings& warning
   std::ifstream stream(file, std::ios::binary);
   stream.read(head.data(), std::streamsize(head.size()));
   head.resize(std::size_t(std::max<std::streamsize>(stream.gcount(), 0)));
-  return convert_as<Result>(scene, importer, file, head, warnings);
+  return convert_as<Result>(scene, importer, file, head, warnings, true);
 }
 
 template <typename Result>
@@ -692,7 +927,7 @@ Result import_bytes_here(std::string_view bytes, const std::filesystem::path& fi
     throw MeshReadError(
         file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
   }
-  return convert_as<Result>(scene, importer, file, bytes.substr(0, kHeadBytes), warnings);
+  return convert_as<Result>(scene, importer, file, bytes.substr(0, kHeadBytes), warnings, false);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -791,6 +1026,99 @@ void put_strings(Writer& out, const std::vector<std::string>& strings) {
   for (const std::string& text : strings) out.put_string(text);
 }
 
+void put_look(Writer& out, const MeshLook& look) {
+  out.put_vector(look.normals);
+  out.put_vector(look.color_alpha);
+  out.put(std::uint64_t(look.uvs.size()));
+  for (const auto& set : look.uvs) out.put_vector(set);
+  out.put(std::uint64_t(look.materials.size()));
+  for (const MeshMaterial& m : look.materials) {
+    out.put_string(m.name);
+    for (const MeshTextureRef& ref :
+         {m.base_color_texture, m.metallic_roughness_texture, m.normal_texture, m.emissive_texture})
+      out.put(ref);
+    out.put(m.base_color);
+    out.put(m.emissive);
+    out.put(glm::vec3(m.metallic, m.roughness, m.alpha_cutoff));
+    out.put(std::uint8_t(m.alpha_mode));
+    out.put(std::uint8_t(m.double_sided));
+  }
+  out.put(std::uint64_t(look.textures.size()));
+  for (const MeshTexture& t : look.textures) {
+    out.put_string(t.name);
+    out.put_string(t.mime_type);
+    out.put_string(t.bytes);
+  }
+  out.put(std::uint64_t(look.meshes.size()));
+  for (const SourceMesh& m : look.meshes) {
+    out.put_string(m.name);
+    out.put_string(m.node_name);
+    out.put(std::array<std::int32_t, 6>{m.material, m.first_vertex, m.vertex_count,
+                                        m.first_triangle, m.triangle_count, m.uv_sets});
+  }
+}
+
+// The look as put_look wrote it, and consistent with a mesh of `vertices` and `triangles`.
+bool get_look(Reader& in, MeshLook& look, std::size_t vertices, std::size_t triangles) {
+  std::uint64_t count = 0;
+  if (!in.get_vector(look.normals) || !in.get_vector(look.color_alpha) || !in.get(count) ||
+      count > AI_MAX_NUMBER_OF_TEXTURECOORDS ||
+      (!look.normals.empty() && look.normals.size() != vertices) ||
+      (!look.color_alpha.empty() && look.color_alpha.size() != vertices))
+    return false;
+  look.uvs.resize(count);
+  for (auto& set : look.uvs)
+    if (!in.get_vector(set) || set.size() != vertices) return false;
+  if (!in.get(count)) return false;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    MeshMaterial& m = look.materials.emplace_back();
+    glm::vec3 numbers;
+    std::uint8_t mode = 0, sides = 0;
+    if (!in.get_string(m.name) || !in.get(m.base_color_texture) ||
+        !in.get(m.metallic_roughness_texture) || !in.get(m.normal_texture) ||
+        !in.get(m.emissive_texture) || !in.get(m.base_color) || !in.get(m.emissive) ||
+        !in.get(numbers) || !in.get(mode) || !in.get(sides) || mode > 2 || sides > 1)
+      return false;
+    m.metallic = numbers.x;
+    m.roughness = numbers.y;
+    m.alpha_cutoff = numbers.z;
+    m.alpha_mode = MeshAlphaMode(mode);
+    m.double_sided = sides != 0;
+  }
+  if (!in.get(count)) return false;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    MeshTexture& t = look.textures.emplace_back();
+    if (!in.get_string(t.name) || !in.get_string(t.mime_type) || !in.get_string(t.bytes))
+      return false;
+  }
+  for (const MeshMaterial& m : look.materials)
+    for (const MeshTextureRef& ref :
+         {m.base_color_texture, m.metallic_roughness_texture, m.normal_texture, m.emissive_texture})
+      if (ref.texture < -1 || ref.texture >= int(look.textures.size()) || ref.uv_set < 0)
+        return false;
+  if (!in.get(count)) return false;
+  std::size_t next_vertex = 0, next_triangle = 0;  // the ranges follow each other
+  for (std::uint64_t i = 0; i < count; ++i) {
+    SourceMesh& m = look.meshes.emplace_back();
+    std::array<std::int32_t, 6> numbers{};
+    if (!in.get_string(m.name) || !in.get_string(m.node_name) || !in.get(numbers)) return false;
+    m.material = numbers[0];
+    m.first_vertex = numbers[1];
+    m.vertex_count = numbers[2];
+    m.first_triangle = numbers[3];
+    m.triangle_count = numbers[4];
+    m.uv_sets = numbers[5];
+    if (m.material < -1 || m.material >= int(look.materials.size()) ||
+        std::size_t(m.first_vertex) != next_vertex || m.vertex_count < 0 ||
+        std::size_t(m.first_triangle) != next_triangle || m.triangle_count < 0 || m.uv_sets < -1 ||
+        m.uv_sets > int(look.uvs.size()))
+      return false;
+    next_vertex += std::size_t(m.vertex_count);
+    next_triangle += std::size_t(m.triangle_count);
+  }
+  return look.meshes.empty() || (next_vertex == vertices && next_triangle == triangles);
+}
+
 void encode_body(Writer& out, const ImportedScene& scene) {
   out.put_vector(scene.mesh.positions);
   out.put_vector(scene.mesh.colors);
@@ -799,6 +1127,7 @@ void encode_body(Writer& out, const ImportedScene& scene) {
   out.put_vector(scene.skeleton.parents);
   out.put_vector(scene.skeleton.positions);
   put_up_axis(out, scene.file_up_axis);
+  put_look(out, scene.look);
 }
 
 bool decode_body(Reader& in, ImportedScene& scene) {
@@ -806,6 +1135,7 @@ bool decode_body(Reader& in, ImportedScene& scene) {
          in.get_vector(scene.mesh.triangles) && get_strings(in, scene.skeleton.names) &&
          in.get_vector(scene.skeleton.parents) && in.get_vector(scene.skeleton.positions) &&
          get_up_axis(in, scene.file_up_axis) &&
+         get_look(in, scene.look, scene.mesh.positions.size(), scene.mesh.triangles.size()) &&
          scene.skeleton.parents.size() == scene.skeleton.names.size() &&
          scene.skeleton.positions.size() == scene.skeleton.names.size();
 }

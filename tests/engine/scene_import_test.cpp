@@ -361,3 +361,146 @@ TEST_CASE("missing files and unknown extensions are refused by name") {
 }
 
 }  // namespace a3d
+
+namespace a3d {
+namespace {
+
+std::string joined(const MeshWarnings& warnings) {
+  std::string text;
+  for (const std::string& warning : warnings) text += warning + '\n';
+  return text;
+}
+
+// Every look is per vertex and its meshes cover the surface, as mesh_look.h promises.
+void check_look_fits(const ImportedScene& scene) {
+  const std::size_t vertices = scene.mesh.positions.size();
+  const MeshLook& look = scene.look;
+  if (!look.normals.empty()) CHECK(look.normals.size() == vertices);
+  for (const auto& set : look.uvs) CHECK(set.size() == vertices);
+  for (const glm::vec3& n : look.normals) CHECK(std::abs(glm::length(n) - 1.0f) < 1e-5f);
+  int vertex = 0, triangle = 0;
+  for (const SourceMesh& mesh : look.meshes) {
+    CHECK(mesh.first_vertex == vertex);
+    CHECK(mesh.first_triangle == triangle);
+    vertex += mesh.vertex_count;
+    triangle += mesh.triangle_count;
+  }
+  CHECK(std::size_t(vertex) == vertices);
+  CHECK(std::size_t(triangle) == scene.mesh.triangles.size());
+}
+
+}  // namespace
+
+TEST_CASE("BoxTextured.gltf's look: its normals, UVs, material and the PNG beside it") {
+  MeshWarnings warnings;
+  const std::filesystem::path file = assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf");
+  const ImportedScene scene = read_scene(file, warnings);
+  check_look_fits(scene);
+  const MeshLook& look = scene.look;
+  REQUIRE(look.meshes.size() == 1);
+  CHECK(look.meshes[0].name == "Mesh");
+  CHECK(look.meshes[0].node_name == "nodes[1]");  // assimp's name for the unnamed node
+  CHECK(look.meshes[0].uv_sets == 1);
+  REQUIRE(look.uvs.size() == 1);
+  REQUIRE(look.normals.size() == 24);
+  // The file's first vertex (accessor 1, 2, 3 of BoxTextured0.bin): normal (0, 0, 1), turned
+  // with the position by the root node's -90 degrees about X; UV (6, 0) with V down, which
+  // MeshLook holds V up.
+  CHECK(glm::length(look.normals[0] - glm::vec3(0.0f, 1.0f, 0.0f)) < 1e-6f);
+  CHECK(look.uvs[0][0] == glm::vec2(6.0f, 1.0f));
+  REQUIRE(look.materials.size() == 1);
+  const MeshMaterial& material = look.materials[0];
+  CHECK(material.name == "Texture");
+  CHECK(material.metallic == 0.0f);
+  CHECK(material.base_color_texture.texture == 0);
+  CHECK(material.base_color_texture.uv_set == 0);
+  REQUIRE(look.textures.size() == 1);
+  CHECK(look.textures[0].name == "CesiumLogoFlat.png");
+  CHECK(look.textures[0].mime_type == "image/png");
+  CHECK(look.textures[0].bytes == read_bytes(file.parent_path() / "CesiumLogoFlat.png"));
+}
+
+TEST_CASE("the .glb embeds the same image, and its look crosses from the reader as read") {
+  MeshWarnings warnings;
+  const ImportedScene binary =
+      read_scene(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"), warnings);
+  const ImportedScene text =
+      read_scene(assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf"), warnings);
+  check_look_fits(binary);
+  CHECK(binary.look.uvs == text.look.uvs);
+  CHECK(binary.look.normals == text.look.normals);
+  REQUIRE(binary.look.textures.size() == 1);
+  CHECK(binary.look.textures[0].bytes == text.look.textures[0].bytes);
+  CHECK(binary.look.materials[0].base_color_texture.texture == 0);
+  // In this process (the fuzz targets' path) the look is the same as through the child.
+  const std::filesystem::path glb = assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  const ImportedScene here = parse_scene_in_process(read_bytes(glb), glb, warnings);
+  CHECK(here.look.uvs == binary.look.uvs);
+  CHECK(here.look.textures[0].bytes == binary.look.textures[0].bytes);
+  CHECK(here.look.meshes[0].name == binary.look.meshes[0].name);
+}
+
+TEST_CASE("a .gltf read from memory leaves its image out, naming it") {
+  const std::filesystem::path file = assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf");
+  std::string bytes = read_bytes(file);
+  // The buffer inline, so that only the image is a file beside it.
+  const std::string bin = read_bytes(file.parent_path() / "BoxTextured0.bin");
+  static const char* const kDigits =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string base64;
+  for (std::size_t i = 0; i < bin.size(); i += 3) {
+    std::uint32_t triple = std::uint32_t(std::uint8_t(bin[i])) << 16;
+    if (i + 1 < bin.size()) triple |= std::uint32_t(std::uint8_t(bin[i + 1])) << 8;
+    if (i + 2 < bin.size()) triple |= std::uint32_t(std::uint8_t(bin[i + 2]));
+    for (int k = 0; k < 4; ++k)
+      base64.push_back(std::size_t(k) <= (bin.size() - i) ? kDigits[(triple >> (18 - 6 * k)) & 63]
+                                                          : '=');
+  }
+  const std::string uri = "\"BoxTextured0.bin\"";
+  REQUIRE(bytes.find(uri) != std::string::npos);
+  bytes.replace(bytes.find(uri), uri.size(),
+                "\"data:application/octet-stream;base64," + base64 + "\"");
+  MeshWarnings warnings;
+  const ImportedScene scene = parse_scene(bytes, file, warnings);
+  CHECK(scene.look.textures.empty());
+  CHECK(scene.look.materials.size() == 1);
+  CHECK(scene.look.materials[0].base_color_texture.texture == -1);
+  CHECK(scene.look.uvs.size() == 1);
+  CHECK_MESSAGE(contains(joined(warnings), "image 'CesiumLogoFlat.png' left out"),
+                joined(warnings));
+}
+
+TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA left out by name") {
+  MeshWarnings warnings;
+  const std::filesystem::path x = assimp_model("X/test.x");
+  const ImportedScene scene = read_scene(x, warnings);
+  check_look_fits(scene);
+  REQUIRE(scene.look.textures.size() == 1);
+  CHECK(scene.look.textures[0].name == "test.png");
+  CHECK(scene.look.textures[0].bytes == read_bytes(x.parent_path() / "test.png"));
+  bool textured = false;
+  for (const MeshMaterial& material : scene.look.materials) {
+    CHECK(material.metallic == 0.0f);
+    textured = textured || material.base_color_texture.texture == 0;
+  }
+  CHECK(textured);
+
+  MeshWarnings duck_warnings;
+  const ImportedScene duck = read_scene(assimp_model("Collada/duck.dae"), duck_warnings);
+  check_look_fits(duck);
+  CHECK(duck.look.textures.empty());
+  CHECK_MESSAGE(contains(joined(duck_warnings), "duckCM.tga' left out: glTF takes PNG and JPEG"),
+                joined(duck_warnings));
+  REQUIRE(duck.look.materials.size() == 1);
+  CHECK(duck.look.materials[0].roughness < 1.0f);  // from the COLLADA shininess
+}
+
+TEST_CASE("vertex colours keep their alpha only when one is below 1") {
+  MeshWarnings warnings;
+  const ImportedScene cube = read_scene(assimp_model("X/kwxport_test_cubewithvcolors.x"), warnings);
+  check_look_fits(cube);
+  CHECK(cube.mesh.colors.size() == cube.mesh.positions.size());
+  for (float alpha : cube.look.color_alpha) CHECK((alpha >= 0.0f && alpha < 1.0001f));
+}
+
+}  // namespace a3d
