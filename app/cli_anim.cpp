@@ -385,6 +385,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     throw UsageError("--template needs a rig: --skel and --weights, or a project");
 
   RawMesh mesh;
+  MeshLook look;  // the file's normals, UVs, materials and meshes, written back
   std::string mesh_name;
   UpAxisChoice mesh_up;  // which way the mesh stands, for the joint labels behind --names
   std::optional<Skeleton> skeleton;
@@ -397,6 +398,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
                   ? UpAxisChoice{*loaded.project.up_axis, "project", ""}
                   : choose_up_axis({loaded.mesh, {}, loaded.file_up_axis, {}}, std::nullopt);
     mesh = std::move(loaded.mesh);
+    look = std::move(loaded.look);
     mesh_name = std::filesystem::path(loaded.project.mesh_name).stem().string();
     if (loaded.project.skeleton && loaded.project.weights) {
       skeleton = std::move(loaded.project.skeleton);
@@ -411,6 +413,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     ImportedScene read = read_command_scene(*input, err);
     mesh_up = choose_up_axis(read, std::nullopt);
     mesh = std::move(read.mesh);
+    look = std::move(read.look);
     mesh_name = input->stem().string();
   }
   std::optional<JointLabels> file_labels;  // what a conformed rig's .skel says its joints are
@@ -453,6 +456,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
   GltfExportInput request;
   request.mesh = &mesh;
   request.mesh_name = mesh_name;
+  request.look = &look;
   request.skeleton = skeleton ? &*skeleton : nullptr;
   request.weights = weights ? &*weights : nullptr;
   for (const ProjectClip& clip : clips) request.clips.push_back({clip.name, &clip.clip});

@@ -145,6 +145,94 @@ JointTransform z_up_to_y_up(const JointTransform& transform) {
           glm::dvec3(transform.scale.x, transform.scale.z, transform.scale.y)};
 }
 
+namespace {
+
+// The look's part of the scene: the file's normals, texture coordinates turned to glTF's V
+// down, colours, materials, images and meshes. A look made for another mesh (a different
+// vertex or triangle count) is left out with a warning rather than written wrong.
+void add_look(const GltfExportInput& input, GltfScene& scene, GltfExportReport& report) {
+  const RawMesh& mesh = *input.mesh;
+  const std::size_t vertices = mesh.positions.size();
+  if (!mesh.colors.empty() && mesh.colors.size() == vertices) {
+    const MeshLook* look = input.look;
+    const bool alpha = look && look->color_alpha.size() == vertices;
+    for (std::size_t v = 0; v < vertices; ++v)
+      scene.colors.emplace_back(mesh.colors[v], alpha ? look->color_alpha[v] : 1.0f);
+    scene.color_alpha = alpha;
+  }
+  if (!input.look || input.look->empty()) return;
+  const MeshLook& look = *input.look;
+  bool fits = look.normals.empty() || look.normals.size() == vertices;
+  for (const auto& set : look.uvs) fits = fits && set.size() == vertices;
+  std::size_t covered_vertices = 0, covered_triangles = 0;
+  for (const SourceMesh& part : look.meshes) {
+    fits = fits && part.first_vertex == int(covered_vertices) &&
+           part.first_triangle == int(covered_triangles) && part.vertex_count >= 0 &&
+           part.triangle_count >= 0 &&
+           (part.material >= -1 && part.material < int(look.materials.size()));
+    covered_vertices += std::size_t(std::max(part.vertex_count, 0));
+    covered_triangles += std::size_t(std::max(part.triangle_count, 0));
+  }
+  fits = fits && (look.meshes.empty() ||
+                  (covered_vertices == vertices && covered_triangles == mesh.triangles.size()));
+  if (!fits) {
+    report.warnings.push_back(
+        "the mesh's materials, texture coordinates and parts were read for another surface "
+        "than the one exported; it is written as one mesh without them");
+    return;
+  }
+  if (!look.normals.empty()) {
+    scene.normals = look.normals;
+    if (input.z_up)
+      for (glm::vec3& n : scene.normals) n = glm::vec3(n.x, n.z, -n.y);
+  }
+  for (const auto& set : look.uvs) {
+    std::vector<glm::vec2>& out = scene.uvs.emplace_back();
+    out.reserve(set.size());
+    for (const glm::vec2& uv : set) out.emplace_back(uv.x, 1.0f - uv.y);
+  }
+  scene.images = look.textures;
+  scene.materials = look.materials;
+  // Per material, the texture coordinate sets its textures read.
+  std::vector<int> sets_needed(scene.materials.size(), 0);
+  for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+    MeshMaterial& material = scene.materials[m];
+    for (MeshTextureRef* ref : {&material.base_color_texture, &material.metallic_roughness_texture,
+                                &material.normal_texture, &material.emissive_texture}) {
+      if (ref->texture < 0) continue;
+      if (ref->texture >= int(scene.images.size()) || ref->uv_set < 0 ||
+          ref->uv_set >= int(scene.uvs.size())) {
+        report.warnings.push_back("material '" + material.name +
+                                  "': a texture without its image or texture coordinates is "
+                                  "left out");
+        *ref = MeshTextureRef{};
+        continue;
+      }
+      sets_needed[m] = std::max(sets_needed[m], ref->uv_set + 1);
+    }
+  }
+  for (const SourceMesh& source : look.meshes) {
+    GltfMeshPart part;
+    part.name = source.name;
+    part.node_name = source.node_name;
+    part.material = source.material;
+    part.first_vertex = source.first_vertex;
+    part.vertex_count = source.vertex_count;
+    part.first_triangle = source.first_triangle;
+    part.triangle_count = source.triangle_count;
+    part.uv_sets = source.uv_sets < 0 ? int(scene.uvs.size())
+                                      : std::min(source.uv_sets, int(scene.uvs.size()));
+    // The validator wants every set a material reads on the primitive; a mesh without it
+    // gets the set's zeros.
+    if (part.material >= 0)
+      part.uv_sets = std::max(part.uv_sets, sets_needed[std::size_t(part.material)]);
+    if (part.name.empty()) part.name = input.mesh_name;
+    scene.parts.push_back(std::move(part));
+  }
+}
+
+}  // namespace
+
 GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* report) {
   if (!input.mesh) throw std::invalid_argument("glTF export needs a mesh");
   const RawMesh& mesh = *input.mesh;
@@ -156,6 +244,7 @@ GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* repor
     for (glm::vec3& p : scene.positions) p = glm::vec3(p.x, p.z, -p.y);
   scene.triangles = mesh.triangles;
   scene.normals = area_weighted_normals(scene.positions, scene.triangles);
+  add_look(input, scene, local_report);
   local_report.vertices = scene.positions.size();
   local_report.triangles = scene.triangles.size();
 

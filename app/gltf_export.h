@@ -33,12 +33,18 @@
 // (F - first frame) / frame rate. Left and right multiplication by unit quaternions keeps
 // spherical interpolation, so LINEAR reproduces our linear rotations exactly.
 //
+// The look (engine/mesh_look.h): one glTF mesh per source mesh, each in its own root node
+// named as the source's node and skinned by the one skin; its normals, TEXCOORD_n (V turned
+// to glTF's downward V: 1 - v), COLOR_0 (RawMesh::colors, with the look's alpha when it has
+// one), materials and images (embedded in a .glb, files beside a .gltf).
+//
 // Up axis: --up z maps (x, y, z) to (x, z, -y) (a -90 degree turn about X) before anything
 // else, on the mesh, the joints and every transform of the clips.
 #pragma once
 
 #include "animation/clip.h"
 #include "engine/gltf_writer.h"
+#include "engine/mesh_look.h"
 #include "engine/raw_mesh.h"
 #include "engine/up_axis.h"
 #include "skeleton/skeleton.h"
@@ -57,7 +63,11 @@ struct NamedClip {
 
 struct GltfExportInput {
   const RawMesh* mesh = nullptr;
-  std::string mesh_name = "mesh";
+  std::string mesh_name = "mesh";  // the glTF mesh's name when the look has no meshes
+  // What the file had beyond the surface (normals, texture coordinates, materials, images, its
+  // separate meshes), for RawMesh's vertices and triangles; null or empty: one grey mesh with
+  // area-weighted normals (vertex colours still from RawMesh::colors).
+  const MeshLook* look = nullptr;
   const Skeleton* skeleton = nullptr;    // null: the mesh alone
   const SkinWeights* weights = nullptr;  // required with a skeleton
   std::vector<NamedClip> clips;

@@ -318,6 +318,7 @@ LoadedProject load_project(const std::filesystem::path& package) {
     project.mesh_bytes = read_file(package / layout.mesh_file);
     ImportedScene scene = parse_mesh_bytes(project.mesh_bytes, package / layout.mesh_file);
     loaded.mesh = std::move(scene.mesh);
+    loaded.look = std::move(scene.look);
     loaded.file_skeleton = std::move(scene.skeleton);
     loaded.file_up_axis = std::move(scene.file_up_axis);
   } catch (const std::exception& error) {

@@ -100,6 +100,7 @@ void save_project(const std::filesystem::path& package, const Project& project);
 struct LoadedProject {
   Project project;
   RawMesh mesh;                              // parsed from mesh_bytes
+  MeshLook look;                             // mesh_bytes' normals, UVs, materials, meshes
   FileSkeleton file_skeleton;                // the artist's skeleton in mesh_bytes, if any
   std::optional<UpAxisChoice> file_up_axis;  // what mesh_bytes' format says, if anything
   std::vector<std::string> problems;         // what was missing or damaged, one sentence each

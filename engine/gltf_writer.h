@@ -1,18 +1,26 @@
-// glTF 2.0 files written from plain data: one triangle mesh with normals, optionally skinned
-// by a tree of joint nodes under one armature node, and key-frame animations of those nodes.
+// glTF 2.0 files written from plain data: triangle meshes with normals, texture coordinates,
+// vertex colours and PBR metallic-roughness materials with their images, optionally skinned by
+// a tree of joint nodes under one armature node, and key-frame animations of those nodes.
 //
 // The writer knows glTF, nothing of Animate3D's skeletons or clips (app/gltf_export.h turns
 // those into a GltfScene). What it writes (docs/formats.md, "glTF 2.0 export"):
 //   scene 0: node "Armature" (no transform) holding the joint nodes, children under parents,
-//            and the mesh node at the scene's root with the skin (the validator requires a
-//            skinned mesh's node to be a root without a transform);
-//   one buffer: positions, normals (VEC3 float), indices (unsigned short or int), JOINTS_0
-//            (VEC4 unsigned byte, or unsigned short past 256 joints), WEIGHTS_0 (VEC4 float),
-//            the inverse bind matrices (MAT4 float), then each animation's times and values.
+//            then one node per mesh part, named as the part's node, at the scene's root with
+//            the skin (the validator requires a skinned mesh's node to be a root without a
+//            transform); each part is a glTF mesh of its own name with one primitive;
+//   one buffer: per part its positions, normals (VEC3 float), TEXCOORD_n (VEC2 float),
+//            COLOR_0 (VEC3 or VEC4 float), JOINTS_0 (VEC4 unsigned byte, or unsigned short
+//            past 256 joints), WEIGHTS_0 (VEC4 float) and indices (unsigned short or int,
+//            counted from the part's first vertex); the inverse bind matrices (MAT4 float);
+//            each animation's times and values; then the images' bytes;
+//   materials as given; one texture per image, all with one repeating, linear sampler.
 // Accessor min and max are those of the float data actually written, as the validator checks.
-// A .glb holds the JSON and the buffer as its two chunks; a .gltf holds the buffer embedded as
-// a base64 data URI, so the file travels alone.
+// A .glb holds the JSON and the buffer as its two chunks, the images in buffer views; a .gltf
+// holds the buffer embedded as a base64 data URI and, written by write_gltf, its images as
+// files beside it (gltf_image_file_names), referred to by relative URIs.
 #pragma once
+
+#include "engine/mesh_look.h"
 
 #include <array>
 #include <cstdint>
@@ -49,11 +57,30 @@ struct GltfAnimation {
   std::vector<GltfChannel> channels;
 };
 
+// One of the source's meshes: a range of GltfScene's vertices and of its triangles (whose
+// corners lie in the vertex range), written as one glTF mesh shown by one node.
+struct GltfMeshPart {
+  std::string name;       // the glTF mesh's name
+  std::string node_name;  // its node's; empty: the mesh's name
+  int material = -1;      // index into GltfScene::materials; -1: glTF's default material
+  int first_vertex = 0, vertex_count = 0;
+  int first_triangle = 0, triangle_count = 0;
+  int uv_sets = 0;  // TEXCOORD_0 .. TEXCOORD_{uv_sets-1}, from GltfScene::uvs
+};
+
 struct GltfScene {
   std::string mesh_name = "mesh";
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;  // one unit vector per position
   std::vector<std::array<int, 3>> triangles;
+
+  // The look (engine/mesh_look.h's materials and images, which are glTF's own model).
+  std::vector<std::vector<glm::vec2>> uvs;  // per set, one per position, V down as glTF's
+  std::vector<glm::vec4> colors;            // COLOR_0: empty, or one RGBA in [0, 1] per position
+  bool color_alpha = false;                 // COLOR_0 as VEC4; else VEC3 (alpha unused)
+  std::vector<MeshMaterial> materials;
+  std::vector<MeshTexture> images;  // MeshTextureRef::texture indexes these (one texture each)
+  std::vector<GltfMeshPart> parts;  // empty: one part of all, named mesh_name
 
   // The skin; no joints: a mesh alone. Joints come parents first.
   std::string armature_name = "Armature";
@@ -79,12 +106,21 @@ std::vector<glm::vec3> area_weighted_normals(const std::vector<glm::vec3>& posit
 // 0 get joint 0, as the validator asks. A vertex with no weight at all gets joint 0 at 1.
 void normalize_gltf_weights(std::array<int, 4>& joints, std::array<float, 4>& weights);
 
-// The whole file: a .glb's bytes, or a .gltf's JSON with the buffer embedded.
+// The whole file: a .glb's bytes, or a .gltf's JSON with the buffer embedded. A .gltf's
+// images are in the buffer too, unless `image_uris` (one per image) names where they are.
 std::string format_glb(const GltfScene& scene);
-std::string format_gltf(const GltfScene& scene);
+std::string format_gltf(const GltfScene& scene, const std::vector<std::string>& image_uris = {});
+
+// The file names a .gltf's images get beside it: each image's own name (its last path part,
+// with .png or .jpg added when it has no such extension), or, when it has none or another
+// image or the .gltf itself already has that name (case aside), "<stem>_image<i>.png|.jpg".
+std::vector<std::string> gltf_image_file_names(const GltfScene& scene,
+                                               const std::filesystem::path& gltf_file);
 
 // By `file`'s extension (.glb or .gltf, any case; anything else throws std::invalid_argument),
-// written atomically (write_file_atomically). Throws FileError when it cannot be written.
+// written atomically (write_file_atomically); a .gltf's images first, beside it, by
+// gltf_image_file_names (replacing files of those names). Throws FileError when it cannot be
+// written.
 void write_gltf(const std::filesystem::path& file, const GltfScene& scene);
 
 }  // namespace a3d

@@ -48,6 +48,7 @@ bool export_document_gltf(AppState& state, const std::filesystem::path& file, bo
   GltfExportInput input;
   input.mesh = &document.mesh.raw;
   input.mesh_name = document.mesh.file.stem().string();
+  input.look = &document.mesh.look;
   input.z_up = z_up;
   const bool rigged =
       document.rig && document.rig->weights.vertices.size() == document.mesh.raw.positions.size();

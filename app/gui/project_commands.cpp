@@ -72,9 +72,10 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
   }
   Project& project = loaded.project;
   Document document;
-  document.mesh = loaded_mesh_from(
-      ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis},
-      package / project.mesh_name);
+  document.mesh =
+      loaded_mesh_from(ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton),
+                                     loaded.file_up_axis, std::move(loaded.look)},
+                       package / project.mesh_name);
   document.report = compute_mesh_report(document.mesh.raw);
   document.up_axis = project.up_axis
                          ? UpAxisChoice{*project.up_axis, "project", "saved with the project"}
