@@ -13,6 +13,13 @@ target_compile_definitions(a3d_test_main PUBLIC
 add_library(a3d_artist_models STATIC artist_models.cpp)
 target_link_libraries(a3d_artist_models PUBLIC a3d_engine PRIVATE a3d_warnings)
 
+# A textured, vertex-coloured, two-mesh skinned character written as glTF by hand, for the
+# export's round trip (tests/app) and its checks by the validator and Blender.
+add_library(a3d_look_character STATIC look_character.cpp)
+target_link_libraries(a3d_look_character PUBLIC a3d_skeleton PRIVATE a3d_media nlohmann_json::nlohmann_json a3d_warnings)
+add_executable(make_look_character tools/make_look_character.cpp)
+target_link_libraries(make_look_character PRIVATE a3d_look_character a3d_warnings)
+
 # a3d_add_unit_test(NAME SOURCES... LIBS ...): a doctest executable registered with ctest
 # under the label "unit" (the set the sanitizer build runs).
 function(a3d_add_unit_test name)

@@ -325,7 +325,7 @@ endif()
 # trip through the assimp importer (weights read with assimp itself).
 pkg_check_modules(ASSIMP_FOR_TESTS REQUIRED IMPORTED_TARGET assimp)
 a3d_add_unit_test(app_gltf_export_test SOURCES gltf_export_test.cpp
-  LIBS a3d_app_core nlohmann_json::nlohmann_json PkgConfig::ASSIMP_FOR_TESTS)
+  LIBS a3d_app_core a3d_look_character nlohmann_json::nlohmann_json PkgConfig::ASSIMP_FOR_TESTS)
 
 if(ANIMATE3D_GUI)
   # The export checked by real clients (docs/formats.md, "glTF 2.0 export"): the Khronos

@@ -10,6 +10,7 @@
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
+#include "tests/look_character.h"
 #include "tests/test_support.h"
 
 #include <assimp/postprocess.h>
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <map>
@@ -644,6 +646,216 @@ TEST_CASE("animate3d export: a mesh alone, a rig, a project, and its errors") {
   CHECK(run({"export", mesh, "-o", unwritable}, &err) == kExitCannotWrite);
   CHECK(err.find(unwritable) != std::string::npos);
   CHECK(!std::filesystem::exists(dir / "x.glb"));
+}
+
+}  // namespace a3d
+
+// ---------------------------------------------------------------------------------------
+// The look's round trip on a character made by hand (tests/look_character.h): import, rig
+// (the file's own weights, as Animate3D's .skel and .weights), export, import again.
+
+namespace a3d {
+namespace {
+
+// A .glb's JSON chunk and binary chunk.
+std::pair<nlohmann::json, std::string> glb_chunks(const std::string& glb) {
+  REQUIRE(glb.size() > 20);
+  std::uint32_t json_size = 0;
+  std::memcpy(&json_size, glb.data() + 12, 4);
+  nlohmann::json doc = nlohmann::json::parse(glb.substr(20, json_size));
+  return {doc, glb.substr(20 + json_size + 8)};
+}
+
+// The float accessor `index` as read from the binary chunk (tightly packed).
+std::vector<float> accessor_floats(const nlohmann::json& doc, const std::string& bin, int index) {
+  const nlohmann::json& accessor = doc["accessors"][std::size_t(index)];
+  const nlohmann::json& view = doc["bufferViews"][accessor["bufferView"].get<std::size_t>()];
+  const std::map<std::string, std::size_t> sizes = {
+      {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}};
+  const std::size_t count =
+      accessor["count"].get<std::size_t>() * sizes.at(accessor["type"].get<std::string>());
+  REQUIRE(accessor["componentType"] == 5126);
+  std::vector<float> values(count);
+  std::memcpy(values.data(), bin.data() + view.value("byteOffset", std::size_t(0)), count * 4);
+  return values;
+}
+
+void check_same_look(const ImportedScene& a, const ImportedScene& b) {
+  CHECK(a.mesh.positions.size() == b.mesh.positions.size());
+  CHECK(a.mesh.triangles == b.mesh.triangles);
+  CHECK(a.mesh.colors == b.mesh.colors);
+  CHECK(a.look.color_alpha == b.look.color_alpha);
+  CHECK(a.look.uvs == b.look.uvs);
+  REQUIRE(a.look.normals.size() == b.look.normals.size());
+  for (std::size_t v = 0; v < a.look.normals.size(); ++v)
+    CHECK(glm::length(a.look.normals[v] - b.look.normals[v]) < 1e-6f);
+  REQUIRE(a.look.meshes.size() == b.look.meshes.size());
+  for (std::size_t m = 0; m < a.look.meshes.size(); ++m) {
+    CHECK(a.look.meshes[m].name == b.look.meshes[m].name);
+    CHECK(a.look.meshes[m].node_name == b.look.meshes[m].node_name);
+    CHECK(a.look.meshes[m].material == b.look.meshes[m].material);
+    CHECK(a.look.meshes[m].vertex_count == b.look.meshes[m].vertex_count);
+    CHECK(a.look.meshes[m].uv_sets == b.look.meshes[m].uv_sets);
+  }
+  REQUIRE(a.look.materials.size() == b.look.materials.size());
+  for (std::size_t m = 0; m < a.look.materials.size(); ++m) {
+    const MeshMaterial &x = a.look.materials[m], &y = b.look.materials[m];
+    CHECK(x.name == y.name);
+    CHECK(x.base_color == y.base_color);
+    CHECK(x.base_color_texture.texture == y.base_color_texture.texture);
+    CHECK(x.base_color_texture.uv_set == y.base_color_texture.uv_set);
+    CHECK(x.emissive_texture.texture == y.emissive_texture.texture);
+    CHECK(x.emissive_texture.uv_set == y.emissive_texture.uv_set);
+    CHECK(x.emissive == y.emissive);
+    CHECK(x.metallic == y.metallic);
+    CHECK(x.roughness == y.roughness);
+    CHECK(x.alpha_mode == y.alpha_mode);
+    CHECK(x.alpha_cutoff == y.alpha_cutoff);
+    CHECK(x.double_sided == y.double_sided);
+  }
+  REQUIRE(a.look.textures.size() == b.look.textures.size());
+  for (std::size_t t = 0; t < a.look.textures.size(); ++t) {
+    CHECK(a.look.textures[t].bytes == b.look.textures[t].bytes);
+    CHECK(a.look.textures[t].mime_type == b.look.textures[t].mime_type);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a textured, vertex-coloured, two-mesh character keeps its look through export") {
+  test::ScratchDir dir;
+  test::write_look_character(dir.path());
+  const test::LookCharacter character = test::look_character();
+  MeshWarnings warnings;
+  const ImportedScene source = read_scene(dir / "character.gltf", warnings);
+  CHECK_MESSAGE(warnings.empty(), warnings.front());
+
+  // What the import holds is what the file says (V up, as MeshLook keeps it).
+  REQUIRE(source.look.meshes.size() == 2);
+  CHECK(source.look.meshes[0].name == "Body");
+  CHECK(source.look.meshes[0].node_name == "Character_Body");
+  CHECK(source.look.meshes[1].name == "Hat");
+  CHECK(source.look.meshes[1].node_name == "Character_Hat");
+  CHECK(source.look.meshes[0].uv_sets == 2);
+  CHECK(source.look.meshes[1].uv_sets == 1);
+  const test::LookCharacterMesh& body = character.meshes[0];
+  REQUIRE(source.look.uvs.size() == 2);
+  for (std::size_t v = 0; v < body.positions.size(); ++v) {
+    CHECK(source.look.uvs[0][v] == glm::vec2(body.uvs[0][v].x, 1.0f - body.uvs[0][v].y));
+    CHECK(source.mesh.colors[v] == glm::vec3(body.colors[v]));
+  }
+  REQUIRE(source.look.color_alpha.size() == source.mesh.positions.size());
+  CHECK(source.look.color_alpha.back() == 0.5f);  // the hat's
+  REQUIRE(source.look.textures.size() == 1);
+  CHECK(source.look.textures[0].bytes == character.png);
+  REQUIRE(source.look.materials.size() == 2);
+  CHECK(source.look.materials[1].name == "Felt");
+  CHECK(source.look.materials[1].alpha_mode == MeshAlphaMode::kMask);
+  CHECK(source.look.materials[0].emissive_texture.uv_set == 1);
+
+  // The .glb, its image in a buffer view, reads the same.
+  const ImportedScene binary = read_scene(dir / "character.glb", warnings);
+  check_same_look(source, binary);
+
+  const Skeleton skeleton = read_skeleton(dir / "character.skel");
+  const SkinWeights weights = read_skin_weights(dir / "character.weights", skeleton);
+  GltfExportInput input;
+  input.mesh = &source.mesh;
+  input.mesh_name = "character";
+  input.look = &source.look;
+  input.skeleton = &skeleton;
+  input.weights = &weights;
+  for (const char* name : {"out.glb", "out.gltf"}) {
+    CAPTURE(name);
+    const GltfExportReport report = export_gltf(dir / name, input);
+    CHECK(report.warnings.empty());
+    MeshWarnings again_warnings;
+    const ImportedScene again = read_scene(dir / name, again_warnings);
+    CHECK(again_warnings.empty());
+    check_same_look(source, again);
+    CHECK(again.skeleton.names == source.skeleton.names);
+  }
+
+  // The .glb holds the file's own numbers: TEXCOORD_0 as the source wrote it, exactly, and
+  // the PNG's bytes in a buffer view.
+  const auto [doc, bin] = glb_chunks(read_file(dir / "out.glb"));
+  REQUIRE(doc["meshes"].size() == 2);
+  CHECK(doc["meshes"][0]["name"] == "Body");
+  CHECK(doc["meshes"][1]["name"] == "Hat");
+  std::vector<std::string> skinned;
+  for (const auto& node : doc["nodes"])
+    if (node.contains("skin")) skinned.push_back(node["name"]);
+  CHECK(skinned == std::vector<std::string>{"Character_Body", "Character_Hat"});
+  const auto& attributes = doc["meshes"][0]["primitives"][0]["attributes"];
+  CHECK(attributes.contains("TEXCOORD_1"));
+  CHECK(!doc["meshes"][1]["primitives"][0]["attributes"].contains("TEXCOORD_1"));
+  const std::vector<float> uv0 = accessor_floats(doc, bin, attributes["TEXCOORD_0"].get<int>());
+  std::vector<float> written;
+  for (const glm::vec2& uv : body.uvs[0]) written.insert(written.end(), {uv.x, uv.y});
+  CHECK(uv0 == written);
+  const std::vector<float> colors = accessor_floats(doc, bin, attributes["COLOR_0"].get<int>());
+  CHECK(colors.size() == body.colors.size() * 4);
+  REQUIRE(doc["images"].size() == 1);
+  const auto& view = doc["bufferViews"][doc["images"][0]["bufferView"].get<std::size_t>()];
+  CHECK(bin.substr(view["byteOffset"].get<std::size_t>(), view["byteLength"].get<std::size_t>()) ==
+        character.png);
+  CHECK(doc["images"][0]["mimeType"] == "image/png");
+
+  // The .gltf's image lies beside it under its own name.
+  const nlohmann::json text = nlohmann::json::parse(read_file(dir / "out.gltf"));
+  REQUIRE(text["images"].size() == 1);
+  CHECK(text["images"][0]["uri"] == "character_skin.png");
+  CHECK(read_file(dir / "character_skin.png") == character.png);
+}
+
+TEST_CASE(".gltf images get their own names, or made-up ones where names clash") {
+  GltfScene scene;
+  MeshTexture png{"skin.png", "image/png", "\x89PNG"};
+  MeshTexture jpeg{"", "image/jpeg", "\xff\xd8\xff"};
+  MeshTexture clash{"SKIN.png", "image/png", "\x89PNG"};
+  MeshTexture path{"textures\\face map", "image/png", "\x89PNG"};
+  scene.images = {png, jpeg, clash, path};
+  CHECK(gltf_image_file_names(scene, "out/hero.gltf") ==
+        std::vector<std::string>{"skin.png", "hero_image1.jpg", "hero_image2.png", "face map.png"});
+}
+
+TEST_CASE("a look made for another surface is left out with a warning, not written wrong") {
+  RawMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh.triangles = {{0, 1, 2}};
+  MeshLook look;
+  look.uvs = {{{0, 0}, {1, 0}}};  // two, for three vertices
+  GltfExportInput input;
+  input.mesh = &mesh;
+  input.look = &look;
+  GltfExportReport report;
+  const GltfScene scene = build_gltf_scene(input, &report);
+  CHECK(scene.uvs.empty());
+  REQUIRE(report.warnings.size() == 1);
+  CHECK(report.warnings[0].find("another surface") != std::string::npos);
+}
+
+TEST_CASE("real textured assets round-trip: BoxTextured.gltf and DirectX test.x") {
+  test::ScratchDir dir;
+  for (const char* model : {"glTF2/BoxTextured-glTF/BoxTextured.gltf", "X/test.x"}) {
+    CAPTURE(model);
+    MeshWarnings warnings;
+    const ImportedScene source = read_scene(test::assimp_model(model), warnings);
+    REQUIRE(source.look.textures.size() == 1);
+    GltfExportInput input;
+    input.mesh = &source.mesh;
+    input.look = &source.look;
+    for (const char* name : {"out.glb", "out.gltf"}) {
+      CAPTURE(name);
+      export_gltf(dir / name, input);
+      const ImportedScene again = read_scene(dir / name, warnings);
+      CHECK(again.look.uvs == source.look.uvs);
+      CHECK(again.look.meshes.size() == source.look.meshes.size());
+      REQUIRE(again.look.textures.size() == 1);
+      CHECK(again.look.textures[0].bytes == source.look.textures[0].bytes);
+      CHECK(again.look.materials[0].base_color == source.look.materials[0].base_color);
+    }
+  }
 }
 
 }  // namespace a3d
