@@ -107,7 +107,7 @@ class SceneConverter {
         // A skinned mesh's place is set by its bones, so a second node showing it would only
         // add a copy in the same place.
         if (mesh.mNumBones > 0 && emitted[index]) continue;
-        add_mesh(mesh, index, global_.at(node), node->mName.C_Str());
+        add_mesh(mesh, index, global_.at(node), node_name_of(*node));
         emitted[index] = true;
       }
     }
@@ -470,6 +470,20 @@ class SceneConverter {
     part.triangle_count = int(mesh_.triangles.size() - first_triangle);
     part.uv_sets = sets;
     look_.meshes.push_back(std::move(part));
+  }
+
+  // The node's name as the file has it: assimp names a glTF node without one by its place
+  // ("nodes[4]"), which is no name of the file's (and other readers then name it after its
+  // mesh, as an export of "" makes them do).
+  std::string node_name_of(const aiNode& node) const {
+    const std::string_view name = node.mName.C_Str();
+    const std::string extension = extension_of(file_);
+    if ((extension == ".glb" || extension == ".gltf") && name.starts_with("nodes[") &&
+        name.ends_with("]") && name.size() > 7 &&
+        std::all_of(name.begin() + 6, name.end() - 1,
+                    [](char c) { return std::isdigit((unsigned char)c); }))
+      return "";
+    return std::string(name);
   }
 
   // The MeshLook material for assimp's material `index`, converted on first use; -1 for none.

@@ -374,6 +374,37 @@ if(ANIMATE3D_GUI)
                        gltf_blender_deforms_man_turned_z_up_as_we_do
     PROPERTIES TIMEOUT 180 LABELS gltf)
 
+  # The look kept (docs/formats.md, "glTF 2.0 export"): the hand-written textured,
+  # vertex-coloured, two-mesh character with its skin (tests/look_character.h), rigged by its
+  # own weights, and assimp's BoxTextured sample alone, each exported as .glb and as .gltf
+  # with its image beside it: the validator reports nothing, Blender finds the same meshes,
+  # names, UV maps, colours and images as in the source.
+  add_test(NAME gltf_look_character_written
+    COMMAND make_look_character "${gltf_out}/look-character")
+  set_tests_properties(gltf_look_character_written PROPERTIES FIXTURES_SETUP gltf_look_character)
+  add_test(NAME gltf_look_kept_on_the_textured_two_mesh_character
+    COMMAND ${gltf_check} look "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_look_check.py"
+            "${gltf_out}/look-character/character.gltf"
+            "${gltf_out}/look-character/character.skel" "${gltf_out}/look-character/character.weights")
+  set_tests_properties(gltf_look_kept_on_the_textured_two_mesh_character PROPERTIES
+    FIXTURES_REQUIRED gltf_look_character)
+  add_test(NAME gltf_look_kept_on_the_embedded_image_character
+    COMMAND ${gltf_check} look "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_look_check.py"
+            "${gltf_out}/look-character/character.glb"
+            "${gltf_out}/look-character/character.skel" "${gltf_out}/look-character/character.weights")
+  set_tests_properties(gltf_look_kept_on_the_embedded_image_character PROPERTIES
+    FIXTURES_REQUIRED gltf_look_character)
+  add_test(NAME gltf_look_kept_on_box_textured
+    COMMAND ${gltf_check} look "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_look_check.py"
+            "${ANIMATE3D_ASSIMP_MODELS}/glTF2/BoxTextured-glTF/BoxTextured.gltf")
+  set_tests_properties(gltf_look_kept_on_the_textured_two_mesh_character
+                       gltf_look_kept_on_the_embedded_image_character gltf_look_kept_on_box_textured
+    PROPERTIES TIMEOUT 180 LABELS gltf PASS_REGULAR_EXPRESSION "look kept: ok"
+               ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}")
+
   # Engine templates (docs/formats.md, "Engine templates"): a conformed rig passes the
   # validator on every template (man.off), and on the other bipeds of the test data (the CGAL
   # armadillo and dino, assimp's BCN_Epileptic.X and human.zae) for the Y-along Mixamo and the

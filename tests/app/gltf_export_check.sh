@@ -1,11 +1,16 @@
 #!/bin/sh
-# gltf_export_check.sh validate|blender OUT_DIR ANIMATE3D MAKE_TEST_CLIP CHECKER MESH [SKEL WEIGHTS CLIP]
+# gltf_export_check.sh validate|blender|look OUT_DIR ANIMATE3D MAKE_TEST_CLIP CHECKER MESH [SKEL WEIGHTS CLIP]
 #
 # Exports MESH with its rig and a clip and checks the file with a real client:
 #   validate  the Khronos glTF-Validator (CHECKER: tests/app/gltf_validate.js, run with node):
 #             no errors, no warnings, for the .glb and the .gltf;
 #   blender   Blender's importer and armature deform (CHECKER: tests/app/blender_gltf_check.py)
-#             against `animate3d pose` at three frames.
+#             against `animate3d pose` at three frames;
+#   look      a glTF MESH's look (CHECKER: tests/app/blender_gltf_look_check.py): the .glb and
+#             the .gltf (its images beside it) pass the validator with no errors and no
+#             warnings, and Blender finds in them the source's meshes, names, UV maps, colour
+#             attributes and images. With SKEL WEIGHTS (CLIP made by make_test_clip when not
+#             given) the export is rigged; without, MESH goes alone.
 # Without SKEL WEIGHTS CLIP the mesh is rigged with `animate3d rig` and given a 24-frame clip
 # by make_test_clip. A missing node or blender fails the test: CI installs both.
 set -eu
@@ -13,6 +18,26 @@ mode="$1"; out="$2"; animate3d="$3"; make_clip="$4"; checker="$5"; mesh="$6"
 name=$(basename "$mesh"); name="${name%.*}"
 dir="$out/$name-$mode-up-${A3D_EXPORT_UP:-y}${A3D_EXPORT_TEMPLATE:+-$A3D_EXPORT_TEMPLATE}"
 rm -rf "$dir"; mkdir -p "$dir"
+if [ "$mode" = look ]; then
+  command -v node > /dev/null || { echo "node (Debian package nodejs) is missing: run .ci/install-deps"; exit 1; }
+  command -v blender > /dev/null || { echo "blender (Debian package blender) is missing: run .ci/install-deps"; exit 1; }
+  rig=""
+  if [ $# -ge 8 ]; then
+    clip="${9:-$dir/$name-clip.a3d}"
+    [ $# -ge 9 ] || "$make_clip" "$7" "$clip" --frames 24
+    rig="--skel $7 --weights $8 --anim $clip"
+  fi
+  for format in glb gltf; do
+    # shellcheck disable=SC2086
+    "$animate3d" export "$mesh" $rig -o "$dir/$name.$format"
+    node "$(dirname "$checker")/gltf_validate.js" "$dir/$name.$format"
+  done
+  status=0
+  blender -b --factory-startup --python-exit-code 1 --python "$checker" -- \
+    "$mesh" "$dir/$name.glb" "$dir/$name.gltf" > "$dir/blender.log" 2>&1 || status=$?
+  grep -v "^Read prefs\|^Blender quit\|^$\|FutureWarning\|hasattr(numpy" "$dir/blender.log" || true
+  exit "$status"
+fi
 if [ $# -ge 9 ]; then
   skel="$7"; weights="$8"; clip="$9"
 else
@@ -53,5 +78,5 @@ case "$mode" in
     grep -v "^Read prefs\|^Blender quit\|^$" "$dir/blender.log" || true
     exit "$status"
     ;;
-  *) echo "gltf_export_check.sh: mode validate or blender, not $mode"; exit 1 ;;
+  *) echo "gltf_export_check.sh: mode validate, blender or look, not $mode"; exit 1 ;;
 esac

@@ -399,7 +399,7 @@ TEST_CASE("BoxTextured.gltf's look: its normals, UVs, material and the PNG besid
   const MeshLook& look = scene.look;
   REQUIRE(look.meshes.size() == 1);
   CHECK(look.meshes[0].name == "Mesh");
-  CHECK(look.meshes[0].node_name == "nodes[1]");  // assimp's name for the unnamed node
+  CHECK(look.meshes[0].node_name == "");  // the node has no name (assimp calls it "nodes[1]")
   CHECK(look.meshes[0].uv_sets == 1);
   REQUIRE(look.uvs.size() == 1);
   REQUIRE(look.normals.size() == 24);
