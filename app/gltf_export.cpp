@@ -162,7 +162,8 @@ void add_look(const GltfExportInput& input, GltfScene& scene, GltfExportReport& 
   }
   if (!input.look || input.look->empty()) return;
   const MeshLook& look = *input.look;
-  bool fits = look.normals.empty() || look.normals.size() == vertices;
+  bool fits = (look.normals.empty() || look.normals.size() == vertices) &&
+              (look.tangents.empty() || look.tangents.size() == look.normals.size());
   for (const auto& set : look.uvs) fits = fits && set.size() == vertices;
   std::size_t covered_vertices = 0, covered_triangles = 0;
   for (const SourceMesh& part : look.meshes) {
@@ -183,8 +184,11 @@ void add_look(const GltfExportInput& input, GltfScene& scene, GltfExportReport& 
   }
   if (!look.normals.empty()) {
     scene.normals = look.normals;
-    if (input.z_up)
+    scene.tangents = look.tangents;
+    if (input.z_up) {
       for (glm::vec3& n : scene.normals) n = glm::vec3(n.x, n.z, -n.y);
+      for (glm::vec4& t : scene.tangents) t = glm::vec4(t.x, t.z, -t.y, t.w);  // a turn keeps w
+    }
   }
   for (const auto& set : look.uvs) {
     std::vector<glm::vec2>& out = scene.uvs.emplace_back();

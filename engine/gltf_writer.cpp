@@ -133,6 +133,8 @@ void check_look(const GltfScene& scene, const std::vector<GltfMeshPart>& parts) 
   for (const auto& set : scene.uvs)
     if (set.size() != vertices)
       throw std::invalid_argument("glTF export: a texture coordinate set does not fit the mesh");
+  if (!scene.tangents.empty() && scene.tangents.size() != vertices)
+    throw std::invalid_argument("glTF export: one tangent per position is needed");
   if (!scene.colors.empty() && scene.colors.size() != vertices)
     throw std::invalid_argument("glTF export: one colour per position is needed");
   for (const GltfMeshPart& part : parts) {
@@ -230,6 +232,14 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     Json attributes = {
         {"POSITION", buffer.add_floats(vec3s(scene.positions), 3, true, kArrayBuffer)},
         {"NORMAL", buffer.add_floats(vec3s(scene.normals), 3, false, kArrayBuffer)}};
+    if (!scene.tangents.empty()) {
+      floats.clear();
+      for (std::size_t v = first; v < first + count; ++v) {
+        const glm::vec4& t = scene.tangents[v];
+        floats.insert(floats.end(), {t.x, t.y, t.z, t.w < 0.0f ? -1.0f : 1.0f});
+      }
+      attributes["TANGENT"] = buffer.add_floats(floats, 4, false, kArrayBuffer);
+    }
     for (int k = 0; k < part.uv_sets; ++k) {
       floats.clear();
       for (std::size_t v = first; v < first + count; ++v) {

@@ -8,7 +8,8 @@
 //            then one node per mesh part, named as the part's node, at the scene's root with
 //            the skin (the validator requires a skinned mesh's node to be a root without a
 //            transform); each part is a glTF mesh of its own name with one primitive;
-//   one buffer: per part its positions, normals (VEC3 float), TEXCOORD_n (VEC2 float),
+//   one buffer: per part its positions, normals (VEC3 float), tangents (VEC4 float, where
+//            given), TEXCOORD_n (VEC2 float),
 //            COLOR_0 (VEC3 or VEC4 float), JOINTS_0 (VEC4 unsigned byte, or unsigned short
 //            past 256 joints), WEIGHTS_0 (VEC4 float) and indices (unsigned short or int,
 //            counted from the part's first vertex); the inverse bind matrices (MAT4 float);
@@ -75,6 +76,7 @@ struct GltfScene {
   std::vector<std::array<int, 3>> triangles;
 
   // The look (engine/mesh_look.h's materials and images, which are glTF's own model).
+  std::vector<glm::vec4> tangents;          // TANGENT: empty, or one per position (mesh_look.h)
   std::vector<std::vector<glm::vec2>> uvs;  // per set, one per position, V down as glTF's
   std::vector<glm::vec4> colors;            // COLOR_0: empty, or one RGBA in [0, 1] per position
   bool color_alpha = false;                 // COLOR_0 as VEC4; else VEC3 (alpha unused)

@@ -64,6 +64,10 @@ struct SourceMesh {
 
 struct MeshLook {
   std::vector<glm::vec3> normals;  // empty, or one unit vector per RawMesh position
+  // Empty, or per RawMesh position glTF's TANGENT: xyz a unit tangent, w (+1 or -1) the side
+  // the bitangent lies on (bitangent = w * cross(normal, tangent)); kept where every mesh has
+  // them, as normal maps are drawn with them.
+  std::vector<glm::vec4> tangents;
   // Per set (TEXCOORD_n), one per RawMesh position, V up as OBJ's vt and assimp have them
   // (origin at the image's bottom left); glTF's V runs down, so its export writes 1 - v.
   std::vector<std::vector<glm::vec2>> uvs;
@@ -75,8 +79,8 @@ struct MeshLook {
   std::vector<SourceMesh> meshes;  // empty: all of RawMesh is one mesh
 
   bool empty() const {
-    return normals.empty() && uvs.empty() && color_alpha.empty() && materials.empty() &&
-           textures.empty() && meshes.empty();
+    return normals.empty() && tangents.empty() && uvs.empty() && color_alpha.empty() &&
+           materials.empty() && textures.empty() && meshes.empty();
   }
 };
 

@@ -447,6 +447,7 @@ class SceneConverter {
       normals_.push_back(length > 0.0 && std::isfinite(length) ? glm::vec3(n / length)
                                                                : glm::vec3(0.0f, 1.0f, 0.0f));
     }
+    add_tangents(mesh, placement);
     int sets = 0;
     for (unsigned k = 0; k < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++k)
       if (mesh.mTextureCoords[k] != nullptr) sets = int(k) + 1;
@@ -484,6 +485,28 @@ class SceneConverter {
                     [](char c) { return std::isdigit((unsigned char)c); }))
       return "";
     return std::string(name);
+  }
+
+  // The mesh's tangents turned as its positions are, with the bitangent's side as glTF's w.
+  // A tangent that is not a direction gets one across the normal, so the vector stays unit.
+  void add_tangents(const aiMesh& mesh, const std::vector<glm::dmat4>& placement) {
+    const bool has = mesh.mTangents != nullptr && mesh.mBitangents != nullptr;
+    meshes_with_tangents_ += has ? 1 : 0;
+    const std::size_t base = normals_.size() - mesh.mNumVertices;
+    for (unsigned v = 0; v < mesh.mNumVertices && has; ++v) {
+      const glm::dmat3 turn(placement[v]);
+      const glm::dvec3 n(normals_[base + v]);
+      glm::dvec3 t =
+          turn * glm::dvec3(mesh.mTangents[v].x, mesh.mTangents[v].y, mesh.mTangents[v].z);
+      const glm::dvec3 b =
+          turn * glm::dvec3(mesh.mBitangents[v].x, mesh.mBitangents[v].y, mesh.mBitangents[v].z);
+      t -= glm::dot(t, n) * n;  // across the normal, as glTF's tangent frame is
+      if (!finite(t) || glm::length(t) < 1e-12)
+        t = glm::cross(n, std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+      t = glm::normalize(t);
+      const double side = glm::dot(glm::cross(n, t), b);
+      tangents_.emplace_back(glm::vec3(t), side < 0.0 ? -1.0f : 1.0f);
+    }
   }
 
   // The MeshLook material for assimp's material `index`, converted on first use; -1 for none.
@@ -690,6 +713,8 @@ class SceneConverter {
   void finish_mesh() {
     mesh_.positions = std::move(positions_);
     if (meshes_with_normals_ > 0) look_.normals = std::move(normals_);
+    if (meshes_ > 0 && meshes_with_tangents_ == meshes_ && meshes_with_normals_ == meshes_)
+      look_.tangents = std::move(tangents_);
     // Colours only mean something when every part has them; white fill-ins would lie.
     if (meshes_ > 0 && meshes_with_colours_ == meshes_) {
       mesh_.colors = std::move(colours_);
@@ -764,6 +789,8 @@ class SceneConverter {
   std::unordered_map<unsigned, int> material_of_;    // assimp's index to look_'s
   std::unordered_map<std::string, int> texture_of_;  // image reference to look_'s, or -1
   std::size_t meshes_with_normals_ = 0;
+  std::vector<glm::vec4> tangents_;
+  std::size_t meshes_with_tangents_ = 0;
   std::size_t meshes_ = 0;
   std::size_t meshes_with_colours_ = 0;
   std::size_t lines_and_points_ = 0;
@@ -1042,6 +1069,7 @@ void put_strings(Writer& out, const std::vector<std::string>& strings) {
 
 void put_look(Writer& out, const MeshLook& look) {
   out.put_vector(look.normals);
+  out.put_vector(look.tangents);
   out.put_vector(look.color_alpha);
   out.put(std::uint64_t(look.uvs.size()));
   for (const auto& set : look.uvs) out.put_vector(set);
@@ -1075,7 +1103,9 @@ void put_look(Writer& out, const MeshLook& look) {
 // The look as put_look wrote it, and consistent with a mesh of `vertices` and `triangles`.
 bool get_look(Reader& in, MeshLook& look, std::size_t vertices, std::size_t triangles) {
   std::uint64_t count = 0;
-  if (!in.get_vector(look.normals) || !in.get_vector(look.color_alpha) || !in.get(count) ||
+  if (!in.get_vector(look.normals) || !in.get_vector(look.tangents) ||
+      !in.get_vector(look.color_alpha) || !in.get(count) ||
+      (!look.tangents.empty() && look.tangents.size() != vertices) ||
       count > AI_MAX_NUMBER_OF_TEXTURECOORDS ||
       (!look.normals.empty() && look.normals.size() != vertices) ||
       (!look.color_alpha.empty() && look.color_alpha.size() != vertices))

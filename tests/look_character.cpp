@@ -49,6 +49,7 @@ LookCharacterMesh body() {
       const float a = 2.0f * pi * float(s % kSides) / float(kSides);
       mesh.positions.emplace_back(0.15f * std::cos(a), y, -0.15f * std::sin(a));
       mesh.normals.emplace_back(std::cos(a), 0.0f, -std::sin(a));
+      mesh.tangents.emplace_back(-std::sin(a), 0.0f, -std::cos(a), 1.0f);
       mesh.colors.emplace_back(float(r) / 4.0f, float(s) / 8.0f, 0.5f, 1.0f);
       mesh.uvs[0].emplace_back(float(s) / float(kSides), 1.0f - y);
       mesh.uvs[1].emplace_back(float(s) / 16.0f, 0.25f + y / 2.0f);
@@ -66,6 +67,7 @@ LookCharacterMesh body() {
     const unsigned centre = unsigned(mesh.positions.size());
     mesh.positions.emplace_back(0.0f, y, 0.0f);
     mesh.normals.emplace_back(0.0f, cap == 0 ? -1.0f : 1.0f, 0.0f);
+    mesh.tangents.emplace_back(1.0f, 0.0f, 0.0f, cap == 0 ? -1.0f : 1.0f);
     mesh.colors.emplace_back(0.5f, 0.5f, 0.5f, 1.0f);
     mesh.uvs[0].emplace_back(0.5f, cap == 0 ? 0.9375f : 0.0625f);
     mesh.uvs[1].emplace_back(0.75f, 0.125f);
@@ -105,6 +107,9 @@ LookCharacterMesh hat() {
         p[v] = cv ? hi[v] : lo[v];
         mesh.positions.push_back(p);
         mesh.normals.push_back(normal);
+        glm::vec4 tangent(0.0f, 0.0f, 0.0f, -1.0f);
+        tangent[u] = 1.0f;
+        mesh.tangents.push_back(tangent);
         mesh.colors.emplace_back(1.0f, 0.25f, 0.125f, 0.5f);
         mesh.uvs[0].emplace_back(float(cu), float(cv));
       }
@@ -217,6 +222,7 @@ std::pair<Json, std::string> document(const LookCharacter& character, bool embed
     };
     Json attributes = {{"POSITION", buffer.floats(flat(mesh.positions), 3, "VEC3", true)},
                        {"NORMAL", buffer.floats(flat(mesh.normals), 3, "VEC3", false)},
+                       {"TANGENT", buffer.floats(flat(mesh.tangents), 4, "VEC4", false)},
                        {"COLOR_0", buffer.floats(flat(mesh.colors), 4, "VEC4", false)}};
     for (std::size_t k = 0; k < mesh.uvs.size(); ++k)
       attributes["TEXCOORD_" + std::to_string(k)] =
@@ -280,6 +286,7 @@ std::pair<Json, std::string> document(const LookCharacter& character, bool embed
                                     {{"baseColorTexture", {{"index", 0}}},
                                      {"metallicFactor", 0.0},
                                      {"roughnessFactor", 0.75}}},
+                                   {"normalTexture", {{"index", 0}}},
                                    {"emissiveTexture", {{"index", 0}, {"texCoord", 1}}},
                                    {"emissiveFactor", {0.25, 0.25, 0.25}}},
                                   {{"name", "Felt"},

@@ -2,10 +2,11 @@
 // Animate3D's writer), for the look's round trip: two meshes ("Body", a capped tube, and
 // "Hat", a box on its top) in nodes named "Character_Body" and "Character_Hat", both skinned
 // by one skin of three joints (Hips, Spine, Head up the Y axis; HeadTop ends the head), with
-// per-vertex normals, vertex colours with alpha (COLOR_0 VEC4), two texture coordinate sets on the
-// body and one on the hat, two materials ("Skin": a base colour PNG read through TEXCOORD_0 and an
-// emissive one through TEXCOORD_1; "Felt": red, half metal, rough 0.25, masked, double sided)
-// and two clips ("Idle", "Wave").
+// per-vertex normals and tangents, vertex colours with alpha (COLOR_0 VEC4), two texture
+// coordinate sets on the body and one on the hat, two materials ("Skin": a base colour PNG
+// read through TEXCOORD_0, the same image as its normal map, and as an emissive one through
+// TEXCOORD_1; "Felt": red, half metal, rough 0.25, masked, double sided) and two clips
+// ("Idle", "Wave").
 //
 // Every texture coordinate is a multiple of 1/16, so V's turn (1 - v) on reading and writing
 // is exact and the values compare with ==.
@@ -28,6 +29,7 @@ struct LookCharacterMesh {
   std::string name, node_name;
   int material = 0;
   std::vector<glm::vec3> positions, normals;
+  std::vector<glm::vec4> tangents;  // glTF's TANGENT (w: the bitangent's side)
   std::vector<glm::vec4> colors;
   std::vector<std::vector<glm::vec2>> uvs;  // as the file has them: V down
   std::vector<unsigned> indices;

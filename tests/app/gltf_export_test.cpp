@@ -686,6 +686,9 @@ void check_same_look(const ImportedScene& a, const ImportedScene& b) {
   CHECK(a.mesh.colors == b.mesh.colors);
   CHECK(a.look.color_alpha == b.look.color_alpha);
   CHECK(a.look.uvs == b.look.uvs);
+  REQUIRE(a.look.tangents.size() == b.look.tangents.size());
+  for (std::size_t v = 0; v < a.look.tangents.size(); ++v)
+    CHECK(glm::length(a.look.tangents[v] - b.look.tangents[v]) < 1e-6f);
   REQUIRE(a.look.normals.size() == b.look.normals.size());
   for (std::size_t v = 0; v < a.look.normals.size(); ++v)
     CHECK(glm::length(a.look.normals[v] - b.look.normals[v]) < 1e-6f);
@@ -705,6 +708,7 @@ void check_same_look(const ImportedScene& a, const ImportedScene& b) {
     CHECK(x.base_color_texture.texture == y.base_color_texture.texture);
     CHECK(x.base_color_texture.uv_set == y.base_color_texture.uv_set);
     CHECK(x.emissive_texture.texture == y.emissive_texture.texture);
+    CHECK(x.normal_texture.texture == y.normal_texture.texture);
     CHECK(x.emissive_texture.uv_set == y.emissive_texture.uv_set);
     CHECK(x.emissive == y.emissive);
     CHECK(x.metallic == y.metallic);
@@ -740,12 +744,15 @@ TEST_CASE("a textured, vertex-coloured, two-mesh character keeps its look throug
   CHECK(source.look.meshes[1].uv_sets == 1);
   const test::LookCharacterMesh& body = character.meshes[0];
   REQUIRE(source.look.uvs.size() == 2);
+  REQUIRE(source.look.tangents.size() == source.mesh.positions.size());
   for (std::size_t v = 0; v < body.positions.size(); ++v) {
+    CHECK(glm::length(source.look.tangents[v] - body.tangents[v]) < 1e-6f);
     CHECK(source.look.uvs[0][v] == glm::vec2(body.uvs[0][v].x, 1.0f - body.uvs[0][v].y));
     CHECK(source.mesh.colors[v] == glm::vec3(body.colors[v]));
   }
   REQUIRE(source.look.color_alpha.size() == source.mesh.positions.size());
   CHECK(source.look.color_alpha.back() == 0.5f);  // the hat's
+  CHECK(source.look.tangents.back().w == -1.0f);  // the hat's bitangents lie the other way
   REQUIRE(source.look.textures.size() == 1);
   CHECK(source.look.textures[0].bytes == character.png);
   REQUIRE(source.look.materials.size() == 2);
