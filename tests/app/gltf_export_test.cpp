@@ -815,6 +815,31 @@ TEST_CASE("a textured, vertex-coloured, two-mesh character keeps its look throug
   CHECK(read_file(dir / "character_skin.png") == character.png);
 }
 
+TEST_CASE("animate3d export and a project's export keep the character's look") {
+  test::ScratchDir dir;
+  test::write_look_character(dir.path());
+  auto run = [](std::vector<std::string> args) {
+    std::ostringstream out, err;
+    const int code = std::get<int>(run_command_line(args, out, err));
+    CHECK_MESSAGE(code == kExitOk, err.str());
+    return err.str();
+  };
+  const std::string glb = (dir / "character.glb").string();
+  const std::string skel = (dir / "character.skel").string();
+  const std::string weights = (dir / "character.weights").string();
+  MeshWarnings warnings;
+  const ImportedScene source = read_scene(glb, warnings);
+  run({"export", glb, "--skel", skel, "--weights", weights, "-o", (dir / "cli.glb").string()});
+  check_same_look(source, read_scene(dir / "cli.glb", warnings));
+  // The package's copy of the .glb holds its image; the project's export gives it back.
+  const std::string project = (dir / "character.a3dproj").string();
+  run({"project", "new", glb, "--skel", skel, "--weights", weights, "-o", project});
+  run({"export", project, "-o", (dir / "project.glb").string()});
+  const ImportedScene exported = read_scene(dir / "project.glb", warnings);
+  check_same_look(source, exported);
+  CHECK(exported.skeleton.names == source.skeleton.names);
+}
+
 TEST_CASE(".gltf images get their own names, or made-up ones where names clash") {
   GltfScene scene;
   MeshTexture png{"skin.png", "image/png", "\x89PNG"};
