@@ -25,13 +25,13 @@
 // The file's look comes with it (ImportedScene::look, mesh_look.h), per vertex of that RawMesh:
 // one SourceMesh per mesh placed (its name, its node's name: "" for a glTF node without one,
 // which assimp calls "nodes[i]"), the normals and tangents turned as the positions are (a
-// mesh without normals gets area-weighted ones), every texture coordinate set as assimp gives
-// it (V up), the vertex colours' alpha, the materials used (glTF's PBR metallic-roughness
-// as the file has it; other formats' diffuse colour and map, opacity, and roughness from
-// shininess, docs/formats.md) and their PNG and JPEG images: embedded ones, and for
-// read_scene files beside the source. An image that cannot be had (missing, another format,
-// or any file beside a parse_scene source, which has no folder) is left out with a warning
-// naming it.
+// mesh without normals, beside one with, gets area-weighted ones), every texture coordinate
+// set as assimp gives it (V up), the vertex colours' alpha, the materials used (glTF's PBR
+// metallic-roughness as the file has it; other formats' diffuse colour and map, opacity, and
+// roughness from shininess, docs/formats.md) and their PNG and JPEG images: embedded ones,
+// and for read_scene files beside the source. An image that cannot be had (missing, another
+// format, or any file beside a parse_scene source, which has no folder) is left out with a
+// warning naming it.
 //
 // A file that cannot be read (empty, truncated, corrupt, an external buffer missing, no
 // triangles) raises MeshReadError naming the file and the problem.
