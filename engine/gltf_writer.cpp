@@ -295,7 +295,6 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     meshes.push_back({{"name", part.name}, {"primitives", Json::array({primitive})}});
     node_names.push_back(part.node_name.empty() ? part.name : part.node_name);
   }
-  if (meshes.empty()) throw std::invalid_argument("glTF export: the mesh has no triangles");
 
   doc["nodes"] = Json::array();
   Json skin;
@@ -339,7 +338,7 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     roots.push_back(int(doc["nodes"].size()));
     doc["nodes"].push_back(node);
   }
-  doc["meshes"] = meshes;
+  if (!meshes.empty()) doc["meshes"] = meshes;  // none: a skeleton and its motion alone
   if (skinned) doc["skins"] = Json::array({skin});
   doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", roots}}});
   doc["scene"] = 0;

@@ -15,6 +15,8 @@
 //            counted from the part's first vertex); the inverse bind matrices (MAT4 float);
 //            each animation's times and values; then the images' bytes;
 //   materials as given; one texture per image, all with one repeating, linear sampler.
+// A part without triangles is left out (an accessor of no elements is invalid); a scene with
+// none has no meshes: a skeleton and its animations alone.
 // Accessor min and max are those of the float data actually written, as the validator checks.
 // A .glb holds the JSON and the buffer as its two chunks, the images in buffer views; a .gltf
 // holds the buffer embedded as a base64 data URI and, written by write_gltf, its images as
