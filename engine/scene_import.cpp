@@ -643,12 +643,20 @@ class SceneConverter {
     } else {
       std::string name = reference;
       std::replace(name.begin(), name.end(), '\\', '/');  // Windows exporters' separators
-      std::filesystem::path image = file_.parent_path() / name;
+      // Where the file says, relative to it; an absolute path (the artist's "D:/art/skin.jpg")
+      // names another machine's disk, so only its file name is looked for beside the file.
+      const bool absolute = name.starts_with("/") || (name.size() > 1 && name[1] == ':');
+      const std::filesystem::path folder = file_.parent_path();
+      std::vector<std::filesystem::path> candidates;
+      if (!absolute) candidates = {folder / name, folder / percent_decoded(name)};
+      candidates.push_back(folder / std::filesystem::path(name).filename());
+      std::filesystem::path image;
       std::error_code error;
-      if (!std::filesystem::is_regular_file(image, error))
-        image = file_.parent_path() / percent_decoded(name);
-      if (!std::filesystem::is_regular_file(image, error)) {
-        warn("image '" + reference + "' left out: no such file beside it (" + image.string() + ")");
+      for (const std::filesystem::path& candidate : candidates)
+        if (image.empty() && std::filesystem::is_regular_file(candidate, error)) image = candidate;
+      if (image.empty()) {
+        warn("image '" + reference + "' left out: no such file beside it (" +
+             candidates.back().string() + ")");
         return index;
       }
       std::ifstream stream(image, std::ios::binary);

@@ -495,6 +495,23 @@ TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA lef
   CHECK(duck.look.materials[0].roughness < 1.0f);  // from the COLLADA shininess
 }
 
+TEST_CASE("an image named by the artist's absolute path is found by its name beside the file") {
+  ScratchDir dir;
+  const std::filesystem::path x = assimp_model("X/test.x");
+  std::string text = read_bytes(x);
+  const std::string relative = "\".\\\\test.png\"";
+  REQUIRE(text.find(relative) != std::string::npos);
+  text.replace(text.find(relative), relative.size(), "\"D:\\\\art\\\\skins\\\\test.png\"");
+  write_bytes(dir / "test.x", text);
+  MeshWarnings warnings;
+  CHECK(read_scene(dir / "test.x", warnings).look.textures.empty());
+  CHECK_MESSAGE(contains(joined(warnings), "no such file beside it"), joined(warnings));
+  write_bytes(dir / "test.png", read_bytes(x.parent_path() / "test.png"));
+  const ImportedScene scene = read_scene(dir / "test.x", warnings);
+  REQUIRE(scene.look.textures.size() == 1);
+  CHECK(scene.look.textures[0].bytes == read_bytes(dir / "test.png"));
+}
+
 TEST_CASE("vertex colours keep their alpha only when one is below 1") {
   MeshWarnings warnings;
   const ImportedScene cube = read_scene(assimp_model("X/kwxport_test_cubewithvcolors.x"), warnings);
