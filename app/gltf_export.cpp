@@ -1,5 +1,7 @@
 #include "app/gltf_export.h"
 
+#include "engine/image.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
@@ -195,8 +197,38 @@ void add_look(const GltfExportInput& input, GltfScene& scene, GltfExportReport& 
     out.reserve(set.size());
     for (const glm::vec2& uv : set) out.emplace_back(uv.x, 1.0f - uv.y);
   }
-  scene.images = look.textures;
+  // glTF takes PNG and JPEG as they are; a TGA, BMP, GIF or PSD map is decoded and written as
+  // PNG, and one that cannot be decoded is left out.
+  std::vector<int> image_of(look.textures.size(), -1);
+  for (std::size_t i = 0; i < look.textures.size(); ++i) {
+    MeshTexture image = look.textures[i];
+    if (image.mime_type != "image/png" && image.mime_type != "image/jpeg") {
+      const std::optional<Image> decoded = decode_image(
+          reinterpret_cast<const std::uint8_t*>(image.bytes.data()), image.bytes.size());
+      const std::vector<std::uint8_t> png =
+          decoded ? encode_png(*decoded) : std::vector<std::uint8_t>{};
+      if (png.empty()) {
+        report.warnings.push_back("image '" + image.name + "' (" + image.mime_type +
+                                  ") cannot be decoded; it is left out");
+        continue;
+      }
+      image.bytes.assign(png.begin(), png.end());
+      image.mime_type = "image/png";
+      if (!image.name.empty())
+        image.name = std::filesystem::path(image.name).replace_extension(".png").string();
+    }
+    image_of[i] = int(scene.images.size());
+    scene.images.push_back(std::move(image));
+  }
   scene.materials = look.materials;
+  for (MeshMaterial& material : scene.materials)
+    for (MeshTextureRef* ref : {&material.base_color_texture, &material.metallic_roughness_texture,
+                                &material.normal_texture, &material.emissive_texture})
+      if (ref->texture >= 0 && ref->texture < int(image_of.size()) &&
+          image_of[std::size_t(ref->texture)] < 0)
+        *ref = MeshTextureRef{};  // its image was left out above
+      else if (ref->texture >= 0 && ref->texture < int(image_of.size()))
+        ref->texture = image_of[std::size_t(ref->texture)];
   // Per material, the texture coordinate sets its textures read.
   std::vector<int> sets_needed(scene.materials.size(), 0);
   for (std::size_t m = 0; m < scene.materials.size(); ++m) {

@@ -17,11 +17,14 @@
 
 namespace a3d {
 
-// An image as the file holds it (PNG or JPEG bytes, never decoded and encoded again).
+// An image as the file holds it (its bytes, never decoded and encoded again): PNG or JPEG,
+// which glTF takes as they are, or TGA, BMP, GIF or PSD (game assets' usual maps), which its
+// export turns into PNG.
 struct MeshTexture {
   std::string name;       // the file name it had (its URI's last part, or the name an embedded
                           // image carries), or
-  std::string mime_type;  // "image/png" or "image/jpeg"
+  std::string mime_type;  // "image/png", "image/jpeg", "image/x-tga", "image/bmp", "image/gif",
+                          // "image/vnd.adobe.photoshop"
   std::string bytes;      // the encoded image
 };
 

@@ -598,9 +598,15 @@ class SceneConverter {
     return ref;
   }
 
-  static std::string image_mime_type(std::string_view bytes) {
+  // By the bytes' signature; TGA has none, so its file name's extension or the format hint
+  // of an embedded image says it.
+  static std::string image_mime_type(std::string_view bytes, const std::string& kind) {
     if (bytes.starts_with("\x89PNG\r\n\x1a\n")) return "image/png";
     if (bytes.starts_with("\xff\xd8\xff")) return "image/jpeg";
+    if (bytes.starts_with("BM")) return "image/bmp";
+    if (bytes.starts_with("GIF8")) return "image/gif";
+    if (bytes.starts_with("8BPS")) return "image/vnd.adobe.photoshop";
+    if (kind == "tga" || kind == ".tga") return "image/x-tga";
     return "";
   }
 
@@ -626,6 +632,7 @@ class SceneConverter {
     int& index = texture_of_[reference];
     index = -1;
     MeshTexture texture;
+    std::string kind;  // the format hint or the file's extension
     if (const aiTexture* embedded = scene_.GetEmbeddedTexture(reference.c_str())) {
       if (embedded->mHeight != 0 || embedded->pcData == nullptr) {
         warn("image '" + reference + "' left out: it is embedded as raw texels, not PNG or JPEG");
@@ -633,6 +640,7 @@ class SceneConverter {
       }
       texture.bytes.assign(reinterpret_cast<const char*>(embedded->pcData), embedded->mWidth);
       texture.name = std::filesystem::path(embedded->mFilename.C_Str()).filename().string();
+      kind = lowercase(std::string(embedded->achFormatHint, strnlen(embedded->achFormatHint, 4)));
     } else if (reference.starts_with("*")) {
       warn("image '" + reference + "' left out: the file embeds no such image");
       return index;
@@ -666,10 +674,13 @@ class SceneConverter {
         return index;
       }
       texture.name = image.filename().string();
+      kind = extension_of(image);
     }
-    texture.mime_type = image_mime_type(texture.bytes);
+    texture.mime_type = image_mime_type(texture.bytes, kind);
     if (texture.mime_type.empty()) {
-      warn("image '" + reference + "' left out: glTF takes PNG and JPEG images, and it is neither");
+      warn("image '" + reference +
+           "' left out: it is none of PNG, JPEG, TGA, BMP, GIF and PSD (glTF takes PNG and JPEG; "
+           "the others are turned into PNG)");
       return index;
     }
     index = int(look_.textures.size());

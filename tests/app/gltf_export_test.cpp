@@ -5,6 +5,7 @@
 #include "app/cli.h"
 #include "app/project.h"
 #include "engine/file_io.h"
+#include "engine/image.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 #include "skeleton/skeleton_io.h"
@@ -838,6 +839,39 @@ TEST_CASE("animate3d export and a project's export keep the character's look") {
   const ImportedScene exported = read_scene(dir / "project.glb", warnings);
   check_same_look(source, exported);
   CHECK(exported.skeleton.names == source.skeleton.names);
+}
+
+TEST_CASE("a COLLADA duck's TGA map is written as a PNG of the same pixels") {
+  test::ScratchDir dir;
+  MeshWarnings warnings;
+  const ImportedScene duck = read_scene(test::assimp_model("Collada/duck.dae"), warnings);
+  REQUIRE(duck.look.textures.size() == 1);
+  GltfExportInput input;
+  input.mesh = &duck.mesh;
+  input.look = &duck.look;
+  const GltfExportReport report = export_gltf(dir / "duck.gltf", input);
+  CHECK(report.warnings.empty());
+  const nlohmann::json doc = nlohmann::json::parse(read_file(dir / "duck.gltf"));
+  REQUIRE(doc["images"].size() == 1);
+  CHECK(doc["images"][0]["uri"] == "duckCM.png");
+  CHECK(doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] == 0);
+  const std::string png = read_file(dir / "duckCM.png");
+  const std::string& tga = duck.look.textures[0].bytes;
+  const auto written = decode_image(reinterpret_cast<const std::uint8_t*>(png.data()), png.size());
+  const auto source = decode_image(reinterpret_cast<const std::uint8_t*>(tga.data()), tga.size());
+  REQUIRE(written);
+  REQUIRE(source);
+  CHECK(written->width == source->width);
+  CHECK(written->rgba == source->rgba);
+  const ImportedScene again = read_scene(dir / "duck.gltf", warnings);
+  // V turned twice (written as 1 - v, read back as 1 - that) is v within a float rounding.
+  REQUIRE(again.look.uvs.size() == 1);
+  float off = 0.0f;
+  for (std::size_t v = 0; v < duck.look.uvs[0].size(); ++v)
+    off = std::max(off, glm::length(again.look.uvs[0][v] - duck.look.uvs[0][v]));
+  CHECK(off <= 1.2e-7f);
+  REQUIRE(again.look.textures.size() == 1);
+  CHECK(again.look.textures[0].mime_type == "image/png");
 }
 
 TEST_CASE(".gltf images get their own names, or made-up ones where names clash") {

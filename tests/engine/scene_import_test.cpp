@@ -470,7 +470,7 @@ TEST_CASE("a .gltf read from memory leaves its image out, naming it") {
                 joined(warnings));
 }
 
-TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA left out by name") {
+TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA one too") {
   MeshWarnings warnings;
   const std::filesystem::path x = assimp_model("X/test.x");
   const ImportedScene scene = read_scene(x, warnings);
@@ -488,9 +488,11 @@ TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA lef
   MeshWarnings duck_warnings;
   const ImportedScene duck = read_scene(assimp_model("Collada/duck.dae"), duck_warnings);
   check_look_fits(duck);
-  CHECK(duck.look.textures.empty());
-  CHECK_MESSAGE(contains(joined(duck_warnings), "duckCM.tga' left out: glTF takes PNG and JPEG"),
-                joined(duck_warnings));
+  REQUIRE(duck.look.textures.size() == 1);  // kept as TGA; the glTF export makes it PNG
+  CHECK(duck.look.textures[0].name == "duckCM.tga");
+  CHECK(duck.look.textures[0].mime_type == "image/x-tga");
+  CHECK(duck.look.textures[0].bytes == read_bytes(assimp_model("Collada/duckCM.tga")));
+  CHECK(duck.look.materials.at(0).base_color_texture.texture == 0);
   REQUIRE(duck.look.materials.size() == 1);
   CHECK(duck.look.materials[0].roughness < 1.0f);  // from the COLLADA shininess
 }
