@@ -885,6 +885,28 @@ TEST_CASE(".gltf images get their own names, or made-up ones where names clash")
         std::vector<std::string>{"skin.png", "hero_image1.jpg", "hero_image2.png", "face map.png"});
 }
 
+TEST_CASE("--up z turns the look's normals and tangents with the mesh, UVs flipped to V down") {
+  test::ScratchDir dir;
+  test::write_look_character(dir.path());
+  MeshWarnings warnings;
+  const ImportedScene source = read_scene(dir / "character.glb", warnings);
+  GltfExportInput input;
+  input.mesh = &source.mesh;
+  input.look = &source.look;
+  input.z_up = true;
+  const GltfScene scene = build_gltf_scene(input);
+  REQUIRE(scene.normals.size() == source.look.normals.size());
+  REQUIRE(scene.tangents.size() == source.look.tangents.size());
+  for (std::size_t v = 0; v < scene.normals.size(); ++v) {
+    const glm::vec3 n = source.look.normals[v];
+    const glm::vec4 t = source.look.tangents[v];
+    CHECK(scene.normals[v] == glm::vec3(n.x, n.z, -n.y));
+    CHECK(scene.tangents[v] == glm::vec4(t.x, t.z, -t.y, t.w));
+    CHECK(scene.uvs[0][v] == glm::vec2(source.look.uvs[0][v].x, 1.0f - source.look.uvs[0][v].y));
+  }
+  CHECK(scene.parts.size() == 2);
+}
+
 TEST_CASE("a look made for another surface is left out with a warning, not written wrong") {
   RawMesh mesh;
   mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
