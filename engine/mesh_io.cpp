@@ -13,9 +13,13 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <limits>
+#include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <system_error>
+#include <unordered_map>
+#include <utility>
 
 namespace a3d {
 
@@ -32,6 +36,8 @@ class Context {
   void warn(int line, const std::string& message) const {
     warnings_.push_back(located_message(file_, line, message));
   }
+  const std::filesystem::path& file() const { return file_; }
+  MeshWarnings& warnings() const { return warnings_; }
 
  private:
   const std::filesystem::path& file_;
@@ -376,10 +382,44 @@ void remove_repeated_neighbours(std::span<const int> face, std::vector<int>& cor
   while (corners.size() > 1 && corners.back() == corners.front()) corners.pop_back();
 }
 
+// One face of split_faces, its triangles appended and any trouble tallied.
+void split_face(const FaceList& faces, std::size_t f, const std::vector<glm::vec3>& positions,
+                PolygonSplitter& splitter, std::vector<int>& corners, Tally& flat, Tally& crossing,
+                Tally& collapsed, Tally& huge, std::vector<std::array<int, 3>>& triangles) {
+  const std::span<const int> face = faces.face(f);
+  if (face.size() == 3) {
+    triangles.push_back({face[0], face[1], face[2]});
+    return;
+  }
+  remove_repeated_neighbours(face, corners);
+  if (corners.size() < 3) {
+    collapsed.add(faces.lines[f]);
+  } else if (corners.size() == 3) {
+    triangles.push_back({corners[0], corners[1], corners[2]});
+  } else {
+    switch (splitter.split(corners, positions, triangles)) {
+      case PolygonSplitter::Outcome::ear_clipped:
+        break;
+      case PolygonSplitter::Outcome::fan_after_failed_clipping:
+        crossing.add(faces.lines[f]);
+        break;
+      case PolygonSplitter::Outcome::fan_because_flat:
+        flat.add(faces.lines[f]);
+        break;
+      case PolygonSplitter::Outcome::fan_because_huge:
+        huge.add(faces.lines[f]);
+        break;
+    }
+  }
+}
+
 // Turns every face into triangles. Triangles stay as written, even with a repeated corner,
 // so that the mesh report can count them; larger polygons are cleaned and split.
+// `triangles_after_face`, when given, gets the triangle count after each face, so that a
+// caller can tell which triangles a run of faces became.
 void split_faces(const FaceList& faces, const std::vector<glm::vec3>& positions, const Context& ctx,
-                 std::vector<std::array<int, 3>>& triangles) {
+                 std::vector<std::array<int, 3>>& triangles,
+                 std::vector<std::size_t>* triangles_after_face = nullptr) {
   triangles.reserve(triangles.size() + faces.corners.size() - 2 * faces.size());
   PolygonSplitter splitter;
   std::vector<int> corners;
@@ -387,32 +427,10 @@ void split_faces(const FaceList& faces, const std::vector<glm::vec3>& positions,
   Tally crossing;
   Tally collapsed;
   Tally huge;
+  if (triangles_after_face) triangles_after_face->reserve(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    const std::span<const int> face = faces.face(f);
-    if (face.size() == 3) {
-      triangles.push_back({face[0], face[1], face[2]});
-      continue;
-    }
-    remove_repeated_neighbours(face, corners);
-    if (corners.size() < 3) {
-      collapsed.add(faces.lines[f]);
-    } else if (corners.size() == 3) {
-      triangles.push_back({corners[0], corners[1], corners[2]});
-    } else {
-      switch (splitter.split(corners, positions, triangles)) {
-        case PolygonSplitter::Outcome::ear_clipped:
-          break;
-        case PolygonSplitter::Outcome::fan_after_failed_clipping:
-          crossing.add(faces.lines[f]);
-          break;
-        case PolygonSplitter::Outcome::fan_because_flat:
-          flat.add(faces.lines[f]);
-          break;
-        case PolygonSplitter::Outcome::fan_because_huge:
-          huge.add(faces.lines[f]);
-          break;
-      }
-    }
+    split_face(faces, f, positions, splitter, corners, flat, crossing, collapsed, huge, triangles);
+    if (triangles_after_face) triangles_after_face->push_back(triangles.size());
   }
   if (collapsed.count > 0) {
     ctx.warn(collapsed.first_line,
@@ -610,6 +628,65 @@ void read_off_face(std::string_view line, int number, long long vertices, FaceLi
 // ---------------------------------------------------------------------------------------
 // OBJ
 
+// ---------------------------------------------------------------------------------------
+// OBJ looks: corner combinations, side files, .mtl maps
+
+// One face corner's position, vt and vn (-1: none).
+struct CornerKey {
+  int position, uv, normal;
+  bool operator==(const CornerKey&) const = default;
+};
+struct CornerKeyHash {
+  std::size_t operator()(const CornerKey& k) const {
+    std::uint64_t h = std::uint32_t(k.position);
+    h = h * 0x9E3779B97F4A7C15ull ^ std::uint32_t(k.uv);
+    h = h * 0x9E3779B97F4A7C15ull ^ std::uint32_t(k.normal);
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+// "image/png" or "image/jpeg" by the bytes' signature; "" for anything else.
+std::string image_mime_type(std::string_view bytes) {
+  if (bytes.starts_with("\x89PNG\r\n\x1a\n")) return "image/png";
+  if (bytes.starts_with("\xFF\xD8\xFF")) return "image/jpeg";
+  return "";
+}
+
+// A name a file gives for another, as a path relative to the first file's folder: Windows
+// exporters write '\'.
+std::string side_file_name(std::string name) {
+  std::replace(name.begin(), name.end(), '\\', '/');
+  return std::filesystem::path(name).lexically_normal().generic_string();
+}
+
+// The file of a map_ statement, after its options (-o 0 0 0, -clamp on, -bm 1 ...); a name
+// may hold blanks.
+std::string mtl_map_file(Tokens& tokens) {
+  std::vector<std::string_view> words;
+  for (std::string_view word; tokens.next(word);) words.push_back(word);
+  std::size_t i = 0;
+  while (i < words.size() && words[i].size() > 1 && words[i][0] == '-') {
+    ++i;
+    // An option's values: numbers, or on/off; a file name is neither.
+    while (i + 1 < words.size()) {
+      long long whole = 0;
+      float number = 0.0f;
+      const std::string_view w = without_plus(words[i]);
+      const bool numeric =
+          parse_integer(w, whole) ||
+          std::from_chars(w.data(), w.data() + w.size(), number).ptr == w.data() + w.size();
+      if (!numeric && w != "on" && w != "off") break;
+      ++i;
+    }
+  }
+  std::string file;
+  for (; i < words.size(); ++i) {
+    if (!file.empty()) file += ' ';
+    file += words[i];
+  }
+  return file;
+}
+
 bool ends_with_backslash(std::string_view line) {
   while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
   return line.ends_with('\\');
@@ -623,7 +700,11 @@ std::string_view before_backslash(std::string_view line) {
 
 class ObjParser {
  public:
-  explicit ObjParser(const Context& ctx) : ctx_(ctx) {}
+  // `look`: where the file's texture coordinates, normals and materials go; nullptr reads the
+  // surface alone, vertices in the file's order. `side_files` reads the .mtl files and their
+  // images; nullptr: the OBJ came without the files beside it.
+  ObjParser(const Context& ctx, MeshLook* look, const SideFileReader* side_files)
+      : ctx_(ctx), look_(look), side_files_(side_files) {}
 
   RawMesh parse(std::string_view text) {
     LineReader lines(text);
@@ -662,6 +743,8 @@ class ObjParser {
       read_vertex(tokens, number);
     } else if (keyword == "f" || keyword == "fo") {
       read_face(tokens, number);
+    } else if (look_ && read_look_statement(keyword, tokens, number)) {
+      // kept for the look
     } else if (keyword == "vt" || keyword == "vn" || keyword == "g" || keyword == "o" ||
                keyword == "s") {
       // Texture coordinates and normals are recomputed or unused; groups and smoothing
@@ -710,8 +793,16 @@ class ObjParser {
     if (!parse_integer(vertex, index)) {
       ctx_.fail(number, shown(token) + " is not a face corner (v, v/t, v//n or v/t/n)");
     }
-    if (slash != std::string_view::npos)
-      check_corner_attributes(token, token.substr(slash + 1), number);
+    if (slash != std::string_view::npos) {
+      if (look_) {
+        read_corner_attributes(token, token.substr(slash + 1), number);
+      } else {
+        check_corner_attributes(token, token.substr(slash + 1), number);
+      }
+    } else if (!corner_uv_.empty()) {
+      corner_uv_.push_back(-1);
+      corner_normal_.push_back(-1);
+    }
     if (index == 0) ctx_.fail(number, "vertex index 0 is invalid: OBJ counts vertices from 1");
     const auto defined = static_cast<long long>(raw_.positions.size());
     if (index < 0) {
@@ -758,9 +849,11 @@ class ObjParser {
       ctx_.fail(number, "a face needs at least 3 corners, this one has " + std::to_string(corners));
     }
     faces_.end_face(number);
+    if (look_) face_key_.push_back(current_key_);
   }
 
   RawMesh finish() {
+    if (look_ && (!corner_uv_.empty() || used_materials_)) return finish_look();
     if (largest_index_ > static_cast<long long>(raw_.positions.size()))
       fail_at_first_forward_index();
     if (faces_.size() == 0) {
@@ -810,7 +903,7 @@ class ObjParser {
       ctx_.warn(lines_.first_line,
                 plural(lines_.count, "line element") + " (l) ignored (the first here)");
     }
-    if (materials_.count > 0) {
+    if (materials_.count > 0 && !look_) {
       ctx_.warn(materials_.first_line, "materials (mtllib, usemtl) are ignored");
     }
     if (unsupported_.count > 0) {
@@ -820,7 +913,406 @@ class ObjParser {
     }
   }
 
+  // vt, vn, o, g, usemtl and mtllib when the look is read; false for anything else.
+  bool read_look_statement(std::string_view keyword, Tokens& tokens, int number) {
+    if (keyword == "vt") {
+      std::string_view u, v;
+      if (!tokens.next(u)) ctx_.fail(number, "a texture coordinate (vt) needs at least u");
+      const float fu = parse_coordinate(u, number, ctx_);
+      const float fv = tokens.next(v) ? parse_coordinate(v, number, ctx_) : 0.0f;
+      // OBJ puts v = 0 at the image's bottom, glTF (and MeshLook) at its top.
+      file_uvs_.emplace_back(fu, 1.0f - fv);
+    } else if (keyword == "vn") {
+      std::array<std::string_view, 3> xyz;
+      for (std::size_t i = 0; i < 3; ++i) {
+        if (!tokens.next(xyz[i])) {
+          ctx_.fail(number, "a normal (vn) has " + std::to_string(i) + " of 3 coordinates");
+        }
+      }
+      file_normals_.emplace_back(parse_coordinate(xyz[0], number, ctx_),
+                                 parse_coordinate(xyz[1], number, ctx_),
+                                 parse_coordinate(xyz[2], number, ctx_));
+    } else if (keyword == "o" || keyword == "g") {
+      group_ = rest_of_statement(tokens);
+      select_key();
+    } else if (keyword == "usemtl") {
+      material_ = rest_of_statement(tokens);
+      used_materials_ = true;
+      select_key();
+    } else if (keyword == "mtllib") {
+      for (std::string_view name; tokens.next(name);) libraries_.emplace_back(name, number);
+    } else if (keyword != "s") {
+      return false;
+    }
+    return true;
+  }
+
+  static std::string rest_of_statement(Tokens& tokens) {
+    std::string text;
+    for (std::string_view token; tokens.next(token);) {
+      if (!text.empty()) text += ' ';
+      text += token;
+    }
+    return text;
+  }
+
+  void select_key() {
+    for (std::size_t k = 0; k < keys_.size(); ++k) {
+      if (keys_[k].first == group_ && keys_[k].second == material_) {
+        current_key_ = static_cast<int>(k);
+        return;
+      }
+    }
+    current_key_ = static_cast<int>(keys_.size());
+    keys_.emplace_back(group_, material_);
+  }
+
+  // t and n of a v/t, v//n or v/t/n corner, resolved like vertex indices (negative ones
+  // count back from the latest vt or vn); checked against the counts once the file is read.
+  void read_corner_attributes(std::string_view token, std::string_view attributes, int number) {
+    const std::size_t slash = attributes.find('/');
+    const std::string_view texture = attributes.substr(0, slash);
+    const std::string_view normal =
+        slash == std::string_view::npos ? std::string_view() : attributes.substr(slash + 1);
+    long long t = 0, n = 0;
+    const bool texture_ok =
+        texture.empty() ? slash != std::string_view::npos : parse_integer(texture, t);
+    const bool normal_ok =
+        normal.empty() ? slash == std::string_view::npos : parse_integer(normal, n);
+    if (!texture_ok || !normal_ok || (!texture.empty() && t == 0) || (!normal.empty() && n == 0)) {
+      ctx_.fail(number, shown(token) + " is not a face corner (v, v/t, v//n or v/t/n)");
+    }
+    if (corner_uv_.empty()) {
+      // The first corner with attributes: the corners before it had none.
+      corner_uv_.assign(faces_.corners.size(), -1);
+      corner_normal_.assign(faces_.corners.size(), -1);
+    }
+    corner_uv_.push_back(
+        texture.empty() ? -1 : attribute_index(t, file_uvs_.size(), "texture coordinate", number));
+    corner_normal_.push_back(
+        normal.empty() ? -1 : attribute_index(n, file_normals_.size(), "normal", number));
+  }
+
+  int attribute_index(long long index, std::size_t defined, const char* what, int number) const {
+    const auto count = static_cast<long long>(defined);
+    if (index < 0) {
+      if (-index > count) {
+        ctx_.fail(number, std::string(what) + " index " + std::to_string(index) +
+                              " is out of range (" + std::to_string(count) +
+                              " defined before this line)");
+      }
+      return static_cast<int>(count + index);
+    }
+    if (index > std::numeric_limits<int>::max()) {
+      ctx_.fail(number, std::string(what) + " index " + std::to_string(index) + " is out of range");
+    }
+    return static_cast<int>(index - 1);
+  }
+
+  // The face whose corner names a vt or vn past the last one in the file.
+  void check_attribute_indices() const {
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      for (std::uint32_t c = faces_.starts[f]; c < faces_.starts[f + 1]; ++c) {
+        if (corner_uv_[c] >= static_cast<long long>(file_uvs_.size())) {
+          ctx_.fail(faces_.lines[f],
+                    "texture coordinate index " + std::to_string(corner_uv_[c] + 1) +
+                        " is out of range (the file has " + std::to_string(file_uvs_.size()) + ")");
+        }
+        if (corner_normal_[c] >= static_cast<long long>(file_normals_.size())) {
+          ctx_.fail(faces_.lines[f], "normal index " + std::to_string(corner_normal_[c] + 1) +
+                                         " is out of range (the file has " +
+                                         std::to_string(file_normals_.size()) + ")");
+        }
+      }
+    }
+  }
+
+  // The surface with its look. A vertex of the result is one (position, vt, vn) corner
+  // combination of one source mesh, so a position on a UV seam, with a crease's normals or
+  // shared by two materials becomes several vertices at the same place. Order: mesh by mesh
+  // (in the order their first faces come); within a mesh, first each file position it owns
+  // (first used by it; unused positions go with the position before them) in the file's
+  // order, with the first combination it has there, then the other combinations as faces
+  // first use them. A file that needs no copies and keeps each mesh's vertices together (what
+  // exporters write) keeps its vertex order.
+  RawMesh finish_look() {
+    if (largest_index_ > static_cast<long long>(raw_.positions.size()))
+      fail_at_first_forward_index();
+    if (faces_.size() == 0) {
+      ctx_.fail(0, no_faces_problem(raw_.positions.size(), points_.count, lines_.count));
+    }
+    if (corner_uv_.empty()) {
+      corner_uv_.assign(faces_.corners.size(), -1);
+      corner_normal_.assign(faces_.corners.size(), -1);
+    }
+    check_attribute_indices();
+    warn_about_ignored();
+    finish_colours();
+    MeshLook& look = *look_;
+    std::map<std::string, int> material_of = read_material_libraries(look);
+
+    // Source meshes: the (group, material) runs that have faces, in the order they first come.
+    std::vector<int> mesh_of_key(keys_.size(), -1);
+    std::vector<int> key_of_mesh;
+    for (int key : face_key_) {
+      if (mesh_of_key[key] < 0) {
+        mesh_of_key[key] = static_cast<int>(key_of_mesh.size());
+        key_of_mesh.push_back(key);
+      }
+    }
+    const int meshes = static_cast<int>(key_of_mesh.size());
+    const auto positions = static_cast<int>(raw_.positions.size());
+    std::vector<int> owner(positions, -1), first_uv(positions, -1), first_normal(positions, -1);
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const int mesh = mesh_of_key[face_key_[f]];
+      for (std::uint32_t c = faces_.starts[f]; c < faces_.starts[f + 1]; ++c) {
+        const int p = faces_.corners[c];
+        if (owner[p] >= 0) continue;
+        owner[p] = mesh;
+        first_uv[p] = corner_uv_[c];
+        first_normal[p] = corner_normal_[c];
+      }
+    }
+    for (int p = 0; p < positions; ++p) {
+      if (owner[p] < 0) owner[p] = p > 0 ? owner[p - 1] : 0;
+    }
+    std::vector<std::vector<int>> faces_of(meshes), owned(meshes);
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      faces_of[mesh_of_key[face_key_[f]]].push_back(static_cast<int>(f));
+    for (int p = 0; p < positions; ++p) owned[owner[p]].push_back(p);
+
+    RawMesh out;
+    std::vector<int> uv_of, normal_of;  // per output vertex: the vt and vn it has
+    const bool colored = !raw_.colors.empty();
+    auto add_vertex = [&](int p, int uv, int normal) {
+      out.positions.push_back(raw_.positions[p]);
+      if (colored) out.colors.push_back(raw_.colors[p]);
+      uv_of.push_back(uv);
+      normal_of.push_back(normal);
+      return static_cast<int>(out.positions.size()) - 1;
+    };
+    FaceList faces;
+    faces.corners.reserve(faces_.corners.size());
+    faces.lines.reserve(faces_.size());
+    faces.starts.reserve(faces_.size() + 1);
+    std::vector<int> primary(positions, -1);
+    std::unordered_map<CornerKey, int, CornerKeyHash> copies;  // per mesh
+    std::vector<std::size_t> faces_before(meshes + 1, 0);
+    std::vector<int> vertices_before(meshes + 1, 0);
+    for (int m = 0; m < meshes; ++m) {
+      for (int p : owned[m]) primary[p] = add_vertex(p, first_uv[p], first_normal[p]);
+      copies.clear();
+      for (int f : faces_of[m]) {
+        for (std::uint32_t c = faces_.starts[f]; c < faces_.starts[f + 1]; ++c) {
+          const int p = faces_.corners[c];
+          const int uv = corner_uv_[c], normal = corner_normal_[c];
+          int vertex = primary[p];
+          if (owner[p] != m || uv != first_uv[p] || normal != first_normal[p]) {
+            auto [it, added] = copies.try_emplace(CornerKey{p, uv, normal}, -1);
+            if (added) it->second = add_vertex(p, uv, normal);
+            vertex = it->second;
+          }
+          faces.corners.push_back(vertex);
+        }
+        faces.end_face(faces_.lines[f]);
+      }
+      faces_before[m + 1] = faces.size();
+      vertices_before[m + 1] = static_cast<int>(out.positions.size());
+    }
+    std::vector<std::size_t> triangles_after;
+    split_faces(faces, out.positions, ctx_, out.triangles, &triangles_after);
+
+    const bool any_uv = std::any_of(uv_of.begin(), uv_of.end(), [](int t) { return t >= 0; });
+    if (any_uv) {
+      std::vector<glm::vec2>& uvs = look.uvs.emplace_back();
+      uvs.reserve(uv_of.size());
+      for (int t : uv_of) uvs.push_back(t >= 0 ? file_uvs_[t] : glm::vec2(0.0f));
+    }
+    if (std::any_of(normal_of.begin(), normal_of.end(), [](int n) { return n >= 0; })) {
+      fill_normals(out, normal_of, look.normals);
+    }
+
+    int material_names_missing = 0;
+    std::string first_missing;
+    for (int m = 0; m < meshes; ++m) {
+      const auto& [group, material] = keys_[key_of_mesh[m]];
+      SourceMesh& mesh = look.meshes.emplace_back();
+      mesh.node_name = group;
+      bool group_has_several = false;
+      for (int other : key_of_mesh)
+        group_has_several |= other != key_of_mesh[m] && keys_[other].first == group;
+      mesh.name = group.empty()
+                      ? (material.empty() ? ctx_file_stem() : material)
+                      : (group_has_several && !material.empty() ? group + "." + material : group);
+      if (!material.empty()) {
+        auto found = material_of.find(material);
+        if (found == material_of.end()) {
+          // Named but defined nowhere: kept by name, grey, so an export still tells them apart.
+          if (material_names_missing++ == 0) first_missing = material;
+          found = material_of.emplace(material, static_cast<int>(look.materials.size())).first;
+          look.materials.emplace_back().name = material;
+        }
+        mesh.material = found->second;
+      }
+      mesh.first_vertex = vertices_before[m];
+      mesh.vertex_count = vertices_before[m + 1] - vertices_before[m];
+      mesh.first_triangle =
+          faces_before[m] == 0 ? 0 : static_cast<int>(triangles_after[faces_before[m] - 1]);
+      mesh.triangle_count =
+          (faces_before[m + 1] == 0 ? 0
+                                    : static_cast<int>(triangles_after[faces_before[m + 1] - 1])) -
+          mesh.first_triangle;
+    }
+    if (material_names_missing > 0 && side_files_ != nullptr) {
+      ctx_.warn(0, plural(material_names_missing, "material") +
+                       " used (usemtl) but defined in no "
+                       "material library read (the first, " +
+                       shown(first_missing) + "); shown grey");
+    }
+    return out;
+  }
+
+  std::string ctx_file_stem() const { return ctx_.file().stem().string(); }
+
+  // The file's normals per vertex; a vertex whose corners named none gets its faces' normal.
+  void fill_normals(const RawMesh& mesh, const std::vector<int>& normal_of,
+                    std::vector<glm::vec3>& normals) const {
+    normals.assign(normal_of.size(), glm::vec3(0.0f));
+    bool missing = false;
+    for (std::size_t v = 0; v < normal_of.size(); ++v) {
+      if (normal_of[v] >= 0) {
+        normals[v] = file_normals_[normal_of[v]];
+      } else {
+        missing = true;
+      }
+    }
+    if (missing) {
+      for (const std::array<int, 3>& t : mesh.triangles) {
+        const glm::vec3 n = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]],
+                                       mesh.positions[t[2]] - mesh.positions[t[0]]);
+        for (int corner : t)
+          if (normal_of[corner] < 0) normals[corner] += n;
+      }
+    }
+    for (glm::vec3& n : normals) {
+      const float length = glm::length(n);
+      n = length > 0.0f && std::isfinite(length) ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
+    }
+  }
+
+  // The materials of every mtllib into look.materials (and their images into look.textures);
+  // by name. A library or image that cannot be read is a warning, never an error.
+  std::map<std::string, int> read_material_libraries(MeshLook& look) {
+    std::map<std::string, int> material_of;
+    std::map<std::string, int> texture_of;  // by path relative to the OBJ's folder
+    for (const auto& [name, line] : libraries_) {
+      if (side_files_ == nullptr) {
+        ctx_.warn(line, "material library " + shown(name) +
+                            " not read: the OBJ was read without the files beside it, so its "
+                            "materials keep their names only and have no textures");
+        continue;
+      }
+      const std::string library = side_file_name(name);
+      std::optional<std::string> text = (*side_files_)(library);
+      if (!text) {
+        ctx_.warn(line, "material library " + shown(library) +
+                            " not found beside the file; its materials are shown grey");
+        continue;
+      }
+      read_mtl(*text, library, look, material_of, texture_of);
+    }
+    return material_of;
+  }
+
+  void read_mtl(std::string_view text, const std::string& library, MeshLook& look,
+                std::map<std::string, int>& material_of, std::map<std::string, int>& texture_of) {
+    const std::filesystem::path library_file = ctx_.file().parent_path() / library;
+    const Context mtl(library_file, ctx_.warnings());
+    std::string decoded;
+    text = decode_text(text, decoded);
+    LineReader lines(text);
+    std::string_view line;
+    int number = 0;
+    MeshMaterial* current = nullptr;
+    while (lines.next(line, number)) {
+      Tokens tokens(line);
+      std::string_view keyword;
+      if (!tokens.next(keyword)) continue;
+      if (keyword == "newmtl") {
+        const std::string name = rest_of_statement(tokens);
+        auto [it, added] = material_of.try_emplace(name, static_cast<int>(look.materials.size()));
+        if (added) look.materials.emplace_back().name = name;
+        current = &look.materials[it->second];
+        continue;
+      }
+      if (current == nullptr) continue;
+      if (keyword == "Kd") {
+        for (int i = 0; i < 3; ++i) {
+          std::string_view value;
+          if (!tokens.next(value)) break;
+          current->base_color[i] = std::clamp(mtl_number(value, number, mtl), 0.0f, 1.0f);
+        }
+      } else if (keyword == "d" || keyword == "Tr") {
+        std::string_view value;
+        if (!tokens.next(value)) continue;
+        const float opacity = std::clamp(mtl_number(value, number, mtl), 0.0f, 1.0f);
+        current->base_color.a = keyword == "d" ? opacity : 1.0f - opacity;
+        current->alpha_mode =
+            current->base_color.a < 1.0f ? MeshAlphaMode::kBlend : MeshAlphaMode::kOpaque;
+      } else if (keyword == "Ns") {
+        std::string_view value;
+        if (!tokens.next(value)) continue;
+        // Blinn-Phong's exponent to GGX's: alpha = sqrt(2 / (Ns + 2)), roughness = sqrt(alpha).
+        const float shininess = std::max(0.0f, mtl_number(value, number, mtl));
+        current->roughness = std::sqrt(std::sqrt(2.0f / (shininess + 2.0f)));
+      } else if (keyword == "Ke") {
+        for (int i = 0; i < 3; ++i) {
+          std::string_view value;
+          if (!tokens.next(value)) break;
+          current->emissive[i] = std::clamp(mtl_number(value, number, mtl), 0.0f, 1.0f);
+        }
+      } else if (keyword == "map_Kd") {
+        const std::string image = mtl_map_file(tokens);
+        if (image.empty()) continue;
+        const std::string relative =
+            side_file_name((std::filesystem::path(library).parent_path() / image).string());
+        auto found = texture_of.find(relative);
+        if (found == texture_of.end()) {
+          const int texture = read_texture(relative, number, mtl, look);
+          found = texture_of.emplace(relative, texture).first;
+        }
+        current->base_color_texture.texture = found->second;
+      }
+    }
+  }
+
+  // A number in an .mtl; a malformed one is the .mtl's error, named by file and line.
+  static float mtl_number(std::string_view token, int number, const Context& mtl) {
+    return parse_coordinate(token, number, mtl);
+  }
+
+  int read_texture(const std::string& relative, int number, const Context& mtl, MeshLook& look) {
+    std::optional<std::string> bytes = (*side_files_)(relative);
+    if (!bytes) {
+      mtl.warn(number, "texture " + shown(relative) + " not found; the material has no texture");
+      return -1;
+    }
+    const std::string mime = image_mime_type(*bytes);
+    if (mime.empty()) {
+      mtl.warn(number, "texture " + shown(relative) +
+                           " is neither PNG nor JPEG; the material has no texture");
+      return -1;
+    }
+    MeshTexture& texture = look.textures.emplace_back();
+    texture.name = std::filesystem::path(relative).filename().string();
+    texture.mime_type = mime;
+    texture.bytes = std::move(*bytes);
+    return static_cast<int>(look.textures.size()) - 1;
+  }
+
   const Context& ctx_;
+  MeshLook* look_;
+  const SideFileReader* side_files_;
   RawMesh raw_;
   std::vector<glm::vec3> colors_;  // one per vertex, white where a vertex has none
   std::size_t colored_vertices_ = 0;
@@ -834,6 +1326,17 @@ class ObjParser {
   Tally unsupported_;
   std::string first_unsupported_;
   std::string joined_;
+  // The look: vt and vn as read, each face corner's vt and vn (-1: none; both empty until a
+  // corner names one), the (group, material) run of each face.
+  std::vector<glm::vec2> file_uvs_;
+  std::vector<glm::vec3> file_normals_;
+  std::vector<int> corner_uv_, corner_normal_;
+  std::vector<int> face_key_;
+  std::vector<std::pair<std::string, std::string>> keys_{{"", ""}};  // group, material
+  int current_key_ = 0;
+  std::string group_, material_;
+  bool used_materials_ = false;
+  std::vector<std::pair<std::string, int>> libraries_;  // mtllib names, their lines
 };
 
 // ---------------------------------------------------------------------------------------
@@ -983,7 +1486,31 @@ RawMesh parse_obj(std::string_view text, const std::filesystem::path& file,
   const Context ctx(file, warnings);
   std::string decoded;
   text = decode_mesh_text(text, decoded, ctx);
-  return ObjParser(ctx).parse(text);
+  return ObjParser(ctx, nullptr, nullptr).parse(text);
+}
+
+ImportedScene parse_obj_scene(std::string_view text, const std::filesystem::path& file,
+                              const SideFileReader* side_files, MeshWarnings& warnings) {
+  const Context ctx(file, warnings);
+  std::string decoded;
+  text = decode_mesh_text(text, decoded, ctx);
+  ImportedScene scene;
+  scene.mesh = ObjParser(ctx, &scene.look, side_files).parse(text);
+  return scene;
+}
+
+SideFileReader side_files_beside(const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.parent_path();
+  return [folder](const std::string& name) -> std::optional<std::string> {
+    const std::filesystem::path path = folder / name;
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error)) return std::nullopt;
+    try {
+      return read_file(path);
+    } catch (const FileError&) {
+      return std::nullopt;
+    }
+  };
 }
 
 const std::vector<std::string>& mesh_file_extensions() {
@@ -1022,10 +1549,11 @@ ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& wa
   } catch (const FileError& error) {
     throw MeshReadError(file, 0, error.problem());
   }
-  return {extension == ".off" ? parse_off(text, file, warnings) : parse_obj(text, file, warnings),
-          {},
-          std::nullopt,
-          {}};
+  if (extension == ".obj") {
+    const SideFileReader beside = side_files_beside(file);
+    return parse_obj_scene(text, file, &beside, warnings);
+  }
+  return {parse_off(text, file, warnings), {}, std::nullopt, {}};
 }
 
 ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::path& file,
@@ -1033,7 +1561,7 @@ ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::pat
   const std::string extension = lowercase_extension(file);
   if (is_scene_file(file)) return parse_scene(bytes, file, warnings);
   if (extension == ".off") return {parse_off(bytes, file, warnings), {}, std::nullopt, {}};
-  if (extension == ".obj") return {parse_obj(bytes, file, warnings), {}, std::nullopt, {}};
+  if (extension == ".obj") return parse_obj_scene(bytes, file, nullptr, warnings);
   refuse_extension(file, extension);
 }
 

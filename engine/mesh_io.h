@@ -4,10 +4,10 @@
 // OFF: `#` comments, the OFF/COFF/NOFF/CNOFF/STOFF header family (counts on the header line
 // or the next), per-vertex colours (0-1 floats or 0-255 integers), n-gon faces.
 // OBJ: v (with optional colours), vt, vn, f with v, v/t, v//n and v/t/n corners, negative
-// (relative) indices, n-gons, `\` line continuation, groups and objects; materials, lines
-// and points are ignored with a warning. UTF-16 files (with a byte-order mark) are decoded.
-// Polygons are split into triangles by ear clipping in their own plane, so concave faces
-// stay inside their outline.
+// (relative) indices, n-gons, `\` line continuation, groups and objects, materials from
+// mtllib/usemtl (parse_obj_scene); lines and points are ignored with a warning. UTF-16 files (with
+// a byte-order mark) are decoded. Polygons are split into triangles by ear clipping in their own
+// plane, so concave faces stay inside their outline.
 //
 // A file that cannot be read as a surface raises MeshReadError naming the file, the line
 // and the problem; anything dropped on the way (a degenerate polygon, an unsupported
@@ -23,6 +23,7 @@
 #include <optional>
 
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -40,8 +41,16 @@ class MeshReadError : public TextFileError {
 using MeshWarnings = std::vector<std::string>;
 
 // Parses file contents already in memory; `file` only names the source in messages.
+// parse_obj reads the surface alone, its vertices in the file's order and numbering, as
+// Animate3D read OBJ before it kept looks (a project saved then holds weights for these).
 RawMesh parse_off(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
 RawMesh parse_obj(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
+
+// Reads a file a mesh names (an OBJ's .mtl, an .mtl's images), by its path relative to the
+// mesh's folder with '/' between names; nullopt when it is not there.
+using SideFileReader = std::function<std::optional<std::string>(const std::string& name)>;
+// The reader for the files in `file`'s folder.
+SideFileReader side_files_beside(const std::filesystem::path& file);
 
 // Every extension read_raw_mesh takes, lower case with the dot: ".off", ".obj", then
 // scene_file_extensions().
@@ -73,6 +82,20 @@ struct ImportedScene {
   std::optional<UpAxisChoice> file_up_axis;  // source "file"; nullopt: the file does not say
   MeshLook look;  // normals, UVs, materials, meshes: as the file has them (mesh_look.h)
 };
+
+// An OBJ with its look (what read_mesh_file gives for .obj): `vt` (one UV set), `vn`, and
+// the materials of its `mtllib` files (Kd, d or Tr, Ns, Ke, map_Kd as PNG or JPEG bytes),
+// read through `side_files` (nullptr: none can be read; materials keep their names, with a
+// warning). One SourceMesh per (o/g name, usemtl material) pair that has faces, named after
+// the group (group.material when a group has several), the material, or the file. A file
+// with none of vt, vn and usemtl reads exactly as parse_obj. Otherwise a vertex is one
+// (position, vt, vn) corner combination of one source mesh, so seams become several vertices
+// at one place; vertex order: mesh by mesh (in the order their first faces come), within a
+// mesh each position it is first to use, in the file's order, then the seams' copies as
+// faces first use them (a file whose meshes keep their vertices together and need no copies
+// keeps its numbering). A missing .mtl or image is a warning naming it, never an error.
+ImportedScene parse_obj_scene(std::string_view text, const std::filesystem::path& file,
+                              const SideFileReader* side_files, MeshWarnings& warnings);
 
 // Any mesh file, the reader chosen by extension: read_raw_mesh's surface with the scene
 // formats' skeleton and stated up axis (OFF and OBJ state neither).

@@ -1,5 +1,5 @@
 # Engine unit tests: mesh reading and writing, the mesh report, crash-safe file writes.
-a3d_add_unit_test(engine_mesh_io_test SOURCES mesh_io_test.cpp LIBS a3d_engine)
+a3d_add_unit_test(engine_mesh_io_test SOURCES mesh_io_test.cpp obj_look_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_mesh_corruption_test SOURCES mesh_corruption_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_mesh_test SOURCES mesh_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_mesh_report_test SOURCES mesh_report_test.cpp LIBS a3d_engine)

@@ -161,9 +161,9 @@ TEST_CASE("the UTF-16 box and the box without a final line end load as cubes") {
     CHECK(box.raw.triangles.size() == 12);
     CHECK(box.raw.positions[7] == glm::vec3(0.5f, 0.5f, 0.5f));
     CHECK(box.mesh.n_faces() == 12);
-    // The file names a material; that is noted once and otherwise ignored.
+    // The file names a material no library defines; that is noted once.
     CHECK(std::count_if(box.warnings.begin(), box.warnings.end(),
-                        [](const std::string& w) { return contains(w, "materials"); }) == 1);
+                        [](const std::string& w) { return contains(w, "usemtl"); }) == 1);
   }
 }
 
