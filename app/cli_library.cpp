@@ -75,7 +75,9 @@ struct ProjectNewArgs {
 };
 
 int run_project_new(const ProjectNewArgs& a, std::ostream& out, std::ostream& err) {
-  Project project = project_from_mesh(a.input);
+  MeshWarnings side_warnings;
+  Project project = project_from_mesh(a.input, &side_warnings);
+  for (const std::string& warning : side_warnings) err << "warning: " << warning << '\n';
   project.up_axis = a.up;
   project.rig_template = a.rig_template;
   MeshWarnings warnings;

@@ -3,12 +3,14 @@
 #include "animation/clip_io.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
+#include "engine/mesh_side_files.h"
 #include "engine/text_file.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cfloat>
 #include <climits>
@@ -28,21 +30,70 @@ std::string lowercase(std::string s) {
   return s;
 }
 
-// A name for the mesh's bytes: the same mesh keeps its file from save to save.
-std::string content_name(const std::string& bytes, const std::string& original_name) {
-  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+void fnv1a(std::uint64_t& hash, std::string_view bytes) {
   for (const char c : bytes) {
     hash ^= std::uint8_t(c);
     hash *= 1099511628211ull;
   }
+}
+
+// "mesh-<hash>" for the mesh's bytes and its side files (names and bytes): the same mesh
+// keeps its file or folder from save to save. Without side files the hash is that of the
+// bytes alone, as packages have always named it.
+std::string content_stem(const Project& project) {
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  fnv1a(hash, project.mesh_bytes);
+  for (const ProjectSideFile& side : project.mesh_side_files) {
+    fnv1a(hash, std::string(1, '\0') + side.name + '\0' + std::to_string(side.bytes.size()));
+    fnv1a(hash, side.bytes);
+  }
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  const std::string extension =
-      lowercase(std::filesystem::path(original_name).extension().string());
-  // The copy keeps its format's extension: that is how it is read back.
+  return std::string("mesh-") + text;
+}
+
+bool readable_extension(const std::string& name) {
+  const std::string extension = lowercase(std::filesystem::path(name).extension().string());
   const std::vector<std::string>& known = mesh_file_extensions();
-  const bool readable = std::find(known.begin(), known.end(), extension) != known.end();
-  return std::string("mesh-") + text + (readable ? extension : ".off");
+  return std::find(known.begin(), known.end(), extension) != known.end();
+}
+
+// The mesh's name in the package: the copy keeps its format's extension, which is how it is
+// read back.
+std::string content_name(const Project& project) {
+  const std::string extension =
+      lowercase(std::filesystem::path(project.mesh_name).extension().string());
+  return content_stem(project) + (readable_extension(project.mesh_name) ? extension : ".off");
+}
+
+// Writes the mesh and its side files into `folder` of the package: all of it under a
+// temporary name first, then one rename, so the folder is whole whenever it exists.
+void write_mesh_folder(const std::filesystem::path& package, const std::string& folder,
+                       const std::string& inner_name, const Project& project) {
+  const std::filesystem::path temporary = package / (folder + ".tmp-" + std::to_string(::getpid()));
+  std::error_code error;
+  std::filesystem::remove_all(temporary, error);
+  try {
+    std::filesystem::create_directories(temporary);
+    write_file_atomically(temporary / inner_name, project.mesh_bytes);
+    for (const ProjectSideFile& side : project.mesh_side_files) {
+      const std::filesystem::path file = temporary / side.name;
+      std::filesystem::create_directories(file.parent_path());
+      write_file_atomically(file, side.bytes);
+    }
+    std::filesystem::rename(temporary, package / folder);
+  } catch (const std::filesystem::filesystem_error& failure) {
+    std::filesystem::remove_all(temporary, error);
+    throw FileError(package / folder,
+                    "cannot write the mesh's folder: " + failure.code().message());
+  } catch (const FileError&) {
+    std::filesystem::remove_all(temporary, error);
+    throw;
+  }
+}
+
+bool is_folder_mesh(const std::string& mesh_file) {
+  return mesh_file.find('/') != std::string::npos;
 }
 
 ImportedScene parse_mesh_bytes(const std::string& bytes, const std::filesystem::path& file) {
@@ -115,6 +166,8 @@ ProjectManifest manifest_from_json(const nlohmann::json& m) {
   layout.generation = whole_number(m, "generation");
   layout.mesh_file = m.at("mesh").at("file").get<std::string>();
   layout.mesh_name = m.at("mesh").at("name").get<std::string>();
+  for (const auto& side : m.at("mesh").value("side_files", nlohmann::json::array()))
+    layout.mesh_side_files.push_back(side.get<std::string>());
   if (m.contains("skeleton")) layout.skeleton_file = m.at("skeleton").get<std::string>();
   if (m.contains("weights")) layout.weights_file = m.at("weights").get<std::string>();
   for (const auto& clip : m.value("clips", nlohmann::json::array()))
@@ -145,7 +198,15 @@ ProjectManifest manifest_from_json(const nlohmann::json& m) {
   auto plain = [](const std::string& name) {
     return name.empty() || (name.find('/') == std::string::npos && name != "." && name != "..");
   };
-  bool ok = plain(layout.mesh_file) && plain(layout.skeleton_file) && plain(layout.weights_file);
+  // The mesh is a plain name, or NAME inside a mesh-<hash> folder with its side files.
+  const std::size_t slash = layout.mesh_file.find('/');
+  const bool mesh_ok = slash == std::string::npos ? plain(layout.mesh_file)
+                                                  : layout.mesh_file.rfind("mesh-", 0) == 0 &&
+                                                        plain(layout.mesh_file.substr(0, slash)) &&
+                                                        plain(layout.mesh_file.substr(slash + 1)) &&
+                                                        slash + 1 < layout.mesh_file.size();
+  bool ok = mesh_ok && plain(layout.skeleton_file) && plain(layout.weights_file);
+  for (const std::string& side : layout.mesh_side_files) ok = ok && is_inside_name(side);
   for (const auto& [name, file] : layout.clips) ok = ok && plain(file) && !file.empty();
   if (!ok || layout.mesh_file.empty())
     throw ProjectError("the manifest names a file outside the package");
@@ -186,6 +247,21 @@ Layout layout_from_folder(const std::filesystem::path& package) {
       layout.mesh_file = name;
       layout.mesh_name = name;
     }
+  // A mesh with side files: the mesh file at the top of its folder.
+  for (const auto& entry : std::filesystem::directory_iterator(package, error)) {
+    const std::string folder = entry.path().filename().string();
+    if (!entry.is_directory() || folder.rfind("mesh-", 0) != 0 ||
+        folder.find(".tmp-") != std::string::npos || !layout.mesh_file.empty())
+      continue;
+    std::error_code inner_error;
+    for (const auto& inner : std::filesystem::directory_iterator(entry.path(), inner_error)) {
+      const std::string name = inner.path().filename().string();
+      if (inner.is_regular_file() && readable_extension(name)) {
+        layout.mesh_file = folder + "/" + name;
+        layout.mesh_name = name;
+      }
+    }
+  }
   int newest = -1;
   for (const std::string& name : names)
     if (name.size() > 5 && name.find(".tmp-") == std::string::npos &&
@@ -222,7 +298,35 @@ bool is_project_path(const std::filesystem::path& path) {
   return lowercase(std::filesystem::path(text).extension().string()) == kProjectExtension;
 }
 
-Project project_from_mesh(const std::filesystem::path& mesh_file) {
+std::vector<ProjectSideFile> read_mesh_side_files(const std::filesystem::path& mesh_file,
+                                                  std::string_view mesh_bytes,
+                                                  MeshWarnings* warnings) {
+  std::vector<ProjectSideFile> sides;
+  const SideFileReader beside = side_files_beside(mesh_file);
+  const std::string mesh_name = mesh_file.filename().string();
+  for (const std::string& name : mesh_side_file_names(mesh_bytes, mesh_file, beside)) {
+    if (!is_inside_name(name) || name == mesh_name) {
+      if (warnings)
+        warnings->push_back(located_message(mesh_file, 0,
+                                            "'" + name +
+                                                "' lies outside the mesh's folder and is not "
+                                                "copied into the project"));
+      continue;
+    }
+    std::optional<std::string> bytes = beside(name);
+    if (!bytes) {
+      if (warnings)
+        warnings->push_back(located_message(
+            mesh_file, 0,
+            "'" + name + "' is not beside the file; the project is saved without it"));
+      continue;
+    }
+    sides.push_back({name, std::move(*bytes)});
+  }
+  return sides;
+}
+
+Project project_from_mesh(const std::filesystem::path& mesh_file, MeshWarnings* warnings) {
   Project project;
   try {
     project.mesh_bytes = read_file(mesh_file);
@@ -230,7 +334,15 @@ Project project_from_mesh(const std::filesystem::path& mesh_file) {
     throw MeshReadError(mesh_file, 0, error.problem());
   }
   project.mesh_name = mesh_file.filename().string();
-  parse_mesh_bytes(project.mesh_bytes, mesh_file);  // refuses what cannot be opened later
+  project.mesh_side_files = read_mesh_side_files(mesh_file, project.mesh_bytes, warnings);
+  // Refuses what cannot be opened later: a mesh with side files is read as the package will
+  // read it, from its folder with them beside it.
+  if (project.mesh_side_files.empty()) {
+    parse_mesh_bytes(project.mesh_bytes, mesh_file);
+  } else {
+    MeshWarnings ignored;
+    read_mesh_file(mesh_file, ignored);
+  }
   return project;
 }
 
@@ -251,11 +363,30 @@ void save_project(const std::filesystem::path& package, const Project& project) 
                                      {"version", kProjectFormatVersion},
                                      {"generation", generation}};
   std::set<std::string> keep = {kManifest};
-  const std::string mesh_file = content_name(project.mesh_bytes, project.mesh_name);
-  if (!std::filesystem::exists(package / mesh_file))
-    write_file_atomically(package / mesh_file, project.mesh_bytes);
-  manifest["mesh"] = {{"file", mesh_file}, {"name", project.mesh_name}};
-  keep.insert(mesh_file);
+  if (project.mesh_side_files.empty()) {
+    const std::string mesh_file = content_name(project);
+    if (!std::filesystem::exists(package / mesh_file))
+      write_file_atomically(package / mesh_file, project.mesh_bytes);
+    manifest["mesh"] = {{"file", mesh_file}, {"name", project.mesh_name}};
+    keep.insert(mesh_file);
+  } else {
+    // The mesh under its own name, so that the names its side files are given by resolve.
+    const std::string folder = content_stem(project);
+    std::string inner = std::filesystem::path(project.mesh_name).filename().string();
+    if (!readable_extension(inner) || inner == "." || inner == "..") inner = "mesh.off";
+    nlohmann::ordered_json sides = nlohmann::ordered_json::array();
+    for (const ProjectSideFile& side : project.mesh_side_files) {
+      if (!is_inside_name(side.name) || side.name == inner)
+        throw FileError(package, "cannot save the mesh's side file '" + side.name +
+                                     "': its name leaves the mesh's folder");
+      sides.push_back(side.name);
+    }
+    if (!std::filesystem::is_directory(package / folder))
+      write_mesh_folder(package, folder, inner, project);
+    manifest["mesh"] = {
+        {"file", folder + "/" + inner}, {"name", project.mesh_name}, {"side_files", sides}};
+    keep.insert(folder);
+  }
   if (project.skeleton) {
     const std::string file = "skeleton-" + g + ".skel";
     write_skeleton(package / file, *project.skeleton);
@@ -294,7 +425,7 @@ void save_project(const std::filesystem::path& package, const Project& project) 
     const bool ours = name.rfind("mesh-", 0) == 0 || name.rfind("skeleton-", 0) == 0 ||
                       name.rfind("weights-", 0) == 0 || name.rfind("clip-", 0) == 0 ||
                       name.rfind(std::string(kManifest) + ".tmp-", 0) == 0;
-    if (ours && !keep.count(name)) std::filesystem::remove(entry.path(), error);
+    if (ours && !keep.count(name)) std::filesystem::remove_all(entry.path(), error);
   }
 }
 
@@ -316,8 +447,24 @@ LoadedProject load_project(const std::filesystem::path& package) {
   project.mesh_name = layout.mesh_name;
   try {
     project.mesh_bytes = read_file(package / layout.mesh_file);
-    ImportedScene scene = parse_mesh_bytes(project.mesh_bytes, package / layout.mesh_file);
+    ImportedScene scene;
+    if (is_folder_mesh(layout.mesh_file)) {
+      // Read where it lies, so that its buffers and textures are found beside it.
+      const std::filesystem::path folder = (package / layout.mesh_file).parent_path();
+      for (const std::string& name : layout.mesh_side_files) {
+        try {
+          project.mesh_side_files.push_back({name, read_file(folder / name)});
+        } catch (const FileError& error) {
+          loaded.problems.push_back(error.what() + std::string("; the mesh opens without it"));
+        }
+      }
+      MeshWarnings warnings;
+      scene = read_mesh_file(package / layout.mesh_file, warnings);
+    } else {
+      scene = parse_mesh_bytes(project.mesh_bytes, package / layout.mesh_file);
+    }
     loaded.mesh = std::move(scene.mesh);
+    loaded.look = std::move(scene.look);
     loaded.file_skeleton = std::move(scene.skeleton);
     loaded.file_up_axis = std::move(scene.file_up_axis);
   } catch (const std::exception& error) {
@@ -338,8 +485,24 @@ LoadedProject load_project(const std::filesystem::path& package) {
     } else {
       try {
         SkinWeights weights = read_skin_weights(package / layout.weights_file, *project.skeleton);
-        const std::string problem =
+        std::string problem =
             check_skin_weights(weights, *project.skeleton, loaded.mesh.positions.size());
+        if (!problem.empty() && !loaded.look.empty() &&
+            lowercase(std::filesystem::path(layout.mesh_file).extension().string()) == ".obj") {
+          // Saved before OBJ kept its looks: the weights follow the file's own vertex order.
+          MeshWarnings ignored;
+          RawMesh plain = parse_obj(project.mesh_bytes, package / layout.mesh_file, ignored);
+          if (check_skin_weights(weights, *project.skeleton, plain.positions.size()).empty()) {
+            loaded.mesh = std::move(plain);
+            loaded.look = {};
+            problem.clear();
+            loaded.problems.push_back(
+                (package / layout.weights_file).string() +
+                ": saved for the OBJ's own vertex order, before its textures were read; the "
+                "mesh opens in that order without its materials (save again after rigging anew "
+                "to see them)");
+          }
+        }
         if (!problem.empty())
           throw ProjectError((package / layout.weights_file).string() + ": " + problem);
         project.weights = std::move(weights);

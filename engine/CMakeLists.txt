@@ -7,6 +7,7 @@ add_library(a3d_engine
   loaded_mesh.cpp
   file_io.cpp
   mesh_io.cpp
+  mesh_side_files.cpp
   up_axis.cpp
   scene_import.cpp
   mesh_report.cpp

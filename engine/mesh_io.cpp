@@ -1,6 +1,7 @@
 #include "engine/mesh_io.h"
 
 #include "engine/file_io.h"
+#include "engine/mesh_side_files.h"
 #include "engine/scene_import.h"
 
 #include <algorithm>
@@ -659,34 +660,6 @@ std::string side_file_name(std::string name) {
   return std::filesystem::path(name).lexically_normal().generic_string();
 }
 
-// The file of a map_ statement, after its options (-o 0 0 0, -clamp on, -bm 1 ...); a name
-// may hold blanks.
-std::string mtl_map_file(Tokens& tokens) {
-  std::vector<std::string_view> words;
-  for (std::string_view word; tokens.next(word);) words.push_back(word);
-  std::size_t i = 0;
-  while (i < words.size() && words[i].size() > 1 && words[i][0] == '-') {
-    ++i;
-    // An option's values: numbers, or on/off; a file name is neither.
-    while (i + 1 < words.size()) {
-      long long whole = 0;
-      float number = 0.0f;
-      const std::string_view w = without_plus(words[i]);
-      const bool numeric =
-          parse_integer(w, whole) ||
-          std::from_chars(w.data(), w.data() + w.size(), number).ptr == w.data() + w.size();
-      if (!numeric && w != "on" && w != "off") break;
-      ++i;
-    }
-  }
-  std::string file;
-  for (; i < words.size(); ++i) {
-    if (!file.empty()) file += ' ';
-    file += words[i];
-  }
-  return file;
-}
-
 bool ends_with_backslash(std::string_view line) {
   while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
   return line.ends_with('\\');
@@ -1272,7 +1245,7 @@ class ObjParser {
           current->emissive[i] = std::clamp(mtl_number(value, number, mtl), 0.0f, 1.0f);
         }
       } else if (keyword == "map_Kd") {
-        const std::string image = mtl_map_file(tokens);
+        const std::string image = mtl_map_file_name(rest_of_statement(tokens));
         if (image.empty()) continue;
         const std::string relative =
             side_file_name((std::filesystem::path(library).parent_path() / image).string());

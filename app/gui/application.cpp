@@ -701,6 +701,7 @@ bool open_mesh(AppState& state, const std::filesystem::path& file) {
     document.mesh = load_mesh(file);
     // Kept so that Save As can copy the mesh into a package byte for byte.
     document.file.mesh_bytes = read_file(file);
+    document.file.mesh_side_files = read_mesh_side_files(file, document.file.mesh_bytes);
     document.report = compute_mesh_report(document.mesh.raw);
     document.up_axis = document.mesh.up_axis;
     state.camera.set_up_axis(document.up_axis.axis);

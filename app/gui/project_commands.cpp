@@ -72,9 +72,10 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
   }
   Project& project = loaded.project;
   Document document;
-  document.mesh = loaded_mesh_from(
-      ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis},
-      package / project.mesh_name);
+  document.mesh =
+      loaded_mesh_from(ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton),
+                                     loaded.file_up_axis, std::move(loaded.look)},
+                       package / project.mesh_name);
   document.report = compute_mesh_report(document.mesh.raw);
   document.up_axis = project.up_axis
                          ? UpAxisChoice{*project.up_axis, "project", "saved with the project"}
@@ -85,6 +86,7 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
   if (document.file.project.filename().empty())  // "x.a3dproj/" names the folder too
     document.file.project = document.file.project.parent_path();
   document.file.mesh_bytes = std::move(project.mesh_bytes);
+  document.file.mesh_side_files = std::move(project.mesh_side_files);
   document.file.render = project.render;
   document.load_ms = watch.elapsed_ms();
   for (const auto& warning : document.mesh.warnings) state.log.warning(warning);
@@ -209,6 +211,7 @@ Project project_of_document(const AppState& state) {
   Project project;
   project.mesh_name = document.mesh.file.filename().string();
   project.mesh_bytes = document.file.mesh_bytes;
+  project.mesh_side_files = document.file.mesh_side_files;
   if (document.rig) {
     project.skeleton = document.rig->skeleton;
     if (!document.rig->weights.vertices.empty()) project.weights = document.rig->weights;

@@ -25,7 +25,8 @@ namespace a3d {
 struct DocumentFile {
   std::filesystem::path project;  // the .a3dproj it was opened from or saved to; empty: none yet
   std::string mesh_bytes;         // the mesh file's contents, copied into a package on save
-  RenderSettings render;          // the Record dialog's last settings, saved with the project
+  std::vector<ProjectSideFile> mesh_side_files;  // its buffers, .mtl files, images: saved too
+  RenderSettings render;  // the Record dialog's last settings, saved with the project
   // The fingerprint (see document_fingerprint) of the last open or save; none: take the first
   // one computed as the baseline (a document made by open_mesh and the command line).
   std::optional<std::string> saved_fingerprint;

@@ -34,10 +34,10 @@ Scene load_scene(const RenderRequest& request) {
   if (is_project_path(request.input)) {
     LoadedProject loaded = load_project(request.input);
     for (const auto& problem : loaded.problems) std::cerr << "warning: " << problem << '\n';
-    scene.mesh = loaded_mesh_from(
-        ImportedScene{
-            std::move(loaded.mesh), std::move(loaded.file_skeleton), loaded.file_up_axis, {}},
-        request.input / loaded.project.mesh_name);
+    scene.mesh =
+        loaded_mesh_from(ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton),
+                                       loaded.file_up_axis, std::move(loaded.look)},
+                         request.input / loaded.project.mesh_name);
     scene.up_axis = request.up.value_or(loaded.project.up_axis.value_or(scene.mesh.up_axis.axis));
     scene.skeleton = loaded.project.skeleton;
     scene.weights = loaded.project.weights;

@@ -14,10 +14,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <csignal>
+#include <map>
 #include <random>
 
 namespace a3d {
 namespace {
+
+using test::write_text;
 
 // A project whose every part says which save `n` it belongs to.
 Project project_number(const Project& base, const RigResult& rig, int n) {
@@ -255,10 +258,149 @@ TEST_CASE("a scene file's project keeps its format, and reads back from the pack
   CHECK(loaded.project.mesh_name == "Wuson.ms3d");
   CHECK(loaded.mesh.positions.size() == 11196);
   CHECK(loaded.mesh.triangles.size() == 3732);
+}
 
-  // A .gltf needs its buffers beside it, which a package cannot hold: refused up front.
-  const std::filesystem::path gltf = test::assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf");
-  CHECK_THROWS_AS(project_from_mesh(gltf), MeshReadError);
+// The files of `folder` by relative name, with their bytes.
+std::map<std::string, std::string> files_in(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder))
+    if (entry.is_regular_file())
+      files[entry.path().lexically_relative(folder).generic_string()] = read_file(entry.path());
+  return files;
+}
+
+TEST_CASE("a .gltf's external buffer and image go into the package; it opens without its folder") {
+  test::ScratchDir dir;
+  const std::filesystem::path source = dir / "source";
+  std::filesystem::create_directories(source / "maps");
+  // assimp's textured box, its image moved into a subfolder (the URI says so, %20 and all).
+  const std::filesystem::path box = test::assimp_model("glTF2/BoxTextured-glTF");
+  std::string gltf = read_file(box / "BoxTextured.gltf");
+  const std::string uri = "\"CesiumLogoFlat.png\"";
+  REQUIRE(gltf.find(uri) != std::string::npos);
+  gltf.replace(gltf.find(uri), uri.size(), "\"maps/Cesium%20Logo.png\"");
+  write_text(source / "BoxTextured.gltf", gltf);
+  std::filesystem::copy_file(box / "BoxTextured0.bin", source / "BoxTextured0.bin");
+  std::filesystem::copy_file(box / "CesiumLogoFlat.png", source / "maps" / "Cesium Logo.png");
+  const std::map<std::string, std::string> original = files_in(source);
+
+  MeshWarnings warnings;
+  const Project project = project_from_mesh(source / "BoxTextured.gltf", &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(project.mesh_side_files.size() == 2);
+  CHECK(project.mesh_side_files[0].name == "BoxTextured0.bin");
+  CHECK(project.mesh_side_files[1].name == "maps/Cesium Logo.png");
+  const std::filesystem::path package = dir / "box.a3dproj";
+  save_project(package, project);
+  std::filesystem::remove_all(source);
+
+  const LoadedProject loaded = load_project(package);
+  CHECK(loaded.problems.empty());
+  CHECK(loaded.mesh.triangles.size() == 12);  // read through the packaged buffer
+  CHECK(loaded.project.mesh_bytes == original.at("BoxTextured.gltf"));
+  REQUIRE(loaded.project.mesh_side_files.size() == 2);
+  for (const ProjectSideFile& side : loaded.project.mesh_side_files)
+    CHECK(side.bytes == original.at(side.name));
+  // The package holds one folder with the mesh and its side files as the source had them.
+  const std::string file =
+      parse_project_manifest(read_file(package / "manifest.json"), package / "manifest.json")
+          .mesh_file;
+  CHECK(files_in((package / file).parent_path()) == original);
+}
+
+TEST_CASE("an OBJ's .mtl and texture go into the package; it opens with the texture's bytes") {
+  test::ScratchDir dir;
+  const std::filesystem::path source = dir / "source";
+  std::filesystem::create_directories(source / "textures");
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "a texture's bytes";
+  write_text(source / "quad.obj",
+             "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+             "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl painted\nf 1/1 2/2 3/3 4/4\n");
+  write_text(source / "quad.mtl", "newmtl painted\nKd 1 0.5 0.5\nmap_Kd textures\\paint.png\n");
+  write_text(source / "textures" / "paint.png", png);
+  const std::string obj_bytes = read_file(source / "quad.obj");
+
+  const std::filesystem::path package = dir / "quad.a3dproj";
+  save_project(package, project_from_mesh(source / "quad.obj"));
+  const std::map<std::string, std::string> first_save = files_in(package);
+  std::filesystem::remove_all(source);
+
+  LoadedProject loaded = load_project(package);
+  CHECK(loaded.problems.empty());
+  CHECK(loaded.project.mesh_bytes == obj_bytes);  // the source file, byte for byte
+  REQUIRE(loaded.look.textures.size() == 1);
+  CHECK(loaded.look.textures[0].bytes == png);
+  REQUIRE(loaded.look.materials.size() == 1);
+  CHECK(loaded.look.materials[0].name == "painted");
+  CHECK(loaded.look.materials[0].base_color_texture.texture == 0);
+  CHECK(loaded.look.uvs.size() == 1);
+
+  // Saved again unchanged, the mesh folder stays as it was; a changed texture makes a new
+  // folder and the old one goes once the manifest names the new one.
+  save_project(package, loaded.project);
+  std::map<std::string, std::string> second_save = files_in(package);
+  for (const auto& [name, bytes] : first_save)
+    if (name.rfind("mesh-", 0) == 0) CHECK(second_save.at(name) == bytes);
+  loaded.project.mesh_side_files[1].bytes += "changed";
+  save_project(package, loaded.project);
+  int mesh_folders = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(package))
+    mesh_folders += entry.is_directory() && entry.path().filename().string().rfind("mesh-", 0) == 0;
+  CHECK(mesh_folders == 1);
+  CHECK(load_project(package).look.textures.at(0).bytes == png + "changed");
+}
+
+TEST_CASE(
+    "a missing side file is a warning; a manifest's side file outside the folder is refused") {
+  test::ScratchDir dir;
+  write_text(dir / "a.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  MeshWarnings warnings;
+  const Project project = project_from_mesh(dir / "a.obj", &warnings);
+  CHECK(project.mesh_side_files.empty());
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0].find("'gone.mtl' is not beside the file") != std::string::npos);
+
+  const std::string manifest =
+      R"({"format": "animate3d_project", "version": 1, "generation": 1,
+          "mesh": {"file": "mesh-1/a.obj", "name": "a.obj", "side_files": ["../../etc/passwd"]}})";
+  CHECK_THROWS_AS(parse_project_manifest(manifest, "manifest.json"), ProjectError);
+  const std::string escaping_mesh =
+      R"({"format": "animate3d_project", "version": 1, "generation": 1,
+          "mesh": {"file": "mesh-1/../../a.obj", "name": "a.obj"}})";
+  CHECK_THROWS_AS(parse_project_manifest(escaping_mesh, "manifest.json"), ProjectError);
+}
+
+TEST_CASE("a package saved before OBJ kept its looks opens with its weights, in the file's order") {
+  Fixture f;
+  // eight.off as an OBJ with a texture seam on every face: read with its look it has more
+  // vertices than the weights saved for the file's own order.
+  MeshWarnings warnings;
+  const RawMesh eight = read_raw_mesh(f.mesh_file, warnings);
+  std::string obj;
+  for (const glm::vec3& p : eight.positions)
+    obj +=
+        "v " + std::to_string(p.x) + ' ' + std::to_string(p.y) + ' ' + std::to_string(p.z) + '\n';
+  obj += "vt 0 0\nvt 1 0\nvt 0 1\n";
+  for (std::size_t t = 0; t < eight.triangles.size(); ++t) {
+    const int uv = int(t % 3) + 1;
+    obj += "f";
+    for (int corner : eight.triangles[t]) {
+      obj += ' ';
+      obj += std::to_string(corner + 1);
+      obj += '/';
+      obj += std::to_string(uv);
+    }
+    obj += "\n";
+  }
+  Project old = project_number(f.base, f.rig, 1);
+  old.mesh_name = "eight.obj";
+  old.mesh_bytes = obj;
+  save_project(f.dir / "old.a3dproj", old);
+  const LoadedProject loaded = load_project(f.dir / "old.a3dproj");
+  CHECK(number_of(loaded) == 1);  // weights and all
+  CHECK(loaded.mesh.positions.size() == eight.positions.size());
+  CHECK(loaded.look.empty());
+  CHECK(loaded.problems.size() == 1);
 }
 
 }  // namespace a3d
