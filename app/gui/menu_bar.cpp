@@ -103,6 +103,14 @@ void draw_menu_bar(AppState& state) {
     ImGui::MenuItem("X-ray surface", shortcut_label(Command::kToggleXray).c_str(),
                     &state.viewport_style.xray);
     ImGui::MenuItem("Weight heat map", nullptr, &state.viewport_style.weights);
+    if (ImGui::BeginMenu("Shading")) {
+      // Solid reads the shape; material shows the file's colours and textures.
+      Shading& shading = state.viewport_style.shading;
+      if (ImGui::MenuItem("Solid", nullptr, shading == Shading::kSolid)) shading = Shading::kSolid;
+      if (ImGui::MenuItem("Material", nullptr, shading == Shading::kMaterial))
+        shading = Shading::kMaterial;
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
     ImGui::MenuItem("Control skeleton", nullptr, &state.skeleton_style.control);
     ImGui::MenuItem("Pruned skeleton points", nullptr, &state.skeleton_style.pruned);

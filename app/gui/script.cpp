@@ -61,6 +61,7 @@ const std::map<std::string, Syntax>& commands() {
       {"body-parts", {1, 1, "w"}},
       {"hover-part", {1, 1, "w"}},
       {"up-axis", {1, 1, "w"}},
+      {"shading", {1, 1, "w"}},
       {"name-joints", {1, 2, "ww"}},
       {"template", {1, 1, "w"}},
       {"import-motion", {1, 1, "w"}},
@@ -191,6 +192,8 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
       fail("'frame-times' takes 'start' or 'save FILE'");
     if (command == "pacing" && args[0] != "interactive" && args[0] != "continuous")
       fail("'pacing' takes interactive or continuous, not '" + args[0] + "'");
+    if (command == "shading" && args[0] != "solid" && args[0] != "material")
+      fail("'shading' takes solid or material, not '" + args[0] + "'");
     if ((command == "rest") && args[0] != "on" && args[0] != "off")
       fail("'rest' takes on or off, not '" + args[0] + "'");
     if (command == "body-parts" && args[0] != "auto" && !parse_part_list(args[0]))
@@ -396,6 +399,10 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     if (args.size() == 2 && args[1] != "flip")
       return "'name-joints' takes flip after the preset, not '" + args[1] + "'";
     return ok(name_joints(state, args[0], args.size() == 2));
+  }
+  if (command == "shading") {
+    state.viewport_style.shading = args[0] == "material" ? Shading::kMaterial : Shading::kSolid;
+    return {};
   }
   if (command == "up-axis") {
     const std::optional<UpAxis> axis = parse_up_axis(args[0]);

@@ -233,15 +233,15 @@ void apply_frame_requests(AppState& state, float aspect) {
 
 bool same_picture(const ViewportPicture& a, const ViewportPicture& b) {
   // A style field added later must be compared here too.
-  static_assert(sizeof(ViewportStyle) == 5 * sizeof(bool));
+  static_assert(sizeof(ViewportStyle) == 5 * sizeof(bool) + sizeof(Shading));
   static_assert(sizeof(SkeletonOverlayStyle) == 5 * sizeof(bool));
   const ViewportStyle &s = a.style, &t = b.style;
   const SkeletonOverlayStyle &o = a.overlays, &p = b.overlays;
   return a.width == b.width && a.height == b.height && a.view == b.view &&
          a.projection == b.projection && s.wireframe == t.wireframe && s.grid == t.grid &&
          s.vertex_colors == t.vertex_colors && s.xray == t.xray && s.weights == t.weights &&
-         o.thinned == p.thinned && o.pruned == p.pruned && o.control == p.control &&
-         o.graphs == p.graphs && o.artist == p.artist;
+         s.shading == t.shading && o.thinned == p.thinned && o.pruned == p.pruned &&
+         o.control == p.control && o.graphs == p.graphs && o.artist == p.artist;
 }
 
 void draw_viewport(AppState& state, ViewportResources& viewport, const Rect& rect) {

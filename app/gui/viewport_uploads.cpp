@@ -2,7 +2,9 @@
 
 #include "app/gui/application.h"
 #include "app/gui/parts_panel.h"
+#include "engine/image.h"
 
+#include <string>
 #include <vector>
 
 namespace a3d {
@@ -103,6 +105,46 @@ void upload_posed_mesh(const Document& document, SceneRenderer& renderer, bool r
 
 }  // namespace
 
+SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* problems) {
+  SurfaceLook surface;
+  const MeshLook& look = mesh.look;
+  const std::size_t raw_vertices = mesh.raw.positions.size();
+  if (!look.uvs.empty() && look.uvs[0].size() == raw_vertices) {
+    surface.uvs.reserve(mesh.raw_vertex_of.size());
+    for (const int v : mesh.raw_vertex_of) surface.uvs.push_back(look.uvs[0][std::size_t(v)]);
+  }
+  for (const MeshMaterial& material : look.materials) {
+    // Only the base colour is drawn; other slots' textures wait for export.
+    const MeshTextureRef& ref = material.base_color_texture;
+    const bool drawable =
+        ref.texture >= 0 && ref.texture < int(look.textures.size()) && ref.uv_set == 0;
+    surface.materials.push_back({material.base_color, drawable ? ref.texture : -1});
+  }
+  for (const MeshTexture& texture : look.textures) {
+    std::optional<Image> image = decode_image(
+        reinterpret_cast<const std::uint8_t*>(texture.bytes.data()), texture.bytes.size());
+    if (!image && problems)
+      problems->push_back("texture '" + texture.name + "' could not be decoded; drawn without it");
+    surface.textures.push_back(image ? std::move(*image) : Image{});
+  }
+  if (!look.meshes.empty()) {
+    // Each raw vertex's material, from the source mesh whose range holds it.
+    std::vector<int> material_of(raw_vertices, -1);
+    for (const SourceMesh& part : look.meshes) {
+      const int material = part.material < int(look.materials.size()) ? part.material : -1;
+      for (int v = part.first_vertex; v < part.first_vertex + part.vertex_count; ++v)
+        if (v >= 0 && std::size_t(v) < raw_vertices) material_of[std::size_t(v)] = material;
+    }
+    surface.face_materials.reserve(mesh.mesh.n_faces());
+    for (const auto face : mesh.mesh.faces()) {
+      const auto corner = *mesh.mesh.cfv_begin(face);
+      surface.face_materials.push_back(
+          material_of[std::size_t(mesh.raw_vertex_of[std::size_t(corner.idx())])]);
+    }
+  }
+  return surface;
+}
+
 bool upload_viewport_changes(const AppState& state, ViewportResources& viewport) {
   bool uploaded = false;
   if (viewport.uploaded_revision != state.document_revision) {
@@ -110,6 +152,7 @@ bool upload_viewport_changes(const AppState& state, ViewportResources& viewport)
     if (state.document) {
       viewport.renderer.set_mesh(state.document->mesh.mesh,
                                  !state.document->mesh.raw.colors.empty());
+      viewport.renderer.set_look(surface_look(state.document->mesh));
     } else
       viewport.renderer.clear_mesh();
     viewport.uploaded_revision = state.document_revision;

@@ -13,4 +13,10 @@ namespace a3d {
 // uploaded: the viewport's picture is then new.
 bool upload_viewport_changes(const AppState& state, ViewportResources& viewport);
 
+// The mesh's look as material shading draws it, in the renderer's order: each halfedge
+// vertex's texture coordinate (of its raw vertex; the first UV set), each face's material (of
+// the source mesh its first corner is in), the materials' base colour factor and texture, and
+// the images decoded (one that is not gives an empty image, and a line in `problems`).
+SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* problems = nullptr);
+
 }  // namespace a3d

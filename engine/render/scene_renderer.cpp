@@ -30,10 +30,12 @@ layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec3 vertex_color;
 layout(location = 3) in float vertex_scalar;
+layout(location = 4) in vec2 vertex_uv;
 uniform mat4 view, projection;
 uniform mat3 normal_matrix;
 out vec3 view_position, view_normal, base_color;
 out float scalar;
+out vec2 uv;
 uniform int use_vertex_color;
 uniform vec3 mesh_color;
 void main() {
@@ -42,6 +44,7 @@ void main() {
   view_normal = normal_matrix * normal;
   base_color = use_vertex_color != 0 ? vertex_color : mesh_color;
   scalar = vertex_scalar;
+  uv = vertex_uv;
   gl_Position = projection * p;
 })";
 // A studio rig in camera space (key, fill, rim) over a sky/ground ambient, so the shape reads
@@ -51,6 +54,10 @@ void main() {
 const char* kMeshFragment = R"(#version 330 core
 in vec3 view_position, view_normal, base_color;
 in float scalar;
+in vec2 uv;
+uniform vec4 material_color;  // material shading: the base colour factor (else white)
+uniform int use_texture;
+uniform sampler2D base_texture;
 uniform vec4 wire_color;
 uniform int wire_pass;
 uniform int use_scalar;
@@ -68,7 +75,9 @@ vec3 weight_ramp(float w) {
 }
 void main() {
   if (wire_pass != 0) { color = wire_color; return; }
-  vec3 albedo = use_scalar != 0 ? weight_ramp(scalar) : base_color;
+  vec3 surface = base_color * material_color.rgb;
+  if (use_texture != 0) surface *= texture(base_texture, uv).rgb;
+  vec3 albedo = use_scalar != 0 ? weight_ramp(scalar) : surface;
   albedo = mix(albedo, tint.rgb, tint.a);
   vec3 n = normalize(view_normal);
   if (!gl_FrontFacing) n = -n;
@@ -147,6 +156,12 @@ SceneRenderer::~SceneRenderer() {
 }
 
 void SceneRenderer::clear_mesh() {
+  glDeleteVertexArrays(1, &material_vao_);
+  glDeleteBuffers(1, &material_ebo_);
+  glDeleteBuffers(1, &uv_vbo_);
+  material_vao_ = material_ebo_ = uv_vbo_ = 0;
+  material_ranges_.clear();
+  textures_.clear();
   glDeleteVertexArrays(1, &mesh_vao_);
   glDeleteBuffers(1, &mesh_vbo_);
   glDeleteBuffers(1, &color_vbo_);
@@ -218,9 +233,17 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
   glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(zeros.size() * sizeof(float)), zeros.data(),
                GL_DYNAMIC_DRAW);
+  // Texture coordinates only matter to material shading; set_look fills them.
+  const std::vector<float> no_uvs(vertices.size() * 2, 0.0f);
+  glGenBuffers(1, &uv_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, uv_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(no_uvs.size() * sizeof(float)), no_uvs.data(),
+               GL_STATIC_DRAW);
   glGenBuffers(1, &mesh_ebo_);
   glGenBuffers(1, &highlight_ebo_);
-  // Two vertex arrays over the same vertices: every face, and the highlighted ones.
+  glGenBuffers(1, &material_ebo_);
+  // Three vertex arrays over the same vertices: every face, the highlighted ones, and every
+  // face again ordered by material.
   auto make_vertex_array = [&](GLuint& vao, GLuint ebo) {
     glGenVertexArrays(1, &vao);
     glBindVertexArray(vao);
@@ -237,16 +260,101 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
     glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
     glEnableVertexAttribArray(3);
     glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, uv_vbo_);
+    glEnableVertexAttribArray(4);
+    glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   };
   make_vertex_array(mesh_vao_, mesh_ebo_);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices_.size() * sizeof(GLuint)),
                indices_.data(), GL_STATIC_DRAW);
   make_vertex_array(highlight_vao_, highlight_ebo_);
+  make_vertex_array(material_vao_, material_ebo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices_.size() * sizeof(GLuint)),
+               indices_.data(), GL_STATIC_DRAW);
+  material_ranges_.push_back({0, mesh_index_count_, glm::vec4(1.0f), -1, true});
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   mesh_vertex_count_ = vertices.size();
   rest_box_ = compute_bounding_box(positions);
   upload_grid();
+}
+
+void SceneRenderer::set_look(const SurfaceLook& look) {
+  const std::size_t faces = indices_.size() / 3;
+  if (!look.uvs.empty() && look.uvs.size() != mesh_vertex_count_)
+    throw std::invalid_argument("set_look: " + std::to_string(look.uvs.size()) +
+                                " texture coordinates for " + std::to_string(mesh_vertex_count_) +
+                                " vertices");
+  if (!look.face_materials.empty() && look.face_materials.size() != faces)
+    throw std::invalid_argument("set_look: " + std::to_string(look.face_materials.size()) +
+                                " face materials for " + std::to_string(faces) + " faces");
+  for (const int material : look.face_materials)
+    if (material < -1 || material >= int(look.materials.size()))
+      throw std::invalid_argument("set_look: material " + std::to_string(material) + " of " +
+                                  std::to_string(look.materials.size()));
+  if (mesh_vertex_count_ == 0) return;
+  textures_.clear();
+  for (const Image& image : look.textures)
+    textures_.push_back(image.width > 0 && image.height > 0
+                            ? std::make_unique<Texture>(image, Texture::Use::kSurface)
+                            : nullptr);
+  if (!look.uvs.empty()) {
+    glBindBuffer(GL_ARRAY_BUFFER, uv_vbo_);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(look.uvs.size() * sizeof(glm::vec2)),
+                    look.uvs.data());
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+  }
+  // One draw per material: the faces bucketed by it, the default material first.
+  const int materials = int(look.materials.size());
+  std::vector<std::vector<GLuint>> buckets(std::size_t(materials) + 1);
+  for (std::size_t f = 0; f < faces; ++f) {
+    const int material = look.face_materials.empty() ? -1 : look.face_materials[f];
+    std::vector<GLuint>& bucket = buckets[std::size_t(material + 1)];
+    bucket.insert(bucket.end(), indices_.begin() + std::ptrdiff_t(3 * f),
+                  indices_.begin() + std::ptrdiff_t(3 * f + 3));
+  }
+  std::vector<GLuint> ordered;
+  ordered.reserve(indices_.size());
+  material_ranges_.clear();
+  for (int m = -1; m < materials; ++m) {
+    const std::vector<GLuint>& bucket = buckets[std::size_t(m + 1)];
+    if (bucket.empty()) continue;
+    MaterialRange range;
+    range.first = GLsizei(ordered.size());
+    range.count = GLsizei(bucket.size());
+    range.is_default = m < 0;
+    if (m >= 0) {
+      const SurfaceMaterial& material = look.materials[std::size_t(m)];
+      range.base_color = material.base_color;
+      const bool drawable = !look.uvs.empty() && material.texture >= 0 &&
+                            material.texture < int(textures_.size()) &&
+                            textures_[std::size_t(material.texture)] != nullptr;
+      range.texture = drawable ? material.texture : -1;
+    }
+    ordered.insert(ordered.end(), bucket.begin(), bucket.end());
+    material_ranges_.push_back(range);
+  }
+  glBindVertexArray(material_vao_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(ordered.size() * sizeof(GLuint)), ordered.data(),
+               GL_STATIC_DRAW);
+  glBindVertexArray(0);
+}
+
+void SceneRenderer::draw_material_surface(const glm::vec4& default_color) const {
+  glBindVertexArray(material_vao_);
+  glActiveTexture(GL_TEXTURE0);
+  mesh_program_->set("base_texture", 0);
+  for (const MaterialRange& range : material_ranges_) {
+    mesh_program_->set("material_color", range.is_default ? default_color : range.base_color);
+    mesh_program_->set("use_texture", range.texture >= 0 ? 1 : 0);
+    glBindTexture(GL_TEXTURE_2D,
+                  range.texture >= 0 ? textures_[std::size_t(range.texture)]->id() : 0);
+    glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(GLuint)));
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  mesh_program_->set("use_texture", 0);
+  glBindVertexArray(mesh_vao_);
 }
 
 void SceneRenderer::set_up_axis(UpAxis axis) {
@@ -382,9 +490,16 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     mesh_program_->set("projection", projection);
     const glm::mat3 normal_matrix = glm::inverseTranspose(glm::mat3(view));
     mesh_program_->set("normal_matrix", normal_matrix);
-    mesh_program_->set("use_vertex_color", (style.vertex_colors && mesh_has_colors_) ? 1 : 0);
-    mesh_program_->set("mesh_color", glm::vec3(0.72f, 0.70f, 0.66f));
+    const bool vertex_colors = style.vertex_colors && mesh_has_colors_;
+    mesh_program_->set("use_vertex_color", vertex_colors ? 1 : 0);
     const bool heat_map = style.weights && mesh_has_scalars_;
+    const bool material = style.shading == Shading::kMaterial && !heat_map;
+    // Solid: the grey (or the vertex colours) as before. Material: the vertex colour (white
+    // without) times each face's material; faces without one keep the solid look.
+    const glm::vec3 grey(0.72f, 0.70f, 0.66f);
+    mesh_program_->set("mesh_color", material ? glm::vec3(1.0f) : grey);
+    mesh_program_->set("material_color", glm::vec4(1.0f));
+    mesh_program_->set("use_texture", 0);
     mesh_program_->set("use_scalar", heat_map ? 1 : 0);
     mesh_program_->set("wire_pass", 0);
     mesh_program_->set("tint", glm::vec4(0.0f));
@@ -399,7 +514,12 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     glBindVertexArray(mesh_vao_);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);  // lets the wireframe win the depth test against its own faces
-    glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
+    if (material)
+      draw_material_surface(glm::vec4(vertex_colors ? glm::vec3(1.0f) : grey, 1.0f));
+    else
+      glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
+    mesh_program_->set("material_color", glm::vec4(1.0f));
+    mesh_program_->set("mesh_color", grey);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     if (highlight_index_count_ > 0) {

@@ -2,17 +2,27 @@
 // grid, and the mesh lit and smooth-shaded, with an optional wireframe overlay and an
 // optional heat map of one scalar per vertex (a joint's skin weights, say; the renderer only
 // sees numbers in [0, 1]), and a set of faces drawn highlighted (the part under the pointer).
+// Shading is solid (one grey, or the file's vertex colours) or material: each face's
+// material, base colour factor x base-colour texture x vertex colour, lit the same way.
 // Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
 
 #include "engine/camera.h"
+#include "engine/image.h"
 #include "engine/mesh.h"
 #include "engine/render/gl_program.h"
+#include "engine/render/texture.h"
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 
 #include <memory>
 #include <vector>
 
 namespace a3d {
+
+// View > Shading: solid (one grey, or the vertex colours) or material (the file's materials).
+enum class Shading : unsigned char { kSolid, kMaterial };
 
 struct ViewportStyle {
   bool wireframe = false;
@@ -20,6 +30,21 @@ struct ViewportStyle {
   bool vertex_colors = true;  // use the file's colours where it has them
   bool xray = false;          // a see-through surface, so what is inside shows
   bool weights = true;        // colour by the vertex scalars, where some are set
+  Shading shading = Shading::kSolid;
+};
+
+// What material shading needs beyond the mesh: per vertex of the mesh (TriMesh order, corner
+// copies included) its texture coordinate (origin at the image's top left, as glTF's), per
+// face its material, and the materials with their decoded images.
+struct SurfaceMaterial {
+  glm::vec4 base_color{1.0f};  // the factor; linear RGBA
+  int texture = -1;            // index into SurfaceLook::textures; -1: none
+};
+struct SurfaceLook {
+  std::vector<glm::vec2> uvs;       // empty: no texture coordinates (textures are not drawn)
+  std::vector<int> face_materials;  // empty, or per face: index into materials; -1: default
+  std::vector<SurfaceMaterial> materials;
+  std::vector<Image> textures;  // an empty image (0 x 0): one that could not be decoded
 };
 
 class SceneRenderer {
@@ -32,6 +57,10 @@ class SceneRenderer {
   // Uploads the mesh and sizes the grid to it; replaces any previous mesh. The vertex colours
   // are drawn only where the file had its own (`file_has_colors`).
   void set_mesh(const TriMesh& mesh, bool file_has_colors);
+  // The mesh's look for material shading; set_mesh clears it (every face the default material:
+  // the solid grey, or white under vertex colours). Throws std::invalid_argument when the
+  // counts do not match the mesh or a face names a material that is not there.
+  void set_look(const SurfaceLook& look);
   void clear_mesh();
   // New positions for the vertices of the mesh last set (TriMesh order, corner copies
   // included), as an animation moves them: the topology, colours and scalars stay, the
@@ -59,7 +88,19 @@ class SceneRenderer {
  private:
   void upload_grid();
 
+  struct MaterialRange {
+    GLsizei first = 0, count = 0;  // in indices of material_ebo_
+    glm::vec4 base_color{1.0f};
+    int texture = -1;         // index into textures_
+    bool is_default = false;  // no material: the solid grey, or white under vertex colours
+  };
+  // Every face by its material; faces without one in `default_color`.
+  void draw_material_surface(const glm::vec4& default_color) const;
+
   std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
+  GLuint uv_vbo_ = 0, material_vao_ = 0, material_ebo_ = 0;  // faces ordered by material
+  std::vector<MaterialRange> material_ranges_;
+  std::vector<std::unique_ptr<Texture>> textures_;
   GLuint empty_vao_ = 0;
   GLuint mesh_vao_ = 0, mesh_vbo_ = 0, color_vbo_ = 0, mesh_ebo_ = 0, scalar_vbo_ = 0;
   GLuint highlight_vao_ = 0, highlight_ebo_ = 0;  // the same vertices, the highlighted faces

@@ -1,4 +1,5 @@
-// An RGBA image uploaded as an OpenGL texture, for pictures the panels show (thumbnails).
+// An RGBA image uploaded as an OpenGL texture: pictures the panels show (thumbnails), and a
+// surface's base-colour images (repeating, mipmapped, as a model's textures are sampled).
 #pragma once
 
 #include "engine/image.h"
@@ -8,7 +9,8 @@ namespace a3d {
 
 class Texture {
  public:
-  explicit Texture(const Image& image);
+  enum class Use { kPicture, kSurface };
+  explicit Texture(const Image& image, Use use = Use::kPicture);
   ~Texture();
   Texture(const Texture&) = delete;
   Texture& operator=(const Texture&) = delete;

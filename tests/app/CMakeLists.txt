@@ -196,6 +196,29 @@ if(ANIMATE3D_GUI)
                  FILES "${screenshot_dir}/script-up-z.png" "${screenshot_dir}/script-up-y.png"
                  CHECKS gui_script_up_axis_screenshot_stands_upright
                         gui_script_y_up_screenshot_lies_down)
+  # View > Shading on an OBJ whose .mtl gives JPEG textures: material shading draws them,
+  # solid does not, and the rigged, posed surface stays textured.
+  add_test(NAME gui_script_material_shading_draws_textures
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_ASSIMP_MODELS}/OBJ/spider.obj' --script '${scripts}/material_shading.txt' --size 1400x900")
+  set_tests_properties(gui_script_material_shading_draws_textures PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-shading-posed.png.*exit code 0")
+  add_test(NAME gui_script_material_screenshot_is_textured
+    COMMAND image_check "${screenshot_dir}/script-shading-material.png" --textured
+            --differs "${screenshot_dir}/script-shading-solid.png")
+  add_test(NAME gui_script_posed_material_screenshot_is_textured_and_moved
+    COMMAND image_check "${screenshot_dir}/script-shading-posed.png" --textured
+            --differs "${screenshot_dir}/script-shading-material.png")
+  add_test(NAME gui_script_solid_screenshot_is_not_textured
+    COMMAND sh -c "$<TARGET_FILE:image_check> '${screenshot_dir}/script-shading-solid.png' --textured${all_steps}")
+  set_tests_properties(gui_script_solid_screenshot_is_not_textured PROPERTIES
+    PASS_REGULAR_EXPRESSION "script-shading-solid.png: no textured surface.*all steps: exit code 1")
+  a3d_outputs_of(gui_script_material_shading_draws_textures
+                 FILES "${screenshot_dir}/script-shading-solid.png"
+                       "${screenshot_dir}/script-shading-material.png"
+                       "${screenshot_dir}/script-shading-posed.png"
+                 CHECKS gui_script_material_screenshot_is_textured
+                        gui_script_posed_material_screenshot_is_textured_and_moved
+                        gui_script_solid_screenshot_is_not_textured)
   # Joint labels and the naming presets as the Pipeline panel applies them, undoable.
   add_test(NAME gui_script_names_joints_from_their_labels
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
@@ -256,7 +279,7 @@ if(ANIMATE3D_GUI)
                        gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
                        gui_script_refusing_a_cycle_exits_2 gui_script_stands_the_model_on_its_up_axis
                        gui_script_shows_the_artist_skeleton gui_script_names_joints_from_their_labels
-                       gui_script_imports_motion_capture
+                       gui_script_imports_motion_capture gui_script_material_shading_draws_textures
                        PROPERTIES TIMEOUT 120 LABELS gui)
 
   # The Record dialog's commands, step by step, in a hidden window's OpenGL context.

@@ -1,5 +1,5 @@
 // image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat] [--selected] [--highlight]
-//             [--artist] [--upright] [--differs OTHER.png]: exits 0
+//             [--artist] [--upright] [--textured] [--differs OTHER.png]: exits 0
 // when the image is a plausible screenshot of the window with a model in it, else prints why and
 // exits 1.
 //   - the size asked for;
@@ -26,6 +26,9 @@
 //   - with --upright: a standing figure, i.e. the lit grey surface's bounding box (pixels
 //     brighter than any background, of nearly equal red, green and blue) at least one and a half
 //     times as tall as it is wide (a person lying on its back is wider than tall);
+//   - with --textured: a textured surface in the viewport, i.e. thousands of pixels of
+//     saturated colour (the largest channel 40 over the smallest) in over 500 distinct colours:
+//     the solid grey has none, vertex colours' smooth blends and the grid's axes few colours;
 //   - with --differs OTHER.png: the same size as OTHER and visibly different from it, i.e.
 //     hundreds of pixels changed by more than a rendering's noise (two frames of an
 //     animation, say).
@@ -74,7 +77,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   bool want_skeleton = false, want_graph = false, want_heat = false, want_selected = false,
-       want_highlight = false, want_artist = false, want_upright = false;
+       want_highlight = false, want_artist = false, want_upright = false, want_textured = false;
   const char* other_file = nullptr;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
@@ -92,6 +95,8 @@ int main(int argc, char** argv) {
       want_artist = true;
     } else if (option == "--heat") {
       want_heat = true;
+    } else if (option == "--textured") {
+      want_textured = true;
     } else if (option == "--differs" && i + 1 < argc) {
       other_file = argv[++i];
     } else if (option == "--size" && i + 1 < argc) {
@@ -184,6 +189,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no upright figure (%d surface pixels in %d wide by %d tall)\n",
                  argv[1], surface_pixels, right - left + 1, bottom - top + 1);
     return 1;
+  }
+  if (want_textured) {
+    int saturated = 0;
+    std::unordered_set<std::uint32_t> saturated_colours;
+    for (int y = image.height / 10; y < image.height * 9 / 10; ++y)
+      for (int x = image.width / 10; x < image.width * 9 / 10; ++x) {
+        const std::uint8_t* p = &image.rgba[(std::size_t(y) * image.width + x) * 4];
+        if (std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) < 40) continue;
+        ++saturated;
+        saturated_colours.insert(std::uint32_t(p[0]) << 16 | std::uint32_t(p[1]) << 8 | p[2]);
+      }
+    if (saturated < 2000 || saturated_colours.size() < 500) {
+      std::fprintf(stderr, "%s: no textured surface (%d saturated pixels in %zu colours)\n",
+                   argv[1], saturated, saturated_colours.size());
+      return 1;
+    }
   }
   int warm_pixels = 0, cold_pixels = 0;
   for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
