@@ -1,6 +1,7 @@
 #include "app/gui/video_export.h"
 
 #include "animation/pose.h"
+#include "app/gui/viewport_uploads.h"
 #include "engine/render/framebuffer.h"
 #include "engine/render/gl.h"
 #include "engine/render/skeleton_renderer.h"
@@ -95,6 +96,7 @@ VideoExport::VideoExport(const VideoExportJob& job) : state_(std::make_unique<St
   s.camera.set_pose(job.camera);
   if (job.clip) s.bound = bind_clip(*job.clip, *job.skeleton);
   s.scene.set_mesh(job.mesh->mesh, !job.mesh->raw.colors.empty());
+  s.scene.set_look(surface_look(*job.mesh));  // for a style in material shading
   s.scene.set_up_axis(job.up_axis);
   s.encoder = std::make_unique<VideoEncoder>(job.file, job.video);
   s.worker = std::thread([&s] { s.encode_queued(); });

@@ -11,7 +11,7 @@ a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test
     SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
-            keymap_test.cpp
+            keymap_test.cpp viewport_look_test.cpp
     LIBS a3d_gui)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
