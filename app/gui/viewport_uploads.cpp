@@ -4,7 +4,11 @@
 #include "app/gui/parts_panel.h"
 #include "engine/image.h"
 
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace a3d {
@@ -103,6 +107,14 @@ void upload_posed_mesh(const Document& document, SceneRenderer& renderer, bool r
   renderer.update_positions(positions);
 }
 
+struct PointKeyHash {
+  std::size_t operator()(const std::array<std::uint32_t, 6>& key) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const std::uint32_t word : key) h = (h ^ word) * 1099511628211ull;
+    return std::size_t(h);
+  }
+};
+
 }  // namespace
 
 SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* problems) {
@@ -126,6 +138,27 @@ SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* probl
     if (!image && problems)
       problems->push_back("texture '" + texture.name + "' could not be decoded; drawn without it");
     surface.textures.push_back(image ? std::move(*image) : Image{});
+  }
+  // Copies of one point (a UV seam, a material boundary) are shaded as one smooth surface,
+  // unless the file gave them different normals (a crease). A file without a look is drawn
+  // as it always was.
+  if (look.empty()) return surface;
+  std::vector<int> raw_group(raw_vertices);
+  std::unordered_map<std::array<std::uint32_t, 6>, int, PointKeyHash> group_of;
+  for (std::size_t v = 0; v < raw_vertices; ++v) {
+    std::array<std::uint32_t, 6> key{};
+    std::memcpy(key.data(), &mesh.raw.positions[v], sizeof(glm::vec3));
+    if (look.normals.size() == raw_vertices)
+      std::memcpy(key.data() + 3, &look.normals[v], sizeof(glm::vec3));
+    raw_group[v] = group_of.try_emplace(key, int(v)).first->second;
+  }
+  // A group is named by one of its halfedge vertices.
+  std::vector<int> first_vertex_of(raw_vertices, -1);
+  surface.normal_groups.reserve(mesh.raw_vertex_of.size());
+  for (std::size_t i = 0; i < mesh.raw_vertex_of.size(); ++i) {
+    int& first = first_vertex_of[std::size_t(raw_group[std::size_t(mesh.raw_vertex_of[i])])];
+    if (first < 0) first = int(i);
+    surface.normal_groups.push_back(first);
   }
   if (!look.meshes.empty()) {
     // Each raw vertex's material, from the source mesh whose range holds it.

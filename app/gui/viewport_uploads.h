@@ -16,7 +16,8 @@ bool upload_viewport_changes(const AppState& state, ViewportResources& viewport)
 // The mesh's look as material shading draws it, in the renderer's order: each halfedge
 // vertex's texture coordinate (of its raw vertex; the first UV set), each face's material (of
 // the source mesh its first corner is in), the materials' base colour factor and texture, and
-// the images decoded (one that is not gives an empty image, and a line in `problems`).
+// the images decoded (one that is not gives an empty image, and a line in `problems`), and
+// which vertices share a normal: those at one position with one file normal (or none).
 SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* problems = nullptr);
 
 }  // namespace a3d

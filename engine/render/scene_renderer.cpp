@@ -162,6 +162,7 @@ void SceneRenderer::clear_mesh() {
   material_vao_ = material_ebo_ = uv_vbo_ = 0;
   material_ranges_.clear();
   textures_.clear();
+  normal_groups_.clear();
   glDeleteVertexArrays(1, &mesh_vao_);
   glDeleteBuffers(1, &mesh_vbo_);
   glDeleteBuffers(1, &color_vbo_);
@@ -288,11 +289,19 @@ void SceneRenderer::set_look(const SurfaceLook& look) {
   if (!look.face_materials.empty() && look.face_materials.size() != faces)
     throw std::invalid_argument("set_look: " + std::to_string(look.face_materials.size()) +
                                 " face materials for " + std::to_string(faces) + " faces");
+  if (!look.normal_groups.empty() && look.normal_groups.size() != mesh_vertex_count_)
+    throw std::invalid_argument("set_look: " + std::to_string(look.normal_groups.size()) +
+                                " normal groups for " + std::to_string(mesh_vertex_count_) +
+                                " vertices");
+  for (const int group : look.normal_groups)
+    if (group < 0 || std::size_t(group) >= mesh_vertex_count_)
+      throw std::invalid_argument("set_look: normal group " + std::to_string(group));
   for (const int material : look.face_materials)
     if (material < -1 || material >= int(look.materials.size()))
       throw std::invalid_argument("set_look: material " + std::to_string(material) + " of " +
                                   std::to_string(look.materials.size()));
   if (mesh_vertex_count_ == 0) return;
+  normal_groups_ = look.normal_groups;  // used from the next update_positions on
   textures_.clear();
   for (const Image& image : look.textures)
     textures_.push_back(image.width > 0 && image.height > 0
@@ -397,6 +406,14 @@ void SceneRenderer::update_positions(const std::vector<glm::vec3>& positions) {
     normals[a] += face;
     normals[b] += face;
     normals[c] += face;
+  }
+  if (!normal_groups_.empty()) {
+    // A seam's copies get the normal of the whole surface around their point.
+    std::vector<glm::vec3> summed(positions.size(), glm::vec3(0.0f));
+    for (std::size_t v = 0; v < positions.size(); ++v)
+      summed[std::size_t(normal_groups_[v])] += normals[v];
+    for (std::size_t v = 0; v < positions.size(); ++v)
+      normals[v] = summed[std::size_t(normal_groups_[v])];
   }
   moved_.resize(positions.size() * 6);
   for (std::size_t v = 0; v < positions.size(); ++v) {

@@ -45,6 +45,9 @@ struct SurfaceLook {
   std::vector<int> face_materials;  // empty, or per face: index into materials; -1: default
   std::vector<SurfaceMaterial> materials;
   std::vector<Image> textures;  // an empty image (0 x 0): one that could not be decoded
+  // Per vertex: vertices of one group share one normal (the copies a UV seam or a material
+  // boundary made of one smooth surface point). Empty: each vertex its own.
+  std::vector<int> normal_groups;
 };
 
 class SceneRenderer {
@@ -105,8 +108,9 @@ class SceneRenderer {
   GLuint mesh_vao_ = 0, mesh_vbo_ = 0, color_vbo_ = 0, mesh_ebo_ = 0, scalar_vbo_ = 0;
   GLuint highlight_vao_ = 0, highlight_ebo_ = 0;  // the same vertices, the highlighted faces
   GLsizei highlight_index_count_ = 0;
-  std::vector<GLuint> indices_;  // kept to recompute normals for moved positions
-  std::vector<float> moved_;     // positions and normals interleaved, reused between updates
+  std::vector<GLuint> indices_;     // kept to recompute normals for moved positions
+  std::vector<int> normal_groups_;  // SurfaceLook::normal_groups
+  std::vector<float> moved_;        // positions and normals interleaved, reused between updates
   GLsizei mesh_index_count_ = 0;
   std::size_t mesh_vertex_count_ = 0;
   bool mesh_has_colors_ = false;

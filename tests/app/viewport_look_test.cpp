@@ -37,6 +37,13 @@ TEST_CASE("surface_look gives each face its source mesh's material and each vert
       CHECK(part->material == surface.face_materials[std::size_t(face.idx())]);
     }
   }
+  // A seam's copies share one normal: a group's vertices stand at one position.
+  REQUIRE(surface.normal_groups.size() == mesh.mesh.n_vertices());
+  for (std::size_t v = 0; v < surface.normal_groups.size(); ++v) {
+    const int g = surface.normal_groups[v];
+    CHECK(mesh.mesh.point(TriMesh::VertexHandle(g)) ==
+          mesh.mesh.point(TriMesh::VertexHandle(int(v))));
+  }
   // The five JPEG textures decoded, each material pointing at its own.
   REQUIRE(surface.textures.size() == 5);
   for (const Image& image : surface.textures) CHECK(image.width * image.height > 0);
@@ -63,6 +70,7 @@ TEST_CASE("an image that cannot be decoded is drawn without, and said; a plain m
   const SurfaceLook plain = surface_look(load_mesh(dir / "plain.obj"));
   CHECK(plain.uvs.empty());
   CHECK(plain.face_materials.empty());
+  CHECK(plain.normal_groups.empty());
   CHECK(plain.materials.empty());
 }
 
