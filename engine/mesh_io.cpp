@@ -383,37 +383,6 @@ void remove_repeated_neighbours(std::span<const int> face, std::vector<int>& cor
   while (corners.size() > 1 && corners.back() == corners.front()) corners.pop_back();
 }
 
-// One face of split_faces, its triangles appended and any trouble tallied.
-void split_face(const FaceList& faces, std::size_t f, const std::vector<glm::vec3>& positions,
-                PolygonSplitter& splitter, std::vector<int>& corners, Tally& flat, Tally& crossing,
-                Tally& collapsed, Tally& huge, std::vector<std::array<int, 3>>& triangles) {
-  const std::span<const int> face = faces.face(f);
-  if (face.size() == 3) {
-    triangles.push_back({face[0], face[1], face[2]});
-    return;
-  }
-  remove_repeated_neighbours(face, corners);
-  if (corners.size() < 3) {
-    collapsed.add(faces.lines[f]);
-  } else if (corners.size() == 3) {
-    triangles.push_back({corners[0], corners[1], corners[2]});
-  } else {
-    switch (splitter.split(corners, positions, triangles)) {
-      case PolygonSplitter::Outcome::ear_clipped:
-        break;
-      case PolygonSplitter::Outcome::fan_after_failed_clipping:
-        crossing.add(faces.lines[f]);
-        break;
-      case PolygonSplitter::Outcome::fan_because_flat:
-        flat.add(faces.lines[f]);
-        break;
-      case PolygonSplitter::Outcome::fan_because_huge:
-        huge.add(faces.lines[f]);
-        break;
-    }
-  }
-}
-
 // Turns every face into triangles. Triangles stay as written, even with a repeated corner,
 // so that the mesh report can count them; larger polygons are cleaned and split.
 // `triangles_after_face`, when given, gets the triangle count after each face, so that a
@@ -430,7 +399,31 @@ void split_faces(const FaceList& faces, const std::vector<glm::vec3>& positions,
   Tally huge;
   if (triangles_after_face) triangles_after_face->reserve(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    split_face(faces, f, positions, splitter, corners, flat, crossing, collapsed, huge, triangles);
+    const std::span<const int> face = faces.face(f);
+    if (face.size() == 3) {
+      triangles.push_back({face[0], face[1], face[2]});
+    } else {
+      remove_repeated_neighbours(face, corners);
+      if (corners.size() < 3) {
+        collapsed.add(faces.lines[f]);
+      } else if (corners.size() == 3) {
+        triangles.push_back({corners[0], corners[1], corners[2]});
+      } else {
+        switch (splitter.split(corners, positions, triangles)) {
+          case PolygonSplitter::Outcome::ear_clipped:
+            break;
+          case PolygonSplitter::Outcome::fan_after_failed_clipping:
+            crossing.add(faces.lines[f]);
+            break;
+          case PolygonSplitter::Outcome::fan_because_flat:
+            flat.add(faces.lines[f]);
+            break;
+          case PolygonSplitter::Outcome::fan_because_huge:
+            huge.add(faces.lines[f]);
+            break;
+        }
+      }
+    }
     if (triangles_after_face) triangles_after_face->push_back(triangles.size());
   }
   if (collapsed.count > 0) {
@@ -822,7 +815,11 @@ class ObjParser {
       ctx_.fail(number, "a face needs at least 3 corners, this one has " + std::to_string(corners));
     }
     faces_.end_face(number);
-    if (look_) face_key_.push_back(current_key_);
+    if (!face_key_.empty() || current_key_ != 0) {
+      // The first face outside the file's first run: the faces before it were all in run 0.
+      if (face_key_.empty()) face_key_.assign(faces_.size() - 1, 0);
+      face_key_.push_back(current_key_);
+    }
   }
 
   RawMesh finish() {
@@ -887,7 +884,7 @@ class ObjParser {
   }
 
   // vt, vn, o, g, usemtl and mtllib when the look is read; false for anything else.
-  bool read_look_statement(std::string_view keyword, Tokens& tokens, int number) {
+  [[gnu::noinline]] bool read_look_statement(std::string_view keyword, Tokens& tokens, int number) {
     if (keyword == "vt") {
       std::string_view u, v;
       if (!tokens.next(u)) ctx_.fail(number, "a texture coordinate (vt) needs at least u");
@@ -942,7 +939,8 @@ class ObjParser {
 
   // t and n of a v/t, v//n or v/t/n corner, resolved like vertex indices (negative ones
   // count back from the latest vt or vn); checked against the counts once the file is read.
-  void read_corner_attributes(std::string_view token, std::string_view attributes, int number) {
+  [[gnu::noinline]] void read_corner_attributes(std::string_view token, std::string_view attributes,
+                                                int number) {
     const std::size_t slash = attributes.find('/');
     const std::string_view texture = attributes.substr(0, slash);
     const std::string_view normal =
@@ -1008,7 +1006,7 @@ class ObjParser {
   // order, with the first combination it has there, then the other combinations as faces
   // first use them. A file that needs no copies and keeps each mesh's vertices together (what
   // exporters write) keeps its vertex order.
-  RawMesh finish_look() {
+  [[gnu::noinline]] RawMesh finish_look() {
     if (largest_index_ > static_cast<long long>(raw_.positions.size()))
       fail_at_first_forward_index();
     if (faces_.size() == 0) {
@@ -1018,6 +1016,7 @@ class ObjParser {
       corner_uv_.assign(faces_.corners.size(), -1);
       corner_normal_.assign(faces_.corners.size(), -1);
     }
+    if (face_key_.empty()) face_key_.assign(faces_.size(), 0);
     check_attribute_indices();
     warn_about_ignored();
     finish_colours();
@@ -1300,7 +1299,7 @@ class ObjParser {
   std::string first_unsupported_;
   std::string joined_;
   // The look: vt and vn as read, each face corner's vt and vn (-1: none; both empty until a
-  // corner names one), the (group, material) run of each face.
+  // corner names one), the (group, material) run of each face (empty while all are in run 0).
   std::vector<glm::vec2> file_uvs_;
   std::vector<glm::vec3> file_normals_;
   std::vector<int> corner_uv_, corner_normal_;
