@@ -5,6 +5,7 @@
 // also builds the OpenMesh TriMesh and its normals. OpenMesh's read_mesh fills the same
 // TriMesh type without normals, so the ratio (OpenMesh / ours with halfedge) is, if
 // anything, unfair to us.
+#include "engine/file_io.h"
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/stopwatch.h"
@@ -12,8 +13,11 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
+#include <glm/common.hpp>
+#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
 
@@ -54,6 +58,49 @@ void print_row(const std::filesystem::path& file, const std::string& label) {
   }
 }
 
+// The mesh as a textured exporter writes it: a vt (a planar projection) and a vn (its
+// normal) per vertex, v/t/n corners and one material, which times the reader with its look
+// (parse_obj_scene: texture coordinates, normals, a source mesh; no .mtl beside it).
+void print_textured_obj_row(const std::filesystem::path& source) {
+  const a3d::LoadedMesh loaded = a3d::load_mesh(source);
+  const a3d::RawMesh& raw = loaded.raw;
+  const a3d::BoundingBox box = a3d::compute_bounding_box(raw.positions);
+  std::vector<glm::vec3> normals(raw.positions.size(), glm::vec3(0.0f));
+  for (const auto vertex : loaded.mesh.vertices()) {
+    const auto& n = loaded.mesh.normal(vertex);
+    normals[std::size_t(loaded.raw_vertex_of[std::size_t(vertex.idx())])] = {n[0], n[1], n[2]};
+  }
+  std::string text = "mtllib " + source.stem().string() + ".mtl\n";
+  char line[160];
+  for (const glm::vec3& p : raw.positions) {
+    std::snprintf(line, sizeof line, "v %.6g %.6g %.6g\n", p.x, p.y, p.z);
+    text += line;
+  }
+  for (const glm::vec3& p : raw.positions) {
+    const glm::vec3 uv = (p - box.min) / glm::max(box.size(), glm::vec3(1e-6f));
+    std::snprintf(line, sizeof line, "vt %.6f %.6f\n", uv.x, uv.y);
+    text += line;
+  }
+  for (const glm::vec3& n : normals) {
+    std::snprintf(line, sizeof line, "vn %.6f %.6f %.6f\n", n.x, n.y, n.z);
+    text += line;
+  }
+  text += "usemtl skin\n";
+  for (const std::array<int, 3>& t : raw.triangles) {
+    std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", t[0] + 1, t[0] + 1, t[0] + 1,
+                  t[1] + 1, t[1] + 1, t[1] + 1, t[2] + 1, t[2] + 1, t[2] + 1);
+    text += line;
+  }
+  const std::filesystem::path obj = std::filesystem::temp_directory_path() /
+                                    ("bench_mesh_io-" + source.stem().string() + "-textured.obj");
+  const std::filesystem::path mtl = obj.parent_path() / (source.stem().string() + ".mtl");
+  a3d::write_file_atomically(obj, text);
+  a3d::write_file_atomically(mtl, "newmtl skin\nKd 0.8 0.6 0.5\nNs 10\n");
+  print_row(obj, source.stem().string() + "-textured.obj (vt, vn, usemtl)");
+  std::filesystem::remove(obj);
+  std::filesystem::remove(mtl);
+}
+
 // The shared meshes are all OFF; the largest, saved as OBJ, times the OBJ reader too.
 void print_obj_row(const std::vector<std::filesystem::path>& files) {
   const auto largest =
@@ -67,6 +114,7 @@ void print_obj_row(const std::vector<std::filesystem::path>& files) {
   print_row(obj,
             largest->stem().string() + ".obj (" + largest->filename().string() + " saved as OBJ)");
   std::filesystem::remove(obj);
+  print_textured_obj_row(*largest);
 }
 
 }  // namespace
