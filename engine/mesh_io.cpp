@@ -208,11 +208,23 @@ float parse_coordinate(std::string_view token, int line, const Context& ctx) {
   return value;
 }
 
+// parse_coordinate for the looks (vt, vn, .mtl), out of line: its few call sites in the
+// vertex and face loops stay inlined as they were before OBJ kept looks.
+[[gnu::noinline]] float parse_look_coordinate(std::string_view token, int line,
+                                              const Context& ctx) {
+  return parse_coordinate(token, line, ctx);
+}
+
 bool parse_integer(std::string_view token, long long& value) {
   const std::string_view digits = without_plus(token);
   const char* last = digits.data() + digits.size();
   const auto [ptr, error] = std::from_chars(digits.data(), last, value);
   return error == std::errc() && ptr == last;
+}
+
+// parse_integer for vt and vn indices, out of line like parse_look_coordinate.
+[[gnu::noinline]] bool parse_look_integer(std::string_view token, long long& value) {
+  return parse_integer(token, value);
 }
 
 // "1 vertex", "3 vertices", "2 faces".
@@ -888,8 +900,8 @@ class ObjParser {
     if (keyword == "vt") {
       std::string_view u, v;
       if (!tokens.next(u)) ctx_.fail(number, "a texture coordinate (vt) needs at least u");
-      const float fu = parse_coordinate(u, number, ctx_);
-      const float fv = tokens.next(v) ? parse_coordinate(v, number, ctx_) : 0.0f;
+      const float fu = parse_look_coordinate(u, number, ctx_);
+      const float fv = tokens.next(v) ? parse_look_coordinate(v, number, ctx_) : 0.0f;
       // OBJ puts v = 0 at the image's bottom, glTF (and MeshLook) at its top.
       file_uvs_.emplace_back(fu, 1.0f - fv);
     } else if (keyword == "vn") {
@@ -899,9 +911,9 @@ class ObjParser {
           ctx_.fail(number, "a normal (vn) has " + std::to_string(i) + " of 3 coordinates");
         }
       }
-      file_normals_.emplace_back(parse_coordinate(xyz[0], number, ctx_),
-                                 parse_coordinate(xyz[1], number, ctx_),
-                                 parse_coordinate(xyz[2], number, ctx_));
+      file_normals_.emplace_back(parse_look_coordinate(xyz[0], number, ctx_),
+                                 parse_look_coordinate(xyz[1], number, ctx_),
+                                 parse_look_coordinate(xyz[2], number, ctx_));
     } else if (keyword == "o" || keyword == "g") {
       group_ = rest_of_statement(tokens);
       select_key();
@@ -947,9 +959,9 @@ class ObjParser {
         slash == std::string_view::npos ? std::string_view() : attributes.substr(slash + 1);
     long long t = 0, n = 0;
     const bool texture_ok =
-        texture.empty() ? slash != std::string_view::npos : parse_integer(texture, t);
+        texture.empty() ? slash != std::string_view::npos : parse_look_integer(texture, t);
     const bool normal_ok =
-        normal.empty() ? slash == std::string_view::npos : parse_integer(normal, n);
+        normal.empty() ? slash == std::string_view::npos : parse_look_integer(normal, n);
     if (!texture_ok || !normal_ok || (!texture.empty() && t == 0) || (!normal.empty() && n == 0)) {
       ctx_.fail(number, shown(token) + " is not a face corner (v, v/t, v//n or v/t/n)");
     }
@@ -1260,7 +1272,7 @@ class ObjParser {
 
   // A number in an .mtl; a malformed one is the .mtl's error, named by file and line.
   static float mtl_number(std::string_view token, int number, const Context& mtl) {
-    return parse_coordinate(token, number, mtl);
+    return parse_look_coordinate(token, number, mtl);
   }
 
   int read_texture(const std::string& relative, int number, const Context& mtl, MeshLook& look) {
