@@ -219,6 +219,13 @@ if(ANIMATE3D_GUI)
                  CHECKS gui_script_material_screenshot_is_textured
                         gui_script_posed_material_screenshot_is_textured_and_moved
                         gui_script_solid_screenshot_is_not_textured)
+  # A package made from the textured OBJ, opened with the source folder out of reach (a copy
+  # of the model that is removed once packed): material shading still finds its textures.
+  add_test(NAME gui_project_package_keeps_the_obj_textures
+    COMMAND sh -c "rm -rf '${screenshot_dir}/textured-src' '${screenshot_dir}/textured.a3dproj' && mkdir -p '${screenshot_dir}/textured-src' && cp ${ANIMATE3D_ASSIMP_MODELS}/OBJ/spider.* ${ANIMATE3D_ASSIMP_MODELS}/OBJ/*.jpg '${screenshot_dir}/textured-src/' && cd '${screenshot_dir}' && $<TARGET_FILE:animate3d> project new textured-src/spider.obj --out textured.a3dproj && rm -rf textured-src && printf 'shading material\\nscreenshot script-package-material.png viewport\\n' > package-script.txt && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open textured.a3dproj --script package-script.txt --size 1400x900 && $<TARGET_FILE:image_check> script-package-material.png --textured${all_steps}")
+  set_tests_properties(gui_project_package_keeps_the_obj_textures PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-package-material.png.*all steps: exit code 0"
+    TIMEOUT 120 LABELS gui)
   # Joint labels and the naming presets as the Pipeline panel applies them, undoable.
   add_test(NAME gui_script_names_joints_from_their_labels
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/joint_names.txt' --size 1400x900")
