@@ -349,18 +349,36 @@ void SceneRenderer::set_look(const SurfaceLook& look) {
   glBindVertexArray(0);
 }
 
-void SceneRenderer::draw_material_surface(const glm::vec4& default_color) const {
+void SceneRenderer::draw_material_surface(const glm::vec4& default_color,
+                                          float surface_alpha) const {
   glBindVertexArray(material_vao_);
   glActiveTexture(GL_TEXTURE0);
   mesh_program_->set("base_texture", 0);
-  for (const MaterialRange& range : material_ranges_) {
-    mesh_program_->set("material_color", range.is_default ? default_color : range.base_color);
-    mesh_program_->set("use_texture", range.texture >= 0 ? 1 : 0);
-    glBindTexture(GL_TEXTURE_2D,
-                  range.texture >= 0 ? textures_[std::size_t(range.texture)]->id() : 0);
-    glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(GLuint)));
+  // Opaque materials first, then the see-through ones (alpha below 1) blended over them
+  // without writing depth, so what is behind glass still shows.
+  for (const bool translucent : {false, true}) {
+    for (const MaterialRange& range : material_ranges_) {
+      const glm::vec4 color = range.is_default ? default_color : range.base_color;
+      if ((color.a < 1.0f) != translucent) continue;
+      if (translucent && surface_alpha >= 1.0f) {
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        glDepthMask(GL_FALSE);
+      }
+      mesh_program_->set("surface_alpha", std::min(surface_alpha, color.a));
+      mesh_program_->set("material_color", color);
+      mesh_program_->set("use_texture", range.texture >= 0 ? 1 : 0);
+      glBindTexture(GL_TEXTURE_2D,
+                    range.texture >= 0 ? textures_[std::size_t(range.texture)]->id() : 0);
+      glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(GLuint)));
+    }
   }
+  if (surface_alpha >= 1.0f) {
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+  mesh_program_->set("surface_alpha", surface_alpha);
   glBindTexture(GL_TEXTURE_2D, 0);
   mesh_program_->set("use_texture", 0);
   glBindVertexArray(mesh_vao_);
@@ -532,7 +550,8 @@ void SceneRenderer::draw(const OrbitCamera& camera, int width, int height,
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);  // lets the wireframe win the depth test against its own faces
     if (material)
-      draw_material_surface(glm::vec4(vertex_colors ? glm::vec3(1.0f) : grey, 1.0f));
+      draw_material_surface(glm::vec4(vertex_colors ? glm::vec3(1.0f) : grey, 1.0f),
+                            style.xray ? 0.3f : 1.0f);
     else
       glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
     mesh_program_->set("material_color", glm::vec4(1.0f));

@@ -97,8 +97,9 @@ class SceneRenderer {
     int texture = -1;         // index into textures_
     bool is_default = false;  // no material: the solid grey, or white under vertex colours
   };
-  // Every face by its material; faces without one in `default_color`.
-  void draw_material_surface(const glm::vec4& default_color) const;
+  // Every face by its material (see-through ones blended last); faces without one in
+  // `default_color`; `surface_alpha` below 1: the x-ray's, already blending.
+  void draw_material_surface(const glm::vec4& default_color, float surface_alpha) const;
 
   std::unique_ptr<GlProgram> background_program_, mesh_program_, line_program_;
   GLuint uv_vbo_ = 0, material_vao_ = 0, material_ebo_ = 0;  // faces ordered by material
