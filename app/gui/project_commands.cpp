@@ -87,6 +87,7 @@ bool open_project_file(AppState& state, const std::filesystem::path& package, bo
   if (document.file.project.filename().empty())  // "x.a3dproj/" names the folder too
     document.file.project = document.file.project.parent_path();
   document.file.mesh_bytes = std::move(project.mesh_bytes);
+  document.file.mesh_side_files = std::move(project.mesh_side_files);
   document.file.render = project.render;
   document.load_ms = watch.elapsed_ms();
   for (const auto& warning : document.mesh.warnings) state.log.warning(warning);
@@ -213,6 +214,7 @@ Project project_of_document(const AppState& state) {
   Project project;
   project.mesh_name = document.mesh.file.filename().string();
   project.mesh_bytes = document.file.mesh_bytes;
+  project.mesh_side_files = document.file.mesh_side_files;
   if (document.rig) {
     project.skeleton = document.rig->skeleton;
     if (!document.rig->weights.vertices.empty()) project.weights = document.rig->weights;

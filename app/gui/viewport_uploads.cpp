@@ -2,7 +2,13 @@
 
 #include "app/gui/application.h"
 #include "app/gui/parts_panel.h"
+#include "engine/image.h"
 
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace a3d {
@@ -103,7 +109,76 @@ void upload_posed_mesh(const Document& document, SceneRenderer& renderer, bool r
   renderer.update_positions(positions);
 }
 
+struct PointKeyHash {
+  std::size_t operator()(const std::array<std::uint32_t, 6>& key) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const std::uint32_t word : key) h = (h ^ word) * 1099511628211ull;
+    return std::size_t(h);
+  }
+};
+
 }  // namespace
+
+SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* problems) {
+  SurfaceLook surface;
+  const MeshLook& look = mesh.look;
+  const std::size_t raw_vertices = mesh.raw.positions.size();
+  if (!look.uvs.empty() && look.uvs[0].size() == raw_vertices) {
+    surface.uvs.reserve(mesh.raw_vertex_of.size());
+    for (const int v : mesh.raw_vertex_of) surface.uvs.push_back(look.uvs[0][std::size_t(v)]);
+  }
+  for (const MeshMaterial& material : look.materials) {
+    // Only the base colour is drawn; other slots' textures wait for export.
+    const MeshTextureRef& ref = material.base_color_texture;
+    const bool drawable =
+        ref.texture >= 0 && ref.texture < int(look.textures.size()) && ref.uv_set == 0;
+    surface.materials.push_back({material.base_color, drawable ? ref.texture : -1});
+  }
+  for (const MeshTexture& texture : look.textures) {
+    std::optional<Image> image = decode_image(
+        reinterpret_cast<const std::uint8_t*>(texture.bytes.data()), texture.bytes.size());
+    if (!image && problems)
+      problems->push_back("texture '" + texture.name + "' could not be decoded; drawn without it");
+    surface.textures.push_back(image ? std::move(*image) : Image{});
+  }
+  // Copies of one point (a UV seam, a material boundary) are shaded as one smooth surface,
+  // unless the file gave them different normals (a crease). A file without a look is drawn
+  // as it always was.
+  if (look.empty()) return surface;
+  std::vector<int> raw_group(raw_vertices);
+  std::unordered_map<std::array<std::uint32_t, 6>, int, PointKeyHash> group_of;
+  for (std::size_t v = 0; v < raw_vertices; ++v) {
+    std::array<std::uint32_t, 6> key{};
+    std::memcpy(key.data(), &mesh.raw.positions[v], sizeof(glm::vec3));
+    if (look.normals.size() == raw_vertices)
+      std::memcpy(key.data() + 3, &look.normals[v], sizeof(glm::vec3));
+    raw_group[v] = group_of.try_emplace(key, int(v)).first->second;
+  }
+  // A group is named by one of its halfedge vertices.
+  std::vector<int> first_vertex_of(raw_vertices, -1);
+  surface.normal_groups.reserve(mesh.raw_vertex_of.size());
+  for (std::size_t i = 0; i < mesh.raw_vertex_of.size(); ++i) {
+    int& first = first_vertex_of[std::size_t(raw_group[std::size_t(mesh.raw_vertex_of[i])])];
+    if (first < 0) first = int(i);
+    surface.normal_groups.push_back(first);
+  }
+  if (!look.meshes.empty()) {
+    // Each raw vertex's material, from the source mesh whose range holds it.
+    std::vector<int> material_of(raw_vertices, -1);
+    for (const SourceMesh& part : look.meshes) {
+      const int material = part.material < int(look.materials.size()) ? part.material : -1;
+      for (int v = part.first_vertex; v < part.first_vertex + part.vertex_count; ++v)
+        if (v >= 0 && std::size_t(v) < raw_vertices) material_of[std::size_t(v)] = material;
+    }
+    surface.face_materials.reserve(mesh.mesh.n_faces());
+    for (const auto face : mesh.mesh.faces()) {
+      const auto corner = *mesh.mesh.cfv_begin(face);
+      surface.face_materials.push_back(
+          material_of[std::size_t(mesh.raw_vertex_of[std::size_t(corner.idx())])]);
+    }
+  }
+  return surface;
+}
 
 bool upload_viewport_changes(const AppState& state, ViewportResources& viewport) {
   bool uploaded = false;
@@ -112,6 +187,7 @@ bool upload_viewport_changes(const AppState& state, ViewportResources& viewport)
     if (state.document) {
       viewport.renderer.set_mesh(state.document->mesh.mesh,
                                  !state.document->mesh.raw.colors.empty());
+      viewport.renderer.set_look(surface_look(state.document->mesh));
     } else
       viewport.renderer.clear_mesh();
     viewport.uploaded_revision = state.document_revision;
