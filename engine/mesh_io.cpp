@@ -902,8 +902,8 @@ class ObjParser {
       if (!tokens.next(u)) ctx_.fail(number, "a texture coordinate (vt) needs at least u");
       const float fu = parse_look_coordinate(u, number, ctx_);
       const float fv = tokens.next(v) ? parse_look_coordinate(v, number, ctx_) : 0.0f;
-      // OBJ puts v = 0 at the image's bottom, glTF (and MeshLook) at its top.
-      file_uvs_.emplace_back(fu, 1.0f - fv);
+      // As OBJ has it, v = 0 at the image's bottom (MeshLook's convention, mesh_look.h).
+      file_uvs_.emplace_back(fu, fv);
     } else if (keyword == "vn") {
       std::array<std::string_view, 3> xyz;
       for (std::size_t i = 0; i < 3; ++i) {

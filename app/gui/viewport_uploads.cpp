@@ -125,7 +125,11 @@ SurfaceLook surface_look(const LoadedMesh& mesh, std::vector<std::string>* probl
   const std::size_t raw_vertices = mesh.raw.positions.size();
   if (!look.uvs.empty() && look.uvs[0].size() == raw_vertices) {
     surface.uvs.reserve(mesh.raw_vertex_of.size());
-    for (const int v : mesh.raw_vertex_of) surface.uvs.push_back(look.uvs[0][std::size_t(v)]);
+    // MeshLook's V runs up; the images are uploaded top row first, so the renderer's runs down.
+    for (const int v : mesh.raw_vertex_of) {
+      const glm::vec2 uv = look.uvs[0][std::size_t(v)];
+      surface.uvs.emplace_back(uv.x, 1.0f - uv.y);
+    }
   }
   for (const MeshMaterial& material : look.materials) {
     // Only the base colour is drawn; other slots' textures wait for export.

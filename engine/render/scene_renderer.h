@@ -41,7 +41,9 @@ struct SurfaceMaterial {
   int texture = -1;            // index into SurfaceLook::textures; -1: none
 };
 struct SurfaceLook {
-  std::vector<glm::vec2> uvs;       // empty: no texture coordinates (textures are not drawn)
+  // Per vertex, V down (the images' top row first); empty: no texture coordinates (textures
+  // are not drawn).
+  std::vector<glm::vec2> uvs;
   std::vector<int> face_materials;  // empty, or per face: index into materials; -1: default
   std::vector<SurfaceMaterial> materials;
   std::vector<Image> textures;  // an empty image (0 x 0): one that could not be decoded

@@ -28,7 +28,8 @@ TEST_CASE("surface_look gives each face its source mesh's material and each vert
   REQUIRE(surface.materials.size() == mesh.look.materials.size());
   for (const auto vertex : mesh.mesh.vertices()) {
     const int raw = mesh.raw_vertex_of[std::size_t(vertex.idx())];
-    CHECK(surface.uvs[std::size_t(vertex.idx())] == mesh.look.uvs[0][std::size_t(raw)]);
+    const glm::vec2 uv = mesh.look.uvs[0][std::size_t(raw)];
+    CHECK(surface.uvs[std::size_t(vertex.idx())] == glm::vec2(uv.x, 1.0f - uv.y));
   }
   for (const auto face : mesh.mesh.faces()) {
     for (const auto corner : mesh.mesh.fv_range(face)) {

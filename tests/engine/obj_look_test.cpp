@@ -83,10 +83,10 @@ TEST_CASE("a UV seam splits a position into one vertex per texture coordinate, t
   CHECK(mesh.triangles == std::vector<std::array<int, 3>>{{0, 1, 2}, {1, 3, 4}});
   REQUIRE(scene.look.uvs.size() == 1);
   const std::vector<glm::vec2>& uv = scene.look.uvs[0];
-  // v flips: OBJ's origin is the image's bottom left, glTF's its top left.
-  CHECK(uv[2] == glm::vec2(0.0f, 0.0f));
-  CHECK(uv[4] == glm::vec2(0.5f, 0.75f));
-  CHECK(uv[3] == glm::vec2(1.0f, 0.0f));
+  // As the file has them: MeshLook keeps OBJ's origin at the image's bottom left.
+  CHECK(uv[2] == glm::vec2(0.0f, 1.0f));
+  CHECK(uv[4] == glm::vec2(0.5f, 0.25f));
+  CHECK(uv[3] == glm::vec2(1.0f, 1.0f));
   REQUIRE(scene.look.normals.size() == 5);
   for (const glm::vec3& n : scene.look.normals) CHECK(n == glm::vec3(0, 0, 1));
   REQUIRE(scene.look.meshes.size() == 1);
