@@ -470,8 +470,17 @@ if(ANIMATE3D_GUI)
     COMMAND ${gltf_check} look "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
             "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_look_check.py"
             "${ANIMATE3D_ASSIMP_MODELS}/glTF2/BoxTextured-glTF/BoxTextured.gltf")
+  # The whole trip of a game asset: the character's own rig and both its clips taken into a
+  # project (`project new --file-rig`), the project exported, its look and clips still there.
+  add_test(NAME gltf_look_and_clips_kept_through_a_project_of_the_files_rig
+    COMMAND ${gltf_check} look "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>
+            "${CMAKE_CURRENT_SOURCE_DIR}/blender_gltf_look_check.py"
+            "${gltf_out}/look-character/character.gltf" --file-rig)
+  set_tests_properties(gltf_look_and_clips_kept_through_a_project_of_the_files_rig PROPERTIES
+    FIXTURES_REQUIRED gltf_look_character)
   set_tests_properties(gltf_look_kept_on_the_textured_two_mesh_character
                        gltf_look_kept_on_the_embedded_image_character gltf_look_kept_on_box_textured
+                       gltf_look_and_clips_kept_through_a_project_of_the_files_rig
     PROPERTIES TIMEOUT 180 LABELS gltf PASS_REGULAR_EXPRESSION "look kept: ok"
                ENVIRONMENT "ANIMATE3D_GLTF_VALIDATOR=${ANIMATE3D_GLTF_VALIDATOR}")
 

@@ -640,7 +640,13 @@ TEST_CASE_FIXTURE(FreshApp, "a project's copy of a rigged file gives the file's 
   REQUIRE(use_file_rig(state));
   CHECK(state.document->rig->skeleton.joints.size() == 46);
   REQUIRE(state.document->animation);
-  CHECK(log_contains(state, "Also in the file: clip '"));
+  // Every clip of the file joins the document's clips, and the first of them plays.
+  REQUIRE(state.document->clips.size() == 3);
+  CHECK(state.document->active_clip == 0);
+  int moving = 0;  // Testwuson.X's clips: two runs and a one-frame pose
+  for (const DocumentClip& clip : state.document->clips) moving += clip.clip->frame_count() > 1;
+  CHECK(moving == 2);
+  CHECK(state.document->animation->clip == state.document->clips[0].clip);
 }
 
 TEST_CASE_FIXTURE(FreshApp, "our own export opens with our rig and clip, unasked") {
