@@ -7,6 +7,7 @@
 #include "app/gltf_export.h"
 #include "engine/scene_import.h"
 
+#include "tests/clip_travel.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -59,20 +60,6 @@ std::vector<glm::dvec3> file_joint_positions(const SceneMotion& motion, std::siz
   return positions;
 }
 
-// How far a clip moves the skeleton's joints at their farthest, over its frames.
-double largest_travel(const Skeleton& skeleton, const Clip& clip) {
-  const BoundClip bound = bind_clip(clip, skeleton);
-  Pose pose;
-  double travel = 0.0;
-  for (int f = clip.first_frame; f <= clip.last_frame; ++f) {
-    evaluate_pose(bound, double(f), pose);
-    const std::vector<glm::dvec3> at = posed_joint_positions(skeleton, pose);
-    for (std::size_t j = 0; j < at.size(); ++j)
-      travel = std::max(travel, glm::length(at[j] - skeleton.joints[j].position));
-  }
-  return travel;
-}
-
 }  // namespace
 
 TEST_CASE("animation_with_skeleton.fbx gives its own skeleton, skin and clip") {
@@ -100,7 +87,7 @@ TEST_CASE("animation_with_skeleton.fbx gives its own skeleton, skin and clip") {
   CHECK(clip.name == "Armature|ArmatureAction");
   CHECK(clip.clip.frame_count() == read.motion.animations[0].frames);
   CHECK(clip.clip.frame_count() > 10);
-  CHECK(largest_travel(rig.skeleton, clip.clip) > 0.05 * extent(rig.skeleton));
+  CHECK(test::clip_travel(rig.skeleton, clip.clip) > 0.05 * extent(rig.skeleton));
 
   // Posed by the clip, each joint stands where the file's own animation puts its node.
   const BoundClip bound = bind_clip(clip.clip, rig.skeleton);
@@ -138,7 +125,7 @@ TEST_CASE("a weighted leaf bone gets a tail, and the glTF skin's weights are the
     CHECK(found);
   }
   REQUIRE(rig.clips.size() == 1);
-  CHECK(largest_travel(rig.skeleton, rig.clips[0].clip) > 0.1 * extent(rig.skeleton));
+  CHECK(test::clip_travel(rig.skeleton, rig.clips[0].clip) > 0.1 * extent(rig.skeleton));
 }
 
 TEST_CASE("our glTF export of a file's rig reads back as the same joints, weights and motion") {
@@ -202,8 +189,8 @@ TEST_CASE("our glTF export of a file's rig reads back as the same joints, weight
           drift = std::max(drift, glm::length(ja[j] - jb[j]));
       }
       CHECK(drift <= 1e-3 * extent(a));
-      CHECK(std::abs(largest_travel(b, cb) - largest_travel(a, ca)) <= 1e-3 * extent(a));
-      most = std::max(most, largest_travel(b, cb));
+      CHECK(std::abs(test::clip_travel(b, cb) - test::clip_travel(a, ca)) <= 1e-3 * extent(a));
+      most = std::max(most, test::clip_travel(b, cb));
     }
     CHECK(most > 0.05 * extent(b));  // a clip that plays (Testwuson's Wuson_Bind stands still)
   }

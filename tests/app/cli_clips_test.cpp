@@ -5,6 +5,7 @@
 #include "app/cli.h"
 #include "engine/file_io.h"
 
+#include "tests/app/cli_run.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -17,17 +18,8 @@
 namespace a3d {
 namespace {
 
-struct Run {
-  CommandLineOutcome outcome;
-  std::string out, err;
-  int exit_code() const { return std::get<int>(outcome); }
-};
-
-Run run(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  CommandLineOutcome outcome = run_command_line(args, out, err);
-  return {outcome, out.str(), err.str()};
-}
+using test::run;
+using test::Run;
 
 std::string asset(const std::string& name) {
   return (test::source_dir() / "assets" / name).string();

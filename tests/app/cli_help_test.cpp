@@ -8,6 +8,7 @@
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_library.h"
 
+#include "tests/app/cli_run.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -16,17 +17,8 @@
 namespace a3d {
 namespace {
 
-struct Run {
-  CommandLineOutcome outcome;
-  std::string out, err;
-  int exit_code() const { return std::get<int>(outcome); }
-};
-
-Run run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CommandLineOutcome outcome = run_command_line(args, out, err);
-  return {outcome, out.str(), err.str()};
-}
+using test::run;
+using test::Run;
 
 std::vector<std::string> words_of(const std::string& text, char separator) {
   std::vector<std::string> words;

@@ -11,6 +11,8 @@
 #include "skeleton/skeleton_io.h"
 #include "skeleton/skin_weights.h"
 
+#include "tests/app/cli_run.h"
+#include "tests/clip_travel.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
@@ -26,17 +28,8 @@
 namespace a3d {
 namespace {
 
-struct Run {
-  CommandLineOutcome outcome;
-  std::string out, err;
-  int exit_code() const { return std::get<int>(outcome); }
-};
-
-Run run(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  CommandLineOutcome outcome = run_command_line(args, out, err);
-  return {outcome, out.str(), err.str()};
-}
+using test::run;
+using test::Run;
 
 }  // namespace
 
@@ -1007,20 +1000,6 @@ TEST_CASE("rig --fingers: finger chains labelled with segments and tips, or none
   CHECK(bad.err.find("--fingers takes auto or off, not 'some'") != std::string::npos);
 }
 
-// How far a clip carries the skeleton's joints from their rest, at its farthest.
-double clip_travel(const Skeleton& skeleton, const Clip& clip) {
-  const BoundClip bound = bind_clip(clip, skeleton);
-  Pose pose;
-  double travel = 0.0;
-  for (int f = clip.first_frame; f <= clip.last_frame; ++f) {
-    evaluate_pose(bound, double(f), pose);
-    const std::vector<glm::dvec3> at = posed_joint_positions(skeleton, pose);
-    for (std::size_t j = 0; j < at.size(); ++j)
-      travel = std::max(travel, glm::length(at[j] - skeleton.joints[j].position));
-  }
-  return travel;
-}
-
 // Per vertex and joint, the weight (0 where the vertex has none on it).
 std::vector<float> dense_weights(const SkinWeights& weights, std::size_t joints) {
   std::vector<float> dense(weights.vertices.size() * joints, 0.0f);
@@ -1078,10 +1057,10 @@ TEST_CASE(
   // The clip plays in both: frames, and joints carried well away from their rest.
   CHECK(a.project.clips[0].clip.frame_count() > 10);
   CHECK(b.project.clips[0].clip.frame_count() > 10);
-  CHECK(clip_travel(sa, a.project.clips[0].clip) > 0.05 * size);
-  CHECK(clip_travel(*b.project.skeleton, b.project.clips[0].clip) > 0.05 * size);
-  CHECK(std::abs(clip_travel(sa, a.project.clips[0].clip) -
-                 clip_travel(*b.project.skeleton, b.project.clips[0].clip)) <= 0.01 * size);
+  CHECK(test::clip_travel(sa, a.project.clips[0].clip) > 0.05 * size);
+  CHECK(test::clip_travel(*b.project.skeleton, b.project.clips[0].clip) > 0.05 * size);
+  CHECK(std::abs(test::clip_travel(sa, a.project.clips[0].clip) -
+                 test::clip_travel(*b.project.skeleton, b.project.clips[0].clip)) <= 0.01 * size);
 }
 
 TEST_CASE("--file-rig refuses files without bones and other rigs, naming the file") {
