@@ -63,7 +63,7 @@ target_compile_definitions(bench_skinning PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANI
 
 # bench_accessories: accessory weights from the nearest body surface for 10k and 100k vertices,
 # and a held prop's rest-pose collisions (docs/benchmarks.md, "Accessory weights").
-add_executable(bench_accessories bench_accessories.cpp)
+add_executable(bench_accessories bench_accessories.cpp ../synthetic_meshes.cpp)
 target_link_libraries(bench_accessories PRIVATE a3d_skeleton a3d_warnings)
 target_compile_definitions(bench_accessories PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 

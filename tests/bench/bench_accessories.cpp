@@ -13,6 +13,7 @@
 #include "skeleton/part_roles.h"
 #include "skeleton/rig.h"
 #include "tests/bench/bench_support.h"
+#include "tests/synthetic_meshes.h"
 
 #include <glm/geometric.hpp>
 
@@ -24,27 +25,10 @@ using namespace a3d;
 
 namespace {
 
+// A spear held off its middle: twelve sides, ends capped.
 RawMesh stick_through(const glm::vec3& grip) {
-  // Twelve sides, ends capped: a spear held off its middle.
-  RawMesh stick;
-  const int sides = 12;
-  const glm::vec3 a = grip - glm::vec3(0, 0.3f, 0), b = grip + glm::vec3(0, 0.45f, 0);
-  for (const glm::vec3& end : {a, b})
-    for (int k = 0; k < sides; ++k) {
-      const float angle = 6.2831853f * float(k) / float(sides);
-      stick.positions.push_back(end + 0.007f * glm::vec3(std::cos(angle), 0.0f, std::sin(angle)));
-    }
-  stick.positions.push_back(a);
-  stick.positions.push_back(b);
-  const int centre_a = 2 * sides, centre_b = 2 * sides + 1;
-  for (int k = 0; k < sides; ++k) {
-    const int next = (k + 1) % sides;
-    stick.triangles.push_back({k, next, sides + next});
-    stick.triangles.push_back({k, sides + next, sides + k});
-    stick.triangles.push_back({centre_a, next, k});
-    stick.triangles.push_back({centre_b, sides + k, sides + next});
-  }
-  return stick;
+  return test::make_cylinder(grip - glm::vec3(0, 0.3f, 0), grip + glm::vec3(0, 0.45f, 0), 0.007f,
+                             12);
 }
 
 }  // namespace
