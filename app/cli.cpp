@@ -90,7 +90,7 @@ std::vector<CommandLineCommand> make_commands() {
        "COLLADA, .x, .smd, .ms3d): its joints matched to ours by name or shape, one frame per "
        "frame of the motion"},
       {"render", "render PROJECT_OR_MESH -o OUT.avi [options]",
-       "record an AVI off screen (under xvfb-run without a display); a bare mesh turns once "
+       "record an AVI off screen (through EGL where no display is open); a bare mesh turns once "
        "around over the frames"},
       {"project new", "project new MESH -o NAME.a3dproj [options]",
        "a project package: the mesh copied in, its rig and clips, and the up axis if given "

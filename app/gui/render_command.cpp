@@ -1,17 +1,16 @@
 #include "app/gui/render_command.h"
 
 #include "animation/clip_io.h"
+#include "app/gui/render_context.h"
 #include "app/gui/video_export.h"
 #include "app/project.h"
 #include "engine/stopwatch.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include <unistd.h>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 namespace a3d {
@@ -126,22 +125,15 @@ int run_render(const RenderRequest& request) {
     return kExitUsage;
   }
 
-  if (!glfwInit()) {
-    std::cerr << "animate3d: cannot start OpenGL (no display? run under xvfb-run)\n";
+  // Through EGL without a display, so a farm node or a container records with no X server.
+  std::unique_ptr<RenderContext> context;
+  try {
+    context = RenderContext::open(render_platforms_for(std::getenv("DISPLAY")));
+  } catch (const RenderContextError& error) {
+    std::cerr << "animate3d: render: " << error.what() << '\n';
     return kExitCannotWrite;
   }
-  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* window = glfwCreateWindow(64, 64, "Animate3D render", nullptr, nullptr);
-  if (!window) {
-    std::cerr << "animate3d: cannot create an OpenGL 3.3 context\n";
-    glfwTerminate();
-    return kExitCannotWrite;
-  }
-  glfwMakeContextCurrent(window);
+  std::cerr << "render: " << context->description() << '\n';
 
   int exit_code = kExitOk;
   try {
@@ -174,8 +166,6 @@ int run_render(const RenderRequest& request) {
     std::cerr << "animate3d: " << error.what() << '\n';
     exit_code = kExitCannotWrite;
   }
-  glfwDestroyWindow(window);
-  glfwTerminate();
   return exit_code;
 }
 

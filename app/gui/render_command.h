@@ -1,5 +1,5 @@
-// `animate3d render`: records an AVI with no window on screen (a hidden one holds the OpenGL
-// context; on a machine without a display, run it under xvfb-run).
+// `animate3d render`: records an AVI with no window on screen, through the off-screen context
+// of app/gui/render_context.h (a hidden GLFW window under X, EGL without a display).
 #pragma once
 
 #include "app/cli.h"

@@ -13,7 +13,7 @@ if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test
     SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
             clip_list_test.cpp
-            keymap_test.cpp viewport_look_test.cpp
+            keymap_test.cpp viewport_look_test.cpp render_context_test.cpp
     LIBS a3d_gui)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
@@ -344,6 +344,29 @@ if(ANIMATE3D_GUI)
     COMMAND ${check_avi} "${screenshot_dir}/turntable.avi" mpeg4 24 24/1 160 120)
   a3d_outputs_of(render_records_a_turntable_of_a_bare_mesh FILES "${screenshot_dir}/turntable.avi"
                  CHECKS render_turntable_frames_differ)
+  # Without a display `render` draws through EGL, with no X server at all; its frames are
+  # those Xvfb's GLX draws, to within what software rasterisers differ by. The sample's loop
+  # with its skeleton drawn, and a game file's turntable (MilkShape, through assimp).
+  add_executable(pixel_difference pixel_difference.cpp)
+  target_link_libraries(pixel_difference PRIVATE a3d_warnings)
+  set(render_headless_check "${CMAKE_CURRENT_SOURCE_DIR}/render_headless_check.sh"
+      $<TARGET_FILE:animate3d> $<TARGET_FILE:pixel_difference> ${run_gui} "${screenshot_dir}/headless")
+  add_test(NAME render_without_a_display_draws_the_frames_xvfb_draws
+    COMMAND ${render_headless_check} elephant "${assets}/elephant.off" --skel "${assets}/elephant.skel"
+            --weights "${assets}/elephant.weights" --anim "${assets}/elephant.a3d" --skeleton --size 320x240)
+  add_test(NAME render_without_a_display_draws_a_game_file_as_xvfb_does
+    COMMAND ${render_headless_check} wuson "${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d"
+            --size 240x180 --frames 1:24)
+  set_tests_properties(render_without_a_display_draws_the_frames_xvfb_draws
+                       render_without_a_display_draws_a_game_file_as_xvfb_does PROPERTIES
+    PASS_REGULAR_EXPRESSION "mean absolute difference .*exit code 0" TIMEOUT 240 LABELS gui)
+  # Where neither EGL platform can start (here: no EGL vendor library), `render` says so for
+  # each, exits 3 and leaves no file.
+  add_test(NAME render_without_any_opengl_names_each_platform
+    COMMAND sh -c "rm -f '${screenshot_dir}/no-opengl.avi'; env -u DISPLAY __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json $<TARGET_FILE:animate3d> render '${assets}/elephant.off' -o '${screenshot_dir}/no-opengl.avi' --frames 1:4; echo \"exit code $?\"; test -e '${screenshot_dir}/no-opengl.avi' && echo 'a file was left'")
+  set_tests_properties(render_without_any_opengl_names_each_platform PROPERTIES
+    PASS_REGULAR_EXPRESSION "cannot start OpenGL off screen: EGL \\(surfaceless\\): .*; EGL \\(device\\): .*exit code 3"
+    FAIL_REGULAR_EXPRESSION "a file was left" LABELS gui)
 
   # The Record dialog and the recovery offer, as the user sees them.
   add_test(NAME gui_record_dialog_screenshot
