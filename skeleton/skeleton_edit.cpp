@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtx/quaternion.hpp>
 #include <numeric>
+#include <optional>
 #include <set>
 
 namespace a3d {
@@ -60,6 +63,143 @@ std::vector<int> identity(std::size_t n) {
   return index;
 }
 
+bool has_rest_frames(const Skeleton& skeleton) {
+  return !skeleton.joints.empty() && skeleton.rest_rotations.size() == skeleton.joints.size();
+}
+
+std::vector<std::vector<int>> children_of(const Skeleton& skeleton) {
+  std::vector<std::vector<int>> children(skeleton.joints.size());
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+    if (skeleton.joints[j].parent >= 0)
+      children[std::size_t(skeleton.joints[j].parent)].push_back(int(j));
+  return children;
+}
+
+std::optional<glm::dvec3> direction(const Skeleton& skeleton, int from, int to) {
+  const glm::dvec3 d =
+      skeleton.joints[std::size_t(to)].position - skeleton.joints[std::size_t(from)].position;
+  const double length = glm::length(d);
+  if (!(length > 1e-12)) return std::nullopt;
+  return d / length;
+}
+
+// A frame "along" a bone points this local axis at the child (cosine): far tighter than any
+// two real bones of a joint lie, loose enough for frames read back from a .skel file.
+constexpr double kAlong = 0.99999;
+
+// The local axis that the rest frames point along their bones: Y for most templates, X for
+// Unreal's (skeleton/rig_template.h). Found from the frames, where most point one axis at a
+// child, so an edit needs no word of which template made them; none for frames in no such
+// convention (a file's own rig).
+std::optional<glm::dvec3> bone_axis(const Skeleton& skeleton,
+                                    const std::vector<std::vector<int>>& children) {
+  const std::array<glm::dvec3, 3> axes = {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0),
+                                          glm::dvec3(0, 0, 1)};
+  std::array<int, 3> votes{};
+  int bones = 0;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+    for (const int child : children[j])
+      if (const auto d = direction(skeleton, int(j), child)) {
+        ++bones;
+        const glm::dvec3 local = glm::inverse(skeleton.rest_rotations[j]) * *d;
+        for (std::size_t a = 0; a < 3; ++a) votes[a] += glm::dot(local, axes[a]) > kAlong;
+      }
+  const auto best = std::max_element(votes.begin(), votes.end());
+  // Each joint points at one child at most: a majority of the joints that have one.
+  int pointing = 0;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) pointing += !children[j].empty();
+  if (bones == 0 || *best * 2 <= pointing) return std::nullopt;
+  return axes[std::size_t(best - votes.begin())];
+}
+
+// The child `joint`'s frame points its axis at, or -1.
+int aimed_child(const Skeleton& skeleton, const std::vector<std::vector<int>>& children,
+                const glm::dvec3& axis, int joint) {
+  const glm::dvec3 along = skeleton.rest_rotations[std::size_t(joint)] * axis;
+  int best = -1;
+  double best_cosine = kAlong;
+  for (const int child : children[std::size_t(joint)])
+    if (const auto d = direction(skeleton, joint, child))
+      if (const double cosine = glm::dot(along, *d); cosine > best_cosine)
+        best = child, best_cosine = cosine;
+  return best;
+}
+
+// `frame` turned by the smallest rotation that points its axis along `to`: the bone's roll
+// about itself stays what it was.
+glm::dquat aim(const glm::dquat& frame, const glm::dvec3& axis, const glm::dvec3& to) {
+  const glm::dvec3 from = frame * axis;
+  if (glm::dot(from, to) > 1.0 - 1e-15) return frame;
+  return glm::normalize(glm::rotation(from, to) * frame);
+}
+
+// The rest frames of `before` (a template's bone roll) carried onto the edited skeleton. Each
+// surviving joint keeps its frame; where the edit moved, removed or split off the child its
+// bone pointed at, the frame turns (keeping its roll) to point at that child again, at the
+// child that took a removed one's place, or at the nearest remaining child. A joint that had
+// no child and gains one points at it. `inserted` (split_bone's new joint) starts from its
+// parent's frame, pointed along its own bone. Frames in no along-the-bone convention are
+// carried unturned.
+void carry_rest_frames(const Skeleton& before, SkeletonEdit& out, int inserted = -1) {
+  Skeleton& after = out.skeleton;
+  after.rest_rotations.clear();
+  if (!has_rest_frames(before)) return;
+  after.rest_rotations.assign(after.joints.size(), glm::dquat(1.0, 0.0, 0.0, 0.0));
+  for (std::size_t old = 0; old < before.joints.size(); ++old)
+    if (const int j = out.new_index[old]; j >= 0)
+      after.rest_rotations[std::size_t(j)] = before.rest_rotations[old];
+  if (inserted >= 0)
+    after.rest_rotations[std::size_t(inserted)] =
+        after.rest_rotations[std::size_t(after.joints[std::size_t(inserted)].parent)];
+  const auto children_before = children_of(before);
+  const auto axis = bone_axis(before, children_before);
+  if (!axis) return;
+  const auto children_after = children_of(after);
+  auto is_child = [&](int parent, int child) {
+    return child >= 0 && after.joints[std::size_t(child)].parent == parent;
+  };
+  // Where `joint` (new index) points now: `target` when it is a child, else the nearest child
+  // to where the frame points.
+  auto point = [&](int joint, int target) {
+    if (!is_child(joint, target)) {
+      target = -1;
+      double best = -2.0;
+      const glm::dvec3 along = after.rest_rotations[std::size_t(joint)] * *axis;
+      for (const int child : children_after[std::size_t(joint)])
+        if (const auto d = direction(after, joint, child); d && glm::dot(along, *d) > best)
+          target = child, best = glm::dot(along, *d);
+    }
+    if (target < 0) return;
+    if (const auto d = direction(after, joint, target))
+      after.rest_rotations[std::size_t(joint)] =
+          aim(after.rest_rotations[std::size_t(joint)], *axis, *d);
+  };
+  for (std::size_t old = 0; old < before.joints.size(); ++old) {
+    const int j = out.new_index[old];
+    if (j < 0) continue;
+    int aimed = aimed_child(before, children_before, *axis, int(old));
+    if (aimed < 0) {
+      if (children_before[old].empty() && !children_after[std::size_t(j)].empty()) point(j, -1);
+      continue;
+    }
+    const int first = aimed;
+    // Through removed joints to the one that took their place.
+    while (aimed >= 0 && out.new_index[std::size_t(aimed)] < 0)
+      aimed = aimed_child(before, children_before, *axis, aimed);
+    int target = aimed >= 0 ? out.new_index[std::size_t(aimed)] : -1;
+    if (target >= 0 && inserted >= 0 && after.joints[std::size_t(target)].parent == inserted &&
+        after.joints[std::size_t(inserted)].parent == j)
+      target = inserted;
+    // A bone the edit left as it was keeps its frame to the last bit.
+    if (aimed == first && target == out.new_index[std::size_t(first)] && is_child(j, target) &&
+        after.joints[std::size_t(j)].position == before.joints[old].position &&
+        after.joints[std::size_t(target)].position == before.joints[std::size_t(first)].position)
+      continue;
+    point(j, target);  // not a child any more (reparented elsewhere): the nearest one
+  }
+  if (inserted >= 0) point(inserted, inserted + 1);
+}
+
 }  // namespace
 
 std::string rename_joint(const Skeleton& skeleton, int joint, const std::string& name,
@@ -102,6 +242,7 @@ std::string move_joint(const Skeleton& skeleton, int joint, const glm::dvec3& po
   out.skeleton = skeleton;
   out.skeleton.joints[std::size_t(joint)].position = position;
   out.new_index = identity(skeleton.joints.size());
+  carry_rest_frames(skeleton, out);
   out.focus = joint;
   return {};
 }
@@ -127,6 +268,7 @@ std::string delete_joint(const Skeleton& skeleton, int joint, SkeletonEdit& out)
     if (a != joint && b != joint)
       out.skeleton.cut_bones.emplace_back(out.new_index[std::size_t(a)],
                                           out.new_index[std::size_t(b)]);
+  carry_rest_frames(skeleton, out);
   out.focus = parent >= 0 ? out.new_index[std::size_t(parent)] : -1;
   return {};
 }
@@ -161,6 +303,7 @@ std::string split_bone(const Skeleton& skeleton, int joint, SkeletonEdit& out) {
   for (const auto& [a, b] : skeleton.cut_bones)
     out.skeleton.cut_bones.emplace_back(out.new_index[std::size_t(a)],
                                         out.new_index[std::size_t(b)]);
+  carry_rest_frames(skeleton, out, joint);
   out.focus = joint;
   return {};
 }
@@ -177,6 +320,7 @@ std::string reparent_joint(const Skeleton& skeleton, int joint, int parent, Skel
   std::vector<Joint> joints = skeleton.joints;
   joints[std::size_t(joint)].parent = parent;
   order_parents_first(std::move(joints), skeleton.cut_bones, identity(skeleton.joints.size()), out);
+  carry_rest_frames(skeleton, out);
   out.focus = out.new_index[std::size_t(joint)];
   return {};
 }

@@ -5,6 +5,11 @@
 // Every structural edit keeps the Skeleton's invariant (parents before children) and returns
 // where each old joint went (`new_index[old]`, -1 for a deleted one), so the skin weights and
 // anything else indexed by joint can follow (remap_skin_weights).
+//
+// Rest frames (Skeleton::rest_rotations, a template's bone roll) travel with the joints:
+// where an edit moves, removes or splits off the child a joint's frame pointed along its bone
+// at, that frame turns by the smallest rotation to point along the bone again, so its roll
+// stays; a split's new joint takes the frame of the bone it splits (docs/formats.md).
 #pragma once
 
 #include "skeleton/skeleton.h"

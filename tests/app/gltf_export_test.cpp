@@ -8,6 +8,7 @@
 #include "engine/image.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
+#include "skeleton/skeleton_edit.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -234,15 +235,23 @@ std::map<std::string, glm::dvec3> assimp_posed_positions(const std::filesystem::
   return positions;
 }
 
+struct Forearms {
+  const char* left_fore;
+  const char* left_hand;
+  const char* right_fore;
+  const char* right_hand;
+};
+
+// A clip that turns both forearms of the exported `doc` 90 degrees about the template's hinge
+// (keyed on the bone names alone) carries both hands forward, as we pose it and as assimp
+// reads it back from the file (written into `out`).
+void check_forearm_turns_carry_hands_forward(const nlohmann::json& doc, const Forearms& bones,
+                                             const glm::dvec3& forward, bool unreal,
+                                             const std::filesystem::path& out);
+
 TEST_CASE("a clip keyed on a template's bone names turns both forearms so the hands go forward") {
   const test::ScratchDir dir;
   const std::string mesh = test::test_mesh("man.off").string();
-  struct Forearms {
-    const char* left_fore;
-    const char* left_hand;
-    const char* right_fore;
-    const char* right_hand;
-  };
   const std::map<std::string, Forearms> forearms = {
       {"mixamo",
        {"mixamorig:LeftForeArm", "mixamorig:LeftHand", "mixamorig:RightForeArm",
@@ -270,45 +279,104 @@ TEST_CASE("a clip keyed on a template's bone names turns both forearms so the ha
                                         "--weights", (out / "man.weights").string(), "-o", gltf},
                                        export_out, err)) == kExitOk);
     const auto doc = nlohmann::json::parse(read_file(gltf));
-    // The clip: each forearm's rest rotation, then 90 degrees about the template's hinge.
-    const bool unreal = name == "unreal";
-    const glm::dquat turn =
-        glm::angleAxis(glm::half_pi<double>(), unreal ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0));
-    std::map<std::string, glm::dquat> keyed;
-    for (const auto& node : doc.at("nodes")) {
-      const std::string node_name = node.value("name", "");
-      if (node_name != bones.left_fore && node_name != bones.right_fore) continue;
-      const auto& q = node.at("rotation");
-      keyed[node_name] = glm::dquat(q.at(3).get<double>(), q.at(0).get<double>(),
-                                    q.at(1).get<double>(), q.at(2).get<double>()) *
-                         turn;
+    check_forearm_turns_carry_hands_forward(doc, bones, forward, name == "unreal", out);
+  }
+}
+
+void check_forearm_turns_carry_hands_forward(const nlohmann::json& doc, const Forearms& bones,
+                                             const glm::dvec3& forward, bool unreal,
+                                             const std::filesystem::path& out) {
+  // The clip: each forearm's rest rotation, then 90 degrees about the template's hinge.
+  const glm::dquat turn =
+      glm::angleAxis(glm::half_pi<double>(), unreal ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0));
+  std::map<std::string, glm::dquat> keyed;
+  for (const auto& node : doc.at("nodes")) {
+    const std::string node_name = node.value("name", "");
+    if (node_name != bones.left_fore && node_name != bones.right_fore) continue;
+    const auto& q = node.at("rotation");
+    keyed[node_name] = glm::dquat(q.at(3).get<double>(), q.at(0).get<double>(),
+                                  q.at(1).get<double>(), q.at(2).get<double>()) *
+                       turn;
+  }
+  REQUIRE(keyed.size() == 2);
+  const auto rest = posed_node_positions(doc, {});
+  const auto posed = posed_node_positions(doc, keyed);
+  // The same clip written into the file and read back by assimp, which knows nothing of us:
+  // the hands go where the nodes above put them.
+  nlohmann::json clip_doc = doc;
+  add_clip_keyed_by_name(clip_doc, keyed);
+  write_file_atomically(out / "bend.gltf", clip_doc.dump());
+  const auto read_back = assimp_posed_positions(out / "bend.gltf", "bend");
+  for (const char* hand : {bones.left_hand, bones.right_hand}) {
+    REQUIRE(read_back.count(hand) == 1);
+    CHECK(glm::length(read_back.at(hand) - posed.at(hand)) <
+          1e-4 * (1.0 + glm::length(posed.at(hand))));
+  }
+  for (const auto& [fore, hand] : {std::pair{bones.left_fore, bones.left_hand},
+                                   std::pair{bones.right_fore, bones.right_hand}}) {
+    CAPTURE(std::string(hand));
+    REQUIRE(posed.count(hand) == 1);
+    const glm::dvec3 before = glm::normalize(rest.at(hand) - rest.at(fore));
+    const glm::dvec3 after = glm::normalize(posed.at(hand) - rest.at(fore));
+    // man.off's forearms lie across his facing: the turned forearm points forward, and the
+    // hand moved forward (a wrong roll sends it up, down or back).
+    CHECK(std::abs(glm::dot(before, forward)) < 0.5);
+    CHECK(glm::dot(after, forward) > 0.85);
+    CHECK(glm::dot(posed.at(hand) - rest.at(hand), forward) > 0.0);
+  }
+}
+
+// The window's rest-pose edits after a template rig (a bone split, a spine segment deleted,
+// the weights carried as the window carries them) keep the template's bone roll in the
+// export: the same clip still carries both hands forward.
+TEST_CASE("a template rig edited in its rest pose exports with its bone roll") {
+  const test::ScratchDir dir;
+  const std::string mesh = test::test_mesh("man.off").string();
+  struct Case {
+    const char* name;
+    Forearms bones;
+    const char* spine;  // a segment to delete
+  };
+  for (const Case& c :
+       {Case{"mixamo",
+             {"mixamorig:LeftForeArm", "mixamorig:LeftHand", "mixamorig:RightForeArm",
+              "mixamorig:RightHand"},
+             "mixamorig:Spine1"},
+        Case{"unreal", {"lowerarm_l", "hand_l", "lowerarm_r", "hand_r"}, "spine_03"}}) {
+    CAPTURE(std::string(c.name));
+    const auto out = dir / c.name;
+    std::ostringstream rig_out, err;
+    REQUIRE(std::get<int>(run_command_line(
+                {"rig", mesh, "--template", c.name, "--out", out.string(), "--json"}, rig_out,
+                err)) == kExitOk);
+    const auto report = nlohmann::json::parse(rig_out.str());
+    const auto& f = report.at("labels").at("forward");
+    const glm::dvec3 forward(f.at(0).get<double>(), f.at(1).get<double>(), f.at(2).get<double>());
+    Skeleton skeleton = read_skeleton(out / "man.skel");
+    SkinWeights weights = read_skin_weights(out / "man.weights", skeleton);
+    for (const auto& [edit_name, joint] :
+         {std::pair{"split", c.bones.left_hand}, std::pair{"delete", c.spine}}) {
+      CAPTURE(std::string(edit_name) + " " + joint);
+      const int j = skeleton.find(joint);
+      REQUIRE(j >= 0);
+      SkeletonEdit edit;
+      REQUIRE((std::string(edit_name) == "split" ? split_bone(skeleton, j, edit)
+                                                 : delete_joint(skeleton, j, edit))
+                  .empty());
+      weights = remap_skin_weights(weights, skeleton, edit);
+      skeleton = edit.skeleton;
     }
-    REQUIRE(keyed.size() == 2);
-    const auto rest = posed_node_positions(doc, {});
-    const auto posed = posed_node_positions(doc, keyed);
-    // The same clip written into the file and read back by assimp, which knows nothing of us:
-    // the hands go where the nodes above put them.
-    nlohmann::json clip_doc = doc;
-    add_clip_keyed_by_name(clip_doc, keyed);
-    write_file_atomically(out / "bend.gltf", clip_doc.dump());
-    const auto read_back = assimp_posed_positions(out / "bend.gltf", "bend");
-    for (const char* hand : {bones.left_hand, bones.right_hand}) {
-      REQUIRE(read_back.count(hand) == 1);
-      CHECK(glm::length(read_back.at(hand) - posed.at(hand)) <
-            1e-4 * (1.0 + glm::length(posed.at(hand))));
-    }
-    for (const auto& [fore, hand] : {std::pair{bones.left_fore, bones.left_hand},
-                                     std::pair{bones.right_fore, bones.right_hand}}) {
-      CAPTURE(std::string(hand));
-      REQUIRE(posed.count(hand) == 1);
-      const glm::dvec3 before = glm::normalize(rest.at(hand) - rest.at(fore));
-      const glm::dvec3 after = glm::normalize(posed.at(hand) - rest.at(fore));
-      // man.off's forearms lie across his facing: the turned forearm points forward, and the
-      // hand moved forward (a wrong roll sends it up, down or back).
-      CHECK(std::abs(glm::dot(before, forward)) < 0.5);
-      CHECK(glm::dot(after, forward) > 0.85);
-      CHECK(glm::dot(posed.at(hand) - rest.at(hand), forward) > 0.0);
-    }
+    REQUIRE(skeleton.rest_rotations.size() == skeleton.joints.size());
+    write_skeleton(out / "edited.skel", skeleton);
+    write_skin_weights(out / "edited.weights", weights, skeleton);
+    const std::string gltf = (out / "edited.gltf").string();
+    std::ostringstream export_out;
+    REQUIRE(
+        std::get<int>(run_command_line({"export", mesh, "--skel", (out / "edited.skel").string(),
+                                        "--weights", (out / "edited.weights").string(), "-o", gltf},
+                                       export_out, err)) == kExitOk);
+    check_forearm_turns_carry_hands_forward(nlohmann::json::parse(read_file(gltf)), c.bones,
+                                            forward, std::string(c.name) == "unreal", out);
   }
 }
 

@@ -2,18 +2,21 @@
 // with five fingers a hand and a tail, and the labelled bipeds of the test data, conform to
 // every template with exactly its bones and parents, fingers only where found, the tail kept
 // as an extra chain, and rest frames whose hinge carries both hands forward; a quadruped is
-// refused naming its plan; .skel version 2 keeps the frames and labels.
+// refused naming its plan; .skel version 2 keeps the frames and labels; rest-pose edits
+// (split, delete, move, reparent) keep the template's bone roll.
 #include "skeleton/rig_template.h"
 
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 #include "engine/text_file.h"
 #include "skeleton/rig.h"
+#include "skeleton/skeleton_edit.h"
 #include "skeleton/skeleton_io.h"
 
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -420,5 +423,184 @@ TEST_CASE(".skel version 2 keeps rest frames and labels; version 1 still reads")
         "6: confidence must lie between 0 and 1");
 }
 
+// The joint labelled `label` on `side`.
+int labelled(const ConformedSkeleton& conformed, JointLabel label, BodySide side) {
+  for (std::size_t j = 0; j < conformed.labels.labels.size(); ++j)
+    if (conformed.labels.labels[j] == label && conformed.labels.sides[j] == side) return int(j);
+  FAIL("no such joint");
+  return -1;
+}
+
+glm::dvec3 along_axis(BoneAxis along) {
+  return along == BoneAxis::kY ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+}
+
+// The joint's frame points its bone axis at `child`.
+bool points_at(const Skeleton& s, int joint, int child, BoneAxis along) {
+  const glm::dvec3 bone =
+      glm::normalize(s.joints[std::size_t(child)].position - s.joints[std::size_t(joint)].position);
+  return glm::dot(s.rest_rotations[std::size_t(joint)] * along_axis(along), bone) > 1.0 - 1e-9;
+}
+
+// Turning `joint` 90 degrees about its hinge carries `child` forward, as far as a turn about
+// that joint can (check_hands_move_forward's measure).
+void check_turn_carries_forward(const Skeleton& s, int joint, int child, BoneAxis along,
+                                const glm::dvec3& forward) {
+  CAPTURE(s.joints[std::size_t(joint)].name);
+  const glm::dvec3 p = s.joints[std::size_t(joint)].position;
+  const glm::dvec3 moved = turned_about_hinge(s, joint, child, along) - p;
+  const glm::dvec3 bone = glm::normalize(s.joints[std::size_t(child)].position - p);
+  const double reach = glm::length(forward - glm::dot(forward, bone) * bone);
+  REQUIRE(reach > 0.3);
+  CHECK(glm::dot(glm::normalize(moved), forward) > 0.99 * reach);
+}
+
+bool same_frame(const glm::dquat& a, const glm::dquat& b) {
+  return std::abs(glm::dot(a, b)) > 1.0 - 1e-12;
+}
+
+// The edited skeleton has a frame per joint, every joint whose frame pointed at a child
+// before the edit still points at one, and the frames of joints the edit did not touch are
+// the same.
+void check_frames_carried(const Skeleton& before, const SkeletonEdit& edit, BoneAxis along,
+                          const std::vector<int>& touched) {
+  const Skeleton& after = edit.skeleton;
+  REQUIRE(after.rest_rotations.size() == after.joints.size());
+  for (std::size_t old = 0; old < before.joints.size(); ++old) {
+    const int j = edit.new_index[old];
+    if (j < 0) continue;
+    CAPTURE(after.joints[std::size_t(j)].name);
+    bool pointed = false, points = false;
+    for (std::size_t c = 0; c < before.joints.size(); ++c)
+      if (before.joints[c].parent == int(old))
+        pointed |= points_at(before, int(old), int(c), along);
+    for (std::size_t c = 0; c < after.joints.size(); ++c)
+      if (after.joints[c].parent == j) points |= points_at(after, j, int(c), along);
+    const bool has_children = std::any_of(after.joints.begin(), after.joints.end(),
+                                          [&](const Joint& joint) { return joint.parent == j; });
+    if (pointed && has_children) CHECK(points);
+    if (std::find(touched.begin(), touched.end(), int(old)) == touched.end())
+      CHECK(same_frame(after.rest_rotations[std::size_t(j)], before.rest_rotations[old]));
+  }
+}
+
+void check_edits_keep_the_roll(const ConformedSkeleton& conformed, RigTemplate id) {
+  const Skeleton& s = conformed.skeleton;
+  const BoneAxis along = rig_template_table(id).along;
+  const glm::dvec3 forward = glm::normalize(conformed.labels.forward);
+  const int fore = labelled(conformed, JointLabel::kForearm, BodySide::kLeft);
+  const int hand = labelled(conformed, JointLabel::kHand, BodySide::kLeft);
+  const int upper = s.joints[std::size_t(fore)].parent;
+  REQUIRE(s.joints[std::size_t(hand)].parent == fore);
+  REQUIRE(points_at(s, fore, hand, along));
+
+  SUBCASE("a split bone's new joint takes its bone's frame and roll") {
+    SkeletonEdit edit;
+    REQUIRE(split_bone(s, hand, edit).empty());
+    check_frames_carried(s, edit, along, {});
+    const Skeleton& e = edit.skeleton;
+    const int middle = edit.focus, new_hand = edit.new_index[std::size_t(hand)];
+    CHECK(e.joints[std::size_t(new_hand)].parent == middle);
+    CHECK(same_frame(e.rest_rotations[std::size_t(middle)], s.rest_rotations[std::size_t(fore)]));
+    check_turn_carries_forward(e, edit.new_index[std::size_t(fore)], middle, along, forward);
+    check_turn_carries_forward(e, middle, new_hand, along, forward);
+  }
+  SUBCASE("deleting the elbow points the upper arm at the hand, its hinge still the elbow's") {
+    SkeletonEdit edit;
+    REQUIRE(delete_joint(s, fore, edit).empty());
+    check_frames_carried(s, edit, along, {upper});
+    const Skeleton& e = edit.skeleton;
+    const int new_upper = edit.new_index[std::size_t(upper)];
+    const int new_hand = edit.new_index[std::size_t(hand)];
+    CHECK(points_at(e, new_upper, new_hand, along));
+    check_turn_carries_forward(e, new_upper, new_hand, along, forward);
+  }
+  SUBCASE("a hand moved up turns the forearm after it, about the forward axis, roll kept") {
+    SkeletonEdit edit;
+    const glm::dvec3 up_a_bit = s.joints[std::size_t(hand)].position +
+                                0.4 *
+                                    glm::length(s.joints[std::size_t(hand)].position -
+                                                s.joints[std::size_t(fore)].position) *
+                                    glm::normalize(glm::cross(forward, conformed.labels.left));
+    REQUIRE(move_joint(s, hand, up_a_bit, edit).empty());
+    check_frames_carried(s, edit, along, {fore, hand});
+    const Skeleton& e = edit.skeleton;
+    CHECK(points_at(e, fore, hand, along));
+    CHECK_FALSE(
+        same_frame(e.rest_rotations[std::size_t(fore)], s.rest_rotations[std::size_t(fore)]));
+    check_turn_carries_forward(e, fore, hand, along, forward);
+  }
+  SUBCASE("a joint hung elsewhere keeps its frame; a leaf that gains it points at it") {
+    // The left hand's chain onto the right hand's end: the left forearm is left a leaf.
+    int leaf = -1;
+    for (std::size_t j = 0; j < s.joints.size(); ++j)
+      if (conformed.labels.sides[j] == BodySide::kRight &&
+          std::none_of(s.joints.begin(), s.joints.end(),
+                       [&](const Joint& joint) { return joint.parent == int(j); }))
+        leaf = int(j);
+    REQUIRE(leaf >= 0);
+    SkeletonEdit edit;
+    REQUIRE(reparent_joint(s, hand, leaf, edit).empty());
+    check_frames_carried(s, edit, along, {leaf});
+    const Skeleton& e = edit.skeleton;
+    CHECK(
+        points_at(e, edit.new_index[std::size_t(leaf)], edit.new_index[std::size_t(hand)], along));
+    CHECK(same_frame(e.rest_rotations[std::size_t(edit.new_index[std::size_t(hand)])],
+                     s.rest_rotations[std::size_t(hand)]));
+  }
+  SUBCASE("the frames travel through a .skel file after an edit") {
+    SkeletonEdit edit;
+    REQUIRE(split_bone(s, hand, edit).empty());
+    const Skeleton read = parse_skeleton(format_skeleton(edit.skeleton), "edited.skel");
+    REQUIRE(read.rest_rotations.size() == read.joints.size());
+    for (std::size_t j = 0; j < read.joints.size(); ++j)
+      CHECK(same_frame(read.rest_rotations[j], edit.skeleton.rest_rotations[j]));
+  }
+}
+
+TEST_CASE("rest-pose edits keep a template's bone roll on the hand-made biped") {
+  const HandMade biped = hand_made_biped(true);
+  for (RigTemplate id : rig_templates()) {
+    CAPTURE(std::string(rig_template_name(id)));
+    check_edits_keep_the_roll(conform_to_template(biped.skeleton, biped.labels, id), id);
+  }
+}
+
+TEST_CASE("rest-pose edits keep a template's bone roll on man.off's rig") {
+  MeshWarnings warnings;
+  const ImportedScene scene = read_mesh_file(test::test_mesh("man.off"), warnings);
+  RigParams params;
+  params.skin_weights = false;
+  const Skeleton skeleton = RigJob{&scene.mesh, params}.Run().skeleton;
+  const JointLabels labels =
+      label_joints(skeleton, {up_vector(choose_up_axis(scene, std::nullopt).axis), false});
+  for (RigTemplate id : rig_templates()) {
+    CAPTURE(std::string(rig_template_name(id)));
+    check_edits_keep_the_roll(conform_to_template(skeleton, labels, id), id);
+  }
+}
+
+TEST_CASE("frames in no along-the-bone convention are carried over edits unturned") {
+  Skeleton s;
+  s.joints = {{"a", -1, {0, 0, 0}, 0.1}, {"b", 0, {0, 1, 0}, 0.1}, {"c", 1, {1, 1, 0}, 0.1}};
+  // Each frame a turn that points none of X, Y, Z along its bone.
+  s.rest_rotations = {glm::angleAxis(0.3, glm::normalize(glm::dvec3(1, 2, 3))),
+                      glm::angleAxis(1.1, glm::normalize(glm::dvec3(-2, 1, 0.5))),
+                      glm::angleAxis(0.7, glm::dvec3(0, 0, 1))};
+  SkeletonEdit edit;
+  REQUIRE(move_joint(s, 2, {1, 2, 0}, edit).empty());
+  REQUIRE(edit.skeleton.rest_rotations.size() == 3);
+  for (std::size_t j = 0; j < 3; ++j)
+    CHECK(same_frame(edit.skeleton.rest_rotations[j], s.rest_rotations[j]));
+  REQUIRE(split_bone(s, 2, edit).empty());
+  REQUIRE(edit.skeleton.rest_rotations.size() == 4);
+  CHECK(same_frame(edit.skeleton.rest_rotations[2], s.rest_rotations[1]));  // its parent's
+  REQUIRE(delete_joint(s, 1, edit).empty());
+  CHECK(edit.skeleton.rest_rotations.size() == 2);
+  // A skeleton without frames gets none.
+  s.rest_rotations.clear();
+  REQUIRE(split_bone(s, 2, edit).empty());
+  CHECK(edit.skeleton.rest_rotations.empty());
+}
 }  // namespace
 }  // namespace a3d
