@@ -2,10 +2,12 @@
 // joint keyed every 10 frames), recorded with the application's VideoExport, split into pose,
 // render, read-back, conversion and encoding; beside it FFmpeg's own encoder on the very same
 // frames (written raw, then `ffmpeg -f rawvideo ... -c:v CODEC` timed), the limit the
-// encoding is measured against. Needs an OpenGL context: run under xvfb-run.
+// encoding is measured against. It draws in `render`'s context (app/gui/render_context.h):
+// GLX under X, EGL with DISPLAY unset; the first line says which.
 //
-//   xvfb-run -a build/bin/bench_export [meshes dir] [--frames N] [--codec NAME]
+//   build/bin/bench_export [meshes dir] [--frames N] [--codec NAME]
 #include "animation/clip.h"
+#include "app/gui/render_context.h"
 #include "app/gui/video_export.h"
 #include "engine/file_io.h"
 #include "engine/loaded_mesh.h"
@@ -16,10 +18,8 @@
 #include "tests/bench/bench_clips.h"
 #include "tests/bench/bench_support.h"
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 
@@ -33,18 +33,14 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
   const RigResult rig = RigJob{&mesh.raw, RigParams{}}.Run();
   const Clip clip = bench::random_clip(rig.skeleton, frames, 10, 25.0, 3);
 
-  if (!glfwInit()) {
-    std::fprintf(stderr, "bench_export: no OpenGL (run under xvfb-run)\n");
+  std::unique_ptr<RenderContext> context;
+  try {
+    context = RenderContext::open(render_platforms_for(std::getenv("DISPLAY")));
+  } catch (const RenderContextError& error) {
+    std::fprintf(stderr, "bench_export: %s\n", error.what());
     return 1;
   }
-  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* window = glfwCreateWindow(64, 64, "bench", nullptr, nullptr);
-  if (!window) return 1;
-  glfwMakeContextCurrent(window);
+  std::printf("%s\n\n", context->description().c_str());
 
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / "animate3d-bench-export";
@@ -132,8 +128,6 @@ int run(const std::string& meshes, int frames, const std::string& codec) {
               std::uintmax_t(std::filesystem::file_size(job.file)),
               std::uintmax_t(std::filesystem::file_size(dir / "ffmpeg.avi")));
   std::filesystem::remove_all(dir);
-  glfwDestroyWindow(window);
-  glfwTerminate();
   return 0;
 }
 
