@@ -13,6 +13,8 @@ add_library(a3d_app_core
   cli_anim.cpp
   cli_library.cpp
   cli_window.cpp
+  cli_batch.cpp
+  batch.cpp
   app_log.cpp
   settings.cpp
   file_listing.cpp

@@ -115,6 +115,15 @@ std::vector<CommandLineCommand> make_commands() {
       {"library remove", "library remove ID|NAME", "forget a model"},
       {"library thumbnail", "library thumbnail ID|NAME -o OUT.png",
        "the picture stored with a model"},
+      {"batch", "batch INPUT... -o OUTDIR [options]",
+       "rig every mesh the INPUTs name (mesh files, folders searched recursively, .txt lists of "
+       "paths) into OUTDIR/NAME/: NAME.a3dproj, what was asked for and report.json, each asset "
+       "in a child process; OUTDIR/batch.json and batch.csv sum it up. An asset whose report "
+       "says ok for the same input is skipped, so a killed batch resumes; exit code 2 when any "
+       "asset failed"},
+      {"batch --merge", "batch --merge OUTDIR [--json]",
+       "batch.json and batch.csv from the reports of every task of a split batch (an asset "
+       "without a report is failed)"},
       {"help", "help [COMMAND]", "this text, or one command's (also: animate3d COMMAND --help)"},
       {"--help", "--help", "this text"},
       {"--version", "--version", "the version"},
@@ -361,6 +370,41 @@ std::vector<CommandLineOption> make_options() {
       {"library rig", "--out", "", "DIR", "where to write", ""},
       {"library rig", "--add", "", "", "store a newly computed skeleton", ""},
       {"library thumbnail", "-o", "", "OUT.png", "the picture to write", ""},
+      // batch
+      {"batch", "-o", "--out", "OUTDIR", "where each asset's folder goes", ""},
+      {"batch", "--jobs", "", "N",
+       "assets rigged side by side; each gets the cores divided by the jobs", "1"},
+      {"batch", "--timeout", "", "S", "seconds one asset may take; past it the asset is failed",
+       "none"},
+      {"batch", "--task", "", "K",
+       "do the K-th share (0 to N-1) of --tasks N: the assets sorted by name whose index i has "
+       "i mod N = K",
+       ""},
+      {"batch", "--tasks", "", "N", "the number of equal shares; with --task", "1"},
+      {"batch", "--merge", "", "OUTDIR",
+       "instead of rigging: batch.json and batch.csv from OUTDIR's reports", ""},
+      {"batch", "--export", "", "glb|gltf", "also write OUTDIR/NAME/NAME.glb (or .gltf)", ""},
+      {"batch", "--template", "", "mixamo|unreal|unity|vrm|rigify",
+       "conform every rig to that engine's humanoid template, as rig --template does", ""},
+      {"batch", "--names", "", "generic|labels|mixamo", names_help, "generic"},
+      {"batch", "--preview", "", "avi",
+       "also record OUTDIR/NAME/NAME.avi with `animate3d render` (with --size, --fps, --codec, "
+       "--view, --skeleton)",
+       ""},
+      {"batch", "--size", "", "WxH", "the preview's size, as render's", ""},
+      {"batch", "--fps", "", "N", "the preview's frame rate, as render's", ""},
+      {"batch", "--codec", "", "NAME", "the preview's codec, as render's", ""},
+      {"batch", "--view", "", "front|right|top", "the preview's view, as render's", ""},
+      {"batch", "--skeleton", "", "", "the preview draws the control skeleton", ""},
+      {"batch", "--anim", "", "CLIP.a3d",
+       "every character gets this clip, bound by joint names (so with --template or --names "
+       "labels)",
+       ""},
+      {"batch", "--retarget", "", "MOTION",
+       "every character gets this motion (BVH or a scene file's animation) retargeted", ""},
+      {"batch", "--library", "", "FILE",
+       "match each mesh against this skeleton library first and reuse where it decides so", ""},
+      {"batch", "--json", "", "", "print batch.json's summary as JSON", ""},
   };
 }
 
@@ -500,6 +544,7 @@ CommandLineOutcome dispatch(const std::vector<std::string>& args, std::ostream& 
   if (command == "export") return run_export(args, out, err);
   if (command == "retarget") return run_retarget(args, out, err);
   if (command == "library") return run_library(args, out, err);
+  if (command == "batch") return run_batch(args, out, err);
   throw UsageError("unknown command '" + command + "'");
 }
 

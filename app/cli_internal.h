@@ -11,6 +11,7 @@
 #include "animation/pose.h"
 #include "animation/skinning.h"
 #include "app/cli.h"
+#include "app/skeleton_library_store.h"
 #include "engine/error.h"
 #include "engine/scene_import.h"
 #include "skeleton/joint_labels.h"
@@ -177,6 +178,9 @@ BoundClip bind_clip_warning(const Clip& clip, const std::filesystem::path& clip_
 Pose clip_pose(const Clip& clip, const std::filesystem::path& clip_file, const Skeleton& skeleton,
                const std::filesystem::path& skel_file, double frame, std::ostream& err);
 
+// The library file: --library, else the user's data directory (created on first use).
+SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& given);
+
 // The commands, one function each (cli_mesh.cpp, cli_anim.cpp, cli_library.cpp, cli_window.cpp).
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
@@ -187,6 +191,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
 int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_project(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_library(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_batch(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 // `open` options from args[first] on; with no command the file may be left out (the sample).
 GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, bool needs_file);
 CommandLineOutcome parse_render(const std::vector<std::string>& args, std::ostream& out);

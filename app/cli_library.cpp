@@ -203,9 +203,6 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
   return run_project_new(a, out, err);
 }
 
-namespace {
-
-// The library file: --library, else the user's data directory (created on first use).
 SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& given) {
   std::filesystem::path file = given ? *given : default_library_path();
   if (!given && !file.empty()) {
@@ -214,6 +211,8 @@ SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& gi
   }
   return SkeletonLibraryStore(file);
 }
+
+namespace {
 
 nlohmann::ordered_json matches_json(const LibraryPlan& plan,
                                     const std::vector<LibraryEntry>& entries, std::size_t top) {

@@ -20,6 +20,7 @@ add_library(a3d_engine
   text_file.cpp
   worker.cpp
   gltf_writer.cpp
+  sha256.cpp
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 # Scene formats (glTF, FBX, COLLADA, ...) for scene_import.cpp; private, so assimp's headers

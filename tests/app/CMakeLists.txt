@@ -5,6 +5,10 @@ a3d_add_unit_test(app_core_test
           project_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
+# `animate3d batch`: its planning, and the command with children that fail, crash and hang.
+a3d_add_unit_test(app_batch_test SOURCES batch_test.cpp cli_batch_test.cpp
+  LIBS a3d_app_core nlohmann_json::nlohmann_json)
+
 # The skeleton library's SQLite file, concurrency and refusal of foreign files included.
 a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp
   LIBS a3d_store a3d_media PkgConfig::SQLITE3)
