@@ -338,6 +338,16 @@ if(ANIMATE3D_GUI)
     COMMAND ${check_avi} "${screenshot_dir}/render-sample.avi" mpeg4 48 24/1 320 240)
   a3d_outputs_of(render_records_a_project FILES "${screenshot_dir}/render-sample.avi"
                  CHECKS render_project_avi_is_what_was_asked)
+  # `batch --preview avi`: each asset's package recorded by `animate3d render` in a child,
+  # with the render options batch passes on.
+  add_test(NAME batch_records_a_preview_per_asset
+    COMMAND sh -c "rm -rf '${screenshot_dir}/batch-preview' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> batch '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' '${ANIMATE3D_TEST_DATA_DIR}/meshes/femur.off' -o '${screenshot_dir}/batch-preview' --preview avi --size 96x64 --fps 12 --codec ffv1 --view front --skeleton")
+  set_tests_properties(batch_records_a_preview_per_asset PROPERTIES
+    PASS_REGULAR_EXPRESSION "2 ok, 0 skipped, 0 failed.*exit code 0" TIMEOUT 180 LABELS gui)
+  add_test(NAME batch_preview_avi_is_what_was_asked
+    COMMAND ${check_avi} "${screenshot_dir}/batch-preview/femur/femur.avi" ffv1 48 12/1 96 64)
+  a3d_outputs_of(batch_records_a_preview_per_asset FILES "${screenshot_dir}/batch-preview"
+                 CHECKS batch_preview_avi_is_what_was_asked)
   add_test(NAME render_records_a_turntable_of_a_bare_mesh
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> render
             "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off" -o "${screenshot_dir}/turntable.avi"

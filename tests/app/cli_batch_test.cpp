@@ -1,7 +1,9 @@
 // `animate3d batch` run in the test's process: a broken file, a crash in our own code and a
 // hang past --timeout each fail their asset alone; a second run skips what was done.
+#include "animation/clip.h"
 #include "app/batch.h"
 #include "app/cli.h"
+#include "app/project.h"
 
 #include "engine/file_io.h"
 #include "tests/app/cli_run.h"
@@ -10,7 +12,12 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <cstdlib>
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace a3d {
 namespace {
@@ -155,6 +162,118 @@ TEST_CASE("batch refuses a bad command line before it starts") {
   CHECK(missing.err.find("gone.off: no such file or folder") != std::string::npos);
   CHECK(test::run({"batch", "--merge", (dir / "nothing").string()}).exit_code() == kExitBadInput);
   CHECK_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("killed with SIGKILL halfway and run again, a batch ends as one run at once would") {
+  test::ScratchDir dir;
+  const auto in = dir / "in";
+  std::filesystem::create_directories(in);
+  const std::vector<std::string> meshes = {"eight.off", "femur.off", "hand.off", "knot.off",
+                                           "cow.off",   "dino.off",  "man.off"};
+  for (const std::string& mesh : meshes)
+    std::filesystem::copy_file(test::test_mesh(mesh), in / mesh);
+  const auto whole = dir / "whole";
+  REQUIRE(test::run({"batch", in.string(), "-o", whole.string()}).exit_code() == kExitOk);
+
+  const auto out = dir / "out";
+  const pid_t batch = ::fork();
+  REQUIRE(batch >= 0);
+  if (batch == 0) {
+    std::ostringstream ignored;
+    ::_exit(std::get<int>(
+        run_command_line({"batch", in.string(), "-o", out.string()}, ignored, ignored)));
+  }
+  // Killed once two assets are done, while the third is being rigged.
+  const auto done = [&] {
+    std::size_t reports = 0;
+    for (const std::string& mesh : meshes)
+      reports +=
+          read_batch_report(out / std::filesystem::path(mesh).stem() / "report.json") ? 1 : 0;
+    return reports;
+  };
+  int status = 0;
+  pid_t ended = 0;
+  while (done() < 2 && (ended = ::waitpid(batch, &status, WNOHANG)) == 0) ::poll(nullptr, 0, 5);
+  REQUIRE(ended == 0);  // still running: the batch did not end on its own
+  ::kill(batch, SIGKILL);
+  ::waitpid(batch, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+  CHECK(done() < meshes.size());
+  CHECK_FALSE(std::filesystem::exists(out / "batch.json"));
+
+  const auto resumed = test::run({"batch", in.string(), "-o", out.string()});
+  CHECK(resumed.exit_code() == kExitOk);
+  const auto summary = read_json(out / "batch.json");
+  CHECK(summary["counts"]["skipped"].get<int>() >= 2);
+  CHECK(batch_summaries_equal(summary, read_json(whole / "batch.json")));
+  // Every package opens whole.
+  for (const std::string& mesh : meshes) {
+    const std::string name = std::filesystem::path(mesh).stem().string();
+    const LoadedProject project = load_project(out / name / (name + ".a3dproj"));
+    CHECK(project.problems.empty());
+    CHECK(project.project.skeleton.has_value());
+  }
+}
+
+TEST_CASE(
+    "each asset gets the glTF, the clip, the retargeted motion and the library's rig asked "
+    "for") {
+  test::ScratchDir dir;
+  const std::string man = test::test_mesh("man.off").string();
+  const std::string cow = test::test_mesh("cow.off").string();
+  const std::string capture = (test::test_data_dir() / "motion" / "01_01.bvh").string();
+
+  // --retarget with --export glb: the package and the glTF hold the motion.
+  const auto moved = dir / "moved";
+  REQUIRE(test::run({"batch", man, "-o", moved.string(), "--retarget", capture, "--export", "glb",
+                     "--template", "mixamo"})
+              .exit_code() == kExitOk);
+  const LoadedProject retargeted = load_project(moved / "man" / "man.a3dproj");
+  REQUIRE(retargeted.project.clips.size() == 1);
+  CHECK(retargeted.project.clips[0].name == "01_01");
+  CHECK(retargeted.project.rig_template == RigTemplate::kMixamo);
+  CHECK(retargeted.project.skeleton->find("mixamorig:Hips") >= 0);
+  const std::string glb = read_file(moved / "man" / "man.glb");
+  CHECK(glb.starts_with("glTF"));
+  CHECK(glb.find("mixamorig:Hips") != std::string::npos);
+  const auto report = read_json(moved / "man" / "report.json");
+  CHECK(report["outputs"] == nlohmann::ordered_json({"man.a3dproj", "man.glb"}));
+  CHECK(report["rig"]["template"] == "mixamo");
+
+  // --anim binds a clip by the labels' names.
+  const auto rigged = dir / "rigged";
+  REQUIRE(test::run({"rig", man, "--names", "labels", "--out", rigged.string()}).exit_code() ==
+          kExitOk);
+  const auto clip = dir / "walk.a3d";
+  REQUIRE(test::run(
+              {"retarget", capture, "--skel", (rigged / "man.skel").string(), "-o", clip.string()})
+              .exit_code() == kExitOk);
+  const auto animated = dir / "animated";
+  REQUIRE(test::run(
+              {"batch", man, "-o", animated.string(), "--anim", clip.string(), "--names", "labels"})
+              .exit_code() == kExitOk);
+  const LoadedProject with_clip = load_project(animated / "man" / "man.a3dproj");
+  REQUIRE(with_clip.project.clips.size() == 1);
+  std::vector<std::string> unknown;
+  bind_clip(with_clip.project.clips[0].clip, *with_clip.project.skeleton, &unknown);
+  CHECK(unknown.empty());
+  CHECK(with_clip.project.clips[0].clip.tracks.size() > 10);
+
+  // --library: the stored man is reused, the cow computed.
+  const auto library = dir / "library.sqlite";
+  REQUIRE(test::run({"library", "add", man, "--library", library.string()}).exit_code() == kExitOk);
+  const auto matched = dir / "matched";
+  REQUIRE(test::run({"batch", man, cow, "-o", matched.string(), "--library", library.string()})
+              .exit_code() == kExitOk);
+  CHECK(read_json(matched / "man" / "report.json")["rig"]["library"]["action"] == "reuse");
+  CHECK(read_json(matched / "cow" / "report.json")["rig"]["library"]["action"] == "compute");
+  const auto summary = read_json(matched / "batch.json");
+  CHECK(row_named(summary, "man")["joints"].get<int>() > 10);
+  CHECK(row_named(summary, "man")["plan"] == "biped");
 }
 
 }  // namespace a3d
