@@ -34,6 +34,7 @@
 #include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -443,7 +444,7 @@ class ProgressBar {
       ++worked_;
     }
   }
-  void draw(const std::string& current, std::size_t running) {
+  void draw(const std::string& current) {
     if (!shown_) return;
     constexpr int kWidth = 30;
     const int filled = total_ ? int(double(done_) / double(total_) * kWidth) : kWidth;
@@ -461,7 +462,6 @@ class ProgressBar {
               double(std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(jobs_), left)))))
           .append(" left");
     }
-    (void)running;
     std::cerr << line << std::flush;
   }
   void clear() {
@@ -475,12 +475,46 @@ class ProgressBar {
   double worked_seconds_ = 0.0;
 };
 
+// The files this run writes in an asset's folder: a resumed asset is skipped only where they
+// are all there (a run that adds --export redoes the assets without the glTF).
+std::vector<std::string> expected_outputs(const BatchOptions& o, const std::string& name) {
+  std::vector<std::string> files = {name + kProjectExtension};
+  if (o.export_format) files.push_back(name + "." + *o.export_format);
+  if (o.preview) files.push_back(name + ".avi");
+  return files;
+}
+
+bool outputs_present(const std::filesystem::path& dir, const std::vector<std::string>& files) {
+  std::error_code error;
+  for (const std::string& file : files)
+    if (!std::filesystem::exists(dir / file, error)) return false;
+  return true;
+}
+
 struct Running {
   std::size_t asset;  // index into the share
   pid_t pid;
+  int pidfd;  // readable when the child ends; -1 where the kernel has none
   Stopwatch clock;
   BatchInputStamp stamp;
 };
+
+// Sleeps until a child ends, its --timeout comes, or a quarter second passes (the bar's time
+// left moves on).
+void wait_for_children(const std::vector<Running>& running, std::optional<double> timeout) {
+  std::vector<pollfd> fds;
+  bool all = true;
+  double wait_ms = 250.0;
+  for (const Running& child : running) {
+    if (child.pidfd >= 0)
+      fds.push_back({child.pidfd, POLLIN, 0});
+    else
+      all = false;
+    if (timeout) wait_ms = std::min(wait_ms, *timeout * 1000.0 - child.clock.elapsed_ms() + 1.0);
+  }
+  if (!all) wait_ms = std::min(wait_ms, 20.0);
+  ::poll(fds.data(), nfds_t(fds.size()), int(std::max(0.0, wait_ms)));
+}
 
 BatchRow failed_row(const BatchAsset& asset, const BatchInputStamp& stamp,
                     const std::filesystem::path& dir, const std::string& why, double seconds) {
@@ -538,7 +572,8 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
         continue;
       }
       if (const auto report = read_batch_report(dir / "report.json");
-          report && batch_report_is_current(*report, stamp)) {
+          report && batch_report_is_current(*report, stamp) &&
+          outputs_present(dir, expected_outputs(o, asset.name))) {
         BatchRow row = batch_row_from_report(asset.name, *report);
         row.status = "skipped";
         finish(s, std::move(row));
@@ -571,10 +606,11 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
         ::_exit(code);
       }
       ::setpgid(pid, pid);
-      running.push_back({s, pid, Stopwatch(), std::move(stamp)});
+      running.push_back(
+          {s, pid, int(::syscall(SYS_pidfd_open, pid, 0)), Stopwatch(), std::move(stamp)});
       current = asset.name;
     }
-    bar.draw(current, running.size());
+    bar.draw(current);
     bool reaped = false;
     for (auto it = running.begin(); it != running.end();) {
       const BatchAsset& asset = assets[share[it->asset]];
@@ -609,10 +645,11 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + " and no report";
         finish(it->asset, failed_row(asset, it->stamp, dir, why, seconds));
       }
+      if (it->pidfd >= 0) ::close(it->pidfd);
       it = running.erase(it);
       reaped = true;
     }
-    if (!reaped && !running.empty()) ::poll(nullptr, 0, 20);
+    if (!reaped && !running.empty()) wait_for_children(running, o.timeout);
   }
   bar.clear();
 

@@ -277,3 +277,26 @@ TEST_CASE(
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("a resumed batch redoes an asset whose outputs are gone or newly asked for") {
+  test::ScratchDir dir;
+  const std::string eight = test::test_mesh("eight.off").string();
+  const std::string femur = test::test_mesh("femur.off").string();
+  const auto out = dir / "out";
+  REQUIRE(test::run({"batch", eight, femur, "-o", out.string()}).exit_code() == kExitOk);
+  std::filesystem::remove_all(out / "femur" / "femur.a3dproj");
+  REQUIRE(test::run({"batch", eight, femur, "-o", out.string()}).exit_code() == kExitOk);
+  auto summary = read_json(out / "batch.json");
+  CHECK(row_named(summary, "eight")["status"] == "skipped");
+  CHECK(row_named(summary, "femur")["status"] == "ok");
+  CHECK(std::filesystem::is_directory(out / "femur" / "femur.a3dproj"));
+  REQUIRE(test::run({"batch", eight, femur, "-o", out.string(), "--export", "glb"}).exit_code() ==
+          kExitOk);
+  summary = read_json(out / "batch.json");
+  CHECK(summary["counts"]["ok"] == 2);
+  CHECK(std::filesystem::is_regular_file(out / "eight" / "eight.glb"));
+}
+
+}  // namespace a3d
