@@ -608,8 +608,10 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
       ::setpgid(pid, pid);
       running.push_back(
           {s, pid, int(::syscall(SYS_pidfd_open, pid, 0)), Stopwatch(), std::move(stamp)});
-      current = asset.name;
     }
+    current.clear();
+    for (const Running& child : running)
+      current.append(current.empty() ? "" : ", ").append(assets[share[child.asset]].name);
     bar.draw(current);
     bool reaped = false;
     for (auto it = running.begin(); it != running.end();) {

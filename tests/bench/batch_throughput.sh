@@ -22,17 +22,18 @@ while [ "$i" -lt "$assets" ]; do
     i=$((i + 1))
   done
 done
-now() { date +%s.%N; }
-start=$(now)
-for mesh in "$scratch"/in/*.off; do
-  "$program" rig "$mesh" --out "$scratch/loop" >/dev/null
-done
-loop=$(echo "$(now) - $start" | bc)
-start=$(now)
-"$program" batch "$scratch/in" -o "$scratch/batch" --jobs "$jobs" >/dev/null
-batch=$(echo "$(now) - $start" | bc)
+# Wall, user and system seconds of each (/usr/bin/time); the CPU time is the less noisy
+# figure on a shared machine.
+/usr/bin/time -f '%e %U %S' -o "$scratch/loop.time" sh -c '
+  for mesh in "$1"/in/*.off; do "$2" rig "$mesh" --out "$1/loop" >/dev/null || exit 1; done' \
+  sh "$scratch" "$program"
+/usr/bin/time -f '%e %U %S' -o "$scratch/batch.time" \
+  "$program" batch "$scratch/in" -o "$scratch/batch" --jobs "$jobs" >/dev/null
 ok=$(python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["counts"]; print(c["ok"])' "$scratch/batch/batch.json")
 [ "$ok" -eq "$assets" ] || { echo "only $ok of $assets assets ok"; exit 1; }
-awk -v n="$assets" -v l="$loop" -v b="$batch" -v j="$jobs" -v cores="$(nproc)" \
+read -r loop loop_user loop_sys <"$scratch/loop.time"
+read -r batch batch_user batch_sys <"$scratch/batch.time"
+awk -v n="$assets" -v l="$loop" -v lu="$loop_user" -v ls="$loop_sys" -v b="$batch" \
+  -v bu="$batch_user" -v bs="$batch_sys" -v j="$jobs" -v cores="$(nproc)" \
   -v load="$(cut -d' ' -f1-3 /proc/loadavg)" \
-  'BEGIN { printf "%d assets on %d cores: shell loop over rig %.1f s (%.0f assets/min); batch --jobs %d %.1f s (%.0f assets/min): %.2fx (load average %s)\n", n, cores, l, 60 * n / l, j, b, 60 * n / b, l / b, load }'
+  'BEGIN { printf "%d assets on %d cores: shell loop over rig %.1f s (%.0f assets/min, CPU %.1f s user %.1f s system); batch --jobs %d %.1f s (%.0f assets/min, CPU %.1f s user %.1f s system): %.2fx (load average %s)\n", n, cores, l, 60 * n / l, lu, ls, j, b, 60 * n / b, bu, bs, l / b, load }'
