@@ -141,6 +141,8 @@ BatchOptions parse_batch(const std::vector<std::string>& args) {
       throw bad_input(error.what());
     }
   }
+  if (std::error_code error; o.retarget && !std::filesystem::is_regular_file(*o.retarget, error))
+    throw bad_input(o.retarget->string() + ": no such motion file");
   if (o.retarget && !is_motion_file(*o.retarget))
     throw UsageError("--retarget takes a BVH capture or a scene file with an animation, not '" +
                      o.retarget->string() + "'");
