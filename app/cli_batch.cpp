@@ -620,25 +620,29 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
       const BatchAsset& asset = assets[share[it->asset]];
       const std::filesystem::path dir = out_dir / asset.name;
       int status = 0;
-      pid_t done = ::waitpid(it->pid, &status, WNOHANG);
+      // Looked at without reaping: while the child is a zombie its process group cannot be
+      // another's, so what it left running there (the importer's child, render) can be
+      // killed safely before it is reaped.
+      siginfo_t info{};
+      const int looked = ::waitid(P_PID, id_t(it->pid), &info, WEXITED | WNOHANG | WNOWAIT);
+      const bool ended = looked == 0 && info.si_pid == it->pid;
+      const bool late = !ended && o.timeout && it->clock.elapsed_seconds() > *o.timeout;
+      if (!ended && !late) {
+        ++it;
+        continue;
+      }
+      ::kill(-it->pid, SIGKILL);
+      if (late) ::kill(it->pid, SIGKILL);
+      while (::waitpid(it->pid, &status, 0) < 0 && errno == EINTR) {
+      }
       std::string why;
-      if (done == 0 && o.timeout && it->clock.elapsed_seconds() > *o.timeout) {
-        ::kill(-it->pid, SIGKILL);
-        ::kill(it->pid, SIGKILL);
-        while ((done = ::waitpid(it->pid, &status, 0)) < 0 && errno == EINTR) {
-        }
+      if (late) {
         std::ostringstream text;
         text << "ran past --timeout " << *o.timeout << " s and was stopped";
         why = text.str();
-      } else if (done == 0 || (done < 0 && errno == EINTR)) {
-        ++it;
-        continue;
       } else if (WIFSIGNALED(status)) {
         why = "crashed: " + signal_text(WTERMSIG(status));
       }
-      // Whatever the child left behind, it stops here: its group may still hold the
-      // importer's or render's child.
-      ::kill(-it->pid, SIGKILL);
       const double seconds = it->clock.elapsed_seconds();
       const auto report = why.empty() ? read_batch_report(dir / "report.json") : std::nullopt;
       if (report) {
