@@ -458,4 +458,30 @@ void write_batch_summary(const std::filesystem::path& out_dir, const std::vector
   write_file_atomically(out_dir / "batch.csv", batch_csv_text(rows));
 }
 
+std::string batch_duration_text(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  if (s < 60) return std::to_string(s) + " s";
+  if (s < 3600) return std::to_string(s / 60) + " min " + std::to_string(s % 60) + " s";
+  return std::to_string(s / 3600) + " h " + std::to_string(s / 60 % 60) + " min";
+}
+
+std::string batch_progress_line(const BatchProgress& p) {
+  constexpr std::size_t kWidth = 30;
+  const std::size_t filled = p.total ? std::min(kWidth, p.done * kWidth / p.total) : kWidth;
+  std::string line = "[";
+  line.append(filled, '#').append(kWidth - filled, '.');
+  line.append("] ").append(std::to_string(p.done)).append("/").append(std::to_string(p.total));
+  if (p.failed) line.append(", ").append(std::to_string(p.failed)).append(" failed");
+  if (!p.current.empty()) line.append(", now ").append(p.current);
+  const std::size_t left = p.total > p.done ? p.total - p.done : 0;
+  if (p.timed > 0 && left > 0) {
+    const double each = p.timed_seconds / double(p.timed);
+    const std::size_t side_by_side = std::max<std::size_t>(1, std::min(std::size_t(p.jobs), left));
+    line.append(", about ")
+        .append(batch_duration_text(each * double(left) / double(side_by_side)))
+        .append(" left");
+  }
+  return line;
+}
+
 }  // namespace a3d

@@ -118,4 +118,19 @@ std::vector<BatchRow> merge_batch_reports(const std::filesystem::path& out_dir);
 // Writes OUTDIR/batch.json and OUTDIR/batch.csv (each atomically).
 void write_batch_summary(const std::filesystem::path& out_dir, const std::vector<BatchRow>& rows);
 
+// The progress bar a batch shows on a terminal.
+struct BatchProgress {
+  std::size_t total = 0, done = 0, failed = 0;
+  std::size_t timed = 0;       // assets done here (not skipped), whose seconds are
+  double timed_seconds = 0.0;  // the estimate of what is left
+  int jobs = 1;
+  std::string current;  // the assets being rigged, ", " between
+};
+// "[#####.........................] 12/72, 1 failed, now cow, man, about 1 min 4 s left": 30
+// marks for the share done; the time left is the mean time of an asset done here times the
+// assets left, over the jobs (none before an asset is done).
+std::string batch_progress_line(const BatchProgress& progress);
+// "42 s", "3 min 5 s", "2 h 10 min".
+std::string batch_duration_text(double seconds);
+
 }  // namespace a3d

@@ -426,45 +426,25 @@ std::string signal_text(int signal) {
   return std::string(name ? name : "signal") + " (signal " + std::to_string(signal) + ")";
 }
 
-std::string duration_text(double seconds) {
-  const int s = int(seconds + 0.5);
-  if (s < 60) return std::to_string(s) + " s";
-  if (s < 3600) return std::to_string(s / 60) + " min " + std::to_string(s % 60) + " s";
-  return std::to_string(s / 3600) + " h " + std::to_string(s / 60 % 60) + " min";
-}
-
-// The bar a terminal shows on stderr: done, failed, the current asset, time left.
+// The bar a terminal shows on stderr (batch_progress_line), drawn over itself.
 class ProgressBar {
  public:
-  ProgressBar(bool shown, std::size_t total, int jobs)
-      : shown_(shown), total_(total), jobs_(jobs) {}
+  ProgressBar(bool shown, std::size_t total, int jobs) : shown_(shown) {
+    progress_.total = total;
+    progress_.jobs = jobs;
+  }
   void finished(const BatchRow& row) {
-    ++done_;
-    if (row.status == "failed") ++failed_;
+    ++progress_.done;
+    if (row.status == "failed") ++progress_.failed;
     if (row.status != "skipped") {
-      worked_seconds_ += row.seconds;
-      ++worked_;
+      progress_.timed_seconds += row.seconds;
+      ++progress_.timed;
     }
   }
   void draw(const std::string& current) {
     if (!shown_) return;
-    constexpr int kWidth = 30;
-    const int filled = total_ ? int(double(done_) / double(total_) * kWidth) : kWidth;
-    std::string line = "\r\033[K[";
-    line.append(std::size_t(filled), '#').append(std::size_t(kWidth - filled), '.');
-    line.append("] ").append(std::to_string(done_)).append("/").append(std::to_string(total_));
-    if (failed_) line.append(", ").append(std::to_string(failed_)).append(" failed");
-    if (!current.empty()) line.append(", now ").append(current);
-    const std::size_t left = total_ - done_;
-    if (worked_ > 0 && left > 0) {
-      const double each = worked_seconds_ / double(worked_);
-      line.append(", about ")
-          .append(duration_text(
-              each * double(left) /
-              double(std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(jobs_), left)))))
-          .append(" left");
-    }
-    std::cerr << line << std::flush;
+    progress_.current = current;
+    std::cerr << "\r\033[K" << batch_progress_line(progress_) << std::flush;
   }
   void clear() {
     if (shown_) std::cerr << "\r\033[K" << std::flush;
@@ -472,9 +452,7 @@ class ProgressBar {
 
  private:
   bool shown_;
-  std::size_t total_, done_ = 0, failed_ = 0, worked_ = 0;
-  int jobs_;
-  double worked_seconds_ = 0.0;
+  BatchProgress progress_;
 };
 
 // The files this run writes in an asset's folder: a resumed asset is skipped only where they
@@ -674,7 +652,7 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
     out << summary["counts"]["ok"].get<int>() << " ok, " << summary["counts"]["skipped"].get<int>()
         << " skipped, " << failed << " failed";
     if (o.tasks > 1) out << " (task " << o.task << " of " << o.tasks << ")";
-    out << " in " << duration_text(batch_clock.elapsed_seconds());
+    out << " in " << batch_duration_text(batch_clock.elapsed_seconds());
     if (whole_batch) out << ": " << (out_dir / "batch.json").string();
     out << '\n';
   }

@@ -260,4 +260,28 @@ TEST_CASE("merging marks an asset without a report failed and ignores damaged re
   CHECK(error_of([&] { merge_batch_reports(out / "a"); }).find("assets.txt") != std::string::npos);
 }
 
+TEST_CASE("the progress line shows done, failed, the current assets and the time left") {
+  BatchProgress progress;
+  progress.total = 10;
+  progress.jobs = 2;
+  progress.current = "cow";
+  CHECK(batch_progress_line(progress) == "[..............................] 0/10, now cow");
+  progress.done = 5;
+  progress.failed = 1;
+  progress.timed = 4;
+  progress.timed_seconds = 40.0;  // 10 s each, 5 left, 2 at a time
+  progress.current = "hand, man";
+  CHECK(batch_progress_line(progress) ==
+        "[###############...............] 5/10, 1 failed, now hand, man, about 25 s left");
+  progress.done = 9;
+  progress.jobs = 4;  // one left: the jobs do not share it
+  CHECK(batch_progress_line(progress).ends_with("9/10, 1 failed, now hand, man, about 10 s left"));
+  progress.done = 10;
+  progress.current.clear();
+  CHECK(batch_progress_line(progress) == "[##############################] 10/10, 1 failed");
+  CHECK(batch_duration_text(42.4) == "42 s");
+  CHECK(batch_duration_text(185) == "3 min 5 s");
+  CHECK(batch_duration_text(7800) == "2 h 10 min");
+}
+
 }  // namespace a3d
