@@ -471,6 +471,42 @@ bool outputs_present(const std::filesystem::path& dir, const std::vector<std::st
   return true;
 }
 
+// Temporary files a killed run left in an asset's folder (write_file_atomically's
+// "<name>.tmp-<pid>-<n>"), removed before the asset is done again.
+void remove_temporaries(const std::filesystem::path& dir) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
+    if (entry.path().filename().string().find(".tmp-") != std::string::npos)
+      std::filesystem::remove_all(entry.path(), error);
+}
+
+// The signal that asked the batch to stop (SIGINT, SIGTERM); 0 while none did.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+// SIGINT and SIGTERM noted (not restarting poll, so the batch sees them at once) while the
+// batch runs, the handlers before it given back after.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = [](int signal) { g_stop_signal = signal; };
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &before_int_);
+    ::sigaction(SIGTERM, &action, &before_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &before_int_, nullptr);
+    ::sigaction(SIGTERM, &before_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction before_int_ {
+  }, before_term_{};
+};
+
 struct Running {
   std::size_t asset;  // index into the share
   pid_t pid;
@@ -538,8 +574,28 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
     rows[s] = std::move(row);
   };
   const pid_t batch_pid = ::getpid();
+  const StopSignals stop;
   while (next < share.size() || !running.empty()) {
-    while (running.size() < std::size_t(o.jobs) && next < share.size()) {
+    if (g_stop_signal != 0) {
+      // Ctrl-C or a TERM: what runs is stopped (its reports are not written, so a run of the
+      // same command does those assets again), what is done stays done.
+      for (const Running& child : running) {
+        ::kill(-child.pid, SIGKILL);
+        ::kill(child.pid, SIGKILL);
+        int status = 0;
+        while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        if (child.pidfd >= 0) ::close(child.pidfd);
+      }
+      bar.clear();
+      std::size_t finished = 0;
+      for (const auto& row : rows) finished += row ? 1 : 0;
+      throw Error(ErrorKind::kCancelled, "batch stopped by " + signal_text(g_stop_signal) +
+                                             " with " + std::to_string(finished) + " of " +
+                                             std::to_string(share.size()) +
+                                             " assets done; the same command resumes it");
+    }
+    while (running.size() < std::size_t(o.jobs) && next < share.size() && g_stop_signal == 0) {
       const std::size_t s = next++;
       const BatchAsset& asset = assets[share[s]];
       const std::filesystem::path dir = out_dir / asset.name;
@@ -562,6 +618,7 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
       writing([&] {
         std::filesystem::create_directories(dir);
         std::filesystem::remove(dir / "report.json");
+        remove_temporaries(dir);
       });
       out.flush();
       err.flush();

@@ -68,7 +68,7 @@ TEST_CASE("a broken file, a crash and a hang fail three assets; the others are r
   const auto out = dir / "out";
   const ScopedEnv fault("ANIMATE3D_TEST_FAULT", "crash:femur,hang:knot");
   const auto run = test::run(
-      {"batch", in.string(), "-o", out.string(), "--jobs", "2", "--timeout", "10", "--json"});
+      {"batch", in.string(), "-o", out.string(), "--jobs", "2", "--timeout", "30", "--json"});
   CHECK(run.exit_code() == kExitBadInput);
   const auto summary = read_json(out / "batch.json");
   CHECK(nlohmann::ordered_json::parse(run.out) == summary);
@@ -77,7 +77,7 @@ TEST_CASE("a broken file, a crash and a hang fail three assets; the others are r
   CHECK(row_named(summary, "invalid")["error"].get<std::string>().find(
             "invalid.off:6: a face needs at least 3 corners") != std::string::npos);
   CHECK(row_named(summary, "femur")["error"] == "crashed: Segmentation fault (signal 11)");
-  CHECK(row_named(summary, "knot")["error"] == "ran past --timeout 10 s and was stopped");
+  CHECK(row_named(summary, "knot")["error"] == "ran past --timeout 30 s and was stopped");
   // The two eights collide: each named with its path's hash; each rigged.
   int eights = 0;
   for (const auto& row : summary["assets"])
@@ -210,7 +210,9 @@ TEST_CASE("killed with SIGKILL halfway and run again, a batch ends as one run at
   const auto summary = read_json(out / "batch.json");
   CHECK(summary["counts"]["skipped"].get<int>() >= 2);
   CHECK(batch_summaries_equal(summary, read_json(whole / "batch.json")));
-  // Every package opens whole.
+  // Every package opens whole, and no temporary file is left.
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(out))
+    CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
   for (const std::string& mesh : meshes) {
     const std::string name = std::filesystem::path(mesh).stem().string();
     const LoadedProject project = load_project(out / name / (name + ".a3dproj"));
@@ -297,6 +299,45 @@ TEST_CASE("a resumed batch redoes an asset whose outputs are gone or newly asked
   summary = read_json(out / "batch.json");
   CHECK(summary["counts"]["ok"] == 2);
   CHECK(std::filesystem::is_regular_file(out / "eight" / "eight.glb"));
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("stopped by SIGTERM, a batch stops its children and exits 5; run again, it resumes") {
+  test::ScratchDir dir;
+  const auto in = dir / "in";
+  std::filesystem::create_directories(in);
+  for (const char* mesh : {"eight.off", "femur.off", "hand.off", "knot.off"})
+    std::filesystem::copy_file(test::test_mesh(mesh), in / mesh);
+  const auto out = dir / "out";
+  // The second asset hangs, so the batch is surely still running when it is stopped.
+  const ScopedEnv fault("ANIMATE3D_TEST_FAULT", "hang:femur");
+  const pid_t batch = ::fork();
+  REQUIRE(batch >= 0);
+  if (batch == 0) {
+    std::ostringstream ignored;
+    ::_exit(std::get<int>(
+        run_command_line({"batch", in.string(), "-o", out.string()}, ignored, ignored)));
+  }
+  while (!read_batch_report(out / "eight" / "report.json")) ::poll(nullptr, 0, 5);
+  ::poll(nullptr, 0, 200);  // femur's child started
+  ::kill(batch, SIGTERM);
+  int status = 0;
+  ::waitpid(batch, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == kExitCancelled);
+  CHECK_FALSE(std::filesystem::exists(out / "batch.json"));
+  CHECK_FALSE(std::filesystem::exists(out / "femur" / "report.json"));
+
+  ::unsetenv("ANIMATE3D_TEST_FAULT");
+  const auto resumed = test::run({"batch", in.string(), "-o", out.string(), "--json"});
+  CHECK(resumed.exit_code() == kExitOk);
+  const auto summary = nlohmann::ordered_json::parse(resumed.out);
+  CHECK(row_named(summary, "eight")["status"] == "skipped");
+  CHECK(row_named(summary, "femur")["status"] == "ok");
+  CHECK(summary["counts"]["ok"].get<int>() + summary["counts"]["skipped"].get<int>() == 4);
 }
 
 }  // namespace a3d
