@@ -625,9 +625,13 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
       std::cout.flush();
       std::cerr.flush();
       const pid_t pid = ::fork();
-      if (pid < 0)
-        throw Error(ErrorKind::kInternal,
-                    "cannot start a child for " + asset.name + ": " + std::strerror(errno));
+      if (pid < 0) {
+        // Out of processes or memory for now: this asset fails, the next may start.
+        finish(s, failed_row(asset, stamp, dir,
+                             std::string("cannot start its child process: ") + std::strerror(errno),
+                             0.0));
+        continue;
+      }
       if (pid == 0) {
         // Its own process group, so a timeout stops what it started too (render, the
         // importer's child); and it dies with the batch, so a killed batch leaves nothing
