@@ -257,10 +257,6 @@ LibraryRig rig_from_library(const RawMesh& mesh, const BatchOptions& o, RigParam
         {"action", library_action_name(result.plan.action)},
         {"reason", result.plan.reason},
         {"matches", matches}}},
-      {"counts",
-       {{"joints", result.skeleton.joints.size()},
-        {"bones", result.skeleton.bone_count()},
-        {"roots", count_roots(result.skeleton)}}},
       {"timings_ms", {{"match", result.match_ms}, {"total", result.total_ms}}}};
   return {std::move(result.skeleton), std::move(result.weights), std::move(report)};
 }
@@ -315,7 +311,21 @@ nlohmann::ordered_json make_asset(const BatchAsset& asset, const BatchOptions& o
   } else {
     rename_joints(result.skeleton, labels, o.names);
   }
-  if (!o.library) report = rig_report_json(mesh, params, result);
+  if (o.library) {
+    // The rig as it ends, after any template, with its joints as `rig --json` lists them.
+    report["counts"] = {{"joints", result.skeleton.joints.size()},
+                        {"bones", result.skeleton.bone_count()},
+                        {"roots", count_roots(result.skeleton)}};
+    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+    for (const Joint& joint : result.skeleton.joints)
+      joints.push_back({{"name", joint.name},
+                        {"parent", joint.parent},
+                        {"position", {joint.position.x, joint.position.y, joint.position.z}},
+                        {"radius", joint.radius}});
+    report["joints"] = std::move(joints);
+  } else {
+    report = rig_report_json(mesh, params, result);
+  }
   report["up_axis"] = up_axis_json(up_axis);
   add_labels_json(report, labels, template_given ? rig_template_name(*o.rig_template) : o.names);
   if (template_given) {

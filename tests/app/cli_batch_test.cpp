@@ -276,6 +276,18 @@ TEST_CASE(
   const auto summary = read_json(matched / "batch.json");
   CHECK(row_named(summary, "man")["joints"].get<int>() > 10);
   CHECK(row_named(summary, "man")["plan"] == "biped");
+  // With a template the counts are the conformed rig's.
+  const auto conformed = dir / "conformed";
+  REQUIRE(test::run({"batch", man, "-o", conformed.string(), "--library", library.string(),
+                     "--template", "unreal"})
+              .exit_code() == kExitOk);
+  const auto unreal = read_json(conformed / "man" / "report.json")["rig"];
+  CHECK(unreal["library"]["action"] == "reuse");
+  const LoadedProject placed = load_project(conformed / "man" / "man.a3dproj");
+  CHECK(unreal["counts"]["joints"] == placed.project.skeleton->joints.size());
+  CHECK(unreal["joints"].size() == placed.project.skeleton->joints.size());
+  CHECK(unreal["joints"][0]["label"].is_string());
+  CHECK(placed.project.skeleton->find("pelvis") >= 0);
 }
 
 }  // namespace a3d
