@@ -138,6 +138,12 @@ std::vector<BatchInput> discover_batch_inputs(const std::vector<std::filesystem:
     std::error_code error;
     const std::string shown = input.string();
     if (std::filesystem::is_directory(input, error)) {
+      // The batch's own outputs (NAME.glb) are no inputs.
+      const std::filesystem::path canonical = canonical_or_as_is(input);
+      const auto [out_end, in_end] = std::mismatch(
+          discovery.out_dir.begin(), discovery.out_dir.end(), canonical.begin(), canonical.end());
+      if (out_end == discovery.out_dir.end())
+        throw Error(ErrorKind::kUsage, shown + ": the folder is the output folder -o or inside it");
       if (lower(input.filename().string()).ends_with(".a3dproj"))
         throw bad_input(shown + ": a project package; batch takes meshes and folders of them");
       discovery.search(input, "", shown);

@@ -73,6 +73,13 @@ TEST_CASE(
   const auto twice =
       discover_batch_inputs({root, root / "hero.OBJ"}, root / "out", mesh_file_extensions());
   CHECK(twice.size() == 3);
+  // The output folder, or a folder in it, is refused as an INPUT.
+  CHECK(error_of([&] {
+          discover_batch_inputs({root / "out" / "hero"}, root / "out", mesh_file_extensions());
+        }).find("the output folder -o or inside it") != std::string::npos);
+  CHECK(error_of([&] {
+          discover_batch_inputs({root}, root, mesh_file_extensions());
+        }).find("the output folder -o or inside it") != std::string::npos);
 }
 
 TEST_CASE("multi-part suffixes are matched whole and the name is what comes before") {
