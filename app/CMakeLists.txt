@@ -21,6 +21,7 @@ add_library(a3d_app_core
   project.cpp
   gltf_export.cpp
   file_rig_import.cpp
+  batch_slurm.cpp
 )
 target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_media a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
 target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
