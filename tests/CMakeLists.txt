@@ -34,6 +34,7 @@ add_subdirectory(engine)
 add_subdirectory(skeleton)
 add_subdirectory(animation)
 add_subdirectory(app)
+add_subdirectory(cluster)
 # Benchmarks build with the ordinary tree so they keep compiling; a sanitized tree has no use
 # for them (and CGAL under ASan takes minutes to compile).
 if(NOT ANIMATE3D_SANITIZE)

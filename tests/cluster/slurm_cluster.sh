@@ -5,7 +5,8 @@
 #   slurm_cluster.sh start DIR      start it; DIR/env then exports SLURM_CONF for clients
 #   slurm_cluster.sh stop DIR       cancel its jobs and stop the three daemons
 #   slurm_cluster.sh run DIR CMD... start, run CMD with SLURM_CONF exported, stop (always);
-#                                   exits with CMD's exit code
+#                                   exits with CMD's exit code. DIR "-": a fresh folder under
+#                                   /tmp, removed afterwards unless CMD failed
 #
 # DIR must be short (munge's socket path has to fit in 107 bytes) and is created if missing.
 # A missing program or a daemon that does not come up is an error (exit 1), never a skip: a
@@ -171,11 +172,18 @@ start) start_cluster "$dir" ;;
 stop) stop_cluster "$dir" ;;
 run)
   [ $# -ge 1 ] || die "run needs a command"
-  start_cluster "$dir"
-  trap 'stop_cluster "$dir"' EXIT
+  fresh=false
+  if [ "$dir" = - ]; then
+    dir=$(mktemp -d /tmp/a3d-slurm.XXXXXX) || die "cannot create a folder under /tmp"
+    fresh=true
+  fi
+  status=1
+  trap 'stop_cluster "$dir"; if $fresh && [ "$status" = 0 ]; then rm -rf "$dir"; fi' EXIT
   trap 'exit 130' INT TERM
+  start_cluster "$dir"
   "$@"
   status=$?
+  [ "$status" = 0 ] || echo "slurm_cluster: the command exited with $status; the cluster's logs are in $dir/log" >&2
   exit $status
   ;;
 *) die "unknown action '$action' (start, stop or run)" ;;
