@@ -14,6 +14,7 @@ add_library(a3d_app_core
   cli_library.cpp
   cli_window.cpp
   cli_batch.cpp
+  cli_batch_slurm.cpp
   batch.cpp
   app_log.cpp
   settings.cpp

@@ -218,7 +218,8 @@ std::vector<std::string> slurm_task_arguments(const std::vector<std::string>& ba
   std::vector<std::string> kept;
   for (std::size_t i = 0; i < batch_arguments.size(); ++i) {
     const std::string& argument = batch_arguments[i];
-    if (argument == "--slurm" || argument == "--submit") continue;
+    // --json says how this command answers (the files and job ids); the tasks' logs stay text.
+    if (argument == "--slurm" || argument == "--submit" || argument == "--json") continue;
     if (argument == "--partition" || argument == "--array-limit" || argument == "--animate3d" ||
         argument == "--tasks") {
       ++i;  // and its value

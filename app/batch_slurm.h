@@ -48,8 +48,9 @@ SlurmBatchFiles slurm_batch_files(const SlurmBatchPlan& plan);
 std::string shell_quoted(std::string_view word);
 
 // The batch's arguments (those after `batch`) without the options only --slurm takes
-// (--slurm, --submit, --partition P, --array-limit M, --animate3d PATH) and without
-// --tasks N, which each task gets again with its --task.
+// (--slurm, --submit, --partition P, --array-limit M, --animate3d PATH), without --tasks N,
+// which each task gets again with its --task, and without --json, which asks this command for
+// its answer as JSON (the tasks' logs stay text).
 std::vector<std::string> slurm_task_arguments(const std::vector<std::string>& batch_arguments);
 
 // The job id in what `sbatch --parsable` prints ("ID" or "ID;CLUSTER" on one line). Throws

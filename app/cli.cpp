@@ -121,6 +121,13 @@ std::vector<CommandLineCommand> make_commands() {
        "in a child process; OUTDIR/batch.json and batch.csv sum it up. An asset whose report "
        "says ok for the same input is skipped, so a killed batch resumes; exit code 2 when any "
        "asset failed"},
+      {"batch --slurm",
+       "batch INPUT... -o OUTDIR --slurm --tasks N [--partition P] [--array-limit M] [--submit] "
+       "[--animate3d PATH]",
+       "instead of rigging here: OUTDIR/batch.sbatch, a Slurm job array of N tasks each doing "
+       "its share (--task $SLURM_ARRAY_TASK_ID) of the same batch, and OUTDIR/merge.sbatch, "
+       "which runs batch --merge OUTDIR; --submit submits both, the summary after the array, and "
+       "prints the job ids"},
       {"batch --merge", "batch --merge OUTDIR [--json]",
        "batch.json and batch.csv from the reports of every task of a split batch (an asset "
        "without a report is failed)"},
@@ -405,6 +412,21 @@ std::vector<CommandLineOption> make_options() {
       {"batch", "--library", "", "FILE",
        "match each mesh against this skeleton library first and reuse where it decides so", ""},
       {"batch", "--json", "", "", "print batch.json's summary as JSON", ""},
+      {"batch", "--slurm", "", "",
+       "write the batch as Slurm jobs (OUTDIR/batch.sbatch and merge.sbatch) instead of running "
+       "it; needs --tasks N. With --json, what was written and submitted is printed as JSON",
+       ""},
+      {"batch", "--submit", "", "",
+       "with --slurm: submit them with sbatch, the summary with --dependency=afterany:ARRAY, and "
+       "print the job ids",
+       ""},
+      {"batch", "--partition", "", "P",
+       "with --slurm: the partition the jobs run in; without it, the cluster's default", ""},
+      {"batch", "--array-limit", "", "M", "with --slurm: at most M array tasks at once (%M)",
+       "no limit"},
+      {"batch", "--animate3d", "", "PATH",
+       "with --slurm: the executable the jobs run, as the nodes see it",
+       "this executable's absolute path"},
   };
 }
 

@@ -55,6 +55,11 @@ struct BatchOptions {
   std::vector<std::string> render_args;  // --size, --fps, --codec, --view, --skeleton
   std::optional<std::filesystem::path> anim, retarget, library;
   bool json = false;
+  // --slurm: the batch written as a Slurm job array (app/batch_slurm.h) instead of run here.
+  bool slurm = false, submit = false;
+  std::string partition;
+  std::optional<int> array_limit;
+  std::optional<std::string> animate3d;
 };
 
 BatchOptions parse_batch(const std::vector<std::string>& args) {
@@ -103,12 +108,28 @@ BatchOptions parse_batch(const std::vector<std::string>& args) {
       o.library = cursor.value_of(arg);
     } else if (arg == "--json") {
       o.json = true;
+    } else if (arg == "--slurm") {
+      o.slurm = true;
+    } else if (arg == "--submit") {
+      o.submit = true;
+    } else if (arg == "--partition") {
+      o.partition = cursor.value_of(arg);
+      if (o.partition.empty()) throw UsageError("--partition needs a partition's name");
+    } else if (arg == "--array-limit") {
+      o.array_limit = parse_positive_int(cursor.value_of(arg), arg);
+    } else if (arg == "--animate3d") {
+      o.animate3d = cursor.value_of(arg);
+      if (o.animate3d->empty()) throw UsageError("--animate3d needs the executable's path");
     } else if (is_option(arg)) {
       cursor.unhandled(arg);
     } else {
       o.inputs.emplace_back(arg);
     }
   }
+  const bool slurm_options = o.submit || !o.partition.empty() || o.array_limit || o.animate3d;
+  if (slurm_options && !o.slurm)
+    throw UsageError("--submit, --partition, --array-limit and --animate3d are --slurm's");
+  if (o.merge && o.slurm) throw UsageError("batch --merge runs here; --slurm writes the jobs");
   if (o.merge) {
     if (!o.inputs.empty() || o.out_dir)
       throw UsageError("batch --merge OUTDIR takes no INPUT and no -o");
@@ -116,7 +137,10 @@ BatchOptions parse_batch(const std::vector<std::string>& args) {
   }
   if (o.inputs.empty()) throw UsageError("batch needs an INPUT: mesh files, folders or a list");
   if (!o.out_dir) throw UsageError("batch needs -o OUTDIR");
-  if (o.task_given != o.tasks_given) throw UsageError("--task and --tasks go together");
+  if (o.slurm && o.task_given)
+    throw UsageError("--slurm gives each array task its --task; give --tasks N alone");
+  if (o.slurm && !o.tasks_given) throw UsageError("--slurm needs --tasks N, the array's size");
+  if (!o.slurm && o.task_given != o.tasks_given) throw UsageError("--task and --tasks go together");
   if (o.task >= o.tasks) throw UsageError("--task must be from 0 to --tasks - 1");
   refuse_template_with_names(o.rig_template, o.names_given);
   if (o.anim && o.retarget) throw UsageError("--anim and --retarget each give the motion: one");
@@ -655,6 +679,20 @@ int run_batch_merge(const BatchOptions& o, std::ostream& out) {
 int run_batch(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const BatchOptions o = parse_batch(args);
   if (o.merge) return run_batch_merge(o, out);
+  if (o.slurm) {
+    BatchSlurmRequest request;
+    request.batch_arguments.assign(args.begin() + 1, args.end());
+    request.inputs = o.inputs;
+    request.out_dir = *o.out_dir;
+    request.tasks = o.tasks;
+    request.array_limit = o.array_limit;
+    request.partition = o.partition;
+    request.animate3d = o.animate3d;
+    request.jobs = o.jobs;
+    request.submit = o.submit;
+    request.json = o.json;
+    return run_batch_slurm(request, out, err);
+  }
   return run_batch_assets(o, out, err);
 }
 

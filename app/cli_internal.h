@@ -192,6 +192,20 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
 int run_project(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_library(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_batch(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+// `batch --slurm` (cli_batch_slurm.cpp), from what run_batch parsed: writes OUTDIR/assets.txt,
+// batch.sbatch and merge.sbatch, and with `submit` hands them to sbatch.
+struct BatchSlurmRequest {
+  std::vector<std::string> batch_arguments;  // everything after `batch`, as given
+  std::vector<std::filesystem::path> inputs;
+  std::filesystem::path out_dir;
+  int tasks = 1;
+  std::optional<int> array_limit;
+  std::string partition;
+  std::optional<std::string> animate3d;  // none: this executable's absolute path
+  int jobs = 1;
+  bool submit = false, json = false;
+};
+int run_batch_slurm(const BatchSlurmRequest& request, std::ostream& out, std::ostream& err);
 // `open` options from args[first] on; with no command the file may be left out (the sample).
 GuiRequest parse_open(const std::vector<std::string>& args, std::size_t first, bool needs_file);
 CommandLineOutcome parse_render(const std::vector<std::string>& args, std::ostream& out);

@@ -14,7 +14,8 @@ a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store
   LIBS a3d_store a3d_media PkgConfig::SQLITE3)
 
 # The Slurm job files of `batch --slurm` and their submission (sbatch stood in for).
-a3d_add_unit_test(app_batch_slurm_test SOURCES batch_slurm_test.cpp LIBS a3d_app_core)
+a3d_add_unit_test(app_batch_slurm_test SOURCES batch_slurm_test.cpp cli_batch_slurm_test.cpp
+  LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test

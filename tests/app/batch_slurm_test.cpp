@@ -182,13 +182,12 @@ TEST_CASE("what cannot go into a job file is a usage error") {
   CHECK(kind_thrown(plan) == ErrorKind::kUsage);
 }
 
-TEST_CASE("the tasks' arguments leave out what only --slurm takes") {
+TEST_CASE("the tasks' arguments leave out what only --slurm takes, and --json") {
   const std::vector<std::string> given = {
       "in/",         "--slurm",     "-o",       "out",   "--tasks",       "4",
       "--partition", "batch",       "--jobs",   "2",     "--array-limit", "2",
       "--submit",    "--animate3d", "/bin/a3d", "--json"};
-  CHECK(slurm_task_arguments(given) ==
-        std::vector<std::string>{"in/", "-o", "out", "--jobs", "2", "--json"});
+  CHECK(slurm_task_arguments(given) == std::vector<std::string>{"in/", "-o", "out", "--jobs", "2"});
 }
 
 TEST_CASE("shell quoting leaves plain words alone") {
