@@ -60,6 +60,14 @@ std::string out_dir_pattern(const std::string& out_dir, std::string_view name) {
   return pattern;
 }
 
+// OUTDIR/NAME as a path, with OUTDIR as given.
+std::string out_dir_file(const std::string& out_dir, std::string_view name) {
+  std::string file = out_dir;
+  if (file.back() != '/') file.push_back('/');
+  file.append(name);
+  return file;
+}
+
 // The #SBATCH lines both jobs share.
 void common_directives(const SlurmBatchPlan& plan, std::string& text) {
   if (!plan.partition.empty()) {
@@ -236,12 +244,19 @@ SlurmBatchFiles slurm_batch_files(const SlurmBatchPlan& plan) {
 
   std::string& batch = files.batch_sbatch;
   batch.append("#!/bin/bash\n");
+  const std::string batch_file = shell_quoted(out_dir_file(plan.out_dir, "batch.sbatch"));
+  const std::string merge_file = shell_quoted(out_dir_file(plan.out_dir, "merge.sbatch"));
   batch.append(
       "# animate3d batch as a Slurm job array: task K of N rigs the K-th share of the inputs\n"
       "# (the assets sorted by name, every N-th from the K-th), each asset into OUTDIR/NAME/.\n"
-      "# merge.sbatch sums the reports up afterwards, however the tasks ended:\n"
-      "#   sbatch --dependency=afterany:$(sbatch --parsable batch.sbatch) merge.sbatch\n"
-      "# A task run again skips the assets it finished with the same input.\n");
+      "# Submitted from ");
+  batch.append(plan.working_dir.string())
+      .append(
+          " with the summary after it, however the tasks end:\n"
+          "#   sbatch --dependency=afterany:$(sbatch --parsable ");
+  batch.append(batch_file).append(") ").append(merge_file).append("\n");
+  batch.append("# A task submitted again (sbatch --array=K ").append(batch_file);
+  batch.append(") skips the assets it finished.\n");
   batch.append("#SBATCH --job-name=animate3d-batch\n");
   batch.append("#SBATCH --array=0-").append(std::to_string(plan.tasks - 1));
   if (plan.array_limit) batch.append("%").append(std::to_string(*plan.array_limit));
@@ -268,9 +283,10 @@ SlurmBatchFiles slurm_batch_files(const SlurmBatchPlan& plan) {
   merge.append("#!/bin/bash\n");
   merge.append(
       "# The summary of the animate3d batch in batch.sbatch: OUTDIR/batch.json and batch.csv\n"
-      "# from the reports its tasks wrote (an asset without one is marked failed). Submit it\n"
-      "# to run after the whole array, however its tasks ended:\n"
-      "#   sbatch --dependency=afterany:ARRAY_JOB_ID merge.sbatch\n");
+      "# from the reports its tasks wrote (an asset without one is marked failed). Submitted\n"
+      "# to run after the whole array, however its tasks end:\n"
+      "#   sbatch --dependency=afterany:ARRAY_JOB_ID ");
+  merge.append(merge_file).append("\n");
   merge.append("#SBATCH --job-name=animate3d-merge\n");
   common_directives(plan, merge);
   merge.append("#SBATCH --output=")
