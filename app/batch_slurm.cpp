@@ -93,6 +93,11 @@ void check_plan(const SlurmBatchPlan& plan) {
   }
   refuse_newline(plan.animate3d, "the executable's path");
   refuse_newline(plan.out_dir, "the output folder");
+  if (plan.out_dir.find('\\') != std::string::npos) {
+    // In a log file's name Slurm reads a backslash as "no substitutions", so the tasks' logs
+    // would all be one file.
+    throw usage("batch --slurm: the output folder's name cannot hold a backslash: " + plan.out_dir);
+  }
   refuse_newline(plan.working_dir.string(), "the working folder");
   refuse_newline(plan.partition, "the partition");
   for (const std::string& argument : plan.batch_arguments) refuse_newline(argument, "an argument");

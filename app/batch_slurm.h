@@ -40,7 +40,8 @@ struct SlurmBatchFiles {
 
 // The two files' text. Throws a usage Error where the plan cannot be written as a job file:
 // fewer than one task, an array limit under one, a newline in a path or argument, an empty
-// executable or OUTDIR.
+// executable or OUTDIR, a backslash in OUTDIR (Slurm's log names read it as "no substitutions")
+// and a double quote in a value on an #SBATCH line (the working folder, OUTDIR, the partition).
 SlurmBatchFiles slurm_batch_files(const SlurmBatchPlan& plan);
 
 // `word` as one word of a POSIX shell command line: unchanged when it holds only characters

@@ -178,6 +178,9 @@ TEST_CASE("what cannot go into a job file is a usage error") {
   plan.out_dir = "say \"out\"";
   CHECK(kind_thrown(plan) == ErrorKind::kUsage);
   plan = sample_plan();
+  plan.out_dir = "back\\slash";
+  CHECK(kind_thrown(plan) == ErrorKind::kUsage);
+  plan = sample_plan();
   plan.animate3d.clear();
   CHECK(kind_thrown(plan) == ErrorKind::kUsage);
 }

@@ -102,8 +102,13 @@ while [ "$done_count" -lt 3 ]; do
 done
 scancel "${array}_0" || fail "scancel ${array}_0 failed"
 wait_for_job "${array}_0" 60
+# Done means a report that says ok: an asset stopped by the cancel may have none, or (were the
+# batch to outlive its child by a moment) a failed one, and is done again either way.
+report_ok() {
+  python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1])).get("status") != "ok")' "$1" 2>/dev/null
+}
 done_before=()
-for name in "${share[@]}"; do [ -s "cancel/$name/report.json" ] && done_before+=("$name"); done
+for name in "${share[@]}"; do report_ok "cancel/$name/report.json" && done_before+=("$name"); done
 echo "task 0 cancelled with ${#done_before[@]} of its 10 assets done"
 [ ${#done_before[@]} -lt 10 ] || fail "task 0 finished its share before scancel reached it"
 for name in "${done_before[@]}"; do
