@@ -9,8 +9,9 @@
 # For each TASKS (default 1 2 3 4 5 6 7 8) the batch is written with --slurm --tasks TASKS and
 # submitted; its time runs from the submission until the summary job has written batch.json.
 # Before each cluster run the local one runs again, so load from elsewhere on the machine
-# weighs on both alike. Prints a Markdown table: tasks, seconds, assets a minute, and the
-# ratio to `--jobs 2` in the same round.
+# weighs on both alike. Prints a Markdown table: tasks, seconds, assets a minute, the
+# `--jobs 2` run of the same round and the ratio to it, and the load average (1 minute) before
+# the round, which says how much else the machine was doing.
 set -u
 animate3d=$(realpath "$1")
 meshes=$(realpath "$2")
@@ -42,10 +43,11 @@ wait_for_job() {
 seconds_now() { date +%s.%N; }
 per_minute() { awk -v n="$assets" -v s="$1" 'BEGIN { printf "%.0f", n * 60 / s }'; }
 
-echo "| array tasks | seconds | assets a minute | against --jobs 2 (same round) |"
-echo "|---:|---:|---:|---:|"
+echo "| array tasks | seconds | assets a minute | --jobs 2 here, same round | cluster against --jobs 2 | load average before |"
+echo "|---:|---:|---:|---:|---:|---:|"
 for tasks in "${tasks_list[@]}"; do
   rm -rf local out
+  load=$(cut -d' ' -f1 /proc/loadavg)
   start=$(seconds_now)
   "$animate3d" batch in -o local --jobs 2 >/dev/null || echo "local batch failed ($?)" >&2
   local_seconds=$(awk -v a="$start" -v b="$(seconds_now)" 'BEGIN { print b - a }')
@@ -60,7 +62,7 @@ for tasks in "${tasks_list[@]}"; do
   seconds=$(awk -v a="$start" -v b="$(seconds_now)" 'BEGIN { print b - a }')
   ok=$(python3 -c 'import json; print(json.load(open("out/batch.json"))["counts"]["ok"])')
   [ "$ok" = "$assets" ] || echo "only $ok of $assets assets ok with $tasks tasks" >&2
-  printf '| %s | %.1f | %s | %.2fx |\n' "$tasks" "$seconds" "$(per_minute "$seconds")" \
-    "$(awk -v l="$local_seconds" -v s="$seconds" 'BEGIN { print l / s }')"
-  echo "  (--jobs 2 on this machine: $(printf %.1f "$local_seconds") s, $(per_minute "$local_seconds") assets a minute)" >&2
+  printf '| %s | %.1f | %s | %.1f s, %s a minute | %.2fx | %s |\n' "$tasks" "$seconds" \
+    "$(per_minute "$seconds")" "$local_seconds" "$(per_minute "$local_seconds")" \
+    "$(awk -v l="$local_seconds" -v s="$seconds" 'BEGIN { print l / s }')" "$load"
 done

@@ -172,6 +172,7 @@ start) start_cluster "$dir" ;;
 stop) stop_cluster "$dir" ;;
 run)
   [ $# -ge 1 ] || die "run needs a command"
+  need_programs
   fresh=false
   if [ "$dir" = - ]; then
     dir=$(mktemp -d /tmp/a3d-slurm.XXXXXX) || die "cannot create a folder under /tmp"
