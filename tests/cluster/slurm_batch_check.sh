@@ -7,13 +7,14 @@
 #      the summary marks the rest of that share failed; task 0 submitted again skips what it had
 #      done (those reports untouched) and the new summary equals the `--jobs 2` run.
 #
-#   slurm_batch_check.sh ANIMATE3D MESH_DIR WORK_DIR
-# MESH_DIR holds CGAL's meshes (tests/test_data.cmake); WORK_DIR is emptied first.
+#   slurm_batch_check.sh ANIMATE3D SAME_BATCH MESH_DIR WORK_DIR
+# SAME_BATCH compares two batch.json files (same_batch.cpp); MESH_DIR holds CGAL's meshes
+# (tests/test_data.cmake); WORK_DIR is emptied first.
 set -u
 animate3d=$1
-meshes=$2
-work=$3
-here=$(cd "$(dirname "$0")" && pwd)
+same_batch=$2
+meshes=$3
+work=$4
 
 fail() {
   echo "slurm_batch_check: FAILED: $*" >&2
@@ -81,7 +82,7 @@ done
 
 echo "== the same inputs with --jobs 2 on this machine"
 "$animate3d" batch in -o local --jobs 2 >local.txt || fail "batch --jobs 2 exited with $?"
-python3 "$here/same_batch.py" cluster/batch.json local/batch.json ||
+"$same_batch" cluster/batch.json local/batch.json ||
   fail "the cluster's batch.json differs from the --jobs 2 run's"
 
 echo "== task 0 cancelled halfway, then submitted again"
@@ -135,6 +136,6 @@ cat "$log"
 grep -Eq "(^| )${#done_before[@]} skipped" "$log" ||
   fail "the resubmitted task did not skip the ${#done_before[@]} assets it had done"
 sha256sum --quiet -c reports-before.txt || fail "a report done before the cancel was rewritten"
-python3 "$here/same_batch.py" cancel/batch.json local/batch.json ||
+"$same_batch" cancel/batch.json local/batch.json ||
   fail "after the resubmitted task, batch.json differs from the --jobs 2 run's"
 echo "slurm_batch_check: passed"
