@@ -25,6 +25,8 @@ die() {
 
 need_programs() {
   local program
+  # The daemons run as root here (SlurmUser=root), which needs no slurm account or sudo setup.
+  [ "$(id -u)" = 0 ] || die "the one-node cluster runs its daemons as root; run the test as root"
   for program in munged mungekey slurmctld slurmd sbatch squeue scancel scontrol sinfo; do
     command -v "$program" >/dev/null 2>&1 ||
       PATH="$PATH:/usr/sbin:/sbin" command -v "$program" >/dev/null 2>&1 ||
