@@ -14,6 +14,7 @@ add_library(a3d_app_core
   cli_library.cpp
   cli_window.cpp
   cli_batch.cpp
+  cli_batch_slurm.cpp
   batch.cpp
   app_log.cpp
   settings.cpp
@@ -23,6 +24,7 @@ add_library(a3d_app_core
   project.cpp
   gltf_export.cpp
   file_rig_import.cpp
+  batch_slurm.cpp
 )
 target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_media a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
 target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
