@@ -27,8 +27,11 @@ target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 # stay out of every other target. It stays in a3d_engine because mesh_io.cpp's
 # read_mesh_file, which every mesh reader goes through, hands those formats to it.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# OpenSSL's libcrypto for the SHA-256 digests a batch tells changed inputs by (sha256.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads
-                                 PRIVATE nlohmann_json::nlohmann_json PkgConfig::ASSIMP a3d_warnings)
+                                 PRIVATE nlohmann_json::nlohmann_json PkgConfig::ASSIMP OpenSSL::Crypto
+                                         a3d_warnings)
 
 # a3d_media: PNG files, AVI video and mesh thumbnails. Its own library so that FFmpeg and stb
 # (private to it) stay off the link and include lines of the engine, the skeleton pipeline,
