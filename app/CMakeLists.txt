@@ -1,8 +1,10 @@
-# The skeleton library's SQLite database: its own small library so that skeleton/ stays free of
-# SQL (engine/, below skeleton/, cannot hold skeleton types).
+# The skeleton library's stores, SQLite and PostgreSQL: their own small library so that
+# skeleton/ stays free of SQL (engine/, below skeleton/, cannot hold skeleton types).
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
-add_library(a3d_store skeleton_library_store.cpp)
-target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 a3d_warnings)
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET GLOBAL libpqxx)
+add_library(a3d_store library_store.cpp skeleton_library_store.cpp postgres_library_store.cpp)
+target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 PkgConfig::PQXX
+                      a3d_warnings)
 
 # The parts of the application that need no window: the command line, settings, the log.
 # a3d_media for the thumbnails, PNG files and video settings the commands and projects use.

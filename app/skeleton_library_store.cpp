@@ -4,7 +4,7 @@
 #include "skeleton/skeleton_io.h"
 
 #include <sqlite3.h>
-#include <cstdlib>
+#include <algorithm>
 
 namespace a3d {
 namespace {
@@ -47,6 +47,11 @@ class Statement {
   void bind(int i, std::int64_t value) { sqlite3_bind_int64(stmt_, i, value); }
   void bind_blob(int i, const std::vector<std::uint8_t>& bytes) {
     sqlite3_bind_blob(stmt_, i, bytes.data(), int(bytes.size()), SQLITE_TRANSIENT);
+  }
+  // For binding it again.
+  void reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
   }
   // True while there is a row.
   bool step() {
@@ -96,8 +101,11 @@ void execute(sqlite3* db, const std::filesystem::path& file, const char* sql) {
 // Rolls back unless committed: a throw half way leaves the file as it was.
 class Transaction {
  public:
-  Transaction(sqlite3* db, const std::filesystem::path& file) : db_(db), file_(file) {
-    execute(db, file, "BEGIN IMMEDIATE");
+  // A writer's transaction takes the write lock at once (IMMEDIATE), so two writers queue on
+  // the busy timeout instead of one failing when it upgrades from reading.
+  Transaction(sqlite3* db, const std::filesystem::path& file, bool write = true)
+      : db_(db), file_(file) {
+    execute(db, file, write ? "BEGIN IMMEDIATE" : "BEGIN");
   }
   ~Transaction() {
     if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -128,16 +136,26 @@ LibraryRecord record_from(const Statement& row) {
 }
 
 constexpr const char* kRecordColumns = "id, name, source, added, joints, vertices, triangles";
+constexpr const char* kEntryColumns = "id, name, descriptor, skeleton";
+
+LibraryEntry entry_from(const Statement& row, const std::filesystem::path& file) {
+  LibraryEntry entry;
+  entry.id = row.integer(0);
+  entry.name = row.text(1);
+  const std::string where =
+      file.string() + ": model #" + std::to_string(entry.id) + " '" + entry.name + "'";
+  try {
+    entry.descriptor = decode_descriptor(row.blob(2));
+    entry.skeleton = parse_skeleton(row.text(3), where);
+  } catch (const TextFileError& error) {
+    throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
+  } catch (const std::runtime_error& error) {
+    throw LibraryStoreError(where + ": " + error.what());
+  }
+  return entry;
+}
 
 }  // namespace
-
-std::filesystem::path default_library_path() {
-  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg)
-    return std::filesystem::path(xdg) / "animate3d" / "library.sqlite";
-  if (const char* home = std::getenv("HOME"); home && *home)
-    return std::filesystem::path(home) / ".local" / "share" / "animate3d" / "library.sqlite";
-  return {};
-}
 
 SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, int busy_timeout_ms)
     : file_(file) {
@@ -205,34 +223,45 @@ SkeletonLibraryStore::~SkeletonLibraryStore() {
   sqlite3_close(db_);
 }
 
-std::int64_t SkeletonLibraryStore::add(const std::string& name, const std::string& source,
-                                       const ShapeDescriptor& descriptor,
-                                       const Skeleton& unit_skeleton, int vertices, int triangles) {
-  if (name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
+std::vector<std::int64_t> SkeletonLibraryStore::add_models(
+    const std::vector<LibraryModel>& models) {
   Transaction transaction(db_, file_);
-  {
-    Statement taken(db_, file_, "SELECT id FROM models WHERE name = ?");
-    taken.bind(1, name);
+  std::vector<std::int64_t> ids;
+  Statement taken(db_, file_, "SELECT id FROM models WHERE name = ?");
+  Statement insert(db_, file_,
+                   "INSERT INTO models (name, source, added, vertices, triangles, joints, "
+                   "structure, descriptor, skeleton) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
+                   "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?)");
+  Statement picture(db_, file_, "INSERT INTO thumbnails (model, png) VALUES (?, ?)");
+  for (const LibraryModel& model : models) {
+    if (model.name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
+    taken.reset();
+    taken.bind(1, model.name);
     if (taken.step())
       throw LibraryStoreError(file_.string() + ": the library already holds a model named '" +
-                              name + "' (#" + std::to_string(taken.integer(0)) +
+                              model.name + "' (#" + std::to_string(taken.integer(0)) +
                               "); remove it first or choose another name");
+    insert.reset();
+    insert.bind(1, model.name);
+    insert.bind(2, model.source);
+    insert.bind(3, model.added);
+    insert.bind(4, std::int64_t(model.vertices));
+    insert.bind(5, std::int64_t(model.triangles));
+    insert.bind(6, std::int64_t(model.unit_skeleton.joints.size()));
+    insert.bind(7, skeleton_structure(model.unit_skeleton));
+    insert.bind_blob(8, encode_descriptor(model.descriptor));
+    insert.bind(9, format_skeleton(model.unit_skeleton));
+    insert.step();
+    ids.push_back(sqlite3_last_insert_rowid(db_));
+    if (!model.thumbnail.empty()) {
+      picture.reset();
+      picture.bind(1, ids.back());
+      picture.bind_blob(2, model.thumbnail);
+      picture.step();
+    }
   }
-  Statement insert(db_, file_,
-                   "INSERT INTO models (name, source, vertices, triangles, joints, structure, "
-                   "descriptor, skeleton) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  insert.bind(1, name);
-  insert.bind(2, source);
-  insert.bind(3, std::int64_t(vertices));
-  insert.bind(4, std::int64_t(triangles));
-  insert.bind(5, std::int64_t(unit_skeleton.joints.size()));
-  insert.bind(6, skeleton_structure(unit_skeleton));
-  insert.bind_blob(7, encode_descriptor(descriptor));
-  insert.bind(8, format_skeleton(unit_skeleton));
-  insert.step();
-  const std::int64_t id = sqlite3_last_insert_rowid(db_);
   transaction.commit();
-  return id;
+  return ids;
 }
 
 std::vector<LibraryRecord> SkeletonLibraryStore::list() const {
@@ -244,44 +273,42 @@ std::vector<LibraryRecord> SkeletonLibraryStore::list() const {
 }
 
 std::vector<LibraryEntry> SkeletonLibraryStore::load_entries() const {
-  Statement rows(db_, file_, "SELECT id, name, descriptor, skeleton FROM models ORDER BY id");
+  Statement rows(db_, file_,
+                 (std::string("SELECT ") + kEntryColumns + " FROM models ORDER BY id").c_str());
   std::vector<LibraryEntry> out;
-  while (rows.step()) {
-    LibraryEntry entry;
-    entry.id = rows.integer(0);
-    entry.name = rows.text(1);
-    const std::string where =
-        file_.string() + ": model #" + std::to_string(entry.id) + " '" + entry.name + "'";
-    try {
-      entry.descriptor = decode_descriptor(rows.blob(2));
-      entry.skeleton = parse_skeleton(rows.text(3), where);
-    } catch (const TextFileError& error) {
-      throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
-    } catch (const std::runtime_error& error) {
-      throw LibraryStoreError(where + ": " + error.what());
-    }
-    out.push_back(std::move(entry));
-  }
+  while (rows.step()) out.push_back(entry_from(rows, file_));
   return out;
 }
 
-std::optional<LibraryRecord> SkeletonLibraryStore::find(const std::string& id_or_name) const {
-  // A name wins over an id that happens to be spelled the same.
-  {
-    Statement by_name(
-        db_, file_,
-        (std::string("SELECT ") + kRecordColumns + " FROM models WHERE name = ?").c_str());
-    by_name.bind(1, id_or_name);
-    if (by_name.step()) return record_from(by_name);
+std::vector<LibraryEntry> SkeletonLibraryStore::load_entries(
+    const std::vector<std::int64_t>& ids) const {
+  std::vector<std::int64_t> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // One read transaction: the entries come from one state of the file.
+  Transaction snapshot(db_, file_, false);
+  Statement row(db_, file_,
+                (std::string("SELECT ") + kEntryColumns + " FROM models WHERE id = ?").c_str());
+  std::vector<LibraryEntry> out;
+  for (const std::int64_t id : sorted) {
+    row.reset();
+    row.bind(1, id);
+    if (row.step()) out.push_back(entry_from(row, file_));
   }
-  std::int64_t id = 0;
-  std::size_t used = 0;
-  try {
-    id = std::stoll(id_or_name, &used);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-  if (used != id_or_name.size()) return std::nullopt;
+  snapshot.commit();
+  return out;
+}
+
+std::optional<LibraryRecord> SkeletonLibraryStore::record_named(const std::string& name) const {
+  Statement by_name(
+      db_, file_,
+      (std::string("SELECT ") + kRecordColumns + " FROM models WHERE name = ?").c_str());
+  by_name.bind(1, name);
+  if (by_name.step()) return record_from(by_name);
+  return std::nullopt;
+}
+
+std::optional<LibraryRecord> SkeletonLibraryStore::record_with_id(std::int64_t id) const {
   Statement by_id(db_, file_,
                   (std::string("SELECT ") + kRecordColumns + " FROM models WHERE id = ?").c_str());
   by_id.bind(1, id);

@@ -1,4 +1,5 @@
-// The skeleton library on disk: one SQLite database file (schema in docs/formats.md).
+// The skeleton library in one SQLite database file (schema in docs/formats.md), the embedded
+// default store of app/library_store.h.
 //
 // Safe for two app instances at once: the file is in WAL mode (readers never wait for a
 // writer), every connection waits up to `busy_timeout_ms` for a lock instead of failing, and
@@ -7,13 +8,11 @@
 // refused with a LibraryStoreError naming the file, before anything is written to it.
 #pragma once
 
-#include "engine/error.h"
-#include "skeleton/skeleton_library.h"
+#include "app/library_store.h"
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,50 +20,29 @@ struct sqlite3;
 
 namespace a3d {
 
-// 2 added thumbnails; a version 1 file is upgraded in place when opened.
-constexpr int kLibrarySchemaVersion = 2;
-
-class LibraryStoreError : public Error {
- public:
-  explicit LibraryStoreError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
-};
-
-// $XDG_DATA_HOME/animate3d/library.sqlite, else ~/.local/share/animate3d/library.sqlite;
-// empty when neither variable is set.
-std::filesystem::path default_library_path();
-
-struct LibraryRecord {
-  std::int64_t id = 0;
-  std::string name;
-  std::string source;  // the mesh file it was made from, as given
-  std::string added;   // UTC, ISO 8601
-  int joints = 0;
-  int vertices = 0;
-  int triangles = 0;
-};
-
-class SkeletonLibraryStore {
+class SkeletonLibraryStore : public LibraryStore {
  public:
   // Opens or creates the database. Throws LibraryStoreError.
   explicit SkeletonLibraryStore(const std::filesystem::path& file, int busy_timeout_ms = 10000);
-  ~SkeletonLibraryStore();
+  ~SkeletonLibraryStore() override;
   SkeletonLibraryStore(const SkeletonLibraryStore&) = delete;
   SkeletonLibraryStore& operator=(const SkeletonLibraryStore&) = delete;
 
   const std::filesystem::path& file() const { return file_; }
+  std::string location() const override { return file_.string(); }
 
-  // `skeleton` in the descriptor's unit box (normalize_skeleton). Throws LibraryStoreError,
-  // also when the name is taken.
-  std::int64_t add(const std::string& name, const std::string& source,
-                   const ShapeDescriptor& descriptor, const Skeleton& unit_skeleton, int vertices,
-                   int triangles);
-  std::vector<LibraryRecord> list() const;
-  std::vector<LibraryEntry> load_entries() const;  // everything match needs, in id order
-  std::optional<LibraryRecord> find(const std::string& id_or_name) const;
-  bool remove(std::int64_t id);  // with its thumbnail
-  // A small PNG picture of the model, for the window's list of matches.
-  void set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png);
-  std::optional<std::vector<std::uint8_t>> thumbnail(std::int64_t id) const;
+  using LibraryStore::add;
+  std::vector<std::int64_t> add_models(const std::vector<LibraryModel>& models) override;
+  std::vector<LibraryRecord> list() const override;
+  std::vector<LibraryEntry> load_entries() const override;
+  std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const override;
+  bool remove(std::int64_t id) override;
+  void set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png) override;
+  std::optional<std::vector<std::uint8_t>> thumbnail(std::int64_t id) const override;
+
+ protected:
+  std::optional<LibraryRecord> record_named(const std::string& name) const override;
+  std::optional<LibraryRecord> record_with_id(std::int64_t id) const override;
 
  private:
   std::filesystem::path file_;

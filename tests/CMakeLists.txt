@@ -9,6 +9,11 @@ target_compile_definitions(a3d_test_main PUBLIC
   ANIMATE3D_ASSIMP_MODELS="${ANIMATE3D_ASSIMP_MODELS}"
   ANIMATE3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The tests' own PostgreSQL server (tests/postgres_server.h), for the library's store tests.
+add_library(a3d_postgres_server STATIC postgres_server.cpp)
+target_link_libraries(a3d_postgres_server PUBLIC PkgConfig::PQXX PRIVATE a3d_warnings)
+target_include_directories(a3d_postgres_server PUBLIC ${CMAKE_SOURCE_DIR})
+
 # The artist-rigged characters of assimp-testmodels, for a test and a benchmark.
 add_library(a3d_artist_models STATIC artist_models.cpp)
 target_link_libraries(a3d_artist_models PUBLIC a3d_engine PRIVATE a3d_warnings)

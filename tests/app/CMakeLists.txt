@@ -5,9 +5,10 @@ a3d_add_unit_test(app_core_test
           project_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
-# The skeleton library's SQLite file, concurrency and refusal of foreign files included.
-a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp
-  LIBS a3d_store a3d_media PkgConfig::SQLITE3)
+# The skeleton library's two stores, SQLite and PostgreSQL (a server the test starts), the same
+# cases on both: concurrency, copies, upgrades and refusal of foreign files included.
+a3d_add_unit_test(app_library_store_test SOURCES library_store_test.cpp
+  LIBS a3d_store a3d_media a3d_postgres_server PkgConfig::SQLITE3)
 
 if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test

@@ -1,0 +1,522 @@
+// The skeleton library's two stores, SQLite and PostgreSQL, held to the same behaviour: what
+// goes in comes out, every change is one transaction, names stay unique, two processes adding
+// at once lose nothing, a copy from one kind to the other matches the same, the schema is
+// upgraded in place, and what is not a library is refused in words. The shared cases run on
+// a fresh SQLite file and on a fresh database of a PostgreSQL server the test starts itself.
+#include "app/library_store.h"
+#include "app/postgres_library_store.h"
+#include "app/skeleton_library_store.h"
+#include "engine/image.h"
+#include "engine/mesh_io.h"
+#include "engine/thumbnail.h"
+#include "skeleton/rig.h"
+#include "skeleton/shape_descriptor.h"
+#include "tests/postgres_server.h"
+#include "tests/synthetic_meshes.h"
+#include "tests/test_support.h"
+
+#include <doctest/doctest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <fstream>
+#include <pqxx/pqxx>
+
+namespace a3d {
+namespace {
+
+struct Model {
+  ShapeDescriptor descriptor;
+  Skeleton skeleton;
+};
+
+Model box_model() {
+  const RawMesh mesh = test::make_box(glm::vec3(0.0f), glm::vec3(2.0f, 1.0f, 0.5f));
+  Model m;
+  m.descriptor = compute_shape_descriptor(mesh);
+  Skeleton skeleton;
+  skeleton.joints.push_back({"root", -1, glm::dvec3(1.0, 0.5, 0.25), 0.2});
+  skeleton.joints.push_back({"limb1_1", 0, glm::dvec3(1.8, 0.5, 0.25), 0.1});
+  m.skeleton = normalize_skeleton(skeleton, m.descriptor);
+  return m;
+}
+
+// The same case on each kind of store: a fresh SQLite file in `dir` and a fresh database on
+// the tests' PostgreSQL server (started on first use; a server that cannot start fails).
+std::vector<std::pair<std::string, std::string>> fresh_libraries(const test::ScratchDir& dir) {
+  static int count = 0;
+  ++count;
+  return {{"SQLite", (dir / ("library" + std::to_string(count) + ".sqlite")).string()},
+          {"PostgreSQL", test::postgres_server().create_database()}};
+}
+
+LibraryModel model_named(const std::string& name, const Model& m) {
+  LibraryModel model;
+  model.name = name;
+  model.source = name + ".off";
+  model.descriptor = m.descriptor;
+  model.unit_skeleton = m.skeleton;
+  model.vertices = 8;
+  model.triangles = 12;
+  return model;
+}
+
+// SQL on a library behind the store's back, to make old, damaged or foreign ones.
+void run_sql(const std::string& kind, const std::string& location, const std::string& sqlite_sql,
+             const std::string& postgres_sql) {
+  if (kind == "SQLite") {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open(location.c_str(), &db) == SQLITE_OK);
+    char* message = nullptr;
+    const int rc = sqlite3_exec(db, sqlite_sql.c_str(), nullptr, nullptr, &message);
+    INFO(sqlite_sql << ": " << (message ? message : ""));
+    sqlite3_free(message);
+    sqlite3_close(db);
+    REQUIRE(rc == SQLITE_OK);
+  } else {
+    pqxx::connection connection(location);
+    pqxx::work work(connection);
+    work.exec(postgres_sql);
+    work.commit();
+  }
+}
+
+// Two forked processes meet here: each tells the other it has arrived (a byte down the other's
+// pipe) and waits for the other's byte, so neither goes on before both are there. Each child
+// keeps only its own two ends and the parent none, so a child that died makes the other's
+// wait end (false) instead of hanging.
+class TwoProcessBarrier {
+ public:
+  TwoProcessBarrier() {
+    REQUIRE(pipe(to_[0]) == 0);
+    REQUIRE(pipe(to_[1]) == 0);
+  }
+  ~TwoProcessBarrier() { keep_ends_of(-1); }
+  TwoProcessBarrier(const TwoProcessBarrier&) = delete;
+  TwoProcessBarrier& operator=(const TwoProcessBarrier&) = delete;
+  // In process `me` (0 or 1) right after the fork; -1 in the parent once both are forked.
+  void keep_ends_of(int me) {
+    for (int p = 0; p < 2; ++p)
+      for (int end = 0; end < 2; ++end) {
+        const bool mine = (p == me && end == 0) || (p == 1 - me && end == 1 && me >= 0);
+        if (!mine && to_[p][end] >= 0) {
+          close(to_[p][end]);
+          to_[p][end] = -1;
+        }
+      }
+  }
+  // False when the other process is gone.
+  bool arrive(int me) const {
+    const char byte = 1;
+    char other = 0;
+    return write(to_[1 - me][1], &byte, 1) == 1 && read(to_[me][0], &other, 1) == 1;
+  }
+
+ private:
+  int to_[2][2];  // to_[p]: the pipe into process p ([0] its read end, [1] the write end)
+};
+
+}  // namespace
+
+TEST_CASE("a library keeps models, finds them by id or name, and forgets them") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    std::int64_t id = 0;
+    {
+      const std::unique_ptr<LibraryStore> store = open_library_store(location);
+      id = store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
+      CHECK_THROWS_WITH_AS(store->add("box", "again.off", m.descriptor, m.skeleton, 8, 12),
+                           doctest::Contains("already holds a model named 'box'"),
+                           LibraryStoreError);
+    }
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);  // reopened
+    const auto records = store->list();
+    REQUIRE(records.size() == 1);
+    CHECK(records[0].name == "box");
+    CHECK(records[0].source == "box.off");
+    CHECK(records[0].joints == 2);
+    CHECK(records[0].vertices == 8);
+    CHECK(records[0].triangles == 12);
+    CHECK(records[0].added.size() == 20);  // 2026-01-02T03:04:05Z
+    CHECK(records[0].added.back() == 'Z');
+    const auto entries = store->load_entries();
+    REQUIRE(entries.size() == 1);
+    CHECK(descriptor_similarity(entries[0].descriptor, m.descriptor).similarity ==
+          doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(entries[0].skeleton.joints[1].position.x ==
+          doctest::Approx(m.skeleton.joints[1].position.x));
+    CHECK(store->find("box")->id == id);
+    CHECK(store->find(std::to_string(id))->name == "box");
+    CHECK_FALSE(store->find("nothing").has_value());
+    CHECK_FALSE(store->find(std::to_string(id + 1)).has_value());
+    CHECK(store->remove(id));
+    CHECK_FALSE(store->remove(id));
+    CHECK(store->list().empty());
+    CHECK(store->load_entries().empty());
+  }
+}
+
+TEST_CASE("models are fetched by id, and a name that is a number still wins over the id") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);
+    const std::vector<std::int64_t> ids = store->add_models(
+        {model_named("a", m), model_named("b", m), model_named("c", m), model_named("1", m)});
+    REQUIRE(ids.size() == 4);
+    CHECK(ids[0] < ids[1]);
+    CHECK(ids[1] < ids[2]);
+    const auto some = store->load_entries({ids[2], ids[0], ids[0], 999999});
+    REQUIRE(some.size() == 2);  // in id order, once each, the unknown id left out
+    CHECK(some[0].name == "a");
+    CHECK(some[1].name == "c");
+    CHECK(store->load_entries(std::vector<std::int64_t>{}).empty());
+    CHECK(store->find("1")->name == "1");  // the model named 1, whatever id 1 is
+  }
+}
+
+TEST_CASE("adding several models is one transaction: a name taken adds none of them") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);
+    store->add("taken", "x.off", m.descriptor, m.skeleton, 8, 12);
+    CHECK_THROWS_WITH_AS(store->add_models({model_named("new1", m), model_named("taken", m),
+                                            model_named("new2", m)}),
+                         doctest::Contains("already holds a model named 'taken'"),
+                         LibraryStoreError);
+    CHECK(store->list().size() == 1);
+    // Twice the same name in one call: the second meets the first.
+    CHECK_THROWS_AS(store->add_models({model_named("twice", m), model_named("twice", m)}),
+                    LibraryStoreError);
+    CHECK(store->list().size() == 1);
+    CHECK_THROWS_WITH_AS(store->add_models({model_named("", m)}),
+                         doctest::Contains("a model needs a name"), LibraryStoreError);
+    // The store is still usable after the failures.
+    store->add("fine", "fine.off", m.descriptor, m.skeleton, 8, 12);
+    CHECK(store->list().size() == 2);
+  }
+}
+
+TEST_CASE("two processes adding 50 models each at once: 100 models afterwards") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  constexpr int kEach = 50;
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    TwoProcessBarrier barrier;
+    // Exit codes of a child: 0 fine, 1 an add or open failed, 2 the other process was gone at a
+    // barrier, 3 the other's first half was not there at the halfway barrier.
+    auto add_many = [&, location = location](int me, const std::string& prefix,
+                                             const std::string& other) {
+      // Both start together, so the first opens race to create the schema as well; each
+      // process opens its own connection, as two app instances would.
+      if (!barrier.arrive(me)) return 2;
+      const std::unique_ptr<LibraryStore> store = open_library_store(location);
+      for (int i = 0; i < kEach; ++i) {
+        if (i == kEach / 2) {
+          // Halfway, both meet again: from here both write at once for certain, and each must
+          // already see the other's first half.
+          if (!barrier.arrive(me)) return 2;
+          int others = 0;
+          for (const auto& record : store->list()) others += record.name.rfind(other, 0) == 0;
+          if (others < kEach / 2) return 3;
+        }
+        store->add(prefix + std::to_string(i), "box.off", m.descriptor, m.skeleton, 8, 12);
+        const std::unique_ptr<LibraryStore> reader = open_library_store(location);
+        (void)reader->list();  // a reader while the other process writes
+      }
+      return 0;
+    };
+    std::vector<pid_t> children;
+    for (int me = 0; me < 2; ++me) {
+      const pid_t pid = fork();
+      REQUIRE(pid >= 0);
+      if (pid == 0) {
+        barrier.keep_ends_of(me);
+        int code = 1;
+        try {
+          code = add_many(me, me == 0 ? "a" : "b", me == 0 ? "b" : "a");
+        } catch (...) {
+          code = 1;
+        }
+        _exit(code);
+      }
+      children.push_back(pid);
+    }
+    barrier.keep_ends_of(-1);
+    for (const pid_t pid : children) {
+      int status = 0;
+      REQUIRE(waitpid(pid, &status, 0) == pid);
+      CHECK(WIFEXITED(status));
+      CHECK(WEXITSTATUS(status) == 0);
+    }
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);
+    CHECK(store->list().size() == 2 * kEach);
+    CHECK(store->load_entries().size() == 2 * kEach);
+    CHECK(store->find("a49").has_value());
+    CHECK(store->find("b49").has_value());
+  }
+}
+
+TEST_CASE("a model's picture is kept with it and goes with it") {
+  test::ScratchDir dir;
+  MeshWarnings warnings;
+  const RawMesh mesh = read_raw_mesh(test::test_mesh("eight.off"), warnings);
+  Skeleton skeleton;
+  skeleton.joints = {{"root", -1, {0.5, 0.5, 0.5}, 0.1}, {"tip", 0, {0.9, 0.5, 0.5}, 0.1}};
+  const ShapeDescriptor descriptor = compute_shape_descriptor(mesh);
+  const Image picture = render_thumbnail(mesh, UpAxis::kY);
+  CHECK(picture.width == 96);
+  // The model is drawn: many pixels differ from the background's first row.
+  int model_pixels = 0;
+  for (std::size_t i = 0; i < picture.rgba.size(); i += 4) model_pixels += picture.rgba[i] > 100;
+  CHECK(model_pixels > 500);
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);
+    const std::int64_t id = store->add("eight", "eight.off", descriptor, skeleton, 315, 634);
+    CHECK_FALSE(store->thumbnail(id).has_value());
+    store->set_thumbnail(id, encode_png(picture));
+    store->set_thumbnail(id, encode_png(picture));  // again: replaced, not doubled
+    const auto png = store->thumbnail(id);
+    REQUIRE(png.has_value());
+    const auto back = decode_image(png->data(), png->size());
+    REQUIRE(back.has_value());
+    CHECK(back->rgba == picture.rgba);
+    // Added with its picture in one go.
+    LibraryModel with_picture;
+    with_picture.name = "eight again";
+    with_picture.descriptor = descriptor;
+    with_picture.unit_skeleton = skeleton;
+    with_picture.thumbnail = *png;
+    const std::int64_t second = store->add(with_picture);
+    CHECK(store->thumbnail(second) == png);
+    CHECK(store->remove(id));
+    CHECK_FALSE(store->thumbnail(id).has_value());
+    CHECK(store->thumbnail(second).has_value());
+  }
+}
+
+TEST_CASE("a damaged stored model is reported naming the library and the model") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);
+    const std::int64_t id = store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
+    run_sql(kind, location, "UPDATE models SET descriptor = x'00010203'",
+            "UPDATE animate3d.models SET descriptor = '\\x00010203'");
+    const std::string where = "model #" + std::to_string(id) + " 'box'";
+    CHECK_THROWS_WITH_AS(store->load_entries(), doctest::Contains(where.c_str()),
+                         LibraryStoreError);
+    CHECK_THROWS_AS(store->load_entries({id}), LibraryStoreError);
+    run_sql(kind, location, "UPDATE models SET skeleton = 'not a skeleton'",
+            "UPDATE animate3d.models SET skeleton = 'not a skeleton'");
+    CHECK_THROWS_AS(store->load_entries(), LibraryStoreError);
+  }
+}
+
+TEST_CASE("a library from before pictures is upgraded in place; a newer one is refused") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    { open_library_store(location)->add("box", "box.off", m.descriptor, m.skeleton, 8, 12); }
+    run_sql(kind, location, "DROP TABLE thumbnails; UPDATE schema_version SET version = 1;",
+            "DROP TABLE animate3d.thumbnails; UPDATE animate3d.schema_version SET version = 1;");
+    {
+      const std::unique_ptr<LibraryStore> store = open_library_store(location);  // upgraded
+      REQUIRE(store->list().size() == 1);
+      CHECK_FALSE(store->thumbnail(store->list()[0].id).has_value());
+      store->set_thumbnail(store->list()[0].id, {1, 2, 3});
+      CHECK(store->load_entries().size() == 1);
+    }
+    run_sql(kind, location, "UPDATE schema_version SET version = 99;",
+            "UPDATE animate3d.schema_version SET version = 99;");
+    CHECK_THROWS_WITH_AS(open_library_store(location), doctest::Contains("version 99 is newer"),
+                         LibraryStoreError);
+  }
+}
+
+TEST_CASE("a copy SQLite -> PostgreSQL -> SQLite keeps every model and gives the same matches") {
+  test::ScratchDir dir;
+  // Real meshes (CGAL's) and a made-up box, each with a small skeleton of its own.
+  std::vector<RawMesh> meshes;
+  for (const char* name : {"eight.off", "knot.off", "femur.off", "hand.off", "cow.off"}) {
+    MeshWarnings warnings;
+    meshes.push_back(read_raw_mesh(test::test_mesh(name), warnings));
+  }
+  meshes.push_back(test::make_box(glm::vec3(0.0f), glm::vec3(2.0f, 1.0f, 0.5f)));
+  const std::vector<std::string> names{"eight", "knot", "femur", "hand", "cow", "box"};
+  const std::string first = (dir / "first.sqlite").string();
+  const std::string middle = test::postgres_server().create_database();
+  const std::string last = (dir / "last.sqlite").string();
+  {
+    const std::unique_ptr<LibraryStore> store = open_library_store(first);
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+      LibraryModel model;
+      model.name = names[i];
+      model.source = names[i] + ".off";
+      model.descriptor = compute_shape_descriptor(meshes[i]);
+      model.unit_skeleton.joints = {{"root", -1, {0.5, 0.5, 0.5}, 0.1},
+                                    {"tip", 0, {0.5, 0.9, 0.5 + 0.05 * double(i)}, 0.05}};
+      model.vertices = int(meshes[i].positions.size());
+      model.triangles = int(meshes[i].triangles.size());
+      model.thumbnail = encode_png(render_thumbnail(meshes[i], UpAxis::kY));
+      store->add(model);
+    }
+  }
+  {
+    const auto from = open_library_store(first);
+    const auto to = open_library_store(middle);
+    CHECK(copy_library(*from, *to) == meshes.size());
+  }
+  {
+    const auto from = open_library_store(middle);
+    const auto to = open_library_store(last);
+    CHECK(copy_library(*from, *to) == meshes.size());
+  }
+  const auto a = open_library_store(first);
+  const auto b = open_library_store(middle);
+  const auto c = open_library_store(last);
+  const auto records_a = a->list();
+  const auto records_c = c->list();
+  REQUIRE(records_a.size() == records_c.size());
+  for (std::size_t i = 0; i < records_a.size(); ++i) {
+    CHECK(records_c[i].name == records_a[i].name);
+    CHECK(records_c[i].source == records_a[i].source);
+    CHECK(records_c[i].added == records_a[i].added);
+    CHECK(records_c[i].vertices == records_a[i].vertices);
+    CHECK(c->thumbnail(records_c[i].id) == a->thumbnail(records_a[i].id));
+  }
+  const auto entries_a = a->load_entries();
+  const auto entries_b = b->load_entries();
+  const auto entries_c = c->load_entries();
+  // Each mesh, and one turned and moved, as the query.
+  std::vector<RawMesh> queries = meshes;
+  RawMesh turned = meshes[3];
+  for (glm::vec3& p : turned.positions) p = glm::vec3(-p.y + 3.0f, p.x, p.z * 1.01f);
+  queries.push_back(turned);
+  for (const RawMesh& query : queries) {
+    const ShapeDescriptor descriptor = compute_shape_descriptor(query);
+    const LibraryPlan pa = plan_from_library(descriptor, entries_a, LibraryParams{}, &query);
+    const LibraryPlan pb = plan_from_library(descriptor, entries_b, LibraryParams{}, &query);
+    const LibraryPlan pc = plan_from_library(descriptor, entries_c, LibraryParams{}, &query);
+    CHECK(pa.action == pb.action);
+    CHECK(pa.action == pc.action);
+    REQUIRE(pa.ranked.size() == pb.ranked.size());
+    REQUIRE(pa.ranked.size() == pc.ranked.size());
+    for (std::size_t r = 0; r < pa.ranked.size(); ++r) {
+      CHECK(entries_b[pb.ranked[r].entry].name == entries_a[pa.ranked[r].entry].name);
+      CHECK(entries_c[pc.ranked[r].entry].name == entries_a[pa.ranked[r].entry].name);
+      CHECK(pb.ranked[r].similarity == pa.ranked[r].similarity);
+      CHECK(pc.ranked[r].similarity == pa.ranked[r].similarity);
+    }
+  }
+  // The mesh itself matches itself first, at 1.
+  const LibraryPlan self = plan_from_library(compute_shape_descriptor(meshes[2]), entries_c,
+                                             LibraryParams{}, &meshes[2]);
+  CHECK(entries_c[self.ranked[0].entry].name == "femur");
+  CHECK(self.ranked[0].similarity == doctest::Approx(1.0).epsilon(1e-9));
+}
+
+TEST_CASE("a copy into a library holding one of the names copies nothing") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  for (const auto& [kind, location] : fresh_libraries(dir)) {
+    CAPTURE(kind);
+    const auto from = open_library_store((dir / ("from-" + kind + ".sqlite")).string());
+    from->add_models({model_named("one", m), model_named("two", m), model_named("three", m)});
+    const auto to = open_library_store(location);
+    to->add("two", "mine.off", m.descriptor, m.skeleton, 8, 12);
+    CHECK_THROWS_WITH_AS(copy_library(*from, *to),
+                         doctest::Contains("already holds 1 model named as in"), LibraryStoreError);
+    REQUIRE(to->list().size() == 1);
+    CHECK(to->list()[0].source == "mine.off");
+    to->remove(to->list()[0].id);
+    CHECK(copy_library(*from, *to) == 3);  // into a non-empty library it adds
+    to->add("four", "four.off", m.descriptor, m.skeleton, 8, 12);
+    CHECK(to->list().size() == 4);
+  }
+}
+
+TEST_CASE("open_library_store: a postgresql URL opens the server, anything else a file") {
+  test::ScratchDir dir;
+  const std::string url = test::postgres_server().create_database();
+  const auto server = open_library_store(url);
+  CHECK(dynamic_cast<PostgresLibraryStore*>(server.get()) != nullptr);
+  CHECK(server->location() == url);
+  const auto file = open_library_store((dir / "plain.sqlite").string());
+  CHECK(dynamic_cast<SkeletonLibraryStore*>(file.get()) != nullptr);
+  CHECK(std::filesystem::exists(dir / "plain.sqlite"));
+  CHECK(is_postgresql_location("postgres://host/db"));
+  CHECK_FALSE(is_postgresql_location("postgresql.sqlite"));
+  CHECK(library_location_for_display("postgresql://ann:secret@farm:5433/lib") ==
+        "postgresql://ann:***@farm:5433/lib");
+  CHECK(library_location_for_display("postgresql://ann@farm/lib") == "postgresql://ann@farm/lib");
+  CHECK(library_location_for_display("postgresql:///lib?host=/run/pg") ==
+        "postgresql:///lib?host=/run/pg");
+}
+
+TEST_CASE("a server that is not there, or a database that is not a library, is refused") {
+  test::ScratchDir dir;
+  // No server listens in an empty folder.
+  CHECK_THROWS_WITH_AS(
+      open_library_store("postgresql:///lib?host=" + dir.path().string() + "&user=postgres"),
+      doctest::Contains("cannot connect to the library"), LibraryStoreError);
+  const std::string missing = test::postgres_server().url("no_such_database");
+  CHECK_THROWS_WITH_AS(open_library_store(missing), doctest::Contains("no_such_database"),
+                       LibraryStoreError);
+  // A schema animate3d of somebody else's is left alone.
+  const std::string url = test::postgres_server().create_database();
+  run_sql("PostgreSQL", url, "", "CREATE SCHEMA animate3d; CREATE TABLE animate3d.models (x int);");
+  CHECK_THROWS_WITH_AS(open_library_store(url),
+                       doctest::Contains("not an Animate3D skeleton library"), LibraryStoreError);
+  {
+    pqxx::connection connection(url);
+    pqxx::read_transaction work(connection);
+    CHECK(work.exec("SELECT tablename FROM pg_tables WHERE schemaname = 'animate3d'").size() == 1);
+  }
+  // Other tables beside the library's own schema are fine.
+  const std::string shared = test::postgres_server().create_database();
+  run_sql("PostgreSQL", shared, "", "CREATE TABLE public.models (x int);");
+  CHECK(open_library_store(shared)->list().empty());
+}
+
+TEST_CASE("a file that is not a library is refused in words, and left as it was") {
+  test::ScratchDir dir;
+  test::write_text(dir / "notes.sqlite", "these are my notes, not a database\n");
+  CHECK_THROWS_WITH_AS(SkeletonLibraryStore(dir / "notes.sqlite"),
+                       doctest::Contains("not an SQLite database"), LibraryStoreError);
+  CHECK(std::filesystem::file_size(dir / "notes.sqlite") == 35);
+
+  // A valid library whose header is then damaged.
+  { SkeletonLibraryStore(dir / "damaged.sqlite"); }
+  {
+    std::fstream f(dir / "damaged.sqlite", std::ios::in | std::ios::out | std::ios::binary);
+    f.write("garbage garbage!", 16);
+  }
+  CHECK_THROWS_AS(SkeletonLibraryStore(dir / "damaged.sqlite"), LibraryStoreError);
+
+  CHECK_THROWS_WITH_AS(SkeletonLibraryStore(dir / "no" / "such" / "dir.sqlite"),
+                       doctest::Contains("cannot open the library"), LibraryStoreError);
+  CHECK_THROWS_AS(SkeletonLibraryStore(""), LibraryStoreError);
+}
+
+TEST_CASE("the data directory follows XDG_DATA_HOME") {
+  const char* before = std::getenv("XDG_DATA_HOME");
+  const std::string saved = before ? before : "";
+  setenv("XDG_DATA_HOME", "/tmp/xdg-test", 1);
+  CHECK(default_library_path() == std::filesystem::path("/tmp/xdg-test/animate3d/library.sqlite"));
+  if (before)
+    setenv("XDG_DATA_HOME", saved.c_str(), 1);
+  else
+    unsetenv("XDG_DATA_HOME");
+}
+
+}  // namespace a3d
