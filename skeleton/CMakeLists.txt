@@ -22,6 +22,7 @@ add_library(a3d_skeleton
   skin_weights.cpp
   weights_io.cpp
   shape_descriptor.cpp
+  descriptor_bound.cpp
   skeleton_library.cpp
 )
 target_link_libraries(a3d_skeleton PUBLIC a3d_engine PRIVATE Threads::Threads a3d_warnings)

@@ -89,11 +89,15 @@ double shared_fraction(const std::vector<DescriptorLevel>& a,
   return weights == 0.0 ? 0.0 : 1.0 - weighted / weights;
 }
 
-double proportion_cosine(const glm::dvec3& a, const glm::dvec3& b) {
+}  // namespace
+
+double box_proportion(const glm::dvec3& a, const glm::dvec3& b) {
   return std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), 0.0, 1.0);
 }
 
-}  // namespace
+DescriptorLevel flip_descriptor_level(const DescriptorLevel& level, int flip) {
+  return flipped_level(level, kFlips[std::size_t(flip)]);
+}
 
 glm::dvec3 ShapeDescriptor::to_unit(const glm::dvec3& world) const {
   return (frame.to_local(world) - box_min) / box_size;
@@ -174,7 +178,7 @@ DescriptorMatcher::DescriptorMatcher(const ShapeDescriptor& query) : box_size_(q
 DescriptorMatch DescriptorMatcher::match(const ShapeDescriptor& stored) const {
   DescriptorMatch best;
   best.similarity = -1.0;
-  const double proportion = proportion_cosine(box_size_, stored.box_size);
+  const double proportion = box_proportion(box_size_, stored.box_size);
   for (int f = 0; f < kFrameFlipCount; ++f) {
     const double s = shared_fraction(flipped_[std::size_t(f)], stored.levels) * proportion;
     if (s > best.similarity) best = {s, f};

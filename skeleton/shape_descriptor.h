@@ -60,6 +60,12 @@ constexpr int kFrameFlipCount = 4;
 // Flips unit-box coordinates (u -> 1 - u on the flipped axes); its own inverse.
 glm::dvec3 flip_unit(const glm::dvec3& unit, int flip);
 
+// A level's bits under flip_unit's flip.
+DescriptorLevel flip_descriptor_level(const DescriptorLevel& level, int flip);
+
+// P, the cosine between two boxes' diagonals.
+double box_proportion(const glm::dvec3& a, const glm::dvec3& b);
+
 // Throws std::invalid_argument for a mesh with no usable triangle.
 ShapeDescriptor compute_shape_descriptor(const RawMesh& mesh);
 

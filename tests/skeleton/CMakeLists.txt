@@ -36,3 +36,6 @@ a3d_add_unit_test(skeleton_body_plans_test SOURCES body_plans_test.cpp LIBS a3d_
 a3d_add_unit_test(skeleton_rig_template_test SOURCES rig_template_test.cpp LIBS a3d_skeleton)
 # Fingers: hands refined on a finer grid, finger chains grafted and labelled.
 a3d_add_unit_test(skeleton_fingers_test SOURCES fingers_test.cpp LIBS a3d_skeleton)
+# The descriptor summary's bytes and its bound on the similarity, on real meshes and random
+# perturbations.
+a3d_add_unit_test(skeleton_descriptor_bound_test SOURCES descriptor_bound_test.cpp LIBS a3d_skeleton)

@@ -1,0 +1,319 @@
+#include "skeleton/descriptor_bound.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace a3d {
+namespace {
+
+constexpr char kMagic[4] = {'A', '3', 'D', 'S'};
+
+int cells_at(std::size_t level) {  // level 0 is the descriptor's level 1
+  return 2 << level;
+}
+
+std::size_t cell_count(std::size_t level) {
+  const std::size_t n = std::size_t(cells_at(level));
+  return n * n * n;
+}
+
+std::size_t words_at(std::size_t level) {
+  return (cell_count(level) + 63) / 64;
+}
+
+std::uint32_t popcount(const std::vector<std::uint64_t>& bits) {
+  std::uint32_t n = 0;
+  for (std::uint64_t w : bits) n += std::uint32_t(std::popcount(w));
+  return n;
+}
+
+bool get_bit(const std::vector<std::uint64_t>& bits, std::size_t i) {
+  return (bits[i >> 6] >> (i & 63)) & 1;
+}
+
+// Level `fine` as counts under each cell of level `coarse`, split into bit planes.
+std::vector<std::vector<std::uint64_t>> count_planes(const std::vector<std::uint64_t>& fine_bits,
+                                                     std::size_t fine, std::size_t coarse) {
+  const int n = cells_at(fine), shift = int(fine - coarse), m = cells_at(coarse);
+  std::vector<std::uint32_t> counts(cell_count(coarse), 0);
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        if (get_bit(fine_bits, (std::size_t(z) * n + y) * n + x))
+          ++counts[(std::size_t(z >> shift) * m + (y >> shift)) * m + (x >> shift)];
+  // A coarse cell holds 8^shift fine ones.
+  const int planes = std::bit_width(std::uint32_t(1) << (3 * shift));
+  std::vector<std::vector<std::uint64_t>> out(std::size_t(planes),
+                                              std::vector<std::uint64_t>(words_at(coarse), 0));
+  for (std::size_t c = 0; c < counts.size(); ++c)
+    for (int k = 0; k < planes; ++k)
+      if ((counts[c] >> k) & 1) out[std::size_t(k)][c >> 6] |= std::uint64_t(1) << (c & 63);
+  return out;
+}
+
+// The sum of the counts of the cells set in `mask` (complemented where `outside`).
+std::uint64_t masked_sum(const std::vector<std::vector<std::uint64_t>>& planes,
+                         const std::vector<std::uint64_t>& mask, bool outside) {
+  std::uint64_t sum = 0;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    std::uint64_t n = 0;
+    for (std::size_t w = 0; w < mask.size(); ++w)
+      n += std::uint64_t(std::popcount(planes[k][w] & (outside ? ~mask[w] : mask[w])));
+    sum += n << k;
+  }
+  return sum;
+}
+
+std::uint64_t count_and_not(const std::vector<std::uint64_t>& a,
+                            const std::vector<std::uint64_t>& b) {
+  std::uint64_t n = 0;
+  for (std::size_t w = 0; w < a.size(); ++w) n += std::uint64_t(std::popcount(a[w] & ~b[w]));
+  return n;
+}
+
+// max(0, a - b) without wrapping.
+std::uint64_t less(std::uint64_t a, std::uint64_t b) {
+  return a > b ? a - b : 0;
+}
+
+std::uint32_t fnv1a(const std::uint8_t* data, std::size_t size) {
+  std::uint32_t hash = 2166136261u;
+  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ data[i]) * 16777619u;
+  return hash;
+}
+
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
+}
+
+void put_u64(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
+}
+
+std::uint64_t get(const std::vector<std::uint8_t>& bytes, std::size_t& at, int size) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < size; ++i) v |= std::uint64_t(bytes[at + std::size_t(i)]) << (8 * i);
+  at += std::size_t(size);
+  return v;
+}
+
+std::size_t encoded_size() {
+  std::size_t words = 0;
+  for (std::size_t l = 0; l < std::size_t(kSummaryBitLevels); ++l) words += 2 * words_at(l);
+  return 4 + 3 * 4 + 3 * 8 + std::size_t(kDescriptorDepth) * 2 * 4 + words * 8 + 4;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  throw DescriptorSummaryError("the descriptor summary " + what);
+}
+
+// What every descriptor's levels satisfy, checked on a decoded summary.
+void check_summary(const DescriptorSummary& s) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(s.box_size[i]) || !(s.box_size[i] > 0.0))
+      fail("has a box side that is not a positive number");
+  for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
+    const std::string at = " at level " + std::to_string(l + 1);
+    if (s.reach_count[l] > cell_count(l)) fail("counts more cells than there are" + at);
+    if (s.core_count[l] > s.reach_count[l]) fail("counts more core cells than reach cells" + at);
+    if (l > 0 && (s.core_count[l] < s.core_count[l - 1] ||
+                  s.core_count[l] > 8 * std::uint64_t(s.core_count[l - 1]) ||
+                  s.reach_count[l] < s.reach_count[l - 1] ||
+                  s.reach_count[l] > 8 * std::uint64_t(s.reach_count[l - 1])))
+      fail("has counts that do not follow from the level above" + at);
+  }
+  for (std::size_t l = 0; l < s.coarse.size(); ++l) {
+    const std::string at = " at level " + std::to_string(l + 1);
+    const DescriptorLevel& level = s.coarse[l];
+    const std::size_t used = cell_count(l) % 64;
+    if (used && ((level.core.back() | level.reach.back()) >> used) != 0)
+      fail("has bits beyond the last cell" + at);
+    if (count_and_not(level.core, level.reach) != 0) fail("has core cells outside its reach" + at);
+    if (popcount(level.core) != s.core_count[l] || popcount(level.reach) != s.reach_count[l])
+      fail("has bits that disagree with its counts" + at);
+    if (l == 0) continue;
+    // Each coarse cell is set exactly where one of its eight children is.
+    const DescriptorLevel& parent = s.coarse[l - 1];
+    std::vector<std::uint64_t> core(parent.core.size(), 0), reach(parent.reach.size(), 0);
+    const int n = cells_at(l), m = cells_at(l - 1);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const std::size_t i = (std::size_t(z) * n + y) * n + x;
+          const std::size_t j = (std::size_t(z / 2) * m + y / 2) * m + x / 2;
+          if (get_bit(level.core, i)) core[j >> 6] |= std::uint64_t(1) << (j & 63);
+          if (get_bit(level.reach, i)) reach[j >> 6] |= std::uint64_t(1) << (j & 63);
+        }
+    if (core != parent.core || reach != parent.reach)
+      fail("has bits that do not OR up to the level above" + at);
+  }
+}
+
+}  // namespace
+
+bool operator==(const DescriptorSummary& a, const DescriptorSummary& b) {
+  if (a.box_size != b.box_size || a.core_count != b.core_count || a.reach_count != b.reach_count ||
+      a.coarse.size() != b.coarse.size())
+    return false;
+  for (std::size_t l = 0; l < a.coarse.size(); ++l)
+    if (a.coarse[l].cells != b.coarse[l].cells || a.coarse[l].core != b.coarse[l].core ||
+        a.coarse[l].reach != b.coarse[l].reach)
+      return false;
+  return true;
+}
+
+DescriptorSummary summarize_descriptor(const ShapeDescriptor& d) {
+  if (d.levels.size() != std::size_t(kDescriptorDepth))
+    throw std::invalid_argument("the shape descriptor has " + std::to_string(d.levels.size()) +
+                                " levels, not " + std::to_string(kDescriptorDepth));
+  DescriptorSummary s;
+  s.box_size = d.box_size;
+  for (std::size_t l = 0; l < d.levels.size(); ++l) {
+    const DescriptorLevel& level = d.levels[l];
+    if (level.cells != cells_at(l) || level.core.size() != words_at(l) ||
+        level.reach.size() != words_at(l))
+      throw std::invalid_argument("the shape descriptor's level " + std::to_string(l + 1) +
+                                  " has the wrong size");
+    s.core_count[l] = popcount(level.core);
+    s.reach_count[l] = popcount(level.reach);
+    if (l < std::size_t(kSummaryBitLevels)) s.coarse.push_back(level);
+  }
+  return s;
+}
+
+std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) {
+  if (s.coarse.size() != std::size_t(kSummaryBitLevels))
+    throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
+                                " coarse levels, not " + std::to_string(kSummaryBitLevels));
+  std::vector<std::uint8_t> out(std::begin(kMagic), std::end(kMagic));
+  out.reserve(encoded_size());
+  put_u32(out, kDescriptorSummaryVersion);
+  put_u32(out, kDescriptorDepth);
+  put_u32(out, kSummaryBitLevels);
+  for (int i = 0; i < 3; ++i) put_u64(out, std::bit_cast<std::uint64_t>(s.box_size[i]));
+  for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
+    put_u32(out, s.core_count[l]);
+    put_u32(out, s.reach_count[l]);
+  }
+  for (std::size_t l = 0; l < s.coarse.size(); ++l) {
+    if (s.coarse[l].core.size() != words_at(l) || s.coarse[l].reach.size() != words_at(l))
+      throw std::invalid_argument("the descriptor summary's level " + std::to_string(l + 1) +
+                                  " has the wrong size");
+    for (std::uint64_t w : s.coarse[l].core) put_u64(out, w);
+    for (std::uint64_t w : s.coarse[l].reach) put_u64(out, w);
+  }
+  put_u32(out, fnv1a(out.data(), out.size()));
+  return out;
+}
+
+DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() < 4 || std::memcmp(bytes.data(), kMagic, 4) != 0)
+    throw DescriptorSummaryError("not an Animate3D descriptor summary");
+  if (bytes.size() < 16) fail("is cut short");
+  std::size_t at = 4;
+  const std::uint64_t version = get(bytes, at, 4);
+  if (version != std::uint64_t(kDescriptorSummaryVersion))
+    fail("has version " + std::to_string(version) + " (this build reads version " +
+         std::to_string(kDescriptorSummaryVersion) + ")");
+  const std::uint64_t depth = get(bytes, at, 4), bit_levels = get(bytes, at, 4);
+  if (depth != std::uint64_t(kDescriptorDepth))
+    fail("is of an octree " + std::to_string(depth) + " levels deep, not " +
+         std::to_string(kDescriptorDepth));
+  if (bit_levels != std::uint64_t(kSummaryBitLevels))
+    fail("keeps " + std::to_string(bit_levels) + " coarse levels, not " +
+         std::to_string(kSummaryBitLevels));
+  if (bytes.size() < encoded_size()) fail("is cut short");
+  if (bytes.size() > encoded_size()) fail("has trailing bytes");
+  std::size_t checked = bytes.size() - 4;
+  if (get(bytes, checked, 4) != fnv1a(bytes.data(), bytes.size() - 4))
+    fail("is damaged: its checksum does not match");
+
+  DescriptorSummary s;
+  for (int i = 0; i < 3; ++i) s.box_size[i] = std::bit_cast<double>(get(bytes, at, 8));
+  for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
+    s.core_count[l] = std::uint32_t(get(bytes, at, 4));
+    s.reach_count[l] = std::uint32_t(get(bytes, at, 4));
+  }
+  for (std::size_t l = 0; l < std::size_t(kSummaryBitLevels); ++l) {
+    DescriptorLevel level;
+    level.cells = cells_at(l);
+    for (std::size_t w = 0; w < words_at(l); ++w) level.core.push_back(get(bytes, at, 8));
+    for (std::size_t w = 0; w < words_at(l); ++w) level.reach.push_back(get(bytes, at, 8));
+    s.coarse.push_back(std::move(level));
+  }
+  check_summary(s);
+  return s;
+}
+
+DescriptorBound::DescriptorBound(const ShapeDescriptor& query) : box_size_(query.box_size) {
+  const DescriptorSummary checked = summarize_descriptor(query);  // throws on a malformed one
+  const std::size_t bits = std::size_t(kSummaryBitLevels), last = bits - 1;
+  for (int f = 0; f < kFrameFlipCount; ++f) {
+    Flipped& out = flipped_[std::size_t(f)];
+    for (std::size_t l = 0; l < query.levels.size(); ++l) {
+      const DescriptorLevel level = flip_descriptor_level(query.levels[l], f);
+      if (l < bits) {
+        out.coarse.push_back(level);
+        continue;
+      }
+      out.core_planes.push_back(count_planes(level.core, l, last));
+      out.reach_planes.push_back(count_planes(level.reach, l, last));
+      out.core_count.push_back(checked.core_count[l]);
+      out.reach_count.push_back(checked.reach_count[l]);
+    }
+  }
+}
+
+double DescriptorBound::upper_bound(const DescriptorSummary& s) const {
+  const std::size_t bits = std::size_t(kSummaryBitLevels), last = bits - 1;
+  if (s.coarse.size() != bits)
+    throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
+                                " coarse levels, not " + std::to_string(kSummaryBitLevels));
+  const double proportion = box_proportion(box_size_, s.box_size);
+  double best = 0.0;
+  for (const Flipped& q : flipped_) {
+    double weighted = 0.0, weights = 0.0;
+    for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
+      std::uint64_t missed = 0, total = 0;
+      if (l < bits) {
+        const DescriptorLevel& a = q.coarse[l];
+        const DescriptorLevel& b = s.coarse[l];
+        missed = count_and_not(a.core, b.reach) + count_and_not(b.core, a.reach);
+        total = std::uint64_t(popcount(a.core)) + popcount(b.core);
+      } else {
+        const std::size_t k = l - bits;
+        const DescriptorLevel& a = q.coarse[last];
+        const DescriptorLevel& b = s.coarse[last];
+        // The query's core: all missed under cells the model does not reach; under the others
+        // the model's reach_count[l] fine cells cover at most what is left after one each in
+        // the cells where the query has no core.
+        const std::uint64_t outside = masked_sum(q.core_planes[k], b.reach, true);
+        const std::uint64_t inside = q.core_count[k] - outside;
+        const std::uint64_t wasted = count_and_not(b.reach, a.core);
+        missed = outside + less(inside, less(s.reach_count[l], wasted));
+        // The model's core: at least one cell under each of its coarse core cells, all missed
+        // where the query has no reach there; and what the query's reach under the others
+        // cannot hold.
+        const std::uint64_t alone = count_and_not(b.core, a.reach);
+        const std::uint64_t room = masked_sum(q.reach_planes[k], b.core, false);
+        missed += alone + less(less(s.core_count[l], alone), room);
+        total = std::uint64_t(q.core_count[k]) + s.core_count[l];
+      }
+      const double weight = double(std::size_t(1) << l);
+      weights += weight;
+      weighted += weight * (total == 0 ? 0.0 : double(missed) / double(total));
+    }
+    const double shared = 1.0 - weighted / weights + kBoundRoundingMargin;
+    best = std::max(best, shared * proportion);
+  }
+  return best;
+}
+
+double descriptor_similarity_bound(const ShapeDescriptor& query, const DescriptorSummary& summary) {
+  return DescriptorBound(query).upper_bound(summary);
+}
+
+}  // namespace a3d

@@ -1,0 +1,95 @@
+// A few hundred bytes per stored model that bound how similar it can be to a query, so a
+// library of thousands ranks without reading every 9.4 kB descriptor (dissertation section 7's
+// similarity, shape_descriptor.h).
+//
+// A DescriptorSummary keeps, of a ShapeDescriptor: the box's size (the proportion term P is
+// then exact), the coarse levels 1 to kSummaryBitLevels whole (2, 4 and 8 cells a side), and
+// the popcount of `core` and `reach` at every level. encode_descriptor_summary writes it in
+// 244 bytes.
+//
+// DescriptorBound gives, from a summary alone, a number never below descriptor_similarity
+// between the query and the model the summary came from. S = (1 - D) P, best over the four
+// flips; per flip:
+//   - P is computed as the similarity computes it;
+//   - the coarse levels' share of missed core cells is computed exactly from their bits;
+//   - on a finer level l, the total (both models' core popcounts) is exact and the missed
+//     count has a lower bound from what the coarse cells allow. Every fine cell lies in one
+//     coarse cell, and a coarse cell is set where one of its fine cells is (the levels are
+//     OR-ed up). So the query's core cells under a coarse cell the model does not reach are all
+//     missed; under the cells the model reaches, the model has |reach_l| fine reach cells to
+//     cover them with, at least one spent in each such coarse cell, the ones under cells the
+//     query has no core in wasted. Likewise the model's core cells: at least one under each of
+//     its coarse core cells, each missed where the query's reach has no cell there, and what
+//     the query's fine reach under the model's coarse core cells cannot hold is missed too.
+//     Each count is the least that the summary allows on its own.
+// A lower bound on each level's missed share is a lower bound on D, so an upper bound on S.
+// The query's fine counts per coarse cell are kept as bit planes, so one summary costs a few
+// hundred popcounts per flip.
+#pragma once
+
+#include "engine/error.h"
+#include "skeleton/shape_descriptor.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace a3d {
+
+// Levels 1 to 3 (8, 64 and 512 cells) are kept whole; finer ones by their popcounts.
+constexpr int kSummaryBitLevels = 3;
+constexpr int kDescriptorSummaryVersion = 1;
+// What the bound adds for rounding: the similarity and the bound sum the same shares in
+// another order.
+constexpr double kBoundRoundingMargin = 1e-12;
+
+struct DescriptorSummary {
+  glm::dvec3 box_size{1.0};
+  std::array<std::uint32_t, kDescriptorDepth> core_count{};   // per level, coarsest first
+  std::array<std::uint32_t, kDescriptorDepth> reach_count{};  // core_count <= reach_count
+  std::vector<DescriptorLevel> coarse;  // the descriptor's levels 1 to kSummaryBitLevels
+};
+
+bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
+
+// Throws std::invalid_argument for a descriptor without kDescriptorDepth levels of the right
+// size.
+DescriptorSummary summarize_descriptor(const ShapeDescriptor& descriptor);
+
+class DescriptorSummaryError : public Error {
+ public:
+  explicit DescriptorSummaryError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
+};
+
+// Little-endian: "A3DS", version, octree depth, bit levels, the box, the popcounts, the coarse
+// levels' words, and an FNV-1a checksum of all before it. decode throws
+// DescriptorSummaryError naming what is wrong (not a summary, another version or depth, cut
+// short, trailing bytes, a damaged checksum, counts or bits that no descriptor can have).
+std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& summary);
+DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& bytes);
+
+// The bound against many summaries: the query's flips and counts are made once.
+class DescriptorBound {
+ public:
+  explicit DescriptorBound(const ShapeDescriptor& query);
+  // Never below descriptor_similarity(query, d).similarity for the descriptor d that
+  // `summary` summarizes; 1 + kBoundRoundingMargin at most.
+  double upper_bound(const DescriptorSummary& summary) const;
+
+ private:
+  struct Flipped {
+    std::vector<DescriptorLevel> coarse;  // the query's levels 1 to kSummaryBitLevels
+    // Per finer level: the query's core and reach counts under each coarse cell of level
+    // kSummaryBitLevels, as bit planes (plane k holds bit k of every cell's count).
+    std::vector<std::vector<std::vector<std::uint64_t>>> core_planes, reach_planes;
+    std::vector<std::uint32_t> core_count, reach_count;  // per finer level
+  };
+  std::array<Flipped, kFrameFlipCount> flipped_;
+  glm::dvec3 box_size_{1.0};
+};
+
+// One query against one summary.
+double descriptor_similarity_bound(const ShapeDescriptor& query, const DescriptorSummary& summary);
+
+}  // namespace a3d
