@@ -58,6 +58,28 @@ std::optional<LibraryRecord> LibraryStore::find(const std::string& id_or_name) c
   return record_with_id(id);
 }
 
+std::vector<std::uint8_t> summary_bytes(const ShapeDescriptor& descriptor) {
+  return encode_descriptor_summary(summarize_descriptor(descriptor));
+}
+
+std::vector<std::uint8_t> summary_bytes_from_stored_descriptor(
+    const std::vector<std::uint8_t>& descriptor, const std::string& where) {
+  try {
+    return summary_bytes(decode_descriptor(descriptor));
+  } catch (const std::exception& error) {
+    throw LibraryStoreError(where + ": " + error.what());
+  }
+}
+
+DescriptorSummary decode_stored_summary(const std::vector<std::uint8_t>& bytes,
+                                        const std::string& where) {
+  try {
+    return decode_descriptor_summary(bytes);
+  } catch (const std::exception& error) {
+    throw LibraryStoreError(where + ": " + error.what());
+  }
+}
+
 std::unique_ptr<LibraryStore> open_library_store(const std::string& location) {
   if (is_postgresql_location(location)) return std::make_unique<PostgresLibraryStore>(location);
   return std::make_unique<SkeletonLibraryStore>(location);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "engine/error.h"
+#include "skeleton/descriptor_bound.h"
 #include "skeleton/skeleton_library.h"
 
 #include <cstdint>
@@ -23,8 +24,10 @@
 
 namespace a3d {
 
-// 2 added thumbnails; older libraries are upgraded in place when opened.
-constexpr int kLibrarySchemaVersion = 2;
+// 2 added thumbnails, 3 each model's descriptor summary (skeleton/descriptor_bound.h); older
+// libraries are upgraded in place when opened, the summaries computed from the stored
+// descriptors.
+constexpr int kLibrarySchemaVersion = 3;
 
 class LibraryStoreError : public Error {
  public:
@@ -64,6 +67,13 @@ struct LibraryModel {
   std::vector<std::uint8_t> thumbnail;  // PNG; empty: none
 };
 
+// A stored model's id and the summary of its descriptor: what a pruned match reads of every
+// model before it fetches the few whose bound can still reach the top.
+struct LibrarySummary {
+  std::int64_t id = 0;
+  DescriptorSummary summary;
+};
+
 class LibraryStore {
  public:
   virtual ~LibraryStore() = default;
@@ -86,6 +96,8 @@ class LibraryStore {
   virtual std::vector<LibraryEntry> load_entries() const = 0;
   // The entries with these ids, in id order; ids not stored are left out.
   virtual std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const = 0;
+  // Every model's summary, in id order.
+  virtual std::vector<LibrarySummary> summaries() const = 0;
   // By name, else by id written in decimal: a name wins over an id spelled the same.
   std::optional<LibraryRecord> find(const std::string& id_or_name) const;
   virtual bool remove(std::int64_t id) = 0;  // with its thumbnail
@@ -97,6 +109,14 @@ class LibraryStore {
   virtual std::optional<LibraryRecord> record_named(const std::string& name) const = 0;
   virtual std::optional<LibraryRecord> record_with_id(std::int64_t id) const = 0;
 };
+
+// For the stores: the summary column's bytes for a descriptor, and a stored summary decoded
+// (LibraryStoreError naming `where`, the library and model, when damaged).
+std::vector<std::uint8_t> summary_bytes(const ShapeDescriptor& descriptor);
+std::vector<std::uint8_t> summary_bytes_from_stored_descriptor(
+    const std::vector<std::uint8_t>& descriptor, const std::string& where);
+DescriptorSummary decode_stored_summary(const std::vector<std::uint8_t>& bytes,
+                                        const std::string& where);
 
 // A postgresql:// or postgres:// URL (postgresql://[user@][host][:port]/db, or
 // postgresql:///db?host=/socket/dir for a Unix socket) opens PostgreSQL; anything else is

@@ -23,29 +23,63 @@ namespace {
 // once. The key is "a3dl" in ASCII, a constant any Animate3D build agrees on.
 constexpr const char* kSchemaLock = "SELECT pg_advisory_xact_lock(1630741612)";
 
+using Migration = std::function<void(pqxx::work&, const std::string& location)>;
+
+void execute_all(pqxx::work& work, const std::vector<std::string>& statements) {
+  for (const std::string& sql : statements) work.exec(sql);
+}
+
+pqxx::binarystring bytes_of(const std::vector<std::uint8_t>& bytes) {
+  return pqxx::binarystring(bytes.data(), bytes.size());
+}
+
+std::vector<std::uint8_t> bytes_from(const pqxx::field& field) {
+  const pqxx::binarystring bytes(field);
+  return std::vector<std::uint8_t>(bytes.data(), bytes.data() + bytes.size());
+}
+
 // Version by version, so a fresh database goes the same way an old one is upgraded.
-const std::vector<std::vector<std::string>>& migrations() {
-  static const std::vector<std::vector<std::string>> steps = {
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> steps = {
       // to 1
-      {"CREATE SCHEMA IF NOT EXISTS animate3d",
-       "CREATE TABLE animate3d.schema_version (version INTEGER NOT NULL)",
-       "INSERT INTO animate3d.schema_version (version) VALUES (0)",
-       "CREATE TABLE animate3d.models ("
-       " id BIGSERIAL PRIMARY KEY,"
-       " name TEXT NOT NULL UNIQUE,"
-       " source TEXT NOT NULL,"
-       " added TEXT NOT NULL DEFAULT"
-       "  to_char(now() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"'),"
-       " vertices INTEGER NOT NULL,"
-       " triangles INTEGER NOT NULL,"
-       " joints INTEGER NOT NULL,"
-       " structure TEXT NOT NULL,"
-       " descriptor BYTEA NOT NULL,"
-       " skeleton TEXT NOT NULL)"},
+      [](pqxx::work& work, const std::string&) {
+        execute_all(work, {"CREATE SCHEMA IF NOT EXISTS animate3d",
+                           "CREATE TABLE animate3d.schema_version (version INTEGER NOT NULL)",
+                           "INSERT INTO animate3d.schema_version (version) VALUES (0)",
+                           "CREATE TABLE animate3d.models ("
+                           " id BIGSERIAL PRIMARY KEY,"
+                           " name TEXT NOT NULL UNIQUE,"
+                           " source TEXT NOT NULL,"
+                           " added TEXT NOT NULL DEFAULT"
+                           "  to_char(now() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"'),"
+                           " vertices INTEGER NOT NULL,"
+                           " triangles INTEGER NOT NULL,"
+                           " joints INTEGER NOT NULL,"
+                           " structure TEXT NOT NULL,"
+                           " descriptor BYTEA NOT NULL,"
+                           " skeleton TEXT NOT NULL)"});
+      },
       // to 2: pictures
-      {"CREATE TABLE animate3d.thumbnails ("
-       " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id) ON DELETE CASCADE,"
-       " png BYTEA NOT NULL)"},
+      [](pqxx::work& work, const std::string&) {
+        work.exec(
+            "CREATE TABLE animate3d.thumbnails ("
+            " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id) ON DELETE CASCADE,"
+            " png BYTEA NOT NULL)");
+      },
+      // to 3: the descriptor summaries, computed from the stored descriptors
+      [](pqxx::work& work, const std::string& location) {
+        work.exec("ALTER TABLE animate3d.models ADD COLUMN summary BYTEA");
+        for (const pqxx::row& row :
+             work.exec("SELECT id, name, descriptor FROM animate3d.models")) {
+          const std::string where = location + ": model #" + row[0].as<std::string>() + " '" +
+                                    row[1].as<std::string>() + "'";
+          work.exec_params(
+              "UPDATE animate3d.models SET summary = $1 WHERE id = $2",
+              bytes_of(summary_bytes_from_stored_descriptor(bytes_from(row[2]), where)),
+              row[0].as<std::int64_t>());
+        }
+        work.exec("ALTER TABLE animate3d.models ALTER COLUMN summary SET NOT NULL");
+      },
   };
   return steps;
 }
@@ -68,15 +102,6 @@ auto guarded(const std::string& location, Work&& work) -> decltype(work()) {
   } catch (const std::exception& error) {
     throw LibraryStoreError(location + ": " + trimmed(error.what()));
   }
-}
-
-pqxx::binarystring bytes_of(const std::vector<std::uint8_t>& bytes) {
-  return pqxx::binarystring(bytes.data(), bytes.size());
-}
-
-std::vector<std::uint8_t> bytes_from(const pqxx::field& field) {
-  const pqxx::binarystring bytes(field);
-  return std::vector<std::uint8_t>(bytes.data(), bytes.data() + bytes.size());
 }
 
 constexpr const char* kRecordColumns = "id, name, source, added, joints, vertices, triangles";
@@ -163,7 +188,7 @@ PostgresLibraryStore::PostgresLibraryStore(const std::string& url)
       return;
     }
     for (int step = version; step < kLibrarySchemaVersion; ++step)
-      for (const std::string& sql : migrations()[std::size_t(step)]) work.exec(sql);
+      migrations()[std::size_t(step)](work, location_);
     work.exec_params("UPDATE animate3d.schema_version SET version = $1", kLibrarySchemaVersion);
     work.commit();
   });
@@ -187,12 +212,13 @@ std::vector<std::int64_t> PostgresLibraryStore::add_models(
       try {
         const pqxx::row row = work.exec_params1(
             "INSERT INTO animate3d.models (name, source, added, vertices, triangles, joints,"
-            " structure, descriptor, skeleton) VALUES ($1, $2, COALESCE(NULLIF($3, ''),"
+            " structure, descriptor, skeleton, summary) VALUES ($1, $2, COALESCE(NULLIF($3, ''),"
             " to_char(now() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"')),"
-            " $4, $5, $6, $7, $8, $9) RETURNING id",
+            " $4, $5, $6, $7, $8, $9, $10) RETURNING id",
             model.name, model.source, model.added, model.vertices, model.triangles,
             int(model.unit_skeleton.joints.size()), skeleton_structure(model.unit_skeleton),
-            bytes_of(encode_descriptor(model.descriptor)), format_skeleton(model.unit_skeleton));
+            bytes_of(encode_descriptor(model.descriptor)), format_skeleton(model.unit_skeleton),
+            bytes_of(summary_bytes(model.descriptor)));
         ids.push_back(row[0].as<std::int64_t>());
       } catch (const pqxx::unique_violation&) {
         // Another writer took the name between the look and the insert.
@@ -247,6 +273,22 @@ std::vector<LibraryEntry> PostgresLibraryStore::load_entries(
                               " FROM animate3d.models WHERE id = ANY($1::bigint[]) ORDER BY id",
                           array))
       out.push_back(entry_from(row, location_));
+    return out;
+  });
+}
+
+std::vector<LibrarySummary> PostgresLibraryStore::summaries() const {
+  return guarded(location_, [&] {
+    pqxx::read_transaction work(connection_->connection);
+    std::vector<LibrarySummary> out;
+    const pqxx::result rows =
+        work.exec("SELECT id, name, summary FROM animate3d.models ORDER BY id");
+    out.reserve(rows.size());
+    for (const pqxx::row& row : rows)
+      out.push_back({row[0].as<std::int64_t>(),
+                     decode_stored_summary(bytes_from(row[2]),
+                                           location_ + ": model #" + row[0].as<std::string>() +
+                                               " '" + row[1].as<std::string>() + "'")});
     return out;
   });
 }

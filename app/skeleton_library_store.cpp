@@ -21,7 +21,8 @@ CREATE TABLE models (
   joints INTEGER NOT NULL,
   structure TEXT NOT NULL,
   descriptor BLOB NOT NULL,
-  skeleton TEXT NOT NULL
+  skeleton TEXT NOT NULL,
+  summary BLOB NOT NULL
 );
 CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 )";
@@ -29,6 +30,10 @@ CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 // Version 1 had no thumbnails; opening such a file adds the table (nothing else changes).
 constexpr const char* kThumbnailsTable =
     "CREATE TABLE IF NOT EXISTS thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL)";
+
+// Version 2 had no summaries; they are computed from the stored descriptors.
+constexpr const char* kSummaryColumn =
+    "ALTER TABLE models ADD COLUMN summary BLOB NOT NULL DEFAULT x''";
 
 // One prepared statement, finalized however the scope is left.
 class Statement {
@@ -203,6 +208,22 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
         execute(db_, file_, "UPDATE schema_version SET version = 2");
         v = 2;
       }
+      if (v == 2) {
+        execute(db_, file_, kSummaryColumn);
+        Statement rows(db_, file_, "SELECT id, name, descriptor FROM models");
+        Statement put(db_, file_, "UPDATE models SET summary = ? WHERE id = ?");
+        while (rows.step()) {
+          put.reset();
+          put.bind_blob(
+              1, summary_bytes_from_stored_descriptor(
+                     rows.blob(2), file_.string() + ": model #" + std::to_string(rows.integer(0)) +
+                                       " '" + rows.text(1) + "'"));
+          put.bind(2, rows.integer(0));
+          put.step();
+        }
+        execute(db_, file_, "UPDATE schema_version SET version = 3");
+        v = 3;
+      }
       upgrade.commit();
       if (v != kLibrarySchemaVersion)
         throw LibraryStoreError(file.string() + ": library schema version " + std::to_string(v) +
@@ -228,10 +249,11 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
   Transaction transaction(db_, file_);
   std::vector<std::int64_t> ids;
   Statement taken(db_, file_, "SELECT id FROM models WHERE name = ?");
-  Statement insert(db_, file_,
-                   "INSERT INTO models (name, source, added, vertices, triangles, joints, "
-                   "structure, descriptor, skeleton) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
-                   "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?)");
+  Statement insert(
+      db_, file_,
+      "INSERT INTO models (name, source, added, vertices, triangles, joints, "
+      "structure, descriptor, skeleton, summary) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
+      "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?, ?)");
   Statement picture(db_, file_, "INSERT INTO thumbnails (model, png) VALUES (?, ?)");
   for (const LibraryModel& model : models) {
     if (model.name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
@@ -251,6 +273,7 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
     insert.bind(7, skeleton_structure(model.unit_skeleton));
     insert.bind_blob(8, encode_descriptor(model.descriptor));
     insert.bind(9, format_skeleton(model.unit_skeleton));
+    insert.bind_blob(10, summary_bytes(model.descriptor));
     insert.step();
     ids.push_back(sqlite3_last_insert_rowid(db_));
     if (!model.thumbnail.empty()) {
@@ -296,6 +319,17 @@ std::vector<LibraryEntry> SkeletonLibraryStore::load_entries(
     if (row.step()) out.push_back(entry_from(row, file_));
   }
   snapshot.commit();
+  return out;
+}
+
+std::vector<LibrarySummary> SkeletonLibraryStore::summaries() const {
+  Statement rows(db_, file_, "SELECT id, name, summary FROM models ORDER BY id");
+  std::vector<LibrarySummary> out;
+  while (rows.step())
+    out.push_back(
+        {rows.integer(0), decode_stored_summary(rows.blob(2), file_.string() + ": model #" +
+                                                                  std::to_string(rows.integer(0)) +
+                                                                  " '" + rows.text(1) + "'")});
   return out;
 }
 

@@ -321,25 +321,62 @@ TEST_CASE("a damaged stored model is reported naming the library and the model")
   }
 }
 
-TEST_CASE("a library from before pictures is upgraded in place; a newer one is refused") {
+TEST_CASE("an older library is upgraded in place, its summaries computed; a newer one is refused") {
+  test::ScratchDir dir;
+  const Model m = box_model();
+  MeshWarnings warnings;
+  const RawMesh eight = read_raw_mesh(test::test_mesh("eight.off"), warnings);
+  const ShapeDescriptor eight_descriptor = compute_shape_descriptor(eight);
+  for (const std::string from : {"1", "2"})
+    for (const auto& [kind, location] : fresh_libraries(dir)) {
+      CAPTURE(kind);
+      CAPTURE(from);
+      {
+        const auto store = open_library_store(location);
+        store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
+        store->add("eight", "eight.off", eight_descriptor, m.skeleton, 315, 634);
+      }
+      // Back to how version 1 (no pictures, no summaries) or 2 (no summaries) left it.
+      if (from == "1")
+        run_sql(kind, location, "DROP TABLE thumbnails;", "DROP TABLE animate3d.thumbnails;");
+      run_sql(kind, location,
+              "ALTER TABLE models DROP COLUMN summary; UPDATE schema_version SET version = " + from,
+              "ALTER TABLE animate3d.models DROP COLUMN summary;"
+              " UPDATE animate3d.schema_version SET version = " +
+                  from);
+      {
+        const auto store = open_library_store(location);  // upgraded
+        REQUIRE(store->list().size() == 2);
+        CHECK_FALSE(store->thumbnail(store->list()[0].id).has_value());
+        store->set_thumbnail(store->list()[0].id, {1, 2, 3});
+        CHECK(store->load_entries().size() == 2);
+        const std::vector<LibrarySummary> summaries = store->summaries();
+        REQUIRE(summaries.size() == 2);
+        CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
+        CHECK(summaries[1].summary == summarize_descriptor(eight_descriptor));
+      }
+      run_sql(kind, location, "UPDATE schema_version SET version = 99;",
+              "UPDATE animate3d.schema_version SET version = 99;");
+      CHECK_THROWS_WITH_AS(open_library_store(location), doctest::Contains("version 99 is newer"),
+                           LibraryStoreError);
+    }
+}
+
+TEST_CASE("every model keeps its descriptor's summary from the moment it is added") {
   test::ScratchDir dir;
   const Model m = box_model();
   for (const auto& [kind, location] : fresh_libraries(dir)) {
     CAPTURE(kind);
-    { open_library_store(location)->add("box", "box.off", m.descriptor, m.skeleton, 8, 12); }
-    run_sql(kind, location, "DROP TABLE thumbnails; UPDATE schema_version SET version = 1;",
-            "DROP TABLE animate3d.thumbnails; UPDATE animate3d.schema_version SET version = 1;");
-    {
-      const std::unique_ptr<LibraryStore> store = open_library_store(location);  // upgraded
-      REQUIRE(store->list().size() == 1);
-      CHECK_FALSE(store->thumbnail(store->list()[0].id).has_value());
-      store->set_thumbnail(store->list()[0].id, {1, 2, 3});
-      CHECK(store->load_entries().size() == 1);
-    }
-    run_sql(kind, location, "UPDATE schema_version SET version = 99;",
-            "UPDATE animate3d.schema_version SET version = 99;");
-    CHECK_THROWS_WITH_AS(open_library_store(location), doctest::Contains("version 99 is newer"),
-                         LibraryStoreError);
+    const auto store = open_library_store(location);
+    const std::int64_t id = store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
+    const std::vector<LibrarySummary> summaries = store->summaries();
+    REQUIRE(summaries.size() == 1);
+    CHECK(summaries[0].id == id);
+    CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
+    // A damaged summary names the model.
+    run_sql(kind, location, "UPDATE models SET summary = x'41334453'",
+            "UPDATE animate3d.models SET summary = '\\x41334453'");
+    CHECK_THROWS_WITH_AS(store->summaries(), doctest::Contains("'box'"), LibraryStoreError);
   }
 }
 
