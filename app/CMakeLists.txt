@@ -58,6 +58,7 @@ if(ANIMATE3D_GUI)
     gui/project_dialogs.cpp
     gui/record_dialog.cpp
     gui/gltf_dialog.cpp
+    gui/preferences_dialog.cpp
     gui/motion_import.cpp
     gui/library_panel.cpp
     gui/parts_panel.cpp

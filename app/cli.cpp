@@ -115,6 +115,9 @@ std::vector<CommandLineCommand> make_commands() {
       {"library remove", "library remove ID|NAME", "forget a model"},
       {"library thumbnail", "library thumbnail ID|NAME -o OUT.png",
        "the picture stored with a model"},
+      {"library copy", "library copy FROM TO",
+       "add every model of one library to another (a file or a postgresql:// URL each); "
+       "refuses names TO already holds"},
       {"help", "help [COMMAND]", "this text, or one command's (also: animate3d COMMAND --help)"},
       {"--help", "--help", "this text"},
       {"--version", "--version", "the version"},
@@ -346,8 +349,11 @@ std::vector<CommandLineOption> make_options() {
        "write the finest level's nodes and edges as OBJ lines", ""},
       {"mrg", "--json", "", "", "print nodes, edges, levels, nodes_inside and timings", ""},
       // library
-      {"library", "--library", "", "FILE", "the library to use",
-       "$XDG_DATA_HOME/animate3d/library.sqlite"},
+      {"library add|library match|library rig|library list|library remove|library thumbnail",
+       "--library", "", "FILE|URL",
+       "the library: an SQLite file, or postgresql://[user@][host][:port]/db (or "
+       "postgresql:///db?host=/socket/dir)",
+       "settings.json's library, else $XDG_DATA_HOME/animate3d/library.sqlite"},
       {"library add", "--skel", "", "S", "the model's skeleton, in the mesh's coordinates",
        "rigged by the pipeline"},
       {"library add", "--name", "", "N", "the model's name", "the mesh file's"},

@@ -22,11 +22,16 @@
 #include <cstddef>
 #include <filesystem>
 #include <glm/vec3.hpp>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace a3d {
+class LibraryStore;
+}
 
 namespace a3d::cli {
 
@@ -44,6 +49,11 @@ inline Error bad_input(const std::string& what) {
 inline Error cannot_write(const std::string& what) {
   return Error(ErrorKind::kCannotWrite, what);
 }
+
+// The library a command uses: `given` (--library, a file or a postgresql:// URL), else
+// settings.json's "library", else the user's data directory's file (made on first use).
+// Throws LibraryStoreError.
+std::unique_ptr<LibraryStore> open_library(const std::string& given);
 
 // `library match --top`: how many of the ranked models are shown.
 constexpr std::size_t kDefaultMatchesShown = 10;

@@ -1,12 +1,13 @@
 // The commands on files that hold more than one model's worth: project (new, info) and
-// library (add, match, rig, list, remove, thumbnail).
+// library (add, match, rig, list, remove, thumbnail, copy).
 #include "app/cli_internal.h"
 
 #include "animation/clip_io.h"
 #include "app/file_rig_import.h"
+#include "app/library_store.h"
 #include "app/project.h"
 #include "app/rig_report.h"
-#include "app/skeleton_library_store.h"
+#include "app/settings.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/mesh_io.h"
@@ -20,6 +21,19 @@
 #include <nlohmann/json.hpp>
 
 namespace a3d::cli {
+
+std::unique_ptr<LibraryStore> open_library(const std::string& given) {
+  const std::string location = choose_library_location(given, settings_file_path());
+  if (location.empty())
+    throw LibraryStoreError("no library (set HOME, or give --library FILE or a postgresql:// URL)");
+  if (given.empty() && !is_postgresql_location(location)) {
+    // The user's data directory, or the one settings.json names, made on first use.
+    std::error_code ignored;
+    std::filesystem::create_directories(std::filesystem::path(location).parent_path(), ignored);
+  }
+  return open_library_store(location);
+}
+
 namespace {
 
 int run_project_info(const std::filesystem::path& input, bool json, std::ostream& out,
@@ -205,16 +219,6 @@ int run_project(const std::vector<std::string>& args, std::ostream& out, std::os
 
 namespace {
 
-// The library file: --library, else the user's data directory (created on first use).
-SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& given) {
-  std::filesystem::path file = given ? *given : default_library_path();
-  if (!given && !file.empty()) {
-    std::error_code ignored;
-    std::filesystem::create_directories(file.parent_path(), ignored);
-  }
-  return SkeletonLibraryStore(file);
-}
-
 nlohmann::ordered_json matches_json(const LibraryPlan& plan,
                                     const std::vector<LibraryEntry>& entries, std::size_t top) {
   nlohmann::ordered_json matches = nlohmann::ordered_json::array();
@@ -243,7 +247,8 @@ void print_matches(const LibraryPlan& plan, const std::vector<LibraryEntry>& ent
 // What the library commands take; the table says which command takes which.
 struct LibraryArgs {
   std::string command;  // "library add"
-  std::optional<std::filesystem::path> picture, library_file, skel, out_dir;
+  std::optional<std::filesystem::path> picture, skel, out_dir;
+  std::string library;  // --library: a file or a postgresql:// URL; empty: the settings' or default
   std::optional<std::string> operand, name;
   bool json = false, add_computed = false;
   std::size_t top = kDefaultMatchesShown;
@@ -259,7 +264,7 @@ LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::
   while (!cursor.done()) {
     const std::string& arg = cursor.take();
     if (arg == "--library") {
-      a.library_file = cursor.value_of(arg);
+      a.library = cursor.value_of(arg);
     } else if (arg == "--json") {
       a.json = true;
     } else if (arg == "--skel") {
@@ -319,20 +324,25 @@ LibraryMesh read_library_mesh(const std::filesystem::path& file, std::ostream& e
   return {std::move(scene.mesh), up};
 }
 
-// Stores the model with its skeleton and picture; gives back its id.
-std::int64_t add_to_library(SkeletonLibraryStore& store, const std::string& name,
+// Stores the model with its skeleton and picture in one transaction; gives back its id.
+std::int64_t add_to_library(LibraryStore& store, const std::string& name,
                             const std::filesystem::path& mesh_file,
                             const ShapeDescriptor& descriptor, const Skeleton& skeleton,
                             const LibraryMesh& model) {
-  const std::int64_t id =
-      store.add(name, mesh_file.string(), descriptor, normalize_skeleton(skeleton, descriptor),
-                int(model.mesh.positions.size()), int(model.mesh.triangles.size()));
-  store.set_thumbnail(id, encode_png(render_thumbnail(model.mesh, model.up)));
-  return id;
+  LibraryModel stored;
+  stored.name = name;
+  stored.source = mesh_file.string();
+  stored.descriptor = descriptor;
+  stored.unit_skeleton = normalize_skeleton(skeleton, descriptor);
+  stored.vertices = int(model.mesh.positions.size());
+  stored.triangles = int(model.mesh.triangles.size());
+  stored.thumbnail = encode_png(render_thumbnail(model.mesh, model.up));
+  return store.add(stored);
 }
 
 int run_library_list(const LibraryArgs& a, std::ostream& out) {
-  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::unique_ptr<LibraryStore> opened = open_library(a.library);
+  LibraryStore& store = *opened;
   const std::vector<LibraryRecord> records = store.list();
   if (a.json) {
     nlohmann::ordered_json models = nlohmann::ordered_json::array();
@@ -345,10 +355,10 @@ int run_library_list(const LibraryArgs& a, std::ostream& out) {
                         {"vertices", r.vertices},
                         {"triangles", r.triangles},
                         {"thumbnail", store.thumbnail(r.id).has_value()}});
-    out << nlohmann::ordered_json{{"library", store.file().string()}, {"models", models}}.dump(2)
+    out << nlohmann::ordered_json{{"library", store.location()}, {"models", models}}.dump(2)
         << '\n';
   } else {
-    out << store.file().string() << ": " << records.size() << " model"
+    out << store.location() << ": " << records.size() << " model"
         << (records.size() == 1 ? "" : "s") << '\n';
     for (const auto& r : records)
       out << "  #" << std::left << std::setw(6) << r.id << std::setw(28) << r.name << r.joints
@@ -358,19 +368,20 @@ int run_library_list(const LibraryArgs& a, std::ostream& out) {
 }
 
 // The model named by ID or NAME; none is bad input naming the library.
-LibraryRecord find_model(const SkeletonLibraryStore& store, const std::string& id_or_name) {
+LibraryRecord find_model(const LibraryStore& store, const std::string& id_or_name) {
   const std::optional<LibraryRecord> record = store.find(id_or_name);
   if (!record)
-    throw bad_input(store.file().string() + ": no model with id or name '" + id_or_name + "'");
+    throw bad_input(store.location() + ": no model with id or name '" + id_or_name + "'");
   return *record;
 }
 
 int run_library_thumbnail(const LibraryArgs& a, std::ostream& out) {
-  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::unique_ptr<LibraryStore> opened = open_library(a.library);
+  LibraryStore& store = *opened;
   const LibraryRecord record = find_model(store, *a.operand);
   const auto png = store.thumbnail(record.id);
   if (!png)
-    throw bad_input(store.file().string() + ": model '" + record.name +
+    throw bad_input(store.location() + ": model '" + record.name +
                     "' has no picture (added by an older version)");
   writing([&] {
     write_file_atomically(
@@ -381,18 +392,19 @@ int run_library_thumbnail(const LibraryArgs& a, std::ostream& out) {
 }
 
 int run_library_remove(const LibraryArgs& a, std::ostream& out) {
-  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::unique_ptr<LibraryStore> opened = open_library(a.library);
+  LibraryStore& store = *opened;
   const LibraryRecord record = find_model(store, *a.operand);
   store.remove(record.id);
-  out << "removed #" << record.id << " '" << record.name << "' from " << store.file().string()
-      << '\n';
+  out << "removed #" << record.id << " '" << record.name << "' from " << store.location() << '\n';
   return kExitOk;
 }
 
 int run_library_add(const LibraryArgs& a, std::ostream& out, std::ostream& err) {
   const std::filesystem::path mesh_file = *a.operand;
   const LibraryMesh model = read_library_mesh(mesh_file, err);
-  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::unique_ptr<LibraryStore> opened = open_library(a.library);
+  LibraryStore& store = *opened;
   Skeleton skeleton;
   if (a.skel) {
     skeleton = read_skeleton(*a.skel);
@@ -406,14 +418,15 @@ int run_library_add(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
   const std::int64_t id = add_to_library(store, model_name, mesh_file, descriptor, skeleton, model);
   out << "added #" << id << " '" << model_name << "' (" << skeleton.joints.size() << " joints"
       << (a.skel ? ", from " + a.skel->string() : std::string(", rigged by the pipeline"))
-      << ") to " << store.file().string() << '\n';
+      << ") to " << store.location() << '\n';
   return kExitOk;
 }
 
 int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err) {
   const std::filesystem::path mesh_file = *a.operand;
   const LibraryMesh model = read_library_mesh(mesh_file, err);
-  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::unique_ptr<LibraryStore> opened = open_library(a.library);
+  LibraryStore& store = *opened;
   const std::vector<LibraryEntry> entries = store.load_entries();
   const Stopwatch matching;
   const LibraryPlan plan =
@@ -422,7 +435,7 @@ int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err
   if (a.json) {
     nlohmann::ordered_json doc = {
         {"file", mesh_file.string()},
-        {"library", store.file().string()},
+        {"library", store.location()},
         {"models", entries.size()},
         {"action", library_action_name(plan.action)},
         {"reason", plan.reason},
@@ -434,8 +447,8 @@ int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err
     };
     out << doc.dump(2) << '\n';
   } else {
-    out << mesh_file.string() << " against " << entries.size() << " models in "
-        << store.file().string() << " (" << int(ms + 0.5) << " ms):\n";
+    out << mesh_file.string() << " against " << entries.size() << " models in " << store.location()
+        << " (" << int(ms + 0.5) << " ms):\n";
     print_matches(plan, entries, a.top, out);
     out << library_action_name(plan.action) << ": " << plan.reason << '\n';
   }
@@ -445,7 +458,8 @@ int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err
 int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) {
   const std::filesystem::path mesh_file = *a.operand;
   const LibraryMesh model = read_library_mesh(mesh_file, err);
-  SkeletonLibraryStore store = open_library(a.library_file);
+  const std::unique_ptr<LibraryStore> opened = open_library(a.library);
+  LibraryStore& store = *opened;
   const std::vector<LibraryEntry> entries = store.load_entries();
   RigParams rig_params = a.rig_params;
   if (a.rig_template) rig_params.skin_weights = false;  // computed for the conformed joints
@@ -481,7 +495,7 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
   if (a.json) {
     nlohmann::ordered_json doc = {
         {"file", mesh_file.string()},
-        {"library", store.file().string()},
+        {"library", store.location()},
         {"action", library_action_name(result.plan.action)},
         {"reason", result.plan.reason},
         {"outside_joints", result.plan.outside_joints},
@@ -504,21 +518,48 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
       out << weights_file.string() << ": " << result.weights.vertices.size()
           << " vertices bound to " << result.weights_report.influences << " joints\n";
     if (added)
-      out << "added #" << *added << " '" << mesh_file.stem().string() << "' to "
-          << store.file().string() << '\n';
+      out << "added #" << *added << " '" << mesh_file.stem().string() << "' to " << store.location()
+          << '\n';
   }
+  return kExitOk;
+}
+
+// library copy FROM TO: every model of one library added to another, of either kind.
+int run_library_copy(const std::vector<std::string>& args, std::ostream& out) {
+  std::vector<std::string> locations;
+  ArgumentCursor cursor(args, 2, "library copy");
+  while (!cursor.done()) {
+    const std::string& arg = cursor.take();
+    if (is_option(arg)) cursor.unhandled(arg);
+    if (locations.size() == 2) throw UsageError("library copy takes FROM and TO, nothing more");
+    locations.push_back(arg);
+  }
+  if (locations.size() != 2)
+    throw UsageError("library copy needs FROM and TO (each a file or a postgresql:// URL)");
+  if (locations[0] == locations[1])
+    throw UsageError("library copy: FROM and TO are the same library");
+  // A FROM that is not there is a mistake, not an empty library to create.
+  if (!is_postgresql_location(locations[0]) && !std::filesystem::exists(locations[0]))
+    throw bad_input(locations[0] + ": no such library");
+  const std::unique_ptr<LibraryStore> from = open_library_store(locations[0]);
+  const std::unique_ptr<LibraryStore> to = open_library_store(locations[1]);
+  const std::size_t copied = copy_library(*from, *to);
+  out << "copied " << copied << " model" << (copied == 1 ? "" : "s") << " from " << from->location()
+      << " to " << to->location() << " (" << to->list().size() << " there now)\n";
   return kExitOk;
 }
 
 }  // namespace
 
 int run_library(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.size() < 2) throw UsageError("library needs add, match, rig, list, remove or thumbnail");
+  if (args.size() < 2)
+    throw UsageError("library needs add, match, rig, list, remove, thumbnail or copy");
   const std::string& action = args[1];
+  if (action == "copy") return run_library_copy(args, out);
   if (action != "add" && action != "match" && action != "rig" && action != "list" &&
       action != "remove" && action != "thumbnail")
-    throw UsageError("library takes add, match, rig, list, remove or thumbnail, not '" + action +
-                     "'");
+    throw UsageError("library takes add, match, rig, list, remove, thumbnail or copy, not '" +
+                     action + "'");
   const LibraryArgs a = parse_library_args(args, action);
   if (action == "list") return run_library_list(a, out);
   if (action == "thumbnail") return run_library_thumbnail(a, out);

@@ -1,5 +1,6 @@
 #include "app/settings.h"
 
+#include "app/library_store.h"
 #include "engine/file_io.h"
 
 #include <algorithm>
@@ -19,6 +20,10 @@ std::filesystem::path config_directory() {
     return std::filesystem::path(home) / ".config" / "animate3d";
   }
   return std::filesystem::current_path() / ".animate3d";
+}
+
+std::filesystem::path settings_file_path() {
+  return config_directory() / "settings.json";
 }
 
 void RecentFiles::add(const std::filesystem::path& file) {
@@ -83,6 +88,45 @@ double read_autosave_minutes(const std::filesystem::path& settings_file) {
   } catch (const std::exception&) {
     return kDefaultAutosaveMinutes;
   }
+}
+
+std::string read_library_location(const std::filesystem::path& settings_file) {
+  try {
+    std::error_code missing;
+    if (!std::filesystem::exists(settings_file, missing)) return {};
+    const auto doc = nlohmann::json::parse(read_file(settings_file));
+    const auto found = doc.find("library");
+    return found != doc.end() && found->is_string() ? found->get<std::string>() : std::string();
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+void save_library_location(const std::filesystem::path& settings_file,
+                           const std::string& location) {
+  nlohmann::ordered_json doc = {{"version", kSettingsVersion}};
+  try {
+    std::error_code missing;
+    if (std::filesystem::exists(settings_file, missing)) {
+      const auto old = nlohmann::ordered_json::parse(read_file(settings_file));
+      if (old.is_object()) doc = old;
+    }
+  } catch (const std::exception&) {
+    // A damaged file is replaced, as RecentFiles::save does.
+  }
+  if (location.empty())
+    doc.erase("library");
+  else
+    doc["library"] = location;
+  std::filesystem::create_directories(settings_file.parent_path());
+  write_file_atomically(settings_file, doc.dump(2) + "\n");
+}
+
+std::string choose_library_location(const std::string& given,
+                                    const std::filesystem::path& settings_file) {
+  if (!given.empty()) return given;
+  if (std::string saved = read_library_location(settings_file); !saved.empty()) return saved;
+  return default_library_path().string();
 }
 
 }  // namespace a3d

@@ -9,6 +9,8 @@
 namespace a3d {
 
 std::filesystem::path config_directory();
+// config_directory()/settings.json: the file every setting below lives in.
+std::filesystem::path settings_file_path();
 
 // Most recent first, no duplicates, at most `capacity` entries.
 class RecentFiles {
@@ -34,5 +36,16 @@ class RecentFiles {
 // none; 3 when the file or the entry is missing or unreadable.
 constexpr double kDefaultAutosaveMinutes = 3.0;
 double read_autosave_minutes(const std::filesystem::path& settings_file);
+
+// "library" from the settings file: where the skeleton library is (an SQLite file or a
+// postgresql:// URL, as --library takes); empty when the file or the entry is missing or
+// unreadable.
+std::string read_library_location(const std::filesystem::path& settings_file);
+// Sets "library" (empty removes it), keeping every other setting. Atomic; throws FileError.
+void save_library_location(const std::filesystem::path& settings_file, const std::string& location);
+// The library to use: `given` (--library) when not empty, else the settings file's, else
+// default_library_path(); empty when none is known (no HOME).
+std::string choose_library_location(const std::string& given,
+                                    const std::filesystem::path& settings_file);
 
 }  // namespace a3d

@@ -244,11 +244,12 @@ struct AppState {
 
   std::vector<std::filesystem::path> pending_opens;  // from drops and menus, opened next frame
 
-  ProjectSession project;         // saving, unsaved changes, autosave and recovery
-  RecordSession record;           // the Record AVI dialog and its export
-  GltfExportSession gltf_export;  // the Export glTF dialog
-  LibrarySession library;         // "Find similar" in the skeleton library
-  PartsSession parts;             // the open mesh's parts for the Parts list
+  ProjectSession project;          // saving, unsaved changes, autosave and recovery
+  RecordSession record;            // the Record AVI dialog and its export
+  GltfExportSession gltf_export;   // the Export glTF dialog
+  LibrarySession library;          // "Find similar" in the skeleton library
+  PreferencesSession preferences;  // the File > Preferences dialog
+  PartsSession parts;              // the open mesh's parts for the Parts list
 };
 
 }  // namespace a3d

@@ -928,6 +928,7 @@ void load_settings(AppState& state) {
   std::string settings_problem;
   state.recent_files = RecentFiles::load(state.settings_file, &settings_problem);
   if (!settings_problem.empty()) state.log.warning(settings_problem);
+  state.library.library = read_library_location(state.settings_file);
 }
 
 // What the command line asked the window to open and show, carried out: some of it at once,

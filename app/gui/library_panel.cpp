@@ -1,7 +1,7 @@
 #include "app/gui/library_panel.h"
 
 #include "app/gui/application.h"
-#include "app/skeleton_library_store.h"
+#include "app/library_store.h"
 #include "engine/thumbnail.h"
 #include "skeleton/shape_descriptor.h"
 
@@ -13,8 +13,18 @@
 namespace a3d {
 namespace {
 
-std::filesystem::path library_file(const AppState& state) {
-  return state.library.library.empty() ? default_library_path() : state.library.library;
+std::string library_location(const AppState& state) {
+  return state.library.library.empty() ? default_library_path().string() : state.library.library;
+}
+
+// The store at `location`; the default file's folder is made on first use.
+std::unique_ptr<LibraryStore> open_location(const std::string& location) {
+  if (location.empty()) throw LibraryStoreError("no library file (HOME is not set)");
+  if (!is_postgresql_location(location)) {
+    std::error_code ignored;
+    std::filesystem::create_directories(std::filesystem::path(location).parent_path(), ignored);
+  }
+  return open_library_store(location);
 }
 
 }  // namespace
@@ -34,18 +44,16 @@ bool start_library_match(AppState& state) {
   library.shared = std::make_shared<LibrarySession::Shared>();
   library.kind = LibrarySession::Kind::kMatch;
   library.document_revision = state.document_revision;
-  library.message = "Matching against " + library_file(state).string() + "...";
+  library.message =
+      "Matching against " + library_location_for_display(library_location(state)) + "...";
   // The worker gets its own copy of the mesh: the user may open another file meanwhile.
   library.worker.start([shared = library.shared, mesh = state.document->mesh.raw,
-                        file = library_file(state)](const std::atomic<bool>&) {
+                        location = library_location(state)](const std::atomic<bool>&) {
     try {
-      if (file.empty()) throw LibraryStoreError("no library file (HOME is not set)");
-      std::error_code ignored;
-      std::filesystem::create_directories(file.parent_path(), ignored);
-      SkeletonLibraryStore store(file);
-      shared->entries = store.load_entries();
+      const std::unique_ptr<LibraryStore> store = open_location(location);
+      shared->entries = store->load_entries();
       for (const LibraryEntry& entry : shared->entries)
-        if (const auto png = store.thumbnail(entry.id))
+        if (const auto png = store->thumbnail(entry.id))
           if (auto image = decode_image(png->data(), png->size()))
             shared->thumbnails.emplace(entry.id, std::move(*image));
       shared->plan = plan_from_library(compute_shape_descriptor(mesh), shared->entries,
@@ -193,20 +201,19 @@ void draw_library_section(AppState& state) {
 bool add_to_library(AppState& state) {
   if (!state.document || !state.document->rig) return false;
   const Document& document = *state.document;
-  const std::filesystem::path file = library_file(state);
   try {
-    if (file.empty()) throw LibraryStoreError("no library file (HOME is not set)");
-    std::error_code ignored;
-    std::filesystem::create_directories(file.parent_path(), ignored);
-    SkeletonLibraryStore store(file);
-    const ShapeDescriptor descriptor = compute_shape_descriptor(document.mesh.raw);
-    const std::string name = document.mesh.file.stem().string();
-    const std::int64_t id =
-        store.add(name, document.mesh.file.string(), descriptor,
-                  normalize_skeleton(document.rig->skeleton, descriptor),
-                  int(document.mesh.raw.positions.size()), int(document.mesh.raw.triangles.size()));
-    store.set_thumbnail(id, encode_png(render_thumbnail(document.mesh.raw, document.up_axis.axis)));
-    state.library.message = "Added #" + std::to_string(id) + " '" + name + "' to " + file.string();
+    const std::unique_ptr<LibraryStore> store = open_location(library_location(state));
+    LibraryModel model;
+    model.name = document.mesh.file.stem().string();
+    model.source = document.mesh.file.string();
+    model.descriptor = compute_shape_descriptor(document.mesh.raw);
+    model.unit_skeleton = normalize_skeleton(document.rig->skeleton, model.descriptor);
+    model.vertices = int(document.mesh.raw.positions.size());
+    model.triangles = int(document.mesh.raw.triangles.size());
+    model.thumbnail = encode_png(render_thumbnail(document.mesh.raw, document.up_axis.axis));
+    const std::int64_t id = store->add(model);  // with its picture, in one transaction
+    state.library.message =
+        "Added #" + std::to_string(id) + " '" + model.name + "' to " + store->location();
     state.log.info(state.library.message);
     state.library.plan.reset();  // a new match will see it
     return true;

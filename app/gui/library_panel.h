@@ -9,8 +9,8 @@
 
 namespace a3d {
 
-// Starts matching the document's mesh against the library (state.library.library, else the
-// default file). Returns whether it started.
+// Starts matching the document's mesh against the library (state.library.library, a file or a
+// postgresql:// URL, else the default file). Returns whether it started.
 bool start_library_match(AppState& state);
 // Rigs the document from ranked match `rank` of the last match: its skeleton placed on this
 // mesh (or the pipeline's, when it does not fit inside), then weights. Returns whether it

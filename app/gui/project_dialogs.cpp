@@ -3,6 +3,7 @@
 #include "app/gui/gltf_dialog.h"
 #include "app/gui/keymap.h"
 #include "app/gui/motion_import.h"
+#include "app/gui/preferences_dialog.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
 #include "engine/scene_import.h"
@@ -211,6 +212,8 @@ void draw_file_menu(AppState& state) {
         "A BVH motion capture onto this rig: its joints matched to ours by name "
         "or shape, the table yours to change, then played");
   ImGui::Separator();
+  if (ImGui::MenuItem("Preferences...")) open_preferences_dialog(state);
+  ImGui::Separator();
   if (ImGui::MenuItem("Quit", shortcut_label(Command::kQuit).c_str())) request_quit(state);
   ImGui::EndMenu();
 }
@@ -218,6 +221,7 @@ void draw_file_menu(AppState& state) {
 void draw_project_dialogs(AppState& state) {
   draw_record_dialog(state);
   draw_gltf_dialog(state);
+  draw_preferences_dialog(state);
   draw_motion_import_dialog(state);
   draw_save_as(state);
   draw_unsaved_prompt(state);

@@ -127,8 +127,8 @@ struct LibrarySession {
   Worker worker;
   std::shared_ptr<Shared> shared;  // the running task's
   Kind kind = Kind::kMatch;
-  int document_revision = -1;     // the document it works for
-  std::filesystem::path library;  // empty: the default library file
+  int document_revision = -1;  // the document it works for
+  std::string library;  // a file or a postgresql:// URL (settings.json); empty: the default file
   // The last finished match, for the mesh of `matched_revision`.
   std::vector<LibraryEntry> entries;
   std::optional<LibraryPlan> plan;
@@ -136,6 +136,14 @@ struct LibrarySession {
   std::map<std::int64_t, std::unique_ptr<Texture>> textures;  // uploaded when first drawn
   int matched_revision = -1;
   std::string message;  // what happened last, for the panel
+};
+
+// File > Preferences: the settings a user sets by hand (settings.json).
+struct PreferencesSession {
+  bool dialog_open = false;
+  std::string library;  // the form's library location, applied by Save
+  std::string message;  // what the last Save found there
+  bool failed = false;  // the message is an error
 };
 
 }  // namespace a3d

@@ -15,7 +15,7 @@ if(ANIMATE3D_GUI)
     SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
             clip_list_test.cpp
             keymap_test.cpp viewport_look_test.cpp
-    LIBS a3d_gui)
+    LIBS a3d_gui a3d_postgres_server)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
   add_executable(image_check image_check.cpp)

@@ -92,3 +92,51 @@ TEST_CASE("library refuses bad command lines and foreign files with the right ex
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("library copy adds every model to another library and refuses names taken") {
+  test::ScratchDir dir;
+  const auto first = dir / "first.sqlite";
+  CHECK(library({"add", mesh("cow.off")}, first).code == kExitOk);
+  CHECK(library({"add", mesh("eight.off"), "--name", "figure"}, first).code == kExitOk);
+  const auto second = dir / "second.sqlite";
+  auto copy = [](const std::vector<std::string>& args) {
+    std::vector<std::string> full{"library", "copy"};
+    full.insert(full.end(), args.begin(), args.end());
+    std::ostringstream out, err;
+    const CommandLineOutcome outcome = run_command_line(full, out, err);
+    return Result{std::get<int>(outcome), out.str(), err.str()};
+  };
+  const Result copied = copy({first.string(), second.string()});
+  CHECK(copied.code == kExitOk);
+  CHECK(copied.out.find("copied 2 models") != std::string::npos);
+  const Result list = library({"list", "--json"}, second);
+  const auto models = nlohmann::json::parse(list.out).at("models");
+  REQUIRE(models.size() == 2);
+  CHECK(models[0].at("name") == "cow");
+  CHECK(models[1].at("name") == "figure");
+  CHECK(models[0].at("thumbnail") == true);
+  // The same matches from the copy.
+  const Result a = library({"match", mesh("cow.off"), "--json"}, first);
+  const Result b = library({"match", mesh("cow.off"), "--json"}, second);
+  const auto ma = nlohmann::json::parse(a.out), mb = nlohmann::json::parse(b.out);
+  CHECK(ma.at("action") == mb.at("action"));
+  CHECK(ma.at("matches")[0].at("similarity") == mb.at("matches")[0].at("similarity"));
+  // Again: every name is taken now; nothing is copied, the exit code says bad input.
+  const Result again = copy({first.string(), second.string()});
+  CHECK(again.code == kExitBadInput);
+  CHECK(again.err.find("already holds 2 models") != std::string::npos);
+  CHECK(library({"list"}, second).out.find("2 models") != std::string::npos);
+  // Usage: two locations, no more, not the same; a missing FROM is bad input.
+  CHECK(copy({first.string()}).code == kExitUsage);
+  CHECK(copy({first.string(), second.string(), "third"}).code == kExitUsage);
+  CHECK(copy({first.string(), first.string()}).code == kExitUsage);
+  CHECK(copy({first.string(), second.string(), "--library", "x"}).code == kExitUsage);
+  const Result missing = copy({(dir / "none.sqlite").string(), second.string()});
+  CHECK(missing.code == kExitBadInput);
+  CHECK(missing.err.find("none.sqlite: no such library") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "none.sqlite"));
+}
+
+}  // namespace a3d

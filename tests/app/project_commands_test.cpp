@@ -356,13 +356,15 @@ TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig completes and writes 
 }  // namespace a3d
 
 #include "app/gui/library_panel.h"
+#include "app/gui/preferences_dialog.h"
 #include "app/skeleton_library_store.h"
 #include "skeleton/shape_descriptor.h"
+#include "tests/postgres_server.h"
 
 namespace a3d {
 
 TEST_CASE_FIXTURE(ProjectApp, "Find similar ranks the library and Use rigs the mesh from a match") {
-  state.library.library = dir / "library.sqlite";
+  state.library.library = (dir / "library.sqlite").string();
   {
     SkeletonLibraryStore store(state.library.library);
     const RawMesh& mesh = state.document->mesh.raw;
@@ -392,6 +394,38 @@ TEST_CASE_FIXTURE(ProjectApp, "Find similar ranks the library and Use rigs the m
         read_skeleton(sample_asset("elephant.skel")).joints.size());
   CHECK(state.document->rig->weights.vertices.size() == state.document->mesh.raw.positions.size());
   CHECK(log_contains(state, "Placed from the library"));
+}
+
+TEST_CASE_FIXTURE(ProjectApp, "Preferences point the window at a team library on PostgreSQL") {
+  const std::string url = test::postgres_server().create_database();
+  REQUIRE(apply_library_location(state, url));
+  CHECK(state.preferences.message.find("0 models") != std::string::npos);
+  CHECK(read_library_location(state.settings_file) == url);  // the command line's too
+  // A second window starts with it.
+  AppState other;
+  share_folders(other);
+  CHECK(read_library_location(other.settings_file) == url);
+
+  REQUIRE(add_to_library(state));
+  CHECK(log_contains(state, "to " + url));
+  REQUIRE(start_library_match(state));
+  while (state.library.worker.running()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  collect_library_task(state);
+  REQUIRE(state.library.plan.has_value());
+  REQUIRE(state.library.plan->ranked.size() == 1);
+  CHECK(state.library.entries[0].name == "elephant");
+  CHECK(state.library.plan->action == LibraryAction::kReuse);
+
+  // A server that is not there: said so, and kept for when it is.
+  const std::string down = "postgresql:///lib?host=" + dir.path().string() + "&user=postgres";
+  CHECK_FALSE(apply_library_location(state, down));
+  CHECK(state.preferences.failed);
+  CHECK(state.preferences.message.find("cannot connect") != std::string::npos);
+  CHECK(read_library_location(state.settings_file) == down);
+  // Empty: back to the default file.
+  apply_library_location(state, "");
+  CHECK(read_library_location(state.settings_file).empty());
+  CHECK(state.library.library.empty());
 }
 
 }  // namespace a3d

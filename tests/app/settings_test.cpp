@@ -1,5 +1,7 @@
 #include "app/settings.h"
 
+#include "app/library_store.h"
+
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -61,6 +63,37 @@ TEST_CASE("the config directory follows XDG_CONFIG_HOME") {
     ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
   else
     ::unsetenv("XDG_CONFIG_HOME");
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("the library's location is kept in settings.json beside the other settings") {
+  test::ScratchDir dir;
+  const auto file = dir / "config" / "settings.json";
+  CHECK(read_library_location(file).empty());
+  RecentFiles recent;
+  recent.add("/models/a.off");
+  recent.save(file);
+  save_library_location(file, "postgresql://studio@db.example/characters");
+  CHECK(read_library_location(file) == "postgresql://studio@db.example/characters");
+  std::string problem;
+  const RecentFiles back = RecentFiles::load(file, &problem);  // the recent files stayed
+  CHECK(problem.empty());
+  REQUIRE(back.files().size() == 1);
+  recent.add("/models/b.off");
+  recent.save(file);  // and a save of the recent files keeps the library
+  CHECK(read_library_location(file) == "postgresql://studio@db.example/characters");
+  // --library first, then the settings, then the default file.
+  CHECK(choose_library_location("/given.sqlite", file) == "/given.sqlite");
+  CHECK(choose_library_location("", file) == "postgresql://studio@db.example/characters");
+  save_library_location(file, "");
+  CHECK(read_library_location(file).empty());
+  CHECK(RecentFiles::load(file, &problem).files().size() == 2);
+  CHECK(choose_library_location("", file) == default_library_path().string());
+  test::write_text(file, "{ damaged");
+  CHECK(read_library_location(file).empty());
 }
 
 }  // namespace a3d
