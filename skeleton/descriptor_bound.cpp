@@ -35,8 +35,9 @@ bool get_bit(const std::vector<std::uint64_t>& bits, std::size_t i) {
 }
 
 // Level `fine` as counts under each cell of level `coarse`, split into bit planes.
-std::vector<std::vector<std::uint64_t>> count_planes(const std::vector<std::uint64_t>& fine_bits,
-                                                     std::size_t fine, std::size_t coarse) {
+template <typename PlanesT>
+PlanesT count_planes(const std::vector<std::uint64_t>& fine_bits, std::size_t fine,
+                     std::size_t coarse) {
   const int n = cells_at(fine), shift = int(fine - coarse), m = cells_at(coarse);
   std::vector<std::uint32_t> counts(cell_count(coarse), 0);
   for (int z = 0; z < n; ++z)
@@ -44,24 +45,27 @@ std::vector<std::vector<std::uint64_t>> count_planes(const std::vector<std::uint
       for (int x = 0; x < n; ++x)
         if (get_bit(fine_bits, (std::size_t(z) * n + y) * n + x))
           ++counts[(std::size_t(z >> shift) * m + (y >> shift)) * m + (x >> shift)];
+  PlanesT out;
   // A coarse cell holds 8^shift fine ones.
-  const int planes = std::bit_width(std::uint32_t(1) << (3 * shift));
-  std::vector<std::vector<std::uint64_t>> out(std::size_t(planes),
-                                              std::vector<std::uint64_t>(words_at(coarse), 0));
+  out.planes = std::bit_width(std::uint32_t(1) << (3 * shift));
+  out.words = words_at(coarse);
+  out.bits.assign(std::size_t(out.planes) * out.words, 0);
   for (std::size_t c = 0; c < counts.size(); ++c)
-    for (int k = 0; k < planes; ++k)
-      if ((counts[c] >> k) & 1) out[std::size_t(k)][c >> 6] |= std::uint64_t(1) << (c & 63);
+    for (int k = 0; k < out.planes; ++k)
+      if ((counts[c] >> k) & 1)
+        out.bits[std::size_t(k) * out.words + (c >> 6)] |= std::uint64_t(1) << (c & 63);
   return out;
 }
 
-// The sum of the counts of the cells set in `mask` (complemented where `outside`).
-std::uint64_t masked_sum(const std::vector<std::vector<std::uint64_t>>& planes,
-                         const std::vector<std::uint64_t>& mask, bool outside) {
+// The sum of the counts of the cells set in `mask`, or of those not set.
+template <bool kOutside, typename PlanesT>
+std::uint64_t masked_sum(const PlanesT& p, const std::uint64_t* mask) {
   std::uint64_t sum = 0;
-  for (std::size_t k = 0; k < planes.size(); ++k) {
+  for (int k = 0; k < p.planes; ++k) {
+    const std::uint64_t* plane = p.bits.data() + std::size_t(k) * p.words;
     std::uint64_t n = 0;
-    for (std::size_t w = 0; w < mask.size(); ++w)
-      n += std::uint64_t(std::popcount(planes[k][w] & (outside ? ~mask[w] : mask[w])));
+    for (std::size_t w = 0; w < p.words; ++w)
+      n += std::uint64_t(std::popcount(plane[w] & (kOutside ? ~mask[w] : mask[w])));
     sum += n << k;
   }
   return sum;
@@ -71,6 +75,12 @@ std::uint64_t count_and_not(const std::vector<std::uint64_t>& a,
                             const std::vector<std::uint64_t>& b) {
   std::uint64_t n = 0;
   for (std::size_t w = 0; w < a.size(); ++w) n += std::uint64_t(std::popcount(a[w] & ~b[w]));
+  return n;
+}
+
+std::uint64_t count_and_not(const std::uint64_t* a, const std::uint64_t* b, std::size_t words) {
+  std::uint64_t n = 0;
+  for (std::size_t w = 0; w < words; ++w) n += std::uint64_t(std::popcount(a[w] & ~b[w]));
   return n;
 }
 
@@ -249,65 +259,67 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
 }
 
 DescriptorBound::DescriptorBound(const ShapeDescriptor& query) : box_size_(query.box_size) {
-  const DescriptorSummary checked = summarize_descriptor(query);  // throws on a malformed one
-  const std::size_t bits = std::size_t(kSummaryBitLevels), last = bits - 1;
+  const DescriptorSummary counted = summarize_descriptor(query);  // throws on a malformed one
+  core_count_ = counted.core_count;
   for (int f = 0; f < kFrameFlipCount; ++f) {
     Flipped& out = flipped_[std::size_t(f)];
-    for (std::size_t l = 0; l < query.levels.size(); ++l) {
-      const DescriptorLevel level = flip_descriptor_level(query.levels[l], f);
-      if (l < bits) {
-        out.coarse.push_back(level);
-        continue;
+    for (const DescriptorLevel& level : query.levels)
+      out.levels.push_back(flip_descriptor_level(level, f));
+    for (std::size_t through = 0; through < std::size_t(kSummaryBitLevels); ++through)
+      for (std::size_t l = through + 1; l < out.levels.size(); ++l) {
+        out.core[through][l] = count_planes<Planes>(out.levels[l].core, l, through);
+        out.reach[through][l] = count_planes<Planes>(out.levels[l].reach, l, through);
       }
-      out.core_planes.push_back(count_planes(level.core, l, last));
-      out.reach_planes.push_back(count_planes(level.reach, l, last));
-      out.core_count.push_back(checked.core_count[l]);
-      out.reach_count.push_back(checked.reach_count[l]);
-    }
   }
 }
 
-double DescriptorBound::upper_bound(const DescriptorSummary& s) const {
-  const std::size_t bits = std::size_t(kSummaryBitLevels), last = bits - 1;
-  if (s.coarse.size() != bits)
+double DescriptorBound::upper_bound(const DescriptorSummary& s, int through) const {
+  if (s.coarse.size() != std::size_t(kSummaryBitLevels))
     throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
                                 " coarse levels, not " + std::to_string(kSummaryBitLevels));
+  if (through < 1 || through > kSummaryBitLevels)
+    throw std::invalid_argument("the bound compares levels 1 to " +
+                                std::to_string(kSummaryBitLevels) + " exactly, not " +
+                                std::to_string(through));
+  const std::size_t exact = std::size_t(through), last = exact - 1;
   const double proportion = box_proportion(box_size_, s.box_size);
+  // The weights and the finer levels' totals are the same for every flip.
+  double weights = 0.0;
+  std::array<double, kDescriptorDepth> weight{};
+  for (std::size_t l = 0; l < weight.size(); ++l) weights += weight[l] = double(1u << l);
+  const DescriptorLevel& b = s.coarse[last];
+  const std::size_t words = b.core.size();
   double best = 0.0;
   for (const Flipped& q : flipped_) {
-    double weighted = 0.0, weights = 0.0;
+    double weighted = 0.0;
     for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
-      std::uint64_t missed = 0, total = 0;
-      if (l < bits) {
-        const DescriptorLevel& a = q.coarse[l];
-        const DescriptorLevel& b = s.coarse[l];
-        missed = count_and_not(a.core, b.reach) + count_and_not(b.core, a.reach);
-        total = std::uint64_t(popcount(a.core)) + popcount(b.core);
+      const std::uint64_t total = std::uint64_t(core_count_[l]) + s.core_count[l];
+      if (total == 0) continue;
+      std::uint64_t missed = 0;
+      if (l < exact) {
+        const DescriptorLevel& la = q.levels[l];
+        const DescriptorLevel& lb = s.coarse[l];
+        missed = count_and_not(la.core.data(), lb.reach.data(), la.core.size()) +
+                 count_and_not(lb.core.data(), la.reach.data(), la.core.size());
       } else {
-        const std::size_t k = l - bits;
-        const DescriptorLevel& a = q.coarse[last];
-        const DescriptorLevel& b = s.coarse[last];
+        const DescriptorLevel& a = q.levels[last];
         // The query's core: all missed under cells the model does not reach; under the others
         // the model's reach_count[l] fine cells cover at most what is left after one each in
         // the cells where the query has no core.
-        const std::uint64_t outside = masked_sum(q.core_planes[k], b.reach, true);
-        const std::uint64_t inside = q.core_count[k] - outside;
-        const std::uint64_t wasted = count_and_not(b.reach, a.core);
+        const std::uint64_t outside = masked_sum<true>(q.core[last][l], b.reach.data());
+        const std::uint64_t inside = core_count_[l] - outside;
+        const std::uint64_t wasted = count_and_not(b.reach.data(), a.core.data(), words);
         missed = outside + less(inside, less(s.reach_count[l], wasted));
         // The model's core: at least one cell under each of its coarse core cells, all missed
         // where the query has no reach there; and what the query's reach under the others
         // cannot hold.
-        const std::uint64_t alone = count_and_not(b.core, a.reach);
-        const std::uint64_t room = masked_sum(q.reach_planes[k], b.core, false);
+        const std::uint64_t alone = count_and_not(b.core.data(), a.reach.data(), words);
+        const std::uint64_t room = masked_sum<false>(q.reach[last][l], b.core.data());
         missed += alone + less(less(s.core_count[l], alone), room);
-        total = std::uint64_t(q.core_count[k]) + s.core_count[l];
       }
-      const double weight = double(std::size_t(1) << l);
-      weights += weight;
-      weighted += weight * (total == 0 ? 0.0 : double(missed) / double(total));
+      weighted += weight[l] * (double(missed) / double(total));
     }
-    const double shared = 1.0 - weighted / weights + kBoundRoundingMargin;
-    best = std::max(best, shared * proportion);
+    best = std::max(best, (1.0 - weighted / weights + kBoundRoundingMargin) * proportion);
   }
   return best;
 }

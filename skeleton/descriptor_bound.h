@@ -1,11 +1,13 @@
-// A few hundred bytes per stored model that bound how similar it can be to a query, so a
-// library of thousands ranks without reading every 9.4 kB descriptor (dissertation section 7's
+// 1.3 kB per stored model that bound how similar it can be to a query, so a library of
+// thousands ranks without reading every 9.4 kB descriptor (dissertation section 7's
 // similarity, shape_descriptor.h).
 //
 // A DescriptorSummary keeps, of a ShapeDescriptor: the box's size (the proportion term P is
-// then exact), the coarse levels 1 to kSummaryBitLevels whole (2, 4 and 8 cells a side), and
-// the popcount of `core` and `reach` at every level. encode_descriptor_summary writes it in
-// 244 bytes.
+// then exact), the coarse levels 1 to kSummaryBitLevels whole (2, 4, 8 and 16 cells a side),
+// and the popcount of `core` and `reach` at every level. encode_descriptor_summary writes it
+// in 1268 bytes. Keeping level 4 too costs 1 kB more than levels 1 to 3 but brings the bound
+// from about 0.25 above the similarity of two different models to about 0.08, which is what
+// lets a model unlike any stored one be ranked from a few fetched descriptors.
 //
 // DescriptorBound gives, from a summary alone, a number never below descriptor_similarity
 // between the query and the model the summary came from. S = (1 - D) P, best over the four
@@ -24,7 +26,9 @@
 //     Each count is the least that the summary allows on its own.
 // A lower bound on each level's missed share is a lower bound on D, so an upper bound on S.
 // The query's fine counts per coarse cell are kept as bit planes, so one summary costs a few
-// hundred popcounts per flip.
+// hundred popcounts per flip. The bound from fewer exact levels is cheaper and looser: a
+// ranking bounds every model from kFirstBoundLevels first and tightens only those that come
+// to the top.
 #pragma once
 
 #include "engine/error.h"
@@ -37,9 +41,12 @@
 
 namespace a3d {
 
-// Levels 1 to 3 (8, 64 and 512 cells) are kept whole; finer ones by their popcounts.
-constexpr int kSummaryBitLevels = 3;
+// Levels 1 to 4 (8 to 4096 cells) are kept whole; the finest by its popcounts.
+constexpr int kSummaryBitLevels = 4;
 constexpr int kDescriptorSummaryVersion = 1;
+// The cheap bound every stored model gets first (levels 1 and 2 exactly); a ranking makes it
+// tighter for the models that come to the top.
+constexpr int kFirstBoundLevels = 2;
 // What the bound adds for rounding: the similarity and the bound sum the same shares in
 // another order.
 constexpr double kBoundRoundingMargin = 1e-12;
@@ -74,18 +81,26 @@ class DescriptorBound {
  public:
   explicit DescriptorBound(const ShapeDescriptor& query);
   // Never below descriptor_similarity(query, d).similarity for the descriptor d that
-  // `summary` summarizes; 1 + kBoundRoundingMargin at most.
-  double upper_bound(const DescriptorSummary& summary) const;
+  // `summary` summarizes; 1 + kBoundRoundingMargin at most. Levels 1 to `through` (1 to
+  // kSummaryBitLevels) are compared exactly, the finer ones bounded under the cells of level
+  // `through`: the deeper, the tighter and the dearer.
+  double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels) const;
 
  private:
+  // Per level `fine` finer than `through`: the query's core or reach counts under each cell
+  // of level `through`, as bit planes (plane k holds bit k of every cell's count).
+  struct Planes {
+    std::vector<std::uint64_t> bits;  // plane k at [k * words, (k + 1) * words)
+    std::size_t words = 0;
+    int planes = 0;
+  };
   struct Flipped {
-    std::vector<DescriptorLevel> coarse;  // the query's levels 1 to kSummaryBitLevels
-    // Per finer level: the query's core and reach counts under each coarse cell of level
-    // kSummaryBitLevels, as bit planes (plane k holds bit k of every cell's count).
-    std::vector<std::vector<std::vector<std::uint64_t>>> core_planes, reach_planes;
-    std::vector<std::uint32_t> core_count, reach_count;  // per finer level
+    std::vector<DescriptorLevel> levels;
+    // [through - 1][fine level]
+    std::array<std::array<Planes, kDescriptorDepth>, kSummaryBitLevels> core, reach;
   };
   std::array<Flipped, kFrameFlipCount> flipped_;
+  std::array<std::uint32_t, kDescriptorDepth> core_count_{};
   glm::dvec3 box_size_{1.0};
 };
 

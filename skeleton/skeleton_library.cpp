@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace a3d {
 namespace {
@@ -84,29 +85,26 @@ std::vector<std::string> joints_outside(const RawMesh& mesh, const Skeleton& ske
   return outside;
 }
 
-LibraryPlan plan_from_library(const ShapeDescriptor& query,
-                              const std::vector<LibraryEntry>& entries, const LibraryParams& params,
-                              const RawMesh* mesh, const Progress& progress) {
-  LibraryPlan plan;
-  const DescriptorMatcher matcher(query);
-  plan.ranked.reserve(entries.size());
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (i % 64 == 0) progress.step(0.9f * float(i) / float(entries.size()));
-    const DescriptorMatch m = matcher.match(entries[i].descriptor);
-    plan.ranked.push_back({i, m.similarity, m.flip});
-  }
-  // Ties broken by entry order, so the same library always gives the same plan.
-  std::stable_sort(
-      plan.ranked.begin(), plan.ranked.end(),
-      [](const LibraryMatch& a, const LibraryMatch& b) { return a.similarity > b.similarity; });
+namespace {
 
+// Ties broken by entry order, so the same library always gives the same plan.
+void rank(std::vector<LibraryMatch>& ranked) {
+  std::stable_sort(ranked.begin(), ranked.end(), [](const LibraryMatch& a, const LibraryMatch& b) {
+    return a.similarity > b.similarity;
+  });
+}
+
+// The decision from plan.ranked, ranked.
+void decide(LibraryPlan& plan, const ShapeDescriptor& query,
+            const std::vector<LibraryEntry>& entries, const LibraryParams& params,
+            const RawMesh* mesh, const Progress& progress) {
   if (plan.ranked.empty() || plan.ranked[0].similarity < params.average_threshold) {
     plan.reason = plan.ranked.empty() ? "the library is empty: the pipeline computes a new skeleton"
                                       : "no model in the library is similar enough (best " +
                                             fixed4(plan.ranked[0].similarity) + " < " +
                                             fixed4(params.average_threshold) +
                                             "): the pipeline computes a new skeleton";
-    return plan;
+    return;
   }
   const LibraryMatch& best = plan.ranked[0];
   const LibraryEntry& best_entry = entries[best.entry];
@@ -160,7 +158,152 @@ LibraryPlan plan_from_library(const ShapeDescriptor& query,
       plan.skeleton = {};
     }
   }
+}
+
+}  // namespace
+
+LibraryPlan plan_from_library(const ShapeDescriptor& query,
+                              const std::vector<LibraryEntry>& entries, const LibraryParams& params,
+                              const RawMesh* mesh, const Progress& progress) {
+  LibraryPlan plan;
+  const DescriptorMatcher matcher(query);
+  plan.ranked.reserve(entries.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (i % 64 == 0) progress.step(0.9f * float(i) / float(entries.size()));
+    const DescriptorMatch m = matcher.match(entries[i].descriptor);
+    plan.ranked.push_back({i, m.similarity, m.flip});
+  }
+  rank(plan.ranked);
+  decide(plan, query, entries, params, mesh, progress);
   return plan;
+}
+
+PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
+                                           const std::vector<SummaryEntry>& summaries,
+                                           const FetchLibraryEntries& fetch,
+                                           const LibraryParams& params,
+                                           const LibraryPruning& pruning, const RawMesh* mesh,
+                                           const Progress& progress) {
+  if (!fetch) throw std::invalid_argument("no way to fetch the library's entries");
+  PrunedLibraryPlan out;
+  const DescriptorBound bound(query);
+  const DescriptorMatcher matcher(query);
+
+  // Best first: each candidate's bound is made tighter (a deeper level compared exactly)
+  // only when it comes to the top, and fetched only when its tightest bound is on top.
+  struct Candidate {
+    double bound = 0.0;
+    int through = 0;
+    std::size_t index = 0;  // into summaries
+  };
+  const auto below = [](const Candidate& a, const Candidate& b) {
+    return a.bound != b.bound ? a.bound < b.bound : a.index > b.index;
+  };
+  std::vector<Candidate> heap;
+  heap.reserve(summaries.size());
+  for (std::size_t i = 0; i < summaries.size(); ++i) {
+    if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
+    heap.push_back(
+        {bound.upper_bound(summaries[i].summary, kFirstBoundLevels), kFirstBoundLevels, i});
+  }
+  std::make_heap(heap.begin(), heap.end(), below);
+  out.bounds = summaries.size();
+
+  // The similarities found, and the `top`-th best of them.
+  std::vector<std::pair<std::size_t, DescriptorMatch>> found;  // summary index, match
+  std::vector<double> best;                                    // the top similarities, sorted
+  double found_best = -1.0;
+  const std::size_t top = std::max<std::size_t>(pruning.top, 1);
+  const auto needed = [&](double candidate_bound) {
+    // A candidate that can reach the average threshold may be averaged, unless a match is
+    // close enough to reuse; one that can reach the top may rank there.
+    const bool may_average = found_best < params.reuse_threshold;
+    return (may_average && candidate_bound >= params.average_threshold) || best.size() < top ||
+           candidate_bound >= best.back();
+  };
+  std::vector<std::size_t> pending;
+  std::unordered_map<std::int64_t, std::size_t> index_of;
+  for (std::size_t i = 0; i < summaries.size(); ++i) index_of.emplace(summaries[i].id, i);
+  std::vector<char> asked(summaries.size(), 0);
+
+  const auto fetch_pending = [&] {
+    if (pending.empty()) return;
+    std::vector<std::int64_t> ids;
+    for (std::size_t i : pending) ids.push_back(summaries[i].id);
+    std::vector<LibraryEntry> fetched = fetch(ids);
+    ++out.fetch_calls;
+    for (LibraryEntry& entry : fetched) {
+      const auto it = index_of.find(entry.id);
+      if (it == index_of.end() || asked[it->second] != 1)
+        throw Error(ErrorKind::kInternal, "the library returned model " + std::to_string(entry.id) +
+                                              ", which was not asked for");
+      const std::size_t i = it->second;
+      asked[i] = 2;
+      if (!(summarize_descriptor(entry.descriptor) == summaries[i].summary))
+        throw DescriptorSummaryError("the library's summary of model '" + entry.name + "' (id " +
+                                     std::to_string(entry.id) + ") does not match its descriptor");
+      const DescriptorMatch m = matcher.match(entry.descriptor);
+      found.push_back({i, m});
+      best.insert(std::upper_bound(best.begin(), best.end(), m.similarity, std::greater<>()),
+                  m.similarity);
+      if (best.size() > top) best.pop_back();
+      found_best = std::max(found_best, m.similarity);
+      out.entries.push_back(std::move(entry));
+    }
+    pending.clear();
+  };
+
+  const std::size_t batch = std::max<std::size_t>(pruning.batch, 1);
+  double unfetched = -1.0;  // the highest bound left, once the search stops
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), below);
+    Candidate c = heap.back();
+    heap.pop_back();
+    if (!needed(c.bound)) {
+      // Nothing still pending could lift the cut above this bound, unless it is fetched.
+      if (!pending.empty()) {
+        heap.push_back(c);
+        std::push_heap(heap.begin(), heap.end(), below);
+        fetch_pending();
+        continue;
+      }
+      unfetched = c.bound;
+      break;
+    }
+    if (c.through < kSummaryBitLevels) {
+      c.through = kSummaryBitLevels;
+      c.bound = bound.upper_bound(summaries[c.index].summary, c.through);
+      ++out.refined;
+      heap.push_back(c);
+      std::push_heap(heap.begin(), heap.end(), below);
+      continue;
+    }
+    asked[c.index] = 1;
+    pending.push_back(c.index);
+    if (pending.size() >= batch) fetch_pending();
+  }
+  fetch_pending();
+  progress.step(0.8f);
+
+  // In the summaries' order, as plan_from_library would get them, so ties rank alike.
+  std::vector<std::size_t> order(found.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return found[a].first < found[b].first; });
+  std::vector<LibraryEntry> entries;
+  entries.reserve(order.size());
+  LibraryPlan& plan = out.plan;
+  for (std::size_t k : order) {
+    plan.ranked.push_back({entries.size(), found[k].second.similarity, found[k].second.flip});
+    entries.push_back(std::move(out.entries[k]));
+  }
+  out.entries = std::move(entries);
+  rank(plan.ranked);
+  // What no candidate left out can come before.
+  while (out.exact < plan.ranked.size() && plan.ranked[out.exact].similarity > unfetched)
+    ++out.exact;
+  decide(plan, query, out.entries, params, mesh, progress);
+  return out;
 }
 
 std::string LibraryRigJob::Validate() const {

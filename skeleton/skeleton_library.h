@@ -15,12 +15,20 @@
 // (is_inside, the generalized winding number); if one does not, the plan says which and falls
 // back to computing.
 //
+// plan_from_library_pruned makes the same decision without every descriptor: it ranks the
+// stored models' summaries (descriptor_bound.h) by their bound on the similarity and fetches,
+// best bound first, only the models whose bound can still reach the average threshold or the
+// first `top` places. Its plan.ranked then holds only the models fetched, most similar first,
+// and the first `exact` of them are the full ranking's first places; the action, the models
+// used, the skeleton and the reason are plan_from_library's over every entry.
+//
 // This is pure math on plain data: the entries come from wherever they are stored
 // (app/skeleton_library_store.h keeps them in SQLite).
 #pragma once
 
 #include "engine/progress.h"
 #include "engine/raw_mesh.h"
+#include "skeleton/descriptor_bound.h"
 #include "skeleton/rig.h"
 #include "skeleton/shape_descriptor.h"
 #include "skeleton/skeleton.h"
@@ -61,9 +69,10 @@ struct LibraryMatch {
 
 struct LibraryPlan {
   LibraryAction action = LibraryAction::kCompute;
-  std::vector<LibraryMatch> ranked;  // every entry, most similar first
-  std::vector<std::size_t> used;     // indices into `ranked` the skeleton came from
-  Skeleton skeleton;                 // for reuse and average, in the new mesh's coordinates
+  // Every entry, most similar first (plan_from_library_pruned: the entries it fetched).
+  std::vector<LibraryMatch> ranked;
+  std::vector<std::size_t> used;  // indices into `ranked` the skeleton came from
+  Skeleton skeleton;              // for reuse and average, in the new mesh's coordinates
   // Why the plan computes although a match was close enough: the joints that fell outside.
   std::vector<std::string> outside_joints;
   std::string reason;  // one sentence for the user
@@ -84,6 +93,43 @@ std::vector<std::string> joints_outside(const RawMesh& mesh, const Skeleton& ske
 LibraryPlan plan_from_library(const ShapeDescriptor& query,
                               const std::vector<LibraryEntry>& entries, const LibraryParams& params,
                               const RawMesh* mesh = nullptr, const Progress& progress = {});
+
+// A stored model as the pruned ranking first sees it.
+struct SummaryEntry {
+  std::int64_t id = 0;
+  DescriptorSummary summary;  // summarize_descriptor of the entry's descriptor
+};
+
+// The full entries of `ids`, in any order; an id no longer stored may be left out (the model
+// was removed meanwhile, so it is not in the library the plan is made for).
+using FetchLibraryEntries =
+    std::function<std::vector<LibraryEntry>(const std::vector<std::int64_t>& ids)>;
+
+struct LibraryPruning {
+  std::size_t top = 1;     // how many first places ranked must hold exactly (match --top)
+  std::size_t batch = 32;  // most ids one fetch asks for while only the top is in question
+};
+
+struct PrunedLibraryPlan {
+  LibraryPlan plan;                   // ranked's entry indexes `entries`
+  std::vector<LibraryEntry> entries;  // the models fetched, in the summaries' order
+  std::size_t exact = 0;              // ranked[0, exact) is the full ranking's first places
+  std::size_t bounds = 0;             // summaries bounded
+  std::size_t refined = 0;            // of them, bounded again from a deeper level
+  std::size_t fetch_calls = 0;        // calls of fetch
+};
+
+// plan_from_library(query, every entry, params, mesh) without reading every entry.
+// `summaries` in the order plan_from_library would get the entries (ties rank by it). Throws
+// DescriptorSummaryError where a fetched entry's descriptor does not give its summary, and
+// a3d::Error (internal) where fetch returns an id it was not asked for.
+PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
+                                           const std::vector<SummaryEntry>& summaries,
+                                           const FetchLibraryEntries& fetch,
+                                           const LibraryParams& params,
+                                           const LibraryPruning& pruning = {},
+                                           const RawMesh* mesh = nullptr,
+                                           const Progress& progress = {});
 
 struct LibraryRigResult {
   ShapeDescriptor descriptor;

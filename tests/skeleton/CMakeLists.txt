@@ -38,4 +38,5 @@ a3d_add_unit_test(skeleton_rig_template_test SOURCES rig_template_test.cpp LIBS 
 a3d_add_unit_test(skeleton_fingers_test SOURCES fingers_test.cpp LIBS a3d_skeleton)
 # The descriptor summary's bytes and its bound on the similarity, on real meshes and random
 # perturbations.
-a3d_add_unit_test(skeleton_descriptor_bound_test SOURCES descriptor_bound_test.cpp LIBS a3d_skeleton)
+a3d_add_unit_test(skeleton_descriptor_bound_test
+  SOURCES descriptor_bound_test.cpp ../descriptor_variants.cpp LIBS a3d_skeleton)

@@ -1,8 +1,12 @@
 // The descriptor summary and its bound on the similarity (skeleton/descriptor_bound.h): the
 // bytes survive and refuse damage, and the bound is never below the similarity, on the CGAL
-// meshes, assimp's test models and random perturbations of both.
+// meshes, assimp's test models and random perturbations of both. And the pruned ranking
+// (plan_from_library_pruned) decides as plan_from_library over every entry does.
 #include "skeleton/descriptor_bound.h"
 #include "engine/mesh_io.h"
+#include "skeleton/rig.h"
+#include "skeleton/skeleton_library.h"
+#include "tests/descriptor_variants.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
 
@@ -57,93 +61,6 @@ const std::vector<Named>& real_descriptors() {
   return all;
 }
 
-void set_bit(std::vector<std::uint64_t>& bits, std::size_t i) {
-  bits[i >> 6] |= std::uint64_t(1) << (i & 63);
-}
-
-bool get_bit(const std::vector<std::uint64_t>& bits, std::size_t i) {
-  return (bits[i >> 6] >> (i & 63)) & 1;
-}
-
-// The coarser levels OR-ed up from the finest, as compute_shape_descriptor makes them.
-void coarsen(ShapeDescriptor& d) {
-  for (int l = kDescriptorDepth - 2; l >= 0; --l) {
-    const DescriptorLevel& fine = d.levels[std::size_t(l + 1)];
-    DescriptorLevel& coarse = d.levels[std::size_t(l)];
-    std::fill(coarse.core.begin(), coarse.core.end(), 0);
-    std::fill(coarse.reach.begin(), coarse.reach.end(), 0);
-    const int n = fine.cells, m = coarse.cells;
-    for (int z = 0; z < n; ++z)
-      for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) {
-          const std::size_t i = (std::size_t(z) * n + y) * n + x;
-          const std::size_t j = (std::size_t(z / 2) * m + y / 2) * m + x / 2;
-          if (get_bit(fine.core, i)) set_bit(coarse.core, j);
-          if (get_bit(fine.reach, i)) set_bit(coarse.reach, j);
-        }
-  }
-}
-
-// A copy whose finest cells moved: each core cell dropped or shifted by one cell with
-// probability `rate`, reach kept where it still covers core and grown where it no longer
-// does; the box stretched by up to 10%.
-ShapeDescriptor perturbed(const ShapeDescriptor& d, double rate, std::mt19937& rng) {
-  ShapeDescriptor out = d;
-  DescriptorLevel& finest = out.levels.back();
-  const int n = finest.cells;
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::uniform_int_distribution<int> step(-1, 1);
-  std::fill(finest.core.begin(), finest.core.end(), 0);
-  std::fill(finest.reach.begin(), finest.reach.end(), 0);
-  const DescriptorLevel& before = d.levels.back();
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const std::size_t i = (std::size_t(z) * n + y) * n + x;
-        if (get_bit(before.reach, i) && unit(rng) > rate) set_bit(finest.reach, i);
-        if (!get_bit(before.core, i)) continue;
-        glm::ivec3 c(x, y, z);
-        if (unit(rng) < rate) {
-          if (unit(rng) < 0.3) continue;
-          c = glm::clamp(c + glm::ivec3(step(rng), step(rng), step(rng)), 0, n - 1);
-        }
-        const std::size_t j = (std::size_t(c.z) * n + c.y) * n + c.x;
-        set_bit(finest.core, j);
-        set_bit(finest.reach, j);
-      }
-  coarsen(out);
-  std::uniform_real_distribution<double> stretch(0.9, 1.1);
-  out.box_size *= glm::dvec3(stretch(rng), stretch(rng), stretch(rng));
-  return out;
-}
-
-// A descriptor of random cells: blobs of core cells of random density, reach a little more.
-ShapeDescriptor random_descriptor(std::mt19937& rng) {
-  ShapeDescriptor d = compute_shape_descriptor(test::make_box(glm::vec3(0.0f), glm::vec3(1.0f)));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  DescriptorLevel& finest = d.levels.back();
-  const int n = finest.cells;
-  std::fill(finest.core.begin(), finest.core.end(), 0);
-  std::fill(finest.reach.begin(), finest.reach.end(), 0);
-  const double density = 0.002 + 0.2 * unit(rng) * unit(rng);
-  const glm::dvec3 centre(unit(rng) * n, unit(rng) * n, unit(rng) * n);
-  const double radius = (0.2 + unit(rng)) * n;
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const std::size_t i = (std::size_t(z) * n + y) * n + x;
-        const double near = glm::distance(glm::dvec3(x, y, z), centre) < radius ? 1.0 : 0.1;
-        const double r = unit(rng);
-        if (r < density * near) set_bit(finest.core, i);
-        if (r < 1.3 * density * near) set_bit(finest.reach, i);
-      }
-  set_bit(finest.core, 0);
-  set_bit(finest.reach, 0);
-  coarsen(d);
-  d.box_size = glm::dvec3(0.1 + unit(rng), 0.1 + unit(rng), 0.1 + unit(rng));
-  return d;
-}
-
 glm::mat4 random_similarity(std::mt19937& rng) {
   std::normal_distribution<float> normal;
   const glm::quat q = glm::normalize(glm::quat(normal(rng), normal(rng), normal(rng), normal(rng)));
@@ -173,13 +90,16 @@ double check_bound(const std::vector<ShapeDescriptor>& queries,
     const DescriptorBound bound(queries[q]);
     for (std::size_t s = 0; s < stored.size(); ++s) {
       const double similarity = matcher.match(stored[s]).similarity;
-      const double upper = bound.upper_bound(summaries[s]);
-      if (upper < similarity && ++failures <= 5) {
-        CAPTURE(q);
-        CAPTURE(s);
-        CHECK(upper >= similarity);
+      for (int through = 1; through <= kSummaryBitLevels; ++through) {
+        const double upper = bound.upper_bound(summaries[s], through);
+        if (upper < similarity && ++failures <= 5) {
+          CAPTURE(q);
+          CAPTURE(s);
+          CAPTURE(through);
+          CHECK(upper >= similarity);
+        }
+        if (through == kSummaryBitLevels) widest = std::max(widest, upper - similarity);
       }
-      widest = std::max(widest, upper - similarity);
     }
   }
   CHECK(failures == 0);
@@ -193,7 +113,7 @@ TEST_CASE("a summary survives its bytes and is small") {
     CAPTURE(n.name);
     const DescriptorSummary summary = summarize_descriptor(n.descriptor);
     const std::vector<std::uint8_t> bytes = encode_descriptor_summary(summary);
-    CHECK(bytes.size() == 244);
+    CHECK(bytes.size() == 1268);
     CHECK(decode_descriptor_summary(bytes) == summary);
     // The stored descriptor's own summary is the one made before storing.
     CHECK(summarize_descriptor(decode_descriptor(encode_descriptor(n.descriptor))) == summary);
@@ -234,7 +154,7 @@ TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
   CHECK(refusal(bytes) == "the descriptor summary is of an octree 6 levels deep, not 5");
   bytes = good;
   bytes[12] = 2;
-  CHECK(refusal(bytes) == "the descriptor summary keeps 2 coarse levels, not 3");
+  CHECK(refusal(bytes) == "the descriptor summary keeps 2 coarse levels, not 4");
 
   // Any one byte changed is caught, never read as another summary.
   std::mt19937 rng(23);
@@ -314,7 +234,8 @@ TEST_CASE("the bound holds on perturbed, moved and stretched copies") {
   std::vector<ShapeDescriptor> originals, copies;
   for (const Named& n : real_descriptors()) {
     originals.push_back(n.descriptor);
-    for (double rate : {0.01, 0.1, 0.4}) copies.push_back(perturbed(n.descriptor, rate, rng));
+    for (double rate : {0.01, 0.1, 0.4})
+      copies.push_back(test::perturbed_descriptor(n.descriptor, rate, rng));
   }
   // Mesh-level copies of the smaller CGAL meshes: moved, turned, stretched, nudged.
   for (const std::string name : {"cow.off", "man.off", "hand.off", "femur.off", "eight.off"}) {
@@ -331,12 +252,230 @@ TEST_CASE("the bound holds on perturbed, moved and stretched copies") {
 TEST_CASE("the bound holds on random descriptors, sparse to dense") {
   std::mt19937 rng(31);
   std::vector<ShapeDescriptor> random;
-  for (int i = 0; i < 120; ++i) random.push_back(random_descriptor(rng));
+  for (int i = 0; i < 120; ++i) random.push_back(test::random_descriptor(rng));
   MESSAGE("random descriptors: widest gap " << check_bound(random, random));
   std::vector<ShapeDescriptor> real;
   for (const Named& n : real_descriptors()) real.push_back(n.descriptor);
   check_bound(random, real);
   check_bound(real, random);
+}
+
+namespace {
+
+RigParams quick_rig() {
+  RigParams params;
+  params.skin_weights = false;
+  params.fingers = FingerMode::kOff;  // the copies are turned with no up axis to find hands by
+  return params;
+}
+
+// A library the way a studio grows one: a few bodies, each in many variants (turned, moved,
+// stretched, nudged, and cells moved in their descriptors), every variant with its body's
+// skeleton, a few exact duplicates so that ties occur, and strangers of other shapes.
+struct TestLibrary {
+  std::vector<LibraryEntry> entries;
+  std::vector<SummaryEntry> summaries;
+  std::vector<RawMesh> bodies;
+  std::vector<Skeleton> skeletons;  // per body, in its coordinates
+};
+
+const TestLibrary& test_library() {
+  static const TestLibrary library = [] {
+    TestLibrary out;
+    std::mt19937 rng(99);
+    for (const std::string name : {"cow.off", "man.off"}) {
+      out.bodies.push_back(read(test::test_mesh(name)));
+      out.skeletons.push_back(RigJob{&out.bodies.back(), quick_rig()}.Run().skeleton);
+    }
+    std::int64_t id = 100;
+    auto add = [&](const std::string& name, const ShapeDescriptor& d, const Skeleton& unit) {
+      LibraryEntry entry;
+      entry.id = id;
+      id += 7;
+      entry.name = name;
+      entry.descriptor = d;
+      entry.skeleton = unit;
+      out.summaries.push_back({entry.id, summarize_descriptor(d)});
+      out.entries.push_back(std::move(entry));
+    };
+    for (std::size_t b = 0; b < out.bodies.size(); ++b) {
+      const ShapeDescriptor own = compute_shape_descriptor(out.bodies[b]);
+      const Skeleton unit = normalize_skeleton(out.skeletons[b], own);
+      add("body " + std::to_string(b), own, unit);
+      for (int v = 0; v < 6; ++v) {
+        const RawMesh copy = jittered(test::transformed(out.bodies[b], random_similarity(rng)),
+                                      0.001f * float(v), rng);
+        const ShapeDescriptor d = compute_shape_descriptor(copy);
+        for (int p = 0; p < 20; ++p) {
+          const ShapeDescriptor moved = test::perturbed_descriptor(d, 0.01 * (p % 10), rng);
+          add("body " + std::to_string(b) + " variant " + std::to_string(v) + "." +
+                  std::to_string(p),
+              moved, unit);
+          if (p % 9 == 0) add("duplicate of the last", moved, unit);
+        }
+      }
+    }
+    // Strangers: the other test shapes, with the first body's skeleton (never used: no match).
+    for (const Named& n : real_descriptors())
+      if (n.name != "cow.off" && n.name != "man.off" && n.name != "hand.off" &&
+          n.name.find("Wuson") == std::string::npos)
+        add(n.name, n.descriptor, out.entries[0].skeleton);
+    return out;
+  }();
+  return library;
+}
+
+FetchLibraryEntries fetch_from(const std::vector<LibraryEntry>& entries, std::size_t* fetched) {
+  return [&entries, fetched](const std::vector<std::int64_t>& ids) {
+    std::vector<LibraryEntry> out;
+    for (std::int64_t id : ids)
+      for (const LibraryEntry& e : entries)
+        if (e.id == id) out.push_back(e);
+    std::reverse(out.begin(), out.end());  // any order
+    *fetched += out.size();
+    return out;
+  };
+}
+
+// The pruned plan is the full plan: the same action, reason, joints and models used, and
+// the full ranking's first places.
+void check_same(const LibraryPlan& full, const std::vector<LibraryEntry>& all,
+                const PrunedLibraryPlan& pruned, std::size_t top, const LibraryParams& params) {
+  CHECK(library_action_name(pruned.plan.action) == std::string(library_action_name(full.action)));
+  CHECK(pruned.plan.reason == full.reason);
+  CHECK(pruned.plan.used == full.used);
+  CHECK(pruned.plan.outside_joints == full.outside_joints);
+  REQUIRE(pruned.plan.skeleton.joints.size() == full.skeleton.joints.size());
+  for (std::size_t j = 0; j < full.skeleton.joints.size(); ++j) {
+    CHECK(pruned.plan.skeleton.joints[j].name == full.skeleton.joints[j].name);
+    CHECK(pruned.plan.skeleton.joints[j].parent == full.skeleton.joints[j].parent);
+    CHECK(pruned.plan.skeleton.joints[j].position == full.skeleton.joints[j].position);
+    CHECK(pruned.plan.skeleton.joints[j].radius == full.skeleton.joints[j].radius);
+  }
+  // The first `top`, and every match that may be averaged where none is reused.
+  std::size_t first = std::min(top, full.ranked.size());
+  const bool reused = !full.ranked.empty() && full.ranked[0].similarity >= params.reuse_threshold;
+  while (!reused && first < full.ranked.size() &&
+         full.ranked[first].similarity >= params.average_threshold)
+    ++first;
+  REQUIRE(pruned.exact >= first);
+  REQUIRE(pruned.plan.ranked.size() >= pruned.exact);
+  for (std::size_t r = 0; r < pruned.exact; ++r) {
+    CAPTURE(r);
+    CHECK(pruned.entries[pruned.plan.ranked[r].entry].id == all[full.ranked[r].entry].id);
+    CHECK(pruned.plan.ranked[r].similarity == full.ranked[r].similarity);
+    CHECK(pruned.plan.ranked[r].flip == full.ranked[r].flip);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
+  const TestLibrary& library = test_library();
+  const std::size_t size = library.entries.size();
+  MESSAGE(size << " models in the library");
+  std::mt19937 rng(5);
+  struct Query {
+    std::string what;
+    RawMesh mesh;
+    LibraryAction expected;
+  };
+  std::vector<Query> queries;
+  for (std::size_t b = 0; b < library.bodies.size(); ++b) {
+    queries.push_back({"body " + std::to_string(b) + " turned and moved",
+                       test::transformed(library.bodies[b], random_similarity(rng)),
+                       LibraryAction::kAverage});
+    queries.push_back(
+        {"body " + std::to_string(b) + " as stored", library.bodies[b], LibraryAction::kReuse});
+  }
+  queries.push_back({"a hand", read(test::test_mesh("hand.off")), LibraryAction::kCompute});
+  queries.push_back({"a torus", test::make_torus(1.0f, 0.3f), LibraryAction::kCompute});
+  for (const Query& query : queries) {
+    CAPTURE(query.what);
+    const ShapeDescriptor d = compute_shape_descriptor(query.mesh);
+    const LibraryParams params;
+    const LibraryPlan full = plan_from_library(d, library.entries, params, &query.mesh);
+    CAPTURE(full.reason);
+    // Stretched copies are never exact: a turned body averages its variants.
+    if (query.expected != LibraryAction::kAverage) CHECK(full.action == query.expected);
+    for (std::size_t top : {1, 5, 40}) {
+      for (std::size_t batch : {1, 32}) {
+        CAPTURE(top);
+        CAPTURE(batch);
+        std::size_t fetched = 0;
+        const PrunedLibraryPlan pruned =
+            plan_from_library_pruned(d, library.summaries, fetch_from(library.entries, &fetched),
+                                     params, {top, batch}, &query.mesh);
+        check_same(full, library.entries, pruned, top, params);
+        CHECK(fetched == pruned.entries.size());
+        CHECK(pruned.bounds == size);
+        if (top == 1 && batch == 1)
+          MESSAGE(query.what << " (" << std::string(library_action_name(full.action))
+                             << "): fetched " << fetched << " of " << size << ", " << pruned.refined
+                             << " bounds refined, " << pruned.fetch_calls << " fetches");
+      }
+    }
+  }
+}
+
+TEST_CASE("the pruned ranking on thresholds that average many, and on an empty library") {
+  const TestLibrary& library = test_library();
+  const RawMesh& cow = library.bodies[0];
+  const ShapeDescriptor d = compute_shape_descriptor(cow);
+  for (double threshold : {0.3, 0.6, 0.95}) {
+    LibraryParams params;
+    params.average_threshold = threshold;
+    params.check_inside = false;
+    CAPTURE(threshold);
+    const LibraryPlan full = plan_from_library(d, library.entries, params, &cow);
+    std::size_t fetched = 0;
+    const PrunedLibraryPlan pruned = plan_from_library_pruned(
+        d, library.summaries, fetch_from(library.entries, &fetched), params, {3, 16}, &cow);
+    check_same(full, library.entries, pruned, 3, params);
+  }
+  std::size_t fetched = 0;
+  const std::vector<LibraryEntry> none;
+  const PrunedLibraryPlan empty =
+      plan_from_library_pruned(d, {}, fetch_from(none, &fetched), {}, {}, &cow);
+  CHECK(empty.plan.action == LibraryAction::kCompute);
+  CHECK(empty.plan.reason == plan_from_library(d, {}, {}).reason);
+  CHECK(fetched == 0);
+}
+
+TEST_CASE("the pruned ranking: a model removed meanwhile, a stale summary, a wrong fetch") {
+  const TestLibrary& library = test_library();
+  const RawMesh& man = library.bodies[1];
+  const ShapeDescriptor d = compute_shape_descriptor(man);
+  const LibraryParams params;
+  // The best match is gone by the time it is fetched: the plan is the one for what is left.
+  std::size_t fetched = 0;
+  const LibraryPlan before = plan_from_library(d, library.entries, params, &man);
+  const std::int64_t gone = library.entries[before.ranked[0].entry].id;
+  std::vector<LibraryEntry> left;
+  for (const LibraryEntry& e : library.entries)
+    if (e.id != gone) left.push_back(e);
+  const PrunedLibraryPlan pruned =
+      plan_from_library_pruned(d, library.summaries, fetch_from(left, &fetched), params, {}, &man);
+  check_same(plan_from_library(d, left, params, &man), left, pruned, 1, params);
+
+  // A summary that is not its model's: refused, naming the model. A stranger given the
+  // query's own summary is bounded at 1, so it is fetched first.
+  std::vector<SummaryEntry> stale = library.summaries;
+  stale.back().summary = summarize_descriptor(d);
+  const LibraryEntry& stranger = library.entries.back();
+  std::size_t ignored = 0;
+  CHECK_THROWS_WITH_AS(
+      plan_from_library_pruned(d, stale, fetch_from(library.entries, &ignored), params, {}, &man),
+      ("the library's summary of model '" + stranger.name + "' (id " + std::to_string(stranger.id) +
+       ") does not match its descriptor")
+          .c_str(),
+      DescriptorSummaryError);
+
+  // A fetch that answers what was not asked is a bug in the store.
+  const FetchLibraryEntries wrong = [&](const std::vector<std::int64_t>&) {
+    return std::vector<LibraryEntry>{library.entries.back()};
+  };
+  CHECK_THROWS_AS(plan_from_library_pruned(d, library.summaries, wrong, params), Error);
 }
 
 }  // namespace a3d
