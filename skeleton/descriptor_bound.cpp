@@ -273,7 +273,7 @@ DescriptorBound::DescriptorBound(const ShapeDescriptor& query) : box_size_(query
   }
 }
 
-double DescriptorBound::upper_bound(const DescriptorSummary& s, int through) const {
+double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, double cut) const {
   if (s.coarse.size() != std::size_t(kSummaryBitLevels))
     throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
                                 " coarse levels, not " + std::to_string(kSummaryBitLevels));
@@ -289,10 +289,17 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through) con
   for (std::size_t l = 0; l < weight.size(); ++l) weights += weight[l] = double(1u << l);
   const DescriptorLevel& b = s.coarse[last];
   const std::size_t words = b.core.size();
+  const auto bound_of = [&](double weighted) {
+    return (1.0 - weighted / weights + kBoundRoundingMargin) * proportion;
+  };
   double best = 0.0;
+  if (bound_of(0.0) < cut) return bound_of(0.0);
   for (const Flipped& q : flipped_) {
     double weighted = 0.0;
     for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
+      // The missed shares only lower the bound: a flip below the cut, or below another flip,
+      // cannot give the result, so its finer levels are not worth counting.
+      if (l >= 2 && bound_of(weighted) < std::max(cut, best)) break;
       const std::uint64_t total = std::uint64_t(core_count_[l]) + s.core_count[l];
       if (total == 0) continue;
       std::uint64_t missed = 0;
@@ -319,7 +326,7 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through) con
       }
       weighted += weight[l] * (double(missed) / double(total));
     }
-    best = std::max(best, (1.0 - weighted / weights + kBoundRoundingMargin) * proportion);
+    best = std::max(best, bound_of(weighted));
   }
   return best;
 }

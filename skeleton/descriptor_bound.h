@@ -84,7 +84,10 @@ class DescriptorBound {
   // `summary` summarizes; 1 + kBoundRoundingMargin at most. Levels 1 to `through` (1 to
   // kSummaryBitLevels) are compared exactly, the finer ones bounded under the cells of level
   // `through`: the deeper, the tighter and the dearer.
-  double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels) const;
+  // A result below `cut` may be looser than it could be: counting stops once it is sure to
+  // fall below.
+  double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels,
+                     double cut = -1.0) const;
 
  private:
   // Per level `fine` finer than `through`: the query's core or reach counts under each cell

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -185,6 +186,11 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                            const LibraryPruning& pruning, const RawMesh* mesh,
                                            const Progress& progress) {
   if (!fetch) throw std::invalid_argument("no way to fetch the library's entries");
+  if (pruning.first_levels < 1 || pruning.first_levels > kSummaryBitLevels)
+    throw std::invalid_argument("the first bound compares levels 1 to 1.." +
+                                std::to_string(kSummaryBitLevels) + ", not " +
+                                std::to_string(pruning.first_levels));
+  const int first = pruning.first_levels;
   PrunedLibraryPlan out;
   const DescriptorBound bound(query);
   const DescriptorMatcher matcher(query);
@@ -203,23 +209,23 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   heap.reserve(summaries.size());
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
-    heap.push_back(
-        {bound.upper_bound(summaries[i].summary, kFirstBoundLevels), kFirstBoundLevels, i});
+    heap.push_back({bound.upper_bound(summaries[i].summary, first), first, i});
   }
   std::make_heap(heap.begin(), heap.end(), below);
   out.bounds = summaries.size();
 
-  // The similarities found, and the `top`-th best of them.
+  // The similarities found, the best of them, and the lowest bound still worth a look.
   std::vector<std::pair<std::size_t, DescriptorMatch>> found;  // summary index, match
-  std::vector<double> best;                                    // the top similarities, sorted
-  double found_best = -1.0;
-  const std::size_t top = std::max<std::size_t>(pruning.top, 1);
-  const auto needed = [&](double candidate_bound) {
-    // A candidate that can reach the average threshold may be averaged, unless a match is
-    // close enough to reuse; one that can reach the top may rank there.
-    const bool may_average = found_best < params.reuse_threshold;
-    return (may_average && candidate_bound >= params.average_threshold) || best.size() < top ||
-           candidate_bound >= best.back();
+  std::vector<double> best;                                    // sorted, the first places
+  const std::size_t places = std::max<std::size_t>(pruning.top, 1);
+  const auto cut = [&] {
+    // A match that reuses has to be the best; without one, every candidate that can reach
+    // the average threshold may be averaged.
+    const bool reuse = !best.empty() && best.front() >= params.reuse_threshold;
+    const std::size_t top = reuse ? places : pruning.top;
+    double kth = std::numeric_limits<double>::infinity();  // no place asked for
+    if (top > 0) kth = best.size() < top ? -kth : best[top - 1];
+    return reuse ? kth : std::min(kth, params.average_threshold);
   };
   std::vector<std::size_t> pending;
   std::unordered_map<std::int64_t, std::size_t> index_of;
@@ -246,8 +252,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
       found.push_back({i, m});
       best.insert(std::upper_bound(best.begin(), best.end(), m.similarity, std::greater<>()),
                   m.similarity);
-      if (best.size() > top) best.pop_back();
-      found_best = std::max(found_best, m.similarity);
+      if (best.size() > places) best.pop_back();
       out.entries.push_back(std::move(entry));
     }
     pending.clear();
@@ -259,20 +264,14 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     std::pop_heap(heap.begin(), heap.end(), below);
     Candidate c = heap.back();
     heap.pop_back();
-    if (!needed(c.bound)) {
-      // Nothing still pending could lift the cut above this bound, unless it is fetched.
-      if (!pending.empty()) {
-        heap.push_back(c);
-        std::push_heap(heap.begin(), heap.end(), below);
-        fetch_pending();
-        continue;
-      }
+    if (c.bound < cut()) {
+      // Nothing left can reach the cut, and what is pending can only raise it.
       unfetched = c.bound;
       break;
     }
     if (c.through < kSummaryBitLevels) {
-      c.through = kSummaryBitLevels;
-      c.bound = bound.upper_bound(summaries[c.index].summary, c.through);
+      ++c.through;
+      c.bound = bound.upper_bound(summaries[c.index].summary, c.through, cut());
       ++out.refined;
       heap.push_back(c);
       std::push_heap(heap.begin(), heap.end(), below);
@@ -303,6 +302,12 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   while (out.exact < plan.ranked.size() && plan.ranked[out.exact].similarity > unfetched)
     ++out.exact;
   decide(plan, query, out.entries, params, mesh, progress);
+  // Asked for no places, the search does not look for the best of the models below the
+  // threshold.
+  if (pruning.top == 0 && !summaries.empty() &&
+      (plan.ranked.empty() || plan.ranked[0].similarity < params.average_threshold))
+    plan.reason = "no model in the library can be similar enough (none reaches " +
+                  fixed4(params.average_threshold) + "): the pipeline computes a new skeleton";
   return out;
 }
 

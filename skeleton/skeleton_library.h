@@ -108,6 +108,8 @@ using FetchLibraryEntries =
 struct LibraryPruning {
   std::size_t top = 1;     // how many first places ranked must hold exactly (match --top)
   std::size_t batch = 32;  // most ids one fetch asks for while only the top is in question
+  // The levels every model's first bound compares exactly (1 to kSummaryBitLevels).
+  int first_levels = kFirstBoundLevels;
 };
 
 struct PrunedLibraryPlan {

@@ -100,3 +100,10 @@ target_compile_definitions(bench_grid PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE
 add_executable(bench_bvh bench_bvh.cpp)
 target_link_libraries(bench_bvh PRIVATE a3d_animation a3d_skeleton a3d_engine a3d_warnings)
 target_compile_definitions(bench_bvh PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
+
+# bench_library_pruned: the library's ranking over 10k models from their summaries against
+# the full scan of every descriptor, in memory (docs/benchmarks.md, "Pruned ranking").
+add_executable(bench_library_pruned bench_library_pruned.cpp ../descriptor_variants.cpp
+                                    ../synthetic_meshes.cpp)
+target_link_libraries(bench_library_pruned PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_library_pruned PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")

@@ -342,7 +342,13 @@ FetchLibraryEntries fetch_from(const std::vector<LibraryEntry>& entries, std::si
 void check_same(const LibraryPlan& full, const std::vector<LibraryEntry>& all,
                 const PrunedLibraryPlan& pruned, std::size_t top, const LibraryParams& params) {
   CHECK(library_action_name(pruned.plan.action) == std::string(library_action_name(full.action)));
-  CHECK(pruned.plan.reason == full.reason);
+  const bool no_match = full.ranked.empty() || full.ranked[0].similarity < params.average_threshold;
+  if (top == 0 && no_match && !full.ranked.empty())
+    CHECK(pruned.plan.reason ==
+          "no model in the library can be similar enough (none reaches 0.8000): the pipeline "
+          "computes a new skeleton");
+  else
+    CHECK(pruned.plan.reason == full.reason);
   CHECK(pruned.plan.used == full.used);
   CHECK(pruned.plan.outside_joints == full.outside_joints);
   REQUIRE(pruned.plan.skeleton.joints.size() == full.skeleton.joints.size());
@@ -353,8 +359,8 @@ void check_same(const LibraryPlan& full, const std::vector<LibraryEntry>& all,
     CHECK(pruned.plan.skeleton.joints[j].radius == full.skeleton.joints[j].radius);
   }
   // The first `top`, and every match that may be averaged where none is reused.
-  std::size_t first = std::min(top, full.ranked.size());
   const bool reused = !full.ranked.empty() && full.ranked[0].similarity >= params.reuse_threshold;
+  std::size_t first = std::min(std::max<std::size_t>(top, reused ? 1 : 0), full.ranked.size());
   while (!reused && first < full.ranked.size() &&
          full.ranked[first].similarity >= params.average_threshold)
     ++first;
@@ -398,7 +404,7 @@ TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
     CAPTURE(full.reason);
     // Stretched copies are never exact: a turned body averages its variants.
     if (query.expected != LibraryAction::kAverage) CHECK(full.action == query.expected);
-    for (std::size_t top : {1, 5, 40}) {
+    for (std::size_t top : {0, 1, 5, 40}) {
       for (std::size_t batch : {1, 32}) {
         CAPTURE(top);
         CAPTURE(batch);
@@ -420,7 +426,9 @@ TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
 
 TEST_CASE("the pruned ranking on thresholds that average many, and on an empty library") {
   const TestLibrary& library = test_library();
-  const RawMesh& cow = library.bodies[0];
+  std::mt19937 rng(8);
+  const RawMesh cow =
+      jittered(test::transformed(library.bodies[0], random_similarity(rng)), 0.002f, rng);
   const ShapeDescriptor d = compute_shape_descriptor(cow);
   for (double threshold : {0.3, 0.6, 0.95}) {
     LibraryParams params;
@@ -432,6 +440,9 @@ TEST_CASE("the pruned ranking on thresholds that average many, and on an empty l
     const PrunedLibraryPlan pruned = plan_from_library_pruned(
         d, library.summaries, fetch_from(library.entries, &fetched), params, {3, 16}, &cow);
     check_same(full, library.entries, pruned, 3, params);
+    CHECK(full.action == LibraryAction::kAverage);
+    MESSAGE("threshold " << threshold << ": " << full.used.size() << " averaged, " << fetched
+                         << " fetched of " << library.entries.size());
   }
   std::size_t fetched = 0;
   const std::vector<LibraryEntry> none;

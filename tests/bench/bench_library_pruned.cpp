@@ -1,0 +1,182 @@
+// bench_library_pruned: the library's ranking over 10k models from their summaries
+// (plan_from_library_pruned) against the full scan of every descriptor (plan_from_library),
+// in memory, so it measures the ranking alone: no store, no query descriptor.
+//
+// The library: the shared meshes elephant, cow, man, hand, dino, homer and armadillo under
+// random rotations, translations, uniform scales, stretched 2-5% along random axes and every
+// vertex nudged by up to 0.1% of the size (one descriptor computed per variant), and each of
+// those descriptors again with 0.5-5% of its finest cells moved (test::perturbed_descriptor),
+// up to MODELS entries. The descriptors are kept encoded, as a store keeps them: a fetch
+// decodes the ones asked for, and the full scan decodes all of them.
+// Queries: a new variant of each body (not stored), a stored model itself, and shapes the
+// library does not hold (camel, eight, femur, knot, a torus).
+// Usage: bench_library_pruned [MESHES_DIR] [MODELS] [FIRST_LEVELS]
+#include "bench_support.h"
+#include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
+#include "skeleton/descriptor_bound.h"
+#include "skeleton/skeleton_library.h"
+#include "tests/descriptor_variants.h"
+#include "tests/synthetic_meshes.h"
+
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <random>
+
+using namespace a3d;
+namespace {
+
+RawMesh random_variant(const RawMesh& mesh, std::mt19937& rng) {
+  const float size = compute_bounding_box(mesh.positions).diagonal();
+  std::normal_distribution<float> normal;
+  const glm::quat q = glm::normalize(glm::quat(normal(rng), normal(rng), normal(rng), normal(rng)));
+  std::uniform_real_distribution<float> shift(-5.0f * size, 5.0f * size), log_scale(-1.0f, 1.0f),
+      stretch(1.02f, 1.05f), nudge(-1e-3f * size, 1e-3f * size);
+  const glm::mat4 t =
+      glm::translate(glm::mat4(1.0f), glm::vec3(shift(rng), shift(rng), shift(rng))) *
+      glm::scale(glm::mat4(1.0f), glm::vec3(std::pow(10.0f, log_scale(rng)))) * glm::mat4_cast(q) *
+      glm::scale(glm::mat4(1.0f), glm::vec3(stretch(rng), stretch(rng), stretch(rng)));
+  RawMesh out = mesh;
+  for (auto& p : out.positions)
+    p = glm::vec3(t * glm::vec4(p + glm::vec3(nudge(rng), nudge(rng), nudge(rng)), 1.0f));
+  return out;
+}
+
+// A two-joint skeleton per body: the ranking does not look at it, the average does.
+Skeleton stick(int body) {
+  Skeleton s;
+  s.joints.push_back({"root", -1, glm::dvec3(0.5), 0.01});
+  s.joints.push_back({"tip", 0, glm::dvec3(0.5, 0.5 + 0.01 * body, 0.9), 0.01});
+  return s;
+}
+
+struct Stored {
+  std::int64_t id;
+  std::string name;
+  int body;
+  std::vector<std::uint8_t> descriptor;  // encoded
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::filesystem::path dir = bench::meshes_dir(argc > 1 ? argv[1] : "");
+  const int count = argc > 2 ? std::atoi(argv[2]) : 10000;
+  const int first_levels = argc > 3 ? std::atoi(argv[3]) : kFirstBoundLevels;
+  const std::vector<std::string> bodies{"elephant", "cow",   "man",      "hand",
+                                        "dino",     "homer", "armadillo"};
+  std::vector<RawMesh> meshes;
+  for (const auto& name : bodies) {
+    MeshWarnings warnings;
+    meshes.push_back(read_raw_mesh(dir / (name + ".off"), warnings));
+  }
+
+  std::mt19937 rng(2009);
+  const Stopwatch build;
+  std::vector<Stored> stored;
+  std::vector<SummaryEntry> summaries;
+  const int per_variant = 10;
+  for (int i = 0; int(stored.size()) < count; ++i) {
+    const int body = i % int(bodies.size());
+    const ShapeDescriptor d =
+        compute_shape_descriptor(random_variant(meshes[std::size_t(body)], rng));
+    std::uniform_real_distribution<double> rate(0.005, 0.05);
+    for (int p = 0; p < per_variant && int(stored.size()) < count; ++p) {
+      const ShapeDescriptor v = p == 0 ? d : test::perturbed_descriptor(d, rate(rng), rng);
+      const std::int64_t id = std::int64_t(stored.size()) + 1;
+      stored.push_back(
+          {id, bodies[std::size_t(body)] + "_" + std::to_string(id), body, encode_descriptor(v)});
+      summaries.push_back({id, summarize_descriptor(v)});
+    }
+  }
+  std::size_t descriptor_bytes = 0;
+  for (const Stored& s : stored) descriptor_bytes += s.descriptor.size();
+  std::printf("library: %zu models, descriptors %.1f MB, summaries %.1f MB, built in %.1f s\n",
+              stored.size(), double(descriptor_bytes) / 1e6,
+              double(stored.size() * encode_descriptor_summary(summaries[0].summary).size()) / 1e6,
+              build.elapsed_ms() / 1000.0);
+  std::printf("first bound from levels 1 to %d, tightened from levels 1 to %d\n\n", first_levels,
+              kSummaryBitLevels);
+
+  const auto entry_of = [&](const Stored& s) {
+    LibraryEntry e;
+    e.id = s.id;
+    e.name = s.name;
+    e.descriptor = decode_descriptor(s.descriptor);
+    e.skeleton = stick(s.body);
+    return e;
+  };
+  std::size_t fetched = 0;
+  const FetchLibraryEntries fetch = [&](const std::vector<std::int64_t>& ids) {
+    std::vector<LibraryEntry> out;
+    for (std::int64_t id : ids) out.push_back(entry_of(stored[std::size_t(id - 1)]));
+    fetched += out.size();
+    return out;
+  };
+
+  struct Query {
+    std::string what;
+    ShapeDescriptor descriptor;
+  };
+  std::vector<Query> queries;
+  std::mt19937 query_rng(77);
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    queries.push_back({"new " + bodies[b] + " variant",
+                       compute_shape_descriptor(random_variant(meshes[b], query_rng))});
+  queries.push_back({"stored " + stored[5].name, decode_descriptor(stored[5].descriptor)});
+  for (const std::string name : {"camel", "eight", "femur", "knot"}) {
+    MeshWarnings warnings;
+    queries.push_back({name + " (not held)",
+                       compute_shape_descriptor(read_raw_mesh(dir / (name + ".off"), warnings))});
+  }
+  queries.push_back({"torus (not held)", compute_shape_descriptor(test::make_torus(1.0f, 0.3f))});
+
+  std::printf(
+      "| query | decision (best) | full scan ms | pruned ms | bounds ms | fetched | tightened | "
+      "fetches | same plan |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
+  std::vector<double> full_all, pruned_all;
+  std::size_t most_fetched = 0;
+  LibraryPruning pruning;
+  pruning.first_levels = first_levels;
+  for (const Query& q : queries) {
+    LibraryPlan full;
+    std::vector<LibraryEntry> entries;
+    const double full_ms = bench::median_ms(3, [&] {
+      entries.clear();
+      entries.reserve(stored.size());
+      for (const Stored& s : stored) entries.push_back(entry_of(s));
+      full = plan_from_library(q.descriptor, entries, {});
+    });
+    PrunedLibraryPlan pruned;
+    const double pruned_ms = bench::median_ms(3, [&] {
+      fetched = 0;
+      pruned = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, pruning);
+    });
+    const double bounds_ms = bench::median_ms(3, [&] {
+      const DescriptorBound bound(q.descriptor);
+      double sink = 0.0;
+      for (const SummaryEntry& s : summaries) sink += bound.upper_bound(s.summary, first_levels);
+      if (sink < 0.0) std::printf("?");
+    });
+    const bool same =
+        pruned.plan.action == full.action && pruned.plan.reason == full.reason &&
+        pruned.plan.used == full.used && pruned.exact >= 1 &&
+        pruned.entries[pruned.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
+        pruned.plan.ranked[0].similarity == full.ranked[0].similarity;
+    std::printf("| %s | %s (%s %.3f) | %.1f | %.1f | %.1f | %zu | %zu | %zu | %s |\n",
+                q.what.c_str(), library_action_name(full.action),
+                entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
+                pruned_ms, bounds_ms, fetched, pruned.refined, pruned.fetch_calls,
+                same ? "yes" : "NO");
+    full_all.push_back(full_ms);
+    pruned_all.push_back(pruned_ms);
+    most_fetched = std::max(most_fetched, fetched);
+  }
+  std::printf(
+      "\nmedian over the queries: full scan %.1f ms, pruned %.1f ms; at most %zu of %zu "
+      "descriptors fetched\n",
+      bench::median(full_all), bench::median(pruned_all), most_fetched, stored.size());
+  return 0;
+}
