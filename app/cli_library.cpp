@@ -427,29 +427,33 @@ int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err
   const LibraryMesh model = read_library_mesh(mesh_file, err);
   const std::unique_ptr<LibraryStore> opened = open_library(a.library);
   LibraryStore& store = *opened;
-  const std::vector<LibraryEntry> entries = store.load_entries();
+  const ShapeDescriptor descriptor = compute_shape_descriptor(model.mesh);
+  // From here on is the match's time: the summaries read, ranked, the candidates fetched.
   const Stopwatch matching;
-  const LibraryPlan plan =
-      plan_from_library(compute_shape_descriptor(model.mesh), entries, a.params, &model.mesh);
+  const StorePlan matched = plan_from_store(store, descriptor, a.params, {a.top}, &model.mesh);
   const double ms = matching.elapsed_ms();
+  const LibraryPlan& plan = matched.pruned.plan;
+  const std::vector<LibraryEntry>& entries = matched.pruned.entries;
+  const std::size_t shown = std::min(a.top, matched.pruned.exact);
   if (a.json) {
     nlohmann::ordered_json doc = {
         {"file", mesh_file.string()},
         {"library", store.location()},
-        {"models", entries.size()},
+        {"models", matched.models},
+        {"fetched", entries.size()},
         {"action", library_action_name(plan.action)},
         {"reason", plan.reason},
         {"outside_joints", plan.outside_joints},
         {"reuse_threshold", a.params.reuse_threshold},
         {"average_threshold", a.params.average_threshold},
-        {"matches", matches_json(plan, entries, a.top)},
+        {"matches", matches_json(plan, entries, shown)},
         {"match_ms", ms},
     };
     out << doc.dump(2) << '\n';
   } else {
-    out << mesh_file.string() << " against " << entries.size() << " models in " << store.location()
-        << " (" << int(ms + 0.5) << " ms):\n";
-    print_matches(plan, entries, a.top, out);
+    out << mesh_file.string() << " against " << matched.models << " models in " << store.location()
+        << " (" << int(ms + 0.5) << " ms, " << entries.size() << " compared in full):\n";
+    print_matches(plan, entries, shown, out);
     out << library_action_name(plan.action) << ": " << plan.reason << '\n';
   }
   return kExitOk;
@@ -460,7 +464,11 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
   const LibraryMesh model = read_library_mesh(mesh_file, err);
   const std::unique_ptr<LibraryStore> opened = open_library(a.library);
   LibraryStore& store = *opened;
-  const std::vector<LibraryEntry> entries = store.load_entries();
+  // The models that can count, fetched by the pruned ranking: the job's decision over them is
+  // the one over the whole library.
+  const StorePlan matched =
+      plan_from_store(store, compute_shape_descriptor(model.mesh), a.params, {a.top});
+  const std::vector<LibraryEntry>& entries = matched.pruned.entries;
   RigParams rig_params = a.rig_params;
   if (a.rig_template) rig_params.skin_weights = false;  // computed for the conformed joints
   const LibraryRigJob job{&model.mesh, &entries, a.params, rig_params};
@@ -499,7 +507,7 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
         {"action", library_action_name(result.plan.action)},
         {"reason", result.plan.reason},
         {"outside_joints", result.plan.outside_joints},
-        {"matches", matches_json(result.plan, entries, a.top)},
+        {"matches", matches_json(result.plan, entries, std::min(a.top, matched.pruned.exact))},
         {"skeleton", skeleton_file.string()},
         {"weights", result.weights.vertices.empty() ? "" : weights_file.string()},
         {"joints", result.skeleton.joints.size()},

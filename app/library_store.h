@@ -67,13 +67,6 @@ struct LibraryModel {
   std::vector<std::uint8_t> thumbnail;  // PNG; empty: none
 };
 
-// A stored model's id and the summary of its descriptor: what a pruned match reads of every
-// model before it fetches the few whose bound can still reach the top.
-struct LibrarySummary {
-  std::int64_t id = 0;
-  DescriptorSummary summary;
-};
-
 class LibraryStore {
  public:
   virtual ~LibraryStore() = default;
@@ -96,8 +89,9 @@ class LibraryStore {
   virtual std::vector<LibraryEntry> load_entries() const = 0;
   // The entries with these ids, in id order; ids not stored are left out.
   virtual std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const = 0;
-  // Every model's summary, in id order.
-  virtual std::vector<LibrarySummary> summaries() const = 0;
+  // Every model's descriptor summary, in id order: what plan_from_library_pruned reads of
+  // every model before it fetches (load_entries by id) the few whose bound can still count.
+  virtual std::vector<SummaryEntry> summaries() const = 0;
   // By name, else by id written in decimal: a name wins over an id spelled the same.
   std::optional<LibraryRecord> find(const std::string& id_or_name) const;
   virtual bool remove(std::int64_t id) = 0;  // with its thumbnail
@@ -122,6 +116,18 @@ DescriptorSummary decode_stored_summary(const std::vector<std::uint8_t>& bytes,
 // postgresql:///db?host=/socket/dir for a Unix socket) opens PostgreSQL; anything else is
 // the path of an SQLite file, created when missing. Throws LibraryStoreError.
 std::unique_ptr<LibraryStore> open_library_store(const std::string& location);
+
+// plan_from_library_pruned (skeleton/skeleton_library.h) against a store: every model's
+// summary read, and the full entries fetched only of the models whose bound can still reach
+// the first pruning.top places or the average threshold. The same decision as
+// plan_from_library over store.load_entries(). Throws LibraryStoreError.
+struct StorePlan {
+  PrunedLibraryPlan pruned;
+  std::size_t models = 0;  // in the library
+};
+StorePlan plan_from_store(const LibraryStore& store, const ShapeDescriptor& query,
+                          const LibraryParams& params, const LibraryPruning& pruning = {},
+                          const RawMesh* mesh = nullptr, const Progress& progress = {});
 
 // Every model of `from` (name, source, time added, descriptor, skeleton, picture) added to
 // `to` in one transaction. Refuses, copying nothing, when `to` already holds one of the

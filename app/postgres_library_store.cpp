@@ -277,10 +277,10 @@ std::vector<LibraryEntry> PostgresLibraryStore::load_entries(
   });
 }
 
-std::vector<LibrarySummary> PostgresLibraryStore::summaries() const {
+std::vector<SummaryEntry> PostgresLibraryStore::summaries() const {
   return guarded(location_, [&] {
     pqxx::read_transaction work(connection_->connection);
-    std::vector<LibrarySummary> out;
+    std::vector<SummaryEntry> out;
     const pqxx::result rows =
         work.exec("SELECT id, name, summary FROM animate3d.models ORDER BY id");
     out.reserve(rows.size());

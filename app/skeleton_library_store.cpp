@@ -322,9 +322,9 @@ std::vector<LibraryEntry> SkeletonLibraryStore::load_entries(
   return out;
 }
 
-std::vector<LibrarySummary> SkeletonLibraryStore::summaries() const {
+std::vector<SummaryEntry> SkeletonLibraryStore::summaries() const {
   Statement rows(db_, file_, "SELECT id, name, summary FROM models ORDER BY id");
-  std::vector<LibrarySummary> out;
+  std::vector<SummaryEntry> out;
   while (rows.step())
     out.push_back(
         {rows.integer(0), decode_stored_summary(rows.blob(2), file_.string() + ": model #" +

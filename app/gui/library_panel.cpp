@@ -13,6 +13,8 @@
 namespace a3d {
 namespace {
 
+constexpr std::size_t kMatchesShown = 6;  // rows of the panel's table
+
 std::string library_location(const AppState& state) {
   return state.library.library.empty() ? default_library_path().string() : state.library.library;
 }
@@ -51,13 +53,16 @@ bool start_library_match(AppState& state) {
                         location = library_location(state)](const std::atomic<bool>&) {
     try {
       const std::unique_ptr<LibraryStore> store = open_location(location);
-      shared->entries = store->load_entries();
+      // Only the models that can reach the panel's rows or the decision are read in full.
+      StorePlan matched = plan_from_store(*store, compute_shape_descriptor(mesh), LibraryParams{},
+                                          {kMatchesShown}, &mesh);
+      shared->entries = std::move(matched.pruned.entries);
+      shared->models = matched.models;
       for (const LibraryEntry& entry : shared->entries)
         if (const auto png = store->thumbnail(entry.id))
           if (auto image = decode_image(png->data(), png->size()))
             shared->thumbnails.emplace(entry.id, std::move(*image));
-      shared->plan = plan_from_library(compute_shape_descriptor(mesh), shared->entries,
-                                       LibraryParams{}, &mesh);
+      shared->plan = std::move(matched.pruned.plan);
     } catch (const std::exception& error) {
       shared->error = error.what();
     }
@@ -130,7 +135,8 @@ void collect_library_task(AppState& state) {
         library.plan->ranked.empty()
             ? "The library is empty: rig a model and add it (animate3d library add)."
             : std::string(library_action_name(library.plan->action)) + ": " + library.plan->reason;
-    state.log.info("Skeleton library: " + std::to_string(library.entries.size()) + " models; " +
+    state.log.info("Skeleton library: " + std::to_string(shared->models) + " models (" +
+                   std::to_string(library.entries.size()) + " compared in full); " +
                    library.message);
     return;
   }
@@ -164,7 +170,7 @@ void draw_library_section(AppState& state) {
   if (!library.plan || library.matched_revision != state.document_revision) return;
   const LibraryPlan& plan = *library.plan;
   if (ImGui::BeginTable("matches", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
-    for (std::size_t r = 0; r < plan.ranked.size() && r < 6; ++r) {
+    for (std::size_t r = 0; r < plan.ranked.size() && r < kMatchesShown; ++r) {
       const LibraryEntry& entry = library.entries[plan.ranked[r].entry];
       ImGui::PushID(int(r));
       ImGui::TableNextRow();

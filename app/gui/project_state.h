@@ -115,7 +115,8 @@ struct GltfExportSession {
 // a match used as its rig. Both run on a worker thread, which writes only `shared`.
 struct LibrarySession {
   struct Shared {
-    std::vector<LibraryEntry> entries;         // what the match ran against
+    std::vector<LibraryEntry> entries;         // the models the match read in full
+    std::size_t models = 0;                    // in the library
     std::map<std::int64_t, Image> thumbnails;  // by entry id, for those that have one
     std::optional<LibraryPlan> plan;
     std::optional<LibraryRigResult> rig;

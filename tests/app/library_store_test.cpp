@@ -350,7 +350,7 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
         CHECK_FALSE(store->thumbnail(store->list()[0].id).has_value());
         store->set_thumbnail(store->list()[0].id, {1, 2, 3});
         CHECK(store->load_entries().size() == 2);
-        const std::vector<LibrarySummary> summaries = store->summaries();
+        const std::vector<SummaryEntry> summaries = store->summaries();
         REQUIRE(summaries.size() == 2);
         CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
         CHECK(summaries[1].summary == summarize_descriptor(eight_descriptor));
@@ -369,7 +369,7 @@ TEST_CASE("every model keeps its descriptor's summary from the moment it is adde
     CAPTURE(kind);
     const auto store = open_library_store(location);
     const std::int64_t id = store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
-    const std::vector<LibrarySummary> summaries = store->summaries();
+    const std::vector<SummaryEntry> summaries = store->summaries();
     REQUIRE(summaries.size() == 1);
     CHECK(summaries[0].id == id);
     CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
@@ -448,6 +448,19 @@ TEST_CASE("a copy SQLite -> PostgreSQL -> SQLite keeps every model and gives the
     CHECK(pa.action == pc.action);
     REQUIRE(pa.ranked.size() == pb.ranked.size());
     REQUIRE(pa.ranked.size() == pc.ranked.size());
+    // The pruned match on each store: the same decision and first places, fewer reads.
+    for (const LibraryStore* store : {a.get(), b.get(), c.get()}) {
+      const StorePlan pruned = plan_from_store(*store, descriptor, LibraryParams{}, {2}, &query);
+      CHECK(pruned.models == entries_a.size());
+      CHECK(pruned.pruned.plan.action == pa.action);
+      CHECK(pruned.pruned.plan.reason == pa.reason);
+      REQUIRE(pruned.pruned.exact >= 2);
+      for (std::size_t r = 0; r < 2; ++r) {
+        CHECK(pruned.pruned.entries[pruned.pruned.plan.ranked[r].entry].name ==
+              entries_a[pa.ranked[r].entry].name);
+        CHECK(pruned.pruned.plan.ranked[r].similarity == pa.ranked[r].similarity);
+      }
+    }
     for (std::size_t r = 0; r < pa.ranked.size(); ++r) {
       CHECK(entries_b[pb.ranked[r].entry].name == entries_a[pa.ranked[r].entry].name);
       CHECK(entries_c[pc.ranked[r].entry].name == entries_a[pa.ranked[r].entry].name);

@@ -1,0 +1,158 @@
+// bench_library_store: `library match`'s ranking over 10k models on each store, SQLite and
+// PostgreSQL: every model's summary read, ranked by its bound, and only the candidates fetched
+// (plan_from_store), against reading every entry and ranking all of them (load_entries and
+// plan_from_library). The time starts after the query's descriptor is computed, as
+// `library match` reports it.
+//
+// The library is bench_library_pruned's: the shared meshes elephant, cow, man, hand, dino,
+// homer and armadillo under random rotations, translations, uniform scales, stretched 2-5%
+// along random axes and every vertex nudged by up to 0.1% of the size (one descriptor computed
+// per variant), and each of those descriptors again with 0.5-5% of its finest cells moved
+// (test::perturbed_descriptor), up to MODELS entries, added to each store in one transaction.
+// PostgreSQL is a server of the bench's own (tests/postgres_server.h: initdb into a temporary
+// folder, a Unix socket only, fsync off). Queries: a new variant of each body (not stored) and
+// shapes the library does not hold (camel, eight, femur, knot).
+// Usage: bench_library_store [MESHES_DIR] [MODELS]
+#include "app/library_store.h"
+#include "bench_support.h"
+#include "engine/mesh_io.h"
+#include "engine/stopwatch.h"
+#include "skeleton/skeleton_library.h"
+#include "tests/descriptor_variants.h"
+#include "tests/postgres_server.h"
+
+#include <unistd.h>
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <random>
+
+using namespace a3d;
+namespace {
+
+RawMesh random_variant(const RawMesh& mesh, std::mt19937& rng) {
+  const float size = compute_bounding_box(mesh.positions).diagonal();
+  std::normal_distribution<float> normal;
+  const glm::quat q = glm::normalize(glm::quat(normal(rng), normal(rng), normal(rng), normal(rng)));
+  std::uniform_real_distribution<float> shift(-5.0f * size, 5.0f * size), log_scale(-1.0f, 1.0f),
+      stretch(1.02f, 1.05f), nudge(-1e-3f * size, 1e-3f * size);
+  const glm::mat4 t =
+      glm::translate(glm::mat4(1.0f), glm::vec3(shift(rng), shift(rng), shift(rng))) *
+      glm::scale(glm::mat4(1.0f), glm::vec3(std::pow(10.0f, log_scale(rng)))) * glm::mat4_cast(q) *
+      glm::scale(glm::mat4(1.0f), glm::vec3(stretch(rng), stretch(rng), stretch(rng)));
+  RawMesh out = mesh;
+  for (auto& p : out.positions)
+    p = glm::vec3(t * glm::vec4(p + glm::vec3(nudge(rng), nudge(rng), nudge(rng)), 1.0f));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::filesystem::path dir = bench::meshes_dir(argc > 1 ? argv[1] : "");
+  const int count = argc > 2 ? std::atoi(argv[2]) : 10000;
+  const std::vector<std::string> bodies{"elephant", "cow",   "man",      "hand",
+                                        "dino",     "homer", "armadillo"};
+  std::vector<RawMesh> meshes;
+  for (const auto& name : bodies) {
+    MeshWarnings warnings;
+    meshes.push_back(read_raw_mesh(dir / (name + ".off"), warnings));
+  }
+
+  std::mt19937 rng(2009);
+  const Stopwatch build;
+  std::vector<LibraryModel> models;
+  const int per_variant = 10;
+  for (int i = 0; int(models.size()) < count; ++i) {
+    const int body = i % int(bodies.size());
+    const ShapeDescriptor d =
+        compute_shape_descriptor(random_variant(meshes[std::size_t(body)], rng));
+    std::uniform_real_distribution<double> rate(0.005, 0.05);
+    for (int p = 0; p < per_variant && int(models.size()) < count; ++p) {
+      LibraryModel m;
+      m.name = bodies[std::size_t(body)] + "_" + std::to_string(models.size() + 1);
+      m.source = bodies[std::size_t(body)] + ".off";
+      m.descriptor = p == 0 ? d : test::perturbed_descriptor(d, rate(rng), rng);
+      // A two-joint skeleton per body: the ranking does not look at it, the average does.
+      m.unit_skeleton.joints = {{"root", -1, glm::dvec3(0.5), 0.01},
+                                {"tip", 0, glm::dvec3(0.5, 0.5 + 0.01 * body, 0.9), 0.01}};
+      m.vertices = int(meshes[std::size_t(body)].positions.size());
+      m.triangles = int(meshes[std::size_t(body)].triangles.size());
+      models.push_back(std::move(m));
+    }
+  }
+  std::printf("library: %zu models, made in %.1f s\n", models.size(), build.elapsed_ms() / 1000.0);
+
+  struct Query {
+    std::string what;
+    ShapeDescriptor descriptor;
+  };
+  std::vector<Query> queries;
+  std::mt19937 query_rng(77);
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    queries.push_back({"new " + bodies[b] + " variant",
+                       compute_shape_descriptor(random_variant(meshes[b], query_rng))});
+  for (const std::string name : {"camel", "eight", "femur", "knot"}) {
+    MeshWarnings warnings;
+    queries.push_back({name + " (not held)",
+                       compute_shape_descriptor(read_raw_mesh(dir / (name + ".off"), warnings))});
+  }
+
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("bench_library_store_" + std::to_string(getpid()) + ".sqlite");
+  std::filesystem::remove(file);
+  test::PostgresServer server;
+  const std::vector<std::pair<std::string, std::string>> stores{
+      {"SQLite", file.string()}, {"PostgreSQL", server.create_database()}};
+  // As `library match` asks: its default --top places exact.
+  LibraryPruning pruning;
+  pruning.top = 10;
+  for (const auto& [kind, location] : stores) {
+    const std::unique_ptr<LibraryStore> store = open_library_store(location);
+    const Stopwatch adding;
+    store->add_models(models);
+    std::printf("\n%s: %zu models added in one transaction in %.1f s\n\n", kind.c_str(),
+                models.size(), adding.elapsed_ms() / 1000.0);
+    std::printf(
+        "| %s | decision (best) | read all + rank ms | pruned match ms | read summaries ms | "
+        "fetched | same plan |\n",
+        kind.c_str());
+    std::printf("|---|---|---:|---:|---:|---:|---|\n");
+    std::vector<double> full_all, pruned_all;
+    std::size_t most_fetched = 0;
+    for (const Query& q : queries) {
+      LibraryPlan full;
+      std::vector<LibraryEntry> entries;
+      const double full_ms = bench::median_ms(3, [&] {
+        entries = store->load_entries();
+        full = plan_from_library(q.descriptor, entries, {});
+      });
+      StorePlan pruned;
+      const double pruned_ms =
+          bench::median_ms(5, [&] { pruned = plan_from_store(*store, q.descriptor, {}, pruning); });
+      const double summaries_ms = bench::median_ms(5, [&] { (void)store->summaries(); });
+      const PrunedLibraryPlan& p = pruned.pruned;
+      const bool same = p.plan.action == full.action && p.plan.reason == full.reason &&
+                        p.exact >= 1 &&
+                        p.entries[p.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
+                        p.plan.ranked[0].similarity == full.ranked[0].similarity;
+      std::printf("| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %zu | %s |\n", q.what.c_str(),
+                  library_action_name(full.action), entries[full.ranked[0].entry].name.c_str(),
+                  full.ranked[0].similarity, full_ms, pruned_ms, summaries_ms, p.entries.size(),
+                  same ? "yes" : "NO");
+      full_all.push_back(full_ms);
+      pruned_all.push_back(pruned_ms);
+      most_fetched = std::max(most_fetched, p.entries.size());
+    }
+    std::printf(
+        "\n%s, median over the queries: read all + rank %.0f ms, pruned match %.1f ms (slowest "
+        "%.1f ms); at most %zu of %zu models fetched\n",
+        kind.c_str(), bench::median(full_all), bench::median(pruned_all),
+        *std::max_element(pruned_all.begin(), pruned_all.end()), most_fetched, models.size());
+  }
+  std::filesystem::remove(file);
+  std::filesystem::remove(file.string() + "-wal");
+  std::filesystem::remove(file.string() + "-shm");
+  return 0;
+}
