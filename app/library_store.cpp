@@ -88,13 +88,13 @@ std::unique_ptr<LibraryStore> open_library_store(const std::string& location) {
 StorePlan plan_from_store(const LibraryStore& store, const ShapeDescriptor& query,
                           const LibraryParams& params, const LibraryPruning& pruning,
                           const RawMesh* mesh, const Progress& progress) {
-  const std::vector<SummaryEntry> summaries = store.summaries();
+  const std::shared_ptr<const std::vector<SummaryEntry>> summaries = store.summaries();
   try {
     return {plan_from_library_pruned(
-                query, summaries,
+                query, *summaries,
                 [&store](const std::vector<std::int64_t>& ids) { return store.load_entries(ids); },
                 params, pruning, mesh, progress),
-            summaries.size()};
+            summaries->size()};
   } catch (const DescriptorSummaryError& error) {
     // A stored summary that is not its descriptor's: the row was changed behind our back.
     throw LibraryStoreError(store.location() + ": " + error.what());

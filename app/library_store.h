@@ -91,7 +91,9 @@ class LibraryStore {
   virtual std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const = 0;
   // Every model's descriptor summary, in id order: what plan_from_library_pruned reads of
   // every model before it fetches (load_entries by id) the few whose bound can still count.
-  virtual std::vector<SummaryEntry> summaries() const = 0;
+  // Kept by the store while no add or remove (by anyone) changed the library's revision, so
+  // a batch or the window matching many meshes reads and decodes them once.
+  virtual std::shared_ptr<const std::vector<SummaryEntry>> summaries() const = 0;
   // By name, else by id written in decimal: a name wins over an id spelled the same.
   std::optional<LibraryRecord> find(const std::string& id_or_name) const;
   virtual bool remove(std::int64_t id) = 0;  // with its thumbnail

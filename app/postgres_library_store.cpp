@@ -23,6 +23,9 @@ namespace {
 // once. The key is "a3dl" in ASCII, a constant any Animate3D build agrees on.
 constexpr const char* kSchemaLock = "SELECT pg_advisory_xact_lock(1630741612)";
 
+// Every add and remove counts up, in its transaction: equal revisions, equal models.
+constexpr const char* kNextRevision = "UPDATE animate3d.schema_version SET revision = revision + 1";
+
 using Migration = std::function<void(pqxx::work&, const std::string& location)>;
 
 void execute_all(pqxx::work& work, const std::vector<std::string>& statements) {
@@ -66,19 +69,24 @@ const std::vector<Migration>& migrations() {
             " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id) ON DELETE CASCADE,"
             " png BYTEA NOT NULL)");
       },
-      // to 3: the descriptor summaries, computed from the stored descriptors
+      // to 3: the descriptor summaries, computed from the stored descriptors, in a table of
+      // their own (what every match reads whole), and the revision that says when they change
       [](pqxx::work& work, const std::string& location) {
-        work.exec("ALTER TABLE animate3d.models ADD COLUMN summary BYTEA");
+        execute_all(work, {"CREATE TABLE animate3d.summaries ("
+                           " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
+                           " ON DELETE CASCADE,"
+                           " summary BYTEA NOT NULL)",
+                           "ALTER TABLE animate3d.schema_version"
+                           " ADD COLUMN revision BIGINT NOT NULL DEFAULT 0"});
         for (const pqxx::row& row :
              work.exec("SELECT id, name, descriptor FROM animate3d.models")) {
           const std::string where = location + ": model #" + row[0].as<std::string>() + " '" +
                                     row[1].as<std::string>() + "'";
           work.exec_params(
-              "UPDATE animate3d.models SET summary = $1 WHERE id = $2",
-              bytes_of(summary_bytes_from_stored_descriptor(bytes_from(row[2]), where)),
-              row[0].as<std::int64_t>());
+              "INSERT INTO animate3d.summaries (model, summary) VALUES ($1, $2)",
+              row[0].as<std::int64_t>(),
+              bytes_of(summary_bytes_from_stored_descriptor(bytes_from(row[2]), where)));
         }
-        work.exec("ALTER TABLE animate3d.models ALTER COLUMN summary SET NOT NULL");
       },
   };
   return steps;
@@ -212,23 +220,25 @@ std::vector<std::int64_t> PostgresLibraryStore::add_models(
       try {
         const pqxx::row row = work.exec_params1(
             "INSERT INTO animate3d.models (name, source, added, vertices, triangles, joints,"
-            " structure, descriptor, skeleton, summary) VALUES ($1, $2, COALESCE(NULLIF($3, ''),"
+            " structure, descriptor, skeleton) VALUES ($1, $2, COALESCE(NULLIF($3, ''),"
             " to_char(now() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"')),"
-            " $4, $5, $6, $7, $8, $9, $10) RETURNING id",
+            " $4, $5, $6, $7, $8, $9) RETURNING id",
             model.name, model.source, model.added, model.vertices, model.triangles,
             int(model.unit_skeleton.joints.size()), skeleton_structure(model.unit_skeleton),
-            bytes_of(encode_descriptor(model.descriptor)), format_skeleton(model.unit_skeleton),
-            bytes_of(summary_bytes(model.descriptor)));
+            bytes_of(encode_descriptor(model.descriptor)), format_skeleton(model.unit_skeleton));
         ids.push_back(row[0].as<std::int64_t>());
       } catch (const pqxx::unique_violation&) {
         // Another writer took the name between the look and the insert.
         throw LibraryStoreError(location_ + ": the library already holds a model named '" +
                                 model.name + "' (added just now by another client)");
       }
+      work.exec_params("INSERT INTO animate3d.summaries (model, summary) VALUES ($1, $2)",
+                       ids.back(), bytes_of(summary_bytes(model.descriptor)));
       if (!model.thumbnail.empty())
         work.exec_params("INSERT INTO animate3d.thumbnails (model, png) VALUES ($1, $2)",
                          ids.back(), bytes_of(model.thumbnail));
     }
+    work.exec(kNextRevision);
     work.commit();
     return ids;
   });
@@ -277,19 +287,33 @@ std::vector<LibraryEntry> PostgresLibraryStore::load_entries(
   });
 }
 
-std::vector<SummaryEntry> PostgresLibraryStore::summaries() const {
+std::shared_ptr<const std::vector<SummaryEntry>> PostgresLibraryStore::summaries() const {
   return guarded(location_, [&] {
-    pqxx::read_transaction work(connection_->connection);
-    std::vector<SummaryEntry> out;
+    // One snapshot: the revision and the rows of the same state.
+    pqxx::transaction<pqxx::repeatable_read, pqxx::read_only> work(connection_->connection);
+    const std::int64_t now =
+        work.exec("SELECT revision FROM animate3d.schema_version")[0][0].as<std::int64_t>();
+    if (summaries_ && summaries_revision_ == now) return summaries_;
     const pqxx::result rows =
-        work.exec("SELECT id, name, summary FROM animate3d.models ORDER BY id");
-    out.reserve(rows.size());
-    for (const pqxx::row& row : rows)
-      out.push_back({row[0].as<std::int64_t>(),
-                     decode_stored_summary(bytes_from(row[2]),
-                                           location_ + ": model #" + row[0].as<std::string>() +
-                                               " '" + row[1].as<std::string>() + "'")});
-    return out;
+        work.exec("SELECT model, summary FROM animate3d.summaries ORDER BY model");
+    auto out = std::make_shared<std::vector<SummaryEntry>>();
+    out->reserve(rows.size());
+    for (const pqxx::row& row : rows) {
+      const std::int64_t id = row[0].as<std::int64_t>();
+      try {
+        out->push_back({id, decode_descriptor_summary(bytes_from(row[1]))});
+      } catch (const std::exception& error) {
+        const pqxx::result named =
+            work.exec_params("SELECT name FROM animate3d.models WHERE id = $1", id);
+        throw LibraryStoreError(location_ + ": model #" + std::to_string(id) + " '" +
+                                (named.empty() ? std::string() : named[0][0].as<std::string>()) +
+                                "': " + error.what());
+      }
+    }
+    work.commit();
+    summaries_ = std::move(out);
+    summaries_revision_ = now;
+    return summaries_;
   });
 }
 
@@ -317,7 +341,9 @@ bool PostgresLibraryStore::remove(std::int64_t id) {
   return guarded(location_, [&] {
     pqxx::work work(connection_->connection);
     work.exec_params("DELETE FROM animate3d.thumbnails WHERE model = $1", id);
+    work.exec_params("DELETE FROM animate3d.summaries WHERE model = $1", id);
     const pqxx::result erased = work.exec_params("DELETE FROM animate3d.models WHERE id = $1", id);
+    work.exec(kNextRevision);
     work.commit();
     return erased.affected_rows() > 0;
   });

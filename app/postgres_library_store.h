@@ -32,7 +32,7 @@ class PostgresLibraryStore : public LibraryStore {
   std::vector<LibraryRecord> list() const override;
   std::vector<LibraryEntry> load_entries() const override;
   std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const override;
-  std::vector<SummaryEntry> summaries() const override;
+  std::shared_ptr<const std::vector<SummaryEntry>> summaries() const override;
   bool remove(std::int64_t id) override;
   void set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png) override;
   std::optional<std::vector<std::uint8_t>> thumbnail(std::int64_t id) const override;
@@ -45,6 +45,9 @@ class PostgresLibraryStore : public LibraryStore {
   std::string location_;  // for messages, without the password
   struct Connection;      // libpqxx's, kept out of this header
   std::unique_ptr<Connection> connection_;
+  // The summaries as last read, kept while the library's revision stays the same.
+  mutable std::shared_ptr<const std::vector<SummaryEntry>> summaries_;
+  mutable std::int64_t summaries_revision_ = -1;
 };
 
 }  // namespace a3d

@@ -10,7 +10,7 @@ namespace a3d {
 namespace {
 
 constexpr const char* kSchema = R"(
-CREATE TABLE schema_version (version INTEGER NOT NULL);
+CREATE TABLE schema_version (version INTEGER NOT NULL, revision INTEGER NOT NULL DEFAULT 0);
 CREATE TABLE models (
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   name TEXT NOT NULL UNIQUE,
@@ -21,9 +21,9 @@ CREATE TABLE models (
   joints INTEGER NOT NULL,
   structure TEXT NOT NULL,
   descriptor BLOB NOT NULL,
-  skeleton TEXT NOT NULL,
-  summary BLOB NOT NULL
+  skeleton TEXT NOT NULL
 );
+CREATE TABLE summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);
 CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 )";
 
@@ -31,9 +31,14 @@ CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 constexpr const char* kThumbnailsTable =
     "CREATE TABLE IF NOT EXISTS thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL)";
 
-// Version 2 had no summaries; they are computed from the stored descriptors.
-constexpr const char* kSummaryColumn =
-    "ALTER TABLE models ADD COLUMN summary BLOB NOT NULL DEFAULT x''";
+// Version 2 had no summaries; they are computed from the stored descriptors. A table of their
+// own, so reading them all walks 1.3 kB rows, not past every 9.4 kB descriptor.
+constexpr const char* kSummariesTable =
+    "CREATE TABLE summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);"
+    "ALTER TABLE schema_version ADD COLUMN revision INTEGER NOT NULL DEFAULT 0";
+
+// Every add and remove counts up, in its transaction: equal revisions, equal models.
+constexpr const char* kNextRevision = "UPDATE schema_version SET revision = revision + 1";
 
 // One prepared statement, finalized however the scope is left.
 class Statement {
@@ -209,9 +214,9 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
         v = 2;
       }
       if (v == 2) {
-        execute(db_, file_, kSummaryColumn);
+        execute(db_, file_, kSummariesTable);
         Statement rows(db_, file_, "SELECT id, name, descriptor FROM models");
-        Statement put(db_, file_, "UPDATE models SET summary = ? WHERE id = ?");
+        Statement put(db_, file_, "INSERT INTO summaries (summary, model) VALUES (?, ?)");
         while (rows.step()) {
           put.reset();
           put.bind_blob(
@@ -249,11 +254,11 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
   Transaction transaction(db_, file_);
   std::vector<std::int64_t> ids;
   Statement taken(db_, file_, "SELECT id FROM models WHERE name = ?");
-  Statement insert(
-      db_, file_,
-      "INSERT INTO models (name, source, added, vertices, triangles, joints, "
-      "structure, descriptor, skeleton, summary) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
-      "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?, ?)");
+  Statement insert(db_, file_,
+                   "INSERT INTO models (name, source, added, vertices, triangles, joints, "
+                   "structure, descriptor, skeleton) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
+                   "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?)");
+  Statement summary(db_, file_, "INSERT INTO summaries (model, summary) VALUES (?, ?)");
   Statement picture(db_, file_, "INSERT INTO thumbnails (model, png) VALUES (?, ?)");
   for (const LibraryModel& model : models) {
     if (model.name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
@@ -273,9 +278,12 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
     insert.bind(7, skeleton_structure(model.unit_skeleton));
     insert.bind_blob(8, encode_descriptor(model.descriptor));
     insert.bind(9, format_skeleton(model.unit_skeleton));
-    insert.bind_blob(10, summary_bytes(model.descriptor));
     insert.step();
     ids.push_back(sqlite3_last_insert_rowid(db_));
+    summary.reset();
+    summary.bind(1, ids.back());
+    summary.bind_blob(2, summary_bytes(model.descriptor));
+    summary.step();
     if (!model.thumbnail.empty()) {
       picture.reset();
       picture.bind(1, ids.back());
@@ -283,6 +291,7 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
       picture.step();
     }
   }
+  execute(db_, file_, kNextRevision);
   transaction.commit();
   return ids;
 }
@@ -322,15 +331,28 @@ std::vector<LibraryEntry> SkeletonLibraryStore::load_entries(
   return out;
 }
 
-std::vector<SummaryEntry> SkeletonLibraryStore::summaries() const {
-  Statement rows(db_, file_, "SELECT id, name, summary FROM models ORDER BY id");
-  std::vector<SummaryEntry> out;
-  while (rows.step())
-    out.push_back(
-        {rows.integer(0), decode_stored_summary(rows.blob(2), file_.string() + ": model #" +
-                                                                  std::to_string(rows.integer(0)) +
-                                                                  " '" + rows.text(1) + "'")});
-  return out;
+std::shared_ptr<const std::vector<SummaryEntry>> SkeletonLibraryStore::summaries() const {
+  Transaction snapshot(db_, file_, false);  // the revision and the rows of one state
+  Statement revision(db_, file_, "SELECT revision FROM schema_version");
+  if (!revision.step()) throw LibraryStoreError(file_.string() + ": the library has no revision");
+  const std::int64_t now = revision.integer(0);
+  if (summaries_ && summaries_revision_ == now) return summaries_;
+  Statement rows(db_, file_, "SELECT model, summary FROM summaries ORDER BY model");
+  auto out = std::make_shared<std::vector<SummaryEntry>>();
+  while (rows.step()) {
+    const std::int64_t id = rows.integer(0);
+    try {
+      out->push_back({id, decode_descriptor_summary(rows.blob(1))});
+    } catch (const std::exception& error) {
+      const auto record = record_with_id(id);
+      throw LibraryStoreError(file_.string() + ": model #" + std::to_string(id) + " '" +
+                              (record ? record->name : std::string()) + "': " + error.what());
+    }
+  }
+  snapshot.commit();
+  summaries_ = std::move(out);
+  summaries_revision_ = now;
+  return summaries_;
 }
 
 std::optional<LibraryRecord> SkeletonLibraryStore::record_named(const std::string& name) const {
@@ -359,6 +381,10 @@ bool SkeletonLibraryStore::remove(std::int64_t id) {
   Statement picture(db_, file_, "DELETE FROM thumbnails WHERE model = ?");
   picture.bind(1, id);
   picture.step();
+  Statement summary(db_, file_, "DELETE FROM summaries WHERE model = ?");
+  summary.bind(1, id);
+  summary.step();
+  execute(db_, file_, kNextRevision);
   transaction.commit();
   return removed;
 }

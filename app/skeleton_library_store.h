@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,7 +37,7 @@ class SkeletonLibraryStore : public LibraryStore {
   std::vector<LibraryRecord> list() const override;
   std::vector<LibraryEntry> load_entries() const override;
   std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const override;
-  std::vector<SummaryEntry> summaries() const override;
+  std::shared_ptr<const std::vector<SummaryEntry>> summaries() const override;
   bool remove(std::int64_t id) override;
   void set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png) override;
   std::optional<std::vector<std::uint8_t>> thumbnail(std::int64_t id) const override;
@@ -48,6 +49,9 @@ class SkeletonLibraryStore : public LibraryStore {
  private:
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
+  // The summaries as last read, kept while the library's revision stays the same.
+  mutable std::shared_ptr<const std::vector<SummaryEntry>> summaries_;
+  mutable std::int64_t summaries_revision_ = -1;
 };
 
 }  // namespace a3d

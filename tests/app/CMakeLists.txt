@@ -3,7 +3,7 @@ a3d_add_unit_test(app_core_test
   SOURCES cli_test.cpp cli_help_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
           cli_clips_test.cpp
           project_test.cpp
-  LIBS a3d_app_core nlohmann_json::nlohmann_json)
+  LIBS a3d_app_core a3d_postgres_server nlohmann_json::nlohmann_json)
 
 # The skeleton library's two stores, SQLite and PostgreSQL (a server the test starts), the same
 # cases on both: concurrency, copies, upgrades and refusal of foreign files included.

@@ -3,6 +3,7 @@
 
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
+#include "tests/postgres_server.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -137,6 +138,73 @@ TEST_CASE("library copy adds every model to another library and refuses names ta
   CHECK(missing.code == kExitBadInput);
   CHECK(missing.err.find("none.sqlite: no such library") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir / "none.sqlite"));
+}
+
+}  // namespace a3d
+
+namespace a3d {
+
+TEST_CASE("every library command takes a postgresql:// URL, and copies between kinds match alike") {
+  test::ScratchDir dir;
+  const std::string url = test::postgres_server().create_database();
+  auto at = [](std::vector<std::string> args, const std::string& location) {
+    args.insert(args.begin(), "library");
+    args.push_back("--library");
+    args.push_back(location);
+    std::ostringstream out, err;
+    const CommandLineOutcome outcome = run_command_line(args, out, err);
+    return Result{std::get<int>(outcome), out.str(), err.str()};
+  };
+  CHECK(at({"add", mesh("cow.off")}, url).code == kExitOk);
+  CHECK(at({"add", mesh("eight.off"), "--name", "figure"}, url).code == kExitOk);
+  CHECK(at({"add", mesh("cow.off")}, url).code == kExitBadInput);  // the name is taken
+  const Result list = at({"list", "--json"}, url);
+  REQUIRE(list.code == kExitOk);
+  const auto listed = nlohmann::json::parse(list.out);
+  CHECK(listed.at("library") == url);
+  CHECK(listed.at("models").size() == 2);
+  CHECK(listed.at("models")[0].at("thumbnail") == true);
+  CHECK(at({"thumbnail", "cow", "-o", (dir / "cow.png").string()}, url).code == kExitOk);
+  CHECK(std::filesystem::file_size(dir / "cow.png") > 100);
+  const Result rig = at({"rig", mesh("cow.off"), "--out", (dir / "out").string(), "--json"}, url);
+  REQUIRE(rig.code == kExitOk);
+  CHECK(nlohmann::json::parse(rig.out).at("action") == "reuse");
+
+  // SQLite -> PostgreSQL -> SQLite through the command, then the same matches everywhere.
+  const std::string first = (dir / "first.sqlite").string();
+  CHECK(at({"add", mesh("hand.off")}, first).code == kExitOk);
+  CHECK(at({"add", mesh("femur.off")}, first).code == kExitOk);
+  auto copy = [](const std::string& from, const std::string& to) {
+    std::ostringstream out, err;
+    return std::get<int>(run_command_line({"library", "copy", from, to}, out, err));
+  };
+  CHECK(copy(first, url) == kExitOk);
+  const std::string last = (dir / "last.sqlite").string();
+  CHECK(copy(url, last) == kExitOk);
+  CHECK(copy(first, url) == kExitBadInput);  // hand and femur are there now
+  for (const std::string query : {"cow.off", "hand.off", "femur.off", "knot.off"}) {
+    CAPTURE(query);
+    const auto on_server = nlohmann::json::parse(at({"match", mesh(query), "--json"}, url).out);
+    const auto copied = nlohmann::json::parse(at({"match", mesh(query), "--json"}, last).out);
+    CHECK(on_server.at("models") == 4);
+    CHECK(copied.at("models") == 4);
+    CHECK(on_server.at("action") == copied.at("action"));
+    REQUIRE(on_server.at("matches").size() == copied.at("matches").size());
+    for (std::size_t m = 0; m < on_server.at("matches").size(); ++m) {
+      CHECK(on_server["matches"][m].at("name") == copied["matches"][m].at("name"));
+      CHECK(on_server["matches"][m].at("similarity") == copied["matches"][m].at("similarity"));
+    }
+  }
+  const auto hand = nlohmann::json::parse(at({"match", mesh("hand.off"), "--json"}, first).out);
+  CHECK(hand.at("matches")[0].at("name") == "hand");
+  CHECK(at({"remove", "figure"}, url).code == kExitOk);
+  CHECK(at({"list"}, url).out.find("4 models") != std::string::npos);
+
+  // A server that is not there: bad input naming it, not a crash.
+  const Result down =
+      at({"list"}, "postgresql:///lib?host=" + dir.path().string() + "&user=postgres");
+  CHECK(down.code == kExitBadInput);
+  CHECK(down.err.find("cannot connect to the library") != std::string::npos);
 }
 
 }  // namespace a3d

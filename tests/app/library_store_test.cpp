@@ -340,8 +340,11 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
       if (from == "1")
         run_sql(kind, location, "DROP TABLE thumbnails;", "DROP TABLE animate3d.thumbnails;");
       run_sql(kind, location,
-              "ALTER TABLE models DROP COLUMN summary; UPDATE schema_version SET version = " + from,
-              "ALTER TABLE animate3d.models DROP COLUMN summary;"
+              "DROP TABLE summaries; ALTER TABLE schema_version DROP COLUMN revision;"
+              " UPDATE schema_version SET version = " +
+                  from,
+              "DROP TABLE animate3d.summaries;"
+              " ALTER TABLE animate3d.schema_version DROP COLUMN revision;"
               " UPDATE animate3d.schema_version SET version = " +
                   from);
       {
@@ -350,7 +353,7 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
         CHECK_FALSE(store->thumbnail(store->list()[0].id).has_value());
         store->set_thumbnail(store->list()[0].id, {1, 2, 3});
         CHECK(store->load_entries().size() == 2);
-        const std::vector<SummaryEntry> summaries = store->summaries();
+        const std::vector<SummaryEntry> summaries = *store->summaries();
         REQUIRE(summaries.size() == 2);
         CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
         CHECK(summaries[1].summary == summarize_descriptor(eight_descriptor));
@@ -369,13 +372,25 @@ TEST_CASE("every model keeps its descriptor's summary from the moment it is adde
     CAPTURE(kind);
     const auto store = open_library_store(location);
     const std::int64_t id = store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
-    const std::vector<SummaryEntry> summaries = store->summaries();
+    const std::vector<SummaryEntry> summaries = *store->summaries();
     REQUIRE(summaries.size() == 1);
     CHECK(summaries[0].id == id);
     CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
-    // A damaged summary names the model.
-    run_sql(kind, location, "UPDATE models SET summary = x'41334453'",
-            "UPDATE animate3d.models SET summary = '\\x41334453'");
+    // Kept while nothing changes; another client's add is seen at once.
+    CHECK(store->summaries() == store->summaries());
+    const auto before = store->summaries();
+    open_library_store(location)->add("box2", "box.off", m.descriptor, m.skeleton, 8, 12);
+    REQUIRE(store->summaries()->size() == 2);
+    CHECK(before->size() == 1);
+    const std::int64_t second = store->summaries()->back().id;
+    open_library_store(location)->remove(second);
+    CHECK(store->summaries()->size() == 1);
+    // A damaged summary names the model (the revision moved on, so it is read again).
+    run_sql(kind, location,
+            "UPDATE summaries SET summary = x'41334453';"
+            " UPDATE schema_version SET revision = revision + 1",
+            "UPDATE animate3d.summaries SET summary = '\\x41334453';"
+            " UPDATE animate3d.schema_version SET revision = revision + 1");
     CHECK_THROWS_WITH_AS(store->summaries(), doctest::Contains("'box'"), LibraryStoreError);
   }
 }

@@ -110,6 +110,7 @@ target_compile_definitions(bench_library_pruned PRIVATE ANIMATE3D_TEST_DATA_DIR=
 
 # bench_library_store: library match's ranking over 10k models on SQLite and on PostgreSQL (a
 # server of its own), pruned against reading every entry (docs/benchmarks.md).
-add_executable(bench_library_store bench_library_store.cpp ../descriptor_variants.cpp)
+add_executable(bench_library_store bench_library_store.cpp ../descriptor_variants.cpp
+                                   ../synthetic_meshes.cpp)
 target_link_libraries(bench_library_store PRIVATE a3d_store a3d_postgres_server a3d_warnings)
 target_compile_definitions(bench_library_store PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")

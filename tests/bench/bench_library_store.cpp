@@ -2,7 +2,9 @@
 // PostgreSQL: every model's summary read, ranked by its bound, and only the candidates fetched
 // (plan_from_store), against reading every entry and ranking all of them (load_entries and
 // plan_from_library). The time starts after the query's descriptor is computed, as
-// `library match` reports it.
+// `library match` reports it. "first match" is a store's first (the summaries read and
+// decoded: one `library match` command); "next match" a later one on the same store (the
+// summaries kept while the library's revision stays: a batch's or the window's matches).
 //
 // The library is bench_library_pruned's: the shared meshes elephant, cow, man, hand, dino,
 // homer and armadillo under random rotations, translations, uniform scales, stretched 2-5%
@@ -105,51 +107,64 @@ int main(int argc, char** argv) {
   test::PostgresServer server;
   const std::vector<std::pair<std::string, std::string>> stores{
       {"SQLite", file.string()}, {"PostgreSQL", server.create_database()}};
-  // As `library match` asks: its default --top places exact.
-  LibraryPruning pruning;
-  pruning.top = 10;
+  LibraryPruning decision, top10;  // `library rig`'s (the best place exact) and `match --top 10`
+  top10.top = 10;
   for (const auto& [kind, location] : stores) {
-    const std::unique_ptr<LibraryStore> store = open_library_store(location);
     const Stopwatch adding;
-    store->add_models(models);
+    open_library_store(location)->add_models(models);
     std::printf("\n%s: %zu models added in one transaction in %.1f s\n\n", kind.c_str(),
                 models.size(), adding.elapsed_ms() / 1000.0);
     std::printf(
-        "| %s | decision (best) | read all + rank ms | pruned match ms | read summaries ms | "
-        "fetched | same plan |\n",
+        "| %s | decision (best) | read all + rank ms | first match ms | of it, read summaries "
+        "ms | next match ms | fetched | next match, top 10, ms | fetched | same plan |\n",
         kind.c_str());
-    std::printf("|---|---|---:|---:|---:|---:|---|\n");
-    std::vector<double> full_all, pruned_all;
-    std::size_t most_fetched = 0;
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    std::vector<double> first_all, next_all;
     for (const Query& q : queries) {
+      const std::unique_ptr<LibraryStore> store = open_library_store(location);
       LibraryPlan full;
       std::vector<LibraryEntry> entries;
       const double full_ms = bench::median_ms(3, [&] {
         entries = store->load_entries();
         full = plan_from_library(q.descriptor, entries, {});
       });
+      // What one `library match` does: a store opened (not timed), the summaries read and
+      // decoded, ranked, the candidates fetched.
+      std::vector<double> first_ms, read_ms;
       StorePlan pruned;
-      const double pruned_ms =
-          bench::median_ms(5, [&] { pruned = plan_from_store(*store, q.descriptor, {}, pruning); });
-      const double summaries_ms = bench::median_ms(5, [&] { (void)store->summaries(); });
+      for (int run = 0; run < 3; ++run) {
+        const std::unique_ptr<LibraryStore> fresh = open_library_store(location);
+        Stopwatch watch;
+        pruned = plan_from_store(*fresh, q.descriptor, {}, decision);
+        first_ms.push_back(watch.elapsed_ms());
+        const std::unique_ptr<LibraryStore> again = open_library_store(location);
+        watch.restart();
+        (void)again->summaries();
+        read_ms.push_back(watch.elapsed_ms());
+      }
+      // What every later match of a batch or the window does: the summaries kept.
+      (void)store->summaries();
+      const double next_ms = bench::median_ms(
+          5, [&] { pruned = plan_from_store(*store, q.descriptor, {}, decision); });
+      StorePlan ten;
+      const double ten_ms =
+          bench::median_ms(3, [&] { ten = plan_from_store(*store, q.descriptor, {}, top10); });
       const PrunedLibraryPlan& p = pruned.pruned;
       const bool same = p.plan.action == full.action && p.plan.reason == full.reason &&
-                        p.exact >= 1 &&
+                        p.exact >= 1 && ten.pruned.exact >= 10 &&
                         p.entries[p.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
-                        p.plan.ranked[0].similarity == full.ranked[0].similarity;
-      std::printf("| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %zu | %s |\n", q.what.c_str(),
-                  library_action_name(full.action), entries[full.ranked[0].entry].name.c_str(),
-                  full.ranked[0].similarity, full_ms, pruned_ms, summaries_ms, p.entries.size(),
-                  same ? "yes" : "NO");
-      full_all.push_back(full_ms);
-      pruned_all.push_back(pruned_ms);
-      most_fetched = std::max(most_fetched, p.entries.size());
+                        p.plan.ranked[0].similarity == full.ranked[0].similarity &&
+                        ten.pruned.plan.ranked[9].similarity == full.ranked[9].similarity;
+      std::printf("| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %.1f | %zu | %.1f | %zu | %s |\n",
+                  q.what.c_str(), library_action_name(full.action),
+                  entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
+                  bench::median(first_ms), bench::median(read_ms), next_ms, p.entries.size(),
+                  ten_ms, ten.pruned.entries.size(), same ? "yes" : "NO");
+      first_all.push_back(bench::median(first_ms));
+      next_all.push_back(next_ms);
     }
-    std::printf(
-        "\n%s, median over the queries: read all + rank %.0f ms, pruned match %.1f ms (slowest "
-        "%.1f ms); at most %zu of %zu models fetched\n",
-        kind.c_str(), bench::median(full_all), bench::median(pruned_all),
-        *std::max_element(pruned_all.begin(), pruned_all.end()), most_fetched, models.size());
+    std::printf("\n%s, median over the queries: first match %.1f ms, next match %.1f ms\n",
+                kind.c_str(), bench::median(first_all), bench::median(next_all));
   }
   std::filesystem::remove(file);
   std::filesystem::remove(file.string() + "-wal");
