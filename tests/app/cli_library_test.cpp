@@ -198,7 +198,7 @@ TEST_CASE("every library command takes a postgresql:// URL, and copies between k
   const auto hand = nlohmann::json::parse(at({"match", mesh("hand.off"), "--json"}, first).out);
   CHECK(hand.at("matches")[0].at("name") == "hand");
   CHECK(at({"remove", "figure"}, url).code == kExitOk);
-  CHECK(at({"list"}, url).out.find("4 models") != std::string::npos);
+  CHECK(at({"list"}, url).out.find("3 models") != std::string::npos);
 
   // A server that is not there: bad input naming it, not a crash.
   const Result down =

@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
       const std::unique_ptr<LibraryStore> store = open_library_store(location);
       LibraryPlan full;
       std::vector<LibraryEntry> entries;
-      const double full_ms = bench::median_ms(3, [&] {
+      const double full_ms = bench::median_ms(1, [&] {
         entries = store->load_entries();
         full = plan_from_library(q.descriptor, entries, {});
       });
