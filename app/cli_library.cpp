@@ -465,9 +465,10 @@ int run_library_rig(const LibraryArgs& a, std::ostream& out, std::ostream& err) 
   const std::unique_ptr<LibraryStore> opened = open_library(a.library);
   LibraryStore& store = *opened;
   // The models that can count, fetched by the pruned ranking: the job's decision over them is
-  // the one over the whole library (the best match shown exact, as the rig needs no more).
+  // the one over the whole library. No places asked for: only the models that may be reused or
+  // averaged are read, and the matches shown are those of them that are exact.
   const StorePlan matched =
-      plan_from_store(store, compute_shape_descriptor(model.mesh), a.params, {1});
+      plan_from_store(store, compute_shape_descriptor(model.mesh), a.params, {0});
   const std::vector<LibraryEntry>& entries = matched.pruned.entries;
   RigParams rig_params = a.rig_params;
   if (a.rig_template) rig_params.skin_weights = false;  // computed for the conformed joints

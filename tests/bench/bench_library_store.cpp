@@ -107,7 +107,9 @@ int main(int argc, char** argv) {
   test::PostgresServer server;
   const std::vector<std::pair<std::string, std::string>> stores{
       {"SQLite", file.string()}, {"PostgreSQL", server.create_database()}};
-  LibraryPruning decision, top10;  // `library rig`'s (the best place exact) and `match --top 10`
+  // `library rig`'s (no places: only what may be reused or averaged) and `match`'s (--top 10).
+  LibraryPruning decision, top10;
+  decision.top = 0;
   top10.top = 10;
   for (const auto& [kind, location] : stores) {
     const Stopwatch adding;
@@ -115,8 +117,9 @@ int main(int argc, char** argv) {
     std::printf("\n%s: %zu models added in one transaction in %.1f s\n\n", kind.c_str(),
                 models.size(), adding.elapsed_ms() / 1000.0);
     std::printf(
-        "| %s | decision (best) | read all + rank ms | first match ms | of it, read summaries "
-        "ms | next match ms | fetched | next match, top 10, ms | fetched | same plan |\n",
+        "| %s | decision (best) | read all + rank ms | first match, top 0, ms | of it, read "
+        "summaries ms | next match, top 0, ms | fetched | next match, top 10, ms | fetched | "
+        "same plan |\n",
         kind.c_str());
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
     std::vector<double> first_all, next_all;
@@ -150,11 +153,13 @@ int main(int argc, char** argv) {
       const double ten_ms =
           bench::median_ms(3, [&] { ten = plan_from_store(*store, q.descriptor, {}, top10); });
       const PrunedLibraryPlan& p = pruned.pruned;
-      const bool same = p.plan.action == full.action && p.plan.reason == full.reason &&
-                        p.exact >= 1 && ten.pruned.exact >= 10 &&
-                        p.entries[p.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
-                        p.plan.ranked[0].similarity == full.ranked[0].similarity &&
-                        ten.pruned.plan.ranked[9].similarity == full.ranked[9].similarity;
+      const PrunedLibraryPlan& t = ten.pruned;
+      const bool same = p.plan.action == full.action && t.plan.action == full.action &&
+                        t.plan.reason == full.reason && t.exact >= 10 &&
+                        t.entries[t.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
+                        t.plan.ranked[9].similarity == full.ranked[9].similarity &&
+                        (full.action == LibraryAction::kCompute ||
+                         p.entries[p.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id);
       std::printf("| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %.1f | %zu | %.1f | %zu | %s |\n",
                   q.what.c_str(), library_action_name(full.action),
                   entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
