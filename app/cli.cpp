@@ -131,6 +131,9 @@ std::vector<CommandLineCommand> make_commands() {
       {"batch --merge", "batch --merge OUTDIR [--json]",
        "batch.json and batch.csv from the reports of every task of a split batch (an asset "
        "without a report is failed)"},
+      {"library copy", "library copy FROM TO",
+       "add every model of one library to another (a file or a postgresql:// URL each); "
+       "refuses names TO already holds"},
       {"help", "help [COMMAND]", "this text, or one command's (also: animate3d COMMAND --help)"},
       {"--help", "--help", "this text"},
       {"--version", "--version", "the version"},
@@ -362,8 +365,11 @@ std::vector<CommandLineOption> make_options() {
        "write the finest level's nodes and edges as OBJ lines", ""},
       {"mrg", "--json", "", "", "print nodes, edges, levels, nodes_inside and timings", ""},
       // library
-      {"library", "--library", "", "FILE", "the library to use",
-       "$XDG_DATA_HOME/animate3d/library.sqlite"},
+      {"library add|library match|library rig|library list|library remove|library thumbnail",
+       "--library", "", "FILE|URL",
+       "the library: an SQLite file, or postgresql://[user@][host][:port]/db (or "
+       "postgresql:///db?host=/socket/dir)",
+       "settings.json's library, else $XDG_DATA_HOME/animate3d/library.sqlite"},
       {"library add", "--skel", "", "S", "the model's skeleton, in the mesh's coordinates",
        "rigged by the pipeline"},
       {"library add", "--name", "", "N", "the model's name", "the mesh file's"},

@@ -13,7 +13,7 @@
 #include "app/project.h"
 #include "app/retarget_command.h"
 #include "app/rig_report.h"
-#include "app/skeleton_library_store.h"
+#include "app/library_store.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
 #include "engine/stopwatch.h"
@@ -52,7 +52,8 @@ struct BatchOptions {
   bool names_given = false;
   bool preview = false;                  // --preview avi
   std::vector<std::string> render_args;  // --size, --fps, --codec, --view, --skeleton
-  std::optional<std::filesystem::path> anim, retarget, library;
+  std::optional<std::filesystem::path> anim, retarget;
+  std::optional<std::string> library;  // a file or a postgresql:// URL
   bool json = false;
   // --slurm: the batch written as a Slurm job array (app/batch_slurm.h) instead of run here.
   bool slurm = false, submit = false;
@@ -262,8 +263,11 @@ struct LibraryRig {
 
 LibraryRig rig_from_library(const RawMesh& mesh, const BatchOptions& o, RigParams params,
                             const std::filesystem::path& input) {
-  SkeletonLibraryStore store = open_library(o.library);
-  const std::vector<LibraryEntry> entries = store.load_entries();
+  const std::unique_ptr<LibraryStore> store = open_library(*o.library);
+  // As `library rig`: the models that may be reused or averaged, fetched by the pruned ranking.
+  const StorePlan matched =
+      plan_from_store(*store, compute_shape_descriptor(mesh), LibraryParams{}, {0});
+  const std::vector<LibraryEntry>& entries = matched.pruned.entries;
   const LibraryRigJob job{&mesh, &entries, LibraryParams{}, params};
   if (const std::string problem = job.Validate(); !problem.empty())
     throw bad_input(input.string() + ": " + problem);
@@ -277,7 +281,7 @@ LibraryRig rig_from_library(const RawMesh& mesh, const BatchOptions& o, RigParam
   nlohmann::ordered_json report = {
       {"mesh", {{"vertices", mesh.positions.size()}, {"faces", mesh.triangles.size()}}},
       {"library",
-       {{"location", o.library->string()},
+       {{"location", store->location()},
         {"action", library_action_name(result.plan.action)},
         {"reason", result.plan.reason},
         {"matches", matches}}},

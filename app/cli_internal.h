@@ -23,11 +23,16 @@
 #include <cstddef>
 #include <filesystem>
 #include <glm/vec3.hpp>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace a3d {
+class LibraryStore;
+}
 
 namespace a3d::cli {
 
@@ -45,6 +50,11 @@ inline Error bad_input(const std::string& what) {
 inline Error cannot_write(const std::string& what) {
   return Error(ErrorKind::kCannotWrite, what);
 }
+
+// The library a command uses: `given` (--library, a file or a postgresql:// URL), else
+// settings.json's "library", else the user's data directory's file (made on first use).
+// Throws LibraryStoreError.
+std::unique_ptr<LibraryStore> open_library(const std::string& given);
 
 // `library match --top`: how many of the ranked models are shown.
 constexpr std::size_t kDefaultMatchesShown = 10;
@@ -177,9 +187,6 @@ BoundClip bind_clip_warning(const Clip& clip, const std::filesystem::path& clip_
 // what `pose --anim --frame` bends the mesh into and `anim joints` prints.
 Pose clip_pose(const Clip& clip, const std::filesystem::path& clip_file, const Skeleton& skeleton,
                const std::filesystem::path& skel_file, double frame, std::ostream& err);
-
-// The library file: --library, else the user's data directory (created on first use).
-SkeletonLibraryStore open_library(const std::optional<std::filesystem::path>& given);
 
 // The commands, one function each (cli_mesh.cpp, cli_anim.cpp, cli_library.cpp, cli_window.cpp).
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

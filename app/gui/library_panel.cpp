@@ -1,7 +1,7 @@
 #include "app/gui/library_panel.h"
 
 #include "app/gui/application.h"
-#include "app/skeleton_library_store.h"
+#include "app/library_store.h"
 #include "engine/thumbnail.h"
 #include "skeleton/shape_descriptor.h"
 
@@ -13,8 +13,20 @@
 namespace a3d {
 namespace {
 
-std::filesystem::path library_file(const AppState& state) {
-  return state.library.library.empty() ? default_library_path() : state.library.library;
+constexpr std::size_t kMatchesShown = 6;  // rows of the panel's table
+
+std::string library_location(const AppState& state) {
+  return state.library.library.empty() ? default_library_path().string() : state.library.library;
+}
+
+// The store at `location`; the default file's folder is made on first use.
+std::unique_ptr<LibraryStore> open_location(const std::string& location) {
+  if (location.empty()) throw LibraryStoreError("no library file (HOME is not set)");
+  if (!is_postgresql_location(location)) {
+    std::error_code ignored;
+    std::filesystem::create_directories(std::filesystem::path(location).parent_path(), ignored);
+  }
+  return open_library_store(location);
 }
 
 }  // namespace
@@ -34,22 +46,23 @@ bool start_library_match(AppState& state) {
   library.shared = std::make_shared<LibrarySession::Shared>();
   library.kind = LibrarySession::Kind::kMatch;
   library.document_revision = state.document_revision;
-  library.message = "Matching against " + library_file(state).string() + "...";
+  library.message =
+      "Matching against " + library_location_for_display(library_location(state)) + "...";
   // The worker gets its own copy of the mesh: the user may open another file meanwhile.
   library.worker.start([shared = library.shared, mesh = state.document->mesh.raw,
-                        file = library_file(state)](const std::atomic<bool>&) {
+                        location = library_location(state)](const std::atomic<bool>&) {
     try {
-      if (file.empty()) throw LibraryStoreError("no library file (HOME is not set)");
-      std::error_code ignored;
-      std::filesystem::create_directories(file.parent_path(), ignored);
-      SkeletonLibraryStore store(file);
-      shared->entries = store.load_entries();
+      const std::unique_ptr<LibraryStore> store = open_location(location);
+      // Only the models that can reach the panel's rows or the decision are read in full.
+      StorePlan matched = plan_from_store(*store, compute_shape_descriptor(mesh), LibraryParams{},
+                                          {kMatchesShown}, &mesh);
+      shared->entries = std::move(matched.pruned.entries);
+      shared->models = matched.models;
       for (const LibraryEntry& entry : shared->entries)
-        if (const auto png = store.thumbnail(entry.id))
+        if (const auto png = store->thumbnail(entry.id))
           if (auto image = decode_image(png->data(), png->size()))
             shared->thumbnails.emplace(entry.id, std::move(*image));
-      shared->plan = plan_from_library(compute_shape_descriptor(mesh), shared->entries,
-                                       LibraryParams{}, &mesh);
+      shared->plan = std::move(matched.pruned.plan);
     } catch (const std::exception& error) {
       shared->error = error.what();
     }
@@ -122,7 +135,8 @@ void collect_library_task(AppState& state) {
         library.plan->ranked.empty()
             ? "The library is empty: rig a model and add it (animate3d library add)."
             : std::string(library_action_name(library.plan->action)) + ": " + library.plan->reason;
-    state.log.info("Skeleton library: " + std::to_string(library.entries.size()) + " models; " +
+    state.log.info("Skeleton library: " + std::to_string(shared->models) + " models (" +
+                   std::to_string(library.entries.size()) + " compared in full); " +
                    library.message);
     return;
   }
@@ -156,7 +170,7 @@ void draw_library_section(AppState& state) {
   if (!library.plan || library.matched_revision != state.document_revision) return;
   const LibraryPlan& plan = *library.plan;
   if (ImGui::BeginTable("matches", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
-    for (std::size_t r = 0; r < plan.ranked.size() && r < 6; ++r) {
+    for (std::size_t r = 0; r < plan.ranked.size() && r < kMatchesShown; ++r) {
       const LibraryEntry& entry = library.entries[plan.ranked[r].entry];
       ImGui::PushID(int(r));
       ImGui::TableNextRow();
@@ -193,20 +207,19 @@ void draw_library_section(AppState& state) {
 bool add_to_library(AppState& state) {
   if (!state.document || !state.document->rig) return false;
   const Document& document = *state.document;
-  const std::filesystem::path file = library_file(state);
   try {
-    if (file.empty()) throw LibraryStoreError("no library file (HOME is not set)");
-    std::error_code ignored;
-    std::filesystem::create_directories(file.parent_path(), ignored);
-    SkeletonLibraryStore store(file);
-    const ShapeDescriptor descriptor = compute_shape_descriptor(document.mesh.raw);
-    const std::string name = document.mesh.file.stem().string();
-    const std::int64_t id =
-        store.add(name, document.mesh.file.string(), descriptor,
-                  normalize_skeleton(document.rig->skeleton, descriptor),
-                  int(document.mesh.raw.positions.size()), int(document.mesh.raw.triangles.size()));
-    store.set_thumbnail(id, encode_png(render_thumbnail(document.mesh.raw, document.up_axis.axis)));
-    state.library.message = "Added #" + std::to_string(id) + " '" + name + "' to " + file.string();
+    const std::unique_ptr<LibraryStore> store = open_location(library_location(state));
+    LibraryModel model;
+    model.name = document.mesh.file.stem().string();
+    model.source = document.mesh.file.string();
+    model.descriptor = compute_shape_descriptor(document.mesh.raw);
+    model.unit_skeleton = normalize_skeleton(document.rig->skeleton, model.descriptor);
+    model.vertices = int(document.mesh.raw.positions.size());
+    model.triangles = int(document.mesh.raw.triangles.size());
+    model.thumbnail = encode_png(render_thumbnail(document.mesh.raw, document.up_axis.axis));
+    const std::int64_t id = store->add(model);  // with its picture, in one transaction
+    state.library.message =
+        "Added #" + std::to_string(id) + " '" + model.name + "' to " + store->location();
     state.log.info(state.library.message);
     state.library.plan.reset();  // a new match will see it
     return true;

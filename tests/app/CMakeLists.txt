@@ -3,15 +3,16 @@ a3d_add_unit_test(app_core_test
   SOURCES cli_test.cpp cli_help_test.cpp cli_library_test.cpp settings_test.cpp file_listing_test.cpp app_log_test.cpp
           cli_clips_test.cpp
           project_test.cpp
-  LIBS a3d_app_core nlohmann_json::nlohmann_json)
+  LIBS a3d_app_core a3d_postgres_server nlohmann_json::nlohmann_json)
 
 # `animate3d batch`: its planning, and the command with children that fail, crash and hang.
 a3d_add_unit_test(app_batch_test SOURCES batch_test.cpp cli_batch_test.cpp
   LIBS a3d_app_core nlohmann_json::nlohmann_json)
 
-# The skeleton library's SQLite file, concurrency and refusal of foreign files included.
-a3d_add_unit_test(app_skeleton_library_store_test SOURCES skeleton_library_store_test.cpp
-  LIBS a3d_store a3d_media PkgConfig::SQLITE3)
+# The skeleton library's two stores, SQLite and PostgreSQL (a server the test starts), the same
+# cases on both: concurrency, copies, upgrades and refusal of foreign files included.
+a3d_add_unit_test(app_library_store_test SOURCES library_store_test.cpp
+  LIBS a3d_store a3d_media a3d_postgres_server PkgConfig::SQLITE3)
 
 # The Slurm job files of `batch --slurm` and their submission (sbatch stood in for).
 a3d_add_unit_test(app_batch_slurm_test SOURCES batch_slurm_test.cpp cli_batch_slurm_test.cpp
@@ -22,7 +23,7 @@ if(ANIMATE3D_GUI)
     SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
             clip_list_test.cpp
             keymap_test.cpp viewport_look_test.cpp render_context_test.cpp
-    LIBS a3d_gui)
+    LIBS a3d_gui a3d_postgres_server)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
   add_executable(image_check image_check.cpp)
