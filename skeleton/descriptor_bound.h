@@ -44,9 +44,9 @@ namespace a3d {
 // Levels 1 to 4 (8 to 4096 cells) are kept whole; the finest by its popcounts.
 constexpr int kSummaryBitLevels = 4;
 constexpr int kDescriptorSummaryVersion = 1;
-// The cheap bound every stored model gets first (levels 1 and 2 exactly); a ranking makes it
-// tighter for the models that come to the top.
-constexpr int kFirstBoundLevels = 2;
+// The bound every stored model gets first (levels 1 to 3 exactly, a third of the cost of the
+// tightest); a ranking tightens it for the models that come to the top.
+constexpr int kFirstBoundLevels = 3;
 // What the bound adds for rounding: the similarity and the bound sum the same shares in
 // another order.
 constexpr double kBoundRoundingMargin = 1e-12;

@@ -133,11 +133,10 @@ int main(int argc, char** argv) {
   queries.push_back({"torus (not held)", compute_shape_descriptor(test::make_torus(1.0f, 0.3f))});
 
   std::printf(
-      "| query | decision (best) | full scan ms | pruned ms | bounds ms | fetched | tightened | "
-      "fetches | same plan |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
-  std::vector<double> full_all, pruned_all;
-  std::size_t most_fetched = 0;
+      "| query | decision (best) | full scan ms | pruned ms | fetched | tightened | fetches | same "
+      "plan | top 0 ms | top 0 fetched |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---|---:|---:|\n");
+  std::vector<double> full_all, pruned_all, decision_all;
   LibraryPruning pruning;
   pruning.first_levels = first_levels;
   for (const Query& q : queries) {
@@ -150,33 +149,37 @@ int main(int argc, char** argv) {
       full = plan_from_library(q.descriptor, entries, {});
     });
     PrunedLibraryPlan pruned;
+    std::size_t pruned_fetched = 0;
     const double pruned_ms = bench::median_ms(3, [&] {
       fetched = 0;
       pruned = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, pruning);
+      pruned_fetched = fetched;
     });
-    const double bounds_ms = bench::median_ms(3, [&] {
-      const DescriptorBound bound(q.descriptor);
-      double sink = 0.0;
-      for (const SummaryEntry& s : summaries) sink += bound.upper_bound(s.summary, first_levels);
-      if (sink < 0.0) std::printf("?");
+    // Asked for no places: the decision alone (reuse, average or compute).
+    PrunedLibraryPlan decision;
+    LibraryPruning decision_only = pruning;
+    decision_only.top = 0;
+    std::size_t decision_fetched = 0;
+    const double decision_ms = bench::median_ms(3, [&] {
+      fetched = 0;
+      decision = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, decision_only);
+      decision_fetched = fetched;
     });
     const bool same =
         pruned.plan.action == full.action && pruned.plan.reason == full.reason &&
         pruned.plan.used == full.used && pruned.exact >= 1 &&
         pruned.entries[pruned.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
         pruned.plan.ranked[0].similarity == full.ranked[0].similarity;
-    std::printf("| %s | %s (%s %.3f) | %.1f | %.1f | %.1f | %zu | %zu | %zu | %s |\n",
+    std::printf("| %s | %s (%s %.3f) | %.1f | %.1f | %zu | %zu | %zu | %s | %.1f | %zu |\n",
                 q.what.c_str(), library_action_name(full.action),
                 entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
-                pruned_ms, bounds_ms, fetched, pruned.refined, pruned.fetch_calls,
-                same ? "yes" : "NO");
+                pruned_ms, pruned_fetched, pruned.refined, pruned.fetch_calls, same ? "yes" : "NO",
+                decision_ms, decision_fetched);
     full_all.push_back(full_ms);
     pruned_all.push_back(pruned_ms);
-    most_fetched = std::max(most_fetched, fetched);
+    decision_all.push_back(decision_ms);
   }
-  std::printf(
-      "\nmedian over the queries: full scan %.1f ms, pruned %.1f ms; at most %zu of %zu "
-      "descriptors fetched\n",
-      bench::median(full_all), bench::median(pruned_all), most_fetched, stored.size());
+  std::printf("\nmedian over the queries: full scan %.1f ms, pruned %.1f ms, top 0 %.1f ms\n",
+              bench::median(full_all), bench::median(pruned_all), bench::median(decision_all));
   return 0;
 }

@@ -77,33 +77,47 @@ RawMesh jittered(RawMesh mesh, float amount, std::mt19937& rng) {
   return mesh;
 }
 
-// Checks the bound against the similarity for every query and stored pair; returns the
-// largest gap seen (bound minus similarity).
-double check_bound(const std::vector<ShapeDescriptor>& queries,
-                   const std::vector<ShapeDescriptor>& stored) {
+struct Gaps {
+  double widest = 0.0;  // bound minus similarity, through every summary level
+  // The mean gap per level compared exactly, over the pairs of different models.
+  std::array<double, kSummaryBitLevels> mean{};
+};
+
+// Checks the bound against the similarity for every query and stored pair, with every level
+// compared exactly and with cuts below, near and above the similarity.
+Gaps check_bound(const std::vector<ShapeDescriptor>& queries,
+                 const std::vector<ShapeDescriptor>& stored) {
   std::vector<DescriptorSummary> summaries;
   for (const auto& d : stored) summaries.push_back(summarize_descriptor(d));
-  double widest = 0.0;
+  Gaps gaps;
+  std::size_t different = 0;
   int failures = 0;
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const DescriptorMatcher matcher(queries[q]);
     const DescriptorBound bound(queries[q]);
     for (std::size_t s = 0; s < stored.size(); ++s) {
       const double similarity = matcher.match(stored[s]).similarity;
-      for (int through = 1; through <= kSummaryBitLevels; ++through) {
-        const double upper = bound.upper_bound(summaries[s], through);
-        if (upper < similarity && ++failures <= 5) {
-          CAPTURE(q);
-          CAPTURE(s);
-          CAPTURE(through);
-          CHECK(upper >= similarity);
+      const bool apart = similarity < 0.99;
+      different += apart;
+      for (int through = 1; through <= kSummaryBitLevels; ++through)
+        for (double cut : {-1.0, similarity - 0.05, similarity + 0.01, 0.9}) {
+          const double upper = bound.upper_bound(summaries[s], through, cut);
+          if (upper < similarity && ++failures <= 5) {
+            CAPTURE(q);
+            CAPTURE(s);
+            CAPTURE(through);
+            CAPTURE(cut);
+            CHECK(upper >= similarity);
+          }
+          if (cut != -1.0) continue;
+          if (through == kSummaryBitLevels) gaps.widest = std::max(gaps.widest, upper - similarity);
+          if (apart) gaps.mean[std::size_t(through - 1)] += upper - similarity;
         }
-        if (through == kSummaryBitLevels) widest = std::max(widest, upper - similarity);
-      }
     }
   }
   CHECK(failures == 0);
-  return widest;
+  for (double& mean : gaps.mean) mean /= double(std::max<std::size_t>(different, 1));
+  return gaps;
 }
 
 }  // namespace
@@ -219,8 +233,11 @@ TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
 TEST_CASE("the bound is never below the similarity on every pair of real meshes") {
   std::vector<ShapeDescriptor> all;
   for (const Named& n : real_descriptors()) all.push_back(n.descriptor);
-  const double widest = check_bound(all, all);
-  MESSAGE("widest gap between bound and similarity: " << widest);
+  const Gaps gaps = check_bound(all, all);
+  MESSAGE(all.size() << " meshes: the bound above the similarity by " << gaps.widest
+                     << " at most; on average, over pairs of different meshes, by " << gaps.mean[3]
+                     << " from levels 1-4 compared exactly, " << gaps.mean[2] << " from 1-3, "
+                     << gaps.mean[1] << " from 1-2, " << gaps.mean[0] << " from level 1");
   // A model against itself: the bound is 1, as the similarity.
   for (const ShapeDescriptor& d : all) {
     const double self = descriptor_similarity_bound(d, summarize_descriptor(d));
@@ -244,16 +261,17 @@ TEST_CASE("the bound holds on perturbed, moved and stretched copies") {
       copies.push_back(compute_shape_descriptor(
           jittered(test::transformed(mesh, random_similarity(rng)), nudge, rng)));
   }
-  MESSAGE("originals against copies: widest gap " << check_bound(originals, copies));
-  MESSAGE("copies against originals: widest gap " << check_bound(copies, originals));
-  MESSAGE("copies against copies: widest gap " << check_bound(copies, copies));
+  MESSAGE(copies.size() << " copies of " << originals.size() << " meshes");
+  MESSAGE("originals against copies: widest gap " << check_bound(originals, copies).widest);
+  MESSAGE("copies against originals: widest gap " << check_bound(copies, originals).widest);
+  MESSAGE("copies against copies: widest gap " << check_bound(copies, copies).widest);
 }
 
 TEST_CASE("the bound holds on random descriptors, sparse to dense") {
   std::mt19937 rng(31);
   std::vector<ShapeDescriptor> random;
   for (int i = 0; i < 120; ++i) random.push_back(test::random_descriptor(rng));
-  MESSAGE("random descriptors: widest gap " << check_bound(random, random));
+  MESSAGE("random descriptors: widest gap " << check_bound(random, random).widest);
   std::vector<ShapeDescriptor> real;
   for (const Named& n : real_descriptors()) real.push_back(n.descriptor);
   check_bound(random, real);
