@@ -194,6 +194,21 @@ DescriptorSummary summarize_descriptor(const ShapeDescriptor& d) {
   return s;
 }
 
+bool summarizes(const DescriptorSummary& s, const ShapeDescriptor& d) {
+  if (d.levels.size() != std::size_t(kDescriptorDepth) || s.box_size != d.box_size ||
+      s.coarse.size() != std::size_t(kSummaryBitLevels))
+    return false;
+  for (std::size_t l = 0; l < d.levels.size(); ++l) {
+    const DescriptorLevel& level = d.levels[l];
+    if (popcount(level.core) != s.core_count[l] || popcount(level.reach) != s.reach_count[l])
+      return false;
+    if (l < s.coarse.size() && (level.cells != s.coarse[l].cells ||
+                                level.core != s.coarse[l].core || level.reach != s.coarse[l].reach))
+      return false;
+  }
+  return true;
+}
+
 std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) {
   if (s.coarse.size() != std::size_t(kSummaryBitLevels))
     throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +

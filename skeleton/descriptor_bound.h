@@ -64,6 +64,9 @@ bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
 // size.
 DescriptorSummary summarize_descriptor(const ShapeDescriptor& descriptor);
 
+// Whether `summary` is summarize_descriptor(descriptor), without making one.
+bool summarizes(const DescriptorSummary& summary, const ShapeDescriptor& descriptor);
+
 class DescriptorSummaryError : public Error {
  public:
   explicit DescriptorSummaryError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}

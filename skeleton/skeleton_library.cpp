@@ -205,14 +205,6 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   const auto below = [](const Candidate& a, const Candidate& b) {
     return a.bound != b.bound ? a.bound < b.bound : a.index > b.index;
   };
-  std::vector<Candidate> heap;
-  heap.reserve(summaries.size());
-  for (std::size_t i = 0; i < summaries.size(); ++i) {
-    if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
-    heap.push_back({bound.upper_bound(summaries[i].summary, first), first, i});
-  }
-  std::make_heap(heap.begin(), heap.end(), below);
-  out.bounds = summaries.size();
 
   // The similarities found, the best of them, and the lowest bound still worth a look.
   std::vector<std::pair<std::size_t, DescriptorMatch>> found;  // summary index, match
@@ -227,6 +219,16 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     if (top > 0) kth = best.size() < top ? -kth : best[top - 1];
     return reuse ? kth : std::min(kth, params.average_threshold);
   };
+  // Before anything is fetched the cut is the average threshold where no place is asked for.
+  const double start = cut();
+  std::vector<Candidate> heap;
+  heap.reserve(summaries.size());
+  for (std::size_t i = 0; i < summaries.size(); ++i) {
+    if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
+    heap.push_back({bound.upper_bound(summaries[i].summary, first, start), first, i});
+  }
+  std::make_heap(heap.begin(), heap.end(), below);
+  out.bounds = summaries.size();
   std::vector<std::size_t> pending;
   std::unordered_map<std::int64_t, std::size_t> index_of;
   for (std::size_t i = 0; i < summaries.size(); ++i) index_of.emplace(summaries[i].id, i);
@@ -245,7 +247,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                               ", which was not asked for");
       const std::size_t i = it->second;
       asked[i] = 2;
-      if (!(summarize_descriptor(entry.descriptor) == summaries[i].summary))
+      if (!summarizes(summaries[i].summary, entry.descriptor))
         throw DescriptorSummaryError("the library's summary of model '" + entry.name + "' (id " +
                                      std::to_string(entry.id) + ") does not match its descriptor");
       const DescriptorMatch m = matcher.match(entry.descriptor);

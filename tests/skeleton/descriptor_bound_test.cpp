@@ -129,6 +129,7 @@ TEST_CASE("a summary survives its bytes and is small") {
     const std::vector<std::uint8_t> bytes = encode_descriptor_summary(summary);
     CHECK(bytes.size() == 1268);
     CHECK(decode_descriptor_summary(bytes) == summary);
+    CHECK(summarizes(summary, n.descriptor));
     // The stored descriptor's own summary is the one made before storing.
     CHECK(summarize_descriptor(decode_descriptor(encode_descriptor(n.descriptor))) == summary);
     CHECK(summary.core_count.back() > 0);
@@ -137,6 +138,10 @@ TEST_CASE("a summary survives its bytes and is small") {
   const DescriptorSummary a = summarize_descriptor(real_descriptors()[0].descriptor);
   const DescriptorSummary b = summarize_descriptor(real_descriptors()[1].descriptor);
   CHECK_FALSE(a == b);
+  CHECK_FALSE(summarizes(a, real_descriptors()[1].descriptor));
+  ShapeDescriptor one_more = real_descriptors()[0].descriptor;
+  one_more.levels.back().reach[0] ^= 1;  // a finest-level change shows in the counts alone
+  CHECK_FALSE(summarizes(a, one_more));
 }
 
 TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
