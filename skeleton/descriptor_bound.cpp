@@ -289,6 +289,12 @@ DescriptorBound::DescriptorBound(const ShapeDescriptor& query) : box_size_(query
 }
 
 double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, double cut) const {
+  const std::array<double, kFrameFlipCount> flips = flip_bounds(s, through, cut);
+  return *std::max_element(flips.begin(), flips.end());
+}
+
+std::array<double, kFrameFlipCount> DescriptorBound::flip_bounds(const DescriptorSummary& s,
+                                                                 int through, double cut) const {
   if (s.coarse.size() != std::size_t(kSummaryBitLevels))
     throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
                                 " coarse levels, not " + std::to_string(kSummaryBitLevels));
@@ -307,9 +313,12 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, dou
   const auto bound_of = [&](double weighted) {
     return (1.0 - weighted / weights + kBoundRoundingMargin) * proportion;
   };
+  std::array<double, kFrameFlipCount> out;
+  out.fill(bound_of(0.0));
+  if (out[0] < cut) return out;
   double best = 0.0;
-  if (bound_of(0.0) < cut) return bound_of(0.0);
-  for (const Flipped& q : flipped_) {
+  for (std::size_t f = 0; f < flipped_.size(); ++f) {
+    const Flipped& q = flipped_[f];
     double weighted = 0.0;
     for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
       // The missed shares only lower the bound: a flip below the cut, or below another flip,
@@ -341,9 +350,10 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, dou
       }
       weighted += weight[l] * (double(missed) / double(total));
     }
-    best = std::max(best, bound_of(weighted));
+    out[f] = bound_of(weighted);
+    best = std::max(best, out[f]);
   }
-  return best;
+  return out;
 }
 
 double descriptor_similarity_bound(const ShapeDescriptor& query, const DescriptorSummary& summary) {

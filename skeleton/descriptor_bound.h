@@ -91,6 +91,11 @@ class DescriptorBound {
   // fall below.
   double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels,
                      double cut = -1.0) const;
+  // The same per sign flip (upper_bound is their largest), for DescriptorMatcher::match to
+  // skip the flips that cannot win. A flip below the cut or below another flip may be looser.
+  std::array<double, kFrameFlipCount> flip_bounds(const DescriptorSummary& summary,
+                                                  int through = kSummaryBitLevels,
+                                                  double cut = -1.0) const;
 
  private:
   // Per level `fine` finer than `through`: the query's core or reach counts under each cell

@@ -186,6 +186,25 @@ DescriptorMatch DescriptorMatcher::match(const ShapeDescriptor& stored) const {
   return best;
 }
 
+DescriptorMatch DescriptorMatcher::match(
+    const ShapeDescriptor& stored, const std::array<double, kFrameFlipCount>& flip_bounds) const {
+  std::array<int, kFrameFlipCount> order{0, 1, 2, 3};
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return flip_bounds[std::size_t(a)] > flip_bounds[std::size_t(b)];
+  });
+  DescriptorMatch best;
+  best.similarity = -1.0;
+  const double proportion = box_proportion(box_size_, stored.box_size);
+  for (int f : order) {
+    // A flip bounded below the best one cannot win, nor tie with it.
+    if (flip_bounds[std::size_t(f)] < best.similarity) break;
+    const double s = shared_fraction(flipped_[std::size_t(f)], stored.levels) * proportion;
+    // Ties go to the first flip, as in match().
+    if (s > best.similarity || (s == best.similarity && f < best.flip)) best = {s, f};
+  }
+  return best;
+}
+
 DescriptorMatch descriptor_similarity(const ShapeDescriptor& a, const ShapeDescriptor& b) {
   return DescriptorMatcher(a).match(b);
 }

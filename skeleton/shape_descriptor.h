@@ -81,6 +81,10 @@ class DescriptorMatcher {
  public:
   explicit DescriptorMatcher(const ShapeDescriptor& query);
   DescriptorMatch match(const ShapeDescriptor& stored) const;
+  // The same result, comparing only the flips whose upper bound (DescriptorBound's
+  // flip_bounds) reaches the best flip compared so far, most promising first.
+  DescriptorMatch match(const ShapeDescriptor& stored,
+                        const std::array<double, kFrameFlipCount>& flip_bounds) const;
 
  private:
   std::array<std::vector<DescriptorLevel>, kFrameFlipCount> flipped_;

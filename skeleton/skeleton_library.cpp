@@ -7,6 +7,7 @@
 #include "skeleton/voxel_skeleton.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -198,9 +199,15 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   // Best first: each candidate's bound is made tighter (a deeper level compared exactly)
   // only when it comes to the top, and fetched only when its tightest bound is on top.
   struct Candidate {
-    double bound = 0.0;
+    double bound = 0.0;  // the largest of `flips`
     int through = 0;
     std::size_t index = 0;  // into summaries
+    std::array<double, kFrameFlipCount> flips{};
+  };
+  const auto bounded = [&](std::size_t index, int through, double cut) {
+    Candidate c{0.0, through, index, bound.flip_bounds(summaries[index].summary, through, cut)};
+    c.bound = *std::max_element(c.flips.begin(), c.flips.end());
+    return c;
   };
   const auto below = [](const Candidate& a, const Candidate& b) {
     return a.bound != b.bound ? a.bound < b.bound : a.index > b.index;
@@ -225,19 +232,20 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   heap.reserve(summaries.size());
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
-    heap.push_back({bound.upper_bound(summaries[i].summary, first, start), first, i});
+    heap.push_back(bounded(i, first, start));
   }
   std::make_heap(heap.begin(), heap.end(), below);
   out.bounds = summaries.size();
-  std::vector<std::size_t> pending;
+  std::vector<Candidate> pending;
   std::unordered_map<std::int64_t, std::size_t> index_of;
   for (std::size_t i = 0; i < summaries.size(); ++i) index_of.emplace(summaries[i].id, i);
   std::vector<char> asked(summaries.size(), 0);
+  std::vector<std::size_t> slot(summaries.size(), 0);  // where in `pending`
 
   const auto fetch_pending = [&] {
     if (pending.empty()) return;
     std::vector<std::int64_t> ids;
-    for (std::size_t i : pending) ids.push_back(summaries[i].id);
+    for (const Candidate& c : pending) ids.push_back(summaries[c.index].id);
     std::vector<LibraryEntry> fetched = fetch(ids);
     ++out.fetch_calls;
     for (LibraryEntry& entry : fetched) {
@@ -250,7 +258,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
       if (!summarizes(summaries[i].summary, entry.descriptor))
         throw DescriptorSummaryError("the library's summary of model '" + entry.name + "' (id " +
                                      std::to_string(entry.id) + ") does not match its descriptor");
-      const DescriptorMatch m = matcher.match(entry.descriptor);
+      const DescriptorMatch m = matcher.match(entry.descriptor, pending[slot[i]].flips);
       found.push_back({i, m});
       best.insert(std::upper_bound(best.begin(), best.end(), m.similarity, std::greater<>()),
                   m.similarity);
@@ -272,15 +280,14 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
       break;
     }
     if (c.through < kSummaryBitLevels) {
-      ++c.through;
-      c.bound = bound.upper_bound(summaries[c.index].summary, c.through, cut());
+      heap.push_back(bounded(c.index, c.through + 1, cut()));
       ++out.refined;
-      heap.push_back(c);
       std::push_heap(heap.begin(), heap.end(), below);
       continue;
     }
     asked[c.index] = 1;
-    pending.push_back(c.index);
+    slot[c.index] = pending.size();
+    pending.push_back(c);
     if (pending.size() >= batch) fetch_pending();
   }
   fetch_pending();

@@ -96,8 +96,16 @@ Gaps check_bound(const std::vector<ShapeDescriptor>& queries,
     const DescriptorMatcher matcher(queries[q]);
     const DescriptorBound bound(queries[q]);
     for (std::size_t s = 0; s < stored.size(); ++s) {
-      const double similarity = matcher.match(stored[s]).similarity;
+      const DescriptorMatch match = matcher.match(stored[s]);
+      const double similarity = match.similarity;
       const bool apart = similarity < 0.99;
+      // The match that skips the flips bounded below the best gives the same answer.
+      for (double cut : {-1.0, similarity}) {
+        const DescriptorMatch skipping =
+            matcher.match(stored[s], bound.flip_bounds(summaries[s], kSummaryBitLevels, cut));
+        CHECK(skipping.similarity == similarity);
+        CHECK(skipping.flip == match.flip);
+      }
       different += apart;
       for (int through = 1; through <= kSummaryBitLevels; ++through)
         for (double cut : {-1.0, similarity - 0.05, similarity + 0.01, 0.9}) {
