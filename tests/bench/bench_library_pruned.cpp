@@ -10,6 +10,8 @@
 // decodes the ones asked for, and the full scan decodes all of them.
 // Queries: a new variant of each body (not stored), a stored model itself, and shapes the
 // library does not hold (camel, eight, femur, knot, a torus).
+// Times are the ranking thread's CPU time (medians of 3), which a machine shared with other
+// work disturbs far less than the wall clock; with nothing else running they are the same.
 // Usage: bench_library_pruned [MESHES_DIR] [MODELS] [FIRST_LEVELS]
 #include "bench_support.h"
 #include "engine/mesh_io.h"
@@ -20,12 +22,31 @@
 #include "tests/synthetic_meshes.h"
 
 #include <cstdio>
+#include <ctime>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <random>
 
 using namespace a3d;
 namespace {
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
+}
+
+// The median of 3 runs of work(), in milliseconds of this thread's CPU time.
+template <typename Work>
+double median_cpu_ms(Work work) {
+  std::vector<double> times;
+  for (int run = 0; run < 3; ++run) {
+    const double start = thread_cpu_ms();
+    work();
+    times.push_back(thread_cpu_ms() - start);
+  }
+  return bench::median(times);
+}
 
 RawMesh random_variant(const RawMesh& mesh, std::mt19937& rng) {
   const float size = compute_bounding_box(mesh.positions).diagonal();
@@ -142,7 +163,7 @@ int main(int argc, char** argv) {
   for (const Query& q : queries) {
     LibraryPlan full;
     std::vector<LibraryEntry> entries;
-    const double full_ms = bench::median_ms(3, [&] {
+    const double full_ms = median_cpu_ms([&] {
       entries.clear();
       entries.reserve(stored.size());
       for (const Stored& s : stored) entries.push_back(entry_of(s));
@@ -150,7 +171,7 @@ int main(int argc, char** argv) {
     });
     PrunedLibraryPlan pruned;
     std::size_t pruned_fetched = 0;
-    const double pruned_ms = bench::median_ms(3, [&] {
+    const double pruned_ms = median_cpu_ms([&] {
       fetched = 0;
       pruned = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, pruning);
       pruned_fetched = fetched;
@@ -160,7 +181,7 @@ int main(int argc, char** argv) {
     LibraryPruning decision_only = pruning;
     decision_only.top = 0;
     std::size_t decision_fetched = 0;
-    const double decision_ms = bench::median_ms(3, [&] {
+    const double decision_ms = median_cpu_ms([&] {
       fetched = 0;
       decision = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, decision_only);
       decision_fetched = fetched;
