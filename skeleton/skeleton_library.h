@@ -20,7 +20,10 @@
 // best bound first, only the models whose bound can still reach the average threshold or the
 // first `top` places. Its plan.ranked then holds only the models fetched, most similar first,
 // and the first `exact` of them are the full ranking's first places; the action, the models
-// used, the skeleton and the reason are plan_from_library's over every entry.
+// used, the skeleton and the reason are plan_from_library's over every entry. Asked for no
+// places (`top` 0), it names no best match below the average threshold: a model no stored one
+// can bring there is decided from the bounds alone, and the reason says "none reaches" the
+// threshold. docs/algorithm.md, "Pruned ranking", has the bound and the search.
 //
 // This is pure math on plain data: the entries come from wherever they are stored
 // (app/skeleton_library_store.h keeps them in SQLite).
@@ -106,7 +109,8 @@ using FetchLibraryEntries =
     std::function<std::vector<LibraryEntry>(const std::vector<std::int64_t>& ids)>;
 
 struct LibraryPruning {
-  std::size_t top = 1;     // how many first places ranked must hold exactly (match --top)
+  // How many first places ranked must hold exactly (match --top); 0: the decision alone.
+  std::size_t top = 1;
   std::size_t batch = 32;  // most ids one fetch asks for while only the top is in question
   // The levels every model's first bound compares exactly (1 to kSummaryBitLevels).
   int first_levels = kFirstBoundLevels;
