@@ -80,6 +80,11 @@ a3d_fuzz_target(skel fuzz_skel.cpp a3d_skeleton)
 file(GLOB skel_hand "${seeds}/skel/*")
 a3d_fuzz_seeds(skel 1048576 "${CMAKE_SOURCE_DIR}/assets/elephant.skel" ${skel_hand})
 
+# Descriptor summaries as a library store holds them (seeds: cow's and hand's).
+a3d_fuzz_target(summary fuzz_summary.cpp a3d_skeleton)
+file(GLOB summary_hand "${seeds}/summary/*")
+a3d_fuzz_seeds(summary 65536 ${summary_hand})
+
 a3d_fuzz_target(weights fuzz_weights.cpp a3d_skeleton)
 target_compile_definitions(fuzz_weights PRIVATE
   A3D_FUZZ_SKELETON="${CMAKE_SOURCE_DIR}/assets/elephant.skel")

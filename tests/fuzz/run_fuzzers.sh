@@ -28,6 +28,7 @@ stl 16384 - assimp
 bvh 16384 bvh -
 skel 4096 skel -
 weights 4096 weights -
+summary 4096 - -
 a3d 4096 a3d -
 manifest 4096 manifest -"
 
