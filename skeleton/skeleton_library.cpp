@@ -188,8 +188,8 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                            const Progress& progress) {
   if (!fetch) throw std::invalid_argument("no way to fetch the library's entries");
   if (pruning.first_levels < 1 || pruning.first_levels > kSummaryBitLevels)
-    throw std::invalid_argument("the first bound compares levels 1 to 1.." +
-                                std::to_string(kSummaryBitLevels) + ", not " +
+    throw std::invalid_argument("the first bound compares 1 to " +
+                                std::to_string(kSummaryBitLevels) + " levels exactly, not " +
                                 std::to_string(pruning.first_levels));
   const int first = pruning.first_levels;
   PrunedLibraryPlan out;
