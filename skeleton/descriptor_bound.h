@@ -44,9 +44,9 @@ namespace a3d {
 // Levels 1 to 4 (8 to 4096 cells) are kept whole; the finest by its popcounts.
 constexpr int kSummaryBitLevels = 4;
 constexpr int kDescriptorSummaryVersion = 1;
-// The cheap bound every stored model gets first (levels 1 and 2 exactly); a ranking makes it
-// tighter for the models that come to the top.
-constexpr int kFirstBoundLevels = 2;
+// The bound every stored model gets first (levels 1 to 3 exactly, a third of the cost of the
+// tightest); a ranking tightens it for the models that come to the top.
+constexpr int kFirstBoundLevels = 3;
 // What the bound adds for rounding: the similarity and the bound sum the same shares in
 // another order.
 constexpr double kBoundRoundingMargin = 1e-12;
@@ -63,6 +63,9 @@ bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
 // Throws std::invalid_argument for a descriptor without kDescriptorDepth levels of the right
 // size.
 DescriptorSummary summarize_descriptor(const ShapeDescriptor& descriptor);
+
+// Whether `summary` is summarize_descriptor(descriptor), without making one.
+bool summarizes(const DescriptorSummary& summary, const ShapeDescriptor& descriptor);
 
 class DescriptorSummaryError : public Error {
  public:
@@ -88,6 +91,11 @@ class DescriptorBound {
   // fall below.
   double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels,
                      double cut = -1.0) const;
+  // The same per sign flip (upper_bound is their largest), for DescriptorMatcher::match to
+  // skip the flips that cannot win. A flip below the cut or below another flip may be looser.
+  std::array<double, kFrameFlipCount> flip_bounds(const DescriptorSummary& summary,
+                                                  int through = kSummaryBitLevels,
+                                                  double cut = -1.0) const;
 
  private:
   // Per level `fine` finer than `through`: the query's core or reach counts under each cell

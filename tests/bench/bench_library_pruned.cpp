@@ -10,6 +10,8 @@
 // decodes the ones asked for, and the full scan decodes all of them.
 // Queries: a new variant of each body (not stored), a stored model itself, and shapes the
 // library does not hold (camel, eight, femur, knot, a torus).
+// Times are the ranking thread's CPU time (medians of 3), which a machine shared with other
+// work disturbs far less than the wall clock; with nothing else running they are the same.
 // Usage: bench_library_pruned [MESHES_DIR] [MODELS] [FIRST_LEVELS]
 #include "bench_support.h"
 #include "engine/mesh_io.h"
@@ -20,12 +22,31 @@
 #include "tests/synthetic_meshes.h"
 
 #include <cstdio>
+#include <ctime>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <random>
 
 using namespace a3d;
 namespace {
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
+}
+
+// The median of 3 runs of work(), in milliseconds of this thread's CPU time.
+template <typename Work>
+double median_cpu_ms(Work work) {
+  std::vector<double> times;
+  for (int run = 0; run < 3; ++run) {
+    const double start = thread_cpu_ms();
+    work();
+    times.push_back(thread_cpu_ms() - start);
+  }
+  return bench::median(times);
+}
 
 RawMesh random_variant(const RawMesh& mesh, std::mt19937& rng) {
   const float size = compute_bounding_box(mesh.positions).diagonal();
@@ -133,50 +154,53 @@ int main(int argc, char** argv) {
   queries.push_back({"torus (not held)", compute_shape_descriptor(test::make_torus(1.0f, 0.3f))});
 
   std::printf(
-      "| query | decision (best) | full scan ms | pruned ms | bounds ms | fetched | tightened | "
-      "fetches | same plan |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
-  std::vector<double> full_all, pruned_all;
-  std::size_t most_fetched = 0;
+      "| query | decision (best) | full scan ms | pruned ms | fetched | tightened | fetches | same "
+      "plan | top 0 ms | top 0 fetched |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---|---:|---:|\n");
+  std::vector<double> full_all, pruned_all, decision_all;
   LibraryPruning pruning;
   pruning.first_levels = first_levels;
   for (const Query& q : queries) {
     LibraryPlan full;
     std::vector<LibraryEntry> entries;
-    const double full_ms = bench::median_ms(3, [&] {
+    const double full_ms = median_cpu_ms([&] {
       entries.clear();
       entries.reserve(stored.size());
       for (const Stored& s : stored) entries.push_back(entry_of(s));
       full = plan_from_library(q.descriptor, entries, {});
     });
     PrunedLibraryPlan pruned;
-    const double pruned_ms = bench::median_ms(3, [&] {
+    std::size_t pruned_fetched = 0;
+    const double pruned_ms = median_cpu_ms([&] {
       fetched = 0;
       pruned = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, pruning);
+      pruned_fetched = fetched;
     });
-    const double bounds_ms = bench::median_ms(3, [&] {
-      const DescriptorBound bound(q.descriptor);
-      double sink = 0.0;
-      for (const SummaryEntry& s : summaries) sink += bound.upper_bound(s.summary, first_levels);
-      if (sink < 0.0) std::printf("?");
+    // Asked for no places: the decision alone (reuse, average or compute).
+    PrunedLibraryPlan decision;
+    LibraryPruning decision_only = pruning;
+    decision_only.top = 0;
+    std::size_t decision_fetched = 0;
+    const double decision_ms = median_cpu_ms([&] {
+      fetched = 0;
+      decision = plan_from_library_pruned(q.descriptor, summaries, fetch, {}, decision_only);
+      decision_fetched = fetched;
     });
     const bool same =
         pruned.plan.action == full.action && pruned.plan.reason == full.reason &&
         pruned.plan.used == full.used && pruned.exact >= 1 &&
         pruned.entries[pruned.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id &&
         pruned.plan.ranked[0].similarity == full.ranked[0].similarity;
-    std::printf("| %s | %s (%s %.3f) | %.1f | %.1f | %.1f | %zu | %zu | %zu | %s |\n",
+    std::printf("| %s | %s (%s %.3f) | %.1f | %.1f | %zu | %zu | %zu | %s | %.1f | %zu |\n",
                 q.what.c_str(), library_action_name(full.action),
                 entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
-                pruned_ms, bounds_ms, fetched, pruned.refined, pruned.fetch_calls,
-                same ? "yes" : "NO");
+                pruned_ms, pruned_fetched, pruned.refined, pruned.fetch_calls, same ? "yes" : "NO",
+                decision_ms, decision_fetched);
     full_all.push_back(full_ms);
     pruned_all.push_back(pruned_ms);
-    most_fetched = std::max(most_fetched, fetched);
+    decision_all.push_back(decision_ms);
   }
-  std::printf(
-      "\nmedian over the queries: full scan %.1f ms, pruned %.1f ms; at most %zu of %zu "
-      "descriptors fetched\n",
-      bench::median(full_all), bench::median(pruned_all), most_fetched, stored.size());
+  std::printf("\nmedian over the queries: full scan %.1f ms, pruned %.1f ms, top 0 %.1f ms\n",
+              bench::median(full_all), bench::median(pruned_all), bench::median(decision_all));
   return 0;
 }
