@@ -197,7 +197,8 @@ std::vector<CommandLineOption> make_options() {
       {"open", "--autosave-seconds", "", "N",
        "autosave unsaved changes every N seconds; 0 turns it off",
        joined({"the settings' autosave_minutes, ", number_text(kDefaultAutosaveMinutes)})},
-      {"open", "--dialog", "", "record|save-as", "open that dialog at start (for screenshots)", ""},
+      {"open", "--dialog", "", "record|save-as|preferences",
+       "open that dialog at start (for screenshots)", ""},
       // info
       {"info", "--json", "", "", "print the report as JSON", ""},
       {"info", "--up", "", "y|z", "the mesh's up axis",
@@ -595,11 +596,19 @@ int exit_code_for(ErrorKind kind) {
 }
 
 const char* start_dialog_name(StartDialog dialog) {
-  return dialog == StartDialog::kRecord ? "record" : "save-as";
+  switch (dialog) {
+    case StartDialog::kRecord:
+      return "record";
+    case StartDialog::kSaveAs:
+      return "save-as";
+    case StartDialog::kPreferences:
+      return "preferences";
+  }
+  return "";
 }
 
 std::optional<StartDialog> parse_start_dialog(std::string_view name) {
-  for (StartDialog dialog : {StartDialog::kRecord, StartDialog::kSaveAs})
+  for (StartDialog dialog : {StartDialog::kRecord, StartDialog::kSaveAs, StartDialog::kPreferences})
     if (name == start_dialog_name(dialog)) return dialog;
   return std::nullopt;
 }

@@ -34,8 +34,9 @@ enum ExitCode : int {
 int exit_code_for(ErrorKind kind);
 
 // The dialog `open --dialog` shows at start (for screenshots).
-enum class StartDialog { kRecord, kSaveAs };
-const char* start_dialog_name(StartDialog dialog);  // "record", "save-as"
+enum class StartDialog { kRecord, kSaveAs, kPreferences };
+// "record", "save-as", "preferences"
+const char* start_dialog_name(StartDialog dialog);
 std::optional<StartDialog> parse_start_dialog(std::string_view name);
 
 // What the viewport can show over the mesh (`open --overlay`, the script's `overlay`): the

@@ -45,13 +45,17 @@ RecentFiles RecentFiles::load(const std::filesystem::path& settings_file, std::s
   if (!std::filesystem::exists(settings_file, exists_error)) return recent;
   try {
     const auto doc = nlohmann::json::parse(read_file(settings_file));
-    const int version = doc.at("version").get<int>();
+    // A file written by hand may hold only what it sets (`library`, say): what it leaves out
+    // keeps its default.
+    const int version = doc.value("version", kSettingsVersion);
     if (version > kSettingsVersion) {
       throw std::runtime_error("written by a newer Animate3D (version " + std::to_string(version) +
                                ")");
     }
-    const auto& files = doc.at("recent_files");
-    for (auto it = files.rbegin(); it != files.rend(); ++it) recent.add(it->get<std::string>());
+    if (const auto files = doc.find("recent_files"); files != doc.end()) {
+      if (!files->is_array()) throw std::runtime_error("recent_files is not a list of paths");
+      for (auto it = files->rbegin(); it != files->rend(); ++it) recent.add(it->get<std::string>());
+    }
   } catch (const std::exception& error) {
     if (problem) *problem = settings_file.string() + ": ignored: " + error.what();
     return RecentFiles{};

@@ -6,6 +6,7 @@
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
 #include "app/gui/parts_panel.h"
+#include "app/gui/preferences_dialog.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
 #include "app/gui/script.h"
@@ -956,6 +957,7 @@ class Launch {
     mark_document_saved(state);  // what the command line opened is the unchanged document
     if (request_.dialog == StartDialog::kRecord) open_record_dialog(state);
     if (request_.dialog == StartDialog::kSaveAs) open_save_as_dialog(state);
+    if (request_.dialog == StartDialog::kPreferences) open_preferences_dialog(state);
     // A joint named on the command line can only be found once its rig is installed.
     selection_pending_ = opened_ && !request_.select.empty();
   }

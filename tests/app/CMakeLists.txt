@@ -397,6 +397,17 @@ if(ANIMATE3D_GUI)
     COMMAND image_check "${screenshot_dir}/record-dialog.png" --size 1400x900)
   a3d_outputs_of(gui_record_dialog_screenshot FILES "${screenshot_dir}/record-dialog.png"
                  CHECKS gui_record_dialog_is_not_blank)
+  # File > Preferences with a team library's location that a hand-written settings.json names.
+  set(preferences_run "${screenshot_dir}/preferences-run")
+  add_test(NAME gui_preferences_dialog_screenshot
+    COMMAND sh -c "rm -rf '${preferences_run}' && mkdir -p '${preferences_run}/config/animate3d' && printf '{\"library\": \"postgresql://studio@db.example/characters\"}' > '${preferences_run}/config/animate3d/settings.json' && ${run_gui} '${preferences_run}' $<TARGET_FILE:animate3d> open '${assets}/elephant.off' --dialog preferences --screenshot '${screenshot_dir}/preferences-dialog.png' --frames 3 --size 1400x900")
+  set_tests_properties(gui_preferences_dialog_screenshot PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot .*preferences-dialog.png.*exit code 0"
+    FAIL_REGULAR_EXPRESSION "settings.json: ignored" TIMEOUT 120 LABELS gui)
+  add_test(NAME gui_preferences_dialog_is_not_blank
+    COMMAND image_check "${screenshot_dir}/preferences-dialog.png" --size 1400x900)
+  a3d_outputs_of(gui_preferences_dialog_screenshot FILES "${screenshot_dir}/preferences-dialog.png"
+                 CHECKS gui_preferences_dialog_is_not_blank)
   # A recovery package left by a run that did not exit cleanly (made here by hand).
   set(recovery "${screenshot_dir}/recovery-run/data/animate3d/recovery")
   add_test(NAME gui_recovery_offer_screenshot

@@ -45,13 +45,24 @@ TEST_CASE("a missing settings file is an empty list and no problem") {
 TEST_CASE("a damaged settings file is an empty list and a problem naming it, not a crash") {
   test::ScratchDir dir;
   for (const char* contents :
-       {"{not json", "{\"version\": 1}", "{\"version\": 99, \"recent_files\": []}",
-        "{\"version\": 1, \"recent_files\": [3]}", ""}) {
+       {"{not json", "{\"version\": 99, \"recent_files\": []}",
+        "{\"version\": 1, \"recent_files\": [3]}", "{\"recent_files\": \"a.off\"}", ""}) {
     test::write_text(dir / "settings.json", contents);
     std::string problem;
     CHECK(RecentFiles::load(dir / "settings.json", &problem).files().empty());
     CHECK(problem.find("settings.json") != std::string::npos);
   }
+}
+
+TEST_CASE("a settings file written by hand with only the library is no problem") {
+  test::ScratchDir dir;
+  test::write_text(dir / "settings.json",
+                   "{\"library\": \"postgresql://studio@db.example/characters\"}");
+  std::string problem;
+  CHECK(RecentFiles::load(dir / "settings.json", &problem).files().empty());
+  CHECK(problem.empty());
+  CHECK(read_library_location(dir / "settings.json") ==
+        "postgresql://studio@db.example/characters");
 }
 
 TEST_CASE("the config directory follows XDG_CONFIG_HOME") {
