@@ -1,4 +1,5 @@
 #include "app/gui/file_browser.h"
+#include "app/gui/widgets.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -31,11 +32,8 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
   }
 
   std::optional<std::filesystem::path> chosen;
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
   ImGui::SetNextWindowSize(ImVec2(640, 460), ImGuiCond_Appearing);
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  center_next_window();
   ImGui::SetNextWindowFocus();
   if (ImGui::Begin(browser.title.c_str(), &browser.open, ImGuiWindowFlags_NoCollapse)) {
     if (ImGui::Button("Up")) change_directory(browser, browser.directory.parent_path());
@@ -49,7 +47,7 @@ std::optional<std::filesystem::path> draw_file_browser(FileBrowser& browser) {
     const float footer = ImGui::GetFrameHeightWithSpacing() * 2.0f;
     ImGui::BeginChild("entries", ImVec2(0, -footer), true);
     if (!browser.listing.problem.empty()) {
-      ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", browser.listing.problem.c_str());
+      ImGui::TextColored(kErrorColor, "%s", browser.listing.problem.c_str());
     }
     std::optional<std::filesystem::path> enter;
     for (const auto& entry : browser.listing.entries) {

@@ -1,6 +1,7 @@
 #include "app/gui/gltf_dialog.h"
 
 #include "app/gltf_export.h"
+#include "app/gui/widgets.h"
 #include "engine/file_io.h"
 #include "engine/stopwatch.h"
 
@@ -83,10 +84,7 @@ void draw_gltf_dialog(AppState& state) {
   GltfExportSession& session = state.gltf_export;
   if (!session.dialog_open) return;
   ImGui::OpenPopup("Export glTF");
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  center_next_window();
   ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Export glTF", nullptr, ImGuiWindowFlags_NoResize)) return;
   const bool rigged = state.document && state.document->rig;
@@ -116,7 +114,7 @@ void draw_gltf_dialog(AppState& state) {
   session.z_up = up == 1;
   if (!session.error.empty()) {
     ImGui::PushTextWrapPos(540.0f);
-    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.40f, 1.0f), "%s", session.error.c_str());
+    ImGui::TextColored(kErrorColor, "%s", session.error.c_str());
     ImGui::PopTextWrapPos();
   }
   if (!session.result.empty()) {

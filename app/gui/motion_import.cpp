@@ -2,6 +2,7 @@
 
 #include "app/gui/application.h"
 #include "app/gui/clip_list.h"
+#include "app/gui/widgets.h"
 
 #include <imgui.h>
 #include <algorithm>
@@ -190,10 +191,7 @@ void draw_motion_import_dialog(AppState& state) {
     return;
   }
   ImGui::OpenPopup("Import Motion");
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  center_next_window();
   ImGui::SetNextWindowSize(ImVec2(560, 520), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Import Motion", nullptr)) return;
   const Skeleton& skeleton = state.document->rig->skeleton;
@@ -229,8 +227,7 @@ void draw_motion_import_dialog(AppState& state) {
     for (const std::string& note : import.preview->mapping.notes)
       ImGui::TextDisabled("%s", note.c_str());
   }
-  if (!import.error.empty())
-    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", import.error.c_str());
+  if (!import.error.empty()) ImGui::TextColored(kErrorColor, "%s", import.error.c_str());
   const JointLabels* labels = import.preview ? &import.preview->target_labels : nullptr;
   if (ImGui::BeginTable(
           "mapping", 3,

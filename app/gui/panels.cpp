@@ -46,10 +46,7 @@ Layout compute_layout(ImVec2 origin, ImVec2 size, float menu_height, float statu
 void draw_error_popup(AppState& state) {
   if (!state.error_popup) return;
   ImGui::OpenPopup("Cannot open file");
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  center_next_window();
   ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0), ImVec2(720, 400));
   if (ImGui::BeginPopupModal("Cannot open file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::PushTextWrapPos(680.0f);

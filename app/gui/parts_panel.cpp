@@ -1,6 +1,7 @@
 #include "app/gui/parts_panel.h"
 
 #include "app/gui/application.h"
+#include "app/gui/widgets.h"
 #include "engine/mesh.h"
 #include "engine/mesh_cleanup.h"
 
@@ -307,7 +308,7 @@ int draw_parts_list(AppState& state) {
   const Document& document = *state.document;
   if (!document.parts) {
     if (!session.error.empty())
-      ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.40f, 1.0f), "%s", session.error.c_str());
+      ImGui::TextColored(kErrorColor, "%s", session.error.c_str());
     else
       ImGui::TextDisabled("Finding the parts...");
   } else if (part_count(document) == 1) {

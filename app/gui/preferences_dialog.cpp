@@ -1,5 +1,6 @@
 #include "app/gui/preferences_dialog.h"
 
+#include "app/gui/widgets.h"
 #include "app/library_store.h"
 #include "app/settings.h"
 #include "engine/error.h"
@@ -56,10 +57,7 @@ void draw_preferences_dialog(AppState& state) {
   PreferencesSession& session = state.preferences;
   if (!session.dialog_open) return;
   ImGui::OpenPopup("Preferences");
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  center_next_window();
   ImGui::SetNextWindowSize(ImVec2(600, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Preferences", nullptr, ImGuiWindowFlags_NoResize)) return;
   ImGui::TextUnformatted("Skeleton library location");
@@ -71,9 +69,8 @@ void draw_preferences_dialog(AppState& state) {
       "postgresql:///db?host=/socket/dir. Empty: the file in your data folder. The command "
       "line uses the same one unless given --library.");
   if (!session.message.empty())
-    ImGui::TextColored(
-        session.failed ? ImVec4(1.0f, 0.45f, 0.40f, 1.0f) : ImVec4(0.55f, 0.85f, 0.55f, 1.0f), "%s",
-        session.message.c_str());
+    ImGui::TextColored(session.failed ? kErrorColor : ImVec4(0.55f, 0.85f, 0.55f, 1.0f), "%s",
+                       session.message.c_str());
   ImGui::PopTextWrapPos();
   ImGui::Separator();
   if (ImGui::Button("Save", ImVec2(120, 0))) apply_library_location(state, session.library);

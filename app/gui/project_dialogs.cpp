@@ -6,6 +6,7 @@
 #include "app/gui/preferences_dialog.h"
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
+#include "app/gui/widgets.h"
 #include "engine/scene_import.h"
 
 #define GLFW_INCLUDE_NONE
@@ -15,15 +16,6 @@
 
 namespace a3d {
 namespace {
-
-const ImVec4 kErrorColor(1.0f, 0.45f, 0.40f, 1.0f);
-
-void center_next_window() {
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-}
 
 bool escape_pressed() {
   return ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));

@@ -1,4 +1,5 @@
 #include "app/gui/record_dialog.h"
+#include "app/gui/widgets.h"
 
 #include "engine/render/gl.h"
 #include "engine/stopwatch.h"
@@ -227,10 +228,7 @@ void draw_record_dialog(AppState& state) {
   RecordSession& record = state.record;
   if (!record.dialog_open) return;
   ImGui::OpenPopup("Record AVI");
-  const ImGuiViewport* screen = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(
-      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
-      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  center_next_window();
   ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Record AVI", nullptr, ImGuiWindowFlags_NoResize)) return;
   const bool running = record_running(state);
@@ -287,7 +285,7 @@ void draw_record_dialog(AppState& state) {
     ImGui::TextColored(ImVec4(1.0f, 0.78f, 0.35f, 1.0f), "%s", record.note.c_str());
   if (!record.error.empty()) {
     ImGui::PushTextWrapPos(540.0f);
-    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.40f, 1.0f), "%s", record.error.c_str());
+    ImGui::TextColored(kErrorColor, "%s", record.error.c_str());
     ImGui::PopTextWrapPos();
   }
   if (!record.result.empty()) {

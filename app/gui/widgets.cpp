@@ -2,6 +2,13 @@
 
 namespace a3d {
 
+void center_next_window() {
+  const ImGuiViewport* screen = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(
+      ImVec2(screen->Pos.x + screen->Size.x * 0.5f, screen->Pos.y + screen->Size.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+}
+
 bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra) {
   ImGui::SetNextWindowPos(rect.pos);
   ImGui::SetNextWindowSize(rect.size);

@@ -15,6 +15,9 @@ inline const ImVec4 kWarningColor(1.0f, 0.78f, 0.35f, 1.0f);
 inline const ImVec4 kErrorColor(1.0f, 0.45f, 0.40f, 1.0f);
 inline const ImVec4 kMutedColor(0.62f, 0.64f, 0.68f, 1.0f);
 
+// The next window (a dialog) opens in the middle of the screen; the user may move it after.
+void center_next_window();
+
 // A panel's place in the window, in screen pixels.
 struct Rect {
   ImVec2 pos, size;
