@@ -345,8 +345,9 @@ if(ANIMATE3D_GUI)
                  CHECKS render_project_avi_is_what_was_asked)
   # `batch --preview avi`: each asset's package recorded by `animate3d render` in a child,
   # with the render options batch passes on.
+  # As on a farm node: no display and no X server; each preview draws through EGL.
   add_test(NAME batch_records_a_preview_per_asset
-    COMMAND sh -c "rm -rf '${screenshot_dir}/batch-preview' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> batch '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' '${ANIMATE3D_TEST_DATA_DIR}/meshes/femur.off' -o '${screenshot_dir}/batch-preview' --preview avi --size 96x64 --fps 12 --codec ffv1 --view front --skeleton")
+    COMMAND sh -c "rm -rf '${screenshot_dir}/batch-preview' && env -u DISPLAY $<TARGET_FILE:animate3d> batch '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' '${ANIMATE3D_TEST_DATA_DIR}/meshes/femur.off' -o '${screenshot_dir}/batch-preview' --preview avi --size 96x64 --fps 12 --codec ffv1 --view front --skeleton; echo \"exit code $?\"")
   set_tests_properties(batch_records_a_preview_per_asset PROPERTIES
     PASS_REGULAR_EXPRESSION "2 ok, 0 skipped, 0 failed.*exit code 0" TIMEOUT 180 LABELS gui)
   add_test(NAME batch_preview_avi_is_what_was_asked
