@@ -58,14 +58,16 @@ std::optional<LibraryRecord> LibraryStore::find(const std::string& id_or_name) c
   return record_with_id(id);
 }
 
-std::vector<std::uint8_t> summary_bytes(const ShapeDescriptor& descriptor) {
-  return encode_descriptor_summary(summarize_descriptor(descriptor));
+SummaryColumns summary_columns(const ShapeDescriptor& descriptor) {
+  const DescriptorSummary summary = summarize_descriptor(descriptor);
+  return {encode_descriptor_summary(first_tier_summary(summary)),
+          encode_descriptor_summary(summary)};
 }
 
-std::vector<std::uint8_t> summary_bytes_from_stored_descriptor(
-    const std::vector<std::uint8_t>& descriptor, const std::string& where) {
+SummaryColumns summary_columns_from_stored_descriptor(const std::vector<std::uint8_t>& descriptor,
+                                                      const std::string& where) {
   try {
-    return summary_bytes(decode_descriptor(descriptor));
+    return summary_columns(decode_descriptor(descriptor));
   } catch (const std::exception& error) {
     throw LibraryStoreError(where + ": " + error.what());
   }
@@ -89,11 +91,16 @@ StorePlan plan_from_store(const LibraryStore& store, const ShapeDescriptor& quer
                           const LibraryParams& params, const LibraryPruning& pruning,
                           const RawMesh* mesh, const Progress& progress) {
   const std::shared_ptr<const std::vector<SummaryEntry>> summaries = store.summaries();
+  LibraryPruning tiers = pruning;
+  if (!tiers.whole)
+    tiers.whole = [&store](const std::vector<std::int64_t>& ids) {
+      return store.load_summaries(ids);
+    };
   try {
     return {plan_from_library_pruned(
                 query, *summaries,
                 [&store](const std::vector<std::int64_t>& ids) { return store.load_entries(ids); },
-                params, pruning, mesh, progress),
+                params, tiers, mesh, progress),
             summaries->size()};
   } catch (const DescriptorSummaryError& error) {
     // A stored summary that is not its descriptor's: the row was changed behind our back.

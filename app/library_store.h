@@ -89,11 +89,16 @@ class LibraryStore {
   virtual std::vector<LibraryEntry> load_entries() const = 0;
   // The entries with these ids, in id order; ids not stored are left out.
   virtual std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const = 0;
-  // Every model's descriptor summary, in id order: what plan_from_library_pruned reads of
-  // every model before it fetches (load_entries by id) the few whose bound can still count.
-  // Kept by the store while no add or remove (by anyone) changed the library's revision, so
-  // a batch or the window matching many meshes reads and decodes them once.
+  // Every model's first-tier descriptor summary (first_tier_summary: levels 1 to 3, 244
+  // bytes), in id order: what plan_from_library_pruned reads of every model before it fetches
+  // the whole summaries (load_summaries) and then the entries (load_entries by id) of the few
+  // whose bound can still count. Kept by the store while no add or remove (by anyone) changed
+  // the library's revision, so a batch or the window matching many meshes reads and decodes
+  // them once.
   virtual std::shared_ptr<const std::vector<SummaryEntry>> summaries() const = 0;
+  // The whole summaries (levels 1 to 4) of these ids, in id order; ids not stored are left
+  // out.
+  virtual std::vector<SummaryEntry> load_summaries(const std::vector<std::int64_t>& ids) const = 0;
   // By name, else by id written in decimal: a name wins over an id spelled the same.
   std::optional<LibraryRecord> find(const std::string& id_or_name) const;
   virtual bool remove(std::int64_t id) = 0;  // with its thumbnail
@@ -106,11 +111,15 @@ class LibraryStore {
   virtual std::optional<LibraryRecord> record_with_id(std::int64_t id) const = 0;
 };
 
-// For the stores: the summary column's bytes for a descriptor, and a stored summary decoded
-// (LibraryStoreError naming `where`, the library and model, when damaged).
-std::vector<std::uint8_t> summary_bytes(const ShapeDescriptor& descriptor);
-std::vector<std::uint8_t> summary_bytes_from_stored_descriptor(
-    const std::vector<std::uint8_t>& descriptor, const std::string& where);
+// For the stores: the summaries table's two columns for a descriptor (`head`, the first tier,
+// and `summary`, the whole), and a stored summary decoded (LibraryStoreError naming `where`,
+// the library and model, when damaged).
+struct SummaryColumns {
+  std::vector<std::uint8_t> head, whole;
+};
+SummaryColumns summary_columns(const ShapeDescriptor& descriptor);
+SummaryColumns summary_columns_from_stored_descriptor(const std::vector<std::uint8_t>& descriptor,
+                                                      const std::string& where);
 DescriptorSummary decode_stored_summary(const std::vector<std::uint8_t>& bytes,
                                         const std::string& where);
 

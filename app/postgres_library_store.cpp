@@ -75,6 +75,7 @@ const std::vector<Migration>& migrations() {
         execute_all(work, {"CREATE TABLE animate3d.summaries ("
                            " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
                            " ON DELETE CASCADE,"
+                           " head BYTEA NOT NULL,"
                            " summary BYTEA NOT NULL)",
                            "ALTER TABLE animate3d.schema_version"
                            " ADD COLUMN revision BIGINT NOT NULL DEFAULT 0"});
@@ -82,10 +83,11 @@ const std::vector<Migration>& migrations() {
              work.exec("SELECT id, name, descriptor FROM animate3d.models")) {
           const std::string where = location + ": model #" + row[0].as<std::string>() + " '" +
                                     row[1].as<std::string>() + "'";
+          const SummaryColumns columns =
+              summary_columns_from_stored_descriptor(bytes_from(row[2]), where);
           work.exec_params(
-              "INSERT INTO animate3d.summaries (model, summary) VALUES ($1, $2)",
-              row[0].as<std::int64_t>(),
-              bytes_of(summary_bytes_from_stored_descriptor(bytes_from(row[2]), where)));
+              "INSERT INTO animate3d.summaries (model, head, summary) VALUES ($1, $2, $3)",
+              row[0].as<std::int64_t>(), bytes_of(columns.head), bytes_of(columns.whole));
         }
       },
   };
@@ -125,6 +127,16 @@ LibraryRecord record_from(const pqxx::row& row) {
   r.vertices = row[5].as<int>();
   r.triangles = row[6].as<int>();
   return r;
+}
+
+// A bigint[] literal for `= ANY($1::bigint[])`.
+std::string id_array(const std::vector<std::int64_t>& ids) {
+  std::string array = "{";
+  for (const std::int64_t id : ids) {
+    if (array.size() > 1) array += ',';
+    array += std::to_string(id);
+  }
+  return array + '}';
 }
 
 LibraryEntry entry_from(const pqxx::row& row, const std::string& location) {
@@ -232,8 +244,9 @@ std::vector<std::int64_t> PostgresLibraryStore::add_models(
         throw LibraryStoreError(location_ + ": the library already holds a model named '" +
                                 model.name + "' (added just now by another client)");
       }
-      work.exec_params("INSERT INTO animate3d.summaries (model, summary) VALUES ($1, $2)",
-                       ids.back(), bytes_of(summary_bytes(model.descriptor)));
+      const SummaryColumns columns = summary_columns(model.descriptor);
+      work.exec_params("INSERT INTO animate3d.summaries (model, head, summary) VALUES ($1, $2, $3)",
+                       ids.back(), bytes_of(columns.head), bytes_of(columns.whole));
       if (!model.thumbnail.empty())
         work.exec_params("INSERT INTO animate3d.thumbnails (model, png) VALUES ($1, $2)",
                          ids.back(), bytes_of(model.thumbnail));
@@ -269,12 +282,7 @@ std::vector<LibraryEntry> PostgresLibraryStore::load_entries() const {
 std::vector<LibraryEntry> PostgresLibraryStore::load_entries(
     const std::vector<std::int64_t>& ids) const {
   if (ids.empty()) return {};
-  std::string array = "{";
-  for (const std::int64_t id : ids) {
-    if (array.size() > 1) array += ',';
-    array += std::to_string(id);
-  }
-  array += '}';
+  const std::string array = id_array(ids);
   return guarded(location_, [&] {
     pqxx::read_transaction work(connection_->connection);
     std::vector<LibraryEntry> out;
@@ -294,26 +302,69 @@ std::shared_ptr<const std::vector<SummaryEntry>> PostgresLibraryStore::summaries
     const std::int64_t now =
         work.exec("SELECT revision FROM animate3d.schema_version")[0][0].as<std::int64_t>();
     if (summaries_ && summaries_revision_ == now) return summaries_;
-    const pqxx::result rows =
-        work.exec("SELECT model, summary FROM animate3d.summaries ORDER BY model");
+    // Every first tier in one bytea, each as its id, its length and its bytes (big-endian, as
+    // int8send and int4send write them): libpq sends bytea as hex text, and one field of 2.6 MB
+    // unescapes in one pass where 10k rows cost a conversion and an allocation each.
+    const pqxx::result rows = work.exec(
+        "SELECT string_agg(int8send(model) || int4send(length(head)) || head, ''::bytea"
+        " ORDER BY model) FROM animate3d.summaries");
     auto out = std::make_shared<std::vector<SummaryEntry>>();
-    out->reserve(rows.size());
-    for (const pqxx::row& row : rows) {
-      const std::int64_t id = row[0].as<std::int64_t>();
-      try {
-        out->push_back({id, decode_descriptor_summary(bytes_from(row[1]))});
-      } catch (const std::exception& error) {
-        const pqxx::result named =
-            work.exec_params("SELECT name FROM animate3d.models WHERE id = $1", id);
-        throw LibraryStoreError(location_ + ": model #" + std::to_string(id) + " '" +
-                                (named.empty() ? std::string() : named[0][0].as<std::string>()) +
-                                "': " + error.what());
+    if (!rows[0][0].is_null()) {
+      const pqxx::binarystring all(rows[0][0]);
+      const auto* bytes = reinterpret_cast<const std::uint8_t*>(all.data());
+      const std::size_t size = all.size();
+      const auto big_endian = [&](std::size_t at, int width) {
+        std::uint64_t v = 0;
+        for (int i = 0; i < width; ++i) v = (v << 8) | bytes[at + std::size_t(i)];
+        return v;
+      };
+      std::vector<std::uint8_t> head;
+      for (std::size_t at = 0; at < size;) {
+        if (size - at < 12)
+          throw LibraryStoreError(location_ + ": the summaries came back cut short");
+        const auto id = std::int64_t(big_endian(at, 8));
+        const std::size_t length = big_endian(at + 8, 4);
+        at += 12;
+        if (size - at < length)
+          throw LibraryStoreError(location_ + ": the summaries came back cut short");
+        head.assign(bytes + at, bytes + at + length);
+        at += length;
+        try {
+          out->push_back({id, decode_descriptor_summary(head)});
+        } catch (const std::exception& error) {
+          const pqxx::result named =
+              work.exec_params("SELECT name FROM animate3d.models WHERE id = $1", id);
+          throw LibraryStoreError(location_ + ": model #" + std::to_string(id) + " '" +
+                                  (named.empty() ? std::string() : named[0][0].as<std::string>()) +
+                                  "': " + error.what());
+        }
       }
     }
     work.commit();
     summaries_ = std::move(out);
     summaries_revision_ = now;
     return summaries_;
+  });
+}
+
+std::vector<SummaryEntry> PostgresLibraryStore::load_summaries(
+    const std::vector<std::int64_t>& ids) const {
+  if (ids.empty()) return {};
+  const std::string array = id_array(ids);
+  return guarded(location_, [&] {
+    pqxx::read_transaction work(connection_->connection);
+    std::vector<SummaryEntry> out;
+    for (const pqxx::row& row :
+         work.exec_params("SELECT s.model, s.summary, m.name FROM animate3d.summaries s"
+                          " JOIN animate3d.models m ON m.id = s.model"
+                          " WHERE s.model = ANY($1::bigint[]) ORDER BY s.model",
+                          array)) {
+      const std::int64_t id = row[0].as<std::int64_t>();
+      out.push_back({id, decode_stored_summary(bytes_from(row[1]),
+                                               location_ + ": model #" + std::to_string(id) + " '" +
+                                                   row[2].as<std::string>() + "'")});
+    }
+    return out;
   });
 }
 

@@ -33,6 +33,7 @@ class PostgresLibraryStore : public LibraryStore {
   std::vector<LibraryEntry> load_entries() const override;
   std::vector<LibraryEntry> load_entries(const std::vector<std::int64_t>& ids) const override;
   std::shared_ptr<const std::vector<SummaryEntry>> summaries() const override;
+  std::vector<SummaryEntry> load_summaries(const std::vector<std::int64_t>& ids) const override;
   bool remove(std::int64_t id) override;
   void set_thumbnail(std::int64_t id, const std::vector<std::uint8_t>& png) override;
   std::optional<std::vector<std::uint8_t>> thumbnail(std::int64_t id) const override;

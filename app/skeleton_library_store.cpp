@@ -23,7 +23,7 @@ CREATE TABLE models (
   descriptor BLOB NOT NULL,
   skeleton TEXT NOT NULL
 );
-CREATE TABLE summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);
+CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL, summary BLOB NOT NULL);
 CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 )";
 
@@ -32,9 +32,11 @@ constexpr const char* kThumbnailsTable =
     "CREATE TABLE IF NOT EXISTS thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL)";
 
 // Version 2 had no summaries; they are computed from the stored descriptors. A table of their
-// own, so reading them all walks 1.3 kB rows, not past every 9.4 kB descriptor.
+// own, the first tier (`head`, 244 bytes) before the whole (1268 bytes), so reading every
+// model's first tier walks short rows, not past every 9.4 kB descriptor.
 constexpr const char* kSummariesTable =
-    "CREATE TABLE summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);"
+    "CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL, summary BLOB NOT "
+    "NULL);"
     "ALTER TABLE schema_version ADD COLUMN revision INTEGER NOT NULL DEFAULT 0";
 
 // Every add and remove counts up, in its transaction: equal revisions, equal models.
@@ -216,14 +218,15 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
       if (v == 2) {
         execute(db_, file_, kSummariesTable);
         Statement rows(db_, file_, "SELECT id, name, descriptor FROM models");
-        Statement put(db_, file_, "INSERT INTO summaries (summary, model) VALUES (?, ?)");
+        Statement put(db_, file_, "INSERT INTO summaries (head, summary, model) VALUES (?, ?, ?)");
         while (rows.step()) {
           put.reset();
-          put.bind_blob(
-              1, summary_bytes_from_stored_descriptor(
-                     rows.blob(2), file_.string() + ": model #" + std::to_string(rows.integer(0)) +
-                                       " '" + rows.text(1) + "'"));
-          put.bind(2, rows.integer(0));
+          const SummaryColumns columns = summary_columns_from_stored_descriptor(
+              rows.blob(2), file_.string() + ": model #" + std::to_string(rows.integer(0)) + " '" +
+                                rows.text(1) + "'");
+          put.bind_blob(1, columns.head);
+          put.bind_blob(2, columns.whole);
+          put.bind(3, rows.integer(0));
           put.step();
         }
         execute(db_, file_, "UPDATE schema_version SET version = 3");
@@ -258,7 +261,7 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
                    "INSERT INTO models (name, source, added, vertices, triangles, joints, "
                    "structure, descriptor, skeleton) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
                    "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?)");
-  Statement summary(db_, file_, "INSERT INTO summaries (model, summary) VALUES (?, ?)");
+  Statement summary(db_, file_, "INSERT INTO summaries (model, head, summary) VALUES (?, ?, ?)");
   Statement picture(db_, file_, "INSERT INTO thumbnails (model, png) VALUES (?, ?)");
   for (const LibraryModel& model : models) {
     if (model.name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
@@ -282,7 +285,9 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
     ids.push_back(sqlite3_last_insert_rowid(db_));
     summary.reset();
     summary.bind(1, ids.back());
-    summary.bind_blob(2, summary_bytes(model.descriptor));
+    const SummaryColumns columns = summary_columns(model.descriptor);
+    summary.bind_blob(2, columns.head);
+    summary.bind_blob(3, columns.whole);
     summary.step();
     if (!model.thumbnail.empty()) {
       picture.reset();
@@ -337,7 +342,7 @@ std::shared_ptr<const std::vector<SummaryEntry>> SkeletonLibraryStore::summaries
   if (!revision.step()) throw LibraryStoreError(file_.string() + ": the library has no revision");
   const std::int64_t now = revision.integer(0);
   if (summaries_ && summaries_revision_ == now) return summaries_;
-  Statement rows(db_, file_, "SELECT model, summary FROM summaries ORDER BY model");
+  Statement rows(db_, file_, "SELECT model, head FROM summaries ORDER BY model");
   auto out = std::make_shared<std::vector<SummaryEntry>>();
   while (rows.step()) {
     const std::int64_t id = rows.integer(0);
@@ -353,6 +358,30 @@ std::shared_ptr<const std::vector<SummaryEntry>> SkeletonLibraryStore::summaries
   summaries_ = std::move(out);
   summaries_revision_ = now;
   return summaries_;
+}
+
+std::vector<SummaryEntry> SkeletonLibraryStore::load_summaries(
+    const std::vector<std::int64_t>& ids) const {
+  std::vector<std::int64_t> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  Transaction snapshot(db_, file_, false);
+  Statement row(db_, file_, "SELECT summary FROM summaries WHERE model = ?");
+  std::vector<SummaryEntry> out;
+  for (const std::int64_t id : sorted) {
+    row.reset();
+    row.bind(1, id);
+    if (!row.step()) continue;
+    try {
+      out.push_back({id, decode_descriptor_summary(row.blob(0))});
+    } catch (const std::exception& error) {
+      const auto record = record_with_id(id);
+      throw LibraryStoreError(file_.string() + ": model #" + std::to_string(id) + " '" +
+                              (record ? record->name : std::string()) + "': " + error.what());
+    }
+  }
+  snapshot.commit();
+  return out;
 }
 
 std::optional<LibraryRecord> SkeletonLibraryStore::record_named(const std::string& name) const {

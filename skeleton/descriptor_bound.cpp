@@ -1,5 +1,7 @@
 #include "skeleton/descriptor_bound.h"
 
+#include "skeleton/bit_count.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -26,7 +28,7 @@ std::size_t words_at(std::size_t level) {
 
 std::uint32_t popcount(const std::vector<std::uint64_t>& bits) {
   std::uint32_t n = 0;
-  for (std::uint64_t w : bits) n += std::uint32_t(std::popcount(w));
+  for (std::uint64_t w : bits) n += std::uint32_t(bit_count(w));
   return n;
 }
 
@@ -65,7 +67,7 @@ std::uint64_t masked_sum(const PlanesT& p, const std::uint64_t* mask) {
     const std::uint64_t* plane = p.bits.data() + std::size_t(k) * p.words;
     std::uint64_t n = 0;
     for (std::size_t w = 0; w < p.words; ++w)
-      n += std::uint64_t(std::popcount(plane[w] & (kOutside ? ~mask[w] : mask[w])));
+      n += std::uint64_t(bit_count(plane[w] & (kOutside ? ~mask[w] : mask[w])));
     sum += n << k;
   }
   return sum;
@@ -74,13 +76,13 @@ std::uint64_t masked_sum(const PlanesT& p, const std::uint64_t* mask) {
 std::uint64_t count_and_not(const std::vector<std::uint64_t>& a,
                             const std::vector<std::uint64_t>& b) {
   std::uint64_t n = 0;
-  for (std::size_t w = 0; w < a.size(); ++w) n += std::uint64_t(std::popcount(a[w] & ~b[w]));
+  for (std::size_t w = 0; w < a.size(); ++w) n += std::uint64_t(bit_count(a[w] & ~b[w]));
   return n;
 }
 
 std::uint64_t count_and_not(const std::uint64_t* a, const std::uint64_t* b, std::size_t words) {
   std::uint64_t n = 0;
-  for (std::size_t w = 0; w < words; ++w) n += std::uint64_t(std::popcount(a[w] & ~b[w]));
+  for (std::size_t w = 0; w < words; ++w) n += std::uint64_t(bit_count(a[w] & ~b[w]));
   return n;
 }
 
@@ -89,10 +91,18 @@ std::uint64_t less(std::uint64_t a, std::uint64_t b) {
   return a > b ? a - b : 0;
 }
 
+// FNV-1a over little-endian 64-bit words (the tail byte by byte): a word per multiply, so
+// checking 10k summaries costs little next to reading them.
 std::uint32_t fnv1a(const std::uint8_t* data, std::size_t size) {
-  std::uint32_t hash = 2166136261u;
-  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ data[i]) * 16777619u;
-  return hash;
+  std::uint64_t hash = 14695981039346656037ull;
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    std::uint64_t word = 0;
+    for (int k = 0; k < 8; ++k) word |= std::uint64_t(data[i + std::size_t(k)]) << (8 * k);
+    hash = (hash ^ word) * 1099511628211ull;
+  }
+  for (; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ull;
+  return std::uint32_t(hash ^ (hash >> 32));
 }
 
 void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
@@ -110,10 +120,14 @@ std::uint64_t get(const std::vector<std::uint8_t>& bytes, std::size_t& at, int s
   return v;
 }
 
-std::size_t encoded_size() {
+std::size_t encoded_size(std::size_t levels) {
   std::size_t words = 0;
-  for (std::size_t l = 0; l < std::size_t(kSummaryBitLevels); ++l) words += 2 * words_at(l);
+  for (std::size_t l = 0; l < levels; ++l) words += 2 * words_at(l);
   return 4 + 3 * 4 + 3 * 8 + std::size_t(kDescriptorDepth) * 2 * 4 + words * 8 + 4;
+}
+
+bool summary_levels_allowed(std::size_t levels) {
+  return levels == std::size_t(kFirstTierLevels) || levels == std::size_t(kSummaryBitLevels);
 }
 
 [[noreturn]] void fail(const std::string& what) {
@@ -126,39 +140,68 @@ void check_summary(const DescriptorSummary& s) {
     if (!std::isfinite(s.box_size[i]) || !(s.box_size[i] > 0.0))
       fail("has a box side that is not a positive number");
   for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
-    const std::string at = " at level " + std::to_string(l + 1);
-    if (s.reach_count[l] > cell_count(l)) fail("counts more cells than there are" + at);
-    if (s.core_count[l] > s.reach_count[l]) fail("counts more core cells than reach cells" + at);
+    // The message is made only on failure: every stored summary is checked on every first read.
+    const auto at = [l] { return " at level " + std::to_string(l + 1); };
+    if (s.reach_count[l] > cell_count(l)) fail("counts more cells than there are" + at());
+    if (s.core_count[l] > s.reach_count[l]) fail("counts more core cells than reach cells" + at());
     if (l > 0 && (s.core_count[l] < s.core_count[l - 1] ||
                   s.core_count[l] > 8 * std::uint64_t(s.core_count[l - 1]) ||
                   s.reach_count[l] < s.reach_count[l - 1] ||
                   s.reach_count[l] > 8 * std::uint64_t(s.reach_count[l - 1])))
-      fail("has counts that do not follow from the level above" + at);
+      fail("has counts that do not follow from the level above" + at());
   }
   for (std::size_t l = 0; l < s.coarse.size(); ++l) {
-    const std::string at = " at level " + std::to_string(l + 1);
+    const auto at = [l] { return " at level " + std::to_string(l + 1); };
     const DescriptorLevel& level = s.coarse[l];
     const std::size_t used = cell_count(l) % 64;
     if (used && ((level.core.back() | level.reach.back()) >> used) != 0)
-      fail("has bits beyond the last cell" + at);
-    if (count_and_not(level.core, level.reach) != 0) fail("has core cells outside its reach" + at);
+      fail("has bits beyond the last cell" + at());
+    if (count_and_not(level.core, level.reach) != 0)
+      fail("has core cells outside its reach" + at());
     if (popcount(level.core) != s.core_count[l] || popcount(level.reach) != s.reach_count[l])
-      fail("has bits that disagree with its counts" + at);
+      fail("has bits that disagree with its counts" + at());
     if (l == 0) continue;
-    // Each coarse cell is set exactly where one of its eight children is.
+    // Each coarse cell is set exactly where one of its eight children is. A row of n cells
+    // (n <= 16) sits whole in one word, so the four rows under a coarse row are OR-ed as words
+    // and their x pairs folded: decoding every stored summary is what a first match waits for.
     const DescriptorLevel& parent = s.coarse[l - 1];
     std::vector<std::uint64_t> core(parent.core.size(), 0), reach(parent.reach.size(), 0);
-    const int n = cells_at(l), m = cells_at(l - 1);
-    for (int z = 0; z < n; ++z)
-      for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) {
-          const std::size_t i = (std::size_t(z) * n + y) * n + x;
-          const std::size_t j = (std::size_t(z / 2) * m + y / 2) * m + x / 2;
-          if (get_bit(level.core, i)) core[j >> 6] |= std::uint64_t(1) << (j & 63);
-          if (get_bit(level.reach, i)) reach[j >> 6] |= std::uint64_t(1) << (j & 63);
+    const std::size_t n = std::size_t(cells_at(l)), m = std::size_t(cells_at(l - 1));
+    const std::uint64_t row_mask = (std::uint64_t(1) << n) - 1;
+    const auto row = [&](const std::vector<std::uint64_t>& bits, std::size_t z, std::size_t y) {
+      const std::size_t first = (z * n + y) * n;
+      return (bits[first >> 6] >> (first & 63)) & row_mask;
+    };
+    const auto or_up = [&](const std::vector<std::uint64_t>& fine, std::vector<std::uint64_t>& up) {
+      for (std::size_t z = 0; z < m; ++z)
+        for (std::size_t y = 0; y < m; ++y) {
+          std::uint64_t r = row(fine, 2 * z, 2 * y) | row(fine, 2 * z, 2 * y + 1) |
+                            row(fine, 2 * z + 1, 2 * y) | row(fine, 2 * z + 1, 2 * y + 1);
+          // x pairs to one bit each, then the even bits packed together.
+          r = (r | (r >> 1)) & 0x5555u;
+          r = (r | (r >> 1)) & 0x3333u;
+          r = (r | (r >> 2)) & 0x0f0fu;
+          r = (r | (r >> 4)) & 0x00ffu;
+          const std::size_t first = (z * m + y) * m;
+          up[first >> 6] |= r << (first & 63);
         }
+    };
+    or_up(level.core, core);
+    or_up(level.reach, reach);
     if (core != parent.core || reach != parent.reach)
-      fail("has bits that do not OR up to the level above" + at);
+      fail("has bits that do not OR up to the level above" + at());
+  }
+}
+
+// Little-endian words, as the encoding writes them.
+void get_words(const std::vector<std::uint8_t>& bytes, std::size_t& at, std::size_t count,
+               std::vector<std::uint64_t>& out) {
+  out.resize(count);
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(out.data(), bytes.data() + at, count * 8);
+    at += count * 8;
+  } else {
+    for (std::uint64_t& w : out) w = get(bytes, at, 8);
   }
 }
 
@@ -196,7 +239,7 @@ DescriptorSummary summarize_descriptor(const ShapeDescriptor& d) {
 
 bool summarizes(const DescriptorSummary& s, const ShapeDescriptor& d) {
   if (d.levels.size() != std::size_t(kDescriptorDepth) || s.box_size != d.box_size ||
-      s.coarse.size() != std::size_t(kSummaryBitLevels))
+      !summary_levels_allowed(s.coarse.size()))
     return false;
   for (std::size_t l = 0; l < d.levels.size(); ++l) {
     const DescriptorLevel& level = d.levels[l];
@@ -209,15 +252,22 @@ bool summarizes(const DescriptorSummary& s, const ShapeDescriptor& d) {
   return true;
 }
 
+DescriptorSummary first_tier_summary(const DescriptorSummary& summary) {
+  DescriptorSummary out = summary;
+  if (out.coarse.size() > std::size_t(kFirstTierLevels)) out.coarse.resize(kFirstTierLevels);
+  return out;
+}
+
 std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) {
-  if (s.coarse.size() != std::size_t(kSummaryBitLevels))
+  if (!summary_levels_allowed(s.coarse.size()))
     throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
-                                " coarse levels, not " + std::to_string(kSummaryBitLevels));
+                                " coarse levels, not " + std::to_string(kFirstTierLevels) + " or " +
+                                std::to_string(kSummaryBitLevels));
   std::vector<std::uint8_t> out(std::begin(kMagic), std::end(kMagic));
-  out.reserve(encoded_size());
+  out.reserve(encoded_size(s.coarse.size()));
   put_u32(out, kDescriptorSummaryVersion);
   put_u32(out, kDescriptorDepth);
-  put_u32(out, kSummaryBitLevels);
+  put_u32(out, std::uint32_t(s.coarse.size()));
   for (int i = 0; i < 3; ++i) put_u64(out, std::bit_cast<std::uint64_t>(s.box_size[i]));
   for (std::size_t l = 0; l < std::size_t(kDescriptorDepth); ++l) {
     put_u32(out, s.core_count[l]);
@@ -247,11 +297,11 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
   if (depth != std::uint64_t(kDescriptorDepth))
     fail("is of an octree " + std::to_string(depth) + " levels deep, not " +
          std::to_string(kDescriptorDepth));
-  if (bit_levels != std::uint64_t(kSummaryBitLevels))
+  if (!summary_levels_allowed(bit_levels))
     fail("keeps " + std::to_string(bit_levels) + " coarse levels, not " +
-         std::to_string(kSummaryBitLevels));
-  if (bytes.size() < encoded_size()) fail("is cut short");
-  if (bytes.size() > encoded_size()) fail("has trailing bytes");
+         std::to_string(kFirstTierLevels) + " or " + std::to_string(kSummaryBitLevels));
+  if (bytes.size() < encoded_size(bit_levels)) fail("is cut short");
+  if (bytes.size() > encoded_size(bit_levels)) fail("has trailing bytes");
   std::size_t checked = bytes.size() - 4;
   if (get(bytes, checked, 4) != fnv1a(bytes.data(), bytes.size() - 4))
     fail("is damaged: its checksum does not match");
@@ -262,11 +312,12 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
     s.core_count[l] = std::uint32_t(get(bytes, at, 4));
     s.reach_count[l] = std::uint32_t(get(bytes, at, 4));
   }
-  for (std::size_t l = 0; l < std::size_t(kSummaryBitLevels); ++l) {
+  s.coarse.reserve(bit_levels);
+  for (std::size_t l = 0; l < bit_levels; ++l) {
     DescriptorLevel level;
     level.cells = cells_at(l);
-    for (std::size_t w = 0; w < words_at(l); ++w) level.core.push_back(get(bytes, at, 8));
-    for (std::size_t w = 0; w < words_at(l); ++w) level.reach.push_back(get(bytes, at, 8));
+    get_words(bytes, at, words_at(l), level.core);
+    get_words(bytes, at, words_at(l), level.reach);
     s.coarse.push_back(std::move(level));
   }
   check_summary(s);
@@ -295,13 +346,14 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, dou
 
 std::array<double, kFrameFlipCount> DescriptorBound::flip_bounds(const DescriptorSummary& s,
                                                                  int through, double cut) const {
-  if (s.coarse.size() != std::size_t(kSummaryBitLevels))
-    throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
-                                " coarse levels, not " + std::to_string(kSummaryBitLevels));
   if (through < 1 || through > kSummaryBitLevels)
     throw std::invalid_argument("the bound compares levels 1 to " +
                                 std::to_string(kSummaryBitLevels) + " exactly, not " +
                                 std::to_string(through));
+  if (s.coarse.size() < std::size_t(through))
+    throw std::invalid_argument("the descriptor summary keeps " + std::to_string(s.coarse.size()) +
+                                " coarse levels, too few to compare " + std::to_string(through) +
+                                " exactly");
   const std::size_t exact = std::size_t(through), last = exact - 1;
   const double proportion = box_proportion(box_size_, s.box_size);
   // The weights and the finer levels' totals are the same for every flip.

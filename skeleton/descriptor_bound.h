@@ -43,7 +43,11 @@ namespace a3d {
 
 // Levels 1 to 4 (8 to 4096 cells) are kept whole; the finest by its popcounts.
 constexpr int kSummaryBitLevels = 4;
-constexpr int kDescriptorSummaryVersion = 1;
+// A first-tier summary keeps levels 1 to 3 only (244 bytes instead of 1268): what a store
+// reads of every model, the whole summary read only for the models whose first bound comes
+// to the top. The first bound needs no more.
+constexpr int kFirstTierLevels = 3;
+constexpr int kDescriptorSummaryVersion = 2;
 // The bound every stored model gets first (levels 1 to 3 exactly, a third of the cost of the
 // tightest); a ranking tightens it for the models that come to the top.
 constexpr int kFirstBoundLevels = 3;
@@ -55,7 +59,9 @@ struct DescriptorSummary {
   glm::dvec3 box_size{1.0};
   std::array<std::uint32_t, kDescriptorDepth> core_count{};   // per level, coarsest first
   std::array<std::uint32_t, kDescriptorDepth> reach_count{};  // core_count <= reach_count
-  std::vector<DescriptorLevel> coarse;  // the descriptor's levels 1 to kSummaryBitLevels
+  // The descriptor's levels 1 to kSummaryBitLevels, or to kFirstTierLevels in a first-tier
+  // summary.
+  std::vector<DescriptorLevel> coarse;
 };
 
 bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
@@ -64,18 +70,25 @@ bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
 // size.
 DescriptorSummary summarize_descriptor(const ShapeDescriptor& descriptor);
 
-// Whether `summary` is summarize_descriptor(descriptor), without making one.
+// Whether `summary` is summarize_descriptor(descriptor), or its first tier, without making one.
 bool summarizes(const DescriptorSummary& summary, const ShapeDescriptor& descriptor);
+
+// The summary with its coarse levels cut to kFirstTierLevels.
+DescriptorSummary first_tier_summary(const DescriptorSummary& summary);
 
 class DescriptorSummaryError : public Error {
  public:
   explicit DescriptorSummaryError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
-// Little-endian: "A3DS", version, octree depth, bit levels, the box, the popcounts, the coarse
-// levels' words, and an FNV-1a checksum of all before it. decode throws
+// Little-endian: "A3DS", version, octree depth, bit levels (kFirstTierLevels or
+// kSummaryBitLevels), the box, the popcounts, the coarse
+// levels' words, and an FNV-1a checksum of all before it (64-bit words at a time). decode throws
 // DescriptorSummaryError naming what is wrong (not a summary, another version or depth, cut
 // short, trailing bytes, a damaged checksum, counts or bits that no descriptor can have).
+// Decoding is a copy of the words and a check of the checksum, the counts and how the levels
+// OR up, visiting only the set bits: a few microseconds, as a library's first match decodes
+// every stored model's.
 std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& summary);
 DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& bytes);
 
@@ -85,10 +98,9 @@ class DescriptorBound {
   explicit DescriptorBound(const ShapeDescriptor& query);
   // Never below descriptor_similarity(query, d).similarity for the descriptor d that
   // `summary` summarizes; 1 + kBoundRoundingMargin at most. Levels 1 to `through` (1 to
-  // kSummaryBitLevels) are compared exactly, the finer ones bounded under the cells of level
-  // `through`: the deeper, the tighter and the dearer.
-  // A result below `cut` may be looser than it could be: counting stops once it is sure to
-  // fall below.
+  // kSummaryBitLevels, at most the summary's coarse levels) are compared exactly, the finer ones
+  // bounded under the cells of level `through`: the deeper, the tighter and the dearer. A result
+  // below `cut` may be looser than it could be: counting stops once it is sure to fall below.
   double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels,
                      double cut = -1.0) const;
   // The same per sign flip (upper_bound is their largest), for DescriptorMatcher::match to

@@ -1,5 +1,7 @@
 #include "skeleton/shape_descriptor.h"
 
+#include "skeleton/bit_count.h"
+
 #include "skeleton/voxel_grid.h"
 
 #include <algorithm>
@@ -78,9 +80,9 @@ double shared_fraction(const std::vector<DescriptorLevel>& a,
     const auto& la = a[l];
     const auto& lb = b[l];
     for (std::size_t w = 0; w < la.core.size(); ++w) {
-      missed += std::size_t(std::popcount(la.core[w] & ~lb.reach[w])) +
-                std::size_t(std::popcount(lb.core[w] & ~la.reach[w]));
-      total += std::size_t(std::popcount(la.core[w]) + std::popcount(lb.core[w]));
+      missed += std::size_t(bit_count(la.core[w] & ~lb.reach[w])) +
+                std::size_t(bit_count(lb.core[w] & ~la.reach[w]));
+      total += std::size_t(bit_count(la.core[w]) + bit_count(lb.core[w]));
     }
     const double weight = double(std::size_t(1) << l);
     weights += weight;

@@ -35,6 +35,7 @@ std::string LibraryParams::Validate() const {
     return "the average threshold must lie in (0, 1]";
   if (!(reuse_threshold >= average_threshold && reuse_threshold <= 1.0))
     return "the reuse threshold must lie between the average threshold and 1";
+  if (average_count < 1) return "an average needs at least one match";
   return {};
 }
 
@@ -119,7 +120,7 @@ void decide(LibraryPlan& plan, const ShapeDescriptor& query,
     plan.action = LibraryAction::kAverage;
     const std::string structure = skeleton_structure(best_entry.skeleton);
     double total = 0.0;
-    for (std::size_t r = 0; r < plan.ranked.size(); ++r) {
+    for (std::size_t r = 0; r < std::min(plan.ranked.size(), params.average_count); ++r) {
       const LibraryMatch& m = plan.ranked[r];
       if (m.similarity < params.average_threshold) break;
       const LibraryEntry& entry = entries[m.entry];
@@ -167,6 +168,8 @@ void decide(LibraryPlan& plan, const ShapeDescriptor& query,
 LibraryPlan plan_from_library(const ShapeDescriptor& query,
                               const std::vector<LibraryEntry>& entries, const LibraryParams& params,
                               const RawMesh* mesh, const Progress& progress) {
+  if (const std::string problem = params.Validate(); !problem.empty())
+    throw std::invalid_argument(problem);
   LibraryPlan plan;
   const DescriptorMatcher matcher(query);
   plan.ranked.reserve(entries.size());
@@ -187,6 +190,8 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                            const LibraryPruning& pruning, const RawMesh* mesh,
                                            const Progress& progress) {
   if (!fetch) throw std::invalid_argument("no way to fetch the library's entries");
+  if (const std::string problem = params.Validate(); !problem.empty())
+    throw std::invalid_argument(problem);
   if (pruning.first_levels < 1 || pruning.first_levels > kSummaryBitLevels)
     throw std::invalid_argument("the first bound compares 1 to " +
                                 std::to_string(kSummaryBitLevels) + " levels exactly, not " +
@@ -204,8 +209,9 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     std::size_t index = 0;  // into summaries
     std::array<double, kFrameFlipCount> flips{};
   };
-  const auto bounded = [&](std::size_t index, int through, double cut) {
-    Candidate c{0.0, through, index, bound.flip_bounds(summaries[index].summary, through, cut)};
+  const auto bounded = [&](const DescriptorSummary& summary, std::size_t index, int through,
+                           double cut) {
+    Candidate c{0.0, through, index, bound.flip_bounds(summary, through, cut)};
     c.bound = *std::max_element(c.flips.begin(), c.flips.end());
     return c;
   };
@@ -216,15 +222,19 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   // The similarities found, the best of them, and the lowest bound still worth a look.
   std::vector<std::pair<std::size_t, DescriptorMatch>> found;  // summary index, match
   std::vector<double> best;                                    // sorted, the first places
-  const std::size_t places = std::max<std::size_t>(pruning.top, 1);
+  const std::size_t places = std::max({pruning.top, params.average_count, std::size_t(1)});
+  // The n-th best similarity found: nothing left below it can take one of the first n places.
+  const auto kth = [&](std::size_t n) {
+    if (n == 0) return std::numeric_limits<double>::infinity();  // no place asked for
+    return best.size() < n ? -std::numeric_limits<double>::infinity() : best[n - 1];
+  };
   const auto cut = [&] {
-    // A match that reuses has to be the best; without one, every candidate that can reach
-    // the average threshold may be averaged.
+    // A match that reuses has to be the best; without one, the first average_count at or
+    // above the average threshold may be averaged.
     const bool reuse = !best.empty() && best.front() >= params.reuse_threshold;
-    const std::size_t top = reuse ? places : pruning.top;
-    double kth = std::numeric_limits<double>::infinity();  // no place asked for
-    if (top > 0) kth = best.size() < top ? -kth : best[top - 1];
-    return reuse ? kth : std::min(kth, params.average_threshold);
+    const double decision =
+        reuse ? kth(1) : std::max(params.average_threshold, kth(params.average_count));
+    return std::min(decision, kth(pruning.top));
   };
   // Before anything is fetched the cut is the average threshold where no place is asked for.
   const double start = cut();
@@ -232,7 +242,10 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   heap.reserve(summaries.size());
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
-    heap.push_back(bounded(i, first, start));
+    if (summaries[i].summary.coarse.size() < std::size_t(first))
+      throw std::invalid_argument("the summary of model " + std::to_string(summaries[i].id) +
+                                  " keeps too few levels for the first bound");
+    heap.push_back(bounded(summaries[i].summary, i, first, start));
   }
   std::make_heap(heap.begin(), heap.end(), below);
   out.bounds = summaries.size();
@@ -242,6 +255,12 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   std::vector<char> asked(summaries.size(), 0);
   std::vector<std::size_t> slot(summaries.size(), 0);  // where in `pending`
 
+  // The whole summaries fetched so far (LibraryPruning::whole), by summary index.
+  std::unordered_map<std::size_t, DescriptorSummary> whole;
+  const auto summary_of = [&](std::size_t index) -> const DescriptorSummary& {
+    const auto it = whole.find(index);
+    return it == whole.end() ? summaries[index].summary : it->second;
+  };
   const auto fetch_pending = [&] {
     if (pending.empty()) return;
     std::vector<std::int64_t> ids;
@@ -255,7 +274,8 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                               ", which was not asked for");
       const std::size_t i = it->second;
       asked[i] = 2;
-      if (!summarizes(summaries[i].summary, entry.descriptor))
+      if (!summarizes(summaries[i].summary, entry.descriptor) ||
+          (whole.count(i) && !summarizes(whole.at(i), entry.descriptor)))
         throw DescriptorSummaryError("the library's summary of model '" + entry.name + "' (id " +
                                      std::to_string(entry.id) + ") does not match its descriptor");
       const DescriptorMatch m = matcher.match(entry.descriptor, pending[slot[i]].flips);
@@ -269,20 +289,66 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   };
 
   const std::size_t batch = std::max<std::size_t>(pruning.batch, 1);
+  std::vector<Candidate> waiting;  // for their whole summary
+  const auto fetch_whole = [&] {
+    std::vector<std::int64_t> ids;
+    for (const Candidate& c : waiting) ids.push_back(summaries[c.index].id);
+    for (SummaryEntry& entry : pruning.whole(ids)) {
+      const auto it = index_of.find(entry.id);
+      if (it == index_of.end())
+        throw Error(ErrorKind::kInternal, "the library returned the summary of model " +
+                                              std::to_string(entry.id) +
+                                              ", which was not asked for");
+      const DescriptorSummary& first_tier = summaries[it->second].summary;
+      if (entry.summary.coarse.size() != std::size_t(kSummaryBitLevels) ||
+          !(first_tier_summary(entry.summary) == first_tier_summary(first_tier)))
+        throw DescriptorSummaryError("the library's whole summary of model " +
+                                     std::to_string(entry.id) +
+                                     " does not match its first-tier summary");
+      whole[it->second] = std::move(entry.summary);
+      ++out.whole_fetched;
+    }
+    // A model removed meanwhile has no whole summary: its entry is asked for, and left out.
+    for (const Candidate& c : waiting) {
+      if (whole.count(c.index)) {
+        heap.push_back(bounded(summary_of(c.index), c.index, c.through + 1, cut()));
+        ++out.refined;
+      } else {
+        heap.push_back(c);
+        heap.back().through = kSummaryBitLevels;
+      }
+      std::push_heap(heap.begin(), heap.end(), below);
+    }
+    waiting.clear();
+  };
   double unfetched = -1.0;  // the highest bound left, once the search stops
-  while (!heap.empty()) {
+  while (true) {
+    if (heap.empty() || heap.front().bound < cut()) {
+      // What waits for its whole summary may still reach the cut.
+      if (!waiting.empty()) {
+        fetch_whole();
+        continue;
+      }
+      // Nothing left can reach the cut, and what is pending can only raise it.
+      if (!heap.empty()) unfetched = heap.front().bound;
+      break;
+    }
     std::pop_heap(heap.begin(), heap.end(), below);
     Candidate c = heap.back();
     heap.pop_back();
-    if (c.bound < cut()) {
-      // Nothing left can reach the cut, and what is pending can only raise it.
-      unfetched = c.bound;
-      break;
-    }
     if (c.through < kSummaryBitLevels) {
-      heap.push_back(bounded(c.index, c.through + 1, cut()));
-      ++out.refined;
-      std::push_heap(heap.begin(), heap.end(), below);
+      if (summary_of(c.index).coarse.size() > std::size_t(c.through)) {
+        heap.push_back(bounded(summary_of(c.index), c.index, c.through + 1, cut()));
+        ++out.refined;
+        std::push_heap(heap.begin(), heap.end(), below);
+      } else if (pruning.whole) {
+        waiting.push_back(c);
+        if (waiting.size() >= batch) fetch_whole();
+      } else {
+        c.through = kSummaryBitLevels;  // no deeper bound to be had: the entry itself
+        heap.push_back(c);
+        std::push_heap(heap.begin(), heap.end(), below);
+      }
       continue;
     }
     asked[c.index] = 1;

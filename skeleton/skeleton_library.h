@@ -7,23 +7,27 @@
 // similarity and decides, with LibraryParams' thresholds:
 //   reuse    the best match reaches reuse_threshold (1, to rounding): its skeleton, placed
 //            in the new model's box with the sign flip that matched;
-//   average  otherwise, the matches reaching average_threshold (0.8) that share the best
-//            one's joint tree (the same names with the same parents), each placed in the new
-//            model's box and averaged joint by joint, weighted by similarity;
+//   average  otherwise, of the average_count (16) most similar matches reaching
+//            average_threshold (0.8), those that share the best one's joint tree (the same
+//            names with the same parents), each placed in the new model's box and averaged
+//            joint by joint, weighted by similarity. The count is what keeps a library of
+//            many near-copies of one body cheap: past a few, more copies move the average by
+//            little, and only the first places have to be found, not every model over 0.8;
 //   compute  no match close enough: the pipeline (RigJob) computes a new skeleton.
 // A placed skeleton is checked like a computed one: every joint must lie inside the new mesh
 // (is_inside, the generalized winding number); if one does not, the plan says which and falls
 // back to computing.
 //
 // plan_from_library_pruned makes the same decision without every descriptor: it ranks the
-// stored models' summaries (descriptor_bound.h) by their bound on the similarity and fetches,
-// best bound first, only the models whose bound can still reach the average threshold or the
-// first `top` places. Its plan.ranked then holds only the models fetched, most similar first,
-// and the first `exact` of them are the full ranking's first places; the action, the models
-// used, the skeleton and the reason are plan_from_library's over every entry. Asked for no
-// places (`top` 0), it names no best match below the average threshold: a model no stored one
-// can bring there is decided from the bounds alone, and the reason says "none reaches" the
-// threshold. docs/algorithm.md, "Pruned ranking", has the bound and the search.
+// stored models' summaries (descriptor_bound.h; first tiers, with the whole summaries asked
+// for as models come to the top) by their bound on the similarity and fetches, best bound
+// first, only the models whose bound can still reach the first `top` places or the
+// average_count best at or above the average threshold. Its plan.ranked then holds only the
+// models fetched, most similar first, and the first `exact` of them are the full ranking's first
+// places; the action, the models used, the skeleton and the reason are plan_from_library's over
+// every entry. Asked for no places (`top` 0), it names no best match below the average threshold: a
+// model no stored one can bring there is decided from the bounds alone, and the reason says "none
+// reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the bound and the search.
 //
 // This is pure math on plain data: the entries come from wherever they are stored
 // (app/skeleton_library_store.h keeps them in SQLite).
@@ -56,6 +60,9 @@ struct LibraryParams {
   // moved or scaled copy matches at 1 within 1e-9.
   double reuse_threshold = 1.0 - 1e-9;
   double average_threshold = 0.8;
+  // The most matches an average is made of: the first ones in the ranking (ties by entry
+  // order), of them those with the best one's joint tree.
+  std::size_t average_count = 16;
   bool check_inside = true;  // refuse a placed skeleton with a joint outside the mesh
 
   std::string Validate() const;  // empty when usable
@@ -108,12 +115,22 @@ struct SummaryEntry {
 using FetchLibraryEntries =
     std::function<std::vector<LibraryEntry>(const std::vector<std::int64_t>& ids)>;
 
+// The whole summaries (all kSummaryBitLevels coarse levels) of `ids`, in any order; an id no
+// longer stored may be left out.
+using FetchSummaries =
+    std::function<std::vector<SummaryEntry>(const std::vector<std::int64_t>& ids)>;
+
 struct LibraryPruning {
   // How many first places ranked must hold exactly (match --top); 0: the decision alone.
   std::size_t top = 1;
   std::size_t batch = 32;  // most ids one fetch asks for while only the top is in question
   // The levels every model's first bound compares exactly (1 to kSummaryBitLevels).
   int first_levels = kFirstBoundLevels;
+  // Where the summaries given are first-tier ones (first_tier_summary: what a store reads of
+  // every model), the whole summaries of the models whose first bound comes to the top, asked
+  // for `batch` at a time, so their bound is tightened before their entry is fetched. Without
+  // it such a model's entry is fetched at once.
+  FetchSummaries whole = {};
 };
 
 struct PrunedLibraryPlan {
@@ -122,6 +139,7 @@ struct PrunedLibraryPlan {
   std::size_t exact = 0;              // ranked[0, exact) is the full ranking's first places
   std::size_t bounds = 0;             // summaries bounded
   std::size_t refined = 0;            // of them, bounded again from a deeper level
+  std::size_t whole_fetched = 0;      // whole summaries fetched (LibraryPruning::whole)
   std::size_t fetch_calls = 0;        // calls of fetch
 };
 

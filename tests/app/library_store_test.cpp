@@ -355,8 +355,13 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
         CHECK(store->load_entries().size() == 2);
         const std::vector<SummaryEntry> summaries = *store->summaries();
         REQUIRE(summaries.size() == 2);
-        CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
-        CHECK(summaries[1].summary == summarize_descriptor(eight_descriptor));
+        CHECK(summaries[0].summary == first_tier_summary(summarize_descriptor(m.descriptor)));
+        CHECK(summaries[1].summary == first_tier_summary(summarize_descriptor(eight_descriptor)));
+        const std::vector<SummaryEntry> whole =
+            store->load_summaries({summaries[1].id, summaries[0].id});
+        REQUIRE(whole.size() == 2);
+        CHECK(whole[0].summary == summarize_descriptor(m.descriptor));
+        CHECK(whole[1].summary == summarize_descriptor(eight_descriptor));
       }
       run_sql(kind, location, "UPDATE schema_version SET version = 99;",
               "UPDATE animate3d.schema_version SET version = 99;");
@@ -375,7 +380,13 @@ TEST_CASE("every model keeps its descriptor's summary from the moment it is adde
     const std::vector<SummaryEntry> summaries = *store->summaries();
     REQUIRE(summaries.size() == 1);
     CHECK(summaries[0].id == id);
-    CHECK(summaries[0].summary == summarize_descriptor(m.descriptor));
+    // What every match reads of every model is the first tier; the whole summary by id.
+    CHECK(summaries[0].summary == first_tier_summary(summarize_descriptor(m.descriptor)));
+    CHECK(encode_descriptor_summary(summaries[0].summary).size() == 244);
+    const std::vector<SummaryEntry> whole = store->load_summaries({id, id + 1000});
+    REQUIRE(whole.size() == 1);
+    CHECK(whole[0].id == id);
+    CHECK(whole[0].summary == summarize_descriptor(m.descriptor));
     // Kept while nothing changes; another client's add is seen at once.
     CHECK(store->summaries() == store->summaries());
     const auto before = store->summaries();
@@ -387,11 +398,13 @@ TEST_CASE("every model keeps its descriptor's summary from the moment it is adde
     CHECK(store->summaries()->size() == 1);
     // A damaged summary names the model (the revision moved on, so it is read again).
     run_sql(kind, location,
-            "UPDATE summaries SET summary = x'41334453';"
+            "UPDATE summaries SET head = x'41334453', summary = x'41334453';"
             " UPDATE schema_version SET revision = revision + 1",
-            "UPDATE animate3d.summaries SET summary = '\\x41334453';"
+            "UPDATE animate3d.summaries SET head = '\\x41334453', summary = '\\x41334453';"
             " UPDATE animate3d.schema_version SET revision = revision + 1");
     CHECK_THROWS_WITH_AS(store->summaries(), doctest::Contains("'box'"), LibraryStoreError);
+    CHECK_THROWS_WITH_AS(store->load_summaries({id}), doctest::Contains("'box'"),
+                         LibraryStoreError);
   }
 }
 

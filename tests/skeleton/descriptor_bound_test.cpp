@@ -87,8 +87,11 @@ struct Gaps {
 // compared exactly and with cuts below, near and above the similarity.
 Gaps check_bound(const std::vector<ShapeDescriptor>& queries,
                  const std::vector<ShapeDescriptor>& stored) {
-  std::vector<DescriptorSummary> summaries;
-  for (const auto& d : stored) summaries.push_back(summarize_descriptor(d));
+  std::vector<DescriptorSummary> summaries, first_tiers;
+  for (const auto& d : stored) {
+    summaries.push_back(summarize_descriptor(d));
+    first_tiers.push_back(first_tier_summary(summaries.back()));
+  }
   Gaps gaps;
   std::size_t different = 0;
   int failures = 0;
@@ -110,6 +113,9 @@ Gaps check_bound(const std::vector<ShapeDescriptor>& queries,
       for (int through = 1; through <= kSummaryBitLevels; ++through)
         for (double cut : {-1.0, similarity - 0.05, similarity + 0.01, 0.9}) {
           const double upper = bound.upper_bound(summaries[s], through, cut);
+          // The first tier bounds alike as far as it reaches.
+          if (through <= kFirstTierLevels)
+            CHECK(bound.upper_bound(first_tiers[s], through, cut) == upper);
           if (upper < similarity && ++failures <= 5) {
             CAPTURE(q);
             CAPTURE(s);
@@ -142,6 +148,17 @@ TEST_CASE("a summary survives its bytes and is small") {
     CHECK(summarize_descriptor(decode_descriptor(encode_descriptor(n.descriptor))) == summary);
     CHECK(summary.core_count.back() > 0);
     CHECK(summary.core_count.back() <= summary.reach_count.back());
+    // The first tier: levels 1 to 3 in a fifth of the bytes, a summary of the same descriptor.
+    const DescriptorSummary first = first_tier_summary(summary);
+    CHECK(first.coarse.size() == std::size_t(kFirstTierLevels));
+    const std::vector<std::uint8_t> first_bytes = encode_descriptor_summary(first);
+    CHECK(first_bytes.size() == 244);
+    CHECK(decode_descriptor_summary(first_bytes) == first);
+    CHECK(summarizes(first, n.descriptor));
+    CHECK_FALSE(first == summary);
+    CHECK(first_tier_summary(first) == first);
+    CHECK_THROWS_AS(DescriptorBound(n.descriptor).upper_bound(first, kSummaryBitLevels),
+                    std::invalid_argument);
   }
   const DescriptorSummary a = summarize_descriptor(real_descriptors()[0].descriptor);
   const DescriptorSummary b = summarize_descriptor(real_descriptors()[1].descriptor);
@@ -175,13 +192,16 @@ TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
   CHECK(refusal(bytes) == "the descriptor summary has trailing bytes");
   bytes = good;
   bytes[4] = 9;
-  CHECK(refusal(bytes) == "the descriptor summary has version 9 (this build reads version 1)");
+  CHECK(refusal(bytes) == "the descriptor summary has version 9 (this build reads version 2)");
   bytes = good;
   bytes[8] = 6;
   CHECK(refusal(bytes) == "the descriptor summary is of an octree 6 levels deep, not 5");
   bytes = good;
   bytes[12] = 2;
-  CHECK(refusal(bytes) == "the descriptor summary keeps 2 coarse levels, not 4");
+  CHECK(refusal(bytes) == "the descriptor summary keeps 2 coarse levels, not 3 or 4");
+  bytes = good;
+  bytes[12] = 3;  // a first tier's count of levels on a whole summary's bytes
+  CHECK(refusal(bytes) == "the descriptor summary has trailing bytes");
 
   // Any one byte changed is caught, never read as another summary.
   std::mt19937 rng(23);
@@ -306,6 +326,7 @@ RigParams quick_rig() {
 struct TestLibrary {
   std::vector<LibraryEntry> entries;
   std::vector<SummaryEntry> summaries;
+  std::vector<SummaryEntry> first_tiers;  // what a store reads of every model
   std::vector<RawMesh> bodies;
   std::vector<Skeleton> skeletons;  // per body, in its coordinates
 };
@@ -327,6 +348,7 @@ const TestLibrary& test_library() {
       entry.descriptor = d;
       entry.skeleton = unit;
       out.summaries.push_back({entry.id, summarize_descriptor(d)});
+      out.first_tiers.push_back({entry.id, first_tier_summary(out.summaries.back().summary)});
       out.entries.push_back(std::move(entry));
     };
     for (std::size_t b = 0; b < out.bodies.size(); ++b) {
@@ -368,6 +390,17 @@ FetchLibraryEntries fetch_from(const std::vector<LibraryEntry>& entries, std::si
   };
 }
 
+FetchSummaries whole_from(const std::vector<SummaryEntry>& summaries, std::size_t* fetched) {
+  return [&summaries, fetched](const std::vector<std::int64_t>& ids) {
+    std::vector<SummaryEntry> out;
+    for (std::int64_t id : ids)
+      for (const SummaryEntry& s : summaries)
+        if (s.id == id) out.push_back(s);
+    *fetched += out.size();
+    return out;
+  };
+}
+
 // The pruned plan is the full plan: the same action, reason, joints and models used, and
 // the full ranking's first places.
 void check_same(const LibraryPlan& full, const std::vector<LibraryEntry>& all,
@@ -389,12 +422,15 @@ void check_same(const LibraryPlan& full, const std::vector<LibraryEntry>& all,
     CHECK(pruned.plan.skeleton.joints[j].position == full.skeleton.joints[j].position);
     CHECK(pruned.plan.skeleton.joints[j].radius == full.skeleton.joints[j].radius);
   }
-  // The first `top`, and every match that may be averaged where none is reused.
+  // The first `top`, and where none is reused every match that may be averaged: the first
+  // average_count at or above the threshold.
   const bool reused = !full.ranked.empty() && full.ranked[0].similarity >= params.reuse_threshold;
   std::size_t first = std::min(std::max<std::size_t>(top, reused ? 1 : 0), full.ranked.size());
-  while (!reused && first < full.ranked.size() &&
-         full.ranked[first].similarity >= params.average_threshold)
-    ++first;
+  std::size_t may_average = 0;
+  while (!reused && may_average < std::min(full.ranked.size(), params.average_count) &&
+         full.ranked[may_average].similarity >= params.average_threshold)
+    ++may_average;
+  first = std::max(first, may_average);
   REQUIRE(pruned.exact >= first);
   REQUIRE(pruned.plan.ranked.size() >= pruned.exact);
   for (std::size_t r = 0; r < pruned.exact; ++r) {
@@ -446,6 +482,21 @@ TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
         check_same(full, library.entries, pruned, top, params);
         CHECK(fetched == pruned.entries.size());
         CHECK(pruned.bounds == size);
+        // From the first tiers, with the whole summaries fetched for the models that come to
+        // the top (as a store ranks), and with none (each such model's entry fetched at once).
+        std::size_t tiered_fetched = 0, wholes = 0, untightened = 0;
+        LibraryPruning tiers{top, batch};
+        tiers.whole = whole_from(library.summaries, &wholes);
+        const PrunedLibraryPlan tiered = plan_from_library_pruned(
+            d, library.first_tiers, fetch_from(library.entries, &tiered_fetched), params, tiers,
+            &query.mesh);
+        check_same(full, library.entries, tiered, top, params);
+        CHECK(wholes == tiered.whole_fetched);
+        const PrunedLibraryPlan direct = plan_from_library_pruned(
+            d, library.first_tiers, fetch_from(library.entries, &untightened), params, {top, batch},
+            &query.mesh);
+        check_same(full, library.entries, direct, top, params);
+        CHECK(direct.whole_fetched == 0);
         if (top == 1 && batch == 1)
           MESSAGE(query.what << " (" << std::string(library_action_name(full.action))
                              << "): fetched " << fetched << " of " << size << ", " << pruned.refined
@@ -499,6 +550,18 @@ TEST_CASE("the pruned ranking: a model removed meanwhile, a stale summary, a wro
   const PrunedLibraryPlan pruned =
       plan_from_library_pruned(d, library.summaries, fetch_from(left, &fetched), params, {}, &man);
   check_same(plan_from_library(d, left, params, &man), left, pruned, 1, params);
+  // The same from the first tiers, the removed model's whole summary gone too.
+  std::vector<SummaryEntry> left_summaries;
+  for (const SummaryEntry& s : library.summaries)
+    if (s.id != gone) left_summaries.push_back(s);
+  std::size_t wholes = 0;
+  LibraryPruning tiers;
+  tiers.whole = whole_from(left_summaries, &wholes);
+  fetched = 0;
+  const PrunedLibraryPlan tiered = plan_from_library_pruned(
+      d, library.first_tiers, fetch_from(left, &fetched), params, tiers, &man);
+  check_same(plan_from_library(d, left, params, &man), left, tiered, 1, params);
+  CHECK(wholes > 0);
 
   // A summary that is not its model's: refused, naming the model. A stranger given the
   // query's own summary is bounded at 1, so it is fetched first.

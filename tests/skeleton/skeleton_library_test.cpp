@@ -187,6 +187,49 @@ TEST_CASE("close variants with one joint tree are averaged, weighted by similari
   CHECK(largest_joint_distance(plan.skeleton, cow_skeleton) <= 0.03 * size_of(cow));
 }
 
+TEST_CASE("an average is made of the average_count most similar matches only") {
+  const RawMesh cow = shared("cow.off");
+  const Skeleton cow_skeleton = RigJob{&cow, quick_rig()}.Run().skeleton;
+  std::vector<LibraryEntry> entries;
+  std::mt19937 rng(11);
+  for (int v = 0; v < 4; ++v) {
+    const glm::mat4 stretch = small_stretch(rng);
+    const RawMesh variant = jittered(test::transformed(cow, stretch), rng);
+    LibraryEntry entry;
+    entry.id = 1 + v;
+    entry.name = "cow variant " + std::to_string(v);
+    entry.descriptor = compute_shape_descriptor(variant);
+    entry.skeleton = normalize_skeleton(mapped(cow_skeleton, stretch), entry.descriptor);
+    entries.push_back(entry);
+  }
+  const ShapeDescriptor query = compute_shape_descriptor(cow);
+  const LibraryPlan all = plan_from_library(query, entries, {}, &cow);
+  REQUIRE(all.action == LibraryAction::kAverage);
+  REQUIRE(all.used.size() == 4);
+  LibraryParams two;
+  two.average_count = 2;
+  const LibraryPlan plan = plan_from_library(query, entries, two, &cow);
+  REQUIRE(plan.action == LibraryAction::kAverage);
+  CHECK(plan.used == std::vector<std::size_t>{0, 1});
+  CHECK(plan.reason.find("2 close matches") != std::string::npos);
+  // The similarity-weighted mean of the two best placed skeletons, and not of all four.
+  Skeleton expected =
+      place_skeleton(entries[plan.ranked[0].entry].skeleton, query, plan.ranked[0].flip);
+  const Skeleton second =
+      place_skeleton(entries[plan.ranked[1].entry].skeleton, query, plan.ranked[1].flip);
+  const double a = plan.ranked[0].similarity, b = plan.ranked[1].similarity;
+  for (std::size_t j = 0; j < expected.joints.size(); ++j)
+    expected.joints[j].position =
+        (a * expected.joints[j].position + b * second.joints[j].position) / (a + b);
+  CHECK(largest_joint_distance(plan.skeleton, expected) <= 1e-9 * size_of(cow));
+  CHECK(largest_joint_distance(plan.skeleton, all.skeleton) > 0.0);
+
+  LibraryParams none;
+  none.average_count = 0;
+  CHECK_FALSE(none.Validate().empty());
+  CHECK_THROWS_AS(plan_from_library(query, entries, none), std::invalid_argument);
+}
+
 TEST_CASE("a placed skeleton with a joint outside the new mesh is refused") {
   const RawMesh mesh = shared("elephant.off");
   LibraryEntry entry = entry_for(mesh, "elephant", 1);
