@@ -69,13 +69,18 @@ const std::vector<Migration>& migrations() {
             " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id) ON DELETE CASCADE,"
             " png BYTEA NOT NULL)");
       },
-      // to 3: the descriptor summaries, computed from the stored descriptors, in a table of
-      // their own (what every match reads whole), and the revision that says when they change
+      // to 3: the descriptor summaries, computed from the stored descriptors, the first tiers in
+      // a table of their own (what every match reads whole: 2.4 MB of pages for 10k models, a
+      // new server process faulting in each) and the whole ones in another, and the revision
+      // that says when they change
       [](pqxx::work& work, const std::string& location) {
         execute_all(work, {"CREATE TABLE animate3d.summaries ("
                            " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
                            " ON DELETE CASCADE,"
-                           " head BYTEA NOT NULL,"
+                           " head BYTEA NOT NULL)",
+                           "CREATE TABLE animate3d.whole_summaries ("
+                           " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
+                           " ON DELETE CASCADE,"
                            " summary BYTEA NOT NULL)",
                            "ALTER TABLE animate3d.schema_version"
                            " ADD COLUMN revision BIGINT NOT NULL DEFAULT 0"});
@@ -85,9 +90,10 @@ const std::vector<Migration>& migrations() {
                                     row[1].as<std::string>() + "'";
           const SummaryColumns columns =
               summary_columns_from_stored_descriptor(bytes_from(row[2]), where);
-          work.exec_params(
-              "INSERT INTO animate3d.summaries (model, head, summary) VALUES ($1, $2, $3)",
-              row[0].as<std::int64_t>(), bytes_of(columns.head), bytes_of(columns.whole));
+          work.exec_params("INSERT INTO animate3d.summaries (model, head) VALUES ($1, $2)",
+                           row[0].as<std::int64_t>(), bytes_of(columns.head));
+          work.exec_params("INSERT INTO animate3d.whole_summaries (model, summary) VALUES ($1, $2)",
+                           row[0].as<std::int64_t>(), bytes_of(columns.whole));
         }
       },
   };
@@ -245,8 +251,10 @@ std::vector<std::int64_t> PostgresLibraryStore::add_models(
                                 model.name + "' (added just now by another client)");
       }
       const SummaryColumns columns = summary_columns(model.descriptor);
-      work.exec_params("INSERT INTO animate3d.summaries (model, head, summary) VALUES ($1, $2, $3)",
-                       ids.back(), bytes_of(columns.head), bytes_of(columns.whole));
+      work.exec_params("INSERT INTO animate3d.summaries (model, head) VALUES ($1, $2)", ids.back(),
+                       bytes_of(columns.head));
+      work.exec_params("INSERT INTO animate3d.whole_summaries (model, summary) VALUES ($1, $2)",
+                       ids.back(), bytes_of(columns.whole));
       if (!model.thumbnail.empty())
         work.exec_params("INSERT INTO animate3d.thumbnails (model, png) VALUES ($1, $2)",
                          ids.back(), bytes_of(model.thumbnail));
@@ -302,42 +310,21 @@ std::shared_ptr<const std::vector<SummaryEntry>> PostgresLibraryStore::summaries
     const std::int64_t now =
         work.exec("SELECT revision FROM animate3d.schema_version")[0][0].as<std::int64_t>();
     if (summaries_ && summaries_revision_ == now) return summaries_;
-    // Every first tier in one bytea, each as its id, its length and its bytes (big-endian, as
-    // int8send and int4send write them): libpq sends bytea as hex text, and one field of 2.6 MB
-    // unescapes in one pass where 10k rows cost a conversion and an allocation each.
-    const pqxx::result rows = work.exec(
-        "SELECT string_agg(int8send(model) || int4send(length(head)) || head, ''::bytea"
-        " ORDER BY model) FROM animate3d.summaries");
+    // Row by row: an aggregate into one bytea costs the server more than the rows cost here.
+    const pqxx::result rows =
+        work.exec("SELECT model, head FROM animate3d.summaries ORDER BY model");
     auto out = std::make_shared<std::vector<SummaryEntry>>();
-    if (!rows[0][0].is_null()) {
-      const pqxx::binarystring all(rows[0][0]);
-      const auto* bytes = reinterpret_cast<const std::uint8_t*>(all.data());
-      const std::size_t size = all.size();
-      const auto big_endian = [&](std::size_t at, int width) {
-        std::uint64_t v = 0;
-        for (int i = 0; i < width; ++i) v = (v << 8) | bytes[at + std::size_t(i)];
-        return v;
-      };
-      std::vector<std::uint8_t> head;
-      for (std::size_t at = 0; at < size;) {
-        if (size - at < 12)
-          throw LibraryStoreError(location_ + ": the summaries came back cut short");
-        const auto id = std::int64_t(big_endian(at, 8));
-        const std::size_t length = big_endian(at + 8, 4);
-        at += 12;
-        if (size - at < length)
-          throw LibraryStoreError(location_ + ": the summaries came back cut short");
-        head.assign(bytes + at, bytes + at + length);
-        at += length;
-        try {
-          out->push_back({id, decode_descriptor_summary(head)});
-        } catch (const std::exception& error) {
-          const pqxx::result named =
-              work.exec_params("SELECT name FROM animate3d.models WHERE id = $1", id);
-          throw LibraryStoreError(location_ + ": model #" + std::to_string(id) + " '" +
-                                  (named.empty() ? std::string() : named[0][0].as<std::string>()) +
-                                  "': " + error.what());
-        }
+    out->reserve(rows.size());
+    for (const pqxx::row& row : rows) {
+      const std::int64_t id = row[0].as<std::int64_t>();
+      try {
+        out->push_back({id, decode_descriptor_summary(bytes_from(row[1]))});
+      } catch (const std::exception& error) {
+        const pqxx::result named =
+            work.exec_params("SELECT name FROM animate3d.models WHERE id = $1", id);
+        throw LibraryStoreError(location_ + ": model #" + std::to_string(id) + " '" +
+                                (named.empty() ? std::string() : named[0][0].as<std::string>()) +
+                                "': " + error.what());
       }
     }
     work.commit();
@@ -355,7 +342,7 @@ std::vector<SummaryEntry> PostgresLibraryStore::load_summaries(
     pqxx::read_transaction work(connection_->connection);
     std::vector<SummaryEntry> out;
     for (const pqxx::row& row :
-         work.exec_params("SELECT s.model, s.summary, m.name FROM animate3d.summaries s"
+         work.exec_params("SELECT s.model, s.summary, m.name FROM animate3d.whole_summaries s"
                           " JOIN animate3d.models m ON m.id = s.model"
                           " WHERE s.model = ANY($1::bigint[]) ORDER BY s.model",
                           array)) {
@@ -393,6 +380,7 @@ bool PostgresLibraryStore::remove(std::int64_t id) {
     pqxx::work work(connection_->connection);
     work.exec_params("DELETE FROM animate3d.thumbnails WHERE model = $1", id);
     work.exec_params("DELETE FROM animate3d.summaries WHERE model = $1", id);
+    work.exec_params("DELETE FROM animate3d.whole_summaries WHERE model = $1", id);
     const pqxx::result erased = work.exec_params("DELETE FROM animate3d.models WHERE id = $1", id);
     work.exec(kNextRevision);
     work.commit();

@@ -23,7 +23,8 @@ CREATE TABLE models (
   descriptor BLOB NOT NULL,
   skeleton TEXT NOT NULL
 );
-CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL, summary BLOB NOT NULL);
+CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL);
+CREATE TABLE whole_summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);
 CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 )";
 
@@ -31,12 +32,12 @@ CREATE TABLE thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL);
 constexpr const char* kThumbnailsTable =
     "CREATE TABLE IF NOT EXISTS thumbnails (model INTEGER PRIMARY KEY, png BLOB NOT NULL)";
 
-// Version 2 had no summaries; they are computed from the stored descriptors. A table of their
-// own, the first tier (`head`, 244 bytes) before the whole (1268 bytes), so reading every
-// model's first tier walks short rows, not past every 9.4 kB descriptor.
+// Version 2 had no summaries; they are computed from the stored descriptors. The first tiers
+// (244 bytes) in a table of their own, so reading every model's walks 2.4 MB of pages for 10k
+// models, not past every 1.3 kB whole summary or 9.4 kB descriptor.
 constexpr const char* kSummariesTable =
-    "CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL, summary BLOB NOT "
-    "NULL);"
+    "CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL);"
+    "CREATE TABLE whole_summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);"
     "ALTER TABLE schema_version ADD COLUMN revision INTEGER NOT NULL DEFAULT 0";
 
 // Every add and remove counts up, in its transaction: equal revisions, equal models.
@@ -218,16 +219,21 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
       if (v == 2) {
         execute(db_, file_, kSummariesTable);
         Statement rows(db_, file_, "SELECT id, name, descriptor FROM models");
-        Statement put(db_, file_, "INSERT INTO summaries (head, summary, model) VALUES (?, ?, ?)");
+        Statement put(db_, file_, "INSERT INTO summaries (head, model) VALUES (?, ?)");
+        Statement put_whole(db_, file_,
+                            "INSERT INTO whole_summaries (summary, model) VALUES (?, ?)");
         while (rows.step()) {
           put.reset();
+          put_whole.reset();
           const SummaryColumns columns = summary_columns_from_stored_descriptor(
               rows.blob(2), file_.string() + ": model #" + std::to_string(rows.integer(0)) + " '" +
                                 rows.text(1) + "'");
           put.bind_blob(1, columns.head);
-          put.bind_blob(2, columns.whole);
-          put.bind(3, rows.integer(0));
+          put.bind(2, rows.integer(0));
           put.step();
+          put_whole.bind_blob(1, columns.whole);
+          put_whole.bind(2, rows.integer(0));
+          put_whole.step();
         }
         execute(db_, file_, "UPDATE schema_version SET version = 3");
         v = 3;
@@ -261,7 +267,8 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
                    "INSERT INTO models (name, source, added, vertices, triangles, joints, "
                    "structure, descriptor, skeleton) VALUES (?, ?, COALESCE(NULLIF(?, ''), "
                    "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')), ?, ?, ?, ?, ?, ?)");
-  Statement summary(db_, file_, "INSERT INTO summaries (model, head, summary) VALUES (?, ?, ?)");
+  Statement summary(db_, file_, "INSERT INTO summaries (model, head) VALUES (?, ?)");
+  Statement whole(db_, file_, "INSERT INTO whole_summaries (model, summary) VALUES (?, ?)");
   Statement picture(db_, file_, "INSERT INTO thumbnails (model, png) VALUES (?, ?)");
   for (const LibraryModel& model : models) {
     if (model.name.empty()) throw LibraryStoreError(file_.string() + ": a model needs a name");
@@ -287,8 +294,11 @@ std::vector<std::int64_t> SkeletonLibraryStore::add_models(
     summary.bind(1, ids.back());
     const SummaryColumns columns = summary_columns(model.descriptor);
     summary.bind_blob(2, columns.head);
-    summary.bind_blob(3, columns.whole);
     summary.step();
+    whole.reset();
+    whole.bind(1, ids.back());
+    whole.bind_blob(2, columns.whole);
+    whole.step();
     if (!model.thumbnail.empty()) {
       picture.reset();
       picture.bind(1, ids.back());
@@ -366,7 +376,7 @@ std::vector<SummaryEntry> SkeletonLibraryStore::load_summaries(
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
   Transaction snapshot(db_, file_, false);
-  Statement row(db_, file_, "SELECT summary FROM summaries WHERE model = ?");
+  Statement row(db_, file_, "SELECT summary FROM whole_summaries WHERE model = ?");
   std::vector<SummaryEntry> out;
   for (const std::int64_t id : sorted) {
     row.reset();
@@ -410,9 +420,12 @@ bool SkeletonLibraryStore::remove(std::int64_t id) {
   Statement picture(db_, file_, "DELETE FROM thumbnails WHERE model = ?");
   picture.bind(1, id);
   picture.step();
-  Statement summary(db_, file_, "DELETE FROM summaries WHERE model = ?");
-  summary.bind(1, id);
-  summary.step();
+  for (const char* sql :
+       {"DELETE FROM summaries WHERE model = ?", "DELETE FROM whole_summaries WHERE model = ?"}) {
+    Statement summary(db_, file_, sql);
+    summary.bind(1, id);
+    summary.step();
+  }
   execute(db_, file_, kNextRevision);
   transaction.commit();
   return removed;

@@ -340,10 +340,11 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
       if (from == "1")
         run_sql(kind, location, "DROP TABLE thumbnails;", "DROP TABLE animate3d.thumbnails;");
       run_sql(kind, location,
-              "DROP TABLE summaries; ALTER TABLE schema_version DROP COLUMN revision;"
+              "DROP TABLE summaries; DROP TABLE whole_summaries;"
+              " ALTER TABLE schema_version DROP COLUMN revision;"
               " UPDATE schema_version SET version = " +
                   from,
-              "DROP TABLE animate3d.summaries;"
+              "DROP TABLE animate3d.summaries; DROP TABLE animate3d.whole_summaries;"
               " ALTER TABLE animate3d.schema_version DROP COLUMN revision;"
               " UPDATE animate3d.schema_version SET version = " +
                   from);
@@ -398,9 +399,11 @@ TEST_CASE("every model keeps its descriptor's summary from the moment it is adde
     CHECK(store->summaries()->size() == 1);
     // A damaged summary names the model (the revision moved on, so it is read again).
     run_sql(kind, location,
-            "UPDATE summaries SET head = x'41334453', summary = x'41334453';"
+            "UPDATE summaries SET head = x'41334453';"
+            " UPDATE whole_summaries SET summary = x'41334453';"
             " UPDATE schema_version SET revision = revision + 1",
-            "UPDATE animate3d.summaries SET head = '\\x41334453', summary = '\\x41334453';"
+            "UPDATE animate3d.summaries SET head = '\\x41334453';"
+            " UPDATE animate3d.whole_summaries SET summary = '\\x41334453';"
             " UPDATE animate3d.schema_version SET revision = revision + 1");
     CHECK_THROWS_WITH_AS(store->summaries(), doctest::Contains("'box'"), LibraryStoreError);
     CHECK_THROWS_WITH_AS(store->load_summaries({id}), doctest::Contains("'box'"),

@@ -12,8 +12,8 @@
 // per variant), and each of those descriptors again with 0.5-5% of its finest cells moved
 // (test::perturbed_descriptor), up to MODELS entries, added to each store in one transaction.
 // PostgreSQL is a server of the bench's own (tests/postgres_server.h: initdb into a temporary
-// folder, a Unix socket only, fsync off). Queries: a new variant of each body (not stored) and
-// shapes the library does not hold (camel, eight, femur, knot).
+// folder, a Unix socket only, fsync off). Queries: a new variant of each body (not stored),
+// a stored model, and shapes the library does not hold (camel, eight, femur, knot).
 // Usage: bench_library_store [MESHES_DIR] [MODELS]
 #include "app/library_store.h"
 #include "bench_support.h"
@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
   for (std::size_t b = 0; b < bodies.size(); ++b)
     queries.push_back({"new " + bodies[b] + " variant",
                        compute_shape_descriptor(random_variant(meshes[b], query_rng))});
+  queries.push_back({"stored " + models[5].name, models[5].descriptor});
   for (const std::string name : {"camel", "eight", "femur", "knot"}) {
     MeshWarnings warnings;
     queries.push_back({name + " (not held)",

@@ -1,4 +1,5 @@
-// Descriptor summaries (decode_descriptor_summary), as a library store holds them. Each input
+// Descriptor summaries (decode_descriptor_summary), whole or first tiers, as a library store
+// holds them. Each input
 // is read twice: as it is, and with its last four bytes made its checksum, so that the
 // fuzzer reaches the checks behind the checksum. What is accepted must encode to the same
 // bytes, and bound a query's similarity by a finite number no larger than 1 and the margin.
@@ -9,11 +10,18 @@
 
 namespace {
 
-// The checksum docs/formats.md gives: FNV-1a (32-bit).
-std::uint32_t fnv1a(const std::uint8_t* data, std::size_t size) {
-  std::uint32_t hash = 2166136261u;
-  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ data[i]) * 16777619u;
-  return hash;
+// The checksum docs/formats.md gives: FNV-1a (64-bit) over little-endian 64-bit words, the
+// tail byte by byte, its two halves XOR-ed.
+std::uint32_t checksum(const std::uint8_t* data, std::size_t size) {
+  std::uint64_t hash = 14695981039346656037ull;
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    std::uint64_t word = 0;
+    for (int k = 0; k < 8; ++k) word |= std::uint64_t(data[i + std::size_t(k)]) << (8 * k);
+    hash = (hash ^ word) * 1099511628211ull;
+  }
+  for (; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ull;
+  return std::uint32_t(hash ^ (hash >> 32));
 }
 
 const a3d::DescriptorBound& query() {
@@ -31,7 +39,8 @@ void read(const std::vector<std::uint8_t>& bytes) {
     const a3d::DescriptorSummary summary = a3d::decode_descriptor_summary(bytes);
     if (a3d::encode_descriptor_summary(summary) != bytes)
       a3d::fuzz::inconsistent("a summary that encodes to other bytes");
-    for (int through = 1; through <= a3d::kSummaryBitLevels; ++through) {
+    // A first tier (levels 1 to 3) bounds through the levels it keeps.
+    for (int through = 1; through <= int(summary.coarse.size()); ++through) {
       const double bound = query().upper_bound(summary, through);
       if (!std::isfinite(bound) || bound < 0.0 || bound > 1.0 + 2 * a3d::kBoundRoundingMargin)
         a3d::fuzz::inconsistent("a bound outside [0, 1]");
@@ -46,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::uint8_t> bytes(data, data + size);
   read(bytes);
   if (size >= 4) {
-    const std::uint32_t sum = fnv1a(bytes.data(), size - 4);
+    const std::uint32_t sum = checksum(bytes.data(), size - 4);
     for (int i = 0; i < 4; ++i) bytes[size - 4 + std::size_t(i)] = std::uint8_t(sum >> (8 * i));
     read(bytes);
   }
