@@ -252,6 +252,7 @@ struct LibraryArgs {
   std::optional<std::string> operand, name;
   bool json = false, add_computed = false;
   std::size_t top = kDefaultMatchesShown;
+  bool top_given = false;  // --top: that many places ranked exactly, whatever they cost
   LibraryParams params;
   RigParams rig_params;                     // the pipeline's, where a command runs it
   std::optional<RigTemplate> rig_template;  // library rig --template
@@ -281,6 +282,7 @@ LibraryArgs parse_library_args(const std::vector<std::string>& args, const std::
       a.picture = cursor.value_of(arg);
     } else if (arg == "--top") {
       a.top = std::size_t(parse_positive_int(cursor.value_of(arg), arg));
+      a.top_given = true;
     } else if (arg == "--reuse-threshold") {
       a.params.reuse_threshold = parse_number(cursor.value_of(arg), arg);
     } else if (arg == "--average-threshold") {
@@ -430,7 +432,11 @@ int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err
   const ShapeDescriptor descriptor = compute_shape_descriptor(model.mesh);
   // From here on is the match's time: the summaries read, ranked, the candidates fetched.
   const Stopwatch matching;
-  const StorePlan matched = plan_from_store(store, descriptor, a.params, {a.top}, &model.mesh);
+  // Without --top the decision is made first and the places shown are those it ranked
+  // exactly: ten exact places for a shape unlike every stored one would read nearly every
+  // descriptor, to list models too far off to be used.
+  const StorePlan matched =
+      plan_from_store(store, descriptor, a.params, {a.top_given ? a.top : 0}, &model.mesh);
   const double ms = matching.elapsed_ms();
   const LibraryPlan& plan = matched.pruned.plan;
   const std::vector<LibraryEntry>& entries = matched.pruned.entries;
@@ -454,6 +460,10 @@ int run_library_match(const LibraryArgs& a, std::ostream& out, std::ostream& err
     out << mesh_file.string() << " against " << matched.models << " models in " << store.location()
         << " (" << int(ms + 0.5) << " ms, " << entries.size() << " compared in full):\n";
     print_matches(plan, entries, shown, out);
+    if (!a.top_given && shown < a.top && shown < matched.models)
+      out << "  (" << (shown == 0 ? "no model" : "only these")
+          << " ranked exactly for the decision; --top " << a.top << " ranks the " << a.top
+          << " closest)\n";
     out << library_action_name(plan.action) << ": " << plan.reason << '\n';
   }
   return kExitOk;

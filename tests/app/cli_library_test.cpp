@@ -55,7 +55,22 @@ TEST_CASE("library add, match, rig, list and remove work end to end") {
   CHECK(doc["action"] == "reuse");
   CHECK(doc["matches"][0]["name"] == "cow");
   CHECK(doc["matches"][0]["similarity"].get<double>() == doctest::Approx(1.0).epsilon(1e-9));
-  CHECK(doc["matches"][1]["similarity"].get<double>() < 0.8);
+  // Places beyond what the decision ranks are asked for with --top.
+  const auto two =
+      nlohmann::json::parse(library({"match", mesh("cow.off"), "--json", "--top", "2"}, db).out);
+  REQUIRE(two["matches"].size() == 2);
+  CHECK(two["matches"][0]["name"] == "cow");
+  CHECK(two["matches"][1]["similarity"].get<double>() < 0.8);
+  // A stranger is decided without ranking models too far off to be used, and says so.
+  const Result stranger = library({"match", mesh("knot.off")}, db);
+  REQUIRE(stranger.code == kExitOk);
+  CHECK(stranger.out.find("0 compared in full") != std::string::npos);
+  CHECK(stranger.out.find("--top 10 ranks the 10 closest") != std::string::npos);
+  CHECK(stranger.out.find("compute:") != std::string::npos);
+  const auto ranked =
+      nlohmann::json::parse(library({"match", mesh("knot.off"), "--json", "--top", "1"}, db).out);
+  REQUIRE(ranked["matches"].size() == 1);
+  CHECK(ranked["action"] == "compute");
 
   const Result rig = library({"rig", mesh("cow.off"), "--out", (dir / "out").string()}, db);
   REQUIRE(rig.code == kExitOk);
