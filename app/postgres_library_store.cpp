@@ -69,10 +69,16 @@ const std::vector<Migration>& migrations() {
             " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id) ON DELETE CASCADE,"
             " png BYTEA NOT NULL)");
       },
-      // to 3: the descriptor summaries, computed from the stored descriptors, in a table of
-      // their own (what every match reads whole), and the revision that says when they change
+      // to 3: the descriptor summaries, computed from the stored descriptors, the first tiers in
+      // a table of their own (what every match reads whole: 2.4 MB of pages for 10k models, a
+      // new server process faulting in each) and the whole ones in another, and the revision
+      // that says when they change
       [](pqxx::work& work, const std::string& location) {
         execute_all(work, {"CREATE TABLE animate3d.summaries ("
+                           " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
+                           " ON DELETE CASCADE,"
+                           " head BYTEA NOT NULL)",
+                           "CREATE TABLE animate3d.whole_summaries ("
                            " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
                            " ON DELETE CASCADE,"
                            " summary BYTEA NOT NULL)",
@@ -82,10 +88,12 @@ const std::vector<Migration>& migrations() {
              work.exec("SELECT id, name, descriptor FROM animate3d.models")) {
           const std::string where = location + ": model #" + row[0].as<std::string>() + " '" +
                                     row[1].as<std::string>() + "'";
-          work.exec_params(
-              "INSERT INTO animate3d.summaries (model, summary) VALUES ($1, $2)",
-              row[0].as<std::int64_t>(),
-              bytes_of(summary_bytes_from_stored_descriptor(bytes_from(row[2]), where)));
+          const SummaryColumns columns =
+              summary_columns_from_stored_descriptor(bytes_from(row[2]), where);
+          work.exec_params("INSERT INTO animate3d.summaries (model, head) VALUES ($1, $2)",
+                           row[0].as<std::int64_t>(), bytes_of(columns.head));
+          work.exec_params("INSERT INTO animate3d.whole_summaries (model, summary) VALUES ($1, $2)",
+                           row[0].as<std::int64_t>(), bytes_of(columns.whole));
         }
       },
   };
@@ -125,6 +133,16 @@ LibraryRecord record_from(const pqxx::row& row) {
   r.vertices = row[5].as<int>();
   r.triangles = row[6].as<int>();
   return r;
+}
+
+// A bigint[] literal for `= ANY($1::bigint[])`.
+std::string id_array(const std::vector<std::int64_t>& ids) {
+  std::string array = "{";
+  for (const std::int64_t id : ids) {
+    if (array.size() > 1) array += ',';
+    array += std::to_string(id);
+  }
+  return array + '}';
 }
 
 LibraryEntry entry_from(const pqxx::row& row, const std::string& location) {
@@ -232,8 +250,11 @@ std::vector<std::int64_t> PostgresLibraryStore::add_models(
         throw LibraryStoreError(location_ + ": the library already holds a model named '" +
                                 model.name + "' (added just now by another client)");
       }
-      work.exec_params("INSERT INTO animate3d.summaries (model, summary) VALUES ($1, $2)",
-                       ids.back(), bytes_of(summary_bytes(model.descriptor)));
+      const SummaryColumns columns = summary_columns(model.descriptor);
+      work.exec_params("INSERT INTO animate3d.summaries (model, head) VALUES ($1, $2)", ids.back(),
+                       bytes_of(columns.head));
+      work.exec_params("INSERT INTO animate3d.whole_summaries (model, summary) VALUES ($1, $2)",
+                       ids.back(), bytes_of(columns.whole));
       if (!model.thumbnail.empty())
         work.exec_params("INSERT INTO animate3d.thumbnails (model, png) VALUES ($1, $2)",
                          ids.back(), bytes_of(model.thumbnail));
@@ -269,12 +290,7 @@ std::vector<LibraryEntry> PostgresLibraryStore::load_entries() const {
 std::vector<LibraryEntry> PostgresLibraryStore::load_entries(
     const std::vector<std::int64_t>& ids) const {
   if (ids.empty()) return {};
-  std::string array = "{";
-  for (const std::int64_t id : ids) {
-    if (array.size() > 1) array += ',';
-    array += std::to_string(id);
-  }
-  array += '}';
+  const std::string array = id_array(ids);
   return guarded(location_, [&] {
     pqxx::read_transaction work(connection_->connection);
     std::vector<LibraryEntry> out;
@@ -294,8 +310,9 @@ std::shared_ptr<const std::vector<SummaryEntry>> PostgresLibraryStore::summaries
     const std::int64_t now =
         work.exec("SELECT revision FROM animate3d.schema_version")[0][0].as<std::int64_t>();
     if (summaries_ && summaries_revision_ == now) return summaries_;
+    // Row by row: an aggregate into one bytea costs the server more than the rows cost here.
     const pqxx::result rows =
-        work.exec("SELECT model, summary FROM animate3d.summaries ORDER BY model");
+        work.exec("SELECT model, head FROM animate3d.summaries ORDER BY model");
     auto out = std::make_shared<std::vector<SummaryEntry>>();
     out->reserve(rows.size());
     for (const pqxx::row& row : rows) {
@@ -314,6 +331,27 @@ std::shared_ptr<const std::vector<SummaryEntry>> PostgresLibraryStore::summaries
     summaries_ = std::move(out);
     summaries_revision_ = now;
     return summaries_;
+  });
+}
+
+std::vector<SummaryEntry> PostgresLibraryStore::load_summaries(
+    const std::vector<std::int64_t>& ids) const {
+  if (ids.empty()) return {};
+  const std::string array = id_array(ids);
+  return guarded(location_, [&] {
+    pqxx::read_transaction work(connection_->connection);
+    std::vector<SummaryEntry> out;
+    for (const pqxx::row& row :
+         work.exec_params("SELECT s.model, s.summary, m.name FROM animate3d.whole_summaries s"
+                          " JOIN animate3d.models m ON m.id = s.model"
+                          " WHERE s.model = ANY($1::bigint[]) ORDER BY s.model",
+                          array)) {
+      const std::int64_t id = row[0].as<std::int64_t>();
+      out.push_back({id, decode_stored_summary(bytes_from(row[1]),
+                                               location_ + ": model #" + std::to_string(id) + " '" +
+                                                   row[2].as<std::string>() + "'")});
+    }
+    return out;
   });
 }
 
@@ -342,6 +380,7 @@ bool PostgresLibraryStore::remove(std::int64_t id) {
     pqxx::work work(connection_->connection);
     work.exec_params("DELETE FROM animate3d.thumbnails WHERE model = $1", id);
     work.exec_params("DELETE FROM animate3d.summaries WHERE model = $1", id);
+    work.exec_params("DELETE FROM animate3d.whole_summaries WHERE model = $1", id);
     const pqxx::result erased = work.exec_params("DELETE FROM animate3d.models WHERE id = $1", id);
     work.exec(kNextRevision);
     work.commit();
