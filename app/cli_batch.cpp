@@ -10,10 +10,10 @@
 #include "app/cli_internal.h"
 
 #include "animation/clip_io.h"
+#include "app/library_store.h"
 #include "app/project.h"
 #include "app/retarget_command.h"
 #include "app/rig_report.h"
-#include "app/library_store.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
 #include "engine/stopwatch.h"
