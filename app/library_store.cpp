@@ -3,6 +3,9 @@
 #include "app/postgres_library_store.h"
 #include "app/skeleton_library_store.h"
 
+#include "engine/text_file.h"
+#include "skeleton/skeleton_io.h"
+
 #include <cstdlib>
 #include <set>
 
@@ -80,6 +83,25 @@ DescriptorSummary decode_stored_summary(const std::vector<std::uint8_t>& bytes,
   } catch (const std::exception& error) {
     throw LibraryStoreError(where + ": " + error.what());
   }
+}
+
+LibraryEntry entry_from_columns(const std::string& location, std::int64_t id, std::string name,
+                                const std::vector<std::uint8_t>& descriptor,
+                                const std::string& skeleton) {
+  LibraryEntry entry;
+  entry.id = id;
+  entry.name = std::move(name);
+  const std::string where =
+      location + ": model #" + std::to_string(entry.id) + " '" + entry.name + "'";
+  try {
+    entry.descriptor = decode_descriptor(descriptor);
+    entry.skeleton = parse_skeleton(skeleton, where);
+  } catch (const TextFileError& error) {
+    throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
+  } catch (const std::runtime_error& error) {
+    throw LibraryStoreError(where + ": " + error.what());
+  }
+  return entry;
 }
 
 std::unique_ptr<LibraryStore> open_library_store(const std::string& location) {

@@ -122,6 +122,11 @@ SummaryColumns summary_columns_from_stored_descriptor(const std::vector<std::uin
                                                       const std::string& where);
 DescriptorSummary decode_stored_summary(const std::vector<std::uint8_t>& bytes,
                                         const std::string& where);
+// For the stores: a model's entry from its stored columns; a damaged descriptor or skeleton
+// throws LibraryStoreError naming the library (`location`) and the model.
+LibraryEntry entry_from_columns(const std::string& location, std::int64_t id, std::string name,
+                                const std::vector<std::uint8_t>& descriptor,
+                                const std::string& skeleton);
 
 // A postgresql:// or postgres:// URL (postgresql://[user@][host][:port]/db, or
 // postgresql:///db?host=/socket/dir for a Unix socket) opens PostgreSQL; anything else is

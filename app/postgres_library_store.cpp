@@ -1,6 +1,5 @@
 #include "app/postgres_library_store.h"
 
-#include "engine/text_file.h"
 #include "skeleton/skeleton_io.h"
 
 #include <pqxx/pqxx>
@@ -146,20 +145,8 @@ std::string id_array(const std::vector<std::int64_t>& ids) {
 }
 
 LibraryEntry entry_from(const pqxx::row& row, const std::string& location) {
-  LibraryEntry entry;
-  entry.id = row[0].as<std::int64_t>();
-  entry.name = row[1].as<std::string>();
-  const std::string where =
-      location + ": model #" + std::to_string(entry.id) + " '" + entry.name + "'";
-  try {
-    entry.descriptor = decode_descriptor(bytes_from(row[2]));
-    entry.skeleton = parse_skeleton(row[3].as<std::string>(), where);
-  } catch (const TextFileError& error) {
-    throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
-  } catch (const std::runtime_error& error) {
-    throw LibraryStoreError(where + ": " + error.what());
-  }
-  return entry;
+  return entry_from_columns(location, row[0].as<std::int64_t>(), row[1].as<std::string>(),
+                            bytes_from(row[2]), row[3].as<std::string>());
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 #include "app/skeleton_library_store.h"
 
-#include "engine/text_file.h"
 #include "skeleton/skeleton_io.h"
 
 #include <sqlite3.h>
@@ -152,20 +151,7 @@ constexpr const char* kRecordColumns = "id, name, source, added, joints, vertice
 constexpr const char* kEntryColumns = "id, name, descriptor, skeleton";
 
 LibraryEntry entry_from(const Statement& row, const std::filesystem::path& file) {
-  LibraryEntry entry;
-  entry.id = row.integer(0);
-  entry.name = row.text(1);
-  const std::string where =
-      file.string() + ": model #" + std::to_string(entry.id) + " '" + entry.name + "'";
-  try {
-    entry.descriptor = decode_descriptor(row.blob(2));
-    entry.skeleton = parse_skeleton(row.text(3), where);
-  } catch (const TextFileError& error) {
-    throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
-  } catch (const std::runtime_error& error) {
-    throw LibraryStoreError(where + ": " + error.what());
-  }
-  return entry;
+  return entry_from_columns(file.string(), row.integer(0), row.text(1), row.blob(2), row.text(3));
 }
 
 }  // namespace

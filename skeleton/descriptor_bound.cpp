@@ -91,20 +91,6 @@ std::uint64_t less(std::uint64_t a, std::uint64_t b) {
   return a > b ? a - b : 0;
 }
 
-// FNV-1a over little-endian 64-bit words (the tail byte by byte): a word per multiply, so
-// checking 10k summaries costs little next to reading them.
-std::uint32_t fnv1a(const std::uint8_t* data, std::size_t size) {
-  std::uint64_t hash = 14695981039346656037ull;
-  std::size_t i = 0;
-  for (; i + 8 <= size; i += 8) {
-    std::uint64_t word = 0;
-    for (int k = 0; k < 8; ++k) word |= std::uint64_t(data[i + std::size_t(k)]) << (8 * k);
-    hash = (hash ^ word) * 1099511628211ull;
-  }
-  for (; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ull;
-  return std::uint32_t(hash ^ (hash >> 32));
-}
-
 void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
 }
@@ -207,6 +193,18 @@ void get_words(const std::vector<std::uint8_t>& bytes, std::size_t& at, std::siz
 
 }  // namespace
 
+std::uint32_t descriptor_summary_checksum(const std::uint8_t* data, std::size_t size) {
+  std::uint64_t hash = 14695981039346656037ull;
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    std::uint64_t word = 0;
+    for (int k = 0; k < 8; ++k) word |= std::uint64_t(data[i + std::size_t(k)]) << (8 * k);
+    hash = (hash ^ word) * 1099511628211ull;
+  }
+  for (; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ull;
+  return std::uint32_t(hash ^ (hash >> 32));
+}
+
 bool operator==(const DescriptorSummary& a, const DescriptorSummary& b) {
   if (a.box_size != b.box_size || a.core_count != b.core_count || a.reach_count != b.reach_count ||
       a.coarse.size() != b.coarse.size())
@@ -280,7 +278,7 @@ std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) 
     for (std::uint64_t w : s.coarse[l].core) put_u64(out, w);
     for (std::uint64_t w : s.coarse[l].reach) put_u64(out, w);
   }
-  put_u32(out, fnv1a(out.data(), out.size()));
+  put_u32(out, descriptor_summary_checksum(out.data(), out.size()));
   return out;
 }
 
@@ -303,7 +301,7 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
   if (bytes.size() < encoded_size(bit_levels)) fail("is cut short");
   if (bytes.size() > encoded_size(bit_levels)) fail("has trailing bytes");
   std::size_t checked = bytes.size() - 4;
-  if (get(bytes, checked, 4) != fnv1a(bytes.data(), bytes.size() - 4))
+  if (get(bytes, checked, 4) != descriptor_summary_checksum(bytes.data(), bytes.size() - 4))
     fail("is damaged: its checksum does not match");
 
   DescriptorSummary s;

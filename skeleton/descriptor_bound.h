@@ -91,6 +91,10 @@ class DescriptorSummaryError : public Error {
 // every stored model's.
 std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& summary);
 DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& bytes);
+// That checksum (docs/formats.md): FNV-1a (64-bit) over little-endian 64-bit words, the tail
+// byte by byte, its two halves XOR-ed; a word per multiply, so checking 10k summaries costs
+// little next to reading them.
+std::uint32_t descriptor_summary_checksum(const std::uint8_t* data, std::size_t size);
 
 // The bound against many summaries: the query's flips and counts are made once.
 class DescriptorBound {

@@ -1,7 +1,11 @@
 #include "tests/descriptor_variants.h"
 #include "tests/synthetic_meshes.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
 #include <algorithm>
+#include <cmath>
 
 namespace a3d::test {
 namespace {
@@ -89,6 +93,22 @@ ShapeDescriptor random_descriptor(std::mt19937& rng) {
   coarsen(d);
   d.box_size = glm::dvec3(0.1 + unit(rng), 0.1 + unit(rng), 0.1 + unit(rng));
   return d;
+}
+
+RawMesh moved_copy(const RawMesh& mesh, std::mt19937& rng) {
+  const float size = compute_bounding_box(mesh.positions).diagonal();
+  std::normal_distribution<float> normal;
+  const glm::quat q = glm::normalize(glm::quat(normal(rng), normal(rng), normal(rng), normal(rng)));
+  std::uniform_real_distribution<float> shift(-5.0f * size, 5.0f * size), log_scale(-1.0f, 1.0f),
+      stretch(1.02f, 1.05f), nudge(-1e-3f * size, 1e-3f * size);
+  const glm::mat4 t =
+      glm::translate(glm::mat4(1.0f), glm::vec3(shift(rng), shift(rng), shift(rng))) *
+      glm::scale(glm::mat4(1.0f), glm::vec3(std::pow(10.0f, log_scale(rng)))) * glm::mat4_cast(q) *
+      glm::scale(glm::mat4(1.0f), glm::vec3(stretch(rng), stretch(rng), stretch(rng)));
+  RawMesh out = mesh;
+  for (auto& p : out.positions)
+    p = glm::vec3(t * glm::vec4(p + glm::vec3(nudge(rng), nudge(rng), nudge(rng)), 1.0f));
+  return out;
 }
 
 }  // namespace a3d::test

@@ -4,6 +4,7 @@
 // OR-ed up from the finest), so they are descriptors some surface could have.
 #pragma once
 
+#include "engine/raw_mesh.h"
 #include "skeleton/shape_descriptor.h"
 
 #include <random>
@@ -18,5 +19,10 @@ ShapeDescriptor perturbed_descriptor(const ShapeDescriptor& d, double rate, std:
 // A descriptor of random cells: a blob of core cells of random density and size, sparser
 // around it, reach a little more; a random box.
 ShapeDescriptor random_descriptor(std::mt19937& rng);
+
+// The mesh randomly rotated, moved (up to 5 diagonals), scaled (0.1 to 10), stretched 2-5% on
+// each axis and every vertex nudged by up to 0.1% of the diagonal: a variant the library should
+// find close to the original (the benchmarks' libraries are made of these).
+RawMesh moved_copy(const RawMesh& mesh, std::mt19937& rng);
 
 }  // namespace a3d::test

@@ -25,31 +25,9 @@
 
 #include <unistd.h>
 #include <cstdio>
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/quaternion.hpp>
 #include <random>
 
 using namespace a3d;
-namespace {
-
-RawMesh random_variant(const RawMesh& mesh, std::mt19937& rng) {
-  const float size = compute_bounding_box(mesh.positions).diagonal();
-  std::normal_distribution<float> normal;
-  const glm::quat q = glm::normalize(glm::quat(normal(rng), normal(rng), normal(rng), normal(rng)));
-  std::uniform_real_distribution<float> shift(-5.0f * size, 5.0f * size), log_scale(-1.0f, 1.0f),
-      stretch(1.02f, 1.05f), nudge(-1e-3f * size, 1e-3f * size);
-  const glm::mat4 t =
-      glm::translate(glm::mat4(1.0f), glm::vec3(shift(rng), shift(rng), shift(rng))) *
-      glm::scale(glm::mat4(1.0f), glm::vec3(std::pow(10.0f, log_scale(rng)))) * glm::mat4_cast(q) *
-      glm::scale(glm::mat4(1.0f), glm::vec3(stretch(rng), stretch(rng), stretch(rng)));
-  RawMesh out = mesh;
-  for (auto& p : out.positions)
-    p = glm::vec3(t * glm::vec4(p + glm::vec3(nudge(rng), nudge(rng), nudge(rng)), 1.0f));
-  return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   const std::filesystem::path dir = bench::meshes_dir(argc > 1 ? argv[1] : "");
   const int count = argc > 2 ? std::atoi(argv[2]) : 10000;
@@ -68,7 +46,7 @@ int main(int argc, char** argv) {
   for (int i = 0; int(models.size()) < count; ++i) {
     const int body = i % int(bodies.size());
     const ShapeDescriptor d =
-        compute_shape_descriptor(random_variant(meshes[std::size_t(body)], rng));
+        compute_shape_descriptor(test::moved_copy(meshes[std::size_t(body)], rng));
     std::uniform_real_distribution<double> rate(0.005, 0.05);
     for (int p = 0; p < per_variant && int(models.size()) < count; ++p) {
       LibraryModel m;
@@ -93,7 +71,7 @@ int main(int argc, char** argv) {
   std::mt19937 query_rng(77);
   for (std::size_t b = 0; b < bodies.size(); ++b)
     queries.push_back({"new " + bodies[b] + " variant",
-                       compute_shape_descriptor(random_variant(meshes[b], query_rng))});
+                       compute_shape_descriptor(test::moved_copy(meshes[b], query_rng))});
   queries.push_back({"stored " + models[5].name, models[5].descriptor});
   for (const std::string name : {"camel", "eight", "femur", "knot"}) {
     MeshWarnings warnings;

@@ -10,20 +10,6 @@
 
 namespace {
 
-// The checksum docs/formats.md gives: FNV-1a (64-bit) over little-endian 64-bit words, the
-// tail byte by byte, its two halves XOR-ed.
-std::uint32_t checksum(const std::uint8_t* data, std::size_t size) {
-  std::uint64_t hash = 14695981039346656037ull;
-  std::size_t i = 0;
-  for (; i + 8 <= size; i += 8) {
-    std::uint64_t word = 0;
-    for (int k = 0; k < 8; ++k) word |= std::uint64_t(data[i + std::size_t(k)]) << (8 * k);
-    hash = (hash ^ word) * 1099511628211ull;
-  }
-  for (; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ull;
-  return std::uint32_t(hash ^ (hash >> 32));
-}
-
 const a3d::DescriptorBound& query() {
   static const a3d::DescriptorBound bound = [] {
     a3d::RawMesh tetrahedron;
@@ -55,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::uint8_t> bytes(data, data + size);
   read(bytes);
   if (size >= 4) {
-    const std::uint32_t sum = checksum(bytes.data(), size - 4);
+    const std::uint32_t sum = a3d::descriptor_summary_checksum(bytes.data(), size - 4);
     for (int i = 0; i < 4; ++i) bytes[size - 4 + std::size_t(i)] = std::uint8_t(sum >> (8 * i));
     read(bytes);
   }
