@@ -25,9 +25,12 @@ build-sanitize: deps
 run: build
 	./build/bin/animate3d
 
+# A suite that finds no tests fails; the test cases skipped on this machine are listed last.
 test: build build-sanitize
-	ctest --test-dir build --output-on-failure -j $(JOBS)
-	ctest --test-dir build-sanitize --output-on-failure -L unit -j $(JOBS)
+	rm -f build/skipped-test-cases.txt build-sanitize/skipped-test-cases.txt
+	ctest --test-dir build --output-on-failure --no-tests=error -j $(JOBS)
+	ctest --test-dir build-sanitize --output-on-failure --no-tests=error -L unit -j $(JOBS)
+	@./tests/list_skipped.sh build/skipped-test-cases.txt build-sanitize/skipped-test-cases.txt
 
 # Every file reader under libFuzzer with ASan and UBSan (clang; tests/fuzz/), FUZZ_SECONDS a
 # reader (FUZZ_SECONDS_<reader> for one reader's own, FUZZ_READERS to pick some), seeded from

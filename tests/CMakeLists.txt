@@ -32,7 +32,8 @@ function(a3d_add_unit_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE a3d_test_main ${ARG_LIBS} a3d_warnings)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS unit)
+  set_tests_properties(${name} PROPERTIES LABELS unit
+    ENVIRONMENT "ANIMATE3D_SKIP_LOG=${CMAKE_BINARY_DIR}/skipped-test-cases.txt")
 endfunction()
 
 add_subdirectory(engine)

@@ -109,6 +109,11 @@ if(ANIMATE3D_GUI)
             --screenshot "${screenshot_dir}/sample.png" --frames 2)
   set_tests_properties(gui_opens_the_bundled_sample_with_no_arguments PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*sample.png.*exit code 0")
+  # The sample is a rigged character: its bones are drawn.
+  add_test(NAME gui_bundled_sample_shows_its_rig
+    COMMAND image_check "${screenshot_dir}/sample.png" --skeleton)
+  a3d_outputs_of(gui_opens_the_bundled_sample_with_no_arguments FILES "${screenshot_dir}/sample.png"
+                 CHECKS gui_bundled_sample_shows_its_rig)
   add_test(NAME gui_screenshot_of_an_unreadable_mesh_exits_2
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d>
             open "${ANIMATE3D_TEST_DATA_DIR}/badinput/invalid.off" --screenshot "${screenshot_dir}/bad.png")
@@ -188,7 +193,11 @@ if(ANIMATE3D_GUI)
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-rest.png.*exit code 0")
-  a3d_outputs_of(gui_script_fixes_the_rig FILES "${screenshot_dir}/script-rest.png")
+  # At rest, with the renamed knee selected: the bones and the knee's weights as a heat map.
+  add_test(NAME gui_script_rest_shows_bones_and_the_knee_weights
+    COMMAND image_check "${screenshot_dir}/script-rest.png" --skeleton --heat)
+  a3d_outputs_of(gui_script_fixes_the_rig FILES "${screenshot_dir}/script-rest.png"
+                 CHECKS gui_script_rest_shows_bones_and_the_knee_weights)
   add_test(NAME gui_script_paced_as_for_a_user
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/paced_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_paced_as_for_a_user PROPERTIES
@@ -394,31 +403,31 @@ if(ANIMATE3D_GUI)
             --screenshot "${screenshot_dir}/record-dialog.png" --frames 3 --size 1400x900)
   set_tests_properties(gui_record_dialog_screenshot PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*record-dialog.png.*exit code 0" TIMEOUT 120 LABELS gui)
-  add_test(NAME gui_record_dialog_is_not_blank
-    COMMAND image_check "${screenshot_dir}/record-dialog.png" --size 1400x900)
+  add_test(NAME gui_record_dialog_shows_a_dialog
+    COMMAND image_check "${screenshot_dir}/record-dialog.png" --size 1400x900 --dialog)
   a3d_outputs_of(gui_record_dialog_screenshot FILES "${screenshot_dir}/record-dialog.png"
-                 CHECKS gui_record_dialog_is_not_blank)
+                 CHECKS gui_record_dialog_shows_a_dialog)
   # File > Preferences with a team library's location that a hand-written settings.json names.
   set(preferences_run "${screenshot_dir}/preferences-run")
   add_test(NAME gui_preferences_dialog_screenshot
-    COMMAND sh -c "rm -rf '${preferences_run}' && mkdir -p '${preferences_run}/config/animate3d' && printf '{\"library\": \"postgresql://studio@db.example/characters\"}' > '${preferences_run}/config/animate3d/settings.json' && ${run_gui} '${preferences_run}' $<TARGET_FILE:animate3d> open '${assets}/elephant.off' --dialog preferences --screenshot '${screenshot_dir}/preferences-dialog.png' --frames 3 --size 1400x900")
+    COMMAND sh -c "rm -rf '${preferences_run}' && mkdir -p '${preferences_run}/config/animate3d' && printf '{\"library\": \"postgresql://studio@db.example/characters\"}' > '${preferences_run}/config/animate3d/settings.json' && A3D_GUI_STATE='${preferences_run}' ${run_gui} '${preferences_run}' $<TARGET_FILE:animate3d> open '${assets}/elephant.off' --dialog preferences --screenshot '${screenshot_dir}/preferences-dialog.png' --frames 3 --size 1400x900")
   set_tests_properties(gui_preferences_dialog_screenshot PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*preferences-dialog.png.*exit code 0"
     FAIL_REGULAR_EXPRESSION "settings.json: ignored" TIMEOUT 120 LABELS gui)
-  add_test(NAME gui_preferences_dialog_is_not_blank
-    COMMAND image_check "${screenshot_dir}/preferences-dialog.png" --size 1400x900)
+  add_test(NAME gui_preferences_dialog_shows_a_dialog
+    COMMAND image_check "${screenshot_dir}/preferences-dialog.png" --size 1400x900 --dialog)
   a3d_outputs_of(gui_preferences_dialog_screenshot FILES "${screenshot_dir}/preferences-dialog.png"
-                 CHECKS gui_preferences_dialog_is_not_blank)
+                 CHECKS gui_preferences_dialog_shows_a_dialog)
   # A recovery package left by a run that did not exit cleanly (made here by hand).
   set(recovery "${screenshot_dir}/recovery-run/data/animate3d/recovery")
   add_test(NAME gui_recovery_offer_screenshot
-    COMMAND sh -c "rm -rf '${screenshot_dir}/recovery-run' && mkdir -p '${recovery}' && $<TARGET_FILE:animate3d> project new '${assets}/elephant.off' -o '${recovery}/elephant.a3dproj' && printf '{\"format\":\"animate3d_recovery\",\"version\":1,\"name\":\"elephant.a3dproj\",\"original\":\"\",\"mesh_file\":\"\",\"time\":\"2024-05-01 10:42\",\"unix_time\":1714560000}' > '${recovery}/elephant.json' && ${run_gui} '${screenshot_dir}/recovery-run' $<TARGET_FILE:animate3d> --pause --screenshot '${screenshot_dir}/recovery-offer.png' --frames 3 --size 1400x900 && test -d '${recovery}/elephant.a3dproj' && echo 'offer kept'")
+    COMMAND sh -c "rm -rf '${screenshot_dir}/recovery-run' && mkdir -p '${recovery}' && $<TARGET_FILE:animate3d> project new '${assets}/elephant.off' -o '${recovery}/elephant.a3dproj' && printf '{\"format\":\"animate3d_recovery\",\"version\":1,\"name\":\"elephant.a3dproj\",\"original\":\"\",\"mesh_file\":\"\",\"time\":\"2024-05-01 10:42\",\"unix_time\":1714560000}' > '${recovery}/elephant.json' && A3D_GUI_STATE='${screenshot_dir}/recovery-run' ${run_gui} '${screenshot_dir}/recovery-run' $<TARGET_FILE:animate3d> --pause --screenshot '${screenshot_dir}/recovery-offer.png' --frames 3 --size 1400x900 && test -d '${recovery}/elephant.a3dproj' && echo 'offer kept'")
   set_tests_properties(gui_recovery_offer_screenshot PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot .*recovery-offer.png.*exit code 0.*offer kept" TIMEOUT 120 LABELS gui)
-  add_test(NAME gui_recovery_offer_is_not_blank
-    COMMAND image_check "${screenshot_dir}/recovery-offer.png" --size 1400x900)
+  add_test(NAME gui_recovery_offer_shows_a_dialog
+    COMMAND image_check "${screenshot_dir}/recovery-offer.png" --size 1400x900 --dialog)
   a3d_outputs_of(gui_recovery_offer_screenshot FILES "${screenshot_dir}/recovery-offer.png"
-                 CHECKS gui_recovery_offer_is_not_blank)
+                 CHECKS gui_recovery_offer_shows_a_dialog)
 
   add_test(NAME cli_version_prints_the_version
     COMMAND sh -c "$<TARGET_FILE:animate3d> --version${all_steps}")
@@ -450,8 +459,10 @@ if(ANIMATE3D_GUI)
       "The npm package gltf-validator (installed by .ci/install-deps)")
   set(gltf_check "${CMAKE_CURRENT_SOURCE_DIR}/gltf_export_check.sh")
   set(gltf_out "${CMAKE_BINARY_DIR}/test-output/gltf")
-  file(GLOB shared_meshes "${ANIMATE3D_TEST_DATA_DIR}/meshes/*.off")
-  foreach(mesh_file ${shared_meshes})
+  # One test per mesh of the named set (tests/test_data.cmake), not per file a glob finds, so
+  # a missing mesh fails its test instead of taking it away unseen.
+  foreach(mesh_name IN LISTS a3d_test_meshes)
+    set(mesh_file "${ANIMATE3D_TEST_DATA_DIR}/meshes/${mesh_name}")
     get_filename_component(mesh "${mesh_file}" NAME_WE)
     add_test(NAME gltf_validator_accepts_${mesh}
       COMMAND ${gltf_check} validate "${gltf_out}" $<TARGET_FILE:animate3d> $<TARGET_FILE:make_test_clip>

@@ -1,5 +1,5 @@
 // image_check IMAGE [--size WxH] [--skeleton] [--graph] [--heat] [--selected] [--highlight]
-//             [--artist] [--upright] [--textured] [--differs OTHER.png]: exits 0
+//             [--artist] [--upright] [--textured] [--dialog] [--differs OTHER.png]: exits 0
 // when the image is a plausible screenshot of the window with a model in it, else prints why and
 // exits 1.
 //   - the size asked for;
@@ -29,6 +29,10 @@
 //   - with --textured: a textured surface in the viewport, i.e. thousands of pixels of
 //     saturated colour (the largest channel 40 over the smallest) in over 500 distinct colours:
 //     the solid grey has none, vertex colours' smooth blends and the grid's axes few colours;
+//   - with --dialog: a dialog open over the window, i.e. at least 20 rows of the middle band
+//     (30-70% of the height) each holding a run of 300 pixels or more of the popup's near-black
+//     (every channel under 32, grey): the panels, the viewport's gradient and the log are all
+//     lighter, and a dialog's background spans its width between the lines of text;
 //   - with --differs OTHER.png: the same size as OTHER and visibly different from it, i.e.
 //     hundreds of pixels changed by more than a rendering's noise (two frames of an
 //     animation, say).
@@ -62,6 +66,24 @@ bool enough_pixels(const char* file, bool wanted, int pixels, int needed, const 
   return false;
 }
 
+// Rows of the band [top, bottom) that hold a run of at least `run` pixels of a dialog's
+// near-black background.
+int rows_with_dialog_background(const a3d::Image& image, int top, int bottom, int run) {
+  int rows = 0;
+  for (int y = top; y < bottom; ++y) {
+    int length = 0, longest = 0;
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = &image.rgba[(std::size_t(y) * image.width + x) * 4];
+      const bool dark = std::max({p[0], p[1], p[2]}) < 32 &&
+                        std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) < 8;
+      length = dark ? length + 1 : 0;
+      longest = std::max(longest, length);
+    }
+    rows += longest >= run;
+  }
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,7 +99,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   bool want_skeleton = false, want_graph = false, want_heat = false, want_selected = false,
-       want_highlight = false, want_artist = false, want_upright = false, want_textured = false;
+       want_highlight = false, want_artist = false, want_upright = false, want_textured = false,
+       want_dialog = false;
   const char* other_file = nullptr;
   for (int i = 2; i < argc; ++i) {
     const std::string option = argv[i];
@@ -97,6 +120,8 @@ int main(int argc, char** argv) {
       want_heat = true;
     } else if (option == "--textured") {
       want_textured = true;
+    } else if (option == "--dialog") {
+      want_dialog = true;
     } else if (option == "--differs" && i + 1 < argc) {
       other_file = argv[++i];
     } else if (option == "--size" && i + 1 < argc) {
@@ -216,6 +241,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no weight heat map (%d warm and %d cold pixels)\n", argv[1],
                  warm_pixels, cold_pixels);
     return 1;
+  }
+  if (want_dialog) {
+    const int rows =
+        rows_with_dialog_background(image, image.height * 3 / 10, image.height * 7 / 10, 300);
+    if (rows < 20) {
+      std::fprintf(stderr, "%s: no dialog open (%d rows of its background in the middle)\n",
+                   argv[1], rows);
+      return 1;
+    }
   }
   int changed_pixels = -1;
   if (other_file) {

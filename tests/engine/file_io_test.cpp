@@ -3,8 +3,10 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <grp.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <csignal>
 #include <string>
@@ -139,18 +141,49 @@ TEST_CASE("a save whose folder is a file throws FileError and leaves that file a
   CHECK(temporary_files_in(dir.path()) == 0);
 }
 
-// Root writes into read-only folders, so there the case is reported as skipped, not passed.
-TEST_CASE("a save into a read-only directory throws FileError and keeps the old file" *
-          doctest::skip(::geteuid() == 0)) {
+// Root writes into read-only folders, so as root the save runs in a child that has become
+// the unprivileged user nobody (65534), as a user's own session would be.
+TEST_CASE("a save into a read-only directory throws FileError and keeps the old file") {
   ScratchDir dir;
   std::filesystem::create_directory(dir / "locked");
   write_text(dir / "locked" / "mesh.off", "old");
-  std::filesystem::permissions(
-      dir / "locked", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
-  CHECK_THROWS_AS(write_file_atomically(dir / "locked" / "mesh.off", "new"), FileError);
-  std::filesystem::permissions(dir / "locked", std::filesystem::perms::owner_all);
-  CHECK(read_file(dir / "locked" / "mesh.off") == "old");
-  CHECK(temporary_files_in(dir / "locked") == 0);
+  const std::filesystem::path locked = dir / "locked";
+  const std::filesystem::path target = locked / "mesh.off";
+  if (::geteuid() != 0) {
+    std::filesystem::permissions(
+        locked, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    CHECK_THROWS_AS(write_file_atomically(target, "new"), FileError);
+  } else {
+    using std::filesystem::perms;
+    std::filesystem::permissions(dir.path(), perms::owner_all | perms::group_read |
+                                                 perms::group_exec | perms::others_read |
+                                                 perms::others_exec);
+    std::filesystem::permissions(locked, perms::owner_read | perms::owner_exec | perms::group_read |
+                                             perms::group_exec | perms::others_read |
+                                             perms::others_exec);
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      // 0: refused with FileError; 1: the save went through; 2: could not become nobody;
+      // 3: another exception.
+      if (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0) _exit(2);
+      try {
+        write_file_atomically(target, "new");
+        _exit(1);
+      } catch (const FileError&) {
+        _exit(0);
+      } catch (...) {
+        _exit(3);
+      }
+    }
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+  }
+  std::filesystem::permissions(locked, std::filesystem::perms::owner_all);
+  CHECK(read_file(target) == "old");
+  CHECK(temporary_files_in(locked) == 0);
 }
 
 TEST_CASE("a replaced file keeps its permissions") {

@@ -232,11 +232,15 @@ TEST_CASE("an empty .fbx is refused, naming the file") {
 
 // A PLY header that promises three billion vertices (36 GB of positions) over one triangle: the
 // reader's allocation meets the import's memory cap and the file is refused, naming it, instead
-// of the machine going into swap. AddressSanitizer's shadow memory rules the cap out there.
-TEST_CASE("a file whose sizes ask for tens of gigabytes is refused as damaged") {
+// of the machine going into swap. AddressSanitizer's shadow memory rules the cap out there, so
+// under it the case is reported as skipped.
 #if defined(__SANITIZE_ADDRESS__)
-  MESSAGE("skipped under AddressSanitizer: the import's memory cap is off there");
+constexpr bool kUnderAddressSanitizer = true;
 #else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+TEST_CASE("a file whose sizes ask for tens of gigabytes is refused as damaged" *
+          doctest::skip(kUnderAddressSanitizer)) {
   ScratchDir dir;
   write_bytes(dir / "huge.ply",
               "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\n"
@@ -247,7 +251,6 @@ TEST_CASE("a file whose sizes ask for tens of gigabytes is refused as damaged") 
   CHECK(contains(error.what(), "huge.ply"));
   CHECK(contains(error.what(), "GiB of memory"));
   CHECK(contains(error.what(), "probably damaged"));
-#endif
 }
 
 TEST_CASE("truncated and corrupted .glb files are refused, naming the file and the problem") {
