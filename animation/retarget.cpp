@@ -1,6 +1,7 @@
 #include "animation/retarget.h"
 
 #include "animation/pose.h"
+#include "skeleton/symmetric_eigen.h"
 
 #include <algorithm>
 #include <array>
@@ -354,50 +355,20 @@ void tie_chains(const Skeleton& target, const Chain& ours, const Skeleton& sourc
 }
 
 // The rotation that best turns each `from` onto its `to` (weighted least squares): Horn's
-// quaternion, the eigenvector of the largest eigenvalue of his 4x4 matrix, by Jacobi sweeps.
+// quaternion, the eigenvector of the largest eigenvalue of his 4x4 matrix.
 glm::dquat best_rotation(const std::vector<glm::dvec3>& from, const std::vector<glm::dvec3>& to,
                          const std::vector<double>& weight) {
   double m[3][3] = {};
   for (std::size_t i = 0; i < from.size(); ++i)
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) m[r][c] += weight[i] * from[i][r] * to[i][c];
-  double n[4][4] = {
-      {m[0][0] + m[1][1] + m[2][2], m[1][2] - m[2][1], m[2][0] - m[0][2], m[0][1] - m[1][0]},
-      {m[1][2] - m[2][1], m[0][0] - m[1][1] - m[2][2], m[0][1] + m[1][0], m[2][0] + m[0][2]},
-      {m[2][0] - m[0][2], m[0][1] + m[1][0], -m[0][0] + m[1][1] - m[2][2], m[1][2] + m[2][1]},
-      {m[0][1] - m[1][0], m[2][0] + m[0][2], m[1][2] + m[2][1], -m[0][0] - m[1][1] + m[2][2]}};
-  double v[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
-  for (int sweep = 0; sweep < 50; ++sweep) {
-    double off = 0.0;
-    for (int p = 0; p < 4; ++p)
-      for (int q = p + 1; q < 4; ++q) off += n[p][q] * n[p][q];
-    if (off < 1e-24) break;
-    for (int p = 0; p < 4; ++p)
-      for (int q = p + 1; q < 4; ++q) {
-        if (std::abs(n[p][q]) < 1e-300) continue;
-        const double theta = 0.5 * std::atan2(2.0 * n[p][q], n[q][q] - n[p][p]);
-        const double c = std::cos(theta), s = std::sin(theta);
-        for (int k = 0; k < 4; ++k) {  // columns p and q
-          const double kp = n[k][p], kq = n[k][q];
-          n[k][p] = c * kp - s * kq;
-          n[k][q] = s * kp + c * kq;
-        }
-        for (int k = 0; k < 4; ++k) {  // rows p and q
-          const double pk = n[p][k], qk = n[q][k];
-          n[p][k] = c * pk - s * qk;
-          n[q][k] = s * pk + c * qk;
-        }
-        for (int k = 0; k < 4; ++k) {
-          const double kp = v[k][p], kq = v[k][q];
-          v[k][p] = c * kp - s * kq;
-          v[k][q] = s * kp + c * kq;
-        }
-      }
-  }
-  int best = 0;
-  for (int k = 1; k < 4; ++k)
-    if (n[k][k] > n[best][best]) best = k;
-  return glm::normalize(glm::dquat(v[0][best], v[1][best], v[2][best], v[3][best]));
+  const std::array<std::array<double, 4>, 4> n = {
+      {{m[0][0] + m[1][1] + m[2][2], m[1][2] - m[2][1], m[2][0] - m[0][2], m[0][1] - m[1][0]},
+       {m[1][2] - m[2][1], m[0][0] - m[1][1] - m[2][2], m[0][1] + m[1][0], m[2][0] + m[0][2]},
+       {m[2][0] - m[0][2], m[0][1] + m[1][0], -m[0][0] + m[1][1] - m[2][2], m[1][2] + m[2][1]},
+       {m[0][1] - m[1][0], m[2][0] + m[0][2], m[1][2] + m[2][1], -m[0][0] - m[1][1] + m[2][2]}}};
+  const std::array<double, 4> q = symmetric_eigen<4>(n).vectors[0];
+  return glm::normalize(glm::dquat(q[0], q[1], q[2], q[3]));
 }
 
 glm::dquat turn_between(const glm::dvec3& a, const glm::dvec3& b) {

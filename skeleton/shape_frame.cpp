@@ -1,6 +1,7 @@
 #include "skeleton/shape_frame.h"
 
 #include "skeleton/parallel.h"
+#include "skeleton/symmetric_eigen.h"
 
 #include <algorithm>
 #include <array>
@@ -190,48 +191,16 @@ struct Eigen3 {
   std::array<glm::dvec3, 3> vectors{};  // orthonormal, values descending
 };
 
-// Cyclic Jacobi rotations: slow for big matrices, exact to rounding for 3x3, deterministic.
 Eigen3 symmetric_eigen(const glm::dmat3& matrix) {
-  double a[3][3];
-  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  std::array<std::array<double, 3>, 3> rows{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) a[i][j] = matrix[j][i];
-  for (int sweep = 0; sweep < 64; ++sweep) {
-    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
-    if (off <= 1e-32 * diag || off == 0.0) break;
-    for (int p = 0; p < 2; ++p)
-      for (int q = p + 1; q < 3; ++q) {
-        if (a[p][q] == 0.0) continue;
-        const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-        const double t =
-            (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0);
-        const double s = t * c;
-        for (int k = 0; k < 3; ++k) {  // a <- a J (columns p, q)
-          const double akp = a[k][p], akq = a[k][q];
-          a[k][p] = c * akp - s * akq;
-          a[k][q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < 3; ++k) {  // a <- J^T a (rows p, q)
-          const double apk = a[p][k], aqk = a[q][k];
-          a[p][k] = c * apk - s * aqk;
-          a[q][k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < 3; ++k) {
-          const double vkp = v[k][p], vkq = v[k][q];
-          v[k][p] = c * vkp - s * vkq;
-          v[k][q] = s * vkp + c * vkq;
-        }
-      }
-  }
-  std::array<int, 3> order{0, 1, 2};
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return a[x][x] > a[y][y]; });
+    for (int j = 0; j < 3; ++j) rows[std::size_t(i)][std::size_t(j)] = matrix[j][i];
+  const SymmetricEigen<3> eigen = a3d::symmetric_eigen<3>(rows);
   Eigen3 e;
-  for (int i = 0; i < 3; ++i) {
-    const int c = order[std::size_t(i)];
-    e.values[std::size_t(i)] = a[c][c];
-    e.vectors[std::size_t(i)] = glm::normalize(glm::dvec3(v[0][c], v[1][c], v[2][c]));
+  for (std::size_t i = 0; i < 3; ++i) {
+    e.values[i] = eigen.values[i];
+    e.vectors[i] =
+        glm::normalize(glm::dvec3(eigen.vectors[i][0], eigen.vectors[i][1], eigen.vectors[i][2]));
   }
   return e;
 }
