@@ -440,6 +440,32 @@ constexpr double kHeadReach = 1.2;
 constexpr double kTailMidline = 0.6;
 // Two legs whose tops lie farther apart than this share of the height are no biped's.
 constexpr double kMergedPairSpread = 0.45;
+// A biped's fractions, each of the figure's span unless said otherwise:
+// the narrowest hips counted (so a figure whose legs meet still has a side to each),
+constexpr double kMinHipHalfWidth = 0.02;
+// an arm at least this long, and the longer of the two at most kArmPairRatio times the shorter,
+constexpr double kMinArmLength = 0.15;
+constexpr double kArmPairRatio = 2.0;
+// without arms, the chest this share of the way from the pelvis to the head's top,
+constexpr double kArmlessChestShare = 0.67;
+// a tail starts in this lowest share of the torso, its tip rises at most kTailRise and it is
+// at least kMinTailLength long,
+constexpr double kTailStartShare = 0.25;
+constexpr double kTailRise = 0.1;
+constexpr double kMinTailLength = 0.1;
+// and a low branch shorter than this is no extra chain (a bump of the skeleton).
+constexpr double kMinExtraLength = 0.05;
+// How sure a biped's labels are: two feet, and more for a pair of arms and for a head.
+constexpr double kBipedConfidence = 0.5;
+constexpr double kArmsConfidence = 0.3;
+constexpr double kHeadConfidence = 0.2;
+// A quadruped's neck ends this share of the way along the limb its head hangs on; how sure its
+// labels are: four feet (fewer when legs were lost or merged), and more for a head and a tail.
+constexpr double kQuadrupedNeckShare = 0.4;
+constexpr double kFourFeetConfidence = 0.7;
+constexpr double kFewerFeetConfidence = 0.45;
+constexpr double kQuadrupedHeadConfidence = 0.2;
+constexpr double kTailConfidence = 0.1;
 
 // Every joint of `joints` an extra chain hanging from `from`.
 void mark_extra(JointLabels& out, const std::vector<int>& joints, int from) {
@@ -534,7 +560,8 @@ Found label_biped(const Body& body, JointLabels& out) {
   const glm::dvec3 hips = tree.positions[std::size_t(legs[0].chain.front())] -
                           tree.positions[std::size_t(legs[1].chain.front())];
   const glm::dvec3 across = unit_or(horizontal(hips, up), {1.0, 0.0, 0.0});
-  const double hip_half_width = std::max(0.5 * glm::length(horizontal(hips, up)), 0.02 * span);
+  const double hip_half_width =
+      std::max(0.5 * glm::length(horizontal(hips, up)), kMinHipHalfWidth * span);
   // The head's top: the highest joint of the upper body, less its distance across the hips
   // from the pelvis, so that a T-posed character's raised hands do not pass for the head (a
   // figure leaning forward keeps its head).
@@ -579,7 +606,7 @@ Found label_biped(const Body& body, JointLabels& out) {
       if (p.at == 0 || q.at == 0 || p.lateral * q.lateral >= 0.0) continue;
       const double shorter = std::min(p.limb.length, q.limb.length),
                    longer = std::max(p.limb.length, q.limb.length);
-      if (shorter < 0.15 * span || longer > 2.0 * shorter) continue;
+      if (shorter < kMinArmLength * span || longer > kArmPairRatio * shorter) continue;
       const double score = std::min(std::abs(p.lateral), std::abs(q.lateral));
       if (score > best) best = score, pick = {int(a), int(b)};
     }
@@ -593,7 +620,7 @@ Found label_biped(const Body& body, JointLabels& out) {
   } else {
     while (chest_at + 1 < spine_path.size() &&
            from_pelvis.depth[std::size_t(spine_path[chest_at + 1])] <
-               0.67 * from_pelvis.depth[std::size_t(top)])
+               kArmlessChestShare * from_pelvis.depth[std::size_t(top)])
       ++chest_at;
   }
   // Low branches: a tail reaches out along the midline; a kilt's panels, a coat's tails and a
@@ -609,14 +636,14 @@ Found label_biped(const Body& body, JointLabels& out) {
     const glm::dvec3 reach = tree.positions[std::size_t(tip)] - tree.positions[std::size_t(from)];
     const double drop = -glm::dot(reach, up), out_far = glm::length(horizontal(reach, up));
     const double off_midline = std::abs(glm::dot(tree.positions[std::size_t(tip)] - base, across));
-    const bool low = from_pelvis.depth[std::size_t(from)] <= 0.25 * torso;
-    const bool not_rising = height[std::size_t(tip)] < height[std::size_t(from)] + 0.1 * span;
-    if (low && not_rising && branch.limb.length > 0.1 * span &&
+    const bool low = from_pelvis.depth[std::size_t(from)] <= kTailStartShare * torso;
+    const bool not_rising = height[std::size_t(tip)] < height[std::size_t(from)] + kTailRise * span;
+    if (low && not_rising && branch.limb.length > kMinTailLength * span &&
         off_midline < kTailMidline * hip_half_width && out_far >= drop) {
       ++tails;
       for (const int j : branch.limb.joints) out.labels[std::size_t(j)] = JointLabel::kTail;
       tail_way += horizontal(reach, up);
-    } else if (branch.limb.length > 0.05 * span) {
+    } else if (branch.limb.length > kMinExtraLength * span) {
       ++extras;
       mark_extra(out, branch.limb.joints, from);
     }
@@ -678,7 +705,8 @@ Found label_biped(const Body& body, JointLabels& out) {
   found.forward = choose_facing(candidate, body.toes, head_lean, tail_way, up, found.facing_from);
   found.paired = legs;
   found.paired.insert(found.paired.end(), arms.begin(), arms.end());
-  out.confidence = 0.5 + (arms.empty() ? 0.0 : 0.3) + (neck_end < spine_path.size() ? 0.2 : 0.0);
+  out.confidence = kBipedConfidence + (arms.empty() ? 0.0 : kArmsConfidence) +
+                   (neck_end < spine_path.size() ? kHeadConfidence : 0.0);
   out.reason = "two feet; " + std::string(arms.empty() ? "no pair of arms" : "two arms") +
                (tails == 0 ? "" : ", a tail") +
                (extras == 0 ? "" : ", " + std::to_string(extras) + " extra chains");
@@ -763,14 +791,15 @@ Found label_quadruped(const Body& body, JointLabels& out) {
   if (head_limb >= 0) {
     const Limb& head = hanging[std::size_t(head_limb)].first;
     for (const int j : head.joints) out.labels[std::size_t(j)] = JointLabel::kHead;
-    label_limb(tree, head, {JointLabel::kNeck, JointLabel::kHead, JointLabel::kHead}, 0.4, 0.4,
-               out.labels);
+    label_limb(tree, head, {JointLabel::kNeck, JointLabel::kHead, JointLabel::kHead},
+               kQuadrupedNeckShare, kQuadrupedNeckShare, out.labels);
   }
   if (tail_limb >= 0)
     for (const int j : hanging[std::size_t(tail_limb)].first.joints)
       out.labels[std::size_t(j)] = JointLabel::kTail;
   for (std::size_t h = 0; h < hanging.size(); ++h)
-    if (int(h) != head_limb && int(h) != tail_limb && hanging[h].first.length > 0.05 * body.span)
+    if (int(h) != head_limb && int(h) != tail_limb &&
+        hanging[h].first.length > kMinExtraLength * body.span)
       mark_extra(out, hanging[h].first.joints, hanging[h].first.attach);
   for (int k = 0; k < 4; ++k) {
     const Limb& leg = legs[std::size_t(chosen[std::size_t(k)])];
@@ -785,8 +814,9 @@ Found label_quadruped(const Body& body, JointLabels& out) {
   found.facing_from = "head";
   // A merged pair stands on the midline: its side is its own joints' place.
   if (legs.size() > 2) found.paired = legs;
-  out.confidence =
-      (legs.size() == 4 ? 0.7 : 0.45) + (head_limb >= 0 ? 0.2 : 0.0) + (tail_limb >= 0 ? 0.1 : 0.0);
+  out.confidence = (legs.size() == 4 ? kFourFeetConfidence : kFewerFeetConfidence) +
+                   (head_limb >= 0 ? kQuadrupedHeadConfidence : 0.0) +
+                   (tail_limb >= 0 ? kTailConfidence : 0.0);
   out.reason = legs.size() == 4   ? "four feet; the front carries the head"
                : legs.size() == 3 ? "three feet, a leg missing; the front carries the head"
                                   : "two feet, one behind the other (legs merged in pairs); the "
