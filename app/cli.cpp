@@ -27,12 +27,6 @@ std::string int_text(int value) {
 }
 
 // "A to B".
-std::string range_text(int min, int max) {
-  std::string text = std::to_string(min);
-  text.append(" to ").append(std::to_string(max));
-  return text;
-}
-
 std::string size_text(int width, int height) {
   std::string text = std::to_string(width);
   text.append("x").append(std::to_string(height));
@@ -206,27 +200,30 @@ std::vector<CommandLineOption> make_options() {
       // rig
       {"rig", "--out", "", "DIR", "where to write", "the current directory"},
       {"rig", "--resolution", "", "N",
-       joined({"voxels along the body's longest side, ",
-               range_text(kResolutionRange.min, kResolutionRange.max)}),
+       joined({"voxels along the body's longest side, ", range_text(kResolutionRange)}),
        joined({"from its thickness, ", int_text(kMinResolution), "-", int_text(kMaxResolution)})},
       {"rig", "--voxels-per-radius", "", "K",
        "the default grid puts K voxels across the body's typical limb radius",
        number_text(rig.voxels_per_radius)},
-      {"rig", "--threshold", "", "T", "joint threshold, 0.4-0.6 typical",
+      {"rig", "--threshold", "", "T",
+       joined({"joint threshold, ", range_text(kThresholdRange), " (0.4-0.6 typical)"}),
        number_text(rig.threshold)},
-      {"rig", "--spur-length", "", "S", "spurs shorter than S x radius are pruned",
+      {"rig", "--spur-length", "", "S",
+       joined({"spurs shorter than S x radius are pruned, ", range_text(kSpurLengthRange)}),
        number_text(rig.spur_length)},
       {"rig", "--min-limb-volume", "", "F",
-       "limbs under this fraction of the body's volume are pruned (0 keeps fingers and ear "
-       "tips)",
+       joined({"limbs under this fraction of the body's volume are pruned (0 keeps fingers and "
+               "ear tips), ",
+               range_text(kMinLimbVolumeRange)}),
        number_text(rig.min_limb_volume)},
       {"rig", "--no-radius-cue", "", "", "no knee/elbow joints at narrowings of straight limbs",
        ""},
-      {"rig", "--weight-falloff", "", "F", "weight ~ (nearest distance / distance)^F",
+      {"rig", "--weight-falloff", "", "F",
+       joined({"weight ~ (nearest distance / distance)^F, ", range_text(kWeightFalloffRange)}),
        number_text(rig.weights.falloff)},
       {"rig", "--weight-smoothing", "", "N",
-       joined({"rounds of averaging weights over the surface, ",
-               range_text(kWeightSmoothingRange.min, kWeightSmoothingRange.max)}),
+       joined(
+           {"rounds of averaging weights over the surface, ", range_text(kWeightSmoothingRange)}),
        int_text(rig.weights.smoothing)},
       {"rig", "--no-weights", "", "", "skip the skin weights (DIR/<name>.weights)", ""},
       {"rig", "--body", "", "PART[,PART...]",

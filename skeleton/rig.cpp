@@ -7,11 +7,19 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <sstream>
 
 #include <glm/geometric.hpp>
 
 namespace a3d {
 namespace {
+
+// "threshold must lie between 0.05 and 0.95".
+std::string outside_range(const char* what, const RealRange& range) {
+  std::ostringstream text;
+  text << what << " must lie between " << range.min << " and " << range.max;
+  return text.str();
+}
 
 BodySolidParams body_solid_params(const RigParams& params) {
   BodySolidParams out;
@@ -137,6 +145,16 @@ RigStageFraction rig_stage_at(float overall) {
   return {RigStage(stage), std::clamp((overall - from) / (to - from), 0.0f, 1.0f)};
 }
 
+std::string range_text(const IntRange& range) {
+  return std::to_string(range.min) + " to " + std::to_string(range.max);
+}
+
+std::string range_text(const RealRange& range) {
+  std::ostringstream text;
+  text << range.min << " to " << range.max;
+  return text.str();
+}
+
 std::string RigJob::Validate() const {
   if (!mesh) return "no mesh to rig";
   if (mesh->triangles.empty()) return "the mesh has no faces to rig";
@@ -158,18 +176,18 @@ std::string RigJob::Validate() const {
         .append(std::to_string(int(kVoxelsPerRadiusRange.max)));
     return problem;
   }
-  if (!(params.threshold > 0.0 && params.threshold < 1.0))
-    return "threshold must lie between 0 and 1";
-  if (!(params.spur_length >= 0.0 && std::isfinite(params.spur_length)))
-    return "spur length must be 0 or more";
-  if (!(params.min_limb_volume >= 0.0 && params.min_limb_volume < 0.5))
-    return "minimum limb volume must lie between 0 and 0.5";
+  if (!kThresholdRange.contains(params.threshold))
+    return outside_range("threshold", kThresholdRange);
+  if (!kSpurLengthRange.contains(params.spur_length))
+    return outside_range("spur length", kSpurLengthRange);
+  if (!kMinLimbVolumeRange.contains(params.min_limb_volume))
+    return outside_range("minimum limb volume", kMinLimbVolumeRange);
   if (!(params.loop_length >= 0.0 && std::isfinite(params.loop_length)))
     return "loop length must be 0 or more";
   if (!(params.radius_dip > 0.0 && params.radius_dip < 1.0))
     return "radius dip must lie between 0 and 1";
-  if (!(params.weights.falloff > 0.0 && params.weights.falloff <= 32.0))
-    return "weight falloff must lie between 0 and 32";
+  if (!kWeightFalloffRange.contains(params.weights.falloff))
+    return outside_range("weight falloff", kWeightFalloffRange);
   if (!(params.weights.cutoff_factor >= 1.0 && params.weights.cutoff_factor <= 100.0))
     return "weight cutoff factor must lie between 1 and 100";
   if (!kWeightSmoothingRange.contains(params.weights.smoothing)) {

@@ -49,6 +49,9 @@ struct RealRange {
   double min = 0.0, max = 0.0;
   constexpr bool contains(double value) const { return value >= min && value <= max; }
 };
+// "0.05 to 0.95", "0 to 100": for messages and help.
+std::string range_text(const IntRange& range);
+std::string range_text(const RealRange& range);
 
 // RigParams::resolution when given (0 asks for the automatic grid, kMinResolution to
 // kMaxResolution from the body's thickness).
@@ -57,7 +60,13 @@ constexpr IntRange kResolutionRange{16, 512};
 // limbs, finer ones take seconds; the command line takes the whole range.
 constexpr IntRange kResolutionSliderRange{32, 384};
 constexpr RealRange kVoxelsPerRadiusRange{1.0, 64.0};  // voxels_per_radius and the weights'
-constexpr IntRange kWeightSmoothingRange{0, 100};      // SkinWeightsParams::smoothing rounds
+// The parameters the window offers as sliders: each range is what RigJob::Validate accepts,
+// what `animate3d help rig` prints and what the slider spans.
+constexpr RealRange kThresholdRange{0.05, 0.95};     // RigParams::threshold
+constexpr RealRange kSpurLengthRange{0.0, 8.0};      // RigParams::spur_length, x radius
+constexpr RealRange kMinLimbVolumeRange{0.0, 0.05};  // RigParams::min_limb_volume, of the body
+constexpr RealRange kWeightFalloffRange{0.5, 16.0};  // SkinWeightsParams::falloff
+constexpr IntRange kWeightSmoothingRange{0, 100};    // SkinWeightsParams::smoothing rounds
 
 // RigParams::fingers when not given: `--fingers auto`.
 constexpr FingerMode kDefaultFingerMode = FingerMode::kAuto;

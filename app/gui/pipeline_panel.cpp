@@ -79,21 +79,27 @@ void draw_rig_controls(AppState& state) {
       "memory; Automatic picks it from how thick the body is.");
   float threshold = float(params.threshold);
   ImGui::SetNextItemWidth(slider_width);
-  if (ImGui::SliderFloat("Threshold", &threshold, 0.3f, 0.7f, "%.2f")) params.threshold = threshold;
+  if (ImGui::SliderFloat("Threshold", &threshold, float(kThresholdRange.min),
+                         float(kThresholdRange.max), "%.2f", ImGuiSliderFlags_AlwaysClamp))
+    params.threshold = threshold;
   tooltip(
       "How sharp a bend must be to become a joint (normalised chord-to-point distance; 0.5 is "
       "about "
       "a 45-degree turn). The thesis used 0.45 and 0.55.");
   float spur = float(params.spur_length);
   ImGui::SetNextItemWidth(slider_width);
-  if (ImGui::SliderFloat("Spur length", &spur, 0.0f, 4.0f, "%.1f x radius"))
+  if (ImGui::SliderFloat("Spur length", &spur, float(kSpurLengthRange.min),
+                         float(kSpurLengthRange.max), "%.1f x radius",
+                         ImGuiSliderFlags_AlwaysClamp))
     params.spur_length = spur;
   tooltip(
       "Side branches shorter than this many times the body's radius where they leave are pruned: "
       "they come from bumps on the surface, not limbs.");
   float limb_volume = float(params.min_limb_volume * 100.0);
   ImGui::SetNextItemWidth(slider_width);
-  if (ImGui::SliderFloat("Min limb", &limb_volume, 0.0f, 2.0f, "%.2f%% of body"))
+  if (ImGui::SliderFloat("Min limb", &limb_volume, float(kMinLimbVolumeRange.min * 100.0),
+                         float(kMinLimbVolumeRange.max * 100.0), "%.2f%% of body",
+                         ImGuiSliderFlags_AlwaysClamp))
     params.min_limb_volume = limb_volume / 100.0;
   tooltip(
       "Limbs standing for less of the body's volume are pruned: fingers, ear tips, the bristles "
@@ -110,14 +116,16 @@ void draw_rig_controls(AppState& state) {
       "Straight limbs have no bend to find; this also places joints where a limb clearly narrows.");
   float falloff = float(params.weights.falloff);
   ImGui::SetNextItemWidth(slider_width);
-  if (ImGui::SliderFloat("Weight falloff", &falloff, 1.0f, 12.0f, "%.1f"))
+  if (ImGui::SliderFloat("Weight falloff", &falloff, float(kWeightFalloffRange.min),
+                         float(kWeightFalloffRange.max), "%.1f", ImGuiSliderFlags_AlwaysClamp))
     params.weights.falloff = falloff;
   tooltip(
       "How fast a bone's hold on the skin fades with distance through the body: a vertex's "
       "weight goes as (nearest distance / distance) to this power. Higher gives sharper bends "
       "at the joints, lower softer ones.");
   ImGui::SetNextItemWidth(slider_width);
-  ImGui::SliderInt("Weight smoothing", &params.weights.smoothing, 0, 20);
+  ImGui::SliderInt("Weight smoothing", &params.weights.smoothing, kWeightSmoothingRange.min,
+                   kWeightSmoothingRange.max, "%d", ImGuiSliderFlags_AlwaysClamp);
   tooltip(
       "Rounds of averaging each vertex's weights with its neighbours'. More rounds smooth the "
       "seams between bones; 0 keeps the raw distances.");

@@ -108,6 +108,22 @@ TEST_CASE("every option the parser takes appears in --help, and the parser takes
   }
 }
 
+TEST_CASE("the ranges --help prints are the ones Validate and the sliders use") {
+  const std::string help = run({"--help"}).out;
+  const std::vector<std::pair<std::string, std::string>> ranges = {
+      {"--resolution N", range_text(kResolutionRange)},
+      {"--threshold T", range_text(kThresholdRange)},
+      {"--spur-length S", range_text(kSpurLengthRange)},
+      {"--min-limb-volume F", range_text(kMinLimbVolumeRange)},
+      {"--weight-falloff F", range_text(kWeightFalloffRange)},
+      {"--weight-smoothing N", range_text(kWeightSmoothingRange)},
+  };
+  for (const auto& [label, range] : ranges) {
+    CAPTURE(label);
+    CHECK(entry_of(help, label).find(range) != std::string::npos);
+  }
+}
+
 TEST_CASE("the defaults --help prints are the ones the code uses") {
   const std::string help = run({"--help"}).out;
   const GuiRequest gui;

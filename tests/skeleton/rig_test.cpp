@@ -10,6 +10,7 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <functional>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <random>
@@ -243,6 +244,43 @@ TEST_CASE("a flat mesh is refused with a reason instead of giving an empty skele
   flat.triangles = {{0, 1, 2}};
   CHECK_THROWS_WITH_AS(RigJob({&flat, {}}).Run(), doctest::Contains("encloses no volume"),
                        RigError);
+}
+
+TEST_CASE("each slider's range is exactly what Validate accepts, and the message names it") {
+  const RawMesh mesh = test::make_box({0, 0, 0}, {1, 2, 3});
+  struct Case {
+    const char* name;  // in Validate's message
+    RealRange range;
+    std::function<void(RigParams&, double)> set;
+  };
+  const std::vector<Case> cases = {
+      {"threshold", kThresholdRange, [](RigParams& p, double v) { p.threshold = v; }},
+      {"spur length", kSpurLengthRange, [](RigParams& p, double v) { p.spur_length = v; }},
+      {"minimum limb volume", kMinLimbVolumeRange,
+       [](RigParams& p, double v) { p.min_limb_volume = v; }},
+      {"weight falloff", kWeightFalloffRange,
+       [](RigParams& p, double v) { p.weights.falloff = v; }},
+      {"weight smoothing",
+       RealRange{double(kWeightSmoothingRange.min), double(kWeightSmoothingRange.max)},
+       [](RigParams& p, double v) { p.weights.smoothing = int(std::lround(v)); }},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    const double step = c.range.max == 100.0 ? 1.0 : 1e-3;
+    for (const double inside : {c.range.min, c.range.max, 0.5 * (c.range.min + c.range.max)}) {
+      RigParams params;
+      c.set(params, inside);
+      CHECK(RigJob{&mesh, params}.Validate().empty());
+    }
+    for (const double outside : {c.range.min - step, c.range.max + step}) {
+      RigParams params;
+      c.set(params, outside);
+      const std::string problem = RigJob{&mesh, params}.Validate();
+      CHECK(problem.find(c.name) != std::string::npos);
+    }
+  }
+  CHECK(range_text(kThresholdRange) == "0.05 to 0.95");
+  CHECK(range_text(kWeightSmoothingRange) == "0 to 100");
 }
 
 TEST_CASE("Validate names what is wrong with the inputs") {
