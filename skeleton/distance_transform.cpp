@@ -10,21 +10,24 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace a3d {
 namespace {
 
-std::int64_t floor_div(std::int64_t num, std::int64_t den) {  // den > 0
-  const std::int64_t q = num / den;
+// Integers: squared distances and positions of a grid under 2^14 voxels a side fit 32 bits
+// with room for the sums below (checked by the caller), and 32-bit division is the cheaper.
+std::int32_t floor_div(std::int32_t num, std::int32_t den) {  // den > 0
+  const std::int32_t q = num / den;
   return (num % den != 0 && num < 0) ? q - 1 : q;
 }
 
 // Scratch for one line's lower envelope.
 struct Envelope {
-  std::vector<std::int64_t> site;   // parabola apex positions
-  std::vector<std::int64_t> start;  // first position where site[k] is the lowest
-  std::vector<std::int64_t> f;      // values on the line, with the outside sites
+  std::vector<std::int32_t> site;   // parabola apex positions
+  std::vector<std::int32_t> start;  // first position where site[k] is the lowest
+  std::vector<std::int32_t> f;      // values on the line, with the outside sites
 };
 
 // In place: line[i] <- min_j ((i - j)^2 + line[j]) over j in [0, n), with virtual outside
@@ -41,42 +44,44 @@ void squared_distance_1d(std::uint32_t* line, std::ptrdiff_t stride, int n, Enve
   env.f.resize(std::size_t(count));
   env.site.resize(std::size_t(count));
   env.start.resize(std::size_t(count));
-  for (int i = 0; i < count; ++i) {
-    const int x = first + i;
-    env.f[std::size_t(i)] = (x < 0 || x >= n) ? 0 : line[std::ptrdiff_t(x) * stride];
-  }
-  auto value = [&](std::int64_t x, std::int64_t s) {
-    return (x - s) * (x - s) + env.f[std::size_t(s)];
-  };
-  // Positions here are indices into env.f (0 .. count - 1).
+  std::int32_t* f = env.f.data();
+  std::int32_t* site = env.site.data();
+  std::int32_t* start = env.start.data();
+  f[0] = 0;
+  f[count - 1] = 0;
+  for (int i = 1; i + 1 < count; ++i) f[i] = std::int32_t(line[std::ptrdiff_t(first + i) * stride]);
+  auto value = [f](std::int32_t x, std::int32_t s) { return (x - s) * (x - s) + f[s]; };
+  // Positions here are indices into f (0 .. count - 1).
   int k = 0;
-  env.site[0] = 0;
-  env.start[0] = 0;
-  for (std::int64_t q = 1; q < count; ++q) {
-    while (k >= 0 && value(env.start[std::size_t(k)], env.site[std::size_t(k)]) >
-                         value(env.start[std::size_t(k)], q))
-      --k;
+  site[0] = 0;
+  start[0] = 0;
+  for (std::int32_t q = 1; q < count; ++q) {
+    while (k >= 0 && value(start[k], site[k]) > value(start[k], q)) --k;
     if (k < 0) {
       k = 0;
-      env.site[0] = q;
-      env.start[0] = 0;
+      site[0] = q;
+      start[0] = 0;
       continue;
     }
-    const std::int64_t s = env.site[std::size_t(k)];
+    const std::int32_t s = site[k];
     // q is strictly lower than s from floor(intersection) + 1 on.
-    const std::int64_t w =
-        1 + floor_div(q * q - s * s + env.f[std::size_t(q)] - env.f[std::size_t(s)], 2 * (q - s));
+    const std::int32_t w = 1 + floor_div(q * q - s * s + f[q] - f[s], 2 * (q - s));
     if (w < count) {
       ++k;
-      env.site[std::size_t(k)] = q;
-      env.start[std::size_t(k)] = w;
+      site[k] = q;
+      start[k] = w;
     }
   }
-  for (std::int64_t x = count - 2; x >= 1; --x) {
-    while (env.start[std::size_t(k)] > x) --k;
-    line[std::ptrdiff_t(first + x) * stride] = std::uint32_t(value(x, env.site[std::size_t(k)]));
+  for (std::int32_t x = count - 2; x >= 1; --x) {
+    while (start[k] > x) --k;
+    line[std::ptrdiff_t(first + x) * stride] = std::uint32_t(value(x, site[k]));
   }
 }
+
+// Below this many voxels the transform runs on the calling thread alone.
+constexpr std::size_t kParallelFrom = std::size_t(1) << 20;
+// 3 * side^2 and the envelope's sums must fit a 32-bit signed integer.
+constexpr std::size_t kMaxSide = std::size_t(1) << 14;
 
 }  // namespace
 
@@ -87,7 +92,11 @@ std::vector<std::uint32_t> squared_distance_transform(const SolidVoxels& solid,
   const std::size_t nx = std::size_t(size.x), ny = std::size_t(size.y), nz = std::size_t(size.z);
   std::vector<std::uint32_t> d(solid.grid.count(), 0);
   if (d.empty()) return d;
-  ThreadTeam team(threads);
+  if (std::max({nx, ny, nz}) >= kMaxSide)
+    throw std::invalid_argument("squared_distance_transform: voxel grid too large");
+  // A team's threads cost more to start and to wait for than a small grid's passes take (on a
+  // busy machine the wait is for a descheduled thread); the result is the same either way.
+  ThreadTeam team(d.size() >= kParallelFrom ? threads : 1);
 
   // x: distance to the nearest outside voxel of the row (beyond the grid counts as outside).
   team.for_range(ny * nz, 256, [&](std::size_t begin, std::size_t end) {

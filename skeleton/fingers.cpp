@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <limits>
 #include <queue>
 
@@ -68,25 +68,36 @@ bool keep_piece_at(SolidVoxels& solid, const glm::ivec3& seed) {
         }
       }
   if (!start) return false;
+  // A flat breadth-first flood; only voxels on the box's faces (where the forearm leaves it)
+  // need their neighbours checked against the grid.
+  const std::array<std::ptrdiff_t, 26> step = neighbour_steps(grid.size);
   std::vector<std::uint8_t> keep(solid.inside.size(), 0);
-  std::deque<glm::ivec3> queue{*start};
-  keep[grid.index(*start)] = 1;
-  std::size_t kept = 1;
-  while (!queue.empty()) {
-    const glm::ivec3 v = queue.front();
-    queue.pop_front();
+  std::vector<std::uint32_t> queue{std::uint32_t(grid.index(*start))};
+  keep[queue.front()] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t i = queue[head];
+    const glm::ivec3 v = grid.coordinates(i);
+    if (glm::all(glm::greaterThan(v, glm::ivec3(0))) && glm::all(glm::lessThan(v + 1, grid.size))) {
+      for (const std::ptrdiff_t s : step) {
+        const std::size_t n = std::size_t(std::ptrdiff_t(i) + s);
+        if (!solid.inside[n] || keep[n]) continue;
+        keep[n] = 1;
+        queue.push_back(std::uint32_t(n));
+      }
+      continue;
+    }
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const glm::ivec3 n = v + glm::ivec3(dx, dy, dz);
           if (!grid.contains(n)) continue;
-          const std::size_t i = grid.index(n);
-          if (!solid.inside[i] || keep[i]) continue;
-          keep[i] = 1;
-          ++kept;
-          queue.push_back(n);
+          const std::size_t k = grid.index(n);
+          if (!solid.inside[k] || keep[k]) continue;
+          keep[k] = 1;
+          queue.push_back(std::uint32_t(k));
         }
   }
+  const std::size_t kept = queue.size();
   solid.inside = std::move(keep);
   solid.inside_count = kept;
   return true;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <queue>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace a3d {
@@ -387,8 +388,8 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
            c.z + 1 < grid.size.z;
   };
   // 0 outside, 1 covered by a ball, 2 uncovered, 3 a skeleton point.
-  std::vector<std::uint8_t> state(grid.count(), 0);
-  for (std::size_t i = 0; i < grid.count(); ++i) state[i] = solid.inside[i] ? 2 : 0;
+  std::vector<std::uint8_t> state(solid.inside.size());
+  for (std::size_t i = 0; i < state.size(); ++i) state[i] = std::uint8_t(solid.inside[i] << 1);
   // Each ball is stamped a row at a time: the row's span of the sphere, clipped to the grid.
   // Largest first, and a ball inside one already stamped is skipped: along a limb each ball
   // lies almost wholly in its neighbour's, and stamping them all was most of this stage.
@@ -431,14 +432,18 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
 
   CurveSkeleton result = skeleton;
   std::vector<std::size_t> members;
-  // Per piece: voxel -> its index in `members` (none elsewhere), and the paths out (`from`,
-  // kNone where not reached); both reset after use through `members` and `reached_voxels`.
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  std::vector<std::uint32_t> local(grid.count(), std::numeric_limits<std::uint32_t>::max());
-  std::vector<std::size_t> from(grid.count(), kNone);
+  // Per piece: voxel -> its index in `members` (none elsewhere) while its paths are counted,
+  // then the path out through each voxel reached (kNone where not reached); reset after each
+  // use through `members` and `reached_voxels`. One array for both, made only for the first
+  // piece large enough to count: most solids have none, and a fresh array the size of the
+  // grid was most of this stage's time (its pages are touched for the first time).
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  if (grid.count() >= kNone)
+    throw std::invalid_argument("restore_blunt_limbs: voxel grid too large");
+  std::vector<std::uint32_t> scratch;
   std::vector<std::size_t> queue, reached_voxels;
   auto reach_from = [&](std::size_t voxel, std::size_t previous) {
-    from[voxel] = previous;
+    scratch[voxel] = std::uint32_t(previous);
     reached_voxels.push_back(voxel);
   };
   // 4 marks an uncovered voxel already given to a piece.
@@ -465,6 +470,8 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
     progress.check();
     if (members.size() < min_voxels || border.empty()) continue;
     // Paths through the piece from where it meets the rest; its tip is the farthest deep voxel.
+    if (scratch.empty()) scratch.assign(grid.count(), kNone);
+    std::vector<std::uint32_t>& local = scratch;
     std::vector<int> hops(members.size(), -1);
     std::vector<std::size_t> order;
     for (std::size_t k = 0; k < members.size(); ++k) local[members[k]] = std::uint32_t(k);
@@ -478,7 +485,7 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
       for (std::ptrdiff_t s : step) {
         const std::size_t w = std::size_t(std::ptrdiff_t(u) + s);
         const std::uint32_t k = local[w];
-        if (k == std::numeric_limits<std::uint32_t>::max() || hops[k] >= 0) continue;
+        if (k == kNone || hops[k] >= 0) continue;
         hops[k] = hops[local[u]] + 1;
         order.push_back(w);
       }
@@ -495,7 +502,8 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
       }
     // The shortest path through the solid from the tip to the skeleton, deep voxels preferred
     // on a tie (breadth first, the deeper neighbour taken first).
-    for (std::size_t v : members) local[v] = std::numeric_limits<std::uint32_t>::max();
+    for (std::size_t v : members) local[v] = kNone;
+    std::vector<std::uint32_t>& from = scratch;
     for (std::size_t v : reached_voxels) from[v] = kNone;
     reached_voxels.clear();
     queue.assign(1, tip);
