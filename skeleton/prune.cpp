@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <limits>
 #include <optional>
 #include <queue>
@@ -382,7 +383,22 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
   const VoxelGrid& grid = solid.grid;
   if (skeleton.points.empty() || solid.inside_count == 0) return skeleton;
   const std::array<std::ptrdiff_t, 26> step = neighbour_steps(grid.size);
+  // Only solid voxels and skeleton points are ever asked about; where none lies on the grid's faces
+  // (a grid made with padding, as the rig's is), every one is interior, with no coordinates to work
+  // out.
+  bool solid_on_faces = false;
+  for (int z = 0; z < grid.size.z && !solid_on_faces; ++z)
+    for (int y = 0; y < grid.size.y && !solid_on_faces; ++y) {
+      const std::uint8_t* row = solid.inside.data() + grid.index({0, y, z});
+      const bool face_row = z == 0 || y == 0 || z + 1 == grid.size.z || y + 1 == grid.size.y;
+      solid_on_faces = face_row ? std::find(row, row + grid.size.x, 1) != row + grid.size.x
+                                : row[0] || row[grid.size.x - 1];
+    }
+  for (const glm::ivec3& p : skeleton.points)
+    solid_on_faces |=
+        glm::any(glm::equal(p, glm::ivec3(0))) || glm::any(glm::equal(p + 1, grid.size));
   auto interior = [&](std::size_t i) {
+    if (!solid_on_faces) return true;
     const glm::ivec3 c = grid.coordinates(i);
     return c.x > 0 && c.y > 0 && c.z > 0 && c.x + 1 < grid.size.x && c.y + 1 < grid.size.y &&
            c.z + 1 < grid.size.z;

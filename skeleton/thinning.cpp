@@ -134,6 +134,21 @@ static_assert(!is_simple(kFull));                                               
 static_assert(!is_simple(mask_where([](int, int, int dz) { return dz == 0; })));  // in a sheet
 static_assert(!is_simple(kCentre | 1u << 16 | 1u << 18 | 1u << 19 | 1u << 24 | 1u << 26));
 
+// The same neighbourhoods come up again and again (a flat face, a limb's side at each step),
+// so the answer is remembered in a direct-mapped table of 64 KiB, one per thread: the floods
+// above were about a fifth of the thinning's time. An entry holds the neighbourhood (27 bits,
+// the centre always set, so never 0: 0 marks an empty entry) and the answer in bit 31.
+bool is_simple_remembered(std::uint32_t neighbourhood) {
+  constexpr int kBits = 14;
+  thread_local std::array<std::uint32_t, std::size_t(1) << kBits> table{};
+  const std::uint32_t key = neighbourhood & kFull;
+  std::uint32_t& entry = table[(key * 0x9E3779B1u) >> (32 - kBits)];
+  if ((entry & kFull) == key) return entry >> 31;
+  const bool simple = is_simple(key);
+  entry = key | std::uint32_t(simple) << 31;
+  return simple;
+}
+
 // ---- Per-voxel state ----
 //
 // Thinning is memory-bound: every removal reads and writes around 26 neighbours. So the
@@ -233,6 +248,7 @@ class Thinner {
     distance_.assign(count, 0);
     for (Bitmap* b : {&object_, &border_, &idle_, &protected_, &account_, &sort_marks_})
       b->assign(count);
+    sort_words_.assign(count / 64 + 2);
     initialise(squared_distance);
   }
 
@@ -369,8 +385,7 @@ class Thinner {
     return a.eroded >= options_.spur_radius_factor * a.first_radius + spur_length_;
   }
 
-  // Ascending, for locality and so that the order never depends on how a list was built
-  // (a radix sort: the lists are long).
+  // Ascending, for locality and so that the order never depends on how a list was built.
   void sort_voxels(std::vector<std::uint32_t>& voxels) {
     if (std::is_sorted(voxels.begin(), voxels.end())) return;  // buckets filled in order
     if (sort_by_marks(voxels)) return;
@@ -396,25 +411,33 @@ class Thinner {
     if (passes % 2 == 1) voxels.swap(sort_scratch_);  // the result is in the scratch buffer
   }
 
-  // Where a list is dense in the range of indices it spans (the voxels queued by one pass of
-  // a level lie on one layer of the surface), marking it in a bitmap and reading the marks
-  // back in order costs a fraction of sorting it: a few cycles per word of the range.
-  // False, with the list unchanged, where it is sparse or holds a voxel twice (which the
-  // queue never does, but the marks would drop the copy).
+  // Marking the list in a bitmap and reading the marks back in order costs a few cycles a
+  // voxel: a second bitmap, one bit per word of the first, says which words hold marks, so
+  // the read skips the empty stretches between the layers of the surface a pass queues
+  // (reading every word of the range was half of the sort's time). False, with the list
+  // unchanged, where it holds a voxel twice (which the queue never does, but the marks would
+  // drop the copy).
   bool sort_by_marks(std::vector<std::uint32_t>& voxels) {
     const auto [low, high] = std::minmax_element(voxels.begin(), voxels.end());
-    const std::size_t first = *low / 64, last = *high / 64;
-    // (Against the comparison sort of short lists the marks win up to ~8 words a voxel,
-    // against the radix sort of long ones up to ~2.)
+    const std::size_t first = *low / 4096, last = *high / 4096;
+    // (Against the comparison sort of short lists the marks win up to ~8 summary words a
+    // voxel, against the radix sort of long ones up to ~2.)
     const std::size_t words_per_voxel = voxels.size() < kRadixSortFrom ? 8 : 2;
     if (last - first >= words_per_voxel * voxels.size()) return false;
-    for (std::uint32_t v : voxels) sort_marks_.set(v);
+    for (std::uint32_t v : voxels) {
+      sort_marks_.set(v);
+      sort_words_.set(v / 64);
+    }
     sort_scratch_.resize(voxels.size());
     std::size_t k = 0;
-    for (std::size_t w = first; w <= last; ++w) {
-      std::uint64_t bits = std::exchange(sort_marks_.word(w), 0);
-      for (; bits != 0; bits &= bits - 1)
-        sort_scratch_[k++] = std::uint32_t(w * 64 + std::size_t(std::countr_zero(bits)));
+    for (std::size_t s = first; s <= last; ++s) {
+      for (std::uint64_t words = std::exchange(sort_words_.word(s), 0); words != 0;
+           words &= words - 1) {
+        const std::size_t w = s * 64 + std::size_t(std::countr_zero(words));
+        for (std::uint64_t bits = std::exchange(sort_marks_.word(w), 0); bits != 0;
+             bits &= bits - 1)
+          sort_scratch_[k++] = std::uint32_t(w * 64 + std::size_t(std::countr_zero(bits)));
+      }
     }
     if (k != voxels.size()) return false;
     voxels.swap(sort_scratch_);
@@ -559,7 +582,7 @@ class Thinner {
             protect(v, next);
           else
             remove(v, next, true);
-        } else if (is_simple(m)) {
+        } else if (is_simple_remembered(m)) {
           remove(v, next);
         }
       }
@@ -636,7 +659,7 @@ class Thinner {
             stuck[i] = 0;
             if (is_end_point(m))
               decision[c] = keeps_end_point(v) ? kProtect : kDeleteEndPoint;
-            else if (is_simple(m))
+            else if (is_simple_remembered(m))
               decision[c] = kDelete;
             else
               stuck[i] = 1;
@@ -662,7 +685,7 @@ class Thinner {
             // an end point waits for the next pass (see the file comment).
             const bool end_point = is_end_point(m);
             if (end_point != was_end_point) continue;
-            if (!end_point && !is_simple(m)) continue;
+            if (!end_point && !is_simple_remembered(m)) continue;
           }
           alive[i] = 0;
           remove(v, next, was_end_point);
@@ -716,6 +739,7 @@ class Thinner {
   std::vector<Link> trail_;
   std::vector<std::uint32_t> sort_scratch_;
   Bitmap sort_marks_;  // all clear between sorts
+  Bitmap sort_words_;  // bit w: word w of sort_marks_ holds a mark (all clear between sorts)
   static constexpr std::size_t kRadixSortFrom = 2048;
   PassScratch scratch_;
   std::size_t removed_ = 0;
