@@ -24,6 +24,7 @@
 #endif
 
 #include <sched.h>
+#include <time.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -74,6 +75,14 @@ bool pin_to_one_core() {
   return false;
 }
 
+// The CPU time of the whole process (every thread), in ms: on a machine others load, wall time
+// measures the queue for a core as much as the work; CPU time is the work alone, on both sides.
+double process_cpu_ms() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return double(now.tv_sec) * 1e3 + double(now.tv_nsec) * 1e-6;
+}
+
 // Other builds on a shared machine slow both sides; the output says how busy it was.
 std::string load_average() {
   std::ifstream loadavg("/proc/loadavg");
@@ -121,10 +130,12 @@ int only_ours(const std::filesystem::path& file, int resolution, int runs) {
   job.params.resolution = resolution;
   job.params.skin_weights = false;
   std::array<std::vector<double>, kRigStageCount> stage_ms;
-  std::vector<double> total_ms;
+  std::vector<double> total_ms, cpu_ms;
   RigResult last;
   for (int run = 0; run < runs; ++run) {
+    const double cpu_before = process_cpu_ms();
     last = job.Run();
+    cpu_ms.push_back(process_cpu_ms() - cpu_before);
     for (int s = 0; s < kRigStageCount; ++s)
       stage_ms[std::size_t(s)].push_back(last.stage_ms[std::size_t(s)]);
     total_ms.push_back(last.total_ms);
@@ -133,6 +144,7 @@ int only_ours(const std::filesystem::path& file, int resolution, int runs) {
   std::printf("@stage_ms");
   for (const auto& times : stage_ms) std::printf(" %.3f", median(times));
   std::printf("\n@total_ms %.3f\n", median(total_ms));
+  std::printf("@cpu_ms %.3f\n", median(cpu_ms));
   std::printf("@counts %zu %zu %zu %zu\n", last.body.solid.inside_count, last.thinned.points.size(),
               last.pruned.points.size(), last.skeleton.joints.size());
   std::printf("@peak_kb %ld\n", peak_rss_kb());
@@ -147,6 +159,7 @@ int only_cgal(const std::filesystem::path& file) {
     std::printf("@refused %s\n", run.refused.c_str());
   } else {
     std::printf("@cgal_ms %.3f %zu\n", median(run.run_ms), run.run_ms.size());
+    std::printf("@cgal_cpu_ms %.3f\n", median(run.cpu_ms));
     std::printf("@cgal_skeleton %zu %zu\n", run.skeleton_vertices, run.skeleton_edges);
   }
   std::printf("@peak_kb %ld\n", peak_rss_kb());
@@ -426,6 +439,26 @@ int driver(const std::string& command_line, const std::string& dir_argument) {
 #endif
     std::printf(" %s | %s | %s | %s |\n", cgal_ms.c_str(), ratio.c_str(),
                 mib(std::atol(field(row.ours, "peak_kb", 0).c_str())).c_str(), cgal_peak.c_str());
+  }
+
+  std::printf(
+      "\nCPU time, the same runs (the process's, every thread; medians): what each side's work "
+      "costs, whatever else the machine runs.\n\n");
+  std::printf("| mesh | ours CPU ms | CGAL CPU ms | CGAL/ours CPU |\n");
+  std::printf("|---|---:|---:|---:|\n");
+  for (const Row& row : rows) {
+    if (!row.ours_ok || !first(row.ours, "cpu_ms")) continue;
+    const double ours_cpu = number(row.ours, "cpu_ms", 0);
+    std::string peer = "-", ratio = "-";
+    if (first(row.cgal, "cgal_cpu_ms")) {
+      const double peer_cpu = number(row.cgal, "cgal_cpu_ms", 0);
+      peer = fixed(peer_cpu, 1);
+      ratio = fixed(peer_cpu / ours_cpu, peer_cpu < 10.0 * ours_cpu ? 2 : 1) + "x";
+    } else if (first(row.cgal, "refused")) {
+      peer = "refused";
+    }
+    std::printf("| %s | %s | %s | %s |\n", row.mesh.c_str(), fixed(ours_cpu, 1).c_str(),
+                peer.c_str(), ratio.c_str());
   }
 
   std::printf(

@@ -8,6 +8,8 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/extract_mean_curvature_flow_skeleton.h>
 
+#include <time.h>
+
 #include <exception>
 
 namespace a3d {
@@ -54,6 +56,12 @@ std::string build_surface_mesh(const RawMesh& mesh, SurfaceMesh& out) {
   return {};
 }
 
+double process_cpu_ms() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return double(now.tv_sec) * 1e3 + double(now.tv_nsec) * 1e-6;
+}
+
 }  // namespace
 
 CgalPeerRun run_cgal_peer(const RawMesh& mesh, int max_runs, double single_run_over_ms) {
@@ -64,9 +72,11 @@ CgalPeerRun run_cgal_peer(const RawMesh& mesh, int max_runs, double single_run_o
   try {
     for (int run = 0; run < max_runs; ++run) {
       Skeletonization::Skeleton skeleton;
+      const double cpu_before = process_cpu_ms();
       const Stopwatch clock;
       CGAL::extract_mean_curvature_flow_skeleton(surface, skeleton);
       result.run_ms.push_back(clock.elapsed_ms());
+      result.cpu_ms.push_back(process_cpu_ms() - cpu_before);
       result.skeleton_vertices = num_vertices(skeleton);
       result.skeleton_edges = num_edges(skeleton);
       result.points.clear();
@@ -83,6 +93,7 @@ CgalPeerRun run_cgal_peer(const RawMesh& mesh, int max_runs, double single_run_o
     // A solver failure is CGAL refusing the mesh too, just later; the row says so.
     result.refused = std::string("failed: ") + error.what();
     result.run_ms.clear();
+    result.cpu_ms.clear();
   }
   return result;
 }

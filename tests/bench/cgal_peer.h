@@ -16,6 +16,7 @@ namespace a3d {
 struct CgalPeerRun {
   std::string refused;         // empty when CGAL ran; else why its preconditions fail
   std::vector<double> run_ms;  // one entry per timed run
+  std::vector<double> cpu_ms;  // the same runs' CPU time (the process's, every thread)
   std::size_t skeleton_vertices = 0;
   std::size_t skeleton_edges = 0;
   // The last run's skeleton curve: its vertices and edges.
