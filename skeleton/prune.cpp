@@ -449,9 +449,9 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
   CurveSkeleton result = skeleton;
   std::vector<std::size_t> members;
   // Per piece: voxel -> its index in `members` (none elsewhere) while its paths are counted,
-  // then the path out through each voxel reached (kNone where not reached); reset after each
-  // use through `members` and `reached_voxels`. One array for both, made only for the first
-  // piece large enough to count: most solids have none, and a fresh array the size of the
+  // then the path out through each voxel reached (kNone where not reached); all kNone again
+  // before each use, through `members` and `reached_voxels`. One array for both, made only for the
+  // first piece large enough to count: most solids have none, and a fresh array the size of the
   // grid was most of this stage's time (its pages are touched for the first time).
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   if (grid.count() >= kNone)
@@ -487,6 +487,8 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
     if (members.size() < min_voxels || border.empty()) continue;
     // Paths through the piece from where it meets the rest; its tip is the farthest deep voxel.
     if (scratch.empty()) scratch.assign(grid.count(), kNone);
+    for (std::size_t v : reached_voxels) scratch[v] = kNone;  // the last piece's paths
+    reached_voxels.clear();
     std::vector<std::uint32_t>& local = scratch;
     std::vector<int> hops(members.size(), -1);
     std::vector<std::size_t> order;
@@ -520,8 +522,6 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
     // on a tie (breadth first, the deeper neighbour taken first).
     for (std::size_t v : members) local[v] = kNone;
     std::vector<std::uint32_t>& from = scratch;
-    for (std::size_t v : reached_voxels) from[v] = kNone;
-    reached_voxels.clear();
     queue.assign(1, tip);
     reach_from(tip, tip);
     std::size_t reached = grid.count();
