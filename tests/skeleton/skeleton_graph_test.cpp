@@ -3,6 +3,7 @@
 #include "skeleton/joints.h"
 #include "skeleton/prune.h"
 #include "skeleton/skeleton.h"
+#include "skeleton/voxel_skeleton.h"
 #include "tests/skeleton/curve_skeleton_fixtures.h"
 
 #include <doctest/doctest.h>
@@ -29,6 +30,48 @@ CurveSkeleton three_armed_star(int arm = 20) {
   test::add_line(star, centre, centre + glm::ivec3(-arm, arm, 0), 3.0f);
   test::add_line(star, centre, centre + glm::ivec3(-arm, -arm, 0), 3.0f);
   return star;
+}
+
+// A bar with a blunt knob at each end (two heads on a short body): the bar's branch stops
+// well short of both, as thinning leaves it, and both must come back, the second knob found
+// as surely as the first.
+TEST_CASE("restore_blunt_limbs gives back every blunt end, not only the first") {
+  SolidVoxels solid;
+  solid.grid = test::unit_grid();
+  solid.grid.size = {64, 24, 24};
+  solid.inside.assign(solid.grid.count(), 0);
+  const glm::dvec3 knobs[2] = {{9.0, 12.0, 12.0}, {54.0, 12.0, 12.0}};
+  for (int z = 0; z < solid.grid.size.z; ++z)
+    for (int y = 0; y < solid.grid.size.y; ++y)
+      for (int x = 0; x < solid.grid.size.x; ++x) {
+        const glm::dvec3 c(x, y, z);
+        const bool bar = x >= 9 && x <= 54 && std::abs(y - 12) <= 3 && std::abs(z - 12) <= 3;
+        const bool knob = glm::distance(c, knobs[0]) <= 7.5 || glm::distance(c, knobs[1]) <= 7.5;
+        if (bar || knob) {
+          solid.inside[solid.grid.index({x, y, z})] = 1;
+          ++solid.inside_count;
+        }
+      }
+  const std::vector<std::uint32_t> distance = squared_distance_transform(solid, {}, 1);
+  CurveSkeleton bar{solid.grid, {}, {}};
+  test::add_line(bar, {22, 12, 12}, {41, 12, 12});
+  for (std::size_t i = 0; i < bar.points.size(); ++i)
+    bar.radius[i] = float(std::sqrt(double(distance[solid.grid.index(bar.points[i])])));
+  int restored = 0;
+  const CurveSkeleton out = restore_blunt_limbs(bar, solid, distance, 100, &restored);
+  CHECK(restored == 2);
+  int lowest = solid.grid.size.x, highest = 0;
+  for (const glm::ivec3& p : out.points) {
+    lowest = std::min(lowest, p.x);
+    highest = std::max(highest, p.x);
+  }
+  // Each branch reaches into its knob, past where the bar's branch stopped.
+  CHECK(lowest < 14);
+  CHECK(highest > 49);
+  CHECK(std::is_sorted(out.points.begin(), out.points.end(),
+                       [&](const glm::ivec3& a, const glm::ivec3& b) {
+                         return solid.grid.index(a) < solid.grid.index(b);
+                       }));
 }
 
 }  // namespace
