@@ -33,7 +33,7 @@ target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VER
 
 if(ANIMATE3D_GUI)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(GLFW REQUIRED glfw3)
   # EGL (glvnd's libEGL) for `render` without a display; GLFW 3.3 has no display-less platform.
   find_package(OpenGL REQUIRED COMPONENTS EGL)
   # The window, as a library so its commands (open, rig) can be tested without one; a3d_media
@@ -61,6 +61,7 @@ if(ANIMATE3D_GUI)
     gui/video_export.cpp
     gui/render_command.cpp
     gui/render_context.cpp
+    gui/window_libraries.cpp
     gui/project_commands.cpp
     gui/project_dialogs.cpp
     gui/record_dialog.cpp
@@ -70,8 +71,11 @@ if(ANIMATE3D_GUI)
     gui/library_panel.cpp
     gui/parts_panel.cpp
   )
-  target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_store a3d_render a3d_media PkgConfig::IMGUI PkgConfig::GLFW
-                                       Threads::Threads ${CMAKE_DL_LIBS} PRIVATE OpenGL::EGL a3d_warnings)
+  # GLFW's and EGL's headers only: both are dlopen'ed when a window or an off-screen context is
+  # made (gui/window_libraries.h).
+  target_include_directories(a3d_gui SYSTEM PUBLIC ${GLFW_INCLUDE_DIRS})
+  target_link_libraries(a3d_gui PUBLIC a3d_app_core a3d_store a3d_render a3d_media PkgConfig::IMGUI
+                                       Threads::Threads ${CMAKE_DL_LIBS} PRIVATE a3d_warnings)
   add_executable(animate3d main.cpp)
   target_link_libraries(animate3d PRIVATE a3d_gui a3d_warnings)
   install(TARGETS animate3d RUNTIME DESTINATION bin)

@@ -10,6 +10,7 @@ add_library(a3d_engine
   mesh_side_files.cpp
   up_axis.cpp
   scene_import.cpp
+  assimp_api.cpp
   mesh_report.cpp
   mesh_queries.cpp
   mesh_repair.cpp
@@ -21,29 +22,37 @@ add_library(a3d_engine
   worker.cpp
   gltf_writer.cpp
   sha256.cpp
+  shared_library.cpp
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
+target_include_directories(a3d_engine SYSTEM PRIVATE ${OPENSSL_INCLUDE_DIR})
 # Scene formats (glTF, FBX, COLLADA, ...) for scene_import.cpp; private, so assimp's headers
 # stay out of every other target. It stays in a3d_engine because mesh_io.cpp's
-# read_mesh_file, which every mesh reader goes through, hands those formats to it.
-pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
-# OpenSSL's libcrypto for the SHA-256 digests a batch tells changed inputs by (sha256.cpp).
+# read_mesh_file, which every mesh reader goes through, hands those formats to it. Its headers
+# only: libassimp.so.5 is dlopen'ed when a scene file is read (assimp_api.h).
+pkg_check_modules(ASSIMP REQUIRED assimp)
+target_include_directories(a3d_engine SYSTEM PRIVATE ${ASSIMP_INCLUDE_DIRS})
+# OpenSSL's libcrypto for the SHA-256 digests a batch tells changed inputs by (sha256.cpp):
+# its headers only, the library is dlopen'ed on the first digest.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads
-                                 PRIVATE nlohmann_json::nlohmann_json PkgConfig::ASSIMP OpenSSL::Crypto
-                                         a3d_warnings)
+target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads ${CMAKE_DL_LIBS}
+                                 PRIVATE nlohmann_json::nlohmann_json a3d_warnings)
 
 # a3d_media: PNG files, AVI video and mesh thumbnails. Its own library so that FFmpeg and stb
 # (private to it) stay off the link and include lines of the engine, the skeleton pipeline,
 # the animation code and their tests; whatever writes pictures or video links it by name.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+# FFmpeg's headers only: the libraries are dlopen'ed when a video is written (ffmpeg_api.h), so
+# nothing links them and commands that write no video never map them.
+pkg_check_modules(FFMPEG REQUIRED libavformat libavcodec libswscale libavutil)
 add_library(a3d_media
   image.cpp
   thumbnail.cpp
+  ffmpeg_api.cpp
   video_encoder.cpp
 )
-target_link_libraries(a3d_media PUBLIC a3d_engine PRIVATE PkgConfig::STB PkgConfig::FFMPEG a3d_warnings)
+target_include_directories(a3d_media SYSTEM PRIVATE ${FFMPEG_INCLUDE_DIRS})
+target_link_libraries(a3d_media PUBLIC a3d_engine PRIVATE PkgConfig::STB a3d_warnings)
 
 if(ANIMATE3D_GUI)
   add_subdirectory(render)

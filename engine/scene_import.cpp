@@ -1,5 +1,8 @@
 #include "engine/scene_import.h"
 
+#include "engine/assimp_api.h"
+#include "engine/shared_library.h"
+
 #include <assimp/GltfMaterial.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -10,7 +13,6 @@
 #include <unistd.h>
 #include <algorithm>
 #include <array>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -27,6 +29,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
 #include <glm/vec4.hpp>
+#include <limits>
 #include <map>
 #include <new>
 #include <set>
@@ -200,10 +203,18 @@ class SceneConverter {
     }
   }
 
-  // The first node of that name, as assimp's own lookup does; nullptr when none.
+  // The first node of that name, depth first, as assimp's own lookup (aiNode::FindNode, which
+  // lives in the library, not its headers) does; nullptr when none.
   const aiNode* node_named(const aiString& name) const {
-    const aiNode* node = scene_.mRootNode->FindNode(name);
+    const aiNode* node = find_node(scene_.mRootNode, name);
     return node && global_.count(node) ? node : nullptr;
+  }
+
+  static const aiNode* find_node(const aiNode* node, const aiString& name) {
+    if (node->mName == name) return node;
+    for (unsigned c = 0; c < node->mNumChildren; ++c)
+      if (const aiNode* found = find_node(node->mChildren[c], name)) return found;
+    return nullptr;
   }
 
   static bool is_pivot_helper(const aiNode* node) {
@@ -593,7 +604,10 @@ class SceneConverter {
   MeshTextureRef texture_slot(const aiMaterial& source, aiTextureType type, unsigned slot = 0) {
     MeshTextureRef ref;
     aiString path;
-    if (source.GetTexture(type, slot, &path) != AI_SUCCESS || path.length == 0) return ref;
+    if (assimp_api().aiGetMaterialTexture(&source, type, slot, &path, nullptr, nullptr, nullptr,
+                                          nullptr, nullptr, nullptr) != AI_SUCCESS ||
+        path.length == 0)
+      return ref;
     int uv_set = 0;
     if (source.Get(AI_MATKEY_UVWSRC(type, slot), uv_set) == AI_SUCCESS && uv_set >= 0 &&
         uv_set < int(AI_MAX_NUMBER_OF_TEXTURECOORDS))
@@ -872,14 +886,41 @@ class SceneConverter {
   std::size_t polygons_left_ = 0;
 };
 
-void configure(Assimp::Importer& importer) {
-  // Positions stay in the file's own coordinates: no up-axis rotation on the root, no pivot
-  // helper nodes (which would show up as joints), no stand-in geometry drawn from a bare
-  // skeleton.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
-}
+// One import through assimp's C API: the import settings, and the scene and its error text
+// released however the conversion ends.
+class Import {
+ public:
+  Import() : api_(assimp_api()), properties_(api_.aiCreatePropertyStore()) {
+    // Positions stay in the file's own coordinates: no up-axis rotation on the root, no pivot
+    // helper nodes (which would show up as joints), no stand-in geometry drawn from a bare
+    // skeleton.
+    api_.aiSetImportPropertyInteger(properties_, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
+    api_.aiSetImportPropertyInteger(properties_, AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, 0);
+    api_.aiSetImportPropertyInteger(properties_, AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
+  }
+  ~Import() {
+    if (scene_) api_.aiReleaseImport(scene_);
+    api_.aiReleasePropertyStore(properties_);
+  }
+  Import(const Import&) = delete;
+  Import& operator=(const Import&) = delete;
+
+  const aiScene* read_file(const std::string& file, unsigned flags) {
+    scene_ = api_.aiImportFileExWithProperties(file.c_str(), flags, nullptr, properties_);
+    return scene_;
+  }
+  const aiScene* read_bytes(std::string_view bytes, unsigned flags, const char* hint) {
+    scene_ = api_.aiImportFileFromMemoryWithProperties(bytes.data(), unsigned(bytes.size()), flags,
+                                                       hint, properties_);
+    return scene_;
+  }
+  std::string error() const { return api_.aiGetErrorString(); }
+
+ private:
+  const AssimpApi& api_;
+  aiPropertyStore* properties_;
+  const aiScene* scene_ = nullptr;
+};
 
 // Triangulated and checked (indices in range, no dangling pointers), nothing joined or
 // removed.
@@ -955,10 +996,10 @@ MeshReadError out_of_memory(const std::filesystem::path& file) {
 
 // Fails unless assimp gave a scene; `motion`: a scene without meshes (only a skeleton and
 // its animation) is wanted too.
-void check_imported(const aiScene* scene, Assimp::Importer& importer,
-                    const std::filesystem::path& file, bool motion) {
+void check_imported(const aiScene* scene, const Import& importer, const std::filesystem::path& file,
+                    bool motion) {
   if (scene == nullptr) {
-    std::string reason = importer.GetErrorString();
+    std::string reason = importer.error();
     while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
     // Assimp's loaders catch their own exceptions and keep only the text.
     if (reason == std::bad_alloc().what()) throw out_of_memory(file);
@@ -972,7 +1013,7 @@ void check_imported(const aiScene* scene, Assimp::Importer& importer,
                         "animation)");
 }
 
-ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
+ImportedScene convert_or_fail(const aiScene* scene, const Import& importer,
                               const std::filesystem::path& file, std::string_view head,
                               MeshWarnings& warnings, bool images_beside) {
   check_imported(scene, importer, file, false);
@@ -981,7 +1022,7 @@ ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
   return result;
 }
 
-SceneMotion convert_motion_or_fail(const aiScene* scene, Assimp::Importer& importer,
+SceneMotion convert_motion_or_fail(const aiScene* scene, const Import& importer,
                                    const std::filesystem::path& file, std::string_view head,
                                    MeshWarnings& warnings) {
   check_imported(scene, importer, file, true);
@@ -992,27 +1033,32 @@ SceneMotion convert_motion_or_fail(const aiScene* scene, Assimp::Importer& impor
 
 // The surface (ImportedScene) or the motion (SceneMotion) of what assimp read.
 template <typename Result>
-Result convert_as(const aiScene* scene, Assimp::Importer& importer,
-                  const std::filesystem::path& file, std::string_view head, MeshWarnings& warnings,
-                  bool images_beside) {
+Result convert_as(const aiScene* scene, const Import& importer, const std::filesystem::path& file,
+                  std::string_view head, MeshWarnings& warnings, bool images_beside) {
   if constexpr (std::is_same_v<Result, SceneMotion>)
     return convert_motion_or_fail(scene, importer, file, head, warnings);
   else
     return convert_or_fail(scene, importer, file, head, warnings, images_beside);
 }
 
+// Also loads assimp, here in the parent: a dlopen in the forked child of a threaded process
+// could wait forever on a loader lock another thread held at the fork.
 void check_known(const std::filesystem::path& file) {
   if (!is_scene_file(file))
     throw MeshReadError(file, 0, "unsupported file type '" + extension_of(file) + "'");
+  try {
+    assimp_api();
+  } catch (const SharedLibraryError& error) {
+    throw MeshReadError(file, 0, error.what());
+  }
 }
 
 template <typename Result>
 Result import_file_here(const std::filesystem::path& file, MeshWarnings& warnings) {
-  Assimp::Importer importer;
-  configure(importer);
+  Import importer;
   const aiScene* scene = nullptr;
   try {
-    scene = importer.ReadFile(file.string(), kImportFlags);
+    scene = importer.read_file(file.string(), kImportFlags);
   } catch (const std::bad_alloc&) {
     throw out_of_memory(file);
   } catch (const std::exception& failure) {
@@ -1031,12 +1077,13 @@ Result import_file_here(const std::filesystem::path& file, MeshWarnings& warning
 template <typename Result>
 Result import_bytes_here(std::string_view bytes, const std::filesystem::path& file,
                          MeshWarnings& warnings) {
-  Assimp::Importer importer;
-  configure(importer);
+  if (bytes.size() > std::numeric_limits<unsigned>::max())
+    throw MeshReadError(file, 0, "the file is over 4 GiB, more than assimp can read from memory");
+  Import importer;
   const std::string hint = extension_of(file).substr(1);
   const aiScene* scene = nullptr;
   try {
-    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
+    scene = importer.read_bytes(bytes, kImportFlags, hint.c_str());
   } catch (const std::bad_alloc&) {
     throw out_of_memory(file);
   } catch (const std::exception& failure) {

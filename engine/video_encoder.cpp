@@ -1,14 +1,8 @@
 #include "engine/video_encoder.h"
 
+#include "engine/ffmpeg_api.h"
 #include "engine/file_io.h"
-
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/imgutils.h>
-#include <libavutil/opt.h>
-#include <libswscale/swscale.h>
-}
+#include "engine/shared_library.h"
 
 #include <algorithm>
 #include <chrono>
@@ -19,13 +13,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// FFmpeg is loaded on the first call that needs it (engine/ffmpeg_api.h).
+const FfmpegApi& ff() {
+  return ffmpeg_api();
+}
+
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
 std::string av_message(int error) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(error, text, sizeof text);
+  ff().av_strerror(error, text, sizeof text);
   return text;
 }
 
@@ -46,8 +45,8 @@ bool lossless(const std::string& name) {
 }
 
 bool avi_holds(const AVCodec* codec) {
-  const AVOutputFormat* avi = av_guess_format("avi", nullptr, nullptr);
-  return avi && avformat_query_codec(avi, codec->id, FF_COMPLIANCE_NORMAL) == 1;
+  const AVOutputFormat* avi = ff().av_guess_format("avi", nullptr, nullptr);
+  return avi && ff().avformat_query_codec(avi, codec->id, FF_COMPLIANCE_NORMAL) == 1;
 }
 
 // Lossless codecs keep RGB when they can (colours exact); the others take 4:2:0, which every
@@ -77,7 +76,7 @@ AVPixelFormat pixel_format_for(const AVCodec* codec, bool keep_rgb) {
 std::vector<VideoCodecInfo> list_avi_codecs() {
   std::vector<VideoCodecInfo> codecs;
   for (const Candidate& c : kCandidates) {
-    const AVCodec* codec = avcodec_find_encoder_by_name(c.name);
+    const AVCodec* codec = ff().avcodec_find_encoder_by_name(c.name);
     if (codec && avi_holds(codec))
       codecs.push_back({c.name, codec->long_name ? codec->long_name : c.name, c.lossless});
   }
@@ -118,17 +117,18 @@ struct VideoEncoder::State {
     // Whatever stopped the export (an error in the constructor, abort, destruction), the
     // temporary file goes: nothing half-written is left beside the target either.
     if (!committed && !temporary.empty()) {
-      if (format && format->pb) avio_closep(&format->pb);
+      if (format && format->pb) ff().avio_closep(&format->pb);
       std::error_code ignored;
       std::filesystem::remove(temporary, ignored);
     }
-    if (scaler) sws_freeContext(scaler);
-    av_frame_free(&frame);
-    av_packet_free(&packet);
-    avcodec_free_context(&codec);
+    if (scaler) ff().sws_freeContext(scaler);
+    // Each guarded: a constructor that failed before FFmpeg was loaded must not load it here.
+    if (frame) ff().av_frame_free(&frame);
+    if (packet) ff().av_packet_free(&packet);
+    if (codec) ff().avcodec_free_context(&codec);
     if (format) {
-      if (format->pb) avio_closep(&format->pb);
-      avformat_free_context(format);
+      if (format->pb) ff().avio_closep(&format->pb);
+      ff().avformat_free_context(format);
     }
   }
 
@@ -138,15 +138,15 @@ struct VideoEncoder::State {
 
   // Sends one frame (null: flush) and writes every packet that comes out.
   void encode(AVFrame* input) {
-    int result = avcodec_send_frame(codec, input);
+    int result = ff().avcodec_send_frame(codec, input);
     if (result < 0) fail("the encoder refused a frame", result);
     for (;;) {
-      result = avcodec_receive_packet(codec, packet);
+      result = ff().avcodec_receive_packet(codec, packet);
       if (result == AVERROR(EAGAIN) || result == AVERROR_EOF) return;
       if (result < 0) fail("encoding failed", result);
-      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+      ff().av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
       packet->stream_index = stream->index;
-      result = av_interleaved_write_frame(format, packet);
+      result = ff().av_interleaved_write_frame(format, packet);
       if (result < 0) fail("cannot write", result);
     }
   }
@@ -157,6 +157,11 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
   State& s = *state_;
   s.file = file;
   s.settings = settings;
+  try {
+    ffmpeg_api();
+  } catch (const SharedLibraryError& error) {
+    throw VideoError(file.string() + ": " + error.what());
+  }
   if (const std::string problem = check_video_settings(settings); !problem.empty())
     throw VideoError(file.string() + ": " + problem);
   try {
@@ -164,16 +169,16 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
   } catch (const FileError& error) {
     throw VideoError(error.what());
   }
-  int result = avformat_alloc_output_context2(&s.format, nullptr, "avi", s.temporary.c_str());
+  int result = ff().avformat_alloc_output_context2(&s.format, nullptr, "avi", s.temporary.c_str());
   if (result < 0 || !s.format) s.fail("cannot start an AVI file", result);
-  const AVCodec* codec = avcodec_find_encoder_by_name(settings.codec.c_str());
-  s.stream = avformat_new_stream(s.format, nullptr);
-  s.codec = avcodec_alloc_context3(codec);
-  s.frame = av_frame_alloc();
-  s.packet = av_packet_alloc();
+  const AVCodec* codec = ff().avcodec_find_encoder_by_name(settings.codec.c_str());
+  s.stream = ff().avformat_new_stream(s.format, nullptr);
+  s.codec = ff().avcodec_alloc_context3(codec);
+  s.frame = ff().av_frame_alloc();
+  s.packet = ff().av_packet_alloc();
   if (!s.stream || !s.codec || !s.frame || !s.packet) s.fail("out of memory", AVERROR(ENOMEM));
 
-  const AVRational rate = av_d2q(settings.frame_rate, 100000);
+  const AVRational rate = ff().av_d2q(settings.frame_rate, 100000);
   s.codec->width = settings.width;
   s.codec->height = settings.height;
   s.codec->time_base = av_inv_q(rate);
@@ -184,9 +189,9 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
   s.codec->gop_size = std::max(1, int(std::lround(settings.frame_rate)));
   if (!lossless(settings.codec)) {
     if (settings.codec == "libx264") {
-      av_opt_set_int(s.codec->priv_data, "crf", std::lround(51.0 * (100 - settings.quality) / 99.0),
-                     0);
-      av_opt_set(s.codec->priv_data, "preset", "fast", 0);
+      ff().av_opt_set_int(s.codec->priv_data, "crf",
+                          std::lround(51.0 * (100 - settings.quality) / 99.0), 0);
+      ff().av_opt_set(s.codec->priv_data, "preset", "fast", 0);
     } else {
       // MPEG-4, MS MPEG-4 and MJPEG: a fixed quantiser from 2 (best) to 31 (smallest).
       s.codec->flags |= AV_CODEC_FLAG_QSCALE;
@@ -195,9 +200,9 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
     }
   }
   if (s.format->oformat->flags & AVFMT_GLOBALHEADER) s.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  result = avcodec_open2(s.codec, codec, nullptr);
+  result = ff().avcodec_open2(s.codec, codec, nullptr);
   if (result < 0) s.fail("cannot open the " + settings.codec + " encoder", result);
-  result = avcodec_parameters_from_context(s.stream->codecpar, s.codec);
+  result = ff().avcodec_parameters_from_context(s.stream->codecpar, s.codec);
   if (result < 0) s.fail("cannot describe the stream", result);
   s.stream->time_base = s.codec->time_base;
   s.stream->avg_frame_rate = rate;
@@ -205,16 +210,16 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, const VideoSetting
   s.frame->format = s.codec->pix_fmt;
   s.frame->width = settings.width;
   s.frame->height = settings.height;
-  result = av_frame_get_buffer(s.frame, 0);
+  result = ff().av_frame_get_buffer(s.frame, 0);
   if (result < 0) s.fail("out of memory", result);
-  s.scaler =
-      sws_getContext(settings.width, settings.height, AV_PIX_FMT_RGBA, settings.width,
-                     settings.height, s.codec->pix_fmt, SWS_BILINEAR, nullptr, nullptr, nullptr);
+  s.scaler = ff().sws_getContext(settings.width, settings.height, AV_PIX_FMT_RGBA, settings.width,
+                                 settings.height, s.codec->pix_fmt, SWS_BILINEAR, nullptr, nullptr,
+                                 nullptr);
   if (!s.scaler) s.fail("cannot convert RGBA frames", AVERROR(EINVAL));
 
-  result = avio_open(&s.format->pb, s.temporary.c_str(), AVIO_FLAG_WRITE);
+  result = ff().avio_open(&s.format->pb, s.temporary.c_str(), AVIO_FLAG_WRITE);
   if (result < 0) s.fail("cannot write", result);
-  result = avformat_write_header(s.format, nullptr);
+  result = ff().avformat_write_header(s.format, nullptr);
   if (result < 0) s.fail("cannot write the AVI header", result);
   s.open = true;
 }
@@ -227,11 +232,11 @@ void VideoEncoder::add_frame(const std::uint8_t* rgba) {
   State& s = *state_;
   if (!s.open) throw VideoError(s.file.string() + ": the video is already closed");
   auto start = Clock::now();
-  int result = av_frame_make_writable(s.frame);
+  int result = ff().av_frame_make_writable(s.frame);
   if (result < 0) s.fail("out of memory", result);
   const std::uint8_t* source[1] = {rgba};
   const int stride[1] = {4 * s.settings.width};
-  sws_scale(s.scaler, source, stride, 0, s.settings.height, s.frame->data, s.frame->linesize);
+  ff().sws_scale(s.scaler, source, stride, 0, s.settings.height, s.frame->data, s.frame->linesize);
   s.frame->pts = s.frames;
   s.frame->quality = s.codec->global_quality;  // the fixed quantiser is read per frame
   s.timings.conversion_ms += ms_since(start);
@@ -247,9 +252,9 @@ void VideoEncoder::finish() {
   try {
     const auto start = Clock::now();
     s.encode(nullptr);  // every frame still inside the encoder comes out
-    const int result = av_write_trailer(s.format);
+    const int result = ff().av_write_trailer(s.format);
     if (result < 0) s.fail("cannot write the AVI index", result);
-    avio_closep(&s.format->pb);
+    ff().avio_closep(&s.format->pb);
     s.timings.encoding_ms += ms_since(start);
     commit_temporary(s.temporary, s.file);
     s.committed = true;
@@ -266,7 +271,7 @@ void VideoEncoder::finish() {
 void VideoEncoder::abort() {
   State& s = *state_;
   s.open = false;
-  if (s.format && s.format->pb) avio_closep(&s.format->pb);
+  if (s.format && s.format->pb) ff().avio_closep(&s.format->pb);
   std::error_code ignored;
   std::filesystem::remove(s.temporary, ignored);
 }

@@ -10,10 +10,13 @@
 #include "app/gui/project_commands.h"
 #include "app/gui/record_dialog.h"
 #include "app/gui/script.h"
+#include "app/gui/window_libraries.h"
 #include "engine/file_io.h"
 #include "engine/image.h"
 #include "engine/render/framebuffer.h"
 #include "engine/render/gl.h"
+#include "engine/render/opengl_library.h"
+#include "engine/shared_library.h"
 #include "engine/stopwatch.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
@@ -1276,6 +1279,13 @@ int run_gui(const GuiRequest& request, const SampleCharacter& sample) {
   if (!read_requested_script(request, script)) return kExitBadInput;
   const bool unattended = request.screenshot || script;
 
+  try {
+    load_glfw();
+    load_opengl();
+  } catch (const SharedLibraryError& error) {
+    std::cerr << "animate3d: cannot open a window: " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
   glfwSetErrorCallback(on_glfw_error);
   const GlfwSession glfw;
   if (!glfw) {

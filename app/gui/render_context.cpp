@@ -1,6 +1,9 @@
 #include "app/gui/render_context.h"
 
+#include "app/gui/window_libraries.h"
 #include "engine/render/gl.h"
+#include "engine/render/opengl_library.h"
+#include "engine/shared_library.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -257,6 +260,17 @@ std::unique_ptr<RenderContext> open_device(std::string& detail) {
 }
 
 std::unique_ptr<RenderContext> open_platform(RenderPlatform platform, std::string& detail) {
+  // The platform's libraries are loaded only now; one that is missing is this platform's
+  // failure, and the next one is tried.
+  try {
+    load_opengl();
+    if (platform == RenderPlatform::kGlx)
+      load_glfw();
+    else
+      load_egl();
+  } catch (const SharedLibraryError& error) {
+    throw PlatformFailure(error.what());
+  }
   switch (platform) {
     case RenderPlatform::kGlx: {
       auto context = std::make_unique<GlfwContext>();

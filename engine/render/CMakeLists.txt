@@ -7,5 +7,9 @@ add_library(a3d_render
   scene_renderer.cpp
   skeleton_renderer.cpp
   texture.cpp
+  opengl_library.cpp
 )
-target_link_libraries(a3d_render PUBLIC a3d_engine a3d_media OpenGL::GL PRIVATE a3d_warnings)
+# OpenGL's headers only: libGL.so.1 is dlopen'ed when a context is about to be made
+# (opengl_library.h).
+target_include_directories(a3d_render SYSTEM PUBLIC ${OPENGL_INCLUDE_DIR})
+target_link_libraries(a3d_render PUBLIC a3d_engine a3d_media PRIVATE a3d_warnings)

@@ -388,6 +388,52 @@ if(ANIMATE3D_GUI)
     PASS_REGULAR_EXPRESSION "cannot start OpenGL off screen: EGL \\(surfaceless\\): .*; EGL \\(device\\): .*exit code 3"
     FAIL_REGULAR_EXPRESSION "a file was left" LABELS gui)
 
+  # Start-up: the heavy libraries are dlopen'ed where they are needed (engine/shared_library.h)
+  # and never mapped by the commands that do not need them, as the dynamic loader's own log
+  # (LD_DEBUG=files) shows for the process and the children it forks.
+  set(lazy_check "${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries_check.sh" "${screenshot_dir}/lazy")
+  set(ffmpeg_libraries "libavformat.so.59 libavcodec.so.59 libavutil.so.57 libswscale.so.6")
+  set(window_libraries "libglfw.so.3 libGL.so.1 libEGL.so.1 libX11.so.6")
+  # libpq (with libssl and libcrypto) stays linked while the PostgreSQL store uses libpqxx.
+  set(crypto_libraries "")
+  if(NOT TARGET PkgConfig::PQXX)
+    set(crypto_libraries "libcrypto.so.3 libpq.so.5")
+  endif()
+  set(heavy_libraries "${ffmpeg_libraries} libassimp.so.5 ${window_libraries} ${crypto_libraries}")
+  add_test(NAME startup_version_maps_no_heavy_library
+    COMMAND ${lazy_check} version "${heavy_libraries}" "" $<TARGET_FILE:animate3d> --version)
+  add_test(NAME startup_info_maps_no_heavy_library
+    COMMAND ${lazy_check} info "${heavy_libraries}" ""
+            $<TARGET_FILE:animate3d> info "${ANIMATE3D_TEST_DATA_DIR}/meshes/cow.off")
+  add_test(NAME startup_rig_maps_no_heavy_library
+    COMMAND ${lazy_check} rig "${heavy_libraries}" ""
+            $<TARGET_FILE:animate3d> rig "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off"
+            --out "${screenshot_dir}/lazy/rig")
+  add_test(NAME startup_render_loads_ffmpeg_for_the_video
+    COMMAND env -u DISPLAY LIBGL_ALWAYS_SOFTWARE=1
+            ${lazy_check} render "libassimp.so.5 libglfw.so.3 ${crypto_libraries}"
+            "${ffmpeg_libraries} libGL.so.1 libEGL.so.1"
+            $<TARGET_FILE:animate3d> render "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off"
+            -o "${screenshot_dir}/lazy/eight.avi" --size 64x48 --frames 1:2)
+  add_test(NAME startup_window_loads_glfw_and_opengl
+    COMMAND ${run_gui} "${screenshot_dir}" ${lazy_check} window
+            "${ffmpeg_libraries} libassimp.so.5 ${crypto_libraries}"
+            "libglfw.so.3 libGL.so.1 libX11.so.6"
+            $<TARGET_FILE:animate3d> open "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off"
+            --screenshot "${screenshot_dir}/lazy/window.png" --frames 2 --size 320x240)
+  add_test(NAME startup_scene_import_loads_assimp
+    COMMAND ${lazy_check} scene "${ffmpeg_libraries} ${window_libraries} ${crypto_libraries}"
+            "libassimp.so.5"
+            $<TARGET_FILE:animate3d> info "${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d")
+  add_test(NAME startup_batch_loads_libcrypto_for_its_digests
+    COMMAND sh -c "rm -rf '${screenshot_dir}/lazy/batch' && '${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries_check.sh' '${screenshot_dir}/lazy' batch '${ffmpeg_libraries} libassimp.so.5 ${window_libraries}' libcrypto.so.3 $<TARGET_FILE:animate3d> batch '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' -o '${screenshot_dir}/lazy/batch'")
+  set_tests_properties(startup_version_maps_no_heavy_library startup_info_maps_no_heavy_library
+                       startup_rig_maps_no_heavy_library startup_render_loads_ffmpeg_for_the_video
+                       startup_window_loads_glfw_and_opengl startup_scene_import_loads_assimp
+                       startup_batch_loads_libcrypto_for_its_digests
+                       PROPERTIES PASS_REGULAR_EXPRESSION "maps [0-9]+ libraries.*exit code 0"
+                       TIMEOUT 120 LABELS gui)
+
   # The Record dialog and the recovery offer, as the user sees them.
   add_test(NAME gui_record_dialog_screenshot
     COMMAND ${run_gui} "${screenshot_dir}" $<TARGET_FILE:animate3d> --dialog record --pause

@@ -9,6 +9,8 @@ a3d_add_unit_test(engine_camera_test SOURCES camera_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_mesh_queries_test SOURCES mesh_queries_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_mesh_repair_test SOURCES mesh_repair_test.cpp mesh_cleanup_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_worker_test SOURCES worker_test.cpp LIBS a3d_engine)
+# Libraries loaded on first use (FFmpeg, assimp, libcrypto): the errors when one is missing.
+a3d_add_unit_test(engine_shared_library_test SOURCES shared_library_test.cpp LIBS a3d_engine)
 a3d_add_unit_test(engine_text_file_test SOURCES text_file_test.cpp line_graph_test.cpp LIBS a3d_engine)
 # AVI export, checked with ffprobe (Debian package ffmpeg, a test dependency only).
 a3d_add_unit_test(engine_video_encoder_test SOURCES video_encoder_test.cpp LIBS a3d_media nlohmann_json::nlohmann_json)
