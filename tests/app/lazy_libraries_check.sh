@@ -14,8 +14,9 @@ env LD_DEBUG=files LD_DEBUG_OUTPUT="$out/$name.ld" XDG_CONFIG_HOME="$out/config"
 code=$?
 [ "$code" -eq 0 ] || { cat "$out/$name.out"; fail "$* exited with $code"; }
 # Every library the loader opened: "file=libavcodec.so.59 [0];  needed by ..." at start-up,
-# "... dynamically loaded by ..." for a dlopen.
-mapped=$(cat "$out/$name.ld".* 2>/dev/null | sed -n 's/.*file=\([^ ]*\) .*/\1/p' | sort -u)
+# "... dynamically loaded by ..." for a dlopen; by file name, as a library found by its path
+# is logged under the path.
+mapped=$(cat "$out/$name.ld".* 2>/dev/null | sed -n 's/.*file=\([^ ]*\) .*/\1/p' | sed 's|.*/||' | sort -u)
 [ -n "$mapped" ] || fail "the loader logged nothing (LD_DEBUG unsupported?)"
 echo "$name maps $(echo "$mapped" | wc -l) libraries:" $mapped
 for library in $absent; do

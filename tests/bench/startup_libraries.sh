@@ -19,7 +19,7 @@ row() {
     echo "startup_libraries: $label failed" >&2
     exit 1
   fi
-  mapped=$(cat "$scratch"/ld.* | sed -n 's/.*file=\([^ ]*\) .*/\1/p' | sort -u)
+  mapped=$(cat "$scratch"/ld.* | sed -n 's/.*file=\([^ ]*\) .*/\1/p' | sed 's|.*/||' | sort -u)
   found=""
   for library in $heavy; do
     echo "$mapped" | grep -qx "$library" && found="$found $library"
