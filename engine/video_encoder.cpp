@@ -84,6 +84,13 @@ std::vector<VideoCodecInfo> list_avi_codecs() {
 }
 
 std::string check_video_settings(const VideoSettings& s) {
+  // Without FFmpeg nothing can be encoded; said here, so that every caller (the Record
+  // dialog, `render`) shows it like any other reason.
+  try {
+    ffmpeg_api();
+  } catch (const SharedLibraryError& error) {
+    return error.what();
+  }
   if (s.width < 16 || s.height < 16 || s.width > 8192 || s.height > 8192)
     return "the size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
            " is out of range (16 to 8192 a side)";

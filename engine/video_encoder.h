@@ -41,7 +41,8 @@ struct VideoSettings {
   int quality = 80;  // 1 (smallest) to 100 (best); lossless codecs ignore it
 };
 
-// Empty when the settings can be encoded, else what is wrong, for the user.
+// Empty when the settings can be encoded, else what is wrong, for the user (FFmpeg's libraries
+// missing included). list_avi_codecs and the encoder throw SharedLibraryError for that.
 std::string check_video_settings(const VideoSettings& settings);
 
 // Time spent per phase, in milliseconds, for the export benchmark.

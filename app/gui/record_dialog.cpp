@@ -2,6 +2,7 @@
 #include "app/gui/widgets.h"
 
 #include "engine/render/gl.h"
+#include "engine/shared_library.h"
 #include "engine/stopwatch.h"
 
 #include <imgui.h>
@@ -87,7 +88,13 @@ void open_record_dialog(AppState& state) {
   record.dialog_open = true;
   record.error.clear();
   record.note.clear();
-  if (record.codecs.empty()) record.codecs = list_avi_codecs();
+  if (record.codecs.empty()) {
+    try {
+      record.codecs = list_avi_codecs();
+    } catch (const SharedLibraryError& error) {
+      record.error = error.what();  // FFmpeg missing: the dialog says so, Record refuses
+    }
+  }
   if (!state.document || record_running(state)) return;
   const Document& document = *state.document;
   const RenderSettings& render = document.file.render;

@@ -4,7 +4,9 @@
 #include "app/gui/render_context.h"
 #include "app/gui/video_export.h"
 #include "app/project.h"
+#include "engine/shared_library.h"
 #include "engine/stopwatch.h"
+#include "engine/video_encoder.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 
@@ -120,6 +122,14 @@ int run_render(const RenderRequest& request) {
                  float(job.video.width) / float(job.video.height));
   }
   job.camera = camera.pose();
+  // FFmpeg missing is not a usage error: nothing can be written (check_video_settings would
+  // name it too, as a bad setting).
+  try {
+    list_avi_codecs();
+  } catch (const SharedLibraryError& error) {
+    std::cerr << "animate3d: render: " << job.file.string() << ": " << error.what() << '\n';
+    return kExitCannotWrite;
+  }
   if (const std::string problem = job.Validate(); !problem.empty()) {
     std::cerr << "animate3d: render: " << problem << '\n';
     return kExitUsage;

@@ -427,6 +427,13 @@ if(ANIMATE3D_GUI)
             $<TARGET_FILE:animate3d> info "${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d")
   add_test(NAME startup_batch_loads_libcrypto_for_its_digests
     COMMAND sh -c "rm -rf '${screenshot_dir}/lazy/batch' && '${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries_check.sh' '${screenshot_dir}/lazy' batch '${ffmpeg_libraries} libassimp.so.5 ${window_libraries}' libcrypto.so.3 $<TARGET_FILE:animate3d> batch '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' -o '${screenshot_dir}/lazy/batch'")
+  # Where FFmpeg is missing (here: libavcodec hidden under an empty file, in a mount namespace
+  # of the test's own), `render` names the library and the file, exits 3 and leaves no file.
+  add_test(NAME startup_render_without_ffmpeg_names_the_library
+    COMMAND unshare -rm sh -c "mkdir -p '${screenshot_dir}/lazy' && rm -f '${screenshot_dir}/lazy/no-ffmpeg.avi'; mount --bind /dev/null \"$(readlink -f \"$(ldconfig -p | awk '/libavcodec.so.59 /{print $NF; exit}')\")\" || exit 9; env -u DISPLAY LIBGL_ALWAYS_SOFTWARE=1 $<TARGET_FILE:animate3d> render '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' -o '${screenshot_dir}/lazy/no-ffmpeg.avi' --size 64x48 --frames 1:2; echo \"exit code $?\"; test -e '${screenshot_dir}/lazy/no-ffmpeg.avi' && echo 'a file was left'")
+  set_tests_properties(startup_render_without_ffmpeg_names_the_library PROPERTIES
+    PASS_REGULAR_EXPRESSION "no-ffmpeg.avi: cannot load libavcodec.so.59, which writing a video needs: .*exit code 3"
+    FAIL_REGULAR_EXPRESSION "a file was left" LABELS gui)
   set_tests_properties(startup_version_maps_no_heavy_library startup_info_maps_no_heavy_library
                        startup_rig_maps_no_heavy_library startup_render_loads_ffmpeg_for_the_video
                        startup_window_loads_glfw_and_opengl startup_scene_import_loads_assimp
