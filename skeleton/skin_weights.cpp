@@ -287,8 +287,25 @@ double edge_smoothness(const std::vector<std::pair<int, int>>& edges, const Skin
 struct VertexCandidates {
   std::array<int, kCandidates> influence{};
   std::array<double, kCandidates> distance{};
+  // The straight line to the influence's nearest bone, and how local its path is (locality).
+  std::array<double, kCandidates> straight{};
+  std::array<double, kCandidates> local{1, 1, 1, 1, 1, 1};
   int count = 0;
 };
+
+// A path through the inside up to 1.5 times the straight line (plus a voxel) is the body's own
+// way to the bone: fully local. From there it fades to nothing at twice the straight line plus
+// two voxels, where the straight way leaves the body (a leg with no bone of its own reaching
+// the other leg's across the gap between them): moving that bone would drag the vertex across
+// empty space, which Blender's bone heat rules out the same way (a bone heats only the vertices
+// it sees through the inside). A fade rather than a cut, so that neighbouring vertices' weights
+// do not jump.
+double locality(double path, double straight) {
+  const double full = 1.5 * straight + 1.0, none = 2.0 * straight + 2.0;
+  if (path <= full) return 1.0;
+  if (path >= none) return 0.0;
+  return (none - path) / (none - full);
+}
 
 }  // namespace
 
@@ -558,6 +575,7 @@ constexpr std::size_t kVertexGrain = 1024;
 // rigid vertex takes its group's joint, a transferred one the nearest bone until its weights
 // come from the surface. Every chunk writes only its own vertices.
 VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bones,
+                                const std::vector<std::vector<int>>& bones_of,
                                 const Influences& influences, const std::vector<int>& rigid_joint,
                                 const std::vector<char>& transferred, const VoxelGrid& grid,
                                 const InsideVoxels& voxels,
@@ -591,7 +609,20 @@ VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bo
       if (vc.count == 0) {
         vc = nearest_bone(p, bones);
         out.unbound[v] = out.fixed[v] = 1;
+        continue;
       }
+      bool any_local = false;
+      for (int k = 0; k < vc.count; ++k) {
+        double straight = INFINITY;
+        for (int b : bones_of[std::size_t(vc.influence[std::size_t(k)])])
+          straight = std::min(straight, distance_to_segment(p, bones[std::size_t(b)].head,
+                                                            bones[std::size_t(b)].tail));
+        vc.straight[std::size_t(k)] = straight;
+        vc.local[std::size_t(k)] = locality(vc.distance[std::size_t(k)], straight);
+        any_local |= vc.local[std::size_t(k)] > 0.0;
+      }
+      // Every way out leaves the body: the paths alone decide, as without the fade.
+      if (!any_local) vc.local.fill(1.0);
     }
     progress.update(float(done.fetch_add(end - begin) + (end - begin)) / float(vertex_count));
   });
@@ -618,6 +649,7 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
       double sum = 0.0;
       for (int k = 0; k < vc.count; ++k) {
         raw[v][std::size_t(k)] =
+            vc.local[std::size_t(k)] *
             std::pow(d1 / std::max(vc.distance[std::size_t(k)], 0.5), params.falloff);
         sum += raw[v][std::size_t(k)];
       }
@@ -646,7 +678,9 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
           for (std::size_t i = first; i < last; ++i)
             mean += weight_of(std::size_t(neighbours.vertices[i]), vc.influence[std::size_t(k)]);
           mean /= double(last - first);
-          next[v][std::size_t(k)] = 0.5 * raw[v][std::size_t(k)] + 0.5 * mean;
+          // Smoothing brings in no influence the fade took out.
+          next[v][std::size_t(k)] =
+              vc.local[std::size_t(k)] * (0.5 * raw[v][std::size_t(k)] + 0.5 * mean);
           sum += next[v][std::size_t(k)];
         }
         if (sum > 0.0)
@@ -663,10 +697,9 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
 // an influence fades out instead of dropping), normalised in float so the stored weights
 // themselves sum to 1. `bleed_of` receives, per vertex, its weight on influences whose path
 // through the inside is longer than twice the straight line to their bones plus two voxels.
-SkinWeights strongest_influences(const RawMesh& mesh, const VertexBinding& binding,
+SkinWeights strongest_influences(const VertexBinding& binding,
                                  const std::vector<CandidateWeights>& raw,
-                                 const std::vector<Bone>& bones, const Influences& influences,
-                                 const VoxelGrid& grid, ThreadTeam& team,
+                                 const Influences& influences, ThreadTeam& team,
                                  std::vector<double>& bleed_of, const Progress& progress) {
   const std::vector<VertexCandidates>& candidates = binding.candidates;
   const std::size_t vertex_count = candidates.size();
@@ -704,20 +737,14 @@ SkinWeights strongest_influences(const RawMesh& mesh, const VertexBinding& bindi
       for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
       for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
 
-      if (!binding.fixed[v]) {
-        const glm::dvec3 p = to_voxel(grid, glm::dvec3(mesh.positions[v]));
+      if (!binding.fixed[v])
         for (int k = 0; k < slot; ++k) {
           const int influence = influences.influence_of[std::size_t(out.joint[std::size_t(k)])];
-          double straight = INFINITY;
-          for (const Bone& bone : bones)
-            if (bone.influence == influence)
-              straight = std::min(straight, distance_to_segment(p, bone.head, bone.tail));
-          double path = INFINITY;
           for (int c = 0; c < vc.count; ++c)
-            if (vc.influence[std::size_t(c)] == influence) path = vc.distance[std::size_t(c)];
-          if (path > 2.0 * straight + 2.0) bleed_of[v] += out.weight[std::size_t(k)];
+            if (vc.influence[std::size_t(c)] == influence &&
+                vc.distance[std::size_t(c)] > 2.0 * vc.straight[std::size_t(c)] + 2.0)
+              bleed_of[v] += out.weight[std::size_t(k)];
         }
-      }
     }
   });
   progress.step(1.0f);
@@ -858,9 +885,12 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     for (int t : transferred->surface)
       for (int v : mesh.triangles[std::size_t(t)]) transferred_vertex[std::size_t(v)] = 0;
   }
+  std::vector<std::vector<int>> bones_of(influences.joint_of.size());
+  for (std::size_t b = 0; b < bones.size(); ++b)
+    bones_of[std::size_t(bones[b].influence)].push_back(int(b));
   const VertexBinding binding =
-      vertex_candidates(mesh, bones, influences, rigid_joint, transferred_vertex, grid, voxels,
-                        nearest, team, phase(3));
+      vertex_candidates(mesh, bones, bones_of, influences, rigid_joint, transferred_vertex, grid,
+                        voxels, nearest, team, phase(3));
   const auto edges = mesh_edges(mesh);
   const Progress weighing = phase(4);
   const float smoothing_share = float(params.smoothing + 1) / float(params.smoothing + 2);
@@ -869,9 +899,8 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  team, weighing.sub(0.0f, smoothing_share));
   std::vector<double> bleed_of;
   const float transfer_start = transfer ? 0.5f * (smoothing_share + 1.0f) : 1.0f;
-  SkinWeights weights =
-      strongest_influences(mesh, binding, raw, bones, influences, grid, team, bleed_of,
-                           weighing.sub(smoothing_share, transfer_start));
+  SkinWeights weights = strongest_influences(binding, raw, influences, team, bleed_of,
+                                             weighing.sub(smoothing_share, transfer_start));
   if (transfer) {
     std::vector<int> targets;
     for (std::size_t v = 0; v < transferred_vertex.size(); ++v)

@@ -10,9 +10,13 @@
 //     keeps each voxel's nearest few influences;
 //   3 a vertex takes the inside voxels around it (distance + the step to the voxel), so a
 //     bone it can only reach by leaving the body (the other leg) has no path at all;
-//   4 weight ~ (d1 / d)^falloff, the four largest kept with the fifth's subtracted (so an
-//     influence fades out instead of dropping), then `smoothing` rounds of averaging with
-//     the neighbouring vertices over the vertex's own candidates, and normalised to sum to 1.
+//   4 weight ~ (d1 / d)^falloff times the path's locality (1 up to 1.5 times the straight line
+//     to the influence's bones plus a voxel, fading to 0 at twice it plus two voxels, where the
+//     straight way leaves the body: a boneless leg does not follow the other leg across the
+//     gap; where every candidate's way leaves the body, the paths alone decide), the four largest
+//     kept with the fifth's subtracted (so an influence fades out instead of dropping), then
+//     `smoothing` rounds of averaging with the neighbouring vertices over the vertex's own
+//     candidates, and normalised to sum to 1.
 // A vertex with no inside voxel near it (a loose part with no volume or no bone) is bound to
 // the nearest bone in straight-line distance and counted in `unbound_vertices`.
 //

@@ -114,3 +114,9 @@ add_executable(bench_library_store bench_library_store.cpp ../descriptor_variant
                                    ../synthetic_meshes.cpp)
 target_link_libraries(bench_library_store PRIVATE a3d_store a3d_postgres_server a3d_warnings)
 target_compile_definitions(bench_library_store PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
+# bench_weights: the skin weights stage alone, on every shared mesh and assimp character;
+# tests/bench/weights_vs_blender.sh runs it beside Blender's bone heat.
+add_executable(bench_weights bench_weights.cpp)
+target_link_libraries(bench_weights PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_weights PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}"
+                                                 ANIMATE3D_ASSIMP_MODELS="${ANIMATE3D_ASSIMP_MODELS}")

@@ -32,16 +32,16 @@ void check_normalised(const SkinWeights& weights, const Skeleton& skeleton, std:
   }
 }
 
-// The figures docs/algorithm.md gives as measured ("Measured on 11 of the shared meshes", skin
-// weights): at most 4 influences, 2.4 to 3.9 on average; smoothness 0.0021 to 0.048; bleed 0 on
-// 8 meshes and under 0.0002 on the others (finger chains' bones lie across a narrow gap from
-// their neighbours' skin: man.off's right hand, the armadillo's claws). The bounds allow a margin
-// (stated at each) so that a small change in the pipeline passes, and a change the docs would have
-// to follow fails.
+// The figures docs/algorithm.md gives as measured ("Measured on the 12 shared meshes", skin
+// weights): at most 4 influences, 2.5 to 3.9 on average; smoothness 0.0023 to 0.048; bleed 0 on
+// every mesh, camel.off included (its skeleton has no bone in one front leg, whose weights once
+// reached the other front leg's bones across the gap between them: 0.0177). The bounds allow a
+// margin (stated at each) so that a small change in the pipeline passes, and a change the docs
+// would have to follow fails.
 TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
   int meshes_without_bleed = 0;
   for (const char* name :
-       {"armadillo.off", "cow.off", "dino.off", "eight.off", "elephant-with-holes.off",
+       {"armadillo.off", "camel.off", "cow.off", "dino.off", "eight.off", "elephant-with-holes.off",
         "elephant.off", "femur.off", "hand.off", "homer.off", "knot.off", "man.off"}) {
     CAPTURE(std::string(name));
     MeshWarnings warnings;
@@ -54,18 +54,19 @@ TEST_CASE("every shared mesh gets normalised, local weights for every vertex") {
                               << ", bleed " << report.bleed_fraction);
     CHECK(report.max_influences <= kMaxInfluences);
     CHECK(report.unbound_vertices == 0);
-    // Documented 2.4 to 3.9; 0.1 of margin either way (of at most 4).
-    CHECK(report.avg_influences >= 2.3);
+    // Documented 2.5 to 3.9; 0.1 of margin either way (of at most 4).
+    CHECK(report.avg_influences >= 2.4);
     CHECK(report.avg_influences <= 4.0);
-    // Documented under 0.0002 (at most 0.00018 measured): the bound is the documented one.
-    CHECK(report.bleed_fraction < 2e-4);
+    // Documented 0 everywhere; the bar for camel.off is 0.001, a tenth of it for all.
+    CHECK(report.bleed_fraction < 1e-4);
     if (report.bleed_fraction == 0.0) ++meshes_without_bleed;
     // Per edge, so the coarsest mesh (eight.off, 315 vertices) changes most from edge to edge.
-    // Documented 0.0021 to 0.048; a fifth of margin.
-    CHECK(report.smoothness_energy >= 0.0017);
+    // Documented 0.0023 to 0.048; a fifth of margin.
+    CHECK(report.smoothness_energy >= 0.0018);
     CHECK(report.smoothness_energy <= 0.058);
   }
-  CHECK(meshes_without_bleed >= 8);
+  // One mesh of margin: a new finger chain across a narrow gap may bring a trace back.
+  CHECK(meshes_without_bleed >= 11);
 }
 
 // The two-bone tube of the tests below: make_capsule(0.2, 2, 24, 0.05) has 8 rings on each
