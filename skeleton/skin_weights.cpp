@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -658,12 +659,23 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
   });
   const float steps = float(params.smoothing + 1);
   progress.step(1.0f / steps);
-  auto weight_of = [&](std::size_t v, int influence) {
-    const VertexCandidates& vc = candidates[v];
-    for (int k = 0; k < vc.count; ++k)
-      if (vc.influence[std::size_t(k)] == influence) return raw[v][std::size_t(k)];
-    return 0.0;
-  };
+  // Per neighbour slot (neighbours.vertices[i]) and candidate k of its vertex: which of the
+  // neighbour's candidates has the same influence, or -1. The lists stay the same in every
+  // round, so the matching is done once rather than per round, candidate and neighbour.
+  std::vector<std::array<std::int8_t, kCandidates>> same(neighbours.vertices.size());
+  team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      const VertexCandidates& vc = candidates[v];
+      for (std::size_t i = neighbours.offsets[v]; i < neighbours.offsets[v + 1]; ++i) {
+        const VertexCandidates& other = candidates[std::size_t(neighbours.vertices[i])];
+        same[i].fill(-1);
+        for (int k = 0; k < vc.count; ++k)
+          for (int j = 0; j < other.count; ++j)
+            if (other.influence[std::size_t(j)] == vc.influence[std::size_t(k)])
+              same[i][std::size_t(k)] = std::int8_t(j);
+      }
+    }
+  });
   std::vector<CandidateWeights> next(vertex_count);
   for (int round = 0; round < params.smoothing; ++round) {
     team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
@@ -672,15 +684,21 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
         const std::size_t first = neighbours.offsets[v], last = neighbours.offsets[v + 1];
         if (first == last || binding.fixed[v]) continue;
         const VertexCandidates& vc = candidates[v];
+        // Summed over the neighbours in their order, as a sum per candidate would be.
+        CandidateWeights mean{};
+        for (std::size_t i = first; i < last; ++i) {
+          const CandidateWeights& theirs = raw[std::size_t(neighbours.vertices[i])];
+          for (int k = 0; k < vc.count; ++k) {
+            const int j = same[i][std::size_t(k)];
+            mean[std::size_t(k)] += j >= 0 ? theirs[std::size_t(j)] : 0.0;
+          }
+        }
         double sum = 0.0;
         for (int k = 0; k < vc.count; ++k) {
-          double mean = 0.0;
-          for (std::size_t i = first; i < last; ++i)
-            mean += weight_of(std::size_t(neighbours.vertices[i]), vc.influence[std::size_t(k)]);
-          mean /= double(last - first);
           // Smoothing brings in no influence the fade took out.
           next[v][std::size_t(k)] =
-              vc.local[std::size_t(k)] * (0.5 * raw[v][std::size_t(k)] + 0.5 * mean);
+              vc.local[std::size_t(k)] *
+              (0.5 * raw[v][std::size_t(k)] + 0.5 * (mean[std::size_t(k)] / double(last - first)));
           sum += next[v][std::size_t(k)];
         }
         if (sum > 0.0)

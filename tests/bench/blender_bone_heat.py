@@ -19,21 +19,17 @@ import bpy
 
 
 def read_off(path):
+    # Line by line: an OFF may carry colours after each vertex (COFF) or each face.
     with open(path) as f:
-        words = [w for line in f for w in line.split("#")[0].split()]
-    if not words or words[0] != "OFF":
+        lines = [line.split("#")[0].split() for line in f]
+    lines = [fields for fields in lines if fields]
+    if not lines or not lines[0][0].endswith("OFF"):
         raise SystemExit("%s: not an OFF file" % path)
-    nv, nf = int(words[1]), int(words[2])
-    at = 4
-    vertices = []
-    for _ in range(nv):
-        vertices.append((float(words[at]), float(words[at + 1]), float(words[at + 2])))
-        at += 3
-    faces = []
-    for _ in range(nf):
-        n = int(words[at])
-        faces.append(tuple(int(w) for w in words[at + 1:at + 1 + n]))
-        at += 1 + n
+    header = lines[0][1:] if len(lines[0]) > 1 else lines[1]
+    body = lines[1:] if len(lines[0]) > 1 else lines[2:]
+    nv, nf = int(header[0]), int(header[1])
+    vertices = [tuple(float(w) for w in fields[:3]) for fields in body[:nv]]
+    faces = [tuple(int(w) for w in fields[1:1 + int(fields[0])]) for fields in body[nv:nv + nf]]
     return vertices, faces
 
 
