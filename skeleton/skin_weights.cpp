@@ -179,8 +179,6 @@ class BucketQueue {
 };
 
 constexpr double kBucketWidth = 1.0 / 64.0;
-// Influences are searched in this many groups, side by side (see nearest_influences).
-constexpr std::size_t kInfluenceGroups = 4;
 
 // Dijkstra from `seeds` over the inside voxels. With `cutoff`, a voxel is entered only at a
 // distance within its cutoff; every voxel reached is reported to `settle` at its final
@@ -375,46 +373,31 @@ std::vector<float> influence_cutoffs(const InsideVoxels& voxels,
 // Phase 2: each influence searched within its reach, every inside voxel keeping its nearest
 // kCandidates influences. A voxel that already holds kCandidates nearer influences admits no
 // farther one, which keeps each search to the region where its influence still counts. The
-// influences are dealt into a fixed number of groups searched side by side, each with its own
-// candidates and cutoffs, merged in group order: the same result on any number of threads.
+// searches run one after another in influence order, sharing the voxels' candidates: searched
+// side by side in groups, each group with its own candidates, a voxel seldom held six of one
+// group's influences, so nearly every search ran to its whole reach (twice the voxels settled,
+// and twice the CPU time, for a wall time no shorter on two cores).
 std::vector<CandidateList> nearest_influences(const InsideVoxels& voxels,
                                               const std::vector<std::vector<Seed>>& seeds_of,
-                                              const std::vector<float>& cutoff, ThreadTeam& team,
+                                              const std::vector<float>& cutoff,
                                               const Progress& progress) {
   const std::size_t n = voxels.grid_index.size();
   const std::size_t influences = seeds_of.size();
-  std::vector<std::vector<CandidateList>> group_nearest(kInfluenceGroups);
-  std::atomic<std::size_t> searched{0};
-  team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups),
-           [&](std::size_t, std::size_t first, std::size_t last) {
-             std::vector<float> own_best(n, kFar);
-             std::vector<int> own_touched;
-             for (std::size_t g = first; g < last; ++g) {
-               std::vector<float> own_cutoff = cutoff;
-               std::vector<CandidateList>& nearest = group_nearest[g];
-               nearest.assign(n, CandidateList{});
-               for (std::size_t i = g; i < influences; i += kInfluenceGroups) {
-                 // A search far from the body's thick parts can be shorter than the Dijkstra's own
-                 // check interval: one check per influence keeps a cancel prompt.
-                 progress.check();
-                 voxel_dijkstra(voxels, seeds_of[i], &own_cutoff, own_best, own_touched, progress,
-                                [&](int v, float d) {
-                                  CandidateList& list = nearest[std::size_t(v)];
-                                  insert_candidate(list, int(i), d);
-                                  if (list.back().influence >= 0)
-                                    own_cutoff[std::size_t(v)] =
-                                        std::min(own_cutoff[std::size_t(v)], list.back().distance);
-                                });
-                 progress.update(float(searched.fetch_add(1) + 1) / float(influences));
-               }
-             }
-           });
-  std::vector<CandidateList> nearest = std::move(group_nearest[0]);
-  for (std::size_t g = 1; g < kInfluenceGroups; ++g) {
+  std::vector<float> best(n, kFar);
+  std::vector<int> touched;
+  std::vector<float> reach = cutoff;
+  std::vector<CandidateList> nearest(n);
+  for (std::size_t i = 0; i < influences; ++i) {
+    // A search far from the body's thick parts can be shorter than the Dijkstra's own check
+    // interval: one check per influence keeps a cancel prompt.
     progress.check();
-    for (std::size_t v = 0; v < n; ++v)
-      for (const Candidate& c : group_nearest[g][v])
-        if (c.influence >= 0) insert_candidate(nearest[v], c.influence, c.distance);
+    voxel_dijkstra(voxels, seeds_of[i], &reach, best, touched, progress, [&](int v, float d) {
+      CandidateList& list = nearest[std::size_t(v)];
+      insert_candidate(list, int(i), d);
+      if (list.back().influence >= 0)
+        reach[std::size_t(v)] = std::min(reach[std::size_t(v)], list.back().distance);
+    });
+    progress.update(float(i + 1) / float(influences));
   }
   progress.step(1.0f);
   return nearest;
@@ -887,8 +870,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   const auto seeds_of = influence_seeds(bones, influences.joint_of.size(), grid, voxels);
   const std::vector<float> cutoff =
       influence_cutoffs(voxels, seeds_of, params.cutoff_factor, phase(1));
-  const std::vector<CandidateList> nearest =
-      nearest_influences(voxels, seeds_of, cutoff, team, phase(2));
+  const std::vector<CandidateList> nearest = nearest_influences(voxels, seeds_of, cutoff, phase(2));
   // Rigid groups first: their vertices take no part in the smooth weights.
   const std::vector<int> rigid_joint =
       bind_rigid_groups(mesh, skeleton, influences, bones, grid, voxels, nearest, rigid, phase(3));

@@ -65,8 +65,9 @@ struct SkinWeightsParams {
 
 // Where each phase reports within compute_skin_weights' progress: phase k (1 to 4, as above;
 // the rigid groups with phase 3) from kSkinWeightsPhaseStart[k - 1] to kSkinWeightsPhaseStart[k].
-// Every phase reports as it goes and honours a cancel before the next one starts; phase 2
-// reports from its worker threads, so `on_update` must be safe to call from several at once.
+// Every phase reports as it goes and honours a cancel before the next one starts; phases 3
+// and 4 report from their worker threads, so `on_update` must be safe to call from several at
+// once.
 constexpr std::array<float, 5> kSkinWeightsPhaseStart{0.0f, 0.1f, 0.8f, 0.85f, 1.0f};
 
 struct SkinWeightsReport {
