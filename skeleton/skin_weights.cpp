@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -178,8 +179,6 @@ class BucketQueue {
 };
 
 constexpr double kBucketWidth = 1.0 / 64.0;
-// Influences are searched in this many groups, side by side (see nearest_influences).
-constexpr std::size_t kInfluenceGroups = 4;
 
 // Dijkstra from `seeds` over the inside voxels. With `cutoff`, a voxel is entered only at a
 // distance within its cutoff; every voxel reached is reported to `settle` at its final
@@ -287,8 +286,25 @@ double edge_smoothness(const std::vector<std::pair<int, int>>& edges, const Skin
 struct VertexCandidates {
   std::array<int, kCandidates> influence{};
   std::array<double, kCandidates> distance{};
+  // The straight line to the influence's nearest bone, and how local its path is (locality).
+  std::array<double, kCandidates> straight{};
+  std::array<double, kCandidates> local{1, 1, 1, 1, 1, 1};
   int count = 0;
 };
+
+// A path through the inside up to 1.5 times the straight line (plus a voxel) is the body's own
+// way to the bone: fully local. From there it fades to nothing at twice the straight line plus
+// two voxels, where the straight way leaves the body (a leg with no bone of its own reaching
+// the other leg's across the gap between them): moving that bone would drag the vertex across
+// empty space, which Blender's bone heat rules out the same way (a bone heats only the vertices
+// it sees through the inside). A fade rather than a cut, so that neighbouring vertices' weights
+// do not jump.
+double locality(double path, double straight) {
+  const double full = 1.5 * straight + 1.0, none = 2.0 * straight + 2.0;
+  if (path <= full) return 1.0;
+  if (path >= none) return 0.0;
+  return (none - path) / (none - full);
+}
 
 }  // namespace
 
@@ -357,46 +373,31 @@ std::vector<float> influence_cutoffs(const InsideVoxels& voxels,
 // Phase 2: each influence searched within its reach, every inside voxel keeping its nearest
 // kCandidates influences. A voxel that already holds kCandidates nearer influences admits no
 // farther one, which keeps each search to the region where its influence still counts. The
-// influences are dealt into a fixed number of groups searched side by side, each with its own
-// candidates and cutoffs, merged in group order: the same result on any number of threads.
+// searches run one after another in influence order, sharing the voxels' candidates: searched
+// side by side in groups, each group with its own candidates, a voxel seldom held six of one
+// group's influences, so nearly every search ran to its whole reach (twice the voxels settled,
+// and twice the CPU time, for a wall time no shorter on two cores).
 std::vector<CandidateList> nearest_influences(const InsideVoxels& voxels,
                                               const std::vector<std::vector<Seed>>& seeds_of,
-                                              const std::vector<float>& cutoff, ThreadTeam& team,
+                                              const std::vector<float>& cutoff,
                                               const Progress& progress) {
   const std::size_t n = voxels.grid_index.size();
   const std::size_t influences = seeds_of.size();
-  std::vector<std::vector<CandidateList>> group_nearest(kInfluenceGroups);
-  std::atomic<std::size_t> searched{0};
-  team.run(plan_chunks(kInfluenceGroups, 1, kInfluenceGroups),
-           [&](std::size_t, std::size_t first, std::size_t last) {
-             std::vector<float> own_best(n, kFar);
-             std::vector<int> own_touched;
-             for (std::size_t g = first; g < last; ++g) {
-               std::vector<float> own_cutoff = cutoff;
-               std::vector<CandidateList>& nearest = group_nearest[g];
-               nearest.assign(n, CandidateList{});
-               for (std::size_t i = g; i < influences; i += kInfluenceGroups) {
-                 // A search far from the body's thick parts can be shorter than the Dijkstra's own
-                 // check interval: one check per influence keeps a cancel prompt.
-                 progress.check();
-                 voxel_dijkstra(voxels, seeds_of[i], &own_cutoff, own_best, own_touched, progress,
-                                [&](int v, float d) {
-                                  CandidateList& list = nearest[std::size_t(v)];
-                                  insert_candidate(list, int(i), d);
-                                  if (list.back().influence >= 0)
-                                    own_cutoff[std::size_t(v)] =
-                                        std::min(own_cutoff[std::size_t(v)], list.back().distance);
-                                });
-                 progress.update(float(searched.fetch_add(1) + 1) / float(influences));
-               }
-             }
-           });
-  std::vector<CandidateList> nearest = std::move(group_nearest[0]);
-  for (std::size_t g = 1; g < kInfluenceGroups; ++g) {
+  std::vector<float> best(n, kFar);
+  std::vector<int> touched;
+  std::vector<float> reach = cutoff;
+  std::vector<CandidateList> nearest(n);
+  for (std::size_t i = 0; i < influences; ++i) {
+    // A search far from the body's thick parts can be shorter than the Dijkstra's own check
+    // interval: one check per influence keeps a cancel prompt.
     progress.check();
-    for (std::size_t v = 0; v < n; ++v)
-      for (const Candidate& c : group_nearest[g][v])
-        if (c.influence >= 0) insert_candidate(nearest[v], c.influence, c.distance);
+    voxel_dijkstra(voxels, seeds_of[i], &reach, best, touched, progress, [&](int v, float d) {
+      CandidateList& list = nearest[std::size_t(v)];
+      insert_candidate(list, int(i), d);
+      if (list.back().influence >= 0)
+        reach[std::size_t(v)] = std::min(reach[std::size_t(v)], list.back().distance);
+    });
+    progress.update(float(i + 1) / float(influences));
   }
   progress.step(1.0f);
   return nearest;
@@ -558,6 +559,7 @@ constexpr std::size_t kVertexGrain = 1024;
 // rigid vertex takes its group's joint, a transferred one the nearest bone until its weights
 // come from the surface. Every chunk writes only its own vertices.
 VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bones,
+                                const std::vector<std::vector<int>>& bones_of,
                                 const Influences& influences, const std::vector<int>& rigid_joint,
                                 const std::vector<char>& transferred, const VoxelGrid& grid,
                                 const InsideVoxels& voxels,
@@ -591,7 +593,20 @@ VertexBinding vertex_candidates(const RawMesh& mesh, const std::vector<Bone>& bo
       if (vc.count == 0) {
         vc = nearest_bone(p, bones);
         out.unbound[v] = out.fixed[v] = 1;
+        continue;
       }
+      bool any_local = false;
+      for (int k = 0; k < vc.count; ++k) {
+        double straight = INFINITY;
+        for (int b : bones_of[std::size_t(vc.influence[std::size_t(k)])])
+          straight = std::min(straight, distance_to_segment(p, bones[std::size_t(b)].head,
+                                                            bones[std::size_t(b)].tail));
+        vc.straight[std::size_t(k)] = straight;
+        vc.local[std::size_t(k)] = locality(vc.distance[std::size_t(k)], straight);
+        any_local |= vc.local[std::size_t(k)] > 0.0;
+      }
+      // Every way out leaves the body: the paths alone decide, as without the fade.
+      if (!any_local) vc.local.fill(1.0);
     }
     progress.update(float(done.fetch_add(end - begin) + (end - begin)) / float(vertex_count));
   });
@@ -618,6 +633,7 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
       double sum = 0.0;
       for (int k = 0; k < vc.count; ++k) {
         raw[v][std::size_t(k)] =
+            vc.local[std::size_t(k)] *
             std::pow(d1 / std::max(vc.distance[std::size_t(k)], 0.5), params.falloff);
         sum += raw[v][std::size_t(k)];
       }
@@ -626,12 +642,23 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
   });
   const float steps = float(params.smoothing + 1);
   progress.step(1.0f / steps);
-  auto weight_of = [&](std::size_t v, int influence) {
-    const VertexCandidates& vc = candidates[v];
-    for (int k = 0; k < vc.count; ++k)
-      if (vc.influence[std::size_t(k)] == influence) return raw[v][std::size_t(k)];
-    return 0.0;
-  };
+  // Per neighbour slot (neighbours.vertices[i]) and candidate k of its vertex: which of the
+  // neighbour's candidates has the same influence, or -1. The lists stay the same in every
+  // round, so the matching is done once rather than per round, candidate and neighbour.
+  std::vector<std::array<std::int8_t, kCandidates>> same(neighbours.vertices.size());
+  team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      const VertexCandidates& vc = candidates[v];
+      for (std::size_t i = neighbours.offsets[v]; i < neighbours.offsets[v + 1]; ++i) {
+        const VertexCandidates& other = candidates[std::size_t(neighbours.vertices[i])];
+        same[i].fill(-1);
+        for (int k = 0; k < vc.count; ++k)
+          for (int j = 0; j < other.count; ++j)
+            if (other.influence[std::size_t(j)] == vc.influence[std::size_t(k)])
+              same[i][std::size_t(k)] = std::int8_t(j);
+      }
+    }
+  });
   std::vector<CandidateWeights> next(vertex_count);
   for (int round = 0; round < params.smoothing; ++round) {
     team.for_range(vertex_count, kVertexGrain, [&](std::size_t begin, std::size_t end) {
@@ -640,13 +667,21 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
         const std::size_t first = neighbours.offsets[v], last = neighbours.offsets[v + 1];
         if (first == last || binding.fixed[v]) continue;
         const VertexCandidates& vc = candidates[v];
+        // Summed over the neighbours in their order, as a sum per candidate would be.
+        CandidateWeights mean{};
+        for (std::size_t i = first; i < last; ++i) {
+          const CandidateWeights& theirs = raw[std::size_t(neighbours.vertices[i])];
+          for (int k = 0; k < vc.count; ++k) {
+            const int j = same[i][std::size_t(k)];
+            mean[std::size_t(k)] += j >= 0 ? theirs[std::size_t(j)] : 0.0;
+          }
+        }
         double sum = 0.0;
         for (int k = 0; k < vc.count; ++k) {
-          double mean = 0.0;
-          for (std::size_t i = first; i < last; ++i)
-            mean += weight_of(std::size_t(neighbours.vertices[i]), vc.influence[std::size_t(k)]);
-          mean /= double(last - first);
-          next[v][std::size_t(k)] = 0.5 * raw[v][std::size_t(k)] + 0.5 * mean;
+          // Smoothing brings in no influence the fade took out.
+          next[v][std::size_t(k)] =
+              vc.local[std::size_t(k)] *
+              (0.5 * raw[v][std::size_t(k)] + 0.5 * (mean[std::size_t(k)] / double(last - first)));
           sum += next[v][std::size_t(k)];
         }
         if (sum > 0.0)
@@ -663,10 +698,9 @@ std::vector<CandidateWeights> smoothed_candidate_weights(const VertexBinding& bi
 // an influence fades out instead of dropping), normalised in float so the stored weights
 // themselves sum to 1. `bleed_of` receives, per vertex, its weight on influences whose path
 // through the inside is longer than twice the straight line to their bones plus two voxels.
-SkinWeights strongest_influences(const RawMesh& mesh, const VertexBinding& binding,
+SkinWeights strongest_influences(const VertexBinding& binding,
                                  const std::vector<CandidateWeights>& raw,
-                                 const std::vector<Bone>& bones, const Influences& influences,
-                                 const VoxelGrid& grid, ThreadTeam& team,
+                                 const Influences& influences, ThreadTeam& team,
                                  std::vector<double>& bleed_of, const Progress& progress) {
   const std::vector<VertexCandidates>& candidates = binding.candidates;
   const std::size_t vertex_count = candidates.size();
@@ -704,20 +738,14 @@ SkinWeights strongest_influences(const RawMesh& mesh, const VertexBinding& bindi
       for (int k = 0; k < slot; ++k) total += out.weight[std::size_t(k)];
       for (int k = 0; k < slot; ++k) out.weight[std::size_t(k)] /= total;
 
-      if (!binding.fixed[v]) {
-        const glm::dvec3 p = to_voxel(grid, glm::dvec3(mesh.positions[v]));
+      if (!binding.fixed[v])
         for (int k = 0; k < slot; ++k) {
           const int influence = influences.influence_of[std::size_t(out.joint[std::size_t(k)])];
-          double straight = INFINITY;
-          for (const Bone& bone : bones)
-            if (bone.influence == influence)
-              straight = std::min(straight, distance_to_segment(p, bone.head, bone.tail));
-          double path = INFINITY;
           for (int c = 0; c < vc.count; ++c)
-            if (vc.influence[std::size_t(c)] == influence) path = vc.distance[std::size_t(c)];
-          if (path > 2.0 * straight + 2.0) bleed_of[v] += out.weight[std::size_t(k)];
+            if (vc.influence[std::size_t(c)] == influence &&
+                vc.distance[std::size_t(c)] > 2.0 * vc.straight[std::size_t(c)] + 2.0)
+              bleed_of[v] += out.weight[std::size_t(k)];
         }
-      }
     }
   });
   progress.step(1.0f);
@@ -842,8 +870,7 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
   const auto seeds_of = influence_seeds(bones, influences.joint_of.size(), grid, voxels);
   const std::vector<float> cutoff =
       influence_cutoffs(voxels, seeds_of, params.cutoff_factor, phase(1));
-  const std::vector<CandidateList> nearest =
-      nearest_influences(voxels, seeds_of, cutoff, team, phase(2));
+  const std::vector<CandidateList> nearest = nearest_influences(voxels, seeds_of, cutoff, phase(2));
   // Rigid groups first: their vertices take no part in the smooth weights.
   const std::vector<int> rigid_joint =
       bind_rigid_groups(mesh, skeleton, influences, bones, grid, voxels, nearest, rigid, phase(3));
@@ -858,9 +885,12 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
     for (int t : transferred->surface)
       for (int v : mesh.triangles[std::size_t(t)]) transferred_vertex[std::size_t(v)] = 0;
   }
+  std::vector<std::vector<int>> bones_of(influences.joint_of.size());
+  for (std::size_t b = 0; b < bones.size(); ++b)
+    bones_of[std::size_t(bones[b].influence)].push_back(int(b));
   const VertexBinding binding =
-      vertex_candidates(mesh, bones, influences, rigid_joint, transferred_vertex, grid, voxels,
-                        nearest, team, phase(3));
+      vertex_candidates(mesh, bones, bones_of, influences, rigid_joint, transferred_vertex, grid,
+                        voxels, nearest, team, phase(3));
   const auto edges = mesh_edges(mesh);
   const Progress weighing = phase(4);
   const float smoothing_share = float(params.smoothing + 1) / float(params.smoothing + 2);
@@ -869,9 +899,8 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  team, weighing.sub(0.0f, smoothing_share));
   std::vector<double> bleed_of;
   const float transfer_start = transfer ? 0.5f * (smoothing_share + 1.0f) : 1.0f;
-  SkinWeights weights =
-      strongest_influences(mesh, binding, raw, bones, influences, grid, team, bleed_of,
-                           weighing.sub(smoothing_share, transfer_start));
+  SkinWeights weights = strongest_influences(binding, raw, influences, team, bleed_of,
+                                             weighing.sub(smoothing_share, transfer_start));
   if (transfer) {
     std::vector<int> targets;
     for (std::size_t v = 0; v < transferred_vertex.size(); ++v)
