@@ -10,6 +10,7 @@ target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 P
 # a3d_media for the thumbnails, PNG files and video settings the commands and projects use.
 add_library(a3d_app_core
   cli.cpp
+  viewport_overlays.cpp
   cli_helpers.cpp
   cli_mesh.cpp
   cli_anim.cpp
@@ -40,6 +41,7 @@ if(ANIMATE3D_GUI)
   # for its video export and screenshots.
   add_library(a3d_gui STATIC
     gui/application.cpp
+    gui/document_commands.cpp
     gui/edit_commands.cpp
     gui/document_history.cpp
     gui/clip_list.cpp
@@ -49,6 +51,7 @@ if(ANIMATE3D_GUI)
     gui/panels.cpp
     gui/widgets.cpp
     gui/menu_bar.cpp
+    gui/operators.cpp
     gui/keymap.cpp
     gui/shortcuts.cpp
     gui/viewport_uploads.cpp

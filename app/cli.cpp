@@ -613,42 +613,6 @@ std::optional<StartDialog> parse_start_dialog(std::string_view name) {
   return std::nullopt;
 }
 
-const char* overlay_name(Overlay overlay) {
-  switch (overlay) {
-    case Overlay::kThinned:
-      return "thinned";
-    case Overlay::kPruned:
-      return "pruned";
-    case Overlay::kControl:
-      return "control";
-    case Overlay::kGraph:
-      return "graph";
-    case Overlay::kWireframe:
-      return "wireframe";
-    case Overlay::kXray:
-      return "xray";
-    case Overlay::kWeights:
-      return "weights";
-    case Overlay::kArtist:
-      return "artist";
-  }
-  return "control";
-}
-
-std::optional<Overlay> parse_overlay(std::string_view name) {
-  for (const Overlay overlay : kOverlays)
-    if (name == overlay_name(overlay)) return overlay;
-  return std::nullopt;
-}
-
-std::string overlay_names() {
-  std::string names;
-  const std::size_t count = std::size(kOverlays);
-  for (std::size_t i = 0; i < count; ++i)
-    names.append(i == 0 ? "" : i + 1 == count ? " or " : ", ").append(overlay_name(kOverlays[i]));
-  return names;
-}
-
 const std::vector<CommandLineCommand>& command_line_commands() {
   static const std::vector<CommandLineCommand> commands = make_commands();
   return commands;

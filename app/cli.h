@@ -6,6 +6,7 @@
 // what it lists and --help is printed from it.
 #pragma once
 
+#include "app/viewport_overlays.h"
 #include "engine/camera.h"
 #include "engine/error.h"
 #include "engine/up_axis.h"
@@ -38,18 +39,6 @@ enum class StartDialog { kRecord, kSaveAs, kPreferences };
 // "record", "save-as", "preferences"
 const char* start_dialog_name(StartDialog dialog);
 std::optional<StartDialog> parse_start_dialog(std::string_view name);
-
-// What the viewport can show over the mesh (`open --overlay`, the script's `overlay`): the
-// thinned voxels, the pruned curve skeleton, the control skeleton, comparison graphs, the
-// wireframe, a see-through surface, the selected joint's weights as a heat map, and the
-// file's own (artist's) skeleton.
-enum class Overlay { kThinned, kPruned, kControl, kGraph, kWireframe, kXray, kWeights, kArtist };
-constexpr Overlay kOverlays[] = {Overlay::kThinned, Overlay::kPruned,    Overlay::kControl,
-                                 Overlay::kGraph,   Overlay::kWireframe, Overlay::kXray,
-                                 Overlay::kWeights, Overlay::kArtist};
-const char* overlay_name(Overlay overlay);  // "thinned", "pruned", ... "artist"
-std::optional<Overlay> parse_overlay(std::string_view name);
-std::string overlay_names();  // "thinned, pruned, ..., weights or artist", for messages
 
 // One command (`rig`, `anim joints`) or one of its options, as the parser takes it and --help
 // prints it.

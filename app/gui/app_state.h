@@ -212,6 +212,11 @@ struct AppState {
   FileBrowser file_browser;
   std::optional<std::string> error_popup;  // shown as a modal until dismissed
   bool show_controls_help = false;
+  struct {
+    bool open = false;  // F3: the operator search (operators.h)
+    std::string query;
+    int chosen = 0;  // the result Enter runs
+  } operator_search;
   // File > Import Motion: the capture read, the mapping shown (and changed), its result.
   struct {
     bool dialog_open = false;

@@ -143,6 +143,10 @@ bool move_key(AppState& state, int from, int to, int joint);
 bool insert_frames(AppState& state, int at, int count);
 bool remove_frames(AppState& state, int at, int count);
 
+// Tab, Rig > Edit rest pose: the rig drawn and edited at rest (joints moved, deleted) or posed.
+// The viewport's rig changes either way, so it bumps rig_revision whoever asks.
+void set_rest_pose(AppState& state, bool at_rest);
+
 // Fixing the rig at rest. Names are 1-64 of A-Z a-z 0-9 _ . - : and unique; the clip's track
 // follows a renamed joint and goes with a deleted one. Edits that change bones (all but
 // rename) carry the weights over at once and compute them again on the weights worker.

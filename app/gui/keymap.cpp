@@ -1,5 +1,7 @@
 #include "app/gui/keymap.h"
 
+#include "app/gui/operators.h"
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -10,65 +12,49 @@
 namespace a3d {
 namespace {
 
-using enum Command;
-
 // The order is the help's: View, Pose, Rig, Timeline, Edit, File, Help.
 const std::vector<KeyBinding> kKeymap = {
-    {GLFW_KEY_HOME, kNoModifier, kFrameAll, "frame-all", "Frame all", "View",
-     KeyContext::kViewport},
-    {GLFW_KEY_F, kNoModifier, kFrameSelected, "frame-selected", "Frame the selected joint", "View"},
-    {GLFW_KEY_KP_DECIMAL, kNoModifier, kFrameSelected, "frame-selected", "Frame the selected joint",
-     "View"},
-    {GLFW_KEY_KP_1, kNoModifier, kViewFront, "view-front", "Front view", "View",
-     KeyContext::kViewport},
-    {GLFW_KEY_KP_3, kNoModifier, kViewRight, "view-right", "Right view", "View",
-     KeyContext::kViewport},
-    {GLFW_KEY_KP_7, kNoModifier, kViewTop, "view-top", "Top view", "View", KeyContext::kViewport},
-    {GLFW_KEY_W, kShift, kToggleWireframe, "wireframe", "Wireframe overlay", "View"},
-    {GLFW_KEY_Z, kAlt, kToggleXray, "xray", "X-ray: see through the surface", "View"},
+    {GLFW_KEY_HOME, kNoModifier, "frame-all", "", KeyContext::kViewport},
+    {GLFW_KEY_F, kNoModifier, "frame-selected"},
+    {GLFW_KEY_KP_DECIMAL, kNoModifier, "frame-selected"},
+    {GLFW_KEY_KP_1, kNoModifier, "view-front", "", KeyContext::kViewport},
+    {GLFW_KEY_KP_3, kNoModifier, "view-right", "", KeyContext::kViewport},
+    {GLFW_KEY_KP_7, kNoModifier, "view-top", "", KeyContext::kViewport},
+    {GLFW_KEY_W, kShift, "overlay", "wireframe"},
+    {GLFW_KEY_Z, kAlt, "overlay", "xray"},
 
-    {GLFW_KEY_I, kNoModifier, kInsertKey, "insert-key", "Insert a key on the selected joint",
-     "Pose"},
-    {GLFW_KEY_I, kShift, kInsertKeyAll, "insert-key-all", "Insert a key on every joint", "Pose"},
-    {GLFW_KEY_I, kAlt, kDeleteKey, "delete-key", "Delete the key at the current frame", "Pose"},
-    {GLFW_KEY_DELETE, kNoModifier, kDeleteKey, "delete-key", "Delete the key at the current frame",
-     "Pose", KeyContext::kTimeline},
-    {GLFW_KEY_R, kAlt, kClearRotation, "clear-rotation", "Clear the selected joint's rotation",
-     "Pose"},
+    {GLFW_KEY_I, kNoModifier, "insert-key"},
+    {GLFW_KEY_I, kShift, "insert-key", "all"},
+    {GLFW_KEY_I, kAlt, "delete-key"},
+    {GLFW_KEY_DELETE, kNoModifier, "delete-key", "", KeyContext::kTimeline},
+    {GLFW_KEY_R, kAlt, "clear-rotation"},
 
-    {GLFW_KEY_TAB, kNoModifier, kToggleRestPose, "rest-pose",
-     "Edit the rest pose (drag joints to move them) / pose", "Rig"},
-    {GLFW_KEY_X, kNoModifier, kDeleteJoint, "delete-joint",
-     "Delete the selected joint (in the rest pose)", "Rig"},
+    {GLFW_KEY_TAB, kNoModifier, "rest-pose"},
+    {GLFW_KEY_X, kNoModifier, "delete-joint"},
 
-    {GLFW_KEY_SPACE, kNoModifier, kPlayPause, "play", "Play / pause the animation", "Timeline"},
-    {GLFW_KEY_RIGHT, kNoModifier, kNextFrame, "next-frame", "One frame on", "Timeline",
-     KeyContext::kWindow, true},
-    {GLFW_KEY_LEFT, kNoModifier, kPreviousFrame, "previous-frame", "One frame back", "Timeline",
-     KeyContext::kWindow, true},
-    {GLFW_KEY_UP, kNoModifier, kNextKey, "next-key", "Next key (of the selected joint)", "Timeline",
-     KeyContext::kWindow, true},
-    {GLFW_KEY_DOWN, kNoModifier, kPreviousKey, "previous-key",
-     "Previous key (of the selected joint)", "Timeline", KeyContext::kWindow, true},
-    {GLFW_KEY_EQUAL, kCtrl | kShift, kInsertFrame, "insert-frame",
-     "Insert a frame before the current one", "Timeline"},
-    {GLFW_KEY_MINUS, kCtrl | kShift, kRemoveFrame, "remove-frame", "Remove the current frame",
-     "Timeline"},
+    {GLFW_KEY_SPACE, kNoModifier, "play-pause"},
+    {GLFW_KEY_RIGHT, kNoModifier, "next-frame", "", KeyContext::kWindow, true},
+    {GLFW_KEY_LEFT, kNoModifier, "previous-frame", "", KeyContext::kWindow, true},
+    {GLFW_KEY_UP, kNoModifier, "next-key", "", KeyContext::kWindow, true},
+    {GLFW_KEY_DOWN, kNoModifier, "previous-key", "", KeyContext::kWindow, true},
+    {GLFW_KEY_EQUAL, kCtrl | kShift, "insert-frame"},
+    {GLFW_KEY_MINUS, kCtrl | kShift, "remove-frame"},
 
-    {GLFW_KEY_Z, kCtrl, kUndo, "undo", "Undo", "Edit"},
-    {GLFW_KEY_Z, kCtrl | kShift, kRedo, "redo", "Redo", "Edit"},
-    {GLFW_KEY_Y, kCtrl, kRedo, "redo", "Redo", "Edit"},
-    {GLFW_KEY_F2, kNoModifier, kRenameJoint, "rename-joint", "Rename the selected joint", "Edit"},
+    {GLFW_KEY_Z, kCtrl, "undo"},
+    {GLFW_KEY_Z, kCtrl | kShift, "redo"},
+    {GLFW_KEY_Y, kCtrl, "redo"},
+    {GLFW_KEY_F2, kNoModifier, "rename-joint"},
 
-    {GLFW_KEY_N, kCtrl, kNewProject, "new-project", "New project", "File"},
-    {GLFW_KEY_O, kCtrl, kOpen, "open", "Open a mesh or project", "File"},
-    {GLFW_KEY_I, kCtrl, kImport, "import", "Import a character (glTF, FBX, COLLADA, ...)", "File"},
-    {GLFW_KEY_S, kCtrl, kSave, "save", "Save the project", "File"},
-    {GLFW_KEY_S, kCtrl | kShift, kSaveAs, "save-as", "Save the project as", "File"},
-    {GLFW_KEY_R, kCtrl | kShift, kRecord, "record", "Record an AVI preview", "File"},
-    {GLFW_KEY_Q, kCtrl, kQuit, "quit", "Quit", "File"},
+    {GLFW_KEY_N, kCtrl, "new-project"},
+    {GLFW_KEY_O, kCtrl, "open"},
+    {GLFW_KEY_I, kCtrl, "import"},
+    {GLFW_KEY_S, kCtrl, "save"},
+    {GLFW_KEY_S, kCtrl | kShift, "save-as"},
+    {GLFW_KEY_R, kCtrl | kShift, "record"},
+    {GLFW_KEY_Q, kCtrl, "quit"},
 
-    {GLFW_KEY_F1, kNoModifier, kToggleHelp, "help", "This help", "Help"},
+    {GLFW_KEY_F1, kNoModifier, "help"},
+    {GLFW_KEY_F3, kNoModifier, "search"},
 };
 
 // The pointer's part of the help: what the keymap cannot hold.
@@ -139,10 +125,10 @@ std::string chord_name(const KeyBinding& binding) {
   return chord;
 }
 
-std::string shortcut_label(Command command) {
+std::string shortcut_label(std::string_view op, std::string_view args) {
   std::string label;
   for (const KeyBinding& binding : kKeymap) {
-    if (binding.command != command) continue;
+    if (binding.op != op || binding.args != args) continue;
     if (!label.empty()) label.append(" / ");
     label.append(chord_name(binding));
     if (binding.context == KeyContext::kTimeline) label.append(" (over the timeline)");
@@ -157,13 +143,27 @@ const KeyBinding* find_binding(int key, unsigned modifiers, KeyContext context) 
   return found == kKeymap.end() ? nullptr : &*found;
 }
 
+// What the help says a binding does: its operator's description, or where the binding gives
+// it a word, the label of the menu item with that word ("Insert key (all joints)").
+std::string binding_description(const Operator& op, std::string_view args) {
+  if (!args.empty() && op.choices && op.inline_choices) {
+    const AppState none;
+    for (const OperatorChoice& choice : op.choices(none))
+      if (choice.args.size() == 1 && choice.args[0] == args) return choice.label;
+  }
+  return op.description;
+}
+
 std::vector<HelpRow> controls_help_rows() {
   std::vector<HelpRow> listed;
-  std::vector<Command> seen;
+  std::vector<std::pair<std::string_view, std::string_view>> seen;
   for (const KeyBinding& binding : kKeymap) {
-    if (std::find(seen.begin(), seen.end(), binding.command) != seen.end()) continue;
-    seen.push_back(binding.command);
-    listed.push_back({binding.category, shortcut_label(binding.command), binding.description});
+    const std::pair<std::string_view, std::string_view> bound{binding.op, binding.args};
+    if (std::find(seen.begin(), seen.end(), bound) != seen.end()) continue;
+    seen.push_back(bound);
+    const Operator& op = *find_operator(binding.op);
+    listed.push_back({op.category, shortcut_label(binding.op, binding.args),
+                      binding_description(op, binding.args)});
   }
   // Grouped by category, in the order the categories first appear in the keymap; in each, the
   // pointer's gestures first (navigation before the view keys), then the keys.

@@ -1,154 +1,132 @@
 #include "app/gui/menu_bar.h"
 
-#include "app/gui/application.h"
 #include "app/gui/keymap.h"
-#include "app/gui/outliner_panel.h"
-#include "app/gui/project_dialogs.h"
+#include "app/gui/widgets.h"
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
-#include <cmath>
+#include <algorithm>
 #include <string>
 
-#include <glm/gtc/quaternion.hpp>
-
 namespace a3d {
+namespace {
+
+std::string joined(const OperatorArgs& args) {
+  std::string words;
+  for (const std::string& word : args) words += (words.empty() ? "" : " ") + word;
+  return words;
+}
+
+// Hovering an item says what it does, or (disabled) why it cannot run now.
+void item_tooltip(const Operator& op, const std::optional<std::string>& reason) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("%s", reason ? reason->c_str() : op.description);
+}
+
+void draw_item(AppState& state, const Operator& op, const std::string& label,
+               const OperatorArgs& args, bool checked) {
+  const std::optional<std::string> reason = poll_operator(op, state, args);
+  const std::string keys = shortcut_label(op.id, joined(args));
+  if (ImGui::MenuItem(label.c_str(), keys.empty() ? nullptr : keys.c_str(), checked, !reason))
+    run_operator(state, op, args);
+  item_tooltip(op, reason);
+}
+
+}  // namespace
+
+void draw_operator_items(AppState& state, const Operator& op) {
+  const std::string label = op.menu_label ? op.menu_label(state) : op.label;
+  if (!op.choices) {
+    draw_item(state, op, label, {}, op.checked && op.checked(state));
+    return;
+  }
+  if (op.inline_choices) {
+    for (const OperatorChoice& choice : op.choices(state))
+      draw_item(state, op, choice.label, choice.args, choice.checked);
+    return;
+  }
+  const std::optional<std::string> reason = poll_operator(op, state);
+  const bool open = ImGui::BeginMenu(label.c_str(), !reason);
+  if (!open) item_tooltip(op, reason);
+  if (!open) return;
+  for (const OperatorChoice& choice : op.choices(state))
+    if (ImGui::MenuItem(choice.label.c_str(), nullptr, choice.checked))
+      run_operator(state, op, choice.args);
+  if (op.menu_note) {
+    ImGui::Separator();
+    ImGui::TextDisabled("%s", op.menu_note(state).c_str());
+  }
+  ImGui::EndMenu();
+}
 
 void draw_menu_bar(AppState& state) {
   if (!ImGui::BeginMainMenuBar()) return;
-  draw_file_menu(state);
-  const bool rigged = state.document && state.document->rig;
-  const bool joint_selected = rigged && state.selected_joint >= 0;
-  const bool has_clip = state.document && state.document->animation;
-  // Where a key works only in one place or mode, the menu says so beside it.
-  const std::string rename_label = shortcut_label(Command::kRenameJoint).append(" / double-click");
-  const std::string delete_joint_label =
-      shortcut_label(Command::kDeleteJoint).append(" (rest pose)");
-  if (ImGui::BeginMenu("Edit")) {
-    const bool can_undo = state.document && state.document->history.can_undo();
-    const bool can_redo = state.document && state.document->history.can_redo();
-    if (ImGui::MenuItem(undo_label(state).c_str(), shortcut_label(Command::kUndo).c_str(), false,
-                        can_undo))
-      undo(state);
-    if (ImGui::MenuItem(redo_label(state).c_str(), shortcut_label(Command::kRedo).c_str(), false,
-                        can_redo))
-      redo(state);
-    ImGui::Separator();
-    if (ImGui::MenuItem("Rename joint", rename_label.c_str(), false, joint_selected))
-      begin_rename(state, state.selected_joint);
-    ImGui::EndMenu();
-  }
-  if (ImGui::BeginMenu("Pose")) {
-    if (ImGui::MenuItem("Insert key (selected joint)", shortcut_label(Command::kInsertKey).c_str(),
-                        false, joint_selected))
-      insert_key(state, state.selected_joint);
-    if (ImGui::MenuItem("Insert key (all joints)", shortcut_label(Command::kInsertKeyAll).c_str(),
-                        false, rigged))
-      insert_key(state, -1);
-    if (ImGui::MenuItem("Delete key", shortcut_label(Command::kDeleteKey).c_str(), false, has_clip))
-      delete_key(state, state.selected_joint);
-    ImGui::Separator();
-    if (ImGui::MenuItem("Clear rotation", shortcut_label(Command::kClearRotation).c_str(), false,
-                        joint_selected))
-      set_joint_rotation(state, state.selected_joint, glm::dquat(1.0, 0.0, 0.0, 0.0));
-    ImGui::EndMenu();
-  }
-  if (ImGui::BeginMenu("Rig")) {
-    ImGui::MenuItem("Edit rest pose", shortcut_label(Command::kToggleRestPose).c_str(),
-                    &state.edit_rest_pose, rigged);
-    ImGui::Separator();
-    if (ImGui::MenuItem("Split bone (add a joint on it)", nullptr, false, joint_selected))
-      split_bone(state, state.selected_joint);
-    if (ImGui::MenuItem("Delete joint", delete_joint_label.c_str(), false, joint_selected))
-      delete_joint(state, state.selected_joint);
-    if (ImGui::BeginMenu("Parent to", joint_selected)) {
-      const Skeleton& skeleton = state.document->rig->skeleton;
-      if (ImGui::MenuItem("(none: make it a root)"))
-        reparent_joint(state, state.selected_joint, -1);
-      for (int j = 0; j < int(skeleton.joints.size()); ++j)
-        if (j != state.selected_joint &&
-            ImGui::MenuItem(skeleton.joints[std::size_t(j)].name.c_str()))
-          reparent_joint(state, state.selected_joint, j);
-      ImGui::EndMenu();
+  for (const std::string& category : operator_categories()) {
+    if (!ImGui::BeginMenu(category.c_str())) continue;
+    bool first = true;
+    for (const Operator& op : operators()) {
+      if (!op.in_menu || op.category != category) continue;
+      if (op.separator_before && !first) ImGui::Separator();
+      first = false;
+      draw_operator_items(state, op);
     }
-    ImGui::EndMenu();
-  }
-  if (ImGui::BeginMenu("Timeline")) {
-    if (ImGui::MenuItem(has_clip && state.document->animation->playing ? "Pause" : "Play",
-                        shortcut_label(Command::kPlayPause).c_str(), false, has_clip))
-      set_playing(state, !state.document->animation->playing);
-    if (ImGui::MenuItem("Next key", shortcut_label(Command::kNextKey).c_str(), false, has_clip))
-      jump_to_key(state, 1);
-    if (ImGui::MenuItem("Previous key", shortcut_label(Command::kPreviousKey).c_str(), false,
-                        has_clip))
-      jump_to_key(state, -1);
-    ImGui::Separator();
-    const int at = has_clip ? int(std::lround(state.document->animation->frame)) : 1;
-    if (ImGui::MenuItem("Insert frame before the current one",
-                        shortcut_label(Command::kInsertFrame).c_str(), false, rigged))
-      insert_frames(state, at, 1);
-    if (ImGui::MenuItem("Remove the current frame", shortcut_label(Command::kRemoveFrame).c_str(),
-                        false, has_clip))
-      remove_frames(state, at, 1);
-    ImGui::Separator();
-    if (ImGui::MenuItem("Delete key", shortcut_label(Command::kDeleteKey).c_str(), false, has_clip))
-      delete_key(state, state.selected_joint);
-    ImGui::EndMenu();
-  }
-  if (ImGui::BeginMenu("View")) {
-    ImGui::MenuItem("Wireframe overlay", shortcut_label(Command::kToggleWireframe).c_str(),
-                    &state.viewport_style.wireframe);
-    ImGui::MenuItem("Ground grid", nullptr, &state.viewport_style.grid);
-    ImGui::MenuItem("Vertex colours", nullptr, &state.viewport_style.vertex_colors);
-    ImGui::MenuItem("X-ray surface", shortcut_label(Command::kToggleXray).c_str(),
-                    &state.viewport_style.xray);
-    ImGui::MenuItem("Weight heat map", nullptr, &state.viewport_style.weights);
-    if (ImGui::BeginMenu("Shading")) {
-      // Solid reads the shape; material shows the file's colours and textures.
-      Shading& shading = state.viewport_style.shading;
-      if (ImGui::MenuItem("Solid", nullptr, shading == Shading::kSolid)) shading = Shading::kSolid;
-      if (ImGui::MenuItem("Material", nullptr, shading == Shading::kMaterial))
-        shading = Shading::kMaterial;
-      ImGui::EndMenu();
-    }
-    ImGui::Separator();
-    ImGui::MenuItem("Control skeleton", nullptr, &state.skeleton_style.control);
-    ImGui::MenuItem("Pruned skeleton points", nullptr, &state.skeleton_style.pruned);
-    ImGui::MenuItem("Thinned skeleton points", nullptr, &state.skeleton_style.thinned);
-    ImGui::MenuItem("Comparison graphs", nullptr, &state.skeleton_style.graphs);
-    const bool has_artist = state.document && !state.document->mesh.file_skeleton.empty();
-    ImGui::MenuItem("Artist skeleton (the file's own)", nullptr, &state.skeleton_style.artist,
-                    has_artist);
-    ImGui::Separator();
-    if (ImGui::BeginMenu("Up Axis", state.document.has_value())) {
-      const UpAxisChoice& up = state.document->up_axis;
-      for (const UpAxis axis : {UpAxis::kY, UpAxis::kZ})
-        if (ImGui::MenuItem(axis == UpAxis::kY ? "Y up" : "Z up", nullptr, up.axis == axis))
-          set_up_axis(state, axis);
-      ImGui::Separator();
-      ImGui::TextDisabled("From %s: %s", up.source.c_str(), up.evidence.c_str());
-      ImGui::EndMenu();
-    }
-    ImGui::Separator();
-    if (ImGui::MenuItem("Frame all", shortcut_label(Command::kFrameAll).c_str()))
-      state.frame_all_requested = true;
-    if (ImGui::MenuItem("Frame selected", shortcut_label(Command::kFrameSelected).c_str(), false,
-                        joint_selected))
-      state.frame_selected_requested = true;
-    if (ImGui::MenuItem("Front", shortcut_label(Command::kViewFront).c_str()))
-      state.camera.set_view(OrbitCamera::View::kFront);
-    if (ImGui::MenuItem("Right", shortcut_label(Command::kViewRight).c_str()))
-      state.camera.set_view(OrbitCamera::View::kRight);
-    if (ImGui::MenuItem("Top", shortcut_label(Command::kViewTop).c_str()))
-      state.camera.set_view(OrbitCamera::View::kTop);
-    ImGui::EndMenu();
-  }
-  if (ImGui::BeginMenu("Help")) {
-    ImGui::MenuItem("Controls", shortcut_label(Command::kToggleHelp).c_str(),
-                    &state.show_controls_help);
     ImGui::EndMenu();
   }
   ImGui::EndMainMenuBar();
+}
+
+void draw_operator_search(AppState& state) {
+  auto& search = state.operator_search;
+  if (!search.open) return;
+  const ImGuiViewport& viewport = *ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(viewport.Pos.x + viewport.Size.x * 0.5f, viewport.Pos.y + 80.0f),
+                          ImGuiCond_Always, ImVec2(0.5f, 0.0f));
+  ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Always);
+  if (!ImGui::Begin("Search operators", &search.open,
+                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoResize |
+                        ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::InputTextWithHint("##query", "Search by name: key, joint, save, overlay...",
+                               &search.query))
+    search.chosen = 0;
+  const bool entered = ImGui::IsWindowFocused() && ImGui::IsKeyPressed(GLFW_KEY_ENTER);
+  const std::vector<const Operator*> found = search_operators(search.query);
+  if (ImGui::IsKeyPressed(GLFW_KEY_DOWN))
+    search.chosen = std::min(search.chosen + 1, int(found.size()) - 1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_UP)) search.chosen = std::max(search.chosen - 1, 0);
+  const Operator* run = nullptr;
+  const int shown = std::min(int(found.size()), 14);
+  for (int i = 0; i < shown; ++i) {
+    const Operator& op = *found[std::size_t(i)];
+    const std::optional<std::string> reason = poll_operator(op, state);
+    const std::string keys = shortcut_label(op.id);
+    const std::string label = std::string(op.category) + " > " +
+                              (op.menu_label ? op.menu_label(state) : std::string(op.label));
+    ImGui::BeginDisabled(reason.has_value());
+    if (ImGui::Selectable(label.c_str(), i == search.chosen)) run = &op;
+    ImGui::EndDisabled();
+    item_tooltip(op, reason);
+    if (!keys.empty()) {
+      ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - ImGui::CalcTextSize(keys.c_str()).x);
+      ImGui::TextDisabled("%s", keys.c_str());
+    }
+    if (reason && i == search.chosen) ImGui::TextColored(kMutedColor, "  %s", reason->c_str());
+  }
+  if (found.empty()) ImGui::TextDisabled("No operator matches '%s'", search.query.c_str());
+  if (entered && search.chosen < int(found.size())) run = found[std::size_t(search.chosen)];
+  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) search.open = false;
+  ImGui::End();
+  if (run && !poll_operator(*run, state)) {
+    search.open = false;
+    run_operator(state, *run);
+  }
 }
 
 }  // namespace a3d

@@ -81,6 +81,7 @@ void draw_main_window(AppState& state, ViewportResources& viewport, float frame_
 
   if (auto chosen = draw_file_browser(state.file_browser)) state.pending_opens.push_back(*chosen);
   draw_controls_help(state);
+  draw_operator_search(state);
   draw_project_dialogs(state);
   draw_error_popup(state);
 }

@@ -167,49 +167,6 @@ void open_browser_near_document(AppState& state, BrowseFor what) {
   open_file_browser(browser, directory);
 }
 
-void draw_file_menu(AppState& state) {
-  if (!ImGui::BeginMenu("File")) return;
-  const bool has_document = state.document.has_value();
-  if (ImGui::MenuItem("New Project", shortcut_label(Command::kNewProject).c_str()))
-    request_action(state, {PendingAction::Kind::kNew, {}});
-  if (ImGui::MenuItem("Open...", shortcut_label(Command::kOpen).c_str()))
-    open_browser_near_document(state, BrowseFor::kOpen);
-  if (ImGui::MenuItem("Import...", shortcut_label(Command::kImport).c_str()))
-    open_browser_near_document(state, BrowseFor::kImport);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(
-        "A character from another tool: .glb .gltf .fbx .dae .zae .x .smd .ms3d "
-        ".ply .stl, at its rest pose, with its own skeleton shown beside ours");
-  if (ImGui::BeginMenu("Open Recent", !state.recent_files.files().empty())) {
-    for (const auto& file : state.recent_files.files()) {
-      if (ImGui::MenuItem(file.string().c_str())) state.pending_opens.push_back(file);
-    }
-    ImGui::EndMenu();
-  }
-  ImGui::Separator();
-  if (ImGui::MenuItem("Save", shortcut_label(Command::kSave).c_str(), false, has_document))
-    save_or_save_as(state);
-  if (ImGui::MenuItem("Save As...", shortcut_label(Command::kSaveAs).c_str(), false, has_document))
-    open_save_as_dialog(state);
-  ImGui::Separator();
-  if (ImGui::MenuItem("Record AVI...", shortcut_label(Command::kRecord).c_str(), false,
-                      has_document))
-    open_record_dialog(state);
-  if (ImGui::MenuItem("Export glTF...", nullptr, false, has_document)) open_gltf_dialog(state);
-  const bool rigged = has_document && state.document->rig.has_value();
-  if (ImGui::MenuItem("Import Motion...", nullptr, false, rigged))
-    open_browser_near_document(state, BrowseFor::kMotion);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip(
-        "A BVH motion capture onto this rig: its joints matched to ours by name "
-        "or shape, the table yours to change, then played");
-  ImGui::Separator();
-  if (ImGui::MenuItem("Preferences...")) open_preferences_dialog(state);
-  ImGui::Separator();
-  if (ImGui::MenuItem("Quit", shortcut_label(Command::kQuit).c_str())) request_quit(state);
-  ImGui::EndMenu();
-}
-
 void draw_project_dialogs(AppState& state) {
   draw_record_dialog(state);
   draw_gltf_dialog(state);

@@ -1,4 +1,4 @@
-// The File menu and its modals (Save As, the unsaved-changes question, problems found on
+// The File menu's modals (Save As, the unsaved-changes question, problems found on
 // opening, the recovery offer, Record AVI), drawn from AppState; the logic is in
 // project_commands.h and record_dialog.h.
 #pragma once
@@ -7,7 +7,6 @@
 
 namespace a3d {
 
-void draw_file_menu(AppState& state);  // inside the main menu bar
 // File > Save: into the document's project, or Save As for a document that has none yet.
 void save_or_save_as(AppState& state);
 void draw_project_dialogs(AppState& state);

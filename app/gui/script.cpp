@@ -3,9 +3,9 @@
 #include "animation/clip_io.h"
 #include "app/gui/application.h"
 #include "app/gui/clip_list.h"
-#include "app/gui/gltf_dialog.h"
-#include "app/gui/motion_import.h"
+#include "app/gui/operators.h"
 #include "app/gui/parts_panel.h"
+#include "app/gui/record_dialog.h"
 #include "engine/file_io.h"
 
 #include <algorithm>
@@ -19,68 +19,20 @@
 namespace a3d {
 namespace {
 
-// Per command: how many words follow it, and what each must be: w a word, i a whole number,
-// d a number. Past the types string, further words are words.
-struct Syntax {
-  int min_args, max_args;
-  const char* types;
-};
-
-const std::map<std::string, Syntax>& commands() {
-  static const std::map<std::string, Syntax> kCommands = {
-      {"rig", {0, 0, ""}},
-      {"wait", {0, 0, ""}},
-      {"select", {1, 1, "w"}},
-      {"rotate", {4, 4, "wddd"}},
-      {"frame", {1, 1, "d"}},
-      {"key", {0, 1, "w"}},
-      {"delete-key", {0, 1, "w"}},
-      {"move-key", {2, 2, "ii"}},
-      {"insert-frames", {2, 2, "ii"}},
-      {"remove-frames", {2, 2, "ii"}},
-      {"rename", {2, 2, "ww"}},
-      {"move-joint", {4, 4, "wddd"}},
-      {"delete-joint", {1, 1, "w"}},
-      {"split-bone", {1, 1, "w"}},
-      {"reparent", {2, 2, "ww"}},
-      {"undo", {0, 0, ""}},
-      {"redo", {0, 0, ""}},
-      {"play", {0, 0, ""}},
-      {"pause", {0, 0, ""}},
-      {"view", {1, 1, "w"}},
-      {"overlay", {2, 2, "ww"}},
-      {"rest", {1, 1, "w"}},
-      {"screenshot", {1, 2, "ww"}},
-      {"save-anim", {1, 1, "w"}},
-      {"export-gltf", {1, 3, "www"}},
-      {"quit", {0, 0, ""}},
-      {"expect", {1, 99, "w"}},
-      {"frame-times", {1, 2, "ww"}},
-      {"idle", {1, 1, "i"}},
-      {"print-log", {0, 0, ""}},
-      {"pacing", {1, 1, "w"}},
-      {"body-parts", {1, 1, "w"}},
+// The script's own lines, which are no user action: waiting, checking, taking pictures and
+// measuring. Every other line is an operator (operators.h) run with its words.
+const std::map<std::string, ArgSyntax>& directives() {
+  static const std::map<std::string, ArgSyntax> kDirectives = {
+      {"wait", {0, 0, ""}},        {"screenshot", {1, 2, "ww"}},  {"quit", {0, 0, ""}},
+      {"expect", {1, 99, "w"}},    {"frame-times", {1, 2, "ww"}}, {"idle", {1, 1, "i"}},
+      {"print-log", {0, 0, ""}},   {"pacing", {1, 1, "w"}},       {"body-parts", {1, 1, "w"}},
       {"hover-part", {1, 1, "w"}},
-      {"up-axis", {1, 1, "w"}},
-      {"shading", {1, 1, "w"}},
-      {"name-joints", {1, 2, "ww"}},
-      {"template", {1, 1, "w"}},
-      {"import-motion", {1, 1, "w"}},
-      {"motion-source", {2, 2, "ww"}},
-      {"apply-motion", {0, 1, "w"}},
-      {"motion-clip", {1, 1, "w"}},
-      {"motion-choice", {1, 1, "w"}},
-      {"new-clip", {0, 1, "w"}},
-      {"clip", {1, 1, "w"}},
-      {"rename-clip", {2, 2, "ww"}},
-      {"duplicate-clip", {1, 1, "w"}},
-      {"delete-clip", {1, 1, "w"}},
   };
-  return kCommands;
+  return kDirectives;
 }
 
-const std::map<std::string, Syntax>& expectations() {
-  static const std::map<std::string, Syntax> kExpectations = {
+const std::map<std::string, ArgSyntax>& expectations() {
+  static const std::map<std::string, ArgSyntax> kExpectations = {
       {"joints", {1, 1, "i"}},        {"keys", {2, 2, "wi"}},      {"frame", {1, 1, "d"}},
       {"selected", {1, 1, "w"}},      {"parent", {2, 2, "ww"}},    {"rotation", {4, 4, "wddd"}},
       {"position", {4, 4, "wddd"}},   {"undo", {1, 99, "w"}},      {"parts", {1, 1, "i"}},
@@ -100,26 +52,6 @@ bool is_number(const std::string& word, bool whole) {
   char* end = nullptr;
   const double value = std::strtod(word.c_str(), &end);
   return !word.empty() && end == word.c_str() + word.size() && std::isfinite(value);
-}
-
-std::string check_syntax(const std::string& what, const Syntax& syntax,
-                         const std::vector<std::string>& args) {
-  const int count = int(args.size());
-  if (count < syntax.min_args || count > syntax.max_args) {
-    const std::string wanted =
-        syntax.min_args == syntax.max_args
-            ? std::to_string(syntax.min_args)
-            : std::to_string(syntax.min_args) + " to " + std::to_string(syntax.max_args);
-    return "'" + what + "' takes " + wanted + " argument(s), got " + std::to_string(count);
-  }
-  const std::string types = syntax.types;
-  for (std::size_t i = 0; i < args.size() && i < types.size(); ++i) {
-    if (types[i] == 'i' && !is_number(args[i], true))
-      return "'" + what + "': '" + args[i] + "' is not a whole number";
-    if (types[i] == 'd' && !is_number(args[i], false))
-      return "'" + what + "': '" + args[i] + "' is not a number";
-  }
-  return {};
 }
 
 double number(const std::string& word) {
@@ -175,13 +107,19 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     for (std::string word; words >> word;) parsed.words.push_back(word);
     if (parsed.words.empty()) continue;
     const std::string& command = parsed.words.front();
-    const auto found = commands().find(command);
     auto fail = [&](const std::string& problem) {
       throw ScriptError(file.string() + ":" + std::to_string(number) + ": " + problem);
     };
-    if (found == commands().end()) fail("unknown command '" + command + "'");
     std::vector<std::string> args(parsed.words.begin() + 1, parsed.words.end());
-    if (std::string problem = check_syntax(command, found->second, args); !problem.empty())
+    const auto directive = directives().find(command);
+    if (directive == directives().end()) {
+      const Operator* op = find_operator(command);
+      if (!op) fail("unknown command '" + command + "'");
+      if (std::string problem = check_operator_args(*op, args); !problem.empty()) fail(problem);
+      script.lines.push_back(std::move(parsed));
+      continue;
+    }
+    if (std::string problem = check_syntax(command, directive->second, args); !problem.empty())
       fail(problem);
     if (command == "expect") {
       const auto what = expectations().find(args.front());
@@ -193,17 +131,11 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     }
     if (command == "screenshot" && args.size() == 2 && args[1] != "viewport")
       fail("'screenshot FILE' takes 'viewport' or nothing after the file, not '" + args[1] + "'");
-    if (command == "view" && !parse_view(args[0]) && args[0] != "all")
-      fail("'view' takes front, right, top or all, not '" + args[0] + "'");
     if (command == "frame-times" && !(args.size() == 1 && args[0] == "start") &&
         !(args.size() == 2 && args[0] == "save"))
       fail("'frame-times' takes 'start' or 'save FILE'");
     if (command == "pacing" && args[0] != "interactive" && args[0] != "continuous")
       fail("'pacing' takes interactive or continuous, not '" + args[0] + "'");
-    if (command == "shading" && args[0] != "solid" && args[0] != "material")
-      fail("'shading' takes solid or material, not '" + args[0] + "'");
-    if ((command == "rest") && args[0] != "on" && args[0] != "off")
-      fail("'rest' takes on or off, not '" + args[0] + "'");
     if (command == "body-parts" && args[0] != "auto" && !parse_part_list(args[0]))
       fail("'body-parts' takes part numbers separated by commas, or auto, not '" + args[0] + "'");
     if (command == "hover-part" && args[0] != "none" &&
@@ -212,11 +144,6 @@ Script parse_script(const std::string& text, const std::filesystem::path& file) 
     if (command == "expect" && args[0] == "part-role" && args[2] != "body" &&
         args[2] != "accessory" && args[2] != "prop")
       fail("'expect part-role PART' takes body, accessory or prop, not '" + args[2] + "'");
-    if (command == "motion-choice" && args[0] != "new" && args[0] != "replace" &&
-        args[0] != "cancel")
-      fail("'motion-choice' takes new, replace or cancel, not '" + args[0] + "'");
-    if (command == "overlay" && args[1] != "on" && args[1] != "off")
-      fail("'overlay NAME' takes on or off, not '" + args[1] + "'");
     script.lines.push_back(std::move(parsed));
   }
   return script;
@@ -255,16 +182,12 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
   const std::string& command = line.words[0];
   const std::vector<std::string> args(line.words.begin() + 1, line.words.end());
   const std::string refused = "'" + command + "' was refused";
-  auto joint_of = [&](const std::string& name, int& joint) {
-    joint = find_joint(state, name, command + " " + name);
-    return joint >= 0;
-  };
   auto ok = [&](bool done) { return done ? std::string() : last_error(state, refused); };
   int joint = -1;
-  if (command == "rig") {
-    if (!state.document) return "no model is open";
-    start_rig(state);
-    return rig_running(state) ? "" : last_error(state, "the rig did not start");
+  if (!directives().contains(command)) {
+    // A user action: the operator the menus and keys run, refused for the same reasons.
+    const Operator& op = *find_operator(command);
+    return run_operator(state, op, args);
   }
   if (command == "idle") {
     // The window draws N frames before the next line (a baseline for frame times, say).
@@ -275,7 +198,8 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
   }
   if (command == "wait") {
     const bool rig_outstanding = rig_running(state) || state.rig_task.shared != nullptr;
-    waiting = rig_outstanding || weights_running(state) || parts_busy(state);
+    waiting =
+        rig_outstanding || weights_running(state) || parts_busy(state) || record_running(state);
     action.waiting_for_jobs = waiting;
     return {};
   }
@@ -307,192 +231,10 @@ std::string ScriptRunner::run(AppState& state, const ScriptLine& line, ScriptAct
     state.parts.script_hovered = part;
     return {};
   }
-  if (command == "select") {
-    if (args[0] == "none") {
-      select_joint(state, -1);
-      return {};
-    }
-    return ok(select_joint_by_name(state, args[0]));
-  }
-  if (command == "rotate") {
-    if (!joint_of(args[0], joint)) return last_error(state, refused);
-    return ok(set_joint_rotation_degrees(state, joint,
-                                         {number(args[1]), number(args[2]), number(args[3])}));
-  }
-  if (command == "frame") {
-    if (!state.document || !state.document->rig) return "there is no skeleton to animate";
-    ensure_animation(state);
-    set_playback_frame(state, number(args[0]));
-    return {};
-  }
-  if (command == "key" || command == "delete-key") {
-    if (args.empty() || args[0] != "all") {
-      if (!args.empty()) {
-        if (!joint_of(args[0], joint)) return last_error(state, refused);
-      } else {
-        joint = state.selected_joint;
-        if (joint < 0) return "'" + command + "' without a joint needs a selected joint";
-      }
-    }
-    return ok(command == "key" ? insert_key(state, joint) : delete_key(state, joint));
-  }
-  if (command == "move-key") return ok(move_key(state, whole(args[0]), whole(args[1]), -1));
-  if (command == "insert-frames") return ok(insert_frames(state, whole(args[0]), whole(args[1])));
-  if (command == "remove-frames") return ok(remove_frames(state, whole(args[0]), whole(args[1])));
-  if (command == "rename") {
-    if (!joint_of(args[0], joint)) return last_error(state, refused);
-    return ok(rename_joint(state, joint, args[1]));
-  }
-  if (command == "move-joint") {
-    if (!joint_of(args[0], joint)) return last_error(state, refused);
-    return ok(move_joint(state, joint, {number(args[1]), number(args[2]), number(args[3])}));
-  }
-  if (command == "delete-joint" || command == "split-bone") {
-    if (!joint_of(args[0], joint)) return last_error(state, refused);
-    return ok(command == "delete-joint" ? delete_joint(state, joint) : split_bone(state, joint));
-  }
-  if (command == "reparent") {
-    int parent = -1;
-    if (!joint_of(args[0], joint)) return last_error(state, refused);
-    if (args[1] != "none" && !joint_of(args[1], parent)) return last_error(state, refused);
-    return ok(reparent_joint(state, joint, parent));
-  }
-  if (command == "undo") return ok(undo(state));
-  if (command == "redo") return ok(redo(state));
-  if (command == "play" || command == "pause") {
-    if (!state.document || !state.document->animation) return "there is no clip to play";
-    set_playing(state, command == "play");
-    return {};
-  }
-  if (command == "view") {
-    if (const auto view = parse_view(args[0])) state.camera.set_view(*view);
-    state.frame_all_requested = true;
-    return {};
-  }
-  if (command == "import-motion") return ok(open_motion_import(state, args[0]));
-  if (command == "motion-source") {  // motion-source OUR_JOINT CAPTURE_JOINT|none
-    const auto& import = state.motion_import;
-    if (!import.motion) return "'motion-source' needs an import-motion first";
-    if (!joint_of(args[0], joint)) return last_error(state, refused);
-    const int source = args[1] == "none" ? -1 : import.motion->find(args[1]);
-    if (source < 0 && args[1] != "none") return "the capture has no joint '" + args[1] + "'";
-    choose_motion_source(state, joint, source);
-    return import.error;
-  }
-  if (command == "motion-clip") {  // motion-clip NAME|INDEX, as retarget --clip takes it
-    const auto& import = state.motion_import;
-    if (!import.scene) return "'motion-clip' needs an import-motion of a scene file first";
-    try {
-      return ok(
-          choose_motion_clip(state, int(pick_scene_clip(*import.scene, args[0], import.file))));
-    } catch (const MeshReadError& error) {
-      return error.what();
-    }
-  }
-  if (command == "apply-motion") {  // apply-motion [force]: force answers "the plans differ"
-    if (args.size() == 1 && args[0] != "force")
-      return "'apply-motion' takes force, not '" + args[0] + "'";
-    if (args.size() == 1) force_motion_import(state);
-    return ok(apply_motion_import(state));
-  }
-  if (command == "motion-choice") {  // the answer to Apply's question over a keyed clip
-    if (!state.motion_import.asking) return "'motion-choice' needs an apply-motion that asks";
-    if (args[0] == "cancel") {
-      cancel_motion_choice(state);
-      return {};
-    }
-    return ok(apply_motion_import(
-        state, args[0] == "new" ? MotionTarget::kNewClip : MotionTarget::kReplace));
-  }
-  // The Timeline's clip list; clips by name.
-  auto clip_of = [&](const std::string& name, int& index) {
-    index = state.document ? find_clip(*state.document, name) : -1;
-    if (index < 0) state.log.error("'" + command + "': the document has no clip '" + name + "'");
-    return index >= 0;
-  };
-  int clip = -1;
-  if (command == "new-clip") {
-    if (!state.document) return "'new-clip' needs a model";
-    return ok(add_clip(state, {args.empty() ? "clip" : args[0], std::make_shared<Clip>(), {}},
-                       "New clip"));
-  }
-  if (command == "clip") return ok(clip_of(args[0], clip) && switch_clip(state, clip));
-  if (command == "rename-clip")
-    return ok(clip_of(args[0], clip) && rename_clip(state, clip, args[1]));
-  if (command == "duplicate-clip") return ok(clip_of(args[0], clip) && duplicate_clip(state, clip));
-  if (command == "delete-clip") return ok(clip_of(args[0], clip) && delete_clip(state, clip));
-  if (command == "template") {  // template mixamo|unreal|unity|vrm|rigify|none: the panel's
-    if (args[0] == "none") {
-      state.rig_template.reset();
-      return {};
-    }
-    const std::optional<RigTemplate> id = parse_rig_template(args[0]);
-    if (!id)
-      return "'template' takes mixamo, unreal, unity, vrm, rigify or none, not '" + args[0] + "'";
-    state.rig_template = id;
-    return {};
-  }
-  if (command == "name-joints") {  // name-joints generic|labels|mixamo [flip]
-    if (args.size() == 2 && args[1] != "flip")
-      return "'name-joints' takes flip after the preset, not '" + args[1] + "'";
-    return ok(name_joints(state, args[0], args.size() == 2));
-  }
-  if (command == "shading") {
-    state.viewport_style.shading = args[0] == "material" ? Shading::kMaterial : Shading::kSolid;
-    return {};
-  }
-  if (command == "up-axis") {
-    const std::optional<UpAxis> axis = parse_up_axis(args[0]);
-    if (!axis) return "'up-axis' takes y or z, not '" + args[0] + "'";
-    if (!state.document) return "there is no model to stand up";
-    set_up_axis(state, *axis);
-    return {};
-  }
-  if (command == "overlay") {
-    const bool on = args[1] == "on";
-    const std::string& name = args[0];
-    if (name == "help") {
-      state.show_controls_help = on;
-    } else if (const std::optional<Overlay> overlay = parse_overlay(name)) {
-      show_overlay(state, *overlay, on);
-    } else {
-      return "no overlay called '" + name + "'";
-    }
-    return {};
-  }
-  if (command == "rest") {
-    state.edit_rest_pose = args[0] == "on";
-    ++state.rig_revision;
-    return {};
-  }
   if (command == "screenshot") {
     action.kind = ScriptAction::Kind::kScreenshot;
     action.file = args[0];
     action.viewport_only = args.size() == 2;
-    return {};
-  }
-  if (command == "save-anim") {
-    if (!state.document || !state.document->animation) return "there is no clip to save";
-    try {
-      write_clip(args[0], *state.document->animation->clip, ClipFileKind::kKeyFrames);
-    } catch (const std::exception& error) {
-      return error.what();
-    }
-    state.log.info("Saved " + args[0]);
-    return {};
-  }
-  if (command == "export-gltf") {
-    // export-gltf OUT.glb|OUT.gltf [no-clip] [up-z]
-    bool include_clip = true, z_up = false;
-    for (std::size_t i = 1; i < args.size(); ++i) {
-      if (args[i] == "no-clip")
-        include_clip = false;
-      else if (args[i] == "up-z")
-        z_up = true;
-      else
-        return "export-gltf takes no-clip or up-z after the file, not '" + args[i] + "'";
-    }
-    if (!export_document_gltf(state, args[0], include_clip, z_up)) return state.gltf_export.error;
     return {};
   }
   if (command == "frame-times") {

@@ -2,24 +2,24 @@
 // one command a line, so tests (and the user guide's pictures) drive the GUI as a user would.
 //
 //   # a comment; blank lines are skipped
-//   rig                      run the pipeline (as the Rig button)
-//   wait                     until the rig, any weights and the parts being found are done
+//   OPERATOR [WORDS]         any operator of the window (operators.h: `insert-key [JOINT|all]`,
+//                            `delete-joint [JOINT]`, `save-as FILE.a3dproj`, `record FILE.avi`,
+//                            ...; docs/user-guide.md lists them), run as its menu item
+//                            runs it, refused where its poll refuses it; `key` is an
+//                            alias of `insert-key`, `rename` of `rename-joint`, `rest` of
+//                            `rest-pose`
+//   wait                     until the rig, any weights, the parts being found and a
+//                            recording are done
 //   body-parts P[,P...]|auto the body the next rig uses (the Parts list's checkboxes), or the
 //                            automatic rule (its Automatic button)
 //   hover-part P|none        highlight part P in the viewport, as hovering its row does
-//   select JOINT             | rotate JOINT X Y Z (degrees, current frame) | frame N
-//   key [JOINT|all]          | delete-key [JOINT|all] | move-key FROM TO
-//   insert-frames AT COUNT   | remove-frames AT COUNT
-//   rename OLD NEW           | move-joint JOINT X Y Z | delete-joint JOINT
-//   split-bone JOINT         | reparent JOINT PARENT|none
-//   undo | redo | play | pause | view front|right|top|all | overlay NAME on|off | rest on|off
 //   screenshot FILE [viewport]  save a PNG of the window (or the 3D view alone)
 //   idle N                   let the window draw N frames
 //   frame-times start | frame-times save FILE   record each frame's time (ms), for benchmarks
 //   print-log                the log's lines since the last print-log, on stdout
 //   pacing interactive|continuous  draw as the window does for a user (only what changed, a
 //                            job's progress a few times a second), or on every pass (the default)
-//   save-anim FILE.a3d       | quit
+//   quit                     end the script (and the window)
 //   expect joints N | keys JOINT N | frame N | selected JOINT|none | parent JOINT PARENT|none
 //          | rotation JOINT X Y Z | position JOINT X Y Z | undo NAME...
 //          | parts N | part-role P body|accessory|prop | part-bone P JOINT|none

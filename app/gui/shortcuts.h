@@ -1,5 +1,5 @@
-// The keyboard shortcuts: keys pressed this frame looked up in the keymap (keymap.h) and run
-// as commands, and the F1 help, which lists that same table.
+// The keyboard shortcuts: keys pressed this frame looked up in the keymap (keymap.h) and their
+// operators run (operators.h), and the F1 help, which lists that same table.
 #pragma once
 
 #include "app/gui/app_state.h"
@@ -7,9 +7,9 @@
 
 namespace a3d {
 
-// Runs `command` as its key does; one that does not apply now (Insert key with no rig, Delete
-// joint outside the rest pose) does nothing, or logs why where the user may wonder.
-void run_command(AppState& state, Command command);
+// Runs the binding's operator as its key does; one that does not apply now (Insert key with no
+// rig, Delete joint outside the rest pose) does nothing but log its poll's reason.
+void run_binding(AppState& state, const KeyBinding& binding);
 
 // Runs the bindings of `context` whose keys were pressed this frame with exactly their
 // modifiers held; nothing while text is typed. The window's are handled once a frame before

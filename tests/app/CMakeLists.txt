@@ -22,7 +22,7 @@ if(ANIMATE3D_GUI)
   a3d_add_unit_test(app_gui_commands_test
     SOURCES gui_commands_test.cpp project_commands_test.cpp frame_pacing_test.cpp parts_panel_test.cpp
             clip_list_test.cpp
-            keymap_test.cpp viewport_look_test.cpp render_context_test.cpp
+            keymap_test.cpp operators_test.cpp viewport_look_test.cpp render_context_test.cpp
     LIBS a3d_gui a3d_postgres_server)
   # Checks a screenshot shows something: the size asked for, many colours, a lit model in the
   # viewport. Used by the GUI tests and handy by hand.
@@ -184,6 +184,17 @@ if(ANIMATE3D_GUI)
                        "${screenshot_dir}/script-clips.glb"
                  CHECKS gui_script_clip_screenshots_show_the_window
                         gltf_blender_has_an_action_for_every_clip_the_window_exports)
+  # The File menu's actions from a script, through the operators the menus run: the sample
+  # saved as a project and recorded (its loop: 48 frames at 24 fps), the Properties of a
+  # selected joint and F3's search in screenshots.
+  add_test(NAME gui_script_runs_the_menus_operators
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && rm -rf script-ops.a3dproj script-ops.avi && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> --script '${scripts}/operators.txt' && test -f script-ops.a3dproj/manifest.json && ${CMAKE_CURRENT_SOURCE_DIR}/check_avi.sh script-ops.avi mpeg4 48 24/1 320 240 && $<TARGET_FILE:image_check> script-properties.png && $<TARGET_FILE:image_check> script-search.png${all_steps}")
+  set_tests_properties(gui_script_runs_the_menus_operators PROPERTIES
+    PASS_REGULAR_EXPRESSION "screenshot script-search.png.*check_avi: script-ops.avi: avi.*all steps: exit code 0"
+    TIMEOUT 180 LABELS gui)
+  a3d_outputs_of(gui_script_runs_the_menus_operators
+                 FILES "${screenshot_dir}/script-ops.a3dproj" "${screenshot_dir}/script-ops.avi"
+                       "${screenshot_dir}/script-properties.png" "${screenshot_dir}/script-search.png")
   add_test(NAME gui_script_fixes_the_rig
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/fix_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES

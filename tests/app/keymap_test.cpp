@@ -3,6 +3,7 @@
 // does what its key does. No window.
 #include "app/gui/keymap.h"
 #include "app/gui/application.h"
+#include "app/gui/operators.h"
 #include "app/gui/shortcuts.h"
 
 #define GLFW_INCLUDE_NONE
@@ -34,7 +35,7 @@ std::vector<std::string> split_chords(const std::string& keys) {
 TEST_CASE("every key and its modifiers mean one command in each context") {
   std::set<std::tuple<int, unsigned, KeyContext>> seen;
   for (const KeyBinding& binding : keymap()) {
-    INFO(chord_name(binding), " (", binding.name, ")");
+    INFO(chord_name(binding), " (", binding.op, " ", binding.args, ")");
     CHECK(seen.insert({binding.key, binding.modifiers, binding.context}).second);
   }
 }
@@ -46,37 +47,49 @@ TEST_CASE("a key heard anywhere in the window is bound in no narrower context") 
     if (window.context != KeyContext::kWindow) continue;
     for (const KeyBinding& other : keymap()) {
       if (other.context == KeyContext::kWindow) continue;
-      INFO(chord_name(window), " is ", window.name, " and ", other.name);
+      INFO(chord_name(window), " is ", window.op, " and ", other.op);
       CHECK_FALSE((other.key == window.key && other.modifiers == window.modifiers));
     }
   }
 }
 
-TEST_CASE("a command has one name, and every binding names its key and says what it does") {
+TEST_CASE("every binding runs an operator of the table, which says what it does") {
   for (const KeyBinding& binding : keymap()) {
-    INFO(binding.name);
-    CHECK(std::string(binding.name).size() > 0);
-    CHECK(std::string(binding.description).size() > 0);
-    CHECK(std::string(binding.category).size() > 0);
+    INFO(binding.op, " ", binding.args);
+    const Operator* op = find_operator(binding.op);
+    REQUIRE(op);
+    CHECK(std::string(op->id) == binding.op);  // the id itself, not an alias
+    CHECK(std::string(op->description).size() > 0);
+    CHECK(std::string(op->category).size() > 0);
     CHECK(key_name(binding.key).rfind("key ", 0) == std::string::npos);  // a name, not a code
-    for (const KeyBinding& other : keymap())
-      if (other.command == binding.command) CHECK(std::string(other.name) == binding.name);
+    // The words it runs the operator with are words a script may write.
+    const OperatorArgs args =
+        std::string(binding.args).empty() ? OperatorArgs{} : OperatorArgs{binding.args};
+    CHECK(check_operator_args(*op, args) == "");
   }
 }
 
-TEST_CASE("the help lists every binding beside what it does") {
+TEST_CASE("the help lists every binding beside what its operator does") {
   const std::vector<HelpRow> rows = controls_help_rows();
   for (const KeyBinding& binding : keymap()) {
-    INFO(chord_name(binding), " (", binding.name, ")");
+    INFO(chord_name(binding), " (", binding.op, ")");
+    const Operator& op = *find_operator(binding.op);
     const bool listed = std::any_of(rows.begin(), rows.end(), [&](const HelpRow& row) {
       const std::vector<std::string> chords = split_chords(row.keys);
-      return row.description == binding.description && row.category == binding.category &&
+      return row.category == op.category &&
              std::any_of(chords.begin(), chords.end(), [&](const std::string& chord) {
                return chord.rfind(chord_name(binding), 0) == 0;
              });
     });
     CHECK(listed);
   }
+  // A binding with a word says which item of its operator it is.
+  CHECK(std::any_of(rows.begin(), rows.end(), [](const HelpRow& row) {
+    return row.keys == "Shift+I" && row.description == "Insert key (all joints)";
+  }));
+  CHECK(std::any_of(rows.begin(), rows.end(), [](const HelpRow& row) {
+    return row.keys == "Shift+W" && row.description == "Wireframe overlay";
+  }));
 }
 
 TEST_CASE("the help shows each category once, its rows together") {
@@ -91,40 +104,57 @@ TEST_CASE("the help shows each category once, its rows together") {
 }
 
 TEST_CASE("chords are named as the menus show them") {
-  CHECK(shortcut_label(Command::kRedo) == "Ctrl+Shift+Z / Ctrl+Y");
-  CHECK(shortcut_label(Command::kFrameSelected) == "F / Numpad .");
-  CHECK(shortcut_label(Command::kInsertFrame) == "Ctrl+Shift+=");
-  CHECK(shortcut_label(Command::kDeleteKey) == "Alt+I / Delete (over the timeline)");
+  CHECK(shortcut_label("redo") == "Ctrl+Shift+Z / Ctrl+Y");
+  CHECK(shortcut_label("frame-selected") == "F / Numpad .");
+  CHECK(shortcut_label("insert-frame") == "Ctrl+Shift+=");
+  CHECK(shortcut_label("delete-key") == "Alt+I / Delete (over the timeline)");
+  CHECK(shortcut_label("insert-key") == "I");
+  CHECK(shortcut_label("insert-key", "all") == "Shift+I");
+  CHECK(shortcut_label("search") == "F3");
 }
 
 TEST_CASE("a key is found with exactly its modifiers, in its own context") {
   const KeyBinding* undo = find_binding(GLFW_KEY_Z, kCtrl, KeyContext::kWindow);
   REQUIRE(undo);
-  CHECK(undo->command == Command::kUndo);
+  CHECK(std::string(undo->op) == "undo");
   const KeyBinding* redo = find_binding(GLFW_KEY_Z, kCtrl | kShift, KeyContext::kWindow);
   REQUIRE(redo);
-  CHECK(redo->command == Command::kRedo);
+  CHECK(std::string(redo->op) == "redo");
   CHECK(find_binding(GLFW_KEY_Z, kCtrl | kAlt, KeyContext::kWindow) == nullptr);
   CHECK(find_binding(GLFW_KEY_HOME, kNoModifier, KeyContext::kWindow) == nullptr);
   const KeyBinding* home = find_binding(GLFW_KEY_HOME, kNoModifier, KeyContext::kViewport);
   REQUIRE(home);
-  CHECK(home->command == Command::kFrameAll);
+  CHECK(std::string(home->op) == "frame-all");
 }
 
-TEST_CASE("commands run as their keys do, and only where they apply") {
+TEST_CASE("keys run their operators, and only where they apply") {
   AppState state;
-  run_command(state, Command::kToggleHelp);
+  auto press = [&state](int key, unsigned modifiers) {
+    const KeyBinding* binding = find_binding(key, modifiers, KeyContext::kWindow);
+    REQUIRE(binding);
+    run_binding(state, *binding);
+  };
+  press(GLFW_KEY_F1, kNoModifier);
   CHECK(state.show_controls_help);
-  run_command(state, Command::kToggleHelp);
+  press(GLFW_KEY_F1, kNoModifier);
   CHECK_FALSE(state.show_controls_help);
-  run_command(state, Command::kToggleXray);
+  press(GLFW_KEY_Z, kAlt);
   CHECK(state.viewport_style.xray);
-  // Without a rig, the rig's commands leave everything as it was.
-  run_command(state, Command::kToggleRestPose);
+  press(GLFW_KEY_W, kShift);
+  CHECK(state.viewport_style.wireframe);
+  press(GLFW_KEY_F3, kNoModifier);
+  CHECK(state.operator_search.open);
+  // Without a rig, the rig's keys leave everything as it was and say why.
+  press(GLFW_KEY_TAB, kNoModifier);
   CHECK_FALSE(state.edit_rest_pose);
-  run_command(state, Command::kInsertKey);
-  CHECK(state.log.size() == 0);
-  run_command(state, Command::kFrameAll);
+  const int revision = state.rig_revision;
+  press(GLFW_KEY_I, kNoModifier);
+  CHECK(state.rig_revision == revision);
+  CHECK(state.log.size() == 2);
+  CHECK(state.log.entries().back().text.find("rig the model first") != std::string::npos);
+  const KeyBinding* home = find_binding(GLFW_KEY_HOME, kNoModifier, KeyContext::kViewport);
+  REQUIRE(home);
+  run_binding(state, *home);
   CHECK(state.frame_all_requested);
 }
 
