@@ -326,10 +326,17 @@ if(ANIMATE3D_GUI)
     COMMAND sh -c "printf 'rig\\nwait\\nreparent root limb6_1\\n' > '${screenshot_dir}/cycle-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/cycle-script.txt'")
   set_tests_properties(gui_script_refusing_a_cycle_exits_2 PROPERTIES
     PASS_REGULAR_EXPRESSION "cycle-script.txt:3: Cannot parent root to limb6_1: .*cycle.*exit code 2")
+  # Joints are deleted in the rest pose only, whoever asks: a script is refused as the X key and
+  # the Rig menu are, with the same reason.
+  add_test(NAME gui_script_deleting_a_joint_when_posed_exits_2
+    COMMAND sh -c "printf 'rig\\nwait\\ndelete-joint limb6_3\\n' > '${screenshot_dir}/posed-delete-script.txt' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${screenshot_dir}/posed-delete-script.txt'")
+  set_tests_properties(gui_script_deleting_a_joint_when_posed_exits_2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "posed-delete-script.txt:3: Joints are deleted in the rest pose.*exit code 2")
   set_tests_properties(gui_script_poses_and_keys gui_script_fixes_the_rig
                        gui_script_paced_as_for_a_user gui_script_chooses_the_body_parts
                        gui_script_with_a_bad_line_exits_2 gui_script_with_a_failed_expect_exits_2
-                       gui_script_refusing_a_cycle_exits_2 gui_script_stands_the_model_on_its_up_axis
+                       gui_script_refusing_a_cycle_exits_2 gui_script_deleting_a_joint_when_posed_exits_2
+                       gui_script_stands_the_model_on_its_up_axis
                        gui_script_shows_the_artist_skeleton gui_script_names_joints_from_their_labels
                        gui_script_imports_motion_capture gui_script_material_shading_draws_textures
                        PROPERTIES TIMEOUT 120 LABELS gui)

@@ -151,7 +151,7 @@ TEST_CASE("keys run their operators, and only where they apply") {
   press(GLFW_KEY_I, kNoModifier);
   CHECK(state.rig_revision == revision);
   CHECK(state.log.size() == 2);
-  CHECK(state.log.entries().back().text.find("rig the model first") != std::string::npos);
+  CHECK(state.log.entries().back().text.find("Open a model first") != std::string::npos);
   const KeyBinding* home = find_binding(GLFW_KEY_HOME, kNoModifier, KeyContext::kViewport);
   REQUIRE(home);
   run_binding(state, *home);

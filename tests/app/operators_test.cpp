@@ -62,7 +62,7 @@ TEST_CASE("ids and aliases name one operator each, and each says what it does") 
     for (const char* alias : o.aliases) CHECK(names.insert(alias).second);
     CHECK(std::string(o.label).size() > 0);
     CHECK(std::string(o.description).size() > 0);
-    CHECK(o.exec != nullptr);
+    CHECK(bool(o.exec));
     const auto& categories = operator_categories();
     CHECK(std::find(categories.begin(), categories.end(), o.category) != categories.end());
   }
@@ -112,9 +112,15 @@ TEST_CASE("poll says why an operator cannot run, and a refused operator changes 
   const std::optional<std::string> no_model = poll_operator(op("save"), empty);
   REQUIRE(no_model);
   CHECK(no_model->find("Open a model") != std::string::npos);
-  const std::optional<std::string> no_rig = poll_operator(op("insert-key"), empty);
+  CHECK(poll_operator(op("insert-key"), empty) == no_model);
+  test::ScratchDir dir;
+  AppState unrigged;
+  unrigged.settings_file = dir / "settings.json";
+  REQUIRE(open_mesh(unrigged, sample_asset("elephant.off")));
+  const std::optional<std::string> no_rig = poll_operator(op("insert-key"), unrigged);
   REQUIRE(no_rig);
   CHECK(no_rig->find("rig the model first") != std::string::npos);
+  CHECK_FALSE(poll_operator(op("rig"), unrigged));
   CHECK(poll_operator(op("undo"), empty) == std::optional<std::string>("Nothing to undo"));
   CHECK_FALSE(poll_operator(op("frame-all"), empty));
 
