@@ -448,7 +448,7 @@ std::vector<Operator> make_operators() {
        .menu_label = redo_label},
       {.id = "rename-joint",
        .label = "Rename joint",
-       .description = "Rename the selected joint (in the Outliner: F2 or double-click its row)",
+       .description = "Rename the selected joint",
        .category = "Edit",
        .syntax = "[JOINT NEW_NAME]",
        .args = {2, 2, "ww", true},
@@ -469,7 +469,7 @@ std::vector<Operator> make_operators() {
       // Pose
       {.id = "insert-key",
        .label = "Insert key",
-       .description = "Insert a key at the current frame on the selected joint (all: every joint)",
+       .description = "Insert a key on the selected joint at the current frame",
        .category = "Pose",
        .syntax = "[JOINT|all]",
        .args = {1, 1, "w", true},
@@ -490,8 +490,7 @@ std::vector<Operator> make_operators() {
        .aliases = {"key"}},
       {.id = "delete-key",
        .label = "Delete key",
-       .description = "Delete the key at the current frame: the selected joint's, or every "
-                      "joint's without a selection (all: every joint's)",
+       .description = "Delete the key at the current frame (every joint's without a selection)",
        .category = "Pose",
        .syntax = "[JOINT|all]",
        .args = {1, 1, "w", true},
@@ -593,8 +592,7 @@ std::vector<Operator> make_operators() {
        .on_selected_joint = true},
       {.id = "delete-joint",
        .label = "Delete joint",
-       .description = "Delete the selected joint, its children hung from its parent (in the rest "
-                      "pose)",
+       .description = "Delete the selected joint (in the rest pose)",
        .category = "Rig",
        .syntax = "[JOINT]",
        .args = {1, 1, "w", true},

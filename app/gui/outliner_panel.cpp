@@ -317,7 +317,10 @@ void draw_outliner(AppState& state, const Rect& rect) {
     // The tree scrolls above; the Properties of the selection stay below it, in view.
     const float line = ImGui::GetFrameHeightWithSpacing();
     const float properties_height = std::min(ImGui::GetContentRegionAvail().y * 0.6f, 12.5f * line);
-    if (ImGui::BeginChild("tree", ImVec2(0, -properties_height))) draw_scene_tree(state);
+    // Deep chains (a hand's fingers) run past the panel's edge: the tree scrolls sideways too.
+    if (ImGui::BeginChild("tree", ImVec2(0, -properties_height), false,
+                          ImGuiWindowFlags_HorizontalScrollbar))
+      draw_scene_tree(state);
     ImGui::EndChild();
     if (ImGui::BeginChild("properties", ImVec2(0, 0))) draw_properties(state);
     ImGui::EndChild();

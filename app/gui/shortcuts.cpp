@@ -53,7 +53,7 @@ void draw_controls_help(AppState& state) {
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(row.keys.c_str());
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row.description.c_str());
+        ImGui::TextWrapped("%s", row.description.c_str());  // the table is narrower than some
       }
       ImGui::EndTable();
     }
