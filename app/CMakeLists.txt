@@ -1,9 +1,13 @@
 # The skeleton library's stores, SQLite and PostgreSQL: their own small library so that
 # skeleton/ stays free of SQL (engine/, below skeleton/, cannot hold skeleton types).
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
-pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET GLOBAL libpqxx)
-add_library(a3d_store library_store.cpp skeleton_library_store.cpp postgres_library_store.cpp)
-target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 PkgConfig::PQXX
+# libpq's header only: the library itself is opened with dlopen when a postgresql:// library is
+# (app/libpq.h), so nothing links it.
+pkg_check_modules(LIBPQ REQUIRED libpq)
+add_library(a3d_store library_store.cpp skeleton_library_store.cpp postgres_library_store.cpp
+                      libpq.cpp)
+target_include_directories(a3d_store SYSTEM PRIVATE ${LIBPQ_INCLUDE_DIRS})
+target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 ${CMAKE_DL_LIBS}
                       a3d_warnings)
 
 # The parts of the application that need no window: the command line, settings, the log.

@@ -1,4 +1,4 @@
-// The skeleton library in a PostgreSQL database (libpqxx), for a team or a farm sharing one
+// The skeleton library in a PostgreSQL database (libpq, loaded when first needed: app/libpq.h), for a team or a farm sharing one
 // library; the same behaviour as the SQLite file (app/library_store.h), the same tables
 // (docs/formats.md) in a schema of their own, `animate3d`, so the database may hold others.
 //
@@ -44,7 +44,7 @@ class PostgresLibraryStore : public LibraryStore {
 
  private:
   std::string location_;  // for messages, without the password
-  struct Connection;      // libpqxx's, kept out of this header
+  struct Connection;      // libpq's, kept out of this header
   std::unique_ptr<Connection> connection_;
   // The summaries as last read, kept while the library's revision stays the same.
   mutable std::shared_ptr<const std::vector<SummaryEntry>> summaries_;

@@ -233,6 +233,19 @@ class Reader {
     at_ += std::size_t(size);
     return v;
   }
+  // `count` little-endian words: a copy where the host is little-endian too (a library's
+  // match decodes the descriptors of every candidate it fetches).
+  void words(std::size_t count, std::vector<std::uint64_t>& out) {
+    if (at_ + count * 8 > bytes_.size())
+      throw std::runtime_error("the shape descriptor is cut short");
+    out.resize(count);
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(out.data(), bytes_.data() + at_, count * 8);
+      at_ += count * 8;
+    } else {
+      for (std::uint64_t& w : out) w = take(8);
+    }
+  }
   double number() {
     const double v = std::bit_cast<double>(take(8));
     if (!std::isfinite(v)) throw std::runtime_error("the shape descriptor holds a non-finite box");
@@ -282,8 +295,8 @@ ShapeDescriptor decode_descriptor(const std::vector<std::uint8_t>& bytes) {
     DescriptorLevel level;
     level.cells = 1 << l;
     const std::size_t words = words_for(level.cells);
-    for (std::size_t w = 0; w < words; ++w) level.core.push_back(in.take(8));
-    for (std::size_t w = 0; w < words; ++w) level.reach.push_back(in.take(8));
+    in.words(words, level.core);
+    in.words(words, level.reach);
     d.levels.push_back(std::move(level));
   }
   if (!in.done()) throw std::runtime_error("the shape descriptor has trailing bytes");

@@ -11,7 +11,7 @@ target_compile_definitions(a3d_test_main PUBLIC
 
 # The tests' own PostgreSQL server (tests/postgres_server.h), for the library's store tests.
 add_library(a3d_postgres_server STATIC postgres_server.cpp)
-target_link_libraries(a3d_postgres_server PUBLIC PkgConfig::PQXX PRIVATE a3d_warnings)
+target_link_libraries(a3d_postgres_server PUBLIC a3d_store PRIVATE a3d_warnings)
 target_include_directories(a3d_postgres_server PUBLIC ${CMAKE_SOURCE_DIR})
 
 # The artist-rigged characters of assimp-testmodels, for a test and a benchmark.

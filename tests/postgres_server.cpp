@@ -1,6 +1,6 @@
 #include "tests/postgres_server.h"
 
-#include <pqxx/pqxx>
+#include "app/libpq.h"
 
 #include <fcntl.h>
 #include <pwd.h>
@@ -111,7 +111,7 @@ PostgresServer::PostgresServer() {
       throw std::runtime_error("the PostgreSQL server stopped at once:\n" + tail_of(log));
     }
     try {
-      pqxx::connection probe(url("postgres"));
+      a3d::PgConnection probe(url("postgres"));
       break;
     } catch (const std::exception& error) {
       last_error = error.what();
@@ -139,9 +139,8 @@ std::string PostgresServer::url(const std::string& database) const {
 
 std::string PostgresServer::create_database() {
   const std::string name = "a3d_test_" + std::to_string(++databases_);
-  pqxx::connection admin(url("postgres"));
-  pqxx::nontransaction work(admin);
-  work.exec("CREATE DATABASE " + name);
+  a3d::PgConnection admin(url("postgres"));
+  admin.exec("CREATE DATABASE " + name);
   return url(name);
 }
 

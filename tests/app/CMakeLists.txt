@@ -13,6 +13,14 @@ a3d_add_unit_test(app_batch_test SOURCES batch_test.cpp cli_batch_test.cpp
 # cases on both: concurrency, copies, upgrades and refusal of foreign files included.
 a3d_add_unit_test(app_library_store_test SOURCES library_store_test.cpp
   LIBS a3d_store a3d_media a3d_postgres_server PkgConfig::SQLITE3)
+if(ANIMATE3D_GUI)
+  # libpq is opened with dlopen by a postgresql:// library only: the executable links it neither
+  # directly nor through another library.
+  add_test(NAME app_library_executable_links_no_libpq
+    COMMAND sh -c "ldd \"$1\" > ldd.txt && grep -q libc.so ldd.txt && ! grep libpq ldd.txt"
+            sh $<TARGET_FILE:animate3d>
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 
 # The Slurm job files of `batch --slurm` and their submission (sbatch stood in for).
 a3d_add_unit_test(app_batch_slurm_test SOURCES batch_slurm_test.cpp cli_batch_slurm_test.cpp

@@ -4,6 +4,7 @@
 // upgraded in place, and what is not a library is refused in words. The shared cases run on
 // a fresh SQLite file and on a fresh database of a PostgreSQL server the test starts itself.
 #include "app/library_store.h"
+#include "app/libpq.h"
 #include "app/postgres_library_store.h"
 #include "app/skeleton_library_store.h"
 #include "engine/image.h"
@@ -20,7 +21,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <fstream>
-#include <pqxx/pqxx>
 
 namespace a3d {
 namespace {
@@ -74,9 +74,9 @@ void run_sql(const std::string& kind, const std::string& location, const std::st
     sqlite3_close(db);
     REQUIRE(rc == SQLITE_OK);
   } else {
-    pqxx::connection connection(location);
-    pqxx::work work(connection);
-    work.exec(postgres_sql);
+    PgConnection connection(location);
+    PgTransaction work(connection);
+    connection.exec(postgres_sql);
     work.commit();
   }
 }
@@ -559,14 +559,48 @@ TEST_CASE("a server that is not there, or a database that is not a library, is r
   CHECK_THROWS_WITH_AS(open_library_store(url),
                        doctest::Contains("not an Animate3D skeleton library"), LibraryStoreError);
   {
-    pqxx::connection connection(url);
-    pqxx::read_transaction work(connection);
-    CHECK(work.exec("SELECT tablename FROM pg_tables WHERE schemaname = 'animate3d'").size() == 1);
+    PgConnection connection(url);
+    CHECK(
+        connection.exec("SELECT tablename FROM pg_tables WHERE schemaname = 'animate3d'").rows() ==
+        1);
   }
   // Other tables beside the library's own schema are fine.
   const std::string shared = test::postgres_server().create_database();
   run_sql("PostgreSQL", shared, "", "CREATE TABLE public.models (x int);");
   CHECK(open_library_store(shared)->list().empty());
+}
+
+TEST_CASE("libpq is loaded when a PostgreSQL library is first opened, and its absence named") {
+  // What the store does on a machine without libpq5: the soname and the reason in words.
+  CHECK_THROWS_WITH_AS(load_libpq("libpq.so.0-not-installed"),
+                       doctest::Contains("cannot load libpq.so.0-not-installed, which a "
+                                         "postgresql:// library needs"),
+                       LibPqError);
+  // A library that is not libpq: the function it lacks is named.
+  CHECK_THROWS_WITH_AS(load_libpq("libsqlite3.so.0"),
+                       doctest::Contains("libsqlite3.so.0 has no function PQconnectdb"),
+                       LibPqError);
+  CHECK_NOTHROW(load_libpq(kLibPqSoname));
+  // Binary results: a bigint arrives as 8 bytes, a bytea as its bytes, NULs and all.
+  PgConnection connection(test::postgres_server().url("postgres"));
+  const std::vector<std::uint8_t> bytes{0, 1, 2, 255, 0, 92, 120};
+  const PgResult rows =
+      connection.exec("SELECT $1::bigint, $2::bytea, length($2::bytea)",
+                      {std::int64_t(-1234567890123), PgParam::bytes(bytes)}, true);
+  REQUIRE(rows.rows() == 1);
+  CHECK(rows.length(0, 0) == 8);
+  CHECK(rows.int64(0, 0) == -1234567890123);
+  CHECK(rows.bytes(0, 1) == bytes);
+  // A server error keeps its SQLSTATE; the connection goes on.
+  try {
+    connection.exec("SELECT * FROM no_such_table");
+    FAIL("no error");
+  } catch (const PostgresError& error) {
+    CHECK(error.sqlstate() == "42P01");
+    CHECK(!error.connection_lost());
+    CHECK(std::string(error.what()).find("no_such_table") != std::string::npos);
+  }
+  CHECK(connection.exec("SELECT 7").int64(0, 0) == 7);
 }
 
 TEST_CASE("a file that is not a library is refused in words, and left as it was") {

@@ -1,0 +1,202 @@
+#include "app/libpq.h"
+
+#include <dlfcn.h>
+#include <libpq-fe.h>
+
+#include <mutex>
+
+namespace a3d {
+
+// The functions of libpq the project calls.
+struct LibPq {
+  decltype(&PQconnectdb) connectdb = nullptr;
+  decltype(&PQstatus) status = nullptr;
+  decltype(&PQerrorMessage) errorMessage = nullptr;
+  decltype(&PQfinish) finish = nullptr;
+  decltype(&PQsetNoticeProcessor) setNoticeProcessor = nullptr;
+  decltype(&PQexec) exec = nullptr;
+  decltype(&PQexecParams) execParams = nullptr;
+  decltype(&PQresultStatus) resultStatus = nullptr;
+  decltype(&PQresultErrorMessage) resultErrorMessage = nullptr;
+  decltype(&PQresultErrorField) resultErrorField = nullptr;
+  decltype(&PQntuples) ntuples = nullptr;
+  decltype(&PQgetvalue) getvalue = nullptr;
+  decltype(&PQgetlength) getlength = nullptr;
+  decltype(&PQfformat) fformat = nullptr;
+  decltype(&PQcmdTuples) cmdTuples = nullptr;
+  decltype(&PQclear) clear = nullptr;
+};
+
+namespace {
+
+std::string trimmed(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+template <typename Function>
+void bind(void* handle, const char* soname, Function& function, const char* name) {
+  dlerror();
+  void* address = dlsym(handle, name);
+  if (!address)
+    throw LibPqError(std::string(soname) + " has no function " + name +
+                     ", which the PostgreSQL library needs (another version of libpq?)");
+  function = reinterpret_cast<Function>(address);
+}
+
+LibPq bound_libpq(const char* soname) {
+  // Never closed: results and connections may outlive any one caller.
+  void* handle = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    const char* reason = dlerror();
+    throw LibPqError(std::string("cannot load ") + soname +
+                     ", which a postgresql:// library needs: " + (reason ? reason : "not found") +
+                     " (install libpq5)");
+  }
+  LibPq pq;
+  bind(handle, soname, pq.connectdb, "PQconnectdb");
+  bind(handle, soname, pq.status, "PQstatus");
+  bind(handle, soname, pq.errorMessage, "PQerrorMessage");
+  bind(handle, soname, pq.finish, "PQfinish");
+  bind(handle, soname, pq.setNoticeProcessor, "PQsetNoticeProcessor");
+  bind(handle, soname, pq.exec, "PQexec");
+  bind(handle, soname, pq.execParams, "PQexecParams");
+  bind(handle, soname, pq.resultStatus, "PQresultStatus");
+  bind(handle, soname, pq.resultErrorMessage, "PQresultErrorMessage");
+  bind(handle, soname, pq.resultErrorField, "PQresultErrorField");
+  bind(handle, soname, pq.ntuples, "PQntuples");
+  bind(handle, soname, pq.getvalue, "PQgetvalue");
+  bind(handle, soname, pq.getlength, "PQgetlength");
+  bind(handle, soname, pq.fformat, "PQfformat");
+  bind(handle, soname, pq.cmdTuples, "PQcmdTuples");
+  bind(handle, soname, pq.clear, "PQclear");
+  return pq;
+}
+
+// kLibPqSoname's table, made on the first call; a failed load is tried again on the next.
+const LibPq& libpq() {
+  static std::mutex mutex;
+  static std::unique_ptr<LibPq> loaded;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (!loaded) loaded = std::make_unique<LibPq>(bound_libpq(kLibPqSoname));
+  return *loaded;
+}
+
+}  // namespace
+
+void load_libpq(const char* soname) {
+  (void)bound_libpq(soname);
+}
+
+void PgResult::Clear::operator()(pg_result* result) const {
+  libpq().clear(result);
+}
+
+int PgResult::rows() const {
+  return libpq().ntuples(result_.get());
+}
+
+const char* PgResult::data(int row, int column) const {
+  return libpq().getvalue(result_.get(), row, column);
+}
+
+int PgResult::length(int row, int column) const {
+  return libpq().getlength(result_.get(), row, column);
+}
+
+std::string PgResult::text(int row, int column) const {
+  return std::string(data(row, column), std::size_t(length(row, column)));
+}
+
+std::int64_t PgResult::int64(int row, int column) const {
+  const char* value = data(row, column);
+  const int size = length(row, column);
+  if (libpq().fformat(result_.get(), column) == 1) {
+    if (size != 8)
+      throw PostgresError("a bigint column of " + std::to_string(size) + " bytes", "", false);
+    // Network byte order.
+    std::uint64_t number = 0;
+    for (int i = 0; i < 8; ++i) number = (number << 8) | std::uint8_t(value[i]);
+    return std::int64_t(number);
+  }
+  return std::stoll(std::string(value, std::size_t(size)));
+}
+
+std::vector<std::uint8_t> PgResult::bytes(int row, int column) const {
+  const auto* value = reinterpret_cast<const std::uint8_t*>(data(row, column));
+  return std::vector<std::uint8_t>(value, value + length(row, column));
+}
+
+std::int64_t PgResult::affected_rows() const {
+  const char* count = libpq().cmdTuples(result_.get());
+  return count && *count ? std::stoll(count) : 0;
+}
+
+PgConnection::PgConnection(const std::string& conninfo) {
+  const LibPq& pq = libpq();
+  connection_ = pq.connectdb(conninfo.c_str());
+  if (!connection_) throw PostgresError("out of memory opening a connection", "", true);
+  if (pq.status(connection_) != CONNECTION_OK) {
+    const std::string message = trimmed(pq.errorMessage(connection_));
+    pq.finish(connection_);
+    connection_ = nullptr;
+    throw PostgresError(message, "", true);
+  }
+  pq.setNoticeProcessor(
+      connection_, [](void*, const char*) {}, nullptr);
+}
+
+PgConnection::~PgConnection() {
+  if (connection_) libpq().finish(connection_);
+}
+
+PgResult PgConnection::checked(pg_result* raw) {
+  const LibPq& pq = libpq();
+  PgResult result(raw);
+  const ExecStatusType status = raw ? pq.resultStatus(raw) : PGRES_FATAL_ERROR;
+  if (status == PGRES_COMMAND_OK || status == PGRES_TUPLES_OK) return result;
+  const bool lost = pq.status(connection_) != CONNECTION_OK;
+  const char* state = raw ? pq.resultErrorField(raw, PG_DIAG_SQLSTATE) : nullptr;
+  std::string message = trimmed(raw ? pq.resultErrorMessage(raw) : pq.errorMessage(connection_));
+  if (message.empty()) message = trimmed(pq.errorMessage(connection_));
+  throw PostgresError(message, state ? state : "", lost);
+}
+
+PgResult PgConnection::exec(const std::string& sql) {
+  return checked(libpq().exec(connection_, sql.c_str()));
+}
+
+PgResult PgConnection::exec(const std::string& sql, const std::vector<PgParam>& params,
+                            bool binary_result) {
+  std::vector<const char*> values;
+  std::vector<int> lengths, formats;
+  for (const PgParam& param : params) {
+    values.push_back(param.value.data());
+    lengths.push_back(int(param.value.size()));
+    formats.push_back(param.binary ? 1 : 0);
+  }
+  return checked(libpq().execParams(connection_, sql.c_str(), int(params.size()), nullptr,
+                                    values.data(), lengths.data(), formats.data(),
+                                    binary_result ? 1 : 0));
+}
+
+PgTransaction::PgTransaction(PgConnection& connection, const std::string& mode)
+    : connection_(connection) {
+  connection_.exec(mode.empty() ? "BEGIN" : "BEGIN " + mode);
+}
+
+PgTransaction::~PgTransaction() {
+  if (!open_) return;
+  try {
+    connection_.exec("ROLLBACK");
+  } catch (const std::exception&) {
+    // The connection is gone: the server rolls the transaction back itself.
+  }
+}
+
+void PgTransaction::commit() {
+  open_ = false;
+  connection_.exec("COMMIT");
+}
+
+}  // namespace a3d
