@@ -91,6 +91,29 @@ double shared_fraction(const std::vector<DescriptorLevel>& a,
   return weights == 0.0 ? 0.0 : 1.0 - weighted / weights;
 }
 
+// shared_fraction with each level's total given (both models' core counts): half the counting
+// per word, and the same sums in the same order, so the same result to the last bit.
+double shared_fraction_counted(const std::vector<DescriptorLevel>& a,
+                               const std::vector<DescriptorLevel>& b,
+                               const std::array<std::uint32_t, kDescriptorDepth>& a_count,
+                               const std::array<std::uint32_t, kDescriptorDepth>& b_count) {
+  double weighted = 0.0, weights = 0.0;
+  for (std::size_t l = 0; l < a.size() && l < b.size(); ++l) {
+    const std::uint64_t* ac = a[l].core.data();
+    const std::uint64_t* ar = a[l].reach.data();
+    const std::uint64_t* bc = b[l].core.data();
+    const std::uint64_t* br = b[l].reach.data();
+    std::size_t missed = 0;
+    for (std::size_t w = 0, words = a[l].core.size(); w < words; ++w)
+      missed += std::size_t(bit_count(ac[w] & ~br[w])) + std::size_t(bit_count(bc[w] & ~ar[w]));
+    const std::size_t total = std::size_t(a_count[l]) + std::size_t(b_count[l]);
+    const double weight = double(std::size_t(1) << l);
+    weights += weight;
+    weighted += weight * (total == 0 ? 0.0 : double(missed) / double(total));
+  }
+  return weights == 0.0 ? 0.0 : 1.0 - weighted / weights;
+}
+
 }  // namespace
 
 double box_proportion(const glm::dvec3& a, const glm::dvec3& b) {
@@ -175,6 +198,9 @@ DescriptorMatcher::DescriptorMatcher(const ShapeDescriptor& query) : box_size_(q
   for (int f = 0; f < kFrameFlipCount; ++f)
     for (const DescriptorLevel& level : query.levels)
       flipped_[std::size_t(f)].push_back(flipped_level(level, kFlips[std::size_t(f)]));
+  for (std::size_t l = 0; l < query.levels.size() && l < core_count_.size(); ++l)
+    for (const std::uint64_t w : query.levels[l].core)
+      core_count_[l] += std::uint32_t(bit_count(w));
 }
 
 DescriptorMatch DescriptorMatcher::match(const ShapeDescriptor& stored) const {
@@ -202,6 +228,27 @@ DescriptorMatch DescriptorMatcher::match(
     if (flip_bounds[std::size_t(f)] < best.similarity) break;
     const double s = shared_fraction(flipped_[std::size_t(f)], stored.levels) * proportion;
     // Ties go to the first flip, as in match().
+    if (s > best.similarity || (s == best.similarity && f < best.flip)) best = {s, f};
+  }
+  return best;
+}
+
+DescriptorMatch DescriptorMatcher::match(
+    const ShapeDescriptor& stored, const std::array<double, kFrameFlipCount>& flip_bounds,
+    const std::array<std::uint32_t, kDescriptorDepth>& stored_core_count) const {
+  if (stored.levels.size() != std::size_t(kDescriptorDepth)) return match(stored, flip_bounds);
+  std::array<int, kFrameFlipCount> order{0, 1, 2, 3};
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return flip_bounds[std::size_t(a)] > flip_bounds[std::size_t(b)];
+  });
+  DescriptorMatch best;
+  best.similarity = -1.0;
+  const double proportion = box_proportion(box_size_, stored.box_size);
+  for (int f : order) {
+    if (flip_bounds[std::size_t(f)] < best.similarity) break;
+    const double s = shared_fraction_counted(flipped_[std::size_t(f)], stored.levels, core_count_,
+                                             stored_core_count) *
+                     proportion;
     if (s > best.similarity || (s == best.similarity && f < best.flip)) best = {s, f};
   }
   return best;

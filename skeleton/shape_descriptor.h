@@ -85,9 +85,15 @@ class DescriptorMatcher {
   // flip_bounds) reaches the best flip compared so far, most promising first.
   DescriptorMatch match(const ShapeDescriptor& stored,
                         const std::array<double, kFrameFlipCount>& flip_bounds) const;
+  // The same again, given the stored descriptor's core cell count per level (its summary's,
+  // once summarizes() has checked them): each word then costs two bit counts instead of four.
+  DescriptorMatch match(const ShapeDescriptor& stored,
+                        const std::array<double, kFrameFlipCount>& flip_bounds,
+                        const std::array<std::uint32_t, kDescriptorDepth>& stored_core_count) const;
 
  private:
   std::array<std::vector<DescriptorLevel>, kFrameFlipCount> flipped_;
+  std::array<std::uint32_t, kDescriptorDepth> core_count_{};  // the query's, per level
   glm::dvec3 box_size_{1.0};
 };
 

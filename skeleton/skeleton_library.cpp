@@ -274,11 +274,14 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                               ", which was not asked for");
       const std::size_t i = it->second;
       asked[i] = 2;
-      if (!summarizes(summaries[i].summary, entry.descriptor) ||
-          (whole.count(i) && !summarizes(whole.at(i), entry.descriptor)))
+      // A whole summary was checked against the first tier when it came, so it stands for
+      // both; once it holds, its core counts are the descriptor's.
+      const DescriptorSummary& summary = summary_of(i);
+      if (!summarizes(summary, entry.descriptor))
         throw DescriptorSummaryError("the library's summary of model '" + entry.name + "' (id " +
                                      std::to_string(entry.id) + ") does not match its descriptor");
-      const DescriptorMatch m = matcher.match(entry.descriptor, pending[slot[i]].flips);
+      const DescriptorMatch m =
+          matcher.match(entry.descriptor, pending[slot[i]].flips, summary.core_count);
       found.push_back({i, m});
       best.insert(std::upper_bound(best.begin(), best.end(), m.similarity, std::greater<>()),
                   m.similarity);
