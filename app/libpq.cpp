@@ -16,6 +16,8 @@ struct LibPq {
   decltype(&PQsetNoticeProcessor) setNoticeProcessor = nullptr;
   decltype(&PQexec) exec = nullptr;
   decltype(&PQexecParams) execParams = nullptr;
+  decltype(&PQprepare) prepare = nullptr;
+  decltype(&PQexecPrepared) execPrepared = nullptr;
   decltype(&PQresultStatus) resultStatus = nullptr;
   decltype(&PQresultErrorMessage) resultErrorMessage = nullptr;
   decltype(&PQresultErrorField) resultErrorField = nullptr;
@@ -61,6 +63,8 @@ LibPq bound_libpq(const char* soname) {
   bind(handle, soname, pq.setNoticeProcessor, "PQsetNoticeProcessor");
   bind(handle, soname, pq.exec, "PQexec");
   bind(handle, soname, pq.execParams, "PQexecParams");
+  bind(handle, soname, pq.prepare, "PQprepare");
+  bind(handle, soname, pq.execPrepared, "PQexecPrepared");
   bind(handle, soname, pq.resultStatus, "PQresultStatus");
   bind(handle, soname, pq.resultErrorMessage, "PQresultErrorMessage");
   bind(handle, soname, pq.resultErrorField, "PQresultErrorField");
@@ -178,6 +182,23 @@ PgResult PgConnection::exec(const std::string& sql, const std::vector<PgParam>& 
   return checked(libpq().execParams(connection_, sql.c_str(), int(params.size()), nullptr,
                                     values.data(), lengths.data(), formats.data(),
                                     binary_result ? 1 : 0));
+}
+
+PgResult PgConnection::exec_prepared(const std::string& name, const std::string& sql,
+                                     const std::vector<PgParam>& params, bool binary_result) {
+  if (!prepared_.count(name)) {
+    checked(libpq().prepare(connection_, name.c_str(), sql.c_str(), int(params.size()), nullptr));
+    prepared_.insert(name);
+  }
+  std::vector<const char*> values;
+  std::vector<int> lengths, formats;
+  for (const PgParam& param : params) {
+    values.push_back(param.value.data());
+    lengths.push_back(int(param.value.size()));
+    formats.push_back(param.binary ? 1 : 0);
+  }
+  return checked(libpq().execPrepared(connection_, name.c_str(), int(params.size()), values.data(),
+                                      lengths.data(), formats.data(), binary_result ? 1 : 0));
 }
 
 PgTransaction::PgTransaction(PgConnection& connection, const std::string& mode)

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -106,10 +107,16 @@ class PgConnection {
   // One statement; `binary_result`: every column in binary form. Throws PostgresError.
   PgResult exec(const std::string& sql, const std::vector<PgParam>& params,
                 bool binary_result = false);
+  // The same, the statement parsed and planned once per connection under `name` (the first
+  // call's `sql` is the one kept): a ranking that fetches its candidates in tens of rounds pays
+  // the server's planning once.
+  PgResult exec_prepared(const std::string& name, const std::string& sql,
+                         const std::vector<PgParam>& params, bool binary_result = false);
 
  private:
   PgResult checked(pg_result* result);
   pg_conn* connection_ = nullptr;
+  std::set<std::string> prepared_;
 };
 
 // BEGIN in the constructor, ROLLBACK in the destructor unless commit() was called: a throw

@@ -274,7 +274,8 @@ std::vector<LibraryEntry> PostgresLibraryStore::load_entries(
     const std::vector<std::int64_t>& ids) const {
   if (ids.empty()) return {};
   return guarded(location_, [&] {
-    return entries_from(connection_->connection.exec(
+    return entries_from(connection_->connection.exec_prepared(
+                            "a3d_entries_by_id",
                             std::string("SELECT ") + kEntryColumns +
                                 " FROM animate3d.models WHERE id = ANY($1::bigint[]) ORDER BY id",
                             {id_array(ids)}, true),
@@ -318,7 +319,8 @@ std::vector<SummaryEntry> PostgresLibraryStore::load_summaries(
     const std::vector<std::int64_t>& ids) const {
   if (ids.empty()) return {};
   return guarded(location_, [&] {
-    const PgResult rows = connection_->connection.exec(
+    const PgResult rows = connection_->connection.exec_prepared(
+        "a3d_whole_summaries_by_id",
         "SELECT s.model, s.summary, m.name FROM animate3d.whole_summaries s"
         " JOIN animate3d.models m ON m.id = s.model"
         " WHERE s.model = ANY($1::bigint[]) ORDER BY s.model",
