@@ -1,6 +1,7 @@
-// The skeleton library in a PostgreSQL database (libpq, loaded when first needed: app/libpq.h), for a team or a farm sharing one
-// library; the same behaviour as the SQLite file (app/library_store.h), the same tables
-// (docs/formats.md) in a schema of their own, `animate3d`, so the database may hold others.
+// The skeleton library in a PostgreSQL database (libpq, loaded when first needed: app/libpq.h),
+// for a team or a farm sharing one library; the same behaviour as the SQLite file
+// (app/library_store.h), the same tables (docs/formats.md) in a schema of their own,
+// `animate3d`, so the database may hold others.
 //
 // Opening takes a transaction-scoped advisory lock before it looks at or creates the schema,
 // so two clients opening a fresh database at once create it once, and an older layout is
