@@ -91,6 +91,29 @@ double shared_fraction(const std::vector<DescriptorLevel>& a,
   return weights == 0.0 ? 0.0 : 1.0 - weighted / weights;
 }
 
+// shared_fraction with each level's total given (both models' core counts): half the counting
+// per word, and the same sums in the same order, so the same result to the last bit.
+double shared_fraction_counted(const std::vector<DescriptorLevel>& a,
+                               const std::vector<DescriptorLevel>& b,
+                               const std::array<std::uint32_t, kDescriptorDepth>& a_count,
+                               const std::array<std::uint32_t, kDescriptorDepth>& b_count) {
+  double weighted = 0.0, weights = 0.0;
+  for (std::size_t l = 0; l < a.size() && l < b.size(); ++l) {
+    const std::uint64_t* ac = a[l].core.data();
+    const std::uint64_t* ar = a[l].reach.data();
+    const std::uint64_t* bc = b[l].core.data();
+    const std::uint64_t* br = b[l].reach.data();
+    std::size_t missed = 0;
+    for (std::size_t w = 0, words = a[l].core.size(); w < words; ++w)
+      missed += std::size_t(bit_count(ac[w] & ~br[w])) + std::size_t(bit_count(bc[w] & ~ar[w]));
+    const std::size_t total = std::size_t(a_count[l]) + std::size_t(b_count[l]);
+    const double weight = double(std::size_t(1) << l);
+    weights += weight;
+    weighted += weight * (total == 0 ? 0.0 : double(missed) / double(total));
+  }
+  return weights == 0.0 ? 0.0 : 1.0 - weighted / weights;
+}
+
 }  // namespace
 
 double box_proportion(const glm::dvec3& a, const glm::dvec3& b) {
@@ -175,6 +198,9 @@ DescriptorMatcher::DescriptorMatcher(const ShapeDescriptor& query) : box_size_(q
   for (int f = 0; f < kFrameFlipCount; ++f)
     for (const DescriptorLevel& level : query.levels)
       flipped_[std::size_t(f)].push_back(flipped_level(level, kFlips[std::size_t(f)]));
+  for (std::size_t l = 0; l < query.levels.size() && l < core_count_.size(); ++l)
+    for (const std::uint64_t w : query.levels[l].core)
+      core_count_[l] += std::uint32_t(bit_count(w));
 }
 
 DescriptorMatch DescriptorMatcher::match(const ShapeDescriptor& stored) const {
@@ -207,6 +233,27 @@ DescriptorMatch DescriptorMatcher::match(
   return best;
 }
 
+DescriptorMatch DescriptorMatcher::match(
+    const ShapeDescriptor& stored, const std::array<double, kFrameFlipCount>& flip_bounds,
+    const std::array<std::uint32_t, kDescriptorDepth>& stored_core_count) const {
+  if (stored.levels.size() != std::size_t(kDescriptorDepth)) return match(stored, flip_bounds);
+  std::array<int, kFrameFlipCount> order{0, 1, 2, 3};
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return flip_bounds[std::size_t(a)] > flip_bounds[std::size_t(b)];
+  });
+  DescriptorMatch best;
+  best.similarity = -1.0;
+  const double proportion = box_proportion(box_size_, stored.box_size);
+  for (int f : order) {
+    if (flip_bounds[std::size_t(f)] < best.similarity) break;
+    const double s = shared_fraction_counted(flipped_[std::size_t(f)], stored.levels, core_count_,
+                                             stored_core_count) *
+                     proportion;
+    if (s > best.similarity || (s == best.similarity && f < best.flip)) best = {s, f};
+  }
+  return best;
+}
+
 DescriptorMatch descriptor_similarity(const ShapeDescriptor& a, const ShapeDescriptor& b) {
   return DescriptorMatcher(a).match(b);
 }
@@ -232,6 +279,19 @@ class Reader {
     for (int i = 0; i < size; ++i) v |= std::uint64_t(bytes_[at_ + std::size_t(i)]) << (8 * i);
     at_ += std::size_t(size);
     return v;
+  }
+  // `count` little-endian words: a copy where the host is little-endian too (a library's
+  // match decodes the descriptors of every candidate it fetches).
+  void words(std::size_t count, std::vector<std::uint64_t>& out) {
+    if (at_ + count * 8 > bytes_.size())
+      throw std::runtime_error("the shape descriptor is cut short");
+    out.resize(count);
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(out.data(), bytes_.data() + at_, count * 8);
+      at_ += count * 8;
+    } else {
+      for (std::uint64_t& w : out) w = take(8);
+    }
   }
   double number() {
     const double v = std::bit_cast<double>(take(8));
@@ -282,8 +342,8 @@ ShapeDescriptor decode_descriptor(const std::vector<std::uint8_t>& bytes) {
     DescriptorLevel level;
     level.cells = 1 << l;
     const std::size_t words = words_for(level.cells);
-    for (std::size_t w = 0; w < words; ++w) level.core.push_back(in.take(8));
-    for (std::size_t w = 0; w < words; ++w) level.reach.push_back(in.take(8));
+    in.words(words, level.core);
+    in.words(words, level.reach);
     d.levels.push_back(std::move(level));
   }
   if (!in.done()) throw std::runtime_error("the shape descriptor has trailing bytes");
