@@ -7,7 +7,7 @@ pkg_check_modules(LIBPQ REQUIRED libpq)
 add_library(a3d_store library_store.cpp skeleton_library_store.cpp postgres_library_store.cpp
                       libpq.cpp)
 target_include_directories(a3d_store SYSTEM PRIVATE ${LIBPQ_INCLUDE_DIRS})
-target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3 ${CMAKE_DL_LIBS}
+target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3
                       a3d_warnings)
 
 # The parts of the application that need no window: the command line, settings, the log.

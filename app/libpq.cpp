@@ -1,6 +1,7 @@
 #include "app/libpq.h"
 
-#include <dlfcn.h>
+#include "engine/shared_library.h"
+
 #include <libpq-fe.h>
 
 #include <mutex>
@@ -36,44 +37,28 @@ std::string trimmed(std::string text) {
   return text;
 }
 
-template <typename Function>
-void bind(void* handle, const char* soname, Function& function, const char* name) {
-  dlerror();
-  void* address = dlsym(handle, name);
-  if (!address)
-    throw LibPqError(std::string(soname) + " has no function " + name +
-                     ", which the PostgreSQL library needs (another version of libpq?)");
-  function = reinterpret_cast<Function>(address);
-}
-
 LibPq bound_libpq(const char* soname) {
   // Never closed: results and connections may outlive any one caller.
-  void* handle = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
-  if (!handle) {
-    const char* reason = dlerror();
-    throw LibPqError(std::string("cannot load ") + soname +
-                     ", which a postgresql:// library needs: " + (reason ? reason : "not found") +
-                     " (install libpq5)");
-  }
+  const SharedLibrary library(soname, "a postgresql:// library", ErrorKind::kBadInput);
   LibPq pq;
-  bind(handle, soname, pq.connectdb, "PQconnectdb");
-  bind(handle, soname, pq.status, "PQstatus");
-  bind(handle, soname, pq.errorMessage, "PQerrorMessage");
-  bind(handle, soname, pq.finish, "PQfinish");
-  bind(handle, soname, pq.setNoticeProcessor, "PQsetNoticeProcessor");
-  bind(handle, soname, pq.exec, "PQexec");
-  bind(handle, soname, pq.execParams, "PQexecParams");
-  bind(handle, soname, pq.prepare, "PQprepare");
-  bind(handle, soname, pq.execPrepared, "PQexecPrepared");
-  bind(handle, soname, pq.resultStatus, "PQresultStatus");
-  bind(handle, soname, pq.resultErrorMessage, "PQresultErrorMessage");
-  bind(handle, soname, pq.resultErrorField, "PQresultErrorField");
-  bind(handle, soname, pq.ntuples, "PQntuples");
-  bind(handle, soname, pq.getvalue, "PQgetvalue");
-  bind(handle, soname, pq.getlength, "PQgetlength");
-  bind(handle, soname, pq.fformat, "PQfformat");
-  bind(handle, soname, pq.cmdTuples, "PQcmdTuples");
-  bind(handle, soname, pq.clear, "PQclear");
+  library.bind(pq.connectdb, "PQconnectdb");
+  library.bind(pq.status, "PQstatus");
+  library.bind(pq.errorMessage, "PQerrorMessage");
+  library.bind(pq.finish, "PQfinish");
+  library.bind(pq.setNoticeProcessor, "PQsetNoticeProcessor");
+  library.bind(pq.exec, "PQexec");
+  library.bind(pq.execParams, "PQexecParams");
+  library.bind(pq.prepare, "PQprepare");
+  library.bind(pq.execPrepared, "PQexecPrepared");
+  library.bind(pq.resultStatus, "PQresultStatus");
+  library.bind(pq.resultErrorMessage, "PQresultErrorMessage");
+  library.bind(pq.resultErrorField, "PQresultErrorField");
+  library.bind(pq.ntuples, "PQntuples");
+  library.bind(pq.getvalue, "PQgetvalue");
+  library.bind(pq.getlength, "PQgetlength");
+  library.bind(pq.fformat, "PQfformat");
+  library.bind(pq.cmdTuples, "PQcmdTuples");
+  library.bind(pq.clear, "PQclear");
   return pq;
 }
 

@@ -28,15 +28,9 @@ namespace a3d {
 // only with the -dev package.
 inline constexpr const char* kLibPqSoname = "libpq.so.5";
 
-// libpq missing, or without a function the project calls.
-class LibPqError : public Error {
- public:
-  explicit LibPqError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
-};
-
 // Opens `soname` and looks up every function of libpq the project calls (the table the store
-// uses is kLibPqSoname's, made once, on the first connection). Throws LibPqError naming
-// `soname` and what the loader said, or the function it lacks.
+// uses is kLibPqSoname's, made once, on the first connection). Throws SharedLibraryError (a
+// bad input) naming `soname` and what the loader said, or the function it lacks.
 void load_libpq(const char* soname);
 
 // An error the server or the connection reported.

@@ -9,6 +9,7 @@
 #include "app/skeleton_library_store.h"
 #include "engine/image.h"
 #include "engine/mesh_io.h"
+#include "engine/shared_library.h"
 #include "engine/thumbnail.h"
 #include "skeleton/rig.h"
 #include "skeleton/shape_descriptor.h"
@@ -575,11 +576,11 @@ TEST_CASE("libpq is loaded when a PostgreSQL library is first opened, and its ab
   CHECK_THROWS_WITH_AS(load_libpq("libpq.so.0-not-installed"),
                        doctest::Contains("cannot load libpq.so.0-not-installed, which a "
                                          "postgresql:// library needs"),
-                       LibPqError);
+                       SharedLibraryError);
   // A library that is not libpq: the function it lacks is named.
   CHECK_THROWS_WITH_AS(load_libpq("libsqlite3.so.0"),
                        doctest::Contains("libsqlite3.so.0 has no function PQconnectdb"),
-                       LibPqError);
+                       SharedLibraryError);
   CHECK_NOTHROW(load_libpq(kLibPqSoname));
   // Binary results: a bigint arrives as 8 bytes, a bytea as its bytes, NULs and all.
   PgConnection connection(test::postgres_server().url("postgres"));
