@@ -109,7 +109,21 @@ std::string read_file(const std::filesystem::path& file) {
   }
   std::size_t used = 0;
   while (true) {
-    if (used == contents.size()) contents.resize(contents.size() + 65536);
+    if (used == contents.size()) {
+      // Full: a small read first tells the end of the file (the usual case) from a file that
+      // grew, so a file read whole is not copied into a larger string only to learn that.
+      char probe[4096];
+      const ssize_t more = ::read(fd.get(), probe, sizeof probe);
+      if (more < 0) {
+        if (errno == EINTR) continue;
+        throw FileError(file, "cannot read: " + system_reason(errno), ErrorKind::kBadInput);
+      }
+      if (more == 0) break;
+      contents.resize(contents.size() + 65536);
+      std::memcpy(contents.data() + used, probe, static_cast<std::size_t>(more));
+      used += static_cast<std::size_t>(more);
+      continue;
+    }
     const ssize_t got = ::read(fd.get(), contents.data() + used, contents.size() - used);
     if (got < 0) {
       if (errno == EINTR) continue;

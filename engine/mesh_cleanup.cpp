@@ -19,18 +19,24 @@ bool is_finite(const glm::vec3& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-// Cells of twice the tolerance: a ball of the tolerance's radius around a point meets at most
-// two cells per axis, the point's and the neighbour on the side it is nearer to, so eight cells
-// hold every candidate. An open-addressing table maps a cell to the first kept vertex in it;
-// `next` chains the rest.
+// Cells of eight times the tolerance: a ball of the tolerance's radius around a point reaches
+// past its own cell along an axis only when the point lies within an eighth of a cell of that
+// side, so most points look in one cell and few in more than two (with cells of twice the
+// tolerance every point looked in eight, most of the clean-up's time on a large mesh). An
+// open-addressing table maps a cell to the first kept vertex in it; `next` chains the rest.
 class WeldGrid {
  public:
-  WeldGrid(std::size_t capacity, const glm::dvec3& origin, double cell)
-      : origin_(origin), cell_(cell) {
+  static constexpr double kCellsPerTolerance = 8.0;
+
+  WeldGrid(std::size_t capacity, const glm::dvec3& origin, double tolerance)
+      : origin_(origin),
+        cell_(tolerance > 0.0 ? kCellsPerTolerance * tolerance : 1.0),
+        // A hair over the exact share, so rounding in the cell coordinates never hides a
+        // neighbour at the tolerance's distance.
+        reach_(tolerance > 0.0 ? (1.0 + 1e-6) / kCellsPerTolerance : 0.0) {
     std::size_t size = 16;
     while (size < 2 * capacity) size *= 2;
-    keys_.assign(size, kEmpty);
-    heads_.assign(size, -1);
+    cells_.assign(size, Cell{});
   }
 
   // The kept vertex nearest in index order (the smallest) within `tolerance` of `p`, or -1.
@@ -41,10 +47,16 @@ class WeldGrid {
     const std::array<std::int64_t, 3> base = {std::int64_t(std::floor(g.x)),
                                               std::int64_t(std::floor(g.y)),
                                               std::int64_t(std::floor(g.z))};
-    std::array<std::int64_t, 3> side;
-    for (int a = 0; a < 3; ++a) side[a] = g[a] - double(base[a]) < 0.5 ? -1 : 1;
+    // Per axis the cells to look in: the point's, and the neighbour on a side it is near.
+    std::array<int, 3> side{};
+    for (int a = 0; a < 3; ++a) {
+      const double fraction = g[a] - double(base[a]);
+      side[a] = fraction <= reach_ ? -1 : (1.0 - fraction <= reach_ ? 1 : 0);
+    }
     int best = -1;
     for (int corner = 0; corner < 8; ++corner) {
+      if (((corner & 1) && !side[0]) || ((corner & 2) && !side[1]) || ((corner & 4) && !side[2]))
+        continue;
       const std::array<std::int64_t, 3> c = {base[0] + ((corner & 1) ? side[0] : 0),
                                              base[1] + ((corner & 2) ? side[1] : 0),
                                              base[2] + ((corner & 4) ? side[2] : 0)};
@@ -60,36 +72,44 @@ class WeldGrid {
     const std::uint64_t key = key_of({std::int64_t(std::floor(g.x)), std::int64_t(std::floor(g.y)),
                                       std::int64_t(std::floor(g.z))});
     std::size_t slot = slot_of(key);
-    while (keys_[slot] != kEmpty && keys_[slot] != key) slot = (slot + 1) & (keys_.size() - 1);
-    keys_[slot] = key;
-    const int previous = heads_[slot];
-    heads_[slot] = v;
+    while (cells_[slot].key != kEmpty && cells_[slot].key != key)
+      slot = (slot + 1) & (cells_.size() - 1);
+    cells_[slot].key = key;
+    const int previous = cells_[slot].head;
+    cells_[slot].head = v;
     return previous;
   }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
 
-  // Cells are within 2^20 of the box's corner on every axis (the box spans 1 / (2 * 1e-5)
-  // cells at most), so 21 bits an axis hold them, with room for the -1 neighbours.
+  // Cells are within 2^20 of the box's corner on every axis at the default tolerance (the box
+  // spans 1 / (8 * 1e-5) cells), so 21 bits an axis hold them, with room for the -1
+  // neighbours; finer tolerances may give two cells one key, which costs candidates, not
+  // correctness (every candidate's distance is checked).
   static std::uint64_t key_of(const std::array<std::int64_t, 3>& c) {
     auto bits = [](std::int64_t x) { return std::uint64_t(x + 1) & 0x1FFFFFu; };
     return bits(c[0]) << 42 | bits(c[1]) << 21 | bits(c[2]);
   }
   std::size_t slot_of(std::uint64_t key) const {
-    return std::size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (keys_.size() - 1);
+    return std::size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (cells_.size() - 1);
   }
   int head(std::uint64_t key) const {
-    for (std::size_t slot = slot_of(key); keys_[slot] != kEmpty;
-         slot = (slot + 1) & (keys_.size() - 1))
-      if (keys_[slot] == key) return heads_[slot];
+    for (std::size_t slot = slot_of(key); cells_[slot].key != kEmpty;
+         slot = (slot + 1) & (cells_.size() - 1))
+      if (cells_[slot].key == key) return cells_[slot].head;
     return -1;
   }
 
   glm::dvec3 origin_;
   double cell_;
-  std::vector<std::uint64_t> keys_;
-  std::vector<int> heads_;
+  double reach_;  // of a cell, the share near a side within which the neighbour is looked in
+  // A cell's key and its first vertex side by side: one cache line a probe.
+  struct Cell {
+    std::uint64_t key = kEmpty;
+    int head = -1;
+  };
+  std::vector<Cell> cells_;
 };
 
 }  // namespace
@@ -143,7 +163,7 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
   std::vector<int> representative(vertex_count, -1);
   {
     std::vector<int> next(vertex_count, -1);
-    WeldGrid grid(vertex_count, low, tolerance > 0.0 ? 2.0 * tolerance : 1.0);
+    WeldGrid grid(vertex_count, low, tolerance);
     // A zero tolerance (a single point, or no tolerance asked) welds exact copies only; the
     // grid then still finds them in the point's own cell.
     for (std::size_t v = 0; v < vertex_count; ++v) {
@@ -182,24 +202,20 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
     if (referenced[v] && representative[v] != int(v))
       clean.vertex_of[v] = clean.vertex_of[std::size_t(representative[v])];
 
-  // Faces: collapsed or arealess ones go; of faces with the same corners, the first stays (an
-  // open-addressing table of the sorted corner triples, in file order).
+  // Faces: collapsed or arealess ones go; of faces with the same corners, the first stays. The
+  // sorted corner triples are grouped by their lowest corner (a counting sort, linear and in
+  // file order within a group), and each small group sorted to find its repeats: on a large
+  // mesh this reads memory in order, where a hash table of the triples missed the cache on
+  // every face.
   const double smallest_area = 1e-12 * diagonal * diagonal;
-  std::size_t capacity = 16;
-  while (capacity < 2 * mesh.triangles.size()) capacity *= 2;
-  std::vector<int> table(capacity, -1);  // kept face numbers in clean.mesh
-  auto hash_of = [](const std::array<int, 3>& t) {
-    std::uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (int v : t) {
-      h ^= std::uint64_t(std::uint32_t(v));
-      h *= 0xff51afd7ed558ccdull;
-      h ^= h >> 32;
-    }
-    return std::size_t(h);
-  };
-  std::vector<std::array<int, 3>> sorted_corners;
-  sorted_corners.reserve(mesh.triangles.size());
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+  const std::size_t face_count = mesh.triangles.size();
+  const std::size_t kept_vertices = clean.mesh.positions.size();
+  std::vector<std::array<int, 3>> mapped(face_count);
+  std::vector<std::array<int, 3>> sorted_corners(face_count);
+  // 0: dropped as degenerate, 1: kept, 2: a repeat of an earlier face.
+  std::vector<std::uint8_t> fate(face_count, 0);
+  std::vector<std::uint32_t> group_start(kept_vertices + 1, 0);
+  for (std::size_t f = 0; f < face_count; ++f) {
     std::array<int, 3> t;
     for (int k = 0; k < 3; ++k) t[k] = clean.vertex_of[std::size_t(mesh.triangles[f][k])];
     bool degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
@@ -214,25 +230,40 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
       ++clean.report.degenerate_faces_removed;
       continue;
     }
-    std::array<int, 3> key = t;
-    std::sort(key.begin(), key.end());
-    bool repeated = false;
-    for (std::size_t slot = hash_of(key) & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
-      if (table[slot] < 0) {
-        table[slot] = int(clean.mesh.triangles.size());
-        break;
-      }
-      if (sorted_corners[std::size_t(table[slot])] == key) {
-        repeated = true;
-        break;
-      }
+    mapped[f] = t;
+    std::sort(t.begin(), t.end());
+    sorted_corners[f] = t;
+    fate[f] = 1;
+    ++group_start[std::size_t(t[0]) + 1];
+  }
+  for (std::size_t v = 0; v < kept_vertices; ++v) group_start[v + 1] += group_start[v];
+  std::vector<std::uint32_t> grouped(group_start[kept_vertices]);
+  {
+    std::vector<std::uint32_t> cursor(group_start.begin(), group_start.end() - 1);
+    for (std::size_t f = 0; f < face_count; ++f)
+      if (fate[f]) grouped[cursor[std::size_t(sorted_corners[f][0])]++] = std::uint32_t(f);
+  }
+  for (std::size_t v = 0; v < kept_vertices; ++v) {
+    const auto first = grouped.begin() + std::ptrdiff_t(group_start[v]);
+    const auto last = grouped.begin() + std::ptrdiff_t(group_start[v + 1]);
+    if (last - first < 2) continue;
+    std::sort(first, last, [&](std::uint32_t x, std::uint32_t y) {
+      const auto &p = sorted_corners[x], &q = sorted_corners[y];
+      if (p[1] != q[1]) return p[1] < q[1];
+      if (p[2] != q[2]) return p[2] < q[2];
+      return x < y;
+    });
+    for (auto it = first + 1; it != last; ++it) {
+      const auto &p = sorted_corners[*it], &q = sorted_corners[*(it - 1)];
+      if (p[1] == q[1] && p[2] == q[2]) fate[*it] = 2;
     }
-    if (repeated) {
-      ++clean.report.duplicate_faces_removed;
-      continue;
-    }
-    clean.mesh.triangles.push_back(t);
-    sorted_corners.push_back(key);
+  }
+  clean.mesh.triangles.reserve(grouped.size());
+  clean.triangle_of.reserve(grouped.size());
+  for (std::size_t f = 0; f < face_count; ++f) {
+    if (fate[f] == 2) ++clean.report.duplicate_faces_removed;
+    if (fate[f] != 1) continue;
+    clean.mesh.triangles.push_back(mapped[f]);
     clean.triangle_of.push_back(int(f));
   }
   return clean;

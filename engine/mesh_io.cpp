@@ -129,6 +129,20 @@ class LineReader {
   // The last line read; at the end of the file, the file's last line.
   int last_line() const { return line_; }
 
+  // For a caller that parses the next line in place: where it starts, where the text ends,
+  // and finish_line with the line's end (its '\n' or '\r', or the text's end), which counts
+  // the line and steps over its terminator as next does.
+  const char* line_start() const { return text_.data() + pos_; }
+  const char* text_end() const { return text_.data() + text_.size(); }
+  int finish_line(const char* end) {
+    pos_ = static_cast<std::size_t>(end - text_.data());
+    if (pos_ < text_.size()) {
+      const bool crlf = text_[pos_] == '\r' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '\n';
+      pos_ += crlf ? 2 : 1;
+    }
+    return ++line_;
+  }
+
  private:
   std::string_view text_;
   std::size_t pos_ = 0;
@@ -593,6 +607,63 @@ void read_off_vertex(std::string_view line, int number, const OffHeader& header,
   }
   largest_color = std::max({largest_color, rgba[0], rgba[1], rgba[2], rgba[3]});
   raw.colors.emplace_back(rgba[0], rgba[1], rgba[2]);
+}
+
+// In-place parsing of the lines nearly every OFF file is made of, one pass over their bytes
+// with no line or token views: large meshes are read at the speed of the number parsing. A
+// line these do not take whole (a comment, a '+' sign, a number out of range, a bad index,
+// colours) is left unread for the general path, which reads it the same way or refuses it
+// with its message.
+bool ends_token(const char* p, const char* end) {
+  return p == end || is_blank(*p) || *p == '\n' || *p == '\r';
+}
+const char* skip_blanks(const char* p, const char* end) {
+  while (p < end && is_blank(*p)) ++p;
+  return p;
+}
+const char* line_end(const char* p, const char* end) {
+  while (p < end && *p != '\n' && *p != '\r') ++p;
+  return p;
+}
+
+// "x y z", then anything the general path ignores too (normals, texture coordinates).
+bool read_plain_off_vertex(LineReader& lines, RawMesh& raw) {
+  const char* end = lines.text_end();
+  const char* p = skip_blanks(lines.line_start(), end);
+  glm::vec3 position;
+  for (int i = 0; i < 3; ++i) {
+    const auto [next, error] = std::from_chars(p, end, position[i]);
+    if (error != std::errc() || !ends_token(next, end) || !std::isfinite(position[i])) return false;
+    p = skip_blanks(next, end);
+  }
+  raw.positions.push_back(position);
+  lines.finish_line(line_end(p, end));
+  return true;
+}
+
+// "n i1 ... in" with every index in range, then colour values, which are ignored.
+bool read_plain_off_face(LineReader& lines, long long vertices, FaceList& faces) {
+  const char* end = lines.text_end();
+  const char* p = skip_blanks(lines.line_start(), end);
+  int corners = 0;
+  {
+    const auto [next, error] = std::from_chars(p, end, corners);
+    if (error != std::errc() || !ends_token(next, end) || corners < 3) return false;
+    p = skip_blanks(next, end);
+  }
+  const std::size_t before = faces.corners.size();
+  for (int i = 0; i < corners; ++i) {
+    int index = 0;
+    const auto [next, error] = std::from_chars(p, end, index);
+    if (error != std::errc() || !ends_token(next, end) || index < 0 || index >= vertices) {
+      faces.corners.resize(before);
+      return false;
+    }
+    faces.corners.push_back(index);
+    p = skip_blanks(next, end);
+  }
+  faces.end_face(lines.finish_line(line_end(p, end)));
+  return true;
 }
 
 std::string off_index_range(long long vertices) {
@@ -1437,7 +1508,9 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
   float largest_color = 0.0f;
   std::string_view line;
   int number = 0;
+  const bool plain_vertices = !header.colors;
   for (long long v = 0; v < header.vertices; ++v) {
+    if (plain_vertices && read_plain_off_vertex(lines, raw)) continue;
     if (!lines.next_content(line, number)) {
       ctx.fail(lines.last_line(),
                "file ends after " + std::to_string(v) + " of " + plural(header.vertices, "vertex"));
@@ -1450,6 +1523,7 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
   faces.corners.reserve(static_cast<std::size_t>(std::min(3 * header.faces, plausible)));
   faces.lines.reserve(static_cast<std::size_t>(std::min(header.faces, plausible)));
   for (long long f = 0; f < header.faces; ++f) {
+    if (read_plain_off_face(lines, header.vertices, faces)) continue;
     if (!lines.next_content(line, number)) {
       ctx.fail(lines.last_line(),
                "file ends after " + std::to_string(f) + " of " + plural(header.faces, "face"));
@@ -1523,11 +1597,17 @@ namespace {
 
 }  // namespace
 
-ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings) {
+ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings,
+                             std::string* bytes) {
   const std::string extension = lowercase_extension(file);
-  if (is_scene_file(file)) return read_scene(file, warnings);
+  if (is_scene_file(file)) {
+    ImportedScene scene = read_scene(file, warnings);
+    if (bytes) *bytes = read_file(file);
+    return scene;
+  }
   if (extension != ".off" && extension != ".obj") refuse_extension(file, extension);
-  std::string text;
+  std::string own_text;
+  std::string& text = bytes ? *bytes : own_text;
   try {
     text = read_file(file);
   } catch (const FileError& error) {

@@ -65,25 +65,35 @@ MeshParts find_mesh_parts(const RawMesh& mesh) {
   }
 
   // Boundary edges: an undirected edge that one triangle of the mesh uses (parts share no
-  // vertices, so an edge belongs to one part).
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * mesh.triangles.size());
+  // vertices, so an edge belongs to one part). Edges are grouped by their lower vertex (a
+  // counting sort, linear), and each small group sorted by the other end to count its copies.
+  std::vector<std::uint32_t> group_start(vertex_count + 1, 0);
   for (const auto& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const auto a = std::uint64_t(std::uint32_t(t[k])),
-                 b = std::uint64_t(std::uint32_t(t[(k + 1) % 3]));
-      edges.push_back(std::min(a, b) << 32 | std::max(a, b));
+    for (int k = 0; k < 3; ++k) ++group_start[std::size_t(std::min(t[k], t[(k + 1) % 3])) + 1];
+  for (std::size_t v = 0; v < vertex_count; ++v) group_start[v + 1] += group_start[v];
+  std::vector<std::uint32_t> other_end(group_start[vertex_count]);
+  {
+    std::vector<std::uint32_t> cursor(group_start.begin(), group_start.end() - 1);
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        other_end[cursor[std::size_t(std::min(a, b))]++] = std::uint32_t(std::max(a, b));
+      }
+  }
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const auto first = other_end.begin() + std::ptrdiff_t(group_start[v]);
+    const auto last = other_end.begin() + std::ptrdiff_t(group_start[v + 1]);
+    if (first == last) continue;
+    std::sort(first, last);
+    MeshPart& part = result.parts[std::size_t(part_of_root[sets.find(std::uint32_t(v))])];
+    for (auto i = first; i != last;) {
+      auto j = i;
+      while (j != last && *j == *i) ++j;
+      ++part.edges;
+      if (j - i == 1) ++part.boundary_edges;
+      if (j - i >= 3) ++part.non_manifold_edges;
+      i = j;
     }
-  std::sort(edges.begin(), edges.end());
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    MeshPart& part =
-        result.parts[std::size_t(part_of_root[sets.find(std::uint32_t(edges[i] & 0xFFFFFFFFu))])];
-    ++part.edges;
-    if (j - i == 1) ++part.boundary_edges;
-    if (j - i >= 3) ++part.non_manifold_edges;
-    i = j;
   }
   return result;
 }

@@ -19,60 +19,104 @@ glm::dvec3 ShapeFrame::to_world(const glm::dvec3& local) const {
   return origin + axes * local;
 }
 
+std::vector<int> same_position_vertices(const RawMesh& mesh) {
+  const std::size_t count = mesh.positions.size();
+  std::vector<int> first(count);
+  // +0.0f for -0.0f so that keys compare positions, not bit patterns.
+  auto key_of = [&](std::size_t i) {
+    const glm::vec3& p = mesh.positions[i];
+    return std::array<std::uint32_t, 3>{std::bit_cast<std::uint32_t>(p.x + 0.0f),
+                                        std::bit_cast<std::uint32_t>(p.y + 0.0f),
+                                        std::bit_cast<std::uint32_t>(p.z + 0.0f)};
+  };
+  // Open addressing over vertex numbers, at most a quarter full: a probe mostly meets an empty
+  // slot, and the table (4 bytes a slot) stays small enough for the cache on a large mesh.
+  std::size_t capacity = 16;
+  while (capacity < 4 * count) capacity *= 2;
+  std::vector<int> table(capacity, -1);
+  for (std::size_t i = 0; i < count; ++i) {
+    const glm::vec3& p = mesh.positions[i];
+    first[i] = int(i);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const auto key = key_of(i);
+    std::uint64_t h = (std::uint64_t(key[0]) << 32 | key[1]) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ key[2]) * 0xff51afd7ed558ccdull;
+    for (std::size_t slot = std::size_t(h >> 32) & (capacity - 1);;
+         slot = (slot + 1) & (capacity - 1)) {
+      const int entry = table[slot];
+      if (entry < 0) {
+        table[slot] = int(i);
+        break;
+      }
+      const auto other = key_of(std::size_t(entry));
+      if (other[0] == key[0] && other[1] == key[1] && other[2] == key[2]) {
+        first[i] = entry;
+        break;
+      }
+    }
+  }
+  return first;
+}
+
 std::vector<int> distinct_triangles(const RawMesh& mesh) {
-  const int vertex_count = int(mesh.positions.size());
-  auto usable_position = [&](int i) {
-    if (i < 0 || i >= vertex_count) return false;
+  const std::size_t vertex_count = mesh.positions.size();
+  const std::vector<int> first = same_position_vertices(mesh);
+  auto usable = [&](int i) {
+    if (i < 0 || std::size_t(i) >= vertex_count) return false;
     const glm::vec3& p = mesh.positions[std::size_t(i)];
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
   };
-  // The corner positions in lexicographic order, +0.0f for -0.0f so that keys compare
-  // positions, not bit patterns.
-  using Corner = std::array<float, 3>;
-  using Key = std::array<Corner, 3>;
-  auto key_of = [&](std::size_t t) {
+  // Each usable triangle as its corners' first vertices, ascending: the same three positions
+  // give the same triple, in either orientation and whatever the indices.
+  const std::size_t triangle_count = mesh.triangles.size();
+  std::vector<std::array<std::uint32_t, 3>> corners(triangle_count);
+  std::vector<char> candidate(triangle_count, 0);
+  std::vector<std::uint32_t> bucket_start(vertex_count + 1, 0);
+  for (std::size_t t = 0; t < triangle_count; ++t) {
     const auto& tri = mesh.triangles[t];
-    Key key;
-    for (int k = 0; k < 3; ++k) {
-      const glm::vec3& p = mesh.positions[std::size_t(tri[std::size_t(k)])];
-      key[std::size_t(k)] = {p.x + 0.0f, p.y + 0.0f, p.z + 0.0f};
-    }
-    if (key[1] < key[0]) std::swap(key[0], key[1]);
-    if (key[2] < key[1]) std::swap(key[1], key[2]);
-    if (key[1] < key[0]) std::swap(key[0], key[1]);
-    return key;
-  };
-  auto hash_of = [](const Key& key) {
-    std::uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (const Corner& c : key)
-      for (float f : c) {
-        h ^= std::bit_cast<std::uint32_t>(f);
-        h *= 0xff51afd7ed558ccdull;
-        h ^= h >> 32;
-      }
-    return h;
-  };
-  // Open addressing, first come first kept: a later copy finds the earlier one.
-  std::size_t capacity = 16;
-  while (capacity < 2 * mesh.triangles.size()) capacity *= 2;
-  std::vector<int> table(capacity, -1);
-  std::vector<int> kept;
-  kept.reserve(mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    if (!usable_position(tri[0]) || !usable_position(tri[1]) || !usable_position(tri[2])) continue;
-    const Key key = key_of(t);
+    if (!usable(tri[0]) || !usable(tri[1]) || !usable(tri[2])) continue;
+    std::array<std::uint32_t, 3> c = {std::uint32_t(first[std::size_t(tri[0])]),
+                                      std::uint32_t(first[std::size_t(tri[1])]),
+                                      std::uint32_t(first[std::size_t(tri[2])])};
+    if (c[1] < c[0]) std::swap(c[0], c[1]);
+    if (c[2] < c[1]) std::swap(c[1], c[2]);
+    if (c[1] < c[0]) std::swap(c[0], c[1]);
     // Two corners at one position: no area, and no side to be inside of.
-    if (key[0] == key[1] || key[1] == key[2]) continue;
-    for (std::size_t slot = hash_of(key) & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
-      if (table[slot] < 0) {
-        table[slot] = int(t);
-        kept.push_back(int(t));
-        break;
-      }
-      if (key_of(std::size_t(table[slot])) == key) break;  // a copy
-    }
+    if (c[0] == c[1] || c[1] == c[2]) continue;
+    corners[t] = c;
+    candidate[t] = 1;
+    ++bucket_start[c[0] + 1];
   }
+  // Triangles grouped by their lowest corner, in file order within a group (a counting sort):
+  // copies share a group, and each group is small, so sorting it finds them.
+  for (std::size_t v = 0; v < vertex_count; ++v) bucket_start[v + 1] += bucket_start[v];
+  std::vector<std::uint32_t> grouped(bucket_start[vertex_count]);
+  {
+    std::vector<std::uint32_t> cursor(bucket_start.begin(), bucket_start.end() - 1);
+    for (std::size_t t = 0; t < triangle_count; ++t)
+      if (candidate[t]) grouped[cursor[corners[t][0]]++] = std::uint32_t(t);
+  }
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const auto begin = grouped.begin() + std::ptrdiff_t(bucket_start[v]);
+    const auto end = grouped.begin() + std::ptrdiff_t(bucket_start[v + 1]);
+    if (end - begin < 2) continue;
+    // First come, first kept: of each run of equal corners the lowest index stays.
+    // Every triple here starts with v: the other two corners and the index decide.
+    auto same = [&](std::uint32_t x, std::uint32_t y) {
+      return corners[x][1] == corners[y][1] && corners[x][2] == corners[y][2];
+    };
+    std::sort(begin, end, [&](std::uint32_t x, std::uint32_t y) {
+      if (corners[x][1] != corners[y][1]) return corners[x][1] < corners[y][1];
+      if (corners[x][2] != corners[y][2]) return corners[x][2] < corners[y][2];
+      return x < y;
+    });
+    for (auto it = begin + 1; it != end; ++it)
+      if (same(*it, *(it - 1))) candidate[*it] = 0;
+  }
+  std::vector<int> kept;
+  kept.reserve(grouped.size());
+  for (std::size_t t = 0; t < triangle_count; ++t)
+    if (candidate[t]) kept.push_back(int(t));
   return kept;
 }
 

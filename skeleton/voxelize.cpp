@@ -467,27 +467,7 @@ void resolve_inside(SolidVoxels& solid, bool open_surface, const std::vector<glm
 // vertices is one part, and separate shells that merely overlap are separate parts. Parts are
 // numbered in order of their first triangle.
 std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vector<int>& triangles) {
-  // One representative vertex per position.
-  std::vector<int> by_position(mesh.positions.size());
-  for (std::size_t i = 0; i < by_position.size(); ++i) by_position[i] = int(i);
-  auto key = [&](int i) {
-    const glm::vec3& p = mesh.positions[std::size_t(i)];
-    return std::array<float, 3>{p.x + 0.0f, p.y + 0.0f, p.z + 0.0f};
-  };
-  std::vector<int> order;  // finite positions only: NaN would break the ordering
-  order.reserve(by_position.size());
-  for (int i : by_position) {
-    const glm::vec3& p = mesh.positions[std::size_t(i)];
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) order.push_back(i);
-  }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    const auto ka = key(a), kb = key(b);
-    return ka != kb ? ka < kb : a < b;
-  });
-  for (std::size_t i = 1; i < order.size(); ++i)
-    if (key(order[i]) == key(order[i - 1]))
-      by_position[std::size_t(order[i])] = by_position[std::size_t(order[i - 1])];
-
+  const std::vector<int> by_position = same_position_vertices(mesh);
   UnionFind sets(mesh.positions.size());
   for (int t : triangles) {
     const auto& tri = mesh.triangles[std::size_t(t)];

@@ -56,6 +56,11 @@ add_executable(bench_voxel_stages bench_voxel_stages.cpp)
 target_link_libraries(bench_voxel_stages PRIVATE a3d_skeleton a3d_warnings)
 target_compile_definitions(bench_voxel_stages PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
+# bench_large_mesh: reading and RigJob's voxelize stage with its pieces, for the large mesh.
+add_executable(bench_large_mesh bench_large_mesh.cpp)
+target_link_libraries(bench_large_mesh PRIVATE a3d_skeleton a3d_warnings)
+target_compile_definitions(bench_large_mesh PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
+
 # bench_skinning: skeleton plus skin weights per shared mesh, and skinning throughput.
 add_executable(bench_skinning bench_skinning.cpp)
 target_link_libraries(bench_skinning PRIVATE a3d_animation a3d_warnings)

@@ -7,7 +7,10 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <random>
 
 namespace a3d {
 
@@ -50,6 +53,47 @@ TEST_CASE("copies a hair apart weld; neighbours a finely meshed spot keeps apart
   fine.triangles.push_back({base, base + 1, base + 2});
   fine.triangles.push_back({base + 3, base + 1, base + 2});
   CHECK(clean_mesh(fine).report.vertices_merged == 0);
+}
+
+TEST_CASE("a copy within the tolerance welds wherever it lies in the weld grid's cells") {
+  // Small triangles scattered through a unit box, each with a copy whose corners moved by just
+  // under the tolerance in random directions: near a cell's side or not, every copy welds to
+  // its original, and no original to another.
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
+  RawMesh mesh;
+  constexpr int kTriangles = 2000;
+  for (int t = 0; t < kTriangles; ++t) {
+    const glm::vec3 p(unit(random), unit(random), unit(random));
+    const int base = int(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(),
+                          {p, p + glm::vec3(0.01f, 0, 0), p + glm::vec3(0, 0.01f, 0.002f)});
+    mesh.triangles.push_back({base, base + 1, base + 2});
+  }
+  glm::vec3 low = mesh.positions[0], high = low;
+  for (const glm::vec3& p : mesh.positions) {
+    low = glm::min(low, p);
+    high = glm::max(high, p);
+  }
+  const double tolerance = kDefaultWeldTolerance * glm::length(glm::dvec3(high - low));
+  for (int t = 0; t < kTriangles; ++t) {
+    const int base = int(mesh.positions.size());
+    for (int k = 0; k < 3; ++k) {
+      glm::vec3 direction;
+      do {
+        direction = {signed_unit(random), signed_unit(random), signed_unit(random)};
+      } while (glm::length(direction) < 0.1f || glm::length(direction) > 1.0f);
+      mesh.positions.push_back(mesh.positions[std::size_t(3 * t + k)] +
+                               float(0.9 * tolerance) * glm::normalize(direction));
+    }
+    mesh.triangles.push_back({base + 2, base + 1, base});  // the copy, flipped
+  }
+  const CleanMesh clean = clean_mesh(mesh);
+  CHECK(clean.report.vertices_merged == 3 * kTriangles);
+  CHECK(clean.mesh.positions.size() == 3 * kTriangles);
+  CHECK(clean.report.duplicate_faces_removed == kTriangles);
+  for (int v = 0; v < 3 * kTriangles; ++v)
+    CHECK(clean.vertex_of[std::size_t(3 * kTriangles + v)] == clean.vertex_of[std::size_t(v)]);
 }
 
 TEST_CASE("collapsed, repeated and unused: dropped and counted") {

@@ -6,7 +6,9 @@
 
 #include <doctest/doctest.h>
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
@@ -138,6 +140,72 @@ TEST_CASE("every shared mesh loads with the vertex and face counts its source li
     CHECK(loaded.mesh.n_faces() == listed.faces);
     CHECK(loaded.mesh.has_vertex_normals());
   }
+}
+
+TEST_CASE("every shared OFF mesh reads the same whether its lines are parsed in place or not") {
+  // A '+' before every unsigned number sends each line it is on through the general, token by
+  // token reader (the in-place one takes no '+'); both must give the same mesh, bit for bit.
+  auto with_plus_signs = [](const std::string& text) {
+    std::string out;
+    out.reserve(text.size() + text.size() / 4);
+    bool token_start = true;
+    std::size_t line = 0;
+    for (char c : text) {
+      // The header lines (keyword, counts) stay as written.
+      if (line > 1 && token_start && (std::isdigit(static_cast<unsigned char>(c)) || c == '.'))
+        out += '+';
+      out += c;
+      token_start = c == ' ' || c == '\t' || c == '\n' || c == '\r';
+      if (c == '\n') ++line;
+    }
+    return out;
+  };
+  int meshes = 0;
+  for (const ListedMesh& listed : kSharedMeshes) {
+    const std::string name = listed.name;
+    if (!name.ends_with(".off")) continue;
+    CAPTURE(name);
+    ++meshes;
+    const std::string text = read_file(test_mesh(name));
+    const std::string plus = with_plus_signs(text);
+    REQUIRE(plus.size() > text.size() + listed.vertices);
+    const RawMesh in_place = off(text);
+    const RawMesh general = off(plus);
+    REQUIRE(in_place.positions.size() == listed.vertices);
+    REQUIRE(general.positions.size() == listed.vertices);
+    CHECK(in_place.triangles == general.triangles);
+    CHECK(in_place.colors == general.colors);
+    bool same_bits = true;
+    for (std::size_t i = 0; i < listed.vertices; ++i)
+      for (int k = 0; k < 3; ++k)
+        same_bits = same_bits && std::bit_cast<std::uint32_t>(in_place.positions[i][k]) ==
+                                     std::bit_cast<std::uint32_t>(general.positions[i][k]);
+    CHECK(same_bits);
+  }
+  CHECK(meshes >= 5);
+}
+
+TEST_CASE("OFF lines parsed in place and by the general reader keep the line numbers right") {
+  // Plain lines (in place) between a comment, a '+', a tab, CRLF and a lone CR (general).
+  const std::string good =
+      "OFF\n4 3 0\n0 0 0\n# a comment\n+1 0 0\r\n0\t1 0\r0 0 1 # tip\n3 0 1 2\n"
+      "3 0 +1 3\n3 0 2 3\n";
+  const RawMesh mesh = off(good);
+  REQUIRE(mesh.positions.size() == 4);
+  CHECK(mesh.positions[1] == glm::vec3(1, 0, 0));
+  CHECK(mesh.positions[2] == glm::vec3(0, 1, 0));
+  CHECK(mesh.positions[3] == glm::vec3(0, 0, 1));
+  CHECK(mesh.triangles == std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}});
+  // The same with the last face's index out of range: line 10, counted through both paths.
+  std::string bad = good;
+  bad.replace(bad.rfind("3 0 2 3"), 7, "3 0 2 4");
+  const MeshReadError error = parse_error([](const std::string& t) { return off(t); }, bad);
+  CHECK(error.line() == 10);
+  CHECK(std::string(error.what()).find("vertex index 4 is out of range") != std::string::npos);
+  // A vertex line with two coordinates is refused, not read on into the next line.
+  const MeshReadError short_vertex = parse_error([](const std::string& t) { return off(t); },
+                                                 "OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n");
+  CHECK(short_vertex.line() == 4);
 }
 
 TEST_CASE("dino.off is COFF and every vertex gets its colour in 0-1") {
