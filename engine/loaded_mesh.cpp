@@ -7,9 +7,9 @@
 
 namespace a3d {
 
-LoadedMesh load_mesh(const std::filesystem::path& file, std::string* bytes) {
+LoadedMesh load_mesh(const std::filesystem::path& file) {
   MeshWarnings warnings;
-  LoadedMesh loaded = loaded_mesh_from(read_mesh_file(file, warnings, bytes), file);
+  LoadedMesh loaded = loaded_mesh_from(read_mesh_file(file, warnings), file);
   loaded.warnings.insert(loaded.warnings.begin(), warnings.begin(), warnings.end());
   return loaded;
 }

@@ -9,7 +9,6 @@
 #include "engine/up_axis.h"
 
 #include <filesystem>
-#include <string>
 #include <vector>
 
 namespace a3d {
@@ -26,8 +25,7 @@ struct LoadedMesh {
 };
 
 // read_mesh_file followed by build_trimesh; split triangles are reported as a warning.
-// `bytes`, when given, gets the file's bytes (read once).
-LoadedMesh load_mesh(const std::filesystem::path& file, std::string* bytes = nullptr);
+LoadedMesh load_mesh(const std::filesystem::path& file);
 // The same for a mesh already read (from a project package, say); `file` names it.
 LoadedMesh loaded_mesh_from(RawMesh raw, const std::filesystem::path& file);
 LoadedMesh loaded_mesh_from(ImportedScene scene, const std::filesystem::path& file);

@@ -22,26 +22,41 @@ bool is_finite(const glm::vec3& p) {
 // Cells of eight times the tolerance: a ball of the tolerance's radius around a point reaches
 // past its own cell along an axis only when the point lies within an eighth of a cell of that
 // side, so most points look in one cell and few in more than two (with cells of twice the
-// tolerance every point looked in eight, most of the clean-up's time on a large mesh). An
-// open-addressing table maps a cell to the first kept vertex in it; `next` chains the rest.
+// tolerance every point looked in eight). The cells' vertices are laid out once, before the
+// weld, in buckets by a hash of the cell (a counting sort, in index order within a bucket):
+// two small arrays, where a hash table of cells filled as the weld went missed the cache on
+// every vertex of a large mesh. Cells sharing a bucket only add candidates, whose distance is
+// checked.
 class WeldGrid {
  public:
   static constexpr double kCellsPerTolerance = 8.0;
 
-  WeldGrid(std::size_t capacity, const glm::dvec3& origin, double tolerance)
+  // `members`: the vertices that may be found (finite, referenced), ascending.
+  WeldGrid(const std::vector<glm::vec3>& positions, const std::vector<int>& members,
+           const glm::dvec3& origin, double tolerance)
       : origin_(origin),
         cell_(tolerance > 0.0 ? kCellsPerTolerance * tolerance : 1.0),
         // A hair over the exact share, so rounding in the cell coordinates never hides a
         // neighbour at the tolerance's distance.
         reach_(tolerance > 0.0 ? (1.0 + 1e-6) / kCellsPerTolerance : 0.0) {
     std::size_t size = 16;
-    while (size < 2 * capacity) size *= 2;
-    cells_.assign(size, Cell{});
+    while (size < members.size()) size *= 2;
+    mask_ = size - 1;
+    std::vector<std::uint32_t> bucket_of(members.size());
+    start_.assign(size + 1, 0);
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      bucket_of[i] = std::uint32_t(bucket(cell_of(glm::dvec3(positions[std::size_t(members[i])]))));
+      ++start_[bucket_of[i] + 1];
+    }
+    for (std::size_t b = 0; b < size; ++b) start_[b + 1] += start_[b];
+    vertices_.resize(members.size());
+    std::vector<std::uint32_t> cursor(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < members.size(); ++i) vertices_[cursor[bucket_of[i]]++] = members[i];
   }
 
-  // The kept vertex nearest in index order (the smallest) within `tolerance` of `p`, or -1.
-  template <class Distance>
-  int find(const glm::dvec3& p, double tolerance, const std::vector<int>& next,
+  // The smallest vertex below `before` that `usable` accepts within `tolerance` of `p`, or -1.
+  template <class Usable, class Distance>
+  int find(const glm::dvec3& p, int before, double tolerance, Usable&& usable,
            Distance&& distance_to) const {
     const glm::dvec3 g = (p - origin_) / cell_;
     const std::array<std::int64_t, 3> base = {std::int64_t(std::floor(g.x)),
@@ -57,59 +72,37 @@ class WeldGrid {
     for (int corner = 0; corner < 8; ++corner) {
       if (((corner & 1) && !side[0]) || ((corner & 2) && !side[1]) || ((corner & 4) && !side[2]))
         continue;
-      const std::array<std::int64_t, 3> c = {base[0] + ((corner & 1) ? side[0] : 0),
-                                             base[1] + ((corner & 2) ? side[1] : 0),
-                                             base[2] + ((corner & 4) ? side[2] : 0)};
-      for (int v = head(key_of(c)); v >= 0; v = next[std::size_t(v)])
-        if ((best < 0 || v < best) && distance_to(v) <= tolerance) best = v;
+      const std::size_t b =
+          bucket({base[0] + ((corner & 1) ? side[0] : 0), base[1] + ((corner & 2) ? side[1] : 0),
+                  base[2] + ((corner & 4) ? side[2] : 0)});
+      for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
+        const int v = vertices_[k];
+        if (v >= before || (best >= 0 && v >= best)) break;  // ascending within a bucket
+        if (usable(v) && distance_to(v) <= tolerance) best = v;
+      }
     }
     return best;
   }
 
-  // Adds kept vertex `v` at `p`; returns the previous head of its cell (for `next`).
-  int insert(const glm::dvec3& p, int v) {
-    const glm::dvec3 g = (p - origin_) / cell_;
-    const std::uint64_t key = key_of({std::int64_t(std::floor(g.x)), std::int64_t(std::floor(g.y)),
-                                      std::int64_t(std::floor(g.z))});
-    std::size_t slot = slot_of(key);
-    while (cells_[slot].key != kEmpty && cells_[slot].key != key)
-      slot = (slot + 1) & (cells_.size() - 1);
-    cells_[slot].key = key;
-    const int previous = cells_[slot].head;
-    cells_[slot].head = v;
-    return previous;
-  }
-
  private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-
-  // Cells are within 2^20 of the box's corner on every axis at the default tolerance (the box
-  // spans 1 / (8 * 1e-5) cells), so 21 bits an axis hold them, with room for the -1
-  // neighbours; finer tolerances may give two cells one key, which costs candidates, not
-  // correctness (every candidate's distance is checked).
-  static std::uint64_t key_of(const std::array<std::int64_t, 3>& c) {
-    auto bits = [](std::int64_t x) { return std::uint64_t(x + 1) & 0x1FFFFFu; };
-    return bits(c[0]) << 42 | bits(c[1]) << 21 | bits(c[2]);
+  std::array<std::int64_t, 3> cell_of(const glm::dvec3& p) const {
+    const glm::dvec3 g = (p - origin_) / cell_;
+    return {std::int64_t(std::floor(g.x)), std::int64_t(std::floor(g.y)),
+            std::int64_t(std::floor(g.z))};
   }
-  std::size_t slot_of(std::uint64_t key) const {
-    return std::size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & (cells_.size() - 1);
-  }
-  int head(std::uint64_t key) const {
-    for (std::size_t slot = slot_of(key); cells_[slot].key != kEmpty;
-         slot = (slot + 1) & (cells_.size() - 1))
-      if (cells_[slot].key == key) return cells_[slot].head;
-    return -1;
+  std::size_t bucket(const std::array<std::int64_t, 3>& c) const {
+    std::uint64_t h = std::uint64_t(c[0]) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ std::uint64_t(c[1])) * 0xff51afd7ed558ccdull;
+    h = (h ^ std::uint64_t(c[2])) * 0xc4ceb9fe1a85ec53ull;
+    return std::size_t(h >> 32) & mask_;
   }
 
   glm::dvec3 origin_;
   double cell_;
   double reach_;  // of a cell, the share near a side within which the neighbour is looked in
-  // A cell's key and its first vertex side by side: one cache line a probe.
-  struct Cell {
-    std::uint64_t key = kEmpty;
-    int head = -1;
-  };
-  std::vector<Cell> cells_;
+  std::size_t mask_ = 0;
+  std::vector<std::uint32_t> start_;  // bucket b holds vertices_[start_[b] .. start_[b + 1])
+  std::vector<int> vertices_;
 };
 
 }  // namespace
@@ -162,8 +155,11 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
   // Weld: every referenced vertex maps to the first kept vertex within reach, or is kept.
   std::vector<int> representative(vertex_count, -1);
   {
-    std::vector<int> next(vertex_count, -1);
-    WeldGrid grid(vertex_count, low, tolerance);
+    std::vector<int> members;
+    members.reserve(vertex_count);
+    for (std::size_t v = 0; v < vertex_count; ++v)
+      if (referenced[v] && is_finite(mesh.positions[v])) members.push_back(int(v));
+    const WeldGrid grid(mesh.positions, members, low, tolerance);
     // A zero tolerance (a single point, or no tolerance asked) welds exact copies only; the
     // grid then still finds them in the point's own cell.
     for (std::size_t v = 0; v < vertex_count; ++v) {
@@ -174,18 +170,20 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
         continue;
       }
       const glm::dvec3 q(p);
-      const int found = grid.find(q, tolerance, next, [&](int k) {
-        const double d = glm::length(glm::dvec3(mesh.positions[std::size_t(k)]) - q);
-        const double local =
-            kLocalShare * std::min(shortest_edge[v], shortest_edge[std::size_t(k)]);
-        return d <= local ? d : std::numeric_limits<double>::infinity();
-      });
+      // The vertices before v that were kept: what a grid filled as the weld went would hold.
+      const int found = grid.find(
+          q, int(v), tolerance, [&](int k) { return representative[std::size_t(k)] == k; },
+          [&](int k) {
+            const double d = glm::length(glm::dvec3(mesh.positions[std::size_t(k)]) - q);
+            const double local =
+                kLocalShare * std::min(shortest_edge[v], shortest_edge[std::size_t(k)]);
+            return d <= local ? d : std::numeric_limits<double>::infinity();
+          });
       if (found >= 0) {
         representative[v] = found;
         ++clean.report.vertices_merged;
       } else {
         representative[v] = int(v);
-        next[v] = grid.insert(q, int(v));
       }
     }
   }

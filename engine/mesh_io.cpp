@@ -1597,17 +1597,11 @@ namespace {
 
 }  // namespace
 
-ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings,
-                             std::string* bytes) {
+ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings) {
   const std::string extension = lowercase_extension(file);
-  if (is_scene_file(file)) {
-    ImportedScene scene = read_scene(file, warnings);
-    if (bytes) *bytes = read_file(file);
-    return scene;
-  }
+  if (is_scene_file(file)) return read_scene(file, warnings);
   if (extension != ".off" && extension != ".obj") refuse_extension(file, extension);
-  std::string own_text;
-  std::string& text = bytes ? *bytes : own_text;
+  std::string text;
   try {
     text = read_file(file);
   } catch (const FileError& error) {

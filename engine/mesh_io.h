@@ -118,10 +118,7 @@ ImportedScene parse_obj_scene(std::string_view text, const std::filesystem::path
 
 // Any mesh file, the reader chosen by extension: read_raw_mesh's surface with the scene
 // formats' skeleton and stated up axis (OFF and OBJ state neither).
-// `bytes`, when given, gets the file's bytes as read (the window keeps them for Save As), so
-// the file is read once.
-ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings,
-                             std::string* bytes = nullptr);
+ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& warnings);
 ImportedScene parse_mesh_file(std::string_view bytes, const std::filesystem::path& file,
                               MeshWarnings& warnings);
 

@@ -1,6 +1,7 @@
 #include "skeleton/shape_frame.h"
 
 #include "skeleton/parallel.h"
+#include "skeleton/same_position.h"
 
 #include <algorithm>
 #include <array>
@@ -29,10 +30,10 @@ std::vector<int> same_position_vertices(const RawMesh& mesh) {
                                         std::bit_cast<std::uint32_t>(p.y + 0.0f),
                                         std::bit_cast<std::uint32_t>(p.z + 0.0f)};
   };
-  // Open addressing over vertex numbers, at most a quarter full: a probe mostly meets an empty
+  // Open addressing over vertex numbers, at most half full: a probe mostly meets an empty
   // slot, and the table (4 bytes a slot) stays small enough for the cache on a large mesh.
   std::size_t capacity = 16;
-  while (capacity < 4 * count) capacity *= 2;
+  while (capacity < 2 * count) capacity *= 2;
   std::vector<int> table(capacity, -1);
   for (std::size_t i = 0; i < count; ++i) {
     const glm::vec3& p = mesh.positions[i];

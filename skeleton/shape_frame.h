@@ -51,8 +51,4 @@ ShapeFrame compute_shape_frame(const RawMesh& mesh, unsigned threads = 0);
 // vertices are shared). Welds nothing.
 std::vector<int> distinct_triangles(const RawMesh& mesh);
 
-// For every vertex, the lowest-numbered vertex at the same position (itself when it is the
-// first there, or when its position is not finite): how positions, not indices, are compared.
-std::vector<int> same_position_vertices(const RawMesh& mesh);
-
 }  // namespace a3d

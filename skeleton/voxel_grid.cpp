@@ -63,11 +63,25 @@ VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int reso
   if (padding < 0) throw std::invalid_argument("voxel padding must not be negative");
 
   // The corners of the triangles the voxelizer will see; a vertex no triangle uses (a stray
-  // point in the file) would only waste resolution.
+  // point in the file) would only waste resolution. Those are distinct_triangles()'s, but the
+  // positions of their corners are those of every triangle it would consider (a copy it drops
+  // has its corners where the kept one has them), so the copies need not be found here.
+  const int vertex_count = int(mesh.positions.size());
+  auto finite = [](const glm::vec3& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  };
   std::vector<char> used(mesh.positions.size(), 0);
-  for (int t : distinct_triangles(mesh))
-    for (int corner : mesh.triangles[std::size_t(t)]) used[std::size_t(corner)] = 1;
-  const bool any_used = std::find(used.begin(), used.end(), 1) != used.end();
+  bool any_used = false;
+  for (const auto& t : mesh.triangles) {
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= vertex_count || t[1] >= vertex_count ||
+        t[2] >= vertex_count)
+      continue;
+    const glm::vec3 &a = mesh.positions[std::size_t(t[0])], &b = mesh.positions[std::size_t(t[1])],
+                    &c = mesh.positions[std::size_t(t[2])];
+    if (!finite(a) || !finite(b) || !finite(c) || a == b || b == c || a == c) continue;
+    for (int corner : t) used[std::size_t(corner)] = 1;
+    any_used = true;
+  }
 
   glm::dvec3 lo(std::numeric_limits<double>::infinity());
   glm::dvec3 hi(-std::numeric_limits<double>::infinity());

@@ -13,6 +13,7 @@
 #include "engine/mesh_queries.h"
 #include "engine/union_find.h"
 #include "skeleton/parallel.h"
+#include "skeleton/same_position.h"
 #include "skeleton/voxel_skeleton.h"
 
 #include <algorithm>
