@@ -23,18 +23,46 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <ctime>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <iostream>
+#include <iterator>
 #include <memory>
+#include <sstream>
 
 namespace a3d {
 namespace {
+
+// Milliseconds since the process started (the kernel's start time, in clock ticks since boot,
+// against the boot-time clock), so the figure includes the dynamic linker and everything
+// before main; -1 where /proc does not say.
+double ms_since_process_start() {
+  std::ifstream stat("/proc/self/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  // Field 22 (starttime) counts from the ')' that ends field 2, the command, which may hold
+  // spaces itself.
+  const std::size_t close = text.rfind(')');
+  if (close == std::string::npos) return -1.0;
+  std::istringstream fields(text.substr(close + 1));
+  std::string field;
+  for (int i = 3; i < 22 && fields >> field; ++i) {
+  }
+  unsigned long long start_ticks = 0;
+  if (!(fields >> start_ticks)) return -1.0;
+  timespec now{};
+  const long ticks_per_second = sysconf(_SC_CLK_TCK);
+  if (ticks_per_second <= 0 || clock_gettime(CLOCK_BOOTTIME, &now) != 0) return -1.0;
+  return (double(now.tv_sec) + 1e-9 * double(now.tv_nsec)) * 1000.0 -
+         double(start_ticks) * 1000.0 / double(ticks_per_second);
+}
 
 constexpr const char* kUiFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
@@ -1205,6 +1233,13 @@ class FrameLoop {
 
     if (!take_screenshots()) return false;
     glfwSwapBuffers(window_);
+    // The first picture with the mesh in it: what a user waits for after starting the window.
+    if (!first_frame_logged_ && state_.document &&
+        viewport_.uploaded_revision == state_.document_revision && viewport_.pictures > 0) {
+      first_frame_logged_ = true;
+      state_.log.info("first frame: " + std::to_string(std::lround(ms_since_process_start())) +
+                      " ms after start");
+    }
     note_render(pacer, picture);
     note_frame_work(frame_start);
     if (frame_start - shown_at_ >= std::chrono::seconds(1)) {
@@ -1256,6 +1291,7 @@ class FrameLoop {
   const bool advance_time_;
   int exit_code_ = kExitOk;
   bool rig_outstanding_ = false;
+  bool first_frame_logged_ = false;
 
   std::chrono::steady_clock::time_point last_tick_ = std::chrono::steady_clock::now();
   int frame_ = 0;

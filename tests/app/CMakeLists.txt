@@ -189,6 +189,11 @@ if(ANIMATE3D_GUI)
   set_tests_properties(gui_script_fixes_the_rig PROPERTIES
     PASS_REGULAR_EXPRESSION "screenshot script-rest.png.*exit code 0")
   a3d_outputs_of(gui_script_fixes_the_rig FILES "${screenshot_dir}/script-rest.png")
+  add_test(NAME gui_logs_the_first_frame_after_start
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/cow.off' --script '${scripts}/first_frame.txt' --size 1280x800")
+  set_tests_properties(gui_logs_the_first_frame_after_start PROPERTIES
+    PASS_REGULAR_EXPRESSION "cow.off: 2904 vertices, 5804 faces, .* read in [0-9]+ ms.*first frame: [0-9]+ ms after start.*exit code 0"
+    TIMEOUT 120 LABELS gui)
   add_test(NAME gui_script_paced_as_for_a_user
     COMMAND sh -c "mkdir -p '${screenshot_dir}' && cd '${screenshot_dir}' && ${run_gui} '${screenshot_dir}' $<TARGET_FILE:animate3d> open '${ANIMATE3D_TEST_DATA_DIR}/meshes/man.off' --script '${scripts}/paced_rig.txt' --size 1400x900")
   set_tests_properties(gui_script_paced_as_for_a_user PROPERTIES
