@@ -56,15 +56,33 @@ class EdgeTable {
     std::uint32_t face;
   };
 
+  // The uses sorted by (key, face): grouped first by the key's high half, the edge's higher
+  // vertex (a counting sort, linear), then each small group sorted, which on a large mesh is
+  // several times faster than sorting every use at once.
   EdgeTable(const RawMesh& mesh, const std::vector<std::uint32_t>& faces) {
-    uses_.reserve(3 * faces.size());
+    const std::size_t vertex_count = mesh.positions.size();
+    std::vector<std::uint32_t> group_start(vertex_count + 1, 0);
     for (std::uint32_t f : faces) {
       const std::array<int, 3>& t = mesh.triangles[f];
-      for (int i = 0; i < 3; ++i) uses_.push_back({edge_key(t[i], t[(i + 1) % 3]), f});
+      for (int i = 0; i < 3; ++i)
+        ++group_start[static_cast<std::size_t>(std::max(t[i], t[(i + 1) % 3])) + 1];
     }
-    std::sort(uses_.begin(), uses_.end(), [](const Use& a, const Use& b) {
-      return a.key != b.key ? a.key < b.key : a.face < b.face;
-    });
+    for (std::size_t v = 0; v < vertex_count; ++v) group_start[v + 1] += group_start[v];
+    uses_.resize(3 * faces.size());
+    {
+      std::vector<std::uint32_t> cursor(group_start.begin(), group_start.end() - 1);
+      for (std::uint32_t f : faces) {
+        const std::array<int, 3>& t = mesh.triangles[f];
+        for (int i = 0; i < 3; ++i)
+          uses_[cursor[static_cast<std::size_t>(std::max(t[i], t[(i + 1) % 3]))]++] = {
+              edge_key(t[i], t[(i + 1) % 3]), f};
+      }
+    }
+    for (std::size_t v = 0; v < vertex_count; ++v)
+      std::sort(uses_.begin() + group_start[v], uses_.begin() + group_start[v + 1],
+                [](const Use& a, const Use& b) {
+                  return a.key != b.key ? a.key < b.key : a.face < b.face;
+                });
     for (std::size_t i = 0; i < uses_.size(); ++i) {
       if (i == 0 || uses_[i].key != uses_[i - 1].key) {
         starts_.push_back(static_cast<std::uint32_t>(i));
