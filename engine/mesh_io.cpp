@@ -1522,6 +1522,7 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
   FaceList faces;
   faces.corners.reserve(static_cast<std::size_t>(std::min(3 * header.faces, plausible)));
   faces.lines.reserve(static_cast<std::size_t>(std::min(header.faces, plausible)));
+  faces.starts.reserve(faces.lines.capacity() + 1);
   for (long long f = 0; f < header.faces; ++f) {
     if (read_plain_off_face(lines, header.vertices, faces)) continue;
     if (!lines.next_content(line, number)) {
