@@ -141,16 +141,19 @@ CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
 
   // The shortest edge at each vertex: a weld must also be small beside it, so the distinct
   // vertices of a finely meshed spot (man.off has neighbours 1.5e-5 of its size apart) stay.
+  // Squared lengths first and one root a vertex at the end: the root is monotonic, so this is
+  // the same number as the shortest of the lengths, for a sixth of the roots.
   std::vector<float> shortest_edge(vertex_count, std::numeric_limits<float>::infinity());
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
-      const float length =
-          glm::length(mesh.positions[std::size_t(a)] - mesh.positions[std::size_t(b)]);
-      if (!(length > 0.0f)) continue;
-      shortest_edge[std::size_t(a)] = std::min(shortest_edge[std::size_t(a)], length);
-      shortest_edge[std::size_t(b)] = std::min(shortest_edge[std::size_t(b)], length);
+      const glm::vec3 d = mesh.positions[std::size_t(a)] - mesh.positions[std::size_t(b)];
+      const float squared = glm::dot(d, d);
+      if (!(squared > 0.0f)) continue;
+      shortest_edge[std::size_t(a)] = std::min(shortest_edge[std::size_t(a)], squared);
+      shortest_edge[std::size_t(b)] = std::min(shortest_edge[std::size_t(b)], squared);
     }
+  for (float& shortest : shortest_edge) shortest = std::sqrt(shortest);
 
   // Weld: every referenced vertex maps to the first kept vertex within reach, or is kept.
   std::vector<int> representative(vertex_count, -1);
