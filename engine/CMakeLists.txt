@@ -10,6 +10,8 @@ add_library(a3d_engine
   mesh_side_files.cpp
   up_axis.cpp
   scene_import.cpp
+  scene_graph.cpp
+  gltf_import.cpp
   mesh_report.cpp
   mesh_queries.cpp
   mesh_repair.cpp
@@ -27,6 +29,9 @@ target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 # stay out of every other target. It stays in a3d_engine because mesh_io.cpp's
 # read_mesh_file, which every mesh reader goes through, hands those formats to it.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# tiny_gltf.h (Debian libtinygltf-dev), compiled into gltf_import.cpp: glTF read in our process.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+target_include_directories(a3d_engine SYSTEM PRIVATE "${TINYGLTF_INCLUDE_DIR}")
 # OpenSSL's libcrypto for the SHA-256 digests a batch tells changed inputs by (sha256.cpp).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(a3d_engine PUBLIC OpenMeshCore glm::glm Threads::Threads

@@ -1,5 +1,8 @@
 #include "engine/scene_import.h"
 
+#include "engine/gltf_import.h"
+#include "engine/scene_graph.h"
+
 #include <assimp/GltfMaterial.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -29,6 +32,7 @@
 #include <glm/vec4.hpp>
 #include <map>
 #include <new>
+#include <optional>
 #include <set>
 #include <system_error>
 #include <type_traits>
@@ -48,25 +52,6 @@ std::string extension_of(const std::filesystem::path& file) {
   return lowercase(file.extension().string());
 }
 
-// For messages: what the user would call the format.
-std::string format_name(const std::string& extension) {
-  static const std::map<std::string, std::string> kNames = {
-      {".glb", "binary glTF"}, {".gltf", "glTF"},           {".fbx", "FBX"},
-      {".dae", "COLLADA"},     {".zae", "COLLADA archive"}, {".x", "DirectX"},
-      {".smd", "Source SMD"},  {".ms3d", "MilkShape 3D"},   {".ply", "PLY"},
-      {".stl", "STL"}};
-  const auto found = kNames.find(extension);
-  return found == kNames.end() ? extension : found->second;
-}
-
-std::string plural(std::size_t count, const std::string& noun) {
-  if (count == 1) return "1 " + noun;
-  const std::string word = noun == "vertex"       ? "vertices"
-                           : noun.ends_with("sh") ? noun + "es"
-                                                  : noun + "s";
-  return std::to_string(count) + " " + word;
-}
-
 glm::dmat4 to_glm(const aiMatrix4x4& m) {
   // aiMatrix4x4 is row-major (a1..a4 the first row); glm indexes [column][row].
   glm::dmat4 result;
@@ -76,328 +61,104 @@ glm::dmat4 to_glm(const aiMatrix4x4& m) {
   return result;
 }
 
-glm::dvec3 transform_point(const glm::dmat4& m, const aiVector3D& v) {
-  return glm::dvec3(m * glm::dvec4(v.x, v.y, v.z, 1.0));
+glm::dvec3 to_glm(const aiVector3D& v) {
+  return {v.x, v.y, v.z};
 }
 
-bool finite(const glm::dvec3& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-}
-
-class SceneConverter {
+// Assimp's scene as a SceneGraph (scene_graph.h): the same nodes, meshes, bones, keys, and the
+// materials with their images, which a file read from bytes cannot have beside it.
+class GraphBuilder {
  public:
-  SceneConverter(const aiScene& scene, const std::filesystem::path& file, MeshWarnings& warnings)
-      : scene_(scene), file_(file), warnings_(warnings) {}
+  GraphBuilder(const aiScene& scene, const std::filesystem::path& file, bool images_beside)
+      : scene_(scene), file_(file), images_beside_(images_beside) {}
 
-  // `images_beside`: whether images the file names (not embedded) are read from beside it;
-  // a file read from bytes has no folder to look in.
-  ImportedScene convert(bool images_beside) {
-    images_beside_ = images_beside;
+  SceneGraph build(bool with_meshes) {
     if (scene_.mRootNode == nullptr) fail("the file holds no scene");
-    collect_nodes(scene_.mRootNode, nullptr, glm::dmat4(1.0));
-    std::vector<bool> emitted(scene_.mNumMeshes, false);
-    for (const aiNode* node : nodes_) {
-      for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-        const unsigned index = node->mMeshes[k];
-        if (index >= scene_.mNumMeshes)
-          fail("a node names mesh " + std::to_string(index) + " of " +
-               std::to_string(scene_.mNumMeshes));
-        if (scene_.mMeshes[index] == nullptr) fail("mesh " + std::to_string(index) + " is missing");
-        const aiMesh& mesh = *scene_.mMeshes[index];
-        // A skinned mesh's place is set by its bones, so a second node showing it would only
-        // add a copy in the same place.
-        if (mesh.mNumBones > 0 && emitted[index]) continue;
-        add_mesh(mesh, index, node, node_name_of(*node));
-        emitted[index] = true;
+    add_node(scene_.mRootNode, -1);
+    if (with_meshes) {
+      for (unsigned m = 0; m < scene_.mNumMaterials; ++m) graph_.materials.push_back(material(m));
+      for (unsigned m = 0; m < scene_.mNumMeshes; ++m) {
+        if (scene_.mMeshes[m] == nullptr) fail("mesh " + std::to_string(m) + " is missing");
+        graph_.meshes.push_back(mesh(*scene_.mMeshes[m], m));
       }
-    }
-    // A mesh no node shows is still the file's geometry (some loaders leave it so).
-    for (unsigned index = 0; index < scene_.mNumMeshes; ++index) {
-      if (!emitted[index] && scene_.mMeshes[index] != nullptr)
-        add_mesh(*scene_.mMeshes[index], index, nullptr, "");
-    }
-    finish_mesh();
-    ImportedScene result;
-    result.mesh = std::move(mesh_);
-    std::unordered_map<const aiNode*, int> joint_of_node;
-    result.skeleton = build_skeleton(&joint_of_node);
-    result.skeleton.weights = skin_weights(joint_of_node, result.mesh.positions.size());
-    result.look = std::move(look_);
-    return result;
-  }
-
-  SceneMotion convert_motion() {
-    if (scene_.mRootNode == nullptr) fail("the file holds no scene");
-    collect_nodes(scene_.mRootNode, nullptr, glm::dmat4(1.0));
-    std::set<const aiNode*> moved;  // the joints: bones and animated nodes
-    for (unsigned m = 0; m < scene_.mNumMeshes; ++m) {
-      const aiMesh* mesh = scene_.mMeshes[m];
-      if (mesh == nullptr) continue;
-      for (unsigned b = 0; b < mesh->mNumBones; ++b)
-        if (mesh->mBones[b] != nullptr)
-          if (const aiNode* node = node_named(mesh->mBones[b]->mName)) moved.insert(joint_of(node));
+    } else {
+      // Motion needs only the bones' names.
+      for (unsigned m = 0; m < scene_.mNumMeshes; ++m) {
+        SceneGraphMesh& bones_only = graph_.meshes.emplace_back();
+        const aiMesh* source = scene_.mMeshes[m];
+        if (source == nullptr) continue;
+        for (unsigned b = 0; b < source->mNumBones; ++b)
+          if (source->mBones[b] != nullptr)
+            bones_only.bones.push_back({source->mBones[b]->mName.C_Str(), glm::dmat4(1.0), {}});
+      }
     }
     for (unsigned a = 0; a < scene_.mNumAnimations; ++a) {
       const aiAnimation* animation = scene_.mAnimations[a];
       if (animation == nullptr) fail("animation " + std::to_string(a) + " is missing");
-      for (unsigned c = 0; c < animation->mNumChannels; ++c) {
-        const aiNodeAnim* channel = animation->mChannels[c];
-        if (channel == nullptr) fail("a channel of animation " + std::to_string(a) + " is missing");
-        const aiNode* node = node_named(channel->mNodeName);
-        // An animated mesh node (a prop's box) is no joint of the skeleton.
-        if (node != nullptr && node->mNumMeshes == 0) moved.insert(joint_of(node));
-      }
+      graph_.animations.push_back(keys_of(*animation, a));
     }
-    moved.erase(nullptr);
-    SceneMotion motion;
-    if (moved.empty()) return motion;
-    const std::vector<const aiNode*> joints = joint_nodes(moved);
-    std::unordered_map<const aiNode*, int> index_of;
-    for (const aiNode* node : joints) {
-      const int index = int(motion.names.size());
-      index_of.emplace(node, index);
-      motion.names.push_back(node->mName.C_Str());
-      const aiNode* above = parent_.at(node);
-      while (above != nullptr && !index_of.count(above)) above = parent_.at(above);
-      motion.parents.push_back(above == nullptr ? -1 : index_of.at(above));
-    }
-    // Per joint, the nodes whose local transforms make its own: from below its parent joint
-    // (or the scene's root, for the root joint) down to it, top first.
-    std::vector<std::vector<const aiNode*>> folded(joints.size());
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      const aiNode* stop = motion.parents[j] < 0 ? nullptr : joints[std::size_t(motion.parents[j])];
-      for (const aiNode* node = joints[j]; node != stop; node = parent_.at(node))
-        folded[j].push_back(node);
-      std::reverse(folded[j].begin(), folded[j].end());
-    }
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      glm::dmat4 local(1.0);
-      for (const aiNode* node : folded[j]) local *= to_glm(node->mTransformation);
-      motion.rest.push_back(decompose(local));
-    }
-    for (unsigned a = 0; a < scene_.mNumAnimations; ++a)
-      motion.animations.push_back(sample(*scene_.mAnimations[a], folded, index_of));
-    return motion;
+    return std::move(graph_);
   }
 
  private:
   [[noreturn]] void fail(const std::string& problem) const {
     throw MeshReadError(file_, 0, problem);
   }
-  void warn(const std::string& message) { warnings_.push_back(located_message(file_, 0, message)); }
 
-  void collect_nodes(const aiNode* node, const aiNode* parent, const glm::dmat4& parent_global) {
+  void add_node(const aiNode* node, int parent) {
     // A corrupt file could link a node twice; walking it again would never end.
-    if (global_.count(node))
+    if (!seen_.insert(node).second)
       fail("the node hierarchy has a cycle at '" + std::string(node->mName.C_Str()) + "'");
-    const glm::dmat4 global = parent_global * to_glm(node->mTransformation);
-    global_.emplace(node, global);
-    parent_.emplace(node, parent);
-    nodes_.push_back(node);
+    const int index = int(graph_.nodes.size());
+    SceneGraphNode& ours = graph_.nodes.emplace_back();
+    ours.name = node->mName.C_Str();
+    ours.local = to_glm(node->mTransformation);
+    aiVector3D scale, position;
+    aiQuaternion rotation;
+    node->mTransformation.Decompose(scale, rotation, position);
+    ours.rest.translation = to_glm(position);
+    ours.rest.rotation = glm::dquat(rotation.w, rotation.x, rotation.y, rotation.z);
+    ours.rest.scale = to_glm(scale);
+    ours.parent = parent;
+    ours.meshes.assign(node->mMeshes, node->mMeshes + (node->mMeshes ? node->mNumMeshes : 0));
+    if (parent >= 0) graph_.nodes[std::size_t(parent)].children.push_back(index);
     for (unsigned c = 0; c < node->mNumChildren; ++c) {
       if (node->mChildren[c] == nullptr) fail("a node has a missing child");
-      collect_nodes(node->mChildren[c], node, global);
+      add_node(node->mChildren[c], index);
     }
   }
 
-  // The first node of that name, as assimp's own lookup does; nullptr when none.
-  const aiNode* node_named(const aiString& name) const {
-    const aiNode* node = scene_.mRootNode->FindNode(name);
-    return node && global_.count(node) ? node : nullptr;
-  }
-
-  static bool is_pivot_helper(const aiNode* node) {
-    return std::string_view(node->mName.C_Str()).find("$AssimpFbx$") != std::string_view::npos;
-  }
-
-  // The joint a node stands for: itself, or for a pivot helper the first node below it in its
-  // chain that is not one (the helpers of joint `Hips` are `Hips_$AssimpFbx$_Translation`, ...).
-  static const aiNode* joint_of(const aiNode* node) {
-    while (node != nullptr && is_pivot_helper(node))
-      node = node->mNumChildren > 0 ? node->mChildren[0] : nullptr;
-    return node;
-  }
-
-  // The lowest common ancestor of `nodes` (not empty) in the node hierarchy, and the nodes
-  // from each of them up to it, it included: the one tree they make.
-  const aiNode* lowest_common_ancestor(const std::set<const aiNode*>& nodes) const {
-    auto path_from_root = [&](const aiNode* node) {
-      std::vector<const aiNode*> path;
-      for (; node != nullptr; node = parent_.at(node)) path.push_back(node);
-      std::reverse(path.begin(), path.end());
-      return path;
-    };
-    std::vector<const aiNode*> common = path_from_root(*nodes.begin());
-    for (const aiNode* node : nodes) {
-      const std::vector<const aiNode*> path = path_from_root(node);
-      std::size_t shared = 0;
-      while (shared < common.size() && shared < path.size() && common[shared] == path[shared])
-        ++shared;
-      common.resize(shared);
-    }
-    return common.back();  // every path starts at the root, so one is shared
-  }
-  std::set<const aiNode*> nodes_up_to(const std::set<const aiNode*>& nodes,
-                                      const aiNode* top) const {
-    std::set<const aiNode*> kept{top};
-    for (const aiNode* node : nodes)
-      for (const aiNode* at = node; at != top; at = parent_.at(at)) kept.insert(at);
-    return kept;
-  }
-
-  // The joints, parents first: the moved nodes, the nodes between them and their lowest
-  // common ancestor, and the mesh-free nodes below a moved one; pivot helpers left out.
-  std::vector<const aiNode*> joint_nodes(const std::set<const aiNode*>& moved) const {
-    const aiNode* top = lowest_common_ancestor(moved);
-    std::set<const aiNode*> kept = nodes_up_to(moved, top);
-    std::vector<const aiNode*> stack(moved.begin(), moved.end());
-    while (!stack.empty()) {
-      const aiNode* node = stack.back();
-      stack.pop_back();
-      for (unsigned c = 0; c < node->mNumChildren; ++c) {
-        const aiNode* child = node->mChildren[c];
-        if (child->mNumMeshes > 0 || kept.count(child)) continue;
-        kept.insert(child);
-        stack.push_back(child);
-      }
-    }
-    std::vector<const aiNode*> joints;
-    for (const aiNode* node : nodes_)
-      if (kept.count(node) && !is_pivot_helper(node)) joints.push_back(node);
-    return joints;
-  }
-
-  static SceneJointPose decompose(const glm::dmat4& m) { return scene_joint_pose(m); }
-  static glm::dmat4 compose(const SceneJointPose& pose) { return scene_joint_matrix(pose); }
-
-  // A channel's value at `time` (ticks): linear between keys, held before the first and
-  // after the last.
-  template <typename Key, typename Value, typename Blend>
-  static Value key_at(const Key* keys, unsigned count, double time, Value fallback, Blend blend) {
-    if (keys == nullptr || count == 0) return fallback;
-    if (time <= keys[0].mTime) return Value(keys[0].mValue);
-    for (unsigned k = 1; k < count; ++k) {
-      if (time > keys[k].mTime) continue;
-      const double span = keys[k].mTime - keys[k - 1].mTime;
-      const double t = span > 0.0 ? (time - keys[k - 1].mTime) / span : 1.0;
-      return blend(Value(keys[k - 1].mValue), Value(keys[k].mValue), t);
-    }
-    return Value(keys[count - 1].mValue);
-  }
-
-  SceneAnimation sample(const aiAnimation& animation,
-                        const std::vector<std::vector<const aiNode*>>& folded,
-                        const std::unordered_map<const aiNode*, int>& index_of) const {
-    SceneAnimation result;
-    result.name = animation.mName.C_Str();
-    // Ticks of a frame or coarser are the file's frames; finer ones (milliseconds) state none.
-    const double ticks = animation.mTicksPerSecond > 0.0 ? animation.mTicksPerSecond : 25.0;
-    result.rate = ticks <= 240.0 ? ticks : 30.0;
-    const double seconds = std::isfinite(animation.mDuration) && animation.mDuration > 0.0
-                               ? animation.mDuration / ticks
-                               : 0.0;
-    constexpr double kMostSeconds = 24.0 * 3600.0;  // a damaged duration must not fill memory
-    if (seconds > kMostSeconds)
-      fail("animation '" + result.name + "' lasts " + std::to_string(seconds) + " s");
-    result.frames = int(std::floor(seconds * result.rate + 1e-6)) + 1;
-    constexpr double kMostSamples = 2e7;  // joint-frames: hours of a full body at 60 fps
-    if (double(result.frames) * double(folded.size()) > kMostSamples)
-      fail("animation '" + result.name +
-           "' is too long to sample: " + std::to_string(result.frames) + " frames of " +
-           std::to_string(folded.size()) + " joints");
-    std::unordered_map<const aiNode*, const aiNodeAnim*> channel_of;
-    std::set<int> animated;
-    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
-      const aiNode* node = node_named(animation.mChannels[c]->mNodeName);
-      if (node == nullptr) continue;
-      channel_of.emplace(node, animation.mChannels[c]);
-      if (const auto found = index_of.find(joint_of(node)); found != index_of.end())
-        animated.insert(found->second);
-    }
-    result.joints = int(animated.size());
-    const std::size_t count = folded.size();
-    result.local.resize(std::size_t(result.frames) * count);
-    auto lerp = [](const aiVector3D& a, const aiVector3D& b, double t) {
-      return aiVector3D(a + (b - a) * ai_real(t));
-    };
-    auto slerp = [](const aiQuaternion& a, const aiQuaternion& b, double t) {
-      aiQuaternion out;
-      aiQuaternion::Interpolate(out, a, b, ai_real(t));
-      return out;
-    };
-    for (int frame = 0; frame < result.frames; ++frame) {
-      const double time = double(frame) / result.rate * ticks;
-      for (std::size_t j = 0; j < count; ++j) {
-        glm::dmat4 local(1.0);
-        for (const aiNode* node : folded[j]) {
-          const auto found = channel_of.find(node);
-          if (found == channel_of.end()) {
-            local *= to_glm(node->mTransformation);
-            continue;
-          }
-          const aiNodeAnim& ch = *found->second;
-          aiVector3D rest_scale, rest_position;
-          aiQuaternion rest_rotation;
-          node->mTransformation.Decompose(rest_scale, rest_rotation, rest_position);
-          const aiVector3D p =
-              key_at(ch.mPositionKeys, ch.mNumPositionKeys, time, rest_position, lerp);
-          const aiQuaternion r =
-              key_at(ch.mRotationKeys, ch.mNumRotationKeys, time, rest_rotation, slerp);
-          const aiVector3D k = key_at(ch.mScalingKeys, ch.mNumScalingKeys, time, rest_scale, lerp);
-          SceneJointPose pose;
-          pose.translation = {p.x, p.y, p.z};
-          pose.rotation = glm::normalize(glm::dquat(r.w, r.x, r.y, r.z));
-          pose.scale = {k.x, k.y, k.z};
-          local *= compose(pose);
-        }
-        const SceneJointPose pose = decompose(local);
-        if (!finite(pose.translation) || !finite(pose.scale) ||
-            !std::isfinite(pose.rotation.w + pose.rotation.x + pose.rotation.y + pose.rotation.z))
-          fail("animation '" + result.name + "' moves joint '" + folded[j].back()->mName.C_Str() +
-               "' by a key that is not a finite number");
-        result.local[std::size_t(frame) * count + j] = pose;
-      }
-    }
-    return result;
-  }
-
-  void add_mesh(const aiMesh& mesh, unsigned index, const aiNode* node,
-                const std::string& node_name) {
-    const glm::dmat4 node_global = node ? global_.at(node) : glm::dmat4(1.0);
+  SceneGraphMesh mesh(const aiMesh& source, unsigned index) {
     const std::string label =
         "mesh " + std::to_string(index) +
-        (mesh.mName.length ? " '" + std::string(mesh.mName.C_Str()) + "'" : "");
-    if (mesh.mVertices == nullptr && mesh.mNumVertices > 0)
-      fail(label + " has no vertex positions");
-    const std::size_t base = positions_.size();
-    const unsigned count = mesh.mNumVertices;
-    mesh_nodes_.push_back({base, count, node});
-
-    // Per vertex, the transform that places it: its node's, or its bones' blend.
-    std::vector<glm::dmat4> placement(count, node_global);
-    if (mesh.mNumBones > 0) skin(mesh, label, base, placement);
-    std::vector<glm::dvec3> placed(count);
-    for (unsigned v = 0; v < count; ++v) {
-      placed[v] = transform_point(placement[v], mesh.mVertices[v]);
-      if (!finite(placed[v]))
-        fail(label + ": vertex " + std::to_string(v) +
-             " has a coordinate that is not a finite number");
-      positions_.push_back(glm::vec3(placed[v]));
+        (source.mName.length ? " '" + std::string(source.mName.C_Str()) + "'" : "");
+    const unsigned count = source.mNumVertices;
+    if (source.mVertices == nullptr && count > 0) fail(label + " has no vertex positions");
+    SceneGraphMesh mesh;
+    mesh.name = source.mName.C_Str();
+    auto floats = [&](const aiVector3D* values, std::vector<glm::vec3>& out) {
+      if (values != nullptr)
+        for (unsigned v = 0; v < count; ++v)
+          out.emplace_back(values[v].x, values[v].y, values[v].z);
+    };
+    floats(source.mVertices, mesh.positions);
+    floats(source.mNormals, mesh.normals);
+    if (source.mTangents != nullptr && source.mBitangents != nullptr) {
+      floats(source.mTangents, mesh.tangents);
+      floats(source.mBitangents, mesh.bitangents);
     }
-
-    const aiColor4D* colors = mesh.mColors[0];
-    meshes_with_colours_ += colors != nullptr ? 1 : 0;
-    ++meshes_;
-    for (unsigned v = 0; v < count; ++v) {
-      const aiColor4D c = colors ? colors[v] : aiColor4D(1.0f, 1.0f, 1.0f, 1.0f);
-      colours_.push_back(glm::clamp(glm::vec3(c.r, c.g, c.b), 0.0f, 1.0f));
-      alphas_.push_back(std::isfinite(c.a) ? std::clamp(c.a, 0.0f, 1.0f) : 1.0f);
+    if (const aiColor4D* colors = source.mColors[0])
+      for (unsigned v = 0; v < count; ++v)
+        mesh.colors.emplace_back(colors[v].r, colors[v].g, colors[v].b, colors[v].a);
+    for (unsigned k = 0; k < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++k) {
+      const aiVector3D* uv = source.mTextureCoords[k];
+      if (uv == nullptr) continue;
+      mesh.uvs.resize(k + 1);
+      for (unsigned v = 0; v < count; ++v) mesh.uvs[k].emplace_back(uv[v].x, uv[v].y);
     }
-    const std::size_t first_triangle = mesh_.triangles.size();
-
-    if (mesh.mFaces == nullptr && mesh.mNumFaces > 0) fail(label + " has no face list");
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
+    if (source.mFaces == nullptr && source.mNumFaces > 0) fail(label + " has no face list");
+    for (unsigned f = 0; f < source.mNumFaces; ++f) {
+      const aiFace& face = source.mFaces[f];
       if (face.mNumIndices > 0 && face.mIndices == nullptr)
         fail(label + ": face " + std::to_string(f) + " has no corners");
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
@@ -406,118 +167,62 @@ class SceneConverter {
                std::to_string(face.mIndices[k]) + " of " + std::to_string(count));
       }
       if (face.mNumIndices == 3) {
-        mesh_.triangles.push_back({int(base + face.mIndices[0]), int(base + face.mIndices[1]),
-                                   int(base + face.mIndices[2])});
+        mesh.triangles.push_back({face.mIndices[0], face.mIndices[1], face.mIndices[2]});
       } else if (face.mNumIndices < 3) {
-        ++lines_and_points_;
+        ++mesh.lines_and_points;
       } else {
-        ++polygons_left_;  // triangulation gave up on it
+        ++mesh.polygons_left;  // triangulation gave up on it
       }
     }
-    add_look(mesh, node_name, placement, base, first_triangle);
+    for (unsigned b = 0; b < source.mNumBones; ++b) {
+      const aiBone* bone = source.mBones[b];
+      if (bone == nullptr) fail(label + ": bone " + std::to_string(b) + " is missing");
+      if (bone->mNumWeights > 0 && bone->mWeights == nullptr)
+        fail(label + ": bone '" + std::string(bone->mName.C_Str()) + "' has no weight list");
+      SceneGraphBone& ours = mesh.bones.emplace_back();
+      ours.name = bone->mName.C_Str();
+      ours.offset = to_glm(bone->mOffsetMatrix);
+      for (unsigned w = 0; w < bone->mNumWeights; ++w)
+        ours.weights.emplace_back(bone->mWeights[w].mVertexId, bone->mWeights[w].mWeight);
+    }
+    mesh.material = source.mMaterialIndex < scene_.mNumMaterials &&
+                            scene_.mMaterials[source.mMaterialIndex] != nullptr
+                        ? int(source.mMaterialIndex)
+                        : -1;
+    return mesh;
   }
 
-  // The mesh's part of MeshLook: its normals placed as its positions are, its texture
-  // coordinates, its material, and its range.
-  void add_look(const aiMesh& mesh, const std::string& node_name,
-                const std::vector<glm::dmat4>& placement, std::size_t base,
-                std::size_t first_triangle) {
-    const unsigned count = mesh.mNumVertices;
-    const std::size_t end = positions_.size();
-    // A mesh without normals gets area-weighted ones from its own triangles, so that the file's
-    // normals elsewhere are kept.
-    std::vector<glm::dvec3> sums(count, glm::dvec3(0.0));
-    for (std::size_t t = first_triangle; t < mesh_.triangles.size(); ++t) {
-      const auto& tri = mesh_.triangles[t];
-      const glm::dvec3 a(positions_[std::size_t(tri[0])]), b(positions_[std::size_t(tri[1])]),
-          c(positions_[std::size_t(tri[2])]);
-      for (int corner : tri) sums[std::size_t(corner) - base] += glm::cross(b - a, c - a);
-    }
-    meshes_with_normals_ += mesh.mNormals != nullptr ? 1 : 0;
-    glm::dmat4 last(0.0);
-    glm::dmat3 normal_matrix(1.0);
-    for (unsigned v = 0; v < count; ++v) {
-      glm::dvec3 n = sums[v];
-      if (mesh.mNormals != nullptr) {
-        if (placement[v] != last) {  // one inverse per node, one per blend of bones
-          last = placement[v];
-          normal_matrix = glm::transpose(glm::inverse(glm::dmat3(last)));
+  SceneGraphAnimation keys_of(const aiAnimation& animation, unsigned a) const {
+    SceneGraphAnimation ours;
+    ours.name = animation.mName.C_Str();
+    ours.ticks_per_second = animation.mTicksPerSecond;
+    ours.duration = animation.mDuration;
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+      const aiNodeAnim* channel = animation.mChannels[c];
+      if (channel == nullptr) fail("a channel of animation " + std::to_string(a) + " is missing");
+      SceneGraphChannel& keys = ours.channels.emplace_back();
+      keys.node = channel->mNodeName.C_Str();
+      if (channel->mPositionKeys != nullptr)
+        for (unsigned k = 0; k < channel->mNumPositionKeys; ++k)
+          keys.positions.push_back(
+              {channel->mPositionKeys[k].mTime, to_glm(channel->mPositionKeys[k].mValue)});
+      if (channel->mRotationKeys != nullptr)
+        for (unsigned k = 0; k < channel->mNumRotationKeys; ++k) {
+          const aiQuaternion& q = channel->mRotationKeys[k].mValue;
+          keys.rotations.push_back(
+              {channel->mRotationKeys[k].mTime, glm::dquat(q.w, q.x, q.y, q.z)});
         }
-        const glm::dvec3 file_normal =
-            normal_matrix * glm::dvec3(mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z);
-        if (finite(file_normal) && glm::length(file_normal) > 1e-12) n = file_normal;
-      }
-      const double length = glm::length(n);
-      normals_.push_back(length > 0.0 && std::isfinite(length) ? glm::vec3(n / length)
-                                                               : glm::vec3(0.0f, 1.0f, 0.0f));
+      if (channel->mScalingKeys != nullptr)
+        for (unsigned k = 0; k < channel->mNumScalingKeys; ++k)
+          keys.scales.push_back(
+              {channel->mScalingKeys[k].mTime, to_glm(channel->mScalingKeys[k].mValue)});
     }
-    add_tangents(mesh, placement);
-    int sets = 0;
-    for (unsigned k = 0; k < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++k)
-      if (mesh.mTextureCoords[k] != nullptr) sets = int(k) + 1;
-    if (std::size_t(sets) > look_.uvs.size()) look_.uvs.resize(std::size_t(sets));
-    for (std::size_t k = 0; k < look_.uvs.size(); ++k) {
-      std::vector<glm::vec2>& set = look_.uvs[k];
-      set.resize(base, glm::vec2(0.0f));  // a set the meshes before did not have
-      const aiVector3D* uv = k < AI_MAX_NUMBER_OF_TEXTURECOORDS ? mesh.mTextureCoords[k] : nullptr;
-      for (unsigned v = 0; v < count; ++v)
-        set.push_back(uv != nullptr && std::isfinite(uv[v].x) && std::isfinite(uv[v].y)
-                          ? glm::vec2(uv[v].x, uv[v].y)
-                          : glm::vec2(0.0f));
-    }
-    SourceMesh part;
-    part.name = mesh.mName.C_Str();
-    part.node_name = node_name;
-    part.material = material_for(mesh.mMaterialIndex);
-    part.first_vertex = int(base);
-    part.vertex_count = int(end - base);
-    part.first_triangle = int(first_triangle);
-    part.triangle_count = int(mesh_.triangles.size() - first_triangle);
-    part.uv_sets = sets;
-    look_.meshes.push_back(std::move(part));
+    return ours;
   }
 
-  // The node's name as the file has it: assimp names a glTF node without one by its place
-  // ("nodes[4]"), which is no name of the file's (and other readers then name it after its
-  // mesh, as an export of "" makes them do).
-  std::string node_name_of(const aiNode& node) const {
-    const std::string_view name = node.mName.C_Str();
-    const std::string extension = extension_of(file_);
-    if ((extension == ".glb" || extension == ".gltf") && name.starts_with("nodes[") &&
-        name.ends_with("]") && name.size() > 7 &&
-        std::all_of(name.begin() + 6, name.end() - 1,
-                    [](char c) { return std::isdigit((unsigned char)c); }))
-      return "";
-    return std::string(name);
-  }
-
-  // The mesh's tangents turned as its positions are, with the bitangent's side as glTF's w.
-  // A tangent that is not a direction gets one across the normal, so the vector stays unit.
-  void add_tangents(const aiMesh& mesh, const std::vector<glm::dmat4>& placement) {
-    const bool has = mesh.mTangents != nullptr && mesh.mBitangents != nullptr;
-    meshes_with_tangents_ += has ? 1 : 0;
-    const std::size_t base = normals_.size() - mesh.mNumVertices;
-    for (unsigned v = 0; v < mesh.mNumVertices && has; ++v) {
-      const glm::dmat3 turn(placement[v]);
-      const glm::dvec3 n(normals_[base + v]);
-      glm::dvec3 t =
-          turn * glm::dvec3(mesh.mTangents[v].x, mesh.mTangents[v].y, mesh.mTangents[v].z);
-      const glm::dvec3 b =
-          turn * glm::dvec3(mesh.mBitangents[v].x, mesh.mBitangents[v].y, mesh.mBitangents[v].z);
-      t -= glm::dot(t, n) * n;  // across the normal, as glTF's tangent frame is
-      if (!finite(t) || glm::length(t) < 1e-12)
-        t = glm::cross(n, std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
-      t = glm::normalize(t);
-      const double side = glm::dot(glm::cross(n, t), b);
-      tangents_.emplace_back(glm::vec3(t), side < 0.0 ? -1.0f : 1.0f);
-    }
-  }
-
-  // The MeshLook material for assimp's material `index`, converted on first use; -1 for none.
-  int material_for(unsigned index) {
-    if (index >= scene_.mNumMaterials || scene_.mMaterials[index] == nullptr) return -1;
-    if (const auto found = material_of_.find(index); found != material_of_.end())
-      return found->second;
+  // The graph's material for assimp's material `index`, its images in graph_.images.
+  MeshMaterial material(unsigned index) {
+    if (scene_.mMaterials[index] == nullptr) return {};
     const aiMaterial& source = *scene_.mMaterials[index];
     MeshMaterial material;
     aiString name;
@@ -582,10 +287,7 @@ class SceneConverter {
     material.metallic = std::clamp(material.metallic, 0.0f, 1.0f);
     material.roughness = std::clamp(material.roughness, 0.0f, 1.0f);
     material.alpha_cutoff = std::max(material.alpha_cutoff, 0.0f);
-    const int ours = int(look_.materials.size());
-    look_.materials.push_back(std::move(material));
-    material_of_.emplace(index, ours);
-    return ours;
+    return material;
   }
 
   // The material's first texture of `type`: its image (embedded, or read beside the file)
@@ -602,39 +304,17 @@ class SceneConverter {
     return ref;
   }
 
-  // By the bytes' signature; TGA has none, so its file name's extension or the format hint
-  // of an embedded image says it.
-  static std::string image_mime_type(std::string_view bytes, const std::string& kind) {
-    if (bytes.starts_with("\x89PNG\r\n\x1a\n")) return "image/png";
-    if (bytes.starts_with("\xff\xd8\xff")) return "image/jpeg";
-    if (bytes.starts_with("BM")) return "image/bmp";
-    if (bytes.starts_with("GIF8")) return "image/gif";
-    if (bytes.starts_with("8BPS")) return "image/vnd.adobe.photoshop";
-    if (kind == "tga" || kind == ".tga") return "image/x-tga";
-    return "";
-  }
-
-  // A file name as a glTF URI writes it (%20 for a space) read back; assimp gives it as written.
-  static std::string percent_decoded(const std::string& text) {
-    std::string out;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      if (text[i] == '%' && i + 2 < text.size() && std::isxdigit((unsigned char)text[i + 1]) &&
-          std::isxdigit((unsigned char)text[i + 2])) {
-        out.push_back(char(std::stoi(text.substr(i + 1, 2), nullptr, 16)));
-        i += 2;
-      } else {
-        out.push_back(text[i]);
-      }
-    }
-    return out;
-  }
-
-  // The MeshLook texture for a material's image reference, read once; -1 when it is left out.
+  // The graph's image for a material's image reference, read once (what cannot be had says
+  // why in its problem).
   int texture_for(const std::string& reference) {
     if (const auto found = texture_of_.find(reference); found != texture_of_.end())
       return found->second;
-    int& index = texture_of_[reference];
-    index = -1;
+    const int index = int(graph_.images.size());
+    texture_of_[reference] = index;
+    graph_.images.emplace_back();
+    auto warn = [&](const std::string& problem) {
+      graph_.images[std::size_t(index)].problem = problem;
+    };
     MeshTexture texture;
     std::string kind;  // the format hint or the file's extension
     if (const aiTexture* embedded = scene_.GetEmbeddedTexture(reference.c_str())) {
@@ -687,189 +367,16 @@ class SceneConverter {
            "the others are turned into PNG)");
       return index;
     }
-    index = int(look_.textures.size());
-    look_.textures.push_back(std::move(texture));
+    graph_.images[std::size_t(index)].texture = std::move(texture);
     return index;
   }
 
-  // Linear blend skinning at the node pose: the same transforms the bones are drawn with.
-  void skin(const aiMesh& mesh, const std::string& label, std::size_t base,
-            std::vector<glm::dmat4>& placement) {
-    const unsigned count = mesh.mNumVertices;
-    std::vector<glm::dmat4> blend(count, glm::dmat4(0.0));
-    std::vector<double> total(count, 0.0);
-    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
-      const aiBone* bone = mesh.mBones[b];
-      if (bone == nullptr) fail(label + ": bone " + std::to_string(b) + " is missing");
-      bone_names_.insert(bone->mName.C_Str());
-      const aiNode* node = node_named(bone->mName);
-      if (node == nullptr) {
-        warn(label + ": bone '" + std::string(bone->mName.C_Str()) +
-             "' names no node of the scene; its weights are ignored");
-        continue;
-      }
-      if (bone->mNumWeights > 0 && bone->mWeights == nullptr)
-        fail(label + ": bone '" + std::string(bone->mName.C_Str()) + "' has no weight list");
-      const glm::dmat4 transform = global_.at(node) * to_glm(bone->mOffsetMatrix);
-      for (unsigned w = 0; w < bone->mNumWeights; ++w) {
-        const aiVertexWeight& weight = bone->mWeights[w];
-        if (weight.mVertexId >= count)
-          fail(label + ": bone '" + std::string(bone->mName.C_Str()) + "' weighs vertex " +
-               std::to_string(weight.mVertexId) + " of " + std::to_string(count));
-        if (!std::isfinite(weight.mWeight) || weight.mWeight <= 0.0f) continue;
-        blend[weight.mVertexId] += double(weight.mWeight) * transform;
-        total[weight.mVertexId] += weight.mWeight;
-        bone_weights_.push_back({base + weight.mVertexId, node, weight.mWeight});
-      }
-    }
-    std::size_t unweighted = 0;
-    for (unsigned v = 0; v < count; ++v) {
-      if (total[v] > 0.0) {
-        placement[v] = blend[v] / total[v];
-      } else {
-        ++unweighted;  // placed by the mesh's node, as placement already holds
-      }
-    }
-    if (unweighted > 0)
-      warn(label + ": " + plural(unweighted, "vertex") +
-           " carry no bone weight and were placed by the mesh's node instead");
-  }
-
-  void finish_mesh() {
-    mesh_.positions = std::move(positions_);
-    if (meshes_with_normals_ > 0) look_.normals = std::move(normals_);
-    if (meshes_ > 0 && meshes_with_tangents_ == meshes_ && meshes_with_normals_ == meshes_)
-      look_.tangents = std::move(tangents_);
-    // Colours only mean something when every part has them; white fill-ins would lie.
-    if (meshes_ > 0 && meshes_with_colours_ == meshes_) {
-      mesh_.colors = std::move(colours_);
-      if (std::any_of(alphas_.begin(), alphas_.end(), [](float a) { return a < 1.0f; }))
-        look_.color_alpha = std::move(alphas_);
-    } else if (meshes_with_colours_ > 0) {
-      warn("vertex colours left out: " + plural(meshes_with_colours_, "mesh") + " of " +
-           std::to_string(meshes_) + " have them");
-    }
-    if (lines_and_points_ > 0)
-      warn(plural(lines_and_points_, "line or point") + " ignored: only triangles make a surface");
-    if (polygons_left_ > 0)
-      warn(plural(polygons_left_, "polygon") + " that could not be split into triangles ignored");
-    if (mesh_.triangles.empty()) {
-      fail("no triangles: the file has " + plural(scene_.mNumMeshes, "mesh") + " with " +
-           plural(mesh_.positions.size(), "vertex") + " and no triangles" +
-           (lines_and_points_ > 0 ? " (only lines or points)" : "") +
-           "; Animate3D needs a surface mesh");
-    }
-  }
-
-  // `joint_of_node` receives each joint's node.
-  FileSkeleton build_skeleton(std::unordered_map<const aiNode*, int>* joint_of_node) const {
-    std::set<const aiNode*> bones;
-    for (const std::string& name : bone_names_) {
-      if (const aiNode* node = node_named(aiString(name))) bones.insert(node);
-    }
-    if (bones.empty()) return {};
-
-    const aiNode* top = lowest_common_ancestor(bones);
-    std::set<const aiNode*> kept = nodes_up_to(bones, top);
-    // Bone tails: mesh-free nodes below a bone mark where its limb ends.
-    std::vector<const aiNode*> stack(bones.begin(), bones.end());
-    while (!stack.empty()) {
-      const aiNode* node = stack.back();
-      stack.pop_back();
-      for (unsigned c = 0; c < node->mNumChildren; ++c) {
-        const aiNode* child = node->mChildren[c];
-        if (child->mNumMeshes > 0) continue;
-        kept.insert(child);
-        stack.push_back(child);
-      }
-    }
-
-    FileSkeleton skeleton;
-    std::unordered_map<const aiNode*, int> index_of;
-    // nodes_ is in depth-first order from the root, so parents come before children.
-    for (const aiNode* node : nodes_) {
-      if (!kept.count(node)) continue;
-      const int index = int(skeleton.names.size());
-      index_of.emplace(node, index);
-      skeleton.names.push_back(node->mName.C_Str());
-      skeleton.parents.push_back(node == top ? -1 : index_of.at(parent_.at(node)));
-      skeleton.positions.push_back(glm::dvec3(global_.at(node)[3]));
-      skeleton.rotations.push_back(scene_joint_pose(global_.at(node)).rotation);
-    }
-    *joint_of_node = std::move(index_of);
-    return skeleton;
-  }
-
-  // The skin on the joints (FileSkeleton::weights): the bones' weights normalised per vertex,
-  // and the vertices no bone weighs hung from the nearest joint at or above their mesh's node.
-  std::vector<FileBoneWeight> skin_weights(
-      const std::unordered_map<const aiNode*, int>& joint_of_node, std::size_t vertices) const {
-    std::vector<std::vector<std::pair<int, double>>> of_vertex(vertices);
-    for (const BoneWeight& w : bone_weights_) {
-      const auto found = joint_of_node.find(w.node);
-      if (found == joint_of_node.end()) continue;
-      auto& list = of_vertex[w.vertex];
-      auto same = std::find_if(list.begin(), list.end(),
-                               [&](const auto& entry) { return entry.first == found->second; });
-      if (same == list.end())
-        list.emplace_back(found->second, double(w.weight));
-      else
-        same->second += double(w.weight);  // a bone listed twice
-    }
-    for (const MeshNode& range : mesh_nodes_) {
-      const aiNode* node = range.node;
-      while (node != nullptr && !joint_of_node.count(node)) node = parent_.at(node);
-      if (node == nullptr) continue;
-      for (std::size_t v = range.base; v < range.base + range.count; ++v)
-        if (of_vertex[v].empty()) of_vertex[v].emplace_back(joint_of_node.at(node), 1.0);
-    }
-    std::vector<FileBoneWeight> weights;
-    for (std::size_t v = 0; v < of_vertex.size(); ++v) {
-      auto& list = of_vertex[v];
-      std::sort(list.begin(), list.end());
-      double total = 0.0;
-      for (const auto& entry : list) total += entry.second;
-      for (const auto& entry : list)
-        weights.push_back({std::uint32_t(v), entry.first, float(entry.second / total)});
-    }
-    return weights;
-  }
-
-  struct BoneWeight {
-    std::size_t vertex;  // of the whole mesh
-    const aiNode* node;  // the bone's
-    float weight;
-  };
-  struct MeshNode {
-    std::size_t base, count;  // the mesh's vertices
-    const aiNode* node;       // the node that shows it; nullptr for none
-  };
-
   const aiScene& scene_;
   const std::filesystem::path& file_;
-  MeshWarnings& warnings_;
-  std::vector<const aiNode*> nodes_;  // depth-first, parents first
-  std::unordered_map<const aiNode*, glm::dmat4> global_;
-  std::unordered_map<const aiNode*, const aiNode*> parent_;
-  std::set<std::string> bone_names_;
-  std::vector<BoneWeight> bone_weights_;
-  std::vector<MeshNode> mesh_nodes_;
-  RawMesh mesh_;
-  std::vector<glm::vec3> positions_;
-  std::vector<glm::vec3> colours_;
-  std::vector<float> alphas_;
-  std::vector<glm::vec3> normals_;
-  MeshLook look_;
   bool images_beside_ = false;
-  std::unordered_map<unsigned, int> material_of_;    // assimp's index to look_'s
-  std::unordered_map<std::string, int> texture_of_;  // image reference to look_'s, or -1
-  std::size_t meshes_with_normals_ = 0;
-  std::vector<glm::vec4> tangents_;
-  std::size_t meshes_with_tangents_ = 0;
-  std::size_t meshes_ = 0;
-  std::size_t meshes_with_colours_ = 0;
-  std::size_t lines_and_points_ = 0;
-  std::size_t polygons_left_ = 0;
+  SceneGraph graph_;
+  std::set<const aiNode*> seen_;
+  std::unordered_map<std::string, int> texture_of_;  // image reference to graph_.images
 };
 
 void configure(Assimp::Importer& importer) {
@@ -946,7 +453,7 @@ std::uint64_t child_memory_cap_bytes() {
 // What a reader that ran out of that memory says.
 MeshReadError out_of_memory(const std::filesystem::path& file) {
   std::string problem = "cannot be read as ";
-  problem.append(format_name(extension_of(file)))
+  problem.append(scene_format_name(file))
       .append(": the reader asked for more than ")
       .append(std::to_string(child_memory_cap_bytes() >> 30))
       .append(" GiB of memory; the file is probably damaged (a size or count far too large)");
@@ -963,7 +470,7 @@ void check_imported(const aiScene* scene, Assimp::Importer& importer,
     // Assimp's loaders catch their own exceptions and keep only the text.
     if (reason == std::bad_alloc().what()) throw out_of_memory(file);
     throw MeshReadError(file, 0,
-                        "cannot be read as " + format_name(extension_of(file)) +
+                        "cannot be read as " + scene_format_name(file) +
                             (reason.empty() ? std::string() : ": " + reason));
   }
   if (!motion && (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
@@ -976,7 +483,8 @@ ImportedScene convert_or_fail(const aiScene* scene, Assimp::Importer& importer,
                               const std::filesystem::path& file, std::string_view head,
                               MeshWarnings& warnings, bool images_beside) {
   check_imported(scene, importer, file, false);
-  ImportedScene result = SceneConverter(*scene, file, warnings).convert(images_beside);
+  const SceneGraph graph = GraphBuilder(*scene, file, images_beside).build(true);
+  ImportedScene result = imported_scene_from(graph, file, warnings);
   result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
   return result;
 }
@@ -985,7 +493,8 @@ SceneMotion convert_motion_or_fail(const aiScene* scene, Assimp::Importer& impor
                                    const std::filesystem::path& file, std::string_view head,
                                    MeshWarnings& warnings) {
   check_imported(scene, importer, file, true);
-  SceneMotion result = SceneConverter(*scene, file, warnings).convert_motion();
+  const SceneGraph graph = GraphBuilder(*scene, file, false).build(false);
+  SceneMotion result = scene_motion_from(graph, file, warnings);
   result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
   return result;
 }
@@ -1018,8 +527,8 @@ Result import_file_here(const std::filesystem::path& file, MeshWarnings& warning
   } catch (const std::exception& failure) {
     // Assimp catches its own errors; what escapes is the system's (a corrupt size asking
     // for more memory than there is).
-    throw MeshReadError(
-        file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
+    throw MeshReadError(file, 0,
+                        "cannot be read as " + scene_format_name(file) + ": " + failure.what());
   }
   std::string head(kHeadBytes, '\0');
   std::ifstream stream(file, std::ios::binary);
@@ -1040,8 +549,8 @@ Result import_bytes_here(std::string_view bytes, const std::filesystem::path& fi
   } catch (const std::bad_alloc&) {
     throw out_of_memory(file);
   } catch (const std::exception& failure) {
-    throw MeshReadError(
-        file, 0, "cannot be read as " + format_name(extension_of(file)) + ": " + failure.what());
+    throw MeshReadError(file, 0,
+                        "cannot be read as " + scene_format_name(file) + ": " + failure.what());
   }
   return convert_as<Result>(scene, importer, file, bytes.substr(0, kHeadBytes), warnings, false);
 }
@@ -1458,7 +967,7 @@ Result import_isolated(const std::filesystem::path& file, MeshWarnings& warnings
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
 
-  const std::string reader = "the " + format_name(extension_of(file)) + " reader";
+  const std::string reader = "the " + scene_format_name(file) + " reader";
   if (timed_out)
     throw MeshReadError(file, 0,
                         reader + " did not finish in " + std::to_string(kImportSeconds) +
@@ -1485,16 +994,41 @@ bool is_scene_file(const std::filesystem::path& file) {
 
 namespace {
 
+bool is_gltf(const std::filesystem::path& file) {
+  const std::string extension = extension_of(file);
+  return extension == ".glb" || extension == ".gltf";
+}
+
+// glTF in this process (gltf_import.h), but for what only assimp reads (Draco).
 template <typename Result>
-Result read_scene_as(const std::filesystem::path& file, MeshWarnings& warnings) {
+std::optional<Result> read_gltf_here(std::string_view bytes, const std::filesystem::path& file,
+                                     const SideFileReader* side_files, MeshWarnings& warnings) {
+  if (!is_gltf(file) || gltf_needs_assimp(bytes, file)) return std::nullopt;
+  if constexpr (std::is_same_v<Result, SceneMotion>)
+    return parse_gltf_motion(bytes, file, side_files, warnings);
+  else
+    return parse_gltf(bytes, file, side_files, warnings);
+}
+
+template <typename Result>
+Result read_scene_as(const std::filesystem::path& file, MeshWarnings& warnings,
+                     bool gltf_here = true) {
   check_known(file);
   // Assimp only says "unable to open file"; the system's reason is more use.
   std::error_code error;
   const auto size = std::filesystem::file_size(file, error);
   if (error) throw MeshReadError(file, 0, "cannot open: " + error.message());
-  if (!std::ifstream(file, std::ios::binary))
-    throw MeshReadError(file, 0, "cannot open: permission denied or not a file");
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) throw MeshReadError(file, 0, "cannot open: permission denied or not a file");
   if (size == 0) throw MeshReadError(file, 0, "the file is empty");
+  if (gltf_here && is_gltf(file)) {
+    std::string bytes(size, '\0');
+    if (!stream.read(bytes.data(), std::streamsize(size)))
+      throw MeshReadError(file, 0, "cannot read the whole file");
+    const SideFileReader beside = side_files_beside(file);
+    if (std::optional<Result> here = read_gltf_here<Result>(bytes, file, &beside, warnings))
+      return std::move(*here);
+  }
   return import_isolated<Result>(
       file, warnings, [&](MeshWarnings& w) { return import_file_here<Result>(file, w); });
 }
@@ -1552,10 +1086,21 @@ SceneMotion read_scene_motion(const std::filesystem::path& file, MeshWarnings& w
   return read_scene_as<SceneMotion>(file, warnings);
 }
 
+ImportedScene read_scene_with_assimp(const std::filesystem::path& file, MeshWarnings& warnings) {
+  return read_scene_as<ImportedScene>(file, warnings, false);
+}
+
+SceneMotion read_scene_motion_with_assimp(const std::filesystem::path& file,
+                                          MeshWarnings& warnings) {
+  return read_scene_as<SceneMotion>(file, warnings, false);
+}
+
 SceneMotion parse_scene_motion(std::string_view bytes, const std::filesystem::path& file,
                                MeshWarnings& warnings) {
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  if (std::optional<SceneMotion> here = read_gltf_here<SceneMotion>(bytes, file, nullptr, warnings))
+    return std::move(*here);
   return import_isolated<SceneMotion>(file, warnings, [&](MeshWarnings& w) {
     return parse_scene_motion_in_process(bytes, file, w);
   });
@@ -1565,6 +1110,9 @@ ImportedScene parse_scene(std::string_view bytes, const std::filesystem::path& f
                           MeshWarnings& warnings) {
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  if (std::optional<ImportedScene> here =
+          read_gltf_here<ImportedScene>(bytes, file, nullptr, warnings))
+    return std::move(*here);
   return import_isolated<ImportedScene>(
       file, warnings, [&](MeshWarnings& w) { return parse_scene_in_process(bytes, file, w); });
 }

@@ -1,7 +1,8 @@
-// Game and interchange scene files read through the Open Asset Import Library (assimp):
-// glTF 2 (.glb, .gltf), FBX, COLLADA (.dae, and .zae archives), DirectX (.x), Source (.smd),
-// MilkShape 3D (.ms3d), PLY and STL. OFF and OBJ keep their own readers (mesh_io.h), which
-// read_raw_mesh picks by extension; these formats go through read_scene.
+// Game and interchange scene files: glTF 2 (.glb, .gltf) in this process (gltf_import.h, but
+// for Draco-compressed files), and through the Open Asset Import Library (assimp) FBX, COLLADA
+// (.dae, and .zae archives), DirectX (.x), Source (.smd), MilkShape 3D (.ms3d), PLY and STL. OFF
+// and OBJ keep their own readers (mesh_io.h), which read_raw_mesh picks by extension; these formats
+// go through read_scene.
 //
 // What comes out is what the rest of Animate3D works on: one RawMesh holding every mesh of
 // the file, in the file's own scene coordinates (each node's transform applied, no axis or
@@ -123,6 +124,13 @@ SceneMotion parse_scene_motion(std::string_view bytes, const std::filesystem::pa
                                MeshWarnings& warnings);
 // The same for bytes, in this process (for the fuzz targets, as parse_scene_in_process).
 SceneMotion parse_scene_motion_in_process(std::string_view bytes, const std::filesystem::path& file,
+                                          MeshWarnings& warnings);
+
+// read_scene and read_scene_motion through assimp for glTF too (which they read in this
+// process, gltf_import.h, but for Draco-compressed files): what the two readers give is
+// compared by the tests.
+ImportedScene read_scene_with_assimp(const std::filesystem::path& file, MeshWarnings& warnings);
+SceneMotion read_scene_motion_with_assimp(const std::filesystem::path& file,
                                           MeshWarnings& warnings);
 
 }  // namespace a3d

@@ -14,5 +14,7 @@ a3d_add_unit_test(engine_text_file_test SOURCES text_file_test.cpp line_graph_te
 a3d_add_unit_test(engine_video_encoder_test SOURCES video_encoder_test.cpp LIBS a3d_media nlohmann_json::nlohmann_json)
 # Scene formats through assimp, on the rigged characters of Debian's assimp-testmodels.
 a3d_add_unit_test(engine_scene_import_test SOURCES scene_import_test.cpp LIBS a3d_engine)
+# glTF in our own process against assimp's reading of the same files.
+a3d_add_unit_test(engine_gltf_import_test SOURCES gltf_import_test.cpp LIBS a3d_engine a3d_look_character)
 # Which way is up: what the file says, else the guess from the shape.
 a3d_add_unit_test(engine_up_axis_test SOURCES up_axis_test.cpp LIBS a3d_engine)
