@@ -31,14 +31,8 @@ namespace a3d {
 
 namespace {
 
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
-
 bool is_binary(const std::filesystem::path& file) {
-  return lowercase(file.extension().string()) == ".glb";
+  return scene_file_extension(file) == ".glb";
 }
 
 // The JSON part of the file: a .glb's first chunk, a .gltf whole.
@@ -556,7 +550,9 @@ class GltfReader {
       SceneGraphChannel& keys = of_node[channel.target_node];
       keys.node = node_name(channel.target_node);
       for (std::size_t k = 0; k < times.size(); ++k) {
-        const double time = times[k] * 1000.0;
+        // Milliseconds in single precision, as assimp keys them: a clip's frame count
+        // (floor(duration * rate) + 1) then rounds as it did.
+        const double time = double(float(times[k]) * 1000.0f);
         const double* v = values.data() + (k * per_key + (cubic ? 1 : 0)) * n;
         if (rotation)
           keys.rotations.push_back({time, glm::dquat(v[3], v[0], v[1], v[2])});
@@ -673,7 +669,7 @@ class GltfReader {
       }
       image.texture.bytes = std::move(*bytes);
       image.texture.name = std::filesystem::path(found).filename().string();
-      kind = lowercase(std::filesystem::path(found).extension().string());
+      kind = scene_file_extension(found);
     }
     if (kind.starts_with("image/")) kind = kind.substr(6);
     image.texture.mime_type = image_mime_type(image.texture.bytes, kind);

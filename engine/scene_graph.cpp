@@ -23,7 +23,7 @@ std::string lowercase(std::string text) {
 }
 
 std::string extension_of(const std::filesystem::path& file) {
-  return lowercase(file.extension().string());
+  return scene_file_extension(file);
 }
 
 std::string plural(std::size_t count, const std::string& noun) {
@@ -668,6 +668,12 @@ std::string percent_decoded(const std::string& text) {
   return out;
 }
 
+std::string scene_file_extension(const std::filesystem::path& file) {
+  const std::string name = lowercase(file.filename().string());
+  if (name.ends_with(".mesh.xml")) return ".mesh.xml";
+  return lowercase(file.extension().string());
+}
+
 std::string scene_format_name(const std::filesystem::path& file) {
   static const std::map<std::string, std::string> kNames = {{".glb", "binary glTF"},
                                                             {".gltf", "glTF"},
@@ -685,7 +691,7 @@ std::string scene_format_name(const std::filesystem::path& file) {
                                                             {".3ds", "3D Studio"},
                                                             {".lwo", "LightWave"},
                                                             {".ase", "3ds Max ASCII"},
-                                                            {".xml", "Ogre XML"},
+                                                            {".mesh.xml", "Ogre XML"},
                                                             {".blend", "Blender"}};
   const std::string extension = extension_of(file);
   const auto found = kNames.find(extension);

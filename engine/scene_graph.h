@@ -100,6 +100,9 @@ ImportedScene imported_scene_from(const SceneGraph& graph, const std::filesystem
 SceneMotion scene_motion_from(const SceneGraph& graph, const std::filesystem::path& file,
                               MeshWarnings& warnings);
 
+// The file's extension in lower case with the dot, Ogre's ".mesh.xml" whole.
+std::string scene_file_extension(const std::filesystem::path& file);
+
 // For messages: how the user would call the format of `file` ("binary glTF", "FBX", ...).
 std::string scene_format_name(const std::filesystem::path& file);
 

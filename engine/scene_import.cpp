@@ -49,7 +49,7 @@ std::string lowercase(std::string text) {
 }
 
 std::string extension_of(const std::filesystem::path& file) {
-  return lowercase(file.extension().string());
+  return scene_file_extension(file);
 }
 
 glm::dmat4 to_glm(const aiMatrix4x4& m) {
@@ -423,6 +423,17 @@ std::optional<UpAxisChoice> stated_up_axis(const aiScene& scene, const std::stri
   if (extension == ".x") return said(UpAxis::kY, "DirectX files are Y-up by convention");
   if (extension == ".smd") return said(UpAxis::kZ, "Source SMD files are Z-up by convention");
   if (extension == ".ms3d") return said(UpAxis::kY, "MilkShape 3D files are Y-up by convention");
+  // The formats of the programs and engines that write them, which are Z-up (Blender, 3ds Max,
+  // the Quake and Doom engines) or Y-up (Blitz3D, LightWave, Ogre).
+  if (extension == ".blend") return said(UpAxis::kZ, "Blender files are Z-up by convention");
+  if (extension == ".3ds" || extension == ".ase")
+    return said(UpAxis::kZ, "3ds Max files are Z-up by convention");
+  if (extension == ".iqm")
+    return said(UpAxis::kZ, "Inter-Quake Model files are Z-up by convention");
+  if (extension == ".md5mesh") return said(UpAxis::kZ, "Doom 3 MD5 files are Z-up by convention");
+  if (extension == ".b3d") return said(UpAxis::kY, "Blitz3D files are Y-up by convention");
+  if (extension == ".lwo") return said(UpAxis::kY, "LightWave objects are Y-up by convention");
+  if (extension == ".mesh.xml") return said(UpAxis::kY, "Ogre meshes are Y-up by convention");
   return std::nullopt;  // PLY, STL and COLLADA archives do not say
 }
 
@@ -982,8 +993,9 @@ Result import_isolated(const std::filesystem::path& file, MeshWarnings& warnings
 }  // namespace
 
 const std::vector<std::string>& scene_file_extensions() {
-  static const std::vector<std::string> kExtensions = {".glb", ".gltf", ".fbx",  ".dae", ".zae",
-                                                       ".x",   ".smd",  ".ms3d", ".ply", ".stl"};
+  static const std::vector<std::string> kExtensions = {
+      ".glb", ".gltf", ".fbx", ".dae",     ".zae", ".x",   ".smd", ".ms3d",     ".ply",
+      ".stl", ".iqm",  ".b3d", ".md5mesh", ".3ds", ".lwo", ".ase", ".mesh.xml", ".blend"};
   return kExtensions;
 }
 
@@ -1010,6 +1022,23 @@ std::optional<Result> read_gltf_here(std::string_view bytes, const std::filesyst
     return parse_gltf(bytes, file, side_files, warnings);
 }
 
+// Blender's own files are read up to 2.79 (assimp's reader knows no later layout); a later
+// one is refused by its version, which the header states ("BLENDER-v280"), rather than by
+// what assimp makes of it.
+void check_blend_version(std::string_view head, const std::filesystem::path& file) {
+  if (extension_of(file) != ".blend" || !head.starts_with("BLENDER") || head.size() < 12) return;
+  const std::string_view version = head.substr(9, 3);
+  if (!std::all_of(version.begin(), version.end(),
+                   [](char c) { return std::isdigit((unsigned char)c); }))
+    return;
+  if (version > "279")
+    throw MeshReadError(file, 0,
+                        "a Blender " + std::string(1, version[0]) + "." +
+                            std::string(version.substr(1)) +
+                            " file: Blender files are read up to 2.79; export it from Blender "
+                            "as glTF or FBX");
+}
+
 template <typename Result>
 Result read_scene_as(const std::filesystem::path& file, MeshWarnings& warnings,
                      bool gltf_here = true) {
@@ -1021,6 +1050,13 @@ Result read_scene_as(const std::filesystem::path& file, MeshWarnings& warnings,
   std::ifstream stream(file, std::ios::binary);
   if (!stream) throw MeshReadError(file, 0, "cannot open: permission denied or not a file");
   if (size == 0) throw MeshReadError(file, 0, "the file is empty");
+  {
+    char head[12] = {};
+    stream.read(head, sizeof head);
+    check_blend_version(std::string_view(head, std::size_t(stream.gcount())), file);
+    stream.clear();
+    stream.seekg(0);
+  }
   if (gltf_here && is_gltf(file)) {
     std::string bytes(size, '\0');
     if (!stream.read(bytes.data(), std::streamsize(size)))
@@ -1043,6 +1079,7 @@ SceneMotion parse_scene_motion_in_process(std::string_view bytes, const std::fil
                                           MeshWarnings& warnings) {
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  check_blend_version(bytes.substr(0, 12), file);
   return import_bytes_here<SceneMotion>(bytes, file, warnings);
 }
 
@@ -1121,6 +1158,7 @@ ImportedScene parse_scene_in_process(std::string_view bytes, const std::filesyst
                                      MeshWarnings& warnings) {
   check_known(file);
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
+  check_blend_version(bytes.substr(0, 12), file);
   return import_bytes_here<ImportedScene>(bytes, file, warnings);
 }
 

@@ -560,3 +560,62 @@ TEST_CASE("vertex colours keep their alpha only when one is below 1") {
 }
 
 }  // namespace a3d
+
+namespace a3d {
+
+// The formats users bring beside glTF and FBX, each read on assimp-testmodels' own files:
+// vertices as `assimp info FILE --raw` counts them (nothing is joined), triangles as `assimp
+// info FILE` counts its faces (polygons split), and the up axis the format's programs use.
+TEST_CASE("IQM, B3D, MD5, 3DS, LWO, ASE, Ogre XML and Blender up to 2.79 files read") {
+  struct FormatCase {
+    const char* model;
+    std::size_t vertices, triangles;
+    UpAxis up;
+  };
+  const FormatCase cases[] = {
+      {"IQM/mrfixit.iqm", 1861, 2988, UpAxis::kZ},
+      {"B3D/WusonBlitz.b3d", 11196, 3732, UpAxis::kY},
+      {"MD5/SimpleCube.md5mesh", 36, 12, UpAxis::kZ},
+      {"3DS/fels.3ds", 2304, 768, UpAxis::kZ},
+      {"ASE/ThreeCubesGreen.ASE", 108, 36, UpAxis::kZ},
+      {"LWO/LWO2/boxuv.lwo", 24, 12, UpAxis::kY},
+      {"Ogre/TheThing/Mesh.mesh.xml", 7968, 2656, UpAxis::kY},
+      {"BLEND/HUMAN.blend", 17120, 8560, UpAxis::kZ},
+      {"BLEND/BlenderDefault_276.blend", 24, 12, UpAxis::kZ},
+      {"BLEND/test_279.blend", 132, 44, UpAxis::kZ},
+  };
+  for (const FormatCase& c : cases) {
+    CAPTURE(std::string(c.model));
+    const std::filesystem::path file = assimp_model(c.model);
+    CHECK(is_scene_file(file));
+    MeshWarnings warnings;
+    const ImportedScene scene = read_mesh_file(file, warnings);
+    CHECK(scene.mesh.positions.size() == c.vertices);
+    CHECK(scene.mesh.triangles.size() == c.triangles);
+    REQUIRE(scene.file_up_axis.has_value());
+    CHECK(scene.file_up_axis->axis == c.up);
+    const MeshReport report = compute_mesh_report(scene.mesh);
+    CHECK(report.faces == c.triangles);
+    // The same bytes from memory (a project's copy) give the same surface.
+    const ImportedScene copy = parse_mesh_file(read_bytes(file), file, warnings);
+    CHECK(copy.mesh.positions == scene.mesh.positions);
+  }
+  // MD5's two bones are its skeleton.
+  MeshWarnings warnings;
+  CHECK(read_scene(assimp_model("MD5/SimpleCube.md5mesh"), warnings).skeleton.size() >= 2);
+}
+
+TEST_CASE("a Blender 2.80 file or later is refused by its version, naming the file") {
+  ScratchDir dir;
+  std::string bytes = read_bytes(assimp_model("BLEND/test_279.blend"));
+  REQUIRE(bytes.starts_with("BLENDER-v279"));
+  bytes.replace(9, 3, "293");
+  write_bytes(dir / "new.blend", bytes);
+  const MeshReadError error = scene_error(dir / "new.blend");
+  CHECK(std::string(error.what()) ==
+        (dir / "new.blend").string() +
+            ": a Blender 2.93 file: Blender files are read up to 2.79; export it from Blender as "
+            "glTF or FBX");
+}
+
+}  // namespace a3d

@@ -63,10 +63,14 @@ file(GLOB obj_bad "${data}/badinput/*.obj")
 a3d_fuzz_seeds(obj 65536 ${obj_files} ${obj_bad})
 
 # The scene formats, one target each so that assimp is told the format as our import tells
-# it (the extension is the hint).
+# it (the extension is the hint); glb and gltf drive our own glTF reader.
 foreach(format IN ITEMS glb gltf fbx dae x smd ms3d ply stl)
   a3d_fuzz_target(${format} fuzz_scene.cpp a3d_engine)
   target_compile_definitions(fuzz_${format} PRIVATE A3D_FUZZ_EXTENSION=".${format}")
+  if(format STREQUAL "glb" OR format STREQUAL "gltf")
+    # glTF is read in our process (engine/gltf_import.h): the target drives that reader.
+    target_compile_definitions(fuzz_${format} PRIVATE A3D_FUZZ_GLTF)
+  endif()
   a3d_files_with_extension(scene_files "${models}" ".${format}")
   a3d_fuzz_seeds(${format} 262144 ${scene_files})
 endforeach()

@@ -1,18 +1,41 @@
 // A scene file's bytes through assimp and our conversion, in this process (what parse_scene
 // runs in its child), then the halfedge mesh, and the same bytes as motion. The format comes from
 // the extension the build gives each target (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's
-// format hint.
+// format hint. The glTF targets (A3D_FUZZ_GLTF) drive our own glTF reader instead, which
+// read_scene runs in this process, no child.
+#include "engine/gltf_import.h"
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 #include "tests/fuzz/fuzz_check.h"
 
+namespace {
+
+a3d::ImportedScene read_surface(std::string_view bytes, const std::filesystem::path& file,
+                                a3d::MeshWarnings& warnings) {
+#ifdef A3D_FUZZ_GLTF
+  return a3d::parse_gltf(bytes, file, nullptr, warnings);
+#else
+  return a3d::parse_scene_in_process(bytes, file, warnings);
+#endif
+}
+
+a3d::SceneMotion read_motion(std::string_view bytes, const std::filesystem::path& file,
+                             a3d::MeshWarnings& warnings) {
+#ifdef A3D_FUZZ_GLTF
+  return a3d::parse_gltf_motion(bytes, file, nullptr, warnings);
+#else
+  return a3d::parse_scene_motion_in_process(bytes, file, warnings);
+#endif
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path file = "fuzz" A3D_FUZZ_EXTENSION;
   a3d::MeshWarnings warnings;
   try {
-    a3d::ImportedScene scene =
-        a3d::parse_scene_in_process(a3d::fuzz::text_of(data, size), file, warnings);
+    a3d::ImportedScene scene = read_surface(a3d::fuzz::text_of(data, size), file, warnings);
     a3d::fuzz::check_raw_mesh(scene.mesh);
     const a3d::FileSkeleton& skeleton = scene.skeleton;
     if (skeleton.parents.size() != skeleton.size() || skeleton.positions.size() != skeleton.size())
@@ -25,8 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // The same bytes as motion (retarget's and info's reading): skeleton and sampled clips.
   try {
-    const a3d::SceneMotion motion =
-        a3d::parse_scene_motion_in_process(a3d::fuzz::text_of(data, size), file, warnings);
+    const a3d::SceneMotion motion = read_motion(a3d::fuzz::text_of(data, size), file, warnings);
     const std::size_t joints = motion.names.size();
     if (motion.parents.size() != joints || motion.rest.size() != joints)
       a3d::fuzz::inconsistent("a motion skeleton whose tables differ in length");
