@@ -132,6 +132,7 @@ std::size_t bytes_of(int component_type) {
 // Most elements an accessor may have: far above any character (a 10M-vertex scan), and below
 // what would make the counts' products overflow.
 constexpr std::size_t kMostElements = std::size_t(1) << 28;
+constexpr std::size_t kMostZeros = std::size_t(1) << 20;
 
 class GltfReader {
  public:
@@ -195,8 +196,12 @@ class GltfReader {
       fail(label + " claims " + std::to_string(accessor.count) + " elements");
     if (accessor.sparse.isSparse) fail(label + " is sparse, which is not read");
     const std::size_t element_bytes = size * std::size_t(components);
+    // Without a buffer view an accessor is all zeros (the base of a sparse one, which is not
+    // read); a count no buffer holds must not fill memory.
+    if (accessor.bufferView < 0 && accessor.count > kMostZeros)
+      fail(label + " claims " + std::to_string(accessor.count) + " elements and holds no data");
     std::vector<double> values(accessor.count * std::size_t(components), 0.0);
-    if (accessor.bufferView < 0 || accessor.count == 0) return values;  // all zeros, as glTF says
+    if (accessor.bufferView < 0 || accessor.count == 0) return values;
     const tinygltf::BufferView& view =
         element(model_.bufferViews, accessor.bufferView, "buffer view", label);
     const std::size_t stride = view.byteStride > 0 ? view.byteStride : element_bytes;
@@ -694,6 +699,28 @@ std::string one_line(std::string text) {
   return text;
 }
 
+// A .glb's 12-byte header and its JSON chunk's, checked before tinygltf (which says only
+// "Invalid glTF binary"): what a truncated or mislabelled file is told by.
+void check_glb_header(std::string_view bytes, const std::filesystem::path& file) {
+  auto fail = [&](const std::string& problem) { throw MeshReadError(file, 0, problem); };
+  auto word = [&](std::size_t at) {
+    std::uint32_t value = 0;
+    std::memcpy(&value, bytes.data() + at, sizeof value);
+    return value;
+  };
+  if (bytes.size() < 20)
+    fail("not a binary glTF: " + std::to_string(bytes.size()) + " bytes, less than its headers");
+  if (!bytes.starts_with("glTF")) fail("not a binary glTF: it does not start with \"glTF\"");
+  if (word(4) != 2) fail("binary glTF version " + std::to_string(word(4)) + "; only 2 is read");
+  if (word(8) > bytes.size())
+    fail("a truncated binary glTF: the header says " + std::to_string(word(8)) +
+         " bytes, the file has " + std::to_string(bytes.size()));
+  if (word(16) != 0x4E4F534Au) fail("binary glTF whose first chunk is not its JSON");
+  if (word(12) > bytes.size() - 20)
+    fail("a truncated binary glTF: the JSON chunk says " + std::to_string(word(12)) + " bytes, " +
+         std::to_string(bytes.size() - 20) + " follow");
+}
+
 }  // namespace
 
 bool gltf_needs_assimp(std::string_view bytes, const std::filesystem::path& file) {
@@ -705,6 +732,7 @@ SceneGraph parse_gltf_graph(std::string_view bytes, const std::filesystem::path&
   if (bytes.empty()) throw MeshReadError(file, 0, "the file is empty");
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
     throw MeshReadError(file, 0, "the file is larger than 4 GiB");
+  if (is_binary(file)) check_glb_header(bytes, file);
   FileAccess access;
   access.side_files = side_files;
   tinygltf::TinyGLTF loader;
@@ -723,7 +751,13 @@ SceneGraph parse_gltf_graph(std::string_view bytes, const std::filesystem::path&
     throw MeshReadError(file, 0,
                         "cannot be read as " + scene_format_name(file) +
                             (error.empty() ? std::string() : ": " + one_line(error)));
-  (void)warnings;
+  // tinygltf's own notes (an unknown extension, a field of the wrong type it passed over).
+  std::size_t from = 0;
+  while (from < warning.size()) {
+    const std::size_t end = std::min(warning.find('\n', from), warning.size());
+    if (end > from) warnings.push_back(located_message(file, 0, warning.substr(from, end - from)));
+    from = end + 1;
+  }
   return GltfReader(model, file, side_files).build();
 }
 

@@ -270,6 +270,21 @@ TEST_CASE("glTF indices, accessors and buffer views outside their ranges are ref
       missing);
 }
 
+TEST_CASE("a truncated .glb is told by the sizes its header states") {
+  ScratchDir dir;
+  const std::string glb = read_bytes(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+  write_bytes(dir / "half.glb", glb.substr(0, 3000));
+  MeshWarnings warnings;
+  try {
+    read_scene(dir / "half.glb", warnings);
+    FAIL("read half a file");
+  } catch (const MeshReadError& error) {
+    CHECK(std::string(error.what()) ==
+          (dir / "half.glb").string() + ": a truncated binary glTF: the header says " +
+              std::to_string(glb.size()) + " bytes, the file has 3000");
+  }
+}
+
 TEST_CASE("bytes flipped anywhere in a .glb give a scene or a MeshReadError in our process") {
   const std::filesystem::path glb = assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
   const std::string whole = read_bytes(glb);
