@@ -270,6 +270,20 @@ TEST_CASE("glTF indices, accessors and buffer views outside their ranges are ref
       missing);
 }
 
+TEST_CASE("a Draco-compressed glTF is left to assimp, which reads it") {
+  const std::filesystem::path draco = assimp_model("glTF2/draco/2CylinderEngine.gltf");
+  CHECK(gltf_needs_assimp(read_bytes(draco), draco));
+  const std::filesystem::path plain =
+      assimp_model("glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+  CHECK(!gltf_needs_assimp(read_bytes(plain), plain));
+  MeshWarnings warnings;
+  const ImportedScene scene = read_scene(draco, warnings);
+  // Its 34 meshes decoded (`assimp info FILE --raw`: 65311 faces), each placed once for every
+  // node that shows it.
+  CHECK(scene.mesh.triangles.size() >= 65311);
+  CHECK(scene.look.meshes.size() >= 34);
+}
+
 TEST_CASE("a truncated .glb is told by the sizes its header states") {
   ScratchDir dir;
   const std::string glb = read_bytes(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
