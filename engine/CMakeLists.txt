@@ -11,6 +11,8 @@ add_library(a3d_engine
   up_axis.cpp
   scene_import.cpp
   assimp_api.cpp
+  scene_graph.cpp
+  gltf_import.cpp
   mesh_report.cpp
   mesh_queries.cpp
   mesh_repair.cpp
@@ -32,6 +34,9 @@ target_include_directories(a3d_engine SYSTEM PRIVATE ${OPENSSL_INCLUDE_DIR})
 # only: libassimp.so.5 is dlopen'ed when a scene file is read (assimp_api.h).
 pkg_check_modules(ASSIMP REQUIRED assimp)
 target_include_directories(a3d_engine SYSTEM PRIVATE ${ASSIMP_INCLUDE_DIRS})
+# tiny_gltf.h (Debian libtinygltf-dev), compiled into gltf_import.cpp: glTF read in our process.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+target_include_directories(a3d_engine SYSTEM PRIVATE "${TINYGLTF_INCLUDE_DIR}")
 # OpenSSL's libcrypto for the SHA-256 digests a batch tells changed inputs by (sha256.cpp):
 # its headers only, the library is dlopen'ed on the first digest.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)

@@ -434,11 +434,7 @@ if(ANIMATE3D_GUI)
   set(lazy_check "${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries_check.sh" "${screenshot_dir}/lazy")
   set(ffmpeg_libraries "libavformat.so.59 libavcodec.so.59 libavutil.so.57 libswscale.so.6")
   set(window_libraries "libglfw.so.3 libGL.so.1 libEGL.so.1 libX11.so.6")
-  # libpq (with libssl and libcrypto) stays linked while the PostgreSQL store uses libpqxx.
-  set(crypto_libraries "")
-  if(NOT TARGET PkgConfig::PQXX)
-    set(crypto_libraries "libcrypto.so.3 libpq.so.5")
-  endif()
+  set(crypto_libraries "libcrypto.so.3 libpq.so.5")
   set(heavy_libraries "${ffmpeg_libraries} libassimp.so.5 ${window_libraries} ${crypto_libraries}")
   add_test(NAME startup_version_maps_no_heavy_library
     COMMAND ${lazy_check} version "${heavy_libraries}" "" $<TARGET_FILE:animate3d> --version)
@@ -465,6 +461,10 @@ if(ANIMATE3D_GUI)
     COMMAND ${lazy_check} scene "${ffmpeg_libraries} ${window_libraries} ${crypto_libraries}"
             "libassimp.so.5"
             $<TARGET_FILE:animate3d> info "${ANIMATE3D_ASSIMP_MODELS}/MS3D/Wuson.ms3d")
+  # glTF is read in this process by the engine's own reader: no assimp.
+  add_test(NAME startup_gltf_read_maps_no_assimp
+    COMMAND ${lazy_check} gltf "${heavy_libraries}" ""
+            $<TARGET_FILE:animate3d> info "${ANIMATE3D_ASSIMP_MODELS}/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb")
   add_test(NAME startup_batch_loads_libcrypto_for_its_digests
     COMMAND sh -c "rm -rf '${screenshot_dir}/lazy/batch' && '${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries_check.sh' '${screenshot_dir}/lazy' batch '${ffmpeg_libraries} libassimp.so.5 ${window_libraries}' libcrypto.so.3 $<TARGET_FILE:animate3d> batch '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' -o '${screenshot_dir}/lazy/batch'")
   # Where FFmpeg is missing (here: libavcodec hidden under an empty file, in a mount namespace
@@ -477,6 +477,7 @@ if(ANIMATE3D_GUI)
   set_tests_properties(startup_version_maps_no_heavy_library startup_info_maps_no_heavy_library
                        startup_rig_maps_no_heavy_library startup_render_loads_ffmpeg_for_the_video
                        startup_window_loads_glfw_and_opengl startup_scene_import_loads_assimp
+                       startup_gltf_read_maps_no_assimp
                        startup_batch_loads_libcrypto_for_its_digests
                        PROPERTIES PASS_REGULAR_EXPRESSION "maps [0-9]+ libraries.*exit code 0"
                        TIMEOUT 120 LABELS gui)
