@@ -1,7 +1,8 @@
 # The two commands a new user needs; everything else is CMake.
 #   make run    install what is missing, build Release, open the sample character
 #   make test   install, build, run every test (and the unit tests again under ASan/UBSan)
-#   make fuzz   every file reader under libFuzzer (clang), FUZZ_SECONDS each
+#   make fuzz   every file reader under libFuzzer (clang): a million inputs each in process,
+#               FUZZ_SECONDS each for the assimp-read formats
 #   make format rewrite the C++ files as .clang-format says (make check-format only checks)
 JOBS ?= $(shell nproc)
 WERROR ?= OFF
@@ -29,10 +30,13 @@ test: build build-sanitize
 	ctest --test-dir build --output-on-failure -j $(JOBS)
 	ctest --test-dir build-sanitize --output-on-failure -L unit -j $(JOBS)
 
-# Every file reader under libFuzzer with ASan and UBSan (clang; tests/fuzz/), FUZZ_SECONDS a
-# reader (FUZZ_SECONDS_<reader> for one reader's own, FUZZ_READERS to pick some), seeded from
-# the test data. Fails on any crash, hang, huge allocation or sanitizer report.
-FUZZ_SECONDS ?= 120
+# Every file reader under libFuzzer with ASan and UBSan (clang; tests/fuzz/), seeded from the
+# test data: those that run in this process (OFF, OBJ, the text formats) FUZZ_RUNS inputs each, the assimp-read formats FUZZ_SECONDS each in fork mode
+# (FUZZ_SECONDS_<reader> / FUZZ_RUNS_<reader> for one reader's own, FUZZ_READERS to pick
+# some; FUZZ_RUNS=0 runs every reader FUZZ_SECONDS). Fails on any crash, hang, huge
+# allocation, sanitizer report, or a target that did not run its budget.
+FUZZ_SECONDS ?= 600
+FUZZ_RUNS ?= 1000000
 FUZZ_READERS ?=
 build-fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
@@ -40,7 +44,7 @@ build-fuzz: deps
 	cmake --build build-fuzz -j $(JOBS) --target fuzzers
 
 fuzz: build-fuzz
-	./tests/fuzz/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_READERS)
+	FUZZ_RUNS=$(FUZZ_RUNS) ./tests/fuzz/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_READERS)
 
 # Benchmarks (Release): reading meshes, the skeleton pipeline against CGAL when
 # libcgal-dev and libeigen3-dev are installed, and `animate3d info` against `assimp info` on

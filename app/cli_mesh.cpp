@@ -176,8 +176,12 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << "  " << std::left << std::setw(24) << "clean-up" << c.vertices_merged
         << " vertices welded, " << c.degenerate_faces_removed << " degenerate and "
         << c.duplicate_faces_removed << " duplicate faces dropped\n";
-    out << "  " << std::left << std::setw(24) << "parts" << model.parts.parts.size() << " ("
-        << model.roles.body_parts() << " body";
+    out << "  " << std::left << std::setw(24) << "parts" << model.parts.parts.size() << " (";
+    // A damaged file (one coordinate of 1e37) can lose every face to the clean-up.
+    if (model.parts.parts.empty())
+      out << "no face left after the clean-up: nothing to rig";
+    else
+      out << model.roles.body_parts() << " body";
     for (PartRole role : {PartRole::kAccessory, PartRole::kProp}) {
       const auto n = std::count(model.roles.roles.begin(), model.roles.roles.end(), role);
       if (n > 0)

@@ -229,6 +229,12 @@ BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
   // add none an animator wants as loops (a torus belt has one, which the waist fills), and where
   // parts of a robot meet, their contacts close no real handle either.
   if (heaviest >= 0) body.genus = body.parts.parts[std::size_t(heaviest)].genus();
+  // Nothing left to bound a solid (every face degenerate or a card's): the solid stays empty,
+  // which the callers report as a mesh that encloses no volume.
+  if (body.body.triangles.empty()) {
+    progress.step(1.0f);
+    return body;
+  }
   // Holes are capped first: parity along rays through a hole is meaningless.
   if (open) body.body = cap_boundary_loops(body.body, &body.holes_capped);
   progress.step(0.27f);

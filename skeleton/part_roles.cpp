@@ -1,5 +1,6 @@
 #include "skeleton/part_roles.h"
 
+#include "engine/error.h"
 #include "engine/mesh_queries.h"
 #include "engine/mesh_repair.h"
 #include "engine/union_find.h"
@@ -312,6 +313,14 @@ PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
       throw std::invalid_argument("there is no part " + std::to_string(p) + " (the model has " +
                                   std::to_string(n) + (n == 1 ? " part" : " parts") +
                                   ", numbered from 0)");
+  // A damaged file can lose every face to the clean-up (one coordinate of 1e37 makes every
+  // other face degenerate beside the model's size): no parts, no roles, and nothing below may
+  // pick part 0 as the body.
+  if (n == 0) return out;
+  if (shapes.size() != std::size_t(n) || contacts.points.size() != std::size_t(n))
+    throw Error(ErrorKind::kInternal, "assign_part_roles: " + std::to_string(shapes.size()) +
+                                          " shapes and " + std::to_string(contacts.points.size()) +
+                                          " contact lists for " + std::to_string(n) + " parts");
   auto solid = [&](int p) { return shapes[std::size_t(p)].kind != PartShapeKind::kCard; };
   auto volume = [&](int p) { return shapes[std::size_t(p)].volume; };
 

@@ -95,7 +95,8 @@ struct PartRoles {
   int body_parts() const;
 };
 
-// Throws std::invalid_argument when `params.body` names a part that does not exist.
+// Throws std::invalid_argument when `params.body` names a part that does not exist. A mesh of
+// no parts (every face lost to the clean-up) gets no roles.
 PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
                             const std::vector<PartShape>& shapes, const PartContacts& contacts,
                             const PartRoleParams& params);

@@ -233,6 +233,14 @@ RigResult RigJob::Run(const Progress& progress) const {
   result.body = prepare_body_solid(*mesh, body_solid_params(params), stage);
   const SolidVoxels& solid = result.body.solid;
   result.grid = solid.grid;
+  if (result.body.clean.mesh.triangles.empty()) {
+    const MeshCleanupReport& cleanup = result.body.clean.report;
+    throw RigError(
+        "no face is left after the clean-up (" + std::to_string(cleanup.degenerate_faces_removed) +
+        " of " + std::to_string(mesh->triangles.size()) +
+        " faces degenerate beside the model's size, " +
+        std::to_string(cleanup.duplicate_faces_removed) + " repeated): there is nothing to rig");
+  }
   if (solid.inside_count == 0) {
     throw RigError("the mesh encloses no volume at resolution " +
                    std::to_string(result.body.resolution) +

@@ -59,3 +59,10 @@ target_link_libraries(make_test_clip PRIVATE a3d_animation a3d_warnings)
 # fingers' measurements in docs/algorithm.md).
 add_executable(make_fingered_figure tools/make_fingered_figure.cpp synthetic_meshes.cpp)
 target_link_libraries(make_fingered_figure PRIVATE a3d_engine a3d_warnings)
+
+# The fuzz runner's verdicts on stand-in targets: one that did not run its budget (missing,
+# failing to start, stopping early) fails the run (tests/fuzz/run_fuzzers_test.sh).
+add_test(NAME fuzz_runner_fails_a_target_that_did_not_run
+  COMMAND sh "${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzzers_test.sh" "${CMAKE_CURRENT_BINARY_DIR}/fuzz-runner-test")
+set_tests_properties(fuzz_runner_fails_a_target_that_did_not_run PROPERTIES
+  PASS_REGULAR_EXPRESSION "all cases passed")

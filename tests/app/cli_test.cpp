@@ -17,6 +17,8 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <cstdint>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <iostream>
 #include <map>
@@ -199,6 +201,43 @@ TEST_CASE("info, rig and pose on a damaged scene file exit 2 and name the file")
     const Run rig = run({"rig", file, "--out", dir.path().string()});
     CHECK(rig.exit_code() == kExitBadInput);
     CHECK(rig.err.find(file + ": ") != std::string::npos);
+  }
+}
+
+TEST_CASE("a glb with one byte of its buffer changed: info says no face is left, rig exits 2") {
+  // One byte of a position's float (its exponent) makes that coordinate about 1e37, and every
+  // other face degenerate beside the model's size; info and rig died with SIGSEGV in
+  // assign_part_roles. The repository's cube (made for this: its vertex 1's x, 0x3f -> 0x7e),
+  // and assimp's BoxTextured.glb damaged the same way here.
+  test::ScratchDir dir;
+  std::string box = read_file(test::assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+  std::uint32_t json_length;
+  std::memcpy(&json_length, box.data() + 12, 4);
+  const nlohmann::json gltf = nlohmann::json::parse(box.substr(20, json_length));
+  const nlohmann::json& position =
+      gltf["accessors"][gltf["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()];
+  const nlohmann::json& view = gltf["bufferViews"][position["bufferView"].get<int>()];
+  const std::size_t first_x = 20 + json_length + 8 + view.value("byteOffset", std::size_t(0)) +
+                              position.value("byteOffset", std::size_t(0));
+  box[first_x + 3] = char(0x7e);
+  test::write_text(dir / "BoxTextured-one-byte-changed.glb", box);
+  for (const std::filesystem::path& file :
+       {test::source_dir() / "tests/fuzz/regressions/cube-one-byte-changed.glb",
+        dir / "BoxTextured-one-byte-changed.glb"}) {
+    CAPTURE(file);
+    const Run info = run({"info", file.string()});
+    CHECK(info.exit_code() == kExitOk);
+    CHECK(info.out.find("no face left after the clean-up: nothing to rig") != std::string::npos);
+    const Run json = run({"info", file.string(), "--json"});
+    REQUIRE(json.exit_code() == kExitOk);
+    const nlohmann::json doc = nlohmann::json::parse(json.out);
+    CHECK(doc["faces"].get<int>() == 12);
+    CHECK(doc["cleanup"]["degenerate_faces_removed"].get<int>() == 12);
+    CHECK(doc["parts"].empty());
+    const Run rig = run({"rig", file.string(), "--out", dir.path().string()});
+    CHECK(rig.exit_code() == kExitBadInput);
+    CHECK(rig.err.find(file.string() + ": no face is left after the clean-up (12 of 12 faces") !=
+          std::string::npos);
   }
 }
 

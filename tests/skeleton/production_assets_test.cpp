@@ -5,6 +5,7 @@
 // bone an animator would give it (for an accessory, the one carrying most of its weights).
 #include "skeleton/rig.h"
 
+#include "engine/mesh_cleanup.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "engine/mesh_repair.h"
@@ -16,6 +17,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <random>
 
 namespace a3d {
@@ -434,6 +437,53 @@ TEST_CASE("the user can name the body: a box beside it becomes a prop") {
   for (const Joint& joint : result.skeleton.joints) CHECK(joint.position.x > 2.9);
   params.body_parts = {2};
   CHECK_THROWS_AS(rig(two, params), std::invalid_argument);
+}
+
+namespace {
+
+// A float with its high byte (sign and exponent) changed to 0x7e: what one damaged byte of a
+// file's binary buffer makes of a coordinate (1 becomes 8.5e37, -0.5 becomes 4.3e37).
+float with_high_byte_damaged(float value) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &value, 4);
+  bits = (bits & 0x00ffffffu) | 0x7e000000u;
+  std::memcpy(&value, &bits, 4);
+  return value;
+}
+
+}  // namespace
+
+TEST_CASE("a model whose every face the clean-up drops has no parts, and the rig says why") {
+  // One coordinate of 1e37 makes every other face degenerate beside the model's size. The
+  // parts' roles once took part 0 of no parts as the body (SIGSEGV in assign_part_roles).
+  RawMesh box = test::make_box({0, 0, 0}, {1, 1, 1});
+  RawMesh eight = test_mesh_named("eight.off");
+  for (RawMesh* mesh : {&box, &eight}) {
+    glm::vec3& corner = mesh->positions[1];
+    corner.x = with_high_byte_damaged(corner.x);
+    REQUIRE(corner.x > 1e37f);
+    const CleanMesh clean = clean_mesh(*mesh);
+    CHECK(clean.mesh.triangles.empty());
+    CHECK(clean.report.degenerate_faces_removed == mesh->triangles.size());
+    const ModelParts model = find_model_parts(clean.mesh, {});
+    CHECK(model.parts.parts.empty());
+    CHECK(model.roles.roles.empty());
+    CHECK(model.roles.body_parts() == 0);
+    PartRoleParams chosen;
+    chosen.body = {0};
+    CHECK_THROWS_AS(find_model_parts(clean.mesh, chosen), std::invalid_argument);
+    CHECK(voxelize_for_rig(*mesh, {}).solid.inside_count == 0);
+    try {
+      rig(*mesh);
+      FAIL("the rig of a model with no face left ran");
+    } catch (const RigError& error) {
+      CHECK(std::string(error.what())
+                .find("no face is left after the clean-up (" +
+                      std::to_string(mesh->triangles.size()) + " of " +
+                      std::to_string(mesh->triangles.size()) + " faces degenerate") !=
+            std::string::npos);
+    }
+  }
 }
 
 }  // namespace a3d
