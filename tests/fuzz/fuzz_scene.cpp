@@ -1,11 +1,12 @@
 // A scene file's bytes through assimp and our conversion, in this process (what parse_scene
-// runs in its child), then the halfedge mesh, and the same bytes as motion. The format comes from
-// the extension the build gives each target (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's
-// format hint.
+// runs in its child), then the halfedge mesh and what `rig` does next (fuzz_rig.h), and the
+// same bytes as motion. The format comes from the extension the build gives each target
+// (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's format hint.
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 #include "tests/fuzz/fuzz_check.h"
+#include "tests/fuzz/fuzz_rig.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path file = "fuzz" A3D_FUZZ_EXTENSION;
@@ -14,6 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     a3d::ImportedScene scene =
         a3d::parse_scene_in_process(a3d::fuzz::text_of(data, size), file, warnings);
     a3d::fuzz::check_raw_mesh(scene.mesh);
+    a3d::fuzz::rig_on_small_grid(scene.mesh);
     const a3d::FileSkeleton& skeleton = scene.skeleton;
     if (skeleton.parents.size() != skeleton.size() || skeleton.positions.size() != skeleton.size())
       a3d::fuzz::inconsistent("a skeleton whose tables differ in length");

@@ -2,8 +2,9 @@
 # Runs every reader's fuzz target and prints how many inputs each survived.
 #   tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS] [READER...]
 # Budgets: the readers that run in this process (OFF, OBJ, the text formats, the project
-# manifest) run FUZZ_RUNS inputs each when it is set and above 0 (`make fuzz`: a million),
-# else SECONDS (default 120); the assimp-read formats run SECONDS each in fork mode.
+# manifest, the damaged imported scenes of `parts`) run FUZZ_RUNS inputs each when it is set
+# and above 0 (`make fuzz`: a million), else SECONDS (default 120); the assimp-read formats
+# run SECONDS each in fork mode.
 # FUZZ_SECONDS_<reader> (FUZZ_SECONDS_fbx=600) and FUZZ_RUNS_<reader> set one reader's own. Each
 # reader's log, grown corpus and any crashing input stay in BUILD_DIR/fuzz/<reader>/. Exits 1
 # when any reader crashed, hung, ran out of memory or tripped a sanitizer, naming the input
@@ -21,6 +22,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 # whether it runs assimp (whose loaders leak on bad input: leak checks off there)
 readers="off 8192 off -
 obj 8192 obj -
+parts 4096 - -
 glb 65536 gltf assimp
 gltf 16384 gltf assimp
 fbx 65536 words assimp
