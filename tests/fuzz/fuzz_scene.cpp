@@ -1,13 +1,15 @@
 // A scene file's bytes through assimp and our conversion, in this process (what parse_scene
-// runs in its child), then the halfedge mesh, and the same bytes as motion. The format comes from
-// the extension the build gives each target (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's
-// format hint. The glTF targets (A3D_FUZZ_GLTF) drive our own glTF reader instead, which
-// read_scene runs in this process, no child.
+// runs in its child), then the halfedge mesh and what `rig` does next (fuzz_rig.h), and the
+// same bytes as motion. The format comes from the extension the build gives each target
+// (A3D_FUZZ_EXTENSION: ".glb", ".fbx", ...), as assimp's format hint. The glTF targets
+// (A3D_FUZZ_GLTF) drive our own glTF reader instead, which read_scene runs in this process, no
+// child.
 #include "engine/gltf_import.h"
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 #include "tests/fuzz/fuzz_check.h"
+#include "tests/fuzz/fuzz_rig.h"
 
 namespace {
 
@@ -37,6 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     a3d::ImportedScene scene = read_surface(a3d::fuzz::text_of(data, size), file, warnings);
     a3d::fuzz::check_raw_mesh(scene.mesh);
+    a3d::fuzz::rig_on_small_grid(scene.mesh);
     const a3d::FileSkeleton& skeleton = scene.skeleton;
     if (skeleton.parents.size() != skeleton.size() || skeleton.positions.size() != skeleton.size())
       a3d::fuzz::inconsistent("a skeleton whose tables differ in length");
