@@ -416,8 +416,6 @@ struct Found {
   std::string facing_from;
 };
 
-constexpr std::array<JointLabel, 3> kArmParts = {JointLabel::kUpperArm, JointLabel::kForearm,
-                                                 JointLabel::kHand};
 constexpr std::array<JointLabel, 3> kLegParts = {JointLabel::kThigh, JointLabel::kShin,
                                                  JointLabel::kFoot};
 constexpr std::array<JointLabel, 3> kFrontLegParts = {
