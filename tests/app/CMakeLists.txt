@@ -447,7 +447,7 @@ if(ANIMATE3D_GUI)
             --out "${screenshot_dir}/lazy/rig")
   add_test(NAME startup_render_loads_ffmpeg_for_the_video
     COMMAND env -u DISPLAY LIBGL_ALWAYS_SOFTWARE=1
-            ${lazy_check} render "libassimp.so.5 libglfw.so.3 ${crypto_libraries}"
+            ${lazy_check} render "libassimp.so.5 libglfw.so.3 libpq.so.5"
             "${ffmpeg_libraries} libGL.so.1 libEGL.so.1"
             $<TARGET_FILE:animate3d> render "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off"
             -o "${screenshot_dir}/lazy/eight.avi" --size 64x48 --frames 1:2)
