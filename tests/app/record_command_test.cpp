@@ -2,8 +2,10 @@
 // them. They need an OpenGL context: CTest runs this under Xvfb (run_under_xvfb.sh).
 #include "app/gui/application.h"
 #include "app/gui/record_dialog.h"
+#include "app/gui/window_libraries.h"
 
 #include "engine/render/gl.h"
+#include "engine/render/opengl_library.h"
 #include "tests/test_support.h"
 
 #define GLFW_INCLUDE_NONE
@@ -19,6 +21,9 @@ struct RecordApp {
   test::ScratchDir dir;
   AppState state;
   RecordApp() {
+    // As the window does before its first GLFW call: the libraries are loaded on first use.
+    load_glfw();
+    load_opengl();
     REQUIRE(glfwInit());
     glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
