@@ -1,6 +1,7 @@
 #include "animation/retarget.h"
 
 #include "animation/pose.h"
+#include "engine/lowercase.h"
 #include "skeleton/symmetric_eigen.h"
 
 #include <algorithm>
@@ -20,12 +21,6 @@ namespace a3d {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return text;
-}
 
 bool contains(const std::string& text, const char* part) {
   return text.find(part) != std::string::npos;

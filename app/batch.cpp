@@ -2,6 +2,7 @@
 
 #include "engine/error.h"
 #include "engine/file_io.h"
+#include "engine/lowercase.h"
 #include "engine/sha256.h"
 
 #include <algorithm>
@@ -17,12 +18,6 @@ namespace {
 
 Error bad_input(const std::string& what) {
   return Error(ErrorKind::kBadInput, what);
-}
-
-std::string lower(std::string text) {
-  for (char& c : text)
-    if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
-  return text;
 }
 
 bool hidden(const std::filesystem::path& entry) {
@@ -64,7 +59,7 @@ struct Discovery {
     for (const std::filesystem::recursive_directory_iterator end; it != end; it.increment(error)) {
       if (error) throw bad_input(shown + ": cannot read the folder: " + error.message());
       const std::filesystem::path& path = it->path();
-      const std::string name_lower = lower(path.filename().string());
+      const std::string name_lower = lowercase(path.filename().string());
       std::error_code type_error;
       const bool is_folder = it->is_directory(type_error);
       if (hidden(path) || (is_folder && (name_lower.ends_with(".a3dproj") ||
@@ -121,10 +116,10 @@ std::string known_suffixes(const std::vector<std::string>& extensions) {
 
 std::string batch_suffix(const std::filesystem::path& file,
                          const std::vector<std::string>& extensions) {
-  const std::string name = lower(file.filename().string());
+  const std::string name = lowercase(file.filename().string());
   std::string best;
   for (const std::string& extension : extensions)
-    if (name.size() > extension.size() && name.ends_with(lower(extension)) &&
+    if (name.size() > extension.size() && name.ends_with(lowercase(extension)) &&
         extension.size() > best.size())
       best = extension;
   return best;
@@ -144,14 +139,14 @@ std::vector<BatchInput> discover_batch_inputs(const std::vector<std::filesystem:
           discovery.out_dir.begin(), discovery.out_dir.end(), canonical.begin(), canonical.end());
       if (out_end == discovery.out_dir.end())
         throw Error(ErrorKind::kUsage, shown + ": the folder is the output folder -o or inside it");
-      if (lower(input.filename().string()).ends_with(".a3dproj"))
+      if (lowercase(input.filename().string()).ends_with(".a3dproj"))
         throw bad_input(shown + ": a project package; batch takes meshes and folders of them");
       discovery.search(input, "", shown);
     } else if (!std::filesystem::exists(input, error)) {
       throw bad_input(shown + ": no such file or folder");
     } else if (!batch_suffix(input, extensions).empty()) {
       discovery.take(input, input.generic_string());
-    } else if (lower(input.extension().string()) == ".txt") {
+    } else if (lowercase(input.extension().string()) == ".txt") {
       discovery.list(input);
     } else {
       throw bad_input(shown + ": neither a mesh file Animate3D reads (" +

@@ -83,12 +83,6 @@ std::pair<std::string, glm::dvec3> parse_joint_vector(const std::string& text,
   return {joint, glm::dvec3(numbers[0], numbers[1], numbers[2])};
 }
 
-std::string lowercase_extension(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
-
 ArgumentCursor::ArgumentCursor(const std::vector<std::string>& args, std::size_t first,
                                std::string command)
     : args_(args), next_(first), command_(std::move(command)) {}

@@ -13,6 +13,7 @@
 #include "app/cli.h"
 #include "app/skeleton_library_store.h"
 #include "engine/error.h"
+#include "engine/lowercase.h"
 #include "engine/scene_import.h"
 #include "skeleton/joint_labels.h"
 #include "skeleton/rig.h"
@@ -71,7 +72,6 @@ std::pair<int, int> parse_size(const std::string& text);
 // JOINT:X,Y,Z (or JOINT:S where `single` allows one number for all three).
 std::pair<std::string, glm::dvec3> parse_joint_vector(const std::string& text,
                                                       const std::string& option, bool single);
-std::string lowercase_extension(const std::filesystem::path& file);
 
 // A command's arguments from args[first] on, in order. take() refuses an option the table
 // does not give `command` ("COMMAND: unknown option X"), so the parser takes nothing --help

@@ -1,18 +1,12 @@
 #include "app/file_listing.h"
 
+#include "engine/lowercase.h"
+
 #include <algorithm>
 #include <cstdio>
 
 namespace a3d {
-namespace {
-
-std::string lower(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return text;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 DirectoryListing list_directory(const std::filesystem::path& directory,
                                 const std::vector<std::string>& extensions) {
@@ -30,7 +24,7 @@ DirectoryListing list_directory(const std::filesystem::path& directory,
     if (name.empty() || name[0] == '.') continue;
     std::error_code status_error;
     const bool accepted = std::find(extensions.begin(), extensions.end(),
-                                    lower(it->path().extension().string())) != extensions.end();
+                                    lowercase(it->path().extension().string())) != extensions.end();
     if (it->is_directory(status_error)) {
       listing.entries.push_back({name, !accepted, 0, accepted});
     } else if (accepted) {
@@ -40,7 +34,7 @@ DirectoryListing list_directory(const std::filesystem::path& directory,
   if (error) listing.problem = directory.string() + ": " + error.message();
   std::sort(listing.entries.begin(), listing.entries.end(), [](const auto& a, const auto& b) {
     if (a.is_directory != b.is_directory) return a.is_directory;
-    return lower(a.name) < lower(b.name);
+    return lowercase(a.name) < lowercase(b.name);
   });
   return listing;
 }

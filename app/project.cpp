@@ -2,6 +2,7 @@
 
 #include "animation/clip_io.h"
 #include "engine/file_io.h"
+#include "engine/lowercase.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_side_files.h"
 #include "engine/text_file.h"
@@ -24,11 +25,6 @@ namespace a3d {
 namespace {
 
 constexpr const char* kManifest = "manifest.json";
-
-std::string lowercase(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 void fnv1a(std::uint64_t& hash, std::string_view bytes) {
   for (const char c : bytes) {

@@ -1,6 +1,7 @@
 #include "app/retarget_command.h"
 
 #include "engine/file_io.h"
+#include "engine/lowercase.h"
 #include "engine/stopwatch.h"
 #include "engine/text_file.h"
 #include "skeleton/fingers.h"
@@ -216,10 +217,7 @@ nlohmann::ordered_json scene_animations_json(const SceneMotion& scene) {
 }
 
 bool is_motion_file(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return extension == ".bvh" || is_scene_file(file);
+  return lowercase_extension(file) == ".bvh" || is_scene_file(file);
 }
 
 MotionSource read_motion_source(const std::filesystem::path& file,

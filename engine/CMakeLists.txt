@@ -24,6 +24,7 @@ add_library(a3d_engine
   worker.cpp
   gltf_writer.cpp
   sha256.cpp
+  lowercase.cpp
   shared_library.cpp
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")

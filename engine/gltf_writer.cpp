@@ -1,6 +1,7 @@
 #include "engine/gltf_writer.h"
 
 #include "engine/file_io.h"
+#include "engine/lowercase.h"
 
 #include <algorithm>
 #include <cctype>
@@ -431,12 +432,6 @@ std::string base64(const std::string& bytes) {
     out.push_back(i + 2 < bytes.size() ? kDigits[triple & 63] : '=');
   }
   return out;
-}
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return text;
 }
 
 // A file name as a relative URI: RFC 3986's unreserved characters kept, every other byte

@@ -1,6 +1,7 @@
 #include "engine/mesh_io.h"
 
 #include "engine/file_io.h"
+#include "engine/lowercase.h"
 #include "engine/mesh_side_files.h"
 #include "engine/scene_import.h"
 
@@ -1396,13 +1397,6 @@ class ObjParser {
 
 // ---------------------------------------------------------------------------------------
 // Files
-
-std::string lowercase_extension(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension;
-}
 
 void append_triple(std::string& out, const glm::vec3& v) {
   append_number(out, v.x);

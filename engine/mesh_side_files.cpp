@@ -1,5 +1,7 @@
 #include "engine/mesh_side_files.h"
 
+#include "engine/lowercase.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -137,12 +139,6 @@ std::string_view glb_json(std::string_view bytes) {
   std::memcpy(&length, bytes.data() + 12, 4);
   if (bytes.substr(16, 4) != "JSON" || length > bytes.size() - 20) return {};
   return bytes.substr(20, length);
-}
-
-std::string lowercase_extension(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "engine/scene_graph.h"
 
+#include "engine/lowercase.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -15,16 +17,6 @@
 namespace a3d {
 
 namespace {
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
-
-std::string extension_of(const std::filesystem::path& file) {
-  return scene_file_extension(file);
-}
 
 std::string plural(std::size_t count, const std::string& noun) {
   if (count == 1) return "1 " + noun;
@@ -406,7 +398,7 @@ class GraphConverter {
   // mesh, as an export of "" makes them do).
   std::string node_name_of(int node) const {
     const std::string_view name = name_of(node);
-    const std::string extension = extension_of(file_);
+    const std::string extension = scene_file_extension(file_);
     if ((extension == ".glb" || extension == ".gltf") && name.starts_with("nodes[") &&
         name.ends_with("]") && name.size() > 7 &&
         std::all_of(name.begin() + 6, name.end() - 1,
@@ -693,7 +685,7 @@ std::string scene_format_name(const std::filesystem::path& file) {
                                                             {".ase", "3ds Max ASCII"},
                                                             {".mesh.xml", "Ogre XML"},
                                                             {".blend", "Blender"}};
-  const std::string extension = extension_of(file);
+  const std::string extension = scene_file_extension(file);
   const auto found = kNames.find(extension);
   return found == kNames.end() ? extension : found->second;
 }

@@ -2,6 +2,7 @@
 
 #include "engine/assimp_api.h"
 #include "engine/gltf_import.h"
+#include "engine/lowercase.h"
 #include "engine/scene_graph.h"
 #include "engine/shared_library.h"
 
@@ -43,16 +44,6 @@
 namespace a3d {
 
 namespace {
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
-
-std::string extension_of(const std::filesystem::path& file) {
-  return scene_file_extension(file);
-}
 
 glm::dmat4 to_glm(const aiMatrix4x4& m) {
   // aiMatrix4x4 is row-major (a1..a4 the first row); glm indexes [column][row].
@@ -244,7 +235,7 @@ class GraphBuilder {
       return true;
     };
     glm::vec4 emissive(0.0f);
-    const std::string extension = extension_of(file_);
+    const std::string extension = scene_file_extension(file_);
     if (extension == ".glb" || extension == ".gltf") {
       if (!color(AI_MATKEY_BASE_COLOR, material.base_color))
         color(AI_MATKEY_COLOR_DIFFUSE, material.base_color);
@@ -363,7 +354,7 @@ class GraphBuilder {
         return index;
       }
       texture.name = image.filename().string();
-      kind = extension_of(image);
+      kind = scene_file_extension(image);
     }
     texture.mime_type = image_mime_type(texture.bytes, kind);
     if (texture.mime_type.empty()) {
@@ -526,7 +517,7 @@ ImportedScene convert_or_fail(const aiScene* scene, const Import& importer,
   check_imported(scene, importer, file, false);
   const SceneGraph graph = GraphBuilder(*scene, file, images_beside).build(true);
   ImportedScene result = imported_scene_from(graph, file, warnings);
-  result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
+  result.file_up_axis = stated_up_axis(*scene, scene_file_extension(file), head);
   return result;
 }
 
@@ -536,7 +527,7 @@ SceneMotion convert_motion_or_fail(const aiScene* scene, const Import& importer,
   check_imported(scene, importer, file, true);
   const SceneGraph graph = GraphBuilder(*scene, file, false).build(false);
   SceneMotion result = scene_motion_from(graph, file, warnings);
-  result.file_up_axis = stated_up_axis(*scene, extension_of(file), head);
+  result.file_up_axis = stated_up_axis(*scene, scene_file_extension(file), head);
   return result;
 }
 
@@ -552,7 +543,7 @@ Result convert_as(const aiScene* scene, const Import& importer, const std::files
 
 void check_known(const std::filesystem::path& file) {
   if (!is_scene_file(file))
-    throw MeshReadError(file, 0, "unsupported file type '" + extension_of(file) + "'");
+    throw MeshReadError(file, 0, "unsupported file type '" + scene_file_extension(file) + "'");
 }
 
 // Loads assimp for a file only it reads (glTF is read in this process without it). Called in
@@ -595,7 +586,7 @@ Result import_bytes_here(std::string_view bytes, const std::filesystem::path& fi
     throw MeshReadError(file, 0, "the file is over 4 GiB, more than assimp can read from memory");
   load_assimp(file);
   Import importer;
-  const std::string hint = extension_of(file).substr(1);
+  const std::string hint = scene_file_extension(file).substr(1);
   const aiScene* scene = nullptr;
   try {
     scene = importer.read_bytes(bytes, kImportFlags, hint.c_str());
@@ -1044,13 +1035,13 @@ const std::vector<std::string>& scene_file_extensions() {
 
 bool is_scene_file(const std::filesystem::path& file) {
   const std::vector<std::string>& known = scene_file_extensions();
-  return std::find(known.begin(), known.end(), extension_of(file)) != known.end();
+  return std::find(known.begin(), known.end(), scene_file_extension(file)) != known.end();
 }
 
 namespace {
 
 bool is_gltf(const std::filesystem::path& file) {
-  const std::string extension = extension_of(file);
+  const std::string extension = scene_file_extension(file);
   return extension == ".glb" || extension == ".gltf";
 }
 
@@ -1069,7 +1060,8 @@ std::optional<Result> read_gltf_here(std::string_view bytes, const std::filesyst
 // one is refused by its version, which the header states ("BLENDER-v280"), rather than by
 // what assimp makes of it.
 void check_blend_version(std::string_view head, const std::filesystem::path& file) {
-  if (extension_of(file) != ".blend" || !head.starts_with("BLENDER") || head.size() < 12) return;
+  if (scene_file_extension(file) != ".blend" || !head.starts_with("BLENDER") || head.size() < 12)
+    return;
   const std::string_view version = head.substr(9, 3);
   if (!std::all_of(version.begin(), version.end(),
                    [](char c) { return std::isdigit((unsigned char)c); }))

@@ -3,6 +3,7 @@
 #include "app/gltf_export.h"
 #include "app/gui/widgets.h"
 #include "engine/file_io.h"
+#include "engine/lowercase.h"
 #include "engine/stopwatch.h"
 
 #include <imgui.h>
@@ -39,8 +40,7 @@ bool export_document_gltf(AppState& state, const std::filesystem::path& file, bo
     return false;
   }
   const Document& document = *state.document;
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = lowercase_extension(file);
   if (extension != ".glb" && extension != ".gltf") {
     session.error = file.string() + ": a glTF file ends in .glb or .gltf";
     state.log.error(session.error);

@@ -13,6 +13,7 @@
 #include "app/project.h"
 #include "app/retarget_command.h"
 #include "engine/error.h"
+#include "engine/lowercase.h"
 #include "skeleton/rig_template.h"
 
 #include <algorithm>
@@ -156,23 +157,6 @@ std::string clip_arg(AppState& state, const std::string& name, const char* id, i
   const std::string problem = std::string("'") + id + "': the document has no clip '" + name + "'";
   state.log.error(problem);
   return problem;
-}
-
-std::string lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-bool is_number(const std::string& word, bool whole_number) {
-  if (whole_number) {
-    int value = 0;
-    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
-    return error == std::errc() && end == word.data() + word.size();
-  }
-  char* end = nullptr;
-  const double value = std::strtod(word.c_str(), &end);
-  return !word.empty() && end == word.c_str() + word.size() && std::isfinite(value);
 }
 
 std::vector<Operator> make_operators() {
@@ -1141,6 +1125,17 @@ std::vector<Operator> make_operators() {
 
 }  // namespace
 
+bool is_number(const std::string& word, bool whole) {
+  if (whole) {
+    int value = 0;
+    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+    return error == std::errc() && end == word.data() + word.size();
+  }
+  char* end = nullptr;
+  const double value = std::strtod(word.c_str(), &end);
+  return !word.empty() && end == word.c_str() + word.size() && std::isfinite(value);
+}
+
 const std::vector<Operator>& operators() {
   static const std::vector<Operator> table = make_operators();
   return table;
@@ -1216,7 +1211,7 @@ const std::vector<std::string>& operator_categories() {
 
 std::vector<const Operator*> search_operators(std::string_view query) {
   std::vector<std::string> words;
-  const std::string text = lower(query);
+  const std::string text = lowercase(query);
   for (std::size_t start = 0; start < text.size();) {
     const std::size_t space = std::min(text.find(' ', start), text.size());
     if (space > start) words.push_back(text.substr(start, space - start));
@@ -1225,8 +1220,8 @@ std::vector<const Operator*> search_operators(std::string_view query) {
   std::vector<std::pair<int, const Operator*>> found;
   for (const Operator& op : operators()) {
     if (op.args.min_args > 0 && !op.args.or_none) continue;  // needs a script's words
-    const std::string name = lower(op.label) + " " + lower(op.id);
-    const std::string about = lower(op.description) + " " + lower(op.category);
+    const std::string name = lowercase(op.label) + " " + lowercase(op.id);
+    const std::string about = lowercase(op.description) + " " + lowercase(op.category);
     bool all = true, in_name = true;
     for (const std::string& word : words) {
       const bool named = name.find(word) != std::string::npos;

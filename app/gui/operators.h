@@ -81,6 +81,9 @@ std::string run_operator(AppState& state, const Operator& op, const OperatorArgs
 // The same by id; an unknown id is an internal error (the tables name only operators).
 std::string run_operator(AppState& state, std::string_view id, const OperatorArgs& args = {});
 
+// Whether `word` is a whole number (`whole`) or any finite number, as a script's argument.
+bool is_number(const std::string& word, bool whole);
+
 // "'rotate' takes 4 argument(s), got 3", or empty: the words against the operator's syntax
 // and its own checks.
 std::string check_operator_args(const Operator& op, const OperatorArgs& args);

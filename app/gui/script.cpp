@@ -43,17 +43,6 @@ const std::map<std::string, ArgSyntax>& expectations() {
   return kExpectations;
 }
 
-bool is_number(const std::string& word, bool whole) {
-  if (whole) {
-    int value = 0;
-    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
-    return error == std::errc() && end == word.data() + word.size();
-  }
-  char* end = nullptr;
-  const double value = std::strtod(word.c_str(), &end);
-  return !word.empty() && end == word.c_str() + word.size() && std::isfinite(value);
-}
-
 double number(const std::string& word) {
   return std::strtod(word.c_str(), nullptr);
 }
