@@ -7,6 +7,7 @@
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"
 
+#include "engine/file_io.h"
 #include "tests/look_character.h"
 #include "tests/test_support.h"
 
@@ -23,16 +24,12 @@ namespace {
 using test::assimp_model;
 using test::ScratchDir;
 
+// The tests' bytes in and out: the engine's own whole-file read, the fixtures' plain write.
 std::string read_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  REQUIRE(in);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return read_file(file);
 }
-
 void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
-  std::ofstream out(file, std::ios::binary);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-  REQUIRE(out);
+  test::write_text(file, bytes);
 }
 
 bool contains(const std::string& text, const std::string& part) {

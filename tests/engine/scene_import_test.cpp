@@ -5,6 +5,7 @@
 #include "engine/mesh_io.h"
 #include "engine/mesh_report.h"
 
+#include "engine/file_io.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -22,16 +23,12 @@ namespace {
 using test::assimp_model;
 using test::ScratchDir;
 
+// The tests' bytes in and out: the engine's own whole-file read, the fixtures' plain write.
 std::string read_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  REQUIRE(in);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return read_file(file);
 }
-
 void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
-  std::ofstream out(file, std::ios::binary);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-  REQUIRE(out);
+  test::write_text(file, bytes);
 }
 
 MeshReadError scene_error(const std::filesystem::path& file) {
