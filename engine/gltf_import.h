@@ -16,7 +16,7 @@
 // Draco-compressed files (KHR_draco_mesh_compression) are assimp's to read: gltf_needs_assimp.
 #pragma once
 
-#include "engine/mesh_io.h"
+#include "engine/imported_scene.h"
 #include "engine/scene_graph.h"
 #include "engine/scene_import.h"
 

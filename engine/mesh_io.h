@@ -14,10 +14,7 @@
 // element) is reported in the warnings.
 #pragma once
 
-#include "engine/mesh_look.h"
-#include "engine/raw_mesh.h"
-#include "engine/text_file.h"
-#include "engine/up_axis.h"
+#include "engine/imported_scene.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -34,26 +31,11 @@
 
 namespace a3d {
 
-// line is 1-based; 0 when the problem is not tied to a line (an unreadable file).
-class MeshReadError : public TextFileError {
- public:
-  using TextFileError::TextFileError;
-};
-
-// Messages about what was read but not kept, each as "file:line: message".
-using MeshWarnings = std::vector<std::string>;
-
 // Parses file contents already in memory; `file` only names the source in messages.
 // parse_obj reads the surface alone, its vertices in the file's order and numbering, as
 // Animate3D read OBJ before it kept looks (a project saved then holds weights for these).
 RawMesh parse_off(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
 RawMesh parse_obj(std::string_view text, const std::filesystem::path& file, MeshWarnings& warnings);
-
-// Reads a file a mesh names (an OBJ's .mtl, an .mtl's images), by its path relative to the
-// mesh's folder with '/' between names; nullopt when it is not there.
-using SideFileReader = std::function<std::optional<std::string>(const std::string& name)>;
-// The reader for the files in `file`'s folder.
-SideFileReader side_files_beside(const std::filesystem::path& file);
 
 // Every extension read_raw_mesh takes, lower case with the dot: ".off", ".obj", then
 // scene_file_extensions().
@@ -66,41 +48,6 @@ RawMesh read_raw_mesh(const std::filesystem::path& file, MeshWarnings& warnings)
 // The same for a file's bytes already in memory; `file`'s extension picks the reader.
 RawMesh parse_mesh(std::string_view bytes, const std::filesystem::path& file,
                    MeshWarnings& warnings);
-
-// The file's own skeleton, when it has bones (scene formats only; see scene_import.h).
-// One weight of the file's skin: how much `joint` (an index into FileSkeleton) moves `vertex`
-// (of ImportedScene::mesh).
-struct FileBoneWeight {
-  std::uint32_t vertex = 0;
-  std::int32_t joint = 0;
-  float weight = 0.0f;
-};
-
-struct FileSkeleton {
-  std::vector<std::string> names;     // the nodes' names as the file spells them
-  std::vector<int> parents;           // -1 for the root; parents come before their children
-  std::vector<glm::dvec3> positions;  // each node's global translation at the rest pose
-  // Each node's global rotation at the rest pose: the bone's frame, which the file's local
-  // rotations and its clips are relative to.
-  std::vector<glm::dquat> rotations;
-  // The skin, by vertex (ascending), each vertex's weights summing to 1: the bone weights of a
-  // skinned mesh, and weight 1 on the nearest joint at or above its node for the vertices of a
-  // mesh without bones (or a skinned mesh's vertices no bone weighs). Vertices hung from no
-  // joint have none.
-  std::vector<FileBoneWeight> weights;
-
-  std::size_t size() const { return names.size(); }
-  bool empty() const { return names.empty(); }
-};
-
-// Everything a mesh file gives: the surface, the artist's skeleton if any, and the up axis
-// when the file states one (glTF, FBX, COLLADA, the formats with a fixed convention).
-struct ImportedScene {
-  RawMesh mesh;
-  FileSkeleton skeleton;                     // empty when the file has no bones
-  std::optional<UpAxisChoice> file_up_axis;  // source "file"; nullopt: the file does not say
-  MeshLook look;  // normals, UVs, materials, meshes: as the file has them (mesh_look.h)
-};
 
 // An OBJ with its look (what read_mesh_file gives for .obj): `vt` (one UV set), `vn`, and
 // the materials of its `mtllib` files (Kd, d or Tr, Ns, Ke, map_Kd as PNG or JPEG bytes),

@@ -6,7 +6,7 @@
 // file's skeleton, hangs unweighted vertices and samples clips in the same way.
 #pragma once
 
-#include "engine/mesh_io.h"
+#include "engine/imported_scene.h"
 #include "engine/mesh_look.h"
 #include "engine/scene_import.h"
 

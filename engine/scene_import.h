@@ -42,7 +42,7 @@
 // skin (Mixamo's "without skin" downloads) reads.
 #pragma once
 
-#include "engine/mesh_io.h"
+#include "engine/imported_scene.h"
 #include "engine/raw_mesh.h"
 
 #include <filesystem>
