@@ -86,13 +86,19 @@ echo "== the same inputs with --jobs 2 on this machine"
   fail "the cluster's batch.json differs from the --jobs 2 run's"
 
 echo "== task 0 cancelled halfway, then submitted again"
-"$animate3d" batch in -o cancel --slurm --tasks 4 --submit --json >submit2.json ||
-  fail "the second batch --slurm --submit exited with $?"
+# Task 0's share, from the plan alone (no --submit writes assets.txt and submits nothing); its
+# fifth asset hangs in this submission (the batch's test hook, passed on by sbatch), so the task
+# is still running when the cancel comes however fast the others rig. The resubmission runs
+# without the hook.
+"$animate3d" batch in -o plan --slurm --tasks 4 >/dev/null || fail "batch --slurm (no --submit) exited with $?"
+share=($(share_of plan 0))
+[ ${#share[@]} = 10 ] || fail "task 0 has ${#share[@]} assets, not 10"
+ANIMATE3D_TEST_FAULT="hang:${share[4]}" "$animate3d" batch in -o cancel --slurm --tasks 4 \
+  --submit --json >submit2.json || fail "the second batch --slurm --submit exited with $?"
 array=$(json_field submit2.json array_job)
 merge=$(json_field submit2.json merge_job)
 for _ in $(seq 600); do [ -s cancel/assets.txt ] && break; sleep 0.1; done
-share=($(share_of cancel 0))
-[ ${#share[@]} = 10 ] || fail "task 0 has ${#share[@]} assets, not 10"
+[ "$(share_of cancel 0 | tr '\n' ' ')" = "${share[*]} " ] || fail "task 0's share differs from the plan's"
 done_count=0
 start=$SECONDS
 while [ "$done_count" -lt 3 ]; do
