@@ -143,13 +143,15 @@ echo "$readers" | while read -r reader max_len dict library; do
     done
   fi
   # Whether the target ran its budget: libFuzzer says so at a normal end ("Done N runs in S
-  # second(s)"; in fork mode "fuzzed for S seconds" and "exiting: 0"). A target that could not
+  # second(s)"; in fork mode "fuzzed for S seconds", then "exiting: CODE", CODE being the last
+  # job's: a crash, timeout or out-of-memory it was told to go on after ends it as well as a
+  # clean one, and every such input is replayed and placed above). A target that could not
   # start (a missing library, a crash before the first input) or stopped early says neither.
   finding=$(grep -c -E '^(==[0-9]+==ERROR|.*runtime error|.*ALARM|.*out-of-memory|.*deadly signal)|Test unit written to|^in our code:' "$dir/log.txt")
   short=""
   if [ "$library" = assimp ]; then
     fuzzed=$(sed -n 's/^INFO: fuzzed for \([0-9][0-9]*\) seconds.*/\1/p' "$dir/log.txt" | tail -n 1)
-    if [ -z "$fuzzed" ] || ! grep -q '^INFO: exiting: 0 ' "$dir/log.txt"; then
+    if [ -z "$fuzzed" ] || ! grep -q '^INFO: exiting: [0-9]* ' "$dir/log.txt"; then
       short="stopped after ${took} s of $own without finishing (exit $status)"
     elif [ "$fuzzed" -lt "$own" ]; then
       short="fuzzed ${fuzzed} s of $own"

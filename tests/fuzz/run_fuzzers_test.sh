@@ -72,6 +72,14 @@ echo "INFO: fuzzed for $seconds seconds, wrapping up soon"
 echo "INFO: exiting: 0 time: $seconds"s'
 expect "a fork-mode target that runs its time passes" 0 '^fbx +300 +3 .*no crash' \
   sh "$runner" "$scratch" 3 fbx
+# Its last job ran out of memory inside assimp, which it was told to go on after: the code
+# libFuzzer ends with is that job's, and the run still finished its time.
+stand_in x 'echo "#300: cov: 10 ft: 10 corp: 3 exec/s 100 oom/timeout/crash: 1/0/0 time: 3s job: 1"
+echo "INFO: fuzzed for $seconds seconds, wrapping up soon"
+echo "INFO: exiting: 71 time: $seconds"s
+exit 71'
+expect "a fork-mode target whose last job ran out of memory still ran its time" 0 '^x +300 +3 .*no crash' \
+  sh "$runner" "$scratch" 3 x
 stand_in dae 'echo "#30: cov: 10 ft: 10 corp: 3 exec/s 100 oom/timeout/crash: 0/0/0 time: 1s job: 1"
 exit 1'
 expect "a fork-mode target that stops early fails the run" 1 '^dae .*FAILED: did not run its budget' \
