@@ -32,14 +32,16 @@ inline void check_rig_result(const RigResult& result) {
   }
 }
 
-// Runs the rig's stages on `mesh`; a mesh that holds nothing to rig (RigError) is an answer,
-// anything else thrown is a finding (libFuzzer reports the uncaught exception).
+// Runs the rig's stages on `mesh`; a mesh RigJob::Validate refuses (no faces: `rig` reports
+// that reason and stops) or one that holds nothing to rig (RigError) is an answer, anything else
+// thrown is a finding (libFuzzer reports the uncaught exception).
 inline void rig_on_small_grid(const RawMesh& mesh) {
   RigJob job;
   job.mesh = &mesh;
   job.params.resolution = kFuzzRigResolution;
   job.params.skin_weights = false;
   job.params.threads = 1;
+  if (!job.Validate().empty()) return;
   try {
     check_rig_result(job.Run());
   } catch (const RigError&) {
