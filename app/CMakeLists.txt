@@ -1,39 +1,20 @@
-# The skeleton library's stores, SQLite and PostgreSQL: their own small library so that
-# skeleton/ stays free of SQL (engine/, below skeleton/, cannot hold skeleton types).
-pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
-# libpq's header only: the library itself is opened with dlopen when a postgresql:// library is
-# (app/libpq.h), so nothing links it.
-pkg_check_modules(LIBPQ REQUIRED libpq)
-add_library(a3d_store library_store.cpp skeleton_library_store.cpp postgres_library_store.cpp
-                      libpq.cpp)
-target_include_directories(a3d_store SYSTEM PRIVATE ${LIBPQ_INCLUDE_DIRS})
-target_link_libraries(a3d_store PUBLIC a3d_skeleton PRIVATE PkgConfig::SQLITE3
-                      a3d_warnings)
+add_subdirectory(document)
 
-# The parts of the application that need no window: the command line, settings, the log.
-# a3d_media for the thumbnails, PNG files and video settings the commands and projects use.
+# The parts of the application that need no window: the command line (cli/), the log, the
+# viewport's overlay names; over the document layer the window uses too.
 add_library(a3d_app_core
-  cli.cpp
+  cli/cli.cpp
   viewport_overlays.cpp
-  cli_helpers.cpp
-  cli_mesh.cpp
-  cli_anim.cpp
-  cli_library.cpp
-  cli_window.cpp
-  cli_batch.cpp
-  cli_batch_slurm.cpp
-  batch.cpp
+  cli/cli_helpers.cpp
+  cli/cli_mesh.cpp
+  cli/cli_anim.cpp
+  cli/cli_library.cpp
+  cli/cli_window.cpp
+  cli/cli_batch.cpp
+  cli/cli_batch_slurm.cpp
   app_log.cpp
-  settings.cpp
-  file_listing.cpp
-  rig_report.cpp
-  retarget_command.cpp
-  project.cpp
-  gltf_export.cpp
-  file_rig_import.cpp
-  batch_slurm.cpp
 )
-target_link_libraries(a3d_app_core PUBLIC a3d_engine a3d_media a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
+target_link_libraries(a3d_app_core PUBLIC a3d_document a3d_engine a3d_media a3d_skeleton a3d_store a3d_animation nlohmann_json::nlohmann_json PRIVATE a3d_warnings)
 target_compile_definitions(a3d_app_core PRIVATE ANIMATE3D_VERSION="${PROJECT_VERSION}")
 
 if(ANIMATE3D_GUI)

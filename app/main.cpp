@@ -1,5 +1,5 @@
 // animate3d: the command line and, for `open` or no command, the window.
-#include "app/cli.h"
+#include "app/cli/cli.h"
 #include "app/gui/application.h"
 #include "app/gui/render_command.h"
 

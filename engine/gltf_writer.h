@@ -2,8 +2,8 @@
 // vertex colours and PBR metallic-roughness materials with their images, optionally skinned by
 // a tree of joint nodes under one armature node, and key-frame animations of those nodes.
 //
-// The writer knows glTF, nothing of Animate3D's skeletons or clips (app/gltf_export.h turns
-// those into a GltfScene). What it writes (docs/formats.md, "glTF 2.0 export"):
+// The writer knows glTF, nothing of Animate3D's skeletons or clips (app/document/gltf_export.h
+// turns those into a GltfScene). What it writes (docs/formats.md, "glTF 2.0 export"):
 //   scene 0: node "Armature" (no transform) holding the joint nodes, children under parents,
 //            then one node per mesh part, named as the part's node, at the scene's root with
 //            the skin (the validator requires a skinned mesh's node to be a root without a

@@ -36,8 +36,8 @@ struct Skeleton {
   std::vector<Joint> joints;                   // parents before children
   std::vector<std::pair<int, int>> cut_bones;  // graph bones left out of the tree, one per loop
   // Per joint, its bone's rest frame in the mesh's frame (an engine template's convention,
-  // skeleton/rig_template.h), or empty: exports then derive one (app/gltf_export.h). Used only
-  // while it has one entry per joint.
+  // skeleton/rig_template.h), or empty: exports then derive one (app/document/gltf_export.h). Used
+  // only while it has one entry per joint.
   std::vector<glm::dquat> rest_rotations;
 
   int bone_count() const;               // joints with a parent

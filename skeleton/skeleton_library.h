@@ -30,7 +30,7 @@
 // reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the bound and the search.
 //
 // This is pure math on plain data: the entries come from wherever they are stored
-// (app/skeleton_library_store.h keeps them in SQLite).
+// (app/document/skeleton_library_store.h keeps them in SQLite).
 #pragma once
 
 #include "engine/progress.h"

@@ -1,6 +1,6 @@
 #include "tests/look_character.h"
 
-#include "engine/image.h"
+#include "engine/media/image.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 

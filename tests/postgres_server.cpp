@@ -1,6 +1,6 @@
 #include "tests/postgres_server.h"
 
-#include "app/libpq.h"
+#include "app/document/libpq.h"
 
 #include <fcntl.h>
 #include <pwd.h>

@@ -1,7 +1,7 @@
 #include "app/gui/application.h"
 
 #include "animation/clip_io.h"
-#include "app/file_rig_import.h"
+#include "app/document/file_rig_import.h"
 #include "app/gui/clip_list.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
@@ -12,7 +12,7 @@
 #include "app/gui/script.h"
 #include "app/gui/window_libraries.h"
 #include "engine/file_io.h"
-#include "engine/image.h"
+#include "engine/media/image.h"
 #include "engine/render/framebuffer.h"
 #include "engine/render/gl.h"
 #include "engine/render/opengl_library.h"

@@ -1,7 +1,7 @@
 // The Animate3D window: five panels around a 3D viewport, driven by AppState.
 #pragma once
 
-#include "app/cli.h"
+#include "app/cli/cli.h"
 #include "app/gui/app_state.h"
 #include "skeleton/joint_labels.h"
 

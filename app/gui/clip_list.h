@@ -5,8 +5,8 @@
 // into Document::clips.
 #pragma once
 
+#include "app/document/project.h"
 #include "app/gui/app_state.h"
-#include "app/project.h"
 
 #include <filesystem>
 #include <string>

@@ -4,7 +4,7 @@
 #include "app/gui/application.h"
 
 #include "animation/clip_io.h"
-#include "app/file_rig_import.h"
+#include "app/document/file_rig_import.h"
 #include "app/gui/clip_list.h"
 #include "app/gui/project_commands.h"
 #include "engine/file_io.h"

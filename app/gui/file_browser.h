@@ -3,7 +3,7 @@
 // to choose it.
 #pragma once
 
-#include "app/file_listing.h"
+#include "app/document/file_listing.h"
 #include "engine/mesh_io.h"
 
 #include <filesystem>

@@ -1,6 +1,6 @@
 #include "app/gui/gltf_dialog.h"
 
-#include "app/gltf_export.h"
+#include "app/document/gltf_export.h"
 #include "app/gui/widgets.h"
 #include "engine/file_io.h"
 #include "engine/lowercase.h"

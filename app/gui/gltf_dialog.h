@@ -1,8 +1,8 @@
 // File > Export glTF...: the document (mesh, rig, its clip) written as glTF 2.0 for Blender and
-// game engines, through the same export_gltf as `animate3d export` (app/gltf_export.h). The
-// export runs on the GUI thread: man.off (17495 vertices, 25 joints) with a 48-frame clip
-// takes about 50 ms, file sync included (docs/benchmarks.md), as long as a few frames and less
-// than a Save, so it needs no worker or progress bar.
+// game engines, through the same export_gltf as `animate3d export` (app/document/gltf_export.h).
+// The export runs on the GUI thread: man.off (17495 vertices, 25 joints) with a 48-frame clip takes
+// about 50 ms, file sync included (docs/benchmarks.md), as long as a few frames and less than a
+// Save, so it needs no worker or progress bar.
 #pragma once
 
 #include "app/gui/app_state.h"

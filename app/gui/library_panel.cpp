@@ -1,8 +1,8 @@
 #include "app/gui/library_panel.h"
 
+#include "app/document/library_store.h"
 #include "app/gui/application.h"
-#include "app/library_store.h"
-#include "engine/thumbnail.h"
+#include "engine/media/thumbnail.h"
 #include "skeleton/shape_descriptor.h"
 
 #include <imgui.h>

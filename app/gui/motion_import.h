@@ -1,7 +1,7 @@
 // File > Import Motion...: a BVH capture, or a clip of an animated scene file (glTF, FBX,
 // COLLADA, .x, .smd, .ms3d with a skeleton), put onto the document's rig. Opening the file
-// reads it and matches its joints to ours (app/retarget_command.h); the dialog lists a scene
-// file's clips to pick from and shows the mapping as a table the user may change (any of our
+// reads it and matches its joints to ours (app/document/retarget_command.h); the dialog lists a
+// scene file's clips to pick from and shows the mapping as a table the user may change (any of our
 // joints to any capture joint, or to none), with the chains nothing drives; Apply makes the
 // clip and plays it. Where the active clip has keys, Apply asks first: add the motion as a new
 // clip, replace the current clip's keys, or cancel; nothing replaces keys unasked. Either

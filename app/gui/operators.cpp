@@ -1,6 +1,8 @@
 #include "app/gui/operators.h"
 
 #include "animation/clip_io.h"
+#include "app/document/project.h"
+#include "app/document/retarget_command.h"
 #include "app/gui/application.h"
 #include "app/gui/clip_list.h"
 #include "app/gui/gltf_dialog.h"
@@ -10,8 +12,6 @@
 #include "app/gui/project_commands.h"
 #include "app/gui/project_dialogs.h"
 #include "app/gui/record_dialog.h"
-#include "app/project.h"
-#include "app/retarget_command.h"
 #include "engine/error.h"
 #include "engine/lowercase.h"
 #include "skeleton/rig_template.h"

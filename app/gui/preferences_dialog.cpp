@@ -1,8 +1,8 @@
 #include "app/gui/preferences_dialog.h"
 
+#include "app/document/library_store.h"
+#include "app/document/settings.h"
 #include "app/gui/widgets.h"
-#include "app/library_store.h"
-#include "app/settings.h"
 #include "engine/error.h"
 
 #include <imgui.h>

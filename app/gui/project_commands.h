@@ -3,7 +3,7 @@
 // they are tested without a window.
 #pragma once
 
-#include "app/cli.h"
+#include "app/cli/cli.h"
 #include "app/gui/app_state.h"
 
 #include <chrono>

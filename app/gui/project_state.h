@@ -3,9 +3,9 @@
 // project and recording work stays in its own files (see project_commands.h, record_dialog.h).
 #pragma once
 
+#include "app/document/project.h"
 #include "app/gui/video_export.h"
-#include "app/project.h"
-#include "engine/image.h"
+#include "engine/media/image.h"
 #include "engine/render/texture.h"
 #include "engine/stopwatch.h"
 #include "engine/worker.h"

@@ -1,12 +1,12 @@
 #include "app/gui/render_command.h"
 
 #include "animation/clip_io.h"
+#include "app/document/project.h"
 #include "app/gui/render_context.h"
 #include "app/gui/video_export.h"
-#include "app/project.h"
+#include "engine/media/video_encoder.h"
 #include "engine/shared_library.h"
 #include "engine/stopwatch.h"
-#include "engine/video_encoder.h"
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"
 

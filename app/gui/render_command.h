@@ -2,7 +2,7 @@
 // of app/gui/render_context.h (a hidden GLFW window under X, EGL without a display).
 #pragma once
 
-#include "app/cli.h"
+#include "app/cli/cli.h"
 
 namespace a3d {
 

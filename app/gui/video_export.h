@@ -4,15 +4,15 @@
 // VideoExport runs a frame per step(), so the window can record without freezing (a few steps
 // a frame, then redraw) and the command line can simply loop. It needs the OpenGL context of
 // the thread that made it for its whole life. A cancelled or failed export leaves nothing
-// under the chosen name (see engine/video_encoder.h).
+// under the chosen name (see engine/media/video_encoder.h).
 #pragma once
 
 #include "animation/clip.h"
 #include "animation/skinning.h"
 #include "engine/camera.h"
 #include "engine/loaded_mesh.h"
+#include "engine/media/video_encoder.h"
 #include "engine/render/scene_renderer.h"
-#include "engine/video_encoder.h"
 #include "skeleton/skeleton.h"
 
 #include <filesystem>

@@ -2,7 +2,7 @@
 
 #include "app/gui/application.h"
 #include "app/gui/parts_panel.h"
-#include "engine/image.h"
+#include "engine/media/image.h"
 
 #include <array>
 #include <cstdint>

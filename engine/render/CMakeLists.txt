@@ -1,6 +1,6 @@
 find_package(OpenGL REQUIRED)
 # a3d_render: OpenGL drawing of meshes and skeletons, only in the window build. Its textures
-# and framebuffers trade in engine/image.h pictures, hence a3d_media.
+# and framebuffers trade in engine/media/image.h pictures, hence a3d_media.
 add_library(a3d_render
   gl_program.cpp
   framebuffer.cpp

@@ -2,7 +2,7 @@
 // GUI shows (the viewport panel) or reads back (screenshots, video export).
 #pragma once
 
-#include "engine/image.h"
+#include "engine/media/image.h"
 #include "engine/render/gl.h"
 
 namespace a3d {

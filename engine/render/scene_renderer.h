@@ -8,7 +8,7 @@
 #pragma once
 
 #include "engine/camera.h"
-#include "engine/image.h"
+#include "engine/media/image.h"
 #include "engine/mesh.h"
 #include "engine/render/gl_program.h"
 #include "engine/render/texture.h"

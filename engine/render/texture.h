@@ -2,7 +2,7 @@
 // surface's base-colour images (repeating, mipmapped, as a model's textures are sampled).
 #pragma once
 
-#include "engine/image.h"
+#include "engine/media/image.h"
 #include "engine/render/gl.h"
 
 namespace a3d {

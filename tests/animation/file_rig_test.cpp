@@ -4,7 +4,7 @@
 
 #include "animation/clip.h"
 #include "animation/pose.h"
-#include "app/gltf_export.h"
+#include "app/document/gltf_export.h"
 #include "engine/scene_import.h"
 
 #include "tests/clip_travel.h"

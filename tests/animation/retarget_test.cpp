@@ -5,7 +5,7 @@
 
 #include "animation/clip_io.h"
 #include "animation/pose.h"
-#include "app/retarget_command.h"
+#include "app/document/retarget_command.h"
 #include "engine/gltf_writer.h"
 #include "engine/mesh_io.h"
 #include "engine/scene_import.h"

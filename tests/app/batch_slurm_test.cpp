@@ -1,4 +1,4 @@
-#include "app/batch_slurm.h"
+#include "app/document/batch_slurm.h"
 
 #include "engine/error.h"
 #include "engine/file_io.h"

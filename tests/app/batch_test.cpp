@@ -1,6 +1,6 @@
-// The batch's planning (app/batch.h): which files it finds, what it calls them, how a split
-// shares them out, and the reports it writes and merges.
-#include "app/batch.h"
+// The batch's planning (app/document/batch.h): which files it finds, what it calls them, how a
+// split shares them out, and the reports it writes and merges.
+#include "app/document/batch.h"
 
 #include "engine/error.h"
 #include "engine/file_io.h"

@@ -1,7 +1,7 @@
 // `animate3d batch --slurm` run in the test's process: the job files written from the inputs
 // found now, the usage errors, and the submission (sbatch stood in for by a script on PATH).
-#include "app/batch.h"
-#include "app/cli.h"
+#include "app/cli/cli.h"
+#include "app/document/batch.h"
 
 #include "engine/file_io.h"
 #include "tests/app/cli_run.h"

@@ -1,9 +1,9 @@
 // `animate3d batch` run in the test's process: a broken file, a crash in our own code and a
 // hang past --timeout each fail their asset alone; a second run skips what was done.
 #include "animation/clip.h"
-#include "app/batch.h"
-#include "app/cli.h"
-#include "app/project.h"
+#include "app/cli/cli.h"
+#include "app/document/batch.h"
+#include "app/document/project.h"
 
 #include "engine/file_io.h"
 #include "tests/app/cli_run.h"

@@ -2,7 +2,7 @@
 // anim extract, export (one glTF animation per clip), and retarget that never writes over a
 // clip with keys unless told.
 #include "animation/clip_io.h"
-#include "app/cli.h"
+#include "app/cli/cli.h"
 #include "engine/file_io.h"
 
 #include "tests/app/cli_run.h"

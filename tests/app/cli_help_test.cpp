@@ -1,9 +1,9 @@
 // The command line's one table: the parser takes exactly the options --help shows, the
 // defaults --help prints are the code's own, and errors keep their exit codes.
-#include "app/cli.h"
+#include "app/cli/cli.h"
 
-#include "app/settings.h"
-#include "engine/video_encoder.h"
+#include "app/document/settings.h"
+#include "engine/media/video_encoder.h"
 #include "skeleton/reeb_graph.h"
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_library.h"

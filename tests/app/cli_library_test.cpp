@@ -1,5 +1,5 @@
 // `animate3d library`: add, match, rig, list and remove against a scratch library file.
-#include "app/cli.h"
+#include "app/cli/cli.h"
 
 #include "skeleton/skeleton_io.h"
 #include "skeleton/weights_io.h"

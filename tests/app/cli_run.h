@@ -1,7 +1,7 @@
 // The command line run in the test's process, its output caught: what the CLI tests check.
 #pragma once
 
-#include "app/cli.h"
+#include "app/cli/cli.h"
 
 #include <sstream>
 #include <string>

@@ -1,10 +1,10 @@
-#include "app/cli.h"
+#include "app/cli/cli.h"
 
 #include "animation/bvh.h"
 #include "animation/clip.h"
 #include "animation/clip_io.h"
 #include "animation/pose.h"
-#include "app/project.h"
+#include "app/document/project.h"
 #include "engine/file_io.h"
 #include "engine/line_graph.h"
 #include "engine/mesh_io.h"

@@ -2,10 +2,10 @@
 // the Timeline's clip list and the Import Motion dialog call.
 #include "app/gui/clip_list.h"
 #include "animation/clip_io.h"
+#include "app/document/project.h"
 #include "app/gui/application.h"
 #include "app/gui/motion_import.h"
 #include "app/gui/project_commands.h"
-#include "app/project.h"
 #include "engine/file_io.h"
 
 #include "tests/test_support.h"

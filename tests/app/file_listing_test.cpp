@@ -1,4 +1,4 @@
-#include "app/file_listing.h"
+#include "app/document/file_listing.h"
 
 #include "tests/test_support.h"
 

@@ -37,7 +37,7 @@
 //     hundreds of pixels changed by more than a rendering's noise (two frames of an
 //     animation, say).
 #include "engine/file_io.h"
-#include "engine/image.h"
+#include "engine/media/image.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,14 +3,14 @@
 // at once lose nothing, a copy from one kind to the other matches the same, the schema is
 // upgraded in place, and what is not a library is refused in words. The shared cases run on
 // a fresh SQLite file and on a fresh database of a PostgreSQL server the test starts itself.
-#include "app/library_store.h"
-#include "app/libpq.h"
-#include "app/postgres_library_store.h"
-#include "app/skeleton_library_store.h"
-#include "engine/image.h"
+#include "app/document/library_store.h"
+#include "app/document/libpq.h"
+#include "app/document/postgres_library_store.h"
+#include "app/document/skeleton_library_store.h"
+#include "engine/media/image.h"
+#include "engine/media/thumbnail.h"
 #include "engine/mesh_io.h"
 #include "engine/shared_library.h"
-#include "engine/thumbnail.h"
 #include "skeleton/rig.h"
 #include "skeleton/shape_descriptor.h"
 #include "tests/postgres_server.h"

@@ -2,11 +2,11 @@
 // the scripts and F3 all run, refused for the same reason wherever it is asked for. No window.
 #include "app/gui/operators.h"
 
+#include "app/document/project.h"
 #include "app/gui/application.h"
 #include "app/gui/keymap.h"
 #include "app/gui/script.h"
 #include "app/gui/shortcuts.h"
-#include "app/project.h"
 
 #include "tests/test_support.h"
 

@@ -355,9 +355,9 @@ TEST_CASE_FIXTURE(ProjectApp, "saving man.off with its rig completes and writes 
 
 }  // namespace a3d
 
+#include "app/document/skeleton_library_store.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/preferences_dialog.h"
-#include "app/skeleton_library_store.h"
 #include "skeleton/shape_descriptor.h"
 #include "tests/postgres_server.h"
 

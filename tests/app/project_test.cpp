@@ -1,6 +1,6 @@
 // Project packages: a save survives being killed at any moment, a damaged package opens what
 // it can, and the user's own mesh is never written.
-#include "app/project.h"
+#include "app/document/project.h"
 #include "animation/clip_io.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"

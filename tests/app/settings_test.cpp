@@ -1,6 +1,6 @@
-#include "app/settings.h"
+#include "app/document/settings.h"
 
-#include "app/library_store.h"
+#include "app/document/library_store.h"
 
 #include "tests/test_support.h"
 

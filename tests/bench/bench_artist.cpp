@@ -20,8 +20,8 @@
 //              with one of ours within 2% of the diagonal, and CD-J2J between the two sets
 //   inside     our joints inside the surface (exact winding number, engine/mesh_queries.h)
 // Targets (the issue's): CD-J2J <= 4%, tip recall >= 90%, joints 0.5-1.5x the major joints.
-#include "engine/image.h"
 #include "engine/line_graph.h"
+#include "engine/media/image.h"
 #include "engine/mesh_queries.h"
 #include "engine/scene_import.h"
 #include "engine/stopwatch.h"

@@ -7,7 +7,7 @@
 // exact copy. Per query mesh it times: the descriptor, loading every entry from SQLite, the
 // ranking and decision (plan_from_library, the inside check included), and RigJob with skin
 // weights at the default resolution. Usage: bench_library [MESHES_DIR] [ENTRIES]
-#include "app/skeleton_library_store.h"
+#include "app/document/skeleton_library_store.h"
 #include "bench_support.h"
 #include "engine/mesh_io.h"
 #include "engine/stopwatch.h"

@@ -15,7 +15,7 @@
 // folder, a Unix socket only, fsync off). Queries: a new variant of each body (not stored),
 // a stored model, and shapes the library does not hold (camel, eight, femur, knot).
 // Usage: bench_library_store [MESHES_DIR] [MODELS]
-#include "app/library_store.h"
+#include "app/document/library_store.h"
 #include "bench_support.h"
 #include "engine/mesh_io.h"
 #include "engine/stopwatch.h"

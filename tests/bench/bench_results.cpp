@@ -10,8 +10,8 @@
 //       A, B, ... side by side at half size, for the pictures
 //
 // tests/bench/make_results.sh (`make results`) runs both and the application's screenshots.
-#include "engine/image.h"
 #include "engine/line_graph.h"
+#include "engine/media/image.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "skeleton/reeb_graph.h"

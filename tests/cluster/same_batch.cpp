@@ -1,8 +1,8 @@
 // same_batch A/batch.json B/batch.json: whether two batch.json files describe the same batch,
-// as batch_summaries_equal (app/batch.h) decides it: the same assets with the same fields,
+// as batch_summaries_equal (app/document/batch.h) decides it: the same assets with the same fields,
 // ignoring `seconds` and `timings_ms`, `skipped` counted as `ok`. Prints the rows that differ;
 // exit code 0 the same, 1 different, 2 a file that is no batch.json.
-#include "app/batch.h"
+#include "app/document/batch.h"
 #include "engine/error.h"
 #include "engine/file_io.h"
 

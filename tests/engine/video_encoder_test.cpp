@@ -1,6 +1,6 @@
 // AVI export: what ffprobe finds in the file is what was asked for; a stopped export leaves
 // nothing behind.
-#include "engine/video_encoder.h"
+#include "engine/media/video_encoder.h"
 #include "engine/file_io.h"
 #include "tests/test_support.h"
 

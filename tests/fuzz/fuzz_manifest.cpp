@@ -1,5 +1,5 @@
 // A project package's manifest.json (parse_project_manifest).
-#include "app/project.h"
+#include "app/document/project.h"
 #include "tests/fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,7 +4,7 @@
 // the game characters of assimp's test set.
 #include "animation/pose.h"
 #include "animation/skinning.h"
-#include "app/rig_report.h"
+#include "app/document/rig_report.h"
 #include "engine/mesh_io.h"
 #include "engine/mesh_queries.h"
 #include "skeleton/joint_labels.h"
