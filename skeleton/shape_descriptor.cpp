@@ -203,55 +203,55 @@ DescriptorMatcher::DescriptorMatcher(const ShapeDescriptor& query) : box_size_(q
       core_count_[l] += std::uint32_t(bit_count(w));
 }
 
-DescriptorMatch DescriptorMatcher::match(const ShapeDescriptor& stored) const {
-  DescriptorMatch best;
-  best.similarity = -1.0;
-  const double proportion = box_proportion(box_size_, stored.box_size);
-  for (int f = 0; f < kFrameFlipCount; ++f) {
-    const double s = shared_fraction(flipped_[std::size_t(f)], stored.levels) * proportion;
-    if (s > best.similarity) best = {s, f};
-  }
-  return best;
-}
+namespace {
 
-DescriptorMatch DescriptorMatcher::match(
-    const ShapeDescriptor& stored, const std::array<double, kFrameFlipCount>& flip_bounds) const {
+// The flip of highest similarity(f), comparing the flips in the order of their upper bounds
+// and stopping at the first bounded below the best so far; ties go to the lowest flip, so with
+// equal bounds it is the plain scan of every flip in turn.
+template <typename Similarity>
+DescriptorMatch best_flip(const std::array<double, kFrameFlipCount>& flip_bounds,
+                          Similarity similarity) {
   std::array<int, kFrameFlipCount> order{0, 1, 2, 3};
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return flip_bounds[std::size_t(a)] > flip_bounds[std::size_t(b)];
   });
   DescriptorMatch best;
   best.similarity = -1.0;
-  const double proportion = box_proportion(box_size_, stored.box_size);
   for (int f : order) {
     // A flip bounded below the best one cannot win, nor tie with it.
     if (flip_bounds[std::size_t(f)] < best.similarity) break;
-    const double s = shared_fraction(flipped_[std::size_t(f)], stored.levels) * proportion;
-    // Ties go to the first flip, as in match().
+    const double s = similarity(f);
     if (s > best.similarity || (s == best.similarity && f < best.flip)) best = {s, f};
   }
   return best;
+}
+
+}  // namespace
+
+DescriptorMatch DescriptorMatcher::match(const ShapeDescriptor& stored) const {
+  std::array<double, kFrameFlipCount> unbounded;
+  unbounded.fill(std::numeric_limits<double>::infinity());
+  return match(stored, unbounded);
+}
+
+DescriptorMatch DescriptorMatcher::match(
+    const ShapeDescriptor& stored, const std::array<double, kFrameFlipCount>& flip_bounds) const {
+  const double proportion = box_proportion(box_size_, stored.box_size);
+  return best_flip(flip_bounds, [&](int f) {
+    return shared_fraction(flipped_[std::size_t(f)], stored.levels) * proportion;
+  });
 }
 
 DescriptorMatch DescriptorMatcher::match(
     const ShapeDescriptor& stored, const std::array<double, kFrameFlipCount>& flip_bounds,
     const std::array<std::uint32_t, kDescriptorDepth>& stored_core_count) const {
   if (stored.levels.size() != std::size_t(kDescriptorDepth)) return match(stored, flip_bounds);
-  std::array<int, kFrameFlipCount> order{0, 1, 2, 3};
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return flip_bounds[std::size_t(a)] > flip_bounds[std::size_t(b)];
-  });
-  DescriptorMatch best;
-  best.similarity = -1.0;
   const double proportion = box_proportion(box_size_, stored.box_size);
-  for (int f : order) {
-    if (flip_bounds[std::size_t(f)] < best.similarity) break;
-    const double s = shared_fraction_counted(flipped_[std::size_t(f)], stored.levels, core_count_,
-                                             stored_core_count) *
-                     proportion;
-    if (s > best.similarity || (s == best.similarity && f < best.flip)) best = {s, f};
-  }
-  return best;
+  return best_flip(flip_bounds, [&](int f) {
+    return shared_fraction_counted(flipped_[std::size_t(f)], stored.levels, core_count_,
+                                   stored_core_count) *
+           proportion;
+  });
 }
 
 DescriptorMatch descriptor_similarity(const ShapeDescriptor& a, const ShapeDescriptor& b) {

@@ -151,22 +151,33 @@ PgResult PgConnection::checked(pg_result* raw) {
   throw PostgresError(message, state ? state : "", lost);
 }
 
+namespace {
+
+// Parameters as libpq takes them: three arrays side by side, pointing into `params`.
+struct ParamArrays {
+  explicit ParamArrays(const std::vector<PgParam>& params) {
+    for (const PgParam& param : params) {
+      values.push_back(param.value.data());
+      lengths.push_back(int(param.value.size()));
+      formats.push_back(param.binary ? 1 : 0);
+    }
+  }
+  std::vector<const char*> values;
+  std::vector<int> lengths, formats;
+};
+
+}  // namespace
+
 PgResult PgConnection::exec(const std::string& sql) {
   return checked(libpq().exec(connection_, sql.c_str()));
 }
 
 PgResult PgConnection::exec(const std::string& sql, const std::vector<PgParam>& params,
                             bool binary_result) {
-  std::vector<const char*> values;
-  std::vector<int> lengths, formats;
-  for (const PgParam& param : params) {
-    values.push_back(param.value.data());
-    lengths.push_back(int(param.value.size()));
-    formats.push_back(param.binary ? 1 : 0);
-  }
+  const ParamArrays arrays(params);
   return checked(libpq().execParams(connection_, sql.c_str(), int(params.size()), nullptr,
-                                    values.data(), lengths.data(), formats.data(),
-                                    binary_result ? 1 : 0));
+                                    arrays.values.data(), arrays.lengths.data(),
+                                    arrays.formats.data(), binary_result ? 1 : 0));
 }
 
 PgResult PgConnection::exec_prepared(const std::string& name, const std::string& sql,
@@ -175,15 +186,10 @@ PgResult PgConnection::exec_prepared(const std::string& name, const std::string&
     checked(libpq().prepare(connection_, name.c_str(), sql.c_str(), int(params.size()), nullptr));
     prepared_.insert(name);
   }
-  std::vector<const char*> values;
-  std::vector<int> lengths, formats;
-  for (const PgParam& param : params) {
-    values.push_back(param.value.data());
-    lengths.push_back(int(param.value.size()));
-    formats.push_back(param.binary ? 1 : 0);
-  }
-  return checked(libpq().execPrepared(connection_, name.c_str(), int(params.size()), values.data(),
-                                      lengths.data(), formats.data(), binary_result ? 1 : 0));
+  const ParamArrays arrays(params);
+  return checked(libpq().execPrepared(connection_, name.c_str(), int(params.size()),
+                                      arrays.values.data(), arrays.lengths.data(),
+                                      arrays.formats.data(), binary_result ? 1 : 0));
 }
 
 PgTransaction::PgTransaction(PgConnection& connection, const std::string& mode)

@@ -53,6 +53,18 @@ const nlohmann::ordered_json& row_named(const nlohmann::ordered_json& summary,
   return summary;
 }
 
+// `animate3d batch IN -o OUT` in a child process of its own, for a test to signal; its id.
+pid_t fork_batch(const std::filesystem::path& in, const std::filesystem::path& out) {
+  const pid_t batch = ::fork();
+  REQUIRE(batch >= 0);
+  if (batch == 0) {
+    std::ostringstream ignored;
+    ::_exit(std::get<int>(
+        run_command_line({"batch", in.string(), "-o", out.string()}, ignored, ignored)));
+  }
+  return batch;
+}
+
 }  // namespace
 
 TEST_CASE("a broken file, a crash and a hang fail three assets; the others are rigged") {
@@ -164,10 +176,6 @@ TEST_CASE("batch refuses a bad command line before it starts") {
   CHECK_FALSE(std::filesystem::exists(dir / "out"));
 }
 
-}  // namespace a3d
-
-namespace a3d {
-
 TEST_CASE("killed with SIGKILL halfway and run again, a batch ends as one run at once would") {
   test::ScratchDir dir;
   const auto in = dir / "in";
@@ -180,13 +188,7 @@ TEST_CASE("killed with SIGKILL halfway and run again, a batch ends as one run at
   REQUIRE(test::run({"batch", in.string(), "-o", whole.string()}).exit_code() == kExitOk);
 
   const auto out = dir / "out";
-  const pid_t batch = ::fork();
-  REQUIRE(batch >= 0);
-  if (batch == 0) {
-    std::ostringstream ignored;
-    ::_exit(std::get<int>(
-        run_command_line({"batch", in.string(), "-o", out.string()}, ignored, ignored)));
-  }
+  const pid_t batch = fork_batch(in, out);
   // Killed once two assets are done, while the third is being rigged.
   const auto done = [&] {
     std::size_t reports = 0;
@@ -290,10 +292,6 @@ TEST_CASE(
   CHECK(placed.project.skeleton->find("pelvis") >= 0);
 }
 
-}  // namespace a3d
-
-namespace a3d {
-
 TEST_CASE("a resumed batch redoes an asset whose outputs are gone or newly asked for") {
   test::ScratchDir dir;
   const std::string eight = test::test_mesh("eight.off").string();
@@ -313,10 +311,6 @@ TEST_CASE("a resumed batch redoes an asset whose outputs are gone or newly asked
   CHECK(std::filesystem::is_regular_file(out / "eight" / "eight.glb"));
 }
 
-}  // namespace a3d
-
-namespace a3d {
-
 TEST_CASE("stopped by SIGTERM, a batch stops its children and exits 5; run again, it resumes") {
   test::ScratchDir dir;
   const auto in = dir / "in";
@@ -326,13 +320,7 @@ TEST_CASE("stopped by SIGTERM, a batch stops its children and exits 5; run again
   const auto out = dir / "out";
   // The second asset hangs, so the batch is surely still running when it is stopped.
   const ScopedEnv fault("ANIMATE3D_TEST_FAULT", "hang:femur");
-  const pid_t batch = ::fork();
-  REQUIRE(batch >= 0);
-  if (batch == 0) {
-    std::ostringstream ignored;
-    ::_exit(std::get<int>(
-        run_command_line({"batch", in.string(), "-o", out.string()}, ignored, ignored)));
-  }
+  const pid_t batch = fork_batch(in, out);
   while (!read_batch_report(out / "eight" / "report.json")) ::poll(nullptr, 0, 5);
   ::poll(nullptr, 0, 200);  // femur's child started
   ::kill(batch, SIGTERM);

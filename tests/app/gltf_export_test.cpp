@@ -13,6 +13,7 @@
 #include "skeleton/weights_io.h"
 
 #include "tests/look_character.h"
+#include "tests/look_checks.h"
 #include "tests/test_support.h"
 
 #include <assimp/postprocess.h>
@@ -77,6 +78,14 @@ std::vector<glm::dmat4> node_globals(const GltfScene& scene, const GltfAnimation
     globals.push_back(parent >= 0 ? globals[std::size_t(parent)] * local : local);
   }
   return globals;
+}
+
+// An empty clip over frames first to last.
+Clip clip_over(int first, int last) {
+  Clip clip;
+  clip.first_frame = first;
+  clip.last_frame = last;
+  return clip;
 }
 
 RawMesh one_triangle_per_joint(const Skeleton& skeleton, SkinWeights& weights) {
@@ -473,9 +482,7 @@ TEST_CASE("the glTF nodes skin exactly as our poses do, at rest and at every fra
   const Skeleton skeleton = small_skeleton();
   SkinWeights weights;
   const RawMesh mesh = one_triangle_per_joint(skeleton, weights);
-  Clip clip;
-  clip.first_frame = 3;
-  clip.last_frame = 11;
+  Clip clip = clip_over(3, 11);
   clip.frame_rate = 12.0;
   const char* names[] = {"root", "spine1", "spine2", "arm", "hand"};
   int n = 0;
@@ -545,9 +552,7 @@ TEST_CASE("linear and constant tracks keep their keys as LINEAR and STEP channel
   const Skeleton skeleton = small_skeleton();
   SkinWeights weights;
   const RawMesh mesh = one_triangle_per_joint(skeleton, weights);
-  Clip clip;
-  clip.first_frame = 1;
-  clip.last_frame = 24;
+  Clip clip = clip_over(1, 24);
   Track linear{"spine1", {}}, constant{"arm", {}};
   for (int frame : {5, 12, 20}) {
     Key key;
@@ -761,36 +766,12 @@ void check_same_look(const ImportedScene& a, const ImportedScene& b) {
   REQUIRE(a.look.normals.size() == b.look.normals.size());
   for (std::size_t v = 0; v < a.look.normals.size(); ++v)
     CHECK(glm::length(a.look.normals[v] - b.look.normals[v]) < 1e-6f);
-  REQUIRE(a.look.meshes.size() == b.look.meshes.size());
-  for (std::size_t m = 0; m < a.look.meshes.size(); ++m) {
-    CHECK(a.look.meshes[m].name == b.look.meshes[m].name);
-    CHECK(a.look.meshes[m].node_name == b.look.meshes[m].node_name);
-    CHECK(a.look.meshes[m].material == b.look.meshes[m].material);
-    CHECK(a.look.meshes[m].vertex_count == b.look.meshes[m].vertex_count);
-    CHECK(a.look.meshes[m].uv_sets == b.look.meshes[m].uv_sets);
-  }
-  REQUIRE(a.look.materials.size() == b.look.materials.size());
-  for (std::size_t m = 0; m < a.look.materials.size(); ++m) {
-    const MeshMaterial &x = a.look.materials[m], &y = b.look.materials[m];
-    CHECK(x.name == y.name);
-    CHECK(x.base_color == y.base_color);
-    CHECK(x.base_color_texture.texture == y.base_color_texture.texture);
-    CHECK(x.base_color_texture.uv_set == y.base_color_texture.uv_set);
-    CHECK(x.emissive_texture.texture == y.emissive_texture.texture);
-    CHECK(x.normal_texture.texture == y.normal_texture.texture);
-    CHECK(x.emissive_texture.uv_set == y.emissive_texture.uv_set);
-    CHECK(x.emissive == y.emissive);
-    CHECK(x.metallic == y.metallic);
-    CHECK(x.roughness == y.roughness);
-    CHECK(x.alpha_mode == y.alpha_mode);
-    CHECK(x.alpha_cutoff == y.alpha_cutoff);
-    CHECK(x.double_sided == y.double_sided);
-  }
-  REQUIRE(a.look.textures.size() == b.look.textures.size());
-  for (std::size_t t = 0; t < a.look.textures.size(); ++t) {
-    CHECK(a.look.textures[t].bytes == b.look.textures[t].bytes);
-    CHECK(a.look.textures[t].mime_type == b.look.textures[t].mime_type);
-  }
+  test::check_same_source_meshes(a.look, b.look);
+  test::check_same_materials(a.look, b.look);
+  for (std::size_t m = 0; m < a.look.materials.size(); ++m)
+    CHECK(a.look.materials[m].emissive_texture.uv_set ==
+          b.look.materials[m].emissive_texture.uv_set);
+  test::check_same_textures(a.look, b.look);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "engine/file_io.h"
 #include "tests/look_character.h"
+#include "tests/look_checks.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -23,14 +24,6 @@ namespace {
 
 using test::assimp_model;
 using test::ScratchDir;
-
-// The tests' bytes in and out: the engine's own whole-file read, the fixtures' plain write.
-std::string read_bytes(const std::filesystem::path& file) {
-  return read_file(file);
-}
-void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
-  test::write_text(file, bytes);
-}
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -87,38 +80,14 @@ void check_same_scene(const ImportedScene& ours, const ImportedScene& theirs) {
     CHECK(glm::length(la.normals[v] - lb.normals[v]) <= 1e-4f);
   CHECK(la.tangents.size() == lb.tangents.size());
   CHECK(la.uvs == lb.uvs);
-  REQUIRE(la.materials.size() == lb.materials.size());
-  for (std::size_t m = 0; m < la.materials.size(); ++m) {
-    const MeshMaterial &x = la.materials[m], &y = lb.materials[m];
-    CAPTURE(m);
-    CHECK(x.name == y.name);
-    CHECK(x.base_color == y.base_color);
-    CHECK(x.base_color_texture.texture == y.base_color_texture.texture);
-    CHECK(x.base_color_texture.uv_set == y.base_color_texture.uv_set);
-    CHECK(x.metallic == y.metallic);
-    CHECK(x.roughness == y.roughness);
-    CHECK(x.normal_texture.texture == y.normal_texture.texture);
-    CHECK(x.emissive_texture.texture == y.emissive_texture.texture);
-    CHECK(x.metallic_roughness_texture.texture == y.metallic_roughness_texture.texture);
-    CHECK(x.emissive == y.emissive);
-    CHECK(x.alpha_mode == y.alpha_mode);
-    CHECK(x.alpha_cutoff == y.alpha_cutoff);
-    CHECK(x.double_sided == y.double_sided);
-  }
-  REQUIRE(la.textures.size() == lb.textures.size());
-  for (std::size_t t = 0; t < la.textures.size(); ++t) {
-    CHECK(la.textures[t].mime_type == lb.textures[t].mime_type);
-    CHECK(la.textures[t].bytes == lb.textures[t].bytes);
-  }
-  REQUIRE(la.meshes.size() == lb.meshes.size());
-  for (std::size_t m = 0; m < la.meshes.size(); ++m) {
-    CHECK(la.meshes[m].name == lb.meshes[m].name);
-    CHECK(la.meshes[m].node_name == lb.meshes[m].node_name);
-    CHECK(la.meshes[m].material == lb.meshes[m].material);
-    CHECK(la.meshes[m].vertex_count == lb.meshes[m].vertex_count);
+  test::check_same_materials(la, lb);
+  for (std::size_t m = 0; m < la.materials.size(); ++m)
+    CHECK(la.materials[m].metallic_roughness_texture.texture ==
+          lb.materials[m].metallic_roughness_texture.texture);
+  test::check_same_textures(la, lb);
+  test::check_same_source_meshes(la, lb);
+  for (std::size_t m = 0; m < la.meshes.size(); ++m)
     CHECK(la.meshes[m].triangle_count == lb.meshes[m].triangle_count);
-    CHECK(la.meshes[m].uv_sets == lb.meshes[m].uv_sets);
-  }
   REQUIRE(ours.file_up_axis.has_value());
   CHECK(ours.file_up_axis->axis == UpAxis::kY);
 }
@@ -149,7 +118,7 @@ TEST_CASE("every glTF of assimp-testmodels that assimp reads reads the same in o
   std::vector<std::filesystem::path> only_assimp;
   for (const std::filesystem::path& file : gltf_files()) {
     CAPTURE(file.string());
-    const std::string bytes = read_bytes(file);
+    const std::string bytes = read_file(file);
     if (gltf_needs_assimp(bytes, file)) continue;  // Draco: assimp's alone
     MeshWarnings warnings;
     std::optional<ImportedScene> theirs;
@@ -211,13 +180,13 @@ TEST_CASE("a glTF's bytes read in memory as the file does, its beside-files left
   const std::filesystem::path glb = assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
   MeshWarnings warnings;
   const ImportedScene file = read_scene(glb, warnings);
-  const ImportedScene bytes = parse_scene(read_bytes(glb), glb, warnings);
+  const ImportedScene bytes = parse_scene(read_file(glb), glb, warnings);
   CHECK(bytes.mesh.positions == file.mesh.positions);
   CHECK(bytes.look.textures.size() == 1);
   // A .gltf naming its .bin cannot be read from memory: the buffer is named.
   const std::filesystem::path gltf = assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf");
   try {
-    parse_scene(read_bytes(gltf), gltf, warnings);
+    parse_scene(read_file(gltf), gltf, warnings);
     FAIL("read without its buffer");
   } catch (const MeshReadError& error) {
     CHECK(contains(error.what(), "BoxTextured.gltf: cannot be read as glTF"));
@@ -238,15 +207,15 @@ TEST_CASE("glTF indices, accessors and buffer views outside their ranges are ref
     CHECK(contains(error.what(), "IndexOutOfRange.gltf: mesh 0"));
     CHECK(contains(error.what(), "of its indices is vertex"));
   }
-  const std::string box = read_bytes(assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf"));
-  const std::string bin = read_bytes(assimp_model("glTF2/BoxTextured-glTF/BoxTextured0.bin"));
-  write_bytes(dir / "BoxTextured0.bin", bin);
+  const std::string box = read_file(assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf"));
+  const std::string bin = read_file(assimp_model("glTF2/BoxTextured-glTF/BoxTextured0.bin"));
+  test::write_text(dir / "BoxTextured0.bin", bin);
   auto refused = [&](const std::string& from, const std::string& to) {
     std::string text = box;
     const std::size_t at = text.find(from);
     REQUIRE(at != std::string::npos);
     text.replace(at, from.size(), to);
-    write_bytes(dir / "damaged.gltf", text);
+    test::write_text(dir / "damaged.gltf", text);
     try {
       read_scene(dir / "damaged.gltf", warnings);
     } catch (const MeshReadError& error) {
@@ -269,10 +238,10 @@ TEST_CASE("glTF indices, accessors and buffer views outside their ranges are ref
 
 TEST_CASE("a Draco-compressed glTF is left to assimp, which reads it") {
   const std::filesystem::path draco = assimp_model("glTF2/draco/2CylinderEngine.gltf");
-  CHECK(gltf_needs_assimp(read_bytes(draco), draco));
+  CHECK(gltf_needs_assimp(read_file(draco), draco));
   const std::filesystem::path plain =
       assimp_model("glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
-  CHECK(!gltf_needs_assimp(read_bytes(plain), plain));
+  CHECK(!gltf_needs_assimp(read_file(plain), plain));
   MeshWarnings warnings;
   const ImportedScene scene = read_scene(draco, warnings);
   // Its 34 meshes decoded (`assimp info FILE --raw`: 65311 faces), each placed once for every
@@ -283,8 +252,8 @@ TEST_CASE("a Draco-compressed glTF is left to assimp, which reads it") {
 
 TEST_CASE("a truncated .glb is told by the sizes its header states") {
   ScratchDir dir;
-  const std::string glb = read_bytes(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
-  write_bytes(dir / "half.glb", glb.substr(0, 3000));
+  const std::string glb = read_file(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+  test::write_text(dir / "half.glb", glb.substr(0, 3000));
   MeshWarnings warnings;
   try {
     read_scene(dir / "half.glb", warnings);
@@ -298,7 +267,7 @@ TEST_CASE("a truncated .glb is told by the sizes its header states") {
 
 TEST_CASE("bytes flipped anywhere in a .glb give a scene or a MeshReadError in our process") {
   const std::filesystem::path glb = assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
-  const std::string whole = read_bytes(glb);
+  const std::string whole = read_file(glb);
   std::size_t read = 0, refused = 0;
   for (std::size_t at = 0; at < whole.size(); ++at) {
     std::string damaged = whole;

@@ -3,6 +3,7 @@
 #include "engine/file_io.h"
 #include "engine/loaded_mesh.h"
 #include "engine/mesh_io.h"
+#include "tests/look_checks.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -21,31 +22,6 @@ using test::write_text;
 bool any_contains(const MeshWarnings& warnings, const std::string& text) {
   return std::any_of(warnings.begin(), warnings.end(),
                      [&](const std::string& w) { return w.find(text) != std::string::npos; });
-}
-
-// The promises of mesh_look.h: per-vertex arrays of the right length, source meshes that
-// follow each other and cover the mesh, and triangles that stay inside their mesh's vertices.
-void check_look_shape(const RawMesh& mesh, const MeshLook& look) {
-  for (const std::vector<glm::vec2>& set : look.uvs) CHECK(set.size() == mesh.positions.size());
-  if (!look.normals.empty()) CHECK(look.normals.size() == mesh.positions.size());
-  int vertex = 0, triangle = 0;
-  for (const SourceMesh& part : look.meshes) {
-    CHECK(part.first_vertex == vertex);
-    CHECK(part.first_triangle == triangle);
-    vertex += part.vertex_count;
-    triangle += part.triangle_count;
-    CHECK(part.material < int(look.materials.size()));
-    for (int t = part.first_triangle; t < part.first_triangle + part.triangle_count; ++t) {
-      for (int corner : mesh.triangles[std::size_t(t)]) {
-        CHECK(corner >= part.first_vertex);
-        CHECK(corner < part.first_vertex + part.vertex_count);
-      }
-    }
-  }
-  if (!look.meshes.empty()) {
-    CHECK(vertex == int(mesh.positions.size()));
-    CHECK(triangle == int(mesh.triangles.size()));
-  }
 }
 
 ImportedScene scene_of(const std::string& text, MeshWarnings& warnings,
@@ -92,7 +68,7 @@ TEST_CASE("a UV seam splits a position into one vertex per texture coordinate, t
   REQUIRE(scene.look.meshes.size() == 1);
   CHECK(scene.look.meshes[0].name == "test");
   CHECK(scene.look.meshes[0].material == -1);
-  check_look_shape(mesh, scene.look);
+  test::check_look_shape(mesh, scene.look);
 }
 
 TEST_CASE("a crease's normals split vertices too; corners without vn get their faces' normal") {
@@ -109,7 +85,7 @@ TEST_CASE("a crease's normals split vertices too; corners without vn get their f
   const std::array<int, 3>& last = scene.mesh.triangles.back();
   const glm::vec3 computed = scene.look.normals[std::size_t(last[0])];
   CHECK(computed.z == doctest::Approx(-1.0f));  // faces the other way, as the face winds
-  check_look_shape(scene.mesh, scene.look);
+  test::check_look_shape(scene.mesh, scene.look);
 }
 
 TEST_CASE("one source mesh per group and material; a position in two of them is in each") {
@@ -135,7 +111,7 @@ TEST_CASE("one source mesh per group and material; a position in two of them is 
   REQUIRE(look.materials.size() == 3);
   CHECK(look.materials[std::size_t(look.meshes[1].material)].name == "leather");
   CHECK(scene.mesh.positions.size() == 3 + 4 + 3);
-  check_look_shape(scene.mesh, look);
+  test::check_look_shape(scene.mesh, look);
 }
 
 TEST_CASE("an exporter's OBJ, objects apart and no seams, keeps the file's vertex numbering") {
@@ -204,7 +180,7 @@ TEST_CASE(".mtl materials and their images are read from the files beside the OB
   REQUIRE(look.meshes.size() == 2);
   CHECK(look.meshes[0].material == 0);
   CHECK(look.meshes[1].material == 1);
-  check_look_shape(scene.mesh, look);
+  test::check_look_shape(scene.mesh, look);
 }
 
 TEST_CASE("a missing .mtl, a missing image and an unknown image are warnings naming the file") {
@@ -258,7 +234,7 @@ TEST_CASE("assimp's textured spider: its groups, five materials and JPEG texture
   // Groups with one material each are named after the group alone.
   CHECK(std::any_of(look.meshes.begin(), look.meshes.end(),
                     [](const SourceMesh& m) { return m.name == "Bein1Li"; }));
-  check_look_shape(scene.mesh, look);
+  test::check_look_shape(scene.mesh, look);
   for (const glm::vec2& uv : look.uvs[0]) CHECK(std::isfinite(uv.x + uv.y));
   // Every vertex stands at a position of the file.
   MeshWarnings plain_warnings;

@@ -6,6 +6,7 @@
 #include "engine/mesh_report.h"
 
 #include "engine/file_io.h"
+#include "tests/look_checks.h"
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
@@ -22,14 +23,6 @@ namespace {
 
 using test::assimp_model;
 using test::ScratchDir;
-
-// The tests' bytes in and out: the engine's own whole-file read, the fixtures' plain write.
-std::string read_bytes(const std::filesystem::path& file) {
-  return read_file(file);
-}
-void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
-  test::write_text(file, bytes);
-}
 
 MeshReadError scene_error(const std::filesystem::path& file) {
   MeshWarnings warnings;
@@ -209,17 +202,17 @@ TEST_CASE("a scene's bytes in memory read as the file does") {
   MeshWarnings warnings;
   const std::filesystem::path file = assimp_model("X/BCN_Epileptic.X");
   const ImportedScene from_disk = read_scene(file, warnings);
-  const ImportedScene from_memory = parse_scene(read_bytes(file), file, warnings);
+  const ImportedScene from_memory = parse_scene(read_file(file), file, warnings);
   CHECK(from_memory.mesh.positions == from_disk.mesh.positions);
   CHECK(from_memory.mesh.triangles == from_disk.mesh.triangles);
   CHECK(from_memory.skeleton.names == from_disk.skeleton.names);
   const std::filesystem::path zae = assimp_model("Collada/human.zae");
-  CHECK(parse_mesh(read_bytes(zae), zae, warnings).triangles.size() == 28796);
+  CHECK(parse_mesh(read_file(zae), zae, warnings).triangles.size() == 28796);
 }
 
 TEST_CASE("an empty .fbx is refused, naming the file") {
   ScratchDir dir;
-  write_bytes(dir / "empty.fbx", "");
+  test::write_text(dir / "empty.fbx", "");
   const MeshReadError error = scene_error(dir / "empty.fbx");
   CHECK(contains(error.what(), "empty.fbx"));
   CHECK(contains(error.what(), "the file is empty"));
@@ -239,11 +232,11 @@ constexpr bool kUnderAddressSanitizer = false;
 TEST_CASE("a file whose sizes ask for tens of gigabytes is refused as damaged" *
           doctest::skip(kUnderAddressSanitizer)) {
   ScratchDir dir;
-  write_bytes(dir / "huge.ply",
-              "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\n"
-              "property float y\nproperty float z\nelement face 1\n"
-              "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
-              "3 0 1 2\n");
+  test::write_text(dir / "huge.ply",
+                   "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\n"
+                   "property float y\nproperty float z\nelement face 1\n"
+                   "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                   "3 0 1 2\n");
   const MeshReadError error = scene_error(dir / "huge.ply");
   CHECK(contains(error.what(), "huge.ply"));
   CHECK(contains(error.what(), "GiB of memory"));
@@ -252,16 +245,16 @@ TEST_CASE("a file whose sizes ask for tens of gigabytes is refused as damaged" *
 
 TEST_CASE("truncated and corrupted .glb files are refused, naming the file and the problem") {
   ScratchDir dir;
-  const std::string glb = read_bytes(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+  const std::string glb = read_file(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
   REQUIRE(glb.size() > 1000);
   MeshWarnings warnings;
-  write_bytes(dir / "whole.glb", glb);
+  test::write_text(dir / "whole.glb", glb);
   CHECK(read_scene(dir / "whole.glb", warnings).mesh.triangles.size() == 12);
 
   for (const std::size_t keep :
        {std::size_t(10), std::size_t(100), glb.size() / 2, glb.size() - 100}) {
     CAPTURE(keep);
-    write_bytes(dir / "truncated.glb", glb.substr(0, keep));
+    test::write_text(dir / "truncated.glb", glb.substr(0, keep));
     const MeshReadError error = scene_error(dir / "truncated.glb");
     CHECK(contains(error.what(), "truncated.glb: "));
     CHECK(contains(error.what(), "binary glTF"));
@@ -270,24 +263,24 @@ TEST_CASE("truncated and corrupted .glb files are refused, naming the file and t
   // The JSON chunk starts at byte 20: garbage there breaks the scene description.
   std::string corrupt = glb;
   for (std::size_t i = 40; i < 80; ++i) corrupt[i] = char(0xA5);
-  write_bytes(dir / "corrupt.glb", corrupt);
+  test::write_text(dir / "corrupt.glb", corrupt);
   const MeshReadError error = scene_error(dir / "corrupt.glb");
   CHECK(contains(error.what(), "corrupt.glb: cannot be read as binary glTF: "));
   // A wrong magic number makes it no glTF at all.
   corrupt = glb;
   corrupt[0] = 'X';
-  write_bytes(dir / "magic.glb", corrupt);
+  test::write_text(dir / "magic.glb", corrupt);
   CHECK(contains(scene_error(dir / "magic.glb").what(), "magic.glb: "));
 }
 
 TEST_CASE("bytes flipped anywhere in a .glb give a mesh or a MeshReadError, never a crash") {
   ScratchDir dir;
-  const std::string glb = read_bytes(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+  const std::string glb = read_file(assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
   int refused = 0;
   for (std::size_t at = 0; at < glb.size(); at += 7) {
     std::string corrupt = glb;
     corrupt[at] = char(~corrupt[at]);
-    write_bytes(dir / "flipped.glb", corrupt);
+    test::write_text(dir / "flipped.glb", corrupt);
     MeshWarnings warnings;
     try {
       const ImportedScene scene = read_scene(dir / "flipped.glb", warnings);
@@ -305,12 +298,12 @@ TEST_CASE("bytes flipped anywhere in a .glb give a mesh or a MeshReadError, neve
 TEST_CASE("a .gltf whose .bin buffer is missing is refused, naming the buffer") {
   ScratchDir dir;
   const std::filesystem::path source = assimp_model("glTF2/BoxTextured-glTF");
-  write_bytes(dir / "BoxTextured.gltf", read_bytes(source / "BoxTextured.gltf"));
+  test::write_text(dir / "BoxTextured.gltf", read_file(source / "BoxTextured.gltf"));
   const MeshReadError error = scene_error(dir / "BoxTextured.gltf");
   CHECK(contains(error.what(), "BoxTextured.gltf: cannot be read as glTF"));
   CHECK(contains(error.what(), "BoxTextured0.bin"));
   // With its buffer beside it, the same file reads.
-  write_bytes(dir / "BoxTextured0.bin", read_bytes(source / "BoxTextured0.bin"));
+  test::write_text(dir / "BoxTextured0.bin", read_file(source / "BoxTextured0.bin"));
   MeshWarnings warnings;
   CHECK(read_scene(dir / "BoxTextured.gltf", warnings).mesh.triangles.size() == 12);
 }
@@ -384,7 +377,7 @@ TEST_CASE("a skinned file's skin and bind frames cross from the reader whole") {
     }
     for (const double sum : total) CHECK(std::abs(sum - 1.0) <= 1e-5);
     // The same read in this process, without the pipe.
-    const std::string bytes = read_bytes(assimp_model(model));
+    const std::string bytes = read_file(assimp_model(model));
     const ImportedScene here = parse_scene_in_process(bytes, assimp_model(model), warnings);
     REQUIRE(here.skeleton.weights.size() == skeleton.weights.size());
     CHECK(std::equal(here.skeleton.weights.begin(), here.skeleton.weights.end(),
@@ -410,20 +403,9 @@ std::string joined(const MeshWarnings& warnings) {
 
 // Every look is per vertex and its meshes cover the surface, as mesh_look.h promises.
 void check_look_fits(const ImportedScene& scene) {
-  const std::size_t vertices = scene.mesh.positions.size();
-  const MeshLook& look = scene.look;
-  if (!look.normals.empty()) CHECK(look.normals.size() == vertices);
-  for (const auto& set : look.uvs) CHECK(set.size() == vertices);
-  for (const glm::vec3& n : look.normals) CHECK(std::abs(glm::length(n) - 1.0f) < 1e-5f);
-  int vertex = 0, triangle = 0;
-  for (const SourceMesh& mesh : look.meshes) {
-    CHECK(mesh.first_vertex == vertex);
-    CHECK(mesh.first_triangle == triangle);
-    vertex += mesh.vertex_count;
-    triangle += mesh.triangle_count;
-  }
-  CHECK(std::size_t(vertex) == vertices);
-  CHECK(std::size_t(triangle) == scene.mesh.triangles.size());
+  for (const glm::vec3& n : scene.look.normals) CHECK(std::abs(glm::length(n) - 1.0f) < 1e-5f);
+  CHECK_FALSE(scene.look.meshes.empty());
+  test::check_look_shape(scene.mesh, scene.look);
 }
 
 }  // namespace
@@ -454,7 +436,7 @@ TEST_CASE("BoxTextured.gltf's look: its normals, UVs, material and the PNG besid
   REQUIRE(look.textures.size() == 1);
   CHECK(look.textures[0].name == "CesiumLogoFlat.png");
   CHECK(look.textures[0].mime_type == "image/png");
-  CHECK(look.textures[0].bytes == read_bytes(file.parent_path() / "CesiumLogoFlat.png"));
+  CHECK(look.textures[0].bytes == read_file(file.parent_path() / "CesiumLogoFlat.png"));
 }
 
 TEST_CASE("the .glb embeds the same image, and its look crosses from the reader as read") {
@@ -471,7 +453,7 @@ TEST_CASE("the .glb embeds the same image, and its look crosses from the reader 
   CHECK(binary.look.materials[0].base_color_texture.texture == 0);
   // In this process (the fuzz targets' path) the look is the same as through the child.
   const std::filesystem::path glb = assimp_model("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
-  const ImportedScene here = parse_scene_in_process(read_bytes(glb), glb, warnings);
+  const ImportedScene here = parse_scene_in_process(read_file(glb), glb, warnings);
   CHECK(here.look.uvs == binary.look.uvs);
   CHECK(here.look.textures[0].bytes == binary.look.textures[0].bytes);
   CHECK(here.look.meshes[0].name == binary.look.meshes[0].name);
@@ -479,9 +461,9 @@ TEST_CASE("the .glb embeds the same image, and its look crosses from the reader 
 
 TEST_CASE("a .gltf read from memory leaves its image out, naming it") {
   const std::filesystem::path file = assimp_model("glTF2/BoxTextured-glTF/BoxTextured.gltf");
-  std::string bytes = read_bytes(file);
+  std::string bytes = read_file(file);
   // The buffer inline, so that only the image is a file beside it.
-  const std::string bin = read_bytes(file.parent_path() / "BoxTextured0.bin");
+  const std::string bin = read_file(file.parent_path() / "BoxTextured0.bin");
   static const char* const kDigits =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string base64;
@@ -514,7 +496,7 @@ TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA one
   check_look_fits(scene);
   REQUIRE(scene.look.textures.size() == 1);
   CHECK(scene.look.textures[0].name == "test.png");
-  CHECK(scene.look.textures[0].bytes == read_bytes(x.parent_path() / "test.png"));
+  CHECK(scene.look.textures[0].bytes == read_file(x.parent_path() / "test.png"));
   bool textured = false;
   for (const MeshMaterial& material : scene.look.materials) {
     CHECK(material.metallic == 0.0f);
@@ -528,7 +510,7 @@ TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA one
   REQUIRE(duck.look.textures.size() == 1);  // kept as TGA; the glTF export makes it PNG
   CHECK(duck.look.textures[0].name == "duckCM.tga");
   CHECK(duck.look.textures[0].mime_type == "image/x-tga");
-  CHECK(duck.look.textures[0].bytes == read_bytes(assimp_model("Collada/duckCM.tga")));
+  CHECK(duck.look.textures[0].bytes == read_file(assimp_model("Collada/duckCM.tga")));
   CHECK(duck.look.materials.at(0).base_color_texture.texture == 0);
   REQUIRE(duck.look.materials.size() == 1);
   CHECK(duck.look.materials[0].roughness < 1.0f);  // from the COLLADA shininess
@@ -537,18 +519,18 @@ TEST_CASE("DirectX and COLLADA looks: the diffuse map beside the file, a TGA one
 TEST_CASE("an image named by the artist's absolute path is found by its name beside the file") {
   ScratchDir dir;
   const std::filesystem::path x = assimp_model("X/test.x");
-  std::string text = read_bytes(x);
+  std::string text = read_file(x);
   const std::string relative = "\".\\\\test.png\"";
   REQUIRE(text.find(relative) != std::string::npos);
   text.replace(text.find(relative), relative.size(), "\"D:\\\\art\\\\skins\\\\test.png\"");
-  write_bytes(dir / "test.x", text);
+  test::write_text(dir / "test.x", text);
   MeshWarnings warnings;
   CHECK(read_scene(dir / "test.x", warnings).look.textures.empty());
   CHECK_MESSAGE(contains(joined(warnings), "no such file beside it"), joined(warnings));
-  write_bytes(dir / "test.png", read_bytes(x.parent_path() / "test.png"));
+  test::write_text(dir / "test.png", read_file(x.parent_path() / "test.png"));
   const ImportedScene scene = read_scene(dir / "test.x", warnings);
   REQUIRE(scene.look.textures.size() == 1);
-  CHECK(scene.look.textures[0].bytes == read_bytes(dir / "test.png"));
+  CHECK(scene.look.textures[0].bytes == read_file(dir / "test.png"));
 }
 
 TEST_CASE("vertex colours keep their alpha only when one is below 1") {
@@ -597,7 +579,7 @@ TEST_CASE("IQM, B3D, MD5, 3DS, LWO, ASE, Ogre XML and Blender up to 2.79 files r
     const MeshReport report = compute_mesh_report(scene.mesh);
     CHECK(report.faces == c.triangles);
     // The same bytes from memory (a project's copy) give the same surface.
-    const ImportedScene copy = parse_mesh_file(read_bytes(file), file, warnings);
+    const ImportedScene copy = parse_mesh_file(read_file(file), file, warnings);
     CHECK(copy.mesh.positions == scene.mesh.positions);
   }
   // MD5's two bones are its skeleton.
@@ -607,10 +589,10 @@ TEST_CASE("IQM, B3D, MD5, 3DS, LWO, ASE, Ogre XML and Blender up to 2.79 files r
 
 TEST_CASE("a Blender 2.80 file or later is refused by its version, naming the file") {
   ScratchDir dir;
-  std::string bytes = read_bytes(assimp_model("BLEND/test_279.blend"));
+  std::string bytes = read_file(assimp_model("BLEND/test_279.blend"));
   REQUIRE(bytes.starts_with("BLENDER-v279"));
   bytes.replace(9, 3, "293");
-  write_bytes(dir / "new.blend", bytes);
+  test::write_text(dir / "new.blend", bytes);
   const MeshReadError error = scene_error(dir / "new.blend");
   CHECK(std::string(error.what()) ==
         (dir / "new.blend").string() +

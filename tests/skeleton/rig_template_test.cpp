@@ -90,10 +90,14 @@ HandMade hand_made_biped(bool fingers) {
   add("head_2", head, {0, 1.85, 0}, JointLabel::kHead);
   const JointLabel finger_labels[] = {JointLabel::kThumb, JointLabel::kIndex, JointLabel::kMiddle,
                                       JointLabel::kRing, JointLabel::kPinky};
-  for (int s = 0; s < 2; ++s) {
-    const double x = s == 0 ? 1.0 : -1.0;
-    const BodySide side = s == 0 ? BodySide::kLeft : BodySide::kRight;
-    const std::string n = s == 0 ? "l" : "r";
+  // Each limb on the left (+x, names ending in "l"), then on the right.
+  struct Side {
+    double x;
+    BodySide side;
+    std::string n;
+  };
+  const Side both_sides[] = {{1.0, BodySide::kLeft, "l"}, {-1.0, BodySide::kRight, "r"}};
+  for (const auto& [x, side, n] : both_sides) {
     const int upper = add("upper_" + n, chest, {0.2 * x, 1.45, 0}, JointLabel::kUpperArm, side);
     const int fore = add("fore_" + n, upper, {0.5 * x, 1.45, 0}, JointLabel::kForearm, side);
     const int hand = add("hand_" + n, fore, {0.75 * x, 1.45, 0}, JointLabel::kHand, side);
@@ -111,10 +115,7 @@ HandMade hand_made_biped(bool fingers) {
                      std::min(k, 3), k == 4);
     }
   }
-  for (int s = 0; s < 2; ++s) {
-    const double x = s == 0 ? 1.0 : -1.0;
-    const BodySide side = s == 0 ? BodySide::kLeft : BodySide::kRight;
-    const std::string n = s == 0 ? "l" : "r";
+  for (const auto& [x, side, n] : both_sides) {
     const int thigh = add("thigh_" + n, pelvis, {0.1 * x, 0.95, 0}, JointLabel::kThigh, side);
     const int shin = add("shin_" + n, thigh, {0.1 * x, 0.5, 0}, JointLabel::kShin, side);
     const int foot = add("foot_" + n, shin, {0.1 * x, 0.08, 0}, JointLabel::kFoot, side);

@@ -79,6 +79,24 @@ Skeleton mapped(Skeleton skeleton, const glm::mat4& transform) {
   return skeleton;
 }
 
+// `count` copies of the cow, each stretched a little and jittered, as library entries named
+// "cow variant V" with ids from `first_id`, each with the cow's skeleton placed in it.
+std::vector<LibraryEntry> cow_variants(const RawMesh& cow, const Skeleton& cow_skeleton,
+                                       std::mt19937& rng, int count, std::int64_t first_id) {
+  std::vector<LibraryEntry> entries;
+  for (int v = 0; v < count; ++v) {
+    const glm::mat4 stretch = small_stretch(rng);
+    const RawMesh variant = jittered(test::transformed(cow, stretch), rng);
+    LibraryEntry entry;
+    entry.id = first_id + v;
+    entry.name = "cow variant " + std::to_string(v);
+    entry.descriptor = compute_shape_descriptor(variant);
+    entry.skeleton = normalize_skeleton(mapped(cow_skeleton, stretch), entry.descriptor);
+    entries.push_back(entry);
+  }
+  return entries;
+}
+
 double largest_joint_distance(const Skeleton& a, const Skeleton& b) {
   REQUIRE(a.joints.size() == b.joints.size());
   double worst = 0.0;
@@ -168,16 +186,7 @@ TEST_CASE("close variants with one joint tree are averaged, weighted by similari
   const Skeleton cow_skeleton = RigJob{&cow, quick_rig()}.Run().skeleton;
   std::vector<LibraryEntry> entries{entry_for(shared("elephant.off"), "elephant", 1)};
   std::mt19937 rng(5);
-  for (int v = 0; v < 3; ++v) {
-    const glm::mat4 stretch = small_stretch(rng);
-    const RawMesh variant = jittered(test::transformed(cow, stretch), rng);
-    LibraryEntry entry;
-    entry.id = 2 + v;
-    entry.name = "cow variant " + std::to_string(v);
-    entry.descriptor = compute_shape_descriptor(variant);
-    entry.skeleton = normalize_skeleton(mapped(cow_skeleton, stretch), entry.descriptor);
-    entries.push_back(entry);
-  }
+  for (LibraryEntry& entry : cow_variants(cow, cow_skeleton, rng, 3, 2)) entries.push_back(entry);
   const LibraryPlan plan = plan_from_library(compute_shape_descriptor(cow), entries, {}, &cow);
   for (const auto& m : plan.ranked) MESSAGE(entries[m.entry].name << ": " << m.similarity);
   REQUIRE(plan.action == LibraryAction::kAverage);
@@ -190,18 +199,8 @@ TEST_CASE("close variants with one joint tree are averaged, weighted by similari
 TEST_CASE("an average is made of the average_count most similar matches only") {
   const RawMesh cow = shared("cow.off");
   const Skeleton cow_skeleton = RigJob{&cow, quick_rig()}.Run().skeleton;
-  std::vector<LibraryEntry> entries;
   std::mt19937 rng(11);
-  for (int v = 0; v < 4; ++v) {
-    const glm::mat4 stretch = small_stretch(rng);
-    const RawMesh variant = jittered(test::transformed(cow, stretch), rng);
-    LibraryEntry entry;
-    entry.id = 1 + v;
-    entry.name = "cow variant " + std::to_string(v);
-    entry.descriptor = compute_shape_descriptor(variant);
-    entry.skeleton = normalize_skeleton(mapped(cow_skeleton, stretch), entry.descriptor);
-    entries.push_back(entry);
-  }
+  const std::vector<LibraryEntry> entries = cow_variants(cow, cow_skeleton, rng, 4, 1);
   const ShapeDescriptor query = compute_shape_descriptor(cow);
   const LibraryPlan all = plan_from_library(query, entries, {}, &cow);
   REQUIRE(all.action == LibraryAction::kAverage);
