@@ -83,10 +83,7 @@ bool export_document_gltf(AppState& state, const std::filesystem::path& file, bo
 void draw_gltf_dialog(AppState& state) {
   GltfExportSession& session = state.gltf_export;
   if (!session.dialog_open) return;
-  ImGui::OpenPopup("Export glTF");
-  center_next_window();
-  ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
-  if (!ImGui::BeginPopupModal("Export glTF", nullptr, ImGuiWindowFlags_NoResize)) return;
+  if (!begin_fixed_width_dialog("Export glTF", 560)) return;
   const bool rigged = state.document && state.document->rig;
   const bool has_clip = rigged && !state.document->clips.empty();
   ImGui::SetNextItemWidth(420.0f);
@@ -126,10 +123,7 @@ void draw_gltf_dialog(AppState& state) {
   if (ImGui::Button("Export", ImVec2(120, 0)))
     export_document_gltf(state, session.path, session.include_clip, session.z_up);
   ImGui::SameLine();
-  if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGuiKey_Escape)) {
-    session.dialog_open = false;
-    ImGui::CloseCurrentPopup();
-  }
+  dialog_close_button(session.dialog_open);
   ImGui::EndPopup();
 }
 

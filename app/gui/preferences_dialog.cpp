@@ -56,10 +56,7 @@ bool apply_library_location(AppState& state, const std::string& location) {
 void draw_preferences_dialog(AppState& state) {
   PreferencesSession& session = state.preferences;
   if (!session.dialog_open) return;
-  ImGui::OpenPopup("Preferences");
-  center_next_window();
-  ImGui::SetNextWindowSize(ImVec2(600, 0), ImGuiCond_Appearing);
-  if (!ImGui::BeginPopupModal("Preferences", nullptr, ImGuiWindowFlags_NoResize)) return;
+  if (!begin_fixed_width_dialog("Preferences", 600)) return;
   ImGui::TextUnformatted("Skeleton library location");
   ImGui::SetNextItemWidth(-1.0f);
   ImGui::InputTextWithHint("##library", default_library_path().string().c_str(), &session.library);
@@ -75,10 +72,7 @@ void draw_preferences_dialog(AppState& state) {
   ImGui::Separator();
   if (ImGui::Button("Save", ImVec2(120, 0))) apply_library_location(state, session.library);
   ImGui::SameLine();
-  if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGuiKey_Escape)) {
-    session.dialog_open = false;
-    ImGui::CloseCurrentPopup();
-  }
+  dialog_close_button(session.dialog_open);
   ImGui::EndPopup();
 }
 

@@ -24,10 +24,7 @@ bool escape_pressed() {
 void draw_save_as(AppState& state) {
   ProjectSession& session = state.project;
   if (!session.save_as_open) return;
-  ImGui::OpenPopup("Save Project As");
-  center_next_window();
-  ImGui::SetNextWindowSize(ImVec2(620, 0), ImGuiCond_Appearing);
-  if (!ImGui::BeginPopupModal("Save Project As", nullptr, ImGuiWindowFlags_NoResize)) return;
+  if (!begin_fixed_width_dialog("Save Project As", 620)) return;
   ImGui::TextUnformatted("A project is a folder package: the mesh is copied in, with its rig,");
   ImGui::TextUnformatted("clip, camera and render settings. The original mesh is never written.");
   ImGui::SetNextItemWidth(-1);

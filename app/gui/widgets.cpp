@@ -9,6 +9,20 @@ void center_next_window() {
       ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
 }
 
+bool begin_fixed_width_dialog(const char* title, float width) {
+  ImGui::OpenPopup(title);
+  center_next_window();
+  ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Appearing);
+  return ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_NoResize);
+}
+
+void dialog_close_button(bool& open) {
+  if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGuiKey_Escape)) {
+    open = false;
+    ImGui::CloseCurrentPopup();
+  }
+}
+
 bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra) {
   ImGui::SetNextWindowPos(rect.pos);
   ImGui::SetNextWindowSize(rect.size);

@@ -18,6 +18,13 @@ inline const ImVec4 kMutedColor(0.62f, 0.64f, 0.68f, 1.0f);
 // The next window (a dialog) opens in the middle of the screen; the user may move it after.
 void center_next_window();
 
+// A dialog of a fixed width that grows with its content: opened, centred and begun as a modal
+// popup named `title`. True while it shows; the caller then ends it with EndPopup().
+bool begin_fixed_width_dialog(const char* title, float width);
+
+// A dialog's Close button, Escape alike: clears `open` and closes the popup.
+void dialog_close_button(bool& open);
+
 // A panel's place in the window, in screen pixels.
 struct Rect {
   ImVec2 pos, size;

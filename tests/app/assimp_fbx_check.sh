@@ -27,12 +27,17 @@ fps=$(awk '$1 == "frame_rate" { print $2; exit }' "$clip")
 first=$(awk '$1 == "range" { print $2; exit }' "$clip")
 last=$(awk '$1 == "range" { print $3; exit }' "$clip")
 "$animate3d" pose "$mesh" --skel "$skel" --weights "$weights" -o "$dir/rest.obj" > /dev/null
-frames=""
-for frame in "$first" $(( (first + last) / 2 + 1 )) $(( last - 2 )) "$last"; do
-  "$animate3d" pose "$mesh" --skel "$skel" --weights "$weights" --anim "$clip" --frame "$frame" \
-    -o "$dir/frame-$frame.obj" > /dev/null
-  frames="$frames $frame $dir/frame-$frame.obj"
-done
+# pose_frames CLIP STEM: the mesh posed by CLIP at the four frames the checks look at (the
+# first, one past the middle, two before the last, the last) as STEMF.obj; prints "F STEMF.obj"
+# for each, the checker's arguments.
+pose_frames() {
+  for frame in "$first" $(( (first + last) / 2 + 1 )) $(( last - 2 )) "$last"; do
+    "$animate3d" pose "$mesh" --skel "$skel" --weights "$weights" --anim "$1" --frame "$frame" \
+      -o "$2$frame.obj" > /dev/null
+    printf ' %s %s' "$frame" "$2$frame.obj"
+  done
+}
+frames=$(pose_frames "$clip" "$dir/frame-")
 # The same clip without its scale keys and baked to a key per frame (linear), so that neither
 # the dropped scale channel nor the lost step interpolation is in play: the pose as assimp
 # wrote it, looked up at the stretched frames.
@@ -42,12 +47,7 @@ awk 'NF >= 13 && $1 ~ /^[0-9]+$/ { $10 = 1; $11 = 1; $12 = 1 } { print }' "$clip
 "$animate3d" export "$mesh" --skel "$skel" --weights "$weights" --anim "$plain.a3d" -o "$plain.glb" > /dev/null
 assimp export "$plain.glb" "$plain-binary.fbx" > "$dir/assimp-plain.log" 2>&1
 python3 "$here/fbx_add_sentinels.py" "$plain-binary.fbx" "$plain-sentinels.fbx" > /dev/null
-plain_frames=""
-for frame in "$first" $(( (first + last) / 2 + 1 )) $(( last - 2 )) "$last"; do
-  "$animate3d" pose "$mesh" --skel "$skel" --weights "$weights" --anim "$plain.a3d" --frame "$frame" \
-    -o "$plain-frame-$frame.obj" > /dev/null
-  plain_frames="$plain_frames $frame $plain-frame-$frame.obj"
-done
+plain_frames=$(pose_frames "$plain.a3d" "$plain-frame-")
 status=0
 check() {
   log="$1.blender.log"; file="$1"; shift

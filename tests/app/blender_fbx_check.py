@@ -40,22 +40,6 @@ def read_joints(skel):
     return joints
 
 
-def read_weights(weights):
-    names, per_vertex = {}, []
-    with open(weights) as f:
-        for line in f:
-            fields = line.split()
-            if not fields:
-                continue
-            if fields[0] == "joint":
-                names[int(fields[1])] = fields[2]
-            elif fields[0] == "w":
-                count = int(fields[2])
-                per_vertex.append({names[int(fields[3 + 2 * k])]: float(fields[4 + 2 * k])
-                                   for k in range(count) if float(fields[4 + 2 * k]) > 0.0})
-    return per_vertex
-
-
 MAPPINGS = {
     "Y-up to Z-up (x, -z, y)": lambda p: mathutils.Vector((p[0], -p[2], p[1])),
     "unchanged": lambda p: mathutils.Vector(p),
@@ -150,7 +134,7 @@ def main():
         check(max(heads) <= 1e-4 * diagonal,
               f"bone heads on our joints: largest distance {max(heads) / diagonal:.2e} of the diagonal")
 
-    ours_weights = read_weights(weights)
+    ours_weights = gltf_check.read_weights(weights)
     used = set().union(*ours_weights)
     groups = {g.index: g.name for g in mesh_obj.vertex_groups}
     nonzero, most, weight_error = set(), 0, 0.0
@@ -192,14 +176,7 @@ def main():
         for label, blender_frame in candidates:
             whole = int(blender_frame // 1)
             scene.frame_set(whole, subframe=blender_frame - whole)
-            depsgraph = bpy.context.evaluated_depsgraph_get()
-            evaluated = mesh_obj.evaluated_get(depsgraph)
-            deformed = evaluated.to_mesh()
-            matrix = evaluated.matrix_world
-            error = 0.0
-            for v, index in zip(deformed.vertices, match):
-                error = max(error, ((matrix @ v.co) - ours[index]).length)
-            evaluated.to_mesh_clear()
+            error = gltf_check.largest_deform_error(mesh_obj, match, ours)
             check(error <= TOLERANCE * diagonal,
                   f"clip frame {frame} {label} (Blender frame {blender_frame:g}): largest "
                   f"difference from animate3d pose {error / diagonal:.2e} of the diagonal")

@@ -48,8 +48,9 @@ def read_joint_names(skel):
     return names
 
 
-def read_used_joints(weights):
-    names, used = {}, set()
+def read_weights(weights):
+    """Each vertex's weights above 0 as a dict of joint name to weight, from a .weights file."""
+    names, per_vertex = {}, []
     with open(weights) as f:
         for line in f:
             fields = line.split()
@@ -59,10 +60,27 @@ def read_used_joints(weights):
                 names[int(fields[1])] = fields[2]
             elif fields[0] == "w":
                 count = int(fields[2])
-                for k in range(count):
-                    if float(fields[4 + 2 * k]) > 0.0:
-                        used.add(names[int(fields[3 + 2 * k])])
-    return used
+                per_vertex.append({names[int(fields[3 + 2 * k])]: float(fields[4 + 2 * k])
+                                   for k in range(count) if float(fields[4 + 2 * k]) > 0.0})
+    return per_vertex
+
+
+def read_used_joints(weights):
+    return set().union(*read_weights(weights))
+
+
+def largest_deform_error(mesh_obj, match, ours):
+    """The farthest any vertex of Blender's deformed mesh lies from ours[match[vertex]], at the
+    scene's current frame."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    evaluated = mesh_obj.evaluated_get(depsgraph)
+    deformed = evaluated.to_mesh()
+    matrix = evaluated.matrix_world
+    error = 0.0
+    for v, index in zip(deformed.vertices, match):
+        error = max(error, ((matrix @ v.co) - ours[index]).length)
+    evaluated.to_mesh_clear()
+    return error
 
 
 def to_blender(p):  # glTF Y-up (x, y, z) -> Blender Z-up (x, -z, y), as the importer converts
@@ -139,14 +157,7 @@ def main():
     for frame, posed_obj in checks:
         ours = [to_blender(p) for p in read_obj_positions(posed_obj)]
         scene.frame_set(frame - first)
-        depsgraph = bpy.context.evaluated_depsgraph_get()
-        evaluated = mesh_obj.evaluated_get(depsgraph)
-        deformed = evaluated.to_mesh()
-        matrix = evaluated.matrix_world
-        error = 0.0
-        for v, index in zip(deformed.vertices, match):
-            error = max(error, ((matrix @ v.co) - ours[index]).length)
-        evaluated.to_mesh_clear()
+        error = largest_deform_error(mesh_obj, match, ours)
         print(f"frame {frame}: largest difference {error / diagonal:.2e} of the diagonal")
         if error > 1e-3 * diagonal:
             fail(f"frame {frame}: Blender's deformed mesh is {error / diagonal:.2e} of the "

@@ -247,10 +247,6 @@ TEST_CASE("a package written with one clip before clips were named opens with th
   CHECK(same_bits(*state.document->animation->clip, read_clip(sample_asset("elephant.a3d"))));
 }
 
-}  // namespace a3d
-
-namespace a3d {
-
 TEST_CASE("using a rig is one step: undo brings back the rig before, and the edits under it") {
   test::ScratchDir dir;
   AppState state;
@@ -281,10 +277,6 @@ TEST_CASE("using a rig is one step: undo brings back the rig before, and the edi
   CHECK(document.rig->skeleton.joints[2].name == "other_rig");
   CHECK(document.rig->skeleton.joints[1].name == "trunk_base");
 }
-
-}  // namespace a3d
-
-namespace a3d {
 
 TEST_CASE("View > Up Axis is saved with the document, so it is a step Undo takes back") {
   test::ScratchDir dir;

@@ -5,12 +5,7 @@
 # ANIMATE3D defaults to build/bin/animate3d; the meshes are CGAL's, gathered by the tests into
 # build/test-data/meshes, and the captures come from Debian's assimp-testmodels.
 set -eu
-root=$(cd "$(dirname "$0")/../.." && pwd)
-bin=${1:-$root/build/bin/animate3d}
-meshes=${TEST_MESHES_DIR:-$root/build/test-data/meshes}
-models=${ASSIMP_MODELS_DIR:-/usr/share/assimp/models}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/figure_scripts_env.sh"
 
 # What the pipeline's counts say of a rig: `animate3d rig MESH --json`, key `counts`.
 rig_counts() { # MESH [rig options...]

@@ -5,12 +5,7 @@
 # ANIMATE3D defaults to build/bin/animate3d; the meshes are the ones the tests gather into
 # build/test-data/meshes (CGAL's) and Debian's assimp-testmodels under /usr/share/assimp/models.
 set -eu
-root=$(cd "$(dirname "$0")/../.." && pwd)
-bin=${1:-$root/build/bin/animate3d}
-meshes=${TEST_MESHES_DIR:-$root/build/test-data/meshes}
-models=${ASSIMP_MODELS_DIR:-/usr/share/assimp/models}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/figure_scripts_env.sh"
 
 echo "| character | plan | confidence | arms | legs | head | tail | toes | extra chains | fingers (left + right) | up axis |"
 echo "|---|---|---:|---|---:|---|---|---:|---:|---|---|"

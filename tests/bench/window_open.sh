@@ -11,7 +11,7 @@ program=$(realpath "$1"); mesh=$(realpath "$2"); runs="${3:-5}"
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 printf 'idle 3\nprint-log\nquit\n' >"$scratch/open.txt"
-median() { sort -n | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+. "$(dirname "$0")/window_runs.sh"
 cd "$scratch"
 : >cli.txt
 : >window.txt
@@ -20,16 +20,14 @@ for _ in $(seq "$runs"); do
   start=$(date +%s%N)
   "$program" info "$mesh" >/dev/null
   echo $(( ($(date +%s%N) - start) / 1000000 )) >>cli.txt
-  XDG_CONFIG_HOME="$scratch/config" XDG_DATA_HOME="$scratch/data" \
-    xvfb-run -a -s "-screen 0 1600x1000x24" "$program" open "$mesh" --script open.txt 2>&1 |
-    tr '\n' ' ' |
+  window_log "$program" "$mesh" open.txt | tr '\n' ' ' |
     sed -n 's/.* read in \([0-9]*\) ms.*first frame: \([0-9]*\) ms after start.*/\1 \2\n/p' \
       >>window.txt
 done
-[ "$(grep -c . window.txt)" -eq "$runs" ] || { echo "a window run did not log its first frame"; exit 1; }
+has_every_run window.txt "log its first frame"
 cli=$(median <cli.txt)
 open=$(cut -d' ' -f1 window.txt | median)
 first=$(cut -d' ' -f2 window.txt | median)
 awk -v m="$(basename "$mesh")" -v c="$cli" -v o="$open" -v f="$first" \
-  -v load="$(cut -d' ' -f1-3 /proc/loadavg)" \
+  -v load="$(load_average)" \
   'BEGIN { printf "%s: command line info %.0f ms; window open %.0f ms (%.2fx), first frame %.0f ms after start (load average %s)\n", m, c, o, o / c, f, load }'

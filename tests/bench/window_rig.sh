@@ -15,7 +15,7 @@ trap 'rm -rf "$scratch"' EXIT
   [ "$pacing" = "-" ] || echo "pacing $pacing"
   printf 'idle 5\nrig\nwait\nprint-log\nquit\n'
 } >"$scratch/rig.txt"
-median() { sort -n | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+. "$(dirname "$0")/window_runs.sh"
 cd "$scratch"
 # Alternately, so that other work on the machine weighs on both alike.
 : >cli.txt
@@ -23,15 +23,14 @@ cd "$scratch"
 for _ in $(seq "$runs"); do
   "$program" rig "$mesh" --json |
     python3 -c 'import json, sys; print(json.load(sys.stdin)["timings_ms"]["total"])' >>cli.txt
-  XDG_CONFIG_HOME="$scratch/config" XDG_DATA_HOME="$scratch/data" \
-    xvfb-run -a -s "-screen 0 1600x1000x24" "$program" open "$mesh" --script rig.txt 2>&1 |
+  window_log "$program" "$mesh" rig.txt |
     sed -n 's/.* skeleton points in \([0-9]*\) ms (installed \([0-9]*\) ms after it started).*/\1 \2/p' \
       >>window.txt
 done
-[ "$(wc -l <window.txt)" -eq "$runs" ] || { echo "a window run did not report its rig"; exit 1; }
+has_every_run window.txt "report its rig"
 cli=$(median <cli.txt)
 job=$(cut -d' ' -f1 window.txt | median)
 window=$(cut -d' ' -f2 window.txt | median)
 awk -v m="$(basename "$mesh")" -v c="$cli" -v j="$job" -v w="$window" -v p="$pacing" \
-  -v load="$(cut -d' ' -f1-3 /proc/loadavg)" \
+  -v load="$(load_average)" \
   'BEGIN { printf "%s: command line %.0f ms; window (pacing %s) %.0f ms to installed (the job itself %.0f ms): %.2fx (load average %s)\n", m, c, p, w, j, w / c, load }'

@@ -17,11 +17,6 @@
 namespace a3d {
 namespace {
 
-using test::ScratchDir;
-using test::test_data_dir;
-using test::test_mesh;
-using test::write_text;
-
 // Small inputs, so that hundreds of variants of each stay fast under the sanitizers, but
 // between them every parser path: OFF with and without colours, comments, n-gons; OBJ
 // with corners of every form, negative indices, continuation lines, CRLF, UTF-16.
@@ -39,19 +34,19 @@ std::vector<std::pair<std::string, std::string>> samples() {
   std::vector<std::pair<std::string, std::string>> files{
       {"coloured.off", kColouredOff},
       {"features.obj", kFeatureObj},
-      {"eight.off", read_file(test_mesh("eight.off"))},
+      {"eight.off", read_file(test::test_mesh("eight.off"))},
   };
   for (const char* name :
        {"box_UTF16BE.obj", "box_without_lineending.obj", "concave_polygon.obj", "invalid.off",
         "number_formats.obj", "point_cloud.obj", "testline.obj"}) {
-    files.emplace_back(name, read_file(test_data_dir() / "badinput" / name));
+    files.emplace_back(name, read_file(test::test_data_dir() / "badinput" / name));
   }
   return files;
 }
 
 // Loads one variant and checks that it is one of the two allowed outcomes.
 void check_outcome(const std::filesystem::path& file, const std::string& contents) {
-  write_text(file, contents);
+  test::write_text(file, contents);
   try {
     const LoadedMesh loaded = load_mesh(file);
     const RawMesh& raw = loaded.raw;
@@ -82,7 +77,7 @@ void check_outcome(const std::filesystem::path& file, const std::string& content
 }  // namespace
 
 TEST_CASE("every truncated mesh file loads cleanly or fails with a MeshReadError naming it") {
-  ScratchDir dir;
+  test::ScratchDir dir;
   for (const auto& sample : samples()) {
     // References, not a structured binding: CAPTURE's lambda cannot see those in Clang 14.
     const std::string& name = sample.first;
@@ -99,7 +94,7 @@ TEST_CASE("every truncated mesh file loads cleanly or fails with a MeshReadError
 }
 
 TEST_CASE("every mesh file with random bytes overwritten loads cleanly or fails naming it") {
-  ScratchDir dir;
+  test::ScratchDir dir;
   std::mt19937 random(0xA3D);
   // A third of the damage is arbitrary bytes, a third plausible text (signs, separators,
   // keywords), which gets further into the parsers, and a third digits for digits, which

@@ -146,6 +146,23 @@ std::vector<DocBone> template_bones(const ConformedSkeleton& conformed) {
   return bones;
 }
 
+// The hand-made biped, with or without fingers, conformed to each template in turn, with the
+// template's table as docs/formats.md gives it.
+struct ConformedToTemplate {
+  RigTemplate id;
+  ConformedSkeleton conformed;
+  std::vector<DocBone> table;
+};
+std::vector<ConformedToTemplate> conformed_to_every_template(bool fingers) {
+  const auto tables = doc_tables();
+  const HandMade biped = hand_made_biped(fingers);
+  std::vector<ConformedToTemplate> all;
+  for (RigTemplate id : rig_templates())
+    all.push_back({id, conform_to_template(biped.skeleton, biped.labels, id),
+                   tables.at(rig_template_name(id))});
+  return all;
+}
+
 bool same(const std::vector<DocBone>& a, const std::vector<DocBone>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -207,12 +224,9 @@ TEST_CASE("each template's table in docs/formats.md is the code's") {
 }
 
 TEST_CASE("a hand-made biped with fingers conforms to every template's whole table") {
-  const auto tables = doc_tables();
-  const HandMade biped = hand_made_biped(true);
-  for (RigTemplate id : rig_templates()) {
+  for (const auto& [id, conformed, table] : conformed_to_every_template(true)) {
     CAPTURE(std::string(rig_template_name(id)));
-    const ConformedSkeleton conformed = conform_to_template(biped.skeleton, biped.labels, id);
-    CHECK(same(template_bones(conformed), tables.at(rig_template_name(id))));
+    CHECK(same(template_bones(conformed), table));
     // The tail stays, as two extra bones under the hips.
     REQUIRE(conformed.extra_bones == 2);
     const Skeleton& s = conformed.skeleton;
@@ -249,16 +263,12 @@ TEST_CASE("a hand-made biped with fingers conforms to every template's whole tab
 }
 
 TEST_CASE("a hand without fingers keeps one hand bone; a finger's segments follow its labels") {
-  const auto tables = doc_tables();
-  const HandMade biped = hand_made_biped(false);
-  for (RigTemplate id : rig_templates()) {
+  for (const auto& [id, conformed, table] : conformed_to_every_template(false)) {
     CAPTURE(std::string(rig_template_name(id)));
-    const ConformedSkeleton conformed = conform_to_template(biped.skeleton, biped.labels, id);
     std::vector<DocBone> expected;
     const std::vector<TemplateBone>& bones = rig_template_table(id).bones;
     for (std::size_t i = 0; i < bones.size(); ++i)
-      if (bones[i].role != TemplateRole::kFinger)
-        expected.push_back(tables.at(rig_template_name(id))[i]);
+      if (bones[i].role != TemplateRole::kFinger) expected.push_back(table[i]);
     CHECK(same(template_bones(conformed), expected));
   }
   // Mixamo's first index joint stands at the index finger's knuckle.
