@@ -95,6 +95,7 @@ endif()
 # pictures (`make artist`).
 add_executable(bench_artist bench_artist.cpp)
 target_link_libraries(bench_artist PRIVATE a3d_artist_models a3d_skeleton a3d_media a3d_warnings)
+target_compile_definitions(bench_artist PRIVATE ANIMATE3D_TEST_DATA_DIR="${ANIMATE3D_TEST_DATA_DIR}")
 
 # bench_grid: skeleton quality and speed against the automatic grid's voxels per limb radius.
 add_executable(bench_grid bench_grid.cpp)

@@ -30,6 +30,7 @@
 #include "skeleton/skeleton_metrics.h"
 #include "skeleton/weights_io.h"
 #include "tests/artist_models.h"
+#include "tests/bench/bench_support.h"
 
 #include <glm/mat3x3.hpp>
 
@@ -350,10 +351,5 @@ int run(int argc, char** argv) {
 }  // namespace a3d
 
 int main(int argc, char** argv) {
-  try {
-    return a3d::run(argc, argv);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "bench_artist: %s\n", error.what());
-    return 2;
-  }
+  return a3d::bench::guarded_main("bench_artist", 2, a3d::run, argc, argv);
 }

@@ -567,13 +567,8 @@ int bench_main(int argc, char** argv) {
 }  // namespace
 }  // namespace a3d
 
+// A child's failure (an unreadable mesh, a rig that throws) ends that child only; the driver
+// prints "failed" in its row.
 int main(int argc, char** argv) {
-  try {
-    return a3d::bench_main(argc, argv);
-  } catch (const std::exception& error) {
-    // A child's failure (an unreadable mesh, a rig that throws) ends that child only; the
-    // driver prints "failed" in its row.
-    std::fprintf(stderr, "bench_rig: %s\n", error.what());
-    return 1;
-  }
+  return a3d::bench::guarded_main("bench_rig", 1, a3d::bench_main, argc, argv);
 }

@@ -4,6 +4,8 @@
 #include "engine/stopwatch.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -46,6 +48,18 @@ inline std::vector<std::filesystem::path> mesh_files(const std::filesystem::path
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+// A benchmark's main: run(argc, argv), an exception ending it with "NAME: what it says" and the
+// exit code `failure`.
+template <typename Run>
+int guarded_main(const char* name, int failure, Run run, int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s: %s\n", name, error.what());
+    return failure;
+  }
 }
 
 }  // namespace a3d::bench

@@ -114,10 +114,5 @@ int run(int argc, char** argv) {
 }  // namespace a3d
 
 int main(int argc, char** argv) {
-  try {
-    return a3d::run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_weights: %s\n", e.what());
-    return 2;
-  }
+  return a3d::bench::guarded_main("bench_weights", 2, a3d::run, argc, argv);
 }

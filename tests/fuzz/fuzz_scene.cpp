@@ -13,23 +13,26 @@
 
 namespace {
 
+// Our glTF reader or assimp's in this process, as the target was built.
+#ifdef A3D_FUZZ_GLTF
 a3d::ImportedScene read_surface(std::string_view bytes, const std::filesystem::path& file,
                                 a3d::MeshWarnings& warnings) {
-#ifdef A3D_FUZZ_GLTF
   return a3d::parse_gltf(bytes, file, nullptr, warnings);
-#else
-  return a3d::parse_scene_in_process(bytes, file, warnings);
-#endif
 }
-
 a3d::SceneMotion read_motion(std::string_view bytes, const std::filesystem::path& file,
                              a3d::MeshWarnings& warnings) {
-#ifdef A3D_FUZZ_GLTF
   return a3d::parse_gltf_motion(bytes, file, nullptr, warnings);
-#else
-  return a3d::parse_scene_motion_in_process(bytes, file, warnings);
-#endif
 }
+#else
+a3d::ImportedScene read_surface(std::string_view bytes, const std::filesystem::path& file,
+                                a3d::MeshWarnings& warnings) {
+  return a3d::parse_scene_in_process(bytes, file, warnings);
+}
+a3d::SceneMotion read_motion(std::string_view bytes, const std::filesystem::path& file,
+                             a3d::MeshWarnings& warnings) {
+  return a3d::parse_scene_motion_in_process(bytes, file, warnings);
+}
+#endif
 
 }  // namespace
 
