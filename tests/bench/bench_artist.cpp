@@ -7,6 +7,8 @@
 //       --out: per model <name>.artist.obj (the artist's skeleton as OBJ lines, in the
 //              model's coordinates), <name>.skel and <name>.weights (ours), for
 //              tests/bench/make_artist_pictures.sh
+//       --distances: per model, each joint of ours and of the artist's with the other's
+//              nearest joint and their distance (the two halves of CD-J2J all)
 //   bench_artist --tile OUT.png LEFT.png RIGHT.png
 //       the two pictures side by side, for make_artist_pictures.sh
 //
@@ -56,6 +58,7 @@ constexpr double kTipRadius = 0.10;  // of the diagonal
 constexpr double kJointRatioLow = 0.5, kJointRatioHigh = 1.5;
 constexpr double kFingertipRadius = 0.02;   // of the diagonal: a fingertip, not the hand
 FingerMode g_fingers = kDefaultFingerMode;  // --fingers
+bool g_distances = false;                   // --distances
 
 // Corners at the very same position merged: what a triangle soup needs before a pipeline
 // that caps boundary loops sees it. Only for the second table, which asks what the rig would
@@ -101,6 +104,53 @@ std::string milliseconds(double ms) {
   return text;
 }
 
+// Every joint of each skeleton with the nearest joint of the other and the distance over the
+// diagonal, farthest first: the two halves of CD-J2J "all", so the joints that cost most show.
+std::string nearest_joints(const std::string& model, const Skeleton& ours, const Artist& artist,
+                           double diagonal) {
+  struct Pair {
+    double distance;
+    std::string from, to;
+  };
+  auto nearest = [&](const glm::dvec3& p, const auto& positions, const auto& name_of) {
+    Pair best{INFINITY, "", ""};
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const double d = glm::distance(p, positions[i]) / diagonal;
+      if (d < best.distance) best = {d, "", name_of(i)};
+    }
+    return best;
+  };
+  const std::vector<glm::dvec3> our_positions = joint_positions(ours);
+  std::vector<Pair> from_ours, from_artist;
+  for (std::size_t j = 0; j < ours.joints.size(); ++j) {
+    Pair pair = nearest(ours.joints[j].position, artist.skeleton.positions,
+                        [&](std::size_t i) { return artist.skeleton.names[i]; });
+    pair.from = ours.joints[j].name;
+    from_ours.push_back(pair);
+  }
+  for (std::size_t b = 0; b < artist.skeleton.size(); ++b) {
+    Pair pair = nearest(artist.skeleton.positions[b], our_positions,
+                        [&](std::size_t i) { return ours.joints[i].name; });
+    pair.from = artist.skeleton.names[b];
+    from_artist.push_back(pair);
+  }
+  std::string text;
+  auto table = [&](const char* title, std::vector<Pair> pairs) {
+    std::stable_sort(pairs.begin(), pairs.end(),
+                     [](const Pair& a, const Pair& b) { return a.distance > b.distance; });
+    double sum = 0.0;
+    for (const Pair& pair : pairs) sum += pair.distance;
+    text += "\n#### " + model + ": " + title + " (mean " +
+            percent(pairs.empty() ? NAN : sum / double(pairs.size())) +
+            ")\n\n| joint | nearest | distance |\n|---|---|---:|\n";
+    for (const Pair& pair : pairs)
+      text += "| " + pair.from + " | " + pair.to + " | " + percent(pair.distance) + " |\n";
+  };
+  table("ours to the artist's nearest", from_ours);
+  table("the artist's to our nearest", from_artist);
+  return text;
+}
+
 // One rig compared with the artist's; the table row as cells.
 struct Comparison {
   bool rigged = false;
@@ -113,6 +163,7 @@ struct Comparison {
   int artist_finger_joints = 0, artist_fingertips = 0, our_fingers = 0;
   double fingertip_recall = NAN, cd_fingers = NAN;
   std::vector<std::string> missed_tips;  // no end joint of ours within the radius
+  std::string distances;                 // --distances: nearest_joints' tables
   Skeleton skeleton;
   SkinWeights weights;
 };
@@ -180,6 +231,9 @@ Comparison compare(const RawMesh& mesh, const std::optional<Artist>& artist, con
     result.cd_major = chamfer_joint_distance(
         body_joints, test::positions_named(*artist, c.major, c.model), diagonal);
     result.cd_all = chamfer_joint_distance(ours, artist->skeleton.positions, diagonal);
+    if (g_distances)
+      result.distances = nearest_joints(std::filesystem::path(c.model).filename().string(),
+                                        rig.skeleton, *artist, diagonal);
     const std::vector<glm::dvec3> tips = test::positions_named(*artist, c.tips, c.model);
     result.recall = limb_tip_recall(tips, ends, kTipRadius * diagonal);
     for (std::size_t t = 0; t < tips.size(); ++t)
@@ -271,18 +325,21 @@ int run(int argc, char** argv) {
       models = argv[++i];
     } else if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (arg == "--distances") {
+      g_distances = true;
     } else if (arg == "--fingers" && i + 1 < argc && parse_finger_mode(argv[i + 1])) {
       g_fingers = *parse_finger_mode(argv[++i]);
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_artist [--models DIR] [--out DIR] [--fingers auto|off]\n"
-                   "       bench_artist --tile OUT.png LEFT.png RIGHT.png\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_artist [--models DIR] [--out DIR] [--fingers auto|off] [--distances]\n"
+          "       bench_artist --tile OUT.png LEFT.png RIGHT.png\n");
       return 1;
     }
   }
   if (out) std::filesystem::create_directories(*out);
 
-  std::string imported_table = kHeader, welded_table = kHeader, sources, fingers;
+  std::string imported_table = kHeader, welded_table = kHeader, sources, fingers, distances;
   for (const ModelCase& c : test::model_cases()) {
     MeshWarnings warnings;
     const Stopwatch read_start;
@@ -297,6 +354,7 @@ int run(int argc, char** argv) {
     const RawMesh welded_mesh = weld_identical_positions(mesh);
     const Comparison welded = compare(welded_mesh, artist, c, diagonal);
     imported_table += row(c, mesh, artist, imported);
+    distances += imported.distances;
     welded_table += row(c, welded_mesh, artist, welded);
 
     const std::string name = std::filesystem::path(c.model).filename().string();
@@ -343,6 +401,7 @@ int run(int argc, char** argv) {
       "| model | artist finger joints (tips) | our finger chains | fingertip recall (within 2%% "
       "of the diagonal) | CD-J2J fingers | CD-J2J all |\n|---|---:|---:|---:|---:|---:|\n%s",
       finger_mode_name(g_fingers), fingers.c_str());
+  if (g_distances) std::printf("\n### Nearest joints (as imported)\n%s", distances.c_str());
   return 0;
 }
 
