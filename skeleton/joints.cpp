@@ -305,31 +305,61 @@ int limit_joint_count(JointGraph& graph, int min_joints, int max_joints) {
   return change;
 }
 
+namespace {
+
+// Cuts bone b into `pieces` equal bones, the new joints of kind kCurve on the straight bone.
+void split_bone(JointGraph& graph, std::size_t b, int pieces) {
+  const auto [u, v] = graph.bones[b];
+  const glm::dvec3 a = graph.positions[std::size_t(u)], c = graph.positions[std::size_t(v)];
+  int previous = u;
+  for (int k = 1; k < pieces; ++k) {
+    const double t = double(k) / double(pieces);
+    const int joint = int(graph.positions.size());
+    graph.positions.push_back(a + t * (c - a));
+    graph.radii.push_back((1.0 - t) * graph.radii[std::size_t(u)] +
+                          t * graph.radii[std::size_t(v)]);
+    graph.kinds.push_back(JointKind::kCurve);
+    if (previous == u)
+      graph.bones[b] = {u, joint};
+    else
+      graph.bones.push_back({previous, joint});
+    previous = joint;
+  }
+  if (pieces > 1) graph.bones.push_back({previous, v});
+}
+
+}  // namespace
+
 int split_long_bones(JointGraph& graph, double max_length) {
   if (!(max_length > 0.0)) return 0;
   int added = 0;
   const std::size_t bones = graph.bones.size();
   for (std::size_t b = 0; b < bones; ++b) {
     const auto [u, v] = graph.bones[b];
-    const glm::dvec3 a = graph.positions[std::size_t(u)], c = graph.positions[std::size_t(v)];
-    const int pieces = int(std::ceil(glm::distance(a, c) / max_length));
+    const int pieces = int(
+        std::ceil(glm::distance(graph.positions[std::size_t(u)], graph.positions[std::size_t(v)]) /
+                  max_length));
     if (pieces < 2) continue;
-    int previous = u;
-    for (int k = 1; k < pieces; ++k) {
-      const double t = double(k) / double(pieces);
-      const int joint = int(graph.positions.size());
-      graph.positions.push_back(a + t * (c - a));
-      graph.radii.push_back((1.0 - t) * graph.radii[std::size_t(u)] +
-                            t * graph.radii[std::size_t(v)]);
-      graph.kinds.push_back(JointKind::kCurve);
-      if (previous == u)
-        graph.bones[b] = {u, joint};
-      else
-        graph.bones.push_back({previous, joint});
-      previous = joint;
-      ++added;
-    }
-    graph.bones.push_back({previous, v});
+    split_bone(graph, b, pieces);
+    added += pieces - 1;
+  }
+  return added;
+}
+
+int split_thin_bones(JointGraph& graph, double max_radii) {
+  if (!(max_radii > 0.0)) return 0;
+  int added = 0;
+  const std::size_t bones = graph.bones.size();
+  for (std::size_t b = 0; b < bones; ++b) {
+    const auto [u, v] = graph.bones[b];
+    const double radius = 0.5 * (graph.radii[std::size_t(u)] + graph.radii[std::size_t(v)]);
+    if (!(radius > 0.0)) continue;
+    const int pieces = int(
+        std::ceil(glm::distance(graph.positions[std::size_t(u)], graph.positions[std::size_t(v)]) /
+                  (max_radii * radius)));
+    if (pieces < 2) continue;
+    split_bone(graph, b, pieces);
+    added += pieces - 1;
   }
   return added;
 }

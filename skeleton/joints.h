@@ -77,4 +77,10 @@ int add_fold_tips(JointGraph& graph);
 // to bend smoothly. Returns how many joints it added.
 int split_long_bones(JointGraph& graph, double max_length);
 
+// Splits every bone longer than `max_radii` times its radius (the mean of its two joints') into
+// equal bones no longer than that (kind kCurve): a thin chain (a tail, a trunk, a tentacle, a
+// spider's leg) bends along its length, and an animator gives it a bone every few widths,
+// however short it is against the body. Returns how many joints it added.
+int split_thin_bones(JointGraph& graph, double max_radii);
+
 }  // namespace a3d

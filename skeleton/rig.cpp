@@ -309,6 +309,7 @@ RigResult RigJob::Run(const Progress& progress) const {
   add_fold_tips(result.joint_graph);
   split_long_bones(result.joint_graph, params.max_bone_length * result.grid.voxel_size *
                                            double(result.body.resolution));
+  split_thin_bones(result.joint_graph, params.max_bone_radii);
   limit_joint_count(result.joint_graph, params.min_joints, params.max_joints);
   finish(RigStage::kJoints, stage);
 

@@ -90,6 +90,7 @@ struct RigParams {
   double weld_tolerance = kDefaultWeldTolerance;  // of the diagonal (engine/mesh_cleanup.h)
   double accessory_volume = 0.005;  // body parts under this share of the body are accessories
   double max_bone_length = 0.19;    // of the body's longest extent: longer bones are split
+  double max_bone_radii = 14.0;     // and bones longer than this many times their radius
   int min_joints = 12;          // a figure (four limb tips or more) gets at least this many joints
   int max_joints = 60;          // and no skeleton more (limit_joint_count)
   std::vector<int> body_parts;  // the user's body parts (`rig --body`); empty: automatic

@@ -306,4 +306,41 @@ TEST_CASE("parents always come before their children and names are unique") {
   }
 }
 
+// A tail of radius 1 and length 40 hung from a trunk of radius 10 and length 20: the tail is
+// 40 of its radii long and bends along its length, the trunk is two of its own.
+TEST_CASE("a thin bone is split every few of its radii, a thick one of the same length is not") {
+  JointGraph graph;
+  graph.positions = {{0, 0, 0}, {20, 0, 0}, {60, 0, 0}};
+  graph.radii = {10.0, 1.0, 1.0};
+  graph.kinds = {JointKind::kEnd, JointKind::kJunction, JointKind::kEnd};
+  graph.bones = {{0, 1}, {1, 2}};
+  // At most 10 radii a bone: the trunk's is 20 / 5.5 = 3.6 radii long; the tail's 40 / 1 = 40,
+  // so three more joints make four bones of 10 radii each.
+  CHECK(split_thin_bones(graph, 10.0) == 3);
+  REQUIRE(graph.positions.size() == 6);
+  CHECK(graph.bones.size() == 5);
+  std::vector<double> along;
+  for (std::size_t j = 3; j < graph.positions.size(); ++j) {
+    CHECK(graph.kinds[j] == JointKind::kCurve);
+    CHECK(graph.positions[j].y == 0.0);
+    CHECK(graph.radii[j] == doctest::Approx(1.0));
+    along.push_back(graph.positions[j].x);
+  }
+  CHECK(along == std::vector<double>{30.0, 40.0, 50.0});
+  // Every bone of the tail now 10 long, joined end to end from the junction to the tip.
+  std::vector<int> degree(graph.positions.size(), 0);
+  for (const auto& [a, b] : graph.bones) {
+    ++degree[std::size_t(a)];
+    ++degree[std::size_t(b)];
+    if (a != 0 && b != 0)
+      CHECK(glm::distance(graph.positions[std::size_t(a)], graph.positions[std::size_t(b)]) ==
+            doctest::Approx(10.0));
+  }
+  CHECK(degree == std::vector<int>{1, 2, 1, 2, 2, 2});
+  // Already short enough: nothing more.
+  CHECK(split_thin_bones(graph, 10.0) == 0);
+  CHECK(split_thin_bones(graph, 0.0) == 0);
+  CHECK(graph.positions.size() == 6);
+}
+
 }  // namespace a3d
