@@ -328,17 +328,18 @@ void split_bone(JointGraph& graph, std::size_t b, int pieces) {
   if (pieces > 1) graph.bones.push_back({previous, v});
 }
 
-}  // namespace
-
-int split_long_bones(JointGraph& graph, double max_length) {
-  if (!(max_length > 0.0)) return 0;
+// Splits every bone longer than limit(u, v), its two joints' allowance, into that many equal
+// bones; the bones added on the way are not looked at again.
+template <class Limit>
+int split_bones_longer_than(JointGraph& graph, const Limit& limit) {
   int added = 0;
   const std::size_t bones = graph.bones.size();
   for (std::size_t b = 0; b < bones; ++b) {
     const auto [u, v] = graph.bones[b];
-    const int pieces = int(
-        std::ceil(glm::distance(graph.positions[std::size_t(u)], graph.positions[std::size_t(v)]) /
-                  max_length));
+    const double longest = limit(u, v);
+    if (!(longest > 0.0)) continue;
+    const int pieces = int(std::ceil(
+        glm::distance(graph.positions[std::size_t(u)], graph.positions[std::size_t(v)]) / longest));
     if (pieces < 2) continue;
     split_bone(graph, b, pieces);
     added += pieces - 1;
@@ -346,22 +347,18 @@ int split_long_bones(JointGraph& graph, double max_length) {
   return added;
 }
 
+}  // namespace
+
+int split_long_bones(JointGraph& graph, double max_length) {
+  if (!(max_length > 0.0)) return 0;
+  return split_bones_longer_than(graph, [&](int, int) { return max_length; });
+}
+
 int split_thin_bones(JointGraph& graph, double max_radii) {
   if (!(max_radii > 0.0)) return 0;
-  int added = 0;
-  const std::size_t bones = graph.bones.size();
-  for (std::size_t b = 0; b < bones; ++b) {
-    const auto [u, v] = graph.bones[b];
-    const double radius = 0.5 * (graph.radii[std::size_t(u)] + graph.radii[std::size_t(v)]);
-    if (!(radius > 0.0)) continue;
-    const int pieces = int(
-        std::ceil(glm::distance(graph.positions[std::size_t(u)], graph.positions[std::size_t(v)]) /
-                  (max_radii * radius)));
-    if (pieces < 2) continue;
-    split_bone(graph, b, pieces);
-    added += pieces - 1;
-  }
-  return added;
+  return split_bones_longer_than(graph, [&](int u, int v) {
+    return max_radii * 0.5 * (graph.radii[std::size_t(u)] + graph.radii[std::size_t(v)]);
+  });
 }
 
 int add_fold_tips(JointGraph& graph) {
