@@ -1,5 +1,7 @@
 #include "animation/bvh.h"
 
+#include "engine/error.h"
+
 #include "animation/clip.h"
 #include "animation/pose.h"
 #include "engine/file_io.h"
@@ -401,10 +403,10 @@ bool is_rotation(BvhChannel channel) {
 
 void check_frame(const BvhMotion& motion, int frame) {
   if (frame < 0 || frame >= motion.frame_count)
-    throw std::out_of_range("BVH frame " + std::to_string(frame) + " outside 0 to " +
-                            std::to_string(motion.frame_count - 1));
+    throw Error(ErrorKind::kInternal, "BVH frame " + std::to_string(frame) + " outside 0 to " +
+                                          std::to_string(motion.frame_count - 1));
   if (const std::string problem = motion.validate(); !problem.empty())
-    throw std::invalid_argument("inconsistent BVH motion: " + problem);
+    throw Error(ErrorKind::kBadInput, "inconsistent BVH motion: " + problem);
 }
 
 // Angles (z, x, y) in degrees with R = Rz(z) * Rx(x) * Ry(y), the order the writer's channels
@@ -548,14 +550,14 @@ std::vector<glm::dvec3> bvh_joint_positions(const BvhMotion& motion, int frame) 
 BvhMotion bvh_from_clip(const Skeleton& skeleton, const Clip& clip,
                         std::vector<int>* skeleton_joint) {
   if (const std::string problem = clip.validate(); !problem.empty())
-    throw std::invalid_argument("the clip cannot be written as BVH: " + problem);
+    throw Error(ErrorKind::kBadInput, "the clip cannot be written as BVH: " + problem);
   const std::size_t n = skeleton.joints.size();
   std::vector<std::vector<int>> children(n);
   for (std::size_t j = 0; j < n; ++j) {
     const int parent = skeleton.joints[j].parent;
     if (parent >= int(j) || parent < -1)
-      throw std::invalid_argument("skeleton joint '" + skeleton.joints[j].name +
-                                  "' comes before its parent");
+      throw Error(ErrorKind::kBadInput,
+                  "skeleton joint '" + skeleton.joints[j].name + "' comes before its parent");
     if (parent >= 0) children[std::size_t(parent)].push_back(int(j));
   }
   glm::dvec3 low(0.0), high(0.0);
@@ -678,7 +680,7 @@ BvhMotion bvh_from_clip(const Skeleton& skeleton, const Clip& clip,
 
 std::string format_bvh(const BvhMotion& motion) {
   if (const std::string problem = motion.validate(); !problem.empty())
-    throw std::invalid_argument("cannot write this BVH: " + problem);
+    throw Error(ErrorKind::kBadInput, "cannot write this BVH: " + problem);
   std::string out = "HIERARCHY\n";
   std::vector<int> open;
   const auto indent = [&out, &open] { out.append(open.size(), '\t'); };
@@ -724,7 +726,7 @@ std::string format_bvh(const BvhMotion& motion) {
   out += '\n';
   for (double value : motion.values)
     if (!std::isfinite(value))
-      throw std::invalid_argument("cannot write this BVH: a value is not finite");
+      throw Error(ErrorKind::kBadInput, "cannot write this BVH: a value is not finite");
   const std::size_t channels = std::size_t(motion.channel_count());
   for (int f = 0; f < motion.frame_count; ++f) {
     const double* values = motion.frame(f);

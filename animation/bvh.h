@@ -77,7 +77,7 @@ struct BvhTransform {
   glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
 };
 
-// Relative to the parent, by the conventions above. Throws std::out_of_range for a frame
+// Relative to the parent, by the conventions above. Throws a3d::Error (internal) for a frame
 // outside 0 .. frame_count - 1.
 std::vector<BvhTransform> bvh_local_transforms(const BvhMotion& motion, int frame);
 std::vector<BvhTransform> bvh_global_transforms(const BvhMotion& motion, int frame);
@@ -91,12 +91,12 @@ std::vector<glm::dvec3> bvh_joint_positions(const BvhMotion& motion, int frame);
 // them. Each end joint gets an End Site half its bone long, along the bone. Reading the file
 // back and posing it gives the joints where evaluate_pose and posed_joint_positions put them
 // (bvh_joint_positions of BVH joint i = posed position of skeleton joint `skeleton_joint[i]`;
-// -1 for an End Site). Throws std::invalid_argument for a clip that does not validate.
+// -1 for an End Site). Throws a3d::Error (bad input) for a clip that does not validate.
 BvhMotion bvh_from_clip(const Skeleton& skeleton, const Clip& clip,
                         std::vector<int>* skeleton_joint = nullptr);
 
 // The text of a BVH file (tabs for indentation, "\n" line ends, numbers that read back bit
-// for bit); throws std::invalid_argument when motion.validate() is not empty.
+// for bit); throws a3d::Error (bad input) when motion.validate() is not empty.
 std::string format_bvh(const BvhMotion& motion);
 // Atomic, like every save (write_file_atomically).
 void write_bvh(const std::filesystem::path& file, const BvhMotion& motion);

@@ -1,5 +1,7 @@
 #include "animation/pose.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
@@ -33,9 +35,9 @@ glm::dvec3 euler_degrees_from_rotation(const glm::dquat& rotation) {
 
 std::vector<glm::dmat4> compute_skinning_transforms(const Skeleton& skeleton, const Pose& pose) {
   if (pose.local.size() != skeleton.joints.size())
-    throw std::invalid_argument("a pose for " + std::to_string(pose.local.size()) +
-                                " joints does not fit a skeleton of " +
-                                std::to_string(skeleton.joints.size()));
+    throw Error(ErrorKind::kBadInput, "a pose for " + std::to_string(pose.local.size()) +
+                                          " joints does not fit a skeleton of " +
+                                          std::to_string(skeleton.joints.size()));
   std::vector<glm::dmat4> transforms(skeleton.joints.size(), glm::dmat4(1.0));
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
     const Joint& joint = skeleton.joints[j];

@@ -40,7 +40,7 @@ glm::dvec3 euler_degrees_from_rotation(const glm::dquat& rotation);
 
 // Per joint, the transform from rest to posed mesh coordinates:
 //   S_j = S_parent * T(p_j) * T(t_j) * R_j * Scale_j * T(-p_j),   S_(root's parent) = I.
-// Throws std::invalid_argument when the pose has the wrong number of joints.
+// Throws a3d::Error (bad input) when the pose has the wrong number of joints.
 std::vector<glm::dmat4> compute_skinning_transforms(const Skeleton& skeleton, const Pose& pose);
 
 // Posed joint positions: S_parent applied to p_j + t_j.

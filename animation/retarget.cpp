@@ -1,5 +1,7 @@
 #include "animation/retarget.h"
 
+#include "engine/error.h"
+
 #include "animation/pose.h"
 #include "engine/lowercase.h"
 #include "skeleton/symmetric_eigen.h"
@@ -770,11 +772,11 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
   // User's overrides first: they win over anything found.
   for (const auto& [ours, theirs] : overrides) {
     const int t = target.find(ours);
-    if (t < 0) throw std::invalid_argument("the skeleton has no joint '" + ours + "'");
+    if (t < 0) throw Error(ErrorKind::kBadInput, "the skeleton has no joint '" + ours + "'");
     tied[std::size_t(t)] = 1;
     if (theirs == "-") continue;
     const int s = motion.find(theirs);
-    if (s < 0) throw std::invalid_argument("the capture has no joint '" + theirs + "'");
+    if (s < 0) throw Error(ErrorKind::kBadInput, "the capture has no joint '" + theirs + "'");
     mapping.anchors.push_back({t, s, -1, 0.0});
   }
   tie_chains(target, torso_chain(target, ft, target_labels), source,
@@ -858,7 +860,7 @@ RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_la
 
 std::vector<glm::dvec3> capture_in_mesh(const RetargetJob& job, int frame) {
   if (const std::string problem = job.Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kBadInput, problem);
   const Placement place = place_capture(job);
   std::vector<glm::dvec3> points = bvh_joint_positions(*job.motion, frame);
   for (glm::dvec3& p : points) p = place.apply(p);
@@ -883,7 +885,7 @@ std::string RetargetJob::Validate() const {
 
 Clip RetargetJob::Run(const Progress& progress, RetargetReport* report) const {
   if (const std::string problem = Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kBadInput, problem);
   const Skeleton& s = *target;
   const std::size_t n = s.joints.size();
   const glm::dvec3 vertical = glm::normalize(up);

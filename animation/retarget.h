@@ -72,7 +72,7 @@ JointLabels label_capture(const BvhMotion& motion);
 
 // Our joints tied to the capture's. `overrides` (our joint name, capture joint name; "-" for
 // none) replace what was found. What is found never ties a joint of ours to a capture joint of
-// another kind of part (an arm to the spine, a leg to an arm). Throws std::invalid_argument for
+// another kind of part (an arm to the spine, a leg to an arm). Throws a3d::Error (bad input) for
 // an override naming a joint that does not exist.
 RetargetMapping map_capture(const Skeleton& target, const JointLabels& target_labels,
                             const BvhMotion& motion, const JointLabels& source_labels,
@@ -98,12 +98,12 @@ struct RetargetJob {
   const RetargetMapping* mapping = nullptr;
 
   std::string Validate() const;  // empty when it can run
-  // Throws std::invalid_argument when Validate() fails, and Cancelled.
+  // Throws a3d::Error (bad input) when Validate() fails, and Cancelled.
   Clip Run(const Progress& progress = {}, RetargetReport* report = nullptr) const;
 };
 
 // The capture's joints at `frame` (from 0) where Run puts them in our mesh's coordinates: to
-// draw the capture beside the figure it drives. Throws std::invalid_argument as Run does.
+// draw the capture beside the figure it drives. Throws a3d::Error (bad input) as Run does.
 std::vector<glm::dvec3> capture_in_mesh(const RetargetJob& job, int frame);
 
 }  // namespace a3d

@@ -1,5 +1,7 @@
 #include "animation/skinning.h"
 
+#include "engine/error.h"
+
 #include <cmath>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -64,8 +66,9 @@ std::vector<glm::vec3> skin_positions(const std::vector<glm::vec3>& rest,
                                       const std::vector<glm::dmat4>& transforms,
                                       SkinningMethod method) {
   if (weights.vertices.size() != rest.size())
-    throw std::invalid_argument("skinning: weights for " + std::to_string(weights.vertices.size()) +
-                                " vertices, the mesh has " + std::to_string(rest.size()));
+    throw Error(ErrorKind::kBadInput, "skinning: weights for " +
+                                          std::to_string(weights.vertices.size()) +
+                                          " vertices, the mesh has " + std::to_string(rest.size()));
   std::vector<glm::vec3> posed(rest.size());
   std::vector<JointDeformation> deformation;
   if (method == SkinningMethod::kDualQuaternion) {

@@ -24,7 +24,7 @@ enum class SkinningMethod { kLinear, kDualQuaternion };
 const char* skinning_method_name(SkinningMethod method);  // "lbs", "dqs"
 
 // `transforms` from compute_skinning_transforms (animation/pose.h). Throws
-// std::invalid_argument when weights and positions disagree in count.
+// a3d::Error (bad input) when weights and positions disagree in count.
 std::vector<glm::vec3> skin_positions(const std::vector<glm::vec3>& rest,
                                       const SkinWeights& weights,
                                       const std::vector<glm::dmat4>& transforms,

@@ -655,14 +655,20 @@ std::string version_string() {
 }
 
 CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::ostream& out,
-                                    std::ostream& err) {
+                                    std::ostream& err, const RenderRunner& render) {
   // The one place errors become messages and exit codes.
   try {
-    return dispatch(args, out, err);
+    CommandLineOutcome outcome = dispatch(args, out, err);
+    if (const auto* request = std::get_if<RenderRequest>(&outcome); request && render)
+      return render(*request, out, err);
+    return outcome;
   } catch (const Error& error) {
     err << "animate3d: " << error.what() << '\n';
     if (error.kind() == ErrorKind::kUsage) err << "Run 'animate3d --help' for usage.\n";
     return exit_code_for(error.kind());
+  } catch (const std::exception& error) {  // a bug: nothing we throw is anything else
+    err << "animate3d: internal error: " << error.what() << '\n';
+    return kExitInternal;
   }
 }
 

@@ -12,6 +12,7 @@
 #include "engine/up_axis.h"
 
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -112,9 +113,18 @@ constexpr int kTurntableLastFrame = 120;
 
 using CommandLineOutcome = std::variant<int, GuiRequest, RenderRequest>;
 
-// `args` excludes the program name.
+// Records what `render` asked for and returns an exit code, throwing a3d::Error as every
+// command does. It needs an OpenGL context, so it lives with the window (app/gui's run_render)
+// and main passes it in.
+using RenderRunner =
+    std::function<int(const RenderRequest& request, std::ostream& out, std::ostream& err)>;
+
+// `args` excludes the program name. Every command, `render` included when `render` is given,
+// runs inside the one mapping from errors to messages and exit codes: an a3d::Error by its
+// kind, anything else as an internal error (4). Without `render`, a render command gives its
+// parsed request back.
 CommandLineOutcome run_command_line(const std::vector<std::string>& args, std::ostream& out,
-                                    std::ostream& err);
+                                    std::ostream& err, const RenderRunner& render = {});
 
 std::string version_string();
 

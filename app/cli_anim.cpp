@@ -63,12 +63,7 @@ int export_clip_bvh(const Clip& clip, const std::filesystem::path& clip_file,
                     const Skeleton& skeleton, const std::filesystem::path& skel_file,
                     const std::filesystem::path& output, std::ostream& out, std::ostream& err) {
   bind_clip_warning(clip, clip_file, skeleton, skel_file, err);
-  BvhMotion motion;
-  try {
-    motion = bvh_from_clip(skeleton, clip);
-  } catch (const std::invalid_argument& error) {
-    throw bad_input(error.what());
-  }
+  const BvhMotion motion = bvh_from_clip(skeleton, clip);
   writing([&] { write_bvh(output, motion); });
   const auto end_sites = std::count_if(motion.joints.begin(), motion.joints.end(),
                                        [](const BvhJoint& joint) { return joint.end_site; });
@@ -367,10 +362,10 @@ int run_retarget(const std::vector<std::string>& args, std::ostream& out, std::o
   MotionRetarget result;
   try {
     result = retarget_motion(motion, skeleton, axis, overrides, flip_sides, force);
-  } catch (const std::invalid_argument& error) {
+  } catch (const Error& error) {
     std::string what = input->string();
     what.append(" onto ").append(skel_name).append(": ").append(error.what());
-    throw bad_input(what);
+    throw Error(error.kind(), what);
   }
   for (const std::string& warning : undriven_warnings(result))
     err << "warning: " << input->string() << " onto " << skel_name << ": " << warning << '\n';
@@ -583,8 +578,8 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     std::string what = "cannot write ";
     what.append(output->string()).append(": ").append(error.problem());
     throw cannot_write(what);
-  } catch (const std::invalid_argument& error) {
-    throw bad_input(input->string() + ": " + error.what());
+  } catch (const Error& error) {
+    throw Error(error.kind(), input->string() + ": " + error.what());
   }
   const double ms = exporting.elapsed_ms();
   for (const auto& warning : report.warnings) err << "warning: " << warning << '\n';

@@ -16,6 +16,7 @@
 #include "app/rig_report.h"
 #include "engine/file_io.h"
 #include "engine/mesh_io.h"
+#include "engine/stop_signals.h"
 #include "engine/stopwatch.h"
 #include "skeleton/skeleton_library.h"
 
@@ -375,8 +376,9 @@ nlohmann::ordered_json make_asset(const BatchAsset& asset, const BatchOptions& o
     MotionRetarget retargeted;
     try {
       retargeted = retarget_motion(source.motion, result.skeleton, up_axis.axis, {});
-    } catch (const std::invalid_argument& error) {
-      throw bad_input(asset.input.string() + ": " + o.retarget->string() + ": " + error.what());
+    } catch (const Error& error) {
+      throw Error(error.kind(),
+                  asset.input.string() + ": " + o.retarget->string() + ": " + error.what());
     }
     for (const std::string& warning : undriven_warnings(retargeted))
       err << "warning: " << warning << '\n';
@@ -457,11 +459,6 @@ unsigned available_cores() {
   return online > 0 ? unsigned(online) : 1u;
 }
 
-std::string signal_text(int signal) {
-  const char* name = ::strsignal(signal);
-  return std::string(name ? name : "signal") + " (signal " + std::to_string(signal) + ")";
-}
-
 // The bar a terminal shows on stderr (batch_progress_line), drawn over itself.
 class ProgressBar {
  public:
@@ -515,33 +512,6 @@ void remove_temporaries(const std::filesystem::path& dir) {
     if (entry.path().filename().string().find(".tmp-") != std::string::npos)
       std::filesystem::remove_all(entry.path(), error);
 }
-
-// The signal that asked the batch to stop (SIGINT, SIGTERM); 0 while none did.
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-// SIGINT and SIGTERM noted (not restarting poll, so the batch sees them at once) while the
-// batch runs, the handlers before it given back after.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = [](int signal) { g_stop_signal = signal; };
-    sigemptyset(&action.sa_mask);
-    ::sigaction(SIGINT, &action, &before_int_);
-    ::sigaction(SIGTERM, &action, &before_term_);
-  }
-  ~StopSignals() {
-    ::sigaction(SIGINT, &before_int_, nullptr);
-    ::sigaction(SIGTERM, &before_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction before_int_ {
-  }, before_term_{};
-};
 
 struct Running {
   std::size_t asset;  // index into the share
@@ -612,7 +582,7 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
   const pid_t batch_pid = ::getpid();
   const StopSignals stop;
   while (next < share.size() || !running.empty()) {
-    if (g_stop_signal != 0) {
+    if (stop_signal() != 0) {
       // Ctrl-C or a TERM: what runs is stopped (its reports are not written, so a run of the
       // same command does those assets again), what is done stays done.
       for (const Running& child : running) {
@@ -626,12 +596,12 @@ int run_batch_assets(const BatchOptions& o, std::ostream& out, std::ostream& err
       bar.clear();
       std::size_t finished = 0;
       for (const auto& row : rows) finished += row ? 1 : 0;
-      throw Error(ErrorKind::kCancelled, "batch stopped by " + signal_text(g_stop_signal) +
+      throw Error(ErrorKind::kCancelled, "batch stopped by " + signal_text(stop_signal()) +
                                              " with " + std::to_string(finished) + " of " +
                                              std::to_string(share.size()) +
                                              " assets done; the same command resumes it");
     }
-    while (running.size() < std::size_t(o.jobs) && next < share.size() && g_stop_signal == 0) {
+    while (running.size() < std::size_t(o.jobs) && next < share.size() && stop_signal() == 0) {
       const std::size_t s = next++;
       const BatchAsset& asset = assets[share[s]];
       const std::filesystem::path dir = out_dir / asset.name;

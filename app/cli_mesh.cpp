@@ -281,7 +281,8 @@ int run_rig(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   RigResult result;
   try {
     result = run_rig_job(job, *file);
-  } catch (const std::invalid_argument& error) {  // --body naming a part the model lacks
+  } catch (const Error& error) {
+    if (error.kind() != ErrorKind::kUsage) throw;  // --body naming a part the model lacks
     throw UsageError("rig: " + std::string(error.what()));
   }
 

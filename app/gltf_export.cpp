@@ -1,5 +1,7 @@
 #include "app/gltf_export.h"
 
+#include "engine/error.h"
+
 #include "engine/image.h"
 
 #include <algorithm>
@@ -270,7 +272,7 @@ void add_look(const GltfExportInput& input, GltfScene& scene, GltfExportReport& 
 }  // namespace
 
 GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* report) {
-  if (!input.mesh) throw std::invalid_argument("glTF export needs a mesh");
+  if (!input.mesh) throw Error(ErrorKind::kInternal, "glTF export needs a mesh");
   const RawMesh& mesh = *input.mesh;
   GltfExportReport local_report;
   GltfScene scene;
@@ -285,11 +287,13 @@ GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* repor
   local_report.triangles = scene.triangles.size();
 
   if (input.skeleton) {
-    if (!input.weights) throw std::invalid_argument("glTF export: a skeleton needs its weights");
+    if (!input.weights)
+      throw Error(ErrorKind::kBadInput, "glTF export: a skeleton needs its weights");
     if (input.weights->vertices.size() != mesh.positions.size())
-      throw std::invalid_argument(
-          "glTF export: the weights are for " + std::to_string(input.weights->vertices.size()) +
-          " vertices, the mesh has " + std::to_string(mesh.positions.size()));
+      throw Error(ErrorKind::kBadInput, "glTF export: the weights are for " +
+                                            std::to_string(input.weights->vertices.size()) +
+                                            " vertices, the mesh has " +
+                                            std::to_string(mesh.positions.size()));
     Skeleton skeleton = *input.skeleton;
     if (input.z_up) {
       for (Joint& joint : skeleton.joints) joint.position = z_up_to_y_up(joint.position);
@@ -318,9 +322,9 @@ GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* repor
         joints[k] = influences.joint[k];
         weights[k] = influences.weight[k];
         if (joints[k] >= joint_count)
-          throw std::invalid_argument("glTF export: the weights name joint " +
-                                      std::to_string(joints[k]) + " of a skeleton of " +
-                                      std::to_string(joint_count));
+          throw Error(ErrorKind::kBadInput, "glTF export: the weights name joint " +
+                                                std::to_string(joints[k]) + " of a skeleton of " +
+                                                std::to_string(joint_count));
       }
       normalize_gltf_weights(joints, weights);
       scene.vertex_joints.push_back(joints);

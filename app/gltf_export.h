@@ -91,7 +91,7 @@ std::vector<glm::dquat> joint_rest_rotations(const Skeleton& skeleton);
 glm::dvec3 z_up_to_y_up(const glm::dvec3& v);
 JointTransform z_up_to_y_up(const JointTransform& transform);
 
-// The plain scene the writer takes. Throws std::invalid_argument when the weights do not fit
+// The plain scene the writer takes. Throws a3d::Error (bad input) when the weights do not fit
 // the mesh or the skeleton.
 GltfScene build_gltf_scene(const GltfExportInput& input, GltfExportReport* report = nullptr);
 

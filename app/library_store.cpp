@@ -98,7 +98,7 @@ LibraryEntry entry_from_columns(const std::string& location, std::int64_t id, st
     entry.skeleton = parse_skeleton(skeleton, where);
   } catch (const TextFileError& error) {
     throw LibraryStoreError(std::string("damaged skeleton: ") + error.what());
-  } catch (const std::runtime_error& error) {
+  } catch (const Error& error) {  // a damaged descriptor
     throw LibraryStoreError(where + ": " + error.what());
   }
   return entry;

@@ -41,10 +41,9 @@ std::filesystem::path bundled_assets() {
 }
 
 int run(const std::vector<std::string>& args) {
-  const a3d::CommandLineOutcome outcome = a3d::run_command_line(args, std::cout, std::cerr);
+  const a3d::CommandLineOutcome outcome =
+      a3d::run_command_line(args, std::cout, std::cerr, a3d::run_render);
   if (const int* exit_code = std::get_if<int>(&outcome)) return *exit_code;
-  if (const auto* render = std::get_if<a3d::RenderRequest>(&outcome))
-    return a3d::run_render(*render);
   return a3d::run_gui(std::get<a3d::GuiRequest>(outcome), a3d::sample_character(bundled_assets()));
 }
 

@@ -1,5 +1,7 @@
 #include "app/retarget_command.h"
 
+#include "engine/error.h"
+
 #include "engine/file_io.h"
 #include "engine/lowercase.h"
 #include "engine/stopwatch.h"
@@ -94,7 +96,7 @@ std::vector<std::pair<std::string, std::string>> read_retarget_map(
 BvhMotion motion_from_scene(const SceneMotion& scene, std::size_t animation) {
   const SceneAnimation& clip = scene.animations.at(animation);
   const std::size_t n = scene.names.size();
-  if (n == 0) throw std::out_of_range("the scene has no skeleton");
+  if (n == 0) throw Error(ErrorKind::kBadInput, "the scene has no skeleton");
   // Standing on Z: turned -90 degrees about X, so that Z goes to Y (captures stand on Y).
   const glm::dmat4 upright = scene.file_up_axis && scene.file_up_axis->axis == UpAxis::kZ
                                  ? glm::dmat4(glm::mat4_cast(glm::angleAxis(
@@ -266,7 +268,7 @@ MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton
   result.map_ms = stage.lap_ms();
   const RetargetJob job{&skeleton, &result.target_labels, up_vector(up), &motion, &result.mapping};
   if (const std::string problem = job.Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kBadInput, problem);
   result.clip = job.Run({}, &result.report);
   result.retarget_ms = stage.lap_ms();
   return result;

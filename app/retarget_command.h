@@ -6,6 +6,7 @@
 #include "animation/bvh.h"
 #include "animation/clip.h"
 #include "animation/retarget.h"
+#include "engine/error.h"
 #include "engine/scene_import.h"
 #include "engine/up_axis.h"
 #include "skeleton/joint_labels.h"
@@ -14,7 +15,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,7 +32,8 @@ std::vector<std::pair<std::string, std::string>> read_retarget_map(
 // joint where the file's animation does (scale included). The root, and any joint the
 // animation moves other than by turning its parent, has position channels. A file that stands
 // on Z (its format or settings say so) is turned to stand on Y, as captures do. Joints without
-// a name are called `joint<N>`. Throws std::out_of_range for an animation that is not there.
+// a name are called `joint<N>`. Throws a3d::Error (bad input) for an animation that is not
+// there.
 BvhMotion motion_from_scene(const SceneMotion& scene, std::size_t animation);
 
 // `clip` among the scene's animations: the one of that exact name, else a 0-based index into
@@ -76,13 +77,13 @@ struct MotionRetarget {
 
 // The motion's body plan is not the skeleton's (a biped capture onto a quadruped); what()
 // names both.
-class RetargetPlanMismatch : public std::invalid_argument {
+class RetargetPlanMismatch : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit RetargetPlanMismatch(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
-// Throws std::invalid_argument when nothing can be matched or an override names no joint, and
-// RetargetPlanMismatch where the plans differ, unless `force`.
+// Throws a3d::Error (bad input) when nothing can be matched or an override names no joint,
+// and RetargetPlanMismatch where the plans differ, unless `force`.
 MotionRetarget retarget_motion(const BvhMotion& motion, const Skeleton& skeleton, UpAxis up,
                                const std::vector<std::pair<std::string, std::string>>& overrides,
                                bool flip_sides = false, bool force = false);

@@ -1,5 +1,7 @@
 #include "app/settings.h"
 
+#include "engine/error.h"
+
 #include "app/library_store.h"
 #include "engine/file_io.h"
 
@@ -49,11 +51,12 @@ RecentFiles RecentFiles::load(const std::filesystem::path& settings_file, std::s
     // keeps its default.
     const int version = doc.value("version", kSettingsVersion);
     if (version > kSettingsVersion) {
-      throw std::runtime_error("written by a newer Animate3D (version " + std::to_string(version) +
-                               ")");
+      throw Error(ErrorKind::kBadInput,
+                  "written by a newer Animate3D (version " + std::to_string(version) + ")");
     }
     if (const auto files = doc.find("recent_files"); files != doc.end()) {
-      if (!files->is_array()) throw std::runtime_error("recent_files is not a list of paths");
+      if (!files->is_array())
+        throw Error(ErrorKind::kBadInput, "recent_files is not a list of paths");
       for (auto it = files->rbegin(); it != files->rend(); ++it) recent.add(it->get<std::string>());
     }
   } catch (const std::exception& error) {

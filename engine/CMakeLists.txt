@@ -26,6 +26,7 @@ add_library(a3d_engine
   sha256.cpp
   lowercase.cpp
   shared_library.cpp
+  stop_signals.cpp
 )
 target_include_directories(a3d_engine PUBLIC "${CMAKE_SOURCE_DIR}")
 target_include_directories(a3d_engine SYSTEM PRIVATE ${OPENSSL_INCLUDE_DIR})

@@ -3,7 +3,15 @@
 //
 // Each module keeps its own error classes (TextFileError, FileError, RigError, ...) for what
 // they carry and for precise catches; deriving them from Error lets a top level handle all of
-// them in one place.
+// them in one place. Nothing in app/, engine/, skeleton/ or animation/ throws anything else (a
+// test searches the sources for a throw of a standard exception), so a failure never reaches
+// the user as the wrong exit code.
+//
+// Which kind: what the caller can do about it. Data that came from a file, a library or a
+// job's inputs and cannot be used is kBadInput (a job's Run refusing what Validate refuses
+// included: its inputs came from somewhere). A choice the user named that does not exist (a
+// part, a preset, a file extension) is kUsage. A broken promise between our own functions
+// (arrays that should agree in size, a parameter every caller validates first) is kInternal.
 #pragma once
 
 #include <stdexcept>

@@ -1,5 +1,7 @@
 #include "engine/gltf_writer.h"
 
+#include "engine/error.h"
+
 #include "engine/file_io.h"
 #include "engine/lowercase.h"
 
@@ -106,7 +108,7 @@ class BufferBuilder {
       case 16:
         return "MAT4";
       default:
-        throw std::logic_error("no glTF accessor type has this many components");
+        throw Error(ErrorKind::kInternal, "no glTF accessor type has this many components");
     }
   }
 
@@ -133,31 +135,33 @@ void check_look(const GltfScene& scene, const std::vector<GltfMeshPart>& parts) 
   const std::size_t vertices = scene.positions.size();
   for (const auto& set : scene.uvs)
     if (set.size() != vertices)
-      throw std::invalid_argument("glTF export: a texture coordinate set does not fit the mesh");
+      throw Error(ErrorKind::kBadInput,
+                  "glTF export: a texture coordinate set does not fit the mesh");
   if (!scene.tangents.empty() && scene.tangents.size() != vertices)
-    throw std::invalid_argument("glTF export: one tangent per position is needed");
+    throw Error(ErrorKind::kBadInput, "glTF export: one tangent per position is needed");
   if (!scene.colors.empty() && scene.colors.size() != vertices)
-    throw std::invalid_argument("glTF export: one colour per position is needed");
+    throw Error(ErrorKind::kBadInput, "glTF export: one colour per position is needed");
   for (const GltfMeshPart& part : parts) {
     if (part.first_vertex < 0 || part.vertex_count < 0 ||
         std::size_t(part.first_vertex) + std::size_t(part.vertex_count) > vertices ||
         part.first_triangle < 0 || part.triangle_count < 0 ||
         std::size_t(part.first_triangle) + std::size_t(part.triangle_count) >
             scene.triangles.size())
-      throw std::invalid_argument("glTF export: mesh '" + part.name + "' lies outside the mesh");
+      throw Error(ErrorKind::kBadInput,
+                  "glTF export: mesh '" + part.name + "' lies outside the mesh");
     if (part.uv_sets < 0 || std::size_t(part.uv_sets) > scene.uvs.size())
-      throw std::invalid_argument("glTF export: mesh '" + part.name +
-                                  "' names texture coordinates the scene lacks");
+      throw Error(ErrorKind::kBadInput, "glTF export: mesh '" + part.name +
+                                            "' names texture coordinates the scene lacks");
     if (part.material < -1 || part.material >= int(scene.materials.size()))
-      throw std::invalid_argument("glTF export: mesh '" + part.name + "' names no material");
+      throw Error(ErrorKind::kBadInput, "glTF export: mesh '" + part.name + "' names no material");
   }
   for (const MeshMaterial& material : scene.materials)
     for (const MeshTextureRef& ref :
          {material.base_color_texture, material.metallic_roughness_texture, material.normal_texture,
           material.emissive_texture})
       if (ref.texture < -1 || ref.texture >= int(scene.images.size()) || ref.uv_set < 0)
-        throw std::invalid_argument("glTF export: material '" + material.name +
-                                    "' names an image that does not exist");
+        throw Error(ErrorKind::kBadInput, "glTF export: material '" + material.name +
+                                              "' names an image that does not exist");
 }
 
 Json texture_json(const MeshTextureRef& ref) {
@@ -200,16 +204,16 @@ Json material_json(const MeshMaterial& material) {
 std::pair<Json, std::string> build(const GltfScene& scene,
                                    const std::vector<std::string>& image_uris) {
   if (scene.normals.size() != scene.positions.size())
-    throw std::invalid_argument("glTF export: one normal per position is needed");
+    throw Error(ErrorKind::kBadInput, "glTF export: one normal per position is needed");
   const bool skinned = !scene.joints.empty();
   if (skinned && (scene.inverse_bind.size() != scene.joints.size() ||
                   scene.vertex_joints.size() != scene.positions.size() ||
                   scene.vertex_weights.size() != scene.positions.size()))
-    throw std::invalid_argument("glTF export: the skin does not fit the mesh or its joints");
+    throw Error(ErrorKind::kBadInput, "glTF export: the skin does not fit the mesh or its joints");
   const std::vector<GltfMeshPart> parts = parts_of(scene);
   check_look(scene, parts);
   if (!image_uris.empty() && image_uris.size() != scene.images.size())
-    throw std::invalid_argument("glTF export: one URI per image is needed");
+    throw Error(ErrorKind::kBadInput, "glTF export: one URI per image is needed");
 
   Json doc;
   doc["asset"] = {{"version", "2.0"}, {"generator", "Animate3D"}};
@@ -267,7 +271,8 @@ std::pair<Json, std::string> build(const GltfScene& scene,
       for (std::size_t v = first; v < first + count; ++v) {
         for (int j : scene.vertex_joints[v]) {
           if (j < 0 || std::size_t(j) >= scene.joints.size())
-            throw std::invalid_argument("glTF export: a vertex names a joint that does not exist");
+            throw Error(ErrorKind::kBadInput,
+                        "glTF export: a vertex names a joint that does not exist");
           joint_data.push_back(std::uint32_t(j));
         }
         floats.insert(floats.end(), scene.vertex_weights[v].begin(), scene.vertex_weights[v].end());
@@ -281,10 +286,11 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     for (int t = part.first_triangle; t < part.first_triangle + part.triangle_count; ++t)
       for (int v : scene.triangles[std::size_t(t)]) {
         if (v < 0 || std::size_t(v) >= scene.positions.size())
-          throw std::invalid_argument("glTF export: a triangle names a vertex that does not exist");
+          throw Error(ErrorKind::kBadInput,
+                      "glTF export: a triangle names a vertex that does not exist");
         if (v < part.first_vertex || std::size_t(v) >= first + count)
-          throw std::invalid_argument("glTF export: a triangle of mesh '" + part.name +
-                                      "' names a vertex of another mesh");
+          throw Error(ErrorKind::kBadInput, "glTF export: a triangle of mesh '" + part.name +
+                                                "' names a vertex of another mesh");
         indices.push_back(std::uint32_t(v - part.first_vertex));
       }
     const std::uint32_t largest_index = *std::max_element(indices.begin(), indices.end());
@@ -313,7 +319,7 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     for (std::size_t j = 0; j < scene.joints.size(); ++j) {
       const int parent = scene.joints[j].parent;
       if (parent >= int(j))
-        throw std::invalid_argument("glTF export: joints must come parents first");
+        throw Error(ErrorKind::kBadInput, "glTF export: joints must come parents first");
       children[std::size_t(parent + 1)].push_back(int(j) + 1);
     }
     armature["children"] = children[0];
@@ -355,9 +361,10 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     Json samplers = Json::array(), channels = Json::array();
     for (const GltfChannel& channel : animation.channels) {
       if (channel.joint < 0 || std::size_t(channel.joint) >= scene.joints.size())
-        throw std::invalid_argument("glTF export: an animation channel names no joint");
+        throw Error(ErrorKind::kBadInput, "glTF export: an animation channel names no joint");
       if (channel.times.empty() || channel.values.size() != channel.times.size())
-        throw std::invalid_argument("glTF export: an animation channel needs one value per time");
+        throw Error(ErrorKind::kBadInput,
+                    "glTF export: an animation channel needs one value per time");
       const int input = buffer.add_floats(channel.times, 1, true);
       const bool rotation = channel.path == GltfPath::kRotation;
       floats.clear();
@@ -394,9 +401,10 @@ std::pair<Json, std::string> build(const GltfScene& scene,
     for (std::size_t i = 0; i < scene.images.size(); ++i) {
       const MeshTexture& image = scene.images[i];
       if (image.mime_type != "image/png" && image.mime_type != "image/jpeg")
-        throw std::invalid_argument("glTF export: image '" + image.name + "' is " +
-                                    (image.mime_type.empty() ? "of no type" : image.mime_type) +
-                                    "; glTF takes PNG and JPEG");
+        throw Error(ErrorKind::kBadInput,
+                    "glTF export: image '" + image.name + "' is " +
+                        (image.mime_type.empty() ? "of no type" : image.mime_type) +
+                        "; glTF takes PNG and JPEG");
       Json json;
       if (!image.name.empty()) json["name"] = image.name;
       if (image_uris.empty()) {
@@ -565,7 +573,7 @@ void write_gltf(const std::filesystem::path& file, const GltfScene& scene) {
     }
     write_file_atomically(file, format_gltf(scene, uris));
   } else {
-    throw std::invalid_argument(file.string() + ": a glTF file ends in .glb or .gltf");
+    throw Error(ErrorKind::kUsage, file.string() + ": a glTF file ends in .glb or .gltf");
   }
 }
 

@@ -121,7 +121,7 @@ std::string format_gltf(const GltfScene& scene, const std::vector<std::string>& 
 std::vector<std::string> gltf_image_file_names(const GltfScene& scene,
                                                const std::filesystem::path& gltf_file);
 
-// By `file`'s extension (.glb or .gltf, any case; anything else throws std::invalid_argument),
+// By `file`'s extension (.glb or .gltf, any case; anything else is an a3d::Error of kind usage),
 // written atomically (write_file_atomically); a .gltf's images first, beside it, by
 // gltf_image_file_names (replacing files of those names). Throws FileError when it cannot be
 // written.

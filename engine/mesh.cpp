@@ -1,5 +1,7 @@
 #include "engine/mesh.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -66,16 +68,17 @@ VertexHandle add_vertex_copy(TriMesh& mesh, const RawMesh& raw, int index) {
 
 void check_indices(const RawMesh& raw) {
   if (!raw.colors.empty() && raw.colors.size() != raw.positions.size()) {
-    throw std::invalid_argument("build_trimesh: " + std::to_string(raw.colors.size()) +
-                                " colours for " + std::to_string(raw.positions.size()) +
-                                " positions");
+    throw Error(ErrorKind::kBadInput, "build_trimesh: " + std::to_string(raw.colors.size()) +
+                                          " colours for " + std::to_string(raw.positions.size()) +
+                                          " positions");
   }
   const int count = static_cast<int>(raw.positions.size());
   for (std::size_t f = 0; f < raw.triangles.size(); ++f) {
     for (int index : raw.triangles[f]) {
       if (index < 0 || index >= count) {
-        throw std::out_of_range("build_trimesh: triangle " + std::to_string(f) + " uses vertex " +
-                                std::to_string(index) + " of " + std::to_string(count));
+        throw Error(ErrorKind::kBadInput, "build_trimesh: triangle " + std::to_string(f) +
+                                              " uses vertex " + std::to_string(index) + " of " +
+                                              std::to_string(count));
       }
     }
   }

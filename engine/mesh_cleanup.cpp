@@ -1,5 +1,7 @@
 #include "engine/mesh_cleanup.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -109,14 +111,16 @@ class WeldGrid {
 
 CleanMesh clean_mesh(const RawMesh& mesh, double relative_tolerance) {
   if (!(relative_tolerance >= 0.0 && relative_tolerance < 1e-2))
-    throw std::invalid_argument("clean_mesh: weld tolerance " + std::to_string(relative_tolerance) +
-                                " is out of range (0 to 0.01 of the diagonal)");
+    throw Error(ErrorKind::kInternal, "clean_mesh: weld tolerance " +
+                                          std::to_string(relative_tolerance) +
+                                          " is out of range (0 to 0.01 of the diagonal)");
   const std::size_t vertex_count = mesh.positions.size();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
     for (int v : mesh.triangles[f])
       if (v < 0 || std::size_t(v) >= vertex_count)
-        throw std::out_of_range("clean_mesh: triangle " + std::to_string(f) + " uses vertex " +
-                                std::to_string(v) + " of " + std::to_string(vertex_count));
+        throw Error(ErrorKind::kBadInput, "clean_mesh: triangle " + std::to_string(f) +
+                                              " uses vertex " + std::to_string(v) + " of " +
+                                              std::to_string(vertex_count));
 
   CleanMesh clean;
   std::vector<char> referenced(vertex_count, 0);

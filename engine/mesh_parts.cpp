@@ -1,5 +1,7 @@
 #include "engine/mesh_parts.h"
 
+#include "engine/error.h"
+
 #include "engine/union_find.h"
 
 #include <algorithm>
@@ -21,8 +23,9 @@ MeshParts find_mesh_parts(const RawMesh& mesh) {
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
     for (int v : mesh.triangles[f])
       if (v < 0 || std::size_t(v) >= vertex_count)
-        throw std::out_of_range("find_mesh_parts: triangle " + std::to_string(f) + " uses vertex " +
-                                std::to_string(v) + " of " + std::to_string(vertex_count));
+        throw Error(ErrorKind::kBadInput, "find_mesh_parts: triangle " + std::to_string(f) +
+                                              " uses vertex " + std::to_string(v) + " of " +
+                                              std::to_string(vertex_count));
   UnionFind sets(vertex_count);
   for (const auto& t : mesh.triangles) {
     sets.unite(std::uint32_t(t[0]), std::uint32_t(t[1]));

@@ -1,5 +1,7 @@
 #include "engine/mesh_report.h"
 
+#include "engine/error.h"
+
 #include "engine/union_find.h"
 
 #include <algorithm>
@@ -33,9 +35,9 @@ void check_indices(const RawMesh& mesh) {
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     for (int index : mesh.triangles[f]) {
       if (index < 0 || index >= count) {
-        throw std::out_of_range("compute_mesh_report: triangle " + std::to_string(f) +
-                                " uses vertex " + std::to_string(index) + " of " +
-                                std::to_string(count));
+        throw Error(ErrorKind::kBadInput, "compute_mesh_report: triangle " + std::to_string(f) +
+                                              " uses vertex " + std::to_string(index) + " of " +
+                                              std::to_string(count));
       }
     }
   }

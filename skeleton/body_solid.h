@@ -78,7 +78,7 @@ struct BodySolid {
   ConnectReport connect;
 };
 
-// Throws std::invalid_argument for a `params.roles.body` naming no part, and Cancelled. A body of
+// Throws a3d::Error (usage) for a `params.roles.body` naming no part, and Cancelled. A body of
 // no faces (none left after the clean-up) gets an empty solid (inside_count 0) and resolution 0.
 BodySolid prepare_body_solid(const RawMesh& mesh, const BodySolidParams& params,
                              const Progress& progress = {});

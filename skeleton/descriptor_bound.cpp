@@ -1,5 +1,7 @@
 #include "skeleton/descriptor_bound.h"
 
+#include "engine/error.h"
+
 #include "skeleton/bit_count.h"
 
 #include <algorithm>
@@ -218,16 +220,17 @@ bool operator==(const DescriptorSummary& a, const DescriptorSummary& b) {
 
 DescriptorSummary summarize_descriptor(const ShapeDescriptor& d) {
   if (d.levels.size() != std::size_t(kDescriptorDepth))
-    throw std::invalid_argument("the shape descriptor has " + std::to_string(d.levels.size()) +
-                                " levels, not " + std::to_string(kDescriptorDepth));
+    throw Error(ErrorKind::kBadInput, "the shape descriptor has " +
+                                          std::to_string(d.levels.size()) + " levels, not " +
+                                          std::to_string(kDescriptorDepth));
   DescriptorSummary s;
   s.box_size = d.box_size;
   for (std::size_t l = 0; l < d.levels.size(); ++l) {
     const DescriptorLevel& level = d.levels[l];
     if (level.cells != cells_at(l) || level.core.size() != words_at(l) ||
         level.reach.size() != words_at(l))
-      throw std::invalid_argument("the shape descriptor's level " + std::to_string(l + 1) +
-                                  " has the wrong size");
+      throw Error(ErrorKind::kBadInput,
+                  "the shape descriptor's level " + std::to_string(l + 1) + " has the wrong size");
     s.core_count[l] = popcount(level.core);
     s.reach_count[l] = popcount(level.reach);
     if (l < std::size_t(kSummaryBitLevels)) s.coarse.push_back(level);
@@ -258,9 +261,10 @@ DescriptorSummary first_tier_summary(const DescriptorSummary& summary) {
 
 std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) {
   if (!summary_levels_allowed(s.coarse.size()))
-    throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
-                                " coarse levels, not " + std::to_string(kFirstTierLevels) + " or " +
-                                std::to_string(kSummaryBitLevels));
+    throw Error(ErrorKind::kBadInput, "the descriptor summary has " +
+                                          std::to_string(s.coarse.size()) + " coarse levels, not " +
+                                          std::to_string(kFirstTierLevels) + " or " +
+                                          std::to_string(kSummaryBitLevels));
   std::vector<std::uint8_t> out(std::begin(kMagic), std::end(kMagic));
   out.reserve(encoded_size(s.coarse.size()));
   put_u32(out, kDescriptorSummaryVersion);
@@ -273,8 +277,8 @@ std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) 
   }
   for (std::size_t l = 0; l < s.coarse.size(); ++l) {
     if (s.coarse[l].core.size() != words_at(l) || s.coarse[l].reach.size() != words_at(l))
-      throw std::invalid_argument("the descriptor summary's level " + std::to_string(l + 1) +
-                                  " has the wrong size");
+      throw Error(ErrorKind::kBadInput, "the descriptor summary's level " + std::to_string(l + 1) +
+                                            " has the wrong size");
     for (std::uint64_t w : s.coarse[l].core) put_u64(out, w);
     for (std::uint64_t w : s.coarse[l].reach) put_u64(out, w);
   }
@@ -345,13 +349,13 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, dou
 std::array<double, kFrameFlipCount> DescriptorBound::flip_bounds(const DescriptorSummary& s,
                                                                  int through, double cut) const {
   if (through < 1 || through > kSummaryBitLevels)
-    throw std::invalid_argument("the bound compares levels 1 to " +
-                                std::to_string(kSummaryBitLevels) + " exactly, not " +
-                                std::to_string(through));
+    throw Error(ErrorKind::kInternal, "the bound compares levels 1 to " +
+                                          std::to_string(kSummaryBitLevels) + " exactly, not " +
+                                          std::to_string(through));
   if (s.coarse.size() < std::size_t(through))
-    throw std::invalid_argument("the descriptor summary keeps " + std::to_string(s.coarse.size()) +
-                                " coarse levels, too few to compare " + std::to_string(through) +
-                                " exactly");
+    throw Error(ErrorKind::kBadInput,
+                "the descriptor summary keeps " + std::to_string(s.coarse.size()) +
+                    " coarse levels, too few to compare " + std::to_string(through) + " exactly");
   const std::size_t exact = std::size_t(through), last = exact - 1;
   const double proportion = box_proportion(box_size_, s.box_size);
   // The weights and the finer levels' totals are the same for every flip.

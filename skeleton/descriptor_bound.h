@@ -66,7 +66,7 @@ struct DescriptorSummary {
 
 bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
 
-// Throws std::invalid_argument for a descriptor without kDescriptorDepth levels of the right
+// Throws a3d::Error (bad input) for a descriptor without kDescriptorDepth levels of the right
 // size.
 DescriptorSummary summarize_descriptor(const ShapeDescriptor& descriptor);
 

@@ -5,6 +5,7 @@
 // integers (floor of the parabolas' intersection, as Meijster et al. do), which is exact
 // because the envelope is only ever evaluated at integer positions; no floating point, no
 // infinity. Lines are independent, so each pass runs over chunks of lines in parallel.
+#include "engine/error.h"
 #include "skeleton/parallel.h"
 #include "skeleton/voxel_skeleton.h"
 
@@ -93,7 +94,7 @@ std::vector<std::uint32_t> squared_distance_transform(const SolidVoxels& solid,
   std::vector<std::uint32_t> d(solid.grid.count(), 0);
   if (d.empty()) return d;
   if (std::max({nx, ny, nz}) >= kMaxSide)
-    throw std::invalid_argument("squared_distance_transform: voxel grid too large");
+    throw Error(ErrorKind::kBadInput, "squared_distance_transform: voxel grid too large");
   // A team's threads cost more to start and to wait for than a small grid's passes take (on a
   // busy machine the wait is for a descheduled thread); the result is the same either way.
   ThreadTeam team(d.size() >= kParallelFrom ? threads : 1);

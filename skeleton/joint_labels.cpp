@@ -1,5 +1,7 @@
 #include "skeleton/joint_labels.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -1062,7 +1064,8 @@ std::vector<std::string> preset_joint_names(const Skeleton& skeleton, const Join
   for (std::size_t j = 0; j < n; ++j) names[j] = skeleton.joints[j].name;
   if (preset == "generic") return names;
   if (preset != "labels" && preset != "mixamo")
-    throw std::invalid_argument("joint names take generic, labels or mixamo, not '" + preset + "'");
+    throw Error(ErrorKind::kUsage,
+                "joint names take generic, labels or mixamo, not '" + preset + "'");
   // left_thigh, left_leg2_thigh (a multileg's second leg), left_index_1 (a finger's knuckle),
   // pelvis_extra (a chain hanging from the pelvis).
   auto plain_name = [&](std::size_t j) {

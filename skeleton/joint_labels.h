@@ -120,7 +120,7 @@ UpAxisChoice choose_up_axis_by_labels(const Skeleton& skeleton, const UpAxisChoi
 // label and side (left_thigh, left_shin, left_shin_2, spine, spine_2), "mixamo" gives the main
 // joint of each bone Mixamo's humanoid name (mixamorig:Hips, mixamorig:LeftUpLeg,
 // mixamorig:LeftLeg, ...) and the rest their label names. Names stay unique and valid
-// (is_valid_joint_name). Throws std::invalid_argument for an unknown preset.
+// (is_valid_joint_name). Throws a3d::Error (usage) for an unknown preset.
 std::vector<std::string> preset_joint_names(const Skeleton& skeleton, const JointLabels& labels,
                                             const std::string& preset);
 const std::vector<std::string>& joint_name_presets();  // generic, labels, mixamo

@@ -310,9 +310,9 @@ PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
   out.reasons.assign(std::size_t(n), "");
   for (int p : params.body)
     if (p < 0 || p >= n)
-      throw std::invalid_argument("there is no part " + std::to_string(p) + " (the model has " +
-                                  std::to_string(n) + (n == 1 ? " part" : " parts") +
-                                  ", numbered from 0)");
+      throw Error(ErrorKind::kUsage, "there is no part " + std::to_string(p) + " (the model has " +
+                                         std::to_string(n) + (n == 1 ? " part" : " parts") +
+                                         ", numbered from 0)");
   // A damaged file can lose every face to the clean-up (one coordinate of 1e37 makes every
   // other face degenerate beside the model's size): no parts, no roles, and nothing below may
   // pick part 0 as the body.
@@ -517,8 +517,8 @@ ModelParts find_model_parts(const RawMesh& clean, const PartRoleParams& params,
 
 std::vector<int> find_part_collisions(const RawMesh& mesh, const MeshParts& parts, int part) {
   if (part < 0 || std::size_t(part) >= parts.parts.size())
-    throw std::invalid_argument("no part " + std::to_string(part) + " in a model of " +
-                                std::to_string(parts.parts.size()) + " parts");
+    throw Error(ErrorKind::kUsage, "no part " + std::to_string(part) + " in a model of " +
+                                       std::to_string(parts.parts.size()) + " parts");
   const MeshPart& own = parts.parts[std::size_t(part)];
   std::vector<int> others;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)

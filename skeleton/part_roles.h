@@ -95,7 +95,7 @@ struct PartRoles {
   int body_parts() const;
 };
 
-// Throws std::invalid_argument when `params.body` names a part that does not exist. A mesh of
+// Throws a3d::Error (usage) when `params.body` names a part that does not exist. A mesh of
 // no parts (every face lost to the clean-up) gets no roles.
 PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
                             const std::vector<PartShape>& shapes, const PartContacts& contacts,
@@ -105,7 +105,7 @@ PartRoles assign_part_roles(const RawMesh& mesh, const MeshParts& parts,
 // own crosses (triangles_cross, engine/mesh_queries.h, on a bounding-box tree of the others'
 // triangles), and those it lies wholly inside or that lie wholly inside it (a closed part's
 // winding number at a corner of the other). What a prop held in a hand penetrates in the rest
-// pose, for `animate3d rig --json` ("props"). Throws std::invalid_argument for no such part.
+// pose, for `animate3d rig --json` ("props"). Throws a3d::Error (usage) for no such part.
 std::vector<int> find_part_collisions(const RawMesh& mesh, const MeshParts& parts, int part);
 
 // All three steps on a clean mesh (engine/mesh_cleanup.h), contacts on a grid of

@@ -1,5 +1,7 @@
 #include "skeleton/prune.h"
 
+#include "engine/error.h"
+
 #include "engine/union_find.h"
 
 #include <algorithm>
@@ -455,7 +457,7 @@ CurveSkeleton restore_blunt_limbs(const CurveSkeleton& skeleton, const SolidVoxe
   // grid was most of this stage's time (its pages are touched for the first time).
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   if (grid.count() >= kNone)
-    throw std::invalid_argument("restore_blunt_limbs: voxel grid too large");
+    throw Error(ErrorKind::kBadInput, "restore_blunt_limbs: voxel grid too large");
   std::vector<std::uint32_t> scratch;
   std::vector<std::size_t> queue, reached_voxels;
   auto reach_from = [&](std::size_t voxel, std::size_t previous) {

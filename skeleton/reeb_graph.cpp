@@ -1,5 +1,7 @@
 #include "skeleton/reeb_graph.h"
 
+#include "engine/error.h"
+
 #include "engine/stopwatch.h"
 #include "engine/union_find.h"
 #include "skeleton/parallel.h"
@@ -450,9 +452,10 @@ std::vector<double> compute_geodesic_mapping_function(const RawMesh& mesh, int b
 
 std::vector<ReebLevel> compute_reeb_levels(const RawMesh& mesh, const std::vector<double>& mu,
                                            int levels, const Progress& progress) {
-  if (levels < 0 || levels > 16) throw std::invalid_argument("levels must lie between 0 and 16");
+  if (levels < 0 || levels > 16)
+    throw Error(ErrorKind::kInternal, "levels must lie between 0 and 16");
   if (mu.size() != mesh.positions.size())
-    throw std::invalid_argument("the mapping function needs one value per vertex");
+    throw Error(ErrorKind::kInternal, "the mapping function needs one value per vertex");
   std::vector<ReebLevel> result(std::size_t(levels) + 1);
   result.back() = finest_level(mesh, mu, 1 << levels, edge_incidence(mesh), progress);
   for (int k = levels - 1; k >= 0; --k) {
@@ -482,7 +485,7 @@ std::string MrgJob::Validate() const {
 
 MultiresolutionReebGraph MrgJob::Run(const Progress& progress) const {
   const std::string problem = Validate();
-  if (!problem.empty()) throw std::invalid_argument(problem);
+  if (!problem.empty()) throw Error(ErrorKind::kBadInput, problem);
   MultiresolutionReebGraph graph;
   const Stopwatch total;
   Stopwatch phase;

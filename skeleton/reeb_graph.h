@@ -71,7 +71,7 @@ struct MrgJob {
   MrgParams params;
 
   std::string Validate() const;  // empty when the job can run
-  // Throws std::invalid_argument when Validate() fails, and Cancelled.
+  // Throws a3d::Error (bad input) when Validate() fails, and Cancelled.
   MultiresolutionReebGraph Run(const Progress& progress = {}) const;
 };
 

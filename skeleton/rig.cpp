@@ -1,5 +1,7 @@
 #include "skeleton/rig.h"
 
+#include "engine/error.h"
+
 #include "engine/mesh_queries.h"
 #include "engine/stopwatch.h"
 #include "engine/up_axis.h"
@@ -228,7 +230,7 @@ void bind_rig_weights(const RawMesh& mesh, const RigParams& params, RigResult& r
 
 RigResult RigJob::Run(const Progress& progress) const {
   const std::string problem = Validate();
-  if (!problem.empty()) throw std::invalid_argument(problem);
+  if (!problem.empty()) throw Error(ErrorKind::kBadInput, problem);
   RigResult result;
   const Stopwatch total;
   Stopwatch stage_clock;

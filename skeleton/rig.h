@@ -193,7 +193,7 @@ struct RigJob {
 
   // Empty when the job can run, else what is wrong, in words for the user.
   std::string Validate() const;
-  // Throws std::invalid_argument when Validate() fails, RigError when the mesh turns out to
+  // Throws a3d::Error (bad input) when Validate() fails, RigError when the mesh turns out to
   // hold nothing to rig, and Cancelled.
   RigResult Run(const Progress& progress = {}) const;
 };

@@ -1,5 +1,7 @@
 #include "skeleton/shape_descriptor.h"
 
+#include "engine/error.h"
+
 #include "skeleton/bit_count.h"
 
 #include "skeleton/voxel_grid.h"
@@ -143,7 +145,8 @@ glm::dvec3 flip_unit(const glm::dvec3& unit, int flip) {
 
 ShapeDescriptor compute_shape_descriptor(const RawMesh& mesh) {
   const std::vector<int> triangles = distinct_triangles(mesh);
-  if (triangles.empty()) throw std::invalid_argument("the mesh has no usable triangle to describe");
+  if (triangles.empty())
+    throw Error(ErrorKind::kBadInput, "the mesh has no usable triangle to describe");
   ShapeDescriptor d;
   d.frame = compute_shape_frame(mesh);
   glm::dvec3 lo(std::numeric_limits<double>::max()), hi(std::numeric_limits<double>::lowest());
@@ -274,7 +277,7 @@ class Reader {
   explicit Reader(const std::vector<std::uint8_t>& bytes) : bytes_(bytes) {}
   std::uint64_t take(int size) {
     if (at_ + std::size_t(size) > bytes_.size())
-      throw std::runtime_error("the shape descriptor is cut short");
+      throw Error(ErrorKind::kBadInput, "the shape descriptor is cut short");
     std::uint64_t v = 0;
     for (int i = 0; i < size; ++i) v |= std::uint64_t(bytes_[at_ + std::size_t(i)]) << (8 * i);
     at_ += std::size_t(size);
@@ -284,7 +287,7 @@ class Reader {
   // match decodes the descriptors of every candidate it fetches).
   void words(std::size_t count, std::vector<std::uint64_t>& out) {
     if (at_ + count * 8 > bytes_.size())
-      throw std::runtime_error("the shape descriptor is cut short");
+      throw Error(ErrorKind::kBadInput, "the shape descriptor is cut short");
     out.resize(count);
     if constexpr (std::endian::native == std::endian::little) {
       std::memcpy(out.data(), bytes_.data() + at_, count * 8);
@@ -295,7 +298,8 @@ class Reader {
   }
   double number() {
     const double v = std::bit_cast<double>(take(8));
-    if (!std::isfinite(v)) throw std::runtime_error("the shape descriptor holds a non-finite box");
+    if (!std::isfinite(v))
+      throw Error(ErrorKind::kBadInput, "the shape descriptor holds a non-finite box");
     return v;
   }
   bool done() const { return at_ == bytes_.size(); }
@@ -322,21 +326,22 @@ std::vector<std::uint8_t> encode_descriptor(const ShapeDescriptor& d) {
 
 ShapeDescriptor decode_descriptor(const std::vector<std::uint8_t>& bytes) {
   if (bytes.size() < 4 || std::memcmp(bytes.data(), kMagic, 4) != 0)
-    throw std::runtime_error("not an Animate3D shape descriptor");
+    throw Error(ErrorKind::kBadInput, "not an Animate3D shape descriptor");
   Reader in(bytes);
   in.take(4);
   const auto version = in.take(4);
   if (version != kDescriptorFormatVersion)
-    throw std::runtime_error("shape descriptor version " + std::to_string(version) +
-                             " (this build reads version " +
-                             std::to_string(kDescriptorFormatVersion) + ")");
+    throw Error(ErrorKind::kBadInput, "shape descriptor version " + std::to_string(version) +
+                                          " (this build reads version " +
+                                          std::to_string(kDescriptorFormatVersion) + ")");
   if (in.take(4) != kDescriptorDepth)
-    throw std::runtime_error("the shape descriptor has another octree depth");
+    throw Error(ErrorKind::kBadInput, "the shape descriptor has another octree depth");
   ShapeDescriptor d;
   for (int i = 0; i < 3; ++i) d.box_min[i] = in.number();
   for (int i = 0; i < 3; ++i) {
     d.box_size[i] = in.number();
-    if (!(d.box_size[i] > 0.0)) throw std::runtime_error("the shape descriptor's box is empty");
+    if (!(d.box_size[i] > 0.0))
+      throw Error(ErrorKind::kBadInput, "the shape descriptor's box is empty");
   }
   for (int l = 1; l <= kDescriptorDepth; ++l) {
     DescriptorLevel level;
@@ -346,7 +351,7 @@ ShapeDescriptor decode_descriptor(const std::vector<std::uint8_t>& bytes) {
     in.words(words, level.reach);
     d.levels.push_back(std::move(level));
   }
-  if (!in.done()) throw std::runtime_error("the shape descriptor has trailing bytes");
+  if (!in.done()) throw Error(ErrorKind::kBadInput, "the shape descriptor has trailing bytes");
   return d;
 }
 

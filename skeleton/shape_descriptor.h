@@ -66,7 +66,7 @@ DescriptorLevel flip_descriptor_level(const DescriptorLevel& level, int flip);
 // P, the cosine between two boxes' diagonals.
 double box_proportion(const glm::dvec3& a, const glm::dvec3& b);
 
-// Throws std::invalid_argument for a mesh with no usable triangle.
+// Throws a3d::Error (bad input) for a mesh with no usable triangle.
 ShapeDescriptor compute_shape_descriptor(const RawMesh& mesh);
 
 struct DescriptorMatch {
@@ -98,7 +98,7 @@ class DescriptorMatcher {
 };
 
 // A compact binary form for storage (box and every level's bits, little-endian). decode
-// throws std::runtime_error naming what is wrong with a damaged or foreign blob.
+// throws a3d::Error (bad input) naming what is wrong with a damaged or foreign blob.
 std::vector<std::uint8_t> encode_descriptor(const ShapeDescriptor& descriptor);
 ShapeDescriptor decode_descriptor(const std::vector<std::uint8_t>& bytes);
 

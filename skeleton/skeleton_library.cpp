@@ -1,5 +1,7 @@
 #include "skeleton/skeleton_library.h"
 
+#include "engine/error.h"
+
 #include "engine/mesh_queries.h"
 #include "engine/mesh_repair.h"
 #include "engine/mesh_report.h"
@@ -169,7 +171,7 @@ LibraryPlan plan_from_library(const ShapeDescriptor& query,
                               const std::vector<LibraryEntry>& entries, const LibraryParams& params,
                               const RawMesh* mesh, const Progress& progress) {
   if (const std::string problem = params.Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kBadInput, problem);
   LibraryPlan plan;
   const DescriptorMatcher matcher(query);
   plan.ranked.reserve(entries.size());
@@ -189,13 +191,13 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                            const LibraryParams& params,
                                            const LibraryPruning& pruning, const RawMesh* mesh,
                                            const Progress& progress) {
-  if (!fetch) throw std::invalid_argument("no way to fetch the library's entries");
+  if (!fetch) throw Error(ErrorKind::kInternal, "no way to fetch the library's entries");
   if (const std::string problem = params.Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kBadInput, problem);
   if (pruning.first_levels < 1 || pruning.first_levels > kSummaryBitLevels)
-    throw std::invalid_argument("the first bound compares 1 to " +
-                                std::to_string(kSummaryBitLevels) + " levels exactly, not " +
-                                std::to_string(pruning.first_levels));
+    throw Error(ErrorKind::kInternal,
+                "the first bound compares 1 to " + std::to_string(kSummaryBitLevels) +
+                    " levels exactly, not " + std::to_string(pruning.first_levels));
   const int first = pruning.first_levels;
   PrunedLibraryPlan out;
   const DescriptorBound bound(query);
@@ -243,8 +245,8 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     if (i % 256 == 0) progress.step(0.5f * float(i) / float(summaries.size()));
     if (summaries[i].summary.coarse.size() < std::size_t(first))
-      throw std::invalid_argument("the summary of model " + std::to_string(summaries[i].id) +
-                                  " keeps too few levels for the first bound");
+      throw Error(ErrorKind::kBadInput, "the summary of model " + std::to_string(summaries[i].id) +
+                                            " keeps too few levels for the first bound");
     heap.push_back(bounded(summaries[i].summary, i, first, start));
   }
   std::make_heap(heap.begin(), heap.end(), below);
@@ -398,7 +400,7 @@ std::string LibraryRigJob::Validate() const {
 
 LibraryRigResult LibraryRigJob::Run(const Progress& progress) const {
   if (const std::string problem = Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kBadInput, problem);
   const Stopwatch clock;
   // Progress: matching 0-0.1, then the pipeline or the solid and weights 0.1-1.
   LibraryRigResult result;

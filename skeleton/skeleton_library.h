@@ -175,7 +175,7 @@ struct LibraryRigJob {
   RigParams rig;
 
   std::string Validate() const;
-  // Throws std::invalid_argument when Validate() fails, RigError and Cancelled.
+  // Throws a3d::Error (bad input) when Validate() fails, RigError and Cancelled.
   LibraryRigResult Run(const Progress& progress = {}) const;
 };
 

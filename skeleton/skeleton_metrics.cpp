@@ -1,5 +1,7 @@
 #include "skeleton/skeleton_metrics.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -29,7 +31,8 @@ double mean_distance_to_nearest(const std::vector<glm::dvec3>& from,
 double chamfer_joint_distance(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b,
                               double diagonal) {
   if (!(diagonal > 0.0) || !std::isfinite(diagonal))
-    throw std::invalid_argument("chamfer_joint_distance: the diagonal must be a positive number");
+    throw Error(ErrorKind::kInternal,
+                "chamfer_joint_distance: the diagonal must be a positive number");
   if (a.empty() && b.empty()) return 0.0;
   if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
   return 0.5 * (mean_distance_to_nearest(a, b) + mean_distance_to_nearest(b, a)) / diagonal;
@@ -37,9 +40,9 @@ double chamfer_joint_distance(const std::vector<glm::dvec3>& a, const std::vecto
 
 double limb_tip_recall(const std::vector<glm::dvec3>& tips,
                        const std::vector<glm::dvec3>& our_end_joints, double radius) {
-  if (tips.empty()) throw std::invalid_argument("limb_tip_recall: there are no tips to find");
+  if (tips.empty()) throw Error(ErrorKind::kInternal, "limb_tip_recall: there are no tips to find");
   if (!(radius >= 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("limb_tip_recall: the radius must be a finite number >= 0");
+    throw Error(ErrorKind::kInternal, "limb_tip_recall: the radius must be a finite number >= 0");
   const auto found = std::count_if(tips.begin(), tips.end(), [&](const glm::dvec3& tip) {
     return distance_to_nearest(tip, our_end_joints) <= radius;
   });

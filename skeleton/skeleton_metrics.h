@@ -20,7 +20,7 @@ namespace a3d {
 //   diagonal  the normalising length, > 0
 // Output: the distance as a fraction of `diagonal` (0 for identical sets); +infinity when
 // one set is empty and the other is not (nothing to match), 0 when both are.
-// Throws std::invalid_argument when `diagonal` is not a positive finite number.
+// Throws a3d::Error (internal) when `diagonal` is not a positive finite number.
 double chamfer_joint_distance(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b,
                               double diagonal);
 
@@ -34,7 +34,7 @@ double chamfer_joint_distance(const std::vector<glm::dvec3>& a, const std::vecto
 //   radius          how far a tip may be from an end joint, >= 0 (the benchmark uses 10% of
 //                   the mesh's bounding-box diagonal)
 // Output: found tips / all tips, in [0, 1].
-// Throws std::invalid_argument when `tips` is empty or `radius` is negative or not finite.
+// Throws a3d::Error (internal) when `tips` is empty or `radius` is negative or not finite.
 double limb_tip_recall(const std::vector<glm::dvec3>& tips,
                        const std::vector<glm::dvec3>& our_end_joints, double radius);
 

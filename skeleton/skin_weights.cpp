@@ -1,5 +1,7 @@
 #include "skeleton/skin_weights.h"
 
+#include "engine/error.h"
+
 #include "engine/mesh_queries.h"
 
 #include "skeleton/parallel.h"
@@ -855,10 +857,10 @@ SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  SkinWeightsReport* report, RigidGroups* rigid,
                                  const TransferredVertices* transferred) {
   if (inside.size() != grid.count())
-    throw std::invalid_argument("skin weights: the solid does not match its grid");
+    throw Error(ErrorKind::kInternal, "skin weights: the solid does not match its grid");
   const Influences influences = find_influences(skeleton);
   if (influences.joint_of.empty())
-    throw std::invalid_argument("skin weights: the skeleton has no bone");
+    throw Error(ErrorKind::kBadInput, "skin weights: the skeleton has no bone");
   auto phase = [&progress](int k) {  // phase k's share of the progress (1 to 4)
     return progress.sub(kSkinWeightsPhaseStart[std::size_t(k - 1)],
                         kSkinWeightsPhaseStart[std::size_t(k)]);

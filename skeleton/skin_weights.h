@@ -99,7 +99,7 @@ struct TransferredVertices {
 // `inside` is the solid the skeleton came from; its grid must match. `rigid`, when given,
 // names the vertices bound rigidly and receives their joints; `transferred`, when given (and
 // its surface not empty), names the vertices that take the weights of the nearest point of its
-// surface once the surface's own weights are done. Throws std::invalid_argument for a skeleton
+// surface once the surface's own weights are done. Throws a3d::Error (bad input) for a skeleton
 // with no bone, and Cancelled.
 SkinWeights compute_skin_weights(const RawMesh& mesh, const Skeleton& skeleton,
                                  const VoxelGrid& grid, const std::vector<std::uint8_t>& inside,

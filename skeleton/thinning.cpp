@@ -38,6 +38,7 @@
 //    end inwards, level by level, the tip runs into the part that is not a curve yet and is
 //    removed as an ordinary simple point; the account then goes on to its deepest neighbour
 //    (the way the tip will retreat), so the limb keeps its history.
+#include "engine/error.h"
 #include "skeleton/parallel.h"
 #include "skeleton/voxel_skeleton.h"
 
@@ -227,13 +228,14 @@ class Thinner {
         team_(solid.inside_count >= kParallelFrom ? options.threads : 1),
         squared_distance_(&squared_distance) {
     if (squared_distance.size() != solid.grid.count())
-      throw std::invalid_argument("thin_to_curve_skeleton: distance map does not fit the grid");
+      throw Error(ErrorKind::kInternal,
+                  "thin_to_curve_skeleton: distance map does not fit the grid");
     // One voxel of background around the grid, so neighbourhoods never leave the array.
     padded_ = solid.grid.size + 2;
     const std::size_t count =
         std::size_t(padded_.x) * std::size_t(padded_.y) * std::size_t(padded_.z);
     if (count >= (std::size_t(1) << 32))
-      throw std::invalid_argument("thin_to_curve_skeleton: voxel grid too large");
+      throw Error(ErrorKind::kBadInput, "thin_to_curve_skeleton: voxel grid too large");
     row_ = padded_.x;
     slice_ = std::ptrdiff_t(padded_.x) * padded_.y;
     for (int i = 0; i < 27; ++i) {

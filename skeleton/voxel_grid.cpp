@@ -1,5 +1,7 @@
 #include "skeleton/voxel_grid.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -59,8 +61,8 @@ VoxelGrid sub_grid(const VoxelGrid& grid, const glm::ivec3& first, const glm::iv
 
 VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int resolution,
                           int padding) {
-  if (resolution < 1) throw std::invalid_argument("voxel resolution must be at least 1");
-  if (padding < 0) throw std::invalid_argument("voxel padding must not be negative");
+  if (resolution < 1) throw Error(ErrorKind::kInternal, "voxel resolution must be at least 1");
+  if (padding < 0) throw Error(ErrorKind::kInternal, "voxel padding must not be negative");
 
   // The corners of the triangles the voxelizer will see; a vertex no triangle uses (a stray
   // point in the file) would only waste resolution. Those are distinct_triangles()'s, but the
@@ -108,7 +110,8 @@ VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int reso
     const double cells = std::ceil(extent[a] / grid.voxel_size - 1e-6);
     const double n = std::max(cells, 1.0) + 2.0 * padding;
     if (n > double(std::numeric_limits<int>::max() / 4))
-      throw std::invalid_argument("voxel grid too large: " + std::to_string(n) + " voxels a side");
+      throw Error(ErrorKind::kBadInput,
+                  "voxel grid too large: " + std::to_string(n) + " voxels a side");
     grid.size[a] = int(n);
     // Centred: the shape sits in the middle of its grid, so both ends see the same margin.
     grid.local_min[a] = center[a] - 0.5 * n * grid.voxel_size;

@@ -44,8 +44,9 @@ VoxelGrid sub_grid(const VoxelGrid& grid, const glm::ivec3& first, const glm::iv
 // extent (so the voxel size scales with the shape), and `padding` empty voxels on every side.
 // The extent is that of the corners of distinct_triangles() (all finite vertices when there
 // are none), in frame coordinates; the shape is centred in the grid, so a rotated, moved or
-// scaled copy of the mesh gets the same grid in its own frame. Throws std::invalid_argument
-// for a resolution below 1 or a negative padding.
+// scaled copy of the mesh gets the same grid in its own frame. Throws a3d::Error: internal for
+// a resolution below 1 or a negative padding (callers validate those), bad input for a grid too
+// large to index.
 VoxelGrid make_voxel_grid(const RawMesh& mesh, const ShapeFrame& frame, int resolution,
                           int padding = 2);
 

@@ -40,7 +40,7 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
 // voxel's centre; 0 outside. Exact (Felzenszwalb-Huttenlocher, separable, linear time).
 // Voxels beyond the grid count as outside, so a solid touching the border is still finite.
 // `threads` as for ThreadTeam (0: one per hardware thread); grids under a million voxels run on
-// the calling thread alone. Throws std::invalid_argument for a grid 16384 voxels or more a side.
+// the calling thread alone. Throws a3d::Error (bad input) for a grid 16384 voxels or more a side.
 std::vector<std::uint32_t> squared_distance_transform(const SolidVoxels& solid,
                                                       const Progress& progress,
                                                       unsigned threads = 0);

@@ -10,6 +10,7 @@
 // elephant-with-holes.off with dozens of spurious tunnels, more at every resolution. Last,
 // background the grid border cannot reach through 6-connected background (cavities) becomes
 // inside, and inside specks without one voxel that all three rays vouch for are dropped.
+#include "engine/error.h"
 #include "engine/mesh_queries.h"
 #include "engine/union_find.h"
 #include "skeleton/parallel.h"
@@ -494,10 +495,10 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
                            ThreadTeam* shared_team) {
   progress.check();
   if (grid.size.x < 1 || grid.size.y < 1 || grid.size.z < 1 || !(grid.voxel_size > 0.0))
-    throw std::invalid_argument("voxelize_solid: empty voxel grid");
+    throw Error(ErrorKind::kInternal, "voxelize_solid: empty voxel grid");
   for (int a = 0; a < 3; ++a)
     if (std::size_t(grid.size[(a + 1) % 3]) * std::size_t(grid.size[(a + 2) % 3]) >= (1ull << 32))
-      throw std::invalid_argument("voxelize_solid: voxel grid too large");
+      throw Error(ErrorKind::kBadInput, "voxelize_solid: voxel grid too large");
 
   std::optional<ThreadTeam> own_team;
   ThreadTeam& team = shared_team ? *shared_team : own_team.emplace();

@@ -67,3 +67,12 @@ add_test(NAME fuzz_runner_fails_a_target_that_did_not_run
   COMMAND sh "${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzzers_test.sh" "${CMAKE_CURRENT_BINARY_DIR}/fuzz-runner-test")
 set_tests_properties(fuzz_runner_fails_a_target_that_did_not_run PROPERTIES
   PASS_REGULAR_EXPRESSION "all cases passed")
+
+# One error base: every throw in the product is an a3d::Error with its kind (engine/error.h),
+# so the command line's one mapping gives every failure its exit code. Any `throw std::...`
+# left is listed, with its file and line.
+add_test(NAME exit_codes_every_throw_is_an_a3d_error
+  COMMAND sh -c "grep -rnE 'throw[[:space:]]+std::' app engine skeleton animation; echo \"grep exit $?\""
+  WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+set_tests_properties(exit_codes_every_throw_is_an_a3d_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "^grep exit 1\n$")

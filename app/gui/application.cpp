@@ -3,6 +3,7 @@
 #include "animation/clip_io.h"
 #include "app/file_rig_import.h"
 #include "app/gui/clip_list.h"
+#include "app/gui/glfw_window.h"
 #include "app/gui/library_panel.h"
 #include "app/gui/panels.h"
 #include "app/gui/parts_panel.h"
@@ -250,44 +251,6 @@ SampleCharacter sample_character(const std::filesystem::path& assets) {
 }
 
 namespace {
-
-// GLFW from glfwInit to glfwTerminate; false when it could not start (no display).
-class GlfwSession {
- public:
-  GlfwSession() : started_(glfwInit() == GLFW_TRUE) {}
-  ~GlfwSession() {
-    if (started_) glfwTerminate();
-  }
-  GlfwSession(const GlfwSession&) = delete;
-  GlfwSession& operator=(const GlfwSession&) = delete;
-  explicit operator bool() const { return started_; }
-
- private:
-  bool started_;
-};
-
-// A window with an OpenGL 3.3 core context, made current on this thread; null when the system
-// refused one.
-class GlfwWindow {
- public:
-  GlfwWindow(int width, int height, const char* title) {
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    window_ = glfwCreateWindow(width, height, title, nullptr, nullptr);
-    if (window_) glfwMakeContextCurrent(window_);
-  }
-  ~GlfwWindow() {
-    if (window_) glfwDestroyWindow(window_);
-  }
-  GlfwWindow(const GlfwWindow&) = delete;
-  GlfwWindow& operator=(const GlfwWindow&) = delete;
-  GLFWwindow* get() const { return window_; }
-
- private:
-  GLFWwindow* window_ = nullptr;
-};
 
 // Dear ImGui's context and its GLFW and OpenGL 3 backends on a window, styled for the
 // application; taken down in the reverse order, each part only if it was set up.
@@ -728,7 +691,7 @@ int run_gui(const GuiRequest& request, const SampleCharacter& sample) {
               << "\n(no display? on a machine without one, run under xvfb-run)\n";
     return kExitCannotWrite;
   }
-  const GlfwWindow window(request.width, request.height, "Animate3D");
+  const GlfwWindow window(glfw, request.width, request.height, "Animate3D");
   if (!window.get()) {
     std::cerr << "animate3d: cannot create an OpenGL 3.3 window: " << last_glfw_error << '\n';
     return kExitCannotWrite;

@@ -304,7 +304,7 @@ bool name_joints(AppState& state, const std::string& preset, bool flip_sides) {
   std::vector<std::string> names;
   try {
     names = preset_joint_names(skeleton, document_joint_labels(state, flip_sides), preset);
-  } catch (const std::invalid_argument& error) {
+  } catch (const Error& error) {  // an unknown preset
     return refuse(state, std::string("Cannot name joints: ") + error.what());
   }
   std::vector<std::pair<std::string, std::string>> renamed;

@@ -31,8 +31,9 @@ bool remake_preview(AppState& state) {
     import.preview.reset();
     import.plan_mismatch = mismatch.what();
     import.error.clear();
-    return true;  // the dialog asks
-  } catch (const std::invalid_argument& error) {
+    return true;                  // the dialog asks
+  } catch (const Error& error) {  // nothing to match, or an override naming no joint
+    if (error.kind() != ErrorKind::kBadInput) throw;
     import.preview.reset();
     import.error = error.what();
     return false;

@@ -18,7 +18,7 @@
 namespace a3d {
 
 // The parts of `mesh` (a file's triangles) under `params`, with where they lie in the file and
-// in the viewport's mesh. Throws std::invalid_argument for a body list naming no part, and
+// in the viewport's mesh. Throws a3d::Error (usage) for a body list naming no part, and
 // Cancelled.
 DocumentParts find_document_parts(const RawMesh& mesh, const PartRoleParams& params,
                                   const Progress& progress = {});

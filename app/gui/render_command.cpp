@@ -1,10 +1,13 @@
 #include "app/gui/render_command.h"
 
+#include "engine/error.h"
+
 #include "animation/clip_io.h"
 #include "app/gui/render_context.h"
 #include "app/gui/video_export.h"
 #include "app/project.h"
 #include "engine/shared_library.h"
+#include "engine/stop_signals.h"
 #include "engine/stopwatch.h"
 #include "engine/video_encoder.h"
 #include "skeleton/skeleton_io.h"
@@ -29,12 +32,12 @@ struct Scene {
   UpAxis up_axis = UpAxis::kY;
 };
 
-// Throws std::runtime_error with the file and the problem.
-Scene load_scene(const RenderRequest& request) {
+// Throws the readers' errors, each naming its file.
+Scene load_scene(const RenderRequest& request, std::ostream& err) {
   Scene scene;
   if (is_project_path(request.input)) {
     LoadedProject loaded = load_project(request.input);
-    for (const auto& problem : loaded.problems) std::cerr << "warning: " << problem << '\n';
+    for (const auto& problem : loaded.problems) err << "warning: " << problem << '\n';
     scene.mesh =
         loaded_mesh_from(ImportedScene{std::move(loaded.mesh), std::move(loaded.file_skeleton),
                                        loaded.file_up_axis, std::move(loaded.look)},
@@ -46,30 +49,30 @@ Scene load_scene(const RenderRequest& request) {
     scene.render = loaded.project.render;
     scene.camera = loaded.project.camera;
     if (scene.clip && !scene.weights) {
-      std::cerr << "warning: " << request.input.string()
-                << ": the clip cannot move the mesh without weights; recording a turntable\n";
+      err << "warning: " << request.input.string()
+          << ": the clip cannot move the mesh without weights; recording a turntable\n";
       scene.clip.reset();
     }
     return scene;
   }
   scene.mesh = load_mesh(request.input);
   scene.up_axis = request.up.value_or(scene.mesh.up_axis.axis);
-  for (const auto& warning : scene.mesh.warnings) std::cerr << "warning: " << warning << '\n';
+  for (const auto& warning : scene.mesh.warnings) err << "warning: " << warning << '\n';
   if (request.skel) {
     scene.skeleton = read_skeleton(*request.skel);
     scene.weights = read_skin_weights(*request.weights, *scene.skeleton);
     if (const std::string problem =
             check_skin_weights(*scene.weights, *scene.skeleton, scene.mesh.raw.positions.size());
         !problem.empty())
-      throw std::runtime_error(request.weights->string() + " does not fit " +
-                               request.input.string() + ": " + problem);
+      throw Error(ErrorKind::kBadInput, request.weights->string() + " does not fit " +
+                                            request.input.string() + ": " + problem);
   }
   if (request.anim) {
     scene.clip = read_clip(*request.anim);
     std::vector<std::string> unknown;
     bind_clip(*scene.clip, *scene.skeleton, &unknown);
     for (const auto& name : unknown)
-      std::cerr << "warning: " << request.skel->string() << " has no joint '" << name << "'\n";
+      err << "warning: " << request.skel->string() << " has no joint '" << name << "'\n";
   }
   if (scene.clip) {
     scene.render.first_frame = scene.clip->first_frame;
@@ -84,14 +87,10 @@ Scene load_scene(const RenderRequest& request) {
 
 }  // namespace
 
-int run_render(const RenderRequest& request) {
-  Scene scene;
-  try {
-    scene = load_scene(request);
-  } catch (const std::exception& error) {
-    std::cerr << "animate3d: " << error.what() << '\n';
-    return kExitBadInput;
-  }
+int run_render(const RenderRequest& request, std::ostream& out, std::ostream& err) {
+  // From the start, so a Ctrl-C at any point ends in the same clean way.
+  const StopSignals stop;
+  const Scene scene = load_scene(request, err);
 
   VideoExportJob job;
   job.mesh = &scene.mesh;
@@ -127,56 +126,54 @@ int run_render(const RenderRequest& request) {
   try {
     list_avi_codecs();
   } catch (const SharedLibraryError& error) {
-    std::cerr << "animate3d: render: " << job.file.string() << ": " << error.what() << '\n';
-    return kExitCannotWrite;
+    throw Error(ErrorKind::kCannotWrite, "render: " + job.file.string() + ": " + error.what());
   }
-  if (const std::string problem = job.Validate(); !problem.empty()) {
-    std::cerr << "animate3d: render: " << problem << '\n';
-    return kExitUsage;
-  }
+  if (const std::string problem = job.Validate(); !problem.empty())
+    throw Error(ErrorKind::kUsage, "render: " + problem);
 
   // Through EGL without a display, so a farm node or a container records with no X server.
   std::unique_ptr<RenderContext> context;
   try {
     context = RenderContext::open(render_platforms_for(std::getenv("DISPLAY")));
   } catch (const RenderContextError& error) {
-    std::cerr << "animate3d: render: " << error.what() << '\n';
-    return kExitCannotWrite;
+    throw Error(error.kind(), std::string("render: ") + error.what());
   }
-  std::cerr << "render: " << context->description() << '\n';
+  err << "render: " << context->description() << std::endl;
 
-  int exit_code = kExitOk;
-  try {
-    const Stopwatch watch;
-    VideoExport video(job);
-    // Progress on a terminal only: a log file gets the result line alone.
-    const bool terminal = isatty(STDERR_FILENO);
-    int reported = -1;
-    while (video.step()) {
-      const int percent = 100 * video.frames_done() / video.frame_count();
-      if (terminal && percent != reported) {
-        std::cerr << "recording " << percent << "%\r" << std::flush;
-        reported = percent;
-      }
+  const Stopwatch watch;
+  VideoExport video(job);
+  // Progress on a terminal only: a log file gets the result line alone.
+  const bool terminal = &err == &std::cerr && isatty(STDERR_FILENO);
+  int reported = -1;
+  while (video.step()) {
+    if (const int stopped_by = stop_signal()) {
+      video.cancel();
+      if (terminal) err << "                \r";
+      throw Error(ErrorKind::kCancelled, "render stopped by " + signal_text(stopped_by) +
+                                             " after " + std::to_string(video.frames_done()) +
+                                             " of " + std::to_string(video.frame_count()) +
+                                             " frames; nothing was written to " +
+                                             job.file.string());
     }
-    if (terminal) std::cerr << "                \r";
-    video.finish();
-    const double seconds = watch.elapsed_seconds();
-    const VideoExportTimings t = video.timings();
-    const int frames = video.frame_count();
-    std::cout << job.file.string() << ": " << frames << " frames, " << job.video.width << "x"
-              << job.video.height << " at " << job.video.frame_rate << " fps ("
-              << frames / job.video.frame_rate << " s), " << job.video.codec << ", "
-              << std::filesystem::file_size(job.file) << " bytes; recorded in " << seconds << " s ("
-              << frames / seconds << " frames/s: pose " << t.pose_ms / frames << " ms, render "
-              << t.render_ms / frames << " ms, read-back " << t.readback_ms / frames
-              << " ms, conversion " << t.conversion_ms / frames << " ms, encoding "
-              << t.encoding_ms / frames << " ms a frame)\n";
-  } catch (const std::exception& error) {
-    std::cerr << "animate3d: " << error.what() << '\n';
-    exit_code = kExitCannotWrite;
+    const int percent = 100 * video.frames_done() / video.frame_count();
+    if (terminal && percent != reported) {
+      err << "recording " << percent << "%\r" << std::flush;
+      reported = percent;
+    }
   }
-  return exit_code;
+  if (terminal) err << "                \r";
+  video.finish();
+  const double seconds = watch.elapsed_seconds();
+  const VideoExportTimings t = video.timings();
+  const int frames = video.frame_count();
+  out << job.file.string() << ": " << frames << " frames, " << job.video.width << "x"
+      << job.video.height << " at " << job.video.frame_rate << " fps ("
+      << frames / job.video.frame_rate << " s), " << job.video.codec << ", "
+      << std::filesystem::file_size(job.file) << " bytes; recorded in " << seconds << " s ("
+      << frames / seconds << " frames/s: pose " << t.pose_ms / frames << " ms, render "
+      << t.render_ms / frames << " ms, read-back " << t.readback_ms / frames << " ms, conversion "
+      << t.conversion_ms / frames << " ms, encoding " << t.encoding_ms / frames << " ms a frame)\n";
+  return kExitOk;
 }
 
 }  // namespace a3d

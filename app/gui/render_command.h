@@ -4,9 +4,14 @@
 
 #include "app/cli.h"
 
+#include <iosfwd>
+
 namespace a3d {
 
-// Returns an ExitCode; progress and the result go to stdout, problems to stderr.
-int run_render(const RenderRequest& request);
+// The RenderRunner main gives run_command_line: returns kExitOk with the result line on `out`
+// and warnings and progress on `err`; throws a3d::Error for the rest: the input's own errors
+// (bad input), an output, FFmpeg or OpenGL that cannot be had (cannot write), Ctrl-C or TERM
+// while recording (cancelled, with nothing left under the output's name).
+int run_render(const RenderRequest& request, std::ostream& out, std::ostream& err);
 
 }  // namespace a3d

@@ -1,5 +1,6 @@
 #include "app/gui/render_context.h"
 
+#include "app/gui/glfw_window.h"
 #include "app/gui/window_libraries.h"
 #include "engine/render/gl.h"
 #include "engine/render/opengl_library.h"
@@ -7,20 +8,17 @@
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include <sstream>
-#include <stdexcept>
 #include <string_view>
 
 namespace a3d {
 namespace {
 
 // Why one platform gave no context; open() gathers them into the error or the log line.
-class PlatformFailure : public std::runtime_error {
+class PlatformFailure : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit PlatformFailure(const std::string& what) : Error(ErrorKind::kCannotWrite, what) {}
 };
 
 bool has_word(const char* list, std::string_view word) {
@@ -43,27 +41,12 @@ std::string current_renderer() {
   return gl_string(GL_RENDERER) + ", OpenGL " + gl_string(GL_VERSION);
 }
 
+// GLFW's hidden window on the X display, through the owners the window uses.
 class GlfwContext final : public RenderContext {
  public:
   GlfwContext() : RenderContext(RenderPlatform::kGlx) {
-    if (!glfwInit()) throw PlatformFailure(last_glfw_error("cannot open the X display"));
-    glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    window_ = glfwCreateWindow(64, 64, "Animate3D render", nullptr, nullptr);
-    if (!window_) {
-      const std::string reason = last_glfw_error("no OpenGL 3.3 core context");
-      glfwTerminate();
-      throw PlatformFailure(reason);
-    }
-    glfwMakeContextCurrent(window_);
-  }
-  ~GlfwContext() override {
-    glfwMakeContextCurrent(nullptr);
-    glfwDestroyWindow(window_);
-    glfwTerminate();
+    if (!glfw_) throw PlatformFailure(last_glfw_error("cannot open the X display"));
+    if (!window_.get()) throw PlatformFailure(last_glfw_error("no OpenGL 3.3 core context"));
   }
 
  private:
@@ -73,7 +56,8 @@ class GlfwContext final : public RenderContext {
     return description && *description ? description : otherwise;
   }
 
-  GLFWwindow* window_ = nullptr;
+  GlfwSession glfw_;  // before the window: made first, taken down last
+  GlfwWindow window_{glfw_, 64, 64, "Animate3D render", false};
 };
 
 const char* egl_error_name(EGLint code) {

@@ -1,5 +1,7 @@
 #include "app/gui/video_export.h"
 
+#include "engine/error.h"
+
 #include "animation/pose.h"
 #include "app/gui/viewport_uploads.h"
 #include "engine/render/framebuffer.h"
@@ -89,7 +91,7 @@ struct VideoExport::State {
 
 VideoExport::VideoExport(const VideoExportJob& job) : state_(std::make_unique<State>()) {
   if (const std::string problem = job.Validate(); !problem.empty())
-    throw std::invalid_argument(problem);
+    throw Error(ErrorKind::kUsage, problem);
   State& s = *state_;
   s.job = job;
   s.camera.set_up_axis(job.up_axis);

@@ -53,7 +53,7 @@ struct VideoExportTimings {
 
 class VideoExport {
  public:
-  // Throws std::invalid_argument when Validate() fails, VideoError when the file or codec
+  // Throws a3d::Error (usage) when Validate() fails, VideoError when the file or codec
   // cannot be opened.
   explicit VideoExport(const VideoExportJob& job);
   ~VideoExport();  // cancels an unfinished export

@@ -1,5 +1,7 @@
 #include "engine/render/framebuffer.h"
 
+#include "engine/error.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -34,8 +36,9 @@ void Framebuffer::allocate(int width, int height) {
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("the multisampled viewport framebuffer (" + std::to_string(width) +
-                             "x" + std::to_string(height) + ") is incomplete");
+    throw Error(ErrorKind::kCannotWrite, "the multisampled viewport framebuffer (" +
+                                             std::to_string(width) + "x" + std::to_string(height) +
+                                             ") is incomplete");
   }
 
   glGenTextures(1, &resolved_color_);
@@ -47,7 +50,7 @@ void Framebuffer::allocate(int width, int height) {
   glBindFramebuffer(GL_FRAMEBUFFER, resolved_fbo_);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, resolved_color_, 0);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("the viewport's resolve framebuffer is incomplete");
+    throw Error(ErrorKind::kCannotWrite, "the viewport's resolve framebuffer is incomplete");
   }
 }
 

@@ -1,5 +1,7 @@
 #include "engine/render/gl_program.h"
 
+#include "engine/error.h"
+
 #include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
 #include <string>
@@ -26,9 +28,9 @@ GLuint compile(const char* program_name, GLenum stage, const char* source) {
   if (!ok) {
     const std::string log = info_log(shader, false);
     glDeleteShader(shader);
-    throw std::runtime_error(std::string("shader '") + program_name + "' (" +
-                             (stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
-                             ") does not compile: " + log);
+    throw Error(ErrorKind::kInternal, std::string("shader '") + program_name + "' (" +
+                                          (stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                                          ") does not compile: " + log);
   }
   return shader;
 }
@@ -49,7 +51,7 @@ GlProgram::GlProgram(const char* name, const char* vertex_source, const char* fr
   if (!ok) {
     const std::string log = info_log(id_, true);
     glDeleteProgram(id_);
-    throw std::runtime_error(std::string("shader '") + name + "' does not link: " + log);
+    throw Error(ErrorKind::kInternal, std::string("shader '") + name + "' does not link: " + log);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "engine/render/scene_renderer.h"
 
+#include "engine/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -182,8 +184,9 @@ void SceneRenderer::clear_mesh() {
 
 void SceneRenderer::set_vertex_scalars(const std::vector<float>& scalars) {
   if (scalars.size() != mesh_vertex_count_) {
-    throw std::invalid_argument("set_vertex_scalars: " + std::to_string(scalars.size()) +
-                                " values for " + std::to_string(mesh_vertex_count_) + " vertices");
+    throw Error(ErrorKind::kInternal, "set_vertex_scalars: " + std::to_string(scalars.size()) +
+                                          " values for " + std::to_string(mesh_vertex_count_) +
+                                          " vertices");
   }
   if (mesh_vertex_count_ == 0) return;
   glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
@@ -283,23 +286,24 @@ void SceneRenderer::set_mesh(const TriMesh& mesh, bool file_has_colors) {
 void SceneRenderer::set_look(const SurfaceLook& look) {
   const std::size_t faces = indices_.size() / 3;
   if (!look.uvs.empty() && look.uvs.size() != mesh_vertex_count_)
-    throw std::invalid_argument("set_look: " + std::to_string(look.uvs.size()) +
-                                " texture coordinates for " + std::to_string(mesh_vertex_count_) +
-                                " vertices");
+    throw Error(ErrorKind::kInternal, "set_look: " + std::to_string(look.uvs.size()) +
+                                          " texture coordinates for " +
+                                          std::to_string(mesh_vertex_count_) + " vertices");
   if (!look.face_materials.empty() && look.face_materials.size() != faces)
-    throw std::invalid_argument("set_look: " + std::to_string(look.face_materials.size()) +
-                                " face materials for " + std::to_string(faces) + " faces");
+    throw Error(ErrorKind::kInternal, "set_look: " + std::to_string(look.face_materials.size()) +
+                                          " face materials for " + std::to_string(faces) +
+                                          " faces");
   if (!look.normal_groups.empty() && look.normal_groups.size() != mesh_vertex_count_)
-    throw std::invalid_argument("set_look: " + std::to_string(look.normal_groups.size()) +
-                                " normal groups for " + std::to_string(mesh_vertex_count_) +
-                                " vertices");
+    throw Error(ErrorKind::kInternal, "set_look: " + std::to_string(look.normal_groups.size()) +
+                                          " normal groups for " +
+                                          std::to_string(mesh_vertex_count_) + " vertices");
   for (const int group : look.normal_groups)
     if (group < 0 || std::size_t(group) >= mesh_vertex_count_)
-      throw std::invalid_argument("set_look: normal group " + std::to_string(group));
+      throw Error(ErrorKind::kInternal, "set_look: normal group " + std::to_string(group));
   for (const int material : look.face_materials)
     if (material < -1 || material >= int(look.materials.size()))
-      throw std::invalid_argument("set_look: material " + std::to_string(material) + " of " +
-                                  std::to_string(look.materials.size()));
+      throw Error(ErrorKind::kInternal, "set_look: material " + std::to_string(material) + " of " +
+                                            std::to_string(look.materials.size()));
   if (mesh_vertex_count_ == 0) return;
   normal_groups_ = look.normal_groups;  // used from the next update_positions on
   textures_.clear();
@@ -396,8 +400,8 @@ void SceneRenderer::set_highlighted_faces(const std::vector<int>& faces) {
   indices.reserve(faces.size() * 3);
   for (const int face : faces) {
     if (face < 0 || face >= face_count)
-      throw std::invalid_argument("set_highlighted_faces: face " + std::to_string(face) + " of " +
-                                  std::to_string(face_count));
+      throw Error(ErrorKind::kInternal, "set_highlighted_faces: face " + std::to_string(face) +
+                                            " of " + std::to_string(face_count));
     for (int corner = 0; corner < 3; ++corner)
       indices.push_back(indices_[std::size_t(face) * 3 + std::size_t(corner)]);
   }
@@ -411,9 +415,9 @@ void SceneRenderer::set_highlighted_faces(const std::vector<int>& faces) {
 
 void SceneRenderer::update_positions(const std::vector<glm::vec3>& positions) {
   if (positions.size() != mesh_vertex_count_) {
-    throw std::invalid_argument("update_positions: " + std::to_string(positions.size()) +
-                                " positions for " + std::to_string(mesh_vertex_count_) +
-                                " vertices");
+    throw Error(ErrorKind::kInternal, "update_positions: " + std::to_string(positions.size()) +
+                                          " positions for " + std::to_string(mesh_vertex_count_) +
+                                          " vertices");
   }
   if (mesh_vertex_count_ == 0) return;
   // Unnormalised cross products weight each face by its area, as OpenMesh's normals do.

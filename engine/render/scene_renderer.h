@@ -63,26 +63,26 @@ class SceneRenderer {
   // are drawn only where the file had its own (`file_has_colors`).
   void set_mesh(const TriMesh& mesh, bool file_has_colors);
   // The mesh's look for material shading; set_mesh clears it (every face the default material:
-  // the solid grey, or white under vertex colours). Throws std::invalid_argument when the
+  // the solid grey, or white under vertex colours). Throws a3d::Error (internal) when the
   // counts do not match the mesh or a face names a material that is not there.
   void set_look(const SurfaceLook& look);
   void clear_mesh();
   // New positions for the vertices of the mesh last set (TriMesh order, corner copies
   // included), as an animation moves them: the topology, colours and scalars stay, the
   // normals are recomputed (area-weighted face normals) and only positions and normals are
-  // uploaded. The grid keeps the rest mesh's size. Throws std::invalid_argument when the
+  // uploaded. The grid keeps the rest mesh's size. Throws a3d::Error (internal) when the
   // count does not match the mesh.
   void update_positions(const std::vector<glm::vec3>& positions);
   // One value in [0, 1] per vertex of the mesh last set (TriMesh order, corner copies
   // included), drawn with Blender's weight-paint ramp: blue 0, cyan, green, yellow, red 1.
-  // Throws std::invalid_argument when the count does not match the mesh. set_mesh clears them.
+  // Throws a3d::Error (internal) when the count does not match the mesh. set_mesh clears them.
   void set_vertex_scalars(const std::vector<float>& scalars);
   void clear_vertex_scalars();
   bool has_vertex_scalars() const { return mesh_has_scalars_; }
   // Faces of the mesh last set (TriMesh order) drawn once more over the surface, tinted with
   // a light sky blue, and faintly where other faces hide them, so a part inside another (an eye,
   // teeth) shows too. An empty list highlights nothing; set_mesh clears it. Throws
-  // std::invalid_argument for a face the mesh does not have.
+  // a3d::Error (internal) for a face the mesh does not have.
   void set_highlighted_faces(const std::vector<int>& faces);
   void clear_highlight() { highlight_index_count_ = 0; }
   // The mesh axis the ground grid lies across (it sits under the figure in the camera's

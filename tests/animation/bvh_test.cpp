@@ -8,6 +8,7 @@
 #include "skeleton/rig.h"
 #include "skeleton/skeleton_io.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
@@ -119,8 +120,8 @@ TEST_CASE("a small BVH: joints, End Site, channels, frames and values") {
         1e-12);
   CHECK(near(global[2].position, global[1].position + arm * glm::dvec3(0, -1, 0)));
   CHECK(near(global[3].position, glm::dvec3(1.5, 10, -2) + root * glm::dvec3(-1, 0, 0)));
-  CHECK_THROWS_AS(bvh_joint_positions(motion, 2), std::out_of_range);
-  CHECK_THROWS_AS(bvh_joint_positions(motion, -1), std::out_of_range);
+  CHECK(test::thrown_kind([&] { bvh_joint_positions(motion, 2); }) == ErrorKind::kInternal);
+  CHECK(test::thrown_kind([&] { bvh_joint_positions(motion, -1); }) == ErrorKind::kInternal);
 }
 
 TEST_CASE("rotation channels multiply in file order: the first channel turns last") {
@@ -564,8 +565,8 @@ TEST_CASE("two trees, children listed out of depth-first order, written as two R
 TEST_CASE("the writer refuses what a BVH cannot hold") {
   BvhMotion motion = parse_bvh(kSmall, "small.bvh");
   motion.values.pop_back();
-  CHECK_THROWS_AS(format_bvh(motion), std::invalid_argument);
-  CHECK_THROWS_AS(bvh_joint_positions(motion, 0), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { format_bvh(motion); }) == ErrorKind::kBadInput);
+  CHECK(test::thrown_kind([&] { bvh_joint_positions(motion, 0); }) == ErrorKind::kBadInput);
   motion = parse_bvh(kSmall, "small.bvh");
   motion.joints[3].parent = 2;  // inside the End Site
   CHECK(!motion.validate().empty());

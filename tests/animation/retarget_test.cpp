@@ -12,6 +12,7 @@
 #include "skeleton/rig.h"
 
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <cstdio>
@@ -258,10 +259,12 @@ TEST_CASE("the user's map overrides what was found; a bad map names its file and
   }
   CHECK(found);
   CHECK(overridden.mapping.anchors.size() + 1 <= plain.mapping.anchors.size() + 1);
-  CHECK_THROWS_AS(retarget_motion(cmu, man.skeleton, man.up, {{"nobody", "Hips"}}),
-                  std::invalid_argument);
-  CHECK_THROWS_AS(retarget_motion(cmu, man.skeleton, man.up, {{head, "Tail"}}),
-                  std::invalid_argument);
+  CHECK(test::thrown_kind([&] {
+          retarget_motion(cmu, man.skeleton, man.up, {{"nobody", "Hips"}});
+        }) == ErrorKind::kBadInput);
+  CHECK(test::thrown_kind([&] {
+          retarget_motion(cmu, man.skeleton, man.up, {{head, "Tail"}});
+        }) == ErrorKind::kBadInput);
 
   test::ScratchDir dir;
   test::write_text(dir / "map.txt", "# ours theirs\nroot Hips\nlimb4_2\n");

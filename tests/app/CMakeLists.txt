@@ -427,6 +427,24 @@ if(ANIMATE3D_GUI)
   set_tests_properties(render_without_any_opengl_names_each_platform PROPERTIES
     PASS_REGULAR_EXPRESSION "cannot start OpenGL off screen: EGL \\(surfaceless\\): .*; EGL \\(device\\): .*exit code 3"
     FAIL_REGULAR_EXPRESSION "a file was left" LABELS gui)
+  # `render`'s exit codes come from the one mapping every command goes through: a mesh that
+  # cannot be read is bad input (2), an output that cannot be made cannot be written (3), and
+  # Ctrl-C while recording is a cancel (5); none leaves a file.
+  add_test(NAME render_exit_code_2_for_a_mesh_it_cannot_read
+    COMMAND sh -c "rm -f '${screenshot_dir}/bad-input.avi'; env -u DISPLAY $<TARGET_FILE:animate3d> render '${ANIMATE3D_TEST_DATA_DIR}/badinput/invalid.off' -o '${screenshot_dir}/bad-input.avi'; echo \"exit code $?\"; test -e '${screenshot_dir}/bad-input.avi' && echo 'a file was left'")
+  set_tests_properties(render_exit_code_2_for_a_mesh_it_cannot_read PROPERTIES
+    PASS_REGULAR_EXPRESSION "animate3d: [^\n]*invalid.off[^\n]*\n.*exit code 2"
+    FAIL_REGULAR_EXPRESSION "a file was left" LABELS gui)
+  add_test(NAME render_exit_code_3_for_an_output_it_cannot_write
+    COMMAND sh -c "mkdir -p '${screenshot_dir}' && touch '${screenshot_dir}/a-file' && env -u DISPLAY LIBGL_ALWAYS_SOFTWARE=1 $<TARGET_FILE:animate3d> render '${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off' -o '${screenshot_dir}/a-file/out.avi' --size 64x48 --frames 1:2; echo \"exit code $?\"")
+  set_tests_properties(render_exit_code_3_for_an_output_it_cannot_write PROPERTIES
+    PASS_REGULAR_EXPRESSION "animate3d: [^\n]*a-file/out.avi[^\n]*\n.*exit code 3" LABELS gui)
+  add_test(NAME render_exit_code_5_when_stopped_by_ctrl_c
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/render_cancel_check.sh" "${screenshot_dir}/cancel"
+            $<TARGET_FILE:animate3d> "${ANIMATE3D_TEST_DATA_DIR}/meshes/eight.off")
+  set_tests_properties(render_exit_code_5_when_stopped_by_ctrl_c PROPERTIES
+    PASS_REGULAR_EXPRESSION "animate3d: render stopped by Interrupt \\(signal 2\\) after [0-9]+ of 20000 frames; nothing was written to [^\n]*cancelled.avi\n.*exit code 5"
+    FAIL_REGULAR_EXPRESSION "left: " TIMEOUT 180 LABELS gui)
 
   # Start-up: the heavy libraries are dlopen'ed where they are needed (engine/shared_library.h)
   # and never mapped by the commands that do not need them, as the dynamic loader's own log

@@ -12,7 +12,9 @@
 #include "tests/test_support.h"
 
 #include <doctest/doctest.h>
+#include <functional>
 #include <sstream>
+#include <stdexcept>
 
 namespace a3d {
 namespace {
@@ -192,6 +194,43 @@ TEST_CASE("help COMMAND and COMMAND --help show that command alone; exit codes a
   for (int code : {kExitOk, kExitUsage, kExitBadInput, kExitCannotWrite, kExitInternal})
     CHECK(help.find("\n  " + std::to_string(code) + " ") != std::string::npos);
   CHECK(help.find("internal error") != std::string::npos);
+}
+
+TEST_CASE("render runs inside the one mapping from errors to exit codes") {
+  const std::vector<std::string> render = {"render", "m.off", "-o", "out.avi", "--frames", "1:4"};
+  // What the runner is given is what was parsed; what it returns is the exit code.
+  const Run done = run(render, [](const RenderRequest& request, std::ostream& out, std::ostream&) {
+    out << request.input.string() << " " << *request.first_frame << ":" << *request.last_frame;
+    return int(kExitOk);
+  });
+  CHECK(done.exit_code() == kExitOk);
+  CHECK(done.out == "m.off 1:4");
+  // Each kind the recording can end with keeps its own code: a cancel is not bad input, and a
+  // bug is neither.
+  auto ending = [&](const std::function<void()>& fail) {
+    return run(render, [&](const RenderRequest&, std::ostream&, std::ostream&) -> int {
+      fail();
+      return kExitOk;
+    });
+  };
+  for (ErrorKind kind : {ErrorKind::kBadInput, ErrorKind::kCannotWrite, ErrorKind::kCancelled,
+                         ErrorKind::kUsage, ErrorKind::kInternal}) {
+    const Run r = ending([kind] { throw Error(kind, "m.off: what went wrong"); });
+    CHECK(r.exit_code() == exit_code_for(kind));
+    CHECK(r.err.rfind("animate3d: m.off: what went wrong\n", 0) == 0);
+  }
+  const Run bug = ending([] { throw std::logic_error("an index past the end"); });
+  CHECK(bug.exit_code() == kExitInternal);
+  CHECK(bug.err == "animate3d: internal error: an index past the end\n");
+  // Its options are checked before it runs: a usage error never reaches the runner.
+  bool ran = false;
+  const Run odd = run({"render", "m.off", "-o", "out.mp4"},
+                      [&](const RenderRequest&, std::ostream&, std::ostream&) {
+                        ran = true;
+                        return int(kExitOk);
+                      });
+  CHECK(odd.exit_code() == kExitUsage);
+  CHECK_FALSE(ran);
 }
 
 TEST_CASE("errors map to exit codes by their kind") {

@@ -16,9 +16,9 @@ struct Run {
   int exit_code() const { return std::get<int>(outcome); }
 };
 
-inline Run run(const std::vector<std::string>& args) {
+inline Run run(const std::vector<std::string>& args, const RenderRunner& render = {}) {
   std::ostringstream out, err;
-  CommandLineOutcome outcome = run_command_line(args, out, err);
+  CommandLineOutcome outcome = run_command_line(args, out, err, render);
   return {outcome, out.str(), err.str()};
 }
 

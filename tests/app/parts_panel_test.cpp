@@ -8,6 +8,7 @@
 
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <chrono>
@@ -68,7 +69,7 @@ TEST_CASE("a file's triangles and the viewport's faces are given their parts") {
   chosen.body = {1};
   CHECK(find_document_parts(mesh, chosen).model.roles.roles[1] == PartRole::kBody);
   chosen.body = {2};
-  CHECK_THROWS_AS(find_document_parts(mesh, chosen), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { find_document_parts(mesh, chosen); }) == ErrorKind::kUsage);
 }
 
 TEST_CASE("the triangle under the pointer is the nearest one the ray crosses") {

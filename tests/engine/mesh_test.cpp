@@ -1,10 +1,10 @@
 #include "engine/mesh.h"
 
 #include "tests/synthetic_meshes.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
-#include <stdexcept>
 
 namespace a3d {
 namespace {
@@ -117,10 +117,10 @@ TEST_CASE("triangles with a repeated corner are left out of the halfedge mesh") 
 TEST_CASE("build_trimesh refuses indices outside the positions") {
   RawMesh raw = cube();
   raw.triangles.push_back({0, 1, 8});
-  CHECK_THROWS_AS(build_trimesh(raw), std::out_of_range);
+  CHECK(test::thrown_kind([&] { build_trimesh(raw); }) == ErrorKind::kBadInput);
   raw = cube();
   raw.colors.resize(3);
-  CHECK_THROWS_AS(build_trimesh(raw), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { build_trimesh(raw); }) == ErrorKind::kBadInput);
 }
 
 }  // namespace a3d

@@ -12,6 +12,7 @@
 #include "skeleton/rig.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
@@ -346,8 +347,9 @@ TEST_CASE("a stick in the hand stays rigid and its rest collision with the hand 
   const MeshParts away_parts = find_mesh_parts(away);
   REQUIRE(away_parts.parts.size() == 2);
   CHECK(find_part_collisions(away, away_parts, away_parts.part_of_triangle.back()).empty());
-  CHECK_THROWS_AS(find_part_collisions(d.rig.body.clean.mesh, d.rig.body.parts, 99),
-                  std::invalid_argument);
+  CHECK(test::thrown_kind([&] {
+          find_part_collisions(d.rig.body.clean.mesh, d.rig.body.parts, 99);
+        }) == ErrorKind::kUsage);
 }
 
 TEST_CASE("a prop wholly inside the body, crossing no surface, collides with it") {

@@ -9,6 +9,7 @@
 #include "tests/descriptor_variants.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 
@@ -157,8 +158,9 @@ TEST_CASE("a summary survives its bytes and is small") {
     CHECK(summarizes(first, n.descriptor));
     CHECK_FALSE(first == summary);
     CHECK(first_tier_summary(first) == first);
-    CHECK_THROWS_AS(DescriptorBound(n.descriptor).upper_bound(first, kSummaryBitLevels),
-                    std::invalid_argument);
+    CHECK(test::thrown_kind([&] {
+            DescriptorBound(n.descriptor).upper_bound(first, kSummaryBitLevels);
+          }) == ErrorKind::kBadInput);
   }
   const DescriptorSummary a = summarize_descriptor(real_descriptors()[0].descriptor);
   const DescriptorSummary b = summarize_descriptor(real_descriptors()[1].descriptor);
@@ -260,7 +262,7 @@ TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
 
   ShapeDescriptor short_one = real_descriptors()[2].descriptor;
   short_one.levels.pop_back();
-  CHECK_THROWS_AS(summarize_descriptor(short_one), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { summarize_descriptor(short_one); }) == ErrorKind::kBadInput);
 }
 
 TEST_CASE("the bound is never below the similarity on every pair of real meshes") {

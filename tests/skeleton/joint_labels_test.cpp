@@ -9,6 +9,7 @@
 #include "skeleton/rig.h"
 
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <algorithm>
@@ -291,7 +292,8 @@ TEST_CASE("naming presets: label names and Mixamo's humanoid names, unique and v
     if (std::string(name).find("Left") != std::string::npos) CHECK(p.x > 0.0);
     if (std::string(name).find("Right") != std::string::npos) CHECK(p.x < 0.0);
   }
-  CHECK_THROWS_AS(preset_joint_names(man.skeleton, man.labels, "unreal"), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { preset_joint_names(man.skeleton, man.labels, "unreal"); }) ==
+        ErrorKind::kUsage);
 }
 
 TEST_CASE("shapes that are no body plan are labelled unknown, with the reason") {

@@ -11,6 +11,7 @@
 #include "engine/mesh_repair.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <glm/geometric.hpp>
@@ -436,7 +437,7 @@ TEST_CASE("the user can name the body: a box beside it becomes a prop") {
   CHECK(roles_of(result) == std::vector<PartRole>{PartRole::kProp, PartRole::kBody});
   for (const Joint& joint : result.skeleton.joints) CHECK(joint.position.x > 2.9);
   params.body_parts = {2};
-  CHECK_THROWS_AS(rig(two, params), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { rig(two, params); }) == ErrorKind::kUsage);
 }
 
 namespace {
@@ -471,7 +472,7 @@ TEST_CASE("a model whose every face the clean-up drops has no parts, and the rig
     CHECK(model.roles.body_parts() == 0);
     PartRoleParams chosen;
     chosen.body = {0};
-    CHECK_THROWS_AS(find_model_parts(clean.mesh, chosen), std::invalid_argument);
+    CHECK(test::thrown_kind([&] { find_model_parts(clean.mesh, chosen); }) == ErrorKind::kUsage);
     CHECK(voxelize_for_rig(*mesh, {}).solid.inside_count == 0);
     try {
       rig(*mesh);

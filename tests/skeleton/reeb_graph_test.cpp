@@ -4,6 +4,7 @@
 #include "engine/mesh_queries.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -147,7 +148,7 @@ TEST_CASE("bad parameters are refused in words") {
   job.mesh = &tripod;
   job.params.levels = 40;
   CHECK(job.Validate().find("levels") != std::string::npos);
-  CHECK_THROWS_AS(job.Run(), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { job.Run(); }) == ErrorKind::kBadInput);
   const RawMesh empty;
   job.mesh = &empty;
   job.params.levels = 4;

@@ -8,6 +8,7 @@
 #include "tests/skeleton/cancel_in_range.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 #include <functional>
@@ -300,7 +301,8 @@ TEST_CASE("Validate names what is wrong with the inputs") {
   CHECK(RigJob{&mesh, params}.Validate().empty());
   const RawMesh empty;
   CHECK(RigJob{&empty, {}}.Validate().find("no faces") != std::string::npos);
-  CHECK_THROWS_AS(RigJob({&empty, {}}).Run(), std::invalid_argument);
+  CHECK_THROWS_WITH(RigJob({&empty, {}}).Run(), doctest::Contains("no faces"));
+  CHECK(test::thrown_kind([&] { RigJob({&empty, {}}).Run(); }) == ErrorKind::kBadInput);
 }
 
 }  // namespace a3d

@@ -6,6 +6,7 @@
 #include "skeleton/shape_descriptor.h"
 #include "tests/synthetic_meshes.h"
 #include "tests/test_support.h"
+#include "tests/thrown_kind.h"
 
 #include <doctest/doctest.h>
 
@@ -112,9 +113,9 @@ TEST_CASE("the descriptor survives its binary form") {
   CHECK(descriptor_similarity(back, d).similarity == doctest::Approx(1.0).epsilon(1e-12));
   std::vector<std::uint8_t> bytes = encode_descriptor(d);
   bytes.resize(bytes.size() / 2);
-  CHECK_THROWS_WITH_AS(decode_descriptor(bytes), "the shape descriptor is cut short",
-                       std::runtime_error);
-  CHECK_THROWS_AS(decode_descriptor({'n', 'o', 'p', 'e'}), std::runtime_error);
+  CHECK_THROWS_WITH(decode_descriptor(bytes), "the shape descriptor is cut short");
+  CHECK(test::thrown_kind([&] { decode_descriptor(bytes); }) == ErrorKind::kBadInput);
+  CHECK(test::thrown_kind([] { decode_descriptor({'n', 'o', 'p', 'e'}); }) == ErrorKind::kBadInput);
 }
 
 TEST_CASE("elephant, cow and man are not confused") {
@@ -227,7 +228,8 @@ TEST_CASE("an average is made of the average_count most similar matches only") {
   LibraryParams none;
   none.average_count = 0;
   CHECK_FALSE(none.Validate().empty());
-  CHECK_THROWS_AS(plan_from_library(query, entries, none), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { plan_from_library(query, entries, none); }) ==
+        ErrorKind::kBadInput);
 }
 
 TEST_CASE("a placed skeleton with a joint outside the new mesh is refused") {

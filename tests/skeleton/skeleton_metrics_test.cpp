@@ -1,9 +1,10 @@
 // The artist-comparison metrics on point sets small enough to work out by hand.
 #include "skeleton/skeleton_metrics.h"
 
+#include "tests/thrown_kind.h"
+
 #include <doctest/doctest.h>
 #include <cmath>
-#include <stdexcept>
 
 namespace a3d {
 
@@ -44,9 +45,9 @@ TEST_CASE("CD-J2J with an empty set, and a diagonal that is not positive") {
   CHECK(std::isinf(chamfer_joint_distance(a, {}, 1.0)));
   CHECK(std::isinf(chamfer_joint_distance({}, a, 1.0)));
   CHECK(chamfer_joint_distance({}, {}, 1.0) == 0.0);
-  CHECK_THROWS_AS(chamfer_joint_distance(a, a, 0.0), std::invalid_argument);
-  CHECK_THROWS_AS(chamfer_joint_distance(a, a, -1.0), std::invalid_argument);
-  CHECK_THROWS_AS(chamfer_joint_distance(a, a, NAN), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { chamfer_joint_distance(a, a, 0.0); }) == ErrorKind::kInternal);
+  CHECK(test::thrown_kind([&] { chamfer_joint_distance(a, a, -1.0); }) == ErrorKind::kInternal);
+  CHECK(test::thrown_kind([&] { chamfer_joint_distance(a, a, NAN); }) == ErrorKind::kInternal);
 }
 
 TEST_CASE("tip recall counts the tips that have an end joint within the radius") {
@@ -65,9 +66,13 @@ TEST_CASE("tip recall counts the tips that have an end joint within the radius")
 }
 
 TEST_CASE("tip recall refuses an empty tip list and a bad radius") {
-  CHECK_THROWS_AS(limb_tip_recall({}, {{0, 0, 0}}, 1.0), std::invalid_argument);
-  CHECK_THROWS_AS(limb_tip_recall({{0, 0, 0}}, {{0, 0, 0}}, -0.1), std::invalid_argument);
-  CHECK_THROWS_AS(limb_tip_recall({{0, 0, 0}}, {{0, 0, 0}}, INFINITY), std::invalid_argument);
+  CHECK(test::thrown_kind([&] { limb_tip_recall({}, {{0, 0, 0}}, 1.0); }) == ErrorKind::kInternal);
+  CHECK(test::thrown_kind([&] {
+          limb_tip_recall({{0, 0, 0}}, {{0, 0, 0}}, -0.1);
+        }) == ErrorKind::kInternal);
+  CHECK(test::thrown_kind([&] {
+          limb_tip_recall({{0, 0, 0}}, {{0, 0, 0}}, INFINITY);
+        }) == ErrorKind::kInternal);
 }
 
 TEST_CASE("end joints, joint positions and roots of a small skeleton") {
