@@ -148,7 +148,8 @@ bool near_border(const CurveSkeleton& skeleton, const SkeletonNode& node, double
 }
 
 // The fingers of one hand on its fine grid; empty where fewer than min_fingers are apart.
-std::vector<FingerPath> find_fingers(const Skeleton& skeleton, const BodySolid& body, int hand,
+std::vector<FingerPath> find_fingers(const Skeleton& skeleton, const BodySolid& body,
+                                     const VoxelSurface& surface, int hand,
                                      const FingerParams& params, HandReport& report,
                                      ThreadTeam& team, const Progress& progress) {
   const Joint& wrist = skeleton.joints[std::size_t(hand)];
@@ -200,7 +201,7 @@ std::vector<FingerPath> find_fingers(const Skeleton& skeleton, const BodySolid& 
     grid.size = glm::max(glm::ivec3(glm::ceil((hi - lo) / grid.voxel_size)), glm::ivec3(3));
     report.resolution = std::max({grid.size.x, grid.size.y, grid.size.z});
     report.voxel_size = grid.voxel_size;
-    solid = voxelize_solid(body.body, grid,
+    solid = voxelize_solid(surface, grid,
                            progress.sub(0.2f * float(attempt), 0.2f * float(attempt + 1)), &team);
     const glm::ivec3 seed(glm::floor((frame.to_local(wrist.position) - lo) / grid.voxel_size));
     if (!keep_piece_at(solid, seed)) return {};
@@ -403,13 +404,17 @@ void refine_hands(Skeleton& skeleton, const BodySolid& body, const std::vector<i
   FingerReport local;
   FingerReport& out = report ? *report : local;
   out = {};
+  if (hands.empty()) return;
   ThreadTeam team(params.threads);
+  // The body's triangles and parts once for every box: each box rasterizes only those near it.
+  const VoxelSurface surface = voxel_surface(body.body);
   std::vector<std::vector<FingerPath>> found(hands.size());
   for (std::size_t h = 0; h < hands.size(); ++h) {
     HandReport& hand = out.hands.emplace_back();
     hand.hand = hands[h];
     const float from = float(h) / float(hands.size()), to = float(h + 1) / float(hands.size());
-    found[h] = find_fingers(skeleton, body, hands[h], params, hand, team, progress.sub(from, to));
+    found[h] =
+        find_fingers(skeleton, body, surface, hands[h], params, hand, team, progress.sub(from, to));
     hand.grafted = !found[h].empty();
   }
 

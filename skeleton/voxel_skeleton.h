@@ -36,6 +36,23 @@ class ThreadTeam;
 SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress,
                            ThreadTeam* team = nullptr);
 
+// What voxelize_solid works out from the whole mesh before it looks at a grid: the distinct
+// triangles and the connected part of each. For one mesh voxelized on several small grids (the
+// hands' boxes), made once.
+struct VoxelSurface {
+  const RawMesh* mesh = nullptr;
+  std::vector<int> triangles;        // distinct_triangles(*mesh)
+  std::vector<std::uint32_t> parts;  // per entry of `triangles`
+};
+VoxelSurface voxel_surface(const RawMesh& mesh);
+
+// voxelize_solid(*surface.mesh, grid, ...), the same voxels, rasterizing only the triangles
+// whose projection along some grid axis reaches the grid's columns: no ray of the grid crosses
+// the others, and the parts are still the whole mesh's, so every column sees the crossings it
+// would. On a grid around a hand, a small share of the body's triangles.
+SolidVoxels voxelize_solid(const VoxelSurface& surface, const VoxelGrid& grid,
+                           const Progress& progress, ThreadTeam* team = nullptr);
+
 // Squared distance, in voxel units, from each inside voxel's centre to the nearest outside
 // voxel's centre; 0 outside. Exact (Felzenszwalb-Huttenlocher, separable, linear time).
 // Voxels beyond the grid count as outside, so a solid touching the border is still finite.

@@ -490,18 +490,26 @@ std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vecto
 
 }  // namespace
 
-SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress,
-                           ThreadTeam* shared_team) {
+VoxelSurface voxel_surface(const RawMesh& mesh) {
+  VoxelSurface surface;
+  surface.mesh = &mesh;
+  surface.triangles = distinct_triangles(mesh);
+  surface.parts = connected_parts(mesh, surface.triangles);
+  return surface;
+}
+
+SolidVoxels voxelize_solid(const VoxelSurface& surface, const VoxelGrid& grid,
+                           const Progress& progress, ThreadTeam* shared_team) {
   progress.check();
   if (grid.size.x < 1 || grid.size.y < 1 || grid.size.z < 1 || !(grid.voxel_size > 0.0))
     throw std::invalid_argument("voxelize_solid: empty voxel grid");
   for (int a = 0; a < 3; ++a)
     if (std::size_t(grid.size[(a + 1) % 3]) * std::size_t(grid.size[(a + 2) % 3]) >= (1ull << 32))
       throw std::invalid_argument("voxelize_solid: voxel grid too large");
+  const RawMesh& mesh = *surface.mesh;
 
   std::optional<ThreadTeam> own_team;
   ThreadTeam& team = shared_team ? *shared_team : own_team.emplace();
-  const std::vector<int> triangles = distinct_triangles(mesh);
   // Corners in grid units (voxel centres at integers), computed once so that every triangle
   // sharing a vertex sees bit-identical coordinates.
   std::vector<glm::dvec3> corners(mesh.positions.size());
@@ -512,7 +520,26 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
           0.5;
   });
 
-  const std::vector<std::uint32_t> part = connected_parts(mesh, triangles);
+  // The triangles some ray of the grid can cross: along some axis, the projection's box
+  // overlaps the columns' centres (0 .. size - 1, moved by under a voxel). Along a ray, the
+  // crossings outside the grid count too (where the ray enters the body), so the depth range
+  // does not matter.
+  std::vector<int> reaching;
+  std::vector<std::uint32_t> reaching_parts;
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i) {
+    const auto& tri = mesh.triangles[std::size_t(surface.triangles[i])];
+    glm::dvec3 lo = corners[std::size_t(tri[0])], hi = lo;
+    for (int k = 1; k < 3; ++k) {
+      lo = glm::min(lo, corners[std::size_t(tri[std::size_t(k)])]);
+      hi = glm::max(hi, corners[std::size_t(tri[std::size_t(k)])]);
+    }
+    int overlapping = 0;
+    for (int a = 0; a < 3; ++a) overlapping += hi[a] >= -1.0 && lo[a] <= double(grid.size[a]);
+    if (overlapping < 2) continue;
+    reaching.push_back(surface.triangles[i]);
+    reaching_parts.push_back(surface.parts[i]);
+  }
+  progress.check();
 
   SolidVoxels solid;
   solid.grid = grid;
@@ -520,16 +547,22 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
   solid.inside.assign(grid.count(), 0);
   for (int axis = 0; axis < 3; ++axis) {
     const RayAxis ray = ray_axis(axis);
-    const ColumnCrossings cc =
-        crossings_along_axis(corners, mesh, triangles, part, ray, grid.size, team, progress);
+    const ColumnCrossings cc = crossings_along_axis(corners, mesh, reaching, reaching_parts, ray,
+                                                    grid.size, team, progress);
     progress.update(0.25f * float(axis) + 0.15f);
     fill_column_votes(cc, ray, grid.size, solid.inside, team, progress);
     open_surface = open_surface || has_odd_column(cc);
     progress.update(0.25f * float(axis + 1));
   }
-  resolve_inside(solid, open_surface, corners, mesh, triangles, team, progress);
+  // The winding number is the whole surface's, where far triangles add to it too.
+  resolve_inside(solid, open_surface, corners, mesh, surface.triangles, team, progress);
   progress.update(1.0f);
   return solid;
+}
+
+SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Progress& progress,
+                           ThreadTeam* shared_team) {
+  return voxelize_solid(voxel_surface(mesh), grid, progress, shared_team);
 }
 
 }  // namespace a3d

@@ -396,6 +396,48 @@ TEST_CASE("overlapping parts voxelize to their union") {
   CHECK(loops(tube.grid.size, tube.inside) == 0);
 }
 
+TEST_CASE("a box's voxels from the triangles that reach it are the whole mesh's voxels") {
+  // The hands' boxes (skeleton/fingers.cpp) rasterize only the triangles near them, with the
+  // parts the whole mesh has: the same solid, on closed meshes, an open one (the winding number
+  // decides near its holes) and overlapping parts.
+  RawMesh jack = test::make_box({-2, -0.4f, -0.4f}, {2, 0.4f, 0.4f});
+  jack = test::append(std::move(jack), test::make_box({-0.4f, -2, -0.4f}, {0.4f, 2, 0.4f}));
+  const std::pair<const char*, RawMesh> meshes[] = {
+      {"man.off", shared("man.off")},
+      {"elephant-with-holes.off", shared("elephant-with-holes.off")},
+      {"dino.off", shared("dino.off")},
+      {"jack", jack}};
+  for (const auto& [name, mesh] : meshes) {
+    CAPTURE(name);
+    const ShapeFrame frame = compute_shape_frame(mesh);
+    const VoxelGrid body = make_voxel_grid(mesh, frame, 64);
+    const VoxelSurface surface = voxel_surface(mesh);
+    // Boxes of a tenth to a third of the body, at the corners, the middle and half outside.
+    const glm::dvec3 extent = glm::dvec3(body.size) * body.voxel_size;
+    const glm::dvec3 places[] = {{0.1, 0.1, 0.1}, {0.5, 0.5, 0.5}, {0.9, 0.2, 0.7},
+                                 {0.3, 0.8, 0.4}, {1.0, 0.5, 0.0}, {0.5, 0.95, 0.5}};
+    int solids = 0;
+    for (std::size_t k = 0; k < std::size(places); ++k) {
+      CAPTURE(k);
+      VoxelGrid box;
+      box.frame = frame;
+      box.voxel_size = body.voxel_size / 3.0;
+      const glm::dvec3 size = (0.1 + 0.05 * double(k)) * extent;
+      box.local_min = body.local_min + places[k] * extent - 0.5 * size;
+      box.size = glm::ivec3(glm::ceil(size / box.voxel_size));
+      const SolidVoxels all = voxelize_solid(mesh, box, Progress{});
+      const SolidVoxels near = voxelize_solid(surface, box, Progress{});
+      CHECK(near.inside == all.inside);
+      CHECK(near.inside_count == all.inside_count);
+      CHECK(near.cavity_voxels_filled == all.cavity_voxels_filled);
+      CHECK(near.stray_voxels_dropped == all.stray_voxels_dropped);
+      solids += all.inside_count > 0;
+    }
+    // Not a run of empty boxes.
+    CHECK(solids >= 2);
+  }
+}
+
 // ---- Distance transform ----
 
 TEST_CASE("distance transform equals brute force on a random solid") {
