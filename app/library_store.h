@@ -24,10 +24,10 @@
 
 namespace a3d {
 
-// 2 added thumbnails, 3 each model's descriptor summary (skeleton/descriptor_bound.h); older
-// libraries are upgraded in place when opened, the summaries computed from the stored
-// descriptors.
-constexpr int kLibrarySchemaVersion = 3;
+// 2 added thumbnails, 3 each model's descriptor summary (skeleton/descriptor_bound.h), 4 the
+// finest level in the whole summary (summary format 3); older libraries are upgraded in place
+// when opened, the summaries computed from the stored descriptors.
+constexpr int kLibrarySchemaVersion = 4;
 
 class LibraryStoreError : public Error {
  public:
@@ -96,8 +96,8 @@ class LibraryStore {
   // the library's revision, so a batch or the window matching many meshes reads and decodes
   // them once.
   virtual std::shared_ptr<const std::vector<SummaryEntry>> summaries() const = 0;
-  // The whole summaries (levels 1 to 4) of these ids, in id order; ids not stored are left
-  // out.
+  // The whole summaries (every level, the finest packed: some 3 kB each) of these ids, in id
+  // order; ids not stored are left out.
   virtual std::vector<SummaryEntry> load_summaries(const std::vector<std::int64_t>& ids) const = 0;
   // By name, else by id written in decimal: a name wins over an id spelled the same.
   std::optional<LibraryRecord> find(const std::string& id_or_name) const;

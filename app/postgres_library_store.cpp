@@ -32,6 +32,22 @@ void execute_all(PgConnection& db, const std::vector<std::string>& statements) {
   for (const std::string& sql : statements) db.exec(sql);
 }
 
+// Every model's summaries, computed from its stored descriptor.
+void fill_summaries(PgConnection& db, const std::string& location) {
+  const PgResult rows = db.exec("SELECT id, name, descriptor FROM animate3d.models", {}, true);
+  for (int row = 0; row < rows.rows(); ++row) {
+    const std::int64_t id = rows.int64(row, 0);
+    const std::string where =
+        location + ": model #" + std::to_string(id) + " '" + rows.text(row, 1) + "'";
+    const SummaryColumns columns =
+        summary_columns_from_stored_descriptor(rows.bytes(row, 2), where);
+    db.exec("INSERT INTO animate3d.summaries (model, head) VALUES ($1, $2)",
+            {id, PgParam::bytes(columns.head)});
+    db.exec("INSERT INTO animate3d.whole_summaries (model, summary) VALUES ($1, $2)",
+            {id, PgParam::bytes(columns.whole)});
+  }
+}
+
 // Version by version, so a fresh database goes the same way an old one is upgraded.
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> steps = {
@@ -60,11 +76,11 @@ const std::vector<Migration>& migrations() {
             " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id) ON DELETE CASCADE,"
             " png BYTEA NOT NULL)");
       },
-      // to 3: the descriptor summaries, computed from the stored descriptors, the first tiers in
+      // to 3: the descriptor summaries (computed in the step to 4), the first tiers in
       // a table of their own (what every match reads whole: 2.4 MB of pages for 10k models, a
       // new server process faulting in each) and the whole ones in another, and the revision
       // that says when they change
-      [](PgConnection& db, const std::string& location) {
+      [](PgConnection& db, const std::string&) {
         execute_all(db, {"CREATE TABLE animate3d.summaries ("
                          " model BIGINT PRIMARY KEY REFERENCES animate3d.models (id)"
                          " ON DELETE CASCADE,"
@@ -75,19 +91,13 @@ const std::vector<Migration>& migrations() {
                          " summary BYTEA NOT NULL)",
                          "ALTER TABLE animate3d.schema_version"
                          " ADD COLUMN revision BIGINT NOT NULL DEFAULT 0"});
-        const PgResult rows =
-            db.exec("SELECT id, name, descriptor FROM animate3d.models", {}, true);
-        for (int row = 0; row < rows.rows(); ++row) {
-          const std::int64_t id = rows.int64(row, 0);
-          const std::string where =
-              location + ": model #" + std::to_string(id) + " '" + rows.text(row, 1) + "'";
-          const SummaryColumns columns =
-              summary_columns_from_stored_descriptor(rows.bytes(row, 2), where);
-          db.exec("INSERT INTO animate3d.summaries (model, head) VALUES ($1, $2)",
-                  {id, PgParam::bytes(columns.head)});
-          db.exec("INSERT INTO animate3d.whole_summaries (model, summary) VALUES ($1, $2)",
-                  {id, PgParam::bytes(columns.whole)});
-        }
+      },
+      // to 4: the whole summary keeps the finest level too (summary format 3), so both tiers
+      // are made again from the stored descriptors
+      [](PgConnection& db, const std::string& location) {
+        execute_all(db,
+                    {"DELETE FROM animate3d.summaries", "DELETE FROM animate3d.whole_summaries"});
+        fill_summaries(db, location);
       },
   };
   return steps;

@@ -33,7 +33,7 @@ constexpr const char* kThumbnailsTable =
 
 // Version 2 had no summaries; they are computed from the stored descriptors. The first tiers
 // (244 bytes) in a table of their own, so reading every model's walks 2.4 MB of pages for 10k
-// models, not past every 1.3 kB whole summary or 9.4 kB descriptor.
+// models, not past every 3 kB whole summary or 9.4 kB descriptor.
 constexpr const char* kSummariesTable =
     "CREATE TABLE summaries (model INTEGER PRIMARY KEY, head BLOB NOT NULL);"
     "CREATE TABLE whole_summaries (model INTEGER PRIMARY KEY, summary BLOB NOT NULL);"
@@ -204,6 +204,12 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
       }
       if (v == 2) {
         execute(db_, file_, kSummariesTable);
+        v = 3;  // the summaries are computed below, as version 3's are recomputed
+      }
+      if (v == 3) {
+        // Version 3's summaries are of format 2, whose whole summary stops at level 4: every
+        // model's both tiers are made again from its stored descriptor.
+        execute(db_, file_, "DELETE FROM summaries; DELETE FROM whole_summaries");
         Statement rows(db_, file_, "SELECT id, name, descriptor FROM models");
         Statement put(db_, file_, "INSERT INTO summaries (head, model) VALUES (?, ?)");
         Statement put_whole(db_, file_,
@@ -221,8 +227,8 @@ SkeletonLibraryStore::SkeletonLibraryStore(const std::filesystem::path& file, in
           put_whole.bind(2, rows.integer(0));
           put_whole.step();
         }
-        execute(db_, file_, "UPDATE schema_version SET version = 3");
-        v = 3;
+        execute(db_, file_, "UPDATE schema_version SET version = 4");
+        v = 4;
       }
       upgrade.commit();
       if (v != kLibrarySchemaVersion)

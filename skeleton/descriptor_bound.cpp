@@ -106,14 +106,63 @@ std::uint64_t get(const std::vector<std::uint8_t>& bytes, std::size_t& at, int s
   return v;
 }
 
-std::size_t encoded_size(std::size_t levels) {
+// The words of levels 1 to min(levels, kSummaryBitLevels), and with the finest level two bytes
+// under each of level 4's `finest_parents` reach cells.
+std::size_t encoded_size(std::size_t levels, std::size_t finest_parents) {
   std::size_t words = 0;
-  for (std::size_t l = 0; l < levels; ++l) words += 2 * words_at(l);
-  return 4 + 3 * 4 + 3 * 8 + std::size_t(kDescriptorDepth) * 2 * 4 + words * 8 + 4;
+  for (std::size_t l = 0; l < std::min(levels, std::size_t(kSummaryBitLevels)); ++l)
+    words += 2 * words_at(l);
+  const std::size_t packed = levels > std::size_t(kSummaryBitLevels) ? 2 * finest_parents : 0;
+  return 4 + 3 * 4 + 3 * 8 + std::size_t(kDescriptorDepth) * 2 * 4 + words * 8 + packed + 4;
 }
 
 bool summary_levels_allowed(std::size_t levels) {
-  return levels == std::size_t(kFirstTierLevels) || levels == std::size_t(kSummaryBitLevels);
+  return levels == std::size_t(kFirstTierLevels) || levels == std::size_t(kSummaryBitLevels) ||
+         levels == std::size_t(kWholeSummaryLevels);
+}
+
+std::string allowed_levels_text() {
+  return std::to_string(kFirstTierLevels) + ", " + std::to_string(kSummaryBitLevels) + " or " +
+         std::to_string(kWholeSummaryLevels);
+}
+
+// The eight cells of level index `fine` under cell `parent` of the level above, as a byte (bit
+// (dz * 2 + dy) * 2 + dx): the finest level is stored this way, as most of its words are empty.
+std::size_t first_child(std::size_t fine, std::size_t parent) {
+  const std::size_t m = std::size_t(cells_at(fine - 1)), n = 2 * m;
+  const std::size_t x = parent % m, y = parent / m % m, z = parent / (m * m);
+  return ((2 * z) * n + 2 * y) * n + 2 * x;
+}
+
+// The children come in four pairs along x, (dz, dy) = (0, 0), (0, 1), (1, 0), (1, 1); a pair
+// starts at an even cell of a row of at most 32, so it sits in one word: decoding a whole
+// summary moves four two-bit pieces per cell of level 4.
+std::uint8_t children_of(const std::vector<std::uint64_t>& bits, std::size_t fine,
+                         std::size_t parent) {
+  const std::size_t n = std::size_t(cells_at(fine)), base = first_child(fine, parent);
+  std::uint8_t out = 0;
+  for (std::size_t pair = 0; pair < 4; ++pair) {
+    const std::size_t i = base + (pair >> 1) * n * n + (pair & 1) * n;
+    out = std::uint8_t(out | (((bits[i >> 6] >> (i & 63)) & 3u) << (2 * pair)));
+  }
+  return out;
+}
+
+void set_children(std::vector<std::uint64_t>& bits, std::size_t fine, std::size_t parent,
+                  std::uint8_t children) {
+  const std::size_t n = std::size_t(cells_at(fine)), base = first_child(fine, parent);
+  for (std::size_t pair = 0; pair < 4; ++pair) {
+    const std::size_t i = base + (pair >> 1) * n * n + (pair & 1) * n;
+    bits[i >> 6] |= std::uint64_t((children >> (2 * pair)) & 3u) << (i & 63);
+  }
+}
+
+// Calls visit(cell) for every set bit, in cell order.
+template <typename Visit>
+void for_each_set(const std::vector<std::uint64_t>& bits, Visit&& visit) {
+  for (std::size_t w = 0; w < bits.size(); ++w)
+    for (std::uint64_t word = bits[w]; word; word &= word - 1)
+      visit(w * 64 + std::size_t(std::countr_zero(word)));
 }
 
 [[noreturn]] void fail(const std::string& what) {
@@ -121,7 +170,9 @@ bool summary_levels_allowed(std::size_t levels) {
 }
 
 // What every descriptor's levels satisfy, checked on a decoded summary.
-void check_summary(const DescriptorSummary& s) {
+// The box and the counts first, then the levels' bits from level index `from` on: decoding
+// checks levels 1 to 4 before it unpacks the finest under level 4's reach cells.
+void check_counts(const DescriptorSummary& s) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(s.box_size[i]) || !(s.box_size[i] > 0.0))
       fail("has a box side that is not a positive number");
@@ -136,7 +187,10 @@ void check_summary(const DescriptorSummary& s) {
                   s.reach_count[l] > 8 * std::uint64_t(s.reach_count[l - 1])))
       fail("has counts that do not follow from the level above" + at());
   }
-  for (std::size_t l = 0; l < s.coarse.size(); ++l) {
+}
+
+void check_levels(const DescriptorSummary& s, std::size_t from) {
+  for (std::size_t l = from; l < s.coarse.size(); ++l) {
     const auto at = [l] { return " at level " + std::to_string(l + 1); };
     const DescriptorLevel& level = s.coarse[l];
     const std::size_t used = cell_count(l) % 64;
@@ -148,7 +202,7 @@ void check_summary(const DescriptorSummary& s) {
       fail("has bits that disagree with its counts" + at());
     if (l == 0) continue;
     // Each coarse cell is set exactly where one of its eight children is. A row of n cells
-    // (n <= 16) sits whole in one word, so the four rows under a coarse row are OR-ed as words
+    // (n <= 32) sits whole in one word, so the four rows under a coarse row are OR-ed as words
     // and their x pairs folded: decoding every stored summary is what a first match waits for.
     const DescriptorLevel& parent = s.coarse[l - 1];
     std::vector<std::uint64_t> core(parent.core.size(), 0), reach(parent.reach.size(), 0);
@@ -164,10 +218,11 @@ void check_summary(const DescriptorSummary& s) {
           std::uint64_t r = row(fine, 2 * z, 2 * y) | row(fine, 2 * z, 2 * y + 1) |
                             row(fine, 2 * z + 1, 2 * y) | row(fine, 2 * z + 1, 2 * y + 1);
           // x pairs to one bit each, then the even bits packed together.
-          r = (r | (r >> 1)) & 0x5555u;
-          r = (r | (r >> 1)) & 0x3333u;
-          r = (r | (r >> 2)) & 0x0f0fu;
-          r = (r | (r >> 4)) & 0x00ffu;
+          r = (r | (r >> 1)) & 0x55555555u;
+          r = (r | (r >> 1)) & 0x33333333u;
+          r = (r | (r >> 2)) & 0x0f0f0f0fu;
+          r = (r | (r >> 4)) & 0x00ff00ffu;
+          r = (r | (r >> 8)) & 0x0000ffffu;
           const std::size_t first = (z * m + y) * m;
           up[first >> 6] |= r << (first & 63);
         }
@@ -230,7 +285,7 @@ DescriptorSummary summarize_descriptor(const ShapeDescriptor& d) {
                                   " has the wrong size");
     s.core_count[l] = popcount(level.core);
     s.reach_count[l] = popcount(level.reach);
-    if (l < std::size_t(kSummaryBitLevels)) s.coarse.push_back(level);
+    s.coarse.push_back(level);
   }
   return s;
 }
@@ -259,10 +314,15 @@ DescriptorSummary first_tier_summary(const DescriptorSummary& summary) {
 std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) {
   if (!summary_levels_allowed(s.coarse.size()))
     throw std::invalid_argument("the descriptor summary has " + std::to_string(s.coarse.size()) +
-                                " coarse levels, not " + std::to_string(kFirstTierLevels) + " or " +
-                                std::to_string(kSummaryBitLevels));
+                                " levels of bits, not " + allowed_levels_text());
+  for (std::size_t l = 0; l < s.coarse.size(); ++l)
+    if (s.coarse[l].core.size() != words_at(l) || s.coarse[l].reach.size() != words_at(l))
+      throw std::invalid_argument("the descriptor summary's level " + std::to_string(l + 1) +
+                                  " has the wrong size");
+  const std::size_t finest = kWholeSummaryLevels - 1, parents = finest - 1;
+  const bool packed = s.coarse.size() == std::size_t(kWholeSummaryLevels);
   std::vector<std::uint8_t> out(std::begin(kMagic), std::end(kMagic));
-  out.reserve(encoded_size(s.coarse.size()));
+  out.reserve(encoded_size(s.coarse.size(), packed ? popcount(s.coarse[parents].reach) : 0));
   put_u32(out, kDescriptorSummaryVersion);
   put_u32(out, kDescriptorDepth);
   put_u32(out, std::uint32_t(s.coarse.size()));
@@ -271,13 +331,17 @@ std::vector<std::uint8_t> encode_descriptor_summary(const DescriptorSummary& s) 
     put_u32(out, s.core_count[l]);
     put_u32(out, s.reach_count[l]);
   }
-  for (std::size_t l = 0; l < s.coarse.size(); ++l) {
-    if (s.coarse[l].core.size() != words_at(l) || s.coarse[l].reach.size() != words_at(l))
-      throw std::invalid_argument("the descriptor summary's level " + std::to_string(l + 1) +
-                                  " has the wrong size");
+  for (std::size_t l = 0; l < std::min(s.coarse.size(), std::size_t(kSummaryBitLevels)); ++l) {
     for (std::uint64_t w : s.coarse[l].core) put_u64(out, w);
     for (std::uint64_t w : s.coarse[l].reach) put_u64(out, w);
   }
+  // A finest cell outside level 4's reach cannot be set where the levels OR up, and decode
+  // refuses a summary where they do not.
+  if (packed)
+    for_each_set(s.coarse[parents].reach, [&](std::size_t parent) {
+      out.push_back(children_of(s.coarse[finest].core, finest, parent));
+      out.push_back(children_of(s.coarse[finest].reach, finest, parent));
+    });
   put_u32(out, descriptor_summary_checksum(out.data(), out.size()));
   return out;
 }
@@ -296,10 +360,22 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
     fail("is of an octree " + std::to_string(depth) + " levels deep, not " +
          std::to_string(kDescriptorDepth));
   if (!summary_levels_allowed(bit_levels))
-    fail("keeps " + std::to_string(bit_levels) + " coarse levels, not " +
-         std::to_string(kFirstTierLevels) + " or " + std::to_string(kSummaryBitLevels));
-  if (bytes.size() < encoded_size(bit_levels)) fail("is cut short");
-  if (bytes.size() > encoded_size(bit_levels)) fail("has trailing bytes");
+    fail("keeps " + std::to_string(bit_levels) + " levels of bits, not " + allowed_levels_text());
+  // How many finest cells' bytes follow is how many reach bits level 4 has, counted in its
+  // words (at a fixed place) before the rest is read.
+  const std::size_t parents = kWholeSummaryLevels - 2, finest = parents + 1;
+  std::size_t parent_count = 0;
+  if (bit_levels == std::size_t(kWholeSummaryLevels)) {
+    const std::size_t fixed = encoded_size(kSummaryBitLevels, 0);
+    if (bytes.size() < fixed) fail("is cut short");
+    const std::size_t reach_end = fixed - 4, reach_start = reach_end - words_at(parents) * 8;
+    std::vector<std::uint64_t> reach;
+    std::size_t word_at = reach_start;
+    get_words(bytes, word_at, words_at(parents), reach);
+    parent_count = popcount(reach);
+  }
+  if (bytes.size() < encoded_size(bit_levels, parent_count)) fail("is cut short");
+  if (bytes.size() > encoded_size(bit_levels, parent_count)) fail("has trailing bytes");
   std::size_t checked = bytes.size() - 4;
   if (get(bytes, checked, 4) != descriptor_summary_checksum(bytes.data(), bytes.size() - 4))
     fail("is damaged: its checksum does not match");
@@ -310,15 +386,29 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
     s.core_count[l] = std::uint32_t(get(bytes, at, 4));
     s.reach_count[l] = std::uint32_t(get(bytes, at, 4));
   }
+  check_counts(s);
   s.coarse.reserve(bit_levels);
-  for (std::size_t l = 0; l < bit_levels; ++l) {
+  for (std::size_t l = 0; l < std::min(bit_levels, std::size_t(kSummaryBitLevels)); ++l) {
     DescriptorLevel level;
     level.cells = cells_at(l);
     get_words(bytes, at, words_at(l), level.core);
     get_words(bytes, at, words_at(l), level.reach);
     s.coarse.push_back(std::move(level));
   }
-  check_summary(s);
+  check_levels(s, 0);  // level 4's reach count, so the bytes under its cells are all there
+  if (bit_levels == std::size_t(kWholeSummaryLevels)) {
+    DescriptorLevel level;
+    level.cells = cells_at(finest);
+    level.core.assign(words_at(finest), 0);
+    level.reach.assign(words_at(finest), 0);
+    for_each_set(s.coarse[parents].reach, [&](std::size_t parent) {
+      set_children(level.core, finest, parent, bytes[at]);
+      set_children(level.reach, finest, parent, bytes[at + 1]);
+      at += 2;
+    });
+    s.coarse.push_back(std::move(level));
+    check_levels(s, finest);
+  }
   return s;
 }
 
@@ -344,13 +434,13 @@ double DescriptorBound::upper_bound(const DescriptorSummary& s, int through, dou
 
 std::array<double, kFrameFlipCount> DescriptorBound::flip_bounds(const DescriptorSummary& s,
                                                                  int through, double cut) const {
-  if (through < 1 || through > kSummaryBitLevels)
+  if (through < 1 || through > kWholeSummaryLevels)
     throw std::invalid_argument("the bound compares levels 1 to " +
-                                std::to_string(kSummaryBitLevels) + " exactly, not " +
+                                std::to_string(kWholeSummaryLevels) + " exactly, not " +
                                 std::to_string(through));
   if (s.coarse.size() < std::size_t(through))
     throw std::invalid_argument("the descriptor summary keeps " + std::to_string(s.coarse.size()) +
-                                " coarse levels, too few to compare " + std::to_string(through) +
+                                " levels, too few to compare " + std::to_string(through) +
                                 " exactly");
   const std::size_t exact = std::size_t(through), last = exact - 1;
   const double proportion = box_proportion(box_size_, s.box_size);

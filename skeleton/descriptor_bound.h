@@ -1,19 +1,25 @@
-// 1.3 kB per stored model that bound how similar it can be to a query, so a library of
+// A few kB per stored model that bound how similar it can be to a query, so a library of
 // thousands ranks without reading every 9.4 kB descriptor (dissertation section 7's
 // similarity, shape_descriptor.h).
 //
 // A DescriptorSummary keeps, of a ShapeDescriptor: the box's size (the proportion term P is
-// then exact), the coarse levels 1 to kSummaryBitLevels whole (2, 4, 8 and 16 cells a side),
-// and the popcount of `core` and `reach` at every level. encode_descriptor_summary writes it
-// in 1268 bytes. Keeping level 4 too costs 1 kB more than levels 1 to 3 but brings the bound
+// then exact), the popcount of `core` and `reach` at every level, and the levels' bits in
+// tiers. The first tier keeps levels 1 to kFirstTierLevels (2, 4 and 8 cells a side: 244
+// bytes); the whole summary keeps every level, 1 to 4 as words and the finest (32 cells a
+// side) packed: one byte of core and one of reach children under each reach cell of level 4,
+// so about 1.3 kB plus twice level 4's reach count (some 3 kB in all, a third of the
+// descriptor's 9.4, whose finest level is mostly empty words). Keeping level 4 brings the bound
 // from about 0.25 above the similarity of two different models to about 0.08, which is what
-// lets a model unlike any stored one be ranked from a few fetched descriptors.
+// lets a model unlike any stored one be ranked from a few whole summaries; keeping the finest
+// level makes the bound the similarity itself, which is what ranks a body held in many near
+// copies (a crowd's variants, every one at about 0.98) without fetching each copy's entry.
 //
 // DescriptorBound gives, from a summary alone, a number never below descriptor_similarity
 // between the query and the model the summary came from. S = (1 - D) P, best over the four
 // flips; per flip:
 //   - P is computed as the similarity computes it;
-//   - the coarse levels' share of missed core cells is computed exactly from their bits;
+//   - the levels compared exactly (1 to `through`) count their missed core cells from their
+//     bits, as the similarity does;
 //   - on a finer level l, the total (both models' core popcounts) is exact and the missed
 //     count has a lower bound from what the coarse cells allow. Every fine cell lies in one
 //     coarse cell, and a coarse cell is set where one of its fine cells is (the levels are
@@ -28,7 +34,7 @@
 // The query's fine counts per coarse cell are kept as bit planes, so one summary costs a few
 // hundred popcounts per flip. The bound from fewer exact levels is cheaper and looser: a
 // ranking bounds every model from kFirstBoundLevels first and tightens only those that come
-// to the top.
+// to the top, a level at a time.
 #pragma once
 
 #include "engine/error.h"
@@ -41,13 +47,18 @@
 
 namespace a3d {
 
-// Levels 1 to 4 (8 to 4096 cells) are kept whole; the finest by its popcounts.
+// Levels 1 to 4 (8 to 4096 cells) are kept as words, and a bound compares any of them exactly
+// with the finer ones bounded from their popcounts.
 constexpr int kSummaryBitLevels = 4;
-// A first-tier summary keeps levels 1 to 3 only (244 bytes instead of 1268): what a store
+// A whole summary keeps every level, the finest packed under level 4's reach cells: its bound
+// through kWholeSummaryLevels is the similarity (to kBoundRoundingMargin).
+constexpr int kWholeSummaryLevels = kDescriptorDepth;
+// A first-tier summary keeps levels 1 to 3 only (244 bytes instead of some 3 kB): what a store
 // reads of every model, the whole summary read only for the models whose first bound comes
 // to the top. The first bound needs no more.
 constexpr int kFirstTierLevels = 3;
-constexpr int kDescriptorSummaryVersion = 2;
+// 3 added the finest level to the whole summary (version 2 kept levels 1 to 4).
+constexpr int kDescriptorSummaryVersion = 3;
 // The bound every stored model gets first (levels 1 to 3 exactly, a third of the cost of the
 // tightest); a ranking tightens it for the models that come to the top.
 constexpr int kFirstBoundLevels = 3;
@@ -59,8 +70,9 @@ struct DescriptorSummary {
   glm::dvec3 box_size{1.0};
   std::array<std::uint32_t, kDescriptorDepth> core_count{};   // per level, coarsest first
   std::array<std::uint32_t, kDescriptorDepth> reach_count{};  // core_count <= reach_count
-  // The descriptor's levels 1 to kSummaryBitLevels, or to kFirstTierLevels in a first-tier
-  // summary.
+  // The descriptor's levels 1 to kWholeSummaryLevels in a whole summary, or to
+  // kFirstTierLevels in a first-tier one (kSummaryBitLevels is a summary too, what version 2
+  // stored whole).
   std::vector<DescriptorLevel> coarse;
 };
 
@@ -70,7 +82,8 @@ bool operator==(const DescriptorSummary& a, const DescriptorSummary& b);
 // size.
 DescriptorSummary summarize_descriptor(const ShapeDescriptor& descriptor);
 
-// Whether `summary` is summarize_descriptor(descriptor), or its first tier, without making one.
+// Whether `summary` is summarize_descriptor(descriptor), or its first tier (or levels 1 to 4),
+// without making one.
 bool summarizes(const DescriptorSummary& summary, const ShapeDescriptor& descriptor);
 
 // The summary with its coarse levels cut to kFirstTierLevels.
@@ -81,9 +94,11 @@ class DescriptorSummaryError : public Error {
   explicit DescriptorSummaryError(const std::string& what) : Error(ErrorKind::kBadInput, what) {}
 };
 
-// Little-endian: "A3DS", version, octree depth, bit levels (kFirstTierLevels or
-// kSummaryBitLevels), the box, the popcounts, the coarse
-// levels' words, and an FNV-1a checksum of all before it (64-bit words at a time). decode throws
+// Little-endian: "A3DS", version, octree depth, bit levels (kFirstTierLevels,
+// kSummaryBitLevels or kWholeSummaryLevels), the box, the popcounts, the words of levels 1 to
+// 4 (as many as kept), the finest level as two bytes under each reach cell of level 4 in cell
+// order (core then reach children, bit (dz * 2 + dy) * 2 + dx), and an FNV-1a checksum of all
+// before it (64-bit words at a time). decode throws
 // DescriptorSummaryError naming what is wrong (not a summary, another version or depth, cut
 // short, trailing bytes, a damaged checksum, counts or bits that no descriptor can have).
 // Decoding is a copy of the words and a check of the checksum, the counts and how the levels
@@ -102,8 +117,9 @@ class DescriptorBound {
   explicit DescriptorBound(const ShapeDescriptor& query);
   // Never below descriptor_similarity(query, d).similarity for the descriptor d that
   // `summary` summarizes; 1 + kBoundRoundingMargin at most. Levels 1 to `through` (1 to
-  // kSummaryBitLevels, at most the summary's coarse levels) are compared exactly, the finer ones
-  // bounded under the cells of level `through`: the deeper, the tighter and the dearer. A result
+  // kWholeSummaryLevels, at most the summary's levels) are compared exactly, the finer ones
+  // bounded under the cells of level `through`: the deeper, the tighter and the dearer; through
+  // every level, the similarity itself plus kBoundRoundingMargin at most. A result
   // below `cut` may be looser than it could be: counting stops once it is sure to fall below.
   double upper_bound(const DescriptorSummary& summary, int through = kSummaryBitLevels,
                      double cut = -1.0) const;

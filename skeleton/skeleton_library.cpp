@@ -303,7 +303,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                               std::to_string(entry.id) +
                                               ", which was not asked for");
       const DescriptorSummary& first_tier = summaries[it->second].summary;
-      if (entry.summary.coarse.size() != std::size_t(kSummaryBitLevels) ||
+      if (entry.summary.coarse.size() != std::size_t(kWholeSummaryLevels) ||
           !(first_tier_summary(entry.summary) == first_tier_summary(first_tier)))
         throw DescriptorSummaryError("the library's whole summary of model " +
                                      std::to_string(entry.id) +
@@ -318,7 +318,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
         ++out.refined;
       } else {
         heap.push_back(c);
-        heap.back().through = kSummaryBitLevels;
+        heap.back().through = kWholeSummaryLevels;
       }
       std::push_heap(heap.begin(), heap.end(), below);
     }
@@ -339,7 +339,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     std::pop_heap(heap.begin(), heap.end(), below);
     Candidate c = heap.back();
     heap.pop_back();
-    if (c.through < kSummaryBitLevels) {
+    if (c.through < kWholeSummaryLevels) {
       if (summary_of(c.index).coarse.size() > std::size_t(c.through)) {
         heap.push_back(bounded(summary_of(c.index), c.index, c.through + 1, cut()));
         ++out.refined;
@@ -348,7 +348,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
         waiting.push_back(c);
         if (waiting.size() >= batch) fetch_whole();
       } else {
-        c.through = kSummaryBitLevels;  // no deeper bound to be had: the entry itself
+        c.through = kWholeSummaryLevels;  // no deeper bound to be had: the entry itself
         heap.push_back(c);
         std::push_heap(heap.begin(), heap.end(), below);
       }

@@ -20,14 +20,16 @@
 //
 // plan_from_library_pruned makes the same decision without every descriptor: it ranks the
 // stored models' summaries (descriptor_bound.h; first tiers, with the whole summaries asked
-// for as models come to the top) by their bound on the similarity and fetches, best bound
-// first, only the models whose bound can still reach the first `top` places or the
-// average_count best at or above the average threshold. Its plan.ranked then holds only the
-// models fetched, most similar first, and the first `exact` of them are the full ranking's first
-// places; the action, the models used, the skeleton and the reason are plan_from_library's over
-// every entry. Asked for no places (`top` 0), it names no best match below the average threshold: a
-// model no stored one can bring there is decided from the bounds alone, and the reason says "none
-// reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the bound and the search.
+// for as models come to the top) by their bound on the similarity, tightened a level at a time
+// down to the finest (where it is the similarity), and fetches, best bound first, only the
+// models whose bound can still reach the first `top` places or the average_count best at or
+// above the average threshold: of a body held in a thousand near copies, the few it uses. Its
+// plan.ranked then holds only the models fetched, most similar first, and the first `exact` of them
+// are the full ranking's first places; the action, the models used, the skeleton and the reason are
+// plan_from_library's over every entry. Asked for no places (`top` 0), it names no best match below
+// the average threshold: a model no stored one can bring there is decided from the bounds alone,
+// and the reason says "none reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the
+// bound and the search.
 //
 // This is pure math on plain data: the entries come from wherever they are stored
 // (app/skeleton_library_store.h keeps them in SQLite).
@@ -115,7 +117,7 @@ struct SummaryEntry {
 using FetchLibraryEntries =
     std::function<std::vector<LibraryEntry>(const std::vector<std::int64_t>& ids)>;
 
-// The whole summaries (all kSummaryBitLevels coarse levels) of `ids`, in any order; an id no
+// The whole summaries (all kWholeSummaryLevels levels) of `ids`, in any order; an id no
 // longer stored may be left out.
 using FetchSummaries =
     std::function<std::vector<SummaryEntry>(const std::vector<std::int64_t>& ids)>;

@@ -82,6 +82,28 @@ void run_sql(const std::string& kind, const std::string& location, const std::st
   }
 }
 
+// A summary as a version 3 library stored it: format 2, whose whole summary stopped at level 4
+// (the layout of levels 1 to 4 is the same in format 3).
+std::vector<std::uint8_t> format2_summary(DescriptorSummary summary, int levels) {
+  summary.coarse.resize(std::size_t(levels));
+  std::vector<std::uint8_t> bytes = encode_descriptor_summary(summary);
+  bytes[4] = 2;
+  const std::uint32_t checksum = descriptor_summary_checksum(bytes.data(), bytes.size() - 4);
+  for (std::size_t i = 0; i < 4; ++i)
+    bytes[bytes.size() - 4 + i] = std::uint8_t(checksum >> (8 * i));
+  return bytes;
+}
+
+std::string hex(const std::vector<std::uint8_t>& bytes) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (std::uint8_t b : bytes) {
+    out += digits[b >> 4];
+    out += digits[b & 15];
+  }
+  return out;
+}
+
 // Two forked processes meet here: each tells the other it has arrived (a byte down the other's
 // pipe) and waits for the other's byte, so neither goes on before both are there. Each child
 // keeps only its own two ends and the parent none, so a child that died makes the other's
@@ -328,27 +350,49 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
   MeshWarnings warnings;
   const RawMesh eight = read_raw_mesh(test::test_mesh("eight.off"), warnings);
   const ShapeDescriptor eight_descriptor = compute_shape_descriptor(eight);
-  for (const std::string from : {"1", "2"})
+  for (const std::string from : {"1", "2", "3"})
     for (const auto& [kind, location] : fresh_libraries(dir)) {
       CAPTURE(kind);
       CAPTURE(from);
+      std::vector<std::int64_t> ids;
       {
         const auto store = open_library_store(location);
-        store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12);
-        store->add("eight", "eight.off", eight_descriptor, m.skeleton, 315, 634);
+        ids.push_back(store->add("box", "box.off", m.descriptor, m.skeleton, 8, 12));
+        ids.push_back(store->add("eight", "eight.off", eight_descriptor, m.skeleton, 315, 634));
       }
-      // Back to how version 1 (no pictures, no summaries) or 2 (no summaries) left it.
-      if (from == "1")
-        run_sql(kind, location, "DROP TABLE thumbnails;", "DROP TABLE animate3d.thumbnails;");
-      run_sql(kind, location,
-              "DROP TABLE summaries; DROP TABLE whole_summaries;"
-              " ALTER TABLE schema_version DROP COLUMN revision;"
-              " UPDATE schema_version SET version = " +
-                  from,
-              "DROP TABLE animate3d.summaries; DROP TABLE animate3d.whole_summaries;"
-              " ALTER TABLE animate3d.schema_version DROP COLUMN revision;"
-              " UPDATE animate3d.schema_version SET version = " +
-                  from);
+      if (from == "3") {
+        // Back to how version 3 left it: summaries of format 2, the finest level not in them.
+        std::string sqlite_sql, postgres_sql;
+        const ShapeDescriptor* descriptors[] = {&m.descriptor, &eight_descriptor};
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+          const DescriptorSummary summary = summarize_descriptor(*descriptors[i]);
+          const std::string head = hex(format2_summary(summary, kFirstTierLevels));
+          const std::string whole = hex(format2_summary(summary, kSummaryBitLevels));
+          const std::string id = std::to_string(ids[i]);
+          sqlite_sql += "UPDATE summaries SET head = x'" + head + "' WHERE model = " + id +
+                        "; UPDATE whole_summaries SET summary = x'" + whole +
+                        "' WHERE model = " + id + ";";
+          postgres_sql += "UPDATE animate3d.summaries SET head = '\\x" + head +
+                          "' WHERE model = " + id +
+                          "; UPDATE animate3d.whole_summaries SET summary = '\\x" + whole +
+                          "' WHERE model = " + id + ";";
+        }
+        run_sql(kind, location, sqlite_sql + " UPDATE schema_version SET version = 3",
+                postgres_sql + " UPDATE animate3d.schema_version SET version = 3");
+      } else {
+        // Back to how version 1 (no pictures, no summaries) or 2 (no summaries) left it.
+        if (from == "1")
+          run_sql(kind, location, "DROP TABLE thumbnails;", "DROP TABLE animate3d.thumbnails;");
+        run_sql(kind, location,
+                "DROP TABLE summaries; DROP TABLE whole_summaries;"
+                " ALTER TABLE schema_version DROP COLUMN revision;"
+                " UPDATE schema_version SET version = " +
+                    from,
+                "DROP TABLE animate3d.summaries; DROP TABLE animate3d.whole_summaries;"
+                " ALTER TABLE animate3d.schema_version DROP COLUMN revision;"
+                " UPDATE animate3d.schema_version SET version = " +
+                    from);
+      }
       {
         const auto store = open_library_store(location);  // upgraded
         REQUIRE(store->list().size() == 2);
@@ -364,6 +408,17 @@ TEST_CASE("an older library is upgraded in place, its summaries computed; a newe
         REQUIRE(whole.size() == 2);
         CHECK(whole[0].summary == summarize_descriptor(m.descriptor));
         CHECK(whole[1].summary == summarize_descriptor(eight_descriptor));
+        // The upgraded library matches as a full scan of its entries does.
+        for (const ShapeDescriptor* query : {&m.descriptor, &eight_descriptor}) {
+          const LibraryPlan full = plan_from_library(*query, store->load_entries(), {});
+          const StorePlan pruned = plan_from_store(*store, *query, {});
+          CHECK(pruned.pruned.plan.action == full.action);
+          CHECK(pruned.pruned.plan.reason == full.reason);
+          REQUIRE_FALSE(pruned.pruned.plan.ranked.empty());
+          CHECK(pruned.pruned.plan.ranked[0].similarity == full.ranked[0].similarity);
+          CHECK(pruned.pruned.entries[pruned.pruned.plan.ranked[0].entry].id ==
+                store->load_entries()[full.ranked[0].entry].id);
+        }
       }
       run_sql(kind, location, "UPDATE schema_version SET version = 99;",
               "UPDATE animate3d.schema_version SET version = 99;");

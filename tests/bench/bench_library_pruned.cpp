@@ -93,14 +93,15 @@ int main(int argc, char** argv) {
       summaries.push_back({id, summarize_descriptor(v)});
     }
   }
-  std::size_t descriptor_bytes = 0;
+  std::size_t descriptor_bytes = 0, summary_bytes = 0;
   for (const Stored& s : stored) descriptor_bytes += s.descriptor.size();
+  for (const SummaryEntry& s : summaries)
+    summary_bytes += encode_descriptor_summary(s.summary).size();
   std::printf("library: %zu models, descriptors %.1f MB, summaries %.1f MB, built in %.1f s\n",
-              stored.size(), double(descriptor_bytes) / 1e6,
-              double(stored.size() * encode_descriptor_summary(summaries[0].summary).size()) / 1e6,
+              stored.size(), double(descriptor_bytes) / 1e6, double(summary_bytes) / 1e6,
               build.elapsed_ms() / 1000.0);
   std::printf("first bound from levels 1 to %d, tightened from levels 1 to %d\n\n", first_levels,
-              kSummaryBitLevels);
+              kWholeSummaryLevels);
 
   const auto entry_of = [&](const Stored& s) {
     LibraryEntry e;

@@ -97,10 +97,10 @@ int main(int argc, char** argv) {
                 models.size(), adding.elapsed_ms() / 1000.0);
     std::printf(
         "| %s | decision (best) | read all + rank ms | first match, top 0, ms | of it, read "
-        "summaries ms | next match, top 0, ms | fetched | next match, top 10, ms | fetched | "
-        "same plan |\n",
+        "summaries ms | next match, top 0, ms | whole summaries | fetched | next match, top 10, "
+        "ms | whole summaries | fetched | same plan |\n",
         kind.c_str());
-    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     std::vector<double> first_all, next_all;
     for (const Query& q : queries) {
       const std::unique_ptr<LibraryStore> store = open_library_store(location);
@@ -139,11 +139,12 @@ int main(int argc, char** argv) {
                         t.plan.ranked[9].similarity == full.ranked[9].similarity &&
                         (full.action == LibraryAction::kCompute ||
                          p.entries[p.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id);
-      std::printf("| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %.1f | %zu | %.1f | %zu | %s |\n",
-                  q.what.c_str(), library_action_name(full.action),
-                  entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
-                  bench::median(first_ms), bench::median(read_ms), next_ms, p.entries.size(),
-                  ten_ms, ten.pruned.entries.size(), same ? "yes" : "NO");
+      std::printf(
+          "| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %.1f | %zu | %zu | %.1f | %zu | %zu | %s |\n",
+          q.what.c_str(), library_action_name(full.action),
+          entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
+          bench::median(first_ms), bench::median(read_ms), next_ms, p.whole_fetched,
+          p.entries.size(), ten_ms, t.whole_fetched, t.entries.size(), same ? "yes" : "NO");
       first_all.push_back(bench::median(first_ms));
       next_all.push_back(next_ms);
     }

@@ -78,9 +78,9 @@ RawMesh jittered(RawMesh mesh, float amount, std::mt19937& rng) {
 }
 
 struct Gaps {
-  double widest = 0.0;  // bound minus similarity, through every summary level
+  double widest = 0.0;  // bound minus similarity, levels 1 to 4 compared exactly
   // The mean gap per level compared exactly, over the pairs of different models.
-  std::array<double, kSummaryBitLevels> mean{};
+  std::array<double, kWholeSummaryLevels> mean{};
 };
 
 // Checks the bound against the similarity for every query and stored pair, with every level
@@ -105,12 +105,12 @@ Gaps check_bound(const std::vector<ShapeDescriptor>& queries,
       // The match that skips the flips bounded below the best gives the same answer.
       for (double cut : {-1.0, similarity}) {
         const DescriptorMatch skipping =
-            matcher.match(stored[s], bound.flip_bounds(summaries[s], kSummaryBitLevels, cut));
+            matcher.match(stored[s], bound.flip_bounds(summaries[s], kWholeSummaryLevels, cut));
         CHECK(skipping.similarity == similarity);
         CHECK(skipping.flip == match.flip);
       }
       different += apart;
-      for (int through = 1; through <= kSummaryBitLevels; ++through)
+      for (int through = 1; through <= kWholeSummaryLevels; ++through)
         for (double cut : {-1.0, similarity - 0.05, similarity + 0.01, 0.9}) {
           const double upper = bound.upper_bound(summaries[s], through, cut);
           // The first tier bounds alike as far as it reaches.
@@ -124,6 +124,9 @@ Gaps check_bound(const std::vector<ShapeDescriptor>& queries,
             CHECK(upper >= similarity);
           }
           if (cut != -1.0) continue;
+          // Every level compared exactly: the similarity itself, in another order of sums.
+          if (through == kWholeSummaryLevels)
+            CHECK(upper <= similarity + 2 * kBoundRoundingMargin + 1e-12);
           if (through == kSummaryBitLevels) gaps.widest = std::max(gaps.widest, upper - similarity);
           if (apart) gaps.mean[std::size_t(through - 1)] += upper - similarity;
         }
@@ -140,15 +143,30 @@ TEST_CASE("a summary survives its bytes and is small") {
   for (const Named& n : real_descriptors()) {
     CAPTURE(n.name);
     const DescriptorSummary summary = summarize_descriptor(n.descriptor);
+    CHECK(summary.coarse.size() == std::size_t(kWholeSummaryLevels));
     const std::vector<std::uint8_t> bytes = encode_descriptor_summary(summary);
-    CHECK(bytes.size() == 1268);
+    // Levels 1 to 4 in 1268 bytes, the finest two bytes under each reach cell of level 4: well
+    // under the descriptor's 9.4 kB.
+    CHECK(bytes.size() == 1268 + 2 * std::size_t(summary.reach_count[3]));
+    CHECK(bytes.size() < encode_descriptor(n.descriptor).size() / 2);
     CHECK(decode_descriptor_summary(bytes) == summary);
     CHECK(summarizes(summary, n.descriptor));
     // The stored descriptor's own summary is the one made before storing.
     CHECK(summarize_descriptor(decode_descriptor(encode_descriptor(n.descriptor))) == summary);
     CHECK(summary.core_count.back() > 0);
     CHECK(summary.core_count.back() <= summary.reach_count.back());
-    // The first tier: levels 1 to 3 in a fifth of the bytes, a summary of the same descriptor.
+    // The finest level is the descriptor's, bit for bit.
+    CHECK(summary.coarse.back().core == n.descriptor.levels.back().core);
+    CHECK(summary.coarse.back().reach == n.descriptor.levels.back().reach);
+    // Levels 1 to 4 (what format 2 kept whole) are a summary too, in 1268 bytes.
+    DescriptorSummary four = summary;
+    four.coarse.resize(kSummaryBitLevels);
+    CHECK(encode_descriptor_summary(four).size() == 1268);
+    CHECK(decode_descriptor_summary(encode_descriptor_summary(four)) == four);
+    CHECK(summarizes(four, n.descriptor));
+    CHECK_THROWS_AS(DescriptorBound(n.descriptor).upper_bound(four, kWholeSummaryLevels),
+                    std::invalid_argument);
+    // The first tier: levels 1 to 3 in 244 bytes, a summary of the same descriptor.
     const DescriptorSummary first = first_tier_summary(summary);
     CHECK(first.coarse.size() == std::size_t(kFirstTierLevels));
     const std::vector<std::uint8_t> first_bytes = encode_descriptor_summary(first);
@@ -167,6 +185,19 @@ TEST_CASE("a summary survives its bytes and is small") {
   ShapeDescriptor one_more = real_descriptors()[0].descriptor;
   one_more.levels.back().reach[0] ^= 1;  // a finest-level change shows in the counts alone
   CHECK_FALSE(summarizes(a, one_more));
+  CHECK_FALSE(summarizes(first_tier_summary(a), one_more));
+  // A finest cell moved, the counts the same: only the whole summary sees it.
+  ShapeDescriptor moved = real_descriptors()[0].descriptor;
+  std::vector<std::uint64_t>& finest_core = moved.levels.back().core;
+  std::size_t set = 0, clear = 0;
+  while (!((finest_core[set >> 6] >> (set & 63)) & 1)) ++set;
+  while (((finest_core[clear >> 6] >> (clear & 63)) & 1) ||
+         !((moved.levels.back().reach[clear >> 6] >> (clear & 63)) & 1))
+    ++clear;
+  finest_core[set >> 6] ^= std::uint64_t(1) << (set & 63);
+  finest_core[clear >> 6] ^= std::uint64_t(1) << (clear & 63);
+  CHECK(summarizes(first_tier_summary(a), moved));
+  CHECK_FALSE(summarizes(a, moved));
 }
 
 TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
@@ -192,15 +223,24 @@ TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
   CHECK(refusal(bytes) == "the descriptor summary has trailing bytes");
   bytes = good;
   bytes[4] = 9;
-  CHECK(refusal(bytes) == "the descriptor summary has version 9 (this build reads version 2)");
+  CHECK(refusal(bytes) == "the descriptor summary has version 9 (this build reads version 3)");
   bytes = good;
   bytes[8] = 6;
   CHECK(refusal(bytes) == "the descriptor summary is of an octree 6 levels deep, not 5");
   bytes = good;
   bytes[12] = 2;
-  CHECK(refusal(bytes) == "the descriptor summary keeps 2 coarse levels, not 3 or 4");
+  CHECK(refusal(bytes) == "the descriptor summary keeps 2 levels of bits, not 3, 4 or 5");
+  for (std::uint8_t fewer : {3, 4}) {  // a first tier's or format 2's levels on whole bytes
+    bytes = good;
+    bytes[12] = fewer;
+    CHECK(refusal(bytes) == "the descriptor summary has trailing bytes");
+  }
+  // Level 4's reach bits say how many finest bytes follow: two fewer or more are refused.
   bytes = good;
-  bytes[12] = 3;  // a first tier's count of levels on a whole summary's bytes
+  bytes.erase(bytes.end() - 6, bytes.end() - 4);
+  CHECK(refusal(bytes) == "the descriptor summary is cut short");
+  bytes = good;
+  bytes.insert(bytes.end() - 4, {0, 0});
   CHECK(refusal(bytes) == "the descriptor summary has trailing bytes");
 
   // Any one byte changed is caught, never read as another summary.
@@ -249,6 +289,16 @@ TEST_CASE("damaged summary bytes are refused, saying what is wrong") {
   wrong.reach_count[4] += 1;
   CHECK(refusal(encode_descriptor_summary(wrong)) ==
         "the descriptor summary has bits that do not OR up to the level above at level 3");
+  // A finest cell gone, its counts kept.
+  wrong = summary;
+  for (std::size_t i = 0;; ++i)
+    if (((wrong.coarse[4].core[i >> 6] >> (i & 63)) & 1)) {
+      wrong.coarse[4].core[i >> 6] ^= std::uint64_t(1) << (i & 63);
+      wrong.coarse[4].reach[i >> 6] ^= std::uint64_t(1) << (i & 63);
+      break;
+    }
+  CHECK(refusal(encode_descriptor_summary(wrong)) ==
+        "the descriptor summary has bits that disagree with its counts at level 5");
   wrong = summary;
   wrong.box_size.y = -1.0;
   CHECK(refusal(encode_descriptor_summary(wrong)) ==
