@@ -219,10 +219,24 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     return a.bound != b.bound ? a.bound < b.bound : a.index > b.index;
   };
 
-  // The similarities found, the best of them, and the lowest bound still worth a look.
-  std::vector<std::pair<std::size_t, DescriptorMatch>> found;  // summary index, match
-  std::vector<double> best;                                    // sorted, the first places
+  // The similarities found, the best of them, and the lowest bound still worth a look. A
+  // similarity is found from a whole summary (every level at hand: no entry needed to rank the
+  // model) or from a fetched entry; only the models that end up among the first places have
+  // their entries fetched.
+  struct Found {
+    std::size_t index = 0;  // into summaries
+    DescriptorMatch match;
+    bool fetched = false;  // its entry is in `entries`
+  };
+  std::vector<Found> found;
+  std::unordered_map<std::size_t, LibraryEntry> fetched_entries;  // by summary index
+  std::vector<double> best;                                       // sorted, the first places
   const std::size_t places = std::max({pruning.top, params.average_count, std::size_t(1)});
+  const auto note_best = [&](double similarity) {
+    best.insert(std::upper_bound(best.begin(), best.end(), similarity, std::greater<>()),
+                similarity);
+    if (best.size() > places) best.pop_back();
+  };
   // The n-th best similarity found: nothing left below it can take one of the first n places.
   const auto kth = [&](std::size_t n) {
     if (n == 0) return std::numeric_limits<double>::infinity();  // no place asked for
@@ -252,8 +266,8 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   std::vector<Candidate> pending;
   std::unordered_map<std::int64_t, std::size_t> index_of;
   for (std::size_t i = 0; i < summaries.size(); ++i) index_of.emplace(summaries[i].id, i);
+  // 1 asked for, 2 fetched, 3 gone (removed meanwhile).
   std::vector<char> asked(summaries.size(), 0);
-  std::vector<std::size_t> slot(summaries.size(), 0);  // where in `pending`
 
   // The whole summaries fetched so far (LibraryPruning::whole), by summary index.
   std::unordered_map<std::size_t, DescriptorSummary> whole;
@@ -261,12 +275,12 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     const auto it = whole.find(index);
     return it == whole.end() ? summaries[index].summary : it->second;
   };
-  const auto fetch_pending = [&] {
-    if (pending.empty()) return;
-    std::vector<std::int64_t> ids;
-    for (const Candidate& c : pending) ids.push_back(summaries[c.index].id);
+  // The entries of `ids` (models asked for), each checked against its summary; returns how
+  // many of them were gone.
+  const auto fetch_entries = [&](const std::vector<std::int64_t>& ids) {
     std::vector<LibraryEntry> fetched = fetch(ids);
     ++out.fetch_calls;
+    std::size_t gone = 0;
     for (LibraryEntry& entry : fetched) {
       const auto it = index_of.find(entry.id);
       if (it == index_of.end() || asked[it->second] != 1)
@@ -276,19 +290,43 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
       asked[i] = 2;
       // A whole summary was checked against the first tier when it came, so it stands for
       // both; once it holds, its core counts are the descriptor's.
-      const DescriptorSummary& summary = summary_of(i);
-      if (!summarizes(summary, entry.descriptor))
+      if (!summarizes(summary_of(i), entry.descriptor))
         throw DescriptorSummaryError("the library's summary of model '" + entry.name + "' (id " +
                                      std::to_string(entry.id) + ") does not match its descriptor");
+      fetched_entries.emplace(i, std::move(entry));
+    }
+    for (const std::int64_t id : ids)
+      if (asked[index_of.at(id)] == 1) {
+        asked[index_of.at(id)] = 3;
+        ++gone;
+      }
+    return gone;
+  };
+  const auto fetch_pending = [&] {
+    if (pending.empty()) return;
+    std::vector<std::int64_t> ids;
+    for (const Candidate& c : pending) ids.push_back(summaries[c.index].id);
+    fetch_entries(ids);
+    for (const Candidate& c : pending) {
+      const auto it = fetched_entries.find(c.index);
+      if (it == fetched_entries.end()) continue;  // removed meanwhile
       const DescriptorMatch m =
-          matcher.match(entry.descriptor, pending[slot[i]].flips, summary.core_count);
-      found.push_back({i, m});
-      best.insert(std::upper_bound(best.begin(), best.end(), m.similarity, std::greater<>()),
-                  m.similarity);
-      if (best.size() > places) best.pop_back();
-      out.entries.push_back(std::move(entry));
+          matcher.match(it->second.descriptor, c.flips, summary_of(c.index).core_count);
+      found.push_back({c.index, m, true});
+      note_best(m.similarity);
     }
     pending.clear();
+  };
+  // Every level of the model at hand: its similarity from the summary, the same bits and box
+  // the entry's descriptor holds (summarizes() checks it once the entry is fetched).
+  const auto find_from_summary = [&](const Candidate& c) {
+    const DescriptorSummary& summary = summary_of(c.index);
+    ShapeDescriptor levels;
+    levels.box_size = summary.box_size;
+    levels.levels = summary.coarse;
+    const DescriptorMatch m = matcher.match(levels, c.flips, summary.core_count);
+    found.push_back({c.index, m, false});
+    note_best(m.similarity);
   };
 
   const std::size_t batch = std::max<std::size_t>(pruning.batch, 1);
@@ -324,57 +362,83 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     }
     waiting.clear();
   };
-  double unfetched = -1.0;  // the highest bound left, once the search stops
-  while (true) {
-    if (heap.empty() || heap.front().bound < cut()) {
-      // What waits for its whole summary may still reach the cut.
-      if (!waiting.empty()) {
-        fetch_whole();
+  const auto search = [&] {
+    while (true) {
+      if (heap.empty() || heap.front().bound < cut()) {
+        // What waits for its whole summary may still reach the cut.
+        if (!waiting.empty()) {
+          fetch_whole();
+          continue;
+        }
+        // Nothing left can reach the cut, and what is pending can only raise it.
+        break;
+      }
+      std::pop_heap(heap.begin(), heap.end(), below);
+      Candidate c = heap.back();
+      heap.pop_back();
+      if (c.through < kWholeSummaryLevels) {
+        const std::size_t kept = summary_of(c.index).coarse.size();
+        if (kept == std::size_t(kWholeSummaryLevels) && c.through + 1 == kWholeSummaryLevels) {
+          find_from_summary(c);  // the bound through every level would be the similarity
+        } else if (kept > std::size_t(c.through)) {
+          heap.push_back(bounded(summary_of(c.index), c.index, c.through + 1, cut()));
+          ++out.refined;
+          std::push_heap(heap.begin(), heap.end(), below);
+        } else if (pruning.whole) {
+          waiting.push_back(c);
+          if (waiting.size() >= batch) fetch_whole();
+        } else {
+          c.through = kWholeSummaryLevels;  // no deeper bound to be had: the entry itself
+          heap.push_back(c);
+          std::push_heap(heap.begin(), heap.end(), below);
+        }
         continue;
       }
-      // Nothing left can reach the cut, and what is pending can only raise it.
-      if (!heap.empty()) unfetched = heap.front().bound;
-      break;
+      asked[c.index] = 1;
+      pending.push_back(c);
+      if (pending.size() >= batch) fetch_pending();
     }
-    std::pop_heap(heap.begin(), heap.end(), below);
-    Candidate c = heap.back();
-    heap.pop_back();
-    if (c.through < kWholeSummaryLevels) {
-      if (summary_of(c.index).coarse.size() > std::size_t(c.through)) {
-        heap.push_back(bounded(summary_of(c.index), c.index, c.through + 1, cut()));
-        ++out.refined;
-        std::push_heap(heap.begin(), heap.end(), below);
-      } else if (pruning.whole) {
-        waiting.push_back(c);
-        if (waiting.size() >= batch) fetch_whole();
-      } else {
-        c.through = kWholeSummaryLevels;  // no deeper bound to be had: the entry itself
-        heap.push_back(c);
-        std::push_heap(heap.begin(), heap.end(), below);
+    fetch_pending();
+  };
+  // The entries of the models found from their summaries that make the first places; where
+  // one of them was removed meanwhile, the search goes on without it.
+  while (true) {
+    search();
+    const double needed = cut();
+    std::vector<std::int64_t> ids;
+    for (const Found& f : found)
+      if (!f.fetched && f.match.similarity >= needed) {
+        ids.push_back(summaries[f.index].id);
+        asked[f.index] = 1;
       }
-      continue;
-    }
-    asked[c.index] = 1;
-    slot[c.index] = pending.size();
-    pending.push_back(c);
-    if (pending.size() >= batch) fetch_pending();
+    if (ids.empty()) break;
+    const std::size_t gone = fetch_entries(ids);
+    for (Found& f : found) f.fetched = f.fetched || fetched_entries.count(f.index);
+    if (gone == 0) break;
+    found.erase(std::remove_if(found.begin(), found.end(),
+                               [&](const Found& f) { return asked[f.index] == 3; }),
+                found.end());
+    best.clear();
+    for (const Found& f : found) note_best(f.match.similarity);
   }
-  fetch_pending();
   progress.step(0.8f);
+  // The highest similarity no fetched model is known to reach: what is still in the heap and
+  // what was found but not fetched.
+  double unfetched = heap.empty() ? -1.0 : heap.front().bound;
+  for (const Found& f : found)
+    if (!f.fetched) unfetched = std::max(unfetched, f.match.similarity);
 
   // In the summaries' order, as plan_from_library would get them, so ties rank alike.
-  std::vector<std::size_t> order(found.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::vector<const Found*> order;
+  for (const Found& f : found)
+    if (f.fetched) order.push_back(&f);
   std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return found[a].first < found[b].first; });
-  std::vector<LibraryEntry> entries;
-  entries.reserve(order.size());
+            [](const Found* a, const Found* b) { return a->index < b->index; });
   LibraryPlan& plan = out.plan;
-  for (std::size_t k : order) {
-    plan.ranked.push_back({entries.size(), found[k].second.similarity, found[k].second.flip});
-    entries.push_back(std::move(out.entries[k]));
+  for (const Found* f : order) {
+    plan.ranked.push_back({out.entries.size(), f->match.similarity, f->match.flip});
+    out.entries.push_back(std::move(fetched_entries.at(f->index)));
   }
-  out.entries = std::move(entries);
   rank(plan.ranked);
   // What no candidate left out can come before.
   while (out.exact < plan.ranked.size() && plan.ranked[out.exact].similarity > unfetched)

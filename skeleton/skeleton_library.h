@@ -20,16 +20,18 @@
 //
 // plan_from_library_pruned makes the same decision without every descriptor: it ranks the
 // stored models' summaries (descriptor_bound.h; first tiers, with the whole summaries asked
-// for as models come to the top) by their bound on the similarity, tightened a level at a time
-// down to the finest (where it is the similarity), and fetches, best bound first, only the
-// models whose bound can still reach the first `top` places or the average_count best at or
-// above the average threshold: of a body held in a thousand near copies, the few it uses. Its
-// plan.ranked then holds only the models fetched, most similar first, and the first `exact` of them
-// are the full ranking's first places; the action, the models used, the skeleton and the reason are
-// plan_from_library's over every entry. Asked for no places (`top` 0), it names no best match below
-// the average threshold: a model no stored one can bring there is decided from the bounds alone,
-// and the reason says "none reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the
-// bound and the search.
+// for as models come to the top) by their bound on the similarity, tightened a level at a time,
+// best bound first, until nothing left can reach the first `top` places or the average_count
+// best at or above the average threshold. A model whose whole summary is at hand has its
+// similarity computed from it (every level is there); a model without one has its entry
+// fetched. Then only the entries of the models that make those first places are fetched: of a
+// body held in a thousand near copies, the few it uses. Its plan.ranked holds only the models
+// fetched, most similar first, and the first `exact` of them are the full ranking's first
+// places; the action, the models used, the skeleton and the reason are plan_from_library's over
+// every entry. Asked for no places (`top` 0), it names no best match below the average
+// threshold: a model no stored one can bring there is decided from the bounds alone, and the
+// reason says "none reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the bound
+// and the search.
 //
 // This is pure math on plain data: the entries come from wherever they are stored
 // (app/skeleton_library_store.h keeps them in SQLite).

@@ -14,6 +14,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <limits>
 #include <random>
 
 namespace a3d {
@@ -491,6 +492,24 @@ void check_same(const LibraryPlan& full, const std::vector<LibraryEntry>& all,
   }
 }
 
+// How many models make the first places the decision and `top` need, from the full ranking:
+// those at or above the `top`-th best, and the best where it is reused, else the first
+// average_count at or above the average threshold (ties included). With every level of every
+// candidate at hand, the pruned ranking fetches the entries of these and of no others.
+std::size_t first_places(const LibraryPlan& full, std::size_t top, const LibraryParams& params) {
+  const auto kth = [&](std::size_t n) {
+    if (n == 0) return std::numeric_limits<double>::infinity();
+    return full.ranked.size() < n ? -std::numeric_limits<double>::infinity()
+                                  : full.ranked[n - 1].similarity;
+  };
+  const bool reused = !full.ranked.empty() && full.ranked[0].similarity >= params.reuse_threshold;
+  const double cut = std::min(
+      reused ? kth(1) : std::max(params.average_threshold, kth(params.average_count)), kth(top));
+  std::size_t n = 0;
+  while (n < full.ranked.size() && full.ranked[n].similarity >= cut) ++n;
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
@@ -532,6 +551,8 @@ TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
         check_same(full, library.entries, pruned, top, params);
         CHECK(fetched == pruned.entries.size());
         CHECK(pruned.bounds == size);
+        // The whole summaries rank the near copies: only the first places are fetched.
+        CHECK(fetched == first_places(full, top, params));
         // From the first tiers, with the whole summaries fetched for the models that come to
         // the top (as a store ranks), and with none (each such model's entry fetched at once).
         std::size_t tiered_fetched = 0, wholes = 0, untightened = 0;
@@ -542,6 +563,7 @@ TEST_CASE("the pruned ranking decides as the full one, fetching a few models") {
             &query.mesh);
         check_same(full, library.entries, tiered, top, params);
         CHECK(wholes == tiered.whole_fetched);
+        CHECK(tiered_fetched == first_places(full, top, params));
         const PrunedLibraryPlan direct = plan_from_library_pruned(
             d, library.first_tiers, fetch_from(library.entries, &untightened), params, {top, batch},
             &query.mesh);
@@ -572,6 +594,7 @@ TEST_CASE("the pruned ranking on thresholds that average many, and on an empty l
     const PrunedLibraryPlan pruned = plan_from_library_pruned(
         d, library.summaries, fetch_from(library.entries, &fetched), params, {3, 16}, &cow);
     check_same(full, library.entries, pruned, 3, params);
+    CHECK(fetched == first_places(full, 3, params));
     CHECK(full.action == LibraryAction::kAverage);
     MESSAGE("threshold " << threshold << ": " << full.used.size() << " averaged, " << fetched
                          << " fetched of " << library.entries.size());
