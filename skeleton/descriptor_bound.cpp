@@ -32,8 +32,12 @@ std::uint32_t popcount(const std::vector<std::uint64_t>& bits) {
   return n;
 }
 
-bool get_bit(const std::vector<std::uint64_t>& bits, std::size_t i) {
-  return (bits[i >> 6] >> (i & 63)) & 1;
+// Calls visit(cell) for every set bit, in cell order.
+template <typename Visit>
+void for_each_set(const std::vector<std::uint64_t>& bits, Visit&& visit) {
+  for (std::size_t w = 0; w < bits.size(); ++w)
+    for (std::uint64_t word = bits[w]; word; word &= word - 1)
+      visit(w * 64 + std::size_t(std::countr_zero(word)));
 }
 
 // Level `fine` as counts under each cell of level `coarse`, split into bit planes.
@@ -42,11 +46,12 @@ PlanesT count_planes(const std::vector<std::uint64_t>& fine_bits, std::size_t fi
                      std::size_t coarse) {
   const int n = cells_at(fine), shift = int(fine - coarse), m = cells_at(coarse);
   std::vector<std::uint32_t> counts(cell_count(coarse), 0);
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x)
-        if (get_bit(fine_bits, (std::size_t(z) * n + y) * n + x))
-          ++counts[(std::size_t(z >> shift) * m + (y >> shift)) * m + (x >> shift)];
+  // Only the set cells: most of a fine level is empty, and every query makes these planes.
+  for_each_set(fine_bits, [&](std::size_t i) {
+    const std::size_t x = i % std::size_t(n), y = i / std::size_t(n) % std::size_t(n),
+                      z = i / (std::size_t(n) * std::size_t(n));
+    ++counts[((z >> shift) * std::size_t(m) + (y >> shift)) * std::size_t(m) + (x >> shift)];
+  });
   PlanesT out;
   // A coarse cell holds 8^shift fine ones.
   out.planes = std::bit_width(std::uint32_t(1) << (3 * shift));
@@ -155,14 +160,6 @@ void set_children(std::vector<std::uint64_t>& bits, std::size_t fine, std::size_
     const std::size_t i = base + (pair >> 1) * n * n + (pair & 1) * n;
     bits[i >> 6] |= std::uint64_t((children >> (2 * pair)) & 3u) << (i & 63);
   }
-}
-
-// Calls visit(cell) for every set bit, in cell order.
-template <typename Visit>
-void for_each_set(const std::vector<std::uint64_t>& bits, Visit&& visit) {
-  for (std::size_t w = 0; w < bits.size(); ++w)
-    for (std::uint64_t word = bits[w]; word; word &= word - 1)
-      visit(w * 64 + std::size_t(std::countr_zero(word)));
 }
 
 [[noreturn]] void fail(const std::string& what) {

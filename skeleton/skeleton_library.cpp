@@ -330,6 +330,10 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
   };
 
   const std::size_t batch = std::max<std::size_t>(pruning.batch, 1);
+  // Whole summaries are asked for `batch` at first, twice as many each time after, to 16
+  // times: a body held in a thousand copies needs a thousand, and a server answers many ids in
+  // one round trip for little more than one.
+  std::size_t whole_batch = batch;
   std::vector<Candidate> waiting;  // for their whole summary
   const auto fetch_whole = [&] {
     std::vector<std::int64_t> ids;
@@ -361,6 +365,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
       std::push_heap(heap.begin(), heap.end(), below);
     }
     waiting.clear();
+    whole_batch = std::min(2 * whole_batch, 16 * batch);
   };
   const auto search = [&] {
     while (true) {
@@ -386,7 +391,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
           std::push_heap(heap.begin(), heap.end(), below);
         } else if (pruning.whole) {
           waiting.push_back(c);
-          if (waiting.size() >= batch) fetch_whole();
+          if (waiting.size() >= whole_batch) fetch_whole();
         } else {
           c.through = kWholeSummaryLevels;  // no deeper bound to be had: the entry itself
           heap.push_back(c);

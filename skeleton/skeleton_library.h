@@ -127,7 +127,9 @@ using FetchSummaries =
 struct LibraryPruning {
   // How many first places ranked must hold exactly (match --top); 0: the decision alone.
   std::size_t top = 1;
-  std::size_t batch = 32;  // most ids one fetch asks for while only the top is in question
+  // Most ids one fetch of entries asks for while only the top is in question; the whole
+  // summaries' fetches start at it and double, to 16 times it.
+  std::size_t batch = 32;
   // The levels every model's first bound compares exactly (1 to kSummaryBitLevels).
   int first_levels = kFirstBoundLevels;
   // Where the summaries given are first-tier ones (first_tier_summary: what a store reads of
