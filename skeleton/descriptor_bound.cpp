@@ -133,15 +133,13 @@ std::string allowed_levels_text() {
 
 // The eight cells of level index `fine` under cell `parent` of the level above, as a byte (bit
 // (dz * 2 + dy) * 2 + dx): the finest level is stored this way, as most of its words are empty.
+// Sides are powers of two (the level above has 2^fine cells a side), so shifts find the cell.
 std::size_t first_child(std::size_t fine, std::size_t parent) {
-  const std::size_t m = std::size_t(cells_at(fine - 1)), n = 2 * m;
-  const std::size_t x = parent % m, y = parent / m % m, z = parent / (m * m);
-  return ((2 * z) * n + 2 * y) * n + 2 * x;
+  const std::size_t side = std::size_t(1) << fine, mask = side - 1;
+  const std::size_t x = parent & mask, y = (parent >> fine) & mask, z = parent >> (2 * fine);
+  return ((2 * z) * (2 * side) + 2 * y) * (2 * side) + 2 * x;
 }
 
-// The children come in four pairs along x, (dz, dy) = (0, 0), (0, 1), (1, 0), (1, 1); a pair
-// starts at an even cell of a row of at most 32, so it sits in one word: decoding a whole
-// summary moves four two-bit pieces per cell of level 4.
 std::uint8_t children_of(const std::vector<std::uint64_t>& bits, std::size_t fine,
                          std::size_t parent) {
   const std::size_t n = std::size_t(cells_at(fine)), base = first_child(fine, parent);
@@ -153,22 +151,24 @@ std::uint8_t children_of(const std::vector<std::uint64_t>& bits, std::size_t fin
   return out;
 }
 
-void set_children(std::vector<std::uint64_t>& bits, std::size_t fine, std::size_t parent,
-                  std::uint8_t children) {
-  const std::size_t n = std::size_t(cells_at(fine)), base = first_child(fine, parent);
-  for (std::size_t pair = 0; pair < 4; ++pair) {
-    const std::size_t i = base + (pair >> 1) * n * n + (pair & 1) * n;
-    bits[i >> 6] |= std::uint64_t((children >> (2 * pair)) & 3u) << (i & 63);
-  }
-}
+// A children byte's pairs (dz, dy) = (0, 0) and (0, 1) as the low bits of two 32-bit lanes,
+// and (1, 0) and (1, 1) likewise: shifted by 2x and OR-ed, a row's cells build four rows of the
+// finer level in two words.
+constexpr std::array<std::array<std::uint64_t, 256>, 2> kPairLanes = [] {
+  std::array<std::array<std::uint64_t, 256>, 2> out{};
+  for (std::uint64_t b = 0; b < 256; ++b)
+    for (std::size_t half = 0; half < 2; ++half)
+      out[half][b] = ((b >> (4 * half)) & 3u) | (((b >> (4 * half + 2)) & 3u) << 32);
+  return out;
+}();
 
 [[noreturn]] void fail(const std::string& what) {
   throw DescriptorSummaryError("the descriptor summary " + what);
 }
 
-// What every descriptor's levels satisfy, checked on a decoded summary.
-// The box and the counts first, then the levels' bits from level index `from` on: decoding
-// checks levels 1 to 4 before it unpacks the finest under level 4's reach cells.
+// What every descriptor's levels satisfy, checked on a decoded summary: the box and the counts
+// first, then the levels' bits from level index `from` on: decoding checks levels 1 to 4 before it
+// unpacks the finest under level 4's reach cells.
 void check_counts(const DescriptorSummary& s) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(s.box_size[i]) || !(s.box_size[i] > 0.0))
@@ -398,13 +398,51 @@ DescriptorSummary decode_descriptor_summary(const std::vector<std::uint8_t>& byt
     level.cells = cells_at(finest);
     level.core.assign(words_at(finest), 0);
     level.reach.assign(words_at(finest), 0);
-    for_each_set(s.coarse[parents].reach, [&](std::size_t parent) {
-      set_children(level.core, finest, parent, bytes[at]);
-      set_children(level.reach, finest, parent, bytes[at + 1]);
-      at += 2;
-    });
+    // What check_levels asks of a level, asked of the bytes as they are unpacked (a first
+    // match decodes a thousand of these): core children within reach, the counts, and the
+    // OR up to level 4, which holds where every reach cell of level 4 has a reach child and its
+    // core cells, and only they, a core child.
+    // A row of the level above (m cells) unpacks into four rows of 2m cells, built in
+    // registers: pair (dz, dy) of a cell at x lands at bits 2x, 2x + 1 of row (2z + dz, 2y + dy).
+    const DescriptorLevel& above = s.coarse[parents];
+    const std::size_t m = std::size_t(cells_at(parents)), n = 2 * m;
+    const std::uint64_t row_mask = (std::uint64_t(1) << m) - 1;
+    bool outside = false, orphan = false;
+    std::uint64_t core_count = 0, reach_count = 0;
+    for (std::size_t z = 0; z < m; ++z)
+      for (std::size_t y = 0; y < m; ++y) {
+        const std::size_t first = (z * m + y) * m;
+        std::uint64_t cells = (above.reach[first >> 6] >> (first & 63)) & row_mask;
+        if (!cells) continue;
+        const std::uint64_t cores = (above.core[first >> 6] >> (first & 63)) & row_mask;
+        // Two 32-bit lanes a word: pairs 0 and 1 in one, 2 and 3 in the other.
+        std::array<std::uint64_t, 2> core_rows{}, reach_rows{};
+        for (; cells; cells &= cells - 1) {
+          const int x = std::countr_zero(cells);
+          const std::uint8_t core = bytes[at], reach = bytes[at + 1];
+          at += 2;
+          outside = outside || (core & ~reach) != 0;
+          orphan = orphan || reach == 0 || (core != 0) != bool((cores >> x) & 1);
+          core_count += std::uint64_t(bit_count(core));
+          reach_count += std::uint64_t(bit_count(reach));
+          core_rows[0] |= kPairLanes[0][core] << (2 * x);
+          core_rows[1] |= kPairLanes[1][core] << (2 * x);
+          reach_rows[0] |= kPairLanes[0][reach] << (2 * x);
+          reach_rows[1] |= kPairLanes[1][reach] << (2 * x);
+        }
+        for (std::size_t pair = 0; pair < 4; ++pair) {
+          const std::size_t row = ((2 * z + (pair >> 1)) * n + 2 * y + (pair & 1)) * n;
+          const std::size_t lane = 32 * (pair & 1);
+          level.core[row >> 6] |= ((core_rows[pair >> 1] >> lane) & 0xffffffffu) << (row & 63);
+          level.reach[row >> 6] |= ((reach_rows[pair >> 1] >> lane) & 0xffffffffu) << (row & 63);
+        }
+      }
+    const auto at_finest = " at level " + std::to_string(finest + 1);
+    if (outside) fail("has core cells outside its reach" + at_finest);
+    if (core_count != s.core_count[finest] || reach_count != s.reach_count[finest])
+      fail("has bits that disagree with its counts" + at_finest);
+    if (orphan) fail("has bits that do not OR up to the level above" + at_finest);
     s.coarse.push_back(std::move(level));
-    check_levels(s, finest);
   }
   return s;
 }
