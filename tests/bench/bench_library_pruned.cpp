@@ -28,20 +28,14 @@
 using namespace a3d;
 namespace {
 
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
-}
-
 // The median of 3 runs of work(), in milliseconds of this thread's CPU time.
 template <typename Work>
 double median_cpu_ms(Work work) {
   std::vector<double> times;
   for (int run = 0; run < 3; ++run) {
-    const double start = thread_cpu_ms();
+    const double start = bench::thread_cpu_ms();
     work();
-    times.push_back(thread_cpu_ms() - start);
+    times.push_back(bench::thread_cpu_ms() - start);
   }
   return bench::median(times);
 }

@@ -4,7 +4,9 @@
 // plan_from_library). The time starts after the query's descriptor is computed, as
 // `library match` reports it. "first match" is a store's first (the summaries read and
 // decoded: one `library match` command); "next match" a later one on the same store (the
-// summaries kept while the library's revision stays: a batch's or the window's matches).
+// summaries kept while the library's revision stays: a batch's or the window's matches). The
+// first match's CPU time is this thread's: on SQLite nearly all the work (the library is read
+// in this process), on PostgreSQL the client's share only.
 //
 // The library is bench_library_pruned's: the shared meshes elephant, cow, man, hand, dino,
 // homer and armadillo under random rotations, translations, uniform scales, stretched 2-5%
@@ -96,11 +98,12 @@ int main(int argc, char** argv) {
     std::printf("\n%s: %zu models added in one transaction in %.1f s\n\n", kind.c_str(),
                 models.size(), adding.elapsed_ms() / 1000.0);
     std::printf(
-        "| %s | decision (best) | read all + rank ms | first match, top 0, ms | of it, read "
+        "| %s | decision (best) | read all + rank ms | first match, top 0, ms | its CPU ms | of "
+        "it, read "
         "summaries ms | next match, top 0, ms | whole summaries | fetched | next match, top 10, "
         "ms | whole summaries | fetched | same plan |\n",
         kind.c_str());
-    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     std::vector<double> first_all, next_all;
     for (const Query& q : queries) {
       const std::unique_ptr<LibraryStore> store = open_library_store(location);
@@ -112,12 +115,14 @@ int main(int argc, char** argv) {
       });
       // What one `library match` does: a store opened (not timed), the summaries read and
       // decoded, ranked, the candidates fetched.
-      std::vector<double> first_ms, read_ms;
+      std::vector<double> first_ms, first_cpu_ms, read_ms;
       StorePlan pruned;
       for (int run = 0; run < 3; ++run) {
         const std::unique_ptr<LibraryStore> fresh = open_library_store(location);
         Stopwatch watch;
+        const double cpu = bench::thread_cpu_ms();
         pruned = plan_from_store(*fresh, q.descriptor, {}, decision);
+        first_cpu_ms.push_back(bench::thread_cpu_ms() - cpu);
         first_ms.push_back(watch.elapsed_ms());
         const std::unique_ptr<LibraryStore> again = open_library_store(location);
         watch.restart();
@@ -140,11 +145,14 @@ int main(int argc, char** argv) {
                         (full.action == LibraryAction::kCompute ||
                          p.entries[p.plan.ranked[0].entry].id == entries[full.ranked[0].entry].id);
       std::printf(
-          "| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %.1f | %zu | %zu | %.1f | %zu | %zu | %s |\n",
+          "| %s | %s (%s %.3f) | %.0f | %.1f | %.1f | %.1f | %.1f | %zu | %zu | %.1f | %zu | %zu | "
+          "%s "
+          "|\n",
           q.what.c_str(), library_action_name(full.action),
           entries[full.ranked[0].entry].name.c_str(), full.ranked[0].similarity, full_ms,
-          bench::median(first_ms), bench::median(read_ms), next_ms, p.whole_fetched,
-          p.entries.size(), ten_ms, t.whole_fetched, t.entries.size(), same ? "yes" : "NO");
+          bench::median(first_ms), bench::median(first_cpu_ms), bench::median(read_ms), next_ms,
+          p.whole_fetched, p.entries.size(), ten_ms, t.whole_fetched, t.entries.size(),
+          same ? "yes" : "NO");
       first_all.push_back(bench::median(first_ms));
       next_all.push_back(next_ms);
     }

@@ -3,6 +3,8 @@
 
 #include "engine/stopwatch.h"
 
+#include <ctime>
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -27,6 +29,14 @@ double median_ms(int runs, Work work) {
     times.push_back(watch.elapsed_ms());
   }
   return median(times);
+}
+
+// This thread's CPU time, which a machine shared with other work disturbs far less than the
+// wall clock.
+inline double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
 }
 
 // The meshes folder: `given` (a test-data folder or the meshes folder itself), else the
