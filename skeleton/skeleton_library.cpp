@@ -183,6 +183,25 @@ LibraryPlan plan_from_library(const ShapeDescriptor& query,
   return plan;
 }
 
+namespace {
+
+// Whether `whole` has `first_tier`'s box, counts and levels, without copying either.
+bool same_first_tier(const DescriptorSummary& whole, const DescriptorSummary& first_tier) {
+  if (whole.box_size != first_tier.box_size || whole.core_count != first_tier.core_count ||
+      whole.reach_count != first_tier.reach_count ||
+      first_tier.coarse.size() < std::size_t(kFirstTierLevels) ||
+      whole.coarse.size() < std::size_t(kFirstTierLevels))
+    return false;
+  for (std::size_t l = 0; l < std::size_t(kFirstTierLevels); ++l)
+    if (whole.coarse[l].cells != first_tier.coarse[l].cells ||
+        whole.coarse[l].core != first_tier.coarse[l].core ||
+        whole.coarse[l].reach != first_tier.coarse[l].reach)
+      return false;
+  return true;
+}
+
+}  // namespace
+
 PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                            const std::vector<SummaryEntry>& summaries,
                                            const FetchLibraryEntries& fetch,
@@ -323,8 +342,15 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
     const DescriptorSummary& summary = summary_of(c.index);
     ShapeDescriptor levels;
     levels.box_size = summary.box_size;
-    levels.levels = summary.coarse;
+    // A fetched whole summary lends its levels for the match (a thousand of them are matched
+    // for a body held a thousand times); one given in `summaries` is copied.
+    const auto fetched = whole.find(c.index);
+    if (fetched != whole.end())
+      levels.levels.swap(fetched->second.coarse);
+    else
+      levels.levels = summary.coarse;
     const DescriptorMatch m = matcher.match(levels, c.flips, summary.core_count);
+    if (fetched != whole.end()) levels.levels.swap(fetched->second.coarse);
     found.push_back({c.index, m, false});
     note_best(m.similarity);
   };
@@ -346,7 +372,7 @@ PrunedLibraryPlan plan_from_library_pruned(const ShapeDescriptor& query,
                                               ", which was not asked for");
       const DescriptorSummary& first_tier = summaries[it->second].summary;
       if (entry.summary.coarse.size() != std::size_t(kWholeSummaryLevels) ||
-          !(first_tier_summary(entry.summary) == first_tier_summary(first_tier)))
+          !same_first_tier(entry.summary, first_tier))
         throw DescriptorSummaryError("the library's whole summary of model " +
                                      std::to_string(entry.id) +
                                      " does not match its first-tier summary");
