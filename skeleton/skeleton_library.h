@@ -20,14 +20,18 @@
 //
 // plan_from_library_pruned makes the same decision without every descriptor: it ranks the
 // stored models' summaries (descriptor_bound.h; first tiers, with the whole summaries asked
-// for as models come to the top) by their bound on the similarity and fetches, best bound
-// first, only the models whose bound can still reach the first `top` places or the
-// average_count best at or above the average threshold. Its plan.ranked then holds only the
-// models fetched, most similar first, and the first `exact` of them are the full ranking's first
+// for as models come to the top) by their bound on the similarity, tightened a level at a time,
+// best bound first, until nothing left can reach the first `top` places or the average_count
+// best at or above the average threshold. A model whose whole summary is at hand has its
+// similarity computed from it (every level is there); a model without one has its entry
+// fetched. Then only the entries of the models that make those first places are fetched: of a
+// body held in a thousand near copies, the few it uses. Its plan.ranked holds only the models
+// fetched, most similar first, and the first `exact` of them are the full ranking's first
 // places; the action, the models used, the skeleton and the reason are plan_from_library's over
-// every entry. Asked for no places (`top` 0), it names no best match below the average threshold: a
-// model no stored one can bring there is decided from the bounds alone, and the reason says "none
-// reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the bound and the search.
+// every entry. Asked for no places (`top` 0), it names no best match below the average
+// threshold: a model no stored one can bring there is decided from the bounds alone, and the
+// reason says "none reaches" the threshold. docs/algorithm.md, "Pruned ranking", has the bound
+// and the search.
 //
 // This is pure math on plain data: the entries come from wherever they are stored
 // (app/document/skeleton_library_store.h keeps them in SQLite).
@@ -115,7 +119,7 @@ struct SummaryEntry {
 using FetchLibraryEntries =
     std::function<std::vector<LibraryEntry>(const std::vector<std::int64_t>& ids)>;
 
-// The whole summaries (all kSummaryBitLevels coarse levels) of `ids`, in any order; an id no
+// The whole summaries (all kWholeSummaryLevels levels) of `ids`, in any order; an id no
 // longer stored may be left out.
 using FetchSummaries =
     std::function<std::vector<SummaryEntry>(const std::vector<std::int64_t>& ids)>;
@@ -123,7 +127,9 @@ using FetchSummaries =
 struct LibraryPruning {
   // How many first places ranked must hold exactly (match --top); 0: the decision alone.
   std::size_t top = 1;
-  std::size_t batch = 32;  // most ids one fetch asks for while only the top is in question
+  // Most ids one fetch of entries asks for while only the top is in question; the whole
+  // summaries' fetches start at it and double, to 16 times it.
+  std::size_t batch = 32;
   // The levels every model's first bound compares exactly (1 to kSummaryBitLevels).
   int first_levels = kFirstBoundLevels;
   // Where the summaries given are first-tier ones (first_tier_summary: what a store reads of
