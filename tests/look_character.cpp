@@ -36,12 +36,19 @@ void weigh(float y, std::array<int, 4>& joints, std::array<float, 4>& weights) {
     if (weights[k] == 0.0f) joints[k] = 0;
 }
 
-LookCharacterMesh body() {
+// An empty mesh of the character: NAME in the node Character_NAME, with its material and its
+// number of texture coordinate sets.
+LookCharacterMesh named_mesh(const std::string& name, int material, std::size_t uv_sets) {
   LookCharacterMesh mesh;
-  mesh.name = "Body";
-  mesh.node_name = "Character_Body";
-  mesh.material = 0;
-  mesh.uvs.resize(2);
+  mesh.name = name;
+  mesh.node_name = "Character_" + name;
+  mesh.material = material;
+  mesh.uvs.resize(uv_sets);
+  return mesh;
+}
+
+LookCharacterMesh body() {
+  LookCharacterMesh mesh = named_mesh("Body", 0, 2);
   const float pi = 3.14159265358979f;
   for (int r = 0; r < kRings; ++r) {
     const float y = float(r) / float(kRings - 1);
@@ -86,11 +93,7 @@ LookCharacterMesh body() {
 }
 
 LookCharacterMesh hat() {
-  LookCharacterMesh mesh;
-  mesh.name = "Hat";
-  mesh.node_name = "Character_Hat";
-  mesh.material = 1;
-  mesh.uvs.resize(1);
+  LookCharacterMesh mesh = named_mesh("Hat", 1, 1);
   const glm::vec3 lo(-0.125f, 1.0f, -0.125f), hi(0.125f, 1.1875f, 0.125f);
   // Six faces, four corners each with the face's normal.
   for (int axis = 0; axis < 3; ++axis)
