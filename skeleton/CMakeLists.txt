@@ -26,3 +26,13 @@ add_library(a3d_skeleton
   skeleton_library.cpp
 )
 target_link_libraries(a3d_skeleton PUBLIC a3d_engine PRIVATE Threads::Threads a3d_warnings)
+
+# Under the fuzzers (ANIMATE3D_FUZZ) the voxel-grid stages keep the sanitizers but lose the
+# coverage hooks: they visit every voxel on every input, so their counters were most of each
+# run's cost, and what a damaged file changes is what the readers, the clean-up, the parts and
+# their roles do with it, which keep their hooks.
+if(ANIMATE3D_FUZZ)
+  set_source_files_properties(voxel_grid.cpp voxelize.cpp distance_transform.cpp thinning.cpp
+                              curve_graph.cpp prune.cpp reeb_graph.cpp skin_weights.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
+endif()

@@ -1,8 +1,8 @@
 #!/bin/sh
 # Runs every reader's fuzz target and prints how many inputs each survived.
 #   tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS] [READER...]
-# Budgets: the readers that run in this process (OFF, OBJ, the text formats, the project
-# manifest, the damaged imported scenes of `parts`) run FUZZ_RUNS inputs each when it is set
+# Budgets: the readers that run in this process (OFF, OBJ, glTF and GLB, the text formats, the
+# project manifest, the damaged imported scenes of `parts`) run FUZZ_RUNS inputs each when it is set
 # and above 0 (`make fuzz`: a million), else SECONDS (default 120); the assimp-read formats
 # run SECONDS each in fork mode.
 # FUZZ_SECONDS_<reader> (FUZZ_SECONDS_fbx=600) and FUZZ_RUNS_<reader> set one reader's own. Each
@@ -23,8 +23,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 readers="off 8192 off -
 obj 8192 obj -
 parts 4096 - -
-glb 65536 gltf assimp
-gltf 16384 gltf assimp
+glb 65536 gltf -
+gltf 16384 gltf -
 fbx 65536 words assimp
 dae 32768 words assimp
 x 16384 words assimp
