@@ -219,17 +219,36 @@ void voxel_dijkstra(const InsideVoxels& voxels, const std::vector<Seed>& seeds,
   for (int v : touched) best[std::size_t(v)] = kFar;
 }
 
-// Unique mesh edges (a < b).
+// Unique mesh edges (a < b), sorted. The edges are grouped by their lower vertex (a counting
+// sort) and only each vertex's few upper ends sorted: on a 1.3M-triangle mesh, sorting all
+// 3.9M pairs at once was the larger cost.
 std::vector<std::pair<int, int>> mesh_edges(const RawMesh& mesh) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(mesh.triangles.size() * 3);
+  const std::size_t vertex_count = mesh.positions.size();
+  std::vector<std::uint32_t> start(vertex_count + 1, 0);
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-      if (a != b) edges.push_back({std::min(a, b), std::max(a, b)});
+      if (a != b) ++start[std::size_t(std::min(a, b)) + 1];
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
+  std::vector<int> upper(start[vertex_count]);
+  {
+    std::vector<std::uint32_t> cursor(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+        if (a != b) upper[cursor[std::size_t(std::min(a, b))]++] = std::max(a, b);
+      }
+  }
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(upper.size() / 2 + 1);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const auto first = upper.begin() + std::ptrdiff_t(start[v]);
+    const auto last = upper.begin() + std::ptrdiff_t(start[v + 1]);
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it)
+      if (it == first || *it != *(it - 1)) edges.push_back({int(v), *it});
+  }
   return edges;
 }
 

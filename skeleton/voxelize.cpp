@@ -86,18 +86,10 @@ int clamp_to_int(double x, int lo, int hi) {
 void rasterize_triangle(const std::array<glm::dvec3, 3>& corner, std::uint32_t part,
                         const RayAxis& ray, const glm::ivec3& size, std::vector<Crossing>& out) {
   std::array<Point2, 3> q;
-  std::array<double, 3> depth;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 3; ++k)
     q[std::size_t(k)] = {corner[std::size_t(k)][ray.a], corner[std::size_t(k)][ray.b]};
-    depth[std::size_t(k)] = corner[std::size_t(k)][ray.axis];
-  }
-  const double area = orient(q[0], q[1], q[2]);
-  if (area == 0.0) return;  // seen edge-on: its neighbours' shared edges close the gap
-  const std::uint32_t tag = part << 1 | (area > 0.0 ? 1u : 0u);
-  if (area < 0.0) {
-    std::swap(q[1], q[2]);
-    std::swap(depth[1], depth[2]);
-  }
+  // The columns the projection's box holds come first: on a fine mesh most triangles hold
+  // none (1.3M triangles on a grid of 90), and leave before anything else is computed.
   const double da = kRayOffset[std::size_t(ray.a)], db = kRayOffset[std::size_t(ray.b)];
   const int na = size[ray.a], nb = size[ray.b];
   const double min_u = std::min({q[0].u, q[1].u, q[2].u}),
@@ -106,8 +98,19 @@ void rasterize_triangle(const std::array<glm::dvec3, 3>& corner, std::uint32_t p
                max_v = std::max({q[0].v, q[1].v, q[2].v});
   const int a0 = clamp_to_int(std::ceil(min_u - da), 0, na),
             a1 = clamp_to_int(std::floor(max_u - da), -1, na - 1);
+  if (a0 > a1) return;
   const int b0 = clamp_to_int(std::ceil(min_v - db), 0, nb),
             b1 = clamp_to_int(std::floor(max_v - db), -1, nb - 1);
+  if (b0 > b1) return;
+  std::array<double, 3> depth;
+  for (int k = 0; k < 3; ++k) depth[std::size_t(k)] = corner[std::size_t(k)][ray.axis];
+  const double area = orient(q[0], q[1], q[2]);
+  if (area == 0.0) return;  // seen edge-on: its neighbours' shared edges close the gap
+  const std::uint32_t tag = part << 1 | (area > 0.0 ? 1u : 0u);
+  if (area < 0.0) {
+    std::swap(q[1], q[2]);
+    std::swap(depth[1], depth[2]);
+  }
   for (int ib = b0; ib <= b1; ++ib) {
     for (int ia = a0; ia <= a1; ++ia) {
       const Point2 s{ia + da, ib + db};
