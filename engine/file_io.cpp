@@ -3,8 +3,10 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <string>
 
 namespace a3d {
@@ -92,7 +94,12 @@ int sync_directory(const std::filesystem::path& directory) {
 FileError::FileError(const std::filesystem::path& file, const std::string& problem, ErrorKind kind)
     : Error(kind, file.string() + ": " + problem), file_(file), problem_(problem) {}
 
-std::string read_file(const std::filesystem::path& file) {
+namespace {
+
+// Reads the whole file into `contents` (a std::string or FileBytes: data(), size(),
+// resize(n)) and returns how many bytes it holds.
+template <class Buffer>
+std::size_t read_whole_file(const std::filesystem::path& file, Buffer& contents) {
   FileDescriptor fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC));
   if (!fd.valid())
     throw FileError(file, "cannot open: " + system_reason(errno), ErrorKind::kBadInput);
@@ -102,7 +109,6 @@ std::string read_file(const std::filesystem::path& file) {
   if (S_ISDIR(status.st_mode))
     throw FileError(file, "cannot read: " + system_reason(EISDIR), ErrorKind::kBadInput);
 
-  std::string contents;
   // The size is only a hint: the loop reads until end of file in case the file changes.
   if (S_ISREG(status.st_mode) && status.st_size > 0) {
     contents.resize(static_cast<std::size_t>(status.st_size));
@@ -132,7 +138,27 @@ std::string read_file(const std::filesystem::path& file) {
     if (got == 0) break;
     used += static_cast<std::size_t>(got);
   }
-  contents.resize(used);
+  return used;
+}
+
+}  // namespace
+
+std::string read_file(const std::filesystem::path& file) {
+  std::string contents;
+  contents.resize(read_whole_file(file, contents));
+  return contents;
+}
+
+void FileBytes::resize(std::size_t size) {
+  std::unique_ptr<char[]> bigger(new char[size]);
+  if (size_ > 0) std::memcpy(bigger.get(), data_.get(), std::min(size, size_));
+  data_ = std::move(bigger);
+  size_ = size;
+}
+
+FileBytes read_file_bytes(const std::filesystem::path& file) {
+  FileBytes contents;
+  contents.used_ = read_whole_file(file, contents);
   return contents;
 }
 

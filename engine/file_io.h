@@ -8,6 +8,7 @@
 #include "engine/error.h"
 
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -29,6 +30,25 @@ class FileError : public Error {
 };
 
 std::string read_file(const std::filesystem::path& file);
+
+// A whole file's bytes in a buffer that is never zeroed first: for a file of tens of
+// megabytes (a million-face OFF), filling a string with zeros before the read cost as much as
+// the read itself.
+class FileBytes {
+ public:
+  std::string_view view() const { return {data_.get(), used_}; }
+  // For the reader: the buffer's room and its growth, keeping what it holds.
+  char* data() { return data_.get(); }
+  std::size_t size() const { return size_; }
+  void resize(std::size_t size);
+
+ private:
+  friend FileBytes read_file_bytes(const std::filesystem::path& file);
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0;  // room
+  std::size_t used_ = 0;  // bytes read
+};
+FileBytes read_file_bytes(const std::filesystem::path& file);
 void write_file_atomically(const std::filesystem::path& file, std::string_view contents);
 
 // The same guarantee for files that other code streams out (a video): reserve a fresh

@@ -667,6 +667,27 @@ bool read_plain_off_face(LineReader& lines, long long vertices, FaceList& faces)
   return true;
 }
 
+// "3 a b c" in range, then colour values: the face every triangle mesh is made of, straight
+// into the triangles (split_faces keeps a triangle as written, so this is what it would give).
+bool read_plain_off_triangle(LineReader& lines, long long vertices,
+                             std::vector<std::array<int, 3>>& triangles) {
+  const char* end = lines.text_end();
+  const char* p = skip_blanks(lines.line_start(), end);
+  if (end - p < 2 || p[0] != '3' || !is_blank(p[1])) return false;
+  p = skip_blanks(p + 1, end);
+  std::array<int, 3> corner;
+  for (int i = 0; i < 3; ++i) {
+    const auto [next, error] = std::from_chars(p, end, corner[std::size_t(i)]);
+    if (error != std::errc() || !ends_token(next, end) || corner[std::size_t(i)] < 0 ||
+        corner[std::size_t(i)] >= vertices)
+      return false;
+    p = skip_blanks(next, end);
+  }
+  triangles.push_back(corner);
+  lines.finish_line(line_end(p, end));
+  return true;
+}
+
 std::string off_index_range(long long vertices) {
   if (vertices == 0) return "the file has no vertices";
   return "the file has " + plural(vertices, "vertex") + ": 0.." + std::to_string(vertices - 1);
@@ -1513,11 +1534,26 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
   }
   if (header.faces == 0) ctx.fail(0, no_faces_problem(raw.positions.size(), 0, 0));
 
+  // Triangles go straight into the mesh while every face is one; the first other face moves
+  // those read so far into a face list, and every face after it goes there too.
+  raw.triangles.reserve(static_cast<std::size_t>(std::min(header.faces, plausible)));
+  long long f = 0;
+  while (f < header.faces && read_plain_off_triangle(lines, header.vertices, raw.triangles)) ++f;
   FaceList faces;
-  faces.corners.reserve(static_cast<std::size_t>(std::min(3 * header.faces, plausible)));
-  faces.lines.reserve(static_cast<std::size_t>(std::min(header.faces, plausible)));
-  faces.starts.reserve(faces.lines.capacity() + 1);
-  for (long long f = 0; f < header.faces; ++f) {
+  const bool only_triangles = f == header.faces;
+  if (!only_triangles) {
+    const auto room = static_cast<std::size_t>(std::min(header.faces, plausible));
+    faces.corners.reserve(3 * room);
+    faces.lines.reserve(room);
+    faces.starts.reserve(room + 1);
+    // Their lines are never read: split_faces names lines for polygons only.
+    for (const auto& t : raw.triangles) {
+      faces.corners.insert(faces.corners.end(), t.begin(), t.end());
+      faces.end_face(0);
+    }
+    std::vector<std::array<int, 3>>().swap(raw.triangles);
+  }
+  for (; f < header.faces && !only_triangles; ++f) {
     if (read_plain_off_face(lines, header.vertices, faces)) continue;
     if (!lines.next_content(line, number)) {
       ctx.fail(lines.last_line(),
@@ -1530,7 +1566,7 @@ RawMesh parse_off(std::string_view text, const std::filesystem::path& file,
                          " the header announced ignored");
   }
   if (header.colors) normalise_colours(raw.colors, largest_color);
-  split_faces(faces, raw.positions, ctx, raw.triangles);
+  if (!only_triangles) split_faces(faces, raw.positions, ctx, raw.triangles);
   return raw;
 }
 
@@ -1596,12 +1632,13 @@ ImportedScene read_mesh_file(const std::filesystem::path& file, MeshWarnings& wa
   const std::string extension = lowercase_extension(file);
   if (is_scene_file(file)) return read_scene(file, warnings);
   if (extension != ".off" && extension != ".obj") refuse_extension(file, extension);
-  std::string text;
+  FileBytes bytes;
   try {
-    text = read_file(file);
+    bytes = read_file_bytes(file);
   } catch (const FileError& error) {
     throw MeshReadError(file, 0, error.problem());
   }
+  const std::string_view text = bytes.view();
   if (extension == ".obj") {
     const SideFileReader beside = side_files_beside(file);
     return parse_obj_scene(text, file, &beside, warnings);

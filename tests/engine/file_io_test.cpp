@@ -65,6 +65,12 @@ TEST_CASE("read_file returns every byte, NUL and carriage returns included") {
   const std::string big(3 * 65536 + 7, 'x');
   write_text(dir / "big", big);
   CHECK(read_file(dir / "big") == big);
+  // The unzeroed buffer the mesh reader uses gives the same bytes, growing past its hint
+  // (a pipe's size says nothing) as the string does.
+  CHECK(read_file_bytes(dir / "bytes.bin").view() == bytes);
+  CHECK(read_file_bytes(dir / "empty").view().empty());
+  CHECK(read_file_bytes(dir / "big").view() == big);
+  CHECK_THROWS_AS(read_file_bytes(dir / "missing"), FileError);
 }
 
 TEST_CASE("read_file names the file and the system's reason when it cannot read") {

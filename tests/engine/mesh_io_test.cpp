@@ -208,6 +208,28 @@ TEST_CASE("OFF lines parsed in place and by the general reader keep the line num
   CHECK(short_vertex.line() == 4);
 }
 
+TEST_CASE("an OFF of triangles with a quad among them keeps every face in file order") {
+  // Triangles are read straight into the mesh until the quad; from there every face goes
+  // through the face list, the triangles before it included.
+  const std::string text =
+      "OFF\n5 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n3 0 1 4\n3 1 2 4\n4 0 3 2 1\n"
+      "3 2 3 4\n";
+  const RawMesh mesh = off(text);
+  REQUIRE(mesh.triangles.size() == 5);
+  CHECK(mesh.triangles[0] == std::array<int, 3>{0, 1, 4});
+  CHECK(mesh.triangles[1] == std::array<int, 3>{1, 2, 4});
+  CHECK(mesh.triangles[4] == std::array<int, 3>{2, 3, 4});
+  std::string every_face_general = text;
+  for (const char* face : {"3 0 1 4", "3 1 2 4", "4 0 3 2 1", "3 2 3 4"})
+    every_face_general.insert(every_face_general.find(face), 1, '+');
+  CHECK(off(every_face_general).triangles == mesh.triangles);
+  // Only triangles: the same faces as the general reader gives them ('+' sends each line there).
+  const RawMesh plain = off("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3 9 9 9\n");
+  const RawMesh general = off("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n+3 0 1 2\n+3 0 2 3 9 9 9\n");
+  CHECK(plain.triangles == std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}});
+  CHECK(plain.triangles == general.triangles);
+}
+
 TEST_CASE("dino.off is COFF and every vertex gets its colour in 0-1") {
   MeshWarnings warnings;
   const RawMesh dino = read_raw_mesh(test_mesh("dino.off"), warnings);
