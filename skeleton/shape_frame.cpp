@@ -71,32 +71,38 @@ std::vector<int> distinct_triangles(const RawMesh& mesh) {
   // Each usable triangle as its corners' first vertices, ascending: the same three positions
   // give the same triple, in either orientation and whatever the indices.
   const std::size_t triangle_count = mesh.triangles.size();
-  std::vector<std::array<std::uint32_t, 3>> corners(triangle_count);
-  std::vector<char> candidate(triangle_count, 0);
-  std::vector<std::uint32_t> bucket_start(vertex_count + 1, 0);
-  for (std::size_t t = 0; t < triangle_count; ++t) {
+  auto corners_of = [&](std::size_t t, std::array<std::uint32_t, 3>& c) {
     const auto& tri = mesh.triangles[t];
-    if (!usable(tri[0]) || !usable(tri[1]) || !usable(tri[2])) continue;
-    std::array<std::uint32_t, 3> c = {std::uint32_t(first[std::size_t(tri[0])]),
-                                      std::uint32_t(first[std::size_t(tri[1])]),
-                                      std::uint32_t(first[std::size_t(tri[2])])};
+    if (!usable(tri[0]) || !usable(tri[1]) || !usable(tri[2])) return false;
+    c = {std::uint32_t(first[std::size_t(tri[0])]), std::uint32_t(first[std::size_t(tri[1])]),
+         std::uint32_t(first[std::size_t(tri[2])])};
     if (c[1] < c[0]) std::swap(c[0], c[1]);
     if (c[2] < c[1]) std::swap(c[1], c[2]);
     if (c[1] < c[0]) std::swap(c[0], c[1]);
     // Two corners at one position: no area, and no side to be inside of.
-    if (c[0] == c[1] || c[1] == c[2]) continue;
-    corners[t] = c;
+    return c[0] != c[1] && c[1] != c[2];
+  };
+  std::vector<char> candidate(triangle_count, 0);
+  std::vector<std::uint32_t> bucket_start(vertex_count + 1, 0);
+  for (std::size_t t = 0; t < triangle_count; ++t) {
+    std::array<std::uint32_t, 3> c;
+    if (!corners_of(t, c)) continue;
     candidate[t] = 1;
     ++bucket_start[c[0] + 1];
   }
   // Triangles grouped by their lowest corner, in file order within a group (a counting sort):
-  // copies share a group, and each group is small, so sorting it finds them.
+  // copies share a group, and each group is small, so sorting it finds them. A group's
+  // entries carry the other two corners, so the sort reads its own few entries, not the
+  // triples of triangles all over the mesh (cache misses on every one on a large mesh).
   for (std::size_t v = 0; v < vertex_count; ++v) bucket_start[v + 1] += bucket_start[v];
-  std::vector<std::uint32_t> grouped(bucket_start[vertex_count]);
+  std::vector<std::array<std::uint32_t, 3>> grouped(bucket_start[vertex_count]);  // c1, c2, t
   {
     std::vector<std::uint32_t> cursor(bucket_start.begin(), bucket_start.end() - 1);
-    for (std::size_t t = 0; t < triangle_count; ++t)
-      if (candidate[t]) grouped[cursor[corners[t][0]]++] = std::uint32_t(t);
+    for (std::size_t t = 0; t < triangle_count; ++t) {
+      std::array<std::uint32_t, 3> c;
+      if (candidate[t] && corners_of(t, c))
+        grouped[cursor[c[0]]++] = {c[1], c[2], std::uint32_t(t)};
+    }
   }
   for (std::size_t v = 0; v < vertex_count; ++v) {
     const auto begin = grouped.begin() + std::ptrdiff_t(bucket_start[v]);
@@ -104,16 +110,9 @@ std::vector<int> distinct_triangles(const RawMesh& mesh) {
     if (end - begin < 2) continue;
     // First come, first kept: of each run of equal corners the lowest index stays.
     // Every triple here starts with v: the other two corners and the index decide.
-    auto same = [&](std::uint32_t x, std::uint32_t y) {
-      return corners[x][1] == corners[y][1] && corners[x][2] == corners[y][2];
-    };
-    std::sort(begin, end, [&](std::uint32_t x, std::uint32_t y) {
-      if (corners[x][1] != corners[y][1]) return corners[x][1] < corners[y][1];
-      if (corners[x][2] != corners[y][2]) return corners[x][2] < corners[y][2];
-      return x < y;
-    });
+    std::sort(begin, end);
     for (auto it = begin + 1; it != end; ++it)
-      if (same(*it, *(it - 1))) candidate[*it] = 0;
+      if ((*it)[0] == (*(it - 1))[0] && (*it)[1] == (*(it - 1))[1]) candidate[(*it)[2]] = 0;
   }
   std::vector<int> kept;
   kept.reserve(grouped.size());
