@@ -142,18 +142,56 @@ struct ColumnCrossings {
   std::vector<Entry> entries;
 };
 
+// Of the triangles (slots of `triangles`), those whose projection's box along each axis holds
+// a ray column, as rasterize_triangle judges it: one pass over the corners for the three
+// axes, where on a fine mesh nearly every triangle holds none.
+std::array<std::vector<std::uint32_t>, 3> triangles_reaching_columns(
+    const std::vector<glm::dvec3>& corners_in_grid, const RawMesh& mesh,
+    const std::vector<int>& triangles, const glm::ivec3& size, ThreadTeam& team) {
+  std::vector<std::uint8_t> reach(triangles.size(), 0);
+  team.for_range(triangles.size(), 4096, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto& tri = mesh.triangles[std::size_t(triangles[i])];
+      const glm::dvec3 &p = corners_in_grid[std::size_t(tri[0])],
+                       &q = corners_in_grid[std::size_t(tri[1])],
+                       &r = corners_in_grid[std::size_t(tri[2])];
+      std::array<bool, 3> holds{};  // per grid coordinate: a column centre within the box
+      for (int c = 0; c < 3; ++c) {
+        const double d = kRayOffset[std::size_t(c)];
+        const int n = size[c];
+        holds[std::size_t(c)] =
+            clamp_to_int(std::ceil(std::min({p[c], q[c], r[c]}) - d), 0, n) <=
+            clamp_to_int(std::floor(std::max({p[c], q[c], r[c]}) - d), -1, n - 1);
+      }
+      std::uint8_t bits = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const RayAxis ray = ray_axis(axis);
+        if (holds[std::size_t(ray.a)] && holds[std::size_t(ray.b)]) bits |= std::uint8_t(1 << axis);
+      }
+      reach[i] = bits;
+    }
+  });
+  std::array<std::vector<std::uint32_t>, 3> out;
+  for (std::size_t i = 0; i < reach.size(); ++i)
+    for (int axis = 0; axis < 3; ++axis)
+      if (reach[i] & (1 << axis)) out[std::size_t(axis)].push_back(std::uint32_t(i));
+  return out;
+}
+
 ColumnCrossings crossings_along_axis(const std::vector<glm::dvec3>& corners_in_grid,
                                      const RawMesh& mesh, const std::vector<int>& triangles,
+                                     const std::vector<std::uint32_t>& visit,
                                      const std::vector<std::uint32_t>& part, const RayAxis& ray,
                                      const glm::ivec3& size, ThreadTeam& team,
                                      const Progress& progress) {
-  const ChunkPlan plan = team.plan(triangles.size(), 1024);
+  const ChunkPlan plan = team.plan(visit.size(), 1024);
   std::vector<std::vector<Crossing>> pieces(plan.chunks);
   team.run(plan, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     auto& out = pieces[chunk];
     out.reserve((end - begin) * 2);
-    for (std::size_t i = begin; i < end; ++i) {
-      if ((i - begin) % 512 == 0) progress.check();
+    for (std::size_t j = begin; j < end; ++j) {
+      if ((j - begin) % 512 == 0) progress.check();
+      const std::size_t i = visit[j];
       const auto& tri = mesh.triangles[std::size_t(triangles[i])];
       rasterize_triangle(
           {corners_in_grid[std::size_t(tri[0])], corners_in_grid[std::size_t(tri[1])],
@@ -521,10 +559,12 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
   solid.grid = grid;
   bool open_surface = false;
   solid.inside.assign(grid.count(), 0);
+  const auto reaching = triangles_reaching_columns(corners, mesh, triangles, grid.size, team);
   for (int axis = 0; axis < 3; ++axis) {
     const RayAxis ray = ray_axis(axis);
     const ColumnCrossings cc =
-        crossings_along_axis(corners, mesh, triangles, part, ray, grid.size, team, progress);
+        crossings_along_axis(corners, mesh, triangles, reaching[std::size_t(axis)], part, ray,
+                             grid.size, team, progress);
     progress.update(0.25f * float(axis) + 0.15f);
     fill_column_votes(cc, ray, grid.size, solid.inside, team, progress);
     open_surface = open_surface || has_odd_column(cc);

@@ -27,9 +27,14 @@ std::string format_skin_weights(const SkinWeights& weights, const Skeleton& skel
   for (std::size_t i = 0; i < used.size(); ++i)
     out += "joint " + std::to_string(i) + " " + skeleton.joints[std::size_t(used[i])].name + "\n";
   out += "# w vertex count joint weight [joint weight ...], joints numbered as above\n";
+  // About 60 bytes a vertex; each record appended in place, no string made per vertex.
+  out.reserve(out.size() + 64 * weights.vertices.size() + 8);
   for (std::size_t v = 0; v < weights.vertices.size(); ++v) {
     const VertexInfluences& vi = weights.vertices[v];
-    out += "w " + std::to_string(v) + " " + std::to_string(vi.count());
+    out += "w ";
+    append_number(out, long(v));
+    out += ' ';
+    append_number(out, vi.count());
     for (int k = 0; k < vi.count(); ++k) {
       out += ' ';
       append_number(out, long(file_index[std::size_t(vi.joint[std::size_t(k)])]));
