@@ -3,6 +3,8 @@
 #include "app/gui/application.h"
 #include "app/gui/render_command.h"
 
+#include <malloc.h>
+
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -48,9 +50,19 @@ int run(const std::vector<std::string>& args) {
   return a3d::run_gui(std::get<a3d::GuiRequest>(outcome), a3d::sample_character(bundled_assets()));
 }
 
+// glibc gives every block over 128 KB its own mapping and returns it on free, so each of the
+// large arrays a million-face mesh passes through (positions, triangles, crossings, weights
+// per vertex) was faulted in page by page again: a fifth of a rig's CPU time on the 1.3M-face
+// armadillo went to page faults. Kept in the heap, freed blocks serve the next array.
+void keep_freed_memory_for_reuse() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory_for_reuse();
   std::set_terminate(on_terminate);
   // The last resort: the commands report every error they expect; anything else is a bug.
   try {
