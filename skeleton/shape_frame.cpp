@@ -61,8 +61,11 @@ std::vector<int> same_position_vertices(const RawMesh& mesh) {
 }
 
 std::vector<int> distinct_triangles(const RawMesh& mesh) {
+  return distinct_triangles(mesh, same_position_vertices(mesh));
+}
+
+std::vector<int> distinct_triangles(const RawMesh& mesh, const std::vector<int>& first) {
   const std::size_t vertex_count = mesh.positions.size();
-  const std::vector<int> first = same_position_vertices(mesh);
   auto usable = [&](int i) {
     if (i < 0 || std::size_t(i) >= vertex_count) return false;
     const glm::vec3& p = mesh.positions[std::size_t(i)];

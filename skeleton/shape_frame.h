@@ -50,5 +50,7 @@ ShapeFrame compute_shape_frame(const RawMesh& mesh, unsigned threads = 0);
 // triangles with the same three corner positions (in either orientation, whether or not the
 // vertices are shared). Welds nothing.
 std::vector<int> distinct_triangles(const RawMesh& mesh);
+// The same, given same_position_vertices(mesh), for a caller that needs it too.
+std::vector<int> distinct_triangles(const RawMesh& mesh, const std::vector<int>& same_position);
 
 }  // namespace a3d

@@ -508,8 +508,8 @@ void resolve_inside(SolidVoxels& solid, bool open_surface, const std::vector<glm
 // the same position (whether or not they share the vertex), so a triangle soup with repeated
 // vertices is one part, and separate shells that merely overlap are separate parts. Parts are
 // numbered in order of their first triangle.
-std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vector<int>& triangles) {
-  const std::vector<int> by_position = same_position_vertices(mesh);
+std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vector<int>& triangles,
+                                           const std::vector<int>& by_position) {
   UnionFind sets(mesh.positions.size());
   for (int t : triangles) {
     const auto& tri = mesh.triangles[std::size_t(t)];
@@ -542,7 +542,9 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
 
   std::optional<ThreadTeam> own_team;
   ThreadTeam& team = shared_team ? *shared_team : own_team.emplace();
-  const std::vector<int> triangles = distinct_triangles(mesh);
+  // Which vertices share a position, found once for the triangles and their parts.
+  const std::vector<int> same_position = same_position_vertices(mesh);
+  const std::vector<int> triangles = distinct_triangles(mesh, same_position);
   // Corners in grid units (voxel centres at integers), computed once so that every triangle
   // sharing a vertex sees bit-identical coordinates.
   std::vector<glm::dvec3> corners(mesh.positions.size());
@@ -553,7 +555,7 @@ SolidVoxels voxelize_solid(const RawMesh& mesh, const VoxelGrid& grid, const Pro
           0.5;
   });
 
-  const std::vector<std::uint32_t> part = connected_parts(mesh, triangles);
+  const std::vector<std::uint32_t> part = connected_parts(mesh, triangles, same_position);
 
   SolidVoxels solid;
   solid.grid = grid;
