@@ -87,18 +87,10 @@ int clamp_to_int(double x, int lo, int hi) {
 void rasterize_triangle(const std::array<glm::dvec3, 3>& corner, std::uint32_t part,
                         const RayAxis& ray, const glm::ivec3& size, std::vector<Crossing>& out) {
   std::array<Point2, 3> q;
-  std::array<double, 3> depth;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 3; ++k)
     q[std::size_t(k)] = {corner[std::size_t(k)][ray.a], corner[std::size_t(k)][ray.b]};
-    depth[std::size_t(k)] = corner[std::size_t(k)][ray.axis];
-  }
-  const double area = orient(q[0], q[1], q[2]);
-  if (area == 0.0) return;  // seen edge-on: its neighbours' shared edges close the gap
-  const std::uint32_t tag = part << 1 | (area > 0.0 ? 1u : 0u);
-  if (area < 0.0) {
-    std::swap(q[1], q[2]);
-    std::swap(depth[1], depth[2]);
-  }
+  // The columns the projection's box holds come first: on a fine mesh most triangles hold
+  // none (1.3M triangles on a grid of 90), and leave before anything else is computed.
   const double da = kRayOffset[std::size_t(ray.a)], db = kRayOffset[std::size_t(ray.b)];
   const int na = size[ray.a], nb = size[ray.b];
   const double min_u = std::min({q[0].u, q[1].u, q[2].u}),
@@ -107,8 +99,19 @@ void rasterize_triangle(const std::array<glm::dvec3, 3>& corner, std::uint32_t p
                max_v = std::max({q[0].v, q[1].v, q[2].v});
   const int a0 = clamp_to_int(std::ceil(min_u - da), 0, na),
             a1 = clamp_to_int(std::floor(max_u - da), -1, na - 1);
+  if (a0 > a1) return;
   const int b0 = clamp_to_int(std::ceil(min_v - db), 0, nb),
             b1 = clamp_to_int(std::floor(max_v - db), -1, nb - 1);
+  if (b0 > b1) return;
+  std::array<double, 3> depth;
+  for (int k = 0; k < 3; ++k) depth[std::size_t(k)] = corner[std::size_t(k)][ray.axis];
+  const double area = orient(q[0], q[1], q[2]);
+  if (area == 0.0) return;  // seen edge-on: its neighbours' shared edges close the gap
+  const std::uint32_t tag = part << 1 | (area > 0.0 ? 1u : 0u);
+  if (area < 0.0) {
+    std::swap(q[1], q[2]);
+    std::swap(depth[1], depth[2]);
+  }
   for (int ib = b0; ib <= b1; ++ib) {
     for (int ia = a0; ia <= a1; ++ia) {
       const Point2 s{ia + da, ib + db};
@@ -140,18 +143,56 @@ struct ColumnCrossings {
   std::vector<Entry> entries;
 };
 
+// Of the triangles (slots of `triangles`), those whose projection's box along each axis holds
+// a ray column, as rasterize_triangle judges it: one pass over the corners for the three
+// axes, where on a fine mesh nearly every triangle holds none.
+std::array<std::vector<std::uint32_t>, 3> triangles_reaching_columns(
+    const std::vector<glm::dvec3>& corners_in_grid, const RawMesh& mesh,
+    const std::vector<int>& triangles, const glm::ivec3& size, ThreadTeam& team) {
+  std::vector<std::uint8_t> reach(triangles.size(), 0);
+  team.for_range(triangles.size(), 4096, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto& tri = mesh.triangles[std::size_t(triangles[i])];
+      const glm::dvec3 &p = corners_in_grid[std::size_t(tri[0])],
+                       &q = corners_in_grid[std::size_t(tri[1])],
+                       &r = corners_in_grid[std::size_t(tri[2])];
+      std::array<bool, 3> holds{};  // per grid coordinate: a column centre within the box
+      for (int c = 0; c < 3; ++c) {
+        const double d = kRayOffset[std::size_t(c)];
+        const int n = size[c];
+        holds[std::size_t(c)] =
+            clamp_to_int(std::ceil(std::min({p[c], q[c], r[c]}) - d), 0, n) <=
+            clamp_to_int(std::floor(std::max({p[c], q[c], r[c]}) - d), -1, n - 1);
+      }
+      std::uint8_t bits = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const RayAxis ray = ray_axis(axis);
+        if (holds[std::size_t(ray.a)] && holds[std::size_t(ray.b)]) bits |= std::uint8_t(1 << axis);
+      }
+      reach[i] = bits;
+    }
+  });
+  std::array<std::vector<std::uint32_t>, 3> out;
+  for (std::size_t i = 0; i < reach.size(); ++i)
+    for (int axis = 0; axis < 3; ++axis)
+      if (reach[i] & (1 << axis)) out[std::size_t(axis)].push_back(std::uint32_t(i));
+  return out;
+}
+
 ColumnCrossings crossings_along_axis(const std::vector<glm::dvec3>& corners_in_grid,
                                      const RawMesh& mesh, const std::vector<int>& triangles,
+                                     const std::vector<std::uint32_t>& visit,
                                      const std::vector<std::uint32_t>& part, const RayAxis& ray,
                                      const glm::ivec3& size, ThreadTeam& team,
                                      const Progress& progress) {
-  const ChunkPlan plan = team.plan(triangles.size(), 1024);
+  const ChunkPlan plan = team.plan(visit.size(), 1024);
   std::vector<std::vector<Crossing>> pieces(plan.chunks);
   team.run(plan, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     auto& out = pieces[chunk];
     out.reserve((end - begin) * 2);
-    for (std::size_t i = begin; i < end; ++i) {
-      if ((i - begin) % 512 == 0) progress.check();
+    for (std::size_t j = begin; j < end; ++j) {
+      if ((j - begin) % 512 == 0) progress.check();
+      const std::size_t i = visit[j];
       const auto& tri = mesh.triangles[std::size_t(triangles[i])];
       rasterize_triangle(
           {corners_in_grid[std::size_t(tri[0])], corners_in_grid[std::size_t(tri[1])],
@@ -468,8 +509,8 @@ void resolve_inside(SolidVoxels& solid, bool open_surface, const std::vector<glm
 // the same position (whether or not they share the vertex), so a triangle soup with repeated
 // vertices is one part, and separate shells that merely overlap are separate parts. Parts are
 // numbered in order of their first triangle.
-std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vector<int>& triangles) {
-  const std::vector<int> by_position = same_position_vertices(mesh);
+std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vector<int>& triangles,
+                                           const std::vector<int>& by_position) {
   UnionFind sets(mesh.positions.size());
   for (int t : triangles) {
     const auto& tri = mesh.triangles[std::size_t(t)];
@@ -494,8 +535,10 @@ std::vector<std::uint32_t> connected_parts(const RawMesh& mesh, const std::vecto
 VoxelSurface voxel_surface(const RawMesh& mesh) {
   VoxelSurface surface;
   surface.mesh = &mesh;
-  surface.triangles = distinct_triangles(mesh);
-  surface.parts = connected_parts(mesh, surface.triangles);
+  // Which vertices share a position, found once for the triangles and their parts.
+  const std::vector<int> same_position = same_position_vertices(mesh);
+  surface.triangles = distinct_triangles(mesh, same_position);
+  surface.parts = connected_parts(mesh, surface.triangles, same_position);
   return surface;
 }
 
@@ -546,10 +589,12 @@ SolidVoxels voxelize_solid(const VoxelSurface& surface, const VoxelGrid& grid,
   solid.grid = grid;
   bool open_surface = false;
   solid.inside.assign(grid.count(), 0);
+  const auto columns = triangles_reaching_columns(corners, mesh, reaching, grid.size, team);
   for (int axis = 0; axis < 3; ++axis) {
     const RayAxis ray = ray_axis(axis);
-    const ColumnCrossings cc = crossings_along_axis(corners, mesh, reaching, reaching_parts, ray,
-                                                    grid.size, team, progress);
+    const ColumnCrossings cc =
+        crossings_along_axis(corners, mesh, reaching, columns[std::size_t(axis)], reaching_parts,
+                             ray, grid.size, team, progress);
     progress.update(0.25f * float(axis) + 0.15f);
     fill_column_votes(cc, ray, grid.size, solid.inside, team, progress);
     open_surface = open_surface || has_odd_column(cc);
