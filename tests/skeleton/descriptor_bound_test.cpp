@@ -166,8 +166,9 @@ TEST_CASE("a summary survives its bytes and is small") {
     CHECK(encode_descriptor_summary(four).size() == 1268);
     CHECK(decode_descriptor_summary(encode_descriptor_summary(four)) == four);
     CHECK(summarizes(four, n.descriptor));
-    CHECK_THROWS_AS(DescriptorBound(n.descriptor).upper_bound(four, kWholeSummaryLevels),
-                    std::invalid_argument);
+    CHECK(test::thrown_kind([&] {
+            DescriptorBound(n.descriptor).upper_bound(four, kWholeSummaryLevels);
+          }) == ErrorKind::kBadInput);
     // The first tier: levels 1 to 3 in 244 bytes, a summary of the same descriptor.
     const DescriptorSummary first = first_tier_summary(summary);
     CHECK(first.coarse.size() == std::size_t(kFirstTierLevels));
